@@ -1,0 +1,299 @@
+"""The Whitted integrator, run wavefront-style: each generation of rays as one batch.
+
+Per generation: nearest hit → background for misses → hit points, normals and
+materials → direct light with shadow rays (formula sheet §2, §3) → reflected and
+refracted children (§11). Every stage runs on the whole batch; per-pixel sums are
+accumulated in a fixed order, so the image does not depend on how pixels are batched
+or split among workers.
+
+Recursion depth (formula sheet §11): camera rays are at level 1; a hit at level L
+spawns children only if L < ``max_depth``, at level L + 1 (or L for an index-matched
+transmission under the ``povray`` convention). A ray past the limit contributes black,
+as in SIMRenderer and POV-Ray. Rays whose weight (the largest channel of their
+throughput) falls below ``min_weight`` are not spawned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .optics import reflect, refract
+from .rays import SHADOW_END, spawn
+from .scene import Scene
+from .stats import RenderStats
+from .vec import dot, normalize
+from .world import World
+
+#: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
+#: uses the same 1e-10; it keeps a highlight off a terminator where N·L̂ is rounding noise).
+MIN_COS_LIGHT = 1e-10
+
+#: Media a ray can be nested in at once (transparent solids inside each other).
+MEDIUM_STACK = 8
+
+
+@dataclass
+class Generation:
+    """One generation of rays in flight: structure of arrays, ``N`` rays."""
+
+    o: np.ndarray  # (3, N)
+    d: np.ndarray  # (3, N) unit
+    weight: np.ndarray  # (3, N) throughput
+    pixel: np.ndarray  # (N,) flat pixel index
+    level: np.ndarray  # (N,) recursion level, camera rays = 1
+    stack: np.ndarray  # (MEDIUM_STACK, N) object indices of the media entered, -1 = none
+    depth: np.ndarray  # (N,) number of media on the stack
+
+    @property
+    def size(self) -> int:
+        return self.pixel.shape[0]
+
+    def take(self, idx: np.ndarray) -> Generation:
+        return Generation(self.o[:, idx], self.d[:, idx], self.weight[:, idx], self.pixel[idx],
+                          self.level[idx], self.stack[:, idx], self.depth[idx])
+
+
+def concat(gens: list[Generation]) -> Generation | None:
+    gens = [g for g in gens if g is not None and g.size]
+    if not gens:
+        return None
+    if len(gens) == 1:
+        return gens[0]
+    return Generation(
+        np.concatenate([g.o for g in gens], axis=1), np.concatenate([g.d for g in gens], axis=1),
+        np.concatenate([g.weight for g in gens], axis=1),
+        np.concatenate([g.pixel for g in gens]), np.concatenate([g.level for g in gens]),
+        np.concatenate([g.stack for g in gens], axis=1), np.concatenate([g.depth for g in gens]),
+    )
+
+
+class Integrator:
+    """Shades batches of camera rays for one scene."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self.world = World(scene)
+        self.image = scene.image
+        self.trace_reflection = scene.needs_reflection
+        self.trace_transmission = scene.needs_transmission
+        self.ior_of = np.append(self.world.table.ior, 1.0)  # index -1 -> surrounding air
+
+    def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
+        n = pixels.shape[0]
+        stack = np.full((MEDIUM_STACK, n), -1, dtype=np.int64)
+        depth = np.zeros(n, dtype=np.int64)
+        # Start inside every closed transparent solid that contains the camera.
+        inside = [i for i in self.world.transparent if self.world.table.closed[i]
+                  and bool(self.scene.objects[i].shape.contains(o[:, :1])[0])]
+        for k, i in enumerate(inside[:MEDIUM_STACK]):
+            stack[k] = i
+            depth[:] = k + 1
+        return Generation(np.ascontiguousarray(o, dtype=np.float64), d, np.ones((3, n)), pixels,
+                          np.ones(n, dtype=np.int64), stack, depth)
+
+    def render_pixels(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray,
+                      n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
+        """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
+        acc = np.zeros((3, n_pixels))
+        gen: Generation | None = self.camera_generation(o, d, pixels)
+        stats.camera_rays += gen.size
+        while gen is not None and gen.size:
+            gen = self.step(gen, acc, first_pixel, stats)
+        return acc
+
+    # One generation ---------------------------------------------------------------
+    def step(self, g: Generation, acc: np.ndarray, first_pixel: int,
+             stats: RenderStats) -> Generation | None:
+        tab = self.world.table
+        t, obj = self.world.nearest(g.o, g.d)
+        local_pixel = g.pixel - first_pixel
+        n_acc = acc.shape[1]
+
+        # Background for the rays that escape
+        miss = obj < 0
+        if miss.any():
+            bg = self.image.background
+            if np.any(bg):
+                w = g.weight[:, miss] * bg[:, None]
+                for c in range(3):
+                    acc[c] += np.bincount(local_pixel[miss], w[c], minlength=n_acc)
+        hit = np.flatnonzero(~miss)
+        if hit.size == 0:
+            return None
+        g = g.take(hit)
+        obj = obj[hit]
+        local_pixel = local_pixel[hit]
+        p = g.o + t[hit] * g.d
+
+        # Hit points refined onto their surfaces, outward geometric normals
+        n_geo = np.empty_like(p)
+        for i in np.unique(obj):
+            m = obj == i
+            shape = self.world.shapes[i]
+            p_i = shape.refine(p[:, m])
+            p[:, m] = p_i
+            n_geo[:, m] = shape.normal(p_i)
+        front = dot(g.d, n_geo) < 0.0
+        n_face = np.where(front, n_geo, -n_geo)  # faces the incoming ray (formula sheet §1)
+
+        # Direct illumination (formula sheet §3)
+        color = tab.color[:, obj]
+        local = self.direct(p, n_geo, n_face, -g.d, obj, color, stats)
+        contrib = g.weight * local
+        for c in range(3):
+            acc[c] += np.bincount(local_pixel, contrib[c], minlength=n_acc)
+
+        # Children: reflection and refraction (formula sheet §11)
+        can_recurse = g.level < self.image.max_depth
+        if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
+            return None
+        children = []
+        kr = tab.kr[obj]
+        reflect_w = np.where(can_recurse, kr, 0.0)
+        if self.trace_transmission:
+            refr, tir_extra = self.transmit(g, p, n_geo, n_face, front, obj, can_recurse, stats)
+            children.append(refr)
+            reflect_w = reflect_w + tir_extra
+        if self.trace_reflection or self.trace_transmission:
+            sel = np.flatnonzero(reflect_w > 0.0)
+            if sel.size:
+                w = g.weight[:, sel] * reflect_w[sel]
+                keep = w.max(axis=0) >= self.image.min_weight
+                sel, w = sel[keep], w[:, keep]
+                if sel.size:
+                    d_new = reflect(g.d[:, sel], n_face[:, sel])
+                    children.insert(0, Generation(
+                        spawn(p[:, sel], n_geo[:, sel], d_new), d_new, w, g.pixel[sel],
+                        g.level[sel] + 1, g.stack[:, sel], g.depth[sel]))
+                    stats.reflected_rays += sel.size
+        return concat(children)
+
+    def direct(self, p, n_geo, n_face, e, obj, color, stats) -> np.ndarray:
+        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3)."""
+        tab = self.world.table
+        out = (tab.ka[obj] * color) * self.scene.ambient[:, None]
+        if not self.scene.lights:
+            return out
+        kd_col = tab.kd[obj] * color
+        ks_col = tab.ks_color[:, obj]
+        shin = tab.n[obj]
+        has_spec = np.any(ks_col > 0.0, axis=0)
+        for light in self.scene.lights:
+            col = light.color[:, None]
+            for ill in light.illuminate(p):
+                cos_l = dot(n_face, ill.wi)
+                act = np.flatnonzero((cos_l > MIN_COS_LIGHT) & (ill.factor > 0.0))
+                if act.size == 0:
+                    continue
+                f = ill.factor[act]
+                vis = self.visibility(p[:, act], n_geo[:, act], ill.shadows, act, stats)
+                lc = col * f if vis is None else col * f * vis
+                term = kd_col[:, act] * cos_l[act]
+                sp = act[has_spec[act]]
+                if sp.size:
+                    h = normalize(e[:, sp] + ill.wi[:, sp])
+                    cos_h = np.maximum(dot(n_face[:, sp], h), 0.0)
+                    spec = ks_col[:, sp] * cos_h ** shin[sp]
+                    term[:, has_spec[act]] += spec
+                out[:, act] += lc * term
+        return out
+
+    def visibility(self, p, n_geo, shadows, act, stats) -> np.ndarray | None:
+        """Weighted shadow-ray transmittance ``(3, M)``; None for a shadowless light."""
+        if not shadows or not self.scene.objects:
+            return None
+        vis = None
+        for target in shadows:
+            wi = target.wi[:, act]
+            t_max = target.t_max[act]
+            o = spawn(p, n_geo, wi)
+            tr = self.world.transmittance(o, wi, t_max * SHADOW_END, self.scene.filter_mode)
+            stats.shadow_rays += act.size
+            tr = tr * target.weight if target.weight != 1.0 else tr
+            vis = tr if vis is None else vis + tr
+        return vis
+
+    def transmit(self, g, p, n_geo, n_face, front, obj, can_recurse, stats):
+        """Refracted children and, where TIR, the weight moved to the reflected ray.
+
+        Media: a ray carries the stack of transparent solids it is inside; entering a
+        closed object pushes it, leaving removes it, and the indices on both sides of a
+        surface come from the stack (nested solids get their own index, not an
+        average as in SIMRenderer). Open shapes (disk, tube) filter but do not refract.
+        """
+        tab = self.world.table
+        kt = tab.kt[obj]
+        sel = np.flatnonzero(can_recurse & (kt > 0.0))
+        if sel.size == 0:
+            return None, 0.0
+        o_idx = obj[sel]
+        closed = tab.closed[o_idx]
+        entering = front[sel]
+        stack = g.stack[:, sel].copy()
+        depth = g.depth[sel].copy()
+
+        # Indices on both sides (formula sheet §11: n = n1/n2)
+        top = np.where(depth > 0, stack[np.maximum(depth - 1, 0), np.arange(sel.size)], -1)
+        n1 = np.where(entering | ~closed, self.ior_of[top], tab.ior[o_idx])
+        new_stack, new_depth = stack.copy(), depth.copy()
+        # Entering a closed solid: push it
+        push = closed & entering & (depth < MEDIUM_STACK)
+        new_stack[np.minimum(depth, MEDIUM_STACK - 1)[push], np.flatnonzero(push)] = o_idx[push]
+        new_depth[push] += 1
+        # Leaving: remove the object wherever it is on the stack
+        leave = closed & ~entering
+        if leave.any():
+            new_stack, new_depth = _remove(new_stack, new_depth, o_idx, leave)
+        after_top = np.where(new_depth > 0,
+                             new_stack[np.maximum(new_depth - 1, 0), np.arange(sel.size)], -1)
+        n2 = np.where(closed, np.where(entering, tab.ior[o_idx], self.ior_of[after_top]), n1)
+        eta = n1 / n2
+
+        d = g.d[:, sel]
+        t_dir, tir = refract(d, n_face[:, sel], eta)
+        matched = eta == 1.0
+        t_dir = np.where(matched, d, t_dir)
+        tir &= ~matched
+
+        # Filter: once per object (on entering) or once per surface crossing
+        filt = tab.filter[:, o_idx]
+        if self.scene.filter_mode == "object":
+            filt = np.where(entering | ~closed, filt, 1.0)
+        w = g.weight[:, sel] * filt
+        level = g.level[sel] + 1
+        if self.image.depth_convention == "povray":
+            level = np.where(matched, g.level[sel], level)
+
+        # Total internal reflection: the transmitted share goes to the reflected ray
+        tir_extra = np.zeros(g.size)
+        tir_extra[sel[tir]] = kt[sel[tir]]
+
+        ok = ~tir & (w.max(axis=0) >= self.image.min_weight)
+        idx = np.flatnonzero(ok)
+        if idx.size == 0:
+            return None, tir_extra
+        stats.refracted_rays += idx.size
+        s = sel[idx]
+        return Generation(spawn(p[:, s], n_geo[:, s], t_dir[:, idx]), t_dir[:, idx], w[:, idx],
+                          g.pixel[s], level[idx], new_stack[:, idx], new_depth[idx]), tir_extra
+
+
+def _remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndarray):
+    """Remove ``objs[j]`` from column j of the medium stack where ``mask[j]``."""
+    cols = np.flatnonzero(mask)
+    sub = stack[:, cols]
+    levels = np.arange(MEDIUM_STACK)[:, None]
+    present = (sub == objs[cols]) & (levels < depth[cols])
+    found = present.any(axis=0)
+    # Topmost occurrence
+    pos = np.where(found, MEDIUM_STACK - 1 - np.argmax(present[::-1], axis=0), MEDIUM_STACK)
+    shifted = sub.copy()
+    for k in range(MEDIUM_STACK - 1):
+        move = k >= pos
+        shifted[k, move] = sub[k + 1, move]
+    shifted[MEDIUM_STACK - 1, found] = -1
+    stack[:, cols] = shifted
+    depth[cols] = depth[cols] - found
+    return stack, depth

@@ -1,0 +1,43 @@
+"""Ray batches and the one place where rounding error is handled: spawning.
+
+A ray batch is an origin ``o`` and a unit direction ``d``, both ``(3, N)``.
+Secondary rays start at a hit point moved off the surface by :func:`spawn`; after that
+every intersection query uses ``t > 0``. There is no fixed epsilon anywhere in the
+tracer: the offset is proportional to the magnitude of the hit point, which bounds the
+absolute rounding error of a refined hit point (shapes project their hit points back
+onto the surface, see :class:`reference_tracer.shapes.base.Shape`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .vec import EPS, dot
+
+#: Offset of a spawned origin, in units of ``eps · max|p_i|``. A refined hit point is
+#: within a few ulps of the surface; 256 ulps leaves a wide margin for the error of
+#: the next root computation while staying far below any feature a float64 scene can
+#: resolve (at |p| = 1 the offset is 5.7e-14).
+SPAWN_ULPS = 256.0
+
+#: Shadow rays stop this relative fraction short of the light, so a light placed on a
+#: surface is not shadowed by that surface.
+SHADOW_END = 1.0 - 1e-9
+
+
+def offset_scale(p: np.ndarray) -> np.ndarray:
+    """The spawn offset length for hit points ``p`` (3, N): ``SPAWN_ULPS·eps·max|p_i|``.
+
+    A tiny absolute floor (1e-300) keeps the offset positive at the origin.
+    """
+    return SPAWN_ULPS * EPS * np.maximum(np.max(np.abs(p), axis=0), 1e-300)
+
+
+def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Origins for rays leaving hit points ``p`` with geometric normals ``n`` along ``d``.
+
+    The origin moves along ``±n``, to the side ``d`` leaves on (pbrt-v4
+    ``OffsetRayOrigin``), by :func:`offset_scale`.
+    """
+    side = np.where(dot(n, d) >= 0.0, 1.0, -1.0)
+    return p + (side * offset_scale(p)) * n

@@ -1,0 +1,111 @@
+"""Render a scene: split the image into tiles, trace them on worker processes, gather.
+
+Tiles are runs of consecutive pixels small enough that the float64 temporaries of a
+tile stay in the 2 MiB L2 cache (performance-anchors.md §3: 300k-ray temporaries
+already exceed it). Each pixel's value depends only on its own rays, summed in a fixed
+order, so the image is bit-identical whatever the number of workers or the tile size.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .camera import primary_rays
+from .integrator import Integrator
+from .scene import Scene, load_scene
+from .stats import RenderStats
+
+#: Pixels per tile (one camera ray each): 4096 rays × 3 float64 rows = 96 KiB per vector.
+TILE_PIXELS = 4096
+
+#: Below this many pixels a worker pool costs more than it saves.
+MIN_PIXELS_FOR_POOL = 40_000
+
+_INTEGRATOR: Integrator | None = None
+
+
+def _render_tile(bounds: tuple[int, int]) -> tuple[int, np.ndarray, RenderStats]:
+    a, b = bounds
+    integ = _INTEGRATOR
+    img = integ.image
+    pixels = np.arange(a, b, dtype=np.int64)
+    o, d = primary_rays(integ.scene.camera, img.width, img.height, pixels)
+    stats = RenderStats()
+    acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
+    return a, acc, stats
+
+
+def with_overrides(scene: Scene, width: int | None = None, height: int | None = None,
+                   max_depth: int | None = None) -> Scene:
+    """A copy of ``scene`` with its image size or recursion depth replaced."""
+    changes = {k: v for k, v in (("width", width), ("height", height), ("max_depth", max_depth))
+               if v is not None}
+    if not changes:
+        return scene
+    return dataclasses.replace(scene, image=dataclasses.replace(scene.image, **changes))
+
+
+def render(scene: Scene, *, workers: int | None = None, tile_pixels: int = TILE_PIXELS,
+           progress: bool = False) -> tuple[np.ndarray, RenderStats]:
+    """Render ``scene`` to a linear float64 image of shape (H, W, 3).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes; default one per core (a single process for small images).
+    tile_pixels : int
+        Pixels per tile.
+    progress : bool
+        Show a progress bar on standard error when it is a terminal and the render
+        lasts more than a second.
+    """
+    global _INTEGRATOR
+    start = time.perf_counter()
+    img = scene.image
+    n_pix = img.width * img.height
+    if workers is None:
+        workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
+    tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
+    _INTEGRATOR = Integrator(scene)
+    out = np.empty((3, n_pix))
+    stats = RenderStats(workers=workers)
+    bar = None
+    if progress and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_pix, unit="px", unit_scale=True, delay=1.0, leave=False)
+    try:
+        if workers > 1 and len(tiles) > 1:
+            ctx = multiprocessing.get_context("fork")
+            with ctx.Pool(workers) as pool:
+                for a, acc, st in pool.imap_unordered(_render_tile, tiles):
+                    out[:, a : a + acc.shape[1]] = acc
+                    stats.add(st)
+                    if bar is not None:
+                        bar.update(acc.shape[1])
+        else:
+            for tile in tiles:
+                a, acc, st = _render_tile(tile)
+                out[:, a : a + acc.shape[1]] = acc
+                stats.add(st)
+                if bar is not None:
+                    bar.update(acc.shape[1])
+    finally:
+        _INTEGRATOR = None
+        if bar is not None:
+            bar.close()
+    stats.seconds = time.perf_counter() - start
+    return out.T.reshape(img.height, img.width, 3), stats
+
+
+def render_file(path: str | Path, width: int, height: int) -> np.ndarray:
+    """Linear (H, W, 3) float64 image of a scene file: the optics_checks ``render`` protocol."""
+    scene = with_overrides(load_scene(path), width=width, height=height)
+    return render(scene)[0]

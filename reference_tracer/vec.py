@@ -1,0 +1,69 @@
+"""Structure-of-arrays vector helpers.
+
+Every batch of vectors in the tracer is a float64 array of shape ``(3, N)``: row 0
+holds the x components, row 1 y and row 2 z, each contiguous in memory. Arithmetic on
+rows is what makes the hot loops fast (separate x/y/z rows measured about twice as
+fast as ``(N, 3)`` with ``einsum``; performance-anchors.md §3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+EPS = float(np.finfo(np.float64).eps)
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot product of two ``(3, N)`` batches (either may be ``(3, 1)``)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product, shape ``(3, N)``."""
+    return np.stack(
+        (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+    )
+
+
+def norm(a: np.ndarray) -> np.ndarray:
+    """Euclidean length of each column, robust to overflow and underflow.
+
+    The components are scaled by the largest magnitude first, so vectors of size 1e-200
+    or 1e200 are measured correctly (the naive ``sqrt(x²+y²+z²)`` under- or overflows).
+    """
+    scale = np.max(np.abs(a), axis=0)
+    safe = np.where(scale > 0, scale, 1.0)
+    s = a / safe
+    return scale * np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+
+
+def normalize(a: np.ndarray) -> np.ndarray:
+    """Unit vectors along each column; scales by the largest component first.
+
+    Zero columns stay zero (callers validate zero-length inputs where it matters).
+    """
+    scale = np.max(np.abs(a), axis=0)
+    safe = np.where(scale > 0, scale, 1.0)
+    s = a / safe
+    length = np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    return s / np.where(length > 0, length, 1.0)
+
+
+def column(v) -> np.ndarray:
+    """A single 3-vector as a ``(3, 1)`` float64 column that broadcasts against batches."""
+    return np.asarray(v, dtype=np.float64).reshape(3, 1)
+
+
+def orthonormal_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing ``n`` (unit, ``(3, N)``) to a right-handed frame.
+
+    Uses the branchless construction of Duff et al. (2017), "Building an Orthonormal
+    Basis, Revisited", which has no singularity except exactly at ``n_z = -0`` handled by
+    ``copysign``.
+    """
+    sign = np.copysign(1.0, n[2])
+    a = -1.0 / (sign + n[2])
+    b = n[0] * n[1] * a
+    t = np.stack((1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]))
+    s = np.stack((b, sign + n[1] * n[1] * a, -n[1]))
+    return t, s
