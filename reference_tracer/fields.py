@@ -129,7 +129,8 @@ class Table:
         if _is_number(v):
             v = [v, v, v]
         if not isinstance(v, list | tuple) or len(v) != 3 or not all(map(_is_number, v)):
-            raise SceneError(f"{self.name(key)} must be a number or a list of 3 numbers (got {v!r})")
+            raise SceneError(
+                f"{self.name(key)} must be a number or a list of 3 numbers (got {v!r})")
         a = np.array(v, dtype=np.float64)
         if not np.all(np.isfinite(a)) or np.any(a <= 0):
             raise SceneError(f"{self.name(key)} must be > 0 and finite (got {list(v)})")

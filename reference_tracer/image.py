@@ -60,9 +60,10 @@ def write_png8_srgb(path: str | Path, img: np.ndarray) -> None:
 
 def read_png(path: str | Path) -> np.ndarray:
     """Read an 8- or 16-bit RGB(A) PNG as linear floats (H, W, 3) in [0, 1] (no decoding)."""
-    width, height, rows, info = png.Reader(filename=str(path)).asDirect()
+    with open(path, "rb") as f:
+        width, height, rows, info = png.Reader(file=f).asDirect()
+        a = np.vstack([np.asarray(r, dtype=np.float64) for r in rows])
     planes = info["planes"]
-    a = np.vstack([np.asarray(r, dtype=np.float64) for r in rows])
     a = a.reshape(height, width, planes)
     if planes in (1, 2):
         a = np.repeat(a[:, :, :1], 3, axis=2)

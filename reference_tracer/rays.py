@@ -30,7 +30,8 @@ def offset_scale(p: np.ndarray) -> np.ndarray:
 
     A tiny absolute floor (1e-300) keeps the offset positive at the origin.
     """
-    return SPAWN_ULPS * EPS * np.maximum(np.max(np.abs(p), axis=0), 1e-300)
+    m = np.maximum(np.maximum(np.abs(p[0]), np.abs(p[1])), np.abs(p[2]))
+    return SPAWN_ULPS * EPS * np.maximum(m, 1e-300)
 
 
 def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray) -> np.ndarray:

@@ -89,11 +89,12 @@ class Material:
 
 @dataclass
 class SceneObject:
-    """A shape with its material."""
+    """A shape with its material, and the validated parameters it was built from."""
 
     shape: Shape
     material: Material
     index: int
+    params: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -165,7 +166,7 @@ def _read_material(name: str, t: Table) -> Material:
     return m
 
 
-def _read_shape(t: Table) -> Shape:
+def _read_shape(t: Table) -> tuple[Shape, dict]:
     kind = t.string("shape", choices=SHAPES)
     cls, params = SHAPES[kind]
     kwargs = {}
@@ -183,7 +184,7 @@ def _read_shape(t: Table) -> Shape:
         else:  # pragma: no cover - registry bug
             raise AssertionError(f"unknown parameter kind {value_kind!r}")
     try:
-        return cls(**kwargs)
+        return cls(**kwargs), {"shape": kind, **kwargs}
     except ShapeParameterError as e:
         raise SceneError(f"{t.name(e.field)} {e.message}") from None
 
@@ -226,14 +227,14 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
         raise SceneError("objects must be an array of tables ([[objects]])")
     for i, raw in enumerate(obj_list):
         t = Table(raw, f"objects[{i}]")
-        shape = _read_shape(t)
+        shape, params = _read_shape(t)
         mat_name = t.string("material")
         if mat_name not in materials:
             known = ", ".join(sorted(materials)) or "none defined"
             raise SceneError(f"{t.name('material')} names an unknown material {mat_name!r} "
                              f"(known: {known})")
         t.finish()
-        objects.append(SceneObject(shape, materials[mat_name], i))
+        objects.append(SceneObject(shape, materials[mat_name], i, params))
 
     lights: list[Light] = []
     ambient = np.zeros(3)

@@ -25,28 +25,42 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
-def norm(a: np.ndarray) -> np.ndarray:
-    """Euclidean length of each column, robust to overflow and underflow.
+#: Squared lengths inside this range are computed directly; outside it the components
+#: are rescaled first, so vectors of size 1e-200 or 1e200 are measured correctly.
+_SAFE_LO, _SAFE_HI = 1e-280, 1e280
 
-    The components are scaled by the largest magnitude first, so vectors of size 1e-200
-    or 1e200 are measured correctly (the naive ``sqrt(x²+y²+z²)`` under- or overflows).
-    """
+
+def _scaled_norm(a: np.ndarray) -> np.ndarray:
     scale = np.max(np.abs(a), axis=0)
     safe = np.where(scale > 0, scale, 1.0)
     s = a / safe
     return scale * np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
 
 
+def norm(a: np.ndarray) -> np.ndarray:
+    """Euclidean length of each column, robust to overflow and underflow.
+
+    The direct ``sqrt(x² + y² + z²)`` is used where the squared length is well inside
+    the float64 range; elsewhere (tiny or huge vectors, where it would underflow or
+    overflow) the components are scaled by their largest magnitude first.
+    """
+    s2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+    r = np.sqrt(s2)
+    bad = ~((s2 > _SAFE_LO) & (s2 < _SAFE_HI))
+    if bad.any():
+        if r.ndim == 0:
+            return _scaled_norm(a)
+        r[bad] = _scaled_norm(a[:, bad])
+    return r
+
+
 def normalize(a: np.ndarray) -> np.ndarray:
-    """Unit vectors along each column; scales by the largest component first.
+    """Unit vectors along each column (robust for tiny and huge vectors, see :func:`norm`).
 
     Zero columns stay zero (callers validate zero-length inputs where it matters).
     """
-    scale = np.max(np.abs(a), axis=0)
-    safe = np.where(scale > 0, scale, 1.0)
-    s = a / safe
-    length = np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
-    return s / np.where(length > 0, length, 1.0)
+    length = norm(a)
+    return a / np.where(length > 0, length, 1.0)
 
 
 def column(v) -> np.ndarray:

@@ -37,6 +37,14 @@ class ObjectTable:
     closed: np.ndarray  # bool
 
 
+def first_positive(r: np.ndarray) -> np.ndarray:
+    """The smallest root ``> 0`` of an ascending ``(K, N)`` root stack (inf if none)."""
+    t = np.where(r[-1] > 0.0, r[-1], np.inf)
+    for k in range(r.shape[0] - 2, -1, -1):
+        t = np.where(r[k] > 0.0, r[k], t)
+    return t
+
+
 class World:
     """The geometry of a scene and its per-object constants."""
 
@@ -58,8 +66,32 @@ class World:
             ior=col("ior"),
             closed=np.array([s.closed for s in self.shapes], dtype=bool),
         )
+        # Bounding spheres, slightly inflated, for every bounded shape that is costlier
+        # to intersect than its bounding sphere (everything but spheres and planes).
+        self.bounds: list[tuple[np.ndarray, float] | None] = []
+        for shape in self.shapes:
+            bs = shape.bounding_sphere() if shape.kind != "sphere" else None
+            self.bounds.append(None if bs is None else (bs.centre, bs.radius * (1 + 1e-9)))
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
+
+    def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
+                   t_max: np.ndarray | None = None) -> np.ndarray | None:
+        """Indices of the rays that reach object i's bounding sphere within ``(0, t_max)``.
+
+        None means "all rays" (an unbounded shape, or one as cheap as its bound).
+        """
+        bound = self.bounds[i]
+        if bound is None:
+            return None
+        c, r = bound
+        oc0, oc1, oc2 = c[0] - o[0], c[1] - o[1], c[2] - o[2]
+        b = oc0 * d[0] + oc1 * d[1] + oc2 * d[2]
+        q0, q1, q2 = oc0 - b * d[0], oc1 - b * d[1], oc2 - b * d[2]
+        near = (q0 * q0 + q1 * q1 + q2 * q2 <= r * r) & (b + r > 0.0)
+        if t_max is not None:
+            near &= b - r < t_max
+        return np.flatnonzero(near)
 
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""
@@ -67,11 +99,17 @@ class World:
         t_best = np.full(n, np.inf)
         obj = np.full(n, -1, dtype=np.int64)
         for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            t = np.where(r > 0.0, r, np.inf).min(axis=0)
-            closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            obj[closer] = i
+            idx = self.candidates(i, o, d)
+            if idx is None:
+                t = first_positive(shape.roots(o, d))
+                closer = t < t_best
+                t_best = np.where(closer, t, t_best)
+                obj[closer] = i
+            elif idx.size:
+                t = first_positive(shape.roots(o[:, idx], d[:, idx]))
+                closer = t < t_best[idx]
+                t_best[idx[closer]] = t[closer]
+                obj[idx[closer]] = i
         return t_best, obj
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
@@ -83,21 +121,31 @@ class World:
         for i in self.opaque:
             if alive.size == 0:
                 return trans
-            r = self.shapes[i].roots(o[:, alive], d[:, alive])
-            blocked = ((r > 0.0) & (r < t_max[alive])).any(axis=0)
+            rays = self._near(i, o, d, t_max, alive)
+            if rays.size == 0:
+                continue
+            r = self.shapes[i].roots(o[:, rays], d[:, rays])
+            tm = t_max[rays]
+            blocked = (r[0] > 0.0) & (r[0] < tm)
+            for k in range(1, r.shape[0]):
+                blocked |= (r[k] > 0.0) & (r[k] < tm)
             if blocked.any():
-                trans[:, alive[blocked]] = 0.0
-                alive = alive[~blocked]
+                trans[:, rays[blocked]] = 0.0
+                alive = alive[trans[0, alive] + trans[1, alive] + trans[2, alive] > 0.0]
         for i in self.transparent:
             if alive.size == 0:
                 break
-            r = self.shapes[i].roots(o[:, alive], d[:, alive])
-            crossings = ((r > 0.0) & (r < t_max[alive])).sum(axis=0)
+            rays = self._near(i, o, d, t_max, alive)
+            if rays.size == 0:
+                continue
+            r = self.shapes[i].roots(o[:, rays], d[:, rays])
+            tm = t_max[rays]
+            crossings = ((r > 0.0) & (r < tm)).sum(axis=0)
             hit = crossings > 0
             if not hit.any():
                 continue
             s = self.table.filter[:, i : i + 1]
-            idx = alive[hit]
+            idx = rays[hit]
             if filter_mode == "object":
                 trans[:, idx] *= s
             else:
@@ -105,3 +153,8 @@ class World:
             dead = ~np.any(trans[:, alive] > 0.0, axis=0)
             alive = alive[~dead]
         return trans
+
+    def _near(self, i, o, d, t_max, alive) -> np.ndarray:
+        """The rays of ``alive`` that can reach object i before ``t_max``."""
+        sub = self.candidates(i, o[:, alive], d[:, alive], t_max[alive])
+        return alive if sub is None else alive[sub]

@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+from .area import AreaLight, SphereLight, TubeLight, WindowLight
 from .base import Illumination, Light, ShadowTarget
 from .directional import DirectionalLight
 from .point import PointLight
@@ -14,7 +15,10 @@ LIGHTS: dict[str, type[Light]] = {
     "directional": DirectionalLight,
     "point": PointLight,
     "spot": SpotLight,
+    "sphere": SphereLight,
+    "tube": TubeLight,
+    "window": WindowLight,
 }
 
 __all__ = ["LIGHTS", "Illumination", "Light", "ShadowTarget", "DirectionalLight", "PointLight",
-           "SpotLight"]
+           "SpotLight", "AreaLight", "SphereLight", "TubeLight", "WindowLight"]

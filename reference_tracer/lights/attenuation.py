@@ -8,7 +8,7 @@ from ..fields import SceneError, Table
 
 
 def read_attenuation(t: Table) -> tuple[float, float, float]:
-    """``attenuation = [C_const, C_lin, C_quad]``, each ≥ 0 and not all 0; default no attenuation."""
+    """``attenuation = [C_const, C_lin, C_quad]``, each ≥ 0, not all 0; default none."""
     v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True)
     if not np.any(v):
         raise SceneError(f"{t.name('attenuation')} must not be all zero")

@@ -1,4 +1,4 @@
-"""Directional light: ``L = L·max(0, N·L̂)`` with ``L̂ = −ô/|ô|``, no attenuation (formula sheet §5)."""
+"""Directional light: ``L = L·max(0, N·L̂)``, ``L̂ = −ô/|ô|``, no attenuation (formula sheet §5)."""
 
 from __future__ import annotations
 

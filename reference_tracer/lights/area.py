@@ -1,0 +1,159 @@
+"""The chapter's multi-point sources: sphere, tube and window lights (formula sheet §10).
+
+A source of N points is N point lights, each with its own shadow ray and attenuation,
+carrying the full colour and averaged: ``L = (1/N) Σ L_i``. Points are placed once per
+light (a fixed, seeded set shared by every pixel), so renders are deterministic and do
+not depend on tiling. Strategies: ``random`` (area-uniform), ``stratified`` (jittered),
+``fibonacci`` (spherical Fibonacci / Fibonacci lattice), ``seed-naive`` (the chapter's
+θ-uniform sphere recipe, **biased**: points bunch at the poles), and ``grid``:
+POV-Ray's ``area_light`` (window and tube only), which shades from the light's centre
+and multiplies by the weighted average visibility of an n₁ × n₂ grid spanning the full
+axes, edges included (semantics §4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..fields import SceneError, Table
+from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
+from ..vec import column
+from .attenuation import attenuation, read_attenuation
+from .base import Illumination, Light, ShadowTarget
+from .point import toward
+
+
+class AreaLight(Light):
+    """A light made of several points: ``points`` (3, N), one of the shapes below."""
+
+    kind = "area"
+
+    def __init__(self, points, color, *, strategy, attenuation_coeffs=(1.0, 0.0, 0.0),
+                 shadows=True, centre=None, grid_weights=None):
+        self.points = np.asarray(points, dtype=np.float64)
+        self.color = np.asarray(color, dtype=np.float64)
+        self.strategy = strategy
+        self.attenuation = tuple(float(c) for c in attenuation_coeffs)
+        self.casts_shadows = shadows
+        self.centre = None if centre is None else column(centre)
+        self.grid_weights = grid_weights  # (N,) for strategy grid
+
+    @property
+    def n_points(self) -> int:
+        return self.points.shape[1]
+
+    @property
+    def shadow_rays_per_point(self) -> int:
+        return self.n_points if self.casts_shadows else 0
+
+    def illuminate(self, p: np.ndarray) -> list[Illumination]:
+        if self.strategy == "grid":
+            # POV-Ray area_light: shading and attenuation from the centre only.
+            wi, d = toward(p, self.centre)
+            shadows = []
+            if self.casts_shadows:
+                for k in range(self.n_points):
+                    wk, dk = toward(p, self.points[:, k : k + 1])
+                    shadows.append(ShadowTarget(wk, dk, float(self.grid_weights[k])))
+            return [Illumination(wi, attenuation(self.attenuation, d), shadows)]
+        out = []
+        share = 1.0 / self.n_points
+        for k in range(self.n_points):
+            wk, dk = toward(p, self.points[:, k : k + 1])
+            shadows = [ShadowTarget(wk, dk)] if self.casts_shadows else []
+            out.append(Illumination(wk, share * attenuation(self.attenuation, dk), shadows))
+        return out
+
+
+def _common(t: Table, shape_kind: str):
+    strategy = t.string("strategy", "stratified", STRATEGIES)
+    if strategy == "seed-naive" and shape_kind != "sphere":
+        raise SceneError(f"{t.name('strategy')} 'seed-naive' is the chapter's sphere recipe; "
+                         f"a {shape_kind} light cannot use it")
+    if strategy == "grid" and shape_kind == "sphere":
+        raise SceneError(f"{t.name('strategy')} 'grid' is POV-Ray's rectangular area_light; "
+                         "use a window or tube light for it")
+    if strategy == "grid":
+        if t.has("samples"):
+            raise SceneError(f"{t.name('samples')} does not apply to strategy 'grid' "
+                             "(give grid = [n1, n2])")
+        n = 0
+    else:
+        n = t.integer("samples", 16, min=1, max=1 << 20)
+    seed = t.integer("seed", 0, min=0)
+    kw = dict(color=t.color("color", [1.0, 1.0, 1.0]), strategy=strategy,
+              attenuation_coeffs=read_attenuation(t), shadows=t.boolean("shadows", True))
+    return strategy, n, np.random.default_rng(seed), kw
+
+
+def _grid(t: Table, centre, a1, a2, dims_default):
+    raw = t.raw("grid", dims_default)
+    if (not isinstance(raw, list) or len(raw) != 2
+            or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
+        raise SceneError(f"{t.name('grid')} must be two integers >= 1 (got {raw!r})")
+    n1, n2 = raw
+    u = np.arange(n1) / (n1 - 1) - 0.5 if n1 > 1 else np.zeros(1)
+    v = np.arange(n2) / (n2 - 1) - 0.5 if n2 > 1 else np.zeros(1)
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    pts = centre[:, None] + a1[:, None] * uu.ravel() + a2[:, None] * vv.ravel()
+    w = np.outer(povray_grid_weights(n1), povray_grid_weights(n2)).ravel()
+    return pts, w
+
+
+class SphereLight(AreaLight):
+    """Points on a sphere ``r_lum = r_sphère + R ŝ`` (formula sheet §10)."""
+
+    kind = "sphere"
+
+    @classmethod
+    def from_table(cls, t: Table) -> SphereLight:
+        centre = t.vector("center")
+        radius = t.number("radius", min=0.0, min_exclusive=True)
+        strategy, n, rng, kw = _common(t, "sphere")
+        pts = centre[:, None] + radius * sphere_points(n, strategy, rng)
+        light = cls(pts, **kw)
+        light.centre = column(centre)
+        return light
+
+
+class TubeLight(AreaLight):
+    """Points on the segment ``r₁ + u (r₂ − r₁)`` (formula sheet §10)."""
+
+    kind = "tube"
+
+    @classmethod
+    def from_table(cls, t: Table) -> TubeLight:
+        a, b = t.vector("start"), t.vector("end")
+        if np.array_equal(a, b):
+            raise SceneError(f"{t.name('end')} must differ from start")
+        strategy, n, rng, kw = _common(t, "tube")
+        centre = 0.5 * (a + b)
+        if strategy == "grid":
+            pts, w = _grid(t, centre, b - a, np.zeros(3), [16, 1])
+            return cls(pts, centre=centre, grid_weights=w, **kw)
+        u = square_points(n, strategy, rng)[:, 0]
+        return cls(a[:, None] + (b - a)[:, None] * u, centre=centre, **kw)
+
+
+class WindowLight(AreaLight):
+    """Points on the rectangle ``r_c + (u − ½) A₁ + (w − ½) A₂`` (formula sheet §10).
+
+    ``axis1`` and ``axis2`` are the full edge vectors, as POV-Ray's ``area_light``.
+    """
+
+    kind = "window"
+
+    @classmethod
+    def from_table(cls, t: Table) -> WindowLight:
+        centre = t.vector("center")
+        a1 = t.vector("axis1", nonzero=True)
+        a2 = t.vector("axis2", nonzero=True)
+        if np.linalg.norm(np.cross(a1, a2)) <= 1e-12 * np.linalg.norm(a1) * np.linalg.norm(a2):
+            raise SceneError(f"{t.name('axis2')} must not be parallel to axis1")
+        strategy, n, rng, kw = _common(t, "window")
+        if strategy == "grid":
+            pts, w = _grid(t, centre, a1, a2, [8, 8])
+            return cls(pts, centre=centre, grid_weights=w, **kw)
+        uv = square_points(n, strategy, rng) - 0.5
+        pts = centre[:, None] + a1[:, None] * uv[:, 0] + a2[:, None] * uv[:, 1]
+        return cls(pts, centre=centre, **kw)

@@ -1,0 +1,53 @@
+"""Rectangle (parallelogram) ``corner + u·edge1 + v·edge2``, u, v ∈ [0, 1]; flat, two-sided.
+
+The chapter's mirrors are rectangles hinged on a common edge (formula sheet §12).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..vec import column, cross, dot, norm
+from .base import BoundingSphere, Shape, ShapeParameterError
+
+
+class Rectangle(Shape):
+    """A flat parallelogram; not closed (it bounds no solid)."""
+
+    kind = "rectangle"
+    max_roots = 1
+    closed = False
+
+    def __init__(self, corner, edge1, edge2):
+        self.corner = column(corner)
+        self.e1 = column(edge1)
+        self.e2 = column(edge2)
+        nrm = cross(self.e1, self.e2)
+        area = float(norm(nrm)[0])
+        if area <= 1e-12 * float(norm(self.e1)[0] * norm(self.e2)[0]):
+            raise ShapeParameterError("edge2", "must not be parallel to edge1")
+        self.n = nrm / area
+        self.offset = float(dot(self.n, self.corner)[0])
+        # Dual basis: u = (p − corner)·g1, v = (p − corner)·g2 for p in the plane
+        self.g1 = cross(self.e2, self.n) / area
+        self.g2 = cross(self.n, self.e1) / area
+
+    def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
+        denom = dot(self.n, d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (self.offset - dot(self.n, o)) / denom
+        rel = o + np.where(np.isfinite(t), t, 0.0) * d - self.corner
+        u, v = dot(rel, self.g1), dot(rel, self.g2)
+        inside = (denom != 0.0) & (u >= 0.0) & (u <= 1.0) & (v >= 0.0) & (v <= 1.0)
+        return np.where(inside, t, np.inf)[None, :]
+
+    def normal(self, p: np.ndarray) -> np.ndarray:
+        return np.broadcast_to(self.n, p.shape)
+
+    def refine(self, p: np.ndarray) -> np.ndarray:
+        return p - (dot(self.n, p) - self.offset) * self.n
+
+    def bounding_sphere(self) -> BoundingSphere:
+        c = self.corner + 0.5 * (self.e1 + self.e2)
+        r = 0.5 * float(max(norm(self.e1 + self.e2)[0], norm(self.e1 - self.e2)[0]))
+        return BoundingSphere(c, r)

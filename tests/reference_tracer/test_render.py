@@ -1,0 +1,56 @@
+"""Tiling and workers never change the image; camera conventions match POV-Ray's."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reference_tracer.camera import primary_rays
+from reference_tracer.render import render
+from reference_tracer.scene import parse_scene
+
+
+def _glass_scene(scene_dict):
+    scene_dict["materials"]["glass"] = {"color": [1, 1, 0.5], "kt": 0.7, "kr": 0.2, "ior": 1.5}
+    scene_dict["objects"].append(
+        {"shape": "sphere", "center": [1.5, -2, 1], "radius": 0.8, "material": "glass"})
+    scene_dict["image"].update(width=48, height=36, max_depth=5)
+    return parse_scene(scene_dict)
+
+
+def test_image_is_bit_identical_for_any_workers_and_tiles(scene_dict):
+    s = _glass_scene(scene_dict)
+    ref, st1 = render(s, workers=1, tile_pixels=48 * 36)
+    for workers, tile in [(2, 97), (2, 512), (1, 1)]:
+        img, st = render(s, workers=workers, tile_pixels=tile)
+        assert np.array_equal(img, ref), (workers, tile)
+        assert st.total_rays == st1.total_rays
+
+
+def test_same_scene_renders_bit_identically_twice(scene_dict):
+    s = _glass_scene(scene_dict)
+    assert np.array_equal(render(s, workers=2, tile_pixels=300)[0],
+                          render(s, workers=2, tile_pixels=300)[0])
+
+
+def test_centre_ray_points_at_look_at_and_fov_spans_pixel_edges(scene_dict):
+    scene_dict["image"].update(width=4, height=2)
+    cam = parse_scene(scene_dict).camera
+    w, h = 3, 1  # odd sizes put a pixel centre on the optical axis
+    _, d = primary_rays(cam, w, h, np.arange(w * h))
+    view = (cam.look_at - cam.position) / np.linalg.norm(cam.look_at - cam.position)
+    np.testing.assert_allclose(d[:, 1], view, atol=1e-15)
+    # Pixel centres at x0 = ±1/3 of the half-width: tan(angle) = (1/3)·(W/H)/dl
+    dl = (w / h) / (2 * np.tan(np.radians(cam.fov) / 2))
+    cos_expected = dl / np.hypot(dl, w / h / 3)
+    np.testing.assert_allclose(d[:, 0] @ view, cos_expected, rtol=1e-14)
+
+
+def test_image_is_right_handed(scene_dict):
+    # A ball at +x must appear in the right half of the image (POV-Ray semantics §1).
+    scene_dict["objects"][1]["center"] = [2.5, 0, 1]
+    scene_dict["objects"][1]["radius"] = 0.7
+    scene_dict["image"].update(width=40, height=30)
+    img, _ = render(parse_scene(scene_dict), workers=1)
+    blue = img[:, :, 2] - img[:, :, 0]
+    cols = np.nonzero(blue.max(axis=0) > 0.3)[0]
+    assert cols.min() > 20
