@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .optics import reflect, refract
-from .rays import SHADOW_END, spawn
+from .rays import SHADOW_END, offset_scale, spawn
 from .scene import Scene
 from .stats import RenderStats
 from .vec import dot, normalize
@@ -79,6 +79,7 @@ class Integrator:
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
         self.ior_of = np.append(self.world.table.ior, 1.0)  # index -1 -> surrounding air
+        self.closed_transparent = [i for i in self.world.transparent if self.world.table.closed[i]]
 
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
@@ -234,21 +235,21 @@ class Integrator:
         stack = g.stack[:, sel].copy()
         depth = g.depth[sel].copy()
 
-        # Indices on both sides (formula sheet §11: n = n1/n2)
-        top = np.where(depth > 0, stack[np.maximum(depth - 1, 0), np.arange(sel.size)], -1)
-        n1 = np.where(entering | ~closed, self.ior_of[top], tab.ior[o_idx])
-        new_stack, new_depth = stack.copy(), depth.copy()
-        # Entering a closed solid: push it
-        push = closed & entering & (depth < MEDIUM_STACK)
-        new_stack[np.minimum(depth, MEDIUM_STACK - 1)[push], np.flatnonzero(push)] = o_idx[push]
-        new_depth[push] += 1
-        # Leaving: remove the object wherever it is on the stack
+        # Media on both sides of the surface (formula sheet §11: n = n1/n2)
+        cols = np.arange(sel.size)
+        n_here = self.ior_of[_top(stack, depth)]
+        push = closed & entering & ~_on_stack(stack, depth, o_idx) & (depth < MEDIUM_STACK)
         leave = closed & ~entering
+        new_stack, new_depth = stack.copy(), depth.copy()
+        new_stack[np.minimum(depth, MEDIUM_STACK - 1)[push], cols[push]] = o_idx[push]
+        new_depth[push] += 1
         if leave.any():
             new_stack, new_depth = _remove(new_stack, new_depth, o_idx, leave)
-        after_top = np.where(new_depth > 0,
-                             new_stack[np.maximum(new_depth - 1, 0), np.arange(sel.size)], -1)
-        n2 = np.where(closed, np.where(entering, tab.ior[o_idx], self.ior_of[after_top]), n1)
+            self._enter_touching(p[:, sel], n_face[:, sel], o_idx, leave, new_stack, new_depth)
+        # A front face of a solid the ray is already inside (the coincident face of a
+        # touching solid it entered) is crossed as a continuation: n2 = n1.
+        n1 = np.where(leave, tab.ior[o_idx], n_here)
+        n2 = np.where(closed, self.ior_of[_top(new_stack, new_depth)], n1)
         eta = n1 / n2
 
         d = g.d[:, sel]
@@ -278,6 +279,41 @@ class Integrator:
         s = sel[idx]
         return Generation(spawn(p[:, s], n_geo[:, s], t_dir[:, idx]), t_dir[:, idx], w[:, idx],
                           g.pixel[s], level[idx], new_stack[:, idx], new_depth[idx]), tir_extra
+
+    def _enter_touching(self, p, n_face, o_idx, leave, stack, depth) -> None:
+        """Push, for rays leaving a solid, any other transparent solid they step into.
+
+        Two touching solids share a face: a ray leaving one enters the other at the
+        same point, so the index beyond is the neighbour's, not the air's (a zero-width
+        air gap would add a spurious total internal reflection). The point just past
+        the surface is tested with each closed transparent solid's ``contains``.
+        """
+        others = self.closed_transparent
+        if len(others) < 2:
+            return
+        cols = np.flatnonzero(leave & (depth < MEDIUM_STACK))
+        if cols.size == 0:
+            return
+        beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols]))
+        for j in others:
+            cand = (o_idx[cols] != j) & ~_on_stack(stack[:, cols], depth[cols],
+                                                   np.full(cols.size, j))
+            if not cand.any():
+                continue
+            c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
+            stack[depth[c], c] = j
+            depth[c] += 1
+
+
+def _top(stack: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """Object index of the innermost medium of each ray (-1: the surrounding air)."""
+    return np.where(depth > 0, stack[np.maximum(depth - 1, 0), np.arange(depth.size)], -1)
+
+
+def _on_stack(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray) -> np.ndarray:
+    """Whether ray j is inside ``objs[j]`` (it is on j's medium stack)."""
+    levels = np.arange(stack.shape[0])[:, None]
+    return ((stack == objs) & (levels < depth)).any(axis=0)
 
 
 def _remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndarray):

@@ -135,7 +135,7 @@ def prism(depth: int) -> str:
         + table("[materials.green]", color=[0, 1, 0])
         + table("[[objects]]", shape="disk", center=[0, 0, 0], normal=[0, 0, 1], radius=4,
                 material="disc")
-        + table("[[objects]]", shape="box", center=[0, 0, 1.25], size=[2, 1.4, 2.5],
+        + table("[[objects]]", shape="box", center=[0, 0, 1.26], size=[2, 1.4, 2.5],
                 material="glass")
         + table("[[objects]]", shape="sphere", center=[-1.2, 3.5, 1], radius=1, material="blue")
         + table("[[objects]]", shape="torus", center=[1.6, 3.2, 1.0], axis=[0.4, -1, 0.6],
@@ -151,7 +151,7 @@ def prisms() -> None:
               f"The chapter's transparent rectangular prism, n = 1.66 (formula sheet §13),\n"
               f"recursion level {depth}. θc = 37.04°: light entering one face is totally\n"
               "reflected at every adjacent face. Geometry (not in the chapter): a 2 x 1.4 x 2.5\n"
-              "clear box on a disc of radius 4, a blue sphere and a green torus behind it.",
+              "clear box 0.01 above a disc of radius 4 (coincident faces would z-fight), a blue sphere and a green torus behind it.",
               prism(depth))
 
 

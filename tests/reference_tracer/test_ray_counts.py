@@ -1,0 +1,47 @@
+"""Model only what a scene needs: ray counts by kind (issue: tests assert the counts)."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+
+from reference_tracer.render import render, with_overrides
+from reference_tracer.scene import load_scene, parse_scene, scene_text
+
+
+def test_opaque_reference_variant_spawns_no_secondary_rays():
+    data = tomllib.loads(scene_text("reference-directional-1")[0])
+    for m in data["materials"].values():  # every material opaque, no mirror
+        m.pop("kt", None)
+        m.pop("kr", None)
+    s = with_overrides(parse_scene(data), 40, 30)
+    _, st = render(s, workers=1)
+    assert st.reflected_rays == 0 and st.refracted_rays == 0
+    assert 0 < st.shadow_rays <= st.camera_rays
+
+
+def test_two_mirrors_at_90_degrees_never_exceed_the_path_count():
+    # Between mirrors at θ a ray reflects at most ceil(180/θ) = 2 times (formula sheet
+    # §12), kr is the only secondary ray: reflected <= 2 per camera ray, and raising the
+    # depth limit from 4 to 10 adds no ray at all.
+    s4 = with_overrides(load_scene("mirrors-90-depth4"), 64, 48)
+    _, st4 = render(s4, workers=1)
+    _, st10 = render(with_overrides(s4, max_depth=10), workers=1)
+    bounces = math.ceil(180 / 90)
+    assert st4.refracted_rays == 0
+    assert 0 < st4.reflected_rays <= bounces * st4.camera_rays
+    assert st10.reflected_rays == st4.reflected_rays
+
+
+def test_depth_one_traces_no_secondary_rays():
+    _, st = render(with_overrides(load_scene("prism-depth1"), 32, 24), workers=1)
+    assert st.reflected_rays == 0 and st.refracted_rays == 0
+
+
+def test_area_light_casts_one_shadow_ray_per_point_per_lit_hit():
+    s = with_overrides(load_scene("reference-sphere-light-5"), 24, 18)
+    _, st = render(s, workers=1)
+    s1 = with_overrides(load_scene("reference-sphere-light-1"), 24, 18)
+    _, st1 = render(s1, workers=1)
+    assert st.shadow_rays <= 5 * (st.camera_rays + st.reflected_rays + st.refracted_rays)
+    assert st.shadow_rays > 3 * st1.shadow_rays
