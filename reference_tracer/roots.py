@@ -75,3 +75,295 @@ def difference_of_products(a, b, c, d) -> np.ndarray:
     p1, e1 = _two_product(a, b)
     p2, e2 = _two_product(c, d)
     return (p1 - p2) + (e1 - e2)
+
+
+def quadratic_general_half_b(
+    a: np.ndarray, b_half: np.ndarray, c: np.ndarray, disc: np.ndarray
+) -> np.ndarray:
+    """Roots of ``a t² + 2 b_half t + c = 0`` where ``a`` may be 0 (the linear case).
+
+    Parameters
+    ----------
+    a, b_half, c : ndarray, shape (N,)
+        Coefficients; ``a = 0`` leaves the single linear root ``−c / (2 b_half)``.
+    disc : ndarray, shape (N,)
+        ``b_half² − a c``, formed cancellation-free by the caller.
+
+    Returns
+    -------
+    ndarray, shape (2, N)
+        Real roots sorted ascending, ``+inf`` padded (a root at infinity of the
+        ``a = 0`` case, or none when ``disc < 0`` or ``a = b_half = 0``).
+
+    Notes
+    -----
+    Same stable form as :func:`quadratic_half_b` (``q = −(b + sign(b)√Δ)``,
+    ``t0 = q/a``, ``t1 = c/q``; pbrt-v4 ``Quadratic``), which gives the linear root
+    ``c/q`` unchanged when ``a = 0``.
+    """
+    a, b_half, c, disc = np.broadcast_arrays(
+        *(np.asarray(x, dtype=np.float64) for x in (a, b_half, c, disc))
+    )
+    hit = disc >= 0.0
+    sq = np.sqrt(np.where(hit, disc, 0.0))
+    q = -(b_half + np.where(b_half >= 0.0, sq, -sq))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        t0 = np.where(a != 0.0, q / a, np.inf)
+        # q = 0 with a ≠ 0 means b_half = 0 = a·c: the double root 0
+        t1 = np.where(q != 0.0, c / q, np.where(a != 0.0, 0.0, np.inf))
+    t0 = np.where(hit & np.isfinite(t0), t0, np.inf)
+    t1 = np.where(hit & np.isfinite(t1), t1, np.inf)
+    return np.stack((np.minimum(t0, t1), np.maximum(t0, t1)))
+
+
+#: Tangent tolerance of the quartic's quadratic factors, in units of
+#: ``eps · (b_half² + |c|)``: a factor whose reduced discriminant is above
+#: ``−_TANGENT_ULPS·eps·scale`` reports a double root (a near-tangent ray hits).
+_TANGENT_ULPS = 16.0
+
+
+def _horner4(y, a, b, c, d):
+    """Monic quartic ``y⁴ + a y³ + b y² + c y + d`` and its derivative (Horner)."""
+    p = y + a
+    dp = 1.0
+    dp = dp * y + p
+    p = p * y + b
+    dp = dp * y + p
+    p = p * y + c
+    dp = dp * y + p
+    p = p * y + d
+    return p, dp
+
+
+def _factor_error(a, b, c, d, al1, be1, al2, be2):
+    """Componentwise backward error of ``(y²+al1 y+be1)(y²+al2 y+be2)`` vs the quartic.
+
+    Each residual is relative to the magnitude of its terms (Orellana & De Michele
+    2020, Eqs. 48–51, in the scale-free form).
+    """
+    tiny = 1e-300
+    e = np.abs(al1 + al2 - a) / (np.abs(al1) + np.abs(al2) + np.abs(a) + tiny)
+    t = al1 * al2
+    e += np.abs(be1 + be2 + t - b) / (np.abs(be1) + np.abs(be2) + np.abs(t) + np.abs(b) + tiny)
+    u, v = al1 * be2, al2 * be1
+    e += np.abs(u + v - c) / (np.abs(u) + np.abs(v) + np.abs(c) + tiny)
+    w = be1 * be2
+    e += np.abs(w - d) / (np.abs(w) + np.abs(d) + tiny)
+    return e
+
+
+def _newton_factor(a, b, c, d, al1, be1, al2, be2):
+    """One Newton step on the factorisation equations (Strobach 2010; Algorithm 1010).
+
+    Solves ``J δ = −F`` for ``F = (al1+al2−a, be1+be2+al1 al2−b, al1 be2+al2 be1−c,
+    be1 be2−d)`` by eliminating ``δal2`` and Cramer's rule on the remaining 3×3
+    system, whose determinant ``(al2−al1)(al2 be1−al1 be2) + (be2−be1)²`` is the
+    resultant of the two factors.
+    """
+    r1 = a - (al1 + al2)
+    r2 = b - (be1 + be2 + al1 * al2)
+    r3 = c - (al1 * be2 + al2 * be1)
+    r4 = d - be1 * be2
+    s2 = r2 - al1 * r1
+    s3 = r3 - be1 * r1
+    ad = al2 - al1
+    bd = be2 - be1
+    e = al2 * be1 - al1 * be2
+    det = ad * e + bd * bd
+    ok = det != 0.0
+    inv = 1.0 / np.where(ok, det, 1.0)
+    u1 = (s2 * e + s3 * bd - r4 * ad) * inv
+    v1 = (ad * (s3 * be1 - al1 * r4) - s2 * bd * be1 + bd * r4) * inv
+    v2 = (ad * (al2 * r4 - s3 * be2) - bd * r4 + s2 * bd * be2) * inv
+    u2 = r1 - u1
+    z = np.where(ok, 1.0, 0.0)
+    return al1 + z * u1, be1 + z * v1, al2 + z * u2, be2 + z * v2
+
+
+def _largest_resolvent_root(r2, r1, r0):
+    """Largest real root of ``φ³ + r2 φ² + r1 φ + r0`` (closed form, then 2 Newton steps).
+
+    Cardano in the cancellation-free form ``A = −sign(Q)∛(|Q|/2 + √Δ)``, ``u = A − P/(3A)``
+    when ``Δ > 0``, otherwise the trigonometric (Viète) largest root (Press et al.,
+    *Numerical Recipes* §5.6).
+    """
+    shift = r2 / 3.0
+    p = r1 - r2 * shift
+    q = r0 - shift * (r1 - 2.0 * shift * shift)  # 2 r2³/27 − r2 r1/3 + r0
+    half_q = 0.5 * q
+    third_p = p / 3.0
+    disc = half_q * half_q + third_p * third_p * third_p
+    one = disc > 0.0
+    sq = np.sqrt(np.where(one, disc, 0.0))
+    big = -np.copysign(np.cbrt(np.abs(half_q) + sq), q)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u_one = np.where(big != 0.0, big - third_p / np.where(big != 0.0, big, 1.0), 0.0)
+        m = np.sqrt(np.maximum(-third_p, 0.0))
+        cos3 = np.where(m > 0.0, -half_q / np.where(m > 0.0, m * m * m, 1.0), 1.0)
+    theta = np.arccos(np.clip(cos3, -1.0, 1.0))
+    u_three = 2.0 * m * np.cos(theta / 3.0)
+    phi = np.where(one, u_one, u_three) - shift
+    # Newton polish on the unshifted cubic, each step kept only if it lowers |R|
+    for _ in range(2):
+        f = ((phi + r2) * phi + r1) * phi + r0
+        df = (3.0 * phi + 2.0 * r2) * phi + r1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(df != 0.0, f / np.where(df != 0.0, df, 1.0), 0.0)
+        new = phi - step
+        f_new = ((new + r2) * new + r1) * new + r0
+        phi = np.where(np.abs(f_new) < np.abs(f), new, phi)
+    return phi
+
+
+#: Backward error above which the Ferrari factorisation is abandoned for the
+#: companion-matrix eigenvalues (converged factorisations reach ~1e-16).
+_FACTOR_TOL = 1e-12
+
+#: A companion eigenvalue counts as real when ``|Im| ≤ _REAL_TOL`` (roots scaled to
+#: ≤ 2): a real double root splits into a pair with ``|Im| ~ √ε`` under a backward
+#: perturbation of size ε.
+_REAL_TOL = 16.0 * float(np.sqrt(np.finfo(np.float64).eps))
+
+
+def _companion_roots(a, b, c, d) -> np.ndarray:
+    """Real roots ``(4, M)`` of monic ``y⁴+ay³+by²+cy+d`` from companion eigenvalues."""
+    m = np.zeros((a.size, 4, 4))
+    m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
+    m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
+    lam = np.linalg.eigvals(m).T
+    return np.where(np.abs(lam.imag) <= _REAL_TOL, lam.real, np.inf)
+
+
+def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
+    """Real roots of a batch of quartics, sorted ascending and ``+inf`` padded.
+
+    Parameters
+    ----------
+    coeffs : sequence of 5 or 4 array_like, each broadcastable to shape (N,)
+        Highest degree first: ``(a4, a3, a2, a1, a0)`` for
+        ``a4 t⁴ + a3 t³ + a2 t² + a1 t + a0``, or ``(a3, a2, a1, a0)`` for the monic
+        quartic ``t⁴ + a3 t³ + …``. Where ``a4 = 0`` no roots are reported.
+    pair_tol : float, optional
+        Absolute tangent tolerance in units of ``t``: a complex pair ``x ± iy`` with
+        ``|y| ≤ pair_tol`` is reported as the double real root ``x``. The default 0
+        keeps only the relative rule (a pair within rounding of its own factor); a
+        caller that knows the absolute uncertainty of its coefficients (a ray's) passes
+        it here so an exactly tangent ray is not lost.
+
+    Returns
+    -------
+    ndarray, shape (4, N)
+        The real roots, ascending, ``+inf`` where there are fewer than four.
+
+    Notes
+    -----
+    Ferrari's factorisation into two real quadratics, arranged as in Orellana &
+    De Michele, *Algorithm 1010* (ACM TOMS 46(2), 2020):
+
+    1. scale ``t = s y`` by a power of two so all coefficients are ≤ 1 (exact);
+    2. the largest root ``φ`` of the resolvent cubic
+       ``φ³ − bφ² + (ac − 4d)φ − (a²d − 4bd + c²)`` gives
+       ``y⁴+ay³+by²+cy+d = (y² + a/2 y + φ/2)² − (g y + h)²`` with
+       ``g² = a²/4 − b + φ``, ``2gh = aφ/2 − c``, ``h² = φ²/4 − d``;
+    3. of the two ways to get ``(g, h)`` the one with the smaller backward error is
+       kept, then refined by two Newton steps on the factorisation equations
+       (Strobach 2010, *J. Comput. Appl. Math.* 234), accepted only where they lower
+       the backward error;
+    4. each quadratic factor is solved in the stable form; a factor whose discriminant
+       is negative by less than its rounding error (``_TANGENT_ULPS``) or than
+       ``pair_tol²`` is a double root, so tangent rays are not lost;
+    5. where the factorisation's backward error stays above ``_FACTOR_TOL`` (clustered
+       roots, whose resolvent cubic is itself ill-conditioned) the companion-matrix
+       eigenvalues are used instead, on that subset only;
+    6. one Newton step on the scaled quartic polishes each root (kept where it lowers
+       ``|p|``).
+
+    A close pair of roots is resolved when its separation exceeds about
+    ``√(ε)·|root scale|``; closer pairs may come back as one root reported twice.
+    """
+    c = [np.asarray(x, dtype=np.float64) for x in coeffs]
+    if len(c) == 5:
+        lead = c[0]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            a, b, cc, d = (x / lead for x in c[1:])
+        valid = (lead != 0.0) & np.isfinite(a) & np.isfinite(b) & np.isfinite(cc) & np.isfinite(d)
+    elif len(c) == 4:
+        a, b, cc, d = c
+        valid = np.ones(np.broadcast_shapes(*(x.shape for x in c)), dtype=bool)
+    else:
+        raise ValueError(f"quartic takes 4 or 5 coefficient arrays, got {len(c)}")
+    a, b, cc, d, valid = np.broadcast_arrays(a, b, cc, d, valid)
+    a, b, cc, d = (np.where(valid, x, 0.0) for x in (a, b, cc, d))
+
+    # scale by a power of two (exact) so that |a|, |b|, |c|, |d| ≤ 1
+    bound = np.maximum.reduce(
+        (np.abs(a), np.sqrt(np.abs(b)), np.cbrt(np.abs(cc)), np.sqrt(np.sqrt(np.abs(d))))
+    )
+    expo = np.frexp(bound)[1]
+    a = np.ldexp(a, -expo)
+    b = np.ldexp(b, -2 * expo)
+    cc = np.ldexp(cc, -3 * expo)
+    d = np.ldexp(d, -4 * expo)
+
+    # resolvent cubic, its largest root, and the two candidate (g, h)
+    phi = _largest_resolvent_root(-b, a * cc - 4.0 * d, -(a * a * d - 4.0 * b * d + cc * cc))
+    d2 = np.maximum(0.25 * a * a - b + phi, 0.0)
+    d1 = 0.5 * a * phi - cc
+    d0 = np.maximum(0.25 * phi * phi - d, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g_a = np.sqrt(d2)
+        h_a = np.where(g_a > 0.0, d1 / (2.0 * np.where(g_a > 0.0, g_a, 1.0)), np.sqrt(d0))
+        h_b = np.copysign(np.sqrt(d0), d1)
+        g_b = np.where(h_b != 0.0, d1 / (2.0 * np.where(h_b != 0.0, h_b, 1.0)), np.sqrt(d2))
+    fac = []
+    for g, h in ((g_a, h_a), (g_b, h_b)):
+        al1, al2 = 0.5 * a - g, 0.5 * a + g
+        be1, be2 = 0.5 * phi - h, 0.5 * phi + h
+        # the smaller β from the product be1·be2 = d (no cancellation)
+        small1 = np.abs(be1) < np.abs(be2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            be1 = np.where(small1 & (be2 != 0.0), d / np.where(be2 != 0.0, be2, 1.0), be1)
+            be2 = np.where(~small1 & (be1 != 0.0), d / np.where(be1 != 0.0, be1, 1.0), be2)
+        f = (al1, be1, al2, be2)
+        fac.append((f, _factor_error(a, b, cc, d, *f)))
+    (fa, ea), (fb, eb) = fac
+    use_b = eb < ea
+    f = tuple(np.where(use_b, x, y) for x, y in zip(fb, fa, strict=True))
+    err = np.where(use_b, eb, ea)
+    for _ in range(2):
+        with np.errstate(over="ignore", invalid="ignore"):
+            f_new = _newton_factor(a, b, cc, d, *f)
+            err_new = _factor_error(a, b, cc, d, *f_new)
+        better = err_new < err
+        f = tuple(np.where(better, x, y) for x, y in zip(f_new, f, strict=True))
+        err = np.where(better, err_new, err)
+    al1, be1, al2, be2 = f
+
+    # the two quadratic factors, tangent-tolerant
+    pair_scaled = np.ldexp(pair_tol, -expo)
+    ys = []
+    for al, be in ((al1, be1), (al2, be2)):
+        bh = 0.5 * al
+        disc = difference_of_products(bh, bh, be, np.ones_like(be))
+        tol = _TANGENT_ULPS * np.finfo(np.float64).eps * (bh * bh + np.abs(be))
+        tol = np.maximum(tol, pair_scaled * pair_scaled)
+        disc = np.where((disc < 0.0) & (disc >= -tol), 0.0, disc)
+        ys.append(quadratic_half_b(bh, be, disc))
+    y = np.concatenate(ys, axis=0)
+
+    # rare clustered-root cases where the factorisation did not converge: companion
+    # eigenvalues (backward stable; Edelman & Murakami 1995) on that subset only
+    hard = np.flatnonzero((~(err <= _FACTOR_TOL)) & valid)
+    if hard.size:
+        y[:, hard] = _companion_roots(a[hard], b[hard], cc[hard], d[hard])
+
+    # one Newton step on the scaled quartic, kept where it lowers |p|
+    real = np.isfinite(y)
+    y0 = np.where(real, y, 0.0)
+    p0, dp0 = _horner4(y0, a, b, cc, d)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        y1 = y0 - np.where(dp0 != 0.0, p0 / np.where(dp0 != 0.0, dp0, 1.0), 0.0)
+        p1, _ = _horner4(y1, a, b, cc, d)
+        y0 = np.where(np.isfinite(p1) & (np.abs(p1) < np.abs(p0)), y1, y0)
+    t = np.where(real & valid, np.ldexp(y0, expo), np.inf)
+    return np.sort(t, axis=0)

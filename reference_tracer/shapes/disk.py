@@ -1,0 +1,45 @@
+"""Disc ``n̂·(p − c) = 0, |p − c| ≤ r``: flat and two-sided, not a solid."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..vec import column, dot, normalize
+from .base import BoundingSphere, Shape
+
+
+class Disk(Shape):
+    """A disc of centre ``center``, normal ``normal`` (normalised here) and ``radius``.
+
+    POV-Ray's ``disc { <c>, <n>, r }`` (povray-3.7-semantics.md §7). The rim is
+    included (``≤ r``).
+    """
+
+    kind = "disk"
+    max_roots = 1
+    closed = False
+
+    def __init__(self, center, normal, radius: float):
+        self.centre = column(center)
+        self.n = normalize(column(normal))
+        self.radius = float(radius)
+
+    def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
+        oc = o - self.centre
+        denom = dot(self.n, d)
+        ok = denom != 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = -dot(self.n, oc) / np.where(ok, denom, 1.0)
+        # ray–plane t, then the in-plane offset from the centre (pbrt-v4 Disk::BasicIntersect)
+        off = oc + t * d
+        inside = dot(off, off) <= self.radius * self.radius
+        return np.where(ok & inside, t, np.inf)[None, :]
+
+    def normal(self, p: np.ndarray) -> np.ndarray:
+        return np.broadcast_to(self.n, p.shape)
+
+    def refine(self, p: np.ndarray) -> np.ndarray:
+        return p - dot(self.n, p - self.centre) * self.n
+
+    def bounding_sphere(self) -> BoundingSphere:
+        return BoundingSphere(self.centre, self.radius)

@@ -1,0 +1,110 @@
+"""Torus ``(√(x² + y²) − R)² + z² = r²`` in its local frame (axis ``z``, centre 0).
+
+``R`` is the major radius (centre of the tube to the axis) and ``r < R`` the minor
+(tube) radius; POV-Ray's ``torus { R, r }`` is the same surface with axis ``y``
+(povray-3.7-semantics.md §7).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..roots import quartic
+from ..vec import column, dot, norm, normalize, orthonormal_basis
+from .base import BoundingSphere, Shape, ShapeParameterError
+
+#: Relative inflation of the bounding sphere used to cull rays before the quartic:
+#: covers the rounding of the perpendicular distance (≈ eps·|o|) for origins up to
+#: 1e9 bounding radii away, so a grazing hit on the outer equator is never culled.
+_CULL_SLACK = 1e-6
+
+
+#: Tangent tolerance of the quartic in units of ``R + r`` (``quartic``'s ``pair_tol``):
+#: ``2√ε``. An exactly tangent ray's ``a0`` is zero to ~ε, which splits its double root
+#: into a pair ``±i√ε``; accepting it admits near misses closer than ~``4ε(R+r)²/r``
+#: (a few ulps), far below the spawn offset, so spawned rays never re-hit.
+_PAIR_TOL = 2.0 * float(np.sqrt(np.finfo(np.float64).eps))
+
+
+class Torus(Shape):
+    """A torus of centre ``center``, unit axis ``axis`` and radii ``R > r > 0``.
+
+    Notes
+    -----
+    ``roots`` follows verification-methods.md §3: rays that miss the bounding sphere
+    (radius ``R + r``) are culled; the others are moved to the point of their line
+    nearest the centre (Wald, RTG II ch. 34; POV-Ray ``torus.cpp`` moves to the
+    bounding sphere), expressed in the local frame in units of ``R + r``, so the
+    quartic's coefficients are O(1) whatever the ray's origin distance. The quartic
+    is then solved by :func:`reference_tracer.roots.quartic`, which polishes on this
+    shifted polynomial.
+    """
+
+    kind = "torus"
+    max_roots = 4
+    closed = True
+
+    def __init__(self, center, axis, major_radius: float, minor_radius: float):
+        self.centre = column(center)
+        self.axis = normalize(column(axis))
+        self.major = float(major_radius)
+        self.minor = float(minor_radius)
+        if not self.minor < self.major:
+            raise ShapeParameterError(
+                "minor_radius", f"must be < major_radius (got {self.minor} >= {self.major})"
+            )
+        self.u, self.v = orthonormal_basis(self.axis)
+        self.bound = self.major + self.minor
+
+    def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
+        n = o.shape[1]
+        out = np.full((4, n), np.inf)
+        # cull with the bounding sphere (perpendicular distance of the line)
+        oc = o - self.centre
+        b_half = dot(oc, d)
+        perp = oc - b_half * d
+        idx = np.flatnonzero(norm(perp) <= self.bound * (1.0 + _CULL_SLACK))
+        if idx.size == 0:
+            return out
+        # local frame, origin at the line's point nearest the centre, units of R + r
+        p, dd = perp[:, idx], d[:, idx]
+        s = 1.0 / self.bound
+        x, y, z = dot(self.u, p) * s, dot(self.v, p) * s, dot(self.axis, p) * s
+        dx, dy, dz = dot(self.u, dd), dot(self.v, dd), dot(self.axis, dd)
+        big, small = self.major * s, self.minor * s
+        # quartic (|p|² + R² − r²)² − 4R²(x² + y²) in t (|d| = 1); Hanrahan 1983
+        e = x * dx + y * dy + z * dz
+        k = x * x + y * y + z * z + (big - small) * (big + small)
+        rho = np.hypot(x, y)
+        core = np.hypot(rho - big, z)  # distance to the core circle
+        a3 = 4.0 * e
+        a2 = 4.0 * e * e + 2.0 * k - 4.0 * big * big * (dx * dx + dy * dy)
+        a1 = 4.0 * e * k - 8.0 * big * big * (x * dx + y * dy)
+        # a0 = k² − 4R²ρ², factored: k − 2Rρ = (core − r)(core + r)
+        a0 = (core - small) * (core + small) * (k + 2.0 * big * rho)
+        t = quartic((a3, a2, a1, a0), pair_tol=_PAIR_TOL)
+        out[:, idx] = -b_half[idx] + self.bound * t
+        return out
+
+    def _tube(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Core-circle point nearest ``p`` and the offset ``p − core``."""
+        q = p - self.centre
+        planar = normalize(q - dot(q, self.axis) * self.axis)
+        # on the axis every core point is nearest: take the frame's u
+        planar = np.where(np.any(planar != 0.0, axis=0), planar, self.u)
+        core = self.centre + self.major * planar
+        return core, p - core
+
+    def normal(self, p: np.ndarray) -> np.ndarray:
+        # ∇ of the distance to the core circle: parallel to ∇f of the quartic on the surface
+        return normalize(self._tube(p)[1])
+
+    def refine(self, p: np.ndarray) -> np.ndarray:
+        core, off = self._tube(p)
+        return core + self.minor * normalize(off)
+
+    def contains(self, p: np.ndarray) -> np.ndarray:
+        return norm(self._tube(p)[1]) < self.minor
+
+    def bounding_sphere(self) -> BoundingSphere:
+        return BoundingSphere(self.centre, self.bound)
