@@ -177,6 +177,7 @@ class Integrator:
         out = (tab.ka[obj] * color) * self.scene.ambient[:, None]
         if not self.scene.lights:
             return out
+        m = p.shape[1]
         kd_col = tab.kd[obj] * color
         ks_col = tab.ks_color[:, obj]
         shin = tab.n[obj]
@@ -184,36 +185,55 @@ class Integrator:
         for light in self.scene.lights:
             col = light.color[:, None]
             for ill in light.illuminate(p):
-                cos_l = dot(n_face, ill.wi)
+                # Entry l of the record lights shading point l % m (lights/base.py)
+                pt = np.arange(ill.wi.shape[1]) % m if ill.wi.shape[1] != m else None
+                nf = n_face if pt is None else n_face[:, pt]
+                cos_l = dot(nf, ill.wi)
                 act = np.flatnonzero((cos_l > MIN_COS_LIGHT) & (ill.factor > 0.0))
                 if act.size == 0:
                     continue
+                ma = act if pt is None else pt[act]
+                vis = self.visibility(p[:, ma], n_geo[:, ma], ill, act, stats)
                 f = ill.factor[act]
-                vis = self.visibility(p[:, act], n_geo[:, act], ill.shadows, act, stats)
                 lc = col * f if vis is None else col * f * vis
-                term = kd_col[:, act] * cos_l[act]
-                sp = act[has_spec[act]]
-                if sp.size:
-                    h = normalize(e[:, sp] + ill.wi[:, sp])
-                    cos_h = np.maximum(dot(n_face[:, sp], h), 0.0)
-                    spec = ks_col[:, sp] * cos_h ** shin[sp]
-                    term[:, has_spec[act]] += spec
-                out[:, act] += lc * term
+                term = kd_col[:, ma] * cos_l[act]
+                spec_on = has_spec[ma]
+                if spec_on.any():
+                    sa, sm = act[spec_on], ma[spec_on]
+                    h = normalize(e[:, sm] + ill.wi[:, sa])
+                    cos_h = np.maximum(dot(n_face[:, sm], h), 0.0)
+                    term[:, spec_on] += ks_col[:, sm] * cos_h ** shin[sm]
+                contrib = lc * term
+                if pt is None:
+                    out[:, act] += contrib
+                else:
+                    for c in range(3):
+                        out[c] += np.bincount(ma, contrib[c], minlength=m)
         return out
 
-    def visibility(self, p, n_geo, shadows, act, stats) -> np.ndarray | None:
-        """Weighted shadow-ray transmittance ``(3, M)``; None for a shadowless light."""
-        if not shadows or not self.scene.objects:
+    def visibility(self, p, n_geo, ill, act, stats) -> np.ndarray | None:
+        """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
+
+        Each shadow target holds R rays per illumination entry (ray r serves entry
+        r % L); they are traced as one batch and averaged back per entry in ray order.
+        None for a shadowless light.
+        """
+        if not ill.shadows or not self.scene.objects:
             return None
-        vis = None
-        for target in shadows:
-            wi = target.wi[:, act]
-            t_max = target.t_max[act]
-            o = spawn(p, n_geo, wi)
-            tr = self.world.transmittance(o, wi, t_max * SHADOW_END, self.scene.filter_mode)
-            stats.shadow_rays += act.size
-            tr = tr * target.weight if target.weight != 1.0 else tr
-            vis = tr if vis is None else vis + tr
+        n_entries = ill.wi.shape[1]
+        vis = np.zeros((3, act.size))
+        for target in ill.shadows:
+            reps = target.wi.shape[1] // n_entries
+            rays = (np.arange(reps)[:, None] * n_entries + act[None, :]).ravel()
+            wi = target.wi[:, rays]
+            o = spawn(np.tile(p, reps), np.tile(n_geo, reps), wi)
+            tr = self.world.transmittance(o, wi, target.t_max[rays] * SHADOW_END,
+                                          self.scene.filter_mode)
+            stats.shadow_rays += rays.size
+            w = target.weight if np.isscalar(target.weight) else target.weight[rays]
+            tr = tr * w
+            for r in range(reps):
+                vis += tr[:, r * act.size : (r + 1) * act.size]
         return vis
 
     def transmit(self, g, p, n_geo, n_face, front, obj, can_recurse, stats):

@@ -17,9 +17,9 @@ import numpy as np
 
 from ..fields import SceneError, Table
 from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
-from ..vec import column
+from ..vec import column, norm
 from .attenuation import attenuation, read_attenuation
-from .base import Illumination, Light, ShadowTarget
+from .base import POINTS_PER_RECORD, Illumination, Light, ShadowTarget
 from .point import toward
 
 
@@ -47,22 +47,34 @@ class AreaLight(Light):
         return self.n_points if self.casts_shadows else 0
 
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
+        m = p.shape[1]
+        chunks = range(0, self.n_points, POINTS_PER_RECORD)
         if self.strategy == "grid":
             # POV-Ray area_light: shading and attenuation from the centre only.
             wi, d = toward(p, self.centre)
             shadows = []
             if self.casts_shadows:
-                for k in range(self.n_points):
-                    wk, dk = toward(p, self.points[:, k : k + 1])
-                    shadows.append(ShadowTarget(wk, dk, float(self.grid_weights[k])))
+                for a in chunks:
+                    b = min(a + POINTS_PER_RECORD, self.n_points)
+                    wk, dk = _toward_points(p, self.points[:, a:b])
+                    shadows.append(ShadowTarget(wk, dk, np.repeat(self.grid_weights[a:b], m)))
             return [Illumination(wi, attenuation(self.attenuation, d), shadows)]
         out = []
         share = 1.0 / self.n_points
-        for k in range(self.n_points):
-            wk, dk = toward(p, self.points[:, k : k + 1])
+        for a in chunks:
+            b = min(a + POINTS_PER_RECORD, self.n_points)
+            wk, dk = _toward_points(p, self.points[:, a:b])
             shadows = [ShadowTarget(wk, dk)] if self.casts_shadows else []
             out.append(Illumination(wk, share * attenuation(self.attenuation, dk), shadows))
         return out
+
+
+def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors and distances from M points p (3, M) to k points q (3, k), point-major."""
+    k, m = q.shape[1], p.shape[1]
+    v = (q[:, :, None] - p[:, None, :]).reshape(3, k * m)
+    d = norm(v)
+    return v / np.where(d > 0, d, 1.0), d
 
 
 def _common(t: Table, shape_kind: str):

@@ -1,9 +1,14 @@
 """What a light gives a batch of shading points.
 
-A light answers ``illuminate(p)`` with a list of :class:`Illumination` records, one
-per light point it shades from. A point light gives one; the chapter's multi-point
-sources give N, each weighted 1/N (formula sheet §10); POV-Ray's area-light grid gives
-one record shaded from the centre whose visibility averages many shadow rays.
+A light answers ``illuminate(p)`` for M shading points with a list of
+:class:`Illumination` records. A record may cover k light points at once: its arrays
+have length L = k·M, entry ``l`` belonging to shading point ``l % M`` (point-major
+layout). A point light gives one record with k = 1; the chapter's multi-point sources
+give their N points (each weighted 1/N, formula sheet §10) in chunks of
+:data:`POINTS_PER_RECORD`, so that each shadow-ray query is one large batch; POV-Ray's
+area-light grid gives one record shaded from the centre whose visibility averages many
+shadow rays. Chunks have a fixed size (not one that depends on M), so per-pixel sums
+happen in the same order whatever the tiling: images stay bit-identical.
 """
 
 from __future__ import annotations
@@ -13,26 +18,35 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+#: Light points per :class:`Illumination` record (and per shadow-ray batch).
+POINTS_PER_RECORD = 16
+
+
 @dataclass
 class ShadowTarget:
-    """One shadow ray per shading point: direction toward the light point and length."""
+    """R shadow rays per illumination entry: ray ``r`` serves entry ``r % L``.
 
-    wi: np.ndarray  # (3, N) unit, surface -> light point
-    t_max: np.ndarray  # (N,) distance to the light point (inf for directional light)
-    weight: float = 1.0  # share of this ray in the visibility average
+    ``wi`` (3, R·L) unit vectors toward the light points, ``t_max`` (R·L,) their
+    distances (inf for a directional light), ``weight`` a float or (R·L,) array: each
+    ray's share in the visibility average.
+    """
+
+    wi: np.ndarray
+    t_max: np.ndarray
+    weight: float | np.ndarray = 1.0
 
 
 @dataclass
 class Illumination:
-    """Light arriving at N shading points from one light point.
+    """Light arriving at shading points from k light points (L = k·M entries).
 
     The incident light is ``color · factor · V`` with ``V`` the weighted visibility of
     ``shadows`` (product of filters along each shadow ray, formula sheet §2); no
     shadow targets means the light is shadowless.
     """
 
-    wi: np.ndarray  # (3, N) unit, surface -> light (shading direction)
-    factor: np.ndarray  # (N,) attenuation × profile × sample weight
+    wi: np.ndarray  # (3, L) unit, surface -> light (shading direction)
+    factor: np.ndarray  # (L,) attenuation × profile × sample weight
     shadows: list[ShadowTarget] = field(default_factory=list)
 
 

@@ -19,9 +19,12 @@ def _sphere(**kw):
 
 def _irradiance(light, p, n):
     """Σ factor·max(0, N·L̂) over the light's points, no occluders."""
-    total = np.zeros(p.shape[1])
+    m = p.shape[1]
+    total = np.zeros(m)
     for ill in light.illuminate(p):
-        total += ill.factor * np.maximum(0.0, (n * ill.wi).sum(axis=0))
+        pt = np.arange(ill.wi.shape[1]) % m  # entry l lights point l % m
+        cos = np.maximum(0.0, (n[:, pt] * ill.wi).sum(axis=0))
+        total += np.bincount(pt, ill.factor * cos, minlength=m)
     return total
 
 
@@ -41,7 +44,9 @@ def test_multipoint_average_converges_to_point_light_far_away(strategy):
 def test_multipoint_weights_sum_to_one_light():
     light = _sphere(samples=37, strategy="random", attenuation=[1, 0, 0])
     p = np.zeros((3, 1))
-    assert sum(ill.factor[0] for ill in light.illuminate(p)) == pytest.approx(1.0, rel=1e-14)
+    ills = light.illuminate(p)
+    assert sum(ill.wi.shape[1] for ill in ills) == 37
+    assert sum(ill.factor.sum() for ill in ills) == pytest.approx(1.0, rel=1e-14)
 
 
 def test_same_seed_same_points_other_seed_other_points():
@@ -88,9 +93,9 @@ def test_grid_window_spans_full_axes_and_shades_from_centre():
     assert light.points.shape == (3, 9)
     assert light.points[0].min() == -1.0 and light.points[0].max() == 1.0
     ills = light.illuminate(np.zeros((3, 1)))
-    assert len(ills) == 1 and len(ills[0].shadows) == 9
+    assert len(ills) == 1 and sum(t.wi.shape[1] for t in ills[0].shadows) == 9
     np.testing.assert_allclose(ills[0].wi[:, 0], [0, 0, 1])
-    assert sum(s.weight for s in ills[0].shadows) == pytest.approx(1.0)
+    assert sum(t.weight.sum() for t in ills[0].shadows) == pytest.approx(1.0)
 
 
 def test_tube_points_lie_on_the_segment():
