@@ -1,0 +1,126 @@
+"""Fresnel reflectance: golden values, R + T = 1 with the flux factor, Stokes reciprocity.
+
+``T`` is computed by the oracle from the *transmission* amplitudes
+``t_s, t_p`` and the flux factor ``(n_t cos θt)/(n_i cos θi)``, so ``R + T = 1`` is an
+independent identity, not ``R`` compared with itself.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from .. import cases, oracle
+from ..protocol import Subject
+from ..registry import check
+from ..results import Outcome, worst_case
+from ._common import tir_band
+
+#: Bound multiplier for reflectances.
+C_FRESNEL = 32.0
+
+#: Golden values (label, angle of incidence in degrees, eta = n_i/n_t, R, half-unit of the
+#: last printed digit). Sources: Mitsuba 3 ``test_fresnel.py`` / ``test_dielectric.py``,
+#: re-checked in verification-methods.md §0; Brewster: r_p = 0, |r_s| = 5/13, R = 25/338.
+GOLDEN = (
+    ("normal incidence, air to glass", 0.0, 1 / 1.5, 0.04, 0.0),
+    ("normal incidence, glass to air", 0.0, 1.5, 0.04, 0.0),
+    ("45 deg, air to glass", 45.0, 1 / 1.5, 0.0502399110122, 5e-14),
+    ("80 deg, air to glass", 80.0, 1 / 1.5, 0.387704354691473, 5e-16),
+    ("10 deg inside glass", 10.0, 1.5, 0.0400829592, 5e-11),
+    ("Brewster angle atan(1.5): r_p = 0, R = r_s^2/2", math.degrees(math.atan(1.5)), 1 / 1.5,
+     25 / 338, 0.0),
+    ("TIR inside glass at 45 deg", 45.0, 1.5, 1.0, 0.0),
+    ("TIR inside glass at 80 deg", 80.0, 1.5, 1.0, 0.0),
+    ("grazing incidence, air to glass", 90.0, 1 / 1.5, 1.0, 0.0),
+    ("index matched (eta = 1) at 30 deg", 30.0, 1.0, 0.0, 0.0),
+)
+
+
+def fresnel_bound(cos_i: np.ndarray, cos_t: np.ndarray, eta: np.ndarray, u: float) -> np.ndarray:
+    """Allowed error of ``R``: ``C·u·(1 + |∂R/∂cos θt|·(1 + η²)/cos θt)``.
+
+    ``cos θt`` carries an error ``~u(1 + η²)/cos θt`` in any straightforward evaluation;
+    the rest of the formula is well conditioned.
+    """
+    sens = oracle.fresnel_ct_sensitivity(cos_i, cos_t, eta)
+    sens = np.where(cos_t > 0, sens, 0.0)  # under TIR R = 1 exactly
+    ct = np.maximum(cos_t, math.sqrt(u))
+    return C_FRESNEL * u * (1.0 + sens * (1.0 + eta * eta) / ct)
+
+
+@functools.lru_cache(maxsize=4)
+def _energy_table(dtype_name: str) -> dict[str, np.ndarray]:
+    dt = np.dtype(dtype_name)
+    c = cases.cosines()
+    rng = np.random.default_rng(7)
+    cs, es = [], []
+    for eta in cases.ETAS:
+        extra = np.cos(cases.critical_angles(eta, 20, rng)) if eta > 1 else np.empty(0)
+        cc = np.concatenate([c, extra])
+        cs.append(cc)
+        es.append(np.full(len(cc), eta))
+    cos_i = np.concatenate(cs).astype(dt).astype(np.float64)
+    eta = np.concatenate(es).astype(dt).astype(np.float64)
+    R, T, cos_t, k = oracle.fresnel_exact(cos_i, eta)
+    return {"cos_i": cos_i, "eta": eta, "R": R, "T": T, "cos_t": cos_t, "k": k}
+
+
+@check("fresnel_golden", "energy", {"fresnel"},
+       "golden reflectances at η = 1.5: 0.04 normal, 0.0502399110122 at 45°, "
+       "0.387704354691473 at 80°, Brewster, TIR gives 1")
+def fresnel_golden(s: Subject) -> Outcome:
+    labels, got, want, bounds, cin, ein = [], [], [], [], [], []
+    for label, deg, eta, value, quantum in GOLDEN:
+        c64 = 0.0 if deg == 90.0 else math.cos(math.radians(deg))
+        c = s.exact([c64])
+        e = float(s.exact(eta))
+        r = s.fresnel(c, e)  # scalar eta: the protocol allows float or (N,)
+        R_at, _, ct, _ = oracle.fresnel_exact(c, np.array([e]))
+        R_64, _, _, _ = oracle.fresnel_exact(np.array([c64]), np.array([eta]))
+        shift = abs(R_at[0] - R_64[0])  # effect of rounding the inputs to the working dtype
+        b = fresnel_bound(c, ct, np.array([e]), s.u)[0] + quantum + shift
+        labels.append(label)
+        got.append(r[0])
+        want.append(value)
+        bounds.append(b)
+        cin.append(c[0])
+        ein.append(e)
+    got, want = np.array(got), np.array(want)
+    return worst_case(np.abs(got - want), np.array(bounds),
+                      {"case": np.array(labels), "cos_i": np.array(cin), "eta": np.array(ein),
+                       "R": got, "golden": want}, "|R − golden|")
+
+
+@check("fresnel_energy", "energy", {"fresnel"},
+       "R + T = 1, T from the transmission amplitudes with the flux factor; R = 1 under TIR")
+def fresnel_energy(s: Subject) -> Outcome:
+    tab = _energy_table(s.dtype.name)
+    c, eta, k = tab["cos_i"], tab["eta"], tab["k"]
+    keep = np.abs(k) > tir_band(eta, s.u)
+    r = s.fresnel(c, eta)
+    err = np.abs(r + tab["T"] - 1.0)
+    bound = fresnel_bound(c, tab["cos_t"], eta, s.u)
+    return worst_case(err[keep], bound[keep],
+                      {"cos_i": c[keep], "eta": eta[keep], "R": r[keep], "T_exact": tab["T"][keep],
+                       "R_exact": tab["R"][keep]}, "|R + T − 1|")
+
+
+@check("fresnel_reciprocity", "energy", {"fresnel"},
+       "Stokes reciprocity F(θi, η) = F(θt, 1/η)")
+def fresnel_reciprocity(s: Subject) -> Outcome:
+    tab = _energy_table(s.dtype.name)
+    c, eta, k, ct = tab["cos_i"], tab["eta"], tab["k"], tab["cos_t"]
+    keep = (k > tir_band(eta, s.u)) & (eta != 1.0)
+    c, eta, ct = c[keep], eta[keep], ct[keep]
+    c2, eta2 = s.exact(ct), s.exact(1.0 / eta)
+    R2x, _, ct2, k2 = oracle.fresnel_exact(c2, eta2)
+    back = np.abs(k2) > tir_band(eta2, s.u)  # the return trip may itself be near-critical
+    r1, r2 = s.fresnel(c, eta), s.fresnel(c2, eta2)
+    exact_gap = np.abs(tab["R"][keep] - R2x)  # nonzero only through rounding cos θt
+    bound = (fresnel_bound(c, ct, eta, s.u) + fresnel_bound(c2, ct2, eta2, s.u) + exact_gap)
+    return worst_case(np.abs(r1 - r2)[back], bound[back],
+                      {"cos_i": c[back], "eta": eta[back], "cos_t": c2[back], "F_forward": r1[back],
+                       "F_reverse": r2[back]}, "|F(θi, η) − F(θt, 1/η)|")

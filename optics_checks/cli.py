@@ -1,0 +1,75 @@
+"""``optics-checks``: run the physics checks on an implementation from the command line.
+
+Exit status: 0 when every selected check passes (skips allowed), 1 otherwise, 2 for a
+bad ``--impl`` or unknown ``--only`` names.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import textwrap
+import time
+from collections.abc import Sequence
+
+from .options import add_options
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="optics-checks", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run checks on an implementation")
+    add_options(run.add_argument)
+    run.add_argument("--json", metavar="FILE", help="also write the results as JSON to FILE")
+    sub.add_parser("list", help="describe the checks")
+    return p
+
+
+def _list() -> str:
+    from .registry import all_checks
+
+    lines = []
+    for c in all_checks():
+        needs = ", ".join(sorted(c.requires))
+        lines.append(f"{c.name}  [{', '.join(c.groups)}]  requires: {needs}")
+        lines += textwrap.wrap(c.description, 88, initial_indent="    ", subsequent_indent="    ")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    args = _parser().parse_args(argv)
+    if args.command == "list":
+        print(_list())
+        return 0
+    from .protocol import ImplementationError, Subject, load_implementation
+    from .registry import run_checks, select
+    from .results import format_table
+
+    if not args.impl:
+        print("optics-checks: error: run needs --impl package.module:object", file=sys.stderr)
+        return 2
+    try:
+        subject = Subject(load_implementation(args.impl))
+    except ImplementationError as exc:
+        print(f"optics-checks: error: bad --impl {args.impl!r}: {exc}", file=sys.stderr)
+        return 2
+    try:
+        select(args.only)
+    except KeyError as exc:
+        print(f"optics-checks: error: {exc.args[0]}", file=sys.stderr)
+        return 2
+    start = time.perf_counter()
+    results = run_checks(subject, args.only)
+    wall = time.perf_counter() - start
+    title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
+             f"{', '.join(sorted(subject.capabilities))})")
+    print(format_table(results, title))
+    print(f"wall time {wall:.2f} s")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump({"implementation": subject.name, "dtype": subject.dtype.name,
+                       "capabilities": sorted(subject.capabilities), "seconds": wall,
+                       "results": [r.to_dict() for r in results]}, f, indent=2)
+    return 0 if all(r.ok for r in results) else 1

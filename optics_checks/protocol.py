@@ -1,0 +1,213 @@
+"""The implementation protocol: the only door between the checks and the code under test.
+
+An *implementation* is any Python object (a module, a class instance) that provides some
+of the functions of :class:`Implementation`. :func:`capabilities` detects which ones it
+has; checks whose requirements are missing are reported as skipped, not failed.
+:class:`Subject` wraps an implementation for the checks: it rounds inputs to the
+implementation's working precision, calls it, and validates the shapes it returns.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+#: Capability names, one per protocol function.
+CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render")
+
+
+@runtime_checkable
+class Implementation(Protocol):
+    """Everything optics_checks may ask of an implementation (every member is optional).
+
+    Arrays are float64 numpy arrays and vectors have shape ``(N, 3)``. An implementation
+    with other conventions is wrapped in an *adapter* that converts (see Notes).
+
+    Attributes
+    ----------
+    dtype : numpy.float32 or numpy.float64, optional
+        Working precision (default float64). Every error bound is a multiple of this
+        precision's unit roundoff ``u = eps/2``, and inputs are rounded to it before the
+        call, so the exact (high-precision) answer is computed from the very numbers the
+        implementation received.
+
+    Notes
+    -----
+    Writing an adapter for a library with other conventions:
+
+    * local shading frames (normal = +z): build an orthonormal frame per row from ``n``,
+      express ``d`` in it, call the library, and rotate the result back;
+    * ``eta`` inverted (pbrt's ``eta = n_t/n_i``): pass ``1/eta``;
+    * normal on the other side (``d·n > 0`` expected): pass ``-n``;
+    * ``wi`` pointing away from the surface: pass ``-d`` and negate returned directions;
+    * TIR reported as NaN, zero vectors or ``False``: convert it to the boolean mask;
+    * ``(3, N)`` structure-of-arrays: transpose on the way in and out.
+    """
+
+    def reflect(self, d: np.ndarray, n: np.ndarray) -> np.ndarray:
+        """Mirror direction of ``d`` (N, 3) travelling toward the surface, unit normal ``n``
+        (N, 3) on the incident side (``d·n <= 0``)."""
+        ...
+
+    def refract(self, d: np.ndarray, n: np.ndarray, eta: float | np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """Transmitted unit directions ``t`` (N, 3) and the TIR mask ``tir`` (N,) bool.
+
+        ``eta = n_incident / n_transmitted``, a float or shape (N,); ``t`` may hold any
+        value where ``tir``.
+        """
+        ...
+
+    def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
+        """Unpolarised dielectric reflectance for ``cos_i`` (N,) in [0, 1]."""
+        ...
+
+    def sample_sphere(self, u: np.ndarray) -> np.ndarray:
+        """Area-uniform unit vectors (N, 3) from ``u`` (N, 2) uniform in [0, 1)."""
+        ...
+
+    def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
+        """Linear float image (H, W, 3) of a scene file in this project's TOML format."""
+        ...
+
+
+class ImplementationError(Exception):
+    """An ``--impl`` specification that cannot be loaded; the message says why."""
+
+
+class ProtocolError(Exception):
+    """An implementation returned something the protocol does not allow (shape, type)."""
+
+
+def capabilities(impl: object) -> frozenset[str]:
+    """Names of the protocol functions that ``impl`` provides (callable attributes)."""
+    return frozenset(c for c in CAPABILITIES if callable(getattr(impl, c, None)))
+
+
+def precision(impl: object) -> np.dtype:
+    """Declared working precision of ``impl`` (``dtype`` attribute, default float64)."""
+    dt = np.dtype(getattr(impl, "dtype", np.float64))
+    if dt not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ImplementationError(f"dtype must be float32 or float64, got {dt}")
+    return dt
+
+
+def unit_roundoff(dtype: np.dtype) -> float:
+    """``u = eps/2`` of ``dtype``: 2**-24 for float32, 2**-53 for float64."""
+    return float(np.finfo(dtype).eps) / 2.0
+
+
+def load_implementation(spec: str) -> object:
+    """Resolve ``"package.module:object"`` (or a built-in short name) to an implementation.
+
+    Parameters
+    ----------
+    spec : str
+        ``module:attribute`` (the attribute may be dotted), a bare module name (the
+        module itself is the implementation), or a short name from
+        :data:`optics_checks.adapters.SHORT_NAMES`. A class is instantiated without
+        arguments.
+
+    Raises
+    ------
+    ImplementationError
+        With a one-line message when the module or attribute cannot be found or imported.
+    """
+    from .adapters import SHORT_NAMES
+
+    spec = spec.strip()
+    if not spec:
+        raise ImplementationError("--impl is empty; expected package.module:object")
+    spec = SHORT_NAMES.get(spec, spec)
+    module_name, _, attr = spec.partition(":")
+    try:
+        obj: Any = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        raise ImplementationError(f"cannot import module {module_name!r} ({exc})") from None
+    except Exception as exc:  # any import-time failure of user code
+        raise ImplementationError(
+            f"importing {module_name!r} raised {type(exc).__name__}: {exc}") from None
+    for part in filter(None, attr.split(".")):
+        if not hasattr(obj, part):
+            raise ImplementationError(f"module {module_name!r} has no attribute {attr!r}")
+        obj = getattr(obj, part)
+    if isinstance(obj, type):
+        try:
+            obj = obj()
+        except Exception as exc:
+            raise ImplementationError(
+                f"instantiating {spec!r} raised {type(exc).__name__}: {exc}") from None
+    if not capabilities(obj):
+        raise ImplementationError(
+            f"{spec!r} provides none of {', '.join(CAPABILITIES)}")
+    return obj
+
+
+def _vectors(a: Any, n: int, what: str) -> np.ndarray:
+    out = np.asarray(a, dtype=np.float64)
+    if out.shape != (n, 3):
+        raise ProtocolError(f"{what}: expected shape ({n}, 3), got {out.shape}")
+    return out
+
+
+class Subject:
+    """An implementation under test, as the checks see it.
+
+    Parameters
+    ----------
+    impl : object
+        The implementation (see :class:`Implementation`).
+    name : str, optional
+        Name shown in reports; default the object's ``name`` attribute or its type.
+    """
+
+    def __init__(self, impl: object, name: str | None = None):
+        self.impl = impl
+        self.name = name or getattr(impl, "name", None) or _describe(impl)
+        self.capabilities = capabilities(impl)
+        self.dtype = precision(impl)
+        self.u = unit_roundoff(self.dtype)
+
+    def exact(self, a: Any) -> np.ndarray:
+        """``a`` rounded to the working precision, returned as float64 (exact inputs)."""
+        return np.asarray(np.asarray(a, dtype=np.float64).astype(self.dtype), dtype=np.float64)
+
+    def reflect(self, d: np.ndarray, n: np.ndarray) -> np.ndarray:
+        return _vectors(self.impl.reflect(d, n), len(d), "reflect")
+
+    def refract(self, d: np.ndarray, n: np.ndarray, eta: float | np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        out = self.impl.refract(d, n, eta)
+        if not (isinstance(out, tuple | list) and len(out) == 2):
+            raise ProtocolError("refract: expected a pair (t, tir)")
+        t = _vectors(out[0], len(d), "refract t")
+        tir = np.asarray(out[1])
+        if tir.shape != (len(d),) or tir.dtype != np.bool_:
+            raise ProtocolError(f"refract tir: expected bool of shape ({len(d)},), "
+                                f"got {tir.dtype} {tir.shape}")
+        return t, tir
+
+    def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
+        r = np.asarray(self.impl.fresnel(cos_i, eta), dtype=np.float64)
+        if r.shape != np.shape(cos_i):
+            raise ProtocolError(f"fresnel: expected shape {np.shape(cos_i)}, got {r.shape}")
+        return r
+
+    def sample_sphere(self, u: np.ndarray) -> np.ndarray:
+        return _vectors(self.impl.sample_sphere(u), len(u), "sample_sphere")
+
+    def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
+        img = np.asarray(self.impl.render(str(scene_path), width, height), dtype=np.float64)
+        if img.shape != (height, width, 3):
+            raise ProtocolError(f"render: expected shape ({height}, {width}, 3), got {img.shape}")
+        return img
+
+
+def _describe(impl: object) -> str:
+    if hasattr(impl, "__name__"):
+        return str(impl.__name__)
+    cls = type(impl)
+    return f"{cls.__module__}.{cls.__qualname__}"

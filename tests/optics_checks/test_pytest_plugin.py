@@ -1,0 +1,41 @@
+"""The pytest plugin, exercised in a fresh pytest process (as another project's CI would)."""
+
+import subprocess
+import sys
+
+
+def _pytest(tmp_path, *args):
+    (tmp_path / "test_local.py").write_text("def test_nothing():\n    pass\n")
+    return subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-rs",
+                           *args], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+
+
+def test_plugin_is_inert_without_the_option(tmp_path):
+    proc = _pytest(tmp_path)
+    assert proc.returncode == 0
+    assert "1 passed" in proc.stdout and "optics" not in proc.stdout
+
+
+def test_each_check_becomes_a_test_item(tmp_path):
+    proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only", "reflection", "-v")
+    assert proc.returncode == 0, proc.stdout
+    assert "optics-checks: reference_tracer" in proc.stdout
+    assert "optics[reflection_angle] PASSED" in proc.stdout
+    assert "5 passed" in proc.stdout  # 4 checks + the local test
+
+
+def test_failures_and_skips_are_reported(tmp_path):
+    proc = _pytest(tmp_path, "--optics-impl", "optics_checks.controls:SchlickFresnel",
+                   "--optics-only", "fresnel_golden,render_light_total,reflection_unit")
+    assert proc.returncode == 1
+    assert "fresnel_golden failed" in proc.stdout and "counterexample" in proc.stdout
+    proc = _pytest(tmp_path, "--optics-impl", "optics_checks.controls:Float32Implementation",
+                   "--optics-only", "render_light_total")
+    assert proc.returncode == 0 and "1 skipped" in proc.stdout
+    assert "lacks render" in proc.stdout
+
+
+def test_bad_impl_is_a_usage_error(tmp_path):
+    proc = _pytest(tmp_path, "--optics-impl", "no_such_module:x")
+    assert proc.returncode == 4
+    assert "bad --optics-impl" in proc.stderr and "cannot import module" in proc.stderr

@@ -1,0 +1,54 @@
+import numpy as np
+from hypothesis import given, settings
+
+from optics_checks import strategies as sto
+from optics_checks.adapters.reference import ReferenceAdapter
+
+REF = ReferenceAdapter()
+
+
+@given(sto.unit_vectors())
+def test_unit_vectors_are_unit(v):
+    assert v.shape == (3,) and abs(np.linalg.norm(v) - 1) < 4e-16
+
+
+@given(sto.unit_vectors(dtype=np.float32))
+def test_float32_unit_vectors_are_representable(v):
+    assert np.array_equal(v.astype(np.float32).astype(np.float64), v)
+
+
+@given(sto.refraction_inputs())
+def test_directions_travel_toward_the_surface(case):
+    d, n, eta = case
+    assert float(np.sum(d * n)) <= 1e-15 and eta > 0
+
+
+@given(sto.refraction_inputs(band="near_critical"))
+def test_near_critical_band_is_near_the_critical_angle(case):
+    d, n, eta = case
+    assert eta > 1
+    theta = np.arccos(-float(np.sum(d * n)))
+    assert abs(theta - np.arcsin(1 / eta)) <= 0.1 + 1e-12
+
+
+@settings(max_examples=200)
+@given(sto.refraction_inputs())
+def test_reference_refraction_obeys_snell(case):
+    d, n, eta = case
+    t, tir = REF.refract(d, n, eta)
+    if not tir[0]:
+        sin_i = np.linalg.norm(np.cross(d[0], n[0]))
+        sin_t = np.linalg.norm(np.cross(t[0], n[0]))
+        assert abs(eta * sin_i - sin_t) < 1e-13 * (1 + eta) ** 2
+
+
+@given(sto.sphere_sampler_inputs())
+def test_reference_sphere_samples_are_unit(u):
+    assert u.shape[1] == 2 and np.all((u >= 0) & (u < 1))
+    v = REF.sample_sphere(u)
+    assert np.all(np.abs(np.linalg.norm(v, axis=1) - 1) < 1e-15)
+
+
+@given(sto.relative_etas())
+def test_relative_etas_are_positive_and_finite(eta):
+    assert np.isfinite(eta) and eta > 0
