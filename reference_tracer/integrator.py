@@ -184,39 +184,48 @@ class Integrator:
         has_spec = np.any(ks_col > 0.0, axis=0)
         for light in self.scene.lights:
             col = light.color[:, None]
+            bounds = light.bounds()
+            masks = None  # an extended light: which objects may shadow which points
+            if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
+                masks = self.world.occluder_masks(p, *bounds)
             for ill in light.illuminate(p):
-                # Entry l of the record lights shading point l % m (lights/base.py)
-                pt = np.arange(ill.wi.shape[1]) % m if ill.wi.shape[1] != m else None
-                nf = n_face if pt is None else n_face[:, pt]
-                cos_l = dot(nf, ill.wi)
-                act = np.flatnonzero((cos_l > MIN_COS_LIGHT) & (ill.factor > 0.0))
+                # Entry l of the record lights shading point l % m (lights/base.py):
+                # view the record as k light points × m shading points.
+                k = ill.wi.shape[1] // m
+                wi = ill.wi.reshape(3, k, m)
+                cos_l = wi[0] * n_face[0] + wi[1] * n_face[1] + wi[2] * n_face[2]
+                factor = ill.factor.reshape(k, m)
+                lit = (cos_l > MIN_COS_LIGHT) & (factor > 0.0)
+                act = np.flatnonzero(lit)
                 if act.size == 0:
                     continue
-                ma = act if pt is None else pt[act]
-                vis = self.visibility(p[:, ma], n_geo[:, ma], ill, act, stats)
-                f = ill.factor[act]
-                lc = col * f if vis is None else col * f * vis
-                term = kd_col[:, ma] * cos_l[act]
-                spec_on = has_spec[ma]
-                if spec_on.any():
-                    sa, sm = act[spec_on], ma[spec_on]
-                    h = normalize(e[:, sm] + ill.wi[:, sa])
-                    cos_h = np.maximum(dot(n_face[:, sm], h), 0.0)
-                    term[:, spec_on] += ks_col[:, sm] * cos_h ** shin[sm]
-                contrib = lc * term
-                if pt is None:
-                    out[:, act] += contrib
-                else:
-                    for c in range(3):
-                        out[c] += np.bincount(ma, contrib[c], minlength=m)
+                weight = np.where(lit, factor, 0.0) * col[:, :, None]  # (3, k, m)
+                if ill.shadows and self.scene.objects:
+                    ma = act % m
+                    vis = np.zeros((3, k * m))
+                    vis[:, act] = self.visibility(
+                        p[:, ma], n_geo[:, ma], ill, act, stats,
+                        None if masks is None else
+                        [None if mk is None else mk[ma] for mk in masks])
+                    weight *= vis.reshape(3, k, m)
+                term = kd_col[:, None, :] * np.maximum(cos_l, 0.0)
+                if has_spec.any():
+                    h = normalize((e[:, None, :] + wi).reshape(3, k * m)).reshape(3, k, m)
+                    cos_h = np.maximum(h[0] * n_face[0] + h[1] * n_face[1] + h[2] * n_face[2],
+                                       0.0)
+                    term = term + ks_col[:, None, :] * cos_h ** shin
+                contrib = weight * term
+                for j in range(k):  # fixed order: the same sums under any tiling
+                    out += contrib[:, j]
         return out
 
-    def visibility(self, p, n_geo, ill, act, stats) -> np.ndarray | None:
+    def visibility(self, p, n_geo, ill, act, stats, point_masks=None) -> np.ndarray | None:
         """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
 
         Each shadow target holds R rays per illumination entry (ray r serves entry
         r % L); they are traced as one batch and averaged back per entry in ray order.
-        None for a shadowless light.
+        ``point_masks`` (per object, over the active entries) rule out occluders
+        (:meth:`World.occluder_masks`). None for a shadowless light.
         """
         if not ill.shadows or not self.scene.objects:
             return None
@@ -227,8 +236,10 @@ class Integrator:
             rays = (np.arange(reps)[:, None] * n_entries + act[None, :]).ravel()
             wi = target.wi[:, rays]
             o = spawn(np.tile(p, reps), np.tile(n_geo, reps), wi)
+            maybe = None if point_masks is None else [
+                None if mk is None else np.tile(mk, reps) for mk in point_masks]
             tr = self.world.transmittance(o, wi, target.t_max[rays] * SHADOW_END,
-                                          self.scene.filter_mode)
+                                          self.scene.filter_mode, maybe)
             stats.shadow_rays += rays.size
             w = target.weight if np.isscalar(target.weight) else target.weight[rays]
             tr = tr * w

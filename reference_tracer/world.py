@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .scene import Scene
+from .vec import dot, norm
 
 
 @dataclass
@@ -69,9 +70,12 @@ class World:
         # Bounding spheres, slightly inflated, for every bounded shape that is costlier
         # to intersect than its bounding sphere (everything but spheres and planes).
         self.bounds: list[tuple[np.ndarray, float] | None] = []
+        self.enclosing: list[tuple[np.ndarray, float] | None] = []
         for shape in self.shapes:
-            bs = shape.bounding_sphere() if shape.kind != "sphere" else None
-            self.bounds.append(None if bs is None else (bs.centre, bs.radius * (1 + 1e-9)))
+            bs = shape.bounding_sphere()
+            bound = None if bs is None else (bs.centre, bs.radius * (1 + 1e-9))
+            self.enclosing.append(bound)
+            self.bounds.append(bound if shape.kind != "sphere" else None)
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
 
@@ -93,6 +97,35 @@ class World:
             near &= b - r < t_max
         return np.flatnonzero(near)
 
+    def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float
+                       ) -> list[np.ndarray | None]:
+        """Per object, which points ``p`` (3, M) it may shadow from a light in a sphere.
+
+        A segment from p to a point of the light's sphere (centre, radius) can meet an
+        object's bounding sphere only if the angle between the directions to the two
+        spheres' centres is at most the sum of their angular radii, and the object is
+        not beyond the light. One test per shading point and object replaces a
+        bounding-sphere test per shadow ray (N of them for an N-point light).
+        """
+        v = centre - p
+        dist_l = norm(v)
+        a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, 1e-300)))
+        masks: list[np.ndarray | None] = []
+        for bound in self.enclosing:
+            if bound is None:
+                masks.append(None)
+                continue
+            c, r = bound
+            w = c - p
+            dist_o = norm(w)
+            inside = (dist_o <= r) | (dist_l <= radius)
+            a_o = np.arcsin(np.minimum(1.0, r / np.maximum(dist_o, 1e-300)))
+            cos_sep = np.clip(dot(v, w) / np.maximum(dist_l * dist_o, 1e-300), -1.0, 1.0)
+            sep = np.arccos(cos_sep)
+            near = (sep <= (a_o + a_l) * (1.0 + 1e-7) + 1e-12) & (dist_o - r < dist_l + radius)
+            masks.append(inside | near)
+        return masks
+
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""
         n = o.shape[1]
@@ -113,48 +146,70 @@ class World:
         return t_best, obj
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
-                      filter_mode: str) -> np.ndarray:
-        """Light fraction ``(3, N)`` that reaches ``o + t_max·d`` from ``o`` along ``d``."""
+                      filter_mode: str, maybe: list[np.ndarray | None] | None = None
+                      ) -> np.ndarray:
+        """Light fraction ``(3, N)`` that reaches ``o + t_max·d`` from ``o`` along ``d``.
+
+        ``maybe`` optionally gives, per object, a boolean mask over the rays outside
+        which the object certainly does not block (from :meth:`occluder_masks`).
+        """
         n = o.shape[1]
         trans = np.ones((3, n))
-        alive = np.arange(n)
+        alive = np.ones(n, dtype=bool)
+        n_alive = n
         for i in self.opaque:
-            if alive.size == 0:
+            if n_alive == 0:
                 return trans
-            rays = self._near(i, o, d, t_max, alive)
-            if rays.size == 0:
+            rays, r = self._roots_near(i, o, d, t_max, alive, n_alive,
+                                       None if maybe is None else maybe[i])
+            if r is None:
                 continue
-            r = self.shapes[i].roots(o[:, rays], d[:, rays])
             tm = t_max[rays]
             blocked = (r[0] > 0.0) & (r[0] < tm)
             for k in range(1, r.shape[0]):
                 blocked |= (r[k] > 0.0) & (r[k] < tm)
             if blocked.any():
-                trans[:, rays[blocked]] = 0.0
-                alive = alive[trans[0, alive] + trans[1, alive] + trans[2, alive] > 0.0]
+                gone = rays[blocked]
+                trans[:, gone] = 0.0
+                alive[gone] = False
+                n_alive -= gone.size
         for i in self.transparent:
-            if alive.size == 0:
+            if n_alive == 0:
                 break
-            rays = self._near(i, o, d, t_max, alive)
-            if rays.size == 0:
+            rays, r = self._roots_near(i, o, d, t_max, alive, n_alive,
+                                       None if maybe is None else maybe[i])
+            if r is None:
                 continue
-            r = self.shapes[i].roots(o[:, rays], d[:, rays])
-            tm = t_max[rays]
-            crossings = ((r > 0.0) & (r < tm)).sum(axis=0)
+            crossings = ((r > 0.0) & (r < t_max[rays])).sum(axis=0)
             hit = crossings > 0
             if not hit.any():
                 continue
+            g = rays[hit]
             s = self.table.filter[:, i : i + 1]
-            idx = rays[hit]
             if filter_mode == "object":
-                trans[:, idx] *= s
+                trans[:, g] *= s
             else:
-                trans[:, idx] *= s ** crossings[hit]
-            dead = ~np.any(trans[:, alive] > 0.0, axis=0)
-            alive = alive[~dead]
+                trans[:, g] *= s ** crossings[hit]
+            dead = g[~np.any(trans[:, g] > 0.0, axis=0)]
+            alive[dead] = False
+            n_alive -= dead.size
         return trans
 
-    def _near(self, i, o, d, t_max, alive) -> np.ndarray:
-        """The rays of ``alive`` that can reach object i before ``t_max``."""
-        sub = self.candidates(i, o[:, alive], d[:, alive], t_max[alive])
-        return alive if sub is None else alive[sub]
+    def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
+        """Indices of the live rays that reach object i's bounding sphere, and their roots."""
+        if maybe is None and n_alive == alive.size:
+            pre = None
+            sub = self.candidates(i, o, d, t_max)
+            if sub is None:
+                return np.arange(alive.size), self.shapes[i].roots(o, d)
+        else:
+            pre = np.flatnonzero(alive if maybe is None else alive & maybe)
+            if pre.size == 0:
+                return pre, None
+            sub = self.candidates(i, o[:, pre], d[:, pre], t_max[pre])
+            if sub is None:
+                return pre, self.shapes[i].roots(o[:, pre], d[:, pre])
+        rays = sub if pre is None else pre[sub]
+        if rays.size == 0:
+            return rays, None
+        return rays, self.shapes[i].roots(o[:, rays], d[:, rays])

@@ -46,6 +46,10 @@ class AreaLight(Light):
     def shadow_rays_per_point(self) -> int:
         return self.n_points if self.casts_shadows else 0
 
+    def bounds(self) -> tuple[np.ndarray, float]:
+        c = self.points.mean(axis=1, keepdims=True)
+        return c, float(np.max(norm(self.points - c))) * (1.0 + 1e-9)
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         m = p.shape[1]
         chunks = range(0, self.n_points, POINTS_PER_RECORD)

@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
 #: Light points per :class:`Illumination` record (and per shadow-ray batch).
 POINTS_PER_RECORD = 16
 
@@ -59,6 +58,10 @@ class Light:
 
     def illuminate(self, p: np.ndarray) -> list[Illumination]:  # pragma: no cover
         raise NotImplementedError
+
+    def bounds(self) -> tuple[np.ndarray, float] | None:
+        """Centre ``(3, 1)`` and radius of a sphere holding all light points (None: infinity)."""
+        return None
 
     @property
     def shadow_rays_per_point(self) -> int:

@@ -33,6 +33,9 @@ class PointLight(Light):
         return cls(t.vector("position"), t.color("color", [1.0, 1.0, 1.0]), read_attenuation(t),
                    t.boolean("shadows", True))
 
+    def bounds(self) -> tuple[np.ndarray, float]:
+        return self.position, 0.0
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         wi, d = toward(p, self.position)
         shadows = [ShadowTarget(wi, d)] if self.casts_shadows else []

@@ -90,6 +90,9 @@ class SpotLight(Light):
             return chapter_profile(cos_a, self.angle, self.c_max, self.c_min)
         return povray_profile(cos_a, self.radius, self.falloff, self.tightness)
 
+    def bounds(self) -> tuple[np.ndarray, float]:
+        return self.position, 0.0
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         wi, d = toward(p, self.position)
         cos_a = -dot(self.axis, wi)
