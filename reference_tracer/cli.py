@@ -1,4 +1,4 @@
-"""Command line: ``reference-tracer render | scenes``.
+"""Command line: ``reference-tracer render | scenes | povray | compare | golden``.
 
 Exit status 0 on success, 2 on bad input (a scene error, a bad option, an unwritable
 output path), with a one-line message naming the problem and never a traceback.
@@ -57,6 +57,34 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("-q", "--quiet", action="store_true", help="print no statistics")
 
     sub.add_parser("scenes", help="list the built-in scenes")
+
+    pv = sub.add_parser("povray", help="export a scene to POV-Ray SDL and render it with POV-Ray")
+    pv.add_argument("scene", help="a TOML scene file or a built-in scene name")
+    pv.add_argument("-o", "--output", help="16-bit linear PNG to write (default: SCENE.povray.png)")
+    pv.add_argument("--pov", help="where to write the SDL (default: next to the output, .pov)")
+    pv.add_argument("--width", type=_positive_int, help="image width in pixels")
+    pv.add_argument("--height", type=_positive_int, help="image height in pixels")
+    pv.add_argument("--depth", type=_positive_int, help="maximum recursion level")
+    pv.add_argument("--approximate", action="store_true",
+                    help="export features POV-Ray cannot express exactly as their closest "
+                         "POV-Ray construct, and say which")
+    pv.add_argument("--export-only", action="store_true", help="write the SDL, do not render")
+    pv.add_argument("-q", "--quiet", action="store_true", help="print no statistics")
+
+    c = sub.add_parser("compare", help="compare two PNG images (errors, PSNR, heat map)")
+    c.add_argument("a", help="first PNG (e.g. the tracer's)")
+    c.add_argument("b", help="second PNG (e.g. POV-Ray's)")
+    c.add_argument("--heatmap", help="write an 8-bit heat map of |a - b| here")
+
+    g = sub.add_parser("golden", help="regenerate or check the POV-Ray golden images")
+    g.add_argument("action", choices=("check", "regenerate", "list", "report"),
+                   help="check: re-render with POV-Ray and the tracer and compare (changes "
+                        "nothing); regenerate: re-render the POV-Ray images and rewrite the "
+                        "manifest; report: check, then write README_SECTION.md and thumbs/")
+    g.add_argument("cases", nargs="*", help="case names (default: all)")
+    g.add_argument("--root", help="golden folder (default: the checkout's golden/)")
+    g.add_argument("--no-povray", action="store_true",
+                   help="check: skip re-rendering with POV-Ray (tracer comparison only)")
     return p
 
 
@@ -91,11 +119,110 @@ def _cmd_scenes(args) -> int:
     return 0
 
 
+def _cmd_povray(args) -> int:
+    from .povray import ExportError, PovrayError, export_scene, render_sdl
+    from .render import with_overrides
+    from .scene import load_scene
+
+    out = _output_path(args.output or f"{Path(args.scene).stem}.povray.png", "--output")
+    pov = _output_path(args.pov or str(out.with_suffix(".pov")), "--pov")
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    try:
+        exp = export_scene(scene, approximate=args.approximate)
+    except ExportError as e:
+        raise UsageError(str(e)) from None
+    for note in exp.notes:
+        print(f"approximated: {note}", file=sys.stderr)
+    pov.write_text(exp.sdl, encoding="utf-8")
+    if args.export_only:
+        if not args.quiet:
+            print(f"wrote {pov}")
+        return 0
+    try:
+        res = render_sdl(exp.sdl, out, exp.width, exp.height)
+    except PovrayError as e:
+        raise UsageError(str(e)) from None
+    if not args.quiet:
+        print(f"wrote {pov} and {out} ({exp.width}x{exp.height}, 16-bit linear, POV-Ray "
+              f"{res.version})")
+        print(f"POV-Ray: {res.rays} rays, {res.shadow_rays} shadow rays, "
+              f"{res.reflected_rays or 0} reflected ({res.tir_rays} total internal), "
+              f"{res.refracted_rays or 0} refracted, trace time {res.trace_seconds} s")
+    return 0
+
+
+def _read_image(path: str):
+    from .image import read_png
+
+    if not Path(path).is_file():
+        raise UsageError(f"cannot read image {path!r}: no such file")
+    try:
+        return read_png(path)
+    except Exception as e:  # pypng raises its own FormatError family
+        raise UsageError(f"cannot read image {path!r}: {e}") from None
+
+
+def _cmd_compare(args) -> int:
+    from .compare import compare, write_heatmap
+
+    heat = _output_path(args.heatmap, "--heatmap") if args.heatmap else None
+    a, b = _read_image(args.a), _read_image(args.b)
+    if a.shape != b.shape:
+        raise UsageError(f"image sizes differ: {args.a} is {a.shape[1]}x{a.shape[0]}, "
+                         f"{args.b} is {b.shape[1]}x{b.shape[0]}")
+    print(compare(a, b).report())
+    if heat:
+        write_heatmap(heat, a, b)
+        print(f"wrote {heat}")
+    return 0
+
+
+def _cmd_golden(args) -> int:
+    from .povray import golden
+
+    root = Path(args.root) if args.root else golden.DEFAULT_ROOT
+    if not (root / "manifest.toml").is_file():
+        raise UsageError(f"--root: no manifest.toml in {str(root)!r}")
+    try:
+        manifest = golden.read_manifest(root)
+    except (ValueError, TypeError) as e:
+        raise UsageError(f"{root / 'manifest.toml'}: {e}") from None
+    known = {c.name for c in manifest.cases}
+    unknown = [n for n in args.cases if n not in known]
+    if unknown:
+        raise UsageError(f"unknown golden case(s): {', '.join(unknown)} "
+                         f"(known: {', '.join(sorted(known))})")
+    if args.action == "list":
+        for c in manifest.cases:
+            print(f"{c.name:<26} {c.tolerance:<13} {c.width}x{c.height}  {c.exercises}")
+        return 0
+    from .povray import PovrayError, povray_available
+    from .povray.run import INSTALL_HINT
+
+    needs_povray = args.action == "regenerate" or not args.no_povray
+    if needs_povray and not povray_available():
+        raise UsageError(INSTALL_HINT)
+    try:
+        if args.action == "regenerate":
+            golden.regenerate(root, args.cases or None)
+            return 0
+        import time
+
+        t0 = time.perf_counter()
+        results = golden.check(root, args.cases or None, povray=not args.no_povray)
+        if args.action == "report":
+            print(f"wrote {golden.write_report(results, root, time.perf_counter() - t0)}")
+    except PovrayError as e:
+        raise UsageError(str(e)) from None
+    return 0 if all(r.passed for r in results) else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``reference-tracer`` console script."""
     args = build_parser().parse_args(argv)
     try:
-        return {"render": _cmd_render, "scenes": _cmd_scenes}[args.command](args)
+        return {"render": _cmd_render, "scenes": _cmd_scenes, "povray": _cmd_povray,
+                "compare": _cmd_compare, "golden": _cmd_golden}[args.command](args)
     except (SceneError, UsageError) as e:
         print(f"reference-tracer: error: {e}", file=sys.stderr)
         return 2

@@ -1,0 +1,466 @@
+"""Scene → POV-Ray 3.7 SDL, following the exact-match mapping of the semantics document.
+
+Every rule used here is from ``povray-3.7-semantics.md`` (cited by section in the
+comments). :func:`export_scene` writes SDL that POV-Ray renders to the tracer's image
+(to 16-bit rounding) when the scene lies in the exact subset (§8). A feature outside
+it is refused with :class:`ExportError` naming the feature and where it is, unless
+``approximate=True``: then the closest POV-Ray construct is written and a note in
+:attr:`Export.notes` says what was approximated and how.
+
+Exact mappings (§8):
+
+* camera: right-handed z-up, ``right <-W/H,0,0>``, ``sky = up``, ``angle = fov`` (§1);
+* ``ambient_light`` = the scene's ambient colour, ``ambient ka``, ``diffuse kd``,
+  ``specular ks roughness 1/n`` (§3); for a transparent material ``rgbf <color, kt>`` and
+  ``ka/(1−kt)``, ``kd/(1−kt)`` since POV-Ray weights them by ``att = 1 − f`` (§3);
+* attenuation ``1/(c + l·d + q·d²)`` with ``l·q = 0``, ``c > 0`` as ``fade`` (§4, §8);
+* directional light as ``parallel`` (§4); POV-Ray's spotlight profile as ``spotlight``;
+  a chapter spotlight only when hard-edged (``c_max = c_min``);
+* multi-point lights as N point lights of colour/N, the ``grid`` strategy as
+  ``area_light`` (§4);
+* filters once per surface crossing (§5), mirrors ``reflection kr``, glass
+  ``interior { ior }`` (§6), ``max_trace_level = max_depth``, ``adc_bailout 0`` (§6).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..lights import AreaLight, DirectionalLight, PointLight, SpotLight
+from ..sampling import povray_grid_weights
+from ..scene import Material, Scene
+
+#: Distance of the ``parallel`` light's location from the look-at point: every shading
+#: point and blocker must lie on the near side of the plane through it (semantics §4).
+PARALLEL_DISTANCE = 1.0e6
+
+#: Stand-in for C_const = 0 (pure inverse square): ``c = 1e-6`` matched at 16 bit in
+#: the semantics document's test (§8), but it is not exact in principle.
+TINY_CONSTANT = 1.0e-6
+
+
+class ExportError(ValueError):
+    """The scene has features POV-Ray cannot express exactly (and approximation is off)."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("cannot export exactly to POV-Ray: " + "; ".join(problems)
+                         + " (use --approximate to export the closest POV-Ray scene)")
+
+
+@dataclass
+class Export:
+    """The SDL text, the approximations made (empty when exact) and the render settings."""
+
+    sdl: str
+    notes: list[str] = field(default_factory=list)
+    width: int = 0
+    height: int = 0
+
+    @property
+    def exact(self) -> bool:
+        return not self.notes
+
+
+def f(x: float) -> str:
+    """A float written so that POV-Ray parses back the same double."""
+    x = float(x)
+    if x == 0.0:
+        return "0"
+    if x == int(x) and abs(x) < 1e15:
+        return str(int(x))
+    return repr(x)
+
+
+def vec(v) -> str:
+    a = np.asarray(v, dtype=np.float64).reshape(3)
+    return f"<{f(a[0])}, {f(a[1])}, {f(a[2])}>"
+
+
+class _Exporter:
+    def __init__(self, scene: Scene, approximate: bool):
+        self.scene = scene
+        self.approximate = approximate
+        self.problems: list[str] = []
+        self.notes: list[str] = []
+
+    def inexact(self, problem: str, how: str) -> None:
+        """Record a feature that POV-Ray cannot express exactly."""
+        if self.approximate:
+            self.notes.append(f"{problem}: approximated by {how}")
+        else:
+            self.problems.append(problem)
+
+    # Global -----------------------------------------------------------------
+    def header(self) -> list[str]:
+        s = self.scene
+        im = s.image
+        adc = 0.0
+        if im.min_weight > 0.0 and (s.needs_reflection or s.needs_transmission):
+            adc = im.min_weight
+            self.inexact(
+                f"image.min_weight = {im.min_weight:g} (ray cut-off)",
+                f"adc_bailout {adc:g}, which compares a scalar weight and skips transmission "
+                "when grey(T) <= adc_bailout (set min_weight = 0 for an exact export)")
+        transparent_matched = any(o.material.kt > 0 and o.material.ior == 1.0
+                                  for o in s.objects)
+        if im.depth_convention == "chapter" and transparent_matched:
+            # §6: POV-Ray's ior-1 transmissions do not add a trace level
+            self.inexact("image.depth_convention = \"chapter\" with an index-matched "
+                         "transparent object",
+                         "POV-Ray's max_trace_level, where ior-1 transmissions cost no level")
+        return [
+            "#version 3.7;",
+            # §2 linear working space; §6 trace level and bailout
+            "global_settings {",
+            "  assumed_gamma 1.0",
+            f"  ambient_light rgb {vec(s.ambient)}",
+            f"  max_trace_level {im.max_depth}",
+            f"  adc_bailout {f(adc)}",
+            "}",
+            f"background {{ rgb {vec(im.background)} }}",
+        ]
+
+    def camera(self) -> list[str]:
+        c = self.scene.camera
+        im = self.scene.image
+        # §1: negative right + default up gives a right-handed image; angle = horizontal FOV
+        return [
+            "camera {",
+            "  perspective",
+            f"  location {vec(c.position)}",
+            f"  right <{f(-im.width / im.height)}, 0, 0>",
+            "  up <0, 1, 0>",
+            f"  angle {f(c.fov)}",
+            f"  sky {vec(c.up)}",
+            f"  look_at {vec(c.look_at)}",
+            "}",
+        ]
+
+    # Lights -------------------------------------------------------------------
+    def fade(self, coeffs, where: str, d_ref: float) -> tuple[float, str]:
+        """Colour scale and fade keywords for ``1/(c + l d + q d²)`` (§4 fade, §8)."""
+        c, lin, q = coeffs
+        if lin == 0.0 and q == 0.0:
+            return 1.0 / c, ""
+        if c == 0.0:
+            self.inexact(f"{where}: attenuation with C_const = 0",
+                         f"C_const = {TINY_CONSTANT:g} (relative error {TINY_CONSTANT:g}/"
+                         "(C_lin d + C_quad d²))")
+            c = TINY_CONSTANT
+        if lin == 0.0:  # §8: quadratic: color/(2c), fade_distance sqrt(c/q), fade_power 2
+            return 0.5 / c, f" fade_distance {f(math.sqrt(c / q))} fade_power 2"
+        if q == 0.0:  # §8: linear: color/(2c), fade_distance c/l, fade_power 1
+            return 0.5 / c, f" fade_distance {f(c / lin)} fade_power 1"
+        # Both: match value and log-slope at d_ref (and the value at d = 0)
+        g = lin * d_ref + q * d_ref * d_ref
+        p = (lin * d_ref + 2.0 * q * d_ref * d_ref) / g
+        fd = d_ref / (g / c) ** (1.0 / p)
+        self.inexact(f"{where}: attenuation with both C_lin and C_quad",
+                     f"fade_distance {fd:.6g} fade_power {p:.6g} (equal at d = 0 and in value "
+                     f"and slope at d = {d_ref:.4g}, the light's distance to camera.look_at)")
+        return 0.5 / c, f" fade_distance {f(fd)} fade_power {f(p)}"
+
+    def lights(self) -> tuple[list[str], bool]:
+        s = self.scene
+        lines: list[str] = []
+        lights = s.lights
+        all_shadowless = bool(lights) and not any(li.casts_shadows for li in lights)
+        any_highlight = any(o.material.ks > 0 for o in s.objects)
+        # §4/§10.5: a shadowless light has no highlights; if every light is shadowless,
+        # `no_shadow` on every object plus ordinary lights is exact instead.
+        use_no_shadow = all_shadowless and any_highlight
+        look = s.camera.look_at
+        for i, light in enumerate(lights):
+            where = f"lights[{i}] ({light.kind})"
+            shadowless = ""
+            if not light.casts_shadows and not use_no_shadow:
+                if any_highlight:
+                    self.inexact(f"{where}: shadowless light with highlights (ks > 0)",
+                                 "a POV-Ray shadowless light, which gives no highlights")
+                shadowless = " shadowless"
+            lines += self.light(light, where, shadowless, look)
+        return lines, use_no_shadow
+
+    def light(self, light, where: str, shadowless: str, look) -> list[str]:
+        if isinstance(light, DirectionalLight):
+            d = light.direction.reshape(3)
+            p0 = np.asarray(look) - PARALLEL_DISTANCE * d
+            # §4: parallel, L = -direction everywhere; objects beyond P0's plane cast no shadow
+            return [f"light_source {{ {vec(p0)} color rgb {vec(light.color)} parallel "
+                    f"point_at {vec(p0 + d)}{shadowless} }}"]
+        if isinstance(light, SpotLight):
+            pos = light.position.reshape(3)
+            d_ref = float(np.linalg.norm(np.asarray(look) - pos))
+            scale, fade = self.fade(light.attenuation, where, d_ref)
+            col = light.color * scale
+            at = pos + light.axis.reshape(3)
+            if light.profile == "povray":
+                # §4: cos^tightness × smoothstep(cos falloff, cos radius, cos)
+                return [f"light_source {{ {vec(pos)} color rgb {vec(col)} spotlight "
+                        f"point_at {vec(at)} radius {f(light.radius)} falloff "
+                        f"{f(light.falloff)} tightness {f(light.tightness)}{fade}{shadowless} }}"]
+            half = light.angle / 2.0
+            if light.c_max == light.c_min:
+                # §8: radius = falloff gives a hard edge; tightness 0 a flat profile
+                return [f"light_source {{ {vec(pos)} color rgb {vec(col * light.c_max)} "
+                        f"spotlight point_at {vec(at)} radius {f(half)} falloff {f(half)} "
+                        f"tightness 0{fade}{shadowless} }}"]
+            self.inexact(f"{where}: linear spotlight profile (profile = \"chapter\", "
+                         f"c_max {light.c_max:g} != c_min {light.c_min:g})",
+                         f"POV-Ray's cubic smoothstep in cos (radius 0, falloff {half:g}) from "
+                         f"c_max to c_min, plus a hard-edged c_min spot")
+            out = [f"light_source {{ {vec(pos)} color rgb "
+                   f"{vec(col * (light.c_max - light.c_min))} spotlight point_at {vec(at)} "
+                   f"radius 0 falloff {f(half)} tightness 0{fade}{shadowless} }}"]
+            if light.c_min > 0:
+                out.append(f"light_source {{ {vec(pos)} color rgb {vec(col * light.c_min)} "
+                           f"spotlight point_at {vec(at)} radius {f(half)} falloff {f(half)} "
+                           f"tightness 0{fade}{shadowless} }}")
+            return out
+        if isinstance(light, AreaLight):
+            if light.strategy == "grid":
+                return [self.grid_light(light, where, shadowless, look)]
+            # A multi-point light is N point lights of colour/N, each with its own attenuation
+            n = light.n_points
+            out = []
+            for k in range(n):
+                pos = light.points[:, k]
+                d_ref = float(np.linalg.norm(np.asarray(look) - pos))
+                scale, fade = self.fade(light.attenuation, where, d_ref)
+                out.append(f"light_source {{ {vec(pos)} color rgb "
+                           f"{vec(light.color * (scale / n))}{fade}{shadowless} }}")
+            return out
+        if isinstance(light, PointLight):
+            pos = light.position.reshape(3)
+            d_ref = float(np.linalg.norm(np.asarray(look) - pos))
+            scale, fade = self.fade(light.attenuation, where, d_ref)
+            return [f"light_source {{ {vec(pos)} color rgb {vec(light.color * scale)}"
+                    f"{fade}{shadowless} }}"]
+        self.problems.append(f"{where}: light kind {light.kind!r} has no POV-Ray export")
+        return []
+
+    def grid_light(self, light: AreaLight, where: str, shadowless: str, look) -> str:
+        """``area_light`` for the ``grid`` strategy (§4: full-span grid, centre shading)."""
+        c = light.centre.reshape(3)
+        n1, n2, a1, a2 = _grid_axes(light)
+        if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
+            a2 = _perpendicular(a1)
+        if n1 == 1:
+            a1 = _perpendicular(a2)
+        d_ref = float(np.linalg.norm(np.asarray(look) - c))
+        scale, fade = self.fade(light.attenuation, where, d_ref)
+        # §4: no jitter, default adaptive = full subdivision → the recursive weights
+        return (f"light_source {{ {vec(c)} color rgb {vec(light.color * scale)} "
+                f"area_light {vec(a1)}, {vec(a2)}, {n1}, {n2}{fade}{shadowless} }}")
+
+    # Objects ------------------------------------------------------------------
+    def material(self, m: Material, where: str) -> str:
+        kt = m.kt
+        ka, kd = m.ka, m.kd
+        if kt >= 1.0 and (ka > 0 or kd > 0):
+            # §3: att = 1 - f - t = 0 removes ambient and diffuse entirely
+            self.inexact(f"{where}: material {m.name!r} has kt = 1 with ka or kd > 0",
+                         "ambient 0 diffuse 0 (POV-Ray weights them by 1 - kt = 0)")
+            ka = kd = 0.0
+        elif 0.0 < kt < 1.0:
+            ka, kd = ka / (1.0 - kt), kd / (1.0 - kt)  # §3: undo att = 1 - f
+        if m.plasticity < 1.0 and m.ks > 0 and not np.all(m.color == 1.0):
+            self.inexact(f"{where}: material {m.name!r} has plasticity {m.plasticity:g} < 1 "
+                         "(tinted highlight)", "a white highlight (plasticity 1)")
+        c = m.color
+        pig = (f"rgbf <{f(c[0])}, {f(c[1])}, {f(c[2])}, {f(kt)}>" if kt > 0
+               else f"rgb {vec(c)}")
+        fin = [f"ambient {f(ka)}", f"diffuse {f(kd)}"]
+        if m.ks > 0:  # §3: Blinn, exponent 1/roughness, not tinted, not times N·L
+            fin.append(f"specular {f(m.ks)} roughness {f(1.0 / m.n)}")
+        if m.kr > 0:  # §6: additive reflection
+            fin.append(f"reflection {{ rgb {f(m.kr)} }}")
+        tex = f"texture {{ pigment {{ {pig} }} finish {{ {' '.join(fin)} }} }}"
+        if kt > 0 and m.ior != 1.0:
+            tex += f" interior {{ ior {f(m.ior)} }}"
+        return tex
+
+    def objects(self, no_shadow: bool) -> list[str]:
+        s = self.scene
+        out = []
+        transparent_closed = []
+        for o in s.objects:
+            where = f"objects[{o.index}] ({o.params.get('shape', o.shape.kind)})"
+            m = o.material
+            closed = bool(getattr(o.shape, "closed", True))
+            if m.kt > 0 and closed:
+                transparent_closed.append(where)
+            if m.kt > 0 and m.ior != 1.0 and closed and not math.isclose(m.kr + m.kt, 1.0,
+                                                                     rel_tol=0, abs_tol=1e-12):
+                # §6: at TIR POV-Ray traces the reflected ray with weight 1, skips kr
+                self.inexact(f"{where}: refraction with kr + kt = {m.kr + m.kt:g} != 1 "
+                             f"(material {m.name!r}; total internal reflection weight)",
+                             "POV-Ray's TIR, which weights the reflected ray 1 instead of kr + kt")
+            geom = self.shape(o.params, where)
+            if geom is None:
+                continue
+            extra = " no_shadow" if no_shadow else ""
+            out.append(f"{geom[0]} {self.material(m, where)}{geom[1]}{extra} }}")
+        if s.filter_mode == "object" and transparent_closed:
+            # §5: POV-Ray filters once per surface crossing
+            self.inexact('shading.filter = "object" (filtering once per object) with '
+                         f"transparent {', '.join(transparent_closed)}",
+                         "filtering once per surface crossing (a convex object filters by S² "
+                         "in shadows and along camera rays)")
+        return out
+
+    def shape(self, p: dict, where: str) -> tuple[str, str] | None:
+        """The opening of the SDL object and its trailing transform (§7)."""
+        kind = p.get("shape")
+        try:
+            if kind == "sphere":
+                return f"sphere {{ {vec(p['center'])}, {f(p['radius'])}", ""
+            if kind == "plane":
+                n = np.asarray(p["normal"], dtype=np.float64)
+                n = n / np.linalg.norm(n)
+                d = float(np.dot(n, np.asarray(p["point"], dtype=np.float64)))
+                # §7: n̂·p = d after POV-Ray normalises n; write n̂ to keep d exact
+                return f"plane {{ {vec(n)}, {f(d)}", ""
+            if kind == "box":
+                c = np.asarray(p["center"], dtype=np.float64)
+                h = np.asarray(p["size"], dtype=np.float64) * 0.5
+                _only(p, {"center", "size"}, where)
+                return f"box {{ {vec(c - h)}, {vec(c + h)}", ""
+            if kind == "rectangle":
+                _only(p, {"corner", "edge1", "edge2"}, where)
+                c = np.asarray(p["corner"], dtype=np.float64)
+                e1 = np.asarray(p["edge1"], dtype=np.float64)
+                e2 = np.asarray(p["edge2"], dtype=np.float64)
+                pts = ", ".join(vec(q) for q in (c, c + e1, c + e1 + e2, c + e2, c))
+                # a flat, two-sided parallelogram: a closed 4-sided polygon
+                return f"polygon {{ 5, {pts}", ""
+            if kind in ("disk", "disc"):
+                _only(p, {"center", "normal", "radius"}, where)
+                return f"disc {{ {vec(p['center'])}, {vec(p['normal'])}, {f(p['radius'])}", ""
+            if kind == "cylinder":
+                _only(p, {"base", "top", "radius", "capped"}, where)
+                op = "" if p.get("capped", True) else " open"
+                return (f"cylinder {{ {vec(p['base'])}, {vec(p['top'])}, {f(p['radius'])}{op}",
+                        "")
+            if kind == "cone":
+                _only(p, {"base", "apex", "radius", "capped"}, where)
+                op = "" if p.get("capped", True) else " open"
+                return (f"cone {{ {vec(p['base'])}, {f(p['radius'])}, {vec(p['apex'])}, 0{op}",
+                        "")
+            if kind == "torus":
+                _only(p, {"center", "axis", "major_radius", "minor_radius"}, where)
+                # §7: POV-Ray's torus has axis y; map y to the axis with a rotation matrix
+                a = np.asarray(p["axis"], dtype=np.float64)
+                a = a / np.linalg.norm(a)
+                u = _perpendicular(a)
+                u = u / np.linalg.norm(u)
+                w = np.cross(u, a)
+                c = np.asarray(p["center"], dtype=np.float64)
+                m = ", ".join(f(x) for x in (*u, *a, *w, *c))
+                return (f"torus {{ {f(p['major_radius'])}, {f(p['minor_radius'])}",
+                        f" matrix <{m}>")
+        except _Unsupported as e:
+            self.problems.append(str(e))
+            return None
+        self.problems.append(f"{where}: shape {kind!r} has no POV-Ray export")
+        return None
+
+    def run(self) -> Export:
+        lines = ["// Written by reference-tracer (reference_tracer.povray.export) from "
+                 f"{self.scene.source}", ""]
+        lines += self.header() + [""] + self.camera() + [""]
+        light_lines, no_shadow = self.lights()
+        lines += light_lines + [""]
+        lines += self.objects(no_shadow)
+        if self.problems:
+            raise ExportError(self.problems)
+        if self.notes:
+            head = ["// APPROXIMATE export: POV-Ray renders a different model here:"]
+            head += [f"//   {n}" for n in self.notes]
+            lines = lines[:1] + head + lines[1:]
+        im = self.scene.image
+        return Export("\n".join(lines) + "\n", list(self.notes), im.width, im.height)
+
+
+class _Unsupported(Exception):
+    pass
+
+
+def _only(p: dict, allowed: set[str], where: str) -> None:
+    extra = sorted(set(p) - allowed - {"shape"})
+    if extra:
+        raise _Unsupported(f"{where}: parameter(s) {', '.join(extra)} have no POV-Ray export")
+
+
+def _perpendicular(a: np.ndarray) -> np.ndarray:
+    """A vector perpendicular to ``a`` (exact for axis-aligned ``a``)."""
+    a = np.asarray(a, dtype=np.float64)
+    k = int(np.argmin(np.abs(a)))
+    e = np.zeros(3)
+    e[k] = 1.0
+    v = np.cross(a, e)
+    if np.linalg.norm(a) == 0:
+        return np.array([1.0, 0.0, 0.0])
+    return v / np.linalg.norm(v) * max(np.linalg.norm(a), 1.0)
+
+
+def _grid_axes(light: AreaLight) -> tuple[int, int, np.ndarray, np.ndarray]:
+    """``(n1, n2, A1, A2)`` of a ``grid`` light, recovered from its points and weights.
+
+    The points are ``centre + (u/(n1-1) - ½) A1 + (v/(n2-1) - ½) A2`` stored u-major;
+    the factorisation is the one that makes them an affine grid with the light's
+    recursive weights (§4).
+    """
+    pts = light.points
+    n = pts.shape[1]
+    for n2 in range(1, n + 1):
+        if n % n2:
+            continue
+        n1 = n // n2
+        g = pts.reshape(3, n1, n2)
+        s1 = g[:, 1, 0] - g[:, 0, 0] if n1 > 1 else np.zeros(3)
+        s2 = g[:, 0, 1] - g[:, 0, 0] if n2 > 1 else np.zeros(3)
+        model = (g[:, :1, :1] + s1[:, None, None] * np.arange(n1)[None, :, None]
+                 + s2[:, None, None] * np.arange(n2)[None, None, :])
+        scale = max(1.0, float(np.abs(pts).max()))
+        if not np.allclose(g, model, rtol=0, atol=1e-12 * scale):
+            continue
+        w = np.outer(povray_grid_weights(n1), povray_grid_weights(n2)).ravel()
+        if light.grid_weights is not None and not np.allclose(w, light.grid_weights):
+            continue
+        # The full axes, from the grid's extreme points; rounding to 12 significant
+        # digits undoes the centre's rounding (points are centre + offsets).
+        a1 = g[:, -1, 0] - g[:, 0, 0]
+        a2 = g[:, 0, -1] - g[:, 0, 0]
+        a1, a2 = (np.array([float(f"{x:.12g}") for x in a]) for a in (a1, a2))
+        return n1, n2, a1, a2
+    raise _Unsupported("grid light: cannot recover its n1 x n2 grid")  # pragma: no cover
+
+
+def export_scene(scene: Scene, approximate: bool = False) -> Export:
+    """POV-Ray 3.7 SDL for ``scene``.
+
+    Parameters
+    ----------
+    scene : Scene
+        A validated scene.
+    approximate : bool
+        Export features outside the exact subset as their closest POV-Ray construct,
+        listing each in :attr:`Export.notes`, instead of refusing them.
+
+    Returns
+    -------
+    Export
+        The SDL text and the approximation notes.
+
+    Raises
+    ------
+    ExportError
+        When ``approximate`` is false and a feature cannot be expressed exactly, or
+        when a shape or light has no POV-Ray counterpart at all.
+    """
+    return _Exporter(scene, approximate).run()
