@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/area_grid_10.toml
+// Written by reference-tracer (reference_tracer.povray.export) from area_grid_10.toml
 
 #version 3.7;
 global_settings {

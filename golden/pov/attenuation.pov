@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/attenuation.toml
+// Written by reference-tracer (reference_tracer.povray.export) from attenuation.toml
 
 #version 3.7;
 global_settings {

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/attenuation_general.toml
+// Written by reference-tracer (reference_tracer.povray.export) from attenuation_general.toml
 // APPROXIMATE export: POV-Ray renders a different model here:
 //   lights[0] (point): attenuation with both C_lin and C_quad: approximated by fade_distance 2.04928 fade_power 1.6 (equal at d = 0 and in value and slope at d = 5, the light's distance to camera.look_at)
 

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/directional_from_north.toml
+// Written by reference-tracer (reference_tracer.povray.export) from directional_from_north.toml
 
 #version 3.7;
 global_settings {

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/directional_from_south.toml
+// Written by reference-tracer (reference_tracer.povray.export) from directional_from_south.toml
 
 #version 3.7;
 global_settings {

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/filter_object.toml
+// Written by reference-tracer (reference_tracer.povray.export) from filter_object.toml
 // APPROXIMATE export: POV-Ray renders a different model here:
 //   shading.filter = "object" (filtering once per object) with transparent objects[1] (sphere), objects[2] (sphere): approximated by filtering once per surface crossing (a convex object filters by S² in shadows and along camera rays)
 

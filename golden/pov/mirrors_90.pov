@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/mirrors_90.toml
+// Written by reference-tracer (reference_tracer.povray.export) from mirrors_90.toml
 
 #version 3.7;
 global_settings {

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/prism_depth2.toml
+// Written by reference-tracer (reference_tracer.povray.export) from prism_depth2.toml
 
 #version 3.7;
 global_settings {

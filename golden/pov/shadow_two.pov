@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/shadow_two.toml
+// Written by reference-tracer (reference_tracer.povray.export) from shadow_two.toml
 
 #version 3.7;
 global_settings {

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/spot_hard.toml
+// Written by reference-tracer (reference_tracer.povray.export) from spot_hard.toml
 
 #version 3.7;
 global_settings {

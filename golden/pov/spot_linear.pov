@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/spot_linear.toml
+// Written by reference-tracer (reference_tracer.povray.export) from spot_linear.toml
 // APPROXIMATE export: POV-Ray renders a different model here:
 //   lights[0] (spot): linear spotlight profile (profile = "chapter", c_max 1 != c_min 0): approximated by POV-Ray's cubic smoothstep in cos (radius 0, falloff 25) from c_max to c_min, plus a hard-edged c_min spot
 

@@ -1,4 +1,4 @@
-// Written by reference-tracer (reference_tracer.povray.export) from /work/main/golden/scenes/spot_povray.toml
+// Written by reference-tracer (reference_tracer.povray.export) from spot_povray.toml
 
 #version 3.7;
 global_settings {

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -370,8 +371,9 @@ class _Exporter:
         return None
 
     def run(self) -> Export:
+        # Only the file name: the SDL must not depend on where the scene was read from.
         lines = ["// Written by reference-tracer (reference_tracer.povray.export) from "
-                 f"{self.scene.source}", ""]
+                 f"{Path(self.scene.source).name}", ""]
         lines += self.header() + [""] + self.camera() + [""]
         light_lines, no_shadow = self.lights()
         lines += light_lines + [""]

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -160,7 +161,15 @@ def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
 
 
 def sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    """SHA-256 of an image's pixels: its 16-bit samples, big-endian, row-major, with its shape.
+
+    POV-Ray writes the render date into each PNG (tIME and tEXt chunks), so the file
+    bytes change at every render while the pixels do not; the hash is of the pixels.
+    """
+    q = np.round(read_png(path) * 65535.0).astype(">u2")
+    h = hashlib.sha256(f"{q.shape[0]}x{q.shape[1]}x{q.shape[2]}:".encode())
+    h.update(q.tobytes())
+    return h.hexdigest()
 
 
 def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=print) -> Manifest:
@@ -177,7 +186,18 @@ def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=pr
         pov.parent.mkdir(parents=True, exist_ok=True)
         png.parent.mkdir(parents=True, exist_ok=True)
         pov.write_text(exp.sdl, encoding="utf-8")
-        res = render_sdl(exp.sdl, png, c.width, c.height)
+        fresh = png.with_name(f".{png.name}.new")
+        try:
+            res = render_sdl(exp.sdl, fresh, c.width, c.height)
+            # Keep the stored file when the pixels are the same (only POV-Ray's
+            # render-date chunks would differ): regeneration changes nothing then.
+            if png.exists() and sha256(png) == sha256(fresh):
+                fresh.unlink()
+            else:
+                os.replace(fresh, png)
+        finally:
+            if fresh.exists():
+                fresh.unlink()
         c.sha256 = sha256(png)
         c.command = " ".join(povray_command(c.pov, c.image, c.width, c.height))
         c.povray_rays = res.rays or 0
