@@ -23,6 +23,9 @@ def _parser() -> argparse.ArgumentParser:
     add_options(run.add_argument)
     run.add_argument("--json", metavar="FILE", help="also write the results as JSON to FILE")
     sub.add_parser("list", help="describe the checks")
+    from .lab import add_lab_parser
+
+    add_lab_parser(sub)
     return p
 
 
@@ -40,6 +43,10 @@ def _list() -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = _parser().parse_args(argv)
+    if args.command == "lab":
+        from .lab import run_lab
+
+        return run_lab(args)
     if args.command == "list":
         print(_list())
         return 0

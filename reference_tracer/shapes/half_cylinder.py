@@ -45,7 +45,9 @@ class HalfCylinder(Shape):
     come from :class:`Cylinder` (capped), the half-space one is a plane root computed as
     ``(c − f̂·o)/(f̂·d)`` with ``c = f̂·base`` (the form of :class:`Plane`, whose rounding is
     a few ulps of ``|o|`` and not of ``|o − base|``, so that a hit on the flat face near
-    the world origin stays within :func:`reference_tracer.rays.spawn`'s offset). A ray
+    the world origin stays within :func:`reference_tracer.rays.spawn`'s offset; ``refine``
+    projects flat-face points the same way, and rebuilds other points from the axis
+    midpoint, the frame of the cylinder's roots, rather than from ``base``). A ray
     lying in the flat face's plane (``f̂·d = 0`` and ``f̂·o = c``) counts as inside the
     half-space: it grazes the flat face and its roots are the cylinder's.
     """
@@ -68,7 +70,9 @@ class HalfCylinder(Shape):
         self.flat_normal = normalize(f - cos_fa * self.axis)
         # in-plane unit vector completing (axis, flat_normal) to a frame: p⊥ = x ê + y f̂
         self.e = normalize(cross(self.flat_normal, self.axis))
-        self.offset = float(dot(self.flat_normal, self.base)[0])
+        # points are measured from the axis midpoint, the frame Cylinder.roots uses
+        self.mid = self._cyl.mid
+        self.offset = float(dot(self.flat_normal, self.mid)[0])
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         c = self._cyl.roots(o, d)  # entry/exit of the capped solid cylinder
@@ -87,8 +91,8 @@ class HalfCylinder(Shape):
         return np.stack((np.where(hit, t0, np.inf), np.where(hit, t1, np.inf)))
 
     def _coords(self, p: np.ndarray):
-        """Height ``z`` along the axis and in-plane ``x`` (along ê), ``y`` (along f̂)."""
-        q = p - self.base
+        """Height ``z`` from the midpoint along the axis, in-plane ``x`` (ê) and ``y`` (f̂)."""
+        q = p - self.mid
         return dot(q, self.axis), dot(q, self.e), dot(self.flat_normal, p) - self.offset
 
     def _part(self, z, x, y):
@@ -96,8 +100,9 @@ class HalfCylinder(Shape):
         rho = np.hypot(x, y)
         d_flat = np.abs(y)
         d_wall = np.abs(rho - self.radius)
-        d_base = np.abs(z)
-        d_top = np.abs(z - self.height)
+        h2 = 0.5 * self.height
+        d_base = np.abs(z + h2)
+        d_top = np.abs(z - h2)
         return np.argmin(np.stack((d_flat, d_wall, d_base, d_top)), axis=0)
 
     def normal(self, p: np.ndarray) -> np.ndarray:
@@ -113,7 +118,11 @@ class HalfCylinder(Shape):
     def refine(self, p: np.ndarray) -> np.ndarray:
         z, x, y = self._coords(p)
         part = self._part(z, x, y)
-        r, h = self.radius, self.height
+        r, h2 = self.radius, 0.5 * self.height
+        # flat face inside its rectangle: the plane projection p − g f̂ (rounding a few ulps
+        # of |p|, as Plane.refine); elsewhere rebuilt from the midpoint frame
+        flat_in = (part == 0) & (np.abs(x) <= r) & (np.abs(z) <= h2)
+        projected = p - y * self.flat_normal
         y = np.minimum(y, 0.0)  # onto the solid's side of the cut
         rho = np.hypot(x, y)
         safe = np.where(rho > 0.0, rho, 1.0)
@@ -121,12 +130,13 @@ class HalfCylinder(Shape):
         scale = np.where(part == 1, r / safe, np.minimum(1.0, r / safe))
         x_new = np.where(part == 0, np.clip(x, -r, r), scale * x)
         y_new = np.where(part == 0, 0.0, scale * y)
-        z_new = np.where(part == 2, 0.0, np.where(part == 3, h, np.clip(z, 0.0, h)))
-        return self.base + z_new * self.axis + x_new * self.e + y_new * self.flat_normal
+        z_new = np.where(part == 2, -h2, np.where(part == 3, h2, np.clip(z, -h2, h2)))
+        rebuilt = self.mid + z_new * self.axis + x_new * self.e + y_new * self.flat_normal
+        return np.where(flat_in, projected, rebuilt)
 
     def contains(self, p: np.ndarray) -> np.ndarray:
         z, x, y = self._coords(p)
-        return (np.hypot(x, y) < self.radius) & (z > 0.0) & (z < self.height) & (y < 0.0)
+        return (np.hypot(x, y) < self.radius) & (np.abs(z) < 0.5 * self.height) & (y < 0.0)
 
     def bounding_sphere(self) -> BoundingSphere:
         return self._cyl.bounding_sphere()

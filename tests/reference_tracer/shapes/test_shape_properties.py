@@ -141,8 +141,24 @@ def _torus(rng, s, c):
     return shape, dist, s + small
 
 
+def _half_cyl(rng, s, c):
+    a = _unit(rng, 1)
+    f = np.cross(a[:, 0], _unit(rng, 1)[:, 0])[:, None]
+    f = f / np.linalg.norm(f)
+    half, r = 0.5 * s * rng.uniform(0.2, 3.0), s * rng.uniform(0.2, 2.0)
+    shape = SHAPES["half_cylinder"][0]((c - half * a)[:, 0], (c + half * a)[:, 0], r, f[:, 0])
+
+    def dist(p):  # on the boundary the largest of the three signed distances is 0
+        z, rho = _axial(p, c, a)
+        return np.abs(np.maximum(np.maximum(rho - r, np.abs(z) - half),
+                                 np.sum((p - c) * f, axis=0)))
+
+    return shape, dist, float(np.hypot(half, r))
+
+
 BUILDERS = {
     "sphere": [_sphere],
+    "half_cylinder": [_half_cyl],
     "plane": [_plane],
     "rectangle": [_rectangle],
     "box": [_box],
@@ -152,7 +168,8 @@ BUILDERS = {
     "torus": [_torus],
 }
 CASES = [(k, i) for k in SHAPES for i in range(len(BUILDERS.get(k, [None])))]
-CONVEX = [("sphere", 0), ("box", 0), ("cylinder", 0), ("cone", 0)]  # capped variants
+CONVEX = [("sphere", 0), ("box", 0), ("cylinder", 0), ("cone", 0),  # capped variants
+          ("half_cylinder", 0)]
 
 
 def test_every_registered_shape_has_a_builder():

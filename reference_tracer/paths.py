@@ -1,0 +1,142 @@
+"""Follow one ray through a scene: refractions, total internal reflections, mirrors.
+
+:func:`trace_path` is the single-ray, single-branch counterpart of the integrator's
+wavefront (:meth:`reference_tracer.integrator.Integrator.transmit`), with the same media
+rules: a ray carries the stack of closed transparent solids it is inside (starting with
+those that contain its origin); entering a closed object pushes it, leaving removes it,
+and the indices ``n1``/``n2`` on the two sides of a surface come from that stack. At a
+transparent surface the path takes the transmitted branch, or the reflected one under
+total internal reflection; at an opaque mirror (``kr > 0``) it reflects; any other
+surface absorbs it. Used by the lab bench simulation (:mod:`optics_checks.lab.simulate`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .optics import reflect, refract
+from .rays import spawn
+from .scene import Scene
+from .vec import column, dot, normalize
+from .world import World
+
+#: What happened at the end of a segment.
+EVENTS = ("refract", "tir", "reflect", "absorb", "escape")
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One straight piece of a ray path and what happened where it ended.
+
+    Attributes
+    ----------
+    origin, direction : ndarray, shape (3,)
+        Start (a spawned origin after the first segment) and unit direction.
+    obj : int
+        Index of the object hit (``scene.objects[obj]``), -1 when the ray escapes.
+    t : float
+        Distance to the hit (inf on escape).
+    point, normal : ndarray, shape (3,) or None
+        Refined hit point and the unit geometric normal turned to face the ray
+        (``normal·direction ≤ 0``); None on escape.
+    n1, n2 : float
+        Indices of refraction before and after the surface (``n2 = n1`` when the ray
+        does not cross it: TIR, mirror, absorption, escape).
+    tir : bool
+        Total internal reflection occurred at the hit.
+    event : str
+        One of :data:`EVENTS`.
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    obj: int
+    t: float
+    point: np.ndarray | None
+    normal: np.ndarray | None
+    n1: float
+    n2: float
+    tir: bool
+    event: str
+
+
+def _inside(scene: Scene, world: World, o: np.ndarray) -> list[int]:
+    """Closed transparent objects containing ``o`` (the media the ray starts in)."""
+    return [i for i in world.transparent if world.table.closed[i]
+            and bool(scene.objects[i].shape.contains(o)[0])]
+
+
+def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[Segment]:
+    """Follow one ray until it escapes, is absorbed, or ``max_segments`` are traced.
+
+    Parameters
+    ----------
+    scene : Scene
+        A parsed scene (:func:`reference_tracer.scene.parse_scene`).
+    origin, direction : array_like, shape (3,)
+        Ray start and direction (normalised here).
+    max_segments : int
+        Upper bound on the number of segments returned.
+
+    Returns
+    -------
+    list of Segment
+        In order; the last one has ``event == "escape"`` unless the path was absorbed
+        or cut at ``max_segments``. The direction leaving a surface is the next
+        segment's ``direction``.
+    """
+    world = World(scene)
+    ior = world.table.ior
+    o = column(origin).astype(np.float64)
+    d = normalize(column(direction).astype(np.float64))
+    stack = _inside(scene, world, o)
+    path: list[Segment] = []
+    while len(path) < max_segments:
+        n_here = float(ior[stack[-1]]) if stack else 1.0
+        t_arr, obj_arr = world.nearest(o, d)
+        i, t = int(obj_arr[0]), float(t_arr[0])
+        if i < 0:
+            path.append(Segment(o[:, 0], d[:, 0], -1, np.inf, None, None, n_here, n_here,
+                                False, "escape"))
+            break
+        shape = scene.objects[i].shape
+        mat = scene.objects[i].material
+        p = shape.refine(o + t * d)
+        n_geo = shape.normal(p)
+        entering = bool(dot(d, n_geo)[0] < 0.0)
+        n_face = n_geo if entering else -n_geo  # faces the incoming ray (formula sheet §1)
+        n1 = n2 = n_here
+        tir = False
+        if mat.kt > 0.0:
+            new_stack = list(stack)
+            if shape.closed:
+                if entering:
+                    n2 = float(ior[i])
+                    new_stack.append(i)
+                else:
+                    n1 = float(ior[i])
+                    if i in new_stack:  # remove the topmost occurrence
+                        del new_stack[len(new_stack) - 1 - new_stack[::-1].index(i)]
+                    n2 = float(ior[new_stack[-1]]) if new_stack else 1.0
+            if n1 == n2:
+                d_new = d
+            else:
+                d_new, tir_arr = refract(d, n_face, n1 / n2)  # Snell, formula sheet §11
+                tir = bool(tir_arr[0])
+            event = "tir" if tir else "refract"
+            if tir:
+                n2 = n1
+            else:
+                stack = new_stack
+        elif mat.kr > 0.0:
+            d_new, event = reflect(d, n_face), "reflect"  # formula sheet §11
+        else:
+            path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, False,
+                                "absorb"))
+            break
+        path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, tir, event))
+        d = normalize(d_new)
+        o = spawn(p, n_geo, d)
+    return path
