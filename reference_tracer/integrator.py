@@ -166,7 +166,8 @@ class Integrator:
                 if sel.size:
                     d_new = reflect(g.d[:, sel], n_face[:, sel])
                     children.insert(0, Generation(
-                        spawn(p[:, sel], n_geo[:, sel], d_new), d_new, w, g.pixel[sel],
+                        spawn(p[:, sel], n_geo[:, sel], d_new, tab.magnitude[obj[sel]]), d_new,
+                        w, g.pixel[sel],
                         g.level[sel] + 1, g.stack[:, sel], g.depth[sel]))
                     stats.reflected_rays += sel.size
         return concat(children)
@@ -204,7 +205,7 @@ class Integrator:
                     ma = act % m
                     vis = np.zeros((3, k * m))
                     vis[:, act] = self.visibility(
-                        p[:, ma], n_geo[:, ma], ill, act, stats,
+                        p[:, ma], n_geo[:, ma], tab.magnitude[obj[ma]], ill, act, stats,
                         None if masks is None else
                         [None if mk is None else mk[ma] for mk in masks])
                     weight *= vis.reshape(3, k, m)
@@ -219,7 +220,8 @@ class Integrator:
                     out += contrib[:, j]
         return out
 
-    def visibility(self, p, n_geo, ill, act, stats, point_masks=None) -> np.ndarray | None:
+    def visibility(self, p, n_geo, magnitude, ill, act, stats,
+                   point_masks=None) -> np.ndarray | None:
         """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
 
         Each shadow target holds R rays per illumination entry (ray r serves entry
@@ -235,7 +237,7 @@ class Integrator:
             reps = target.wi.shape[1] // n_entries
             rays = (np.arange(reps)[:, None] * n_entries + act[None, :]).ravel()
             wi = target.wi[:, rays]
-            o = spawn(np.tile(p, reps), np.tile(n_geo, reps), wi)
+            o = spawn(np.tile(p, reps), np.tile(n_geo, reps), wi, np.tile(magnitude, reps))
             maybe = None if point_masks is None else [
                 None if mk is None else np.tile(mk, reps) for mk in point_masks]
             tr = self.world.transmittance(o, wi, target.t_max[rays] * SHADOW_END,
@@ -308,7 +310,8 @@ class Integrator:
             return None, tir_extra
         stats.refracted_rays += idx.size
         s = sel[idx]
-        return Generation(spawn(p[:, s], n_geo[:, s], t_dir[:, idx]), t_dir[:, idx], w[:, idx],
+        o_new = spawn(p[:, s], n_geo[:, s], t_dir[:, idx], tab.magnitude[obj[s]])
+        return Generation(o_new, t_dir[:, idx], w[:, idx],
                           g.pixel[s], level[idx], new_stack[:, idx], new_depth[idx]), tir_extra
 
     def _enter_touching(self, p, n_face, o_idx, leave, stack, depth) -> None:
@@ -325,7 +328,8 @@ class Integrator:
         cols = np.flatnonzero(leave & (depth < MEDIUM_STACK))
         if cols.size == 0:
             return
-        beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols]))
+        mag = self.world.table.magnitude[o_idx[cols]]
+        beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols], mag))
         for j in others:
             cand = (o_idx[cols] != j) & ~_on_stack(stack[:, cols], depth[cols],
                                                    np.full(cols.size, j))

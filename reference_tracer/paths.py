@@ -138,5 +138,5 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
             break
         path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, tir, event))
         d = normalize(d_new)
-        o = spawn(p, n_geo, d)
+        o = spawn(p, n_geo, d, shape.magnitude())
     return path

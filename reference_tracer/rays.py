@@ -25,20 +25,23 @@ SPAWN_ULPS = 256.0
 SHADOW_END = 1.0 - 1e-9
 
 
-def offset_scale(p: np.ndarray) -> np.ndarray:
-    """The spawn offset length for hit points ``p`` (3, N): ``SPAWN_ULPS·eps·max|p_i|``.
+def offset_scale(p: np.ndarray, magnitude: np.ndarray | float = 0.0) -> np.ndarray:
+    """The spawn offset length: ``SPAWN_ULPS·eps·max(max|p_i|, magnitude)``.
 
-    A tiny absolute floor (1e-300) keeps the offset positive at the origin.
+    ``magnitude`` is the size of the numbers the hit was computed from
+    (:meth:`Shape.magnitude`), per point or scalar. A tiny absolute floor (1e-300)
+    keeps the offset positive at the origin.
     """
     m = np.maximum(np.maximum(np.abs(p[0]), np.abs(p[1])), np.abs(p[2]))
-    return SPAWN_ULPS * EPS * np.maximum(m, 1e-300)
+    return SPAWN_ULPS * EPS * np.maximum(np.maximum(m, magnitude), 1e-300)
 
 
-def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray) -> np.ndarray:
+def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray,
+          magnitude: np.ndarray | float = 0.0) -> np.ndarray:
     """Origins for rays leaving hit points ``p`` with geometric normals ``n`` along ``d``.
 
     The origin moves along ``±n``, to the side ``d`` leaves on (pbrt-v4
     ``OffsetRayOrigin``), by :func:`offset_scale`.
     """
     side = np.where(dot(n, d) >= 0.0, 1.0, -1.0)
-    return p + (side * offset_scale(p)) * n
+    return p + (side * offset_scale(p, magnitude)) * n

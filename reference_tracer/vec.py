@@ -58,9 +58,16 @@ def normalize(a: np.ndarray) -> np.ndarray:
     """Unit vectors along each column (robust for tiny and huge vectors, see :func:`norm`).
 
     Zero columns stay zero (callers validate zero-length inputs where it matters).
+    Columns whose length overflows (components near the largest finite float) are
+    divided by their largest component first.
     """
     length = norm(a)
-    return a / np.where(length > 0, length, 1.0)
+    out = a / np.where(length > 0, length, 1.0)
+    huge = np.isinf(length) & np.all(np.isfinite(a), axis=0)
+    if np.any(huge):
+        scaled = a / np.where(huge, np.max(np.abs(a), axis=0), 1.0)
+        out = np.where(huge, scaled / np.where(huge, norm(scaled), 1.0), out)
+    return out
 
 
 def column(v) -> np.ndarray:

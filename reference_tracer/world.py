@@ -36,6 +36,7 @@ class ObjectTable:
     filter: np.ndarray  # (3, K) S = kt·color
     ior: np.ndarray
     closed: np.ndarray  # bool
+    magnitude: np.ndarray  # Shape.magnitude(), for the spawn offset
 
 
 def first_positive(r: np.ndarray) -> np.ndarray:
@@ -66,6 +67,7 @@ class World:
             filter=np.array([m.filter for m in mats], dtype=np.float64).reshape(k, 3).T.copy(),
             ior=col("ior"),
             closed=np.array([s.closed for s in self.shapes], dtype=bool),
+            magnitude=np.array([s.magnitude() for s in self.shapes], dtype=np.float64),
         )
         # Bounding spheres, slightly inflated, for every bounded shape that is costlier
         # to intersect than its bounding sphere (everything but spheres and planes).

@@ -73,6 +73,16 @@ class Shape:
         """A sphere enclosing the shape, or None when it is unbounded (plane)."""
         return None
 
+    def magnitude(self) -> float:
+        """Size of the numbers the shape's roots are computed from (its bounding sphere's
+        farthest coordinate); the spawn offset covers rounding at that magnitude, not
+        only at the hit point's (a point near the middle of a cylinder 1e7 long carries
+        the error of coordinates near 1e7)."""
+        bs = self.bounding_sphere()
+        if bs is None:
+            return 0.0
+        return float(np.max(np.abs(bs.centre))) + bs.radius
+
 
 def sort_roots(r: np.ndarray) -> np.ndarray:
     """Sort a ``(K, N)`` root stack ascending along axis 0 (NaN treated as a miss)."""
