@@ -18,5 +18,5 @@ fi
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test]'
+.venv/bin/python -m pip install -q -e '.[test,plots,mitsuba]'
 .venv/bin/python -m pytest -n 2 "$@"
