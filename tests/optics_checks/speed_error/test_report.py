@@ -1,0 +1,56 @@
+"""Smoke test of the report (the quick configuration; timings are never asserted)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+
+import pytest
+
+from optics_checks.speed_error import cli, timing
+from optics_checks.speed_error.__main__ import main
+
+
+def test_time_to_interpolates_log_log():
+    pts = [timing.Point("tracer", "x", n, t, e) for n, t, e in
+           [(1, 1.0, 1e-1), (4, 4.0, 1e-2), (16, 16.0, 1e-3)]]
+    t, ext = timing.time_to(10 ** -1.5, pts)
+    assert t == pytest.approx(2.0) and not ext
+    t, ext = timing.time_to(1e-4, pts)
+    assert t == pytest.approx(64.0) and ext
+
+
+def test_parser_hook():
+    p = argparse.ArgumentParser()
+    sub = p.add_subparsers(dest="command", required=True)
+    cli.add_report_parser(sub)
+    args = p.parse_args(["report", "speed-error", "--out", "d", "--quick"])
+    assert (args.command, args.report, args.out, args.quick) == ("report", "speed-error", "d",
+                                                                 True)
+
+
+def test_povray_sdl_is_a_facing_disc():
+    d = timing.with_light(timing.scene_dict(), 16, 12, timing.grid_light(10))
+    sdl, notes = timing.povray_sdl(d)
+    assert "area_light <4, 0, 0>, <0, 4, 0>, 10, 10 circular orient" in sdl
+    assert any("circular orient" in n for n in notes)
+
+
+def test_quick_report(tmp_path):
+    out = tmp_path / "rep"
+    assert main(["--out", str(out), "--quick", "--no-progress"]) == 0
+    text = (out / "report.md").read_text()
+    for needle in ("Speed against error", "slope", "Scaling", "float32", "peak RSS"):
+        assert needle in text
+    data = json.loads((out / "results.json").read_text())
+    assert {"machine", "convergence", "timing", "scaling"} <= set(data)
+    assert data["scaling"]["rss_check"]["ok"]
+    pytest.importorskip("matplotlib")
+    for name in ("convergence.png", "time_error.png", "scaling.png"):
+        assert (out / name).stat().st_size > 1000
+    if shutil.which("povray"):
+        assert data["timing"]["headline"]["target_rmse"] > 0
+        assert "Headline" in text
+    # the converged references are cached and reused
+    assert any((out / "cache").iterdir())
