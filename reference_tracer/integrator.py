@@ -141,7 +141,7 @@ class Integrator:
 
         # Direct illumination (formula sheet §3)
         color = tab.color[:, obj]
-        local = self.direct(p, n_geo, n_face, -g.d, obj, color, stats)
+        local = self.direct(p, n_geo, n_face, -g.d, obj, front, color, stats)
         contrib = g.weight * local
         for c in range(3):
             acc[c] += np.bincount(local_pixel, contrib[c], minlength=n_acc)
@@ -172,7 +172,7 @@ class Integrator:
                     stats.reflected_rays += sel.size
         return concat(children)
 
-    def direct(self, p, n_geo, n_face, e, obj, color, stats) -> np.ndarray:
+    def direct(self, p, n_geo, n_face, e, obj, front, color, stats) -> np.ndarray:
         """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3)."""
         tab = self.world.table
         out = (tab.ka[obj] * color) * self.scene.ambient[:, None]
@@ -188,7 +188,8 @@ class Integrator:
             bounds = light.bounds()
             masks = None  # an extended light: which objects may shadow which points
             if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
-                masks = self.world.occluder_masks(p, *bounds)
+                own = obj if light.shadow_rays_follow_shading else None
+                masks = self.world.occluder_masks(p, *bounds, own=own, front=front)
             for ill in light.illuminate(p):
                 # Entry l of the record lights shading point l % m (lights/base.py):
                 # view the record as k light points × m shading points.
@@ -231,22 +232,37 @@ class Integrator:
         """
         if not ill.shadows or not self.scene.objects:
             return None
-        n_entries = ill.wi.shape[1]
-        vis = np.zeros((3, act.size))
+        n_entries, n_act = ill.wi.shape[1], act.size
+        # Entries whose cone toward the light meets no object need no shadow ray at all
+        traced = None
+        if point_masks is not None and all(mk is not None for mk in point_masks):
+            traced = np.zeros(n_act, dtype=bool)
+            for mk in point_masks:
+                traced |= mk
+        vis = np.zeros((3, n_act))
         for target in ill.shadows:
             reps = target.wi.shape[1] // n_entries
             rays = (np.arange(reps)[:, None] * n_entries + act[None, :]).ravel()
-            wi = target.wi[:, rays]
-            o = spawn(np.tile(p, reps), np.tile(n_geo, reps), wi, np.tile(magnitude, reps))
-            maybe = None if point_masks is None else [
-                None if mk is None else np.tile(mk, reps) for mk in point_masks]
-            tr = self.world.transmittance(o, wi, target.t_max[rays] * SHADOW_END,
-                                          self.scene.filter_mode, maybe)
-            stats.shadow_rays += rays.size
+            tr = np.ones((3, rays.size))
+            sub = None if traced is None else np.flatnonzero(np.tile(traced, reps))
+            if sub is None or sub.size:
+                rs = rays if sub is None else rays[sub]
+                wi = target.wi[:, rs]
+                pts = np.arange(rays.size) % n_act if sub is None else sub % n_act
+                o = spawn(p[:, pts], n_geo[:, pts], wi, magnitude[pts])
+                maybe = None if point_masks is None else [
+                    None if mk is None else mk[pts] for mk in point_masks]
+                t = self.world.transmittance(o, wi, target.t_max[rs] * SHADOW_END,
+                                             self.scene.filter_mode, maybe)
+                if sub is None:
+                    tr = t
+                else:
+                    tr[:, sub] = t
+                stats.shadow_rays += rs.size
             w = target.weight if np.isscalar(target.weight) else target.weight[rays]
             tr = tr * w
             for r in range(reps):
-                vis += tr[:, r * act.size : (r + 1) * act.size]
+                vis += tr[:, r * n_act : (r + 1) * n_act]
         return vis
 
     def transmit(self, g, p, n_geo, n_face, front, obj, can_recurse, stats):

@@ -99,7 +99,8 @@ class World:
             near &= b - r < t_max
         return np.flatnonzero(near)
 
-    def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float
+    def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float,
+                       own: np.ndarray | None = None, front: np.ndarray | None = None
                        ) -> list[np.ndarray | None]:
         """Per object, which points ``p`` (3, M) it may shadow from a light in a sphere.
 
@@ -108,14 +109,16 @@ class World:
         spheres' centres is at most the sum of their angular radii, and the object is
         not beyond the light. One test per shading point and object replaces a
         bounding-sphere test per shadow ray (N of them for an N-point light).
+        ``own`` (object index per point) and ``front`` (lit from outside) let a convex
+        shape be ruled out for its own points: a lit shadow ray leaves it outward.
         """
         v = centre - p
         dist_l = norm(v)
         a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, 1e-300)))
         masks: list[np.ndarray | None] = []
-        for bound in self.enclosing:
+        for shape, bound in zip(self.shapes, self.enclosing, strict=True):
             if bound is None:
-                masks.append(None)
+                masks.append(self._plane_mask(shape, p, centre, radius))
                 continue
             c, r = bound
             w = c - p
@@ -126,7 +129,24 @@ class World:
             sep = np.arccos(cos_sep)
             near = (sep <= (a_o + a_l) * (1.0 + 1e-7) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
+        if own is not None:
+            for i, shape in enumerate(self.shapes):
+                if shape.convex and masks[i] is not None:
+                    masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
         return masks
+
+    @staticmethod
+    def _plane_mask(shape, p, centre, radius) -> np.ndarray | None:
+        """A plane can shadow a point only if the light's sphere is not wholly on its side.
+
+        Points exactly on the plane (its own shading points) spawn their shadow rays to
+        the light's side, so they count as on that side.
+        """
+        if shape.kind != "plane":
+            return None
+        s_l = float(dot(shape.n, centre)[0]) - shape.offset
+        s_p = dot(shape.n, p) - shape.offset
+        return ~(((s_l > radius) & (s_p >= 0.0)) | ((s_l < -radius) & (s_p <= 0.0)))
 
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""

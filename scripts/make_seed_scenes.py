@@ -151,7 +151,8 @@ def prisms() -> None:
               f"The chapter's transparent rectangular prism, n = 1.66 (formula sheet §13),\n"
               f"recursion level {depth}. θc = 37.04°: light entering one face is totally\n"
               "reflected at every adjacent face. Geometry (not in the chapter): a 2 x 1.4 x 2.5\n"
-              "clear box 0.01 above a disc of radius 4 (coincident faces would z-fight), a blue sphere and a green torus behind it.",
+              "clear box 0.01 above a disc of radius 4 (coincident faces would z-fight),\n"
+              "a blue sphere and a green torus behind it.",
               prism(depth))
 
 

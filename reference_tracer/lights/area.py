@@ -39,6 +39,10 @@ class AreaLight(Light):
         self.grid_weights = grid_weights  # (N,) for strategy grid
 
     @property
+    def shadow_rays_follow_shading(self) -> bool:
+        return self.strategy != "grid"
+
+    @property
     def n_points(self) -> int:
         return self.points.shape[1]
 

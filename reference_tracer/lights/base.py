@@ -59,6 +59,11 @@ class Light:
     def illuminate(self, p: np.ndarray) -> list[Illumination]:  # pragma: no cover
         raise NotImplementedError
 
+    #: Every shadow ray goes along the direction its entry is shaded from, so it leaves
+    #: a lit surface outward (False for POV-Ray's grid: shaded from the centre, the
+    #: shadow rays to grid points can point below the surface).
+    shadow_rays_follow_shading: bool = True
+
     def bounds(self) -> tuple[np.ndarray, float] | None:
         """Centre ``(3, 1)`` and radius of a sphere holding all light points (None: infinity)."""
         return None

@@ -18,7 +18,8 @@ float64 structure-of-arrays batches (see :mod:`reference_tracer.vec`):
 
 ``closed`` shapes bound a solid and answer ``contains(p)``; that is what carries a
 medium (an index of refraction) and what lets a transparent blocker filter once per
-object.
+object. ``convex`` shapes are never re-hit by a ray leaving them outward (``flat``
+ones from either side): the pbrt "reintersect" property, which the tests check.
 """
 
 from __future__ import annotations
@@ -55,6 +56,11 @@ class Shape:
     kind: str = "shape"
     max_roots: int = 2
     closed: bool = True
+    #: A ray leaving the surface into the outside never meets it again: closed convex
+    #: solids (from outside) and flat shapes (from either side). Lets shadow rays skip
+    #: testing a shape against its own lit points.
+    convex: bool = False
+    flat: bool = False
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:  # pragma: no cover
         raise NotImplementedError

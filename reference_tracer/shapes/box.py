@@ -18,6 +18,7 @@ class Box(Shape):
     kind = "box"
     max_roots = 2
     closed = True
+    convex = True
 
     def __init__(self, center, size):
         self.centre = column(center)

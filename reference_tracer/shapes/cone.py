@@ -48,6 +48,7 @@ class Cone(Shape):
         self.k = self.radius / self.height
         self.capped = bool(capped)
         self.closed = self.capped
+        self.convex = self.capped
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         k, h = self.k, self.height

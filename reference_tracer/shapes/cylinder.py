@@ -62,6 +62,7 @@ class Cylinder(Shape):
         self.radius = float(radius)
         self.capped = bool(capped)
         self.closed = self.capped
+        self.convex = self.capped
         self.mid = self.base + 0.5 * self.height * self.axis
 
     def _local(self, o: np.ndarray, d: np.ndarray):

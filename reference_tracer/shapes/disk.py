@@ -18,6 +18,8 @@ class Disk(Shape):
     kind = "disk"
     max_roots = 1
     closed = False
+    convex = True
+    flat = True
 
     def __init__(self, center, normal, radius: float):
         self.centre = column(center)

@@ -55,6 +55,7 @@ class HalfCylinder(Shape):
     kind = "half_cylinder"
     max_roots = 2
     closed = True
+    convex = True
 
     def __init__(self, base, top, radius: float, flat_normal):
         self._cyl = Cylinder(base, top, radius, capped=True)

@@ -14,6 +14,8 @@ class Plane(Shape):
     kind = "plane"
     max_roots = 1
     closed = True
+    convex = True
+    flat = True
 
     def __init__(self, point, normal):
         self.n = normalize(column(normal))

@@ -17,6 +17,8 @@ class Rectangle(Shape):
     kind = "rectangle"
     max_roots = 1
     closed = False
+    convex = True
+    flat = True
 
     def __init__(self, corner, edge1, edge2):
         self.corner = column(corner)

@@ -24,6 +24,7 @@ class Sphere(Shape):
     kind = "sphere"
     max_roots = 2
     closed = True
+    convex = True
 
     def __init__(self, center, radius: float):
         self.centre = column(center)

@@ -169,11 +169,20 @@ BUILDERS = {
 }
 CASES = [(k, i) for k in SHAPES for i in range(len(BUILDERS.get(k, [None])))]
 CONVEX = [("sphere", 0), ("box", 0), ("cylinder", 0), ("cone", 0),  # capped variants
-          ("half_cylinder", 0)]
+          ("half_cylinder", 0), ("plane", 0), ("disk", 0), ("rectangle", 0)]
 
 
 def test_every_registered_shape_has_a_builder():
     assert set(BUILDERS) == set(SHAPES)
+
+
+def test_every_shape_declared_convex_is_property_tested():
+    # Shadow rays skip a convex shape for its own lit points (World.occluder_masks),
+    # so the flag must be backed by the reintersect property below.
+    rng = np.random.default_rng(0)
+    for kind, variant in CASES:
+        shape = BUILDERS[kind][variant](rng, 1.0, np.zeros((3, 1)))[0]
+        assert (not shape.convex) or (kind, variant) in CONVEX, (kind, variant)
 
 
 def _scene(kind, variant, seed, log_scale, log_shift, n=48):
