@@ -24,8 +24,10 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", metavar="FILE", help="also write the results as JSON to FILE")
     sub.add_parser("list", help="describe the checks")
     from .lab import add_lab_parser
+    from .speed_error.cli import add_report_parser
 
     add_lab_parser(sub)
+    add_report_parser(sub)
     return p
 
 
@@ -36,7 +38,8 @@ def _list() -> str:
     for c in all_checks():
         needs = ", ".join(sorted(c.requires))
         lines.append(f"{c.name}  [{', '.join(c.groups)}]  requires: {needs}")
-        lines += textwrap.wrap(c.description, 88, initial_indent="    ", subsequent_indent="    ")
+        lines += textwrap.wrap(c.description, 88, initial_indent="    ", subsequent_indent="    ",
+                               break_on_hyphens=False)  # keep case ids whole
     return "\n".join(lines)
 
 
@@ -47,6 +50,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .lab import run_lab
 
         return run_lab(args)
+    if args.command == "report":
+        from .speed_error.cli import run_report
+
+        return run_report(args)
     if args.command == "list":
         print(_list())
         return 0

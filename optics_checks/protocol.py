@@ -16,7 +16,9 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 #: Capability names, one per protocol function.
-CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render")
+CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
+                "intersect", "intersect_spawned", "solve_quadratic", "solve_quartic",
+                "normalize")
 
 
 @runtime_checkable
@@ -33,6 +35,18 @@ class Implementation(Protocol):
         precision's unit roundoff ``u = eps/2``, and inputs are rounded to it before the
         call, so the exact (high-precision) answer is computed from the very numbers the
         implementation received.
+    conventions : dict, optional
+        Declared choices at points where correct renderers legitimately disagree, read by
+        the check concerned (default: the physical choice). Known names:
+        ``fresnel_index_matched_grazing`` (``R`` at η = 1, cos θi = 0: ``0.0``, no
+        interface, as Mitsuba; or ``1.0``, as pbrt), read by ``fresnel_golden``;
+        ``shadow_filter`` (``"object"``, the default: a transparent object filters a
+        shadow ray once, the chapter's product rule; or ``"surface"``: once per surface
+        crossing, as POV-Ray), read by the render checks, which write their scenes'
+        ``[shading] filter`` in the declared convention.
+    render_quantum : float, optional
+        Step of the values ``render`` returns (default 0: unrounded floats; 1/65535 for an
+        image read from a 16-bit PNG). Render-level tolerances add half a step per value.
 
     Notes
     -----
@@ -71,6 +85,50 @@ class Implementation(Protocol):
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear float image (H, W, 3) of a scene file in this project's TOML format."""
+        ...
+
+    # Optional numerical-stability capabilities (the ``stability`` catalogue).
+
+    def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+        """Nearest ``t > 0`` (N,) of rays ``o + t d`` with one shape, ``inf`` on a miss.
+
+        ``shape`` is a plain dict in this project's scene format, e.g.
+        ``{"shape": "sphere", "center": [0, 0, 0], "radius": 0.1}`` (kinds and parameter
+        names as in ``reference_tracer.shapes.SHAPES``: sphere, plane, rectangle, box,
+        disk, cylinder, cone, torus, half_cylinder). ``origins`` and ``directions`` are
+        (N, 3); directions have unit length up to rounding. Capped cylinders and cones
+        are closed solids (``capped`` defaults to true).
+        """
+        ...
+
+    def intersect_spawned(self, shapes: list[dict], surface: int, points: np.ndarray,
+                          directions: np.ndarray) -> np.ndarray:
+        """Nearest ``t > 0`` (N,) over ``shapes`` of rays *leaving the surface* of one shape.
+
+        ``points`` (N, 3) are hit points on ``shapes[surface]``: the nearest representable
+        points to exact surface points. The implementation treats them as its own hit
+        points (its refinement, normal offset, primitive-ID exclusion or epsilon logic
+        applies) and returns the distance along ``directions`` from ``points`` to the
+        next surface crossed, over all ``shapes`` (``shapes[surface]`` included), ``inf``
+        if none. The correct answer is that of the exact surface point: a ray leaving a
+        convex surface outward never meets it again, and a neighbour 1e-5 away is hit.
+        """
+        ...
+
+    def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
+        """Real roots (N, 2) of ``a t² + b t + c`` for ``coeffs`` (N, 3) = ``(a, b, c)``,
+        ``a ≠ 0``; sorted ascending, ``nan`` or ``inf`` where a root is not real."""
+        ...
+
+    def solve_quartic(self, coeffs: np.ndarray) -> np.ndarray:
+        """Real roots (N, 4) of ``a4 t⁴ + … + a0`` for ``coeffs`` (N, 5), highest degree
+        first, ``a4 ≠ 0``; any order, ``nan`` or ``inf`` padded (a multiple root may be
+        reported once per multiplicity or fewer times)."""
+        ...
+
+    def normalize(self, v: np.ndarray) -> np.ndarray:
+        """Unit vectors (N, 3) along the non-zero rows of ``v`` (N, 3), of any magnitude
+        the working precision represents (subnormal to the largest finite)."""
         ...
 
 
@@ -204,6 +262,40 @@ class Subject:
         if img.shape != (height, width, 3):
             raise ProtocolError(f"render: expected shape ({height}, {width}, 3), got {img.shape}")
         return img
+
+
+    def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray
+                  ) -> np.ndarray:
+        return _scalars(self.impl.intersect(shape, origins, directions), len(origins),
+                        "intersect")
+
+    def intersect_spawned(self, shapes: list[dict], surface: int, points: np.ndarray,
+                          directions: np.ndarray) -> np.ndarray:
+        return _scalars(self.impl.intersect_spawned(shapes, surface, points, directions),
+                        len(points), "intersect_spawned")
+
+    def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
+        return _roots(self.impl.solve_quadratic(coeffs), len(coeffs), 2, "solve_quadratic")
+
+    def solve_quartic(self, coeffs: np.ndarray) -> np.ndarray:
+        return _roots(self.impl.solve_quartic(coeffs), len(coeffs), 4, "solve_quartic")
+
+    def normalize(self, v: np.ndarray) -> np.ndarray:
+        return _vectors(self.impl.normalize(v), len(v), "normalize")
+
+
+def _scalars(a: Any, n: int, what: str) -> np.ndarray:
+    out = np.asarray(a, dtype=np.float64)
+    if out.shape != (n,):
+        raise ProtocolError(f"{what}: expected shape ({n},), got {out.shape}")
+    return out
+
+
+def _roots(a: Any, n: int, k: int, what: str) -> np.ndarray:
+    out = np.asarray(a, dtype=np.float64)
+    if out.shape != (n, k):
+        raise ProtocolError(f"{what}: expected shape ({n}, {k}), got {out.shape}")
+    return out
 
 
 def _describe(impl: object) -> str:

@@ -25,6 +25,13 @@ CHECK_MODULES = (
     "optics_checks.checks.sampling",
     "optics_checks.checks.mirrors",
     "optics_checks.checks.render",
+    "optics_checks.checks.render_shadow",
+    "optics_checks.checks.render_falloff",
+    "optics_checks.checks.render_spot",
+    "optics_checks.checks.render_penumbra",
+    "optics_checks.checks.render_tir",
+    "optics_checks.checks.render_energy_bound",
+    "optics_checks.stability.checks",
 )
 
 
@@ -143,7 +150,7 @@ def run_check(chk: Check, subject: Subject) -> CheckResult:
                                    f"{where.lineno})")
     return CheckResult(chk.name, chk.group, "passed" if out.passed else "failed",
                        out.worst_error, out.bound, out.counterexample, out.cases,
-                       time.perf_counter() - start, out.message)
+                       time.perf_counter() - start, out.message, out.details)
 
 
 def run_checks(impl: object, only: Iterable[str] | None = None,

@@ -37,6 +37,9 @@ class CheckResult:
         Wall time of the check.
     message : str
         One-line summary (why it failed, why it was skipped).
+    details : list of dict or None
+        Per-case records of checks that evaluate named cases (the ``stability`` catalogue:
+        id, error, bound, ratio, status); None for the others.
     """
 
     name: str
@@ -48,6 +51,7 @@ class CheckResult:
     cases: int = 0
     seconds: float = 0.0
     message: str = ""
+    details: list[dict[str, Any]] | None = None
 
     @property
     def ok(self) -> bool:
@@ -69,6 +73,7 @@ class Outcome:
     counterexample: dict[str, Any] | None = None
     cases: int = 0
     message: str = ""
+    details: list[dict[str, Any]] | None = None
 
 
 def jsonable(x: Any) -> Any:

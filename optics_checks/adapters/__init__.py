@@ -6,4 +6,7 @@ Adapters are resolved when a run starts, never when :mod:`optics_checks` is impo
 #: Short name -> ``module:attribute`` (a class is instantiated without arguments).
 SHORT_NAMES: dict[str, str] = {
     "reference": "optics_checks.adapters.reference:ReferenceAdapter",
+    "reference32": "optics_checks.adapters.reference32:Reference32Adapter",
+    "mitsuba": "optics_checks.adapters.mitsuba:MitsubaAdapter",
+    "povray": "optics_checks.adapters.povray:PovrayAdapter",
 }

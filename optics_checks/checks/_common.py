@@ -34,7 +34,13 @@ def refraction_table(dtype_name: str) -> dict[str, np.ndarray]:
     rnd = lambda a: np.asarray(np.asarray(a).astype(dt), dtype=np.float64)  # noqa: E731
     d, n, eta = rnd(d), rnd(n), rnd(eta)
     t, cos_t, k, cos_i = oracle.refract_exact(d, n, eta)
+    # Rounding to float32 can carry a grazing d (cos θi ~ 1e-9) across the surface, out of
+    # the protocol's domain d·n <= 0; an implementation may then rightly treat the ray as
+    # arriving from the other side and swap the indices (Mitsuba and pbrt do). Drop those
+    # rows (the oracle's exact cos θi decides); float64 rounding never moves a case.
+    keep = cos_i >= 0
     out = {"d": d, "n": n, "eta": eta, "t": t, "cos_t": cos_t, "k": k, "cos_i": cos_i}
+    out = {name: v[keep] for name, v in out.items()}
     for v in out.values():
         v.setflags(write=False)
     return out

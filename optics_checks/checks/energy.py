@@ -38,6 +38,35 @@ GOLDEN = (
     ("index matched (eta = 1) at 30 deg", 30.0, 1.0, 0.0, 0.0),
 )
 
+#: Points where correct renderers legitimately disagree: name -> (default, accepted
+#: values). The golden value is the implementation's declaration in its ``conventions``
+#: dict, else the default. At η = 1 there is no interface, so R = 0 at every angle
+#: (Mitsuba 3, the reference); pbrt-v4's ``FrDielectric`` returns 1 at cos θi = 0 whatever
+#: η, and an adapter for it declares ``conventions = {"fresnel_index_matched_grazing":
+#: 1.0}``. Only the values found in renderers are accepted; no tolerance is loosened.
+CONVENTIONS = {"fresnel_index_matched_grazing": (0.0, (0.0, 1.0))}
+
+#: Golden cases whose value is a convention: (label, degrees, eta, convention name, quantum).
+CONVENTION_GOLDEN = (
+    ("index matched (eta = 1) at grazing incidence: conventions"
+     "['fresnel_index_matched_grazing']", 90.0, 1.0, "fresnel_index_matched_grazing", 0.0),
+)
+
+
+def convention(s: Subject, name: str) -> float:
+    """The implementation's declared value for convention ``name`` (default: the physical one).
+
+    Raises
+    ------
+    ValueError
+        For a declared value that is not one of the accepted alternatives.
+    """
+    default, allowed = CONVENTIONS[name]
+    value = float((getattr(s.impl, "conventions", None) or {}).get(name, default))
+    if value not in allowed:
+        raise ValueError(f"conventions[{name!r}] must be one of {allowed}, got {value}")
+    return value
+
 
 def fresnel_bound(cos_i: np.ndarray, cos_t: np.ndarray, eta: np.ndarray, u: float) -> np.ndarray:
     """Allowed error of ``R``: ``C·u·(1 + |∂R/∂cos θt|·(1 + η²)/cos θt)``.
@@ -73,7 +102,9 @@ def _energy_table(dtype_name: str) -> dict[str, np.ndarray]:
        "0.387704354691473 at 80°, Brewster, TIR gives 1")
 def fresnel_golden(s: Subject) -> Outcome:
     labels, got, want, bounds, cin, ein = [], [], [], [], [], []
-    for label, deg, eta, value, quantum in GOLDEN:
+    declared = tuple((label, deg, eta, convention(s, name), quantum)
+                     for label, deg, eta, name, quantum in CONVENTION_GOLDEN)
+    for label, deg, eta, value, quantum in GOLDEN + declared:
         c64 = 0.0 if deg == 90.0 else math.cos(math.radians(deg))
         c = s.exact([c64])
         e = float(s.exact(eta))
