@@ -182,7 +182,8 @@ class Integrator:
         kd_col = tab.kd[obj] * color
         ks_col = tab.ks_color[:, obj]
         shin = tab.n[obj]
-        has_spec = np.any(ks_col > 0.0, axis=0)
+        spec_cols = np.flatnonzero(np.any(ks_col > 0.0, axis=0))
+        shin_s = shin[spec_cols]
         for light in self.scene.lights:
             col = light.color[:, None]
             bounds = light.bounds()
@@ -211,11 +212,12 @@ class Integrator:
                         [None if mk is None else mk[ma] for mk in masks])
                     weight *= vis.reshape(3, k, m)
                 term = kd_col[:, None, :] * np.maximum(cos_l, 0.0)
-                if has_spec.any():
-                    h = normalize((e[:, None, :] + wi).reshape(3, k * m)).reshape(3, k, m)
-                    cos_h = np.maximum(h[0] * n_face[0] + h[1] * n_face[1] + h[2] * n_face[2],
-                                       0.0)
-                    term = term + ks_col[:, None, :] * cos_h ** shin
+                if spec_cols.size:
+                    # Blinn half vector H = normalize(E + L̂) (formula sheet §3)
+                    ws, nf = wi[:, :, spec_cols], n_face[:, spec_cols]
+                    h = normalize((e[:, None, spec_cols] + ws).reshape(3, -1)).reshape(ws.shape)
+                    cos_h = np.maximum(h[0] * nf[0] + h[1] * nf[1] + h[2] * nf[2], 0.0)
+                    term[:, :, spec_cols] += ks_col[:, None, spec_cols] * _power(cos_h, shin_s)
                 contrib = weight * term
                 for j in range(k):  # fixed order: the same sums under any tiling
                     out += contrib[:, j]
@@ -354,6 +356,23 @@ class Integrator:
             c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
             stack[depth[c], c] = j
             depth[c] += 1
+
+
+def _power(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """``x ** n`` for ``x`` (k, M) and exponents ``n`` (M,); exact squaring when n is a
+    common small integer (the usual shininess), which is several times faster than pow.
+    """
+    if n.size and np.all(n == n[0]) and float(n[0]).is_integer() and 0 < n[0] <= 4096:
+        e = int(n[0])
+        result, base = None, x
+        while e:
+            if e & 1:
+                result = base if result is None else result * base
+            e >>= 1
+            if e:
+                base = base * base
+        return result
+    return x ** n
 
 
 def _top(stack: np.ndarray, depth: np.ndarray) -> np.ndarray:
