@@ -45,3 +45,15 @@ def test_area_light_casts_one_shadow_ray_per_point_per_lit_hit():
     _, st1 = render(s1, workers=1)
     assert st.shadow_rays <= 5 * (st.camera_rays + st.reflected_rays + st.refracted_rays)
     assert st.shadow_rays > 3 * st1.shadow_rays
+
+
+def test_rays_below_min_weight_are_not_spawned():
+    # A faint mirror (kr = 1e-6) cannot change a 16-bit pixel: with the default
+    # min_weight (0.5/65535) its reflected rays are never traced; with 0 they are.
+    data = tomllib.loads(scene_text("mirrors-90-depth4")[0])
+    data["materials"]["mirror"]["kr"] = 1e-6
+    _, st = render(with_overrides(parse_scene(data), 32, 24), workers=1)
+    assert st.reflected_rays == 0
+    data["image"]["min_weight"] = 0.0
+    _, st0 = render(with_overrides(parse_scene(data), 32, 24), workers=1)
+    assert st0.reflected_rays > 0
