@@ -22,6 +22,9 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
     run.add_argument("--json", metavar="FILE", help="also write the results as JSON to FILE")
+    run.add_argument("--artifacts", metavar="DIR",
+                     help="where failing render checks save their image and diagnostic PNG "
+                          "(default: $OPTICS_CHECKS_ARTIFACTS, else a new temporary directory)")
     sub.add_parser("list", help="describe the checks")
     from .lab import add_lab_parser
     from .speed_error.cli import add_report_parser
@@ -57,6 +60,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "list":
         print(_list())
         return 0
+    if args.artifacts:
+        import os
+
+        os.environ["OPTICS_CHECKS_ARTIFACTS"] = args.artifacts  # read by checks._imaging
     from .protocol import ImplementationError, Subject, load_implementation
     from .registry import run_checks, select
     from .results import format_table

@@ -118,3 +118,74 @@ class Float32ClaimingFloat64(Float32Implementation):
 
     name = "control: float32 code declared float64"
     dtype = np.float64
+
+
+# Render-level negative controls: the reference renderer, wrapped so that one piece of
+# physics is wrong. Each edits the scene file it receives into a temporary file (or the
+# image it returns) and lists in ``caught_by`` the render checks that must fail.
+
+class _WrappedRender(ReferenceAdapter):
+    """The reference adapter whose ``render`` goes through :meth:`wrap`."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        inner = getattr(self, "render", None)  # set by ReferenceAdapter when available
+        if inner is not None:
+            self.render = lambda scene_path, width, height: self.wrap(
+                inner, scene_path, width, height)
+
+    @staticmethod
+    def edited(inner, scene_path, width, height, edit):
+        """Render ``edit(scene dict)`` written to a temporary file."""
+        import tempfile
+        from pathlib import Path
+
+        from . import scenes
+
+        with tempfile.TemporaryDirectory(prefix="optics_checks_control_") as tmp:
+            path = scenes.write_scene(Path(tmp) / Path(scene_path).name,
+                                      edit(scenes.read_scene(scene_path)))
+            return inner(str(path), width, height)
+
+    def wrap(self, inner, scene_path, width, height):  # pragma: no cover - overridden
+        return inner(scene_path, width, height)
+
+
+class OneBounceTooFew(_WrappedRender):
+    """Renders with ``max_depth`` one less than the scene asks for."""
+
+    name = "control: one bounce too few"
+    caught_by = frozenset({"render_tir_prism", "mirrors_image_count"})
+
+    def wrap(self, inner, scene_path, width, height):
+        from .scenes import with_max_depth_change
+
+        return self.edited(inner, scene_path, width, height,
+                           lambda sc: with_max_depth_change(sc, -1))
+
+
+class MirroredCamera(_WrappedRender):
+    """Returns the image flipped left-right (a camera with the wrong handedness)."""
+
+    name = "control: mirrored camera"
+    caught_by = frozenset({"render_shadow_filter_product", "render_spot_cone",
+                           "render_spot_chapter_profile", "render_penumbra", "render_tir_prism"})
+
+    def wrap(self, inner, scene_path, width, height):
+        return np.asarray(inner(scene_path, width, height))[:, ::-1]
+
+
+class InverseLinearFalloff(_WrappedRender):
+    """Replaces quadratic attenuation by linear attenuation equal at the look-at distance."""
+
+    name = "control: inverse-linear falloff"
+    caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit"})
+
+    def wrap(self, inner, scene_path, width, height):
+        from .scenes import with_inverse_linear
+
+        return self.edited(inner, scene_path, width, height, with_inverse_linear)
+
+
+#: The wrong renderers, for parametrised tests of the ``render`` group.
+RENDER_NEGATIVE_CONTROLS = (OneBounceTooFew, MirroredCamera, InverseLinearFalloff)

@@ -31,8 +31,10 @@ def _table(name: str, t: Mapping[str, Any], header: str = "[{}]") -> list[str]:
 
 
 def to_toml(scene: Mapping[str, Any]) -> str:
-    """TOML text of a scene dict with keys camera, image, materials, objects, lights."""
+    """TOML text of a scene dict with keys camera, image, shading, materials, objects, lights."""
     lines = _table("camera", scene["camera"]) + _table("image", scene["image"])
+    if scene.get("shading"):
+        lines += _table("shading", scene["shading"])
     for name, mat in scene.get("materials", {}).items():
         lines += _table(f"materials.{name}", mat)
     for obj in scene.get("objects", []):
@@ -65,8 +67,9 @@ def two_mirror_scene(theta_deg: float, alpha_deg: float, eye_deg: float, *, radi
     return {
         "camera": {"position": [eye[0], eye[1], height], "look_at": [eye[0], eye[1], 0.0],
                    "up": [0.0, 1.0, 0.0], "fov": 90.0},
+        # min_weight 0: every reflection traced (POV-Ray's adc_bailout 0, an exact export)
         "image": {"width": 128, "height": 128, "background": [0.0, 0.0, 0.0],
-                  "max_depth": depth},
+                  "max_depth": depth, "min_weight": 0.0},
         "materials": {
             "mirror": {"color": WHITE, "ka": 0.0, "kd": 0.0, "ks": 0.0, "kr": 1.0},
             "glow": {"color": WHITE, "ka": 1.0, "kd": 0.0, "ks": 0.0},
@@ -84,15 +87,26 @@ def two_mirror_scene(theta_deg: float, alpha_deg: float, eye_deg: float, *, radi
 
 
 def lit_floor_scene(lights: list[dict[str, Any]], extra_objects: Sequence[dict[str, Any]] = (),
-                    extra_materials: Mapping[str, dict[str, Any]] | None = None
-                    ) -> dict[str, Any]:
-    """A diffuse floor and a diffuse ball under the given lights (no ambient term)."""
+                    extra_materials: Mapping[str, dict[str, Any]] | None = None,
+                    filter_convention: str | None = None) -> dict[str, Any]:
+    """A diffuse floor and a diffuse ball under the given lights (no ambient term).
+
+    With ``filter_convention`` (``"object"`` or ``"surface"``) the scene sets
+    ``[shading] filter`` to it, traces every ray (``min_weight = 0``) and lets
+    index-matched crossings cost no level (``depth_convention = "povray"``), so that it
+    exports to POV-Ray exactly when the convention is ``"surface"``.
+    """
     mats = {"matte": {"color": [0.8, 0.7, 0.6], "ka": 0.0, "kd": 1.0, "ks": 0.0}}
     mats.update(extra_materials or {})
+    im: dict[str, Any] = {"width": 96, "height": 72, "background": [0.0, 0.0, 0.0],
+                          "max_depth": 5}
+    if filter_convention is not None:
+        im.update(depth_convention="povray", min_weight=0.0)
     return {
         "camera": {"position": [0.0, -6.0, 4.0], "look_at": [0.0, 0.0, 0.5],
                    "up": [0.0, 0.0, 1.0], "fov": 60.0},
-        "image": {"width": 96, "height": 72, "background": [0.0, 0.0, 0.0], "max_depth": 5},
+        "image": im,
+        **({"shading": {"filter": filter_convention}} if filter_convention else {}),
         "materials": mats,
         "objects": [
             {"shape": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0],
@@ -120,3 +134,195 @@ def filter_ball(center: Sequence[float], radius: float, color: Sequence[float]
                       "ior": 1.0}}
     return {"shape": "sphere", "center": list(center), "radius": radius,
             "material": "filter"}, mat
+
+
+# A small vocabulary for the render-physics checks (optics_checks.checks.render_*) --------
+#
+# The checks own the geometry (numbers) and predict pixel values from it; these helpers only
+# turn it into the format's tables. Every image is written with min_weight = 0 (every ray
+# traced: POV-Ray's adc_bailout 0), so that the scenes export to POV-Ray exactly.
+
+#: Material defaults of the format (docs/scene-format.md, [materials.NAME]).
+MATERIAL_DEFAULTS = {"color": WHITE, "ka": 0.2, "kd": 0.8, "ks": 0.5, "n": 20.0,
+                     "plasticity": 1.0, "kr": 0.0, "kt": 0.0, "ior": 1.0}
+
+
+def camera(position: Sequence[float], look_at: Sequence[float], up: Sequence[float],
+           fov: float) -> dict[str, Any]:
+    """The ``[camera]`` table (``fov`` horizontal, degrees)."""
+    return {"position": list(position), "look_at": list(look_at), "up": list(up),
+            "fov": float(fov)}
+
+
+def image(width: int, height: int, *, background: Sequence[float] = (0.0, 0.0, 0.0),
+          max_depth: int = 5, depth_convention: str | None = None) -> dict[str, Any]:
+    """The ``[image]`` table, always with ``min_weight = 0``."""
+    im: dict[str, Any] = {"width": int(width), "height": int(height),
+                          "background": list(background), "max_depth": int(max_depth),
+                          "min_weight": 0.0}
+    if depth_convention is not None:
+        im["depth_convention"] = depth_convention
+    return im
+
+
+def material(color: Sequence[float] = WHITE, *, ka: float = 0.0, kd: float = 0.0,
+             ks: float = 0.0, kr: float = 0.0, kt: float = 0.0, ior: float = 1.0,
+             n: float | None = None) -> dict[str, Any]:
+    """A material table; unlike the format's defaults every coefficient defaults to 0."""
+    m: dict[str, Any] = {"color": list(color), "ka": ka, "kd": kd, "ks": ks}
+    if kr:
+        m["kr"] = kr
+    if kt:
+        m["kt"] = kt
+    if ior != 1.0:
+        m["ior"] = ior
+    if n is not None:
+        m["n"] = n
+    return m
+
+
+def plane(point: Sequence[float], normal: Sequence[float], mat: str) -> dict[str, Any]:
+    """An infinite plane; its solid side is opposite ``normal``."""
+    return {"shape": "plane", "point": list(point), "normal": list(normal), "material": mat}
+
+
+def box(center: Sequence[float], size: Sequence[float], mat: str) -> dict[str, Any]:
+    """An axis-aligned box."""
+    return {"shape": "box", "center": list(center), "size": list(size), "material": mat}
+
+
+def rectangle(corner: Sequence[float], edge1: Sequence[float], edge2: Sequence[float],
+              mat: str) -> dict[str, Any]:
+    """A flat two-sided parallelogram ``corner + s·edge1 + t·edge2``, s, t in [0, 1]."""
+    return {"shape": "rectangle", "corner": list(corner), "edge1": list(edge1),
+            "edge2": list(edge2), "material": mat}
+
+
+def cone(base: Sequence[float], apex: Sequence[float], radius: float, mat: str
+         ) -> dict[str, Any]:
+    """A closed (capped) cone: base disc centre, apex, base radius."""
+    return {"shape": "cone", "base": list(base), "apex": list(apex), "radius": radius,
+            "material": mat}
+
+
+def ambient_light(color: Sequence[float]) -> dict[str, Any]:
+    """An ambient light entry."""
+    return {"type": "ambient", "color": list(color)}
+
+
+def directional_light(direction: Sequence[float], color: Sequence[float]) -> dict[str, Any]:
+    """A directional light; ``direction`` is the way the light travels."""
+    return {"type": "directional", "direction": list(direction), "color": list(color)}
+
+
+def spot_light(position: Sequence[float], direction: Sequence[float], color: Sequence[float],
+               *, profile: str, attenuation: Sequence[float] | None = None,
+               **shape: float) -> dict[str, Any]:
+    """A spotlight: ``profile="povray"`` with ``radius``, ``falloff``, ``tightness`` or
+    ``profile="chapter"`` with ``angle`` (full opening), ``c_max``, ``c_min``."""
+    light: dict[str, Any] = {"type": "spot", "position": list(position),
+                             "direction": list(direction), "color": list(color),
+                             "profile": profile, **shape}
+    if attenuation is not None:
+        light["attenuation"] = list(attenuation)
+    return light
+
+
+def window_grid_light(center: Sequence[float], axis1: Sequence[float],
+                      axis2: Sequence[float], grid: Sequence[int], color: Sequence[float]
+                      ) -> dict[str, Any]:
+    """A rectangular light with strategy ``grid`` (POV-Ray's ``area_light``)."""
+    return {"type": "window", "center": list(center), "axis1": list(axis1),
+            "axis2": list(axis2), "strategy": "grid", "grid": [int(g) for g in grid],
+            "color": list(color)}
+
+
+def scene(cam: dict[str, Any], img: dict[str, Any], materials: Mapping[str, dict[str, Any]],
+          objects: Sequence[dict[str, Any]], lights: Sequence[dict[str, Any]],
+          filter_convention: str | None = None) -> dict[str, Any]:
+    """A scene dict; ``filter_convention`` (``"object"`` or ``"surface"``) sets
+    ``[shading] filter``."""
+    out: dict[str, Any] = {"camera": cam, "image": img, "materials": dict(materials),
+                           "objects": list(objects), "lights": list(lights)}
+    if filter_convention is not None:
+        out["shading"] = {"filter": filter_convention}
+    return out
+
+
+def read_scene(path: str | Path) -> dict[str, Any]:
+    """A scene file parsed into a plain dict (the inverse of :func:`write_scene`)."""
+    import tomllib
+
+    return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+
+
+def with_max_depth_change(sc: Mapping[str, Any], delta: int) -> dict[str, Any]:
+    """A copy of ``sc`` whose ``image.max_depth`` (default 5) changes by ``delta`` (≥ 1)."""
+    out = dict(sc)
+    im = dict(sc.get("image", {}))
+    im["max_depth"] = max(1, int(im.get("max_depth", 5)) + delta)
+    out["image"] = im
+    return out
+
+
+def with_inverse_linear(sc: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``sc`` whose quadratic attenuation terms are made linear.
+
+    ``[c, l, q]`` becomes ``[c, l + q·d_ref, 0]`` with ``d_ref`` the light's distance to
+    ``camera.look_at``: the same attenuation at that distance, inverse-linear elsewhere.
+    """
+    out = dict(sc)
+    look = sc["camera"]["look_at"]
+    lights = []
+    for light in sc.get("lights", []):
+        light = dict(light)
+        att = light.get("attenuation")
+        if att is not None and att[2] != 0.0:
+            pos = light.get("position", light.get("center", look))
+            d_ref = math.dist(pos, look)
+            light["attenuation"] = [att[0], att[1] + att[2] * d_ref, 0.0]
+        lights.append(light)
+    out["lights"] = lights
+    return out
+
+
+def brightness_bound(sc: Mapping[str, Any]) -> list[float]:
+    """Largest value per channel that the lights and materials of ``sc`` can produce.
+
+    Local term of a material: ``ka·P·ambient + Σ_lights colour·A_max·(kd·P + ks)`` with
+    ``A_max = 1/C_const`` (attenuation decreases with distance; spot profiles and
+    shadow filters are ≤ 1; a highlight is at most ``ks`` times the light). A ray is
+    continued by reflection and transmission with total weight at most
+    ``w = max(kr + kt)`` (under total internal reflection the transmitted share goes to
+    the reflected ray), for at most ``max_depth`` levels, and may end on the background:
+    bound = max(local, background) · Σ_{k=0..max_depth} w^k.
+    """
+    ambient = [0.0, 0.0, 0.0]
+    lights = []
+    for light in sc.get("lights", []):
+        col = light.get("color", WHITE)
+        if light["type"] == "ambient":
+            ambient = [a + c for a, c in zip(ambient, col, strict=True)]
+            continue
+        c0 = light.get("attenuation", [1.0, 0.0, 0.0])[0]
+        lights.append([c / c0 if c0 > 0 else math.inf for c in col])
+    locals_, weight = [], 0.0
+    for m in sc.get("materials", {}).values():
+        m = {**MATERIAL_DEFAULTS, **m}
+        p, pl = m["color"], m["plasticity"]
+        spec = [m["ks"] * (pl + (1.0 - pl) * pc) for pc in p]
+        locals_.append([m["ka"] * p[k] * ambient[k]
+                        + sum(li[k] * (m["kd"] * p[k] + spec[k]) for li in lights)
+                        for k in range(3)])
+        weight = max(weight, m["kr"] + m["kt"])
+    bg = sc["image"].get("background", [0.0, 0.0, 0.0])
+    depth = int(sc["image"].get("max_depth", 5))
+    series = sum(weight**k for k in range(depth + 1))
+    return [max([bg[k]] + [lo[k] for lo in locals_]) * series for k in range(3)]
+
+
+def with_lights_off(sc: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``sc`` with every light (ambient included) of colour 0."""
+    out = dict(sc)
+    out["lights"] = [{**light, "color": [0.0, 0.0, 0.0]} for light in sc.get("lights", [])]
+    return out

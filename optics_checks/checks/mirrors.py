@@ -13,15 +13,14 @@ bisector gives 8, not 7).
 from __future__ import annotations
 
 import math
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, worst_case
-from ..scenes import two_mirror_scene, write_scene
+from ..scenes import two_mirror_scene
+from ._imaging import render_all, save_failure
 
 #: Tolerance (in units of 360/θ or of degrees) for deciding that a ratio is an integer.
 INTEGER_TOL = 1e-9
@@ -154,11 +153,12 @@ def window_margin(theta_deg: float, alpha_deg: float, eye_deg: float) -> float:
     return float(np.min(np.abs(np.abs(psi - eye_deg) - 180.0)))
 
 
-#: (θ, α) rendered: the even cases 90°, 60°, 45°, 30° (on and off the bisector), an odd
-#: case (72°) and non-integer cases (50°, 70°, 100°, 80°).
-RENDER_CONFIGS = ((90.0, 45.0), (90.0, 33.0), (60.0, 30.0), (45.0, 22.5), (30.0, 15.0),
-                  (72.0, 36.0), (72.0, 29.0), (50.0, 25.0), (70.0, 35.0), (100.0, 50.0),
-                  (80.0, 31.0))
+#: (θ, α) rendered: the even cases 90°, 60°, 45°, 30°, the odd case 72° and the
+#: non-integer case 50° (360/θ = 7.2), each on and off the bisector, and further
+#: non-integer cases (70°, 100°, 80°).
+RENDER_CONFIGS = ((90.0, 45.0), (90.0, 33.0), (60.0, 30.0), (60.0, 21.0), (45.0, 22.5),
+                  (45.0, 16.0), (30.0, 15.0), (30.0, 11.0), (72.0, 36.0), (72.0, 29.0),
+                  (50.0, 25.0), (50.0, 19.0), (70.0, 35.0), (100.0, 50.0), (80.0, 31.0))
 #: Minimum margin (degrees) between a copy and an eye's window edge: rays to such a copy
 #: pass close to the hinge, where a finite ball is only partly visible. The ball spans
 #: ±4.6° as seen from the hinge (radius 0.08 at distance 1).
@@ -201,21 +201,41 @@ def count_blobs(image: np.ndarray, threshold: float = THRESHOLD) -> int:
     return int(count)
 
 
+def _configs() -> list[tuple[float, float, float, str]]:
+    return [(theta, alpha, eye, f"mirrors_{theta:g}_{alpha:g}_{eye:.3f}")
+            for theta, alpha in RENDER_CONFIGS for eye in choose_eyes(theta, alpha)]
+
+
+def required_depth(theta_deg: float, alpha_deg: float) -> int:
+    """Smallest ``max_depth`` showing every image: the longer reflection chain, plus the
+    level of the final (ambient) shading (level 1 = no reflection)."""
+    n1 = _ceil((180.0 - alpha_deg) / theta_deg)
+    n2 = _ceil((180.0 - theta_deg + alpha_deg) / theta_deg)
+    return max(n1, n2) + 1
+
+
+def check_scenes(s: Subject) -> dict[str, dict]:
+    """The scenes this check renders (for :mod:`.render_energy_bound`); ``max_depth`` is
+    :func:`required_depth`, so a renderer one bounce short loses the farthest images."""
+    return {name: two_mirror_scene(theta, alpha, eye, max_depth=required_depth(theta, alpha))
+            for theta, alpha, eye, name in _configs()}
+
+
 @check("mirrors_image_count", ("mirrors", "render"), {"render"},
-       "two plane mirrors at θ = 90°, 60°, 45°, 30°, 72° and non-integer 360/θ: rendered "
-       "images of a bright ball match the method of images")
+       "two plane mirrors at θ = 90°, 60°, 45°, 30°, 72° and non-integer 360/θ (50°, on and "
+       "off the bisector; 70°, 80°, 100°): rendered images of a bright ball match the method "
+       "of images")
 def mirrors_image_count(s: Subject) -> Outcome:
     rows = []
-    with tempfile.TemporaryDirectory(prefix="optics_checks_") as tmp:
-        for theta, alpha in RENDER_CONFIGS:
-            for eye in choose_eyes(theta, alpha):
-                scene = two_mirror_scene(theta, alpha, eye)
-                path = write_scene(Path(tmp) / f"mirrors_{theta:g}_{alpha:g}_{eye:.3f}.toml",
-                                   scene)
-                img = s.render(path, RENDER_SIZE, RENDER_SIZE)
-                expected = len(images_seen_from(theta, alpha, eye)) + 1  # + the object
-                rows.append((theta, alpha, eye, mirror_image_count(theta, alpha), expected,
-                             count_blobs(img)))
+    imgs = render_all(s, check_scenes(s))
+    failed = []
+    for theta, alpha, eye, name in _configs():
+        img = imgs[name]
+        expected = len(images_seen_from(theta, alpha, eye)) + 1  # + the object
+        rows.append((theta, alpha, eye, mirror_image_count(theta, alpha), expected,
+                     count_blobs(img)))
+        if rows[-1][5] != expected:
+            failed.append((name, img))
     if not rows:
         return Outcome(False, message="no eye position with a safe margin; nothing rendered")
     a = np.array(rows)
@@ -230,4 +250,7 @@ def mirrors_image_count(s: Subject) -> Outcome:
                 for p in images_seen_from(theta, alpha, r[2])}
         covered.append(f"{theta:g}/{alpha:g}: {len(seen)} of {mirror_image_count(theta, alpha)}")
     out.message += "; images covered by the rendered eyes (θ/α): " + ", ".join(covered)
+    for name, img in failed:
+        out.message += "; " + save_failure(s, f"mirrors_image_count_{name}", img,
+                                           [(img.max(axis=2) > THRESHOLD, (0.0, 1.0, 0.0))])
     return out

@@ -2,7 +2,9 @@
 
 Each check renders its own small scenes (written by :mod:`optics_checks.scenes` into a
 temporary directory) and compares images pixel by pixel. Rendering is linear in the
-lights, so the tolerances are a few roundings per light per pixel.
+lights, so the tolerances are a few roundings per light per pixel, plus the output step of
+an implementation that declares one (``render_quantum``: two rounded images differ by up
+to one step).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
 from ..scenes import filter_ball, lit_floor_scene, point_light, write_scene
+from ._imaging import convention, quantum
 
 W, H = 96, 72
 #: Roundings allowed per light per pixel, in units of the unit roundoff.
@@ -30,6 +33,11 @@ def _render(s: Subject, scenes: dict[str, dict[str, Any]]) -> dict[str, np.ndarr
         for name, scene in scenes.items():
             out[name] = s.render(write_scene(Path(tmp) / f"{name}.toml", scene), W, H)
     return out
+
+
+def _bound(s: Subject, k: int, top: float) -> float:
+    """``C·k·u`` per light and pixel, plus one output step (two rounded images)."""
+    return C_RENDER * k * s.u * max(1.0, top) + quantum(s)
 
 
 def _pixels(err: np.ndarray, bound: float, a: np.ndarray, b: np.ndarray, what: str,
@@ -50,7 +58,7 @@ def render_light_total(s: Subject) -> Outcome:
     a, b = img["one"], img["many"]
     if not np.any(a > 0):
         return Outcome(False, message="the single-light render is black; the check is vacuous")
-    bound = C_RENDER * k * s.u * max(1.0, float(np.max(a)))
+    bound = _bound(s, k, float(np.max(a)))
     return _pixels(np.abs(a - b), bound, a, b, "|one light − k lights of 1/k|",
                    ("one_light", "k_lights"))
 
@@ -60,12 +68,14 @@ def render_light_total(s: Subject) -> Outcome:
 def render_filter_never_brightens(s: Subject) -> Outcome:
     ball, mat = filter_ball([0.3, 0.0, 1.6], 0.7, [1.0, 0.6, 0.3])
     light = [point_light(LIGHT_POS, [1.0, 1.0, 1.0])]
-    img = _render(s, {"without": lit_floor_scene(light),
-                      "with": lit_floor_scene(light, [ball], mat)})
+    # written in the declared filter convention, exactly exportable (min_weight 0, povray depth)
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    img = _render(s, {"without": lit_floor_scene(light, filter_convention=conv),
+                      "with": lit_floor_scene(light, [ball], mat, filter_convention=conv)})
     a, b = img["without"], img["with"]
     if np.allclose(a, b):
         return Outcome(False, message="the filter changed nothing; the check is vacuous")
-    bound = C_RENDER * s.u * max(1.0, float(np.max(a)))
+    bound = _bound(s, 1, float(np.max(a)))
     return _pixels(np.maximum(0.0, b - a), bound, a, b, "brightening",
                    ("without_filter", "with_filter"))
 
@@ -80,7 +90,7 @@ def render_attenuation_bounded(s: Subject) -> Outcome:
         "bounded": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.3, 0.2])]),
     })
     a = img["plain"]
-    bound = C_RENDER * s.u * max(1.0, float(np.max(a)))
+    bound = _bound(s, 1, float(np.max(a)))
     same = _pixels(np.abs(img["unit"] - a), bound, a, img["unit"],
                    "|attenuation [1, 0, 0] − none|", ("no_attenuation", "unit_attenuation"))
     below = _pixels(np.maximum(0.0, img["bounded"] - a), bound, a, img["bounded"],
