@@ -22,8 +22,14 @@ from .integrator import Integrator
 from .scene import Scene, load_scene
 from .stats import RenderStats
 
-#: Pixels per tile (one camera ray each): 4096 rays × 3 float64 rows = 96 KiB per vector.
-TILE_PIXELS = 4096
+#: Pixels per tile (one camera ray each): 16384 rays × 3 float64 rows = 384 KiB per
+#: vector, a few of them alive at once in the 2 MiB L2 (measured best of 4096…32768 on
+#: the reference scene: 0.80 s against 0.98 s for 4096).
+TILE_PIXELS = 16384
+
+#: Tile for scenes with extended lights, whose shadow-ray batches are 16 light points
+#: per shading point (lights/base.py): 4096 pixels keep a batch near 65k rays.
+TILE_PIXELS_AREA = 4096
 
 #: Below this many pixels a worker pool costs more than it saves.
 MIN_PIXELS_FOR_POOL = 40_000
@@ -52,7 +58,7 @@ def with_overrides(scene: Scene, width: int | None = None, height: int | None = 
     return dataclasses.replace(scene, image=dataclasses.replace(scene.image, **changes))
 
 
-def render(scene: Scene, *, workers: int | None = None, tile_pixels: int = TILE_PIXELS,
+def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None = None,
            progress: bool = False) -> tuple[np.ndarray, RenderStats]:
     """Render ``scene`` to a linear float64 image of shape (H, W, 3).
 
@@ -60,8 +66,9 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int = TILE_
     ----------
     workers : int, optional
         Worker processes; default one per core (a single process for small images).
-    tile_pixels : int
-        Pixels per tile.
+    tile_pixels : int, optional
+        Pixels per tile; default :data:`TILE_PIXELS`, or :data:`TILE_PIXELS_AREA` when a
+        light has several points. The image does not depend on it.
     progress : bool
         Show a progress bar on standard error when it is a terminal and the render
         lasts more than a second.
@@ -70,6 +77,9 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int = TILE_
     start = time.perf_counter()
     img = scene.image
     n_pix = img.width * img.height
+    if tile_pixels is None:
+        extended = any(light.shadow_rays_per_point > 1 for light in scene.lights)
+        tile_pixels = TILE_PIXELS_AREA if extended else TILE_PIXELS
     if workers is None:
         workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
     tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
