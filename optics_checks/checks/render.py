@@ -87,12 +87,16 @@ def render_attenuation_bounded(s: Subject) -> Outcome:
     img = _render(s, {
         "plain": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0])]),
         "unit": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.0, 0.0])]),
-        "bounded": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.3, 0.2])]),
+        # One of C_lin, C_quad at a time: both forms export exactly to POV-Ray (§8)
+        "linear": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.3, 0.0])]),
+        "quadratic": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.0, 0.2])]),
     })
     a = img["plain"]
     bound = _bound(s, 1, float(np.max(a)))
     same = _pixels(np.abs(img["unit"] - a), bound, a, img["unit"],
                    "|attenuation [1, 0, 0] − none|", ("no_attenuation", "unit_attenuation"))
-    below = _pixels(np.maximum(0.0, img["bounded"] - a), bound, a, img["bounded"],
-                    "brightening by attenuation", ("no_attenuation", "attenuated"))
-    return combine(same, below)
+    lin = _pixels(np.maximum(0.0, img["linear"] - a), bound, a, img["linear"],
+                  "brightening by attenuation [1, 0.3, 0]", ("no_attenuation", "linear"))
+    quad = _pixels(np.maximum(0.0, img["quadratic"] - a), bound, a, img["quadratic"],
+                   "brightening by attenuation [1, 0, 0.2]", ("no_attenuation", "quadratic"))
+    return combine(same, lin, quad)

@@ -66,7 +66,11 @@ def check_scenes(s: Subject) -> dict[str, dict]:
 
 def grid_weights(n: int) -> np.ndarray:
     """POV-Ray's per-axis area-light weights (semantics §4): recursive 4-corner averages,
-    regions split at the floor/ceil of their midpoints, down to single cells."""
+    regions split at the floor/ceil of their midpoints, down to single cells.
+
+    Written independently of ``reference_tracer.sampling.povray_grid_weights`` on
+    purpose: a check's prediction must not reuse the code of an implementation it checks.
+    """
     w = np.zeros(n)
 
     def visit(lo: int, hi: int, share: float) -> None:
