@@ -202,25 +202,32 @@ class Integrator:
                 act = np.flatnonzero(lit)
                 if act.size == 0:
                     continue
-                weight = np.where(lit, factor, 0.0) * col[:, :, None]  # (3, k, m)
+                w = np.where(lit, factor, 0.0)  # (k, m): attenuation × profile × share
+                vis = None  # (3, k, m) shadow-ray transmittance; None where all 1
                 if ill.shadows and self.scene.objects:
                     ma = act % m
-                    vis = np.zeros((3, k * m))
-                    vis[:, act] = self.visibility(
+                    v = self.visibility(
                         p[:, ma], n_geo[:, ma], tab.magnitude[obj[ma]], ill, act, stats,
                         None if masks is None else
                         [None if mk is None else mk[ma] for mk in masks])
-                    weight *= vis.reshape(3, k, m)
-                term = kd_col[:, None, :] * np.maximum(cos_l, 0.0)
+                    if v is not None:
+                        vis = np.ones((3, k * m))
+                        vis[:, act] = v
+                        vis = vis.reshape(3, k, m)
+                # Σ_j F_j max(0, N·L̂_j) and Σ_j F_j (N·H_j)^n, summed over the record's
+                # light points in a fixed order (the same sums under any tiling)
+                wc = w * np.maximum(cos_l, 0.0)
+                diffuse = _sum_points(wc, vis)
+                light_sum = kd_col * diffuse
                 if spec_cols.size:
                     # Blinn half vector H = normalize(E + L̂) (formula sheet §3)
                     ws, nf = wi[:, :, spec_cols], n_face[:, spec_cols]
                     h = normalize((e[:, None, spec_cols] + ws).reshape(3, -1)).reshape(ws.shape)
                     cos_h = np.maximum(h[0] * nf[0] + h[1] * nf[1] + h[2] * nf[2], 0.0)
-                    term[:, :, spec_cols] += ks_col[:, None, spec_cols] * _power(cos_h, shin_s)
-                contrib = weight * term
-                for j in range(k):  # fixed order: the same sums under any tiling
-                    out += contrib[:, j]
+                    spec = _sum_points(w[:, spec_cols] * _power(cos_h, shin_s),
+                                       None if vis is None else vis[:, :, spec_cols])
+                    light_sum[:, spec_cols] += ks_col[:, spec_cols] * spec
+                out += col * light_sum
         return out
 
     def visibility(self, p, n_geo, magnitude, ill, act, stats,
@@ -230,7 +237,8 @@ class Integrator:
         Each shadow target holds R rays per illumination entry (ray r serves entry
         r % L); they are traced as one batch and averaged back per entry in ray order.
         ``point_masks`` (per object, over the active entries) rule out occluders
-        (:meth:`World.occluder_masks`). None for a shadowless light.
+        (:meth:`World.occluder_masks`). None for a shadowless light, and where no
+        entry needed a shadow ray (visibility 1).
         """
         if not ill.shadows or not self.scene.objects:
             return None
@@ -241,6 +249,10 @@ class Integrator:
             traced = np.zeros(n_act, dtype=bool)
             for mk in point_masks:
                 traced |= mk
+        if traced is not None and not traced.any() and all(
+                np.isscalar(t.weight) and t.weight == 1.0 and t.wi.shape[1] == n_entries
+                for t in ill.shadows):
+            return None  # one unit-weight ray per entry, none needed: visibility 1
         vis = np.zeros((3, n_act))
         for target in ill.shadows:
             reps = target.wi.shape[1] // n_entries
@@ -261,8 +273,9 @@ class Integrator:
                 else:
                     tr[:, sub] = t
                 stats.shadow_rays += rs.size
-            w = target.weight if np.isscalar(target.weight) else target.weight[rays]
-            tr = tr * w
+            if not (np.isscalar(target.weight) and target.weight == 1.0):
+                tr = tr * (target.weight if np.isscalar(target.weight)
+                           else target.weight[rays])
             for r in range(reps):
                 vis += tr[:, r * n_act : (r + 1) * n_act]
         return vis
@@ -356,6 +369,22 @@ class Integrator:
             c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
             stack[depth[c], c] = j
             depth[c] += 1
+
+
+def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
+    """``Σ_j x_j·vis_j`` over the k light points of ``x`` (k, M), in order j = 0…k−1.
+
+    Returns (M,) without visibility, (3, M) with ``vis`` (3, k, M).
+    """
+    if vis is None:
+        acc = x[0].copy()
+        for j in range(1, x.shape[0]):
+            acc += x[j]
+        return acc
+    acc = x[0] * vis[:, 0]
+    for j in range(1, x.shape[0]):
+        acc += x[j] * vis[:, j]
+    return acc
 
 
 def _power(x: np.ndarray, n: np.ndarray) -> np.ndarray:
