@@ -184,6 +184,8 @@ class Integrator:
         shin = tab.n[obj]
         spec_cols = np.flatnonzero(np.any(ks_col > 0.0, axis=0))
         shin_s = shin[spec_cols]
+        magnitude = tab.magnitude[obj]
+        lit_origin = None
         for light in self.scene.lights:
             col = light.color[:, None]
             bounds = light.bounds()
@@ -191,6 +193,13 @@ class Integrator:
             if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
                 own = obj if light.shadow_rays_follow_shading else None
                 masks = self.world.occluder_masks(p, *bounds, own=own, front=front)
+            shared_origin = None
+            if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
+                # A lit entry (N·L̂ > 0) leaves on the side N faces: all its shadow rays
+                # start from the same offset point, so spawn once per shading point.
+                if lit_origin is None:
+                    lit_origin = spawn(p, n_geo, n_face, magnitude)
+                shared_origin = lit_origin
             for ill in light.illuminate(p):
                 # Entry l of the record lights shading point l % m (lights/base.py):
                 # view the record as k light points × m shading points.
@@ -207,7 +216,9 @@ class Integrator:
                 if ill.shadows and self.scene.objects:
                     ma = act % m
                     v = self.visibility(
-                        p[:, ma], n_geo[:, ma], tab.magnitude[obj[ma]], ill, act, stats,
+                        p[:, ma], n_geo[:, ma], magnitude[ma],
+                        None if shared_origin is None else shared_origin[:, ma],
+                        ill, act, stats,
                         None if masks is None else
                         [None if mk is None else mk[ma] for mk in masks])
                     if v is not None:
@@ -230,12 +241,14 @@ class Integrator:
                 out += col * light_sum
         return out
 
-    def visibility(self, p, n_geo, magnitude, ill, act, stats,
+    def visibility(self, p, n_geo, magnitude, origin, ill, act, stats,
                    point_masks=None) -> np.ndarray | None:
         """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
 
         Each shadow target holds R rays per illumination entry (ray r serves entry
         r % L); they are traced as one batch and averaged back per entry in ray order.
+        ``origin`` (3, A), when given, is each entry's spawned shadow-ray origin (all its
+        rays leave on the lit side); otherwise rays are spawned one by one.
         ``point_masks`` (per object, over the active entries) rule out occluders
         (:meth:`World.occluder_masks`). None for a shadowless light, and where no
         entry needed a shadow ray (visibility 1).
@@ -263,7 +276,10 @@ class Integrator:
                 rs = rays if sub is None else rays[sub]
                 wi = target.wi[:, rs]
                 pts = np.arange(rays.size) % n_act if sub is None else sub % n_act
-                o = spawn(p[:, pts], n_geo[:, pts], wi, magnitude[pts])
+                if origin is not None:
+                    o = origin[:, pts]
+                else:
+                    o = spawn(p[:, pts], n_geo[:, pts], wi, magnitude[pts])
                 maybe = None if point_masks is None else [
                     None if mk is None else mk[pts] for mk in point_masks]
                 t = self.world.transmittance(o, wi, target.t_max[rs] * SHADOW_END,
