@@ -107,6 +107,7 @@ class Integrator:
     # One generation ---------------------------------------------------------------
     def step(self, g: Generation, acc: np.ndarray, first_pixel: int,
              stats: RenderStats) -> Generation | None:
+        """Shade one generation into ``acc`` and return the next one (None: done)."""
         tab = self.world.table
         t, obj = self.world.nearest(g.o, g.d)
         local_pixel = g.pixel - first_pixel
@@ -150,27 +151,30 @@ class Integrator:
         can_recurse = g.level < self.image.max_depth
         if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
             return None
-        children = []
-        kr = tab.kr[obj]
-        reflect_w = np.where(can_recurse, kr, 0.0)
+        reflect_w = np.where(can_recurse, tab.kr[obj], 0.0)
+        refracted = None
         if self.trace_transmission:
-            refr, tir_extra = self.transmit(g, p, n_geo, n_face, front, obj, can_recurse, stats)
-            children.append(refr)
+            refracted, tir_extra = self.transmit(g, p, n_geo, n_face, front, obj, can_recurse,
+                                                 stats)
             reflect_w = reflect_w + tir_extra
-        if self.trace_reflection or self.trace_transmission:
-            sel = np.flatnonzero(reflect_w > 0.0)
-            if sel.size:
-                w = g.weight[:, sel] * reflect_w[sel]
-                keep = w.max(axis=0) >= self.image.min_weight
-                sel, w = sel[keep], w[:, keep]
-                if sel.size:
-                    d_new = reflect(g.d[:, sel], n_face[:, sel])
-                    children.insert(0, Generation(
-                        spawn(p[:, sel], n_geo[:, sel], d_new, tab.magnitude[obj[sel]]), d_new,
-                        w, g.pixel[sel],
-                        g.level[sel] + 1, g.stack[:, sel], g.depth[sel]))
-                    stats.reflected_rays += sel.size
-        return concat(children)
+        reflected = self.reflected(g, p, n_geo, n_face, obj, reflect_w, stats)
+        return concat([reflected, refracted])
+
+    def reflected(self, g, p, n_geo, n_face, obj, weight, stats) -> Generation | None:
+        """Mirror rays of the hits with ``weight > 0`` (kr, plus kt under TIR)."""
+        sel = np.flatnonzero(weight > 0.0)
+        if sel.size == 0:
+            return None
+        w = g.weight[:, sel] * weight[sel]
+        keep = w.max(axis=0) >= self.image.min_weight
+        sel, w = sel[keep], w[:, keep]
+        if sel.size == 0:
+            return None
+        d_new = reflect(g.d[:, sel], n_face[:, sel])
+        stats.reflected_rays += sel.size
+        o_new = spawn(p[:, sel], n_geo[:, sel], d_new, self.world.table.magnitude[obj[sel]])
+        return Generation(o_new, d_new, w, g.pixel[sel], g.level[sel] + 1, g.stack[:, sel],
+                          g.depth[sel])
 
     def direct(self, p, n_geo, n_face, e, obj, front, color, stats) -> np.ndarray:
         """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3)."""
@@ -215,12 +219,8 @@ class Integrator:
                 vis = None  # (3, k, m) shadow-ray transmittance; None where all 1
                 if ill.shadows and self.scene.objects:
                     ma = act % m
-                    v = self.visibility(
-                        p[:, ma], n_geo[:, ma], magnitude[ma],
-                        None if shared_origin is None else shared_origin[:, ma],
-                        ill, act, stats,
-                        None if masks is None else
-                        [None if mk is None else mk[ma] for mk in masks])
+                    v = self.visibility(p, n_geo, magnitude, shared_origin, ma, ill, act,
+                                        stats, masks)
                     if v is not None:
                         vis = np.ones((3, k * m))
                         vis[:, act] = v
@@ -241,15 +241,17 @@ class Integrator:
                 out += col * light_sum
         return out
 
-    def visibility(self, p, n_geo, magnitude, origin, ill, act, stats,
+    def visibility(self, p, n_geo, magnitude, origin, ma, ill, act, stats,
                    point_masks=None) -> np.ndarray | None:
         """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
 
         Each shadow target holds R rays per illumination entry (ray r serves entry
         r % L); they are traced as one batch and averaged back per entry in ray order.
-        ``origin`` (3, A), when given, is each entry's spawned shadow-ray origin (all its
-        rays leave on the lit side); otherwise rays are spawned one by one.
-        ``point_masks`` (per object, over the active entries) rule out occluders
+        ``p``, ``n_geo``, ``magnitude``, ``origin`` and ``point_masks`` are per shading
+        point; ``ma`` maps each active entry to its shading point, and only the rays
+        actually traced gather from them. ``origin`` (3, M), when given, is each point's
+        spawned shadow-ray origin (all its rays leave on the lit side); otherwise rays are
+        spawned one by one. ``point_masks`` (per object) rule out occluders
         (:meth:`World.occluder_masks`). None for a shadowless light, and where no
         entry needed a shadow ray (visibility 1).
         """
@@ -259,9 +261,10 @@ class Integrator:
         # Entries whose cone toward the light meets no object need no shadow ray at all
         traced = None
         if point_masks is not None and all(mk is not None for mk in point_masks):
-            traced = np.zeros(n_act, dtype=bool)
+            traced = np.zeros(p.shape[1], dtype=bool)
             for mk in point_masks:
                 traced |= mk
+            traced = traced[ma]
         if traced is not None and not traced.any() and all(
                 np.isscalar(t.weight) and t.weight == 1.0 and t.wi.shape[1] == n_entries
                 for t in ill.shadows):
@@ -275,7 +278,7 @@ class Integrator:
             if sub is None or sub.size:
                 rs = rays if sub is None else rays[sub]
                 wi = target.wi[:, rs]
-                pts = np.arange(rays.size) % n_act if sub is None else sub % n_act
+                pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
                 if origin is not None:
                     o = origin[:, pts]
                 else:

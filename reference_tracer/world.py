@@ -69,15 +69,13 @@ class World:
             closed=np.array([s.closed for s in self.shapes], dtype=bool),
             magnitude=np.array([s.magnitude() for s in self.shapes], dtype=np.float64),
         )
-        # Bounding spheres, slightly inflated, for every bounded shape that is costlier
-        # to intersect than its bounding sphere (everything but spheres and planes).
+        # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
+        # Even for a sphere the cheap bound test pays: most rays miss, and the exact
+        # roots then run on the few that pass.
         self.bounds: list[tuple[np.ndarray, float] | None] = []
-        self.enclosing: list[tuple[np.ndarray, float] | None] = []
         for shape in self.shapes:
             bs = shape.bounding_sphere()
-            bound = None if bs is None else (bs.centre, bs.radius * (1 + 1e-9))
-            self.enclosing.append(bound)
-            self.bounds.append(bound if shape.kind != "sphere" else None)
+            self.bounds.append(None if bs is None else (bs.centre, bs.radius * (1 + 1e-9)))
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
 
@@ -85,7 +83,7 @@ class World:
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
         """Indices of the rays that reach object i's bounding sphere within ``(0, t_max)``.
 
-        None means "all rays" (an unbounded shape, or one as cheap as its bound).
+        None means "all rays" (an unbounded shape).
         """
         bound = self.bounds[i]
         if bound is None:
@@ -116,7 +114,7 @@ class World:
         dist_l = norm(v)
         a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, 1e-300)))
         masks: list[np.ndarray | None] = []
-        for shape, bound in zip(self.shapes, self.enclosing, strict=True):
+        for shape, bound in zip(self.shapes, self.bounds, strict=True):
             if bound is None:
                 masks.append(self._plane_mask(shape, p, centre, radius))
                 continue
