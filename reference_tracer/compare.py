@@ -128,9 +128,9 @@ def write_heatmap(path, a, b, mask=None) -> None:
     """Write :func:`heatmap` as an 8-bit PNG (values written as they are, no sRGB curve)."""
     import png
 
-    from .image import _atomic_write, quantize
+    from .image import atomic_write, quantize
 
     q = quantize(heatmap(a, b, mask), 8)
     h, w, _ = q.shape
     writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    _atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
+    atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))

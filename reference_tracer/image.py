@@ -29,11 +29,13 @@ def srgb_encode(img: np.ndarray) -> np.ndarray:
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1.0 / 2.4) - 0.055)
 
 
-def _atomic_write(path: Path, write) -> None:
+def atomic_write(path: str | Path, write, mode: str = "wb") -> None:
+    """Write ``path`` through ``write(file)`` on a temporary file in the same directory,
+    then :func:`os.replace`: the target is either the old file or the complete new one."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
-        with os.fdopen(fd, "wb") as f:
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
             write(f)
         os.replace(tmp, path)
     except BaseException:
@@ -47,7 +49,7 @@ def write_png16(path: str | Path, img: np.ndarray) -> None:
     q = quantize(img, 16)
     h, w, _ = q.shape
     writer = png.Writer(w, h, bitdepth=16, greyscale=False, gamma=1.0)
-    _atomic_write(Path(path), lambda f: writer.write_array(f, q.reshape(-1)))
+    atomic_write(Path(path), lambda f: writer.write_array(f, q.reshape(-1)))
 
 
 def write_png8_srgb(path: str | Path, img: np.ndarray) -> None:
@@ -55,7 +57,7 @@ def write_png8_srgb(path: str | Path, img: np.ndarray) -> None:
     q = quantize(srgb_encode(img), 8)
     h, w, _ = q.shape
     writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    _atomic_write(Path(path), lambda f: writer.write_array(f, q.reshape(-1)))
+    atomic_write(Path(path), lambda f: writer.write_array(f, q.reshape(-1)))
 
 
 def read_png(path: str | Path) -> np.ndarray:

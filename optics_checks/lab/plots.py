@@ -7,11 +7,11 @@ and written atomically: to a temporary file in the target directory, then
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from reference_tracer.image import atomic_write
 
 from .snell import refraction_angle
 
@@ -38,18 +38,7 @@ def _figure(rows: int, height: float):
 
 def save_atomic(fig, path: str | Path) -> None:
     """Write ``fig`` as PNG to ``path`` via a temporary file and :func:`os.replace`."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=110)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=110))
 
 
 def snell_figure(result, simulation=None):

@@ -476,13 +476,13 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     import png
 
     from ..compare import heatmap
-    from ..image import _atomic_write, srgb_encode
+    from ..image import atomic_write, srgb_encode
 
     sheet = np.concatenate([srgb_encode(ours), srgb_encode(pov), heatmap(ours, pov)], axis=1)
     q = quantize(sheet, 8)
     h, w, _ = q.shape
     writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    _atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
+    atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
 
 
 def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,

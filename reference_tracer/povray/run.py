@@ -8,13 +8,14 @@ dependent, §10), 16-bit PNG with linear encoding (§2).
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from ..image import atomic_write
 
 #: How to get POV-Ray where it is missing (Debian package ``povray``, 3.7.0.10).
 INSTALL_HINT = "POV-Ray not installed: run `sudo apt-get install -y povray`"
@@ -123,16 +124,7 @@ def render_sdl(sdl: str, out_png: str | Path, width: int, height: int, *,
         if proc.returncode != 0 or not tmp_png.exists():
             tail = [ln for ln in log.strip().splitlines() if ln.strip()][-3:]
             raise PovrayError(f"POV-Ray failed (exit {proc.returncode}): " + " | ".join(tail))
-        fd, part = tempfile.mkstemp(prefix=f".{out_png.name}.", suffix=".tmp",
-                                    dir=out_png.parent if str(out_png.parent) else ".")
-        os.close(fd)
-        try:
-            shutil.copyfile(tmp_png, part)
-            os.replace(part, out_png)
-        except BaseException:
-            if os.path.exists(part):
-                os.unlink(part)
-            raise
+        atomic_write(out_png, lambda f: f.write(tmp_png.read_bytes()))
     res = PovrayResult(povray_command(str(pov_path or "scene.pov"), str(out_png), width, height),
                        version, wall_seconds=wall, log=log)
     return parse_statistics(log, res)

@@ -6,7 +6,7 @@ import numpy as np
 import png
 import pytest
 
-from reference_tracer.image import _atomic_write, quantize, read_png, write_png8_srgb, write_png16
+from reference_tracer.image import atomic_write, quantize, read_png, write_png8_srgb, write_png16
 
 
 def test_png16_round_trip_is_exact(tmp_path):
@@ -46,5 +46,5 @@ def test_failed_write_leaves_no_partial_file(tmp_path):
         raise OSError("disk full")
 
     with pytest.raises(OSError, match="disk full"):
-        _atomic_write(f, write_then_fail)
+        atomic_write(f, write_then_fail)
     assert list(tmp_path.iterdir()) == []
