@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -226,6 +227,11 @@ def main(argv: list[str] | None = None) -> int:
     except (SceneError, UsageError) as e:
         print(f"reference-tracer: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader went away (``reference-tracer scenes | head``): stop quietly, the
+        # way the Python documentation recommends (stdout to devnull, status 1).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except OSError as e:
         print(f"reference-tracer: error: {e}", file=sys.stderr)
         return 2

@@ -29,14 +29,25 @@ def srgb_encode(img: np.ndarray) -> np.ndarray:
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1.0 / 2.4) - 0.055)
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write(path: str | Path, write, mode: str = "wb") -> None:
     """Write ``path`` through ``write(file)`` on a temporary file in the same directory,
-    then :func:`os.replace`: the target is either the old file or the complete new one."""
+    then :func:`os.replace`: the target is either the old file or the complete new one.
+
+    The file gets the permissions an ordinary ``open`` would give (0666 less the umask),
+    not the private 0600 of the temporary file.
+    """
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
         with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
             write(f)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -85,3 +85,21 @@ def test_console_script_runs_as_module(scene_file, tmp_path):
     r = subprocess.run([sys.executable, "-m", "reference_tracer", "render", "no-such-scene"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "Traceback" not in r.stderr and "no-such-scene" in r.stderr
+
+
+def test_output_png_has_ordinary_permissions(scene_file, tmp_path):
+    import os
+    import stat
+
+    out = tmp_path / "perm.png"
+    assert main(["render", str(scene_file), "-o", str(out), "-q"]) == 0
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~mask
+
+
+def test_closed_pipe_is_not_an_error_message(tmp_path):
+    # `reference-tracer scenes | head -1`: the reader leaves early
+    r = subprocess.run(f"{sys.executable} -m reference_tracer scenes | head -1", shell=True,
+                       capture_output=True, text=True, timeout=120)
+    assert "error" not in r.stderr and r.stdout.count("\n") == 1
