@@ -193,10 +193,11 @@ class Integrator:
         for light in self.scene.lights:
             col = light.color[:, None]
             bounds = light.bounds()
-            masks = None  # an extended light: which objects may shadow which points
+            masks = known = None  # extended light: which objects may shadow which points
             if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
-                own = obj if light.shadow_rays_follow_shading else None
-                masks = self.world.occluder_masks(p, *bounds, own=own, front=front)
+                masks, known = self.world.occluder_masks(
+                    p, *bounds, own=obj, front=front,
+                    along_shading=light.shadow_rays_follow_shading)
             shared_origin = None
             if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
                 # A lit entry (N·L̂ > 0) leaves on the side N faces: all its shadow rays
@@ -221,6 +222,8 @@ class Integrator:
                     ma = act % m
                     v = self.visibility(p, n_geo, magnitude, shared_origin, ma, ill, act,
                                         stats, masks)
+                    if known is not None:  # filters of solids the rays surely leave
+                        v = known[:, ma] if v is None else v * known[:, ma]
                     if v is not None:
                         vis = np.ones((3, k * m))
                         vis[:, act] = v

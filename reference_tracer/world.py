@@ -98,8 +98,8 @@ class World:
         return np.flatnonzero(near)
 
     def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float,
-                       own: np.ndarray | None = None, front: np.ndarray | None = None
-                       ) -> list[np.ndarray | None]:
+                       own: np.ndarray, front: np.ndarray, along_shading: bool = True
+                       ) -> tuple[list[np.ndarray | None], np.ndarray | None]:
         """Per object, which points ``p`` (3, M) it may shadow from a light in a sphere.
 
         A segment from p to a point of the light's sphere (centre, radius) can meet an
@@ -108,7 +108,14 @@ class World:
         not beyond the light. One test per shading point and object replaces a
         bounding-sphere test per shadow ray (N of them for an N-point light).
         ``own`` (object index per point) and ``front`` (lit from outside) let a convex
-        shape be ruled out for its own points: a lit shadow ray leaves it outward.
+        shape be ruled out for its own points: a lit shadow ray leaves it outward —
+        only when the shadow rays go along the shading directions (``along_shading``;
+        not for POV-Ray's centre-shaded grid).
+
+        A shadow ray that starts inside a closed convex solid, toward a light wholly
+        outside the solid's bounding sphere, crosses its surface exactly once: the solid
+        is not tested for it, and its filter (S, or 0 if opaque) is returned in
+        ``known`` (3, M), the product over such solids (None when there are none).
         """
         v = centre - p
         dist_l = norm(v)
@@ -127,11 +134,26 @@ class World:
             sep = np.arccos(cos_sep)
             near = (sep <= (a_o + a_l) * (1.0 + 1e-7) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
-        if own is not None:
+        if along_shading:
             for i, shape in enumerate(self.shapes):
                 if shape.convex and masks[i] is not None:
                     masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
-        return masks
+        known = None
+        for i, shape in enumerate(self.shapes):
+            bound = self.bounds[i]
+            if not (shape.convex and shape.closed and not shape.flat) or bound is None:
+                continue
+            if float(norm(centre - bound[0])[0]) <= radius + bound[1]:
+                continue  # the light may be inside: the crossing count is not known
+            # Its own points seen from inside (lit rays go in), or points strictly inside
+            mine = own == i
+            through = np.where(mine, ~front & along_shading, shape.contains(p))
+            if not through.any():
+                continue
+            masks[i] = masks[i] & ~through
+            f = np.where(through, self.table.filter[:, i : i + 1], 1.0)
+            known = f if known is None else known * f
+        return masks, known
 
     @staticmethod
     def _plane_mask(shape, p, centre, radius) -> np.ndarray | None:

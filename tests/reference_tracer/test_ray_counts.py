@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 import tomllib
 
+import numpy as np
+import pytest
+
 from reference_tracer.render import render, with_overrides
 from reference_tracer.scene import load_scene, parse_scene, scene_text
 
@@ -38,13 +41,30 @@ def test_depth_one_traces_no_secondary_rays():
     assert st.reflected_rays == 0 and st.refracted_rays == 0
 
 
-def test_area_light_casts_one_shadow_ray_per_point_per_lit_hit():
+def test_area_light_casts_at_most_one_shadow_ray_per_point_per_lit_hit():
     s = with_overrides(load_scene("reference-sphere-light-5"), 24, 18)
     _, st = render(s, workers=1)
-    s1 = with_overrides(load_scene("reference-sphere-light-1"), 24, 18)
-    _, st1 = render(s1, workers=1)
-    assert st.shadow_rays <= 5 * (st.camera_rays + st.reflected_rays + st.refracted_rays)
-    assert st.shadow_rays > 3 * st1.shadow_rays
+    assert 0 < st.shadow_rays <= 5 * (st.camera_rays + st.reflected_rays + st.refracted_rays)
+
+
+@pytest.mark.parametrize("scene", ["reference-sphere-light-25", "prism-depth5"])
+def test_shadow_ray_culling_changes_no_pixel(scene, monkeypatch):
+    # Culling (cones that meet no object, convex solids that cannot shadow their own lit
+    # points, solids a ray surely leaves once) must give the image of tracing every
+    # shadow ray, with fewer rays.
+    from reference_tracer.world import World
+
+    data = tomllib.loads(scene_text(scene)[0])
+    if scene.startswith("prism"):  # give the prism scene an extended light
+        data["lights"][-1] = {"type": "sphere", "center": [3, -5, 9], "radius": 1.5,
+                              "samples": 9, "color": [0.8, 0.8, 0.8]}
+    s = with_overrides(parse_scene(data), 48, 36)
+    culled, st_culled = render(s, workers=1)
+    monkeypatch.setattr(World, "occluder_masks",
+                        lambda self, p, *a, **k: ([None] * len(self.shapes), None))
+    full, st_full = render(s, workers=1)
+    np.testing.assert_allclose(culled, full, rtol=1e-13, atol=1e-15)
+    assert st_culled.shadow_rays < st_full.shadow_rays
 
 
 def test_rays_below_min_weight_are_not_spawned():
