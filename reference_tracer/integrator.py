@@ -19,8 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .media import Media
 from .optics import reflect, refract
-from .rays import SHADOW_END, offset_scale, spawn
+from .rays import SHADOW_END, spawn
 from .scene import Scene
 from .stats import RenderStats
 from .vec import dot, normalize
@@ -30,8 +31,6 @@ from .world import World
 #: uses the same 1e-10; it keeps a highlight off a terminator where N·L̂ is rounding noise).
 MIN_COS_LIGHT = 1e-10
 
-#: Media a ray can be nested in at once (transparent solids inside each other).
-MEDIUM_STACK = 8
 
 
 @dataclass
@@ -78,19 +77,11 @@ class Integrator:
         self.image = scene.image
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
-        self.ior_of = np.append(self.world.table.ior, 1.0)  # index -1 -> surrounding air
-        self.closed_transparent = [i for i in self.world.transparent if self.world.table.closed[i]]
+        self.media = Media(self.world)
 
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
-        stack = np.full((MEDIUM_STACK, n), -1, dtype=np.int64)
-        depth = np.zeros(n, dtype=np.int64)
-        # Start inside every closed transparent solid that contains the camera.
-        inside = [i for i in self.world.transparent if self.world.table.closed[i]
-                  and bool(self.scene.objects[i].shape.contains(o[:, :1])[0])]
-        for k, i in enumerate(inside[:MEDIUM_STACK]):
-            stack[k] = i
-            depth[:] = k + 1
+        stack, depth = self.media.starting(o[:, :1], n)  # solids containing the camera
         return Generation(np.ascontiguousarray(o, dtype=np.float64), d, np.ones((3, n)), pixels,
                           np.ones(n, dtype=np.int64), stack, depth)
 
@@ -305,10 +296,8 @@ class Integrator:
     def transmit(self, g, p, n_geo, n_face, front, obj, can_recurse, stats):
         """Refracted children and, where TIR, the weight moved to the reflected ray.
 
-        Media: a ray carries the stack of transparent solids it is inside; entering a
-        closed object pushes it, leaving removes it, and the indices on both sides of a
-        surface come from the stack (nested solids get their own index, not an
-        average as in SIMRenderer). Open shapes (disk, tube) filter but do not refract.
+        The indices on both sides come from the ray's media (:mod:`reference_tracer.media`).
+        Open shapes (disk, tube) filter but do not refract.
         """
         tab = self.world.table
         kt = tab.kt[obj]
@@ -318,24 +307,8 @@ class Integrator:
         o_idx = obj[sel]
         closed = tab.closed[o_idx]
         entering = front[sel]
-        stack = g.stack[:, sel].copy()
-        depth = g.depth[sel].copy()
-
-        # Media on both sides of the surface (formula sheet §11: n = n1/n2)
-        cols = np.arange(sel.size)
-        n_here = self.ior_of[_top(stack, depth)]
-        push = closed & entering & ~_on_stack(stack, depth, o_idx) & (depth < MEDIUM_STACK)
-        leave = closed & ~entering
-        new_stack, new_depth = stack.copy(), depth.copy()
-        new_stack[np.minimum(depth, MEDIUM_STACK - 1)[push], cols[push]] = o_idx[push]
-        new_depth[push] += 1
-        if leave.any():
-            new_stack, new_depth = _remove(new_stack, new_depth, o_idx, leave)
-            self._enter_touching(p[:, sel], n_face[:, sel], o_idx, leave, new_stack, new_depth)
-        # A front face of a solid the ray is already inside (the coincident face of a
-        # touching solid it entered) is crossed as a continuation: n2 = n1.
-        n1 = np.where(leave, tab.ior[o_idx], n_here)
-        n2 = np.where(closed, self.ior_of[_top(new_stack, new_depth)], n1)
+        new_stack, new_depth, n1, n2 = self.media.cross(
+            g.stack[:, sel], g.depth[sel], o_idx, entering, p[:, sel], n_face[:, sel])
         eta = n1 / n2
 
         d = g.d[:, sel]
@@ -366,31 +339,6 @@ class Integrator:
         o_new = spawn(p[:, s], n_geo[:, s], t_dir[:, idx], tab.magnitude[obj[s]])
         return Generation(o_new, t_dir[:, idx], w[:, idx],
                           g.pixel[s], level[idx], new_stack[:, idx], new_depth[idx]), tir_extra
-
-    def _enter_touching(self, p, n_face, o_idx, leave, stack, depth) -> None:
-        """Push, for rays leaving a solid, any other transparent solid they step into.
-
-        Two touching solids share a face: a ray leaving one enters the other at the
-        same point, so the index beyond is the neighbour's, not the air's (a zero-width
-        air gap would add a spurious total internal reflection). The point just past
-        the surface is tested with each closed transparent solid's ``contains``.
-        """
-        others = self.closed_transparent
-        if len(others) < 2:
-            return
-        cols = np.flatnonzero(leave & (depth < MEDIUM_STACK))
-        if cols.size == 0:
-            return
-        mag = self.world.table.magnitude[o_idx[cols]]
-        beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols], mag))
-        for j in others:
-            cand = (o_idx[cols] != j) & ~_on_stack(stack[:, cols], depth[cols],
-                                                   np.full(cols.size, j))
-            if not cand.any():
-                continue
-            c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
-            stack[depth[c], c] = j
-            depth[c] += 1
 
 
 def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
@@ -424,33 +372,3 @@ def _power(x: np.ndarray, n: np.ndarray) -> np.ndarray:
                 base = base * base
         return result
     return x ** n
-
-
-def _top(stack: np.ndarray, depth: np.ndarray) -> np.ndarray:
-    """Object index of the innermost medium of each ray (-1: the surrounding air)."""
-    return np.where(depth > 0, stack[np.maximum(depth - 1, 0), np.arange(depth.size)], -1)
-
-
-def _on_stack(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray) -> np.ndarray:
-    """Whether ray j is inside ``objs[j]`` (it is on j's medium stack)."""
-    levels = np.arange(stack.shape[0])[:, None]
-    return ((stack == objs) & (levels < depth)).any(axis=0)
-
-
-def _remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndarray):
-    """Remove ``objs[j]`` from column j of the medium stack where ``mask[j]``."""
-    cols = np.flatnonzero(mask)
-    sub = stack[:, cols]
-    levels = np.arange(MEDIUM_STACK)[:, None]
-    present = (sub == objs[cols]) & (levels < depth[cols])
-    found = present.any(axis=0)
-    # Topmost occurrence
-    pos = np.where(found, MEDIUM_STACK - 1 - np.argmax(present[::-1], axis=0), MEDIUM_STACK)
-    shifted = sub.copy()
-    for k in range(MEDIUM_STACK - 1):
-        move = k >= pos
-        shifted[k, move] = sub[k + 1, move]
-    shifted[MEDIUM_STACK - 1, found] = -1
-    stack[:, cols] = shifted
-    depth[cols] = depth[cols] - found
-    return stack, depth

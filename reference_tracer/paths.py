@@ -1,10 +1,8 @@
 """Follow one ray through a scene: refractions, total internal reflections, mirrors.
 
 :func:`trace_path` is the single-ray, single-branch counterpart of the integrator's
-wavefront (:meth:`reference_tracer.integrator.Integrator.transmit`), with the same media
-rules: a ray carries the stack of closed transparent solids it is inside (starting with
-those that contain its origin); entering a closed object pushes it, leaving removes it,
-and the indices ``n1``/``n2`` on the two sides of a surface come from that stack. At a
+wavefront, with the very same media rules (:class:`reference_tracer.media.Media`: the
+stack of transparent solids the ray is inside, touching solids included). At a
 transparent surface the path takes the transmitted branch, or the reflected one under
 total internal reflection; at an opaque mirror (``kr > 0``) it reflects; any other
 surface absorbs it. Used by the lab bench simulation (:mod:`optics_checks.lab.simulate`).
@@ -16,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .media import Media
 from .optics import reflect, refract
 from .rays import spawn
 from .scene import Scene
@@ -62,12 +61,6 @@ class Segment:
     event: str
 
 
-def _inside(scene: Scene, world: World, o: np.ndarray) -> list[int]:
-    """Closed transparent objects containing ``o`` (the media the ray starts in)."""
-    return [i for i in world.transparent if world.table.closed[i]
-            and bool(scene.objects[i].shape.contains(o)[0])]
-
-
 def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[Segment]:
     """Follow one ray until it escapes, is absorbed, or ``max_segments`` are traced.
 
@@ -88,13 +81,13 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
         segment's ``direction``.
     """
     world = World(scene)
-    ior = world.table.ior
+    media = Media(world)
     o = column(origin).astype(np.float64)
     d = normalize(column(direction).astype(np.float64))
-    stack = _inside(scene, world, o)
+    stack, depth = media.starting(o, 1)
     path: list[Segment] = []
     while len(path) < max_segments:
-        n_here = float(ior[stack[-1]]) if stack else 1.0
+        n_here = float(media.index(stack, depth)[0])
         t_arr, obj_arr = world.nearest(o, d)
         i, t = int(obj_arr[0]), float(t_arr[0])
         if i < 0:
@@ -110,16 +103,9 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
         n1 = n2 = n_here
         tir = False
         if mat.kt > 0.0:
-            new_stack = list(stack)
-            if shape.closed:
-                if entering:
-                    n2 = float(ior[i])
-                    new_stack.append(i)
-                else:
-                    n1 = float(ior[i])
-                    if i in new_stack:  # remove the topmost occurrence
-                        del new_stack[len(new_stack) - 1 - new_stack[::-1].index(i)]
-                    n2 = float(ior[new_stack[-1]]) if new_stack else 1.0
+            new_stack, new_depth, n1_a, n2_a = media.cross(
+                stack, depth, np.array([i]), np.array([entering]), p, n_face)
+            n1, n2 = float(n1_a[0]), float(n2_a[0])
             if n1 == n2:
                 d_new = d
             else:
@@ -129,7 +115,7 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
             if tir:
                 n2 = n1
             else:
-                stack = new_stack
+                stack, depth = new_stack, new_depth
         elif mat.kr > 0.0:
             d_new, event = reflect(d, n_face), "reflect"  # formula sheet §11
         else:
