@@ -123,7 +123,7 @@ class World:
         masks: list[np.ndarray | None] = []
         for shape, bound in zip(self.shapes, self.bounds, strict=True):
             if bound is None:
-                masks.append(self._plane_mask(shape, p, centre, radius))
+                masks.append(shape.may_shadow(p, centre, radius))
                 continue
             c, r = bound
             w = c - p
@@ -154,19 +154,6 @@ class World:
             f = np.where(through, self.table.filter[:, i : i + 1], 1.0)
             known = f if known is None else known * f
         return masks, known
-
-    @staticmethod
-    def _plane_mask(shape, p, centre, radius) -> np.ndarray | None:
-        """A plane can shadow a point only if the light's sphere is not wholly on its side.
-
-        Points exactly on the plane (its own shading points) spawn their shadow rays to
-        the light's side, so they count as on that side.
-        """
-        if shape.kind != "plane":
-            return None
-        s_l = float(dot(shape.n, centre)[0]) - shape.offset
-        s_p = dot(shape.n, p) - shape.offset
-        return ~(((s_l > radius) & (s_p >= 0.0)) | ((s_l < -radius) & (s_p <= 0.0)))
 
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""

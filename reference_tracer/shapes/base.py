@@ -79,6 +79,12 @@ class Shape:
         """A sphere enclosing the shape, or None when it is unbounded (plane)."""
         return None
 
+    def may_shadow(self, p: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray | None:
+        """For an unbounded shape: which points ``p`` (3, N) it may shadow from a light
+        inside the sphere (centre, radius); None when it cannot tell (test every ray).
+        Bounded shapes are culled by their bounding sphere instead."""
+        return None
+
     def magnitude(self) -> float:
         """Size of the numbers the shape's roots are computed from (its bounding sphere's
         farthest coordinate); the spawn offset covers rounding at that magnitude, not

@@ -33,5 +33,15 @@ class Plane(Shape):
     def refine(self, p: np.ndarray) -> np.ndarray:
         return p - (dot(self.n, p) - self.offset) * self.n
 
+    def may_shadow(self, p: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+        """Only where the light's sphere is not wholly on the point's side of the plane.
+
+        Points exactly on the plane (its own shading points) spawn their shadow rays to
+        the light's side, so they count as on that side.
+        """
+        s_l = float(dot(self.n, centre)[0]) - self.offset
+        s_p = dot(self.n, p) - self.offset
+        return ~(((s_l > radius) & (s_p >= 0.0)) | ((s_l < -radius) & (s_p <= 0.0)))
+
     def contains(self, p: np.ndarray) -> np.ndarray:
         return dot(self.n, p) < self.offset
