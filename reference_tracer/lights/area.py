@@ -28,15 +28,20 @@ class AreaLight(Light):
 
     kind = "area"
 
-    def __init__(self, points, color, *, strategy, attenuation_coeffs=(1.0, 0.0, 0.0),
-                 shadows=True, centre=None, grid_weights=None):
+    def __init__(self, points, color, *, strategy, centre, attenuation_coeffs=(1.0, 0.0, 0.0),
+                 shadows=True, grid=None):
         self.points = np.asarray(points, dtype=np.float64)
         self.color = np.asarray(color, dtype=np.float64)
         self.strategy = strategy
         self.attenuation = tuple(float(c) for c in attenuation_coeffs)
         self.casts_shadows = shadows
-        self.centre = None if centre is None else column(centre)
-        self.grid_weights = grid_weights  # (N,) for strategy grid
+        self.centre = column(centre)  # the shape's centre: POV-Ray's grid shades from it
+        # Strategy grid: (n1, n2, A1, A2) as the scene gave them, and the (N,) weights
+        self.grid = None if grid is None else grid[:4]
+        self.grid_weights = None if grid is None else grid[4]
+        # A sphere holding every light point, for culling occluders (Light.bounds)
+        mean = self.points.mean(axis=1, keepdims=True)
+        self._bounds = mean, float(np.max(norm(self.points - mean))) * (1.0 + 1e-9)
 
     @property
     def shadow_rays_follow_shading(self) -> bool:
@@ -51,8 +56,7 @@ class AreaLight(Light):
         return self.n_points if self.casts_shadows else 0
 
     def bounds(self) -> tuple[np.ndarray, float]:
-        c = self.points.mean(axis=1, keepdims=True)
-        return c, float(np.max(norm(self.points - c))) * (1.0 + 1e-9)
+        return self._bounds
 
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         m = p.shape[1]
@@ -117,7 +121,7 @@ def _grid(t: Table, centre, a1, a2, dims_default):
     uu, vv = np.meshgrid(u, v, indexing="ij")
     pts = centre[:, None] + a1[:, None] * uu.ravel() + a2[:, None] * vv.ravel()
     w = np.outer(povray_grid_weights(n1), povray_grid_weights(n2)).ravel()
-    return pts, w
+    return pts, (n1, n2, np.asarray(a1, dtype=np.float64), np.asarray(a2, dtype=np.float64), w)
 
 
 class SphereLight(AreaLight):
@@ -131,9 +135,7 @@ class SphereLight(AreaLight):
         radius = t.number("radius", min=0.0, min_exclusive=True)
         strategy, n, rng, kw = _common(t, "sphere")
         pts = centre[:, None] + radius * sphere_points(n, strategy, rng)
-        light = cls(pts, **kw)
-        light.centre = column(centre)
-        return light
+        return cls(pts, centre=centre, **kw)
 
 
 class TubeLight(AreaLight):
@@ -149,8 +151,8 @@ class TubeLight(AreaLight):
         strategy, n, rng, kw = _common(t, "tube")
         centre = 0.5 * (a + b)
         if strategy == "grid":
-            pts, w = _grid(t, centre, b - a, np.zeros(3), [16, 1])
-            return cls(pts, centre=centre, grid_weights=w, **kw)
+            pts, grid = _grid(t, centre, b - a, np.zeros(3), [16, 1])
+            return cls(pts, centre=centre, grid=grid, **kw)
         u = square_points(n, strategy, rng)[:, 0]
         return cls(a[:, None] + (b - a)[:, None] * u, centre=centre, **kw)
 
@@ -172,8 +174,8 @@ class WindowLight(AreaLight):
             raise SceneError(f"{t.name('axis2')} must not be parallel to axis1")
         strategy, n, rng, kw = _common(t, "window")
         if strategy == "grid":
-            pts, w = _grid(t, centre, a1, a2, [8, 8])
-            return cls(pts, centre=centre, grid_weights=w, **kw)
+            pts, grid = _grid(t, centre, a1, a2, [8, 8])
+            return cls(pts, centre=centre, grid=grid, **kw)
         uv = square_points(n, strategy, rng) - 0.5
         pts = centre[:, None] + a1[:, None] * uv[:, 0] + a2[:, None] * uv[:, 1]
         return cls(pts, centre=centre, **kw)

@@ -31,7 +31,6 @@ from pathlib import Path
 import numpy as np
 
 from ..lights import AreaLight, DirectionalLight, PointLight, SpotLight
-from ..sampling import povray_grid_weights
 from ..scene import Material, Scene
 
 #: Distance of the ``parallel`` light's location from the look-at point: every shading
@@ -247,7 +246,7 @@ class _Exporter:
     def grid_light(self, light: AreaLight, where: str, shadowless: str, look) -> str:
         """``area_light`` for the ``grid`` strategy (§4: full-span grid, centre shading)."""
         c = light.centre.reshape(3)
-        n1, n2, a1, a2 = _grid_axes(light)
+        n1, n2, a1, a2 = light.grid
         if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
             a2 = _perpendicular(a1)
         if n1 == 1:
@@ -408,39 +407,6 @@ def _perpendicular(a: np.ndarray) -> np.ndarray:
     if np.linalg.norm(a) == 0:
         return np.array([1.0, 0.0, 0.0])
     return v / np.linalg.norm(v) * max(np.linalg.norm(a), 1.0)
-
-
-def _grid_axes(light: AreaLight) -> tuple[int, int, np.ndarray, np.ndarray]:
-    """``(n1, n2, A1, A2)`` of a ``grid`` light, recovered from its points and weights.
-
-    The points are ``centre + (u/(n1-1) - ½) A1 + (v/(n2-1) - ½) A2`` stored u-major;
-    the factorisation is the one that makes them an affine grid with the light's
-    recursive weights (§4).
-    """
-    pts = light.points
-    n = pts.shape[1]
-    for n2 in range(1, n + 1):
-        if n % n2:
-            continue
-        n1 = n // n2
-        g = pts.reshape(3, n1, n2)
-        s1 = g[:, 1, 0] - g[:, 0, 0] if n1 > 1 else np.zeros(3)
-        s2 = g[:, 0, 1] - g[:, 0, 0] if n2 > 1 else np.zeros(3)
-        model = (g[:, :1, :1] + s1[:, None, None] * np.arange(n1)[None, :, None]
-                 + s2[:, None, None] * np.arange(n2)[None, None, :])
-        scale = max(1.0, float(np.abs(pts).max()))
-        if not np.allclose(g, model, rtol=0, atol=1e-12 * scale):
-            continue
-        w = np.outer(povray_grid_weights(n1), povray_grid_weights(n2)).ravel()
-        if light.grid_weights is not None and not np.allclose(w, light.grid_weights):
-            continue
-        # The full axes, from the grid's extreme points; rounding to 12 significant
-        # digits undoes the centre's rounding (points are centre + offsets).
-        a1 = g[:, -1, 0] - g[:, 0, 0]
-        a2 = g[:, 0, -1] - g[:, 0, 0]
-        a1, a2 = (np.array([float(f"{x:.12g}") for x in a]) for a in (a1, a2))
-        return n1, n2, a1, a2
-    raise _Unsupported("grid light: cannot recover its n1 x n2 grid")  # pragma: no cover
 
 
 def export_scene(scene: Scene, approximate: bool = False) -> Export:
