@@ -9,10 +9,17 @@ right-handed image whose ``fov`` is the full horizontal angle between pixel edge
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .scene import Camera, horizontal_to_focal
+from .scene import Camera
 from .vec import column, cross, normalize
+
+
+def horizontal_to_focal(fov_deg: float, aspect: float) -> float:
+    """Distance of the image plane for a horizontal FOV, image width ``aspect`` (POV-Ray §1)."""
+    return aspect / (2.0 * math.tan(math.radians(fov_deg) / 2.0))
 
 
 def camera_basis(cam: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

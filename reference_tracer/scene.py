@@ -9,7 +9,6 @@ TOML array). The README documents every key.
 
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -281,8 +280,3 @@ def load_scene(spec: str | Path) -> Scene:
     except tomllib.TOMLDecodeError as e:
         raise SceneError(f"{source}: TOML syntax error: {e}") from None
     return parse_scene(data, source)
-
-
-def horizontal_to_focal(fov_deg: float, aspect: float) -> float:
-    """Distance of the image plane for a horizontal FOV, image width ``aspect`` (POV-Ray §1)."""
-    return aspect / (2.0 * math.tan(math.radians(fov_deg) / 2.0))
