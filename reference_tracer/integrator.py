@@ -71,9 +71,9 @@ def concat(gens: list[Generation]) -> Generation | None:
 class Integrator:
     """Shades batches of camera rays for one scene."""
 
-    def __init__(self, scene: Scene):
+    def __init__(self, scene: Scene, world: type[World] = World):
         self.scene = scene
-        self.world = World(scene)
+        self.world = world(scene)
         self.image = scene.image
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission

@@ -21,6 +21,7 @@ from .camera import primary_rays
 from .integrator import Integrator
 from .scene import Scene, load_scene
 from .stats import RenderStats
+from .world import World
 
 #: Pixels per tile (one camera ray each): 16384 rays × 3 float64 rows = 384 KiB per
 #: vector, a few of them alive at once in the 2 MiB L2 (measured best of 4096…32768 on
@@ -59,7 +60,7 @@ def with_overrides(scene: Scene, width: int | None = None, height: int | None = 
 
 
 def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None = None,
-           progress: bool = False) -> tuple[np.ndarray, RenderStats]:
+           progress: bool = False, world: type[World] = World) -> tuple[np.ndarray, RenderStats]:
     """Render ``scene`` to a linear float64 image of shape (H, W, 3).
 
     Parameters
@@ -72,6 +73,9 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
     progress : bool
         Show a progress bar on standard error when it is a terminal and the render
         lasts more than a second.
+    world : type, optional
+        The ray-query class (a :class:`~reference_tracer.world.World` subclass; the
+        golden checks pass one that emulates POV-Ray's distance tolerances).
     """
     global _INTEGRATOR
     start = time.perf_counter()
@@ -83,7 +87,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
     if workers is None:
         workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
     tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
-    _INTEGRATOR = Integrator(scene)
+    _INTEGRATOR = Integrator(scene, world)
     out = np.empty((3, n_pix))
     stats = RenderStats(workers=workers)
     bar = None

@@ -25,7 +25,7 @@ Tolerance classes (:mod:`reference_tracer.compare`):
     ignored on every ray) — e.g. where shadow rays graze the intersection curve of two
     overlapping transparent spheres, or rays bounce into the hinge of two mirrors.
     Those pixels are found by rendering the scene a second time with the tolerances
-    emulated (:func:`povray_tolerances`); the tracer must meet the exact criterion on
+    emulated (:class:`PovrayToleranceWorld`); the tracer must meet the exact criterion on
     all other pixels, and the emulating render must meet it on every pixel.
 ``masked``
     the scene uses the chapter's own model, exported with ``--approximate``; the
@@ -49,6 +49,7 @@ from ..compare import Comparison, compare
 from ..image import quantize, read_png
 from ..render import render, with_overrides
 from ..scene import Scene, load_scene
+from ..world import World
 from .export import export_scene
 from .run import povray_command, povray_version, render_sdl
 
@@ -212,7 +213,6 @@ def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=pr
 # Masks --------------------------------------------------------------------------------
 def _primary_hits(scene: Scene):
     from ..camera import primary_rays
-    from ..world import World
 
     im = scene.image
     pixels = np.arange(im.width * im.height)
@@ -290,66 +290,56 @@ def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndar
     return ok.reshape(im.height, im.width)
 
 
-class povray_tolerances:  # noqa: N801 - used as a context manager
-    """Emulate POV-Ray's distance tolerances in :class:`World` (§5, §7, §10.2).
+class PovrayToleranceWorld(World):
+    """Ray queries with POV-Ray's distance tolerances (§5, §7, §10.2).
 
-    Within the ``with`` block, shadow rays skip every surface closer than
-    :data:`POV_SHADOW_TOLERANCE` to their origin, to the previous surface they crossed
-    (POV-Ray restarts the shadow ray at each crossing), or to the light; and the
-    nearest-hit query ignores roots below :data:`POV_MIN_ISECT_DEPTH`. Used only to
-    find and explain the pixels of an ``exact-contact`` case; the tracer itself is exact.
+    Shadow rays skip every surface closer than :data:`POV_SHADOW_TOLERANCE` to their
+    origin, to the previous surface they crossed (POV-Ray restarts the shadow ray at
+    each crossing), or to the light; the nearest-hit query ignores roots below
+    :data:`POV_MIN_ISECT_DEPTH`. Used only to find and explain the pixels of an
+    ``exact-contact`` case (``render(scene, world=PovrayToleranceWorld)``); the
+    tracer itself is exact.
     """
 
-    def __enter__(self):
-        from ..world import World
+    def nearest(self, o, d):
+        """Nearest hit ignoring roots closer than POV-Ray's MIN_ISECT_DEPTH (§7, §10.2)."""
+        n = o.shape[1]
+        t_best = np.full(n, np.inf)
+        obj = np.full(n, -1, dtype=np.int64)
+        for i, shape in enumerate(self.shapes):
+            r = shape.roots(o, d)
+            t = np.where(r >= POV_MIN_ISECT_DEPTH, r, np.inf).min(axis=0)
+            closer = t < t_best
+            t_best = np.where(closer, t, t_best)
+            obj[closer] = i
+        return t_best, obj
 
-        self._saved = World.transmittance, World.nearest
-        World.transmittance = _pov_transmittance
-        World.nearest = _pov_nearest
-        return self
+    def occluder_masks(self, p, centre, radius, own, front, along_shading=True):
+        """No culling: POV-Ray's tolerances make the exact crossing rules inapplicable."""
+        return [None] * len(self.shapes), None
 
-    def __exit__(self, *exc):
-        from ..world import World
-
-        World.transmittance, World.nearest = self._saved
-        return False
-
-
-def _pov_nearest(self, o, d, *_args, **_kwargs):
-    """Nearest hit ignoring roots closer than POV-Ray's MIN_ISECT_DEPTH (§7, §10.2)."""
-    n = o.shape[1]
-    t_best = np.full(n, np.inf)
-    obj = np.full(n, -1, dtype=np.int64)
-    for i, shape in enumerate(self.shapes):
-        r = shape.roots(o, d)
-        t = np.where(r >= POV_MIN_ISECT_DEPTH, r, np.inf).min(axis=0)
-        closer = t < t_best
-        t_best = np.where(closer, t, t_best)
-        obj[closer] = i
-    return t_best, obj
-
-
-def _pov_transmittance(self, o, d, t_max, filter_mode, maybe=None, **_ignored):
-    n = o.shape[1]
-    ts, ids = [], []
-    for i, shape in enumerate(self.shapes):
-        r = shape.roots(o, d)
-        ts.append(np.where(np.isfinite(r), r, np.inf))
-        ids.append(np.full(r.shape, i))
-    t = np.concatenate(ts, axis=0)
-    obj = np.concatenate(ids, axis=0)
-    order = np.argsort(t, axis=0, kind="stable")
-    t = np.take_along_axis(t, order, axis=0)
-    obj = np.take_along_axis(obj, order, axis=0)
-    last = np.zeros(n)
-    trans = np.ones((3, n))
-    filt = np.where(self.table.kt[None, :] > 0, self.table.filter, 0.0)
-    for k in range(t.shape[0]):
-        take = (t[k] > last + POV_SHADOW_TOLERANCE) & (t[k] < t_max - POV_SHADOW_TOLERANCE)
-        if take.any():
-            trans[:, take] *= filt[:, obj[k, take]]
-            last = np.where(take, t[k], last)
-    return trans
+    def transmittance(self, o, d, t_max, filter_mode, maybe=None):
+        """Filters of the surfaces crossed, each more than 1e-3 past the last (§5)."""
+        n = o.shape[1]
+        ts, ids = [], []
+        for i, shape in enumerate(self.shapes):
+            r = shape.roots(o, d)
+            ts.append(np.where(np.isfinite(r), r, np.inf))
+            ids.append(np.full(r.shape, i))
+        t = np.concatenate(ts, axis=0)
+        obj = np.concatenate(ids, axis=0)
+        order = np.argsort(t, axis=0, kind="stable")
+        t = np.take_along_axis(t, order, axis=0)
+        obj = np.take_along_axis(obj, order, axis=0)
+        last = np.zeros(n)
+        trans = np.ones((3, n))
+        filt = np.where(self.table.kt[None, :] > 0, self.table.filter, 0.0)
+        for k in range(t.shape[0]):
+            take = (t[k] > last + POV_SHADOW_TOLERANCE) & (t[k] < t_max - POV_SHADOW_TOLERANCE)
+            if take.any():
+                trans[:, take] *= filt[:, obj[k, take]]
+                last = np.where(take, t[k], last)
+        return trans
 
 
 # Check --------------------------------------------------------------------------------
@@ -413,8 +403,7 @@ def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
     ours = quantize(img) / 65535.0
     mask = agreement_mask(scene, c.mask) if c.tolerance == "masked" else None
     if c.tolerance == "exact-contact":
-        with povray_tolerances():
-            emu = quantize(render(scene, workers=1)[0]) / 65535.0
+        emu = quantize(render(scene, workers=1, world=PovrayToleranceWorld)[0]) / 65535.0
         res.emulated = compare(emu, stored / 65535.0)
         mask = np.abs(emu - ours).max(axis=2) <= 0.5 / 65535.0
         res.excluded = int(mask.size - np.count_nonzero(mask))
