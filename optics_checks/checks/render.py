@@ -9,30 +9,18 @@ to one step).
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path
-from typing import Any
-
 import numpy as np
 
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
-from ..scenes import filter_ball, lit_floor_scene, point_light, write_scene
-from ._imaging import convention, quantum
+from ..scenes import filter_ball, lit_floor_scene, point_light
+from ._imaging import convention, quantum, render_all
 
 W, H = 96, 72
 #: Roundings allowed per light per pixel, in units of the unit roundoff.
 C_RENDER = 64.0
 LIGHT_POS = (1.5, -1.0, 4.0)
-
-
-def _render(s: Subject, scenes: dict[str, dict[str, Any]]) -> dict[str, np.ndarray]:
-    out = {}
-    with tempfile.TemporaryDirectory(prefix="optics_checks_") as tmp:
-        for name, scene in scenes.items():
-            out[name] = s.render(write_scene(Path(tmp) / f"{name}.toml", scene), W, H)
-    return out
 
 
 def _bound(s: Subject, k: int, top: float) -> float:
@@ -54,7 +42,7 @@ def render_light_total(s: Subject) -> Outcome:
     k = 8
     one = lit_floor_scene([point_light(LIGHT_POS, [1.0, 1.0, 1.0])])
     many = lit_floor_scene([point_light(LIGHT_POS, [1.0 / k] * 3) for _ in range(k)])
-    img = _render(s, {"one": one, "many": many})
+    img = render_all(s, {"one": one, "many": many})
     a, b = img["one"], img["many"]
     if not np.any(a > 0):
         return Outcome(False, message="the single-light render is black; the check is vacuous")
@@ -70,7 +58,7 @@ def render_filter_never_brightens(s: Subject) -> Outcome:
     light = [point_light(LIGHT_POS, [1.0, 1.0, 1.0])]
     # written in the declared filter convention, exactly exportable (min_weight 0, povray depth)
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    img = _render(s, {"without": lit_floor_scene(light, filter_convention=conv),
+    img = render_all(s, {"without": lit_floor_scene(light, filter_convention=conv),
                       "with": lit_floor_scene(light, [ball], mat, filter_convention=conv)})
     a, b = img["without"], img["with"]
     if np.allclose(a, b):
@@ -84,7 +72,7 @@ def render_filter_never_brightens(s: Subject) -> Outcome:
        "attenuation 1/(c0 + c1 d + c2 d²) with c0 ≥ 1 never exceeds 1; [1, 0, 0] changes nothing")
 def render_attenuation_bounded(s: Subject) -> Outcome:
     near = (0.5, -0.5, 0.4)  # close to the floor, so d < 1 for nearby points
-    img = _render(s, {
+    img = render_all(s, {
         "plain": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0])]),
         "unit": lit_floor_scene([point_light(near, [1.0, 1.0, 1.0], [1.0, 0.0, 0.0])]),
         # One of C_lin, C_quad at a time: both forms export exactly to POV-Ray (§8)
