@@ -19,12 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .hits import Hits
 from .media import Media
 from .optics import reflect, refract
-from .rays import SHADOW_END, spawn
 from .scene import Scene
+from .shadows import Visibility
 from .stats import RenderStats
-from .vec import dot, normalize
+from .vec import normalize
 from .world import World
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
@@ -99,59 +100,38 @@ class Integrator:
     def step(self, g: Generation, acc: np.ndarray, first_pixel: int,
              stats: RenderStats) -> Generation | None:
         """Shade one generation into ``acc`` and return the next one (None: done)."""
-        tab = self.world.table
-        t, obj = self.world.nearest(g.o, g.d)
+        hits = self.world.intersect(g.o, g.d)
         local_pixel = g.pixel - first_pixel
         n_acc = acc.shape[1]
 
         # Background for the rays that escape
-        miss = obj < 0
-        if miss.any():
-            bg = self.image.background
-            if np.any(bg):
-                w = g.weight[:, miss] * bg[:, None]
-                for c in range(3):
-                    acc[c] += np.bincount(local_pixel[miss], w[c], minlength=n_acc)
-        hit = np.flatnonzero(~miss)
-        if hit.size == 0:
+        bg = self.image.background
+        if hits.size < g.size and np.any(bg):
+            miss = np.ones(g.size, dtype=bool)
+            miss[hits.ray] = False
+            w = g.weight[:, miss] * bg[:, None]
+            for c in range(3):
+                acc[c] += np.bincount(local_pixel[miss], w[c], minlength=n_acc)
+        if hits.size == 0:
             return None
-        g = g.take(hit)
-        obj = obj[hit]
-        local_pixel = local_pixel[hit]
-        p = g.o + t[hit] * g.d
-
-        # Hit points refined onto their surfaces, outward geometric normals
-        n_geo = np.empty_like(p)
-        for i in np.unique(obj):
-            m = obj == i
-            shape = self.world.shapes[i]
-            p_i = shape.refine(p[:, m])
-            p[:, m] = p_i
-            n_geo[:, m] = shape.normal(p_i)
-        front = dot(g.d, n_geo) < 0.0
-        n_face = np.where(front, n_geo, -n_geo)  # faces the incoming ray (formula sheet §1)
-
-        # Direct illumination (formula sheet §3)
-        color = tab.color[:, obj]
-        local = self.direct(p, n_geo, n_face, -g.d, obj, front, color, stats)
-        contrib = g.weight * local
+        g = g.take(hits.ray)
+        contrib = g.weight * self.direct(hits, -g.d, stats)
         for c in range(3):
-            acc[c] += np.bincount(local_pixel, contrib[c], minlength=n_acc)
+            acc[c] += np.bincount(local_pixel[hits.ray], contrib[c], minlength=n_acc)
 
         # Children: reflection and refraction (formula sheet §11)
         can_recurse = g.level < self.image.max_depth
         if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
             return None
-        reflect_w = np.where(can_recurse, tab.kr[obj], 0.0)
+        reflect_w = np.where(can_recurse, hits.kr, 0.0)
         refracted = None
         if self.trace_transmission:
-            refracted, tir_extra = self.transmit(g, p, n_geo, n_face, front, obj, can_recurse,
-                                                 stats)
+            refracted, tir_extra = self.transmit(g, hits, can_recurse, stats)
             reflect_w = reflect_w + tir_extra
-        reflected = self.reflected(g, p, n_geo, n_face, obj, reflect_w, stats)
-        return concat([reflected, refracted])
+        return concat([self.reflected(g, hits, reflect_w, stats), refracted])
 
-    def reflected(self, g, p, n_geo, n_face, obj, weight, stats) -> Generation | None:
+    def reflected(self, g: Generation, hits: Hits, weight: np.ndarray,
+                  stats: RenderStats) -> Generation | None:
         """Mirror rays of the hits with ``weight > 0`` (kr, plus kt under TIR)."""
         sel = np.flatnonzero(weight > 0.0)
         if sel.size == 0:
@@ -161,166 +141,74 @@ class Integrator:
         sel, w = sel[keep], w[:, keep]
         if sel.size == 0:
             return None
-        d_new = reflect(g.d[:, sel], n_face[:, sel])
+        d_new = reflect(g.d[:, sel], hits.facing[:, sel])
         stats.reflected_rays += sel.size
-        o_new = spawn(p[:, sel], n_geo[:, sel], d_new, self.world.table.magnitude[obj[sel]])
-        return Generation(o_new, d_new, w, g.pixel[sel], g.level[sel] + 1, g.stack[:, sel],
-                          g.depth[sel])
+        return Generation(hits.spawn(d_new, sel), d_new, w, g.pixel[sel], g.level[sel] + 1,
+                          g.stack[:, sel], g.depth[sel])
 
-    def direct(self, p, n_geo, n_face, e, obj, front, color, stats) -> np.ndarray:
-        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3)."""
-        tab = self.world.table
-        out = (tab.ka[obj] * color) * self.scene.ambient[:, None]
+    def direct(self, hits: Hits, e: np.ndarray, stats: RenderStats) -> np.ndarray:
+        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3).
+
+        ``e`` (3, M) points from the hits toward the eye. Light samples come in records
+        of shape (k, M) (lights/base.py); their visibility from :class:`Visibility`.
+        """
+        color = hits.color
+        out = (hits.ka * color) * self.scene.ambient[:, None]
         if not self.scene.lights:
             return out
-        m = p.shape[1]
-        kd_col = tab.kd[obj] * color
-        ks_col = tab.ks_color[:, obj]
-        shin = tab.n[obj]
-        spec_cols = np.flatnonzero(np.any(ks_col > 0.0, axis=0))
-        shin_s = shin[spec_cols]
-        magnitude = tab.magnitude[obj]
-        lit_origin = None
+        n = hits.facing
+        s_d = hits.kd * color
+        s_s = hits.specular
+        spec = np.flatnonzero(np.any(s_s > 0.0, axis=0))  # hits with a highlight
         for light in self.scene.lights:
-            col = light.color[:, None]
-            bounds = light.bounds()
-            masks = known = None  # extended light: which objects may shadow which points
-            if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
-                masks, known = self.world.occluder_masks(
-                    p, *bounds, own=obj, front=front,
-                    along_shading=light.shadow_rays_follow_shading)
-            shared_origin = None
-            if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
-                # A lit entry (N·L̂ > 0) leaves on the side N faces: all its shadow rays
-                # start from the same offset point, so spawn once per shading point.
-                if lit_origin is None:
-                    lit_origin = spawn(p, n_geo, n_face, magnitude)
-                shared_origin = lit_origin
-            for ill in light.illuminate(p):
-                # Entry l of the record lights shading point l % m (lights/base.py):
-                # view the record as k light points × m shading points.
-                k = ill.wi.shape[1] // m
-                wi = ill.wi.reshape(3, k, m)
-                cos_l = wi[0] * n_face[0] + wi[1] * n_face[1] + wi[2] * n_face[2]
-                factor = ill.factor.reshape(k, m)
-                lit = (cos_l > MIN_COS_LIGHT) & (factor > 0.0)
-                act = np.flatnonzero(lit)
-                if act.size == 0:
+            visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
+            for ill in light.illuminate(hits.point):
+                l_hat = ill.wi  # (3, k, M)
+                n_dot_l = l_hat[0] * n[0] + l_hat[1] * n[1] + l_hat[2] * n[2]
+                lit = (n_dot_l > MIN_COS_LIGHT) & (ill.factor > 0.0)
+                if not lit.any():
                     continue
-                w = np.where(lit, factor, 0.0)  # (k, m): attenuation × profile × share
-                vis = None  # (3, k, m) shadow-ray transmittance; None where all 1
-                if ill.shadows and self.scene.objects:
-                    ma = act % m
-                    v = self.visibility(p, n_geo, magnitude, shared_origin, ma, ill, act,
-                                        stats, masks)
-                    if known is not None:  # filters of solids the rays surely leave
-                        v = known[:, ma] if v is None else v * known[:, ma]
-                    if v is not None:
-                        vis = np.ones((3, k * m))
-                        vis[:, act] = v
-                        vis = vis.reshape(3, k, m)
-                # Σ_j F_j max(0, N·L̂_j) and Σ_j F_j (N·H_j)^n, summed over the record's
-                # light points in a fixed order (the same sums under any tiling)
-                wc = w * np.maximum(cos_l, 0.0)
-                diffuse = _sum_points(wc, vis)
-                light_sum = kd_col * diffuse
-                if spec_cols.size:
-                    # Blinn half vector H = normalize(E + L̂) (formula sheet §3)
-                    ws, nf = wi[:, :, spec_cols], n_face[:, spec_cols]
-                    h = normalize((e[:, None, spec_cols] + ws).reshape(3, -1)).reshape(ws.shape)
-                    cos_h = np.maximum(h[0] * nf[0] + h[1] * nf[1] + h[2] * nf[2], 0.0)
-                    spec = _sum_points(w[:, spec_cols] * _power(cos_h, shin_s),
-                                       None if vis is None else vis[:, :, spec_cols])
-                    light_sum[:, spec_cols] += ks_col[:, spec_cols] * spec
-                out += col * light_sum
+                f = np.where(lit, ill.factor, 0.0)  # (k, M): attenuation × profile × share
+                vis = visibility(ill, lit)  # (3, k, M) or None (all 1)
+                # Σ_j F_j V_j max(0, N·L̂_j) and Σ_j F_j V_j max(0, N·H_j)^n, summed over
+                # the record's light points in a fixed order (the same under any tiling)
+                light_sum = s_d * _sum_points(f * np.maximum(n_dot_l, 0.0), vis)
+                if spec.size:
+                    light_sum[:, spec] += s_s[:, spec] * _sum_points(
+                        f[:, spec] * _blinn(e[:, spec], l_hat[:, :, spec], n[:, spec],
+                                            hits.shininess[spec]),
+                        None if vis is None else vis[:, :, spec])
+                out += light.color[:, None] * light_sum
         return out
 
-    def visibility(self, p, n_geo, magnitude, origin, ma, ill, act, stats,
-                   point_masks=None) -> np.ndarray | None:
-        """Weighted shadow-ray transmittance ``(3, A)`` of the active entries ``act``.
-
-        Each shadow target holds R rays per illumination entry (ray r serves entry
-        r % L); they are traced as one batch and averaged back per entry in ray order.
-        ``p``, ``n_geo``, ``magnitude``, ``origin`` and ``point_masks`` are per shading
-        point; ``ma`` maps each active entry to its shading point, and only the rays
-        actually traced gather from them. ``origin`` (3, M), when given, is each point's
-        spawned shadow-ray origin (all its rays leave on the lit side); otherwise rays are
-        spawned one by one. ``point_masks`` (per object) rule out occluders
-        (:meth:`World.occluder_masks`). None for a shadowless light, and where no
-        entry needed a shadow ray (visibility 1).
-        """
-        if not ill.shadows or not self.scene.objects:
-            return None
-        n_entries, n_act = ill.wi.shape[1], act.size
-        # Entries whose cone toward the light meets no object need no shadow ray at all
-        traced = None
-        if point_masks is not None and all(mk is not None for mk in point_masks):
-            traced = np.zeros(p.shape[1], dtype=bool)
-            for mk in point_masks:
-                traced |= mk
-            traced = traced[ma]
-        if traced is not None and not traced.any() and all(
-                np.isscalar(t.weight) and t.weight == 1.0 and t.wi.shape[1] == n_entries
-                for t in ill.shadows):
-            return None  # one unit-weight ray per entry, none needed: visibility 1
-        vis = np.zeros((3, n_act))
-        for target in ill.shadows:
-            reps = target.wi.shape[1] // n_entries
-            rays = (np.arange(reps)[:, None] * n_entries + act[None, :]).ravel()
-            tr = np.ones((3, rays.size))
-            sub = None if traced is None else np.flatnonzero(np.tile(traced, reps))
-            if sub is None or sub.size:
-                rs = rays if sub is None else rays[sub]
-                wi = target.wi[:, rs]
-                pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
-                if origin is not None:
-                    o = origin[:, pts]
-                else:
-                    o = spawn(p[:, pts], n_geo[:, pts], wi, magnitude[pts])
-                maybe = None if point_masks is None else [
-                    None if mk is None else mk[pts] for mk in point_masks]
-                t = self.world.transmittance(o, wi, target.t_max[rs] * SHADOW_END,
-                                             self.scene.filter_mode, maybe)
-                if sub is None:
-                    tr = t
-                else:
-                    tr[:, sub] = t
-                stats.shadow_rays += rs.size
-            if not (np.isscalar(target.weight) and target.weight == 1.0):
-                tr = tr * (target.weight if np.isscalar(target.weight)
-                           else target.weight[rays])
-            for r in range(reps):
-                vis += tr[:, r * n_act : (r + 1) * n_act]
-        return vis
-
-    def transmit(self, g, p, n_geo, n_face, front, obj, can_recurse, stats):
+    def transmit(self, g: Generation, hits: Hits, can_recurse: np.ndarray,
+                 stats: RenderStats) -> tuple[Generation | None, np.ndarray | float]:
         """Refracted children and, where TIR, the weight moved to the reflected ray.
 
         The indices on both sides come from the ray's media (:mod:`reference_tracer.media`).
         Open shapes (disk, tube) filter but do not refract.
         """
-        tab = self.world.table
-        kt = tab.kt[obj]
+        kt = hits.kt
         sel = np.flatnonzero(can_recurse & (kt > 0.0))
         if sel.size == 0:
             return None, 0.0
-        o_idx = obj[sel]
-        closed = tab.closed[o_idx]
-        entering = front[sel]
+        o_idx = hits.obj[sel]
+        entering = hits.front[sel]
+        n_face = hits.facing[:, sel]
         new_stack, new_depth, n1, n2 = self.media.cross(
-            g.stack[:, sel], g.depth[sel], o_idx, entering, p[:, sel], n_face[:, sel])
+            g.stack[:, sel], g.depth[sel], o_idx, entering, hits.point[:, sel], n_face)
         eta = n1 / n2
 
         d = g.d[:, sel]
-        t_dir, tir = refract(d, n_face[:, sel], eta)
+        t_dir, tir = refract(d, n_face, eta)
         matched = eta == 1.0
         t_dir = np.where(matched, d, t_dir)
         tir &= ~matched
 
         # Filter: once per object (on entering) or once per surface crossing
-        filt = tab.filter[:, o_idx]
+        filt = hits.filter[:, sel]
         if self.scene.filter_mode == "object":
-            filt = np.where(entering | ~closed, filt, 1.0)
+            filt = np.where(entering | ~hits.closed[sel], filt, 1.0)
         w = g.weight[:, sel] * filt
         level = g.level[sel] + 1
         if self.image.depth_convention == "povray":
@@ -330,15 +218,21 @@ class Integrator:
         tir_extra = np.zeros(g.size)
         tir_extra[sel[tir]] = kt[sel[tir]]
 
-        ok = ~tir & (w.max(axis=0) >= self.image.min_weight)
-        idx = np.flatnonzero(ok)
-        if idx.size == 0:
+        ok = np.flatnonzero(~tir & (w.max(axis=0) >= self.image.min_weight))
+        if ok.size == 0:
             return None, tir_extra
-        stats.refracted_rays += idx.size
-        s = sel[idx]
-        o_new = spawn(p[:, s], n_geo[:, s], t_dir[:, idx], tab.magnitude[obj[s]])
-        return Generation(o_new, t_dir[:, idx], w[:, idx],
-                          g.pixel[s], level[idx], new_stack[:, idx], new_depth[idx]), tir_extra
+        stats.refracted_rays += ok.size
+        s = sel[ok]
+        return Generation(hits.spawn(t_dir[:, ok], s), t_dir[:, ok], w[:, ok], g.pixel[s],
+                          level[ok], new_stack[:, ok], new_depth[ok]), tir_extra
+
+
+def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarray
+           ) -> np.ndarray:
+    """``max(0, N·H)^n`` (k, M) with the half vector ``H = normalize(E + L̂)`` (formula
+    sheet §3), for eye directions ``e`` (3, M) and light directions ``l_hat`` (3, k, M)."""
+    h = normalize((e[:, None, :] + l_hat).reshape(3, -1)).reshape(l_hat.shape)
+    return _power(np.maximum(h[0] * n[0] + h[1] * n[1] + h[2] * n[2], 0.0), shininess)
 
 
 def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:

@@ -27,8 +27,8 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     Parameters
     ----------
     d, n : ndarray, shape (3, N)
-        Unit incident direction and unit normal on the incident side (a normal on the
-        other side, ``d·n > 0``, is flipped first).
+        Unit incident direction and unit normal on the incident side (``d·n ≤ 0``;
+        callers pass the facing normal of :class:`reference_tracer.hits.Hits`).
     eta : float or ndarray, shape (N,)
         Relative index ``n_incident / n_transmitted``.
 
@@ -41,9 +41,6 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     """
     eta = np.asarray(eta, dtype=np.float64)
     cos_i = -dot(d, n)
-    # a normal given on the transmitted side is face-forwarded (eta stays n_i/n_t)
-    n = np.where(cos_i < 0.0, -n, n)
-    cos_i = np.abs(cos_i)
     sin2_i = np.maximum(0.0, (1.0 - cos_i) * (1.0 + cos_i))
     k = 1.0 - eta * eta * sin2_i
     tir = k < 0.0

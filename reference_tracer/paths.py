@@ -16,9 +16,8 @@ import numpy as np
 
 from .media import Media
 from .optics import reflect, refract
-from .rays import spawn
 from .scene import Scene
-from .vec import column, dot, normalize
+from .vec import column, normalize
 from .world import World
 
 #: What happened at the end of a segment.
@@ -88,23 +87,18 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
     path: list[Segment] = []
     while len(path) < max_segments:
         n_here = float(media.index(stack, depth)[0])
-        t_arr, obj_arr = world.nearest(o, d)
-        i, t = int(obj_arr[0]), float(t_arr[0])
-        if i < 0:
+        hits = world.intersect(o, d)
+        if hits.size == 0:
             path.append(Segment(o[:, 0], d[:, 0], -1, np.inf, None, None, n_here, n_here,
                                 False, "escape"))
             break
-        shape = scene.objects[i].shape
-        mat = scene.objects[i].material
-        p = shape.refine(o + t * d)
-        n_geo = shape.normal(p)
-        entering = bool(dot(d, n_geo)[0] < 0.0)
-        n_face = n_geo if entering else -n_geo  # faces the incoming ray (formula sheet §1)
+        i, t = int(hits.obj[0]), float(hits.t[0])
+        p, n_face, entering = hits.point, hits.facing, hits.front
         n1 = n2 = n_here
         tir = False
-        if mat.kt > 0.0:
-            new_stack, new_depth, n1_a, n2_a = media.cross(
-                stack, depth, np.array([i]), np.array([entering]), p, n_face)
+        if hits.kt[0] > 0.0:
+            new_stack, new_depth, n1_a, n2_a = media.cross(stack, depth, hits.obj, entering,
+                                                           p, n_face)
             n1, n2 = float(n1_a[0]), float(n2_a[0])
             if n1 == n2:
                 d_new = d
@@ -116,7 +110,7 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
                 n2 = n1
             else:
                 stack, depth = new_stack, new_depth
-        elif mat.kr > 0.0:
+        elif hits.kr[0] > 0.0:
             d_new, event = reflect(d, n_face), "reflect"  # formula sheet §11
         else:
             path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, False,
@@ -124,5 +118,5 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
             break
         path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, tir, event))
         d = normalize(d_new)
-        o = spawn(p, n_geo, d, shape.magnitude())
+        o = hits.spawn(d)
     return path

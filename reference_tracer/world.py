@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .hits import Hits
 from .scene import Scene
 from .vec import dot, norm
 
@@ -154,6 +155,22 @@ class World:
             f = np.where(through, self.table.filter[:, i : i + 1], 1.0)
             known = f if known is None else known * f
         return masks, known
+
+    def intersect(self, o: np.ndarray, d: np.ndarray) -> Hits:
+        """The first hits of rays ``o + t·d`` (3, N), ``t > 0``, prepared for shading."""
+        t, obj = self.nearest(o, d)
+        ray = np.flatnonzero(obj >= 0)
+        t, obj, dh = t[ray], obj[ray], d[:, ray]
+        p = o[:, ray] + t * dh
+        normal = np.empty_like(p)
+        for i in np.unique(obj):
+            m = obj == i
+            p_i = self.shapes[i].refine(p[:, m])
+            p[:, m] = p_i
+            normal[:, m] = self.shapes[i].normal(p_i)
+        front = dot(dh, normal) < 0.0
+        facing = np.where(front, normal, -normal)  # faces the incoming ray (formula sheet §1)
+        return Hits(ray, t, p, normal, facing, front, obj, self.table)
 
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""

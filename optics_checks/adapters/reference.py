@@ -39,9 +39,16 @@ class ReferenceAdapter:
 
     def refract(self, d: np.ndarray, n: np.ndarray, eta: float | np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
-        """Transmitted directions (N, 3) and TIR mask (N,)."""
-        t, tir = self._optics.refract(np.asarray(d).T, np.asarray(n).T, eta)
-        return t.T, np.broadcast_to(tir, (len(d),))
+        """Transmitted directions (N, 3) and TIR mask (N,).
+
+        The protocol allows a normal on either side; the tracer's ``refract`` takes the
+        facing normal (its hits carry one), so the normal is face-forwarded here.
+        """
+        d, n = np.broadcast_arrays(np.asarray(d), np.asarray(n))
+        n_rays, d, n = len(d), d.T, n.T
+        n = np.where(self._vec.dot(d, n) > 0.0, -n, n)
+        t, tir = self._optics.refract(d, n, eta)
+        return t.T, np.broadcast_to(tir, (n_rays,))
 
     def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
         """Unpolarised dielectric reflectance, shape (N,)."""

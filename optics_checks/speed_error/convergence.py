@@ -179,23 +179,23 @@ def estimate(light, points: np.ndarray, normals: np.ndarray,
     m = points.shape[1]
     total = np.zeros(m)
     for ill in light.illuminate(points):
-        # A record covers k light points: entry l belongs to receiver l % M; a shadow
-        # target holds R·L rays, ray r serving entry r % L (reference_tracer.lights.base).
-        n_entries = ill.factor.shape[0]
-        rec = np.arange(n_entries) % m
-        cos = np.einsum("ij,ij->j", normals[:, rec], ill.wi)
+        # A record covers k light points: arrays (k, M); a shadow target holds R rays
+        # per sample, (R, k, M) (reference_tracer.lights.base).
+        cos = np.einsum("ij,ikj->kj", normals, ill.wi)
         term = ill.factor * np.where(cos > MIN_COS_LIGHT, cos, 0.0)
         if ill.shadows:
-            vis = np.zeros(n_entries)
+            vis = np.zeros(ill.factor.shape)
             for target in ill.shadows:
-                n_rays = target.t_max.shape[0]
-                entry = np.arange(n_rays) % n_entries
-                who = entry % m
-                q = points[:, who] + target.wi * target.t_max
-                v = np.where(occluded[who], occluder.visible(points[:, who], q), 1.0)
-                vis += np.bincount(entry, v * target.weight, minlength=n_entries)
+                shape = target.t_max.shape
+                q = points[:, None, None, :] + target.wi * target.t_max
+                v = np.where(occluded, occluder.visible(
+                    np.broadcast_to(points[:, None, None, :], q.shape).reshape(3, -1),
+                    q.reshape(3, -1)).reshape(shape), 1.0)
+                w = target.weight if np.isscalar(target.weight) else \
+                    np.asarray(target.weight)[:, None, None]
+                vis += (v * w).sum(axis=0)
             term = term * vis
-        total += np.bincount(rec, term, minlength=m)
+        total += term.sum(axis=0)
     return total
 
 

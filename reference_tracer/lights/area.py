@@ -13,6 +13,8 @@ axes, edges included (semantics §4).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 from ..fields import SceneError, Table
@@ -58,33 +60,41 @@ class AreaLight(Light):
     def bounds(self) -> tuple[np.ndarray, float]:
         return self._bounds
 
-    def illuminate(self, p: np.ndarray) -> list[Illumination]:
-        m = p.shape[1]
-        chunks = range(0, self.n_points, POINTS_PER_RECORD)
+    def illuminate(self, p: np.ndarray) -> Iterator[Illumination]:
+        """Records of :data:`POINTS_PER_RECORD` points, made one at a time (lights/base.py)."""
         if self.strategy == "grid":
             # POV-Ray area_light: shading and attenuation from the centre only.
             wi, d = toward(p, self.centre)
-            shadows = []
-            if self.casts_shadows:
-                for a in chunks:
-                    b = min(a + POINTS_PER_RECORD, self.n_points)
-                    wk, dk = _toward_points(p, self.points[:, a:b])
-                    shadows.append(ShadowTarget(wk, dk, np.repeat(self.grid_weights[a:b], m)))
-            return [Illumination(wi, attenuation(self.attenuation, d), shadows)]
-        out = []
+            shadows = _GridShadows(self, p) if self.casts_shadows else []
+            yield Illumination(wi[:, None, :], attenuation(self.attenuation, d)[None, :], shadows)
+            return
         share = 1.0 / self.n_points
-        for a in chunks:
-            b = min(a + POINTS_PER_RECORD, self.n_points)
-            wk, dk = _toward_points(p, self.points[:, a:b])
-            shadows = [ShadowTarget(wk, dk)] if self.casts_shadows else []
-            out.append(Illumination(wk, share * attenuation(self.attenuation, dk), shadows))
-        return out
+        for a in range(0, self.n_points, POINTS_PER_RECORD):
+            wk, dk = _toward_points(p, self.points[:, a : a + POINTS_PER_RECORD])
+            shadows = [ShadowTarget(wk[:, None], dk[None])] if self.casts_shadows else []
+            yield Illumination(wk, share * attenuation(self.attenuation, dk), shadows)
+
+
+class _GridShadows:
+    """The shadow rays of POV-Ray's grid toward every grid point, R at a time: a sized
+    iterable of :class:`ShadowTarget` (3, R, 1, M), weighted by the grid weights."""
+
+    def __init__(self, light: AreaLight, p: np.ndarray):
+        self.light, self.p = light, p
+
+    def __len__(self) -> int:
+        return -(-self.light.n_points // POINTS_PER_RECORD)
+
+    def __iter__(self) -> Iterator[ShadowTarget]:
+        pts, w = self.light.points, self.light.grid_weights
+        for a in range(0, self.light.n_points, POINTS_PER_RECORD):
+            wk, dk = _toward_points(self.p, pts[:, a : a + POINTS_PER_RECORD])
+            yield ShadowTarget(wk[:, :, None], dk[:, None], w[a : a + POINTS_PER_RECORD])
 
 
 def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit vectors and distances from M points p (3, M) to k points q (3, k), point-major."""
-    k, m = q.shape[1], p.shape[1]
-    v = (q[:, :, None] - p[:, None, :]).reshape(3, k * m)
+    """Unit vectors (3, k, M) and distances (k, M) from M points p (3, M) to k points q (3, k)."""
+    v = q[:, :, None] - p[:, None, :]
     d = norm(v)
     return v / np.where(d > 0, d, 1.0), d
 

@@ -1,19 +1,27 @@
-"""What a light gives a batch of shading points.
+"""What a light gives a batch of shading points: light samples, in one layout.
 
-A light answers ``illuminate(p)`` for M shading points with a list of
-:class:`Illumination` records. A record may cover k light points at once: its arrays
-have length L = k·M, entry ``l`` belonging to shading point ``l % M`` (point-major
-layout). A point light gives one record with k = 1; the chapter's multi-point sources
-give their N points (each weighted 1/N, formula sheet §10) in chunks of
-:data:`POINTS_PER_RECORD`, so that each shadow-ray query is one large batch; POV-Ray's
-area-light grid gives one record shaded from the centre whose visibility averages many
-shadow rays. Chunks have a fixed size (not one that depends on M), so per-pixel sums
+**Layout** (the one definition; everything else refers here). For M shading points, a
+light's :meth:`Light.illuminate` yields :class:`Illumination` records one at a time,
+each covering k light points: per-sample arrays have shape ``(k, M)`` (axis 0 the
+light point, axis 1 the shading point) and vectors ``(3, k, M)``. A record's shadow
+rays come in :class:`ShadowTarget` batches of R rays per sample: ``(R, k, M)`` and
+``(3, R, k, M)``. Flattened in C order, sample ``(j, i)`` is entry ``j·M + i`` and
+ray ``(r, j, i)`` is ``r·k·M + j·M + i``.
+
+A point light gives one record with k = 1; the chapter's multi-point sources give
+their N points (each weighted 1/N, formula sheet §10) in records of
+:data:`POINTS_PER_RECORD`, so each shadow-ray query is one large batch; POV-Ray's
+area-light grid gives one record (k = 1) shaded from the centre whose visibility
+averages the grid's shadow rays, R = :data:`POINTS_PER_RECORD` per target. Records
+and targets are produced lazily, so memory is set by k·M, never by the number of
+light points. Chunks have a fixed size (not one that depends on M), so per-pixel sums
 happen in the same order whatever the tiling: images stay bit-identical.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,30 +31,49 @@ POINTS_PER_RECORD = 16
 
 @dataclass
 class ShadowTarget:
-    """R shadow rays per illumination entry: ray ``r`` serves entry ``r % L``.
+    """R shadow rays per light sample (layout in the module doc).
 
-    ``wi`` (3, R·L) unit vectors toward the light points, ``t_max`` (R·L,) their
-    distances (inf for a directional light), ``weight`` a float or (R·L,) array: each
-    ray's share in the visibility average.
+    ``wi`` (3, R, k, M) unit vectors toward the points the rays aim at, ``t_max``
+    (R, k, M) their distances (inf for a directional light), ``weight`` a float or an
+    (R,) array: each ray's share in the sample's visibility average.
     """
 
     wi: np.ndarray
     t_max: np.ndarray
     weight: float | np.ndarray = 1.0
 
+    @property
+    def rays_per_sample(self) -> int:
+        return self.wi.shape[1]
+
 
 @dataclass
 class Illumination:
-    """Light arriving at shading points from k light points (L = k·M entries).
+    """Light arriving at M shading points from k light points.
 
     The incident light is ``color · factor · V`` with ``V`` the weighted visibility of
     ``shadows`` (product of filters along each shadow ray, formula sheet §2); no
-    shadow targets means the light is shadowless.
+    shadow targets means the light is shadowless. ``shadows`` is a sized iterable
+    (its targets may be built only when iterated).
     """
 
-    wi: np.ndarray  # (3, L) unit, surface -> light (shading direction)
-    factor: np.ndarray  # (L,) attenuation × profile × sample weight
-    shadows: list[ShadowTarget] = field(default_factory=list)
+    wi: np.ndarray  # (3, k, M) unit, surface -> light (shading direction)
+    factor: np.ndarray  # (k, M) attenuation × profile × sample weight
+    shadows: Iterable[ShadowTarget] = ()
+
+    @property
+    def one_ray_each(self) -> bool:
+        """Visibility is one unit-weight shadow ray per sample (1 where none is traced)."""
+        s = self.shadows
+        return (isinstance(s, list | tuple) and len(s) == 1 and s[0].rays_per_sample == 1
+                and np.isscalar(s[0].weight) and s[0].weight == 1.0)
+
+
+def single(wi: np.ndarray, factor: np.ndarray, t_max: np.ndarray | None) -> Illumination:
+    """The record of one light point: ``wi`` (3, M), ``factor`` (M,) and, for a light
+    casting shadows, the distances ``t_max`` (M,) of its one shadow ray per point."""
+    shadows = [] if t_max is None else [ShadowTarget(wi[:, None, None, :], t_max[None, None, :])]
+    return Illumination(wi[:, None, :], factor[None, :], shadows)
 
 
 class Light:
@@ -56,7 +83,8 @@ class Light:
     color: np.ndarray  # (3,)
     casts_shadows: bool = True
 
-    def illuminate(self, p: np.ndarray) -> list[Illumination]:  # pragma: no cover
+    def illuminate(self, p: np.ndarray) -> Iterable[Illumination]:  # pragma: no cover
+        """The light's samples at shading points ``p`` (3, M), record by record."""
         raise NotImplementedError
 
     #: Every shadow ray goes along the direction its entry is shaded from, so it leaves

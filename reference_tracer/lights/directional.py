@@ -6,7 +6,7 @@ import numpy as np
 
 from ..fields import Table
 from ..vec import column, normalize
-from .base import Illumination, Light, ShadowTarget
+from .base import Illumination, Light, single
 
 
 class DirectionalLight(Light):
@@ -27,5 +27,4 @@ class DirectionalLight(Light):
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         n = p.shape[1]
         wi = np.broadcast_to(-self.direction, (3, n))
-        shadows = [ShadowTarget(wi, np.full(n, np.inf))] if self.casts_shadows else []
-        return [Illumination(wi, np.ones(n), shadows)]
+        return [single(wi, np.ones(n), np.full(n, np.inf) if self.casts_shadows else None)]

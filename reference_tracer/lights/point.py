@@ -7,7 +7,7 @@ import numpy as np
 from ..fields import Table
 from ..vec import column, norm
 from .attenuation import attenuation, read_attenuation
-from .base import Illumination, Light, ShadowTarget
+from .base import Illumination, Light, single
 
 
 def toward(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -38,5 +38,4 @@ class PointLight(Light):
 
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         wi, d = toward(p, self.position)
-        shadows = [ShadowTarget(wi, d)] if self.casts_shadows else []
-        return [Illumination(wi, attenuation(self.attenuation, d), shadows)]
+        return [single(wi, attenuation(self.attenuation, d), d if self.casts_shadows else None)]

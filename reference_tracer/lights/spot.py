@@ -18,7 +18,7 @@ import numpy as np
 from ..fields import SceneError, Table
 from ..vec import column, dot, normalize
 from .attenuation import attenuation, read_attenuation
-from .base import Illumination, Light, ShadowTarget
+from .base import Illumination, Light, single
 from .point import toward
 
 
@@ -97,5 +97,4 @@ class SpotLight(Light):
         wi, d = toward(p, self.position)
         cos_a = -dot(self.axis, wi)
         factor = self.profile_factor(cos_a) * attenuation(self.attenuation, d)
-        shadows = [ShadowTarget(wi, d)] if self.casts_shadows else []
-        return [Illumination(wi, factor, shadows)]
+        return [single(wi, factor, d if self.casts_shadows else None)]

@@ -212,19 +212,17 @@ def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=pr
 
 # Masks --------------------------------------------------------------------------------
 def _primary_hits(scene: Scene):
+    """The world and, per pixel, the camera ray's refined first hit point, its normal
+    facing the camera and its object (-1 on a miss; point and normal then 0)."""
     from ..camera import primary_rays
 
     im = scene.image
-    pixels = np.arange(im.width * im.height)
-    o, d = primary_rays(scene.camera, im.width, im.height, pixels)
+    o, d = primary_rays(scene.camera, im.width, im.height, np.arange(im.width * im.height))
     world = World(scene)
-    t, obj = world.nearest(np.ascontiguousarray(o), d)
-    p = o + np.where(np.isfinite(t), t, 0.0) * d
-    n = np.zeros_like(p)
-    for i in np.unique(obj[obj >= 0]):
-        sel = obj == i
-        n[:, sel] = world.shapes[i].normal(p[:, sel])
-    n = np.where(np.sum(n * d, axis=0) > 0, -n, n)
+    hits = world.intersect(np.ascontiguousarray(o), d)
+    p, n = np.array(np.broadcast_to(o, d.shape)), np.zeros_like(d)
+    obj = np.full(d.shape[1], -1)
+    p[:, hits.ray], n[:, hits.ray], obj[hits.ray] = hits.point, hits.facing, hits.obj
     return world, p, n, obj
 
 
@@ -269,20 +267,24 @@ def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndar
         crossing = np.zeros(idx.size, dtype=bool)
         for light in scene.lights:
             for ill in light.illuminate(ph):
-                cos_l = np.sum(nh * ill.wi, axis=0)
-                facing = (cos_l > 0) & (ill.factor > 0)
-                targets = ill.shadows or []
-                if not targets:
-                    lit |= facing
-                for tg in targets:
-                    o = spawn(ph, nh, tg.wi)
-                    tr = world.transmittance(o, tg.wi, tg.t_max * SHADOW_END, "surface")
-                    lit |= facing & np.any(tr > 0, axis=0)
+                # samples (k, M), shadow rays (R, k, M): layout of lights/base.py
+                facing = (np.sum(nh[:, None, :] * ill.wi, axis=0) > 0) & (ill.factor > 0)
+                if not ill.shadows:
+                    lit |= facing.any(axis=0)
+                for tg in ill.shadows:
+                    m = ph.shape[1]
+                    wi, t_max = tg.wi.reshape(3, -1), tg.t_max.reshape(-1)
+                    at = np.arange(t_max.size) % m
+                    face = np.broadcast_to(facing, tg.t_max.shape).reshape(-1)
+                    o = spawn(ph[:, at], nh[:, at], wi)
+                    tr = world.transmittance(o, wi, t_max * SHADOW_END, "surface")
+                    lit |= (face & np.any(tr > 0, axis=0)).reshape(-1, m).any(axis=0)
                     for i in world.transparent:
                         if not tab.closed[i]:
                             continue
-                        r = world.shapes[i].roots(o, tg.wi)
-                        crossing |= facing & ((r > 0) & (r < tg.t_max)).any(axis=0)
+                        r = world.shapes[i].roots(o, wi)
+                        cross = face & ((r > 0) & (r < t_max)).any(axis=0)
+                        crossing |= cross.reshape(-1, m).any(axis=0)
         bad = lit if kind == "unlit" else crossing
         ok[idx[bad]] = False
     else:

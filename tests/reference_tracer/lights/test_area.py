@@ -22,9 +22,9 @@ def _irradiance(light, p, n):
     m = p.shape[1]
     total = np.zeros(m)
     for ill in light.illuminate(p):
-        pt = np.arange(ill.wi.shape[1]) % m  # entry l lights point l % m
-        cos = np.maximum(0.0, (n[:, pt] * ill.wi).sum(axis=0))
-        total += np.bincount(pt, ill.factor * cos, minlength=m)
+        assert ill.wi.shape[1:] == ill.factor.shape and ill.factor.shape[1] == m  # (k, M)
+        cos = np.maximum(0.0, (n[:, None, :] * ill.wi).sum(axis=0))
+        total += (ill.factor * cos).sum(axis=0)
     return total
 
 
@@ -44,7 +44,7 @@ def test_multipoint_average_converges_to_point_light_far_away(strategy):
 def test_multipoint_weights_sum_to_one_light():
     light = _sphere(samples=37, strategy="random", attenuation=[1, 0, 0])
     p = np.zeros((3, 1))
-    ills = light.illuminate(p)
+    ills = list(light.illuminate(p))
     assert sum(ill.wi.shape[1] for ill in ills) == 37
     assert sum(ill.factor.sum() for ill in ills) == pytest.approx(1.0, rel=1e-14)
 
@@ -92,9 +92,10 @@ def test_grid_window_spans_full_axes_and_shades_from_centre():
     light = WindowLight.from_table(t)
     assert light.points.shape == (3, 9)
     assert light.points[0].min() == -1.0 and light.points[0].max() == 1.0
-    ills = light.illuminate(np.zeros((3, 1)))
+    ills = list(light.illuminate(np.zeros((3, 1))))
     assert len(ills) == 1 and sum(t.wi.shape[1] for t in ills[0].shadows) == 9
-    np.testing.assert_allclose(ills[0].wi[:, 0], [0, 0, 1])
+    assert all(t.wi.shape[2:] == (1, 1) for t in ills[0].shadows)  # (3, R, k=1, M=1)
+    np.testing.assert_allclose(ills[0].wi[:, 0, 0], [0, 0, 1])
     assert sum(t.weight.sum() for t in ills[0].shadows) == pytest.approx(1.0)
 
 

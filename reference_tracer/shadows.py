@@ -1,0 +1,110 @@
+"""Visibility of a light's samples from a batch of hits: shadow rays, and what needs none.
+
+:class:`Visibility` is the one door between shading and shadow rays. Built once per
+light and batch of hits, it decides which objects may shadow which hits
+(:meth:`World.occluder_masks`: cones toward the light that meet no object, convex solids
+that cannot shadow their own lit points, solids a ray surely leaves once, whose filter is
+then known without a ray); called per :class:`~reference_tracer.lights.base.Illumination`
+record, it traces the remaining shadow rays (:meth:`World.transmittance`) and returns
+the visibility of each sample. Culling never changes a pixel (a test renders with and
+without it and requires the same image).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hits import Hits
+from .lights.base import Illumination, Light, ShadowTarget
+from .rays import SHADOW_END, spawn
+from .stats import RenderStats
+from .world import World
+
+
+class Visibility:
+    """Shadow-ray visibility of one light's samples at ``hits`` (see module doc)."""
+
+    def __init__(self, world: World, light: Light, hits: Hits, filter_mode: str,
+                 stats: RenderStats):
+        self.world, self.hits, self.filter_mode, self.stats = world, hits, filter_mode, stats
+        self.masks: list[np.ndarray | None] | None = None
+        self.known: np.ndarray | None = None  # (3, M) filters of solids surely left once
+        bounds = light.bounds()
+        if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
+            self.masks, self.known = world.occluder_masks(
+                hits.point, *bounds, own=hits.obj, front=hits.front,
+                along_shading=light.shadow_rays_follow_shading)
+        # A lit sample (N·L̂ > 0) leaves on the side N faces: with many shadow rays per
+        # hit, all of them start from the same offset point, spawned once per hit.
+        self.origin = None
+        if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
+            self.origin = hits.lit_origin
+        # Hits whose cone toward the light meets no object need no shadow ray at all
+        self.needed: np.ndarray | None = None
+        if self.masks is not None and all(mk is not None for mk in self.masks):
+            self.needed = np.zeros(hits.size, dtype=bool)
+            for mk in self.masks:
+                self.needed |= mk
+
+    def __call__(self, ill: Illumination, lit: np.ndarray) -> np.ndarray | None:
+        """Visibility ``(3, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).
+
+        Unlit samples get 1 (they are not shaded). None when it is 1 everywhere: a
+        shadowless light, an empty scene, or no shadow ray needed.
+        """
+        if not ill.shadows or not self.world.shapes:
+            return None
+        k, m = lit.shape
+        act = np.flatnonzero(lit)
+        ma = act % m  # the hit of each active sample (layout: lights/base.py)
+        v = self._traced(ill, act, ma)
+        if self.known is not None:  # filters of solids the rays surely leave
+            v = self.known[:, ma] if v is None else v * self.known[:, ma]
+        if v is None:
+            return None
+        vis = np.ones((3, k * m))
+        vis[:, act] = v
+        return vis.reshape(3, k, m)
+
+    def _traced(self, ill: Illumination, act: np.ndarray, ma: np.ndarray) -> np.ndarray | None:
+        """Weighted transmittance ``(3, A)`` of the active samples, summed over each
+        sample's shadow rays in ray order (None: one unit ray each, none needed)."""
+        needed = None if self.needed is None else self.needed[ma]
+        if needed is not None and not needed.any() and ill.one_ray_each:
+            return None
+        vis = np.zeros((3, act.size))
+        for target in ill.shadows:
+            tr = self._target(target, ill.factor.size, act, ma, needed)
+            for r in range(target.rays_per_sample):
+                vis += tr[:, r * act.size : (r + 1) * act.size]
+        return vis
+
+    def _target(self, target: ShadowTarget, n_samples: int, act: np.ndarray, ma: np.ndarray,
+                needed: np.ndarray | None) -> np.ndarray:
+        """Weighted transmittance ``(3, R·A)`` of one target's rays from the active samples."""
+        reps, n_act = target.rays_per_sample, act.size
+        rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
+        tr = np.ones((3, rays.size))
+        sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
+        if sub is None or sub.size:
+            rs = rays if sub is None else rays[sub]
+            wi = target.wi.reshape(3, -1)[:, rs]
+            pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
+            if self.origin is not None:
+                o = self.origin[:, pts]
+            else:
+                o = spawn(self.hits.point[:, pts], self.hits.normal[:, pts], wi,
+                          self.hits.magnitude[pts])
+            maybe = None if self.masks is None else [
+                None if mk is None else mk[pts] for mk in self.masks]
+            t = self.world.transmittance(o, wi, target.t_max.reshape(-1)[rs] * SHADOW_END,
+                                         self.filter_mode, maybe)
+            if sub is None:
+                tr = t
+            else:
+                tr[:, sub] = t
+            self.stats.shadow_rays += rs.size
+        if not (np.isscalar(target.weight) and target.weight == 1.0):
+            w = target.weight
+            tr = tr * (w if np.isscalar(w) else np.repeat(np.asarray(w), n_act))
+        return tr
