@@ -67,8 +67,96 @@ class ThetaUniformSampler(ReferenceAdapter):
         return np.stack([s * np.cos(phi), s * np.sin(phi), np.cos(theta)], axis=1)
 
 
+class RetroReflector(ReferenceAdapter):
+    """``reflect`` returns ``−d``: equal angles, coplanar, unit and an involution, yet wrong."""
+
+    name = "control: retro-reflector"
+    caught_by = frozenset({"reflection_oracle"})
+
+    def reflect(self, d, n):
+        return -np.asarray(d, dtype=np.float64)
+
+
+class _GrazingDefect(ReferenceAdapter):
+    """Right except where ``|d·n| <`` :attr:`threshold` (below every ordinary case)."""
+
+    threshold = 5e-10
+
+    def wrong(self, d, n):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def reflect(self, d, n):
+        d, n = np.asarray(d, dtype=np.float64), np.asarray(n, dtype=np.float64)
+        r = super().reflect(d, n)
+        graze = np.abs(np.sum(d * n, axis=1)) < self.threshold
+        return np.where(graze[:, None], self.wrong(d, n), r)
+
+
+class GrazingRetro(_GrazingDefect):
+    """``−d`` near grazing incidence only: every reflection law still holds."""
+
+    name = "control: retro-reflects below |d·n| 5e-10"
+    caught_by = frozenset({"reflection_oracle"})
+
+    def wrong(self, d, n):
+        return -d
+
+
+class GrazingPassThrough(_GrazingDefect):
+    """``d`` (no reflection) near grazing incidence: the angle law breaks by ``2|d·n|``."""
+
+    name = "control: passes through below |d·n| 5e-10"
+    caught_by = frozenset({"reflection_oracle", "reflection_angle"})
+
+    def wrong(self, d, n):
+        return d
+
+
+class GrazingNaN(_GrazingDefect):
+    """NaN near grazing incidence (a 0/0 in a normalisation): every reflection check fails."""
+
+    name = "control: NaN below |d·n| 5e-10"
+    caught_by = frozenset({"reflection_oracle", "reflection_angle", "reflection_coplanar",
+                           "reflection_unit", "reflection_involution"})
+
+    def wrong(self, d, n):
+        return np.full_like(d, np.nan)
+
+
+class StrictDiscriminant(ReferenceAdapter):
+    """A quadratic solver that needs ``Δ > 0`` strictly: a double root (tangent ray) is lost."""
+
+    name = "control: strict discriminant (double root dropped)"
+    caught_by = frozenset({"stability_quadratic"})
+
+    def solve_quadratic(self, coeffs):
+        c = np.asarray(coeffs, dtype=np.float64)
+        roots = super().solve_quadratic(c)
+        disc = c[:, 1] ** 2 - 4 * c[:, 0] * c[:, 2]
+        return np.where((disc > 0)[:, None], roots, np.nan)
+
+
+class QuarticDropsMultipleRoot(ReferenceAdapter):
+    """A quartic solver that discards roots agreeing to 1e-6 (it "deduplicates" tangencies)."""
+
+    name = "control: quartic drops multiple roots"
+    caught_by = frozenset({"stability_quartic"})
+
+    def solve_quartic(self, coeffs):
+        r = np.array(super().solve_quartic(coeffs), dtype=np.float64)
+        for row in r:
+            for i in range(4):
+                for j in range(4):
+                    if i != j and np.isfinite(row[i]) and np.isfinite(row[j]) and \
+                            abs(row[i] - row[j]) <= 1e-6 * abs(row[i]):
+                        row[i] = row[j] = np.inf
+        return r
+
+
 #: The wrong implementations, for parametrised tests.
-NEGATIVE_CONTROLS = (EtaInverted, TirNeverReported, SchlickFresnel, ThetaUniformSampler)
+NEGATIVE_CONTROLS = (EtaInverted, TirNeverReported, SchlickFresnel, ThetaUniformSampler,
+                     RetroReflector, GrazingRetro, GrazingPassThrough, GrazingNaN,
+                     StrictDiscriminant, QuarticDropsMultipleRoot)
 
 
 class Float32Implementation:

@@ -1,8 +1,13 @@
-"""High-precision oracles (mpmath, 40 significant digits) computed from the exact float inputs.
+"""High-precision oracles (mpmath, 50 significant digits) computed from the exact float inputs.
 
 The inputs handed to an implementation are rounded to its working precision first
-(:meth:`optics_checks.protocol.Subject.exact`); the oracle evaluates the physics on those
-very numbers, so the comparison measures only the implementation's own error.
+(:func:`optics_checks.protocol.round_to`); the oracle evaluates the physics on those
+very numbers, so the comparison measures only the implementation's own error. This is
+the one optics oracle of the package: the stability catalogue calls it too.
+
+Besides exact answers it computes *backward-error boxes* (see the bound policy in
+:mod:`optics_checks.protocol`): the range of an exact answer over every input within
+``K`` units in the last place of the given one.
 """
 
 from __future__ import annotations
@@ -11,7 +16,9 @@ import numpy as np
 from mpmath import mp, mpf
 
 #: Working precision of the oracle, in decimal digits.
-DIGITS = 40
+DIGITS = 50
+#: Half-width of the backward-error box, in units in the last place of each input.
+K_ULPS = 8
 
 
 def refract_exact(d: np.ndarray, n: np.ndarray, eta: np.ndarray
@@ -69,6 +76,111 @@ def refract_exact(d: np.ndarray, n: np.ndarray, eta: np.ndarray
             k_out[i] = float(k)
             cos_i[i] = float(c)
     return t, cos_t, k_out, cos_i
+
+
+def reflect_exact(d: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Exact mirror direction ``d − 2(d·n̂)n̂`` of the given ``d`` (N, 3), ``n̂ = n/|n|``.
+
+    ``d`` is used as given (its length is kept), ``n`` is normalised in high precision;
+    the result is rounded to float64 once.
+    """
+    out = np.empty((len(d), 3))
+    with mp.workdps(DIGITS):
+        for i in range(len(d)):
+            dv = [mpf(float(x)) for x in d[i]]
+            nv = [mpf(float(x)) for x in n[i]]
+            nl2 = sum(x * x for x in nv)
+            c = sum(a * b for a, b in zip(dv, nv, strict=True)) / nl2
+            out[i] = [float(a - 2 * c * b) for a, b in zip(dv, nv, strict=True)]
+    return out
+
+
+def _k_exact(c, e):
+    return 1 - e * e * (1 - c * c)
+
+
+def cos_i_box(d: np.ndarray, n: np.ndarray, dtype: np.dtype, k_ulps: int = K_ULPS
+              ) -> np.ndarray:
+    """Half-width of ``cos θi = −d·n`` over inputs within ``k_ulps`` ulps of ``d`` and ``n``.
+
+    ``Σ_i (k·ulp(d_i)|n_i| + k·ulp(n_i)|d_i|)`` (float64, rounded up by a factor
+    ``1 + 1e-9``), ``ulp`` of the working ``dtype``.
+    """
+    sp = lambda a: np.spacing(np.abs(a).astype(dtype)).astype(np.float64)  # noqa: E731
+    return k_ulps * np.sum(sp(d) * np.abs(n) + sp(n) * np.abs(d), axis=1) * (1 + 1e-9)
+
+
+def scalar_box(x: np.ndarray, dtype: np.dtype, k_ulps: int = K_ULPS) -> np.ndarray:
+    """Half-width ``k·ulp(x)`` of the box around scalar inputs ``x`` in ``dtype``."""
+    x = np.asarray(x, dtype=np.float64)
+    return k_ulps * np.spacing(np.abs(x).astype(dtype)).astype(np.float64)
+
+
+def snell_box(cos_i: np.ndarray, eta: np.ndarray, dc: np.ndarray, de: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Range of ``k = 1 − η² sin²θi`` and of ``cos θt = √k`` over the backward box.
+
+    ``k`` increases with ``cos θi ≥ 0`` and decreases with ``η > 0``, so its extremes are
+    at two corners of the box ``[c ± dc] × [η ± de]`` (``c`` clipped to [0, 1]).
+
+    Returns
+    -------
+    k_lo, k_hi, ct_lo, ct_hi : ndarray, shape (N,)
+        ``ct`` is 0 where ``k <= 0`` (total internal reflection is then an exact answer).
+    """
+    N = len(cos_i)
+    k_lo, k_hi, ct_lo, ct_hi = (np.empty(N) for _ in range(4))
+    with mp.workdps(DIGITS):
+        for i in range(N):
+            c, e = mpf(float(cos_i[i])), mpf(float(eta[i]))
+            d_c, d_e = mpf(float(dc[i])), mpf(float(de[i]))
+            lo = _k_exact(max(c - d_c, mpf(0)), e + d_e)
+            hi = _k_exact(min(c + d_c, mpf(1)), max(e - d_e, mpf(0)))
+            k_lo[i], k_hi[i] = float(lo), float(hi)
+            ct_lo[i] = float(mp.sqrt(lo)) if lo > 0 else 0.0
+            ct_hi[i] = float(mp.sqrt(hi)) if hi > 0 else 0.0
+    return k_lo, k_hi, ct_lo, ct_hi
+
+
+def _fresnel_mp(c, e):
+    """Exact reflectance at exact (mp) inputs; the grazing limit 1, 0 at η = 1."""
+    if e == 1:
+        return mpf(0)
+    k = _k_exact(c, e)
+    if k < 0 or c == 0:
+        return mpf(1)
+    ct = mp.sqrt(k)
+    rs = (e * c - ct) / (e * c + ct)
+    rp = (c - e * ct) / (c + e * ct)
+    return (rs * rs + rp * rp) / 2
+
+
+#: Offsets (in box half-widths) of the grid on which the range of ``R`` is taken.
+_GRID = (-1, -0.5, 0, 0.5, 1)
+
+
+def fresnel_box(cos_i: np.ndarray, eta: np.ndarray, dc: np.ndarray, de: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Range ``[R_lo, R_hi]`` of the exact reflectance over the box ``[c ± dc] × [η ± de]``.
+
+    ``R`` is continuous on the box (so its image is an interval) and, the box being a few
+    ulps wide, monotone in each variable except where a partial derivative vanishes;
+    the range is taken over a 5 × 5 grid plus ``η = 1`` when the box contains it (the
+    minimum ``R = 0`` of an index-matched interface).
+    """
+    N = len(cos_i)
+    lo, hi = np.empty(N), np.empty(N)
+    with mp.workdps(DIGITS):
+        for i in range(N):
+            c, e = mpf(float(cos_i[i])), mpf(float(eta[i]))
+            d_c, d_e = mpf(float(dc[i])), mpf(float(de[i]))
+            cs = [min(max(c + g * d_c, mpf(0)), mpf(1)) for g in _GRID]
+            es = [e + g * d_e for g in _GRID]
+            if es[0] <= 1 <= es[-1]:
+                es.append(mpf(1))
+            vals = [_fresnel_mp(a, b) for a in cs for b in es if b > 0]
+            lo[i], hi[i] = float(min(vals)), float(max(vals))
+    return lo, hi
 
 
 def fresnel_exact(cos_i: np.ndarray, eta: np.ndarray

@@ -5,6 +5,31 @@ of the functions of :class:`Implementation`. :func:`capabilities` detects which 
 has; checks whose requirements are missing are reported as skipped, not failed.
 :class:`Subject` wraps an implementation for the checks: it rounds inputs to the
 implementation's working precision, calls it, and validates the shapes it returns.
+
+Bound policy
+------------
+Every error bound of the function-level checks follows one rule, and every bound a check
+prints says which kind it is:
+
+* **forward** — ``|x − x*| ≤ C·u·κ``: ``x*`` is the mpmath answer computed from the very
+  inputs the implementation received (rounded to its ``dtype``), ``u`` the unit roundoff
+  of that ``dtype``, ``κ`` the condition number of the case (1 where the function is well
+  conditioned) and ``C`` a small per-function constant covering the roundings of a
+  straightforward evaluation (the ``C_*`` constants of each check module).
+* **backward** — where the function is ill-conditioned at a case (refraction near the
+  critical angle, Fresnel at grazing incidence or η → 1, multiple roots), an answer is
+  also accepted when it lies within the forward slack ``C·u`` of the exact answer for
+  *some* input within ``K = optics_checks.oracle.K_ULPS`` units in the last place (of the
+  declared ``dtype``) of each given input. The range of exact answers over that box is
+  computed by the oracle (mpmath), never tuned per case. A TIR decision, a hit/miss or
+  the number of real roots is free exactly when the box contains inputs giving either
+  answer.
+
+A point where correct renderers legitimately disagree (a 0/0 limit such as the Fresnel
+reflectance at η = 1, cos θi = 0) is accepted either way by every check that touches it;
+a declared convention only changes how the result is reported. Inputs outside the
+protocol's domain (a normal on the transmitted side) are tested only by the opt-in
+``robustness`` group, for implementations that declare ``robustness = True``.
 """
 
 from __future__ import annotations
@@ -19,6 +44,9 @@ import numpy as np
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
                 "intersect", "intersect_spawned", "solve_quadratic", "solve_quartic",
                 "normalize")
+#: Capabilities an implementation *declares* (a true attribute) rather than provides as a
+#: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
+DECLARED_CAPABILITIES = ("robustness",)
 
 
 @runtime_checkable
@@ -44,6 +72,11 @@ class Implementation(Protocol):
         shadow ray once, the chapter's product rule; or ``"surface"``: once per surface
         crossing, as POV-Ray), read by the render checks, which write their scenes'
         ``[shading] filter`` in the declared convention.
+    robustness : bool, optional
+        ``True`` declares that the implementation handles inputs outside the protocol's
+        domain (e.g. a normal on the transmitted side, which it face-forwards); the
+        opt-in ``robustness`` group (``--only robustness``) then tests that claim.
+        Without the declaration those checks are skipped, never failed.
     render_quantum : float, optional
         Step of the values ``render`` returns (default 0: unrounded floats; 1/65535 for an
         image read from a 16-bit PNG). Render-level tolerances add half a step per value.
@@ -141,8 +174,11 @@ class ProtocolError(Exception):
 
 
 def capabilities(impl: object) -> frozenset[str]:
-    """Names of the protocol functions that ``impl`` provides (callable attributes)."""
-    return frozenset(c for c in CAPABILITIES if callable(getattr(impl, c, None)))
+    """Protocol functions ``impl`` provides (callable attributes) and capabilities it
+    declares (true attributes of :data:`DECLARED_CAPABILITIES`)."""
+    provided = {c for c in CAPABILITIES if callable(getattr(impl, c, None))}
+    declared = {c for c in DECLARED_CAPABILITIES if getattr(impl, c, False) is True}
+    return frozenset(provided | declared)
 
 
 def precision(impl: object) -> np.dtype:
@@ -156,6 +192,12 @@ def precision(impl: object) -> np.dtype:
 def unit_roundoff(dtype: np.dtype) -> float:
     """``u = eps/2`` of ``dtype``: 2**-24 for float32, 2**-53 for float64."""
     return float(np.finfo(dtype).eps) / 2.0
+
+
+def round_to(dtype: np.dtype | type, a: Any) -> np.ndarray:
+    """``a`` rounded to ``dtype`` and returned as float64: the exact numbers an
+    implementation of that precision receives (the one rounding helper of the package)."""
+    return np.asarray(np.asarray(a, dtype=np.float64).astype(dtype), dtype=np.float64)
 
 
 def load_implementation(spec: str) -> object:
@@ -231,7 +273,7 @@ class Subject:
 
     def exact(self, a: Any) -> np.ndarray:
         """``a`` rounded to the working precision, returned as float64 (exact inputs)."""
-        return np.asarray(np.asarray(a, dtype=np.float64).astype(self.dtype), dtype=np.float64)
+        return round_to(self.dtype, a)
 
     def reflect(self, d: np.ndarray, n: np.ndarray) -> np.ndarray:
         return _vectors(self.impl.reflect(d, n), len(d), "reflect")

@@ -71,6 +71,10 @@ class Check:
 
 _REGISTRY: dict[str, Check] = {}
 
+#: Groups run only when named (``--only robustness``): they test inputs outside the
+#: protocol's domain, which a conforming implementation may reject.
+OPT_IN_GROUPS = frozenset({"robustness"})
+
 
 def check(name: str, groups: str | Sequence[str], requires: Iterable[str], description: str,
           statistical_tests: int = 0) -> Callable[[Callable[[Subject], Outcome]],
@@ -107,7 +111,9 @@ def groups() -> list[str]:
 
 
 def select(only: Iterable[str] | None = None) -> list[Check]:
-    """Checks named by group or check names (comma-separated items allowed); all if None.
+    """Checks named by group or check names (comma-separated items allowed).
+
+    Without names: every check outside :data:`OPT_IN_GROUPS`.
 
     Raises
     ------
@@ -116,7 +122,7 @@ def select(only: Iterable[str] | None = None) -> list[Check]:
     """
     checks = all_checks()
     if not only:
-        return checks
+        return [c for c in checks if not OPT_IN_GROUPS.intersection(c.groups)]
     wanted = {w.strip() for item in only for w in item.split(",") if w.strip()}
     known = {c.name for c in checks} | set(groups())
     unknown = sorted(wanted - known)

@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from .cases import ANGLE_BANDS, ETAS
+from .protocol import round_to
 
 #: Band names accepted by :func:`incidence_angles` (``near_critical`` needs an eta > 1).
 BANDS = (*ANGLE_BANDS, "near_critical", "any")
@@ -36,7 +37,7 @@ def unit_vectors(draw: st.DrawFn, dtype: type = np.float64) -> np.ndarray:
     if np.linalg.norm(raw) < 1e-3:
         raw = np.array([0.0, 0.0, 1.0]) + raw
     v = raw / np.linalg.norm(raw)
-    return np.asarray(v.astype(dtype), dtype=np.float64)
+    return round_to(dtype, v)
 
 
 def indices_of_refraction(extremes: bool = True) -> st.SearchStrategy[float]:
@@ -90,8 +91,7 @@ def incident_directions(draw: st.DrawFn, band: str = "any", eta: float | None = 
     tg /= np.linalg.norm(tg)
     d = -math.cos(theta) * n + math.sin(theta) * tg
     d /= np.linalg.norm(d)
-    rnd = lambda v: np.asarray(np.asarray(v).astype(dtype), dtype=np.float64)  # noqa: E731
-    return rnd(d), rnd(n)
+    return round_to(dtype, d), round_to(dtype, n)
 
 
 @st.composite

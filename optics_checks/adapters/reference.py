@@ -19,6 +19,8 @@ class ReferenceAdapter:
 
     name = "reference_tracer"
     dtype = np.float64
+    #: ``refract`` face-forwards a normal on the transmitted side: opt in to those checks.
+    robustness = True
 
     def __init__(self) -> None:
         from reference_tracer import optics, rays, roots, sampling, shapes, vec, world

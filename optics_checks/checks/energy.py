@@ -16,7 +16,7 @@ from .. import cases, oracle
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, worst_case
-from ._common import tir_band
+from ._common import forward_or_backward, tagged, tir_band, worst_tagged
 
 #: Bound multiplier for reflectances.
 C_FRESNEL = 32.0
@@ -39,17 +39,17 @@ GOLDEN = (
 )
 
 #: Points where correct renderers legitimately disagree: name -> (default, accepted
-#: values). The golden value is the implementation's declaration in its ``conventions``
-#: dict, else the default. At η = 1 there is no interface, so R = 0 at every angle
-#: (Mitsuba 3, the reference); pbrt-v4's ``FrDielectric`` returns 1 at cos θi = 0 whatever
-#: η, and an adapter for it declares ``conventions = {"fresnel_index_matched_grazing":
-#: 1.0}``. Only the values found in renderers are accepted; no tolerance is loosened.
+#: values). At η = 1 and cos θi = 0 the reflectance is a 0/0 limit: R = 0 at every angle
+#: for an index-matched interface (Mitsuba 3, the reference) but R → 1 at grazing for every
+#: η ≠ 1 (pbrt-v4's ``FrDielectric`` returns 1). Every check that touches the point accepts
+#: both values (the stability catalogue's ``fresnel-eta-one-grazing`` too); a declaration
+#: in the implementation's ``conventions`` dict only changes the report.
 CONVENTIONS = {"fresnel_index_matched_grazing": (0.0, (0.0, 1.0))}
 
 #: Golden cases whose value is a convention: (label, degrees, eta, convention name, quantum).
 CONVENTION_GOLDEN = (
-    ("index matched (eta = 1) at grazing incidence: conventions"
-     "['fresnel_index_matched_grazing']", 90.0, 1.0, "fresnel_index_matched_grazing", 0.0),
+    ("index matched (eta = 1) at grazing incidence: 0 (Mitsuba) or 1 (pbrt)", 90.0, 1.0,
+     "fresnel_index_matched_grazing", 0.0),
 )
 
 
@@ -99,12 +99,14 @@ def _energy_table(dtype_name: str) -> dict[str, np.ndarray]:
 
 @check("fresnel_golden", "energy", {"fresnel"},
        "golden reflectances at η = 1.5: 0.04 normal, 0.0502399110122 at 45°, "
-       "0.387704354691473 at 80°, Brewster, TIR gives 1")
+       "0.387704354691473 at 80°, Brewster, TIR gives 1; η = 1 grazing: 0 or 1")
 def fresnel_golden(s: Subject) -> Outcome:
     labels, got, want, bounds, cin, ein = [], [], [], [], [], []
-    declared = tuple((label, deg, eta, convention(s, name), quantum)
-                     for label, deg, eta, name, quantum in CONVENTION_GOLDEN)
-    for label, deg, eta, value, quantum in GOLDEN + declared:
+    conv = [(label, deg, eta, CONVENTIONS[name][1], quantum)
+            for label, deg, eta, name, quantum in CONVENTION_GOLDEN]
+    declared = {name: convention(s, name) for *_, name, _ in CONVENTION_GOLDEN}
+    rows = [(label, deg, eta, (value,), quantum) for label, deg, eta, value, quantum in GOLDEN]
+    for label, deg, eta, values, quantum in rows + conv:
         c64 = 0.0 if deg == 90.0 else math.cos(math.radians(deg))
         c = s.exact([c64])
         e = float(s.exact(eta))
@@ -115,28 +117,48 @@ def fresnel_golden(s: Subject) -> Outcome:
         b = fresnel_bound(c, ct, np.array([e]), s.u)[0] + quantum + shift
         labels.append(label)
         got.append(r[0])
-        want.append(value)
+        want.append(min(values, key=lambda v: abs(r[0] - v)))  # nearest accepted value
         bounds.append(b)
         cin.append(c[0])
         ein.append(e)
     got, want = np.array(got), np.array(want)
-    return worst_case(np.abs(got - want), np.array(bounds),
-                      {"case": np.array(labels), "cos_i": np.array(cin), "eta": np.array(ein),
-                       "R": got, "golden": want}, "|R − golden|")
+    out = tagged(worst_case(np.abs(got - want), np.array(bounds),
+                            {"case": np.array(labels), "cos_i": np.array(cin),
+                             "eta": np.array(ein), "R": got, "golden": want}, "|R − golden|"),
+                 "forward")
+    name = CONVENTION_GOLDEN[0][3]
+    seen = got[len(rows)]
+    follows = "pbrt (1)" if seen == 1.0 else "Mitsuba (0)" if seen == 0.0 else f"neither ({seen!r})"
+    agree = "" if seen == declared[name] else ", not the declared one"
+    out.message += (f"; η = 1 grazing: R = {seen:.3g}, the {follows} convention"
+                    f" (declared {declared[name]:g}{agree})")
+    return out
+
+
+def _fresnel_backward(cos_i: np.ndarray, eta: np.ndarray, r: np.ndarray, dtype: np.dtype,
+                      u: float) -> tuple[np.ndarray, np.ndarray]:
+    """Distance of ``r`` from the exact reflectances of inputs within K ulps, and its slack."""
+    lo, hi = oracle.fresnel_box(cos_i, eta, oracle.scalar_box(cos_i, dtype),
+                                oracle.scalar_box(eta, dtype))
+    err = np.maximum(0.0, np.maximum(lo - r, r - hi))
+    return np.where(np.isfinite(r), err, np.inf), np.full(len(r), C_FRESNEL * u)
 
 
 @check("fresnel_energy", "energy", {"fresnel"},
-       "R + T = 1, T from the transmission amplitudes with the flux factor; R = 1 under TIR")
+       "R + T = 1, T from the transmission amplitudes with the flux factor; R = 1 under TIR "
+       "(forward bound, else backward: R exact for inputs within K ulps)")
 def fresnel_energy(s: Subject) -> Outcome:
     tab = _energy_table(s.dtype.name)
-    c, eta, k = tab["cos_i"], tab["eta"], tab["k"]
-    keep = np.abs(k) > tir_band(eta, s.u)
-    r = s.fresnel(c, eta)
-    err = np.abs(r + tab["T"] - 1.0)
-    bound = fresnel_bound(c, tab["cos_t"], eta, s.u)
-    return worst_case(err[keep], bound[keep],
-                      {"cos_i": c[keep], "eta": eta[keep], "R": r[keep], "T_exact": tab["T"][keep],
-                       "R_exact": tab["R"][keep]}, "|R + T − 1|")
+    c, eta = tab["cos_i"], tab["eta"]
+    with np.errstate(all="ignore"):
+        r = s.fresnel(c, eta)
+        err_f = np.where(np.isfinite(r), np.abs(r + tab["T"] - 1.0), np.inf)
+    bound_f = fresnel_bound(c, tab["cos_t"], eta, s.u)
+    err, bound, kind = forward_or_backward(
+        err_f, bound_f, lambda m: _fresnel_backward(c[m], eta[m], r[m], s.dtype, s.u))
+    return worst_tagged(err, bound, kind,
+                        {"cos_i": c, "eta": eta, "R": r, "T_exact": tab["T"], "R_exact": tab["R"]},
+                        "|R + T − 1|")
 
 
 @check("fresnel_reciprocity", "energy", {"fresnel"},

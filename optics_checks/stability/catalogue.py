@@ -28,7 +28,8 @@ class Case:
     family : str
         Family (one check per family): ``quadratic``, ``sphere``, ``refraction``,
         ``fresnel``, ``vectors``, ``cylinder_cone``, ``torus``, ``quartic``,
-        ``self_intersection``.
+        ``self_intersection``; ``robustness`` holds inputs outside the protocol's domain
+        (opt-in check ``robustness_refraction``).
     why : str
         One line: why the case is hard.
     source : str
@@ -170,7 +171,7 @@ CASES: tuple[Case, ...] = (
          "d = −n exactly: sin θi = 0, t = −n exactly for every η (no 0/0 in a tangent frame)",
          "pbrt-v4 bsdfs_test; Mitsuba test_dielectric", _REFR, _REFR_BOUND,
          {"d": [0.0, -0.6, -0.8], "n": [0.0, 0.6, 0.8], "eta": 1.5}),
-    Case("refract-normal-wrong-side", "refraction",
+    Case("refract-normal-wrong-side", "robustness",
          "n on the transmitted side (d·n > 0): the physical answer uses the face-forwarded "
          "normal; a formula that trusts the sign bends the ray the wrong way",
          "pbrt-v4 Refract (flips n when cos θi < 0); RTIOW #713", _REFR,
@@ -402,7 +403,9 @@ CASES += (
 )
 
 FAMILIES = ("quadratic", "sphere", "refraction", "fresnel", "vectors", "cylinder_cone",
-            "torus", "quartic", "self_intersection")
+            "torus", "quartic", "self_intersection", "robustness")
+#: Families outside the protocol's domain, checked only by the opt-in ``robustness`` group.
+OPT_IN_FAMILIES = ("robustness",)
 
 
 def by_family(family: str) -> tuple[Case, ...]:

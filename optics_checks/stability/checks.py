@@ -107,15 +107,21 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray) ->
         if bnd and err / bnd >= ratio:
             ratio, worst, wbound = err / bnd, err, bnd
     for cl, k in zip(clusters, used, strict=True):
-        if cl["real"] and cl["m"] == 1 and k == 0:
-            return _record(case, math.inf, 0.0, s.u, note="a simple real root is missing",
+        # A real root of the given coefficients is never free to drop, repeated or not; a
+        # cluster with no exactly real member (a complex pair closer to the axis than the
+        # backward radius) may be reported 0..m times.
+        if cl["real"] and k == 0 and (cl["m"] == 1 or cl["exact_real"]):
+            what = ("a simple real root" if cl["m"] == 1 else
+                    f"a real root of multiplicity {cl['m']}")
+            return _record(case, math.inf, 0.0, s.u, note=f"{what} is missing (dropped root)",
                            reported=reported)
         if k > cl["m"]:
             return _record(case, math.inf, 0.0, s.u, note="a root is reported too often",
                            reported=reported)
     multiple = [cl["m"] for cl in clusters if cl["real"] and cl["m"] > 1]
     if multiple:
-        note = f"clusters of {multiple} roots: 0..m real reports accepted"
+        note = (f"clusters of {multiple} roots: 1..m real reports accepted (0 only for a "
+                "cluster with no exactly real root)")
     return _record(case, worst, wbound, s.u, note=note, reported=reported,
                    unit="relative")
 
@@ -238,7 +244,7 @@ def stability_torus(s: Subject) -> Outcome:
 
 @functools.lru_cache(maxsize=64)
 def _refr_oracle(case_id: str, dtype_name: str) -> dict:
-    case = next(c for c in by_family("refraction") if c.id == case_id)
+    case = next(c for f in ("refraction", "robustness") for c in by_family(f) if c.id == case_id)
     dt = np.dtype(dtype_name)
     d, n = spawned._rnd(dt, case.data["d"]), spawned._rnd(dt, case.data["n"])
     eta = float(spawned._rnd(dt, case.data["eta"]))
@@ -247,10 +253,22 @@ def _refr_oracle(case_id: str, dtype_name: str) -> dict:
 
 @check("stability_refraction", "stability", {"refract"},
        "refraction near the critical angle (1e-6, 1e-9 rad both sides), grazing, η = 1, "
-       f"extreme η, normal incidence, wrong-side normals; cases: {_ids('refraction')}")
+       f"extreme η, normal incidence; cases: {_ids('refraction')}")
 def stability_refraction(s: Subject) -> Outcome:
+    return _refraction_family(s, "refraction")
+
+
+@check("robustness_refraction", "robustness", {"refract", "robustness"},
+       "opt-in (--only robustness; adapter declares robustness = True): inputs outside "
+       "the protocol's domain, answered as if the normal were face-forwarded; cases: "
+       f"{_ids('robustness')}")
+def robustness_refraction(s: Subject) -> Outcome:
+    return _refraction_family(s, "robustness")
+
+
+def _refraction_family(s: Subject, family: str) -> Outcome:
     recs = []
-    for case in by_family("refraction"):
+    for case in by_family(family):
         ex = _refr_oracle(case.id, s.dtype.name)
         eta, k = ex["eta"], ex["k"]
         with np.errstate(all="ignore"):

@@ -1,4 +1,4 @@
-"""mpmath oracles (50 digits) for the stability catalogue, computed from the exact inputs.
+"""mpmath oracles for the stability catalogue, computed from the exact inputs.
 
 Every function takes the numbers an implementation received (floats already rounded to
 its working precision) and answers in high precision: the nearest ray–shape crossing,
@@ -11,10 +11,13 @@ import math
 from collections.abc import Sequence
 
 import mpmath
+import numpy as np
 from mpmath import mp, mpf
 
-#: Working precision of the oracle, in decimal digits.
-DIGITS = 50
+from .. import oracle as _optics
+from ..oracle import DIGITS  # one working precision for every oracle of the package
+
+__all__ = ["DIGITS"]
 
 Vec = list  # a 3-list of mpf
 
@@ -106,12 +109,14 @@ def root_clusters(coeffs: Sequence[float], u: float, c_mult: float) -> list[dict
     -------
     list of dict
         ``centre`` (complex mpc/mpf), ``m`` (count), ``radius`` (mpf), ``real`` (bool:
-        the centre is within ``radius`` of the real axis).
+        the centre is within ``radius`` of the real axis), ``exact_real`` (bool: a member
+        is a real root of the given coefficients, to the oracle's precision).
     """
     c = [mpf(float(a)) for a in coeffs]
     n = len(c) - 1
     roots = poly_roots(coeffs)
     eps = mpf(c_mult) * mpf(u)
+    real_tol = mpf(10) ** (10 - DIGITS)
 
     def radius(centre, members):
         s = sum(abs(a) * abs(centre) ** (n - i) for i, a in enumerate(c))
@@ -148,7 +153,9 @@ def root_clusters(coeffs: Sequence[float], u: float, c_mult: float) -> list[dict
         centre = sum(members) / len(members)
         rad = radius(centre, members)
         out.append({"centre": centre, "m": len(members), "radius": rad,
-                    "real": abs(mpmath.im(centre)) <= rad})
+                    "real": abs(mpmath.im(centre)) <= rad,
+                    "exact_real": any(abs(mpmath.im(q)) <= real_tol * (1 + abs(q))
+                                      for q in members)})
     return out
 
 
@@ -315,35 +322,19 @@ def refract(d: Sequence[float], n: Sequence[float], eta: float) -> dict[str, flo
     """Exact refraction (normals face-forwarded to the incident side first).
 
     Returns ``t`` (unit transmitted direction, the mirror one under TIR), ``cos_t``,
-    ``k = 1 − η² sin²θi`` and ``cos_i``.
+    ``k = 1 − η² sin²θi`` and ``cos_i``; :func:`optics_checks.oracle.refract_exact`.
     """
-    with mp.workdps(DIGITS):
-        dv, nv, e = vunit(vec(d)), vunit(vec(n)), mpf(float(eta))
-        c = -vdot(dv, nv)
-        if c < 0:
-            nv, c = vmul(-1, nv), -c
-        k = 1 - e * e * (1 - c * c)
-        if k < 0:
-            t, ct = vadd(dv, vmul(2 * c, nv)), mpf(0)
-        else:
-            ct = mp.sqrt(k)
-            t = vadd(vmul(e, dv), vmul(e * c - ct, nv))
-        return {"t": to_float(t), "cos_t": float(ct), "k": float(k), "cos_i": float(c)}
+    d, n = np.asarray(d, dtype=np.float64)[None], np.asarray(n, dtype=np.float64)[None]
+    e = np.array([float(eta)])
+    t, ct, k, c = _optics.refract_exact(d, n, e)
+    if c[0] < 0:  # the exact sign of d·n decides the face-forwarding
+        t, ct, k, c = _optics.refract_exact(d, -n, e)
+    return {"t": t[0].tolist(), "cos_t": float(ct[0]), "k": float(k[0]), "cos_i": float(c[0])}
 
 
 def fresnel(cos_i: float, eta: float) -> float:
-    """Exact unpolarised reflectance (Hecht §4.6.2); 1 under TIR and at ``cos_i = 0``."""
-    with mp.workdps(DIGITS):
-        c, e = mpf(float(cos_i)), mpf(float(eta))
-        if e == 1:
-            return 0.0
-        k = 1 - e * e * (1 - c * c)
-        if k < 0 or c == 0:
-            return 1.0
-        ct = mp.sqrt(k)
-        rs = (e * c - ct) / (e * c + ct)
-        rp = (c - e * ct) / (c + e * ct)
-        return float((rs * rs + rp * rp) / 2)
+    """Exact unpolarised reflectance (:func:`optics_checks.oracle.fresnel_exact`)."""
+    return float(_optics.fresnel_exact(np.array([float(cos_i)]), np.array([float(eta)]))[0][0])
 
 
 def is_finite(x: float) -> bool:

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from mpmath import mp, mpf
 
+from ..protocol import round_to
 from . import oracle as O
 
 #: Scale exponents of the sweep.
@@ -27,7 +28,7 @@ SHELL = 1e-5
 
 
 def _rnd(dt: np.dtype, x):
-    return np.asarray(np.asarray(x, dtype=np.float64).astype(dt), dtype=np.float64)
+    return round_to(dt, x)
 
 
 def _round_shape(dt: np.dtype, shape: dict) -> dict:

@@ -21,10 +21,10 @@ def test_unknown_names_are_rejected_with_the_valid_ones():
 
 
 def test_every_check_has_a_description_and_known_capabilities():
-    from optics_checks.protocol import CAPABILITIES
+    from optics_checks.protocol import CAPABILITIES, DECLARED_CAPABILITIES
 
     for c in registry.all_checks():
-        assert c.description and c.requires <= set(CAPABILITIES)
+        assert c.description and c.requires <= set(CAPABILITIES) | set(DECLARED_CAPABILITIES)
 
 
 def test_missing_capabilities_skip_and_exceptions_become_errors():

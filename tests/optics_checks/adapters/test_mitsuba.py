@@ -98,12 +98,15 @@ class _Nonsense(ReferenceAdapter):
     conventions = {"fresnel_index_matched_grazing": 0.5}
 
 
-def test_convention_is_held_to_its_declaration_not_loosened():
-    assert run_checks(_PbrtGrazing(), ["fresnel_golden"])[0].status == "failed"
-    assert run_checks(_PbrtDeclared(), ["fresnel_golden"])[0].status == "passed"
-    # Declaring pbrt's value while returning Mitsuba's also fails: the value is exact.
-    assert run_checks(type("Liar", (ReferenceAdapter,), {
-        "conventions": _PbrtDeclared.conventions})(), ["fresnel_golden"])[0].status == "failed"
+def test_convention_is_accepted_either_way_and_only_reported():
+    # Issue 13 item 6: the η = 1 grazing point is a 0/0 limit, accepted as 0 or 1 by every
+    # check (the stability catalogue always did); the declaration only changes the report.
+    for impl in (_PbrtGrazing(), _PbrtDeclared()):
+        res = run_checks(impl, ["fresnel_golden"])[0]
+        assert res.status == "passed" and "the pbrt (1) convention" in res.message
+    liar = run_checks(type("Liar", (ReferenceAdapter,), {
+        "conventions": _PbrtDeclared.conventions})(), ["fresnel_golden"])[0]
+    assert liar.status == "passed" and "not the declared one" in liar.message
     bad = run_checks(_Nonsense(), ["fresnel_golden"])[0]
     assert bad.status == "error" and "must be one of" in bad.message
 

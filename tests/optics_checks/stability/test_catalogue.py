@@ -6,6 +6,7 @@ from pathlib import Path
 from optics_checks.cli import _list
 from optics_checks.registry import select
 from optics_checks.stability import CASES, FAMILIES, by_family
+from optics_checks.stability.catalogue import OPT_IN_FAMILIES
 
 README = Path(__file__).parents[3] / "optics_checks" / "stability" / "README_SECTION.md"
 
@@ -29,4 +30,12 @@ def test_every_case_is_listed_by_the_cli_and_the_readme():
 
 def test_stability_group_selects_one_check_per_family():
     names = {c.name for c in select(["stability"])}
-    assert names == {f"stability_{f}" for f in FAMILIES}
+    assert names == {f"stability_{f}" for f in FAMILIES if f not in OPT_IN_FAMILIES}
+
+
+def test_out_of_domain_cases_are_opt_in_only():
+    # refract-normal-wrong-side feeds d·n > 0, which the protocol excludes: it lives in the
+    # robustness group, run only when named.
+    assert [c.id for c in by_family("robustness")] == ["refract-normal-wrong-side"]
+    assert "robustness_refraction" not in {c.name for c in select(None)}
+    assert {c.name for c in select(["robustness"])} == {"robustness_refraction"}
