@@ -21,7 +21,7 @@ def test_each_check_becomes_a_test_item(tmp_path):
     assert proc.returncode == 0, proc.stdout
     assert "optics-checks: reference_tracer" in proc.stdout
     assert "optics[reflection_angle] PASSED" in proc.stdout
-    assert "5 passed" in proc.stdout  # 4 checks + the local test
+    assert "6 passed" in proc.stdout  # 5 checks (reflection_oracle added) + the local test
 
 
 def test_failures_and_skips_are_reported(tmp_path):
