@@ -52,6 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--height", type=_positive_int, help="image height in pixels")
     r.add_argument("--depth", type=_positive_int,
                    help="maximum recursion level (1 = direct light only)")
+    r.add_argument("--precision", choices=("float64", "float32"),
+                   help="floating-point format of the render (default: the scene's, float64)")
     r.add_argument("--preview", help="also write an 8-bit sRGB preview PNG here")
     r.add_argument("--workers", type=_positive_int, help="worker processes (default: one per core)")
     r.add_argument("--stats-json", help="write the render statistics as JSON here")
@@ -97,7 +99,8 @@ def _cmd_render(args) -> int:
     out = _output_path(args.output or f"{Path(args.scene).stem}.png", "--output")
     preview = _output_path(args.preview, "--preview") if args.preview else None
     stats_json = _output_path(args.stats_json, "--stats-json") if args.stats_json else None
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth,
+                           getattr(args, "precision", None))
     img, stats = render(scene, workers=args.workers, progress=not args.quiet)
     write_png16(out, img)
     if preview:
@@ -127,7 +130,8 @@ def _cmd_povray(args) -> int:
 
     out = _output_path(args.output or f"{Path(args.scene).stem}.povray.png", "--output")
     pov = _output_path(args.pov or str(out.with_suffix(".pov")), "--pov")
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth,
+                           getattr(args, "precision", None))
     try:
         exp = export_scene(scene, approximate=args.approximate)
     except ExportError as e:

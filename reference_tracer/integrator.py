@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import precision
 from .hits import Hits
 from .media import Media
 from .optics import reflect, refract
@@ -75,7 +76,16 @@ class Integrator:
     def __init__(self, scene: Scene, world: type[World] = World):
         self.scene = scene
         self.world = world(scene)
+        self.dtype = dtype = self.world.dtype
         self.image = scene.image
+        # the lights and constant colours in the render's precision
+        self.lights = [precision.cast_attributes(light, dtype) for light in scene.lights]
+        self.ambient = scene.ambient.astype(dtype)
+        self.background = scene.image.background.astype(dtype)
+        #: Floating-point error handling of a render: float64 keeps numpy's defaults (its
+        #: code guards every division); float32 meets overflow and underflow where
+        #: float64 has range to spare, and reports them as inf/0 without warnings.
+        self.errstate = {} if dtype == np.float64 else {"all": "ignore"}
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
         self.media = Media(self.world)
@@ -83,13 +93,15 @@ class Integrator:
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
         stack, depth = self.media.starting(o[:, :1], n)  # solids containing the camera
-        return Generation(np.ascontiguousarray(o, dtype=np.float64), d, np.ones((3, n)), pixels,
-                          np.ones(n, dtype=np.int64), stack, depth)
+        return Generation(np.ascontiguousarray(o, dtype=self.dtype),
+                          d.astype(self.dtype, copy=False),
+                          np.ones((3, n), dtype=self.dtype), pixels, np.ones(n, dtype=np.int64),
+                          stack, depth)
 
     def render_pixels(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray,
                       n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
         """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
-        acc = np.zeros((3, n_pixels))
+        acc = np.zeros((3, n_pixels), dtype=self.dtype)
         gen: Generation | None = self.camera_generation(o, d, pixels)
         stats.camera_rays += gen.size
         while gen is not None and gen.size:
@@ -105,7 +117,7 @@ class Integrator:
         n_acc = acc.shape[1]
 
         # Background for the rays that escape
-        bg = self.image.background
+        bg = self.background
         if hits.size < g.size and np.any(bg):
             miss = np.ones(g.size, dtype=bool)
             miss[hits.ray] = False
@@ -153,14 +165,14 @@ class Integrator:
         of shape (k, M) (lights/base.py); their visibility from :class:`Visibility`.
         """
         color = hits.color
-        out = (hits.ka * color) * self.scene.ambient[:, None]
-        if not self.scene.lights:
+        out = (hits.ka * color) * self.ambient[:, None]
+        if not self.lights:
             return out
         n = hits.facing
         s_d = hits.kd * color
         s_s = hits.specular
         spec = np.flatnonzero(np.any(s_s > 0.0, axis=0))  # hits with a highlight
-        for light in self.scene.lights:
+        for light in self.lights:
             visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
             for ill in light.illuminate(hits.point):
                 l_hat = ill.wi  # (3, k, M)
@@ -215,7 +227,7 @@ class Integrator:
             level = np.where(matched, g.level[sel], level)
 
         # Total internal reflection: the transmitted share goes to the reflected ray
-        tir_extra = np.zeros(g.size)
+        tir_extra = np.zeros(g.size, dtype=self.dtype)
         tir_extra[sel[tir]] = kt[sel[tir]]
 
         ok = np.flatnonzero(~tir & (w.max(axis=0) >= self.image.min_weight))

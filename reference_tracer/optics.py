@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import precision
+from .precision import float_array
 from .vec import dot
 
 
@@ -39,7 +41,7 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     tir : ndarray of bool, shape (N,)
         Total internal reflection: ``1 − n²(1 − (E·N)²) < 0`` (formula sheet §11).
     """
-    eta = np.asarray(eta, dtype=np.float64)
+    eta = np.asarray(eta, dtype=precision.of(d).dtype)
     cos_i = -dot(d, n)
     sin2_i = np.maximum(0.0, (1.0 - cos_i) * (1.0 + cos_i))
     k = 1.0 - eta * eta * sin2_i
@@ -53,8 +55,8 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
 
 def cos_transmitted(cos_i: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     """``cos θt`` from ``cos θi`` (Snell), and the TIR mask ``eta·sin θi > 1``."""
-    cos_i = np.asarray(cos_i, dtype=np.float64)
-    eta = np.asarray(eta, dtype=np.float64)
+    cos_i = float_array(cos_i)
+    eta = np.asarray(eta, dtype=cos_i.dtype)
     sin2_i = np.maximum(0.0, (1.0 - cos_i) * (1.0 + cos_i))
     k = 1.0 - eta * eta * sin2_i
     tir = k < 0.0
@@ -70,8 +72,8 @@ def fresnel(cos_i, eta) -> np.ndarray:
     no interface and ``R = 0`` for every angle, grazing included (the limit of ``R``
     as θi → 90° is 1 for η ≠ 1 but 0/0 at η = 1; Mitsuba takes 0, pbrt 1).
     """
-    cos_i = np.abs(np.asarray(cos_i, dtype=np.float64))
-    eta = np.asarray(eta, dtype=np.float64)
+    cos_i = np.abs(float_array(cos_i))
+    eta = np.asarray(eta, dtype=cos_i.dtype)
     cos_t, tir = cos_transmitted(cos_i, eta)
     with np.errstate(divide="ignore", invalid="ignore"):
         r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)

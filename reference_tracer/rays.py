@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .vec import EPS, dot
+from . import precision
+from .vec import dot
 
 #: Offset of a spawned origin, in units of ``eps · max|p_i|``. A refined hit point is
 #: within a few ulps of the surface; 256 ulps leaves a wide margin for the error of
@@ -21,19 +22,25 @@ from .vec import EPS, dot
 SPAWN_ULPS = 256.0
 
 #: Shadow rays stop this relative fraction short of the light, so a light placed on a
-#: surface is not shadowed by that surface.
+#: surface is not shadowed by that surface (float64; :func:`shadow_end` in general).
 SHADOW_END = 1.0 - 1e-9
+
+
+def shadow_end(x: np.ndarray) -> float:
+    """:data:`SHADOW_END` in the precision of ``x``: ``1 − max(1e-9, 8ε)``."""
+    return 1.0 - max(1e-9, 8.0 * precision.of(x).eps)
 
 
 def offset_scale(p: np.ndarray, magnitude: np.ndarray | float = 0.0) -> np.ndarray:
     """The spawn offset length: ``SPAWN_ULPS·eps·max(max|p_i|, magnitude)``.
 
     ``magnitude`` is the size of the numbers the hit was computed from
-    (:meth:`Shape.magnitude`), per point or scalar. A tiny absolute floor (1e-300)
-    keeps the offset positive at the origin.
+    (:meth:`Shape.magnitude`), per point or scalar. ``eps`` is the precision of ``p``;
+    a tiny absolute floor (1e-300 in float64) keeps the offset positive at the origin.
     """
+    prec = precision.of(p)
     m = np.maximum(np.maximum(np.abs(p[0]), np.abs(p[1])), np.abs(p[2]))
-    return SPAWN_ULPS * EPS * np.maximum(np.maximum(m, magnitude), 1e-300)
+    return SPAWN_ULPS * prec.eps * np.maximum(np.maximum(m, magnitude), prec.tiny)
 
 
 def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray,

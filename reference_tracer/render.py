@@ -45,15 +45,16 @@ def _render_tile(bounds: tuple[int, int]) -> tuple[int, np.ndarray, RenderStats]
     pixels = np.arange(a, b, dtype=np.int64)
     o, d = primary_rays(integ.scene.camera, img.width, img.height, pixels)
     stats = RenderStats()
-    acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
+    with np.errstate(**integ.errstate):
+        acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
     return a, acc, stats
 
 
 def with_overrides(scene: Scene, width: int | None = None, height: int | None = None,
-                   max_depth: int | None = None) -> Scene:
-    """A copy of ``scene`` with its image size or recursion depth replaced."""
-    changes = {k: v for k, v in (("width", width), ("height", height), ("max_depth", max_depth))
-               if v is not None}
+                   max_depth: int | None = None, precision: str | None = None) -> Scene:
+    """A copy of ``scene`` with its image size, recursion depth or precision replaced."""
+    changes = {k: v for k, v in (("width", width), ("height", height), ("max_depth", max_depth),
+                                 ("precision", precision)) if v is not None}
     if not changes:
         return scene
     return dataclasses.replace(scene, image=dataclasses.replace(scene.image, **changes))
@@ -61,7 +62,8 @@ def with_overrides(scene: Scene, width: int | None = None, height: int | None = 
 
 def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None = None,
            progress: bool = False, world: type[World] = World) -> tuple[np.ndarray, RenderStats]:
-    """Render ``scene`` to a linear float64 image of shape (H, W, 3).
+    """Render ``scene`` to a linear image of shape (H, W, 3), in the scene's precision
+    (float64 unless ``[image] precision`` says float32).
 
     Parameters
     ----------
@@ -88,7 +90,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
     tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
     _INTEGRATOR = Integrator(scene, world)
-    out = np.empty((3, n_pix))
+    out = np.empty((3, n_pix), dtype=_INTEGRATOR.dtype)
     stats = RenderStats(workers=workers)
     bar = None
     if progress and sys.stderr.isatty():

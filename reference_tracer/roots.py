@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import precision
+from .precision import float_array
+
 
 def quadratic_half_b(b_half: np.ndarray, c: np.ndarray, disc: np.ndarray) -> np.ndarray:
     """Roots of ``t² + 2 b_half t + c = 0`` given its reduced discriminant.
@@ -45,25 +48,22 @@ def quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     (Kahan's algorithm via ``math.fma`` is not vectorised in numpy, so the products
     are split with Dekker's method) to keep ``b² − 4ac`` accurate near a double root.
     """
-    a = np.asarray(a, dtype=np.float64)
-    b = np.asarray(b, dtype=np.float64)
-    c = np.asarray(c, dtype=np.float64)
+    a, b, c = float_array(a), float_array(b), float_array(c)
     b_half = 0.5 * b / a
     c_n = c / a
     disc = difference_of_products(b_half, b_half, c_n, np.ones_like(c_n))
     return quadratic_half_b(b_half, c_n, disc)
 
 
-_SPLIT = 134217729.0  # 2**27 + 1, Dekker's splitter for float64
-
-
 def _two_product(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Exact product ``a·b = p + e`` (Dekker 1971), assuming no overflow."""
+    """Exact product ``a·b = p + e`` (Dekker 1971), assuming no overflow; the splitter
+    is the precision's (2**27 + 1 for float64)."""
     p = a * b
-    ca = _SPLIT * a
+    split = precision.of(p).split
+    ca = split * a
     a_hi = ca - (ca - a)
     a_lo = a - a_hi
-    cb = _SPLIT * b
+    cb = split * b
     b_hi = cb - (cb - b)
     b_lo = b - b_hi
     e = ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
@@ -102,7 +102,7 @@ def quadratic_general_half_b(
     ``c/q`` unchanged when ``a = 0``.
     """
     a, b_half, c, disc = np.broadcast_arrays(
-        *(np.asarray(x, dtype=np.float64) for x in (a, b_half, c, disc))
+        *(float_array(x) for x in (a, b_half, c, disc))
     )
     hit = disc >= 0.0
     sq = np.sqrt(np.where(hit, disc, 0.0))
@@ -110,7 +110,7 @@ def quadratic_general_half_b(
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t0 = np.where(a != 0.0, q / a, np.inf)
         # q = 0 with a ≠ 0 means b_half = 0 = a·c: the double root 0
-        t1 = np.where(q != 0.0, c / q, np.where(a != 0.0, 0.0, np.inf))
+        t1 = np.where(q != 0.0, c / q, np.where(a != 0.0, 0.0, np.inf).astype(q.dtype, copy=False))
     t0 = np.where(hit & np.isfinite(t0), t0, np.inf)
     t1 = np.where(hit & np.isfinite(t1), t1, np.inf)
     return np.stack((np.minimum(t0, t1), np.maximum(t0, t1)))
@@ -141,7 +141,7 @@ def _factor_error(a, b, c, d, al1, be1, al2, be2):
     Each residual is relative to the magnitude of its terms (Orellana & De Michele
     2020, Eqs. 48–51, in the scale-free form).
     """
-    tiny = 1e-300
+    tiny = precision.of(a).tiny
     e = np.abs(al1 + al2 - a) / (np.abs(al1) + np.abs(al2) + np.abs(a) + tiny)
     t = al1 * al2
     e += np.abs(be1 + be2 + t - b) / (np.abs(be1) + np.abs(be2) + np.abs(t) + np.abs(b) + tiny)
@@ -216,22 +216,29 @@ def _largest_resolvent_root(r2, r1, r0):
 
 
 #: Backward error above which the Ferrari factorisation is abandoned for the
-#: companion-matrix eigenvalues (converged factorisations reach ~1e-16).
+#: companion-matrix eigenvalues (converged factorisations reach ~1e-16), in float64;
+#: in another precision it is scaled by that precision's eps.
 _FACTOR_TOL = 1e-12
 
-#: A companion eigenvalue counts as real when ``|Im| ≤ _REAL_TOL`` (roots scaled to
-#: ≤ 2): a real double root splits into a pair with ``|Im| ~ √ε`` under a backward
-#: perturbation of size ε.
-_REAL_TOL = 16.0 * float(np.sqrt(np.finfo(np.float64).eps))
+
+def _factor_tol(x: np.ndarray) -> float:
+    return _FACTOR_TOL * (precision.of(x).eps / precision.FLOAT64.eps)
+
+
+def _real_tol(x: np.ndarray) -> float:
+    """A companion eigenvalue counts as real when ``|Im| ≤ 16√ε`` (roots scaled to
+    ≤ 2): a real double root splits into a pair with ``|Im| ~ √ε`` under a backward
+    perturbation of size ε."""
+    return 16.0 * float(np.sqrt(precision.of(x).eps))
 
 
 def _companion_roots(a, b, c, d) -> np.ndarray:
     """Real roots ``(4, M)`` of monic ``y⁴+ay³+by²+cy+d`` from companion eigenvalues."""
-    m = np.zeros((a.size, 4, 4))
+    m = np.zeros((a.size, 4, 4), dtype=a.dtype)
     m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
     m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
     lam = np.linalg.eigvals(m).T
-    return np.where(np.abs(lam.imag) <= _REAL_TOL, lam.real, np.inf)
+    return np.where(np.abs(lam.imag) <= _real_tol(a), lam.real, np.inf)
 
 
 def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
@@ -281,7 +288,7 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     A close pair of roots is resolved when its separation exceeds about
     ``√(ε)·|root scale|``; closer pairs may come back as one root reported twice.
     """
-    c = [np.asarray(x, dtype=np.float64) for x in coeffs]
+    c = [float_array(x) for x in coeffs]
     if len(c) == 5:
         lead = c[0]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -340,12 +347,12 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     al1, be1, al2, be2 = f
 
     # the two quadratic factors, tangent-tolerant
-    pair_scaled = np.ldexp(pair_tol, -expo)
+    pair_scaled = np.ldexp(np.asarray(pair_tol, dtype=a.dtype), -expo)
     ys = []
     for al, be in ((al1, be1), (al2, be2)):
         bh = 0.5 * al
         disc = difference_of_products(bh, bh, be, np.ones_like(be))
-        tol = _TANGENT_ULPS * np.finfo(np.float64).eps * (bh * bh + np.abs(be))
+        tol = _TANGENT_ULPS * precision.of(bh).eps * (bh * bh + np.abs(be))
         tol = np.maximum(tol, pair_scaled * pair_scaled)
         disc = np.where((disc < 0.0) & (disc >= -tol), 0.0, disc)
         ys.append(quadratic_half_b(bh, be, disc))
@@ -353,7 +360,7 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
 
     # rare clustered-root cases where the factorisation did not converge: companion
     # eigenvalues (backward stable; Edelman & Murakami 1995) on that subset only
-    hard = np.flatnonzero((~(err <= _FACTOR_TOL)) & valid)
+    hard = np.flatnonzero((~(err <= _factor_tol(err))) & valid)
     if hard.size:
         y[:, hard] = _companion_roots(a[hard], b[hard], cc[hard], d[hard])
 

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .precision import float_array
+
 
 def uniform_sphere(u: np.ndarray) -> np.ndarray:
     """Area-uniform points: ``z = 1 − 2u``, ``φ = 2πv`` (formula sheet §10.1, hat-box theorem)."""
-    u = np.asarray(u, dtype=np.float64)
+    u = float_array(u)
     z = 1.0 - 2.0 * u[:, 0]
     r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
     phi = 2.0 * np.pi * u[:, 1]
@@ -24,7 +26,7 @@ def seed_naive_sphere(u: np.ndarray) -> np.ndarray:
     **Biased**: its density per unit area is ``1/(2π² sin θ)``, so points bunch at the
     poles (28.7 % within |z| > 0.9 instead of 10 %). Kept so the bias can be shown.
     """
-    u = np.asarray(u, dtype=np.float64)
+    u = float_array(u)
     theta = np.pi * u[:, 0]
     phi = 2.0 * np.pi * u[:, 1]
     s = np.sin(theta)

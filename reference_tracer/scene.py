@@ -19,6 +19,7 @@ import numpy as np
 from .fields import SceneError, Table
 from .lights import LIGHTS
 from .lights.base import Light
+from .precision import NAMES as PRECISIONS
 from .shapes import SHAPES, Shape, ShapeParameterError
 
 #: Depth conventions: ``chapter`` counts every reflection or refraction as one level
@@ -53,6 +54,8 @@ class ImageSettings:
     max_depth: int = 5
     depth_convention: str = "chapter"
     min_weight: float = 0.5 / 65535.0
+    #: Floating-point format of the render (:mod:`reference_tracer.precision`).
+    precision: str = "float64"
 
 
 @dataclass(frozen=True)
@@ -143,6 +146,7 @@ def _read_image(t: Table) -> ImageSettings:
         max_depth=t.integer("max_depth", 5, min=1, max=256),
         depth_convention=t.string("depth_convention", "chapter", DEPTH_CONVENTIONS),
         min_weight=t.number("min_weight", 0.5 / 65535.0, min=0.0),
+        precision=t.string("precision", "float64", PRECISIONS),
     )
     t.finish()
     return s

@@ -16,7 +16,7 @@ import numpy as np
 
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
-from .rays import SHADOW_END, spawn
+from .rays import shadow_end, spawn
 from .stats import RenderStats
 from .world import World
 
@@ -62,7 +62,7 @@ class Visibility:
             v = self.known[:, ma] if v is None else v * self.known[:, ma]
         if v is None:
             return None
-        vis = np.ones((3, k * m))
+        vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
         vis[:, act] = v
         return vis.reshape(3, k, m)
 
@@ -72,7 +72,7 @@ class Visibility:
         needed = None if self.needed is None else self.needed[ma]
         if needed is not None and not needed.any() and ill.one_ray_each:
             return None
-        vis = np.zeros((3, act.size))
+        vis = np.zeros((3, act.size), dtype=self.hits.point.dtype)
         for target in ill.shadows:
             tr = self._target(target, ill.factor.size, act, ma, needed)
             for r in range(target.rays_per_sample):
@@ -84,7 +84,7 @@ class Visibility:
         """Weighted transmittance ``(3, R·A)`` of one target's rays from the active samples."""
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
-        tr = np.ones((3, rays.size))
+        tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
         sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
         if sub is None or sub.size:
             rs = rays if sub is None else rays[sub]
@@ -97,7 +97,8 @@ class Visibility:
                           self.hits.magnitude[pts])
             maybe = None if self.masks is None else [
                 None if mk is None else mk[pts] for mk in self.masks]
-            t = self.world.transmittance(o, wi, target.t_max.reshape(-1)[rs] * SHADOW_END,
+            t_max = target.t_max.reshape(-1)[rs]
+            t = self.world.transmittance(o, wi, t_max * shadow_end(t_max),
                                          self.filter_mode, maybe)
             if sub is None:
                 tr = t

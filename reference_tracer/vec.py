@@ -1,7 +1,8 @@
 """Structure-of-arrays vector helpers.
 
-Every batch of vectors in the tracer is a float64 array of shape ``(3, N)``: row 0
-holds the x components, row 1 y and row 2 z, each contiguous in memory. Arithmetic on
+Every batch of vectors in the tracer is a float array of shape ``(3, N)`` (float64, or
+the render's precision, :mod:`reference_tracer.precision`): row 0 holds the x
+components, row 1 y and row 2 z, each contiguous in memory. Arithmetic on
 rows is what makes the hot loops fast (separate x/y/z rows measured about twice as
 fast as ``(N, 3)`` with ``einsum``; performance-anchors.md §3).
 """
@@ -10,7 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-EPS = float(np.finfo(np.float64).eps)
+from . import precision
+
+#: float64 machine epsilon (the render's precision: :func:`reference_tracer.precision.of`).
+EPS = precision.FLOAT64.eps
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -23,11 +27,6 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack(
         (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
     )
-
-
-#: Squared lengths inside this range are computed directly; outside it the components
-#: are rescaled first, so vectors of size 1e-200 or 1e200 are measured correctly.
-_SAFE_LO, _SAFE_HI = 1e-280, 1e280
 
 
 def _scaled_norm(a: np.ndarray) -> np.ndarray:
@@ -46,7 +45,10 @@ def norm(a: np.ndarray) -> np.ndarray:
     """
     s2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
     r = np.sqrt(s2)
-    bad = ~((s2 > _SAFE_LO) & (s2 < _SAFE_HI))
+    # squared lengths within the safe range of the precision are computed directly;
+    # outside it (1e-200 or 1e200 long in float64) the components are rescaled first
+    prec = precision.of(s2)
+    bad = ~((s2 > prec.safe_lo) & (s2 < prec.safe_hi))
     if bad.any():
         if r.ndim == 0:
             return _scaled_norm(a)
@@ -70,9 +72,10 @@ def normalize(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def column(v) -> np.ndarray:
-    """A single 3-vector as a ``(3, 1)`` float64 column that broadcasts against batches."""
-    return np.asarray(v, dtype=np.float64).reshape(3, 1)
+def column(v, dtype=np.float64) -> np.ndarray:
+    """A single 3-vector as a ``(3, 1)`` column (float64 by default) that broadcasts
+    against batches."""
+    return np.asarray(v, dtype=dtype).reshape(3, 1)
 
 
 def orthonormal_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

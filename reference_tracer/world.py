@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import precision
 from .hits import Hits
 from .scene import Scene
 from .vec import dot, norm
@@ -53,30 +54,35 @@ class World:
 
     def __init__(self, scene: Scene):
         self.scene = scene
-        self.shapes = [o.shape for o in scene.objects]
+        self.precision = precision.named(scene.image.precision)
+        dtype = self.dtype = self.precision.dtype
+        self.shapes = [precision.cast_attributes(o.shape, dtype) for o in scene.objects]
+        if dtype != np.float64:
+            for o, shape in zip(scene.objects, self.shapes, strict=True):
+                _probe(shape, dtype, f"objects[{o.index}]")
         mats = [o.material for o in scene.objects]
         k = len(mats)
 
         def col(attr):
-            return np.array([getattr(m, attr) for m in mats], dtype=np.float64).reshape(k)
+            return np.array([getattr(m, attr) for m in mats], dtype=dtype).reshape(k)
+
+        def rgb(attr):
+            return np.array([getattr(m, attr) for m in mats], dtype=dtype).reshape(k, 3).T.copy()
 
         self.table = ObjectTable(
-            color=np.array([m.color for m in mats], dtype=np.float64).reshape(k, 3).T.copy(),
-            ka=col("ka"), kd=col("kd"),
-            ks_color=np.array([m.specular for m in mats], dtype=np.float64).reshape(k, 3).T.copy(),
-            n=col("n"), kr=col("kr"), kt=col("kt"),
-            filter=np.array([m.filter for m in mats], dtype=np.float64).reshape(k, 3).T.copy(),
-            ior=col("ior"),
+            color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
+            n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
             closed=np.array([s.closed for s in self.shapes], dtype=bool),
-            magnitude=np.array([s.magnitude() for s in self.shapes], dtype=np.float64),
+            magnitude=np.array([s.magnitude() for s in self.shapes], dtype=dtype),
         )
         # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
         # Even for a sphere the cheap bound test pays: most rays miss, and the exact
         # roots then run on the few that pass.
+        grow = 1 + max(1e-9, 64 * self.precision.eps)
         self.bounds: list[tuple[np.ndarray, float] | None] = []
         for shape in self.shapes:
             bs = shape.bounding_sphere()
-            self.bounds.append(None if bs is None else (bs.centre, bs.radius * (1 + 1e-9)))
+            self.bounds.append(None if bs is None else (bs.centre, bs.radius * grow))
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
 
@@ -120,7 +126,8 @@ class World:
         """
         v = centre - p
         dist_l = norm(v)
-        a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, 1e-300)))
+        tiny, slack = self.precision.tiny, max(1e-7, 64 * self.precision.eps)
+        a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, tiny)))
         masks: list[np.ndarray | None] = []
         for shape, bound in zip(self.shapes, self.bounds, strict=True):
             if bound is None:
@@ -130,10 +137,10 @@ class World:
             w = c - p
             dist_o = norm(w)
             inside = (dist_o <= r) | (dist_l <= radius)
-            a_o = np.arcsin(np.minimum(1.0, r / np.maximum(dist_o, 1e-300)))
-            cos_sep = np.clip(dot(v, w) / np.maximum(dist_l * dist_o, 1e-300), -1.0, 1.0)
+            a_o = np.arcsin(np.minimum(1.0, r / np.maximum(dist_o, tiny)))
+            cos_sep = np.clip(dot(v, w) / np.maximum(dist_l * dist_o, tiny), -1.0, 1.0)
             sep = np.arccos(cos_sep)
-            near = (sep <= (a_o + a_l) * (1.0 + 1e-7) + 1e-12) & (dist_o - r < dist_l + radius)
+            near = (sep <= (a_o + a_l) * (1.0 + slack) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
         if along_shading:
             for i, shape in enumerate(self.shapes):
@@ -175,7 +182,7 @@ class World:
     def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""
         n = o.shape[1]
-        t_best = np.full(n, np.inf)
+        t_best = np.full(n, np.inf, dtype=self.dtype)
         obj = np.full(n, -1, dtype=np.int64)
         for i, shape in enumerate(self.shapes):
             idx = self.candidates(i, o, d)
@@ -200,7 +207,7 @@ class World:
         which the object certainly does not block (from :meth:`occluder_masks`).
         """
         n = o.shape[1]
-        trans = np.ones((3, n))
+        trans = np.ones((3, n), dtype=self.dtype)
         alive = np.ones(n, dtype=bool)
         n_alive = n
         for i in self.opaque:
@@ -259,3 +266,19 @@ class World:
         if rays.size == 0:
             return rays, None
         return rays, self.shapes[i].roots(o[:, rays], d[:, rays])
+
+
+def _probe(shape, dtype, name: str) -> None:
+    """Refuse a shape whose queries do not compute in ``dtype`` (a float64 constant or
+    array left in its module would silently run the render in float64)."""
+    o = np.array([[0.5], [0.25], [8.0]], dtype=dtype)
+    d = np.array([[0.0], [0.0], [-1.0]], dtype=dtype)
+    with np.errstate(all="ignore"):
+        got = {"roots": shape.roots(o, d), "normal": shape.normal(o), "refine": shape.refine(o)}
+        if shape.closed:
+            got["contains"] = None
+            shape.contains(o)
+    bad = [k for k, v in got.items() if v is not None and v.dtype != dtype]
+    if bad:
+        raise TypeError(f"{name}: shape {shape.kind!r} computes {', '.join(bad)} in "
+                        f"{got[bad[0]].dtype}, not the render's {np.dtype(dtype).name}")

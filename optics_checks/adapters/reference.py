@@ -1,8 +1,14 @@
-"""Adapter for the project's reference tracer: the only module here importing ``reference_tracer``.
+"""Adapter for the project's reference tracer: the only modules here importing ``reference_tracer``
+are this one and :mod:`~optics_checks.adapters.reference32` (the same adapter in float32).
 
 The tracer works on structure-of-arrays batches of shape ``(3, N)``; the protocol uses
 ``(N, 3)``, so every call transposes in and out. Its conventions otherwise match the
-protocol (``d`` toward the surface, ``n`` on the incident side, ``eta = n_i/n_t``).
+protocol (``d`` toward the surface, ``eta = n_i/n_t``); the protocol's normal may lie on
+either side, the tracer's ``refract`` takes the facing one, so the adapter face-forwards.
+
+Precision is a parameter: every input is cast to the adapter's ``dtype`` and the tracer's
+functions compute in the dtype of their inputs (:mod:`reference_tracer.precision`);
+``render`` renders the scene at that precision. Results go back as float64 arrays.
 """
 
 from __future__ import annotations
@@ -13,8 +19,10 @@ import numpy as np
 class ReferenceAdapter:
     """The reference tracer as an :class:`optics_checks.protocol.Implementation`.
 
-    ``render`` is provided only when ``reference_tracer.render_file`` exists, so the
-    render-level checks skip (rather than fail) while the tracer's renderer is missing.
+    Parameters
+    ----------
+    dtype : numpy float type
+        Precision of every computation (float64 by default).
     """
 
     name = "reference_tracer"
@@ -22,22 +30,39 @@ class ReferenceAdapter:
     #: ``refract`` face-forwards a normal on the transmitted side: opt in to those checks.
     robustness = True
 
-    def __init__(self) -> None:
-        from reference_tracer import optics, rays, roots, sampling, shapes, vec, world
+    def __init__(self, dtype=None) -> None:
+        from reference_tracer import optics, precision, rays, roots, sampling, shapes, vec, world
 
-        self._optics = optics
-        self._sampling = sampling
+        if dtype is not None:
+            self.dtype = dtype
+        self._precision = np.dtype(self.dtype).name
+        self._optics, self._sampling, self._cast = optics, sampling, precision.cast_attributes
         self._rays, self._roots, self._shapes, self._vec = rays, roots, shapes, vec
         self._first_positive = world.first_positive
-        try:
-            from reference_tracer import render_file
-        except ImportError:
-            return
-        self.render = lambda scene_path, width, height: render_file(scene_path, width, height)
+
+    def _in(self, a) -> np.ndarray:
+        """An input array in the adapter's precision."""
+        return np.asarray(a, dtype=self.dtype)
+
+    def _call(self, f, *args):
+        """``f(*args)`` under the precision's error state, results as float64."""
+        with np.errstate(**({} if self.dtype == np.float64 else {"all": "ignore"})):
+            out = f(*args)
+        if isinstance(out, tuple):
+            return tuple(_out(x) for x in out)
+        return _out(out)
+
+    def render(self, scene_path, width: int, height: int) -> np.ndarray:
+        """Linear (H, W, 3) image of a scene file, rendered at the adapter's precision."""
+        from reference_tracer import load_scene, render, with_overrides
+
+        scene = with_overrides(load_scene(scene_path), width=width, height=height,
+                               precision=self._precision)
+        return render(scene)[0].astype(np.float64)
 
     def reflect(self, d: np.ndarray, n: np.ndarray) -> np.ndarray:
         """Mirror directions, shape (N, 3)."""
-        return self._optics.reflect(np.asarray(d).T, np.asarray(n).T).T
+        return self._call(lambda: self._optics.reflect(self._in(d).T, self._in(n).T).T)
 
     def refract(self, d: np.ndarray, n: np.ndarray, eta: float | np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
@@ -46,30 +71,32 @@ class ReferenceAdapter:
         The protocol allows a normal on either side; the tracer's ``refract`` takes the
         facing normal (its hits carry one), so the normal is face-forwarded here.
         """
-        d, n = np.broadcast_arrays(np.asarray(d), np.asarray(n))
+        d, n = np.broadcast_arrays(self._in(d), self._in(n))
         n_rays, d, n = len(d), d.T, n.T
         n = np.where(self._vec.dot(d, n) > 0.0, -n, n)
-        t, tir = self._optics.refract(d, n, eta)
+        t, tir = self._call(self._optics.refract, d, n, self._in(eta))
         return t.T, np.broadcast_to(tir, (n_rays,))
 
     def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
         """Unpolarised dielectric reflectance, shape (N,)."""
-        return self._optics.fresnel(cos_i, eta)
+        return self._call(self._optics.fresnel, self._in(cos_i), self._in(eta))
 
     def sample_sphere(self, u: np.ndarray) -> np.ndarray:
         """Area-uniform unit vectors (N, 3) from ``u`` (N, 2)."""
-        return self._sampling.uniform_sphere(u).T
+        return self._call(self._sampling.uniform_sphere, self._in(u)).T
 
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
+        """The shape of a catalogue spec, built as a scene would, in the adapter's dtype."""
         cls, params = self._shapes.SHAPES[spec["shape"]]
-        return cls(**{k: spec[k] for k in params if k in spec})
+        return self._cast(cls(**{k: spec[k] for k in params if k in spec}), self.dtype)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""
-        o, d = np.asarray(origins, dtype=np.float64).T, np.asarray(directions, dtype=np.float64).T
-        return self._first_positive(self._shape(shape).roots(o, d))
+        o, d = self._in(origins).T, self._in(directions).T
+        shp = self._shape(shape)
+        return self._call(lambda: self._first_positive(shp.roots(o, d)))
 
     def intersect_spawned(self, shapes: list[dict], surface: int, points: np.ndarray,
                           directions: np.ndarray) -> np.ndarray:
@@ -77,27 +104,35 @@ class ReferenceAdapter:
         (``reference_tracer.rays.spawn`` with the shape's magnitude), then the nearest
         ``t > 0`` over ``shapes``."""
         built = [self._shape(s) for s in shapes]
-        p = np.asarray(points, dtype=np.float64).T
-        d = np.asarray(directions, dtype=np.float64).T
-        own = built[surface]
-        p = own.refine(p)
-        o = self._rays.spawn(p, own.normal(p), d, own.magnitude())  # as the integrator
-        t = np.full(p.shape[1], np.inf)
-        for shp in built:
-            t = np.minimum(t, self._first_positive(shp.roots(o, d)))
-        # distance from the given point: the spawn offset's component along d
-        return t + self._vec.dot(o - np.asarray(points, dtype=np.float64).T, d)
+        p0, d = self._in(points).T, self._in(directions).T
+
+        def run():
+            own = built[surface]
+            p = own.refine(p0)
+            o = self._rays.spawn(p, own.normal(p), d, own.magnitude())  # as the integrator
+            t = np.full(p.shape[1], np.inf, dtype=self.dtype)
+            for shp in built:
+                t = np.minimum(t, self._first_positive(shp.roots(o, d)))
+            # distance from the given point: the spawn offset's component along d
+            return t + self._vec.dot(o - p0, d)
+        return self._call(run)
 
     def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
         """Real roots (N, 2) of ``a t² + b t + c`` (``reference_tracer.roots.quadratic``)."""
-        c = np.asarray(coeffs, dtype=np.float64)
-        return self._roots.quadratic(c[:, 0], c[:, 1], c[:, 2]).T
+        c = self._in(coeffs)
+        return self._call(self._roots.quadratic, c[:, 0], c[:, 1], c[:, 2]).T
 
     def solve_quartic(self, coeffs: np.ndarray) -> np.ndarray:
         """Real roots (N, 4), ``inf`` padded (``reference_tracer.roots.quartic``)."""
-        c = np.asarray(coeffs, dtype=np.float64)
-        return self._roots.quartic(tuple(c.T)).T
+        c = self._in(coeffs)
+        return self._call(self._roots.quartic, tuple(c.T)).T
 
     def normalize(self, v: np.ndarray) -> np.ndarray:
         """Unit vectors (N, 3) (``reference_tracer.vec.normalize``)."""
-        return self._vec.normalize(np.asarray(v, dtype=np.float64).T).T
+        return self._call(self._vec.normalize, self._in(v).T).T
+
+
+def _out(x):
+    """A result as the protocol takes it: float arrays in float64, others unchanged."""
+    a = np.asarray(x)
+    return a.astype(np.float64) if a.dtype.kind == "f" else a

@@ -27,4 +27,5 @@ class DirectionalLight(Light):
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         n = p.shape[1]
         wi = np.broadcast_to(-self.direction, (3, n))
-        return [single(wi, np.ones(n), np.full(n, np.inf) if self.casts_shadows else None)]
+        t_max = np.full(n, np.inf, dtype=p.dtype) if self.casts_shadows else None
+        return [single(wi, np.ones(n, dtype=p.dtype), t_max)]

@@ -35,8 +35,9 @@ class Box(Shape):
             t_a = (self.lo - o) * inv
             t_b = (self.hi - o) * inv
         inside = (o >= self.lo) & (o <= self.hi)
-        near = np.where(parallel, np.where(inside, -np.inf, np.inf), np.minimum(t_a, t_b))
-        far = np.where(parallel, np.where(inside, np.inf, -np.inf), np.maximum(t_a, t_b))
+        inf = np.asarray(np.inf, dtype=t_a.dtype)  # keeps the render's precision
+        near = np.where(parallel, np.where(inside, -inf, inf), np.minimum(t_a, t_b))
+        far = np.where(parallel, np.where(inside, inf, -inf), np.maximum(t_a, t_b))
         t0 = np.max(near, axis=0)
         t1 = np.min(far, axis=0)
         hit = t0 <= t1
@@ -51,7 +52,7 @@ class Box(Shape):
 
     def normal(self, p: np.ndarray) -> np.ndarray:
         axis, side = self._face(p)
-        n = np.zeros(p.shape)
+        n = np.zeros(p.shape, dtype=p.dtype)
         n[axis, np.arange(p.shape[1])] = side
         return n
 

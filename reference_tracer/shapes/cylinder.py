@@ -7,15 +7,23 @@ open tube (POV-Ray's ``open``); povray-3.7-semantics.md §7.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from .. import precision
 from ..roots import quadratic_general_half_b
 from ..vec import column, cross, dot, norm, normalize
 from .base import BoundingSphere, Shape, ShapeParameterError
 
 #: Below this ``sin`` of the ray–axis angle a ray is treated as parallel to the axis:
-#: its wall crossings would lie beyond 1e150 radii, past any representable height.
+#: its wall crossings would lie beyond 1e150 radii, past any representable height
+#: (float64; in general √tiny of the precision, :func:`_axial`).
 _AXIAL = 1e-150
+
+
+def _axial(x: np.ndarray) -> float:
+    return math.sqrt(precision.of(x).tiny)  # 1e-150 in float64
 
 
 def slab(z0: np.ndarray, dz: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
@@ -28,8 +36,9 @@ def slab(z0: np.ndarray, dz: np.ndarray, lo: float, hi: float) -> tuple[np.ndarr
         inv = 1.0 / np.where(flat, 1.0, dz)
     t_a, t_b = (lo - z0) * inv, (hi - z0) * inv
     inside = (z0 >= lo) & (z0 <= hi)
-    t0 = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(t_a, t_b))
-    t1 = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(t_a, t_b))
+    inf = np.asarray(np.inf, dtype=t_a.dtype)  # keeps the render's precision
+    t0 = np.where(flat, np.where(inside, -inf, inf), np.minimum(t_a, t_b))
+    t1 = np.where(flat, np.where(inside, inf, -inf), np.maximum(t_a, t_b))
     return t0, t1
 
 
@@ -88,9 +97,10 @@ class Cylinder(Shape):
         wall = quadratic_general_half_b(a, b_half, c, disc)
         if self.capped:
             # infinite solid cylinder ∩ slab 0 ≤ z ≤ H
-            axial = sin_a < _AXIAL  # A = 0 (or so small that q/A would overflow)
-            w0 = np.where(axial, np.where(c <= 0.0, -np.inf, np.inf), wall[0])
-            w1 = np.where(axial, np.where(c <= 0.0, np.inf, -np.inf), wall[1])
+            axial = sin_a < _axial(sin_a)  # A = 0 (or so small that q/A would overflow)
+            inf = np.asarray(np.inf, dtype=wall.dtype)
+            w0 = np.where(axial, np.where(c <= 0.0, -inf, inf), wall[0])
+            w1 = np.where(axial, np.where(c <= 0.0, inf, -inf), wall[1])
             w1 = np.where(np.isfinite(wall[1]) | axial, w1, -np.inf)
             s0, s1 = slab(z, dz, -h2, h2)
             t0, t1 = np.maximum(w0, s0), np.minimum(w1, s1)
@@ -113,7 +123,7 @@ class Cylinder(Shape):
         top = z >= 0.5 * self.height
         d_cap = np.where(top, np.abs(z - self.height), np.abs(z))
         cap = self.capped & (d_cap < np.abs(rho - self.radius))
-        return cap, np.where(top, 1.0, -1.0)
+        return cap, np.where(top, 1.0, -1.0).astype(z.dtype, copy=False)
 
     def normal(self, p: np.ndarray) -> np.ndarray:
         z, q_p, rho = self._parts(p)

@@ -84,8 +84,9 @@ class HalfCylinder(Shape):
             t_p = -g0 / np.where(flat, 1.0, gd)
         inside = g0 <= 0.0
         # half-space g0 + t·gd ≤ 0: t ≥ t_p going down (gd < 0), t ≤ t_p going up
-        h0 = np.where(flat, np.where(inside, -np.inf, np.inf), np.where(gd < 0.0, t_p, -np.inf))
-        h1 = np.where(flat, np.where(inside, np.inf, -np.inf), np.where(gd > 0.0, t_p, np.inf))
+        inf = np.asarray(np.inf, dtype=t_p.dtype)  # keeps the render's precision
+        h0 = np.where(flat, np.where(inside, -inf, inf), np.where(gd < 0.0, t_p, -inf))
+        h1 = np.where(flat, np.where(inside, inf, -inf), np.where(gd > 0.0, t_p, inf))
         t0 = np.maximum(c[0], h0)
         t1 = np.minimum(c[1], h1)
         hit = np.isfinite(c[0]) & (t0 <= t1)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import precision
 from ..roots import quartic
 from ..vec import column, dot, norm, normalize, orthonormal_basis
 from .base import BoundingSphere, Shape, ShapeParameterError
@@ -24,6 +25,11 @@ _CULL_SLACK = 1e-6
 #: into a pair ``±i√ε``; accepting it admits near misses closer than ~``4ε(R+r)²/r``
 #: (a few ulps), far below the spawn offset, so spawned rays never re-hit.
 _PAIR_TOL = 2.0 * float(np.sqrt(np.finfo(np.float64).eps))
+
+
+def _pair_tol(x: np.ndarray) -> float:
+    """:data:`_PAIR_TOL` in the precision of ``x`` (``2√ε``)."""
+    return 2.0 * float(np.sqrt(precision.of(x).eps))
 
 
 class Torus(Shape):
@@ -58,7 +64,7 @@ class Torus(Shape):
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         n = o.shape[1]
-        out = np.full((4, n), np.inf)
+        out = np.full((4, n), np.inf, dtype=o.dtype)
         # cull with the bounding sphere (perpendicular distance of the line)
         oc = o - self.centre
         b_half = dot(oc, d)
@@ -82,7 +88,7 @@ class Torus(Shape):
         a1 = 4.0 * e * k - 8.0 * big * big * (x * dx + y * dy)
         # a0 = k² − 4R²ρ², factored: k − 2Rρ = (core − r)(core + r)
         a0 = (core - small) * (core + small) * (k + 2.0 * big * rho)
-        t = quartic((a3, a2, a1, a0), pair_tol=_PAIR_TOL)
+        t = quartic((a3, a2, a1, a0), pair_tol=_pair_tol(a0))
         out[:, idx] = -b_half[idx] + self.bound * t
         return out
 
