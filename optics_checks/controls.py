@@ -155,7 +155,8 @@ class OneBounceTooFew(_WrappedRender):
     """Renders with ``max_depth`` one less than the scene asks for."""
 
     name = "control: one bounce too few"
-    caught_by = frozenset({"render_tir_prism", "mirrors_image_count"})
+    caught_by = frozenset({"render_tir_prism", "mirrors_image_count", "render_recursion_depth",
+                           "render_reflection_direction"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -169,7 +170,10 @@ class MirroredCamera(_WrappedRender):
 
     name = "control: mirrored camera"
     caught_by = frozenset({"render_shadow_filter_product", "render_spot_cone",
-                           "render_spot_chapter_profile", "render_penumbra", "render_tir_prism"})
+                           "render_spot_chapter_profile", "render_penumbra", "render_tir_prism",
+                           "render_pixel_sampling", "render_refraction_index",
+                           "render_reflection_direction", "render_recursion_depth",
+                           "render_highlight_position", "render_tir_edge"})
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

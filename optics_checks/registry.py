@@ -30,6 +30,12 @@ CHECK_MODULES = (
     "optics_checks.checks.render_spot",
     "optics_checks.checks.render_penumbra",
     "optics_checks.checks.render_tir",
+    "optics_checks.checks.render_pixel_sampling",
+    "optics_checks.checks.render_refraction_index",
+    "optics_checks.checks.render_reflection_direction",
+    "optics_checks.checks.render_recursion_depth",
+    "optics_checks.checks.render_highlight",
+    "optics_checks.checks.render_tir_edge",
     "optics_checks.checks.render_energy_bound",
     "optics_checks.stability.checks",
 )

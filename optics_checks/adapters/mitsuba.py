@@ -311,6 +311,31 @@ class MitsubaAdapter:
         return np.where(np.isfinite(t), t, np.inf)
 
 
+    # -- render: the project's TOML scenes translated to Mitsuba scenes ------------------
+    #: What the translated scenes cannot reproduce (read by the render checks, which skip
+    #: with the reason); see :mod:`.mitsuba_scene`.
+    from .mitsuba_scene import RENDER_LIMITS as render_limits
+
+    def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
+        """Linear (H, W, 3) image of a scene file rendered by Mitsuba's ``path`` integrator.
+
+        The scene is translated by :func:`.mitsuba_scene.scene_dict` (box-filtered pixels,
+        :data:`.mitsuba_scene.SPP` samples per pixel, fixed seed); a feature outside its
+        subset raises :class:`.mitsuba_scene.Inexpressible` (a skip, with the reason).
+        """
+        import mitsuba
+
+        from ..scenes import read_scene
+        from .mitsuba_scene import scene_dict
+
+        if mitsuba.variant() is None:
+            mitsuba.set_variant(self.variant)
+        with mitsuba.scoped_set_variant(self.variant):
+            sc = mitsuba.load_dict(scene_dict(read_scene(scene_path), width, height))
+            img = mitsuba.render(sc)
+        return np.array(img, dtype=np.float64)[..., :3]
+
+
 class MitsubaFrameAdapter(MitsubaAdapter):
     """:class:`MitsubaAdapter` rotating with Mitsuba's float32 ``Frame3f`` (whole BSDF path)."""
 

@@ -18,12 +18,25 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine, worst_case
-from . import mirrors, render_falloff, render_penumbra, render_shadow, render_spot, render_tir
+from . import (
+    mirrors,
+    render_falloff,
+    render_penumbra,
+    render_pixel_sampling,
+    render_recursion_depth,
+    render_reflection_direction,
+    render_refraction_index,
+    render_shadow,
+    render_spot,
+    render_tir,
+    render_tir_edge,
+)
 from ._imaging import pixel_tolerance, quantum, render_all, save_failure
 
 #: Modules whose ``check_scenes(subject)`` make up "every check scene".
 SCENE_MODULES = (mirrors, render_shadow, render_falloff, render_spot, render_penumbra,
-                 render_tir)
+                 render_tir, render_pixel_sampling, render_refraction_index,
+                 render_reflection_direction, render_recursion_depth, render_tir_edge)
 
 
 def all_check_scenes(s: Subject) -> dict[str, dict]:

@@ -1,0 +1,294 @@
+"""Perturbed reference renderers: negative controls of the geometric render checks.
+
+Each class is the reference adapter whose ``render`` has one piece of physics changed by a
+chosen amount, for the tests (each must fail exactly the checks in its ``caught_by``) and
+for the sensitivity sweep (``benchmarks/render_sensitivity.py``: the smallest amount each
+check detects). The change is made one of three ways:
+
+* **a tracer function replaced** for the duration of the render: every binding of
+  ``reference_tracer.optics.refract`` / ``reflect`` or ``reference_tracer.camera.
+  primary_rays`` in the loaded ``reference_tracer`` modules is swapped for a wrapper and
+  restored afterwards (:func:`replaced`), so the perturbation follows the function
+  wherever the tracer imports it from;
+* **the scene file edited** before rendering (one level more, a moved light, another
+  plasticity);
+* **the image resampled** (a k×k supersampler averaging a finer render).
+
+Only ``render`` is perturbed; the other capabilities are the reference's. This module and
+:mod:`.reference` are the only ones in :mod:`optics_checks` importing ``reference_tracer``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import sys
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .reference import ReferenceAdapter
+
+#: The geometric checks (``render_*`` modules of this round) that locate an edge or peak.
+EDGE_CHECKS = frozenset({"render_pixel_sampling", "render_refraction_index",
+                         "render_reflection_direction", "render_tir_edge"})
+
+
+@contextlib.contextmanager
+def replaced(original: Callable, replacement: Callable) -> Iterator[None]:
+    """Within the block, every ``reference_tracer`` module attribute that *is* ``original``
+    refers to ``replacement`` (module-level imports included); restored on exit."""
+    swapped = []
+    for name, mod in list(sys.modules.items()):
+        if mod is None or not (name == "reference_tracer" or name.startswith("reference_tracer.")):
+            continue
+        for attr, value in list(vars(mod).items()):
+            if value is original:
+                setattr(mod, attr, replacement)
+                swapped.append((mod, attr))
+    try:
+        yield
+    finally:
+        for mod, attr in swapped:
+            setattr(mod, attr, original)
+
+
+def _edited(render: Callable, scene_path: str, width: int, height: int,
+            edit: Callable[[dict], dict]) -> np.ndarray:
+    """Render ``edit(scene)`` written to a temporary file."""
+    from .. import scenes
+
+    with tempfile.TemporaryDirectory(prefix="optics_checks_perturbed_") as tmp:
+        path = scenes.write_scene(Path(tmp) / Path(scene_path).name,
+                                  edit(scenes.read_scene(scene_path)))
+        return render(str(path), width, height)
+
+
+class Perturbed(ReferenceAdapter):
+    """Base class: ``render`` runs the reference's inside :meth:`perturbation`, through
+    :meth:`wrap`."""
+
+    #: Checks this control must fail (the rest of ``runs_on`` must pass).
+    caught_by: frozenset[str] = frozenset()
+    #: Check names or groups the control is meant to be run on.
+    runs_on: tuple[str, ...] = ("render",)
+
+    def __init__(self) -> None:
+        super().__init__()
+        inner = getattr(self, "render", None)
+        if inner is not None:
+            self._inner = inner
+            self.render = self._render
+
+    def perturbation(self) -> contextlib.AbstractContextManager:
+        return contextlib.nullcontext()
+
+    def wrap(self, render: Callable, scene_path: str, width: int, height: int) -> np.ndarray:
+        return render(scene_path, width, height)
+
+    def _render(self, scene_path: str, width: int, height: int) -> np.ndarray:
+        with self.perturbation():
+            return self.wrap(self._inner, scene_path, width, height)
+
+
+class EtaScaled(Perturbed):
+    """Refracts with the relative index multiplied by ``factor`` (an index error)."""
+
+    caught_by = frozenset({"render_refraction_index", "render_tir_edge"})
+
+    def __init__(self, factor: float = 1.001) -> None:
+        super().__init__()
+        self.factor = factor
+        self.name = f"perturbed: eta × {factor:g}"
+
+    def perturbation(self):
+        from reference_tracer import optics
+
+        orig = optics.refract
+        return replaced(orig, lambda d, n, eta: orig(d, n, np.asarray(eta) * self.factor))
+
+
+class ReflectionTilted(Perturbed):
+    """Mirror directions turned by ``degrees`` toward the normal, in the plane of incidence
+    (``d − 2(d·n)n`` then rotated; the issue's over-rotated ``d − 2.04(d·n)n`` is of this
+    kind, about 1.1° at 45°)."""
+
+    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth"})
+
+    def __init__(self, degrees: float = 0.5) -> None:
+        super().__init__()
+        self.degrees = degrees
+        self.name = f"perturbed: reflection tilted {degrees:g}°"
+
+    def perturbation(self):
+        from reference_tracer import optics
+
+        orig = optics.reflect
+        c, s = math.cos(math.radians(self.degrees)), math.sin(math.radians(self.degrees))
+
+        def tilted(d, n):
+            r = orig(d, n)
+            p = n - np.sum(n * r, axis=0) * r  # toward the normal, ⊥ r
+            norm = np.linalg.norm(p, axis=0)
+            p = np.divide(p, norm, out=np.zeros_like(p), where=norm > 0)
+            return c * r + s * p
+
+        return replaced(orig, tilted)
+
+
+class DepthOffset(Perturbed):
+    """Renders with ``max_depth`` changed by ``delta`` levels (+1: one bounce too many;
+    −1 is :class:`optics_checks.controls.OneBounceTooFew`)."""
+
+    def __init__(self, delta: int = 1) -> None:
+        super().__init__()
+        self.delta = delta
+        self.name = f"perturbed: max_depth {delta:+d}"
+
+    caught_by = frozenset({"render_recursion_depth"})
+
+    def wrap(self, render, scene_path, width, height):
+        from ..scenes import with_max_depth_change
+
+        return _edited(render, scene_path, width, height,
+                       lambda sc: with_max_depth_change(sc, self.delta))
+
+
+def _shifted_rays(orig: Callable, dx: float, dy: float) -> Callable:
+    """``primary_rays`` whose sample points are (dx, dy) pixels from the pixel centres
+    (pinhole camera of docs/povray-semantics.md §1, +x right, +y down)."""
+
+    def rays(cam, width, height, pixels):
+        origins, _ = orig(cam, width, height, pixels)
+        pos, look, up = (np.asarray(v, dtype=np.float64) for v in (cam.position, cam.look_at,
+                                                                   cam.up))
+        d = (look - pos) / np.linalg.norm(look - pos)
+        r = np.cross(d, up)
+        r /= np.linalg.norm(r)
+        u = np.cross(r, d)
+        aspect = width / height
+        dl = aspect / (2.0 * math.tan(math.radians(cam.fov) / 2.0))
+        i, j = pixels % width, pixels // width
+        x0 = (i + 0.5 + dx) / width - 0.5
+        y0 = 0.5 - (j + 0.5 + dy) / height
+        v = dl * d[:, None] + (x0 * aspect) * r[:, None] + y0 * u[:, None]
+        return origins, v / np.linalg.norm(v, axis=0)
+
+    return rays
+
+
+class SampleOffset(Perturbed):
+    """Camera rays through ``(dx, dy)`` pixels from the pixel centres (0.5, 0.5: corners)."""
+
+    #: At (0.5, 0.5): the sub-pixel checks, and the older pixel-exact ones whose
+    #: predictions are made at pixel centres.
+    caught_by = EDGE_CHECKS | {"render_highlight_position", "render_recursion_depth",
+                               "render_spot_cone", "render_penumbra", "render_attenuation_fit",
+                               "render_inverse_square_cosine", "render_spot_chapter_profile"}
+
+    def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
+        super().__init__()
+        self.dx, self.dy = dx, dy
+        self.name = f"perturbed: samples offset ({dx:g}, {dy:g}) px"
+
+    def perturbation(self):
+        from reference_tracer import camera
+
+        orig = camera.primary_rays
+        return replaced(orig, _shifted_rays(orig, self.dx, self.dy))
+
+
+class Supersampled(Perturbed):
+    """A k×k supersampler: the average of a render k times finer. ``centred=True`` puts
+    the sub-samples at ``(m + ½)/k`` (correct: a box filter); ``False`` at ``m/k`` (the
+    grid not centred, a shift of 1/(2k) px)."""
+
+    runs_on = ("geometry",)
+
+    def __init__(self, k: int = 4, centred: bool = False) -> None:
+        super().__init__()
+        self.k, self.centred = k, centred
+        self.caught_by = frozenset() if centred else EDGE_CHECKS | {"render_highlight_position"}
+        self.name = f"perturbed: {k}×{k} supersampling, {'centred' if centred else 'shifted'}"
+
+    def perturbation(self):
+        if self.centred:
+            return contextlib.nullcontext()
+        from reference_tracer import camera
+
+        orig = camera.primary_rays
+        return replaced(orig, _shifted_rays(orig, -0.5, -0.5))  # in fine pixels
+
+    def wrap(self, render, scene_path, width, height):
+        k = self.k
+        fine = np.asarray(render(scene_path, k * width, k * height))
+        return fine.reshape(height, k, width, k, 3).mean(axis=(1, 3))
+
+
+class _SceneEdit(Perturbed):
+    edit: Callable[[dict], dict]
+
+    def wrap(self, render, scene_path, width, height):
+        return _edited(render, scene_path, width, height, self.edit)
+
+
+class LightTurned(_SceneEdit):
+    """Point lights turned by ``degrees`` about the look-at point (around the camera's
+    up vector): a light direction L̂ off by that angle, as from the wrong point."""
+
+    runs_on = ("render_highlight_position", "render_highlight_colour")
+    caught_by = frozenset({"render_highlight_position"})
+
+    def __init__(self, degrees: float = 0.1) -> None:
+        super().__init__()
+        self.degrees = degrees
+        self.name = f"perturbed: light direction turned {degrees:g}°"
+
+    def edit(self, sc: dict) -> dict:
+        cam = sc["camera"]
+        pivot = np.asarray(cam["look_at"], dtype=np.float64)
+        axis = np.asarray(cam.get("up", [0.0, 0.0, 1.0]), dtype=np.float64)
+        axis /= np.linalg.norm(axis)
+        a = math.radians(self.degrees)
+        lights = []
+        for light in sc.get("lights", []):
+            light = dict(light)
+            if light["type"] == "point":
+                v = np.asarray(light["position"], dtype=np.float64) - pivot
+                v = (v * math.cos(a) + np.cross(axis, v) * math.sin(a)
+                     + axis * (axis @ v) * (1.0 - math.cos(a)))
+                light["position"] = (pivot + v).tolist()
+            lights.append(light)
+        return {**sc, "lights": lights}
+
+
+class PlasticityShifted(_SceneEdit):
+    """Highlights computed with plasticity ``p + delta`` (clamped to [0, 1]); delta = 1
+    makes every highlight white (the plasticity rule ignored)."""
+
+    caught_by = frozenset({"render_highlight_colour"})
+
+    def __init__(self, delta: float = 1.0) -> None:
+        super().__init__()
+        self.delta = delta
+        self.name = f"perturbed: plasticity {delta:+g}"
+
+    def edit(self, sc: dict) -> dict:
+        mats = {}
+        for name, m in sc.get("materials", {}).items():
+            m = dict(m)
+            if m.get("ks", 0.5) > 0:
+                m["plasticity"] = min(1.0, max(0.0, m.get("plasticity", 1.0) + self.delta))
+            mats[name] = m
+        return {**sc, "materials": mats}
+
+
+#: One instance of each control at the amount its tests use.
+def controls() -> list[Any]:
+    """The perturbed renderers the test suite requires to fail exactly their checks."""
+    return [EtaScaled(1.001), ReflectionTilted(0.5), DepthOffset(+1), SampleOffset(0.5, 0.5),
+            Supersampled(4, centred=False),
+            Supersampled(4, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]
