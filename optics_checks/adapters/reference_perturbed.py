@@ -291,4 +291,4 @@ def controls() -> list[Any]:
     """The perturbed renderers the test suite requires to fail exactly their checks."""
     return [EtaScaled(1.001), ReflectionTilted(0.5), DepthOffset(+1), SampleOffset(0.5, 0.5),
             Supersampled(4, centred=False),
-            Supersampled(4, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]
+            Supersampled(2, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]

@@ -49,6 +49,10 @@ def _level(x: np.ndarray, w: np.ndarray, use: np.ndarray) -> np.ndarray:
 K_SIGMA = 4.0
 FLOOR_PX = 2e-3
 
+#: Fewest lines, as a fraction of those predicted, in which an edge must be found (a dark
+#: and a lit side where predicted); otherwise the edge is reported missing.
+MIN_FOUND = 0.9
+
 
 def predicted_crossing(margin_row: np.ndarray) -> float:
     """Fractional column (pixel-centre coordinates) where ``margin_row`` changes sign.
@@ -130,14 +134,16 @@ class Offset:
 def offset_estimate(measured: np.ndarray, predicted: np.ndarray) -> Offset:
     """Mean residual over the rows where both are finite, and its standard error.
 
+    NaN when the edge was found in fewer than :data:`MIN_FOUND` of the predicted lines.
     The standard error ``std/√N`` treats the per-row errors as independent: for a
     point-sampled (deterministic) renderer they are the roundings of a slanted edge to
     pixel centres, whose mean is much closer to zero than that, so the bound is
     conservative there; for a Monte Carlo renderer it is the statistical error.
     """
     d = np.asarray(measured, dtype=np.float64) - np.asarray(predicted, dtype=np.float64)
+    expected = int(np.isfinite(np.asarray(predicted, dtype=np.float64)).sum())
     d = d[np.isfinite(d)]
-    if d.size < 8:
+    if d.size < max(8, MIN_FOUND * expected):  # the edge is not where it should be
         return Offset(math.nan, math.nan, int(d.size))
     return Offset(float(d.mean()), float(d.std(ddof=1) / math.sqrt(d.size)), int(d.size))
 
@@ -199,3 +205,15 @@ def quadratic_peak(field: np.ndarray, centre: tuple[int, int],
     g = jac @ pinv  # (2, 25)
     sd = np.sqrt((g * g) @ (s * s))
     return np.array([c0 + pos[0], r0 + pos[1]]), sd
+
+
+def edge_mask(predicted: np.ndarray, shape: tuple[int, int], transposed: bool = False
+              ) -> np.ndarray:
+    """Boolean image (H, W) marking the predicted edge pixel of each analysed line, for a
+    failure diagnostic (``transposed``: the lines are columns)."""
+    h, w = shape
+    mask = np.zeros((w, h) if transposed else (h, w), dtype=bool)
+    for r, c in enumerate(predicted):
+        if math.isfinite(c):
+            mask[r, int(np.clip(round(c), 0, mask.shape[1] - 1))] = True
+    return mask.T if transposed else mask

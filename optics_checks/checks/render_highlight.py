@@ -32,7 +32,7 @@ from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine, worst_case
 from . import _closed_form as cf
-from ._imaging import View, pixel_tolerance, quantum, render_all
+from ._imaging import MEASURED, PREDICTED, View, pixel_tolerance, quantum, render_all, save_failure
 from ._subpixel import K_SIGMA, quadratic_peak
 
 W, H = 96, 96
@@ -114,10 +114,19 @@ def render_highlight_position(s: Subject) -> Outcome:
         pos, sd = quadratic_peak(np.log(np.maximum(img, 1e-300)), (r, c), sig)
         dist = float(np.hypot(*(pos - pred)))
         bound = K_SIGMA * float(np.hypot(*sd)) + PEAK_FLOOR
-        parts.append(worst_case(np.array([dist]), bound,
-                                {"shininess": np.array([e]), "measured_col_row": pos[None],
-                                 "predicted_col_row": pred[None]},
-                                f"|measured − predicted highlight peak| px (n = {e:g})"))
+        part = worst_case(np.array([dist]), bound,
+                          {"shininess": np.array([e]), "measured_col_row": pos[None],
+                           "predicted_col_row": pred[None]},
+                          f"|measured − predicted highlight peak| px (n = {e:g})")
+        if not part.passed:
+            marks = []
+            for xy, rgb in ((pred, PREDICTED), (pos, MEASURED)):
+                m = np.zeros((H, W), dtype=bool)
+                m[int(round(xy[1])), int(round(xy[0]))] = True
+                marks.append((m, rgb))
+            part.message += "; " + save_failure(s, f"render_highlight_position_n{e:g}",
+                                                imgs[f"highlight_n{e:g}"], marks)
+        parts.append(part)
         notes.append(f"n = {e:g}: peak ({pos[0]:.4f}, {pos[1]:.4f}) vs predicted "
                      f"({pred[0]:.4f}, {pred[1]:.4f}), {dist:.1e} px (bound {bound:.1e})")
     out = combine(*parts)
@@ -150,11 +159,13 @@ def render_highlight_colour(s: Subject) -> Outcome:
         ratio = px / gg[:, None]
         err = np.abs(ratio - ratio_pred).max(axis=1)
         bound = ((tol + ratio_pred * tol[:, 1:2]) / gg[:, None]).max(axis=1)
-        parts.append(worst_case(err, bound, {"plasticity": np.full(len(err), p),
-                                             "rgb": px, "ratio": ratio,
-                                             "predicted_ratio": np.tile(ratio_pred,
-                                                                        (len(err), 1))},
-                                f"|I_c/I_g − predicted| (p = {p:g})"))
+        part = worst_case(err, bound, {"plasticity": np.full(len(err), p), "rgb": px,
+                                       "ratio": ratio,
+                                       "predicted_ratio": np.tile(ratio_pred, (len(err), 1))},
+                          f"|I_c/I_g − predicted| (p = {p:g})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_highlight_colour_p{p:g}", img)
+        parts.append(part)
         notes.append(f"p = {p:g}: ratios {np.round(np.median(ratio, axis=0), 5).tolist()} vs "
                      f"{np.round(ratio_pred, 5).tolist()} over {len(err)} px")
     if not parts:

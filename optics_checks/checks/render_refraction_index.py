@@ -29,8 +29,8 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
 from . import _closed_form as cf
-from ._imaging import View, convention, render_all
-from ._subpixel import FLOOR_PX, K_SIGMA, offset_estimate, rows_edge
+from ._imaging import PREDICTED, View, convention, render_all, save_failure
+from ._subpixel import FLOOR_PX, K_SIGMA, edge_mask, offset_estimate, rows_edge
 
 W, H = 64, 240
 THICKNESS, GAP = 4.0, 0.5
@@ -121,7 +121,7 @@ def recover_index(img: np.ndarray, n: float, u: float = 0.0) -> dict[str, float]
     return {"n": n, "n_hat": n_hat, "sigma": off.sigma / abs(slope),
             "bound": (K_SIGMA * off.sigma + FLOOR_PX + spawn_px) / abs(slope),
             "px_per_n": slope, "offset_px": off.mean, "spawn_allowance_px": spawn_px,
-            "rows": off.rows}
+            "rows": off.rows, "predicted": pred}
 
 
 @check("render_refraction_index", ("render", "geometry"), {"render"},
@@ -131,13 +131,21 @@ def render_refraction_index(s: Subject) -> Outcome:
     imgs = render_all(s, check_scenes(s))
     parts, notes = [], []
     for n in INDICES:
-        r = recover_index(imgs[f"slab_n{n:g}"][..., 1], n, s.u)
+        full = imgs[f"slab_n{n:g}"]
+        r = recover_index(full[..., 1], n, s.u)
+        marks = [(edge_mask(r.pop("predicted"), (H, W)), PREDICTED)]
         if not math.isfinite(r["n_hat"]):
-            parts.append(Outcome(False, message=f"n = {n:g}: no edge found where predicted"))
+            parts.append(Outcome(False, message=f"n = {n:g}: no edge found where predicted; "
+                                 + save_failure(s, f"render_refraction_index_n{n:g}", full,
+                                                marks)))
             continue
-        parts.append(worst_case(np.array([abs(r["n_hat"] - n)]), r["bound"],
-                                {k: np.array([v]) for k, v in r.items()},
-                                f"|recovered − scene index| (n = {n:g})"))
+        part = worst_case(np.array([abs(r["n_hat"] - n)]), r["bound"],
+                          {k: np.array([v]) for k, v in r.items()},
+                          f"|recovered − scene index| (n = {n:g})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_refraction_index_n{n:g}", full,
+                                                marks)
+        parts.append(part)
         notes.append(f"n = {n:g}: recovered {r['n_hat']:.5f} ± {r['sigma']:.5f} "
                      f"({r['px_per_n'] * 1e-3:.2f} px per 1e-3; bound {r['bound']:.5f}, "
                      f"i.e. relative {r['bound'] / n:.1e})")

@@ -32,8 +32,8 @@ from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine, worst_case
 from . import _closed_form as cf
-from ._imaging import View, convention, render_all
-from ._subpixel import offset_estimate, rows_edge
+from ._imaging import PREDICTED, View, convention, render_all, save_failure
+from ._subpixel import edge_mask, offset_estimate, rows_edge
 
 W, H = 64, 200
 INDICES = (1.3, 1.25)
@@ -86,16 +86,21 @@ def render_tir_edge(s: Subject) -> Outcome:
     imgs = render_all(s, check_scenes(s))
     parts, notes = [], []
     for n in INDICES:
-        img = imgs[f"tir_box_n{n:g}"][..., 0]
-        pred, meas = rows_edge(img, margin_map(n))
+        full = imgs[f"tir_box_n{n:g}"]
+        pred, meas = rows_edge(full[..., 0], margin_map(n))
         off = offset_estimate(meas, pred)
+        marks = [(edge_mask(pred, (H, W)), PREDICTED)]
         if not math.isfinite(off.mean):
-            parts.append(Outcome(False, message=f"n = {n:g}: no TIR boundary where predicted"))
+            parts.append(Outcome(False, message=f"n = {n:g}: no TIR boundary where predicted; "
+                                 + save_failure(s, f"render_tir_edge_n{n:g}", full, marks)))
             continue
-        parts.append(worst_case(np.array([abs(off.mean)]), off.bound,
-                                {"n": np.array([n]), "offset_px": np.array([off.mean]),
-                                 "sigma_px": np.array([off.sigma])},
-                                f"|measured − predicted TIR boundary| px (n = {n:g})"))
+        part = worst_case(np.array([abs(off.mean)]), off.bound,
+                          {"n": np.array([n]), "offset_px": np.array([off.mean]),
+                           "sigma_px": np.array([off.sigma])},
+                          f"|measured − predicted TIR boundary| px (n = {n:g})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_tir_edge_n{n:g}", full, marks)
+        parts.append(part)
         notes.append(f"n = {n:g}: θc = {math.degrees(math.asin(1 / n)):.3f}°, boundary offset "
                      f"{off.mean:+.4f} ± {off.sigma:.4f} px over {off.rows} rows "
                      f"(bound {off.bound:.4f})")
