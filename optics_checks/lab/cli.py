@@ -7,11 +7,13 @@ Commands (each reads one CSV file; see ``optics_checks/lab/README_SECTION.md``):
 ``mirrors DATA.csv``
     compare counted images between hinged mirrors with the exact rule;
 ``critical DATA.csv``
-    fit the refractive index to measured critical angles.
+    fit the refractive index to measured critical angles;
+``prism DATA.csv``
+    fit the refractive index to a prism's apex angle and minimum deviation.
 
 Output is a table, or JSON with ``--json``; a PNG plot is written next to the CSV
-(``--plot FILE`` elsewhere, ``--no-plot`` none). ``--simulate`` (snell, critical) traces
-the bench with the reference tracer. Exit status: 0 on success (flagged rows
+(``--plot FILE`` elsewhere, ``--no-plot`` none). ``--simulate`` (snell, critical, prism)
+traces the bench with the reference tracer. Exit status: 0 on success (flagged rows
 included), 1 when the traced bench disagrees with Snell's law (a tracer bug), 2 for bad
 data or arguments, with a one-line message naming the row and column.
 
@@ -32,7 +34,7 @@ from reference_tracer.image import atomic_write
 
 from .data import LabDataError
 
-COMMANDS = ("snell", "mirrors", "critical")
+COMMANDS = ("snell", "mirrors", "critical", "prism")
 
 
 def _index(text: str) -> float:
@@ -48,7 +50,8 @@ def _index(text: str) -> float:
 def _add_commands(sub) -> None:
     helps = {"snell": "fit n to incidence/refraction angles (Snell's law)",
              "mirrors": "compare counted images between two hinged mirrors with the exact rule",
-             "critical": "fit n to measured critical angles"}
+             "critical": "fit n to measured critical angles",
+             "prism": "fit n to a prism's apex angle and minimum deviation"}
     for name in COMMANDS:
         p = sub.add_parser(name, help=helps[name], description=helps[name])
         p.add_argument("csv", metavar="DATA.csv", help="the measurements (CSV with a header)")
@@ -66,7 +69,7 @@ def _add_commands(sub) -> None:
 
 
 def add_lab_parser(subparsers) -> argparse.ArgumentParser:
-    """Add the ``lab`` command (with snell, mirrors, critical) to an argparse subparsers."""
+    """Add the ``lab`` command (snell, mirrors, critical, prism) to an argparse subparsers."""
     lab = subparsers.add_parser("lab", help="compare optics-bench measurements with theory",
                                 description=__doc__.splitlines()[0])
     _add_commands(lab.add_subparsers(dest="lab_command", required=True, metavar="COMMAND"))
@@ -212,6 +215,10 @@ def _mirrors_text(res) -> str:
 
 
 def _payload(kind: str, res, sim) -> dict:
+    if kind == "prism":
+        from .prism import payload
+
+        return payload(res, sim)
     if kind == "mirrors":
         return {"command": "mirrors", "file": res.path, "rows": res.rows,
                 "mismatches": res.mismatches}
@@ -241,6 +248,12 @@ def _compute(args):
         if args.simulate:
             sim = simulate([(r.row, r.direction, r.theta_i, r.theta_r) for r in rows], res.n)
         return res, sim
+    if args.lab_command == "prism":
+        from .prism import fit_prism, read_prism, simulate_prism
+
+        rows, given = read_prism(args.csv)
+        res = fit_prism(rows, given, getattr(args, "n", None), path=args.csv)
+        return res, (simulate_prism(res) if args.simulate else None)
     if args.lab_command == "critical":
         from .critical import fit_critical, read_critical
 
@@ -298,6 +311,10 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
             print(_snell_text(res, sim))
         elif kind == "critical":
             print(_critical_text(res, sim))
+        elif kind == "prism":
+            from .prism import text
+
+            print(text(res, sim, _table))
         else:
             print(_mirrors_text(res))
         if plot_path:

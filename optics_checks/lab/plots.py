@@ -144,14 +144,17 @@ def mirrors_figure(result):
 
 
 def write_plot(kind: str, result, path: str | Path, simulation=None) -> None:
-    """Draw the figure of ``kind`` (snell, critical, mirrors) and write it atomically.
+    """Draw the figure of ``kind`` (snell, critical, mirrors, prism) and write it atomically.
 
     Raises
     ------
     PlotUnavailable
         matplotlib is missing.
     """
-    make = {"snell": snell_figure, "critical": critical_figure, "mirrors": mirrors_figure}[kind]
+    from .prism import figure as prism_figure
+
+    make = {"snell": snell_figure, "critical": critical_figure, "mirrors": mirrors_figure,
+            "prism": prism_figure}[kind]
     fig = make(result, simulation) if kind == "snell" else make(result)
     save_atomic(fig, path)
 
