@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .fields import SceneError, Table
-from .lights import LIGHTS
+from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
 from .shapes import SHAPES, Shape, ShapeParameterError
 
@@ -166,37 +166,21 @@ def _read_material(name: str, t: Table) -> Material:
 
 
 def _read_shape(t: Table) -> tuple[Shape, dict]:
-    kind = t.string("shape", choices=SHAPES)
-    cls, params = SHAPES[kind]
-    kwargs = {}
-    for key, (value_kind, default) in params.items():
-        if value_kind == "point":
-            kwargs[key] = t.vector(key, default)
-        elif value_kind == "direction":
-            kwargs[key] = t.vector(key, default, nonzero=True)
-        elif value_kind == "positive":
-            kwargs[key] = t.number(key, default, min=0.0, min_exclusive=True)
-        elif value_kind == "size3":
-            kwargs[key] = t.size3(key, default)
-        elif value_kind == "bool":
-            kwargs[key] = t.boolean(key, default)
-        else:  # pragma: no cover - registry bug
-            raise AssertionError(f"unknown parameter kind {value_kind!r}")
+    """The shape of an ``[[objects]]`` table, read by its class's declared fields."""
+    kind = t.string("shape", choices=sorted(SHAPES))
+    cls = SHAPES[kind]
+    kwargs = cls.read(t)
     try:
         return cls(**kwargs), {"shape": kind, **kwargs}
     except ShapeParameterError as e:
         raise SceneError(f"{t.name(e.field)} {e.message}") from None
 
 
-def _read_light(t: Table) -> tuple[str, Light | np.ndarray]:
-    kind = t.string("type", choices=("ambient", *LIGHTS))
-    if kind == "ambient":
-        color = t.color("color", [1.0, 1.0, 1.0])
-        t.finish()
-        return kind, color
-    light = LIGHTS[kind].from_table(t)
+def _read_light(t: Table) -> Light:
+    """The light of a ``[[lights]]`` table, read by its class's ``from_table``."""
+    light = LIGHTS[t.string("type", choices=sorted(LIGHTS))].from_table(t)
     t.finish()
-    return kind, light
+    return light
 
 
 def parse_scene(data: dict, source: str = "<memory>") -> Scene:
@@ -241,11 +225,11 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if not isinstance(light_list, list):
         raise SceneError("lights must be an array of tables ([[lights]])")
     for i, raw in enumerate(light_list):
-        kind, value = _read_light(Table(raw, f"lights[{i}]"))
-        if kind == "ambient":
-            ambient = ambient + value
+        light = _read_light(Table(raw, f"lights[{i}]"))
+        if isinstance(light, AmbientLight):  # a constant term, not a light of the integrator
+            ambient = ambient + light.color
         else:
-            lights.append(value)
+            lights.append(light)
     root.finish()
     return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source)
 

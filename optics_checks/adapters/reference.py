@@ -54,8 +54,7 @@ class ReferenceAdapter:
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
-        cls, params = self._shapes.SHAPES[spec["shape"]]
-        return cls(**{k: spec[k] for k in params if k in spec})
+        return self._shapes.build(spec)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""

@@ -1,24 +1,25 @@
 """The chapter's lights, one module each; :data:`LIGHTS` maps a scene ``type`` to its class.
 
-``ambient`` is handled by the scene loader (it is a constant term, formula sheet §3).
+Importing this package imports every module in it; each light class that declares its
+scene fields (``from_table``) registers itself in :data:`LIGHTS` (see
+:class:`reference_tracer.lights.base.Light`). ``ambient`` is a constant term
+(formula sheet §3), folded into the scene by the loader.
 """
 
 from __future__ import annotations
 
+import importlib
+import pkgutil
+
+from .ambient import AmbientLight
 from .area import AreaLight, SphereLight, TubeLight, WindowLight
-from .base import Illumination, Light, ShadowTarget
+from .base import LIGHTS, Illumination, Light, ShadowTarget
 from .directional import DirectionalLight
 from .point import PointLight
 from .spot import SpotLight
 
-LIGHTS: dict[str, type[Light]] = {
-    "directional": DirectionalLight,
-    "point": PointLight,
-    "spot": SpotLight,
-    "sphere": SphereLight,
-    "tube": TubeLight,
-    "window": WindowLight,
-}
+for _module in pkgutil.iter_modules(__path__):
+    importlib.import_module(f"{__name__}.{_module.name}")
 
-__all__ = ["LIGHTS", "Illumination", "Light", "ShadowTarget", "DirectionalLight", "PointLight",
-           "SpotLight", "AreaLight", "SphereLight", "TubeLight", "WindowLight"]
+__all__ = ["LIGHTS", "Illumination", "Light", "ShadowTarget", "AmbientLight", "DirectionalLight",
+           "PointLight", "SpotLight", "AreaLight", "SphereLight", "TubeLight", "WindowLight"]

@@ -58,6 +58,34 @@ class AreaLight(Light):
     def bounds(self) -> tuple[np.ndarray, float]:
         return self._bounds
 
+    def povray(self, sdl, where, shadowless, look):
+        if self.strategy == "grid":
+            return [self._povray_grid(sdl, where, shadowless, look)]
+        # N point lights of colour/N, each with its own attenuation
+        # (docs/povray-semantics.md §4)
+        n = self.n_points
+        out = []
+        for k in range(n):
+            pos = self.points[:, k]
+            scale, fade = sdl.fade_at(self.attenuation, where, pos, look)
+            out.append(f"light_source {{ {sdl.vec(pos)} color rgb "
+                       f"{sdl.vec(self.color * (scale / n))}{fade}{shadowless} }}")
+        return out
+
+    def _povray_grid(self, sdl, where, shadowless, look) -> str:
+        """``area_light`` for the ``grid`` strategy (docs/povray-semantics.md §4: full-span
+        grid, centre shading)."""
+        c = self.centre.reshape(3)
+        n1, n2, a1, a2 = self.grid
+        if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
+            a2 = sdl.perpendicular(a1)
+        if n1 == 1:
+            a1 = sdl.perpendicular(a2)
+        scale, fade = sdl.fade_at(self.attenuation, where, c, look)
+        # no jitter, default adaptive = full subdivision → the recursive weights
+        return (f"light_source {{ {sdl.vec(c)} color rgb {sdl.vec(self.color * scale)} "
+                f"area_light {sdl.vec(a1)}, {sdl.vec(a2)}, {n1}, {n2}{fade}{shadowless} }}")
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         m = p.shape[1]
         chunks = range(0, self.n_points, POINTS_PER_RECORD)

@@ -14,11 +14,19 @@ happen in the same order whatever the tiling: images stay bit-identical.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from ..povray.export import SdlWriter
+
 #: Light points per :class:`Illumination` record (and per shadow-ray batch).
 POINTS_PER_RECORD = 16
+
+#: scene ``type`` -> light class; filled by :meth:`Light.__init_subclass__` for every
+#: class that declares its scene fields (a ``from_table`` classmethod).
+LIGHTS: dict[str, type[Light]] = {}
 
 
 @dataclass
@@ -50,11 +58,34 @@ class Illumination:
 
 
 class Light:
-    """Base class of the direct lights (ambient light is a scene constant, not a Light)."""
+    """Base class of the lights of a scene file's ``[[lights]]``.
+
+    A light module declares its scene ``type`` (``kind``), its fields (the classmethod
+    ``from_table(t)``, which validates them through :class:`~reference_tracer.fields.Table`
+    and registers the class in :data:`LIGHTS`) and its POV-Ray mapping (``povray``).
+    """
 
     kind = "light"
     color: np.ndarray  # (3,)
     casts_shadows: bool = True
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "from_table" in vars(cls):
+            if cls.kind in LIGHTS:
+                raise TypeError(f"light type {cls.kind!r} is declared twice "
+                                f"({LIGHTS[cls.kind].__module__}, {cls.__module__})")
+            LIGHTS[cls.kind] = cls
+
+    def povray(self, sdl: SdlWriter, where: str, shadowless: str,
+               look: np.ndarray) -> list[str]:
+        """POV-Ray ``light_source`` lines (docs/povray-semantics.md §4).
+
+        ``where`` names the light in messages, ``shadowless`` is the keyword to append
+        (or ""), ``look`` the camera's look-at point (reference distance of fades).
+        """
+        sdl.unsupported(f"{where}: light kind {self.kind!r} has no POV-Ray export")
+        return []
 
     def illuminate(self, p: np.ndarray) -> list[Illumination]:  # pragma: no cover
         raise NotImplementedError

@@ -36,6 +36,12 @@ class PointLight(Light):
     def bounds(self) -> tuple[np.ndarray, float]:
         return self.position, 0.0
 
+    def povray(self, sdl, where, shadowless, look):
+        pos = self.position.reshape(3)
+        scale, fade = sdl.fade_at(self.attenuation, where, pos, look)
+        return [f"light_source {{ {sdl.vec(pos)} color rgb {sdl.vec(self.color * scale)}"
+                f"{fade}{shadowless} }}"]
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         wi, d = toward(p, self.position)
         shadows = [ShadowTarget(wi, d)] if self.casts_shadows else []

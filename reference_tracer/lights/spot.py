@@ -90,6 +90,35 @@ class SpotLight(Light):
             return chapter_profile(cos_a, self.angle, self.c_max, self.c_min)
         return povray_profile(cos_a, self.radius, self.falloff, self.tightness)
 
+    def povray(self, sdl, where, shadowless, look):
+        pos = self.position.reshape(3)
+        scale, fade = sdl.fade_at(self.attenuation, where, pos, look)
+        col = self.color * scale
+        at = sdl.vec(pos + self.axis.reshape(3))
+        head = f"light_source {{ {sdl.vec(pos)} color rgb"
+        if self.profile == "povray":
+            # docs/povray-semantics.md §4: cos^tightness × smoothstep(cos falloff, cos radius,
+            # cos)
+            return [f"{head} {sdl.vec(col)} spotlight point_at {at} radius "
+                    f"{sdl.num(self.radius)} falloff {sdl.num(self.falloff)} tightness "
+                    f"{sdl.num(self.tightness)}{fade}{shadowless} }}"]
+        half = self.angle / 2.0
+        # docs/povray-semantics.md §8: radius = falloff gives a hard edge; tightness 0 a flat
+        # profile
+        hard = (f"spotlight point_at {at} radius {sdl.num(half)} falloff {sdl.num(half)} "
+                f"tightness 0{fade}{shadowless} }}")
+        if self.c_max == self.c_min:
+            return [f"{head} {sdl.vec(col * self.c_max)} {hard}"]
+        sdl.inexact(f"{where}: linear spotlight profile (profile = \"chapter\", "
+                    f"c_max {self.c_max:g} != c_min {self.c_min:g})",
+                    f"POV-Ray's cubic smoothstep in cos (radius 0, falloff {half:g}) from "
+                    f"c_max to c_min, plus a hard-edged c_min spot")
+        out = [f"{head} {sdl.vec(col * (self.c_max - self.c_min))} spotlight point_at {at} "
+               f"radius 0 falloff {sdl.num(half)} tightness 0{fade}{shadowless} }}"]
+        if self.c_min > 0:
+            out.append(f"{head} {sdl.vec(col * self.c_min)} {hard}")
+        return out
+
     def bounds(self) -> tuple[np.ndarray, float]:
         return self.position, 0.0
 

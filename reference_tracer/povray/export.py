@@ -30,12 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..lights import AreaLight, DirectionalLight, PointLight, SpotLight
 from ..scene import Material, Scene
-
-#: Distance of the ``parallel`` light's location from the look-at point: every shading
-#: point and blocker must lie on the near side of the plane through it (semantics §4).
-PARALLEL_DISTANCE = 1.0e6
+from ..shapes import SHAPES
 
 #: Stand-in for C_const = 0 (pure inverse square): ``c = 1e-6`` matched at 16 bit in
 #: the semantics document's test (§8), but it is not exact in principle.
@@ -80,12 +76,36 @@ def vec(v) -> str:
     return f"<{f(a[0])}, {f(a[1])}, {f(a[2])}>"
 
 
-class _Exporter:
+class SdlWriter:
+    """Writes one scene's SDL; shapes and lights map themselves through it.
+
+    A shape's ``povray(params, sdl)`` and a light's ``povray(sdl, ...)`` use
+    :meth:`num`, :meth:`vec` and :meth:`perpendicular` to format, :meth:`fade_at` for
+    distance attenuation, :meth:`inexact` for a feature POV-Ray cannot express exactly
+    and :meth:`unsupported` for one it cannot express at all.
+    """
+
     def __init__(self, scene: Scene, approximate: bool):
         self.scene = scene
         self.approximate = approximate
         self.problems: list[str] = []
         self.notes: list[str] = []
+
+    num = staticmethod(f)
+    vec = staticmethod(vec)
+
+    @staticmethod
+    def perpendicular(a: np.ndarray) -> np.ndarray:
+        """A vector perpendicular to ``a`` (exact for axis-aligned ``a``), of length
+        ``max(|a|, 1)``."""
+        a = np.asarray(a, dtype=np.float64)
+        k = int(np.argmin(np.abs(a)))
+        e = np.zeros(3)
+        e[k] = 1.0
+        v = np.cross(a, e)
+        if np.linalg.norm(a) == 0:
+            return np.array([1.0, 0.0, 0.0])
+        return v / np.linalg.norm(v) * max(np.linalg.norm(a), 1.0)
 
     def inexact(self, problem: str, how: str) -> None:
         """Record a feature that POV-Ray cannot express exactly."""
@@ -93,6 +113,10 @@ class _Exporter:
             self.notes.append(f"{problem}: approximated by {how}")
         else:
             self.problems.append(problem)
+
+    def unsupported(self, problem: str) -> None:
+        """Record a feature that POV-Ray cannot express at all (refused in every mode)."""
+        self.problems.append(problem)
 
     # Global -----------------------------------------------------------------
     def header(self) -> list[str]:
@@ -164,6 +188,11 @@ class _Exporter:
                      f"and slope at d = {d_ref:.4g}, the light's distance to camera.look_at)")
         return 0.5 / c, f" fade_distance {f(fd)} fade_power {f(p)}"
 
+    def fade_at(self, coeffs, where: str, position, look) -> tuple[float, str]:
+        """:meth:`fade` for a light at ``position``, matched at its distance to ``look``."""
+        d_ref = float(np.linalg.norm(np.asarray(look) - position))
+        return self.fade(coeffs, where, d_ref)
+
     def lights(self) -> tuple[list[str], bool]:
         s = self.scene
         lines: list[str] = []
@@ -182,80 +211,8 @@ class _Exporter:
                     self.inexact(f"{where}: shadowless light with highlights (ks > 0)",
                                  "a POV-Ray shadowless light, which gives no highlights")
                 shadowless = " shadowless"
-            lines += self.light(light, where, shadowless, look)
+            lines += light.povray(self, where, shadowless, look)
         return lines, use_no_shadow
-
-    def light(self, light, where: str, shadowless: str, look) -> list[str]:
-        if isinstance(light, DirectionalLight):
-            d = light.direction.reshape(3)
-            p0 = np.asarray(look) - PARALLEL_DISTANCE * d
-            # §4: parallel, L = -direction everywhere; objects beyond P0's plane cast no shadow
-            return [f"light_source {{ {vec(p0)} color rgb {vec(light.color)} parallel "
-                    f"point_at {vec(p0 + d)}{shadowless} }}"]
-        if isinstance(light, SpotLight):
-            pos = light.position.reshape(3)
-            d_ref = float(np.linalg.norm(np.asarray(look) - pos))
-            scale, fade = self.fade(light.attenuation, where, d_ref)
-            col = light.color * scale
-            at = pos + light.axis.reshape(3)
-            if light.profile == "povray":
-                # §4: cos^tightness × smoothstep(cos falloff, cos radius, cos)
-                return [f"light_source {{ {vec(pos)} color rgb {vec(col)} spotlight "
-                        f"point_at {vec(at)} radius {f(light.radius)} falloff "
-                        f"{f(light.falloff)} tightness {f(light.tightness)}{fade}{shadowless} }}"]
-            half = light.angle / 2.0
-            if light.c_max == light.c_min:
-                # §8: radius = falloff gives a hard edge; tightness 0 a flat profile
-                return [f"light_source {{ {vec(pos)} color rgb {vec(col * light.c_max)} "
-                        f"spotlight point_at {vec(at)} radius {f(half)} falloff {f(half)} "
-                        f"tightness 0{fade}{shadowless} }}"]
-            self.inexact(f"{where}: linear spotlight profile (profile = \"chapter\", "
-                         f"c_max {light.c_max:g} != c_min {light.c_min:g})",
-                         f"POV-Ray's cubic smoothstep in cos (radius 0, falloff {half:g}) from "
-                         f"c_max to c_min, plus a hard-edged c_min spot")
-            out = [f"light_source {{ {vec(pos)} color rgb "
-                   f"{vec(col * (light.c_max - light.c_min))} spotlight point_at {vec(at)} "
-                   f"radius 0 falloff {f(half)} tightness 0{fade}{shadowless} }}"]
-            if light.c_min > 0:
-                out.append(f"light_source {{ {vec(pos)} color rgb {vec(col * light.c_min)} "
-                           f"spotlight point_at {vec(at)} radius {f(half)} falloff {f(half)} "
-                           f"tightness 0{fade}{shadowless} }}")
-            return out
-        if isinstance(light, AreaLight):
-            if light.strategy == "grid":
-                return [self.grid_light(light, where, shadowless, look)]
-            # A multi-point light is N point lights of colour/N, each with its own attenuation
-            n = light.n_points
-            out = []
-            for k in range(n):
-                pos = light.points[:, k]
-                d_ref = float(np.linalg.norm(np.asarray(look) - pos))
-                scale, fade = self.fade(light.attenuation, where, d_ref)
-                out.append(f"light_source {{ {vec(pos)} color rgb "
-                           f"{vec(light.color * (scale / n))}{fade}{shadowless} }}")
-            return out
-        if isinstance(light, PointLight):
-            pos = light.position.reshape(3)
-            d_ref = float(np.linalg.norm(np.asarray(look) - pos))
-            scale, fade = self.fade(light.attenuation, where, d_ref)
-            return [f"light_source {{ {vec(pos)} color rgb {vec(light.color * scale)}"
-                    f"{fade}{shadowless} }}"]
-        self.problems.append(f"{where}: light kind {light.kind!r} has no POV-Ray export")
-        return []
-
-    def grid_light(self, light: AreaLight, where: str, shadowless: str, look) -> str:
-        """``area_light`` for the ``grid`` strategy (§4: full-span grid, centre shading)."""
-        c = light.centre.reshape(3)
-        n1, n2, a1, a2 = light.grid
-        if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
-            a2 = _perpendicular(a1)
-        if n1 == 1:
-            a1 = _perpendicular(a2)
-        d_ref = float(np.linalg.norm(np.asarray(look) - c))
-        scale, fade = self.fade(light.attenuation, where, d_ref)
-        # §4: no jitter, default adaptive = full subdivision → the recursive weights
-        return (f"light_source {{ {vec(c)} color rgb {vec(light.color * scale)} "
-                f"area_light {vec(a1)}, {vec(a2)}, {n1}, {n2}{fade}{shadowless} }}")
 
     # Objects ------------------------------------------------------------------
     def material(self, m: Material, where: str) -> str:
@@ -314,60 +271,17 @@ class _Exporter:
         return out
 
     def shape(self, p: dict, where: str) -> tuple[str, str] | None:
-        """The opening of the SDL object and its trailing transform (§7)."""
-        kind = p.get("shape")
-        try:
-            if kind == "sphere":
-                return f"sphere {{ {vec(p['center'])}, {f(p['radius'])}", ""
-            if kind == "plane":
-                n = np.asarray(p["normal"], dtype=np.float64)
-                n = n / np.linalg.norm(n)
-                d = float(np.dot(n, np.asarray(p["point"], dtype=np.float64)))
-                # §7: n̂·p = d after POV-Ray normalises n; write n̂ to keep d exact
-                return f"plane {{ {vec(n)}, {f(d)}", ""
-            if kind == "box":
-                c = np.asarray(p["center"], dtype=np.float64)
-                h = np.asarray(p["size"], dtype=np.float64) * 0.5
-                _only(p, {"center", "size"}, where)
-                return f"box {{ {vec(c - h)}, {vec(c + h)}", ""
-            if kind == "rectangle":
-                _only(p, {"corner", "edge1", "edge2"}, where)
-                c = np.asarray(p["corner"], dtype=np.float64)
-                e1 = np.asarray(p["edge1"], dtype=np.float64)
-                e2 = np.asarray(p["edge2"], dtype=np.float64)
-                pts = ", ".join(vec(q) for q in (c, c + e1, c + e1 + e2, c + e2, c))
-                # a flat, two-sided parallelogram: a closed 4-sided polygon
-                return f"polygon {{ 5, {pts}", ""
-            if kind in ("disk", "disc"):
-                _only(p, {"center", "normal", "radius"}, where)
-                return f"disc {{ {vec(p['center'])}, {vec(p['normal'])}, {f(p['radius'])}", ""
-            if kind == "cylinder":
-                _only(p, {"base", "top", "radius", "capped"}, where)
-                op = "" if p.get("capped", True) else " open"
-                return (f"cylinder {{ {vec(p['base'])}, {vec(p['top'])}, {f(p['radius'])}{op}",
-                        "")
-            if kind == "cone":
-                _only(p, {"base", "apex", "radius", "capped"}, where)
-                op = "" if p.get("capped", True) else " open"
-                return (f"cone {{ {vec(p['base'])}, {f(p['radius'])}, {vec(p['apex'])}, 0{op}",
-                        "")
-            if kind == "torus":
-                _only(p, {"center", "axis", "major_radius", "minor_radius"}, where)
-                # §7: POV-Ray's torus has axis y; map y to the axis with a rotation matrix
-                a = np.asarray(p["axis"], dtype=np.float64)
-                a = a / np.linalg.norm(a)
-                u = _perpendicular(a)
-                u = u / np.linalg.norm(u)
-                w = np.cross(u, a)
-                c = np.asarray(p["center"], dtype=np.float64)
-                m = ", ".join(f(x) for x in (*u, *a, *w, *c))
-                return (f"torus {{ {f(p['major_radius'])}, {f(p['minor_radius'])}",
-                        f" matrix <{m}>")
-        except _Unsupported as e:
-            self.problems.append(str(e))
+        """The opening of the SDL object and its trailing transform (§7), from the
+        shape class's ``povray`` mapping."""
+        cls = SHAPES.get(p.get("shape"))
+        extra = [] if cls is None else sorted(set(p) - set(cls.fields) - {"shape"})
+        if extra:
+            self.unsupported(f"{where}: parameter(s) {', '.join(extra)} have no POV-Ray export")
             return None
-        self.problems.append(f"{where}: shape {kind!r} has no POV-Ray export")
-        return None
+        sdl = None if cls is None else cls.povray(p, self)
+        if sdl is None:
+            self.unsupported(f"{where}: shape {p.get('shape')!r} has no POV-Ray export")
+        return sdl
 
     def run(self) -> Export:
         # Only the file name: the SDL must not depend on where the scene was read from.
@@ -385,28 +299,6 @@ class _Exporter:
             lines = lines[:1] + head + lines[1:]
         im = self.scene.image
         return Export("\n".join(lines) + "\n", list(self.notes), im.width, im.height)
-
-
-class _Unsupported(Exception):
-    pass
-
-
-def _only(p: dict, allowed: set[str], where: str) -> None:
-    extra = sorted(set(p) - allowed - {"shape"})
-    if extra:
-        raise _Unsupported(f"{where}: parameter(s) {', '.join(extra)} have no POV-Ray export")
-
-
-def _perpendicular(a: np.ndarray) -> np.ndarray:
-    """A vector perpendicular to ``a`` (exact for axis-aligned ``a``)."""
-    a = np.asarray(a, dtype=np.float64)
-    k = int(np.argmin(np.abs(a)))
-    e = np.zeros(3)
-    e[k] = 1.0
-    v = np.cross(a, e)
-    if np.linalg.norm(a) == 0:
-        return np.array([1.0, 0.0, 0.0])
-    return v / np.linalg.norm(v) * max(np.linalg.norm(a), 1.0)
 
 
 def export_scene(scene: Scene, approximate: bool = False) -> Export:
@@ -431,4 +323,4 @@ def export_scene(scene: Scene, approximate: bool = False) -> Export:
         When ``approximate`` is false and a feature cannot be expressed exactly, or
         when a shape or light has no POV-Ray counterpart at all.
     """
-    return _Exporter(scene, approximate).run()
+    return SdlWriter(scene, approximate).run()

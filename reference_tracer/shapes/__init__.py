@@ -1,85 +1,38 @@
-"""Analytic shapes, one module each, and the registry the scene loader reads.
+"""Analytic shapes, one module each, and the registry the scene loader and exporter read.
 
-Each registry entry names the shape class and the parameters a scene file gives it,
-with the kind of value each one is (see :data:`PARAM_KINDS`). Parameter names are the
-constructor's keyword arguments.
+Importing this package imports every module in it; each shape class that declares
+``fields`` registers itself in :data:`SHAPES` under its ``kind`` (see
+:mod:`reference_tracer.shapes.base`). Adding a shape is adding one module here
+(docs/adding-a-shape.md). Shape classes are also reachable by name
+(``from reference_tracer.shapes import Sphere``).
 """
 
 from __future__ import annotations
 
-from .base import BoundingSphere, Shape, ShapeParameterError
-from .box import Box
-from .cone import Cone
-from .cylinder import Cylinder
-from .disk import Disk
-from .half_cylinder import HalfCylinder
-from .plane import Plane
-from .rectangle import Rectangle
-from .sphere import Sphere
-from .torus import Torus
+import importlib
+import pkgutil
+from typing import Any
 
-#: Parameter kinds the scene loader validates before a shape is built:
-#: ``point`` a finite 3-vector; ``direction`` a finite non-zero 3-vector;
-#: ``positive`` a finite float > 0; ``size3`` a positive float or three positive floats;
-#: ``bool`` a TOML boolean.
-PARAM_KINDS = ("point", "direction", "positive", "size3", "bool")
+from .base import SHAPES, BoundingSphere, Field, Shape, ShapeParameterError
 
-#: kind -> (class, {parameter: (value kind, default or None when required)})
-SHAPES: dict[str, tuple[type[Shape], dict[str, tuple[str, object]]]] = {
-    "sphere": (Sphere, {"center": ("point", None), "radius": ("positive", None)}),
-    "plane": (Plane, {"point": ("point", (0.0, 0.0, 0.0)), "normal": ("direction", None)}),
-    "rectangle": (Rectangle, {"corner": ("point", None), "edge1": ("direction", None),
-                              "edge2": ("direction", None)}),
-    "box": (Box, {"center": ("point", None), "size": ("size3", None)}),
-    "disk": (
-        Disk,
-        {"center": ("point", None), "normal": ("direction", None), "radius": ("positive", None)},
-    ),
-    "cylinder": (
-        Cylinder,
-        {
-            "base": ("point", None),
-            "top": ("point", None),
-            "radius": ("positive", None),
-            "capped": ("bool", True),
-        },
-    ),
-    "cone": (
-        Cone,
-        {
-            "base": ("point", None),
-            "apex": ("point", None),
-            "radius": ("positive", None),
-            "capped": ("bool", True),
-        },
-    ),
-    "torus": (
-        Torus,
-        {
-            "center": ("point", None),
-            "axis": ("direction", None),
-            "major_radius": ("positive", None),
-            "minor_radius": ("positive", None),
-        },
-    ),
-    "half_cylinder": (HalfCylinder, {"base": ("point", None), "top": ("point", None),
-                                     "radius": ("positive", None),
-                                     "flat_normal": ("direction", None)}),
-}
+for _module in pkgutil.iter_modules(__path__):
+    importlib.import_module(f"{__name__}.{_module.name}")
 
-__all__ = [
-    "SHAPES",
-    "PARAM_KINDS",
-    "BoundingSphere",
-    "Shape",
-    "ShapeParameterError",
-    "Box",
-    "Cone",
-    "Cylinder",
-    "Disk",
-    "HalfCylinder",
-    "Plane",
-    "Rectangle",
-    "Sphere",
-    "Torus",
-]
+#: Shape classes by class name (``Sphere``, ``HalfCylinder``, ...).
+_CLASSES = {cls.__name__: cls for cls in SHAPES.values()}
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        return _CLASSES[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+
+
+def build(params: dict[str, Any]) -> Shape:
+    """The shape described by a parameter dict with a ``shape`` key (the scene's form)."""
+    return SHAPES[params["shape"]].from_params(params)
+
+
+__all__ = ["SHAPES", "BoundingSphere", "Field", "Shape", "ShapeParameterError", "build",
+           *sorted(_CLASSES)]

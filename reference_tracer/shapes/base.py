@@ -1,4 +1,17 @@
-"""The contract every shape satisfies.
+"""The contract every shape satisfies, and the registry that finds them.
+
+A shape module declares, on its class, everything the rest of the tracer needs:
+
+``kind``
+    Its name in scene files (``shape = "sphere"``).
+``fields``
+    Its scene keys, in order, as :class:`Field` readers built from the validators of
+    :class:`reference_tracer.fields.Table`; the keys are the constructor's keyword
+    arguments. Declaring ``fields`` registers the class in :data:`SHAPES`.
+``max_roots``, ``closed``, ``convex``, ``flat``
+    Its capabilities (below); ``bounding_sphere`` gives its bounds.
+``povray(params, sdl)``
+    Its POV-Ray 3.7 SDL (``None``: no POV-Ray counterpart).
 
 A shape answers three questions for a batch of rays or points, all as ``(3, N)``
 float64 structure-of-arrays batches (see :mod:`reference_tracer.vec`):
@@ -24,9 +37,58 @@ ones from either side): the pbrt "reintersect" property, which the tests check.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..fields import Table
+    from ..povray.export import SdlWriter
+
+#: kind -> shape class; filled by :meth:`Shape.__init_subclass__` for every class that
+#: declares ``fields`` (importing :mod:`reference_tracer.shapes` imports every module).
+SHAPES: dict[str, type[Shape]] = {}
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scene key of a shape: how a :class:`~reference_tracer.fields.Table` reads it.
+
+    ``default`` None makes the key required.
+    """
+
+    read: Callable[[Table, str, Any], Any]
+    default: Any = None
+
+    def __call__(self, t: Table, key: str) -> Any:
+        return self.read(t, key, self.default)
+
+
+def point(default: Any = None) -> Field:
+    """A finite 3-vector (a position)."""
+    return Field(lambda t, k, d: t.vector(k, d), default)
+
+
+def direction(default: Any = None) -> Field:
+    """A finite, non-zero 3-vector (normalised by the shape)."""
+    return Field(lambda t, k, d: t.vector(k, d, nonzero=True), default)
+
+
+def length(default: Any = None) -> Field:
+    """A finite number > 0."""
+    return Field(lambda t, k, d: t.number(k, d, min=0.0, min_exclusive=True), default)
+
+
+def size3(default: Any = None) -> Field:
+    """A number > 0, or three (per-axis sizes)."""
+    return Field(lambda t, k, d: t.size3(k, d), default)
+
+
+def flag(default: bool) -> Field:
+    """A TOML boolean."""
+    return Field(lambda t, k, d: t.boolean(k, d), default)
 
 
 class ShapeParameterError(ValueError):
@@ -51,9 +113,11 @@ class BoundingSphere:
 
 
 class Shape:
-    """Base class; subclasses set ``kind``, ``max_roots`` and ``closed``."""
+    """Base class; subclasses set ``kind``, ``fields``, ``max_roots`` and ``closed``."""
 
     kind: str = "shape"
+    #: Scene keys in order (see the module docstring); the constructor's keywords.
+    fields: ClassVar[Mapping[str, Field]] = {}
     max_roots: int = 2
     closed: bool = True
     #: A ray leaving the surface into the outside never meets it again: closed convex
@@ -61,6 +125,30 @@ class Shape:
     #: testing a shape against its own lit points.
     convex: bool = False
     flat: bool = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "fields" in vars(cls):
+            if cls.kind in SHAPES:
+                raise TypeError(f"shape kind {cls.kind!r} is declared twice "
+                                f"({SHAPES[cls.kind].__module__}, {cls.__module__})")
+            SHAPES[cls.kind] = cls
+
+    @classmethod
+    def read(cls, t: Table) -> dict[str, Any]:
+        """The validated constructor arguments given by the scene table ``t``."""
+        return {key: f(t, key) for key, f in cls.fields.items()}
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> Shape:
+        """The shape built from a parameter mapping (keys outside ``fields`` ignored)."""
+        return cls(**{k: params[k] for k in cls.fields if k in params})
+
+    @classmethod
+    def povray(cls, p: Mapping[str, Any], sdl: SdlWriter) -> tuple[str, str] | None:
+        """The opening of the POV-Ray object for parameters ``p`` and its trailing
+        transform (povray-3.7-semantics.md §7); None when POV-Ray has no such shape."""
+        return None
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:  # pragma: no cover
         raise NotImplementedError
@@ -95,12 +183,3 @@ class Shape:
             return 0.0
         return float(np.max(np.abs(bs.centre))) + bs.radius
 
-
-def sort_roots(r: np.ndarray) -> np.ndarray:
-    """Sort a ``(K, N)`` root stack ascending along axis 0 (NaN treated as a miss)."""
-    r = np.where(np.isnan(r), np.inf, r)
-    if r.shape[0] == 2:
-        lo = np.minimum(r[0], r[1])
-        hi = np.maximum(r[0], r[1])
-        return np.stack((lo, hi))
-    return np.sort(r, axis=0)

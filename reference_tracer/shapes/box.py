@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column
-from .base import BoundingSphere, Shape
+from .base import BoundingSphere, Shape, point, size3
 
 
 class Box(Shape):
@@ -16,6 +16,7 @@ class Box(Shape):
     """
 
     kind = "box"
+    fields = {"center": point(), "size": size3()}
     max_roots = 2
     closed = True
     convex = True
@@ -25,6 +26,12 @@ class Box(Shape):
         self.half = 0.5 * np.broadcast_to(np.asarray(size, dtype=np.float64), (3,)).reshape(3, 1)
         self.lo = self.centre - self.half
         self.hi = self.centre + self.half
+
+    @classmethod
+    def povray(cls, p, sdl):
+        c = np.asarray(p["center"], dtype=np.float64)
+        h = np.asarray(p["size"], dtype=np.float64) * 0.5
+        return f"box {{ {sdl.vec(c - h)}, {sdl.vec(c + h)}", ""
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         # slab method (Kay & Kajiya 1986); a ray parallel to a slab (d_i = ±0) is

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..roots import quadratic_general_half_b
 from ..vec import column, cross, dot, norm, normalize
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, flag, length, point
 from .cylinder import slab
 
 
@@ -34,6 +34,7 @@ class Cone(Shape):
     """
 
     kind = "cone"
+    fields = {"base": point(), "apex": point(), "radius": length(), "capped": flag(True)}
     max_roots = 2
 
     def __init__(self, base, apex, radius: float, capped: bool = True):
@@ -49,6 +50,12 @@ class Cone(Shape):
         self.capped = bool(capped)
         self.closed = self.capped
         self.convex = self.capped
+
+    @classmethod
+    def povray(cls, p, sdl):
+        op = "" if p.get("capped", True) else " open"
+        return (f"cone {{ {sdl.vec(p['base'])}, {sdl.num(p['radius'])}, {sdl.vec(p['apex'])}, "
+                f"0{op}", "")
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         k, h = self.k, self.height

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..roots import quadratic_general_half_b
 from ..vec import column, cross, dot, norm, normalize
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, flag, length, point
 
 #: Below this ``sin`` of the ray–axis angle a ray is treated as parallel to the axis:
 #: its wall crossings would lie beyond 1e150 radii, past any representable height.
@@ -49,6 +49,7 @@ class Cylinder(Shape):
     """
 
     kind = "cylinder"
+    fields = {"base": point(), "top": point(), "radius": length(), "capped": flag(True)}
     max_roots = 2
 
     def __init__(self, base, top, radius: float, capped: bool = True):
@@ -64,6 +65,12 @@ class Cylinder(Shape):
         self.closed = self.capped
         self.convex = self.capped
         self.mid = self.base + 0.5 * self.height * self.axis
+
+    @classmethod
+    def povray(cls, p, sdl):
+        op = "" if p.get("capped", True) else " open"
+        return (f"cylinder {{ {sdl.vec(p['base'])}, {sdl.vec(p['top'])}, "
+                f"{sdl.num(p['radius'])}{op}", "")
 
     def _local(self, o: np.ndarray, d: np.ndarray):
         """Shift to the point nearest the midpoint; return its shift, z, dz, o⊥, d⊥."""

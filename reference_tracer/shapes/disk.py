@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, dot, normalize
-from .base import BoundingSphere, Shape
+from .base import BoundingSphere, Shape, direction, length, point
 
 
 class Disk(Shape):
@@ -16,6 +16,7 @@ class Disk(Shape):
     """
 
     kind = "disk"
+    fields = {"center": point(), "normal": direction(), "radius": length()}
     max_roots = 1
     closed = False
     convex = True
@@ -25,6 +26,11 @@ class Disk(Shape):
         self.centre = column(center)
         self.n = normalize(column(normal))
         self.radius = float(radius)
+
+    @classmethod
+    def povray(cls, p, sdl):
+        return (f"disc {{ {sdl.vec(p['center'])}, {sdl.vec(p['normal'])}, "
+                f"{sdl.num(p['radius'])}", "")
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         oc = o - self.centre

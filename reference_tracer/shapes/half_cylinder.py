@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, cross, dot, norm, normalize
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, direction, length, point
 from .cylinder import Cylinder
 
 #: ``|cos|`` of the angle between ``flat_normal`` and the axis above which the two are
@@ -53,6 +53,7 @@ class HalfCylinder(Shape):
     """
 
     kind = "half_cylinder"
+    fields = {"base": point(), "top": point(), "radius": length(), "flat_normal": direction()}
     max_roots = 2
     closed = True
     convex = True

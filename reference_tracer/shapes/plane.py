@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, dot, normalize
-from .base import Shape
+from .base import Shape, direction, point
 
 
 class Plane(Shape):
     """A plane through ``point`` with unit normal ``normal`` (normalised here)."""
 
     kind = "plane"
+    fields = {"point": point((0.0, 0.0, 0.0)), "normal": direction()}
     max_roots = 1
     closed = True
     convex = True
@@ -20,6 +21,15 @@ class Plane(Shape):
     def __init__(self, point, normal):
         self.n = normalize(column(normal))
         self.offset = float(dot(self.n, column(point))[0])
+
+    @classmethod
+    def povray(cls, p, sdl):
+        n = np.asarray(p["normal"], dtype=np.float64)
+        n = n / np.linalg.norm(n)
+        d = float(np.dot(n, np.asarray(p["point"], dtype=np.float64)))
+        # docs/povray-semantics.md §7: n̂·p = d after POV-Ray normalises n; write n̂ to keep
+        # d exact
+        return f"plane {{ {sdl.vec(n)}, {sdl.num(d)}", ""
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         denom = dot(self.n, d)

@@ -8,13 +8,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, cross, dot, norm
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, direction, point
 
 
 class Rectangle(Shape):
     """A flat parallelogram; not closed (it bounds no solid)."""
 
     kind = "rectangle"
+    fields = {"corner": point(), "edge1": direction(), "edge2": direction()}
     max_roots = 1
     closed = False
     convex = True
@@ -33,6 +34,15 @@ class Rectangle(Shape):
         # Dual basis: u = (p − corner)·g1, v = (p − corner)·g2 for p in the plane
         self.g1 = cross(self.e2, self.n) / area
         self.g2 = cross(self.n, self.e1) / area
+
+    @classmethod
+    def povray(cls, p, sdl):
+        c = np.asarray(p["corner"], dtype=np.float64)
+        e1 = np.asarray(p["edge1"], dtype=np.float64)
+        e2 = np.asarray(p["edge2"], dtype=np.float64)
+        pts = ", ".join(sdl.vec(q) for q in (c, c + e1, c + e1 + e2, c + e2, c))
+        # a flat, two-sided parallelogram: a closed 4-sided polygon
+        return f"polygon {{ 5, {pts}", ""
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         denom = dot(self.n, d)

@@ -6,7 +6,7 @@ import numpy as np
 
 from ..roots import quadratic_half_b
 from ..vec import column, norm
-from .base import BoundingSphere, Shape
+from .base import BoundingSphere, Shape, length, point
 
 
 class Sphere(Shape):
@@ -22,6 +22,7 @@ class Sphere(Shape):
     """
 
     kind = "sphere"
+    fields = {"center": point(), "radius": length()}
     max_roots = 2
     closed = True
     convex = True
@@ -29,6 +30,10 @@ class Sphere(Shape):
     def __init__(self, center, radius: float):
         self.centre = column(center)
         self.radius = float(radius)
+
+    @classmethod
+    def povray(cls, p, sdl):
+        return f"sphere {{ {sdl.vec(p['center'])}, {sdl.num(p['radius'])}", ""
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         oc = o - self.centre

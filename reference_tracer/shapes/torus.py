@@ -11,7 +11,7 @@ import numpy as np
 
 from ..roots import quartic
 from ..vec import column, dot, norm, normalize, orthonormal_basis
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, direction, length, point
 
 #: Relative inflation of the bounding sphere used to cull rays before the quartic:
 #: covers the rounding of the perpendicular distance (≈ eps·|o|) for origins up to
@@ -41,6 +41,8 @@ class Torus(Shape):
     """
 
     kind = "torus"
+    fields = {"center": point(), "axis": direction(), "major_radius": length(),
+              "minor_radius": length()}
     max_roots = 4
     closed = True
 
@@ -55,6 +57,20 @@ class Torus(Shape):
             )
         self.u, self.v = orthonormal_basis(self.axis)
         self.bound = self.major + self.minor
+
+    @classmethod
+    def povray(cls, p, sdl):
+        # docs/povray-semantics.md §7: POV-Ray's torus has axis y; map y to the axis with a
+        # rotation matrix
+        a = np.asarray(p["axis"], dtype=np.float64)
+        a = a / np.linalg.norm(a)
+        u = sdl.perpendicular(a)
+        u = u / np.linalg.norm(u)
+        w = np.cross(u, a)
+        c = np.asarray(p["center"], dtype=np.float64)
+        m = ", ".join(sdl.num(x) for x in (*u, *a, *w, *c))
+        return (f"torus {{ {sdl.num(p['major_radius'])}, {sdl.num(p['minor_radius'])}",
+                f" matrix <{m}>")
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         n = o.shape[1]

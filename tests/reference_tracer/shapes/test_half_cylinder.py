@@ -103,8 +103,8 @@ def test_parameter_errors():
 
 
 def test_registered_and_loadable():
-    cls, params = SHAPES["half_cylinder"]
-    assert cls is HalfCylinder and set(params) == {"base", "top", "radius", "flat_normal"}
+    cls = SHAPES["half_cylinder"]
+    assert cls is HalfCylinder and set(cls.fields) == {"base", "top", "radius", "flat_normal"}
     obj = {"shape": "half_cylinder", "base": [0, 0, 0], "top": [0, 0, 2], "radius": 1,
            "flat_normal": [1, 0, 0], "material": "m"}
     scene = {"camera": {"position": [0, -5, 1], "look_at": [0, 0, 1]},

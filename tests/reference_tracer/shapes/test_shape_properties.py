@@ -39,13 +39,13 @@ def _seg_dist(px, py, ax, ay, bx, by):
 # kind -> builder(rng, scale, centre) -> (shape, distance to the surface, extent).
 # The distance functions are written independently of the shapes' own code.
 def _sphere(rng, s, c):
-    shape = SHAPES["sphere"][0](c[:, 0], s)
+    shape = SHAPES["sphere"](c[:, 0], s)
     return shape, lambda p: np.abs(np.linalg.norm(p - c, axis=0) - s), s
 
 
 def _plane(rng, s, c):
     n = _unit(rng, 1)
-    shape = SHAPES["plane"][0](c[:, 0], n[:, 0])
+    shape = SHAPES["plane"](c[:, 0], n[:, 0])
     return shape, lambda p: np.abs(np.sum((p - c) * n, axis=0)), s
 
 
@@ -55,7 +55,7 @@ def _rectangle(rng, s, c):
     angle = rng.uniform(0.4, np.pi - 0.4)  # edges at least 23° from parallel
     e2 = s * (np.cos(angle) * e1 + np.sin(angle) * w / np.linalg.norm(w))
     e1 = s * e1
-    shape = SHAPES["rectangle"][0]((c - 0.5 * (e1 + e2))[:, 0], e1[:, 0], e2[:, 0])
+    shape = SHAPES["rectangle"]((c - 0.5 * (e1 + e2))[:, 0], e1[:, 0], e2[:, 0])
     n = np.cross(e1[:, 0], e2[:, 0])
     n = (n / np.linalg.norm(n))[:, None]
     m = np.linalg.inv(np.hstack((e1, e2, n)))  # p − c = u e1 + v e2 + z n
@@ -70,7 +70,7 @@ def _rectangle(rng, s, c):
 
 def _box(rng, s, c):
     h = 0.5 * s * rng.uniform(0.2, 2.0, (3, 1))
-    shape = SHAPES["box"][0](c[:, 0], 2 * h[:, 0])
+    shape = SHAPES["box"](c[:, 0], 2 * h[:, 0])
 
     def dist(p):  # |signed distance| of a box (Quílez)
         q = np.abs(p - c) - h
@@ -82,7 +82,7 @@ def _box(rng, s, c):
 
 def _disk(rng, s, c):
     n = _unit(rng, 1)
-    shape = SHAPES["disk"][0](c[:, 0], n[:, 0], s)
+    shape = SHAPES["disk"](c[:, 0], n[:, 0], s)
 
     def dist(p):
         z, rho = _axial(p, c, n)
@@ -95,7 +95,7 @@ def _cyl(capped):
     def build(rng, s, c):
         a = _unit(rng, 1)
         half, r = 0.5 * s * rng.uniform(0.2, 3.0), s * rng.uniform(0.2, 2.0)
-        shape = SHAPES["cylinder"][0]((c - half * a)[:, 0], (c + half * a)[:, 0], r, capped=capped)
+        shape = SHAPES["cylinder"]((c - half * a)[:, 0], (c + half * a)[:, 0], r, capped=capped)
 
         def dist(p):
             z, rho = _axial(p, c, a)
@@ -115,7 +115,7 @@ def _cone(capped):
         u = _unit(rng, 1)  # apex → base
         h, r = s * rng.uniform(0.2, 3.0), s * rng.uniform(0.2, 2.0)
         apex = c - 0.5 * h * u
-        shape = SHAPES["cone"][0]((apex + h * u)[:, 0], apex[:, 0], r, capped=capped)
+        shape = SHAPES["cone"]((apex + h * u)[:, 0], apex[:, 0], r, capped=capped)
 
         def dist(p):  # meridian plane: the generator segment, and the base radius
             z, rho = _axial(p, apex, u)
@@ -132,7 +132,7 @@ def _cone(capped):
 def _torus(rng, s, c):
     a = _unit(rng, 1)
     small = s * rng.uniform(0.1, 0.9)
-    shape = SHAPES["torus"][0](c[:, 0], a[:, 0], s, small)
+    shape = SHAPES["torus"](c[:, 0], a[:, 0], s, small)
 
     def dist(p):
         z, rho = _axial(p, c, a)
@@ -146,7 +146,7 @@ def _half_cyl(rng, s, c):
     f = np.cross(a[:, 0], _unit(rng, 1)[:, 0])[:, None]
     f = f / np.linalg.norm(f)
     half, r = 0.5 * s * rng.uniform(0.2, 3.0), s * rng.uniform(0.2, 2.0)
-    shape = SHAPES["half_cylinder"][0]((c - half * a)[:, 0], (c + half * a)[:, 0], r, f[:, 0])
+    shape = SHAPES["half_cylinder"]((c - half * a)[:, 0], (c + half * a)[:, 0], r, f[:, 0])
 
     def dist(p):  # on the boundary the largest of the three signed distances is 0
         z, rho = _axial(p, c, a)
