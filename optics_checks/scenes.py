@@ -1,7 +1,8 @@
 """Scene files for the render-level checks, in this project's TOML format (one small helper).
 
-Only this module knows the format's key names, so a change of the format is a change
-here. :func:`write_scene` serialises a plain dict; the builders return such dicts.
+Only this module knows the format's table and key names, so a change of the format is a
+change here (the keys of each shape are declared by its oracle in :mod:`optics_checks.shapes`).
+:func:`write_scene` serialises a plain dict; the builders return such dicts.
 """
 
 from __future__ import annotations
@@ -11,37 +12,25 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import tomli_w
+
+from . import shapes
+
 WHITE = [1.0, 1.0, 1.0]
 
 
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int | float):
-        return repr(float(v)) if isinstance(v, float) else str(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, Sequence):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _table(name: str, t: Mapping[str, Any], header: str = "[{}]") -> list[str]:
-    return [header.format(name)] + [f"{k} = {_value(v)}" for k, v in t.items()] + [""]
+#: The scene format's top-level tables, in the order they are written.
+SECTIONS = ("camera", "image", "shading", "materials", "objects", "lights")
 
 
 def to_toml(scene: Mapping[str, Any]) -> str:
-    """TOML text of a scene dict with keys camera, image, shading, materials, objects, lights."""
-    lines = _table("camera", scene["camera"]) + _table("image", scene["image"])
-    if scene.get("shading"):
-        lines += _table("shading", scene["shading"])
-    for name, mat in scene.get("materials", {}).items():
-        lines += _table(f"materials.{name}", mat)
-    for obj in scene.get("objects", []):
-        lines += _table("objects", obj, "[[{}]]")
-    for light in scene.get("lights", []):
-        lines += _table("lights", light, "[[{}]]")
-    return "\n".join(lines)
+    """TOML text of a scene dict with keys camera, image, shading, materials, objects, lights.
+
+    Written by ``tomli_w``; other keys of ``scene`` are not part of the format and are left
+    out, and so are empty ``shading``, ``materials``, ``objects`` and ``lights``.
+    """
+    return tomli_w.dumps({k: scene[k] for k in SECTIONS
+                          if k in ("camera", "image") or scene.get(k)})
 
 
 def write_scene(path: str | Path, scene: Mapping[str, Any]) -> Path:
@@ -75,12 +64,10 @@ def two_mirror_scene(theta_deg: float, alpha_deg: float, eye_deg: float, *, radi
             "glow": {"color": WHITE, "ka": 1.0, "kd": 0.0, "ks": 0.0},
         },
         "objects": [
-            {"shape": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 1.0, 0.0],
-             "material": "mirror"},
-            {"shape": "plane", "point": [0.0, 0.0, 0.0],
-             "normal": [-math.sin(th), math.cos(th), 0.0], "material": "mirror"},
-            {"shape": "sphere", "center": [radius * math.cos(al), radius * math.sin(al), 0.0],
-             "radius": ball, "material": "glow"},
+            plane([0.0, 0.0, 0.0], [0.0, 1.0, 0.0], "mirror"),
+            plane([0.0, 0.0, 0.0], [-math.sin(th), math.cos(th), 0.0], "mirror"),
+            shape("sphere", [radius * math.cos(al), radius * math.sin(al), 0.0], ball,
+                  mat="glow"),
         ],
         "lights": [{"type": "ambient", "color": WHITE}],
     }
@@ -109,9 +96,8 @@ def lit_floor_scene(lights: list[dict[str, Any]], extra_objects: Sequence[dict[s
         **({"shading": {"filter": filter_convention}} if filter_convention else {}),
         "materials": mats,
         "objects": [
-            {"shape": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0],
-             "material": "matte"},
-            {"shape": "sphere", "center": [-1.2, 0.5, 0.6], "radius": 0.6, "material": "matte"},
+            plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "matte"),
+            shape("sphere", [-1.2, 0.5, 0.6], 0.6, mat="matte"),
             *extra_objects,
         ],
         "lights": lights,
@@ -132,8 +118,7 @@ def filter_ball(center: Sequence[float], radius: float, color: Sequence[float]
     """An index-matched (ior 1) transparent ball: a pure filter, no refraction, no reflection."""
     mat = {"filter": {"color": list(color), "ka": 0.0, "kd": 0.0, "ks": 0.0, "kt": 0.9,
                       "ior": 1.0}}
-    return {"shape": "sphere", "center": list(center), "radius": radius,
-            "material": "filter"}, mat
+    return shape("sphere", center, radius, mat="filter"), mat
 
 
 # A small vocabulary for the render-physics checks (optics_checks.checks.render_*) --------
@@ -181,28 +166,32 @@ def material(color: Sequence[float] = WHITE, *, ka: float = 0.0, kd: float = 0.0
     return m
 
 
+def shape(kind: str, *values: Any, mat: str, **optional: Any) -> dict[str, Any]:
+    """An ``[[objects]]`` entry: shape ``kind`` from its required fields in the order its
+    oracle declares them (:mod:`optics_checks.shapes`), optional fields by name."""
+    return {**shapes.entry(kind, *values, **optional), "material": mat}
+
+
 def plane(point: Sequence[float], normal: Sequence[float], mat: str) -> dict[str, Any]:
     """An infinite plane; its solid side is opposite ``normal``."""
-    return {"shape": "plane", "point": list(point), "normal": list(normal), "material": mat}
+    return shape("plane", point, normal, mat=mat)
 
 
 def box(center: Sequence[float], size: Sequence[float], mat: str) -> dict[str, Any]:
     """An axis-aligned box."""
-    return {"shape": "box", "center": list(center), "size": list(size), "material": mat}
+    return shape("box", center, size, mat=mat)
 
 
 def rectangle(corner: Sequence[float], edge1: Sequence[float], edge2: Sequence[float],
               mat: str) -> dict[str, Any]:
     """A flat two-sided parallelogram ``corner + s·edge1 + t·edge2``, s, t in [0, 1]."""
-    return {"shape": "rectangle", "corner": list(corner), "edge1": list(edge1),
-            "edge2": list(edge2), "material": mat}
+    return shape("rectangle", corner, edge1, edge2, mat=mat)
 
 
 def cone(base: Sequence[float], apex: Sequence[float], radius: float, mat: str
          ) -> dict[str, Any]:
     """A closed (capped) cone: base disc centre, apex, base radius."""
-    return {"shape": "cone", "base": list(base), "apex": list(apex), "radius": radius,
-            "material": mat}
+    return shape("cone", base, apex, radius, mat=mat)
 
 
 def ambient_light(color: Sequence[float]) -> dict[str, Any]:

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import sys
 import warnings
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -71,7 +72,7 @@ def _import_mitsuba(variant: str) -> Any:
 
 
 class UnsupportedShape(SkipCheck, NotImplementedError):
-    """``intersect`` on a shape kind Mitsuba does not have (cone, torus, plane, box).
+    """``intersect`` on a shape kind Mitsuba does not have (see :data:`MITSUBA_SHAPES`).
 
     A :class:`~optics_checks.registry.SkipCheck`, so a check that meets one is reported as
     skipped with this reason, and a ``NotImplementedError`` for callers that skip per case.
@@ -92,6 +93,57 @@ def orthonormal_frame(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     s = np.stack([1.0 + sign * x * x * a, sign * b, -sign * x], axis=1)
     t = np.stack([b, sign + y * y * a, -y], axis=1)
     return s, t
+
+
+def _placed(mi: Any, kind: str, origin: Any, x: Any, y: Any, z: Any) -> dict:
+    """A Mitsuba shape of ``kind`` whose local frame is (x, y, z) at ``origin``."""
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, origin
+    return {"type": kind, "to_world": mi.ScalarTransform4f(m.tolist())}
+
+
+def _disk(mi: Any, center: Any, normal: Any, radius: float) -> dict:
+    """Mitsuba's unit disk (local z normal) scaled to ``radius`` at ``center``."""
+    nz = np.asarray(normal, np.float64)
+    nz = nz / np.linalg.norm(nz)
+    s, t = orthonormal_frame(nz[None])
+    return _placed(mi, "disk", center, radius * s[0], radius * t[0], nz)
+
+
+def _mi_sphere(mi: Any, spec: dict) -> dict:
+    return {"s": {"type": "sphere", "center": list(map(float, spec["center"])),
+                  "radius": float(spec["radius"])}}
+
+
+def _mi_disk(mi: Any, spec: dict) -> dict:
+    return {"s": _disk(mi, spec["center"], spec["normal"], float(spec["radius"]))}
+
+
+def _mi_rectangle(mi: Any, spec: dict) -> dict:
+    # Mitsuba's rectangle is [-1, 1]² in the local xy plane
+    c, e1, e2 = (np.asarray(spec[k], np.float64) for k in ("corner", "edge1", "edge2"))
+    nz = np.cross(e1, e2)
+    return {"s": _placed(mi, "rectangle", c + (e1 + e2) / 2, e1 / 2, e2 / 2,
+                         nz / np.linalg.norm(nz))}
+
+
+def _mi_cylinder(mi: Any, spec: dict) -> dict:
+    # Mitsuba's cylinder is open; the protocol's is capped unless told otherwise
+    base, top = (np.asarray(spec[k], np.float64) for k in ("base", "top"))
+    r = float(spec["radius"])
+    shapes = {"s": {"type": "cylinder", "p0": base.tolist(), "p1": top.tolist(), "radius": r}}
+    if spec.get("capped", True):
+        shapes["cap0"] = _disk(mi, base, base - top, r)
+        shapes["cap1"] = _disk(mi, top, top - base, r)
+    return shapes
+
+
+#: Shape kinds of this project's scene format that Mitsuba has, each mapped to the
+#: Mitsuba shape dicts of a one-shape scene (plane, box, cone, torus and half-cylinder
+#: are not Mitsuba shapes; ``intersect`` raises :class:`UnsupportedShape` for them).
+MITSUBA_SHAPES: dict[str, Callable[[Any, dict], dict]] = {
+    "sphere": _mi_sphere, "disk": _mi_disk, "rectangle": _mi_rectangle,
+    "cylinder": _mi_cylinder}
 
 
 class MitsubaAdapter:
@@ -241,47 +293,16 @@ class MitsubaAdapter:
 
 
     # -- intersect: Mitsuba's own shapes through a one-shape scene ----------------------
-    #: Shape kinds of this project's scene format that Mitsuba has (plane, box, cone and
-    #: torus are not Mitsuba shapes; ``intersect`` raises :class:`UnsupportedShape`).
-    intersect_shapes = frozenset({"sphere", "disk", "rectangle", "cylinder"})
+    #: Shape kinds ``intersect`` accepts.
+    intersect_shapes = frozenset(MITSUBA_SHAPES)
 
     def _scene(self, spec: dict) -> Any:
-        """A Mitsuba scene holding the shape ``spec`` (a capped cylinder adds two disks)."""
-        mi = self.mi
-        kind = spec["shape"]
-        if kind not in self.intersect_shapes:
-            raise UnsupportedShape(f"Mitsuba has no {kind!r} shape (it has "
-                                   f"{', '.join(sorted(self.intersect_shapes))})")
-
-        def placed(kind: str, origin: Any, x: Any, y: Any, z: Any) -> dict:
-            m = np.eye(4)
-            m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, origin
-            return {"type": kind, "to_world": mi.ScalarTransform4f(m.tolist())}
-
-        def disk(center: Any, normal: Any, radius: float) -> dict:
-            nz = np.asarray(normal, np.float64)
-            nz = nz / np.linalg.norm(nz)
-            s, t = orthonormal_frame(nz[None])
-            return placed("disk", center, radius * s[0], radius * t[0], nz)
-
-        if kind == "sphere":
-            shapes = {"s": {"type": "sphere", "center": list(map(float, spec["center"])),
-                            "radius": float(spec["radius"])}}
-        elif kind == "disk":
-            shapes = {"s": disk(spec["center"], spec["normal"], float(spec["radius"]))}
-        elif kind == "rectangle":  # Mitsuba's rectangle is [-1, 1]² in the local xy plane
-            c, e1, e2 = (np.asarray(spec[k], np.float64) for k in ("corner", "edge1", "edge2"))
-            nz = np.cross(e1, e2)
-            shapes = {"s": placed("rectangle", c + (e1 + e2) / 2, e1 / 2, e2 / 2,
-                                  nz / np.linalg.norm(nz))}
-        else:  # cylinder: Mitsuba's is open; the protocol's is capped unless told otherwise
-            base, top = (np.asarray(spec[k], np.float64) for k in ("base", "top"))
-            r = float(spec["radius"])
-            shapes = {"s": {"type": "cylinder", "p0": base.tolist(), "p1": top.tolist(),
-                            "radius": r}}
-            if spec.get("capped", True):
-                shapes["cap0"] = disk(base, base - top, r)
-                shapes["cap1"] = disk(top, top - base, r)
+        """A Mitsuba scene holding the shape ``spec`` (see :data:`MITSUBA_SHAPES`)."""
+        build = MITSUBA_SHAPES.get(spec["shape"])
+        if build is None:
+            raise UnsupportedShape(f"Mitsuba has no {spec['shape']!r} shape (it has "
+                                   f"{', '.join(sorted(MITSUBA_SHAPES))})")
+        shapes = build(self.mi, spec)
         import mitsuba
 
         if mitsuba.variant() is None:  # scoped_set_variant cannot restore "no variant"

@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from ..shapes import ORACLES
+
 
 @dataclasses.dataclass(frozen=True)
 class Case:
@@ -374,9 +376,10 @@ _SPAWN_BOUND = ("expected miss: any finite t fails; expected hit: |t − t*| ≤
                 "C·u·(t* + P)·(1 + 1/|cos_hit|), C_s = 2048 (offsets up to 2048 u·max|p_i|, "
                 "pbrt/Wächter–Binder/reference style), C = 16, P = max(max|p_i|, the shape's "
                 "largest coordinate)")
-SPAWN_KINDS = ("sphere", "plane", "disk", "rectangle", "box", "cylinder", "cone", "torus")
+#: Every shape of the format with an oracle (:mod:`optics_checks.shapes`) is a case.
+SPAWN_KINDS = tuple(sorted(ORACLES))
 CASES += tuple(
-    Case(f"self-hit-{kind}", "self_intersection",
+    Case(f"self-hit-{kind.replace('_', '-')}", "self_intersection",
          f"rays spawned from {kind} hit points at scales 1e-8..1e8 under random translations "
          "(outward, grazing 1e-3..1e-6 rad, inward) must not re-hit their own surface",
          "pbrt-v4 shapes_test.cpp TestReintersectConvex (§2.4); mitsuba2 #171; "

@@ -17,6 +17,7 @@ import mpmath
 import numpy as np
 from mpmath import mp, mpf
 
+from .. import shapes as oracles
 from ..checks.energy import fresnel_bound
 from ..protocol import Subject
 from ..registry import check
@@ -164,7 +165,7 @@ def _hit_oracle(case_id: str, dtype_name: str) -> dict:
     dt = np.dtype(dtype_name)
     shape = spawned._round_shape(dt, case.data["shape"])
     o, d = spawned._rnd(dt, case.data["o"]), spawned._rnd(dt, case.data["d"])
-    t, cos = O.nearest([shape], o, d)
+    t, cos = oracles.nearest([shape], o, d)
     margin = math.inf
     if shape["shape"] == "sphere":  # distance of the line from tangency (r − h)
         with mp.workdps(O.DIGITS):

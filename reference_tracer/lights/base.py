@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..registry import register
+
 if TYPE_CHECKING:
     from ..povray.export import SdlWriter
 
@@ -72,10 +74,7 @@ class Light:
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         if "from_table" in vars(cls):
-            if cls.kind in LIGHTS:
-                raise TypeError(f"light type {cls.kind!r} is declared twice "
-                                f"({LIGHTS[cls.kind].__module__}, {cls.__module__})")
-            LIGHTS[cls.kind] = cls
+            register(LIGHTS, cls, "light type")
 
     def povray(self, sdl: SdlWriter, where: str, shadowless: str,
                look: np.ndarray) -> list[str]:

@@ -43,6 +43,8 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
+from ..registry import register
+
 if TYPE_CHECKING:
     from ..fields import Table
     from ..povray.export import SdlWriter
@@ -129,10 +131,7 @@ class Shape:
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         if "fields" in vars(cls):
-            if cls.kind in SHAPES:
-                raise TypeError(f"shape kind {cls.kind!r} is declared twice "
-                                f"({SHAPES[cls.kind].__module__}, {cls.__module__})")
-            SHAPES[cls.kind] = cls
+            register(SHAPES, cls, "shape kind")
 
     @classmethod
     def read(cls, t: Table) -> dict[str, Any]:

@@ -6,6 +6,7 @@ import shutil
 
 import numpy as np
 import pytest
+import tomli_w
 
 from reference_tracer.cli import main
 from reference_tracer.povray import ExportError, export_scene
@@ -163,8 +164,6 @@ def test_cli_refusal_is_one_line_exit_2_and_writes_nothing(tmp_path, scene_dict,
 
 @needs_povray
 def test_cli_renders_with_povray_and_matches_tracer(tmp_path, scene_dict):
-    import tomllib
-
     from reference_tracer.compare import compare
     from reference_tracer.image import quantize, read_png
     from reference_tracer.render import render
@@ -174,38 +173,12 @@ def test_cli_renders_with_povray_and_matches_tracer(tmp_path, scene_dict):
                                "ka": 0.1, "kd": 0.2}
     d["objects"].append({"shape": "sphere", "center": [1.5, -2, 1.2], "radius": 0.8,
                          "material": "glass"})
-    toml = _to_toml(d)
-    tomllib.loads(toml)
+    toml = tomli_w.dumps(d)
     (tmp_path / "s.toml").write_text(toml)
     out = tmp_path / "p.png"
     assert main(["povray", str(tmp_path / "s.toml"), "-o", str(out), "-q"]) == 0
     ours = quantize(render(parse_scene(d))[0]) / 65535.0
     assert compare(ours, read_png(out)).passed
-
-
-def _to_toml(d: dict) -> str:
-    def val(v):
-        if isinstance(v, str):
-            return f'"{v}"'
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, list):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        return repr(float(v)) if isinstance(v, float) else str(v)
-
-    lines = []
-    for sec in ("camera", "image", "shading"):
-        if sec in d:
-            lines.append(f"[{sec}]")
-            lines += [f"{k} = {val(v)}" for k, v in d[sec].items()]
-    for name, m in d["materials"].items():
-        lines.append(f"[materials.{name}]")
-        lines += [f"{k} = {val(v)}" for k, v in m.items()]
-    for kind in ("objects", "lights"):
-        for o in d[kind]:
-            lines.append(f"[[{kind}]]")
-            lines += [f"{k} = {val(v)}" for k, v in o.items()]
-    return "\n".join(lines) + "\n"
 
 
 def test_torus_matrix_maps_y_to_axis(scene_dict):

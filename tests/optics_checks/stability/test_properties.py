@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from optics_checks import strategies as st_o
 from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.shapes import nearest
 from optics_checks.stability import oracle as O
 
 REF = ReferenceAdapter()
@@ -60,7 +61,7 @@ def test_far_sphere_hits_match_the_oracle(log_dist, impact, axis, phi):
     h = 0.9 * r * impact
     o = c - 10**log_dist * axis + h * (math.cos(phi) * e1 + math.sin(phi) * e2)
     shape = {"shape": "sphere", "center": c.tolist(), "radius": r}
-    t_ex, cos = O.nearest([shape], o, axis)
+    t_ex, cos = nearest([shape], o, axis)
     t = REF.intersect(shape, o[None], axis[None])[0]
     assert math.isfinite(t_ex) and math.isfinite(t)
     assert abs(t - t_ex) <= 16 * U * (t_ex + np.linalg.norm(o - c)) * (1 + 1 / cos)
@@ -74,7 +75,7 @@ def test_sphere_limb_hit_or_miss_is_decided_correctly(log_gap, side, log_dist):
     h = r * (1 + side * 10**log_gap)
     o, d = np.array([-dist - 2.0, h, 0.0]), np.array([1.0, 0.0, 0.0])
     shape = {"shape": "sphere", "center": [0.0, 0.0, 0.0], "radius": r}
-    t_ex, cos = O.nearest([shape], o, d)
+    t_ex, cos = nearest([shape], o, d)
     t = REF.intersect(shape, o[None], d[None])[0]
     if abs(h - r) <= 16 * U * np.linalg.norm(o):
         return

@@ -1,0 +1,61 @@
+"""Exact arithmetic for the oracles: the working precision and 3-vectors of mpf.
+
+The oracles (:mod:`optics_checks.stability.oracle`, :mod:`optics_checks.shapes`) take the
+float inputs an implementation received, convert them exactly with :func:`vec`, and
+compute in :data:`DIGITS` decimal digits (``mp.workdps(DIGITS)``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from mpmath import mp, mpf
+
+#: Working precision of the oracle, in decimal digits.
+DIGITS = 50
+
+Vec = list  # a 3-list of mpf
+
+
+def vec(a: Sequence[float]) -> Vec:
+    """Exact mpf copy of a float 3-vector."""
+    return [mpf(float(x)) for x in a]
+
+
+def vdot(a: Vec, b: Vec):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def vsub(a: Vec, b: Vec) -> Vec:
+    return [x - y for x, y in zip(a, b, strict=True)]
+
+
+def vadd(a: Vec, b: Vec) -> Vec:
+    return [x + y for x, y in zip(a, b, strict=True)]
+
+
+def vmul(s, a: Vec) -> Vec:
+    return [s * x for x in a]
+
+
+def vcross(a: Vec, b: Vec) -> Vec:
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def vnorm(a: Vec):
+    return mp.sqrt(vdot(a, a))
+
+
+def vunit(a: Vec) -> Vec:
+    return vmul(1 / vnorm(a), a)
+
+
+def basis(n: Vec) -> tuple[Vec, Vec]:
+    """Two unit vectors completing unit ``n`` to an orthonormal frame."""
+    a = [mpf(1), mpf(0), mpf(0)] if abs(n[0]) < mpf("0.9") else [mpf(0), mpf(1), mpf(0)]
+    e1 = vunit(vsub(a, vmul(vdot(a, n), n)))
+    return e1, vcross(n, e1)
+
+
+def to_float(a: Vec) -> list[float]:
+    return [float(x) for x in a]
