@@ -11,8 +11,7 @@ from collections.abc import Sequence
 
 from mpmath import mp, mpf
 
-#: Working precision of the oracle, in decimal digits.
-DIGITS = 50
+from .oracle import DIGITS  # noqa: F401  (one working precision for every oracle)
 
 Vec = list  # a 3-list of mpf
 

@@ -17,6 +17,7 @@ import numpy as np
 from mpmath import mp, mpf
 
 from .. import shapes as oracles
+from ..protocol import round_to
 from ..shapes.base import unit_np as _unit_np
 from . import oracle as O
 
@@ -29,7 +30,7 @@ SHELL = 1e-5
 
 
 def _rnd(dt: np.dtype, x):
-    return np.asarray(np.asarray(x, dtype=np.float64).astype(dt), dtype=np.float64)
+    return round_to(dt, x)
 
 
 def _round_shape(dt: np.dtype, shape: dict) -> dict:
