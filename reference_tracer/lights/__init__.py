@@ -3,7 +3,7 @@
 Importing this package imports every module in it; each light class that declares its
 scene fields (``from_table``) registers itself in :data:`LIGHTS` (see
 :class:`reference_tracer.lights.base.Light`). ``ambient`` is a constant term
-(formula sheet §3), folded into the scene by the loader.
+(docs/chapter-formulas.md §3), folded into the scene by the loader.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Ambient light: the scene's constant term ``S_a·ambient`` (formula sheet §3).
+"""Ambient light: the scene's constant term ``S_a·ambient`` (docs/chapter-formulas.md §3).
 
 Several ``type = "ambient"`` entries add up. The scene loader folds them into
 :attr:`reference_tracer.scene.Scene.ambient`; they never reach the integrator's light

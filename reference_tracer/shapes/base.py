@@ -146,7 +146,7 @@ class Shape:
     @classmethod
     def povray(cls, p: Mapping[str, Any], sdl: SdlWriter) -> tuple[str, str] | None:
         """The opening of the POV-Ray object for parameters ``p`` and its trailing
-        transform (povray-3.7-semantics.md §7); None when POV-Ray has no such shape."""
+        transform (docs/povray-semantics.md §7); None when POV-Ray has no such shape."""
         return None
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:  # pragma: no cover
