@@ -10,6 +10,7 @@ from .protocol import (
     CAPABILITIES,
     Implementation,
     ImplementationError,
+    SkipCheck,
     Subject,
     capabilities,
     load_implementation,
@@ -18,7 +19,7 @@ from .registry import Check, all_checks, groups, run_checks, select
 from .results import CheckResult, format_table
 
 __all__ = ["CAPABILITIES", "Check", "CheckResult", "Implementation", "ImplementationError",
-           "Subject", "all_checks", "capabilities", "format_table", "groups",
+           "SkipCheck", "Subject", "all_checks", "capabilities", "format_table", "groups",
            "load_implementation", "mirror_image_count", "run_checks", "select"]
 
 

@@ -140,6 +140,14 @@ class ProtocolError(Exception):
     """An implementation returned something the protocol does not allow (shape, type)."""
 
 
+class SkipCheck(Exception):
+    """Raised by a check, or by an implementation, when a check cannot run on it.
+
+    The message is the reason; the check is reported *skipped*, not failed (for example
+    a scene outside POV-Ray's exact subset, or a shape Mitsuba lacks).
+    """
+
+
 def capabilities(impl: object) -> frozenset[str]:
     """Names of the protocol functions that ``impl`` provides (callable attributes)."""
     return frozenset(c for c in CAPABILITIES if callable(getattr(impl, c, None)))

@@ -14,7 +14,7 @@ import time
 import traceback
 from collections.abc import Callable, Iterable, Sequence
 
-from .protocol import Subject
+from .protocol import SkipCheck, Subject  # SkipCheck: defined by the protocol
 from .results import CheckResult, Outcome
 
 #: Modules whose import registers checks, in report order.
@@ -168,7 +168,3 @@ def run_checks(impl: object, only: Iterable[str] | None = None,
     """
     subject = impl if isinstance(impl, Subject) else Subject(impl, name)
     return [run_check(c, subject) for c in select(only)]
-
-
-class SkipCheck(Exception):
-    """Raised by a check that cannot run on this implementation (message = reason)."""

@@ -48,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ..registry import SkipCheck
+from ..protocol import SkipCheck
 
 #: Variants the adapter knows how to call: one vector per call, or whole arrays.
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
@@ -73,7 +73,7 @@ def _import_mitsuba(variant: str) -> Any:
 class UnsupportedShape(SkipCheck, NotImplementedError):
     """``intersect`` on a shape kind Mitsuba does not have (cone, torus, plane, box).
 
-    A :class:`~optics_checks.registry.SkipCheck`, so a check that meets one is reported as
+    A :class:`~optics_checks.protocol.SkipCheck`, so a check that meets one is reported as
     skipped with this reason, and a ``NotImplementedError`` for callers that skip per case.
     """
 

@@ -4,7 +4,7 @@
 :func:`reference_tracer.povray.export.export_scene` (exact subset only), runs POV-Ray
 headless (``-D -A +WT1 +FN16 File_Gamma=1.0``: no display, no antialiasing, one thread,
 16-bit linear PNG; :func:`reference_tracer.povray.run.render_sdl`) and returns the decoded
-linear image. A scene outside the exact subset raises :class:`~optics_checks.registry.SkipCheck`
+linear image. A scene outside the exact subset raises :class:`~optics_checks.protocol.SkipCheck`
 with the exporter's reason, so the check is reported *skipped*, not failed; so does a
 missing ``povray`` executable (with the install hint).
 
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..registry import SkipCheck
+from ..protocol import SkipCheck
 
 
 class PovrayAdapter:

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .. import scenes
+from ..files import write_linear_png16, write_preview_png8
 from ..protocol import Subject
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
@@ -139,7 +140,7 @@ def pixel_tolerance(s: Subject, value: np.ndarray | float) -> np.ndarray:
 def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.ndarray]:
     """Render scene dicts (each at its own ``image`` size) through ``s``; cached per subject.
 
-    Raises whatever the implementation raises; :class:`~optics_checks.registry.SkipCheck`
+    Raises whatever the implementation raises; :class:`~optics_checks.protocol.SkipCheck`
     from an adapter (a scene it cannot render) skips the calling check.
     """
     cache = _CACHE.setdefault(s, {})
@@ -187,16 +188,14 @@ def save_failure(s: Subject, name: str, img: np.ndarray,
         Boolean (H, W) masks painted in the given colour on the diagnostic (e.g. the
         predicted edge in :data:`PREDICTED`).
     """
-    from reference_tracer.image import write_png8_srgb, write_png16  # the project's writers
-
     d = artifact_dir()
     stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{s.name}-{name}")
-    write_png16(d / f"{stem}.png", img)
+    write_linear_png16(d / f"{stem}.png", img)
     top = float(np.max(img)) if np.max(img) > 0 else 1.0
     diag = np.clip(img / top, 0.0, 1.0).copy()
     for mask, rgb in marks:
         diag[np.asarray(mask, dtype=bool)] = rgb
-    write_png8_srgb(d / f"{stem}-diagnostic.png", diag)
+    write_preview_png8(d / f"{stem}-diagnostic.png", diag)
     return f"image and diagnostic saved as {d / stem}.png, {stem}-diagnostic.png"
 
 

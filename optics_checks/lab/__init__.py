@@ -6,7 +6,8 @@ For a laser ray box, a semicircular (half-cylinder) acrylic block and hinged mir
   (weighted least squares with errors in both angles, TIR rows as constraints);
 * :func:`.critical.fit_critical`: the index from measured critical angles;
 * :func:`.mirrors_lab.compare_mirrors`: counted images against the exact two-mirror rule;
-* :func:`.simulate.simulate`: the bench traced with :mod:`reference_tracer`.
+* :func:`.simulate.simulate`: the bench traced by any implementation with ``intersect``,
+  ``refract`` and ``reflect`` (the reference tracer by default).
 
 The command line is :mod:`.cli` (``optics-checks lab ...`` or
 ``python -m optics_checks.lab ...``); example data sets are in ``data/``.

@@ -11,9 +11,10 @@ Commands (each reads one CSV file; see ``optics_checks/lab/README_SECTION.md``):
 
 Output is a table, or JSON with ``--json``; a PNG plot is written next to the CSV
 (``--plot FILE`` elsewhere, ``--no-plot`` none). ``--simulate`` (snell, critical) traces
-the bench with the reference tracer. Exit status: 0 on success (flagged rows
-included), 1 when the traced bench disagrees with Snell's law (a tracer bug), 2 for bad
-data or arguments, with a one-line message naming the row and column.
+the bench with an implementation through the protocol (``--impl``, default the
+reference tracer; :mod:`.simulate`). Exit status: 0 on success (flagged rows included),
+1 when the traced bench disagrees with Snell's law (a bug of the implementation), 2 for
+bad data or arguments, with a one-line message naming the row and column.
 
 Hook into a parent parser with :func:`add_lab_parser` and dispatch with
 :func:`run_lab`; ``python -m optics_checks.lab`` runs the commands standalone.
@@ -28,8 +29,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from reference_tracer.image import atomic_write
-
+from ..files import atomic_write
 from .data import LabDataError
 
 COMMANDS = ("snell", "mirrors", "critical")
@@ -61,7 +61,10 @@ def _add_commands(sub) -> None:
             p.add_argument("--n", type=_index, metavar="VALUE",
                            help="use this refractive index instead of fitting one")
             p.add_argument("--simulate", action="store_true",
-                           help="trace the bench with the reference tracer and compare")
+                           help="trace the bench with an implementation and compare")
+            p.add_argument("--impl", metavar="SPEC", default="reference",
+                           help="implementation --simulate traces with: package.module:object "
+                                "or a built-in name (default: %(default)s)")
         p.set_defaults(lab_command=name)
 
 
@@ -158,10 +161,10 @@ def _snell_text(res, sim) -> str:
 
 
 def _sim_text(sim, measured: bool = True) -> str:
-    from .simulate import RADIUS, SNELL_TOL
+    from .simulate import RADIUS
 
-    lines = [f"simulation: reference tracer, half-cylinder n = {sim.n:.6g}, radius {RADIUS:g}, "
-             f"ray aimed at the centre of the flat face"]
+    lines = [f"simulation: {sim.implementation}, half-cylinder n = {sim.n:.6g}, "
+             f"radius {RADIUS:g}, ray aimed at the centre of the flat face"]
     body = [[str(r["row"]), r["direction"], _f(r["incidence_deg"], "{:.3f}")]
             + ([_f(r["measured_deg"], "{:.3f}", none="none")] if measured else [])
             + [_f(r["snell_deg"], "{:.6f}", "TIR"),
@@ -170,7 +173,7 @@ def _sim_text(sim, measured: bool = True) -> str:
     lines.append(_table(["row", "dir", "incidence"] + (["measured"] if measured else [])
                         + ["Snell", "traced", "|traced-Snell| rad"], body))
     lines.append(f"worst |traced - Snell| = {sim.worst_rad:.2e} rad (row {sim.worst_row}); "
-                 f"tolerance {SNELL_TOL:g} rad: OK")
+                 f"tolerance {sim.tolerance:g} rad: OK")
     return "\n".join(lines)
 
 
@@ -222,12 +225,20 @@ def _payload(kind: str, res, sim) -> dict:
     out = {"command": kind, "file": res.path, **{k: getattr(res, k) for k in keys},
            "flagged": res.outliers, "rows": res.rows}
     if sim is not None:
-        out["simulation"] = {"n": sim.n, "worst_rad": sim.worst_rad, "worst_row": sim.worst_row,
-                             "rows": sim.rows}
+        out["simulation"] = {"n": sim.n, "implementation": sim.implementation,
+                             "tolerance_rad": sim.tolerance, "worst_rad": sim.worst_rad,
+                             "worst_row": sim.worst_row, "rows": sim.rows}
     return out
 
 
 # Running ------------------------------------------------------------------------------------
+
+def _subject(args):
+    """The implementation ``--simulate`` traces with (``--impl``)."""
+    from ..protocol import Subject, load_implementation
+
+    return Subject(load_implementation(args.impl))
+
 
 def _compute(args):
     from .simulate import simulate
@@ -239,7 +250,8 @@ def _compute(args):
         rows, given = read_snell(args.csv)
         res = fit_snell(rows, given, getattr(args, "n", None), path=args.csv)
         if args.simulate:
-            sim = simulate([(r.row, r.direction, r.theta_i, r.theta_r) for r in rows], res.n)
+            sim = simulate([(r.row, r.direction, r.theta_i, r.theta_r) for r in rows], res.n,
+                           _subject(args))
         return res, sim
     if args.lab_command == "critical":
         from .critical import fit_critical, read_critical
@@ -247,7 +259,7 @@ def _compute(args):
         rows, given = read_critical(args.csv)
         res = fit_critical(rows, given, getattr(args, "n", None), path=args.csv)
         if args.simulate:  # light inside the block, at each measured critical angle
-            sim = simulate([(r[0], "out", r[2], None) for r in rows], res.n)
+            sim = simulate([(r[0], "out", r[2], None) for r in rows], res.n, _subject(args))
         return res, sim
     from .mirrors_lab import compare_mirrors
 
@@ -257,7 +269,8 @@ def _compute(args):
 def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
     """Run one lab command from parsed arguments; return the exit status."""
     from .plots import PlotUnavailable, write_plot
-    from .simulate import SimulationMismatch
+    from ..protocol import ImplementationError
+    from .simulate import SimulationMismatch, SimulationUnavailable
 
     kind = args.lab_command
     err = sys.stderr
@@ -266,8 +279,14 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
     except LabDataError as e:
         print(f"{prog} {kind}: error: {e}", file=err)
         return 2
+    except ImplementationError as e:
+        print(f"{prog} {kind}: error: bad --impl {args.impl!r}: {e}", file=err)
+        return 2
+    except SimulationUnavailable as e:
+        print(f"{prog} {kind}: error: {e}", file=err)
+        return 2
     except SimulationMismatch as e:
-        print(f"{prog} {kind}: tracer disagrees with Snell's law: {e}", file=err)
+        print(f"{prog} {kind}: the traced bench disagrees with Snell's law: {e}", file=err)
         return 1
     plot_path = None
     if not args.no_plot:

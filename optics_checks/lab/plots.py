@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from reference_tracer.image import atomic_write
-
+from ..files import atomic_write
 from .snell import refraction_angle
 
 

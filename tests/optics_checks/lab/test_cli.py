@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import subprocess
 import sys
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from optics_checks.lab import add_lab_parser, run_lab
@@ -129,6 +131,48 @@ def test_simulate_agrees_with_snell(capsys):
     code, out, _ = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--n", "1.6",
                        "--no-plot")
     assert code == 0 and "tolerance 1e-09 rad: OK" in out
+
+
+class _InvertedEta:
+    """The reference tracer with its refractive ratio inverted: a wrong implementation."""
+
+    def __init__(self):
+        from optics_checks.adapters.reference import ReferenceAdapter
+
+        self._ref = ReferenceAdapter()
+        self.intersect, self.reflect = self._ref.intersect, self._ref.reflect
+
+    def refract(self, d, n, eta):
+        return self._ref.refract(d, n, 1.0 / np.asarray(eta))
+
+
+def test_simulate_names_the_implementation_and_any_can_be_traced(capsys):
+    code, out, _ = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--no-plot",
+                       "--impl", "optics_checks.adapters.reference:ReferenceAdapter")
+    assert code == 0 and "simulation: reference_tracer" in out
+
+
+def test_simulate_rejects_an_inverted_refractive_ratio():
+    from optics_checks.lab.simulate import SimulationMismatch, simulate
+    from optics_checks.protocol import Subject
+
+    with pytest.raises(SimulationMismatch, match="differs from Snell"):
+        simulate([(1, "in", math.radians(30.0), None)], 1.5, Subject(_InvertedEta()))
+
+
+def test_simulate_needs_intersect_refract_reflect(capsys):
+    from optics_checks.lab.simulate import SimulationUnavailable, simulate
+    from optics_checks.protocol import Subject
+
+    class RefractOnly:
+        def refract(self, d, n, eta):
+            raise AssertionError("not called")
+
+    with pytest.raises(SimulationUnavailable, match="lacks intersect, reflect"):
+        simulate([(1, "in", 0.5, None)], 1.5, Subject(RefractOnly()))
+    code, _, err = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--no-plot",
+                       "--impl", "json")
+    assert code == 2 and "bad --impl 'json'" in err and len(err.strip().splitlines()) == 1
 
 
 def test_critical_json_and_simulate(tmp_path, capsys):
