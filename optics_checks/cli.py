@@ -2,6 +2,10 @@
 
 Exit status: 0 when every selected check passes (skips allowed), 1 otherwise, 2 for a
 bad ``--impl`` or unknown ``--only`` names.
+
+Building the parser imports no check and nothing of any implementation; ``run`` loads
+the implementation first (the reference tracer only when ``--impl`` names it), then the
+checks.
 """
 
 from __future__ import annotations
@@ -28,10 +32,8 @@ def _parser() -> argparse.ArgumentParser:
                           "(default: $OPTICS_CHECKS_ARTIFACTS, else a new temporary directory)")
     sub.add_parser("list", help="describe the checks")
     from .lab import add_lab_parser
-    from .speed_error.cli import add_report_parser
 
     add_lab_parser(sub)
-    add_report_parser(sub)
     return p
 
 
@@ -64,10 +66,6 @@ def _main(argv: Sequence[str] | None) -> int:
         from .lab import run_lab
 
         return run_lab(args)
-    if args.command == "report":
-        from .speed_error.cli import run_report
-
-        return run_report(args)
     if args.command == "list":
         print(_list())
         return 0
@@ -76,17 +74,17 @@ def _main(argv: Sequence[str] | None) -> int:
 
         os.environ["OPTICS_CHECKS_ARTIFACTS"] = args.artifacts  # read by checks._imaging
     from .protocol import ImplementationError, Subject, load_implementation
-    from .registry import run_checks, select
-    from .results import format_table
 
     if not args.impl:
         print("optics-checks: error: run needs --impl package.module:object", file=sys.stderr)
         return 2
-    try:
+    try:  # the implementation first: the checks below never import it
         subject = Subject(load_implementation(args.impl))
     except ImplementationError as exc:
         print(f"optics-checks: error: bad --impl {args.impl!r}: {exc}", file=sys.stderr)
         return 2
+    from .registry import run_checks, select
+    from .results import format_table
     try:
         select(args.only)
     except KeyError as exc:

@@ -1,4 +1,8 @@
-"""Adapter for the project's reference tracer: the only module here importing ``reference_tracer``.
+"""Adapter for the project's reference tracer: a door to ``reference_tracer``.
+
+With :mod:`.reference32` and :mod:`.reference_povray`, the only modules of
+``optics_checks`` that import the tracer (``tests/test_architecture.py`` enforces it);
+the checks reach it through the protocol only.
 
 The tracer works on structure-of-arrays batches of shape ``(3, N)``; the protocol uses
 ``(N, 3)``, so every call transposes in and out. Its conventions otherwise match the

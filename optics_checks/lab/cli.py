@@ -268,8 +268,8 @@ def _compute(args):
 
 def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
     """Run one lab command from parsed arguments; return the exit status."""
-    from .plots import PlotUnavailable, write_plot
     from ..protocol import ImplementationError
+    from .plots import PlotUnavailable, write_plot
     from .simulate import SimulationMismatch, SimulationUnavailable
 
     kind = args.lab_command

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats as sps
 
-from .. import analytic
+from optics_checks import analytic
 
 #: The chapter's soft-shadow light (formula sheet §10 figures): R = 2 at (0, 0, 10), C_quad = 0.005.
 SPHERE = {"type": "sphere", "center": [0.0, 0.0, 10.0], "radius": 2.0,

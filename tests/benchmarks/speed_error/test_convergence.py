@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from benchmarks.speed_error import convergence as conv
 from optics_checks import analytic
-from optics_checks.speed_error import convergence as conv
 
 
 @pytest.fixture(scope="module")

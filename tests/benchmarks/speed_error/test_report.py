@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import shutil
 
 import pytest
 
-from optics_checks.speed_error import cli, timing
-from optics_checks.speed_error.__main__ import main
+from benchmarks.speed_error import timing
+from benchmarks.speed_error.__main__ import main, measured_markdown, parser
 
 
 def test_time_to_interpolates_log_log():
@@ -21,13 +20,9 @@ def test_time_to_interpolates_log_log():
     assert t == pytest.approx(64.0) and ext
 
 
-def test_parser_hook():
-    p = argparse.ArgumentParser()
-    sub = p.add_subparsers(dest="command", required=True)
-    cli.add_report_parser(sub)
-    args = p.parse_args(["report", "speed-error", "--out", "d", "--quick"])
-    assert (args.command, args.report, args.out, args.quick) == ("report", "speed-error", "d",
-                                                                 True)
+def test_parser():
+    args = parser().parse_args(["--out", "d", "--quick", "--docs"])
+    assert (args.out, args.quick, args.docs) == ("d", True, True)
 
 
 def test_povray_sdl_is_a_facing_disc():
@@ -54,3 +49,5 @@ def test_quick_report(tmp_path):
         assert "Headline" in text
     # the converged references are cached and reused
     assert any((out / "cache").iterdir())
+    md = measured_markdown(data)  # the docs' measured section, from results.json
+    assert "Convergence of the sphere light" in md and "peaks at" in md
