@@ -7,7 +7,7 @@ single precision) and whose array constructors default to float32; ``vec.EPS`` a
 Dekker splitter of ``roots`` are swapped for their float32 values. Python-float
 literals stay "weak" under NumPy 2's promotion rules, so the arithmetic stays float32.
 The result shows which hard cases need more than float32 for the same algorithms;
-it is reported as data (optics_checks/stability/README_SECTION.md) and is not expected
+it is reported as data (docs/stability.md) and is not expected
 to pass. Not thread-safe (it patches module globals for the duration of a call).
 """
 

@@ -1,6 +1,6 @@
 """``optics-checks lab``: compare optics-bench measurements with theory and the tracer.
 
-Commands (each reads one CSV file; see ``optics_checks/lab/README_SECTION.md``):
+Commands (each reads one CSV file; see ``docs/lab.md``):
 
 ``snell DATA.csv``
     fit the block's refractive index to incidence/refraction angle pairs;

@@ -476,7 +476,7 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
 
 def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
                  seconds: float | None = None) -> Path:
-    """Write ``root/README_SECTION.md`` (table of every case) and ``root/thumbs/*.png``."""
+    """Write ``root/REPORT.md`` (table of every case) and ``root/thumbs/*.png``."""
     m = {c.name: c for c in read_manifest(root).cases}
     thumbs = root / "thumbs"
     thumbs.mkdir(exist_ok=True)
@@ -502,7 +502,7 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
                     f"{100 * cmp.fraction_within:.3f} | "
                     f"{'-' if r.povray_lsb is None else r.povray_lsb} | "
                     f"{'pass' if r.passed else 'FAIL'} | {note} |")
-    text = (root / "README_SECTION.template.md").read_text(encoding="utf-8")
+    text = (root / "REPORT.template.md").read_text(encoding="utf-8")
     table = "\n".join([
         "| case | exercises | class | size | worst \\|Δ\\| (tracer vs POV-Ray) | % px within "
         "2/65535 | POV-Ray re-render (LSB) | status | notes |",
@@ -511,8 +511,8 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
     text = text.replace("{{SECONDS}}", f"{seconds:.0f}" if seconds else "?")
     text = text.replace("{{THUMBS}}", "\n\n".join(
         f"**{n}** — {m[n].exercises}\n\n"
-        f"![{n}: tracer | POV-Ray | difference](golden/thumbs/{n}.png)"
+        f"![{n}: tracer | POV-Ray | difference](thumbs/{n}.png)"
         for n in THUMB_CASES if n in m))
-    out = root / "README_SECTION.md"
+    out = root / "REPORT.md"
     out.write_text(text, encoding="utf-8")
     return out

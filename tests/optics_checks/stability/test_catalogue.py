@@ -7,7 +7,7 @@ from optics_checks.cli import _list
 from optics_checks.registry import select
 from optics_checks.stability import CASES, FAMILIES, by_family
 
-README = Path(__file__).parents[3] / "optics_checks" / "stability" / "README_SECTION.md"
+README = Path(__file__).parents[3] / "docs" / "stability.md"
 
 
 def test_at_least_30_named_documented_cases():
