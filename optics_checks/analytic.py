@@ -6,7 +6,7 @@ Two emitter models appear here and they must not be confused:
    at a point of a plane with unit normal ``n`` is ``E = ∫ L max(0, n·ω) dω`` over the
    solid angle the emitter subtends: :func:`sphere_lambertian`, :func:`disk_coaxial`,
    :func:`rectangle_corner` and :func:`polygon_lambert`.
-2. **The chapter's multi-point lights** (formula sheet §10): N point lights, each of full
+2. **The chapter's multi-point lights** (docs/chapter-formulas.md §10): N point lights, each of full
    colour, averaged, ``E_N = (1/N) Σ A(d_i) max(0, n·L̂_i) V_i`` with
    ``A(d) = 1/(C_const + C_lin d + C_quad d²)`` (§6). There is no 1/d² unless the
    attenuation puts one in, no emitter cosine, and a sphere light's far-side points shine
@@ -53,7 +53,7 @@ NO_ATTENUATION = (1.0, 0.0, 0.0)
 
 
 def attenuation(coeffs, d):
-    """``A(d) = 1/(C_const + C_lin·d + C_quad·d²)`` (formula sheet §6).
+    """``A(d) = 1/(C_const + C_lin·d + C_quad·d²)`` (docs/chapter-formulas.md §6).
 
     Parameters
     ----------
@@ -76,7 +76,7 @@ def sphere_lambertian(radiance, radius, distance, cos_beta):
     """Irradiance from a Lambertian sphere of radiance ``L``, horizon clipping included.
 
     With ``sin α = R/D`` and ``β`` the angle between the normal and the direction to the
-    centre (verification-methods §6; Snyder 1996, *Area light sources for real-time
+    centre (docs/verification-methods.md §6; Snyder 1996, *Area light sources for real-time
     graphics*; Lagarde & de Rousiers 2014, *Moving Frostbite to PBR*, eq. 15):
 
     * wholly above the horizon (``cos²β > sin²α``, ``cos β > 0``):
@@ -116,7 +116,8 @@ def sphere_lambertian(radiance, radius, distance, cos_beta):
 def disk_coaxial(radiance, radius, height):
     """Irradiance on the axis of a Lambertian disk facing the point: ``E = π L R²/(R² + h²)``.
 
-    Source: Howell's catalogue of configuration factors, case B-13 (verification-methods §6).
+    Source: Howell's catalogue of configuration factors, case B-13
+    (docs/verification-methods.md §6).
 
     Parameters
     ----------
@@ -136,7 +137,7 @@ def rectangle_corner(radiance, a, b, height):
 
     ``E = π L F`` with ``A = a/h``, ``B = b/h`` and
     ``F = (1/2π)[A/√(1+A²) atan(B/√(1+A²)) + B/√(1+B²) atan(A/√(1+B²))]``
-    (Howell's catalogue, case B-3; verification-methods §6).
+    (Howell's catalogue, case B-3; docs/verification-methods.md §6).
 
     Parameters
     ----------
@@ -173,7 +174,7 @@ def polygon_lambert(radiance, vertices, point, normal):
 
     ``uᵢ`` are the unit vectors from the point to the vertices, ``Θᵢ = acos(uᵢ·uᵢ₊₁)``
     and ``Γᵢ = unit(uᵢ × uᵢ₊₁)`` (Lambert 1760; Arvo 1995, *Applications of irradiance
-    tensors*, eq. 4; verification-methods §6). The polygon is first clipped to the
+    tensors*, eq. 4; docs/verification-methods.md §6). The polygon is first clipped to the
     receiver's upper half-space, so a polygon cut by the horizon is handled.
 
     Parameters
@@ -406,7 +407,7 @@ def window_irradiance_closed(x_range, y_range, height, area, c_const=1.0):
     The receiver is at the origin with normal +z, the light points cover the rectangle
     ``x_range × y_range`` at height ``h`` (relative to the receiver), and the limit is
     ``E = (1/area) ∫∫ h/√(x² + y² + h²) dx dy / C_const`` (no emitter cosine: the
-    chapter's point lights, formula sheet §10) with the antiderivative
+    chapter's point lights, docs/chapter-formulas.md §10) with the antiderivative
     ``G = x ln(y + r) + y ln(x + r) − h atan(xy/(hr))`` (Gradshteyn & Ryzhik 2.264 applied
     twice; checked against dblquad in the tests).
 
@@ -436,7 +437,7 @@ def window_irradiance_closed(x_range, y_range, height, area, c_const=1.0):
 
 def window_irradiance(centre, axis1, axis2, point, normal, coeffs=NO_ATTENUATION,
                       occluder=None, *, epsabs=1e-13, epsrel=1e-11):
-    """Limit of the chapter's window light (formula sheet §10) by 2-D quadrature.
+    """Limit of the chapter's window light (docs/chapter-formulas.md §10) by 2-D quadrature.
 
     ``E = ∫₀¹∫₀¹ A(d) max(0, n·(q − p))/d · V dudv`` with
     ``q = c + (u − ½) A₁ + (v − ½) A₂`` and ``d = |q − p|``: the area average of point-light
@@ -510,7 +511,7 @@ def grid_limit(centre, axis1, axis2, point, normal, coeffs=NO_ATTENUATION, occlu
     """Limit of POV-Ray's area-light rule (``grid`` strategy) as the grid is refined.
 
     POV-Ray shades from the light's centre and multiplies by the (asymptotically
-    uniform) visible fraction of the rectangle (semantics §4):
+    uniform) visible fraction of the rectangle (docs/povray-semantics.md §4):
     ``E_grid = A(d_c) max(0, n·ŵ_c) · |visible area|/|area|``. It differs from
     :func:`window_irradiance` (the chapter's average) by a bias that does not vanish.
 

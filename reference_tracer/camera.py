@@ -1,10 +1,12 @@
-"""Pinhole camera rays, with POV-Ray 3.7's conventions (semantics §1).
+"""Pinhole camera rays, with POV-Ray 3.7's conventions (docs/povray-semantics.md §1).
 
 Pixel ``(i, j)`` (column i, row j from the top) is sampled at its centre:
 ``x0 = (i + ½)/W − ½``, ``y0 = ½ − (j + ½)/H``, direction
 ``normalize(dl·d + x0·(W/H)·r + y0·u)`` with ``d`` the view direction,
 ``r = normalize(d × up)``, ``u = r × d`` and ``dl = (W/H)/(2 tan(fov/2))``: a
 right-handed image whose ``fov`` is the full horizontal angle between pixel edges.
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations

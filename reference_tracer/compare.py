@@ -1,10 +1,10 @@
 """Image comparison: error statistics, tolerance classes and a heat map.
 
 Errors are per pixel, the largest absolute channel difference ``|Δ|`` of two linear
-images. The exact-subset tolerance (issue #5, semantics §8, §10): ``|Δ| ≤ 2/65535``
+images. The exact-subset tolerance (issue #5, docs/povray-semantics.md §8, §10): ``|Δ| ≤ 2/65535``
 on at least 99.9 % of the compared pixels and ``|Δ| ≤ 1e-3`` on every one of them —
 the only known exceptions to 16-bit agreement are POV-Ray's shadow-cache pixels at
-grazing terminators (semantics §10.1), which stay below 1e-3.
+grazing terminators (docs/povray-semantics.md §10.1), which stay below 1e-3.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Image output: 16-bit linear PNG (exact), 8-bit sRGB preview, and 16-bit PNG reading.
 
-Quantisation is POV-Ray's (semantics §2): each channel clipped to [0, 1] on its own,
+Quantisation is POV-Ray's (docs/povray-semantics.md §2): each channel clipped to [0, 1] on its own,
 then ``floor(x·65535 + ½)``. pypng is used because Pillow reads 16-bit RGB as 8-bit.
 Files are written to a temporary name and renamed, so a failed write never leaves a
 partial image behind.

@@ -1,12 +1,12 @@
 """The Whitted integrator, run wavefront-style: each generation of rays as one batch.
 
 Per generation: nearest hit → background for misses → hit points, normals and
-materials → direct light with shadow rays (formula sheet §2, §3) → reflected and
+materials → direct light with shadow rays (docs/chapter-formulas.md §2, §3) → reflected and
 refracted children (§11). Every stage runs on the whole batch; per-pixel sums are
 accumulated in a fixed order, so the image does not depend on how pixels are batched
 or split among workers.
 
-Recursion depth (formula sheet §11): camera rays are at level 1; a hit at level L
+Recursion depth (docs/chapter-formulas.md §11): camera rays are at level 1; a hit at level L
 spawns children only if L < ``max_depth``, at level L + 1 (or L for an index-matched
 transmission under the ``povray`` convention). A ray past the limit contributes black,
 as in SIMRenderer and POV-Ray. Rays whose weight (the largest channel of their
@@ -129,16 +129,17 @@ class Integrator:
             p[:, m] = p_i
             n_geo[:, m] = shape.normal(p_i)
         front = dot(g.d, n_geo) < 0.0
-        n_face = np.where(front, n_geo, -n_geo)  # faces the incoming ray (formula sheet §1)
+        # N faces the incoming ray (docs/chapter-formulas.md §1)
+        n_face = np.where(front, n_geo, -n_geo)
 
-        # Direct illumination (formula sheet §3)
+        # Direct illumination (docs/chapter-formulas.md §3)
         color = tab.color[:, obj]
         local = self.direct(p, n_geo, n_face, -g.d, obj, front, color, stats)
         contrib = g.weight * local
         for c in range(3):
             acc[c] += np.bincount(local_pixel, contrib[c], minlength=n_acc)
 
-        # Children: reflection and refraction (formula sheet §11)
+        # Children: reflection and refraction (docs/chapter-formulas.md §11)
         can_recurse = g.level < self.image.max_depth
         if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
             return None
@@ -168,7 +169,10 @@ class Integrator:
                           g.depth[sel])
 
     def direct(self, p, n_geo, n_face, e, obj, front, color, stats) -> np.ndarray:
-        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3)."""
+        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n].
+
+        docs/chapter-formulas.md §3.
+        """
         tab = self.world.table
         out = (tab.ka[obj] * color) * self.scene.ambient[:, None]
         if not self.scene.lights:
@@ -225,7 +229,7 @@ class Integrator:
                 diffuse = _sum_points(wc, vis)
                 light_sum = kd_col * diffuse
                 if spec_cols.size:
-                    # Blinn half vector H = normalize(E + L̂) (formula sheet §3)
+                    # Blinn half vector H = normalize(E + L̂) (docs/chapter-formulas.md §3)
                     ws, nf = wi[:, :, spec_cols], n_face[:, spec_cols]
                     h = normalize((e[:, None, spec_cols] + ws).reshape(3, -1)).reshape(ws.shape)
                     cos_h = np.maximum(h[0] * nf[0] + h[1] * nf[1] + h[2] * nf[2], 0.0)

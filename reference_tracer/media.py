@@ -1,7 +1,7 @@
 """The media a ray travels in: a stack of the transparent solids it is inside.
 
 Entering a closed transparent solid pushes it, leaving removes it, and the indices on
-both sides of a surface come from the stack (formula sheet §11: n = n₁/n₂), so nested
+both sides of a surface come from the stack (docs/chapter-formulas.md §11: n = n₁/n₂), so nested
 solids each use their own index (SIMRenderer averaged them). A ray leaving one solid
 straight into a touching one is pushed into the neighbour at once: a zero-width air gap
 would add a spurious total internal reflection. The integrator (many rays at once) and

@@ -1,6 +1,6 @@
 """Reflection, refraction and Fresnel reflectance, vectorised over ``(3, N)`` batches.
 
-Conventions (formula sheet §1, §11): ``d`` is the unit direction travelling toward the
+Conventions (docs/chapter-formulas.md §1, §11): ``d`` is the unit direction travelling toward the
 surface, ``n`` the unit normal on the incident side (``d·n ≤ 0``), and
 ``eta = n_incident / n_transmitted`` (the chapter's ``n = n₁/n₂``; pbrt uses the
 inverse).
@@ -14,7 +14,7 @@ from .vec import dot
 
 
 def reflect(d: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """Mirror direction ``R = v − 2(v·N)N`` (formula sheet §11, law of reflection)."""
+    """Mirror direction ``R = v − 2(v·N)N`` (docs/chapter-formulas.md §11, law of reflection)."""
     return d - (2.0 * dot(d, n)) * n
 
 
@@ -22,7 +22,7 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     """Snell refraction of ``d`` through a surface of normal ``n``.
 
     ``T = n v + [n (E·N) − sqrt(1 − n²(1 − (E·N)²))] N`` with ``E = −v``
-    (formula sheet §11, vector form of Snell's law).
+    (docs/chapter-formulas.md §11, vector form of Snell's law).
 
     Parameters
     ----------
@@ -37,7 +37,7 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     t : ndarray, shape (3, N)
         Unit transmitted directions; where ``tir`` they are the mirror directions.
     tir : ndarray of bool, shape (N,)
-        Total internal reflection: ``1 − n²(1 − (E·N)²) < 0`` (formula sheet §11).
+        Total internal reflection: ``1 − n²(1 − (E·N)²) < 0`` (docs/chapter-formulas.md §11).
     """
     eta = np.asarray(eta, dtype=np.float64)
     cos_i = -dot(d, n)

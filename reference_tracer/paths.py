@@ -99,7 +99,8 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
         p = shape.refine(o + t * d)
         n_geo = shape.normal(p)
         entering = bool(dot(d, n_geo)[0] < 0.0)
-        n_face = n_geo if entering else -n_geo  # faces the incoming ray (formula sheet §1)
+        # N faces the incoming ray (docs/chapter-formulas.md §1)
+        n_face = n_geo if entering else -n_geo
         n1 = n2 = n_here
         tir = False
         if mat.kt > 0.0:
@@ -109,7 +110,7 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
             if n1 == n2:
                 d_new = d
             else:
-                d_new, tir_arr = refract(d, n_face, n1 / n2)  # Snell, formula sheet §11
+                d_new, tir_arr = refract(d, n_face, n1 / n2)  # Snell, docs/chapter-formulas.md §11
                 tir = bool(tir_arr[0])
             event = "tir" if tir else "refract"
             if tir:
@@ -117,7 +118,7 @@ def trace_path(scene: Scene, origin, direction, max_segments: int = 16) -> list[
             else:
                 stack, depth = new_stack, new_depth
         elif mat.kr > 0.0:
-            d_new, event = reflect(d, n_face), "reflect"  # formula sheet §11
+            d_new, event = reflect(d, n_face), "reflect"  # docs/chapter-formulas.md §11
         else:
             path.append(Segment(o[:, 0], d[:, 0], i, t, p[:, 0], n_face[:, 0], n1, n2, False,
                                 "absorb"))

@@ -1,7 +1,7 @@
 """Render a scene: split the image into tiles, trace them on worker processes, gather.
 
 Tiles are runs of consecutive pixels small enough that the float64 temporaries of a
-tile stay in the 2 MiB L2 cache (performance-anchors.md §3: 300k-ray temporaries
+tile stay in the 2 MiB L2 cache (docs/performance-anchors.md §3: 300k-ray temporaries
 already exceed it). Each pixel's value depends only on its own rays, summed in a fixed
 order, so the image is bit-identical whatever the number of workers or the tile size.
 """

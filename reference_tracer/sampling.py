@@ -10,7 +10,10 @@ import numpy as np
 
 
 def uniform_sphere(u: np.ndarray) -> np.ndarray:
-    """Area-uniform points: ``z = 1 − 2u``, ``φ = 2πv`` (formula sheet §10.1, hat-box theorem)."""
+    """Area-uniform points: ``z = 1 − 2u``, ``φ = 2πv`` (hat-box theorem).
+
+    docs/chapter-formulas.md §10.1.
+    """
     u = np.asarray(u, dtype=np.float64)
     z = 1.0 - 2.0 * u[:, 0]
     r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
@@ -19,7 +22,9 @@ def uniform_sphere(u: np.ndarray) -> np.ndarray:
 
 
 def seed_naive_sphere(u: np.ndarray) -> np.ndarray:
-    """The chapter's recipe: θ uniform in [0, π], φ uniform in [0, 2π) (formula sheet §10.1).
+    """The chapter's recipe: θ uniform in [0, π], φ uniform in [0, 2π).
+
+    docs/chapter-formulas.md §10.1.
 
     **Biased**: its density per unit area is ``1/(2π² sin θ)``, so points bunch at the
     poles (28.7 % within |z| > 0.9 instead of 10 %). Kept so the bias can be shown.
@@ -32,7 +37,7 @@ def seed_naive_sphere(u: np.ndarray) -> np.ndarray:
 
 
 # Point sets on the unit square ----------------------------------------------------------
-#: Placement strategies of the chapter's multi-point lights (formula sheet §10).
+#: Placement strategies of the chapter's multi-point lights (docs/chapter-formulas.md §10).
 STRATEGIES = ("random", "stratified", "fibonacci", "grid", "seed-naive")
 
 _GOLDEN = (1.0 + 5.0 ** 0.5) / 2.0
@@ -71,8 +76,8 @@ def povray_grid_weights(n: int) -> np.ndarray:
     """Weights (summing to 1) of POV-Ray's recursive area-light average along one axis.
 
     POV-Ray averages the four corners of a region and, with the default ``adaptive``,
-    always splits it at the floor/ceil of its midpoints (semantics §4). The weights are
-    separable; they are uniform for n = 2^k and not otherwise (n = 10 gives
+    always splits it at the floor/ceil of its midpoints (docs/povray-semantics.md §4). The
+    weights are separable; they are uniform for n = 2^k and not otherwise (n = 10 gives
     .0625 .125 .125 .125 .0625 twice).
     """
     w = np.zeros(n)

@@ -5,6 +5,8 @@ Sections: ``[camera]``, ``[image]``, ``[shading]``, ``[materials.NAME]``,
 raised as :class:`~reference_tracer.fields.SceneError` naming the field, e.g.
 ``objects[3].radius must be > 0 (got -1.0)`` (array indices count from 0, as in the
 TOML array). The README documents every key.
+
+Bare § numbers in this module refer to docs/chapter-formulas.md.
 """
 
 from __future__ import annotations
@@ -22,14 +24,14 @@ from .lights.base import Light
 from .shapes import SHAPES, Shape, ShapeParameterError
 
 #: Depth conventions: ``chapter`` counts every reflection or refraction as one level
-#: (level 1 = direct light only, formula sheet §11); ``povray`` does the same except
+#: (level 1 = direct light only, docs/chapter-formulas.md §11); ``povray`` does the same except
 #: that a transmission through an index-matched surface (relative ior exactly 1) is a
-#: continuation and costs no level (POV-Ray ``max_trace_level``, semantics §6).
+#: continuation and costs no level (POV-Ray ``max_trace_level``, docs/povray-semantics.md §6).
 DEPTH_CONVENTIONS = ("chapter", "povray")
 
 #: Shadow and transmission filters: ``object`` multiplies by S = kt·color once per
 #: transparent object crossed (the chapter's product rule, §2); ``surface`` once per
-#: surface crossing (POV-Ray, semantics §5), so a sphere filters by S².
+#: surface crossing (POV-Ray, docs/povray-semantics.md §5), so a sphere filters by S².
 FILTER_MODES = ("object", "surface")
 
 
@@ -57,7 +59,7 @@ class ImageSettings:
 
 @dataclass(frozen=True)
 class Material:
-    """Surface description (formula sheet §3; SIMRenderer ``SBlinnMaterial`` defaults).
+    """Surface description (docs/chapter-formulas.md §3; SIMRenderer ``SBlinnMaterial`` defaults).
 
     ``S_a = ka·color``, ``S_d = kd·color``, ``S_s = ks·[p + (1 − p)·color]`` with
     ``p = plasticity`` (1: white highlights, as POV-Ray), mirror weight ``kr``,
@@ -77,12 +79,12 @@ class Material:
 
     @property
     def filter(self) -> np.ndarray:
-        """The filter colour ``S_g = k_t·color`` (formula sheet §2)."""
+        """The filter colour ``S_g = k_t·color`` (docs/chapter-formulas.md §2)."""
         return self.kt * self.color
 
     @property
     def specular(self) -> np.ndarray:
-        """``S_s = ks·[p·white + (1 − p)·color]`` (formula sheet §3)."""
+        """``S_s = ks·[p·white + (1 − p)·color]`` (docs/chapter-formulas.md §3)."""
         return self.ks * (self.plasticity + (1.0 - self.plasticity) * self.color)
 
 

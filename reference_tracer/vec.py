@@ -3,7 +3,7 @@
 Every batch of vectors in the tracer is a float64 array of shape ``(3, N)``: row 0
 holds the x components, row 1 y and row 2 z, each contiguous in memory. Arithmetic on
 rows is what makes the hot loops fast (separate x/y/z rows measured about twice as
-fast as ``(N, 3)`` with ``einsum``; performance-anchors.md §3).
+fast as ``(N, 3)`` with ``einsum``; docs/performance-anchors.md §3).
 """
 
 from __future__ import annotations

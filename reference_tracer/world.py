@@ -6,7 +6,7 @@ linear list beats any acceleration structure). Both queries are built on each sh
 
 * :meth:`World.nearest` keeps the first root ``t > 0`` over all objects;
 * :meth:`World.transmittance` multiplies the filters of everything between a shading
-  point and a light (formula sheet §2): an opaque object gives 0; a transparent one
+  point and a light (docs/chapter-formulas.md §2): an opaque object gives 0; a transparent one
   multiplies by ``S = kt·color`` once (``filter = "object"``, the chapter) or once per
   surface crossing (``filter = "surface"``, POV-Ray). Opaque objects are tested first,
   and a ray whose light is already 0 is dropped from the remaining tests.

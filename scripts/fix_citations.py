@@ -35,9 +35,10 @@ PAGES = {
 #: Old forms, in the order they are rewritten: (pattern, page key). Each pattern matches
 #: the source name only; the ``§`` after it is kept.
 OLD_FORMS: list[tuple[re.Pattern, str]] = [
-    (re.compile(r"(?:the )?(?:seed )?formula(?P<ws>\s*(?:#\s*)?)sheet(?:'s)?(?=\s*§)"), "chapter"),
+    (re.compile(r"(?:[Tt]he )?(?:seed )?[Ff]ormula(?P<ws>\s*(?:#\s*)?)sheet(?:'s)?"
+                r"(?=\s*(?:#\s*)?§)"), "chapter"),
     (re.compile(r"(?<![\w/-])seed-formulas(?:\.md)?"), "chapter"),
-    (re.compile(r"(?<![\w/-])(?:the )?sheet(?=\s*§)"), "chapter"),
+    (re.compile(r"(?<![\w/-])(?:the )?sheet(?=\s*(?:#\s*)?§)"), "chapter"),
     (re.compile(r"(?<![\w/-])povray-3\.7-semantics(?:\.md)?"), "semantics"),
     (re.compile(r"(?:the )?(?:POV-Ray )?(?<![\w/-])semantics(?: document(?:'s)?)?(?:\.md)?"
                 r"(?=\s*(?:test )?\(?§)"), "semantics"),
@@ -48,14 +49,16 @@ OLD_FORMS: list[tuple[re.Pattern, str]] = [
 ]
 
 #: A citation of a repository page: ``docs/name.md`` with an optional section.
-CITATION = re.compile(r"(?<![\w/-])(?P<page>docs/[\w.-]+\.md)(?P<tail>[^\n§]{0,3}§\s?(?P<sec>\d+(?:\.\d+)*))?")
+CITATION = re.compile(r"(?<![\w/-])(?P<page>docs/[\w.-]+\.md)"
+                      r"(?P<tail>[^\n§]{0,3}§\s?(?P<sec>\d+(?:\.\d+)*))?")
 
 #: Names of documents outside the repository that may precede a bare ``§`` (books, papers).
 EXTERNAL = re.compile(r"Hecht|Optics\*|Numerical Recipes|pbrt|PBR|Physically Based|Ray Tracing "
                       r"Gems|RTG|Graphics Gems|Higham|IEC|ISO|RFC|book|Veach|Pharr")
 
 #: The module-level declaration for bare ``§`` numbers.
-DECLARATION = re.compile(r"Bare § numbers in this (?:module|file) refer to (?P<page>docs/[\w.-]+\.md)")
+DECLARATION = re.compile(r"Bare § numbers in this (?:module|file) refer to "
+                         r"(?P<page>docs/[\w.-]+\.md)")
 
 SECTION = re.compile(r"§\s?(?P<sec>\d+(?:\.\d+)*)")
 
@@ -111,9 +114,13 @@ def problems_in(text: str, root: Path = ROOT) -> list[str]:
     """``line: message`` for every bad citation in ``text``."""
     lines = text.splitlines()
     declared = DECLARATION.search(text)
-    out = []
+    out: list[str] = []
+    seen: list[tuple[int, int]] = []
     for pat, key in OLD_FORMS:
         for m in pat.finditer(text):
+            if any(a < m.end() and m.start() < b for a, b in seen):
+                continue  # part of an old form already reported
+            seen.append(m.span())
             n = text.count("\n", 0, m.start()) + 1
             out.append(f"{n}: old citation {m.group(0).strip()!r}: use {PAGES[key]}")
     for i, line in enumerate(lines):
@@ -137,7 +144,7 @@ def problems_in(text: str, root: Path = ROOT) -> list[str]:
                            f"docs/<page>.md §{m['sec']}, or declare the module's page)")
             elif (root / page).is_file() and not _has_section(page, m["sec"], root):
                 out.append(f"{i + 1}: {page} has no §{m['sec']}")
-    return out
+    return list(dict.fromkeys(out))  # a section cited after its page is checked twice
 
 
 def _default_page(text: str) -> str | None:
@@ -177,7 +184,7 @@ def rewrite(text: str) -> str:
         def sub(m: re.Match, page=PAGES[key]) -> str:
             ws = m.groupdict().get("ws") or ""
             sec = " §" if m.groupdict().get("sec") else ""
-            return page + (ws if "\n" in ws else "") + sec
+            return page + (ws.rstrip(" ") if "\n" in ws else "") + sec
         text = pat.sub(sub, text)
     return text
 

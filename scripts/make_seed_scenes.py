@@ -48,24 +48,25 @@ def reference_variants() -> None:
     write("reference-ambient", intro + "the ambient light only.", base + AMBIENT)
     for k, o in enumerate([(1, 1, -1), (0.5, 1, -1), (0, 1, -1), (-1, 1, -1)], start=1):
         write(f"reference-directional-{k}",
-              intro + f"a directional light of orientation {o} (formula sheet §5).",
+              intro + f"a directional light of orientation {o} (docs/chapter-formulas.md §5).",
               base + AMBIENT + table("[[lights]]", type="directional", direction=list(o)))
     write("reference-point-quadratic",
-          intro + "the point light at (0, 0, 10) with C_quad = 0.01 (formula sheet §7).\n"
+          intro + "the point light at (0, 0, 10) with C_quad = 0.01 "
+          "(docs/chapter-formulas.md §7).\n"
           "C_const = 1 (SIMRenderer's default): A = 0.5 at d = 10. The chapter's 'A ≈ 0.1'\n"
-          "is inconsistent with C_quad = 0.01 (formula sheet §7).",
+          "is inconsistent with C_quad = 0.01 (docs/chapter-formulas.md §7).",
           base + AMBIENT + table("[[lights]]", type="point", position=[0, 0, 10],
                                  attenuation=[1, 0, 0.01]))
     for theta in (70, 120):
         write(f"reference-spot-{theta}",
               intro + f"a spotlight at (0, 0, 10) pointing (0, 0, -1), full angle {theta}°,\n"
-              "C_max = 1, C_min = 0 (the chapter's profile, formula sheet §8).",
+              "C_max = 1, C_min = 0 (the chapter's profile, docs/chapter-formulas.md §8).",
               base + AMBIENT + table("[[lights]]", type="spot", position=[0, 0, 10],
                                      direction=[0, 0, -1], angle=theta, c_max=1, c_min=0))
     for n in (1, 5, 25, 100, 200, 1000):
         write(f"reference-sphere-light-{n}",
               intro + f"a sphere light of centre (0, 0, 10), R = 2, C_quad = 0.005 and\n"
-              f"N = {n} area-uniform random points (formula sheet §10). Set\n"
+              f"N = {n} area-uniform random points (docs/chapter-formulas.md §10). Set\n"
               "strategy = \"seed-naive\" for the chapter's own θ-uniform recipe (biased).",
               base + AMBIENT + table("[[lights]]", type="sphere", center=[0, 0, 10], radius=2,
                                      samples=n, strategy="random", seed=1,
@@ -114,7 +115,8 @@ def mirrors() -> None:
     for theta, depth in cases:
         n = 360 / theta - 1
         write(f"mirrors-{theta}-depth{depth}",
-              f"Two plane mirrors at {theta}° (formula sheet §12), recursion level {depth}:\n"
+              f"Two plane mirrors at {theta}° (docs/chapter-formulas.md §12), "
+              f"recursion level {depth}:\n"
               f"{n:g} images of the cone and the cylinder once the level reaches "
               f"{int(180 / theta) + 1}.\n"
               "Geometry (not in the chapter): vertical 6 x 3 rectangles hinged on the z axis,\n"
@@ -148,7 +150,8 @@ def prism(depth: int) -> str:
 def prisms() -> None:
     for depth in (1, 2, 3, 4, 5, 6, 7, 20):
         write(f"prism-depth{depth}",
-              f"The chapter's transparent rectangular prism, n = 1.66 (formula sheet §13),\n"
+              "The chapter's transparent rectangular prism, n = 1.66 "
+              "(docs/chapter-formulas.md §13),\n"
               f"recursion level {depth}. θc = 37.04°: light entering one face is totally\n"
               "reflected at every adjacent face. Geometry (not in the chapter): a 2 x 1.4 x 2.5\n"
               "clear box 0.01 above a disc of radius 4 (coincident faces would z-fight),\n"

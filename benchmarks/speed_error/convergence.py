@@ -3,7 +3,7 @@
 The tracer's own lights are built from scene-table dictionaries
 (``SphereLight.from_table(Table(d, "lights[0]"))``) and evaluated at receivers on a
 plane through :meth:`~reference_tracer.lights.area.AreaLight.illuminate`, exactly as
-the integrator does (formula sheet §10):
+the integrator does (docs/chapter-formulas.md §10):
 
 ``E_N(p) = Σ_records factor · max(0, n·wi) · V``, with ``V`` the weighted visibility of
 the record's shadow targets, here analytic (an opaque half-plane,
@@ -34,7 +34,8 @@ from scipy import stats as sps
 
 from optics_checks import analytic
 
-#: The chapter's soft-shadow light (formula sheet §10 figures): R = 2 at (0, 0, 10), C_quad = 0.005.
+#: The chapter's soft-shadow light (docs/chapter-formulas.md §10 figures): R = 2 at (0, 0, 10),
+#: C_quad = 0.005.
 SPHERE = {"type": "sphere", "center": [0.0, 0.0, 10.0], "radius": 2.0,
           "attenuation": [1.0, 0.0, 0.005]}
 #: A 4 × 4 window at the same place, turned 30° about z so that the occluder's edge (along y)

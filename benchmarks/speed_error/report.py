@@ -322,7 +322,7 @@ def write_markdown(results: dict, out_dir: Path, plots: dict[str, bool]) -> Path
           f"`render()` wall time in a warm process (scene parsing and the Python start-up "
           f"excluded), median of {tc.repeats}. POV-Ray: `area_light <4,0,0>, "
           "<0,4,0>, n, n circular orient` (a disc facing the point: the closest stand-in for "
-          "the sphere; POV-Ray shades from the centre, semantics §4), exported by "
+          "the sphere; POV-Ray shades from the centre, docs/povray-semantics.md §4), exported by "
           "`reference_tracer.povray`, whole-process wall time, median of "
           f"{tc.repeats}; its error is against its own {tc.pov_reference_n}×"
           f"{tc.pov_reference_n} render (`rmse own`) and, as a model-difference floor, "

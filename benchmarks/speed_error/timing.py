@@ -1,7 +1,7 @@
 """Time to error on the soft-shadow reference scene, against POV-Ray, and scaling.
 
 **The scene** is ``reference-sphere-light-N`` (the chapter's reference scene lit by a
-sphere light R = 2 at (0, 0, 10), attenuation [1, 0, 0.005]; formula sheet §10) at a
+sphere light R = 2 at (0, 0, 10), attenuation [1, 0, 0.005]; docs/chapter-formulas.md §10) at a
 modest size. The tracer renders it with each placement strategy and several N; each
 render is timed (median of ``repeats``) and its RMSE is taken against a converged
 render of the same scene (``reference_points`` stratified points, cached in the output
@@ -13,7 +13,7 @@ radius 2 that always faces the shading point (a sphere's silhouette), exported b
 :mod:`reference_tracer.povray` from the same scene with the light replaced by a
 ``grid`` window light (``approximate=True``: the exporter's notes are kept), with
 ``circular orient`` added. It is not the same estimator: POV-Ray shades from the
-centre and multiplies by a weighted visibility (semantics §4), samples a flat disc,
+centre and multiplies by a weighted visibility (docs/povray-semantics.md §4), samples a flat disc,
 and filters transparent objects per surface. So two errors are reported for each
 POV-Ray point: ``rmse_own`` against POV-Ray's own converged render (``pov_reference_n``
 × same grid), the error that convergence removes; and ``rmse_tracer_ref`` against the
@@ -158,7 +158,7 @@ def povray_sdl(d: dict) -> tuple[str, list[str]]:
     """SDL for the scene with a ``grid`` light, made a disc facing each point.
 
     Uses the exporter (:func:`reference_tracer.povray.export_scene`, approximate) and
-    appends ``circular orient`` to the ``area_light`` (semantics §4: a square-to-disc
+    appends ``circular orient`` to the ``area_light`` (docs/povray-semantics.md §4: a square-to-disc
     map of the grid, and axes turned to face the shading point).
 
     Parameters

@@ -114,7 +114,7 @@ class MitsubaAdapter:
     conventions : dict
         Declared convention choices where renderers legitimately differ. Mitsuba returns
         ``F = 0`` for an index-matched interface (η = 1) even at grazing incidence
-        (``cos θi = 0``), where pbrt returns 1 (verification-methods.md §0);
+        (``cos θi = 0``), where pbrt returns 1 (docs/verification-methods.md §0);
         ``fresnel_index_matched_grazing = 0.0`` says so.
     """
 

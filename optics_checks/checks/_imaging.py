@@ -1,9 +1,9 @@
 """Shared machinery of the render-physics checks: camera model, rendering, tolerances, artefacts.
 
 * :class:`View` is the project's camera (docs/scene-format.md ``[camera]``; POV-Ray 3.7's,
-  semantics §1): a pinhole sampled at pixel centres with a horizontal field of view. Checks
-  predict pixel positions with :meth:`View.rays` and :meth:`View.project`, written here from
-  the documented formulas (no implementation is imported).
+  docs/povray-semantics.md §1): a pinhole sampled at pixel centres with a horizontal field
+  of view. Checks predict pixel positions with :meth:`View.rays` and :meth:`View.project`,
+  written here from the documented formulas (no implementation is imported).
 * :func:`render_all` writes scene dicts (:mod:`optics_checks.scenes`) to a temporary
   directory and renders them through the protocol; images are cached per subject for the
   length of a run, so :mod:`.render_energy_bound` re-reads the other checks' images.
@@ -65,14 +65,14 @@ class View:
         return d, r, np.cross(r, d)
 
     def focal(self, width: int, height: int) -> float:
-        # semantics §1: dl = (W/H) / (2 tan(fov/2)), image plane of width W/H
+        # docs/povray-semantics.md §1: dl = (W/H) / (2 tan(fov/2)), image plane of width W/H
         return (width / height) / (2.0 * math.tan(math.radians(self.fov) / 2.0))
 
     def rays(self, width: int, height: int) -> np.ndarray:
         """Unit directions (H, W, 3) through the pixel centres.
 
         Pixel (col i, row j from the top): ``x0 = (i + ½)/W − ½``, ``y0 = ½ − (j + ½)/H``,
-        direction ``normalize(dl·d + x0·(W/H)·r + y0·u)`` (semantics §1).
+        direction ``normalize(dl·d + x0·(W/H)·r + y0·u)`` (docs/povray-semantics.md §1).
         """
         d, r, u = self.basis()
         aspect = width / height

@@ -23,7 +23,7 @@ C_FRESNEL = 32.0
 
 #: Golden values (label, angle of incidence in degrees, eta = n_i/n_t, R, half-unit of the
 #: last printed digit). Sources: Mitsuba 3 ``test_fresnel.py`` / ``test_dielectric.py``,
-#: re-checked in verification-methods.md §0; Brewster: r_p = 0, |r_s| = 5/13, R = 25/338.
+#: re-checked in docs/verification-methods.md §0; Brewster: r_p = 0, |r_s| = 5/13, R = 25/338.
 GOLDEN = (
     ("normal incidence, air to glass", 0.0, 1 / 1.5, 0.04, 0.0),
     ("normal incidence, glass to air", 0.0, 1.5, 0.04, 0.0),

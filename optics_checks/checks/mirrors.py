@@ -1,4 +1,4 @@
-"""Images formed by two plane mirrors at an angle (verification-methods.md §7).
+"""Images formed by two plane mirrors at an angle (docs/verification-methods.md §7).
 
 Mirror M1 lies along φ = 0 and M2 along φ = θ; the object is at polar angle α ∈ (0, θ).
 The exact number of images seen from *somewhere* is
@@ -63,7 +63,7 @@ def mirror_image_count(theta_deg: float, alpha_deg: float) -> int:
     -----
     Method of images: the chain starting at M1 has ⌈(180° − α)/θ⌉ images, the one
     starting at M2 ⌈(180° − β)/θ⌉ with β = θ − α, and the two last images coincide
-    exactly when 360/θ is an even integer (verification-methods.md §7).
+    exactly when 360/θ is an even integer (docs/verification-methods.md §7).
 
     Examples
     --------

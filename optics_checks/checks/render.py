@@ -5,6 +5,8 @@ temporary directory) and compares images pixel by pixel. Rendering is linear in 
 lights, so the tolerances are a few roundings per light per pixel, plus the output step of
 an implementation that declares one (``render_quantum``: two rounded images differ by up
 to one step).
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations

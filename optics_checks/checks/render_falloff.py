@@ -2,7 +2,7 @@
 
 Every pixel of the top-down view sees the floor at a known point ``p`` (the camera model of
 :class:`._imaging.View`), at distance ``d = |ℓ − p|`` from the light and with
-``cos θ = N·L̂ = h/d``. Its value must be (formula sheet §3, §6)
+``cos θ = N·L̂ = h/d``. Its value must be (docs/chapter-formulas.md §3, §6)
 
     v = kd·P·C·A(d)·cos θ + ka·P·ambient,   A(d) = 1/(C_const + C_lin·d + C_quad·d²),
 
@@ -13,7 +13,8 @@ case of the per-pixel tolerance propagated through the fit (first order):
 ``|Δc_k| ≤ Σ_i |P_ki|·y_i·tol_i/(v_i − ambient)`` with ``P`` the pseudo-inverse.
 
 Two scenes, both exactly expressible in POV-Ray (a ``fade`` needs C_const > 0 and only one
-of C_lin, C_quad, semantics §8): quadratic ``[0.5, 0, 1]`` and linear ``[0.5, 1, 0]``.
+of C_lin, C_quad, docs/povray-semantics.md §8): quadratic ``[0.5, 0, 1]`` and linear
+``[0.5, 1, 0]``.
 """
 
 from __future__ import annotations
@@ -59,9 +60,9 @@ def _geometry() -> tuple[np.ndarray, np.ndarray]:
 
 
 def predicted(att: tuple[float, float, float]) -> np.ndarray:
-    """v (H, W, 3) = kd·P·C·A(d)·cos θ + ka·P·ambient (formula sheet §3, §6)."""
+    """v (H, W, 3) = kd·P·C·A(d)·cos θ + ka·P·ambient (docs/chapter-formulas.md §3, §6)."""
     d, cos = _geometry()
-    a = 1.0 / (att[0] + att[1] * d + att[2] * d * d)  # formula sheet §6
+    a = 1.0 / (att[0] + att[1] * d + att[2] * d * d)  # docs/chapter-formulas.md §6
     return (KD * COLOR[None, None, :] * (a * cos)[..., None]
             + (KA * COLOR * AMBIENT)[None, None, :])
 
@@ -104,7 +105,7 @@ def fit_attenuation(img: np.ndarray, s: Subject) -> tuple[np.ndarray, np.ndarray
     tol = pixel_tolerance(s, img)
     use = diffuse > 100.0 * tol
     num = KD * COLOR[None, None, :] * cos[..., None] * np.ones_like(img)
-    y = num[use] / diffuse[use]  # = C_const + C_lin d + C_quad d² (formula sheet §6)
+    y = num[use] / diffuse[use]  # = C_const + C_lin d + C_quad d² (docs/chapter-formulas.md §6)
     dd = np.broadcast_to(d[..., None], img.shape)[use]
     a = np.stack([np.ones_like(dd), dd, dd * dd], axis=1)
     pinv = np.linalg.pinv(a)

@@ -5,8 +5,8 @@ half-plane ``{z = z_o, x < x_e}`` onto a matte floor; the camera looks straight 
 between the occluder and the floor. The light uses strategy ``grid`` — POV-Ray's
 ``area_light``, shared by both renderers: shading and attenuation from the light's centre
 times the weighted visibility of an n₁ × n₂ grid spanning the full axes, with POV-Ray's
-recursive corner-average weights (semantics §4; uniform for n = 2^k, the trapezoid rule for
-n = 2^k + 1). So a floor point ``p`` has
+recursive corner-average weights (docs/povray-semantics.md §4; uniform for n = 2^k, the
+trapezoid rule for n = 2^k + 1). So a floor point ``p`` has
 
     v = kd·P·C·max(0, N·ŵ_c)·V(p),   V(p) = Σ_uv w_u w_v [q_uv visible from p],
 
@@ -65,8 +65,10 @@ def check_scenes(s: Subject) -> dict[str, dict]:
 
 
 def grid_weights(n: int) -> np.ndarray:
-    """POV-Ray's per-axis area-light weights (semantics §4): recursive 4-corner averages,
-    regions split at the floor/ceil of their midpoints, down to single cells.
+    """POV-Ray's per-axis area-light weights (docs/povray-semantics.md §4).
+
+    Recursive 4-corner averages, regions split at the floor/ceil of their midpoints, down
+    to single cells.
 
     Written independently of ``reference_tracer.sampling.povray_grid_weights`` on
     purpose: a check's prediction must not reuse the code of an implementation it checks.

@@ -4,11 +4,12 @@ A white diffuse floor is lit by a directional light through one, then two, index
 transparent slabs (filter colour ``S = kt·P``). A shadow ray is straight and multiplies the
 light by ``S`` once per object crossed (``conventions["shadow_filter"] = "object"``, the
 chapter's rule and the default) or once per surface crossing (``"surface"``, POV-Ray,
-semantics §5: a slab filters by S²). The scene is written in the implementation's declared
-convention (``[shading] filter``), so either convention can pass, and each is held to its
-own prediction. The camera looks straight down beside the slabs and never sees them.
+docs/povray-semantics.md §5: a slab filters by S²). The scene is written in the
+implementation's declared convention (``[shading] filter``), so either convention can pass,
+and each is held to its own prediction. The camera looks straight down beside the slabs and
+never sees them.
 
-Prediction (formula sheet §2, §3): lit floor ``kd·P·(N·L̂)·C``; shadowed floor
+Prediction (docs/chapter-formulas.md §2, §3): lit floor ``kd·P·(N·L̂)·C``; shadowed floor
 ``K·lit`` with ``K = Π S_i`` (object) or ``Π S_i²`` (surface), per channel.
 """
 
@@ -77,14 +78,15 @@ def render_shadow_filter_product(s: Subject) -> Outcome:
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     imgs = render_all(s, check_scenes(s))
     ell = -LIGHT_DIR / np.linalg.norm(LIGHT_DIR)
-    lit_pred = KD * ell[2]  # kd·P·(N·L̂)·C with P = C = 1, N = +z (formula sheet §3)
+    lit_pred = KD * ell[2]  # kd·P·(N·L̂)·C with P = C = 1, N = +z (docs/chapter-formulas.md §3)
     parts, notes = [], []
     for n in (1, 2):
         img = imgs[f"shadow_{n}filter"]
         shadow, lit = _regions(n)
         if not shadow.any() or not lit.any():  # pragma: no cover - geometry bug
             return Outcome(False, message=f"{n} filter(s): no shadow or lit pixels to compare")
-        # K = Π S_i (object) or Π S_i² (surface) per channel (formula sheet §2; semantics §5)
+        # K = Π S_i (object) or Π S_i² (surface) per channel
+        # (docs/chapter-formulas.md §2; docs/povray-semantics.md §5)
         s_i = np.array([kt * np.asarray(col) for col, kt, _ in FILTERS[:n]])
         k = np.prod(s_i ** (2 if conv == "surface" else 1), axis=0)
         lit_px, sh_px = img[lit], img[shadow]

@@ -6,8 +6,8 @@ A spotlight at height ``h`` points straight down at a matte floor seen from abov
     v = kd·P·C·f(cos α)·cos α,
 
 with ``f`` the declared profile: POV-Ray's ``cos^tightness × smoothstep(cos falloff,
-cos radius, cos α)`` (semantics §4), or the chapter's ``(1 − t)·c_max + t·c_min``,
-``t = (1 − cos α)/(1 − cos(θ/2))`` inside the cone of full angle θ (formula sheet §8).
+cos radius, cos α)`` (docs/povray-semantics.md §4), or the chapter's ``(1 − t)·c_max + t·c_min``,
+``t = (1 − cos α)/(1 − cos(θ/2))`` inside the cone of full angle θ (docs/chapter-formulas.md §8).
 
 A hard-edged spot lights a disc of radius ``r = h·tan(θ/2)`` (θ/2 = POV-Ray's
 ``radius = falloff``). The edge is located along the pixel row and column nearest the
@@ -74,11 +74,13 @@ def check_scenes(s: Subject) -> dict[str, dict]:
 def profile(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.ndarray:
     """The declared profile factor at ``cos α``."""
     if kind == "chapter":
-        # formula sheet §8: linear in cos α between c_max (axis) and c_min (edge), 0 outside
+        # docs/chapter-formulas.md §8: linear in cos α between c_max (axis) and c_min (edge),
+        # 0 outside
         ch = math.cos(math.radians(shape["angle"]) / 2.0)
         t = (1.0 - cos_a) / (1.0 - ch)
         return np.where(cos_a >= ch, (1.0 - t) * shape["c_max"] + t * shape["c_min"], 0.0)
-    # semantics §4: cos^tightness × smoothstep(cos falloff, cos radius, cos α); hard if equal
+    # docs/povray-semantics.md §4: cos^tightness × smoothstep(cos falloff, cos radius, cos α);
+    # hard if equal
     a = np.power(np.maximum(cos_a, 0.0), shape["tightness"])
     cr, cf = (math.cos(math.radians(shape[k])) for k in ("radius", "falloff"))
     if cr > cf:

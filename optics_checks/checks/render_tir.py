@@ -7,7 +7,7 @@ height: that row's rays lie exactly in the xz plane, where the cone's normals do
 geometry is two-dimensional:
 
 * a ray at angle φ from the axis enters the base and refracts to ψ = asin(sin φ / n)
-  (Snell, formula sheet §11; index of air 1);
+  (Snell, docs/chapter-formulas.md §11; index of air 1);
 * it meets the right slanted face with internal incidence θ_i = β − ψ;
 * it is totally reflected iff θ_i > θ_c = asin(1/n).
 
@@ -18,7 +18,7 @@ it); totally reflected rays cross to the left face near normal incidence, leave 
 the column where θ_i crosses θ_c. The predicted column (θ_i interpolated between pixel
 centres) must match the measured switch to 1 px, every other analysed pixel must have its
 predicted colour to the output's quantisation (glass kt = 1, kr = 0: no Fresnel, T = 1 per
-crossing; kr + kt = 1 exports exactly, semantics §6, §8), for n = 1.66 and n = 1.3.
+crossing; kr + kt = 1 exports exactly, docs/povray-semantics.md §6, §8), for n = 1.66 and n = 1.3.
 
 ``max_depth`` is the smallest that renders both paths (4: base, face, face, background), so
 a renderer with one bounce too few renders the totally reflected pixels black.
@@ -102,7 +102,7 @@ def predict_row(n: float) -> tuple[np.ndarray, np.ndarray]:
     t = -pos[2] / dirs[:, 2]
     xb = pos[0] + t * dirs[:, 0]
     phi = np.arctan2(dirs[:, 0], dirs[:, 2])
-    psi = np.arcsin(np.sin(phi) / n)  # Snell at the base (formula sheet §11)
+    psi = np.arcsin(np.sin(phi) / n)  # Snell at the base (docs/chapter-formulas.md §11)
     sp, cp = np.sin(psi), np.cos(psi)
     # path length to the right face x·H + z·R = R·H and to the left face −x·H + z·R = R·H
     s_right = (R * APEX - xb * APEX) / (APEX * sp + R * cp)

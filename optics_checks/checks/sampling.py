@@ -1,10 +1,12 @@
 """Uniform sphere sampling: Pearson chi-square on an equal-area grid and the z² moment test.
 
-Both follow Mitsuba 3's ``ChiSquareTest`` (verification-methods.md §1.1): the (φ, cos θ)
+Both follow Mitsuba 3's ``ChiSquareTest`` (docs/verification-methods.md §1.1): the (φ, cos θ)
 parameterisation is equal-area, so a uniform sampler has the same expected count in each
 of the 50 × 101 cells; cells expected below 5 are pooled; the significance α = 0.01 is
 Šidák-corrected over every p-value the registered suite computes, and the seeds are fixed,
 so a run is reproducible and its false-alarm rate is at most α.
+
+Bare § numbers in this module refer to docs/verification-methods.md.
 """
 
 from __future__ import annotations

@@ -200,7 +200,7 @@ def _critical_text(res, sim) -> str:
 
 def _mirrors_text(res) -> str:
     lines = [f"{res.path}: {len(res.rows)} rows",
-             "exact rule (verification-methods.md section 7): N = ceil((180 - a)/t) + "
+             "exact rule (docs/verification-methods.md §7): N = ceil((180 - a)/t) + "
              "ceil((180 - t + a)/t) - [360/t is an even integer]",
              "(t = hinge angle, a = object angle from the first mirror, degrees)", ""]
     body = [[str(r["row"]), f"{r['angle_deg']:g}",

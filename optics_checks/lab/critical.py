@@ -1,6 +1,6 @@
 """Refractive index from measured critical angles.
 
-Model (formula sheet §11): at the critical angle the refracted ray grazes the face,
+Model (docs/chapter-formulas.md §11): at the critical angle the refracted ray grazes the face,
 ``n sin θc = 1``, so ``θc = asin(1/n)`` and each reading alone gives ``n_k = 1/sin θc,k``
 with ``σ(n_k) = cos θc / sin² θc · σ_θc``.
 
@@ -90,7 +90,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
     y = np.array([r[2] for r in rows])
     s = np.array([r[3] for r in rows])
 
-    def model(n):  # θc = asin(1/n), formula sheet §11
+    def model(n):  # θc = asin(1/n), docs/chapter-formulas.md §11
         return np.full_like(y, math.asin(1.0 / n))
 
     def d_n(n):
@@ -121,7 +121,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
     for row, line, tc, sig in rows:
         sig_s = sig * scale
         res = tc - theta_c
-        n_k = 1.0 / math.sin(tc)  # n = 1/sin θc, formula sheet §11
+        n_k = 1.0 / math.sin(tc)  # n = 1/sin θc, docs/chapter-formulas.md §11
         n_k_sigma = math.cos(tc) / math.sin(tc) ** 2 * sig_s
         out.append({"row": row, "line": line, "critical_deg": math.degrees(tc),
                     "predicted_deg": math.degrees(theta_c), "residual_deg": math.degrees(res),

@@ -1,6 +1,6 @@
 """Counted images between two hinged mirrors against the exact rule.
 
-The exact count (verification-methods.md §7), with hinge angle θ and the object at
+The exact count (docs/verification-methods.md §7), with hinge angle θ and the object at
 angle α from the first mirror (default: the bisector, α = θ/2), is
 
     N = ⌈(180° − α)/θ⌉ + ⌈(180° − θ + α)/θ⌉ − [360/θ is an even integer],
@@ -13,6 +13,8 @@ A row is flagged ``mismatch`` when the counted number differs from N. Positions 
 ``frac((180° − α)/θ) = frac(360/θ)`` (the bisector for odd 360/θ) are ``boundary``
 positions: an image there lies exactly on a mirror's extension, so a real bench may
 show one image more or less; the row's ``note`` says so.
+
+Bare § numbers in this module refer to docs/verification-methods.md.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ class MirrorsResult:
 
 
 def textbook_count(theta_deg: float) -> float:
-    """The textbook ``360/θ − 1`` (verification-methods.md §7), not rounded."""
+    """The textbook ``360/θ − 1`` (docs/verification-methods.md §7), not rounded."""
     return 360.0 / theta_deg - 1.0
 
 
@@ -68,7 +70,7 @@ def compare_mirrors(path) -> MirrorsResult:
         if not 0.0 < alpha < theta:
             raise LabDataError(f"{table.where(k)}: object_angle_deg {alpha:g} must be between "
                                f"0 and angle_deg {theta:g} (exclusive)")
-        expected = mirror_image_count(theta, alpha)  # verification-methods.md §7
+        expected = mirror_image_count(theta, alpha)  # docs/verification-methods.md §7
         boundary = is_boundary(theta, alpha)
         ratio = 360.0 / theta
         naive = textbook_count(theta)

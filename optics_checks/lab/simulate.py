@@ -21,6 +21,8 @@ from its geometry). The traced refraction angle is the angle between the directi
 leaving the flat face and the face's normal line; it is compared with Snell's law
 (docs/chapter-formulas.md §11) and must agree to :func:`tolerance`; a TIR row must
 reflect, at the angle of incidence (law of reflection, docs/chapter-formulas.md §11).
+
+Bare § numbers in this module refer to docs/chapter-formulas.md.
 """
 
 from __future__ import annotations

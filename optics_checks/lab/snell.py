@@ -1,6 +1,6 @@
 """Fit the refractive index of a semicircular block to measured Snell angle pairs.
 
-Model (Snell's law, formula sheet §11, ``n₁ sin θ₁ = n₂ sin θ₂`` with air ``n = 1``):
+Model (Snell's law, docs/chapter-formulas.md §11, ``n₁ sin θ₁ = n₂ sin θ₂`` with air ``n = 1``):
 
 * ``in`` row, air → block: ``θr = asin(sin θi / n)``;
 * ``out`` row, block → air: ``θr = asin(n sin θi)``, and total internal reflection (no
@@ -23,7 +23,8 @@ reported as ``tir_lower_bound`` and each is checked against the fit, flagged
 ``tir-inconsistent`` when ``θi < θc(n) − 3 sqrt(σ_i² + σ_θc²)``. A refracted row is an
 ``outlier`` when ``|residual| > 3 σ_eff``.
 
-Critical angle: ``θc = asin(1/n)`` (formula sheet §11), ``σ_θc = σ_n / (n sqrt(n² − 1))``.
+Critical angle: ``θc = asin(1/n)`` (docs/chapter-formulas.md §11),
+``σ_θc = σ_n / (n sqrt(n² − 1))``.
 """
 
 from __future__ import annotations
@@ -84,7 +85,7 @@ class SnellResult:
 # The model --------------------------------------------------------------------------------
 
 def refraction_angle(theta_i, n, direction):
-    """Snell's law (formula sheet §11): refraction angle(s) in radians, NaN under TIR.
+    """Snell's law (docs/chapter-formulas.md §11): refraction angle(s) in radians, NaN under TIR.
 
     ``direction`` is ``"in"`` (air → block, ``asin(sin θi / n)``) or ``"out"``
     (block → air, ``asin(n sin θi)``); arrays broadcast, ``direction`` may be an array
@@ -98,7 +99,7 @@ def refraction_angle(theta_i, n, direction):
 
 
 def _derivatives(theta_i: np.ndarray, n: float, out: np.ndarray):
-    """``θr``, ``∂θr/∂θi`` and ``∂θr/∂n`` of the Snell model (formula sheet §11)."""
+    """``θr``, ``∂θr/∂θi`` and ``∂θr/∂n`` of the Snell model (docs/chapter-formulas.md §11)."""
     si, ci = np.sin(theta_i), np.cos(theta_i)
     s = np.where(out, n * si, si / n)
     cr = np.sqrt(np.maximum((1.0 - s) * (1.0 + s), 0.0))
@@ -110,7 +111,7 @@ def _derivatives(theta_i: np.ndarray, n: float, out: np.ndarray):
 
 
 def critical_angle(n: float, n_sigma: float | None) -> tuple[float | None, float | None]:
-    """``θc = asin(1/n)`` and its propagated σ in radians (formula sheet §11)."""
+    """``θc = asin(1/n)`` and its propagated σ in radians (docs/chapter-formulas.md §11)."""
     if not n > 1.0:
         return None, None
     theta_c = math.asin(1.0 / n)

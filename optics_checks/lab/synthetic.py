@@ -6,6 +6,8 @@ true angles are on a nominal grid, and each recorded angle is the true one plus 
 independent Gaussian reading error, ``N(0, σ²)``, optionally rounded to a protractor
 resolution. Under total internal reflection (decided on the *true* angle) the refracted
 angle is left empty.
+
+Bare § numbers in this module refer to docs/chapter-formulas.md.
 """
 
 from __future__ import annotations
@@ -66,7 +68,10 @@ def snell_rows(n: float, incidences_deg: Iterable[float], rng: np.random.Generat
 
 def critical_rows(n: float, count: int, rng: np.random.Generator, sigma_deg: float = 0.5,
                   resolution_deg: float | None = None) -> list[dict]:
-    """``count`` readings of the critical angle ``asin(1/n)`` (formula sheet §11) + noise."""
+    """``count`` noisy readings of the critical angle ``asin(1/n)``.
+
+    docs/chapter-formulas.md §11.
+    """
     theta_c = math.degrees(math.asin(1.0 / n))
     return [{"critical_deg": _round(theta_c + sigma_deg * rng.standard_normal(), resolution_deg),
              "critical_err_deg": sigma_deg} for _ in range(count)]

@@ -4,7 +4,7 @@ Inputs are literal numbers (or explicit float64 formulas of a few literals, eval
 once at import). Every case states why it is hard, where it comes from, the quantity
 measured and its bound in terms of the unit roundoff ``u`` of the implementation's
 declared dtype and the case's condition number. Sources are the issue threads and papers
-of verification-methods.md §2–§4. The generated families (self-intersection) are
+of docs/verification-methods.md §2–§4. The generated families (self-intersection) are
 described here and drawn in :mod:`optics_checks.stability.spawned`.
 """
 
@@ -86,18 +86,18 @@ CASES: tuple[Case, ...] = (
     Case("quadratic-small-root-2e4", "quadratic",
          "naive (−b ± √Δ)/2a cancels for the small root: relative error 8.6e-9 in float64, "
          "exactly 0 in float32",
-         "Numerical Recipes §5.6; pbrt-v4 Quadratic; verification-methods.md §0",
+         "Numerical Recipes §5.6; pbrt-v4 Quadratic; docs/verification-methods.md §0",
          _QUAD, _QUAD_BOUND, {"coeffs": [1.0, -2e4, 1.0]}),
     Case("quadratic-b-zero", "quadratic",
          "b = 0 with a sign() returning 0 gives q = 0 and the root c/q = inf",
          "arborx/ArborX PR #461", _QUAD, _QUAD_BOUND, {"coeffs": [1.0, 0.0, -4.0]}),
     Case("quadratic-huge-b-1e10", "quadratic",
          "|b| ≫ |ac|: the naive small root −1e-10 evaluates to exactly 0",
-         "verification-methods.md §4 row 5 (|b| ≫ |ac|)", _QUAD, _QUAD_BOUND,
+         "docs/verification-methods.md §4 row 5 (|b| ≫ |ac|)", _QUAD, _QUAD_BOUND,
          {"coeffs": [1.0, 1e10, 1.0]}),
     Case("quadratic-double-root", "quadratic",
          "Δ = 0 exactly: a double root must not be lost to a strict Δ > 0 test",
-         "verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
+         "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
          {"coeffs": [1.0, -2.0, 1.0]}),
     # --- sphere intersection (intersect) ------------------------------------------------
     Case("sphere-far-small-1e7", "sphere",
@@ -132,7 +132,7 @@ CASES: tuple[Case, ...] = (
           "o": [-10.0, 1.0 - 1e-12, 0.0], "d": [1.0, 0.0, 0.0]}),
     Case("sphere-limb-miss-1e-8", "sphere",
          "h = r(1 + 1e-8) must miss: a tolerant discriminant test reports a phantom hit",
-         "POV-Ray sphere EPSILON (verification-methods.md §3.3)", _HIT,
+         "POV-Ray sphere EPSILON (docs/verification-methods.md §3.3)", _HIT,
          _HIT_BOUND + "; X = |o − c|",
          {"shape": {"shape": "sphere", "center": [0.0, 0.0, 0.0], "radius": 1.0},
           "o": [-10.0, 1.0 + 1e-8, 0.0], "d": [1.0, 0.0, 0.0]}),
@@ -141,14 +141,14 @@ CASES: tuple[Case, ...] = (
            f"θc {'−' if side == 'minus' else '+'} {tag} rad inside glass: cos θt = √k with "
            f"k ≈ {'' if side == 'minus' else '−'}2.2·{tag}; relative error of cos θt grows "
            "like u/cos²θt" + ("" if side == "minus" else " (TIR required)"),
-           "verification-methods.md §4 row 6 and the float32 table there (false TIR at "
+           "docs/verification-methods.md §4 row 6 and the float32 table there (false TIR at "
            "1e-9); RTIOW #559/#732", _REFR, _REFR_BOUND,
            {"d": _at_angle(_TC + (-off if side == "minus" else off)),
             "n": [0.0, 0.6, 0.8], "eta": 1.5})
       for side in ("minus", "plus") for tag, off in (("1e-6", 1e-6), ("1e-9", 1e-9))),
     Case("refract-grazing-1e-8", "refraction",
          "θi = 90° − 1e-8 from air into glass: cos θi ≈ 1e-8, θt at the critical angle",
-         "verification-methods.md §4 row 6; glm PR #1452", _REFR, _REFR_BOUND,
+         "docs/verification-methods.md §4 row 6; glm PR #1452", _REFR, _REFR_BOUND,
          {"d": _at_angle(math.pi / 2 - 1e-8), "n": [0.0, 0.6, 0.8], "eta": 1 / 1.5}),
     Case("refract-grazing-exact", "refraction",
          "d exactly tangent (cos θi = 0) from the less dense side: must transmit at θc, "
@@ -156,15 +156,15 @@ CASES: tuple[Case, ...] = (
          _REFR, _REFR_BOUND, {"d": [1.0, 0.0, 0.0], "n": [0.0, 0.0, 1.0], "eta": 1 / 1.5}),
     Case("refract-eta-one", "refraction",
          "η = 1 (index matched): t must equal d to rounding, at any angle",
-         "Mitsuba 3 test_fresnel η = 1; verification-methods.md §1.4", _REFR, _REFR_BOUND,
+         "Mitsuba 3 test_fresnel η = 1; docs/verification-methods.md §1.4", _REFR, _REFR_BOUND,
          {"d": _at_angle(1.2), "n": [0.0, 0.6, 0.8], "eta": 1.0}),
     Case("refract-eta-large-100", "refraction",
          "η = 100: terms of size η² = 1e4 cancel to give k = 0.75",
-         "verification-methods.md §4 row 6 (extreme η)", _REFR, _REFR_BOUND,
+         "docs/verification-methods.md §4 row 6 (extreme η)", _REFR, _REFR_BOUND,
          {"d": _at_angle(math.asin(0.005)), "n": [0.0, 0.6, 0.8], "eta": 100.0}),
     Case("refract-eta-small-0.01", "refraction",
          "η = 0.01 at 80°: the transmitted ray hugs the normal, t ≈ −n + 0.01·d⊥",
-         "verification-methods.md §4 row 6 (extreme η)", _REFR, _REFR_BOUND,
+         "docs/verification-methods.md §4 row 6 (extreme η)", _REFR, _REFR_BOUND,
          {"d": _at_angle(math.radians(80)), "n": [0.0, 0.6, 0.8], "eta": 0.01}),
     Case("refract-normal-incidence", "refraction",
          "d = −n exactly: sin θi = 0, t = −n exactly for every η (no 0/0 in a tangent frame)",
@@ -183,16 +183,16 @@ CASES: tuple[Case, ...] = (
          {"cos_i": 0.0, "eta": 1 / 1.5}),
     Case("fresnel-grazing-1e-8", "fresnel",
          "cos θi = 1e-8: R = 1 − O(1e-8), the slope ∂R/∂cos θi is large",
-         "verification-methods.md §4 row 7", _FRES, _FRES_BOUND,
+         "docs/verification-methods.md §4 row 7", _FRES, _FRES_BOUND,
          {"cos_i": 1e-8, "eta": 1 / 1.5}),
     Case("fresnel-tiny-cos-1e-300", "fresnel",
          "cos θi = 1e-300: products like η·cos θi underflow toward subnormals",
-         "verification-methods.md §4 row 7 (cos θi = 1e−300)", _FRES, _FRES_BOUND,
+         "docs/verification-methods.md §4 row 7 (cos θi = 1e−300)", _FRES, _FRES_BOUND,
          {"cos_i": 1e-300, "eta": 1 / 1.5}),
     Case("fresnel-eta-one-grazing", "fresnel",
          "η = 1 and cos θi = 0: R is 0/0, genuinely ambiguous — reference and Mitsuba 0, "
          "pbrt 1; either is accepted here and only here",
-         "pbrt-v4 FrDielectric(0, 1) = 1; Mitsuba fresnel.h; verification-methods.md §0",
+         "pbrt-v4 FrDielectric(0, 1) = 1; Mitsuba fresnel.h; docs/verification-methods.md §0",
          _FRES, _FRES_BOUND + "; accepted values {0, 1}",
          {"cos_i": 0.0, "eta": 1.0, "accept": [0.0, 1.0]}),
     Case("fresnel-eta-one", "fresnel",
@@ -201,31 +201,32 @@ CASES: tuple[Case, ...] = (
          _FRES, _FRES_BOUND, {"cos_i": 0.5, "eta": 1.0}),
     Case("fresnel-eta-near-one", "fresnel",
          "η = 1 + 1e-12: R ≈ 1e-25, computed from differences of nearly equal terms",
-         "verification-methods.md §4 row 7 (η = 1 ± 1e−12)", _FRES, _FRES_BOUND,
+         "docs/verification-methods.md §4 row 7 (η = 1 ± 1e−12)", _FRES, _FRES_BOUND,
          {"cos_i": 0.5, "eta": 1.0 + 1e-12}),
     Case("fresnel-critical-minus-1e-9", "fresnel",
          "1e-9 rad below the critical angle: R → 1 like √k, continuity into TIR",
-         "verification-methods.md §4 row 6(e) (F continuous → 1); yocto-gl #452",
+         "docs/verification-methods.md §4 row 6(e) (F continuous → 1); yocto-gl #452",
          _FRES, _FRES_BOUND, {"cos_i": math.cos(_TC - 1e-9), "eta": 1.5}),
     # --- vectors (normalize) -------------------------------------------------------------
     Case("normalize-tiny", "vectors",
          "components 1e-200 (float32: 1e-25): |v|² underflows to 0 and v/|v| is inf/NaN",
-         "KhronosGroup/WebGL #3697; greggman/wgpu-matrix #38; verification-methods.md §4 row 8",
+         "KhronosGroup/WebGL #3697; greggman/wgpu-matrix #38; "
+         "docs/verification-methods.md §4 row 8",
          _NORM, _NORM_BOUND,
          {"v": {"float64": [1e-200, -2e-200, 2e-200], "float32": [1e-25, -2e-25, 2e-25]}}),
     Case("normalize-huge", "vectors",
          "components 1e200 (float32: 1e30): |v|² overflows to inf and v/|v| is 0",
-         "verification-methods.md §4 row 8 (float32 normalize(v, v, v) at 1e20 gives 0)",
+         "docs/verification-methods.md §4 row 8 (float32 normalize(v, v, v) at 1e20 gives 0)",
          _NORM, _NORM_BOUND,
          {"v": {"float64": [1e200, 2e200, -2e200], "float32": [1e30, 2e30, -2e30]}}),
     Case("normalize-subnormal", "vectors",
          "subnormal components (3, 4, 0)·min_subnormal: only a scaled norm gets (0.6, 0.8, 0)",
-         "verification-methods.md §4 row 8 (components to 1e−45)", _NORM, _NORM_BOUND,
+         "docs/verification-methods.md §4 row 8 (components to 1e−45)", _NORM, _NORM_BOUND,
          {"v": {"float64": [3 * 5e-324, 4 * 5e-324, 0.0],
                 "float32": [3 * 1.401298464324817e-45, 4 * 1.401298464324817e-45, 0.0]}}),
     Case("normalize-largest-finite", "vectors",
          "every component the largest finite float: |v|² and even max|v_i|·√3 overflow",
-         "verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,
+         "docs/verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,
          {"v": {"float64": [1.7976931348623157e308] * 3,
                 "float32": [3.4028234663852886e38] * 3}}),
     # --- cylinders and cones (intersect) -------------------------------------------------
@@ -242,14 +243,14 @@ CASES: tuple[Case, ...] = (
                     "radius": 0.5}, "o": [0.1, 0.2, 1.0], "d": [0.0, 0.0, 1.0]}),
     Case("cylinder-near-axis-1e-12", "cylinder_cone",
          "1e-12 rad from the axis: A = 1e-24, the wall roots are at ±1e12 and q/A overflows",
-         "celeritas-project/celeritas PR #627; verification-methods.md §4 row 11", _HIT,
+         "celeritas-project/celeritas PR #627; docs/verification-methods.md §4 row 11", _HIT,
          _HIT_BOUND, {"shape": {"shape": "cylinder", "base": [0.0, 0.0, 0.0],
                                 "top": [0.0, 0.0, 2.0], "radius": 0.5},
                       "o": [0.1, 0.2, 1.0], "d": _unit([1e-12, 0.0, 1.0])}),
     Case("cylinder-cap-rim", "cylinder_cone",
          "aimed exactly at the rim circle: wall and cap roots coincide, one may be dropped "
          "or the rim counted twice", "VisRTX PR #334 (rim never over-counts); "
-                                     "verification-methods.md §4 row 11", _HIT, _HIT_BOUND,
+                                     "docs/verification-methods.md §4 row 11", _HIT, _HIT_BOUND,
          {"shape": {"shape": "cylinder", "base": [0.0, 0.0, 0.0], "top": [0.0, 0.0, 2.0],
                     "radius": 0.5}, "o": [3.5, 0.0, 5.0], "d": _unit([-1.0, 0.0, -1.0])}),
     Case("cylinder-perpendicular", "cylinder_cone",
@@ -276,7 +277,7 @@ CASES: tuple[Case, ...] = (
           "kappa": 5.0}),
     Case("cone-parallel-generator", "cylinder_cone",
          "parallel to a generator line: A = 0, only the linear root exists",
-         "verification-methods.md §4 row 12; ANARI-SDK PR #362", _HIT, _HIT_BOUND,
+         "docs/verification-methods.md §4 row 12; ANARI-SDK PR #362", _HIT, _HIT_BOUND,
          {"shape": {"shape": "cone", "base": [0.0, 0.0, 0.0], "apex": [0.0, 0.0, 2.0],
                     "radius": 1.0}, "o": [-0.6, 0.0, 3.0], "d": _unit([0.5, 0.0, -1.0])}),
     Case("cone-base-rim", "cylinder_cone",
@@ -293,7 +294,7 @@ CASES: tuple[Case, ...] = (
     *(Case(f"torus-far-{tag}", "torus",
            f"through the tube from {tag} away: quartic coefficients scale like D⁴; a textbook "
            f"solver has t errors of 1e-5..1e-2 at 1e3 and finds 0 of 4 roots at 1e5",
-           "verification-methods.md §3.2, §3.4; POV-Ray torus.cpp (move closer)", _HIT,
+           "docs/verification-methods.md §3.2, §3.4; POV-Ray torus.cpp (move closer)", _HIT,
            _HIT_BOUND + "; X = |o − c|",
            {"shape": {"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0],
                       "major_radius": 1.0, "minor_radius": 0.25},
@@ -302,7 +303,7 @@ CASES: tuple[Case, ...] = (
     *(Case(f"torus-inner-tangent-{tag}", "torus",
            f"inside the tube toward the inner equator, {tag} from tangent: the exit is one of "
            f"two roots ±√(2(R − r)δ) merging as δ → 0 (a near-double root)",
-           "verification-methods.md §3.2(2), §3.4 (2 of 4 roots found at δ = 1e-8)", _HIT,
+           "docs/verification-methods.md §3.2(2), §3.4 (2 of 4 roots found at δ = 1e-8)", _HIT,
            _HIT_BOUND,
            {"shape": {"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0],
                       "major_radius": 1.0, "minor_radius": 0.25},
@@ -310,20 +311,20 @@ CASES: tuple[Case, ...] = (
       for tag, delta in (("1e-6", 1e-6), ("1e-8", 1e-8))),
     Case("torus-axis-through-hole", "torus",
          "along the axis through the hole from 1e3: a biquadratic with no real root (miss)",
-         "verification-methods.md §3.2(4) (symmetric rays)", _HIT, _HIT_BOUND,
+         "docs/verification-methods.md §3.2(4) (symmetric rays)", _HIT, _HIT_BOUND,
          {"shape": {"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0],
                     "major_radius": 1.0, "minor_radius": 0.25},
           "o": [0.0, 0.0, -1e3], "d": [0.0, 0.0, 1.0]}),
     Case("torus-equator-through-centre", "torus",
          "in the equatorial plane through the centre from 1e3: odd coefficients vanish "
-         "(biquadratic), four real roots ±(R ± r)", "verification-methods.md §3.2(4)", _HIT,
+         "(biquadratic), four real roots ±(R ± r)", "docs/verification-methods.md §3.2(4)", _HIT,
          _HIT_BOUND + "; X = |o − c|",
          {"shape": {"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0],
                     "major_radius": 1.0, "minor_radius": 0.25},
           "o": [-1e3, 0.0, 0.0], "d": [1.0, 0.0, 0.0]}),
     Case("torus-graze-top-1e-6", "torus",
          "over the top of the tube at z = r − 1e-6 from 1e3: a near-double root 1e3 away",
-         "verification-methods.md §3.4 (graze top, 2.1e-4 naive error)", _HIT,
+         "docs/verification-methods.md §3.4 (graze top, 2.1e-4 naive error)", _HIT,
          _HIT_BOUND + "; X = |o − c|",
          {"shape": {"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0],
                     "major_radius": 1.0, "minor_radius": 0.25},
@@ -331,7 +332,7 @@ CASES: tuple[Case, ...] = (
 )
 
 #: The 24 hard quartics of Algorithm 1010 (Orellana & De Michele 2020, Table 1, from
-#: cridemichel/quarticpp accuracytest.cpp; verification-methods.md §3.1): roots or, for
+#: cridemichel/quarticpp accuracytest.cpp; docs/verification-methods.md §3.1): roots or, for
 #: 23–24, coefficients (highest first). ``complex(a, b)`` stands for the pair a ± bi.
 QUARTIC_1010: tuple[tuple[str, dict[str, Any]], ...] = (
     ("roots spread over 9 decades", {"roots": [1e9, 1e6, 1e3, 1.0]}),
@@ -366,7 +367,7 @@ QUARTIC_1010: tuple[tuple[str, dict[str, Any]], ...] = (
 CASES += tuple(
     Case(f"quartic-1010-{i:02d}", "quartic", f"Algorithm 1010 case {i}: {label}",
          "Orellana & De Michele 2020 (ACM TOMS 46(2) Art. 20), Table 1; Strobach 2010 "
-         "(cases 14–18); verification-methods.md §3.1", _QUAD, _QUAD_BOUND, data)
+         "(cases 14–18); docs/verification-methods.md §3.1", _QUAD, _QUAD_BOUND, data)
     for i, (label, data) in enumerate(QUARTIC_1010, start=1))
 
 #: Self-intersection families: drawn by :mod:`optics_checks.stability.spawned`.

@@ -2,7 +2,7 @@
 
 For each shape kind a unit-size shape is scaled by ``s = 10^k`` (k = −8, −6, …, 8) and
 translated by ``s·10^U(−1, 3)`` in a random direction (pbrt-v4 ``TestReintersectConvex``
-draws scales and translations the same way; verification-methods.md §2.4). Its
+draws scales and translations the same way; docs/verification-methods.md §2.4). Its
 parameters are rounded to the implementation's dtype, exact surface points are computed
 on the *rounded* shape in 50 digits, and the implementation receives their rounding. The
 answer is that of the exact point: the next crossing ``t > 0`` along each direction.

@@ -1,6 +1,6 @@
 """The chapter's lights, one module each; :data:`LIGHTS` maps a scene ``type`` to its class.
 
-``ambient`` is handled by the scene loader (it is a constant term, formula sheet §3).
+``ambient`` is handled by the scene loader (it is a constant term, docs/chapter-formulas.md §3).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The chapter's multi-point sources: sphere, tube and window lights (formula sheet §10).
+"""The chapter's multi-point sources: sphere, tube and window lights (docs/chapter-formulas.md §10).
 
 A source of N points is N point lights, each with its own shadow ray and attenuation,
 carrying the full colour and averaged: ``L = (1/N) Σ L_i``. Points are placed once per
@@ -8,7 +8,7 @@ not depend on tiling. Strategies: ``random`` (area-uniform), ``stratified`` (jit
 θ-uniform sphere recipe, **biased**: points bunch at the poles), and ``grid``:
 POV-Ray's ``area_light`` (window and tube only), which shades from the light's centre
 and multiplies by the weighted average visibility of an n₁ × n₂ grid spanning the full
-axes, edges included (semantics §4).
+axes, edges included (docs/povray-semantics.md §4).
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ def _grid(t: Table, centre, a1, a2, dims_default):
 
 
 class SphereLight(AreaLight):
-    """Points on a sphere ``r_lum = r_sphère + R ŝ`` (formula sheet §10)."""
+    """Points on a sphere ``r_lum = r_sphère + R ŝ`` (docs/chapter-formulas.md §10)."""
 
     kind = "sphere"
 
@@ -139,7 +139,7 @@ class SphereLight(AreaLight):
 
 
 class TubeLight(AreaLight):
-    """Points on the segment ``r₁ + u (r₂ − r₁)`` (formula sheet §10)."""
+    """Points on the segment ``r₁ + u (r₂ − r₁)`` (docs/chapter-formulas.md §10)."""
 
     kind = "tube"
 
@@ -158,7 +158,7 @@ class TubeLight(AreaLight):
 
 
 class WindowLight(AreaLight):
-    """Points on the rectangle ``r_c + (u − ½) A₁ + (w − ½) A₂`` (formula sheet §10).
+    """Points on the rectangle ``r_c + (u − ½) A₁ + (w − ½) A₂`` (docs/chapter-formulas.md §10).
 
     ``axis1`` and ``axis2`` are the full edge vectors, as POV-Ray's ``area_light``.
     """

@@ -1,4 +1,4 @@
-"""Distance attenuation ``A = 1/(C_const + C_lin·d + C_quad·d²)`` (formula sheet §6)."""
+"""Distance attenuation ``A = 1/(C_const + C_lin·d + C_quad·d²)`` (docs/chapter-formulas.md §6)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ def read_attenuation(t: Table) -> tuple[float, float, float]:
 
 
 def attenuation(coeffs: tuple[float, float, float], d: np.ndarray) -> np.ndarray:
-    """``1/(C_const + C_lin·d + C_quad·d²)`` for distances ``d`` (formula sheet §6)."""
+    """``1/(C_const + C_lin·d + C_quad·d²)`` for distances ``d`` (docs/chapter-formulas.md §6)."""
     c, lin, q = coeffs
     if lin == 0.0 and q == 0.0:
         return np.full_like(d, 1.0 / c)

@@ -4,7 +4,7 @@ A light answers ``illuminate(p)`` for M shading points with a list of
 :class:`Illumination` records. A record may cover k light points at once: its arrays
 have length L = k·M, entry ``l`` belonging to shading point ``l % M`` (point-major
 layout). A point light gives one record with k = 1; the chapter's multi-point sources
-give their N points (each weighted 1/N, formula sheet §10) in chunks of
+give their N points (each weighted 1/N, docs/chapter-formulas.md §10) in chunks of
 :data:`POINTS_PER_RECORD`, so that each shadow-ray query is one large batch; POV-Ray's
 area-light grid gives one record shaded from the centre whose visibility averages many
 shadow rays. Chunks have a fixed size (not one that depends on M), so per-pixel sums
@@ -40,7 +40,7 @@ class Illumination:
     """Light arriving at shading points from k light points (L = k·M entries).
 
     The incident light is ``color · factor · V`` with ``V`` the weighted visibility of
-    ``shadows`` (product of filters along each shadow ray, formula sheet §2); no
+    ``shadows`` (product of filters along each shadow ray, docs/chapter-formulas.md §2); no
     shadow targets means the light is shadowless.
     """
 

@@ -1,4 +1,7 @@
-"""Directional light: ``L = L·max(0, N·L̂)``, ``L̂ = −ô/|ô|``, no attenuation (formula sheet §5)."""
+"""Directional light: ``L = L·max(0, N·L̂)``, ``L̂ = −ô/|ô|``, no attenuation.
+
+docs/chapter-formulas.md §5.
+"""
 
 from __future__ import annotations
 

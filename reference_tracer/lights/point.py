@@ -1,4 +1,4 @@
-"""Point light with distance attenuation (formula sheet §6–§7)."""
+"""Point light with distance attenuation (docs/chapter-formulas.md §6–§7)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def toward(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class PointLight(Light):
-    """``L_ponctuelle = A(d)·L·max(0, N·L̂)`` (formula sheet §7)."""
+    """``L_ponctuelle = A(d)·L·max(0, N·L̂)`` (docs/chapter-formulas.md §7)."""
 
     kind = "point"
 

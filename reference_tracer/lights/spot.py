@@ -1,10 +1,10 @@
 """Spotlight: a point light restricted to a cone, with the chapter's or POV-Ray's profile.
 
-Chapter profile (formula sheet §8): inside the cone ``ô·d̂ ≥ cos(θ/2)``,
+Chapter profile (docs/chapter-formulas.md §8): inside the cone ``ô·d̂ ≥ cos(θ/2)``,
 ``C = (1 − t)·C_max + t·C_min`` with ``t = (1 − ô·d̂)/(1 − cos(θ/2))``; 0 outside.
 θ is the **full** opening angle.
 
-POV-Ray profile (povray-3.7-semantics.md §4): ``a = cos^tightness`` times
+POV-Ray profile (docs/povray-semantics.md §4): ``a = cos^tightness`` times
 ``smoothstep(cos falloff, cos radius, cos)`` below the hotspot; ``radius`` and
 ``falloff`` are angles measured from the axis (half-angles), as in POV-Ray's SDL.
 """
@@ -23,7 +23,7 @@ from .point import toward
 
 
 def chapter_profile(cos_a: np.ndarray, theta_deg: float, c_max: float, c_min: float) -> np.ndarray:
-    """``C(ô·d̂)`` of formula sheet §8; zero outside the cone of full angle θ."""
+    """``C(ô·d̂)`` of docs/chapter-formulas.md §8; zero outside the cone of full angle θ."""
     cos_half = math.cos(math.radians(theta_deg) / 2.0)
     t = (1.0 - cos_a) / (1.0 - cos_half)
     return np.where(cos_a >= cos_half, (1.0 - t) * c_max + t * c_min, 0.0)
@@ -31,7 +31,7 @@ def chapter_profile(cos_a: np.ndarray, theta_deg: float, c_max: float, c_min: fl
 
 def povray_profile(cos_a: np.ndarray, radius_deg: float, falloff_deg: float,
                    tightness: float) -> np.ndarray:
-    """POV-Ray 3.7's spotlight factor (``Attenuate_Light``, semantics §4)."""
+    """POV-Ray 3.7's spotlight factor (``Attenuate_Light``, docs/povray-semantics.md §4)."""
     pos = cos_a > 0.0
     c = np.where(pos, cos_a, 0.0)
     a = np.power(c, tightness) if tightness != 0.0 else np.ones_like(c)

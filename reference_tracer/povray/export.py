@@ -1,6 +1,6 @@
 """Scene → POV-Ray 3.7 SDL, following the exact-match mapping of the semantics document.
 
-Every rule used here is from ``povray-3.7-semantics.md`` (cited by section in the
+Every rule used here is from ``docs/povray-semantics.md`` (cited by section in the
 comments). :func:`export_scene` writes SDL that POV-Ray renders to the tracer's image
 (to 16-bit rounding) when the scene lies in the exact subset (§8). A feature outside
 it is refused with :class:`ExportError` naming the feature and where it is, unless
@@ -20,6 +20,8 @@ Exact mappings (§8):
   ``area_light`` (§4);
 * filters once per surface crossing (§5), mirrors ``reflection kr``, glass
   ``interior { ior }`` (§6), ``max_trace_level = max_depth``, ``adc_bailout 0`` (§6).
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations
@@ -34,11 +36,12 @@ from ..lights import AreaLight, DirectionalLight, PointLight, SpotLight
 from ..scene import Material, Scene
 
 #: Distance of the ``parallel`` light's location from the look-at point: every shading
-#: point and blocker must lie on the near side of the plane through it (semantics §4).
+#: point and blocker must lie on the near side of the plane through it
+#: (docs/povray-semantics.md §4).
 PARALLEL_DISTANCE = 1.0e6
 
 #: Stand-in for C_const = 0 (pure inverse square): ``c = 1e-6`` matched at 16 bit in
-#: the semantics document's test (§8), but it is not exact in principle.
+#: the test of docs/povray-semantics.md §8, but it is not exact in principle.
 TINY_CONSTANT = 1.0e-6
 
 

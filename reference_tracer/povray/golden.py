@@ -15,7 +15,7 @@ tolerance class, image size, POV-Ray version, command line and the image's sha25
 Tolerance classes (:mod:`reference_tracer.compare`):
 
 ``exact``
-    the scene is in the exact subset (semantics §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
+    the scene is in the exact subset (docs/povray-semantics.md §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
     the pixels and ``≤ 1e-3`` on all (§10.1: shadow-cache pixels are the only known
     exception).
 ``exact-contact``
@@ -31,6 +31,8 @@ Tolerance classes (:mod:`reference_tracer.compare`):
     the scene uses the chapter's own model, exported with ``--approximate``; the
     same criterion applies on the pixels of a geometric mask where the two models
     agree (:func:`agreement_mask`), and the rest is not compared.
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations
@@ -59,7 +61,7 @@ DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "golden"
 TOLERANCE_CLASSES = ("exact", "exact-contact", "masked")
 
 #: POV-Ray's shadow rays ignore surfaces within this distance of the shading point,
-#: of the previous surface crossed, and of the light (semantics §5, §10.2).
+#: of the previous surface crossed, and of the light (docs/povray-semantics.md §5, §10.2).
 POV_SHADOW_TOLERANCE = 1.0e-3
 #: POV-Ray ignores intersections closer than this on every ray (§7 MIN_ISECT_DEPTH).
 POV_MIN_ISECT_DEPTH = 1.0e-4

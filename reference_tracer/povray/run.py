@@ -1,9 +1,11 @@
 """Run POV-Ray 3.7 headless and reproducibly, and parse its render statistics.
 
-The command line is the semantics document's (§2, §10):
+The command line is the one of docs/povray-semantics.md §2 and §10:
 ``povray -D -A +WT1 +FN16 File_Gamma=1.0 +W… +H… +I… +O…`` — no display, no
 antialiasing, one thread (the shadow cache makes multi-threaded renders order
 dependent, §10), 16-bit PNG with linear encoding (§2).
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations

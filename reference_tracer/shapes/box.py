@@ -12,7 +12,7 @@ class Box(Shape):
     """An axis-aligned box of centre ``center`` and edge lengths ``size``.
 
     ``size`` is one float (a cube) or three. POV-Ray's ``box { <a>, <b> }`` is the
-    box with centre ``(a + b)/2`` and size ``|b − a|`` (povray-3.7-semantics.md §7).
+    box with centre ``(a + b)/2`` and size ``|b − a|`` (docs/povray-semantics.md §7).
     """
 
     kind = "box"

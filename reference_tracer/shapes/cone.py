@@ -2,7 +2,7 @@
 
 ``ζ = (p − A)·û`` is the depth below the apex along ``û = (B − A)/H`` and ``q⊥`` the
 part of ``p − A`` perpendicular to ``û``. Capped by the base disc (a closed solid,
-POV-Ray's default for ``cone { B, r, A, 0 }``) or open; povray-3.7-semantics.md §7.
+POV-Ray's default for ``cone { B, r, A, 0 }``) or open; docs/povray-semantics.md §7.
 """
 
 from __future__ import annotations

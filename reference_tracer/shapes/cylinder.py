@@ -2,7 +2,7 @@
 
 ``z = (p − base)·â`` is the height along the unit axis ``â``, ``p⊥`` the part of
 ``p − base`` perpendicular to it. Capped (a closed solid, as POV-Ray's default) or an
-open tube (POV-Ray's ``open``); povray-3.7-semantics.md §7.
+open tube (POV-Ray's ``open``); docs/povray-semantics.md §7.
 """
 
 from __future__ import annotations

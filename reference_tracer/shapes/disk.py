@@ -11,7 +11,7 @@ from .base import BoundingSphere, Shape
 class Disk(Shape):
     """A disc of centre ``center``, normal ``normal`` (normalised here) and ``radius``.
 
-    POV-Ray's ``disc { <c>, <n>, r }`` (povray-3.7-semantics.md §7). The rim is
+    POV-Ray's ``disc { <c>, <n>, r }`` (docs/povray-semantics.md §7). The rim is
     included (``≤ r``).
     """
 

@@ -1,6 +1,6 @@
 """Rectangle (parallelogram) ``corner + u·edge1 + v·edge2``, u, v ∈ [0, 1]; flat, two-sided.
 
-The chapter's mirrors are rectangles hinged on a common edge (formula sheet §12).
+The chapter's mirrors are rectangles hinged on a common edge (docs/chapter-formulas.md §12).
 """
 
 from __future__ import annotations

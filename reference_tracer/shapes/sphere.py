@@ -18,7 +18,7 @@ class Sphere(Shape):
     perpendicular to the ray, formed as ``(r − |o⊥|)(r + |o⊥|)``. This is the
     "Precision Improvements for Ray/Sphere Intersection" form (Haines et al., Ray
     Tracing Gems ch. 7, also pbrt-v4): the textbook ``b² − c`` is exactly 0 in float64
-    for an r = 0.1 sphere seen from 10⁷ units away (verification-methods.md §0).
+    for an r = 0.1 sphere seen from 10⁷ units away (docs/verification-methods.md §0).
     """
 
     kind = "sphere"

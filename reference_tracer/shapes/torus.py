@@ -2,7 +2,7 @@
 
 ``R`` is the major radius (centre of the tube to the axis) and ``r < R`` the minor
 (tube) radius; POV-Ray's ``torus { R, r }`` is the same surface with axis ``y``
-(povray-3.7-semantics.md §7).
+(docs/povray-semantics.md §7).
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ class Torus(Shape):
 
     Notes
     -----
-    ``roots`` follows verification-methods.md §3: rays that miss the bounding sphere
+    ``roots`` follows docs/verification-methods.md §3: rays that miss the bounding sphere
     (radius ``R + r``) are culled; the others are moved to the point of their line
     nearest the centre (Wald, RTG II ch. 34; POV-Ray ``torus.cpp`` moves to the
     bounding sphere), expressed in the local frame in units of ``R + r``, so the

@@ -35,7 +35,7 @@ def test_srgb_preview_encodes_half_as_188(tmp_path):
         _, _, rows, info = png.Reader(file=fh).read()
         first = list(next(iter(rows)))
     assert info["bitdepth"] == 8
-    assert first[:3] == [188, 188, 188]  # POV-Ray semantics §2
+    assert first[:3] == [188, 188, 188]  # docs/povray-semantics.md §2
 
 
 def test_failed_write_leaves_no_partial_file(tmp_path):

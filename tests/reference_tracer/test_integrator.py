@@ -31,7 +31,7 @@ def test_centre_pixel_matches_hand_computed_blinn_phong():
     s = _top_down([FLOOR], mat, [{"type": "ambient", "color": [0.3, 0.3, 0.3]}, light])
     img, _ = render(s, workers=1)
     p = np.array([0.5, 0.6, 0.7])
-    a = 1.0 / (1 + 0.1 * 5 + 0.02 * 25)  # formula sheet §6
+    a = 1.0 / (1 + 0.1 * 5 + 0.02 * 25)  # docs/chapter-formulas.md §6
     l_hat = np.array([3, 0, 4]) / 5.0
     e = np.array([0, 0, 1.0])
     h = (e + l_hat) / np.linalg.norm(e + l_hat)
@@ -66,7 +66,7 @@ def _shadow_scene(filter_mode, n_spheres):
 
 
 @pytest.mark.parametrize("mode, n, expected", [
-    ("object", 1, [0.8, 0.8, 0.0]),                      # S = kt·color (formula sheet §2)
+    ("object", 1, [0.8, 0.8, 0.0]),  # S = kt·color, docs/chapter-formulas.md §2
     ("object", 2, [0.8 * 0.4, 0.0, 0.0]),                # S1·S2: the product rule
     ("surface", 1, [0.64, 0.64, 0.0]),                   # two crossings: S²
     ("surface", 2, [0.64 * 0.16, 0.0, 0.0]),

@@ -1,4 +1,4 @@
-"""Reflection and refraction against the chapter's JUnit vectors (formula sheet §11)."""
+"""Reflection and refraction against the chapter's JUnit vectors (docs/chapter-formulas.md §11)."""
 
 from __future__ import annotations
 
@@ -53,7 +53,7 @@ def test_tir_at_and_around_the_critical_angle():
 
 
 def test_fresnel_golden_values_at_eta_1_5():
-    # verification-methods.md §0 (Mitsuba test values)
+    # docs/verification-methods.md §0 (Mitsuba test values)
     c = np.cos(np.radians([0.0, 45.0, 80.0]))
     np.testing.assert_allclose(fresnel(c, 1 / 1.5), [0.04, 0.0502399110122, 0.387704354691473],
                                rtol=1e-11)

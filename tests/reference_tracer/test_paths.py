@@ -29,7 +29,8 @@ def test_slab_output_parallel_to_input(deg):
     assert [s.event for s in path] == ["refract", "refract", "escape"]
     assert (path[0].n1, path[0].n2, path[1].n1, path[1].n2) == (1.0, 1.5, 1.5, 1.0)
     np.testing.assert_allclose(path[-1].direction, d, atol=4e-16)
-    # inside: Snell's law (formula sheet §11), and the lateral shift t·sin(θi − θr)/cos θr
+    # inside: Snell's law (docs/chapter-formulas.md §11), and the lateral shift
+    # t·sin(θi − θr)/cos θr
     r = np.arcsin(np.sin(a) / 1.5)
     inner = path[1].direction
     np.testing.assert_allclose(np.arctan2(abs(inner[0]), abs(inner[2])), r, atol=1e-15)

@@ -24,9 +24,9 @@ def test_opaque_reference_variant_spawns_no_secondary_rays():
 
 
 def test_two_mirrors_at_90_degrees_never_exceed_the_path_count():
-    # Between mirrors at θ a ray reflects at most ceil(180/θ) = 2 times (formula sheet
-    # §12), kr is the only secondary ray: reflected <= 2 per camera ray, and raising the
-    # depth limit from 4 to 10 adds no ray at all.
+    # Between mirrors at θ a ray reflects at most ceil(180/θ) = 2 times
+    # (docs/chapter-formulas.md §12), kr is the only secondary ray: reflected <= 2 per camera
+    # ray, and raising the depth limit from 4 to 10 adds no ray at all.
     s4 = with_overrides(load_scene("mirrors-90-depth4"), 64, 48)
     _, st4 = render(s4, workers=1)
     _, st10 = render(with_overrides(s4, max_depth=10), workers=1)

@@ -46,7 +46,7 @@ def test_centre_ray_points_at_look_at_and_fov_spans_pixel_edges(scene_dict):
 
 
 def test_image_is_right_handed(scene_dict):
-    # A ball at +x must appear in the right half of the image (POV-Ray semantics §1).
+    # A ball at +x must appear in the right half of the image (docs/povray-semantics.md §1).
     scene_dict["objects"][1]["center"] = [2.5, 0, 1]
     scene_dict["objects"][1]["radius"] = 0.7
     scene_dict["image"].update(width=40, height=30)

@@ -34,7 +34,7 @@ def _rel_err(got, ref) -> float:
 
 
 S = 1e30
-# Orellana & De Michele 2020, Table 1 (verification-methods.md §3.1) plus two probes.
+# Orellana & De Michele 2020, Table 1 (docs/verification-methods.md §3.1) plus two probes.
 # Each entry: coefficients, expected number of real roots reported, and the bound on
 # max |x − x_ref| / |x_ref|. Bounds: ~10 ε for well-separated roots; for a root cluster
 # of width δ the condition number is ~ ε·scale/δ, hence 1e-5 (case 2, δ = 1e-3·2) and

@@ -16,7 +16,7 @@ is deterministic). They are **synthetic**, made from known truth with Gaussian n
 ``mirrors_hinged.csv``
     No noise: hinge angles 90, 72 (bisector and 20° off it), 60, 50 (non-integer
     360/θ: 8 images on the bisector), 45, 40, 30 and 100 (object at 10°: 3 images), counts from
-    the exact rule (verification-methods.md §7), except row 6 (45°): counted 8 instead
+    the exact rule (docs/verification-methods.md §7), except row 6 (45°): counted 8 instead
     of 7, a deliberate miscount that the command flags.
 """
 

@@ -11,7 +11,7 @@ from optics_checks.checks.mirrors import (
     window_margin,
 )
 
-#: (θ, α, N): textbook cases, the odd-n bisector rule, and verification-methods.md §7's
+#: (θ, α, N): textbook cases, the odd-n bisector rule, and docs/verification-methods.md §7's
 #: non-integer examples (θ = 50° on the bisector gives 8, not 7).
 HAND_PICKED = [
     (90, 45, 3), (90, 30, 3), (60, 30, 5), (60, 10, 5), (45, 22.5, 7), (30, 15, 11),

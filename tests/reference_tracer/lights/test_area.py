@@ -1,4 +1,5 @@
-"""Multi-point lights (formula sheet §10) and POV-Ray's area-light grid (semantics §4)."""
+"""Multi-point lights (docs/chapter-formulas.md §10) and POV-Ray's area-light grid
+(docs/povray-semantics.md §4)."""
 
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ def _irradiance(light, p, n):
 
 @pytest.mark.parametrize("strategy", ["random", "stratified", "fibonacci"])
 def test_multipoint_average_converges_to_point_light_far_away(strategy):
-    # Formula sheet §10: a fully visible N-point source equals one point light at the
+    # docs/chapter-formulas.md §10: a fully visible N-point source equals one point light at the
     # points' centroid for distant receivers; 1000 away the relative difference is
     # O((R/d)^2) = 4e-6 (a random set's centroid is off the centre by ~R/sqrt(N)).
     light = _sphere(strategy=strategy, attenuation=[1, 0, 0])
@@ -63,7 +64,8 @@ def test_points_lie_on_the_sphere():
 
 
 def test_seed_naive_bunches_points_at_the_poles():
-    # Formula sheet §10.1: 28.7 % of θ-uniform points within |z| > 0.9 R, 10 % if uniform.
+    # docs/chapter-formulas.md §10.1: 28.7 % of θ-uniform points within |z| > 0.9 R, 10 % if
+    # uniform.
     naive = _sphere(strategy="seed-naive", samples=20000)
     uniform = _sphere(strategy="random", samples=20000)
     cap = lambda lt: np.mean(np.abs(lt.points[2] - 10.0) > 1.8)  # noqa: E731

@@ -1,4 +1,4 @@
-"""Distance attenuation A = 1/(C_const + C_lin d + C_quad d²) (formula sheet §6)."""
+"""Distance attenuation A = 1/(C_const + C_lin d + C_quad d²) (docs/chapter-formulas.md §6)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,6 @@
-"""Spotlight profiles: the chapter's linear-in-cos rule and POV-Ray's smoothstep."""
+"""Spotlight profiles: the chapter's linear-in-cos rule and POV-Ray's smoothstep.
+
+Bare § numbers in this module refer to docs/chapter-formulas.md."""
 
 from __future__ import annotations
 
@@ -11,7 +13,7 @@ from reference_tracer.lights.spot import chapter_profile, povray_profile
 
 
 @pytest.mark.parametrize("theta, alpha, c", [
-    (70, 10, 0.92), (70, 20, 0.67), (70, 30, 0.26),     # formula sheet §8 table (C = 1 - t)
+    (70, 10, 0.92), (70, 20, 0.67), (70, 30, 0.26), # docs/chapter-formulas.md §8 (C = 1 − t)
     (120, 10, 0.97), (120, 20, 0.88), (120, 30, 0.73),
 ])
 def test_chapter_profile_matches_formula_sheet_table(theta, alpha, c):

@@ -16,7 +16,7 @@ def rays(*pairs):
     return o, d / np.linalg.norm(d, axis=0)
 
 
-BOX = Box((0.0, 0.0, 1.0), 2.0)  # the cube of povray-3.7-semantics.md §7
+BOX = Box((0.0, 0.0, 1.0), 2.0)  # the cube of docs/povray-semantics.md §7
 
 
 def test_entry_exit_and_miss():

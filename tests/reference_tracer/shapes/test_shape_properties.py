@@ -1,7 +1,7 @@
 """Properties every registered shape must have, at scales 1e-8..1e8 (pbrt-v4 pExp style).
 
 (a) each reported root ``t`` puts ``o + t d`` on the surface, to rounding;
-(b) pbrt's ``TestReintersectConvex`` (shapes_test.cpp; verification-methods.md §2.4):
+(b) pbrt's ``TestReintersectConvex`` (shapes_test.cpp; docs/verification-methods.md §2.4):
     a ray spawned from a refined hit point into the outside hemisphere of a convex
     shape never hits that shape again.
 """

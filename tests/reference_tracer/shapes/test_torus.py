@@ -10,7 +10,7 @@ import reference_tracer.shapes.torus as torus_module
 from reference_tracer.shapes import ShapeParameterError, Torus
 
 EPS = float(np.finfo(np.float64).eps)
-R, r = 1.0, 0.25  # the torus of verification-methods.md §3.4
+R, r = 1.0, 0.25  # the torus of docs/verification-methods.md §3.4
 TORUS = Torus((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), R, r)
 
 
