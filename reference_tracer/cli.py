@@ -72,7 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
     pv.add_argument("--export-only", action="store_true", help="write the SDL, do not render")
     pv.add_argument("-q", "--quiet", action="store_true", help="print no statistics")
 
-    c = sub.add_parser("compare", help="compare two PNG images (errors, PSNR, heat map)")
+    c = sub.add_parser("compare", help="compare two PNG images (errors, PSNR, heat map)",
+                       description="Compare two PNG images against the exact-subset "
+                                   "tolerance. Exit status: 0 within tolerance, 1 beyond it, "
+                                   "2 bad input (unreadable image, sizes differ, bad path).")
     c.add_argument("a", help="first PNG (e.g. the tracer's)")
     c.add_argument("b", help="second PNG (e.g. POV-Ray's)")
     c.add_argument("--heatmap", help="write an 8-bit heat map of |a - b| here")
@@ -171,11 +174,12 @@ def _cmd_compare(args) -> int:
     if a.shape != b.shape:
         raise UsageError(f"image sizes differ: {args.a} is {a.shape[1]}x{a.shape[0]}, "
                          f"{args.b} is {b.shape[1]}x{b.shape[0]}")
-    print(compare(a, b).report())
+    result = compare(a, b)
+    print(result.report())
     if heat:
         write_heatmap(heat, a, b)
         print(f"wrote {heat}")
-    return 0
+    return 0 if result.passed else 1  # a CI gate: 1 when the tolerance fails
 
 
 def _cmd_golden(args) -> int:

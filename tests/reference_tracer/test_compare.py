@@ -51,12 +51,34 @@ def test_cli_compare_writes_heatmap(tmp_path, capsys):
     b[1, 2, 0] = 0.25
     write_png16(tmp_path / "a.png", a)
     write_png16(tmp_path / "b.png", b)
+    # One pixel off by 0.25 > 1e-3: beyond tolerance, so exit 1 (and the report and
+    # heat map are still written: a failing gate says why)
     assert main(["compare", str(tmp_path / "a.png"), str(tmp_path / "b.png"),
-                 "--heatmap", str(tmp_path / "h.png")]) == 0
+                 "--heatmap", str(tmp_path / "h.png")]) == 1
     out = capsys.readouterr().out
     assert "max |d|" in out and "PSNR" in out and "beyond 2/65535    1 pixels" in out
+    assert "exact-subset tolerance: FAIL" in out
     h = read_png(tmp_path / "h.png")
     assert h.shape == (3, 5, 3) and h[1, 2].max() == 1.0 and h[0, 0].max() == 0.0
+
+
+def test_cli_compare_exit_status_is_the_tolerance_verdict(tmp_path, capsys):
+    """0 within the exact-subset tolerance, 1 just beyond it: usable as a CI gate."""
+    a = np.full((40, 50, 3), 0.5)
+    write_png16(tmp_path / "a.png", a)
+    cases = {
+        "same.png": (a, 0),
+        "two_lsb.png": (a + 2.0 / 65535.0, 0),  # every pixel at the 2-LSB bound: pass
+        "three_lsb.png": (a + 3.0 / 65535.0, 1),  # every pixel 1 LSB past it: fail
+    }
+    one = a.copy()
+    one[7, 9, 1] += 66.0 / 65535.0  # a single pixel just past 1e-3 (65.5 LSB)
+    cases["one_px.png"] = (one, 1)
+    for name, (img, status) in cases.items():
+        write_png16(tmp_path / name, img)
+        assert main(["compare", str(tmp_path / "a.png"), str(tmp_path / name)]) == status, name
+        out = capsys.readouterr().out
+        assert ("PASS" if status == 0 else "FAIL") in out, name
 
 
 def test_cli_compare_bad_input_exit_2(tmp_path, capsys):
