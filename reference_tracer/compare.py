@@ -44,8 +44,8 @@ class Comparison:
 
     @property
     def passed(self) -> bool:
-        """The exact-subset criterion on the compared pixels."""
-        return self.fraction_within >= MIN_FRACTION and self.beyond_max == 0
+        """The exact-subset criterion on the compared pixels (none compared: a failure)."""
+        return self.compared > 0 and self.fraction_within >= MIN_FRACTION and self.beyond_max == 0
 
     def report(self) -> str:
         lsb = self.max * 65535.0

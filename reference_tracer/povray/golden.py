@@ -19,18 +19,24 @@ Tolerance classes (:mod:`reference_tracer.compare`):
     the pixels and ``≤ 1e-3`` on all (§10.1: shadow-cache pixels are the only known
     exception).
 ``exact-contact``
-    exact, except for the pixels where POV-Ray's distance tolerances change the answer
-    (§5, §10.2: shadow blockers and filters within 1e-3 of the shading point, of the
-    previous crossing, or of the light are ignored; §7: hits closer than 1e-4 are
+    exact, except for the pixels where POV-Ray's distance tolerances may change the
+    answer (§5, §10.2: shadow blockers and filters within 1e-3 of the shading point, of
+    the previous crossing, or of the light are ignored; §7: hits closer than 1e-4 are
     ignored on every ray) — e.g. where shadow rays graze the intersection curve of two
-    overlapping transparent spheres, or rays bounce into the hinge of two mirrors.
-    Those pixels are found by rendering the scene a second time with the tolerances
-    emulated (:class:`PovrayToleranceWorld`); the tracer must meet the exact criterion on
-    all other pixels, and the emulating render must meet it on every pixel.
+    overlapping transparent spheres, or rays bounce into the hinge of two mirrors. A
+    pixel is excluded only if it differs from POV-Ray by more than 2/65535 **and** one
+    of its rays comes that close to a surface (:func:`.tolerances.contact_pixels`,
+    from the rays' roots alone); the manifest records how many (``excluded``, with
+    ``excluded_why``) and the check fails when the count moves by more than
+    :data:`EXCLUDED_SLACK` pixels. A render with the tolerances emulated
+    (:class:`.tolerances.PovrayToleranceWorld`) must also match POV-Ray on every pixel.
 ``masked``
     the scene uses the chapter's own model, exported with ``--approximate``; the
-    same criterion applies on the pixels of a geometric mask where the two models
-    agree (:func:`agreement_mask`), and the rest is not compared.
+    exact criterion applies against POV-Ray on the pixels of a geometric mask where the
+    two models agree (:func:`agreement_mask`), and against a closed-form per-pixel
+    oracle (:mod:`.golden_oracle`) on every pixel the oracle models, which includes the
+    pixels where the feature is at work. Each comparison must hold at least
+    :data:`MIN_COMPARED_FRACTION` of the image: an empty or near-empty mask fails.
 """
 
 from __future__ import annotations
@@ -45,24 +51,37 @@ from pathlib import Path
 
 import numpy as np
 
-from ..compare import Comparison, compare
+from ..compare import LSB2, Comparison, compare, pixel_error
 from ..image import quantize, read_png
 from ..render import render, with_overrides
 from ..scene import Scene, load_scene
 from ..world import World
 from .export import export_scene
+from .golden_oracle import OracleError, oracle_image
 from .run import povray_command, povray_version, render_sdl
+from .tolerances import (
+    CONTACT_KINDS,
+    POV_MIN_ISECT_DEPTH,
+    POV_SHADOW_TOLERANCE,
+    PovrayToleranceWorld,
+    contact_pixels,
+    shadow_rays,
+)
 
 #: The golden folder of a source checkout: <repo>/golden.
 DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "golden"
 
 TOLERANCE_CLASSES = ("exact", "exact-contact", "masked")
 
-#: POV-Ray's shadow rays ignore surfaces within this distance of the shading point,
-#: of the previous surface crossed, and of the light (semantics §5, §10.2).
-POV_SHADOW_TOLERANCE = 1.0e-3
-#: POV-Ray ignores intersections closer than this on every ray (§7 MIN_ISECT_DEPTH).
-POV_MIN_ISECT_DEPTH = 1.0e-4
+__all__ = ["CONTACT_KINDS", "POV_MIN_ISECT_DEPTH", "POV_SHADOW_TOLERANCE",
+           "PovrayToleranceWorld"]  # re-exported from .tolerances; the rest is public too
+
+#: An ``exact-contact`` case fails when its excluded-pixel count moves by more than this
+#: from the manifest's ``excluded`` (the pixels it hides cannot grow unnoticed).
+EXCLUDED_SLACK = 3
+#: Every comparison of a case (POV-Ray on its mask, the oracle on its pixels) must hold
+#: at least this fraction of the image: fewer pixels would let any bug pass.
+MIN_COMPARED_FRACTION = 0.01
 
 #: Masks for the ``masked`` class (see :func:`agreement_mask`).
 MASKS = ("outside-spot-cones", "unlit", "no-transparent-crossing")
@@ -89,6 +108,8 @@ class Case:
     command: str = ""
     povray_rays: int = 0
     povray_tir_rays: int = 0
+    excluded: int = -1  # exact-contact: pixels excluded, as measured (-1: not recorded)
+    excluded_why: str = ""
     notes: list[str] = field(default_factory=list)
 
     def paths(self, root: Path) -> tuple[Path, Path]:
@@ -125,6 +146,10 @@ def read_manifest(root: Path = DEFAULT_ROOT) -> Manifest:
                              f"{', '.join(TOLERANCE_CLASSES)}")
         if c.tolerance == "masked" and c.mask not in MASKS:
             raise ValueError(f"manifest case {c.name!r}: mask must be one of {', '.join(MASKS)}")
+        contact = c.tolerance == "exact-contact"
+        if contact != (c.excluded >= 0) or contact != bool(c.excluded_why):
+            raise ValueError(f"manifest case {c.name!r}: excluded (>= 0) and excluded_why are "
+                             f"required for exact-contact cases, and only for them")
         cases.append(c)
     return Manifest(data.get("povray_version", ""), cases)
 
@@ -153,9 +178,9 @@ def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
         lines += ["", "[[case]]"]
         for key in Case.__dataclass_fields__:
             v = getattr(c, key)
-            if key == "mask" and not v:
+            if key in ("mask", "notes", "excluded_why") and not v:
                 continue
-            if key == "notes" and not v:
+            if key == "excluded" and v < 0:
                 continue
             lines.append(f"{key} = {_toml_value(v)}")
     (root / "manifest.toml").write_text("\n".join(lines) + "\n", encoding="utf-8")
@@ -231,22 +256,25 @@ def _primary_hits(scene: Scene):
 def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndarray:
     """Pixels (H, W) where the chapter's model and POV-Ray's closest scene agree.
 
-    Computed from the geometry of the camera rays' first hits; every mask requires
-    a scene without reflection or transmission rays reaching the compared pixels
-    (the primary hit must be opaque with ``kr = 0``).
+    Computed from the geometry of the camera rays' first hits and of their shadow
+    rays (roots only: no shading code is involved); every mask requires a scene
+    without reflection or transmission rays reaching the compared pixels (the primary
+    hit must be opaque with ``kr = 0``).
 
     ``outside-spot-cones``
         the first hit lies outside every chapter-profile spotlight's cone by more than
         ``margin_deg`` (there both profiles are 0; inside, linear ≠ smoothstep).
     ``unlit``
-        no light reaches the first hit (N·L ≤ 0 or an opaque blocker): only the ambient
-        term, where attenuation models cannot differ.
+        no light reaches the first hit: every shadow ray from it toward a light it
+        faces meets an opaque object (transparent ones count as letting light
+        through), and no shadowless light faces it. Only the ambient term remains,
+        where attenuation models cannot differ.
     ``no-transparent-crossing``
         no shadow ray from the first hit crosses a closed transparent object (once per
         object, S, and once per surface, S², then agree).
     """
+    from ..integrator import MIN_COS_LIGHT
     from ..lights import SpotLight
-    from ..rays import SHADOW_END, spawn
 
     im = scene.image
     world, p, n, obj = _primary_hits(scene)
@@ -264,25 +292,24 @@ def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndar
                 ok &= ~hit | (cos_a < limit)
     elif kind in ("unlit", "no-transparent-crossing"):
         idx = np.flatnonzero(hit)
-        ph, nh = p[:, idx], n[:, idx]
+        ph, nh, oh = p[:, idx], n[:, idx], obj[idx]
         lit = np.zeros(idx.size, dtype=bool)
         crossing = np.zeros(idx.size, dtype=bool)
         for light in scene.lights:
-            for ill in light.illuminate(ph):
-                cos_l = np.sum(nh * ill.wi, axis=0)
-                facing = (cos_l > 0) & (ill.factor > 0)
-                targets = ill.shadows or []
-                if not targets:
-                    lit |= facing
-                for tg in targets:
-                    o = spawn(ph, nh, tg.wi)
-                    tr = world.transmittance(o, tg.wi, tg.t_max * SHADOW_END, "surface")
-                    lit |= facing & np.any(tr > 0, axis=0)
-                    for i in world.transparent:
-                        if not tab.closed[i]:
-                            continue
-                        r = world.shapes[i].roots(o, tg.wi)
-                        crossing |= facing & ((r > 0) & (r < tg.t_max)).any(axis=0)
+            if not light.casts_shadows:
+                for ill in light.illuminate(ph):
+                    cos_l = np.sum(ill.wi * nh[:, np.arange(ill.wi.shape[1]) % idx.size], axis=0)
+                    lit[(np.flatnonzero(cos_l > MIN_COS_LIGHT)) % idx.size] = True
+        for pt, o, wi, t_max in shadow_rays(scene, world, ph, nh, nh, oh):
+            blocked = np.zeros(pt.size, dtype=bool)
+            for i, shape in enumerate(world.shapes):
+                r = shape.roots(o, wi)
+                through = ((r > 0) & (r < t_max)).any(axis=0)
+                if tab.kt[i] == 0:
+                    blocked |= through
+                elif tab.closed[i]:
+                    crossing[pt[through]] = True
+            lit[pt[~blocked]] = True
         bad = lit if kind == "unlit" else crossing
         ok[idx[bad]] = False
     else:
@@ -290,67 +317,33 @@ def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndar
     return ok.reshape(im.height, im.width)
 
 
-class PovrayToleranceWorld(World):
-    """Ray queries with POV-Ray's distance tolerances (§5, §7, §10.2).
-
-    Shadow rays skip every surface closer than :data:`POV_SHADOW_TOLERANCE` to their
-    origin, to the previous surface they crossed (POV-Ray restarts the shadow ray at
-    each crossing), or to the light; the nearest-hit query ignores roots below
-    :data:`POV_MIN_ISECT_DEPTH`. Used only to find and explain the pixels of an
-    ``exact-contact`` case (``render(scene, world=PovrayToleranceWorld)``); the
-    tracer itself is exact.
-    """
-
-    def nearest(self, o, d):
-        """Nearest hit ignoring roots closer than POV-Ray's MIN_ISECT_DEPTH (§7, §10.2)."""
-        n = o.shape[1]
-        t_best = np.full(n, np.inf)
-        obj = np.full(n, -1, dtype=np.int64)
-        for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            t = np.where(r >= POV_MIN_ISECT_DEPTH, r, np.inf).min(axis=0)
-            closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            obj[closer] = i
-        return t_best, obj
-
-    def occluder_masks(self, p, centre, radius, own, front, along_shading=True):
-        """No culling: POV-Ray's tolerances make the exact crossing rules inapplicable."""
-        return [None] * len(self.shapes), None
-
-    def transmittance(self, o, d, t_max, filter_mode, maybe=None):
-        """Filters of the surfaces crossed, each more than 1e-3 past the last (§5)."""
-        n = o.shape[1]
-        ts, ids = [], []
-        for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            ts.append(np.where(np.isfinite(r), r, np.inf))
-            ids.append(np.full(r.shape, i))
-        t = np.concatenate(ts, axis=0)
-        obj = np.concatenate(ids, axis=0)
-        order = np.argsort(t, axis=0, kind="stable")
-        t = np.take_along_axis(t, order, axis=0)
-        obj = np.take_along_axis(obj, order, axis=0)
-        last = np.zeros(n)
-        trans = np.ones((3, n))
-        filt = np.where(self.table.kt[None, :] > 0, self.table.filter, 0.0)
-        for k in range(t.shape[0]):
-            take = (t[k] > last + POV_SHADOW_TOLERANCE) & (t[k] < t_max - POV_SHADOW_TOLERANCE)
-            if take.any():
-                trans[:, take] *= filt[:, obj[k, take]]
-                last = np.where(take, t[k], last)
-        return trans
-
-
 # Check --------------------------------------------------------------------------------
 @dataclass
 class CaseResult:
+    """What :func:`check_case` found for one case.
+
+    ``comparison`` is the tracer against POV-Ray on the pixels the class compares.
+    ``exact-contact``: ``excluded`` pixels differ by more than 2/65535 and are justified
+    by a tolerance contact (``excluded_by``: per contact kind, a pixel may count under
+    several), ``unjustified`` differ without one (they stay compared), ``contact`` is
+    every pixel with a contact; ``emulated`` is the tolerance-emulating render against
+    POV-Ray on every pixel and ``raw`` the tracer on every pixel. ``masked``: ``oracle``
+    is the tracer against the closed-form oracle on the pixels it covers, of which
+    ``oracle_only`` are outside the POV-Ray mask; ``uncompared`` pixels are in neither.
+    """
+
     name: str
     pixels: int = 0
     comparison: Comparison | None = None
-    emulated: Comparison | None = None  # exact-contact: POV-Ray's shadow tolerance emulated
-    excluded: int = 0  # exact-contact: pixels the shadow tolerance changes
-    raw: Comparison | None = None  # exact-contact: the tracer on every pixel, for the record
+    emulated: Comparison | None = None
+    excluded: int = 0
+    excluded_by: dict[str, int] = field(default_factory=dict)
+    unjustified: int = 0
+    contact: int = 0
+    raw: Comparison | None = None
+    oracle: Comparison | None = None
+    oracle_only: int = 0
+    uncompared: int = 0
     povray_lsb: int | None = None  # worst |stored − re-rendered| in 16-bit steps
     problems: list[str] = field(default_factory=list)
     tracer_seconds: float = 0.0
@@ -359,11 +352,53 @@ class CaseResult:
     @property
     def passed(self) -> bool:
         ok = not self.problems and self.comparison is not None and self.comparison.passed
-        return ok and (self.emulated is None or self.emulated.passed)
+        return (ok and (self.emulated is None or self.emulated.passed)
+                and (self.oracle is None or self.oracle.passed))
 
 
 def _read16(path: Path) -> np.ndarray:
     return np.rint(read_png(path) * 65535.0).astype(np.int64)
+
+
+def _check_contacts(c: Case, res: CaseResult, scene: Scene, ours: np.ndarray,
+                    pov: np.ndarray) -> np.ndarray:
+    """exact-contact: the pixels to compare, and the exclusion record in ``res``."""
+    contacts = contact_pixels(scene)
+    differs = pixel_error(ours, pov) > LSB2 + 1e-12
+    excluded = differs & contacts.any
+    res.excluded = int(np.count_nonzero(excluded))
+    res.excluded_by = contacts.counts(excluded)
+    res.unjustified = int(np.count_nonzero(differs & ~contacts.any))
+    res.contact = int(np.count_nonzero(contacts.any))
+    if abs(res.excluded - c.excluded) > EXCLUDED_SLACK:
+        res.problems.append(f"{res.excluded} px excluded (justified by POV-Ray's tolerances), "
+                            f"the manifest records {c.excluded} ± {EXCLUDED_SLACK}")
+    return ~excluded
+
+
+def _check_masked(c: Case, res: CaseResult, root: Path, scene: Scene,
+                  ours: np.ndarray) -> np.ndarray:
+    """masked: the POV-Ray mask, and the oracle comparison in ``res``."""
+    mask = agreement_mask(scene, c.mask)
+    floor = MIN_COMPARED_FRACTION * res.pixels
+    if np.count_nonzero(mask) < floor:
+        res.problems.append(f"mask {c.mask!r} holds {np.count_nonzero(mask)} px, fewer than "
+                            f"{MIN_COMPARED_FRACTION:.0%} of the image: nothing is checked")
+    if c.scene.startswith("builtin:"):
+        res.problems.append("masked cases need a scene file for the oracle")
+        return mask
+    try:
+        orc = oracle_image(root / c.scene, c.width, c.height)
+    except OracleError as e:
+        res.problems.append(f"the closed-form oracle cannot model this scene: {e}")
+        return mask
+    res.oracle = compare(ours, orc.image, orc.covered)
+    res.oracle_only = int(np.count_nonzero(orc.covered & ~mask))
+    res.uncompared = int(np.count_nonzero(~orc.covered & ~mask))
+    if res.oracle_only < floor:
+        res.problems.append(f"the oracle covers {res.oracle_only} px outside the mask, fewer "
+                            f"than {MIN_COMPARED_FRACTION:.0%} of the image")
+    return mask
 
 
 def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
@@ -401,14 +436,16 @@ def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
     img, _ = render(scene, workers=workers)
     res.tracer_seconds = time.perf_counter() - t0
     ours = quantize(img) / 65535.0
-    mask = agreement_mask(scene, c.mask) if c.tolerance == "masked" else None
-    if c.tolerance == "exact-contact":
+    theirs = stored / 65535.0
+    mask = None
+    if c.tolerance == "masked":
+        mask = _check_masked(c, res, root, scene, ours)
+    elif c.tolerance == "exact-contact":
+        mask = _check_contacts(c, res, scene, ours, theirs)
         emu = quantize(render(scene, workers=1, world=PovrayToleranceWorld)[0]) / 65535.0
-        res.emulated = compare(emu, stored / 65535.0)
-        mask = np.abs(emu - ours).max(axis=2) <= 0.5 / 65535.0
-        res.excluded = int(mask.size - np.count_nonzero(mask))
-        res.raw = compare(ours, stored / 65535.0)
-    res.comparison = compare(ours, stored / 65535.0, mask)
+        res.emulated = compare(emu, theirs)
+        res.raw = compare(ours, theirs)
+    res.comparison = compare(ours, theirs, mask)
     return res
 
 
@@ -437,10 +474,13 @@ def format_header() -> str:
 
 
 def _extra(r: CaseResult) -> str:
+    if r.oracle is not None:
+        return (f"  (oracle: {r.oracle.compared} px, {r.oracle_only} outside the mask, worst "
+                f"{r.oracle.max * 65535:.1f} LSB; {r.uncompared} px in neither)")
     if r.emulated is None:
         return ""
-    return (f"  ({r.excluded} px changed by POV-Ray's 1e-3/1e-4 tolerances; emulated: "
-            f"worst {r.emulated.max:.2e}, {100 * r.emulated.fraction_within:.3f} %)")
+    return (f"  ({r.excluded} px excluded, each within a POV-Ray tolerance; "
+            f"{r.contact} px have a contact; emulated: worst {r.emulated.max:.2e})")
 
 
 def format_row(c: Case, r: CaseResult) -> str:

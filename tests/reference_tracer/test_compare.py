@@ -45,6 +45,13 @@ def test_mask_restricts_the_comparison():
     assert np.allclose(heatmap(a, b, mask)[0, 0], 0.2)
 
 
+def test_an_empty_comparison_fails():
+    """Comparing no pixel proves nothing: it must not read as a pass."""
+    a = np.zeros((4, 4, 3))
+    c = compare(a, a, np.zeros((4, 4), dtype=bool))
+    assert c.compared == 0 and not c.passed and "FAIL" in c.report()
+
+
 def test_cli_compare_writes_heatmap(tmp_path, capsys):
     a = np.zeros((3, 5, 3))
     b = a.copy()

@@ -1,0 +1,267 @@
+"""A closed-form per-pixel oracle for the ``masked`` golden cases.
+
+A masked case uses a feature of the chapter's model that POV-Ray cannot express (the
+linear spotlight profile, attenuation with both C_lin and C_quad, filtering once per
+object), so POV-Ray's image can be compared only where the feature plays no part. The
+pixels where it does are compared with this oracle instead: for the simple scenes of
+those cases (planes, spheres and axis-aligned boxes, opaque and non-reflecting where
+the camera sees them, lit by point and chapter spotlights) every pixel has a closed
+form — a camera ray, its first hit, one straight shadow ray per light, and the local
+model of docs/chapter-formulas.md §3, §6, §8, §2.
+
+It is independent of the tracer by construction: it reads the scene's TOML itself
+(with the defaults documented in docs/scene-format.md), builds its own camera rays
+and intersections, and imports nothing from :mod:`reference_tracer` but the TOML
+reader of the standard library. Pixels where the answer hinges on rounding — a camera
+or shadow ray grazing an object's outline, a point on a spotlight's hard edge — are
+found by redoing the geometry with every object grown and shrunk by
+:data:`AMBIGUITY_REL` and are left out (``covered`` is False there), as are pixels
+whose first hit is transparent or a mirror.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+#: Relative size change used to find pixels whose geometry is decided by rounding.
+AMBIGUITY_REL = 1e-7
+#: A value change above this under :data:`AMBIGUITY_REL` is a jump, not a drift.
+JUMP = 1e-5
+#: Lights count only where N·L̂ exceeds this (the chapter's "no light from behind",
+#: with POV-Ray's and the tracer's 1e-10 threshold).
+MIN_COS = 1e-10
+
+#: Material defaults of docs/scene-format.md (SIMRenderer's SBlinnMaterial, plasticity 1).
+MATERIAL_DEFAULTS = {"color": [1.0, 1.0, 1.0], "ka": 0.2, "kd": 0.8, "ks": 0.5, "n": 20.0,
+                     "plasticity": 1.0, "kr": 0.0, "kt": 0.0}
+
+
+class OracleError(ValueError):
+    """The scene has something the closed-form oracle does not model."""
+
+
+@dataclass
+class OracleImage:
+    """The oracle's 16-bit-quantised image and where it applies."""
+
+    image: np.ndarray  # (H, W, 3) linear, quantised to 16 bits like a PNG
+    covered: np.ndarray  # (H, W) bool: the oracle has an unambiguous value here
+    lit: np.ndarray  # (H, W) bool: covered, and a point/spot light contributes
+
+
+@dataclass
+class _Object:
+    kind: str
+    a: np.ndarray  # plane: point; sphere, box: centre
+    b: np.ndarray  # plane: unit normal; sphere: (radius,); box: half sizes
+    mat: dict
+
+
+def _vec(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _objects(data: dict) -> list[_Object]:
+    mats = data.get("materials", {})
+    out = []
+    for i, o in enumerate(data.get("objects", [])):
+        mat = dict(MATERIAL_DEFAULTS)
+        mat.update(mats[o["material"]])
+        mat["color"] = _vec(mat["color"])
+        kind = o["shape"]
+        if kind == "plane":
+            point = _vec(o.get("point", [0, 0, 0]))
+            out.append(_Object(kind, point, _unit(_vec(o["normal"])), mat))
+        elif kind == "sphere":
+            out.append(_Object(kind, _vec(o["center"]), _vec([o["radius"]]), mat))
+        elif kind == "box":
+            size = _vec(o["size"]) * np.ones(3)
+            out.append(_Object(kind, _vec(o["center"]), size / 2.0, mat))
+        else:
+            raise OracleError(f"objects[{i}]: shape {kind!r} is not modelled by the oracle")
+    return out
+
+
+def _roots(obj: _Object, o: np.ndarray, d: np.ndarray, grow: float) -> np.ndarray:
+    """Crossings (N, 2) of rays o + t d with the object grown by ``grow`` (relative);
+    NaN where none (a plane has one)."""
+    n = d.shape[0]
+    out = np.full((n, 2), np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if obj.kind == "plane":
+            off = obj.a + grow * obj.b
+            out[:, 0] = ((off - o) @ obj.b) / (d @ obj.b)
+        elif obj.kind == "sphere":
+            r = obj.b[0] * (1.0 + grow)
+            oc = o - obj.a
+            b = np.sum(oc * d, axis=1)
+            disc = b * b - (np.sum(oc * oc, axis=1) - r * r)
+            s = np.sqrt(np.where(disc >= 0, disc, np.nan))
+            out[:, 0], out[:, 1] = -b - s, -b + s
+        else:  # box: slabs
+            h = obj.b * (1.0 + grow)
+            t1 = (obj.a - h - o) / d
+            t2 = (obj.a + h - o) / d
+            near = np.nanmax(np.minimum(t1, t2), axis=1)
+            far = np.nanmin(np.maximum(t1, t2), axis=1)
+            ok = near <= far
+            out[ok, 0], out[ok, 1] = near[ok], far[ok]
+    return out
+
+
+def _normal(obj: _Object, p: np.ndarray) -> np.ndarray:
+    if obj.kind == "plane":
+        return np.broadcast_to(obj.b, p.shape).copy()
+    if obj.kind == "sphere":
+        return (p - obj.a) / obj.b[0]
+    q = (p - obj.a) / obj.b  # box: the face whose coordinate is ±1
+    axis = np.argmax(np.abs(q), axis=1)
+    n = np.zeros_like(p)
+    n[np.arange(p.shape[0]), axis] = np.sign(q[np.arange(p.shape[0]), axis])
+    return n
+
+
+def _camera_rays(cam: dict, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pinhole rays through pixel centres, horizontal FOV (docs/povray-semantics.md §1)."""
+    eye = _vec(cam["position"])
+    fwd = _unit(_vec(cam["look_at"]) - eye)
+    right = _unit(np.cross(fwd, _vec(cam.get("up", [0, 0, 1]))))
+    up = np.cross(right, fwd)
+    aspect = width / height
+    focal = aspect / (2.0 * math.tan(math.radians(cam.get("fov", 60.0)) / 2.0))
+    j, i = np.divmod(np.arange(width * height), width)
+    x = ((i + 0.5) / width - 0.5) * aspect
+    y = 0.5 - (j + 0.5) / height
+    d = _unit(focal * fwd + x[:, None] * right + y[:, None] * up)
+    return eye, d
+
+
+def _first_hit(objs, o, d, grow):
+    """Nearest object index (-1: none) and distance."""
+    best = np.full(d.shape[0], np.inf)
+    which = np.full(d.shape[0], -1)
+    for k, obj in enumerate(objs):
+        r = _roots(obj, np.broadcast_to(o, d.shape), d, grow)
+        t = np.where(r > 0, r, np.inf).min(axis=1)
+        closer = t < best
+        best[closer], which[closer] = t[closer], k
+    return which, best
+
+
+def _transmittance(objs, skip, p, wi, dist, grow, per_surface):
+    """Filter product (N, 3) of the objects crossed by p + t wi, 0 < t < dist (§2)."""
+    trans = np.ones((p.shape[0], 3))
+    for k, obj in enumerate(objs):
+        r = _roots(obj, p, wi, grow)
+        count = np.sum((r > 0) & (r < dist[:, None]), axis=1)
+        count[skip == k] = 0  # a convex or flat receiver does not shadow its lit points
+        if obj.mat["kt"] == 0.0:
+            trans[count > 0] = 0.0
+        else:
+            s = obj.mat["kt"] * obj.mat["color"]
+            power = count if per_surface else np.minimum(count, 1)
+            trans *= s[None, :] ** power[:, None]
+    return trans
+
+
+def _lights(data: dict):
+    ambient = np.zeros(3)
+    lights = []
+    for i, lt in enumerate(data.get("lights", [])):
+        kind = lt["type"]
+        color = _vec(lt.get("color", [1.0, 1.0, 1.0]))
+        if kind == "ambient":
+            ambient += color
+            continue
+        if kind not in ("point", "spot") or lt.get("profile", "chapter") != "chapter":
+            raise OracleError(f"lights[{i}]: {kind!r} light is not modelled by the oracle")
+        lights.append((lt, color))
+    return ambient, lights
+
+
+def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
+    """The oracle's image of the scene file ``path`` at ``width`` × ``height``.
+
+    Raises :class:`OracleError` when the scene has a shape or light it does not model.
+    """
+    data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    objs = _objects(data)
+    ambient, lights = _lights(data)
+    image_cfg = data.get("image", {})
+    per_surface = data.get("shading", {}).get("filter", "object") == "surface"
+    eye, d = _camera_rays(data["camera"], width, height)
+    n_pix = d.shape[0]
+    background = _vec(image_cfg.get("background", [0, 0, 0]))
+
+    results = []
+    for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL):
+        which, t = _first_hit(objs, eye, d, grow)
+        color = np.broadcast_to(background, (n_pix, 3)).copy()
+        lit = np.zeros(n_pix, dtype=bool)
+        hit = np.flatnonzero(which >= 0)
+        p = eye + t[hit, None] * d[hit]
+        n = np.empty_like(p)
+        ka, kd, ks, shin, plast, pc = (np.empty(hit.size) for _ in range(6))
+        pcol = np.empty((hit.size, 3))
+        for k, obj in enumerate(objs):
+            m = which[hit] == k
+            n[m] = _normal(obj, p[m])
+            mat = obj.mat
+            ka[m], kd[m], ks[m] = mat["ka"], mat["kd"], mat["ks"]
+            shin[m], plast[m], pcol[m] = mat["n"], mat["plasticity"], mat["color"]
+            pc[m] = float(mat["kt"] == 0.0 and mat["kr"] == 0.0)
+        n = np.where(np.sum(n * d[hit], axis=1, keepdims=True) > 0, -n, n)  # face the eye
+        e = -d[hit]
+        c = (ka[:, None] * pcol) * ambient  # §3: ambient S_a L_a
+        edge = np.zeros(hit.size, dtype=bool)
+        spec_col = ks[:, None] * (plast[:, None] + (1.0 - plast[:, None]) * pcol)
+        for lt, lcol in lights:
+            pos = _vec(lt["position"])
+            v = pos - p
+            dist = np.linalg.norm(v, axis=1)
+            wi = v / dist[:, None]
+            cos_l = np.sum(n * wi, axis=1)
+            cc, cl, cq = lt.get("attenuation", [1.0, 0.0, 0.0])
+            f = 1.0 / (cc + cl * dist + cq * dist * dist)  # §6
+            if lt["type"] == "spot":  # §8: linear in cos from c_max on the axis to c_min
+                axis = _unit(_vec(lt["direction"]))
+                cos_a = -np.sum(wi * axis, axis=1)
+                cos_half = math.cos(math.radians(lt["angle"]) / 2.0)
+                tt = (1.0 - cos_a) / (1.0 - cos_half)
+                cmax, cmin = lt.get("c_max", 1.0), lt.get("c_min", 0.0)
+                f = f * np.where(cos_a >= cos_half, (1.0 - tt) * cmax + tt * cmin, 0.0)
+                edge |= np.abs(cos_a - cos_half) < 1e-9
+            on = (cos_l > MIN_COS) & (f > 0)
+            vis = np.ones((hit.size, 3))
+            if lt.get("shadows", True):
+                vis = _transmittance(objs, which[hit], p, wi, dist, grow, per_surface)
+            h = _unit(e + wi)  # §3: Blinn half vector
+            cos_h = np.maximum(np.sum(n * h, axis=1), 0.0)
+            term = kd[:, None] * pcol * cos_l[:, None] + spec_col * (cos_h ** shin)[:, None]
+            add = np.where(on[:, None], f[:, None] * vis * lcol * term, 0.0)
+            c += add
+            lit[hit] |= on & np.any(vis > 0, axis=1)
+        color[hit] = c
+        ok = np.ones(n_pix, dtype=bool)
+        ok[hit] = (pc > 0) & ~edge
+        results.append((which, color, ok, lit))
+
+    # Growing or shrinking the objects moves a pixel's value continuously (by ~1e-7)
+    # unless it changes what the pixel sees or what shadows it: such pixels are left out.
+    which0, color0, ok0, lit0 = results[0]
+    covered = ok0.copy()
+    for which, color, ok, _ in results[1:]:
+        covered &= ok & (which == which0) & (np.abs(color - color0).max(axis=1) <= JUMP)
+    q = np.floor(np.clip(color0, 0.0, 1.0) * 65535.0 + 0.5) / 65535.0
+    shape = (height, width)
+    return OracleImage(q.reshape(height, width, 3), covered.reshape(shape),
+                       (lit0 & covered).reshape(shape))
