@@ -84,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("action", choices=("check", "regenerate", "list", "report"),
                    help="check: re-render with POV-Ray and the tracer and compare (changes "
                         "nothing); regenerate: re-render the POV-Ray images and rewrite the "
-                        "manifest; report: check, then write README_SECTION.md and thumbs/")
+                        "manifest; report: check, then write docs/golden.md and thumbs/")
     g.add_argument("cases", nargs="*", help="case names (default: all)")
     g.add_argument("--root", help="golden folder (default: the checkout's golden/)")
     g.add_argument("--no-povray", action="store_true",

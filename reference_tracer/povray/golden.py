@@ -469,7 +469,7 @@ def check(root: Path = DEFAULT_ROOT, names: list[str] | None = None, *, povray: 
 
 
 def format_header() -> str:
-    return (f"{'case':<26} {'class':<7} {'pixels':>7} {'compared':>8} {'worst |d|':>10} "
+    return (f"{'case':<26} {'class':<13} {'pixels':>7} {'compared':>8} {'worst |d|':>10} "
             f"{'LSB16':>7} {'% <=2LSB':>9} {'POV re':>6}  status")
 
 
@@ -486,16 +486,16 @@ def _extra(r: CaseResult) -> str:
 def format_row(c: Case, r: CaseResult) -> str:
     cmp = r.comparison
     if cmp is None:
-        return f"{c.name:<26} {c.tolerance:<7} {r.pixels:>7} {'-':>8} {'-':>10} {'-':>7} " \
+        return f"{c.name:<26} {c.tolerance:<13} {r.pixels:>7} {'-':>8} {'-':>10} {'-':>7} " \
                f"{'-':>9} {'-':>6}  FAIL"
     pov = "-" if r.povray_lsb is None else f"{r.povray_lsb}"
-    return (f"{c.name:<26} {c.tolerance:<7} {r.pixels:>7} {cmp.compared:>8} {cmp.max:>10.2e} "
+    return (f"{c.name:<26} {c.tolerance:<13} {r.pixels:>7} {cmp.compared:>8} {cmp.max:>10.2e} "
             f"{cmp.max * 65535:>7.2f} {100 * cmp.fraction_within:>9.3f} {pov:>6}  "
             f"{'pass' if r.passed else 'FAIL'}{_extra(r)}")
 
 
 # Report -------------------------------------------------------------------------------
-#: Cases shown as thumbnails (tracer | POV-Ray | difference) in the README section.
+#: Cases shown as thumbnails (tracer | POV-Ray | difference) in docs/golden.md.
 THUMB_CASES = ("reference", "area_grid_10", "shadow_two", "mirrors_45", "prism_depth10",
                "torus_tangent")
 
@@ -514,10 +514,68 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
 
 
+def _results_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = []
+    for r in results:
+        c, cmp = m[r.name], r.comparison
+        if cmp is None:
+            continue
+        note = ""
+        if r.oracle is not None:
+            note = (f"mask `{c.mask}`: {cmp.compared} px vs POV-Ray; oracle: {r.oracle.compared} "
+                    f"px, worst {r.oracle.max * 65535:.1f} LSB")
+        elif r.emulated is not None:
+            note = (f"{r.excluded} px excluded (see below); without excluding them: worst "
+                    f"{r.raw.max:.2e}, {100 * r.raw.fraction_within:.3f} % within")
+        rows.append(f"| `{c.name}` | {c.exercises} | {c.tolerance} | {c.width}x{c.height} | "
+                    f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB) | "
+                    f"{100 * cmp.fraction_within:.3f} | "
+                    f"{'-' if r.povray_lsb is None else r.povray_lsb} | "
+                    f"{'pass' if r.passed else 'FAIL'} | {note} |")
+    return "\n".join([
+        "| case | exercises | class | size | worst \\|Δ\\| (tracer vs POV-Ray) | % px within "
+        "2/65535 | POV-Ray re-render (LSB) | status | notes |",
+        "|---|---|---|---|---|---|---|---|---|", *rows])
+
+
+def _exclusions_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = []
+    for r in results:
+        c = m[r.name]
+        if r.emulated is None:
+            continue
+        kinds = ", ".join(f"{k}: {v}" for k, v in r.excluded_by.items() if v) or "-"
+        rows.append(f"| `{c.name}` | {c.excluded} | {r.excluded} | {kinds} | {r.contact} | "
+                    f"{r.unjustified} | {r.emulated.max * 65535:.1f} | {c.excluded_why} |")
+    return "\n".join([
+        "| case | excluded (manifest) | excluded (measured) | by contact kind | px with a "
+        "contact | differing px without one | emulated render: worst LSB | why |",
+        "|---|---|---|---|---|---|---|---|", *rows])
+
+
+def _masked_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = []
+    for r in results:
+        c = m[r.name]
+        if r.oracle is None:
+            continue
+        rows.append(f"| `{c.name}` | `{c.mask}` | {r.comparison.compared} | "
+                    f"{r.oracle.compared} | {r.oracle_only} | {r.uncompared} | "
+                    f"{r.oracle.max * 65535:.1f} |")
+    return "\n".join([
+        "| case | POV-Ray mask | px vs POV-Ray | px vs oracle | of which outside the mask | "
+        "px in neither | worst vs oracle (LSB) |", "|---|---|---|---|---|---|---|", *rows])
+
+
 def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
-                 seconds: float | None = None) -> Path:
-    """Write ``root/README_SECTION.md`` (table of every case) and ``root/thumbs/*.png``."""
+                 seconds: float | None = None, out: Path | None = None) -> Path:
+    """Write the golden documentation and ``root/thumbs/*.png``.
+
+    The text is ``root/report.template.md`` with its tables filled from ``results``;
+    it goes to ``out`` (default ``docs/golden.md`` next to ``root``).
+    """
     m = {c.name: c for c in read_manifest(root).cases}
+    out = out or root.parent / "docs" / "golden.md"
     thumbs = root / "thumbs"
     thumbs.mkdir(exist_ok=True)
     for name in THUMB_CASES:
@@ -525,34 +583,21 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
             c = m[name]
             ours = quantize(render(c.load(root), workers=1)[0]) / 65535.0
             write_thumbnail(thumbs / f"{name}.png", ours, read_png(c.paths(root)[1]))
-    rows = []
-    for r in results:
-        c, cmp = m[r.name], r.comparison
-        if cmp is None:
-            continue
-        note = ""
-        if c.tolerance == "masked":
-            note = f"mask `{c.mask}`: {cmp.compared} of {r.pixels} px compared"
-        elif r.emulated is not None:
-            note = (f"{r.excluded} px changed by POV-Ray's 1e-3/1e-4 tolerances; with them "
-                    f"emulated: worst {r.emulated.max:.2e} on all px; without excluding them: "
-                    f"worst {r.raw.max:.2e}, {100 * r.raw.fraction_within:.3f} % within")
-        rows.append(f"| `{c.name}` | {c.exercises} | {c.tolerance} | {c.width}x{c.height} | "
-                    f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB) | "
-                    f"{100 * cmp.fraction_within:.3f} | "
-                    f"{'-' if r.povray_lsb is None else r.povray_lsb} | "
-                    f"{'pass' if r.passed else 'FAIL'} | {note} |")
-    text = (root / "README_SECTION.template.md").read_text(encoding="utf-8")
-    table = "\n".join([
-        "| case | exercises | class | size | worst \\|Δ\\| (tracer vs POV-Ray) | % px within "
-        "2/65535 | POV-Ray re-render (LSB) | status | notes |",
-        "|---|---|---|---|---|---|---|---|---|", *rows])
-    text = text.replace("{{TABLE}}", table)
-    text = text.replace("{{SECONDS}}", f"{seconds:.0f}" if seconds else "?")
-    text = text.replace("{{THUMBS}}", "\n\n".join(
-        f"**{n}** — {m[n].exercises}\n\n"
-        f"![{n}: tracer | POV-Ray | difference](golden/thumbs/{n}.png)"
-        for n in THUMB_CASES if n in m))
-    out = root / "README_SECTION.md"
+    thumb_dir = os.path.relpath(thumbs, out.parent)
+    text = (root / "report.template.md").read_text(encoding="utf-8")
+    for key, value in {
+        "{{TABLE}}": _results_table(results, m),
+        "{{EXCLUSIONS}}": _exclusions_table(results, m),
+        "{{MASKED}}": _masked_table(results, m),
+        "{{SECONDS}}": f"{seconds:.0f}" if seconds else "?",
+        "{{SLACK}}": str(EXCLUDED_SLACK),
+        "{{MIN_PERCENT}}": f"{MIN_COMPARED_FRACTION:.0%}",
+        "{{THUMBS}}": "\n\n".join(
+            f"**{n}** — {m[n].exercises}\n\n"
+            f"![{n}: tracer | POV-Ray | difference]({thumb_dir}/{n}.png)"
+            for n in THUMB_CASES if n in m),
+    }.items():
+        text = text.replace(key, value)
+    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     return out
