@@ -237,20 +237,13 @@ def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=pr
 
 # Masks --------------------------------------------------------------------------------
 def _primary_hits(scene: Scene):
+    """The world and the hit record of every pixel's camera ray (``hits.ray`` = pixel)."""
     from ..camera import primary_rays
 
     im = scene.image
-    pixels = np.arange(im.width * im.height)
-    o, d = primary_rays(scene.camera, im.width, im.height, pixels)
+    o, d = primary_rays(scene.camera, im.width, im.height, np.arange(im.width * im.height))
     world = World(scene)
-    t, obj = world.nearest(np.ascontiguousarray(o), d)
-    p = o + np.where(np.isfinite(t), t, 0.0) * d
-    n = np.zeros_like(p)
-    for i in np.unique(obj[obj >= 0]):
-        sel = obj == i
-        n[:, sel] = world.shapes[i].normal(p[:, sel])
-    n = np.where(np.sum(n * d, axis=0) > 0, -n, n)
-    return world, p, n, obj
+    return world, world.intersect(np.ascontiguousarray(o), d)
 
 
 def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndarray:
@@ -277,41 +270,36 @@ def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndar
     from ..lights import SpotLight
 
     im = scene.image
-    world, p, n, obj = _primary_hits(scene)
-    hit = obj >= 0
-    ok = np.ones(obj.shape, dtype=bool)
+    world, hits = _primary_hits(scene)
     tab = world.table
-    oi = np.where(hit, obj, 0)
-    ok &= ~hit | ((tab.kr[oi] == 0) & (tab.kt[oi] == 0))
+    ok = np.ones(im.width * im.height, dtype=bool)  # a miss sees the background only
+    ok[hits.ray] = (hits.kr == 0) & (hits.kt == 0)
     if kind == "outside-spot-cones":
         for light in scene.lights:
             if isinstance(light, SpotLight) and light.profile == "chapter":
-                v = p - light.position
+                v = hits.point - light.position
                 cos_a = np.sum(v * light.axis, axis=0) / np.linalg.norm(v, axis=0)
                 limit = math.cos(math.radians(light.angle / 2.0 + margin_deg))
-                ok &= ~hit | (cos_a < limit)
+                ok[hits.ray[cos_a >= limit]] = False
     elif kind in ("unlit", "no-transparent-crossing"):
-        idx = np.flatnonzero(hit)
-        ph, nh, oh = p[:, idx], n[:, idx], obj[idx]
-        lit = np.zeros(idx.size, dtype=bool)
-        crossing = np.zeros(idx.size, dtype=bool)
+        lit = np.zeros(hits.size, dtype=bool)
+        crossing = np.zeros(hits.size, dtype=bool)
         for light in scene.lights:
             if not light.casts_shadows:
-                for ill in light.illuminate(ph):
-                    cos_l = np.sum(ill.wi * nh[:, np.arange(ill.wi.shape[1]) % idx.size], axis=0)
-                    lit[(np.flatnonzero(cos_l > MIN_COS_LIGHT)) % idx.size] = True
-        for pt, o, wi, t_max in shadow_rays(scene, world, ph, nh, nh, oh):
+                for ill in light.illuminate(hits.point):
+                    facing = np.sum(ill.wi * hits.facing[:, None, :], axis=0) > MIN_COS_LIGHT
+                    lit |= facing.any(axis=0)
+        for pt, so, wi, t_max in shadow_rays(scene, hits):
             blocked = np.zeros(pt.size, dtype=bool)
             for i, shape in enumerate(world.shapes):
-                r = shape.roots(o, wi)
+                r = shape.roots(so, wi)
                 through = ((r > 0) & (r < t_max)).any(axis=0)
                 if tab.kt[i] == 0:
                     blocked |= through
                 elif tab.closed[i]:
                     crossing[pt[through]] = True
             lit[pt[~blocked]] = True
-        bad = lit if kind == "unlit" else crossing
-        ok[idx[bad]] = False
+        ok[hits.ray[lit if kind == "unlit" else crossing]] = False
     else:
         raise ValueError(f"unknown mask {kind!r}")
     return ok.reshape(im.height, im.width)

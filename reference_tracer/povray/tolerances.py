@@ -27,11 +27,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..camera import primary_rays
+from ..hits import Hits
 from ..integrator import MIN_COS_LIGHT, Integrator, concat
-from ..rays import SHADOW_END, spawn
+from ..rays import SHADOW_END
 from ..scene import Scene
 from ..stats import RenderStats
-from ..vec import dot
 from ..world import World
 
 #: POV-Ray's shadow rays ignore surfaces within this distance of the shading point,
@@ -82,46 +82,27 @@ def _all_roots(world: World, o: np.ndarray, d: np.ndarray) -> np.ndarray:
     return np.concatenate([shape.roots(o, d) for shape in world.shapes], axis=0)
 
 
-def _hits(world: World, t: np.ndarray, obj: np.ndarray, o: np.ndarray, d: np.ndarray):
-    """Refined hit points, outward normals and facing normals, as the integrator takes them."""
-    p = o + t * d
-    n_geo = np.empty_like(p)
-    for i in np.unique(obj):
-        m = obj == i
-        shape = world.shapes[i]
-        p[:, m] = shape.refine(p[:, m])
-        n_geo[:, m] = shape.normal(p[:, m])
-    front = dot(d, n_geo) < 0.0
-    return p, n_geo, front, np.where(front, n_geo, -n_geo)
+def shadow_rays(scene: Scene, hits: Hits):
+    """The shadow rays the hits cast, batch by batch.
 
-
-def shadow_rays(scene: Scene, world: World, p: np.ndarray, n_geo: np.ndarray,
-                n_face: np.ndarray, obj: np.ndarray):
-    """The shadow rays the hits ``p`` (3, M) cast, batch by batch.
-
-    Yields ``(point, o, wi, t_max)``: for each ray the index of its shading point, its
-    origin (spawned off the surface as the tracer does), unit direction and length (the
-    distance to the light point, inf for a directional light). Only rays of entries lit
+    Yields ``(point, o, wi, t_max)``: for each ray the index of its hit, its origin
+    (spawned off the surface as the tracer does), unit direction and length (the
+    distance to the light point, inf for a directional light). Only rays of samples lit
     from the front (``N·L̂ > 1e-10``, as both renderers require) are yielded; the
     attenuation and profile factors are not looked at. Any number of light points per
-    record (point, spot, directional, multi-point and grid area lights).
+    record and of rays per sample (layout: lights/base.py).
     """
-    m = p.shape[1]
-    magnitude = world.table.magnitude[obj]
+    m = hits.size
     for light in scene.lights:
-        for ill in light.illuminate(p):
-            n_entries = ill.wi.shape[1]
-            of_entry = np.arange(n_entries) % m  # entry l lights shading point l % m
-            cos_l = np.sum(ill.wi * n_face[:, of_entry], axis=0)
-            lit = cos_l > MIN_COS_LIGHT
+        for ill in light.illuminate(hits.point):
+            lit = np.sum(ill.wi * hits.facing[:, None, :], axis=0) > MIN_COS_LIGHT  # (k, M)
             for tg in ill.shadows:
-                rays = np.flatnonzero(lit[np.arange(tg.wi.shape[1]) % n_entries])
+                rays = np.flatnonzero(np.broadcast_to(lit, tg.t_max.shape))  # (R, k, M) flat
                 if rays.size == 0:
                     continue
                 pt = rays % m
-                wi = tg.wi[:, rays]
-                o = spawn(p[:, pt], n_geo[:, pt], wi, magnitude[pt])
-                yield pt, o, wi, tg.t_max[rays] * SHADOW_END
+                wi = tg.wi.reshape(3, -1)[:, rays]
+                yield pt, hits.spawn(wi, pt), wi, tg.t_max.reshape(-1)[rays] * SHADOW_END
 
 
 def _shadow_contacts(r: np.ndarray, t_max: np.ndarray) -> dict[str, np.ndarray]:
@@ -142,13 +123,13 @@ def _shadow_contacts(r: np.ndarray, t_max: np.ndarray) -> dict[str, np.ndarray]:
 def contact_pixels(scene: Scene, chunk: int = 2048) -> Contacts:
     """Flag every pixel whose ray tree comes within one of POV-Ray's tolerances.
 
-    The ray tree is the tracer's own (its nearest hits, refined hit points, reflected
-    and refracted rays with their media and depth rule, so the walk follows exactly
-    the rays that made the pixel), but only the geometry is used: the roots of every
-    object along every ray. A pixel is flagged ``hit-1e-4`` when one of its camera,
-    reflected or refracted rays has a root in (0, 1e-4]; the shadow kinds when a
-    shadow ray from one of its hits has a root in (0, 1e-3], within 1e-3 of the light,
-    or two roots less than 1e-3 apart (:data:`CONTACT_KINDS`).
+    The ray tree is the tracer's own (its hit records, reflected and refracted rays
+    with their media and depth rule, so the walk follows exactly the rays that made
+    the pixel), but only the geometry is used: the roots of every object along every
+    ray. A pixel is flagged ``hit-1e-4`` when one of its camera, reflected or refracted
+    rays has a root in (0, 1e-4]; the shadow kinds when a shadow ray from one of its
+    hits has a root in (0, 1e-3], within 1e-3 of the light, or two roots less than 1e-3
+    apart (:data:`CONTACT_KINDS`).
     """
     im = scene.image
     n_pix = im.width * im.height
@@ -165,27 +146,23 @@ def contact_pixels(scene: Scene, chunk: int = 2048) -> Contacts:
             r = _all_roots(world, g.o, g.d)
             close = ((r > 0.0) & (r <= near)).any(axis=0)
             flags[g.pixel[close]] |= _BIT["hit-1e-4"]
-            t, obj = world.nearest(g.o, g.d)
-            hit = np.flatnonzero(obj >= 0)
-            if hit.size == 0:
+            hits = world.intersect(g.o, g.d)
+            if hits.size == 0:
                 break
-            g, obj = g.take(hit), obj[hit]
-            p, n_geo, front, n_face = _hits(world, t[hit], obj, g.o, g.d)
-            for pt, so, wi, t_max in shadow_rays(scene, world, p, n_geo, n_face, obj):
+            g = g.take(hits.ray)
+            for pt, so, wi, t_max in shadow_rays(scene, hits):
                 for kind, bad in _shadow_contacts(_all_roots(world, so, wi), t_max).items():
                     flags[g.pixel[pt[bad]]] |= _BIT[kind]
             # The children exactly as the integrator spawns them (formula sheet §11)
             can_recurse = g.level < im.max_depth
             if not can_recurse.any():
                 break
-            reflect_w = np.where(can_recurse, world.table.kr[obj], 0.0)
+            reflect_w = np.where(can_recurse, hits.kr, 0.0)
             refracted = None
             if integ.trace_transmission:
-                refracted, tir_extra = integ.transmit(g, p, n_geo, n_face, front, obj,
-                                                      can_recurse, stats)
+                refracted, tir_extra = integ.transmit(g, hits, can_recurse, stats)
                 reflect_w = reflect_w + tir_extra
-            reflected = integ.reflected(g, p, n_geo, n_face, obj, reflect_w, stats)
-            g = concat([reflected, refracted])
+            g = concat([integ.reflected(g, hits, reflect_w, stats), refracted])
     return Contacts(flags.reshape(im.height, im.width))
 
 
