@@ -208,9 +208,13 @@ def fix(path: Path, root: Path = ROOT) -> bool:
     """Rewrite ``path`` in place; whether it changed."""
     text = path.read_text(encoding="utf-8")
     new = rewrite(text)
-    if not DECLARATION.search(new) and any("bare §" in p for p in problems_in(new, root)):
+    bare = [int(p.split(":")[0]) for p in problems_in(new, root) if "bare §" in p]
+    if not DECLARATION.search(new) and bare:
         rel = str(path.relative_to(root))
-        page = PAGES.get(DEFAULTS.get(rel, ""), None) or _default_page(text)
+        before = "\n".join(new.splitlines()[:bare[0] - 1])
+        cited = [m["page"] for m in CITATION.finditer(before)]
+        page = (PAGES.get(DEFAULTS.get(rel, ""), None) or (cited[-1] if cited else None)
+                or _default_page(text))
         if page is not None:
             new = declare(path, new, page)
     if new != text:

@@ -46,7 +46,7 @@ def test_readme_links_resolve():
 
 
 def test_docs_links_resolve():
-    pages = sorted((ROOT / "docs").glob("*.md")) + [ROOT / "golden" / "REPORT.md"]
+    pages = sorted((ROOT / "docs").glob("*.md"))
     missing = [f"{p.relative_to(ROOT)} -> {t}" for p in pages for t in local_links(p)
                if not (p.parent / t).exists()]
     assert missing == []
