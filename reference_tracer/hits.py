@@ -45,7 +45,7 @@ class Hits:
     normal : ndarray, shape (3, N)
         Unit outward geometric normals.
     facing : ndarray, shape (3, N)
-        The normals turned toward the incoming rays (formula sheet §1): ``N`` of the
+        The normals turned toward the incoming rays (docs/chapter-formulas.md §1): ``N`` of the
         shading formulas.
     front : ndarray of bool, shape (N,)
         The ray meets the outside of the surface (``d·normal < 0``): it enters a solid.

@@ -49,7 +49,7 @@ from typing import Any
 
 import numpy as np
 
-from ..registry import SkipCheck
+from ..protocol import SkipCheck
 
 #: Variants the adapter knows how to call: one vector per call, or whole arrays.
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
@@ -74,7 +74,7 @@ def _import_mitsuba(variant: str) -> Any:
 class UnsupportedShape(SkipCheck, NotImplementedError):
     """``intersect`` on a shape kind Mitsuba does not have (see :data:`MITSUBA_SHAPES`).
 
-    A :class:`~optics_checks.registry.SkipCheck`, so a check that meets one is reported as
+    A :class:`~optics_checks.protocol.SkipCheck`, so a check that meets one is reported as
     skipped with this reason, and a ``NotImplementedError`` for callers that skip per case.
     """
 
@@ -166,7 +166,7 @@ class MitsubaAdapter:
     conventions : dict
         Declared convention choices where renderers legitimately differ. Mitsuba returns
         ``F = 0`` for an index-matched interface (η = 1) even at grazing incidence
-        (``cos θi = 0``), where pbrt returns 1 (verification-methods.md §0);
+        (``cos θi = 0``), where pbrt returns 1 (docs/verification-methods.md §0);
         ``fresnel_index_matched_grazing = 0.0`` says so.
     """
 

@@ -9,7 +9,7 @@ rays come in :class:`ShadowTarget` batches of R rays per sample: ``(R, k, M)`` a
 ray ``(r, j, i)`` is ``r·k·M + j·M + i``.
 
 A point light gives one record with k = 1; the chapter's multi-point sources give
-their N points (each weighted 1/N, formula sheet §10) in records of
+their N points (each weighted 1/N, docs/chapter-formulas.md §10) in records of
 :data:`POINTS_PER_RECORD`, so each shadow-ray query is one large batch; POV-Ray's
 area-light grid gives one record (k = 1) shaded from the centre whose visibility
 averages the grid's shadow rays, R = :data:`POINTS_PER_RECORD` per target. Records
@@ -62,7 +62,7 @@ class Illumination:
     """Light arriving at M shading points from k light points.
 
     The incident light is ``color · factor · V`` with ``V`` the weighted visibility of
-    ``shadows`` (product of filters along each shadow ray, formula sheet §2); no
+    ``shadows`` (product of filters along each shadow ray, docs/chapter-formulas.md §2); no
     shadow targets means the light is shadowless. ``shadows`` is a sized iterable
     (its targets may be built only when iterated).
     """
