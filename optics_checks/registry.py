@@ -14,7 +14,7 @@ import time
 import traceback
 from collections.abc import Callable, Iterable, Sequence
 
-from .protocol import Subject
+from .protocol import SkipCheck, Subject  # SkipCheck: defined by the protocol
 from .results import CheckResult, Outcome
 
 #: Modules whose import registers checks, in report order.
@@ -77,6 +77,10 @@ class Check:
 
 _REGISTRY: dict[str, Check] = {}
 
+#: Groups run only when named (``--only robustness``): they test inputs outside the
+#: protocol's domain, which a conforming implementation may reject.
+OPT_IN_GROUPS = frozenset({"robustness"})
+
 
 def check(name: str, groups: str | Sequence[str], requires: Iterable[str], description: str,
           statistical_tests: int = 0) -> Callable[[Callable[[Subject], Outcome]],
@@ -113,7 +117,9 @@ def groups() -> list[str]:
 
 
 def select(only: Iterable[str] | None = None) -> list[Check]:
-    """Checks named by group or check names (comma-separated items allowed); all if None.
+    """Checks named by group or check names (comma-separated items allowed).
+
+    Without names: every check outside :data:`OPT_IN_GROUPS`.
 
     Raises
     ------
@@ -122,7 +128,7 @@ def select(only: Iterable[str] | None = None) -> list[Check]:
     """
     checks = all_checks()
     if not only:
-        return checks
+        return [c for c in checks if not OPT_IN_GROUPS.intersection(c.groups)]
     wanted = {w.strip() for item in only for w in item.split(",") if w.strip()}
     known = {c.name for c in checks} | set(groups())
     unknown = sorted(wanted - known)
@@ -174,7 +180,3 @@ def run_checks(impl: object, only: Iterable[str] | None = None,
     """
     subject = impl if isinstance(impl, Subject) else Subject(impl, name)
     return [run_check(c, subject) for c in select(only)]
-
-
-class SkipCheck(Exception):
-    """Raised by a check that cannot run on this implementation (message = reason)."""

@@ -1,4 +1,8 @@
-"""Adapter for the project's reference tracer: the only module here importing ``reference_tracer``.
+"""Adapter for the project's reference tracer: a door to ``reference_tracer``.
+
+With :mod:`.reference32` and :mod:`.reference_povray`, the only modules of
+``optics_checks`` that import the tracer (``tests/test_architecture.py`` enforces it);
+the checks reach it through the protocol only.
 
 The tracer works on structure-of-arrays batches of shape ``(3, N)``; the protocol uses
 ``(N, 3)``, so every call transposes in and out. Its conventions otherwise match the
@@ -19,6 +23,8 @@ class ReferenceAdapter:
 
     name = "reference_tracer"
     dtype = np.float64
+    #: ``refract`` face-forwards a normal on the transmitted side: opt in to those checks.
+    robustness = True
 
     def __init__(self) -> None:
         from reference_tracer import optics, rays, roots, sampling, shapes, vec, world
@@ -39,9 +45,16 @@ class ReferenceAdapter:
 
     def refract(self, d: np.ndarray, n: np.ndarray, eta: float | np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
-        """Transmitted directions (N, 3) and TIR mask (N,)."""
-        t, tir = self._optics.refract(np.asarray(d).T, np.asarray(n).T, eta)
-        return t.T, np.broadcast_to(tir, (len(d),))
+        """Transmitted directions (N, 3) and TIR mask (N,).
+
+        The protocol allows a normal on either side; the tracer's ``refract`` takes the
+        facing normal (its hits carry one), so the normal is face-forwarded here.
+        """
+        d, n = np.broadcast_arrays(np.asarray(d), np.asarray(n))
+        n_rays, d, n = len(d), d.T, n.T
+        n = np.where(self._vec.dot(d, n) > 0.0, -n, n)
+        t, tir = self._optics.refract(d, n, eta)
+        return t.T, np.broadcast_to(tir, (n_rays,))
 
     def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
         """Unpolarised dielectric reflectance, shape (N,)."""
@@ -54,8 +67,7 @@ class ReferenceAdapter:
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
-        cls, params = self._shapes.SHAPES[spec["shape"]]
-        return cls(**{k: spec[k] for k in params if k in spec})
+        return self._shapes.build(spec)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""

@@ -1,9 +1,9 @@
 """Shared machinery of the render-physics checks: camera model, rendering, tolerances, artefacts.
 
 * :class:`View` is the project's camera (docs/scene-format.md ``[camera]``; POV-Ray 3.7's,
-  semantics §1): a pinhole sampled at pixel centres with a horizontal field of view. Checks
-  predict pixel positions with :meth:`View.rays` and :meth:`View.project`, written here from
-  the documented formulas (no implementation is imported).
+  docs/povray-semantics.md §1): a pinhole sampled at pixel centres with a horizontal field
+  of view. Checks predict pixel positions with :meth:`View.rays` and :meth:`View.project`,
+  written here from the documented formulas (no implementation is imported).
 * :func:`render_all` writes scene dicts (:mod:`optics_checks.scenes`) to a temporary
   directory and renders them through the protocol; images are cached per subject for the
   length of a run, so :mod:`.render_energy_bound` re-reads the other checks' images.
@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .. import scenes
+from ..files import write_linear_png16, write_preview_png8
 from ..protocol import Subject
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
@@ -64,14 +65,14 @@ class View:
         return d, r, np.cross(r, d)
 
     def focal(self, width: int, height: int) -> float:
-        # semantics §1: dl = (W/H) / (2 tan(fov/2)), image plane of width W/H
+        # docs/povray-semantics.md §1: dl = (W/H) / (2 tan(fov/2)), image plane of width W/H
         return (width / height) / (2.0 * math.tan(math.radians(self.fov) / 2.0))
 
     def rays(self, width: int, height: int) -> np.ndarray:
         """Unit directions (H, W, 3) through the pixel centres.
 
         Pixel (col i, row j from the top): ``x0 = (i + ½)/W − ½``, ``y0 = ½ − (j + ½)/H``,
-        direction ``normalize(dl·d + x0·(W/H)·r + y0·u)`` (semantics §1).
+        direction ``normalize(dl·d + x0·(W/H)·r + y0·u)`` (docs/povray-semantics.md §1).
         """
         d, r, u = self.basis()
         aspect = width / height
@@ -139,7 +140,7 @@ def pixel_tolerance(s: Subject, value: np.ndarray | float) -> np.ndarray:
 def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.ndarray]:
     """Render scene dicts (each at its own ``image`` size) through ``s``; cached per subject.
 
-    Raises whatever the implementation raises; :class:`~optics_checks.registry.SkipCheck`
+    Raises whatever the implementation raises; :class:`~optics_checks.protocol.SkipCheck`
     from an adapter (a scene it cannot render) skips the calling check.
     """
     cache = _CACHE.setdefault(s, {})
@@ -187,16 +188,14 @@ def save_failure(s: Subject, name: str, img: np.ndarray,
         Boolean (H, W) masks painted in the given colour on the diagnostic (e.g. the
         predicted edge in :data:`PREDICTED`).
     """
-    from reference_tracer.image import write_png8_srgb, write_png16  # the project's writers
-
     d = artifact_dir()
     stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{s.name}-{name}")
-    write_png16(d / f"{stem}.png", img)
+    write_linear_png16(d / f"{stem}.png", img)
     top = float(np.max(img)) if np.max(img) > 0 else 1.0
     diag = np.clip(img / top, 0.0, 1.0).copy()
     for mask, rgb in marks:
         diag[np.asarray(mask, dtype=bool)] = rgb
-    write_png8_srgb(d / f"{stem}-diagnostic.png", diag)
+    write_preview_png8(d / f"{stem}-diagnostic.png", diag)
     return f"image and diagnostic saved as {d / stem}.png, {stem}-diagnostic.png"
 
 

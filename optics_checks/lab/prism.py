@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..protocol import Subject, load_implementation
 from .data import Column, LabDataError, read_table
 from .fitting import wls_fit
 from .simulate import SimulationMismatch
@@ -256,8 +257,10 @@ class PrismSimulation:
     worst_row: int | None = None
 
 
-def simulate_prism(result: PrismResult, impl: str = "reference") -> PrismSimulation:
-    """Trace each row's prism at minimum deviation with ``impl``'s ``refract``.
+def simulate_prism(result: PrismResult, subject: Subject | str | None = None
+                   ) -> PrismSimulation:
+    """Trace each row's prism at minimum deviation with the ``refract`` of ``subject``
+    (a :class:`~optics_checks.protocol.Subject`, an ``--impl`` spec, default the reference).
 
     Raises
     ------
@@ -265,11 +268,10 @@ def simulate_prism(result: PrismResult, impl: str = "reference") -> PrismSimulat
         The traced deviation differs from ``D(n)`` by more than :data:`SIM_TOL`, the inner
         ray is not parallel to the base, or the implementation reports TIR.
     """
-    from ..protocol import Subject, load_implementation
-
-    subject = Subject(load_implementation(impl))
+    if not isinstance(subject, Subject):
+        subject = Subject(load_implementation(subject or "reference"))
     if "refract" not in subject.capabilities:
-        raise SimulationMismatch(f"implementation {impl!r} has no refract capability")
+        raise SimulationMismatch(f"implementation {subject.name!r} has no refract capability")
     by_wl = {f.wavelength_nm: f.n for f in result.fits}
     sim = PrismSimulation(result.fits[0].n, subject.name)
     for r in result.rows:

@@ -6,7 +6,7 @@ import numpy as np
 
 from ..roots import quadratic_half_b
 from ..vec import column, norm
-from .base import BoundingSphere, Shape
+from .base import BoundingSphere, Shape, length, point
 
 
 class Sphere(Shape):
@@ -18,10 +18,11 @@ class Sphere(Shape):
     perpendicular to the ray, formed as ``(r − |o⊥|)(r + |o⊥|)``. This is the
     "Precision Improvements for Ray/Sphere Intersection" form (Haines et al., Ray
     Tracing Gems ch. 7, also pbrt-v4): the textbook ``b² − c`` is exactly 0 in float64
-    for an r = 0.1 sphere seen from 10⁷ units away (verification-methods.md §0).
+    for an r = 0.1 sphere seen from 10⁷ units away (docs/verification-methods.md §0).
     """
 
     kind = "sphere"
+    fields = {"center": point(), "radius": length()}
     max_roots = 2
     closed = True
     convex = True
@@ -29,6 +30,10 @@ class Sphere(Shape):
     def __init__(self, center, radius: float):
         self.centre = column(center)
         self.radius = float(radius)
+
+    @classmethod
+    def povray(cls, p, sdl):
+        return f"sphere {{ {sdl.vec(p['center'])}, {sdl.num(p['radius'])}", ""
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         oc = o - self.centre
