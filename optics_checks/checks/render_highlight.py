@@ -147,7 +147,8 @@ def render_highlight_colour(s: Subject) -> Outcome:
         except SkipCheck as exc:  # e.g. POV-Ray: a tinted highlight has no exact export
             notes.append(f"p = {p:g} skipped: {exc}")
             continue
-        spec = np.array([p + (1.0 - p) * c for c in COLOR])  # highlight colour, §3
+        # highlight colour ks·[p + (1 − p)P], docs/chapter-formulas.md §3
+        spec = np.array([p + (1.0 - p) * c for c in COLOR])
         ratio_pred = spec / spec[1]
         g = img[..., 1]
         use = g > 0.05 * g.max() if g.max() > 0 else np.zeros_like(g, dtype=bool)

@@ -2,7 +2,7 @@
 
 Two parallel plane mirrors x = ±a (``kr = 1``) face each other; a small glowing sphere
 sits between them and the camera looks down the corridor. The method of images
-(verification-methods.md §7) puts the image seen after k reflections at the sphere's
+(docs/verification-methods.md §7) puts the image seen after k reflections at the sphere's
 centre reflected alternately in the two planes, starting with either mirror, so there are
 two images for every k ≥ 1 at distinct, predicted positions. Under the depth convention
 of docs/scene-format.md (camera rays are level 1, each reflection costs one level, a ray
