@@ -28,6 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..results import Outcome, worst_case
+from ._imaging import PREDICTED, save_failure
+
 #: Half-width of the window (pixels) in which an edge is measured; pixels at least
 #: :data:`GAP` from the predicted edge give the dark and lit levels (a straight line fitted
 #: on each side, so a level that drifts across the window, e.g. a Fresnel transmittance
@@ -217,3 +220,19 @@ def edge_mask(predicted: np.ndarray, shape: tuple[int, int], transposed: bool = 
         if math.isfinite(c):
             mask[r, int(np.clip(round(c), 0, mask.shape[1] - 1))] = True
     return mask.T if transposed else mask
+
+
+def judged(s, stem: str, image: np.ndarray, predicted: np.ndarray, error: float,
+           bound: float, fields: dict, what: str, missing: str,
+           transposed: bool = False) -> Outcome:
+    """The outcome of one measured edge: ``missing`` when ``error`` is NaN (no edge where
+    predicted), else ``|error| ≤ bound``; a failure saves ``image`` and a diagnostic with
+    the predicted edge (``predicted`` per line; lines are columns when ``transposed``)."""
+    marks = [(edge_mask(predicted, image.shape[:2], transposed), PREDICTED)]
+    if not math.isfinite(error):
+        return Outcome(False, message=f"{missing}; " + save_failure(s, stem, image, marks))
+    out = worst_case(np.array([abs(error)]), bound,
+                     {k: np.array([v]) for k, v in fields.items()}, what)
+    if not out.passed:
+        out.message += "; " + save_failure(s, stem, image, marks)
+    return out

@@ -25,10 +25,10 @@ import numpy as np
 from .. import render_scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine, worst_case
+from ..results import Outcome, combine
 from . import _closed_form as cf
-from ._imaging import PREDICTED, View, render_all, save_failure
-from ._subpixel import edge_mask, offset_estimate, rows_edge
+from ._imaging import View, render_all
+from ._subpixel import judged, offset_estimate, rows_edge
 
 #: Long side (rows analysed) and short side of each image, pixels.
 LONG, SHORT = 240, 64
@@ -82,7 +82,7 @@ def margin_map(name: str) -> np.ndarray:
 def render_pixel_sampling(s: Subject) -> Outcome:
     imgs = render_all(s, check_scenes(s))
     parts, notes = [], []
-    for name, (w, h, turned) in CASES.items():
+    for name, (_, _, turned) in CASES.items():
         full = imgs[f"pixel_sampling_{name}"]
         img = full[..., 1]
         margin = margin_map(name)
@@ -91,18 +91,11 @@ def render_pixel_sampling(s: Subject) -> Outcome:
         pred, meas = rows_edge(img, margin)
         off = offset_estimate(meas, pred)
         axis = "y (rows)" if turned else "x (columns)"
-        if not math.isfinite(off.mean):
-            parts.append(Outcome(False, message=f"{axis}: no edge found where predicted; "
-                                 + save_failure(s, f"render_pixel_sampling_{name}", full)))
-            continue
-        part = worst_case(np.array([abs(off.mean)]), off.bound,
-                          {"axis": np.array([axis]), "offset_px": np.array([off.mean]),
-                           "sigma_px": np.array([off.sigma])},
-                          f"|measured − predicted edge| along {axis}")
-        if not part.passed:
-            part.message += "; " + save_failure(s, f"render_pixel_sampling_{name}", full, [
-                (edge_mask(pred, (h, w), turned), PREDICTED)])
-        parts.append(part)
+        parts.append(judged(s, f"render_pixel_sampling_{name}", full, pred, off.mean,
+                            off.bound, {"axis": axis, "offset_px": off.mean,
+                                        "sigma_px": off.sigma},
+                            f"|measured − predicted edge| along {axis}",
+                            f"{axis}: no edge found where predicted", transposed=turned))
         notes.append(f"{axis}: offset {off.mean:+.4f} ± {off.sigma:.4f} px over {off.rows} "
                      f"lines (bound {off.bound:.4f})")
     out = combine(*parts)

@@ -22,13 +22,13 @@ import math
 
 import numpy as np
 
-from .. import render_scenes
+from .. import render_scenes, scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine, worst_case
+from ..results import Outcome, combine
 from . import _closed_form as cf
-from ._imaging import PREDICTED, View, render_all, save_failure
-from ._subpixel import edge_mask, offset_estimate, rows_edge
+from ._imaging import View, render_all
+from ._subpixel import judged, offset_estimate, rows_edge
 
 W, H = 64, 240
 DISTANCE, THROW, FOOTPRINT = 12.0, 6.0, 0.01
@@ -76,8 +76,8 @@ def check_scenes(s: Subject) -> dict[str, dict]:
     out = {}
     m = MIRROR_HALF
     for th in INCIDENCES:
-        mirror = render_scenes.scenes.rectangle([-m, -m, 0.0], [2 * m, 0.0, 0.0],
-                                                [0.0, 2 * m, 0.0], "mirror")
+        mirror = scenes.rectangle([-m, -m, 0.0], [2 * m, 0.0, 0.0], [0.0, 2 * m, 0.0],
+                                  "mirror")
         out[f"mirror_{th:g}"] = render_scenes.edge_scene(
             view(th).table(), W, H, edge(th).rectangle(20.0, 20.0), max_depth=2,
             extra_materials={"mirror": render_scenes.mirror()}, extra_objects=[mirror])
@@ -97,24 +97,20 @@ def render_reflection_direction(s: Subject) -> Outcome:
         pred, meas = rows_edge(img, margin)
         off = offset_estimate(meas, pred)
         if not math.isfinite(off.mean):
-            parts.append(Outcome(False, message=f"θ = {th:g}°: no edge found where predicted; "
-                                 + save_failure(s, f"render_reflection_direction_{th:g}", full,
-                                                [(edge_mask(pred, (H, W)), PREDICTED)])))
+            parts.append(judged(s, f"render_reflection_direction_{th:g}", full, pred,
+                                math.nan, 0.0, {}, "", f"θ = {th:g}°: no edge found where "
+                                "predicted"))
             continue
         pred_t, _ = rows_edge(img, margin_map(th, DELTA))
         px_per_deg = float(np.nanmean(pred_t - pred)) / math.degrees(2.0 * DELTA)
         err_deg, sig_deg = off.mean / px_per_deg, off.sigma / abs(px_per_deg)
         pred_s, _ = rows_edge(img, margin_map(th, 0.0, s.u))
         spawn_px = abs(float(np.nanmean(pred_s - pred)))
-        part = worst_case(np.array([abs(off.mean)]), off.bound + spawn_px,
-                          {"incidence_deg": np.array([th]), "offset_px": np.array([off.mean]),
-                           "direction_error_deg": np.array([err_deg]),
-                           "sigma_deg": np.array([sig_deg])},
-                          f"|measured − predicted edge| in the mirror (θ = {th:g}°)")
-        if not part.passed:
-            part.message += "; " + save_failure(s, f"render_reflection_direction_{th:g}", full,
-                                                [(edge_mask(pred, (H, W)), PREDICTED)])
-        parts.append(part)
+        parts.append(judged(s, f"render_reflection_direction_{th:g}", full, pred, off.mean,
+                            off.bound + spawn_px,
+                            {"incidence_deg": th, "offset_px": off.mean,
+                             "direction_error_deg": err_deg, "sigma_deg": sig_deg},
+                            f"|measured − predicted edge| in the mirror (θ = {th:g}°)", ""))
         notes.append(f"θ = {th:g}°: offset {off.mean:+.4f} ± {off.sigma:.4f} px = reflected "
                      f"direction error {err_deg:+.5f} ± {sig_deg:.5f}° "
                      f"({abs(px_per_deg):.1f} px/°)")

@@ -27,10 +27,10 @@ import numpy as np
 from .. import render_scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine, worst_case
+from ..results import Outcome, combine
 from . import _closed_form as cf
-from ._imaging import PREDICTED, View, convention, render_all, save_failure
-from ._subpixel import FLOOR_PX, K_SIGMA, edge_mask, offset_estimate, rows_edge
+from ._imaging import View, convention, render_all
+from ._subpixel import FLOOR_PX, K_SIGMA, judged, offset_estimate, rows_edge
 
 W, H = 64, 240
 THICKNESS, GAP = 4.0, 0.5
@@ -133,19 +133,13 @@ def render_refraction_index(s: Subject) -> Outcome:
     for n in INDICES:
         full = imgs[f"slab_n{n:g}"]
         r = recover_index(full[..., 1], n, s.u)
-        marks = [(edge_mask(r.pop("predicted"), (H, W)), PREDICTED)]
+        pred = r.pop("predicted")
+        parts.append(judged(s, f"render_refraction_index_n{n:g}", full, pred,
+                            r["n_hat"] - n, r["bound"], r,
+                            f"|recovered − scene index| (n = {n:g})",
+                            f"n = {n:g}: no edge found where predicted"))
         if not math.isfinite(r["n_hat"]):
-            parts.append(Outcome(False, message=f"n = {n:g}: no edge found where predicted; "
-                                 + save_failure(s, f"render_refraction_index_n{n:g}", full,
-                                                marks)))
             continue
-        part = worst_case(np.array([abs(r["n_hat"] - n)]), r["bound"],
-                          {k: np.array([v]) for k, v in r.items()},
-                          f"|recovered − scene index| (n = {n:g})")
-        if not part.passed:
-            part.message += "; " + save_failure(s, f"render_refraction_index_n{n:g}", full,
-                                                marks)
-        parts.append(part)
         notes.append(f"n = {n:g}: recovered {r['n_hat']:.5f} ± {r['sigma']:.5f} "
                      f"({r['px_per_n'] * 1e-3:.2f} px per 1e-3; bound {r['bound']:.5f}, "
                      f"i.e. relative {r['bound'] / n:.1e})")

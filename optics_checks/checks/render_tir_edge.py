@@ -30,10 +30,10 @@ import numpy as np
 from .. import render_scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
-from ..results import Outcome, combine, worst_case
+from ..results import Outcome, combine
 from . import _closed_form as cf
-from ._imaging import PREDICTED, View, convention, render_all, save_failure
-from ._subpixel import edge_mask, offset_estimate, rows_edge
+from ._imaging import View, convention, render_all
+from ._subpixel import judged, offset_estimate, rows_edge
 
 W, H = 64, 200
 INDICES = (1.3, 1.25)
@@ -89,18 +89,12 @@ def render_tir_edge(s: Subject) -> Outcome:
         full = imgs[f"tir_box_n{n:g}"]
         pred, meas = rows_edge(full[..., 0], margin_map(n))
         off = offset_estimate(meas, pred)
-        marks = [(edge_mask(pred, (H, W)), PREDICTED)]
+        parts.append(judged(s, f"render_tir_edge_n{n:g}", full, pred, off.mean, off.bound,
+                            {"n": n, "offset_px": off.mean, "sigma_px": off.sigma},
+                            f"|measured − predicted TIR boundary| px (n = {n:g})",
+                            f"n = {n:g}: no TIR boundary where predicted"))
         if not math.isfinite(off.mean):
-            parts.append(Outcome(False, message=f"n = {n:g}: no TIR boundary where predicted; "
-                                 + save_failure(s, f"render_tir_edge_n{n:g}", full, marks)))
             continue
-        part = worst_case(np.array([abs(off.mean)]), off.bound,
-                          {"n": np.array([n]), "offset_px": np.array([off.mean]),
-                           "sigma_px": np.array([off.sigma])},
-                          f"|measured − predicted TIR boundary| px (n = {n:g})")
-        if not part.passed:
-            part.message += "; " + save_failure(s, f"render_tir_edge_n{n:g}", full, marks)
-        parts.append(part)
         notes.append(f"n = {n:g}: θc = {math.degrees(math.asin(1 / n)):.3f}°, boundary offset "
                      f"{off.mean:+.4f} ± {off.sigma:.4f} px over {off.rows} rows "
                      f"(bound {off.bound:.4f})")

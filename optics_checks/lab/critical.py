@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .data import CRITICAL_COLUMNS, LabDataError, read_table
-from .fitting import wls_fit
+from .fitting import uncertainty_scale, wls_fit
 from .snell import NOMINAL_SIGMA_DEG, OUTLIER_PULL
 
 
@@ -107,11 +107,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
         fit = wls_fit(y, model, d_n, lambda n: s, max(n0, 1.0 + 1e-6), 1.0 + 1e-9, np.inf)
         n, n_sigma, chi2 = fit.n, fit.sigma, fit.chi2
         dof = len(rows) - 1
-    if uncertainties_given:
-        scale, chi2_red, reading = 1.0, (chi2 / dof if dof > 0 else None), None
-    else:
-        scale = math.sqrt(chi2 / dof) if dof > 0 and chi2 > 0 else 1.0
-        chi2_red, reading = None, NOMINAL_SIGMA_DEG * scale
+    scale, chi2_red, reading = uncertainty_scale(chi2, dof, uncertainties_given, NOMINAL_SIGMA_DEG)
     if n_sigma is not None:
         n_sigma *= scale
     theta_c = math.asin(1.0 / n)

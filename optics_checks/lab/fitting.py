@@ -102,3 +102,18 @@ def wls_fit(
     span = 1e-7 * (1.0 + abs(n))
     at_bound = bool(n - lo < span or (np.isfinite(hi) and hi - n < span))
     return FitResult(n, float(sigma), chi2, passes, at_bound)
+
+
+def uncertainty_scale(chi2: float, dof: int, given: bool, nominal_deg: float
+                      ) -> tuple[float, float | None, float | None]:
+    """``(scale of σ, χ²_red, reading σ in degrees)`` under the suite's σ policy.
+
+    With the file's uncertainties (``given``) σ is not scaled and ``χ²_red = χ²/dof`` tests
+    them; without, the readings' common σ is estimated from the scatter of a fit at the
+    nominal σ: every σ is scaled by ``sqrt(χ²/dof)``, ``χ²_red`` is None (1 by
+    construction) and the reading σ is ``nominal_deg`` times that scale.
+    """
+    if given:
+        return 1.0, (chi2 / dof if dof > 0 else None), None
+    scale = float(np.sqrt(chi2 / dof)) if dof > 0 and chi2 > 0 else 1.0
+    return scale, None, nominal_deg * scale

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..protocol import Subject, load_implementation
 from .data import Column, LabDataError, read_table
-from .fitting import wls_fit
+from .fitting import uncertainty_scale, wls_fit
 from .simulate import SimulationMismatch
 from .snell import NOMINAL_SIGMA_DEG, OUTLIER_PULL
 
@@ -172,11 +172,7 @@ def _fit_group(rows: list[PrismRow], given: bool, n_given: float | None, wl) -> 
                       min(max(n0, lo * 2), hi * (1 - 1e-9)), lo, hi)
         n, n_sigma, chi2 = fit.n, fit.sigma, fit.chi2
         dof = len(rows) - 1
-    if given:
-        scale, chi2_red, reading = 1.0, (chi2 / dof if dof > 0 else None), None
-    else:
-        scale = math.sqrt(chi2 / dof) if dof > 0 and chi2 > 0 else 1.0
-        chi2_red, reading = None, NOMINAL_SIGMA_DEG * scale
+    scale, chi2_red, reading = uncertainty_scale(chi2, dof, given, NOMINAL_SIGMA_DEG)
     if n_sigma is not None:
         n_sigma *= scale
     out = []
