@@ -54,15 +54,23 @@ def spot_smoothstep(mp) -> None:
     mp.setattr(spot, "chapter_profile", profile)
 
 
-def one_bounce_too_many(mp) -> None:
-    """The integrator recurses one level past ``max_depth``."""
-    original = integrator.Integrator.__init__
+def depth_off_by(levels: int):
+    def inject(mp) -> None:
+        original = integrator.Integrator.__init__
 
-    def init(self, scene, *args, **kwargs):
-        original(self, scene, *args, **kwargs)
-        self.image = dataclasses.replace(self.image, max_depth=self.image.max_depth + 1)
+        def init(self, scene, *args, **kwargs):
+            original(self, scene, *args, **kwargs)
+            depth = max(1, self.image.max_depth + levels)
+            self.image = dataclasses.replace(self.image, max_depth=depth)
 
-    mp.setattr(integrator.Integrator, "__init__", init)
+        mp.setattr(integrator.Integrator, "__init__", init)
+
+    inject.__doc__ = f"The integrator recurses to ``max_depth`` {levels:+d}."
+    return inject
+
+
+one_bounce_too_many = depth_off_by(+1)
+one_bounce_too_few = depth_off_by(-1)
 
 
 def eta_times(factor: float):
@@ -75,9 +83,10 @@ def eta_times(factor: float):
 
 #: name -> (injector, golden cases that must fail with it). Measured: no other case
 #: fails with these bugs except ``spot_hard`` with ``spot-smoothstep`` (whose c_max = c_min
-#: hard edge the replacement softens); the mirror cases do not see one bounce more (their
-#: rays all escape before max_depth) and prism_depth2 does not see η (its refracted rays
-#: end on the clear glass at the depth limit) — docs/golden.md.
+#: hard edge the replacement softens); the hinged mirror cases do not see one bounce more
+#: (their rays all escape before max_depth: mirrors_parallel is the case for it) and
+#: prism_depth2 does not see η (its refracted rays end on the clear glass at the depth
+#: limit) — docs/golden.md.
 BUGS = {
     "transparent-no-shadow": (transparent_casts_no_shadow,
                               {"reference", "shadow_one", "shadow_two", "filter_object"}),
@@ -85,7 +94,10 @@ BUGS = {
     "spot-linear-in-angle": (spot_linear_in_angle, {"spot_linear"}),
     "spot-smoothstep": (spot_smoothstep, {"spot_linear", "spot_hard"}),
     "one-bounce-too-many": (one_bounce_too_many,
-                            {"reference", "prism_depth2", "prism_depth3", "prism_depth5"}),
+                            {"reference", "mirrors_parallel", "prism_depth2", "prism_depth3",
+                             "prism_depth5"}),
+    "one-bounce-too-few": (one_bounce_too_few,
+                           {"reference", "mirrors_parallel", "prism_depth3", "prism_depth5"}),
     "eta-x1.003": (eta_times(1.003),
                    {"reference", "prism_depth3", "prism_depth5", "prism_depth10"}),
 }
