@@ -3,20 +3,20 @@
 A masked case uses a feature of the chapter's model that POV-Ray cannot express (the
 linear spotlight profile, attenuation with both C_lin and C_quad, filtering once per
 object), so POV-Ray's image can be compared only where the feature plays no part. The
-pixels where it does are compared with this oracle instead: for the simple scenes of
-those cases (planes, spheres and axis-aligned boxes, opaque and non-reflecting where
-the camera sees them, lit by point and chapter spotlights) every pixel has a closed
-form — a camera ray, its first hit, one straight shadow ray per light, and the local
-model of docs/chapter-formulas.md §3, §6, §8, §2.
+pixels where it does are compared with this oracle instead. For the simple scenes of
+those cases — planes, spheres and axis-aligned boxes, opaque or index-matched
+transparent, lit by point lights and chapter spotlights — every pixel has a closed
+form: a straight camera ray, the surfaces it crosses (each adds its local colour times
+the filters passed so far), one straight shadow ray per light from each, and the local
+model of docs/chapter-formulas.md §2, §3, §6, §8 and §11.
 
 It is independent of the tracer by construction: it reads the scene's TOML itself
-(with the defaults documented in docs/scene-format.md), builds its own camera rays
-and intersections, and imports nothing from :mod:`reference_tracer` but the TOML
-reader of the standard library. Pixels where the answer hinges on rounding — a camera
-or shadow ray grazing an object's outline, a point on a spotlight's hard edge — are
-found by redoing the geometry with every object grown and shrunk by
-:data:`AMBIGUITY_REL` and are left out (``covered`` is False there), as are pixels
-whose first hit is transparent or a mirror.
+(with the defaults documented in docs/scene-format.md), builds its own camera rays,
+intersections and shading, and imports nothing from :mod:`reference_tracer`. Pixels
+where the answer hinges on rounding — a camera or shadow ray grazing an object's
+outline, a point on a spotlight's hard edge — are found by redoing everything with
+every object grown and shrunk by :data:`AMBIGUITY_REL` and are left out (``covered``
+is False there), as are pixels whose ray meets a mirror or a refracting object.
 """
 
 from __future__ import annotations
@@ -32,6 +32,9 @@ import numpy as np
 AMBIGUITY_REL = 1e-7
 #: A value change above this under :data:`AMBIGUITY_REL` is a jump, not a drift.
 JUMP = 1e-5
+#: Shadow-ray roots below this are the shading point's own surface (it lies on it to
+#: rounding, ~1e-15); any other crossing is farther.
+SELF = 1e-9
 #: Lights count only where N·L̂ exceeds this (the chapter's "no light from behind",
 #: with POV-Ray's and the tracer's 1e-10 threshold).
 MIN_COS = 1e-10
@@ -145,25 +148,16 @@ def _camera_rays(cam: dict, width: int, height: int) -> tuple[np.ndarray, np.nda
     return eye, d
 
 
-def _first_hit(objs, o, d, grow):
-    """Nearest object index (-1: none) and distance."""
-    best = np.full(d.shape[0], np.inf)
-    which = np.full(d.shape[0], -1)
-    for k, obj in enumerate(objs):
-        r = _roots(obj, np.broadcast_to(o, d.shape), d, grow)
-        t = np.where(r > 0, r, np.inf).min(axis=1)
-        closer = t < best
-        best[closer], which[closer] = t[closer], k
-    return which, best
+def _transmittance(objs, p, wi, dist, grow, per_surface):
+    """Filter product (N, 3) of the objects crossed by p + t wi, SELF < t < dist (§2).
 
-
-def _transmittance(objs, skip, p, wi, dist, grow, per_surface):
-    """Filter product (N, 3) of the objects crossed by p + t wi, 0 < t < dist (§2)."""
+    Roots below :data:`SELF` are the shading point's own surface (the point is on it to
+    rounding); a far root of the same object (a point lit through its own solid) counts.
+    """
     trans = np.ones((p.shape[0], 3))
-    for k, obj in enumerate(objs):
+    for obj in objs:
         r = _roots(obj, p, wi, grow)
-        count = np.sum((r > 0) & (r < dist[:, None]), axis=1)
-        count[skip == k] = 0  # a convex or flat receiver does not shadow its lit points
+        count = np.sum((r > SELF) & (r < dist[:, None]), axis=1)
         if obj.mat["kt"] == 0.0:
             trans[count > 0] = 0.0
         else:
@@ -171,6 +165,110 @@ def _transmittance(objs, skip, p, wi, dist, grow, per_surface):
             power = count if per_surface else np.minimum(count, 1)
             trans *= s[None, :] ** power[:, None]
     return trans
+
+
+def _local(objs, lights, ambient, p, n, e, mat, grow, per_surface):
+    """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] at hits (§3, §6, §8).
+
+    ``mat`` holds per-hit material rows; returns the colour (N, 3), whether a light
+    reaches the hit, and whether it sits on a spotlight's hard edge (ambiguous).
+    """
+    c = (mat["ka"][:, None] * mat["color"]) * ambient
+    lit = np.zeros(p.shape[0], dtype=bool)
+    edge = np.zeros(p.shape[0], dtype=bool)
+    plast = mat["plasticity"][:, None]
+    spec_col = mat["ks"][:, None] * (plast + (1.0 - plast) * mat["color"])
+    for lt, lcol in lights:
+        v = _vec(lt["position"]) - p
+        dist = np.linalg.norm(v, axis=1)
+        wi = v / dist[:, None]
+        cos_l = np.sum(n * wi, axis=1)
+        cc, cl, cq = lt.get("attenuation", [1.0, 0.0, 0.0])
+        f = 1.0 / (cc + cl * dist + cq * dist * dist)  # §6
+        if lt["type"] == "spot":  # §8: linear in cos from c_max on the axis to c_min
+            axis = _unit(_vec(lt["direction"]))
+            cos_a = -np.sum(wi * axis, axis=1)
+            cos_half = math.cos(math.radians(lt["angle"]) / 2.0)
+            tt = (1.0 - cos_a) / (1.0 - cos_half)
+            cmax, cmin = lt.get("c_max", 1.0), lt.get("c_min", 0.0)
+            f = f * np.where(cos_a >= cos_half, (1.0 - tt) * cmax + tt * cmin, 0.0)
+            edge |= np.abs(cos_a - cos_half) < 1e-9
+        on = (cos_l > MIN_COS) & (f > 0)
+        vis = np.ones((p.shape[0], 3))
+        if lt.get("shadows", True):
+            vis = _transmittance(objs, p, wi, dist, grow, per_surface)
+        h = _unit(e + wi)  # §3: Blinn half vector
+        cos_h = np.maximum(np.sum(n * h, axis=1), 0.0)
+        term = (mat["kd"][:, None] * mat["color"] * cos_l[:, None]
+                + spec_col * (cos_h ** mat["n"])[:, None])
+        c += np.where(on[:, None], f[:, None] * vis * lcol * term, 0.0)
+        lit |= on & np.any(vis > 0, axis=1)
+    return c, lit, edge
+
+
+def _render(data, objs, ambient, lights, eye, d, grow):
+    """One render with every object grown by ``grow``: colour, modelled, lit (per pixel).
+
+    Each camera ray goes straight on through index-matched transparent objects
+    (docs/chapter-formulas.md §11 with n₁ = n₂): every surface it crosses adds its local
+    colour times the throughput, which takes the filter S = kt·P at each crossing
+    (``surface``) or on entering each object (``object``); it stops at an opaque surface,
+    at the depth limit, below ``min_weight``, or on the background.
+    """
+    image_cfg = data.get("image", {})
+    per_surface = data.get("shading", {}).get("filter", "object") == "surface"
+    povray_depth = image_cfg.get("depth_convention", "chapter") == "povray"
+    max_depth = image_cfg.get("max_depth", 5)
+    min_weight = image_cfg.get("min_weight", 0.5 / 65535.0)
+    background = _vec(image_cfg.get("background", [0, 0, 0]))
+    n_pix = d.shape[0]
+    eyes = np.broadcast_to(eye, d.shape)
+    roots = np.concatenate([_roots(o, eyes, d, grow) for o in objs], axis=1)
+    owner = np.repeat(np.arange(len(objs)), 2)
+    t_all = np.where(roots > 0, roots, np.inf)
+    order = np.argsort(t_all, axis=1, kind="stable")
+    t_all = np.take_along_axis(t_all, order, axis=1)
+    owner = owner[order]
+    mats = {key: np.array([o.mat[key] for o in objs]) for key in MATERIAL_DEFAULTS}
+    ior = np.array([float(o.mat.get("ior", 1.0)) for o in objs])
+
+    color = np.zeros((n_pix, 3))
+    weight = np.ones((n_pix, 3))
+    level = np.ones(n_pix, dtype=int)
+    alive = np.ones(n_pix, dtype=bool)
+    ok = np.ones(n_pix, dtype=bool)
+    lit = np.zeros(n_pix, dtype=bool)
+    for k in range(t_all.shape[1] + 1):
+        tk = t_all[:, k] if k < t_all.shape[1] else np.full(n_pix, np.inf)
+        out = alive & ~np.isfinite(tk)  # escaped: the background
+        color[out] += weight[out] * background
+        alive &= np.isfinite(tk)
+        idx = np.flatnonzero(alive)
+        if idx.size == 0:
+            break
+        jk = owner[idx, k]
+        p = eye + tk[idx, None] * d[idx]
+        n = np.empty_like(p)
+        for j, obj in enumerate(objs):
+            m = jk == j
+            n[m] = _normal(obj, p[m])
+        entering = np.sum(n * d[idx], axis=1) < 0
+        n = np.where(entering[:, None], n, -n)  # faces the incoming ray
+        mat = {key: v[jk] for key, v in mats.items()}
+        c, lit_k, edge = _local(objs, lights, ambient, p, n, -d[idx], mat, grow, per_surface)
+        color[idx] += weight[idx] * c
+        lit[idx] |= lit_k
+        through = mat["kt"] > 0.0
+        ok[idx] &= ~edge & (mat["kr"] == 0.0) & ~(through & (ior[jk] != 1.0))  # not modelled
+        s = mat["kt"][:, None] * mat["color"]
+        nxt = weight[idx] * np.where((per_surface | entering)[:, None], s, 1.0)
+        if not povray_depth:  # every transmission costs a level (chapter convention)
+            through &= level[idx] < max_depth
+            level[idx] += 1
+        through &= nxt.max(axis=1) >= min_weight
+        weight[idx] = nxt
+        alive[idx] = through
+    return color, ok, lit
 
 
 def _lights(data: dict):
@@ -196,71 +294,15 @@ def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
     data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     objs = _objects(data)
     ambient, lights = _lights(data)
-    image_cfg = data.get("image", {})
-    per_surface = data.get("shading", {}).get("filter", "object") == "surface"
     eye, d = _camera_rays(data["camera"], width, height)
-    n_pix = d.shape[0]
-    background = _vec(image_cfg.get("background", [0, 0, 0]))
-
-    results = []
-    for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL):
-        which, t = _first_hit(objs, eye, d, grow)
-        color = np.broadcast_to(background, (n_pix, 3)).copy()
-        lit = np.zeros(n_pix, dtype=bool)
-        hit = np.flatnonzero(which >= 0)
-        p = eye + t[hit, None] * d[hit]
-        n = np.empty_like(p)
-        ka, kd, ks, shin, plast, pc = (np.empty(hit.size) for _ in range(6))
-        pcol = np.empty((hit.size, 3))
-        for k, obj in enumerate(objs):
-            m = which[hit] == k
-            n[m] = _normal(obj, p[m])
-            mat = obj.mat
-            ka[m], kd[m], ks[m] = mat["ka"], mat["kd"], mat["ks"]
-            shin[m], plast[m], pcol[m] = mat["n"], mat["plasticity"], mat["color"]
-            pc[m] = float(mat["kt"] == 0.0 and mat["kr"] == 0.0)
-        n = np.where(np.sum(n * d[hit], axis=1, keepdims=True) > 0, -n, n)  # face the eye
-        e = -d[hit]
-        c = (ka[:, None] * pcol) * ambient  # §3: ambient S_a L_a
-        edge = np.zeros(hit.size, dtype=bool)
-        spec_col = ks[:, None] * (plast[:, None] + (1.0 - plast[:, None]) * pcol)
-        for lt, lcol in lights:
-            pos = _vec(lt["position"])
-            v = pos - p
-            dist = np.linalg.norm(v, axis=1)
-            wi = v / dist[:, None]
-            cos_l = np.sum(n * wi, axis=1)
-            cc, cl, cq = lt.get("attenuation", [1.0, 0.0, 0.0])
-            f = 1.0 / (cc + cl * dist + cq * dist * dist)  # §6
-            if lt["type"] == "spot":  # §8: linear in cos from c_max on the axis to c_min
-                axis = _unit(_vec(lt["direction"]))
-                cos_a = -np.sum(wi * axis, axis=1)
-                cos_half = math.cos(math.radians(lt["angle"]) / 2.0)
-                tt = (1.0 - cos_a) / (1.0 - cos_half)
-                cmax, cmin = lt.get("c_max", 1.0), lt.get("c_min", 0.0)
-                f = f * np.where(cos_a >= cos_half, (1.0 - tt) * cmax + tt * cmin, 0.0)
-                edge |= np.abs(cos_a - cos_half) < 1e-9
-            on = (cos_l > MIN_COS) & (f > 0)
-            vis = np.ones((hit.size, 3))
-            if lt.get("shadows", True):
-                vis = _transmittance(objs, which[hit], p, wi, dist, grow, per_surface)
-            h = _unit(e + wi)  # §3: Blinn half vector
-            cos_h = np.maximum(np.sum(n * h, axis=1), 0.0)
-            term = kd[:, None] * pcol * cos_l[:, None] + spec_col * (cos_h ** shin)[:, None]
-            add = np.where(on[:, None], f[:, None] * vis * lcol * term, 0.0)
-            c += add
-            lit[hit] |= on & np.any(vis > 0, axis=1)
-        color[hit] = c
-        ok = np.ones(n_pix, dtype=bool)
-        ok[hit] = (pc > 0) & ~edge
-        results.append((which, color, ok, lit))
-
+    results = [_render(data, objs, ambient, lights, eye, d, grow)
+               for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL)]
     # Growing or shrinking the objects moves a pixel's value continuously (by ~1e-7)
     # unless it changes what the pixel sees or what shadows it: such pixels are left out.
-    which0, color0, ok0, lit0 = results[0]
+    color0, ok0, lit0 = results[0]
     covered = ok0.copy()
-    for which, color, ok, _ in results[1:]:
-        covered &= ok & (which == which0) & (np.abs(color - color0).max(axis=1) <= JUMP)
+    for color, ok, _ in results[1:]:
+        covered &= ok & (np.abs(color - color0).max(axis=1) <= JUMP)
     q = np.floor(np.clip(color0, 0.0, 1.0) * 65535.0 + 0.5) / 65535.0
     shape = (height, width)
     return OracleImage(q.reshape(height, width, 3), covered.reshape(shape),

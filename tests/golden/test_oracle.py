@@ -12,6 +12,7 @@ import pytest
 from reference_tracer.compare import compare
 from reference_tracer.povray import golden, golden_oracle
 from reference_tracer.povray.golden_oracle import OracleError, oracle_image
+from reference_tracer.povray.tolerances import contact_pixels
 
 CASES = {c.name: c for c in golden.read_manifest().cases}
 ROOT = golden.DEFAULT_ROOT
@@ -26,13 +27,16 @@ def _povray(name):
     return golden._read16(CASES[name].paths(ROOT)[1]) / 65535.0
 
 
-@pytest.mark.parametrize("name", ["attenuation", "spot_hard", "shadow_one"])
+@pytest.mark.parametrize("name", ["attenuation", "spot_hard", "shadow_one", "shadow_two"])
 def test_oracle_matches_povray_on_exact_cases_it_models(name):
-    """POV-Ray is an independent check of the oracle where the models coincide."""
+    """POV-Ray is an independent check of the oracle where the models coincide: lit and
+    shadowed floors, a hard spot, camera rays through one and two transparent spheres.
+    shadow_two's pixels within POV-Ray's distance tolerances are left out."""
     orc = _oracle(name)
-    cmp = compare(orc.image, _povray(name), orc.covered)
+    sel = orc.covered & ~contact_pixels(CASES[name].load(ROOT)).any
+    cmp = compare(orc.image, _povray(name), sel)
     assert cmp.passed and cmp.max <= 1.0 / 65535.0 + 1e-12, cmp.report()
-    assert cmp.compared >= 0.9 * orc.covered.size and orc.lit.sum() > 3000
+    assert cmp.compared >= 0.99 * orc.covered.size and orc.lit.sum() > 3000
 
 
 @pytest.mark.parametrize("name", ["spot_linear", "attenuation_general", "filter_object"])
@@ -48,6 +52,18 @@ def test_oracle_refuses_what_it_does_not_model():
     c = CASES["torus_tangent"]
     with pytest.raises(OracleError, match=r"objects\[\d\]: shape 'torus'"):
         oracle_image(ROOT / c.scene, c.width, c.height)
+
+
+def test_oracle_leaves_out_refracting_and_mirror_surfaces(tmp_path):
+    text = (ROOT / CASES["shadow_one"].scene).read_text(encoding="utf-8")
+    full = oracle_image(ROOT / CASES["shadow_one"].scene, 160, 120)
+    assert full.covered.all()
+    for extra in ("ior = 1.5", "kr = 0.5"):
+        scene = tmp_path / "s.toml"
+        scene.write_text(text.replace("kt = 0.8", f"kt = 0.8\n{extra}", 1), encoding="utf-8")
+        orc = oracle_image(scene, 160, 120)
+        seen = np.count_nonzero(~orc.covered)
+        assert 500 < seen < 0.5 * orc.covered.size, (extra, seen)  # the sphere, only
     c = CASES["spot_povray"]
     with pytest.raises(OracleError, match=r"lights\[1\]"):
         oracle_image(ROOT / c.scene, c.width, c.height)
