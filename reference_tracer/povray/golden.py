@@ -502,6 +502,12 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
 
 
+def _md_table(header: list[str], rows: list[list]) -> str:
+    """A Markdown table (cells are written with ``str``)."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(str(x) for x in row) + " |" for row in rows])
+
+
 def _results_table(results: list[CaseResult], m: dict[str, Case]) -> str:
     rows = []
     for r in results:
@@ -515,44 +521,33 @@ def _results_table(results: list[CaseResult], m: dict[str, Case]) -> str:
         elif r.emulated is not None:
             note = (f"{r.excluded} px excluded (see below); without excluding them: worst "
                     f"{r.raw.max:.2e}, {100 * r.raw.fraction_within:.3f} % within")
-        rows.append(f"| `{c.name}` | {c.exercises} | {c.tolerance} | {c.width}x{c.height} | "
-                    f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB) | "
-                    f"{100 * cmp.fraction_within:.3f} | "
-                    f"{'-' if r.povray_lsb is None else r.povray_lsb} | "
-                    f"{'pass' if r.passed else 'FAIL'} | {note} |")
-    return "\n".join([
-        "| case | exercises | class | size | worst \\|Δ\\| (tracer vs POV-Ray) | % px within "
-        "2/65535 | POV-Ray re-render (LSB) | status | notes |",
-        "|---|---|---|---|---|---|---|---|---|", *rows])
+        rows.append([f"`{c.name}`", c.exercises, c.tolerance, f"{c.width}x{c.height}",
+                     f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB)",
+                     f"{100 * cmp.fraction_within:.3f}",
+                     "-" if r.povray_lsb is None else r.povray_lsb,
+                     "pass" if r.passed else "FAIL", note])
+    return _md_table(["case", "exercises", "class", "size",
+                      "worst \\|Δ\\| (tracer vs POV-Ray)", "% px within 2/65535",
+                      "POV-Ray re-render (LSB)", "status", "notes"], rows)
 
 
 def _exclusions_table(results: list[CaseResult], m: dict[str, Case]) -> str:
-    rows = []
-    for r in results:
-        c = m[r.name]
-        if r.emulated is None:
-            continue
-        kinds = ", ".join(f"{k}: {v}" for k, v in r.excluded_by.items() if v) or "-"
-        rows.append(f"| `{c.name}` | {c.excluded} | {r.excluded} | {kinds} | {r.contact} | "
-                    f"{r.unjustified} | {r.emulated.max * 65535:.1f} | {c.excluded_why} |")
-    return "\n".join([
-        "| case | excluded (manifest) | excluded (measured) | by contact kind | px with a "
-        "contact | differing px without one | emulated render: worst LSB | why |",
-        "|---|---|---|---|---|---|---|---|", *rows])
+    rows = [[f"`{r.name}`", m[r.name].excluded, r.excluded,
+             ", ".join(f"{k}: {v}" for k, v in r.excluded_by.items() if v) or "-",
+             r.contact, r.unjustified, f"{r.emulated.max * 65535:.1f}", m[r.name].excluded_why]
+            for r in results if r.emulated is not None]
+    return _md_table(["case", "excluded (manifest)", "excluded (measured)", "by contact kind",
+                      "px with a contact", "differing px without one",
+                      "emulated render: worst LSB", "why"], rows)
 
 
 def _masked_table(results: list[CaseResult], m: dict[str, Case]) -> str:
-    rows = []
-    for r in results:
-        c = m[r.name]
-        if r.oracle is None:
-            continue
-        rows.append(f"| `{c.name}` | `{c.mask}` | {r.comparison.compared} | "
-                    f"{r.oracle.compared} | {r.oracle_only} | {r.uncompared} | "
-                    f"{r.oracle.max * 65535:.1f} |")
-    return "\n".join([
-        "| case | POV-Ray mask | px vs POV-Ray | px vs oracle | of which outside the mask | "
-        "px in neither | worst vs oracle (LSB) |", "|---|---|---|---|---|---|---|", *rows])
+    rows = [[f"`{r.name}`", f"`{m[r.name].mask}`", r.comparison.compared, r.oracle.compared,
+             r.oracle_only, r.uncompared, f"{r.oracle.max * 65535:.1f}"]
+            for r in results if r.oracle is not None]
+    return _md_table(["case", "POV-Ray mask", "px vs POV-Ray", "px vs oracle",
+                      "of which outside the mask", "px in neither", "worst vs oracle (LSB)"],
+                     rows)
 
 
 def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
