@@ -1,4 +1,8 @@
-"""Adapter for the project's reference tracer: the only module here importing ``reference_tracer``.
+"""Adapter for the project's reference tracer: a door to ``reference_tracer``.
+
+With :mod:`.reference32` and :mod:`.reference_povray`, the only modules of
+``optics_checks`` that import the tracer (``tests/test_architecture.py`` enforces it);
+the checks reach it through the protocol only.
 
 The tracer works on structure-of-arrays batches of shape ``(3, N)``; the protocol uses
 ``(N, 3)``, so every call transposes in and out. Its conventions otherwise match the
@@ -63,8 +67,7 @@ class ReferenceAdapter:
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
-        cls, params = self._shapes.SHAPES[spec["shape"]]
-        return cls(**{k: spec[k] for k in params if k in spec})
+        return self._shapes.build(spec)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""

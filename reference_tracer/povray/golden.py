@@ -15,7 +15,7 @@ tolerance class, image size, POV-Ray version, command line and the image's sha25
 Tolerance classes (:mod:`reference_tracer.compare`):
 
 ``exact``
-    the scene is in the exact subset (semantics §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
+    the scene is in the exact subset (docs/povray-semantics.md §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
     the pixels and ``≤ 1e-3`` on all (§10.1: shadow-cache pixels are the only known
     exception).
 ``exact-contact``
@@ -37,6 +37,8 @@ Tolerance classes (:mod:`reference_tracer.compare`):
     oracle (:mod:`.golden_oracle`) on every pixel the oracle models, which includes the
     pixels where the feature is at work. Each comparison must hold at least
     :data:`MIN_COMPARED_FRACTION` of the image: an empty or near-empty mask fails.
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations

@@ -17,6 +17,8 @@ where the answer hinges on rounding — a camera or shadow ray grazing an object
 outline, a point on a spotlight's hard edge — are found by redoing everything with
 every object grown and shrunk by :data:`AMBIGUITY_REL` and are left out (``covered``
 is False there), as are pixels whose ray meets a mirror or a refracting object.
+
+Bare § numbers in this module refer to docs/chapter-formulas.md.
 """
 
 from __future__ import annotations
