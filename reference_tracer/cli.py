@@ -1,7 +1,11 @@
 """Command line: ``reference-tracer render | scenes | povray | compare | golden``.
 
 Exit status 0 on success, 2 on bad input (a scene error, a bad option, an unwritable
-output path), with a one-line message naming the problem and never a traceback.
+output path), with a one-line message naming the problem and never a traceback; 130
+after Ctrl-C and 143 after SIGTERM, one line and no output file left behind. Options
+are checked against the same documented limits as scene files
+(:mod:`reference_tracer.limits`), and every output path is checked before rendering
+starts; outputs are written together (all or none, see :mod:`reference_tracer.image`).
 """
 
 from __future__ import annotations
@@ -9,51 +13,89 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
-from .fields import SceneError
+from . import limits
+from .fields import SceneError, one_line, show
+from .image import OutputError
 
 
 class UsageError(Exception):
     """Bad command-line input: reported on one line, exit status 2."""
 
 
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {v}")
-    return v
+class Terminated(BaseException):
+    """SIGTERM received: unwinds like Ctrl-C, so temporary files are removed."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, with errors on one line (no usage block): ``PROG: error: ... (see
+    PROG --help)``, exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
+def _int_in(lo: int, hi: int):
+    """An argparse type: an integer in ``[lo, hi]``."""
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer from {lo} to {hi}, got {show(text)}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer from {lo} to {hi}, got {show(v)}")
+        return v
+
+    parse.__name__ = "integer"
+    return parse
+
+
+_positive_int = _int_in(1, 1 << 31)
+_side = _int_in(1, limits.MAX_IMAGE_SIDE)
+_depth = _int_in(1, limits.MAX_DEPTH)
+_workers = _int_in(1, limits.MAX_WORKERS)
 
 
 def _output_path(text: str, option: str) -> Path:
-    path = Path(text)
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise UsageError(f"{option}: directory {str(parent)!r} does not exist")
-    if path.is_dir():
-        raise UsageError(f"{option}: {text!r} is a directory")
-    return path
+    from .image import check_output
+
+    return check_output(text, option)
+
+
+def _distinct(*paths: tuple[str, Path | None]) -> None:
+    """Refuse two outputs naming the same file (the second would clobber the first)."""
+    seen: dict[str, str] = {}
+    for option, path in paths:
+        if path is None:
+            continue
+        key = os.path.realpath(path)
+        if key in seen:
+            raise UsageError(f"{option} and {seen[key]} name the same file "
+                             f"{one_line(repr(str(path)), 200)}")
+        seen[key] = option
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="reference-tracer",
-                                description="Minimal exact reference ray tracer (numpy).")
+    p = OneLineParser(prog="reference-tracer",
+                      description="Minimal exact reference ray tracer (numpy).")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("render", help="render a scene file or built-in scene to a 16-bit PNG")
     r.add_argument("scene", nargs="?", default="reference",
                    help="a TOML scene file or a built-in scene name (default: reference)")
     r.add_argument("-o", "--output", help="16-bit linear PNG to write (default: SCENE.png)")
-    r.add_argument("--width", type=_positive_int, help="image width in pixels")
-    r.add_argument("--height", type=_positive_int, help="image height in pixels")
-    r.add_argument("--depth", type=_positive_int,
-                   help="maximum recursion level (1 = direct light only)")
+    r.add_argument("--width", type=_side, help="image width in pixels")
+    r.add_argument("--height", type=_side, help="image height in pixels")
+    r.add_argument("--depth", type=_depth,
+                   help=f"maximum recursion level (1 = direct light only; at most "
+                        f"{limits.MAX_DEPTH})")
     r.add_argument("--preview", help="also write an 8-bit sRGB preview PNG here")
-    r.add_argument("--workers", type=_positive_int, help="worker processes (default: one per core)")
+    r.add_argument("--workers", type=_workers, help="worker processes (default: one per core)")
     r.add_argument("--stats-json", help="write the render statistics as JSON here")
     r.add_argument("-q", "--quiet", action="store_true", help="print no statistics")
 
@@ -63,9 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     pv.add_argument("scene", help="a TOML scene file or a built-in scene name")
     pv.add_argument("-o", "--output", help="16-bit linear PNG to write (default: SCENE.povray.png)")
     pv.add_argument("--pov", help="where to write the SDL (default: next to the output, .pov)")
-    pv.add_argument("--width", type=_positive_int, help="image width in pixels")
-    pv.add_argument("--height", type=_positive_int, help="image height in pixels")
-    pv.add_argument("--depth", type=_positive_int, help="maximum recursion level")
+    pv.add_argument("--width", type=_side, help="image width in pixels")
+    pv.add_argument("--height", type=_side, help="image height in pixels")
+    pv.add_argument("--depth", type=_depth, help="maximum recursion level")
     pv.add_argument("--approximate", action="store_true",
                     help="export features POV-Ray cannot express exactly as their closest "
                          "POV-Ray construct, and say which")
@@ -89,21 +131,34 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _load(args):
+    """The scene with the command line's overrides, checked against the same limits."""
+    from .render import with_overrides
+    from .scene import check_image_size, load_scene
+
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    if args.width is not None or args.height is not None:
+        check_image_size(scene.image.width, scene.image.height, "--width/--height")
+    return scene
+
+
 def _cmd_render(args) -> int:
-    from .image import write_png8_srgb, write_png16
-    from .render import render, with_overrides
-    from .scene import load_scene
+    from .image import png8_srgb_writer, png16_writer, write_together
+    from .render import render
 
     out = _output_path(args.output or f"{Path(args.scene).stem}.png", "--output")
     preview = _output_path(args.preview, "--preview") if args.preview else None
     stats_json = _output_path(args.stats_json, "--stats-json") if args.stats_json else None
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    _distinct(("--output", out), ("--preview", preview), ("--stats-json", stats_json))
+    scene = _load(args)
     img, stats = render(scene, workers=args.workers, progress=not args.quiet)
-    write_png16(out, img)
+    outputs = [(out, png16_writer(img), "wb")]
     if preview:
-        write_png8_srgb(preview, img)
+        outputs.append((preview, png8_srgb_writer(img), "wb"))
     if stats_json:
-        stats_json.write_text(json.dumps(stats.as_dict(), indent=2) + "\n")
+        text = json.dumps(stats.as_dict(), indent=2) + "\n"
+        outputs.append((stats_json, lambda f: f.write(text), "w"))
+    write_together(outputs)
     if not args.quiet:
         print(f"wrote {out} ({scene.image.width}x{scene.image.height}, 16-bit linear)")
         print(stats.report())
@@ -121,21 +176,21 @@ def _cmd_scenes(args) -> int:
 
 
 def _cmd_povray(args) -> int:
+    from .image import atomic_write
     from .povray import ExportError, PovrayError, export_scene, render_sdl
-    from .render import with_overrides
-    from .scene import load_scene
 
     out = _output_path(args.output or f"{Path(args.scene).stem}.povray.png", "--output")
     pov = _output_path(args.pov or str(out.with_suffix(".pov")), "--pov")
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    _distinct(("--output", out), ("--pov", pov))
+    scene = _load(args)
     try:
         exp = export_scene(scene, approximate=args.approximate)
     except ExportError as e:
         raise UsageError(str(e)) from None
     for note in exp.notes:
         print(f"approximated: {note}", file=sys.stderr)
-    pov.write_text(exp.sdl, encoding="utf-8")
     if args.export_only:
+        atomic_write(pov, lambda f: f.write(exp.sdl), mode="w")
         if not args.quiet:
             print(f"wrote {pov}")
         return 0
@@ -143,6 +198,7 @@ def _cmd_povray(args) -> int:
         res = render_sdl(exp.sdl, out, exp.width, exp.height)
     except PovrayError as e:
         raise UsageError(str(e)) from None
+    atomic_write(pov, lambda f: f.write(exp.sdl), mode="w")
     if not args.quiet:
         print(f"wrote {pov} and {out} ({exp.width}x{exp.height}, 16-bit linear, POV-Ray "
               f"{res.version})")
@@ -218,14 +274,41 @@ def _cmd_golden(args) -> int:
     return 0 if all(r.passed for r in results) else 1
 
 
+def _error(message: str) -> None:
+    print(f"reference-tracer: error: {one_line(message)}", file=sys.stderr)
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``reference-tracer`` console script."""
+    previous = None
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        pass
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("reference-tracer: interrupted; no output written", file=sys.stderr)
+        return 130
+    except Terminated:
+        print("reference-tracer: terminated; no output written", file=sys.stderr)
+        return 143
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return {"render": _cmd_render, "scenes": _cmd_scenes, "povray": _cmd_povray,
                 "compare": _cmd_compare, "golden": _cmd_golden}[args.command](args)
-    except (SceneError, UsageError) as e:
-        print(f"reference-tracer: error: {e}", file=sys.stderr)
+    except (SceneError, UsageError, OutputError) as e:
+        _error(str(e))
         return 2
     except BrokenPipeError:
         # The reader went away (``reference-tracer scenes | head``): stop quietly, the
@@ -233,7 +316,11 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
     except OSError as e:
-        print(f"reference-tracer: error: {e}", file=sys.stderr)
+        _error(f"{e.strerror or e}" + (f": {e.filename!r}" if e.filename else ""))
+        return 2
+    except MemoryError:
+        _error("out of memory (the scene is within the documented limits, but this "
+               "machine has less memory than they assume)")
         return 2
 
 

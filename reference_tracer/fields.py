@@ -1,26 +1,115 @@
-"""Typed reading of TOML tables with errors that name the field.
+"""Typed reading of TOML tables with errors that name the field, and safe messages.
 
 Every value a scene file gives passes through a :class:`Table`, which knows its own
 path (``objects[3]``) and raises :class:`SceneError` with messages such as
 ``objects[3].radius must be > 0 (got -1.0)``. Unknown keys are errors too: a typo
 must not silently fall back to a default.
+
+Messages are safe to print in someone else's terminal or CI log: :func:`show` renders a
+value with control characters escaped and long values elided, and every
+:class:`SceneError` is passed through :func:`one_line` (one line, at most
+:data:`~reference_tracer.limits.MAX_MESSAGE` characters). Numbers are checked finite and
+within the documented magnitudes of :mod:`reference_tracer.limits`.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
 
+from .limits import MAX_MAGNITUDE, MAX_MESSAGE, MAX_VALUE_CHARS, MIN_MAGNITUDE
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
+def _escape(m: re.Match) -> str:
+    c = m.group()
+    return {"\n": "\\n", "\r": "\\r", "\t": "\\t"}.get(c, f"\\x{ord(c):02x}"
+                                                     if ord(c) < 256 else f"\\u{ord(c):04x}")
+
+
+def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` as one printable line: control characters (newlines, ANSI escapes)
+    escaped, at most ``limit`` characters (the start is kept: it names the field)."""
+    text = _CONTROL.sub(_escape, str(text))
+    if len(text) > limit:
+        text = text[: limit - 15] + " … (truncated)"
+    return text
+
+
+def show(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
+    """A value for a message: ``repr``-like, control characters escaped, elided past
+    ``limit`` characters (long lists say how many items they had, huge integers how
+    many digits)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"<integer of about {int(value.bit_length() * 0.30103) + 1} digits>"
+    if isinstance(value, list | tuple) and len(value) > 8:
+        head = ", ".join(show(v, limit // 4) for v in value[:3])
+        return f"[{head}, … ({len(value)} items)]"
+    if isinstance(value, dict):
+        text = "{" + ", ".join(f"{key_name(k)} = {show(v, limit // 4)}"
+                               for k, v in list(value.items())[:4])
+        text += ", …}" if len(value) > 4 else "}"
+    elif isinstance(value, list | tuple):
+        text = "[" + ", ".join(show(v, limit // 2) for v in value) + "]"
+    else:
+        text = repr(value)
+    text = _CONTROL.sub(_escape, text)
+    if len(text) > limit:
+        keep = max(limit - 5, 8)
+        text = text[: keep - keep // 3] + " … " + text[-(keep // 3):]
+    return text
+
+
+def key_name(key: Any) -> str:
+    """A TOML key for a message: bare keys as they are, others quoted and escaped."""
+    key = str(key)
+    if _BARE_KEY.fullmatch(key) and len(key) <= MAX_VALUE_CHARS:
+        return key
+    return show(key)
+
 
 class SceneError(ValueError):
-    """A scene file that cannot be rendered; the message names the offending field."""
+    """A scene file that cannot be rendered; the message names the offending field.
+
+    The message is made one safe line (:func:`one_line`) whatever built it.
+    """
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
 
 
 def _is_number(v: Any) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def to_float(v: int | float, name: str, *, magnitude: bool = True) -> float:
+    """A TOML number as a finite float (integers too large for a float are refused),
+    and with ``magnitude`` in the documented range: 0 or
+    ``MIN_MAGNITUDE <= |v| <= MAX_MAGNITUDE``."""
+    try:
+        x = float(v)
+    except OverflowError:
+        x = math.copysign(math.inf, v)
+    if not math.isfinite(x):
+        raise SceneError(f"{name} must be finite (got {show(v)})")
+    if magnitude:
+        check_magnitude(x, name)
+    return x
+
+
+def check_magnitude(x: float, name: str) -> None:
+    """Refuse a number outside the documented magnitudes (see :mod:`.limits`)."""
+    if abs(x) > MAX_MAGNITUDE:
+        raise SceneError(f"{name} must be at most {MAX_MAGNITUDE:g} in magnitude (got {x:g})")
+    if x != 0.0 and abs(x) < MIN_MAGNITUDE:
+        raise SceneError(f"{name} must be 0 or at least {MIN_MAGNITUDE:g} in magnitude "
+                         f"(got {x:g})")
 
 
 class Table:
@@ -28,12 +117,14 @@ class Table:
 
     def __init__(self, data: Any, path: str):
         if not isinstance(data, dict):
-            raise SceneError(f"{path} must be a table (got {type(data).__name__})")
+            raise SceneError(f"{path or 'the scene'} must be a table "
+                             f"(got {type(data).__name__} {show(data)})")
         self.data = data
         self.path = path
         self._read: set[str] = set()
 
     def name(self, key: str) -> str:
+        key = key_name(key)
         return f"{self.path}.{key}" if self.path else key
 
     def has(self, key: str) -> bool:
@@ -58,19 +149,19 @@ class Table:
         min_exclusive: bool = False,
         max_exclusive: bool = False,
     ) -> float:
-        """A finite float, optionally bounded; ``default=None`` makes the key required."""
+        """A finite float in the documented magnitudes (:func:`to_float`), optionally
+        bounded; ``default=None`` makes the key required."""
         v = self._required(key) if default is None else self.raw(key, default)
         if not _is_number(v):
-            raise SceneError(f"{self.name(key)} must be a number (got {v!r})")
-        v = float(v)
-        if not math.isfinite(v):
-            raise SceneError(f"{self.name(key)} must be finite (got {v})")
+            raise SceneError(f"{self.name(key)} must be a number (got {show(v)})")
+        v = to_float(v, self.name(key), magnitude=False)
         if min is not None and (v <= min if min_exclusive else v < min):
             op = ">" if min_exclusive else ">="
             raise SceneError(f"{self.name(key)} must be {op} {min:g} (got {v:g})")
         if max is not None and (v >= max if max_exclusive else v > max):
             op = "<" if max_exclusive else "<="
             raise SceneError(f"{self.name(key)} must be {op} {max:g} (got {v:g})")
+        check_magnitude(v, self.name(key))
         return v
 
     def integer(self, key: str, default: int | None = None, *, min: int | None = None,
@@ -78,62 +169,66 @@ class Table:
         """An integer (TOML integer, not a float), optionally bounded."""
         v = self._required(key) if default is None else self.raw(key, default)
         if not isinstance(v, int) or isinstance(v, bool):
-            raise SceneError(f"{self.name(key)} must be an integer (got {v!r})")
+            raise SceneError(f"{self.name(key)} must be an integer (got {show(v)})")
         if min is not None and v < min:
-            raise SceneError(f"{self.name(key)} must be >= {min} (got {v})")
+            raise SceneError(f"{self.name(key)} must be >= {min} (got {show(v)})")
         if max is not None and v > max:
-            raise SceneError(f"{self.name(key)} must be <= {max} (got {v})")
+            raise SceneError(f"{self.name(key)} must be <= {max} (got {show(v)})")
         return v
 
     def boolean(self, key: str, default: bool) -> bool:
         v = self.raw(key, default)
         if not isinstance(v, bool):
-            raise SceneError(f"{self.name(key)} must be true or false (got {v!r})")
+            raise SceneError(f"{self.name(key)} must be true or false (got {show(v)})")
         return v
 
     def string(self, key: str, default: str | None = None,
                choices: Iterable[str] | None = None) -> str:
         v = self._required(key) if default is None else self.raw(key, default)
         if not isinstance(v, str):
-            raise SceneError(f"{self.name(key)} must be a string (got {v!r})")
+            raise SceneError(f"{self.name(key)} must be a string (got {show(v)})")
         if choices is not None:
             choices = tuple(choices)
             if v not in choices:
                 raise SceneError(
-                    f"{self.name(key)} must be one of {', '.join(map(repr, choices))} (got {v!r})"
-                )
+                    f"{self.name(key)} must be one of {', '.join(map(repr, choices))} "
+                    f"(got {show(v)})")
         return v
 
-    def vector(self, key: str, default: Any = None, *, nonzero: bool = False,
-               nonnegative: bool = False) -> np.ndarray:
-        """Three finite numbers as a float64 array of shape (3,)."""
-        v = self._required(key) if default is None else self.raw(key, default)
+    def _three(self, key: str, v: Any, what: str) -> np.ndarray:
         if not isinstance(v, list | tuple) or len(v) != 3 or not all(map(_is_number, v)):
-            raise SceneError(f"{self.name(key)} must be a list of 3 numbers (got {v!r})")
-        a = np.array(v, dtype=np.float64)
-        if not np.all(np.isfinite(a)):
-            raise SceneError(f"{self.name(key)} must be finite (got {list(v)})")
+            raise SceneError(f"{self.name(key)} must be {what} (got {show(v)})")
+        return np.array([to_float(x, self.name(key)) for x in v],
+                        dtype=np.float64)
+
+    def vector(self, key: str, default: Any = None, *, nonzero: bool = False,
+               nonnegative: bool = False, max: float | None = None) -> np.ndarray:
+        """Three finite numbers (documented magnitudes) as a float64 array of shape (3,)."""
+        v = self._required(key) if default is None else self.raw(key, default)
+        a = self._three(key, v, "a list of 3 numbers")
         if nonzero and not np.any(a):
             raise SceneError(f"{self.name(key)} must not be the zero vector")
         if nonnegative and np.any(a < 0):
-            raise SceneError(f"{self.name(key)} components must be >= 0 (got {list(v)})")
+            raise SceneError(f"{self.name(key)} components must be >= 0 (got {show(v)})")
+        if max is not None and np.any(np.abs(a) > max):
+            raise SceneError(f"{self.name(key)} components must be <= {max:g} (got {show(v)})")
         return a
 
-    def color(self, key: str, default: Any = None) -> np.ndarray:
-        """An RGB triple of finite non-negative numbers."""
-        return self.vector(key, default, nonnegative=True)
+    def color(self, key: str, default: Any = None, *, max: float | None = None) -> np.ndarray:
+        """An RGB triple of finite non-negative numbers, at most ``max`` (default
+        :data:`~reference_tracer.limits.MAX_COLOR`)."""
+        from .limits import MAX_COLOR
+
+        return self.vector(key, default, nonnegative=True, max=MAX_COLOR if max is None else max)
 
     def size3(self, key: str, default: Any = None) -> np.ndarray:
         """A positive number, or three positive numbers (per-axis size)."""
         v = self._required(key) if default is None else self.raw(key, default)
         if _is_number(v):
             v = [v, v, v]
-        if not isinstance(v, list | tuple) or len(v) != 3 or not all(map(_is_number, v)):
-            raise SceneError(
-                f"{self.name(key)} must be a number or a list of 3 numbers (got {v!r})")
-        a = np.array(v, dtype=np.float64)
-        if not np.all(np.isfinite(a)) or np.any(a <= 0):
-            raise SceneError(f"{self.name(key)} must be > 0 and finite (got {list(v)})")
+        a = self._three(key, v, "a number or a list of 3 numbers")
+        if np.any(a <= 0):
+            raise SceneError(f"{self.name(key)} must be > 0 (got {show(v)})")
         return a
 
     def table(self, key: str) -> Table:
@@ -141,7 +236,7 @@ class Table:
 
     def finish(self) -> None:
         """Reject keys that were never read: they are typos or unsupported options."""
-        unknown = sorted(set(self.data) - self._read)
+        unknown = sorted(set(self.data) - self._read, key=str)
         if unknown:
             known = ", ".join(sorted(self._read)) or "none"
             raise SceneError(f"{self.name(unknown[0])} is not a known key (known: {known})")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -47,6 +48,13 @@ def _render_tile(bounds: tuple[int, int]) -> tuple[int, np.ndarray, RenderStats]
     stats = RenderStats()
     acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
     return a, acc, stats
+
+
+def _worker_signals() -> None:
+    """Workers leave Ctrl-C to the parent (which stops the pool and reports it on one
+    line) and die quietly on SIGTERM (no inherited handler, no traceback per worker)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def with_overrides(scene: Scene, width: int | None = None, height: int | None = None,
@@ -98,7 +106,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
     try:
         if workers > 1 and len(tiles) > 1:
             ctx = multiprocessing.get_context("fork")
-            with ctx.Pool(workers) as pool:
+            with ctx.Pool(workers, initializer=_worker_signals) as pool:
                 for a, acc, st in pool.imap_unordered(_render_tile, tiles):
                     out[:, a : a + acc.shape[1]] = acc
                     stats.add(st)

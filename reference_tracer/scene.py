@@ -9,6 +9,9 @@ TOML array). The README documents every key.
 
 from __future__ import annotations
 
+import os
+import re
+import stat
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -16,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .fields import SceneError, Table
+from . import limits
+from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS
 from .lights.base import Light
 from .shapes import SHAPES, Shape, ShapeParameterError
@@ -122,29 +126,39 @@ def _read_camera(t: Table) -> Camera:
     pos = t.vector("position")
     look = t.vector("look_at")
     up = t.vector("up", [0.0, 0.0, 1.0], nonzero=True)
-    fov = t.number("fov", 60.0, min=0.0, max=180.0, min_exclusive=True, max_exclusive=True)
+    fov = t.number("fov", 60.0, min=limits.MIN_FOV_DEG, max=limits.MAX_FOV_DEG)
     t.finish()
     view = look - pos
-    if not np.any(view):
+    if not np.any(view) or not np.linalg.norm(view) > 0.0:
         raise SceneError(f"{t.name('look_at')} must differ from camera.position")
     view_n = view / np.linalg.norm(view)
     up_n = up / np.linalg.norm(up)
     if np.linalg.norm(np.cross(view_n, up_n)) < 1e-9:
         raise SceneError(f"{t.name('up')} must not be parallel to the view direction "
-                         f"(look_at - position = {list(view)})")
+                         f"(look_at - position = {show(list(view))})")
     return Camera(pos, look, up, fov)
 
 
+def check_image_size(width: int, height: int, where: str = "image") -> None:
+    """Refuse an image over :data:`~reference_tracer.limits.MAX_PIXELS` pixels (the
+    float64 image alone would pass the memory budget)."""
+    if width * height > limits.MAX_PIXELS:
+        raise SceneError(f"{where}: {width}x{height} = {width * height:,} pixels is over the "
+                         f"limit of {limits.MAX_PIXELS:,} (about 24 bytes a pixel in memory)")
+
+
 def _read_image(t: Table) -> ImageSettings:
+    side = limits.MAX_IMAGE_SIDE
     s = ImageSettings(
-        width=t.integer("width", 640, min=1, max=1 << 15),
-        height=t.integer("height", 480, min=1, max=1 << 15),
+        width=t.integer("width", 640, min=1, max=side),
+        height=t.integer("height", 480, min=1, max=side),
         background=t.color("background", [0.0, 0.0, 0.0]),
-        max_depth=t.integer("max_depth", 5, min=1, max=256),
+        max_depth=t.integer("max_depth", 5, min=1, max=limits.MAX_DEPTH),
         depth_convention=t.string("depth_convention", "chapter", DEPTH_CONVENTIONS),
-        min_weight=t.number("min_weight", 0.5 / 65535.0, min=0.0),
+        min_weight=t.number("min_weight", 0.5 / 65535.0, min=0.0, max=1.0),
     )
     t.finish()
+    check_image_size(s.width, s.height, "image")
     return s
 
 
@@ -152,16 +166,20 @@ def _read_material(name: str, t: Table) -> Material:
     m = Material(
         name=name,
         color=t.color("color", [1.0, 1.0, 1.0]),
-        ka=t.number("ka", 0.2, min=0.0),
-        kd=t.number("kd", 0.8, min=0.0),
-        ks=t.number("ks", 0.5, min=0.0),
-        n=t.number("n", 20.0, min=0.0, min_exclusive=True),
-        kr=t.number("kr", 0.0, min=0.0),
+        ka=t.number("ka", 0.2, min=0.0, max=limits.MAX_COLOR),
+        kd=t.number("kd", 0.8, min=0.0, max=limits.MAX_COLOR),
+        ks=t.number("ks", 0.5, min=0.0, max=limits.MAX_COLOR),
+        n=t.number("n", 20.0, min=0.0, min_exclusive=True, max=limits.MAX_EXPONENT),
+        kr=t.number("kr", 0.0, min=0.0, max=1.0),
         kt=t.number("kt", 0.0, min=0.0, max=1.0),
-        ior=t.number("ior", 1.0, min=0.0, min_exclusive=True),
+        ior=t.number("ior", 1.0, min=limits.MIN_IOR, max=limits.MAX_IOR),
         plasticity=t.number("plasticity", 1.0, min=0.0, max=1.0),
     )
     t.finish()
+    if np.any(m.filter > 1.0):
+        # A filter above 1 would amplify light at every crossing (formula sheet §2).
+        raise SceneError(f"{t.name('kt')} times color must be <= 1 in every channel "
+                         f"(kt = {m.kt:g}, color = {show(m.color.tolist())})")
     return m
 
 
@@ -224,15 +242,17 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     obj_list = root.raw("objects", [])
     if not isinstance(obj_list, list):
         raise SceneError("objects must be an array of tables ([[objects]])")
+    scale = _scene_scale(camera)
     for i, raw in enumerate(obj_list):
         t = Table(raw, f"objects[{i}]")
         shape, params = _read_shape(t)
         mat_name = t.string("material")
         if mat_name not in materials:
-            known = ", ".join(sorted(materials)) or "none defined"
-            raise SceneError(f"{t.name('material')} names an unknown material {mat_name!r} "
-                             f"(known: {known})")
+            known = ", ".join(map(key_name, sorted(materials))) or "none defined"
+            raise SceneError(f"{t.name('material')} names an unknown material "
+                             f"{show(mat_name)} (known: {known})")
         t.finish()
+        _check_coordinates(f"objects[{i}]", raw, scale)
         objects.append(SceneObject(shape, materials[mat_name], i, params))
 
     lights: list[Light] = []
@@ -247,7 +267,36 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
         else:
             lights.append(value)
     root.finish()
+    total = sum(getattr(light, "n_points", 1) for light in lights)
+    if total > limits.MAX_TOTAL_LIGHT_POINTS:
+        raise SceneError(f"lights: {total:,} light points in all, over the limit of "
+                         f"{limits.MAX_TOTAL_LIGHT_POINTS:,}")
     return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source)
+
+
+def _scene_scale(camera: Camera) -> float:
+    """The scene's scale, the camera's distance to ``look_at``; the camera's own
+    coordinates must be within :data:`~reference_tracer.limits.MAX_COORDINATE_RATIO`
+    times it."""
+    scale = float(np.linalg.norm(camera.look_at - camera.position))
+    _check_coordinates("camera", {"position": camera.position.tolist(),
+                                  "look_at": camera.look_at.tolist()}, scale)
+    return scale
+
+
+def _check_coordinates(path: str, raw: dict, scale: float) -> None:
+    """Every number of a table is at most
+    :data:`~reference_tracer.limits.MAX_COORDINATE_RATIO` times the scene's scale: the
+    range in which hit points keep their precision relative to the scene (rays.py
+    spawns secondary rays a few ulps of the coordinates' magnitude off the surface)."""
+    cap = limits.MAX_COORDINATE_RATIO * scale
+    for key, v in raw.items():
+        for x in v if isinstance(v, list) else [v]:
+            if isinstance(x, int | float) and not isinstance(x, bool) and not abs(x) <= cap:
+                raise SceneError(f"{path}.{key_name(key)} = {show(v)} is over "
+                                 f"{limits.MAX_COORDINATE_RATIO:g} times the scene's scale "
+                                 f"(|look_at - position| = {scale:.3g}); keep the scene "
+                                 "within that distance of the origin")
 
 
 def builtin_scenes() -> list[str]:
@@ -256,27 +305,103 @@ def builtin_scenes() -> list[str]:
     return sorted(f.name[:-5] for f in files if f.name.endswith(".toml"))
 
 
+def _read_file(path: Path) -> bytes:
+    """The bytes of a regular file of at most ``MAX_SCENE_BYTES`` (a FIFO, a device or
+    ``/dev/zero`` is refused without blocking or reading forever)."""
+    cap = limits.MAX_SCENE_BYTES
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as e:
+        raise SceneError(f"cannot read scene file {show(str(path))}: {e.strerror}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise SceneError(f"scene file {show(str(path))} is not a regular file")
+        if st.st_size > cap:
+            raise SceneError(f"scene file {show(str(path))} is {st.st_size:,} bytes, over the "
+                             f"limit of {cap:,}")
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(cap + 1)
+    except OSError as e:
+        raise SceneError(f"cannot read scene file {show(str(path))}: {e.strerror}") from None
+    finally:
+        os.close(fd)
+    if len(data) > cap:
+        raise SceneError(f"scene file {show(str(path))} is over the limit of {cap:,} bytes")
+    return data
+
+
+def decode_scene(data: bytes, source: str) -> str:
+    """UTF-8 text of a scene file (a byte-order mark allowed), or a one-line error
+    naming the first bad byte and its line."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise SceneError(f"{source}: not UTF-8 text (byte 0x{data[e.start]:02x} at line "
+                         f"{line}, offset {e.start})") from None
+
+
 def scene_text(spec: str | Path) -> tuple[str, str]:
     """The TOML text of a scene given as a path or a built-in name, and its source label."""
     path = Path(spec)
     if path.suffix == ".toml" or path.exists():
-        try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except OSError as e:
-            raise SceneError(f"cannot read scene file {str(path)!r}: {e.strerror}") from None
+        return decode_scene(_read_file(path), one_line(str(path), 200)), str(path)
     name = str(spec)
     if name in builtin_scenes():
         res = resources.files("reference_tracer.scenes") / f"{name}.toml"
         return res.read_text(encoding="utf-8"), f"builtin:{name}"
-    raise SceneError(f"scene {name!r} is neither a file nor a built-in scene "
+    raise SceneError(f"scene {show(name)} is neither a file nor a built-in scene "
                      f"(built-in: {', '.join(builtin_scenes())})")
+
+
+#: Tokens of TOML that matter for nesting: strings and comments (skipped whole), and
+#: the brackets of arrays, tables and inline tables.
+_TOKENS = re.compile("|".join((
+    r'"""[\s\S]*?"""', r"'''[\s\S]*?'''",  # multi-line strings
+    r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
+    r"#[^\n]*",  # comments
+    r"[\[\]{}]",
+)))
+
+
+def nesting_depth(text: str) -> int:
+    """Deepest nesting of ``[`` and ``{`` outside strings and comments (a guard run
+    before the parser, which recurses once per level)."""
+    depth = deepest = 0
+    for m in _TOKENS.finditer(text):
+        c = m.group()
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth = max(depth - 1, 0)
+    return deepest
+
+
+def parse_toml(text: str, source: str) -> dict:
+    """Parse TOML text; every failure (syntax, integers of thousands of digits, nesting
+    past :data:`~reference_tracer.limits.MAX_NESTING`) is a one-line
+    :class:`SceneError`."""
+    if len(text) > limits.MAX_SCENE_BYTES:
+        raise SceneError(f"{source}: {len(text):,} characters, over the limit of "
+                         f"{limits.MAX_SCENE_BYTES:,}")
+    depth = nesting_depth(text)
+    if depth > limits.MAX_NESTING:
+        raise SceneError(f"{source}: arrays or inline tables nested {depth} deep, over the "
+                         f"limit of {limits.MAX_NESTING}")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"{source}: TOML syntax error: {e}") from None
+    except ValueError as e:  # integer literal past Python's digit limit
+        raise SceneError(f"{source}: TOML value error: {one_line(e, 120)}") from None
+    except (RecursionError, MemoryError) as e:
+        raise SceneError(f"{source}: TOML too deeply nested or too large to parse "
+                         f"({type(e).__name__})") from None
 
 
 def load_scene(spec: str | Path) -> Scene:
     """Read and validate a scene from a TOML path or a built-in scene name."""
     text, source = scene_text(spec)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{source}: TOML syntax error: {e}") from None
-    return parse_scene(data, source)
+    return parse_scene(parse_toml(text, one_line(source, 200)), source)

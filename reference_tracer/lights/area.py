@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fields import SceneError, Table
+from ..fields import SceneError, Table, show
+from ..limits import MAX_LIGHT_POINTS, MAX_SEED
 from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
 from ..vec import column, norm
 from .attenuation import attenuation, read_attenuation
@@ -103,8 +104,8 @@ def _common(t: Table, shape_kind: str):
                              "(give grid = [n1, n2])")
         n = 0
     else:
-        n = t.integer("samples", 16, min=1, max=1 << 20)
-    seed = t.integer("seed", 0, min=0)
+        n = t.integer("samples", 16, min=1, max=MAX_LIGHT_POINTS)
+    seed = t.integer("seed", 0, min=0, max=MAX_SEED)
     kw = dict(color=t.color("color", [1.0, 1.0, 1.0]), strategy=strategy,
               attenuation_coeffs=read_attenuation(t), shadows=t.boolean("shadows", True))
     return strategy, n, np.random.default_rng(seed), kw
@@ -114,8 +115,11 @@ def _grid(t: Table, centre, a1, a2, dims_default):
     raw = t.raw("grid", dims_default)
     if (not isinstance(raw, list) or len(raw) != 2
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
-        raise SceneError(f"{t.name('grid')} must be two integers >= 1 (got {raw!r})")
+        raise SceneError(f"{t.name('grid')} must be two integers >= 1 (got {show(raw)})")
     n1, n2 = raw
+    if n1 * n2 > MAX_LIGHT_POINTS:  # checked before any point is allocated
+        raise SceneError(f"{t.name('grid')} {show(raw)} gives {show(n1 * n2)} light points, "
+                         f"over the limit of {MAX_LIGHT_POINTS:,}")
     u = np.arange(n1) / (n1 - 1) - 0.5 if n1 > 1 else np.zeros(1)
     v = np.arange(n2) / (n2 - 1) - 0.5 if n2 > 1 else np.zeros(1)
     uu, vv = np.meshgrid(u, v, indexing="ij")

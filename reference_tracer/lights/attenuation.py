@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fields import SceneError, Table
+from ..fields import SceneError, Table, show
+from ..limits import MAX_ATTENUATION, MIN_ATTENUATION
 
 
 def read_attenuation(t: Table) -> tuple[float, float, float]:
@@ -12,6 +13,12 @@ def read_attenuation(t: Table) -> tuple[float, float, float]:
     v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True)
     if not np.any(v):
         raise SceneError(f"{t.name('attenuation')} must not be all zero")
+    # Each coefficient 0 or in [MIN_ATTENUATION, MAX_ATTENUATION]: A stays finite.
+    bad = (v != 0) & ((v < MIN_ATTENUATION) | (v > MAX_ATTENUATION))
+    if np.any(bad):
+        raise SceneError(f"{t.name('attenuation')} coefficients must each be 0 or in "
+                         f"[{MIN_ATTENUATION:g}, {MAX_ATTENUATION:g}] "
+                         f"(got {show(v.tolist())})")
     return float(v[0]), float(v[1]), float(v[2])
 
 

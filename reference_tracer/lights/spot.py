@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from ..fields import SceneError, Table
+from ..limits import MAX_EXPONENT, MIN_SPOT_ANGLE_DEG
 from ..vec import column, dot, normalize
 from .attenuation import attenuation, read_attenuation
 from .base import Illumination, Light, ShadowTarget
@@ -70,13 +71,13 @@ class SpotLight(Light):
         profile = t.string("profile", "chapter", ("chapter", "povray"))
         kw: dict = {}
         if profile == "chapter":
-            kw["angle"] = t.number("angle", min=0.0, max=180.0, min_exclusive=True)
+            kw["angle"] = t.number("angle", min=MIN_SPOT_ANGLE_DEG, max=180.0)
             kw["c_max"] = t.number("c_max", 1.0, min=0.0, max=1.0)
             kw["c_min"] = t.number("c_min", 0.0, min=0.0, max=1.0)
         else:
             kw["radius"] = t.number("radius", 30.0, min=0.0, max=90.0)
             kw["falloff"] = t.number("falloff", 45.0, min=0.0, max=90.0)
-            kw["tightness"] = t.number("tightness", 0.0, min=0.0)
+            kw["tightness"] = t.number("tightness", 0.0, min=0.0, max=MAX_EXPONENT)
             if kw["falloff"] < kw["radius"]:
                 raise SceneError(f"{t.name('falloff')} must be >= radius "
                                  f"(got {kw['falloff']:g} < {kw['radius']:g})")
