@@ -14,11 +14,19 @@ import textwrap
 import time
 from collections.abc import Sequence
 
+from .messages import one_line, show
 from .options import add_options
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, with errors on one line (no usage block), exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="optics-checks", description=__doc__.splitlines()[0])
+    p = OneLineParser(prog="optics-checks", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
@@ -51,6 +59,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     try:
         return _main(argv)
+    except KeyboardInterrupt:
+        print("optics-checks: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:
         # The reader went away (``optics-checks list | head``): stop quietly, the way
         # the Python documentation recommends (stdout to devnull, status 1).
@@ -84,8 +95,11 @@ def _main(argv: Sequence[str] | None) -> int:
         return 2
     try:
         subject = Subject(load_implementation(args.impl))
-    except ImplementationError as exc:
-        print(f"optics-checks: error: bad --impl {args.impl!r}: {exc}", file=sys.stderr)
+    except (Exception, SystemExit) as exc:  # user code: whatever it raises, one line
+        why = str(exc) if isinstance(exc, ImplementationError) else \
+            f"{type(exc).__name__}: {exc}"
+        print(f"optics-checks: error: bad --impl {show(args.impl)}: {one_line(why)}",
+              file=sys.stderr)
         return 2
     try:
         select(args.only)
@@ -93,7 +107,7 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"optics-checks: error: {exc.args[0]}", file=sys.stderr)
         return 2
     start = time.perf_counter()
-    results = run_checks(subject, args.only)
+    results = run_checks(subject, args.only, timeout=args.timeout or None)
     wall = time.perf_counter() - start
     title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
              f"{', '.join(sorted(subject.capabilities))})")

@@ -60,7 +60,8 @@ class OpticsCheckItem(pytest.Item):
     def runtest(self) -> None:
         from .registry import run_check
 
-        result = run_check(self.check, _subject(self.config))
+        result = run_check(self.check, _subject(self.config),
+                           self.config.getoption("optics_timeout") or None)
         self.user_properties.append(("optics_result", result.to_dict()))
         if result.status == "skipped":
             pytest.skip(result.message)

@@ -8,14 +8,22 @@ new modules in :mod:`optics_checks.checks` listed in :data:`CHECK_MODULES`.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib
+import signal
+import threading
 import time
 import traceback
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 
-from .protocol import Subject
+from .messages import one_line
+from .protocol import ProtocolError, Subject
 from .results import CheckResult, Outcome
+
+#: Seconds one check may run before it is reported as a failure (``--timeout``): the
+#: slowest built-in check takes about a minute on a loaded 2-core machine.
+DEFAULT_TIMEOUT = 600.0
 
 #: Modules whose import registers checks, in report order.
 CHECK_MODULES = (
@@ -131,30 +139,108 @@ def statistical_test_count() -> int:
     return max(1, sum(c.statistical_tests for c in all_checks()))
 
 
-def run_check(chk: Check, subject: Subject) -> CheckResult:
-    """Run one check; missing capabilities skip, exceptions become status ``error``."""
+class CheckTimeout(BaseException):
+    """Raised in a check that ran past its timeout. A BaseException, so that a check's
+    own ``except Exception`` cannot swallow it."""
+
+
+@contextlib.contextmanager
+def _deadline(seconds: float | None) -> Iterator[None]:
+    """Raise :class:`CheckTimeout` in this thread after ``seconds`` (SIGALRM; only in
+    the main thread: elsewhere :func:`run_check` runs the check on a watched thread)."""
+    if not seconds:
+        yield
+        return
+
+    def fire(signum, frame):
+        raise CheckTimeout()
+
+    previous = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _call(func: Callable[[Subject], Outcome], subject: Subject, timeout: float | None
+          ) -> Outcome:
+    """``func(subject)`` within ``timeout`` seconds, or :class:`CheckTimeout`."""
+    if (not timeout or threading.current_thread() is threading.main_thread()) \
+            and hasattr(signal, "setitimer"):
+        with _deadline(timeout):
+            return func(subject)
+    box: dict = {}
+
+    def target():
+        try:
+            box["out"] = func(subject)
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller
+            box["exc"] = exc
+
+    worker = threading.Thread(target=target, daemon=True, name="optics-check")
+    worker.start()
+    worker.join(timeout)
+    if worker.is_alive():  # abandoned: a daemon thread cannot be stopped from outside
+        raise CheckTimeout()
+    if "exc" in box:
+        raise box["exc"]
+    return box["out"]
+
+
+def _where(exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    if not frames:
+        return ""
+    user = [f for f in frames if "optics_checks" not in f.filename.replace("\\", "/")]
+    f = (user or frames)[-1]
+    return f" (at {f.filename}:{f.lineno})"
+
+
+def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIMEOUT
+              ) -> CheckResult:
+    """Run one check; missing capabilities skip.
+
+    Whatever the implementation does, the run goes on and this check reports it as
+    status ``error`` (a failure) with a one-line message: an exception it raised
+    (``SystemExit`` included), a result of the wrong shape or type
+    (:class:`~optics_checks.protocol.ProtocolError`), or running past ``timeout``
+    seconds. Values it returns that are NaN fail the comparison that meets them.
+    Ctrl-C (``KeyboardInterrupt``) still stops the whole run.
+    """
     missing = sorted(chk.requires - subject.capabilities)
     if missing:
         return CheckResult(chk.name, chk.group, "skipped",
                            message=f"implementation lacks {', '.join(missing)}")
     start = time.perf_counter()
+
+    def error(message: str) -> CheckResult:
+        return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,
+                           message=one_line(message))
+
     try:
-        out = chk.func(subject)
+        out = _call(chk.func, subject, timeout)
     except SkipCheck as exc:
         return CheckResult(chk.name, chk.group, "skipped", message=str(exc),
                            seconds=time.perf_counter() - start)
-    except Exception as exc:
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,
-                           message=f"{type(exc).__name__}: {exc} (at {where.filename}:"
-                                   f"{where.lineno})")
+    except CheckTimeout:
+        return error(f"timed out after {timeout:g} s: the implementation did not return "
+                     "(raise --timeout if it is only slow)")
+    except ProtocolError as exc:
+        return error(f"the implementation broke the protocol: {exc}")
+    except (Exception, SystemExit) as exc:
+        return error(f"{type(exc).__name__}: {exc}{_where(exc)}")
+    if not isinstance(out, Outcome):  # pragma: no cover - a check's own bug
+        return error(f"check returned {type(out).__name__}, not an Outcome")
     return CheckResult(chk.name, chk.group, "passed" if out.passed else "failed",
                        out.worst_error, out.bound, out.counterexample, out.cases,
                        time.perf_counter() - start, out.message, out.details)
 
 
 def run_checks(impl: object, only: Iterable[str] | None = None,
-               name: str | None = None) -> list[CheckResult]:
+               name: str | None = None, timeout: float | None = DEFAULT_TIMEOUT
+               ) -> list[CheckResult]:
     """Run the selected checks (all by default) on ``impl``; never prints.
 
     Parameters
@@ -165,9 +251,11 @@ def run_checks(impl: object, only: Iterable[str] | None = None,
         Group or check names.
     name : str, optional
         Name for reports.
+    timeout : float or None
+        Seconds each check may take (None: no limit).
     """
     subject = impl if isinstance(impl, Subject) else Subject(impl, name)
-    return [run_check(c, subject) for c in select(only)]
+    return [run_check(c, subject, timeout) for c in select(only)]
 
 
 class SkipCheck(Exception):

@@ -94,8 +94,8 @@ def to_float(v: int | float, name: str, *, magnitude: bool = True) -> float:
     ``MIN_MAGNITUDE <= |v| <= MAX_MAGNITUDE``."""
     try:
         x = float(v)
-    except OverflowError:
-        x = math.copysign(math.inf, v)
+    except OverflowError:  # an integer past the float range
+        x = math.inf if v > 0 else -math.inf
     if not math.isfinite(x):
         raise SceneError(f"{name} must be finite (got {show(v)})")
     if magnitude:
@@ -198,12 +198,14 @@ class Table:
     def _three(self, key: str, v: Any, what: str) -> np.ndarray:
         if not isinstance(v, list | tuple) or len(v) != 3 or not all(map(_is_number, v)):
             raise SceneError(f"{self.name(key)} must be {what} (got {show(v)})")
-        return np.array([to_float(x, self.name(key)) for x in v],
+        return np.array([to_float(x, self.name(key), magnitude=False) for x in v],
                         dtype=np.float64)
 
     def vector(self, key: str, default: Any = None, *, nonzero: bool = False,
-               nonnegative: bool = False, max: float | None = None) -> np.ndarray:
-        """Three finite numbers (documented magnitudes) as a float64 array of shape (3,)."""
+               nonnegative: bool = False, max: float | None = None,
+               magnitudes: bool = True) -> np.ndarray:
+        """Three finite numbers as a float64 array of shape (3,); each in the documented
+        magnitudes unless ``magnitudes=False`` (the caller checks a stricter range)."""
         v = self._required(key) if default is None else self.raw(key, default)
         a = self._three(key, v, "a list of 3 numbers")
         if nonzero and not np.any(a):
@@ -212,6 +214,9 @@ class Table:
             raise SceneError(f"{self.name(key)} components must be >= 0 (got {show(v)})")
         if max is not None and np.any(np.abs(a) > max):
             raise SceneError(f"{self.name(key)} components must be <= {max:g} (got {show(v)})")
+        if magnitudes:
+            for x in a:
+                check_magnitude(float(x), self.name(key))
         return a
 
     def color(self, key: str, default: Any = None, *, max: float | None = None) -> np.ndarray:
@@ -229,6 +234,8 @@ class Table:
         a = self._three(key, v, "a number or a list of 3 numbers")
         if np.any(a <= 0):
             raise SceneError(f"{self.name(key)} must be > 0 (got {show(v)})")
+        for x in a:
+            check_magnitude(float(x), self.name(key))
         return a
 
     def table(self, key: str) -> Table:

@@ -29,8 +29,9 @@ import png
 ROW_BLOCK = 64
 
 
-class OutputError(ValueError):
-    """An output path that cannot be written safely; the message is one line."""
+class OutputError(OSError):
+    """An output path that cannot be written safely; the message is one line (an
+    :class:`OSError`, so callers that report failed writes report this too)."""
 
 
 def _kind(mode: int) -> str | None:

@@ -69,6 +69,11 @@ MAX_TOTAL_LIGHT_POINTS = 1 << 18
 MAX_IMAGE_SIDE = 16384
 MAX_PIXELS = 1 << 24
 
+#: Closed transparent solids in one scene: a ray can be inside all of them at once, and
+#: the integrator's medium stack (media.py) holds this many. A stop-gap until the stack
+#: grows with the scene (issue 18, item 2): then this limit goes (None).
+MAX_TRANSPARENT_SOLIDS: int | None = 8
+
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256
 

@@ -255,6 +255,13 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
         _check_coordinates(f"objects[{i}]", raw, scale)
         objects.append(SceneObject(shape, materials[mat_name], i, params))
 
+    solids = [o.index for o in objects if o.material.kt > 0 and o.shape.closed]
+    cap = limits.MAX_TRANSPARENT_SOLIDS
+    if cap is not None and len(solids) > cap:
+        raise SceneError(f"objects[{solids[cap]}]: more than {cap} closed transparent solids "
+                         f"({len(solids)}); a ray could be inside all of them and the medium "
+                         f"stack holds {cap}")
+
     lights: list[Light] = []
     ambient = np.zeros(3)
     light_list = root.raw("lights", [])

@@ -86,6 +86,21 @@ def _clean(v):
     return v
 
 
+#: Reports with more rows than this are written without indentation: the indenting
+#: encoder is pure Python and takes minutes on 10⁶ rows, the compact one seconds.
+INDENT_MAX_ROWS = 10_000
+
+
+def _json(payload: dict, plot_path: str | None) -> str:
+    """The JSON report; NaN and infinities become null (JSON has neither)."""
+    payload["plot"] = plot_path
+    indent = 2 if len(payload.get("rows", ())) <= INDENT_MAX_ROWS else None
+    try:
+        return json.dumps(payload, indent=indent, allow_nan=False)
+    except ValueError:  # a non-finite number somewhere: clean the slow way
+        return json.dumps(_clean(payload), indent=indent, allow_nan=False)
+
+
 def write_atomic(path: str | Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and :func:`os.replace`."""
     atomic_write(path, lambda f: f.write(text), mode="w")
@@ -281,9 +296,7 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
             print(f"{prog} {kind}: error: cannot write plot {str(target)!r}: "
                   f"{e.strerror or e} (choose another with --plot FILE, or --no-plot)", file=err)
             return 2
-    payload = _clean(_payload(kind, res, sim))
-    payload["plot"] = plot_path
-    text = json.dumps(payload, indent=2, allow_nan=False)
+    text = _json(_payload(kind, res, sim), plot_path) if args.json or args.json_file else ""
     if args.json_file:
         try:
             write_atomic(args.json_file, text + "\n")

@@ -9,18 +9,52 @@ programs write CSV in French and other locales.
 
 Every problem raises :class:`LabDataError` with a one-line message naming the file, the
 row and the column, e.g. ``DATA.csv row 3: refraction_deg 'abc' is not a number``.
+Values are echoed with control characters escaped and long cells elided.
+
+Ranges are those a bench can produce and the fits can honour: angles that must be
+positive are at least :data:`MIN_ANGLE_DEG` (a critical angle of 1e-200° would mean
+n = 1/sin θc ≈ 1e202, past what the fit's float64 arithmetic survives), uncertainties lie
+in [:data:`MIN_ERR_DEG`, :data:`MAX_ERR_DEG`] (their inverse squares are fit weights),
+counts are at most :data:`MAX_COUNT`, and a file has at most :data:`MAX_ROWS` data rows.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+import os
+import stat
+import sys
 from dataclasses import dataclass
 from pathlib import Path
+
+from ..messages import one_line, show
+
+#: Smallest angle accepted where an angle must be > 0 (degrees): a hundredth of the
+#: finest protractor reading, and n = 1/sin θc stays below 6e4.
+MIN_ANGLE_DEG = 1e-3
+
+#: Uncertainties (degrees): at least a micro-degree (1/σ² weights stay below 4e16 rad⁻²)
+#: and at most 90° (no angle of the bench is less certain than its whole range).
+MIN_ERR_DEG = 1e-6
+MAX_ERR_DEG = 90.0
+
+#: Largest count (images between mirrors): a hinge angle of MIN_ANGLE_DEG gives 360000.
+MAX_COUNT = 10**6
+
+#: Most data rows in one file: a 10⁶-row file is read, fitted and reported in under a
+#: minute with about 1.5 GB of memory (rows are kept as dicts for the report).
+MAX_ROWS = 10**6
+
+#: Largest CSV file read (a 10⁶-row Snell file with uncertainties is 25 MB).
+MAX_CSV_BYTES = 64 << 20
 
 
 class LabDataError(ValueError):
     """Bad lab data or arguments; the message is one line, ready to print."""
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
 
 
 @dataclass(frozen=True)
@@ -80,48 +114,79 @@ def _cell(col: Column, text: str, where: str, decimal_comma: bool):
         v = raw.lower()
         if v not in col.choices:
             allowed = " or ".join(repr(c) for c in col.choices)
-            raise LabDataError(f"{where}: {col.name} {raw!r} must be {allowed}")
+            raise LabDataError(f"{where}: {col.name} {show(raw)} must be {allowed}")
         return v
     try:
         x = _number(raw, decimal_comma)
-    except ValueError:
-        raise LabDataError(f"{where}: {col.name} {raw!r} is not a number") from None
+    except ValueError:  # also a literal past Python's digit limit
+        raise LabDataError(f"{where}: {col.name} {show(raw)} is not a number") from None
     if not math.isfinite(x):
-        raise LabDataError(f"{where}: {col.name} {raw!r} is not a finite number")
+        raise LabDataError(f"{where}: {col.name} {show(raw)} is not a finite number")
     if col.kind == "count":
-        if x != int(x) or x < 0:
-            raise LabDataError(f"{where}: {col.name} {raw!r} is not a whole number >= 0")
+        if x != int(x) or not 0 <= x <= MAX_COUNT:
+            raise LabDataError(f"{where}: {col.name} {show(raw)} is not a whole number "
+                               f"from 0 to {MAX_COUNT:,}")
         return int(x)
     if col.kind == "error":
-        if not x > 0.0:
-            raise LabDataError(f"{where}: {col.name} {raw!r} must be > 0 (an uncertainty)")
+        if not MIN_ERR_DEG <= x <= MAX_ERR_DEG:
+            raise LabDataError(f"{where}: {col.name} {show(raw)} must be from {MIN_ERR_DEG:g} "
+                               f"to {MAX_ERR_DEG:g} degrees (an uncertainty)")
         return x
     if col.kind == "angle" and not col.lo <= x <= col.hi:
-        raise LabDataError(f"{where}: {col.name} {raw} is outside "
+        raise LabDataError(f"{where}: {col.name} {show(raw)[1:-1]} is outside "
                            f"[{_fmt(col.lo)}, {_fmt(col.hi)}] degrees")
     if col.kind == "number" and not ((col.lo < x if col.lo_open else col.lo <= x)
                                      and x <= col.hi):
         left = "(" if col.lo_open else "["
-        raise LabDataError(f"{where}: {col.name} {raw} is outside "
+        raise LabDataError(f"{where}: {col.name} {show(raw)[1:-1]} is outside "
                            f"{left}{_fmt(col.lo)}, {_fmt(col.hi)}] degrees")
     return x
 
 
 def read_text(path: str | Path) -> str:
-    """The file's text (UTF-8, a byte-order mark allowed), or :class:`LabDataError`."""
+    """The file's text (UTF-8, a byte-order mark allowed), or :class:`LabDataError`.
+
+    Only a regular file of at most :data:`MAX_CSV_BYTES` is read (a FIFO or a device
+    is refused without blocking).
+    """
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except FileNotFoundError:
         raise LabDataError(f"{name}: no such file") from None
-    except IsADirectoryError:
-        raise LabDataError(f"{name}: is a directory, not a CSV file") from None
     except OSError as e:
         raise LabDataError(f"{name}: cannot read: {e.strerror}") from None
     try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise LabDataError(f"{name}: is a directory, not a CSV file")
+        if not stat.S_ISREG(st.st_mode):
+            raise LabDataError(f"{name}: not a regular file")
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(MAX_CSV_BYTES + 1)
+    except OSError as e:
+        raise LabDataError(f"{name}: cannot read: {e.strerror}") from None
+    finally:
+        os.close(fd)
+    if len(data) > MAX_CSV_BYTES:
+        raise LabDataError(f"{name}: over the limit of {MAX_CSV_BYTES:,} bytes")
+    try:
         return data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise LabDataError(f"{name}: not a UTF-8 text file") from None
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise LabDataError(f"{name}: not a UTF-8 text file (byte 0x{data[e.start]:02x} at "
+                           f"line {line})") from None
+
+
+def _progress(rows, total: int, name: str):
+    """``rows``, with a progress bar on standard error when it is a terminal and the
+    reading lasts more than a second (a 10⁶-row file takes tens of seconds)."""
+    if total < 10_000 or not sys.stderr.isatty():
+        return rows
+    from tqdm import tqdm
+
+    return tqdm(rows, total=total, unit="row", unit_scale=True, delay=1.0, leave=False,
+                desc=f"reading {Path(name).name}")
 
 
 def read_table(path: str | Path, columns: list[Column], min_rows: int = 1) -> Table:
@@ -157,10 +222,17 @@ def read_table(path: str | Path, columns: list[Column], min_rows: int = 1) -> Ta
     header_line = lines[0][1]
     delim = ";" if ("," not in header_line and ";" in header_line) else ","
     decimal_comma = delim == ";"
+    if len(lines) - 1 > MAX_ROWS:
+        raise LabDataError(f"{name}: {len(lines) - 1:,} data rows, over the limit of "
+                           f"{MAX_ROWS:,}")
     try:
-        parsed = [next(csv.reader([line], delimiter=delim)) for _, line in lines]
+        # One reader over all lines (each line is one record: a quoted field cannot
+        # span lines here, since blank and comment lines were dropped first).
+        parsed = list(csv.reader((line for _, line in lines), delimiter=delim, strict=True))
     except csv.Error as e:
         raise LabDataError(f"{name}: not a readable CSV file ({e})") from None
+    if len(parsed) != len(lines):
+        raise LabDataError(f"{name}: not a readable CSV file (a quoted field spans lines)")
     header = [h.strip().lower() for h in parsed[0]]
     known = {c.name: c for c in columns}
     seen: set[str] = set()
@@ -178,7 +250,8 @@ def read_table(path: str | Path, columns: list[Column], min_rows: int = 1) -> Ta
             raise LabDataError(f"{name} header: missing column {c.name!r} "
                                f"(found: {', '.join(header)})")
     rows, line_numbers = [], []
-    for k, (fields, (line_no, _)) in enumerate(zip(parsed[1:], lines[1:], strict=True)):
+    data_rows = zip(parsed[1:], lines[1:], strict=True)
+    for k, (fields, (line_no, _)) in enumerate(_progress(data_rows, len(parsed) - 1, name)):
         where = f"{name} row {k + 1} (line {line_no})"
         if len(fields) != len(header):
             got = f"{len(fields)} field{'s' if len(fields) != 1 else ''}"
@@ -207,13 +280,13 @@ SNELL_COLUMNS = [
 ]
 
 CRITICAL_COLUMNS = [
-    Column("critical_deg", "number", lo=0.0, hi=90.0, lo_open=True),
+    Column("critical_deg", "number", lo=MIN_ANGLE_DEG, hi=90.0),
     Column("critical_err_deg", "error", required=False),
 ]
 
 MIRROR_COLUMNS = [
-    Column("angle_deg", "number", lo=0.0, hi=180.0, lo_open=True),
+    Column("angle_deg", "number", lo=MIN_ANGLE_DEG, hi=180.0),
     Column("images", "count"),
-    Column("object_angle_deg", "number", required=False, lo=0.0, hi=180.0, lo_open=True,
+    Column("object_angle_deg", "number", required=False, lo=MIN_ANGLE_DEG, hi=180.0,
            empty_ok=True),
 ]

@@ -10,7 +10,7 @@ from ..limits import MAX_ATTENUATION, MIN_ATTENUATION
 
 def read_attenuation(t: Table) -> tuple[float, float, float]:
     """``attenuation = [C_const, C_lin, C_quad]``, each ≥ 0, not all 0; default none."""
-    v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True)
+    v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True, magnitudes=False)
     if not np.any(v):
         raise SceneError(f"{t.name('attenuation')} must not be all zero")
     # Each coefficient 0 or in [MIN_ATTENUATION, MAX_ATTENUATION]: A stays finite.

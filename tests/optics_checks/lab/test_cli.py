@@ -63,9 +63,9 @@ BAD = [  # (command, file text, expected message fragment)
     ("snell", HEAD + "50,,out\n60,,out\n",
      "0 rows with a refracted ray, need at least 2"),
     ("snell", "incidence_deg,refraction_deg,refraction_err_deg\n10,6.7,0\n",
-     "row 1 (line 2): refraction_err_deg '0' must be > 0"),
+     "row 1 (line 2): refraction_err_deg '0' must be from 1e-06 to 90 degrees"),
     ("critical", "critical_deg\n42\n0\n",
-     "row 2 (line 3): critical_deg 0 is outside (0, 90]"),
+     "row 2 (line 3): critical_deg 0 is outside [0.001, 90]"),
     ("critical", "critical_deg\n42\n",
      "1 row, need at least 2"),
     ("mirrors", "angle_deg,images\n60,5\n45,seven\n",
@@ -75,7 +75,7 @@ BAD = [  # (command, file text, expected message fragment)
     ("mirrors", "angle_deg,images,object_angle_deg\n60,5,70\n",
      "row 1 (line 2): object_angle_deg 70 must be between 0 and angle_deg 60"),
     ("mirrors", "angle_deg,images\n200,1\n",
-     "row 1 (line 2): angle_deg 200 is outside (0, 180]"),
+     "row 1 (line 2): angle_deg 200 is outside [0.001, 180]"),
 ]
 
 

@@ -1,0 +1,172 @@
+"""Long fuzz run: hostile scenes, command lines and lab CSVs, every outcome classified.
+
+    python benchmarks/fuzz.py --examples 10000 [--cli 1000] [--csv 1000] [--subprocess 50]
+
+Generates inputs with the Hypothesis strategies of ``tests/hostile/strategies.py``
+(mutations of valid scenes and CSVs, and hostile bytes), runs each one
+(``tests/hostile/harness.py``: scenes loaded and, if accepted, rendered at 6x4; command
+lines run in-process in a scratch directory holding a FIFO, a symlink, a directory and
+an existing file; a sample of command lines also as real subprocesses) and prints the
+counts of each outcome: ``rejected`` (one clean line, exit 2, nothing written),
+``accepted`` (rendered finite / exit 0), ``bad`` (anything else, listed). Exit status 1
+when any outcome is bad. The run is deterministic for a given ``--seed``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from hostile import harness  # noqa: E402
+from hostile import strategies as hs  # noqa: E402
+from hypothesis import HealthCheck, given, seed, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+def _settings(n: int, rng_seed: int):
+    def deco(f):
+        f = settings(max_examples=n, deadline=None, database=None, derandomize=False,
+                     suppress_health_check=list(HealthCheck))(f)
+        return seed(rng_seed)(f)
+    return deco
+
+
+def run_scenes(n: int, rng_seed: int, counts, bad, slowest) -> None:
+    @_settings(n, rng_seed)
+    @given(hs.scene_inputs())
+    def one(data):
+        t0 = time.perf_counter()
+        out = harness.scene_outcome(data)
+        dt = time.perf_counter() - t0
+        counts["scene", out.kind] += 1
+        slowest.append((dt, out.kind, (data if isinstance(data, str) else repr(data))[:120]))
+        slowest.sort(reverse=True)
+        del slowest[5:]
+        if out.kind == harness.BAD:
+            bad.append(("scene", out.detail, data[:2000]))
+
+    one()
+
+
+def run_cli(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    from reference_tracer.cli import main
+
+    files = harness.prepare_workdir(workdir)
+
+    @_settings(n, rng_seed)
+    @given(hs.render_argv(files))
+    def one(argv):
+        out = harness.command_outcome(main, argv, workdir, "reference-tracer")
+        counts["cli", out.kind] += 1
+        if out.kind == harness.BAD:
+            bad.append(("cli", out.detail, argv))
+        for name in ("out.png", "sub/out.png", "x" * 251 + ".png"):
+            (workdir / name).unlink(missing_ok=True)
+        harness.prepare_workdir(workdir)
+
+    one()
+
+
+def run_subprocesses(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    """Real processes: the console script's stderr and exit status, nothing mocked."""
+    exe = Path(sys.executable).with_name("reference-tracer")
+    files = harness.prepare_workdir(workdir)
+    samples = []
+
+    @_settings(n, rng_seed)
+    @given(hs.render_argv(files))
+    def collect(argv):
+        samples.append(argv)
+
+    collect()
+    for argv in samples[:n]:
+        try:
+            p = subprocess.run([str(exe), *argv], cwd=workdir, capture_output=True, text=True,
+                               timeout=120, errors="replace")
+        except ValueError:  # NUL in an argument cannot be passed to exec
+            counts["subprocess", "skipped (NUL in argv)"] += 1
+            continue
+        lines = p.stderr.splitlines()
+        if p.returncode == 2 and len(lines) == 1 and lines[0].startswith("reference-tracer"):
+            counts["subprocess", harness.REJECTED] += 1
+        elif p.returncode == 0 and "Traceback" not in p.stderr:
+            counts["subprocess", harness.ACCEPTED] += 1
+        else:
+            counts["subprocess", harness.BAD] += 1
+            bad.append(("subprocess", f"exit {p.returncode}: {p.stderr[:300]!r}", argv))
+        for name in ("out.png", "sub/out.png", "x" * 251 + ".png"):
+            (workdir / name).unlink(missing_ok=True)
+        harness.prepare_workdir(workdir)
+
+
+def run_csv(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    from optics_checks.cli import main
+
+    @_settings(n, rng_seed)
+    @given(hs.lab_csv(), st.booleans())
+    def one(case, as_json):
+        cmd, data = case
+        path = workdir / "data.csv"
+        path.write_bytes(data)
+        argv = ["lab", cmd, str(path), "--no-plot"] + (["--json"] if as_json else [])
+        out = harness.command_outcome(main, argv, workdir, "optics-checks lab")
+        counts["csv", out.kind] += 1
+        if out.kind == harness.BAD:
+            bad.append(("csv", out.detail, data[:500]))
+
+    one()
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--examples", type=int, default=10_000, help="scenes (default 10000)")
+    p.add_argument("--cli", type=int, default=1000, help="in-process command lines")
+    p.add_argument("--csv", type=int, default=1000, help="lab CSV files")
+    p.add_argument("--subprocess", type=int, default=50, help="real subprocess command lines")
+    p.add_argument("--seed", type=int, default=0)
+    args = p.parse_args(argv)
+    counts: collections.Counter = collections.Counter()
+    bad: list = []
+    slowest: list = []
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="fuzz-") as tmp:
+        tmp = Path(tmp)
+        for name, run in (("scenes", lambda: run_scenes(args.examples, args.seed, counts, bad,
+                                                        slowest)),
+                          ("cli", lambda: run_cli(args.cli, args.seed, counts, bad,
+                                                  tmp / "cli")),
+                          ("subprocess", lambda: run_subprocesses(args.subprocess, args.seed,
+                                                                  counts, bad, tmp / "sp")),
+                          ("csv", lambda: run_csv(args.csv, args.seed, counts, bad,
+                                                  tmp / "csv"))):
+            (tmp / name).mkdir(exist_ok=True)
+            for d in ("cli", "sp", "csv"):
+                (tmp / d).mkdir(exist_ok=True)
+            t = time.perf_counter()
+            if getattr(args, {"scenes": "examples"}.get(name, name)) > 0:
+                run()
+            print(f"{name}: done in {time.perf_counter() - t:.0f} s", file=sys.stderr)
+    print(f"fuzz run, seed {args.seed}, {time.perf_counter() - t0:.0f} s")
+    kinds = sorted({k for k, _ in counts})
+    for kind in kinds:
+        row = {o: c for (k, o), c in counts.items() if k == kind}
+        total = sum(row.values())
+        print(f"  {kind:<11} {total:>6} inputs: " + ", ".join(f"{o} {c}"
+                                                            for o, c in sorted(row.items())))
+    print("  slowest scenes: " + "; ".join(f"{dt:.2f} s ({k})" for dt, k, _ in slowest))
+    for kind, detail, example in bad[:30]:
+        print(f"BAD {kind}: {detail}\n    input: {example!r}"[:1500])
+    print(f"bad outcomes: {len(bad)}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,175 @@
+"""Run one hostile input and classify what happened.
+
+Every input ends in exactly one of three outcomes:
+
+``rejected``
+    a clean rejection: the documented exception (:class:`SceneError`, one line) or, for
+    a command, exit status 2 with exactly one line on standard error naming the problem,
+    no traceback, and no file created or changed;
+``accepted``
+    accepted and done: a scene that renders (small) to finite pixels with no warning, a
+    command that exits 0 (or 1 where the command documents it) and wrote what it said;
+``bad``
+    anything else (a traceback, another exception, NaN or infinite pixels, a
+    RuntimeWarning, a message of several lines, a file left behind or clobbered). The
+    fuzzer's target is zero of these.
+
+Used by the short fuzz run of the test suite (``tests/hostile/test_fuzz.py``) and by the
+long run ``benchmarks/fuzz.py``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import traceback
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+REJECTED, ACCEPTED, BAD = "rejected", "accepted", "bad"
+
+#: Size accepted scenes are rendered at: enough to hit every object seen by the camera
+#: centre region, small enough for 10⁴ scenes in minutes.
+RENDER_SIZE = (6, 4)
+
+
+@dataclass
+class Outcome:
+    """How one input ended; ``detail`` explains a ``bad`` (or a rejection's message)."""
+
+    kind: str
+    detail: str = ""
+
+
+def _tb(exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = f" at {Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else ""
+    return f"{type(exc).__name__}: {str(exc)[:200]}{where}"
+
+
+def _one_clean_line(msg: str) -> bool:
+    return "\n" not in msg and "\x1b" not in msg and 0 < len(msg) <= 600
+
+
+def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE) -> Outcome:
+    """Load a scene file's bytes like ``load_scene``, and render it small if accepted."""
+    from reference_tracer.fields import SceneError
+    from reference_tracer.render import render, with_overrides
+    from reference_tracer.scene import decode_scene, parse_scene, parse_toml
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            text = data if isinstance(data, str) else decode_scene(data, "fuzz.toml")
+            scene = parse_scene(parse_toml(text, "fuzz.toml"), "fuzz.toml")
+    except SceneError as e:
+        msg = str(e)
+        return Outcome(REJECTED, msg) if _one_clean_line(msg) else Outcome(BAD, f"message {msg!r}")
+    except Exception as e:  # noqa: BLE001 - classifying is the point
+        return Outcome(BAD, "load: " + _tb(e))
+    w, h = render_size
+    scene = with_overrides(scene, width=w, height=h)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            img, _ = render(scene, workers=1)
+    except Exception as e:  # noqa: BLE001
+        return Outcome(BAD, "render: " + _tb(e))
+    if img.shape != (h, w, 3) or not np.all(np.isfinite(img)):
+        return Outcome(BAD, f"render: {int(np.sum(~np.isfinite(img)))} non-finite values")
+    return Outcome(ACCEPTED)
+
+
+def _snapshot(d: Path) -> dict[str, tuple[int, int, int]]:
+    out = {}
+    for root, dirs, files in os.walk(d):
+        for name in files + dirs:
+            p = Path(root) / name
+            st = os.lstat(p)
+            out[str(p.relative_to(d))] = (st.st_mode, st.st_size, st.st_mtime_ns)
+    return out
+
+
+def command_outcome(main, argv: list[str], workdir: Path, prog: str,
+                    ok_codes: tuple[int, ...] = (0,), expect_written: tuple[str, ...] = ()
+                    ) -> Outcome:
+    """Run ``main(argv)`` in-process with ``workdir`` as the current directory.
+
+    A rejection must exit 2 with one clean line starting with ``prog`` on stderr and
+    leave ``workdir`` exactly as it was; success must exit with one of ``ok_codes`` and
+    leave no temporary file (and have written ``expect_written``, relative to workdir).
+    """
+    before = _snapshot(workdir)
+    err, out = io.StringIO(), io.StringIO()
+    cwd = os.getcwd()
+    os.chdir(workdir)
+    try:
+        with (contextlib.redirect_stderr(err), contextlib.redirect_stdout(out),
+              warnings.catch_warnings()):
+            warnings.simplefilter("error")
+            try:
+                code = main(argv)
+            except SystemExit as e:  # argparse
+                code = e.code if isinstance(e.code, int) else 2
+    except Exception as e:  # noqa: BLE001
+        return Outcome(BAD, f"{argv!r}: " + _tb(e))
+    finally:
+        os.chdir(cwd)
+    after = _snapshot(workdir)
+    stderr = err.getvalue()
+    temps = [k for k in after if k.endswith(".tmp") and k not in before]
+    if temps:
+        return Outcome(BAD, f"{argv!r}: temporary files left: {temps}")
+    if code == 2:
+        lines = stderr.splitlines()
+        if len(lines) != 1 or not lines[0].startswith(prog) or "Traceback" in stderr:
+            return Outcome(BAD, f"{argv!r}: exit 2 with stderr {stderr[:300]!r}")
+        if after != before:
+            changed = sorted(set(after.items()) ^ set(before.items()))
+            return Outcome(BAD, f"{argv!r}: rejected but files changed: {changed[:3]}")
+        return Outcome(REJECTED, lines[0])
+    if code in ok_codes:
+        if "Traceback" in stderr:
+            return Outcome(BAD, f"{argv!r}: traceback on stderr")
+        missing = [p for p in expect_written if not (workdir / p).is_file()]
+        if missing:
+            return Outcome(BAD, f"{argv!r}: exit {code} but {missing} not written")
+        return Outcome(ACCEPTED)
+    return Outcome(BAD, f"{argv!r}: exit {code}, stderr {stderr[:300]!r}")
+
+
+TINY_SCENE = """[camera]
+position = [0, -5, 2]
+look_at = [0, 0, 0]
+[image]
+width = 4
+height = 3
+[materials.m]
+color = [1, 0, 0]
+[[objects]]
+shape = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = "m"
+[[lights]]
+type = "point"
+position = [0, -5, 5]
+"""
+
+
+def prepare_workdir(d: Path) -> tuple[str, ...]:
+    """A scratch directory with the special files a hostile command line may name."""
+    (d / "tiny.toml").write_text(TINY_SCENE)
+    (d / "bad.toml").write_bytes(b"[camera\n\xff")
+    (d / "dir").mkdir(exist_ok=True)
+    (d / "sub").mkdir(exist_ok=True)
+    (d / "existing.png").write_bytes(b"not a png, must survive a rejected run")
+    if not (d / "fifo").exists():
+        os.mkfifo(d / "fifo")
+    if not (d / "link.png").is_symlink():
+        os.symlink(d / "existing.png", d / "link.png")
+    return ("existing.png", "fifo", "link.png", "dir", "tiny.toml")
