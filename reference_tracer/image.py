@@ -1,10 +1,10 @@
 """Image output: 16-bit linear PNG (exact), 8-bit sRGB preview, 16-bit PNG reading, and
 safe writing of output files.
 
-Quantisation is POV-Ray's (semantics §2): each channel clipped to [0, 1] on its own,
-then ``floor(x·65535 + ½)``. pypng is used because Pillow reads 16-bit RGB as 8-bit;
-images are encoded a block of rows at a time, so encoding needs memory for a block,
-not for a second copy of the image.
+Quantisation is POV-Ray's (docs/povray-semantics.md §2): each channel clipped to [0, 1]
+on its own, then ``floor(x·65535 + ½)``. pypng is used because Pillow reads 16-bit RGB
+as 8-bit; images are encoded a block of rows at a time, so encoding needs memory for a
+block, not for a second copy of the image.
 
 Every output goes to a short temporary name in the target's directory and is renamed
 over the target only when complete (:func:`atomic_write`); :func:`write_together`

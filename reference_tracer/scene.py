@@ -5,6 +5,8 @@ Sections: ``[camera]``, ``[image]``, ``[shading]``, ``[materials.NAME]``,
 raised as :class:`~reference_tracer.fields.SceneError` naming the field, e.g.
 ``objects[3].radius must be > 0 (got -1.0)`` (array indices count from 0, as in the
 TOML array). The README documents every key.
+
+Bare § numbers in this module refer to docs/chapter-formulas.md.
 """
 
 from __future__ import annotations
@@ -21,19 +23,19 @@ import numpy as np
 
 from . import limits
 from .fields import SceneError, Table, key_name, one_line, show
-from .lights import LIGHTS
+from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
 from .shapes import SHAPES, Shape, ShapeParameterError
 
 #: Depth conventions: ``chapter`` counts every reflection or refraction as one level
-#: (level 1 = direct light only, formula sheet §11); ``povray`` does the same except
+#: (level 1 = direct light only, docs/chapter-formulas.md §11); ``povray`` does the same except
 #: that a transmission through an index-matched surface (relative ior exactly 1) is a
-#: continuation and costs no level (POV-Ray ``max_trace_level``, semantics §6).
+#: continuation and costs no level (POV-Ray ``max_trace_level``, docs/povray-semantics.md §6).
 DEPTH_CONVENTIONS = ("chapter", "povray")
 
 #: Shadow and transmission filters: ``object`` multiplies by S = kt·color once per
 #: transparent object crossed (the chapter's product rule, §2); ``surface`` once per
-#: surface crossing (POV-Ray, semantics §5), so a sphere filters by S².
+#: surface crossing (POV-Ray, docs/povray-semantics.md §5), so a sphere filters by S².
 FILTER_MODES = ("object", "surface")
 
 
@@ -61,7 +63,7 @@ class ImageSettings:
 
 @dataclass(frozen=True)
 class Material:
-    """Surface description (formula sheet §3; SIMRenderer ``SBlinnMaterial`` defaults).
+    """Surface description (docs/chapter-formulas.md §3; SIMRenderer ``SBlinnMaterial`` defaults).
 
     ``S_a = ka·color``, ``S_d = kd·color``, ``S_s = ks·[p + (1 − p)·color]`` with
     ``p = plasticity`` (1: white highlights, as POV-Ray), mirror weight ``kr``,
@@ -81,12 +83,12 @@ class Material:
 
     @property
     def filter(self) -> np.ndarray:
-        """The filter colour ``S_g = k_t·color`` (formula sheet §2)."""
+        """The filter colour ``S_g = k_t·color`` (docs/chapter-formulas.md §2)."""
         return self.kt * self.color
 
     @property
     def specular(self) -> np.ndarray:
-        """``S_s = ks·[p·white + (1 − p)·color]`` (formula sheet §3)."""
+        """``S_s = ks·[p·white + (1 − p)·color]`` (docs/chapter-formulas.md §3)."""
         return self.ks * (self.plasticity + (1.0 - self.plasticity) * self.color)
 
 
@@ -177,44 +179,28 @@ def _read_material(name: str, t: Table) -> Material:
     )
     t.finish()
     if np.any(m.filter > 1.0):
-        # A filter above 1 would amplify light at every crossing (formula sheet §2).
+        # A filter above 1 would amplify light at every crossing (docs/chapter-formulas.md §2).
         raise SceneError(f"{t.name('kt')} times color must be <= 1 in every channel "
                          f"(kt = {m.kt:g}, color = {show(m.color.tolist())})")
     return m
 
 
 def _read_shape(t: Table) -> tuple[Shape, dict]:
-    kind = t.string("shape", choices=SHAPES)
-    cls, params = SHAPES[kind]
-    kwargs = {}
-    for key, (value_kind, default) in params.items():
-        if value_kind == "point":
-            kwargs[key] = t.vector(key, default)
-        elif value_kind == "direction":
-            kwargs[key] = t.vector(key, default, nonzero=True)
-        elif value_kind == "positive":
-            kwargs[key] = t.number(key, default, min=0.0, min_exclusive=True)
-        elif value_kind == "size3":
-            kwargs[key] = t.size3(key, default)
-        elif value_kind == "bool":
-            kwargs[key] = t.boolean(key, default)
-        else:  # pragma: no cover - registry bug
-            raise AssertionError(f"unknown parameter kind {value_kind!r}")
+    """The shape of an ``[[objects]]`` table, read by its class's declared fields."""
+    kind = t.string("shape", choices=sorted(SHAPES))
+    cls = SHAPES[kind]
+    kwargs = cls.read(t)
     try:
         return cls(**kwargs), {"shape": kind, **kwargs}
     except ShapeParameterError as e:
         raise SceneError(f"{t.name(e.field)} {e.message}") from None
 
 
-def _read_light(t: Table) -> tuple[str, Light | np.ndarray]:
-    kind = t.string("type", choices=("ambient", *LIGHTS))
-    if kind == "ambient":
-        color = t.color("color", [1.0, 1.0, 1.0])
-        t.finish()
-        return kind, color
-    light = LIGHTS[kind].from_table(t)
+def _read_light(t: Table) -> Light:
+    """The light of a ``[[lights]]`` table, read by its class's ``from_table``."""
+    light = LIGHTS[t.string("type", choices=sorted(LIGHTS))].from_table(t)
     t.finish()
-    return kind, light
+    return light
 
 
 def parse_scene(data: dict, source: str = "<memory>") -> Scene:
@@ -268,11 +254,11 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if not isinstance(light_list, list):
         raise SceneError("lights must be an array of tables ([[lights]])")
     for i, raw in enumerate(light_list):
-        kind, value = _read_light(Table(raw, f"lights[{i}]"))
-        if kind == "ambient":
-            ambient = ambient + value
+        light = _read_light(Table(raw, f"lights[{i}]"))
+        if isinstance(light, AmbientLight):  # a constant term, not a light of the integrator
+            ambient = ambient + light.color
         else:
-            lights.append(value)
+            lights.append(light)
     root.finish()
     total = sum(getattr(light, "n_points", 1) for light in lights)
     if total > limits.MAX_TOTAL_LIGHT_POINTS:

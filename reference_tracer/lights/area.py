@@ -1,4 +1,4 @@
-"""The chapter's multi-point sources: sphere, tube and window lights (formula sheet §10).
+"""The chapter's multi-point sources: sphere, tube and window lights (docs/chapter-formulas.md §10).
 
 A source of N points is N point lights, each with its own shadow ray and attenuation,
 carrying the full colour and averaged: ``L = (1/N) Σ L_i``. Points are placed once per
@@ -8,10 +8,12 @@ not depend on tiling. Strategies: ``random`` (area-uniform), ``stratified`` (jit
 θ-uniform sphere recipe, **biased**: points bunch at the poles), and ``grid``:
 POV-Ray's ``area_light`` (window and tube only), which shades from the light's centre
 and multiplies by the weighted average visibility of an n₁ × n₂ grid spanning the full
-axes, edges included (semantics §4).
+axes, edges included (docs/povray-semantics.md §4).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -59,33 +61,69 @@ class AreaLight(Light):
     def bounds(self) -> tuple[np.ndarray, float]:
         return self._bounds
 
-    def illuminate(self, p: np.ndarray) -> list[Illumination]:
-        m = p.shape[1]
-        chunks = range(0, self.n_points, POINTS_PER_RECORD)
+    def povray(self, sdl, where, shadowless, look):
+        if self.strategy == "grid":
+            return [self._povray_grid(sdl, where, shadowless, look)]
+        # N point lights of colour/N, each with its own attenuation
+        # (docs/povray-semantics.md §4)
+        n = self.n_points
+        out = []
+        for k in range(n):
+            pos = self.points[:, k]
+            scale, fade = sdl.fade_at(self.attenuation, where, pos, look)
+            out.append(f"light_source {{ {sdl.vec(pos)} color rgb "
+                       f"{sdl.vec(self.color * (scale / n))}{fade}{shadowless} }}")
+        return out
+
+    def _povray_grid(self, sdl, where, shadowless, look) -> str:
+        """``area_light`` for the ``grid`` strategy (docs/povray-semantics.md §4: full-span
+        grid, centre shading)."""
+        c = self.centre.reshape(3)
+        n1, n2, a1, a2 = self.grid
+        if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
+            a2 = sdl.perpendicular(a1)
+        if n1 == 1:
+            a1 = sdl.perpendicular(a2)
+        scale, fade = sdl.fade_at(self.attenuation, where, c, look)
+        # no jitter, default adaptive = full subdivision → the recursive weights
+        return (f"light_source {{ {sdl.vec(c)} color rgb {sdl.vec(self.color * scale)} "
+                f"area_light {sdl.vec(a1)}, {sdl.vec(a2)}, {n1}, {n2}{fade}{shadowless} }}")
+
+    def illuminate(self, p: np.ndarray) -> Iterator[Illumination]:
+        """Records of :data:`POINTS_PER_RECORD` points, made one at a time (lights/base.py)."""
         if self.strategy == "grid":
             # POV-Ray area_light: shading and attenuation from the centre only.
             wi, d = toward(p, self.centre)
-            shadows = []
-            if self.casts_shadows:
-                for a in chunks:
-                    b = min(a + POINTS_PER_RECORD, self.n_points)
-                    wk, dk = _toward_points(p, self.points[:, a:b])
-                    shadows.append(ShadowTarget(wk, dk, np.repeat(self.grid_weights[a:b], m)))
-            return [Illumination(wi, attenuation(self.attenuation, d), shadows)]
-        out = []
+            shadows = _GridShadows(self, p) if self.casts_shadows else []
+            yield Illumination(wi[:, None, :], attenuation(self.attenuation, d)[None, :], shadows)
+            return
         share = 1.0 / self.n_points
-        for a in chunks:
-            b = min(a + POINTS_PER_RECORD, self.n_points)
-            wk, dk = _toward_points(p, self.points[:, a:b])
-            shadows = [ShadowTarget(wk, dk)] if self.casts_shadows else []
-            out.append(Illumination(wk, share * attenuation(self.attenuation, dk), shadows))
-        return out
+        for a in range(0, self.n_points, POINTS_PER_RECORD):
+            wk, dk = _toward_points(p, self.points[:, a : a + POINTS_PER_RECORD])
+            shadows = [ShadowTarget(wk[:, None], dk[None])] if self.casts_shadows else []
+            yield Illumination(wk, share * attenuation(self.attenuation, dk), shadows)
+
+
+class _GridShadows:
+    """The shadow rays of POV-Ray's grid toward every grid point, R at a time: a sized
+    iterable of :class:`ShadowTarget` (3, R, 1, M), weighted by the grid weights."""
+
+    def __init__(self, light: AreaLight, p: np.ndarray):
+        self.light, self.p = light, p
+
+    def __len__(self) -> int:
+        return -(-self.light.n_points // POINTS_PER_RECORD)
+
+    def __iter__(self) -> Iterator[ShadowTarget]:
+        pts, w = self.light.points, self.light.grid_weights
+        for a in range(0, self.light.n_points, POINTS_PER_RECORD):
+            wk, dk = _toward_points(self.p, pts[:, a : a + POINTS_PER_RECORD])
+            yield ShadowTarget(wk[:, :, None], dk[:, None], w[a : a + POINTS_PER_RECORD])
 
 
 def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit vectors and distances from M points p (3, M) to k points q (3, k), point-major."""
-    k, m = q.shape[1], p.shape[1]
-    v = (q[:, :, None] - p[:, None, :]).reshape(3, k * m)
+    """Unit vectors (3, k, M) and distances (k, M) from M points p (3, M) to k points q (3, k)."""
+    v = q[:, :, None] - p[:, None, :]
     d = norm(v)
     return v / np.where(d > 0, d, 1.0), d
 
@@ -129,7 +167,7 @@ def _grid(t: Table, centre, a1, a2, dims_default):
 
 
 class SphereLight(AreaLight):
-    """Points on a sphere ``r_lum = r_sphère + R ŝ`` (formula sheet §10)."""
+    """Points on a sphere ``r_lum = r_sphère + R ŝ`` (docs/chapter-formulas.md §10)."""
 
     kind = "sphere"
 
@@ -143,7 +181,7 @@ class SphereLight(AreaLight):
 
 
 class TubeLight(AreaLight):
-    """Points on the segment ``r₁ + u (r₂ − r₁)`` (formula sheet §10)."""
+    """Points on the segment ``r₁ + u (r₂ − r₁)`` (docs/chapter-formulas.md §10)."""
 
     kind = "tube"
 
@@ -162,7 +200,7 @@ class TubeLight(AreaLight):
 
 
 class WindowLight(AreaLight):
-    """Points on the rectangle ``r_c + (u − ½) A₁ + (w − ½) A₂`` (formula sheet §10).
+    """Points on the rectangle ``r_c + (u − ½) A₁ + (w − ½) A₂`` (docs/chapter-formulas.md §10).
 
     ``axis1`` and ``axis2`` are the full edge vectors, as POV-Ray's ``area_light``.
     """

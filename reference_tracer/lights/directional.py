@@ -1,4 +1,7 @@
-"""Directional light: ``L = L·max(0, N·L̂)``, ``L̂ = −ô/|ô|``, no attenuation (formula sheet §5)."""
+"""Directional light: ``L = L·max(0, N·L̂)``, ``L̂ = −ô/|ô|``, no attenuation.
+
+docs/chapter-formulas.md §5.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +9,12 @@ import numpy as np
 
 from ..fields import Table
 from ..vec import column, normalize
-from .base import Illumination, Light, ShadowTarget
+from .base import Illumination, Light, single
+
+#: Distance of POV-Ray's ``parallel`` light location from the look-at point: every shading
+#: point and blocker must lie on the near side of the plane through it
+#: (docs/povray-semantics.md §4).
+PARALLEL_DISTANCE = 1.0e6
 
 
 class DirectionalLight(Light):
@@ -24,8 +32,15 @@ class DirectionalLight(Light):
         return cls(t.vector("direction", nonzero=True), t.color("color", [1.0, 1.0, 1.0]),
                    t.boolean("shadows", True))
 
+    def povray(self, sdl, where, shadowless, look):
+        d = self.direction.reshape(3)
+        p0 = np.asarray(look) - PARALLEL_DISTANCE * d
+        # docs/povray-semantics.md §4: parallel, L = -direction everywhere; objects beyond
+        # P0's plane cast no shadow
+        return [f"light_source {{ {sdl.vec(p0)} color rgb {sdl.vec(self.color)} parallel "
+                f"point_at {sdl.vec(p0 + d)}{shadowless} }}"]
+
     def illuminate(self, p: np.ndarray) -> list[Illumination]:
         n = p.shape[1]
         wi = np.broadcast_to(-self.direction, (3, n))
-        shadows = [ShadowTarget(wi, np.full(n, np.inf))] if self.casts_shadows else []
-        return [Illumination(wi, np.ones(n), shadows)]
+        return [single(wi, np.ones(n), np.full(n, np.inf) if self.casts_shadows else None)]

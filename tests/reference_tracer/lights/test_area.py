@@ -1,4 +1,5 @@
-"""Multi-point lights (formula sheet §10) and POV-Ray's area-light grid (semantics §4)."""
+"""Multi-point lights (docs/chapter-formulas.md §10) and POV-Ray's area-light grid
+(docs/povray-semantics.md §4)."""
 
 from __future__ import annotations
 
@@ -22,15 +23,15 @@ def _irradiance(light, p, n):
     m = p.shape[1]
     total = np.zeros(m)
     for ill in light.illuminate(p):
-        pt = np.arange(ill.wi.shape[1]) % m  # entry l lights point l % m
-        cos = np.maximum(0.0, (n[:, pt] * ill.wi).sum(axis=0))
-        total += np.bincount(pt, ill.factor * cos, minlength=m)
+        assert ill.wi.shape[1:] == ill.factor.shape and ill.factor.shape[1] == m  # (k, M)
+        cos = np.maximum(0.0, (n[:, None, :] * ill.wi).sum(axis=0))
+        total += (ill.factor * cos).sum(axis=0)
     return total
 
 
 @pytest.mark.parametrize("strategy", ["random", "stratified", "fibonacci"])
 def test_multipoint_average_converges_to_point_light_far_away(strategy):
-    # Formula sheet §10: a fully visible N-point source equals one point light at the
+    # docs/chapter-formulas.md §10: a fully visible N-point source equals one point light at the
     # points' centroid for distant receivers; 1000 away the relative difference is
     # O((R/d)^2) = 4e-6 (a random set's centroid is off the centre by ~R/sqrt(N)).
     light = _sphere(strategy=strategy, attenuation=[1, 0, 0])
@@ -44,7 +45,7 @@ def test_multipoint_average_converges_to_point_light_far_away(strategy):
 def test_multipoint_weights_sum_to_one_light():
     light = _sphere(samples=37, strategy="random", attenuation=[1, 0, 0])
     p = np.zeros((3, 1))
-    ills = light.illuminate(p)
+    ills = list(light.illuminate(p))
     assert sum(ill.wi.shape[1] for ill in ills) == 37
     assert sum(ill.factor.sum() for ill in ills) == pytest.approx(1.0, rel=1e-14)
 
@@ -63,7 +64,8 @@ def test_points_lie_on_the_sphere():
 
 
 def test_seed_naive_bunches_points_at_the_poles():
-    # Formula sheet §10.1: 28.7 % of θ-uniform points within |z| > 0.9 R, 10 % if uniform.
+    # docs/chapter-formulas.md §10.1: 28.7 % of θ-uniform points within |z| > 0.9 R, 10 % if
+    # uniform.
     naive = _sphere(strategy="seed-naive", samples=20000)
     uniform = _sphere(strategy="random", samples=20000)
     cap = lambda lt: np.mean(np.abs(lt.points[2] - 10.0) > 1.8)  # noqa: E731
@@ -92,9 +94,10 @@ def test_grid_window_spans_full_axes_and_shades_from_centre():
     light = WindowLight.from_table(t)
     assert light.points.shape == (3, 9)
     assert light.points[0].min() == -1.0 and light.points[0].max() == 1.0
-    ills = light.illuminate(np.zeros((3, 1)))
+    ills = list(light.illuminate(np.zeros((3, 1))))
     assert len(ills) == 1 and sum(t.wi.shape[1] for t in ills[0].shadows) == 9
-    np.testing.assert_allclose(ills[0].wi[:, 0], [0, 0, 1])
+    assert all(t.wi.shape[2:] == (1, 1) for t in ills[0].shadows)  # (3, R, k=1, M=1)
+    np.testing.assert_allclose(ills[0].wi[:, 0, 0], [0, 0, 1])
     assert sum(t.weight.sum() for t in ills[0].shadows) == pytest.approx(1.0)
 
 
