@@ -44,7 +44,8 @@ def tracer_imports(path: Path) -> list[str]:
 
 
 def test_the_doors_exist():
-    assert [p.name for p in DOORS] == ["reference.py", "reference32.py", "reference_povray.py"]
+    assert [p.name for p in DOORS] == ["reference.py", "reference32.py", "reference_perturbed.py",
+                                       "reference_povray.py"]
 
 
 @pytest.mark.parametrize("path", sorted(p for p in PACKAGE.rglob("*.py") if p not in DOORS),

@@ -96,7 +96,7 @@ def test_json_keys_match_the_other_fits(capsys, tmp_path):
     ("apex_deg,min_deviation_deg\n60,37\n", "need at least 2"),
     ("apex_deg,min_deviation_deg,deviation_err_deg,wavelength_nm\n60,37,0.1,500\n60,37,0.1,\n",
      "wavelength_nm is empty"),
-    ("apex_deg,min_deviation_deg,deviation_err_deg\n60,37,-1\n", "must be > 0"),
+    ("apex_deg,min_deviation_deg,deviation_err_deg\n60,37,-1\n", "deviation_err_deg '-1'"),
 ])
 def test_bad_files_exit_2_naming_row_and_column(capsys, tmp_path, text, fragment):
     p = tmp_path / "bad.csv"
