@@ -1,12 +1,12 @@
 """The Whitted integrator, run wavefront-style: each generation of rays as one batch.
 
 Per generation: nearest hit → background for misses → hit points, normals and
-materials → direct light with shadow rays (formula sheet §2, §3) → reflected and
+materials → direct light with shadow rays (docs/chapter-formulas.md §2, §3) → reflected and
 refracted children (§11). Every stage runs on the whole batch; per-pixel sums are
 accumulated in a fixed order, so the image does not depend on how pixels are batched
 or split among workers.
 
-Recursion depth (formula sheet §11): camera rays are at level 1; a hit at level L
+Recursion depth (docs/chapter-formulas.md §11): camera rays are at level 1; a hit at level L
 spawns children only if L < ``max_depth``, at level L + 1 (or L for an index-matched
 transmission under the ``povray`` convention). A ray past the limit contributes black,
 as in SIMRenderer and POV-Ray. Rays whose weight (the largest channel of their
@@ -131,7 +131,7 @@ class Integrator:
         for c in range(3):
             acc[c] += np.bincount(local_pixel[hits.ray], contrib[c], minlength=n_acc)
 
-        # Children: reflection and refraction (formula sheet §11)
+        # Children: reflection and refraction (docs/chapter-formulas.md §11)
         can_recurse = g.level < self.image.max_depth
         if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
             return None
@@ -159,7 +159,9 @@ class Integrator:
                           g.stack[:, sel], g.depth[sel])
 
     def direct(self, hits: Hits, e: np.ndarray, stats: RenderStats) -> np.ndarray:
-        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3).
+        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n].
+
+        The chapter's direct term, docs/chapter-formulas.md §3.
 
         ``e`` (3, M) points from the hits toward the eye. Light samples come in records
         of shape (k, M) (lights/base.py); their visibility from :class:`Visibility`.
@@ -241,8 +243,9 @@ class Integrator:
 
 def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarray
            ) -> np.ndarray:
-    """``max(0, N·H)^n`` (k, M) with the half vector ``H = normalize(E + L̂)`` (formula
-    sheet §3), for eye directions ``e`` (3, M) and light directions ``l_hat`` (3, k, M)."""
+    """``max(0, N·H)^n`` (k, M) with the half vector ``H = normalize(E + L̂)``
+    (docs/chapter-formulas.md §3), for eye directions ``e`` (3, M) and light directions
+    ``l_hat`` (3, k, M)."""
     h = normalize((e[:, None, :] + l_hat).reshape(3, -1)).reshape(l_hat.shape)
     return _power(np.maximum(h[0] * n[0] + h[1] * n[1] + h[2] * n[2], 0.0), shininess)
 

@@ -1,5 +1,8 @@
-"""Adapter for the project's reference tracer: the only modules here importing ``reference_tracer``
-are this one and :mod:`~optics_checks.adapters.reference32` (the same adapter in float32).
+"""Adapter for the project's reference tracer: a door to ``reference_tracer``.
+
+With :mod:`.reference32` (the same adapter in float32) and :mod:`.reference_povray`, the
+only modules of ``optics_checks`` that import the tracer (``tests/test_architecture.py``
+enforces it); the checks reach it through the protocol only.
 
 The tracer works on structure-of-arrays batches of shape ``(3, N)``; the protocol uses
 ``(N, 3)``, so every call transposes in and out. Its conventions otherwise match the
@@ -89,8 +92,7 @@ class ReferenceAdapter:
 
     def _shape(self, spec: dict):
         """The shape of a catalogue spec, built as a scene would, in the adapter's dtype."""
-        cls, params = self._shapes.SHAPES[spec["shape"]]
-        return self._cast(cls(**{k: spec[k] for k in params if k in spec}), self.dtype)
+        return self._cast(self._shapes.build(spec), self.dtype)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""

@@ -6,7 +6,7 @@ function computes in the dtype it is given and takes its precision-dependent con
 and ``render`` renders at ``precision = "float32"``. Nothing is patched, so it is
 thread-safe and a new shape module runs in float32 like the others (the tracer refuses
 one that does not). Its results show which hard cases need more than float32 for the
-same algorithms; they are data (optics_checks/stability/README_SECTION.md), not a target.
+same algorithms; they are data (docs/stability.md), not a target.
 """
 
 from __future__ import annotations

@@ -15,22 +15,30 @@ tolerance class, image size, POV-Ray version, command line and the image's sha25
 Tolerance classes (:mod:`reference_tracer.compare`):
 
 ``exact``
-    the scene is in the exact subset (semantics §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
+    the scene is in the exact subset (docs/povray-semantics.md §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
     the pixels and ``≤ 1e-3`` on all (§10.1: shadow-cache pixels are the only known
     exception).
 ``exact-contact``
-    exact, except for the pixels where POV-Ray's distance tolerances change the answer
-    (§5, §10.2: shadow blockers and filters within 1e-3 of the shading point, of the
-    previous crossing, or of the light are ignored; §7: hits closer than 1e-4 are
+    exact, except for the pixels where POV-Ray's distance tolerances may change the
+    answer (§5, §10.2: shadow blockers and filters within 1e-3 of the shading point, of
+    the previous crossing, or of the light are ignored; §7: hits closer than 1e-4 are
     ignored on every ray) — e.g. where shadow rays graze the intersection curve of two
-    overlapping transparent spheres, or rays bounce into the hinge of two mirrors.
-    Those pixels are found by rendering the scene a second time with the tolerances
-    emulated (:class:`PovrayToleranceWorld`); the tracer must meet the exact criterion on
-    all other pixels, and the emulating render must meet it on every pixel.
+    overlapping transparent spheres, or rays bounce into the hinge of two mirrors. A
+    pixel is excluded only if it differs from POV-Ray by more than 2/65535 **and** one
+    of its rays comes that close to a surface (:func:`.tolerances.contact_pixels`,
+    from the rays' roots alone); the manifest records how many (``excluded``, with
+    ``excluded_why``) and the check fails when the count moves by more than
+    :data:`EXCLUDED_SLACK` pixels. A render with the tolerances emulated
+    (:class:`.tolerances.PovrayToleranceWorld`) must also match POV-Ray on every pixel.
 ``masked``
     the scene uses the chapter's own model, exported with ``--approximate``; the
-    same criterion applies on the pixels of a geometric mask where the two models
-    agree (:func:`agreement_mask`), and the rest is not compared.
+    exact criterion applies against POV-Ray on the pixels of a geometric mask where the
+    two models agree (:func:`agreement_mask`), and against a closed-form per-pixel
+    oracle (:mod:`.golden_oracle`) on every pixel the oracle models, which includes the
+    pixels where the feature is at work. Each comparison must hold at least
+    :data:`MIN_COMPARED_FRACTION` of the image: an empty or near-empty mask fails.
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations
@@ -45,24 +53,37 @@ from pathlib import Path
 
 import numpy as np
 
-from ..compare import Comparison, compare
+from ..compare import LSB2, Comparison, compare, pixel_error
 from ..image import quantize, read_png
 from ..render import render, with_overrides
 from ..scene import Scene, load_scene
 from ..world import World
 from .export import export_scene
+from .golden_oracle import OracleError, oracle_image
 from .run import povray_command, povray_version, render_sdl
+from .tolerances import (
+    CONTACT_KINDS,
+    POV_MIN_ISECT_DEPTH,
+    POV_SHADOW_TOLERANCE,
+    PovrayToleranceWorld,
+    contact_pixels,
+    shadow_rays,
+)
 
 #: The golden folder of a source checkout: <repo>/golden.
 DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "golden"
 
 TOLERANCE_CLASSES = ("exact", "exact-contact", "masked")
 
-#: POV-Ray's shadow rays ignore surfaces within this distance of the shading point,
-#: of the previous surface crossed, and of the light (semantics §5, §10.2).
-POV_SHADOW_TOLERANCE = 1.0e-3
-#: POV-Ray ignores intersections closer than this on every ray (§7 MIN_ISECT_DEPTH).
-POV_MIN_ISECT_DEPTH = 1.0e-4
+__all__ = ["CONTACT_KINDS", "POV_MIN_ISECT_DEPTH", "POV_SHADOW_TOLERANCE",
+           "PovrayToleranceWorld"]  # re-exported from .tolerances; the rest is public too
+
+#: An ``exact-contact`` case fails when its excluded-pixel count moves by more than this
+#: from the manifest's ``excluded`` (the pixels it hides cannot grow unnoticed).
+EXCLUDED_SLACK = 3
+#: Every comparison of a case (POV-Ray on its mask, the oracle on its pixels) must hold
+#: at least this fraction of the image: fewer pixels would let any bug pass.
+MIN_COMPARED_FRACTION = 0.01
 
 #: Masks for the ``masked`` class (see :func:`agreement_mask`).
 MASKS = ("outside-spot-cones", "unlit", "no-transparent-crossing")
@@ -89,6 +110,8 @@ class Case:
     command: str = ""
     povray_rays: int = 0
     povray_tir_rays: int = 0
+    excluded: int = -1  # exact-contact: pixels excluded, as measured (-1: not recorded)
+    excluded_why: str = ""
     notes: list[str] = field(default_factory=list)
 
     def paths(self, root: Path) -> tuple[Path, Path]:
@@ -125,6 +148,10 @@ def read_manifest(root: Path = DEFAULT_ROOT) -> Manifest:
                              f"{', '.join(TOLERANCE_CLASSES)}")
         if c.tolerance == "masked" and c.mask not in MASKS:
             raise ValueError(f"manifest case {c.name!r}: mask must be one of {', '.join(MASKS)}")
+        contact = c.tolerance == "exact-contact"
+        if contact != (c.excluded >= 0) or contact != bool(c.excluded_why):
+            raise ValueError(f"manifest case {c.name!r}: excluded (>= 0) and excluded_why are "
+                             f"required for exact-contact cases, and only for them")
         cases.append(c)
     return Manifest(data.get("povray_version", ""), cases)
 
@@ -153,9 +180,9 @@ def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
         lines += ["", "[[case]]"]
         for key in Case.__dataclass_fields__:
             v = getattr(c, key)
-            if key == "mask" and not v:
+            if key in ("mask", "notes", "excluded_why") and not v:
                 continue
-            if key == "notes" and not v:
+            if key == "excluded" and v < 0:
                 continue
             lines.append(f"{key} = {_toml_value(v)}")
     (root / "manifest.toml").write_text("\n".join(lines) + "\n", encoding="utf-8")
@@ -212,147 +239,101 @@ def regenerate(root: Path = DEFAULT_ROOT, names: list[str] | None = None, log=pr
 
 # Masks --------------------------------------------------------------------------------
 def _primary_hits(scene: Scene):
-    """The world and, per pixel, the camera ray's refined first hit point, its normal
-    facing the camera and its object (-1 on a miss; point and normal then 0)."""
+    """The world and the hit record of every pixel's camera ray (``hits.ray`` = pixel)."""
     from ..camera import primary_rays
 
     im = scene.image
     o, d = primary_rays(scene.camera, im.width, im.height, np.arange(im.width * im.height))
     world = World(scene)
-    hits = world.intersect(np.ascontiguousarray(o), d)
-    p, n = np.array(np.broadcast_to(o, d.shape)), np.zeros_like(d)
-    obj = np.full(d.shape[1], -1)
-    p[:, hits.ray], n[:, hits.ray], obj[hits.ray] = hits.point, hits.facing, hits.obj
-    return world, p, n, obj
+    return world, world.intersect(np.ascontiguousarray(o), d)
 
 
 def agreement_mask(scene: Scene, kind: str, margin_deg: float = 0.25) -> np.ndarray:
     """Pixels (H, W) where the chapter's model and POV-Ray's closest scene agree.
 
-    Computed from the geometry of the camera rays' first hits; every mask requires
-    a scene without reflection or transmission rays reaching the compared pixels
-    (the primary hit must be opaque with ``kr = 0``).
+    Computed from the geometry of the camera rays' first hits and of their shadow
+    rays (roots only: no shading code is involved); every mask requires a scene
+    without reflection or transmission rays reaching the compared pixels (the primary
+    hit must be opaque with ``kr = 0``).
 
     ``outside-spot-cones``
         the first hit lies outside every chapter-profile spotlight's cone by more than
         ``margin_deg`` (there both profiles are 0; inside, linear ≠ smoothstep).
     ``unlit``
-        no light reaches the first hit (N·L ≤ 0 or an opaque blocker): only the ambient
-        term, where attenuation models cannot differ.
+        no light reaches the first hit: every shadow ray from it toward a light it
+        faces meets an opaque object (transparent ones count as letting light
+        through), and no shadowless light faces it. Only the ambient term remains,
+        where attenuation models cannot differ.
     ``no-transparent-crossing``
         no shadow ray from the first hit crosses a closed transparent object (once per
         object, S, and once per surface, S², then agree).
     """
+    from ..integrator import MIN_COS_LIGHT
     from ..lights import SpotLight
-    from ..rays import SHADOW_END, spawn
 
     im = scene.image
-    world, p, n, obj = _primary_hits(scene)
-    hit = obj >= 0
-    ok = np.ones(obj.shape, dtype=bool)
+    world, hits = _primary_hits(scene)
     tab = world.table
-    oi = np.where(hit, obj, 0)
-    ok &= ~hit | ((tab.kr[oi] == 0) & (tab.kt[oi] == 0))
+    ok = np.ones(im.width * im.height, dtype=bool)  # a miss sees the background only
+    ok[hits.ray] = (hits.kr == 0) & (hits.kt == 0)
     if kind == "outside-spot-cones":
         for light in scene.lights:
             if isinstance(light, SpotLight) and light.profile == "chapter":
-                v = p - light.position
+                v = hits.point - light.position
                 cos_a = np.sum(v * light.axis, axis=0) / np.linalg.norm(v, axis=0)
                 limit = math.cos(math.radians(light.angle / 2.0 + margin_deg))
-                ok &= ~hit | (cos_a < limit)
+                ok[hits.ray[cos_a >= limit]] = False
     elif kind in ("unlit", "no-transparent-crossing"):
-        idx = np.flatnonzero(hit)
-        ph, nh = p[:, idx], n[:, idx]
-        lit = np.zeros(idx.size, dtype=bool)
-        crossing = np.zeros(idx.size, dtype=bool)
+        lit = np.zeros(hits.size, dtype=bool)
+        crossing = np.zeros(hits.size, dtype=bool)
         for light in scene.lights:
-            for ill in light.illuminate(ph):
-                # samples (k, M), shadow rays (R, k, M): layout of lights/base.py
-                facing = (np.sum(nh[:, None, :] * ill.wi, axis=0) > 0) & (ill.factor > 0)
-                if not ill.shadows:
+            if not light.casts_shadows:
+                for ill in light.illuminate(hits.point):
+                    facing = np.sum(ill.wi * hits.facing[:, None, :], axis=0) > MIN_COS_LIGHT
                     lit |= facing.any(axis=0)
-                for tg in ill.shadows:
-                    m = ph.shape[1]
-                    wi, t_max = tg.wi.reshape(3, -1), tg.t_max.reshape(-1)
-                    at = np.arange(t_max.size) % m
-                    face = np.broadcast_to(facing, tg.t_max.shape).reshape(-1)
-                    o = spawn(ph[:, at], nh[:, at], wi)
-                    tr = world.transmittance(o, wi, t_max * SHADOW_END, "surface")
-                    lit |= (face & np.any(tr > 0, axis=0)).reshape(-1, m).any(axis=0)
-                    for i in world.transparent:
-                        if not tab.closed[i]:
-                            continue
-                        r = world.shapes[i].roots(o, wi)
-                        cross = face & ((r > 0) & (r < t_max)).any(axis=0)
-                        crossing |= cross.reshape(-1, m).any(axis=0)
-        bad = lit if kind == "unlit" else crossing
-        ok[idx[bad]] = False
+        for pt, so, wi, t_max in shadow_rays(scene, hits):
+            blocked = np.zeros(pt.size, dtype=bool)
+            for i, shape in enumerate(world.shapes):
+                r = shape.roots(so, wi)
+                through = ((r > 0) & (r < t_max)).any(axis=0)
+                if tab.kt[i] == 0:
+                    blocked |= through
+                elif tab.closed[i]:
+                    crossing[pt[through]] = True
+            lit[pt[~blocked]] = True
+        ok[hits.ray[lit if kind == "unlit" else crossing]] = False
     else:
         raise ValueError(f"unknown mask {kind!r}")
     return ok.reshape(im.height, im.width)
 
 
-class PovrayToleranceWorld(World):
-    """Ray queries with POV-Ray's distance tolerances (§5, §7, §10.2).
-
-    Shadow rays skip every surface closer than :data:`POV_SHADOW_TOLERANCE` to their
-    origin, to the previous surface they crossed (POV-Ray restarts the shadow ray at
-    each crossing), or to the light; the nearest-hit query ignores roots below
-    :data:`POV_MIN_ISECT_DEPTH`. Used only to find and explain the pixels of an
-    ``exact-contact`` case (``render(scene, world=PovrayToleranceWorld)``); the
-    tracer itself is exact.
-    """
-
-    def nearest(self, o, d):
-        """Nearest hit ignoring roots closer than POV-Ray's MIN_ISECT_DEPTH (§7, §10.2)."""
-        n = o.shape[1]
-        t_best = np.full(n, np.inf)
-        obj = np.full(n, -1, dtype=np.int64)
-        for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            t = np.where(r >= POV_MIN_ISECT_DEPTH, r, np.inf).min(axis=0)
-            closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            obj[closer] = i
-        return t_best, obj
-
-    def occluder_masks(self, p, centre, radius, own, front, along_shading=True):
-        """No culling: POV-Ray's tolerances make the exact crossing rules inapplicable."""
-        return [None] * len(self.shapes), None
-
-    def transmittance(self, o, d, t_max, filter_mode, maybe=None):
-        """Filters of the surfaces crossed, each more than 1e-3 past the last (§5)."""
-        n = o.shape[1]
-        ts, ids = [], []
-        for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            ts.append(np.where(np.isfinite(r), r, np.inf))
-            ids.append(np.full(r.shape, i))
-        t = np.concatenate(ts, axis=0)
-        obj = np.concatenate(ids, axis=0)
-        order = np.argsort(t, axis=0, kind="stable")
-        t = np.take_along_axis(t, order, axis=0)
-        obj = np.take_along_axis(obj, order, axis=0)
-        last = np.zeros(n)
-        trans = np.ones((3, n))
-        filt = np.where(self.table.kt[None, :] > 0, self.table.filter, 0.0)
-        for k in range(t.shape[0]):
-            take = (t[k] > last + POV_SHADOW_TOLERANCE) & (t[k] < t_max - POV_SHADOW_TOLERANCE)
-            if take.any():
-                trans[:, take] *= filt[:, obj[k, take]]
-                last = np.where(take, t[k], last)
-        return trans
-
-
 # Check --------------------------------------------------------------------------------
 @dataclass
 class CaseResult:
+    """What :func:`check_case` found for one case.
+
+    ``comparison`` is the tracer against POV-Ray on the pixels the class compares.
+    ``exact-contact``: ``excluded`` pixels differ by more than 2/65535 and are justified
+    by a tolerance contact (``excluded_by``: per contact kind, a pixel may count under
+    several), ``unjustified`` differ without one (they stay compared), ``contact`` is
+    every pixel with a contact; ``emulated`` is the tolerance-emulating render against
+    POV-Ray on every pixel and ``raw`` the tracer on every pixel. ``masked``: ``oracle``
+    is the tracer against the closed-form oracle on the pixels it covers, of which
+    ``oracle_only`` are outside the POV-Ray mask; ``uncompared`` pixels are in neither.
+    """
+
     name: str
     pixels: int = 0
     comparison: Comparison | None = None
-    emulated: Comparison | None = None  # exact-contact: POV-Ray's shadow tolerance emulated
-    excluded: int = 0  # exact-contact: pixels the shadow tolerance changes
-    raw: Comparison | None = None  # exact-contact: the tracer on every pixel, for the record
+    emulated: Comparison | None = None
+    excluded: int = 0
+    excluded_by: dict[str, int] = field(default_factory=dict)
+    unjustified: int = 0
+    contact: int = 0
+    raw: Comparison | None = None
+    oracle: Comparison | None = None
+    oracle_only: int = 0
+    uncompared: int = 0
     povray_lsb: int | None = None  # worst |stored − re-rendered| in 16-bit steps
     problems: list[str] = field(default_factory=list)
     tracer_seconds: float = 0.0
@@ -361,11 +342,53 @@ class CaseResult:
     @property
     def passed(self) -> bool:
         ok = not self.problems and self.comparison is not None and self.comparison.passed
-        return ok and (self.emulated is None or self.emulated.passed)
+        return (ok and (self.emulated is None or self.emulated.passed)
+                and (self.oracle is None or self.oracle.passed))
 
 
 def _read16(path: Path) -> np.ndarray:
     return np.rint(read_png(path) * 65535.0).astype(np.int64)
+
+
+def _check_contacts(c: Case, res: CaseResult, scene: Scene, ours: np.ndarray,
+                    pov: np.ndarray) -> np.ndarray:
+    """exact-contact: the pixels to compare, and the exclusion record in ``res``."""
+    contacts = contact_pixels(scene)
+    differs = pixel_error(ours, pov) > LSB2 + 1e-12
+    excluded = differs & contacts.any
+    res.excluded = int(np.count_nonzero(excluded))
+    res.excluded_by = contacts.counts(excluded)
+    res.unjustified = int(np.count_nonzero(differs & ~contacts.any))
+    res.contact = int(np.count_nonzero(contacts.any))
+    if abs(res.excluded - c.excluded) > EXCLUDED_SLACK:
+        res.problems.append(f"{res.excluded} px excluded (justified by POV-Ray's tolerances), "
+                            f"the manifest records {c.excluded} ± {EXCLUDED_SLACK}")
+    return ~excluded
+
+
+def _check_masked(c: Case, res: CaseResult, root: Path, scene: Scene,
+                  ours: np.ndarray) -> np.ndarray:
+    """masked: the POV-Ray mask, and the oracle comparison in ``res``."""
+    mask = agreement_mask(scene, c.mask)
+    floor = MIN_COMPARED_FRACTION * res.pixels
+    if np.count_nonzero(mask) < floor:
+        res.problems.append(f"mask {c.mask!r} holds {np.count_nonzero(mask)} px, fewer than "
+                            f"{MIN_COMPARED_FRACTION:.0%} of the image: nothing is checked")
+    if c.scene.startswith("builtin:"):
+        res.problems.append("masked cases need a scene file for the oracle")
+        return mask
+    try:
+        orc = oracle_image(root / c.scene, c.width, c.height)
+    except OracleError as e:
+        res.problems.append(f"the closed-form oracle cannot model this scene: {e}")
+        return mask
+    res.oracle = compare(ours, orc.image, orc.covered)
+    res.oracle_only = int(np.count_nonzero(orc.covered & ~mask))
+    res.uncompared = int(np.count_nonzero(~orc.covered & ~mask))
+    if res.oracle_only < floor:
+        res.problems.append(f"the oracle covers {res.oracle_only} px outside the mask, fewer "
+                            f"than {MIN_COMPARED_FRACTION:.0%} of the image")
+    return mask
 
 
 def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
@@ -403,14 +426,16 @@ def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
     img, _ = render(scene, workers=workers)
     res.tracer_seconds = time.perf_counter() - t0
     ours = quantize(img) / 65535.0
-    mask = agreement_mask(scene, c.mask) if c.tolerance == "masked" else None
-    if c.tolerance == "exact-contact":
+    theirs = stored / 65535.0
+    mask = None
+    if c.tolerance == "masked":
+        mask = _check_masked(c, res, root, scene, ours)
+    elif c.tolerance == "exact-contact":
+        mask = _check_contacts(c, res, scene, ours, theirs)
         emu = quantize(render(scene, workers=1, world=PovrayToleranceWorld)[0]) / 65535.0
-        res.emulated = compare(emu, stored / 65535.0)
-        mask = np.abs(emu - ours).max(axis=2) <= 0.5 / 65535.0
-        res.excluded = int(mask.size - np.count_nonzero(mask))
-        res.raw = compare(ours, stored / 65535.0)
-    res.comparison = compare(ours, stored / 65535.0, mask)
+        res.emulated = compare(emu, theirs)
+        res.raw = compare(ours, theirs)
+    res.comparison = compare(ours, theirs, mask)
     return res
 
 
@@ -434,30 +459,33 @@ def check(root: Path = DEFAULT_ROOT, names: list[str] | None = None, *, povray: 
 
 
 def format_header() -> str:
-    return (f"{'case':<26} {'class':<7} {'pixels':>7} {'compared':>8} {'worst |d|':>10} "
+    return (f"{'case':<26} {'class':<13} {'pixels':>7} {'compared':>8} {'worst |d|':>10} "
             f"{'LSB16':>7} {'% <=2LSB':>9} {'POV re':>6}  status")
 
 
 def _extra(r: CaseResult) -> str:
+    if r.oracle is not None:
+        return (f"  (oracle: {r.oracle.compared} px, {r.oracle_only} outside the mask, worst "
+                f"{r.oracle.max * 65535:.1f} LSB; {r.uncompared} px in neither)")
     if r.emulated is None:
         return ""
-    return (f"  ({r.excluded} px changed by POV-Ray's 1e-3/1e-4 tolerances; emulated: "
-            f"worst {r.emulated.max:.2e}, {100 * r.emulated.fraction_within:.3f} %)")
+    return (f"  ({r.excluded} px excluded, each within a POV-Ray tolerance; "
+            f"{r.contact} px have a contact; emulated: worst {r.emulated.max:.2e})")
 
 
 def format_row(c: Case, r: CaseResult) -> str:
     cmp = r.comparison
     if cmp is None:
-        return f"{c.name:<26} {c.tolerance:<7} {r.pixels:>7} {'-':>8} {'-':>10} {'-':>7} " \
+        return f"{c.name:<26} {c.tolerance:<13} {r.pixels:>7} {'-':>8} {'-':>10} {'-':>7} " \
                f"{'-':>9} {'-':>6}  FAIL"
     pov = "-" if r.povray_lsb is None else f"{r.povray_lsb}"
-    return (f"{c.name:<26} {c.tolerance:<7} {r.pixels:>7} {cmp.compared:>8} {cmp.max:>10.2e} "
+    return (f"{c.name:<26} {c.tolerance:<13} {r.pixels:>7} {cmp.compared:>8} {cmp.max:>10.2e} "
             f"{cmp.max * 65535:>7.2f} {100 * cmp.fraction_within:>9.3f} {pov:>6}  "
             f"{'pass' if r.passed else 'FAIL'}{_extra(r)}")
 
 
 # Report -------------------------------------------------------------------------------
-#: Cases shown as thumbnails (tracer | POV-Ray | difference) in the README section.
+#: Cases shown as thumbnails (tracer | POV-Ray | difference) in docs/golden.md.
 THUMB_CASES = ("reference", "area_grid_10", "shadow_two", "mirrors_45", "prism_depth10",
                "torus_tangent")
 
@@ -476,10 +504,63 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
 
 
+def _md_table(header: list[str], rows: list[list]) -> str:
+    """A Markdown table (cells are written with ``str``)."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(str(x) for x in row) + " |" for row in rows])
+
+
+def _results_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = []
+    for r in results:
+        c, cmp = m[r.name], r.comparison
+        if cmp is None:
+            continue
+        note = ""
+        if r.oracle is not None:
+            note = (f"mask `{c.mask}`: {cmp.compared} px vs POV-Ray; oracle: {r.oracle.compared} "
+                    f"px, worst {r.oracle.max * 65535:.1f} LSB")
+        elif r.emulated is not None:
+            note = (f"{r.excluded} px excluded (see below); without excluding them: worst "
+                    f"{r.raw.max:.2e}, {100 * r.raw.fraction_within:.3f} % within")
+        rows.append([f"`{c.name}`", c.exercises, c.tolerance, f"{c.width}x{c.height}",
+                     f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB)",
+                     f"{100 * cmp.fraction_within:.3f}",
+                     "-" if r.povray_lsb is None else r.povray_lsb,
+                     "pass" if r.passed else "FAIL", note])
+    return _md_table(["case", "exercises", "class", "size",
+                      "worst \\|Δ\\| (tracer vs POV-Ray)", "% px within 2/65535",
+                      "POV-Ray re-render (LSB)", "status", "notes"], rows)
+
+
+def _exclusions_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = [[f"`{r.name}`", m[r.name].excluded, r.excluded,
+             ", ".join(f"{k}: {v}" for k, v in r.excluded_by.items() if v) or "-",
+             r.contact, r.unjustified, f"{r.emulated.max * 65535:.1f}", m[r.name].excluded_why]
+            for r in results if r.emulated is not None]
+    return _md_table(["case", "excluded (manifest)", "excluded (measured)", "by contact kind",
+                      "px with a contact", "differing px without one",
+                      "emulated render: worst LSB", "why"], rows)
+
+
+def _masked_table(results: list[CaseResult], m: dict[str, Case]) -> str:
+    rows = [[f"`{r.name}`", f"`{m[r.name].mask}`", r.comparison.compared, r.oracle.compared,
+             r.oracle_only, r.uncompared, f"{r.oracle.max * 65535:.1f}"]
+            for r in results if r.oracle is not None]
+    return _md_table(["case", "POV-Ray mask", "px vs POV-Ray", "px vs oracle",
+                      "of which outside the mask", "px in neither", "worst vs oracle (LSB)"],
+                     rows)
+
+
 def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
-                 seconds: float | None = None) -> Path:
-    """Write ``root/README_SECTION.md`` (table of every case) and ``root/thumbs/*.png``."""
+                 seconds: float | None = None, out: Path | None = None) -> Path:
+    """Write the golden documentation and ``root/thumbs/*.png``.
+
+    The text is ``root/report.template.md`` with its tables filled from ``results``;
+    it goes to ``out`` (default ``docs/golden.md`` next to ``root``).
+    """
     m = {c.name: c for c in read_manifest(root).cases}
+    out = out or root.parent / "docs" / "golden.md"
     thumbs = root / "thumbs"
     thumbs.mkdir(exist_ok=True)
     for name in THUMB_CASES:
@@ -487,34 +568,21 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
             c = m[name]
             ours = quantize(render(c.load(root), workers=1)[0]) / 65535.0
             write_thumbnail(thumbs / f"{name}.png", ours, read_png(c.paths(root)[1]))
-    rows = []
-    for r in results:
-        c, cmp = m[r.name], r.comparison
-        if cmp is None:
-            continue
-        note = ""
-        if c.tolerance == "masked":
-            note = f"mask `{c.mask}`: {cmp.compared} of {r.pixels} px compared"
-        elif r.emulated is not None:
-            note = (f"{r.excluded} px changed by POV-Ray's 1e-3/1e-4 tolerances; with them "
-                    f"emulated: worst {r.emulated.max:.2e} on all px; without excluding them: "
-                    f"worst {r.raw.max:.2e}, {100 * r.raw.fraction_within:.3f} % within")
-        rows.append(f"| `{c.name}` | {c.exercises} | {c.tolerance} | {c.width}x{c.height} | "
-                    f"{cmp.max:.2e} ({cmp.max * 65535:.1f} LSB) | "
-                    f"{100 * cmp.fraction_within:.3f} | "
-                    f"{'-' if r.povray_lsb is None else r.povray_lsb} | "
-                    f"{'pass' if r.passed else 'FAIL'} | {note} |")
-    text = (root / "README_SECTION.template.md").read_text(encoding="utf-8")
-    table = "\n".join([
-        "| case | exercises | class | size | worst \\|Δ\\| (tracer vs POV-Ray) | % px within "
-        "2/65535 | POV-Ray re-render (LSB) | status | notes |",
-        "|---|---|---|---|---|---|---|---|---|", *rows])
-    text = text.replace("{{TABLE}}", table)
-    text = text.replace("{{SECONDS}}", f"{seconds:.0f}" if seconds else "?")
-    text = text.replace("{{THUMBS}}", "\n\n".join(
-        f"**{n}** — {m[n].exercises}\n\n"
-        f"![{n}: tracer | POV-Ray | difference](golden/thumbs/{n}.png)"
-        for n in THUMB_CASES if n in m))
-    out = root / "README_SECTION.md"
+    thumb_dir = os.path.relpath(thumbs, out.parent)
+    text = (root / "report.template.md").read_text(encoding="utf-8")
+    for key, value in {
+        "{{TABLE}}": _results_table(results, m),
+        "{{EXCLUSIONS}}": _exclusions_table(results, m),
+        "{{MASKED}}": _masked_table(results, m),
+        "{{SECONDS}}": f"{seconds:.0f}" if seconds else "?",
+        "{{SLACK}}": str(EXCLUDED_SLACK),
+        "{{MIN_PERCENT}}": f"{MIN_COMPARED_FRACTION:.0%}",
+        "{{THUMBS}}": "\n\n".join(
+            f"**{n}** — {m[n].exercises}\n\n"
+            f"![{n}: tracer | POV-Ray | difference]({thumb_dir}/{n}.png)"
+            for n in THUMB_CASES if n in m),
+    }.items():
+        text = text.replace(key, value)
+    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     return out

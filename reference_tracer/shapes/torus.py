@@ -2,7 +2,7 @@
 
 ``R`` is the major radius (centre of the tube to the axis) and ``r < R`` the minor
 (tube) radius; POV-Ray's ``torus { R, r }`` is the same surface with axis ``y``
-(povray-3.7-semantics.md §7).
+(docs/povray-semantics.md §7).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import numpy as np
 from .. import precision
 from ..roots import quartic
 from ..vec import column, dot, norm, normalize, orthonormal_basis
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, direction, length, point
 
 #: Relative inflation of the bounding sphere used to cull rays before the quartic:
 #: covers the rounding of the perpendicular distance (≈ eps·|o|) for origins up to
@@ -37,7 +37,7 @@ class Torus(Shape):
 
     Notes
     -----
-    ``roots`` follows verification-methods.md §3: rays that miss the bounding sphere
+    ``roots`` follows docs/verification-methods.md §3: rays that miss the bounding sphere
     (radius ``R + r``) are culled; the others are moved to the point of their line
     nearest the centre (Wald, RTG II ch. 34; POV-Ray ``torus.cpp`` moves to the
     bounding sphere), expressed in the local frame in units of ``R + r``, so the
@@ -47,6 +47,8 @@ class Torus(Shape):
     """
 
     kind = "torus"
+    fields = {"center": point(), "axis": direction(), "major_radius": length(),
+              "minor_radius": length()}
     max_roots = 4
     closed = True
 
@@ -61,6 +63,20 @@ class Torus(Shape):
             )
         self.u, self.v = orthonormal_basis(self.axis)
         self.bound = self.major + self.minor
+
+    @classmethod
+    def povray(cls, p, sdl):
+        # docs/povray-semantics.md §7: POV-Ray's torus has axis y; map y to the axis with a
+        # rotation matrix
+        a = np.asarray(p["axis"], dtype=np.float64)
+        a = a / np.linalg.norm(a)
+        u = sdl.perpendicular(a)
+        u = u / np.linalg.norm(u)
+        w = np.cross(u, a)
+        c = np.asarray(p["center"], dtype=np.float64)
+        m = ", ".join(sdl.num(x) for x in (*u, *a, *w, *c))
+        return (f"torus {{ {sdl.num(p['major_radius'])}, {sdl.num(p['minor_radius'])}",
+                f" matrix <{m}>")
 
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         n = o.shape[1]

@@ -9,7 +9,7 @@ from reference_tracer import precision
 from reference_tracer.fields import SceneError
 from reference_tracer.render import render, with_overrides
 from reference_tracer.scene import load_scene, parse_scene
-from reference_tracer.shapes import SHAPES
+from reference_tracer.shapes import SHAPES, build
 from reference_tracer.world import World, _probe
 
 #: One valid instance per registered shape kind (a new kind must add one here).
@@ -31,8 +31,7 @@ EXAMPLES = {
 @pytest.mark.parametrize("kind", sorted(SHAPES))
 def test_every_registered_shape_computes_in_float32(kind):
     assert kind in EXAMPLES, f"add an example of shape {kind!r} to EXAMPLES"
-    cls, _ = SHAPES[kind]
-    shape = precision.cast_attributes(cls(**EXAMPLES[kind]), np.float32)
+    shape = precision.cast_attributes(build({"shape": kind, **EXAMPLES[kind]}), np.float32)
     _probe(shape, np.float32, kind)  # raises if any query returns float64
     o = np.array([[0.3, -0.2], [0.1, 0.4], [5.0, -6.0]], dtype=np.float32)
     d = np.array([[0.0, 0.0], [0.0, 0.0], [-1.0, 1.0]], dtype=np.float32)
@@ -41,7 +40,7 @@ def test_every_registered_shape_computes_in_float32(kind):
 
 
 def test_a_shape_left_in_float64_is_refused_by_name():
-    class Leaky(SHAPES["sphere"][0]):
+    class Leaky(SHAPES["sphere"]):
         def roots(self, o, d):
             return super().roots(o, d).astype(np.float64)
 
@@ -51,7 +50,7 @@ def test_a_shape_left_in_float64_is_refused_by_name():
 
 
 def test_cast_is_identity_in_float64_and_deep_in_float32():
-    s = SHAPES["half_cylinder"][0](**EXAMPLES["half_cylinder"])
+    s = build({"shape": "half_cylinder", **EXAMPLES["half_cylinder"]})
     assert precision.cast_attributes(s, np.float64) is s
     c = precision.cast_attributes(s, np.float32)
     parts = [v for v in vars(c).values() if hasattr(v, "__dict__")]
