@@ -19,9 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import precision
+from . import limits, precision
 from .hits import Hits
-from .media import Media
+from .lights.base import POINTS_PER_RECORD
+from .media import Media, grow
 from .optics import reflect, refract
 from .scene import Scene
 from .shadows import Visibility
@@ -62,12 +63,49 @@ def concat(gens: list[Generation]) -> Generation | None:
         return None
     if len(gens) == 1:
         return gens[0]
+    rows = max(g.stack.shape[0] for g in gens)  # medium stacks may have grown apart
     return Generation(
         np.concatenate([g.o for g in gens], axis=1), np.concatenate([g.d for g in gens], axis=1),
         np.concatenate([g.weight for g in gens], axis=1),
         np.concatenate([g.pixel for g in gens]), np.concatenate([g.level for g in gens]),
-        np.concatenate([g.stack for g in gens], axis=1), np.concatenate([g.depth for g in gens]),
+        np.concatenate([grow(g.stack, rows) for g in gens], axis=1),
+        np.concatenate([g.depth for g in gens]),
     )
+
+
+def split(g: Generation) -> list[Generation]:
+    """Two parts of a generation: by pixel ranges (each pixel's rays stay together, in
+    order, so its sums are unchanged), or, for rays of one pixel only, by halves."""
+    lo, hi = int(g.pixel.min()), int(g.pixel.max())
+    if lo == hi:
+        half = np.arange(g.size) < g.size // 2
+    else:
+        half = g.pixel <= (lo + hi) // 2
+    return [g.take(np.flatnonzero(half)), g.take(np.flatnonzero(~half))]
+
+
+#: Working-set budget of one render process in bytes, the final image excluded.
+MEMORY_BUDGET = limits.MEMORY_BUDGET
+
+
+def ray_cap(scene: Scene, budget: int = MEMORY_BUDGET) -> int:
+    """Rays per generation whose temporaries fit in a quarter of ``budget``.
+
+    Per ray: its state (origin, direction, weight, pixel, level, medium stack of at most
+    one row per closed transparent solid), its hit, and for the costliest light k
+    samples (~30 floats each) with R shadow rays per sample (~15 floats and one culling
+    byte per object each).
+    """
+    n_obj = len(scene.objects)
+    rows = sum(o.material.kt > 0 and o.shape.closed for o in scene.objects)
+    per_light = [1 * 240 + 1 * (120 + n_obj)]
+    for light in scene.lights:
+        k = min(POINTS_PER_RECORD, light.shadow_rays_per_point or 1)
+        r = POINTS_PER_RECORD if not light.shadow_rays_follow_shading else 1
+        k = 1 if r > 1 else k
+        per_light.append(k * 240 + k * r * (120 + n_obj))
+    per_ray = 8 * (30 + max(rows, 8)) + max(per_light)
+    return max(1024, (budget // 4) // per_ray)
 
 
 class Integrator:
@@ -89,6 +127,7 @@ class Integrator:
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
         self.media = Media(self.world)
+        self.max_rays = ray_cap(scene)
 
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
@@ -102,10 +141,19 @@ class Integrator:
                       n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
         """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
         acc = np.zeros((3, n_pixels), dtype=self.dtype)
-        gen: Generation | None = self.camera_generation(o, d, pixels)
+        gen = self.camera_generation(o, d, pixels)
         stats.camera_rays += gen.size
-        while gen is not None and gen.size:
-            gen = self.step(gen, acc, first_pixel, stats)
+        # Depth first; a generation over the ray cap is split (see :func:`split`), so
+        # memory is set by the cap, not by how the ray tree branches.
+        pending = [gen]
+        while pending:
+            g = pending.pop()
+            if g.size > self.max_rays:
+                pending.extend(reversed(split(g)))
+                continue
+            nxt = self.step(g, acc, first_pixel, stats)
+            if nxt is not None and nxt.size:
+                pending.append(nxt)
         return acc
 
     # One generation ---------------------------------------------------------------
@@ -267,10 +315,24 @@ def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
 
 
 def _power(x: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """``x ** n`` for ``x`` (k, M) and exponents ``n`` (M,); exact squaring when n is a
-    common small integer (the usual shininess), which is several times faster than pow.
+    """``x ** n`` for ``x`` (k, M) and exponents ``n`` (M,).
+
+    Integer exponents 1…4096 (the usual shininess) go by exact repeated squaring,
+    several times faster than pow; each distinct exponent is done on its own columns,
+    so a hit's value never depends on which other hits share its batch (tiling).
     """
-    if n.size and np.all(n == n[0]) and float(n[0]).is_integer() and 0 < n[0] <= 4096:
+    if n.size == 0 or np.all(n == n[0]):
+        return _power_uniform(x, n)
+    out = np.empty_like(x)
+    for e in np.unique(n):
+        cols = np.flatnonzero(n == e)
+        out[:, cols] = _power_uniform(x[:, cols], n[cols])
+    return out
+
+
+def _power_uniform(x: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """:func:`_power` when every exponent is the same."""
+    if n.size and float(n[0]).is_integer() and 0 < n[0] <= 4096:
         e = int(n[0])
         result, base = None, x
         while e:

@@ -69,10 +69,9 @@ MAX_TOTAL_LIGHT_POINTS = 1 << 18
 MAX_IMAGE_SIDE = 16384
 MAX_PIXELS = 1 << 24
 
-#: Closed transparent solids in one scene: a ray can be inside all of them at once, and
-#: the integrator's medium stack (media.py) holds this many. A stop-gap until the stack
-#: grows with the scene (issue 18, item 2): then this limit goes (None).
-MAX_TRANSPARENT_SOLIDS: int | None = 8
+#: Closed transparent solids in one scene: no limit (None) — the integrator's medium
+#: stack (media.py) grows whenever a ray is nested one solid deeper than it holds.
+MAX_TRANSPARENT_SOLIDS: int | None = None
 
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256
@@ -88,3 +87,9 @@ MAX_SEED = (1 << 64) - 1
 #: most :data:`MAX_MESSAGE` characters.
 MAX_VALUE_CHARS = 60
 MAX_MESSAGE = 400
+
+#: Working set of one render process in bytes, the final image buffers excluded (the
+#: float64 image and its 16-bit copy, 30 bytes a pixel): the integrator splits any
+#: generation of rays whose temporaries would exceed a quarter of it (integrator.ray_cap),
+#: and light points are shaded 16 at a time, so no legal scene needs more.
+MEMORY_BUDGET = 256 << 20

@@ -7,8 +7,11 @@ straight into a touching one is pushed into the neighbour at once: a zero-width 
 would add a spurious total internal reflection. The integrator (many rays at once) and
 :func:`reference_tracer.paths.trace_path` (one ray) share this one set of rules.
 
-Stacks are ``(MEDIUM_STACK, N)`` integer arrays of object indices with a depth per ray;
-index -1 is the surrounding air (index of refraction 1).
+Stacks are ``(D, N)`` integer arrays of object indices with a depth per ray; index -1
+is the surrounding air (index of refraction 1). ``D`` starts at :data:`MEDIUM_STACK`
+and doubles whenever a ray must enter one more solid than it holds (:func:`grow`), so
+any nesting is recorded (a ray is never inside the same solid twice, so depth ≤ the
+number of closed transparent solids).
 """
 
 from __future__ import annotations
@@ -18,8 +21,17 @@ import numpy as np
 from .rays import offset_scale
 from .world import World
 
-#: Media a ray can be nested in at once; a ray nested deeper stops recording media.
+#: Initial height of a medium stack (it grows past it when needed).
 MEDIUM_STACK = 8
+
+
+def grow(stack: np.ndarray, rows: int) -> np.ndarray:
+    """``stack`` with at least ``rows`` rows (new rows -1), doubling its height."""
+    d = stack.shape[0]
+    if rows <= d:
+        return stack
+    new = max(rows, 2 * d)
+    return np.concatenate((stack, np.full((new - d, stack.shape[1]), -1, stack.dtype)))
 
 
 def top(stack: np.ndarray, depth: np.ndarray) -> np.ndarray:
@@ -37,15 +49,16 @@ def remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndar
     """Remove ``objs[j]`` (its topmost occurrence) from column j where ``mask[j]``."""
     cols = np.flatnonzero(mask)
     sub = stack[:, cols]
-    levels = np.arange(MEDIUM_STACK)[:, None]
+    rows = stack.shape[0]
+    levels = np.arange(rows)[:, None]
     present = (sub == objs[cols]) & (levels < depth[cols])
     found = present.any(axis=0)
-    pos = np.where(found, MEDIUM_STACK - 1 - np.argmax(present[::-1], axis=0), MEDIUM_STACK)
+    pos = np.where(found, rows - 1 - np.argmax(present[::-1], axis=0), rows)
     shifted = sub.copy()
-    for k in range(MEDIUM_STACK - 1):
+    for k in range(rows - 1):
         move = k >= pos
         shifted[k, move] = sub[k + 1, move]
-    shifted[MEDIUM_STACK - 1, found] = -1
+    shifted[rows - 1, found] = -1
     stack[:, cols] = shifted
     depth[cols] = depth[cols] - found
     return stack, depth
@@ -62,11 +75,11 @@ class Media:
     def starting(self, point: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Stacks for ``n`` rays starting at ``point`` (3, 1): every closed transparent
         solid containing it."""
-        stack = np.full((MEDIUM_STACK, n), -1, dtype=np.int64)
-        depth = np.zeros(n, dtype=np.int64)
         inside = [i for i in self.closed_transparent
                   if bool(self.world.shapes[i].contains(point)[0])]
-        for k, i in enumerate(inside[:MEDIUM_STACK]):
+        stack = np.full((max(MEDIUM_STACK, len(inside)), n), -1, dtype=np.int64)
+        depth = np.zeros(n, dtype=np.int64)
+        for k, i in enumerate(inside):
             stack[k] = i
             depth[:] = k + 1
         return stack, depth
@@ -97,29 +110,31 @@ class Media:
         closed = tab.closed[obj]
         cols = np.arange(obj.size)
         n_here = self.index(stack, depth)
-        push = closed & entering & ~on_stack(stack, depth, obj) & (depth < MEDIUM_STACK)
+        push = closed & entering & ~on_stack(stack, depth, obj)
         leave = closed & ~entering
-        new_stack, new_depth = stack.copy(), depth.copy()
-        new_stack[np.minimum(depth, MEDIUM_STACK - 1)[push], cols[push]] = obj[push]
+        new_stack = grow(stack, int(depth[push].max(initial=0)) + 1).copy()
+        new_depth = depth.copy()
+        new_stack[depth[push], cols[push]] = obj[push]
         new_depth[push] += 1
         if leave.any():
             new_stack, new_depth = remove(new_stack, new_depth, obj, leave)
-            self._enter_touching(p, n_face, obj, leave, new_stack, new_depth)
+            new_stack = self._enter_touching(p, n_face, obj, leave, new_stack, new_depth)
         # A front face of a solid the ray is already inside (the coincident face of a
         # touching solid it entered) is crossed as a continuation: n2 = n1.
         n1 = np.where(leave, tab.ior[obj], n_here)
         n2 = np.where(closed, self.index(new_stack, new_depth), n1)
         return new_stack, new_depth, n1, n2
 
-    def _enter_touching(self, p, n_face, obj, leave, stack, depth) -> None:
+    def _enter_touching(self, p, n_face, obj, leave, stack, depth) -> np.ndarray:
         """Push, for rays leaving a solid, any other transparent solid they step into
-        (the point just past the surface tested with each solid's ``contains``)."""
+        (the point just past the surface tested with each solid's ``contains``);
+        ``depth`` is updated in place, the stack returned (it may have grown)."""
         others = self.closed_transparent
         if len(others) < 2:
-            return
-        cols = np.flatnonzero(leave & (depth < MEDIUM_STACK))
+            return stack
+        cols = np.flatnonzero(leave)
         if cols.size == 0:
-            return
+            return stack
         mag = self.world.table.magnitude[obj[cols]]
         beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols], mag))
         for j in others:
@@ -128,5 +143,8 @@ class Media:
             if not cand.any():
                 continue
             c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
-            stack[depth[c], c] = j
-            depth[c] += 1
+            if c.size:
+                stack = grow(stack, int(depth[c].max()) + 1)
+                stack[depth[c], c] = j
+                depth[c] += 1
+        return stack

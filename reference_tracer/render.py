@@ -98,7 +98,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
     tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
     _INTEGRATOR = Integrator(scene, world)
-    out = np.empty((3, n_pix), dtype=_INTEGRATOR.dtype)
+    out = np.empty((n_pix, 3), dtype=_INTEGRATOR.dtype)  # the image's own layout: no copy
     stats = RenderStats(workers=workers)
     bar = None
     if progress and sys.stderr.isatty():
@@ -110,14 +110,14 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
             ctx = multiprocessing.get_context("fork")
             with ctx.Pool(workers, initializer=_worker_signals) as pool:
                 for a, acc, st in pool.imap_unordered(_render_tile, tiles):
-                    out[:, a : a + acc.shape[1]] = acc
+                    out[a : a + acc.shape[1]] = acc.T
                     stats.add(st)
                     if bar is not None:
                         bar.update(acc.shape[1])
         else:
             for tile in tiles:
                 a, acc, st = _render_tile(tile)
-                out[:, a : a + acc.shape[1]] = acc
+                out[a : a + acc.shape[1]] = acc.T
                 stats.add(st)
                 if bar is not None:
                     bar.update(acc.shape[1])
@@ -126,7 +126,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         if bar is not None:
             bar.close()
     stats.seconds = time.perf_counter() - start
-    return out.T.reshape(img.height, img.width, 3), stats
+    return out.reshape(img.height, img.width, 3), stats
 
 
 def render_file(path: str | Path, width: int, height: int) -> np.ndarray:

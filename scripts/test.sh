@@ -20,3 +20,10 @@ python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e '.[test,plots,mitsuba]'
 .venv/bin/python -m pytest -n 2 "$@"
+
+# Prove the declared mpmath floor (pyproject.toml): install exactly it, rerun what uses mpmath.
+floor=$(sed -n 's/^ *"mpmath>=\([0-9.]*\)".*/\1/p' pyproject.toml)
+echo "mpmath floor run: mpmath==${floor}"
+.venv/bin/python -m pip install -q "mpmath==${floor}"
+.venv/bin/python -c "import mpmath, sys; sys.exit(mpmath.__version__.split('.')[:2] != '${floor}'.split('.')[:2])"
+.venv/bin/python -m pytest -n 2 -q tests/test_dependencies.py tests/optics_checks/stability

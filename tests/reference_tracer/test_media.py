@@ -115,3 +115,24 @@ def test_ray_past_the_depth_limit_contributes_black():
     img2, _ = render(parse_scene(d), workers=1)
     assert np.all(img1[1, 1] == 0.0)
     np.testing.assert_allclose(img2[1, 1], [1, 1, 1])
+
+
+def test_media_nested_deeper_than_the_initial_stack_are_all_recorded():
+    # 12 concentric spheres (more than the initial 8 rows), each its own index: a ray
+    # along a radius crosses them inward, and at sphere k goes from n_{k-1} to n_k; the
+    # old fixed stack stopped recording past 8 (wrong indices, then IndexError).
+    from reference_tracer.media import MEDIUM_STACK
+    from reference_tracer.paths import trace_path
+
+    n = 12
+    assert n > MEDIUM_STACK
+    mats = {f"m{k}": {**GLASS, "ior": 1.0 + 0.05 * (k + 1)} for k in range(n)}
+    objs = [{"shape": "sphere", "center": [0, 0, 0], "radius": float(n - k), "material": f"m{k}"}
+            for k in range(n)]
+    path = trace_path(_scene(objs, mats), [0, -20, 0], [0, 1, 0], max_segments=40)
+    iors = [1.0] + [1.0 + 0.05 * (k + 1) for k in range(n)]
+    inward = [(s.n1, s.n2) for s in path[:n]]
+    assert inward == list(zip(iors[:-1], iors[1:], strict=True))
+    outward = [(s.n1, s.n2) for s in path[n : 2 * n]]
+    assert outward == list(zip(iors[:0:-1], iors[-2::-1], strict=True))
+    assert path[2 * n].event == "escape"

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from reference_tracer.camera import primary_rays
-from reference_tracer.render import render
+from reference_tracer.render import render, with_overrides
 from reference_tracer.scene import parse_scene
 
 
@@ -54,3 +55,49 @@ def test_image_is_right_handed(scene_dict):
     blue = img[:, :, 2] - img[:, :, 0]
     cols = np.nonzero(blue.max(axis=0) > 0.3)[0]
     assert cols.min() > 20
+
+
+@pytest.mark.parametrize("name", ["prism-depth5", "mirrors-45-depth8", "reference-sphere-light-5"])
+def test_generations_split_at_the_ray_cap_give_the_same_image(name, monkeypatch):
+    # Memory is bounded by splitting generations over the cap by pixel ranges: each
+    # pixel's sums keep their order, so a cap of 32 rays (above any one pixel's rays in
+    # a generation of these scenes, 2^(depth-1) at most) renders the very same bits.
+    # Below that, one pixel's rays are halved: same rays, sums in another order.
+    from reference_tracer import integrator
+    from reference_tracer.scene import load_scene
+
+    scene = with_overrides(load_scene(name), 24, 18)
+    whole, st_whole = render(scene, workers=1)
+    splits = []
+    real_split = integrator.split
+    monkeypatch.setattr(integrator, "split", lambda g: splits.append(g.size) or real_split(g))
+    monkeypatch.setattr(integrator, "ray_cap", lambda scene: 32)
+    capped, st_capped = render(scene, workers=1)
+    assert splits and np.array_equal(whole, capped)
+    assert st_whole.total_rays == st_capped.total_rays
+    monkeypatch.setattr(integrator, "ray_cap", lambda scene: 1)
+    one, st_one = render(scene, workers=1)
+    np.testing.assert_allclose(one, whole, rtol=1e-13, atol=1e-16)
+    assert st_one.total_rays == st_whole.total_rays
+
+
+def test_ray_cap_follows_the_budget_and_the_scene():
+    from reference_tracer.integrator import MEMORY_BUDGET, ray_cap
+    from reference_tracer.scene import load_scene
+
+    point, area = load_scene("reference"), load_scene("reference-sphere-light-100")
+    assert ray_cap(point) > ray_cap(area) >= 1024  # 16 samples per hit cost more
+    assert ray_cap(point, MEMORY_BUDGET // 2) < ray_cap(point)
+
+
+def test_mixed_shininess_scene_is_bit_identical_under_any_tiling():
+    # The prism and the floor have different Blinn exponents; a batch holding hits of
+    # both once took pow for all and a batch of one kind exact squaring, so the bits
+    # depended on the tiling.
+    from reference_tracer.scene import load_scene
+
+    scene = with_overrides(load_scene("prism-depth5"), 40, 30)
+    assert len({o.material.n for o in scene.objects}) > 1
+    whole, _ = render(scene, workers=1)
+    for tiles in (7, 128):
+        assert np.array_equal(render(scene, workers=1, tile_pixels=tiles)[0], whole)
