@@ -268,9 +268,10 @@ class Integrator:
         tir &= ~matched
 
         # Filter: once per object (on entering) or once per surface crossing
-        filt = hits.filter[:, sel]
+        tab = hits.table  # rows of the transmitting hits only
+        filt = tab.filter[:, o_idx]
         if self.scene.filter_mode == "object":
-            filt = np.where(entering | ~hits.closed[sel], filt, 1.0)
+            filt = np.where(entering | ~tab.closed[o_idx], filt, 1.0)
         w = g.weight[:, sel] * filt
         level = g.level[sel] + 1
         if self.image.depth_convention == "povray":

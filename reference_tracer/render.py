@@ -9,7 +9,6 @@ order, so the image is bit-identical whatever the number of workers or the tile 
 from __future__ import annotations
 
 import dataclasses
-import multiprocessing
 import os
 import signal
 import sys
@@ -107,6 +106,8 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         bar = tqdm(total=n_pix, unit="px", unit_scale=True, delay=1.0, leave=False)
     try:
         if workers > 1 and len(tiles) > 1:
+            import multiprocessing  # only a pooled render needs it (start-up time)
+
             ctx = multiprocessing.get_context("fork")
             with ctx.Pool(workers, initializer=_worker_signals) as pool:
                 for a, acc, st in pool.imap_unordered(_render_tile, tiles):
