@@ -4,13 +4,15 @@ The tracer's registry (:data:`reference_tracer.shapes.SHAPES`) and the checks' r
 (:data:`optics_checks.shapes.ORACLES`) are filled by the shape modules themselves; this
 test is where they meet. It fails when a registered tracer shape has no oracle, when
 the oracle lacks crossings, random instances or a sampler of surface points, when the
-two declare different scene keys, or when their answers disagree (nearest hit ``t``,
-surface points and normals) on random instances.
+two declare different scene keys, when their answers disagree (nearest hit ``t``,
+surface points and normals) on random instances, or when docs/scene-format.md does not
+document a registered shape's keys or a registered light type.
 """
 
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -154,3 +156,30 @@ def test_agreement_detects_a_wrong_oracle():
 
     worst = agreement("sphere", object.__new__(Swollen))
     assert worst["t"] > 64 * EPS and worst["point"] > 64 * EPS
+
+
+def _doc_table(section: str) -> dict[str, list[str]]:
+    """First-column name -> backticked names of the other columns, in the table of a
+    section of docs/scene-format.md (header row excluded)."""
+    from pathlib import Path
+
+    text = (Path(__file__).parent.parent / "docs" / "scene-format.md").read_text("utf-8")
+    body = text.split(f"## `{section}`", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    lines = body.splitlines()
+    for line, after in zip(lines, [*lines[1:], ""], strict=True):
+        cells = line.split("|")
+        if len(cells) > 3 and cells[1].strip().startswith("`") and not after.startswith("|--"):
+            names = re.findall(r"`([a-z_0-9]+)[^`]*`", "|".join(cells[2:]))
+            rows[cells[1].strip().strip("`")] = names
+    return rows
+
+
+def test_scene_format_documents_every_registered_shape_and_light():
+    from reference_tracer.lights import LIGHTS
+
+    objects = _doc_table("[[objects]]")
+    for kind, cls in SHAPES.items():
+        assert objects.get(kind) == list(cls.fields), (kind, objects.get(kind))
+    assert set(objects) == set(SHAPES)
+    assert set(_doc_table("[[lights]]")) == set(LIGHTS)
