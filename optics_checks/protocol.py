@@ -127,8 +127,9 @@ class Implementation(Protocol):
 
         ``shape`` is a plain dict in this project's scene format, e.g.
         ``{"shape": "sphere", "center": [0, 0, 0], "radius": 0.1}`` (kinds and parameter
-        names as in ``reference_tracer.shapes.SHAPES``: sphere, plane, rectangle, box,
-        disk, cylinder, cone, torus, half_cylinder). ``origins`` and ``directions`` are
+        names as declared in :data:`optics_checks.shapes.ORACLES`: sphere, plane,
+        rectangle, box, disk, cylinder, cone, torus, half_cylinder; docs/scene-format.md).
+        ``origins`` and ``directions`` are
         (N, 3); directions have unit length up to rounding. Capped cylinders and cones
         are closed solids (``capped`` defaults to true).
         """
