@@ -25,9 +25,16 @@ import numpy as np
 
 from .reference import ReferenceAdapter
 
-_MODULES = ("vec", "roots", "rays", "optics", "sampling", "world", "shapes.base", "shapes.sphere",
-            "shapes.plane", "shapes.disk", "shapes.rectangle", "shapes.box", "shapes.cylinder",
-            "shapes.cone", "shapes.torus", "shapes.half_cylinder")
+_MODULES = ("vec", "roots", "rays", "optics", "sampling", "world", "shapes.base")
+
+
+def _modules() -> list[str]:
+    """The tracer modules whose ``np`` is swapped: :data:`_MODULES` and every registered
+    shape's module (from the registry, so a new shape cannot silently run in float64)."""
+    from reference_tracer.shapes import SHAPES
+
+    return [*_MODULES, *sorted({cls.__module__.removeprefix("reference_tracer.")
+                                for cls in SHAPES.values()})]
 
 
 def _default32(f: Callable[..., np.ndarray]) -> Callable[..., np.ndarray]:
@@ -58,7 +65,7 @@ _NP32 = _Numpy32()
 
 @contextlib.contextmanager
 def _float32() -> Iterator[None]:
-    mods = [importlib.import_module(f"reference_tracer.{m}") for m in _MODULES]
+    mods = [importlib.import_module(f"reference_tracer.{m}") for m in _modules()]
     saved = [(m, m.__dict__.get("np")) for m in mods]
     vec, roots, rays = (importlib.import_module(f"reference_tracer.{m}")
                         for m in ("vec", "roots", "rays"))
