@@ -39,8 +39,9 @@ def registry_gaps(tracer: dict[str, type[Shape]], checks: dict[str, ShapeOracle]
         for name in METHODS:
             if getattr(type(spec), name) is getattr(ShapeOracle, name):
                 gaps.append(f"{kind}: oracle has no {name}")
-        if list(spec.fields) != list(cls.fields):
-            gaps.append(f"{kind}: keys {list(spec.fields)} != tracer's {list(cls.fields)}")
+        declared = {k: f.kind for k, f in cls.fields.items()}
+        if list(spec.fields.items()) != list(declared.items()):
+            gaps.append(f"{kind}: keys {dict(spec.fields)} != tracer's {declared}")
         optional = {k for k, f in cls.fields.items() if f.default is not None}
         if optional != set(spec.defaults):
             gaps.append(f"{kind}: optional keys {sorted(spec.defaults)} != {sorted(optional)}")

@@ -56,11 +56,15 @@ SHAPES: dict[str, type[Shape]] = {}
 
 @dataclass(frozen=True)
 class Field:
-    """One scene key of a shape: how a :class:`~reference_tracer.fields.Table` reads it.
+    """One scene key of a shape: its value kind and how a
+    :class:`~reference_tracer.fields.Table` reads it (``default`` None: required).
 
-    ``default`` None makes the key required.
+    ``kind`` is one of ``point`` (a position), ``vector`` (a displacement whose length
+    matters), ``direction`` (only its direction matters), ``length``, ``size`` (one or
+    three lengths) and ``flag``: the value kinds the checks' shape oracles declare too.
     """
 
+    kind: str
     read: Callable[[Table, str, Any], Any]
     default: Any = None
 
@@ -70,27 +74,32 @@ class Field:
 
 def point(default: Any = None) -> Field:
     """A finite 3-vector (a position)."""
-    return Field(lambda t, k, d: t.vector(k, d), default)
+    return Field("point", lambda t, k, d: t.vector(k, d), default)
+
+
+def vector(default: Any = None) -> Field:
+    """A finite, non-zero 3-vector whose length matters (an edge)."""
+    return Field("vector", lambda t, k, d: t.vector(k, d, nonzero=True), default)
 
 
 def direction(default: Any = None) -> Field:
     """A finite, non-zero 3-vector (normalised by the shape)."""
-    return Field(lambda t, k, d: t.vector(k, d, nonzero=True), default)
+    return Field("direction", lambda t, k, d: t.vector(k, d, nonzero=True), default)
 
 
 def length(default: Any = None) -> Field:
     """A finite number > 0."""
-    return Field(lambda t, k, d: t.number(k, d, min=0.0, min_exclusive=True), default)
+    return Field("length", lambda t, k, d: t.number(k, d, min=0.0, min_exclusive=True), default)
 
 
 def size3(default: Any = None) -> Field:
     """A number > 0, or three (per-axis sizes)."""
-    return Field(lambda t, k, d: t.size3(k, d), default)
+    return Field("size", lambda t, k, d: t.size3(k, d), default)
 
 
 def flag(default: bool) -> Field:
     """A TOML boolean."""
-    return Field(lambda t, k, d: t.boolean(k, d), default)
+    return Field("flag", lambda t, k, d: t.boolean(k, d), default)
 
 
 class ShapeParameterError(ValueError):

@@ -8,14 +8,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, cross, dot, norm
-from .base import BoundingSphere, Shape, ShapeParameterError, direction, point
+from .base import BoundingSphere, Shape, ShapeParameterError, point, vector
 
 
 class Rectangle(Shape):
     """A flat parallelogram; not closed (it bounds no solid)."""
 
     kind = "rectangle"
-    fields = {"corner": point(), "edge1": direction(), "edge2": direction()}
+    fields = {"corner": point(), "edge1": vector(), "edge2": vector()}
     max_roots = 1
     closed = False
     convex = True
