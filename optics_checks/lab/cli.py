@@ -7,14 +7,17 @@ Commands (each reads one CSV file; see ``docs/lab.md``):
 ``mirrors DATA.csv``
     compare counted images between hinged mirrors with the exact rule;
 ``critical DATA.csv``
-    fit the refractive index to measured critical angles.
+    fit the refractive index to measured critical angles;
+``prism DATA.csv``
+    fit the refractive index to a prism's apex angle and minimum deviation.
 
 Output is a table, or JSON with ``--json``; a PNG plot is written next to the CSV
-(``--plot FILE`` elsewhere, ``--no-plot`` none). ``--simulate`` (snell, critical) traces
-the bench with an implementation through the protocol (``--impl``, default the
-reference tracer; :mod:`.simulate`). Exit status: 0 on success (flagged rows included),
-1 when the traced bench disagrees with Snell's law (a bug of the implementation), 2 for
-bad data or arguments, with a one-line message naming the row and column.
+(``--plot FILE`` elsewhere, ``--no-plot`` none). ``--simulate`` (snell, critical, prism)
+traces the bench with an implementation through the protocol (``--impl``, default the
+reference tracer; :mod:`.simulate`, :mod:`.prism`). Exit status: 0 on success (flagged
+rows included), 1 when the traced bench disagrees with Snell's law (a bug of the
+implementation), 2 for bad data or arguments, with a one-line message naming the row and
+column.
 
 Hook into a parent parser with :func:`add_lab_parser` and dispatch with
 :func:`run_lab`; ``python -m optics_checks.lab`` runs the commands standalone.
@@ -32,7 +35,7 @@ from pathlib import Path
 from ..files import atomic_write
 from .data import LabDataError
 
-COMMANDS = ("snell", "mirrors", "critical")
+COMMANDS = ("snell", "mirrors", "critical", "prism")
 
 
 def _index(text: str) -> float:
@@ -48,7 +51,8 @@ def _index(text: str) -> float:
 def _add_commands(sub) -> None:
     helps = {"snell": "fit n to incidence/refraction angles (Snell's law)",
              "mirrors": "compare counted images between two hinged mirrors with the exact rule",
-             "critical": "fit n to measured critical angles"}
+             "critical": "fit n to measured critical angles",
+             "prism": "fit n to a prism's apex angle and minimum deviation"}
     for name in COMMANDS:
         p = sub.add_parser(name, help=helps[name], description=helps[name])
         p.add_argument("csv", metavar="DATA.csv", help="the measurements (CSV with a header)")
@@ -69,7 +73,7 @@ def _add_commands(sub) -> None:
 
 
 def add_lab_parser(subparsers) -> argparse.ArgumentParser:
-    """Add the ``lab`` command (with snell, mirrors, critical) to an argparse subparsers."""
+    """Add the ``lab`` command (snell, mirrors, critical, prism) to an argparse subparsers."""
     lab = subparsers.add_parser("lab", help="compare optics-bench measurements with theory",
                                 description=__doc__.splitlines()[0])
     _add_commands(lab.add_subparsers(dest="lab_command", required=True, metavar="COMMAND"))
@@ -87,6 +91,21 @@ def _clean(v):
     if isinstance(v, list | tuple):
         return [_clean(x) for x in v]
     return v
+
+
+#: Reports with more rows than this are written without indentation: the indenting
+#: encoder is pure Python and takes minutes on 10⁶ rows, the compact one seconds.
+INDENT_MAX_ROWS = 10_000
+
+
+def _json(payload: dict, plot_path: str | None) -> str:
+    """The JSON report; NaN and infinities become null (JSON has neither)."""
+    payload["plot"] = plot_path
+    indent = 2 if len(payload.get("rows", ())) <= INDENT_MAX_ROWS else None
+    try:
+        return json.dumps(payload, indent=indent, allow_nan=False)
+    except ValueError:  # a non-finite number somewhere: clean the slow way
+        return json.dumps(_clean(payload), indent=indent, allow_nan=False)
 
 
 def write_atomic(path: str | Path, text: str) -> None:
@@ -215,6 +234,10 @@ def _mirrors_text(res) -> str:
 
 
 def _payload(kind: str, res, sim) -> dict:
+    if kind == "prism":
+        from .prism import payload
+
+        return payload(res, sim)
     if kind == "mirrors":
         return {"command": "mirrors", "file": res.path, "rows": res.rows,
                 "mismatches": res.mismatches}
@@ -253,6 +276,12 @@ def _compute(args):
             sim = simulate([(r.row, r.direction, r.theta_i, r.theta_r) for r in rows], res.n,
                            _subject(args))
         return res, sim
+    if args.lab_command == "prism":
+        from .prism import fit_prism, read_prism, simulate_prism
+
+        rows, given = read_prism(args.csv)
+        res = fit_prism(rows, given, getattr(args, "n", None), path=args.csv)
+        return res, (simulate_prism(res, _subject(args)) if args.simulate else None)
     if args.lab_command == "critical":
         from .critical import fit_critical, read_critical
 
@@ -300,9 +329,7 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
             print(f"{prog} {kind}: error: cannot write plot {str(target)!r}: "
                   f"{e.strerror or e} (choose another with --plot FILE, or --no-plot)", file=err)
             return 2
-    payload = _clean(_payload(kind, res, sim))
-    payload["plot"] = plot_path
-    text = json.dumps(payload, indent=2, allow_nan=False)
+    text = _json(_payload(kind, res, sim), plot_path) if args.json or args.json_file else ""
     if args.json_file:
         try:
             write_atomic(args.json_file, text + "\n")
@@ -317,6 +344,10 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
             print(_snell_text(res, sim))
         elif kind == "critical":
             print(_critical_text(res, sim))
+        elif kind == "prism":
+            from .prism import text
+
+            print(text(res, sim, _table))
         else:
             print(_mirrors_text(res))
         if plot_path:
