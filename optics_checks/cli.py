@@ -13,6 +13,7 @@ import sys
 import textwrap
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 from .options import add_options
 
@@ -22,7 +23,12 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
-    run.add_argument("--json", metavar="FILE", help="also write the results as JSON to FILE")
+    run.add_argument("--json", metavar="FILE",
+                     help="also write the run record as JSON to FILE (schema in docs/reports.md)")
+    run.add_argument("--junit", metavar="FILE",
+                     help="also write JUnit XML to FILE (one testcase per check)")
+    run.add_argument("--report", metavar="DIR",
+                     help="also write an HTML report DIR/index.html (images beside it)")
     run.add_argument("--artifacts", metavar="DIR",
                      help="where failing render checks save their image and diagnostic PNG "
                           "(default: $OPTICS_CHECKS_ARTIFACTS, else a new temporary directory)")
@@ -92,16 +98,76 @@ def _main(argv: Sequence[str] | None) -> int:
     except KeyError as exc:
         print(f"optics-checks: error: {exc.args[0]}", file=sys.stderr)
         return 2
+    bad = _bad_outputs(args)
+    if bad:
+        print(f"optics-checks: error: {bad}", file=sys.stderr)
+        return 2
     start = time.perf_counter()
-    results = run_checks(subject, args.only)
+    if args.report:
+        from .report import RecordingSubject, run_recorded
+
+        subject = RecordingSubject(subject.impl, subject.name)
+        recorded = run_recorded(subject, args.only, Path(args.report) / "artifacts")
+        results = recorded.results
+    else:
+        results = run_checks(subject, args.only)
     wall = time.perf_counter() - start
     title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
              f"{', '.join(sorted(subject.capabilities))})")
     print(format_table(results, title))
     print(f"wall time {wall:.2f} s")
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as f:
-            json.dump({"implementation": subject.name, "dtype": subject.dtype.name,
-                       "capabilities": sorted(subject.capabilities), "seconds": wall,
-                       "results": [r.to_dict() for r in results]}, f, indent=2)
+    _write_outputs(args, subject, results, wall, recorded if args.report else None)
     return 0 if all(r.ok for r in results) else 1
+
+
+def _reproduce(args: argparse.Namespace) -> list[str]:
+    """The command line that reruns these checks on this implementation."""
+    cmd = ["optics-checks", "run", "--impl", args.impl]
+    for item in args.only or ():
+        cmd += ["--only", item]
+    return cmd
+
+
+def _bad_outputs(args: argparse.Namespace) -> str | None:
+    """One line naming an output option that cannot be written, else None (checked before
+    the run, so a bad path costs nothing and leaves nothing behind)."""
+    for flag, value in (("--json", args.json), ("--junit", args.junit)):
+        if value is None:
+            continue
+        p = Path(value)
+        if p.is_dir():
+            return f"{flag} {value!r} is a directory; expected a file name"
+        if not p.parent.is_dir():
+            return f"{flag} {value!r}: directory {str(p.parent)!r} does not exist"
+    if args.report is not None:
+        p = Path(args.report)
+        if p.exists() and not p.is_dir():
+            return f"--report {args.report!r} exists and is not a directory"
+        if not p.parent.is_dir():
+            return f"--report {args.report!r}: directory {str(p.parent)!r} does not exist"
+    return None
+
+
+def _write_outputs(args: argparse.Namespace, subject, results, wall: float, recorded) -> None:
+    """Write the --json, --junit and --report outputs of a run (each replaced atomically)."""
+    if not (args.json or args.junit or args.report):
+        return
+    from .results import run_record
+
+    record = run_record(subject, results, wall, spec=args.impl, command=_reproduce(args))
+    if args.json:
+        import tempfile
+
+        target = Path(args.json)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(record, f, indent=2, ensure_ascii=False)
+        os.replace(tmp, target)
+    if args.junit:
+        from .report import write_junit
+
+        write_junit(args.junit, record)
+    if args.report:
+        from .report import write_report
+
+        print(f"report: {write_report(args.report, recorded, record)}")

@@ -1,9 +1,18 @@
-"""Check results: a JSON-serialisable dataclass, a worst-case helper, and a text table."""
+"""Check results: a JSON-serialisable dataclass, a worst-case helper, a text table, and the
+versioned run record behind ``--json``, ``--junit``, ``--report`` and campaigns.
+
+The run record (:func:`run_record`) is the one stable machine-readable form of a run; its
+layout is :data:`SCHEMA` at version :data:`SCHEMA_VERSION` (documented in
+``docs/reports.md``). Adding a key is compatible; renaming or removing one bumps the
+version.
+"""
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import platform
+import sys
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -169,3 +178,100 @@ def format_table(results: Iterable[CheckResult], title: str = "") -> str:
         if not r.ok and r.counterexample:
             lines.append(f"    counterexample: {r.counterexample}")
     return "\n".join(lines)
+
+
+#: Version of the run-record layout (``schema_version`` in ``--json`` files).
+SCHEMA_VERSION = 1
+#: Identifier of the layout (``schema`` in ``--json`` files).
+SCHEMA = "optics-checks/run"
+
+#: How a check's bound is to be read: ``forward`` (error of the output against the exact
+#: answer, scaled by u and conditioning), ``backward`` (the smallest input perturbation
+#: explaining the output), ``statistical`` (a test statistic against its Šidák-corrected
+#: critical value).
+BOUND_KINDS = ("forward", "backward", "statistical")
+
+#: Keys of a run record and of each of its ``results`` entries, with their JSON types.
+RECORD_KEYS = {"schema": "string", "schema_version": "integer", "implementation": "string",
+               "spec": "string or null", "dtype": "string", "capabilities": "array of string",
+               "conventions": "object", "versions": "object of string",
+               "command": "array of string", "started": "string (ISO 8601, UTC)",
+               "seconds": "number", "counts": "object of integer", "ok": "boolean",
+               "results": "array of result"}
+RESULT_KEYS = {"name": "string", "group": "string", "groups": "array of string",
+               "status": "string (passed|failed|skipped|error)",
+               "worst_error": "number or null", "bound": "number or null",
+               "bound_kind": "string (forward|backward|statistical)",
+               "counterexample": "object or null", "cases": "integer", "seconds": "number",
+               "message": "string", "details": "array of object or null"}
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python, the platform, this package and its numerical dependencies."""
+    from importlib import metadata
+
+    import scipy
+
+    out = {"python": sys.version.split()[0], "platform": platform.platform(),
+           "numpy": np.__version__, "scipy": scipy.__version__}
+    try:
+        out["optics_checks"] = metadata.version("reference-tracer")
+    except metadata.PackageNotFoundError:  # a source tree that is not installed
+        out["optics_checks"] = "unknown"
+    return out
+
+
+def run_record(subject: Any, results: Iterable[CheckResult], seconds: float, *,
+               spec: str | None = None, command: Iterable[str] | None = None,
+               started: str | None = None) -> dict[str, Any]:
+    """The versioned, JSON-ready record of one run (layout :data:`RECORD_KEYS`).
+
+    Parameters
+    ----------
+    subject : optics_checks.protocol.Subject
+        The implementation that was checked.
+    results : iterable of CheckResult
+        Its results, in report order.
+    seconds : float
+        Wall time of the run.
+    spec : str, optional
+        The ``--impl`` string it was loaded from.
+    command : iterable of str, optional
+        Command line that reproduces the run.
+    started : str, optional
+        ISO 8601 start time (default: now).
+    """
+    import datetime
+
+    from .registry import all_checks
+
+    checks = {c.name: c for c in all_checks()}
+    rows = []
+    for r in results:
+        d = r.to_dict()
+        c = checks.get(r.name)
+        d["groups"] = list(c.groups) if c else [r.group]
+        d["bound_kind"] = _bound_kind(c)
+        rows.append({k: d.get(k) for k in RESULT_KEYS})
+    counts = {s: sum(row["status"] == s for row in rows) for s in STATUSES}
+    conventions = getattr(subject.impl, "conventions", None) or {}
+    return {
+        "schema": SCHEMA, "schema_version": SCHEMA_VERSION,
+        "implementation": subject.name, "spec": spec, "dtype": subject.dtype.name,
+        "capabilities": sorted(subject.capabilities),
+        "conventions": jsonable(dict(conventions)),
+        "versions": versions(),
+        "command": list(command) if command is not None else [],
+        "started": started or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "seconds": float(seconds), "counts": counts,
+        "ok": counts["failed"] == 0 and counts["error"] == 0,
+        "results": rows,
+    }
+
+
+def _bound_kind(c: Any) -> str:
+    """A check's declared ``bound_kind`` attribute, else statistical or forward."""
+    kind = getattr(c, "bound_kind", None) if c is not None else None
+    if kind in BOUND_KINDS:
+        return kind
+    return "statistical" if c is not None and c.statistical_tests else "forward"
