@@ -33,6 +33,15 @@ def _parser() -> argparse.ArgumentParser:
                      help="where failing render checks save their image and diagnostic PNG "
                           "(default: $OPTICS_CHECKS_ARTIFACTS, else a new temporary directory)")
     sub.add_parser("list", help="describe the checks")
+    camp = sub.add_parser("campaign", help="run many implementations on Dask distributed")
+    camp.add_argument("campaign", metavar="CAMPAIGN.toml", help="the campaign file")
+    camp.add_argument("--out", metavar="DIR", required=True,
+                      help="results.jsonl (resumable), summary.csv and index.html go here")
+    camp.add_argument("--scheduler", metavar="ADDRESS",
+                      help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: "
+                           "$DASK_SCHEDULER_ADDRESS, else a LocalCluster of processes)")
+    camp.add_argument("--workers", type=int, metavar="N",
+                      help="LocalCluster worker processes (default: Dask's choice)")
     from .lab import add_lab_parser
     from .speed_error.cli import add_report_parser
 
@@ -77,6 +86,8 @@ def _main(argv: Sequence[str] | None) -> int:
     if args.command == "list":
         print(_list())
         return 0
+    if args.command == "campaign":
+        return _campaign(args)
     if args.artifacts:
         import os
 
@@ -171,3 +182,32 @@ def _write_outputs(args: argparse.Namespace, subject, results, wall: float, reco
         from .report import write_report
 
         print(f"report: {write_report(args.report, recorded, record)}")
+
+
+def _campaign(args: argparse.Namespace) -> int:
+    """``optics-checks campaign``: 0 when every implementation passes, 1 otherwise."""
+    from .campaign.config import CampaignError, load_campaign
+    from .campaign.runner import DaskMissing, run_campaign
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        print(f"optics-checks: error: --out {args.out!r} exists and is not a directory",
+              file=sys.stderr)
+        return 2
+    if not out.parent.is_dir():
+        print(f"optics-checks: error: --out {args.out!r}: directory {str(out.parent)!r} does "
+              f"not exist", file=sys.stderr)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print("optics-checks: error: --workers must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        campaign = load_campaign(args.campaign)
+        summary = run_campaign(campaign, out, args.scheduler, args.workers)
+    except (CampaignError, DaskMissing) as exc:
+        print(f"optics-checks: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"summary: {out / 'summary.csv'}; grid: {out / 'index.html'}")
+    bad = sum(e["failed"] + e["error"] + e["timeout"] + e["crash"] + e["memory"] + e["exit"]
+              for e in summary)
+    return 0 if bad == 0 else 1

@@ -1,0 +1,230 @@
+"""Running a campaign on Dask distributed and writing its outputs.
+
+* :func:`connect`: ``Client(address)`` when ``--scheduler`` or ``DASK_SCHEDULER_ADDRESS``
+  (Dask's ``scheduler-address`` setting) names a cluster, else a ``LocalCluster`` of
+  worker *processes* (one thread each: the checks are Python-bound, and the seed sets are
+  set per process).
+* :func:`run_campaign`: tasks not already in ``DIR/results.jsonl`` are submitted; each
+  outcome is appended to it as soon as it arrives (a rerun skips finished tasks), then
+  ``DIR/summary.csv``, ``DIR/index.html`` and ``DIR/impl/<name>.html`` are written.
+
+The summary holds no timings and no worker names, so the same campaign with the same
+seeds gives the same ``summary.csv`` on one worker, on two, or on an external cluster.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+import uuid
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from . import DASK_MISSING
+from .config import Campaign
+from .task import EVENT_TOPIC, build_tasks, run_task
+
+#: Task outcomes, in summary order; ``done`` tasks contribute their checks' statuses.
+TASK_FAILURES = ("timeout", "crash", "memory", "exit")
+#: Columns of ``summary.csv`` after implementation and group (counts of checks).
+COUNT_COLUMNS = ("passed", "failed", "skipped", "error", *TASK_FAILURES)
+#: Resubmissions of a task that lost its worker before it started (to another task's crash).
+MAX_REQUEUE = 3
+#: Memory a worker process needs besides a task's growth (Python, numpy, scipy, Dask).
+WORKER_BASE_MEMORY = 2 * 2**30
+
+
+class DaskMissing(RuntimeError):
+    """Dask distributed is not installed."""
+
+
+def connect(scheduler: str | None, workers: int | None, campaign: Campaign):
+    """``(client, cluster)``: a client of ``scheduler`` (or Dask's ``scheduler-address``),
+    else of a new LocalCluster with ``workers`` processes (cluster is None when external)."""
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise DaskMissing(DASK_MISSING) from None
+    address = scheduler or dask.config.get("scheduler-address", None)
+    if address:
+        return Client(address, timeout="30s"), None
+    import logging
+
+    # A worker that died on a task is not retried elsewhere: the task was the cause (and one
+    # that never started there is resubmitted by the client). Saturation 1: a worker holds
+    # only the task it runs, so a crash loses nothing else.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0,
+                          "distributed.scheduler.worker-saturation": 1.0}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               memory_limit=campaign.memory_limit + WORKER_BASE_MEMORY,
+                               host="127.0.0.1", dashboard_address=":0",  # any free port
+                               silence_logs=logging.CRITICAL)
+    return Client(cluster), cluster
+
+
+def read_results(path: Path) -> dict[str, dict[str, Any]]:
+    """Rows of ``results.jsonl`` by task id; a torn last line (a run killed mid-write) is
+    ignored, so its task runs again."""
+    rows: dict[str, dict[str, Any]] = {}
+    if not path.exists():
+        return rows
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(row, dict) and "task" in row:
+            rows[row["task"]] = row
+    return rows
+
+
+def _append(path: Path, row: dict[str, Any]) -> None:
+    with open(path, "a", encoding="utf-8") as f:
+        f.write(json.dumps(row, ensure_ascii=False) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _lost(task: dict[str, Any], status: str, message: str) -> dict[str, Any]:
+    """The row of a task that did not return."""
+    return {"task": task["id"], "implementation": task["implementation"]["name"],
+            "spec": task["spec"], "group": task["group"], "seed_set": task["seed_set"],
+            "seeds": task["seeds"], "checks": task["checks"], "status": status,
+            "message": message, "seconds": None}
+
+
+def _events(client, run: str, task: str, attempt: int) -> dict[str, str]:
+    """The watchdog's events of one attempt of a task: status -> message."""
+    out = {}
+    for _, msg in client.get_events(EVENT_TOPIC):
+        if (isinstance(msg, dict) and msg.get("run") == run and msg.get("task") == task
+                and msg.get("attempt") == attempt):
+            out[msg["status"]] = msg["message"]
+    return out
+
+
+def run_campaign(campaign: Campaign, out: Path, scheduler: str | None = None,
+                 workers: int | None = None, log: Callable[[str], None] = print
+                 ) -> list[dict[str, Any]]:
+    """Run (or resume) a campaign into ``out``; return the summary rows."""
+    out.mkdir(parents=True, exist_ok=True)
+    results_path = out / "results.jsonl"
+    tasks = build_tasks(campaign)
+    done = read_results(results_path)
+    todo = [t for t in tasks if t["id"] not in done]
+    log(f"campaign {campaign.name}: {len(tasks)} tasks, {len(tasks) - len(todo)} already done")
+    if todo:
+        client, cluster = connect(scheduler, workers, campaign)
+        try:
+            log(f"dask: {len(client.scheduler_info()['workers'])} workers at "
+                f"{client.scheduler.address}")
+            done.update(_submit(client, todo, results_path, log))
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    rows = [done[t["id"]] for t in tasks]
+    summary = summarise(campaign, rows)
+    write_outputs(campaign, out, rows, summary)
+    return summary
+
+
+def _submit(client, todo: list[dict[str, Any]], results_path: Path,
+            log: Callable[[str], None]) -> dict[str, dict[str, Any]]:
+    from distributed import KilledWorker, as_completed
+
+    run = uuid.uuid4().hex
+
+    def submit(t: dict[str, Any], attempt: int):
+        return client.submit(run_task, t, run, True, attempt, pure=False,
+                             key=f"optics-{t['id']}-{run[:8]}-{attempt}")
+
+    futures = {submit(t, 0): (t, 0) for t in todo}
+    finished = {}
+    pending = as_completed(list(futures))
+    for fut in pending:
+        t, attempt = futures.pop(fut)
+        try:
+            row = fut.result()
+        except KilledWorker:
+            ev = _events(client, run, t["id"], attempt)
+            ended = [s for s in ("timeout", "memory") if s in ev]
+            if ended:
+                row = _lost(t, ended[0], ev[ended[0]])
+            elif "started" in ev:
+                row = _lost(t, "crash", "the implementation crashed its worker process "
+                                        "(segfault, abort or os._exit); the nanny restarted it")
+            elif attempt < MAX_REQUEUE:
+                # never started: lost with a worker another task crashed; run it again
+                nxt = submit(t, attempt + 1)
+                futures[nxt] = (t, attempt + 1)
+                pending.add(nxt)
+                fut.release()
+                continue
+            else:
+                row = _lost(t, "crash", f"lost with its worker {attempt + 1} times before "
+                                        f"it started")
+        except Exception as exc:  # the task function itself raised: a bug of this package
+            row = _lost(t, "error", f"{type(exc).__name__}: {exc}")
+        fut.release()
+        _append(results_path, row)
+        finished[t["id"]] = row
+        seeds = "" if row["seed_set"] is None else f"seeds #{row['seed_set']} "
+        log(f"  {row['implementation']:<28} {row['group']:<10} {seeds}{row['status']}")
+    return finished
+
+
+def summarise(campaign: Campaign, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """``implementation × group`` counts of checks by status (a timed-out task counts each
+    of its checks as ``timeout``, and so on), in campaign order."""
+    table: dict[tuple[str, str], dict[str, Any]] = {}
+    for row in rows:
+        key = (row["implementation"], row["group"])
+        entry = table.setdefault(key, {"implementation": key[0], "group": key[1],
+                                       **{c: 0 for c in COUNT_COLUMNS}})
+        if row["status"] == "done":
+            for r in row["record"]["results"]:
+                entry[r["status"]] += 1
+        else:
+            col = row["status"] if row["status"] in TASK_FAILURES else "error"
+            entry[col] += len(row["checks"])
+    return list(table.values())
+
+
+def summary_csv(summary: list[dict[str, Any]]) -> str:
+    """The text of ``summary.csv``."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=["implementation", "group", *COUNT_COLUMNS],
+                       lineterminator="\n")
+    w.writeheader()
+    w.writerows(summary)
+    return buf.getvalue()
+
+
+def _write_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def write_outputs(campaign: Campaign, out: Path, rows: list[dict[str, Any]],
+                  summary: list[dict[str, Any]]) -> None:
+    """``summary.csv``, the grid ``index.html`` and one page per implementation."""
+    from .pages import grid_page, implementation_page, slug
+
+    _write_text(out / "summary.csv", summary_csv(summary))
+    (out / "impl").mkdir(exist_ok=True)
+    for impl in campaign.implementations:
+        mine = [r for r in rows if r["implementation"] == impl.name]
+        _write_text(out / "impl" / f"{slug(impl.name)}.html", implementation_page(impl, mine))
+    _write_text(out / "index.html", grid_page(campaign, summary))

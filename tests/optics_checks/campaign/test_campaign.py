@@ -1,0 +1,105 @@
+"""Campaigns on real Dask: a LocalCluster of 2 processes, 1 process, and an external cluster."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from html.parser import HTMLParser
+
+from optics_checks.campaign.config import load_campaign
+from optics_checks.campaign.runner import read_results, run_campaign
+
+EXPECTED = {
+    # (implementation, group) -> the non-zero columns of summary.csv
+    ("reference", "reflection"): {"passed": 4},
+    ("reference", "energy"): {"passed": 3},
+    ("schlick (negative control)", "reflection"): {"passed": 4},
+    ("schlick (negative control)", "energy"): {"failed": 3},
+    ("crashing", "reflection"): {"crash": 4},
+    ("crashing", "energy"): {"passed": 3},
+    ("exiting", "reflection"): {"passed": 4},
+    ("exiting", "energy"): {"exit": 3},
+    ("hanging", "reflection"): {"timeout": 4},
+    ("hanging", "energy"): {"passed": 3},
+    ("leaking", "reflection"): {"memory": 4},
+    ("leaking", "energy"): {"passed": 3},
+}
+# the render checks of the energy group (primary group render) use none of the bad methods
+EXPECTED.update({(impl, "render"): {"passed": 3} for impl, _ in list(EXPECTED)})
+
+
+def _table(out):
+    rows = list(csv.DictReader(io.StringIO((out / "summary.csv").read_text())))
+    return {(r["implementation"], r["group"]): {k: int(v) for k, v in r.items()
+                                                if k not in ("implementation", "group")
+                                                and int(v)} for r in rows}
+
+
+def test_local_cluster_records_crash_hang_exit_and_leak_and_loses_nothing(local_run):
+    out, _ = local_run
+    assert _table(out) == EXPECTED
+    rows = read_results(out / "results.jsonl")
+    assert len(rows) == len(EXPECTED)  # one row per task, none lost
+    by = {(r["implementation"], r["group"]): r for r in rows.values()}
+    assert "crashed its worker" in by[("crashing", "reflection")]["message"]
+    assert "after 8 s" in by[("hanging", "reflection")]["message"]
+    assert "memory_limit" in by[("leaking", "reflection")]["message"]
+    assert "sys.exit(3)" in by[("exiting", "energy")]["message"]
+    record = by[("schlick (negative control)", "energy")]["record"]
+    assert record["schema_version"] == 1 and record["counts"]["failed"] == 3
+
+
+def test_external_cluster_gives_the_same_summary(local_run, campaign_file, external_cluster,
+                                                 tmp_path):
+    summary = run_campaign(load_campaign(campaign_file), tmp_path, scheduler=external_cluster,
+                           log=lambda s: None)
+    assert (tmp_path / "summary.csv").read_text() == (local_run[0] / "summary.csv").read_text()
+    assert summary == local_run[1]
+
+
+def test_one_worker_gives_the_same_summary_rows(local_run, campaign_file, tmp_path):
+    run_campaign(load_campaign(campaign_file.with_name("good.toml")), tmp_path, workers=1,
+                 log=lambda s: None)
+    one = _table(tmp_path)
+    assert one == {k: v for k, v in _table(local_run[0]).items()
+                   if k[0] in ("reference", "schlick (negative control)")}
+
+
+def test_rerun_skips_finished_tasks_and_redoes_a_torn_line(local_run, campaign_file, tmp_path):
+    out, _ = local_run
+    logs = []
+    # every task is done: no cluster is needed (an unreachable address proves it)
+    run_campaign(load_campaign(campaign_file), out, scheduler="tcp://127.0.0.1:9",
+                 log=logs.append)
+    assert logs == [f"campaign test campaign: {len(EXPECTED)} tasks, {len(EXPECTED)} already done"]
+    lines = (out / "results.jsonl").read_text().splitlines()
+    torn = tmp_path / "results.jsonl"
+    keep = [ln for ln in lines if json.loads(ln)["implementation"] != "crashing"]
+    torn.write_text("\n".join(keep) + "\n" + lines[0][: len(lines[0]) // 2])
+    assert len(read_results(torn)) == len(keep)
+
+
+def test_grid_links_every_implementation_page(local_run):
+    out, _ = local_run
+
+    class Links(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.links, self.cells = [], []
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            if tag == "a":
+                self.links.append(a["href"])
+            if tag == "td" and "data-status" in a:
+                self.cells.append(a["data-status"])
+
+    p = Links()
+    p.feed((out / "index.html").read_text())
+    pages = [h for h in p.links if h.startswith("impl/")]
+    assert len(pages) == 6 and all((out / h).is_file() for h in pages)
+    assert p.cells.count("passed") == 13 and p.cells.count("error") == 4
+    assert p.cells.count("failed") == 1
+    crash = (out / "impl" / "crashing.html").read_text()
+    assert 'data-check="reflection_angle" data-status="error"' in crash
