@@ -89,6 +89,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--root", help="golden folder (default: the checkout's golden/)")
     g.add_argument("--no-povray", action="store_true",
                    help="check: skip re-rendering with POV-Ray (tracer comparison only)")
+    g.add_argument("--report", metavar="DIR",
+                   help="check/report: also write an HTML page DIR/index.html (tracer | "
+                        "POV-Ray | |Δ| | FLIP per case)")
     return p
 
 
@@ -197,6 +200,13 @@ def _cmd_golden(args) -> int:
     if unknown:
         raise UsageError(f"unknown golden case(s): {', '.join(unknown)} "
                          f"(known: {', '.join(sorted(known))})")
+    if args.report is not None:
+        if args.action not in ("check", "report"):
+            raise UsageError(f"--report goes with golden check or golden report, not "
+                             f"{args.action}")
+        rep = Path(args.report)
+        if (rep.exists() and not rep.is_dir()) or not rep.parent.is_dir():
+            raise UsageError(f"--report {args.report!r}: not a directory that can be created")
     if args.action == "list":
         for c in manifest.cases:
             print(f"{c.name:<26} {c.tolerance:<13} {c.width}x{c.height}  {c.exercises}")
@@ -215,6 +225,10 @@ def _cmd_golden(args) -> int:
 
         t0 = time.perf_counter()
         results = golden.check(root, args.cases or None, povray=not args.no_povray)
+        if args.report:
+            from .povray.golden_report import write_golden_report
+
+            print(f"wrote {write_golden_report(results, args.report, root)}")
         if args.action == "report":
             print(f"wrote {golden.write_report(results, root, time.perf_counter() - t0)}")
     except PovrayError as e:
