@@ -35,7 +35,8 @@ h3{font-size:15px;margin:0 0 6px}
 table{border-collapse:collapse;background:#fff;font-size:13px}
 th,td{border:1px solid #d8dce3;padding:3px 8px;text-align:left;vertical-align:top}
 th{background:#eceff4;font-weight:600}
-td.num{text-align:right;font-variant-numeric:tabular-nums;font-family:ui-monospace,monospace}
+td.num{text-align:right;font-variant-numeric:tabular-nums;font-family:ui-monospace,monospace;
+white-space:nowrap}
 td.msg{max-width:560px;color:#444}
 .passed{background:#1e7d32;color:#fff}.failed{background:#c62828;color:#fff}
 .error{background:#6a1b9a;color:#fff}.skipped{background:#9e9e9e;color:#fff}
@@ -47,9 +48,9 @@ section.check{background:#fff;border:1px solid #d8dce3;border-radius:6px;padding
 margin:14px 0}
 .figrow{display:flex;flex-wrap:wrap;gap:12px;margin:8px 0}
 figure{margin:0}
-figure img{image-rendering:pixelated;width:288px;border:1px solid #ccc;background:#000}
+figure img{image-rendering:pixelated;width:240px;border:1px solid #ccc;background:#000}
 figure.plot img{width:720px;image-rendering:auto;background:#fff}
-figcaption{font-size:12px;color:#555;max-width:288px}
+figcaption{font-size:12px;color:#555;max-width:240px}
 .note{color:#7a5b00}
 dl.summary{display:grid;grid-template-columns:max-content auto;gap:2px 16px;margin:0}
 dl.summary dt{font-weight:600}
@@ -113,7 +114,8 @@ def _figure(f: figs.Figure) -> str:
                      f"<figcaption>{html.escape(p.caption)}</figcaption></figure>"
                      for p in f.panels)
     note = f'<p class="note">{html.escape(f.note)}</p>' if f.note else ""
-    return f"<h3>{html.escape(f.title)}</h3><div class=\"figrow\">{panels}</div>{note}"
+    tag = "h2" if cls else "h3"
+    return f"<{tag}>{html.escape(f.title)}</{tag}><div class=\"figrow\">{panels}</div>{note}"
 
 
 def render_page(record: dict[str, Any], figures: dict[str, list[figs.Figure]],
@@ -121,14 +123,15 @@ def render_page(record: dict[str, Any], figures: dict[str, list[figs.Figure]],
     """The HTML text of a report (no I/O)."""
     c = record["counts"]
     verdict = "passed" if record["ok"] else "failed"
-    conv = record["conventions"] or {"(none declared)": "the physical defaults"}
+    conv = record["conventions"]
     summary = [("implementation", html.escape(record["implementation"])),
                ("--impl", f"<code>{html.escape(str(record['spec']))}</code>"),
                ("dtype", html.escape(record["dtype"])),
                ("capabilities", html.escape(", ".join(record["capabilities"]))),
                ("conventions", "<br>".join(f"<code>{html.escape(k)} = "
                                            f"{html.escape(json.dumps(v))}</code>"
-                                           for k, v in conv.items())),
+                                           for k, v in conv.items())
+                or "none declared (the physical defaults)"),
                ("versions", html.escape(", ".join(f"{k} {v}"
                                                   for k, v in record["versions"].items()))),
                ("started", html.escape(record["started"])),
