@@ -167,13 +167,9 @@ def _write_outputs(args: argparse.Namespace, subject, results, wall: float, reco
 
     record = run_record(subject, results, wall, spec=args.impl, command=_reproduce(args))
     if args.json:
-        import tempfile
+        from .report.atomic import write_atomic
 
-        target = Path(args.json)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(record, f, indent=2, ensure_ascii=False)
-        os.replace(tmp, target)
+        write_atomic(args.json, json.dumps(record, indent=2, ensure_ascii=False))
     if args.junit:
         from .report import write_junit
 

@@ -4,29 +4,22 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# POV-Ray 3.7 is the golden-image oracle: install it where it is missing.
-if ! command -v povray >/dev/null 2>&1; then
-  if [ "$(id -u)" = 0 ]; then
-    echo "installing POV-Ray (apt-get install -y povray)"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq povray >/dev/null
-  else
-    echo "POV-Ray is not installed and this is not root: run 'sudo apt-get install -y povray'." >&2
-    echo "The tests that need POV-Ray will be skipped." >&2
+# Install a Debian package (as root) when its command is missing; otherwise say what to do.
+need() {  # need COMMAND PACKAGE WHAT-NEEDS-IT
+  if ! command -v "$1" >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ]; then
+      echo "installing $2 (apt-get install -y $2)"
+      apt-get update -qq
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$2" >/dev/null
+    else
+      echo "$2 is not installed and this is not root: run 'sudo apt-get install -y $2'." >&2
+      echo "$3 will be skipped." >&2
+    fi
   fi
-fi
-
-# Headless Chromium opens the HTML reports in the report tests (Debian's package, as root).
-if ! command -v chromium >/dev/null 2>&1; then
-  if [ "$(id -u)" = 0 ]; then
-    echo "installing Chromium (apt-get install -y chromium)"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-  else
-    echo "Chromium is not installed and this is not root: run 'sudo apt-get install -y chromium'." >&2
-    echo "The tests that open reports in a browser will be skipped." >&2
-  fi
-fi
+}
+# POV-Ray 3.7 is the golden-image oracle; headless Chromium opens the HTML reports.
+need povray povray "The tests that need POV-Ray"
+need chromium chromium "The tests that open reports in a browser"
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip

@@ -18,12 +18,12 @@ import csv
 import io
 import json
 import os
-import tempfile
 import uuid
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..report.atomic import write_atomic
 from . import DASK_MISSING
 from .config import Campaign
 from .task import EVENT_TOPIC, build_tasks, run_task
@@ -206,25 +206,14 @@ def summary_csv(summary: list[dict[str, Any]]) -> str:
     return buf.getvalue()
 
 
-def _write_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
 def write_outputs(campaign: Campaign, out: Path, rows: list[dict[str, Any]],
                   summary: list[dict[str, Any]]) -> None:
     """``summary.csv``, the grid ``index.html`` and one page per implementation."""
     from .pages import grid_page, implementation_page, slug
 
-    _write_text(out / "summary.csv", summary_csv(summary))
+    write_atomic(out / "summary.csv", summary_csv(summary))
     (out / "impl").mkdir(exist_ok=True)
     for impl in campaign.implementations:
         mine = [r for r in rows if r["implementation"] == impl.name]
-        _write_text(out / "impl" / f"{slug(impl.name)}.html", implementation_page(impl, mine))
-    _write_text(out / "index.html", grid_page(campaign, summary))
+        write_atomic(out / "impl" / f"{slug(impl.name)}.html", implementation_page(impl, mine))
+    write_atomic(out / "index.html", grid_page(campaign, summary))

@@ -12,13 +12,12 @@ from __future__ import annotations
 import html
 import json
 import math
-import os
 import shlex
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from . import figures as figs
+from .atomic import write_atomic
 from .images import FLIP_MISSING, flip_available
 from .run import RecordedRun
 
@@ -210,13 +209,4 @@ def write_report(out: str | Path, run: RecordedRun, record: dict[str, Any]) -> P
         notes.append(FLIP_MISSING)
     per_check = figs.render_figures(run, out, with_flip)
     extra = [f for f in [figs.sampling_figure(run, out)] if f is not None]
-    text = render_page(record, per_check, extra, notes)
-    fd, tmp = tempfile.mkstemp(prefix=".index.html.", dir=out)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, out / "index.html")
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return out / "index.html"
+    return write_atomic(out / "index.html", render_page(record, per_check, extra, notes))

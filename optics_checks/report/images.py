@@ -13,11 +13,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from pathlib import Path
 
 import numpy as np
+
+from .atomic import write_atomic
 
 #: FLIP HDR exposures: one per stop from 1/4 to 64 times the linear value (a render's white
 #: at 1 is seen from 2 stops under to 6 stops over; dark shadows at 1/64 are seen too).
@@ -29,18 +30,13 @@ PLOTS_MISSING = "plots need matplotlib: pip install 'reference-tracer[plots]'"
 
 
 def _atomic_png(path: Path, rows: np.ndarray) -> None:
-    """Write an (H, W, 3) uint8 array as a PNG via a temporary file and a rename."""
+    """Write an (H, W, 3) uint8 array as a PNG, atomically."""
     import png
 
     h, w, _ = rows.shape
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            png.Writer(w, h, bitdepth=8, greyscale=False).write_array(f, rows.reshape(-1))
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    buf = io.BytesIO()
+    png.Writer(w, h, bitdepth=8, greyscale=False).write_array(buf, rows.reshape(-1))
+    write_atomic(path, buf.getvalue())
 
 
 def srgb8(img: np.ndarray) -> np.ndarray:
@@ -138,11 +134,6 @@ def write_sampling_plot(path: Path, v: np.ndarray) -> None:
                     max(counts.max(), expected + 4 * band) * 1.02)
     fig.axes[0].legend(loc="lower center", fontsize=8)
     fig.suptitle(f"sphere samples ({n} from seed 1) against the uniform density", fontsize=10)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent, suffix=".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png", dpi=90)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    write_atomic(path, buf.getvalue())

@@ -6,12 +6,13 @@ reason. Written with :mod:`xml.etree.ElementTree` and replaced atomically.
 
 from __future__ import annotations
 
+import io
 import json
-import os
-import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
+
+from .atomic import write_atomic
 
 
 def junit_tree(record: dict[str, Any]) -> ET.ElementTree:
@@ -52,13 +53,6 @@ def junit_tree(record: dict[str, Any]) -> ET.ElementTree:
 
 def write_junit(path: str | Path, record: dict[str, Any]) -> Path:
     """Write the JUnit XML of ``record`` to ``path`` (atomically: temporary file, rename)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            junit_tree(record).write(f, encoding="utf-8", xml_declaration=True)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
+    buf = io.BytesIO()
+    junit_tree(record).write(buf, encoding="utf-8", xml_declaration=True)
+    return write_atomic(path, buf.getvalue())

@@ -38,21 +38,8 @@ directory = "{adapters}"
 object = "Adapter"
 """
 
-GOOD_ONLY = """
-[campaign]
-name = "test campaign"
-only = ["reflection", "energy"]
-timeout = 8
-memory_limit = "300 MiB"
-
-[[implementation]]
-name = "reference"
-impl = "reference"
-
-[[implementation]]
-name = "schlick (negative control)"
-impl = "optics_checks.controls:SchlickFresnel"
-"""
+#: The same campaign without the badly-behaved adapters.
+GOOD_ONLY = CAMPAIGN[: CAMPAIGN.index("[[adapters]]")]
 
 
 @pytest.fixture(scope="session")
