@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import tomli_w
 
 from ..compare import LSB2, Comparison, compare, pixel_error
 from ..image import quantize, read_png
@@ -156,36 +157,23 @@ def read_manifest(root: Path = DEFAULT_ROOT) -> Manifest:
     return Manifest(data.get("povray_version", ""), cases)
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    s = str(v).replace("\\", "\\\\").replace('"', '\\"')
-    return f'"{s}"'
-
-
 def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
-    """Write ``root/manifest.toml`` (keys in a fixed order)."""
-    lines = [
-        "# Golden images: POV-Ray 3.7 renders of golden/scenes/*.toml (issue #5).",
-        "# Generated fields (pov, image, sha256, command, povray_*, notes) are rewritten by",
-        "# `reference-tracer golden regenerate`; the others describe the case.",
-        "",
-        f"povray_version = {_toml_value(m.povray_version)}",
-    ]
+    """Write ``root/manifest.toml`` (keys in a fixed order; empty optional keys left out)."""
+    cases = []
     for c in m.cases:
-        lines += ["", "[[case]]"]
+        row = {}
         for key in Case.__dataclass_fields__:
             v = getattr(c, key)
-            if key in ("mask", "notes", "excluded_why") and not v:
-                continue
-            if key == "excluded" and v < 0:
-                continue
-            lines.append(f"{key} = {_toml_value(v)}")
-    (root / "manifest.toml").write_text("\n".join(lines) + "\n", encoding="utf-8")
+            unset = v < 0 if key == "excluded" else not v
+            if not (key in ("mask", "notes", "excluded", "excluded_why") and unset):
+                row[key] = v
+        cases.append(row)
+    header = (
+        "# Golden images: POV-Ray 3.7 renders of golden/scenes/*.toml (issue #5).\n"
+        "# Generated fields (pov, image, sha256, command, povray_*, notes) are rewritten by\n"
+        "# `reference-tracer golden regenerate`; the others describe the case.\n\n")
+    body = tomli_w.dumps({"povray_version": m.povray_version, "case": cases})
+    (root / "manifest.toml").write_text(header + body, encoding="utf-8")
 
 
 def sha256(path: Path) -> str:

@@ -47,3 +47,12 @@ def test_golden_cli_rejects_unknown_case(capsys):
 
     assert main(["golden", "check", "no_such_case"]) == 2
     assert "unknown golden case" in capsys.readouterr().err
+
+
+def test_manifest_round_trips_through_its_writer(tmp_path):
+    """write_manifest (tomli-w) writes back exactly what read_manifest read."""
+    m = golden.read_manifest()
+    golden.write_manifest(m, tmp_path)
+    assert golden.read_manifest(tmp_path) == m
+    assert (tmp_path / "manifest.toml").read_text(encoding="utf-8") == \
+        (golden.DEFAULT_ROOT / "manifest.toml").read_text(encoding="utf-8")
