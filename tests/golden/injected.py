@@ -81,6 +81,35 @@ def eta_times(factor: float):
     return inject
 
 
+def attenuation_times(factor: float):
+    def inject(mp) -> None:
+        for module in (point, spot, area):
+            real = module.attenuation
+            mp.setattr(module, "attenuation", lambda coeffs, d, real=real: real(coeffs, d) * factor)
+
+    inject.__doc__ = f"Attenuated lights {factor}× as bright."
+    return inject
+
+
+def spot_angle_times(factor: float):
+    def inject(mp) -> None:
+        real = spot.chapter_profile
+        mp.setattr(spot, "chapter_profile",
+                   lambda cos_a, theta, c_max, c_min: real(cos_a, theta * factor, c_max, c_min))
+
+    inject.__doc__ = f"The chapter spotlight's opening angle × {factor}."
+    return inject
+
+
+def shadow_filter_power(power: float):
+    def inject(mp) -> None:
+        real = World.transmittance
+        mp.setattr(World, "transmittance", lambda self, *a, **k: real(self, *a, **k) ** power)
+
+    inject.__doc__ = f"Shadow-ray transmittance raised to the power {power}."
+    return inject
+
+
 #: name -> (injector, golden cases that must fail with it). Measured: no other case
 #: fails with these bugs except ``spot_hard`` with ``spot-smoothstep`` (whose c_max = c_min
 #: hard edge the replacement softens); the hinged mirror cases do not see one bounce more
@@ -122,7 +151,51 @@ def matrix(bugs: dict | None = None, log=print) -> dict[str, list[str]]:
     return out
 
 
-if __name__ == "__main__":  # python -m tests.golden.injected: the table of docs/golden.md
+#: Perturbation families swept for the smallest detected size: name -> (injector of
+#: 1 + ε, the cases that see the feature).
+FAMILIES = {
+    "η × (1 + ε)": (eta_times, ("reference", "prism_depth3", "prism_depth5", "prism_depth10")),
+    "attenuated light × (1 + ε)": (attenuation_times, ("attenuation", "attenuation_general")),
+    "spot angle × (1 + ε)": (spot_angle_times, ("spot_linear",)),
+    "shadow transmittance ^ (1 + ε)": (shadow_filter_power,
+                                       ("shadow_one", "shadow_two", "filter_object")),
+}
+
+#: The ε of :func:`sweep`, largest first.
+EPSILONS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7)
+
+
+def sweep(log=print) -> dict[str, tuple[float | None, float | None]]:
+    """Per family, the smallest ε that fails one of its cases and the largest that does not."""
+    import pytest
+
+    from reference_tracer.povray import golden
+
+    cases = {c.name: c for c in golden.read_manifest().cases}
+    out = {}
+    for name, (make, names) in FAMILIES.items():
+        caught, missed = None, None
+        for eps in EPSILONS:
+            mp = pytest.MonkeyPatch()
+            try:
+                make(1.0 + eps)(mp)
+                fails = [n for n in names if not golden.check_case(cases[n], povray=False).passed]
+            finally:
+                mp.undo()
+            if fails:
+                caught = eps
+            else:
+                missed = eps
+                break
+        out[name] = (caught, missed)
+        log(f"| {name} | {', '.join(names)} | {caught:g} | {missed:g} |"
+            if caught and missed else f"| {name} | {', '.join(names)} | {caught} | {missed} |")
+    return out
+
+
+if __name__ == "__main__":  # python -m tests.golden.injected: the tables of docs/golden.md
     print("| injected bug | golden cases that fail |\n|---|---|")
     matrix()
-    matrix({f"eta-x{f}": (eta_times(f), set()) for f in (1.001, 1.0001, 1.00001, 1.000001)})
+    print("\n| perturbation | cases | smallest ε detected | largest ε not detected |\n"
+          "|---|---|---|---|")
+    sweep()

@@ -12,7 +12,7 @@ import pytest
 
 from reference_tracer.povray import golden
 
-from .injected import BUGS
+from .injected import BUGS, FAMILIES
 
 CASES = {c.name: c for c in golden.read_manifest().cases}
 
@@ -33,3 +33,15 @@ def test_transparent_no_shadow_is_caught_by_the_exclusion_count(monkeypatch):
     assert r.excluded > CASES["reference"].excluded + golden.EXCLUDED_SLACK
     assert any("manifest records" in p for p in r.problems), r.problems
     assert not r.comparison.passed  # and the unjustified pixels fail the comparison
+
+
+#: The smallest ε of each family that docs/golden.md reports the goldens detect.
+DETECTED = {"η × (1 + ε)": 1e-5, "attenuated light × (1 + ε)": 1e-4,
+            "spot angle × (1 + ε)": 1e-4, "shadow transmittance ^ (1 + ε)": 1e-3}
+
+
+@pytest.mark.parametrize("family", sorted(FAMILIES))
+def test_smallest_reported_perturbation_is_detected(family, monkeypatch):
+    make, names = FAMILIES[family]
+    make(1.0 + DETECTED[family])(monkeypatch)
+    assert any(not golden.check_case(CASES[n], povray=False).passed for n in names), family
