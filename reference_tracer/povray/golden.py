@@ -55,7 +55,7 @@ import numpy as np
 import tomli_w
 
 from ..compare import LSB2, Comparison, compare, pixel_error
-from ..image import quantize, read_png
+from ..image import atomic_write, quantize, read_png
 from ..render import render, with_overrides
 from ..scene import Scene, load_scene
 from ..world import World
@@ -173,7 +173,7 @@ def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
         "# Generated fields (pov, image, sha256, command, povray_*, notes) are rewritten by\n"
         "# `reference-tracer golden regenerate`; the others describe the case.\n\n")
     body = tomli_w.dumps({"povray_version": m.povray_version, "case": cases})
-    (root / "manifest.toml").write_text(header + body, encoding="utf-8")
+    atomic_write(root / "manifest.toml", lambda f: f.write(header + body), mode="w")
 
 
 def sha256(path: Path) -> str:
@@ -483,7 +483,7 @@ def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     import png
 
     from ..compare import heatmap
-    from ..image import atomic_write, srgb_encode
+    from ..image import srgb_encode
 
     sheet = np.concatenate([srgb_encode(ours), srgb_encode(pov), heatmap(ours, pov)], axis=1)
     q = quantize(sheet, 8)
@@ -572,5 +572,5 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
     }.items():
         text = text.replace(key, value)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text, encoding="utf-8")
+    atomic_write(out, lambda f: f.write(text), mode="w")
     return out
