@@ -15,9 +15,10 @@ tolerance class, image size, POV-Ray version, command line and the image's sha25
 Tolerance classes (:mod:`reference_tracer.compare`):
 
 ``exact``
-    the scene is in the exact subset (docs/povray-semantics.md §8): ``|Δ| ≤ 2/65535`` on ≥ 99.9 % of
-    the pixels and ``≤ 1e-3`` on all (§10.1: shadow-cache pixels are the only known
-    exception).
+    the scene is in the exact subset (docs/povray-semantics.md §8): ``|Δ| ≤ 2/65535`` on
+    ≥ 99.9 % of the pixels and ``≤ 1e-3`` on all, and every pixel beyond 2/65535 must
+    have a ray within one of POV-Ray's distance tolerances (below; §10.1: the
+    shadow-cache pixels are such pixels), so no pixel may differ without a reason.
 ``exact-contact``
     exact, except for the pixels where POV-Ray's distance tolerances may change the
     answer (§5, §10.2: shadow blockers and filters within 1e-3 of the shading point, of
@@ -339,19 +340,32 @@ def _read16(path: Path) -> np.ndarray:
 
 
 def _check_contacts(c: Case, res: CaseResult, scene: Scene, ours: np.ndarray,
-                    pov: np.ndarray) -> np.ndarray:
-    """exact-contact: the pixels to compare, and the exclusion record in ``res``."""
-    contacts = contact_pixels(scene)
+                    pov: np.ndarray) -> np.ndarray | None:
+    """exact and exact-contact: differing pixels need a contact; the pixels to compare.
+
+    Every pixel beyond 2/65535 must have a ray within one of POV-Ray's tolerances
+    (:func:`.tolerances.contact_pixels`; the shadow-cache pixels of §10.1 are such
+    contacts too), or the case fails. ``exact`` compares every pixel; ``exact-contact``
+    leaves out the differing pixels with a contact and records how many in ``res``.
+    """
     differs = pixel_error(ours, pov) > LSB2 + 1e-12
-    excluded = differs & contacts.any
-    res.excluded = int(np.count_nonzero(excluded))
-    res.excluded_by = contacts.counts(excluded)
+    if c.tolerance == "exact" and not differs.any():
+        return None
+    contacts = contact_pixels(scene)
+    justified = differs & contacts.any
     res.unjustified = int(np.count_nonzero(differs & ~contacts.any))
     res.contact = int(np.count_nonzero(contacts.any))
+    if res.unjustified:
+        res.problems.append(f"{res.unjustified} px differ from POV-Ray by more than 2/65535 "
+                            f"with no ray within POV-Ray's 1e-4/1e-3 tolerances")
+    if c.tolerance == "exact":
+        return None
+    res.excluded = int(np.count_nonzero(justified))
+    res.excluded_by = contacts.counts(justified)
     if abs(res.excluded - c.excluded) > EXCLUDED_SLACK:
         res.problems.append(f"{res.excluded} px excluded (justified by POV-Ray's tolerances), "
                             f"the manifest records {c.excluded} ± {EXCLUDED_SLACK}")
-    return ~excluded
+    return ~justified
 
 
 def _check_masked(c: Case, res: CaseResult, root: Path, scene: Scene,
@@ -415,11 +429,11 @@ def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
     res.tracer_seconds = time.perf_counter() - t0
     ours = quantize(img) / 65535.0
     theirs = stored / 65535.0
-    mask = None
     if c.tolerance == "masked":
         mask = _check_masked(c, res, root, scene, ours)
-    elif c.tolerance == "exact-contact":
+    else:
         mask = _check_contacts(c, res, scene, ours, theirs)
+    if c.tolerance == "exact-contact":
         emu = quantize(render(scene, workers=1, world=PovrayToleranceWorld)[0]) / 65535.0
         res.emulated = compare(emu, theirs)
         res.raw = compare(ours, theirs)

@@ -36,7 +36,7 @@ def test_transparent_no_shadow_is_caught_by_the_exclusion_count(monkeypatch):
 
 
 #: The smallest ε of each family that docs/golden.md reports the goldens detect.
-DETECTED = {"η × (1 + ε)": 1e-5, "attenuated light × (1 + ε)": 1e-4,
+DETECTED = {"η × (1 + ε)": 1e-6, "attenuated light × (1 + ε)": 1e-4,
             "spot angle × (1 + ε)": 1e-4, "shadow transmittance ^ (1 + ε)": 1e-3}
 
 

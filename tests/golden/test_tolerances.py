@@ -87,3 +87,20 @@ def test_manifest_requires_exclusion_records_for_exact_contact(tmp_path):
     (tmp_path / "manifest.toml").write_text(text[:first] + text[line_end + 1:])
     with pytest.raises(ValueError, match="excluded"):
         golden.read_manifest(tmp_path)
+
+
+def test_a_few_unexplained_pixels_fail_an_exact_case(monkeypatch):
+    """The exact criterion alone lets 19 px of 19200 be off by up to 1e-3; a golden case
+    does not: a pixel beyond 2/65535 needs a POV-Ray tolerance contact to explain it."""
+    real = golden.render
+
+    def nudged(scene, **kw):
+        img, stats = real(scene, **kw)
+        img = img.copy()
+        img[60, 40:45] += 4.0 / 65535.0  # 5 px, 4 LSB: within 99.9 % and under 1e-3
+        return img, stats
+
+    monkeypatch.setattr(golden, "render", nudged)
+    r = golden.check_case(CASES["attenuation"], povray=False)
+    assert r.comparison.passed  # the bare criterion would pass
+    assert not r.passed and r.unjustified == 5 and "no ray within" in r.problems[0]
