@@ -2,6 +2,10 @@
 
 Exit status: 0 when every selected check passes (skips allowed), 1 otherwise, 2 for a
 bad ``--impl`` or unknown ``--only`` names.
+
+Building the parser imports no check and nothing of any implementation; ``run`` loads
+the implementation first (the reference tracer only when ``--impl`` names it), then the
+checks.
 """
 
 from __future__ import annotations
@@ -15,11 +19,19 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from .messages import one_line, show
 from .options import add_options
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, with errors on one line (no usage block), exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="optics-checks", description=__doc__.splitlines()[0])
+    p = OneLineParser(prog="optics-checks", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
@@ -43,10 +55,8 @@ def _parser() -> argparse.ArgumentParser:
     camp.add_argument("--workers", type=int, metavar="N",
                       help="LocalCluster worker processes (default: Dask's choice)")
     from .lab import add_lab_parser
-    from .speed_error.cli import add_report_parser
 
     add_lab_parser(sub)
-    add_report_parser(sub)
     return p
 
 
@@ -66,6 +76,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     try:
         return _main(argv)
+    except KeyboardInterrupt:
+        print("optics-checks: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:
         # The reader went away (``optics-checks list | head``): stop quietly, the way
         # the Python documentation recommends (stdout to devnull, status 1).
@@ -79,10 +92,6 @@ def _main(argv: Sequence[str] | None) -> int:
         from .lab import run_lab
 
         return run_lab(args)
-    if args.command == "report":
-        from .speed_error.cli import run_report
-
-        return run_report(args)
     if args.command == "list":
         print(_list())
         return 0
@@ -93,17 +102,20 @@ def _main(argv: Sequence[str] | None) -> int:
 
         os.environ["OPTICS_CHECKS_ARTIFACTS"] = args.artifacts  # read by checks._imaging
     from .protocol import ImplementationError, Subject, load_implementation
-    from .registry import run_checks, select
-    from .results import format_table
 
     if not args.impl:
         print("optics-checks: error: run needs --impl package.module:object", file=sys.stderr)
         return 2
-    try:
+    try:  # the implementation first: the checks below never import it
         subject = Subject(load_implementation(args.impl))
-    except ImplementationError as exc:
-        print(f"optics-checks: error: bad --impl {args.impl!r}: {exc}", file=sys.stderr)
+    except (Exception, SystemExit) as exc:  # user code: whatever it raises, one line
+        why = str(exc) if isinstance(exc, ImplementationError) else \
+            f"{type(exc).__name__}: {exc}"
+        print(f"optics-checks: error: bad --impl {show(args.impl)}: {one_line(why)}",
+              file=sys.stderr)
         return 2
+    from .registry import run_checks, select
+    from .results import format_table
     try:
         select(args.only)
     except KeyError as exc:
@@ -118,10 +130,11 @@ def _main(argv: Sequence[str] | None) -> int:
         from .report import RecordingSubject, run_recorded
 
         subject = RecordingSubject(subject.impl, subject.name)
-        recorded = run_recorded(subject, args.only, Path(args.report) / "artifacts")
+        recorded = run_recorded(subject, args.only, Path(args.report) / "artifacts",
+                                timeout=args.timeout or None)
         results = recorded.results
     else:
-        results = run_checks(subject, args.only)
+        results = run_checks(subject, args.only, timeout=args.timeout or None)
     wall = time.perf_counter() - start
     title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
              f"{', '.join(sorted(subject.capabilities))})")

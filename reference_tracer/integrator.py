@@ -1,12 +1,12 @@
 """The Whitted integrator, run wavefront-style: each generation of rays as one batch.
 
 Per generation: nearest hit → background for misses → hit points, normals and
-materials → direct light with shadow rays (formula sheet §2, §3) → reflected and
+materials → direct light with shadow rays (docs/chapter-formulas.md §2, §3) → reflected and
 refracted children (§11). Every stage runs on the whole batch; per-pixel sums are
 accumulated in a fixed order, so the image does not depend on how pixels are batched
 or split among workers.
 
-Recursion depth (formula sheet §11): camera rays are at level 1; a hit at level L
+Recursion depth (docs/chapter-formulas.md §11): camera rays are at level 1; a hit at level L
 spawns children only if L < ``max_depth``, at level L + 1 (or L for an index-matched
 transmission under the ``povray`` convention). A ray past the limit contributes black,
 as in SIMRenderer and POV-Ray. Rays whose weight (the largest channel of their
@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import precision
 from .hits import Hits
 from .media import Media
 from .optics import reflect, refract
@@ -75,7 +76,16 @@ class Integrator:
     def __init__(self, scene: Scene, world: type[World] = World):
         self.scene = scene
         self.world = world(scene)
+        self.dtype = dtype = self.world.dtype
         self.image = scene.image
+        # the lights and constant colours in the render's precision
+        self.lights = [precision.cast_attributes(light, dtype) for light in scene.lights]
+        self.ambient = scene.ambient.astype(dtype)
+        self.background = scene.image.background.astype(dtype)
+        #: Floating-point error handling of a render: float64 keeps numpy's defaults (its
+        #: code guards every division); float32 meets overflow and underflow where
+        #: float64 has range to spare, and reports them as inf/0 without warnings.
+        self.errstate = {} if dtype == np.float64 else {"all": "ignore"}
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
         self.media = Media(self.world)
@@ -83,13 +93,15 @@ class Integrator:
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
         stack, depth = self.media.starting(o[:, :1], n)  # solids containing the camera
-        return Generation(np.ascontiguousarray(o, dtype=np.float64), d, np.ones((3, n)), pixels,
-                          np.ones(n, dtype=np.int64), stack, depth)
+        return Generation(np.ascontiguousarray(o, dtype=self.dtype),
+                          d.astype(self.dtype, copy=False),
+                          np.ones((3, n), dtype=self.dtype), pixels, np.ones(n, dtype=np.int64),
+                          stack, depth)
 
     def render_pixels(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray,
                       n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
         """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
-        acc = np.zeros((3, n_pixels))
+        acc = np.zeros((3, n_pixels), dtype=self.dtype)
         gen: Generation | None = self.camera_generation(o, d, pixels)
         stats.camera_rays += gen.size
         while gen is not None and gen.size:
@@ -105,7 +117,7 @@ class Integrator:
         n_acc = acc.shape[1]
 
         # Background for the rays that escape
-        bg = self.image.background
+        bg = self.background
         if hits.size < g.size and np.any(bg):
             miss = np.ones(g.size, dtype=bool)
             miss[hits.ray] = False
@@ -119,7 +131,7 @@ class Integrator:
         for c in range(3):
             acc[c] += np.bincount(local_pixel[hits.ray], contrib[c], minlength=n_acc)
 
-        # Children: reflection and refraction (formula sheet §11)
+        # Children: reflection and refraction (docs/chapter-formulas.md §11)
         can_recurse = g.level < self.image.max_depth
         if not can_recurse.any() or not (self.trace_reflection or self.trace_transmission):
             return None
@@ -147,20 +159,22 @@ class Integrator:
                           g.stack[:, sel], g.depth[sel])
 
     def direct(self, hits: Hits, e: np.ndarray, stats: RenderStats) -> np.ndarray:
-        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n] (formula sheet §3).
+        """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n].
+
+        The chapter's direct term, docs/chapter-formulas.md §3.
 
         ``e`` (3, M) points from the hits toward the eye. Light samples come in records
         of shape (k, M) (lights/base.py); their visibility from :class:`Visibility`.
         """
         color = hits.color
-        out = (hits.ka * color) * self.scene.ambient[:, None]
-        if not self.scene.lights:
+        out = (hits.ka * color) * self.ambient[:, None]
+        if not self.lights:
             return out
         n = hits.facing
         s_d = hits.kd * color
         s_s = hits.specular
         spec = np.flatnonzero(np.any(s_s > 0.0, axis=0))  # hits with a highlight
-        for light in self.scene.lights:
+        for light in self.lights:
             visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
             for ill in light.illuminate(hits.point):
                 l_hat = ill.wi  # (3, k, M)
@@ -215,7 +229,7 @@ class Integrator:
             level = np.where(matched, g.level[sel], level)
 
         # Total internal reflection: the transmitted share goes to the reflected ray
-        tir_extra = np.zeros(g.size)
+        tir_extra = np.zeros(g.size, dtype=self.dtype)
         tir_extra[sel[tir]] = kt[sel[tir]]
 
         ok = np.flatnonzero(~tir & (w.max(axis=0) >= self.image.min_weight))
@@ -229,8 +243,9 @@ class Integrator:
 
 def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarray
            ) -> np.ndarray:
-    """``max(0, N·H)^n`` (k, M) with the half vector ``H = normalize(E + L̂)`` (formula
-    sheet §3), for eye directions ``e`` (3, M) and light directions ``l_hat`` (3, k, M)."""
+    """``max(0, N·H)^n`` (k, M) with the half vector ``H = normalize(E + L̂)``
+    (docs/chapter-formulas.md §3), for eye directions ``e`` (3, M) and light directions
+    ``l_hat`` (3, k, M)."""
     h = normalize((e[:, None, :] + l_hat).reshape(3, -1)).reshape(l_hat.shape)
     return _power(np.maximum(h[0] * n[0] + h[1] * n[1] + h[2] * n[2], 0.0), shininess)
 

@@ -2,9 +2,9 @@
 
 The implementation is imported *in the worker*, so whatever it does happens there:
 
-* an exception, a protocol violation or ``MemoryError`` becomes the check's ``error``
-  status (as in any run); a failure to import it is the task's ``error``;
-* ``sys.exit`` (at import or in a call) is caught and recorded as ``exit``;
+* an exception, a protocol violation, ``MemoryError`` or ``sys.exit`` in a call becomes
+  the check's ``error`` status (as in any run); a failure to import it is the task's
+  ``error``, and ``sys.exit`` while it is imported the task's ``exit``;
 * a hang or a leak is caught by :class:`Watchdog`, a thread that polls the task's wall
   time and the worker's memory growth: past the campaign's ``timeout`` or
   ``memory_limit`` it logs a ``timeout``/``memory`` event to the scheduler and ends the
@@ -221,7 +221,8 @@ def run_task(task: dict[str, Any], run: str = "", watchdog: bool = True, attempt
     try:
         subject = Subject(load(task["implementation"]), task["implementation"]["name"])
         with seeds_set(task["seeds"]):
-            results = [run_check(by_name[n], subject) for n in task["checks"]]
+            # no per-check limit: the watchdog holds the whole task to the campaign's timeout
+            results = [run_check(by_name[n], subject, None) for n in task["checks"]]
         record = run_record(subject, results, time.perf_counter() - start, spec=task["spec"],
                             command=["optics-checks", "run", "--impl", task["spec"], "--only",
                                      ",".join(task["checks"])])

@@ -1,6 +1,6 @@
 """Refractive index from measured critical angles.
 
-Model (formula sheet §11): at the critical angle the refracted ray grazes the face,
+Model (docs/chapter-formulas.md §11): at the critical angle the refracted ray grazes the face,
 ``n sin θc = 1``, so ``θc = asin(1/n)`` and each reading alone gives ``n_k = 1/sin θc,k``
 with ``σ(n_k) = cos θc / sin² θc · σ_θc``.
 
@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .data import CRITICAL_COLUMNS, LabDataError, read_table
-from .fitting import wls_fit
+from .fitting import uncertainty_scale, wls_fit
 from .snell import NOMINAL_SIGMA_DEG, OUTLIER_PULL
 
 
@@ -90,7 +90,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
     y = np.array([r[2] for r in rows])
     s = np.array([r[3] for r in rows])
 
-    def model(n):  # θc = asin(1/n), formula sheet §11
+    def model(n):  # θc = asin(1/n), docs/chapter-formulas.md §11
         return np.full_like(y, math.asin(1.0 / n))
 
     def d_n(n):
@@ -107,11 +107,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
         fit = wls_fit(y, model, d_n, lambda n: s, max(n0, 1.0 + 1e-6), 1.0 + 1e-9, np.inf)
         n, n_sigma, chi2 = fit.n, fit.sigma, fit.chi2
         dof = len(rows) - 1
-    if uncertainties_given:
-        scale, chi2_red, reading = 1.0, (chi2 / dof if dof > 0 else None), None
-    else:
-        scale = math.sqrt(chi2 / dof) if dof > 0 and chi2 > 0 else 1.0
-        chi2_red, reading = None, NOMINAL_SIGMA_DEG * scale
+    scale, chi2_red, reading = uncertainty_scale(chi2, dof, uncertainties_given, NOMINAL_SIGMA_DEG)
     if n_sigma is not None:
         n_sigma *= scale
     theta_c = math.asin(1.0 / n)
@@ -121,7 +117,7 @@ def fit_critical(rows, uncertainties_given: bool, n_given: float | None = None,
     for row, line, tc, sig in rows:
         sig_s = sig * scale
         res = tc - theta_c
-        n_k = 1.0 / math.sin(tc)  # n = 1/sin θc, formula sheet §11
+        n_k = 1.0 / math.sin(tc)  # n = 1/sin θc, docs/chapter-formulas.md §11
         n_k_sigma = math.cos(tc) / math.sin(tc) ** 2 * sig_s
         out.append({"row": row, "line": line, "critical_deg": math.degrees(tc),
                     "predicted_deg": math.degrees(theta_c), "residual_deg": math.degrees(res),

@@ -61,8 +61,9 @@ class RecordedRun:
 
 
 def run_recorded(subject: RecordingSubject, only: Iterable[str] | None,
-                 artifacts: Path) -> RecordedRun:
-    """Run the selected checks on ``subject``, saving failure artefacts into ``artifacts``.
+                 artifacts: Path, timeout: float | None = None) -> RecordedRun:
+    """Run the selected checks on ``subject``, saving failure artefacts into ``artifacts``;
+    ``timeout`` is each check's limit in seconds (as for :func:`~optics_checks.registry.run_checks`).
 
     ``$OPTICS_CHECKS_ARTIFACTS`` is set to ``artifacts`` for the length of the run (and
     restored), so the checks' diagnostics land beside the report.
@@ -78,7 +79,7 @@ def run_recorded(subject: RecordingSubject, only: Iterable[str] | None,
         for chk in select(only):
             before = set(artifacts.iterdir())
             subject.current = chk.name
-            results.append(run_check(chk, subject))
+            results.append(run_check(chk, subject, timeout))
             diagnostics[chk.name] = sorted(p for p in set(artifacts.iterdir()) - before
                                            if p.name.endswith("-diagnostic.png"))
     finally:

@@ -9,7 +9,7 @@ rays come in :class:`ShadowTarget` batches of R rays per sample: ``(R, k, M)`` a
 ray ``(r, j, i)`` is ``r·k·M + j·M + i``.
 
 A point light gives one record with k = 1; the chapter's multi-point sources give
-their N points (each weighted 1/N, formula sheet §10) in records of
+their N points (each weighted 1/N, docs/chapter-formulas.md §10) in records of
 :data:`POINTS_PER_RECORD`, so each shadow-ray query is one large batch; POV-Ray's
 area-light grid gives one record (k = 1) shaded from the centre whose visibility
 averages the grid's shadow rays, R = :data:`POINTS_PER_RECORD` per target. Records
@@ -22,11 +22,21 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..registry import register
+
+if TYPE_CHECKING:
+    from ..povray.export import SdlWriter
+
 #: Light points per :class:`Illumination` record (and per shadow-ray batch).
 POINTS_PER_RECORD = 16
+
+#: scene ``type`` -> light class; filled by :meth:`Light.__init_subclass__` for every
+#: class that declares its scene fields (a ``from_table`` classmethod).
+LIGHTS: dict[str, type[Light]] = {}
 
 
 @dataclass
@@ -52,7 +62,7 @@ class Illumination:
     """Light arriving at M shading points from k light points.
 
     The incident light is ``color · factor · V`` with ``V`` the weighted visibility of
-    ``shadows`` (product of filters along each shadow ray, formula sheet §2); no
+    ``shadows`` (product of filters along each shadow ray, docs/chapter-formulas.md §2); no
     shadow targets means the light is shadowless. ``shadows`` is a sized iterable
     (its targets may be built only when iterated).
     """
@@ -77,11 +87,31 @@ def single(wi: np.ndarray, factor: np.ndarray, t_max: np.ndarray | None) -> Illu
 
 
 class Light:
-    """Base class of the direct lights (ambient light is a scene constant, not a Light)."""
+    """Base class of the lights of a scene file's ``[[lights]]``.
+
+    A light module declares its scene ``type`` (``kind``), its fields (the classmethod
+    ``from_table(t)``, which validates them through :class:`~reference_tracer.fields.Table`
+    and registers the class in :data:`LIGHTS`) and its POV-Ray mapping (``povray``).
+    """
 
     kind = "light"
     color: np.ndarray  # (3,)
     casts_shadows: bool = True
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "from_table" in vars(cls):
+            register(LIGHTS, cls, "light type")
+
+    def povray(self, sdl: SdlWriter, where: str, shadowless: str,
+               look: np.ndarray) -> list[str]:
+        """POV-Ray ``light_source`` lines (docs/povray-semantics.md §4).
+
+        ``where`` names the light in messages, ``shadowless`` is the keyword to append
+        (or ""), ``look`` the camera's look-at point (reference distance of fades).
+        """
+        sdl.unsupported(f"{where}: light kind {self.kind!r} has no POV-Ray export")
+        return []
 
     def illuminate(self, p: np.ndarray) -> Iterable[Illumination]:  # pragma: no cover
         """The light's samples at shading points ``p`` (3, M), record by record."""

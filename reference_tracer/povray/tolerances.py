@@ -20,6 +20,8 @@ class ``exact-contact`` may exclude a differing pixel only if it is flagged here
 :class:`PovrayToleranceWorld` goes the other way: it emulates the tolerances, so that a
 render with it should match POV-Ray on every pixel (a cross-check that the flagged
 contacts are the whole explanation, not a licence to exclude anything).
+
+Bare § numbers in this module refer to docs/povray-semantics.md.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from ..stats import RenderStats
 from ..world import World
 
 #: POV-Ray's shadow rays ignore surfaces within this distance of the shading point,
-#: of the previous surface crossed, and of the light (semantics §5, §10.2).
+#: of the previous surface crossed, and of the light (docs/povray-semantics.md §5, §10.2).
 POV_SHADOW_TOLERANCE = 1.0e-3
 #: POV-Ray ignores intersections closer than this on every ray (§7 MIN_ISECT_DEPTH).
 POV_MIN_ISECT_DEPTH = 1.0e-4
@@ -153,7 +155,7 @@ def contact_pixels(scene: Scene, chunk: int = 2048) -> Contacts:
             for pt, so, wi, t_max in shadow_rays(scene, hits):
                 for kind, bad in _shadow_contacts(_all_roots(world, so, wi), t_max).items():
                     flags[g.pixel[pt[bad]]] |= _BIT[kind]
-            # The children exactly as the integrator spawns them (formula sheet §11)
+            # The children exactly as the integrator spawns them (docs/chapter-formulas.md §11)
             can_recurse = g.level < im.max_depth
             if not can_recurse.any():
                 break

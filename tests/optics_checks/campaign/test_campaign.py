@@ -34,7 +34,7 @@ def _expected() -> dict:
     out[("crashing", "reflection")] = {"crash": n["reflection"]}  # aborts in reflect
     out[("hanging", "reflection")] = {"timeout": n["reflection"]}  # loops in reflect
     out[("leaking", "reflection")] = {"memory": n["reflection"]}  # leaks in reflect
-    out[("exiting", "energy")] = {"exit": n["energy"]}  # sys.exit in fresnel
+    out.update({("exiting", g): {"exit": k} for g, k in n.items()})  # sys.exit at import
     return out
 
 
@@ -58,6 +58,7 @@ def test_local_cluster_records_crash_hang_exit_and_leak_and_loses_nothing(local_
     assert "after 8 s" in by[("hanging", "reflection")]["message"]
     assert "memory_limit" in by[("leaking", "reflection")]["message"]
     assert "sys.exit(3)" in by[("exiting", "energy")]["message"]
+    assert "sys.exit(3)" in by[("exiting", "reflection")]["message"]
     record = by[("schlick (negative control)", "energy")]["record"]
     assert record["schema_version"] == 1 and record["counts"]["failed"] >= 3
 
@@ -111,7 +112,8 @@ def test_grid_links_every_implementation_page(local_run):
     p.feed((out / "index.html").read_text())
     pages = [h for h in p.links if h.startswith("impl/")]
     assert len(pages) == 6 and all((out / h).is_file() for h in pages)
-    assert p.cells.count("passed") == len(EXPECTED) - 5 and p.cells.count("error") == 4
-    assert p.cells.count("failed") == 1
+    bad = sum(1 for v in EXPECTED.values() if set(v) & {"crash", "timeout", "memory", "exit"})
+    assert p.cells.count("error") == bad and p.cells.count("failed") == 1
+    assert p.cells.count("passed") == len(EXPECTED) - bad - 1
     crash = (out / "impl" / "crashing.html").read_text()
     assert 'data-check="reflection_angle" data-status="error"' in crash

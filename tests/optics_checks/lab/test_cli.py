@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import subprocess
 import sys
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from optics_checks.lab import add_lab_parser, run_lab
@@ -63,9 +65,9 @@ BAD = [  # (command, file text, expected message fragment)
     ("snell", HEAD + "50,,out\n60,,out\n",
      "0 rows with a refracted ray, need at least 2"),
     ("snell", "incidence_deg,refraction_deg,refraction_err_deg\n10,6.7,0\n",
-     "row 1 (line 2): refraction_err_deg '0' must be > 0"),
+     "row 1 (line 2): refraction_err_deg '0' must be from 1e-06 to 90 degrees"),
     ("critical", "critical_deg\n42\n0\n",
-     "row 2 (line 3): critical_deg 0 is outside (0, 90]"),
+     "row 2 (line 3): critical_deg 0 is outside [0.001, 90]"),
     ("critical", "critical_deg\n42\n",
      "1 row, need at least 2"),
     ("mirrors", "angle_deg,images\n60,5\n45,seven\n",
@@ -75,7 +77,7 @@ BAD = [  # (command, file text, expected message fragment)
     ("mirrors", "angle_deg,images,object_angle_deg\n60,5,70\n",
      "row 1 (line 2): object_angle_deg 70 must be between 0 and angle_deg 60"),
     ("mirrors", "angle_deg,images\n200,1\n",
-     "row 1 (line 2): angle_deg 200 is outside (0, 180]"),
+     "row 1 (line 2): angle_deg 200 is outside [0.001, 180]"),
 ]
 
 
@@ -129,6 +131,48 @@ def test_simulate_agrees_with_snell(capsys):
     code, out, _ = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--n", "1.6",
                        "--no-plot")
     assert code == 0 and "tolerance 1e-09 rad: OK" in out
+
+
+class _InvertedEta:
+    """The reference tracer with its refractive ratio inverted: a wrong implementation."""
+
+    def __init__(self):
+        from optics_checks.adapters.reference import ReferenceAdapter
+
+        self._ref = ReferenceAdapter()
+        self.intersect, self.reflect = self._ref.intersect, self._ref.reflect
+
+    def refract(self, d, n, eta):
+        return self._ref.refract(d, n, 1.0 / np.asarray(eta))
+
+
+def test_simulate_names_the_implementation_and_any_can_be_traced(capsys):
+    code, out, _ = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--no-plot",
+                       "--impl", "optics_checks.adapters.reference:ReferenceAdapter")
+    assert code == 0 and "simulation: reference_tracer" in out
+
+
+def test_simulate_rejects_an_inverted_refractive_ratio():
+    from optics_checks.lab.simulate import SimulationMismatch, simulate
+    from optics_checks.protocol import Subject
+
+    with pytest.raises(SimulationMismatch, match="differs from Snell"):
+        simulate([(1, "in", math.radians(30.0), None)], 1.5, Subject(_InvertedEta()))
+
+
+def test_simulate_needs_intersect_refract_reflect(capsys):
+    from optics_checks.lab.simulate import SimulationUnavailable, simulate
+    from optics_checks.protocol import Subject
+
+    class RefractOnly:
+        def refract(self, d, n, eta):
+            raise AssertionError("not called")
+
+    with pytest.raises(SimulationUnavailable, match="lacks intersect, reflect"):
+        simulate([(1, "in", 0.5, None)], 1.5, Subject(RefractOnly()))
+    code, _, err = run(capsys, "snell", DATA / "snell_acrylic.csv", "--simulate", "--no-plot",
+                       "--impl", "json")
+    assert code == 2 and "bad --impl 'json'" in err and len(err.strip().splitlines()) == 1
 
 
 def test_critical_json_and_simulate(tmp_path, capsys):

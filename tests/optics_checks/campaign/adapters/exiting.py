@@ -1,12 +1,11 @@
-"""Calls sys.exit from fresnel, as a script-turned-module might."""
+"""Calls sys.exit as soon as it is imported, as a script turned module might."""
 
 import sys
 
 from optics_checks.adapters.reference import ReferenceAdapter
 
+sys.exit(3)
 
-class Adapter(ReferenceAdapter):
+
+class Adapter(ReferenceAdapter):  # never reached
     name = "exiting"
-
-    def fresnel(self, cos_i, eta):
-        sys.exit(3)
