@@ -63,7 +63,7 @@ class RecordedRun:
 def run_recorded(subject: RecordingSubject, only: Iterable[str] | None,
                  artifacts: Path, timeout: float | None = None) -> RecordedRun:
     """Run the selected checks on ``subject``, saving failure artefacts into ``artifacts``;
-    ``timeout`` is each check's limit in seconds (as for :func:`~optics_checks.registry.run_checks`).
+    ``timeout`` is each check's limit in seconds (as for ``registry.run_checks``).
 
     ``$OPTICS_CHECKS_ARTIFACTS`` is set to ``artifacts`` for the length of the run (and
     restored), so the checks' diagnostics land beside the report.
