@@ -163,6 +163,12 @@ samples = 4000
 """
 
 
+def _default_sigint() -> None:
+    """Give the child a terminal's default SIGINT: a shell starting a job in the background
+    without job control (CI runners may) leaves SIGINT ignored, and Python keeps it so."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig,code,word", [(signal.SIGINT, 130, "interrupted"),
                                           (signal.SIGTERM, 143, "terminated")])
 @pytest.mark.parametrize("workers", ["1", "2"])
@@ -173,7 +179,7 @@ def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, sig, code, word, wor
     p = subprocess.Popen([str(exe), "render", "slow.toml", "-o", "o.png", "--preview", "p.png",
                           "--stats-json", "s.json", "--workers", workers, "-q"], cwd=tmp_path,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         start_new_session=True)
+                         start_new_session=True, preexec_fn=_default_sigint)
     time.sleep(2.5)
     assert p.poll() is None, "the render finished before the signal: make SLOW slower"
     os.killpg(p.pid, sig)
