@@ -25,6 +25,7 @@ from . import limits
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
+from .precision import NAMES as PRECISIONS
 from .shapes import SHAPES, Shape, ShapeParameterError
 
 #: Depth conventions: ``chapter`` counts every reflection or refraction as one level
@@ -59,6 +60,8 @@ class ImageSettings:
     max_depth: int = 5
     depth_convention: str = "chapter"
     min_weight: float = 0.5 / 65535.0
+    #: Floating-point format of the render (:mod:`reference_tracer.precision`).
+    precision: str = "float64"
 
 
 @dataclass(frozen=True)
@@ -158,6 +161,7 @@ def _read_image(t: Table) -> ImageSettings:
         max_depth=t.integer("max_depth", 5, min=1, max=limits.MAX_DEPTH),
         depth_convention=t.string("depth_convention", "chapter", DEPTH_CONVENTIONS),
         min_weight=t.number("min_weight", 0.5 / 65535.0, min=0.0, max=1.0),
+        precision=t.string("precision", "float64", PRECISIONS),
     )
     t.finish()
     check_image_size(s.width, s.height, "image")
