@@ -182,8 +182,11 @@ def _fmt(s: dict) -> str:
 
 def report(results: dict, threads: int) -> list[str]:
     """Markdown tables of every measured ratio."""
-    lines = [f"| config | tracer wall s | POV-Ray +WT{threads} wall s | wall ratio (pairs) | "
-             "tracer CPU s | POV-Ray CPU s | CPU ratio (pairs) |", "|---|---|---|---|---|---|---|"]
+    lines = []
+    if any(name in results for name in CONFIGS):
+        lines = [f"| config | tracer wall s | POV-Ray +WT{threads} wall s | wall ratio (pairs) | "
+                 "tracer CPU s | POV-Ray CPU s | CPU ratio (pairs) |",
+                 "|---|---|---|---|---|---|---|"]
     for name in CONFIGS:
         r = results.get(name)
         if r:
