@@ -97,8 +97,17 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"optics-checks: error: bad --impl {show(args.impl)}: {one_line(why)}",
               file=sys.stderr)
         return 2
+    from .files import atomic_write
     from .registry import run_checks, select
     from .results import format_table
+    if args.json:  # checked before the checks run, not after minutes of them
+        from .files import OutputError, check_target
+
+        try:
+            check_target(args.json, "--json")
+        except OutputError as exc:
+            print(f"optics-checks: error: {exc}", file=sys.stderr)
+            return 2
     try:
         select(args.only)
     except KeyError as exc:
@@ -112,8 +121,13 @@ def _main(argv: Sequence[str] | None) -> int:
     print(format_table(results, title))
     print(f"wall time {wall:.2f} s")
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as f:
-            json.dump({"implementation": subject.name, "dtype": subject.dtype.name,
-                       "capabilities": sorted(subject.capabilities), "seconds": wall,
-                       "results": [r.to_dict() for r in results]}, f, indent=2)
+        report = {"implementation": subject.name, "dtype": subject.dtype.name,
+                  "capabilities": sorted(subject.capabilities), "seconds": wall,
+                  "results": [r.to_dict() for r in results]}
+        try:
+            atomic_write(args.json, lambda f: json.dump(report, f, indent=2), mode="w")
+        except OSError as exc:
+            print(f"optics-checks: error: --json: {one_line(exc.strerror or exc)}",
+                  file=sys.stderr)
+            return 2
     return 0 if all(r.ok for r in results) else 1

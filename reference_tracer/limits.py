@@ -63,6 +63,15 @@ MAX_EXPONENT = 1e6
 MAX_LIGHT_POINTS = 1 << 16
 MAX_TOTAL_LIGHT_POINTS = 1 << 18
 
+#: Memory a render may use beyond its image buffers, whatever the scene (light points,
+#: shading points and shadow rays are processed in chunks that fit it; tested in
+#: tests/hostile/test_memory.py, measured at the maxima by benchmarks/memory.py).
+RENDER_BUDGET_BYTES = 256 << 20
+
+#: Memory per pixel of a render (the float64 image, its transposed copy and the 16-bit
+#: PNG rows): with :data:`MAX_PIXELS` the image part stays near 1 GiB.
+BYTES_PER_PIXEL = 64
+
 #: Image size (scene ``[image]`` and ``--width/--height``): each side, and the pixel
 #: count. The float64 image of 2^24 pixels is 400 MB; the 16-bit PNG is written row
 #: block by row block.

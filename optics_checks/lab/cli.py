@@ -29,7 +29,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..files import atomic_write
+from ..files import OutputError, atomic_write, check_target
 from .data import LabDataError
 
 COMMANDS = ("snell", "mirrors", "critical")
@@ -289,8 +289,20 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
 
     kind = args.lab_command
     err = sys.stderr
-    try:
+    try:  # every output is checked before anything is computed or written
+        if not args.no_plot:
+            plot = args.plot or Path(args.csv).with_suffix(".png")
+            try:
+                check_target(plot, "--plot")
+            except OutputError as e:
+                raise OutputError(f"cannot write plot: {e} (choose another with --plot FILE, "
+                                  "or --no-plot)") from None
+        if args.json_file:
+            check_target(args.json_file, "--json-file")
         res, sim = _compute(args)
+    except OutputError as e:
+        print(f"{prog} {kind}: error: {e}", file=err)
+        return 2
     except LabDataError as e:
         print(f"{prog} {kind}: error: {e}", file=err)
         return 2

@@ -199,6 +199,8 @@ def mutation(draw, data: dict) -> None:
             data["objects"] = objs + [copy.deepcopy(objs[i])
                                       for _ in range(draw(st.integers(1, 24)))]
     elif kind == "shells":  # concentric transparent spheres around the camera's target
+        if not isinstance(data.get("materials", {}), dict):
+            return
         data.setdefault("materials", {})["glass_fuzz"] = {
             "color": [1, 1, 1], "kt": 0.95, "ior": draw(st.sampled_from([1.0, 1.33, 1.5]))}
         cam = data.get("camera", {})

@@ -113,3 +113,25 @@ def test_progress_bar_on_a_terminal_only(tmp_path, monkeypatch, capsys):
     assert len(table.rows) == 20_000
     assert seen["total"] == 20_000 and seen["unit"] == "row"
     assert "reading data.csv" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("target", ["fifo", "link", "nodir/x.json"])
+def test_bad_json_file_leaves_no_plot(tmp_path, target):
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "victim").write_text("keep")
+    os.symlink(tmp_path / "victim", tmp_path / "link")
+    p = tmp_path / "data.csv"
+    p.write_text("critical_deg\n41.5\n42\n")
+    out = command_outcome(main, ["lab", "critical", str(p), "--plot", str(tmp_path / "p.png"),
+                                 "--json-file", str(tmp_path / target)], tmp_path,
+                          "optics-checks lab")
+    assert out.kind == REJECTED, out.detail
+    assert not (tmp_path / "p.png").exists() and (tmp_path / "victim").read_text() == "keep"
+
+
+def test_run_json_to_a_device_is_refused_before_any_check(tmp_path):
+    start = __import__("time").perf_counter()
+    out = command_outcome(main, ["run", "--impl", "reference", "--json", "/dev/null"],
+                          tmp_path, "optics-checks")
+    assert out.kind == REJECTED and "character device" in out.detail
+    assert __import__("time").perf_counter() - start < 20
