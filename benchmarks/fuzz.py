@@ -39,6 +39,14 @@ def _settings(n: int, rng_seed: int):
     return deco
 
 
+def _progress(counts, kind: str) -> None:
+    """Counts so far on stderr every 500 inputs (a long run can be followed, or cut)."""
+    n = sum(c for (k, _), c in counts.items() if k == kind)
+    if n % 500 == 0:
+        row = ", ".join(f"{o} {c}" for (k, o), c in sorted(counts.items()) if k == kind)
+        print(f"  {kind}: {n} so far ({row})", file=sys.stderr, flush=True)
+
+
 def run_scenes(n: int, rng_seed: int, counts, bad, slowest) -> None:
     @_settings(n, rng_seed)
     @given(hs.scene_inputs())
@@ -47,6 +55,7 @@ def run_scenes(n: int, rng_seed: int, counts, bad, slowest) -> None:
         out = harness.scene_outcome(data)
         dt = time.perf_counter() - t0
         counts["scene", out.kind] += 1
+        _progress(counts, "scene")
         slowest.append((dt, out.kind, (data if isinstance(data, str) else repr(data))[:120]))
         slowest.sort(reverse=True)
         del slowest[5:]
@@ -66,6 +75,7 @@ def run_cli(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
     def one(argv):
         out = harness.command_outcome(main, argv, workdir, "reference-tracer")
         counts["cli", out.kind] += 1
+        _progress(counts, "cli")
         if out.kind == harness.BAD:
             bad.append(("cli", out.detail, argv))
         for name in ("out.png", "sub/out.png", "x" * 251 + ".png"):
@@ -119,6 +129,7 @@ def run_csv(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
         argv = ["lab", cmd, str(path), "--no-plot"] + (["--json"] if as_json else [])
         out = harness.command_outcome(main, argv, workdir, "optics-checks lab")
         counts["csv", out.kind] += 1
+        _progress(counts, "csv")
         if out.kind == harness.BAD:
             bad.append(("csv", out.detail, data[:500]))
 

@@ -34,7 +34,7 @@ REJECTED, ACCEPTED, BAD = "rejected", "accepted", "bad"
 
 #: Size accepted scenes are rendered at: enough to hit every object seen by the camera
 #: centre region, small enough for 10⁴ scenes in minutes.
-RENDER_SIZE = (6, 4)
+RENDER_SIZE = (3, 2)
 
 
 @dataclass
