@@ -20,25 +20,10 @@ import pytest
 from reference_tracer.cli import main
 from reference_tracer.image import OutputError, atomic_write, write_together
 
-from .harness import ACCEPTED, REJECTED, command_outcome
+from .harness import ACCEPTED, REJECTED, TINY_SCENE, command_outcome
 
-TINY = """[camera]
-position = [0, -5, 2]
-look_at = [0, 0, 0]
-[image]
-width = 4
-height = 3
-[materials.m]
-color = [1, 0, 0]
-[[objects]]
-shape = "sphere"
-center = [0, 0, 0]
-radius = 1
-material = "m"
-[[lights]]
-type = "point"
-position = [0, -5, 5]
-"""
+TINY = TINY_SCENE
+
 
 
 @pytest.fixture
