@@ -66,7 +66,7 @@ MAX_TOTAL_LIGHT_POINTS = 1 << 18
 #: Memory a render may use beyond its image buffers, whatever the scene (light points,
 #: shading points and shadow rays are processed in chunks that fit it; tested in
 #: tests/hostile/test_memory.py, measured at the maxima by benchmarks/memory.py).
-RENDER_BUDGET_BYTES = 256 << 20
+MEMORY_BUDGET = 256 << 20
 
 #: Memory per pixel of a render (the float64 image, its transposed copy and the 16-bit
 #: PNG rows): with :data:`MAX_PIXELS` the image part stays near 1 GiB.
@@ -82,6 +82,12 @@ MAX_PIXELS = 1 << 24
 #: the integrator's medium stack (media.py) holds this many. A stop-gap until the stack
 #: grows with the scene (issue 18, item 2): then this limit goes (None).
 MAX_TRANSPARENT_SOLIDS: int | None = 8
+
+#: Objects and lights (not counting ambient terms) in one scene: shadow-ray culling keeps
+#: a mask per object over a shadow batch and every query is linear in the object count;
+#: each light costs a pass over all objects per generation (arch-core's numbers).
+MAX_OBJECTS = 1024
+MAX_LIGHTS = 64
 
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256

@@ -229,6 +229,9 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if not isinstance(obj_list, list):
         raise SceneError("objects must be an array of tables ([[objects]])")
     scale = _scene_scale(camera)
+    if len(obj_list) > limits.MAX_OBJECTS:
+        raise SceneError(f"objects: {len(obj_list):,} objects, over the limit of "
+                         f"{limits.MAX_OBJECTS:,}")
     for i, raw in enumerate(obj_list):
         t = Table(raw, f"objects[{i}]")
         shape, params = _read_shape(t)
@@ -260,6 +263,9 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
         else:
             lights.append(light)
     root.finish()
+    if len(lights) > limits.MAX_LIGHTS:
+        raise SceneError(f"lights: {len(lights)} lights (ambient terms not counted), over the "
+                         f"limit of {limits.MAX_LIGHTS}")
     total = sum(getattr(light, "n_points", 1) for light in lights)
     if total > limits.MAX_TOTAL_LIGHT_POINTS:
         raise SceneError(f"lights: {total:,} light points in all, over the limit of "

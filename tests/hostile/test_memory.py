@@ -32,7 +32,7 @@ def peak(case: str, w: int, h: int) -> int:
                                       ("total_max", 4, 1)])
 def test_light_points_at_the_maxima_stay_within_the_budget(case, w, h):
     used = peak(case, w, h)
-    assert used < limits.RENDER_BUDGET_BYTES, f"{case}: {used / 2**20:.0f} MiB"
+    assert used < limits.MEMORY_BUDGET, f"{case}: {used / 2**20:.0f} MiB"
     # Tighter: all light points of one shading batch at once, (3 + 1) float64 per
     # point and pixel, would already take 16 · 65536 · 32 B = 32 MiB for one array.
     assert used < 32 << 20, f"{case}: {used / 2**20:.0f} MiB"
@@ -42,4 +42,4 @@ def test_memory_per_pixel():
     small, large = peak("point", 256, 256), peak("point", 1024, 1024)
     per_pixel = (large - small) / (1024 * 1024 - 256 * 256)
     assert per_pixel < limits.BYTES_PER_PIXEL, f"{per_pixel:.1f} bytes per pixel"
-    assert large < limits.RENDER_BUDGET_BYTES + limits.BYTES_PER_PIXEL * 1024 * 1024
+    assert large < limits.MEMORY_BUDGET + limits.BYTES_PER_PIXEL * 1024 * 1024

@@ -232,3 +232,13 @@ def test_show_and_one_line():
     assert one_line("x\r\ny", 100) == "x\\r\\ny"
     assert len(one_line("x" * 10_000)) <= limits.MAX_MESSAGE
     assert SceneError("two\nlines").args[0] == "two\\nlines"
+
+
+def test_object_and_light_counts_are_capped(tmp_path):
+    data = scene()
+    data["objects"] = [data["objects"][2]] * (limits.MAX_OBJECTS + 1)
+    assert "1,025 objects, over the limit of 1,024" in rejected(tmp_path, data)
+    data = scene()
+    data["lights"] = [data["lights"][0]] * (limits.MAX_LIGHTS + 1)
+    assert "65 lights (ambient terms not counted), over the limit of 64" in rejected(tmp_path,
+                                                                                     data)
