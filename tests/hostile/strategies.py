@@ -180,7 +180,11 @@ def mutation(draw, data: dict) -> None:
         if kind == "delete":
             _delete(data, path)
         elif kind == "scale" and isinstance(node, int | float) and not isinstance(node, bool):
-            _set(data, path, draw(_scaled(float(node) or 1.0)))
+            try:
+                x = float(node) or 1.0
+            except OverflowError:  # an integer past the float range, from an earlier edit
+                x = 1.0
+            _set(data, path, draw(_scaled(x)))
         elif kind == "type":
             _set(data, path, draw(st.sampled_from([[], {}, "x", True, [node], {"v": node}])))
         else:
