@@ -24,7 +24,7 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--pixels", action="store_true", help="also the 2^24-pixel image (slow)")
     args = p.parse_args()
-    cases = [("sphere_max", 64, 48), ("grid_max", 64, 48), ("total_max", 16, 12)]
+    cases = [("sphere_max", 8, 6), ("grid_max", 8, 6), ("total_max", 4, 3)]
     if args.pixels:
         cases.append(("point", 4096, 4096))
     print("case         image      peak above baseline   time")
