@@ -2,11 +2,12 @@
 
 The campaign has ``--impls`` implementations (default 20: the reference adapter, the
 float32 positive controls and the negative controls of ``optics_checks.controls``, in
-turn) × the groups in ``--only``. The single-process baseline runs the very same tasks
-in a loop (``run_task(..., watchdog=False)``, no Dask at all); the campaign runs them
-with ``optics-checks campaign`` semantics (``run_campaign``, fresh output folder), its
-wall time *including* starting and stopping the LocalCluster. The two alternate,
-``--runs`` times each, and the median of each and of the per-pair ratios is printed.
+turn) × the groups in ``--only``. Both sides are timed as **fresh processes**, so both pay
+their imports and start with cold caches (the checks memoise their high-precision
+oracles per process): the baseline process runs the tasks in a loop
+(``run_task(..., watchdog=False)``, no Dask at all); the campaign process runs
+``run_campaign`` into a fresh folder, starting and stopping its LocalCluster. The two
+alternate, ``--runs`` times each; medians of each and of the per-pair ratios are printed.
 
 Usage::
 
@@ -18,6 +19,8 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -56,26 +59,45 @@ def distributed(campaign, workers: int) -> float:
         return time.perf_counter() - t0
 
 
+def child(args) -> None:
+    """One timed side, in this (fresh) process."""
+    campaign = make_campaign(args.impls, args.only.split(","))
+    if args.child == "serial":
+        serial(campaign)
+    else:
+        distributed(campaign, args.workers)
+
+
+def timed(args, side: str) -> float:
+    cmd = [sys.executable, __file__, "--child", side, "--impls", str(args.impls),
+           "--workers", str(args.workers), "--only", args.only]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True)
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--impls", type=int, default=20)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--only", default="reflection,snell,energy,sampling")
+    ap.add_argument("--child", choices=("serial", "campaign"), help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.child:
+        child(args)
+        return
     from optics_checks.campaign.task import build_tasks
 
-    campaign = make_campaign(args.impls, args.only.split(","))
-    n_tasks = len(build_tasks(campaign))
-    serial(campaign)  # warm the imports and caches of this process once
+    n_tasks = len(build_tasks(make_campaign(args.impls, args.only.split(","))))
     one, many, ratios = [], [], []
     for k in range(args.runs):  # alternate, so both see the same machine noise
         if k % 2 == 0:
-            a = serial(campaign)
-            b = distributed(campaign, args.workers)
+            a = timed(args, "serial")
+            b = timed(args, "campaign")
         else:
-            b = distributed(campaign, args.workers)
-            a = serial(campaign)
+            b = timed(args, "campaign")
+            a = timed(args, "serial")
         one.append(a)
         many.append(b)
         ratios.append(a / b)

@@ -34,6 +34,9 @@ TASK_FAILURES = ("timeout", "crash", "memory", "exit")
 COUNT_COLUMNS = ("passed", "failed", "skipped", "error", *TASK_FAILURES)
 #: Resubmissions of a task that lost its worker before it started (to another task's crash).
 MAX_REQUEUE = 3
+#: Environment of LocalCluster workers: one BLAS/OpenMP thread (one task per worker), and
+#: glibc's own malloc trimming.
+WORKER_ENVIRON = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
 #: Memory a worker process needs besides a task's growth (Python, numpy, scipy, Dask).
 WORKER_BASE_MEMORY = 2 * 2**30
 
@@ -50,7 +53,9 @@ def connect(scheduler: str | None, workers: int | None, campaign: Campaign):
         from distributed import Client, LocalCluster
     except ImportError:
         raise DaskMissing(DASK_MISSING) from None
-    address = scheduler or dask.config.get("scheduler-address", None)
+    # the variable is read here too: Dask reads its environment once, when it is imported
+    address = (scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+               or dask.config.get("scheduler-address", None))
     if address:
         return Client(address, timeout="30s"), None
     import logging
@@ -58,8 +63,12 @@ def connect(scheduler: str | None, workers: int | None, campaign: Campaign):
     # A worker that died on a task is not retried elsewhere: the task was the cause (and one
     # that never started there is resubmitted by the client). Saturation 1: a worker holds
     # only the task it runs, so a crash loses nothing else.
+    # Dask's nanny also sets MALLOC_TRIM_THRESHOLD_ in workers, which makes glibc hand every
+    # large numpy temporary back to the system and fault it in again: measured here, the
+    # render and sampling checks ran up to 2x slower in a worker than in a plain process.
     with dask.config.set({"distributed.scheduler.allowed-failures": 0,
-                          "distributed.scheduler.worker-saturation": 1.0}):
+                          "distributed.scheduler.worker-saturation": 1.0,
+                          "distributed.nanny.pre-spawn-environ": WORKER_ENVIRON}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                memory_limit=campaign.memory_limit + WORKER_BASE_MEMORY,
                                host="127.0.0.1", dashboard_address=":0",  # any free port

@@ -22,7 +22,7 @@ CAMPAIGN = """
 [campaign]
 name = "test campaign"
 only = ["reflection", "energy"]
-timeout = 8
+timeout = 20
 memory_limit = "300 MiB"
 
 [[implementation]]

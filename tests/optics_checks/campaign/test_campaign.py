@@ -55,7 +55,7 @@ def test_local_cluster_records_crash_hang_exit_and_leak_and_loses_nothing(local_
     assert len(rows) == len(EXPECTED)  # one row per task, none lost
     by = {(r["implementation"], r["group"]): r for r in rows.values()}
     assert "crashed its worker" in by[("crashing", "reflection")]["message"]
-    assert "after 8 s" in by[("hanging", "reflection")]["message"]
+    assert "after 20 s" in by[("hanging", "reflection")]["message"]
     assert "memory_limit" in by[("leaking", "reflection")]["message"]
     assert "sys.exit(3)" in by[("exiting", "energy")]["message"]
     assert "sys.exit(3)" in by[("exiting", "reflection")]["message"]
@@ -64,9 +64,12 @@ def test_local_cluster_records_crash_hang_exit_and_leak_and_loses_nothing(local_
 
 
 def test_external_cluster_gives_the_same_summary(local_run, campaign_file, external_cluster,
-                                                 tmp_path):
-    summary = run_campaign(load_campaign(campaign_file), tmp_path, scheduler=external_cluster,
-                           log=lambda s: None)
+                                                 tmp_path, monkeypatch):
+    # the cluster named the way a CI job would: DASK_SCHEDULER_ADDRESS, no --scheduler
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", external_cluster)
+    logs = []
+    summary = run_campaign(load_campaign(campaign_file), tmp_path, log=logs.append)
+    assert f"at {external_cluster}" in logs[1]
     assert (tmp_path / "summary.csv").read_text() == (local_run[0] / "summary.csv").read_text()
     assert summary == local_run[1]
 
