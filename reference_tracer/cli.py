@@ -94,6 +94,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--depth", type=_depth,
                    help=f"maximum recursion level (1 = direct light only; at most "
                         f"{limits.MAX_DEPTH})")
+    r.add_argument("--precision", choices=("float64", "float32"),
+                   help="floating-point format of the render (default: the scene's, float64)")
     r.add_argument("--preview", help="also write an 8-bit sRGB preview PNG here")
     r.add_argument("--workers", type=_workers, help="worker processes (default: one per core)")
     r.add_argument("--stats-json", help="write the render statistics as JSON here")
@@ -131,6 +133,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--root", help="golden folder (default: the checkout's golden/)")
     g.add_argument("--no-povray", action="store_true",
                    help="check: skip re-rendering with POV-Ray (tracer comparison only)")
+    g.add_argument("--report", metavar="DIR",
+                   help="check/report: also write an HTML page DIR/index.html (tracer | "
+                        "POV-Ray | |Δ| | FLIP per case)")
     return p
 
 
@@ -139,7 +144,8 @@ def _load(args):
     from .render import with_overrides
     from .scene import check_image_size, load_scene
 
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth,
+                           getattr(args, "precision", None))
     if args.width is not None or args.height is not None:
         check_image_size(scene.image.width, scene.image.height, "--width/--height")
     return scene
@@ -253,6 +259,13 @@ def _cmd_golden(args) -> int:
     if unknown:
         raise UsageError(f"unknown golden case(s): {', '.join(unknown)} "
                          f"(known: {', '.join(sorted(known))})")
+    if args.report is not None:
+        if args.action not in ("check", "report"):
+            raise UsageError(f"--report goes with golden check or golden report, not "
+                             f"{args.action}")
+        rep = Path(args.report)
+        if (rep.exists() and not rep.is_dir()) or not rep.parent.is_dir():
+            raise UsageError(f"--report {args.report!r}: not a directory that can be created")
     if args.action == "list":
         for c in manifest.cases:
             print(f"{c.name:<26} {c.tolerance:<13} {c.width}x{c.height}  {c.exercises}")
@@ -271,6 +284,10 @@ def _cmd_golden(args) -> int:
 
         t0 = time.perf_counter()
         results = golden.check(root, args.cases or None, povray=not args.no_povray)
+        if args.report:
+            from .povray.golden_report import write_golden_report
+
+            print(f"wrote {write_golden_report(results, args.report, root)}")
         if args.action == "report":
             print(f"wrote {golden.write_report(results, root, time.perf_counter() - t0)}")
     except PovrayError as e:

@@ -9,7 +9,6 @@ order, so the image is bit-identical whatever the number of workers or the tile 
 from __future__ import annotations
 
 import dataclasses
-import multiprocessing
 import os
 import signal
 import sys
@@ -46,7 +45,8 @@ def _render_tile(bounds: tuple[int, int]) -> tuple[int, np.ndarray, RenderStats]
     pixels = np.arange(a, b, dtype=np.int64)
     o, d = primary_rays(integ.scene.camera, img.width, img.height, pixels)
     stats = RenderStats()
-    acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
+    with np.errstate(**integ.errstate):
+        acc = integ.render_pixels(o, d, pixels, b - a, a, stats)
     return a, acc, stats
 
 
@@ -58,10 +58,10 @@ def _worker_signals() -> None:
 
 
 def with_overrides(scene: Scene, width: int | None = None, height: int | None = None,
-                   max_depth: int | None = None) -> Scene:
-    """A copy of ``scene`` with its image size or recursion depth replaced."""
-    changes = {k: v for k, v in (("width", width), ("height", height), ("max_depth", max_depth))
-               if v is not None}
+                   max_depth: int | None = None, precision: str | None = None) -> Scene:
+    """A copy of ``scene`` with its image size, recursion depth or precision replaced."""
+    changes = {k: v for k, v in (("width", width), ("height", height), ("max_depth", max_depth),
+                                 ("precision", precision)) if v is not None}
     if not changes:
         return scene
     return dataclasses.replace(scene, image=dataclasses.replace(scene.image, **changes))
@@ -69,7 +69,8 @@ def with_overrides(scene: Scene, width: int | None = None, height: int | None = 
 
 def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None = None,
            progress: bool = False, world: type[World] = World) -> tuple[np.ndarray, RenderStats]:
-    """Render ``scene`` to a linear float64 image of shape (H, W, 3).
+    """Render ``scene`` to a linear image of shape (H, W, 3), in the scene's precision
+    (float64 unless ``[image] precision`` says float32).
 
     Parameters
     ----------
@@ -96,7 +97,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         workers = 1 if n_pix < MIN_PIXELS_FOR_POOL else (os.cpu_count() or 1)
     tiles = [(a, min(a + tile_pixels, n_pix)) for a in range(0, n_pix, tile_pixels)]
     _INTEGRATOR = Integrator(scene, world)
-    out = np.empty((3, n_pix))
+    out = np.empty((n_pix, 3), dtype=_INTEGRATOR.dtype)  # the image's own layout: no copy
     stats = RenderStats(workers=workers)
     bar = None
     if progress and sys.stderr.isatty():
@@ -105,17 +106,19 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         bar = tqdm(total=n_pix, unit="px", unit_scale=True, delay=1.0, leave=False)
     try:
         if workers > 1 and len(tiles) > 1:
+            import multiprocessing  # only a pooled render needs it (start-up time)
+
             ctx = multiprocessing.get_context("fork")
             with ctx.Pool(workers, initializer=_worker_signals) as pool:
                 for a, acc, st in pool.imap_unordered(_render_tile, tiles):
-                    out[:, a : a + acc.shape[1]] = acc
+                    out[a : a + acc.shape[1]] = acc.T
                     stats.add(st)
                     if bar is not None:
                         bar.update(acc.shape[1])
         else:
             for tile in tiles:
                 a, acc, st = _render_tile(tile)
-                out[:, a : a + acc.shape[1]] = acc
+                out[a : a + acc.shape[1]] = acc.T
                 stats.add(st)
                 if bar is not None:
                     bar.update(acc.shape[1])
@@ -124,7 +127,7 @@ def render(scene: Scene, *, workers: int | None = None, tile_pixels: int | None 
         if bar is not None:
             bar.close()
     stats.seconds = time.perf_counter() - start
-    return out.T.reshape(img.height, img.width, 3), stats
+    return out.reshape(img.height, img.width, 3), stats
 
 
 def render_file(path: str | Path, width: int, height: int) -> np.ndarray:
