@@ -63,11 +63,6 @@ MAX_EXPONENT = 1e6
 MAX_LIGHT_POINTS = 1 << 16
 MAX_TOTAL_LIGHT_POINTS = 1 << 18
 
-#: Memory a render may use beyond its image buffers, whatever the scene (light points,
-#: shading points and shadow rays are processed in chunks that fit it; tested in
-#: tests/hostile/test_memory.py, measured at the maxima by benchmarks/memory.py).
-MEMORY_BUDGET = 256 << 20
-
 #: Memory per pixel of a render (the float64 image, its transposed copy and the 16-bit
 #: PNG rows): with :data:`MAX_PIXELS` the image part stays near 1 GiB.
 BYTES_PER_PIXEL = 64
@@ -106,5 +101,6 @@ MAX_MESSAGE = 400
 #: Working set of one render process in bytes, the final image buffers excluded (the
 #: float64 image and its 16-bit copy, 30 bytes a pixel): the integrator splits any
 #: generation of rays whose temporaries would exceed a quarter of it (integrator.ray_cap),
-#: and light points are shaded 16 at a time, so no legal scene needs more.
+#: and light points are shaded 16 at a time, so no legal scene needs more (tested in
+#: tests/hostile/test_memory.py, measured at the maxima by benchmarks/memory.py).
 MEMORY_BUDGET = 256 << 20
