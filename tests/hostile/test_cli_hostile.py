@@ -154,6 +154,17 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+def _wait_for_sigterm_handler(pid: int, timeout: float = 120.0) -> None:
+    """Until the CLI has installed its SIGTERM handler (Linux: bit 15 of SigCgt)."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("SigCgt:") and int(line.split()[1], 16) & (1 << 14):
+                return
+        time.sleep(0.05)
+    raise AssertionError("the CLI never installed its SIGTERM handler")
+
+
 @pytest.mark.parametrize("sig,code,word", [(signal.SIGINT, 130, "interrupted"),
                                           (signal.SIGTERM, 143, "terminated")])
 @pytest.mark.parametrize("workers", ["1", "2"])
@@ -165,7 +176,8 @@ def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, sig, code, word, wor
                           "--stats-json", "s.json", "--workers", workers, "-q"], cwd=tmp_path,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True, preexec_fn=_default_sigint)
-    time.sleep(2.5)
+    _wait_for_sigterm_handler(p.pid)  # under load, imports alone can take seconds
+    time.sleep(2.0)  # rendering (and the pool's workers) started
     assert p.poll() is None, "the render finished before the signal: make SLOW slower"
     os.killpg(p.pid, sig)
     out, err = p.communicate(timeout=60)

@@ -129,9 +129,13 @@ def test_bad_json_file_leaves_no_plot(tmp_path, target):
     assert not (tmp_path / "p.png").exists() and (tmp_path / "victim").read_text() == "keep"
 
 
-def test_run_json_to_a_device_is_refused_before_any_check(tmp_path):
-    start = __import__("time").perf_counter()
+def test_run_json_to_a_device_is_refused_before_any_check(tmp_path, monkeypatch):
+    from optics_checks import registry
+
+    def never(*a, **k):
+        raise AssertionError("checks ran before the output was checked")
+
+    monkeypatch.setattr(registry, "run_checks", never)
     out = command_outcome(main, ["run", "--impl", "reference", "--json", "/dev/null"],
                           tmp_path, "optics-checks")
     assert out.kind == REJECTED and "character device" in out.detail
-    assert __import__("time").perf_counter() - start < 20

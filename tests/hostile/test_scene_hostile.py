@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import copy
 import os
-import time
 
 import numpy as np
 import pytest
@@ -89,13 +88,17 @@ def test_nesting_inside_strings_and_comments_does_not_count(tmp_path):
     assert msg.startswith("x is not a known key (known: camera, image, lights,")
 
 
-def test_large_file_is_rejected_fast(tmp_path):
+def test_large_file_is_rejected_before_parsing(tmp_path, monkeypatch):
+    import tomllib
+
+    def never(*a, **k):
+        raise AssertionError("a file over the cap reached the parser")
+
+    monkeypatch.setattr(tomllib, "loads", never)
     p = tmp_path / "big.toml"
     p.write_bytes(b"#" * (10 << 20))
-    t = time.perf_counter()
     with pytest.raises(SceneError, match="over the limit"):
         load_scene(p)
-    assert time.perf_counter() - t < 1.0
 
 
 @pytest.mark.parametrize("kind", ["fifo", "dev_zero", "dir"])
@@ -187,12 +190,18 @@ def test_nested_transparent_shells_render_finite():
     {"type": "tube", "start": [0, 0, 9], "end": [1, 0, 9], "samples": 10**12},
 ])
 def test_light_point_caps_are_checked_before_allocating(tmp_path, light):
+    import tracemalloc
+
     data = scene()
     data["lights"] = [light]
-    t = time.perf_counter()
-    assert "limit of 65,536" in rejected(tmp_path, data) or "<= 65536" in rejected(
-        tmp_path, data)
-    assert time.perf_counter() - t < 1.0
+    tracemalloc.start()
+    try:
+        msg = rejected(tmp_path, data)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert "limit of 65,536" in msg or "<= 65536" in msg
+    assert peak < 8 << 20  # refused before any light point is allocated
 
 
 def test_total_light_points_cap(tmp_path):
