@@ -63,22 +63,15 @@ from ..world import World
 from .export import export_scene
 from .golden_oracle import OracleError, oracle_image
 from .run import povray_command, povray_version, render_sdl
-from .tolerances import (
-    CONTACT_KINDS,
-    POV_MIN_ISECT_DEPTH,
-    POV_SHADOW_TOLERANCE,
-    PovrayToleranceWorld,
-    contact_pixels,
-    shadow_rays,
-)
+from .tolerances import CONTACT_KINDS as CONTACT_KINDS  # re-exported: the golden vocabulary
+from .tolerances import POV_MIN_ISECT_DEPTH as POV_MIN_ISECT_DEPTH
+from .tolerances import POV_SHADOW_TOLERANCE as POV_SHADOW_TOLERANCE
+from .tolerances import PovrayToleranceWorld, contact_pixels, shadow_rays
 
 #: The golden folder of a source checkout: <repo>/golden.
 DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "golden"
 
 TOLERANCE_CLASSES = ("exact", "exact-contact", "masked")
-
-__all__ = ["CONTACT_KINDS", "POV_MIN_ISECT_DEPTH", "POV_SHADOW_TOLERANCE",
-           "PovrayToleranceWorld"]  # re-exported from .tolerances; the rest is public too
 
 #: An ``exact-contact`` case fails when its excluded-pixel count moves by more than this
 #: from the manifest's ``excluded`` (the pixels it hides cannot grow unnoticed).
