@@ -27,10 +27,11 @@ Tolerance classes (:mod:`reference_tracer.compare`):
     overlapping transparent spheres, or rays bounce into the hinge of two mirrors. A
     pixel is excluded only if it differs from POV-Ray by more than 2/65535 **and** one
     of its rays comes that close to a surface (:func:`.tolerances.contact_pixels`,
-    from the rays' roots alone); the manifest records how many (``excluded``, with
-    ``excluded_why``) and the check fails when the count moves by more than
-    :data:`EXCLUDED_SLACK` pixels. A render with the tolerances emulated
-    (:class:`.tolerances.PovrayToleranceWorld`) must also match POV-Ray on every pixel.
+    from the rays' roots alone); the manifest records how many (``excluded``) and why
+    (``excluded_why``, which must name each contact kind that excludes a pixel), and the
+    check fails when the count moves by more than :data:`EXCLUDED_SLACK` pixels. A
+    render with the tolerances emulated (:class:`.tolerances.PovrayToleranceWorld`) must
+    also match POV-Ray on every pixel.
 ``masked``
     the scene uses the chapter's own model, exported with ``--approximate``; the
     exact criterion applies against POV-Ray on the pixels of a geometric mask where the
@@ -358,6 +359,10 @@ def _check_contacts(c: Case, res: CaseResult, scene: Scene, ours: np.ndarray,
     if abs(res.excluded - c.excluded) > EXCLUDED_SLACK:
         res.problems.append(f"{res.excluded} px excluded (justified by POV-Ray's tolerances), "
                             f"the manifest records {c.excluded} ± {EXCLUDED_SLACK}")
+    unnamed = [k for k, n in res.excluded_by.items() if n and k not in c.excluded_why]
+    if unnamed:
+        res.problems.append(f"pixels excluded for {', '.join(unnamed)}, which excluded_why "
+                            f"does not name")
     return ~justified
 
 

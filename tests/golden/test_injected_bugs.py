@@ -45,3 +45,12 @@ def test_smallest_reported_perturbation_is_detected(family, monkeypatch):
     make, names = FAMILIES[family]
     make(1.0 + DETECTED[family])(monkeypatch)
     assert any(not golden.check_case(CASES[n], povray=False).passed for n in names), family
+
+
+def test_golden_check_exits_1_when_a_bug_fails_a_case(monkeypatch, capsys):
+    from reference_tracer.cli import main
+
+    assert main(["golden", "check", "shadow_one", "--no-povray"]) == 0
+    BUGS["transparent-no-shadow"][0](monkeypatch)
+    assert main(["golden", "check", "shadow_one", "--no-povray"]) == 1
+    assert "0 of 1 golden cases pass" in capsys.readouterr().out

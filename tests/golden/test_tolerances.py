@@ -104,3 +104,11 @@ def test_a_few_unexplained_pixels_fail_an_exact_case(monkeypatch):
     r = golden.check_case(CASES["attenuation"], povray=False)
     assert r.comparison.passed  # the bare criterion would pass
     assert not r.passed and r.unjustified == 5 and "no ray within" in r.problems[0]
+
+
+def test_excluded_why_must_name_the_contact_kinds():
+    c = CASES["mirrors_60"]
+    assert golden.check_case(c, povray=False).passed
+    vague = dataclasses.replace(c, excluded_why="rays reflected into the hinge")
+    r = golden.check_case(vague, povray=False)
+    assert not r.passed and "hit-1e-4" in r.problems[0]
