@@ -167,8 +167,8 @@ def material(color: Sequence[float] = WHITE, *, ka: float = 0.0, kd: float = 0.0
 
 
 def shape(kind: str, *values: Any, mat: str, **optional: Any) -> dict[str, Any]:
-    """An ``[[objects]]`` entry: shape ``kind`` from its required fields in the order its
-    oracle declares them (:mod:`optics_checks.shapes`), optional fields by name."""
+    """An ``[[objects]]`` entry of shape ``kind``: positional values fill its fields in the
+    order its oracle declares them (:mod:`optics_checks.shapes`), the rest by name."""
     return {**shapes.entry(kind, *values, **optional), "material": mat}
 
 

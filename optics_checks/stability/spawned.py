@@ -1,6 +1,8 @@
 """Self-intersection cases: exact surface points, directions and answers (mpmath).
 
-For each shape kind a unit-size shape is scaled by ``s = 10^k`` (k = −8, −6, …, 8) and
+For each shape kind with an oracle (:data:`optics_checks.shapes.ORACLES`, which draws the
+instances and samples their exact surface points) a unit-size shape is scaled by
+``s = 10^k`` (k = −8, −6, …, 8) and
 translated by ``s·10^U(−1, 3)`` in a random direction (pbrt-v4 ``TestReintersectConvex``
 draws scales and translations the same way; docs/verification-methods.md §2.4). Its
 parameters are rounded to the implementation's dtype, exact surface points are computed
