@@ -196,8 +196,8 @@ class PovrayRun:
 def run_povray(sdl: str, width: int, height: int, n_threads: int, workdir: Path) -> PovrayRun:
     """Render SDL with POV-Ray and time the whole process.
 
-    The command is the exporter's reproducible one (:func:`reference_tracer.povray.
-    povray_command`: ``-D -A +FN16 File_Gamma=1.0``) with ``+WT<n_threads>``.
+    The command is the project's one (:func:`reference_tracer.povray.run.povray_command`:
+    ``-D -A +FN16 File_Gamma=1.0``) with ``+WT<n_threads>``.
 
     Parameters
     ----------
@@ -225,8 +225,7 @@ def run_povray(sdl: str, width: int, height: int, n_threads: int, workdir: Path)
     pov.write_text(sdl, encoding="utf-8")
     if png.exists():
         png.unlink()
-    cmd = [exe, *povray_command(str(pov), str(png), width, height)[1:]]
-    cmd = [f"+WT{n_threads}" if c == "+WT1" else c for c in cmd]
+    cmd = [exe, *povray_command(str(pov), str(png), width, height, threads=n_threads)[1:]]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False, cwd=workdir)
     wall = time.perf_counter() - t0

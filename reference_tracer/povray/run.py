@@ -59,9 +59,13 @@ def povray_version() -> str:
     return m.group(1) if m else "unknown"
 
 
-def povray_command(pov: str, png: str, width: int, height: int) -> list[str]:
-    """The headless, reproducible command line (§2 output, §10 ``+WT1``)."""
-    return ["povray", "-D", "-A", "+WT1", "+FN16", "File_Gamma=1.0", f"+W{width}",
+def povray_command(pov: str, png: str, width: int, height: int, threads: int = 1) -> list[str]:
+    """The headless command line (§2 output); ``+WT1`` by default, reproducible (§10).
+
+    ``threads`` > 1 is for timing only: POV-Ray's shadow cache makes such renders depend
+    on the order of the render blocks.
+    """
+    return ["povray", "-D", "-A", f"+WT{threads}", "+FN16", "File_Gamma=1.0", f"+W{width}",
             f"+H{height}", f"+I{pov}", f"+O{png}"]
 
 

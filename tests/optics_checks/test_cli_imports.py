@@ -1,0 +1,49 @@
+"""The command line imports the implementation first, and the tracer only when asked for."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+
+PROBE = textwrap.dedent("""
+    import json, sys
+    from optics_checks.cli import _parser, main
+    _parser()
+    after_parser = [m for m in sys.modules if m.startswith("reference_tracer")]
+    code = main(sys.argv[1:]) if len(sys.argv) > 1 else None
+    names = list(sys.modules)
+    print(json.dumps({"after_parser": after_parser, "code": code, "modules": names}))
+""")
+
+
+def probe(tmp_path, *argv):
+    (tmp_path / "tiny_impl.py").write_text(
+        "import numpy as np\n"
+        "def reflect(d, n):\n"
+        "    d, n = np.asarray(d), np.asarray(n)\n"
+        "    return d - 2 * np.sum(d * n, axis=1, keepdims=True) * n\n", encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-c", PROBE, *argv], capture_output=True, text=True,
+                          cwd=tmp_path, check=False, env={"PYTHONPATH": str(tmp_path),
+                                                          "PATH": "/usr/bin:/bin"})
+    assert proc.stdout, proc.stderr
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_building_the_parser_imports_no_tracer_module(tmp_path):
+    assert probe(tmp_path)["after_parser"] == []
+
+
+def test_run_loads_the_implementation_before_the_checks_and_never_the_tracer(tmp_path):
+    out = probe(tmp_path, "run", "--impl", "tiny_impl", "--only", "reflection")
+    mods = out["modules"]
+    assert out["code"] in (0, 1)
+    assert not [m for m in mods if m.startswith("reference_tracer")]
+    checks = [i for i, m in enumerate(mods) if m.startswith("optics_checks.checks")]
+    assert checks and mods.index("tiny_impl") < min(checks)
+
+
+def test_the_reference_tracer_is_imported_when_asked_for(tmp_path):
+    out = probe(tmp_path, "run", "--impl", "reference", "--only", "reflection")
+    assert out["code"] == 0 and "reference_tracer" in out["modules"]
