@@ -217,10 +217,63 @@ def fix(path: Path, root: Path = ROOT) -> bool:
                 or _default_page(text))
         if page is not None:
             new = declare(path, new, page)
+    if path.suffix == ".py" and new != text:
+        new = shorten(new)
     if new != text:
         path.write_text(new, encoding="utf-8")
         return True
     return False
+
+
+def _docstring_lines(tree) -> set[int]:
+    """Line numbers strictly inside multi-line docstrings (not their quote lines)."""
+    import ast
+
+    inside: set[int] = set()
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        first = body[0] if isinstance(body, list) and body else None
+        if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) \
+                and isinstance(first.value.value, str):
+            inside.update(range(first.lineno + 1, first.end_lineno))
+    return inside
+
+
+def shorten(text: str, width: int = 100) -> str:
+    """Python source with over-long citation lines split: a trailing comment moves above its
+    code, a comment line or a docstring line breaks at the last space before ``width``.
+    Lines it cannot split safely are left as they are (the caller reports them)."""
+    import ast
+
+    try:
+        tree = ast.parse(text)
+    except SyntaxError:
+        return text
+    doc = _docstring_lines(tree)
+    out = []
+    for n, line in enumerate(text.split("\n"), start=1):
+        if len(line) <= width or "docs/" not in line:
+            out.append(line)
+            continue
+        indent = line[: len(line) - len(line.lstrip())]
+        code, hash_, comment = line.partition("  # ")
+        if hash_ and code.strip() and '"' not in comment and "'" not in comment \
+                and len(indent + "# " + comment) <= width:
+            out += [indent + "# " + comment, code.rstrip()]
+            continue
+        prefix = indent + "# " if line.lstrip().startswith("# ") else indent
+        if line.lstrip().startswith("# ") or (n in doc and '"""' not in line):
+            cut = line.rfind(" ", len(prefix) + 1, width + 1)
+            if cut > len(prefix):
+                out += [line[:cut].rstrip(), prefix + line[cut + 1:].lstrip()]
+                continue
+        out.append(line)
+    new = "\n".join(out)
+    try:
+        ast.parse(new)
+    except SyntaxError:
+        return text
+    return new
 
 
 def main(argv: list[str]) -> int:

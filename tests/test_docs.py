@@ -72,3 +72,15 @@ def test_the_rewrite_names_the_repository_pages():
                    "docs/verification-methods.md §7\n# (docs/chapter-formulas.md\n# §12) and "
                    "docs/performance-anchors.md §3\n")
     assert RULES.problems_in(new) == [] and RULES.rewrite(new) == new
+
+
+def test_the_rewrite_keeps_lines_short():
+    src = ('def f():\n    """Summary.\n\n    ' + "word " * 12 + 'docs/chapter-formulas.md §11 '
+           + "and more " * 4 + '\n    """\n'
+           '    x = 1.0 / (a + b * d)  # attenuation, docs/chapter-formulas.md §6, ' + "long " * 9
+           + '\n    return x\n')
+    new = RULES.shorten(src)
+    assert max(len(ln) for ln in new.splitlines()) <= 100
+    assert new.split() == RULES.shorten(new).split()  # idempotent
+    compile(new, "<rewritten>", "exec")
+    assert "    # attenuation, docs/chapter-formulas.md §6," in new
