@@ -17,7 +17,8 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from ..fields import SceneError, Table
+from ..fields import SceneError, Table, show
+from ..limits import MAX_LIGHT_POINTS, MAX_SEED
 from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
 from ..vec import column, norm
 from .attenuation import attenuation, read_attenuation
@@ -59,6 +60,34 @@ class AreaLight(Light):
 
     def bounds(self) -> tuple[np.ndarray, float]:
         return self._bounds
+
+    def povray(self, sdl, where, shadowless, look):
+        if self.strategy == "grid":
+            return [self._povray_grid(sdl, where, shadowless, look)]
+        # N point lights of colour/N, each with its own attenuation
+        # (docs/povray-semantics.md §4)
+        n = self.n_points
+        out = []
+        for k in range(n):
+            pos = self.points[:, k]
+            scale, fade = sdl.fade_at(self.attenuation, where, pos, look)
+            out.append(f"light_source {{ {sdl.vec(pos)} color rgb "
+                       f"{sdl.vec(self.color * (scale / n))}{fade}{shadowless} }}")
+        return out
+
+    def _povray_grid(self, sdl, where, shadowless, look) -> str:
+        """``area_light`` for the ``grid`` strategy (docs/povray-semantics.md §4: full-span
+        grid, centre shading)."""
+        c = self.centre.reshape(3)
+        n1, n2, a1, a2 = self.grid
+        if n2 == 1:  # a tube: POV-Ray needs a second axis; n2 = 1 puts no offset on it
+            a2 = sdl.perpendicular(a1)
+        if n1 == 1:
+            a1 = sdl.perpendicular(a2)
+        scale, fade = sdl.fade_at(self.attenuation, where, c, look)
+        # no jitter, default adaptive = full subdivision → the recursive weights
+        return (f"light_source {{ {sdl.vec(c)} color rgb {sdl.vec(self.color * scale)} "
+                f"area_light {sdl.vec(a1)}, {sdl.vec(a2)}, {n1}, {n2}{fade}{shadowless} }}")
 
     def illuminate(self, p: np.ndarray) -> Iterator[Illumination]:
         """Records of :data:`POINTS_PER_RECORD` points, made one at a time (lights/base.py)."""
@@ -113,8 +142,8 @@ def _common(t: Table, shape_kind: str):
                              "(give grid = [n1, n2])")
         n = 0
     else:
-        n = t.integer("samples", 16, min=1, max=1 << 20)
-    seed = t.integer("seed", 0, min=0)
+        n = t.integer("samples", 16, min=1, max=MAX_LIGHT_POINTS)
+    seed = t.integer("seed", 0, min=0, max=MAX_SEED)
     kw = dict(color=t.color("color", [1.0, 1.0, 1.0]), strategy=strategy,
               attenuation_coeffs=read_attenuation(t), shadows=t.boolean("shadows", True))
     return strategy, n, np.random.default_rng(seed), kw
@@ -124,8 +153,11 @@ def _grid(t: Table, centre, a1, a2, dims_default):
     raw = t.raw("grid", dims_default)
     if (not isinstance(raw, list) or len(raw) != 2
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
-        raise SceneError(f"{t.name('grid')} must be two integers >= 1 (got {raw!r})")
+        raise SceneError(f"{t.name('grid')} must be two integers >= 1 (got {show(raw)})")
     n1, n2 = raw
+    if n1 * n2 > MAX_LIGHT_POINTS:  # checked before any point is allocated
+        raise SceneError(f"{t.name('grid')} {show(raw)} gives {show(n1 * n2)} light points, "
+                         f"over the limit of {MAX_LIGHT_POINTS:,}")
     u = np.arange(n1) / (n1 - 1) - 0.5 if n1 > 1 else np.zeros(1)
     v = np.arange(n2) / (n2 - 1) - 0.5 if n2 > 1 else np.zeros(1)
     uu, vv = np.meshgrid(u, v, indexing="ij")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column
-from .base import BoundingSphere, Shape
+from .base import BoundingSphere, Shape, point, size3
 
 
 class Box(Shape):
@@ -16,6 +16,7 @@ class Box(Shape):
     """
 
     kind = "box"
+    fields = {"center": point(), "size": size3()}
     max_roots = 2
     closed = True
     convex = True
@@ -26,6 +27,12 @@ class Box(Shape):
         self.lo = self.centre - self.half
         self.hi = self.centre + self.half
 
+    @classmethod
+    def povray(cls, p, sdl):
+        c = np.asarray(p["center"], dtype=np.float64)
+        h = np.asarray(p["size"], dtype=np.float64) * 0.5
+        return f"box {{ {sdl.vec(c - h)}, {sdl.vec(c + h)}", ""
+
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         # slab method (Kay & Kajiya 1986); a ray parallel to a slab (d_i = ±0) is
         # inside it for every t or for none, decided from the origin alone
@@ -35,8 +42,9 @@ class Box(Shape):
             t_a = (self.lo - o) * inv
             t_b = (self.hi - o) * inv
         inside = (o >= self.lo) & (o <= self.hi)
-        near = np.where(parallel, np.where(inside, -np.inf, np.inf), np.minimum(t_a, t_b))
-        far = np.where(parallel, np.where(inside, np.inf, -np.inf), np.maximum(t_a, t_b))
+        inf = np.asarray(np.inf, dtype=t_a.dtype)  # keeps the render's precision
+        near = np.where(parallel, np.where(inside, -inf, inf), np.minimum(t_a, t_b))
+        far = np.where(parallel, np.where(inside, inf, -inf), np.maximum(t_a, t_b))
         t0 = np.max(near, axis=0)
         t1 = np.min(far, axis=0)
         hit = t0 <= t1
@@ -51,7 +59,7 @@ class Box(Shape):
 
     def normal(self, p: np.ndarray) -> np.ndarray:
         axis, side = self._face(p)
-        n = np.zeros(p.shape)
+        n = np.zeros(p.shape, dtype=p.dtype)
         n[axis, np.arange(p.shape[1])] = side
         return n
 

@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import precision
 from ..roots import quartic
 from ..vec import column, dot, norm, normalize, orthonormal_basis
-from .base import BoundingSphere, Shape, ShapeParameterError
+from .base import BoundingSphere, Shape, ShapeParameterError, direction, length, point
 
 #: Relative inflation of the bounding sphere used to cull rays before the quartic:
 #: covers the rounding of the perpendicular distance (≈ eps·|o|) for origins up to
@@ -24,6 +25,11 @@ _CULL_SLACK = 1e-6
 #: into a pair ``±i√ε``; accepting it admits near misses closer than ~``4ε(R+r)²/r``
 #: (a few ulps), far below the spawn offset, so spawned rays never re-hit.
 _PAIR_TOL = 2.0 * float(np.sqrt(np.finfo(np.float64).eps))
+
+
+def _pair_tol(x: np.ndarray) -> float:
+    """:data:`_PAIR_TOL` in the precision of ``x`` (``2√ε``)."""
+    return 2.0 * float(np.sqrt(precision.of(x).eps))
 
 
 class Torus(Shape):
@@ -41,6 +47,8 @@ class Torus(Shape):
     """
 
     kind = "torus"
+    fields = {"center": point(), "axis": direction(), "major_radius": length(),
+              "minor_radius": length()}
     max_roots = 4
     closed = True
 
@@ -56,9 +64,23 @@ class Torus(Shape):
         self.u, self.v = orthonormal_basis(self.axis)
         self.bound = self.major + self.minor
 
+    @classmethod
+    def povray(cls, p, sdl):
+        # docs/povray-semantics.md §7: POV-Ray's torus has axis y; map y to the axis with a
+        # rotation matrix
+        a = np.asarray(p["axis"], dtype=np.float64)
+        a = a / np.linalg.norm(a)
+        u = sdl.perpendicular(a)
+        u = u / np.linalg.norm(u)
+        w = np.cross(u, a)
+        c = np.asarray(p["center"], dtype=np.float64)
+        m = ", ".join(sdl.num(x) for x in (*u, *a, *w, *c))
+        return (f"torus {{ {sdl.num(p['major_radius'])}, {sdl.num(p['minor_radius'])}",
+                f" matrix <{m}>")
+
     def roots(self, o: np.ndarray, d: np.ndarray) -> np.ndarray:
         n = o.shape[1]
-        out = np.full((4, n), np.inf)
+        out = np.full((4, n), np.inf, dtype=o.dtype)
         # cull with the bounding sphere (perpendicular distance of the line)
         oc = o - self.centre
         b_half = dot(oc, d)
@@ -82,7 +104,7 @@ class Torus(Shape):
         a1 = 4.0 * e * k - 8.0 * big * big * (x * dx + y * dy)
         # a0 = k² − 4R²ρ², factored: k − 2Rρ = (core − r)(core + r)
         a0 = (core - small) * (core + small) * (k + 2.0 * big * rho)
-        t = quartic((a3, a2, a1, a0), pair_tol=_PAIR_TOL)
+        t = quartic((a3, a2, a1, a0), pair_tol=_pair_tol(a0))
         out[:, idx] = -b_half[idx] + self.bound * t
         return out
 
