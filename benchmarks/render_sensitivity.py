@@ -7,14 +7,20 @@ after the bracket). Binary perturbations (one level more or less, a shifted supe
 grid) are reported as detected or not. The renderers are in
 ``optics_checks/adapters/reference_perturbed.py``.
 
-Timings: wall time of ``optics-checks run --only render`` on the reference (median of
-``--repeat`` runs), POV-Ray and Mitsuba (one run each, optional), with the 1-minute load
-average before and after (the machine may be shared: the spread says how noisy).
+Timings: wall and CPU time of ``optics-checks run --only render`` on the reference (median
+of ``--repeat`` runs), POV-Ray and Mitsuba (one run each, optional), with the 1-minute load
+average before and after (the machine may be shared: wall time then says little, CPU time
+is what the run costs).
+
+False alarms: ``--false-alarms N`` runs the geometric checks Mitsuba can express with N
+sampler seeds (Mitsuba is correct: every failure is a false alarm of the Monte Carlo
+noise) and reports the failures and the worst and median ratio of error to bound.
 
 Usage::
 
     python benchmarks/render_sensitivity.py            # sweep, markdown table
     python benchmarks/render_sensitivity.py --timings  # + render-group timings
+    python benchmarks/render_sensitivity.py --no-sweep --false-alarms 20
     python benchmarks/render_sensitivity.py --json out.json
 """
 
@@ -24,6 +30,7 @@ import argparse
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -107,21 +114,53 @@ def sweep() -> list[dict]:
     return rows
 
 
-def _cli_wall(impl: str) -> float:
+#: Checks whose Monte Carlo noise on Mitsuba makes them statistical.
+MITSUBA_CHECKS = ["render_pixel_sampling", "render_refraction_index",
+                  "render_reflection_direction", "render_recursion_depth"]
+
+
+def false_alarms(seeds: int) -> dict:
+    """Failures of the geometric checks on (correct) Mitsuba over ``seeds`` sampler seeds."""
+    from optics_checks.adapters.mitsuba import MitsubaAdapter
+
+    counts = {c: 0 for c in MITSUBA_CHECKS}
+    ratios: dict[str, list[float]] = {c: [] for c in MITSUBA_CHECKS}
+    for seed in range(seeds):
+        impl = MitsubaAdapter()
+        impl.render_seed = 1000 + seed
+        for r in run_checks(impl, MITSUBA_CHECKS):
+            counts[r.name] += r.status != "passed"
+            if r.worst_error is not None and r.bound:
+                ratios[r.name].append(r.worst_error / r.bound)
+        print(f"seed {1000 + seed}: {counts}", file=sys.stderr)
+    return {"seeds": seeds, "failures": counts,
+            "worst_ratio": {c: max(v) if v else None for c, v in ratios.items()},
+            "median_ratio": {c: statistics.median(v) if v else None
+                             for c, v in ratios.items()}}
+
+
+def _cli_time(impl: str) -> tuple[float, float]:
+    """Wall and CPU (user + system of the child and its workers) seconds of one run."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     subprocess.run([sys.executable, "-m", "optics_checks", "run", "--impl", impl, "--only",
                     "render"], check=False, capture_output=True)
-    return time.perf_counter() - t
+    wall = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
 
 
 def timings(repeat: int, others: bool) -> dict:
+    """Median wall and CPU time of the reference's render group; POV-Ray and Mitsuba once
+    (their own processes: POV-Ray's CPU time is counted, Mitsuba's threads too)."""
     out = {"load_before": os.getloadavg()[0]}
-    ref = [_cli_wall("reference") for _ in range(repeat)]
-    out["reference_s"] = {"median": statistics.median(ref), "min": min(ref), "max": max(ref),
-                          "runs": ref}
+    ref = [_cli_time("reference") for _ in range(repeat)]
+    out["reference"] = {"wall_median": statistics.median(w for w, _ in ref),
+                        "cpu_median": statistics.median(c for _, c in ref), "runs": ref}
     if others:
-        out["povray_s"] = _cli_wall("povray")
-        out["mitsuba_s"] = _cli_wall("mitsuba")
+        out["povray"] = dict(zip(("wall", "cpu"), _cli_time("povray"), strict=True))
+        out["mitsuba"] = dict(zip(("wall", "cpu"), _cli_time("mitsuba"), strict=True))
     out["load_after"] = os.getloadavg()[0]
     return out
 
@@ -145,6 +184,8 @@ def main() -> None:
     p.add_argument("--repeat", type=int, default=3, help="reference timing runs (median)")
     p.add_argument("--no-others", action="store_true", help="time the reference only")
     p.add_argument("--no-sweep", action="store_true", help="skip the sweep")
+    p.add_argument("--false-alarms", type=int, metavar="SEEDS", default=0,
+                   help="run the geometric checks on Mitsuba with this many sampler seeds")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     args = p.parse_args()
     out: dict = {}
@@ -154,6 +195,9 @@ def main() -> None:
     if args.timings:
         out["timings"] = timings(args.repeat, not args.no_others)
         print(json.dumps(out["timings"], indent=2))
+    if args.false_alarms:
+        out["false_alarms"] = false_alarms(args.false_alarms)
+        print(json.dumps(out["false_alarms"], indent=2))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(out, f, indent=2)

@@ -336,12 +336,15 @@ class MitsubaAdapter:
     #: What the translated scenes cannot reproduce (read by the render checks, which skip
     #: with the reason); see :mod:`.mitsuba_scene`.
     from .mitsuba_scene import RENDER_LIMITS as render_limits
+    from .mitsuba_scene import SEED as render_seed
+    from .mitsuba_scene import SPP as render_spp
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear (H, W, 3) image of a scene file rendered by Mitsuba's ``path`` integrator.
 
         The scene is translated by :func:`.mitsuba_scene.scene_dict` (box-filtered pixels,
-        :data:`.mitsuba_scene.SPP` samples per pixel, fixed seed); a feature outside its
+        ``render_spp`` samples per pixel and sampler seed ``render_seed``, by default
+        :data:`.mitsuba_scene.SPP` and :data:`.mitsuba_scene.SEED`); a feature outside its
         subset raises :class:`.mitsuba_scene.Inexpressible` (a skip, with the reason).
         """
         import mitsuba
@@ -352,7 +355,8 @@ class MitsubaAdapter:
         if mitsuba.variant() is None:
             mitsuba.set_variant(self.variant)
         with mitsuba.scoped_set_variant(self.variant):
-            sc = mitsuba.load_dict(scene_dict(read_scene(scene_path), width, height))
+            sc = mitsuba.load_dict(scene_dict(read_scene(scene_path), width, height,
+                                              self.render_spp, self.render_seed))
             img = mitsuba.render(sc)
         return np.array(img, dtype=np.float64)[..., :3]
 

@@ -52,9 +52,6 @@ def _level(x: np.ndarray, w: np.ndarray, use: np.ndarray) -> np.ndarray:
 K_SIGMA = 4.0
 FLOOR_PX = 2e-3
 
-#: Batches of consecutive lines for the standard error of a mean offset.
-BATCHES = 10
-
 #: Fewest lines, as a fraction of those predicted, in which an edge must be found (a dark
 #: and a lit side where predicted); otherwise the edge is reported missing.
 MIN_FOUND = 0.9
@@ -141,21 +138,17 @@ def offset_estimate(measured: np.ndarray, predicted: np.ndarray) -> Offset:
     """Mean residual over the rows where both are finite, and its standard error.
 
     NaN when the edge was found in fewer than :data:`MIN_FOUND` of the predicted lines.
-    The standard error is that of **batch means**: the rows, in order, are cut into
-    :data:`BATCHES` consecutive batches and ``σ = std(batch means)/√B``. For a Monte Carlo
-    renderer the rows are independent and this is the usual standard error; for a point
-    sampler the row errors are the roundings of a slanted edge to pixel centres, a
-    deterministic sawtooth of the sub-pixel phase that cancels within each batch (each
-    covers several phase cycles), and ``std/√N`` would overstate the error several times.
+    The standard error ``std/√N`` treats the per-row errors as independent: for a
+    point-sampled (deterministic) renderer they are the roundings of a slanted edge to
+    pixel centres, whose mean is much closer to zero than that, so the bound is
+    conservative there; for a Monte Carlo renderer it is the statistical error.
     """
     d = np.asarray(measured, dtype=np.float64) - np.asarray(predicted, dtype=np.float64)
     expected = int(np.isfinite(np.asarray(predicted, dtype=np.float64)).sum())
     d = d[np.isfinite(d)]
-    if d.size < max(8 * BATCHES, MIN_FOUND * expected):  # not where it should be
+    if d.size < max(8, MIN_FOUND * expected):  # the edge is not where it should be
         return Offset(math.nan, math.nan, int(d.size))
-    means = np.array([b.mean() for b in np.array_split(d, BATCHES)])
-    return Offset(float(d.mean()), float(means.std(ddof=1) / math.sqrt(BATCHES)),
-                  int(d.size))
+    return Offset(float(d.mean()), float(d.std(ddof=1) / math.sqrt(d.size)), int(d.size))
 
 
 def rows_edge(values: np.ndarray, margin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -30,7 +30,7 @@ from ..registry import check
 from ..results import Outcome, combine
 from . import _closed_form as cf
 from ._imaging import View, convention, render_all
-from ._subpixel import FLOOR_PX, K_SIGMA, judged, offset_estimate, rows_edge
+from ._subpixel import judged, offset_estimate, rows_edge
 
 W, H = 64, 240
 THICKNESS, GAP = 4.0, 0.5
@@ -119,7 +119,7 @@ def recover_index(img: np.ndarray, n: float, u: float = 0.0) -> dict[str, float]
     spawn_px = abs(float(np.nanmean(pred_spawn - pred)))
     n_hat = n + off.mean / slope
     return {"n": n, "n_hat": n_hat, "sigma": off.sigma / abs(slope),
-            "bound": (K_SIGMA * off.sigma + FLOOR_PX + spawn_px) / abs(slope),
+            "bound": (off.bound + spawn_px) / abs(slope),
             "px_per_n": slope, "offset_px": off.mean, "spawn_allowance_px": spawn_px,
             "rows": off.rows, "predicted": pred}
 
