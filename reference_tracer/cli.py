@@ -94,6 +94,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--depth", type=_depth,
                    help=f"maximum recursion level (1 = direct light only; at most "
                         f"{limits.MAX_DEPTH})")
+    r.add_argument("--precision", choices=("float64", "float32"),
+                   help="floating-point format of the render (default: the scene's, float64)")
     r.add_argument("--preview", help="also write an 8-bit sRGB preview PNG here")
     r.add_argument("--workers", type=_workers, help="worker processes (default: one per core)")
     r.add_argument("--stats-json", help="write the render statistics as JSON here")
@@ -139,7 +141,8 @@ def _load(args):
     from .render import with_overrides
     from .scene import check_image_size, load_scene
 
-    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth)
+    scene = with_overrides(load_scene(args.scene), args.width, args.height, args.depth,
+                           getattr(args, "precision", None))
     if args.width is not None or args.height is not None:
         check_image_size(scene.image.width, scene.image.height, "--width/--height")
     return scene
