@@ -163,6 +163,12 @@ def _bad_outputs(args: argparse.Namespace) -> str | None:
             return f"{flag} {value!r} is a directory; expected a file name"
         if not p.parent.is_dir():
             return f"{flag} {value!r}: directory {str(p.parent)!r} does not exist"
+        from .files import OutputError, check_target
+
+        try:  # a symbolic link, FIFO or device is refused, never replaced
+            check_target(p, flag)
+        except OutputError as exc:
+            return str(exc)
     if args.report is not None:
         p = Path(args.report)
         if p.exists() and not p.is_dir():

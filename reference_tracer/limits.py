@@ -63,6 +63,10 @@ MAX_EXPONENT = 1e6
 MAX_LIGHT_POINTS = 1 << 16
 MAX_TOTAL_LIGHT_POINTS = 1 << 18
 
+#: Memory per pixel of a render (the float64 image, its transposed copy and the 16-bit
+#: PNG rows): with :data:`MAX_PIXELS` the image part stays near 1 GiB.
+BYTES_PER_PIXEL = 64
+
 #: Image size (scene ``[image]`` and ``--width/--height``): each side, and the pixel
 #: count. The float64 image of 2^24 pixels is 400 MB; the 16-bit PNG is written row
 #: block by row block.
@@ -72,6 +76,12 @@ MAX_PIXELS = 1 << 24
 #: Closed transparent solids in one scene: no limit (None) — the integrator's medium
 #: stack (media.py) grows whenever a ray is nested one solid deeper than it holds.
 MAX_TRANSPARENT_SOLIDS: int | None = None
+
+#: Objects and lights (not counting ambient terms) in one scene: shadow-ray culling keeps
+#: a mask per object over a shadow batch and every query is linear in the object count;
+#: each light costs a pass over all objects per generation (arch-core's numbers).
+MAX_OBJECTS = 1024
+MAX_LIGHTS = 64
 
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256
@@ -91,5 +101,6 @@ MAX_MESSAGE = 400
 #: Working set of one render process in bytes, the final image buffers excluded (the
 #: float64 image and its 16-bit copy, 30 bytes a pixel): the integrator splits any
 #: generation of rays whose temporaries would exceed a quarter of it (integrator.ray_cap),
-#: and light points are shaded 16 at a time, so no legal scene needs more.
+#: and light points are shaded 16 at a time, so no legal scene needs more (tested in
+#: tests/hostile/test_memory.py, measured at the maxima by benchmarks/memory.py).
 MEMORY_BUDGET = 256 << 20

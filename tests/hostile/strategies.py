@@ -180,7 +180,11 @@ def mutation(draw, data: dict) -> None:
         if kind == "delete":
             _delete(data, path)
         elif kind == "scale" and isinstance(node, int | float) and not isinstance(node, bool):
-            _set(data, path, draw(_scaled(float(node) or 1.0)))
+            try:
+                x = float(node) or 1.0
+            except OverflowError:  # an integer past the float range, from an earlier edit
+                x = 1.0
+            _set(data, path, draw(_scaled(x)))
         elif kind == "type":
             _set(data, path, draw(st.sampled_from([[], {}, "x", True, [node], {"v": node}])))
         else:
@@ -199,6 +203,8 @@ def mutation(draw, data: dict) -> None:
             data["objects"] = objs + [copy.deepcopy(objs[i])
                                       for _ in range(draw(st.integers(1, 24)))]
     elif kind == "shells":  # concentric transparent spheres around the camera's target
+        if not isinstance(data.get("materials", {}), dict):
+            return
         data.setdefault("materials", {})["glass_fuzz"] = {
             "color": [1, 1, 1], "kt": 0.95, "ior": draw(st.sampled_from([1.0, 1.33, 1.5]))}
         cam = data.get("camera", {})
