@@ -126,11 +126,6 @@ def heatmap(a: np.ndarray, b: np.ndarray, mask: np.ndarray | None = None,
 
 def write_heatmap(path, a, b, mask=None) -> None:
     """Write :func:`heatmap` as an 8-bit PNG (values written as they are, no sRGB curve)."""
-    import png
+    from .image import write_png8
 
-    from .image import atomic_write, quantize
-
-    q = quantize(heatmap(a, b, mask), 8)
-    h, w, _ = q.shape
-    writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
+    write_png8(path, heatmap(a, b, mask))

@@ -180,11 +180,24 @@ def png16_writer(img: np.ndarray) -> Callable:
     return lambda f: writer.write(f, _rows(img, lambda b: quantize(b, 16)))
 
 
-def png8_srgb_writer(img: np.ndarray) -> Callable:
-    """``write(file)`` encoding an 8-bit sRGB preview PNG of a linear image."""
+def png8_writer(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray] | None = None
+                ) -> Callable:
+    """``write(file)`` encoding ``encode(img)`` (default: the values as they are, in [0, 1])
+    as an 8-bit RGB PNG, a block of rows at a time."""
     h, w, _ = img.shape
     writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    return lambda f: writer.write(f, _rows(img, lambda b: quantize(srgb_encode(b), 8)))
+    enc = encode or (lambda b: b)
+    return lambda f: writer.write(f, _rows(img, lambda b: quantize(enc(b), 8)))
+
+
+def png8_srgb_writer(img: np.ndarray) -> Callable:
+    """``write(file)`` encoding an 8-bit sRGB preview PNG of a linear image."""
+    return png8_writer(img, srgb_encode)
+
+
+def write_png8(path: str | Path, img: np.ndarray) -> None:
+    """Write display values in [0, 1] (H, W, 3) as an 8-bit PNG, with no transfer curve."""
+    atomic_write(Path(path), png8_writer(img))
 
 
 def write_png16(path: str | Path, img: np.ndarray) -> None:

@@ -492,16 +492,11 @@ THUMB_CASES = ("reference", "area_grid_10", "shadow_two", "mirrors_45", "prism_d
 
 def write_thumbnail(path: Path, ours: np.ndarray, pov: np.ndarray) -> None:
     """An 8-bit strip: tracer | POV-Ray (sRGB-encoded for display) | heat map of |Δ|."""
-    import png
-
     from ..compare import heatmap
-    from ..image import srgb_encode
+    from ..image import srgb_encode, write_png8
 
-    sheet = np.concatenate([srgb_encode(ours), srgb_encode(pov), heatmap(ours, pov)], axis=1)
-    q = quantize(sheet, 8)
-    h, w, _ = q.shape
-    writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
+    write_png8(path, np.concatenate([srgb_encode(ours), srgb_encode(pov), heatmap(ours, pov)],
+                                    axis=1))
 
 
 def _md_table(header: list[str], rows: list[list]) -> str:

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..compare import LSB2, heatmap, pixel_error
-from ..image import atomic_write, quantize, read_png, srgb_encode
+from ..image import quantize, read_png, srgb_encode, write_png8
 from ..render import render
 from . import golden
 from .tolerances import contact_pixels
@@ -50,15 +50,6 @@ margin:12px 0}
 figure img{image-rendering:pixelated;width:200px;border:1px solid #ccc;background:#000}
 figcaption{font-size:12px;color:#555;max-width:200px}.note{color:#7a5b00}
 """
-
-
-def _png8(path: Path, rgb01: np.ndarray) -> None:
-    import png
-
-    q = quantize(np.clip(rgb01, 0.0, 1.0), 8)
-    h, w, _ = q.shape
-    writer = png.Writer(w, h, bitdepth=8, greyscale=False)
-    atomic_write(path, lambda fh: writer.write_array(fh, q.reshape(-1)))
 
 
 def excluded_pixels(c: golden.Case, root: Path, ours: np.ndarray, pov: np.ndarray
@@ -90,9 +81,9 @@ def _case_section(c: golden.Case, r: golden.CaseResult, root: Path, img_dir: Pat
     excluded = excluded_pixels(c, root, ours, pov)
     diff = heatmap(ours, pov)
     diff[excluded] = EXCLUDED_RGB
-    _png8(img_dir / f"{c.name}-tracer.png", srgb_encode(ours))
-    _png8(img_dir / f"{c.name}-povray.png", srgb_encode(pov))
-    _png8(img_dir / f"{c.name}-diff.png", diff)
+    write_png8(img_dir / f"{c.name}-tracer.png", srgb_encode(ours))
+    write_png8(img_dir / f"{c.name}-povray.png", srgb_encode(pov))
+    write_png8(img_dir / f"{c.name}-diff.png", diff)
     worst = float(pixel_error(ours, pov)[~excluded].max()) if (~excluded).any() else 0.0
     panels = [("tracer", f"{c.name}-tracer.png"), ("POV-Ray 3.7", f"{c.name}-povray.png"),
               (f"|Δ| (log, 0.5 LSB16 … max); cyan: {int(excluded.sum())} px not compared",
@@ -100,7 +91,7 @@ def _case_section(c: golden.Case, r: golden.CaseResult, root: Path, img_dir: Pat
     flip = flip_hdr(pov, ours)
     flip_text = "–"
     if flip is not None:
-        _png8(img_dir / f"{c.name}-flip.png", flip[0])
+        write_png8(img_dir / f"{c.name}-flip.png", flip[0])
         flip_text = f"{flip[1]:.4g}"
         panels.append((f"FLIP (HDR, pinned exposures), mean {flip_text}", f"{c.name}-flip.png"))
     cmp = r.comparison
