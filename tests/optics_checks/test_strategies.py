@@ -27,7 +27,7 @@ def test_directions_travel_toward_the_surface(case):
 def test_near_critical_band_is_near_the_critical_angle(case):
     d, n, eta = case
     assert eta > 1
-    theta = np.arccos(-float(np.sum(d * n)))
+    theta = np.arccos(min(1.0, -float(np.sum(d * n))))  # d = −n rounds d·n to −1 − 2⁻⁵²
     assert abs(theta - np.arcsin(1 / eta)) <= 0.1 + 1e-12
 
 
