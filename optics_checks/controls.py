@@ -58,7 +58,7 @@ class ThetaUniformSampler(ReferenceAdapter):
     """The chapter's sphere recipe: θ uniform in [0, π], φ uniform (bunches at the poles)."""
 
     name = "control: theta-uniform sphere sampler"
-    caught_by = frozenset({"sampling_chi2", "sampling_z2_moment"})
+    caught_by = frozenset({"sampling_chi2", "sampling_moments", "sampling_jacobian"})
 
     def sample_sphere(self, u):
         u = np.asarray(u, dtype=np.float64)
@@ -153,10 +153,156 @@ class QuarticDropsMultipleRoot(ReferenceAdapter):
         return r
 
 
+def _sphere(z: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+
+
+def _newton(cdf, pdf, target: np.ndarray, x0: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """Invert a smooth monotone CDF by Newton's method from ``x0`` (an O(ε) guess: five
+    quadratically convergent steps reach rounding level for |ε| ≤ 0.1)."""
+    x = x0
+    for _ in range(5):
+        x = np.clip(x - (cdf(x) - target) / pdf(x), lo, hi)
+    return x
+
+
+class IgnoresU(ReferenceAdapter):
+    """Draws its own random numbers: uniform in law, but not a function of ``u``."""
+
+    name = "control: sphere sampler ignoring u"
+    caught_by = frozenset({"sampling_deterministic"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._rng = np.random.default_rng()
+
+    def sample_sphere(self, u):
+        return super().sample_sphere(self._rng.random((len(u), 2)))
+
+
+class FibonacciSpiral(ReferenceAdapter):
+    """A fixed Fibonacci spiral of ``len(u)`` points: too uniform, and blind to ``u``."""
+
+    name = "control: Fibonacci spiral of len(u) points"
+    # Its Jacobian is reported "not a smooth warp" (the offsets sit in a batch of another
+    # size, so the spiral is another one); the two-sided tests see it is too uniform.
+    caught_by = frozenset({"sampling_deterministic", "sampling_sensitive", "sampling_chi2",
+                           "sampling_azimuth", "sampling_independence"})
+
+    def sample_sphere(self, u):
+        n = len(u)
+        i = np.arange(n)
+        z = 1.0 - (2.0 * i + 1.0) / n
+        return _sphere(z, 2.0 * np.pi * np.mod(i * (np.sqrt(5.0) - 1.0) / 2.0, 1.0))
+
+
+class P2Tilt(ReferenceAdapter):
+    """Density ∝ 1 + ε·P₂(z) on the sphere (ε = 1 %): a smooth warp, subtly biased.
+
+    ``z = F⁻¹(u₁)`` with ``F(z) = (z + 1)/2 + ε(z³ − z)/4``, ``φ = 2πu₂``.
+    """
+
+    name = "control: 1 % P2(z) tilt"
+    eps = 0.01
+    caught_by = frozenset({"sampling_jacobian", "sampling_moments"})
+
+    def sample_sphere(self, u):
+        u = np.asarray(u, dtype=np.float64)
+        e = self.eps
+        z = _newton(lambda z: (z + 1) / 2 + e * (z**3 - z) / 4,
+                    lambda z: 0.5 + e * (3 * z * z - 1) / 4, u[:, 0], 2 * u[:, 0] - 1, -1.0, 1.0)
+        return _sphere(z, 2.0 * np.pi * u[:, 1])
+
+
+class ThetaMixture(ReferenceAdapter):
+    """A 1 % mixture with the θ-uniform recipe: ``u₁ < ε`` picks it (``u₁/ε`` reused)."""
+
+    name = "control: 1 % theta-uniform mixture"
+    eps = 0.01
+    caught_by = frozenset({"sampling_jacobian", "sampling_moments"})
+
+    def sample_sphere(self, u):
+        u = np.asarray(u, dtype=np.float64)
+        e = self.eps
+        mix = u[:, 0] < e
+        z = np.where(mix, np.cos(np.pi * u[:, 0] / e), 1.0 - 2.0 * (u[:, 0] - e) / (1 - e))
+        return _sphere(z, 2.0 * np.pi * u[:, 1])
+
+
+class AzimuthTilt(ReferenceAdapter):
+    """Azimuth density ∝ 1 + ε cos φ (ε = 1 %): ``φ = G⁻¹(u₂)``, ``G = (φ + ε sin φ)/2π``."""
+
+    name = "control: 1 % azimuth tilt"
+    eps = 0.01
+    caught_by = frozenset({"sampling_jacobian", "sampling_azimuth"})
+
+    def sample_sphere(self, u):
+        u = np.asarray(u, dtype=np.float64)
+        e = self.eps
+        phi = _newton(lambda p: (p + e * np.sin(p)) / (2 * np.pi),
+                      lambda p: (1 + e * np.cos(p)) / (2 * np.pi), u[:, 1], 2 * np.pi * u[:, 1],
+                      0.0, 2 * np.pi)
+        return _sphere(1.0 - 2.0 * u[:, 0], phi)
+
+
+#: Families of biased samplers, ``family(eps)`` -> implementation (``benchmarks/power.py``).
+BIAS_FAMILIES = {"P2 tilt": P2Tilt, "theta-uniform mixture": ThetaMixture,
+                 "azimuth tilt": AzimuthTilt}
+
+
+def biased(family: str, eps: float) -> ReferenceAdapter:
+    """A sampler of a :data:`BIAS_FAMILIES` family with bias ``eps`` (0: the reference)."""
+    impl = BIAS_FAMILIES[family]()
+    impl.eps = eps
+    return impl
+
+
+class HashedRejectionSampler(ReferenceAdapter):
+    """A *correct* sampler that is no smooth warp: a rejection sampler seeded by ``u``.
+
+    Each row hashes the bits of its ``u`` (splitmix64) into a stream of uniforms and keeps
+    the first point of the cube inside the unit ball, normalised. Deterministic and
+    uniform, but discontinuous everywhere in ``u``: ``sampling_jacobian`` reports "not a
+    smooth warp" (skipped) and every other check passes.
+    """
+
+    name = "positive control: u-seeded rejection sampler"
+
+    @staticmethod
+    def _mix(x: np.ndarray) -> np.ndarray:
+        x = (x + np.uint64(0x9E3779B97F4A7C15))
+        x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        return x ^ (x >> np.uint64(31))
+
+    def sample_sphere(self, u):
+        u = np.ascontiguousarray(u, dtype=np.float64)
+        bits = u.view(np.uint64)
+        with np.errstate(over="ignore"):
+            key = self._mix(bits[:, 0] ^ self._mix(bits[:, 1]))
+            out = np.zeros((len(u), 3))
+            todo = np.arange(len(u))
+            counter = np.uint64(0)
+            while todo.size:
+                draws = []
+                for _ in range(3):
+                    counter += np.uint64(1)
+                    h = self._mix(key[todo] + counter * np.uint64(0xD1B54A32D192ED03))
+                    draws.append((h >> np.uint64(11)).astype(np.float64) * 2.0**-53 * 2 - 1)
+                p = np.stack(draws, axis=1)
+                r2 = np.sum(p * p, axis=1)
+                ok = (r2 <= 1.0) & (r2 > 1e-6)
+                out[todo[ok]] = p[ok] / np.sqrt(r2[ok])[:, None]
+                todo = todo[~ok]
+        return out
+
+
 #: The wrong implementations, for parametrised tests.
 NEGATIVE_CONTROLS = (EtaInverted, TirNeverReported, SchlickFresnel, ThetaUniformSampler,
                      RetroReflector, GrazingRetro, GrazingPassThrough, GrazingNaN,
-                     StrictDiscriminant, QuarticDropsMultipleRoot)
+                     StrictDiscriminant, QuarticDropsMultipleRoot, IgnoresU, FibonacciSpiral,
+                     P2Tilt, ThetaMixture, AzimuthTilt)
 
 
 class Float32Implementation:

@@ -1,40 +1,73 @@
-"""Uniform sphere sampling: Pearson chi-square on an equal-area grid and the z² moment test.
+"""Uniform sphere sampling: a function of ``u``, area-preserving pointwise, and uniform in law.
 
-Both follow Mitsuba 3's ``ChiSquareTest`` (verification-methods.md §1.1): the (φ, cos θ)
-parameterisation is equal-area, so a uniform sampler has the same expected count in each
-of the 50 × 101 cells; cells expected below 5 are pooled; the significance α = 0.01 is
-Šidák-corrected over every p-value the registered suite computes, and the seeds are fixed,
-so a run is reproducible and its false-alarm rate is at most α.
+Two kinds of check (verification-methods.md §1.1, §5):
+
+* **deterministic** ones, which hold exactly for any warp: the same ``u`` gives the same
+  vector bit for bit whatever batch it sits in (``sampling_deterministic``), a different
+  ``u`` a different vector (``sampling_sensitive``), and where the warp is smooth its
+  Jacobian ``|∂v/∂u₁ × ∂v/∂u₂|`` equals ``4π`` (``sampling_jacobian``, central finite
+  differences with a Richardson-checked bound from the step and ``u``). The Jacobian check
+  detects any smooth bias far below 1 %; a sampler that is not a smooth warp of ``u`` (a
+  rejection sampler, a hash of ``u``) is reported as such (skipped, message "not a smooth
+  warp") and left to the statistical tests.
+* **statistical** ones on 4 × 10⁶ samples from fixed seeds: two-sided Pearson χ² on a
+  50 × 101 equal-area grid (Mitsuba's ``ChiSquareTest``; too good a fit fails too), the
+  Legendre moments ``E[P₁(z)] = E[P₂(z)] = 0``, the azimuth marginal (Fourier
+  coefficients 1..4 of φ) and z–φ independence (``E[P_l(z)·e^{ikφ}] = 0``, l, k = 1, 2).
+  The family-wise false-alarm level is ``α = 10⁻³``, Šidák-corrected over every p-value
+  the registered suite computes; ``benchmarks/power.py`` measures the power.
 """
 
 from __future__ import annotations
+
+import math
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from ..protocol import Subject
-from ..registry import check, statistical_test_count
+from ..registry import SkipCheck, check, statistical_test_count
 from ..results import Outcome, combine, worst_case
+from ._common import tagged
 
-#: Family-wise significance level of the whole run.
-ALPHA = 0.01
+#: Family-wise false-alarm level of the whole run (every p-value of the suite).
+ALPHA = 1e-3
 #: Cells in φ and in cos θ (Mitsuba's default: 50 × 101; 101 is odd so that no cell edge
 #: sits exactly on the equator).
 PHI_BINS, Z_BINS = 50, 101
-CHI2_SAMPLES = 1_000_000
-CHI2_SEEDS = (1, 2, 3)
+#: Samples per seed; one χ² p-value per seed, the moment tests pool all seeds.
+SAMPLES = 1_000_000
+SEEDS = (1, 2, 3, 4)
 MIN_EXPECTED = 5.0
-#: The moment test needs ~190 samples against the θ-uniform sampler at α = 1e-6 (§5).
-MOMENT_SAMPLES = 100_000
-MOMENT_SEEDS = (11, 12, 13)
+#: Fourier orders of the azimuth marginal test, and (Legendre degree, Fourier order)
+#: pairs of the independence test.
+AZIMUTH_ORDERS = (1, 2, 3, 4)
+CROSS_TERMS = ((1, 1), (1, 2), (2, 1), (2, 2))
+#: Variances of P₁(z), P₂(z) for z uniform in [-1, 1].
+LEGENDRE_VAR = {1: 1 / 3, 2: 1 / 5}
 #: Unit-length tolerance of a sample, in units of the unit roundoff.
 C_UNIT = 16.0
+#: Rows of the deterministic checks and interior points of the Jacobian check.
+DETERMINISM_ROWS = 20_000
+JACOBIAN_POINTS = 4096
+#: Rounding-error multiplier of the finite-difference Jacobian (per sample, in u).
+C_JACOBIAN = 16.0
+#: Largest relative disagreement of the h and 2h estimates at a point where the warp is
+#: smooth (a kink or jump disagrees by O(1)); above half of the points: not a smooth warp.
+SMOOTH_AGREEMENT = 0.05
+SMOOTH_FRACTION = 0.5
 
 
 def sidak_alpha(alpha: float = ALPHA, tests: int | None = None) -> float:
     """Per-test level ``1 − (1 − α)^(1/m)``, ``m`` = p-values of the registered suite."""
     m = statistical_test_count() if tests is None else tests
     return 1.0 - (1.0 - alpha) ** (1.0 / m)
+
+
+def two_sided_chi2_p(chi2: float, dof: int) -> float:
+    """``2·min(P(X ≥ chi2), P(X ≤ chi2))`` for ``X ~ χ²(dof)``: a too-good fit is suspect."""
+    return float(min(1.0, 2.0 * min(stats.chi2.sf(chi2, dof), stats.chi2.cdf(chi2, dof))))
 
 
 def pooled_chi2(observed: np.ndarray, expected: np.ndarray, min_expected: float = MIN_EXPECTED
@@ -76,10 +109,46 @@ def pooled_chi2(observed: np.ndarray, expected: np.ndarray, min_expected: float 
     return chi2, bins - 1, pooled
 
 
-def _samples(s: Subject, seed: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+# --- statistics of one batch of samples --------------------------------------------------
+
+def draw_u(seed: int, count: int, dtype: np.dtype) -> np.ndarray:
+    """``count`` uniform pairs in [0, 1) from ``seed``, rounded to ``dtype`` (kept below 1)."""
     u = np.random.default_rng(seed).random((count, 2))
-    u = np.minimum(s.exact(u), np.nextafter(1.0, 0.0, dtype=s.dtype))  # stay in [0, 1)
-    return u, s.sample_sphere(u)
+    u = u.astype(dtype).astype(np.float64)
+    return np.minimum(u, float(np.nextafter(np.asarray(1.0, dtype), np.asarray(0.0, dtype))))
+
+
+def sphere_statistics(v: np.ndarray) -> dict[str, Any]:
+    """Sufficient statistics of samples ``v`` (N, 3) for every statistical test here.
+
+    Returns the grid counts, ``Σ P_l(z)``, ``Σ e^{ikφ}`` and ``Σ P_l(z) e^{ikφ}``
+    (complex), and ``N``. Samples are normalised first (their length is checked apart).
+    """
+    w = v / np.linalg.norm(v, axis=1, keepdims=True)
+    x, y, z = w[:, 0], w[:, 1], np.clip(w[:, 2], -1.0, 1.0)
+    rho = np.hypot(x, y)
+    pole = rho == 0
+    rho[pole] = 1.0
+    c1, s1 = np.where(pole, 1.0, x / rho), y / rho
+    iphi = ((np.arctan2(y, x) + np.pi) * (PHI_BINS / (2 * np.pi))).astype(np.int64)
+    iz = ((z + 1.0) * (Z_BINS / 2.0)).astype(np.int64)
+    np.clip(iphi, 0, PHI_BINS - 1, out=iphi)
+    np.clip(iz, 0, Z_BINS - 1, out=iz)
+    iphi *= Z_BINS
+    iphi += iz
+    counts = np.bincount(iphi, minlength=PHI_BINS * Z_BINS)
+    legendre = {1: z, 2: 1.5 * z * z - 0.5}
+    harmonics = {1: (c1, s1)}
+    for k in range(2, max(AZIMUTH_ORDERS) + 1):
+        c, sn = harmonics[k - 1]
+        harmonics[k] = (c * c1 - sn * s1, sn * c1 + c * s1)
+    return {"n": len(v), "counts": counts,
+            "legendre": {lv: float(np.sum(p)) for lv, p in legendre.items()},
+            "fourier": {k: complex(np.sum(harmonics[k][0]), np.sum(harmonics[k][1]))
+                        for k in AZIMUTH_ORDERS},
+            "cross": {(lv, k): complex(legendre[lv] @ harmonics[k][0],
+                                       legendre[lv] @ harmonics[k][1])
+                      for lv, k in CROSS_TERMS}}
 
 
 def _domain(s: Subject, u: np.ndarray, v: np.ndarray, seed: int) -> Outcome:
@@ -89,68 +158,288 @@ def _domain(s: Subject, u: np.ndarray, v: np.ndarray, seed: int) -> Outcome:
     out = worst_case(err, C_UNIT * s.u, {"u": u, "v": v}, "||v| − 1|")
     if out.counterexample is not None:
         out.counterexample["seed"] = seed
+    return tagged(out, "forward")
+
+
+def _seed_statistics(s: Subject) -> list[tuple[int, Outcome, dict | None]]:
+    """Per seed: the domain outcome and the statistics (cached on the subject)."""
+    cache = s.__dict__.setdefault("_sphere_statistics", {})
+    if "seeds" not in cache:
+        out = []
+        for seed in SEEDS:
+            u = draw_u(seed, SAMPLES, s.dtype)
+            with np.errstate(all="ignore"):
+                v = s.sample_sphere(u)
+            dom = _domain(s, u, v, seed)
+            out.append((seed, dom, sphere_statistics(v) if dom.passed else None))
+        cache["seeds"] = out
+    return cache["seeds"]
+
+
+def chi2_test(st: dict, alpha: float) -> tuple[bool, float, int, float, dict]:
+    """Two-sided pooled χ² of one seed's grid counts: (ok, chi2, dof, p, worst cell)."""
+    cells = PHI_BINS * Z_BINS
+    expected = np.full(cells, st["n"] / cells)  # uniform density on an equal-area grid
+    chi2, dof, pooled = pooled_chi2(st["counts"], expected)
+    p = two_sided_chi2_p(chi2, dof) if dof >= 1 else 0.0
+    worst = int(np.argmax((st["counts"] - expected) ** 2 / expected))
+    cell = {"pooled_cells": pooled, "worst_cell_phi_bin": worst // Z_BINS,
+            "worst_cell_cos_theta_bin": worst % Z_BINS,
+            "worst_cell_observed": int(st["counts"][worst]),
+            "worst_cell_expected": float(expected[worst])}
+    return bool(np.isfinite(p) and p >= alpha), chi2, dof, p, cell
+
+
+def pooled(sts: list[dict]) -> dict:
+    """Sum of the moment statistics of several seeds."""
+    return {"n": sum(st["n"] for st in sts),
+            "legendre": {lv: sum(st["legendre"][lv] for st in sts) for lv in LEGENDRE_VAR},
+            "fourier": {k: sum(st["fourier"][k] for st in sts) for k in AZIMUTH_ORDERS},
+            "cross": {t: sum(st["cross"][t] for st in sts) for t in CROSS_TERMS}}
+
+
+def legendre_scores(st: dict) -> dict[int, float]:
+    """``Z_l = Σ P_l(z)/√(N Var P_l)`` (standard normal for a uniform sampler)."""
+    return {lv: st["legendre"][lv] / math.sqrt(st["n"] * var) for lv, var in LEGENDRE_VAR.items()}
+
+
+def azimuth_statistic(st: dict) -> tuple[float, int]:
+    """``Σ_k |Σ e^{ikφ}|²/(N/2)`` over the azimuth orders: χ² with 2K dof under the null."""
+    n = st["n"]
+    return sum(abs(st["fourier"][k]) ** 2 for k in AZIMUTH_ORDERS) / (n / 2), \
+        2 * len(AZIMUTH_ORDERS)
+
+
+def cross_statistic(st: dict) -> tuple[float, int]:
+    """``Σ |Σ P_l e^{ikφ}|²/(N Var P_l/2)``: χ² with 2·|terms| dof under independence."""
+    n = st["n"]
+    return sum(abs(st["cross"][(lv, k)]) ** 2 / (n * LEGENDRE_VAR[lv] / 2)
+               for lv, k in CROSS_TERMS), 2 * len(CROSS_TERMS)
+
+
+def statistical_pvalues(sts: list[dict]) -> dict[str, list[float]]:
+    """Every p-value the statistical checks compute from per-seed statistics ``sts``."""
+    allst = pooled(sts)
+    az, az_dof = azimuth_statistic(allst)
+    cr, cr_dof = cross_statistic(allst)
+    return {"sampling_chi2": [chi2_test(st, 0.0)[3] for st in sts],
+            "sampling_moments": [float(2 * stats.norm.sf(abs(z)))
+                                 for z in legendre_scores(allst).values()],
+            "sampling_azimuth": [two_sided_chi2_p(az, az_dof)],
+            "sampling_independence": [two_sided_chi2_p(cr, cr_dof)]}
+
+
+def statistical_verdict(sts: list[dict], alpha: float) -> dict[str, bool]:
+    """Pass/fail of every statistical check on per-seed statistics at per-test level ``alpha``
+    (what the checks below decide; used by ``benchmarks/power.py`` on other seeds)."""
+    return {name: min(ps) >= alpha for name, ps in statistical_pvalues(sts).items()}
+
+
+def _statistics_or_failure(s: Subject) -> tuple[list[dict] | None, Outcome | None]:
+    per_seed = _seed_statistics(s)
+    bad = [dom for _, dom, st in per_seed if st is None]
+    if bad:
+        return None, combine(*bad)
+    return [st for _, _, st in per_seed], None
+
+
+# --- statistical checks -------------------------------------------------------------------
+
+@check("sampling_chi2", "sampling", {"sample_sphere"},
+       "two-sided Pearson χ² on a 50 × 101 equal-area (φ, cos θ) grid, 10^6 samples per "
+       "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SEEDS))
+def sampling_chi2(s: Subject) -> Outcome:
+    alpha = sidak_alpha()
+    sts, fail = _statistics_or_failure(s)
+    if fail is not None:
+        return fail
+    parts = []
+    for seed, st in zip(SEEDS, sts, strict=True):
+        ok, chi2, dof, p, cell = chi2_test(st, alpha)
+        lo, hi = stats.chi2.ppf(alpha / 2, dof), stats.chi2.isf(alpha / 2, dof)
+        cex = {"seed": seed, "chi2": chi2, "dof": dof, "p_two_sided": p, "alpha_sidak": alpha,
+               "accepted_chi2": [float(lo), float(hi)], **cell}
+        side = "" if ok else (" (too good a fit: not independent uniforms)" if chi2 < lo
+                              else " (too poor a fit)")
+        parts.append(Outcome(ok, chi2 / dof, float(hi) / dof, cex, st["n"],
+                             f"chi2/dof = {chi2 / dof:.4g}, two-sided p = {p:.3g} "
+                             f"({'≥' if ok else '<'} α' = {alpha:.3g}; seed {seed}){side}"))
+    return combine(*parts)
+
+
+@check("sampling_moments", "sampling", {"sample_sphere"},
+       "Legendre moments E[P₁(z)] = E[P₂(z)] = 0 (Var 1/3, 1/5), 4·10^6 pooled samples, "
+       "two-sided z-tests at the Šidák level", statistical_tests=len(LEGENDRE_VAR))
+def sampling_moments(s: Subject) -> Outcome:
+    alpha = sidak_alpha()
+    sts, fail = _statistics_or_failure(s)
+    if fail is not None:
+        return fail
+    st = pooled(sts)
+    crit = float(stats.norm.isf(alpha / 2))
+    parts = []
+    for lv, z in legendre_scores(st).items():
+        p = float(2 * stats.norm.sf(abs(z)))
+        mean = st["legendre"][lv] / st["n"]
+        ok = abs(z) <= crit
+        parts.append(Outcome(ok, abs(z), crit, {"moment": f"P{lv}(z)", "mean": mean,
+                                                "expected": 0.0, "z_score": z, "p_value": p,
+                                                "alpha_sidak": alpha, "seeds": list(SEEDS)},
+                             st["n"], f"mean P{lv}(z) = {mean:.3g} (0 expected), |Z| = "
+                                      f"{abs(z):.3g}, p = {p:.3g}"))
+    return combine(*parts)
+
+
+def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Outcome:
+    p = two_sided_chi2_p(stat, dof)
+    hi = float(stats.chi2.isf(alpha / 2, dof))
+    ok = p >= alpha
+    return Outcome(ok, stat / dof, hi / dof, {"statistic": stat, "dof": dof, "p_two_sided": p,
+                                               "alpha_sidak": alpha, "seeds": list(SEEDS)},
+                   n, f"{what}: χ²/dof = {stat / dof:.3g}, two-sided p = {p:.3g}")
+
+
+@check("sampling_azimuth", "sampling", {"sample_sphere"},
+       "φ marginal uniform: Fourier coefficients 1..4 of φ vanish (χ² with 8 dof, "
+       "two-sided), 4·10^6 pooled samples", statistical_tests=1)
+def sampling_azimuth(s: Subject) -> Outcome:
+    sts, fail = _statistics_or_failure(s)
+    if fail is not None:
+        return fail
+    st = pooled(sts)
+    stat, dof = azimuth_statistic(st)
+    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), "Σ|E e^{ikφ}|², k = 1..4")
+
+
+@check("sampling_independence", "sampling", {"sample_sphere"},
+       "z and φ independent: E[P_l(z)·e^{ikφ}] = 0 for l, k = 1, 2 (χ² with 8 dof, "
+       "two-sided), 4·10^6 pooled samples", statistical_tests=1)
+def sampling_independence(s: Subject) -> Outcome:
+    sts, fail = _statistics_or_failure(s)
+    if fail is not None:
+        return fail
+    st = pooled(sts)
+    stat, dof = cross_statistic(st)
+    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), "Σ|E P_l(z) e^{ikφ}|²")
+
+
+# --- deterministic checks -------------------------------------------------------------------
+
+def _determinism_u(s: Subject) -> np.ndarray:
+    u = draw_u(20261215, DETERMINISM_ROWS, s.dtype)
+    below = float(np.nextafter(np.asarray(1.0, s.dtype), np.asarray(0.0, s.dtype)))
+    special = np.array([[0.0, 0.0], [0.5, 0.5], [below, below], [0.0, below], [below, 0.0],
+                        [0.25, 0.75]])
+    return np.concatenate([special, u])
+
+
+@check("sampling_deterministic", "sampling", {"sample_sphere"},
+       "a function of u row by row: the same u gives the same vector bit for bit, called "
+       "again, shuffled, or in a sub-batch of another size")
+def sampling_deterministic(s: Subject) -> Outcome:
+    u = _determinism_u(s)
+    rng = np.random.default_rng(7)
+    with np.errstate(all="ignore"):
+        first = s.sample_sphere(u)
+        again = s.sample_sphere(u.copy())
+        perm = rng.permutation(len(u))
+        shuffled = np.empty_like(first)
+        shuffled[perm] = s.sample_sphere(u[perm])
+        sub = np.arange(3, len(u), 7)
+        alone = s.sample_sphere(u[sub])
+    n = len(u)
+    diff = np.zeros(n)
+    where = np.full(n, "", dtype=object)
+    for name, other, rows in (("called again", again, np.arange(n)),
+                              ("shuffled", shuffled, np.arange(n)),
+                              ("sub-batch", alone, sub)):
+        ref = first[rows]
+        same = np.all((ref == other) | (np.isnan(ref) & np.isnan(other)), axis=1)
+        d = np.where(same, 0.0, np.max(np.abs(np.nan_to_num(ref - other, nan=np.inf)), axis=1))
+        d = np.where(same | (d > 0), d, np.inf)
+        upd = d > diff[rows]
+        diff[rows[upd]] = d[upd]
+        where[rows[upd]] = name
+    out = worst_case(diff, np.full(n, np.finfo(np.float64).tiny),
+                     {"u": u, "v": first, "differs_when": where}, "difference")
+    out.passed = bool(np.all(diff == 0))
+    bad = int(np.count_nonzero(diff))
+    out.message = ("bit-identical for the same u in every batch" if out.passed else
+                   f"{bad} of {n} rows change with the batch (worst when "
+                   f"{out.counterexample['differs_when']}: {out.worst_error:.3g}); the answer "
+                   "must be a function of u alone")
+    out.bound = 0.0
     return out
 
 
-@check("sampling_chi2", "sampling", {"sample_sphere"},
-       "Pearson chi-square on a 50 x 101 equal-area (φ, cos θ) grid, 10^6 samples per seed, "
-       "Šidák-corrected α = 0.01", statistical_tests=len(CHI2_SEEDS))
-def sampling_chi2(s: Subject) -> Outcome:
-    alpha = sidak_alpha()
-    cells = PHI_BINS * Z_BINS
-    expected = np.full(cells, CHI2_SAMPLES / cells)  # uniform density on an equal-area grid
-    parts = []
-    for seed in CHI2_SEEDS:
-        u, v = _samples(s, seed, CHI2_SAMPLES)
-        dom = _domain(s, u, v, seed)
-        if not dom.passed:
-            parts.append(dom)
-            continue
-        w = v / np.linalg.norm(v, axis=1, keepdims=True)
-        phi = np.arctan2(w[:, 1], w[:, 0])
-        iphi = np.clip(((phi + np.pi) / (2 * np.pi) * PHI_BINS).astype(np.int64), 0, PHI_BINS - 1)
-        iz = np.clip(((w[:, 2] + 1.0) / 2.0 * Z_BINS).astype(np.int64), 0, Z_BINS - 1)
-        observed = np.bincount(iphi * Z_BINS + iz, minlength=cells)
-        chi2, dof, pooled = pooled_chi2(observed, expected)
-        if dof < 1:
-            parts.append(Outcome(False, message="fewer than 1 degree of freedom"))
-            continue
-        p = float(stats.chi2.sf(chi2, dof))
-        critical = float(stats.chi2.isf(alpha, dof))
-        worst = int(np.argmax((observed - expected) ** 2 / expected))
-        cex = {"seed": seed, "chi2": chi2, "dof": dof, "p_value": p, "alpha_sidak": alpha,
-               "pooled_cells": pooled, "worst_cell_phi_bin": worst // Z_BINS,
-               "worst_cell_cos_theta_bin": worst % Z_BINS,
-               "worst_cell_observed": int(observed[worst]),
-               "worst_cell_expected": float(expected[worst])}
-        ok = np.isfinite(p) and p >= alpha
-        parts.append(Outcome(bool(ok), chi2 / dof, critical / dof, cex, CHI2_SAMPLES,
-                             f"chi2/dof = {chi2 / dof:.4g}, p = {p:.3g} "
-                             f"({'≥' if ok else '<'} α' = {alpha:.3g}; seed {seed})"))
-    return combine(*parts)
+def _steps(dtype: np.dtype) -> float:
+    """Finite-difference step: a power of two near ``u^(1/3)`` (truncation ≈ rounding)."""
+    u = float(np.finfo(dtype).eps) / 2
+    return 2.0 ** round(math.log2(u ** (1 / 3)))
 
 
-@check("sampling_z2_moment", "sampling", {"sample_sphere"},
-       "E[z²] = 1/3 (Var z² = 4/45), 10^5 samples per seed, two-sided z-test at the Šidák α",
-       statistical_tests=len(MOMENT_SEEDS))
-def sampling_z2_moment(s: Subject) -> Outcome:
-    alpha = sidak_alpha()
-    critical = float(stats.norm.isf(alpha / 2))
-    parts = []
-    for seed in MOMENT_SEEDS:
-        u, v = _samples(s, seed, MOMENT_SAMPLES)
-        dom = _domain(s, u, v, seed)
-        if not dom.passed:
-            parts.append(dom)
-            continue
-        z2 = (v[:, 2] / np.linalg.norm(v, axis=1)) ** 2
-        mean = float(np.mean(z2))
-        score = abs(mean - 1 / 3) / np.sqrt(4 / 45 / MOMENT_SAMPLES)
-        p = float(2 * stats.norm.sf(score))
-        ok = bool(score <= critical)
-        parts.append(Outcome(ok, float(score), critical,
-                             {"seed": seed, "mean_z2": mean, "expected": 1 / 3, "p_value": p,
-                              "alpha_sidak": alpha}, MOMENT_SAMPLES,
-                             f"mean z² = {mean:.5f} (1/3 expected), |Z| = {score:.3g}, "
-                             f"p = {p:.3g}"))
-    return combine(*parts)
+@check("sampling_sensitive", "sampling", {"sample_sphere"},
+       "different u, different answer: moving u₁ or u₂ by the finite-difference step changes "
+       "every interior sample")
+def sampling_sensitive(s: Subject) -> Outcome:
+    h = _steps(s.dtype)
+    u = _interior_u(s, h)
+    with np.errstate(all="ignore"):
+        base = s.sample_sphere(u)
+        moved = [s.sample_sphere(s.exact(u + h * e)) for e in np.eye(2)]
+    change = np.minimum(*[np.max(np.abs(m - base), axis=1) for m in moved])
+    change = np.where(np.isfinite(change), change, 0.0)
+    # failure = no change at all: the reported "error" is 1 where the answer is unmoved
+    err = (change == 0).astype(float)
+    out = worst_case(err, 0.5, {"u": u, "v": base, "smallest_change": change},
+                     "unchanged answer")
+    out.message = ("every interior sample moves with u" if out.passed else
+                   f"{int(err.sum())} of {len(u)} samples do not change when u moves by {h:g}: "
+                   "the answer ignores u")
+    return out
+
+
+def _interior_u(s: Subject, h: float) -> np.ndarray:
+    u = np.random.default_rng(424242).uniform(4 * h, 1 - 4 * h, (JACOBIAN_POINTS, 2))
+    return s.exact(u)
+
+
+@check("sampling_jacobian", "sampling", {"sample_sphere"},
+       "area-preserving pointwise: |∂v/∂u₁ × ∂v/∂u₂| = 4π at 4096 interior points by central "
+       "differences (forward bound from the step and u, truncation checked by Richardson); "
+       "'not a smooth warp' is reported as such")
+def sampling_jacobian(s: Subject) -> Outcome:
+    h = _steps(s.dtype)
+    u = _interior_u(s, h)
+    m = len(u)
+    e1, e2 = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    pts = [s.exact(u + k * h * e) for k in (1, -1, 2, -2) for e in (e1, e2)]
+    with np.errstate(all="ignore"):
+        v = s.sample_sphere(np.concatenate(pts)).reshape(8, m, 3)
+    # actual steps between the rounded inputs
+    du = [(pts[i] - pts[i + 2])[:, j] for i, j in ((0, 0), (1, 1))]
+    du2 = [(pts[i] - pts[i + 2])[:, j] for i, j in ((4, 0), (5, 1))]
+    with np.errstate(all="ignore"):
+        d1, d2 = (v[0] - v[2]) / du[0][:, None], (v[1] - v[3]) / du[1][:, None]
+        D1, D2 = (v[4] - v[6]) / du2[0][:, None], (v[5] - v[7]) / du2[1][:, None]
+        jac_h = np.linalg.norm(np.cross(d1, d2), axis=1)
+        jac_2h = np.linalg.norm(np.cross(D1, D2), axis=1)
+        disagreement = np.abs(jac_h - jac_2h)
+        smooth = np.isfinite(disagreement) & (disagreement <= SMOOTH_AGREEMENT * 4 * np.pi)
+    if np.count_nonzero(smooth) < SMOOTH_FRACTION * m:
+        raise SkipCheck(f"not a smooth warp: the h = {h:g} and 2h difference quotients of "
+                        f"the area element disagree by more than {SMOOTH_AGREEMENT:g}·4π at "
+                        f"{m - int(np.count_nonzero(smooth))} of {m} interior points (e.g. a "
+                        "rejection sampler); the statistical tests decide")
+    # rounding: each sample is off by ~C u, so each difference quotient by 2 C u/Δ
+    rounding = C_JACOBIAN * s.u * 2 * (np.linalg.norm(d1, axis=1) / du[1]
+                                       + np.linalg.norm(d2, axis=1) / du[0])
+    bound = rounding + disagreement  # Richardson: truncation of the h estimate ≈ |Jh − J2h|/3
+    err = np.abs(jac_h - 4 * np.pi)
+    keep = smooth
+    out = worst_case(err[keep] / (4 * np.pi), bound[keep] / (4 * np.pi),
+                     {"u": u[keep], "area_element": jac_h[keep], "area_element_2h": jac_2h[keep]},
+                     "relative |J − 4π|")
+    out.message += (f" (step h = {h:g}; {m - int(keep.sum())} of {m} points at a kink or "
+                    "seam excluded)")
+    return tagged(out, "forward")
