@@ -46,8 +46,12 @@ def test_two_sided_chi2_rejects_a_too_good_fit():
 def test_statistics_are_calibrated_under_the_null():
     # The moment statistics are standard normal / χ² for exact uniform samples: over 200
     # seeds at 10^4 samples, about 5 % of the |Z| exceed 1.96 (binomial 99.9 % range).
-    from optics_checks.checks.sampling import (azimuth_statistic, cross_statistic,
-                                               legendre_scores, sphere_statistics)
+    from optics_checks.checks.sampling import (
+        azimuth_statistic,
+        cross_statistic,
+        legendre_scores,
+        sphere_statistics,
+    )
 
     rng = np.random.default_rng(5)
     z_hits, az_p, cr_p = 0, [], []
