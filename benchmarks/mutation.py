@@ -16,7 +16,8 @@ mutator keeps the set focused:
   → ``np.where(c, b, a)``, a numeric constant ``c`` → ``c + 1`` (``0.5`` → ``1.5``) and
   ``2.0`` → ``1.0``;
 * each mutant is one change, written into a temporary copy of ``reference_tracer`` that is
-  put first on ``PYTHONPATH`` (the worktree is never modified), and judged by one fresh
+  put first on ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never
+  modified, and editing it during a run changes nothing), and judged by one fresh
   ``python -m optics_checks run --impl reference`` process: killed when it exits non-zero
   or times out, survived when it exits 0.
 
@@ -235,6 +236,9 @@ def main(argv: list[str] | None = None) -> int:
         work = Path(tmp)
         pkg = work / "reference_tracer"
         shutil.copytree(PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+        # a snapshot of the suite too: edits to the worktree during a run change nothing
+        shutil.copytree(ROOT / "optics_checks", work / "optics_checks",
+                        ignore=shutil.ignore_patterns("__pycache__"))
         status, secs, failing = run_killer(work, args.timeout)
         print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
         if status != "survived":

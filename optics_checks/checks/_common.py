@@ -108,7 +108,9 @@ def worst_tagged(err: np.ndarray, bound: np.ndarray, kind: np.ndarray,
                  inputs: dict[str, np.ndarray], what: str) -> Outcome:
     """:func:`optics_checks.results.worst_case` with the worst row's bound kind named."""
     out = worst_case(err, bound, inputs, what)
-    n_back = int(np.count_nonzero(np.asarray(kind) == "backward"))
+    with np.errstate(invalid="ignore"):
+        n_back = int(np.count_nonzero((np.asarray(kind) == "backward")
+                                      & (np.asarray(err) <= np.asarray(bound))))
     if n_back:
         out.message += f" ({n_back} rows accepted by the backward rule)"
     if len(err):
@@ -116,3 +118,11 @@ def worst_tagged(err: np.ndarray, bound: np.ndarray, kind: np.ndarray,
             ratio = np.where(np.isnan(err), np.inf, np.asarray(err) / np.asarray(bound))
         return tagged(out, kind, int(np.argmax(ratio)))
     return out
+
+
+def forward_bound(func: Callable[..., Outcome]) -> Callable[..., Outcome]:
+    """Decorator: the check's bounds are forward ones; its message says so."""
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs) -> Outcome:
+        return tagged(func(*args, **kwargs), "forward")
+    return wrapper

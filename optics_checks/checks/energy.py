@@ -16,7 +16,7 @@ from .. import cases, oracle
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, worst_case
-from ._common import forward_or_backward, tagged, tir_band, worst_tagged
+from ._common import forward_bound, forward_or_backward, tagged, tir_band, worst_tagged
 
 #: Bound multiplier for reflectances.
 C_FRESNEL = 32.0
@@ -163,6 +163,7 @@ def fresnel_energy(s: Subject) -> Outcome:
 
 @check("fresnel_reciprocity", "energy", {"fresnel"},
        "Stokes reciprocity F(θi, η) = F(θt, 1/η)")
+@forward_bound
 def fresnel_reciprocity(s: Subject) -> Outcome:
     tab = _energy_table(s.dtype.name)
     c, eta, k, ct = tab["cos_i"], tab["eta"], tab["k"], tab["cos_t"]

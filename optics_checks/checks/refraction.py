@@ -11,10 +11,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import oracle
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
-from ._common import dot, norm, refraction_table, sin_between, tir_band, unit
+from ._common import (
+    dot,
+    forward_bound,
+    forward_or_backward,
+    norm,
+    refraction_table,
+    sin_between,
+    tir_band,
+    unit,
+    worst_tagged,
+)
 
 #: Bound multiplier for the well-conditioned quantities (sines, coplanarity, length).
 C_SNELL = 16.0
@@ -43,6 +54,7 @@ def _rows(tab: dict[str, np.ndarray], m: np.ndarray, **extra: np.ndarray) -> dic
 
 @check("snell_law", "snell", {"refract"},
        "n1 sin θ1 = n2 sin θ2 (η sin θi = sin θt) and t crosses the surface")
+@forward_bound
 def snell_law(s: Subject) -> Outcome:
     tab, t, tir, m = _forward(s)
     d, n, eta = tab["d"][m], tab["n"][m], tab["eta"][m]
@@ -53,6 +65,7 @@ def snell_law(s: Subject) -> Outcome:
 
 
 @check("snell_coplanar", "snell", {"refract"}, "d, n and t are coplanar: |(d × n)·t| = 0")
+@forward_bound
 def snell_coplanar(s: Subject) -> Outcome:
     tab, t, tir, m = _forward(s)
     d, n, eta = tab["d"][m], tab["n"][m], tab["eta"][m]
@@ -61,6 +74,7 @@ def snell_coplanar(s: Subject) -> Outcome:
 
 
 @check("snell_unit", "snell", {"refract"}, "transmitted direction has unit length")
+@forward_bound
 def snell_unit(s: Subject) -> Outcome:
     tab, t, tir, m = _forward(s)
     eta = tab["eta"][m]
@@ -70,6 +84,7 @@ def snell_unit(s: Subject) -> Outcome:
 
 @check("snell_reversible", "snell", {"refract"},
        "reversibility: refracting −t back through −n with 1/η gives −d")
+@forward_bound
 def snell_reversible(s: Subject) -> Outcome:
     tab, t, tir, m = _forward(s)
     d, n, eta, cos_i = tab["d"][m], tab["n"][m], tab["eta"][m], tab["cos_i"][m]
@@ -87,22 +102,49 @@ def snell_reversible(s: Subject) -> Outcome:
                       "|−refract(−t, −n, 1/η) − d|")
 
 
+def _snell_backward(tab: dict[str, np.ndarray], t: np.ndarray, tir: np.ndarray,
+                    dtype: np.dtype, u: float) -> tuple[np.ndarray, np.ndarray]:
+    """Backward acceptance of refracted rows: distance of ``t`` from the exact answers of
+    inputs within K ulps (the range of ``cos θt`` over the box, plus ``C·u·(1 + η)`` for
+    the well-conditioned rest); TIR is exact where the box reaches ``k <= 0``."""
+    eta = tab["eta"]
+    dc = oracle.cos_i_box(tab["d"], tab["n"], dtype)
+    de = oracle.scalar_box(eta, dtype)
+    k_lo, k_hi, ct_lo, ct_hi = oracle.snell_box(tab["cos_i"], eta, dc, de)
+    ct = tab["cos_t"]
+    # every component of t moves with cos θt (t = ηd + (η cos θi − cos θt) n) and, to first
+    # order, by η·|Δd| + cos θi·|Δη| + η|Δ cos θi| with the inputs
+    spread = np.maximum(np.abs(ct_hi - ct), np.abs(ct - ct_lo))
+    slack = C_ORACLE * u * (1 + eta) + eta * (dc + oracle.K_ULPS * 2 * u) + de
+    err = np.max(np.abs(t - tab["t"]), axis=1)
+    err = np.where(tir, np.where(k_lo <= 0, 0.0, np.inf), err)
+    return err, spread + slack
+
+
 @check("snell_oracle", "snell", {"refract"},
-       "t agrees with a 40-digit mpmath oracle within C·u·(1 + η + (1 + η²)/cos θt)")
+       "t agrees with the mpmath oracle within C·u·(1 + η + (1 + η²)/cos θt) (forward), "
+       "else is the exact t of inputs within K ulps (backward; near-critical rows included)")
 def snell_oracle(s: Subject) -> Outcome:
-    tab, t, tir, m = _forward(s)
-    eta, ct = tab["eta"][m], tab["cos_t"][m]
-    err = np.max(np.abs(t[m] - tab["t"][m]), axis=1)
-    bound = C_ORACLE * s.u * (1 + eta + (1 + eta**2) / ct)
-    out = worst_case(err, bound, _rows(tab, m, t=t, t_exact=tab["t"], cos_t_exact=tab["cos_t"]),
-                     "|t − t_exact|")
-    excluded = int(np.count_nonzero(np.abs(tab["k"]) <= tir_band(tab["eta"], s.u)))
-    out.message += f" ({excluded} near-critical cases within the rounding band excluded)"
-    return out
+    tab = refraction_table(s.dtype.name)
+    t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
+    m = tab["k"] > 0  # exactly transmitted (the exact TIR rows are tir_condition's)
+    sub = {k: v[m] for k, v in tab.items()}
+    eta, ct = sub["eta"], sub["cos_t"]
+    with np.errstate(all="ignore"):
+        err_f = np.where(tir[m], np.inf, np.max(np.abs(t[m] - sub["t"]), axis=1))
+        err_f = np.where(np.isfinite(err_f), err_f, np.inf)
+    bound_f = C_ORACLE * s.u * (1 + eta + (1 + eta**2) / ct)
+    err, bound, kind = forward_or_backward(
+        err_f, bound_f, lambda r: _snell_backward({k: v[r] for k, v in sub.items()}, t[m][r],
+                                                  tir[m][r], s.dtype, s.u))
+    return worst_tagged(err, bound, kind,
+                        {"d": sub["d"], "n": sub["n"], "eta": eta, "t": t[m], "tir": tir[m],
+                         "t_exact": sub["t"], "cos_t_exact": ct}, "|t − t_exact|")
 
 
 @check("tir_condition", "tir", {"refract"},
        "tir is reported exactly when η sin θi > 1 (outside the rounding band)")
+@forward_bound
 def tir_condition(s: Subject) -> Outcome:
     tab = refraction_table(s.dtype.name)
     t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
@@ -128,6 +170,7 @@ CRITICAL_ETAS = np.array([1.0001, 1.05, 1.2, 1.333, 1.5, 2.0, 2.42, 4.0, 10.0])
 
 @check("tir_critical_angle", "tir", {"refract"},
        "the onset of TIR, located by bisection, is asin(1/η); never TIR for η < 1")
+@forward_bound
 def tir_critical_angle(s: Subject) -> Outcome:
     eta = s.exact(CRITICAL_ETAS)
     m = len(eta)

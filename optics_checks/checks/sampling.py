@@ -287,7 +287,9 @@ def sampling_moments(s: Subject) -> Outcome:
                                                 "alpha_sidak": alpha, "seeds": list(SEEDS)},
                              st["n"], f"mean P{lv}(z) = {mean:.3g} (0 expected), |Z| = "
                                       f"{abs(z):.3g}, p = {p:.3g}"))
-    return combine(*parts)
+    out = combine(*parts)
+    out.cases = st["n"]  # both moments come from the same samples
+    return out
 
 
 def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Outcome:

@@ -45,7 +45,8 @@ def _record(case: Case, error: float, bound: float, u: float, status: str | None
             "note": note, **extra}
 
 
-def _outcome(records: list[dict[str, Any]], what: str) -> Outcome:
+def _outcome(records: list[dict[str, Any]], what: str, kind: str = "forward") -> Outcome:
+    """Worst record; ``kind`` (forward or backward) names the bound in the message."""
     worst = max(records, key=lambda r: r["ratio"])
     bad = [r for r in records if r["status"] == "failed"]
     amb = sum(r["status"] == "ambiguous" for r in records)
@@ -54,9 +55,11 @@ def _outcome(records: list[dict[str, Any]], what: str) -> Outcome:
                     f"; {na} not representable in this dtype" if na else ""])
     if bad:
         msg = (f"{len(bad)} of {len(records)} cases fail ({', '.join(r['id'] for r in bad)}); "
-               f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x bound")
+               f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x "
+               f"{kind} bound")
     else:
-        msg = f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x bound"
+        msg = (f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x "
+               f"{kind} bound")
     return Outcome(not bad, float(worst["error"]), float(worst["bound"]), jsonable(worst),
                    len(records), msg + tail, details=jsonable(records))
 
@@ -137,7 +140,9 @@ def _poly_family(s: Subject, family: str, degree: int) -> Outcome:
         with np.errstate(all="ignore"):
             got[finite] = solve(coeffs[finite])
     recs = [_poly_record(c, s, coeffs[i], got[i]) for i, c in enumerate(cases)]
-    return _outcome(recs, "relative root error")
+    # the cluster radius is a backward bound: how far the roots of coefficients within
+    # C·u of the given ones can move (Wilkinson)
+    return _outcome(recs, "relative root error", "backward")
 
 
 _QUAD_IDS = ", ".join(c.id for c in by_family("quadratic"))
