@@ -140,7 +140,7 @@ class QuarticDropsMultipleRoot(ReferenceAdapter):
     """A quartic solver that discards roots agreeing to 1e-6 (it "deduplicates" tangencies)."""
 
     name = "control: quartic drops multiple roots"
-    caught_by = frozenset({"stability_quartic"})
+    caught_by = frozenset({"stability_quartic", "roots_quartic_corpus"})
 
     def solve_quartic(self, coeffs):
         r = np.array(super().solve_quartic(coeffs), dtype=np.float64)

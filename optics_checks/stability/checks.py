@@ -85,10 +85,14 @@ def _poly_coeffs(case: Case) -> list[float]:
         return [float(mpmath.re(c)) for c in O.poly_from_roots(roots)]
 
 
-def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray) -> dict:
+def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
+                 clusters: list[dict] | None = None) -> dict:
+    """Record of one polynomial: reported roots matched to the exact clusters (computed
+    here, or given precomputed by the same oracle)."""
     if not np.all(np.isfinite(coeffs)):
         return _record(case, 0.0, 1.0, s.u, "n/a", "coefficients overflow the dtype")
-    clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
+    if clusters is None:
+        clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
     reported = sorted(float(x) for x in got if np.isfinite(x))
     used = [0] * len(clusters)
     worst, wbound, note = 0.0, 1.0, ""

@@ -8,7 +8,7 @@ from optics_checks import controls, run_checks
 
 NON_RENDER = ["reflection", "snell", "tir", "energy", "sampling"]
 #: Function-level checks a control may be caught by (the cheap stability families too).
-FUNCTION_LEVEL = [*NON_RENDER, "stability_quadratic", "stability_quartic"]
+FUNCTION_LEVEL = [*NON_RENDER, "roots", "stability_quadratic", "stability_quartic"]
 
 
 def test_reference_passes_everything_applicable(reference_results):

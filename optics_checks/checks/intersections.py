@@ -1,0 +1,143 @@
+"""Ray–shape distances on random rays at three scales, against the mpmath crossings.
+
+The stability catalogue aims single rays at the famous hard spots of each shape; this
+check fires seeded random rays (mostly hits, some misses, steep and axis-near rays for the
+cylinder and the cone) at a generic instance of every shape the oracle knows except the
+torus (whose quartic has ``roots_quartic_corpus`` and ``stability_torus``), with sizes
+that are not 1 and at scales 0.01, 1 and 100, so that constants, radii and squared radii
+of a formula are not interchangeable. Forward bound per ray: ``C·u·(t* + X)·κ``, ``C = 16``,
+``X`` the scale of the origin, ``κ = 1 + 1/|cos|`` at the hit (the catalogue's bound).
+A random ray passes within ``C·u·X`` of an edge or a tangency with probability ~1e-13, so
+no ambiguity band is needed.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from ..protocol import Subject, round_to
+from ..registry import SkipCheck, check
+from ..results import Outcome
+from ..stability import oracle as O
+from ._common import tagged, worst_case
+
+C_HIT = 16.0
+SCALES = (0.01, 1.0, 100.0)
+RAYS = 12
+
+
+def _shapes(s: float) -> list[dict]:
+    return [
+        {"shape": "sphere", "center": [0.3 * s, -0.2 * s, 0.1 * s], "radius": 0.7 * s},
+        {"shape": "plane", "point": [0.0, 0.0, 0.2 * s], "normal": [0.1, 0.3, 0.9]},
+        {"shape": "disk", "center": [0.1 * s, 0.2 * s, 0.0], "normal": [0.2, -0.1, 0.95],
+         "radius": 0.6 * s},
+        {"shape": "rectangle", "corner": [-0.4 * s, -0.3 * s, 0.1 * s],
+         "edge1": [0.9 * s, 0.1 * s, 0.0], "edge2": [0.0, 0.7 * s, 0.2 * s]},
+        {"shape": "box", "center": [0.1 * s, 0.0, -0.1 * s], "size": [0.8 * s, 0.5 * s, 0.6 * s]},
+        {"shape": "cylinder", "base": [0.0, 0.0, -0.4 * s], "top": [0.1 * s, 0.05 * s, 0.5 * s],
+         "radius": 0.35 * s},
+        {"shape": "cone", "base": [0.0, 0.0, -0.5 * s], "apex": [0.05 * s, 0.0, 0.6 * s],
+         "radius": 0.45 * s},
+    ]
+
+
+def _perpendicular(a: np.ndarray) -> np.ndarray:
+    p = np.cross(a, [0.0, 1.0, 0.0] if abs(a[1]) < 0.9 else [1.0, 0.0, 0.0])
+    return p / np.linalg.norm(p)
+
+
+def _rays(shape: dict, s: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Origins ~3 s away aimed at points near the shape; for cylinder and cone a third of
+    the rays run within a few degrees of the axis from the base side (A ≈ 0 or the line
+    crossing both nappes), for the cone another third from beyond the apex and two
+    parallel to a generator (A = 0 up to rounding)."""
+    o = rng.standard_normal((RAYS, 3))
+    o *= 3.0 * s / np.linalg.norm(o, axis=1, keepdims=True)
+    target = rng.uniform(-0.6 * s, 0.6 * s, (RAYS, 3))
+    d = target - o
+    if shape["shape"] in ("cylinder", "cone"):
+        a = np.asarray(shape.get("top", shape.get("apex"))) - np.asarray(shape["base"])
+        a /= np.linalg.norm(a)
+        k = RAYS // 3
+        tilt = rng.standard_normal((k, 3)) * math.radians(4)
+        d[:k] = a + tilt
+        jitter = rng.uniform(-0.1, 0.1, (k, 3)) * s
+        o[:k] = np.asarray(shape["base"]) - 2.0 * s * (a + tilt) + jitter
+        if shape["shape"] == "cone":
+            # from beyond the apex, down the axis: the line crosses the other nappe first
+            top = np.asarray(shape["apex"]) + 2.0 * s * a
+            d[k:2 * k] = -(a + tilt)
+            o[k:2 * k] = top + jitter
+            # parallel to a generator (A = 0 up to rounding), offset inside the cone
+            rim = np.asarray(shape["base"]) + shape["radius"] * _perpendicular(a)
+            g = rim - np.asarray(shape["apex"])
+            for j in range(2 * k, min(RAYS, 2 * k + 2)):
+                d[j] = g
+                o[j] = np.asarray(shape["apex"]) - (0.5 + 0.2 * j / RAYS) * g + \
+                    0.05 * s * _perpendicular(a)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return o, d
+
+
+@functools.lru_cache(maxsize=2)
+def _table(dtype_name: str) -> list[dict]:
+    dt = np.dtype(dtype_name)
+    rng = np.random.default_rng(20261215)
+    out = []
+    for s in SCALES:
+        for shape in _shapes(s):
+            shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
+                         float(round_to(dt, v)) if isinstance(v, float) else v)
+                     for k, v in shape.items()}
+            o, d = _rays(shape, s, rng)
+            o, d = round_to(dt, o), round_to(dt, d)
+            exact = [O.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            out.append({"shape": shape, "scale": s, "o": o, "d": d,
+                        "t": np.array([e[0] for e in exact]),
+                        "cos": np.array([e[1] for e in exact])})
+    return out
+
+
+@check("intersect_random_rays", "intersections", {"intersect"},
+       "nearest t of seeded random rays (hits, misses, near-axis) with every shape but the "
+       "torus at scales 0.01, 1, 100, against mpmath crossings within C·u·(t* + X)·κ")
+def intersect_random_rays(s: Subject) -> Outcome:
+    errs, bounds, rows = [], [], {"shape": [], "scale": [], "o": [], "d": [], "t": [],
+                                  "t_exact": []}
+    unsupported = set()
+    for b in _table(s.dtype.name):
+        try:
+            with np.errstate(all="ignore"):
+                t = s.intersect(b["shape"], b["o"], b["d"])
+        except SkipCheck:  # an adapter without this kind of shape (e.g. Mitsuba's box)
+            unsupported.add(b["shape"]["shape"])
+            continue
+        t_ex = b["t"]
+        x = np.linalg.norm(b["o"], axis=1)
+        hit = np.isfinite(t_ex)
+        with np.errstate(invalid="ignore"):
+            err = np.where(hit, np.abs(t - t_ex), np.where(np.isfinite(t), np.inf, 0.0))
+        err = np.where(np.isnan(err), np.inf, err)
+        bound = C_HIT * s.u * (np.where(hit, t_ex, 0.0) + x) * (1 + 1 / np.maximum(b["cos"],
+                                                                                  1e-300))
+        errs.append(err)
+        bounds.append(bound)
+        n = len(t)
+        rows["shape"] += [b["shape"]["shape"]] * n
+        rows["scale"] += [b["scale"]] * n
+        rows["o"] += list(b["o"])
+        rows["d"] += list(b["d"])
+        rows["t"] += list(t)
+        rows["t_exact"] += list(t_ex)
+    if not errs:
+        raise SkipCheck(f"the implementation intersects none of {sorted(unsupported)}")
+    out = worst_case(np.concatenate(errs), np.concatenate(bounds),
+                     {k: np.array(v, dtype=object if k == "shape" else None)
+                      for k, v in rows.items()}, "|t − t*|")
+    if unsupported:
+        out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
+    return tagged(out, "forward")

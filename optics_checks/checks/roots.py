@@ -1,0 +1,130 @@
+"""Quartic roots on a corpus of hard random cases: no root dropped, none invented.
+
+The 24 named quartics of the stability catalogue test famous hard cases one by one; this
+check adds 192 seeded random quartics of four kinds — a double root, a near-double root
+(relative gap 1e-12..1e-4), a double root with a complex pair, four simple roots — with
+root magnitudes spread over
+10⁻³..10³, where a solver's internal fallbacks (resolvent root, factor choice, Newton
+refinement) decide whether a tangent ray keeps its hit. Each row is judged exactly as the
+catalogue does (``stability_quartic``): every reported root within the backward-error
+radius of a cluster of exact roots, each real cluster reported at least once (never more
+often than its size).
+
+The exact clusters come from the mpmath oracle (:func:`optics_checks.stability.oracle.
+root_clusters`, 50 digits) on the coefficients rounded to each dtype. They cost ~35 ms a
+row, so they are computed once and stored in ``data/quartic_corpus.json``
+(``python -m optics_checks.checks.roots`` rewrites it; the tests recompute a sample).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+from pathlib import Path
+
+import mpmath
+import numpy as np
+from mpmath import mp, mpf
+
+from ..protocol import Subject, round_to
+from ..registry import check
+from ..results import Outcome
+from ..stability import oracle as O
+from ..stability.catalogue import Case
+from ..stability.checks import C_POLY, _outcome, _poly_record
+
+#: Kinds of rows. Triple roots and 4-clusters are left to the named catalogue cases: on
+#: random ones the reference itself exceeds the C = 32 backward radius (a triple root at
+#: 1.1 x bound) or drops a 4-fold cluster whose companion eigenvalues come back complex
+#: (2 of 32 rows) — recorded as findings, not tested here until the tracer handles them.
+KINDS = ("double", "near-double", "double+pair", "simple")
+PER_KIND = 48
+SEED = 20261215
+DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
+
+
+def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list[str]]:
+    """Monic quartic coefficients (N, 5), highest first, float64, and each row's kind."""
+    rng = np.random.default_rng(seed)
+    rows, kinds = [], []
+    for kind in KINDS:
+        for _ in range(per_kind):
+            r = (10.0 ** rng.uniform(-3, 3, 4)) * rng.choice([-1.0, 1.0], 4)
+            roots = r.astype(complex)
+            if kind == "double":
+                roots[1] = roots[0]
+            elif kind == "near-double":
+                roots[1] = roots[0] * (1 + 10.0 ** rng.uniform(-12, -4))
+            elif kind == "double+pair":
+                roots[1] = roots[0]
+                roots[2] = r[2] + 1j * abs(r[3])
+                roots[3] = np.conj(roots[2])
+            rows.append(np.real(np.poly(roots)))
+            kinds.append(kind)
+    return np.array(rows), kinds
+
+
+def _encode(cl: dict) -> dict:
+    c = cl["centre"]
+    return {"re": mpmath.nstr(mpmath.re(c), 40), "im": mpmath.nstr(mpmath.im(c), 40),
+            "m": cl["m"], "radius": mpmath.nstr(cl["radius"], 40), "real": bool(cl["real"]),
+            "exact_real": bool(cl["exact_real"])}
+
+
+def _decode(cl: dict) -> dict:
+    with mp.workdps(O.DIGITS):
+        im = mpf(cl["im"])
+        centre = mpf(cl["re"]) if im == 0 else mpmath.mpc(mpf(cl["re"]), im)
+        return {"centre": centre, "m": cl["m"], "radius": mpf(cl["radius"]),
+                "real": cl["real"], "exact_real": cl["exact_real"]}
+
+
+def exact_clusters(coeffs: np.ndarray, dtype: np.dtype) -> list[list[dict]]:
+    """The oracle's clusters of every row, for inputs rounded to ``dtype`` (slow)."""
+    u = float(np.finfo(dtype).eps) / 2
+    out = []
+    with mp.workdps(O.DIGITS):
+        for row in round_to(dtype, coeffs):
+            out.append([_encode(c) for c in O.root_clusters(tuple(map(float, row)), u,
+                                                            C_POLY)])
+    return out
+
+
+def write_data(path: Path = DATA) -> None:
+    """Recompute the stored clusters (both dtypes) and write them."""
+    coeffs, kinds = corpus()
+    data = {"seed": SEED, "per_kind": PER_KIND, "c_poly": C_POLY, "digits": O.DIGITS,
+            "coeffs": coeffs.tolist(), "kinds": kinds,
+            "clusters": {dt: exact_clusters(coeffs, np.dtype(dt))
+                         for dt in ("float64", "float32")}}
+    path.write_text(json.dumps(data, indent=0), encoding="utf-8")
+
+
+@functools.lru_cache(maxsize=2)
+def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
+    data = json.loads(DATA.read_text(encoding="utf-8"))
+    coeffs, kinds = corpus(data["seed"], data["per_kind"])
+    if not np.array_equal(coeffs, np.array(data["coeffs"])) or data["c_poly"] != C_POLY:
+        raise RuntimeError(f"{DATA} is stale: run python -m optics_checks.checks.roots")
+    return coeffs, kinds, [[_decode(c) for c in row] for row in data["clusters"][dtype_name]]
+
+
+@check("roots_quartic_corpus", "roots", {"solve_quartic"},
+       "192 seeded hard quartics (double, near-double, double + complex pair, simple; roots "
+       "1e-3..1e3): no real root dropped, none invented (backward bound)")
+def roots_quartic_corpus(s: Subject) -> Outcome:
+    coeffs, kinds, clusters = _table(s.dtype.name)
+    given = s.exact(coeffs)
+    with np.errstate(all="ignore"):
+        got = s.solve_quartic(given)
+    recs = []
+    for i, (row, kind) in enumerate(zip(given, kinds, strict=True)):
+        case = Case(f"{kind}-{i:03d}", "quartic", kind, "roots_quartic_corpus", "", "", {})
+        recs.append(_poly_record(case, s, row, got[i], clusters[i]))
+    return _outcome(recs, "relative root error", "backward")
+
+
+if __name__ == "__main__":  # pragma: no cover - data generation
+    write_data()
+    print(f"wrote {DATA}", file=sys.stderr)
