@@ -292,6 +292,16 @@ def sampling_moments(s: Subject) -> Outcome:
     return out
 
 
+def _pooled_chi2_check(s: Subject, statistic, what: str) -> Outcome:
+    """A two-sided χ² test of ``statistic(pooled statistics)`` at the Šidák level."""
+    sts, fail = _statistics_or_failure(s)
+    if fail is not None:
+        return fail
+    st = pooled(sts)
+    stat, dof = statistic(st)
+    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), what)
+
+
 def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Outcome:
     p = two_sided_chi2_p(stat, dof)
     hi = float(stats.chi2.isf(alpha / 2, dof))
@@ -305,24 +315,14 @@ def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Out
        "φ marginal uniform: Fourier coefficients 1..4 of φ vanish (χ² with 8 dof, "
        "two-sided), 4·10^6 pooled samples", statistical_tests=1)
 def sampling_azimuth(s: Subject) -> Outcome:
-    sts, fail = _statistics_or_failure(s)
-    if fail is not None:
-        return fail
-    st = pooled(sts)
-    stat, dof = azimuth_statistic(st)
-    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), "Σ|E e^{ikφ}|², k = 1..4")
+    return _pooled_chi2_check(s, azimuth_statistic, "Σ|E e^{ikφ}|², k = 1..4")
 
 
 @check("sampling_independence", "sampling", {"sample_sphere"},
        "z and φ independent: E[P_l(z)·e^{ikφ}] = 0 for l, k = 1, 2 (χ² with 8 dof, "
        "two-sided), 4·10^6 pooled samples", statistical_tests=1)
 def sampling_independence(s: Subject) -> Outcome:
-    sts, fail = _statistics_or_failure(s)
-    if fail is not None:
-        return fail
-    st = pooled(sts)
-    stat, dof = cross_statistic(st)
-    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), "Σ|E P_l(z) e^{ikφ}|²")
+    return _pooled_chi2_check(s, cross_statistic, "Σ|E P_l(z) e^{ikφ}|²")
 
 
 # --- deterministic checks -------------------------------------------------------------------
