@@ -1,6 +1,6 @@
 """Reflection, refraction and Fresnel reflectance, vectorised over ``(3, N)`` batches.
 
-Conventions (formula sheet §1, §11): ``d`` is the unit direction travelling toward the
+Conventions (docs/chapter-formulas.md §1, §11): ``d`` is the unit direction travelling toward the
 surface, ``n`` the unit normal on the incident side (``d·n ≤ 0``), and
 ``eta = n_incident / n_transmitted`` (the chapter's ``n = n₁/n₂``; pbrt uses the
 inverse).
@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import precision
+from .precision import float_array
 from .vec import dot
 
 
 def reflect(d: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """Mirror direction ``R = v − 2(v·N)N`` (formula sheet §11, law of reflection)."""
+    """Mirror direction ``R = v − 2(v·N)N`` (docs/chapter-formulas.md §11, law of reflection)."""
     return d - (2.0 * dot(d, n)) * n
 
 
@@ -22,7 +24,7 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     """Snell refraction of ``d`` through a surface of normal ``n``.
 
     ``T = n v + [n (E·N) − sqrt(1 − n²(1 − (E·N)²))] N`` with ``E = −v``
-    (formula sheet §11, vector form of Snell's law).
+    (docs/chapter-formulas.md §11, vector form of Snell's law).
 
     Parameters
     ----------
@@ -37,9 +39,9 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     t : ndarray, shape (3, N)
         Unit transmitted directions; where ``tir`` they are the mirror directions.
     tir : ndarray of bool, shape (N,)
-        Total internal reflection: ``1 − n²(1 − (E·N)²) < 0`` (formula sheet §11).
+        Total internal reflection: ``1 − n²(1 − (E·N)²) < 0`` (docs/chapter-formulas.md §11).
     """
-    eta = np.asarray(eta, dtype=np.float64)
+    eta = np.asarray(eta, dtype=precision.of(d).dtype)
     cos_i = -dot(d, n)
     sin2_i = np.maximum(0.0, (1.0 - cos_i) * (1.0 + cos_i))
     k = 1.0 - eta * eta * sin2_i
@@ -53,8 +55,8 @@ def refract(d: np.ndarray, n: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
 
 def cos_transmitted(cos_i: np.ndarray, eta) -> tuple[np.ndarray, np.ndarray]:
     """``cos θt`` from ``cos θi`` (Snell), and the TIR mask ``eta·sin θi > 1``."""
-    cos_i = np.asarray(cos_i, dtype=np.float64)
-    eta = np.asarray(eta, dtype=np.float64)
+    cos_i = float_array(cos_i)
+    eta = np.asarray(eta, dtype=cos_i.dtype)
     sin2_i = np.maximum(0.0, (1.0 - cos_i) * (1.0 + cos_i))
     k = 1.0 - eta * eta * sin2_i
     tir = k < 0.0
@@ -70,8 +72,8 @@ def fresnel(cos_i, eta) -> np.ndarray:
     no interface and ``R = 0`` for every angle, grazing included (the limit of ``R``
     as θi → 90° is 1 for η ≠ 1 but 0/0 at η = 1; Mitsuba takes 0, pbrt 1).
     """
-    cos_i = np.abs(np.asarray(cos_i, dtype=np.float64))
-    eta = np.asarray(eta, dtype=np.float64)
+    cos_i = np.abs(float_array(cos_i))
+    eta = np.asarray(eta, dtype=cos_i.dtype)
     cos_t, tir = cos_transmitted(cos_i, eta)
     with np.errstate(divide="ignore", invalid="ignore"):
         r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)

@@ -1,6 +1,6 @@
 """Uniform sphere sampling: a function of ``u``, area-preserving pointwise, and uniform in law.
 
-Two kinds of check (verification-methods.md §1.1, §5):
+Two kinds of check (docs/verification-methods.md §1.1, §5):
 
 * **deterministic** ones, which hold exactly for any warp: the same ``u`` gives the same
   vector bit for bit whatever batch it sits in (``sampling_deterministic``), a different
@@ -16,6 +16,8 @@ Two kinds of check (verification-methods.md §1.1, §5):
   coefficients 1..4 of φ) and z–φ independence (``E[P_l(z)·e^{ikφ}] = 0``, l, k = 1, 2).
   The family-wise false-alarm level is ``α = 10⁻³``, Šidák-corrected over every p-value
   the registered suite computes; ``benchmarks/power.py`` measures the power.
+
+Bare § numbers in this module refer to docs/verification-methods.md.
 """
 
 from __future__ import annotations
