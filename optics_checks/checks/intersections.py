@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 
+from .. import shapes as oracles
 from ..protocol import Subject, round_to
 from ..registry import SkipCheck, check
 from ..results import Outcome
-from ..stability import oracle as O
 from ._common import tagged, worst_case
 
 C_HIT = 16.0
@@ -95,7 +95,7 @@ def _table(dtype_name: str) -> list[dict]:
                      for k, v in shape.items()}
             o, d = _rays(shape, s, rng)
             o, d = round_to(dt, o), round_to(dt, d)
-            exact = [O.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
             out.append({"shape": shape, "scale": s, "o": o, "d": d,
                         "t": np.array([e[0] for e in exact]),
                         "cos": np.array([e[1] for e in exact])})

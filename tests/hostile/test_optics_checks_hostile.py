@@ -21,7 +21,7 @@ from optics_checks.cli import main
 
 #: One cheap check per capability (the NaN test below runs every check).
 ONE_PER_CAPABILITY = ["reflection_angle", "snell_oracle", "fresnel_golden",
-                      "sampling_z2_moment", "stability_quadratic", "stability_sphere",
+                      "sampling_moments", "stability_quadratic", "stability_sphere",
                       "stability_vectors"]
 
 

@@ -13,7 +13,7 @@ import pytest
 from optics_checks.cli import main
 
 #: A fast selection with a vector group, a statistical check and render checks.
-ONLY = "reflection,tir,sampling_z2_moment,render_shadow_filter_product,render_light_total"
+ONLY = "reflection,tir,sampling_moments,render_shadow_filter_product,render_light_total"
 
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                   "--no-first-run", "--disable-background-networking",

@@ -63,7 +63,7 @@ def test_json_record_has_the_documented_layout(passing_run):
         assert set(r) == set(RESULT_KEYS)
         assert r["bound_kind"] in ("forward", "backward", "statistical")
     by = {r["name"]: r for r in rec["results"]}
-    assert by["sampling_z2_moment"]["bound_kind"] == "statistical"
+    assert by["sampling_moments"]["bound_kind"] == "statistical"
     assert by["reflection_angle"]["bound_kind"] == "forward"
     assert rec["command"][:4] == ["optics-checks", "run", "--impl", "reference"]
     assert {"python", "numpy", "scipy", "optics_checks"} <= set(rec["versions"])
