@@ -352,6 +352,12 @@ def sampling_deterministic(s: Subject) -> Outcome:
         sub = np.arange(3, len(u), 7)
         alone = s.sample_sphere(u[sub])
     n = len(u)
+    bad_rows = ~np.all(np.isfinite(first), axis=1)
+    if bad_rows.any():  # not vectors at all: no verdict on determinism can pass them
+        i = int(np.flatnonzero(bad_rows)[0])
+        return Outcome(False, float("inf"), 0.0, {"u": u[i].tolist(), "v": first[i].tolist()},
+                       n, f"{int(bad_rows.sum())} of {n} samples are not finite (e.g. u = "
+                          f"{u[i].tolist()})")
     diff = np.zeros(n)
     where = np.full(n, "", dtype=object)
     for name, other, rows in (("called again", again, np.arange(n)),
@@ -420,6 +426,10 @@ def sampling_jacobian(s: Subject) -> Outcome:
     pts = [s.exact(u + k * h * e) for k in (1, -1, 2, -2) for e in (e1, e2)]
     with np.errstate(all="ignore"):
         v = s.sample_sphere(np.concatenate(pts)).reshape(8, m, 3)
+    if not np.all(np.isfinite(v)):
+        i = int(np.flatnonzero((~np.all(np.isfinite(v), axis=2)).any(axis=0))[0])
+        return Outcome(False, float("inf"), 0.0, {"u": u[i].tolist()}, m,
+                       "samples near interior points are not finite: no area element")
     # actual steps between the rounded inputs
     du = [(pts[i] - pts[i + 2])[:, j] for i, j in ((0, 0), (1, 1))]
     du2 = [(pts[i] - pts[i + 2])[:, j] for i, j in ((4, 0), (5, 1))]
