@@ -41,7 +41,7 @@ def _interval(k: int, n: int) -> tuple[float, float]:
 def one_run(impl: object, seed0: int) -> dict[str, list[float]]:
     """The p-values of the statistical checks in one run on seeds ``seed0 .. seed0 + 3``."""
     sts = []
-    for k in range(len(S.SEEDS)):
+    for k in range(len(S.SAMPLE_SEEDS)):
         u = S.draw_u(seed0 + k, S.SAMPLES, np.dtype(np.float64))
         sts.append(S.sphere_statistics(impl.sample_sphere(u)))
     return S.statistical_pvalues(sts)
@@ -49,7 +49,7 @@ def one_run(impl: object, seed0: int) -> dict[str, list[float]]:
 
 def normal_power(family: str, eps: float, alpha: float) -> float:
     """Normal-approximation power of the most sensitive single test (for comparison)."""
-    n = S.SAMPLES * len(S.SEEDS)
+    n = S.SAMPLES * len(S.SAMPLE_SEEDS)
     if family == "azimuth tilt":  # E cos φ = ε/2, Var 1/2: χ²(8) with λ = N ε²/2
         crit = stats.chi2.isf(alpha / 2, 2 * len(S.AZIMUTH_ORDERS))
         return float(stats.ncx2.sf(crit, 2 * len(S.AZIMUTH_ORDERS), n * eps * eps / 2))
@@ -107,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(f"Šidák per-test level α' = {alpha:.3g} (family-wise α = {S.ALPHA:g} over "
           f"{round(math.log(1 - S.ALPHA) / math.log(1 - alpha))} p-values); "
-          f"{S.SAMPLES * len(S.SEEDS):.0e} samples per run")
+          f"{S.SAMPLES * len(S.SAMPLE_SEEDS):.0e} samples per run")
     print()
     print("| bias family | ε | runs | detected by the statistical checks | 95 % interval | "
           "normal approx. | sampling_jacobian |")

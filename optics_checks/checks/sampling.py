@@ -40,7 +40,7 @@ ALPHA = 1e-3
 PHI_BINS, Z_BINS = 50, 101
 #: Samples per seed; one χ² p-value per seed, the moment tests pool all seeds.
 SAMPLES = 1_000_000
-SEEDS = (1, 2, 3, 4)
+SAMPLE_SEEDS = (1, 2, 3, 4)
 MIN_EXPECTED = 5.0
 #: Fourier orders of the azimuth marginal test, and (Legendre degree, Fourier order)
 #: pairs of the independence test.
@@ -166,16 +166,17 @@ def _domain(s: Subject, u: np.ndarray, v: np.ndarray, seed: int) -> Outcome:
 def _seed_statistics(s: Subject) -> list[tuple[int, Outcome, dict | None]]:
     """Per seed: the domain outcome and the statistics (cached on the subject)."""
     cache = s.__dict__.setdefault("_sphere_statistics", {})
-    if "seeds" not in cache:
+    key = tuple(SAMPLE_SEEDS)  # a campaign may swap the seed set between blocks
+    if key not in cache:
         out = []
-        for seed in SEEDS:
+        for seed in SAMPLE_SEEDS:
             u = draw_u(seed, SAMPLES, s.dtype)
             with np.errstate(all="ignore"):
                 v = s.sample_sphere(u)
             dom = _domain(s, u, v, seed)
             out.append((seed, dom, sphere_statistics(v) if dom.passed else None))
-        cache["seeds"] = out
-    return cache["seeds"]
+        cache[key] = out
+    return cache[key]
 
 
 def chi2_test(st: dict, alpha: float) -> tuple[bool, float, int, float, dict]:
@@ -249,14 +250,14 @@ def _statistics_or_failure(s: Subject) -> tuple[list[dict] | None, Outcome | Non
 
 @check("sampling_chi2", "sampling", {"sample_sphere"},
        "two-sided Pearson χ² on a 50 × 101 equal-area (φ, cos θ) grid, 10^6 samples per "
-       "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SEEDS))
+       "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SAMPLE_SEEDS))
 def sampling_chi2(s: Subject) -> Outcome:
     alpha = sidak_alpha()
     sts, fail = _statistics_or_failure(s)
     if fail is not None:
         return fail
     parts = []
-    for seed, st in zip(SEEDS, sts, strict=True):
+    for seed, st in zip(SAMPLE_SEEDS, sts, strict=True):
         ok, chi2, dof, p, cell = chi2_test(st, alpha)
         lo, hi = stats.chi2.ppf(alpha / 2, dof), stats.chi2.isf(alpha / 2, dof)
         cex = {"seed": seed, "chi2": chi2, "dof": dof, "p_two_sided": p, "alpha_sidak": alpha,
@@ -286,7 +287,7 @@ def sampling_moments(s: Subject) -> Outcome:
         ok = abs(z) <= crit
         parts.append(Outcome(ok, abs(z), crit, {"moment": f"P{lv}(z)", "mean": mean,
                                                 "expected": 0.0, "z_score": z, "p_value": p,
-                                                "alpha_sidak": alpha, "seeds": list(SEEDS)},
+                                                "alpha_sidak": alpha, "seeds": list(SAMPLE_SEEDS)},
                              st["n"], f"mean P{lv}(z) = {mean:.3g} (0 expected), |Z| = "
                                       f"{abs(z):.3g}, p = {p:.3g}"))
     out = combine(*parts)
@@ -309,7 +310,7 @@ def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Out
     hi = float(stats.chi2.isf(alpha / 2, dof))
     ok = p >= alpha
     return Outcome(ok, stat / dof, hi / dof, {"statistic": stat, "dof": dof, "p_two_sided": p,
-                                               "alpha_sidak": alpha, "seeds": list(SEEDS)},
+                                               "alpha_sidak": alpha, "seeds": list(SAMPLE_SEEDS)},
                    n, f"{what}: χ²/dof = {stat / dof:.3g}, two-sided p = {p:.3g}")
 
 

@@ -41,10 +41,10 @@ def test_missing_capabilities_skip_and_exceptions_become_errors():
 
 
 def test_sidak_count_does_not_depend_on_the_selection():
-    from optics_checks.checks.sampling import ALPHA, LEGENDRE_VAR, SEEDS, sidak_alpha
+    from optics_checks.checks.sampling import ALPHA, LEGENDRE_VAR, SAMPLE_SEEDS, sidak_alpha
 
     m = registry.statistical_test_count()
-    assert m == len(SEEDS) + len(LEGENDRE_VAR) + 2  # χ² per seed, P1, P2, azimuth, z–φ
+    assert m == len(SAMPLE_SEEDS) + len(LEGENDRE_VAR) + 2  # χ² per seed, P1, P2, azimuth, z–φ
     assert sidak_alpha() == pytest.approx(1 - (1 - ALPHA) ** (1 / m))
 
 

@@ -19,7 +19,7 @@ GOOD = """
 [campaign]
 name = "n"
 only = ["reflection", "sampling"]
-seeds = [[1, 2, 3], [7, 8, 9]]
+seeds = [[1, 2, 3, 4], [7, 8, 9, 10]]
 timeout = 30
 memory_limit = "1 GiB"
 
@@ -74,7 +74,7 @@ def test_bad_files_name_the_field(tmp_path, text, needle):
 def test_seed_sets_must_match_the_checks_own_length(tmp_path):
     c = load_campaign(_write(tmp_path, "[campaign]\nseeds = [[1, 2]]\n[[implementation]]\n"
                                        "impl='reference'\n"))
-    with pytest.raises(CampaignError, match=r"campaign.seeds\[0\]: expected 3 seeds"):
+    with pytest.raises(CampaignError, match=r"campaign.seeds\[0\]: expected 4 seeds"):
         build_tasks(c)
 
 
