@@ -46,7 +46,8 @@ def _record(case: Case, error: float, bound: float, u: float, status: str | None
             "note": note, **extra}
 
 
-def _outcome(records: list[dict[str, Any]], what: str) -> Outcome:
+def _outcome(records: list[dict[str, Any]], what: str, kind: str = "forward") -> Outcome:
+    """Worst record; ``kind`` (forward or backward) names the bound in the message."""
     worst = max(records, key=lambda r: r["ratio"])
     bad = [r for r in records if r["status"] == "failed"]
     amb = sum(r["status"] == "ambiguous" for r in records)
@@ -55,9 +56,11 @@ def _outcome(records: list[dict[str, Any]], what: str) -> Outcome:
                     f"; {na} not representable in this dtype" if na else ""])
     if bad:
         msg = (f"{len(bad)} of {len(records)} cases fail ({', '.join(r['id'] for r in bad)}); "
-               f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x bound")
+               f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x "
+               f"{kind} bound")
     else:
-        msg = f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x bound"
+        msg = (f"worst {worst['id']}: {what} {worst['error']:.3g} = {worst['ratio']:.3g} x "
+               f"{kind} bound")
     return Outcome(not bad, float(worst["error"]), float(worst["bound"]), jsonable(worst),
                    len(records), msg + tail, details=jsonable(records))
 
@@ -83,10 +86,14 @@ def _poly_coeffs(case: Case) -> list[float]:
         return [float(mpmath.re(c)) for c in O.poly_from_roots(roots)]
 
 
-def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray) -> dict:
+def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
+                 clusters: list[dict] | None = None) -> dict:
+    """Record of one polynomial: reported roots matched to the exact clusters (computed
+    here, or given precomputed by the same oracle)."""
     if not np.all(np.isfinite(coeffs)):
         return _record(case, 0.0, 1.0, s.u, "n/a", "coefficients overflow the dtype")
-    clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
+    if clusters is None:
+        clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
     reported = sorted(float(x) for x in got if np.isfinite(x))
     used = [0] * len(clusters)
     worst, wbound, note = 0.0, 1.0, ""
@@ -138,7 +145,9 @@ def _poly_family(s: Subject, family: str, degree: int) -> Outcome:
         with np.errstate(all="ignore"):
             got[finite] = solve(coeffs[finite])
     recs = [_poly_record(c, s, coeffs[i], got[i]) for i, c in enumerate(cases)]
-    return _outcome(recs, "relative root error")
+    # the cluster radius is a backward bound: how far the roots of coefficients within
+    # C·u of the given ones can move (Wilkinson)
+    return _outcome(recs, "relative root error", "backward")
 
 
 _QUAD_IDS = ", ".join(c.id for c in by_family("quadratic"))
