@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import tomllib
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -162,31 +163,28 @@ def _campaign(data: dict, path: Path) -> Campaign:
     return Campaign(name, tuple(impls), only, seeds, float(timeout), memory, path)
 
 
-def _implementations(data: dict, base: Path) -> list[ImplSpec]:
-    out = []
-    entries = data.get("implementation", [])
+def _tables(data: dict, key: str, allowed: set[str]) -> Iterator[tuple[str, dict]]:
+    """``(where, table)`` for each ``[[key]]`` table, its keys checked against ``allowed``."""
+    entries = data.get(key, [])
     if not isinstance(entries, list):
-        raise CampaignError("implementation: expected [[implementation]] tables")
+        raise CampaignError(f"{key}: expected [[{key}]] tables")
     for k, e in enumerate(entries):
-        where = f"implementation[{k}]"
+        where = f"{key}[{k}]"
         if not isinstance(e, dict):
             raise CampaignError(f"{where}: expected a table")
-        bad = sorted(set(e) - {"name", "impl"})
+        bad = sorted(set(e) - allowed)
         if bad:
             raise CampaignError(f"{where}: unknown key(s) {', '.join(bad)}")
+        yield where, e
+
+
+def _implementations(data: dict, base: Path) -> list[ImplSpec]:
+    out = []
+    for where, e in _tables(data, "implementation", {"name", "impl"}):
         spec = _string(e, "impl", where)
         name = _string(e, "name", where, required=False) or spec
         out.append(ImplSpec(name, impl=spec))
-    dirs = data.get("adapters", [])
-    if not isinstance(dirs, list):
-        raise CampaignError("adapters: expected [[adapters]] tables")
-    for k, e in enumerate(dirs):
-        where = f"adapters[{k}]"
-        if not isinstance(e, dict):
-            raise CampaignError(f"{where}: expected a table")
-        bad = sorted(set(e) - {"directory", "object"})
-        if bad:
-            raise CampaignError(f"{where}: unknown key(s) {', '.join(bad)}")
+    for where, e in _tables(data, "adapters", {"directory", "object"}):
         folder = (base / _string(e, "directory", where)).resolve()
         if not folder.is_dir():
             raise CampaignError(f"{where}.directory: {str(folder)!r} is not a directory")
