@@ -252,9 +252,8 @@ def run_record(subject: Any, results: Iterable[CheckResult], seconds: float, *,
         c = checks.get(r.name)
         d["groups"] = list(c.groups) if c else [r.group]
         # a check that judges rows by either rule names the worst row's in its counterexample
-        d["bound_kind"] = ((r.counterexample or {}).get("bound_kind") if
-                           (r.counterexample or {}).get("bound_kind") in BOUND_KINDS
-                           else _bound_kind(c))
+        kind = (r.counterexample or {}).get("bound_kind")
+        d["bound_kind"] = kind if kind in BOUND_KINDS else _bound_kind(c)
         rows.append({k: d.get(k) for k in RESULT_KEYS})
     counts = {s: sum(row["status"] == s for row in rows) for s in STATUSES}
     conventions = getattr(subject.impl, "conventions", None) or {}

@@ -28,7 +28,7 @@ plane                                  a ``rectangle`` 10⁴ units across, centr
                                        the camera
 =====================================  ==================================================
 
-Everything else raises :class:`Inexpressible` (a :class:`~optics_checks.registry.SkipCheck`,
+Everything else raises :class:`Inexpressible` (a :class:`~optics_checks.protocol.SkipCheck`,
 so a check meeting it is reported as skipped with the reason): Lambert and Blinn terms
 (the chapter's ``kd`` / ``ks`` have no 1/π, no radiometric light falloff and a Phong-family
 lobe), point, spot, directional and area lights lighting such materials, tinted or
@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from ..registry import SkipCheck
+from ..protocol import SkipCheck
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128
