@@ -168,16 +168,20 @@ def srgb_encode(img: np.ndarray) -> np.ndarray:
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1.0 / 2.4) - 0.055)
 
 
-def _rows(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray]) -> Iterator:
+def _packed_rows(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray]) -> Iterator:
+    """Scanlines of ``encode(img)`` as big-endian bytes, a block of rows at a time
+    (pypng's ``write_packed`` input: it adds the filter byte and compresses)."""
     for a in range(0, img.shape[0], ROW_BLOCK):
-        yield from encode(img[a : a + ROW_BLOCK]).reshape(-1, img.shape[1] * 3)
+        block = encode(img[a : a + ROW_BLOCK])
+        data = block.astype(block.dtype.newbyteorder(">"), copy=False)
+        yield from (row.tobytes() for row in data.reshape(-1, img.shape[1] * 3))
 
 
 def png16_writer(img: np.ndarray) -> Callable:
     """``write(file)`` encoding a linear image (H, W, 3) as a 16-bit RGB PNG, gAMA 1.0."""
     h, w, _ = img.shape
     writer = png.Writer(w, h, bitdepth=16, greyscale=False, gamma=1.0)
-    return lambda f: writer.write(f, _rows(img, lambda b: quantize(b, 16)))
+    return lambda f: writer.write_packed(f, _packed_rows(img, lambda b: quantize(b, 16)))
 
 
 def png8_writer(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray] | None = None
@@ -187,7 +191,7 @@ def png8_writer(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray] | No
     h, w, _ = img.shape
     writer = png.Writer(w, h, bitdepth=8, greyscale=False)
     enc = encode or (lambda b: b)
-    return lambda f: writer.write(f, _rows(img, lambda b: quantize(enc(b), 8)))
+    return lambda f: writer.write_packed(f, _packed_rows(img, lambda b: quantize(enc(b), 8)))
 
 
 def png8_srgb_writer(img: np.ndarray) -> Callable:

@@ -170,7 +170,7 @@ class World:
         t, obj, dh = t[ray], obj[ray], d[:, ray]
         p = o[:, ray] + t * dh
         normal = np.empty_like(p)
-        for i in np.unique(obj):
+        for i in np.flatnonzero(np.bincount(obj, minlength=len(self.shapes))):
             m = obj == i
             p_i = self.shapes[i].refine(p[:, m])
             p[:, m] = p_i
