@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .rays import spawn
+from .rays import spawn, spawn_both
+from .vec import dot
 
 if TYPE_CHECKING:
     from .world import ObjectTable
@@ -84,6 +85,17 @@ class Hits:
         if sel is None:
             return spawn(self.point, self.normal, d, self.magnitude)
         return spawn(self.point[:, sel], self.normal[:, sel], d, self.magnitude[sel])
+
+    @cached_property
+    def origins(self) -> np.ndarray:
+        """Both spawned origins of every hit (3, 2N) (:func:`rays.spawn_both`)."""
+        return spawn_both(self.point, self.normal, self.magnitude)
+
+    def spawn_many(self, d: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """Origins of rays leaving hits ``pts`` (one entry per ray) along ``d`` (3, len(pts)):
+        :func:`rays.spawn` bit for bit, picking from :attr:`origins`."""
+        below = ~(dot(self.normal[:, pts], d) >= 0.0)  # as spawn's side test, NaN too
+        return self.origins[:, pts + self.size * below]
 
     @cached_property
     def lit_origin(self) -> np.ndarray:

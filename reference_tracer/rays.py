@@ -52,3 +52,16 @@ def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray,
     """
     side = np.where(dot(n, d) >= 0.0, 1.0, -1.0)
     return p + (side * offset_scale(p, magnitude)) * n
+
+
+def spawn_both(p: np.ndarray, n: np.ndarray, magnitude: np.ndarray | float = 0.0
+               ) -> np.ndarray:
+    """Both origins :func:`spawn` can give for hits ``p`` (3, M), as one (3, 2M) array:
+    column ``i`` leaves along ``+n``, column ``M + i`` along ``−n``.
+
+    ``spawn(p, n, d)[:, j]`` equals column ``i`` or ``M + i`` bit for bit (the side is
+    ±1, so ``(±s)·n = ±(s·n)`` exactly): for many rays per hit, the offset is computed
+    once per hit and each ray only picks its side.
+    """
+    step = offset_scale(p, magnitude) * n
+    return np.concatenate((p + step, p - step), axis=1)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
-from .rays import shadow_end, spawn
+from .rays import shadow_end
 from .stats import RenderStats
 from .world import World
 
@@ -93,8 +93,7 @@ class Visibility:
             if self.origin is not None:
                 o = self.origin[:, pts]
             else:
-                o = spawn(self.hits.point[:, pts], self.hits.normal[:, pts], wi,
-                          self.hits.magnitude[pts])
+                o = self.hits.spawn_many(wi, pts)
             maybe = None if self.masks is None else [
                 None if mk is None else mk[pts] for mk in self.masks]
             t_max = target.t_max.reshape(-1)[rs]
