@@ -214,14 +214,25 @@ class World:
         for i in self.opaque:
             if n_alive == 0:
                 return trans
-            rays, r = self._roots_near(i, o, d, t_max, alive, n_alive,
-                                       None if maybe is None else maybe[i])
-            if r is None:
+            rays = self._near(i, o, d, t_max, alive, n_alive, None if maybe is None else maybe[i])
+            if rays.size == 0:
                 continue
             tm = t_max[rays]
-            blocked = (r[0] > 0.0) & (r[0] < tm)
+            sure = self.shapes[i].occludes(o[:, rays], d[:, rays], tm)
+            if sure is None:
+                r = self.shapes[i].roots(o[:, rays], d[:, rays])
+                blocked = (r[0] > 0.0) & (r[0] < tm)
+            else:  # the roots only where the cheap certificate does not decide
+                rest = np.flatnonzero(~sure)
+                r = self.shapes[i].roots(o[:, rays[rest]], d[:, rays[rest]])
+                blocked, tm = sure, tm[rest]
+                blocked[rest] = (r[0] > 0.0) & (r[0] < tm)
             for k in range(1, r.shape[0]):
-                blocked |= (r[k] > 0.0) & (r[k] < tm)
+                hit_k = (r[k] > 0.0) & (r[k] < tm)
+                if sure is None:
+                    blocked |= hit_k
+                else:
+                    blocked[rest] |= hit_k
             if blocked.any():
                 gone = rays[blocked]
                 trans[:, gone] = 0.0
@@ -251,22 +262,22 @@ class World:
 
     def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
         """Indices of the live rays that reach object i's bounding sphere, and their roots."""
-        if maybe is None and n_alive == alive.size:
-            pre = None
-            sub = self.candidates(i, o, d, t_max)
-            if sub is None:
-                return np.arange(alive.size), self.shapes[i].roots(o, d)
-        else:
-            pre = np.flatnonzero(alive if maybe is None else alive & maybe)
-            if pre.size == 0:
-                return pre, None
-            sub = self.candidates(i, o[:, pre], d[:, pre], t_max[pre])
-            if sub is None:
-                return pre, self.shapes[i].roots(o[:, pre], d[:, pre])
-        rays = sub if pre is None else pre[sub]
+        rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
         if rays.size == 0:
             return rays, None
         return rays, self.shapes[i].roots(o[:, rays], d[:, rays])
+
+    def _near(self, i, o, d, t_max, alive, n_alive, maybe) -> np.ndarray:
+        """Indices of the live rays (``maybe`` among them, if given) that reach object
+        i's bounding sphere within ``t_max``."""
+        if maybe is None and n_alive == alive.size:
+            sub = self.candidates(i, o, d, t_max)
+            return np.arange(alive.size) if sub is None else sub
+        pre = np.flatnonzero(alive if maybe is None else alive & maybe)
+        if pre.size == 0:
+            return pre
+        sub = self.candidates(i, o[:, pre], d[:, pre], t_max[pre])
+        return pre if sub is None else pre[sub]
 
 
 def _probe(shape, dtype, name: str) -> None:

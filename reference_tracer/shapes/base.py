@@ -181,6 +181,17 @@ class Shape:
         Bounded shapes are culled by their bounding sphere instead."""
         return None
 
+    def occludes(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray | None:
+        """Which segments ``o + t·d``, ``0 < t < t_max``, surely cross the surface of this
+        closed solid, decided without the roots (None: the shape offers no such test).
+
+        A ``True`` must be certain, with a margin far above the roots' rounding: then
+        :meth:`roots` finds a crossing in ``(0, t_max)`` too, and an opaque solid's
+        shadow ray is blocked either way (the image cannot change). ``False`` only
+        means "ask :meth:`roots`". Worth it only where the roots are costly (a quartic).
+        """
+        return None
+
     def magnitude(self) -> float:
         """Size of the numbers the shape's roots are computed from (its bounding sphere's
         farthest coordinate); the spawn offset covers rounding at that magnitude, not

@@ -27,6 +27,13 @@ _CULL_SLACK = 1e-6
 _PAIR_TOL = 2.0 * float(np.sqrt(np.finfo(np.float64).eps))
 
 
+#: Relative margin of :meth:`Torus.occludes` (float64; 1e4·eps in a coarser precision):
+#: a point counts as inside only deeper than ``_CERTAIN·r`` below the surface, an end as
+#: outside only that far above it. The quartic's roots are good to ~1e-12 of ``R + r``,
+#: six orders below, and such a chord's two crossings are ~3e-3·r apart (no double root).
+_CERTAIN = 1e-6
+
+
 def _pair_tol(x: np.ndarray) -> float:
     """:data:`_PAIR_TOL` in the precision of ``x`` (``2√ε``)."""
     return 2.0 * float(np.sqrt(precision.of(x).eps))
@@ -107,6 +114,40 @@ class Torus(Shape):
         t = quartic((a3, a2, a1, a0), pair_tol=_pair_tol(a0))
         out[:, idx] = -b_half[idx] + self.bound * t
         return out
+
+    def occludes(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray:
+        """Segments with a point well inside the tube and an end well outside it: such a
+        segment leaves the solid between the two, away from both ends, so the quartic
+        finds that crossing in ``(0, t_max)`` (Shape.occludes).
+
+        The points tried are where the line crosses the mid-plane and where it passes
+        over or under the core circle (its distance to the axis is R); "well" is
+        :data:`_CERTAIN` of ``r`` plus the rounding of the coordinates.
+        """
+        eps = precision.of(o).eps
+        oc = o - self.centre
+        a = self.axis
+        oz, dz = dot(a, oc), dot(a, d)
+        op, dp = oc - oz * a, d - dz * a  # parts across the axis
+        qa, qb, qc = dot(dp, dp), dot(op, dp), dot(op, op) - self.major * self.major
+        inside = np.zeros(o.shape[1], dtype=bool)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            sq = np.sqrt(qb * qb - qa * qc)
+            margin = self.minor * max(_CERTAIN, 1e4 * eps) + 64.0 * eps * (
+                np.max(np.abs(oc), axis=0) + np.where(np.isfinite(t_max), t_max, 0.0))
+            for t in (-oz / dz, (-qb - sq) / qa, (-qb + sq) / qa):
+                ok = (t > 0.0) & (t < t_max)
+                inside |= ok & (self._core_distance(oc + t * d) < self.minor - margin)
+            end = np.where(np.isfinite(t_max), t_max, 0.0)
+            end_out = ~np.isfinite(t_max) | (
+                self._core_distance(oc + end * d) > self.minor + margin)
+        return inside & end_out
+
+    def _core_distance(self, q: np.ndarray) -> np.ndarray:
+        """Distance from ``centre + q`` to the core circle (NaN where q is not finite)."""
+        z = dot(self.axis, q)
+        rho = norm(q - z * self.axis)
+        return np.hypot(rho - self.major, z)
 
     def _tube(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Core-circle point nearest ``p`` and the offset ``p − core``."""

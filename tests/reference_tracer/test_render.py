@@ -7,7 +7,7 @@ import pytest
 
 from reference_tracer.camera import primary_rays
 from reference_tracer.render import render, with_overrides
-from reference_tracer.scene import parse_scene
+from reference_tracer.scene import load_scene, parse_scene
 
 
 def _glass_scene(scene_dict):
@@ -101,3 +101,17 @@ def test_mixed_shininess_scene_is_bit_identical_under_any_tiling():
     whole, _ = render(scene, workers=1)
     for tiles in (7, 128):
         assert np.array_equal(render(scene, workers=1, tile_pixels=tiles)[0], whole)
+
+
+def test_occlusion_certificates_do_not_change_an_image(monkeypatch):
+    # Shape.occludes only skips roots whose verdict it already knows: the soft-shadowed
+    # reference scene (torus self-shadows, shadow rays through the tube) renders the same
+    # bits without it
+    from reference_tracer.shapes.base import Shape
+    from reference_tracer.shapes.torus import Torus
+
+    scene = with_overrides(load_scene("reference-sphere-light-25"), width=80, height=60)
+    with_cert = render(scene, workers=1)[0]
+    monkeypatch.setattr(Torus, "occludes", Shape.occludes)
+    without = render(scene, workers=1)[0]
+    assert np.array_equal(with_cert.view(np.uint64), without.view(np.uint64))

@@ -168,3 +168,54 @@ def test_normal_refine_contains():
 def test_minor_radius_must_be_smaller():
     with pytest.raises(ShapeParameterError, match=r"minor_radius must be < major_radius \(got 2.0"):
         Torus((0, 0, 0), (0, 0, 1), 1.5, 2.0)
+
+
+def _blocked_by_roots(shape, o, d, t_max):
+    r = shape.roots(o, d)
+    return np.any((r > 0.0) & (r < t_max), axis=0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_occludes_is_certain_where_it_says_so(seed):
+    # Shape.occludes: every segment it certifies crosses the surface in (0, t_max) by the
+    # roots too (so a shadow ray's verdict, and the image, cannot change), including
+    # origins on the surface, ends on or inside it, and tilted, moved tori
+    rng = np.random.default_rng(seed)
+    tor = Torus((4.0, 3.0, 2.0), (0.3, -0.2, 1.0), 1.5, 0.5)
+    n = 20000
+    o = tor.centre + rng.uniform(-3, 3, (3, n))
+    surf = rng.random(n) < 0.3  # a third start on the surface, as shadow rays do
+    o[:, surf] = tor.refine(o[:, surf])
+    d = rng.normal(size=(3, n))
+    d /= np.linalg.norm(d, axis=0)
+    t_max = rng.choice([0.3, 1.0, 3.0, 10.0, np.inf], n) * rng.random(n) ** 0.5
+    sure = tor.occludes(o, d, t_max)
+    blocked = _blocked_by_roots(tor, o, d, t_max)
+    assert not np.any(sure & ~blocked)
+    assert sure.any()
+
+
+def test_occludes_decides_shadow_rays_through_the_tube():
+    # rays up through the tube's middle half (|rho - R| < r/2), from below to above:
+    # each crosses the mid-plane inside the tube, so each is certified
+    rng = np.random.default_rng(5)
+    n = 1000
+    phi = rng.uniform(0, 2 * np.pi, n)
+    rho = R + rng.uniform(-0.5, 0.5, n) * r
+    top = np.stack((rho * np.cos(phi), rho * np.sin(phi), np.zeros(n)))
+    d = np.stack((rng.uniform(-0.3, 0.3, n), rng.uniform(-0.3, 0.3, n), np.ones(n)))
+    d /= np.linalg.norm(d, axis=0)
+    o = top - 2.0 * d
+    assert TORUS.occludes(o, d, np.full(n, 4.0)).all()
+
+
+def test_occludes_straight_through_the_tube_but_not_from_inside_to_inside():
+    o = np.array([[-5.0], [0.0], [0.0]])
+    d = np.array([[1.0], [0.0], [0.0]])
+    assert TORUS.occludes(o, d, np.array([10.0]))[0]  # through both sides of the tube
+    assert TORUS.occludes(o, d, np.array([np.inf]))[0]  # toward a directional light
+    # a segment from a point in the tube to another in the tube may not leave it
+    inside = np.array([[1.0], [0.0], [-0.1]])
+    up = np.array([[0.0], [0.0], [1.0]])
+    assert not TORUS.occludes(inside, up, np.array([0.2]))[0]
+    assert not _blocked_by_roots(TORUS, inside, up, 0.2)[0]
