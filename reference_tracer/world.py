@@ -115,7 +115,9 @@ class World:
         not beyond the light. One test per shading point and object replaces a
         bounding-sphere test per shadow ray (N of them for an N-point light).
         ``own`` (object index per point) and ``front`` (lit from outside) let a convex
-        shape be ruled out for its own points: a lit shadow ray leaves it outward —
+        shape be ruled out for its own points, and any shape for its own points where
+        its tangent plane supports it (:meth:`Shape.supports`): a lit shadow ray leaves
+        it outward —
         only when the shadow rays go along the shading directions (``along_shading``;
         not for POV-Ray's centre-shaded grid).
 
@@ -144,8 +146,15 @@ class World:
             masks.append(inside | near)
         if along_shading:
             for i, shape in enumerate(self.shapes):
-                if shape.convex and masks[i] is not None:
+                if masks[i] is None:
+                    continue
+                if shape.convex:
                     masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
+                    continue
+                mine = np.flatnonzero((own == i) & front & masks[i])  # lit from outside
+                sup = shape.supports(p[:, mine]) if mine.size else None
+                if sup is not None:
+                    masks[i][mine[sup]] = False
         known = None
         for i, shape in enumerate(self.shapes):
             bound = self.bounds[i]

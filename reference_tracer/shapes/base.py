@@ -181,6 +181,13 @@ class Shape:
         Bounded shapes are culled by their bounding sphere instead."""
         return None
 
+    def supports(self, p: np.ndarray) -> np.ndarray | None:
+        """Which points ``p`` (3, N) of the surface have a tangent plane that supports the
+        solid (all of it on the inner side), so that a ray leaving them outward never
+        meets the shape again; None when the shape cannot tell. Convex shapes need no
+        such test (``convex``); a torus is supported on its outer half."""
+        return None
+
     def occludes(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray | None:
         """Which segments ``o + t·d``, ``0 < t < t_max``, surely cross the surface of this
         closed solid, decided without the roots (None: the shape offers no such test).

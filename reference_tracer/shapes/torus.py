@@ -143,6 +143,16 @@ class Torus(Shape):
                 self._core_distance(oc + end * d) > self.minor + margin)
         return inside & end_out
 
+    def supports(self, p: np.ndarray) -> np.ndarray:
+        """The outer half of the tube (distance to the axis ≥ R, with a relative margin
+        of 1e-9 for the rounding of a refined point). There the tangent plane touches
+        the torus's support: the torus is the set of points within r of the core circle,
+        whose support along a unit n is ``R·|n across the axis| + r``, and p·n equals it
+        exactly when p is on the outer half (docs/adding-a-shape.md)."""
+        q = p - self.centre
+        rho = norm(q - dot(q, self.axis) * self.axis)
+        return rho >= self.major * (1.0 + 1e-9)
+
     def _core_distance(self, q: np.ndarray) -> np.ndarray:
         """Distance from ``centre + q`` to the core circle (NaN where q is not finite)."""
         z = dot(self.axis, q)

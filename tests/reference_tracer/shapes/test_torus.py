@@ -219,3 +219,24 @@ def test_occludes_straight_through_the_tube_but_not_from_inside_to_inside():
     up = np.array([[0.0], [0.0], [1.0]])
     assert not TORUS.occludes(inside, up, np.array([0.2]))[0]
     assert not _blocked_by_roots(TORUS, inside, up, 0.2)[0]
+
+
+def test_supports_only_where_an_outward_ray_never_comes_back():
+    # Shape.supports: from the outer half, every ray leaving outward misses the torus;
+    # from the inner half some come back (so the outer half is where it must stop)
+    from reference_tracer.rays import spawn
+
+    rng = np.random.default_rng(7)
+    tor = Torus((1.0, -2.0, 0.5), (0.2, 0.1, 1.0), 1.5, 0.5)
+    n = 20000
+    p = tor.refine(tor.centre + rng.normal(size=(3, n)) * 1.5)
+    nrm = tor.normal(p)
+    d = rng.normal(size=(3, n))
+    d /= np.linalg.norm(d, axis=0)
+    d = np.where(np.sum(d * nrm, axis=0) > 0, d, -d)  # outward
+    r = tor.roots(spawn(p, nrm, d, tor.magnitude()), d)
+    comes_back = np.any((r > 0.0) & np.isfinite(r), axis=0)
+    sup = tor.supports(p)
+    assert sup.sum() > 0.3 * n and (~sup).sum() > 0.3 * n
+    assert not np.any(sup & comes_back)
+    assert np.any(~sup & comes_back)
