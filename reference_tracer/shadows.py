@@ -16,7 +16,7 @@ import numpy as np
 
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
-from .rays import shadow_end
+from .rays import shadow_end, spawn
 from .stats import RenderStats
 from .world import World
 
@@ -92,8 +92,11 @@ class Visibility:
             pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
             if self.origin is not None:
                 o = self.origin[:, pts]
-            else:
+            elif pts.size > 2 * self.hits.size:  # several rays per hit: offsets once
                 o = self.hits.spawn_many(wi, pts)
+            else:
+                h = self.hits
+                o = spawn(h.point[:, pts], h.normal[:, pts], wi, h.magnitude[pts])
             maybe = None if self.masks is None else [
                 None if mk is None else mk[pts] for mk in self.masks]
             t_max = target.t_max.reshape(-1)[rs]

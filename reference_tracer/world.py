@@ -21,6 +21,7 @@ import numpy as np
 from . import precision
 from .hits import Hits
 from .scene import Scene
+from .shapes.base import Shape
 from .vec import dot, norm
 
 
@@ -84,6 +85,9 @@ class World:
             bs = shape.bounding_sphere()
             self.bounds.append(None if bs is None else (bs.centre, bs.radius * grow))
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
+        # shapes with an occlusion certificate (Shape.occludes), tried before their roots
+        self.certified = {i for i, sh in enumerate(self.shapes)
+                          if type(sh).occludes is not Shape.occludes}
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
@@ -224,24 +228,25 @@ class World:
             if n_alive == 0:
                 return trans
             rays = self._near(i, o, d, t_max, alive, n_alive, None if maybe is None else maybe[i])
-            if rays.size == 0:
+            if rays is None:  # every ray, no copy
+                rays, o_i, d_i, tm = np.arange(n), o, d, t_max
+            elif rays.size == 0:
                 continue
-            tm = t_max[rays]
-            sure = self.shapes[i].occludes(o[:, rays], d[:, rays], tm)
-            if sure is None:
-                r = self.shapes[i].roots(o[:, rays], d[:, rays])
-                blocked = (r[0] > 0.0) & (r[0] < tm)
-            else:  # the roots only where the cheap certificate does not decide
+            else:
+                o_i, d_i, tm = o[:, rays], d[:, rays], t_max[rays]
+            sure = self.shapes[i].occludes(o_i, d_i, tm) if i in self.certified else None
+            if sure is not None:  # the roots only where the certificate does not decide
                 rest = np.flatnonzero(~sure)
-                r = self.shapes[i].roots(o[:, rays[rest]], d[:, rays[rest]])
-                blocked, tm = sure, tm[rest]
-                blocked[rest] = (r[0] > 0.0) & (r[0] < tm)
+                o_i, d_i, tm = o_i[:, rest], d_i[:, rest], tm[rest]
+            r = self.shapes[i].roots(o_i, d_i)
+            hit = (r[0] > 0.0) & (r[0] < tm)
             for k in range(1, r.shape[0]):
-                hit_k = (r[k] > 0.0) & (r[k] < tm)
-                if sure is None:
-                    blocked |= hit_k
-                else:
-                    blocked[rest] |= hit_k
+                hit |= (r[k] > 0.0) & (r[k] < tm)
+            if sure is None:
+                blocked = hit
+            else:
+                blocked = sure
+                blocked[rest] = hit
             if blocked.any():
                 gone = rays[blocked]
                 trans[:, gone] = 0.0
@@ -272,16 +277,17 @@ class World:
     def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
         """Indices of the live rays that reach object i's bounding sphere, and their roots."""
         rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
+        if rays is None:
+            return np.arange(alive.size), self.shapes[i].roots(o, d)
         if rays.size == 0:
             return rays, None
         return rays, self.shapes[i].roots(o[:, rays], d[:, rays])
 
-    def _near(self, i, o, d, t_max, alive, n_alive, maybe) -> np.ndarray:
+    def _near(self, i, o, d, t_max, alive, n_alive, maybe) -> np.ndarray | None:
         """Indices of the live rays (``maybe`` among them, if given) that reach object
-        i's bounding sphere within ``t_max``."""
+        i's bounding sphere within ``t_max``; None for every ray."""
         if maybe is None and n_alive == alive.size:
-            sub = self.candidates(i, o, d, t_max)
-            return np.arange(alive.size) if sub is None else sub
+            return self.candidates(i, o, d, t_max)
         pre = np.flatnonzero(alive if maybe is None else alive & maybe)
         if pre.size == 0:
             return pre

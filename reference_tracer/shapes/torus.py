@@ -116,31 +116,21 @@ class Torus(Shape):
         return out
 
     def occludes(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray:
-        """Segments with a point well inside the tube and an end well outside it: such a
-        segment leaves the solid between the two, away from both ends, so the quartic
-        finds that crossing in ``(0, t_max)`` (Shape.occludes).
-
-        The points tried are where the line crosses the mid-plane and where it passes
-        over or under the core circle (its distance to the axis is R); "well" is
-        :data:`_CERTAIN` of ``r`` plus the rounding of the coordinates.
-        """
+        """Segments that cross the torus's mid-plane well inside the tube and end well
+        outside it: such a segment leaves the solid between the two, away from both
+        ends, so the quartic finds that crossing in ``(0, t_max)`` (Shape.occludes).
+        "Well" is :data:`_CERTAIN` of ``r`` plus the rounding of the coordinates."""
         eps = precision.of(o).eps
         oc = o - self.centre
-        a = self.axis
-        oz, dz = dot(a, oc), dot(a, d)
-        op, dp = oc - oz * a, d - dz * a  # parts across the axis
-        qa, qb, qc = dot(dp, dp), dot(op, dp), dot(op, op) - self.major * self.major
-        inside = np.zeros(o.shape[1], dtype=bool)
+        finite = np.isfinite(t_max)
+        end = np.where(finite, t_max, 0.0)
+        margin = self.minor * max(_CERTAIN, 1e4 * eps) + 64.0 * eps * (
+            np.max(np.abs(oc), axis=0) + end)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            sq = np.sqrt(qb * qb - qa * qc)
-            margin = self.minor * max(_CERTAIN, 1e4 * eps) + 64.0 * eps * (
-                np.max(np.abs(oc), axis=0) + np.where(np.isfinite(t_max), t_max, 0.0))
-            for t in (-oz / dz, (-qb - sq) / qa, (-qb + sq) / qa):
-                ok = (t > 0.0) & (t < t_max)
-                inside |= ok & (self._core_distance(oc + t * d) < self.minor - margin)
-            end = np.where(np.isfinite(t_max), t_max, 0.0)
-            end_out = ~np.isfinite(t_max) | (
-                self._core_distance(oc + end * d) > self.minor + margin)
+            t = -dot(self.axis, oc) / dot(self.axis, d)
+            inside = (t > 0.0) & (t < t_max) & (
+                self._core_distance(oc + t * d) < self.minor - margin)
+            end_out = ~finite | (self._core_distance(oc + end * d) > self.minor + margin)
         return inside & end_out
 
     def supports(self, p: np.ndarray) -> np.ndarray:

@@ -210,10 +210,11 @@ def test_occludes_decides_shadow_rays_through_the_tube():
 
 
 def test_occludes_straight_through_the_tube_but_not_from_inside_to_inside():
-    o = np.array([[-5.0], [0.0], [0.0]])
-    d = np.array([[1.0], [0.0], [0.0]])
-    assert TORUS.occludes(o, d, np.array([10.0]))[0]  # through both sides of the tube
+    o = np.array([[1.0], [0.0], [-2.0]])
+    d = np.array([[0.0], [0.0], [1.0]])
+    assert TORUS.occludes(o, d, np.array([4.0]))[0]  # up through the tube
     assert TORUS.occludes(o, d, np.array([np.inf]))[0]  # toward a directional light
+    assert not TORUS.occludes(o, d, np.array([1.9]))[0]  # ends short of the mid-plane
     # a segment from a point in the tube to another in the tube may not leave it
     inside = np.array([[1.0], [0.0], [-0.1]])
     up = np.array([[0.0], [0.0], [1.0]])
