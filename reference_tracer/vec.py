@@ -48,6 +48,8 @@ def norm(a: np.ndarray) -> np.ndarray:
     # squared lengths within the safe range of the precision are computed directly;
     # outside it (1e-200 or 1e200 long in float64) the components are rescaled first
     prec = precision.of(s2)
+    if s2.size and s2.min() > prec.safe_lo and s2.max() < prec.safe_hi:
+        return r  # the common case, told by two reductions (NaN fails them too)
     bad = ~((s2 > prec.safe_lo) & (s2 < prec.safe_hi))
     if bad.any():
         if r.ndim == 0:
@@ -65,7 +67,10 @@ def normalize(a: np.ndarray) -> np.ndarray:
     """
     length = norm(a)
     out = a / np.where(length > 0, length, 1.0)
-    huge = np.isinf(length) & np.all(np.isfinite(a), axis=0)
+    inf = np.isinf(length)
+    if not inf.any():
+        return out
+    huge = inf & np.all(np.isfinite(a), axis=0)
     if np.any(huge):
         scaled = a / np.where(huge, np.max(np.abs(a), axis=0), 1.0)
         out = np.where(huge, scaled / np.where(huge, norm(scaled), 1.0), out)
