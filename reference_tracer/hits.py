@@ -91,10 +91,19 @@ class Hits:
         """Both spawned origins of every hit (3, 2N) (:func:`rays.spawn_both`)."""
         return spawn_both(self.point, self.normal, self.magnitude)
 
-    def spawn_many(self, d: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    def spawn_many(self, d: np.ndarray, pts: np.ndarray, side: np.ndarray | None = None
+                   ) -> np.ndarray:
         """Origins of rays leaving hits ``pts`` (one entry per ray) along ``d`` (3, len(pts)):
-        :func:`rays.spawn` bit for bit, picking from :attr:`origins`."""
-        below = ~(dot(self.normal[:, pts], d) >= 0.0)  # as spawn's side test, NaN too
+        :func:`rays.spawn` bit for bit, picking from :attr:`origins`. ``side`` (per ray,
+        optional) is +1 or −1 where the side ``d`` leaves on is already known, 0 where not.
+        """
+        if side is None:
+            below = ~(dot(self.normal[:, pts], d) >= 0.0)  # as spawn's side test, NaN too
+        else:
+            below = side < 0
+            free = np.flatnonzero(side == 0)
+            if free.size:
+                below[free] = ~(dot(self.normal[:, pts[free]], d[:, free]) >= 0.0)
         return self.origins[:, pts + self.size * below]
 
     @cached_property

@@ -18,6 +18,7 @@ from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
 from .stats import RenderStats
+from .vec import dot, norm
 from .world import World
 
 
@@ -37,8 +38,11 @@ class Visibility:
         # A lit sample (N·L̂ > 0) leaves on the side N faces: with many shadow rays per
         # hit, all of them start from the same offset point, spawned once per hit.
         self.origin = None
+        self.side: np.ndarray | None = None
         if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
             self.origin = hits.lit_origin
+        elif light.shadow_rays_per_point > 1 and bounds is not None:
+            self.side = _light_side(hits, *bounds)
         # Hits whose cone toward the light meets no object need no shadow ray at all
         self.needed: np.ndarray | None = None
         if self.masks is not None and all(mk is not None for mk in self.masks):
@@ -72,11 +76,13 @@ class Visibility:
         needed = None if self.needed is None else self.needed[ma]
         if needed is not None and not needed.any() and ill.one_ray_each:
             return None
-        vis = np.zeros((3, act.size), dtype=self.hits.point.dtype)
+        vis = None
         for target in ill.shadows:
             tr = self._target(target, ill.factor.size, act, ma, needed)
-            for r in range(target.rays_per_sample):
-                vis += tr[:, r * act.size : (r + 1) * act.size]
+            rays = tr.reshape(3, target.rays_per_sample, act.size)  # a fresh array
+            if vis is not None:
+                rays[:, 0] += vis
+            vis = rays.sum(axis=1)  # summed in ray order, after the targets before
         return vis
 
     def _target(self, target: ShadowTarget, n_samples: int, act: np.ndarray, ma: np.ndarray,
@@ -93,7 +99,7 @@ class Visibility:
             if self.origin is not None:
                 o = self.origin[:, pts]
             elif pts.size > 2 * self.hits.size:  # several rays per hit: offsets once
-                o = self.hits.spawn_many(wi, pts)
+                o = self.hits.spawn_many(wi, pts, None if self.side is None else self.side[pts])
             else:
                 h = self.hits
                 o = spawn(h.point[:, pts], h.normal[:, pts], wi, h.magnitude[pts])
@@ -111,3 +117,17 @@ class Visibility:
             w = target.weight
             tr = tr * (w if np.isscalar(w) else np.repeat(np.asarray(w), n_act))
         return tr
+
+
+def _light_side(hits: Hits, centre: np.ndarray, radius: float) -> np.ndarray:
+    """Per hit, +1 when the whole light sphere (centre, radius) is on the side its normal
+    points to, −1 when wholly on the other, 0 when it straddles the tangent plane.
+
+    For ±1 every shadow ray of the hit leaves on that side, so its spawned origin is
+    known without the ray's direction. The margin, 1e-9 of the distance, is far above
+    the rounding of a ray's ``N·ω`` (~1e-16), so the side found per ray is the same.
+    """
+    v = centre - hits.point
+    height = dot(hits.normal, v)
+    margin = radius + 1e-9 * (norm(v) + radius)
+    return np.where(height > margin, 1, np.where(height < -margin, -1, 0)).astype(np.int8)

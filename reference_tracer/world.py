@@ -149,16 +149,7 @@ class World:
             near = (sep <= (a_o + a_l) * (1.0 + slack) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
         if along_shading:
-            for i, shape in enumerate(self.shapes):
-                if masks[i] is None:
-                    continue
-                if shape.convex:
-                    masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
-                    continue
-                mine = np.flatnonzero((own == i) & front & masks[i])  # lit from outside
-                sup = shape.supports(p[:, mine]) if mine.size else None
-                if sup is not None:
-                    masks[i][mine[sup]] = False
+            self._skip_own_points(masks, p, own, front)
         known = None
         for i, shape in enumerate(self.shapes):
             bound = self.bounds[i]
@@ -175,6 +166,22 @@ class World:
             f = np.where(through, self.table.filter[:, i : i + 1], 1.0)
             known = f if known is None else known * f
         return masks, known
+
+    def _skip_own_points(self, masks: list[np.ndarray | None], p: np.ndarray, own: np.ndarray,
+                         front: np.ndarray) -> None:
+        """Clear, in ``masks``, each shape's own lit points that its lit shadow rays leave
+        for good: all of a convex shape's (from outside; a flat one's from either side),
+        and those of any shape where its tangent plane supports it (Shape.supports)."""
+        for i, shape in enumerate(self.shapes):
+            if masks[i] is None:
+                continue
+            if shape.convex:
+                masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
+                continue
+            mine = np.flatnonzero((own == i) & front & masks[i])  # lit from outside
+            sup = shape.supports(p[:, mine]) if mine.size else None
+            if sup is not None:
+                masks[i][mine[sup]] = False
 
     def intersect(self, o: np.ndarray, d: np.ndarray) -> Hits:
         """The first hits of rays ``o + t·d`` (3, N), ``t > 0``, prepared for shading."""
@@ -265,13 +272,12 @@ class World:
                 continue
             g = rays[hit]
             s = self.table.filter[:, i : i + 1]
-            if filter_mode == "object":
-                trans[:, g] *= s
-            else:
-                trans[:, g] *= s ** crossings[hit]
-            dead = g[~np.any(trans[:, g] > 0.0, axis=0)]
-            alive[dead] = False
-            n_alive -= dead.size
+            left = trans[:, g] * (s if filter_mode == "object" else s ** crossings[hit])
+            trans[:, g] = left
+            if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
+                dead = g[~np.any(left > 0.0, axis=0)]
+                alive[dead] = False
+                n_alive -= dead.size
         return trans
 
     def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):

@@ -138,7 +138,7 @@ class Torus(Shape):
         of 1e-9 for the rounding of a refined point). There the tangent plane touches
         the torus's support: the torus is the set of points within r of the core circle,
         whose support along a unit n is ``R·|n across the axis| + r``, and p·n equals it
-        exactly when p is on the outer half (docs/adding-a-shape.md)."""
+        exactly when p is on the outer half (docs/adding-a-shape.md §1)."""
         q = p - self.centre
         rho = norm(q - dot(q, self.axis) * self.axis)
         return rho >= self.major * (1.0 + 1e-9)
