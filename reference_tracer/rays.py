@@ -50,7 +50,9 @@ def spawn(p: np.ndarray, n: np.ndarray, d: np.ndarray,
     The origin moves along ``±n``, to the side ``d`` leaves on (pbrt-v4
     ``OffsetRayOrigin``), by :func:`offset_scale`.
     """
-    side = np.where(dot(n, d) >= 0.0, 1.0, -1.0)
+    # the side as ±1 in p's precision (np.where of two Python floats is float64, which
+    # used to turn every secondary ray of a float32 render into float64)
+    side = np.where(dot(n, d) >= 0.0, 1.0, -1.0).astype(p.dtype, copy=False)
     return p + (side * offset_scale(p, magnitude)) * n
 
 

@@ -114,3 +114,23 @@ def test_reference32_adapter_computes_in_float32():
     assert np.array_equal(a32, a32.astype(np.float32))  # but float32 values
     assert 0 < np.abs(a64 - a32).max() < 1e-6
     assert Reference32Adapter().dtype == np.float32 and ReferenceAdapter().dtype == np.float64
+
+
+@pytest.mark.parametrize("name", ["reference-sphere-light-5", "prism-depth7", "mirrors-30-depth10"])
+def test_every_generation_of_a_float32_render_is_float32(name, monkeypatch):
+    # secondary rays used to be spawned in float64 (np.where of two Python floats), so a
+    # float32 render ran in float64 from its second generation on
+    import reference_tracer.integrator as integrator
+    from reference_tracer.render import render, with_overrides
+    from reference_tracer.scene import load_scene
+
+    seen = set()
+    step = integrator.Integrator.step
+
+    def spy(self, g, *args):
+        seen.add((g.o.dtype, g.d.dtype, g.weight.dtype))
+        return step(self, g, *args)
+
+    monkeypatch.setattr(integrator.Integrator, "step", spy)
+    render(with_overrides(load_scene(name), 24, 18, precision="float32"), workers=1)
+    assert seen == {(np.dtype(np.float32),) * 3}
