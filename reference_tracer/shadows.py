@@ -2,12 +2,15 @@
 
 :class:`Visibility` is the one door between shading and shadow rays. Built once per
 light and batch of hits, it decides which objects may shadow which hits
-(:meth:`World.occluder_masks`: cones toward the light that meet no object, convex solids
-that cannot shadow their own lit points, solids a ray surely leaves once, whose filter is
-then known without a ray); called per :class:`~reference_tracer.lights.base.Illumination`
-record, it traces the remaining shadow rays (:meth:`World.transmittance`) and returns
-the visibility of each sample. Culling never changes a pixel (a test renders with and
-without it and requires the same image).
+(:meth:`World.occluder_masks`: cones toward the light that meet no object, shapes that
+cannot shadow their own points whose rays leave them outward, solids a ray surely leaves
+once, whose filter is then applied without their roots); called per
+:class:`~reference_tracer.lights.base.Illumination` record, it traces the remaining
+shadow rays (:meth:`World.transmittance`) and returns the visibility of each sample.
+Which side a hit's rays leave on is known for every ray of a light shaded along its
+samples (the side the normal faces), and for POV-Ray's centre-shaded grid where the
+whole light lies on one side of the tangent plane. Culling never changes a pixel (a test
+renders with and without it and requires the same image).
 """
 
 from __future__ import annotations
@@ -29,26 +32,32 @@ class Visibility:
                  stats: RenderStats):
         self.world, self.hits, self.filter_mode, self.stats = world, hits, filter_mode, stats
         self.masks: list[np.ndarray | None] | None = None
-        self.known: np.ndarray | None = None  # (3, M) filters of solids surely left once
+        self.crossed: list[np.ndarray | None] | None = None  # solids surely left once
         bounds = light.bounds()
-        if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
-            self.masks, self.known = world.occluder_masks(
-                hits.point, *bounds, own=hits.obj, front=hits.front,
-                along_shading=light.shadow_rays_follow_shading)
-        # A lit sample (N·L̂ > 0) leaves on the side N faces: with many shadow rays per
-        # hit, all of them start from the same offset point, spawned once per hit.
+        # Which side of each hit's surface its shadow rays leave on (+1 along the outward
+        # normal, −1 against it, 0 unknown): a lit sample (N·L̂ > 0) leaves on the side N
+        # faces, so with many shadow rays per hit they all start from one offset point,
+        # spawned once; for POV-Ray's centre-shaded grid, where the whole light lies.
         self.origin = None
         self.side: np.ndarray | None = None
-        if light.shadow_rays_per_point > 1 and light.shadow_rays_follow_shading:
-            self.origin = hits.lit_origin
-        elif light.shadow_rays_per_point > 1 and bounds is not None:
-            self.side = _light_side(hits, *bounds)
+        if light.shadow_rays_follow_shading:
+            side = np.where(hits.front, 1, -1).astype(np.int8)
+            if light.shadow_rays_per_point > 1:
+                self.origin = hits.lit_origin
+        elif bounds is not None:
+            side = self.side = _light_side(hits, *bounds)
+        else:
+            side = np.zeros(hits.size, dtype=np.int8)
+        if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
+            self.masks, self.crossed = world.occluder_masks(
+                hits.point, *bounds, own=hits.obj, side=side)
         # Hits whose cone toward the light meets no object need no shadow ray at all
         self.needed: np.ndarray | None = None
         if self.masks is not None and all(mk is not None for mk in self.masks):
             self.needed = np.zeros(hits.size, dtype=bool)
-            for mk in self.masks:
-                self.needed |= mk
+            for mk in [*self.masks, *(self.crossed or ())]:
+                if mk is not None:
+                    self.needed |= mk
 
     def __call__(self, ill: Illumination, lit: np.ndarray) -> np.ndarray | None:
         """Visibility ``(3, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).
@@ -62,8 +71,6 @@ class Visibility:
         act = np.flatnonzero(lit)
         ma = act % m  # the hit of each active sample (layout: lights/base.py)
         v = self._traced(ill, act, ma)
-        if self.known is not None:  # filters of solids the rays surely leave
-            v = self.known[:, ma] if v is None else v * self.known[:, ma]
         if v is None:
             return None
         vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
@@ -105,9 +112,11 @@ class Visibility:
                 o = spawn(h.point[:, pts], h.normal[:, pts], wi, h.magnitude[pts])
             maybe = None if self.masks is None else [
                 None if mk is None else mk[pts] for mk in self.masks]
+            crossed = None if self.crossed is None else [
+                None if mk is None else mk[pts] for mk in self.crossed]
             t_max = target.t_max.reshape(-1)[rs]
             t = self.world.transmittance(o, wi, t_max * shadow_end(t_max),
-                                         self.filter_mode, maybe)
+                                         self.filter_mode, maybe, crossed)
             if sub is None:
                 tr = t
             else:

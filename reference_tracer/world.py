@@ -109,8 +109,8 @@ class World:
         return np.flatnonzero(near)
 
     def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float,
-                       own: np.ndarray, front: np.ndarray, along_shading: bool = True
-                       ) -> tuple[list[np.ndarray | None], np.ndarray | None]:
+                       own: np.ndarray, side: np.ndarray
+                       ) -> tuple[list[np.ndarray | None], list[np.ndarray | None]]:
         """Per object, which points ``p`` (3, M) it may shadow from a light in a sphere.
 
         A segment from p to a point of the light's sphere (centre, radius) can meet an
@@ -118,17 +118,17 @@ class World:
         spheres' centres is at most the sum of their angular radii, and the object is
         not beyond the light. One test per shading point and object replaces a
         bounding-sphere test per shadow ray (N of them for an N-point light).
-        ``own`` (object index per point) and ``front`` (lit from outside) let a convex
-        shape be ruled out for its own points, and any shape for its own points where
-        its tangent plane supports it (:meth:`Shape.supports`): a lit shadow ray leaves
-        it outward —
-        only when the shadow rays go along the shading directions (``along_shading``;
-        not for POV-Ray's centre-shaded grid).
+        ``own`` (object index per point) and ``side`` (per point: +1 when all its shadow
+        rays leave along the outward normal, −1 when all leave against it, 0 when it is
+        not known) let a convex shape be ruled out for its own points, and any shape
+        for its own points where its tangent plane supports it (:meth:`Shape.supports`):
+        a shadow ray leaving outward never comes back.
 
         A shadow ray that starts inside a closed convex solid, toward a light wholly
         outside the solid's bounding sphere, crosses its surface exactly once: the solid
-        is not tested for it, and its filter (S, or 0 if opaque) is returned in
-        ``known`` (3, M), the product over such solids (None when there are none).
+        is not tested for it, and is marked in ``crossed`` (per object, (M,) bool or
+        None), so :meth:`transmittance` applies its filter (or blocks the ray) without
+        its roots, in the same order as a traced crossing (the same bits).
         """
         v = centre - p
         dist_l = norm(v)
@@ -148,9 +148,8 @@ class World:
             sep = np.arccos(cos_sep)
             near = (sep <= (a_o + a_l) * (1.0 + slack) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
-        if along_shading:
-            self._skip_own_points(masks, p, own, front)
-        known = None
+        self._skip_own_points(masks, p, own, side)
+        crossed: list[np.ndarray | None] = [None] * len(self.shapes)
         for i, shape in enumerate(self.shapes):
             bound = self.bounds[i]
             if not (shape.convex and shape.closed and not shape.flat) or bound is None:
@@ -159,26 +158,26 @@ class World:
                 continue  # the light may be inside: the crossing count is not known
             # Its own points seen from inside (lit rays go in), or points strictly inside
             mine = own == i
-            through = np.where(mine, ~front & along_shading, shape.contains(p))
+            through = np.where(mine, side < 0, shape.contains(p))
             if not through.any():
                 continue
             masks[i] = masks[i] & ~through
-            f = np.where(through, self.table.filter[:, i : i + 1], 1.0)
-            known = f if known is None else known * f
-        return masks, known
+            crossed[i] = through
+        return masks, crossed
 
     def _skip_own_points(self, masks: list[np.ndarray | None], p: np.ndarray, own: np.ndarray,
-                         front: np.ndarray) -> None:
-        """Clear, in ``masks``, each shape's own lit points that its lit shadow rays leave
-        for good: all of a convex shape's (from outside; a flat one's from either side),
-        and those of any shape where its tangent plane supports it (Shape.supports)."""
+                         side: np.ndarray) -> None:
+        """Clear, in ``masks``, each shape's own points whose shadow rays leave it for good:
+        rays leaving outward (``side`` +1) from a convex shape, either way from a flat one,
+        and outward from where a shape's tangent plane supports it (Shape.supports)."""
+        out = side > 0
         for i, shape in enumerate(self.shapes):
             if masks[i] is None:
                 continue
             if shape.convex:
-                masks[i] = masks[i] & ~((own == i) & (front | shape.flat))
+                masks[i] = masks[i] & ~((own == i) & ((side != 0) if shape.flat else out))
                 continue
-            mine = np.flatnonzero((own == i) & front & masks[i])  # lit from outside
+            mine = np.flatnonzero((own == i) & out & masks[i])
             sup = shape.supports(p[:, mine]) if mine.size else None
             if sup is not None:
                 masks[i][mine[sup]] = False
@@ -220,12 +219,14 @@ class World:
         return t_best, obj
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
-                      filter_mode: str, maybe: list[np.ndarray | None] | None = None
-                      ) -> np.ndarray:
+                      filter_mode: str, maybe: list[np.ndarray | None] | None = None,
+                      crossed: list[np.ndarray | None] | None = None) -> np.ndarray:
         """Light fraction ``(3, N)`` that reaches ``o + t_max·d`` from ``o`` along ``d``.
 
         ``maybe`` optionally gives, per object, a boolean mask over the rays outside
-        which the object certainly does not block (from :meth:`occluder_masks`).
+        which the object certainly does not block, and ``crossed`` the rays that surely
+        cross its surface once without needing its roots (both from
+        :meth:`occluder_masks`; a ray is in at most one of them per object).
         """
         n = o.shape[1]
         trans = np.ones((3, n), dtype=self.dtype)
@@ -234,28 +235,10 @@ class World:
         for i in self.opaque:
             if n_alive == 0:
                 return trans
-            rays = self._near(i, o, d, t_max, alive, n_alive, None if maybe is None else maybe[i])
-            if rays is None:  # every ray, no copy
-                rays, o_i, d_i, tm = np.arange(n), o, d, t_max
-            elif rays.size == 0:
-                continue
-            else:
-                o_i, d_i, tm = o[:, rays], d[:, rays], t_max[rays]
-            sure = self.shapes[i].occludes(o_i, d_i, tm) if i in self.certified else None
-            if sure is not None:  # the roots only where the certificate does not decide
-                rest = np.flatnonzero(~sure)
-                o_i, d_i, tm = o_i[:, rest], d_i[:, rest], tm[rest]
-            r = self.shapes[i].roots(o_i, d_i)
-            hit = (r[0] > 0.0) & (r[0] < tm)
-            for k in range(1, r.shape[0]):
-                hit |= (r[k] > 0.0) & (r[k] < tm)
-            if sure is None:
-                blocked = hit
-            else:
-                blocked = sure
-                blocked[rest] = hit
-            if blocked.any():
-                gone = rays[blocked]
+            gone = self._blocked(i, o, d, t_max, alive, n_alive,
+                                 None if maybe is None else maybe[i],
+                                 None if crossed is None else crossed[i])
+            if gone.size:
                 trans[:, gone] = 0.0
                 alive[gone] = False
                 n_alive -= gone.size
@@ -265,8 +248,13 @@ class World:
             rays, r = self._roots_near(i, o, d, t_max, alive, n_alive,
                                        None if maybe is None else maybe[i])
             if r is None:
-                continue
-            crossings = ((r > 0.0) & (r < t_max[rays])).sum(axis=0)
+                rays, crossings = rays[:0], np.zeros(0, dtype=np.int64)
+            else:
+                crossings = ((r > 0.0) & (r < t_max[rays])).sum(axis=0)
+            if crossed is not None and crossed[i] is not None:
+                also = np.flatnonzero(crossed[i] & alive)
+                rays = np.concatenate((rays, also))
+                crossings = np.concatenate((crossings, np.ones(also.size, dtype=np.int64)))
             hit = crossings > 0
             if not hit.any():
                 continue
@@ -279,6 +267,32 @@ class World:
                 alive[dead] = False
                 n_alive -= dead.size
         return trans
+
+    def _blocked(self, i, o, d, t_max, alive, n_alive, maybe, crossed) -> np.ndarray:
+        """Indices of the live rays that opaque object i blocks: those its roots (or its
+        occlusion certificate, Shape.occludes) put in ``(0, t_max)``, and ``crossed``."""
+        gone = []
+        rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
+        if rays is None:  # every ray, no copy
+            rays, o_i, d_i, tm = np.arange(o.shape[1]), o, d, t_max
+        elif rays.size:
+            o_i, d_i, tm = o[:, rays], d[:, rays], t_max[rays]
+        if rays.size:
+            sure = self.shapes[i].occludes(o_i, d_i, tm) if i in self.certified else None
+            if sure is not None:  # the roots only where the certificate does not decide
+                rest = np.flatnonzero(~sure)
+                o_i, d_i, tm = o_i[:, rest], d_i[:, rest], tm[rest]
+            r = self.shapes[i].roots(o_i, d_i)
+            hit = (r[0] > 0.0) & (r[0] < tm)
+            for k in range(1, r.shape[0]):
+                hit |= (r[k] > 0.0) & (r[k] < tm)
+            if sure is not None:
+                sure[rest] = hit
+                hit = sure
+            gone.append(rays[hit])
+        if crossed is not None:
+            gone.append(np.flatnonzero(crossed & alive))
+        return np.concatenate(gone) if gone else np.zeros(0, dtype=np.int64)
 
     def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
         """Indices of the live rays that reach object i's bounding sphere, and their roots."""

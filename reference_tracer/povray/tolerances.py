@@ -193,11 +193,11 @@ class PovrayToleranceWorld(World):
             obj[closer] = i
         return t_best, obj
 
-    def occluder_masks(self, p, centre, radius, own, front, along_shading=True):
+    def occluder_masks(self, p, centre, radius, own, side):
         """No culling: POV-Ray's tolerances make the exact crossing rules inapplicable."""
         return [None] * len(self.shapes), None
 
-    def transmittance(self, o, d, t_max, filter_mode, maybe=None):
+    def transmittance(self, o, d, t_max, filter_mode, maybe=None, crossed=None):
         """Filters of the surfaces crossed, each more than 1e-3 past the last (§5)."""
         n = o.shape[1]
         ts, ids = [], []

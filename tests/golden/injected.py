@@ -20,10 +20,10 @@ def transparent_casts_no_shadow(mp) -> None:
     """Shadow rays pass through every transparent object unfiltered."""
     original = World.transmittance
 
-    def transmittance(self, o, d, t_max, filter_mode, maybe=None):
+    def transmittance(self, o, d, t_max, filter_mode, maybe=None, crossed=None):
         saved, self.transparent = self.transparent, []
         try:
-            return original(self, o, d, t_max, filter_mode, maybe)
+            return original(self, o, d, t_max, filter_mode, maybe, crossed)
         finally:
             self.transparent = saved
 

@@ -47,14 +47,17 @@ def test_area_light_casts_at_most_one_shadow_ray_per_point_per_lit_hit():
     assert 0 < st.shadow_rays <= 5 * (st.camera_rays + st.reflected_rays + st.refracted_rays)
 
 
-@pytest.mark.parametrize("scene", ["reference-sphere-light-25", "prism-depth5"])
+@pytest.mark.parametrize("scene", ["reference-sphere-light-25", "prism-depth5", "grid"])
 def test_shadow_ray_culling_changes_no_pixel(scene, monkeypatch):
     # Culling (cones that meet no object, convex solids that cannot shadow their own lit
     # points, solids a ray surely leaves once) must give the image of tracing every
     # shadow ray, with fewer rays.
     from reference_tracer.world import World
 
-    data = tomllib.loads(scene_text(scene)[0])
+    data = tomllib.loads(scene_text("reference" if scene == "grid" else scene)[0])
+    if scene == "grid":  # POV-Ray's centre-shaded grid: culling by the light's side
+        data["lights"][-1] = {"type": "window", "center": [0, 0, 10], "axis1": [2, 0, 0],
+                              "axis2": [0, 2, 0], "strategy": "grid", "grid": [4, 4]}
     if scene.startswith("prism"):  # give the prism scene an extended light
         data["lights"][-1] = {"type": "sphere", "center": [3, -5, 9], "radius": 1.5,
                               "samples": 9, "color": [0.8, 0.8, 0.8]}
