@@ -51,13 +51,17 @@ class Visibility:
         if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
             self.masks, self.crossed = world.occluder_masks(
                 hits.point, *bounds, own=hits.obj, side=side)
-        # Hits whose cone toward the light meets no object need no shadow ray at all
+        # Hits whose cone toward the light meets no object need no shadow ray at all;
+        # their visibility is 1, or the filters of the solids they surely leave
+        # (``fixed``, multiplied in the order transmittance would use: the same bits)
         self.needed: np.ndarray | None = None
+        self.fixed: np.ndarray | None = None
+        if self.crossed is not None and any(c is not None for c in self.crossed):
+            self.fixed = world.crossed_filters(self.crossed)
         if self.masks is not None and all(mk is not None for mk in self.masks):
             self.needed = np.zeros(hits.size, dtype=bool)
-            for mk in [*self.masks, *(self.crossed or ())]:
-                if mk is not None:
-                    self.needed |= mk
+            for mk in self.masks:
+                self.needed |= mk
 
     def __call__(self, ill: Illumination, lit: np.ndarray) -> np.ndarray | None:
         """Visibility ``(3, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).
@@ -82,7 +86,7 @@ class Visibility:
         sample's shadow rays in ray order (None: one unit ray each, none needed)."""
         needed = None if self.needed is None else self.needed[ma]
         if needed is not None and not needed.any() and ill.one_ray_each:
-            return None
+            return None if self.fixed is None else self.fixed[:, ma]
         vis = None
         for target in ill.shadows:
             tr = self._target(target, ill.factor.size, act, ma, needed)
@@ -97,8 +101,11 @@ class Visibility:
         """Weighted transmittance ``(3, R·A)`` of one target's rays from the active samples."""
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
-        tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
         sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
+        if self.fixed is None:
+            tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
+        else:
+            tr = np.tile(self.fixed[:, ma], reps)
         if sub is None or sub.size:
             rs = rays if sub is None else rays[sub]
             wi = target.wi.reshape(3, -1)[:, rs]

@@ -268,6 +268,20 @@ class World:
                 n_alive -= dead.size
         return trans
 
+    def crossed_filters(self, crossed: list[np.ndarray | None]) -> np.ndarray:
+        """``(3, M)`` transmittance of rays that cross, of all objects, exactly those
+        marked in ``crossed`` (per object, (M,) bool or None): opaque ones block, the
+        others filter once, multiplied in :meth:`transmittance`'s order."""
+        m = next(c for c in crossed if c is not None).shape[0]
+        f = np.ones((3, m), dtype=self.dtype)
+        for i in self.opaque:
+            if crossed[i] is not None:
+                f[:, crossed[i]] = 0.0
+        for i in self.transparent:
+            if crossed[i] is not None:
+                f[:, crossed[i]] = f[:, crossed[i]] * self.table.filter[:, i : i + 1]
+        return f
+
     def _blocked(self, i, o, d, t_max, alive, n_alive, maybe, crossed) -> np.ndarray:
         """Indices of the live rays that opaque object i blocks: those its roots (or its
         occlusion certificate, Shape.occludes) put in ``(0, t_max)``, and ``crossed``."""
