@@ -77,6 +77,8 @@ class Visibility:
         v = self._traced(ill, act, ma)
         if v is None:
             return None
+        if act.size == k * m:  # every sample lit: no unlit ones to set to 1
+            return v.reshape(3, k, m)
         vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
         vis[:, act] = v
         return vis.reshape(3, k, m)
@@ -90,6 +92,9 @@ class Visibility:
         vis = None
         for target in ill.shadows:
             tr = self._target(target, ill.factor.size, act, ma, needed)
+            if vis is None and target.rays_per_sample == 1:
+                vis = tr  # one ray per sample: its transmittance is the sum
+                continue
             rays = tr.reshape(3, target.rays_per_sample, act.size)  # a fresh array
             if vis is not None:
                 rays[:, 0] += vis
@@ -102,13 +107,18 @@ class Visibility:
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
         sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
-        if self.fixed is None:
+        if sub is not None and sub.size == rays.size:
+            sub = None  # every ray needed
+        if sub is None:
+            tr = None
+        elif self.fixed is None:
             tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
         else:
             tr = np.tile(self.fixed[:, ma], reps)
         if sub is None or sub.size:
             rs = rays if sub is None else rays[sub]
-            wi = target.wi.reshape(3, -1)[:, rs]
+            every = sub is None and n_act == n_samples  # rs is 0, 1, 2, ...: no gathers
+            wi = target.wi.reshape(3, -1) if every else target.wi.reshape(3, -1)[:, rs]
             pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
             if self.origin is not None:
                 o = self.origin[:, pts]
@@ -121,7 +131,7 @@ class Visibility:
                 None if mk is None else mk[pts] for mk in self.masks]
             crossed = None if self.crossed is None else [
                 None if mk is None else mk[pts] for mk in self.crossed]
-            t_max = target.t_max.reshape(-1)[rs]
+            t_max = target.t_max.reshape(-1) if every else target.t_max.reshape(-1)[rs]
             t = self.world.transmittance(o, wi, t_max * shadow_end(t_max),
                                          self.filter_mode, maybe, crossed)
             if sub is None:
