@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import precision
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
@@ -150,10 +151,14 @@ def _light_side(hits: Hits, centre: np.ndarray, radius: float) -> np.ndarray:
     points to, −1 when wholly on the other, 0 when it straddles the tangent plane.
 
     For ±1 every shadow ray of the hit leaves on that side, so its spawned origin is
-    known without the ray's direction. The margin, 1e-9 of the distance, is far above
-    the rounding of a ray's ``N·ω`` (~1e-16), so the side found per ray is the same.
+    known without the ray's direction. The margin, ``max(1e-9, 64ε)`` of the distance
+    plus the rounding of the coordinates, is far above the rounding of a ray's ``N·ω``
+    (a few ε), so the side found per ray is the same.
     """
-    v = centre - hits.point
+    p = hits.point
+    eps = precision.of(p).eps
+    v = centre - p
     height = dot(hits.normal, v)
-    margin = radius + 1e-9 * (norm(v) + radius)
+    scale = np.max(np.abs(p), axis=0) + float(np.max(np.abs(centre)))
+    margin = radius + max(1e-9, 64.0 * eps) * (norm(v) + radius) + 64.0 * eps * scale
     return np.where(height > margin, 1, np.where(height < -margin, -1, 0)).astype(np.int8)

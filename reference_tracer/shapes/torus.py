@@ -134,14 +134,17 @@ class Torus(Shape):
         return inside & end_out
 
     def supports(self, p: np.ndarray) -> np.ndarray:
-        """The outer half of the tube (distance to the axis ≥ R, with a relative margin
-        of 1e-9 for the rounding of a refined point). There the tangent plane touches
+        """The outer half of the tube (distance to the axis ≥ R, with a margin for the
+        rounding of a refined point: ``max(1e-9, 64ε)·R`` and 64ε of its coordinates).
+        There the tangent plane touches
         the torus's support: the torus is the set of points within r of the core circle,
         whose support along a unit n is ``R·|n across the axis| + r``, and p·n equals it
         exactly when p is on the outer half (docs/adding-a-shape.md §1)."""
+        eps = precision.of(p).eps
         q = p - self.centre
         rho = norm(q - dot(q, self.axis) * self.axis)
-        return rho >= self.major * (1.0 + 1e-9)
+        slack = max(1e-9, 64.0 * eps) * self.major + 64.0 * eps * np.max(np.abs(p), axis=0)
+        return rho >= self.major + slack
 
     def _core_distance(self, q: np.ndarray) -> np.ndarray:
         """Distance from ``centre + q`` to the core circle (NaN where q is not finite)."""

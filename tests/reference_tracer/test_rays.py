@@ -39,8 +39,9 @@ def test_long_cylinder_hit_near_its_middle_does_not_self_intersect():
     assert np.all(np.isinf(again)), f"{np.isfinite(again).sum()} rays re-hit the cylinder"
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("radius", [0.5, 3.0])
-def test_shadow_origins_picked_per_hit_equal_spawning_every_ray(radius):
+def test_shadow_origins_picked_per_hit_equal_spawning_every_ray(radius, dtype):
     # Hits.spawn_many (both offsets once per hit) and shadows._light_side (the side known
     # per hit when the light sphere is wholly on one side) give rays.spawn's origins bit
     # for bit, for lights above, below and straddling the tangent planes
@@ -50,22 +51,23 @@ def test_shadow_origins_picked_per_hit_equal_spawning_every_ray(radius):
 
     rng = np.random.default_rng(3)
     m, per = 400, 16
-    p = rng.normal(size=(3, m)) * 10.0 ** rng.integers(-3, 4, m)
+    p = (rng.normal(size=(3, m)) * 10.0 ** rng.integers(-3, 4, m)).astype(dtype)
     n = rng.normal(size=(3, m))
-    n /= np.linalg.norm(n, axis=0)
+    n = (n / np.linalg.norm(n, axis=0)).astype(dtype)
     obj = np.zeros(m, dtype=np.int64)
     one = np.ones(1)
     table = ObjectTable(color=np.ones((3, 1)), ka=one, kd=one, ks_color=np.ones((3, 1)), n=one,
                         kr=one, kt=one, filter=np.ones((3, 1)), ior=one,
-                        closed=np.ones(1, dtype=bool), magnitude=np.array([5.0]))
+                        closed=np.ones(1, dtype=bool), magnitude=np.array([5.0], dtype=dtype))
     hits = Hits(np.arange(m), one.repeat(m), p, n, n, np.ones(m, dtype=bool), obj, table)
-    centre = rng.normal(size=(3, 1)) * 3
-    q = centre + radius * rng.uniform(-1, 1, (3, per)) / np.sqrt(3)  # light points
+    centre = (rng.normal(size=(3, 1)) * 3).astype(dtype)
+    q = centre + (radius * rng.uniform(-1, 1, (3, per)) / np.sqrt(3)).astype(dtype)
     pts = np.repeat(np.arange(m), per)
     v = q[:, np.tile(np.arange(per), m)] - p[:, pts]
     d = v / np.linalg.norm(v, axis=0)
-    want = spawn(p[:, pts], n[:, pts], d, 5.0)
+    want = spawn(p[:, pts], n[:, pts], d, table.magnitude[0])
+    assert want.dtype == dtype
     side = _light_side(hits, centre, radius)
     assert set(np.unique(side)) <= {-1, 0, 1} and np.any(side != 0)
     for got in (hits.spawn_many(d, pts), hits.spawn_many(d, pts, side[pts])):
-        assert np.array_equal(got.view(np.uint64), want.view(np.uint64))
+        assert got.dtype == dtype and np.array_equal(got, want) and not np.isnan(got).any()
