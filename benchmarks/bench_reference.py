@@ -19,11 +19,11 @@ of the medians and the median of the per-pair ratios.
     peak RSS of a whole-process 1920×1080 render of the reference scene (largest process
     of the tree);
 ``tte``
-    time to POV-Ray's 10×10 soft-shadow error, **symmetric**: the speed-against-error
-    study (:mod:`benchmarks.speed_error.timing`) times the tracer warm; here its time gets
-    the tracer's own start-up (a fresh process rendering 1×1) added for the
-    whole-process ratio, and POV-Ray's start-up is removed for the no-start-up ratio. The
-    headline is the worse of the two.
+    time to POV-Ray's 10×10 soft-shadow error, **symmetric**, from the speed-against-error
+    study (:func:`benchmarks.speed_error.timing.headline`): it times the tracer warm, adds
+    the tracer's own start-up (a fresh process rendering 1×1) for the whole-process
+    ratio, and removes POV-Ray's start-up for the no-start-up ratio. The headline is the
+    worse of the two.
 
 Usage::
 
@@ -154,25 +154,17 @@ def time_to_error(runs: int, tmp: Path) -> dict:
     h = res.headline
     if not h:
         return {"error": "POV-Ray not available"}
-    # the tracer's start-up: a fresh process rendering 1×1 of the same scene
-    d = timing.with_light(timing.scene_dict(), 1, 1, timing.sphere_light("fibonacci", 16))
-    toml = tmp / "tte-startup.toml"
-    toml.write_text(tomli_w.dumps(d), encoding="utf-8")
-    startup = statistics.median(
-        _run(_tracer_cmd(toml, tmp / "s.png", 1, 1), tmp)[0] for _ in range(runs))
     out = {"target_rmse": h["target_rmse"], "povray_wall": h["povray_wall"],
-           "povray_startup": res.povray_startup, "tracer_startup": startup,
+           "povray_startup": res.povray_startup, "tracer_startup": h["tracer_startup"],
            "size": [cfg.width, cfg.height], "strategies": {}}
-    for s, v in h["strategies"].items():
-        warm = v["tracer_seconds"]
-        whole = (warm + startup) / h["povray_wall"]
-        bare = warm / h["povray_no_startup"]
-        out["strategies"][s] = {"tracer_warm": warm, "extrapolated": v["extrapolated"],
-                                "ratio_whole_process": whole, "ratio_no_startup": bare,
-                                "headline": max(whole, bare)}
-    best = min(out["strategies"], key=lambda k: out["strategies"][k]["headline"])
-    out["best"] = best
-    out["headline"] = out["strategies"][best]["headline"]
+    for s, v in h["strategies"].items():  # the study's symmetric ratios (timing.headline)
+        out["strategies"][s] = {"tracer_warm": v["tracer_seconds"],
+                                "extrapolated": v["extrapolated"],
+                                "ratio_whole_process": v["ratio_whole_process"],
+                                "ratio_no_startup": v["ratio_no_startup"],
+                                "headline": v["headline"]}
+    out["best"] = h["best"]
+    out["headline"] = out["strategies"][h["best"]]["headline"]
     return out
 
 

@@ -51,11 +51,14 @@ def measured_markdown(data: dict) -> str:
     if h:
         best = h["best"]
         v = h["strategies"][best]
-        lines += [f"Time to error on the soft-shadow scene ({cfg['width']}×{cfg['height']}): "
-                  f"the tracer (`{best}`) needs **{v['ratio_wall']:.2f}×** POV-Ray's time to "
-                  f"reach POV-Ray's 10×10 area-light error (whole-process wall time, "
-                  f"{h['povray_wall']:.2f} s; {v['ratio_no_startup']:.2f}× without POV-Ray's "
-                  f"start-up).", "", "![error vs time](speed_error/time_error.png)", ""]
+        lines += [f"Time to error on the soft-shadow scene ({cfg['width']}×{cfg['height']}), "
+                  f"symmetric: the tracer (`{best}`) needs **{v['headline']:.2f}×** POV-Ray's "
+                  f"time to reach POV-Ray's 10×10 area-light error, the worse of "
+                  f"{v['ratio_whole_process']:.2f}× with both whole processes (POV-Ray "
+                  f"{h['povray_wall']:.2f} s, the tracer's start-up "
+                  f"{h.get('tracer_startup', 0.0):.2f} s added) and "
+                  f"{v['ratio_no_startup']:.2f}× with both start-ups removed.", "",
+                  "![error vs time](speed_error/time_error.png)", ""]
     rc = data["scaling"]["rss_check"]
     fit = data["scaling"]["resolution"]["fit"]
     lines += [f"Scaling: render time is linear in pixels (R² = {fit['r2']:.3f}); "

@@ -274,17 +274,22 @@ def headline_text(tres: tim.TimingResult) -> list[str]:
            f"{tres.config.pov_reference_n}×{tres.config.pov_reference_n} render) in "
            f"{h['povray_wall']:.3f} s wall ({h['povray_no_startup']:.3f} s without its "
            f"{tres.povray_startup:.2f} s start-up; trace time {_fmt(h['povray_trace'])} s).", ""]
-    out += ["| tracer strategy | time to that RMSE (s) | ratio to POV-Ray wall | "
-            "ratio to POV-Ray minus start-up | extrapolated |", "|---|---|---|---|---|"]
+    out += [f"The tracer's times are warm `render()` calls; made symmetric, the whole-process "
+            f"ratio adds the tracer's start-up ({h['tracer_startup']:.2f} s, a fresh 1×1 "
+            f"process) and the other removes POV-Ray's; the headline is the worse of the two.",
+            "",
+            "| tracer strategy | time to that RMSE (s) | whole-process ratio | "
+            "ratio without start-up | headline | extrapolated |", "|---|---|---|---|---|---|"]
     for s, v in h["strategies"].items():
-        out.append(f"| {s} | {v['tracer_seconds']:.3g} | **{v['ratio_wall']:.3g}** | "
-                   f"{v['ratio_no_startup']:.3g} | {'yes' if v['extrapolated'] else 'no'} |")
+        out.append(f"| {s} | {v['tracer_seconds']:.3g} | {v['ratio_whole_process']:.3g} | "
+                   f"{v['ratio_no_startup']:.3g} | **{v['headline']:.3g}** | "
+                   f"{'yes' if v['extrapolated'] else 'no'} |")
     if best:
         v = h["strategies"][best]
-        verdict = "meets" if v["ratio_wall"] <= 0.5 else "misses"
-        out += ["", f"**Headline: {v['ratio_wall']:.3g}** (best strategy `{best}`, against "
-                f"POV-Ray's whole-process wall time; {v['ratio_no_startup']:.3g} without its "
-                f"start-up). Target ≤ 0.5: {verdict} it."]
+        verdict = "meets" if v["headline"] <= 0.4 else "misses"
+        out += ["", f"**Headline: {v['headline']:.3g}** (best strategy `{best}`; whole-process "
+                f"{v['ratio_whole_process']:.3g}, without start-up {v['ratio_no_startup']:.3g}). "
+                f"Target ≤ 0.4 (issue 17): {verdict} it."]
     return out
 
 

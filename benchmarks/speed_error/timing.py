@@ -244,6 +244,24 @@ def povray_startup(n_threads: int, workdir: Path, repeats: int = 3) -> float:
                              for _ in range(repeats))
 
 
+def tracer_startup(workdir: Path, repeats: int = 3) -> float:
+    """Median wall time of a fresh ``reference-tracer render`` process rendering 1×1 of the
+    study's scene: the tracer's fixed start-up (Python, imports, parsing, writing)."""
+    import tomli_w
+
+    toml = workdir / "startup.toml"
+    toml.write_text(tomli_w.dumps(with_light(scene_dict(), 1, 1, sphere_light("fibonacci", 16))),
+                    encoding="utf-8")
+    cmd = [sys.executable, "-m", "reference_tracer", "render", str(toml),
+           "-o", str(workdir / "startup.png"), "-q"]
+    walls = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        walls.append(time.perf_counter() - t0)
+    return statistics.median(walls)
+
+
 # The study -------------------------------------------------------------------------------
 @dataclass
 class Point:
@@ -268,6 +286,7 @@ class TimingResult:
     config: TimingConfig
     points: list[Point] = field(default_factory=list)
     povray_startup: float | None = None
+    tracer_startup: float | None = None  # a fresh 1×1 tracer process (symmetric ratio)
     povray_notes: list[str] = field(default_factory=list)
     povray_version: str | None = None
     headline: dict = field(default_factory=dict)
@@ -375,6 +394,7 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
         with tempfile.TemporaryDirectory(prefix="speed-error-pov-") as tmp:
             work = Path(tmp)
             res.povray_startup = povray_startup(nthr, work)
+            res.tracer_startup = tracer_startup(work)
             nref = cfg.pov_reference_n
 
             def pov_ref():
@@ -398,13 +418,21 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
                     stats={"rays": r0.rays, "shadow_rays": r0.shadow_rays}, grid=n))
                 tick(1)
     res.headline = headline(res)
-    res.float32 = ("not done: the tracer has no float32 mode (every array is float64 by "
-                   "design, reference_tracer/vec.py); adding one is outside this study")
+    res.float32 = ("not timed here: the study times the float64 reference; the float32 "
+                   "render (`[image] precision = \"float32\"`) is described in "
+                   "docs/architecture.md")
     return res
 
 
 def headline(res: TimingResult, grid: int = 10) -> dict:
-    """Tracer time to POV-Ray's ``grid``×``grid`` error over POV-Ray's time, per strategy.
+    """Tracer time to POV-Ray's ``grid``×``grid`` error over POV-Ray's time, per strategy,
+    measured symmetrically.
+
+    The tracer's time is a warm ``render()``; POV-Ray's a whole process. The two ratios
+    put both on the same footing: ``ratio_whole_process`` adds the tracer's start-up
+    (a fresh 1×1 process, :func:`tracer_startup`) to its time, ``ratio_no_startup``
+    removes POV-Ray's (an empty scene, :func:`povray_startup`) from POV-Ray's; the
+    ``headline`` is the worse of the two.
 
     Parameters
     ----------
@@ -416,28 +444,30 @@ def headline(res: TimingResult, grid: int = 10) -> dict:
     Returns
     -------
     dict
-        ``target_rmse``, POV-Ray's times and, per strategy, the tracer's time and the two
-        ratios (with and without POV-Ray's start-up); empty without POV-Ray.
+        ``target_rmse``, POV-Ray's times and, per strategy, the tracer's time, the two
+        ratios and the headline; ``best`` the strategy with the lowest headline (the
+        biased seed-naive excluded); empty without POV-Ray.
     """
     pov = [p for p in res.points if p.renderer == "povray" and p.grid == grid]
     if not pov:
         return {}
     p = pov[0]
+    startup = res.tracer_startup or 0.0
     out = {"grid": grid, "target_rmse": p.rmse, "povray_wall": p.seconds,
            "povray_no_startup": p.seconds_no_startup, "povray_trace": p.trace_seconds,
-           "strategies": {}}
+           "tracer_startup": startup, "strategies": {}}
     for strategy in res.config.strategies:
         pts = res.series("tracer", strategy)
         if len(pts) < 2:
             continue
         t, extrap = time_to(p.rmse, pts)
+        whole, bare = (t + startup) / p.seconds, t / p.seconds_no_startup
         out["strategies"][strategy] = {
-            "tracer_seconds": t, "extrapolated": extrap,
-            "ratio_wall": t / p.seconds, "ratio_no_startup": t / p.seconds_no_startup}
+            "tracer_seconds": t, "extrapolated": extrap, "ratio_whole_process": whole,
+            "ratio_no_startup": bare, "headline": max(whole, bare)}
     good = {k: v for k, v in out["strategies"].items() if k != "seed-naive"}
     if good:
-        best = min(good, key=lambda k: good[k]["tracer_seconds"])
-        out["best"] = best
+        out["best"] = min(good, key=lambda k: good[k]["headline"])
     return out
 
 

@@ -45,8 +45,13 @@ def test_quick_report(tmp_path):
     for name in ("convergence.png", "time_error.png", "scaling.png"):
         assert (out / name).stat().st_size > 1000
     if shutil.which("povray"):
-        assert data["timing"]["headline"]["target_rmse"] > 0
-        assert "Headline" in text
+        h = data["timing"]["headline"]
+        assert h["target_rmse"] > 0 and h["tracer_startup"] > 0
+        for v in h["strategies"].values():  # symmetric: the worse of the two ratios
+            assert v["headline"] == max(v["ratio_whole_process"], v["ratio_no_startup"])
+            assert v["ratio_whole_process"] == pytest.approx(
+                (v["tracer_seconds"] + h["tracer_startup"]) / h["povray_wall"])
+        assert "Headline" in text and "Target ≤ 0.4" in text
     # the converged references are cached and reused
     assert any((out / "cache").iterdir())
     md = measured_markdown(data)  # the docs' measured section, from results.json
