@@ -96,10 +96,14 @@ class Visibility:
             if vis is None and target.rays_per_sample == 1:
                 vis = tr  # one ray per sample: its transmittance is the sum
                 continue
-            rays = tr.reshape(3, target.rays_per_sample, act.size)  # a fresh array
-            if vis is not None:
-                rays[:, 0] += vis
-            vis = rays.sum(axis=1)  # summed in ray order, after the targets before
+            # summed in ray order, after the targets before: an explicit loop, since
+            # numpy sums an axis pairwise when it is the only one (a single sample)
+            rays = tr.reshape(3, target.rays_per_sample, act.size)
+            first = 0
+            if vis is None:
+                vis, first = rays[:, 0].copy(), 1
+            for r in range(first, target.rays_per_sample):
+                vis += rays[:, r]
         return vis
 
     def _target(self, target: ShadowTarget, n_samples: int, act: np.ndarray, ma: np.ndarray,

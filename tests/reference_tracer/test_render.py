@@ -115,3 +115,24 @@ def test_occlusion_certificates_do_not_change_an_image(monkeypatch):
     monkeypatch.setattr(Torus, "occludes", Shape.occludes)
     without = render(scene, workers=1)[0]
     assert np.array_equal(with_cert.view(np.uint64), without.view(np.uint64))
+
+
+@pytest.mark.parametrize("light", [
+    {"type": "window", "center": [0, 0, 10], "axis1": [2, 0, 0], "axis2": [0, 2, 0],
+     "strategy": "grid", "grid": [4, 4]},
+    {"type": "sphere", "center": [0, 0, 10], "radius": 2, "samples": 20, "strategy": "fibonacci"},
+])
+def test_soft_shadows_are_bit_identical_under_any_tiling(light):
+    # Per-pixel sums over light points and shadow rays must not depend on how many other
+    # samples share the batch (numpy sums an axis pairwise when it is the only one left,
+    # as in a one-pixel tile)
+    import tomllib
+
+    from reference_tracer.scene import scene_text
+
+    data = tomllib.loads(scene_text("reference")[0])
+    data["lights"][-1] = light
+    scene = with_overrides(parse_scene(data), 24, 18)
+    whole, _ = render(scene, workers=1)
+    for tiles in (1, 7):
+        assert np.array_equal(render(scene, workers=1, tile_pixels=tiles)[0], whole), tiles
