@@ -103,3 +103,20 @@ def test_closed_pipe_is_not_an_error_message(tmp_path):
     r = subprocess.run(f"{sys.executable} -m reference_tracer scenes | head -1", shell=True,
                        capture_output=True, text=True, timeout=120)
     assert "error" not in r.stderr and r.stdout.count("\n") == 1
+
+
+@pytest.mark.parametrize("scene, loaded", [("reference", False),
+                                           ("reference-sphere-light-5", True)])
+def test_a_render_imports_the_light_samplers_only_for_area_lights(tmp_path, scene, loaded):
+    # model only what the scene needs: a point-light render never loads the samplers
+    import json
+    import subprocess
+    import sys
+
+    probe = ("import json, sys\nfrom reference_tracer.cli import main\n"
+             f"main(['render', {scene!r}, '--width', '4', '--height', '3', '-q', "
+             f"'-o', {str(tmp_path / 'x.png')!r}])\n"
+             "print(json.dumps('reference_tracer.sampling' in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True)
+    assert json.loads(out.stdout.strip().splitlines()[-1]) is loaded
