@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Collection
 from typing import Any
 
 import numpy as np
@@ -183,16 +183,14 @@ class Table:
         return v
 
     def string(self, key: str, default: str | None = None,
-               choices: Iterable[str] | None = None) -> str:
+               choices: Collection[str] | None = None) -> str:
         v = self._required(key) if default is None else self.raw(key, default)
         if not isinstance(v, str):
             raise SceneError(f"{self.name(key)} must be a string (got {show(v)})")
-        if choices is not None:
-            choices = tuple(choices)
-            if v not in choices:
-                raise SceneError(
-                    f"{self.name(key)} must be one of {', '.join(map(repr, choices))} "
-                    f"(got {show(v)})")
+        if choices is not None and v not in choices:  # a container (lazy ones list on error)
+            raise SceneError(
+                f"{self.name(key)} must be one of {', '.join(map(repr, choices))} "
+                f"(got {show(v)})")
         return v
 
     def _three(self, key: str, v: Any, what: str) -> np.ndarray:

@@ -189,9 +189,23 @@ def _read_material(name: str, t: Table) -> Material:
     return m
 
 
+class _Kinds:
+    """A registry as ``choices``: membership looks one kind up (importing only its module),
+    the error message lists every kind, sorted."""
+
+    def __init__(self, registry):
+        self.registry = registry
+
+    def __contains__(self, kind: object) -> bool:
+        return kind in self.registry
+
+    def __iter__(self):
+        return iter(sorted(self.registry))
+
+
 def _read_shape(t: Table) -> tuple[Shape, dict]:
     """The shape of an ``[[objects]]`` table, read by its class's declared fields."""
-    kind = t.string("shape", choices=sorted(SHAPES))
+    kind = t.string("shape", choices=_Kinds(SHAPES))
     cls = SHAPES[kind]
     kwargs = cls.read(t)
     try:
@@ -202,7 +216,7 @@ def _read_shape(t: Table) -> tuple[Shape, dict]:
 
 def _read_light(t: Table) -> Light:
     """The light of a ``[[lights]]`` table, read by its class's ``from_table``."""
-    light = LIGHTS[t.string("type", choices=sorted(LIGHTS))].from_table(t)
+    light = LIGHTS[t.string("type", choices=_Kinds(LIGHTS))].from_table(t)
     t.finish()
     return light
 

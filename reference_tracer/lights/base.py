@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..registry import register
+from ..registry import Registry, register
 
 if TYPE_CHECKING:
     from ..povray.export import SdlWriter
@@ -35,8 +35,11 @@ if TYPE_CHECKING:
 POINTS_PER_RECORD = 16
 
 #: scene ``type`` -> light class; filled by :meth:`Light.__init_subclass__` for every
-#: class that declares its scene fields (a ``from_table`` classmethod).
-LIGHTS: dict[str, type[Light]] = {}
+#: class that declares its scene fields (a ``from_table`` classmethod). A light lives in
+#: the module named by its type, except the multi-point sources of ``area``; the module
+#: is imported when the type is first looked up (:class:`reference_tracer.registry.Registry`).
+LIGHTS: Registry = Registry("reference_tracer.lights", skip={"base", "attenuation"},
+                            module_of={"sphere": "area", "tube": "area", "window": "area"})
 
 
 @dataclass

@@ -43,15 +43,16 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..registry import register
+from ..registry import Registry, register
 
 if TYPE_CHECKING:
     from ..fields import Table
     from ..povray.export import SdlWriter
 
 #: kind -> shape class; filled by :meth:`Shape.__init_subclass__` for every class that
-#: declares ``fields`` (importing :mod:`reference_tracer.shapes` imports every module).
-SHAPES: dict[str, type[Shape]] = {}
+#: declares ``fields``. Each shape lives in the module named by its kind, imported when
+#: the kind is first looked up (:class:`reference_tracer.registry.Registry`).
+SHAPES: Registry = Registry("reference_tracer.shapes", skip={"base"})
 
 
 @dataclass(frozen=True)
