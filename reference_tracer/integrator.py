@@ -45,7 +45,7 @@ class Generation:
     weight: np.ndarray  # (3, N) throughput
     pixel: np.ndarray  # (N,) flat pixel index
     level: np.ndarray  # (N,) recursion level, camera rays = 1
-    stack: np.ndarray  # (MEDIUM_STACK, N) object indices of the media entered, -1 = none
+    stack: np.ndarray  # (D, N) object indices of the media entered, -1 = none (media.py)
     depth: np.ndarray  # (N,) number of media on the stack
 
     @property

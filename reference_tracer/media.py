@@ -8,10 +8,11 @@ would add a spurious total internal reflection. The integrator (many rays at onc
 :func:`reference_tracer.paths.trace_path` (one ray) share this one set of rules.
 
 Stacks are ``(D, N)`` integer arrays of object indices with a depth per ray; index -1
-is the surrounding air (index of refraction 1). ``D`` starts at :data:`MEDIUM_STACK`
-and doubles whenever a ray must enter one more solid than it holds (:func:`grow`), so
-any nesting is recorded (a ray is never inside the same solid twice, so depth ≤ the
-number of closed transparent solids).
+is the surrounding air (index of refraction 1). ``D`` starts at :data:`MEDIUM_STACK`, or
+at the number of closed transparent solids if that is smaller (a scene with two glass
+spheres keeps two rows per ray), and doubles whenever a ray must enter one more solid
+than it holds (:func:`grow`), so any nesting is recorded (a ray is never inside the same
+solid twice, so depth ≤ the number of closed transparent solids).
 """
 
 from __future__ import annotations
@@ -77,7 +78,9 @@ class Media:
         solid containing it."""
         inside = [i for i in self.closed_transparent
                   if bool(self.world.shapes[i].contains(point)[0])]
-        stack = np.full((max(MEDIUM_STACK, len(inside)), n), -1, dtype=np.int64)
+        # a ray is never inside a solid twice: no more rows than solids it could be in
+        rows = max(1, min(MEDIUM_STACK, len(self.closed_transparent)), len(inside))
+        stack = np.full((rows, n), -1, dtype=np.int64)
         depth = np.zeros(n, dtype=np.int64)
         for k, i in enumerate(inside):
             stack[k] = i
