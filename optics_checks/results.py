@@ -133,8 +133,11 @@ def worst_case(errors: np.ndarray, bounds: np.ndarray | float,
     return Outcome(passed, float(errors[i]), float(bounds[i]), jsonable(cex), int(errors.size), msg)
 
 
-def combine(*outcomes: Outcome) -> Outcome:
-    """One outcome from several partial ones: fails if any fails; worst is the worst ratio."""
+def combine(*outcomes: Outcome, notes: Iterable[str] = ()) -> Outcome:
+    """One outcome from several partial ones: fails if any fails; worst is the worst ratio.
+
+    ``notes`` (what each part measured) are appended to the message, ``"; "``-separated.
+    """
     def ratio(o: Outcome) -> float:
         if o.worst_error is None or not o.bound:
             return 0.0 if o.passed else math.inf
@@ -144,6 +147,9 @@ def combine(*outcomes: Outcome) -> Outcome:
     pick = max(failing or outcomes, key=ratio)
     cases = sum(o.cases for o in outcomes)
     msgs = "; ".join(o.message for o in failing) if failing else pick.message
+    notes = list(notes)
+    if notes:
+        msgs += "; " + "; ".join(notes)
     return dataclasses.replace(pick, passed=not failing, cases=cases, message=msgs)
 
 

@@ -129,8 +129,7 @@ def render_attenuation_fit(s: Subject) -> Outcome:
                                 f"|fitted − declared| ({k})"))
         notes.append(f"{k}: fitted [{', '.join(f'{c:.6g}' for c in coef)}] vs {list(att)} "
                      f"± [{', '.join(f'{b:.2g}' for b in bound)}]")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
+    out = combine(*parts, notes=notes)
     if not out.passed:
         for k in ATTENUATIONS:
             out.message += "; " + save_failure(s, f"render_attenuation_fit_{k}",

@@ -129,9 +129,7 @@ def render_highlight_position(s: Subject) -> Outcome:
         parts.append(part)
         notes.append(f"n = {e:g}: peak ({pos[0]:.4f}, {pos[1]:.4f}) vs predicted "
                      f"({pred[0]:.4f}, {pred[1]:.4f}), {dist:.1e} px (bound {bound:.1e})")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)
 
 
 @check("render_highlight_colour", ("render", "energy"), {"render"},
@@ -171,6 +169,4 @@ def render_highlight_colour(s: Subject) -> Outcome:
                      f"{np.round(ratio_pred, 5).tolist()} over {len(err)} px")
     if not parts:
         raise SkipCheck("; ".join(notes))
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)

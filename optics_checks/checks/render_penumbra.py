@@ -184,7 +184,5 @@ def render_penumbra(s: Subject) -> Outcome:
                                                [(column_mask(W, H, cols_pred), PREDICTED),
                                                 (bad, (0.0, 1.0, 0.0))])
         parts.append(out)
-    out = combine(*parts)
-    out.message += ("; " + "; ".join(notes) + "; tolerances: values half an output step + 64 "
-                    "float32 roundings, edges 1 px")
-    return out
+    return combine(*parts, notes=[*notes, "tolerances: values half an output step + 64 "
+                                          "float32 roundings, edges 1 px"])

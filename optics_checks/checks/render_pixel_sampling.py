@@ -98,6 +98,4 @@ def render_pixel_sampling(s: Subject) -> Outcome:
                             f"{axis}: no edge found where predicted", transposed=turned))
         notes.append(f"{axis}: offset {off.mean:+.4f} ± {off.sigma:.4f} px over {off.rows} "
                      f"lines (bound {off.bound:.4f})")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)

@@ -112,6 +112,4 @@ def render_recursion_depth(s: Subject) -> Outcome:
         parts.append(out)
         notes.append(f"max_depth {m}: {n_seen} images (expected {n_expect}), worst centroid "
                      f"offset {np.max(dist) if dist.size else math.nan:.3f} px")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)

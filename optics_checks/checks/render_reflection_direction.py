@@ -114,6 +114,4 @@ def render_reflection_direction(s: Subject) -> Outcome:
         notes.append(f"θ = {th:g}°: offset {off.mean:+.4f} ± {off.sigma:.4f} px = reflected "
                      f"direction error {err_deg:+.5f} ± {sig_deg:.5f}° "
                      f"({abs(px_per_deg):.1f} px/°)")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)

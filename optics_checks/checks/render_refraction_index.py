@@ -143,6 +143,4 @@ def render_refraction_index(s: Subject) -> Outcome:
         notes.append(f"n = {n:g}: recovered {r['n_hat']:.5f} ± {r['sigma']:.5f} "
                      f"({r['px_per_n'] * 1e-3:.2f} px per 1e-3; bound {r['bound']:.5f}, "
                      f"i.e. relative {r['bound'] / n:.1e})")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)

@@ -112,11 +112,9 @@ def render_shadow_filter_product(s: Subject) -> Outcome:
             out.message += "; " + save_failure(s, f"render_shadow_{n}filter", img,
                                                _edges(n))
         parts.append(out)
-    out = combine(*parts)
-    out.message += (f"; convention {conv!r}; " + "; ".join(notes)
-                    + "; tolerance: half an output step per pixel + 64 float32 roundings, "
-                    "propagated through the ratio")
-    return out
+    return combine(*parts, notes=[f"convention {conv!r}", *notes,
+                                  "tolerance: half an output step per pixel + 64 float32 "
+                                  "roundings, propagated through the ratio"])
 
 
 def _edges(n_filters: int) -> list[tuple[np.ndarray, tuple[float, float, float]]]:

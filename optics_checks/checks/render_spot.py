@@ -172,10 +172,9 @@ def _run(s: Subject, spots: dict, check_name: str) -> Outcome:
         out, note = _spot_outcome(s, k, kind, shape, half, imgs[f"spot_{k}"], check_name)
         parts.append(out)
         notes += [note] if note else []
-    out = combine(*parts)
-    out.message += ("; " + "; ".join(notes) + "; tolerances: values half an output step + 64 "
-                    "float32 roundings, edges 1 px (point sampling at pixel centres)")
-    return out
+    return combine(*parts, notes=[*notes, "tolerances: values half an output step + 64 "
+                                          "float32 roundings, edges 1 px (point sampling at "
+                                          "pixel centres)"])
 
 
 @check("render_spot_cone", "render", {"render"},

@@ -171,7 +171,5 @@ def render_tir_prism(s: Subject) -> Outcome:
             out.message += "; " + save_failure(s, f"render_tir_prism_n{n:g}", img,
                                                [(column_mask(W, H, pred_cols), PREDICTED)])
         parts.append(out)
-    out = combine(*parts)
-    out.message += ("; " + "; ".join(notes) + "; tolerances: colours half an output step + 64 "
-                    "float32 roundings, switch column 1 px")
-    return out
+    return combine(*parts, notes=[*notes, "tolerances: colours half an output step + 64 "
+                                          "float32 roundings, switch column 1 px"])

@@ -98,6 +98,4 @@ def render_tir_edge(s: Subject) -> Outcome:
         notes.append(f"n = {n:g}: θc = {math.degrees(math.asin(1 / n)):.3f}°, boundary offset "
                      f"{off.mean:+.4f} ± {off.sigma:.4f} px over {off.rows} rows "
                      f"(bound {off.bound:.4f})")
-    out = combine(*parts)
-    out.message += "; " + "; ".join(notes)
-    return out
+    return combine(*parts, notes=notes)
