@@ -49,6 +49,13 @@ def vunit(a: Vec) -> Vec:
     return vmul(1 / vnorm(a), a)
 
 
+def axis(frm: Vec, to: Vec) -> tuple[Vec, mpf]:
+    """The unit vector from ``frm`` to ``to`` and the distance between them."""
+    v = vsub(to, frm)
+    h = vnorm(v)
+    return vmul(1 / h, v), h
+
+
 def basis(n: Vec) -> tuple[Vec, Vec]:
     """Two unit vectors completing unit ``n`` to an orthonormal frame."""
     a = [mpf(1), mpf(0), mpf(0)] if abs(n[0]) < mpf("0.9") else [mpf(0), mpf(1), mpf(0)]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from mpmath import mpf
 
-from ..exact import vadd, vdot, vec, vmul, vnorm, vsub, vunit
+from ..exact import axis, vadd, vdot, vec, vmul, vnorm, vsub, vunit
 from .base import ShapeOracle, quad_roots, unit_np
 from .cylinder import axial_frame, cap_crossing
 
@@ -16,9 +16,7 @@ class ConeOracle(ShapeOracle):
 
     def crossings(self, shape, o, d):
         base, apex, r = vec(shape["base"]), vec(shape["apex"]), mpf(float(shape["radius"]))
-        ax = vsub(base, apex)
-        hgt = vnorm(ax)
-        ax = vmul(1 / hgt, ax)
+        ax, hgt = axis(apex, base)
         k = r / hgt
         # depth z below the apex along ax; the wall is |q⊥|² = k² z², 0 ≤ z ≤ H
         oa = vsub(o, apex)

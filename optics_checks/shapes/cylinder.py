@@ -6,15 +6,13 @@ import math
 
 from mpmath import mp, mpf
 
-from ..exact import basis, vadd, vdot, vec, vmul, vnorm, vsub
+from ..exact import axis, basis, vadd, vdot, vec, vmul, vnorm, vsub
 from .base import ShapeOracle, plane_t, quad_roots, unit_np
 
 
 def axial_frame(b, tip, rng):
     """Unit axis ``b → tip``, its length and a random unit radial direction (mp)."""
-    ax = vsub(tip, b)
-    h = vnorm(ax)
-    ax = vmul(1 / h, ax)
+    ax, h = axis(b, tip)
     e1, e2 = basis(ax)
     phi = mpf(rng.uniform(0, 2 * math.pi))
     return ax, h, vadd(vmul(mp.cos(phi), e1), vmul(mp.sin(phi), e2))
@@ -35,9 +33,7 @@ class CylinderOracle(ShapeOracle):
 
     def crossings(self, shape, o, d):
         base, top, r = vec(shape["base"]), vec(shape["top"]), mpf(float(shape["radius"]))
-        ax = vsub(top, base)
-        hgt = vnorm(ax)
-        ax = vmul(1 / hgt, ax)
+        ax, hgt = axis(base, top)
         ob = vsub(o, base)
         op = vsub(ob, vmul(vdot(ob, ax), ax))
         dp = vsub(d, vmul(vdot(d, ax), ax))

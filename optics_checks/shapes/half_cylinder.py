@@ -11,16 +11,14 @@ import math
 
 from mpmath import mp, mpf
 
-from ..exact import vadd, vcross, vdot, vec, vmul, vnorm, vsub, vunit
+from ..exact import axis, vadd, vcross, vdot, vec, vmul, vnorm, vsub, vunit
 from .base import ShapeOracle, plane_t, quad_roots
 
 
 def _frame(shape):
     """Base, unit axis, height, radius, flat normal f̂ and ê = axis × f̂ (mp)."""
     base, top, r = vec(shape["base"]), vec(shape["top"]), mpf(float(shape["radius"]))
-    ax = vsub(top, base)
-    hgt = vnorm(ax)
-    ax = vmul(1 / hgt, ax)
+    ax, hgt = axis(base, top)
     f = vec(shape["flat_normal"])
     f = vunit(vsub(f, vmul(vdot(f, ax), ax)))
     return base, ax, hgt, r, f, vcross(ax, f)
