@@ -10,6 +10,7 @@ first, so a listing is always complete.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import pkgutil
 from collections.abc import Iterator, Mapping
@@ -37,8 +38,9 @@ class Registry(dict):
         self.module_of = dict(module_of or {})
         self._complete = False
 
+    @functools.cached_property
     def modules(self) -> list[str]:
-        """Names of the package's modules that may declare classes (no import)."""
+        """Names of the package's modules that may declare classes (listed once, no import)."""
         pkg = importlib.import_module(self.package)
         return sorted(m.name for m in pkgutil.iter_modules(pkg.__path__)
                       if m.name not in self.skip)
@@ -46,7 +48,7 @@ class Registry(dict):
     def load_all(self) -> None:
         """Import every module of the package (each registers its classes)."""
         if not self._complete:
-            for name in self.modules():
+            for name in self.modules:
                 importlib.import_module(f"{self.package}.{name}")
             self._complete = True
 
@@ -54,7 +56,7 @@ class Registry(dict):
         if dict.__contains__(self, kind) or self._complete:
             return
         name = self.module_of.get(kind, kind)
-        if isinstance(name, str) and name in self.modules():
+        if isinstance(name, str) and name in self.modules:
             importlib.import_module(f"{self.package}.{name}")
         if not dict.__contains__(self, kind):
             self.load_all()  # a kind declared elsewhere, or none: look everywhere

@@ -41,15 +41,13 @@ class Visibility:
         # spawned once; for POV-Ray's centre-shaded grid, where the whole light lies.
         self.origin = None
         self.side: np.ndarray | None = None
-        if light.shadow_rays_follow_shading:
-            side = np.where(hits.front, 1, -1).astype(np.int8)
-            if light.shadow_rays_per_point > 1:
-                self.origin = hits.lit_origin
-        elif bounds is not None:
-            side = self.side = _light_side(hits, *bounds)
-        else:
-            side = np.zeros(hits.size, dtype=np.int8)
+        follow = light.shadow_rays_follow_shading
+        if light.casts_shadows and follow and light.shadow_rays_per_point > 1:
+            self.origin = hits.lit_origin
+        elif light.casts_shadows and not follow and bounds is not None:
+            self.side = _light_side(hits, *bounds)
         if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
+            side = np.where(hits.front, 1, -1).astype(np.int8) if follow else self.side
             self.masks, self.crossed = world.occluder_masks(
                 hits.point, *bounds, own=hits.obj, side=side)
         # Hits whose cone toward the light meets no object need no shadow ray at all;

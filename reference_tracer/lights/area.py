@@ -19,6 +19,7 @@ import numpy as np
 
 from ..fields import SceneError, Table, show
 from ..limits import MAX_LIGHT_POINTS, MAX_SEED
+from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
 from ..vec import column, norm
 from .attenuation import attenuation, read_attenuation
 from .base import POINTS_PER_RECORD, Illumination, Light, ShadowTarget
@@ -128,8 +129,6 @@ def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def _common(t: Table, shape_kind: str):
-    from ..sampling import STRATEGIES  # only scenes with area lights need the samplers
-
     strategy = t.string("strategy", "stratified", STRATEGIES)
     if strategy == "seed-naive" and shape_kind != "sphere":
         raise SceneError(f"{t.name('strategy')} 'seed-naive' is the chapter's sphere recipe; "
@@ -163,8 +162,6 @@ def _grid(t: Table, centre, a1, a2, dims_default):
     v = np.arange(n2) / (n2 - 1) - 0.5 if n2 > 1 else np.zeros(1)
     uu, vv = np.meshgrid(u, v, indexing="ij")
     pts = centre[:, None] + a1[:, None] * uu.ravel() + a2[:, None] * vv.ravel()
-    from ..sampling import povray_grid_weights
-
     w = np.outer(povray_grid_weights(n1), povray_grid_weights(n2)).ravel()
     return pts, (n1, n2, np.asarray(a1, dtype=np.float64), np.asarray(a2, dtype=np.float64), w)
 
@@ -179,8 +176,6 @@ class SphereLight(AreaLight):
         centre = t.vector("center")
         radius = t.number("radius", min=0.0, min_exclusive=True)
         strategy, n, rng, kw = _common(t, "sphere")
-        from ..sampling import sphere_points
-
         pts = centre[:, None] + radius * sphere_points(n, strategy, rng)
         return cls(pts, centre=centre, **kw)
 
@@ -200,8 +195,6 @@ class TubeLight(AreaLight):
         if strategy == "grid":
             pts, grid = _grid(t, centre, b - a, np.zeros(3), [16, 1])
             return cls(pts, centre=centre, grid=grid, **kw)
-        from ..sampling import square_points
-
         u = square_points(n, strategy, rng)[:, 0]
         return cls(a[:, None] + (b - a)[:, None] * u, centre=centre, **kw)
 
@@ -225,8 +218,6 @@ class WindowLight(AreaLight):
         if strategy == "grid":
             pts, grid = _grid(t, centre, a1, a2, [8, 8])
             return cls(pts, centre=centre, grid=grid, **kw)
-        from ..sampling import square_points
-
         uv = square_points(n, strategy, rng) - 0.5
         pts = centre[:, None] + a1[:, None] * uv[:, 0] + a2[:, None] * uv[:, 1]
         return cls(pts, centre=centre, **kw)

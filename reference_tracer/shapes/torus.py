@@ -141,15 +141,18 @@ class Torus(Shape):
         whose support along a unit n is ``R·|n across the axis| + r``, and p·n equals it
         exactly when p is on the outer half (docs/adding-a-shape.md §1)."""
         eps = precision.of(p).eps
-        q = p - self.centre
-        rho = norm(q - dot(q, self.axis) * self.axis)
+        rho = self._axial(p - self.centre)[1]
         slack = max(1e-9, 64.0 * eps) * self.major + 64.0 * eps * np.max(np.abs(p), axis=0)
         return rho >= self.major + slack
 
+    def _axial(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Height along the axis and distance from the axis of ``centre + q``."""
+        z = dot(self.axis, q)
+        return z, norm(q - z * self.axis)
+
     def _core_distance(self, q: np.ndarray) -> np.ndarray:
         """Distance from ``centre + q`` to the core circle (NaN where q is not finite)."""
-        z = dot(self.axis, q)
-        rho = norm(q - z * self.axis)
+        z, rho = self._axial(q)
         return np.hypot(rho - self.major, z)
 
     def _tube(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
