@@ -34,6 +34,10 @@ from .world import World
 #: uses the same 1e-10; it keeps a highlight off a terminator where N·L̂ is rounding noise).
 MIN_COS_LIGHT = 1e-10
 
+#: Share of a batch's hits with a highlight above which the highlight is computed for
+#: every hit rather than gathered for those (measured on the sphere-light scene).
+SPEC_DENSE = 0.5
+
 
 
 @dataclass
@@ -222,6 +226,9 @@ class Integrator:
         s_d = hits.kd * color
         s_s = hits.specular
         spec = np.flatnonzero(np.any(s_s > 0.0, axis=0))  # hits with a highlight
+        # Where most hits have one, the highlight is computed on every column instead of
+        # gathering them: the others add S_s·x = 0·x = +0 (x is finite), the same bits
+        every = spec.size >= SPEC_DENSE * hits.size
         for light in self.lights:
             visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
             for ill in light.illuminate(hits.point):
@@ -235,7 +242,10 @@ class Integrator:
                 # Σ_j F_j V_j max(0, N·L̂_j) and Σ_j F_j V_j max(0, N·H_j)^n, summed over
                 # the record's light points in a fixed order (the same under any tiling)
                 light_sum = s_d * _sum_points(f * np.maximum(n_dot_l, 0.0), vis)
-                if spec.size:
+                if every:
+                    light_sum += s_s * _sum_points(
+                        f * _blinn(e, l_hat, n, hits.shininess), vis)
+                elif spec.size:
                     light_sum[:, spec] += s_s[:, spec] * _sum_points(
                         f[:, spec] * _blinn(e[:, spec], l_hat[:, :, spec], n[:, spec],
                                             hits.shininess[spec]),
