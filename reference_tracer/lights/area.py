@@ -125,7 +125,7 @@ def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     """Unit vectors (3, k, M) and distances (k, M) from M points p (3, M) to k points q (3, k)."""
     v = q[:, :, None] - p[:, None, :]
     d = norm(v)
-    return v / np.where(d > 0, d, 1.0), d
+    return v / (d if d.size and d.min() > 0 else np.where(d > 0, d, 1.0)), d
 
 
 def _common(t: Table, shape_kind: str):

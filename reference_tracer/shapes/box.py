@@ -37,14 +37,17 @@ class Box(Shape):
         # slab method (Kay & Kajiya 1986); a ray parallel to a slab (d_i = ±0) is
         # inside it for every t or for none, decided from the origin alone
         parallel = d == 0.0
+        some = bool(parallel.any())  # rare: most batches skip the special case
         with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1.0 / np.where(parallel, 1.0, d)
+            inv = 1.0 / (np.where(parallel, 1.0, d) if some else d)
             t_a = (self.lo - o) * inv
             t_b = (self.hi - o) * inv
-        inside = (o >= self.lo) & (o <= self.hi)
-        inf = np.asarray(np.inf, dtype=t_a.dtype)  # keeps the render's precision
-        near = np.where(parallel, np.where(inside, -inf, inf), np.minimum(t_a, t_b))
-        far = np.where(parallel, np.where(inside, inf, -inf), np.maximum(t_a, t_b))
+        near, far = np.minimum(t_a, t_b), np.maximum(t_a, t_b)
+        if some:
+            inside = (o >= self.lo) & (o <= self.hi)
+            inf = np.asarray(np.inf, dtype=t_a.dtype)  # keeps the render's precision
+            near = np.where(parallel, np.where(inside, -inf, inf), near)
+            far = np.where(parallel, np.where(inside, inf, -inf), far)
         t0 = np.max(near, axis=0)
         t1 = np.min(far, axis=0)
         hit = t0 <= t1
