@@ -135,14 +135,17 @@ class World:
         tiny, slack = self.precision.tiny, max(1e-7, 64 * self.precision.eps)
         a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, tiny)))
         masks: list[np.ndarray | None] = []
+        in_bound: list[np.ndarray | None] = []  # points in each bounding sphere
         for shape, bound in zip(self.shapes, self.bounds, strict=True):
             if bound is None:
                 masks.append(shape.may_shadow(p, centre, radius))
+                in_bound.append(None)
                 continue
             c, r = bound
             w = c - p
             dist_o = norm(w)
-            inside = (dist_o <= r) | (dist_l <= radius)
+            in_bound.append(dist_o <= r)
+            inside = in_bound[-1] | (dist_l <= radius)
             a_o = np.arcsin(np.minimum(1.0, r / np.maximum(dist_o, tiny)))
             cos_sep = np.clip(dot(v, w) / np.maximum(dist_l * dist_o, tiny), -1.0, 1.0)
             sep = np.arccos(cos_sep)
@@ -157,8 +160,12 @@ class World:
             if float(norm(centre - bound[0])[0]) <= radius + bound[1]:
                 continue  # the light may be inside: the crossing count is not known
             # Its own points seen from inside (lit rays go in), or points strictly inside
+            # (all in its bounding sphere, inflated far above the rounding of dist_o)
             mine = own == i
-            through = np.where(mine, side < 0, shape.contains(p))
+            through = mine & (side < 0)
+            test = np.flatnonzero(in_bound[i] & ~mine)
+            if test.size:
+                through[test] = shape.contains(p[:, test])
             if not through.any():
                 continue
             masks[i] = masks[i] & ~through
