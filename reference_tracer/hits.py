@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .rays import spawn, spawn_both
-from .vec import dot
+from .vec import cols, dot
 
 if TYPE_CHECKING:
     from .world import ObjectTable
@@ -84,7 +84,7 @@ class Hits:
         """Origins of rays leaving the hits (all, or ``sel``) along ``d`` (:func:`rays.spawn`)."""
         if sel is None:
             return spawn(self.point, self.normal, d, self.magnitude)
-        return spawn(self.point[:, sel], self.normal[:, sel], d, self.magnitude[sel])
+        return spawn(cols(self.point, sel), cols(self.normal, sel), d, self.magnitude[sel])
 
     @cached_property
     def origins(self) -> np.ndarray:
@@ -98,13 +98,13 @@ class Hits:
         optional) is +1 or −1 where the side ``d`` leaves on is already known, 0 where not.
         """
         if side is None:
-            below = ~(dot(self.normal[:, pts], d) >= 0.0)  # as spawn's side test, NaN too
+            below = ~(dot(cols(self.normal, pts), d) >= 0.0)  # as spawn's side test, NaN too
         else:
             below = side < 0
             free = np.flatnonzero(side == 0)
             if free.size:
-                below[free] = ~(dot(self.normal[:, pts[free]], d[:, free]) >= 0.0)
-        return self.origins[:, pts + self.size * below]
+                below[free] = ~(dot(cols(self.normal, pts[free]), cols(d, free)) >= 0.0)
+        return cols(self.origins, pts + self.size * below)
 
     @cached_property
     def lit_origin(self) -> np.ndarray:

@@ -27,7 +27,7 @@ from .optics import reflect, refract
 from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
-from .vec import normalize
+from .vec import cols, normalize
 from .world import World
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
@@ -57,8 +57,8 @@ class Generation:
         return self.pixel.shape[0]
 
     def take(self, idx: np.ndarray) -> Generation:
-        return Generation(self.o[:, idx], self.d[:, idx], self.weight[:, idx], self.pixel[idx],
-                          self.level[idx], self.stack[:, idx], self.depth[idx])
+        return Generation(cols(self.o, idx), cols(self.d, idx), cols(self.weight, idx),
+                          self.pixel[idx], self.level[idx], cols(self.stack, idx), self.depth[idx])
 
 
 def concat(gens: list[Generation]) -> Generation | None:
@@ -173,7 +173,7 @@ class Integrator:
         if hits.size < g.size and np.any(bg):
             miss = np.ones(g.size, dtype=bool)
             miss[hits.ray] = False
-            w = g.weight[:, miss] * bg[:, None]
+            w = cols(g.weight, miss) * bg[:, None]
             for c in range(3):
                 acc[c] += np.bincount(local_pixel[miss], w[c], minlength=n_acc)
         if hits.size == 0:
@@ -200,15 +200,15 @@ class Integrator:
         sel = np.flatnonzero(weight > 0.0)
         if sel.size == 0:
             return None
-        w = g.weight[:, sel] * weight[sel]
+        w = cols(g.weight, sel) * weight[sel]
         keep = w.max(axis=0) >= self.image.min_weight
-        sel, w = sel[keep], w[:, keep]
+        sel, w = sel[keep], cols(w, keep)
         if sel.size == 0:
             return None
-        d_new = reflect(g.d[:, sel], hits.facing[:, sel])
+        d_new = reflect(cols(g.d, sel), cols(hits.facing, sel))
         stats.reflected_rays += sel.size
         return Generation(hits.spawn(d_new, sel), d_new, w, g.pixel[sel], g.level[sel] + 1,
-                          g.stack[:, sel], g.depth[sel])
+                          cols(g.stack, sel), g.depth[sel])
 
     def direct(self, hits: Hits, e: np.ndarray, stats: RenderStats) -> np.ndarray:
         """Ambient + Σ lights F·[S_d max(0, N·L̂) + S_s max(0, N·H)^n].
@@ -246,10 +246,10 @@ class Integrator:
                     light_sum += s_s * _sum_points(
                         f * _blinn(e, l_hat, n, hits.shininess), vis)
                 elif spec.size:
-                    light_sum[:, spec] += s_s[:, spec] * _sum_points(
-                        f[:, spec] * _blinn(e[:, spec], l_hat[:, :, spec], n[:, spec],
-                                            hits.shininess[spec]),
-                        None if vis is None else vis[:, :, spec])
+                    light_sum[:, spec] += cols(s_s, spec) * _sum_points(
+                        cols(f, spec) * _blinn(cols(e, spec), cols(l_hat, spec), cols(n, spec),
+                                               hits.shininess[spec]),
+                        None if vis is None else cols(vis, spec))
                 out += light.color[:, None] * light_sum
         return out
 
@@ -266,12 +266,12 @@ class Integrator:
             return None, 0.0
         o_idx = hits.obj[sel]
         entering = hits.front[sel]
-        n_face = hits.facing[:, sel]
+        n_face = cols(hits.facing, sel)
         new_stack, new_depth, n1, n2 = self.media.cross(
-            g.stack[:, sel], g.depth[sel], o_idx, entering, hits.point[:, sel], n_face)
+            cols(g.stack, sel), g.depth[sel], o_idx, entering, cols(hits.point, sel), n_face)
         eta = n1 / n2
 
-        d = g.d[:, sel]
+        d = cols(g.d, sel)
         t_dir, tir = refract(d, n_face, eta)
         matched = eta == 1.0
         t_dir = np.where(matched, d, t_dir)
@@ -279,10 +279,10 @@ class Integrator:
 
         # Filter: once per object (on entering) or once per surface crossing
         tab = hits.table  # rows of the transmitting hits only
-        filt = tab.filter[:, o_idx]
+        filt = cols(tab.filter, o_idx)
         if self.scene.filter_mode == "object":
             filt = np.where(entering | ~tab.closed[o_idx], filt, 1.0)
-        w = g.weight[:, sel] * filt
+        w = cols(g.weight, sel) * filt
         level = g.level[sel] + 1
         if self.image.depth_convention == "povray":
             level = np.where(matched, g.level[sel], level)
@@ -296,8 +296,9 @@ class Integrator:
             return None, tir_extra
         stats.refracted_rays += ok.size
         s = sel[ok]
-        return Generation(hits.spawn(t_dir[:, ok], s), t_dir[:, ok], w[:, ok], g.pixel[s],
-                          level[ok], new_stack[:, ok], new_depth[ok]), tir_extra
+        t_ok = cols(t_dir, ok)
+        return Generation(hits.spawn(t_ok, s), t_ok, cols(w, ok), g.pixel[s],
+                          level[ok], cols(new_stack, ok), new_depth[ok]), tir_extra
 
 
 def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarray
@@ -336,8 +337,8 @@ def _power(x: np.ndarray, n: np.ndarray) -> np.ndarray:
         return _power_uniform(x, n)
     out = np.empty_like(x)
     for e in np.unique(n):
-        cols = np.flatnonzero(n == e)
-        out[:, cols] = _power_uniform(x[:, cols], n[cols])
+        which = np.flatnonzero(n == e)
+        out[:, which] = _power_uniform(cols(x, which), n[which])
     return out
 
 

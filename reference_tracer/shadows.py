@@ -22,7 +22,7 @@ from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
 from .stats import RenderStats
-from .vec import dot, norm
+from .vec import cols, dot, norm, set_cols
 from .world import World
 
 
@@ -79,7 +79,7 @@ class Visibility:
         if act.size == k * m:  # every sample lit: no unlit ones to set to 1
             return v.reshape(3, k, m)
         vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
-        vis[:, act] = v
+        set_cols(vis, act, v)
         return vis.reshape(3, k, m)
 
     def _traced(self, ill: Illumination, act: np.ndarray, ma: np.ndarray) -> np.ndarray | None:
@@ -87,7 +87,7 @@ class Visibility:
         sample's shadow rays in ray order (None: one unit ray each, none needed)."""
         needed = None if self.needed is None else self.needed[ma]
         if needed is not None and not needed.any() and ill.one_ray_each:
-            return None if self.fixed is None else self.fixed[:, ma]
+            return None if self.fixed is None else cols(self.fixed, ma)
         vis = None
         for target in ill.shadows:
             tr = self._target(target, ill.factor.size, act, ma, needed)
@@ -117,19 +117,19 @@ class Visibility:
         elif self.fixed is None:
             tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
         else:
-            tr = np.tile(self.fixed[:, ma], reps)
+            tr = np.tile(cols(self.fixed, ma), reps)
         if sub is None or sub.size:
             rs = rays if sub is None else rays[sub]
             every = sub is None and n_act == n_samples  # rs is 0, 1, 2, ...: no gathers
-            wi = target.wi.reshape(3, -1) if every else target.wi.reshape(3, -1)[:, rs]
+            wi = target.wi.reshape(3, -1) if every else cols(target.wi.reshape(3, -1), rs)
             pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
             if self.origin is not None:
-                o = self.origin[:, pts]
+                o = cols(self.origin, pts)
             elif pts.size > 2 * self.hits.size:  # several rays per hit: offsets once
                 o = self.hits.spawn_many(wi, pts, None if self.side is None else self.side[pts])
             else:
                 h = self.hits
-                o = spawn(h.point[:, pts], h.normal[:, pts], wi, h.magnitude[pts])
+                o = spawn(cols(h.point, pts), cols(h.normal, pts), wi, h.magnitude[pts])
             maybe = None if self.masks is None else [
                 None if mk is None else mk[pts] for mk in self.masks]
             crossed = None if self.crossed is None else [
@@ -140,7 +140,7 @@ class Visibility:
             if sub is None:
                 tr = t
             else:
-                tr[:, sub] = t
+                set_cols(tr, sub, t)
             self.stats.shadow_rays += rs.size
         if not (np.isscalar(target.weight) and target.weight == 1.0):
             w = target.weight

@@ -17,6 +17,31 @@ from . import precision
 EPS = precision.FLOAT64.eps
 
 
+def cols(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """``a[..., idx]``: the columns ``idx`` (integer indices or a boolean mask) of a batch.
+
+    The same values as fancy indexing, copied by ``np.take`` / ``np.compress``, which
+    are 3–5 times faster on a ``(3, N)`` batch than ``a[:, idx]`` (numpy 2.4).
+    """
+    if idx.dtype == np.bool_:
+        return np.compress(idx, a, axis=-1)
+    return np.take(a, idx, axis=-1)
+
+
+def set_cols(a: np.ndarray, idx: np.ndarray, v) -> None:
+    """``a[..., idx] = v`` in place, row by row of a C-contiguous ``a`` (3 times faster
+    than the fancy assignment on a ``(3, N)`` batch); ``v`` broadcasts as it would there."""
+    if idx.dtype == np.bool_:
+        idx = np.flatnonzero(idx)
+    if a.ndim == 1 or not a.flags.c_contiguous:
+        a[..., idx] = v
+        return
+    rows = a.reshape(-1, a.shape[-1])  # a view: a is contiguous
+    vals = np.broadcast_to(v, a.shape[:-1] + idx.shape).reshape(rows.shape[0], -1)
+    for r in range(rows.shape[0]):
+        rows[r][idx] = vals[r]
+
+
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise dot product of two ``(3, N)`` batches (either may be ``(3, 1)``)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]

@@ -22,7 +22,7 @@ from . import precision
 from .hits import Hits
 from .scene import Scene
 from .shapes.base import Shape
-from .vec import dot, norm
+from .vec import cols, dot, norm, set_cols
 
 
 @dataclass
@@ -152,6 +152,12 @@ class World:
             near = (sep <= (a_o + a_l) * (1.0 + slack) + 1e-12) & (dist_o - r < dist_l + radius)
             masks.append(inside | near)
         self._skip_own_points(masks, p, own, side)
+        return masks, self._crossed_once(masks, p, centre, radius, own, side, in_bound)
+
+    def _crossed_once(self, masks, p, centre, radius, own, side, in_bound
+                      ) -> list[np.ndarray | None]:
+        """Per convex solid, the points whose every shadow ray crosses its surface once
+        (see :meth:`occluder_masks`); they are cleared from ``masks`` in place."""
         crossed: list[np.ndarray | None] = [None] * len(self.shapes)
         for i, shape in enumerate(self.shapes):
             bound = self.bounds[i]
@@ -165,12 +171,12 @@ class World:
             through = mine & (side < 0)
             test = np.flatnonzero(in_bound[i] & ~mine)
             if test.size:
-                through[test] = shape.contains(p[:, test])
+                through[test] = shape.contains(cols(p, test))
             if not through.any():
                 continue
             masks[i] = masks[i] & ~through
             crossed[i] = through
-        return masks, crossed
+        return crossed
 
     def _skip_own_points(self, masks: list[np.ndarray | None], p: np.ndarray, own: np.ndarray,
                          side: np.ndarray) -> None:
@@ -185,7 +191,7 @@ class World:
                 masks[i] = masks[i] & ~((own == i) & ((side != 0) if shape.flat else out))
                 continue
             mine = np.flatnonzero((own == i) & out & masks[i])
-            sup = shape.supports(p[:, mine]) if mine.size else None
+            sup = shape.supports(cols(p, mine)) if mine.size else None
             if sup is not None:
                 masks[i][mine[sup]] = False
 
@@ -193,14 +199,14 @@ class World:
         """The first hits of rays ``o + t·d`` (3, N), ``t > 0``, prepared for shading."""
         t, obj = self.nearest(o, d)
         ray = np.flatnonzero(obj >= 0)
-        t, obj, dh = t[ray], obj[ray], d[:, ray]
-        p = o[:, ray] + t * dh
+        t, obj, dh = t[ray], obj[ray], cols(d, ray)
+        p = cols(o, ray) + t * dh
         normal = np.empty_like(p)
         for i in np.flatnonzero(np.bincount(obj, minlength=len(self.shapes))):
-            m = obj == i
-            p_i = self.shapes[i].refine(p[:, m])
-            p[:, m] = p_i
-            normal[:, m] = self.shapes[i].normal(p_i)
+            m = np.flatnonzero(obj == i)
+            p_i = self.shapes[i].refine(cols(p, m))
+            set_cols(p, m, p_i)
+            set_cols(normal, m, self.shapes[i].normal(p_i))
         front = dot(dh, normal) < 0.0
         # N faces the incoming ray (docs/chapter-formulas.md §1)
         facing = np.where(front, normal, -normal)
@@ -219,7 +225,7 @@ class World:
                 t_best = np.where(closer, t, t_best)
                 obj[closer] = i
             elif idx.size:
-                t = first_positive(shape.roots(o[:, idx], d[:, idx]))
+                t = first_positive(shape.roots(cols(o, idx), cols(d, idx)))
                 closer = t < t_best[idx]
                 t_best[idx[closer]] = t[closer]
                 obj[idx[closer]] = i
@@ -246,7 +252,7 @@ class World:
                                  None if maybe is None else maybe[i],
                                  None if crossed is None else crossed[i])
             if gone.size:
-                trans[:, gone] = 0.0
+                set_cols(trans, gone, 0.0)
                 alive[gone] = False
                 n_alive -= gone.size
         for i in self.transparent:
@@ -267,8 +273,8 @@ class World:
                 continue
             g = rays[hit]
             s = self.table.filter[:, i : i + 1]
-            left = trans[:, g] * (s if filter_mode == "object" else s ** crossings[hit])
-            trans[:, g] = left
+            left = cols(trans, g) * (s if filter_mode == "object" else s ** crossings[hit])
+            set_cols(trans, g, left)
             if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
                 dead = g[~np.any(left > 0.0, axis=0)]
                 alive[dead] = False
@@ -297,12 +303,12 @@ class World:
         if rays is None:  # every ray, no copy
             rays, o_i, d_i, tm = np.arange(o.shape[1]), o, d, t_max
         elif rays.size:
-            o_i, d_i, tm = o[:, rays], d[:, rays], t_max[rays]
+            o_i, d_i, tm = cols(o, rays), cols(d, rays), t_max[rays]
         if rays.size:
             sure = self.shapes[i].occludes(o_i, d_i, tm) if i in self.certified else None
             if sure is not None:  # the roots only where the certificate does not decide
                 rest = np.flatnonzero(~sure)
-                o_i, d_i, tm = o_i[:, rest], d_i[:, rest], tm[rest]
+                o_i, d_i, tm = cols(o_i, rest), cols(d_i, rest), tm[rest]
             r = self.shapes[i].roots(o_i, d_i)
             hit = (r[0] > 0.0) & (r[0] < tm)
             for k in range(1, r.shape[0]):
@@ -322,7 +328,7 @@ class World:
             return np.arange(alive.size), self.shapes[i].roots(o, d)
         if rays.size == 0:
             return rays, None
-        return rays, self.shapes[i].roots(o[:, rays], d[:, rays])
+        return rays, self.shapes[i].roots(cols(o, rays), cols(d, rays))
 
     def _near(self, i, o, d, t_max, alive, n_alive, maybe) -> np.ndarray | None:
         """Indices of the live rays (``maybe`` among them, if given) that reach object
@@ -332,7 +338,7 @@ class World:
         pre = np.flatnonzero(alive if maybe is None else alive & maybe)
         if pre.size == 0:
             return pre
-        sub = self.candidates(i, o[:, pre], d[:, pre], t_max[pre])
+        sub = self.candidates(i, cols(o, pre), cols(d, pre), t_max[pre])
         return pre if sub is None else pre[sub]
 
 
