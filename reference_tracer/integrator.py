@@ -27,7 +27,7 @@ from .optics import reflect, refract
 from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
-from .vec import cols, normalize
+from .vec import cols, normalize, set_cols
 from .world import World
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
@@ -246,10 +246,10 @@ class Integrator:
                     light_sum += s_s * _sum_points(
                         f * _blinn(e, l_hat, n, hits.shininess), vis)
                 elif spec.size:
-                    light_sum[:, spec] += cols(s_s, spec) * _sum_points(
+                    set_cols(light_sum, spec, cols(light_sum, spec) + cols(s_s, spec) * _sum_points(
                         cols(f, spec) * _blinn(cols(e, spec), cols(l_hat, spec), cols(n, spec),
                                                hits.shininess[spec]),
-                        None if vis is None else cols(vis, spec))
+                        None if vis is None else cols(vis, spec)))
                 out += light.color[:, None] * light_sum
         return out
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import precision
 from ..roots import quartic
-from ..vec import column, dot, norm, normalize, orthonormal_basis
+from ..vec import cols, column, dot, norm, normalize, orthonormal_basis, set_cols
 from .base import BoundingSphere, Shape, ShapeParameterError, direction, length, point
 
 #: Relative inflation of the bounding sphere used to cull rays before the quartic:
@@ -96,7 +96,7 @@ class Torus(Shape):
         if idx.size == 0:
             return out
         # local frame, origin at the line's point nearest the centre, units of R + r
-        p, dd = perp[:, idx], d[:, idx]
+        p, dd = cols(perp, idx), cols(d, idx)
         s = 1.0 / self.bound
         x, y, z = dot(self.u, p) * s, dot(self.v, p) * s, dot(self.axis, p) * s
         dx, dy, dz = dot(self.u, dd), dot(self.v, dd), dot(self.axis, dd)
@@ -112,7 +112,7 @@ class Torus(Shape):
         # a0 = k² − 4R²ρ², factored: k − 2Rρ = (core − r)(core + r)
         a0 = (core - small) * (core + small) * (k + 2.0 * big * rho)
         t = quartic((a3, a2, a1, a0), pair_tol=_pair_tol(a0))
-        out[:, idx] = -b_half[idx] + self.bound * t
+        set_cols(out, idx, -b_half[idx] + self.bound * t)
         return out
 
     def occludes(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray:
