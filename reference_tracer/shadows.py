@@ -34,6 +34,7 @@ class Visibility:
         self.world, self.hits, self.filter_mode, self.stats = world, hits, filter_mode, stats
         self.masks: list[np.ndarray | None] | None = None
         self.crossed: list[np.ndarray | None] | None = None  # solids surely left once
+        self._tiled: np.ndarray | None = None  # see _hit_of
         bounds = light.bounds()
         # Which side of each hit's surface its shadow rays leave on (+1 along the outward
         # normal, −1 against it, 0 unknown): a lit sample (N·L̂ > 0) leaves on the side N
@@ -72,7 +73,9 @@ class Visibility:
             return None
         k, m = lit.shape
         act = np.flatnonzero(lit)
-        ma = act % m  # the hit of each active sample (layout: lights/base.py)
+        ma = self._hit_of(k)  # the hit of each sample (layout: lights/base.py)
+        if act.size < ma.size:
+            ma = ma[act]
         v = self._traced(ill, act, ma)
         if v is None:
             return None
@@ -81,6 +84,12 @@ class Visibility:
         vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
         set_cols(vis, act, v)
         return vis.reshape(3, k, m)
+
+    def _hit_of(self, k: int) -> np.ndarray:
+        """Hit index of each of the k·M samples of a record (``j·M + i`` → i), kept."""
+        if self._tiled is None or self._tiled.size != k * self.hits.size:
+            self._tiled = np.tile(np.arange(self.hits.size), k)
+        return self._tiled
 
     def _traced(self, ill: Illumination, act: np.ndarray, ma: np.ndarray) -> np.ndarray | None:
         """Weighted transmittance ``(3, A)`` of the active samples, summed over each
@@ -122,7 +131,10 @@ class Visibility:
             rs = rays if sub is None else rays[sub]
             every = sub is None and n_act == n_samples  # rs is 0, 1, 2, ...: no gathers
             wi = target.wi.reshape(3, -1) if every else cols(target.wi.reshape(3, -1), rs)
-            pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
+            if reps == 1:  # ray j is active sample j
+                pts = ma if sub is None else ma[sub]
+            else:
+                pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
             if self.origin is not None:
                 o = cols(self.origin, pts)
             elif pts.size > 2 * self.hits.size:  # several rays per hit: offsets once

@@ -61,6 +61,24 @@ def _scaled_norm(a: np.ndarray) -> np.ndarray:
     return scale * np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
 
 
+def _length(a: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Column lengths, and whether every squared length was inside the safe range (then
+    each length is the direct ``sqrt(x² + y² + z²)``, finite and > 0)."""
+    s2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+    r = np.sqrt(s2)
+    # squared lengths within the safe range of the precision are computed directly;
+    # outside it (1e-200 or 1e200 long in float64) the components are rescaled first
+    prec = precision.of(s2)
+    if s2.size and s2.min() > prec.safe_lo and s2.max() < prec.safe_hi:
+        return r, True  # the common case, told by two reductions (NaN fails them too)
+    bad = ~((s2 > prec.safe_lo) & (s2 < prec.safe_hi))
+    if bad.any():
+        if r.ndim == 0:
+            return _scaled_norm(a), False
+        r[bad] = _scaled_norm(a[:, bad])
+    return r, False
+
+
 def norm(a: np.ndarray) -> np.ndarray:
     """Euclidean length of each column, robust to overflow and underflow.
 
@@ -68,19 +86,15 @@ def norm(a: np.ndarray) -> np.ndarray:
     the float64 range; elsewhere (tiny or huge vectors, where it would underflow or
     overflow) the components are scaled by their largest magnitude first.
     """
-    s2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-    r = np.sqrt(s2)
-    # squared lengths within the safe range of the precision are computed directly;
-    # outside it (1e-200 or 1e200 long in float64) the components are rescaled first
-    prec = precision.of(s2)
-    if s2.size and s2.min() > prec.safe_lo and s2.max() < prec.safe_hi:
-        return r  # the common case, told by two reductions (NaN fails them too)
-    bad = ~((s2 > prec.safe_lo) & (s2 < prec.safe_hi))
-    if bad.any():
-        if r.ndim == 0:
-            return _scaled_norm(a)
-        r[bad] = _scaled_norm(a[:, bad])
-    return r
+    return _length(a)[0]
+
+
+def unit_and_length(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`normalize` of ``a`` and :func:`norm` of ``a``, from one length pass."""
+    length, safe = _length(a)
+    if safe:  # every length finite and > 0: no guard needed (the same quotients)
+        return a / length, length
+    return _divide(a, length), length
 
 
 def normalize(a: np.ndarray) -> np.ndarray:
@@ -90,7 +104,10 @@ def normalize(a: np.ndarray) -> np.ndarray:
     Columns whose length overflows (components near the largest finite float) are
     divided by their largest component first.
     """
-    length = norm(a)
+    return unit_and_length(a)[0]
+
+
+def _divide(a: np.ndarray, length: np.ndarray) -> np.ndarray:
     out = a / np.where(length > 0, length, 1.0)
     inf = np.isinf(length)
     if not inf.any():

@@ -20,7 +20,7 @@ import numpy as np
 from ..fields import SceneError, Table, show
 from ..limits import MAX_LIGHT_POINTS, MAX_SEED
 from ..sampling import STRATEGIES, povray_grid_weights, sphere_points, square_points
-from ..vec import column, norm
+from ..vec import column, norm, unit_and_length
 from .attenuation import attenuation, read_attenuation
 from .base import POINTS_PER_RECORD, Illumination, Light, ShadowTarget
 from .point import toward
@@ -123,9 +123,7 @@ class _GridShadows:
 
 def _toward_points(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unit vectors (3, k, M) and distances (k, M) from M points p (3, M) to k points q (3, k)."""
-    v = q[:, :, None] - p[:, None, :]
-    d = norm(v)
-    return v / (d if d.size and d.min() > 0 else np.where(d > 0, d, 1.0)), d
+    return unit_and_length(q[:, :, None] - p[:, None, :])
 
 
 def _common(t: Table, shape_kind: str):
