@@ -85,9 +85,11 @@ class World:
             bs = shape.bounding_sphere()
             self.bounds.append(None if bs is None else (bs.centre, bs.radius * grow))
         self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
-        # shapes with an occlusion certificate (Shape.occludes), tried before their roots
+        # shapes with occlusion certificates (Shape.occludes, Shape.clears), tried before
+        # their roots
         self.certified = {i for i, sh in enumerate(self.shapes)
-                          if type(sh).occludes is not Shape.occludes}
+                          if type(sh).occludes is not Shape.occludes
+                          or type(sh).clears is not Shape.clears}
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
@@ -297,7 +299,8 @@ class World:
 
     def _blocked(self, i, o, d, t_max, alive, n_alive, maybe, crossed) -> np.ndarray:
         """Indices of the live rays that opaque object i blocks: those its roots (or its
-        occlusion certificate, Shape.occludes) put in ``(0, t_max)``, and ``crossed``."""
+        certificates, Shape.occludes and Shape.clears) put in ``(0, t_max)``, and
+        ``crossed``."""
         gone = []
         rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
         if rays is None:  # every ray, no copy
@@ -305,17 +308,25 @@ class World:
         elif rays.size:
             o_i, d_i, tm = cols(o, rays), cols(d, rays), t_max[rays]
         if rays.size:
-            sure = self.shapes[i].occludes(o_i, d_i, tm) if i in self.certified else None
-            if sure is not None:  # the roots only where the certificate does not decide
+            shape = self.shapes[i]
+            rest = None  # the rays the roots decide (None: all)
+            sure = shape.occludes(o_i, d_i, tm) if i in self.certified else None
+            if sure is not None:
                 rest = np.flatnonzero(~sure)
                 o_i, d_i, tm = cols(o_i, rest), cols(d_i, rest), tm[rest]
-            r = self.shapes[i].roots(o_i, d_i)
+            clear = shape.clears(o_i, d_i, tm) if i in self.certified else None
+            if clear is not None:
+                left = np.flatnonzero(~clear)
+                rest = left if rest is None else rest[left]
+                o_i, d_i, tm = cols(o_i, left), cols(d_i, left), tm[left]
+            r = shape.roots(o_i, d_i)
             hit = (r[0] > 0.0) & (r[0] < tm)
             for k in range(1, r.shape[0]):
                 hit |= (r[k] > 0.0) & (r[k] < tm)
-            if sure is not None:
-                sure[rest] = hit
-                hit = sure
+            if rest is not None:
+                verdict = np.zeros(rays.size, dtype=bool) if sure is None else sure
+                verdict[rest] = hit
+                hit = verdict
             gone.append(rays[hit])
         if crossed is not None:
             gone.append(np.flatnonzero(crossed & alive))

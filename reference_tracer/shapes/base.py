@@ -200,6 +200,16 @@ class Shape:
         """
         return None
 
+    def clears(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray | None:
+        """Which segments ``o + t·d``, ``0 < t < t_max``, surely miss this closed solid,
+        decided without the roots (None: the shape offers no such test).
+
+        The mirror of :meth:`occludes`: a ``True`` must be certain, with a margin far
+        above the roots' rounding, so that :meth:`roots` finds no crossing in
+        ``(0, t_max)`` either; ``False`` only means "ask :meth:`roots`".
+        """
+        return None
+
     def magnitude(self) -> float:
         """Size of the numbers the shape's roots are computed from (its bounding sphere's
         farthest coordinate); the spawn offset covers rounding at that magnitude, not

@@ -34,6 +34,11 @@ _PAIR_TOL = 2.0 * float(np.sqrt(np.finfo(np.float64).eps))
 _CERTAIN = 1e-6
 
 
+#: Parts of a segment's stretch in the slab |z| ≤ r that :meth:`Torus.clears` bounds one
+#: by one (4 clears most near misses in the reference scenes; the quartic costs ~30×).
+_PIECES = 4
+
+
 def _pair_tol(x: np.ndarray) -> float:
     """:data:`_PAIR_TOL` in the precision of ``x`` (``2√ε``)."""
     return 2.0 * float(np.sqrt(precision.of(x).eps))
@@ -132,6 +137,77 @@ class Torus(Shape):
                 self._core_distance(oc + t * d) < self.minor - margin)
             end_out = ~finite | (self._core_distance(oc + end * d) > self.minor + margin)
         return inside & end_out
+
+    def clears(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray) -> np.ndarray:
+        """Segments that surely miss the torus (Shape.clears), seen in the meridian
+        half-plane (ρ, z) = (distance to the axis, height), where the torus is the disc
+        ``(ρ − R)² + z² ≤ r²`` and a segment's ρ(t) is convex, z(t) affine:
+
+        * it never enters the slab ``|z| ≤ r``;
+        * it starts in the slab on the hole's side, ``ρ < h(z) = R − √(r² − z²)``, and
+          ends that side of the tangent line of the convex h∘z at its start: the chord of
+          the convex ρ(t) then stays below the tangent, hence below h (the rays of the
+          torus's own points on its inner half, which the outer-half rule of
+          :meth:`supports` leaves to the quartic);
+        * on each of :data:`_PIECES` parts of its stretch in the slab, the box of its ρ
+          and z ranges (ρ is largest at an end, smallest at its nearest approach to the
+          axis) keeps farther than r from the core point (R, 0).
+
+        Margins: :data:`_CERTAIN` of r plus 64ε of the coordinates (and of the slope's
+        terms), as :meth:`occludes`.
+        """
+        eps = precision.of(o).eps
+        r, big = self.minor, self.major
+        oc = o - self.centre
+        z0, dz = dot(self.axis, oc), dot(self.axis, d)
+        op, dp = oc - z0 * self.axis, d - dz * self.axis
+        fuzz = 64.0 * eps * (np.max(np.abs(oc), axis=0) + big + r)
+        sure = r * max(_CERTAIN, 1e4 * eps)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            rz = r + sure + fuzz  # the slab, widened by the margin
+            ta, tb = (-rz - z0) / dz, (rz - z0) / dz
+            flat = dz == 0.0
+            lo = np.where(flat, 0.0, np.maximum(np.minimum(ta, tb), 0.0))
+            hi = np.where(flat, np.where(np.abs(z0) < rz, t_max, -1.0),
+                          np.minimum(np.maximum(ta, tb), t_max))
+            clear = lo > hi
+            fin = np.isfinite(hi) & ~clear
+            # the hole's side, from a start in the slab
+            w0 = np.sqrt(np.maximum((r - z0) * (r + z0), 0.0))
+            h0 = big - w0
+            m0 = fuzz + 64.0 * eps * r * r / w0  # √ of a small r² − z² is less exact
+            rise = (z0 / w0) * dz * hi  # the tangent's rise over the stretch
+            start = (lo == 0.0) & (norm(op) < h0 - m0)
+            end = norm(op + hi * dp) < h0 + rise - (m0 + sure + 64.0 * eps * np.abs(rise))
+            clear |= fin & start & end
+            todo = np.flatnonzero(fin & ~clear)
+            if todo.size:
+                clear[todo] = self._pieces_clear(cols(op, todo), cols(dp, todo), z0[todo],
+                                                 dz[todo], lo[todo], hi[todo],
+                                                 fuzz[todo] + sure)
+        return clear
+
+    def _pieces_clear(self, op, dp, z0, dz, lo, hi, margin) -> np.ndarray:
+        """Whether every one of :data:`_PIECES` parts of ``[lo, hi]`` keeps its (ρ, z) box
+        farther than ``r + margin`` (+ the rounding of ρ at t) from the core point."""
+        eps = precision.of(op).eps
+        pp = dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]
+        t_near = np.where(pp > 0.0, -dot(op, dp) / np.where(pp > 0.0, pp, 1.0), lo)
+        margin = margin + 64.0 * eps * hi
+        clear = np.ones(lo.size, dtype=bool)
+        a, rho_a = lo, norm(op + lo * dp)
+        for k in range(1, _PIECES + 1):
+            b = lo + (hi - lo) * (k / _PIECES)
+            rho_b = norm(op + b * dp)
+            rho_c = norm(op + np.clip(t_near, a, b) * dp)
+            za, zb = z0 + a * dz, z0 + b * dz
+            off_z = np.maximum(0.0, np.maximum(np.minimum(za, zb), -np.maximum(za, zb)))
+            off_rho = np.maximum(0.0, np.maximum(self.major - np.maximum(rho_a, rho_b),
+                                                 np.minimum(rho_c, np.minimum(rho_a, rho_b))
+                                                 - self.major))
+            clear &= np.hypot(off_rho, off_z) > self.minor + margin
+            a, rho_a = b, rho_b
+        return clear
 
     def supports(self, p: np.ndarray) -> np.ndarray:
         """The outer half of the tube (distance to the axis ≥ R, with a margin for the

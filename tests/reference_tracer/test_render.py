@@ -104,15 +104,16 @@ def test_mixed_shininess_scene_is_bit_identical_under_any_tiling():
 
 
 def test_occlusion_certificates_do_not_change_an_image(monkeypatch):
-    # Shape.occludes only skips roots whose verdict it already knows: the soft-shadowed
-    # reference scene (torus self-shadows, shadow rays through the tube) renders the same
-    # bits without it
+    # Shape.occludes and Shape.clears only skip roots whose verdict they already know:
+    # the soft-shadowed reference scene (torus self-shadows, shadow rays through the
+    # tube and through its hole) renders the same bits without them
     from reference_tracer.shapes.base import Shape
     from reference_tracer.shapes.torus import Torus
 
     scene = with_overrides(load_scene("reference-sphere-light-25"), width=80, height=60)
     with_cert = render(scene, workers=1)[0]
     monkeypatch.setattr(Torus, "occludes", Shape.occludes)
+    monkeypatch.setattr(Torus, "clears", Shape.clears)
     without = render(scene, workers=1)[0]
     assert np.array_equal(with_cert.view(np.uint64), without.view(np.uint64))
 

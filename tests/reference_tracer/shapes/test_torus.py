@@ -222,6 +222,77 @@ def test_occludes_straight_through_the_tube_but_not_from_inside_to_inside():
     assert not _blocked_by_roots(TORUS, inside, up, 0.2)[0]
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_clears_is_certain_where_it_says_so(seed):
+    # Shape.clears, the mirror of occludes: every segment it certifies misses by the
+    # roots too, for random segments, origins on the surface and spawned origins leaving
+    # it outward (the torus's own shadow rays), on a tilted, moved torus
+    from reference_tracer.rays import spawn
+
+    rng = np.random.default_rng(seed)
+    tor = Torus((4.0, 3.0, 2.0), (0.3, -0.2, 1.0), 1.5, 0.5)
+    n = 30000
+    o = tor.centre + rng.uniform(-3, 3, (3, n))
+    d = rng.normal(size=(3, n))
+    d /= np.linalg.norm(d, axis=0)
+    kind = rng.integers(0, 3, n)  # 0 free, 1 on the surface, 2 spawned off it
+    on = kind > 0
+    o[:, on] = tor.refine(o[:, on])
+    nrm = tor.normal(o[:, on])
+    d[:, on] *= np.where(np.sum(d[:, on] * nrm, axis=0) > 0, 1.0, -1.0)  # leaving outward
+    sp = np.flatnonzero(kind == 2)
+    o[:, sp] = spawn(o[:, sp], tor.normal(o[:, sp]), d[:, sp], tor.magnitude())
+    t_max = rng.choice([0.3, 1.0, 3.0, 10.0, np.inf], n) * rng.random(n) ** 0.5
+    clear = tor.clears(o, d, t_max)
+    blocked = _blocked_by_roots(tor, o, d, t_max)
+    assert not np.any(clear & blocked)
+    # and it has power: nearly all free misses are cleared (98 % with these seeds), and
+    # spawned own rays too; origins exactly on the surface are left to the roots
+    free_miss = (kind == 0) & ~blocked
+    assert clear[free_miss].mean() > 0.9
+    assert clear[sp].any()
+    assert not clear[kind == 1].any()
+
+
+def test_clears_decides_the_inner_half_s_own_shadow_rays():
+    # the rays the outer-half rule (supports) leaves to the quartic: spawned from the
+    # inner half toward a light above and aside; nearly all are cleared, none wrongly
+    from reference_tracer.rays import spawn
+
+    rng = np.random.default_rng(7)
+    n = 5000
+    u, v = rng.uniform(0, 2 * np.pi, n), rng.uniform(0.5 * np.pi, 1.5 * np.pi, n)
+    p = np.stack(((R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u),
+                  r * np.sin(v)))  # cos v < 0: the inner half
+    p = TORUS.refine(p)
+    light = np.array([[-4.0], [-3.0], [8.0]]) + rng.normal(size=(3, n)) * 0.5
+    d = light - p
+    t_max = np.linalg.norm(d, axis=0)
+    d /= t_max
+    nrm = TORUS.normal(p)
+    lit = np.sum(d * nrm, axis=0) > 0
+    o = spawn(p, nrm, d, TORUS.magnitude())[:, lit]
+    d, t_max = d[:, lit], t_max[lit]
+    clear = TORUS.clears(o, d, t_max)
+    blocked = _blocked_by_roots(TORUS, o, d, t_max)
+    assert not np.any(clear & blocked)
+    assert clear.sum() > 0.9 * (~blocked).sum()
+
+
+def test_clears_leaves_near_misses_and_short_segments_to_the_roots():
+    # negative controls: a ray over the tube's top closer than the margin, and one that
+    # ends just before the tube, are not decided by clears (the roots decide them)
+    d = np.array([[1.0], [0.0], [0.0]])
+    for gap in (0.0, 1e-9, 1e-8):
+        o = np.array([[-2.0], [0.0], [r + gap]])
+        assert not TORUS.clears(o, d, np.array([4.0]))[0]
+    o = np.array([[-2.0], [0.0], [r + 1e-3]])
+    assert TORUS.clears(o, d, np.array([4.0]))[0]  # well above the tube: cleared
+    o = np.array([[-2.0], [0.0], [0.0]])
+    assert TORUS.clears(o, d, np.array([0.7]))[0]  # ends before the tube (at x = -0.75)
+    assert not TORUS.clears(o, d, np.array([0.76]))[0]  # ends inside it
+
+
 def test_supports_only_where_an_outward_ray_never_comes_back():
     # Shape.supports: from the outer half, every ray leaving outward misses the torus;
     # from the inner half some come back (so the outer half is where it must stop)
