@@ -173,9 +173,11 @@ class Integrator:
         if hits.size < g.size and np.any(bg):
             miss = np.ones(g.size, dtype=bool)
             miss[hits.ray] = False
+            miss = np.flatnonzero(miss)
             w = cols(g.weight, miss) * bg[:, None]
+            px = local_pixel[miss]
             for c in range(3):
-                acc[c] += np.bincount(local_pixel[miss], w[c], minlength=n_acc)
+                acc[c] += np.bincount(px, w[c], minlength=n_acc)
         if hits.size == 0:
             return None
         g = g.take(hits.ray)
@@ -202,7 +204,7 @@ class Integrator:
             return None
         w = cols(g.weight, sel) * weight[sel]
         keep = w.max(axis=0) >= self.image.min_weight
-        sel, w = sel[keep], cols(w, keep)
+        sel, w = cols(sel, keep), cols(w, keep)
         if sel.size == 0:
             return None
         d_new = reflect(cols(g.d, sel), cols(hits.facing, sel))

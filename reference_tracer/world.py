@@ -225,12 +225,13 @@ class World:
                 t = first_positive(shape.roots(o, d))
                 closer = t < t_best
                 t_best = np.where(closer, t, t_best)
-                obj[closer] = i
+                set_cols(obj, closer, i)
             elif idx.size:
                 t = first_positive(shape.roots(cols(o, idx), cols(d, idx)))
-                closer = t < t_best[idx]
-                t_best[idx[closer]] = t[closer]
-                obj[idx[closer]] = i
+                closer = np.flatnonzero(t < t_best[idx])
+                won = idx[closer]
+                t_best[won] = t[closer]
+                obj[won] = i
         return t_best, obj
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
@@ -273,9 +274,9 @@ class World:
             hit = crossings > 0
             if not hit.any():
                 continue
-            g = rays[hit]
+            g = cols(rays, hit)
             s = self.table.filter[:, i : i + 1]
-            left = cols(trans, g) * (s if filter_mode == "object" else s ** crossings[hit])
+            left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
             set_cols(trans, g, left)
             if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
                 dead = g[~np.any(left > 0.0, axis=0)]
@@ -327,7 +328,7 @@ class World:
                 verdict = np.zeros(rays.size, dtype=bool) if sure is None else sure
                 verdict[rest] = hit
                 hit = verdict
-            gone.append(rays[hit])
+            gone.append(cols(rays, hit))
         if crossed is not None:
             gone.append(np.flatnonzero(crossed & alive))
         return np.concatenate(gone) if gone else np.zeros(0, dtype=np.int64)
