@@ -22,7 +22,7 @@ from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
 from .stats import RenderStats
-from .vec import cols, dot, norm, set_cols
+from .vec import cols, dot, norm, rgb, set_cols
 from .world import World
 
 
@@ -64,10 +64,11 @@ class Visibility:
                 self.needed |= mk
 
     def __call__(self, ill: Illumination, lit: np.ndarray) -> np.ndarray | None:
-        """Visibility ``(3, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).
+        """Visibility ``(C, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).
 
-        Unlit samples get 1 (they are not shaded). None when it is 1 everywhere: a
-        shadowless light, an empty scene, or no shadow ray needed.
+        Unlit samples get 1 (they are not shaded). ``C`` is 1 when no shadow ray crossed
+        a coloured filter (the row is every channel's value), else 3. None when it is 1
+        everywhere: a shadowless light, an empty scene, or no shadow ray needed.
         """
         if not ill.shadows or not self.world.shapes:
             return None
@@ -80,10 +81,10 @@ class Visibility:
         if v is None:
             return None
         if act.size == k * m:  # every sample lit: no unlit ones to set to 1
-            return v.reshape(3, k, m)
-        vis = np.ones((3, k * m), dtype=self.hits.point.dtype)
+            return v.reshape(v.shape[0], k, m)
+        vis = np.ones((v.shape[0], k * m), dtype=self.hits.point.dtype)
         set_cols(vis, act, v)
-        return vis.reshape(3, k, m)
+        return vis.reshape(v.shape[0], k, m)
 
     def _hit_of(self, k: int) -> np.ndarray:
         """Hit index of each of the k·M samples of a record (``j·M + i`` → i), kept."""
@@ -92,7 +93,7 @@ class Visibility:
         return self._tiled
 
     def _traced(self, ill: Illumination, act: np.ndarray, ma: np.ndarray) -> np.ndarray | None:
-        """Weighted transmittance ``(3, A)`` of the active samples, summed over each
+        """Weighted transmittance ``(C, A)`` of the active samples, summed over each
         sample's shadow rays in ray order (None: one unit ray each, none needed)."""
         needed = None if self.needed is None else self.needed[ma]
         if needed is not None and not needed.any() and ill.one_ray_each:
@@ -105,17 +106,20 @@ class Visibility:
                 continue
             # summed in ray order, after the targets before: an explicit loop, since
             # numpy sums an axis pairwise when it is the only one (a single sample)
-            rays = tr.reshape(3, target.rays_per_sample, act.size)
+            rays = tr.reshape(tr.shape[0], target.rays_per_sample, act.size)
             first = 0
             if vis is None:
                 vis, first = rays[:, 0].copy(), 1
+            elif vis.shape[0] < rays.shape[0]:
+                vis = rgb(vis)
             for r in range(first, target.rays_per_sample):
                 vis += rays[:, r]
         return vis
 
     def _target(self, target: ShadowTarget, n_samples: int, act: np.ndarray, ma: np.ndarray,
                 needed: np.ndarray | None) -> np.ndarray:
-        """Weighted transmittance ``(3, R·A)`` of one target's rays from the active samples."""
+        """Weighted transmittance ``(C, R·A)`` of one target's rays from the active samples
+        (C = 1 while no coloured filter is crossed, World.transmittance)."""
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
         sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
@@ -124,7 +128,7 @@ class Visibility:
         if sub is None:
             tr = None
         elif self.fixed is None:
-            tr = np.ones((3, rays.size), dtype=self.hits.point.dtype)
+            tr = np.ones((1, rays.size), dtype=self.hits.point.dtype)
         else:
             tr = np.tile(cols(self.fixed, ma), reps)
         if sub is None or sub.size:
@@ -152,6 +156,8 @@ class Visibility:
             if sub is None:
                 tr = t
             else:
+                if tr.shape[0] < t.shape[0]:
+                    tr = rgb(tr)
                 set_cols(tr, sub, t)
             self.stats.shadow_rays += rs.size
         if not (np.isscalar(target.weight) and target.weight == 1.0):

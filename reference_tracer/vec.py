@@ -42,6 +42,12 @@ def set_cols(a: np.ndarray, idx: np.ndarray, v) -> None:
         rows[r][idx] = vals[r]
 
 
+def rgb(a: np.ndarray) -> np.ndarray:
+    """A one-row batch of values (1, N), equal in every channel, as three rows (3, N);
+    a three-row batch as it is."""
+    return a if a.shape[0] == 3 else np.repeat(a, 3, axis=0)
+
+
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise dot product of two ``(3, N)`` batches (either may be ``(3, 1)``)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]

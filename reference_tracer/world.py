@@ -22,7 +22,7 @@ from . import precision
 from .hits import Hits
 from .scene import Scene
 from .shapes.base import Shape
-from .vec import cols, dot, norm, set_cols
+from .vec import cols, dot, norm, rgb, set_cols
 
 
 @dataclass
@@ -91,6 +91,9 @@ class World:
                           if type(sh).occludes is not Shape.occludes
                           or type(sh).clears is not Shape.clears}
         self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
+        # filters equal in all channels: they keep a one-row transmittance one row
+        self.gray = [bool(np.all(self.table.filter[:, i] == self.table.filter[0, i]))
+                     for i in range(k)]
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
@@ -237,15 +240,17 @@ class World:
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
                       filter_mode: str, maybe: list[np.ndarray | None] | None = None,
                       crossed: list[np.ndarray | None] | None = None) -> np.ndarray:
-        """Light fraction ``(3, N)`` that reaches ``o + t_max·d`` from ``o`` along ``d``.
+        """Light fraction ``(C, N)`` that reaches ``o + t_max·d`` from ``o`` along ``d``.
 
+        ``C`` is 3 (r, g, b), or 1 when no ray crossed a coloured filter: then the one
+        row is every channel's value, bit for bit (it broadcasts against colours).
         ``maybe`` optionally gives, per object, a boolean mask over the rays outside
         which the object certainly does not block, and ``crossed`` the rays that surely
         cross its surface once without needing its roots (both from
         :meth:`occluder_masks`; a ray is in at most one of them per object).
         """
         n = o.shape[1]
-        trans = np.ones((3, n), dtype=self.dtype)
+        trans = np.ones((1, n), dtype=self.dtype)
         alive = np.ones(n, dtype=bool)
         n_alive = n
         for i in self.opaque:
@@ -276,6 +281,10 @@ class World:
                 continue
             g = cols(rays, hit)
             s = self.table.filter[:, i : i + 1]
+            if self.gray[i]:
+                s = s[:1]
+            elif trans.shape[0] == 1:
+                trans = rgb(trans)
             left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
             set_cols(trans, g, left)
             if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
@@ -285,17 +294,23 @@ class World:
         return trans
 
     def crossed_filters(self, crossed: list[np.ndarray | None]) -> np.ndarray:
-        """``(3, M)`` transmittance of rays that cross, of all objects, exactly those
+        """``(C, M)`` transmittance of rays that cross, of all objects, exactly those
         marked in ``crossed`` (per object, (M,) bool or None): opaque ones block, the
-        others filter once, multiplied in :meth:`transmittance`'s order."""
+        others filter once, multiplied in :meth:`transmittance`'s order (one row while
+        no coloured filter is crossed, as there)."""
         m = next(c for c in crossed if c is not None).shape[0]
-        f = np.ones((3, m), dtype=self.dtype)
+        f = np.ones((1, m), dtype=self.dtype)
         for i in self.opaque:
             if crossed[i] is not None:
                 f[:, crossed[i]] = 0.0
         for i in self.transparent:
-            if crossed[i] is not None:
-                f[:, crossed[i]] = f[:, crossed[i]] * self.table.filter[:, i : i + 1]
+            if crossed[i] is not None and crossed[i].any():
+                s = self.table.filter[:, i : i + 1]
+                if self.gray[i]:
+                    s = s[:1]
+                elif f.shape[0] == 1:
+                    f = rgb(f)
+                f[:, crossed[i]] = f[:, crossed[i]] * s
         return f
 
     def _blocked(self, i, o, d, t_max, alive, n_alive, maybe, crossed) -> np.ndarray:
