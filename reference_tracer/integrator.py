@@ -315,16 +315,13 @@ def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarra
 def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
     """``Σ_j x_j·vis_j`` over the k light points of ``x`` (k, M), in order j = 0…k−1.
 
-    Returns (M,) without visibility, (3, M) with ``vis`` (3, k, M).
+    Returns (M,) without visibility, (C, M) with ``vis`` (C, k, M). The products are
+    one array operation; the sum is an explicit loop (numpy may sum an axis pairwise).
     """
-    if vis is None:
-        acc = x[0].copy()
-        for j in range(1, x.shape[0]):
-            acc += x[j]
-        return acc
-    acc = x[0] * vis[:, 0]
+    terms = x if vis is None else x * vis  # (k, M) or (C, k, M)
+    acc = terms[..., 0, :].copy()
     for j in range(1, x.shape[0]):
-        acc += x[j] * vis[:, j]
+        acc += terms[..., j, :]
     return acc
 
 
