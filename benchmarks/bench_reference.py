@@ -23,7 +23,8 @@ of the medians and the median of the per-pair ratios.
     study (:func:`benchmarks.speed_error.timing.headline`): it times the tracer warm, adds
     the tracer's own start-up (a fresh process rendering 1×1) for the whole-process
     ratio, and removes POV-Ray's start-up for the no-start-up ratio. The headline is the
-    worse of the two.
+    worse of the two. The two renderers' timed renders alternate in ``--runs`` rounds
+    (medians per configuration).
 
 Usage::
 
@@ -148,7 +149,7 @@ def time_to_error(runs: int, tmp: Path) -> dict:
     from benchmarks.speed_error import timing
 
     cfg = timing.TimingConfig(strategies=("stratified", "fibonacci"), ns=(16, 64, 256),
-                              reference_points=1024, repeats=3, povray_ns=(8, 10, 12),
+                              reference_points=1024, repeats=runs, povray_ns=(8, 10, 12),
                               pov_reference_n=32)
     res = timing.run_timing(cfg, tmp / "tte")
     h = res.headline

@@ -77,9 +77,9 @@ class _Bar:
 
 def _steps(cc, tc, sc) -> int:
     n = conv.total_evaluations(cc)
-    n += 1 + len(tc.strategies) * len(tc.ns)
+    n += 1 + tc.repeats * len(tc.strategies) * len(tc.ns)  # alternating rounds
     if shutil.which("povray"):
-        n += 1 + len(tc.povray_ns)
+        n += 1 + tc.repeats * len(tc.povray_ns)
     n += 1  # rays per kind
     n += len(sc.resolutions) + len(sc.ns) + len(sc.lights) + len(sc.depths)
     return n

@@ -19,6 +19,9 @@ POV-Ray point: ``rmse_own`` against POV-Ray's own converged render (``pov_refere
 × same grid), the error that convergence removes; and ``rmse_tracer_ref`` against the
 tracer's converged reference, which adds the model difference (a floor).
 
+The timed renders of both renderers alternate in rounds (:func:`run_timing`), so a
+drift of the machine's speed does not fall on one of them.
+
 **Headline**: the tracer's time to reach POV-Ray's 10×10 ``rmse_own`` (log-log
 interpolation of the tracer's time against its RMSE, per strategy) divided by POV-Ray's
 10×10 time from the same run, with POV-Ray's whole-process wall time and with its
@@ -354,6 +357,12 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
                progress: Callable[[int], None] | None = None) -> TimingResult:
     """Run the time-to-error study (tracer strategies and POV-Ray grids) in one process.
 
+    The timed renders alternate: each of ``repeats`` rounds renders every tracer
+    configuration and then every POV-Ray grid once, so a drift of the machine's speed
+    (±10 % over minutes on the shared 2-core kind) falls on both renderers alike; each
+    point's time is the median of its rounds. The converged references are rendered
+    (or read from the cache) first.
+
     Parameters
     ----------
     cfg : TimingConfig
@@ -380,19 +389,16 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
                   lambda: render_tracer(with_light(base, w, h, sphere_light(
                       "stratified", cfg.reference_points, seed=12345)), nthr)[0])
     tick(1)
-    for strategy in cfg.strategies:
-        for n in cfg.ns:
-            img, t, st = _median_render(with_light(base, w, h, sphere_light(strategy, n)),
-                                        nthr, cfg.repeats)
-            res.points.append(Point("tracer", strategy, n, t, rmse(img, ref), stats=st))
-            tick(1)
+    tracer = {(strategy, n): with_light(base, w, h, sphere_light(strategy, n))
+              for strategy in cfg.strategies for n in cfg.ns}
+    pov = shutil.which("povray") is not None
+    with tempfile.TemporaryDirectory(prefix="speed-error-pov-") as tmp:
+        work = Path(tmp)
+        grids, pref = {}, None
+        if pov:
+            from reference_tracer.povray.run import povray_version
 
-    if shutil.which("povray") is not None:
-        from reference_tracer.povray.run import povray_version
-
-        res.povray_version = povray_version()
-        with tempfile.TemporaryDirectory(prefix="speed-error-pov-") as tmp:
-            work = Path(tmp)
+            res.povray_version = povray_version()
             res.povray_startup = povray_startup(nthr, work)
             res.tracer_startup = tracer_startup(work)
             nref = cfg.pov_reference_n
@@ -404,19 +410,30 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
             pref = _cached(cache / f"povray-ref-{w}x{h}-grid-{nref}.npy", pov_ref)
             tick(1)
             for n in cfg.povray_ns:
-                sdl, notes = povray_sdl(with_light(base, w, h, grid_light(n)))
-                res.povray_notes = notes
-                runs = [run_povray(sdl, w, h, nthr, work) for _ in range(cfg.repeats)]
-                wall = statistics.median(r.wall for r in runs)
-                r0 = runs[0]
-                res.points.append(Point(
-                    "povray", "area_light", n * n, wall, rmse(r0.image, pref),
-                    rmse_tracer_ref=rmse(r0.image, ref),
-                    trace_seconds=statistics.median(r.trace for r in runs if r.trace is not None)
-                    if r0.trace is not None else None,
-                    seconds_no_startup=max(wall - res.povray_startup, 1e-6),
-                    stats={"rays": r0.rays, "shadow_rays": r0.shadow_rays}, grid=n))
+                grids[n] = povray_sdl(with_light(base, w, h, grid_light(n)))
+                res.povray_notes = grids[n][1]
+        renders: dict = {key: [] for key in tracer}
+        runs: dict = {n: [] for n in grids}
+        for _ in range(cfg.repeats):  # alternating rounds (see the doc above)
+            for key, d in tracer.items():
+                renders[key].append(render_tracer(d, nthr))
                 tick(1)
+            for n, (sdl, _) in grids.items():
+                runs[n].append(run_povray(sdl, w, h, nthr, work))
+                tick(1)
+    for (strategy, n), done in renders.items():
+        img, _, st = done[-1]
+        t = statistics.median(r[1] for r in done)
+        res.points.append(Point("tracer", strategy, n, t, rmse(img, ref), stats=st))
+    for n, rs in runs.items():
+        wall, r0 = statistics.median(r.wall for r in rs), rs[0]
+        res.points.append(Point(
+            "povray", "area_light", n * n, wall, rmse(r0.image, pref),
+            rmse_tracer_ref=rmse(r0.image, ref),
+            trace_seconds=statistics.median(r.trace for r in rs if r.trace is not None)
+            if r0.trace is not None else None,
+            seconds_no_startup=max(wall - res.povray_startup, 1e-6),
+            stats={"rays": r0.rays, "shadow_rays": r0.shadow_rays}, grid=n))
     res.headline = headline(res)
     res.float32 = ("not timed here: the study times the float64 reference; the float32 "
                    "render (`[image] precision = \"float32\"`) is described in "
