@@ -138,7 +138,10 @@ class World:
         v = centre - p
         dist_l = norm(v)
         tiny, slack = self.precision.tiny, max(1e-7, 64 * self.precision.eps)
-        a_l = np.arcsin(np.minimum(1.0, radius / np.maximum(dist_l, tiny)))
+        toward = v / np.maximum(dist_l, tiny)
+        # the light's angular radius a_l by its sine and cosine (no inverse trigonometry)
+        sin_l = np.minimum(1.0, radius / np.maximum(dist_l, tiny))
+        cos_l = np.sqrt(np.maximum(0.0, (1.0 - sin_l) * (1.0 + sin_l)))
         masks: list[np.ndarray | None] = []
         in_bound: list[np.ndarray | None] = []  # points in each bounding sphere
         for shape, bound in zip(self.shapes, self.bounds, strict=True):
@@ -148,13 +151,15 @@ class World:
                 continue
             c, r = bound
             w = c - p
-            dist_o = norm(w)
+            w2 = dot(w, w)
+            dist_o = np.sqrt(w2)
             in_bound.append(dist_o <= r)
             inside = in_bound[-1] | (dist_l <= radius)
-            a_o = np.arcsin(np.minimum(1.0, r / np.maximum(dist_o, tiny)))
-            cos_sep = np.clip(dot(v, w) / np.maximum(dist_l * dist_o, tiny), -1.0, 1.0)
-            sep = np.arccos(cos_sep)
-            near = (sep <= (a_o + a_l) * (1.0 + slack) + 1e-12) & (dist_o - r < dist_l + radius)
+            # sep ≤ a_l + a_o (both ≤ π/2) ⟺ cos sep ≥ cos(a_l + a_o); times |w|:
+            # w·L̂ ≥ cos a_l·√(|w|² − r²) − sin a_l·r, less an angular slack of π·slack
+            reach = cos_l * np.sqrt(np.maximum(w2 - r * r, 0.0)) - sin_l * r
+            near = ((dot(w, toward) >= reach - (np.pi * slack + 1e-12) * dist_o)
+                    & (dist_o - r < dist_l + radius))
             masks.append(inside | near)
         self._skip_own_points(masks, p, own, side)
         return masks, self._crossed_once(masks, p, centre, radius, own, side, in_bound)
