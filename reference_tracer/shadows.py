@@ -122,7 +122,8 @@ class Visibility:
         (C = 1 while no coloured filter is crossed, World.transmittance)."""
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
-        sub = None if needed is None else np.flatnonzero(np.tile(needed, reps))
+        sub = None if needed is None else np.flatnonzero(
+            needed if reps == 1 else np.tile(needed, reps))
         if sub is not None and sub.size == rays.size:
             sub = None  # every ray needed
         if sub is None:

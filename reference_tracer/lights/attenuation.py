@@ -27,4 +27,6 @@ def attenuation(coeffs: tuple[float, float, float], d: np.ndarray) -> np.ndarray
     c, lin, q = coeffs
     if lin == 0.0 and q == 0.0:
         return np.full_like(d, 1.0 / c)
+    if lin == 0.0:  # d·(0 + q·d) = d·(q·d) exactly (q·d ≥ 0): one pass fewer
+        return 1.0 / (c + d * (q * d))
     return 1.0 / (c + d * (lin + q * d))
