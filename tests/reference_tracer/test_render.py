@@ -18,6 +18,21 @@ def _glass_scene(scene_dict):
     return parse_scene(scene_dict)
 
 
+@pytest.mark.parametrize("n_pix, tile, workers", [(76800, 4096, 2), (100, 7, 3), (5, 1, 2),
+                                                    (16384, 16384, 1), (1, 4096, 8)])
+def test_tiles_cover_the_image_once_with_a_finer_tail(n_pix, tile, workers):
+    from reference_tracer.render import _tiles
+
+    tiles = _tiles(n_pix, tile, workers)
+    assert tiles[0][0] == 0 and tiles[-1][1] == n_pix
+    assert all(b0 == a1 for (_, b0), (a1, _) in zip(tiles, tiles[1:], strict=False))
+    sizes = [b - a for a, b in tiles]
+    assert max(sizes) <= tile and min(sizes) >= 1
+    # the last workers·tile pixels go in half tiles
+    tail = [b - a for a, b in tiles if n_pix - a <= workers * tile]
+    assert all(s <= max(1, tile // 2) for s in tail)
+
+
 def test_image_is_bit_identical_for_any_workers_and_tiles(scene_dict):
     s = _glass_scene(scene_dict)
     ref, st1 = render(s, workers=1, tile_pixels=48 * 36)
