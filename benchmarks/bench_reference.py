@@ -8,7 +8,11 @@ workers, both at the same size):
     the P1 reference scene (ambient + point light), 640×480;
 ``grid``
     the reference scene lit by POV-Ray's 10×10 ``area_light`` in both (tracer strategy
-    ``grid``).
+    ``grid``);
+``reference-1w``
+    the P1 scene with the tracer in one process (``--workers 1``, not the default):
+    two workers buy wall time with about 25 % more CPU, one process shows the CPU a
+    render needs (POV-Ray keeps ``+WT<threads>``). Not run unless asked for.
 
 Each is timed as whole processes, ``--runs`` alternating pairs (the order flips every pair,
 so both see the same machine noise): wall time and CPU time (user + system of the whole
@@ -28,7 +32,7 @@ of the medians and the median of the per-pair ratios.
 
 Usage::
 
-    python benchmarks/bench_reference.py [--runs 7] [--only reference,grid,rss,tte]
+    python benchmarks/bench_reference.py [--runs 7] [--only reference,grid,rss,tte[,reference-1w]]
                                          [--json out.json]
 """
 
@@ -70,11 +74,14 @@ def _grid_scene(n: int) -> dict:
     return data
 
 
-#: name -> (scene as a TOML dict, what it measures)
+#: name -> (scene as a TOML dict, what it measures, extra tracer arguments)
 CONFIGS = {
     "reference": (lambda: tomllib.loads(scene_text("reference")[0]),
-                  "P1 reference scene, ambient + point light"),
-    "grid": (lambda: _grid_scene(10), "POV-Ray's 10×10 area_light in both (tracer: grid)"),
+                  "P1 reference scene, ambient + point light", []),
+    "grid": (lambda: _grid_scene(10), "POV-Ray's 10×10 area_light in both (tracer: grid)", []),
+    "reference-1w": (lambda: tomllib.loads(scene_text("reference")[0]),
+                     "P1 reference scene, the tracer in one process (`--workers 1`)",
+                     ["--workers", "1"]),
 }
 
 
@@ -107,14 +114,14 @@ def _summary(xs: list[float]) -> dict:
 
 def pairs(name: str, runs: int, width: int, height: int, threads: int, tmp: Path) -> dict:
     """``runs`` alternating whole-process pairs of one configuration."""
-    data, what = CONFIGS[name]
+    data, what, extra = CONFIGS[name]
     d = data()
     toml = tmp / f"{name}.toml"
     toml.write_text(tomli_w.dumps(d), encoding="utf-8")
     pov = tmp / f"{name}.pov"
     pov.write_text(export_scene(with_overrides(parse_scene(d), width, height),
                                 approximate=True).sdl, encoding="utf-8")
-    tracer = _tracer_cmd(toml, tmp / f"{name}.png", width, height)
+    tracer = [*_tracer_cmd(toml, tmp / f"{name}.png", width, height), *extra]
     povray = _pov_cmd(pov, tmp / f"{name}-pov.png", width, height, threads)
     t = {"wall": [], "cpu": []}
     p = {"wall": [], "cpu": []}

@@ -2,13 +2,34 @@
 
 Data flows scene → rays → hits → shading → image: :func:`load_scene` reads and
 validates a TOML scene, :func:`render` traces it, :func:`write_png16` stores it.
+
+The names below load on first use (PEP 562), so importing a submodule, the command
+line's among them, does not import numpy before that submodule wants it.
 """
 
-from .fields import SceneError
-from .image import read_png, write_png16
-from .render import render, render_file, with_overrides
-from .scene import Scene, builtin_scenes, load_scene
+from __future__ import annotations
+
+import importlib
+from typing import Any
 
 __version__ = "0.1.0"
+
+#: public name -> submodule that defines it
+_EXPORTS = {"SceneError": "fields", "read_png": "image", "write_png16": "image",
+            "render": "render", "render_file": "render", "with_overrides": "render",
+            "Scene": "scene", "builtin_scenes": "scene", "load_scene": "scene"}
+
 __all__ = ["SceneError", "Scene", "load_scene", "builtin_scenes", "render", "render_file",
            "with_overrides", "write_png16", "read_png", "__version__"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -17,9 +17,14 @@ import signal
 import sys
 from pathlib import Path
 
-from . import limits
-from .fields import SceneError, one_line, show
-from .image import OutputError
+# The tracer does no linear algebra worth threads; without this, importing numpy
+# starts OpenBLAS's thread pool, whose spinning costs ~50 ms of CPU per process
+# (docs/speed.md). Set before numpy loads; a value the user set is kept.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from . import limits  # noqa: E402
+from .fields import SceneError, one_line, show  # noqa: E402
+from .image import OutputError  # noqa: E402
 
 
 class UsageError(Exception):
