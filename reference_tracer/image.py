@@ -28,6 +28,10 @@ import png
 #: Rows quantised and encoded at a time.
 ROW_BLOCK = 64
 
+#: zlib level of the PNGs written: 1 encodes a 640×480 16-bit image in 0.023 s instead
+#: of 0.052 s (level 6, zlib's default) for a file 9 % larger; the pixels are the same.
+PNG_COMPRESSION = 1
+
 
 class OutputError(OSError):
     """An output path that cannot be written safely; the message is one line (an
@@ -180,7 +184,8 @@ def _packed_rows(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray]) ->
 def png16_writer(img: np.ndarray) -> Callable:
     """``write(file)`` encoding a linear image (H, W, 3) as a 16-bit RGB PNG, gAMA 1.0."""
     h, w, _ = img.shape
-    writer = png.Writer(w, h, bitdepth=16, greyscale=False, gamma=1.0)
+    writer = png.Writer(w, h, bitdepth=16, greyscale=False, gamma=1.0,
+                        compression=PNG_COMPRESSION)
     return lambda f: writer.write_packed(f, _packed_rows(img, lambda b: quantize(b, 16)))
 
 
@@ -189,7 +194,7 @@ def png8_writer(img: np.ndarray, encode: Callable[[np.ndarray], np.ndarray] | No
     """``write(file)`` encoding ``encode(img)`` (default: the values as they are, in [0, 1])
     as an 8-bit RGB PNG, a block of rows at a time."""
     h, w, _ = img.shape
-    writer = png.Writer(w, h, bitdepth=8, greyscale=False)
+    writer = png.Writer(w, h, bitdepth=8, greyscale=False, compression=PNG_COMPRESSION)
     enc = encode or (lambda b: b)
     return lambda f: writer.write_packed(f, _packed_rows(img, lambda b: quantize(enc(b), 8)))
 
