@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 
 def _row(name: str, doc: str) -> cached_property:
     def get(self: Hits) -> np.ndarray:
-        return getattr(self.table, name)[..., self.obj]
+        return cols(getattr(self.table, name), self.obj)
     get.__doc__ = doc
     return cached_property(get)
 
