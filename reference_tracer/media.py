@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .rays import offset_scale
+from .vec import cols, set_cols
 from .world import World
 
 #: Initial height of a medium stack (it grows past it when needed).
@@ -48,11 +49,11 @@ def on_stack(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray) -> np.ndarr
 
 def remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndarray):
     """Remove ``objs[j]`` (its topmost occurrence) from column j where ``mask[j]``."""
-    cols = np.flatnonzero(mask)
-    sub = stack[:, cols]
+    idx = np.flatnonzero(mask)
+    sub = cols(stack, idx)
     rows = stack.shape[0]
     levels = np.arange(rows)[:, None]
-    present = (sub == objs[cols]) & (levels < depth[cols])
+    present = (sub == objs[idx]) & (levels < depth[idx])
     found = present.any(axis=0)
     pos = np.where(found, rows - 1 - np.argmax(present[::-1], axis=0), rows)
     shifted = sub.copy()
@@ -60,8 +61,8 @@ def remove(stack: np.ndarray, depth: np.ndarray, objs: np.ndarray, mask: np.ndar
         move = k >= pos
         shifted[k, move] = sub[k + 1, move]
     shifted[rows - 1, found] = -1
-    stack[:, cols] = shifted
-    depth[cols] = depth[cols] - found
+    set_cols(stack, idx, shifted)
+    depth[idx] = depth[idx] - found
     return stack, depth
 
 
@@ -111,13 +112,12 @@ class Media:
         """
         tab = self.world.table
         closed = tab.closed[obj]
-        cols = np.arange(obj.size)
         n_here = self.index(stack, depth)
-        push = closed & entering & ~on_stack(stack, depth, obj)
+        push = np.flatnonzero(closed & entering & ~on_stack(stack, depth, obj))
         leave = closed & ~entering
         new_stack = grow(stack, int(depth[push].max(initial=0)) + 1).copy()
         new_depth = depth.copy()
-        new_stack[depth[push], cols[push]] = obj[push]
+        new_stack[depth[push], push] = obj[push]
         new_depth[push] += 1
         if leave.any():
             new_stack, new_depth = remove(new_stack, new_depth, obj, leave)
@@ -135,17 +135,18 @@ class Media:
         others = self.closed_transparent
         if len(others) < 2:
             return stack
-        cols = np.flatnonzero(leave)
-        if cols.size == 0:
+        idx = np.flatnonzero(leave)
+        if idx.size == 0:
             return stack
-        mag = self.world.table.magnitude[obj[cols]]
-        beyond = p[:, cols] - n_face[:, cols] * (4.0 * offset_scale(p[:, cols], mag))
+        mag = self.world.table.magnitude[obj[idx]]
+        p_l = cols(p, idx)
+        beyond = p_l - cols(n_face, idx) * (4.0 * offset_scale(p_l, mag))
         for j in others:
-            cand = (obj[cols] != j) & ~on_stack(stack[:, cols], depth[cols],
-                                                np.full(cols.size, j))
-            if not cand.any():
+            cand = np.flatnonzero((obj[idx] != j) & ~on_stack(cols(stack, idx), depth[idx],
+                                                             np.full(idx.size, j)))
+            if not cand.size:
                 continue
-            c = cols[cand][self.world.shapes[j].contains(beyond[:, cand])]
+            c = idx[cand][self.world.shapes[j].contains(cols(beyond, cand))]
             if c.size:
                 stack = grow(stack, int(depth[c].max()) + 1)
                 stack[depth[c], c] = j
