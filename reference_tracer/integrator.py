@@ -243,7 +243,9 @@ class Integrator:
                 vis = visibility(ill, lit)  # (3, k, M) or None (all 1)
                 # Σ_j F_j V_j max(0, N·L̂_j) and Σ_j F_j V_j max(0, N·H_j)^n, summed over
                 # the record's light points in a fixed order (the same under any tiling)
-                light_sum = s_d * _sum_points(f * np.maximum(n_dot_l, 0.0), vis)
+                # (f·N·L̂ without max(0, ·): f is 0 where N·L̂ ≤ 0, and a −0 term adds
+                # nothing to the pixel's sum, so the image's bits are the same)
+                light_sum = s_d * _sum_points(f * n_dot_l, vis)
                 if every:
                     light_sum += s_s * _sum_points(
                         f * _blinn(e, l_hat, n, hits.shininess), vis)
