@@ -175,20 +175,26 @@ def _blocked_by_roots(shape, o, d, t_max):
     return np.any((r > 0.0) & (r < t_max), axis=0)
 
 
+def _segments(seed, n):
+    """A tilted, moved torus and n random segments around it (some toward infinity)."""
+    rng = np.random.default_rng(seed)
+    tor = Torus((4.0, 3.0, 2.0), (0.3, -0.2, 1.0), 1.5, 0.5)
+    o = tor.centre + rng.uniform(-3, 3, (3, n))
+    d = rng.normal(size=(3, n))
+    d /= np.linalg.norm(d, axis=0)
+    t_max = rng.choice([0.3, 1.0, 3.0, 10.0, np.inf], n) * rng.random(n) ** 0.5
+    return rng, tor, o, d, t_max
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_occludes_is_certain_where_it_says_so(seed):
     # Shape.occludes: every segment it certifies crosses the surface in (0, t_max) by the
     # roots too (so a shadow ray's verdict, and the image, cannot change), including
     # origins on the surface, ends on or inside it, and tilted, moved tori
-    rng = np.random.default_rng(seed)
-    tor = Torus((4.0, 3.0, 2.0), (0.3, -0.2, 1.0), 1.5, 0.5)
     n = 20000
-    o = tor.centre + rng.uniform(-3, 3, (3, n))
+    rng, tor, o, d, t_max = _segments(seed, n)
     surf = rng.random(n) < 0.3  # a third start on the surface, as shadow rays do
     o[:, surf] = tor.refine(o[:, surf])
-    d = rng.normal(size=(3, n))
-    d /= np.linalg.norm(d, axis=0)
-    t_max = rng.choice([0.3, 1.0, 3.0, 10.0, np.inf], n) * rng.random(n) ** 0.5
     sure = tor.occludes(o, d, t_max)
     blocked = _blocked_by_roots(tor, o, d, t_max)
     assert not np.any(sure & ~blocked)
@@ -229,12 +235,8 @@ def test_clears_is_certain_where_it_says_so(seed):
     # it outward (the torus's own shadow rays), on a tilted, moved torus
     from reference_tracer.rays import spawn
 
-    rng = np.random.default_rng(seed)
-    tor = Torus((4.0, 3.0, 2.0), (0.3, -0.2, 1.0), 1.5, 0.5)
     n = 30000
-    o = tor.centre + rng.uniform(-3, 3, (3, n))
-    d = rng.normal(size=(3, n))
-    d /= np.linalg.norm(d, axis=0)
+    rng, tor, o, d, t_max = _segments(seed, n)
     kind = rng.integers(0, 3, n)  # 0 free, 1 on the surface, 2 spawned off it
     on = kind > 0
     o[:, on] = tor.refine(o[:, on])
@@ -242,7 +244,6 @@ def test_clears_is_certain_where_it_says_so(seed):
     d[:, on] *= np.where(np.sum(d[:, on] * nrm, axis=0) > 0, 1.0, -1.0)  # leaving outward
     sp = np.flatnonzero(kind == 2)
     o[:, sp] = spawn(o[:, sp], tor.normal(o[:, sp]), d[:, sp], tor.magnitude())
-    t_max = rng.choice([0.3, 1.0, 3.0, 10.0, np.inf], n) * rng.random(n) ** 0.5
     clear = tor.clears(o, d, t_max)
     blocked = _blocked_by_roots(tor, o, d, t_max)
     assert not np.any(clear & blocked)
