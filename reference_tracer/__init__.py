@@ -10,13 +10,15 @@ line's among them, does not import numpy before that submodule wants it.
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from typing import Any
 
 __version__ = "0.1.0"
 
 #: public name -> submodule that defines it
 _EXPORTS = {"SceneError": "fields", "read_png": "image", "write_png16": "image",
-            "render": "render", "render_file": "render", "with_overrides": "render",
+            "render_file": "render", "with_overrides": "render",
             "Scene": "scene", "builtin_scenes": "scene", "load_scene": "scene"}
 
 __all__ = ["SceneError", "Scene", "load_scene", "builtin_scenes", "render", "render_file",
@@ -32,4 +34,22 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_EXPORTS))
+    return sorted(set(globals()) | set(_EXPORTS) | {"render"})
+
+
+class _Package(types.ModuleType):
+    """The package's module type: ``reference_tracer.render`` is the function, as an
+    eager ``from .render import render`` made it, even after the submodule of the same
+    name is imported (the import system then binds the submodule here; it is ignored,
+    and ``sys.modules`` keeps it)."""
+
+    @property
+    def render(self):
+        return importlib.import_module(".render", __name__).render
+
+    @render.setter
+    def render(self, value) -> None:
+        pass
+
+
+sys.modules[__name__].__class__ = _Package
