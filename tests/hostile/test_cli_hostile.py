@@ -144,7 +144,7 @@ SLOW = TINY.replace("width = 4", "width = 400").replace("height = 3", "height = 
 type = "sphere"
 center = [0, -5, 6]
 radius = 0.5
-samples = 4000
+samples = 16000
 """
 
 
@@ -176,11 +176,16 @@ def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, sig, code, word, wor
                           "--stats-json", "s.json", "--workers", workers, "-q"], cwd=tmp_path,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True, preexec_fn=_default_sigint)
-    _wait_for_sigterm_handler(p.pid)  # under load, imports alone can take seconds
-    time.sleep(2.0)  # rendering (and the pool's workers) started
-    assert p.poll() is None, "the render finished before the signal: make SLOW slower"
-    os.killpg(p.pid, sig)
-    out, err = p.communicate(timeout=60)
+    try:
+        _wait_for_sigterm_handler(p.pid)  # under load, imports alone can take seconds
+        time.sleep(2.0)  # rendering (and the pool's workers) started
+        assert p.poll() is None, "the render finished before the signal: make SLOW slower"
+        os.killpg(p.pid, sig)
+        out, err = p.communicate(timeout=60)
+    finally:  # a failed assertion leaves no process or open pipe behind
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
     time.sleep(0.3)  # workers gone
     assert p.returncode == code
     assert err == f"reference-tracer: {word}; no output written\n"
