@@ -104,8 +104,14 @@ def write_data(path: Path = DATA) -> None:
 @functools.lru_cache(maxsize=2)
 def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
     data = json.loads(DATA.read_text(encoding="utf-8"))
-    coeffs, kinds = corpus(data["seed"], data["per_kind"])
-    if not np.array_equal(coeffs, np.array(data["coeffs"])) or data["c_poly"] != C_POLY:
+    # The stored coefficients are the corpus: the clusters were computed for these bits.
+    # Regenerating them from the seed only guards against a changed generator: numpy's
+    # SIMD power differs in the last bits between CPUs (4.6e-15 relative seen on 21 rows
+    # between an Intel and an AMD machine), so it is compared to 1e-12, not bit for bit.
+    coeffs, kinds = np.array(data["coeffs"]), list(data["kinds"])
+    again, kinds_again = corpus(data["seed"], data["per_kind"])
+    if (kinds_again != kinds or not np.allclose(again, coeffs, rtol=1e-12, atol=0.0)
+            or data["c_poly"] != C_POLY):
         raise RuntimeError(f"{DATA} is stale: run python -m optics_checks.checks.roots")
     return coeffs, kinds, [[_decode(c) for c in row] for row in data["clusters"][dtype_name]]
 

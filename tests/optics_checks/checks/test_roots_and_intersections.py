@@ -52,3 +52,19 @@ def test_disk_with_radius_squared_confused_fails_random_rays():
 
     (res,) = run_checks(UnitDisk(), ["intersect_random_rays"])
     assert res.status == "failed" and res.counterexample["shape"] == "disk"
+
+
+def test_a_changed_generator_makes_the_stored_corpus_stale(tmp_path, monkeypatch):
+    import json
+
+    data = json.loads(R.DATA.read_text(encoding="utf-8"))
+    data["seed"] += 1  # the stored rows no longer come from the stored seed
+    path = tmp_path / "corpus.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    monkeypatch.setattr(R, "DATA", path)
+    R._table.cache_clear()
+    try:
+        with pytest.raises(RuntimeError, match="stale"):
+            R._table("float64")
+    finally:
+        R._table.cache_clear()
