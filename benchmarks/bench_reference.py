@@ -57,6 +57,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from benchmarks.bytecode import byte_compile  # noqa: E402
 from reference_tracer.povray.export import export_scene  # noqa: E402
 from reference_tracer.povray.run import povray_command  # noqa: E402
 from reference_tracer.render import with_overrides  # noqa: E402
@@ -228,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
     if shutil.which("povray") is None:
         print("POV-Ray is not installed: no ratio can be measured", file=sys.stderr)
         return 2
+    byte_compile()  # start as an installed package does (benchmarks/bytecode.py)
     results: dict = {}
     with tempfile.TemporaryDirectory(prefix="bench-") as tmp:
         tmp = Path(tmp)

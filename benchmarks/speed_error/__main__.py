@@ -84,7 +84,10 @@ def write_docs(out: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Parse ``argv``, write the report (and the docs with ``--docs``); the exit status."""
     args = parser().parse_args(argv)
+    from ..bytecode import byte_compile
     from .report import build_report
+
+    byte_compile()  # time the tracer as an installed package starts (benchmarks/bytecode.py)
 
     path = build_report(args.out, quick=args.quick, progress=not args.no_progress)
     print(f"wrote {path}")
