@@ -27,7 +27,7 @@ from .optics import reflect, refract
 from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
-from .vec import cols, normalize, set_cols
+from .vec import cols, dot, normalize, set_cols
 from .world import World
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
@@ -235,7 +235,7 @@ class Integrator:
             visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
             for ill in light.illuminate(hits.point):
                 l_hat = ill.wi  # (3, k, M)
-                n_dot_l = l_hat[0] * n[0] + l_hat[1] * n[1] + l_hat[2] * n[2]
+                n_dot_l = dot(l_hat, n)
                 lit = (n_dot_l > MIN_COS_LIGHT) & (ill.factor > 0.0)
                 if not lit.any():
                     continue
@@ -311,7 +311,7 @@ def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarra
     (docs/chapter-formulas.md §3), for eye directions ``e`` (3, M) and light directions
     ``l_hat`` (3, k, M)."""
     h = normalize((e[:, None, :] + l_hat).reshape(3, -1)).reshape(l_hat.shape)
-    return _power(np.maximum(h[0] * n[0] + h[1] * n[1] + h[2] * n[2], 0.0), shininess)
+    return _power(np.maximum(dot(h, n), 0.0), shininess)
 
 
 def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
