@@ -138,5 +138,12 @@ class Cone(Shape):
         return (rho < self.k * z) & (z < self.height)
 
     def bounding_sphere(self) -> BoundingSphere:
-        centre = 0.5 * (self.base + self.apex)
-        return BoundingSphere(centre, float(np.hypot(0.5 * self.height, self.radius)))
+        # The smallest sphere holding the base circle and the apex: centred on the axis
+        # at c = (h² − r²)/(2h) above the base, radius h − c, when that is above the
+        # base (h > r); else the base circle's own sphere. It is 7 % smaller than the
+        # sphere about the axis midpoint for the reference scene's h = 3, r = 1.
+        h, r = self.height, self.radius
+        c = (h * h - r * r) / (2.0 * h)
+        if c <= 0.0:
+            return BoundingSphere(self.base, r)
+        return BoundingSphere(self.base + (c / h) * (self.apex - self.base), float(np.hypot(c, r)))

@@ -85,3 +85,22 @@ def test_normals_refine_contains():
 def test_degenerate_apex_rejected():
     with pytest.raises(ShapeParameterError, match="apex must differ from base"):
         Cone((0, 0, 0), (0, 0, 0), 1.0)
+
+
+@pytest.mark.parametrize(("height", "radius"), [(3.0, 1.0), (1.0, 3.0), (2.0, 2.0), (1e-3, 1.0)])
+def test_bounding_sphere_is_the_smallest_holding_base_rim_and_apex(height, radius):
+    cone = Cone((1.0, -2.0, 0.5), (1.0, -2.0 + height, 0.5), radius)
+    s = cone.bounding_sphere()
+    c = s.centre.reshape(3)
+    ang = np.linspace(0.0, 2 * np.pi, 721)
+    rim = np.stack((1.0 + radius * np.cos(ang), np.full_like(ang, -2.0),
+                    0.5 + radius * np.sin(ang)))
+    d_rim = np.linalg.norm(rim - c[:, None], axis=0)
+    d_apex = np.linalg.norm(np.array([1.0, -2.0 + height, 0.5]) - c)
+    assert np.all(d_rim <= s.radius * (1 + 1e-12)) and d_apex <= s.radius * (1 + 1e-12)
+    # the smallest: the rim touches it, and so does the apex unless the rim's own
+    # sphere already holds it
+    assert np.max(d_rim) == pytest.approx(s.radius, rel=1e-12)
+    if height > radius:
+        assert d_apex == pytest.approx(s.radius, rel=1e-12)
+        assert s.radius < np.hypot(0.5 * height, radius)
