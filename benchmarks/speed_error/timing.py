@@ -360,7 +360,10 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
     The timed renders alternate: each of ``repeats`` rounds renders every tracer
     configuration and then every POV-Ray grid once, so a drift of the machine's speed
     (±10 % over minutes on the shared 2-core kind) falls on both renderers alike; each
-    point's time is the median of its rounds. The converged references are rendered
+    point's time is the median of its rounds. The two start-ups (a 1×1 tracer process,
+    POV-Ray on an empty scene) are measured once per round as well, beside the renders
+    they are subtracted from or added to (three runs in a row had given the tracer's
+    0.25 s and 0.33 s where 0.16–0.21 s is usual). The converged references are rendered
     (or read from the cache) first.
 
     Parameters
@@ -399,8 +402,6 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
             from reference_tracer.povray.run import povray_version
 
             res.povray_version = povray_version()
-            res.povray_startup = povray_startup(nthr, work)
-            res.tracer_startup = tracer_startup(work)
             nref = cfg.pov_reference_n
 
             def pov_ref():
@@ -414,13 +415,21 @@ def run_timing(cfg: TimingConfig, out_dir: Path,
                 res.povray_notes = grids[n][1]
         renders: dict = {key: [] for key in tracer}
         runs: dict = {n: [] for n in grids}
+        starts: dict = {"tracer": [], "povray": []}
         for _ in range(cfg.repeats):  # alternating rounds (see the doc above)
+            if pov:  # both start-ups in every round too, as the renders
+                starts["tracer"].append(tracer_startup(work, repeats=1))
             for key, d in tracer.items():
                 renders[key].append(render_tracer(d, nthr))
                 tick(1)
+            if pov:
+                starts["povray"].append(povray_startup(nthr, work, repeats=1))
             for n, (sdl, _) in grids.items():
                 runs[n].append(run_povray(sdl, w, h, nthr, work))
                 tick(1)
+        if pov:
+            res.povray_startup = statistics.median(starts["povray"])
+            res.tracer_startup = statistics.median(starts["tracer"])
     for (strategy, n), done in renders.items():
         img, _, st = done[-1]
         t = statistics.median(r[1] for r in done)
