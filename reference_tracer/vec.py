@@ -50,13 +50,15 @@ def rgb(a: np.ndarray) -> np.ndarray:
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise dot product of two ``(3, N)`` batches (either may be ``(3, 1)``; rows
-    broadcast as numpy does, so ``(3, k, M)`` against ``(3, M)`` gives ``(k, M)``)."""
+    broadcast as numpy does, so ``(3, k, M)`` against ``(3, M)`` gives ``(k, M)``).
+
+    Summed as ``(x·x' + y·y') + z·z'`` in place: the plain expression's bits with two
+    temporaries instead of five. Single 3-vectors give a scalar.
+    """
     r = a[0] * b[0]
     if r.ndim == 0:
         return r + a[1] * b[1] + a[2] * b[2]
-    t = a[1] * b[1]  # (x·x' + y·y') + z·z' in place: the same bits, fewer temporaries
-    if t.shape != r.shape:
-        return r + t + a[2] * b[2]
+    t = a[1] * b[1]
     r += t
     np.multiply(a[2], b[2], out=t)
     r += t
@@ -80,16 +82,8 @@ def _scaled_norm(a: np.ndarray) -> np.ndarray:
 def _length(a: np.ndarray) -> tuple[np.ndarray, bool]:
     """Column lengths, and whether every squared length was inside the safe range (then
     each length is the direct ``sqrt(x² + y² + z²)``, finite and > 0)."""
-    if a.ndim == 1:
-        s2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-        r = np.sqrt(s2)
-    else:  # (x² + y²) + z² in place: two temporaries instead of five, the same bits
-        s2 = a[0] * a[0]
-        r = a[1] * a[1]
-        s2 += r
-        np.multiply(a[2], a[2], out=r)
-        s2 += r
-        np.sqrt(s2, out=r)
+    s2 = dot(a, a)
+    r = np.sqrt(s2)
     # squared lengths within the safe range of the precision are computed directly;
     # outside it (1e-200 or 1e200 long in float64) the components are rescaled first
     prec = precision.of(s2)

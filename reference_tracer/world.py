@@ -105,23 +105,16 @@ class World:
         if bound is None:
             return None
         c, r = bound
-        # oc = c − o, b = oc·d, q = oc − b·d, |q|² ≤ r²: each step in place, in the
-        # order of the plain expressions (the same bits, a third of the temporaries)
-        oc0, oc1, oc2 = c[0] - o[0], c[1] - o[1], c[2] - o[2]
-        b = oc0 * d[0]
-        t = oc1 * d[1]
-        b += t
-        np.multiply(oc2, d[2], out=t)
-        b += t
-        if oc0.shape != b.shape:  # one origin for many directions: q needs its own rows
-            oc0, oc1, oc2 = (np.broadcast_to(x, b.shape).copy() for x in (oc0, oc1, oc2))
-        for q, di in ((oc0, d[0]), (oc1, d[1]), (oc2, d[2])):
+        # oc = c − o, b = oc·d, q = oc − b·d in place (the plain expressions' bits)
+        oc = [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
+        b = dot(oc, d)
+        if oc[0].shape != b.shape:  # one origin for many directions: q needs its own rows
+            oc = [np.broadcast_to(x, b.shape).copy() for x in oc]
+        t = np.empty_like(b)
+        for q, di in zip(oc, d, strict=True):
             np.multiply(b, di, out=t)
             q -= t
-            q *= q
-        oc0 += oc1
-        oc0 += oc2
-        near = oc0 <= r * r
+        near = dot(oc, oc) <= r * r
         np.add(b, r, out=t)
         near &= t > 0.0
         if t_max is not None:
