@@ -139,8 +139,8 @@ class Cone(Shape):
 
     def bounding_sphere(self) -> BoundingSphere:
         # The smallest sphere holding the base circle and the apex: centred on the axis
-        # at c = (h² − r²)/(2h) above the base, radius h − c, when that is above the
-        # base (h > r); else the base circle's own sphere. It is 7 % smaller than the
+        # at c = (h² − r²)/(2h) above the base, radius √(c² + r²) = h − c, when that is
+        # above the base (h > r); else the base circle's own sphere. It is 7 % smaller than the
         # sphere about the axis midpoint for the reference scene's h = 3, r = 1.
         h, r = self.height, self.radius
         c = (h * h - r * r) / (2.0 * h)

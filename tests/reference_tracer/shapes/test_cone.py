@@ -87,20 +87,53 @@ def test_degenerate_apex_rejected():
         Cone((0, 0, 0), (0, 0, 0), 1.0)
 
 
-@pytest.mark.parametrize(("height", "radius"), [(3.0, 1.0), (1.0, 3.0), (2.0, 2.0), (1e-3, 1.0)])
-def test_bounding_sphere_is_the_smallest_holding_base_rim_and_apex(height, radius):
-    cone = Cone((1.0, -2.0, 0.5), (1.0, -2.0 + height, 0.5), radius)
-    s = cone.bounding_sphere()
-    c = s.centre.reshape(3)
+def _smallest_enclosing(cone: Cone, centre: np.ndarray, radius: float) -> str | None:
+    """Why (centre, radius) is not the smallest sphere holding the cone's base rim and
+    apex (None when it is, to 1e-12 relative): the property the shape's bound must have."""
+    base, apex = cone.base.reshape(3), cone.apex.reshape(3)
+    u, v = np.linalg.svd((apex - base)[None, :])[2][1:]  # two axes across the cone
     ang = np.linspace(0.0, 2 * np.pi, 721)
-    rim = np.stack((1.0 + radius * np.cos(ang), np.full_like(ang, -2.0),
-                    0.5 + radius * np.sin(ang)))
-    d_rim = np.linalg.norm(rim - c[:, None], axis=0)
-    d_apex = np.linalg.norm(np.array([1.0, -2.0 + height, 0.5]) - c)
-    assert np.all(d_rim <= s.radius * (1 + 1e-12)) and d_apex <= s.radius * (1 + 1e-12)
-    # the smallest: the rim touches it, and so does the apex unless the rim's own
-    # sphere already holds it
-    assert np.max(d_rim) == pytest.approx(s.radius, rel=1e-12)
-    if height > radius:
-        assert d_apex == pytest.approx(s.radius, rel=1e-12)
-        assert s.radius < np.hypot(0.5 * height, radius)
+    rim = base[:, None] + cone.radius * (np.outer(u, np.cos(ang)) + np.outer(v, np.sin(ang)))
+    d_rim = np.linalg.norm(rim - centre[:, None], axis=0)
+    d_apex = float(np.linalg.norm(apex - centre))
+    far = max(float(np.max(d_rim)), d_apex)
+    if far > radius * (1 + 1e-12):
+        return f"a point of the cone is {far / radius - 1:.1e} outside"
+    if far < radius * (1 - 1e-12):  # nothing touches it: it could shrink
+        return f"the cone stays {1 - far / radius:.1e} inside"
+    if cone.height > cone.radius and abs(d_apex - float(np.max(d_rim))) > 1e-12 * radius:
+        return "apex and rim are not both on it: a smaller sphere exists"
+    return None
+
+
+CASES = [(3.0, 1.0), (1.0, 3.0), (2.0, 2.0), (1e-3, 1.0)]
+
+
+def _cone(height, radius):
+    return Cone((1.0, -2.0, 0.5), (1.0, -2.0 + height, 0.5), radius)
+
+
+@pytest.mark.parametrize(("height", "radius"), CASES)
+def test_bounding_sphere_is_the_smallest_holding_base_rim_and_apex(height, radius):
+    cone = _cone(height, radius)
+    s = cone.bounding_sphere()
+    assert _smallest_enclosing(cone, s.centre.reshape(3), s.radius) is None
+
+
+@pytest.mark.parametrize("scale", [1 - 1e-9, 1 + 1e-9])
+@pytest.mark.parametrize(("height", "radius"), CASES)
+def test_a_bound_off_by_1e9_is_rejected(height, radius, scale):
+    # negative controls of the property above: a sphere 1e-9 too small lets the cone out,
+    # one 1e-9 too large is not the smallest
+    cone = _cone(height, radius)
+    s = cone.bounding_sphere()
+    why = _smallest_enclosing(cone, s.centre.reshape(3), s.radius * scale)
+    assert why is not None and ("outside" if scale < 1 else "inside") in why
+
+
+def test_the_former_midpoint_bound_is_rejected():
+    # the sphere about the axis midpoint (the former bound) holds the cone but is 8 % larger
+    cone = _cone(3.0, 1.0)
+    mid = 0.5 * (cone.base + cone.apex).reshape(3)
+    why = _smallest_enclosing(cone, mid, float(np.hypot(1.5, 1.0)))
+    assert why is not None and "smaller sphere" in why
