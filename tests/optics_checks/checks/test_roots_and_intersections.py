@@ -54,17 +54,44 @@ def test_disk_with_radius_squared_confused_fails_random_rays():
     assert res.status == "failed" and res.counterexample["shape"] == "disk"
 
 
-def test_a_changed_generator_makes_the_stored_corpus_stale(tmp_path, monkeypatch):
+def _table_of(data, tmp_path, monkeypatch):
+    """R._table on a rewritten copy of the stored corpus."""
     import json
 
-    data = json.loads(R.DATA.read_text(encoding="utf-8"))
-    data["seed"] += 1  # the stored rows no longer come from the stored seed
     path = tmp_path / "corpus.json"
     path.write_text(json.dumps(data), encoding="utf-8")
     monkeypatch.setattr(R, "DATA", path)
     R._table.cache_clear()
     try:
-        with pytest.raises(RuntimeError, match="stale"):
-            R._table("float64")
+        return R._table("float64")
     finally:
         R._table.cache_clear()
+
+
+def _stored():
+    import json
+
+    return json.loads(R.DATA.read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize("change", ["seed", "kinds", "coefficient 1e-10"])
+def test_a_changed_generator_makes_the_stored_corpus_stale(change, tmp_path, monkeypatch):
+    data = _stored()
+    if change == "seed":  # the stored rows no longer come from the stored seed
+        data["seed"] += 1
+    elif change == "kinds":
+        data["kinds"][0] = "simple"
+    else:  # a generator drifting by 1e-10 in one coefficient: 100 times the tolerance
+        data["coeffs"][5][2] *= 1 + 1e-10
+    with pytest.raises(RuntimeError, match="stale"):
+        _table_of(data, tmp_path, monkeypatch)
+
+
+def test_last_bit_drift_between_cpus_is_not_stale(tmp_path, monkeypatch):
+    # numpy's SIMD power moved 21 rows by up to 4.6e-15 between an Intel and an AMD
+    # machine; a drift of 1e-14 in one coefficient keeps the stored rows, bit for bit
+    data = _stored()
+    data["coeffs"][5][2] *= 1 + 1e-14
+    stored_row = list(data["coeffs"][5])
+    coeffs, _, _ = _table_of(data, tmp_path, monkeypatch)
+    assert coeffs[5].tolist() == stored_row
