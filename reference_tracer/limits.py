@@ -77,10 +77,11 @@ MAX_PIXELS = 1 << 24
 #: stack (media.py) grows whenever a ray is nested one solid deeper than it holds.
 MAX_TRANSPARENT_SOLIDS: int | None = None
 
-#: Objects and lights (not counting ambient terms) in one scene: shadow-ray culling keeps
-#: a mask per object over a shadow batch and every query is linear in the object count;
-#: each light costs a pass over all objects per generation (arch-core's numbers).
-MAX_OBJECTS = 1024
+#: Objects and lights (not counting ambient terms) in one scene. From 64 objects on the
+#: queries go through a BVH (bvh.py), logarithmic in the object count, with no per-object
+#: culling masks; what bounds the objects is memory and the scene's loading time (peak
+#: RSS and time at 100,000 spheres: docs/speed.md §Many objects).
+MAX_OBJECTS = 100_000
 MAX_LIGHTS = 64
 
 #: Recursion level (scene ``max_depth`` and ``--depth``).

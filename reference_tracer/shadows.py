@@ -47,7 +47,8 @@ class Visibility:
             self.origin = hits.lit_origin
         elif light.casts_shadows and not follow and bounds is not None:
             self.side = _light_side(hits, *bounds)
-        if light.casts_shadows and bounds is not None and bounds[1] > 0.0:
+        if (light.casts_shadows and bounds is not None and bounds[1] > 0.0
+                and world.shadow_culling):
             side = np.where(hits.front, 1, -1).astype(np.int8) if follow else self.side
             self.masks, self.crossed = world.occluder_masks(
                 hits.point, *bounds, own=hits.obj, side=side)

@@ -1,10 +1,13 @@
 """Ray queries against all the objects of a scene: nearest hit and shadow transmittance.
 
-The world is the closest-hit reduction over its shapes (a few analytic objects, so a
-linear list beats any acceleration structure). Both queries are built on each shape's
-``roots``; they differ in what they keep:
+The world is the closest-hit reduction over its shapes. Few objects are scanned in a
+list, each behind its bounding sphere; from :data:`BVH_MIN_OBJECTS` bounded objects on,
+a BVH (:mod:`reference_tracer.bvh`) proposes the (ray, object) pairs to test instead,
+and the same tests decide them, so both give the same bits (docs/architecture.md §BVH).
+Both queries are built on each shape's ``roots``; they differ in what they keep:
 
-* :meth:`World.nearest` keeps the first root ``t > 0`` over all objects;
+* :meth:`World.nearest` keeps the first root ``t > t_min`` over all objects, the
+  lowest object index among equal ``t``;
 * :meth:`World.transmittance` multiplies the filters of everything between a shading
   point and a light (docs/chapter-formulas.md §2): an opaque object gives 0; a transparent one
   multiplies by ``S = kt·color`` once (``filter = "object"``, the chapter) or once per
@@ -19,10 +22,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import precision
+from .bvh import BVH, ranks
 from .hits import Hits
 from .scene import Scene
 from .shapes.base import Shape
+from .stacked import Stacks
 from .vec import cols, dot, norm, rgb, set_cols
+
+#: Bounded objects from which the queries go through a BVH instead of the linear scan:
+#: measured where the two cost the same (docs/speed.md §Many objects).
+BVH_MIN_OBJECTS = 64
+#: Leaves each ray takes per round of the nearest-hit and shadow queries: a ray whose
+#: nearest hit (or opaque blocker) comes before its next leaf stops there.
+LEAVES_PER_ROUND = 2
 
 
 @dataclass
@@ -42,16 +54,54 @@ class ObjectTable:
     magnitude: np.ndarray  # Shape.magnitude(), for the spawn offset
 
 
-def first_positive(r: np.ndarray) -> np.ndarray:
-    """The smallest root ``> 0`` of an ascending ``(K, N)`` root stack (inf if none)."""
-    t = np.where(r[-1] > 0.0, r[-1], np.inf)
+def first_positive(r: np.ndarray, t_min: float = 0.0) -> np.ndarray:
+    """The smallest root ``> t_min`` of an ascending ``(K, N)`` root stack (inf if none)."""
+    t = np.where(r[-1] > t_min, r[-1], np.inf)
     for k in range(r.shape[0] - 2, -1, -1):
-        t = np.where(r[k] > 0.0, r[k], t)
+        t = np.where(r[k] > t_min, r[k], t)
     return t
 
 
+def reach(c: np.ndarray, r, o: np.ndarray, d: np.ndarray,
+          t_max: np.ndarray | None = None) -> np.ndarray:
+    """Which rays ``o + t·d`` meet the sphere (c, r) within ``(0, t_max)``, bool (N,).
+
+    One sphere (``c`` (3, 1), ``r`` a scalar) for many rays, or one per ray (``c``
+    (3, N), ``r`` (N,)): the same operations on the same numbers either way.
+    """
+    # oc = c − o, b = oc·d, q = oc − b·d in place (the plain expressions' bits)
+    oc = [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
+    b = dot(oc, d)
+    if oc[0].shape != b.shape:  # one origin for many directions: q needs its own rows
+        oc = [np.broadcast_to(x, b.shape).copy() for x in oc]
+    t = np.empty_like(b)
+    for q, di in zip(oc, d, strict=True):
+        np.multiply(b, di, out=t)
+        q -= t
+    near = dot(oc, oc) <= r * r
+    np.add(b, r, out=t)
+    near &= t > 0.0
+    if t_max is not None:
+        np.subtract(b, r, out=t)
+        near &= t < t_max
+    return near
+
+
 class World:
-    """The geometry of a scene and its per-object constants."""
+    """The geometry of a scene and its per-object constants.
+
+    Subclasses change the queries' tolerances through two hooks: ``min_hit_distance``
+    (roots at or below it are not hits) and ``shadow_culling`` (False: no
+    :meth:`occluder_masks`, every shadow ray traced against every object it may meet).
+    """
+
+    #: Nearest hits are the first roots ``t > min_hit_distance``.
+    min_hit_distance: float = 0.0
+    #: Whether shadow rays are culled by :meth:`occluder_masks` (off with a BVH, whose
+    #: pairs already leave out what the culling would).
+    shadow_culling: bool = True
+    #: See :data:`BVH_MIN_OBJECTS` (a class attribute, so that a test can move it).
+    bvh_min_objects: int = BVH_MIN_OBJECTS
 
     def __init__(self, scene: Scene):
         self.scene = scene
@@ -94,6 +144,34 @@ class World:
         # filters equal in all channels: they keep a one-row transmittance one row
         self.gray = [bool(np.all(self.table.filter[:, i] == self.table.filter[0, i]))
                      for i in range(k)]
+        self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
+        self.bvh = self._tree() if k - len(self.unbounded) >= self.bvh_min_objects else None
+        self.shadow_culling = type(self).shadow_culling and self.bvh is None
+
+    def _tree(self) -> BVH | None:
+        """The BVH over the bounded objects' boxes, with the per-object arrays its pairs
+        are tested with (None when a bound radius is not in the render's precision:
+        the pair test would not repeat the scan's arithmetic)."""
+        bounded = np.array([i for i, b in enumerate(self.bounds) if b is not None])
+        radii = [np.asarray(self.bounds[i][1]) for i in bounded]
+        if any(r.dtype != self.dtype for r in radii):
+            return None
+        k = len(self.shapes)
+        self.bound_c = np.zeros((3, k), dtype=self.dtype)
+        self.bound_r = np.zeros(k, dtype=self.dtype)
+        self.bound_c[:, bounded] = np.concatenate([self.bounds[i][0] for i in bounded], axis=1)
+        self.bound_r[bounded] = radii
+        self.is_opaque = self.table.kt == 0.0
+        self.is_gray = np.array(self.gray, dtype=bool)
+        self.stacks = Stacks(self.shapes)
+        # Boxes of the bounding spheres, grown far beyond the rounding of the slab test and
+        # of the roots (a near-tangent root moves by ~sqrt(eps) of the size)
+        c = self.bound_c[:, bounded].astype(np.float64)
+        r = self.bound_r[bounded].astype(np.float64)
+        grow = 16.0 * np.sqrt(self.precision.eps) * (np.max(np.abs(c), axis=0) + r) + 1e-300
+        tree = BVH(c - (r + grow), c + (r + grow))
+        tree.slots = np.where(tree.slots >= 0, bounded[np.maximum(tree.slots, 0)], -1)
+        return tree
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
@@ -104,23 +182,7 @@ class World:
         bound = self.bounds[i]
         if bound is None:
             return None
-        c, r = bound
-        # oc = c − o, b = oc·d, q = oc − b·d in place (the plain expressions' bits)
-        oc = [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
-        b = dot(oc, d)
-        if oc[0].shape != b.shape:  # one origin for many directions: q needs its own rows
-            oc = [np.broadcast_to(x, b.shape).copy() for x in oc]
-        t = np.empty_like(b)
-        for q, di in zip(oc, d, strict=True):
-            np.multiply(b, di, out=t)
-            q -= t
-        near = dot(oc, oc) <= r * r
-        np.add(b, r, out=t)
-        near &= t > 0.0
-        if t_max is not None:
-            np.subtract(b, r, out=t)
-            near &= t < t_max
-        return np.flatnonzero(near)
+        return np.flatnonzero(reach(*bound, o, d, t_max))
 
     def occluder_masks(self, p: np.ndarray, centre: np.ndarray, radius: float,
                        own: np.ndarray, side: np.ndarray
@@ -215,41 +277,109 @@ class World:
                 masks[i][mine[sup]] = False
 
     def intersect(self, o: np.ndarray, d: np.ndarray) -> Hits:
-        """The first hits of rays ``o + t·d`` (3, N), ``t > 0``, prepared for shading."""
-        t, obj = self.nearest(o, d)
+        """The first hits of rays ``o + t·d`` (3, N), ``t > min_hit_distance``, prepared
+        for shading."""
+        t, obj = self.nearest(o, d, self.min_hit_distance)
         ray = np.flatnonzero(obj >= 0)
         t, obj, dh = t[ray], obj[ray], cols(d, ray)
         p = cols(o, ray) + t * dh
         normal = np.empty_like(p)
-        for i in np.flatnonzero(np.bincount(obj, minlength=len(self.shapes))):
-            m = np.flatnonzero(obj == i)
-            p_i = self.shapes[i].refine(cols(p, m))
+        for m, shape in self._by_shape(obj):
+            p_i = shape.refine(cols(p, m))
             set_cols(p, m, p_i)
-            set_cols(normal, m, self.shapes[i].normal(p_i))
+            set_cols(normal, m, shape.normal(p_i))
         front = dot(dh, normal) < 0.0
         # N faces the incoming ray (docs/chapter-formulas.md §1)
         facing = np.where(front, normal, -normal)
         return Hits(ray, t, p, normal, facing, front, obj, self.table)
 
-    def nearest(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Nearest hit distance ``t > 0`` (inf on a miss) and object index (-1 on a miss)."""
+    def _by_shape(self, obj: np.ndarray):
+        """``(selection, shape)`` for the entries of ``obj``: per object in the linear
+        scan, per stack of like shapes (stacked.py) and per other object with a BVH."""
+        if self.bvh is not None:
+            yield from self.stacks.groups(obj)
+            return
+        for i in np.flatnonzero(np.bincount(obj, minlength=len(self.shapes))):
+            yield np.flatnonzero(obj == i), self.shapes[i]
+
+    def nearest(self, o: np.ndarray, d: np.ndarray,
+                t_min: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Nearest hit distance ``t > t_min`` (inf on a miss) and object index (-1 on a
+        miss; the lowest index among objects hit at the same ``t``)."""
         n = o.shape[1]
         t_best = np.full(n, np.inf, dtype=self.dtype)
         obj = np.full(n, -1, dtype=np.int64)
-        for i, shape in enumerate(self.shapes):
+        scan = self.unbounded if self.bvh is not None else range(len(self.shapes))
+        for i in scan:
+            shape = self.shapes[i]
             idx = self.candidates(i, o, d)
             if idx is None:
-                t = first_positive(shape.roots(o, d))
+                t = first_positive(shape.roots(o, d), t_min)
                 closer = t < t_best
                 t_best = np.where(closer, t, t_best)
                 set_cols(obj, closer, i)
             elif idx.size:
-                t = first_positive(shape.roots(cols(o, idx), cols(d, idx)))
+                t = first_positive(shape.roots(cols(o, idx), cols(d, idx)), t_min)
                 closer = np.flatnonzero(t < t_best[idx])
                 won = idx[closer]
                 t_best[won] = t[closer]
                 obj[won] = i
+        if self.bvh is not None:
+            self._nearest_in_tree(o, d, t_min, t_best, obj)
         return t_best, obj
+
+    def _pairs(self, o: np.ndarray, d: np.ndarray, t_lo, t_hi: np.ndarray):
+        """The BVH's (ray, leaf) pairs within ``[t_lo, t_hi]``, sorted by ray and entry
+        distance, with each pair's rank along its ray."""
+        with np.errstate(divide="ignore"):
+            inv = 1.0 / d.astype(np.float64)
+        ray, leaf, enter = self.bvh.leaves(o.astype(np.float64), inv, t_lo,
+                                           t_hi.astype(np.float64))
+        order = np.lexsort((enter, ray))
+        ray, leaf, enter = ray[order], leaf[order], enter[order]
+        return ray, leaf, enter, ranks(ray)
+
+    def _objects(self, ray: np.ndarray, leaf: np.ndarray, o, d, t_max=None):
+        """The (ray, object) pairs of (ray, leaf) pairs whose ray reaches the object's
+        bounding sphere (:func:`reach`, the scan's test), with their rays' o and d."""
+        ob = self.bvh.slots[leaf].ravel()
+        rr = np.repeat(ray, self.bvh.slots.shape[1])
+        keep = ob >= 0
+        ob, rr = ob[keep], rr[keep]
+        o_p, d_p = cols(o, rr), cols(d, rr)
+        near = reach(cols(self.bound_c, ob), self.bound_r[ob], o_p, d_p,
+                     None if t_max is None else t_max[rr])
+        return rr[near], ob[near], cols(o_p, near), cols(d_p, near)
+
+    def _nearest_in_tree(self, o, d, t_min, t_best, obj) -> None:
+        """Lower ``t_best``/``obj`` in place with the bounded objects, leaf by leaf along
+        each ray (the order only saves work: the minimum of (t, index) is the same)."""
+        ray, leaf, enter, rank = self._pairs(o, d, t_min, t_best)
+        step = 0
+        while ray.size:
+            step += LEAVES_PER_ROUND
+            live = enter <= t_best[ray]  # a box entered beyond the best holds no closer root
+            now = live & (rank < step)
+            later = live & ~now
+            rr, ob, o_p, d_p = self._objects(ray[now], leaf[now], o, d)
+            ray, leaf, enter, rank = ray[later], leaf[later], enter[later], rank[later]
+            if not rr.size:
+                continue
+            t = np.empty(rr.size, dtype=self.dtype)
+            for m, shape in self.stacks.groups(ob):
+                t[m] = first_positive(shape.roots(cols(o_p, m), cols(d_p, m)), t_min)
+            hit = np.flatnonzero(t < np.inf)
+            if not hit.size:
+                continue
+            rr, ob, t = rr[hit], ob[hit], t[hit]
+            first = np.lexsort((ob, t, rr))  # per ray: smallest t, then lowest index
+            rr, ob, t = rr[first], ob[first], t[first]
+            head = np.r_[True, rr[1:] != rr[:-1]]
+            rr, ob, t = rr[head], ob[head], t[head]
+            tb = t_best[rr]
+            won = (t < tb) | ((t == tb) & (ob < obj[rr]))
+            t_best[rr[won]] = t[won]
+            obj[rr[won]] = ob[won]
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
                       filter_mode: str, maybe: list[np.ndarray | None] | None = None,
@@ -261,8 +391,11 @@ class World:
         ``maybe`` optionally gives, per object, a boolean mask over the rays outside
         which the object certainly does not block, and ``crossed`` the rays that surely
         cross its surface once without needing its roots (both from
-        :meth:`occluder_masks`; a ray is in at most one of them per object).
+        :meth:`occluder_masks`; a ray is in at most one of them per object). With a BVH
+        there is no culling (``shadow_culling`` is off): both are None.
         """
+        if self.bvh is not None:
+            return self._transmittance_in_tree(o, d, t_max, filter_mode)
         n = o.shape[1]
         trans = np.ones((1, n), dtype=self.dtype)
         alive = np.ones(n, dtype=bool)
@@ -338,29 +471,112 @@ class World:
         elif rays.size:
             o_i, d_i, tm = cols(o, rays), cols(d, rays), t_max[rays]
         if rays.size:
-            shape = self.shapes[i]
-            rest = None  # the rays the roots decide (None: all)
-            sure = shape.occludes(o_i, d_i, tm) if i in self.certified else None
-            if sure is not None:
-                rest = np.flatnonzero(~sure)
-                o_i, d_i, tm = cols(o_i, rest), cols(d_i, rest), tm[rest]
-            clear = shape.clears(o_i, d_i, tm) if i in self.certified else None
-            if clear is not None:
-                left = np.flatnonzero(~clear)
-                rest = left if rest is None else rest[left]
-                o_i, d_i, tm = cols(o_i, left), cols(d_i, left), tm[left]
-            r = shape.roots(o_i, d_i)
-            hit = (r[0] > 0.0) & (r[0] < tm)
-            for k in range(1, r.shape[0]):
-                hit |= (r[k] > 0.0) & (r[k] < tm)
-            if rest is not None:
-                verdict = np.zeros(rays.size, dtype=bool) if sure is None else sure
-                verdict[rest] = hit
-                hit = verdict
-            gone.append(cols(rays, hit))
+            gone.append(cols(rays, self._segment_hits(self.shapes[i], i in self.certified,
+                                                      o_i, d_i, tm)))
         if crossed is not None:
             gone.append(np.flatnonzero(crossed & alive))
         return np.concatenate(gone) if gone else np.zeros(0, dtype=np.int64)
+
+    @staticmethod
+    def _segment_hits(shape: Shape, certified: bool, o: np.ndarray, d: np.ndarray,
+                      tm: np.ndarray) -> np.ndarray:
+        """Which segments ``o + t·d``, ``0 < t < tm``, cross ``shape`` (bool): its
+        certificates (Shape.occludes, Shape.clears) first when it has them, then its roots."""
+        n, rest = tm.size, None  # rest: the rays the roots decide (None: all)
+        sure = shape.occludes(o, d, tm) if certified else None
+        if sure is not None:
+            rest = np.flatnonzero(~sure)
+            o, d, tm = cols(o, rest), cols(d, rest), tm[rest]
+        clear = shape.clears(o, d, tm) if certified else None
+        if clear is not None:
+            left = np.flatnonzero(~clear)
+            rest = left if rest is None else rest[left]
+            o, d, tm = cols(o, left), cols(d, left), tm[left]
+        r = shape.roots(o, d)
+        hit = (r[0] > 0.0) & (r[0] < tm)
+        for k in range(1, r.shape[0]):
+            hit |= (r[k] > 0.0) & (r[k] < tm)
+        if rest is not None:
+            verdict = np.zeros(n, dtype=bool) if sure is None else sure
+            verdict[rest] = hit
+            hit = verdict
+        return hit
+
+    def _transmittance_in_tree(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
+                               filter_mode: str) -> np.ndarray:
+        """:meth:`transmittance` with the BVH: the same per-object verdicts on the pairs it
+        proposes, nearest leaves first; a ray stops at its first opaque blocker, and the
+        filters it crosses are multiplied in object order, as the scan does."""
+        n = o.shape[1]
+        alive = np.ones(n, dtype=bool)
+        rec_ray, rec_obj, rec_cross = [], [], []
+
+        def crossings(shape, o_p, d_p, tm):
+            r = shape.roots(o_p, d_p)
+            return ((r > 0.0) & (r < tm)).sum(axis=0)
+
+        for i in self.unbounded:  # unbounded: every live ray, as the scan tests them
+            live = np.flatnonzero(alive)
+            if not live.size:
+                break
+            o_l, d_l, tm = cols(o, live), cols(d, live), t_max[live]
+            if self.is_opaque[i]:
+                alive[live[self._segment_hits(self.shapes[i], i in self.certified,
+                                              o_l, d_l, tm)]] = False
+            else:
+                c = crossings(self.shapes[i], o_l, d_l, tm)
+                hit = c > 0
+                rec_ray.append(live[hit])
+                rec_obj.append(np.full(int(hit.sum()), i))
+                rec_cross.append(c[hit])
+        ray, leaf, enter, rank = self._pairs(o, d, 0.0, t_max)
+        step = 0
+        while ray.size:
+            step += LEAVES_PER_ROUND
+            live = alive[ray]
+            now = live & (rank < step)
+            later = live & ~now
+            rr, ob, o_p, d_p = self._objects(ray[now], leaf[now], o, d, t_max)
+            ray, leaf, rank = ray[later], leaf[later], rank[later]
+            keep = alive[rr]
+            rr, ob, o_p, d_p = rr[keep], ob[keep], cols(o_p, keep), cols(d_p, keep)
+            for m, shape in self.stacks.groups(ob):
+                tm = t_max[rr[m]]
+                if self.stacks.group[ob[m[0]]] < 0 and self.is_opaque[ob[m[0]]]:
+                    alive[rr[m[self._segment_hits(shape, int(ob[m[0]]) in self.certified,
+                                                  cols(o_p, m), cols(d_p, m), tm)]]] = False
+                    continue
+                c = crossings(shape, cols(o_p, m), cols(d_p, m), tm)
+                opaque = self.is_opaque[ob[m]]
+                alive[rr[m[opaque & (c > 0)]]] = False
+                hit = ~opaque & (c > 0)
+                rec_ray.append(rr[m[hit]])
+                rec_obj.append(ob[m[hit]])
+                rec_cross.append(c[hit])
+        return self._filters(alive, rec_ray, rec_obj, rec_cross, filter_mode)
+
+    def _filters(self, alive, rec_ray, rec_obj, rec_cross, filter_mode) -> np.ndarray:
+        """Transmittance ``(C, N)`` of rays with crossings (ray, object, count): 0 where
+        not ``alive``, else the product of the filters in object order."""
+        n = alive.size
+        trans = np.ones((3, n), dtype=self.dtype)
+        if rec_ray:
+            ray, ob, c = np.concatenate(rec_ray), np.concatenate(rec_obj), np.concatenate(rec_cross)
+            keep = alive[ray]
+            ray, ob, c = ray[keep], ob[keep], c[keep]
+            order = np.lexsort((ob, ray))
+            ray, ob, c = ray[order], ob[order], c[order]
+            rank = ranks(ray)
+            for k in range(int(rank.max()) + 1 if rank.size else 0):
+                at = rank == k
+                g, s = ray[at], cols(self.table.filter, ob[at])
+                set_cols(trans, g, cols(trans, g) * (s if filter_mode == "object"
+                                                     else s ** c[at]))
+            colored = ob.size and not self.is_gray[ob].all()
+        else:
+            colored = False
+        set_cols(trans, np.flatnonzero(~alive), 0.0)
+        return trans if colored else trans[:1].copy()
 
     def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
         """Indices of the live rays that reach object i's bounding sphere, and their roots."""

@@ -180,22 +180,11 @@ class PovrayToleranceWorld(World):
     :func:`contact_pixels`, not from this class.
     """
 
-    def nearest(self, o, d):
-        """Nearest hit ignoring roots closer than POV-Ray's MIN_ISECT_DEPTH (§7, §10.2)."""
-        n = o.shape[1]
-        t_best = np.full(n, np.inf)
-        obj = np.full(n, -1, dtype=np.int64)
-        for i, shape in enumerate(self.shapes):
-            r = shape.roots(o, d)
-            t = np.where(r >= POV_MIN_ISECT_DEPTH, r, np.inf).min(axis=0)
-            closer = t < t_best
-            t_best = np.where(closer, t, t_best)
-            obj[closer] = i
-        return t_best, obj
-
-    def occluder_masks(self, p, centre, radius, own, side):
-        """No culling: POV-Ray's tolerances make the exact crossing rules inapplicable."""
-        return [None] * len(self.shapes), None
+    #: Roots below POV-Ray's MIN_ISECT_DEPTH are not hits (§7, §10.2): ``t > nextafter(1e-4,
+    #: 0)`` is ``t ≥ 1e-4`` exactly.
+    min_hit_distance = float(np.nextafter(POV_MIN_ISECT_DEPTH, 0.0))
+    #: No culling: POV-Ray's tolerances make the exact crossing rules inapplicable.
+    shadow_culling = False
 
     def transmittance(self, o, d, t_max, filter_mode, maybe=None, crossed=None):
         """Filters of the surfaces crossed, each more than 1e-3 past the last (§5)."""

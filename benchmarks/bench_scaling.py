@@ -1,0 +1,156 @@
+"""Cost against the number of objects: the tracer (BVH, reference_tracer/bvh.py) and POV-Ray.
+
+The scene (:func:`spheres_scene`): N matte spheres of radius 0.5 resting on a plane, at
+seeded random places in a square whose side grows as √N (the density stays the same),
+one point light and an ambient term, 320×240, ``max_depth = 3``, the camera framing the
+whole square. Each N is timed as whole processes (scene file in, PNG out), tracer and
+POV-Ray ``+WT<threads>`` in alternating pairs (the order flips every pair), as
+benchmarks/bench_reference.py does; reported: per N the medians, the ratio of the
+medians and the median of the per-pair ratios, and a log-log plot of time against N.
+
+Usage::
+
+    python benchmarks/bench_scaling.py [--n 1,10,100,1000,10000,100000] [--runs 3]
+                                       [--big-runs 1] [--plot scaling.png] [--json out.json]
+                                       [--tracer-python PATH --tracer-root DIR]
+
+``--big-runs`` pairs are used for N ≥ 10,000. ``--tracer-root`` times another checkout's
+tracer (e.g. the main branch, as a baseline) with its own interpreter.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import tomli_w
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks.bench_reference import _pov_cmd, _run  # noqa: E402
+from benchmarks.bytecode import byte_compile  # noqa: E402
+from reference_tracer.povray.export import export_scene  # noqa: E402
+from reference_tracer.scene import parse_scene  # noqa: E402
+
+WIDTH, HEIGHT = 320, 240
+
+
+def spheres_scene(n: int, seed: int = 0) -> dict:
+    """N matte spheres (r = 0.5) on the plane z = 0 in a square of side max(4, 2√N)."""
+    side = max(4.0, 2.0 * np.sqrt(n))
+    rng = np.random.default_rng(seed + n)
+    xy = rng.uniform(-side / 2, side / 2, size=(n, 2))
+    objects = [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "floor"}]
+    objects += [{"shape": "sphere", "center": [float(x), float(y), 0.5], "radius": 0.5,
+                 "material": "matte"} for x, y in xy]
+    return {
+        "camera": {"position": [0.0, -0.9 * side, 0.75 * side], "look_at": [0, 0, 0],
+                   "up": [0, 0, 1], "fov": 60},
+        "image": {"width": WIDTH, "height": HEIGHT, "max_depth": 3,
+                  "background": [0.05, 0.05, 0.1]},
+        "materials": {"floor": {"color": [0.8, 0.8, 0.8], "ks": 0.0},
+                      "matte": {"color": [0.9, 0.4, 0.2], "ks": 0.0}},
+        "objects": objects,
+        "lights": [{"type": "ambient", "color": [1, 1, 1]},
+                   {"type": "point", "position": [0.5 * side, -0.5 * side, side],
+                    "color": [1, 1, 1]}],
+    }
+
+
+def write_scene(n: int, tmp: Path) -> tuple[Path, Path]:
+    """The scene as TOML (for the tracer) and as POV-Ray SDL; their paths."""
+    data = spheres_scene(n)
+    toml = tmp / f"spheres-{n}.toml"
+    toml.write_text(tomli_w.dumps(data), encoding="utf-8")
+    pov = tmp / f"spheres-{n}.pov"
+    pov.write_text(export_scene(parse_scene(data), approximate=True).sdl, encoding="utf-8")
+    return toml, pov
+
+
+def tracer_cmd(python: str, scene: Path, png: Path) -> list[str]:
+    return [python, "-m", "reference_tracer", "render", str(scene), "-o", str(png),
+            "--width", str(WIDTH), "--height", str(HEIGHT), "-q"]
+
+
+def measure(n: int, runs: int, threads: int, tmp: Path, python: str, cwd: Path) -> dict:
+    """``runs`` alternating whole-process pairs at N objects."""
+    toml, pov = write_scene(n, tmp)
+    tracer = tracer_cmd(python, toml, tmp / f"t-{n}.png")
+    povray = _pov_cmd(pov, tmp / f"p-{n}.png", WIDTH, HEIGHT, threads)
+    t, p = [], []
+    for i in range(runs):
+        order = ((tracer, t), (povray, p)) if i % 2 == 0 else ((povray, p), (tracer, t))
+        for cmd, acc in order:
+            acc.append(_run(cmd, cwd if cmd is tracer else tmp)[0])
+    return {"n": n, "runs": runs, "tracer": t, "povray": p,
+            "tracer_median": statistics.median(t), "povray_median": statistics.median(p),
+            "ratio": statistics.median(t) / statistics.median(p),
+            "pair_ratio": statistics.median(a / b for a, b in zip(t, p, strict=True))}
+
+
+def plot(results: list[dict], path: Path, threads: int) -> None:
+    """Log-log wall time against N for both renderers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = [r["n"] for r in results]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.loglog(n, [r["tracer_median"] for r in results], "o-", label="reference tracer (BVH)")
+    ax.loglog(n, [r["povray_median"] for r in results], "s-", label=f"POV-Ray 3.7 +WT{threads}")
+    ax.set_xlabel("spheres N")
+    ax.set_ylabel(f"wall time, whole process, s ({WIDTH}×{HEIGHT})")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", default="1,10,100,1000,10000,100000")
+    ap.add_argument("--runs", type=int, default=3, help="alternating pairs per N < 10,000")
+    ap.add_argument("--big-runs", type=int, default=1, help="pairs per N ≥ 10,000")
+    ap.add_argument("--pov-threads", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--plot")
+    ap.add_argument("--json")
+    ap.add_argument("--tracer-python", default=sys.executable)
+    ap.add_argument("--tracer-root", type=Path, default=ROOT)
+    args = ap.parse_args(argv)
+    if shutil.which("povray") is None:
+        print("POV-Ray is not installed: no ratio can be measured", file=sys.stderr)
+        return 2
+    byte_compile()
+    results = []
+    with tempfile.TemporaryDirectory(prefix="scaling-") as tmp:
+        for n in (int(x) for x in args.n.split(",")):
+            runs = args.runs if n < 10_000 else args.big_runs
+            results.append(measure(n, runs, args.pov_threads, Path(tmp), args.tracer_python,
+                                   args.tracer_root))
+            r = results[-1]
+            print(f"N={n}: tracer {r['tracer_median']:.2f} s, POV-Ray {r['povray_median']:.2f} s",
+                  file=sys.stderr)
+    print(f"| N | pairs | tracer wall s | POV-Ray +WT{args.pov_threads} wall s | ratio (pairs) |")
+    print("|---|---|---|---|---|")
+    for r in results:
+        print(f"| {r['n']:,} | {r['runs']} | {r['tracer_median']:.2f} | {r['povray_median']:.2f} | "
+              f"**{r['ratio']:.2f}** ({r['pair_ratio']:.2f}) |")
+    if args.plot:
+        plot(results, Path(args.plot), args.pov_threads)
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
