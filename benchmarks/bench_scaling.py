@@ -1,6 +1,7 @@
 """Cost against the number of objects: the tracer (BVH, reference_tracer/bvh.py) and POV-Ray.
 
-The scene (:func:`spheres_scene`): N matte spheres of radius 0.5 resting on a plane, at
+The scene (:func:`spheres_scene`): N objects, N − 1 matte spheres of radius 0.5 resting
+on a plane, at
 seeded random places in a square whose side grows as √N (the density stays the same),
 one point light and an ambient term, 320×240, ``max_depth = 3``, the camera framing the
 whole square. Each N is timed as whole processes (scene file in, PNG out), tracer and
@@ -45,10 +46,11 @@ WIDTH, HEIGHT = 320, 240
 
 
 def spheres_scene(n: int, seed: int = 0) -> dict:
-    """N matte spheres (r = 0.5) on the plane z = 0 in a square of side max(4, 2√N)."""
+    """N objects: the plane z = 0 and N − 1 matte spheres (r = 0.5) resting on it in a
+    square of side max(4, 2√N) (N counts the plane, so that N = 100,000 is the cap)."""
     side = max(4.0, 2.0 * np.sqrt(n))
     rng = np.random.default_rng(seed + n)
-    xy = rng.uniform(-side / 2, side / 2, size=(n, 2))
+    xy = rng.uniform(-side / 2, side / 2, size=(n - 1, 2))
     objects = [{"shape": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "floor"}]
     objects += [{"shape": "sphere", "center": [float(x), float(y), 0.5], "radius": 0.5,
                  "material": "matte"} for x, y in xy]

@@ -21,7 +21,11 @@ import numpy as np
 
 #: Objects per leaf. Measured on the spheres-over-a-plane scene of
 #: benchmarks/bench_scaling.py (docs/speed.md §Many objects): 4 and 16 are slower.
-LEAF_SIZE = 8
+LEAF_SIZE = 4
+#: (ray, node) pairs one traversal level may hold (~200 bytes each at their peak): a
+#: batch of rays that would need more is traversed in halves (:meth:`BVH.batches`), so
+#: memory is bounded however many boxes a ray meets.
+MAX_PAIRS = 1 << 19
 
 
 def _morton(centre: np.ndarray) -> np.ndarray:
@@ -73,44 +77,67 @@ class BVH:
             self.full.append(full)
         self.levels.reverse()
         self.full.reverse()
+        #: per level, (6, 2^l): lo and hi as rows, one gather per level
+        self.rows = [np.concatenate((lo, hi)) for lo, hi in self.levels]
+
+    def batches(self, o: np.ndarray, inv_d: np.ndarray, t_lo: float, t_hi: np.ndarray,
+                max_pairs: int | None = None):
+        """:meth:`leaves` of all the rays, in batches of at most ``max_pairs`` pairs a
+        level (default :data:`MAX_PAIRS`): yields ``(rays, (ray, leaf, t_enter))``,
+        ``ray`` indexing ``rays``."""
+        max_pairs = MAX_PAIRS if max_pairs is None else max_pairs
+        todo = [np.arange(o.shape[1])]
+        while todo:
+            rays = todo.pop()
+            got = self.leaves(o[:, rays], inv_d[:, rays], t_lo, t_hi[rays], max_pairs)
+            if got is not None:
+                yield rays, got
+            else:  # too many pairs: halves (a single ray always fits: few leaves)
+                half = rays.size // 2
+                todo += [rays[half:], rays[:half]]
 
     def leaves(self, o: np.ndarray, inv_d: np.ndarray, t_lo: np.ndarray | float,
-               t_hi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               t_hi: np.ndarray, max_pairs: int | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """The leaves each ray meets within ``[t_lo, t_hi]``: pairs (ray, leaf, t_enter).
 
         ``o`` and ``inv_d`` (3, N) float64, ``inv_d = 1/d`` (±inf for a zero component);
         ``t_hi`` (N,) may be inf. The pairs come grouped by ray in no particular order.
+        An axis along which a ray lies exactly in a face plane (0·inf) sets no bound:
+        the NaN it makes is ignored by ``fmax``/``fmin``.
         """
-        ray = np.arange(o.shape[1])
-        node = np.zeros(o.shape[1], dtype=np.int64)
-        lo_t = np.broadcast_to(t_lo, ray.shape)
-        enter = None
-        for lvl, (blo, bhi) in enumerate(self.levels):
+        n = o.shape[1]
+        # o, 1/d, t_lo, t_hi as rows of one array: one gather per level
+        rays = np.empty((8, n))
+        rays[:3], rays[3:6], rays[6], rays[7] = o, inv_d, t_lo, t_hi
+        ray = np.arange(n)
+        node = np.zeros(n, dtype=np.int64)
+        enter = np.zeros(0)
+        for lvl, boxes in enumerate(self.rows):
             if lvl:  # the two children of every surviving pair
-                ray, node = np.repeat(ray, 2), (2 * node[:, None] + np.arange(2)).ravel()
-            keep, enter = _slabs(o, inv_d, ray, np.take(blo, node, axis=1),
-                                 np.take(bhi, node, axis=1), lo_t[ray], t_hi[ray])
+                if max_pairs is not None and 2 * ray.size > max_pairs and n > 1:
+                    return None
+                ray = np.repeat(ray, 2)
+                node = (2 * node[:, None] + np.arange(2)).ravel()
+            r = np.take(rays, ray, axis=1)
+            b = np.take(boxes, node, axis=1)
+            with np.errstate(invalid="ignore"):
+                b[:3] -= r[:3]
+                b[3:] -= r[:3]
+                b[:3] *= r[3:6]
+                b[3:] *= r[3:6]
+            near = np.minimum(b[:3], b[3:])
+            far = np.maximum(b[:3], b[3:], out=b[3:])
+            enter = np.fmax(r[6], near[0])
+            np.fmax(enter, near[1], out=enter)
+            np.fmax(enter, near[2], out=enter)
+            leave = np.fmin(r[7], far[0])
+            np.fmin(leave, far[1], out=leave)
+            np.fmin(leave, far[2], out=leave)
+            keep = enter <= leave
             keep &= self.full[lvl][node]  # an empty box (+inf, -inf) would pass the slabs
             ray, node, enter = ray[keep], node[keep], enter[keep]
         return ray, node, enter
-
-
-def _slabs(o, inv_d, ray, blo, bhi, t_lo, t_hi) -> tuple[np.ndarray, np.ndarray]:
-    """Which pairs' rays meet their boxes within ``[t_lo, t_hi]``, and the entry ``t``.
-
-    An axis along which a ray lies exactly in a face plane (0·inf) sets no bound: the
-    NaN it makes is ignored by ``fmax``/``fmin``.
-    """
-    enter = np.array(t_lo, dtype=np.float64, copy=True)
-    leave = np.array(t_hi, dtype=np.float64, copy=True)
-    with np.errstate(invalid="ignore"):
-        for a in range(3):
-            oa, ia = np.take(o[a], ray), np.take(inv_d[a], ray)
-            t1 = (blo[a] - oa) * ia
-            t2 = (bhi[a] - oa) * ia
-            np.fmax(enter, np.minimum(t1, t2), out=enter)
-            np.fmin(leave, np.maximum(t1, t2), out=leave)
-    return enter <= leave, enter
 
 
 def ranks(group: np.ndarray) -> np.ndarray:

@@ -31,7 +31,7 @@ from .vec import cols, dot, norm, rgb, set_cols
 
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
 #: measured where the two cost the same (docs/speed.md §Many objects).
-BVH_MIN_OBJECTS = 64
+BVH_MIN_OBJECTS = 128
 #: Leaves each ray takes per round of the nearest-hit and shadow queries: a ray whose
 #: nearest hit (or opaque blocker) comes before its next leaf stops there.
 LEAVES_PER_ROUND = 2
@@ -328,16 +328,17 @@ class World:
             self._nearest_in_tree(o, d, t_min, t_best, obj)
         return t_best, obj
 
-    def _pairs(self, o: np.ndarray, d: np.ndarray, t_lo, t_hi: np.ndarray):
-        """The BVH's (ray, leaf) pairs within ``[t_lo, t_hi]``, sorted by ray and entry
-        distance, with each pair's rank along its ray."""
+    def _pairs(self, o: np.ndarray, d: np.ndarray, t_lo: float, t_hi: np.ndarray):
+        """The BVH's (ray, leaf) pairs within ``[t_lo, t_hi]``, batch by batch of rays
+        (bvh.MAX_PAIRS): ``(rays, ray, leaf, enter, rank)``, sorted by ray and entry
+        distance, ``rank`` the pair's place along its ray, ``ray`` indexing ``rays``."""
         with np.errstate(divide="ignore"):
             inv = 1.0 / d.astype(np.float64)
-        ray, leaf, enter = self.bvh.leaves(o.astype(np.float64), inv, t_lo,
-                                           t_hi.astype(np.float64))
-        order = np.lexsort((enter, ray))
-        ray, leaf, enter = ray[order], leaf[order], enter[order]
-        return ray, leaf, enter, ranks(ray)
+        for rays, (ray, leaf, enter) in self.bvh.batches(o.astype(np.float64), inv, t_lo,
+                                                         t_hi.astype(np.float64)):
+            order = np.lexsort((enter, ray))
+            ray = rays[ray[order]]
+            yield ray, leaf[order], enter[order], ranks(ray)
 
     def _objects(self, ray: np.ndarray, leaf: np.ndarray, o, d, t_max=None):
         """The (ray, object) pairs of (ray, leaf) pairs whose ray reaches the object's
@@ -354,7 +355,11 @@ class World:
     def _nearest_in_tree(self, o, d, t_min, t_best, obj) -> None:
         """Lower ``t_best``/``obj`` in place with the bounded objects, leaf by leaf along
         each ray (the order only saves work: the minimum of (t, index) is the same)."""
-        ray, leaf, enter, rank = self._pairs(o, d, t_min, t_best)
+        for pairs in self._pairs(o, d, t_min, t_best):
+            self._nearest_pairs(*pairs, o, d, t_min, t_best, obj)
+
+    def _nearest_pairs(self, ray, leaf, enter, rank, o, d, t_min, t_best, obj) -> None:
+        """:meth:`_nearest_in_tree` for one batch of pairs."""
         step = 0
         while ray.size:
             step += LEAVES_PER_ROUND
@@ -510,11 +515,6 @@ class World:
         n = o.shape[1]
         alive = np.ones(n, dtype=bool)
         rec_ray, rec_obj, rec_cross = [], [], []
-
-        def crossings(shape, o_p, d_p, tm):
-            r = shape.roots(o_p, d_p)
-            return ((r > 0.0) & (r < tm)).sum(axis=0)
-
         for i in self.unbounded:  # unbounded: every live ray, as the scan tests them
             live = np.flatnonzero(alive)
             if not live.size:
@@ -524,12 +524,19 @@ class World:
                 alive[live[self._segment_hits(self.shapes[i], i in self.certified,
                                               o_l, d_l, tm)]] = False
             else:
-                c = crossings(self.shapes[i], o_l, d_l, tm)
+                c = _crossings(self.shapes[i], o_l, d_l, tm)
                 hit = c > 0
                 rec_ray.append(live[hit])
                 rec_obj.append(np.full(int(hit.sum()), i))
                 rec_cross.append(c[hit])
-        ray, leaf, enter, rank = self._pairs(o, d, 0.0, t_max)
+        for ray, leaf, _, rank in self._pairs(o, d, 0.0, t_max):
+            self._shadow_pairs(ray, leaf, rank, o, d, t_max, alive, rec_ray, rec_obj, rec_cross)
+        return self._filters(alive, rec_ray, rec_obj, rec_cross, filter_mode)
+
+    def _shadow_pairs(self, ray, leaf, rank, o, d, t_max, alive, rec_ray, rec_obj,
+                      rec_cross) -> None:
+        """:meth:`_transmittance_in_tree` for one batch of pairs: clears ``alive`` of
+        the rays blocked, appends the transparent crossings (ray, object, count)."""
         step = 0
         while ray.size:
             step += LEAVES_PER_ROUND
@@ -546,14 +553,13 @@ class World:
                     alive[rr[m[self._segment_hits(shape, int(ob[m[0]]) in self.certified,
                                                   cols(o_p, m), cols(d_p, m), tm)]]] = False
                     continue
-                c = crossings(shape, cols(o_p, m), cols(d_p, m), tm)
+                c = _crossings(shape, cols(o_p, m), cols(d_p, m), tm)
                 opaque = self.is_opaque[ob[m]]
                 alive[rr[m[opaque & (c > 0)]]] = False
                 hit = ~opaque & (c > 0)
                 rec_ray.append(rr[m[hit]])
                 rec_obj.append(ob[m[hit]])
                 rec_cross.append(c[hit])
-        return self._filters(alive, rec_ray, rec_obj, rec_cross, filter_mode)
 
     def _filters(self, alive, rec_ray, rec_obj, rec_cross, filter_mode) -> np.ndarray:
         """Transmittance ``(C, N)`` of rays with crossings (ray, object, count): 0 where
@@ -597,6 +603,12 @@ class World:
             return pre
         sub = self.candidates(i, cols(o, pre), cols(d, pre), t_max[pre])
         return pre if sub is None else pre[sub]
+
+
+def _crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.ndarray:
+    """Surface crossings of each segment ``o + t·d``, ``0 < t < tm``, by its roots."""
+    r = shape.roots(o, d)
+    return ((r > 0.0) & (r < tm)).sum(axis=0)
 
 
 def _probe(shape, dtype, name: str) -> None:
