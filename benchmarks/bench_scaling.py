@@ -15,7 +15,9 @@ Usage::
                                        [--big-runs 1] [--plot scaling.png] [--json out.json]
                                        [--tracer-python PATH --tracer-root DIR]
 
-``--big-runs`` pairs are used for N ≥ 10,000. ``--tracer-root`` times another checkout's
+``--big-runs`` pairs are used for N ≥ 10,000. ``--rss N`` only measures the peak RSS of
+a whole-process tracer render at N objects (largest process of the tree, as
+bench_reference.py measures it). ``--tracer-root`` times another checkout's
 tracer (e.g. the main branch, as a baseline) with its own interpreter.
 """
 
@@ -99,6 +101,21 @@ def measure(n: int, runs: int, threads: int, tmp: Path, python: str, cwd: Path) 
             "pair_ratio": statistics.median(a / b for a, b in zip(t, p, strict=True))}
 
 
+def peak_rss(n: int, tmp: Path, python: str, cwd: Path) -> dict:
+    """Peak RSS (MiB, largest process of the tree) and wall time of one tracer render."""
+    import subprocess
+    import time
+
+    toml, _ = write_scene(n, tmp)
+    code = ("import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True); "
+            "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+    t0 = time.perf_counter()
+    out = subprocess.run([python, "-c", code, *tracer_cmd(python, toml, tmp / "rss.png")],
+                         capture_output=True, text=True, cwd=cwd, check=True).stdout
+    return {"n": n, "peak_rss_mib": int(out.split()[-1]) / 1024,
+            "wall": time.perf_counter() - t0}
+
+
 def plot(results: list[dict], path: Path, threads: int) -> None:
     """Log-log wall time against N for both renderers."""
     import matplotlib
@@ -128,7 +145,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json")
     ap.add_argument("--tracer-python", default=sys.executable)
     ap.add_argument("--tracer-root", type=Path, default=ROOT)
+    ap.add_argument("--rss", type=int, help="only the peak RSS of a render at this N")
     args = ap.parse_args(argv)
+    if args.rss:
+        byte_compile()
+        with tempfile.TemporaryDirectory(prefix="scaling-") as tmp:
+            r = peak_rss(args.rss, Path(tmp), args.tracer_python, args.tracer_root)
+        print(f"N={r['n']:,}: peak RSS {r['peak_rss_mib']:.0f} MiB, {r['wall']:.1f} s")
+        return 0
     if shutil.which("povray") is None:
         print("POV-Ray is not installed: no ratio can be measured", file=sys.stderr)
         return 2

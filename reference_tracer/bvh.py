@@ -6,7 +6,7 @@ consecutive objects, and the leaves paired level by level into a complete binary
 (empty leaves pad it to a power of two and are never hit). Every level is one array of
 boxes, so building is a sort and ``log2`` reductions, and a traversal step is a batch of
 (ray, node) pairs: the pairs whose ray meets the node's box within ``[t_lo, t_hi]``
-go on, as the two children of the node, to the next level (docs/architecture.md §BVH).
+go on, as the two children of the node, to the next level (docs/architecture.md, "Many objects").
 
 The tree only proposes candidates: which (ray, object) pairs are tested, and in which
 order, never what a test gives. The box of an object contains its bounding sphere
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 #: Objects per leaf. Measured on the spheres-over-a-plane scene of
-#: benchmarks/bench_scaling.py (docs/speed.md §Many objects): 4 and 16 are slower.
+#: benchmarks/bench_scaling.py (docs/speed.md, "Many objects"): 2, 8, 16 and 32 were slower.
 LEAF_SIZE = 4
 #: (ray, node) pairs one traversal level may hold (~200 bytes each at their peak): a
 #: batch of rays that would need more is traversed in halves (:meth:`BVH.batches`), so

@@ -80,7 +80,7 @@ MAX_TRANSPARENT_SOLIDS: int | None = None
 #: Objects and lights (not counting ambient terms) in one scene. From 64 objects on the
 #: queries go through a BVH (bvh.py), logarithmic in the object count, with no per-object
 #: culling masks; what bounds the objects is memory and the scene's loading time (peak
-#: RSS and time at 100,000 spheres: docs/speed.md §Many objects).
+#: RSS and time at 100,000 spheres: docs/speed.md, "Many objects").
 MAX_OBJECTS = 100_000
 MAX_LIGHTS = 64
 

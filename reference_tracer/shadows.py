@@ -123,49 +123,72 @@ class Visibility:
         (C = 1 while no coloured filter is crossed, World.transmittance)."""
         reps, n_act = target.rays_per_sample, act.size
         rays = (np.arange(reps)[:, None] * n_samples + act[None, :]).ravel()
-        sub = None if needed is None else np.flatnonzero(
-            needed if reps == 1 else np.tile(needed, reps))
-        if sub is not None and sub.size == rays.size:
-            sub = None  # every ray needed
-        if sub is None:
-            tr = None
-        elif self.fixed is None:
-            tr = np.ones((1, rays.size), dtype=self.hits.point.dtype)
-        else:
-            tr = np.tile(cols(self.fixed, ma), reps)
+        sub = _needed_rays(needed, reps, rays.size)  # None: every ray
+        tr = self._untraced(sub, rays.size, ma, reps)
         if sub is None or sub.size:
             rs = rays if sub is None else rays[sub]
             every = sub is None and n_act == n_samples  # rs is 0, 1, 2, ...: no gathers
             wi = target.wi.reshape(3, -1) if every else cols(target.wi.reshape(3, -1), rs)
-            if reps == 1:  # ray j is active sample j
-                pts = ma if sub is None else ma[sub]
-            else:
-                pts = ma[np.arange(rays.size) % n_act if sub is None else sub % n_act]
-            if self.origin is not None:
-                o = cols(self.origin, pts)
-            elif pts.size > 2 * self.hits.size:  # several rays per hit: offsets once
-                o = self.hits.spawn_many(wi, pts, None if self.side is None else self.side[pts])
-            else:
-                h = self.hits
-                o = spawn(cols(h.point, pts), cols(h.normal, pts), wi, h.magnitude[pts])
-            maybe = None if self.masks is None else [
-                None if mk is None else mk[pts] for mk in self.masks]
-            crossed = None if self.crossed is None else [
-                None if mk is None else mk[pts] for mk in self.crossed]
             t_max = target.t_max.reshape(-1) if every else target.t_max.reshape(-1)[rs]
-            t = self.world.transmittance(o, wi, t_max * shadow_end(t_max),
-                                         self.filter_mode, maybe, crossed)
-            if sub is None:
-                tr = t
-            else:
-                if tr.shape[0] < t.shape[0]:
-                    tr = rgb(tr)
-                set_cols(tr, sub, t)
+            pts = _hit_of_ray(ma, reps, rays.size, sub)
+            t = self.world.transmittance(self._origins(wi, pts), wi, t_max * shadow_end(t_max),
+                                         self.filter_mode, *self._culling(pts))
+            tr = t if sub is None else _scatter(tr, sub, t)
             self.stats.shadow_rays += rs.size
-        if not (np.isscalar(target.weight) and target.weight == 1.0):
-            w = target.weight
+        w = target.weight
+        if not (np.isscalar(w) and w == 1.0):
             tr = tr * (w if np.isscalar(w) else np.repeat(np.asarray(w), n_act))
         return tr
+
+    def _untraced(self, sub: np.ndarray | None, n: int, ma: np.ndarray,
+                  reps: int) -> np.ndarray | None:
+        """Transmittance of the n rays before the needed ones are traced: 1, or the
+        filters of the solids they surely leave (None when every ray is traced)."""
+        if sub is None:
+            return None
+        if self.fixed is None:
+            return np.ones((1, n), dtype=self.hits.point.dtype)
+        return np.tile(cols(self.fixed, ma), reps)
+
+    def _origins(self, wi: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """Spawned origins of shadow rays ``wi`` from hits ``pts``."""
+        if self.origin is not None:
+            return cols(self.origin, pts)
+        if pts.size > 2 * self.hits.size:  # several rays per hit: offsets once
+            return self.hits.spawn_many(wi, pts, None if self.side is None else self.side[pts])
+        h = self.hits
+        return spawn(cols(h.point, pts), cols(h.normal, pts), wi, h.magnitude[pts])
+
+    def _culling(self, pts: np.ndarray) -> tuple[list | None, list | None]:
+        """The occluder masks and surely-crossed masks at the hits ``pts`` of the rays."""
+        def at(masks):
+            return None if masks is None else [None if mk is None else mk[pts] for mk in masks]
+
+        return at(self.masks), at(self.crossed)
+
+
+def _needed_rays(needed: np.ndarray | None, reps: int, n: int) -> np.ndarray | None:
+    """Indices of the n rays (``reps`` per active sample) that need tracing; None: all."""
+    if needed is None:
+        return None
+    sub = np.flatnonzero(needed if reps == 1 else np.tile(needed, reps))
+    return None if sub.size == n else sub
+
+
+def _hit_of_ray(ma: np.ndarray, reps: int, n: int, sub: np.ndarray | None) -> np.ndarray:
+    """Hit index of each traced ray (ray j of ``reps`` per sample is sample ``j % A``)."""
+    if reps == 1:  # ray j is active sample j
+        return ma if sub is None else ma[sub]
+    return ma[np.arange(n) % ma.size if sub is None else sub % ma.size]
+
+
+def _scatter(tr: np.ndarray, sub: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """``tr`` with the traced transmittances ``t`` written at ``sub`` (three rows if
+    ``t`` has them)."""
+    if tr.shape[0] < t.shape[0]:
+        tr = rgb(tr)
+    set_cols(tr, sub, t)
+    return tr
 
 
 def _light_side(hits: Hits, centre: np.ndarray, radius: float) -> np.ndarray:

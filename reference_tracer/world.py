@@ -3,7 +3,7 @@
 The world is the closest-hit reduction over its shapes. Few objects are scanned in a
 list, each behind its bounding sphere; from :data:`BVH_MIN_OBJECTS` bounded objects on,
 a BVH (:mod:`reference_tracer.bvh`) proposes the (ray, object) pairs to test instead,
-and the same tests decide them, so both give the same bits (docs/architecture.md §BVH).
+and the same tests decide them, so both give the same bits (docs/architecture.md, "Many objects").
 Both queries are built on each shape's ``roots``; they differ in what they keep:
 
 * :meth:`World.nearest` keeps the first root ``t > t_min`` over all objects, the
@@ -25,12 +25,13 @@ from . import precision
 from .bvh import BVH, ranks
 from .hits import Hits
 from .scene import Scene
+from .segments import ShadowSegments
 from .shapes.base import Shape
 from .stacked import Stacks
 from .vec import cols, dot, norm, rgb, set_cols
 
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
-#: measured where the two cost the same (docs/speed.md §Many objects).
+#: measured where the two cost the same (docs/speed.md, "Many objects").
 BVH_MIN_OBJECTS = 128
 #: Leaves each ray takes per round of the nearest-hit and shadow queries: a ray whose
 #: nearest hit (or opaque blocker) comes before its next leaf stops there.
@@ -401,31 +402,25 @@ class World:
         """
         if self.bvh is not None:
             return self._transmittance_in_tree(o, d, t_max, filter_mode)
-        n = o.shape[1]
-        trans = np.ones((1, n), dtype=self.dtype)
-        alive = np.ones(n, dtype=bool)
-        n_alive = n
+        seg = ShadowSegments(o, d, t_max, maybe, crossed)
+        trans = np.ones((1, seg.size), dtype=self.dtype)
         for i in self.opaque:
-            if n_alive == 0:
+            if seg.n_alive == 0:
                 return trans
-            gone = self._blocked(i, o, d, t_max, alive, n_alive,
-                                 None if maybe is None else maybe[i],
-                                 None if crossed is None else crossed[i])
+            gone = self._blocked(i, seg)
             if gone.size:
                 set_cols(trans, gone, 0.0)
-                alive[gone] = False
-                n_alive -= gone.size
+                seg.kill(gone)
         for i in self.transparent:
-            if n_alive == 0:
+            if seg.n_alive == 0:
                 break
-            rays, r = self._roots_near(i, o, d, t_max, alive, n_alive,
-                                       None if maybe is None else maybe[i])
+            rays, r = self._roots_near(i, seg)
             if r is None:
                 rays, crossings = rays[:0], np.zeros(0, dtype=np.int64)
             else:
                 crossings = ((r > 0.0) & (r < t_max[rays])).sum(axis=0)
-            if crossed is not None and crossed[i] is not None:
-                also = np.flatnonzero(crossed[i] & alive)
+            also = seg.crossing(i)
+            if also is not None:
                 rays = np.concatenate((rays, also))
                 crossings = np.concatenate((crossings, np.ones(also.size, dtype=np.int64)))
             hit = crossings > 0
@@ -440,9 +435,7 @@ class World:
             left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
             set_cols(trans, g, left)
             if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
-                dead = g[~np.any(left > 0.0, axis=0)]
-                alive[dead] = False
-                n_alive -= dead.size
+                seg.kill(g[~np.any(left > 0.0, axis=0)])
         return trans
 
     def crossed_filters(self, crossed: list[np.ndarray | None]) -> np.ndarray:
@@ -465,21 +458,22 @@ class World:
                 f[:, crossed[i]] = f[:, crossed[i]] * s
         return f
 
-    def _blocked(self, i, o, d, t_max, alive, n_alive, maybe, crossed) -> np.ndarray:
-        """Indices of the live rays that opaque object i blocks: those its roots (or its
-        certificates, Shape.occludes and Shape.clears) put in ``(0, t_max)``, and
-        ``crossed``."""
+    def _blocked(self, i: int, seg: ShadowSegments) -> np.ndarray:
+        """Indices of the live segments that opaque object i blocks: those its roots (or
+        its certificates, Shape.occludes and Shape.clears) put in ``(0, t_max)``, and
+        those that surely cross it."""
         gone = []
-        rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
+        rays = self._near(i, seg)
         if rays is None:  # every ray, no copy
-            rays, o_i, d_i, tm = np.arange(o.shape[1]), o, d, t_max
+            rays, o_i, d_i, tm = np.arange(seg.size), seg.o, seg.d, seg.t_max
         elif rays.size:
-            o_i, d_i, tm = cols(o, rays), cols(d, rays), t_max[rays]
+            o_i, d_i, tm = cols(seg.o, rays), cols(seg.d, rays), seg.t_max[rays]
         if rays.size:
             gone.append(cols(rays, self._segment_hits(self.shapes[i], i in self.certified,
                                                       o_i, d_i, tm)))
-        if crossed is not None:
-            gone.append(np.flatnonzero(crossed & alive))
+        also = seg.crossing(i)
+        if also is not None:
+            gone.append(also)
         return np.concatenate(gone) if gone else np.zeros(0, dtype=np.int64)
 
     @staticmethod
@@ -584,25 +578,19 @@ class World:
         set_cols(trans, np.flatnonzero(~alive), 0.0)
         return trans if colored else trans[:1].copy()
 
-    def _roots_near(self, i, o, d, t_max, alive, n_alive, maybe):
-        """Indices of the live rays that reach object i's bounding sphere, and their roots."""
-        rays = self._near(i, o, d, t_max, alive, n_alive, maybe)
+    def _roots_near(self, i: int, seg: ShadowSegments):
+        """Indices of the live segments that reach object i's bounding sphere, and their
+        roots (None when there are none)."""
+        rays = self._near(i, seg)
         if rays is None:
-            return np.arange(alive.size), self.shapes[i].roots(o, d)
+            return np.arange(seg.size), self.shapes[i].roots(seg.o, seg.d)
         if rays.size == 0:
             return rays, None
-        return rays, self.shapes[i].roots(cols(o, rays), cols(d, rays))
+        return rays, self.shapes[i].roots(cols(seg.o, rays), cols(seg.d, rays))
 
-    def _near(self, i, o, d, t_max, alive, n_alive, maybe) -> np.ndarray | None:
-        """Indices of the live rays (``maybe`` among them, if given) that reach object
-        i's bounding sphere within ``t_max``; None for every ray."""
-        if maybe is None and n_alive == alive.size:
-            return self.candidates(i, o, d, t_max)
-        pre = np.flatnonzero(alive if maybe is None else alive & maybe)
-        if pre.size == 0:
-            return pre
-        sub = self.candidates(i, cols(o, pre), cols(d, pre), t_max[pre])
-        return pre if sub is None else pre[sub]
+    def _near(self, i: int, seg: ShadowSegments) -> np.ndarray | None:
+        """:meth:`ShadowSegments.near` with object i's bounding-sphere test."""
+        return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
 
 
 def _crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.ndarray:

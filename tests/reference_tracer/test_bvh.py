@@ -227,7 +227,8 @@ def test_images_across_the_threshold_workers_and_tiles_are_the_same(monkeypatch)
 
 
 def test_tolerance_world_keeps_roots_from_min_isect_depth_on():
-    # POV-Ray ignores roots below 1e-4 and keeps 1e-4 itself (§7): t > nextafter(1e-4, 0)
+    # POV-Ray ignores roots below 1e-4 and keeps 1e-4 itself (docs/povray-semantics.md §7):
+    # t > nextafter(1e-4, 0)
     r = np.array([[np.nextafter(POV_MIN_ISECT_DEPTH, 0.0), POV_MIN_ISECT_DEPTH]])
     t = first_positive(r.T.copy().reshape(1, 2), PovrayToleranceWorld.min_hit_distance)
     assert list(t) == [np.inf, POV_MIN_ISECT_DEPTH]
