@@ -414,28 +414,35 @@ class World:
         for i in self.transparent:
             if seg.n_alive == 0:
                 break
-            rays, r = self._roots_near(i, seg)
-            if r is None:
-                rays, crossings = rays[:0], np.zeros(0, dtype=np.int64)
-            else:
-                crossings = ((r > 0.0) & (r < t_max[rays])).sum(axis=0)
-            also = seg.crossing(i)
-            if also is not None:
-                rays = np.concatenate((rays, also))
-                crossings = np.concatenate((crossings, np.ones(also.size, dtype=np.int64)))
-            hit = crossings > 0
-            if not hit.any():
-                continue
-            g = cols(rays, hit)
-            s = self.table.filter[:, i : i + 1]
-            if self.gray[i]:
-                s = s[:1]
-            elif trans.shape[0] == 1:
-                trans = rgb(trans)
-            left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
-            set_cols(trans, g, left)
-            if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
-                seg.kill(g[~np.any(left > 0.0, axis=0)])
+            trans = self._filter_through(i, seg, trans, filter_mode)
+        return trans
+
+    def _filter_through(self, i: int, seg: ShadowSegments, trans: np.ndarray,
+                        filter_mode: str) -> np.ndarray:
+        """``trans`` after the live segments cross transparent object i: its filter once
+        per object, or once per surface crossing; segments left black are killed."""
+        rays, r = self._roots_near(i, seg)
+        if r is None:
+            rays, crossings = rays[:0], np.zeros(0, dtype=np.int64)
+        else:
+            crossings = ((r > 0.0) & (r < seg.t_max[rays])).sum(axis=0)
+        also = seg.crossing(i)
+        if also is not None:
+            rays = np.concatenate((rays, also))
+            crossings = np.concatenate((crossings, np.ones(also.size, dtype=np.int64)))
+        hit = crossings > 0
+        if not hit.any():
+            return trans
+        g = cols(rays, hit)
+        s = self.table.filter[:, i : i + 1]
+        if self.gray[i]:
+            s = s[:1]
+        elif trans.shape[0] == 1:
+            trans = rgb(trans)
+        left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
+        set_cols(trans, g, left)
+        if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
+            seg.kill(g[~np.any(left > 0.0, axis=0)])
         return trans
 
     def crossed_filters(self, crossed: list[np.ndarray | None]) -> np.ndarray:
