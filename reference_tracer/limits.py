@@ -10,9 +10,10 @@ fuzzer happened to find.
 
 from __future__ import annotations
 
-#: Largest scene file read (bytes). The largest scene shipped is a few kB; tomllib
-#: parses about 1 MB/s, so a file at the cap is rejected or read in about a second.
-MAX_SCENE_BYTES = 1 << 20
+#: Largest scene file read (bytes): room for MAX_OBJECTS one-line objects (a sphere is
+#: ~130 bytes as tomli_w writes it). tomllib parses about 1 MB/s, so a file at the cap
+#: is rejected or read in about 16 s; the scenes shipped are a few kB.
+MAX_SCENE_BYTES = 16 << 20
 
 #: Deepest nesting of arrays and inline tables ``[`` ``{`` in a scene file. A scene
 #: needs 3 (``[[objects]]`` with a vector); tomllib recurses once per level.

@@ -114,37 +114,42 @@ class World:
                 _probe(shape, dtype, f"objects[{o.index}]")
         mats = [o.material for o in scene.objects]
         k = len(mats)
+        # the materials' constants once per distinct material, then one row per object
+        slot: dict[int, int] = {}
+        which = np.array([slot.setdefault(id(m), len(slot)) for m in mats], dtype=np.int64)
+        distinct = list({id(m): m for m in mats}.values())
 
-        def col(attr):
-            return np.array([getattr(m, attr) for m in mats], dtype=dtype).reshape(k)
+        def col(attr, dt=dtype):
+            return np.array([getattr(m, attr) for m in distinct], dtype=dt).reshape(-1)[which]
 
         def rgb(attr):
-            return np.array([getattr(m, attr) for m in mats], dtype=dtype).reshape(k, 3).T.copy()
+            per = np.array([getattr(m, attr) for m in distinct], dtype=dtype).reshape(-1, 3)
+            return per[which].T.copy()
 
+        # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
+        # Even for a sphere the cheap bound test pays: most rays miss, and the exact
+        # roots then run on the few that pass.
+        spheres = [shape.bounding_sphere() for shape in self.shapes]
+        grow = 1 + max(1e-9, 64 * self.precision.eps)
+        self.bounds: list[tuple[np.ndarray, float] | None] = [
+            None if bs is None else (bs.centre, bs.radius * grow) for bs in spheres]
         self.table = ObjectTable(
             color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
             n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
             closed=np.array([s.closed for s in self.shapes], dtype=bool),
-            magnitude=np.array([s.magnitude() for s in self.shapes], dtype=dtype),
+            magnitude=_magnitudes(self.shapes, spheres, dtype),
         )
-        # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
-        # Even for a sphere the cheap bound test pays: most rays miss, and the exact
-        # roots then run on the few that pass.
-        grow = 1 + max(1e-9, 64 * self.precision.eps)
-        self.bounds: list[tuple[np.ndarray, float] | None] = []
-        for shape in self.shapes:
-            bs = shape.bounding_sphere()
-            self.bounds.append(None if bs is None else (bs.centre, bs.radius * grow))
-        self.opaque = [i for i in range(k) if mats[i].kt == 0.0]
+        kt = col("kt", np.float64)  # the scene's values, as the materials hold them
+        self.opaque = np.flatnonzero(kt == 0.0).tolist()
         # shapes with occlusion certificates (Shape.occludes, Shape.clears), tried before
         # their roots
         self.certified = {i for i, sh in enumerate(self.shapes)
                           if type(sh).occludes is not Shape.occludes
                           or type(sh).clears is not Shape.clears}
-        self.transparent = [i for i in range(k) if mats[i].kt > 0.0]
+        self.transparent = np.flatnonzero(kt > 0.0).tolist()
         # filters equal in all channels: they keep a one-row transmittance one row
-        self.gray = [bool(np.all(self.table.filter[:, i] == self.table.filter[0, i]))
-                     for i in range(k)]
+        f = self.table.filter
+        self.gray = np.all(f == f[0], axis=0).tolist()
         self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
         self.bvh = self._tree() if k - len(self.unbounded) >= self.bvh_min_objects else None
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
@@ -598,6 +603,24 @@ class World:
     def _near(self, i: int, seg: ShadowSegments) -> np.ndarray | None:
         """:meth:`ShadowSegments.near` with object i's bounding-sphere test."""
         return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
+
+
+def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
+    """:meth:`Shape.magnitude` of every shape, from its bounding sphere ``spheres[i]``
+    already computed; in one pass over the float64 centres where the shape keeps the
+    base method (the same max and sum per shape), else by the shape's own method."""
+    out = np.zeros(len(shapes), dtype=dtype)
+    base = [i for i, (sh, bs) in enumerate(zip(shapes, spheres, strict=True))
+            if bs is not None and type(sh).magnitude is Shape.magnitude
+            and bs.centre.dtype == np.float64 and isinstance(bs.radius, float)]
+    if base:
+        c = np.concatenate([spheres[i].centre for i in base], axis=1)
+        out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i].radius for i in base])
+    done = set(base)
+    for i, sh in enumerate(shapes):
+        if i not in done:
+            out[i] = sh.magnitude()
+    return out
 
 
 def _crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.ndarray:
