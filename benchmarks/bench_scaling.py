@@ -127,7 +127,7 @@ def plot(results: list[dict], path: Path, threads: int) -> None:
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.loglog(n, [r["tracer_median"] for r in results], "o-", label="reference tracer (BVH)")
     ax.loglog(n, [r["povray_median"] for r in results], "s-", label=f"POV-Ray 3.7 +WT{threads}")
-    ax.set_xlabel("spheres N")
+    ax.set_xlabel("objects N (a plane and N − 1 spheres)")
     ax.set_ylabel(f"wall time, whole process, s ({WIDTH}×{HEIGHT})")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()

@@ -151,7 +151,8 @@ class World:
         f = self.table.filter
         self.gray = np.all(f == f[0], axis=0).tolist()
         self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
-        self.bvh = self._tree() if k - len(self.unbounded) >= self.bvh_min_objects else None
+        bounded = k - len(self.unbounded)
+        self.bvh = self._tree() if bounded and bounded >= self.bvh_min_objects else None
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
 
     def _tree(self) -> BVH | None:
@@ -167,7 +168,8 @@ class World:
         self.bound_r = np.zeros(k, dtype=self.dtype)
         self.bound_c[:, bounded] = np.concatenate([self.bounds[i][0] for i in bounded], axis=1)
         self.bound_r[bounded] = radii
-        self.is_opaque = self.table.kt == 0.0
+        self.is_opaque = np.zeros(k, dtype=bool)
+        self.is_opaque[self.opaque] = True  # the scan's split, from the scene's kt
         self.is_gray = np.array(self.gray, dtype=bool)
         self.stacks = Stacks(self.shapes)
         # Boxes of the bounding spheres, grown far beyond the rounding of the slab test and
