@@ -338,7 +338,9 @@ def _read_file(path: Path) -> bytes:
             raise SceneError(f"scene file {show(str(path))} is {st.st_size:,} bytes, over the "
                              f"limit of {cap:,}")
         with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(cap + 1)
+            data = f.read(st.st_size + 1)  # no cap-sized buffer for a small file
+            if len(data) > st.st_size:  # it grew since fstat: read on, to the cap
+                data += f.read(cap + 1 - len(data))
     except OSError as e:
         raise SceneError(f"cannot read scene file {show(str(path))}: {e.strerror}") from None
     finally:

@@ -96,7 +96,7 @@ def test_large_file_is_rejected_before_parsing(tmp_path, monkeypatch):
 
     monkeypatch.setattr(tomllib, "loads", never)
     p = tmp_path / "big.toml"
-    p.write_bytes(b"#" * (10 << 20))
+    p.write_bytes(b"#" * (limits.MAX_SCENE_BYTES + 1))
     with pytest.raises(SceneError, match="over the limit"):
         load_scene(p)
 
@@ -246,7 +246,8 @@ def test_show_and_one_line():
 def test_object_and_light_counts_are_capped(tmp_path):
     data = scene()
     data["objects"] = [data["objects"][2]] * (limits.MAX_OBJECTS + 1)
-    assert "1,025 objects, over the limit of 1,024" in rejected(tmp_path, data)
+    n = limits.MAX_OBJECTS
+    assert f"{n + 1:,} objects, over the limit of {n:,}" in rejected(tmp_path, data)
     data = scene()
     data["lights"] = [data["lights"][0]] * (limits.MAX_LIGHTS + 1)
     assert "65 lights (ambient terms not counted), over the limit of 64" in rejected(tmp_path,
