@@ -10,7 +10,9 @@ shadow rays (:meth:`World.transmittance`) and returns the visibility of each sam
 Which side a hit's rays leave on is known for every ray of a light shaded along its
 samples (the side the normal faces), and for POV-Ray's centre-shaded grid where the
 whole light lies on one side of the tangent plane. Culling never changes a pixel (a test
-renders with and without it and requires the same image).
+renders with and without it and requires the same image). A world without it
+(``World.shadow_culling`` off: a BVH, whose pairs do that work, or POV-Ray's tolerances)
+traces every shadow ray.
 """
 
 from __future__ import annotations
