@@ -135,11 +135,9 @@ def write_preview_png8(path: str | Path, linear: np.ndarray) -> None:
 
 
 def read_png(path: str | Path) -> np.ndarray:
-    """An 8- or 16-bit PNG as floats (H, W, 3) in [0, 1], values as stored (no decoding)."""
-    with open(path, "rb") as f:
-        width, height, rows, info = png.Reader(file=f).asDirect()
-        a = np.vstack([np.asarray(r, dtype=np.float64) for r in rows])
-    a = a.reshape(height, width, info["planes"])
-    if info["planes"] < 3:  # grey or grey + alpha
-        a = np.repeat(a[:, :, :1], 3, axis=2)
-    return a[:, :, :3] / float((1 << info["bitdepth"]) - 1)
+    """Read an 8- or 16-bit RGB(A) PNG as linear floats (H, W, 3) in [0, 1] (no decoding),
+    under the reading standard (:func:`safe_io.images.read_png`: a regular file, size and
+    pixel caps, one-line :class:`safe_io.ReadError`)."""
+    from safe_io.images import read_png as read
+
+    return read(path)

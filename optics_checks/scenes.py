@@ -240,9 +240,9 @@ def scene(cam: dict[str, Any], img: dict[str, Any], materials: Mapping[str, dict
 
 def read_scene(path: str | Path) -> dict[str, Any]:
     """A scene file parsed into a plain dict (the inverse of :func:`write_scene`)."""
-    import tomllib
+    import safe_io
 
-    return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    return safe_io.read_toml(path)
 
 
 def with_max_depth_change(sc: Mapping[str, Any], delta: int) -> dict[str, Any]:

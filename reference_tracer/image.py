@@ -220,13 +220,9 @@ def write_png8_srgb(path: str | Path, img: np.ndarray) -> None:
 
 
 def read_png(path: str | Path) -> np.ndarray:
-    """Read an 8- or 16-bit RGB(A) PNG as linear floats (H, W, 3) in [0, 1] (no decoding)."""
-    with open(path, "rb") as f:
-        width, height, rows, info = png.Reader(file=f).asDirect()
-        a = np.vstack([np.asarray(r, dtype=np.float64) for r in rows])
-    planes = info["planes"]
-    a = a.reshape(height, width, planes)
-    if planes in (1, 2):
-        a = np.repeat(a[:, :, :1], 3, axis=2)
-    top = float((1 << info["bitdepth"]) - 1)
-    return a[:, :, :3] / top
+    """Read an 8- or 16-bit RGB(A) PNG as linear floats (H, W, 3) in [0, 1] (no decoding),
+    under the reading standard (:func:`safe_io.images.read_png`: a regular file, size and
+    pixel caps, one-line :class:`safe_io.ReadError`)."""
+    from safe_io.images import read_png as read
+
+    return read(path)

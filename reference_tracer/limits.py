@@ -94,9 +94,8 @@ MAX_WORKERS = 256
 MAX_SEED = (1 << 64) - 1
 
 #: Messages: values longer than this many characters are elided, and one message is at
-#: most :data:`MAX_MESSAGE` characters.
-MAX_VALUE_CHARS = 60
-MAX_MESSAGE = 400
+#: most :data:`MAX_MESSAGE` characters (the numbers are safe_io's, shared with optics_checks).
+from safe_io.text import MAX_MESSAGE, MAX_VALUE_CHARS  # noqa: E402, F401
 
 #: Working set of one render process in bytes, the final image buffers excluded (the
 #: float64 image and its 16-bit copy, 30 bytes a pixel): the integrator splits any

@@ -11,15 +11,14 @@ Bare § numbers in this module refer to docs/chapter-formulas.md.
 
 from __future__ import annotations
 
-import os
-import re
-import stat
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
+
+import safe_io
+from safe_io.read import decode, nesting_depth  # noqa: F401  (nesting_depth: re-exported)
 
 from . import limits
 from .fields import SceneError, Table, key_name, one_line, show
@@ -323,40 +322,16 @@ def builtin_scenes() -> list[str]:
 
 
 def _read_file(path: Path) -> bytes:
-    """The bytes of a regular file of at most ``MAX_SCENE_BYTES`` (a FIFO, a device or
-    ``/dev/zero`` is refused without blocking or reading forever)."""
-    cap = limits.MAX_SCENE_BYTES
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except OSError as e:
-        raise SceneError(f"cannot read scene file {show(str(path))}: {e.strerror}") from None
-    try:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            raise SceneError(f"scene file {show(str(path))} is not a regular file")
-        if st.st_size > cap:
-            raise SceneError(f"scene file {show(str(path))} is {st.st_size:,} bytes, over the "
-                             f"limit of {cap:,}")
-        with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(cap + 1)
-    except OSError as e:
-        raise SceneError(f"cannot read scene file {show(str(path))}: {e.strerror}") from None
-    finally:
-        os.close(fd)
-    if len(data) > cap:
-        raise SceneError(f"scene file {show(str(path))} is over the limit of {cap:,} bytes")
-    return data
+    """The bytes of a regular file of at most ``MAX_SCENE_BYTES`` (safe_io's reader: a
+    FIFO, a device or ``/dev/zero`` is refused without blocking or reading forever)."""
+    return safe_io.read_bytes(path, f"scene file {show(str(path))}",
+                              max_bytes=limits.MAX_SCENE_BYTES, error=SceneError)
 
 
 def decode_scene(data: bytes, source: str) -> str:
-    """UTF-8 text of a scene file (a byte-order mark allowed), or a one-line error
-    naming the first bad byte and its line."""
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        line = data.count(b"\n", 0, e.start) + 1
-        raise SceneError(f"{source}: not UTF-8 text (byte 0x{data[e.start]:02x} at line "
-                         f"{line}, offset {e.start})") from None
+    """UTF-8 text of a scene file (a byte-order mark allowed, no NUL), or a one-line
+    error naming the first bad byte and its line."""
+    return decode(data, source, SceneError)
 
 
 def scene_text(spec: str | Path) -> tuple[str, str]:
@@ -372,50 +347,12 @@ def scene_text(spec: str | Path) -> tuple[str, str]:
                      f"(built-in: {', '.join(builtin_scenes())})")
 
 
-#: Tokens of TOML that matter for nesting: strings and comments (skipped whole), and
-#: the brackets of arrays, tables and inline tables.
-_TOKENS = re.compile("|".join((
-    r'"""[\s\S]*?"""', r"'''[\s\S]*?'''",  # multi-line strings
-    r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
-    r"#[^\n]*",  # comments
-    r"[\[\]{}]",
-)))
-
-
-def nesting_depth(text: str) -> int:
-    """Deepest nesting of ``[`` and ``{`` outside strings and comments (a guard run
-    before the parser, which recurses once per level)."""
-    depth = deepest = 0
-    for m in _TOKENS.finditer(text):
-        c = m.group()
-        if c in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif c in "]}":
-            depth = max(depth - 1, 0)
-    return deepest
-
-
 def parse_toml(text: str, source: str) -> dict:
     """Parse TOML text; every failure (syntax, integers of thousands of digits, nesting
-    past :data:`~reference_tracer.limits.MAX_NESTING`) is a one-line
+    past :data:`~reference_tracer.limits.MAX_NESTING`, NUL) is a one-line
     :class:`SceneError`."""
-    if len(text) > limits.MAX_SCENE_BYTES:
-        raise SceneError(f"{source}: {len(text):,} characters, over the limit of "
-                         f"{limits.MAX_SCENE_BYTES:,}")
-    depth = nesting_depth(text)
-    if depth > limits.MAX_NESTING:
-        raise SceneError(f"{source}: arrays or inline tables nested {depth} deep, over the "
-                         f"limit of {limits.MAX_NESTING}")
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{source}: TOML syntax error: {e}") from None
-    except ValueError as e:  # integer literal past Python's digit limit
-        raise SceneError(f"{source}: TOML value error: {one_line(e, 120)}") from None
-    except (RecursionError, MemoryError) as e:
-        raise SceneError(f"{source}: TOML too deeply nested or too large to parse "
-                         f"({type(e).__name__})") from None
+    return safe_io.parse_toml(text, source, max_bytes=limits.MAX_SCENE_BYTES,
+                              max_nesting=limits.MAX_NESTING, error=SceneError)
 
 
 def load_scene(spec: str | Path) -> Scene:

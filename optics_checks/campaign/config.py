@@ -24,10 +24,13 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import tomllib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
+
+import safe_io
+
+from ..messages import one_line, show
 
 #: Defaults of the ``[campaign]`` table.
 DEFAULT_TIMEOUT = 300.0
@@ -37,8 +40,19 @@ _UNITS = {"": 1, "b": 1, "kb": 10**3, "mb": 10**6, "gb": 10**9, "kib": 2**10, "m
           "gib": 2**30}
 
 
+#: Largest campaign file read (bytes): a campaign lists a few hundred implementations.
+MAX_CAMPAIGN_BYTES = 1 << 20
+
+#: Most seed sets and seeds in one set (each seed set is a run of the statistical checks).
+MAX_SEED_SETS = 1000
+MAX_SEED = (1 << 64) - 1
+
+
 class CampaignError(ValueError):
-    """A campaign file that cannot be used; the message names the field."""
+    """A campaign file that cannot be used; the message names the field (one line)."""
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,7 +92,7 @@ def parse_memory(value: Any, field: str = "memory_limit") -> int:
         if m and m.group(2).lower() in _UNITS and float(m.group(1)) > 0:
             return int(float(m.group(1)) * _UNITS[m.group(2).lower()])
     raise CampaignError(f"{field}: expected a positive size such as 2000000000 or \"2 GiB\", "
-                        f"got {value!r}")
+                        f"got {show(value)}")
 
 
 def _string(table: dict, key: str, where: str, required: bool = True) -> str | None:
@@ -86,7 +100,7 @@ def _string(table: dict, key: str, where: str, required: bool = True) -> str | N
     if v is None and not required:
         return None
     if not isinstance(v, str) or not v.strip():
-        raise CampaignError(f"{where}.{key}: expected a non-empty string, got {v!r}")
+        raise CampaignError(f"{where}.{key}: expected a non-empty string, got {show(v)}")
     return v.strip()
 
 
@@ -99,14 +113,8 @@ def load_campaign(path: str | Path) -> Campaign:
         With one line naming the file and field at fault.
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise CampaignError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CampaignError(f"{path}: cannot read ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise CampaignError(f"{path}: not valid TOML ({exc})") from None
+    data = safe_io.read_toml(path, str(path), max_bytes=MAX_CAMPAIGN_BYTES,
+                             error=CampaignError)
     try:
         return _campaign(data, path)
     except CampaignError as exc:
@@ -129,9 +137,12 @@ def _campaign(data: dict, path: Path) -> Campaign:
     if only is not None:
         if isinstance(only, str):
             only = [only]
-        if not (isinstance(only, list) and only and all(isinstance(o, str) for o in only)):
+        if not (isinstance(only, list) and all(isinstance(o, str) for o in only)):
             raise CampaignError(f"campaign.only: expected a list of group or check names, "
-                                f"got {only!r}")
+                                f"got {show(only)}")
+        if not [o for o in only if o.strip()]:
+            raise CampaignError(f"campaign.only: selects no check (got {show(only)}); name "
+                                "groups or checks, or leave only out to run all groups")
         from ..registry import select
 
         try:
@@ -141,17 +152,20 @@ def _campaign(data: dict, path: Path) -> Campaign:
         only = tuple(only)
     seeds = head.get("seeds")
     if seeds is not None:
-        ok = isinstance(seeds, list) and seeds and all(
-            isinstance(s, list) and s and all(isinstance(x, int) and not isinstance(x, bool)
-                                              and x >= 0 for x in s) for s in seeds)
+        ok = isinstance(seeds, list) and 0 < len(seeds) <= MAX_SEED_SETS and all(
+            isinstance(s, list) and 0 < len(s) <= MAX_SEED_SETS
+            and all(isinstance(x, int) and not isinstance(x, bool) and 0 <= x <= MAX_SEED
+                    for x in s) for s in seeds)
         if not ok:
-            raise CampaignError(f"campaign.seeds: expected a list of lists of non-negative "
-                                f"integers, e.g. [[1, 2, 3], [4, 5, 6]], got {seeds!r}")
+            raise CampaignError(f"campaign.seeds: expected a list of at most {MAX_SEED_SETS} "
+                                f"lists of integers from 0 to 2**64 - 1, e.g. [[1, 2, 3, 4]], "
+                                f"got {show(seeds)}")
         seeds = tuple(tuple(s) for s in seeds)
     timeout = head.get("timeout", DEFAULT_TIMEOUT)
-    if isinstance(timeout, bool) or not isinstance(timeout, int | float) or not timeout > 0:
+    if isinstance(timeout, bool) or not isinstance(timeout, int | float) \
+            or not 0 < timeout <= 1e9:
         raise CampaignError(f"campaign.timeout: expected a positive number of seconds, "
-                            f"got {timeout!r}")
+                            f"got {show(timeout)}")
     memory = parse_memory(head.get("memory_limit", DEFAULT_MEMORY), "campaign.memory_limit")
     impls = _implementations(data, path.parent)
     names = [i.name for i in impls]

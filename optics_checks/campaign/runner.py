@@ -25,7 +25,7 @@ from typing import Any
 
 from ..report.atomic import write_atomic
 from . import DASK_MISSING
-from .config import Campaign
+from .config import Campaign, CampaignError
 from .task import EVENT_TOPIC, build_tasks, run_task
 
 #: Task outcomes, in summary order; ``done`` tasks contribute their checks' statuses.
@@ -76,16 +76,23 @@ def connect(scheduler: str | None, workers: int | None, campaign: Campaign):
     return Client(cluster), cluster
 
 
+#: Largest ``results.jsonl`` resumed from (a row is about 1 kB).
+MAX_RESULTS_BYTES = 256 << 20
+
+
 def read_results(path: Path) -> dict[str, dict[str, Any]]:
     """Rows of ``results.jsonl`` by task id; a torn last line (a run killed mid-write) is
     ignored, so its task runs again."""
     rows: dict[str, dict[str, Any]] = {}
     if not path.exists():
         return rows
-    for line in path.read_text(encoding="utf-8").splitlines():
+    import safe_io
+
+    text = safe_io.read_text(path, str(path), max_bytes=MAX_RESULTS_BYTES, error=CampaignError)
+    for line in text.splitlines():
         try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
+            row = safe_io.parse_json(line, "results.jsonl")
+        except safe_io.ReadError:
             continue
         if isinstance(row, dict) and "task" in row:
             rows[row["task"]] = row
@@ -121,9 +128,9 @@ def run_campaign(campaign: Campaign, out: Path, scheduler: str | None = None,
                  workers: int | None = None, log: Callable[[str], None] = print
                  ) -> list[dict[str, Any]]:
     """Run (or resume) a campaign into ``out``; return the summary rows."""
+    tasks = build_tasks(campaign)  # validates the seed sets: nothing is created on an error
     out.mkdir(parents=True, exist_ok=True)
     results_path = out / "results.jsonl"
-    tasks = build_tasks(campaign)
     done = read_results(results_path)
     todo = [t for t in tasks if t["id"] not in done]
     log(f"campaign {campaign.name}: {len(tasks)} tasks, {len(tasks) - len(todo)} already done")

@@ -103,7 +103,9 @@ def write_data(path: Path = DATA) -> None:
 
 @functools.lru_cache(maxsize=2)
 def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
-    data = json.loads(DATA.read_text(encoding="utf-8"))
+    import safe_io
+
+    data = safe_io.read_json(DATA, max_bytes=64 << 20)
     # The stored coefficients are the corpus: the clusters were computed for these bits.
     # Regenerating them from the seed only guards against a changed generator: numpy's
     # SIMD power differs in the last bits between CPUs (4.6e-15 relative seen on 21 rows

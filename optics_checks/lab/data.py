@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import csv
 import math
-import os
-import stat
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+
+import safe_io
 
 from ..messages import one_line, show
 
@@ -144,38 +144,12 @@ def _cell(col: Column, text: str, where: str, decimal_comma: bool):
 
 
 def read_text(path: str | Path) -> str:
-    """The file's text (UTF-8, a byte-order mark allowed), or :class:`LabDataError`.
+    """The file's text (UTF-8, a byte-order mark allowed, no NUL), or :class:`LabDataError`.
 
-    Only a regular file of at most :data:`MAX_CSV_BYTES` is read (a FIFO or a device
-    is refused without blocking).
+    Only a regular file of at most :data:`MAX_CSV_BYTES` is read (safe_io's reader: a
+    FIFO or a device is refused without blocking).
     """
-    name = str(path)
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except FileNotFoundError:
-        raise LabDataError(f"{name}: no such file") from None
-    except OSError as e:
-        raise LabDataError(f"{name}: cannot read: {e.strerror}") from None
-    try:
-        st = os.fstat(fd)
-        if stat.S_ISDIR(st.st_mode):
-            raise LabDataError(f"{name}: is a directory, not a CSV file")
-        if not stat.S_ISREG(st.st_mode):
-            raise LabDataError(f"{name}: not a regular file")
-        with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(MAX_CSV_BYTES + 1)
-    except OSError as e:
-        raise LabDataError(f"{name}: cannot read: {e.strerror}") from None
-    finally:
-        os.close(fd)
-    if len(data) > MAX_CSV_BYTES:
-        raise LabDataError(f"{name}: over the limit of {MAX_CSV_BYTES:,} bytes")
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        line = data.count(b"\n", 0, e.start) + 1
-        raise LabDataError(f"{name}: not a UTF-8 text file (byte 0x{data[e.start]:02x} at "
-                           f"line {line})") from None
+    return safe_io.read_text(path, str(path), max_bytes=MAX_CSV_BYTES, error=LabDataError)
 
 
 def _progress(rows, total: int, name: str):

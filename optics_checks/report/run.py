@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+import safe_io
+
 from ..protocol import Subject
 from ..registry import run_check, select
 from ..results import CheckResult
@@ -44,7 +46,7 @@ class RecordingSubject(Subject):
 
     def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
         img = super().render(scene_path, width, height)
-        text = Path(scene_path).read_text(encoding="utf-8")
+        text = safe_io.read_text(scene_path)
         self.rendered.append(Rendered(self.current, Path(scene_path).stem, text, width, height,
                                       np.array(img, dtype=np.float64)))
         return img

@@ -49,12 +49,13 @@ import hashlib
 import math
 import os
 import time
-import tomllib
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field
 from pathlib import Path
 
 import numpy as np
 import tomli_w
+
+import safe_io
 
 from ..compare import LSB2, Comparison, compare, pixel_error
 from ..image import atomic_write, quantize, read_png
@@ -130,14 +131,26 @@ class Manifest:
 
 
 def read_manifest(root: Path = DEFAULT_ROOT) -> Manifest:
-    """Parse ``root/manifest.toml``."""
-    data = tomllib.loads((root / "manifest.toml").read_text(encoding="utf-8"))
+    """Parse ``root/manifest.toml`` (read under the standard of :mod:`safe_io`; every field
+    type-checked, one-line :class:`ValueError` naming it)."""
+    import safe_io
+
+    data = safe_io.read_toml(root / "manifest.toml", str(root / "manifest.toml"),
+                             error=safe_io.ReadError)
     cases = []
     known = set(Case.__dataclass_fields__)
-    for i, raw in enumerate(data.get("case", [])):
+    raw_cases = data.get("case", [])
+    version = data.get("povray_version", "")
+    if not isinstance(raw_cases, list) or not isinstance(version, str):
+        raise ValueError("manifest: expected povray_version = \"…\" and [[case]] tables")
+    for i, raw in enumerate(raw_cases):
+        if not isinstance(raw, dict):
+            raise ValueError(f"manifest case[{i}]: expected a table")
         extra = set(raw) - known
         if extra:
-            raise ValueError(f"manifest case[{i}]: unknown key(s) {', '.join(sorted(extra))}")
+            raise ValueError(safe_io.one_line(
+                f"manifest case[{i}]: unknown key(s) {', '.join(sorted(extra))}"))
+        _check_types(raw, i)
         c = Case(**raw)
         if c.tolerance not in TOLERANCE_CLASSES:
             raise ValueError(f"manifest case {c.name!r}: tolerance must be one of "
@@ -149,7 +162,28 @@ def read_manifest(root: Path = DEFAULT_ROOT) -> Manifest:
             raise ValueError(f"manifest case {c.name!r}: excluded (>= 0) and excluded_why are "
                              f"required for exact-contact cases, and only for them")
         cases.append(c)
-    return Manifest(data.get("povray_version", ""), cases)
+    return Manifest(version, cases)
+
+
+def _check_types(raw: dict, i: int) -> None:
+    """Each field of a manifest case has the type of its default (a list of strings for
+    ``notes``); ``name`` and ``scene`` are required."""
+    import safe_io
+
+    for key in ("name", "scene", "exercises"):
+        if key not in raw:
+            raise ValueError(f"manifest case[{i}].{key} is required")
+    for key, value in raw.items():
+        f = Case.__dataclass_fields__[key]
+        want = list if key == "notes" else (str if f.default is MISSING else type(f.default))
+        ok = isinstance(value, want) and not (want is int and isinstance(value, bool))
+        if key == "notes":
+            ok = ok and all(isinstance(n, str) for n in value)
+        if ok and want is int and key in ("width", "height"):
+            ok = 1 <= value <= 16384
+        if not ok:
+            raise ValueError(safe_io.one_line(
+                f"manifest case[{i}].{key} must be {want.__name__} (got {safe_io.show(value)})"))
 
 
 def write_manifest(m: Manifest, root: Path = DEFAULT_ROOT) -> None:
@@ -405,14 +439,14 @@ def check_case(c: Case, root: Path = DEFAULT_ROOT, *, povray: bool = True,
         res.problems.append("stored POV-Ray image does not match its manifest sha256")
     scene = c.load(root)
     exp = export_scene(scene, approximate=c.approximate)
-    if exp.sdl != pov.read_text(encoding="utf-8"):
+    if exp.sdl != safe_io.read_text(pov):
         res.problems.append("exporter output differs from the stored .pov (stale golden)")
     stored = _read16(png)
     if povray:
         with tempfile.TemporaryDirectory(prefix="golden-") as tmp:
             out = Path(tmp) / "again.png"
             t0 = time.perf_counter()
-            render_sdl(pov.read_text(encoding="utf-8"), out, c.width, c.height)
+            render_sdl(safe_io.read_text(pov), out, c.width, c.height)
             res.povray_seconds = time.perf_counter() - t0
             again = _read16(out)
         if again.shape != stored.shape:
@@ -564,7 +598,7 @@ def write_report(results: list[CaseResult], root: Path = DEFAULT_ROOT,
             ours = quantize(render(c.load(root), workers=1)[0]) / 65535.0
             write_thumbnail(thumbs / f"{name}.png", ours, read_png(c.paths(root)[1]))
     thumb_dir = os.path.relpath(thumbs, out.parent)
-    text = (root / "report.template.md").read_text(encoding="utf-8")
+    text = safe_io.read_text(root / "report.template.md")
     for key, value in {
         "{{TABLE}}": _results_table(results, m),
         "{{EXCLUSIONS}}": _exclusions_table(results, m),

@@ -24,7 +24,6 @@ Bare § numbers in this module refer to docs/chapter-formulas.md.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -293,7 +292,9 @@ def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
 
     Raises :class:`OracleError` when the scene has a shape or light it does not model.
     """
-    data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    import safe_io
+
+    data = safe_io.read_toml(path, error=OracleError)
     objs = _objects(data)
     ambient, lights = _lights(data)
     eye, d = _camera_rays(data["camera"], width, height)

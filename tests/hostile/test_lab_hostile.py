@@ -38,7 +38,7 @@ def run(tmp_path, command: str, text: str | bytes, *extra: str):
      "refraction_err_deg '1e308' must be from 1e-06"),
     ("snell", "incidence_deg,refraction_deg\n30," + "9" * 5000 + "\n", "is not a finite number"),
     ("snell", "incidence_deg,refraction_deg\n30,\x1b[31m\n", "'\\x1b[31m' is not a number"),
-    ("snell", b"incidence_deg,refraction_deg\n30,19\xff\n", "not a UTF-8 text file"),
+    ("snell", b"incidence_deg,refraction_deg\n30,19\xff\n", "not UTF-8 text"),
     ("snell", 'incidence_deg,refraction_deg\n30,"19\n', "not a readable CSV file"),
 ])
 def test_extreme_values_are_rejected_on_one_line(tmp_path, command, text, message):

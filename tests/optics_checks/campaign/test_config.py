@@ -62,7 +62,7 @@ def test_a_good_file_gives_tasks_per_group_and_seed_set(tmp_path):
      "name='a'\n", "repeated: a"),
     ("[[adapters]]\ndirectory = 'nowhere'\n", "adapters[0].directory"),
     ("[campaign]\n", "no implementations"),
-    ("[campaign\n", "not valid TOML"),
+    ("[campaign\n", "TOML syntax error"),
 ])
 def test_bad_files_name_the_field(tmp_path, text, needle):
     with pytest.raises(CampaignError, match=None) as err:

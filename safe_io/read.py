@@ -1,0 +1,204 @@
+"""The bounded reader: regular files only, a size cap, UTF-8 without NUL, a nesting cap.
+
+Every file either package reads goes through :func:`read_bytes` (directly, or through
+:func:`read_text`, :func:`read_toml` or :func:`read_json`):
+
+1. **Bytes.** The file is opened non-blocking and checked with ``fstat`` before a byte is
+   read: a FIFO, a device (``/dev/zero``), a socket or a directory is refused at once,
+   and at most ``max_bytes + 1`` bytes are ever read.
+2. **Text.** UTF-8 (a byte-order mark allowed) with no NUL character; the message names
+   the first bad byte and its line.
+3. **Structure.** Arrays and tables nested deeper than ``max_nesting`` are refused by a
+   scan before the parser runs (tomllib and json recurse once per level); syntax errors,
+   integer literals past Python's 4300-digit limit and anything else the parser raises
+   become one line.
+
+Errors are raised as ``error(message)``, a caller's exception class (default
+:class:`ReadError`), with a one-line message (:func:`~safe_io.text.one_line`) that starts
+with ``what`` (e.g. ``scene file 'a.toml'``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import stat
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from .text import one_line, show
+
+#: Default caps: the largest file read, and the deepest nesting of ``[`` ``{``.
+MAX_BYTES = 1 << 20
+MAX_NESTING = 32
+
+
+class ReadError(ValueError):
+    """A file that cannot be read under the standard; the message is one line."""
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
+
+
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def read_bytes(path: str | Path, what: str | None = None, *, max_bytes: int = MAX_BYTES,
+               error: type[Exception] = ReadError) -> bytes:
+    """The bytes of a regular file of at most ``max_bytes`` (a FIFO, a device or
+    ``/dev/zero`` is refused without blocking or reading forever).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (symbolic links are followed).
+    what : str, optional
+        How messages name the file (default: its path, shown safely).
+    max_bytes : int
+        Largest size accepted.
+    error : type
+        Exception class raised, with a one-line message.
+    """
+    what = what or show(str(path), 200)
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except FileNotFoundError:
+        raise error(one_line(f"{what}: no such file")) from None
+    except (OSError, ValueError) as e:  # ValueError: a NUL byte in the path
+        raise error(one_line(f"{what}: cannot read: {getattr(e, 'strerror', None) or e}")) \
+            from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise error(one_line(f"{what} is {_kind(st.st_mode)}, not a regular file"))
+        if st.st_size > max_bytes:
+            raise error(one_line(f"{what} is {st.st_size:,} bytes, over the limit of "
+                                 f"{max_bytes:,}"))
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(max_bytes + 1)
+    except OSError as e:
+        raise error(one_line(f"{what}: cannot read: {e.strerror or e}")) from None
+    finally:
+        os.close(fd)
+    if len(data) > max_bytes:
+        raise error(one_line(f"{what} is over the limit of {max_bytes:,} bytes"))
+    return data
+
+
+def decode(data: bytes, what: str, error: type[Exception] = ReadError) -> str:
+    """UTF-8 text (a byte-order mark allowed) with no NUL character, or a one-line error
+    naming the first bad byte and its line."""
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise error(one_line(f"{what}: not UTF-8 text (byte 0x{data[e.start]:02x} at line "
+                             f"{line}, offset {e.start})")) from None
+    nul = text.find("\0")
+    if nul >= 0:
+        raise error(one_line(f"{what}: a NUL character at line {text.count(chr(10), 0, nul) + 1}"
+                             " (not a text file)"))
+    return text
+
+
+def read_text(path: str | Path, what: str | None = None, *, max_bytes: int = MAX_BYTES,
+              error: type[Exception] = ReadError) -> str:
+    """The UTF-8 text of a regular file under the standard (:func:`read_bytes`,
+    :func:`decode`)."""
+    what = what or show(str(path), 200)
+    return decode(read_bytes(path, what, max_bytes=max_bytes, error=error), what, error)
+
+
+#: Tokens that matter for nesting: strings and comments (skipped whole), and brackets.
+_TOKENS = re.compile("|".join((
+    r'"""[\s\S]*?"""', r"'''[\s\S]*?'''",  # multi-line strings (TOML)
+    r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
+    r"#[^\n]*",  # comments (TOML)
+    r"[\[\]{}]",
+)))
+
+
+def nesting_depth(text: str) -> int:
+    """Deepest nesting of ``[`` and ``{`` outside strings and comments (a guard run
+    before a parser that recurses once per level)."""
+    depth = deepest = 0
+    for m in _TOKENS.finditer(text):
+        c = m.group()
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth = max(depth - 1, 0)
+    return deepest
+
+
+def _guard(text: str, what: str, max_bytes: int, max_nesting: int, error) -> None:
+    if len(text) > max_bytes:
+        raise error(one_line(f"{what}: {len(text):,} characters, over the limit of "
+                             f"{max_bytes:,}"))
+    if "\0" in text:
+        raise error(one_line(f"{what}: a NUL character (not a text file)"))
+    depth = nesting_depth(text)
+    if depth > max_nesting:
+        raise error(one_line(f"{what}: arrays or tables nested {depth} deep, over the limit "
+                             f"of {max_nesting}"))
+
+
+def parse_toml(text: str, what: str, *, max_bytes: int = MAX_BYTES,
+               max_nesting: int = MAX_NESTING, error: type[Exception] = ReadError) -> dict:
+    """Parse TOML text; every failure (syntax, integers of thousands of digits, nesting
+    past ``max_nesting``) is one line."""
+    _guard(text, what, max_bytes, max_nesting, error)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise error(one_line(f"{what}: TOML syntax error: {e}")) from None
+    except ValueError as e:  # integer literal past Python's digit limit
+        raise error(one_line(f"{what}: TOML value error: {one_line(e, 120)}")) from None
+    except (RecursionError, MemoryError) as e:
+        raise error(one_line(f"{what}: TOML too deeply nested or too large to parse "
+                             f"({type(e).__name__})")) from None
+
+
+def parse_json(text: str, what: str, *, max_bytes: int = MAX_BYTES,
+               max_nesting: int = MAX_NESTING, error: type[Exception] = ReadError) -> Any:
+    """Parse JSON text under the same guards as :func:`parse_toml` (NaN and infinities,
+    which JSON does not have, are refused)."""
+    _guard(text, what, max_bytes, max_nesting, error)
+
+    def constant(name: str):
+        raise ValueError(f"{name} is not JSON")
+
+    try:
+        return json.loads(text, parse_constant=constant)
+    except json.JSONDecodeError as e:
+        raise error(one_line(f"{what}: JSON syntax error: {e}")) from None
+    except ValueError as e:
+        raise error(one_line(f"{what}: JSON value error: {one_line(e, 120)}")) from None
+    except (RecursionError, MemoryError) as e:
+        raise error(one_line(f"{what}: JSON too deeply nested or too large to parse "
+                             f"({type(e).__name__})")) from None
+
+
+def read_toml(path: str | Path, what: str | None = None, *, max_bytes: int = MAX_BYTES,
+              max_nesting: int = MAX_NESTING, error: type[Exception] = ReadError) -> dict:
+    """A TOML file under the standard: :func:`read_text`, then :func:`parse_toml`."""
+    what = what or show(str(path), 200)
+    return parse_toml(read_text(path, what, max_bytes=max_bytes, error=error), what,
+                      max_bytes=max_bytes, max_nesting=max_nesting, error=error)
+
+
+def read_json(path: str | Path, what: str | None = None, *, max_bytes: int = MAX_BYTES,
+              max_nesting: int = MAX_NESTING, error: type[Exception] = ReadError) -> Any:
+    """A JSON file under the standard: :func:`read_text`, then :func:`parse_json`."""
+    what = what or show(str(path), 200)
+    return parse_json(read_text(path, what, max_bytes=max_bytes, error=error), what,
+                      max_bytes=max_bytes, max_nesting=max_nesting, error=error)
