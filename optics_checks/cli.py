@@ -155,6 +155,12 @@ def _reproduce(args: argparse.Namespace) -> list[str]:
 def _bad_outputs(args: argparse.Namespace) -> str | None:
     """One line naming an output option that cannot be written, else None (checked before
     the run, so a bad path costs nothing and leaves nothing behind)."""
+    from safe_io import PathClash, refuse_clashes
+
+    try:  # no output is another output (safe_io: the same file however it is spelt)
+        refuse_clashes([], [("--json", args.json), ("--junit", args.junit)])
+    except PathClash as exc:
+        return str(exc)
     for flag, value in (("--json", args.json), ("--junit", args.junit)):
         if value is None:
             continue
@@ -215,6 +221,15 @@ def _campaign(args: argparse.Namespace) -> int:
         return 2
     if args.workers is not None and args.workers < 1:
         print("optics-checks: error: --workers must be at least 1", file=sys.stderr)
+        return 2
+    from safe_io import PathClash, refuse_clashes
+
+    try:  # the campaign file is not one of the files written into --out
+        refuse_clashes([("CAMPAIGN.toml", args.campaign)],
+                       [(f"--out/{name}", out / name)
+                        for name in ("results.jsonl", "summary.csv", "index.html")])
+    except PathClash as exc:
+        print(f"optics-checks: error: {exc}", file=sys.stderr)
         return 2
     try:
         campaign = load_campaign(args.campaign)

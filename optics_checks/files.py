@@ -9,88 +9,13 @@ PNGs use pypng, which (unlike Pillow) keeps the low byte of 16-bit RGB.
 
 from __future__ import annotations
 
-import os
-import stat
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
-from typing import IO, Any
 
 import numpy as np
 import png
 
-
-class OutputError(OSError):
-    """An output path that cannot be written safely (one-line message)."""
-
-
-def _non_regular(path: Path) -> str | None:
-    """What ``path`` is when it exists and is not a regular file (None otherwise)."""
-    try:
-        mode = os.lstat(path).st_mode
-    except FileNotFoundError:
-        return None
-    for test, name in ((stat.S_ISLNK, "a symbolic link"), (stat.S_ISDIR, "a directory"),
-                       (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
-                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
-        if test(mode):
-            return name
-    return None if stat.S_ISREG(mode) else "not a regular file"
-
-
-def check_target(path: str | Path, option: str = "output") -> Path:
-    """``path`` if it can be written safely: its directory exists, and it is absent or a
-    regular file (a symbolic link, FIFO, device or directory is never replaced).
-
-    Raises
-    ------
-    OutputError
-        Naming ``option`` and the reason, on one line.
-    """
-    from .messages import show
-
-    path = Path(path)
-    if not path.parent.is_dir():
-        raise OutputError(f"{option}: directory {show(str(path.parent))} does not exist")
-    kind = _non_regular(path)
-    if kind is not None:
-        raise OutputError(f"{option}: {show(str(path))} is {kind}; refusing to replace it")
-    return path
-
-
-def atomic_write(path: str | Path, write: Callable[[IO[Any]], object], mode: str = "wb") -> None:
-    """Create or replace ``path`` with what ``write(file)`` writes, all or nothing.
-
-    Parameters
-    ----------
-    path : str or Path
-        Target file; its directory must exist, and it must not be a non-regular file
-        (:func:`check_target`).
-    write : callable
-        Called once with the open temporary file.
-    mode : {"wb", "w"}
-        Binary or UTF-8 text.
-
-    Notes
-    -----
-    The temporary name is short (``.XXXXXXXX.tmp``), so a target name of the longest
-    legal length still works. The file ends with the permissions an ordinary ``open``
-    gives (0666 less the umask), not the 0600 of the temporary file.
-    """
-    path = check_target(path)
-    fd, tmp = tempfile.mkstemp(prefix=".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
-            write(f)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        check_target(path)  # again: it may have been replaced meanwhile
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+from safe_io.write import OutputError, atomic_write, write_together  # noqa: E402, F401
+from safe_io.write import check_output as check_target  # noqa: E402, F401
 
 
 def write_png(path: str | Path, rgb: np.ndarray) -> None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
 import sys
 from pathlib import Path
 
@@ -22,6 +21,8 @@ from pathlib import Path
 # (docs/speed.md). Set before numpy loads; a value the user set is kept.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from safe_io.signals import Terminated, sigterm_raises  # noqa: E402
+
 from . import limits  # noqa: E402
 from .fields import SceneError, one_line, show  # noqa: E402
 from .image import OutputError  # noqa: E402
@@ -29,10 +30,6 @@ from .image import OutputError  # noqa: E402
 
 class UsageError(Exception):
     """Bad command-line input: reported on one line, exit status 2."""
-
-
-class Terminated(BaseException):
-    """SIGTERM received: unwinds like Ctrl-C, so temporary files are removed."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -72,17 +69,18 @@ def _output_path(text: str, option: str) -> Path:
     return check_output(text, option)
 
 
-def _distinct(*paths: tuple[str, Path | None]) -> None:
-    """Refuse two outputs naming the same file (the second would clobber the first)."""
-    seen: dict[str, str] = {}
-    for option, path in paths:
-        if path is None:
-            continue
-        key = os.path.realpath(path)
-        if key in seen:
-            raise UsageError(f"{option} and {seen[key]} name the same file "
-                             f"{one_line(repr(str(path)), 200)}")
-        seen[key] = option
+def _no_clash(inputs: list[tuple[str, str | Path | None]],
+              outputs: list[tuple[str, str | Path | None]]) -> None:
+    """Refuse, before any work, an output that is an input or another output (the same
+    file however it is spelt: symbolic links followed, hard links compared by inode)."""
+    from safe_io import refuse_clashes
+
+    refuse_clashes(inputs, outputs, error=UsageError)
+
+
+def _scene_input(spec: str) -> tuple[str, str | None]:
+    """The scene argument as an input for :func:`_no_clash` (None for a built-in name)."""
+    return ("SCENE", spec if os.path.exists(spec) else None)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -163,7 +161,8 @@ def _cmd_render(args) -> int:
     out = _output_path(args.output or f"{Path(args.scene).stem}.png", "--output")
     preview = _output_path(args.preview, "--preview") if args.preview else None
     stats_json = _output_path(args.stats_json, "--stats-json") if args.stats_json else None
-    _distinct(("--output", out), ("--preview", preview), ("--stats-json", stats_json))
+    _no_clash([_scene_input(args.scene)],
+              [("--output", out), ("--preview", preview), ("--stats-json", stats_json)])
     scene = _load(args)
     img, stats = render(scene, workers=args.workers, progress=not args.quiet)
     outputs = [(out, png16_writer(img), "wb")]
@@ -195,7 +194,8 @@ def _cmd_povray(args) -> int:
 
     out = _output_path(args.output or f"{Path(args.scene).stem}.povray.png", "--output")
     pov = _output_path(args.pov or str(out.with_suffix(".pov")), "--pov")
-    _distinct(("--output", out), ("--pov", pov))
+    _no_clash([_scene_input(args.scene)],
+              [("--pov", pov)] if args.export_only else [("--output", out), ("--pov", pov)])
     scene = _load(args)
     try:
         exp = export_scene(scene, approximate=args.approximate)
@@ -237,6 +237,7 @@ def _cmd_compare(args) -> int:
     from .compare import compare, write_heatmap
 
     heat = _output_path(args.heatmap, "--heatmap") if args.heatmap else None
+    _no_clash([("A", args.a), ("B", args.b)], [("--heatmap", heat)])
     a, b = _read_image(args.a), _read_image(args.b)
     if a.shape != b.shape:
         raise UsageError(f"image sizes differ: {args.a} is {a.shape[1]}x{a.shape[0]}, "
@@ -304,28 +305,17 @@ def _error(message: str) -> None:
     print(f"reference-tracer: error: {one_line(message)}", file=sys.stderr)
 
 
-def _on_sigterm(signum, frame):
-    raise Terminated()
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``reference-tracer`` console script."""
-    previous = None
     try:
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: leave SIGTERM alone
-        pass
-    try:
-        return _main(argv)
+        with sigterm_raises():  # SIGTERM unwinds like Ctrl-C: temporary files are removed
+            return _main(argv)
     except KeyboardInterrupt:
         print("reference-tracer: interrupted; no output written", file=sys.stderr)
         return 130
     except Terminated:
         print("reference-tracer: terminated; no output written", file=sys.stderr)
         return 143
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
 
 
 def _main(argv: list[str] | None) -> int:

@@ -24,6 +24,7 @@ from .hits import Hits
 from .lights.base import POINTS_PER_RECORD
 from .media import Media, grow
 from .optics import reflect, refract
+from .ray_tree import check_ray_tree
 from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
@@ -116,6 +117,7 @@ class Integrator:
     """Shades batches of camera rays for one scene."""
 
     def __init__(self, scene: Scene, world: type[World] = World):
+        check_ray_tree(scene)  # time bounded by design: a tree too large is refused here
         self.scene = scene
         self.world = world(scene)
         self.dtype = dtype = self.world.dtype

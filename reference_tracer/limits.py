@@ -86,6 +86,13 @@ MAX_LIGHTS = 64
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256
 
+#: Rays of a whole render, bounded before it starts (reference_tracer/ray_tree.py): pixels
+#: × the bound on one camera ray's tree. It is the largest render without branching (the
+#: most pixels, each a chain of :data:`MAX_DEPTH` rays), so a branching tree may cost no
+#: more than that; 200 nested glass spheres with kr, kt > 0 at max_depth 256 pass it by
+#: orders of magnitude at any size and are refused at once instead of running for days.
+MAX_TREE_RAYS = MAX_PIXELS * MAX_DEPTH
+
 #: Worker processes (``--workers``): more than this only adds memory (each worker holds
 #: a copy of the scene) on any machine this code will meet.
 MAX_WORKERS = 256

@@ -13,6 +13,8 @@ reaching into the other (tests/test_architecture.py).
 from .paths import PathClash, refuse_clashes
 from .read import ReadError, parse_json, parse_toml, read_bytes, read_json, read_text, read_toml
 from .text import key_name, one_line, show
+from .write import OutputError, atomic_write, check_output, write_together
 
-__all__ = ["PathClash", "ReadError", "key_name", "one_line", "parse_json", "parse_toml",
-           "read_bytes", "read_json", "read_text", "read_toml", "refuse_clashes", "show"]
+__all__ = ["OutputError", "PathClash", "ReadError", "atomic_write", "check_output",
+           "key_name", "one_line", "parse_json", "parse_toml", "read_bytes", "read_json",
+           "read_text", "read_toml", "refuse_clashes", "show", "write_together"]

@@ -32,7 +32,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..files import OutputError, atomic_write, check_target
+from ..files import OutputError, atomic_write, check_target, write_together
+from ..messages import one_line
 from .data import LabDataError
 
 COMMANDS = ("snell", "mirrors", "critical", "prism")
@@ -296,14 +297,37 @@ def _compute(args):
 
 
 def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
-    """Run one lab command from parsed arguments; return the exit status."""
+    """Run one lab command from parsed arguments; return the exit status (130 after
+    Ctrl-C, 143 after SIGTERM: one line, and no output or temporary file left)."""
+    from safe_io.signals import Terminated, sigterm_raises
+
+    try:
+        with sigterm_raises():
+            return _run_lab(args, prog)
+    except KeyboardInterrupt:
+        print(f"{prog} {args.lab_command}: interrupted; no output written", file=sys.stderr)
+        return 130
+    except Terminated:
+        print(f"{prog} {args.lab_command}: terminated; no output written", file=sys.stderr)
+        return 143
+
+
+def _run_lab(args: argparse.Namespace, prog: str) -> int:
     from ..protocol import ImplementationError
-    from .plots import PlotUnavailable, write_plot
+    from .plots import PlotUnavailable, plot_writer
     from .simulate import SimulationMismatch, SimulationUnavailable
 
     kind = args.lab_command
     err = sys.stderr
     try:  # every output is checked before anything is computed or written
+        from safe_io import PathClash, refuse_clashes
+
+        plot_target = None if args.no_plot else (args.plot or Path(args.csv).with_suffix(".png"))
+        try:  # no output is the CSV or the other output
+            refuse_clashes([("DATA.csv", args.csv)],
+                           [("--plot", plot_target), ("--json-file", args.json_file)])
+        except PathClash as e:
+            raise OutputError(str(e)) from None
         if not args.no_plot:
             plot = args.plot or Path(args.csv).with_suffix(".png")
             try:
@@ -329,26 +353,23 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
     except SimulationMismatch as e:
         print(f"{prog} {kind}: the traced bench disagrees with Snell's law: {e}", file=err)
         return 1
-    plot_path = None
+    outputs, plot_path = [], None
     if not args.no_plot:
         target = Path(args.plot) if args.plot else Path(args.csv).with_suffix(".png")
         try:
-            write_plot(kind, res, target, sim)
+            outputs.append((target, plot_writer(kind, res, sim), "wb"))
             plot_path = str(target)
         except PlotUnavailable as e:
             print(f"{prog} {kind}: note: {e}", file=err)
-        except OSError as e:
-            print(f"{prog} {kind}: error: cannot write plot {str(target)!r}: "
-                  f"{e.strerror or e} (choose another with --plot FILE, or --no-plot)", file=err)
-            return 2
     text = _json(_payload(kind, res, sim), plot_path) if args.json or args.json_file else ""
     if args.json_file:
-        try:
-            write_atomic(args.json_file, text + "\n")
-        except OSError as e:
-            print(f"{prog} {kind}: error: cannot write {args.json_file!r}: {e.strerror or e}",
-                  file=err)
-            return 2
+        outputs.append((args.json_file, lambda f: f.write(text + "\n"), "w"))
+    try:  # the plot and the JSON file together: both are replaced or neither
+        write_together(outputs)
+    except OSError as e:
+        print(f"{prog} {kind}: error: cannot write {one_line(repr(e.filename or ''))}: "
+              f"{one_line(e.strerror or e)}", file=err)
+        return 2
     if args.json:
         print(text)
     else:

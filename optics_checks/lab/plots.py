@@ -142,8 +142,9 @@ def mirrors_figure(result):
     return fig
 
 
-def write_plot(kind: str, result, path: str | Path, simulation=None) -> None:
-    """Draw the figure of ``kind`` (snell, critical, mirrors, prism) and write it atomically.
+def plot_writer(kind: str, result, simulation=None):
+    """``write(file)`` drawing the figure of ``kind`` (snell, critical, mirrors, prism)
+    as PNG (for :func:`~optics_checks.files.write_together`).
 
     Raises
     ------
@@ -155,7 +156,12 @@ def write_plot(kind: str, result, path: str | Path, simulation=None) -> None:
     make = {"snell": snell_figure, "critical": critical_figure, "mirrors": mirrors_figure,
             "prism": prism_figure}[kind]
     fig = make(result, simulation) if kind == "snell" else make(result)
-    save_atomic(fig, path)
+    return lambda f: fig.savefig(f, format="png", dpi=110)
 
 
-__all__ = ["PlotUnavailable", "save_atomic", "write_plot"]
+def write_plot(kind: str, result, path: str | Path, simulation=None) -> None:
+    """Draw the figure of ``kind`` and write it atomically (:func:`plot_writer`)."""
+    atomic_write(path, plot_writer(kind, result, simulation))
+
+
+__all__ = ["PlotUnavailable", "plot_writer", "save_atomic", "write_plot"]

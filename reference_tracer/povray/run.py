@@ -130,7 +130,11 @@ def render_sdl(sdl: str, out_png: str | Path, width: int, height: int, *,
         if proc.returncode != 0 or not tmp_png.exists():
             tail = [ln for ln in log.strip().splitlines() if ln.strip()][-3:]
             raise PovrayError(f"POV-Ray failed (exit {proc.returncode}): " + " | ".join(tail))
-        atomic_write(out_png, lambda f: f.write(tmp_png.read_bytes()))
+        from safe_io.images import MAX_PNG_BYTES
+        from safe_io.read import read_bytes
+
+        data = read_bytes(tmp_png, "POV-Ray's image", max_bytes=MAX_PNG_BYTES, error=PovrayError)
+        atomic_write(out_png, lambda f: f.write(data))
     res = PovrayResult(povray_command(str(pov_path or "scene.pov"), str(out_png), width, height),
                        version, wall_seconds=wall, log=log)
     return parse_statistics(log, res)
