@@ -11,6 +11,7 @@ as it was or complete, and no temporary file.
 from __future__ import annotations
 
 import os
+import signal
 import stat
 import tempfile
 from collections.abc import Callable, Sequence
@@ -124,9 +125,16 @@ def write_together(outputs: Sequence[tuple[str | Path, Callable, str]]) -> None:
         for path, write, mode in outputs:
             path = check_output(path)
             staged.append((_stage(path, write, mode), path))
-        for i, (tmp, path) in enumerate(staged):
-            _commit(tmp, path)
-            staged[i] = ("", path)
+        # The renames run with SIGINT and SIGTERM held back: a signal between two of them
+        # would leave some outputs new and some old. It is delivered right after.
+        held = {signal.SIGINT, signal.SIGTERM}
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            for i, (tmp, path) in enumerate(staged):
+                _commit(tmp, path)
+                staged[i] = ("", path)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
     except BaseException:
         for tmp, _ in staged:
             if tmp:
