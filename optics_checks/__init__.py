@@ -6,6 +6,8 @@ are skipped. Run them with :func:`run_checks`, the ``optics-checks`` command, or
 pytest plugin (``pytest --optics-impl package.module:object``).
 """
 
+__version__ = "0.1.0"
+
 from .protocol import (
     CAPABILITIES,
     Implementation,

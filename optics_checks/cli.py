@@ -19,7 +19,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .messages import one_line, show
+from .messages import one_line, plain, show
 from .options import add_options
 
 
@@ -31,7 +31,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = OneLineParser(prog="optics-checks", description=__doc__.splitlines()[0])
+    from . import __version__
+
+    p = OneLineParser(prog="optics-checks", description=plain(__doc__.splitlines()[0]))
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
@@ -86,8 +89,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
 
 
+def _importable_cwd() -> None:
+    """Put the current directory on the import path, as ``python -m optics_checks`` does,
+    so ``--impl mymodule:Adapter`` finds ``./mymodule.py`` from the console script too."""
+    if "" not in sys.path and os.getcwd() not in sys.path:
+        sys.path.insert(0, os.getcwd())
+
+
 def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
+    _importable_cwd()
     if args.command == "lab":
         from .lab import run_lab
 

@@ -8,9 +8,27 @@ characters and caps the length, :func:`show` does the same for a value's ``repr`
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from safe_io.text import _CONTROL, MAX_MESSAGE, _escape, one_line  # noqa: F401  (re-exported)
+
+#: RST markup of docstrings: ``literal``, :role:`target` (help text is shown plain).
+_RST = re.compile(r"``([^`]+)``|:[a-z]+:`~?([^`]+)`")
+
+
+def plain(text: str) -> str:
+    """``text`` without RST markup, for ``--help``: ````x```` and ``:func:`x``` become x."""
+    return _RST.sub(lambda m: m.group(1) or m.group(2), text)
+
+
+def did_you_mean(name: str, choices) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices`` to ``name``, or ``""``."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
 
 #: Longest value echoed inside a message.
 MAX_VALUE = 60

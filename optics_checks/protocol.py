@@ -209,6 +209,25 @@ def round_to(dtype: np.dtype | type, a: Any) -> np.ndarray:
     return np.asarray(np.asarray(a, dtype=np.float64).astype(dtype), dtype=np.float64)
 
 
+def _import_hint(module_name: str, short_names) -> str:
+    """Why a module was not found: a close short name, or a file of that name in the
+    current directory, which is not on the import path."""
+    import os
+    import sys
+
+    from .messages import did_you_mean
+
+    hint = did_you_mean(module_name, sorted(short_names))
+    if hint:
+        return hint
+    local = os.path.join(*module_name.split(".")) + ".py"
+    if os.path.isfile(local) and "" not in sys.path and os.getcwd() not in sys.path:
+        return (f"; {local} is in the current directory, which is not on the import path: "
+                "run from the command line (optics-checks puts it there), with python -m, "
+                "or with PYTHONPATH=.")
+    return ""
+
+
 def load_implementation(spec: str) -> object:
     """Resolve ``"package.module:object"`` (or a built-in short name) to an implementation.
 
@@ -235,13 +254,18 @@ def load_implementation(spec: str) -> object:
     try:
         obj: Any = importlib.import_module(module_name)
     except ModuleNotFoundError as exc:
-        raise ImplementationError(f"cannot import module {module_name!r} ({exc})") from None
+        raise ImplementationError(f"cannot import module {module_name!r} ({exc})"
+                                  + _import_hint(module_name, SHORT_NAMES)) from None
     except Exception as exc:  # any import-time failure of user code
         raise ImplementationError(
             f"importing {module_name!r} raised {type(exc).__name__}: {exc}") from None
     for part in filter(None, attr.split(".")):
         if not hasattr(obj, part):
-            raise ImplementationError(f"module {module_name!r} has no attribute {attr!r}")
+            from .messages import did_you_mean
+
+            raise ImplementationError(f"module {module_name!r} has no attribute {attr!r}"
+                                      + did_you_mean(part, [n for n in dir(obj)
+                                                            if not n.startswith("_")]))
         obj = getattr(obj, part)
     if isinstance(obj, type):
         try:

@@ -143,7 +143,10 @@ def select(only: Iterable[str] | None = None) -> list[Check]:
     known = {c.name for c in checks} | set(groups())
     unknown = sorted(wanted - known)
     if unknown:
-        raise KeyError(f"unknown check or group {', '.join(map(repr, unknown))}; groups: "
+        from .messages import did_you_mean
+
+        hint = did_you_mean(unknown[0], sorted(known))
+        raise KeyError(f"unknown check or group {', '.join(map(repr, unknown))}{hint}; groups: "
                        f"{', '.join(groups())}; checks: {', '.join(c.name for c in checks)}")
     return [c for c in checks if c.name in wanted or wanted.intersection(c.groups)]
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -57,6 +58,31 @@ def _int_in(lo: int, hi: int):
     return parse
 
 
+def _threshold(text: str) -> float:
+    """An argparse type: a finite number >= 0, or N/65535 written as ``NLSB``."""
+    t = text.strip().lower()
+    try:
+        v = float(t[:-3]) / 65535.0 if t.endswith("lsb") else float(t)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v >= 0.0):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0 (or N LSB, e.g. 2lsb), "
+                                         f"got {show(text)}")
+    return v
+
+
+def _percent(text: str) -> float:
+    """An argparse type: a percentage in [0, 100]."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not 0.0 <= v <= 100.0:
+        raise argparse.ArgumentTypeError(f"expected a percentage from 0 to 100, "
+                                         f"got {show(text)}")
+    return v
+
+
 _positive_int = _int_in(1, 1 << 31)
 _side = _int_in(1, limits.MAX_IMAGE_SIDE)
 _depth = _int_in(1, limits.MAX_DEPTH)
@@ -86,6 +112,9 @@ def _scene_input(spec: str) -> tuple[str, str | None]:
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="reference-tracer",
                       description="Minimal exact reference ray tracer (numpy).")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("render", help="render a scene file or built-in scene to a 16-bit PNG")
@@ -126,6 +155,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("a", help="first PNG (e.g. the tracer's)")
     c.add_argument("b", help="second PNG (e.g. POV-Ray's)")
     c.add_argument("--heatmap", help="write an 8-bit heat map of |a - b| here")
+    c.add_argument("--fail", type=_threshold, metavar="X",
+                   help="a pixel fails when its |a - b| (largest channel, linear, 1 = white) "
+                        "is over X; with --fail, --failpercent or --warn the exact-subset "
+                        "tolerance is replaced by these thresholds (default X: 1e-3)")
+    c.add_argument("--failpercent", type=_percent, metavar="P",
+                   help="fail when more than P %% of the pixels fail (default 0)")
+    c.add_argument("--warn", type=_threshold, metavar="X",
+                   help="report the pixels whose |a - b| is over X, without failing")
 
     g = sub.add_parser("golden", help="regenerate or check the POV-Ray golden images")
     g.add_argument("action", choices=("check", "regenerate", "list", "report"),
@@ -244,10 +281,18 @@ def _cmd_compare(args) -> int:
                          f"{args.b} is {b.shape[1]}x{b.shape[0]}")
     result = compare(a, b)
     print(result.report())
+    passed = result.passed
+    if args.fail is not None or args.failpercent is not None or args.warn is not None:
+        from .compare import MAX_ERROR, Thresholds
+
+        gate = Thresholds(MAX_ERROR if args.fail is None else args.fail,
+                          args.failpercent or 0.0, args.warn)
+        passed, lines = gate.judge(a, b)
+        print("\n".join(lines))
     if heat:
         write_heatmap(heat, a, b)
         print(f"wrote {heat}")
-    return 0 if result.passed else 1  # a CI gate: 1 when the tolerance fails
+    return 0 if passed else 1  # a CI gate: 1 when the tolerance fails
 
 
 def _cmd_golden(args) -> int:

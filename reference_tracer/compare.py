@@ -101,6 +101,34 @@ def compare(a: np.ndarray, b: np.ndarray, mask: np.ndarray | None = None) -> Com
     )
 
 
+@dataclass
+class Thresholds:
+    """An image-diff gate in the manner of OpenImageIO's ``idiff``: a pixel fails when its
+    ``|Δ|`` exceeds ``fail``; the comparison fails when more than ``failpercent`` % of
+    the pixels fail; pixels beyond ``warn`` (but within the gate) are reported, not
+    failed."""
+
+    fail: float = MAX_ERROR
+    failpercent: float = 0.0
+    warn: float | None = None
+
+    def judge(self, a: np.ndarray, b: np.ndarray) -> tuple[bool, list[str]]:
+        """``(passed, report lines)`` of ``a`` against ``b``."""
+        err = pixel_error(a, b)
+        n = err.size
+        failing = int(np.count_nonzero(err > self.fail))
+        share = 100.0 * failing / n if n else 0.0
+        passed = n > 0 and share <= self.failpercent
+        lines = [f"beyond --fail {self.fail:g}  {failing} pixels ({share:.3f} %, allowed "
+                 f"{self.failpercent:g} %)"]
+        if self.warn is not None:
+            warned = int(np.count_nonzero(err > self.warn))
+            lines.append(f"beyond --warn {self.warn:g}  {warned} pixels"
+                         + ("  WARNING" if warned and passed else ""))
+        lines.append(f"thresholds: {'PASS' if passed else 'FAIL'}")
+        return passed, lines
+
+
 def heatmap(a: np.ndarray, b: np.ndarray, mask: np.ndarray | None = None,
             scale: float | None = None) -> np.ndarray:
     """An 8-bit-ready RGB heat map (H, W, 3) in [0, 1] of ``|a − b|``.

@@ -33,7 +33,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..files import OutputError, atomic_write, check_target, write_together
-from ..messages import one_line
+from ..messages import one_line, plain
 from .data import LabDataError
 
 COMMANDS = ("snell", "mirrors", "critical", "prism")
@@ -76,7 +76,7 @@ def _add_commands(sub) -> None:
 def add_lab_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``lab`` command (snell, mirrors, critical, prism) to an argparse subparsers."""
     lab = subparsers.add_parser("lab", help="compare optics-bench measurements with theory",
-                                description=__doc__.splitlines()[0])
+                                description=plain(__doc__.splitlines()[0]))
     _add_commands(lab.add_subparsers(dest="lab_command", required=True, metavar="COMMAND"))
     return lab
 
@@ -391,6 +391,6 @@ def _run_lab(args: argparse.Namespace, prog: str) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Standalone entry point (``python -m optics_checks.lab``); returns the exit status."""
     prog = "python -m optics_checks.lab"
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=prog, description=plain(__doc__.splitlines()[0]))
     _add_commands(parser.add_subparsers(dest="lab_command", required=True, metavar="COMMAND"))
     return run_lab(parser.parse_args(argv), prog=prog)
