@@ -1,6 +1,15 @@
-"""Long fuzz run: hostile scenes, command lines and lab CSVs, every outcome classified.
+"""Long fuzz run: hostile scenes, command lines, lab CSVs, every reader's files, outputs
+onto inputs, campaign files and PNGs for compare; every outcome classified.
 
     python benchmarks/fuzz.py --examples 10000 [--cli 1000] [--csv 1000] [--subprocess 50]
+                              [--readers 300] [--clash 500] [--campaign 300] [--compare 300]
+
+``--readers N`` runs N files through each reader of ``tests/hostile/readers.py``
+(scene, lab CSV, campaign, results.jsonl, golden manifest, oracle scene, check scene, PNG
+twice), special files (FIFO, /dev/zero, directory, missing) included; ``--clash`` command
+lines whose output names an input or another output under some spelling (each must be
+refused); ``--campaign`` hostile campaign files through ``optics-checks campaign`` (a
+refusal must leave no --out directory); ``--compare`` hostile PNG pairs.
 
 Generates inputs with the Hypothesis strategies of ``tests/hostile/strategies.py``
 (mutations of valid scenes and CSVs, and hostile bytes), runs each one
@@ -16,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,7 +62,7 @@ def run_scenes(n: int, rng_seed: int, counts, bad, slowest) -> None:
     @given(hs.scene_inputs())
     def one(data):
         t0 = time.perf_counter()
-        out = harness.scene_outcome(data)
+        out = harness.scene_outcome(data, time_limit=harness.TIME_LIMIT)
         dt = time.perf_counter() - t0
         counts["scene", out.kind] += 1
         _progress(counts, "scene")
@@ -136,12 +146,92 @@ def run_csv(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
     one()
 
 
+def run_readers(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    from hostile import readers as R
+
+    for reader in R.READERS:
+        _run_reader(reader, n, rng_seed, counts, bad, workdir)
+
+
+def _run_reader(reader, n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    from hostile import readers as R
+
+    key = f"read {reader.name}"
+
+    @_settings(n, rng_seed)
+    @given(R.reader_inputs(reader))
+    def one(data):
+        d = Path(tempfile.mkdtemp(dir=workdir))
+        try:
+            out = R.run_reader(reader, data, d)
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+        counts[key, out.kind] += 1
+        _progress(counts, key)
+        if out.kind == harness.BAD:
+            bad.append((key, out.detail, data if isinstance(data, str) else data[:300]))
+
+    one()
+
+
+def run_clash(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    @_settings(n, rng_seed)
+    @given(hs.clash_argv())
+    def one(case):
+        tool, argv, target = case
+        d = Path(tempfile.mkdtemp(dir=workdir))
+        try:
+            out = harness.clash_outcome(tool, argv, target, d)
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+        counts["clash", out.kind] += 1
+        _progress(counts, "clash")
+        if out.kind == harness.BAD:
+            bad.append(("clash", out.detail, argv))
+
+    one()
+
+
+def run_campaign(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    @_settings(n, rng_seed)
+    @given(hs.campaign_text())
+    def one(data):
+        out = harness.campaign_outcome(data, workdir)
+        counts["campaign", out.kind] += 1
+        _progress(counts, "campaign")
+        if out.kind == harness.BAD:
+            bad.append(("campaign", out.detail, data[:300]))
+
+    one()
+
+
+def run_compare(n: int, rng_seed: int, counts, bad, workdir: Path) -> None:
+    from hostile import readers as R
+
+    @_settings(n, rng_seed)
+    @given(R.png_bytes(), R.png_bytes(), st.booleans())
+    def one(a, b, heatmap):
+        out = harness.compare_outcome(a, b, heatmap, workdir)
+        counts["compare", out.kind] += 1
+        _progress(counts, "compare")
+        if out.kind == harness.BAD:
+            bad.append(("compare", out.detail, (a[:60], b[:60])))
+
+    one()
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--examples", type=int, default=10_000, help="scenes (default 10000)")
     p.add_argument("--cli", type=int, default=1000, help="in-process command lines")
     p.add_argument("--csv", type=int, default=1000, help="lab CSV files")
     p.add_argument("--subprocess", type=int, default=50, help="real subprocess command lines")
+    p.add_argument("--readers", type=int, default=300, help="files per reader")
+    p.add_argument("--clash", type=int, default=500, help="outputs onto inputs")
+    p.add_argument("--campaign", type=int, default=300, help="campaign files")
+    p.add_argument("--compare", type=int, default=300, help="PNG pairs for compare")
+    p.add_argument("--scene-time", type=float, default=10.0,
+                   help="seconds an accepted scene may render at 3x2 (default 10)")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
     counts: collections.Counter = collections.Counter()
@@ -150,19 +240,28 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="fuzz-") as tmp:
         tmp = Path(tmp)
-        for name, run in (("scenes", lambda: run_scenes(args.examples, args.seed, counts, bad,
-                                                        slowest)),
-                          ("cli", lambda: run_cli(args.cli, args.seed, counts, bad,
-                                                  tmp / "cli")),
-                          ("subprocess", lambda: run_subprocesses(args.subprocess, args.seed,
-                                                                  counts, bad, tmp / "sp")),
-                          ("csv", lambda: run_csv(args.csv, args.seed, counts, bad,
-                                                  tmp / "csv"))):
-            (tmp / name).mkdir(exist_ok=True)
-            for d in ("cli", "sp", "csv"):
-                (tmp / d).mkdir(exist_ok=True)
+        harness.TIME_LIMIT = args.scene_time
+        runs = {
+            "scenes": (args.examples, lambda: run_scenes(args.examples, args.seed, counts, bad,
+                                                         slowest)),
+            "cli": (args.cli, lambda: run_cli(args.cli, args.seed, counts, bad, tmp / "cli")),
+            "subprocess": (args.subprocess, lambda: run_subprocesses(
+                args.subprocess, args.seed, counts, bad, tmp / "sp")),
+            "csv": (args.csv, lambda: run_csv(args.csv, args.seed, counts, bad, tmp / "csv")),
+            "readers": (args.readers, lambda: run_readers(args.readers, args.seed, counts, bad,
+                                                          tmp / "readers")),
+            "clash": (args.clash, lambda: run_clash(args.clash, args.seed, counts, bad,
+                                                    tmp / "clash")),
+            "campaign": (args.campaign, lambda: run_campaign(args.campaign, args.seed, counts,
+                                                             bad, tmp / "campaign")),
+            "compare": (args.compare, lambda: run_compare(args.compare, args.seed, counts, bad,
+                                                          tmp / "compare")),
+        }
+        for d in ("cli", "sp", "csv", "readers", "clash", "campaign", "compare"):
+            (tmp / d).mkdir(exist_ok=True)
+        for name, (n, run) in runs.items():
             t = time.perf_counter()
-            if getattr(args, {"scenes": "examples"}.get(name, name)) > 0:
+            if n > 0:
                 run()
             print(f"{name}: done in {time.perf_counter() - t:.0f} s", file=sys.stderr)
     print(f"fuzz run, seed {args.seed}, {time.perf_counter() - t0:.0f} s")
@@ -170,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
     for kind in kinds:
         row = {o: c for (k, o), c in counts.items() if k == kind}
         total = sum(row.values())
-        print(f"  {kind:<11} {total:>6} inputs: " + ", ".join(f"{o} {c}"
+        print(f"  {kind:<40} {total:>6} inputs: " + ", ".join(f"{o} {c}"
                                                             for o, c in sorted(row.items())))
     print("  slowest scenes: " + "; ".join(f"{dt:.2f} s ({k})" for dt, k, _ in slowest))
     for kind, detail, example in bad[:30]:

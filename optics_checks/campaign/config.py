@@ -140,15 +140,16 @@ def _campaign(data: dict, path: Path) -> Campaign:
         if not (isinstance(only, list) and all(isinstance(o, str) for o in only)):
             raise CampaignError(f"campaign.only: expected a list of group or check names, "
                                 f"got {show(only)}")
-        if not [o for o in only if o.strip()]:
-            raise CampaignError(f"campaign.only: selects no check (got {show(only)}); name "
-                                "groups or checks, or leave only out to run all groups")
         from ..registry import select
 
+        names = [w for item in only for w in item.split(",") if w.strip()]
         try:
-            select(only)
+            chosen = select(only) if names else []
         except KeyError as exc:
             raise CampaignError(f"campaign.only: {exc.args[0]}") from None
+        if not chosen:  # an empty selection must not pass as "0 failed"
+            raise CampaignError(f"campaign.only: selects no check (got {show(only)}); name "
+                                "groups or checks, or leave only out to run all groups")
         only = tuple(only)
     seeds = head.get("seeds")
     if seeds is not None:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import signal
 import traceback
 import warnings
 from dataclasses import dataclass
@@ -55,8 +56,23 @@ def _one_clean_line(msg: str) -> bool:
     return "\n" not in msg and "\x1b" not in msg and 0 < len(msg) <= 600
 
 
-def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE) -> Outcome:
-    """Load a scene file's bytes like ``load_scene``, and render it small if accepted."""
+class RenderTimeout(BaseException):
+    """A render past the fuzzer's time limit (raised by SIGALRM)."""
+
+
+def _alarm(signum, frame):
+    raise RenderTimeout()
+
+
+#: Longest an accepted scene may render at :data:`RENDER_SIZE` before it counts as bad
+#: (the legal maxima — 2^18 light points — render at that size in seconds).
+TIME_LIMIT = 30.0
+
+
+def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
+                  time_limit: float = TIME_LIMIT) -> Outcome:
+    """Load a scene file's bytes like ``load_scene``, and render it small if accepted
+    (within ``time_limit`` seconds)."""
     from reference_tracer.fields import SceneError
     from reference_tracer.render import render, with_overrides
     from reference_tracer.scene import decode_scene, parse_scene, parse_toml
@@ -73,12 +89,22 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE)
         return Outcome(BAD, "load: " + _tb(e))
     w, h = render_size
     scene = with_overrides(scene, width=w, height=h)
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, time_limit)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             img, _ = render(scene, workers=1)
+    except SceneError as e:  # refused at render time (the ray-tree bound)
+        msg = str(e)
+        return Outcome(REJECTED, msg) if _one_clean_line(msg) else Outcome(BAD, f"message {msg!r}")
+    except RenderTimeout:
+        return Outcome(BAD, f"render: still running after {time_limit:g} s at {w}x{h}")
     except Exception as e:  # noqa: BLE001
         return Outcome(BAD, "render: " + _tb(e))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
     if img.shape != (h, w, 3) or not np.all(np.isfinite(img)):
         return Outcome(BAD, f"render: {int(np.sum(~np.isfinite(img)))} non-finite values")
     return Outcome(ACCEPTED)
@@ -173,3 +199,103 @@ def prepare_workdir(d: Path) -> tuple[str, ...]:
     if not (d / "link.png").is_symlink():
         os.symlink(d / "existing.png", d / "link.png")
     return ("existing.png", "fifo", "link.png", "dir", "tiny.toml")
+
+
+def _tracer_main(argv):
+    from reference_tracer.cli import main
+
+    return main(argv)
+
+
+def _checks_main(argv):
+    from optics_checks.cli import main
+
+    return main(argv)
+
+
+MAINS = {"reference-tracer": _tracer_main, "optics-checks": _checks_main}
+
+
+def prepare_clash_workdir(d: Path) -> None:
+    """The inputs a clashing command line names, each with a hard link and reachable
+    through ``sub/..`` and the symbolic link ``alias`` to the directory itself."""
+    import shutil
+
+    import numpy as np
+
+    root = Path(__file__).resolve().parents[2]
+    (d / "s.toml").write_text(TINY_SCENE)
+    (d / "scene.png").write_text(TINY_SCENE)  # a TOML scene named .png
+    shutil.copy(root / "optics_checks" / "lab" / "data" / "snell_acrylic.csv", d / "d.csv")
+    shutil.copy(d / "d.csv", d / "d.png")  # a CSV whose default plot is itself
+    shutil.copy(d / "d.csv", d / "summary.csv")
+    if not (d / "a.png").exists():
+        from reference_tracer.image import write_png16
+
+        write_png16(d / "a.png", np.full((3, 4, 3), 0.25))
+        write_png16(d / "b.png", np.full((3, 4, 3), 0.5))
+    for name in ("p.png", "j.json", "o.png"):
+        (d / name).write_text("an earlier output")
+    (d / "sub").mkdir(exist_ok=True)
+    if not (d / "alias").is_symlink():
+        os.symlink(d, d / "alias")
+    for name in ("s.toml", "scene.png", "d.csv", "d.png", "summary.csv", "a.png", "b.png",
+                 "p.png", "j.json", "o.png"):
+        link = d / f"hard-{name}"
+        if link.exists():
+            link.unlink()
+        os.link(d / name, link)
+
+
+def clash_outcome(tool: str, argv: list[str], target: str, workdir: Path) -> Outcome:
+    """A command line whose output is an input or another output: it must be rejected
+    (exit 2, one line, nothing changed); anything else is ``bad``."""
+    prepare_clash_workdir(workdir)
+    argv = [a.replace("{abs}", str(workdir)) for a in argv]
+    before = (workdir / target).read_bytes()
+    out = command_outcome(MAINS[tool], argv, workdir, tool, ok_codes=())
+    if out.kind == REJECTED and (workdir / target).read_bytes() != before:
+        return Outcome(BAD, f"{argv!r}: {target} changed")
+    return out  # exit 0 or 1 (it ran with an output onto an input) is already bad
+
+
+def campaign_outcome(data: bytes, workdir: Path) -> Outcome:
+    """``optics-checks campaign c.toml --out out`` on a hostile campaign file.
+
+    A file that loads and expands into tasks is ``accepted`` without starting Dask (the
+    command would run it) — unless it selects no check, which must have been refused. A
+    refused file must leave no ``out`` directory: everything is checked before it is
+    created.
+    """
+    path = workdir / "c.toml"
+    path.write_bytes(data)
+    out_dir = workdir / "out"
+    if out_dir.exists():
+        import shutil
+
+        shutil.rmtree(out_dir)
+    try:
+        from optics_checks.campaign.config import CampaignError, load_campaign
+        from optics_checks.campaign.task import build_tasks
+
+        tasks = build_tasks(load_campaign(path))
+    except CampaignError:
+        pass  # the command must refuse it cleanly: run it
+    except Exception as e:  # noqa: BLE001
+        return Outcome(BAD, "load: " + _tb(e))
+    else:
+        if not tasks or any(not t["checks"] for t in tasks):
+            return Outcome(BAD, f"campaign selecting no check accepted: {data[:200]!r}")
+        return Outcome(ACCEPTED)
+    return command_outcome(_checks_main, ["campaign", "c.toml", "--out", "out"], workdir,
+                           "optics-checks", ok_codes=())
+
+
+def compare_outcome(a: bytes, b: bytes, heatmap: bool, workdir: Path) -> Outcome:
+    """``reference-tracer compare a.png b.png [--heatmap h.png]`` on hostile PNGs."""
+    (workdir / "a.png").write_bytes(a)
+    (workdir / "b.png").write_bytes(b)
+    (workdir / "h.png").unlink(missing_ok=True)
+    argv = ["compare", "a.png", "b.png"] + (["--heatmap", "h.png"] if heatmap else [])
+    return command_outcome(_tracer_main, argv, workdir, "reference-tracer", ok_codes=(0, 1),
+                           expect_written=("h.png",) if heatmap else ())

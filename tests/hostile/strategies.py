@@ -171,7 +171,9 @@ def mutation(draw, data: dict) -> None:
     """Apply one hostile edit to ``data`` in place."""
     paths = [p for p, _ in _paths(data) if p]
     kind = draw(st.sampled_from(["value", "value", "scale", "delete", "unknown_key",
-                                 "coincident", "shells", "big_light", "type"]))
+                                 "coincident", "shells", "big_light", "type", "value",
+                                 "value", "scale", "delete", "unknown_key", "coincident",
+                                 "shells", "big_light", "type", "branching"]))
     if kind in ("value", "scale", "delete", "type") and paths:
         path = draw(st.sampled_from(paths))
         node = data
@@ -214,6 +216,24 @@ def mutation(draw, data: dict) -> None:
                    "material": "glass_fuzz"} for k in range(n)]
         objs = data.get("objects")
         data["objects"] = (objs if isinstance(objs, list) else []) + shells
+    elif kind == "branching":  # kr and kt both > 0: the ray tree doubles at every hit
+        if not isinstance(data.get("materials", {}), dict):
+            return
+        data.setdefault("materials", {})["branch_fuzz"] = {
+            "color": [1, 1, 1], "kt": draw(st.sampled_from([0.5, 0.9, 1.0])),
+            "kr": draw(st.sampled_from([0.1, 0.5, 1.0])), "ior": 1.5}
+        image = data.get("image")
+        if isinstance(image, dict):
+            image["max_depth"] = draw(st.sampled_from([4, 8, 16, 64, 256]))
+            if draw(st.booleans()):
+                image["min_weight"] = draw(st.sampled_from([0.0, 1 / 255, 1e-6]))
+        cam = data.get("camera", {})
+        c = cam.get("look_at", [0, 0, 0]) if isinstance(cam, dict) else [0, 0, 0]
+        n = draw(st.sampled_from([2, 10, 50, 200]))
+        objs = data.get("objects")
+        data["objects"] = (objs if isinstance(objs, list) else []) + [
+            {"shape": "sphere", "center": c, "radius": 0.1 * (k + 1), "material": "branch_fuzz"}
+            for k in range(n)]
     elif kind == "big_light":
         n = draw(st.sampled_from([1, 2, 1000, (1 << 16) - 1, 1 << 16, (1 << 16) + 1, 10**9]))
         light = draw(st.sampled_from([
@@ -325,6 +345,93 @@ def render_argv(draw, workdir_files: tuple[str, ...]) -> list[str]:
     if "--workers" not in argv:
         argv += ["--workers", "1"]
     return argv
+
+
+#: Spellings of one file: how a command line can name an input again as an output.
+SPELLINGS = ("{}", "./{}", "{abs}", "sub/../{}", "alias/{}", "hard-{}")
+
+
+@st.composite
+def clash_argv(draw) -> tuple[str, list[str], str]:
+    """A command line whose output names an input (or another output) under some
+    spelling: ``(tool, argv, the file that must survive)``. Every one must be refused.
+
+    The working directory is :func:`hostile.harness.prepare_clash_workdir`'s.
+    """
+    how = draw(st.sampled_from(SPELLINGS))
+
+    def spell(name: str) -> str:
+        return how.replace("{abs}", "{}").format(name) if how != "{abs}" else "{abs}/" + name
+
+    case = draw(st.sampled_from([
+        ("reference-tracer", ["render", "s.toml", "-o", "{X}"], "s.toml"),
+        ("reference-tracer", ["render", "s.toml", "-o", "o.png", "--stats-json", "{X}"], "s.toml"),
+        ("reference-tracer", ["render", "s.toml", "-o", "o.png", "--preview", "{X}"], "s.toml"),
+        ("reference-tracer", ["render", "{X}"], "scene.png"),
+        ("reference-tracer", ["povray", "s.toml", "--export-only", "--pov", "{X}"], "s.toml"),
+        ("reference-tracer", ["povray", "s.toml", "-o", "{X}"], "s.toml"),
+        ("reference-tracer", ["compare", "a.png", "b.png", "--heatmap", "{X}"], "a.png"),
+        ("reference-tracer", ["compare", "a.png", "b.png", "--heatmap", "{X}"], "b.png"),
+        ("optics-checks", ["lab", "snell", "d.csv", "--json-file", "{X}"], "d.csv"),
+        ("optics-checks", ["lab", "snell", "d.csv", "--plot", "{X}"], "d.csv"),
+        ("optics-checks", ["lab", "snell", "{X}"], "d.png"),
+        ("optics-checks", ["lab", "snell", "d.csv", "--plot", "p.png", "--json-file", "{X}"],
+         "p.png"),
+        ("optics-checks", ["run", "--impl", "reference", "--only", "snell", "--json", "j.json",
+                           "--junit", "{X}"], "j.json"),
+        ("optics-checks", ["campaign", "{X}", "--out", "."], "summary.csv"),
+        ("reference-tracer", ["render", "s.toml", "-o", "o.png", "--preview", "{X}"], "o.png"),
+    ]))
+    tool, argv, target = case
+    extra = draw(st.sampled_from([[], ["-q"], ["--width", "4", "--height", "3"]])) \
+        if argv[0] in ("render", "povray") else []
+    return tool, [a.replace("{X}", spell(target)) for a in argv] + extra, target
+
+
+CAMPAIGN_BASE = {
+    "campaign": {"name": "fuzz", "only": ["reflection"], "seeds": [[1, 2, 3, 4]],
+                 "timeout": 30, "memory_limit": "1 GiB"},
+    "implementation": [{"name": "ref",
+                        "impl": "optics_checks.adapters.reference:ReferenceAdapter"}],
+}
+
+
+@st.composite
+def campaign_text(draw) -> bytes:
+    """A campaign file: the base with hostile edits (empty ``only``, seed sets of the
+    wrong length, wrong types, unknown keys…), or hostile bytes."""
+    data = copy.deepcopy(CAMPAIGN_BASE)
+    op = draw(st.sampled_from(["empty_only", "blank_only", "seeds_length", "seeds_huge",
+                               "mutate", "mutate", "mutate", "bytes"]))
+    if op == "empty_only":
+        data["campaign"]["only"] = []
+    elif op == "blank_only":
+        data["campaign"]["only"] = draw(st.sampled_from([[""], " ", ["", " "], ","]))
+    elif op == "seeds_length":
+        data["campaign"]["only"] = ["sampling"]
+        data["campaign"]["seeds"] = draw(st.sampled_from([[[1]], [[1, 2, 3]], [[1, 2, 3, 4, 5]],
+                                                          [[1, 2, 3, 4], [1]]]))
+    elif op == "seeds_huge":
+        data["campaign"]["seeds"] = [[1 << 64, 2, 3, 4]]
+    elif op == "mutate":
+        for _ in range(draw(st.integers(1, 3))):
+            draw(mutation(data))
+    else:
+        valid = tomli_w.dumps(data).encode()
+        kind = draw(st.sampled_from(["nul", "deep", "digits", "latin1", "truncate"]))
+        if kind == "nul":
+            return valid + b"\x00"
+        if kind == "deep":
+            return valid + b"\nzz = " + b"[" * 100_000 + b"]" * 100_000 + b"\n"
+        if kind == "digits":
+            return valid.replace(b"timeout = 30", b"timeout = " + b"9" * 5000)
+        if kind == "latin1":
+            return valid + b"\xff"
+        return valid[: draw(st.integers(0, len(valid)))]
+    try:
+        return tomli_w.dumps(data).encode()
+    except (TypeError, ValueError):
+        return tomli_w.dumps(CAMPAIGN_BASE).encode()
 
 
 # Lab CSVs --------------------------------------------------------------------------------

@@ -88,3 +88,54 @@ def test_harness_flags_a_two_line_message_as_bad(tmp_path):
 
     out = harness.command_outcome(two_lines, [], tmp_path, "prog")
     assert out.kind == harness.BAD
+
+
+@fuzz(30)
+@given(hs.clash_argv())
+def test_outputs_onto_inputs(case):
+    tool, argv, target = case
+    d = Path(tempfile.mkdtemp(prefix="fuzz-clash-"))
+    try:
+        out = harness.clash_outcome(tool, argv, target, d)
+        assert out.kind == harness.REJECTED, out.detail
+    finally:
+        shutil.rmtree(d)
+
+
+@fuzz(40)
+@given(hs.campaign_text())
+def test_campaign_files(data):
+    d = Path(tempfile.mkdtemp(prefix="fuzz-campaign-"))
+    try:
+        out = harness.campaign_outcome(data, d)
+        assert out.kind != harness.BAD, out.detail
+    finally:
+        shutil.rmtree(d)
+
+
+@fuzz(30)
+@given(st.data())
+def test_compare_pngs(data):
+    from . import readers
+
+    a, b = data.draw(readers.png_bytes()), data.draw(readers.png_bytes())
+    d = Path(tempfile.mkdtemp(prefix="fuzz-compare-"))
+    try:
+        out = harness.compare_outcome(a, b, data.draw(st.booleans()), d)
+        assert out.kind != harness.BAD, out.detail
+    finally:
+        shutil.rmtree(d)
+
+
+def test_harness_flags_an_accepted_clash_as_bad(tmp_path):
+    """Negative control: a command that writes over its input is caught."""
+    def clobber(argv):
+        Path(argv[-1]).write_text("clobbered")
+        return 0
+
+    harness.MAINS["clobber"] = clobber
+    try:
+        out = harness.clash_outcome("clobber", ["x", "s.toml"], "s.toml", tmp_path)
+    finally:
+        del harness.MAINS["clobber"]
+    assert out.kind == harness.BAD

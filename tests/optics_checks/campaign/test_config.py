@@ -94,3 +94,21 @@ def test_cli_bad_campaign_exits_2_with_one_line(tmp_path, capsys):
     assert main(["campaign", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
     assert main(["campaign", str(p), "--out", str(tmp_path / "no" / "o")]) == 2
+
+
+@pytest.mark.parametrize("only", ["[]", "['']", "' '", "','", "['', ' ']"])
+def test_an_empty_selection_is_refused(tmp_path, only):
+    """Issue 29: a campaign whose only selects nothing would report 0 failures."""
+    with pytest.raises(CampaignError, match="campaign.only: selects no check"):
+        load_campaign(_write(tmp_path, f"[campaign]\nonly = {only}\n[[implementation]]\n"
+                                       "impl='reference'\n"))
+
+
+def test_a_bad_campaign_creates_no_out_directory(tmp_path):
+    """Seed sets of the wrong length are refused before --out is created."""
+    from optics_checks.cli import main
+
+    path = _write(tmp_path, "[campaign]\nonly = ['sampling']\nseeds = [[1, 2]]\n"
+                            "[[implementation]]\nimpl='reference'\n")
+    assert main(["campaign", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
