@@ -232,6 +232,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--compare", type=int, default=300, help="PNG pairs for compare")
     p.add_argument("--scene-time", type=float, default=10.0,
                    help="seconds an accepted scene may render at 3x2 (default 10)")
+    p.add_argument("--read-time", type=float, default=20.0,
+                   help="seconds a reader may take on one file (default 20)")
+    p.add_argument("--memory-limit", type=float, default=0,
+                   help="address-space limit of this process in GiB (0: none); a reader "
+                        "that grows on /dev/zero then fails with MemoryError (bad)")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
     counts: collections.Counter = collections.Counter()
@@ -241,6 +246,14 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="fuzz-") as tmp:
         tmp = Path(tmp)
         harness.TIME_LIMIT = args.scene_time
+        from hostile import readers as R
+
+        R.TIME_LIMIT = args.read_time
+        if args.memory_limit:
+            import resource
+
+            cap = int(args.memory_limit * 2**30)
+            resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
         runs = {
             "scenes": (args.examples, lambda: run_scenes(args.examples, args.seed, counts, bad,
                                                          slowest)),

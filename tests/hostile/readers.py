@@ -215,8 +215,10 @@ def _alarm(signum, frame):
     raise _Timeout()
 
 
-def reader_outcome(reader: Reader, path: Path, time_limit: float = TIME_LIMIT) -> Outcome:
-    """Read ``path`` with ``reader`` and classify the outcome."""
+def reader_outcome(reader: Reader, path: Path, time_limit: float | None = None) -> Outcome:
+    """Read ``path`` with ``reader`` and classify the outcome (within ``time_limit``
+    seconds, default :data:`TIME_LIMIT`)."""
+    time_limit = TIME_LIMIT if time_limit is None else time_limit
     errors = reader.errors()
     previous = signal.signal(signal.SIGALRM, _alarm)
     signal.setitimer(signal.ITIMER_REAL, time_limit)
@@ -230,6 +232,8 @@ def reader_outcome(reader: Reader, path: Path, time_limit: float = TIME_LIMIT) -
         msg = str(e)
         return Outcome(REJECTED, msg) if _one_clean_line(msg) else \
             Outcome(BAD, f"{reader.name}: message {msg[:300]!r}")
+    except MemoryError:
+        return Outcome(BAD, f"{reader.name}: MemoryError (read without a bound)")
     except Exception as e:  # noqa: BLE001 - classifying is the point
         frames = traceback.extract_tb(e.__traceback__)
         where = f" at {Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else ""
