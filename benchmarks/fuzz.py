@@ -69,7 +69,7 @@ def run_scenes(n: int, rng_seed: int, counts, bad, slowest) -> None:
         slowest.append((dt, out.kind, (data if isinstance(data, str) else repr(data))[:120]))
         slowest.sort(reverse=True)
         del slowest[5:]
-        if out.kind == harness.BAD:
+        if out.kind in (harness.BAD, harness.TIMEOUT):
             bad.append(("scene", out.detail, data[:2000]))
 
     one()
@@ -237,6 +237,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--memory-limit", type=float, default=0,
                    help="address-space limit of this process in GiB (0: none); a reader "
                         "that grows on /dev/zero then fails with MemoryError (bad)")
+    p.add_argument("--log", metavar="FILE",
+                   help="also write every bad or timed-out outcome as JSON lines to FILE")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
     counts: collections.Counter = collections.Counter()
@@ -285,10 +287,21 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {kind:<40} {total:>6} inputs: " + ", ".join(f"{o} {c}"
                                                             for o, c in sorted(row.items())))
     print("  slowest scenes: " + "; ".join(f"{dt:.2f} s ({k})" for dt, k, _ in slowest))
-    for kind, detail, example in bad[:30]:
+    if args.log:
+        import json
+
+        with open(args.log, "w", encoding="utf-8") as f:
+            for kind, detail, example in bad:
+                f.write(json.dumps({"target": kind, "detail": detail,
+                                    "input": repr(example)[:3000]}) + "\n")
+    timeouts = [b for b in bad if b[1].startswith("render: still running")]
+    for kind, detail, example in [b for b in bad if b not in timeouts][:30]:
         print(f"BAD {kind}: {detail}\n    input: {example!r}"[:1500])
-    print(f"bad outcomes: {len(bad)}")
-    return 1 if bad else 0
+    for _, detail, _ in timeouts[:30]:
+        print(f"TIMEOUT scene: {detail}")
+    real = len(bad) - len(timeouts)
+    print(f"bad outcomes: {real}; timeouts: {len(timeouts)}")
+    return 1 if real else 0
 
 
 if __name__ == "__main__":

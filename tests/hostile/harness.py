@@ -33,6 +33,12 @@ import numpy as np
 
 REJECTED, ACCEPTED, BAD = "rejected", "accepted", "bad"
 
+#: A render still running at the time limit: reported on its own, with what the scene
+#: holds (:func:`_cost`), so that a ray tree that explodes can be told from a scene that is
+#: slow within the documented polynomial limits (light points × objects). The short run in
+#: the suite counts it as a failure.
+TIMEOUT = "timeout"
+
 #: Size accepted scenes are rendered at: enough to hit every object seen by the camera
 #: centre region, small enough for 10⁴ scenes in minutes.
 RENDER_SIZE = (3, 2)
@@ -99,7 +105,8 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
         msg = str(e)
         return Outcome(REJECTED, msg) if _one_clean_line(msg) else Outcome(BAD, f"message {msg!r}")
     except RenderTimeout:
-        return Outcome(BAD, f"render: still running after {time_limit:g} s at {w}x{h}")
+        return Outcome(TIMEOUT, f"render: still running after {time_limit:g} s at {w}x{h} "
+                                f"({_cost(scene)})")
     except Exception as e:  # noqa: BLE001
         return Outcome(BAD, "render: " + _tb(e))
     finally:
@@ -108,6 +115,14 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
     if img.shape != (h, w, 3) or not np.all(np.isfinite(img)):
         return Outcome(BAD, f"render: {int(np.sum(~np.isfinite(img)))} non-finite values")
     return Outcome(ACCEPTED)
+
+
+def _cost(scene) -> str:
+    """What makes a render long: depth, branching materials, light points, objects."""
+    branching = any(o.material.kr > 0 and o.material.kt > 0 for o in scene.objects)
+    points = sum(getattr(light, "n_points", 1) for light in scene.lights)
+    return (f"max_depth {scene.image.max_depth}, branching {branching}, min_weight "
+            f"{scene.image.min_weight:g}, {points} light points, {len(scene.objects)} objects")
 
 
 def _snapshot(d: Path) -> dict[str, tuple[int, int, int]]:

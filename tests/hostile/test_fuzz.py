@@ -27,7 +27,7 @@ def fuzz(n: int) -> settings:
 @given(hs.scene_inputs())
 def test_scene_files(data):
     out = harness.scene_outcome(data)
-    assert out.kind != harness.BAD, out.detail
+    assert out.kind not in (harness.BAD, harness.TIMEOUT), out.detail
 
 
 @fuzz(40)
