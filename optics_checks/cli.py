@@ -163,13 +163,25 @@ def _reproduce(args: argparse.Namespace) -> list[str]:
     return cmd
 
 
+def _impl_source(spec: str | None) -> Path | None:
+    """The ``.py`` file in the current directory that ``--impl`` names, if any (an input
+    no output may overwrite)."""
+    try:
+        source = Path(*spec.partition(":")[0].strip().split(".")).with_suffix(".py")
+    except (AttributeError, TypeError, ValueError):  # None, or no module name
+        return None
+    return source if source.is_file() else None
+
+
 def _bad_outputs(args: argparse.Namespace) -> str | None:
     """One line naming an output option that cannot be written, else None (checked before
     the run, so a bad path costs nothing and leaves nothing behind)."""
     from safe_io import PathClash, refuse_clashes
 
     try:  # no output is another output (safe_io: the same file however it is spelt)
-        refuse_clashes([], [("--json", args.json), ("--junit", args.junit)])
+        refuse_clashes([("--impl", _impl_source(args.impl))],
+                       [("--json", args.json), ("--junit", args.junit),
+                        ("--report", Path(args.report) / "index.html" if args.report else None)])
     except PathClash as exc:
         return str(exc)
     for flag, value in (("--json", args.json), ("--junit", args.junit)):

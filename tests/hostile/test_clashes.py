@@ -135,3 +135,18 @@ def test_refuse_clashes_compares_files_not_names(tmp_path):
     refuse_clashes([("IN", tmp_path / "a")], [("--out", tmp_path / "c"), ("--x", None)])
     with pytest.raises(PathClash, match="--y and --out name the same file"):
         refuse_clashes([], [("--out", tmp_path / "new"), ("--y", tmp_path / "." / "new")])
+
+
+def test_run_outputs_may_not_overwrite_the_implementation_or_the_report(tmp_path):
+    (tmp_path / "mine.py").write_text(
+        "import numpy as np\n"
+        "def reflect(d, n):\n"
+        "    return d - 2 * np.sum(d * n, axis=1, keepdims=True) * n\n")
+    for argv, needle in (
+            (["run", "--impl", "mine", "--only", "reflection", "--json", "mine.py"],
+             "is the input --impl"),
+            (["run", "--impl", "mine", "--only", "reflection", "--junit", "r/index.html",
+              "--report", "r"], "name the same file")):
+        (tmp_path / "r").mkdir(exist_ok=True)
+        out = harness.command_outcome(_checks, argv, tmp_path, "optics-checks")
+        assert out.kind == harness.REJECTED and needle in out.detail, out.detail
