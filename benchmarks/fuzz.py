@@ -256,21 +256,21 @@ def main(argv: list[str] | None = None) -> int:
 
             cap = int(args.memory_limit * 2**30)
             resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-        runs = {
-            "scenes": (args.examples, lambda: run_scenes(args.examples, args.seed, counts, bad,
-                                                         slowest)),
-            "cli": (args.cli, lambda: run_cli(args.cli, args.seed, counts, bad, tmp / "cli")),
-            "subprocess": (args.subprocess, lambda: run_subprocesses(
-                args.subprocess, args.seed, counts, bad, tmp / "sp")),
-            "csv": (args.csv, lambda: run_csv(args.csv, args.seed, counts, bad, tmp / "csv")),
-            "readers": (args.readers, lambda: run_readers(args.readers, args.seed, counts, bad,
-                                                          tmp / "readers")),
+        runs = {  # the second pass's targets first: a cut run still has them
             "clash": (args.clash, lambda: run_clash(args.clash, args.seed, counts, bad,
                                                     tmp / "clash")),
             "campaign": (args.campaign, lambda: run_campaign(args.campaign, args.seed, counts,
                                                              bad, tmp / "campaign")),
             "compare": (args.compare, lambda: run_compare(args.compare, args.seed, counts, bad,
                                                           tmp / "compare")),
+            "readers": (args.readers, lambda: run_readers(args.readers, args.seed, counts, bad,
+                                                          tmp / "readers")),
+            "scenes": (args.examples, lambda: run_scenes(args.examples, args.seed, counts, bad,
+                                                         slowest)),
+            "cli": (args.cli, lambda: run_cli(args.cli, args.seed, counts, bad, tmp / "cli")),
+            "csv": (args.csv, lambda: run_csv(args.csv, args.seed, counts, bad, tmp / "csv")),
+            "subprocess": (args.subprocess, lambda: run_subprocesses(
+                args.subprocess, args.seed, counts, bad, tmp / "sp")),
         }
         for d in ("cli", "sp", "csv", "readers", "clash", "campaign", "compare"):
             (tmp / d).mkdir(exist_ok=True)
@@ -278,7 +278,9 @@ def main(argv: list[str] | None = None) -> int:
             t = time.perf_counter()
             if n > 0:
                 run()
-            print(f"{name}: done in {time.perf_counter() - t:.0f} s", file=sys.stderr)
+            done = {f"{k} {o}": c for (k, o), c in sorted(counts.items())}
+            print(f"{name}: done in {time.perf_counter() - t:.0f} s; counts so far {done}",
+                  file=sys.stderr, flush=True)
     print(f"fuzz run, seed {args.seed}, {time.perf_counter() - t0:.0f} s")
     kinds = sorted({k for k, _ in counts})
     for kind in kinds:
