@@ -292,17 +292,21 @@ def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
 
     Raises :class:`OracleError` when the scene has a shape or light it does not model.
     """
+    import warnings
+
     import safe_io
 
     data = safe_io.read_toml(path, error=OracleError)
     try:  # the oracle reads only what it models; anything else is refused, on one line
-        objs = _objects(data)
-        ambient, lights = _lights(data)
-        eye, d = _camera_rays(data["camera"], width, height)
-        results = [_render(data, objs, ambient, lights, eye, d, grow)
-                   for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL)]
+        with warnings.catch_warnings():  # an overflow or a deprecated shape: not modelled
+            warnings.simplefilter("error")
+            objs = _objects(data)
+            ambient, lights = _lights(data)
+            eye, d = _camera_rays(data["camera"], width, height)
+            results = [_render(data, objs, ambient, lights, eye, d, grow)
+                       for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL)]
     except (KeyError, TypeError, IndexError, ValueError, AttributeError, ZeroDivisionError,
-            OverflowError) as e:
+            OverflowError, Warning) as e:
         raise OracleError(safe_io.one_line(
             f"{path}: not modelled by the oracle ({type(e).__name__}: {e})")) from None
     # Growing or shrinking the objects moves a pixel's value continuously (by ~1e-7)

@@ -75,7 +75,7 @@ def test_oracle_is_independent_of_the_tracer():
     imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
     # safe_io is the shared reading layer (no tracer code): the oracle reads through it
     assert imported <= {"__future__", "math", "tomllib", "dataclasses", "pathlib", "numpy",
-                        "safe_io"}
+                        "safe_io", "warnings"}
 
 
 def test_masked_cases_compare_their_feature_pixels_with_the_oracle():
