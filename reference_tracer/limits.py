@@ -93,6 +93,11 @@ MAX_DEPTH = 256
 #: orders of magnitude at any size and are refused at once instead of running for days.
 MAX_TREE_RAYS = MAX_PIXELS * MAX_DEPTH
 
+#: Rays of one camera ray's tree: at most MAX_DEPTH times the deepest chain (MAX_DEPTH
+#: rays), so even a tiny image cannot hide an exponential tree under MAX_TREE_RAYS (at
+#: 3×2 pixels that cap alone would allow 7·10⁸ rays a pixel, hours of rendering).
+MAX_TREE_RAYS_PER_PIXEL = MAX_DEPTH * MAX_DEPTH
+
 #: Worker processes (``--workers``): more than this only adds memory (each worker holds
 #: a copy of the scene) on any machine this code will meet.
 MAX_WORKERS = 256

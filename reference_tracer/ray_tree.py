@@ -6,7 +6,8 @@ depth-``max_depth`` tree can have ``2^max_depth − 1`` rays, and 200 nested gla
 at ``max_depth = 256`` would not finish in a lifetime. :func:`tree_bound` is an upper bound
 on the rays of one tree from the scene's settings alone, and :func:`check_ray_tree` refuses
 a render whose bound times its pixel count passes :data:`~reference_tracer.limits.MAX_TREE_RAYS`
-with one line naming the fields that make it large.
+with one line naming the fields that make it large, and so is a tree of more than
+:data:`~reference_tracer.limits.MAX_TREE_RAYS_PER_PIXEL` rays per camera ray.
 
 The bound counts the sequences of branch choices a ray can make. A child exists only if
 its weight (largest channel of its throughput) is at least ``min_weight``; along a path
@@ -76,15 +77,18 @@ def check_ray_tree(scene, where: str = "image") -> int:
     pixels = scene.image.width * scene.image.height
     per_ray = tree_bound(scene)
     total = pixels * per_ray
-    if total <= limits.MAX_TREE_RAYS:
+    if total <= limits.MAX_TREE_RAYS and per_ray <= limits.MAX_TREE_RAYS_PER_PIXEL:
         return total
     both = sorted({o.material.name for o in scene.objects
                    if o.material.kr > 0 and o.material.kt > 0})
     mats = ", ".join(f"materials.{n}" for n in both[:3]) + (", …" if len(both) > 3 else "")
     per = f"{per_ray:.3g}" if per_ray < 1e15 else f"about 2^{per_ray.bit_length() - 1}"
+    over = (f"over the limit of {limits.MAX_TREE_RAYS_PER_PIXEL:,} rays per pixel"
+            if per_ray > limits.MAX_TREE_RAYS_PER_PIXEL
+            else f"over the limit of {limits.MAX_TREE_RAYS:,} rays")
     raise SceneError(
-        f"{where}: the ray tree may reach {per} rays per pixel × {pixels:,} pixels, over the "
-        f"limit of {limits.MAX_TREE_RAYS:,} rays (kr > 0 and kt > 0 in {mats} branch at "
+        f"{where}: the ray tree may reach {per} rays per pixel × {pixels:,} pixels, {over} "
+        f"(kr > 0 and kt > 0 in {mats} branch at "
         f"every hit, up to image.max_depth = {scene.image.max_depth}, image.min_weight = "
         f"{scene.image.min_weight:g}); lower image.max_depth, raise image.min_weight or use "
         "fewer pixels")

@@ -102,19 +102,30 @@ def test_the_nested_glass_case_is_refused_at_once():
     assert time.perf_counter() - t0 < 5.0
     msg = str(err.value)
     for field in ("image.max_depth = 256", "image.min_weight", "materials.glass",
-                  f"{limits.MAX_TREE_RAYS:,}"):
+                  f"{limits.MAX_TREE_RAYS_PER_PIXEL:,} rays per pixel"):
         assert field in msg, msg
 
 
 def test_the_cap_counts_pixels():
     """The same tree is accepted at 4x3 and refused at a size where pixels × bound pass
     the cap."""
-    scene = parse_scene(nested(3, 24, 0.5, 0.5, min_weight=0.0))
+    scene = parse_scene(nested(3, 16, 0.5, 0.5, min_weight=0.0))
     per = tree_bound(scene)
+    assert per == 2 ** 16 - 1 <= limits.MAX_TREE_RAYS_PER_PIXEL
     check_ray_tree(scene)
     big = with_overrides(scene, width=1 + limits.MAX_TREE_RAYS // per, height=1)
-    with pytest.raises(SceneError, match="pixels"):
+    with pytest.raises(SceneError, match=f"over the limit of {limits.MAX_TREE_RAYS:,} rays"):
         check_ray_tree(big)
+
+
+def test_the_cap_per_pixel():
+    """One pixel may not hide an exponential tree: depth 17 without pruning is refused at
+    1x1, depth 16 accepted."""
+    deep = with_overrides(parse_scene(nested(3, 17, 0.5, 0.5, min_weight=0.0)), width=1,
+                          height=1)
+    with pytest.raises(SceneError, match="rays per pixel"):
+        check_ray_tree(deep)
+    check_ray_tree(with_overrides(deep, max_depth=16))
 
 
 def test_the_command_line_refuses_it_with_one_line(tmp_path):
