@@ -287,6 +287,11 @@ def _lights(data: dict):
     return ambient, lights
 
 
+#: Most objects the oracle takes: golden scenes hold a dozen, and each ray's walk is
+#: quadratic in the objects (every crossing recomputes normals of all of them).
+MAX_OBJECTS = 64
+
+
 def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
     """The oracle's image of the scene file ``path`` at ``width`` × ``height``.
 
@@ -301,6 +306,9 @@ def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
         with warnings.catch_warnings():  # an overflow or a deprecated shape: not modelled
             warnings.simplefilter("error")
             objs = _objects(data)
+            if len(objs) > MAX_OBJECTS:  # its cost grows as objects squared (it is a check)
+                raise OracleError(f"{path}: {len(objs)} objects; the oracle models at most "
+                                  f"{MAX_OBJECTS}")
             ambient, lights = _lights(data)
             eye, d = _camera_rays(data["camera"], width, height)
             results = [_render(data, objs, ambient, lights, eye, d, grow)
