@@ -19,7 +19,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from .messages import one_line, show
+from .messages import one_line, plain, show
 from .options import add_options
 
 
@@ -31,7 +31,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = OneLineParser(prog="optics-checks", description=__doc__.splitlines()[0])
+    from . import __version__
+
+    p = OneLineParser(prog="optics-checks", description=plain(__doc__.splitlines()[0]))
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run checks on an implementation")
     add_options(run.add_argument)
@@ -86,8 +89,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
 
 
+def _importable_cwd() -> None:
+    """Put the current directory on the import path, as ``python -m optics_checks`` does,
+    so ``--impl mymodule:Adapter`` finds ``./mymodule.py`` from the console script too."""
+    if "" not in sys.path and os.getcwd() not in sys.path:
+        sys.path.insert(0, os.getcwd())
+
+
 def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
+    _importable_cwd()
     if args.command == "lab":
         from .lab import run_lab
 
@@ -152,9 +163,27 @@ def _reproduce(args: argparse.Namespace) -> list[str]:
     return cmd
 
 
+def _impl_source(spec: str | None) -> Path | None:
+    """The ``.py`` file in the current directory that ``--impl`` names, if any (an input
+    no output may overwrite)."""
+    try:
+        source = Path(*spec.partition(":")[0].strip().split(".")).with_suffix(".py")
+    except (AttributeError, TypeError, ValueError):  # None, or no module name
+        return None
+    return source if source.is_file() else None
+
+
 def _bad_outputs(args: argparse.Namespace) -> str | None:
     """One line naming an output option that cannot be written, else None (checked before
     the run, so a bad path costs nothing and leaves nothing behind)."""
+    from safe_io import PathClash, refuse_clashes
+
+    try:  # no output is another output (safe_io: the same file however it is spelt)
+        refuse_clashes([("--impl", _impl_source(args.impl))],
+                       [("--json", args.json), ("--junit", args.junit),
+                        ("--report", Path(args.report) / "index.html" if args.report else None)])
+    except PathClash as exc:
+        return str(exc)
     for flag, value in (("--json", args.json), ("--junit", args.junit)):
         if value is None:
             continue
@@ -215,6 +244,15 @@ def _campaign(args: argparse.Namespace) -> int:
         return 2
     if args.workers is not None and args.workers < 1:
         print("optics-checks: error: --workers must be at least 1", file=sys.stderr)
+        return 2
+    from safe_io import PathClash, refuse_clashes
+
+    try:  # the campaign file is not one of the files written into --out
+        refuse_clashes([("CAMPAIGN.toml", args.campaign)],
+                       [(f"--out/{name}", out / name)
+                        for name in ("results.jsonl", "summary.csv", "index.html")])
+    except PathClash as exc:
+        print(f"optics-checks: error: {exc}", file=sys.stderr)
         return 2
     try:
         campaign = load_campaign(args.campaign)

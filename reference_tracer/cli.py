@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
-import signal
 import sys
 from pathlib import Path
 
@@ -22,6 +22,8 @@ from pathlib import Path
 # (docs/speed.md). Set before numpy loads; a value the user set is kept.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from safe_io.signals import Terminated, sigterm_raises  # noqa: E402
+
 from . import limits  # noqa: E402
 from .fields import SceneError, one_line, show  # noqa: E402
 from .image import OutputError  # noqa: E402
@@ -29,10 +31,6 @@ from .image import OutputError  # noqa: E402
 
 class UsageError(Exception):
     """Bad command-line input: reported on one line, exit status 2."""
-
-
-class Terminated(BaseException):
-    """SIGTERM received: unwinds like Ctrl-C, so temporary files are removed."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -60,6 +58,31 @@ def _int_in(lo: int, hi: int):
     return parse
 
 
+def _threshold(text: str) -> float:
+    """An argparse type: a finite number >= 0, or N/65535 written as ``NLSB``."""
+    t = text.strip().lower()
+    try:
+        v = float(t[:-3]) / 65535.0 if t.endswith("lsb") else float(t)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v >= 0.0):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0 (or N LSB, e.g. 2lsb), "
+                                         f"got {show(text)}")
+    return v
+
+
+def _percent(text: str) -> float:
+    """An argparse type: a percentage in [0, 100]."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not 0.0 <= v <= 100.0:
+        raise argparse.ArgumentTypeError(f"expected a percentage from 0 to 100, "
+                                         f"got {show(text)}")
+    return v
+
+
 _positive_int = _int_in(1, 1 << 31)
 _side = _int_in(1, limits.MAX_IMAGE_SIDE)
 _depth = _int_in(1, limits.MAX_DEPTH)
@@ -72,22 +95,26 @@ def _output_path(text: str, option: str) -> Path:
     return check_output(text, option)
 
 
-def _distinct(*paths: tuple[str, Path | None]) -> None:
-    """Refuse two outputs naming the same file (the second would clobber the first)."""
-    seen: dict[str, str] = {}
-    for option, path in paths:
-        if path is None:
-            continue
-        key = os.path.realpath(path)
-        if key in seen:
-            raise UsageError(f"{option} and {seen[key]} name the same file "
-                             f"{one_line(repr(str(path)), 200)}")
-        seen[key] = option
+def _no_clash(inputs: list[tuple[str, str | Path | None]],
+              outputs: list[tuple[str, str | Path | None]]) -> None:
+    """Refuse, before any work, an output that is an input or another output (the same
+    file however it is spelt: symbolic links followed, hard links compared by inode)."""
+    from safe_io import refuse_clashes
+
+    refuse_clashes(inputs, outputs, error=UsageError)
+
+
+def _scene_input(spec: str) -> tuple[str, str | None]:
+    """The scene argument as an input for :func:`_no_clash` (None for a built-in name)."""
+    return ("SCENE", spec if os.path.exists(spec) else None)
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="reference-tracer",
                       description="Minimal exact reference ray tracer (numpy).")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("render", help="render a scene file or built-in scene to a 16-bit PNG")
@@ -128,6 +155,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("a", help="first PNG (e.g. the tracer's)")
     c.add_argument("b", help="second PNG (e.g. POV-Ray's)")
     c.add_argument("--heatmap", help="write an 8-bit heat map of |a - b| here")
+    c.add_argument("--fail", type=_threshold, metavar="X",
+                   help="a pixel fails when its |a - b| (largest channel, linear, 1 = white) "
+                        "is over X; with --fail, --failpercent or --warn the exact-subset "
+                        "tolerance is replaced by these thresholds (default X: 1e-3)")
+    c.add_argument("--failpercent", type=_percent, metavar="P",
+                   help="fail when more than P %% of the pixels fail (default 0)")
+    c.add_argument("--warn", type=_threshold, metavar="X",
+                   help="report the pixels whose |a - b| is over X, without failing")
 
     g = sub.add_parser("golden", help="regenerate or check the POV-Ray golden images")
     g.add_argument("action", choices=("check", "regenerate", "list", "report"),
@@ -163,7 +198,8 @@ def _cmd_render(args) -> int:
     out = _output_path(args.output or f"{Path(args.scene).stem}.png", "--output")
     preview = _output_path(args.preview, "--preview") if args.preview else None
     stats_json = _output_path(args.stats_json, "--stats-json") if args.stats_json else None
-    _distinct(("--output", out), ("--preview", preview), ("--stats-json", stats_json))
+    _no_clash([_scene_input(args.scene)],
+              [("--output", out), ("--preview", preview), ("--stats-json", stats_json)])
     scene = _load(args)
     img, stats = render(scene, workers=args.workers, progress=not args.quiet)
     outputs = [(out, png16_writer(img), "wb")]
@@ -195,7 +231,8 @@ def _cmd_povray(args) -> int:
 
     out = _output_path(args.output or f"{Path(args.scene).stem}.povray.png", "--output")
     pov = _output_path(args.pov or str(out.with_suffix(".pov")), "--pov")
-    _distinct(("--output", out), ("--pov", pov))
+    _no_clash([_scene_input(args.scene)],
+              [("--pov", pov)] if args.export_only else [("--output", out), ("--pov", pov)])
     scene = _load(args)
     try:
         exp = export_scene(scene, approximate=args.approximate)
@@ -237,16 +274,25 @@ def _cmd_compare(args) -> int:
     from .compare import compare, write_heatmap
 
     heat = _output_path(args.heatmap, "--heatmap") if args.heatmap else None
+    _no_clash([("A", args.a), ("B", args.b)], [("--heatmap", heat)])
     a, b = _read_image(args.a), _read_image(args.b)
     if a.shape != b.shape:
         raise UsageError(f"image sizes differ: {args.a} is {a.shape[1]}x{a.shape[0]}, "
                          f"{args.b} is {b.shape[1]}x{b.shape[0]}")
     result = compare(a, b)
     print(result.report())
+    passed = result.passed
+    if args.fail is not None or args.failpercent is not None or args.warn is not None:
+        from .compare import MAX_ERROR, Thresholds
+
+        gate = Thresholds(MAX_ERROR if args.fail is None else args.fail,
+                          args.failpercent or 0.0, args.warn)
+        passed, lines = gate.judge(a, b)
+        print("\n".join(lines))
     if heat:
         write_heatmap(heat, a, b)
         print(f"wrote {heat}")
-    return 0 if result.passed else 1  # a CI gate: 1 when the tolerance fails
+    return 0 if passed else 1  # a CI gate: 1 when the tolerance fails
 
 
 def _cmd_golden(args) -> int:
@@ -304,28 +350,17 @@ def _error(message: str) -> None:
     print(f"reference-tracer: error: {one_line(message)}", file=sys.stderr)
 
 
-def _on_sigterm(signum, frame):
-    raise Terminated()
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``reference-tracer`` console script."""
-    previous = None
     try:
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: leave SIGTERM alone
-        pass
-    try:
-        return _main(argv)
+        with sigterm_raises():  # SIGTERM unwinds like Ctrl-C: temporary files are removed
+            return _main(argv)
     except KeyboardInterrupt:
         print("reference-tracer: interrupted; no output written", file=sys.stderr)
         return 130
     except Terminated:
         print("reference-tracer: terminated; no output written", file=sys.stderr)
         return 143
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
 
 
 def _main(argv: list[str] | None) -> int:

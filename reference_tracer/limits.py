@@ -88,6 +88,18 @@ MAX_LIGHTS = 64
 #: Recursion level (scene ``max_depth`` and ``--depth``).
 MAX_DEPTH = 256
 
+#: Rays of a whole render, bounded before it starts (reference_tracer/ray_tree.py): pixels
+#: × the bound on one camera ray's tree. It is the largest render without branching (the
+#: most pixels, each a chain of :data:`MAX_DEPTH` rays), so a branching tree may cost no
+#: more than that; 200 nested glass spheres with kr, kt > 0 at max_depth 256 pass it by
+#: orders of magnitude at any size and are refused at once instead of running for days.
+MAX_TREE_RAYS = MAX_PIXELS * MAX_DEPTH
+
+#: Rays of one camera ray's tree: at most MAX_DEPTH times the deepest chain (MAX_DEPTH
+#: rays), so even a tiny image cannot hide an exponential tree under MAX_TREE_RAYS (at
+#: 3×2 pixels that cap alone would allow 7·10⁸ rays a pixel, hours of rendering).
+MAX_TREE_RAYS_PER_PIXEL = MAX_DEPTH * MAX_DEPTH
+
 #: Worker processes (``--workers``): more than this only adds memory (each worker holds
 #: a copy of the scene) on any machine this code will meet.
 MAX_WORKERS = 256
@@ -96,9 +108,8 @@ MAX_WORKERS = 256
 MAX_SEED = (1 << 64) - 1
 
 #: Messages: values longer than this many characters are elided, and one message is at
-#: most :data:`MAX_MESSAGE` characters.
-MAX_VALUE_CHARS = 60
-MAX_MESSAGE = 400
+#: most :data:`MAX_MESSAGE` characters (the numbers are safe_io's, shared with optics_checks).
+from safe_io.text import MAX_MESSAGE, MAX_VALUE_CHARS  # noqa: E402, F401
 
 #: Working set of one render process in bytes, the final image buffers excluded (the
 #: float64 image and its 16-bit copy, 30 bytes a pixel): the integrator splits any

@@ -24,7 +24,6 @@ Bare § numbers in this module refer to docs/chapter-formulas.md.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -288,17 +287,36 @@ def _lights(data: dict):
     return ambient, lights
 
 
+#: Most objects the oracle takes: golden scenes hold a dozen, and each ray's walk is
+#: quadratic in the objects (every crossing recomputes normals of all of them).
+MAX_OBJECTS = 64
+
+
 def oracle_image(path: str | Path, width: int, height: int) -> OracleImage:
     """The oracle's image of the scene file ``path`` at ``width`` × ``height``.
 
     Raises :class:`OracleError` when the scene has a shape or light it does not model.
     """
-    data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    objs = _objects(data)
-    ambient, lights = _lights(data)
-    eye, d = _camera_rays(data["camera"], width, height)
-    results = [_render(data, objs, ambient, lights, eye, d, grow)
-               for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL)]
+    import warnings
+
+    import safe_io
+
+    data = safe_io.read_toml(path, error=OracleError)
+    try:  # the oracle reads only what it models; anything else is refused, on one line
+        with warnings.catch_warnings():  # an overflow or a deprecated shape: not modelled
+            warnings.simplefilter("error")
+            objs = _objects(data)
+            if len(objs) > MAX_OBJECTS:  # its cost grows as objects squared (it is a check)
+                raise OracleError(f"{path}: {len(objs)} objects; the oracle models at most "
+                                  f"{MAX_OBJECTS}")
+            ambient, lights = _lights(data)
+            eye, d = _camera_rays(data["camera"], width, height)
+            results = [_render(data, objs, ambient, lights, eye, d, grow)
+                       for grow in (0.0, AMBIGUITY_REL, -AMBIGUITY_REL)]
+    except (KeyError, TypeError, IndexError, ValueError, AttributeError, ZeroDivisionError,
+            OverflowError, Warning) as e:
+        raise OracleError(safe_io.one_line(
+            f"{path}: not modelled by the oracle ({type(e).__name__}: {e})")) from None
     # Growing or shrinking the objects moves a pixel's value continuously (by ~1e-7)
     # unless it changes what the pixel sees or what shadows it: such pixels are left out.
     color0, ok0, lit0 = results[0]
