@@ -47,6 +47,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_highlight",
     "optics_checks.checks.render_tir_edge",
     "optics_checks.checks.render_energy_bound",
+    "optics_checks.checks.render_caustics",
     "optics_checks.stability.checks",
 )
 

@@ -20,7 +20,7 @@ WHITE = [1.0, 1.0, 1.0]
 
 
 #: The scene format's top-level tables, in the order they are written.
-SECTIONS = ("camera", "image", "shading", "materials", "objects", "lights")
+SECTIONS = ("camera", "image", "shading", "materials", "objects", "lights", "photons")
 
 
 def to_toml(scene: Mapping[str, Any]) -> str:

@@ -132,6 +132,16 @@ class Integrator:
         self.trace_transmission = scene.needs_transmission
         self.media = Media(self.world)
         self.max_rays = ray_cap(scene)
+        # Caustics (docs/caustics.md): only a scene with [photons] builds a map, once,
+        # before tiling; its targets then cast opaque shadows (the caustic replaces the
+        # filtered shadow, as POV-Ray's photons).
+        self.photons = None
+        self.shadow_world = self.world
+        if scene.photons is not None:
+            from .photons.caustics import photon_map, shadow_world
+
+            self.photons = photon_map(self.world, scene)
+            self.shadow_world = shadow_world(scene, world)
 
     def camera_generation(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray) -> Generation:
         n = pixels.shape[0]
@@ -182,6 +192,10 @@ class Integrator:
             return None
         g = g.take(hits.ray)
         contrib = g.weight * self.direct(hits, -g.d, stats)
+        if self.photons is not None:
+            from .photons.caustics import caustic
+
+            contrib = contrib + g.weight * caustic(self.photons, hits, self.dtype)
         for c in range(3):
             acc[c] += np.bincount(local_pixel[hits.ray], contrib[c], minlength=n_acc)
 
@@ -232,7 +246,7 @@ class Integrator:
         # gathering them: the others add S_s·x = 0·x = +0 (x is finite), the same bits
         every = spec.size >= SPEC_DENSE * hits.size
         for light in self.lights:
-            visibility = Visibility(self.world, light, hits, self.scene.filter_mode, stats)
+            visibility = Visibility(self.shadow_world, light, hits, self.scene.filter_mode, stats)
             for ill in light.illuminate(hits.point):
                 l_hat = ill.wi  # (3, k, M)
                 n_dot_l = dot(l_hat, n)

@@ -25,6 +25,7 @@ from . import limits
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
+from .photons.settings import PhotonSettings, read_photons
 from .precision import NAMES as PRECISIONS
 from .shapes import SHAPES, Shape, ShapeParameterError
 
@@ -117,6 +118,8 @@ class Scene:
     ambient: np.ndarray
     filter_mode: str = "object"
     source: str = "<memory>"
+    #: The ``[photons]`` table (docs/caustics.md); None: no photon map, no caustics.
+    photons: PhotonSettings | None = None
 
     @property
     def needs_reflection(self) -> bool:
@@ -280,6 +283,7 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
             ambient = ambient + light.color
         else:
             lights.append(light)
+    photons = read_photons(root.table("photons"), objects) if root.has("photons") else None
     root.finish()
     if len(lights) > limits.MAX_LIGHTS:
         raise SceneError(f"lights: {len(lights)} lights (ambient terms not counted), over the "
@@ -288,7 +292,7 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if total > limits.MAX_TOTAL_LIGHT_POINTS:
         raise SceneError(f"lights: {total:,} light points in all, over the limit of "
                          f"{limits.MAX_TOTAL_LIGHT_POINTS:,}")
-    return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source)
+    return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source, photons)
 
 
 def _scene_scale(camera: Camera) -> float:
