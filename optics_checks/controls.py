@@ -427,3 +427,44 @@ class InverseLinearFalloff(_WrappedRender):
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.
 RENDER_NEGATIVE_CONTROLS = (OneBounceTooFew, MirroredCamera, InverseLinearFalloff)
+
+
+# --- Caustic negative controls (docs/caustics.md §8) ------------------------------------------
+# Each edits the caustic scenes it is given (or, for the gather area, replaces the tracer's
+# estimate in optics_checks.adapters.reference_perturbed) and must fail exactly the
+# caustic checks in ``caught_by``.
+
+class CausticWrongIor(_WrappedRender):
+    """Refracts with n = 1.45 where the scene says 1.5 (every transmitting material's
+    index × 1.45/1.5): the focus moves to 1.611."""
+
+    name = "control: wrong ior in the caustic"
+    caught_by = frozenset({"render_caustic_ball_focus", "render_caustic_encircled_flux"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            mats = {k: ({**m, "ior": m.get("ior", 1.0) * 1.45 / 1.5} if m.get("kt", 0) else m)
+                    for k, m in sc.get("materials", {}).items()}
+            return {**sc, "materials": mats}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class CausticMissingFresnel(_WrappedRender):
+    """Ignores the scene's Fresnel declaration for photons (transmission kt·color only)."""
+
+    name = "control: Fresnel factor missing in the caustic"
+    caught_by = frozenset({"render_caustic_encircled_flux"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            if "photons" not in sc:
+                return sc
+            return {**sc, "photons": {**sc["photons"], "fresnel": False}}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+#: The wrong caustic renderers; the third, photons not divided by the gather area, patches
+#: the tracer and so lives in :class:`optics_checks.adapters.reference_perturbed.GatherAreaNotDivided`.
+CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel)

@@ -292,3 +292,31 @@ def controls() -> list[Any]:
     return [EtaScaled(1.001), ReflectionTilted(0.5), DepthOffset(+1), SampleOffset(0.5, 0.5),
             Supersampled(4, centred=False),
             Supersampled(2, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]
+
+
+# --- caustics (docs/caustics.md §8) ---------------------------------------------------------
+
+class GatherAreaNotDivided(ReferenceAdapter):
+    """Photon irradiance not divided by the gather area πr² (the photons' flux summed
+    as if it were irradiance)."""
+
+    name = "control: photons not divided by the gather area"
+    caught_by = frozenset({"render_caustic_encircled_flux", "render_caustic_nephroid"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        inner = self.render
+
+        def render(scene_path: str, width: int, height: int) -> np.ndarray:
+            from reference_tracer.photons import estimate
+
+            original = estimate.irradiance
+
+            def undivided(pm, points, facing):
+                r = pm.settings.radius
+                return original(pm, points, facing) * (math.pi * r * r)
+
+            with replaced(original, undivided):
+                return inner(scene_path, width, height)
+
+        self.render = render

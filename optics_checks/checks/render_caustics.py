@@ -42,7 +42,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine
 from . import _ball_lens as lens
-from ._imaging import View, render_all
+from ._imaging import PREDICTED, View, circle_mask, render_all, save_failure
 
 N_GLASS = 1.5
 RADIUS = 1.0
@@ -123,11 +123,14 @@ def encircled_outcome(s: Subject, n: float = N_GLASS) -> tuple[Outcome, list[str
         lo, hi = f_pred - stat - edge, f_pred + stat + edge + internal
         ok = lo <= f_meas <= hi
         err = f_meas - f_pred
+        where = "" if ok else "; " + save_failure(
+            s, name, img, [(circle_mask(view(1.5, half), pixels, pixels, (0.0, 0.0), rho, 1.5),
+                            PREDICTED)])
         parts.append(Outcome(ok, abs(err), (hi - f_pred) if err > 0 else (f_pred - lo), cases=1,
                              counterexample=None if ok else {"rho": rho, "measured": f_meas,
                                                              "predicted": f_pred},
                              message=f"flux within ρ={rho:g}: {f_meas:.5f} vs direct-path "
-                             f"{f_pred:.5f} (allowed [{lo:.5f}, {hi:.5f}])"))
+                             f"{f_pred:.5f} (allowed [{lo:.5f}, {hi:.5f}]){where}"))
         notes.append(f"ρ={rho:g}: measured {f_meas:.5f}, closed form {f_pred:.4f}; 4σ "
                      f"{stat:.5f} (N={count}), edge δ={delta:.2e} → {edge:.5f}, internal "
                      f"paths ≤ {internal:.1e}")
@@ -135,7 +138,7 @@ def encircled_outcome(s: Subject, n: float = N_GLASS) -> tuple[Outcome, list[str
     return combine(*parts), notes
 
 
-@check("render_caustic_encircled_flux", "render", {"render"},
+@check("render_caustic_encircled_flux", "caustics", {"render"},
        "ball lens n=1.5, R=1 under parallel light: flux within ρ = 0.01, 0.1, 0.3 on the "
        "screen at z = 1.5 is 0.0958, 0.3731, 0.6074 of the entering flux (direct path, two "
        "Fresnel transmissions), within the photon-count bound")
@@ -144,8 +147,10 @@ def render_caustic_encircled_flux(s: Subject) -> Outcome:
     return combine(out, notes=notes)
 
 
-def focus_measurements(s: Subject, n: float = N_GLASS) -> tuple[np.ndarray, np.ndarray]:
-    """Mean E/E0 within FOCUS_RHO and its standard error, on each focus screen."""
+def focus_measurements(s: Subject, n: float = N_GLASS
+                       ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """Mean E/E0 within FOCUS_RHO and its standard error on each focus screen, and the
+    images."""
     p0 = _p0(s)
     half, pixels, rg, count = FOCUS_VIEW
     named = {f"caustic_focus_{z:g}" + ("" if n == N_GLASS else f"_n{n:g}"):
@@ -156,7 +161,7 @@ def focus_measurements(s: Subject, n: float = N_GLASS) -> tuple[np.ndarray, np.n
         frac = encircled(img, p0, half, FOCUS_RHO)
         e.append(frac / FOCUS_RHO**2)  # flux/(π ρ²) over E0·πR²/(πR²)
         se.append(math.sqrt(max(frac, 1e-12) / count) / FOCUS_RHO**2)
-    return np.array(e), np.array(se)
+    return np.array(e), np.array(se), imgs
 
 
 def fitted_focus(z: np.ndarray, e: np.ndarray, se: np.ndarray) -> tuple[float, float]:
@@ -168,7 +173,7 @@ def fitted_focus(z: np.ndarray, e: np.ndarray, se: np.ndarray) -> tuple[float, f
     return float(b), float(math.sqrt(cov[1, 1]))
 
 
-@check("render_caustic_ball_focus", "render", {"render"},
+@check("render_caustic_ball_focus", "caustics", {"render"},
        "ball lens n=1.5, R=1: the central irradiance beyond the focus extrapolates to the "
        "paraxial focus f = nR/(2(n−1)) = 1.5 within 1 %")
 def render_caustic_ball_focus(s: Subject) -> Outcome:
@@ -176,7 +181,7 @@ def render_caustic_ball_focus(s: Subject) -> Outcome:
 
 
 def focus_outcome(s: Subject, n: float = N_GLASS) -> Outcome:
-    e, se = focus_measurements(s, n)
+    e, se, imgs = focus_measurements(s, n)
     z = np.array(FOCUS_SCREENS)
     f_meas, f_se = fitted_focus(z, e, se)
     f = lens.paraxial_focus(N_GLASS, RADIUS)
@@ -185,10 +190,12 @@ def focus_outcome(s: Subject, n: float = N_GLASS) -> Outcome:
     f_oracle, _ = fitted_focus(z, e_exact, e_exact * 1e-3)
     tol = 0.01 * f
     err = abs(f_meas - f)
+    where = "" if err <= tol else "; " + save_failure(s, "caustic_focus", next(iter(
+        imgs.values())))
     return Outcome(err <= tol, err, tol, cases=1,
                    message=f"focus {f_meas:.4f} ± {f_se:.4f} vs f = {f:g} (1 % = {tol:.3f}); "
                    f"the estimator on the exact fluxes gives {f_oracle:.4f}; E/E0 at z = "
-                   f"{', '.join(f'{zz:g}: {v:.1f}' for zz, v in zip(z, e, strict=True))}")
+                   f"{', '.join(f'{zz:g}: {v:.1f}' for zz, v in zip(z, e, strict=True))}{where}")
 
 
 # --- nephroid -----------------------------------------------------------------------------
@@ -237,7 +244,7 @@ def nephroid_x(y: np.ndarray, radius: float = RADIUS) -> np.ndarray:
     return np.interp(y, ys, xs)
 
 
-@check("render_caustic_nephroid", "render", {"render"},
+@check("render_caustic_nephroid", "caustics", {"render"},
        "parallel light in a mirror ring of radius R: the caustic on the floor is a nephroid "
        "whose cusp lies R/2 from the centre (fitted to its two branches), within one pixel")
 def render_caustic_nephroid(s: Subject) -> Outcome:
@@ -251,6 +258,20 @@ def render_caustic_nephroid(s: Subject) -> Outcome:
     shift = x_ridge - nephroid_x(np.abs(y[rows]))
     cusp = RADIUS / 2 + float(np.median(shift))
     err = abs(cusp - RADIUS / 2) / px
+    t = np.linspace(0.0, 2 * math.pi, 2000)
+    xn, yn = lens.nephroid(t, RADIUS)
+    where = "" if err <= 1.0 else "; " + save_failure(
+        s, "caustic_cup", img[..., None] * np.ones(3), [(_curve_mask(xn, yn), PREDICTED)])
     return Outcome(err <= 1.0, float(err), 1.0, cases=int(rows.size),
                    message=f"cusp fitted at x = {cusp:.4f} from {rows.size} rows of its branches "
-                   f"vs R/2 = {RADIUS / 2:g}: {err:.2f} px (1 px = {px:.4f})")
+                   f"vs R/2 = {RADIUS / 2:g}: {err:.2f} px (1 px = {px:.4f}){where}")
+
+
+def _curve_mask(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Pixels (H, W) of the cup view that the floor curve (x, y) passes through."""
+    mask = np.zeros((CUP_PIXELS, CUP_PIXELS), dtype=bool)
+    cr = np.rint(CUP_VIEW.project(np.stack([x, y, np.zeros_like(x)], axis=1), CUP_PIXELS,
+                                  CUP_PIXELS)).astype(int)
+    ok = (cr >= 0).all(axis=1) & (cr < CUP_PIXELS).all(axis=1)
+    mask[cr[ok, 1], cr[ok, 0]] = True
+    return mask

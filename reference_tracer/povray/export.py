@@ -146,9 +146,28 @@ class SdlWriter:
             f"  ambient_light rgb {vec(s.ambient)}",
             f"  max_trace_level {im.max_depth}",
             f"  adc_bailout {f(adc)}",
+            *self.photons_block(),
             "}",
             f"background {{ rgb {vec(im.background)} }}",
         ]
+
+    def photons_block(self) -> list[str]:
+        """``photons { … }`` of ``global_settings`` for a scene with ``[photons]``
+        (docs/caustics.md §9): always an approximation, POV-Ray's estimator differs."""
+        ph = self.scene.photons
+        if ph is None:
+            return []
+        # spacing from the count: N photons over the largest target's bounding disc
+        r_b = max(float(self.scene.objects[t].shape.bounding_sphere().radius)
+                  for t in ph.targets)
+        spacing = math.sqrt(math.pi * r_b * r_b / ph.count)
+        gather = ph.gather or 20
+        self.inexact("[photons] (photon mapping)",
+                     f"POV-Ray photons {{ spacing {spacing:.4g} gather {gather}, "
+                     f"{max(gather, 100)} radius {ph.radius:g} }}: spiral shooting at the "
+                     "target's bounding box, RGBE storage, an adaptive gather radius")
+        return [f"  photons {{ spacing {f(spacing)} gather {gather}, {max(gather, 100)} "
+                f"radius {f(ph.radius)}, 1, {f(ph.radius)}, 1 autostop 0 jitter 0.4 }}"]
 
     def camera(self) -> list[str]:
         c = self.scene.camera
@@ -213,7 +232,11 @@ class SdlWriter:
                     self.inexact(f"{where}: shadowless light with highlights (ks > 0)",
                                  "a POV-Ray shadowless light, which gives no highlights")
                 shadowless = " shadowless"
-            lines += light.povray(self, where, shadowless, look)
+            out = light.povray(self, where, shadowless, look)
+            if s.photons is not None:  # docs/caustics.md §9: lights shoot photons
+                out = [x[: x.rindex("}")] + "photons { refraction on reflection on } }"
+                       for x in out]
+            lines += out
         return lines, use_no_shadow
 
     # Objects ------------------------------------------------------------------
@@ -236,7 +259,10 @@ class SdlWriter:
         fin = [f"ambient {f(ka)}", f"diffuse {f(kd)}"]
         if m.ks > 0:  # §3: Blinn, exponent 1/roughness, not tinted, not times N·L
             fin.append(f"specular {f(m.ks)} roughness {f(1.0 / m.n)}")
-        if m.kr > 0:  # §6: additive reflection
+        fresnel = self.scene.photons is not None and self.scene.photons.fresnel and kt > 0
+        if m.kr > 0 and fresnel:  # docs/caustics.md §9: kr·R reflected, S·(1 − kr·R) through
+            fin.append(f"reflection {{ 0, {f(m.kr)} fresnel on }} conserve_energy")
+        elif m.kr > 0:  # §6: additive reflection
             fin.append(f"reflection {{ rgb {f(m.kr)} }}")
         tex = f"texture {{ pigment {{ {pig} }} finish {{ {' '.join(fin)} }} }}"
         if kt > 0 and m.ior != 1.0:
@@ -263,6 +289,8 @@ class SdlWriter:
             if geom is None:
                 continue
             extra = " no_shadow" if no_shadow else ""
+            if s.photons is not None and o.index in s.photons.targets:
+                extra += " photons { target reflection on refraction on }"
             out.append(f"{geom[0]} {self.material(m, where)}{geom[1]}{extra} }}")
         if s.filter_mode == "object" and transparent_closed:
             # §5: POV-Ray filters once per surface crossing

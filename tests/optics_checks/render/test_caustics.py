@@ -1,0 +1,60 @@
+"""The caustic checks: the oracle's figures, the reference passes, each caustic control fails
+exactly its checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from optics_checks import controls, run_checks
+from optics_checks.adapters.reference_perturbed import GatherAreaNotDivided
+from optics_checks.checks import _ball_lens as lens
+from optics_checks.checks import render_caustics as rc
+
+CAUSTIC_CHECKS = {"render_caustic_encircled_flux", "render_caustic_ball_focus",
+                  "render_caustic_nephroid"}
+
+
+@pytest.mark.parametrize(("rho", "figure"), [(0.01, 0.0958), (0.1, 0.3731), (0.3, 0.6074)])
+def test_encircled_flux_figures_two_ways(rho, figure):
+    """The midpoint rule in h² and mpmath's bisection + quadrature agree, and round to the
+    issue's figures."""
+    fast = lens.encircled_fraction(rho, 1.5, 1.5)
+    exact = lens.encircled_fraction_mp(rho, 1.5, 1.5)
+    assert abs(fast - exact) < 2e-5
+    assert round(exact, 4) == figure
+
+
+def test_oracle_focus_transmittance_and_aberration():
+    assert lens.paraxial_focus(1.5) == 1.5
+    assert round(lens.direct_transmittance(1.5), 4) == 0.8355
+    # axis crossings of the exact path (spherical aberration), round2-anchors §1.2
+    h = np.array([0.3, 0.5, 0.7, 0.9])
+    i, r = np.arcsin(h), np.arcsin(h / 1.5)
+    x, _ = lens.landing(h, 1.5, 1.4619784)  # z where the h = 0.3 ray crosses the axis
+    assert abs(x[0]) < 1e-6
+    assert np.all(np.diff(2 * (i - r)) > 0)
+
+
+def test_nephroid_cusp_and_branch():
+    x, y = lens.nephroid(np.array([0.0, np.pi / 4]))
+    np.testing.assert_allclose([x[0], y[0]], [0.5, 0.0], atol=1e-15)
+    assert abs(rc.nephroid_x(np.array([0.0]))[0] - 0.5) < 1e-12
+
+
+def test_reference_passes_the_caustic_checks(reference_results):
+    for name in CAUSTIC_CHECKS:
+        r = reference_results[name]
+        assert r.status == "passed", r.message
+
+
+@pytest.mark.parametrize("control", [*controls.CAUSTIC_NEGATIVE_CONTROLS, GatherAreaNotDivided],
+                         ids=lambda c: c.__name__)
+def test_caustic_control_fails_exactly_its_checks(control, tmp_path, monkeypatch):
+    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
+    results = run_checks(control(), ["caustics"])
+    assert {r.name for r in results} == CAUSTIC_CHECKS
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by, {r.name: r.message for r in results}
+    assert all(r.status == "failed" for r in results if r.name in failed)
+    assert list(tmp_path.glob("*-diagnostic.png"))
