@@ -34,12 +34,11 @@ def _scene(rho: float, count: int | None = None, radius: float | None = None, se
 
 def povray(pairs: int) -> None:
     from optics_checks.checks import _ball_lens as lens
+    from optics_checks.files import read_png
     from reference_tracer import render
     from reference_tracer.povray.export import export_scene
-    from reference_tracer.scene import load_scene
-
-    from optics_checks.files import read_png
     from reference_tracer.povray.run import povray_command
+    from reference_tracer.scene import load_scene
 
     sc, scenes, rc, half = _scene(0.3)
     # the light dimmed so that POV-Ray's PNG (clipped at 1) holds the caustic's peak
@@ -48,9 +47,7 @@ def povray(pairs: int) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = scenes.write_scene(Path(tmp) / "ball.toml", sc)
         scene = load_scene(path)
-        alone = scenes.write_scene(Path(tmp) / "alone.toml",
-                                   rc.ball_scene(1.5, half, 16, 1.0, 1, with_ball=False))
-        p0 = float(render(load_scene(alone), workers=1)[0].mean()) * dim
+        p0 = dim  # the screen alone: kd·C with kd = 1
         ex = export_scene(scene, approximate=True)
         pov = Path(tmp) / "ball.pov"
         pov.write_text(ex.sdl)
@@ -67,9 +64,10 @@ def povray(pairs: int) -> None:
             subprocess.run(cmd, check=True, capture_output=True)
             t_pov.append(time.perf_counter() - t)
             f_pov.append(rc.encircled(read_png(out), p0, half, 0.3))
-        print(f"reference {statistics.median(t_ref):.2f} s, POV-Ray {statistics.median(t_pov):.2f} s"
+        m_ref, m_pov = statistics.median(t_ref), statistics.median(t_pov)
+        print(f"reference {m_ref:.2f} s, POV-Ray {m_pov:.2f} s"
               f" (medians of {pairs} alternating pairs), ratio "
-              f"{statistics.median(t_ref) / statistics.median(t_pov):.2f}")
+              f"{m_ref / m_pov:.2f}")
         print(f"flux within 0.3: reference {f_ref[0]:.4f}, POV-Ray {f_pov[0]:.4f}, closed form "
               f"{lens.encircled_fraction(0.3, 1.5, 1.5):.4f}")
         print("notes: " + "; ".join(ex.notes))

@@ -451,7 +451,8 @@ class CausticWrongIor(_WrappedRender):
 
 
 class CausticMissingFresnel(_WrappedRender):
-    """Ignores the scene's Fresnel declaration for photons (transmission kt·color only)."""
+    """Transmits photons without the Fresnel factor: glass passes kt·color and reflects
+    nothing (the scene's ``fresnel`` off and the glass's kr set to 0)."""
 
     name = "control: Fresnel factor missing in the caustic"
     caught_by = frozenset({"render_caustic_encircled_flux"})
@@ -460,11 +461,13 @@ class CausticMissingFresnel(_WrappedRender):
         def edit(sc):
             if "photons" not in sc:
                 return sc
-            return {**sc, "photons": {**sc["photons"], "fresnel": False}}
+            mats = {k: ({**m, "kr": 0.0} if m.get("kt", 0) else m)
+                    for k, m in sc.get("materials", {}).items()}
+            return {**sc, "materials": mats, "photons": {**sc["photons"], "fresnel": False}}
 
         return self.edited(inner, scene_path, width, height, edit)
 
 
 #: The wrong caustic renderers; the third, photons not divided by the gather area, patches
-#: the tracer and so lives in :class:`optics_checks.adapters.reference_perturbed.GatherAreaNotDivided`.
+#: the tracer and so lives in ``adapters.reference_perturbed.GatherAreaNotDivided``.
 CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel)

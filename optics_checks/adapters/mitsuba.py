@@ -354,9 +354,15 @@ class MitsubaAdapter:
 
         if mitsuba.variant() is None:
             mitsuba.set_variant(self.variant)
+        parsed = read_scene(scene_path)
         with mitsuba.scoped_set_variant(self.variant):
-            sc = mitsuba.load_dict(scene_dict(read_scene(scene_path), width, height,
-                                              self.render_spp, self.render_seed))
+            if "photons" in parsed:  # a caustic scene: the particle tracer (docs/caustics.md §12)
+                from .mitsuba_caustics import caustic_scene_dict
+
+                d = caustic_scene_dict(parsed, width, height, seed=self.render_seed)
+            else:
+                d = scene_dict(parsed, width, height, self.render_spp, self.render_seed)
+            sc = mitsuba.load_dict(d)
             img = mitsuba.render(sc)
         return np.array(img, dtype=np.float64)[..., :3]
 

@@ -69,18 +69,18 @@ def view(z_screen: float, half: float) -> View:
 
 
 def ball_scene(z_screen: float, half: float, pixels: int, radius: float, count: int,
-               with_ball: bool = True, n: float = N_GLASS) -> dict:
-    """The ball lens in front of a screen at ``z_screen`` (or the screen alone)."""
-    objects = [scenes.plane([0.0, 0.0, z_screen], [0.0, 0.0, -1.0], "screen")]
-    mats = {"screen": scenes.material([1.0, 1.0, 1.0], kd=1.0)}
-    if with_ball:
-        objects.insert(0, scenes.shape("sphere", [0.0, 0.0, 0.0], RADIUS, mat="glass"))
-        mats["glass"] = glass(n)
+               n: float = N_GLASS) -> dict:
+    """The ball lens in front of a screen at ``z_screen``."""
+    objects = [scenes.shape("sphere", [0.0, 0.0, 0.0], RADIUS, mat="glass"),
+               scenes.plane([0.0, 0.0, z_screen], [0.0, 0.0, -1.0], "screen")]
+    mats = {"glass": glass(n), "screen": scenes.material([1.0, 1.0, 1.0], kd=1.0)}
     sc = scenes.scene(view(z_screen, half).table(), scenes.image(pixels, pixels), mats,
                       objects, [scenes.directional_light([0.0, 0.0, 1.0], [1.0, 1.0, 1.0])],
                       filter_convention="surface")
-    if with_ball:
-        sc["photons"] = {"count": count, "targets": [0], "radius": radius, "fresnel": True}
+    # min_weight 0.01 drops internal paths after their second reflection (≤ 1e-4 of the
+    # flux near the axis, inside the allowance for internal paths)
+    sc["photons"] = {"count": count, "targets": [0], "radius": radius, "fresnel": True,
+                     "min_weight": 0.01}
     return sc
 
 
@@ -94,9 +94,12 @@ def coverage(half: float, pixels: int, rho: float) -> np.ndarray:
 
 
 def _p0(s: Subject) -> float:
-    img = render_all(s, {"caustic_screen_alone": ball_scene(1.5, 0.05, 8, 1.0, 1,
-                                                            with_ball=False)})
-    return float(img["caustic_screen_alone"].mean())
+    """Pixel value of the unobstructed screen: the ball moved behind the screen, out of the
+    light and out of sight (the scene keeps its [photons] table, so a renderer treats
+    both scenes alike)."""
+    sc = ball_scene(1.5, 0.4, 16, 1e-3, 1000)
+    sc["objects"][0] = scenes.shape("sphere", [0.0, 0.0, 4.0], RADIUS, mat="glass")
+    return float(render_all(s, {"caustic_screen_alone": sc})["caustic_screen_alone"].mean())
 
 
 def encircled(img: np.ndarray, p0: float, half: float, rho: float) -> float:

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..hits import Hits
 from ..scene import Scene
+from ..vec import cols, set_cols
 from ..world import World
 from .estimate import irradiance
 from .storage import PhotonMap, build_photon_map
@@ -30,5 +31,10 @@ def shadow_world(scene: Scene, world: type[World]) -> World:
 
 def caustic(pm: PhotonMap, hits: Hits, dtype) -> np.ndarray:
     """``kd·color·E`` (3, M) at the hits, E the photon irradiance (docs/caustics.md §5)."""
-    e = irradiance(pm, hits.point, hits.facing)
-    return ((hits.kd * hits.color) * e).astype(dtype)
+    s_d = hits.kd * hits.color
+    out = np.zeros(s_d.shape, dtype=dtype)
+    diffuse = np.flatnonzero(hits.kd > 0.0)  # only those surfaces show a caustic
+    if diffuse.size:
+        e = irradiance(pm, cols(hits.point, diffuse), cols(hits.facing, diffuse))
+        set_cols(out, diffuse, (cols(s_d, diffuse) * e).astype(dtype))
+    return out
