@@ -159,7 +159,7 @@ class Tracer:
             t_dir = np.where(matched, dt, t_dir)
             tir &= ~matched
             filt = cols(tab.filter, o_idx).astype(np.float64)
-            if self.filter_mode == "object":  # the chapter's product rule, §2
+            if self.filter_mode == "object":  # the product rule, docs/chapter-formulas.md §2
                 filt = np.where(entering[t_sel] | ~tab.closed[o_idx], filt, 1.0)
             if self.settings.fresnel:
                 # kr·R reflected, S·(1 − kr·R) transmitted, docs/caustics.md §3

@@ -28,7 +28,7 @@ def test_encircled_flux_figures_two_ways(rho, figure):
 def test_oracle_focus_transmittance_and_aberration():
     assert lens.paraxial_focus(1.5) == 1.5
     assert round(lens.direct_transmittance(1.5), 4) == 0.8355
-    # axis crossings of the exact path (spherical aberration), round2-anchors §1.2
+    # axis crossings of the exact path (spherical aberration), as the round-2 anchors tabulate them
     h = np.array([0.3, 0.5, 0.7, 0.9])
     i, r = np.arcsin(h), np.arcsin(h / 1.5)
     x, _ = lens.landing(h, 1.5, 1.4619784)  # z where the h = 0.3 ray crosses the axis
