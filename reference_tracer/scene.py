@@ -25,7 +25,7 @@ from . import limits
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
-from .photons.settings import PhotonSettings, read_photons
+from .photons.settings import PhotonSettings, check_total, read_photons
 from .precision import NAMES as PRECISIONS
 from .shapes import SHAPES, Shape, ShapeParameterError
 
@@ -292,6 +292,8 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if total > limits.MAX_TOTAL_LIGHT_POINTS:
         raise SceneError(f"lights: {total:,} light points in all, over the limit of "
                          f"{limits.MAX_TOTAL_LIGHT_POINTS:,}")
+    if photons is not None:
+        check_total(photons, len(lights))
     return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source, photons)
 
 

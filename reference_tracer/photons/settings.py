@@ -6,9 +6,11 @@ from dataclasses import dataclass
 
 from ..fields import SceneError, Table, show
 
-#: Most photons a scene may shoot at one target from one light (memory and time bound:
-#: a stored photon costs about 80 bytes; photons are traced in chunks).
-MAX_COUNT = 20_000_000
+#: Most photons a scene may shoot in all (count × lights × targets): photons are traced in
+#: chunks, so this bounds the time; the memory is bounded by :data:`MAX_STORED`.
+MAX_COUNT = 4_000_000
+#: Most photons a map may hold (about 100 bytes each with the k-d tree: 300 MB).
+MAX_STORED = 3_000_000
 #: Most specular bounces a photon path may take.
 MAX_BOUNCES = 64
 #: Most neighbours of a k-nearest gather.
@@ -86,3 +88,11 @@ def read_photons(t: Table, objects: list) -> PhotonSettings:
     )
     t.finish()
     return s
+
+
+def check_total(s: PhotonSettings, n_lights: int) -> None:
+    """Refuse a table whose count × lights × targets is over :data:`MAX_COUNT`."""
+    total = s.count * n_lights * len(s.targets)
+    if total > MAX_COUNT:
+        raise SceneError(f"photons.count: {s.count:,} photons × {n_lights} lights × "
+                         f"{len(s.targets)} targets = {total:,}, over the limit of {MAX_COUNT:,}")

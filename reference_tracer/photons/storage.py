@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..fields import SceneError
 from ..world import World
 from .emission import emit
-from .settings import PhotonSettings
+from .settings import MAX_STORED, PhotonSettings
 from .tracing import Tracer
 
 
@@ -70,6 +71,7 @@ def build_photon_map(world: World, settings: PhotonSettings, filter_mode: str) -
     """Shoot, trace and store the photons of a scene (deterministic for ``settings.seed``)."""
     tracer = Tracer(world, settings, filter_mode)
     parts = []
+    stored = 0
     emitted = np.zeros(3)
     reach = 2.0 * _reach(world)
     for li, light in enumerate(world.scene.lights):
@@ -81,7 +83,12 @@ def build_photon_map(world: World, settings: PhotonSettings, filter_mode: str) -
             rng = np.random.default_rng(np.random.SeedSequence([settings.seed, li, target]))
             for em in emit(light, centre, radius, settings.count, reach + radius, rng):
                 emitted += em.base.sum(axis=1)
-                parts += tracer.trace(em, att, target)
+                parts += (new := tracer.trace(em, att, target))
+                stored += sum(p.bounces.size for p in new)
+                if stored > MAX_STORED:
+                    raise SceneError(f"photons: more than {MAX_STORED:,} photons stored (after "
+                                     f"{stored:,}); lower count or max_bounces, or raise "
+                                     "min_weight")
     if parts:
         cat = [np.concatenate([getattr(p, k) for p in parts]) for k in
                ("position", "direction", "power", "bounces")]

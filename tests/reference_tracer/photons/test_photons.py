@@ -169,3 +169,16 @@ def test_point_like_photons_match_the_image_source(light) -> None:
     k = np.array([len(x) for x in pm.tree.query_ball_point(pts.T, 0.3)])
     assert k.min() > 500
     np.testing.assert_allclose(e, expected, rtol=float(4 / np.sqrt(k.min()) + 0.02))
+
+
+def test_photon_totals_are_bounded(monkeypatch) -> None:
+    sc = ball(count=3_000_000)
+    sc["lights"].append({"type": "directional", "direction": [0, 0, 1]})
+    with pytest.raises(SceneError, match="over the limit of 4,000,000"):
+        parse_scene(sc)
+    from reference_tracer.photons import storage
+
+    monkeypatch.setattr(storage, "MAX_STORED", 1000)
+    scene = parse_scene(ball(count=5_000))
+    with pytest.raises(SceneError, match="more than 1,000 photons stored"):
+        photon_map(World(scene), scene)
