@@ -88,9 +88,10 @@ class Check:
 
 _REGISTRY: dict[str, Check] = {}
 
-#: Groups run only when named (``--only robustness``): they test inputs outside the
-#: protocol's domain, which a conforming implementation may reject.
-OPT_IN_GROUPS = frozenset({"robustness"})
+#: Groups run only when named (``--only robustness``): robustness tests inputs outside the
+#: protocol's domain, which a conforming implementation may reject; caustics renders
+#: photon maps of millions of photons (minutes, docs/caustics.md §7).
+OPT_IN_GROUPS = frozenset({"robustness", "caustics"})
 
 
 def check(name: str, groups: str | Sequence[str], requires: Iterable[str], description: str,

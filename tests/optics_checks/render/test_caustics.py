@@ -42,9 +42,14 @@ def test_nephroid_cusp_and_branch():
     assert abs(rc.nephroid_x(np.array([0.0]))[0] - 0.5) < 1e-12
 
 
-def test_reference_passes_the_caustic_checks(reference_results):
-    for name in CAUSTIC_CHECKS:
-        r = reference_results[name]
+def test_caustics_run_only_when_named(reference_results):
+    assert not CAUSTIC_CHECKS & set(reference_results)
+
+
+def test_reference_passes_the_caustic_checks(reference):
+    results = run_checks(reference, ["caustics"])
+    assert {r.name for r in results} == CAUSTIC_CHECKS
+    for r in results:
         assert r.status == "passed", r.message
 
 
