@@ -301,7 +301,9 @@ class GatherAreaNotDivided(ReferenceAdapter):
     as if it were irradiance)."""
 
     name = "control: photons not divided by the gather area"
-    caught_by = frozenset({"render_caustic_encircled_flux", "render_caustic_nephroid"})
+    # the focus fit and the nephroid's ridge are blind to a scale of the caustic (the ridge
+    # is the brightest point of each row over a uniform direct term)
+    caught_by = frozenset({"render_caustic_encircled_flux"})
 
     def __init__(self) -> None:
         super().__init__()
