@@ -468,6 +468,22 @@ class CausticMissingFresnel(_WrappedRender):
         return self.edited(inner, scene_path, width, height, edit)
 
 
-#: The wrong caustic renderers; the third, photons not divided by the gather area, patches
+class CausticCupWider(_WrappedRender):
+    """Renders every cylinder 5 % wider than the scene says: the cup's cusp moves out by
+    0.025 R, 1.4 px of the nephroid view."""
+
+    name = "control: cylinder radius 5 % off"
+    caught_by = frozenset({"render_caustic_nephroid"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            objs = [({**o, "radius": o["radius"] * 1.05} if o.get("shape") == "cylinder" else o)
+                    for o in sc.get("objects", [])]
+            return {**sc, "objects": objs}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+#: The wrong caustic renderers; one more, photons not divided by the gather area, patches
 #: the tracer and so lives in ``adapters.reference_perturbed.GatherAreaNotDivided``.
-CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel)
+CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel, CausticCupWider)
