@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from .mitsuba_scene import Inexpressible, _basis, _frame, _material, _rgb, _shape
+from .mitsuba_scene import Inexpressible, _basis, _frame, _material, _rgb, _shape, scene_dict
 
 #: Light paths per pixel of a caustic render.
 SPP = 256
@@ -67,18 +67,14 @@ def caustic_scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: i
     cam = scene["camera"]
     pos = np.asarray(cam["position"], np.float64)
     fresnel = bool(scene["photons"].get("fresnel", False))
+    # the sensor as every translated scene has it (camera, box-filtered film, sampler)
+    sensor = scene_dict({"camera": cam, "image": scene.get("image", {})}, width, height, spp,
+                        seed)["sensor"]
     out: dict[str, Any] = {
         "type": "scene",
         "integrator": {"type": "ptracer", "max_depth": MAX_DEPTH, "rr_depth": MAX_DEPTH + 1,
                        "hide_emitters": True},
-        "sensor": {
-            "type": "perspective", "fov": float(cam.get("fov", 60.0)), "fov_axis": "x",
-            "to_world": T().look_at(origin=pos.tolist(), target=list(cam["look_at"]),
-                                    up=list(cam.get("up", [0.0, 0.0, 1.0]))),
-            "sampler": {"type": "independent", "sample_count": int(spp), "seed": int(seed)},
-            "film": {"type": "hdrfilm", "width": int(width), "height": int(height),
-                     "rfilter": {"type": "box"}, "pixel_format": "rgb"},
-        },
+        "sensor": sensor,
     }
     for k, light in enumerate(scene.get("lights", [])):
         if light["type"] != "directional":
