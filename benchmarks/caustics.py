@@ -73,7 +73,8 @@ def povray(pairs: int) -> None:
         print("notes: " + "; ".join(ex.notes))
 
 
-def convergence(seeds: int) -> None:
+def convergence(seeds: int, counts: tuple[int, ...] = (25_000, 100_000, 400_000),
+                radii: tuple[float, ...] = (0.002, 0.005)) -> None:
     from optics_checks.checks import _ball_lens as lens
     from reference_tracer.photons.caustics import photon_map
     from reference_tracer.photons.estimate import irradiance
@@ -90,8 +91,8 @@ def convergence(seeds: int) -> None:
     pts = np.stack([X.ravel()[inside], Y.ravel()[inside], np.full(inside.sum(), 1.5)])
     nrm = np.tile([[0.0], [0.0], [-1.0]], (1, pts.shape[1]))
     rows = []
-    for count in (25_000, 100_000, 400_000):
-        for radius in (0.002, 0.005):
+    for count in counts:
+        for radius in radii:
             vals = []
             for seed in range(seeds):
                 sc, *_ = _scene(rho, count, radius, seed)
@@ -99,9 +100,9 @@ def convergence(seeds: int) -> None:
                 pm = photon_map(World(scene), scene)
                 vals.append(float(irradiance(pm, pts, nrm)[0].sum() * cell / np.pi))
             rows.append((count, radius, np.mean(vals) - exact, np.std(vals, ddof=1)))
-            print(f"N={count:>7} r={radius:.3f}: bias {rows[-1][2]:+.5f} std {rows[-1][3]:.5f}",
-                  flush=True)
-    for radius in (0.002, 0.005):
+            print(f"N={count:>7} r={radius:.3f}: bias {rows[-1][2]:+.5f} std {rows[-1][3]:.5f}"
+                  f" (√(F/N) = {np.sqrt(exact / count):.5f})", flush=True)
+    for radius in radii:
         c = np.array([r[0] for r in rows if r[1] == radius], dtype=float)
         s = np.array([r[3] for r in rows if r[1] == radius])
         slope = np.polyfit(np.log(c), np.log(s), 1)[0]
@@ -113,8 +114,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("what", choices=("povray", "convergence"))
     ap.add_argument("--pairs", type=int, default=3)
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--counts", type=int, nargs="+", default=[25_000, 100_000, 400_000])
+    ap.add_argument("--radii", type=float, nargs="+", default=[0.002, 0.005])
     a = ap.parse_args(argv)
-    povray(a.pairs) if a.what == "povray" else convergence(a.seeds)
+    if a.what == "povray":
+        povray(a.pairs)
+    else:
+        convergence(a.seeds, tuple(a.counts), tuple(a.radii))
     return 0
 
 
