@@ -182,3 +182,19 @@ def test_photon_totals_are_bounded(monkeypatch) -> None:
     scene = parse_scene(ball(count=5_000))
     with pytest.raises(SceneError, match="more than 1,000 photons stored"):
         photon_map(World(scene), scene)
+
+
+def test_povray_export_of_photons_is_approximate_and_complete() -> None:
+    from reference_tracer.povray.export import ExportError, export_scene
+
+    sc = ball()
+    sc["image"]["min_weight"] = 0.0
+    scene = parse_scene(sc)
+    with pytest.raises(ExportError, match=r"\[photons\]"):
+        export_scene(scene)
+    sdl = export_scene(scene, approximate=True).sdl
+    assert "photons { spacing" in sdl and "photons { target reflection on refraction on }" in sdl
+    assert "parallel" in sdl and "photons { refraction on reflection on } }" in sdl
+    assert "reflection { 0, 1 fresnel on } conserve_energy" in sdl
+    del sc["photons"]
+    assert "photons" not in export_scene(parse_scene(sc), approximate=True).sdl
