@@ -427,3 +427,63 @@ class InverseLinearFalloff(_WrappedRender):
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.
 RENDER_NEGATIVE_CONTROLS = (OneBounceTooFew, MirroredCamera, InverseLinearFalloff)
+
+
+# --- Caustic negative controls (docs/caustics.md §8) ------------------------------------------
+# Each edits the caustic scenes it is given (or, for the gather area, replaces the tracer's
+# estimate in optics_checks.adapters.reference_perturbed) and must fail exactly the
+# caustic checks in ``caught_by``.
+
+class CausticWrongIor(_WrappedRender):
+    """Refracts with n = 1.45 where the scene says 1.5 (every transmitting material's
+    index × 1.45/1.5): the focus moves to 1.611."""
+
+    name = "control: wrong ior in the caustic"
+    caught_by = frozenset({"render_caustic_ball_focus", "render_caustic_encircled_flux"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            mats = {k: ({**m, "ior": m.get("ior", 1.0) * 1.45 / 1.5} if m.get("kt", 0) else m)
+                    for k, m in sc.get("materials", {}).items()}
+            return {**sc, "materials": mats}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class CausticMissingFresnel(_WrappedRender):
+    """Transmits photons without the Fresnel factor: glass passes kt·color and reflects
+    nothing (the scene's ``fresnel`` off and the glass's kr set to 0)."""
+
+    name = "control: Fresnel factor missing in the caustic"
+    caught_by = frozenset({"render_caustic_encircled_flux"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            if "photons" not in sc:
+                return sc
+            mats = {k: ({**m, "kr": 0.0} if m.get("kt", 0) else m)
+                    for k, m in sc.get("materials", {}).items()}
+            return {**sc, "materials": mats, "photons": {**sc["photons"], "fresnel": False}}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class CausticCupWider(_WrappedRender):
+    """Renders every cylinder 5 % wider than the scene says: the cup's cusp moves out by
+    0.025 R, 1.4 px of the nephroid view."""
+
+    name = "control: cylinder radius 5 % off"
+    caught_by = frozenset({"render_caustic_nephroid"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            objs = [({**o, "radius": o["radius"] * 1.05} if o.get("shape") == "cylinder" else o)
+                    for o in sc.get("objects", [])]
+            return {**sc, "objects": objs}
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+#: The wrong caustic renderers; one more, photons not divided by the gather area, patches
+#: the tracer and so lives in ``adapters.reference_perturbed.GatherAreaNotDivided``.
+CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel, CausticCupWider)

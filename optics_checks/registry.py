@@ -47,6 +47,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_highlight",
     "optics_checks.checks.render_tir_edge",
     "optics_checks.checks.render_energy_bound",
+    "optics_checks.checks.render_caustics",
     "optics_checks.stability.checks",
 )
 
@@ -87,9 +88,10 @@ class Check:
 
 _REGISTRY: dict[str, Check] = {}
 
-#: Groups run only when named (``--only robustness``): they test inputs outside the
-#: protocol's domain, which a conforming implementation may reject.
-OPT_IN_GROUPS = frozenset({"robustness"})
+#: Groups run only when named (``--only robustness``): robustness tests inputs outside the
+#: protocol's domain, which a conforming implementation may reject; caustics renders
+#: photon maps of millions of photons (minutes, docs/caustics.md §7).
+OPT_IN_GROUPS = frozenset({"robustness", "caustics"})
 
 
 def check(name: str, groups: str | Sequence[str], requires: Iterable[str], description: str,

@@ -292,3 +292,33 @@ def controls() -> list[Any]:
     return [EtaScaled(1.001), ReflectionTilted(0.5), DepthOffset(+1), SampleOffset(0.5, 0.5),
             Supersampled(4, centred=False),
             Supersampled(2, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]
+
+
+# --- caustics (docs/caustics.md §8) ---------------------------------------------------------
+
+class GatherAreaNotDivided(ReferenceAdapter):
+    """Photon irradiance not divided by the gather area πr² (the photons' flux summed
+    as if it were irradiance)."""
+
+    name = "control: photons not divided by the gather area"
+    # the focus fit and the nephroid's ridge are blind to a scale of the caustic (the ridge
+    # is the brightest point of each row over a uniform direct term)
+    caught_by = frozenset({"render_caustic_encircled_flux"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        inner = self.render
+
+        def render(scene_path: str, width: int, height: int) -> np.ndarray:
+            from reference_tracer.photons import estimate
+
+            original = estimate.irradiance
+
+            def undivided(pm, points, facing):
+                r = pm.settings.radius
+                return original(pm, points, facing) * (math.pi * r * r)
+
+            with replaced(original, undivided):
+                return inner(scene_path, width, height)
+
+        self.render = render
