@@ -1,11 +1,12 @@
 """``optics-checks``: run the physics checks on an implementation from the command line.
 
 Exit status: 0 when every selected check passes (skips allowed), 1 otherwise, 2 for a
-bad ``--impl`` or unknown ``--only`` names.
+bad ``--impl``, ``--seeds`` or ``--only`` (unknown or empty), 130 after Ctrl-C and 143
+after SIGTERM (then no ``--json``/``--junit``/``--report`` output is written, or all are).
 
-Building the parser imports no check and nothing of any implementation; ``run`` loads
-the implementation first (the reference tracer only when ``--impl`` names it), then the
-checks.
+Building the parser imports no check and nothing of any implementation; ``run`` imports
+the checks and runs them on the implementation in a child process
+(:mod:`optics_checks.isolation`): this process never imports the implementation.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import json
 import os
 import sys
 import textwrap
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -43,7 +45,11 @@ def _parser() -> argparse.ArgumentParser:
                      help="also write an HTML report DIR/index.html (images beside it)")
     run.add_argument("--artifacts", metavar="DIR",
                      help="where failing render checks save their image and diagnostic PNG "
-                          "(default: $OPTICS_CHECKS_ARTIFACTS, else a new temporary directory)")
+                          "(default: REPORT/artifacts with --report, else a new temporary "
+                          "directory)")
+    run.add_argument("--seeds", metavar="N,N,…",
+                     help="seed set of the statistical checks, as many seeds as their own "
+                          "(default 1,2,3,4); printed in each failure's reproduce command")
     sub.add_parser("list", help="describe the checks")
     camp = sub.add_parser("campaign", help="run many implementations on Dask distributed")
     camp.add_argument("campaign", metavar="CAMPAIGN.toml", help="the campaign file")
@@ -72,21 +78,39 @@ def _list() -> str:
     return "\n".join(lines)
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that the same clean-up runs."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
+    import signal
+
+    started = time.perf_counter()
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return _main(argv)
-    except KeyboardInterrupt:
-        print("optics-checks: interrupted", file=sys.stderr)
-        return 130
+        return _main(argv, started)
+    except KeyboardInterrupt as exc:
+        what = "terminated" if isinstance(exc, Terminated) else "interrupted"
+        print(f"optics-checks: {what}", file=sys.stderr)
+        return 143 if isinstance(exc, Terminated) else 130
     except BrokenPipeError:
         # The reader went away (``optics-checks list | head``): stop quietly, the way
         # the Python documentation recommends (stdout to devnull, status 1).
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
-def _main(argv: Sequence[str] | None) -> int:
+def _main(argv: Sequence[str] | None, started: float) -> int:
     args = _parser().parse_args(argv)
     if args.command == "lab":
         from .lab import run_lab
@@ -97,51 +121,85 @@ def _main(argv: Sequence[str] | None) -> int:
         return 0
     if args.command == "campaign":
         return _campaign(args)
-    if args.artifacts:
-        import os
+    return _run(args, started)
 
-        os.environ["OPTICS_CHECKS_ARTIFACTS"] = args.artifacts  # read by checks._imaging
-    from .protocol import ImplementationError, Subject, load_implementation
 
+def _error(message: str) -> int:
+    print(f"optics-checks: error: {message}", file=sys.stderr)
+    return 2
+
+
+def _run(args: argparse.Namespace, started: float) -> int:
+    """``optics-checks run``: the checks in a child process, outputs all or none."""
     if not args.impl:
-        print("optics-checks: error: run needs --impl package.module:object", file=sys.stderr)
-        return 2
-    try:  # the implementation first: the checks below never import it
-        subject = Subject(load_implementation(args.impl))
-    except (Exception, SystemExit) as exc:  # user code: whatever it raises, one line
-        why = str(exc) if isinstance(exc, ImplementationError) else \
-            f"{type(exc).__name__}: {exc}"
-        print(f"optics-checks: error: bad --impl {show(args.impl)}: {one_line(why)}",
-              file=sys.stderr)
-        return 2
-    from .registry import run_checks, select
-    from .results import format_table
+        return _error("run needs --impl package.module:object")
+    from .context import RunContext, SeedError
+    from .registry import select, validate_seeds
+
     try:
-        select(args.only)
+        checks = select(args.only)
     except KeyError as exc:
-        print(f"optics-checks: error: {exc.args[0]}", file=sys.stderr)
-        return 2
+        return _error(exc.args[0])
+    try:
+        seeds = validate_seeds(args.seeds) if args.seeds is not None else None
+    except SeedError as exc:
+        return _error(f"--seeds: {exc}")
     bad = _bad_outputs(args)
     if bad:
-        print(f"optics-checks: error: {bad}", file=sys.stderr)
-        return 2
-    start = time.perf_counter()
-    if args.report:
-        from .report import RecordingSubject, run_recorded
+        return _error(bad)
+    from .isolation import ChildRunner, LoadError
+    from .outputs import Outputs
+    from .results import format_table
 
-        subject = RecordingSubject(subject.impl, subject.name)
-        recorded = run_recorded(subject, args.only, Path(args.report) / "artifacts",
-                                timeout=args.timeout or None)
-        results = recorded.results
-    else:
-        results = run_checks(subject, args.only, timeout=args.timeout or None)
-    wall = time.perf_counter() - start
-    title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
-             f"{', '.join(sorted(subject.capabilities))})")
-    print(format_table(results, title))
-    print(f"wall time {wall:.2f} s")
-    _write_outputs(args, subject, results, wall, recorded if args.report else None)
+    outputs = Outputs()
+    try:
+        report_dir = outputs.folder(args.report) if args.report else None
+        json_tmp = outputs.file(args.json) if args.json else None
+        junit_tmp = outputs.file(args.junit) if args.junit else None
+        artifacts = Path(args.artifacts) if args.artifacts else (
+            report_dir / "artifacts" if report_dir else None)
+        shown = Path(args.report) / "artifacts" if report_dir and not args.artifacts else None
+        ctx = RunContext(artifacts=artifacts, seeds=seeds, timeout=args.timeout or None,
+                         spec=args.impl, shown_artifacts=shown,
+                         progress=_Progress(len(checks)))
+        with ChildRunner(args.impl, ctx, record=bool(args.report)) as runner:
+            try:
+                subject = runner.start()
+            except LoadError as exc:
+                outputs.discard()
+                return _error(f"bad --impl {show(args.impl)}: {one_line(exc)}")
+            print(f"optics-checks: {len(checks)} checks on {subject.name}, in a child process "
+                  "(one line per check as it finishes)", file=sys.stderr, flush=True)
+            results = [runner.run(c) for c in checks]
+            check_seconds = time.perf_counter() - started
+            title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
+                     f"{', '.join(sorted(subject.capabilities))})")
+            print(format_table(results, title), flush=True)
+            report_seconds = _write_outputs(args, subject, results, check_seconds, ctx,
+                                            report_dir, json_tmp, junit_tmp, started)
+        outputs.commit()
+    finally:
+        outputs.discard()  # nothing left to discard after a commit
+    wall = time.perf_counter() - started
+    extra = f" (checks {check_seconds:.2f} s, report {report_seconds:.2f} s)" \
+        if report_seconds is not None else ""
+    if args.report:
+        print(f"report: {Path(args.report) / 'index.html'}")
+    print(f"wall time {wall:.2f} s{extra}")
     return 0 if all(r.ok for r in results) else 1
+
+
+class _Progress:
+    """Prints ``[ k/N] status  check  seconds`` to stderr as each check finishes."""
+
+    def __init__(self, total: int):
+        self.total, self.done = total, 0
+
+    def __call__(self, r) -> None:
+        self.done += 1
+        width = len(str(self.total))
+        print(f"[{self.done:>{width}}/{self.total}] {r.status:<7} {r.name}  {r.seconds:.2f} s",
+              file=sys.stderr, flush=True)
 
 
 def _reproduce(args: argparse.Namespace) -> list[str]:
@@ -149,6 +207,8 @@ def _reproduce(args: argparse.Namespace) -> list[str]:
     cmd = ["optics-checks", "run", "--impl", args.impl]
     for item in args.only or ():
         cmd += ["--only", item]
+    if args.seeds is not None:
+        cmd += ["--seeds", args.seeds]
     return cmd
 
 
@@ -178,25 +238,42 @@ def _bad_outputs(args: argparse.Namespace) -> str | None:
     return None
 
 
-def _write_outputs(args: argparse.Namespace, subject, results, wall: float, recorded) -> None:
-    """Write the --json, --junit and --report outputs of a run (each replaced atomically)."""
+def _write_outputs(args: argparse.Namespace, subject, results, check_seconds: float, ctx,
+                   report_dir: Path | None, json_tmp: Path | None, junit_tmp: Path | None,
+                   started: float) -> float | None:
+    """Write the staged --report, --json and --junit outputs of a run; return the seconds
+    the report took (None without --report). The record's ``seconds`` covers the whole
+    command up to the last output."""
     if not (args.json or args.junit or args.report):
-        return
+        return None
     from .results import run_record
 
-    record = run_record(subject, results, wall, spec=args.impl, command=_reproduce(args))
-    if args.json:
+    record = run_record(subject, results, check_seconds, spec=args.impl,
+                        command=_reproduce(args))
+    report_seconds = None
+    if report_dir is not None:
+        from .report import write_report
+        from .report.run import RecordedRun
+
+        print(f"report: writing {args.report} …", file=sys.stderr, flush=True)
+        t = time.perf_counter()
+        art = ctx.artifact_dir()
+        diagnostics = {r.name: [art / a for a in r.artefacts if a.endswith("-diagnostic.png")]
+                       for r in results}
+        write_report(report_dir, RecordedRun(subject, results, check_seconds, diagnostics), record)
+        report_seconds = time.perf_counter() - t
+        print(f"report: written in {report_seconds:.2f} s", file=sys.stderr, flush=True)
+    record["report_seconds"] = report_seconds
+    record["seconds"] = time.perf_counter() - started
+    if json_tmp is not None:
         from .report.atomic import write_atomic
 
-        write_atomic(args.json, json.dumps(record, indent=2, ensure_ascii=False))
-    if args.junit:
+        write_atomic(json_tmp, json.dumps(record, indent=2, ensure_ascii=False))
+    if junit_tmp is not None:
         from .report import write_junit
 
-        write_junit(args.junit, record)
-    if args.report:
-        from .report import write_report
-
-        print(f"report: {write_report(args.report, recorded, record)}")
+        write_junit(junit_tmp, record)
+    return report_seconds
 
 
 def _campaign(args: argparse.Namespace) -> int:

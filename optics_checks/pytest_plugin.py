@@ -3,6 +3,12 @@
 Registered through the ``pytest11`` entry point, so it loads in every pytest run of the
 environment; it does nothing unless ``--optics-impl`` is given, and imports the checks
 only then.
+
+The checks are collected like tests in files: one collector per check module, with the
+module's path as its node id (``optics_checks/checks/reflection.py``), one item per check
+(``optics_checks/checks/reflection.py::reflection_angle``), so that ``collected N items``
+counts them, ``-k``/``-m``/node ids select them and JUnit gets ``classname =
+"optics_checks.checks.reflection"``, ``name = "reflection_angle"``.
 """
 
 from __future__ import annotations
@@ -77,21 +83,45 @@ class OpticsCheckItem(pytest.Item):
         return super().repr_failure(excinfo)
 
     def reportinfo(self) -> tuple[str, int | None, str]:
-        return "optics-checks", None, f"optics-checks::{self.name}"
+        import inspect
+
+        func = inspect.unwrap(self.check.func)
+        try:
+            line = inspect.getsourcelines(func)[1] - 1
+        except (OSError, TypeError):
+            line = None
+        return inspect.getsourcefile(func) or self.parent.name, line, self.name
 
 
-@pytest.hookimpl(tryfirst=True)  # before -k / -m deselection, so those apply to our items
-def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config,
-                                  items: list[pytest.Item]) -> None:
-    if not config.getoption("optics_impl"):
-        return
-    from .registry import select
+class OpticsCheckModule(pytest.Collector):
+    """The checks of one check module (node id: the module's path in the package)."""
 
-    subject = _subject(config)
-    try:
-        checks = select(config.getoption("optics_only"))
-    except KeyError as exc:
-        raise pytest.UsageError(str(exc.args[0])) from None
-    for chk in checks:
-        items.append(OpticsCheckItem.from_parent(session, name=f"optics[{chk.name}]", check=chk))
-    del subject
+    def __init__(self, *, checks: list[Any], **kwargs: Any):
+        super().__init__(**kwargs)
+        self.checks = checks
+
+    def collect(self) -> list[pytest.Item]:
+        return [OpticsCheckItem.from_parent(self, name=c.name, check=c) for c in self.checks]
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_make_collect_report(collector: pytest.Collector):
+    """The session's collectors, plus one :class:`OpticsCheckModule` per check module."""
+    rep = yield
+    if isinstance(collector, pytest.Session) and collector.config.getoption("optics_impl") \
+            and rep.passed:
+        from .registry import select
+
+        _subject(collector.config)  # a bad --optics-impl is a usage error, before any test
+        try:
+            checks = select(collector.config.getoption("optics_only"))
+        except KeyError as exc:
+            raise pytest.UsageError(str(exc.args[0])) from None
+        by_module: dict[str, list[Any]] = {}
+        for chk in checks:
+            by_module.setdefault(chk.func.__module__, []).append(chk)
+        for mod, members in by_module.items():
+            path = mod.replace(".", "/") + ".py"
+            rep.result.append(OpticsCheckModule.from_parent(collector, name=path, nodeid=path,
+                                                            checks=members))
+    return rep

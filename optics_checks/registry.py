@@ -1,9 +1,12 @@
 """The check registry: one list of checks behind both front doors (CLI and pytest plugin).
 
-A check is a function ``f(subject) -> Outcome`` registered with :func:`check`, which
-records its name, groups, required capabilities and a one-line description. New groups
-(for example a later ``stability`` catalogue needing an ``intersect`` capability) are
-new modules in :mod:`optics_checks.checks` listed in :data:`CHECK_MODULES`.
+A check is a function ``f(subject) -> Outcome``, or ``f(subject, ctx) -> Outcome`` when
+it needs the run context (:class:`~optics_checks.context.RunContext`), registered with
+:func:`check`, which records its name, groups, required capabilities, a one-line
+description and, for a statistical check, its number of p-values and default seed set.
+Checks are found by their declaration: :func:`all_checks` imports every module of the
+:data:`CHECK_PACKAGES` (nothing to list by hand); :data:`CHECK_MODULES` only fixes the
+report order of the modules it names (the others follow in name order).
 """
 
 from __future__ import annotations
@@ -11,21 +14,29 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import importlib
+import inspect
+import pkgutil
+import shlex
 import signal
 import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Any
 
+from .context import RunContext, SeedError, context_of
 from .messages import one_line
 from .protocol import ProtocolError, SkipCheck, Subject  # SkipCheck: defined by the protocol
-from .results import CheckResult, Outcome
+from .results import BOUND_KINDS, CheckResult, Outcome, plain
 
 #: Seconds one check may run before it is reported as a failure (``--timeout``): the
 #: slowest built-in check takes about a minute on a loaded 2-core machine.
 DEFAULT_TIMEOUT = 600.0
 
-#: Modules whose import registers checks, in report order.
+#: Packages whose every module is imported to register checks (discovery).
+CHECK_PACKAGES = ("optics_checks.checks", "optics_checks.stability")
+
+#: Report order of the check modules (modules not named here follow, in name order).
 CHECK_MODULES = (
     "optics_checks.checks.reflection",
     "optics_checks.checks.refraction",
@@ -66,23 +77,40 @@ class Check:
     description : str
         One line for ``optics-checks list``.
     func : callable
-        ``func(subject) -> Outcome``.
+        ``func(subject) -> Outcome`` or ``func(subject, ctx) -> Outcome``.
     statistical_tests : int
         Number of p-values it computes; the Šidák correction is taken over the sum of
         these over *all registered* checks, so the threshold does not depend on
         ``--only``.
+    seeds : tuple of int or None
+        Default seed set of a statistical check (``--seeds`` replaces it, same length).
     """
 
     name: str
     groups: tuple[str, ...]
     requires: frozenset[str]
     description: str
-    func: Callable[[Subject], Outcome]
+    func: Callable[..., Outcome]
     statistical_tests: int = 0
+    seeds: tuple[int, ...] | None = None
 
     @property
     def group(self) -> str:
         return self.groups[0]
+
+    @property
+    def wants_context(self) -> bool:
+        """True when ``func`` declares a ``ctx`` parameter."""
+        return "ctx" in inspect.signature(self.func).parameters
+
+    def reproduce(self, spec: str | None, seeds: tuple[int, ...] | None = None) -> str:
+        """The command that reruns this check alone (with ``seeds`` if it uses them)."""
+        if not spec:
+            return ""
+        cmd = ["optics-checks", "run", "--impl", spec, "--only", self.name]
+        if seeds is not None and self.seeds is not None:
+            cmd += ["--seeds", ",".join(map(str, seeds))]
+        return shlex.join(cmd)
 
 
 _REGISTRY: dict[str, Check] = {}
@@ -93,26 +121,43 @@ OPT_IN_GROUPS = frozenset({"robustness"})
 
 
 def check(name: str, groups: str | Sequence[str], requires: Iterable[str], description: str,
-          statistical_tests: int = 0) -> Callable[[Callable[[Subject], Outcome]],
-                                                  Callable[[Subject], Outcome]]:
-    """Decorator registering ``func(subject) -> Outcome`` as a check."""
+          statistical_tests: int = 0, seeds: Sequence[int] | None = None
+          ) -> Callable[[Callable[..., Outcome]], Callable[..., Outcome]]:
+    """Decorator registering ``func(subject[, ctx]) -> Outcome`` as a check.
+
+    ``seeds`` is a statistical check's default seed set; it reads the run's set with
+    ``ctx.seeds_for(default)``.
+    """
     groups = (groups,) if isinstance(groups, str) else tuple(groups)
 
-    def register(func: Callable[[Subject], Outcome]) -> Callable[[Subject], Outcome]:
+    def register(func: Callable[..., Outcome]) -> Callable[..., Outcome]:
         if name in _REGISTRY and _REGISTRY[name].func.__qualname__ != func.__qualname__:
             raise ValueError(f"duplicate check name {name!r}")
         _REGISTRY[name] = Check(name, groups, frozenset(requires), description, func,
-                                statistical_tests)
+                                statistical_tests, tuple(seeds) if seeds is not None else None)
         return func
 
     return register
 
 
+def check_modules() -> list[str]:
+    """Every module of :data:`CHECK_PACKAGES`, in report order (imported by :func:`all_checks`)."""
+    found = set(CHECK_MODULES)
+    for pkg_name in CHECK_PACKAGES:
+        pkg = importlib.import_module(pkg_name)
+        for info in pkgutil.iter_modules(pkg.__path__, pkg_name + "."):
+            if not info.ispkg:
+                found.add(info.name)
+    rank = {m: i for i, m in enumerate(CHECK_MODULES)}
+    return sorted(found, key=lambda m: (rank.get(m, len(rank)), m))
+
+
 def all_checks() -> list[Check]:
     """Every registered check, in report order."""
-    for mod in CHECK_MODULES:
+    modules = check_modules()
+    for mod in modules:
         importlib.import_module(mod)
-    rank = {m: i for i, m in enumerate(CHECK_MODULES)}
+    rank = {m: i for i, m in enumerate(modules)}
     # Report order is module order, whatever order the modules were first imported in.
     return sorted(_REGISTRY.values(), key=lambda c: rank.get(c.func.__module__, len(rank)))
 
@@ -126,26 +171,66 @@ def groups() -> list[str]:
     return list(seen)
 
 
+class EmptySelection(KeyError):
+    """``--only`` given, but naming no check (``--only ""``, ``--only ,``)."""
+
+
 def select(only: Iterable[str] | None = None) -> list[Check]:
     """Checks named by group or check names (comma-separated items allowed).
 
-    Without names: every check outside :data:`OPT_IN_GROUPS`.
+    Without names (None or an empty list): every check outside :data:`OPT_IN_GROUPS`. A
+    group name selects the checks whose *primary* group it is (``energy`` is the Fresnel
+    checks, not the render checks that also carry ``energy``); a name that is no check's
+    primary group (``geometry``) selects the checks carrying it.
 
     Raises
     ------
+    EmptySelection
+        When names are given but all are blank.
     KeyError
         For a name that is neither a group nor a check; the message lists valid names.
     """
     checks = all_checks()
-    if not only:
+    items = list(only) if only is not None else []
+    if not items:
         return [c for c in checks if not OPT_IN_GROUPS.intersection(c.groups)]
-    wanted = {w.strip() for item in only for w in item.split(",") if w.strip()}
+    wanted = {w.strip() for item in items for w in item.split(",") if w.strip()}
+    if not wanted:
+        raise EmptySelection(f"--only {', '.join(map(repr, items))} names no check or group; "
+                             f"groups: {', '.join(groups())}")
     known = {c.name for c in checks} | set(groups())
     unknown = sorted(wanted - known)
     if unknown:
         raise KeyError(f"unknown check or group {', '.join(map(repr, unknown))}; groups: "
                        f"{', '.join(groups())}; checks: {', '.join(c.name for c in checks)}")
-    return [c for c in checks if c.name in wanted or wanted.intersection(c.groups)]
+    primary = {c.group for c in checks}
+    return [c for c in checks if c.name in wanted or c.group in wanted
+            or wanted.intersection(set(c.groups) - primary)]
+
+
+def seed_lengths() -> set[int]:
+    """Lengths of the statistical checks' default seed sets (a run's set must have one)."""
+    return {len(c.seeds) for c in all_checks() if c.seeds is not None}
+
+
+def validate_seeds(seeds: Sequence[Any] | str) -> tuple[int, ...]:
+    """``seeds`` as a tuple of ints usable by every statistical check.
+
+    Raises
+    ------
+    SeedError
+        With one line saying why (not integers, or not as many as the checks' own sets,
+        so that their Šidák correction holds).
+    """
+    from .context import parse_seeds
+
+    out = parse_seeds(seeds)
+    lengths = seed_lengths()
+    if lengths and len(out) not in lengths:
+        raise SeedError(f"expected {' or '.join(map(str, sorted(lengths)))} seeds (as many as "
+                        f"the statistical checks' own sets, so that their Šidák correction "
+                        f"holds), got {len(out)}")
+    return out
 
 
 def statistical_test_count() -> int:
@@ -178,18 +263,17 @@ def _deadline(seconds: float | None) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def _call(func: Callable[[Subject], Outcome], subject: Subject, timeout: float | None
-          ) -> Outcome:
-    """``func(subject)`` within ``timeout`` seconds, or :class:`CheckTimeout`."""
+def _call(func: Callable[[], Outcome], timeout: float | None) -> Outcome:
+    """``func()`` within ``timeout`` seconds, or :class:`CheckTimeout`."""
     if (not timeout or threading.current_thread() is threading.main_thread()) \
             and hasattr(signal, "setitimer"):
         with _deadline(timeout):
-            return func(subject)
+            return func()
     box: dict = {}
 
     def target():
         try:
-            box["out"] = func(subject)
+            box["out"] = func()
         except BaseException as exc:  # noqa: BLE001 - handed to the caller
             box["exc"] = exc
 
@@ -212,8 +296,8 @@ def _where(exc: BaseException) -> str:
     return f" (at {f.filename}:{f.lineno})"
 
 
-def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIMEOUT
-              ) -> CheckResult:
+def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIMEOUT,
+              ctx: RunContext | None = None) -> CheckResult:
     """Run one check; missing capabilities skip.
 
     Whatever the implementation does, the run goes on and this check reports it as
@@ -221,41 +305,71 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
     (``SystemExit`` included), a result of the wrong shape or type
     (:class:`~optics_checks.protocol.ProtocolError`), or running past ``timeout``
     seconds. Values it returns that are NaN fail the comparison that meets them.
-    Ctrl-C (``KeyboardInterrupt``) still stops the whole run.
+    Ctrl-C (``KeyboardInterrupt``) still stops the whole run. (Containing an
+    implementation that ends or wedges the process takes a child process:
+    :mod:`optics_checks.isolation`.)
+
+    ``ctx`` is bound to ``subject`` (its render cache, artefact directory and seeds are
+    the check's); without one the subject's own (or a fresh) context is used.
     """
+    if ctx is None:
+        ctx = context_of(subject)
+    else:
+        subject.context = ctx  # type: ignore[attr-defined]
+    ctx.take_saved()
+    base = {"groups": list(chk.groups),
+            "reproduce": chk.reproduce(ctx.spec, ctx.seeds),
+            "bound_kind": "statistical" if chk.statistical_tests else "forward"}
     missing = sorted(chk.requires - subject.capabilities)
     if missing:
-        return CheckResult(chk.name, chk.group, "skipped",
-                           message=f"implementation lacks {', '.join(missing)}")
+        return _finish(ctx, CheckResult(chk.name, chk.group, "skipped", **base,
+                                        message=f"implementation lacks {', '.join(missing)}"))
     start = time.perf_counter()
 
     def error(message: str) -> CheckResult:
         return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,
-                           message=one_line(message))
+                           message=one_line(message), artefacts=ctx.take_saved(), **base)
+
+    def call() -> Outcome:
+        return chk.func(subject, ctx) if chk.wants_context else chk.func(subject)
 
     try:
-        out = _call(chk.func, subject, timeout)
+        out = _call(call, timeout)
     except SkipCheck as exc:
-        return CheckResult(chk.name, chk.group, "skipped", message=str(exc),
-                           seconds=time.perf_counter() - start)
+        return _finish(ctx, CheckResult(chk.name, chk.group, "skipped", message=str(exc),
+                                        seconds=time.perf_counter() - start, **base))
     except CheckTimeout:
-        return error(f"timed out after {timeout:g} s: the implementation did not return "
-                     "(raise --timeout if it is only slow)")
+        return _finish(ctx, error(f"timed out after {timeout:g} s: the implementation did not "
+                                  "return (raise --timeout if it is only slow)"))
+    except SeedError as exc:
+        return _finish(ctx, error(f"--seeds: {exc}"))
     except ProtocolError as exc:
-        return error(f"the implementation broke the protocol: {exc}")
+        return _finish(ctx, error(f"the implementation broke the protocol: {exc}"))
     except (Exception, SystemExit) as exc:
-        return error(f"{type(exc).__name__}: {exc}{_where(exc)}")
+        return _finish(ctx, error(f"{type(exc).__name__}: {exc}{_where(exc)}"))
     if not isinstance(out, Outcome):  # pragma: no cover - a check's own bug
-        return error(f"check returned {type(out).__name__}, not an Outcome")
-    return CheckResult(chk.name, chk.group, "passed" if out.passed else "failed",
-                       out.worst_error, out.bound, out.counterexample, out.cases,
-                       time.perf_counter() - start, out.message, out.details)
+        return _finish(ctx, error(f"check returned {type(out).__name__}, not an Outcome"))
+    cex = plain(out.counterexample) if out.counterexample is not None else None
+    kind = out.bound_kind or (cex or {}).get("bound_kind")
+    if kind in BOUND_KINDS:
+        base["bound_kind"] = kind
+    return _finish(ctx, CheckResult(
+        chk.name, chk.group, "passed" if out.passed else "failed",
+        plain(out.worst_error), plain(out.bound), cex, int(out.cases),
+        time.perf_counter() - start, out.message, plain(out.details),
+        scenes=plain(out.scenes), artefacts=ctx.take_saved(), **base))
+
+
+def _finish(ctx: RunContext, result: CheckResult) -> CheckResult:
+    if ctx.progress is not None:
+        ctx.progress(result)
+    return result
 
 
 def run_checks(impl: object, only: Iterable[str] | None = None,
-               name: str | None = None, timeout: float | None = DEFAULT_TIMEOUT
-               ) -> list[CheckResult]:
-    """Run the selected checks (all by default) on ``impl``; never prints.
+               name: str | None = None, timeout: float | None = DEFAULT_TIMEOUT,
+               ctx: RunContext | None = None) -> list[CheckResult]:
+    """Run the selected checks (all by default) on ``impl`` in this process; never prints.
 
     Parameters
     ----------
@@ -267,6 +381,9 @@ def run_checks(impl: object, only: Iterable[str] | None = None,
         Name for reports.
     timeout : float or None
         Seconds each check may take (None: no limit).
+    ctx : RunContext, optional
+        The run context (artefacts, seeds, progress); default a fresh one.
     """
     subject = impl if isinstance(impl, Subject) else Subject(impl, name)
-    return [run_check(c, subject, timeout) for c in select(only)]
+    ctx = ctx if ctx is not None else context_of(subject)
+    return [run_check(c, subject, timeout, ctx) for c in select(only)]

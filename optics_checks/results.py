@@ -49,6 +49,18 @@ class CheckResult:
     details : list of dict or None
         Per-case records of checks that evaluate named cases (the ``stability`` catalogue:
         id, error, bound, ratio, status); None for the others.
+    groups : list of str
+        Every group the check belongs to (the first is ``group``).
+    bound_kind : str or None
+        How ``bound`` is to be read (one of :data:`BOUND_KINDS`).
+    reproduce : str
+        The command that reruns this check alone (``optics-checks run --impl X --only
+        CHECK [--seeds …]``); empty when the run has no ``--impl`` string.
+    scenes : list of dict or None
+        Per scene of a render check: ``{"scene", "status", "worst_error", "bound",
+        "message"}``; None for checks that render nothing.
+    artefacts : list of str
+        Files the check saved, relative to the run's artefact directory.
     """
 
     name: str
@@ -61,6 +73,15 @@ class CheckResult:
     seconds: float = 0.0
     message: str = ""
     details: list[dict[str, Any]] | None = None
+    groups: list[str] = dataclasses.field(default_factory=list)
+    bound_kind: str | None = None
+    reproduce: str = ""
+    scenes: list[dict[str, Any]] | None = None
+    artefacts: list[str] = dataclasses.field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.groups:
+            self.groups = [self.group]
 
     @property
     def ok(self) -> bool:
@@ -83,6 +104,43 @@ class Outcome:
     cases: int = 0
     message: str = ""
     details: list[dict[str, Any]] | None = None
+    #: How ``bound`` is to be read (:data:`BOUND_KINDS`); None: the check's default.
+    bound_kind: str | None = None
+    #: Per-scene results of a render check (see :attr:`CheckResult.scenes`).
+    scenes: list[dict[str, Any]] | None = None
+
+
+def plain(x: Any) -> Any:
+    """Numpy scalars and arrays (recursively) as plain Python numbers, bools and lists, so
+    that their ``repr`` pastes back into Python (non-finite floats stay floats)."""
+    if isinstance(x, Mapping):
+        return {str(k): plain(v) for k, v in x.items()}
+    if isinstance(x, np.ndarray):
+        return plain(x.tolist())
+    if isinstance(x, list | tuple):
+        return [plain(v) for v in x]
+    if isinstance(x, np.bool_ | bool):
+        return bool(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating):
+        return float(x)
+    if isinstance(x, np.str_):
+        return str(x)
+    return x
+
+
+def python_literal(x: Any) -> str:
+    """``x`` (plain data) written as a Python expression: ``float('nan')`` and
+    ``float('inf')`` for non-finite floats, the ``repr`` of everything else."""
+    x = plain(x)
+    if isinstance(x, float) and not math.isfinite(x):
+        return f"float({repr(x)!r})"
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{k!r}: {python_literal(v)}" for k, v in x.items()) + "}"
+    if isinstance(x, list):
+        return "[" + ", ".join(python_literal(v) for v in x) + "]"
+    return repr(x)
 
 
 def jsonable(x: Any) -> Any:
@@ -180,9 +238,12 @@ def format_table(results: Iterable[CheckResult], title: str = "") -> str:
     if details:
         lines.append("")
     for r in details:
-        lines.append(f"{r.name} ({r.status}): {r.message}")
+        kind = f", {r.bound_kind} bound" if r.bound is not None and r.bound_kind else ""
+        lines.append(f"{r.name} ({r.status}{kind}): {r.message}")
         if not r.ok and r.counterexample:
-            lines.append(f"    counterexample: {r.counterexample}")
+            lines.append(f"    counterexample: {python_literal(r.counterexample)}")
+        if not r.ok and r.reproduce:
+            lines.append(f"    reproduce: {r.reproduce}")
     return "\n".join(lines)
 
 
@@ -203,13 +264,17 @@ RECORD_KEYS = {"schema": "string", "schema_version": "integer", "implementation"
                "conventions": "object", "versions": "object of string",
                "command": "array of string", "started": "string (ISO 8601, UTC)",
                "seconds": "number", "counts": "object of integer", "ok": "boolean",
-               "results": "array of result"}
+               "results": "array of result",
+               "check_seconds": "number (the checks alone)",
+               "report_seconds": "number or null (writing --report)"}
 RESULT_KEYS = {"name": "string", "group": "string", "groups": "array of string",
                "status": "string (passed|failed|skipped|error)",
                "worst_error": "number or null", "bound": "number or null",
                "bound_kind": "string (forward|backward|statistical)",
                "counterexample": "object or null", "cases": "integer", "seconds": "number",
-               "message": "string", "details": "array of object or null"}
+               "message": "string", "details": "array of object or null",
+               "reproduce": "string", "scenes": "array of object or null",
+               "artefacts": "array of string"}
 
 
 def versions() -> dict[str, str]:
@@ -249,20 +314,16 @@ def run_record(subject: Any, results: Iterable[CheckResult], seconds: float, *,
     """
     import datetime
 
-    from .registry import all_checks
-
-    checks = {c.name: c for c in all_checks()}
     rows = []
     for r in results:
         d = r.to_dict()
-        c = checks.get(r.name)
-        d["groups"] = list(c.groups) if c else [r.group]
-        # a check that judges rows by either rule names the worst row's in its counterexample
-        kind = (r.counterexample or {}).get("bound_kind")
-        d["bound_kind"] = kind if kind in BOUND_KINDS else _bound_kind(c)
+        if d.get("bound_kind") not in BOUND_KINDS:
+            d["bound_kind"] = "forward"
         rows.append({k: d.get(k) for k in RESULT_KEYS})
     counts = {s: sum(row["status"] == s for row in rows) for s in STATUSES}
-    conventions = getattr(subject.impl, "conventions", None) or {}
+    conventions = getattr(subject, "conventions", None)
+    if conventions is None:  # a Subject: the implementation's declaration
+        conventions = getattr(getattr(subject, "impl", None), "conventions", None) or {}
     return {
         "schema": SCHEMA, "schema_version": SCHEMA_VERSION,
         "implementation": subject.name, "spec": spec, "dtype": subject.dtype.name,
@@ -273,13 +334,5 @@ def run_record(subject: Any, results: Iterable[CheckResult], seconds: float, *,
         "started": started or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         "seconds": float(seconds), "counts": counts,
         "ok": counts["failed"] == 0 and counts["error"] == 0,
-        "results": rows,
+        "results": rows, "check_seconds": float(seconds), "report_seconds": None,
     }
-
-
-def _bound_kind(c: Any) -> str:
-    """A check's declared ``bound_kind`` attribute, else statistical or forward."""
-    kind = getattr(c, "bound_kind", None) if c is not None else None
-    if kind in BOUND_KINDS:
-        return kind
-    return "statistical" if c is not None and c.statistical_tests else "forward"

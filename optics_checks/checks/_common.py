@@ -91,16 +91,15 @@ def forward_or_backward(err_f: np.ndarray, bound_f: np.ndarray,
 
 
 def tagged(out: Outcome, kind: str | np.ndarray, row: int | None = None) -> Outcome:
-    """Say in the message whether the printed bound is a forward or a backward one.
+    """Record whether the bound is a forward or a backward one (``out.bound_kind``; the
+    message is left as it is).
 
     ``kind`` is one word or a per-row array (then the worst row's, found from ``row`` or
     from the counterexample's position, is used).
     """
     if not isinstance(kind, str):
         kind = str(kind[row]) if row is not None else "forward"
-    out.message = out.message.replace(" x bound", f" x {kind} bound")
-    if out.counterexample is not None:
-        out.counterexample["bound_kind"] = kind
+    out.bound_kind = kind
     return out
 
 

@@ -5,22 +5,22 @@
   of view. Checks predict pixel positions with :meth:`View.rays` and :meth:`View.project`,
   written here from the documented formulas (no implementation is imported).
 * :func:`render_all` writes scene dicts (:mod:`optics_checks.scenes`) to a temporary
-  directory and renders them through the protocol; images are cached per subject for the
-  length of a run, so :mod:`.render_energy_bound` re-reads the other checks' images.
+  directory and renders them through the protocol; images are cached in the run context
+  (:class:`optics_checks.context.RunContext`, one per run), so :mod:`.render_energy_bound`
+  re-reads the other checks' images.
 * :func:`pixel_tolerance` is the tolerance of a rendered value: half the implementation's
   declared output step (``render_quantum``, 1/65535 for a 16-bit PNG, 0 for a float image)
   plus 64 single-precision roundings of the value (POV-Ray's colours are float32).
 * :func:`save_failure` writes the image (16-bit linear PNG) and an annotated 8-bit
-  diagnostic with the predicted edges drawn in, to ``$OPTICS_CHECKS_ARTIFACTS`` (the CLI's
-  ``--artifacts DIR``) or else a fresh temporary directory; never to the working directory.
+  diagnostic with the predicted edges drawn in, to the run context's artefact directory
+  (the CLI's ``--artifacts DIR`` or the report's folder, else a fresh temporary directory;
+  never the working directory), and records them as the check's ``artefacts``.
 """
 
 from __future__ import annotations
 
 import math
-import os
 import tempfile
-import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,18 +29,13 @@ from typing import Any
 import numpy as np
 
 from .. import scenes
+from ..context import context_of
 from ..files import write_linear_png16, write_preview_png8
 from ..protocol import Subject
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
 REL_TOL = 64.0 * 2.0**-24
 
-#: Environment variable naming the directory for failure artefacts.
-ARTIFACTS_ENV = "OPTICS_CHECKS_ARTIFACTS"
-
-_CACHE: weakref.WeakKeyDictionary[Subject, dict[tuple[str, int, int], np.ndarray]] = (
-    weakref.WeakKeyDictionary())
-_TMP_ARTIFACTS: list[str] = []
 
 
 @dataclass(frozen=True)
@@ -138,12 +133,13 @@ def pixel_tolerance(s: Subject, value: np.ndarray | float) -> np.ndarray:
 
 
 def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.ndarray]:
-    """Render scene dicts (each at its own ``image`` size) through ``s``; cached per subject.
+    """Render scene dicts (each at its own ``image`` size) through ``s``; cached in the run
+    context bound to ``s``.
 
     Raises whatever the implementation raises; :class:`~optics_checks.protocol.SkipCheck`
     from an adapter (a scene it cannot render) skips the calling check.
     """
-    cache = _CACHE.setdefault(s, {})
+    cache = context_of(s).cache
     out = {}
     with tempfile.TemporaryDirectory(prefix="optics_checks_") as tmp:
         for name, sc in named.items():
@@ -157,18 +153,6 @@ def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.
                 cache[key] = img
             out[name] = cache[key]
     return out
-
-
-def artifact_dir() -> Path:
-    """``$OPTICS_CHECKS_ARTIFACTS`` (created if needed), else one temporary directory per run."""
-    env = os.environ.get(ARTIFACTS_ENV)
-    if env:
-        p = Path(env)
-        p.mkdir(parents=True, exist_ok=True)
-        return p
-    if not _TMP_ARTIFACTS:
-        _TMP_ARTIFACTS.append(tempfile.mkdtemp(prefix="optics_checks_artifacts_"))
-    return Path(_TMP_ARTIFACTS[0])
 
 
 #: Colours of the diagnostic marks: prediction, measurement.
@@ -188,15 +172,15 @@ def save_failure(s: Subject, name: str, img: np.ndarray,
         Boolean (H, W) masks painted in the given colour on the diagnostic (e.g. the
         predicted edge in :data:`PREDICTED`).
     """
-    d = artifact_dir()
+    ctx = context_of(s)
     stem = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{s.name}-{name}")
-    write_linear_png16(d / f"{stem}.png", img)
+    write_linear_png16(ctx.artifact_path(f"{stem}.png"), img)
     top = float(np.max(img)) if np.max(img) > 0 else 1.0
     diag = np.clip(img / top, 0.0, 1.0).copy()
     for mask, rgb in marks:
         diag[np.asarray(mask, dtype=bool)] = rgb
-    write_preview_png8(d / f"{stem}-diagnostic.png", diag)
-    return f"image and diagnostic saved as {d / stem}.png, {stem}-diagnostic.png"
+    write_preview_png8(ctx.artifact_path(f"{stem}-diagnostic.png"), diag)
+    return f"image and diagnostic saved as {ctx.shown_dir() / stem}.png, {stem}-diagnostic.png"
 
 
 def circle_mask(view: View, width: int, height: int, centre: Sequence[float], radius: float,

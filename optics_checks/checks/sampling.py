@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from ..context import context_of
 from ..protocol import Subject
 from ..registry import SkipCheck, check, statistical_test_count
 from ..results import Outcome, combine, worst_case
@@ -163,13 +164,18 @@ def _domain(s: Subject, u: np.ndarray, v: np.ndarray, seed: int) -> Outcome:
     return tagged(out, "forward")
 
 
+def seeds(s: Subject) -> tuple[int, ...]:
+    """The run's seed set (``--seeds``, a campaign's), else :data:`SAMPLE_SEEDS`."""
+    return context_of(s).seeds_for(SAMPLE_SEEDS)
+
+
 def _seed_statistics(s: Subject) -> list[tuple[int, Outcome, dict | None]]:
-    """Per seed: the domain outcome and the statistics (cached on the subject)."""
-    cache = s.__dict__.setdefault("_sphere_statistics", {})
-    key = tuple(SAMPLE_SEEDS)  # a campaign may swap the seed set between blocks
+    """Per seed: the domain outcome and the statistics (cached in the run context)."""
+    cache = context_of(s).cache.setdefault("sphere_statistics", {})
+    key = seeds(s)  # a campaign may swap the seed set between blocks
     if key not in cache:
         out = []
-        for seed in SAMPLE_SEEDS:
+        for seed in key:
             u = draw_u(seed, SAMPLES, s.dtype)
             with np.errstate(all="ignore"):
                 v = s.sample_sphere(u)
@@ -250,14 +256,15 @@ def _statistics_or_failure(s: Subject) -> tuple[list[dict] | None, Outcome | Non
 
 @check("sampling_chi2", "sampling", {"sample_sphere"},
        "two-sided Pearson χ² on a 50 × 101 equal-area (φ, cos θ) grid, 10^6 samples per "
-       "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SAMPLE_SEEDS))
+       "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SAMPLE_SEEDS),
+       seeds=SAMPLE_SEEDS)
 def sampling_chi2(s: Subject) -> Outcome:
     alpha = sidak_alpha()
     sts, fail = _statistics_or_failure(s)
     if fail is not None:
         return fail
     parts = []
-    for seed, st in zip(SAMPLE_SEEDS, sts, strict=True):
+    for seed, st in zip(seeds(s), sts, strict=True):
         ok, chi2, dof, p, cell = chi2_test(st, alpha)
         lo, hi = stats.chi2.ppf(alpha / 2, dof), stats.chi2.isf(alpha / 2, dof)
         cex = {"seed": seed, "chi2": chi2, "dof": dof, "p_two_sided": p, "alpha_sidak": alpha,
@@ -272,7 +279,8 @@ def sampling_chi2(s: Subject) -> Outcome:
 
 @check("sampling_moments", "sampling", {"sample_sphere"},
        "Legendre moments E[P₁(z)] = E[P₂(z)] = 0 (Var 1/3, 1/5), 4·10^6 pooled samples, "
-       "two-sided z-tests at the Šidák level", statistical_tests=len(LEGENDRE_VAR))
+       "two-sided z-tests at the Šidák level", statistical_tests=len(LEGENDRE_VAR),
+       seeds=SAMPLE_SEEDS)
 def sampling_moments(s: Subject) -> Outcome:
     alpha = sidak_alpha()
     sts, fail = _statistics_or_failure(s)
@@ -287,7 +295,7 @@ def sampling_moments(s: Subject) -> Outcome:
         ok = abs(z) <= crit
         parts.append(Outcome(ok, abs(z), crit, {"moment": f"P{lv}(z)", "mean": mean,
                                                 "expected": 0.0, "z_score": z, "p_value": p,
-                                                "alpha_sidak": alpha, "seeds": list(SAMPLE_SEEDS)},
+                                                "alpha_sidak": alpha, "seeds": list(seeds(s))},
                              st["n"], f"mean P{lv}(z) = {mean:.3g} (0 expected), |Z| = "
                                       f"{abs(z):.3g}, p = {p:.3g}"))
     out = combine(*parts)
@@ -302,28 +310,29 @@ def _pooled_chi2_check(s: Subject, statistic, what: str) -> Outcome:
         return fail
     st = pooled(sts)
     stat, dof = statistic(st)
-    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), what)
+    return _chi2_outcome(stat, dof, st["n"], sidak_alpha(), what, seeds(s))
 
 
-def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str) -> Outcome:
+def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str,
+                  seed_set: tuple[int, ...] = SAMPLE_SEEDS) -> Outcome:
     p = two_sided_chi2_p(stat, dof)
     hi = float(stats.chi2.isf(alpha / 2, dof))
     ok = p >= alpha
     return Outcome(ok, stat / dof, hi / dof, {"statistic": stat, "dof": dof, "p_two_sided": p,
-                                               "alpha_sidak": alpha, "seeds": list(SAMPLE_SEEDS)},
+                                               "alpha_sidak": alpha, "seeds": list(seed_set)},
                    n, f"{what}: χ²/dof = {stat / dof:.3g}, two-sided p = {p:.3g}")
 
 
 @check("sampling_azimuth", "sampling", {"sample_sphere"},
        "φ marginal uniform: Fourier coefficients 1..4 of φ vanish (χ² with 8 dof, "
-       "two-sided), 4·10^6 pooled samples", statistical_tests=1)
+       "two-sided), 4·10^6 pooled samples", statistical_tests=1, seeds=SAMPLE_SEEDS)
 def sampling_azimuth(s: Subject) -> Outcome:
     return _pooled_chi2_check(s, azimuth_statistic, "Σ|E e^{ikφ}|², k = 1..4")
 
 
 @check("sampling_independence", "sampling", {"sample_sphere"},
        "z and φ independent: E[P_l(z)·e^{ikφ}] = 0 for l, k = 1, 2 (χ² with 8 dof, "
-       "two-sided), 4·10^6 pooled samples", statistical_tests=1)
+       "two-sided), 4·10^6 pooled samples", statistical_tests=1, seeds=SAMPLE_SEEDS)
 def sampling_independence(s: Subject) -> Outcome:
     return _pooled_chi2_check(s, cross_statistic, "Σ|E P_l(z) e^{ikφ}|²")
 

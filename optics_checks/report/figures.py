@@ -49,7 +49,8 @@ def _reference_renderer(run: RecordedRun):
     """The reference adapter's ``render`` (None when unavailable)."""
     from ..adapters.reference import ReferenceAdapter
 
-    if type(run.subject.impl) is ReferenceAdapter:
+    if getattr(run.subject, "is_reference", False) \
+            or type(getattr(run.subject, "impl", None)) is ReferenceAdapter:
         return None  # the implementation is the reference: compare with itself
     ref = ReferenceAdapter()
     return getattr(ref, "render", None)

@@ -20,8 +20,31 @@ def test_each_check_becomes_a_test_item(tmp_path):
     proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only", "reflection", "-v")
     assert proc.returncode == 0, proc.stdout
     assert "optics-checks: reference_tracer" in proc.stdout
-    assert "optics[reflection_angle] PASSED" in proc.stdout
+    assert "optics_checks/checks/reflection.py::reflection_angle PASSED" in proc.stdout
+    assert "collected 6 items" in proc.stdout  # counted as collected, not added afterwards
     assert "6 passed" in proc.stdout  # 5 checks (reflection_oracle added) + the local test
+
+
+def test_node_ids_have_a_path_and_junit_a_classname(tmp_path):
+    import xml.etree.ElementTree as ET
+
+    proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only",
+                   "reflection_unit,tir_condition", "--junitxml", str(tmp_path / "j.xml"),
+                   "--collect-only", "-q")
+    assert proc.returncode == 0, proc.stdout
+    ids = [line for line in proc.stdout.splitlines() if "::" in line]
+    assert ids == ["test_local.py::test_nothing",
+                   "optics_checks/checks/reflection.py::reflection_unit",
+                   "optics_checks/checks/refraction.py::tir_condition"]
+    assert "3 tests collected" in proc.stdout
+    proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only",
+                   "reflection_unit,tir_condition", "--junitxml", str(tmp_path / "j.xml"),
+                   "-k", "not tir")
+    assert proc.returncode == 0 and "1 deselected" in proc.stdout, proc.stdout
+    cases = {c.get("name"): c.get("classname")
+             for c in ET.parse(tmp_path / "j.xml").getroot().iter("testcase")}
+    assert cases == {"test_nothing": "test_local",
+                     "reflection_unit": "optics_checks.checks.reflection"}
 
 
 def test_failures_and_skips_are_reported(tmp_path):
