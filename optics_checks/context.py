@@ -44,8 +44,9 @@ class RunContext:
         Where the artefacts will be once the run's outputs are in place, when it is not
         where they are written (a report staged beside its folder): messages name it.
     cache : dict
-        Renders of this run, keyed by (scene text, width, height): checks that render the
-        same scene share one image. Belongs to this context only.
+        Renders and statistics of this run (renders keyed by scene text, width, height):
+        checks that render the same scene share one image. Belongs to this context and
+        to the one subject it is bound to (:meth:`bind` empties it for another).
     """
 
     artifacts: Path | None = None
@@ -56,12 +57,21 @@ class RunContext:
     shown_artifacts: Path | None = None
     cache: dict[Any, Any] = dataclasses.field(default_factory=dict)
     saved: list[str] = dataclasses.field(default_factory=list)
+    subject: Any = dataclasses.field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if self.artifacts is not None:
             self.artifacts = Path(self.artifacts)
         if self.seeds is not None:
             self.seeds = parse_seeds(self.seeds)
+
+    def bind(self, subject: Any) -> RunContext:
+        """Make this the context of ``subject`` (its cache is emptied if it held another's)."""
+        if self.subject is not subject:
+            self.cache.clear()
+            self.subject = subject
+        subject.context = self
+        return self
 
     def seeds_for(self, default: Sequence[int]) -> tuple[int, ...]:
         """The seed set a statistical check uses: this run's, else its ``default``.
@@ -131,6 +141,5 @@ def context_of(subject: Any) -> RunContext:
     for a subject used outside any runner (a check function called directly)."""
     ctx = getattr(subject, "context", None)
     if not isinstance(ctx, RunContext):
-        ctx = RunContext()
-        subject.context = ctx
+        ctx = RunContext().bind(subject)
     return ctx

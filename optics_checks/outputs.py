@@ -52,6 +52,9 @@ class Outputs:
         final = Path(final)
         tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".partial",
                                     dir=final.parent))
+        umask = os.umask(0)
+        os.umask(umask)
+        tmp.chmod(0o777 & ~umask)  # a folder as mkdir would make it, not mkdtemp's 0700
         self.staged.append((tmp, final))
         return tmp
 

@@ -312,10 +312,7 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
     ``ctx`` is bound to ``subject`` (its render cache, artefact directory and seeds are
     the check's); without one the subject's own (or a fresh) context is used.
     """
-    if ctx is None:
-        ctx = context_of(subject)
-    else:
-        subject.context = ctx  # type: ignore[attr-defined]
+    ctx = context_of(subject) if ctx is None else ctx.bind(subject)
     ctx.take_saved()
     base = {"groups": list(chk.groups),
             "reproduce": chk.reproduce(ctx.spec, ctx.seeds),

@@ -221,7 +221,7 @@ def check_scenes(s: Subject) -> dict[str, dict]:
             for theta, alpha, eye, name in _configs()}
 
 
-@check("mirrors_image_count", ("mirrors", "render"), {"render"},
+@check("mirrors_image_count", ("render", "mirrors"), {"render"},
        "two plane mirrors at θ = 90°, 60°, 45°, 30°, 72° and non-integer 360/θ (50°, on and "
        "off the bisector; 70°, 80°, 100°): rendered images of a bright ball match the method "
        "of images")

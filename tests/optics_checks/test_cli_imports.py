@@ -1,4 +1,4 @@
-"""The command line imports the implementation first, and the tracer only when asked for."""
+"""The command line never imports the implementation (its child does), nor the tracer."""
 
 from __future__ import annotations
 
@@ -35,15 +35,16 @@ def test_building_the_parser_imports_no_tracer_module(tmp_path):
     assert probe(tmp_path)["after_parser"] == []
 
 
-def test_run_loads_the_implementation_before_the_checks_and_never_the_tracer(tmp_path):
+def test_run_never_imports_the_implementation_in_its_own_process(tmp_path):
     out = probe(tmp_path, "run", "--impl", "tiny_impl", "--only", "reflection")
     mods = out["modules"]
-    assert out["code"] in (0, 1)
+    assert out["code"] == 0  # the child loaded tiny_impl: its reflect passed the checks
+    assert "tiny_impl" not in mods
     assert not [m for m in mods if m.startswith("reference_tracer")]
-    checks = [i for i, m in enumerate(mods) if m.startswith("optics_checks.checks")]
-    assert checks and mods.index("tiny_impl") < min(checks)
+    assert [m for m in mods if m.startswith("optics_checks.checks")]
 
 
-def test_the_reference_tracer_is_imported_when_asked_for(tmp_path):
+def test_the_reference_tracer_runs_in_the_child_only(tmp_path):
     out = probe(tmp_path, "run", "--impl", "reference", "--only", "reflection")
-    assert out["code"] == 0 and "reference_tracer" in out["modules"]
+    assert out["code"] == 0
+    assert not [m for m in out["modules"] if m.startswith("reference_tracer")]

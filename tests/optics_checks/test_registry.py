@@ -13,7 +13,8 @@ def test_groups_and_names_select_checks():
     assert [c.name for c in both] == ["tir_condition", "fresnel_golden"]
     render = {c.name for c in registry.select(["render"])}
     assert "render_light_total" in render
-    assert "mirrors_image_count" not in render  # its primary group is mirrors
+    assert "mirrors_image_count" in render  # every check that renders is primarily render
+    assert [c.name for c in registry.select(["mirrors"])] == ["mirrors_image_count"]  # a tag
 
 
 def test_a_group_selects_exactly_its_checks_not_those_merely_tagged_with_it():
@@ -134,10 +135,17 @@ def test_the_render_cache_belongs_to_the_context_not_to_the_module(tmp_path):
                       scenes.image(4, 3), materials={}, objects=[], lights=[])
     for _ in range(2):
         s = Subject(Counting(), "c")
-        s.context = RunContext(artifacts=tmp_path)
+        RunContext(artifacts=tmp_path).bind(s)
         _imaging.render_all(s, {"a": sc})
         _imaging.render_all(s, {"a": sc})
     assert len(calls) == 2
+    # one context moved to another subject forgets the first one's images
+    ctx = RunContext(artifacts=tmp_path)
+    for _ in range(2):
+        s = Subject(Counting(), "d")
+        ctx.bind(s)
+        _imaging.render_all(s, {"a": sc})
+    assert len(calls) == 4
     assert not [n for n in vars(_imaging) if n.isupper() and "CACHE" in n]
 
 

@@ -16,6 +16,7 @@ import pytest
 from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import _subpixel as sp
+from optics_checks.context import RunContext
 from optics_checks.registry import SkipCheck, select
 
 GEOMETRY = [c.name for c in select(["geometry"])]
@@ -151,8 +152,8 @@ def test_mitsuba_translation_refuses_what_it_cannot_express():
 
 @pytest.mark.parametrize("control", rp.controls(), ids=lambda c: c.name)
 def test_perturbed_renderer_fails_exactly_its_checks(control, tmp_path, monkeypatch):
-    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
-    results = run_checks(control, list(control.runs_on))
+    ctx = RunContext(artifacts=tmp_path)  # where failures save their images
+    results = run_checks(control, list(control.runs_on), ctx=ctx)
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)  # not "error"

@@ -8,6 +8,7 @@ import pytest
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.context import RunContext
 from optics_checks.registry import select
 
 #: Render checks run on POV-Ray in the test suite (the CLI runs all of them): one scene
@@ -51,8 +52,8 @@ def test_povray_passes_or_skips_with_the_exporters_reason(povray_results, name):
 
 @pytest.mark.parametrize("control", controls.RENDER_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_render_negative_control_fails_exactly_its_checks(control, tmp_path, monkeypatch):
-    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
-    results = run_checks(control(), ["render"])
+    ctx = RunContext(artifacts=tmp_path)  # where failures save their images
+    results = run_checks(control(), ["render"], ctx=ctx)
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)  # not "error"
@@ -85,11 +86,12 @@ class _DeclaresObjectRendersSurface(ReferenceAdapter):
 
 
 def test_shadow_check_holds_each_declared_convention(tmp_path, monkeypatch):
-    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
-    ok = run_checks(_DeclaresSurface(), ["render_shadow_filter_product"])[0]
+    ctx = RunContext(artifacts=tmp_path)  # where failures save their images
+    ok = run_checks(_DeclaresSurface(), ["render_shadow_filter_product"], ctx=ctx)[0]
     assert ok.status == "passed", ok.message
     assert "convention 'surface'" in ok.message
-    bad = run_checks(_DeclaresObjectRendersSurface(), ["render_shadow_filter_product"])[0]
+    bad = run_checks(_DeclaresObjectRendersSurface(), ["render_shadow_filter_product"],
+                     ctx=RunContext(artifacts=tmp_path))[0]
     assert bad.status == "failed"
     assert (tmp_path / "reference_tracer-render_shadow_1filter-diagnostic.png").exists()
 
