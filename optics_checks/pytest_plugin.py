@@ -39,6 +39,9 @@ def _subject(config: pytest.Config) -> Any:
             subject = Subject(load_implementation(spec))
         except ImplementationError as exc:
             raise pytest.UsageError(f"bad --optics-impl {spec!r}: {exc}") from None
+        from .context import RunContext
+
+        RunContext(spec=spec).bind(subject)  # one render cache for the session's items
         config._optics_subject = subject  # type: ignore[attr-defined]
     return subject
 
@@ -76,10 +79,14 @@ class OpticsCheckItem(pytest.Item):
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> str:
         if isinstance(excinfo.value, OpticsCheckFailure):
+            from .results import python_literal
+
             r = excinfo.value.args[0]
             return (f"{r.name} {r.status}: {r.message}\n"
-                    f"worst error {r.worst_error} (bound {r.bound}) over {r.cases} cases\n"
-                    f"counterexample: {r.counterexample}")
+                    f"worst error {r.worst_error} (bound {r.bound}, {r.bound_kind}) over "
+                    f"{r.cases} cases\n"
+                    f"counterexample: {python_literal(r.counterexample)}\n"
+                    f"reproduce: {r.reproduce}")
         return super().repr_failure(excinfo)
 
     def reportinfo(self) -> tuple[str, int | None, str]:

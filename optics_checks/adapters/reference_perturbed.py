@@ -40,20 +40,24 @@ EDGE_CHECKS = frozenset({"render_pixel_sampling", "render_refraction_index",
 @contextlib.contextmanager
 def replaced(original: Callable, replacement: Callable) -> Iterator[None]:
     """Within the block, every ``reference_tracer`` module attribute that *is* ``original``
-    refers to ``replacement`` (module-level imports included); restored on exit."""
-    swapped = []
-    for name, mod in list(sys.modules.items()):
-        if mod is None or not (name == "reference_tracer" or name.startswith("reference_tracer.")):
-            continue
+    refers to ``replacement`` (module-level imports included); restored on exit, also in
+    a module first imported inside the block (its ``from .optics import refract`` bound
+    the replacement, and kept it in every later render of the process)."""
+    def tracer_modules() -> list[Any]:
+        return [mod for name, mod in list(sys.modules.items()) if mod is not None
+                and (name == "reference_tracer" or name.startswith("reference_tracer."))]
+
+    for mod in tracer_modules():
         for attr, value in list(vars(mod).items()):
             if value is original:
                 setattr(mod, attr, replacement)
-                swapped.append((mod, attr))
     try:
         yield
     finally:
-        for mod, attr in swapped:
-            setattr(mod, attr, original)
+        for mod in tracer_modules():
+            for attr, value in list(vars(mod).items()):
+                if value is replacement:
+                    setattr(mod, attr, original)
 
 
 def _edited(render: Callable, scene_path: str, width: int, height: int,

@@ -3,20 +3,22 @@
 :class:`RecordingSubject` is a :class:`~optics_checks.protocol.Subject` whose ``render``
 also keeps the scene text and the image, labelled with the check that asked for it (the
 render checks write one file per scene, named after it). Failure diagnostics the checks
-save (their image with the prediction drawn over it) are collected from the artefact
-directory, which :func:`run_recorded` points at the report's own folder.
+save (their image with the prediction drawn over it) are the results' ``artefacts``, saved
+in the run context's artefact directory, which :func:`run_recorded` points at the
+report's own folder. (``optics-checks run --report`` records the same way, in its child
+process: :mod:`optics_checks.isolation`.)
 """
 
 from __future__ import annotations
 
 import dataclasses
-import os
 import time
 from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 
+from ..context import RunContext
 from ..protocol import Subject
 from ..registry import run_check, select
 from ..results import CheckResult
@@ -62,29 +64,16 @@ class RecordedRun:
 
 def run_recorded(subject: RecordingSubject, only: Iterable[str] | None,
                  artifacts: Path, timeout: float | None = None) -> RecordedRun:
-    """Run the selected checks on ``subject``, saving failure artefacts into ``artifacts``;
-    ``timeout`` is each check's limit in seconds (as for ``registry.run_checks``).
-
-    ``$OPTICS_CHECKS_ARTIFACTS`` is set to ``artifacts`` for the length of the run (and
-    restored), so the checks' diagnostics land beside the report.
-    """
-    from ..checks._imaging import ARTIFACTS_ENV
-
-    artifacts.mkdir(parents=True, exist_ok=True)
-    old = os.environ.get(ARTIFACTS_ENV)
-    os.environ[ARTIFACTS_ENV] = str(artifacts)
+    """Run the selected checks on ``subject`` in this process, saving failure artefacts
+    into ``artifacts``; ``timeout`` is each check's limit in seconds (as for
+    ``registry.run_checks``)."""
+    ctx = RunContext(artifacts=artifacts, timeout=timeout)
     results, diagnostics = [], {}
     start = time.perf_counter()
-    try:
-        for chk in select(only):
-            before = set(artifacts.iterdir())
-            subject.current = chk.name
-            results.append(run_check(chk, subject, timeout))
-            diagnostics[chk.name] = sorted(p for p in set(artifacts.iterdir()) - before
-                                           if p.name.endswith("-diagnostic.png"))
-    finally:
-        if old is None:
-            os.environ.pop(ARTIFACTS_ENV, None)
-        else:
-            os.environ[ARTIFACTS_ENV] = old
+    for chk in select(only):
+        subject.current = chk.name
+        r = run_check(chk, subject, timeout, ctx)
+        results.append(r)
+        diagnostics[chk.name] = [artifacts / a for a in r.artefacts
+                                 if a.endswith("-diagnostic.png")]
     return RecordedRun(subject, results, time.perf_counter() - start, diagnostics)

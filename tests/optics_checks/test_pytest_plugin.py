@@ -52,6 +52,9 @@ def test_failures_and_skips_are_reported(tmp_path):
                    "--optics-only", "fresnel_golden,render_light_total,reflection_unit")
     assert proc.returncode == 1
     assert "fresnel_golden failed" in proc.stdout and "counterexample" in proc.stdout
+    assert ("reproduce: optics-checks run --impl optics_checks.controls:SchlickFresnel "
+            "--only fresnel_golden") in proc.stdout
+    assert "np.float64" not in proc.stdout
     proc = _pytest(tmp_path, "--optics-impl", "optics_checks.controls:Float32Implementation",
                    "--optics-only", "render_light_total")
     assert proc.returncode == 0 and "1 skipped" in proc.stdout

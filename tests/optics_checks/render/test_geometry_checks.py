@@ -169,3 +169,22 @@ def test_replaced_functions_are_restored():
     with rp.replaced(orig, lambda d, n: d):
         assert optics.reflect is not orig
     assert optics.reflect is orig
+
+
+def test_a_tracer_module_imported_inside_the_block_is_restored_too():
+    """A module first imported while a function is replaced binds the replacement (``from
+    .optics import refract``); it must not keep it for every later render of the process."""
+    import sys
+    import types
+
+    from reference_tracer import optics
+
+    orig = optics.refract
+    late = types.ModuleType("reference_tracer._late_import_probe")
+    try:
+        with rp.replaced(orig, lambda d, n, eta: d):
+            late.refract = optics.refract  # what its import would bind, inside the block
+            sys.modules[late.__name__] = late
+        assert late.refract is orig and optics.refract is orig
+    finally:
+        sys.modules.pop(late.__name__, None)
