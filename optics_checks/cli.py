@@ -45,7 +45,7 @@ def _parser() -> argparse.ArgumentParser:
                      help="also write an HTML report DIR/index.html (images beside it)")
     run.add_argument("--artifacts", metavar="DIR",
                      help="where failing render checks save their image and diagnostic PNG "
-                          "(default: REPORT/artifacts with --report, else a new temporary "
+                          "(with --report: REPORT/artifacts; default: a new temporary "
                           "directory)")
     run.add_argument("--seeds", metavar="N,N,…",
                      help="seed set of the statistical checks, as many seeds as their own "
@@ -156,9 +156,10 @@ def _run(args: argparse.Namespace, started: float) -> int:
         report_dir = outputs.folder(args.report) if args.report else None
         json_tmp = outputs.file(args.json) if args.json else None
         junit_tmp = outputs.file(args.junit) if args.junit else None
-        artifacts = Path(args.artifacts) if args.artifacts else (
-            report_dir / "artifacts" if report_dir else None)
-        shown = Path(args.report) / "artifacts" if report_dir and not args.artifacts else None
+        # a report's diagnostics live in its folder (its page links them there)
+        artifacts = report_dir / "artifacts" if report_dir else (
+            Path(args.artifacts) if args.artifacts else None)
+        shown = Path(args.report) / "artifacts" if report_dir else None
         ctx = RunContext(artifacts=artifacts, seeds=seeds, timeout=args.timeout or None,
                          spec=args.impl, shown_artifacts=shown,
                          progress=_Progress(len(checks)))
