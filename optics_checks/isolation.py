@@ -260,9 +260,7 @@ class ChildRunner:
     def run(self, chk: Any) -> CheckResult:
         """Run one check in the child; whatever becomes of the child, a result."""
         start = time.perf_counter()
-        base = {"groups": list(chk.groups), "reproduce": chk.reproduce(self.ctx.spec,
-                                                                      self.ctx.seeds),
-                "bound_kind": "statistical" if chk.statistical_tests else "forward"}
+        base = chk.result_fields(self.ctx)
 
         def error(message: str) -> CheckResult:
             return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,

@@ -103,6 +103,11 @@ class Check:
         """True when ``func`` declares a ``ctx`` parameter."""
         return "ctx" in inspect.signature(self.func).parameters
 
+    def result_fields(self, ctx: RunContext) -> dict[str, Any]:
+        """The result keys a runner fills from the declaration (before the check runs)."""
+        return {"groups": list(self.groups), "reproduce": self.reproduce(ctx.spec, ctx.seeds),
+                "bound_kind": "statistical" if self.statistical_tests else "forward"}
+
     def reproduce(self, spec: str | None, seeds: tuple[int, ...] | None = None) -> str:
         """The command that reruns this check alone (with ``seeds`` if it uses them)."""
         if not spec:
@@ -314,9 +319,7 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
     """
     ctx = context_of(subject) if ctx is None else ctx.bind(subject)
     ctx.take_saved()
-    base = {"groups": list(chk.groups),
-            "reproduce": chk.reproduce(ctx.spec, ctx.seeds),
-            "bound_kind": "statistical" if chk.statistical_tests else "forward"}
+    base = chk.result_fields(ctx)
     missing = sorted(chk.requires - subject.capabilities)
     if missing:
         return _finish(ctx, CheckResult(chk.name, chk.group, "skipped", **base,

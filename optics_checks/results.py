@@ -110,21 +110,23 @@ class Outcome:
     scenes: list[dict[str, Any]] | None = None
 
 
-def plain(x: Any) -> Any:
+def plain(x: Any, *, finite: bool = False) -> Any:
     """Numpy scalars and arrays (recursively) as plain Python numbers, bools and lists, so
-    that their ``repr`` pastes back into Python (non-finite floats stay floats)."""
+    that their ``repr`` pastes back into Python; ``finite=True`` also writes non-finite
+    floats as strings (``"nan"``, ``"inf"``: JSON-compatible, see :func:`jsonable`)."""
     if isinstance(x, Mapping):
-        return {str(k): plain(v) for k, v in x.items()}
+        return {str(k): plain(v, finite=finite) for k, v in x.items()}
     if isinstance(x, np.ndarray):
-        return plain(x.tolist())
+        return plain(x.tolist(), finite=finite)
     if isinstance(x, list | tuple):
-        return [plain(v) for v in x]
+        return [plain(v, finite=finite) for v in x]
     if isinstance(x, np.bool_ | bool):
         return bool(x)
     if isinstance(x, np.integer):
         return int(x)
-    if isinstance(x, np.floating):
-        return float(x)
+    if isinstance(x, np.floating | float):
+        v = float(x)
+        return repr(v) if finite and not math.isfinite(v) else v
     if isinstance(x, np.str_):
         return str(x)
     return x
@@ -145,20 +147,7 @@ def python_literal(x: Any) -> str:
 
 def jsonable(x: Any) -> Any:
     """Convert numpy scalars and arrays (recursively) to JSON-compatible Python data."""
-    if isinstance(x, Mapping):
-        return {str(k): jsonable(v) for k, v in x.items()}
-    if isinstance(x, np.ndarray):
-        return jsonable(x.tolist())
-    if isinstance(x, list | tuple):
-        return [jsonable(v) for v in x]
-    if isinstance(x, np.bool_ | bool):
-        return bool(x)
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, np.floating | float):
-        v = float(x)
-        return v if math.isfinite(v) else repr(v)
-    return x
+    return plain(x, finite=True)
 
 
 def worst_case(errors: np.ndarray, bounds: np.ndarray | float,

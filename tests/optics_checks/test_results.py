@@ -37,3 +37,19 @@ def test_table_lists_every_check_and_a_summary():
     text = format_table(rs)
     assert "alpha" in text and "FAILED" in text and "lacks render" in text
     assert "1 passed, 1 failed, 0 errors, 1 skipped" in text
+
+
+def test_counterexamples_print_as_python_literals_that_paste_back():
+    import math
+
+    import numpy as np
+
+    from optics_checks.results import jsonable, python_literal
+
+    cex = {"a": np.float64(1.5), "b": np.False_, "n": np.int64(3),
+           "v": np.array([np.nan, 1.0, -np.inf])}
+    text = python_literal(cex)
+    assert text == "{'a': 1.5, 'b': False, 'n': 3, 'v': [float('nan'), 1.0, float('-inf')]}"
+    back = eval(text, {"__builtins__": {"float": float}})
+    assert back["a"] == 1.5 and back["b"] is False and math.isnan(back["v"][0])
+    assert jsonable(cex)["v"] == ["nan", 1.0, "-inf"]  # JSON keeps its string form
