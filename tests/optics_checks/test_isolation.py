@@ -232,3 +232,21 @@ def test_a_new_report_folder_has_the_usual_permissions(tmp_path):
     proc = _run(tmp_path, "--impl", "reference", "--only", "reflection_unit", "--report", "r")
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "r").stat().st_mode & 0o777 == 0o777 & ~umask  # not mkdtemp's 0700
+
+
+def test_the_wall_time_covers_the_whole_command_report_included(tmp_path):
+    import re
+
+    start = time.monotonic()
+    proc = _run(tmp_path, "--impl", "reference", "--only", "reflection_unit,render_light_total",
+                "--report", "rep", "--json", "run.json")
+    elapsed = time.monotonic() - start
+    assert proc.returncode == 0, proc.stderr
+    assert "report: writing rep" in proc.stderr and "report: written in" in proc.stderr
+    wall, checks, report = map(float, re.search(
+        r"wall time ([\d.]+) s \(checks ([\d.]+) s, report ([\d.]+) s\)", proc.stdout).groups())
+    rec = json.loads((tmp_path / "run.json").read_text())
+    assert rec["report_seconds"] == pytest.approx(report, abs=0.01)
+    assert rec["check_seconds"] == pytest.approx(checks, abs=0.01)
+    assert checks + report <= rec["seconds"] <= wall <= elapsed
+    assert wall > 0.5 * elapsed  # from the process's start, not from the first check
