@@ -191,8 +191,10 @@ class ChildRunner:
                 f"optics_checks_artifacts_{secrets.token_hex(4)}"
         kwargs = {"artifacts": self.ctx.artifacts, "seeds": self.ctx.seeds,
                   "spec": self.ctx.spec, "shown_artifacts": self.ctx.shown_artifacts}
+        # not a daemon: an implementation may start processes of its own (a render pool);
+        # stop() ends the child, and an orphaned one ends at EOF on its channel
         proc = mp.Process(target=_child_main, args=(child, self.spec, kwargs, self.record),
-                          name="optics-checks-child", daemon=True)
+                          name="optics-checks-child", daemon=False)
         proc.start()
         child.close()
         self._proc, self._conn = proc, parent

@@ -250,3 +250,22 @@ def test_the_wall_time_covers_the_whole_command_report_included(tmp_path):
     assert rec["check_seconds"] == pytest.approx(checks, abs=0.01)
     assert checks + report <= rec["seconds"] <= wall <= elapsed
     assert wall > 0.5 * elapsed  # from the process's start, not from the first check
+
+
+def test_an_implementation_may_start_processes_of_its_own(tmp_path):
+    """The child is not a daemon: a renderer with a process pool works as it does alone."""
+    (tmp_path / "pooled.py").write_text(textwrap.dedent("""
+        import multiprocessing
+        import numpy as np
+
+        def _one(args):
+            d, n = args
+            return d - 2 * np.sum(d * n, axis=1, keepdims=True) * n
+
+        def reflect(d, n):
+            with multiprocessing.get_context("fork").Pool(2) as pool:
+                return pool.map(_one, [(np.asarray(d), np.asarray(n))])[0]
+    """), encoding="utf-8")
+    proc = _run(tmp_path, "--impl", "pooled", "--only", "reflection_unit")
+    assert proc.returncode == 0, (proc.stdout, proc.stderr)
+    assert "1 passed, 0 failed, 0 errors" in proc.stdout
