@@ -54,6 +54,9 @@ def _parser() -> argparse.ArgumentParser:
                            "$DASK_SCHEDULER_ADDRESS, else a LocalCluster of processes)")
     camp.add_argument("--workers", type=int, metavar="N",
                       help="LocalCluster worker processes (default: Dask's choice)")
+    camp.add_argument("--retry", metavar="STATUSES", default="",
+                      help="on resume, run again the tasks recorded with these statuses, "
+                           "e.g. crash,timeout (lost tasks always run again)")
     from .lab import add_lab_parser
 
     add_lab_parser(sub)
@@ -216,13 +219,20 @@ def _campaign(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         print("optics-checks: error: --workers must be at least 1", file=sys.stderr)
         return 2
+    from .campaign.runner import TASK_FAILURES
+
+    retry = [r.strip() for r in args.retry.split(",") if r.strip()]
+    wrong = [r for r in retry if r not in (*TASK_FAILURES, "error")]
+    if wrong:
+        print(f"optics-checks: error: --retry {wrong[0]!r}: expected a comma-separated list of "
+              f"{', '.join((*TASK_FAILURES, 'error'))}", file=sys.stderr)
+        return 2
     try:
         campaign = load_campaign(args.campaign)
-        summary = run_campaign(campaign, out, args.scheduler, args.workers)
+        summary = run_campaign(campaign, out, args.scheduler, args.workers, retry=retry)
     except (CampaignError, DaskMissing) as exc:
         print(f"optics-checks: error: {exc}", file=sys.stderr)
         return 2
     print(f"summary: {out / 'summary.csv'}; grid: {out / 'index.html'}")
-    bad = sum(e["failed"] + e["error"] + e["timeout"] + e["crash"] + e["memory"] + e["exit"]
-              for e in summary)
+    bad = sum(e["failed"] + e["error"] + sum(e[c] for c in TASK_FAILURES) for e in summary)
     return 0 if bad == 0 else 1

@@ -67,22 +67,34 @@ def _cell(entry: dict[str, Any]) -> tuple[str, str]:
     return "passed", f"{entry['passed']}/{total}"
 
 
+def _column_head(campaign: Campaign, group: str, seed_set: Any) -> str:
+    if seed_set == "":
+        return f"<th>{html.escape(group)}</th>"
+    seeds = campaign.seeds[seed_set] if campaign.seeds and seed_set < len(campaign.seeds) \
+        else ()
+    return (f"<th>{html.escape(group)}<br><small>seeds #{seed_set} "
+            f"{html.escape(str(list(seeds)))}</small></th>")
+
+
 def grid_page(campaign: Campaign, summary: list[dict[str, Any]]) -> str:
-    """``index.html``: one row per implementation, one column per group."""
-    groups = list(dict.fromkeys(e["group"] for e in summary))
-    by = {(e["implementation"], e["group"]): e for e in summary}
-    head = "".join(f"<th>{html.escape(g)}</th>" for g in groups)
+    """``index.html``: one row per implementation, one column per group and seed set (a
+    failed seed set never hides a passing one)."""
+    cols = list(dict.fromkeys((e["group"], e.get("seed_set", "")) for e in summary))
+    groups = list(dict.fromkeys(g for g, _ in cols))
+    by = {(e["implementation"], e["group"], e.get("seed_set", "")): e for e in summary}
+    head = "".join(_column_head(campaign, g, k) for g, k in cols)
     body = []
     for impl in campaign.implementations:
         cells = []
-        for g in groups:
-            e = by.get((impl.name, g))
+        for g, k in cols:
+            e = by.get((impl.name, g, k))
             if e is None:
                 cells.append("<td>–</td>")
                 continue
             cls, text = _cell(e)
             title = ", ".join(f"{c} {e[c]}" for c in COUNT_COLUMNS if e[c])
-            cells.append(f'<td data-group="{html.escape(g)}" data-status="{cls}" '
+            seed_attr = "" if k == "" else f' data-seed-set="{k}"'
+            cells.append(f'<td data-group="{html.escape(g)}"{seed_attr} data-status="{cls}" '
                          f'title="{html.escape(title)}"><span class="status {cls}">'
                          f"{html.escape(text)}</span></td>")
         name = html.escape(impl.name)
@@ -92,7 +104,8 @@ def grid_page(campaign: Campaign, summary: list[dict[str, Any]]) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <title>campaign {html.escape(campaign.name)}</title><style>{CSS}</style></head>
 <body><header><h1>campaign: {html.escape(campaign.name)}</h1>
-<div>{len(campaign.implementations)} implementations × {len(groups)} groups;
+<div>{len(campaign.implementations)} implementations × {len(groups)} groups
+({len(cols)} columns: one per seed set of a statistical group);
 cells count checks (passed/total), or name the task's failure</div></header>
 <main><h2>Results</h2>
 <table id="grid"><thead><tr><th>implementation</th>{head}</tr></thead><tbody>

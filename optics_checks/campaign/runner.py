@@ -14,12 +14,15 @@ seeds gives the same ``summary.csv`` on one worker, on two, or on an external cl
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
 import os
+import signal
 import uuid
-from collections.abc import Callable
+from collections import Counter
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -29,11 +32,17 @@ from .config import Campaign
 from .task import EVENT_TOPIC, build_tasks, run_task
 
 #: Task outcomes, in summary order; ``done`` tasks contribute their checks' statuses.
-TASK_FAILURES = ("timeout", "crash", "memory", "exit")
+#: ``lost``: the task's workers were killed or went away (not the implementation's
+#: doing); a resume runs it again.
+TASK_FAILURES = ("timeout", "crash", "memory", "exit", "lost")
 #: Columns of ``summary.csv`` after implementation and group (counts of checks).
 COUNT_COLUMNS = ("passed", "failed", "skipped", "error", *TASK_FAILURES)
 #: Resubmissions of a task that lost its worker before it started (to another task's crash).
 MAX_REQUEUE = 3
+#: Workers a task may see die under it before it is recorded as the implementation's
+#: ``crash``: the first death may be the cluster's (a killed or lost worker), so the task
+#: runs once more, elsewhere.
+CRASH_ATTEMPTS = 2
 #: Environment of LocalCluster workers: one BLAS/OpenMP thread (one task per worker), and
 #: glibc's own malloc trimming.
 WORKER_ENVIRON = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
@@ -107,54 +116,107 @@ def _lost(task: dict[str, Any], status: str, message: str) -> dict[str, Any]:
             "message": message, "seconds": None}
 
 
-def _events(client, run: str, task: str, attempt: int) -> dict[str, str]:
-    """The watchdog's events of one attempt of a task: status -> message."""
+def _events(client, run: str, task: str, attempt: int) -> dict[str, dict[str, Any]]:
+    """The task's and the watchdog's events of one attempt of a task: status -> event."""
     out = {}
     for _, msg in client.get_events(EVENT_TOPIC):
         if (isinstance(msg, dict) and msg.get("run") == run and msg.get("task") == task
                 and msg.get("attempt") == attempt):
-            out[msg["status"]] = msg["message"]
+            out[msg["status"]] = msg
     return out
 
 
 def run_campaign(campaign: Campaign, out: Path, scheduler: str | None = None,
-                 workers: int | None = None, log: Callable[[str], None] = print
-                 ) -> list[dict[str, Any]]:
-    """Run (or resume) a campaign into ``out``; return the summary rows."""
+                 workers: int | None = None, log: Callable[[str], None] = print,
+                 retry: Iterable[str] = ()) -> list[dict[str, Any]]:
+    """Run (or resume) a campaign into ``out``; return the summary rows.
+
+    Tasks already in ``out/results.jsonl`` are skipped, except those recorded ``lost``
+    (not a verdict on the implementation) and those whose status is in ``retry`` (e.g.
+    ``("crash", "timeout")``), which run again; their new row supersedes the old one.
+    Ctrl-C (``KeyboardInterrupt``) cancels what is left, closes the client and the
+    cluster within about a second, and is raised again; the rows already written stay.
+    """
+    retry = frozenset(retry) | {"lost"}
     out.mkdir(parents=True, exist_ok=True)
     results_path = out / "results.jsonl"
     tasks = build_tasks(campaign)
     done = read_results(results_path)
-    todo = [t for t in tasks if t["id"] not in done]
-    log(f"campaign {campaign.name}: {len(tasks)} tasks, {len(tasks) - len(todo)} already done")
+    again = [t for t in tasks if t["id"] in done and done[t["id"]]["status"] in retry]
+    todo = [t for t in tasks if t["id"] not in done] + again
+    head = f"campaign {campaign.name}: {len(tasks)} tasks, {len(tasks) - len(todo)} already done"
+    if again:
+        by = Counter(done[t["id"]]["status"] for t in again)
+        head += ", " + ", ".join(f"{n} {s}" for s, n in sorted(by.items())) + " to run again"
+    log(head)
     if todo:
         client, cluster = connect(scheduler, workers, campaign)
+        interrupted = False
         try:
             log(f"dask: {len(client.scheduler_info()['workers'])} workers at "
                 f"{client.scheduler.address}")
-            done.update(_submit(client, todo, results_path, log))
+            finished: dict[str, dict[str, Any]] = {}
+            _submit(client, todo, results_path, log, finished)
+            done.update(finished)
+        except KeyboardInterrupt:
+            interrupted = True
+            log(f"interrupted: {len(todo) - len(finished)} of {len(todo)} tasks not done; "
+                f"the same command resumes")
+            raise
         finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            _close(client, cluster, interrupted)
     rows = [done[t["id"]] for t in tasks]
     summary = summarise(campaign, rows)
     write_outputs(campaign, out, rows, summary)
     return summary
 
 
+def _close(client, cluster, quick: bool) -> None:
+    """Close the client and the LocalCluster; after Ctrl-C, within about a second: the
+    scheduler forgets the cancelled tasks, and the local worker processes are killed."""
+    if not quick:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+        return
+    with contextlib.suppress(Exception):
+        client.cancel(list(client.futures.values()), force=True)
+    with contextlib.suppress(Exception):
+        client.close(timeout=1)
+    if cluster is not None:  # its workers are busy in Python calls: end the processes we started
+        for nanny in list(cluster.workers.values()):
+            with contextlib.suppress(Exception):
+                os.kill(nanny.process.process.pid, signal.SIGKILL)
+    if cluster is not None:
+        with contextlib.suppress(Exception):
+            cluster.close(timeout=1)
+
+
+def _workers_but(client, avoid: str | None) -> dict[str, Any]:
+    """``submit`` keywords that prefer any worker other than ``avoid``."""
+    if not avoid:
+        return {}
+    others = [w for w in client.scheduler_info()["workers"] if w != avoid]
+    return {"workers": others, "allow_other_workers": True} if others else {}
+
+
 def _submit(client, todo: list[dict[str, Any]], results_path: Path,
-            log: Callable[[str], None]) -> dict[str, dict[str, Any]]:
+            log: Callable[[str], None], finished: dict[str, dict[str, Any]]) -> None:
+    """Run ``todo``; a task whose worker died under it runs once more on another worker
+    (:data:`CRASH_ATTEMPTS`), and is the implementation's ``crash`` only if it dies
+    again; one lost before it started is resubmitted (:data:`MAX_REQUEUE`), then ``lost``."""
     from distributed import KilledWorker, as_completed
 
     run = uuid.uuid4().hex
 
-    def submit(t: dict[str, Any], attempt: int):
+    def submit(t: dict[str, Any], attempt: int, avoid: str | None = None):
         return client.submit(run_task, t, run, True, attempt, pure=False,
-                             key=f"optics-{t['id']}-{run[:8]}-{attempt}")
+                             key=f"optics-{t['id']}-{run[:8]}-{attempt}",
+                             **_workers_but(client, avoid))
 
     futures = {submit(t, 0): (t, 0) for t in todo}
-    finished = {}
+    died: dict[str, list[str]] = {}  # task id -> workers that died while running it
+    requeued: Counter[str] = Counter()  # task id -> losses before it started
     pending = as_completed(list(futures))
     for fut in pending:
         t, attempt = futures.pop(fut)
@@ -164,38 +226,51 @@ def _submit(client, todo: list[dict[str, Any]], results_path: Path,
             ev = _events(client, run, t["id"], attempt)
             ended = [s for s in ("timeout", "memory") if s in ev]
             if ended:
-                row = _lost(t, ended[0], ev[ended[0]])
-            elif "started" in ev:
-                row = _lost(t, "crash", "the implementation crashed its worker process "
-                                        "(segfault, abort or os._exit); the nanny restarted it")
-            elif attempt < MAX_REQUEUE:
-                # never started: lost with a worker another task crashed; run it again
-                nxt = submit(t, attempt + 1)
-                futures[nxt] = (t, attempt + 1)
-                pending.add(nxt)
-                fut.release()
-                continue
+                row = _lost(t, ended[0], ev[ended[0]]["message"])
             else:
-                row = _lost(t, "crash", f"lost with its worker {attempt + 1} times before "
-                                        f"it started")
+                if "started" in ev:
+                    died.setdefault(t["id"], []).append(ev["started"].get("worker") or "?")
+                else:
+                    requeued[t["id"]] += 1
+                deaths = died.get(t["id"], [])
+                if len(deaths) < CRASH_ATTEMPTS and requeued[t["id"]] <= MAX_REQUEUE:
+                    if "started" in ev:
+                        log(f"  {t['implementation']['name']:<28} {t['group']:<10} lost its "
+                            f"worker {deaths[-1]} mid-task; running it once more elsewhere")
+                    nxt = submit(t, attempt + 1, deaths[-1] if deaths else None)
+                    futures[nxt] = (t, attempt + 1)
+                    pending.add(nxt)
+                    fut.release()
+                    continue
+                if len(deaths) >= CRASH_ATTEMPTS:
+                    row = _lost(t, "crash", f"the implementation crashed its worker process "
+                                            f"on {len(deaths)} workers in turn (segfault, abort "
+                                            f"or os._exit); the nanny restarted them")
+                else:
+                    row = _lost(t, "lost", f"lost with its worker {requeued[t['id']]} times "
+                                           f"before it started (workers killed or gone: not "
+                                           f"the implementation's doing); a resume runs it")
         except Exception as exc:  # the task function itself raised: a bug of this package
             row = _lost(t, "error", f"{type(exc).__name__}: {exc}")
+        if died.get(t["id"]) and row["status"] != "crash":
+            row["lost_workers"] = died[t["id"]]  # killed under it once, then done elsewhere
         fut.release()
         _append(results_path, row)
         finished[t["id"]] = row
         seeds = "" if row["seed_set"] is None else f"seeds #{row['seed_set']} "
         log(f"  {row['implementation']:<28} {row['group']:<10} {seeds}{row['status']}")
-    return finished
 
 
 def summarise(campaign: Campaign, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """``implementation × group`` counts of checks by status (a timed-out task counts each
-    of its checks as ``timeout``, and so on), in campaign order."""
-    table: dict[tuple[str, str], dict[str, Any]] = {}
+    """``implementation × group × seed set`` counts of checks by status (a timed-out task
+    counts each of its checks as ``timeout``, and so on), in campaign order. ``seed_set``
+    is the index of the campaign's seed set, or ``""`` for a task without one."""
+    table: dict[tuple[str, str, Any], dict[str, Any]] = {}
     for row in rows:
-        key = (row["implementation"], row["group"])
+        seed_set = "" if row.get("seed_set") is None else row["seed_set"]
+        key = (row["implementation"], row["group"], seed_set)
         entry = table.setdefault(key, {"implementation": key[0], "group": key[1],
-                                       **{c: 0 for c in COUNT_COLUMNS}})
+                                       "seed_set": seed_set, **{c: 0 for c in COUNT_COLUMNS}})
         if row["status"] == "done":
             for r in row["record"]["results"]:
                 entry[r["status"]] += 1
@@ -208,7 +283,7 @@ def summarise(campaign: Campaign, rows: list[dict[str, Any]]) -> list[dict[str, 
 def summary_csv(summary: list[dict[str, Any]]) -> str:
     """The text of ``summary.csv``."""
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=["implementation", "group", *COUNT_COLUMNS],
+    w = csv.DictWriter(buf, fieldnames=["implementation", "group", "seed_set", *COUNT_COLUMNS],
                        lineterminator="\n")
     w.writeheader()
     w.writerows(summary)

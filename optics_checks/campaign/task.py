@@ -11,7 +11,9 @@ The implementation is imported *in the worker*, so whatever it does happens ther
   worker process (there is no safe way to stop a running Python call in a thread); the
   nanny starts a new worker and the campaign goes on;
 * a crash (segfault, ``os._exit``, ``abort``) ends the worker; the client sees
-  ``KilledWorker`` and records ``crash``.
+  ``KilledWorker``, runs the task once more on another worker (the first death may be the
+  cluster's: a worker killed from outside looks the same) and records ``crash`` only if
+  that worker dies too.
 """
 
 from __future__ import annotations
@@ -205,12 +207,13 @@ def run_task(task: dict[str, Any], run: str = "", watchdog: bool = True, attempt
     by_name = {c.name: c for c in all_checks()}  # this package's imports: not the task's time
     dog = None
     if watchdog:
-        from distributed import get_client
+        from distributed import get_client, get_worker
 
         client = get_client()
-        # "started": if this worker dies now, this task is the cause (one thread per worker)
+        # "started": if this worker dies now, it died under this task (one thread per worker)
         client.log_event(EVENT_TOPIC, {"task": task["id"], "run": run, "attempt": attempt,
-                                       "status": "started", "message": ""})
+                                       "status": "started", "message": "",
+                                       "worker": get_worker().address})
         dog = Watchdog(task, run, client, attempt)
         dog.start()
     start = time.perf_counter()

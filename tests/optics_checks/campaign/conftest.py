@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -72,10 +74,10 @@ def _wait_for(path: Path, procs: list, seconds: float = 60.0) -> None:
         time.sleep(0.2)
 
 
-@pytest.fixture(scope="session")
-def external_cluster(tmp_path_factory):
-    """A real ``dask scheduler`` and two ``dask worker`` processes on 127.0.0.1 (TCP)."""
-    d = tmp_path_factory.mktemp("dask")
+@contextlib.contextmanager
+def dask_cluster(d: Path, workers: int = 2) -> Iterator[tuple[str, list]]:
+    """A real ``dask scheduler`` and ``workers`` ``dask worker`` processes on 127.0.0.1
+    (TCP), each in its own session: ``(address, [scheduler, worker, ...] Popen objects)``."""
     exe = Path(sys.executable).with_name("dask")
     cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "dask"]
     env = {**os.environ,
@@ -92,7 +94,7 @@ def external_cluster(tmp_path_factory):
              "--scheduler-file", str(sched_file)], env=env, stdout=subprocess.DEVNULL,
             stderr=logs[-1], start_new_session=True))
         _wait_for(sched_file, procs)
-        for k in range(2):
+        for k in range(workers):
             logs.append(open(d / f"worker{k}.log", "w"))
             procs.append(subprocess.Popen(
                 [*cmd, "worker", "--scheduler-file", str(sched_file), "--nthreads", "1",
@@ -105,12 +107,13 @@ def external_cluster(tmp_path_factory):
 
         address = json.loads(sched_file.read_text())["address"]
         with Client(address, timeout="30s") as c:
-            c.wait_for_workers(2, timeout=90)
-        yield address
+            c.wait_for_workers(workers, timeout=90)
+        yield address, procs
     finally:
         for p in reversed(procs):  # only the processes this fixture started
             if p.poll() is None:
-                os.killpg(p.pid, signal.SIGTERM)
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(p.pid, signal.SIGTERM)
         for p in procs:
             try:
                 p.wait(timeout=20)
@@ -119,3 +122,10 @@ def external_cluster(tmp_path_factory):
                 p.wait()
         for f in logs:
             f.close()
+
+
+@pytest.fixture(scope="session")
+def external_cluster(tmp_path_factory):
+    """A real ``dask scheduler`` and two ``dask worker`` processes, for the session."""
+    with dask_cluster(tmp_path_factory.mktemp("dask")) as (address, _):
+        yield address

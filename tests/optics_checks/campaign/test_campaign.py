@@ -44,7 +44,8 @@ EXPECTED = _expected()
 def _table(out):
     rows = list(csv.DictReader(io.StringIO((out / "summary.csv").read_text())))
     return {(r["implementation"], r["group"]): {k: int(v) for k, v in r.items()
-                                                if k not in ("implementation", "group")
+                                                if k not in ("implementation", "group",
+                                                             "seed_set")
                                                 and int(v)} for r in rows}
 
 

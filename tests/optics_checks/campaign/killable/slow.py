@@ -1,0 +1,21 @@
+"""A correct adapter whose first ``reflect`` in a process writes its pid to ``started-PID``
+beside this file, then waits 4 s: time for a test to kill the worker under it."""
+
+import os
+import time
+from pathlib import Path
+
+from optics_checks.adapters.reference import ReferenceAdapter
+
+_WAITED = []
+
+
+class Adapter(ReferenceAdapter):
+    name = "slow"
+
+    def reflect(self, d, n):
+        if not _WAITED:
+            _WAITED.append(True)
+            Path(__file__).with_name(f"started-{os.getpid()}").write_text(str(os.getpid()))
+            time.sleep(4.0)
+        return super().reflect(d, n)
