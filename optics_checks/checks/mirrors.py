@@ -20,7 +20,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, worst_case
 from ..scenes import two_mirror_scene
-from ._imaging import render_all, save_failure
+from ._imaging import MEASURED, PREDICTED, View, circle_mask, render_all, save_failure
 
 #: Tolerance (in units of 360/θ or of degrees) for deciding that a ratio is an integer.
 INTEGER_TOL = 1e-9
@@ -250,7 +250,28 @@ def mirrors_image_count(s: Subject) -> Outcome:
                 for p in images_seen_from(theta, alpha, r[2])}
         covered.append(f"{theta:g}/{alpha:g}: {len(seen)} of {mirror_image_count(theta, alpha)}")
     out.message += "; images covered by the rendered eyes (θ/α): " + ", ".join(covered)
+    configs = {name: (theta, alpha, eye) for theta, alpha, eye, name in _configs()}
     for name, img in failed:
-        out.message += "; " + save_failure(s, f"mirrors_image_count_{name}", img,
-                                           [(img.max(axis=2) > THRESHOLD, (0.0, 1.0, 0.0))])
+        out.message += "; " + save_failure(s, f"mirrors_image_count_{name}", img, [
+            (img.max(axis=2) > THRESHOLD, MEASURED),
+            (predicted_outlines(*configs[name], img.shape[1], img.shape[0]), PREDICTED)])
     return out
+
+
+def predicted_outlines(theta_deg: float, alpha_deg: float, eye_deg: float, width: int,
+                       height: int) -> np.ndarray:
+    """Pixels (H, W) outlining where the ball and each image the eye sees must appear.
+
+    A plane mirror's virtual image is the object reflected: the copy at unfolded angle ψ
+    (:func:`images_seen_from`) sits at distance ``radius`` from the hinge, and the camera
+    sees it where it projects (the ball's outline: a circle of its radius on z = 0)."""
+    scene = two_mirror_scene(theta_deg, alpha_deg, eye_deg)
+    view = View(**{k: tuple(v) if isinstance(v, list) else v
+                   for k, v in scene["camera"].items()})
+    ball = scene["objects"][2]
+    radius = math.hypot(*ball["center"][:2])
+    mask = np.zeros((height, width), dtype=bool)
+    for psi in [alpha_deg, *images_seen_from(theta_deg, alpha_deg, eye_deg)]:
+        centre = (radius * math.cos(math.radians(psi)), radius * math.sin(math.radians(psi)))
+        mask |= circle_mask(view, width, height, centre, ball["radius"])
+    return mask

@@ -208,5 +208,10 @@ def tir_critical_angle(s: Subject) -> Outcome:
     d[th == np.pi / 2] = [1.0, 0.0, 0.0]
     _, tir = s.refract(d, np.tile([0.0, 0.0, 1.0], (th.size, 1)), np.tile(inv, 3))
     second = worst_case(tir.astype(float), 0.5, {"eta": np.tile(inv, 3), "d": d, "tir": tir},
-                        "TIR reported for η < 1")
+                        "TIR flag")
+    wrong = int(np.count_nonzero(tir))
+    # a flag, not a measured error: say what it counts (the generic "worst … x bound" garbles)
+    second.message = (f"TIR reported for η < 1 in {wrong} of {tir.size} cases up to grazing "
+                      f"incidence (there is none from the less dense side)" if wrong else
+                      f"no TIR reported for η < 1 ({tir.size} cases up to grazing incidence)")
     return combine(first, second)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import html
 import json
 import math
+import re
 import shlex
 from pathlib import Path
 from typing import Any
@@ -49,11 +50,26 @@ margin:14px 0}
 figure{margin:0}
 figure img{image-rendering:pixelated;width:240px;border:1px solid #ccc;background:#000}
 figure.plot img{width:720px;image-rendering:auto;background:#fff}
+figure.map img{width:303px;image-rendering:pixelated}
+figure.map .bar,figure.map .bar img{width:303px}
+figure.map figcaption{max-width:303px}
 figcaption{font-size:12px;color:#555;max-width:240px}
 .note{color:#7a5b00}
 dl.summary{display:grid;grid-template-columns:max-content auto;gap:2px 16px;margin:0}
 dl.summary dt{font-weight:600}
 dl.summary dd{margin:0}
+.bar{position:relative;width:240px;height:24px;font-size:10px;color:#555}
+.bar img{width:240px;height:8px;border:1px solid #ccc;image-rendering:auto;background:none}
+.bar span{position:absolute;top:10px;transform:translateX(-50%);white-space:nowrap}
+.bar span.lo{transform:none}.bar span.hi{transform:translateX(-100%)}
+.ab input{display:none}.ab label{cursor:pointer;display:block}
+.ab img.b,.ab input:checked+label img.a{display:none}
+.ab input:checked+label img.b{display:block}
+.ab .cb,.ab input:checked~figcaption .ca{display:none}
+.ab input:checked~figcaption .cb{display:inline}
+.scene-head{font-size:14px}
+table.scenes td{max-width:560px}
+ul.files{margin:4px 0;padding-left:18px;font-size:12px}
 """
 
 
@@ -85,10 +101,73 @@ def _value(v: Any) -> str:
     return html.escape(str(v))
 
 
+#: An absolute path in a message (the render checks name the files they saved).
+_PATH = re.compile(r"(?<![\w.])(/[\w.+\-/]+)")
+#: The clause :func:`optics_checks.checks._imaging.save_failure` appends to a message.
+_SAVED = re.compile(r"^image and diagnostic saved as (\S+?\.png), (\S+?\.png)$")
+
+
+def _short(text: str) -> str:
+    """``text`` with every absolute path cut to its file name."""
+    return _PATH.sub(lambda m: m.group(1).rstrip("/").rsplit("/", 1)[-1], text)
+
+
 def _headline(message: str, limit: int = 160) -> str:
-    """The first clause of a check's message (the whole one is in its section)."""
-    first = message.split("; ")[0]
+    """The first clause of a check's message, paths cut to file names (the whole message
+    is in its section)."""
+    first = _short(message.split("; ")[0])
     return first if len(first) <= limit else first[: limit - 1] + "…"
+
+
+def _file_link(name: str, files: set[str]) -> str:
+    if name in files:
+        return f'<a href="artifacts/{html.escape(name)}">{html.escape(name)}</a>'
+    return f"<code>{html.escape(name)}</code>"
+
+
+def _message(message: str, files: set[str]) -> str:
+    """A check's message as HTML: its clauses, with the files the check saved gathered
+    into one list of links (into ``artifacts/`` when they are in the report folder)."""
+    clauses, saved = [], []
+    for clause in message.split("; "):
+        m = _SAVED.match(clause.strip())
+        if m:
+            saved += [_short(m.group(1)), m.group(2)]
+        else:
+            clauses.append(html.escape(_short(clause)))
+    text = f"<p>{'; '.join(clauses)}</p>"
+    if saved:
+        text += ('<p>files saved:</p><ul class="files">'
+                 + "".join(f"<li>{_file_link(n, files)}</li>" for n in saved) + "</ul>")
+    return text
+
+
+def _reproduce(r: dict[str, Any], spec: Any) -> str:
+    """The check's own paste-ready command: its ``reproduce`` entry, else built here."""
+    cmd = r.get("reproduce")
+    if not cmd:
+        if not spec:
+            return ""
+        cmd = shlex.join(["optics-checks", "run", "--impl", str(spec), "--only",
+                          r["name"].split(" ")[0]])
+    return f'<p class="reproduce">reproduce: <code>{html.escape(str(cmd))}</code></p>'
+
+
+#: Order of the checks table and of the sections: failures first.
+_ORDER = {"failed": 0, "error": 1, "skipped": 3, "passed": 2}
+
+
+def _scenes_table(figs: list[figs.Figure]) -> str:
+    rows = [f for f in figs if f.scene]
+    if not rows or not any(f.status for f in rows):
+        return ""
+    body = "".join(
+        f'<tr data-scene="{html.escape(f.scene)}" data-scene-status="{html.escape(f.status)}">'
+        f'<td><a href="#scene-{html.escape(f.scene)}">{html.escape(f.scene)}</a></td>'
+        f'<td><span class="status {f.status}">{html.escape(f.status or "–")}</span></td>'
+        f"<td>{html.escape(_short(f.why))}</td></tr>" for f in rows)
+    return ('<h3>scenes</h3><table class="scenes"><tr><th>scene</th><th>status</th>'
+            f"<th>why</th></tr>{body}</table>")
 
 
 def _counterexample(cex: dict[str, Any]) -> str:
@@ -107,19 +186,48 @@ def _details(details: list[dict[str, Any]]) -> str:
     return f'<table class="details"><tr>{head}</tr>{body}</table>'
 
 
+def _panel(p: figs.Panel, cls: str) -> str:
+    cap = html.escape(p.caption)
+    if p.alternate is not None:
+        key = html.escape(p.src.rsplit("/", 1)[-1].replace(".", "_"))
+        b_src, b_cap = p.alternate
+        return (f'<figure class="ab"><input type="checkbox" id="ab-{key}">'
+                f'<label for="ab-{key}"><img class="a" src="{html.escape(p.src)}" alt="{cap}">'
+                f'<img class="b" src="{html.escape(b_src)}" alt="{html.escape(b_cap)}"></label>'
+                f'<figcaption><span class="ca">{cap}</span><span class="cb">'
+                f"{html.escape(b_cap)}</span></figcaption></figure>")
+    bar = ""
+    if p.ticks:
+        spans = "".join(
+            f'<span class="{"lo" if t == 0 else "hi" if t == 1 else ""}" '
+            f'style="left:{100 * t:.1f}%">{html.escape(label)}</span>' for t, label in p.ticks)
+        bar = (f'<div class="bar"><img src="{html.escape(p.bar)}" alt="colour bar">'
+               f"{spans}</div>")
+    return (f'<figure{cls}><img src="{html.escape(p.src)}" alt="{cap}">{bar}'
+            f"<figcaption>{cap}</figcaption></figure>")
+
+
 def _figure(f: figs.Figure) -> str:
     cls = ' class="plot"' if f.title.startswith("sphere sampling") else ""
-    panels = "".join(f'<figure{cls}><img src="{html.escape(p.src)}" alt="{html.escape(p.caption)}">'
-                     f"<figcaption>{html.escape(p.caption)}</figcaption></figure>"
+    panels = "".join(_panel(p, ' class="map"' if "sampling-" in p.src else cls)
                      for p in f.panels)
     note = f'<p class="note">{html.escape(f.note)}</p>' if f.note else ""
     tag = "h2" if cls else "h3"
-    return f"<{tag}>{html.escape(f.title)}</{tag}><div class=\"figrow\">{panels}</div>{note}"
+    head = html.escape(f.title)
+    ident = ""
+    if f.scene:
+        ident = f' id="scene-{html.escape(f.scene)}"'
+        if f.status:
+            head += f' <span class="status {f.status}">{html.escape(f.status)}</span>'
+    return (f'<{tag} class="scene-head"{ident}>{head}</{tag}>'
+            f'<div class="figrow">{panels}</div>{note}')
 
 
 def render_page(record: dict[str, Any], figures: dict[str, list[figs.Figure]],
-                extra: list[figs.Figure], notes: list[str]) -> str:
-    """The HTML text of a report (no I/O)."""
+                extra: list[figs.Figure], notes: list[str],
+                files: set[str] | frozenset[str] = frozenset()) -> str:
+    """The HTML text of a report (no I/O); ``files`` are the names in ``artifacts/``, which
+    the messages link to."""
     c = record["counts"]
     verdict = "passed" if record["ok"] else "failed"
     conv = record["conventions"]
@@ -138,7 +246,8 @@ def render_page(record: dict[str, Any], figures: dict[str, list[figs.Figure]],
                ("reproduce", f"<code>{html.escape(shlex.join(record['command']))}</code>"),
                ("schema", f"{html.escape(record['schema'])} v{record['schema_version']}")]
     rows = []
-    for r in record["results"]:
+    ordered = sorted(record["results"], key=lambda r: _ORDER.get(r["status"], 4))
+    for r in ordered:
         name = html.escape(r["name"])
         link = f'<a href="#check-{name}">{name}</a>'
         rows.append(
@@ -148,26 +257,28 @@ def render_page(record: dict[str, Any], figures: dict[str, list[figs.Figure]],
             f'<td class="num">{_num(r["worst_error"])}</td><td class="num">{_num(r["bound"])}'
             f'</td><td>{r["bound_kind"]}</td><td class="num">{_ratio(r)}</td>'
             f'<td class="num">{r["cases"]}</td><td class="num">{r["seconds"]:.2f}</td>'
-            f'<td class="msg" title="{html.escape(r["message"])}">'
+            f'<td class="msg" title="{html.escape(_short(r["message"]))}">'
             f'{html.escape(_headline(r["message"]))}</td></tr>')
     sections = []
-    failing_first = sorted(record["results"], key=lambda r: r["status"] not in ("failed", "error"))
-    for r in failing_first:
+    for r in ordered:
         parts = []
+        if r["status"] in ("failed", "error"):
+            parts.append(_reproduce(r, record.get("spec")))
+        parts.append(_scenes_table(figures.get(r["name"], [])))
         if r["counterexample"]:
             label = "counterexample" if r["status"] in ("failed", "error") else "worst case"
             parts.append(f"<h3>{label}</h3>{_counterexample(r['counterexample'])}")
         if r["details"]:
             parts.append(f"<h3>cases</h3>{_details(r['details'])}")
         parts += [_figure(f) for f in figures.get(r["name"], [])]
-        if not parts and r["status"] == "passed":
+        if not any(parts) and r["status"] == "passed":
             continue
         name = html.escape(r["name"])
         is_open = " open" if r["status"] in ("failed", "error") or name in figures else ""
         sections.append(
             f'<section class="check" id="check-{name}"><details{is_open}><summary><h2 '
             f'style="display:inline">{name} <span class="status {r["status"]}">{r["status"]}'
-            f'</span></h2></summary><p>{html.escape(r["message"])}</p>{"".join(parts)}'
+            f'</span></h2></summary>{_message(r["message"], files)}{"".join(parts)}'
             f"</details></section>")
     note_html = "".join(f'<p class="note">{html.escape(n)}</p>' for n in notes)
     return f"""<!DOCTYPE html>
@@ -207,6 +318,9 @@ def write_report(out: str | Path, run: RecordedRun, record: dict[str, Any]) -> P
     with_flip = flip_available()
     if not with_flip and run.subject.rendered:
         notes.append(FLIP_MISSING)
-    per_check = figs.render_figures(run, out, with_flip)
+    results = {r["name"]: r for r in record["results"]}
+    per_check = figs.render_figures(run, out, with_flip, results)
     extra = [f for f in [figs.sampling_figure(run, out)] if f is not None]
-    return write_atomic(out / "index.html", render_page(record, per_check, extra, notes))
+    art = out / "artifacts"
+    files = {p.name for p in art.iterdir()} if art.is_dir() else set()
+    return write_atomic(out / "index.html", render_page(record, per_check, extra, notes, files))

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -79,6 +80,29 @@ def write_diff(path: Path, a: np.ndarray, b: np.ndarray) -> float:
     return top
 
 
+def write_colour_bar(path: Path, width: int = 240, height: int = 10) -> None:
+    """The |Δ| colour ramp, left (10⁻⁷, black) to right (the map's largest |Δ|, white)."""
+    t = np.linspace(0.0, 1.0, width) * (len(_RAMP) - 1)
+    k = np.minimum(t.astype(int), len(_RAMP) - 2)
+    frac = (t - k)[:, None]
+    row = _RAMP[k] * (1 - frac) + _RAMP[k + 1] * frac
+    _atomic_png(path, np.rint(np.broadcast_to(row, (height, width, 3)) * 255.0).astype(np.uint8))
+
+
+def diff_ticks(top: float, floor: float = 1e-7) -> list[tuple[float, str]]:
+    """(position in [0, 1], label) of the colour bar's ticks for a map whose largest |Δ|
+    is ``top``: the ends and the decades between (log scale, as :func:`diff_map`)."""
+    hi = max(top, floor * 10.0)
+    span = np.log(hi / floor)
+    ticks = [(0.0, f"{floor:.0e}")]
+    for e in range(int(np.floor(np.log10(floor))) + 1, int(np.floor(np.log10(hi))) + 1):
+        pos = float(np.log(10.0 ** e / floor) / span)
+        if pos - ticks[-1][0] >= 0.2 and pos <= 0.85:  # labels ~40 px apart on 240 px
+            ticks.append((pos, f"1e{e}"))
+    ticks.append((1.0, f"{hi:.2g}"))
+    return ticks
+
+
 def flip_available() -> bool:
     """True when ``flip_evaluator`` imports."""
     try:
@@ -99,10 +123,73 @@ def flip_hdr(reference: np.ndarray, test: np.ndarray) -> tuple[np.ndarray, float
 
 
 def write_flip(path: Path, reference: np.ndarray, test: np.ndarray) -> float:
-    """Save FLIP's magma error map; return its mean."""
+    """Save FLIP's magma error map; return its mean. Equal images have FLIP error 0 at
+    every pixel (colour and feature differences both vanish): FLIP is not run for them."""
+    if np.array_equal(np.nan_to_num(reference), np.nan_to_num(test)):
+        h, w = np.shape(reference)[:2]
+        _atomic_png(path, np.zeros((h, w, 3), dtype=np.uint8))
+        return 0.0
     err, mean = flip_hdr(reference, test)
     _atomic_png(path, np.rint(np.clip(err, 0.0, 1.0) * 255.0).astype(np.uint8))
     return mean
+
+
+def sampling_maps(v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Observed and expected counts and the residual ``(obs − exp)/√exp`` of samples ``v``
+    (N, 3) on the χ² check's equal-area (φ, cos θ) grid, each (PHI_BINS, Z_BINS): a uniform
+    sampler's residuals are about standard normal; Mitsuba's sampler tests show the same."""
+    from ..checks.sampling import PHI_BINS, Z_BINS, sphere_statistics
+
+    observed = sphere_statistics(np.asarray(v, dtype=np.float64))["counts"].reshape(
+        PHI_BINS, Z_BINS).astype(np.float64)
+    expected = np.full_like(observed, observed.sum() / observed.size)
+    return observed, expected, (observed - expected) / np.sqrt(expected)
+
+
+#: Colour ramps of the sampling maps: counts from 0 (black) up; residuals from −5σ (blue)
+#: through 0 (white) to +5σ (red).
+_COUNT_RAMP = np.array([[0, 0, 0], [0.23, 0.06, 0.44], [0.74, 0.21, 0.33], [0.99, 0.65, 0.04],
+                        [0.99, 1, 0.64]], dtype=np.float64)
+_RESIDUAL_RAMP = np.array([[0.02, 0.19, 0.38], [0.57, 0.77, 0.87], [1, 1, 1],
+                           [0.96, 0.65, 0.51], [0.4, 0.0, 0.12]], dtype=np.float64)
+#: Residual of the ends of the residual ramp, in σ.
+RESIDUAL_SPAN = 5.0
+#: Display pixels per grid cell of the sampling maps (φ up, cos θ across).
+MAP_SCALE = (4, 3)
+
+
+def _ramp(t: np.ndarray, ramp: np.ndarray) -> np.ndarray:
+    x = np.clip(np.nan_to_num(t), 0.0, 1.0) * (len(ramp) - 1)
+    k = np.minimum(x.astype(int), len(ramp) - 2)
+    frac = (x - k)[..., None]
+    return ramp[k] * (1 - frac) + ramp[k + 1] * frac
+
+
+def write_sampling_maps(folder: Path, v: np.ndarray) -> dict[str, Any]:
+    """PNGs of :func:`sampling_maps` in ``folder``: ``sampling-observed.png``,
+    ``sampling-expected.png`` (one count scale, 0 to twice the expected count or the
+    largest count) and ``sampling-residual.png`` (±:data:`RESIDUAL_SPAN` σ), φ from −π at
+    the bottom to π at the top, cos θ from −1 at the left to 1 at the right; plus their
+    colour bars. Returns the count scale, the residual span and the fraction of cells
+    beyond ±4σ (about 6e-5 for a uniform sampler)."""
+    observed, expected, residual = sampling_maps(v)
+    top = max(float(observed.max()), 2.0 * float(expected.max()))
+    sy, sx = MAP_SCALE
+
+    def save(name: str, rgb: np.ndarray) -> None:
+        big = np.repeat(np.repeat(rgb[::-1], sy, axis=0), sx, axis=1)  # φ up
+        _atomic_png(folder / name, np.rint(big * 255.0).astype(np.uint8))
+
+    save("sampling-observed.png", _ramp(observed / top, _COUNT_RAMP))
+    save("sampling-expected.png", _ramp(expected / top, _COUNT_RAMP))
+    save("sampling-residual.png", _ramp((residual / RESIDUAL_SPAN + 1.0) / 2.0, _RESIDUAL_RAMP))
+    line = np.linspace(0.0, 1.0, 240)
+    for name, ramp in (("sampling-counts-bar.png", _COUNT_RAMP),
+                       ("sampling-residual-bar.png", _RESIDUAL_RAMP)):
+        _atomic_png(folder / name, np.rint(np.broadcast_to(_ramp(line, ramp), (10, 240, 3))
+                                           * 255.0).astype(np.uint8))
+    return {"top": top, "span": RESIDUAL_SPAN, "n": int(observed.sum()),
+            "cells": observed.shape, "beyond_4_sigma": float(np.mean(np.abs(residual) > 4.0))}
 
 
 def write_sampling_plot(path: Path, v: np.ndarray) -> None:

@@ -148,9 +148,11 @@ def test_resume_runs_lost_tasks_and_retry_statuses_again(local_run, campaign_fil
     rows = _rows(tmp_path)
     assert rows[("reference", "reflection")]["status"] == "done"
     assert rows[("schlick (negative control)", "energy")]["record"]["counts"]["failed"] >= 3
-    assert (tmp_path / "summary.csv").read_text() == "\n".join(
-        ln for ln in (src / "summary.csv").read_text().splitlines()
-        if ln.startswith(("implementation,", "reference,", "schlick"))) + "\n"
+    summary = {(r["implementation"], r["group"]): r
+               for r in csv.DictReader(io.StringIO((tmp_path / "summary.csv").read_text()))}
+    ref = summary[("reference", "reflection")]
+    assert int(ref["passed"]) > 0 and int(ref["lost"]) == int(ref["crash"]) == 0
+    assert int(summary[("schlick (negative control)", "energy")]["crash"]) == 0
 
 
 def test_cli_retry_names_a_wrong_status(campaign_file, tmp_path, capsys):

@@ -94,3 +94,34 @@ def test_chosen_eyes_keep_a_safe_margin():
         eyes = choose_eyes(theta, alpha)
         assert eyes, (theta, alpha)
         assert all(window_margin(theta, alpha, e) >= MIN_MARGIN for e in eyes)
+
+
+@pytest.mark.parametrize("theta, alpha", [(90.0, 33.0), (72.0, 29.0), (50.0, 25.0)])
+def test_predicted_outlines_ring_every_blob_of_a_correct_render(theta, alpha, tmp_path):
+    """The diagnostic's magenta marks: one ring per expected image, each around a bright
+    blob of the reference's render and none around darkness."""
+    from scipy import ndimage
+
+    from optics_checks.adapters.reference import ReferenceAdapter
+    from optics_checks.checks.mirrors import (
+        RENDER_SIZE,
+        THRESHOLD,
+        choose_eyes,
+        images_seen_from,
+        predicted_outlines,
+        required_depth,
+    )
+    from optics_checks.scenes import two_mirror_scene, write_scene
+
+    eye = choose_eyes(theta, alpha)[0]
+    path = write_scene(tmp_path / "m.toml", two_mirror_scene(
+        theta, alpha, eye, max_depth=required_depth(theta, alpha)))
+    img = ReferenceAdapter().render(str(path), RENDER_SIZE, RENDER_SIZE)
+    rings = predicted_outlines(theta, alpha, eye, RENDER_SIZE, RENDER_SIZE)
+    filled = ndimage.binary_fill_holes(rings)
+    labels, n = ndimage.label(filled, structure=np.ones((3, 3), dtype=bool))
+    assert n == len(images_seen_from(theta, alpha, eye)) + 1
+    bright = img.max(axis=2) > THRESHOLD
+    for k in range(1, n + 1):
+        assert bright[labels == k].mean() > 0.3  # each ring holds its blob
+    assert not (bright & ~ndimage.binary_dilation(filled, iterations=2)).any()

@@ -104,5 +104,9 @@ def test_failing_report_shows_render_differences_flip_and_the_diagnostic(failing
     assert means and min(means) > 0.01  # a mirrored image is far from the reference's
     assert "-diagnostic.png" in section and "counterexample" in section
     ok = (passing_run["dir"] / "index.html").read_text(encoding="utf-8")
-    assert set(re.findall(r"FLIP \(HDR\), mean ([0-9.e-]+)", ok)) == {"0"}
-    assert "img/sampling.png" in ok
+    # FLIP is for failing scenes only: none on a passing run, none on the failing run's
+    # passing check
+    assert "FLIP (HDR)" not in ok
+    light = text[text.index('id="check-render_light_total"'):]
+    assert "FLIP (HDR)" not in light[:light.index("</section>")]
+    assert "img/sampling.png" in ok and "img/sampling-residual.png" in ok
