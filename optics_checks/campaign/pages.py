@@ -8,6 +8,7 @@ appear with status ``error`` and the task's outcome as message.
 from __future__ import annotations
 
 import html
+import shlex
 from typing import Any
 
 from ..report.html import CSS, render_page
@@ -22,6 +23,14 @@ def slug(name: str) -> str:
     return s or "_"
 
 
+def reproduce(impl: ImplSpec, check: str, seeds: list[int] | None) -> str:
+    """The command that reruns one check of a task (with the task's seed set)."""
+    cmd = ["optics-checks", "run", "--impl", impl.describe(), "--only", check]
+    if seeds:
+        cmd += ["--seeds", ",".join(map(str, seeds))]
+    return shlex.join(cmd)
+
+
 def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
     """The report page of one implementation over its campaign tasks."""
     results, base = [], None
@@ -30,7 +39,8 @@ def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
         if row["status"] == "done":
             base = base or row["record"]
             for r in row["record"]["results"]:
-                results.append({**r, "name": r["name"] + suffix})
+                results.append({"reproduce": reproduce(impl, r["name"], row["seeds"]), **r,
+                                "name": r["name"] + suffix})
         else:
             for name in row["checks"]:
                 results.append({"name": name + suffix, "group": row["group"],
@@ -38,7 +48,8 @@ def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
                                 "worst_error": None, "bound": None, "bound_kind": "forward",
                                 "counterexample": None, "cases": 0, "seconds": 0.0,
                                 "message": f"{row['status']}: {row['message']}",
-                                "details": None})
+                                "details": None,
+                                "reproduce": reproduce(impl, name, row["seeds"])})
     counts = {s: sum(r["status"] == s for r in results) for s in STATUSES}
     record = {"schema": SCHEMA, "schema_version": SCHEMA_VERSION, "implementation": impl.name,
               "spec": impl.describe(), "dtype": base["dtype"] if base else "unknown",

@@ -41,6 +41,9 @@ def test_a_crashed_seed_set_does_not_hide_the_one_that_passed():
     page = implementation_page(CAMPAIGN.implementations[0], rows)
     assert "sampling_chi2 [seeds [1, 2, 3, 4]]" in page
     assert "crash: " in page
+    # each failure says how to rerun it alone, with its seed set
+    assert ("reproduce: <code>optics-checks run --impl alice:Adapter --only sampling_chi2 "
+            "--seeds 5,6,7,8</code>") in page
 
 
 def test_a_failed_seed_set_beside_a_passing_one():
