@@ -5,8 +5,11 @@
   worker *processes* (one thread each: the checks are Python-bound, and the seed sets are
   set per process).
 * :func:`run_campaign`: tasks not already in ``DIR/results.jsonl`` are submitted; each
-  outcome is appended to it as soon as it arrives (a rerun skips finished tasks), then
-  ``DIR/summary.csv``, ``DIR/index.html`` and ``DIR/impl/<name>.html`` are written.
+  outcome is appended to it as soon as it arrives (a rerun skips finished tasks, but runs
+  ``lost`` ones and those whose status ``retry`` names), then ``DIR/summary.csv``,
+  ``DIR/index.html`` and ``DIR/impl/<name>.html`` are written. A task whose worker dies
+  under it runs once more elsewhere before it is the implementation's ``crash``; Ctrl-C
+  closes everything within about a second.
 
 The summary holds no timings and no worker names, so the same campaign with the same
 seeds gives the same ``summary.csv`` on one worker, on two, or on an external cluster.
