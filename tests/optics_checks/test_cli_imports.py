@@ -7,6 +7,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 PROBE = textwrap.dedent("""
     import json, sys
     from optics_checks.cli import _parser, main
@@ -35,6 +37,7 @@ def test_building_the_parser_imports_no_tracer_module(tmp_path):
     assert probe(tmp_path)["after_parser"] == []
 
 
+@pytest.mark.slow
 def test_run_loads_the_implementation_before_the_checks_and_never_the_tracer(tmp_path):
     out = probe(tmp_path, "run", "--impl", "tiny_impl", "--only", "reflection")
     mods = out["modules"]
@@ -44,6 +47,7 @@ def test_run_loads_the_implementation_before_the_checks_and_never_the_tracer(tmp
     assert checks and mods.index("tiny_impl") < min(checks)
 
 
+@pytest.mark.slow
 def test_the_reference_tracer_is_imported_when_asked_for(tmp_path):
     out = probe(tmp_path, "run", "--impl", "reference", "--only", "reflection")
     assert out["code"] == 0 and "reference_tracer" in out["modules"]

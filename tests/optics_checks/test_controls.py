@@ -18,6 +18,7 @@ def test_reference_passes_everything_applicable(reference_results):
                if "render" not in r.name and r.name != "mirrors_image_count")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("control", controls.NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_negative_control_fails_exactly_its_checks(control):
     with np.errstate(all="ignore"):

@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 
 def _pytest(tmp_path, *args):
     (tmp_path / "test_local.py").write_text("def test_nothing():\n    pass\n")
@@ -16,6 +18,7 @@ def test_plugin_is_inert_without_the_option(tmp_path):
     assert "1 passed" in proc.stdout and "optics" not in proc.stdout
 
 
+@pytest.mark.slow
 def test_each_check_becomes_a_test_item(tmp_path):
     proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only", "reflection", "-v")
     assert proc.returncode == 0, proc.stdout
@@ -24,6 +27,7 @@ def test_each_check_becomes_a_test_item(tmp_path):
     assert "6 passed" in proc.stdout  # 5 checks (reflection_oracle added) + the local test
 
 
+@pytest.mark.slow
 def test_failures_and_skips_are_reported(tmp_path):
     proc = _pytest(tmp_path, "--optics-impl", "optics_checks.controls:SchlickFresnel",
                    "--optics-only", "fresnel_golden,render_light_total,reflection_unit")

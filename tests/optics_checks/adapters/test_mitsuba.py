@@ -173,6 +173,8 @@ SHAPES = (
      "capped": False},
 )
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.mark.parametrize("shape", SHAPES, ids=lambda s: s["shape"] + str(s.get("capped", "")))
 def test_intersect_places_mitsubas_shapes_like_the_scene_format(adapter, shape):

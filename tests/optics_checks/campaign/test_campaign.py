@@ -7,8 +7,12 @@ import io
 import json
 from html.parser import HTMLParser
 
+import pytest
+
 from optics_checks.campaign.config import load_campaign
 from optics_checks.campaign.runner import read_results, run_campaign
+
+pytestmark = pytest.mark.slow
 
 
 def _expected() -> dict:

@@ -15,6 +15,7 @@ needs_render = pytest.mark.skipif(not _has_render(),
                                   reason="reference_tracer.render_file is not available yet")
 
 
+@pytest.mark.slow
 @needs_render
 @pytest.mark.parametrize("name", ["mirrors_image_count", "render_light_total",
                                   "render_filter_never_brightens",

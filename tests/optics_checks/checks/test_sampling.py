@@ -66,6 +66,7 @@ def test_statistics_are_calibrated_under_the_null():
     assert stats.kstest(cr_p, "uniform").pvalue > 1e-3
 
 
+@pytest.mark.slow
 def test_rejection_sampler_is_not_a_smooth_warp_but_passes_the_rest():
     from optics_checks import controls, run_checks
 

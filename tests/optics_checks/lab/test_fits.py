@@ -33,6 +33,7 @@ def bench(rng, repeat=1):
     return rows
 
 
+@pytest.mark.slow
 def test_pull_distribution_is_honest():
     pulls, chi2 = [], []
     for seed in range(200):
@@ -45,6 +46,7 @@ def test_pull_distribution_is_honest():
     assert 0.8 < np.mean(chi2) < 1.2  # the stated 0.5° errors are recovered
 
 
+@pytest.mark.slow
 def test_pull_without_uncertainty_columns():
     pulls = []
     for seed in range(100):

@@ -18,6 +18,8 @@ from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import _subpixel as sp
 from optics_checks.registry import SkipCheck, select
 
+pytestmark = pytest.mark.slow
+
 GEOMETRY = [c.name for c in select(["geometry"])]
 #: Geometric checks that need no chapter shading and no Fresnel-free glass.
 PHYSICAL = ["render_pixel_sampling", "render_refraction_index", "render_reflection_direction",

@@ -10,6 +10,8 @@ from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.registry import select
 
+pytestmark = pytest.mark.slow
+
 #: Render checks run on POV-Ray in the test suite (the CLI runs all of them): one scene
 #: family each, about 14 POV-Ray runs (~0.8 s each, mostly start-up).
 POVRAY_SUBSET = ("render_shadow_filter_product", "render_inverse_square_cosine",

@@ -10,6 +10,8 @@ import numpy as np
 import png
 import pytest
 
+pytestmark = pytest.mark.slow
+
 
 class _Rows(HTMLParser):
     """Collects ``<tr data-check data-status>`` rows, image sources and every URL."""

@@ -7,6 +7,7 @@ import re
 from html.parser import HTMLParser
 
 import numpy as np
+import pytest
 
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.report import figures, html, images
@@ -38,6 +39,7 @@ def _dom(text: str) -> _Dom:
     return d
 
 
+@pytest.mark.slow
 def test_failing_render_control_in_chromium_failures_first_scenes_and_sampler_maps(
         failing_run, chromium):
     """The acceptance check: the DOM Chromium builds from the failing control's report."""
