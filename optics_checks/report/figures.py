@@ -24,6 +24,9 @@ from .run import RecordedRun, Rendered
 
 #: Renders shown per check (the rest are counted, not drawn).
 MAX_RENDERS = 6
+#: FLIP maps per failing check: its first failing scene (FLIP took 7 s per 96×72 image
+#: on the loaded development machine, more than most checks; |Δ| is drawn for every scene).
+MAX_FLIP = 1
 #: Samples of the sampling plot (seed 1, the chi-square test's first seed).
 PLOT_SAMPLES = 200_000
 
@@ -109,9 +112,8 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
     """Write the pictures of every check into ``out/img`` and describe them, per check.
 
     ``results`` (the run record's entries by check name) give each scene its verdict;
-    FLIP runs on the failing scenes of failed checks only (it cost 1–3 s per 128×128 image
-    on the loaded development machine, more than the check itself; |Δ| shows where the
-    others differ, and equal images need no FLIP).
+    FLIP runs on the first failing scene of each failed check only (:data:`MAX_FLIP`; |Δ|
+    shows where the others differ, and equal images need no FLIP).
     """
     results = results or {}
     img_dir = out / "img"
@@ -131,6 +133,7 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
         # failing scenes first: they are what the reader came for
         shown = sorted(renders, key=lambda r: verdicts.get(r.scene, ("", ""))[0] != "failed")
         flip_here = with_flip and result.get("status") in ("failed", "error")
+        flipped = 0
         for i, r in enumerate(shown[:MAX_RENDERS]):
             stem = _stem(check, str(i), r.scene)
             images.write_image(img_dir / f"{stem}.png", r.image)
@@ -149,7 +152,8 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
                       Panel(f"img/{stem}-diff.png", f"|Δ|, log scale 1e-7 … {top:.3g}",
                             ticks=images.diff_ticks(top))]
             status, why = verdicts.get(r.scene, ("", ""))
-            if flip_here and status in ("failed", "error", ""):
+            if flip_here and status in ("failed", "error", "") and flipped < MAX_FLIP:
+                flipped += 1
                 mean = images.write_flip(img_dir / f"{stem}-flip.png", ref, r.image)
                 panels.append(Panel(f"img/{stem}-flip.png", f"FLIP (HDR), mean {mean:.4g}"))
             figs.append(Figure(f"scene {r.scene} ({r.width}×{r.height})", panels,
