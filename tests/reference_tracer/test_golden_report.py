@@ -11,6 +11,7 @@ import pytest
 from reference_tracer.cli import main
 
 
+@pytest.mark.slow
 def test_golden_report_shows_each_case_with_excluded_pixels_marked(tmp_path, capsys):
     pytest.importorskip("flip_evaluator", reason="pip install 'reference-tracer[report]'")
     out = tmp_path / "golden"

@@ -33,6 +33,7 @@ def test_tiles_cover_the_image_once_with_a_finer_tail(n_pix, tile, workers):
     assert all(s <= max(1, tile // 2) for s in tail)
 
 
+@pytest.mark.slow
 def test_image_is_bit_identical_for_any_workers_and_tiles(scene_dict):
     s = _glass_scene(scene_dict)
     ref, st1 = render(s, workers=1, tile_pixels=48 * 36)
@@ -133,6 +134,7 @@ def test_occlusion_certificates_do_not_change_an_image(monkeypatch):
     assert np.array_equal(with_cert.view(np.uint64), without.view(np.uint64))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("light", [
     {"type": "window", "center": [0, 0, 10], "axis1": [2, 0, 0], "axis2": [0, 2, 0],
      "strategy": "grid", "grid": [4, 4]},
