@@ -155,11 +155,12 @@ def run_campaign(campaign: Campaign, out: Path, scheduler: str | None = None,
     if todo:
         client, cluster = connect(scheduler, workers, campaign)
         interrupted = False
+        finished: dict[str, dict[str, Any]] = {}
+        live: dict[Any, tuple[dict[str, Any], int]] = {}  # future -> (task, attempt)
         try:
             log(f"dask: {len(client.scheduler_info()['workers'])} workers at "
                 f"{client.scheduler.address}")
-            finished: dict[str, dict[str, Any]] = {}
-            _submit(client, todo, results_path, log, finished)
+            _submit(client, todo, results_path, log, finished, live)
             done.update(finished)
         except KeyboardInterrupt:
             interrupted = True
@@ -167,30 +168,30 @@ def run_campaign(campaign: Campaign, out: Path, scheduler: str | None = None,
                 f"the same command resumes")
             raise
         finally:
-            _close(client, cluster, interrupted)
+            _close(client, cluster, list(live) if interrupted else None)
     rows = [done[t["id"]] for t in tasks]
     summary = summarise(campaign, rows)
     write_outputs(campaign, out, rows, summary)
     return summary
 
 
-def _close(client, cluster, quick: bool) -> None:
-    """Close the client and the LocalCluster; after Ctrl-C, within about a second: the
-    scheduler forgets the cancelled tasks, and the local worker processes are killed."""
-    if not quick:
+def _close(client, cluster, cancel: list | None) -> None:
+    """Close the client and the LocalCluster. After Ctrl-C (``cancel``: the futures still
+    pending), within about a second: the scheduler drops those tasks, and the LocalCluster's
+    worker processes, busy in Python calls, are killed rather than waited for."""
+    if cancel is None:
         client.close()
         if cluster is not None:
             cluster.close()
         return
     with contextlib.suppress(Exception):
-        client.cancel(list(client.futures.values()), force=True)
+        client.cancel(cancel, force=True)
     with contextlib.suppress(Exception):
         client.close(timeout=1)
-    if cluster is not None:  # its workers are busy in Python calls: end the processes we started
+    if cluster is not None:  # the worker processes this command started, and only those
         for nanny in list(cluster.workers.values()):
             with contextlib.suppress(Exception):
                 os.kill(nanny.process.process.pid, signal.SIGKILL)
-    if cluster is not None:
         with contextlib.suppress(Exception):
             cluster.close(timeout=1)
 
@@ -204,7 +205,8 @@ def _workers_but(client, avoid: str | None) -> dict[str, Any]:
 
 
 def _submit(client, todo: list[dict[str, Any]], results_path: Path,
-            log: Callable[[str], None], finished: dict[str, dict[str, Any]]) -> None:
+            log: Callable[[str], None], finished: dict[str, dict[str, Any]],
+            futures: dict[Any, tuple[dict[str, Any], int]]) -> None:
     """Run ``todo``; a task whose worker died under it runs once more on another worker
     (:data:`CRASH_ATTEMPTS`), and is the implementation's ``crash`` only if it dies
     again; one lost before it started is resubmitted (:data:`MAX_REQUEUE`), then ``lost``."""
@@ -217,7 +219,7 @@ def _submit(client, todo: list[dict[str, Any]], results_path: Path,
                              key=f"optics-{t['id']}-{run[:8]}-{attempt}",
                              **_workers_but(client, avoid))
 
-    futures = {submit(t, 0): (t, 0) for t in todo}
+    futures.update({submit(t, 0): (t, 0) for t in todo})
     died: dict[str, list[str]] = {}  # task id -> workers that died while running it
     requeued: Counter[str] = Counter()  # task id -> losses before it started
     pending = as_completed(list(futures))
