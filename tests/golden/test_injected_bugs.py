@@ -14,6 +14,8 @@ from reference_tracer.povray import golden
 
 from .injected import BUGS, FAMILIES
 
+pytestmark = pytest.mark.slow
+
 CASES = {c.name: c for c in golden.read_manifest().cases}
 
 

@@ -76,6 +76,7 @@ def test_oracle_is_independent_of_the_tracer():
     assert imported <= {"__future__", "math", "tomllib", "dataclasses", "pathlib", "numpy"}
 
 
+@pytest.mark.slow
 def test_masked_cases_compare_their_feature_pixels_with_the_oracle():
     for name in ("spot_linear", "attenuation_general", "filter_object"):
         r = golden.check_case(CASES[name], povray=False)

@@ -54,6 +54,7 @@ def test_contacts_do_not_depend_on_shading(monkeypatch):
     assert np.array_equal(contact_pixels(_scene("reference")).flags, before)
 
 
+@pytest.mark.slow
 def test_every_excluded_pixel_is_justified_and_the_count_is_recorded():
     for name in ("reference", "shadow_two", "mirrors_60", "mirrors_30"):
         c = CASES[name]
