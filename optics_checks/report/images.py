@@ -103,10 +103,36 @@ def diff_ticks(top: float, floor: float = 1e-7) -> list[tuple[float, str]]:
     return ticks
 
 
+#: OpenMP threads of FLIP's own (vendored) libgomp, unless ``OMP_NUM_THREADS`` is set:
+#: one, because on the shared 2-vCPU machine its spinning pool made each call ~7x slower
+#: (2.3–3.7 s against 0.39–0.83 s per 96×72 pair; 3 alternating runs of 3 calls, load ~26).
+FLIP_THREADS = "1"
+
+
+def _flip():
+    """``flip_evaluator``, its OpenMP pool sized at load time (libgomp reads
+    ``OMP_NUM_THREADS`` once, when the library loads); the environment is restored."""
+    import sys
+
+    if "flip_evaluator" in sys.modules:
+        return sys.modules["flip_evaluator"]
+    import os
+
+    unset = "OMP_NUM_THREADS" not in os.environ
+    if unset:
+        os.environ["OMP_NUM_THREADS"] = FLIP_THREADS
+    try:
+        import flip_evaluator
+    finally:
+        if unset:
+            os.environ.pop("OMP_NUM_THREADS", None)
+    return flip_evaluator
+
+
 def flip_available() -> bool:
     """True when ``flip_evaluator`` imports."""
     try:
-        import flip_evaluator  # noqa: F401
+        _flip()
     except ImportError:
         return False
     return True
@@ -114,8 +140,7 @@ def flip_available() -> bool:
 
 def flip_hdr(reference: np.ndarray, test: np.ndarray) -> tuple[np.ndarray, float]:
     """FLIP in HDR mode with pinned exposures: magma error map (H, W, 3) and mean error."""
-    import flip_evaluator as flip
-
+    flip = _flip()
     ref = np.ascontiguousarray(np.clip(np.nan_to_num(reference), 0.0, None), dtype=np.float32)
     tst = np.ascontiguousarray(np.clip(np.nan_to_num(test), 0.0, None), dtype=np.float32)
     err, mean, _ = flip.evaluate(ref, tst, "HDR", parameters=dict(FLIP_HDR_PARAMETERS))
