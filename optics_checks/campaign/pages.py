@@ -8,6 +8,7 @@ appear with status ``error`` and the task's outcome as message.
 from __future__ import annotations
 
 import html
+import shlex
 from typing import Any
 
 from ..report.html import CSS, render_page
@@ -22,6 +23,14 @@ def slug(name: str) -> str:
     return s or "_"
 
 
+def reproduce(impl: ImplSpec, check: str, seeds: list[int] | None) -> str:
+    """The command that reruns one check of a task (with the task's seed set)."""
+    cmd = ["optics-checks", "run", "--impl", impl.describe(), "--only", check]
+    if seeds:
+        cmd += ["--seeds", ",".join(map(str, seeds))]
+    return shlex.join(cmd)
+
+
 def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
     """The report page of one implementation over its campaign tasks."""
     results, base = [], None
@@ -30,7 +39,8 @@ def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
         if row["status"] == "done":
             base = base or row["record"]
             for r in row["record"]["results"]:
-                results.append({**r, "name": r["name"] + suffix})
+                results.append({"reproduce": reproduce(impl, r["name"], row["seeds"]), **r,
+                                "name": r["name"] + suffix})
         else:
             for name in row["checks"]:
                 results.append({"name": name + suffix, "group": row["group"],
@@ -38,7 +48,8 @@ def implementation_page(impl: ImplSpec, rows: list[dict[str, Any]]) -> str:
                                 "worst_error": None, "bound": None, "bound_kind": "forward",
                                 "counterexample": None, "cases": 0, "seconds": 0.0,
                                 "message": f"{row['status']}: {row['message']}",
-                                "details": None})
+                                "details": None,
+                                "reproduce": reproduce(impl, name, row["seeds"])})
     counts = {s: sum(r["status"] == s for r in results) for s in STATUSES}
     record = {"schema": SCHEMA, "schema_version": SCHEMA_VERSION, "implementation": impl.name,
               "spec": impl.describe(), "dtype": base["dtype"] if base else "unknown",
@@ -67,22 +78,34 @@ def _cell(entry: dict[str, Any]) -> tuple[str, str]:
     return "passed", f"{entry['passed']}/{total}"
 
 
+def _column_head(campaign: Campaign, group: str, seed_set: Any) -> str:
+    if seed_set == "":
+        return f"<th>{html.escape(group)}</th>"
+    seeds = campaign.seeds[seed_set] if campaign.seeds and seed_set < len(campaign.seeds) \
+        else ()
+    return (f"<th>{html.escape(group)}<br><small>seeds #{seed_set} "
+            f"{html.escape(str(list(seeds)))}</small></th>")
+
+
 def grid_page(campaign: Campaign, summary: list[dict[str, Any]]) -> str:
-    """``index.html``: one row per implementation, one column per group."""
-    groups = list(dict.fromkeys(e["group"] for e in summary))
-    by = {(e["implementation"], e["group"]): e for e in summary}
-    head = "".join(f"<th>{html.escape(g)}</th>" for g in groups)
+    """``index.html``: one row per implementation, one column per group and seed set (a
+    failed seed set never hides a passing one)."""
+    cols = list(dict.fromkeys((e["group"], e.get("seed_set", "")) for e in summary))
+    groups = list(dict.fromkeys(g for g, _ in cols))
+    by = {(e["implementation"], e["group"], e.get("seed_set", "")): e for e in summary}
+    head = "".join(_column_head(campaign, g, k) for g, k in cols)
     body = []
     for impl in campaign.implementations:
         cells = []
-        for g in groups:
-            e = by.get((impl.name, g))
+        for g, k in cols:
+            e = by.get((impl.name, g, k))
             if e is None:
                 cells.append("<td>–</td>")
                 continue
             cls, text = _cell(e)
             title = ", ".join(f"{c} {e[c]}" for c in COUNT_COLUMNS if e[c])
-            cells.append(f'<td data-group="{html.escape(g)}" data-status="{cls}" '
+            seed_attr = "" if k == "" else f' data-seed-set="{k}"'
+            cells.append(f'<td data-group="{html.escape(g)}"{seed_attr} data-status="{cls}" '
                          f'title="{html.escape(title)}"><span class="status {cls}">'
                          f"{html.escape(text)}</span></td>")
         name = html.escape(impl.name)
@@ -92,7 +115,8 @@ def grid_page(campaign: Campaign, summary: list[dict[str, Any]]) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <title>campaign {html.escape(campaign.name)}</title><style>{CSS}</style></head>
 <body><header><h1>campaign: {html.escape(campaign.name)}</h1>
-<div>{len(campaign.implementations)} implementations × {len(groups)} groups;
+<div>{len(campaign.implementations)} implementations × {len(groups)} groups
+({len(cols)} columns: one per seed set of a statistical group);
 cells count checks (passed/total), or name the task's failure</div></header>
 <main><h2>Results</h2>
 <table id="grid"><thead><tr><th>implementation</th>{head}</tr></thead><tbody>

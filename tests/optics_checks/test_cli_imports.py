@@ -7,6 +7,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 PROBE = textwrap.dedent("""
     import json, sys
     from optics_checks.cli import _parser, main
@@ -35,6 +37,7 @@ def test_building_the_parser_imports_no_tracer_module(tmp_path):
     assert probe(tmp_path)["after_parser"] == []
 
 
+@pytest.mark.slow
 def test_run_never_imports_the_implementation_in_its_own_process(tmp_path):
     out = probe(tmp_path, "run", "--impl", "tiny_impl", "--only", "reflection")
     mods = out["modules"]
@@ -44,6 +47,7 @@ def test_run_never_imports_the_implementation_in_its_own_process(tmp_path):
     assert [m for m in mods if m.startswith("optics_checks.checks")]
 
 
+@pytest.mark.slow
 def test_the_reference_tracer_runs_in_the_child_only(tmp_path):
     out = probe(tmp_path, "run", "--impl", "reference", "--only", "reflection")
     assert out["code"] == 0

@@ -7,8 +7,12 @@ import io
 import json
 from html.parser import HTMLParser
 
+import pytest
+
 from optics_checks.campaign.config import load_campaign
 from optics_checks.campaign.runner import read_results, run_campaign
+
+pytestmark = pytest.mark.slow
 
 
 def _expected() -> dict:
@@ -44,7 +48,8 @@ EXPECTED = _expected()
 def _table(out):
     rows = list(csv.DictReader(io.StringIO((out / "summary.csv").read_text())))
     return {(r["implementation"], r["group"]): {k: int(v) for k, v in r.items()
-                                                if k not in ("implementation", "group")
+                                                if k not in ("implementation", "group",
+                                                             "seed_set")
                                                 and int(v)} for r in rows}
 
 
