@@ -22,8 +22,23 @@ ANGLE_BANDS = {
     "grazing": (1e-9, 1e-2, "log"),
 }
 
+#: Closeness exponents of every near-special-point sweep: ``10^-k`` for k = 1..15.
+APPROACH_EXPONENTS = tuple(range(1, 16))
+
+
+def approach(x0: float, sides: tuple[int, ...] = (-1, 1),
+             exponents: tuple[int, ...] = APPROACH_EXPONENTS) -> np.ndarray:
+    """``x0 ± 10^-k`` for every ``k`` of ``exponents``: a special point approached from
+    the given ``sides`` at every scale of closeness (float64, in order of ``k``).
+
+    The one generator of the near-special sweeps: ``η = 1 ± 10^-k``, the critical angle
+    ``± 10^-k``, sampler inputs within ``10^-k`` of 0 and 1, ``|d·n| = 10^-k``.
+    """
+    return np.array([x0 + sgn * 10.0 ** -k for k in exponents for sgn in sides])
+
+
 #: Offsets from the critical angle (radians) on both sides, from far to very close.
-CRITICAL_OFFSETS = tuple(10.0**-k for k in range(1, 13))
+CRITICAL_OFFSETS = tuple(approach(0.0, sides=(1,)))
 
 
 def random_unit(rng: np.random.Generator, count: int) -> np.ndarray:
@@ -98,3 +113,46 @@ def cosines(seed: int = 20260614, per_band: int = 30) -> np.ndarray:
     rng = np.random.default_rng(seed)
     theta = np.concatenate([band_angles(b, per_band, rng) for b in ANGLE_BANDS])
     return np.concatenate([[0.0, 1.0], np.cos(theta)])
+
+
+#: Cosines of incidence of the near-η = 1 sweep: 30°, 60°, 80°, 89°, 89.99°, normal
+#: incidence, ``10^-k`` (k = 1..15) and exactly grazing.
+NEAR_ONE_COSINES = (*np.cos(np.radians([30.0, 60.0, 80.0, 89.0, 89.99])), 1.0,
+                    *approach(0.0, sides=(1,)), 0.0)
+#: ``η > 1`` whose critical angle is approached at ``± 10^-k`` in the near-η = 1 sweep.
+NEAR_ONE_CRITICAL = (*approach(1.0, sides=(1,), exponents=(1, 3, 5, 7, 9, 11, 13, 15)), 1.5)
+
+
+def _toward(cos_i: np.ndarray, tilted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(d, n)`` at the given cosines of incidence: ``n = e_z`` (then ``d·n = −cos θi``
+    exactly) or, where ``tilted``, ``n = (0, 0.6, 0.8)``; the tangent is ``e_x``."""
+    n = np.where(tilted[:, None], [0.0, 0.6, 0.8], [0.0, 0.0, 1.0])
+    s = np.sqrt((1.0 - cos_i) * (1.0 + cos_i))
+    d = s[:, None] * np.array([1.0, 0.0, 0.0]) - cos_i[:, None] * n
+    return d, n
+
+
+def near_special_incidences() -> tuple[np.ndarray, np.ndarray]:
+    """``(cos θi, η)`` approaching η = 1 and the critical angle from both sides.
+
+    ``η = 1 ± 10^-k`` (k = 1..15, and 1) at every cosine of :data:`NEAR_ONE_COSINES`
+    (grazing down to ``cos θi = 10^-15`` and 0), and ``θc ± 10^-k`` for the ``η`` of
+    :data:`NEAR_ONE_CRITICAL` (where the angle stays in [0, 90°]).
+    """
+    etas = (*approach(1.0), 1.0)
+    cos_i = [np.array(NEAR_ONE_COSINES)] * len(etas)
+    eta = [np.full(len(NEAR_ONE_COSINES), e) for e in etas]
+    for e in NEAR_ONE_CRITICAL:
+        theta = np.arcsin(1.0 / e) + approach(0.0)
+        theta = theta[(theta >= 0) & (theta <= np.pi / 2)]
+        cos_i.append(np.cos(theta))
+        eta.append(np.full(len(theta), e))
+    return np.concatenate(cos_i), np.concatenate(eta)
+
+
+def near_special_refraction_cases() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(d, n, η)`` of :func:`near_special_incidences`; rows alternate between an axis
+    normal and a tilted one."""
+    c, e = near_special_incidences()
+    d, n = _toward(c, np.arange(len(c)) % 2 == 1)
+    return d, n, e

@@ -29,11 +29,9 @@ def sin_between(v: np.ndarray, n: np.ndarray) -> np.ndarray:
     return norm(np.cross(v, n)) / (norm(v) * norm(n))
 
 
-@functools.lru_cache(maxsize=4)
-def refraction_table(dtype_name: str) -> dict[str, np.ndarray]:
-    """Refraction cases rounded to ``dtype`` and their exact answers (cached per dtype)."""
-    dt = np.dtype(dtype_name)
-    d, n, eta = cases.refraction_cases()
+def _refraction_answers(d: np.ndarray, n: np.ndarray, eta: np.ndarray, dt: np.dtype
+                        ) -> dict[str, np.ndarray]:
+    """Cases rounded to ``dt`` with their exact (mpmath) answers, read-only."""
     d, n, eta = round_to(dt, d), round_to(dt, n), round_to(dt, eta)
     t, cos_t, k, cos_i = oracle.refract_exact(d, n, eta)
     # Rounding to float32 can carry a grazing d (cos θi ~ 1e-9) across the surface, out of
@@ -46,6 +44,18 @@ def refraction_table(dtype_name: str) -> dict[str, np.ndarray]:
     for v in out.values():
         v.setflags(write=False)
     return out
+
+
+@functools.lru_cache(maxsize=4)
+def refraction_table(dtype_name: str) -> dict[str, np.ndarray]:
+    """Refraction cases rounded to ``dtype`` and their exact answers (cached per dtype)."""
+    return _refraction_answers(*cases.refraction_cases(), np.dtype(dtype_name))
+
+
+@functools.lru_cache(maxsize=4)
+def near_special_refraction_table(dtype_name: str) -> dict[str, np.ndarray]:
+    """:func:`optics_checks.cases.near_special_refraction_cases`, rounded, with answers."""
+    return _refraction_answers(*cases.near_special_refraction_cases(), np.dtype(dtype_name))
 
 
 def tir_band(eta: np.ndarray, u: float) -> np.ndarray:

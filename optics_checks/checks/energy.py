@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .. import cases, oracle
-from ..protocol import Subject
+from ..protocol import Subject, round_to
 from ..registry import check
 from ..results import Outcome, worst_case
 from ._common import forward_bound, forward_or_backward, tagged, tir_band, worst_tagged
@@ -80,9 +80,14 @@ def fresnel_bound(cos_i: np.ndarray, cos_t: np.ndarray, eta: np.ndarray, u: floa
     return C_FRESNEL * u * (1.0 + sens * (1.0 + eta * eta) / ct)
 
 
+def _fresnel_answers(cos_i: np.ndarray, eta: np.ndarray, dt: np.dtype) -> dict[str, np.ndarray]:
+    cos_i, eta = round_to(dt, cos_i), round_to(dt, eta)
+    R, T, cos_t, k = oracle.fresnel_exact(cos_i, eta)
+    return {"cos_i": cos_i, "eta": eta, "R": R, "T": T, "cos_t": cos_t, "k": k}
+
+
 @functools.lru_cache(maxsize=4)
 def _energy_table(dtype_name: str) -> dict[str, np.ndarray]:
-    dt = np.dtype(dtype_name)
     c = cases.cosines()
     rng = np.random.default_rng(7)
     cs, es = [], []
@@ -91,10 +96,12 @@ def _energy_table(dtype_name: str) -> dict[str, np.ndarray]:
         cc = np.concatenate([c, extra])
         cs.append(cc)
         es.append(np.full(len(cc), eta))
-    cos_i = np.concatenate(cs).astype(dt).astype(np.float64)
-    eta = np.concatenate(es).astype(dt).astype(np.float64)
-    R, T, cos_t, k = oracle.fresnel_exact(cos_i, eta)
-    return {"cos_i": cos_i, "eta": eta, "R": R, "T": T, "cos_t": cos_t, "k": k}
+    return _fresnel_answers(np.concatenate(cs), np.concatenate(es), np.dtype(dtype_name))
+
+
+@functools.lru_cache(maxsize=4)
+def _near_special_table(dtype_name: str) -> dict[str, np.ndarray]:
+    return _fresnel_answers(*cases.near_special_incidences(), np.dtype(dtype_name))
 
 
 @check("fresnel_golden", "energy", {"fresnel"},
@@ -144,11 +151,7 @@ def _fresnel_backward(cos_i: np.ndarray, eta: np.ndarray, r: np.ndarray, dtype: 
     return np.where(np.isfinite(r), err, np.inf), np.full(len(r), C_FRESNEL * u)
 
 
-@check("fresnel_energy", "energy", {"fresnel"},
-       "R + T = 1, T from the transmission amplitudes with the flux factor; R = 1 under TIR "
-       "(forward bound, else backward: R exact for inputs within K ulps)")
-def fresnel_energy(s: Subject) -> Outcome:
-    tab = _energy_table(s.dtype.name)
+def _energy_outcome(s: Subject, tab: dict[str, np.ndarray]) -> Outcome:
     c, eta = tab["cos_i"], tab["eta"]
     with np.errstate(all="ignore"):
         r = s.fresnel(c, eta)
@@ -159,6 +162,20 @@ def fresnel_energy(s: Subject) -> Outcome:
     return worst_tagged(err, bound, kind,
                         {"cos_i": c, "eta": eta, "R": r, "T_exact": tab["T"], "R_exact": tab["R"]},
                         "|R + T − 1|")
+
+
+@check("fresnel_energy", "energy", {"fresnel"},
+       "R + T = 1, T from the transmission amplitudes with the flux factor; R = 1 under TIR "
+       "(forward bound, else backward: R exact for inputs within K ulps)")
+def fresnel_energy(s: Subject) -> Outcome:
+    return _energy_outcome(s, _energy_table(s.dtype.name))
+
+
+@check("fresnel_near_special", "energy", {"fresnel"},
+       "R + T = 1 as fresnel_energy at η = 1 ± 10^-k (k = 1..15) for cos θi from 1 down to "
+       "10^-15 and 0, and at the critical angle ± 10^-k")
+def fresnel_near_special(s: Subject) -> Outcome:
+    return _energy_outcome(s, _near_special_table(s.dtype.name))
 
 
 @check("fresnel_reciprocity", "energy", {"fresnel"},

@@ -5,7 +5,7 @@ reflecting twice gives d.
 inputs; it is the check that rejects a retro-reflector ``−d`` (which satisfies the four
 laws) and answers that are wrong only near grazing incidence. The four property checks
 stay: they say *which* law a wrong answer breaks. The cases are the refraction table plus
-grazing cases down to ``|d·n|`` ∈ {0, 1e-300, 1e-17, 1e-12, 1e-9, 1e-6} and exactly
+grazing cases at ``|d·n|`` = 10^-k (k = 1..15), 1e-17, 1e-300 and 0, and exactly
 along the normal.
 """
 
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .. import oracle
+from .. import cases, oracle
 from ..protocol import Subject, round_to
 from ..registry import check
 from ..results import Outcome
@@ -26,8 +26,9 @@ from ._common import dot, norm, refraction_table, tagged, unit, worst_case
 #: the inputs are unit only to within ~2u.
 C_REFLECT = 32.0
 
-#: ``|d·n|`` of the grazing cases (0 and 1e-300 exactly representable as such).
-GRAZING_COS = (0.0, 1e-300, 1e-17, 1e-12, 1e-9, 1e-6)
+#: ``|d·n|`` of the grazing cases: 0, 1e-300, 1e-17 and ``10^-k`` for k = 1..15 (the
+#: near-special generator :func:`optics_checks.cases.approach` at 0, from above).
+GRAZING_COS = (0.0, 1e-300, 1e-17, *map(float, cases.approach(0.0, sides=(1,))))
 
 
 def grazing_cases(seed: int = 20261215) -> tuple[np.ndarray, np.ndarray]:

@@ -19,9 +19,11 @@ from ._common import (
     dot,
     forward_bound,
     forward_or_backward,
+    near_special_refraction_table,
     norm,
     refraction_table,
     sin_between,
+    tagged,
     tir_band,
     unit,
     worst_tagged,
@@ -121,13 +123,10 @@ def _snell_backward(tab: dict[str, np.ndarray], t: np.ndarray, tir: np.ndarray,
     return err, spread + slack
 
 
-@check("snell_oracle", "snell", {"refract"},
-       "t agrees with the mpmath oracle within C·u·(1 + η + (1 + η²)/cos θt) (forward), "
-       "else is the exact t of inputs within K ulps (backward; near-critical rows included)")
-def snell_oracle(s: Subject) -> Outcome:
-    tab = refraction_table(s.dtype.name)
-    t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
-    m = tab["k"] > 0  # exactly transmitted (the exact TIR rows are tir_condition's)
+def _oracle_outcome(s: Subject, tab: dict[str, np.ndarray], t: np.ndarray, tir: np.ndarray
+                    ) -> Outcome:
+    """``t`` against the oracle on the exactly transmitted rows: forward, else backward."""
+    m = tab["k"] > 0  # exactly transmitted (the exact TIR rows are the TIR flag's)
     sub = {k: v[m] for k, v in tab.items()}
     eta, ct = sub["eta"], sub["cos_t"]
     with np.errstate(all="ignore"):
@@ -142,26 +141,51 @@ def snell_oracle(s: Subject) -> Outcome:
                          "t_exact": sub["t"], "cos_t_exact": ct}, "|t − t_exact|")
 
 
-@check("tir_condition", "tir", {"refract"},
-       "tir is reported exactly when η sin θi > 1 (outside the rounding band)")
-@forward_bound
-def tir_condition(s: Subject) -> Outcome:
-    tab = refraction_table(s.dtype.name)
-    t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
+def _tir_outcome(s: Subject, tab: dict[str, np.ndarray], t: np.ndarray, tir: np.ndarray
+                 ) -> Outcome:
+    """The TIR flag against the exact sign of ``k`` outside the rounding band; transmitted
+    directions must be finite."""
     k, eta = tab["k"], tab["eta"]
     band = tir_band(eta, s.u)
     clear = np.abs(k) > band
     wrong = clear & (tir != (k < 0))
     err = np.where(wrong, np.abs(k), 0.0)[clear]
     rows = {"d": tab["d"], "n": tab["n"], "eta": eta, "tir": tir, "k_exact": k}
-    out = worst_case(err, band[clear], {a: v[clear] for a, v in rows.items()},
-                     "|1 − η² sin²θi| of a misclassified case")
+    out = tagged(worst_case(err, band[clear], {a: v[clear] for a, v in rows.items()},
+                            "|1 − η² sin²θi| of a misclassified case"), "forward")
     nan = clear & ~tir & ~np.all(np.isfinite(t), axis=1)
     if nan.any():
         i = int(np.flatnonzero(nan)[0])
         out.passed = False
         out.message += f"; {int(nan.sum())} transmitted directions are not finite (e.g. case {i})"
     return out
+
+
+@check("snell_oracle", "snell", {"refract"},
+       "t agrees with the mpmath oracle within C·u·(1 + η + (1 + η²)/cos θt) (forward), "
+       "else is the exact t of inputs within K ulps (backward; near-critical rows included)")
+def snell_oracle(s: Subject) -> Outcome:
+    tab = refraction_table(s.dtype.name)
+    t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
+    return _oracle_outcome(s, tab, t, tir)
+
+
+@check("tir_condition", "tir", {"refract"},
+       "tir is reported exactly when η sin θi > 1 (outside the rounding band)")
+def tir_condition(s: Subject) -> Outcome:
+    tab = refraction_table(s.dtype.name)
+    t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
+    return _tir_outcome(s, tab, t, tir)
+
+
+@check("snell_near_special", ("snell", "tir"), {"refract"},
+       "η = 1 ± 10^-k (k = 1..15) at every incidence down to cos θi = 10^-15 and 0, and the "
+       "critical angle ± 10^-k: t against the oracle (forward, else backward) and the TIR flag")
+def snell_near_special(s: Subject) -> Outcome:
+    tab = near_special_refraction_table(s.dtype.name)
+    with np.errstate(all="ignore"):
+        t, tir = s.refract(tab["d"], tab["n"], tab["eta"])
+    return combine(_oracle_outcome(s, tab, t, tir), _tir_outcome(s, tab, t, tir))
 
 
 #: Relative indices (> 1) whose critical angle is located by bisection.

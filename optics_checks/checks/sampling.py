@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from .. import cases
 from ..protocol import Subject
 from ..registry import SkipCheck, check, statistical_test_count
 from ..results import Outcome, combine, worst_case
@@ -415,16 +416,72 @@ def _interior_u(s: Subject, h: float) -> np.ndarray:
     return s.exact(u)
 
 
+#: Distances from the edges of [0, 1) of the edge points of the Jacobian check: the
+#: near-special generator at 0 (``10^-k``, k = 1..15), each coordinate toward 0 and 1.
+EDGE_DISTANCES = cases.approach(0.0, sides=(1,))
+#: Nearest distance to an edge judged, in units of the unit roundoff (float64: 10^-15
+#: is judged, float32: down to 10^-6).
+EDGE_RESOLUTION = 8.0
+
+
+def _edge_u(s: Subject) -> tuple[np.ndarray, np.ndarray]:
+    """Points with one coordinate within ``10^-k`` of 0 or 1 (the other interior), and per
+    point and axis the step: ``min(h, distance/8)`` so the stencil stays inside [0, 1)."""
+    h = _steps(s.dtype)
+    rng = np.random.default_rng(515151)
+    rows, steps = [], []
+    for axis in (0, 1):
+        for near in (0.0, 1.0):
+            # u is uniform on [0, 1) with absolute resolution u_dtype: an input error of
+            # a few u is backward error (z = 1 − 2u₁ itself rounds by u), so points nearer
+            # an edge than EDGE_RESOLUTION·u are not judged
+            for dist in EDGE_DISTANCES[EDGE_DISTANCES >= EDGE_RESOLUTION * s.u]:
+                p = rng.uniform(4 * h, 1 - 4 * h, 2)
+                p[axis] = dist if near == 0.0 else 1.0 - dist
+                st = np.full(2, h)
+                st[axis] = min(h, dist / 8)
+                rows.append(p)
+                steps.append(st)
+    return s.exact(np.array(rows)), np.array(steps)
+
+
+def _stencil(s: Subject, u: np.ndarray, steps: np.ndarray) -> tuple[list, np.ndarray]:
+    """The 8 rounded stencil points ``u ± k·h_j e_j`` (k = 1, 2) and the rows whose
+    stencil is inside [0, 1) with distinct rounded points (float32 rounds 1 − 10^-8 to 1)."""
+    pts = [s.exact(u + k * steps * e) for k in (1, -1, 2, -2) for e in np.eye(2)]
+    ok = np.ones(len(u), dtype=bool)
+    for p in pts:
+        ok &= np.all((p >= 0) & (p < 1), axis=1)
+    for i, j in ((0, 0), (1, 1), (4, 0), (5, 1)):
+        ok &= pts[i][:, j] > pts[i + 2][:, j]
+    return pts, ok
+
+
+def _warp_multiplicity(jac: np.ndarray) -> int:
+    """``k`` when the area element is ``k·4π`` (k ≥ 2 an integer) at 90 % of the points
+    (a k-to-1 warp, e.g. φ = 4πu₂), else 1."""
+    ratio = jac / (4 * np.pi)
+    k = int(round(float(np.median(ratio)))) if len(ratio) else 1
+    if k >= 2 and np.mean(np.abs(ratio - k) <= SMOOTH_AGREEMENT * k) >= 0.9:
+        return k
+    return 1
+
+
 @check("sampling_jacobian", "sampling", {"sample_sphere"},
-       "area-preserving pointwise: |∂v/∂u₁ × ∂v/∂u₂| = 4π at 4096 interior points by central "
-       "differences (forward bound from the step and u, truncation checked by Richardson); "
-       "'not a smooth warp' is reported as such")
+       "area-preserving pointwise: |∂v/∂u₁ × ∂v/∂u₂| = 4π at 4096 interior points and at "
+       "points within 10^-k (k = 1..15) of each edge of [0, 1)² by central differences "
+       "(forward bound from the step and u, truncation checked by Richardson); a k-to-1 "
+       "warp (|J| = k·4π) and 'not a smooth warp' are named as such")
 def sampling_jacobian(s: Subject) -> Outcome:
     h = _steps(s.dtype)
-    u = _interior_u(s, h)
-    m = len(u)
-    e1, e2 = np.array([1.0, 0.0]), np.array([0.0, 1.0])
-    pts = [s.exact(u + k * h * e) for k in (1, -1, 2, -2) for e in (e1, e2)]
+    inner = _interior_u(s, h)
+    edge, edge_steps = _edge_u(s)
+    u = np.concatenate([inner, edge])
+    steps = np.concatenate([np.full(inner.shape, h), edge_steps])
+    pts, inside = _stencil(s, u, steps)
+    u, pts = u[inside], [p[inside] for p in pts]
+    m, n_inner = len(u), len(inner)
+    is_edge = np.arange(m) >= n_inner
     with np.errstate(all="ignore"):
         v = s.sample_sphere(np.concatenate(pts)).reshape(8, m, 3)
     if not np.all(np.isfinite(v)):
@@ -441,11 +498,21 @@ def sampling_jacobian(s: Subject) -> Outcome:
         jac_2h = np.linalg.norm(np.cross(D1, D2), axis=1)
         disagreement = np.abs(jac_h - jac_2h)
         smooth = np.isfinite(disagreement) & (disagreement <= SMOOTH_AGREEMENT * 4 * np.pi)
-    if np.count_nonzero(smooth) < SMOOTH_FRACTION * m:
+    if np.count_nonzero(smooth[~is_edge]) < SMOOTH_FRACTION * n_inner:
         raise SkipCheck(f"not a smooth warp: the h = {h:g} and 2h difference quotients of "
                         f"the area element disagree by more than {SMOOTH_AGREEMENT:g}·4π at "
-                        f"{m - int(np.count_nonzero(smooth))} of {m} interior points (e.g. a "
-                        "rejection sampler); the statistical tests decide")
+                        f"{n_inner - int(np.count_nonzero(smooth[~is_edge]))} of {n_inner} "
+                        "interior points (e.g. a rejection sampler); the statistical tests "
+                        "decide")
+    k = _warp_multiplicity(jac_h[smooth & ~is_edge])
+    if k > 1:
+        return Outcome(False, float(np.median(jac_h[smooth])), 4 * np.pi,
+                       {"area_element_median": float(np.median(jac_h[smooth])),
+                        "multiplicity": k}, m,
+                       f"a {k}-to-1 warp: |∂v/∂u₁ × ∂v/∂u₂| = {k}·4π at the interior points "
+                       f"(e.g. an azimuth 2π·{k}·u₂); area-uniform in law, but the protocol "
+                       "requires a one-to-one warp (stratified and low-discrepancy sets rely "
+                       "on it)")
     # rounding: each sample is off by ~C u, so each difference quotient by 2 C u/Δ
     rounding = C_JACOBIAN * s.u * 2 * (np.linalg.norm(d1, axis=1) / du[1]
                                        + np.linalg.norm(d2, axis=1) / du[0])
@@ -455,6 +522,7 @@ def sampling_jacobian(s: Subject) -> Outcome:
     out = worst_case(err[keep] / (4 * np.pi), bound[keep] / (4 * np.pi),
                      {"u": u[keep], "area_element": jac_h[keep], "area_element_2h": jac_2h[keep]},
                      "relative |J − 4π|")
-    out.message += (f" (step h = {h:g}; {m - int(keep.sum())} of {m} points at a kink or "
-                    "seam excluded)")
+    n_edge = int(np.count_nonzero(is_edge & keep))
+    out.message += (f" (step h = {h:g}; {n_edge} points within 10^-k of an edge; "
+                    f"{m - int(keep.sum())} of {m} points at a kink or seam excluded)")
     return tagged(out, "forward")
