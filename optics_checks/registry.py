@@ -33,6 +33,7 @@ CHECK_MODULES = (
     "optics_checks.checks.sampling",
     "optics_checks.checks.roots",
     "optics_checks.checks.intersections",
+    "optics_checks.checks.batches",
     "optics_checks.checks.mirrors",
     "optics_checks.checks.render",
     "optics_checks.checks.render_shadow",

@@ -141,3 +141,114 @@ def intersect_random_rays(s: Subject) -> Outcome:
     if unsupported:
         out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
     return tagged(out, "forward")
+
+
+#: Scene scales of :func:`intersect_scale`: powers of two from 2⁻⁴⁰ ≈ 9e-13 to 2⁴⁰ ≈ 1.1e12,
+#: so that scaling the rounded inputs is exact and the exact answer scales exactly (t·s).
+SCALE_EXPONENTS = tuple(range(-40, 41, 10))
+#: Distances to the hit, relative to the object's size: 1e-12 .. 1e8.
+HIT_DISTANCES = tuple(10.0 ** k for k in range(-12, 9, 2))
+#: Largest position error (the bound, relative to the object's size) at which a hit is
+#: still tested: farther, the dtype cannot say where on the object the ray lands (float32
+#: from 1e8 away: ±6 sizes), so only distances with C·u·(t + 1) ≤ 1e-3 are drawn.
+RESOLVED = 1e-3
+
+
+def _scaled(shape: dict, s: float) -> dict:
+    fields = oracles.oracle(shape["shape"]).fields
+    return {k: ((np.asarray(v) * s).tolist() if fields.get(k) in oracles.SIZED else v)
+            for k, v in shape.items()}
+
+
+@functools.lru_cache(maxsize=2)
+def _scale_table(dtype_name: str) -> list[dict]:
+    """Per shape at scale 1: rays ``o = p − t·d`` toward exact surface points ``p`` at
+    every distance of :data:`HIT_DISTANCES`, rounded, with the exact nearest crossing and,
+    where that crossing is within the bound of ``t = 0`` (float32 at 1e-12), the next one
+    (either is right: the rounding of ``o`` decides the side)."""
+    from mpmath import mpf
+
+    from ..stability.spawned import _cone_dir, _magnitude
+
+    dt = np.dtype(dtype_name)
+    u = float(np.finfo(dt).eps) / 2
+    rng = np.random.default_rng(20261223)
+    out = []
+    for shape in _shapes(1.0):
+        shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
+                     float(round_to(dt, v)) if isinstance(v, float) else v)
+                 for k, v in shape.items()}
+        size = _magnitude(shape)
+        spec = oracles.oracle(shape["shape"])
+        o, d, rel = [], [], []
+        for _ in range(2):
+            p, n = spec.surface_point(shape, rng)
+            dv = np.asarray(_cone_dir(n, -1, rng))
+            pf = np.array([float(x) for x in p])
+            for t in HIT_DISTANCES:
+                if C_HIT * u * (t + 1) > RESOLVED:  # float32 beyond 1e2: hit or miss is luck
+                    continue
+                o.append(pf - t * size * dv)
+                d.append(dv)
+                rel.append(t)
+        o, d = round_to(dt, np.array(o)), round_to(dt, np.array(d))
+        t_ex, cos, alt = [], [], []
+        for i in range(len(o)):
+            t, c = oracles.nearest([shape], o[i], d[i])
+            x = max(float(np.max(np.abs(o[i]))), size)
+            bound = C_HIT * u * (t + x) * (1 + 1 / max(c, 1e-300)) if np.isfinite(t) else 0.0
+            t_ex.append(t)
+            cos.append(c)
+            alt.append(oracles.nearest([shape], o[i], d[i], t_min=mpf(bound))[0]
+                       if np.isfinite(t) and t <= bound else t)
+        out.append({"shape": shape, "size": size, "o": o, "d": d, "t_rel": np.array(rel),
+                    "t": np.array(t_ex), "cos": np.array(cos), "t_alt": np.array(alt)})
+    return out
+
+
+@check("intersect_scale", "intersections", {"intersect"},
+       "scale covariance: every shape but the torus scaled by s = 2^-40..2^40 (1e-12..1e12) "
+       "gives s·t, for hits at 1e-12..1e8 times the object's size (any fixed epsilon "
+       "fails at some scale), within C·u·(t* + X)·κ")
+def intersect_scale(s: Subject) -> Outcome:
+    errs, bounds = [], []
+    rows: dict[str, list] = {"shape": [], "scale": [], "t_relative": [], "o": [], "d": [],
+                             "t": [], "t_exact": []}
+    unsupported = set()
+    for b in _scale_table(s.dtype.name):
+        for e in SCALE_EXPONENTS:
+            sc = 2.0 ** e
+            try:
+                with np.errstate(all="ignore"):
+                    t = s.intersect(_scaled(b["shape"], sc), b["o"] * sc, b["d"])
+            except SkipCheck:
+                unsupported.add(b["shape"]["shape"])
+                break
+            t_ex, t_alt = b["t"] * sc, b["t_alt"] * sc
+            x = np.maximum(np.max(np.abs(b["o"]), axis=1), b["size"]) * sc
+            hit = np.isfinite(t_ex)
+            with np.errstate(invalid="ignore"):
+                err = np.where(hit, np.minimum(np.abs(t - t_ex), np.abs(t - t_alt)),
+                               np.where(np.isfinite(t), np.inf, 0.0))
+                err = np.where(hit & (t_alt == np.inf) & (t == np.inf), 0.0, err)
+            err = np.where(np.isnan(err), np.inf, err)
+            bound = C_HIT * s.u * (np.where(hit, t_ex, 0.0) + x) * (
+                1 + 1 / np.maximum(b["cos"], 1e-300))
+            errs.append(err)
+            bounds.append(bound)
+            k = len(t)
+            rows["shape"] += [b["shape"]["shape"]] * k
+            rows["scale"] += [sc] * k
+            rows["t_relative"] += list(b["t_rel"])
+            rows["o"] += list(b["o"] * sc)
+            rows["d"] += list(b["d"])
+            rows["t"] += list(t)
+            rows["t_exact"] += list(t_ex)
+    if not errs:
+        raise SkipCheck(f"the implementation intersects none of {sorted(unsupported)}")
+    out = worst_case(np.concatenate(errs), np.concatenate(bounds),
+                     {k: np.array(v, dtype=object if k == "shape" else None)
+                      for k, v in rows.items()}, "|t − s·t*|")
+    if unsupported:
+        out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
+    return tagged(out, "forward")

@@ -399,6 +399,15 @@ CASES += (
          "two parallel planes 1e-5·s apart, spawned across the gap at scales 1e-8..1e8",
          "mitsuba3 PR #1871; RTIOW #1297", "t to the neighbour plane", _SPAWN_BOUND,
          {"kind": "shell-plane"}),
+    Case("thin-shell-sphere-promise", "self_intersection",
+         "spherical shells at gaps 1e-8·P and the protocol's neighbour "
+         "distance 2·2048·u·P (float64 4.5e-13·P): an offset larger than promised leaks",
+         "optics_checks.protocol intersect_spawned; mitsuba3 PR #1871",
+         "t to the neighbour surface", _SPAWN_BOUND, {"kind": "shell-sphere-promise"}),
+    Case("thin-shell-plane-promise", "self_intersection",
+         "parallel planes at gaps 1e-8·P and at the protocol's neighbour distance",
+         "optics_checks.protocol intersect_spawned", "t to the neighbour plane",
+         _SPAWN_BOUND, {"kind": "shell-plane-promise"}),
     Case("acne-plane-grazing", "self_intersection",
          "shadow rays leaving a plane at 1e-2, 1e-4 and 1e-6 rad elevation: a re-hit of "
          "the plane itself is shadow acne", "mitsuba2 #171; mitsuba3 #219; "

@@ -31,7 +31,7 @@ C_POLY = 32.0
 C_HIT = 16.0
 C_REFR = 16.0
 C_NORM = 8.0
-C_SPAWN = 2048.0
+C_SPAWN = spawned.C_NEIGHBOUR
 
 
 def _record(case: Case, error: float, bound: float, u: float, status: str | None = None,
@@ -134,6 +134,16 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
                    unit="relative")
 
 
+def _ascending(case: Case, s: Subject, got: np.ndarray, rec: dict) -> dict:
+    """``rec``, or a failure when the finite roots of ``got`` are not in ascending order
+    (``solve_quadratic`` promises them sorted; the root matching itself is order-free)."""
+    fin = got[np.isfinite(got)]
+    if np.all(np.diff(fin) >= 0):
+        return rec
+    return _record(case, math.inf, 0.0, s.u, note=f"roots {got.tolist()} are not ascending "
+                   "(the protocol promises sorted roots)", reported=got.tolist())
+
+
 def _poly_family(s: Subject, family: str, degree: int) -> Outcome:
     cases = by_family(family)
     with np.errstate(over="ignore"):  # float32: cases 3, 19, 22, 24 overflow (reported n/a)
@@ -145,6 +155,9 @@ def _poly_family(s: Subject, family: str, degree: int) -> Outcome:
         with np.errstate(all="ignore"):
             got[finite] = solve(coeffs[finite])
     recs = [_poly_record(c, s, coeffs[i], got[i]) for i, c in enumerate(cases)]
+    if degree == 2:  # the protocol promises ascending roots: asserted, never sorted here
+        recs = [_ascending(c, s, got[i], r) for i, (c, r) in enumerate(zip(cases, recs,
+                                                                           strict=True))]
     # the cluster radius is a backward bound: how far the roots of coefficients within
     # C·u of the given ones can move (Wilkinson)
     return _outcome(recs, "relative root error", "backward")

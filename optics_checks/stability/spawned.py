@@ -29,6 +29,22 @@ SCALES = tuple(range(-8, 9, 2))
 GRAZING = (1e-3, 1e-6)
 #: Thickness of the thin shells, relative to the object size.
 SHELL = 1e-5
+#: The protocol's neighbour distance, in units of ``u·P`` (``P`` = the larger of the
+#: point's largest coordinate and the shape's): a surface farther than ``C_NEIGHBOUR·u·P``
+#: along the normal must be hit (the spawn offsets of pbrt, Wächter–Binder and the
+#: reference are 256–2048 u·P). ``checks.C_SPAWN`` is the same number.
+C_NEIGHBOUR = 2048.0
+#: Gaps of the promise sweep, relative to ``P``: ``10^-k`` (k = 8; the 1e-5 shells are
+#: cases of their own) where at least twice the promise (a ray within 60° of the normal
+#: sees the gap at most twice as far), and ``2·C_NEIGHBOUR·u`` itself (float64: 4.5e-13,
+#: float32: 2.4e-4). Each gap costs ~0.3 s of oracle time, hence two.
+PROMISE_EXPONENTS = (8,)
+
+
+def promise_gaps(dt: np.dtype) -> list[float]:
+    """Relative gaps of the ``*-promise`` shells for ``dt`` (see :data:`PROMISE_EXPONENTS`)."""
+    floor = 2 * C_NEIGHBOUR * float(np.finfo(dt).eps) / 2
+    return [g for g in (10.0 ** -k for k in PROMISE_EXPONENTS) if g >= floor] + [floor]
 
 
 def _rnd(dt: np.dtype, x):
@@ -99,10 +115,12 @@ def _batch(dt: np.dtype, group: list[dict], surface: int, pts: list, dirs: list)
     return {"shapes": group, "surface": surface, **_rays(dt, group, surface, pts, dirs)}
 
 
-def _shell_sphere(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator) -> list:
-    """Two concentric spheres ``SHELL·s`` apart, spawned across the gap from each side."""
+def _shell_sphere(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator,
+                  gap: float | None = None) -> list:
+    """Two concentric spheres ``SHELL·s`` (or ``gap``) apart, spawned across the gap from
+    each side."""
     inner = _round_shape(dt, {"shape": "sphere", "center": c.tolist(), "radius": s})
-    outer = dict(inner, radius=float(_rnd(dt, s * (1 + SHELL))))
+    outer = dict(inner, radius=float(_rnd(dt, s + (SHELL * s if gap is None else gap))))
     group, out = [inner, outer], []
     for surface, sign in ((0, 1), (1, -1)):
         pts = [_surface_point(group[surface], rng) for _ in range(2)]
@@ -111,11 +129,14 @@ def _shell_sphere(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generato
     return out
 
 
-def _shell_plane(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator) -> list:
-    """Two parallel planes ``SHELL·s`` apart, spawned across the gap from each side."""
+def _shell_plane(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator,
+                 gap: float | None = None) -> list:
+    """Two parallel planes ``SHELL·s`` (or ``gap``) apart, spawned across the gap from each
+    side."""
     n = _unit_np(rng.normal(size=3))
     a = _round_shape(dt, {"shape": "plane", "point": c.tolist(), "normal": n.tolist()})
-    b = _round_shape(dt, {"shape": "plane", "point": (c + SHELL * s * n).tolist(),
+    g = SHELL * s if gap is None else gap
+    b = _round_shape(dt, {"shape": "plane", "point": (c + g * n).tolist(),
                           "normal": a["normal"]})
     group, out = [a, b], []
     for surface, sign in ((0, 1), (1, -1)):
@@ -149,10 +170,19 @@ def _one_shape(kind: str):
     return build
 
 
+def _promise(shell):
+    """Shells at every gap of :func:`promise_gaps`, relative to ``P ≈ |c| + s``."""
+    def build(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator) -> list:
+        p = float(np.max(np.abs(c))) + s
+        return [b for g in promise_gaps(dt) for b in shell(dt, s, c, rng, gap=g * p)]
+    return build
+
+
 #: Cases of more than one surface (or of special directions), with translations of
 #: ``s·10^U(−1, 1)``; every registered shape kind is a case of its own too.
 COMPOUND = {"shell-sphere": _shell_sphere, "shell-plane": _shell_plane,
-            "acne-plane": _acne_plane}
+            "shell-sphere-promise": _promise(_shell_sphere),
+            "shell-plane-promise": _promise(_shell_plane), "acne-plane": _acne_plane}
 
 
 @functools.lru_cache(maxsize=64)
