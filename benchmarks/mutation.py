@@ -1,31 +1,46 @@
-"""Mutation testing of the suite itself: mutate the tracer's optics kernels, let
-``optics-checks run --impl reference`` kill the mutants.
+"""Mutation testing of the suite itself: mutate whole tracer files, let one killer command
+(``optics-checks run --impl reference`` by default) kill the mutants.
 
 Why an AST mutator and not mutmut or cosmic-ray (both install from PyPI): mutmut 3 only
 drives pytest (its trampolines need the test runner), and the killer here must be the
-``optics-checks`` command alone; cosmic-ray takes any test command but mutates the files in
-place and has no way to keep the set to the kernel *functions* named below (its operator
-set on these modules gives thousands of mutants, hours of CPU on this machine). This
-mutator keeps the set focused:
+``optics-checks`` command alone; cosmic-ray takes any test command but mutates the files
+in place and cannot sample by file. This engine:
 
-* targets: ``reference_tracer/optics.py``, ``roots.py``, ``sampling.py``, ``vec.py`` (every
-  function), ``lights/attenuation.py`` (``attenuation``), ``shapes/*.py`` (the ``roots``
-  method of every shape: the ray intersections);
-* operators: ``+``↔``−``, ``*``↔``/``, ``<``↔``<=``, ``>``↔``>=``, ``==``↔``!=``, ``&``↔``|``,
-  ``and``↔``or``, unary ``−x``→``x``, ``np.minimum``↔``np.maximum``, ``np.where(c, a, b)``
-  → ``np.where(c, b, a)``, a numeric constant ``c`` → ``c + 1`` (``0.5`` → ``1.5``) and
-  ``2.0`` → ``1.0``;
-* each mutant is one change, written into a temporary copy of ``reference_tracer`` that is
-  put first on ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never
-  modified, and editing it during a run changes nothing), and judged by one fresh
-  ``python -m optics_checks run --impl reference`` process: killed when it exits non-zero
-  or times out, survived when it exits 0.
+* **scope**: whole files (:class:`Profile`), module constants, class bodies, shortcuts
+  such as the torus's ``occludes``/``clears`` included; only docstrings are skipped. The
+  default profile :data:`FUNCTIONS` covers ``optics.py``, ``roots.py``, ``sampling.py``,
+  ``vec.py``, ``lights/attenuation.py`` and every shape module (``shapes/base.py``, the
+  shared helpers, is not in it);
+* **operators**, each applied at every position (every operator of a comparison chain
+  ``a < b <= c`` separately): ``+``↔``−``, ``*``↔``/``, ``**``→``*``, ``&``↔``|``,
+  augmented ``+=``↔``−=`` and ``*=``↔``/=``, ``<``↔``<=``, ``>``↔``>=``, ``==``↔``!=``,
+  ``and``↔``or``, ``−x``→``x``, ``not x``→``x``, ``~x``→``x``, ``np.minimum``↔``np.maximum``,
+  ``any``↔``all``, ``abs(x)``/``np.abs(x)``→``x``, ``np.where(c, a, b)``→``np.where(c, b, a)``,
+  ``True``↔``False``, a numeric constant ``c``→``c + 1`` and ``2``→``1``;
+* **no duplicate points**: the module is walked once (a nested function is not visited
+  twice) and mutants whose mutated source is identical to an earlier one's (or to the
+  original) are dropped;
+* **stratified sampling**: ``--max N`` draws from every file in proportion to its number
+  of points (largest remainders), seeded;
+* each mutant is one change written into a temporary copy of the package put first on
+  ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never modified), and
+  judged by one fresh killer process: killed when it exits non-zero or times out;
+* **verdicts**: a survivor is *live* unless :data:`VERDICTS` classifies it, by a stable
+  key, as ``equivalent`` (argued exact: the same values on every input) or
+  ``accuracy`` (an accuracy-only change inside the suite's bound, with its measured size).
+  The score is killed / (sampled − equivalent); accuracy-only survivors stay in the
+  denominator and are reported as their own class. A binomial (Clopper–Pearson) 95 %
+  interval from ``scipy.stats`` goes with it.
+
+Other profiles (``benchmarks/mutation_render.py``) build a :class:`Profile` and call
+:func:`run_profile`; :class:`Mutant`, :func:`mutated_source` and :func:`run_killer` are
+the building blocks.
 
 Usage::
 
-    nice -n 10 python benchmarks/mutation.py [--max 200] [--seed 13] [--timeout 180]
+    nice -n 10 python benchmarks/mutation.py [--max 150] [--seed 13] [--timeout 180]
                                              [--only optics,roots] [--json out.json]
-                                             [--list] [--ids 3,17]
+                                             [--list] [--ids 3,17] [--jobs 2]
 """
 
 from __future__ import annotations
@@ -42,34 +57,61 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "reference_tracer"
+KILLER = ("-m", "optics_checks", "run", "--impl", "reference")
 
-#: target file (relative to the package) -> function names (None: every function)
-TARGETS: dict[str, frozenset[str] | None] = {
-    "optics.py": None,
-    "roots.py": None,
-    "sampling.py": None,
-    "vec.py": None,
-    "lights/attenuation.py": frozenset({"attenuation"}),
-    **{f"shapes/{p.name}": frozenset({"roots"})
-       for p in sorted((PACKAGE / "shapes").glob("*.py")) if p.name not in ("__init__.py",
-                                                                             "base.py")},
-}
+
+@dataclasses.dataclass(frozen=True)
+class Profile:
+    """What to mutate and what judges it.
+
+    Attributes
+    ----------
+    name : str
+    package : Path
+        The package directory copied (and mutated) per run.
+    files : tuple of str
+        Files, relative to ``package``, mutated as a whole.
+    killer : tuple of str
+        Arguments after ``python``; exit status 0 = the mutant survived.
+    snapshot : tuple of Path
+        Other packages copied beside it (a snapshot of the suite: editing the worktree
+        during a run changes nothing).
+    """
+
+    name: str
+    package: Path
+    files: tuple[str, ...]
+    killer: tuple[str, ...] = KILLER
+    snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
+
+
+FUNCTIONS = Profile(
+    "functions", PACKAGE,
+    ("optics.py", "roots.py", "sampling.py", "vec.py", "lights/attenuation.py",
+     *(f"shapes/{p.name}" for p in sorted((PACKAGE / "shapes").glob("*.py"))
+       if p.name not in ("__init__.py", "base.py"))))
+
+#: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
+#: what was argued is here; everything else that survives is live.
+VERDICTS: dict[str, tuple[str, str]] = {}
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
-           ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd}
+           ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}
 _CMPOPS = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
            ast.Eq: ast.NotEq, ast.NotEq: ast.Eq}
-_SWAPS = {"minimum": "maximum", "maximum": "minimum"}
+_SWAPS = {"minimum": "maximum", "maximum": "minimum", "any": "all", "all": "any"}
+_DROP_CALLS = {"abs", "fabs"}
 
 
 @dataclasses.dataclass(frozen=True)
 class Mutant:
-    """One single-point change: file, function, line, column, and what changes."""
+    """One single-point change: file, enclosing function (or ``<module>``), position, and
+    what changes (``index``: the operator's position in a comparison chain)."""
 
     id: int
     file: str
@@ -79,58 +121,109 @@ class Mutant:
     kind: str
     before: str
     after: str
+    index: int = 0
+    end_line: int = 0
+    end_col: int = 0
+
+    def key(self) -> str:
+        """Stable name across enumerations: file, extent and change."""
+        return f"{self.file}:{self.line}:{self.col}-{self.end_line}:{self.end_col}:" \
+               f"{self.kind}:{self.before}->{self.after}#{self.index}"
 
 
-def _functions(tree: ast.Module, names: frozenset[str] | None) -> Iterator[ast.FunctionDef]:
-    for node in ast.walk(tree):
-        if isinstance(node, ast.FunctionDef) and (names is None or node.name in names):
-            if ast.get_docstring(node) is not None or node.body:
-                yield node
+def _name(func: ast.expr) -> str | None:
+    return func.attr if isinstance(func, ast.Attribute) else \
+        func.id if isinstance(func, ast.Name) else None
 
 
-def _candidates(node: ast.AST) -> Iterator[tuple[str, str, str]]:
-    """(kind, before, after) descriptions of the mutations applicable at ``node``."""
+def _candidates(node: ast.AST) -> Iterator[tuple[str, str, str, int]]:
+    """(kind, before, after, index) of the mutations applicable at ``node``."""
     if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-        yield "binop", type(node.op).__name__, _BINOPS[type(node.op)].__name__
-    elif isinstance(node, ast.Compare) and len(node.ops) == 1 and type(node.ops[0]) in _CMPOPS:
-        yield "compare", type(node.ops[0]).__name__, _CMPOPS[type(node.ops[0])].__name__
+        yield "binop", type(node.op).__name__, _BINOPS[type(node.op)].__name__, 0
+    elif isinstance(node, ast.AugAssign) and type(node.op) in _BINOPS:
+        yield "augassign", type(node.op).__name__, _BINOPS[type(node.op)].__name__, 0
+    elif isinstance(node, ast.Compare):
+        for i, op in enumerate(node.ops):
+            if type(op) in _CMPOPS:
+                yield "compare", type(op).__name__, _CMPOPS[type(op)].__name__, i
     elif isinstance(node, ast.BoolOp):
-        yield "boolop", type(node.op).__name__, "Or" if isinstance(node.op, ast.And) else "And"
-    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-        yield "unary", "-x", "x"
+        yield "boolop", type(node.op).__name__, "Or" if isinstance(node.op, ast.And) else \
+            "And", 0
+    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.Not | ast.Invert):
+        yield "unary", type(node.op).__name__, "drop", 0
     elif isinstance(node, ast.Attribute) and node.attr in _SWAPS:
-        yield "call", node.attr, _SWAPS[node.attr]
-    elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-          and node.func.attr == "where" and len(node.args) == 3):
-        yield "where", "where(c, a, b)", "where(c, b, a)"
-    elif (isinstance(node, ast.Constant) and isinstance(node.value, int | float)
-          and not isinstance(node.value, bool)):
-        yield "constant", repr(node.value), repr(node.value + 1)
-        if node.value == 2.0:
-            yield "constant", repr(node.value), "1.0"
+        yield "call", node.attr, _SWAPS[node.attr], 0
+    elif isinstance(node, ast.Call):
+        name = _name(node.func)
+        if name == "where" and len(node.args) == 3:
+            yield "where", "where(c, a, b)", "where(c, b, a)", 0
+        elif name in _DROP_CALLS and len(node.args) == 1 and not node.keywords:
+            yield "dropcall", f"{name}(x)", "x", 0
+        elif isinstance(node.func, ast.Name) and name in ("any", "all"):
+            yield "call", name, _SWAPS[name], 0
+    elif isinstance(node, ast.Constant) and isinstance(node.value, bool):
+        yield "constant", repr(node.value), repr(not node.value), 0
+    elif isinstance(node, ast.Constant) and isinstance(node.value, int | float):
+        yield "constant", repr(node.value), repr(node.value + 1), 0
+        if node.value == 2:
+            yield "constant", repr(node.value), repr(type(node.value)(1)), 0
 
 
-def _docstring_nodes(func: ast.FunctionDef) -> set[int]:
-    body = func.body
-    if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
-        return {id(body[0].value)}
-    return set()
-
-
-def enumerate_mutants() -> list[Mutant]:
-    """Every mutation point of the targets, in a stable order."""
-    out: list[Mutant] = []
-    for rel, names in TARGETS.items():
-        tree = ast.parse((PACKAGE / rel).read_text(encoding="utf-8"))
-        for func in _functions(tree, names):
-            skip = _docstring_nodes(func)
-            for node in ast.walk(func):
-                if id(node) in skip or not hasattr(node, "lineno"):
-                    continue
-                for kind, before, after in _candidates(node):
-                    out.append(Mutant(len(out), rel, func.name, node.lineno, node.col_offset,
-                                      kind, before, after))
+def _docstrings(tree: ast.Module) -> set[int]:
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                out.add(id(body[0].value))
     return out
+
+
+def _walk(tree: ast.Module) -> Iterator[tuple[ast.AST, str]]:
+    """Every node once, with the name of its innermost enclosing function."""
+    stack: list[tuple[ast.AST, str]] = [(tree, "<module>")]
+    while stack:
+        node, func = stack.pop()
+        yield node, func
+        inner = node.name if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) else func
+        stack.extend((c, inner) for c in reversed(list(ast.iter_child_nodes(node))))
+
+
+def _points(profile: Profile, rel: str) -> list[Mutant]:
+    tree = ast.parse((profile.package / rel).read_text(encoding="utf-8"))
+    skip = _docstrings(tree)
+    out = []
+    for node, func in _walk(tree):
+        if id(node) in skip or not hasattr(node, "lineno"):
+            continue
+        for kind, before, after, index in _candidates(node):
+            out.append(Mutant(0, rel, func, node.lineno, node.col_offset, kind, before, after,
+                              index, node.end_lineno or 0, node.end_col_offset or 0))
+    return out
+
+
+def enumerate_mutants(profile: Profile = FUNCTIONS) -> list[Mutant]:
+    """Every mutation point of the profile's files (each node once, identified by its
+    whole extent), in a stable order, numbered."""
+    out: list[Mutant] = []
+    for rel in profile.files:
+        out += _points(profile, rel)
+    return [dataclasses.replace(m, id=i) for i, m in enumerate(out)]
+
+
+def distinct(mutants: list[Mutant], package: Path = PACKAGE) -> tuple[list[Mutant], list[Mutant]]:
+    """``mutants`` without those whose mutated source equals the original's or an earlier
+    one's (``where(c, a, a)`` swapped, ``max`` of equal operands, …), and the dropped."""
+    seen: dict[str, set[str]] = {}
+    kept, dropped = [], []
+    for m in mutants:
+        if m.file not in seen:
+            seen[m.file] = {ast.unparse(ast.parse((package / m.file).read_text(encoding="utf-8")))}
+        src = mutated_source(m, package)
+        (dropped if src in seen[m.file] else kept).append(m)
+        seen[m.file].add(src)
+    return kept, dropped
 
 
 class _Apply(ast.NodeTransformer):
@@ -141,34 +234,39 @@ class _Apply(ast.NodeTransformer):
     def generic_visit(self, node: ast.AST) -> ast.AST:
         node = super().generic_visit(node)
         m = self.m
+        # the whole extent: the inner and outer nodes of a chain a + b + c start together
         if (self.done or getattr(node, "lineno", None) != m.line
-                or getattr(node, "col_offset", None) != m.col):
+                or getattr(node, "col_offset", None) != m.col
+                or (m.end_line and (node.end_lineno, node.end_col_offset)
+                    != (m.end_line, m.end_col))):
             return node
-        for kind, before, after in _candidates(node):
-            if (kind, before, after) != (m.kind, m.before, m.after):
+        for kind, before, after, index in _candidates(node):
+            if (kind, before, after, index) != (m.kind, m.before, m.after, m.index):
                 continue
             self.done = True
-            if kind == "binop":
+            if kind in ("binop", "augassign", "boolop"):
                 node.op = getattr(ast, after)()
             elif kind == "compare":
-                node.ops = [getattr(ast, after)()]
-            elif kind == "boolop":
-                node.op = getattr(ast, after)()
+                node.ops = [*node.ops[:index], getattr(ast, after)(), *node.ops[index + 1:]]
             elif kind == "unary":
                 return node.operand
-            elif kind == "call":
+            elif kind == "call" and isinstance(node, ast.Attribute):
                 node.attr = after
+            elif kind == "call":
+                node.func = ast.copy_location(ast.Name(id=after, ctx=ast.Load()), node.func)
+            elif kind == "dropcall":
+                return node.args[0]
             elif kind == "where":
                 node.args = [node.args[0], node.args[2], node.args[1]]
             elif kind == "constant":
-                node.value = type(node.value)(ast.literal_eval(after))
+                node.value = ast.literal_eval(after)
             return node
         return node
 
 
-def mutated_source(m: Mutant) -> str:
-    """The source of ``m.file`` with mutant ``m`` applied."""
-    tree = ast.parse((PACKAGE / m.file).read_text(encoding="utf-8"))
+def mutated_source(m: Mutant, package: Path = PACKAGE) -> str:
+    """The source of ``m.file`` (relative to ``package``) with mutant ``m`` applied."""
+    tree = ast.parse((package / m.file).read_text(encoding="utf-8"))
     t = _Apply(m)
     tree = t.visit(copy.deepcopy(tree))
     if not t.done:
@@ -176,8 +274,9 @@ def mutated_source(m: Mutant) -> str:
     return ast.unparse(ast.fix_missing_locations(tree))
 
 
-def run_killer(pythonpath: Path, timeout: float) -> tuple[str, float, list[str]]:
-    """Run ``optics-checks run --impl reference`` with ``pythonpath`` first on the path.
+def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
+               ) -> tuple[str, float, list[str]]:
+    """Run ``python *killer`` with ``pythonpath`` first on the path (and as the cwd).
 
     Returns (status, seconds, failing checks): status ``killed``, ``survived`` or
     ``timeout`` (a timeout kills).
@@ -186,14 +285,14 @@ def run_killer(pythonpath: Path, timeout: float) -> tuple[str, float, list[str]]
                PYTHONDONTWRITEBYTECODE="1")
     start = time.perf_counter()
     try:
-        proc = subprocess.run([sys.executable, "-m", "optics_checks", "run", "--impl",
-                               "reference"], env=env, capture_output=True, text=True,
-                              timeout=timeout, cwd=pythonpath)
+        proc = subprocess.run([sys.executable, *killer], env=env, capture_output=True,
+                              text=True, timeout=timeout, cwd=pythonpath)
     except subprocess.TimeoutExpired:
         return "timeout", time.perf_counter() - start, []
     seconds = time.perf_counter() - start
     failing = [line.split()[0] for line in proc.stdout.splitlines()
-               if len(line.split()) > 1 and line.split()[1] in ("FAILED", "ERROR")]
+               if len(line.split()) > 1 and line.split()[1] in ("FAILED", "ERROR", "failed",
+                                                                "error")]
     if proc.returncode == 0:
         return "survived", seconds, []
     if not failing:
@@ -201,17 +300,129 @@ def run_killer(pythonpath: Path, timeout: float) -> tuple[str, float, list[str]]
     return "killed", seconds, failing
 
 
-def main(argv: list[str] | None = None) -> int:
+def stratified_sample(mutants: list[Mutant], count: int, seed: int,
+                      package: Path = PACKAGE) -> list[Mutant]:
+    """``count`` distinct mutants drawn from every file in proportion to its points
+    (largest remainders), each file's share drawn at random with ``seed`` (a duplicate or
+    no-op draw is replaced by the file's next draw); sorted by id."""
+    by_file: dict[str, list[Mutant]] = {}
+    for m in mutants:
+        by_file.setdefault(m.file, []).append(m)
+    count = min(count, len(mutants))
+    exact = {f: count * len(ms) / len(mutants) for f, ms in by_file.items()}
+    share = {f: int(x) for f, x in exact.items()}
+    for f in sorted(exact, key=lambda f: (share[f] - exact[f], f))[:count - sum(share.values())]:
+        share[f] += 1
+    rng = random.Random(seed)
+    out = []
+    for f, ms in by_file.items():
+        order = rng.sample(ms, len(ms))
+        kept: list[Mutant] = []
+        while len(kept) < share[f] and order:
+            take, order = order[:share[f] - len(kept)], order[share[f] - len(kept):]
+            kept, _ = distinct(kept + take, package)
+        out += kept
+    return sorted(out, key=lambda m: m.id)
+
+
+def score(results: list[dict]) -> dict:
+    """Killed / (sampled − equivalent), the accuracy-only and live survivors, and the
+    Clopper–Pearson 95 % interval (scipy.stats.binomtest)."""
+    from scipy import stats
+
+    eq = [r for r in results if r["status"] == "survived" and r["verdict"] == "equivalent"]
+    acc = [r for r in results if r["status"] == "survived" and r["verdict"] == "accuracy"]
+    live = [r for r in results if r["status"] == "survived" and r["verdict"] == "live"]
+    killed = sum(r["status"] != "survived" for r in results)
+    n = len(results) - len(eq)
+    ci = stats.binomtest(killed, n).proportion_ci(0.95, method="exact") if n else None
+    return {"sampled": len(results), "killed": killed, "equivalent": len(eq),
+            "accuracy_only": len(acc), "live": len(live), "denominator": n,
+            "score": killed / n if n else float("nan"),
+            "ci95": [ci.low, ci.high] if ci else None}
+
+
+def _workdir(profile: Profile, root: Path) -> Path:
+    root.mkdir(parents=True)
+    shutil.copytree(profile.package, root / profile.package.name,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    for snap in profile.snapshot:
+        shutil.copytree(snap, root / snap.name, ignore=shutil.ignore_patterns("__pycache__"))
+    return root
+
+
+def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
+                points: int, json_path: str | None = None, jobs: int = 1) -> int:
+    """Run every chosen mutant of ``profile`` through its killer (``jobs`` at a time, each
+    in its own copy); print the results and the score; return 0."""
+    import concurrent.futures
+    import queue
+
+    results = []
+    with tempfile.TemporaryDirectory(prefix="mutation_") as tmp:
+        works: queue.Queue[Path] = queue.Queue()
+        for j in range(max(1, jobs)):
+            works.put(_workdir(profile, Path(tmp) / f"w{j}"))
+        work = works.get()
+        status, secs, failing = run_killer(work, timeout, profile.killer)
+        works.put(work)
+        print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
+        if status != "survived":
+            print(f"mutation.py: the unmutated package fails its killer ({failing}); fix that "
+                  "first", file=sys.stderr)
+            return 2
+
+        def one(m: Mutant) -> dict:
+            work = works.get()
+            target = work / profile.package.name / m.file
+            original = target.read_text(encoding="utf-8")
+            target.write_text(mutated_source(m, profile.package), encoding="utf-8")
+            try:
+                status, secs, failing = run_killer(work, timeout, profile.killer)
+            finally:
+                target.write_text(original, encoding="utf-8")
+                works.put(work)
+            verdict, reason = VERDICTS.get(m.key(), ("live", "")) if status == "survived" \
+                else ("", "")
+            row = {**dataclasses.asdict(m), "key": m.key(), "status": status,
+                   "seconds": round(secs, 1), "killed_by": failing, "verdict": verdict,
+                   "reason": reason}
+            print(f"{m.id:4d} {status:8s} {secs:5.1f}s {m.file}:{m.line} {m.function} "
+                  f"{m.kind} {m.before} -> {m.after}  {' '.join(failing[:4])}", flush=True)
+            return row
+
+        with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
+            results = sorted(pool.map(one, chosen), key=lambda r: r["id"])
+    sc = score(results)
+    ci = sc["ci95"]
+    print(f"\nmutation score ({profile.name}): {sc['killed']}/{sc['denominator']} killed "
+          f"({100 * sc['score']:.1f} %, 95 % CI {100 * ci[0]:.1f}–{100 * ci[1]:.1f} %) of "
+          f"{sc['sampled']} sampled from {points} points; {sc['equivalent']} equivalent, "
+          f"{sc['accuracy_only']} accuracy-only, {sc['live']} live" if ci else
+          "\nno mutants run")
+    for r in results:
+        if r["status"] == "survived":
+            print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
+                  f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    if json_path:
+        Path(json_path).write_text(json.dumps({"profile": profile.name, "points": points,
+                                               "score": sc, "results": results}, indent=1),
+                                   encoding="utf-8")
+    return 0
+
+
+def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--max", type=int, default=200, help="mutants to run (a seeded sample)")
+    ap.add_argument("--max", type=int, default=150, help="mutants to run (stratified sample)")
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--timeout", type=float, default=180.0, help="seconds per mutant")
     ap.add_argument("--only", help="comma-separated target stems, e.g. optics,roots,sphere")
     ap.add_argument("--ids", help="comma-separated mutant ids to run (overrides --max)")
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--json", metavar="FILE", help="write every result as JSON")
+    ap.add_argument("--jobs", type=int, default=1, help="killers run at a time")
     args = ap.parse_args(argv)
-    mutants = enumerate_mutants()
+    mutants = enumerate_mutants(profile)
     if args.only:
         stems = {s.strip() for s in args.only.split(",") if s.strip()}
         mutants = [m for m in mutants if Path(m.file).stem in stems]
@@ -223,53 +434,14 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         chosen = [m for m in mutants if m.id in want]
     else:
-        chosen = sorted(random.Random(args.seed).sample(mutants, min(args.max, len(mutants))),
-                        key=lambda m: m.id)
+        chosen = stratified_sample(mutants, args.max, args.seed, profile.package)
     if args.list:
         for m in chosen:
             print(f"{m.id:4d} {m.file}:{m.line}:{m.col} {m.function} {m.kind} "
-                  f"{m.before} -> {m.after}")
+                  f"{m.before} -> {m.after}" + (f" #{m.index}" if m.index else ""))
         print(f"{len(chosen)} of {len(mutants)} mutation points")
         return 0
-    results = []
-    with tempfile.TemporaryDirectory(prefix="mutation_") as tmp:
-        work = Path(tmp)
-        pkg = work / "reference_tracer"
-        shutil.copytree(PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-        # a snapshot of the suite too: edits to the worktree during a run change nothing
-        shutil.copytree(ROOT / "optics_checks", work / "optics_checks",
-                        ignore=shutil.ignore_patterns("__pycache__"))
-        status, secs, failing = run_killer(work, args.timeout)
-        print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
-        if status != "survived":
-            print(f"mutation.py: the unmutated tracer fails the suite ({failing}); fix that "
-                  "first", file=sys.stderr)
-            return 2
-        for m in chosen:
-            target = pkg / m.file
-            original = target.read_text(encoding="utf-8")
-            target.write_text(mutated_source(m), encoding="utf-8")
-            try:
-                status, secs, failing = run_killer(work, args.timeout)
-            finally:
-                target.write_text(original, encoding="utf-8")
-            row = {**dataclasses.asdict(m), "status": status, "seconds": round(secs, 1),
-                   "killed_by": failing}
-            results.append(row)
-            print(f"{m.id:4d} {status:8s} {secs:5.1f}s {m.file}:{m.line} {m.function} "
-                  f"{m.kind} {m.before} -> {m.after}  {' '.join(failing[:4])}", flush=True)
-    killed = sum(r["status"] != "survived" for r in results)
-    print(f"\nmutation score: {killed}/{len(results)} killed "
-          f"({100 * killed / max(1, len(results)):.1f} %) of {len(chosen)} sampled from "
-          f"{len(mutants)} mutation points")
-    for r in results:
-        if r["status"] == "survived":
-            print(f"  survived {r['id']}: {r['file']}:{r['line']} {r['function']} {r['kind']} "
-                  f"{r['before']} -> {r['after']}")
-    if args.json:
-        Path(args.json).write_text(json.dumps({"points": len(mutants), "results": results},
-                                              indent=1), encoding="utf-8")
-    return 0
+    return run_profile(profile, chosen, args.timeout, len(mutants), args.json, args.jobs)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,8 @@ class EtaInverted(ReferenceAdapter):
     """Refracts with ``n_t/n_i`` where ``n_i/n_t`` is meant (pbrt's convention, unadapted)."""
 
     name = "control: eta inverted"
-    caught_by = frozenset({"snell_law", "snell_oracle", "tir_condition", "tir_critical_angle"})
+    caught_by = frozenset({"snell_law", "snell_oracle", "tir_condition", "tir_critical_angle",
+                           "snell_near_special"})
 
     def refract(self, d, n, eta):
         return super().refract(d, n, 1.0 / np.asarray(eta, dtype=np.float64))
@@ -31,7 +32,7 @@ class TirNeverReported(ReferenceAdapter):
     """Clamps ``1 − η² sin²θi`` at 0 and never reports total internal reflection."""
 
     name = "control: TIR never reported"
-    caught_by = frozenset({"tir_condition", "tir_critical_angle"})
+    caught_by = frozenset({"tir_condition", "tir_critical_angle", "snell_near_special"})
 
     def refract(self, d, n, eta):
         d, n = np.asarray(d), np.asarray(n)
@@ -46,7 +47,8 @@ class SchlickFresnel(ReferenceAdapter):
     """Schlick's approximation ``R0 + (1 − R0)(1 − cos θi)^5`` where exact Fresnel is claimed."""
 
     name = "control: Schlick for exact Fresnel"
-    caught_by = frozenset({"fresnel_golden", "fresnel_energy", "fresnel_reciprocity"})
+    caught_by = frozenset({"fresnel_golden", "fresnel_energy", "fresnel_reciprocity",
+                           "fresnel_near_special"})
 
     def fresnel(self, cos_i, eta):
         cos_i = np.asarray(cos_i, dtype=np.float64)
@@ -171,7 +173,7 @@ class IgnoresU(ReferenceAdapter):
     """Draws its own random numbers: uniform in law, but not a function of ``u``."""
 
     name = "control: sphere sampler ignoring u"
-    caught_by = frozenset({"sampling_deterministic"})
+    caught_by = frozenset({"sampling_deterministic", "batch_sample_sphere"})
 
     def __init__(self) -> None:
         super().__init__()
@@ -188,7 +190,7 @@ class FibonacciSpiral(ReferenceAdapter):
     # Its Jacobian is reported "not a smooth warp" (the offsets sit in a batch of another
     # size, so the spiral is another one); the two-sided tests see it is too uniform.
     caught_by = frozenset({"sampling_deterministic", "sampling_sensitive", "sampling_chi2",
-                           "sampling_azimuth", "sampling_independence"})
+                           "sampling_azimuth", "sampling_independence", "batch_sample_sphere"})
 
     def sample_sphere(self, u):
         n = len(u)
@@ -352,6 +354,106 @@ class Float32ClaimingFloat64(Float32Implementation):
 
     name = "control: float32 code declared float64"
     dtype = np.float64
+
+
+# Controls of the ranges and promises the function checks probe (issue 24): a special
+# point approached but not reached, a fixed epsilon, a batch-wide decision, a repaired
+# promise, a k-to-1 warp. Each fails exactly the checks written for its class.
+
+class EtaNearOneMatched(ReferenceAdapter):
+    """Treats ``|η − 1| < 1e-7`` as an index-matched interface: ``t = d``, no TIR, ``R = 0``
+    (at η = 1 + 5e-8 and 89.99° it misses total internal reflection)."""
+
+    name = "control: |eta - 1| < 1e-7 treated as index-matched"
+    tolerance = 1e-7
+    caught_by = frozenset({"snell_near_special", "fresnel_near_special"})
+
+    def _matched(self, eta, count: int) -> np.ndarray:
+        e = np.broadcast_to(np.asarray(eta, dtype=np.float64), (count,))
+        return np.abs(e - 1.0) < self.tolerance
+
+    def refract(self, d, n, eta):
+        t, tir = super().refract(d, n, eta)
+        m = self._matched(eta, len(t))
+        return np.where(m[:, None], np.asarray(d, dtype=np.float64), t), np.where(m, False, tir)
+
+    def fresnel(self, cos_i, eta):
+        r = super().fresnel(cos_i, eta)
+        return np.where(self._matched(eta, len(r)), 0.0, r)
+
+
+class PoleSnapSampler(ReferenceAdapter):
+    """Snaps samples with ``sin θ < 1e-2`` to the exact pole: a point mass (and a hole
+    around it) of 5e-5 of the samples, inside the polar cells of every statistical test."""
+
+    name = "control: sampler snapping sin θ < 1e-2 to the pole"
+    caught_by = frozenset({"sampling_jacobian"})
+
+    def sample_sphere(self, u):
+        v = super().sample_sphere(u)
+        snap = np.hypot(v[:, 0], v[:, 1]) < 1e-2
+        pole = np.stack([np.zeros(len(v)), np.zeros(len(v)), np.sign(v[:, 2])], axis=1)
+        return np.where(snap[:, None], pole, v)
+
+
+class DoubleAzimuth(ReferenceAdapter):
+    """``φ = 4πu₂``: area-uniform in law, but a 2-to-1 warp (|J| = 2·4π)."""
+
+    name = "control: 2-to-1 azimuth (phi = 4 pi u2)"
+    caught_by = frozenset({"sampling_jacobian"})
+
+    def sample_sphere(self, u):
+        u = np.asarray(u, dtype=np.float64)
+        return _sphere(1.0 - 2.0 * u[:, 0], 4.0 * np.pi * u[:, 1])
+
+
+class FixedEpsilon(ReferenceAdapter):
+    """Accepts hits only for ``t >`` :attr:`epsilon` (a world-space epsilon, 1e-4)."""
+
+    name = "control: hits only for t > 1e-4"
+    epsilon = 1e-4
+    caught_by = frozenset({"intersect_scale"})
+
+    def intersect(self, shape, origins, directions):
+        o, d = self._in(origins).T, self._in(directions).T
+        r = self._shape(shape).roots(o, d)
+        eps = self.epsilon
+        return self._call(lambda: self._first_positive(np.where(r > eps, r, -np.inf)))
+
+
+class FixedEpsilonNano(FixedEpsilon):
+    """The same with ``t > 1e-9``: no less wrong, only at smaller scales."""
+
+    name = "control: hits only for t > 1e-9"
+    epsilon = 1e-9
+
+
+class BatchScaledNormalize(ReferenceAdapter):
+    """Divides by the *batch's* largest component before normalising: right on every
+    uniform batch, but rows 1e200 times smaller than the largest underflow to 0/0."""
+
+    name = "control: normalize scaled by the batch maximum"
+    caught_by = frozenset({"batch_normalize"})
+
+    def normalize(self, v):
+        v = np.asarray(v, dtype=np.float64)
+        w = v / np.max(np.abs(v))
+        return w / np.linalg.norm(w, axis=1, keepdims=True)
+
+
+class UnsortedQuadratic(ReferenceAdapter):
+    """Right roots, returned descending where the protocol promises ascending."""
+
+    name = "control: quadratic roots descending"
+    caught_by = frozenset({"stability_quadratic"})
+
+    def solve_quadratic(self, coeffs):
+        return np.asarray(super().solve_quadratic(coeffs))[:, ::-1]
+
+
+#: The controls of this section, for parametrised tests (with :data:`NEGATIVE_CONTROLS`).
+RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
+                           FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic)
 
 
 # Render-level negative controls: the reference renderer, wrapped so that one piece of

@@ -55,6 +55,11 @@ class Implementation(Protocol):
 
     Arrays are float64 numpy arrays and vectors have shape ``(N, 3)``. An implementation
     with other conventions is wrapped in an *adapter* that converts (see Notes).
+    Every function answers each row as if it were alone: no scale, guard or branch is
+    decided for a whole batch (the ``batch`` checks mix magnitudes 1e-300..1e300, sizes
+    1, 7 and 65 537). Outputs are real floating-point arrays of the stated shapes (float32
+    or float64; an integer, complex or object array is a protocol error, never
+    converted), and the TIR mask is boolean.
 
     Attributes
     ----------
@@ -113,7 +118,16 @@ class Implementation(Protocol):
         ...
 
     def sample_sphere(self, u: np.ndarray) -> np.ndarray:
-        """Area-uniform unit vectors (N, 3) from ``u`` (N, 2) uniform in [0, 1)."""
+        """Area-uniform unit vectors (N, 3) from ``u`` (N, 2) uniform in [0, 1).
+
+        The map ``u → v`` is a *one-to-one* warp (a bijection of [0, 1)² onto the sphere
+        up to a set of measure zero, such as a seam or a pole): its area element
+        ``|∂v/∂u₁ × ∂v/∂u₂|`` is 4π, not ``k·4π``. Renderers feed samplers stratified and
+        low-discrepancy point sets, whose evenness survives only a one-to-one warp; a
+        ``k``-to-1 warp (an azimuth ``φ = 4πu₂``) is uniform in law yet folds every
+        stratum onto ``k`` others. ``sampling_jacobian`` asserts it (and names a ``k``-to-1
+        warp). Each row depends on its own ``u`` alone, whatever the batch.
+        """
         ...
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
@@ -145,13 +159,18 @@ class Implementation(Protocol):
         applies) and returns the distance along ``directions`` from ``points`` to the
         next surface crossed, over all ``shapes`` (``shapes[surface]`` included), ``inf``
         if none. The correct answer is that of the exact surface point: a ray leaving a
-        convex surface outward never meets it again, and a neighbour 1e-5 away is hit.
+        convex surface outward never meets it again, and a neighbour surface farther than
+        ``2048·u·P`` along the normal is hit (``u`` the unit roundoff of ``dtype``, ``P``
+        the larger of the point's largest coordinate and the shape's largest parameter:
+        4.5e-13·P in float64, 1.2e-4·P in float32); ``stability_self_intersection`` tests
+        shells down to twice that.
         """
         ...
 
     def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
         """Real roots (N, 2) of ``a t² + b t + c`` for ``coeffs`` (N, 3) = ``(a, b, c)``,
-        ``a ≠ 0``; sorted ascending, ``nan`` or ``inf`` where a root is not real."""
+        ``a ≠ 0``; sorted ascending (asserted by ``stability_quadratic``, never sorted by
+        a check), ``nan`` or ``inf`` where a root is not real."""
         ...
 
     def solve_quartic(self, coeffs: np.ndarray) -> np.ndarray:
@@ -255,8 +274,17 @@ def load_implementation(spec: str) -> object:
     return obj
 
 
+def _floats(a: Any, what: str) -> np.ndarray:
+    """``a`` as float64 when it is a real floating array (the protocol's promise), else a
+    :class:`ProtocolError`: a check never converts complex, integer or object answers."""
+    arr = np.asarray(a)
+    if arr.dtype.kind != "f":
+        raise ProtocolError(f"{what}: expected a real floating-point array, got {arr.dtype}")
+    return arr.astype(np.float64, copy=False)
+
+
 def _vectors(a: Any, n: int, what: str) -> np.ndarray:
-    out = np.asarray(a, dtype=np.float64)
+    out = _floats(a, what)
     if out.shape != (n, 3):
         raise ProtocolError(f"{what}: expected shape ({n}, 3), got {out.shape}")
     return out
@@ -300,7 +328,7 @@ class Subject:
         return t, tir
 
     def fresnel(self, cos_i: np.ndarray, eta: float | np.ndarray) -> np.ndarray:
-        r = np.asarray(self.impl.fresnel(cos_i, eta), dtype=np.float64)
+        r = _floats(self.impl.fresnel(cos_i, eta), "fresnel")
         if r.shape != np.shape(cos_i):
             raise ProtocolError(f"fresnel: expected shape {np.shape(cos_i)}, got {r.shape}")
         return r
@@ -336,14 +364,14 @@ class Subject:
 
 
 def _scalars(a: Any, n: int, what: str) -> np.ndarray:
-    out = np.asarray(a, dtype=np.float64)
+    out = _floats(a, what)
     if out.shape != (n,):
         raise ProtocolError(f"{what}: expected shape ({n},), got {out.shape}")
     return out
 
 
 def _roots(a: Any, n: int, k: int, what: str) -> np.ndarray:
-    out = np.asarray(a, dtype=np.float64)
+    out = _floats(a, what)
     if out.shape != (n, k):
         raise ProtocolError(f"{what}: expected shape ({n}, {k}), got {out.shape}")
     return out

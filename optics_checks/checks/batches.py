@@ -19,7 +19,6 @@ batch, and so on; the counterexample names the variant.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -35,6 +34,9 @@ C_BATCH = 4.0
 BIG = 65_537
 #: Rows answered one at a time (the first rows of the mixed batch).
 SINGLES = 24
+#: Size of the big batch of every shape of ``batch_intersect`` but the first (the sphere
+#: gets :data:`BIG`): 7 × 65 537 rays would cost ~0.5 s of the run's 15 s budget.
+SMALL_BIG = 4_099
 SEED = 20261223
 
 
@@ -45,21 +47,21 @@ def _magnitudes(dt: np.dtype, count: int, margin: float = 8.0) -> np.ndarray:
     return 10.0 ** np.linspace(lo, hi, count)
 
 
-def _variants(n: int) -> list[tuple[str, list[np.ndarray]]]:
+def _variants(n: int, big_size: int = BIG) -> list[tuple[str, list[np.ndarray]]]:
     """Row index groups of each variant: each group is one call."""
     rng = np.random.default_rng(SEED)
     idx = np.arange(n)
-    big = np.concatenate([np.tile(idx, BIG // n), idx[:BIG % n]])
-    big = big[rng.permutation(BIG)]
+    big = np.concatenate([np.tile(idx, big_size // n), idx[:big_size % n]])
+    big = big[rng.permutation(big_size)]
     return [("reversed", [idx[::-1]]),
             ("batches of 7", [idx[i:i + 7] for i in range(0, n, 7)]),
             ("alone", [idx[i:i + 1] for i in range(min(SINGLES, n))]),
-            (f"in one batch of {BIG}", [big])]
+            (f"in one batch of {big_size}", [big])]
 
 
 def _invariance(s: Subject, rows: dict[str, np.ndarray],
                 call: Callable[[dict[str, np.ndarray]], tuple[np.ndarray, ...]],
-                what: str) -> Outcome:
+                what: str, big_size: int = BIG) -> Outcome:
     """Compare each row's answers across :func:`_variants` with the mixed batch's.
 
     ``call`` takes a dict of row-indexed inputs and returns output arrays whose first axis
@@ -75,7 +77,7 @@ def _invariance(s: Subject, rows: dict[str, np.ndarray],
             scale = np.maximum(scale, fin.max(axis=1))
     err = np.zeros(n)
     where = np.full(n, "", dtype=object)
-    for name, groups in _variants(n):
+    for name, groups in _variants(n, big_size):
         for g in groups:
             with np.errstate(all="ignore"):
                 got = [np.asarray(a) for a in call({k: v[g] for k, v in rows.items()})]
@@ -214,17 +216,19 @@ def batch_solve_quartic(s: Subject) -> Outcome:
 
 @check("batch_intersect", "batch", {"intersect"},
        "intersect answers each row as alone: rays with hits from 1e-12 to 1e8 times the "
-       "object's size and misses in one batch per shape, reversed, in 7s, alone, 65 537")
+       "object's size and misses in one batch per shape, reversed, in 7s, alone, 65 537 "
+       "(sphere) or 4 099 (the other shapes)")
 def batch_intersect(s: Subject) -> Outcome:
     from .intersections import _scale_table
 
     outs = []
-    for b in _scale_table(s.dtype.name):
+    for i, b in enumerate(_scale_table(s.dtype.name)):
         o = np.concatenate([b["o"], b["o"] + 10.0 * b["size"]])  # shifted copies: misses too
         d = np.concatenate([b["d"], -b["d"]])
         try:
             outs.append(_invariance(s, {"o": o, "d": d}, lambda r, sh=b["shape"]: (
-                s.intersect(sh, r["o"], r["d"]),), f"intersect {b['shape']['shape']}"))
+                s.intersect(sh, r["o"], r["d"]),), f"intersect {b['shape']['shape']}",
+                BIG if i == 0 else SMALL_BIG))
         except SkipCheck:
             continue
     if not outs:

@@ -39,6 +39,8 @@ C_NEIGHBOUR = 2048.0
 #: sees the gap at most twice as far), and ``2·C_NEIGHBOUR·u`` itself (float64: 4.5e-13,
 #: float32: 2.4e-4). Each gap costs ~0.3 s of oracle time, hence two.
 PROMISE_EXPONENTS = (8,)
+#: Scale exponents of the promise shells (the oracle costs ~5 ms a ray): both ends and 1.
+PROMISE_SCALES = (-8, 0, 8)
 
 
 def promise_gaps(dt: np.dtype) -> list[float]:
@@ -199,7 +201,7 @@ def rays(kind: str, dtype_name: str) -> list[dict]:
     rng = np.random.default_rng(seed)
     batches = []
     with mp.workdps(O.DIGITS):
-        for k in SCALES:
+        for k in (PROMISE_SCALES if kind.endswith("-promise") else SCALES):
             s = 10.0**k
             c = s * 10 ** rng.uniform(*log_shift) * _unit_np(rng.normal(size=3))
             batches += build(dt, s, c, rng)

@@ -8,7 +8,8 @@ from optics_checks import controls, run_checks
 
 NON_RENDER = ["reflection", "snell", "tir", "energy", "sampling"]
 #: Function-level checks a control may be caught by (the cheap stability families too).
-FUNCTION_LEVEL = [*NON_RENDER, "roots", "stability_quadratic", "stability_quartic"]
+FUNCTION_LEVEL = [*NON_RENDER, "roots", "stability_quadratic", "stability_quartic",
+                  "intersections", "batch"]
 
 
 def test_reference_passes_everything_applicable(reference_results):
@@ -18,7 +19,8 @@ def test_reference_passes_everything_applicable(reference_results):
                if "render" not in r.name and r.name != "mirrors_image_count")
 
 
-@pytest.mark.parametrize("control", controls.NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", controls.NEGATIVE_CONTROLS + controls.RANGE_NEGATIVE_CONTROLS,
+                         ids=lambda c: c.__name__)
 def test_negative_control_fails_exactly_its_checks(control):
     with np.errstate(all="ignore"):
         results = run_checks(control(), FUNCTION_LEVEL)
