@@ -389,10 +389,17 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
                    "reason": reason}
             print(f"{m.id:4d} {status:8s} {secs:5.1f}s {m.file}:{m.line} {m.function} "
                   f"{m.kind} {m.before} -> {m.after}  {' '.join(failing[:4])}", flush=True)
+            if json_path:
+                with open(f"{json_path}l", "a", encoding="utf-8") as fh:
+                    fh.write(json.dumps(row) + "\n")
             return row
 
+        # run in a seeded random order, so that a run stopped early is still a random
+        # subsample of the stratified sample (not the first files only); each result is
+        # appended to ``json_path``.jsonl as it comes
+        order = random.Random(len(chosen)).sample(chosen, len(chosen))
         with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
-            results = sorted(pool.map(one, chosen), key=lambda r: r["id"])
+            results = sorted(pool.map(one, order), key=lambda r: r["id"])
     sc = score(results)
     ci = sc["ci95"]
     print(f"\nmutation score ({profile.name}): {sc['killed']}/{sc['denominator']} killed "

@@ -21,7 +21,7 @@ import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from .cases import ANGLE_BANDS, ETAS
+from .cases import ANGLE_BANDS, APPROACH_EXPONENTS, ETAS
 from .protocol import round_to
 
 #: Band names accepted by :func:`incidence_angles` (``near_critical`` needs an eta > 1).
@@ -40,6 +40,12 @@ def unit_vectors(draw: st.DrawFn, dtype: type = np.float64) -> np.ndarray:
     return round_to(dtype, v)
 
 
+def approaching(x0: float, sides: tuple[int, ...] = (-1, 1)) -> st.SearchStrategy[float]:
+    """``x0 ± 10^-k`` (k = 1..15; the strategy of :func:`optics_checks.cases.approach`)."""
+    return st.tuples(st.sampled_from(APPROACH_EXPONENTS), st.sampled_from(sides)).map(
+        lambda p: x0 + p[1] * 10.0 ** -p[0])
+
+
 def indices_of_refraction(extremes: bool = True) -> st.SearchStrategy[float]:
     """Absolute indices: common materials, a continuum in [1, 4], and extremes."""
     common = st.sampled_from([1.0, 1.000293, 1.333, 1.5, 1.77, 2.42, 4.0])
@@ -53,7 +59,10 @@ def indices_of_refraction(extremes: bool = True) -> st.SearchStrategy[float]:
 def relative_etas(extremes: bool = True) -> st.SearchStrategy[float]:
     """``eta = n_i/n_t`` on both sides of 1 (ratios of two indices, plus :data:`ETAS`)."""
     ior = indices_of_refraction(extremes)
-    return st.one_of(st.sampled_from(ETAS), st.tuples(ior, ior).map(lambda p: p[0] / p[1]))
+    ratios = st.tuples(ior, ior).map(lambda p: p[0] / p[1])
+    if not extremes:
+        return st.one_of(st.sampled_from(ETAS), ratios)
+    return st.one_of(st.sampled_from(ETAS), ratios, approaching(1.0))
 
 
 @st.composite
@@ -109,5 +118,6 @@ def sphere_sampler_inputs(max_size: int = 256) -> st.SearchStrategy[np.ndarray]:
     """Arrays ``u`` of shape (N, 2) in [0, 1), including 0 and the largest float below 1."""
     below_one = float(np.nextafter(1.0, 0.0))
     elem = st.one_of(st.sampled_from([0.0, 0.5, below_one, 1e-300]),
+                     approaching(0.0, sides=(1,)), approaching(1.0, sides=(-1,)),
                      st.floats(0.0, 1.0, exclude_max=True))
     return hnp.arrays(np.float64, st.tuples(st.integers(1, max_size), st.just(2)), elements=elem)

@@ -3,7 +3,8 @@
 The stability catalogue aims single rays at the famous hard spots of each shape; this
 check fires seeded random rays (mostly hits, some misses, steep and axis-near rays for the
 cylinder and the cone) at a generic instance of every shape the oracle knows except the
-torus (whose quartic has ``roots_quartic_corpus`` and ``stability_torus``), with sizes
+torus (whose quartic has ``roots_quartic_corpus`` and ``stability_torus``), the cylinder
+and the cone both capped and open, with sizes
 that are not 1 and at scales 0.01, 1 and 100, so that constants, radii and squared radii
 of a formula are not interchangeable. Forward bound per ray: ``C·u·(t* + X)·κ``, ``C = 16``,
 ``X`` the scale of the origin, ``κ = 1 + 1/|cos|`` at the hit (the catalogue's bound).
@@ -42,6 +43,11 @@ def _shapes(s: float) -> list[dict]:
          "radius": 0.35 * s},
         {"shape": "cone", "base": [0.0, 0.0, -0.5 * s], "apex": [0.05 * s, 0.0, 0.6 * s],
          "radius": 0.45 * s},
+        # open tube and open cone: the uncapped branches (wall roots kept within the height)
+        {"shape": "cylinder", "base": [0.1 * s, 0.0, -0.3 * s], "top": [0.0, 0.1 * s, 0.45 * s],
+         "radius": 0.3 * s, "capped": False},
+        {"shape": "cone", "base": [0.0, 0.05 * s, -0.4 * s], "apex": [0.0, 0.0, 0.5 * s],
+         "radius": 0.4 * s, "capped": False},
     ]
 
 
@@ -165,7 +171,8 @@ def _scale_table(dtype_name: str) -> list[dict]:
     """Per shape at scale 1: rays ``o = p − t·d`` toward exact surface points ``p`` at
     every distance of :data:`HIT_DISTANCES`, rounded, with the exact nearest crossing and,
     where that crossing is within the bound of ``t = 0`` (float32 at 1e-12), the next one
-    (either is right: the rounding of ``o`` decides the side)."""
+    (either is right: the rounding of ``o`` decides the side); ``near`` marks the rows whose
+    origin is within the bound of the surface, where a crossing at ``t ≈ 0`` is right too."""
     from mpmath import mpf
 
     from ..stability.spawned import _cone_dir, _magnitude
@@ -201,8 +208,12 @@ def _scale_table(dtype_name: str) -> list[dict]:
             cos.append(c)
             alt.append(oracles.nearest([shape], o[i], d[i], t_min=mpf(bound))[0]
                        if np.isfinite(t) and t <= bound else t)
+        # an origin within the bound of the surface may see it at t ≈ 0 whatever t* is
+        near = np.array(rel) * size <= C_HIT * u * np.maximum(np.max(np.abs(o), axis=1), size) * (
+            1 + 1 / np.maximum(np.array(cos), 1e-300))
         out.append({"shape": shape, "size": size, "o": o, "d": d, "t_rel": np.array(rel),
-                    "t": np.array(t_ex), "cos": np.array(cos), "t_alt": np.array(alt)})
+                    "t": np.array(t_ex), "cos": np.array(cos), "t_alt": np.array(alt),
+                    "near": near})
     return out
 
 
@@ -234,6 +245,7 @@ def intersect_scale(s: Subject) -> Outcome:
             err = np.where(np.isnan(err), np.inf, err)
             bound = C_HIT * s.u * (np.where(hit, t_ex, 0.0) + x) * (
                 1 + 1 / np.maximum(b["cos"], 1e-300))
+            err = np.where(b["near"] & (t >= 0) & (t <= bound), 0.0, err)
             errs.append(err)
             bounds.append(bound)
             k = len(t)

@@ -517,6 +517,7 @@ def sampling_jacobian(s: Subject) -> Outcome:
     rounding = C_JACOBIAN * s.u * 2 * (np.linalg.norm(d1, axis=1) / du[1]
                                        + np.linalg.norm(d2, axis=1) / du[0])
     bound = rounding + disagreement  # Richardson: truncation of the h estimate ≈ |Jh − J2h|/3
+    bound = np.maximum(bound, 4 * np.pi * 1e-300)  # a constant warp has J = 0 exactly
     err = np.abs(jac_h - 4 * np.pi)
     keep = smooth
     out = worst_case(err[keep] / (4 * np.pi), bound[keep] / (4 * np.pi),

@@ -28,19 +28,22 @@ def mutation():
     return _load("mutation")
 
 
-def test_every_target_has_mutation_points_in_its_kernels(mutation):
+def test_every_target_file_is_mutated_whole(mutation):
     mutants = mutation.enumerate_mutants()
     files = {m.file for m in mutants}
     assert {"optics.py", "roots.py", "sampling.py", "vec.py", "lights/attenuation.py",
             "shapes/sphere.py", "shapes/torus.py"} <= files
-    assert {m.function for m in mutants if m.file.startswith("shapes/")} == {"roots"}
+    torus = {m.function for m in mutants if m.file == "shapes/torus.py"}
+    assert {"roots", "occludes", "clears", "<module>"} <= torus  # shortcuts and constants
     assert {m.kind for m in mutants} >= {"binop", "compare", "unary", "call", "where",
-                                         "constant"}
+                                         "constant", "dropcall"}
+    assert len({m.key() for m in mutants}) == len(mutants)  # every node once
 
 
 def test_a_mutant_changes_exactly_its_own_node(mutation):
     mutants = mutation.enumerate_mutants()
-    for m in random.Random(0).sample(mutants, 60):
+    kept, _ = mutation.distinct(random.Random(0).sample(mutants, 60))
+    for m in kept:
         src = (mutation.PACKAGE / m.file).read_text(encoding="utf-8")
         before = ast.unparse(ast.parse(src))
         after = mutation.mutated_source(m)
@@ -49,6 +52,58 @@ def test_a_mutant_changes_exactly_its_own_node(mutation):
         changed = [a for a, b in zip(before.splitlines(), after.splitlines(), strict=True)
                    if a != b]
         assert len(changed) == 1, (m, changed)
+
+
+@pytest.fixture()
+def toy(mutation, tmp_path):
+    pkg = tmp_path / "toy"
+    pkg.mkdir()
+    (pkg / "a.py").write_text('"""Doc."""\nK = 2.0\n\n\ndef f(a, b, c):\n'
+                              '    return a + b + c if 0 < a <= b else abs(a - b)\n',
+                              encoding="utf-8")
+    (pkg / "b.py").write_text("def g(x):\n    return x * 3\n", encoding="utf-8")
+    return mutation.Profile("toy", pkg, ("a.py", "b.py"), killer=("-c", "pass"), snapshot=())
+
+
+def test_every_position_of_a_chain_is_its_own_mutant(mutation, toy):
+    ms = mutation.enumerate_mutants(toy)
+    adds = [m for m in ms if m.kind == "binop" and m.before == "Add"]
+    srcs = {mutation.mutated_source(m, toy.package) for m in adds}
+    assert len(adds) == 2 and len(srcs) == 2  # (a + b) + c: outer and inner
+    assert any("a - b + c" in s for s in srcs) and any("a + b - c" in s for s in srcs)
+    cmp = [mutation.mutated_source(m, toy.package) for m in ms if m.kind == "compare"]
+    assert {"0 <= a <= b", "0 < a < b"} <= {s.split("if ")[1].split(" else")[0] for s in cmp}
+    assert any("K = 1.0" in mutation.mutated_source(m, toy.package) for m in ms)  # constants
+    assert any("else a - b" in mutation.mutated_source(m, toy.package) for m in ms)  # abs
+    assert not any(m.line == 1 for m in ms)  # the docstring is not mutated
+
+
+def test_the_sample_is_stratified_by_file_and_distinct(mutation, toy):
+    ms = mutation.enumerate_mutants(toy)
+    n_a = sum(m.file == "a.py" for m in ms)
+    sample = mutation.stratified_sample(ms, 4, 1, toy.package)
+    assert len(sample) == 4
+    share = sum(m.file == "a.py" for m in sample)
+    assert abs(share - 4 * n_a / len(ms)) < 1
+    srcs = [mutation.mutated_source(m, toy.package) for m in sample]
+    assert len(set(srcs)) == len(srcs)
+
+
+def test_the_score_excludes_only_equivalent_mutants(mutation):
+    rows = ([{"status": "killed", "verdict": ""}] * 95
+            + [{"status": "survived", "verdict": "equivalent"}] * 3
+            + [{"status": "survived", "verdict": "accuracy"}] * 2
+            + [{"status": "survived", "verdict": "live"}] * 3)
+    sc = mutation.score(rows)
+    assert sc["denominator"] == 100 and sc["score"] == 0.95
+    assert sc["accuracy_only"] == 2 and sc["live"] == 3
+    assert 0.88 < sc["ci95"][0] < 0.95 < sc["ci95"][1] < 0.99
+
+
+def test_a_toy_profile_runs_end_to_end(mutation, toy, capsys):
+    ms = mutation.enumerate_mutants(toy)
+    assert mutation.run_profile(toy, ms[:1], 30, len(ms)) == 0
+    assert "survived" in capsys.readouterr().out  # "pass" kills nothing
 
 
 def test_bad_arguments_exit_with_status_2(mutation, capsys):

@@ -7,7 +7,7 @@ import pytest
 from optics_checks import peers, run_checks
 from optics_checks.registry import select
 
-FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "stability_quadratic",
+FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "stability_quadratic", "batch",
                   "stability_refraction", "stability_fresnel"]
 
 

@@ -8,7 +8,7 @@ from optics_checks.protocol import Subject
 def test_groups_and_names_select_checks():
     names = {c.name for c in registry.select(["snell"])}
     assert names == {"snell_law", "snell_coplanar", "snell_unit", "snell_reversible",
-                     "snell_oracle"}
+                     "snell_oracle", "snell_near_special"}
     both = registry.select(["tir_condition,fresnel_golden"])
     assert [c.name for c in both] == ["tir_condition", "fresnel_golden"]
     assert {"mirrors_image_count", "render_light_total"} <= \

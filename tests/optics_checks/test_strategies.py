@@ -52,3 +52,8 @@ def test_reference_sphere_samples_are_unit(u):
 @given(sto.relative_etas())
 def test_relative_etas_are_positive_and_finite(eta):
     assert np.isfinite(eta) and eta > 0
+
+
+@given(sto.approaching(1.0))
+def test_approaching_is_near_the_point_but_never_at_it(x):
+    assert x != 1.0 and 1e-16 < abs(x - 1.0) <= 0.1 + 1e-16
