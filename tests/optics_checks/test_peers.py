@@ -7,8 +7,8 @@ import pytest
 from optics_checks import peers, run_checks
 from optics_checks.registry import select
 
-FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "stability_quadratic", "batch",
-                  "stability_refraction", "stability_fresnel"]
+FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "stability_quadratic",
+                  "stability_refraction", "stability_fresnel", "batch"]
 
 
 @pytest.fixture(scope="module", params=peers.PEERS, ids=lambda p: p.__name__)
