@@ -98,7 +98,31 @@ FUNCTIONS = Profile(
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
-VERDICTS: dict[str, tuple[str, str]] = {}
+VERDICTS: dict[str, tuple[str, str]] = {
+    "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
+        "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
+        "more conservative. With the light's sphere wholly at s > 0 and 0 <= s_p < 1 the "
+        "segment to the light stays in s >= 0, so the traced test that now runs finds no "
+        "crossing of the plane (s_p = 0 points spawn to the light's side): the same answer"),
+    "roots.py:333:45-333:48:constant:0.0->1.0#0": (
+        "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
+        "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
+        "with β₂ exactly 1; size not measured, zero-measure inputs"),
+    "roots.py:213:16-213:50:binop:Add->Sub#0": (
+        "accuracy", "_largest_resolvent_root: the Newton polish judges its step on a wrong "
+        "f(new) (+r2 → −r2), so steps are kept or dropped wrongly; the quartic keeps the "
+        "factorisation with the smaller backward error and refines it, so only the "
+        "accuracy of the resolvent root changes (the like-kind mutant 285 of the previous "
+        "tool measured ≤ 8e-8 relative on near-double roots); size not re-measured"),
+    "shapes/cone.py:83:29-83:38:compare:GtE->Gt#0": (
+        "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
+        "dropped; zero-width set of rays on the rim, where hit or miss is free within the "
+        "edge band"),
+    "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
+        "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
+        "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
+        "as misses up to its backward error; exact in real arithmetic, not bit for bit"),
+}
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
            ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}
