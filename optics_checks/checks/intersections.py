@@ -108,6 +108,19 @@ def _table(dtype_name: str) -> list[dict]:
     return out
 
 
+def _verdict(errs: list, bounds: list, rows: dict[str, list], unsupported: set[str],
+             what: str) -> Outcome:
+    """The worst ray over every shape the implementation has (skipped if it has none)."""
+    if not errs:
+        raise SkipCheck(f"the implementation intersects none of {sorted(unsupported)}")
+    out = worst_case(np.concatenate(errs), np.concatenate(bounds),
+                     {k: np.array(v, dtype=object if k == "shape" else None)
+                      for k, v in rows.items()}, what)
+    if unsupported:
+        out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
+    return tagged(out, "forward")
+
+
 @check("intersect_random_rays", "intersections", {"intersect"},
        "nearest t of seeded random rays (hits, misses, near-axis) with every shape but the "
        "torus at scales 0.01, 1, 100, against mpmath crossings within C·u·(t* + X)·κ")
@@ -139,14 +152,7 @@ def intersect_random_rays(s: Subject) -> Outcome:
         rows["d"] += list(b["d"])
         rows["t"] += list(t)
         rows["t_exact"] += list(t_ex)
-    if not errs:
-        raise SkipCheck(f"the implementation intersects none of {sorted(unsupported)}")
-    out = worst_case(np.concatenate(errs), np.concatenate(bounds),
-                     {k: np.array(v, dtype=object if k == "shape" else None)
-                      for k, v in rows.items()}, "|t − t*|")
-    if unsupported:
-        out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
-    return tagged(out, "forward")
+    return _verdict(errs, bounds, rows, unsupported, "|t − t*|")
 
 
 #: Scene scales of :func:`intersect_scale`: powers of two from 2⁻⁴⁰ ≈ 9e-13 to 2⁴⁰ ≈ 1.1e12,
@@ -256,11 +262,4 @@ def intersect_scale(s: Subject) -> Outcome:
             rows["d"] += list(b["d"])
             rows["t"] += list(t)
             rows["t_exact"] += list(t_ex)
-    if not errs:
-        raise SkipCheck(f"the implementation intersects none of {sorted(unsupported)}")
-    out = worst_case(np.concatenate(errs), np.concatenate(bounds),
-                     {k: np.array(v, dtype=object if k == "shape" else None)
-                      for k, v in rows.items()}, "|t − s·t*|")
-    if unsupported:
-        out.message += f" (shapes it lacks, skipped: {', '.join(sorted(unsupported))})"
-    return tagged(out, "forward")
+    return _verdict(errs, bounds, rows, unsupported, "|t − s·t*|")
