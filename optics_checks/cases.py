@@ -37,8 +37,11 @@ def approach(x0: float, sides: tuple[int, ...] = (-1, 1),
     return np.array([x0 + sgn * 10.0 ** -k for k in exponents for sgn in sides])
 
 
-#: Offsets from the critical angle (radians) on both sides, from far to very close.
-CRITICAL_OFFSETS = tuple(approach(0.0, sides=(1,)))
+#: Offsets from the critical angle (radians) on both sides, from far to very close, in the
+#: main refraction table (10^-13..10^-15 are in :func:`near_special_incidences`, which
+#: approaches the critical angle of every η > 1 of :data:`ETAS` at 10^-1..10^-15; kept at
+#: 12 here so that the seeded random rows of the table stay the same).
+CRITICAL_OFFSETS = tuple(approach(0.0, sides=(1,), exponents=tuple(range(1, 13))))
 
 
 def random_unit(rng: np.random.Generator, count: int) -> np.ndarray:
@@ -119,8 +122,10 @@ def cosines(seed: int = 20260614, per_band: int = 30) -> np.ndarray:
 #: incidence, ``10^-k`` (k = 1..15) and exactly grazing.
 NEAR_ONE_COSINES = (*np.cos(np.radians([30.0, 60.0, 80.0, 89.0, 89.99])), 1.0,
                     *approach(0.0, sides=(1,)), 0.0)
-#: ``η > 1`` whose critical angle is approached at ``± 10^-k`` in the near-η = 1 sweep.
-NEAR_ONE_CRITICAL = (*approach(1.0, sides=(1,), exponents=(1, 3, 5, 7, 9, 11, 13, 15)), 1.5)
+#: ``η > 1`` whose critical angle is approached at ``± 10^-k`` (k = 1..15): η = 1 + 10^-k
+#: and every η > 1 of :data:`ETAS`.
+NEAR_ONE_CRITICAL = (*approach(1.0, sides=(1,), exponents=(1, 3, 5, 7, 9, 11, 13, 15)),
+                     *(e for e in ETAS if e > 1))
 
 
 def _toward(cos_i: np.ndarray, tilted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
