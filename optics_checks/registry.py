@@ -47,6 +47,9 @@ CHECK_MODULES = (
     "optics_checks.checks.render_highlight",
     "optics_checks.checks.render_tir_edge",
     "optics_checks.checks.render_energy_bound",
+    "optics_checks.checks.render_lobe",
+    "optics_checks.checks.render_weights",
+    "optics_checks.checks.render_combined",
     "optics_checks.stability.checks",
 )
 

@@ -88,3 +88,51 @@ def tir_box_scene(cam: dict[str, Any], width: int, height: int, center: Sequence
         {"glass": glass(ior), "emitter": _emitter([1.0, 0.0, 0.0])},
         [scenes.box(center, size, "glass"), _rect(emitter, "emitter")],
         [scenes.ambient_light(WHITE)], filter_convention)
+
+
+# Scenes of the shading-rule checks (render_lobe, render_weights, render_combined) ---------
+
+def uniform_mirror_scene(cam: dict[str, Any], width: int, height: int, mirror_point,
+                         mirror_normal, kr: float, emitter_point, emitter_normal,
+                         emitter_color: Sequence[float]) -> dict[str, Any]:
+    """A plane mirror of weight ``kr`` (no local shading) filling the view, reflecting an
+    emitting plane that fills every reflected ray's view: every pixel is ``kr·E``."""
+    mirror_mat = scenes.material(WHITE, kr=kr)
+    return scenes.scene(
+        cam, scenes.image(width, height, max_depth=2),
+        {"mirror": mirror_mat, "emitter": _emitter(emitter_color)},
+        [scenes.plane(list(mirror_point), list(mirror_normal), "mirror"),
+         scenes.plane(list(emitter_point), list(emitter_normal), "emitter")],
+        [scenes.ambient_light(WHITE)])
+
+
+def filter_slab_scene(cam: dict[str, Any], width: int, height: int,
+                      slabs: Sequence[tuple[Sequence[float], float, Sequence[float],
+                                            Sequence[float]]],
+                      emitter_point, emitter_normal, emitter_color: Sequence[float],
+                      filter_convention: str) -> dict[str, Any]:
+    """Index-matched transparent boxes ``(colour, kt, centre, size)`` (no local shading)
+    in front of an emitting plane; index-matched crossings cost no level."""
+    mats = {"emitter": _emitter(emitter_color)}
+    objs = []
+    for i, (col, kt, center, size) in enumerate(slabs):
+        mats[f"slab{i}"] = scenes.material(list(col), kt=kt)
+        objs.append(scenes.box(list(center), list(size), f"slab{i}"))
+    objs.append(scenes.plane(list(emitter_point), list(emitter_normal), "emitter"))
+    return scenes.scene(cam, scenes.image(width, height, max_depth=2,
+                                          depth_convention="povray"),
+                        mats, objs, [scenes.ambient_light(WHITE)], filter_convention)
+
+
+def lit_plane_scene(cam: dict[str, Any], width: int, height: int, floor: Mapping[str, Any],
+                    lights: Sequence[dict[str, Any]],
+                    extra_materials: Mapping[str, dict] | None = None,
+                    extra_objects: Sequence[dict[str, Any]] = (),
+                    filter_convention: str | None = None) -> dict[str, Any]:
+    """The floor ``z = 0`` of material ``floor`` under ``lights`` (ambient entries too),
+    with optional extra objects; index-matched crossings cost no level."""
+    return scenes.scene(
+        cam, scenes.image(width, height, max_depth=3, depth_convention="povray"),
+        {"floor": dict(floor), **(extra_materials or {})},
+        [scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor"), *extra_objects],
+        list(lights), filter_convention)

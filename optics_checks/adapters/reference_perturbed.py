@@ -292,3 +292,183 @@ def controls() -> list[Any]:
     return [EtaScaled(1.001), ReflectionTilted(0.5), DepthOffset(+1), SampleOffset(0.5, 0.5),
             Supersampled(4, centred=False),
             Supersampled(2, centred=True), LightTurned(0.1), PlasticityShifted(-0.1)]
+
+
+# Shading rules broken one at a time (the checks of render_lobe, render_weights and
+# render_combined, docs/render-checks.md) ------------------------------------------------
+#
+# Each replaces a function of ``reference_tracer.integrator`` (the Blinn term, the sum
+# over a light's points) or its ``Integrator`` class (by a subclass changing one method)
+# for the length of the render, through :func:`replaced`.
+
+def _integrator_subclass(patch: Callable[[type], type]) -> contextlib.AbstractContextManager:
+    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``."""
+    from reference_tracer import integrator
+
+    orig = integrator.Integrator
+    return replaced(orig, patch(orig))
+
+
+class PhongHighlight(Perturbed):
+    """Phong's ``(R·V)^n`` with ``R = 2(N·L̂)N − L̂`` where Blinn's ``(N·H)^n`` is meant."""
+
+    caught_by = frozenset({"render_highlight_lobe"})
+    name = "perturbed: Phong (R·V)^n highlight"
+
+    def perturbation(self):
+        from reference_tracer import integrator
+        from reference_tracer.vec import dot
+
+        orig = integrator._blinn
+
+        def phong(e, l_hat, n, shininess):
+            r = 2.0 * dot(l_hat, n) * n[:, None, :] - l_hat
+            return integrator._power(np.maximum(dot(r, e[:, None, :]), 0.0), shininess)
+
+        return replaced(orig, phong)
+
+
+class ExponentScaled(Perturbed):
+    """The Blinn exponent multiplied by ``factor``; ``ignored=True``: the exponent is 1."""
+
+    caught_by = frozenset({"render_highlight_lobe"})
+
+    def __init__(self, factor: float = 4.0, ignored: bool = False) -> None:
+        super().__init__()
+        self.factor, self.ignored = factor, ignored
+        self.name = ("perturbed: exponent ignored (n = 1)" if ignored
+                     else f"perturbed: exponent × {factor:g}")
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        orig = integrator._blinn
+
+        def blinn(e, l_hat, n, shininess):
+            m = np.ones_like(shininess) if self.ignored else shininess * self.factor
+            return orig(e, l_hat, n, m)
+
+        return replaced(orig, blinn)
+
+
+class MirrorWeightPower(Perturbed):
+    """The mirror weight applied as ``kr^power`` (2: kr², twice) to the reflected ray."""
+
+    caught_by = frozenset({"render_mirror_weight"})
+
+    def __init__(self, power: float = 2.0) -> None:
+        super().__init__()
+        self.power = power
+        self.name = f"perturbed: mirror weight kr^{power:g}"
+
+    def perturbation(self):
+        power = self.power
+
+        def patch(base):
+            class Wrong(base):
+                def reflected(self, g, hits, weight, stats):
+                    kr = hits.kr
+                    safe = np.where(kr > 0.0, kr, 1.0)
+                    weight = np.where(kr > 0.0, weight * safe ** (power - 1.0), weight)
+                    return super().reflected(g, hits, weight, stats)
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class TransmissionFilterWrong(Perturbed):
+    """The refracted ray's filter: ``kt^power·P`` (``power`` 2: kt applied twice) or,
+    with ``colour=False``, ``kt`` alone (the filter colour not applied). Shadow rays keep
+    the right filter."""
+
+    caught_by = frozenset({"render_transmission_filter"})
+
+    def __init__(self, power: float = 2.0, colour: bool = True) -> None:
+        super().__init__()
+        self.power, self.colour = power, colour
+        self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
+                     else "perturbed: refracted ray filtered by kt (no colour)")
+
+    def perturbation(self):
+        import dataclasses
+
+        power, colour = self.power, self.colour
+
+        def patch(base):
+            class Wrong(base):
+                def transmit(self, g, hits, can_recurse, stats):
+                    tab = hits.table
+                    kt = tab.kt[None, :]
+                    filt = (kt ** power) * tab.color if colour else np.broadcast_to(
+                        kt, tab.filter.shape).copy()
+                    hits.table = dataclasses.replace(tab, filter=filt.astype(tab.filter.dtype))
+                    try:
+                        return super().transmit(g, hits, can_recurse, stats)
+                    finally:
+                        hits.table = tab
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class AmbientPerLight(Perturbed):
+    """The ambient term added ``1 + extra·(L − 1)`` times with L lights (``extra`` = 1:
+    once per light, the defect; small ``extra``: a slight excess per extra light)."""
+
+    caught_by = frozenset({"render_ambient_lights"})
+
+    def __init__(self, extra: float = 1.0) -> None:
+        super().__init__()
+        self.extra = extra
+        self.name = f"perturbed: ambient added {extra:g}× more per extra light"
+
+    def perturbation(self):
+        extra = self.extra
+
+        def patch(base):
+            class Wrong(base):
+                def direct(self, hits, e, stats):
+                    out = super().direct(hits, e, stats)
+                    more = extra * max(0, len(self.lights) - 1)
+                    return out + more * (hits.ka * hits.color) * self.ambient[:, None]
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class _Unshadowed(np.ndarray):
+    """Marks the Blinn term's values so that :class:`SpecularIgnoresShadow`'s sum drops
+    their visibility."""
+
+
+class SpecularIgnoresShadow(Perturbed):
+    """The highlight not multiplied by the light's visibility (the diffuse term is)."""
+
+    caught_by = frozenset({"render_highlight_in_shadow"})
+    name = "perturbed: highlight ignores the shadow"
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        blinn, sum_points = integrator._blinn, integrator._sum_points
+
+        def marked(e, l_hat, n, shininess):
+            return blinn(e, l_hat, n, shininess).view(_Unshadowed)
+
+        def summed(x, vis):
+            if isinstance(x, _Unshadowed):
+                return sum_points(np.asarray(x), None)
+            return sum_points(x, vis)
+
+        stack = contextlib.ExitStack()
+        stack.enter_context(replaced(blinn, marked))
+        stack.enter_context(replaced(sum_points, summed))
+        return stack
+
+
+def shading_controls() -> list[Any]:
+    """The shading-rule controls at the amounts their tests use."""
+    return [PhongHighlight(), ExponentScaled(4.0), ExponentScaled(ignored=True),
+            MirrorWeightPower(2.0), TransmissionFilterWrong(2.0),
+            TransmissionFilterWrong(colour=False), AmbientPerLight(1.0),
+            SpecularIgnoresShadow()]
