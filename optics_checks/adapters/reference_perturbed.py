@@ -472,3 +472,132 @@ def shading_controls() -> list[Any]:
             MirrorWeightPower(2.0), TransmissionFilterWrong(2.0),
             TransmissionFilterWrong(colour=False), AmbientPerLight(1.0),
             SpecularIgnoresShadow()]
+
+
+# One scene field read wrong (the parameter-coverage matrix, benchmarks/render_coverage.py)
+
+#: Defaults of the fields a scene may leave out (docs/scene-format.md), by section; a
+#: field absent from a table is perturbed from its default.
+FIELD_DEFAULTS: dict[str, dict[str, Any]] = {
+    "camera": {"up": [0.0, 0.0, 1.0], "fov": 60.0},
+    "image": {"background": [0.0, 0.0, 0.0], "max_depth": 5, "depth_convention": "chapter",
+              "min_weight": 0.5 / 65535.0},
+    "shading": {"filter": "object"},
+    "materials": {"color": [1.0, 1.0, 1.0], "ka": 0.2, "kd": 0.8, "ks": 0.5, "n": 20.0,
+                  "plasticity": 1.0, "kr": 0.0, "kt": 0.0, "ior": 1.0},
+    "lights": {"color": [1.0, 1.0, 1.0], "attenuation": [1.0, 0.0, 0.0], "shadows": True,
+               "profile": "chapter", "c_max": 1.0, "c_min": 0.0, "radius": 30.0,
+               "falloff": 45.0, "tightness": 0.0, "samples": 16, "strategy": "stratified",
+               "seed": 0},
+}
+
+#: The other value of a two-way switch; strategies go to the next one.
+SWITCHES = {"filter": ("object", "surface"), "depth_convention": ("chapter", "povray"),
+            "strategy": ("stratified", "random", "fibonacci")}
+
+#: Numeric fields perturbed upward (down would leave their valid range or change nothing).
+UPWARD = frozenset({"ior", "falloff"})
+
+#: Vector fields that are colours (perturbed per channel) rather than points or directions.
+COLOURS = frozenset({"color", "background"})
+
+#: Fixed direction of a geometric vector's perturbation.
+_DIRECTION = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
+
+
+def perturb_value(key: str, value: Any, delta: float, gross: bool) -> Any:
+    """``value`` of field ``key`` changed by the relative amount ``delta``: a number
+    scaled by 1 − δ (1 + δ for :data:`UPWARD`; 0 becomes δ), a colour per channel, a
+    point or direction moved by δ·max(|v|, 1), an integer +1 (gross: doubled or −1), a
+    switch flipped, a boolean negated."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, str):
+        order = SWITCHES.get(key, (value,))
+        return order[(order.index(value) + 1) % len(order)] if value in order else value
+    if isinstance(value, int):
+        if key == "max_depth" and gross:
+            return max(1, value - 1)
+        return 2 * value if gross and value > 0 else value + 1
+    if isinstance(value, float):
+        if value == 0.0:
+            return delta
+        return value * (1.0 + delta if key in UPWARD else 1.0 - delta)
+    v = list(value)
+    if all(isinstance(x, int) and not isinstance(x, bool) for x in v) and key == "grid":
+        return [2 * x for x in v] if gross else [v[0] + 1, *v[1:]]
+    a = np.asarray(v, dtype=np.float64)
+    if key in COLOURS:
+        return np.where(a > 0.0, a * (1.0 - delta), delta).tolist()
+    return (a + delta * max(float(np.linalg.norm(a)), 1.0) * _DIRECTION).tolist()
+
+
+class FieldPerturbed(_SceneEdit):
+    """The scene field ``section.key`` (component ``index`` of a coefficient list) read
+    wrong by ``delta`` in every scene rendered: ``section`` is ``camera``, ``image``,
+    ``shading``, ``materials`` (every material) or ``lights.TYPE`` (every light of that
+    type); a field a table leaves out is perturbed from its default."""
+
+    def __init__(self, section: str, key: str, delta: float = 0.01, index: int | None = None,
+                 gross: bool = False) -> None:
+        super().__init__()
+        self.section, self.key, self.delta, self.index, self.gross = (
+            section, key, delta, index, gross)
+        field = f"{section}.{key}" + ("" if index is None else f"[{index}]")
+        self.field = field
+        self.name = f"perturbed: {field} ({'gross' if gross else f'δ = {delta:g}'})"
+
+    def _change(self, table: dict, defaults: dict) -> dict:
+        if self.key not in table and (self.key not in defaults or not _applies(self.key, table)):
+            return table
+        value = table.get(self.key, defaults.get(self.key))
+        if self.key == "profile":  # the other profile with the matching cone
+            return _other_profile(table)
+        if self.index is not None:
+            value = list(value)
+            value[self.index] = perturb_value(f"{self.key}[]", float(value[self.index]),
+                                              self.delta, self.gross)
+        else:
+            value = perturb_value(self.key, value, self.delta, self.gross)
+        return {**table, self.key: value}
+
+    def edit(self, sc: dict) -> dict:
+        sec = self.section
+        if sec in ("camera", "image", "shading"):
+            return {**sc, sec: self._change(dict(sc.get(sec, {})), FIELD_DEFAULTS[sec])}
+        if sec == "materials":
+            return {**sc, "materials": {k: self._change(dict(m), FIELD_DEFAULTS["materials"])
+                                        for k, m in sc.get("materials", {}).items()}}
+        kind = sec.split(".", 1)[1]
+        lights = [self._change(dict(li), FIELD_DEFAULTS["lights"]) if li["type"] == kind
+                  else li for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+#: Spotlight fields of one profile only.
+_PROFILE_FIELDS = {"chapter": frozenset({"angle", "c_max", "c_min"}),
+                   "povray": frozenset({"radius", "falloff", "tightness"})}
+
+
+def _applies(key: str, table: dict) -> bool:
+    """Whether a default-valued ``key`` belongs in ``table`` (a spotlight's profile
+    fields, an area light's ``samples`` unless it is POV-Ray's grid)."""
+    kind = table.get("type")
+    if kind == "spot":
+        profile = table.get("profile", "chapter")
+        other = _PROFILE_FIELDS["povray" if profile == "chapter" else "chapter"]
+        return key not in other
+    if kind in ("sphere", "tube", "window"):
+        return not (key == "samples" and table.get("strategy") == "grid")
+    return kind is None or key not in ("samples", "strategy", "seed", "profile", "c_max",
+                                       "c_min", "radius", "falloff", "tightness")
+
+
+def _other_profile(light: dict) -> dict:
+    """A spotlight switched to the other profile over the same cone."""
+    out = {k: v for k, v in light.items()
+           if k not in ("profile", "angle", "c_max", "c_min", "radius", "falloff", "tightness")}
+    if light.get("profile", "chapter") == "chapter":
+        half = float(light["angle"]) / 2.0
+        return {**out, "profile": "povray", "radius": half, "falloff": half}
+    return {**out, "profile": "chapter", "angle": 2.0 * float(light.get("falloff", 45.0))}

@@ -1,0 +1,208 @@
+"""Parameter coverage of the render checks: every scene field that can change an image,
+perturbed in the reference renderer, must make some render check fail.
+
+The fields come from the scene format's own documentation, docs/scene-format.md (the key
+column of the ``[camera]``, ``[image]``, ``[shading]`` and ``[materials.NAME]`` tables,
+the keys of each ``[[lights]]`` type; a row ending in ``…`` has the remaining keys of the
+row above; ``attenuation`` is three fields, one per constant). Each field is read wrong by
+:class:`optics_checks.adapters.reference_perturbed.FieldPerturbed` in every scene the
+checks render, by a small amount (δ = 1 %, and 0.1 %) and a gross one (δ = 50 %, an
+integer doubled or one less, a switch flipped), and the whole ``render`` group is run on
+it. Renders of scenes the perturbation leaves unchanged are shared with the unperturbed
+reference (one cache), so a run costs the scenes that contain the field.
+
+A field no check catches at any amount is **uncovered**. Fields that cannot change an
+image through the protocol are listed in :data:`NOT_IMAGE_FIELDS` with the reason; object
+geometry (the ``[[objects]]`` shape parameters) is measured by the function-level
+intersection checks and is not part of this matrix.
+
+Usage::
+
+    nice -n 10 python benchmarks/render_coverage.py [--fields materials.kr,camera.fov]
+        [--json out.json] [--write-docs]     # regenerates the table in docs/render-checks.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+import time
+from pathlib import Path
+
+from optics_checks import run_checks
+from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.registry import select
+
+ROOT = Path(__file__).resolve().parents[1]
+FORMAT_DOC = ROOT / "docs" / "scene-format.md"
+CHECKS_DOC = ROOT / "docs" / "render-checks.md"
+
+#: Fields that cannot change an image rendered through the protocol, and why.
+NOT_IMAGE_FIELDS = {
+    "image.width": "the protocol's render(scene, width, height) sets the size",
+    "image.height": "the protocol's render(scene, width, height) sets the size",
+}
+
+#: Sections whose table lists keys in its first column.
+KEY_TABLES = {"[camera]": "camera", "[image]": "image", "[shading]": "shading",
+              "[materials.NAME]": "materials"}
+
+#: Amounts: (label, δ, gross).
+AMOUNTS = (("0.1 %", 0.001, False), ("1 %", 0.01, False), ("gross", 0.5, True))
+
+_TICK = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*)[^`]*`")
+
+
+def _cells(line: str) -> list[str]:
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
+def documented_fields(text: str | None = None) -> list[tuple[str, str, int | None]]:
+    """``(section, key, index)`` of every documented field (index: attenuation constant)."""
+    text = FORMAT_DOC.read_text(encoding="utf-8") if text is None else text
+    out: list[tuple[str, str, int | None]] = []
+    section = None
+    prev: list[str] = []
+    for line in text.splitlines():
+        if line.startswith("## "):
+            head = line[3:].strip().strip("`")
+            section = KEY_TABLES.get(head, "lights" if head == "[[lights]]" else None)
+            continue
+        if section is None or not line.startswith("| `"):
+            continue
+        cells = _cells(line)
+        if section == "lights":
+            kind = cells[0].strip("`")
+            # the keys, minus parenthesised remarks (which may quote values)
+            keys = [k for k in _TICK.findall(re.sub(r"\([^)]*\)", "", cells[1]))]
+            if cells[1].rstrip().endswith("…") and prev:
+                shared = [k for k in keys if k in prev]
+                rest = prev[prev.index(shared[-1]) + 1:] if shared else prev
+                keys += [k for k in rest if k not in keys]
+            prev = keys
+            for k in keys:
+                if k == "attenuation":
+                    out += [(f"lights.{kind}", k, i) for i in range(3)]
+                else:
+                    out.append((f"lights.{kind}", k, None))
+        else:
+            for k in _TICK.findall(cells[0]):
+                out.append((section, k, None))
+    return list(dict.fromkeys(out))
+
+
+def field_name(section: str, key: str, index: int | None) -> str:
+    return f"{section}.{key}" + ("" if index is None else f"[{index}]")
+
+
+def image_fields() -> list[tuple[str, str, int | None]]:
+    """The documented fields that can change an image (:data:`NOT_IMAGE_FIELDS` out)."""
+    return [f for f in documented_fields() if field_name(*f) not in NOT_IMAGE_FIELDS]
+
+
+def _cached(impl, cache: dict):
+    """``impl`` whose reference renders go through ``cache`` (scene text → image)."""
+    inner = impl._inner
+
+    def cached(path, width, height):
+        text = Path(path).read_text(encoding="utf-8")
+        k = (text, width, height)
+        if k not in cache:
+            cache[k] = inner(path, width, height)
+        return cache[k]
+
+    impl._inner = cached
+    return impl
+
+
+def caught_by(section: str, key: str, index: int | None, delta: float, gross: bool,
+              cache: dict, checks: list[str]) -> tuple[list[str], list[str]]:
+    """Checks failing and erroring with the field perturbed (``cache`` shared)."""
+    impl = _cached(rp.FieldPerturbed(section, key, delta, index, gross), cache)
+    res = run_checks(impl, checks)
+    return ([r.name for r in res if r.status == "failed"],
+            [r.name for r in res if r.status == "error"])
+
+
+def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True) -> list[dict]:
+    """One row per field: the checks catching it at each amount."""
+    checks = [c.name for c in select(["render"])]
+    cache: dict = {}
+    base = run_checks(_cached(rp.Perturbed(), cache), checks)  # unperturbed: warms the cache
+    bad = [r.name for r in base if not r.ok]
+    if bad:
+        raise RuntimeError(f"the unperturbed reference fails {bad}")
+    rows = []
+    for section, key, index in fields or image_fields():
+        row = {"field": field_name(section, key, index), "by_amount": {}, "errors": {}}
+        t = time.perf_counter()
+        for label, delta, gross in amounts:
+            failed, errors = caught_by(section, key, index, delta, gross, cache, checks)
+            row["by_amount"][label] = failed
+            if errors:
+                row["errors"][label] = errors
+        row["seconds"] = round(time.perf_counter() - t, 1)
+        caught = [lab for lab, _, _ in amounts if row["by_amount"][lab]]
+        row["smallest"] = caught[0] if caught else None
+        rows.append(row)
+        if verbose:
+            print(f"{row['field']:28s} smallest {row['smallest']!s:6s} "
+                  + " | ".join(f"{lab}: {','.join(row['by_amount'][lab]) or '-'}"
+                               for lab, _, _ in amounts)
+                  + (f"  ERRORS {row['errors']}" if row["errors"] else ""), flush=True)
+    return rows
+
+
+def table(rows: list[dict]) -> str:
+    """The markdown matrix: field × smallest amount detected × the checks that catch it."""
+    lines = ["| field | smallest detected | caught at that amount by | caught when gross by |",
+             "|---|---|---|---|"]
+    for r in rows:
+        small = r["smallest"]
+        first = ", ".join(f"`{c}`" for c in r["by_amount"].get(small, [])) if small else ""
+        gross = ", ".join(f"`{c}`" for c in r["by_amount"].get("gross", []))
+        lines.append(f"| `{r['field']}` | {small or '**uncovered**'} | {first} | {gross} |")
+    return "\n".join(lines)
+
+
+BEGIN, END = "<!-- render-coverage:begin -->", "<!-- render-coverage:end -->"
+
+
+def write_docs(rows: list[dict]) -> None:
+    """Replace the matrix between the markers of docs/render-checks.md."""
+    text = CHECKS_DOC.read_text(encoding="utf-8")
+    a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
+    CHECKS_DOC.write_text(text[:a] + "\n" + table(rows) + "\n" + text[b:], encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fields", help="comma-separated fields, e.g. materials.kr,camera.fov")
+    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--write-docs", action="store_true")
+    args = ap.parse_args(argv)
+    fields = image_fields()
+    if args.fields:
+        want = {f.strip() for f in args.fields.split(",") if f.strip()}
+        unknown = want - {field_name(*f) for f in fields}
+        if unknown:
+            print(f"render_coverage.py: --fields: unknown field(s) {sorted(unknown)}",
+                  file=sys.stderr)
+            return 2
+        fields = [f for f in fields if field_name(*f) in want]
+    rows = matrix(fields)
+    print(table(rows))
+    uncovered = [r["field"] for r in rows if r["smallest"] is None]
+    print(f"\n{len(rows) - len(uncovered)} of {len(rows)} fields covered; uncovered: "
+          f"{', '.join(uncovered) or 'none'}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    if args.write_docs:
+        write_docs(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
