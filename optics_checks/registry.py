@@ -50,6 +50,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_lobe",
     "optics_checks.checks.render_weights",
     "optics_checks.checks.render_combined",
+    "optics_checks.checks.render_area_light",
     "optics_checks.stability.checks",
 )
 

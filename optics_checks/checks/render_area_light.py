@@ -1,0 +1,171 @@
+"""Multi-point sources: N points averaged converge on the light's area integral.
+
+The chapter's sphere, tube and window lights are N point lights, each with the full colour
+and its own attenuation, averaged (docs/chapter-formulas.md §10): at a floor point p with
+normal z,
+
+    E(p) = kd·P·C·(1/N) Σ_i A(|q_i − p|)·max(0, ẑ·(q_i − p)/|q_i − p|),
+
+an estimate of the mean ``Ē(p)`` of the same integrand over the light's surface (uniform
+in area: a sphere in (z, φ), Archimedes; a segment; a parallelogram). The points are the
+renderer's (seeded), so the check predicts the mean, by tensor Gauss–Legendre quadrature
+in closed form, and bounds the estimate's error statistically: ``4·σ_f/√N`` with σ_f the
+integrand's standard deviation over the light at that pixel (the error of N independent
+area-uniform points; stratified, Fibonacci and POV-Ray-free strategies do better), plus
+the pixel tolerance. A light's N, colour, attenuation, size or place read wrong, points
+not area-uniform (the chapter's θ-uniform sphere recipe, ``seed-naive``) or summed instead
+of averaged fail it.
+
+Each light is shadowless and an opaque ball hangs between it and the floor: it casts no
+shadow (its pixels, seen from above, are left out). The floor varies slowly over a pixel,
+so centre sampling and area averaging differ by far less than the bound.
+Skips where the adapter declares ``render_limits["chapter_shading"]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import render_scenes, scenes
+from ..protocol import Subject
+from ..registry import check
+from ..results import Outcome, combine, worst_case
+from . import _closed_form as cf
+from ._imaging import View, pixel_tolerance, render_all, save_failure
+from ._subpixel import K_SIGMA
+from .render_highlight import require_chapter_shading
+
+W, H = 48, 36
+VIEW = View((0.0, 0.0, 6.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 60.0)
+KD, P = 0.9, (0.9, 0.8, 0.7)
+FLOOR = scenes.material(list(P), kd=KD)
+BALL_CENTER, BALL_RADIUS = (-1.2, 1.0, 0.4), 0.2
+#: Gauss–Legendre nodes per axis in each stratum.
+G = 2
+
+LIGHTS = {
+    "sphere": {"type": "sphere", "center": [0.3, 0.2, 1.0], "radius": 0.5, "samples": 256,
+               "color": [1.0, 0.9, 0.6], "attenuation": [0.5, 0.0, 0.5], "shadows": False},
+    "tube": {"type": "tube", "start": [-1.0, -0.5, 0.8], "end": [1.0, 0.5, 1.1],
+             "samples": 64, "color": [0.6, 0.9, 1.0], "attenuation": [0.5, 0.4, 0.0],
+             "shadows": False},
+    "window": {"type": "window", "center": [0.0, 0.0, 1.2], "axis1": [1.5, 0.0, 0.0],
+               "axis2": [0.0, 1.0, 0.3], "samples": 256, "color": [1.0, 1.0, 1.0],
+               "shadows": False},
+}
+
+
+def light_scenes(s: Subject) -> dict[str, dict]:
+    """One scene per light: the floor, the ball, the light."""
+    ball = scenes.shape("sphere", list(BALL_CENTER), BALL_RADIUS, mat="floor")
+    return {f"area_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR, [light],
+                                                       extra_objects=[ball])
+            for k, light in LIGHTS.items()}
+
+
+def _cell_nodes(cells: int, g: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes (cells, g) in each of ``cells`` equal parts of [0, 1] and
+    their weights, summing to 1 within each part."""
+    x, w = np.polynomial.legendre.leggauss(g)
+    lo = np.arange(cells)[:, None] / cells
+    return lo + (0.5 * x + 0.5)[None, :] / cells, np.broadcast_to(0.5 * w, (cells, g))
+
+
+def surface_point(light: dict, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The light point (…, 3) of unit-square coordinates (u, v), area-uniform
+    (docs/scene-format.md ``[[lights]]``: sphere z = R(1 − 2u), φ = 2πv; tube
+    ``start + u·(end − start)``; window ``center + (u − ½)·axis1 + (v − ½)·axis2``)."""
+    if light["type"] == "sphere":
+        c, r = np.asarray(light["center"]), float(light["radius"])
+        z = 1.0 - 2.0 * u
+        s = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
+        phi = 2.0 * np.pi * v
+        return c + r * np.stack([s * np.cos(phi), s * np.sin(phi), z], axis=-1)
+    if light["type"] == "tube":
+        a, b = np.asarray(light["start"]), np.asarray(light["end"])
+        return a + u[..., None] * (b - a)
+    c = np.asarray(light["center"])
+    a1, a2 = np.asarray(light["axis1"]), np.asarray(light["axis2"])
+    return c + (u - 0.5)[..., None] * a1 + (v - 0.5)[..., None] * a2
+
+
+def grid_shape(n: int) -> tuple[int, int]:
+    """The stratified grid ``a × b = n``, ``a`` the largest divisor of n not above √n
+    (docs/scene-format.md, strategy ``stratified``)."""
+    a = int(n ** 0.5)
+    while n % a:
+        a -= 1
+    return a, n // a
+
+
+def mean_and_error(light: dict, p: np.ndarray, rows: int, cols: int, g: int = G
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Area mean of ``A(d)·cos θ`` over the light at floor points ``p`` (M, 3), and the
+    standard deviation of its stratified estimate with one uniform point in each cell of
+    a ``rows × cols`` grid of (u, v): ``√(Σ_cells Var_cell)/N`` (docs/chapter-formulas.md
+    §6, §10)."""
+    (u, wu), (v, wv) = _cell_nodes(rows, g), _cell_nodes(cols, g)
+    uu = np.broadcast_to(u[:, None, :, None], (rows, cols, g, g))
+    vv = np.broadcast_to(v[None, :, None, :], (rows, cols, g, g))
+    w = (wu[:, None, :, None] * wv[None, :, None, :]).reshape(rows * cols, g * g)
+    q = surface_point(light, uu, vv).reshape(rows * cols, g * g, 3)
+    c0, c1, c2 = light.get("attenuation", [1.0, 0.0, 0.0])
+    n = rows * cols
+    mean, err = np.empty(len(p)), np.empty(len(p))
+    for a in range(0, len(p), 64):
+        vec = q[None] - p[a:a + 64, None, None, :]
+        d = np.linalg.norm(vec, axis=-1)
+        f = np.maximum(vec[..., 2] / d, 0.0) / (c0 + c1 * d + c2 * d * d)
+        m_cell = np.sum(f * w, axis=-1)
+        var_cell = np.maximum(np.sum(f * f * w, axis=-1) - m_cell**2, 0.0)
+        mean[a:a + 64] = m_cell.mean(axis=-1)
+        err[a:a + 64] = np.sqrt(var_cell.sum(axis=-1)) / n
+    return mean, err
+
+
+def floor_mask() -> np.ndarray:
+    """Floor pixels (H, W) whose ray, and every neighbour's, misses the ball."""
+    d = VIEW.rays(W, H)
+    o = np.broadcast_to(np.asarray(VIEW.position), d.shape)
+    ball = np.isfinite(cf.sphere_distance(o, d, BALL_CENTER, BALL_RADIUS))
+    near = ball.copy()
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            near |= np.roll(np.roll(ball, dr, 0), dc, 1)
+    return ~near
+
+
+@check("render_area_light", ("render", "shading"), {"render"},
+       "sphere, tube and window lights of N points render the light's area mean of "
+       "A(d)·cos θ on a floor, within 4σ/√N of the closed-form quadrature")
+def render_area_light(s: Subject) -> Outcome:
+    require_chapter_shading(s)
+    imgs = render_all(s, light_scenes(s))
+    use = floor_mask()
+    p = VIEW.floor_points(W, H)[use]
+    parts, notes = [], []
+    for kind, light in LIGHTS.items():
+        img = imgs[f"area_{kind}"][use]
+        a, b = grid_shape(light["samples"])
+        # either orientation of the a × b grid: the larger error (a tube uses u only)
+        shapes = [(a, b), (b, a)] if a != b else [(a, b)]
+        runs = [mean_and_error(light, p, r, c) for r, c in shapes]
+        mean, spread = runs[0][0], np.max([e for _, e in runs], axis=0)
+        # L = (1/N) Σ L_i, each point a point light, docs/chapter-formulas.md §10
+        scale = KD * np.asarray(P) * np.asarray(light["color"])
+        pred = scale * mean[:, None]
+        bound = (K_SIGMA * scale * spread[:, None]
+                 + pixel_tolerance(s, pred))
+        err = np.abs(img - pred)
+        part = worst_case(err.ravel(), bound.ravel(),
+                          {"value": img.ravel(), "predicted": pred.ravel(),
+                           "channel": np.tile(np.arange(3), len(img))},
+                          f"|pixel − area mean| ({kind} light, N = {light['samples']})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_area_light_{kind}",
+                                                imgs[f"area_{kind}"])
+        parts.append(part)
+        rel = float(np.median(np.abs(img - pred).max(axis=1) / pred.max(axis=1)))
+        notes.append(f"{kind}: median relative error {rel:.2g}, median bound "
+                     f"{float(np.median(bound.max(axis=1) / pred.max(axis=1))):.2g}")
+    return combine(*parts, notes=notes)
