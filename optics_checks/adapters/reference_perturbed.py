@@ -466,12 +466,52 @@ class SpecularIgnoresShadow(Perturbed):
         return stack
 
 
+@contextlib.contextmanager
+def _class_attribute(cls: type, name: str, value: Any) -> Iterator[None]:
+    """``cls.name`` set to ``value`` within the block."""
+    old = vars(cls)[name]
+    setattr(cls, name, value)
+    try:
+        yield
+    finally:
+        setattr(cls, name, old)
+
+
+class AreaAttenuationFromCentre(Perturbed):
+    """A multi-point light's points all attenuated by the distance to the light's centre
+    (each point's own distance is meant, docs/chapter-formulas.md §10); POV-Ray's grid,
+    which shades from the centre by definition, is left alone."""
+
+    caught_by = frozenset({"render_area_light"})
+    name = "perturbed: area-light attenuation from the centre"
+
+    def perturbation(self):
+        from reference_tracer.lights import area
+        from reference_tracer.lights.base import Illumination, ShadowTarget
+
+        orig = area.AreaLight.illuminate
+
+        def illuminate(light, p):
+            if light.strategy == "grid":
+                yield from orig(light, p)
+                return
+            _, dc = area.toward(p, light.centre)
+            share = 1.0 / light.n_points
+            for a in range(0, light.n_points, area.POINTS_PER_RECORD):
+                wk, dk = area._toward_points(p, light.points[:, a:a + area.POINTS_PER_RECORD])
+                shadows = [ShadowTarget(wk[:, None], dk[None])] if light.casts_shadows else []
+                att = area.attenuation(light.attenuation, np.broadcast_to(dc, dk.shape))
+                yield Illumination(wk, share * att, shadows)
+
+        return _class_attribute(area.AreaLight, "illuminate", illuminate)
+
+
 def shading_controls() -> list[Any]:
     """The shading-rule controls at the amounts their tests use."""
     return [PhongHighlight(), ExponentScaled(4.0), ExponentScaled(ignored=True),
             MirrorWeightPower(2.0), TransmissionFilterWrong(2.0),
             TransmissionFilterWrong(colour=False), AmbientPerLight(1.0),
-            SpecularIgnoresShadow()]
+            SpecularIgnoresShadow(), AreaAttenuationFromCentre()]
 
 
 # One scene field read wrong (the parameter-coverage matrix, benchmarks/render_coverage.py)

@@ -13,14 +13,17 @@ wrong or ignored exponent another slope, so each is told apart from Blinn's lobe
 
 **Estimator rule.** A renderer averaging each pixel's area (box filter) and one sampling
 pixel centres give different pixel values of a curved lobe. The same fit is applied to
-the closed-form lobe averaged over each pixel (8×8 centred sub-samples); its departure
-from (n, ks) is added to the bound, so either estimator passes and nothing else is
-allowed. Bound: ``|m̂ − n| ≤ 4σ_m + |m_box − n| + 10⁻⁹·n`` and the same for Â.
+the closed-form lobe averaged over each pixel (8×8 centred sub-samples extrapolated to a
+continuous box, with the measurement's weights); its departure from (n, ks), 1 % more,
+is added to the bound, so either estimator passes and nothing else is
+allowed. Bound: ``|m̂ − n| ≤ 4σ_m + 1.01·|m_box − n| + 10⁻⁹·n`` and the same for Â.
 
 Skips where the adapter declares ``render_limits["chapter_shading"]`` (Mitsuba).
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -45,8 +48,13 @@ KS = 0.9
 EXPONENTS = (10.0, 40.0)
 #: Pixels fitted: value above this share of the brightest, and not next to a miss.
 LEVEL = 0.02
-#: Sub-samples per axis of the closed-form box-filtered lobe.
+#: Sub-samples per axis of the closed-form box-filtered lobe. A k × k midpoint grid has
+#: 1 − 1/k² of a continuous box's variance, and the fit's departure scales with it
+#: (measured: 0.02338, 0.02923, 0.03069, 0.03105 for k = 2, 4, 8, 16 at n = 40, each
+#: giving 0.0312 once divided by 1 − 1/k²), so the departure at k is extrapolated to the
+#: continuous box and 1 % added (BOX_MARGIN).
 SUPER = 8
+BOX_MARGIN = 1.01 / (1.0 - 1.0 / SUPER**2)
 
 
 def n_dot_h(view: View, width: int, height: int, sub: int = 1) -> np.ndarray:
@@ -99,14 +107,24 @@ def fit_pixels(nh: np.ndarray, img: np.ndarray) -> np.ndarray:
     return inner & (img >= LEVEL * top) & (nh > 0.0)
 
 
-def box_allowance(n: float, use: np.ndarray, nh: np.ndarray) -> np.ndarray:
-    """``|(A, m)_box − (ks, n)|``: the fit applied to the closed-form lobe box-filtered
-    over each pixel (the difference between the two correct estimators)."""
+@functools.lru_cache(maxsize=1)
+def _fine_n_dot_h() -> np.ndarray:
+    """``N·H`` at the SUPER × SUPER sub-sample centres of every pixel (computed once)."""
     fine = n_dot_h(VIEW, W, H, SUPER)
+    fine.setflags(write=False)
+    return fine
+
+
+def box_allowance(n: float, use: np.ndarray, nh: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    """``|(A, m)_box − (ks, n)|``: the fit, with the measurement's weights ``sigma``,
+    applied to the closed-form lobe box-filtered over each pixel (the difference between
+    the two correct estimators; the lobe is not a power of N·H once averaged, so the
+    weights matter)."""
+    fine = _fine_n_dot_h()
     lobe = np.where(np.isfinite(fine), KS * np.maximum(np.nan_to_num(fine), 0.0) ** n, 0.0)
     box = lobe.reshape(H, SUPER, W, SUPER).mean(axis=(1, 3))
-    p, _, _ = fit_lobe(nh[use], box[use], np.full(int(use.sum()), 1e-6), n)
-    return np.abs(p - np.array([KS, n]))
+    p, _, _ = fit_lobe(nh[use], box[use], sigma, n)
+    return BOX_MARGIN * np.abs(p - np.array([KS, n]))
 
 
 @check("render_highlight_lobe", ("render", "shading"), {"render"},
@@ -128,7 +146,7 @@ def render_highlight_lobe(s: Subject) -> Outcome:
         y, x = img[use], nh[use]
         sig = pixel_tolerance(s, y)
         p, sd, rms = fit_lobe(x, y, sig, n)
-        allow = box_allowance(n, use, nh)
+        allow = box_allowance(n, use, nh, sig)
         truth = np.array([KS, n])
         err = np.abs(p - truth)
         bound = K_SIGMA * sd + allow + 1e-9 * truth
