@@ -190,6 +190,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(chosen)} of {len(mutants)} mutation points")
         return 0
     lines = executed_lines()
+    # run in a seeded random order: any prefix of the run is a stratified-looking sample
+    order = list(chosen)
+    random.Random(args.seed + 1).shuffle(order)
     results = []
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
         work = Path(tmp)
@@ -202,7 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         if status != "survived":
             print(f"mutation_render.py: the unmutated tracer fails ({failing})", file=sys.stderr)
             return 2
-        for m in chosen:
+        for m in order:
             row = {**dataclasses.asdict(m), "reached": reached(m, lines)}
             if not row["reached"]:
                 row.update(status="survived", seconds=0.0, killed_by=[], note="unreached")
@@ -220,6 +223,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{m.function} {m.kind} {m.before} -> {m.after}"
                   f"{'  (unreached)' if not row['reached'] else ''}  "
                   f"{' '.join(row['killed_by'][:4])}", flush=True)
+            if args.json:  # after every mutant: a stopped run keeps its results
+                _write(args.json, len(mutants), results, equivalent)
     summary = score(results, equivalent)
     reached_only = score([r for r in results if r["reached"]], equivalent)
     print(f"\n{len(chosen)} sampled of {len(mutants)} mutation points; all sampled: "
@@ -229,11 +234,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  survived {r['id']}: {r['file']}:{r['line']} {r['function']} {r['kind']} "
                   f"{r['before']} -> {r['after']}{' (unreached)' if not r['reached'] else ''}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"points": len(mutants), "summary": summary,
-                                               "reached_summary": reached_only,
-                                               "results": results}, indent=1),
-                                   encoding="utf-8")
+        _write(args.json, len(mutants), results, equivalent)
     return 0
+
+
+def _write(path: str, points: int, results: list[dict], equivalent: set[int]) -> None:
+    Path(path).write_text(json.dumps({
+        "points": points, "summary": score(results, equivalent),
+        "reached_summary": score([r for r in results if r["reached"]], equivalent),
+        "results": results}, indent=1), encoding="utf-8")
 
 
 if __name__ == "__main__":

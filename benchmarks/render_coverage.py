@@ -126,8 +126,10 @@ def caught_by(section: str, key: str, index: int | None, delta: float, gross: bo
             [r.name for r in res if r.status == "error"])
 
 
-def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True) -> list[dict]:
-    """One row per field: the checks catching it at each amount."""
+def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True, every: bool = False
+           ) -> list[dict]:
+    """One row per field: the checks catching it at each amount, from the smallest; the
+    larger amounts are run only until one is caught (all of them with ``every``)."""
     checks = [c.name for c in select(["render"])]
     cache: dict = {}
     base = run_checks(_cached(rp.Perturbed(), cache), checks)  # unperturbed: warms the cache
@@ -143,27 +145,29 @@ def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True) -> list[dict]:
             row["by_amount"][label] = failed
             if errors:
                 row["errors"][label] = errors
+            if failed and not every:
+                break
         row["seconds"] = round(time.perf_counter() - t, 1)
-        caught = [lab for lab, _, _ in amounts if row["by_amount"][lab]]
+        caught = [lab for lab, _, _ in amounts if row["by_amount"].get(lab)]
         row["smallest"] = caught[0] if caught else None
         rows.append(row)
         if verbose:
             print(f"{row['field']:28s} smallest {row['smallest']!s:6s} "
-                  + " | ".join(f"{lab}: {','.join(row['by_amount'][lab]) or '-'}"
-                               for lab, _, _ in amounts)
+                  + " | ".join(f"{lab}: {','.join(v) or '-'}"
+                               for lab, v in row["by_amount"].items())
                   + (f"  ERRORS {row['errors']}" if row["errors"] else ""), flush=True)
     return rows
 
 
 def table(rows: list[dict]) -> str:
     """The markdown matrix: field × smallest amount detected × the checks that catch it."""
-    lines = ["| field | smallest detected | caught at that amount by | caught when gross by |",
+    lines = ["| field | smallest detected | caught at that amount by | not caught at |",
              "|---|---|---|---|"]
     for r in rows:
         small = r["smallest"]
         first = ", ".join(f"`{c}`" for c in r["by_amount"].get(small, [])) if small else ""
-        gross = ", ".join(f"`{c}`" for c in r["by_amount"].get("gross", []))
-        lines.append(f"| `{r['field']}` | {small or '**uncovered**'} | {first} | {gross} |")
+        missed = ", ".join(lab for lab, v in r["by_amount"].items() if not v)
+        lines.append(f"| `{r['field']}` | {small or '**uncovered**'} | {first} | {missed} |")
     return "\n".join(lines)
 
 
@@ -182,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--fields", help="comma-separated fields, e.g. materials.kr,camera.fov")
     ap.add_argument("--json", metavar="FILE")
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--every", action="store_true",
+                    help="run every amount (default: stop at the first one caught)")
     args = ap.parse_args(argv)
     fields = image_fields()
     if args.fields:
@@ -192,7 +198,9 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return 2
         fields = [f for f in fields if field_name(*f) in want]
-    rows = matrix(fields)
+    rows = matrix(fields, every=args.every)
+    if args.json:  # rows so far are kept even if a later step fails
+        Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
     print(table(rows))
     uncovered = [r["field"] for r in rows if r["smallest"] is None]
     print(f"\n{len(rows) - len(uncovered)} of {len(rows)} fields covered; uncovered: "
