@@ -117,25 +117,57 @@ def _cached(impl, cache: dict):
     return impl
 
 
+def scenes_of_checks(checks: list[str], cache: dict) -> dict[str, list[dict]]:
+    """The scenes (as dicts) each check renders on the unperturbed reference, each check
+    run on its own (so images shared between checks are counted for each); warms
+    ``cache``. Raises if the reference fails a check."""
+    import tomllib
+
+    out: dict[str, list[dict]] = {}
+    for name in checks:
+        seen: list[dict] = []
+        impl = _cached(rp.Perturbed(), cache)
+        inner = impl._inner
+
+        def record(path, width, height, inner=inner, seen=seen):
+            seen.append(tomllib.loads(Path(path).read_text(encoding="utf-8")))
+            return inner(path, width, height)
+
+        impl._inner = record
+        (res,) = run_checks(impl, [name])
+        if not res.ok:
+            raise RuntimeError(f"the unperturbed reference fails {name}: {res.message}")
+        out[name] = seen
+    return out
+
+
+def affected(impl: rp.FieldPerturbed, scenes: dict[str, list[dict]]) -> list[str]:
+    """Checks with at least one scene the perturbation changes (the others render exactly
+    the unperturbed images and pass as the reference does)."""
+    return [c for c, scs in scenes.items() if any(impl.edit(sc) != sc for sc in scs)]
+
+
 def caught_by(section: str, key: str, index: int | None, delta: float, gross: bool,
-              cache: dict, checks: list[str]) -> tuple[list[str], list[str]]:
-    """Checks failing and erroring with the field perturbed (``cache`` shared)."""
+              cache: dict, checks: list[str] | dict[str, list[dict]]
+              ) -> tuple[list[str], list[str]]:
+    """Checks failing and erroring with the field perturbed (``cache`` shared); with
+    ``checks`` a mapping from :func:`scenes_of_checks`, only the affected ones are run."""
     impl = _cached(rp.FieldPerturbed(section, key, delta, index, gross), cache)
-    res = run_checks(impl, checks)
+    run = affected(impl, checks) if isinstance(checks, dict) else list(checks)
+    if not run:
+        return [], []
+    res = run_checks(impl, run)
     return ([r.name for r in res if r.status == "failed"],
             [r.name for r in res if r.status == "error"])
 
 
-def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True, every: bool = False
-           ) -> list[dict]:
+def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True, every: bool = False,
+           log: str | None = None) -> list[dict]:
     """One row per field: the checks catching it at each amount, from the smallest; the
-    larger amounts are run only until one is caught (all of them with ``every``)."""
-    checks = [c.name for c in select(["render"])]
+    larger amounts are run only until one is caught (all of them with ``every``); each
+    row is appended to the JSON-lines file ``log`` as it is done."""
     cache: dict = {}
-    base = run_checks(_cached(rp.Perturbed(), cache), checks)  # unperturbed: warms the cache
-    bad = [r.name for r in base if not r.ok]
-    if bad:
-        raise RuntimeError(f"the unperturbed reference fails {bad}")
+    checks = scenes_of_checks([c.name for c in select(["render"])], cache)
     rows = []
     for section, key, index in fields or image_fields():
         row = {"field": field_name(section, key, index), "by_amount": {}, "errors": {}}
@@ -151,12 +183,31 @@ def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True, every: bool = Fal
         caught = [lab for lab, _, _ in amounts if row["by_amount"].get(lab)]
         row["smallest"] = caught[0] if caught else None
         rows.append(row)
+        if log is not None:
+            with open(log, "a", encoding="utf-8") as f:
+                f.write(json.dumps(row) + "\n")
         if verbose:
             print(f"{row['field']:28s} smallest {row['smallest']!s:6s} "
                   + " | ".join(f"{lab}: {','.join(v) or '-'}"
                                for lab, v in row["by_amount"].items())
                   + (f"  ERRORS {row['errors']}" if row["errors"] else ""), flush=True)
     return rows
+
+
+#: Fields whose perturbation is the same at every amount (an integer +1, a switch or a
+#: boolean flipped): their "smallest" is the change itself.
+DISCRETE = {"max_depth": "+1", "samples": "+1", "seed": "+1", "grid": "+1 cell",
+            "filter": "flipped", "depth_convention": "flipped", "strategy": "flipped",
+            "profile": "flipped", "shadows": "flipped"}
+
+
+def _amount(field: str, label: str | None) -> str:
+    key = field.split(".")[-1].split("[")[0]
+    if label is None:
+        return "**uncovered**"
+    if key in DISCRETE:
+        return DISCRETE[key] if label != "gross" else f"{DISCRETE[key]} (gross: ×2 or −1)"
+    return label
 
 
 def table(rows: list[dict]) -> str:
@@ -167,7 +218,9 @@ def table(rows: list[dict]) -> str:
         small = r["smallest"]
         first = ", ".join(f"`{c}`" for c in r["by_amount"].get(small, [])) if small else ""
         missed = ", ".join(lab for lab, v in r["by_amount"].items() if not v)
-        lines.append(f"| `{r['field']}` | {small or '**uncovered**'} | {first} | {missed} |")
+        if r["field"].split(".")[-1].split("[")[0] in DISCRETE:
+            missed = ""
+        lines.append(f"| `{r['field']}` | {_amount(r['field'], small)} | {first} | {missed} |")
     return "\n".join(lines)
 
 
@@ -186,6 +239,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--fields", help="comma-separated fields, e.g. materials.kr,camera.fov")
     ap.add_argument("--json", metavar="FILE")
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--log", metavar="FILE", help="append each row as a JSON line")
+    ap.add_argument("--from-log", metavar="FILE", action="append", default=[],
+                    help="rows already done (JSON lines): not rerun, merged in order")
     ap.add_argument("--every", action="store_true",
                     help="run every amount (default: stop at the first one caught)")
     args = ap.parse_args(argv)
@@ -198,7 +254,15 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return 2
         fields = [f for f in fields if field_name(*f) in want]
-    rows = matrix(fields, every=args.every)
+    done = {}
+    for name in args.from_log:
+        for line in Path(name).read_text(encoding="utf-8").splitlines():
+            if line.strip():
+                row = json.loads(line)
+                done[row["field"]] = row
+    todo = [f for f in fields if field_name(*f) not in done]
+    new = {r["field"]: r for r in matrix(todo, every=args.every, log=args.log)} if todo else {}
+    rows = [done.get(field_name(*f)) or new[field_name(*f)] for f in fields]
     if args.json:  # rows so far are kept even if a later step fails
         Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
     print(table(rows))

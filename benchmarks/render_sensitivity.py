@@ -57,6 +57,17 @@ SWEEPS = [
      lambda a: rp.LightTurned(a), 1e-4, 2.0),
     ("render_highlight_colour", "plasticity − δ", "δ",
      lambda a: rp.PlasticityShifted(-a), 1e-6, 0.5),
+    # the shading-rule checks (render_lobe, render_weights, render_combined)
+    ("render_highlight_lobe", "exponent × (1 + δ)", "relative δ",
+     lambda a: rp.ExponentScaled(1.0 + a), 1e-6, 0.5),
+    ("render_mirror_weight", "kr^(1 + δ)", "δ",
+     lambda a: rp.MirrorWeightPower(1.0 + a), 1e-15, 1.0),
+    ("render_transmission_filter", "refracted filter (kt^(1 + δ))·P", "δ",
+     lambda a: rp.TransmissionFilterWrong(1.0 + a), 1e-15, 1.0),
+    ("render_ambient_lights", "ambient × (1 + δ) per extra light", "δ",
+     lambda a: rp.AmbientPerLight(a), 1e-15, 1.0),
+    ("render_highlight_in_shadow", "share δ of the highlight unshadowed", "δ",
+     lambda a: rp.SpecularIgnoresShadow(a), 1e-15, 1.0),
 ]
 
 #: (check, label, renderer): detected or not.
@@ -98,9 +109,11 @@ def threshold(check: str, make, lo: float, hi: float, steps: int = 10) -> tuple[
     return lo, hi
 
 
-def sweep() -> list[dict]:
+def sweep(only: set[str] | None = None) -> list[dict]:
     rows = []
     for check, label, unit, make, lo, hi in SWEEPS:
+        if only and check not in only:
+            continue
         t = time.perf_counter()
         ok, bad = threshold(check, make, lo, hi)
         rows.append({"check": check, "perturbation": label, "unit": unit, "passes_at": ok,
@@ -108,6 +121,8 @@ def sweep() -> list[dict]:
         print(f"{check:28s} {label:34s} detected at {bad:.3g} {unit} (passes at {ok:.3g})",
               file=sys.stderr)
     for check, label, make in BINARY:
+        if only and check not in only:
+            continue
         rows.append({"check": check, "perturbation": label, "unit": "",
                      "detected": fails(check, make())})
         print(f"{check:28s} {label:34s} detected: {rows[-1]['detected']}", file=sys.stderr)
@@ -187,10 +202,12 @@ def main() -> None:
     p.add_argument("--false-alarms", type=int, metavar="SEEDS", default=0,
                    help="run the geometric checks on Mitsuba with this many sampler seeds")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    p.add_argument("--checks", help="comma-separated checks to sweep (default: all)")
     args = p.parse_args()
     out: dict = {}
     if not args.no_sweep:
-        out["sweep"] = sweep()
+        only = {c.strip() for c in args.checks.split(",")} if args.checks else None
+        out["sweep"] = sweep(only)
         print(table(out["sweep"]))
     if args.timings:
         out["timings"] = timings(args.repeat, not args.no_others)

@@ -390,7 +390,9 @@ class OneBounceTooFew(_WrappedRender):
 
     name = "control: one bounce too few"
     caught_by = frozenset({"render_tir_prism", "mirrors_image_count", "render_recursion_depth",
-                           "render_reflection_direction"})
+                           "render_reflection_direction",
+                           # shading checks (docs/render-checks.md): one level is all they use
+                           "render_mirror_weight", "render_transmission_filter"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -407,7 +409,9 @@ class MirroredCamera(_WrappedRender):
                            "render_spot_chapter_profile", "render_penumbra", "render_tir_prism",
                            "render_pixel_sampling", "render_refraction_index",
                            "render_reflection_direction", "render_recursion_depth",
-                           "render_highlight_position", "render_tir_edge"})
+                           "render_highlight_position", "render_tir_edge",
+                           # shading checks with an off-centre prediction
+                           "render_highlight_lobe", "render_area_light"})
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]
@@ -417,7 +421,8 @@ class InverseLinearFalloff(_WrappedRender):
     """Replaces quadratic attenuation by linear attenuation equal at the look-at distance."""
 
     name = "control: inverse-linear falloff"
-    caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit"})
+    caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit",
+                           "render_area_light"})  # its sphere light is attenuated [0.5, 0, 0.5]
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_inverse_linear

@@ -442,23 +442,34 @@ class _Unshadowed(np.ndarray):
 
 
 class SpecularIgnoresShadow(Perturbed):
-    """The highlight not multiplied by the light's visibility (the diffuse term is)."""
+    """The highlight not multiplied by the light's visibility (the diffuse term is);
+    ``share`` < 1: the highlight's visibility ``(1 − share)·V + share``."""
 
     caught_by = frozenset({"render_highlight_in_shadow"})
-    name = "perturbed: highlight ignores the shadow"
+
+    def __init__(self, share: float = 1.0) -> None:
+        super().__init__()
+        self.share = share
+        self.name = ("perturbed: highlight ignores the shadow" if share == 1.0
+                     else f"perturbed: highlight {share:g} unshadowed")
 
     def perturbation(self):
         from reference_tracer import integrator
 
         blinn, sum_points = integrator._blinn, integrator._sum_points
+        share = self.share
 
         def marked(e, l_hat, n, shininess):
             return blinn(e, l_hat, n, shininess).view(_Unshadowed)
 
         def summed(x, vis):
-            if isinstance(x, _Unshadowed):
-                return sum_points(np.asarray(x), None)
-            return sum_points(x, vis)
+            if not isinstance(x, _Unshadowed):
+                return sum_points(x, vis)
+            x = np.asarray(x)
+            free = sum_points(x, None)
+            if share == 1.0 or vis is None:
+                return free
+            return (1.0 - share) * sum_points(x, vis) + share * free
 
         stack = contextlib.ExitStack()
         stack.enter_context(replaced(blinn, marked))

@@ -1,0 +1,102 @@
+"""benchmarks/render_coverage.py: the documented fields, their perturbation, and a cheap
+subset of the field × check matrix (the whole matrix is docs/render-checks.md's)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from benchmarks import mutation_render as mr
+from benchmarks import render_coverage as rc
+from optics_checks.adapters import reference_perturbed as rp
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_fields_come_from_the_format_documentation():
+    names = [rc.field_name(*f) for f in rc.documented_fields()]
+    assert len(names) == len(set(names))
+    for expected in ("camera.fov", "image.max_depth", "shading.filter", "materials.plasticity",
+                     "materials.ior", "lights.point.attenuation[2]", "lights.spot.tightness",
+                     "lights.window.grid", "lights.tube.shadows", "lights.sphere.seed"):
+        assert expected in names
+    # a row ending in "…" takes the rest of the row above: the tube and window lights'
+    assert {"lights.tube.color", "lights.window.attenuation[0]"} <= set(names)
+    assert "image.width" not in [rc.field_name(*f) for f in rc.image_fields()]
+
+
+def test_a_new_documented_field_is_picked_up():
+    text = ("## `[materials.NAME]`\n\n| key | default | meaning |\n|---|---|---|\n"
+            "| `color` | x | y |\n| `sheen` | 0 | new |\n")
+    assert ("materials", "sheen", None) in rc.documented_fields(text)
+
+
+@pytest.mark.parametrize(("key", "value", "delta", "gross", "expected"), [
+    ("kr", 0.0, 0.01, False, 0.01),
+    ("kd", 0.8, 0.01, False, 0.8 * 0.99),
+    ("ior", 1.5, 0.01, False, 1.5 * 1.01),
+    ("max_depth", 5, 0.5, True, 4),
+    ("samples", 16, 0.5, True, 32),
+    ("filter", "object", 0.01, False, "surface"),
+    ("shadows", True, 0.01, False, False),
+    ("color", [1.0, 0.0, 0.5], 0.01, False, [0.99, 0.01, 0.495]),
+])
+def test_perturbation_rules(key, value, delta, gross, expected):
+    got = rp.perturb_value(key, value, delta, gross)
+    assert got == pytest.approx(expected) if not isinstance(expected, str | bool) else \
+        got == expected
+
+
+def test_a_field_left_out_is_perturbed_from_its_default():
+    sc = {"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "image": {},
+          "materials": {"m": {"color": [1, 1, 1]}},
+          "lights": [{"type": "spot", "position": [0, 0, 3], "direction": [0, 0, -1],
+                      "profile": "povray"}]}
+    assert rp.FieldPerturbed("materials", "n", 0.01).edit(sc)["materials"]["m"]["n"] == \
+        pytest.approx(19.8)
+    spot = rp.FieldPerturbed("lights.spot", "tightness", 0.01).edit(sc)["lights"][0]
+    assert spot["tightness"] == 0.01
+    # a chapter-profile field is not added to a POV-Ray-profile light
+    assert "angle" not in rp.FieldPerturbed("lights.spot", "c_max", 0.01).edit(sc)["lights"][0]
+
+
+#: The cheap subset run in the suite: fields only the shading-rule checks catch at 1 %.
+SUBSET = [(("materials", "n", None), "render_highlight_lobe"),
+          (("materials", "kt", None), "render_transmission_filter"),
+          (("lights.ambient", "color", None), "render_ambient_lights"),
+          (("lights.sphere", "radius", None), "render_area_light")]
+
+
+@pytest.mark.parametrize(("field", "check"), SUBSET, ids=lambda x: str(x))
+def test_cheap_subset_is_caught(field, check):
+    failed, errors = rc.caught_by(*field, 0.5 if field[1] == "radius" else 0.01,
+                                  field[1] == "radius", {}, [check])
+    assert failed == [check] and not errors
+
+
+def test_published_matrix_covers_every_documented_field():
+    """docs/render-checks.md holds the generated matrix: every documented image field
+    is a row, and no row is uncovered."""
+    text = (ROOT / "docs" / "render-checks.md").read_text(encoding="utf-8")
+    block = text[text.index(rc.BEGIN):text.index(rc.END)]
+    rows = dict(re.findall(r"^\| `([^`]+)` \| ([^|]+) \|", block, re.M))
+    assert set(rows) == {rc.field_name(*f) for f in rc.image_fields()}
+    uncovered = sorted(f for f, amount in rows.items() if "uncovered" in amount)
+    assert uncovered == sorted(rc.KNOWN_UNCOVERED), uncovered
+
+
+def test_mutation_profile_targets_and_sample():
+    ms = mr.enumerate_mutants()
+    files = {m.file for m in ms}
+    assert {"integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
+            "lights/spot.py", "lights/area.py"} <= files
+    assert not any(m.function in mr.EXCLUDED for m in ms)
+    sample = mr.stratified(ms, 60, 1)
+    assert {m.file for m in sample} == files  # every file drawn from
+    assert sample == mr.stratified(ms, 60, 1)  # seeded
+    s = mr.score([{"id": 1, "status": "killed"}, {"id": 2, "status": "survived"},
+                  {"id": 3, "status": "survived"}], {3})
+    assert s["killed"] == 1 and s["non_equivalent"] == 2
+    assert s["ci95"][0] < 0.5 < s["ci95"][1]
