@@ -17,8 +17,13 @@ not area-uniform (the chapter's θ-uniform sphere recipe, ``seed-naive``) or sum
 of averaged fail it.
 
 Each light is shadowless and an opaque ball hangs between it and the floor: it casts no
-shadow (its pixels, seen from above, are left out). The floor varies slowly over a pixel,
-so centre sampling and area averaging differ by far less than the bound.
+shadow (its pixels, seen from above, are left out). A fourth scene has POV-Ray's area light
+(strategy ``grid``, a 4-point tube) casting the ball's shadows: shading and attenuation
+from its centre times the share of grid points each floor point sees, exact, at the pixels
+whose 8×8 sub-samples, and their neighbours', all see the same points, within the
+distance between the centre value and the box average (computed in closed form). The other
+floors vary slowly over a pixel, so centre sampling and area averaging differ by far less
+than their statistical bound.
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
@@ -39,7 +44,7 @@ W, H = 48, 36
 VIEW = View((0.0, 0.0, 6.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 60.0)
 KD, P = 0.9, (0.9, 0.8, 0.7)
 FLOOR = scenes.material(list(P), kd=KD)
-BALL_CENTER, BALL_RADIUS = (-1.2, 1.0, 0.4), 0.2
+BALL_CENTER, BALL_RADIUS = (-1.2, 1.0, 0.5), 0.3
 #: Gauss–Legendre nodes per axis in each stratum.
 G = 2
 
@@ -54,13 +59,64 @@ LIGHTS = {
                "shadows": False},
 }
 
+#: POV-Ray's area light (strategy ``grid``) as a 4-point tube casting shadows of the ball:
+#: shaded from its centre, times the grid's weighted visibility (uniform weights for a
+#: power of two, docs/scene-format.md ``[[lights]]``), points spanning the full segment.
+GRID_LIGHT = {"type": "tube", "start": [-2.8, 0.7, 1.6], "end": [0.4, 1.3, 1.6],
+              "strategy": "grid", "grid": [4, 1], "color": [1.0, 1.0, 1.0]}
+#: Sub-samples per pixel axis that must agree on each grid point's visibility.
+EDGE_SUB = 8
+
 
 def light_scenes(s: Subject) -> dict[str, dict]:
     """One scene per light: the floor, the ball, the light."""
     ball = scenes.shape("sphere", list(BALL_CENTER), BALL_RADIUS, mat="floor")
     return {f"area_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR, [light],
                                                        extra_objects=[ball])
-            for k, light in LIGHTS.items()}
+            for k, light in {**LIGHTS, "grid": GRID_LIGHT}.items()}
+
+
+def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
+    """Weighted visibility (…,) of the grid's points from floor points ``p`` (…, 3): the
+    share of uniform-weight points whose segment misses the ball."""
+    a, b = np.asarray(light["start"]), np.asarray(light["end"])
+    n = int(light["grid"][0])
+    vis = np.zeros(p.shape[:-1])
+    for k in range(n):
+        q = a + (k / (n - 1)) * (b - a)
+        v = q - p
+        dist = np.linalg.norm(v, axis=-1)
+        t = cf.sphere_distance(p, v / dist[..., None], BALL_CENTER, BALL_RADIUS)
+        vis += np.where(np.isfinite(t) & (t < dist), 0.0, 1.0 / n)
+    return vis
+
+
+def _grid_image(light: dict, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Floor values (…, 3) of the grid light at points ``p`` (…, 3), and the visibility."""
+    c = 0.5 * (np.asarray(light["start"]) + np.asarray(light["end"]))
+    v = c - p
+    d = np.linalg.norm(v, axis=-1)
+    # shading and attenuation from the centre, POV-Ray's area_light (docs/scene-format.md)
+    shade = KD * np.asarray(P) * np.asarray(light["color"]) * (v[..., 2] / d)[..., None]
+    vis = grid_visibility(light, p)
+    return shade * vis[..., None], vis
+
+
+def grid_prediction(light: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The grid light's floor image at pixel centres (H, W, 3), the allowance for area
+    sampling (the centre value's distance from the EDGE_SUB × EDGE_SUB box average,
+    extrapolated to a continuous box, +1 %), the pixels (H, W) whose sub-samples all see
+    the same grid points (point and area sampling agree there but for the shading's
+    curvature), and the visibility (H, W)."""
+    pred, vis = _grid_image(light, VIEW.floor_points(W, H))
+    sub, sub_vis = _grid_image(light, VIEW.floor_points(W * EDGE_SUB, H * EDGE_SUB))
+    box = sub.reshape(H, EDGE_SUB, W, EDGE_SUB, 3).mean(axis=(1, 3))
+    same = np.all(sub_vis.reshape(H, EDGE_SUB, W, EDGE_SUB) == vis[:, None, :, None],
+                  axis=(1, 3))
+    for axis in (0, 1):  # and the neighbours' (an edge thinner than a sub-sample)
+        same &= np.roll(same, 1, axis) & np.roll(same, -1, axis)
+    allowance = 1.01 * np.abs(box - pred) / (1.0 - 1.0 / EDGE_SUB**2)
+    return pred, allowance, same, vis
 
 
 def _cell_nodes(cells: int, g: int) -> tuple[np.ndarray, np.ndarray]:
@@ -168,4 +224,16 @@ def render_area_light(s: Subject) -> Outcome:
         rel = float(np.median(np.abs(img - pred).max(axis=1) / pred.max(axis=1)))
         notes.append(f"{kind}: median relative error {rel:.2g}, median bound "
                      f"{float(np.median(bound.max(axis=1) / pred.max(axis=1))):.2g}")
+    pred, allowance, same, vis = grid_prediction(GRID_LIGHT)
+    keep = use & same
+    img = imgs["area_grid"]
+    shadowed = int(np.sum(keep & (vis < 1.0)))
+    err = np.abs(img - pred)[keep]
+    part = worst_case(err.ravel(), (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
+                      {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
+                      "|pixel − centre shading × grid visibility| (4-point grid tube)")
+    if not part.passed:
+        part.message += "; " + save_failure(s, "render_area_light_grid", img)
+    parts.append(part)
+    notes.append(f"grid tube: {int(keep.sum())} px, of which {shadowed} partly shadowed")
     return combine(*parts, notes=notes)

@@ -10,12 +10,13 @@
   pixel by pixel, and the ambient-only image is uniform, ``ka·P·Σ La`` (several ambient
   entries add). The tolerance is the sum of the pixel tolerances of the images involved.
 * ``render_highlight_in_shadow``: a floor with a diffuse and a Blinn term under a point
-  light whose every shadow ray crosses one index-matched coloured slab (filter S = kt·P;
-  the camera is under the slab and never sees it). The shadow multiplies the whole light
-  (docs/chapter-formulas.md §3: ``F = colour × … × visibility`` multiplies the diffuse and
-  the specular term), so the image with the slab is ``V·`` the image without it, per
-  channel at every pixel, highlight included: ``V = S`` (``object`` convention) or ``S²``
-  (``surface``). The scene must show a highlight (brighter than any diffuse value can be).
+  light, then a spotlight, whose every shadow ray crosses one index-matched coloured slab
+  (filter S = kt·P; the camera is under the slab and never sees it). The shadow
+  multiplies the whole light (docs/chapter-formulas.md §3: ``F = colour × … ×
+  visibility`` multiplies the diffuse and the specular term), so the image with the
+  slab is ``V·`` the image without it, per channel at every pixel, highlight included:
+  ``V = S`` (``object`` convention) or ``S²`` (``surface``). Each scene must show a
+  highlight (brighter than any diffuse value can be).
 
 Both are relations between images of one renderer, linear in each pixel's value, so a
 centre-sampling and an area-averaging renderer satisfy them alike. Both need the chapter's
@@ -48,6 +49,9 @@ SIDE = View((-3.0, 0.0, 1.5), (-1.2, 0.0, 0.0), (0.0, 0.0, 1.0), 50.0)
 SHINY_KD, SHINY_KS, SHINY_P = 0.3, 0.7, (0.9, 0.9, 0.9)
 SHINY = scenes.material(list(SHINY_P), kd=SHINY_KD, ks=SHINY_KS, n=20.0)
 SPOT_LIGHT = scenes.point_light([2.5, 0.0, 4.0], [1.0, 1.0, 1.0])
+#: The same light as a spotlight aimed at the highlight (POV-Ray profile, exact export).
+CONE_LIGHT = scenes.spot_light([2.5, 0.0, 4.0], [-4.0, 0.0, -4.0], [1.0, 1.0, 1.0],
+                               profile="povray", radius=25.0, falloff=40.0, tightness=2.0)
 #: (colour, kt): the slab z ∈ [2.5, 2.6], 40 × 40, between the floor and the light.
 SLAB_COLOR, SLAB_KT = (1.0, 0.5, 0.2), 0.8
 
@@ -69,10 +73,13 @@ def shadow_scenes(s: Subject) -> dict[str, dict]:
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     slab = scenes.box([0.0, 0.0, 2.55], [40.0, 40.0, 0.1], "slab")
     mat = {"slab": scenes.material(list(SLAB_COLOR), kt=SLAB_KT)}
-    return {"shiny_lit": render_scenes.lit_plane_scene(SIDE.table(), W, H, SHINY, [SPOT_LIGHT],
-                                                       filter_convention=conv),
-            "shiny_shadowed": render_scenes.lit_plane_scene(
-                SIDE.table(), W, H, SHINY, [SPOT_LIGHT], mat, [slab], filter_convention=conv)}
+    out = {}
+    for tag, light in (("point", SPOT_LIGHT), ("spot", CONE_LIGHT)):
+        out[f"shiny_lit_{tag}"] = render_scenes.lit_plane_scene(
+            SIDE.table(), W, H, SHINY, [light], filter_convention=conv)
+        out[f"shiny_shadowed_{tag}"] = render_scenes.lit_plane_scene(
+            SIDE.table(), W, H, SHINY, [light], mat, [slab], filter_convention=conv)
+    return out
 
 
 def _per_channel(s: Subject, name: str, img: np.ndarray, err: np.ndarray, bound: np.ndarray,
@@ -124,20 +131,27 @@ def render_highlight_in_shadow(s: Subject) -> Outcome:
     require_chapter_shading(s)
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     imgs = render_all(s, shadow_scenes(s))
-    lit, shadowed = imgs["shiny_lit"], imgs["shiny_shadowed"]
-    # diffuse values are at most kd·P·C; a highlight adds up to ks (docs/chapter-formulas.md §3)
-    diffuse_max = SHINY_KD * max(SHINY_P)
-    if float(np.max(lit)) < diffuse_max + 0.5 * SHINY_KS:
-        return Outcome(False, message=f"no highlight: brightest pixel {float(np.max(lit)):.3g}"
-                       f" < {diffuse_max + 0.5 * SHINY_KS:.3g} (the check would be vacuous)")
     # visibility = the filter's product along the shadow ray, docs/chapter-formulas.md §2
     v = (SLAB_KT * np.asarray(SLAB_COLOR)) ** (1 if conv == "object" else 2)
-    pred = v * lit
-    bound = pixel_tolerance(s, shadowed) + v * pixel_tolerance(s, lit)
-    part = _per_channel(s, "render_highlight_in_shadow", shadowed, np.abs(shadowed - pred),
-                        bound, "|shadowed − V·unshadowed|",
-                        {"shadowed": shadowed, "predicted": pred})
-    r, c = np.unravel_index(np.argmax(lit[..., 1]), lit.shape[:2])
-    note = (f"V = {np.round(v, 4).tolist()} ({conv}); at the highlight ({r}, {c}) "
-            f"{np.round(shadowed[r, c], 5).tolist()} vs {np.round(pred[r, c], 5).tolist()}")
-    return combine(part, notes=[note])
+    # diffuse values are at most kd·P·C; a highlight adds up to ks (docs/chapter-formulas.md §3)
+    diffuse_max = SHINY_KD * max(SHINY_P)
+    parts, notes = [], []
+    for tag in ("point", "spot"):
+        lit, shadowed = imgs[f"shiny_lit_{tag}"], imgs[f"shiny_shadowed_{tag}"]
+        if float(np.max(lit)) < diffuse_max + 0.5 * SHINY_KS:
+            parts.append(Outcome(False, message=f"{tag} light: no highlight: brightest pixel "
+                                 f"{float(np.max(lit)):.3g} < {diffuse_max + 0.5 * SHINY_KS:.3g}"
+                                 " (the check would be vacuous)"))
+            continue
+        pred = v * lit
+        bound = pixel_tolerance(s, shadowed) + v * pixel_tolerance(s, lit)
+        parts.append(_per_channel(s, f"render_highlight_in_shadow_{tag}", shadowed,
+                                  np.abs(shadowed - pred), bound,
+                                  f"|shadowed − V·unshadowed| ({tag} light)",
+                                  {"shadowed": shadowed, "predicted": pred}))
+        r, c = np.unravel_index(np.argmax(lit[..., 1]), lit.shape[:2])
+        notes.append(f"{tag} light: at the highlight ({r}, {c}) "
+                     f"{np.round(shadowed[r, c], 5).tolist()} vs "
+                     f"{np.round(pred[r, c], 5).tolist()}")
+    notes.insert(0, f"V = {np.round(v, 4).tolist()} ({conv})")
+    return combine(*parts, notes=notes)
