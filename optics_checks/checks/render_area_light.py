@@ -55,8 +55,7 @@ LIGHTS = {
              "samples": 64, "color": [0.6, 0.9, 1.0], "attenuation": [0.5, 0.4, 0.0],
              "shadows": False},
     "window": {"type": "window", "center": [0.0, 0.0, 1.2], "axis1": [1.5, 0.0, 0.0],
-               "axis2": [0.0, 1.0, 0.3], "samples": 256, "color": [1.0, 1.0, 1.0],
-               "shadows": False},
+               "axis2": [0.0, 1.0, 0.3], "samples": 256, "shadows": False},  # white: default
 }
 
 #: POV-Ray's area light (strategy ``grid``) as a 4-point tube casting shadows of the ball:
@@ -208,7 +207,7 @@ def render_area_light(s: Subject) -> Outcome:
         runs = [mean_and_error(light, p, r, c) for r, c in shapes]
         mean, spread = runs[0][0], np.max([e for _, e in runs], axis=0)
         # L = (1/N) Σ L_i, each point a point light, docs/chapter-formulas.md §10
-        scale = KD * np.asarray(P) * np.asarray(light["color"])
+        scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
         pred = scale * mean[:, None]
         bound = (K_SIGMA * scale * spread[:, None]
                  + pixel_tolerance(s, pred))
