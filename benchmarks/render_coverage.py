@@ -45,6 +45,14 @@ NOT_IMAGE_FIELDS = {
     "image.height": "the protocol's render(scene, width, height) sets the size",
 }
 
+#: Fields every value of which is correct: they choose one of equally good estimates of the
+#: same image (a different seed places a multi-point light's points elsewhere, with the
+#: same expectation and error bound), so no verifier can tell one value from another.
+#: ``render_area_light`` holds any seed to the same bound.
+ANY_VALUE_CORRECT = {
+    f"lights.{kind}.seed": "the seed picks one of equally correct point sets"
+    for kind in ("sphere", "tube", "window")}
+
 #: Sections whose table lists keys in its first column.
 KEY_TABLES = {"[camera]": "camera", "[image]": "image", "[shading]": "shading",
               "[materials.NAME]": "materials"}
@@ -99,7 +107,8 @@ def field_name(section: str, key: str, index: int | None) -> str:
 
 def image_fields() -> list[tuple[str, str, int | None]]:
     """The documented fields that can change an image (:data:`NOT_IMAGE_FIELDS` out)."""
-    return [f for f in documented_fields() if field_name(*f) not in NOT_IMAGE_FIELDS]
+    return [f for f in documented_fields()
+            if field_name(*f) not in NOT_IMAGE_FIELDS | ANY_VALUE_CORRECT.keys()]
 
 
 def _cached(impl, cache: dict):
@@ -196,6 +205,9 @@ def matrix(fields=None, amounts=AMOUNTS, verbose: bool = True, every: bool = Fal
 
 #: Fields whose perturbation is the same at every amount (an integer +1, a switch or a
 #: boolean flipped): their "smallest" is the change itself.
+#: Fields that no check catches, each with the reason (the test requires exactly these).
+KNOWN_UNCOVERED: dict[str, str] = {}
+
 DISCRETE = {"max_depth": "+1", "samples": "+1", "seed": "+1", "grid": "+1 cell",
             "filter": "flipped", "depth_convention": "flipped", "strategy": "flipped",
             "profile": "flipped", "shadows": "flipped"}
@@ -206,7 +218,8 @@ def _amount(field: str, label: str | None) -> str:
     if label is None:
         return "**uncovered**"
     if key in DISCRETE:
-        return DISCRETE[key] if label != "gross" else f"{DISCRETE[key]} (gross: ×2 or −1)"
+        gross = {"max_depth": "−1", "samples": "a quarter"}.get(key, "×2")
+        return DISCRETE[key] if label != "gross" else f"gross ({gross})"
     return label
 
 

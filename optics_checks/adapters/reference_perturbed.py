@@ -559,7 +559,8 @@ _DIRECTION = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
 def perturb_value(key: str, value: Any, delta: float, gross: bool) -> Any:
     """``value`` of field ``key`` changed by the relative amount ``delta``: a number
     scaled by 1 − δ (1 + δ for :data:`UPWARD`; 0 becomes δ), a colour per channel, a
-    point or direction moved by δ·max(|v|, 1), an integer +1 (gross: doubled or −1), a
+    point or direction moved by δ·max(|v|, 1), an integer +1 (gross: doubled; ``max_depth``
+    − 1, ``samples`` a quarter), a
     switch flipped, a boolean negated."""
     if isinstance(value, bool):
         return not value
@@ -569,6 +570,8 @@ def perturb_value(key: str, value: Any, delta: float, gross: bool) -> Any:
     if isinstance(value, int):
         if key == "max_depth" and gross:
             return max(1, value - 1)
+        if key == "samples" and gross:  # more points only lower the noise: a quarter
+            return max(1, value // 4)
         return 2 * value if gross and value > 0 else value + 1
     if isinstance(value, float):
         if value == 0.0:

@@ -1,7 +1,8 @@
 """Terms that only show in combination: ambient with several lights, a highlight in a shadow.
 
 * ``render_ambient_lights``: a matte floor (ka, kd, coloured) under two ambient entries,
-  two point lights and a directional light, all of different colours. Rendering is linear
+  two point lights, a directional light and a spotlight pointing away from the floor (it
+  must add nothing: the floor is behind it), all of different colours. Rendering is linear
   in the lights and the ambient term is added once per point, not once per light
   (docs/chapter-formulas.md §3: ``C = Σ_ambient La·S_a + Σ_lights …``), so
 
@@ -42,7 +43,12 @@ MATTE = scenes.material([0.9, 0.8, 0.7], ka=0.4, kd=0.6)
 AMBIENTS = ((0.2, 0.25, 0.3), (0.1, 0.05, 0.0))
 LIGHTS = (scenes.point_light([1.0, 0.5, 2.0], [1.0, 0.5, 0.2]),
           scenes.point_light([-1.0, -0.5, 3.0], [0.2, 0.6, 1.0]),
-          scenes.directional_light([0.3, 0.2, -1.0], [0.5, 0.5, 0.5]))
+          scenes.directional_light([0.3, 0.2, -1.0], [0.5, 0.5, 0.5]),
+          # a spotlight pointing away from the floor: every floor point is behind it
+          scenes.spot_light([0.0, 0.0, 1.0], [0.0, 0.1, 1.0], [1.0, 1.0, 1.0],
+                            profile="povray", radius=30.0, falloff=60.0))
+#: Index in LIGHTS of the light that must add nothing.
+AWAY = 3
 
 # A highlight inside a coloured shadow --------------------------------------------------
 SIDE = View((-3.0, 0.0, 1.5), (-1.2, 0.0, 0.0), (0.0, 0.0, 1.0), 50.0)
@@ -111,8 +117,14 @@ def render_ambient_lights(s: Subject) -> Outcome:
     singles = [imgs[f"ambient_light{j}"] for j in range(len(LIGHTS))]
     total = only + sum(singles)
     full = imgs["ambient_all"]
-    if not all(np.any(x > 0) for x in singles):
+    if not all(np.any(x > 0) for j, x in enumerate(singles) if j != AWAY):
         return Outcome(False, message="the single-light images are black: vacuous")
+    # a spotlight lights nothing behind it (docs/chapter-formulas.md §8: 0 outside the cone)
+    away = singles[AWAY]
+    parts.append(_per_channel(s, "render_ambient_lights_away", away, np.abs(away),
+                              pixel_tolerance(s, np.zeros_like(away)),
+                              "|pixel| under a spotlight pointing away",
+                              {"value": away}))
     bound = pixel_tolerance(s, full) + pixel_tolerance(s, only) + sum(
         pixel_tolerance(s, x) for x in singles)
     parts.append(_per_channel(s, "render_ambient_lights_all", full, np.abs(full - total),
