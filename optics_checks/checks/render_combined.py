@@ -31,9 +31,10 @@ import numpy as np
 from .. import render_scenes, scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine, worst_case
-from ._imaging import View, convention, pixel_tolerance, render_all, save_failure
+from ..results import Outcome, combine
+from ._imaging import View, convention, pixel_tolerance, render_all
 from .render_highlight import require_chapter_shading
+from .render_weights import per_channel
 
 W, H = 64, 48
 
@@ -88,18 +89,6 @@ def shadow_scenes(s: Subject) -> dict[str, dict]:
     return out
 
 
-def _per_channel(s: Subject, name: str, img: np.ndarray, err: np.ndarray, bound: np.ndarray,
-                 what: str, extra: dict) -> Outcome:
-    e, b = err.reshape(-1), bound.reshape(-1)
-    pix, channel = np.divmod(np.arange(e.size), 3)
-    rows, cols = np.divmod(pix, img.shape[1])
-    part = worst_case(e, b, {"row": rows, "col": cols, "channel": channel,
-                             **{k: np.asarray(v).reshape(-1) for k, v in extra.items()}}, what)
-    if not part.passed:
-        part.message += "; " + save_failure(s, name, img)
-    return part
-
-
 @check("render_ambient_lights", ("render", "shading"), {"render"},
        "ambient + several lights = ambient alone + each light alone, pixel by pixel, and "
        "the ambient alone is ka·P·Σ ambient: the ambient term is added once, not per light")
@@ -110,7 +99,7 @@ def render_ambient_lights(s: Subject) -> Outcome:
     # ambient term S_a·Σ La, docs/chapter-formulas.md §3
     amb = MATTE["ka"] * np.asarray(MATTE["color"]) * np.sum(AMBIENTS, axis=0)
     only = imgs["ambient_only"]
-    parts.append(_per_channel(s, "render_ambient_lights_only", only, np.abs(only - amb),
+    parts.append(per_channel(s, "render_ambient_lights_only", only, np.abs(only - amb),
                               pixel_tolerance(s, np.broadcast_to(amb, only.shape)),
                               "|ambient-only pixel − ka·P·Σ La|",
                               {"value": only, "predicted": np.broadcast_to(amb, only.shape)}))
@@ -121,13 +110,13 @@ def render_ambient_lights(s: Subject) -> Outcome:
         return Outcome(False, message="the single-light images are black: vacuous")
     # a spotlight lights nothing behind it (docs/chapter-formulas.md §8: 0 outside the cone)
     away = singles[AWAY]
-    parts.append(_per_channel(s, "render_ambient_lights_away", away, np.abs(away),
+    parts.append(per_channel(s, "render_ambient_lights_away", away, np.abs(away),
                               pixel_tolerance(s, np.zeros_like(away)),
                               "|pixel| under a spotlight pointing away",
                               {"value": away}))
     bound = pixel_tolerance(s, full) + pixel_tolerance(s, only) + sum(
         pixel_tolerance(s, x) for x in singles)
-    parts.append(_per_channel(s, "render_ambient_lights_all", full, np.abs(full - total),
+    parts.append(per_channel(s, "render_ambient_lights_all", full, np.abs(full - total),
                               bound, "|I(all) − I(ambient) − Σ I(light j)|",
                               {"all": full, "sum_of_parts": total}))
     notes = [f"ambient alone {np.round(only.reshape(-1, 3).mean(0), 6).tolist()} vs "
@@ -157,7 +146,7 @@ def render_highlight_in_shadow(s: Subject) -> Outcome:
             continue
         pred = v * lit
         bound = pixel_tolerance(s, shadowed) + v * pixel_tolerance(s, lit)
-        parts.append(_per_channel(s, f"render_highlight_in_shadow_{tag}", shadowed,
+        parts.append(per_channel(s, f"render_highlight_in_shadow_{tag}", shadowed,
                                   np.abs(shadowed - pred), bound,
                                   f"|shadowed − V·unshadowed| ({tag} light)",
                                   {"shadowed": shadowed, "predicted": pred}))

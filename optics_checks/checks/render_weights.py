@@ -66,18 +66,27 @@ def slab_scenes(s: Subject) -> dict[str, dict]:
         VIEW.table(), W, H, slabs, *SLAB_EMITTER, SLAB_E, conv) for k, slabs in SLABS.items()}
 
 
-def _uniform(s: Subject, name: str, img: np.ndarray, pred: np.ndarray, what: str) -> Outcome:
-    """Every pixel of ``img`` equals ``pred`` (3,) within its tolerance."""
-    err = np.abs(img - pred).reshape(-1)
-    bound = pixel_tolerance(s, np.broadcast_to(pred, img.shape)).reshape(-1)
-    pix, channel = np.divmod(np.arange(err.size), 3)
-    rows, cols = np.divmod(pix, W)
-    part = worst_case(err, bound, {"row": rows, "col": cols, "channel": channel,
-                                   "value": img.reshape(-1),
-                                   "predicted": np.tile(pred, err.size // 3)}, what)
+def per_channel(s: Subject, name: str, img: np.ndarray, err: np.ndarray, bound: np.ndarray,
+                what: str, extra: dict) -> Outcome:
+    """``err <= bound`` for every pixel and channel of ``img`` (H, W, 3); the worst case
+    names its row, column and channel and the ``extra`` arrays (H, W, 3) there; a failure
+    saves ``img`` as ``name``."""
+    e, b = err.reshape(-1), np.broadcast_to(bound, img.shape).reshape(-1)
+    pix, channel = np.divmod(np.arange(e.size), 3)
+    rows, cols = np.divmod(pix, img.shape[1])
+    part = worst_case(e, b, {"row": rows, "col": cols, "channel": channel,
+                             **{k: np.broadcast_to(v, img.shape).reshape(-1)
+                                for k, v in extra.items()}}, what)
     if not part.passed:
         part.message += "; " + save_failure(s, name, img)
     return part
+
+
+def _uniform(s: Subject, name: str, img: np.ndarray, pred: np.ndarray, what: str) -> Outcome:
+    """Every pixel of ``img`` equals ``pred`` (3,) within its tolerance."""
+    full = np.broadcast_to(pred, img.shape)
+    return per_channel(s, name, img, np.abs(img - pred), pixel_tolerance(s, full), what,
+                       {"value": img, "predicted": full})
 
 
 @check("render_mirror_weight", ("render", "shading"), {"render"},
