@@ -302,7 +302,11 @@ def controls() -> list[Any]:
 # for the length of the render, through :func:`replaced`.
 
 def _integrator_subclass(patch: Callable[[type], type]) -> contextlib.AbstractContextManager:
-    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``."""
+    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``.
+
+    ``reference_tracer.render`` is imported first: imported inside the block, it would bind
+    the replacement for good (its ``from .integrator import Integrator`` runs once)."""
+    import reference_tracer.render  # noqa: F401 - bound before the swap, restored after
     from reference_tracer import integrator
 
     orig = integrator.Integrator
