@@ -40,7 +40,15 @@ EDGE_CHECKS = frozenset({"render_pixel_sampling", "render_refraction_index",
 @contextlib.contextmanager
 def replaced(original: Callable, replacement: Callable) -> Iterator[None]:
     """Within the block, every ``reference_tracer`` module attribute that *is* ``original``
-    refers to ``replacement`` (module-level imports included); restored on exit."""
+    refers to ``replacement`` (module-level imports included); restored on exit.
+
+    Every module a render loads is imported first: a module first imported inside the
+    block would bind the replacement for good (its ``from .optics import refract`` runs
+    once), and every later render of the process would be perturbed."""
+    import reference_tracer.render  # noqa: F401 - loads the integrator, camera, world, …
+    from reference_tracer.lights import LIGHTS
+
+    LIGHTS.load_all()  # light modules load on first use otherwise
     swapped = []
     for name, mod in list(sys.modules.items()):
         if mod is None or not (name == "reference_tracer" or name.startswith("reference_tracer.")):
@@ -302,11 +310,7 @@ def controls() -> list[Any]:
 # for the length of the render, through :func:`replaced`.
 
 def _integrator_subclass(patch: Callable[[type], type]) -> contextlib.AbstractContextManager:
-    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``.
-
-    ``reference_tracer.render`` is imported first: imported inside the block, it would bind
-    the replacement for good (its ``from .integrator import Integrator`` runs once)."""
-    import reference_tracer.render  # noqa: F401 - bound before the swap, restored after
+    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``."""
     from reference_tracer import integrator
 
     orig = integrator.Integrator

@@ -116,8 +116,9 @@ def test_mitsuba_passes_the_mirror_weight_and_skips_the_rest_with_reasons():
         assert got[name].status == "skipped" and "chapter shading" in got[name].message
 
 
-def test_integrator_controls_do_not_outlive_their_render():
-    """The first perturbed render of a process must not leave its integrator behind."""
+def test_controls_do_not_outlive_their_render():
+    """The first perturbed render of a process must not leave its change behind (a module
+    first imported inside the perturbation would keep the replacement)."""
     import subprocess
     import sys
 
@@ -125,6 +126,14 @@ def test_integrator_controls_do_not_outlive_their_render():
             "from optics_checks.adapters import reference_perturbed as rp\n"
             "a = run_checks(rp.AmbientPerLight(1.0), ['render_ambient_lights'])[0].status\n"
             "b = run_checks(rp.AmbientPerLight(0.0), ['render_ambient_lights'])[0].status\n"
+            "print(a, b)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["failed", "passed"]
+    code = ("from optics_checks import run_checks\n"
+            "from optics_checks.adapters import reference_perturbed as rp\n"
+            "a = run_checks(rp.EtaScaled(1.001), ['render_refraction_index'])[0].status\n"
+            "b = run_checks(rp.ReflectionTilted(0.5), ['render_refraction_index'])[0].status\n"
             "print(a, b)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
