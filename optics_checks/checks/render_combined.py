@@ -56,9 +56,11 @@ SIDE = View((-3.0, 0.0, 1.5), (-1.2, 0.0, 0.0), (0.0, 0.0, 1.0), 50.0)
 SHINY_KD, SHINY_KS, SHINY_P = 0.3, 0.7, (0.9, 0.9, 0.9)
 SHINY = scenes.material(list(SHINY_P), kd=SHINY_KD, ks=SHINY_KS, n=20.0)
 SPOT_LIGHT = scenes.point_light([2.5, 0.0, 4.0], [1.0, 1.0, 1.0])
-#: The same light as a spotlight aimed at the highlight (POV-Ray profile, exact export).
-CONE_LIGHT = scenes.spot_light([2.5, 0.0, 4.0], [-4.0, 0.0, -4.0], [1.0, 1.0, 1.0],
-                               profile="povray", radius=25.0, falloff=40.0, tightness=2.0)
+#: The same light as a spotlight aimed at the highlight (POV-Ray profile, exact export),
+#: white by default (no ``color``: a default read wrong shows).
+CONE_LIGHT = {k: v for k, v in scenes.spot_light(
+    [2.5, 0.0, 4.0], [-4.0, 0.0, -4.0], [1.0, 1.0, 1.0], profile="povray", radius=25.0,
+    falloff=40.0, tightness=2.0).items() if k != "color"}
 #: (colour, kt): the slab z ∈ [2.5, 2.6], 40 × 40, between the floor and the light.
 SLAB_COLOR, SLAB_KT = (1.0, 0.5, 0.2), 0.8
 
