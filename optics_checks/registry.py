@@ -60,6 +60,10 @@ CHECK_MODULES = (
     "optics_checks.checks.render_tir_edge",
     "optics_checks.checks.render_energy_bound",
     "optics_checks.checks.render_caustics",
+    "optics_checks.checks.render_lobe",
+    "optics_checks.checks.render_weights",
+    "optics_checks.checks.render_combined",
+    "optics_checks.checks.render_area_light",
     "optics_checks.stability.checks",
 )
 

@@ -191,7 +191,8 @@ class SampleOffset(Perturbed):
     #: predictions are made at pixel centres.
     caught_by = EDGE_CHECKS | {"render_highlight_position", "render_recursion_depth",
                                "render_spot_cone", "render_penumbra", "render_attenuation_fit",
-                               "render_inverse_square_cosine", "render_spot_chapter_profile"}
+                               "render_inverse_square_cosine", "render_spot_chapter_profile",
+                               "render_highlight_lobe", "render_area_light"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -326,3 +327,364 @@ class GatherAreaNotDivided(ReferenceAdapter):
                 return inner(scene_path, width, height)
 
         self.render = render
+# Shading rules broken one at a time (the checks of render_lobe, render_weights and
+# render_combined, docs/render-checks.md) ------------------------------------------------
+#
+# Each replaces a function of ``reference_tracer.integrator`` (the Blinn term, the sum
+# over a light's points) or its ``Integrator`` class (by a subclass changing one method)
+# for the length of the render, through :func:`replaced`.
+
+def _integrator_subclass(patch: Callable[[type], type]) -> contextlib.AbstractContextManager:
+    """``reference_tracer.integrator.Integrator`` replaced by ``patch(Integrator)``."""
+    from reference_tracer import integrator
+
+    orig = integrator.Integrator
+    return replaced(orig, patch(orig))
+
+
+class PhongHighlight(Perturbed):
+    """Phong's ``(R·V)^n`` with ``R = 2(N·L̂)N − L̂`` where Blinn's ``(N·H)^n`` is meant."""
+
+    caught_by = frozenset({"render_highlight_lobe"})
+    name = "perturbed: Phong (R·V)^n highlight"
+
+    def perturbation(self):
+        from reference_tracer import integrator
+        from reference_tracer.vec import dot
+
+        orig = integrator._blinn
+
+        def phong(e, l_hat, n, shininess):
+            r = 2.0 * dot(l_hat, n) * n[:, None, :] - l_hat
+            return integrator._power(np.maximum(dot(r, e[:, None, :]), 0.0), shininess)
+
+        return replaced(orig, phong)
+
+
+class ExponentScaled(Perturbed):
+    """The Blinn exponent multiplied by ``factor``; ``ignored=True``: the exponent is 1."""
+
+    caught_by = frozenset({"render_highlight_lobe"})
+
+    def __init__(self, factor: float = 4.0, ignored: bool = False) -> None:
+        super().__init__()
+        self.factor, self.ignored = factor, ignored
+        self.name = ("perturbed: exponent ignored (n = 1)" if ignored
+                     else f"perturbed: exponent × {factor:g}")
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        orig = integrator._blinn
+
+        def blinn(e, l_hat, n, shininess):
+            m = np.ones_like(shininess) if self.ignored else shininess * self.factor
+            return orig(e, l_hat, n, m)
+
+        return replaced(orig, blinn)
+
+
+class MirrorWeightPower(Perturbed):
+    """The mirror weight applied as ``kr^power`` (2: kr², twice) to the reflected ray."""
+
+    caught_by = frozenset({"render_mirror_weight"})
+
+    def __init__(self, power: float = 2.0) -> None:
+        super().__init__()
+        self.power = power
+        self.name = f"perturbed: mirror weight kr^{power:g}"
+
+    def perturbation(self):
+        power = self.power
+
+        def patch(base):
+            class Wrong(base):
+                def reflected(self, g, hits, weight, stats):
+                    kr = hits.kr
+                    safe = np.where(kr > 0.0, kr, 1.0)
+                    weight = np.where(kr > 0.0, weight * safe ** (power - 1.0), weight)
+                    return super().reflected(g, hits, weight, stats)
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class TransmissionFilterWrong(Perturbed):
+    """The refracted ray's filter: ``kt^power·P`` (``power`` 2: kt applied twice) or,
+    with ``colour=False``, ``kt`` alone (the filter colour not applied). Shadow rays keep
+    the right filter."""
+
+    caught_by = frozenset({"render_transmission_filter"})
+
+    def __init__(self, power: float = 2.0, colour: bool = True) -> None:
+        super().__init__()
+        self.power, self.colour = power, colour
+        self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
+                     else "perturbed: refracted ray filtered by kt (no colour)")
+
+    def perturbation(self):
+        import dataclasses
+
+        power, colour = self.power, self.colour
+
+        def patch(base):
+            class Wrong(base):
+                def transmit(self, g, hits, can_recurse, stats):
+                    tab = hits.table
+                    kt = tab.kt[None, :]
+                    filt = (kt ** power) * tab.color if colour else np.broadcast_to(
+                        kt, tab.filter.shape).copy()
+                    hits.table = dataclasses.replace(tab, filter=filt.astype(tab.filter.dtype))
+                    try:
+                        return super().transmit(g, hits, can_recurse, stats)
+                    finally:
+                        hits.table = tab
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class AmbientPerLight(Perturbed):
+    """The ambient term added ``1 + extra·(L − 1)`` times with L lights (``extra`` = 1:
+    once per light, the defect; small ``extra``: a slight excess per extra light)."""
+
+    caught_by = frozenset({"render_ambient_lights"})
+
+    def __init__(self, extra: float = 1.0) -> None:
+        super().__init__()
+        self.extra = extra
+        self.name = f"perturbed: ambient added {extra:g}× more per extra light"
+
+    def perturbation(self):
+        extra = self.extra
+
+        def patch(base):
+            class Wrong(base):
+                def direct(self, hits, e, stats):
+                    out = super().direct(hits, e, stats)
+                    more = extra * max(0, len(self.lights) - 1)
+                    return out + more * (hits.ka * hits.color) * self.ambient[:, None]
+            return Wrong
+
+        return _integrator_subclass(patch)
+
+
+class _Unshadowed(np.ndarray):
+    """Marks the Blinn term's values so that :class:`SpecularIgnoresShadow`'s sum drops
+    their visibility."""
+
+
+class SpecularIgnoresShadow(Perturbed):
+    """The highlight not multiplied by the light's visibility (the diffuse term is);
+    ``share`` < 1: the highlight's visibility ``(1 − share)·V + share``."""
+
+    caught_by = frozenset({"render_highlight_in_shadow"})
+
+    def __init__(self, share: float = 1.0) -> None:
+        super().__init__()
+        self.share = share
+        self.name = ("perturbed: highlight ignores the shadow" if share == 1.0
+                     else f"perturbed: highlight {share:g} unshadowed")
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        blinn, sum_points = integrator._blinn, integrator._sum_points
+        share = self.share
+
+        def marked(e, l_hat, n, shininess):
+            return blinn(e, l_hat, n, shininess).view(_Unshadowed)
+
+        def summed(x, vis):
+            if not isinstance(x, _Unshadowed):
+                return sum_points(x, vis)
+            x = np.asarray(x)
+            free = sum_points(x, None)
+            if share == 1.0 or vis is None:
+                return free
+            return (1.0 - share) * sum_points(x, vis) + share * free
+
+        stack = contextlib.ExitStack()
+        stack.enter_context(replaced(blinn, marked))
+        stack.enter_context(replaced(sum_points, summed))
+        return stack
+
+
+@contextlib.contextmanager
+def _class_attribute(cls: type, name: str, value: Any) -> Iterator[None]:
+    """``cls.name`` set to ``value`` within the block."""
+    old = vars(cls)[name]
+    setattr(cls, name, value)
+    try:
+        yield
+    finally:
+        setattr(cls, name, old)
+
+
+class AreaAttenuationFromCentre(Perturbed):
+    """A multi-point light's points all attenuated by the distance to the light's centre
+    (each point's own distance is meant, docs/chapter-formulas.md §10); POV-Ray's grid,
+    which shades from the centre by definition, is left alone."""
+
+    caught_by = frozenset({"render_area_light"})
+    name = "perturbed: area-light attenuation from the centre"
+
+    def perturbation(self):
+        from reference_tracer.lights import area
+        from reference_tracer.lights.base import Illumination, ShadowTarget
+
+        orig = area.AreaLight.illuminate
+
+        def illuminate(light, p):
+            if light.strategy == "grid":
+                yield from orig(light, p)
+                return
+            _, dc = area.toward(p, light.centre)
+            share = 1.0 / light.n_points
+            for a in range(0, light.n_points, area.POINTS_PER_RECORD):
+                wk, dk = area._toward_points(p, light.points[:, a:a + area.POINTS_PER_RECORD])
+                shadows = [ShadowTarget(wk[:, None], dk[None])] if light.casts_shadows else []
+                att = area.attenuation(light.attenuation, np.broadcast_to(dc, dk.shape))
+                yield Illumination(wk, share * att, shadows)
+
+        return _class_attribute(area.AreaLight, "illuminate", illuminate)
+
+
+def shading_controls() -> list[Any]:
+    """The shading-rule controls at the amounts their tests use."""
+    return [PhongHighlight(), ExponentScaled(4.0), ExponentScaled(ignored=True),
+            MirrorWeightPower(2.0), TransmissionFilterWrong(2.0),
+            TransmissionFilterWrong(colour=False), AmbientPerLight(1.0),
+            SpecularIgnoresShadow(), AreaAttenuationFromCentre()]
+
+
+# One scene field read wrong (the parameter-coverage matrix, benchmarks/render_coverage.py)
+
+#: Defaults of the fields a scene may leave out (docs/scene-format.md), by section; a
+#: field absent from a table is perturbed from its default.
+FIELD_DEFAULTS: dict[str, dict[str, Any]] = {
+    "camera": {"up": [0.0, 0.0, 1.0], "fov": 60.0},
+    "image": {"background": [0.0, 0.0, 0.0], "max_depth": 5, "depth_convention": "chapter",
+              "min_weight": 0.5 / 65535.0},
+    "shading": {"filter": "object"},
+    "materials": {"color": [1.0, 1.0, 1.0], "ka": 0.2, "kd": 0.8, "ks": 0.5, "n": 20.0,
+                  "plasticity": 1.0, "kr": 0.0, "kt": 0.0, "ior": 1.0},
+    "lights": {"color": [1.0, 1.0, 1.0], "attenuation": [1.0, 0.0, 0.0], "shadows": True,
+               "profile": "chapter", "c_max": 1.0, "c_min": 0.0, "radius": 30.0,
+               "falloff": 45.0, "tightness": 0.0, "samples": 16, "strategy": "stratified",
+               "seed": 0},
+}
+
+#: The other value of a two-way switch; strategies go to the next one.
+SWITCHES = {"filter": ("object", "surface"), "depth_convention": ("chapter", "povray"),
+            "strategy": ("stratified", "random", "fibonacci")}
+
+#: Numeric fields perturbed upward (down would leave their valid range or change nothing).
+UPWARD = frozenset({"ior", "falloff"})
+
+#: Vector fields that are colours (perturbed per channel) rather than points or directions.
+COLOURS = frozenset({"color", "background"})
+
+#: Fixed direction of a geometric vector's perturbation.
+_DIRECTION = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
+
+
+def perturb_value(key: str, value: Any, delta: float, gross: bool) -> Any:
+    """``value`` of field ``key`` changed by the relative amount ``delta``: a number
+    scaled by 1 − δ (1 + δ for :data:`UPWARD`; 0 becomes δ), a colour per channel, a
+    point or direction moved by δ·max(|v|, 1), an integer +1 (gross: doubled; ``max_depth``
+    − 1, ``samples`` a quarter), a
+    switch flipped, a boolean negated."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, str):
+        order = SWITCHES.get(key, (value,))
+        return order[(order.index(value) + 1) % len(order)] if value in order else value
+    if isinstance(value, int):
+        if key == "max_depth" and gross:
+            return max(1, value - 1)
+        if key == "samples" and gross:  # more points only lower the noise: a quarter
+            return max(1, value // 4)
+        return 2 * value if gross and value > 0 else value + 1
+    if isinstance(value, float):
+        if value == 0.0:
+            return delta
+        return value * (1.0 + delta if key in UPWARD else 1.0 - delta)
+    v = list(value)
+    if all(isinstance(x, int) and not isinstance(x, bool) for x in v) and key == "grid":
+        return [2 * x for x in v] if gross else [v[0] + 1, *v[1:]]
+    a = np.asarray(v, dtype=np.float64)
+    if key in COLOURS:
+        return np.where(a > 0.0, a * (1.0 - delta), delta).tolist()
+    return (a + delta * max(float(np.linalg.norm(a)), 1.0) * _DIRECTION).tolist()
+
+
+class FieldPerturbed(_SceneEdit):
+    """The scene field ``section.key`` (component ``index`` of a coefficient list) read
+    wrong by ``delta`` in every scene rendered: ``section`` is ``camera``, ``image``,
+    ``shading``, ``materials`` (every material) or ``lights.TYPE`` (every light of that
+    type); a field a table leaves out is perturbed from its default."""
+
+    def __init__(self, section: str, key: str, delta: float = 0.01, index: int | None = None,
+                 gross: bool = False) -> None:
+        super().__init__()
+        self.section, self.key, self.delta, self.index, self.gross = (
+            section, key, delta, index, gross)
+        field = f"{section}.{key}" + ("" if index is None else f"[{index}]")
+        self.field = field
+        self.name = f"perturbed: {field} ({'gross' if gross else f'δ = {delta:g}'})"
+
+    def _change(self, table: dict, defaults: dict) -> dict:
+        if self.key not in table and (self.key not in defaults or not _applies(self.key, table)):
+            return table
+        value = table.get(self.key, defaults.get(self.key))
+        if self.key == "profile":  # the other profile with the matching cone
+            return _other_profile(table)
+        if self.index is not None:
+            value = list(value)
+            value[self.index] = perturb_value(f"{self.key}[]", float(value[self.index]),
+                                              self.delta, self.gross)
+        else:
+            value = perturb_value(self.key, value, self.delta, self.gross)
+        return {**table, self.key: value}
+
+    def edit(self, sc: dict) -> dict:
+        sec = self.section
+        if sec in ("camera", "image", "shading"):
+            return {**sc, sec: self._change(dict(sc.get(sec, {})), FIELD_DEFAULTS[sec])}
+        if sec == "materials":
+            return {**sc, "materials": {k: self._change(dict(m), FIELD_DEFAULTS["materials"])
+                                        for k, m in sc.get("materials", {}).items()}}
+        kind = sec.split(".", 1)[1]
+        lights = [self._change(dict(li), FIELD_DEFAULTS["lights"]) if li["type"] == kind
+                  else li for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+#: Spotlight fields of one profile only.
+_PROFILE_FIELDS = {"chapter": frozenset({"angle", "c_max", "c_min"}),
+                   "povray": frozenset({"radius", "falloff", "tightness"})}
+
+
+def _applies(key: str, table: dict) -> bool:
+    """Whether a default-valued ``key`` belongs in ``table`` (a spotlight's profile
+    fields, an area light's ``samples`` unless it is POV-Ray's grid)."""
+    kind = table.get("type")
+    if kind == "spot":
+        profile = table.get("profile", "chapter")
+        other = _PROFILE_FIELDS["povray" if profile == "chapter" else "chapter"]
+        return key not in other
+    if kind in ("sphere", "tube", "window"):
+        return not (key == "samples" and table.get("strategy") == "grid")
+    return kind is None or key not in ("samples", "strategy", "seed", "profile", "c_max",
+                                       "c_min", "radius", "falloff", "tightness")
+
+
+def _other_profile(light: dict) -> dict:
+    """A spotlight switched to the other profile over the same cone."""
+    out = {k: v for k, v in light.items()
+           if k not in ("profile", "angle", "c_max", "c_min", "radius", "falloff", "tightness")}
+    if light.get("profile", "chapter") == "chapter":
+        half = float(light["angle"]) / 2.0
+        return {**out, "profile": "povray", "radius": half, "falloff": half}
+    return {**out, "profile": "chapter", "angle": 2.0 * float(light.get("falloff", 45.0))}
