@@ -9,4 +9,6 @@ SHORT_NAMES: dict[str, str] = {
     "reference32": "optics_checks.adapters.reference32:Reference32Adapter",
     "mitsuba": "optics_checks.adapters.mitsuba:MitsubaAdapter",
     "povray": "optics_checks.adapters.povray:PovrayAdapter",
+    "cycles": "optics_checks.adapters.cycles:CyclesAdapter",
+    "luxcore": "optics_checks.adapters.luxcore:LuxCoreAdapter",
 }

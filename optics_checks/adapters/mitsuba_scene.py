@@ -1,5 +1,8 @@
 """This project's TOML scenes as Mitsuba 3 scene dicts (the Mitsuba adapter's ``render``).
 
+The subset and its neutral parts are decided by :mod:`.scene_translation` (shared with
+the Cycles and LuxCore adapters); this module maps each part to a Mitsuba dict.
+
 Mitsuba renders light transport with a physically based model, so only scenes whose
 appearance does not depend on the chapter's shading model translate. The subset:
 
@@ -44,123 +47,55 @@ from typing import Any
 
 import numpy as np
 
-from ..protocol import SkipCheck
+from .scene_translation import PLANE_HALF, RENDER_LIMITS, Inexpressible, Material, Primitive
+from .scene_translation import translate
+
+__all__ = ["PLANE_HALF", "RENDER_LIMITS", "SEED", "SPP", "Inexpressible", "scene_dict"]
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128
 SEED = 0
-
-#: Half-size of the rectangle standing in for an infinite plane.
-PLANE_HALF = 5e3
-
-#: What the translation cannot reproduce, by the name checks ask for.
-RENDER_LIMITS = {
-    "chapter_shading": "Mitsuba has no chapter shading model (Lambert without 1/π, Blinn "
-                       "highlights, ambient term, lights without radiometric falloff)",
-    "fresnel_free_glass": "Mitsuba's dielectric always applies Fresnel: the transmitted "
-                          "share fades continuously to 0 at the critical angle, so a "
-                          "kt = 1, kr = 0 glass's sharp TIR switch is not expressible",
-}
-
-
-class Inexpressible(SkipCheck):
-    """A scene feature Mitsuba's physically based model cannot express (message = which)."""
 
 
 def _rgb(v) -> dict[str, Any]:
     return {"type": "rgb", "value": [float(x) for x in v]}
 
 
-def _frame(origin, x, y, z) -> list[list[float]]:
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, origin
-    return m.tolist()
-
-
-def _basis(normal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    from .mitsuba import orthonormal_frame
-
-    nz = np.asarray(normal, dtype=np.float64)
-    nz = nz / np.linalg.norm(nz)
-    s, t = orthonormal_frame(nz[None])
-    return s[0], t[0], nz
-
-
-def _material(name: str, m: Mapping[str, Any], ambient: np.ndarray
-              ) -> tuple[dict[str, Any], dict[str, Any] | None]:
-    """``(bsdf, emitter or None)`` of one material, or :class:`Inexpressible`."""
-    get = lambda k, d=0.0: float(m.get(k, d))  # noqa: E731
-    color = np.asarray(m.get("color", [1.0, 1.0, 1.0]), dtype=np.float64)
-    ka, kd, ks = get("ka", 0.2), get("kd", 0.8), get("ks", 0.5)
-    kr, kt = get("kr"), get("kt")
-    if kd > 0.0 or ks > 0.0:
-        raise Inexpressible(f"material {name!r}: kd/ks shading "
-                            f"({RENDER_LIMITS['chapter_shading']})")
+def _bsdf(m: Material) -> tuple[dict[str, Any], dict[str, Any] | None]:
+    """``(bsdf, emitter or None)`` of one translated material."""
     black = {"type": "diffuse", "reflectance": _rgb([0.0, 0.0, 0.0])}
-    glow = ka * color * ambient
-    if kr > 0.0 or kt > 0.0:
-        if np.any(glow > 0.0):
-            raise Inexpressible(f"material {name!r}: an emitting mirror or glass")
-        if kr > 0.0 and kt > 0.0:
-            raise Inexpressible(f"material {name!r}: kr and kt together")
-        if kr > 0.0:
-            return {"type": "twosided", "bsdf": {
-                "type": "conductor", "material": "none",
-                "specular_reflectance": _rgb([kr] * 3)}}, None
-        if kt != 1.0 or np.any(color != 1.0):
-            raise Inexpressible(f"material {name!r}: tinted or partial transparency "
-                                f"(kt·P = {(kt * color).tolist()})")
-        return {"type": "dielectric", "int_ior": get("ior", 1.0), "ext_ior": 1.0}, None
-    if np.any(glow > 0.0):
-        return black, {"type": "area", "radiance": _rgb(glow)}
+    if m.kind == "mirror":
+        return {"type": "twosided", "bsdf": {
+            "type": "conductor", "material": "none",
+            "specular_reflectance": _rgb(m.rgb)}}, None
+    if m.kind == "glass":
+        return {"type": "dielectric", "int_ior": m.ior, "ext_ior": 1.0}, None
+    if m.kind == "lambert":
+        return {"type": "diffuse", "reflectance": _rgb(m.rgb)}, None
+    if m.kind == "emitter":
+        return black, {"type": "area", "radiance": _rgb(m.rgb)}
     return black, None
 
 
-def _shape(obj: Mapping[str, Any], camera_pos: np.ndarray) -> list[dict[str, Any]]:
-    """Mitsuba shape dicts (without BSDF) of one object, or :class:`Inexpressible`."""
+def _shape(p: Primitive) -> dict[str, Any]:
+    """The Mitsuba shape dict (without BSDF) of one primitive."""
     from mitsuba import ScalarTransform4f as T
 
-    kind = obj["shape"]
-    if kind == "sphere":
-        return [{"type": "sphere", "center": [float(x) for x in obj["center"]],
-                 "radius": float(obj["radius"])}]
-    if kind == "rectangle":  # Mitsuba's rectangle is [-1, 1]² in its local xy plane
-        c, e1, e2 = (np.asarray(obj[k], np.float64) for k in ("corner", "edge1", "edge2"))
-        nz = np.cross(e1, e2)
-        return [{"type": "rectangle",
-                 "to_world": T(_frame(c + (e1 + e2) / 2, e1 / 2, e2 / 2,
-                                      nz / np.linalg.norm(nz)))}]
-    if kind == "disk":
-        s, t, nz = _basis(obj["normal"])
-        r = float(obj["radius"])
-        return [{"type": "disk", "to_world": T(_frame(obj["center"], r * s, r * t, nz))}]
-    if kind == "box":
-        size = np.broadcast_to(np.asarray(obj["size"], np.float64), (3,))
-        return [{"type": "cube", "to_world": T(_frame(obj["center"], [size[0] / 2, 0, 0],
-                                                      [0, size[1] / 2, 0],
-                                                      [0, 0, size[2] / 2]))}]
-    if kind == "plane":
-        s, t, nz = _basis(obj["normal"])
-        p0 = np.asarray(obj.get("point", [0.0, 0.0, 0.0]), np.float64)
-        centre = camera_pos - ((camera_pos - p0) @ nz) * nz  # under the camera
-        return [{"type": "rectangle",
-                 "to_world": T(_frame(centre, PLANE_HALF * s, PLANE_HALF * t, nz))}]
-    if kind == "cylinder":
-        base, top = (np.asarray(obj[k], np.float64) for k in ("base", "top"))
-        r = float(obj["radius"])
-        out = [{"type": "cylinder", "p0": base.tolist(), "p1": top.tolist(), "radius": r}]
-        if obj.get("capped", True):
-            for c, nrm in ((base, base - top), (top, top - base)):
-                s, t, nz = _basis(nrm)
-                out.append({"type": "disk", "to_world": T(_frame(c, r * s, r * t, nz))})
-        return out
-    raise Inexpressible(f"shape {kind!r} has no Mitsuba primitive")
+    if p.kind == "sphere":
+        return {"type": "sphere", "center": p.center.tolist(), "radius": p.radius}
+    if p.kind == "cylinder":
+        return {"type": "cylinder", "p0": p.p0.tolist(), "p1": p.p1.tolist(),
+                "radius": p.radius}
+    return {"type": p.kind, "to_world": T(p.to_world.tolist())}
 
 
 def scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP,
-               seed: int = SEED) -> dict[str, Any]:
+               seed: int = SEED, physical: bool = False) -> dict[str, Any]:
     """The Mitsuba scene dict of a parsed project scene (``tomllib`` dict) at ``width`` ×
     ``height``.
+
+    ``physical`` is :func:`.scene_translation.translate`'s opt-in (Lambertian ``kd`` and
+    point/window lights as Mitsuba ``point`` and rectangle ``area`` emitters).
 
     Raises
     ------
@@ -169,41 +104,35 @@ def scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP
     """
     from mitsuba import ScalarTransform4f as T
 
-    cam = scene["camera"]
-    im = scene.get("image", {})
-    ambient = np.zeros(3)
-    for light in scene.get("lights", []):
-        if light["type"] == "ambient":
-            ambient += np.asarray(light.get("color", [1.0, 1.0, 1.0]), dtype=np.float64)
-    if scene.get("media") or scene.get("fog"):
-        raise Inexpressible("participating media")
-    pos = np.asarray(cam["position"], np.float64)
-    max_depth = int(im.get("max_depth", 5))
+    tr = translate(scene, width, height, physical)
+    cam = tr.camera
     out: dict[str, Any] = {
         "type": "scene",
-        "integrator": {"type": "path", "max_depth": max_depth, "rr_depth": max_depth + 1,
-                       "hide_emitters": False},
+        "integrator": {"type": "path", "max_depth": tr.max_depth,
+                       "rr_depth": tr.max_depth + 1, "hide_emitters": False},
         "sensor": {
-            "type": "perspective", "fov": float(cam.get("fov", 60.0)), "fov_axis": "x",
-            "to_world": T().look_at(origin=pos.tolist(), target=list(cam["look_at"]),
-                                    up=list(cam.get("up", [0.0, 0.0, 1.0]))),
+            "type": "perspective", "fov": cam.fov, "fov_axis": "x",
+            "to_world": T().look_at(origin=cam.position.tolist(), target=cam.look_at.tolist(),
+                                    up=cam.up.tolist()),
             "sampler": {"type": "independent", "sample_count": int(spp), "seed": int(seed)},
-            "film": {"type": "hdrfilm", "width": int(width), "height": int(height),
+            "film": {"type": "hdrfilm", "width": tr.width, "height": tr.height,
                      "rfilter": {"type": "box"}, "pixel_format": "rgb"},
         },
     }
-    background = np.asarray(im.get("background", [0.0, 0.0, 0.0]), np.float64)
-    if np.any(background > 0.0):
-        out["background"] = {"type": "constant", "radiance": _rgb(background)}
-    mats = {name: _material(name, m, ambient)
-            for name, m in scene.get("materials", {}).items()}
-    for k, obj in enumerate(scene.get("objects", [])):
-        if obj.get("material") not in mats:
-            raise Inexpressible(f"objects[{k}]: unknown material {obj.get('material')!r}")
-        bsdf, emitter = mats[obj["material"]]
-        for j, shp in enumerate(_shape(obj, pos)):
-            shp["bsdf"] = bsdf
-            if emitter is not None:
-                shp["emitter"] = emitter
-            out[f"object{k}_{j}"] = shp
+    if np.any(tr.background > 0.0):
+        out["background"] = {"type": "constant", "radiance": _rgb(tr.background)}
+    for k, j, prim, mat in tr.objects:
+        shp = _shape(prim)
+        shp["bsdf"], emitter = _bsdf(mat)
+        if emitter is not None:
+            shp["emitter"] = emitter
+        out[f"object{k}_{j}"] = shp
+    for k, light in enumerate(tr.lights):
+        if light.kind == "point":  # Mitsuba's point intensity is in W/sr
+            out[f"light{k}"] = {"type": "point", "position": light.position.tolist(),
+                                "intensity": _rgb(light.rgb)}
+        else:
+            out[f"light{k}"] = {"type": "rectangle", "to_world": T(light.to_world.tolist()),
+                                "bsdf": {"type": "diffuse", "reflectance": _rgb([0, 0, 0])},
+                                "emitter": {"type": "area", "radiance": _rgb(light.rgb)}}
     return out
