@@ -55,8 +55,10 @@ def _parser() -> argparse.ArgumentParser:
     camp.add_argument("--workers", type=int, metavar="N",
                       help="LocalCluster worker processes (default: Dask's choice)")
     from .lab import add_lab_parser
+    from .speed_error import add_parser as add_speed_error_parser
 
     add_lab_parser(sub)
+    add_speed_error_parser(sub)
     return p
 
 
@@ -97,6 +99,10 @@ def _main(argv: Sequence[str] | None) -> int:
         return 0
     if args.command == "campaign":
         return _campaign(args)
+    if args.command == "speed-error":
+        from .speed_error import main as speed_error_main
+
+        return speed_error_main(args)
     if args.artifacts:
         import os
 

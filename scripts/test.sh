@@ -23,7 +23,7 @@ need chromium chromium "The tests that open reports in a browser"
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test,plots,mitsuba,report,campaign]'
+.venv/bin/python -m pip install -q -e '.[test,plots,mitsuba,report,campaign,cycles,luxcore]'
 .venv/bin/python -m pytest -n 2 "$@"
 
 # Prove the declared mpmath floor (pyproject.toml): install exactly it, rerun what uses mpmath.

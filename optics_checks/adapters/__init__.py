@@ -11,4 +11,5 @@ SHORT_NAMES: dict[str, str] = {
     "povray": "optics_checks.adapters.povray:PovrayAdapter",
     "cycles": "optics_checks.adapters.cycles:CyclesAdapter",
     "luxcore": "optics_checks.adapters.luxcore:LuxCoreAdapter",
+    "luxcore-raster-fix": "optics_checks.adapters.luxcore:LuxCoreRasterFixAdapter",
 }

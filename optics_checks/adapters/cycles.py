@@ -68,8 +68,7 @@ from typing import Any
 
 import numpy as np
 
-from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh
-from .scene_translation import translate
+from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128

@@ -17,7 +17,8 @@ camera, horizontal fov         ``perspective``, ``lookat.orig/target``, ``up``; 
 pixel                          ``film.filter.type = BOX``, ``film.filter.width = 0.5`` (the
                                filter's half-width in pixels: the pixel's area)
 pixel values                   the film's ``RGB`` output (linear radiance per sample, before
-                               any image pipeline; the pipeline is ``NOP`` besides)
+                               any image pipeline; the pipeline is ``NOP`` besides); its
+                               rows run bottom to top, so they are reversed
 ``max_depth`` d                ``path.pathdepth.total = glossy = specular = d − 1``,
                                ``diffuse = 1`` (direct light only on a Lambertian surface)
 emitter (ka·P·ambient)         ``matte`` kd 0 with ``emission`` = colour, ``power`` and
@@ -52,8 +53,7 @@ import time
 import numpy as np
 
 from .cycles import quiet_stdout
-from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh
-from .scene_translation import translate
+from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128
@@ -71,7 +71,8 @@ _initialised = False
 def _import_pyluxcore():
     global _initialised
     try:
-        import pyluxcore
+        with quiet_stdout():  # pyluxcore lists its libraries on stdout when imported
+            import pyluxcore
     except ImportError as exc:
         raise ImportError(f"the luxcore adapter needs pyluxcore ({exc}); install it with "
                           "pip install -e '.[luxcore]'") from exc
@@ -102,16 +103,22 @@ def _material(name: str, m: Material) -> str:
     return out
 
 
-def scene_properties(tr: Translation) -> str:
-    """LuxCore scene properties (camera, materials, lights) of a translation, as text."""
+def scene_properties(tr: Translation, raster_fix: bool = False) -> str:
+    """LuxCore scene properties (camera, materials, lights) of a translation, as text.
+
+    ``raster_fix`` moves the screen window down by one pixel, undoing LuxCore's vertical
+    raster flip ``filmHeight − filmY − 1`` (``PerspectiveCamera::InitRay``), which shifts
+    every image up by one pixel (measured: +1.003 px, docs/peers.md).
+    """
     cam = tr.camera
     aspect = tr.height / tr.width
+    shift = 2.0 * aspect / tr.height if raster_fix else 0.0
     text = (f"scene.camera.type = perspective\n"
             f"scene.camera.lookat.orig = {_v(cam.position)}\n"
             f"scene.camera.lookat.target = {_v(cam.look_at)}\n"
             f"scene.camera.up = {_v(cam.frame()[1])}\n"
             f"scene.camera.fieldofview = {cam.fov!r}\n"
-            f"scene.camera.screenwindow = -1 1 {-aspect!r} {aspect!r}\n")
+            f"scene.camera.screenwindow = -1 1 {-aspect - shift!r} {aspect - shift!r}\n")
     if np.any(tr.background > 0.0):
         text += (f"scene.lights.background.type = constantinfinite\n"
                  f"scene.lights.background.color = {_v(tr.background)}\n"
@@ -142,13 +149,41 @@ def _config_properties(tr: Translation, spp: int, seed: int) -> str:
             f"lightstrategy.type = UNIFORM\n")
 
 
-def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED) -> np.ndarray:
-    """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore."""
+def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED,
+                       raster_fix: bool = False) -> np.ndarray:
+    """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore.
+
+    The render runs in a child process (``python -m optics_checks.adapters.luxcore``):
+    pyluxcore loads TBB's ``libtbbmalloc_proxy``, which replaces ``malloc``, and a process
+    that then imports ``scipy.stats`` aborts with ``free(): invalid pointer`` (measured with
+    pyluxcore 2.11.2 and scipy 1.x). The child imports numpy and pyluxcore only.
+    """
+    import pickle
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory(prefix="optics-luxcore-") as tmp:
+        job, out = Path(tmp) / "job.pickle", Path(tmp) / "image.npy"
+        job.write_bytes(pickle.dumps((tr, int(spp), int(seed), bool(raster_fix))))
+        proc = subprocess.run([sys.executable, "-m", "optics_checks.adapters.luxcore",
+                               str(job), str(out)], capture_output=True, text=True,
+                              check=False)
+        if proc.returncode != 0 or not out.exists():
+            tail = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+            raise RuntimeError(f"the LuxCore render process failed "
+                               f"(status {proc.returncode}): {tail}")
+        return np.load(out)
+
+
+def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.ndarray:
+    """The render itself, in this process (the child of :func:`render_translation`)."""
     lux = _import_pyluxcore()
     with quiet_stdout():
         scene = lux.Scene()
         props = lux.Properties()
-        props.SetFromString(scene_properties(tr))
+        props.SetFromString(scene_properties(tr, raster_fix))
         scene.Parse(props)
         mats: dict[Material, str] = {}
         objs = ""
@@ -186,7 +221,7 @@ def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED) -> np.
         session.Stop()
         buf = np.zeros((tr.height, tr.width, 3), np.float32)
         session.GetFilm().GetOutputFloat(lux.FilmOutputType.RGB, buf)
-    return buf.astype(np.float64)
+    return buf[::-1].astype(np.float64)  # LuxCore's film rows run bottom to top
 
 
 class LuxCoreAdapter:
@@ -206,10 +241,16 @@ class LuxCoreAdapter:
     render_limits = RENDER_LIMITS
     render_spp = SPP
     render_seed = SEED
+    raster_fix = False
 
     def __init__(self) -> None:
-        lux = _import_pyluxcore()
-        self.name = f"luxcore {lux.Version()}"
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:  # the version without loading pyluxcore into this process
+            self.name = f"luxcore {version('pyluxcore')}"
+        except PackageNotFoundError as exc:
+            raise ImportError("the luxcore adapter needs pyluxcore; install it with "
+                              "pip install -e '.[luxcore]'") from exc
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear (H, W, 3) image of a scene file rendered by LuxCore's PATHCPU.
@@ -222,4 +263,24 @@ class LuxCoreAdapter:
         from ..scenes import read_scene
 
         tr = translate(read_scene(scene_path), width, height)
-        return render_translation(tr, self.render_spp, self.render_seed)
+        return render_translation(tr, self.render_spp, self.render_seed, self.raster_fix)
+
+
+class LuxCoreRasterFixAdapter(LuxCoreAdapter):
+    """:class:`LuxCoreAdapter` with the screen window moved one pixel down
+    (``raster_fix``), so the checks can judge the rest of LuxCore past its one-pixel
+    vertical shift (``--impl luxcore-raster-fix``)."""
+
+    raster_fix = True
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.name += " (screen window moved one pixel down)"
+
+
+if __name__ == "__main__":
+    import pickle
+    import sys
+
+    _job = pickle.loads(open(sys.argv[1], "rb").read())  # noqa: SIM115
+    np.save(sys.argv[2], _render_here(*_job))

@@ -47,8 +47,14 @@ from typing import Any
 
 import numpy as np
 
-from .scene_translation import PLANE_HALF, RENDER_LIMITS, Inexpressible, Material, Primitive
-from .scene_translation import translate
+from .scene_translation import (
+    PLANE_HALF,
+    RENDER_LIMITS,
+    Inexpressible,
+    Material,
+    Primitive,
+    translate,
+)
 
 __all__ = ["PLANE_HALF", "RENDER_LIMITS", "SEED", "SPP", "Inexpressible", "scene_dict"]
 

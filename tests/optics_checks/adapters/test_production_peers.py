@@ -1,0 +1,115 @@
+"""The Cycles and LuxCore adapters: real renderers, measured conventions, a subset of checks.
+
+Each needs its optional extra (``[cycles]``: bpy, ``[luxcore]``: pyluxcore). Where the
+package is absent the tests skip with that reason, except under CI (``CI=true``), where
+scripts/test.sh installs both and a missing package is a failure. The full render group on
+each renderer is in docs/peers.md (``optics-checks run --impl cycles --only render``).
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+
+import numpy as np
+import pytest
+
+from optics_checks import run_checks
+from optics_checks.adapters.scene_translation import Inexpressible, translate
+
+PEERS = {"cycles": ("bpy", "CyclesAdapter"), "luxcore": ("pyluxcore", "LuxCoreAdapter")}
+
+
+def _module(peer: str):
+    package, _ = PEERS[peer]
+    try:
+        importlib.import_module(package)
+    except ImportError:
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"CI installs the [{peer}] extra (scripts/test.sh), but {package} "
+                        "is missing")
+        pytest.skip(f"{package} is the optional extra [{peer}]: pip install -e '.[{peer}]'")
+    return importlib.import_module(f"optics_checks.adapters.{peer}")
+
+
+@pytest.fixture(params=sorted(PEERS))
+def peer(request):
+    return _module(request.param)
+
+
+def _floor_scene(light: dict, camera_z: float = 2.0) -> dict:
+    return {"camera": {"position": [0, 0, camera_z], "look_at": [0, 0, 0], "up": [0, 1, 0],
+                       "fov": 20.0},
+            "image": {"max_depth": 2},
+            "materials": {"floor": {"color": [0.5, 0.5, 0.5], "ka": 0, "kd": 1, "ks": 0}},
+            "objects": [{"shape": "plane", "normal": [0, 0, 1], "point": [0, 0, 0],
+                         "material": "floor"}],
+            "lights": [light]}
+
+
+def test_point_light_unit_is_radiant_intensity(peer):
+    """A Lambertian plane (ρ = 0.5) under a 1 W/sr point light at h = 2 reads ρ/π·I/h².
+
+    The adapter's watts (Cycles) or gain (LuxCore) per W/sr was measured this way; a wrong
+    factor (Cycles' 4π, or none) is off by ≥ 4×. The 2×2 centre pixels see cos θ ≥ 0.9998.
+    """
+    tr = translate(_floor_scene({"type": "point", "position": [0, 0, 2.0], "color": [1, 1, 1],
+                                 "attenuation": [0, 0, 1]}), 16, 16, physical=True)
+    img = peer.render_translation(tr, spp=16)
+    expected = 0.5 / math.pi / 4.0
+    assert img[7:9, 7:9].mean() == pytest.approx(expected, rel=3e-3)
+
+
+def test_area_light_unit_is_radiance(peer):
+    """A 1×1 area light of radiance 1 at height 1 over the plane: ρ/π·E, E by Lambert's formula."""
+    from optics_checks import analytic
+
+    scene = _floor_scene({"type": "window", "center": [0, 0, 1.0], "axis1": [1, 0, 0],
+                          "axis2": [0, -1, 0], "color": [1, 1, 1]}, camera_z=0.5)
+    img = peer.render_translation(translate(scene, 16, 16, physical=True), spp=256)
+    square = np.array([[-.5, -.5, 1], [.5, -.5, 1], [.5, .5, 1], [-.5, .5, 1]])
+    expected = 0.5 / math.pi * analytic.polygon_lambert(1.0, square, [0, 0, 0], [0, 0, 1])
+    assert img[7:9, 7:9].mean() == pytest.approx(expected, rel=0.02)
+
+
+def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
+    """An emitter of 0.37 reads 0.37 (no view transform); the same scene twice is bit-identical."""
+    scene = {"camera": {"position": [0, 0, 2.0], "look_at": [0, 0, 0], "up": [0, 1, 0],
+                        "fov": 40.0},
+             "image": {"max_depth": 1},
+             "materials": {"e": {"color": [0.37, 0.2, 0.9], "ka": 1, "kd": 0, "ks": 0},
+                           "black": {"color": [0, 0, 0], "ka": 0, "kd": 0, "ks": 0}},
+             "objects": [{"shape": "rectangle", "corner": [-5, -5, 0], "edge1": [10, 0, 0],
+                          "edge2": [0, 10, 0], "material": "e"},
+                         {"shape": "sphere", "center": [0.3, 0, 0.5], "radius": 0.2,
+                          "material": "black"}],
+             "lights": [{"type": "ambient", "color": [1, 1, 1]}]}
+    tr = translate(scene, 24, 16)
+    a, b = peer.render_translation(tr, spp=4), peer.render_translation(tr, spp=4)
+    assert np.array_equal(a, b)
+    assert np.allclose(a[0, 0], [0.37, 0.2, 0.9], rtol=1e-6)
+    assert a[:, 12:].min() < 0.1  # the black ball, right of centre: the image is not mirrored
+
+
+def test_pixel_sampling_check_passes(peer):
+    """One geometric check of the render group, on the real renderer (the rest: docs/peers.md)."""
+    adapter = getattr(peer, PEERS[peer.__name__.rsplit(".", 1)[1]][1])()
+    (result,) = run_checks(adapter, ["render_pixel_sampling"])
+    assert result.status == "passed", result.message
+
+
+def test_chapter_shading_is_a_stated_skip(peer):
+    adapter = getattr(peer, PEERS[peer.__name__.rsplit(".", 1)[1]][1])()
+    (result,) = run_checks(adapter, ["render_inverse_square_cosine"])
+    assert result.status == "skipped"
+    assert "kd/ks shading" in result.message
+
+
+def test_physical_point_light_must_fall_off_as_inverse_square():
+    with pytest.raises(Inexpressible, match=r"attenuation must be \[0, 0, 1\]"):
+        translate(_floor_scene({"type": "point", "position": [0, 0, 2.0],
+                                "attenuation": [1, 0, 0]}), 8, 8, physical=True)
+    with pytest.raises(Inexpressible, match="kd/ks shading"):
+        translate(_floor_scene({"type": "point", "position": [0, 0, 2.0],
+                                "attenuation": [0, 0, 1]}), 8, 8)
