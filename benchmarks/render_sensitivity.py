@@ -119,21 +119,23 @@ MITSUBA_CHECKS = ["render_pixel_sampling", "render_refraction_index",
                   "render_reflection_direction", "render_recursion_depth"]
 
 
-def false_alarms(seeds: int) -> dict:
-    """Failures of the geometric checks on (correct) Mitsuba over ``seeds`` sampler seeds."""
-    from optics_checks.adapters.mitsuba import MitsubaAdapter
+def false_alarms(seeds: int, peer: str = "mitsuba") -> dict:
+    """Failures of the geometric checks on a (correct) Monte Carlo peer over ``seeds``
+    sampler seeds: ``peer`` is a short name with a ``render_seed`` (mitsuba, cycles,
+    luxcore-raster-fix)."""
+    from optics_checks.protocol import load_implementation
 
     counts = {c: 0 for c in MITSUBA_CHECKS}
     ratios: dict[str, list[float]] = {c: [] for c in MITSUBA_CHECKS}
     for seed in range(seeds):
-        impl = MitsubaAdapter()
+        impl = load_implementation(peer)
         impl.render_seed = 1000 + seed
         for r in run_checks(impl, MITSUBA_CHECKS):
             counts[r.name] += r.status != "passed"
             if r.worst_error is not None and r.bound:
                 ratios[r.name].append(r.worst_error / r.bound)
         print(f"seed {1000 + seed}: {counts}", file=sys.stderr)
-    return {"seeds": seeds, "failures": counts,
+    return {"peer": peer, "seeds": seeds, "failures": counts,
             "worst_ratio": {c: max(v) if v else None for c, v in ratios.items()},
             "median_ratio": {c: statistics.median(v) if v else None
                              for c, v in ratios.items()}}
@@ -185,7 +187,9 @@ def main() -> None:
     p.add_argument("--no-others", action="store_true", help="time the reference only")
     p.add_argument("--no-sweep", action="store_true", help="skip the sweep")
     p.add_argument("--false-alarms", type=int, metavar="SEEDS", default=0,
-                   help="run the geometric checks on Mitsuba with this many sampler seeds")
+                   help="run the geometric checks on a peer with this many sampler seeds")
+    p.add_argument("--peer", default="mitsuba",
+                   help="the peer of --false-alarms (mitsuba, cycles, luxcore-raster-fix)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     args = p.parse_args()
     out: dict = {}
@@ -196,7 +200,7 @@ def main() -> None:
         out["timings"] = timings(args.repeat, not args.no_others)
         print(json.dumps(out["timings"], indent=2))
     if args.false_alarms:
-        out["false_alarms"] = false_alarms(args.false_alarms)
+        out["false_alarms"] = false_alarms(args.false_alarms, args.peer)
         print(json.dumps(out["false_alarms"], indent=2))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:

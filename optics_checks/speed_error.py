@@ -174,8 +174,16 @@ def render_once(impl: str, scene_dict: dict, count: int) -> np.ndarray:
         mitsuba.set_variant("scalar_rgb")
         sc = mitsuba.load_dict(mitsuba_dict(scene_dict, w, h, spp=count, physical=True))
         return np.array(mitsuba.render(sc), np.float64)[..., :3]
-    module = __import__(f"optics_checks.adapters.{impl}", fromlist=["render_translation"])
-    return module.render_translation(translate(scene_dict, w, h, physical=True), spp=count)
+    tr = translate(scene_dict, w, h, physical=True)
+    if impl == "cycles":  # this process is already fresh: render in it, not in a grandchild
+        from .adapters import cycles
+
+        return cycles._render_here(tr, count, cycles.SEED)
+    from .adapters import luxcore
+
+    # the screen window moved one pixel down: LuxCore's one-pixel vertical shift
+    # (docs/peers.md) would otherwise add a floor to the error
+    return luxcore._render_here(tr, count, luxcore.SEED, True)
 
 
 def _child(argv: Sequence[str]) -> int:

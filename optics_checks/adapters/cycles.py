@@ -68,6 +68,7 @@ from typing import Any
 
 import numpy as np
 
+from .child_render import child_main, render_in_child
 from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
@@ -240,7 +241,13 @@ def build_scene(bpy: Any, tr: Translation, spp: int, seed: int) -> Any:
 
 
 def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED) -> np.ndarray:
-    """Linear (H, W, 3) float64 image of a translated scene rendered by Cycles."""
+    """Linear (H, W, 3) float64 image of a translated scene rendered by Cycles
+    (in a child process: :mod:`.child_render` says why)."""
+    return render_in_child("optics_checks.adapters.cycles", tr, int(spp), int(seed))
+
+
+def _render_here(tr: Translation, spp: int, seed: int) -> np.ndarray:
+    """The render itself, in this process (the child of :func:`render_translation`)."""
     bpy = _import_bpy()
     with tempfile.TemporaryDirectory(prefix="optics-cycles-") as tmp:
         path = Path(tmp) / "render.exr"
@@ -275,8 +282,13 @@ class CyclesAdapter:
     render_seed = SEED
 
     def __init__(self) -> None:
-        bpy = _import_bpy()
-        self.name = f"cycles (blender {bpy.app.version_string})"
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:  # the version without loading bpy into this process
+            self.name = f"cycles (blender {version('bpy')})"
+        except PackageNotFoundError as exc:
+            raise ImportError("the cycles adapter needs Blender's bpy module; install it "
+                              "with pip install -e '.[cycles]'") from exc
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear (H, W, 3) image of a scene file rendered by Cycles.
@@ -290,3 +302,9 @@ class CyclesAdapter:
 
         tr = translate(read_scene(scene_path), width, height)
         return render_translation(tr, self.render_spp, self.render_seed)
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(child_main(_render_here, sys.argv[1:]))

@@ -52,6 +52,7 @@ import time
 
 import numpy as np
 
+from .child_render import child_main, render_in_child
 from .cycles import quiet_stdout
 from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
 
@@ -151,30 +152,10 @@ def _config_properties(tr: Translation, spp: int, seed: int) -> str:
 
 def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED,
                        raster_fix: bool = False) -> np.ndarray:
-    """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore.
-
-    The render runs in a child process (``python -m optics_checks.adapters.luxcore``):
-    pyluxcore loads TBB's ``libtbbmalloc_proxy``, which replaces ``malloc``, and a process
-    that then imports ``scipy.stats`` aborts with ``free(): invalid pointer`` (measured with
-    pyluxcore 2.11.2 and scipy 1.x). The child imports numpy and pyluxcore only.
-    """
-    import pickle
-    import subprocess
-    import sys
-    import tempfile
-    from pathlib import Path
-
-    with tempfile.TemporaryDirectory(prefix="optics-luxcore-") as tmp:
-        job, out = Path(tmp) / "job.pickle", Path(tmp) / "image.npy"
-        job.write_bytes(pickle.dumps((tr, int(spp), int(seed), bool(raster_fix))))
-        proc = subprocess.run([sys.executable, "-m", "optics_checks.adapters.luxcore",
-                               str(job), str(out)], capture_output=True, text=True,
-                              check=False)
-        if proc.returncode != 0 or not out.exists():
-            tail = (proc.stderr.strip().splitlines() or ["no message"])[-1]
-            raise RuntimeError(f"the LuxCore render process failed "
-                               f"(status {proc.returncode}): {tail}")
-        return np.load(out)
+    """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore
+    (in a child process: :mod:`.child_render` says why)."""
+    return render_in_child("optics_checks.adapters.luxcore", tr, int(spp), int(seed),
+                           bool(raster_fix))
 
 
 def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.ndarray:
@@ -279,8 +260,6 @@ class LuxCoreRasterFixAdapter(LuxCoreAdapter):
 
 
 if __name__ == "__main__":
-    import pickle
     import sys
 
-    _job = pickle.loads(open(sys.argv[1], "rb").read())  # noqa: SIM115
-    np.save(sys.argv[2], _render_here(*_job))
+    sys.exit(child_main(_render_here, sys.argv[1:]))

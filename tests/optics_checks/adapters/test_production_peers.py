@@ -9,6 +9,7 @@ each renderer is in docs/peers.md (``optics-checks run --impl cycles --only rend
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import math
 import os
 
@@ -17,15 +18,16 @@ import pytest
 
 from optics_checks import run_checks
 from optics_checks.adapters.scene_translation import Inexpressible, translate
+from optics_checks.protocol import load_implementation
 
-PEERS = {"cycles": ("bpy", "CyclesAdapter"), "luxcore": ("pyluxcore", "LuxCoreAdapter")}
+PEERS = {"cycles": "bpy", "luxcore": "pyluxcore"}
 
 
 def _module(peer: str):
-    package, _ = PEERS[peer]
-    try:
-        importlib.import_module(package)
-    except ImportError:
+    package = PEERS[peer]
+    # find_spec, not import: the renderers' native libraries never load into this
+    # process (optics_checks/adapters/child_render.py says why)
+    if importlib.util.find_spec(package) is None:
         if os.environ.get("CI", "").lower() == "true":
             pytest.fail(f"CI installs the [{peer}] extra (scripts/test.sh), but {package} "
                         "is missing")
@@ -74,7 +76,10 @@ def test_area_light_unit_is_radiance(peer):
 
 
 def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
-    """An emitter of 0.37 reads 0.37 (no view transform); the same scene twice is bit-identical."""
+    """An emitter of 0.37 reads 0.37 (no view transform); the same scene twice is
+    bit-identical on Cycles. LuxCore is not: ``batch.haltspp`` stops the engine *after*
+    the count is reached, so the pass count (and each pixel's rounding) varies from run to
+    run (docs/peers.md); there the two runs agree only where every sample sees the same value."""
     scene = {"camera": {"position": [0, 0, 2.0], "look_at": [0, 0, 0], "up": [0, 1, 0],
                         "fov": 40.0},
              "image": {"max_depth": 1},
@@ -87,21 +92,36 @@ def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
              "lights": [{"type": "ambient", "color": [1, 1, 1]}]}
     tr = translate(scene, 24, 16)
     a, b = peer.render_translation(tr, spp=4), peer.render_translation(tr, spp=4)
-    assert np.array_equal(a, b)
+    if peer.__name__.endswith("cycles"):
+        assert np.array_equal(a, b)
+    else:
+        assert np.allclose(a[:4], b[:4], rtol=1e-6)  # the emitter rows, away from the ball
     assert np.allclose(a[0, 0], [0.37, 0.2, 0.9], rtol=1e-6)
     assert a[:, 12:].min() < 0.1  # the black ball, right of centre: the image is not mirrored
 
 
-def test_pixel_sampling_check_passes(peer):
-    """One geometric check of the render group, on the real renderer (the rest: docs/peers.md)."""
-    adapter = getattr(peer, PEERS[peer.__name__.rsplit(".", 1)[1]][1])()
-    (result,) = run_checks(adapter, ["render_pixel_sampling"])
+@pytest.mark.parametrize("name", ["cycles", "luxcore-raster-fix"])
+def test_pixel_sampling_check_passes(name):
+    """One geometric check of the render group on the real renderer (the rest: docs/peers.md)."""
+    _module(name.split("-")[0])
+    (result,) = run_checks(load_implementation(name), ["render_pixel_sampling"])
     assert result.status == "passed", result.message
 
 
+def test_luxcore_one_pixel_vertical_shift_is_detected():
+    """LuxCore's camera flips raster y as ``filmHeight − filmY − 1`` (PerspectiveCamera::
+    InitRay), a one-pixel upward shift of every image: the check reports +1 px in y and, on
+    the 7.3°-slanted column edge, tan 7.3° = 0.128 px in x."""
+    _module("luxcore")
+    (result,) = run_checks(load_implementation("luxcore"), ["render_pixel_sampling"])
+    assert result.status == "failed"
+    assert result.counterexample["axis"] == "y (rows)"
+    assert result.counterexample["offset_px"] == pytest.approx(1.0, abs=0.01)
+
+
 def test_chapter_shading_is_a_stated_skip(peer):
-    adapter = getattr(peer, PEERS[peer.__name__.rsplit(".", 1)[1]][1])()
-    (result,) = run_checks(adapter, ["render_inverse_square_cosine"])
+    (result,) = run_checks(load_implementation(peer.__name__.rsplit(".", 1)[1]),
+                           ["render_inverse_square_cosine"])
     assert result.status == "skipped"
     assert "kd/ks shading" in result.message
 
