@@ -1,10 +1,11 @@
 """Render a translated scene in a fresh child process (the Cycles and LuxCore adapters).
 
-Both production renderers bring their own native libraries into the process: pyluxcore
-loads TBB's ``libtbbmalloc_proxy`` (it replaces ``malloc``; a process that then imports
-``scipy.stats`` aborts with ``free(): invalid pointer``), and a process that imported
-``bpy`` aborts when it later loads some of scipy's extension modules (both measured with
-bpy 5.0.1, pyluxcore 2.11.2 and scipy 1.x). So each render runs in
+Both production renderers bring their own native libraries into the process. pyluxcore
+loads TBB's ``libtbbmalloc_proxy``, which replaces ``malloc``: ``python -c "import
+pyluxcore; import scipy.stats"`` aborts with ``free(): invalid pointer`` (pyluxcore 2.11.2,
+measured). ``bpy`` and scipy coexist as far as measured, but Blender keeps global state
+between renders and prints to file descriptor 1, so Cycles gets the same isolation, at
+the cost of Blender's start-up (about 2 s) per render. So each render runs in
 ``python -m <module> JOB OUT``, which imports numpy and the renderer only; the module's
 ``__main__`` block calls :func:`child_main` with its in-process render function.
 """
