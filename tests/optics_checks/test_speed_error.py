@@ -15,7 +15,7 @@ from optics_checks.speed_error import SCENES, Series, SoftShadowScene, measure, 
 
 @pytest.fixture(scope="module")
 def scene() -> SoftShadowScene:
-    return SoftShadowScene("test-edge", width=16, height=12, rows=(6,))
+    return SoftShadowScene("test-edge", camera_height=0.99, width=16, height=12, rows=(6,))
 
 
 def test_physical_prediction_is_lambert_lit_and_zero_in_the_umbra(scene):
@@ -32,7 +32,9 @@ def test_physical_prediction_is_lambert_lit_and_zero_in_the_umbra(scene):
                                       rel=1e-12)
         if p[0] < -0.5 - 1e-9:
             assert v == 0.0
-    assert np.all(np.diff(pred) >= -1e-15)  # brighter toward the lit side
+    x = pts[:, 0]
+    pen = np.abs(x) < 0.4
+    assert np.any(pen) and np.all(np.diff(pred[pen]) > 0)  # brighter toward the lit side
 
 
 def test_chapter_and_grid_models_are_different_limits(scene):
