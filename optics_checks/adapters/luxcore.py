@@ -19,8 +19,10 @@ pixel                          ``film.filter.type = BOX``, ``film.filter.width =
 pixel values                   the film's ``RGB`` output (linear radiance per sample, before
                                any image pipeline; the pipeline is ``NOP`` besides); its
                                rows run bottom to top, so they are reversed
-``max_depth`` d                ``path.pathdepth.total = glossy = specular = d − 1``,
-                               ``diffuse = 1`` (direct light only on a Lambertian surface)
+``max_depth`` d                ``path.pathdepth.total = glossy = specular = d``: LuxCore
+                               shows k ≤ total − 1 reflections (measured), the chapter
+                               k ≤ d − 1; ``diffuse = 1`` (direct light only on a
+                               Lambertian surface)
 emitter (ka·P·ambient)         ``matte`` kd 0 with ``emission`` = colour, ``power`` and
                                ``efficency`` 0, gain 1: radiance = colour (measured)
 mirror kr                      ``mirror``, ``kr`` (no Fresnel)
@@ -136,7 +138,9 @@ def scene_properties(tr: Translation, raster_fix: bool = False) -> str:
 
 
 def _config_properties(tr: Translation, spp: int, seed: int) -> str:
-    depth = max(tr.max_depth - 1, 1)
+    # LuxCore shows k ≤ total − 1 reflections (measured: render_recursion_depth saw k ≤ 1
+    # at total 2 and k ≤ 4 at 5); the chapter shows k ≤ max_depth − 1
+    depth = tr.max_depth
     return (f"renderengine.type = PATHCPU\nrenderengine.seed = {int(seed)}\n"
             f"sampler.type = RANDOM\nnative.threads.count = 1\n"
             f"film.width = {tr.width}\nfilm.height = {tr.height}\n"
