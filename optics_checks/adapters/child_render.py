@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from .scene_translation import RENDER_LIMITS, translate
+
 
 def render_in_child(module: str, *job: Any) -> np.ndarray:
     """The image ``module``'s child returns for ``job`` (pickled arguments of its render)."""
@@ -35,6 +37,49 @@ def render_in_child(module: str, *job: Any) -> np.ndarray:
             raise RuntimeError(f"the render process of {module} failed "
                                f"(status {proc.returncode}): {tail}")
         return np.load(out)
+
+
+class ChildRenderedPeer:
+    """The shared body of the Cycles and LuxCore adapters (``render`` only).
+
+    ``render`` translates the scene (:func:`.scene_translation.translate`) and renders it
+    in a child ``python -m`` :attr:`module`; the renderer never loads into this process,
+    not even to read its version (from the package metadata of :attr:`package`).
+    Subclasses set ``module``, ``package``, ``label``, ``extra``, ``render_spp`` and
+    ``render_seed``, and may add arguments to the child's job with :meth:`job`.
+    """
+
+    dtype = np.float32
+    render_limits = RENDER_LIMITS
+    module = package = label = extra = ""
+    render_spp = 0
+    render_seed = 0
+
+    def __init__(self) -> None:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            self.name = f"{self.label} {version(self.package)}"
+        except PackageNotFoundError as exc:
+            raise ImportError(f"the {self.extra} adapter needs {self.package}; install it "
+                              f"with pip install -e '.[{self.extra}]'") from exc
+
+    def job(self) -> tuple[Any, ...]:
+        """The child's arguments after the translation: samples per pixel and seed."""
+        return int(self.render_spp), int(self.render_seed)
+
+    def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
+        """Linear (H, W, 3) image of a scene file, rendered in a child process.
+
+        Raises
+        ------
+        Inexpressible
+            For a feature outside :mod:`.scene_translation`'s subset (a skip, with the reason).
+        """
+        from ..scenes import read_scene
+
+        tr = translate(read_scene(scene_path), width, height)
+        return render_in_child(self.module, tr, *self.job())
 
 
 def child_main(render: Callable[..., np.ndarray], argv: list[str]) -> int:

@@ -68,8 +68,8 @@ from typing import Any
 
 import numpy as np
 
-from .child_render import child_main, render_in_child
-from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
+from .child_render import ChildRenderedPeer, child_main, render_in_child
+from .scene_translation import Inexpressible, Material, Translation, mesh
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128
@@ -262,7 +262,7 @@ def _render_here(tr: Translation, spp: int, seed: int) -> np.ndarray:
     return px.reshape(tr.height, tr.width, 4)[::-1, :, :3].copy()
 
 
-class CyclesAdapter:
+class CyclesAdapter(ChildRenderedPeer):
     """Blender Cycles as an :class:`optics_checks.protocol.Implementation` (``render`` only).
 
     Attributes
@@ -276,32 +276,10 @@ class CyclesAdapter:
         Samples per pixel and sampler seed of every render.
     """
 
-    dtype = np.float32
-    render_limits = RENDER_LIMITS
+    module, package, label, extra = "optics_checks.adapters.cycles", "bpy", "cycles: blender", \
+        "cycles"
     render_spp = SPP
     render_seed = SEED
-
-    def __init__(self) -> None:
-        from importlib.metadata import PackageNotFoundError, version
-
-        try:  # the version without loading bpy into this process
-            self.name = f"cycles (blender {version('bpy')})"
-        except PackageNotFoundError as exc:
-            raise ImportError("the cycles adapter needs Blender's bpy module; install it "
-                              "with pip install -e '.[cycles]'") from exc
-
-    def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
-        """Linear (H, W, 3) image of a scene file rendered by Cycles.
-
-        Raises
-        ------
-        Inexpressible
-            For a feature outside :mod:`.scene_translation`'s subset (a skip, with the reason).
-        """
-        from ..scenes import read_scene
-
-        tr = translate(read_scene(scene_path), width, height)
-        return render_translation(tr, self.render_spp, self.render_seed)
 
 
 if __name__ == "__main__":

@@ -54,9 +54,9 @@ import time
 
 import numpy as np
 
-from .child_render import child_main, render_in_child
+from .child_render import ChildRenderedPeer, child_main, render_in_child
 from .cycles import quiet_stdout
-from .scene_translation import RENDER_LIMITS, Inexpressible, Material, Translation, mesh, translate
+from .scene_translation import Inexpressible, Material, Translation, mesh
 
 #: Samples per pixel and sampler seed of every render (fixed: same scene → same image).
 SPP = 128
@@ -209,7 +209,7 @@ def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.n
     return buf[::-1].astype(np.float64)  # LuxCore's film rows run bottom to top
 
 
-class LuxCoreAdapter:
+class LuxCoreAdapter(ChildRenderedPeer):
     """LuxCoreRender as an :class:`optics_checks.protocol.Implementation` (``render`` only).
 
     Attributes
@@ -222,33 +222,15 @@ class LuxCoreAdapter:
         ``batch.haltspp`` and ``renderengine.seed`` of every render.
     """
 
-    dtype = np.float32
-    render_limits = RENDER_LIMITS
+    module, package, label, extra = "optics_checks.adapters.luxcore", "pyluxcore", "luxcore", \
+        "luxcore"
     render_spp = SPP
     render_seed = SEED
     raster_fix = False
 
-    def __init__(self) -> None:
-        from importlib.metadata import PackageNotFoundError, version
-
-        try:  # the version without loading pyluxcore into this process
-            self.name = f"luxcore {version('pyluxcore')}"
-        except PackageNotFoundError as exc:
-            raise ImportError("the luxcore adapter needs pyluxcore; install it with "
-                              "pip install -e '.[luxcore]'") from exc
-
-    def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
-        """Linear (H, W, 3) image of a scene file rendered by LuxCore's PATHCPU.
-
-        Raises
-        ------
-        Inexpressible
-            For a feature outside :mod:`.scene_translation`'s subset (a skip, with the reason).
-        """
-        from ..scenes import read_scene
-
-        tr = translate(read_scene(scene_path), width, height)
-        return render_translation(tr, self.render_spp, self.render_seed, self.raster_fix)
+    def job(self) -> tuple:
+        """Samples per pixel, seed and whether the screen window is moved (``raster_fix``)."""
+        return (*super().job(), bool(self.raster_fix))
 
 
 class LuxCoreRasterFixAdapter(LuxCoreAdapter):
