@@ -1,0 +1,26 @@
+"""benchmarks/peer_verdicts.py: one row per check, one column per renderer."""
+
+from __future__ import annotations
+
+from benchmarks.peer_verdicts import table
+
+
+def _rec(results, seconds=1.0):
+    counts = {"passed": sum(r["status"] == "passed" for r in results),
+              "failed": sum(r["status"] == "failed" for r in results),
+              "skipped": sum(r["status"] == "skipped" for r in results)}
+    return {"results": results, "counts": counts, "seconds": seconds}
+
+
+def test_table_has_a_row_per_check_and_marks_failures():
+    a = _rec([{"name": "c1", "status": "passed", "worst_error": 1e-3, "bound": 2e-3,
+               "seconds": 0.5},
+              {"name": "c2", "status": "skipped", "worst_error": None, "bound": None,
+               "seconds": 0.0}])
+    b = _rec([{"name": "c1", "status": "failed", "worst_error": 1.0, "bound": 0.007,
+               "seconds": 3.0}], seconds=3.0)
+    lines = table({"ref": a, "lux": b}).splitlines()
+    assert lines[0] == "| check | ref | lux |"
+    assert lines[2] == "| `c1` | pass 0.001 / 0.002 (0.5 s) | **fail** 1 / 0.007 (3.0 s) |"
+    assert lines[3] == "| `c2` | skip (0.0 s) | - |"
+    assert lines[4].startswith("| **total** | 1 pass, 0 fail, 1 skip")
