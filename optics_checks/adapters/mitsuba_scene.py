@@ -85,7 +85,7 @@ def _bsdf(m: Material) -> tuple[dict[str, Any], dict[str, Any] | None]:
 
 def _shape(p: Primitive) -> dict[str, Any]:
     """The Mitsuba shape dict (without BSDF) of one primitive."""
-    from mitsuba import ScalarTransform4f as T
+    from mitsuba.scalar_rgb import ScalarTransform4f as T  # no global variant needed
 
     if p.kind == "sphere":
         return {"type": "sphere", "center": p.center.tolist(), "radius": p.radius}
@@ -108,7 +108,7 @@ def scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP
     Inexpressible
         For a feature outside the subset in the module docstring.
     """
-    from mitsuba import ScalarTransform4f as T
+    from mitsuba.scalar_rgb import ScalarTransform4f as T  # no global variant needed
 
     tr = translate(scene, width, height, physical)
     cam = tr.camera
