@@ -151,15 +151,12 @@ def frame_matrix(origin, x, y, z) -> np.ndarray:
 
 def basis(normal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A right-handed orthonormal ``s, t, n`` around ``normal`` (Duff et al. 2017)."""
+    from .mitsuba import orthonormal_frame  # numpy only; Mitsuba is imported lazily there
+
     nz = np.asarray(normal, dtype=np.float64)
     nz = nz / np.linalg.norm(nz)
-    x, y, z = nz
-    sign = np.copysign(1.0, z)
-    a = -1.0 / (sign + z)
-    b = x * y * a
-    s = np.array([1.0 + sign * x * x * a, sign * b, -sign * x])
-    t = np.array([b, sign + y * y * a, -y])
-    return s, t, nz
+    s, t = orthonormal_frame(nz[None])
+    return s[0], t[0], nz
 
 
 def material(name: str, m: Mapping[str, Any], ambient: np.ndarray,
