@@ -266,10 +266,11 @@ def plot(scene_name: str, series: list[Series], path: Path) -> bool:
     except ImportError:
         return False
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    for s in series:
-        ax1.loglog(s.counts, s.rmse, "o-", label=f"{s.impl} ({s.model})")
-        ax2.loglog(s.process_s, s.rmse, "o-", label=f"{s.impl}, whole process")
-        ax2.loglog(s.render_s, s.rmse, "x--", label=f"{s.impl}, render only")
+    for i, s in enumerate(series):
+        col = f"C{i}"
+        ax1.loglog(s.counts, s.rmse, "o-", color=col, label=f"{s.impl} ({s.model})")
+        ax2.loglog(s.process_s, s.rmse, "o-", color=col, label=f"{s.impl}, whole process")
+        ax2.loglog(s.render_s, s.rmse, "x--", color=col, label=f"{s.impl}, render only")
     ax1.set(xlabel="samples per pixel (light points, grid n², spp)", ylabel="RMSE vs closed form",
             title=scene_name)
     ax2.set(xlabel="seconds", ylabel="RMSE vs closed form", title="error against time")
