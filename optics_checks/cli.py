@@ -67,8 +67,10 @@ def _parser() -> argparse.ArgumentParser:
                       help="on resume, run again the tasks recorded with these statuses, "
                            "e.g. crash,timeout (lost tasks always run again)")
     from .lab import add_lab_parser
+    from .speed_error import add_parser as add_speed_error_parser
 
     add_lab_parser(sub)
+    add_speed_error_parser(sub)
     return p
 
 
@@ -148,6 +150,10 @@ def _main(argv: Sequence[str] | None, started: float) -> int:
         return 0
     if args.command == "campaign":
         return _campaign(args)
+    if args.command == "speed-error":
+        from .speed_error import main as speed_error_main
+
+        return speed_error_main(args)
     return _run(args, started)
 
 
