@@ -38,7 +38,7 @@ def test_a_new_documented_field_is_picked_up():
     ("kd", 0.8, 0.01, False, 0.8 * 0.99),
     ("ior", 1.5, 0.01, False, 1.5 * 1.01),
     ("max_depth", 5, 0.5, True, 4),
-    ("samples", 16, 0.5, True, 32),
+    ("samples", 16, 0.5, True, 4),  # a quarter: more points only lower the noise
     ("filter", "object", 0.01, False, "surface"),
     ("shadows", True, 0.01, False, False),
     ("color", [1.0, 0.0, 0.5], 0.01, False, [0.99, 0.01, 0.495]),
