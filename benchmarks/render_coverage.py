@@ -6,10 +6,10 @@ column of the ``[camera]``, ``[image]``, ``[shading]`` and ``[materials.NAME]`` 
 the keys of each ``[[lights]]`` type; a row ending in ``…`` has the remaining keys of the
 row above; ``attenuation`` is three fields, one per constant). Each field is read wrong by
 :class:`optics_checks.adapters.reference_perturbed.FieldPerturbed` in every scene the
-checks render, by a small amount (δ = 1 %, and 0.1 %) and a gross one (δ = 50 %, an
-integer doubled or one less, a switch flipped), and the whole ``render`` group is run on
-it. Renders of scenes the perturbation leaves unchanged are shared with the unperturbed
-reference (one cache), so a run costs the scenes that contain the field.
+checks render, by δ = 0.1 %, then 1 %, then a gross amount (δ = 50 %, an integer
+doubled, ``max_depth`` one less, ``samples`` a quarter, a switch flipped), stopping at the
+first amount caught, and the ``render`` checks whose scenes the change touches are run on
+it (the others render the unperturbed images; renders are shared through one cache).
 
 A field no check catches at any amount is **uncovered**. Fields that cannot change an
 image through the protocol are listed in :data:`NOT_IMAGE_FIELDS` with the reason; object

@@ -8,13 +8,13 @@ normal z,
 
 an estimate of the mean ``Ē(p)`` of the same integrand over the light's surface (uniform
 in area: a sphere in (z, φ), Archimedes; a segment; a parallelogram). The points are the
-renderer's (seeded), so the check predicts the mean, by tensor Gauss–Legendre quadrature
-in closed form, and bounds the estimate's error statistically: ``4·σ_f/√N`` with σ_f the
-integrand's standard deviation over the light at that pixel (the error of N independent
-area-uniform points; stratified, Fibonacci and POV-Ray-free strategies do better), plus
-the pixel tolerance. A light's N, colour, attenuation, size or place read wrong, points
-not area-uniform (the chapter's θ-uniform sphere recipe, ``seed-naive``) or summed instead
-of averaged fail it.
+renderer's (seeded), so the check predicts the mean, by Gauss–Legendre quadrature in
+each stratum, and bounds the estimate's error statistically: 4 standard deviations of the
+documented ``stratified`` estimator (one uniform point in each cell of the a × b grid of
+the unit square, a·b = N, a the largest divisor ≤ √N; σ = √(Σ_cells Var_cell)/N, the
+larger of the grid's two orientations), plus the pixel tolerance. A light's N, strategy,
+colour, attenuation, size or place read wrong, points not area-uniform (the chapter's
+θ-uniform sphere recipe, ``seed-naive``) or summed instead of averaged fail it.
 
 Each light is shadowless and an opaque ball hangs between it and the floor: it casts no
 shadow (its pixels, seen from above, are left out). A fourth scene has POV-Ray's area light
