@@ -111,7 +111,9 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
                    results: dict[str, dict[str, Any]] | None = None) -> dict[str, list[Figure]]:
     """Write the pictures of every check into ``out/img`` and describe them, per check.
 
-    ``results`` (the run record's entries by check name) give each scene its verdict;
+    ``results`` (the run record's entries by check name) give each scene its verdict; the
+    reference tracer renders a scene again (once per scene and size) only for a failing
+    check, a passing check of another implementation shows its renders alone;
     FLIP runs on the first failing scene of each failed check only (:data:`MAX_FLIP`; |Δ|
     shows where the others differ, and equal images need no FLIP).
     """
@@ -132,11 +134,20 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
                                   run.diagnostics.get(check, []))
         # failing scenes first: they are what the reader came for
         shown = sorted(renders, key=lambda r: verdicts.get(r.scene, ("", ""))[0] != "failed")
-        flip_here = with_flip and result.get("status") in ("failed", "error")
+        failing = result.get("status") in ("failed", "error")
+        flip_here = with_flip and failing
         flipped = 0
         for i, r in enumerate(shown[:MAX_RENDERS]):
             stem = _stem(check, str(i), r.scene)
             images.write_image(img_dir / f"{stem}.png", r.image)
+            status, why = verdicts.get(r.scene, ("", ""))
+            if reference is not None and not failing and result.get("status") is not None:
+                # a passing check: its render alone (rendering the reference again would
+                # cost as much as the check did)
+                figs.append(Figure(f"scene {r.scene} ({r.width}×{r.height})",
+                                   [Panel(f"img/{stem}.png", "implementation")],
+                                   scene=r.scene, status=status, why=why))
+                continue
             if reference is None:
                 ref = r.image
             else:
@@ -151,7 +162,6 @@ def render_figures(run: RecordedRun, out: Path, with_flip: bool,
                       Panel(f"img/{stem}-ref.png", "reference tracer"),
                       Panel(f"img/{stem}-diff.png", f"|Δ|, log scale 1e-7 … {top:.3g}",
                             ticks=images.diff_ticks(top))]
-            status, why = verdicts.get(r.scene, ("", ""))
             if flip_here and status in ("failed", "error", "") and flipped < MAX_FLIP:
                 flipped += 1
                 mean = images.write_flip(img_dir / f"{stem}-flip.png", ref, r.image)
