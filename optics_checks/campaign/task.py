@@ -27,7 +27,6 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Iterator
 from typing import Any
 
 from .config import Campaign, CampaignError
@@ -72,46 +71,17 @@ def build_tasks(c: Campaign) -> list[dict[str, Any]]:
     return tasks
 
 
-def _seed_attributes() -> dict[tuple[str, str], tuple[int, ...]]:
-    """Module-level ``*_SEEDS`` tuples of the check modules (their default seed sets)."""
-    from ..registry import CHECK_MODULES, all_checks
-
-    all_checks()
-    out = {}
-    for name in CHECK_MODULES:
-        mod = sys.modules[name]
-        for attr, value in vars(mod).items():
-            if attr.endswith("_SEEDS") and isinstance(value, tuple):
-                out[(name, attr)] = value
-    return out
-
-
 def _validate_seeds(c: Campaign) -> None:
-    if not c.seeds:
-        return
-    lengths = {len(v) for v in _seed_attributes().values()}
-    for k, s in enumerate(c.seeds):
-        if lengths and len(s) not in lengths:
-            raise CampaignError(f"{c.path}: campaign.seeds[{k}]: expected "
-                                f"{' or '.join(map(str, sorted(lengths)))} seeds (as many as the "
-                                f"statistical checks' own sets, so that their Šidák correction "
-                                f"holds), got {len(s)}")
+    """Every seed set of the campaign usable by the statistical checks (the registry's
+    rule, as for ``run --seeds``), before anything is created."""
+    from ..context import SeedError
+    from ..registry import validate_seeds
 
-
-@contextlib.contextmanager
-def seeds_set(seeds: list[int] | None) -> Iterator[None]:
-    """Replace the statistical checks' ``*_SEEDS`` tuples for the length of the block."""
-    if not seeds:
-        yield
-        return
-    saved = _seed_attributes()
-    try:
-        for (mod, attr) in saved:
-            setattr(sys.modules[mod], attr, tuple(seeds))
-        yield
-    finally:
-        for (mod, attr), value in saved.items():
-            setattr(sys.modules[mod], attr, value)
+    for k, s in enumerate(c.seeds or ()):
+        try:
+            validate_seeds(s)
+        except SeedError as exc:
+            raise CampaignError(f"{c.path}: campaign.seeds[{k}]: {exc}") from None
 
 
 def load(spec: dict[str, Any]) -> object:
@@ -200,6 +170,7 @@ def run_task(task: dict[str, Any], run: str = "", watchdog: bool = True, attempt
         Guard the task with :class:`Watchdog` (needs a Dask worker); False runs it
         unguarded in this process (the single-process baseline of the benchmark).
     """
+    from ..context import RunContext
     from ..protocol import ImplementationError, Subject
     from ..registry import all_checks, run_check
     from ..results import run_record
@@ -223,9 +194,10 @@ def run_task(task: dict[str, Any], run: str = "", watchdog: bool = True, attempt
                            "checks": task["checks"]}
     try:
         subject = Subject(load(task["implementation"]), task["implementation"]["name"])
-        with seeds_set(task["seeds"]):
-            # no per-check limit: the watchdog holds the whole task to the campaign's timeout
-            results = [run_check(by_name[n], subject, None) for n in task["checks"]]
+        # the seed set travels in the run context; no per-check limit: the watchdog holds
+        # the whole task to the campaign's timeout
+        ctx = RunContext(seeds=task["seeds"] or None, spec=task["spec"])
+        results = [run_check(by_name[n], subject, None, ctx) for n in task["checks"]]
         record = run_record(subject, results, time.perf_counter() - start, spec=task["spec"],
                             command=["optics-checks", "run", "--impl", task["spec"], "--only",
                                      ",".join(task["checks"])])

@@ -143,8 +143,9 @@ def test_resume_runs_lost_tasks_and_retry_statuses_again(local_run, campaign_fil
     good = load_campaign(campaign_file.with_name("good.toml"))
     logs = []
     run_campaign(good, tmp_path, workers=1, log=logs.append, retry=["crash"])
-    assert logs[0] == ("campaign test campaign: 6 tasks, 4 already done, 1 crash, 1 lost to "
-                       "run again")
+    n = len(build_tasks(good))  # implementations × primary groups (2 × 2)
+    assert logs[0] == (f"campaign test campaign: {n} tasks, {n - 2} already done, 1 crash, "
+                       "1 lost to run again")
     rows = _rows(tmp_path)
     assert rows[("reference", "reflection")]["status"] == "done"
     assert rows[("schlick (negative control)", "energy")]["record"]["counts"]["failed"] >= 3
