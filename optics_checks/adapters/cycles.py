@@ -51,9 +51,12 @@ ray offsets                    none: Cycles avoids self-intersection by primitiv
                                spawn shift they allow Mitsuba
 =============================  ==============================================================
 
-The light-unit factors were measured, not recalled (``benchmarks/peer_units.py``): a
-Lambertian plane of albedo 0.5 lit by a point light of 100 W at height 2 reads
-L = ρ/π · I/h² with I = 100 / :data:`WATTS_PER_W_SR` W/sr.
+The light-unit factors were measured, not recalled, and the tests measure them again
+(``tests/optics_checks/adapters/test_production_peers.py``): a Lambertian plane of albedo
+0.5 under a point light of P watts at height 2 reads L = ρ/π · I/h² with
+I = P / :data:`WATTS_PER_W_SR` W/sr (to 0.05 %); under a 1×1 area light of P watts at
+height 1, ρ/π · L · E with L = P / (:data:`WATTS_PER_RADIANCE_AREA` · area) and E by
+Lambert's polygon formula (to 0.02 %).
 """
 
 from __future__ import annotations
