@@ -96,3 +96,17 @@ def test_every_file_read_goes_through_the_reader(package):
         if hits:
             offenders[rel] = hits
     assert offenders == {}
+
+
+def test_safe_io_imports_neither_package():
+    """safe_io is shared: it may import neither reference_tracer nor optics_checks, so both
+    can use it without reaching into each other (tests/test_architecture.py)."""
+    found = []
+    for path in sorted((ROOT / "safe_io").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) and node.level == 0 \
+                else []
+            found += [f"{path.name}: {n}" for n in names
+                      if n.split(".")[0] in ("reference_tracer", "optics_checks")]
+    assert found == []
