@@ -104,6 +104,15 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "more conservative. With the light's sphere wholly at s > 0 and 0 <= s_p < 1 the "
         "segment to the light stays in s >= 0, so the traced test that now runs finds no "
         "crossing of the plane (s_p = 0 points spawn to the light's side): the same answer"),
+    "shapes/cylinder.py:144:40-144:43:constant:1.0->2.0#0": (
+        "equivalent", "refine: the placeholder of rho = 0 (1 → 2) only scales q_p, which "
+        "is the zero vector exactly there: radius/1·0 = radius/2·0 = 0, every other row "
+        "takes rho"),
+    "shapes/torus.py:137:50-137:69:binop:Sub->Add#0": (
+        "accuracy", "occludes: the 'certainly inside the tube' test uses minor + margin "
+        "instead of minor − margin, so a segment crossing the axis plane up to "
+        "margin = 1e-6·minor (+64 eps·scale) outside the tube counts as occluded: the "
+        "shadow's silhouette grows by 2e-6 of the minor radius"),
     "roots.py:333:45-333:48:constant:0.0->1.0#0": (
         "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
         "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
@@ -114,6 +123,10 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "factorisation with the smaller backward error and refines it, so only the "
         "accuracy of the resolvent root changes (the like-kind mutant 285 of the previous "
         "tool measured ≤ 8e-8 relative on near-double roots); size not re-measured"),
+    "roots.py:211:34-211:37:constant:0.0->1.0#0": (
+        "accuracy", "_largest_resolvent_root: the Newton guard df != 1 instead of != 0: a "
+        "step f/1 where df == 0 and none where df == 1 exactly; every step is kept only if "
+        "it lowers |R(φ)|, so only the resolvent root's accuracy on those rows changes"),
     "shapes/cone.py:83:29-83:38:compare:GtE->Gt#0": (
         "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
         "dropped; zero-width set of rays on the rim, where hit or miss is free within the "

@@ -23,7 +23,8 @@ def test_approach_is_both_sides_at_every_scale():
     assert abs(a[-2] - (1 - 1e-15)) < 2e-16 and a[-1] > 1
     assert list(cases.approach(0.0, sides=(1,), exponents=(3, 9))) == [1e-3, 1e-9]
     c, eta = cases.near_special_incidences()
-    assert np.any(np.isclose(np.arccos(c[eta == 1.5]), np.arcsin(1 / 1.5) + 1e-15, rtol=0, atol=1e-16))
+    theta = np.arccos(c[eta == 1.5])
+    assert np.any(np.isclose(theta, np.arcsin(1 / 1.5) + 1e-15, rtol=0, atol=1e-16))
 
 
 def test_near_one_cases_reach_grazing_and_tir_at_eta_just_above_one():
