@@ -21,7 +21,7 @@ import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from .cases import ANGLE_BANDS, APPROACH_EXPONENTS, ETAS
+from .cases import ANGLE_BANDS, APPROACH_EXPONENTS, ETAS, approach
 from .protocol import round_to
 
 #: Band names accepted by :func:`incidence_angles` (``near_critical`` needs an eta > 1).
@@ -42,8 +42,7 @@ def unit_vectors(draw: st.DrawFn, dtype: type = np.float64) -> np.ndarray:
 
 def approaching(x0: float, sides: tuple[int, ...] = (-1, 1)) -> st.SearchStrategy[float]:
     """``x0 ± 10^-k`` (k = 1..15; the strategy of :func:`optics_checks.cases.approach`)."""
-    return st.tuples(st.sampled_from(APPROACH_EXPONENTS), st.sampled_from(sides)).map(
-        lambda p: x0 + p[1] * 10.0 ** -p[0])
+    return st.sampled_from([float(x) for x in approach(x0, sides, APPROACH_EXPONENTS)])
 
 
 def indices_of_refraction(extremes: bool = True) -> st.SearchStrategy[float]:
