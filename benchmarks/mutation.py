@@ -113,6 +113,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "instead of minor − margin, so a segment crossing the axis plane up to "
         "margin = 1e-6·minor (+64 eps·scale) outside the tube counts as occluded: the "
         "shadow's silhouette grows by 2e-6 of the minor radius"),
+    "shapes/torus.py:20:14-20:18:constant:1e-06->1.000001#0": (
+        "accuracy", "_CULL_SLACK 1e-6 → 1.000001: the bounding-sphere cull radius doubles; "
+        "as the 1.0 → 2.0 mutant of the same line, more misses reach the quartic"),
+    "shapes/torus.py:100:43-100:75:binop:Mult->Div#0": (
+        "accuracy", "cull radius bound/(1 + 1e-6) instead of bound·(1 + 1e-6): rays whose "
+        "line passes within 2e-6 of the bounding radius of the outer equator are culled, a "
+        "tangency band of 2e-6 relative"),
     "roots.py:333:45-333:48:constant:0.0->1.0#0": (
         "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
         "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
