@@ -32,9 +32,10 @@ in place and cannot sample by file. This engine:
   denominator and are reported as their own class. A binomial (Clopper–Pearson) 95 %
   interval from ``scipy.stats`` goes with it.
 
-Other profiles (``benchmarks/mutation_render.py``) build a :class:`Profile` and call
-:func:`run_profile`; :class:`Mutant`, :func:`mutated_source` and :func:`run_killer` are
-the building blocks.
+Other profiles build a :class:`Profile` and call :func:`run_profile`, or, as
+``benchmarks/mutation_render.py`` (which first skips the lines its killer never runs),
+their own loop over the building blocks: :func:`enumerate_mutants`,
+:func:`stratified_sample`, :func:`mutated_source`, :func:`run_killer` and :func:`score`.
 
 Usage::
 
@@ -81,6 +82,8 @@ class Profile:
     snapshot : tuple of Path
         Other packages copied beside it (a snapshot of the suite: editing the worktree
         during a run changes nothing).
+    exclude : frozenset of str
+        Names of functions (methods included) left out, with everything nested in them.
     """
 
     name: str
@@ -88,6 +91,7 @@ class Profile:
     files: tuple[str, ...]
     killer: tuple[str, ...] = KILLER
     snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
+    exclude: frozenset[str] = frozenset()
 
 
 FUNCTIONS = Profile(
@@ -224,11 +228,15 @@ def _docstrings(tree: ast.Module) -> set[int]:
     return out
 
 
-def _walk(tree: ast.Module) -> Iterator[tuple[ast.AST, str]]:
-    """Every node once, with the name of its innermost enclosing function."""
+def _walk(tree: ast.Module, exclude: frozenset[str] = frozenset()
+          ) -> Iterator[tuple[ast.AST, str]]:
+    """Every node once, with the name of its innermost enclosing function; the functions
+    named in ``exclude`` are skipped whole."""
     stack: list[tuple[ast.AST, str]] = [(tree, "<module>")]
     while stack:
         node, func = stack.pop()
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) and node.name in exclude:
+            continue
         yield node, func
         inner = node.name if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) else func
         stack.extend((c, inner) for c in reversed(list(ast.iter_child_nodes(node))))
@@ -238,7 +246,7 @@ def _points(profile: Profile, rel: str) -> list[Mutant]:
     tree = ast.parse((profile.package / rel).read_text(encoding="utf-8"))
     skip = _docstrings(tree)
     out = []
-    for node, func in _walk(tree):
+    for node, func in _walk(tree, profile.exclude):
         if id(node) in skip or not hasattr(node, "lineno"):
             continue
         for kind, before, after, index in _candidates(node):
@@ -345,15 +353,20 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
 
 
 def stratified_sample(mutants: list[Mutant], count: int, seed: int,
-                      package: Path = PACKAGE) -> list[Mutant]:
+                      package: Path = PACKAGE, minimum: int = 0) -> list[Mutant]:
     """``count`` distinct mutants drawn from every file in proportion to its points
-    (largest remainders), each file's share drawn at random with ``seed`` (a duplicate or
+    (largest remainders; ``minimum`` of each file first, as far as it has them and
+    ``count`` allows), each file's share drawn at random with ``seed`` (a duplicate or
     no-op draw is replaced by the file's next draw); sorted by id."""
     by_file: dict[str, list[Mutant]] = {}
     for m in mutants:
         by_file.setdefault(m.file, []).append(m)
     count = min(count, len(mutants))
-    exact = {f: count * len(ms) / len(mutants) for f, ms in by_file.items()}
+    base = {f: min(minimum, len(ms)) for f, ms in by_file.items()}
+    if sum(base.values()) > count:
+        base = dict.fromkeys(by_file, 0)
+    rest = count - sum(base.values())
+    exact = {f: base[f] + rest * len(ms) / len(mutants) for f, ms in by_file.items()}
     share = {f: int(x) for f, x in exact.items()}
     for f in sorted(exact, key=lambda f: (share[f] - exact[f], f))[:count - sum(share.values())]:
         share[f] += 1

@@ -1,24 +1,28 @@
 """Rule coverage of the render checks: mutate the tracer's shading and visibility code, let
 ``optics-checks run --impl reference --only render`` alone kill the mutants.
 
-A thin profile over :mod:`benchmarks.mutation` (its :class:`Mutant`, operator set and
-:func:`mutated_source`; each mutant is one change written into a temporary copy of
-``reference_tracer``, the worktree is never modified):
+A profile (:data:`PROFILE`) of the engine in :mod:`benchmarks.mutation`: its operators,
+enumeration (each node once, identified by its extent), stratified sample of distinct
+mutants (duplicate and no-op mutants dropped), killer run and score. Each mutant is one
+change written into a temporary copy of ``reference_tracer`` (with a snapshot of
+``optics_checks``); the worktree is never modified.
 
-* targets: every function of ``integrator.py``, ``shadows.py``, ``lights/*.py``,
-  ``media.py``, ``camera.py`` and ``image.py``, except the lights' POV-Ray export
-  (:data:`EXCLUDED`);
+* targets: ``integrator.py``, ``shadows.py``, ``lights/*.py``, ``media.py``,
+  ``camera.py`` and ``image.py``, whole (module constants and class bodies included),
+  except the lights' POV-Ray export (:data:`EXCLUDED`);
 * killer: one fresh ``python -m optics_checks run --impl reference --only render`` process
   per mutant (killed: non-zero exit or timeout; survived: exit 0);
-* sample: stratified by file, ``--max`` mutants in all, each file's share proportional to
-  its mutation points (at least one), drawn with ``--seed``;
+* sample: stratified by file, ``--max`` distinct mutants in all, each file's share
+  proportional to its mutation points (largest remainders, at least one), drawn with
+  ``--seed``;
 * reach: one in-process run of the render group under ``sys.settrace`` records which
   lines of the targets execute; a mutant on a line never executed is reported as
   **unreached** (the render checks never run that code: it survives without a verdict).
 
 The score is killed / (sampled − argued equivalent), with a Clopper–Pearson 95 %
-interval (``scipy.stats.binomtest``); ``--equivalent ID,ID`` names mutants argued
-equivalent after reading them (docs/render-checks.md lists each with its argument).
+interval (:func:`benchmarks.mutation.score`); ``--equivalent ID,ID`` names mutants argued
+equivalent after reading them (docs/render-checks.md lists each with its argument). Every
+result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key` beside its id.
 
 Usage::
 
@@ -29,26 +33,23 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import ast
 import dataclasses
 import json
-import os
 import random
-import shutil
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
-from scipy.stats import binomtest
-
-from benchmarks.mutation import Mutant, _candidates, _docstring_nodes, mutated_source
-
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation  # noqa: E402
+from benchmarks.mutation import Mutant  # noqa: E402
+
 PACKAGE = ROOT / "reference_tracer"
 
-#: Target files (relative to the package); every function in each.
+#: Target files (relative to the package), mutated whole but for :data:`EXCLUDED`.
 TARGETS = ("integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
            *sorted(f"lights/{p.name}" for p in (PACKAGE / "lights").glob("*.py")
                    if p.name != "__init__.py"))
@@ -57,46 +58,20 @@ TARGETS = ("integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
 #: POV-Ray comparisons, never called by a reference render).
 EXCLUDED = frozenset({"povray", "_povray_grid"})
 
-KILLER = ["-m", "optics_checks", "run", "--impl", "reference", "--only", "render"]
+KILLER = (*mutation.KILLER, "--only", "render")
+
+PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
 
 def enumerate_mutants() -> list[Mutant]:
-    """Every mutation point of the targets' functions (methods included), stable order."""
-    out: list[Mutant] = []
-    for rel in TARGETS:
-        tree = ast.parse((PACKAGE / rel).read_text(encoding="utf-8"))
-        for func in ast.walk(tree):
-            if not isinstance(func, ast.FunctionDef) or func.name in EXCLUDED:
-                continue
-            skip = _docstring_nodes(func)
-            for node in ast.walk(func):
-                if id(node) in skip or not hasattr(node, "lineno"):
-                    continue
-                for kind, before, after in _candidates(node):
-                    out.append(Mutant(len(out), rel, func.name, node.lineno, node.col_offset,
-                                      kind, before, after))
-    # a nested function is walked twice (itself and its parent): keep one of each point
-    seen, unique = set(), []
-    for m in out:
-        key = (m.file, m.line, m.col, m.kind, m.before, m.after)
-        if key not in seen:
-            seen.add(key)
-            unique.append(dataclasses.replace(m, id=len(unique)))
-    return unique
+    """Every distinct mutation point of :data:`PROFILE`, stable order, numbered."""
+    return mutation.enumerate_mutants(PROFILE)
 
 
 def stratified(mutants: list[Mutant], total: int, seed: int) -> list[Mutant]:
-    """``total`` mutants, each file's share proportional to its points (at least 1)."""
-    rng = random.Random(seed)
-    by_file: dict[str, list[Mutant]] = {}
-    for m in mutants:
-        by_file.setdefault(m.file, []).append(m)
-    n = len(mutants)
-    chosen = []
-    for ms in by_file.values():
-        k = min(len(ms), max(1, round(total * len(ms) / n)))
-        chosen += rng.sample(ms, k)
-    return sorted(chosen, key=lambda m: m.id)
+    """``total`` distinct mutants, each file's share proportional to its points (at
+    least one)."""
+    return mutation.stratified_sample(mutants, total, seed, PACKAGE, minimum=1)
 
 
 def executed_lines() -> dict[str, set[int]]:
@@ -132,36 +107,25 @@ def reached(m: Mutant, lines: dict[str, set[int]]) -> bool:
     return m.line in lines.get(m.file, set())
 
 
-def run_killer(pythonpath: Path, timeout: float) -> tuple[str, float, list[str]]:
-    """The render group in a fresh process with ``pythonpath`` first on the path."""
-    env = dict(os.environ, PYTHONPATH=f"{pythonpath}{os.pathsep}"
-               f"{os.environ.get('PYTHONPATH', '')}", PYTHONDONTWRITEBYTECODE="1")
-    start = time.perf_counter()
-    try:
-        proc = subprocess.run([sys.executable, *KILLER], env=env, capture_output=True,
-                              text=True, timeout=timeout, cwd=pythonpath)
-    except subprocess.TimeoutExpired:
-        return "timeout", time.perf_counter() - start, []
-    seconds = time.perf_counter() - start
-    if proc.returncode == 0:
-        return "survived", seconds, []
-    failing = [line.split()[0] for line in proc.stdout.splitlines()
-               if len(line.split()) > 1 and line.split()[1] in ("failed", "error",
-                                                                   "FAILED", "ERROR")]
-    if not failing:
-        failing = [(proc.stderr.strip().splitlines() or ["exit status"])[-1][:120]]
-    return "killed", seconds, failing
-
-
 def score(results: list[dict], equivalent: set[int]) -> dict:
-    """Killed / non-equivalent with a Clopper–Pearson 95 % interval."""
-    judged = [r for r in results if r["id"] not in equivalent]
-    killed = sum(r["status"] != "survived" for r in judged)
-    n = len(judged)
-    ci = binomtest(killed, n).proportion_ci(0.95) if n else None
-    return {"killed": killed, "non_equivalent": n, "equivalent": len(results) - n,
-            "score": killed / n if n else None,
-            "ci95": None if ci is None else [ci.low, ci.high]}
+    """The engine's score with the survivors whose ids are in ``equivalent`` argued
+    equivalent (every other survivor live); ``non_equivalent`` is its denominator, and
+    the score is None (valid JSON) when that is 0."""
+    rows = [{**r, "verdict": ("equivalent" if r["id"] in equivalent else "live")
+             if r["status"] == "survived" else ""} for r in results]
+    sc = mutation.score(rows)
+    return {**sc, "score": sc["score"] if sc["denominator"] else None,
+            "non_equivalent": sc["denominator"]}
+
+
+def _judge(work: Path, m: Mutant, timeout: float) -> tuple[str, float, list[str]]:
+    target = work / PACKAGE.name / m.file
+    original = target.read_text(encoding="utf-8")
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        return mutation.run_killer(work, timeout, KILLER)
+    finally:
+        target.write_text(original, encoding="utf-8")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -186,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.list:
         for m in chosen:
             print(f"{m.id:4d} {m.file}:{m.line}:{m.col} {m.function} {m.kind} "
-                  f"{m.before} -> {m.after}")
+                  f"{m.before} -> {m.after}" + (f" #{m.index}" if m.index else ""))
         print(f"{len(chosen)} of {len(mutants)} mutation points")
         return 0
     lines = executed_lines()
@@ -195,28 +159,18 @@ def main(argv: list[str] | None = None) -> int:
     random.Random(args.seed + 1).shuffle(order)
     results = []
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
-        work = Path(tmp)
-        pkg = work / "reference_tracer"
-        shutil.copytree(PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-        shutil.copytree(ROOT / "optics_checks", work / "optics_checks",
-                        ignore=shutil.ignore_patterns("__pycache__"))
-        status, secs, failing = run_killer(work, args.timeout)
+        work = mutation._workdir(PROFILE, Path(tmp) / "w0")
+        status, secs, failing = mutation.run_killer(work, args.timeout, KILLER)
         print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
         if status != "survived":
             print(f"mutation_render.py: the unmutated tracer fails ({failing})", file=sys.stderr)
             return 2
         for m in order:
-            row = {**dataclasses.asdict(m), "reached": reached(m, lines)}
+            row = {**dataclasses.asdict(m), "key": m.key(), "reached": reached(m, lines)}
             if not row["reached"]:
                 row.update(status="survived", seconds=0.0, killed_by=[], note="unreached")
             else:
-                target = pkg / m.file
-                original = target.read_text(encoding="utf-8")
-                target.write_text(mutated_source(m), encoding="utf-8")
-                try:
-                    status, secs, failing = run_killer(work, args.timeout)
-                finally:
-                    target.write_text(original, encoding="utf-8")
+                status, secs, failing = _judge(work, m, args.timeout)
                 row.update(status=status, seconds=round(secs, 1), killed_by=failing)
             results.append(row)
             print(f"{m.id:4d} {row['status']:8s} {row['seconds']:5.1f}s {m.file}:{m.line} "
@@ -240,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _write(path: str, points: int, results: list[dict], equivalent: set[int]) -> None:
     Path(path).write_text(json.dumps({
-        "points": points, "summary": score(results, equivalent),
+        "profile": PROFILE.name, "points": points, "summary": score(results, equivalent),
         "reached_summary": score([r for r in results if r["reached"]], equivalent),
         "results": results}, indent=1), encoding="utf-8")
 

@@ -4,6 +4,7 @@ arguments with status 2 (the runs themselves are benchmarks, not tests)."""
 from __future__ import annotations
 
 import ast
+import dataclasses
 import importlib.util
 import random
 import sys
@@ -87,6 +88,23 @@ def test_the_sample_is_stratified_by_file_and_distinct(mutation, toy):
     assert abs(share - 4 * n_a / len(ms)) < 1
     srcs = [mutation.mutated_source(m, toy.package) for m in sample]
     assert len(set(srcs)) == len(srcs)
+
+
+def test_a_minimum_share_reaches_every_file(mutation, toy):
+    ms = mutation.enumerate_mutants(toy)
+    assert {m.file for m in mutation.stratified_sample(ms, 2, 1, toy.package)} == {"a.py"}
+    sample = mutation.stratified_sample(ms, 2, 1, toy.package, minimum=1)
+    assert sorted(m.file for m in sample) == ["a.py", "b.py"]
+
+
+def test_excluded_functions_are_skipped_whole(mutation, toy):
+    (toy.package / "c.py").write_text("def f(x):\n    def inner(y):\n        return y + 1\n"
+                                      "    return inner(x) * 2\n\n\ndef h(x):\n"
+                                      "    return x - 1\n", encoding="utf-8")
+    prof = dataclasses.replace(toy, files=("c.py",))
+    assert {m.function for m in mutation.enumerate_mutants(prof)} == {"f", "inner", "h"}
+    prof = dataclasses.replace(prof, exclude=frozenset({"f"}))
+    assert {m.function for m in mutation.enumerate_mutants(prof)} == {"h"}  # inner too
 
 
 def test_the_score_excludes_only_equivalent_mutants(mutation):

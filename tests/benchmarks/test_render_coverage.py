@@ -3,6 +3,7 @@ subset of the field × check matrix (the whole matrix is docs/render-checks.md's
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
@@ -93,10 +94,26 @@ def test_mutation_profile_targets_and_sample():
     assert {"integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
             "lights/spot.py", "lights/area.py"} <= files
     assert not any(m.function in mr.EXCLUDED for m in ms)
-    sample = mr.stratified(ms, 60, 1)
-    assert {m.file for m in sample} == files  # every file drawn from
-    assert sample == mr.stratified(ms, 60, 1)  # seeded
+    # the exclusion removes something: the lights' POV-Ray export is in the targets
+    unfiltered = mr.mutation.enumerate_mutants(dataclasses.replace(mr.PROFILE,
+                                                                   exclude=frozenset()))
+    assert {m.function for m in unfiltered} >= mr.EXCLUDED
+    assert [m.id for m in ms] == list(range(len(ms)))
+    assert len({m.key() for m in ms}) == len(ms)
+    sample = mr.stratified(ms, 20, 1)
+    assert len(sample) == 20 and {m.file for m in sample} == files  # every file drawn from
+    assert sample == mr.stratified(ms, 20, 1)  # seeded
+    srcs = [mr.mutation.mutated_source(m, mr.PACKAGE) for m in sample]
+    assert len(set(srcs)) == len(srcs)  # distinct
     s = mr.score([{"id": 1, "status": "killed"}, {"id": 2, "status": "survived"},
                   {"id": 3, "status": "survived"}], {3})
-    assert s["killed"] == 1 and s["non_equivalent"] == 2
+    assert s["killed"] == 1 and s["non_equivalent"] == 2 and s["equivalent"] == 1
     assert s["ci95"][0] < 0.5 < s["ci95"][1]
+
+
+def test_mutation_render_lists_and_rejects_bad_ids(capsys):
+    assert mr.main(["--list", "--max", "12"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 13 and out[-1].startswith("12 of ")
+    assert mr.main(["--ids", "x"]) == 2
+    assert "--ids and --equivalent must be integers" in capsys.readouterr().err
