@@ -21,7 +21,8 @@ def test_a_group_selects_exactly_its_checks_not_those_merely_tagged_with_it():
     # the render checks that also carry "energy" are not the energy group
     energy = registry.select(["energy"])
     assert {c.group for c in energy} == {"energy"}
-    assert {c.name for c in energy} == {"fresnel_golden", "fresnel_energy", "fresnel_reciprocity"}
+    assert {c.name for c in energy} == {"fresnel_golden", "fresnel_energy", "fresnel_near_special",
+                                        "fresnel_reciprocity"}
     tagged = [c.name for c in registry.all_checks() if "energy" in c.groups[1:]]
     assert tagged and not set(tagged) & {c.name for c in energy}
     # a name that is no check's primary group is a tag, and selects the checks carrying it
