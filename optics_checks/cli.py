@@ -98,12 +98,13 @@ def _process_age() -> float:
     """Seconds since this process started (Linux ``/proc``; 0 elsewhere), so that the
     printed wall time also covers the interpreter's start and the first imports."""
     try:
-        with open("/proc/self/stat", encoding="ascii") as f:
-            start_ticks = int(f.read().rsplit(")", 1)[1].split()[19])
-        with open("/proc/uptime", encoding="ascii") as f:
-            uptime = float(f.read().split()[0])
+        from safe_io import ReadError, read_text
+
+        start_ticks = int(read_text("/proc/self/stat", max_bytes=4096).rsplit(")", 1)[1]
+                          .split()[19])
+        uptime = float(read_text("/proc/uptime", max_bytes=4096).split()[0])
         return max(0.0, uptime - start_ticks / os.sysconf("SC_CLK_TCK"))
-    except (OSError, ValueError, IndexError):
+    except (ReadError, OSError, ValueError, IndexError):
         return 0.0
 
 

@@ -39,6 +39,8 @@ from typing import Any
 
 import numpy as np
 
+import safe_io
+
 #: Model of each implementation name speed-error knows how to drive.
 MODELS = {"reference": "chapter", "povray": "grid", "mitsuba": "physical",
           "cycles": "physical", "luxcore": "physical"}
@@ -189,7 +191,7 @@ def render_once(impl: str, scene_dict: dict, count: int) -> np.ndarray:
 def _child(argv: Sequence[str]) -> int:
     """``python -m optics_checks.speed_error IMPL SCENE_JSON COUNT OUT_NPY``: one timed render."""
     impl, scene_json, count, out = argv
-    scene_dict = json.loads(Path(scene_json).read_text())
+    scene_dict = safe_io.read_json(scene_json, "speed-error scene")
     t0 = time.perf_counter()
     img = render_once(impl, scene_dict, int(count))
     np.save(out, img)
@@ -243,7 +245,8 @@ def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
             whole = time.perf_counter() - t0
             if proc.returncode != 0:
                 raise RuntimeError(f"{impl} at {count}: {proc.stderr.strip()[-400:]}")
-            inner = json.loads(proc.stdout.strip().splitlines()[-1])["render_seconds"]
+            inner = safe_io.parse_json(proc.stdout.strip().splitlines()[-1],
+                                       f"{impl}'s timing line")["render_seconds"]
             img = np.load(out)
             got = img[list(scene.rows)].mean(axis=-1)
             series.counts.append(samples_of(model, count))

@@ -83,7 +83,9 @@ def read_bytes(path: str | Path, what: str | None = None, *, max_bytes: int = MA
             raise error(one_line(f"{what} is {st.st_size:,} bytes, over the limit of "
                                  f"{max_bytes:,}"))
         with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(max_bytes + 1)
+            data = f.read(st.st_size + 1)  # no cap-sized buffer for a small file
+            if len(data) > st.st_size:  # it grew since fstat: read on, to the cap
+                data += f.read(max_bytes + 1 - len(data))
     except OSError as e:
         raise error(one_line(f"{what}: cannot read: {e.strerror or e}")) from None
     finally:

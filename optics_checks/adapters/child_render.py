@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+import safe_io
+
 from .scene_translation import RENDER_LIMITS, translate
 
 
@@ -84,6 +86,7 @@ class ChildRenderedPeer:
 
 def child_main(render: Callable[..., np.ndarray], argv: list[str]) -> int:
     """The child's side: unpickle ``argv[0]``, render, save the image to ``argv[1]``."""
-    job = pickle.loads(Path(argv[0]).read_bytes())
+    # the job file this process's parent wrote (a pickle: never a user's file)
+    job = pickle.loads(safe_io.read_bytes(argv[0], "render job", max_bytes=1 << 30))
     np.save(argv[1], render(*job))
     return 0

@@ -33,7 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from .mitsuba_scene import Inexpressible, _basis, _frame, _material, _rgb, _shape, scene_dict
+from .mitsuba_scene import _bsdf, _rgb, _shape, scene_dict
+from .scene_translation import Inexpressible, basis, frame_matrix, material, primitives
 
 #: Light paths per pixel of a caustic render.
 SPP = 256
@@ -55,7 +56,7 @@ def _caustic_material(name: str, m: Mapping[str, Any], fresnel: bool) -> dict[st
     if kr > 0.0:
         if kd > 0.0:
             raise Inexpressible(f"material {name!r}: kr and kd together")
-        return _material(name, {**m, "kd": 0.0, "ks": 0.0, "ka": 0.0}, np.zeros(3))[0]
+        return _bsdf(material(name, {**m, "kd": 0.0, "ks": 0.0, "ka": 0.0}, np.zeros(3)))[0]
     return {"type": "diffuse", "reflectance": _rgb(kd * color)}
 
 
@@ -94,14 +95,14 @@ def caustic_scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: i
     for k, obj in enumerate(objects):
         bsdf = _caustic_material(obj["material"], mats[obj["material"]], fresnel)
         if obj["shape"] == "plane":
-            s, t, nz = _basis(obj["normal"])
+            s, t, nz = basis(obj["normal"])
             p0 = np.asarray(obj.get("point", [0.0, 0.0, 0.0]), np.float64)
             centre = pos - ((pos - p0) @ nz) * nz
             half = 1.5 * extent
             shapes = [{"type": "rectangle",
-                       "to_world": T(_frame(centre, half * s, half * t, nz))}]
+                       "to_world": T(frame_matrix(centre, half * s, half * t, nz).tolist())}]
         else:
-            shapes = _shape(obj, pos)
+            shapes = [_shape(p) for p in primitives(obj, pos)]
         for j, shp in enumerate(shapes):
             shp["bsdf"] = bsdf
             out[f"object{k}_{j}"] = shp

@@ -16,6 +16,7 @@ from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_area_light as ra
 from optics_checks.checks import render_lobe as rl
+from optics_checks.context import RunContext
 from optics_checks.registry import select
 
 SHADING = [c.name for c in select(["shading"])]
@@ -73,9 +74,8 @@ def test_stratified_error_shrinks_with_more_cells():
 # Perturbed renderers -----------------------------------------------------------------
 
 @pytest.mark.parametrize("control", rp.shading_controls(), ids=lambda c: c.name)
-def test_shading_control_fails_exactly_its_check(control, tmp_path, monkeypatch):
-    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
-    results = run_checks(control, ["render"])
+def test_shading_control_fails_exactly_its_check(control, tmp_path):
+    results = run_checks(control, ["render"], ctx=RunContext(artifacts=tmp_path))
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)
