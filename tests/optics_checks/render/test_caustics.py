@@ -10,6 +10,7 @@ from optics_checks import controls, run_checks
 from optics_checks.adapters.reference_perturbed import GatherAreaNotDivided
 from optics_checks.checks import _ball_lens as lens
 from optics_checks.checks import render_caustics as rc
+from optics_checks.context import RunContext
 
 CAUSTIC_CHECKS = {"render_caustic_encircled_flux", "render_caustic_ball_focus",
                   "render_caustic_nephroid"}
@@ -55,9 +56,8 @@ def test_reference_passes_the_caustic_checks(reference):
 
 @pytest.mark.parametrize("control", [*controls.CAUSTIC_NEGATIVE_CONTROLS, GatherAreaNotDivided],
                          ids=lambda c: c.__name__)
-def test_caustic_control_fails_exactly_its_checks(control, tmp_path, monkeypatch):
-    monkeypatch.setenv("OPTICS_CHECKS_ARTIFACTS", str(tmp_path))
-    results = run_checks(control(), ["caustics"])
+def test_caustic_control_fails_exactly_its_checks(control, tmp_path):
+    results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
     assert {r.name for r in results} == CAUSTIC_CHECKS
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by, {r.name: r.message for r in results}
