@@ -44,6 +44,8 @@ import safe_io
 #: Model of each implementation name speed-error knows how to drive.
 MODELS = {"reference": "chapter", "povray": "grid", "mitsuba": "physical",
           "cycles": "physical", "luxcore": "physical"}
+#: Python packages of the production renderers (their child may run in another Python).
+PEER_PACKAGES = {"cycles": "bpy", "luxcore": "pyluxcore"}
 #: Sample counts: light points (chapter), grid side n (grid), samples per pixel (physical).
 COUNTS = {"chapter": (4, 16, 64, 256), "grid": (2, 4, 8, 16),
           "physical": (4, 16, 64, 256)}
@@ -188,6 +190,16 @@ def render_once(impl: str, scene_dict: dict, count: int) -> np.ndarray:
     return luxcore._render_here(tr, count, luxcore.SEED, True)
 
 
+def _python(impl: str) -> str:
+    """The interpreter of ``impl``'s timed child: the production renderers may live in a
+    Python of their own (:func:`optics_checks.adapters.child_render.peer_python`)."""
+    if impl in PEER_PACKAGES:
+        from .adapters.child_render import peer_python
+
+        return peer_python(PEER_PACKAGES[impl])[0]
+    return sys.executable
+
+
 def _child(argv: Sequence[str]) -> int:
     """``python -m optics_checks.speed_error IMPL SCENE_JSON COUNT OUT_NPY``: one timed render."""
     impl, scene_json, count, out = argv
@@ -239,7 +251,7 @@ def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
             sj.write_text(json.dumps(scene.scene(model, count)))
             out = Path(tmp) / "img.npy"
             t0 = time.perf_counter()
-            proc = subprocess.run([sys.executable, "-m", "optics_checks.speed_error", impl,
+            proc = subprocess.run([_python(impl), "-m", "optics_checks.speed_error", impl,
                                    str(sj), str(count), str(out)],
                                   capture_output=True, text=True, check=False)
             whole = time.perf_counter() - t0

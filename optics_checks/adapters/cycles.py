@@ -246,7 +246,8 @@ def build_scene(bpy: Any, tr: Translation, spp: int, seed: int) -> Any:
 def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED) -> np.ndarray:
     """Linear (H, W, 3) float64 image of a translated scene rendered by Cycles
     (in a child process: :mod:`.child_render` says why)."""
-    return render_in_child("optics_checks.adapters.cycles", tr, int(spp), int(seed))
+    return render_in_child("optics_checks.adapters.cycles", tr, int(spp), int(seed),
+                           package="bpy")
 
 
 def _render_here(tr: Translation, spp: int, seed: int) -> np.ndarray:

@@ -159,7 +159,7 @@ def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED,
     """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore
     (in a child process: :mod:`.child_render` says why)."""
     return render_in_child("optics_checks.adapters.luxcore", tr, int(spp), int(seed),
-                           bool(raster_fix))
+                           bool(raster_fix), package="pyluxcore")
 
 
 def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.ndarray:

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from optics_checks import run_checks
+from optics_checks.adapters.child_render import peer_python
 from optics_checks.adapters.scene_translation import Inexpressible, translate
 from optics_checks.protocol import load_implementation
 
@@ -27,7 +28,9 @@ def _module(peer: str):
     package = PEERS[peer]
     # find_spec, not import: the renderers' native libraries never load into this
     # process (optics_checks/adapters/child_render.py says why)
-    if importlib.util.find_spec(package) is None:
+    try:  # this Python, or the one OPTICS_CHECKS_PEER_PYTHON names (numpy < 2 for bpy)
+        peer_python(package)
+    except ImportError:
         if os.environ.get("CI", "").lower() == "true":
             pytest.fail(f"CI installs the [{peer}] extra (scripts/test.sh), but {package} "
                         "is missing")
