@@ -15,6 +15,15 @@ are finite) and continuous answers within ``C_BATCH·u`` of the row's own magnit
 a library picks another SIMD path for another length; a row-mixing defect differs by
 orders of magnitude more). Row 0 of each variant is compared with row 0 of the mixed
 batch, and so on; the counterexample names the variant.
+
+Agreement alone would pass an implementation that answers NaN everywhere (NaN agrees
+with NaN), so each check also holds the mixed batch's answers to what the protocol
+promises is a number: reflect, fresnel, sample_sphere and normalize finite on every row,
+refract's direction finite where it reports no TIR, intersect never NaN (``inf`` is a
+miss), and a root solver's answer holding at least as many finite roots as the
+polynomial has simple real roots (NaN or inf stand for "not real" only; held on the
+rows whose discriminant terms 4·max|c|² the dtype represents). A row that
+breaks the promise fails, named in the counterexample.
 """
 
 from __future__ import annotations
@@ -59,17 +68,56 @@ def _variants(n: int, big_size: int = BIG) -> list[tuple[str, list[np.ndarray]]]
             (f"in one batch of {big_size}", [big])]
 
 
+#: Which rows of the mixed batch's answers break the protocol's promise of numbers, and
+#: what the promise is: ``(rows, answers) -> (bad (N,) bool, promise)``.
+Promise = Callable[[dict[str, np.ndarray], list[np.ndarray]], tuple[np.ndarray, str]]
+
+
+def _rows_of(a: np.ndarray, n: int) -> np.ndarray:
+    return np.asarray(a, np.float64).reshape(n, -1)
+
+
+def all_finite(rows: dict[str, np.ndarray], ref: list[np.ndarray]) -> tuple[np.ndarray, str]:
+    """Every float output finite on every row."""
+    n = len(next(iter(rows.values())))
+    bad = np.zeros(n, dtype=bool)
+    for a in ref:
+        if a.dtype.kind == "f":
+            bad |= ~np.all(np.isfinite(_rows_of(a, n)), axis=1)
+    return bad, "finite values on every row"
+
+
+def _broken_promise(rows: dict[str, np.ndarray], ref: list[np.ndarray], promise: Promise,
+                    what: str) -> Outcome | None:
+    """A failure naming the first row whose answer breaks ``promise``, or None."""
+    bad, promised = promise(rows, ref)
+    if not np.any(bad):
+        return None
+    i = int(np.argmax(bad))
+    example = {k: v[i] for k, v in rows.items()}
+    example.update({f"answer_{j}": np.asarray(a)[i] for j, a in enumerate(ref)})
+    return Outcome(False, counterexample=example, cases=len(bad),
+                   message=f"{what}: {int(bad.sum())} of {len(bad)} rows of the mixed batch "
+                           f"break the protocol's promise of {promised} (first: row {i}, "
+                           "answers in the counterexample)")
+
+
 def _invariance(s: Subject, rows: dict[str, np.ndarray],
                 call: Callable[[dict[str, np.ndarray]], tuple[np.ndarray, ...]],
-                what: str, big_size: int = BIG) -> Outcome:
+                what: str, big_size: int = BIG, promise: Promise = all_finite) -> Outcome:
     """Compare each row's answers across :func:`_variants` with the mixed batch's.
 
     ``call`` takes a dict of row-indexed inputs and returns output arrays whose first axis
     is the row; float outputs are compared within ``C_BATCH·u·size``, others exactly.
+    ``promise`` names the mixed batch's rows whose answers the protocol says are numbers
+    and are not (NaN agrees with NaN: agreement alone cannot catch them).
     """
     n = len(next(iter(rows.values())))
     with np.errstate(all="ignore"):
         ref = [np.asarray(a) for a in call(rows)]
+    broken = _broken_promise(rows, ref, promise, what)
+    if broken is not None:
+        return tagged(broken, "forward")
     scale = np.zeros(n)
     for a in ref:
         if a.dtype.kind == "f":
@@ -129,7 +177,48 @@ def batch_refract(s: Subject) -> Outcome:
     a = _pick(refraction_table(s.dtype.name), 200, ("d", "n", "eta"))
     b = _pick(near_special_refraction_table(s.dtype.name), 200, ("d", "n", "eta"))
     rows = {k: np.concatenate([a[k], b[k]]) for k in a}
-    return _invariance(s, rows, lambda r: s.refract(r["d"], r["n"], r["eta"]), "refract")
+    return _invariance(s, rows, lambda r: s.refract(r["d"], r["n"], r["eta"]), "refract",
+                       promise=_finite_unless_tir)
+
+
+def _finite_unless_tir(rows: dict[str, np.ndarray], ref: list[np.ndarray]
+                       ) -> tuple[np.ndarray, str]:
+    """refract's ``t`` "may hold any value where tir", and is a direction elsewhere."""
+    t, tir = ref
+    n = len(tir)
+    return (~np.all(np.isfinite(_rows_of(t, n)), axis=1) & ~np.asarray(tir, bool),
+            "a finite direction on every row it reports no TIR for")
+
+
+def _no_nan(rows: dict[str, np.ndarray], ref: list[np.ndarray]) -> tuple[np.ndarray, str]:
+    """intersect answers a distance or ``inf`` (a miss): never NaN."""
+    return np.isnan(np.asarray(ref[0], np.float64)), "a distance or inf (a miss), never NaN"
+
+
+def _real_roots_promise(real: np.ndarray, dtype: np.dtype) -> Promise:
+    """At least ``real[i]`` finite roots on row ``i`` (its simple real roots), on the rows
+    whose discriminant terms (``4·max|c|²``) the dtype represents: past that a textbook
+    discriminant overflows to NaN, which the root checks (``stability_*``) do not hold
+    against a solver and batch invariance does not either."""
+    def promise(rows: dict[str, np.ndarray], ref: list[np.ndarray]) -> tuple[np.ndarray, str]:
+        r = _rows_of(ref[0], len(real))
+        big = np.abs(np.asarray(rows["coeffs"], np.float64)).max(axis=1)
+        fits = big < np.sqrt(float(np.finfo(dtype).max) / 4)
+        return (fits & (np.isfinite(r).sum(axis=1) < real),
+                "a finite root for each simple real root of the polynomial (rows whose "
+                "4·max|c|² is finite)")
+    return promise
+
+
+def _simple_real(roots: np.ndarray, sep: float = 1e-3) -> np.ndarray:
+    """Per row of complex ``roots``: how many are real and apart from the others by more
+    than ``sep`` times the largest root (so real whatever the coefficients' rounding)."""
+    roots = np.asarray(roots, complex)
+    size = np.abs(roots).max(axis=1, keepdims=True)
+    real = np.abs(roots.imag) <= 1e-12 * size
+    gap = np.abs(roots[:, :, None] - roots[:, None, :])
+    gap[:, np.arange(roots.shape[1]), np.arange(roots.shape[1])] = np.inf
+    return np.sum(real & (gap.min(axis=2) > sep * size), axis=1)
 
 
 @check("batch_fresnel", "batch", {"fresnel"},
@@ -168,9 +257,11 @@ def batch_normalize(s: Subject) -> Outcome:
     return _invariance(s, {"v": v}, lambda r: (s.normalize(r["v"]),), "normalize")
 
 
-def _scaled_polys(s: Subject, roots: np.ndarray, count: int, max_exp: float) -> np.ndarray:
-    """Monic polynomials of ``roots`` (rows) with roots scaled by 10^±max_exp/deg and
-    coefficients by 10^±max_exp/2, within the dtype's range."""
+def _scaled_polys(s: Subject, roots: np.ndarray, count: int, max_exp: float
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Polynomials of ``roots`` (rows) with roots scaled by 10^±max_exp/deg and
+    coefficients by 10^±max_exp/2, within the dtype's range, and each one's row of
+    ``roots``."""
     rng = np.random.default_rng(SEED)
     deg = roots.shape[1]
     rows = []
@@ -180,8 +271,9 @@ def _scaled_polys(s: Subject, roots: np.ndarray, count: int, max_exp: float) -> 
         rows.append(lam * np.real(np.poly(roots[i % len(roots)] * mu)))
     with np.errstate(over="ignore"):
         c = s.exact(np.array(rows))
-    return c[np.all(np.isfinite(c) & (np.abs(c) < np.finfo(s.dtype).max / 1e8), axis=1)
-             & (c[:, 0] != 0)]
+    keep = (np.all(np.isfinite(c) & (np.abs(c) < np.finfo(s.dtype).max / 1e8), axis=1)
+            & (c[:, 0] != 0))
+    return c[keep], np.arange(count)[keep] % len(roots)
 
 
 @check("batch_solve_quadratic", "batch", {"solve_quadratic"},
@@ -193,9 +285,10 @@ def batch_solve_quadratic(s: Subject) -> Outcome:
     r[::4, 1] = r[::4, 0]  # double roots
     pairs = r.astype(complex)
     pairs[1::4] = r[1::4, 0:1] + 1j * np.array([[1.0, -1.0]]) * np.abs(r[1::4, 1:2])
-    c = _scaled_polys(s, pairs, 120, 0.8 * np.log10(np.finfo(s.dtype).max))
+    c, src = _scaled_polys(s, pairs, 120, 0.8 * np.log10(np.finfo(s.dtype).max))
     return _invariance(s, {"coeffs": c}, lambda q: (s.solve_quadratic(q["coeffs"]),),
-                       "solve_quadratic")
+                       "solve_quadratic",
+                       promise=_real_roots_promise(_simple_real(pairs)[src], s.dtype))
 
 
 @check("batch_solve_quartic", "batch", {"solve_quartic"},
@@ -206,12 +299,13 @@ def batch_solve_quartic(s: Subject) -> Outcome:
 
     coeffs, _ = corpus()
     roots = np.array([np.roots(c) for c in coeffs[::4]])
-    c = _scaled_polys(s, roots, 96, 0.4 * np.log10(np.finfo(s.dtype).max))
+    c, src = _scaled_polys(s, roots, 96, 0.4 * np.log10(np.finfo(s.dtype).max))
 
     def call(q):
         out = np.asarray(s.solve_quartic(q["coeffs"]), dtype=np.float64)
         return (np.sort(out, axis=1),)  # "any order": compare the sets of roots
-    return _invariance(s, {"coeffs": c}, call, "solve_quartic")
+    return _invariance(s, {"coeffs": c}, call, "solve_quartic",
+                       promise=_real_roots_promise(_simple_real(roots)[src], s.dtype))
 
 
 @check("batch_intersect", "batch", {"intersect"},
@@ -228,7 +322,7 @@ def batch_intersect(s: Subject) -> Outcome:
         try:
             outs.append(_invariance(s, {"o": o, "d": d}, lambda r, sh=b["shape"]: (
                 s.intersect(sh, r["o"], r["d"]),), f"intersect {b['shape']['shape']}",
-                BIG if i == 0 else SMALL_BIG))
+                BIG if i == 0 else SMALL_BIG, promise=_no_nan))
         except SkipCheck:
             continue
     if not outs:
