@@ -70,6 +70,17 @@ def sphere_distance(o: np.ndarray, d: np.ndarray, center, radius: float) -> np.n
     return np.where((disc >= 0.0) & (t > 0.0), t, np.nan)
 
 
+def sphere_n_dot_h(o: np.ndarray, d: np.ndarray, center, radius: float,
+                   light) -> np.ndarray:
+    """Blinn's ``N·H`` where unit rays ``(o, d)`` first hit a sphere lit by a point
+    light (docs/chapter-formulas.md §3); NaN on a miss."""
+    t = sphere_distance(o, d, center, radius)
+    p = o + t[..., None] * d
+    n = (p - np.asarray(center)) / radius
+    h = unit(unit(np.asarray(light) - p) + unit(o - p))
+    return np.sum(n * h, axis=-1)
+
+
 @dataclass(frozen=True)
 class HalfPlane:
     """An emitter edge: the line through ``point`` along unit ``along`` in a plane of unit

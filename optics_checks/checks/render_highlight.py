@@ -60,11 +60,7 @@ def n_dot_h() -> np.ndarray:
     """Closed-form ``N·H`` (H, W) at each pixel centre's hit on the sphere (NaN: miss)."""
     d = VIEW.rays(W, H)
     o = np.broadcast_to(np.asarray(VIEW.position), d.shape)
-    t = cf.sphere_distance(o, d, CENTER, RADIUS)
-    p = o + t[..., None] * d
-    n = (p - np.asarray(CENTER)) / RADIUS
-    h = cf.unit(cf.unit(np.asarray(LIGHT) - p) + cf.unit(o - p))
-    return np.sum(n * h, axis=-1)
+    return cf.sphere_n_dot_h(o, d, CENTER, RADIUS, LIGHT)
 
 
 def _scene(exponent: float, color, plasticity: float) -> dict:

@@ -61,11 +61,7 @@ def n_dot_h(view: View, width: int, height: int, sub: int = 1) -> np.ndarray:
     """Closed-form ``N·H`` (H·sub, W·sub) at the centres of a ``sub``-times finer grid."""
     d = view.rays(width * sub, height * sub)  # the same image plane, a finer grid
     o = np.broadcast_to(np.asarray(view.position), d.shape)
-    t = cf.sphere_distance(o, d, CENTER, RADIUS)
-    p = o + t[..., None] * d
-    n = (p - np.asarray(CENTER)) / RADIUS
-    h = cf.unit(cf.unit(np.asarray(LIGHT) - p) + cf.unit(o - p))
-    return np.sum(n * h, axis=-1)
+    return cf.sphere_n_dot_h(o, d, CENTER, RADIUS, LIGHT)
 
 
 def scenes_for(s: Subject) -> dict[str, dict]:
