@@ -475,6 +475,14 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
     return 0
 
 
+def print_list(chosen: list[Mutant], total: int) -> None:
+    """``--list``: one line per chosen mutant, then the count."""
+    for m in chosen:
+        print(f"{m.id:4d} {m.file}:{m.line}:{m.col} {m.function} {m.kind} "
+              f"{m.before} -> {m.after}" + (f" #{m.index}" if m.index else ""))
+    print(f"{len(chosen)} of {total} mutation points")
+
+
 def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max", type=int, default=150, help="mutants to run (stratified sample)")
@@ -500,10 +508,7 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     else:
         chosen = stratified_sample(mutants, args.max, args.seed, profile.package)
     if args.list:
-        for m in chosen:
-            print(f"{m.id:4d} {m.file}:{m.line}:{m.col} {m.function} {m.kind} "
-                  f"{m.before} -> {m.after}" + (f" #{m.index}" if m.index else ""))
-        print(f"{len(chosen)} of {len(mutants)} mutation points")
+        print_list(chosen, len(mutants))
         return 0
     return run_profile(profile, chosen, args.timeout, len(mutants), args.json, args.jobs)
 

@@ -148,10 +148,7 @@ def main(argv: list[str] | None = None) -> int:
     chosen = ([m for m in mutants if m.id in want] if want is not None
               else stratified(mutants, args.max, args.seed))
     if args.list:
-        for m in chosen:
-            print(f"{m.id:4d} {m.file}:{m.line}:{m.col} {m.function} {m.kind} "
-                  f"{m.before} -> {m.after}" + (f" #{m.index}" if m.index else ""))
-        print(f"{len(chosen)} of {len(mutants)} mutation points")
+        mutation.print_list(chosen, len(mutants))
         return 0
     lines = executed_lines()
     # run in a seeded random order: any prefix of the run is a stratified-looking sample
