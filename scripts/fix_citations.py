@@ -65,8 +65,8 @@ SECTION = re.compile(r"§\s?(?P<sec>\d+(?:\.\d+)*)")
 #: Files scanned: source, scenes, and Markdown outside the reference pages themselves
 #: (whose own bare § numbers are references to their own sections).
 SUFFIXES = {".py", ".toml", ".md", ".pov", ".sh"}
-SKIP_DIRS = {".git", ".venv", "node_modules", "__pycache__", ".hypothesis", ".pytest_cache",
-             ".ruff_cache"}
+SKIP_DIRS = {".git", ".venv", ".venv-peers", "node_modules", "__pycache__", ".hypothesis",
+             ".pytest_cache", ".ruff_cache"}
 SELF_REFERENCING = {ROOT / p for p in PAGES.values()}
 #: The rules themselves quote the old forms.
 RULES = {ROOT / "scripts" / "fix_citations.py", ROOT / "tests" / "test_docs.py"}
