@@ -10,7 +10,7 @@ each, and the medians of the ratios are printed side by side.
 Usage::
 
     python benchmarks/report_time.py [--impl optics_checks.controls:MirroredCamera]
-        [--only render] [--runs 1] [--against /tmp/main-src]
+        [--only render] [--runs 1] [--against OTHER_SOURCE_TREE]
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ several lines, a read that blocks or takes over :data:`TIME_LIMIT` s). Used by
 ``tests/hostile/test_readers.py`` and ``benchmarks/fuzz.py --readers``.
 
 The reader functions import the packages lazily, so the fuzzer's "before" run can use
-another checkout's code (``PYTHONPATH=/work/main``).
+another checkout's code (``PYTHONPATH=<that checkout>``).
 """
 
 from __future__ import annotations

@@ -4,6 +4,7 @@ links, the |Δ| colour bar, the A/B toggle, and 2-D maps that show a broken samp
 from __future__ import annotations
 
 import re
+import tempfile
 from html.parser import HTMLParser
 
 import numpy as np
@@ -11,6 +12,9 @@ import pytest
 
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.report import figures, html, images
+
+#: Where the checks' artefact folders live (a message names them there).
+TMP = tempfile.gettempdir()
 
 
 class _Dom(HTMLParser):
@@ -77,12 +81,12 @@ def test_a_long_message_of_paths_becomes_a_short_one_with_links():
     saved = [f"mirrors_image_count_mirrors_{k}" for k in range(12)]
     msg = ("12 of 30 cases exceed the bound; worst |blobs − expected| 2 = 4 x bound; images "
            "covered by the rendered eyes (θ/α): 90/45: 3 of 3; " + "; ".join(
-               f"image and diagnostic saved as /tmp/optics_checks_artifacts_x1y2/impl-{n}.png, "
+               f"image and diagnostic saved as {TMP}/optics_checks_artifacts_x1y2/impl-{n}.png, "
                f"impl-{n}-diagnostic.png" for n in saved))
     assert len(msg) > 1500
     files = {f"impl-{saved[0]}.png", f"impl-{saved[0]}-diagnostic.png"}
     out = html._message(msg, files)
-    assert "/tmp/" not in out and out.count("<li>") == 24
+    assert TMP not in out and out.count("<li>") == 24
     assert f'<a href="artifacts/impl-{saved[0]}-diagnostic.png">' in out
     assert f"<code>impl-{saved[1]}.png</code>" in out  # not in the folder: named, not linked
     text = re.sub(r"<[^>]+>", "", out.split("files saved")[0])
