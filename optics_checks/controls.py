@@ -118,8 +118,9 @@ class GrazingNaN(_GrazingDefect):
     """NaN near grazing incidence (a 0/0 in a normalisation): every reflection check fails."""
 
     name = "control: NaN below |d·n| 5e-10"
+    # batch_reflect: its mixed batch has grazing rows, and reflect promises finite values
     caught_by = frozenset({"reflection_oracle", "reflection_angle", "reflection_coplanar",
-                           "reflection_unit", "reflection_involution"})
+                           "reflection_unit", "reflection_involution", "batch_reflect"})
 
     def wrong(self, d, n):
         return np.full_like(d, np.nan)
