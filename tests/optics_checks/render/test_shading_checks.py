@@ -122,19 +122,16 @@ def test_controls_do_not_outlive_their_render():
     import subprocess
     import sys
 
-    code = ("from optics_checks import run_checks\n"
-            "from optics_checks.adapters import reference_perturbed as rp\n"
-            "a = run_checks(rp.AmbientPerLight(1.0), ['render_ambient_lights'])[0].status\n"
-            "b = run_checks(rp.AmbientPerLight(0.0), ['render_ambient_lights'])[0].status\n"
-            "print(a, b)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["failed", "passed"]
-    code = ("from optics_checks import run_checks\n"
-            "from optics_checks.adapters import reference_perturbed as rp\n"
-            "a = run_checks(rp.EtaScaled(1.001), ['render_refraction_index'])[0].status\n"
-            "b = run_checks(rp.ReflectionTilted(0.5), ['render_refraction_index'])[0].status\n"
-            "print(a, b)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["failed", "passed"]
+    def statuses_in_a_fresh_process(first: str, then: str, check: str) -> list[str]:
+        code = ("from optics_checks import run_checks\n"
+                "from optics_checks.adapters import reference_perturbed as rp\n"
+                f"a = run_checks(rp.{first}, [{check!r}])[0].status\n"
+                f"b = run_checks(rp.{then}, [{check!r}])[0].status\n"
+                "print(a, b)\n")
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                              check=True).stdout.split()
+
+    assert statuses_in_a_fresh_process("AmbientPerLight(1.0)", "AmbientPerLight(0.0)",
+                                       "render_ambient_lights") == ["failed", "passed"]
+    assert statuses_in_a_fresh_process("EtaScaled(1.001)", "ReflectionTilted(0.5)",
+                                       "render_refraction_index") == ["failed", "passed"]
