@@ -4,6 +4,12 @@ Registered through the ``pytest11`` entry point, so it loads in every pytest run
 environment; it does nothing unless ``--optics-impl`` is given, and imports the checks
 only then.
 
+The checks run as ``optics-checks run`` runs them: in a child process
+(:class:`optics_checks.isolation.ChildRunner`, one per pytest process), never in pytest's
+own. An implementation that exits, crashes, closes its descriptors or hangs ends that item
+as a failure with the reason, the next item runs in a fresh child, and ``--optics-timeout``
+is enforced by killing the child.
+
 The checks are collected like tests in files: one collector per check module, with the
 module's path as its node id (``optics_checks/checks/reflection.py``), one item per check
 (``optics_checks/checks/reflection.py::reflection_angle``), so that ``collected N items``
@@ -29,21 +35,29 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "optics_check(name): an optics_checks check item")
 
 
-def _subject(config: pytest.Config) -> Any:
-    subject = getattr(config, "_optics_subject", None)
-    if subject is None:
-        from .protocol import ImplementationError, Subject, load_implementation
+def _runner(config: pytest.Config) -> Any:
+    """The session's :class:`~optics_checks.isolation.ChildRunner`, started (the
+    implementation loaded in its child) on first use and stopped with the session."""
+    runner = getattr(config, "_optics_runner", None)
+    if runner is None:
+        from .context import RunContext
+        from .isolation import ChildRunner, LoadError
 
         spec = config.getoption("optics_impl")
+        ctx = RunContext(spec=spec, timeout=config.getoption("optics_timeout") or None)
+        runner = ChildRunner(spec, ctx)  # one child (one render cache) for the session
         try:
-            subject = Subject(load_implementation(spec))
-        except ImplementationError as exc:
+            runner.start()
+        except LoadError as exc:
             raise pytest.UsageError(f"bad --optics-impl {spec!r}: {exc}") from None
-        from .context import RunContext
+        config._optics_runner = runner  # type: ignore[attr-defined]
+        config.add_cleanup(runner.stop)
+    return runner
 
-        RunContext(spec=spec).bind(subject)  # one render cache for the session's items
-        config._optics_subject = subject  # type: ignore[attr-defined]
-    return subject
+
+def _subject(config: pytest.Config) -> Any:
+    """The parent's view of the implementation (name, dtype, capabilities)."""
+    return _runner(config).subject
 
 
 def pytest_report_header(config: pytest.Config) -> str | None:
@@ -67,10 +81,7 @@ class OpticsCheckItem(pytest.Item):
         self.add_marker(pytest.mark.optics_check(check.name))
 
     def runtest(self) -> None:
-        from .registry import run_check
-
-        result = run_check(self.check, _subject(self.config),
-                           self.config.getoption("optics_timeout") or None)
+        result = _runner(self.config).run(self.check)
         self.user_properties.append(("optics_result", result.to_dict()))
         if result.status == "skipped":
             pytest.skip(result.message)

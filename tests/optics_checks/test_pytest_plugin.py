@@ -69,3 +69,25 @@ def test_bad_impl_is_a_usage_error(tmp_path):
     proc = _pytest(tmp_path, "--optics-impl", "no_such_module:x")
     assert proc.returncode == 4
     assert "bad --optics-impl" in proc.stderr and "cannot import module" in proc.stderr
+
+
+def test_an_implementation_that_crashes_ends_one_item_not_pytest(tmp_path):
+    # SIGSEGV on the first call, fine afterwards: pytest must live on, report the item as
+    # failed with the reason, and run the next check in a fresh child
+    (tmp_path / "crashes_once.py").write_text(
+        "import os, signal\nimport numpy as np\n"
+        "MARK = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'struck')\n"
+        "def reflect(d, n):\n"
+        "    if not os.path.exists(MARK):\n"
+        "        open(MARK, 'w').close()\n"
+        "        os.kill(os.getpid(), signal.SIGSEGV)\n"
+        "    d, n = np.asarray(d), np.asarray(n)\n"
+        "    return d - 2 * np.sum(d * n, axis=1, keepdims=True) * n\n")
+    proc = _pytest(tmp_path, "--optics-impl", "crashes_once", "--optics-only",
+                   "reflection_angle,reflection_unit", "-v")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert "reflection.py::reflection_angle FAILED" in proc.stdout
+    assert "reflection.py::reflection_unit PASSED" in proc.stdout
+    assert "killed by SIGSEGV" in proc.stdout
+    assert "1 failed, 2 passed" in proc.stdout
+    assert "INTERNALERROR" not in proc.stdout + proc.stderr
