@@ -57,6 +57,10 @@ class RunContext:
     shown_artifacts: Path | None = None
     cache: dict[Any, Any] = dataclasses.field(default_factory=dict)
     saved: list[str] = dataclasses.field(default_factory=list)
+    #: Scenes the running check rendered (:meth:`scene_rendered`), in order, with images.
+    rendered: dict[str, Any] = dataclasses.field(default_factory=dict)
+    #: Per-scene verdicts the running check gave (:meth:`judge_scene`).
+    judged: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
     subject: Any = dataclasses.field(default=None, repr=False)
 
     def __post_init__(self) -> None:
@@ -109,6 +113,62 @@ class RunContext:
         """Artefacts saved since the last call (relative to :meth:`artifact_dir`)."""
         out, self.saved = self.saved, []
         return out
+
+    def scene_rendered(self, name: str, image: Any = None) -> None:
+        """Record that the running check rendered (or re-read) the scene ``name``."""
+        self.rendered.setdefault(name, image)
+
+    def scene_of(self, image: Any, name: str = "") -> str | None:
+        """The rendered scene of the running check that ``image`` is (the same array, a
+        view of it, or equal to it), else the one whose name ends ``name``; None if none."""
+        import numpy as np
+
+        for test in (lambda a: a is image,
+                     lambda a: isinstance(a, np.ndarray) and np.may_share_memory(a, image),
+                     lambda a: isinstance(a, np.ndarray) and a.shape == np.shape(image)
+                     and np.array_equal(a, image)):
+            hits = [sc for sc, a in self.rendered.items() if a is not None and test(a)]
+            if len(hits) == 1:
+                return hits[0]
+        ends = [sc for sc in self.rendered if name == sc or name.endswith(("_" + sc, "-" + sc))]
+        return max(ends, key=len) if ends else None
+
+    def judge_scene(self, name: str, passed: bool, *, worst_error: float | None = None,
+                    bound: float | None = None, message: str = "") -> None:
+        """Give the scene ``name`` of the running check its own verdict (a later verdict
+        on the same scene replaces it unless the earlier one failed)."""
+        old = self.judged.get(name)
+        if old is not None and old["status"] == "failed" and passed:
+            return
+        self.judged[name] = {"scene": name, "status": "passed" if passed else "failed",
+                             "worst_error": worst_error, "bound": bound, "message": message}
+
+    def take_scenes(self, passed: bool | None) -> list[dict[str, Any]] | None:
+        """Per-scene results of the running check, and a clean slate for the next one.
+
+        Parameters
+        ----------
+        passed : bool or None
+            The check's verdict; None when it has none (skipped, error): no scene results.
+
+        Returns
+        -------
+        list of dict or None
+            One ``{"scene", "status", "worst_error", "bound", "message"}`` per scene
+            rendered or judged. A scene not judged on its own takes the verdict of a
+            passing check; in a failing check it passed when some other scene was judged
+            failed (the render checks judge each failing scene, :func:`save_failure
+            <optics_checks.checks._imaging.save_failure>`). None when the check rendered
+            nothing, gave no verdict, or failed without naming a scene.
+        """
+        names = list(self.rendered) + [n for n in self.judged if n not in self.rendered]
+        judged, self.rendered, self.judged = self.judged, {}, {}
+        if passed is None or not names:
+            return None
+        if not passed and not any(e["status"] == "failed" for e in judged.values()):
+            return None
+        return [judged.get(n) or {"scene": n, "status": "passed", "worst_error": None,
+                                  "bound": None, "message": ""} for n in names]
 
 
 def parse_seeds(seeds: str | Sequence[Any]) -> tuple[int, ...]:

@@ -329,6 +329,7 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
     """
     ctx = context_of(subject) if ctx is None else ctx.bind(subject)
     ctx.take_saved()
+    ctx.take_scenes(None)
     base = chk.result_fields(ctx)
     missing = sorted(chk.requires - subject.capabilities)
     if missing:
@@ -359,6 +360,9 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
         return _finish(ctx, error(f"{type(exc).__name__}: {exc}{_where(exc)}"))
     if not isinstance(out, Outcome):  # pragma: no cover - a check's own bug
         return _finish(ctx, error(f"check returned {type(out).__name__}, not an Outcome"))
+    scenes = ctx.take_scenes(bool(out.passed))
+    if out.scenes is not None:  # a check that builds its own list has the last word
+        scenes = out.scenes
     cex = plain(out.counterexample) if out.counterexample is not None else None
     kind = out.bound_kind or (cex or {}).get("bound_kind")
     if kind in BOUND_KINDS:
@@ -367,7 +371,7 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
         chk.name, chk.group, "passed" if out.passed else "failed",
         plain(out.worst_error), plain(out.bound), cex, int(out.cases),
         time.perf_counter() - start, out.message, plain(out.details),
-        scenes=plain(out.scenes), artefacts=ctx.take_saved(), **base))
+        scenes=plain(scenes), artefacts=ctx.take_saved(), **base))
 
 
 def _finish(ctx: RunContext, result: CheckResult) -> CheckResult:

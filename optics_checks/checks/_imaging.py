@@ -14,7 +14,11 @@
 * :func:`save_failure` writes the image (16-bit linear PNG) and an annotated 8-bit
   diagnostic with the predicted edges drawn in, to the run context's artefact directory
   (the CLI's ``--artifacts DIR`` or the report's folder, else a fresh temporary directory;
-  never the working directory), and records them as the check's ``artefacts``.
+  never the working directory), and records them as the check's ``artefacts``; the
+  rendered scene it shows (the same image, else named by the end of ``name``) is judged
+  failed, so the
+  check's per-scene results (:meth:`RunContext.take_scenes
+  <optics_checks.context.RunContext.take_scenes>`) need no code in the checks.
 """
 
 from __future__ import annotations
@@ -139,7 +143,8 @@ def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.
     Raises whatever the implementation raises; :class:`~optics_checks.protocol.SkipCheck`
     from an adapter (a scene it cannot render) skips the calling check.
     """
-    cache = context_of(s).cache
+    ctx = context_of(s)
+    cache = ctx.cache
     out = {}
     with tempfile.TemporaryDirectory(prefix="optics_checks_") as tmp:
         for name, sc in named.items():
@@ -152,6 +157,7 @@ def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.
                 img.setflags(write=False)
                 cache[key] = img
             out[name] = cache[key]
+            ctx.scene_rendered(name, out[name])
     return out
 
 
@@ -180,6 +186,9 @@ def save_failure(s: Subject, name: str, img: np.ndarray,
     for mask, rgb in marks:
         diag[np.asarray(mask, dtype=bool)] = rgb
     write_preview_png8(ctx.artifact_path(f"{stem}-diagnostic.png"), diag)
+    about = ctx.scene_of(img, name)  # the rendered scene this diagnostic shows
+    if about is not None:
+        ctx.judge_scene(about, False, message=f"diagnostic {stem}-diagnostic.png")
     return f"image and diagnostic saved as {ctx.shown_dir() / stem}.png, {stem}-diagnostic.png"
 
 
