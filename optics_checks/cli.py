@@ -12,6 +12,7 @@ the checks and runs them on the implementation in a child process
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
@@ -108,6 +109,20 @@ def _process_age() -> float:
         return 0.0
 
 
+def _leave(status: int) -> None:
+    """End the process now with ``status``, without the interpreter's shutdown.
+
+    Used after Ctrl-C or SIGTERM, once every output has been committed or discarded and
+    every child process ended (the commands' own ``finally`` blocks): a campaign's
+    in-process Dask scheduler and client threads and their exit handlers took another
+    1-1.5 s to wind down, which is not what an interrupted user waits for.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(status)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     import signal
@@ -121,7 +136,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt as exc:
         what = "terminated" if isinstance(exc, Terminated) else "interrupted"
         print(f"optics-checks: {what}", file=sys.stderr)
-        return 143 if isinstance(exc, Terminated) else 130
+        status = 143 if isinstance(exc, Terminated) else 130
+        if argv is None:  # a command line owns its process: leave it at once
+            _leave(status)
+        return status
     except BrokenPipeError:
         # The reader went away (``optics-checks list | head``): stop quietly, the way
         # the Python documentation recommends (stdout to devnull, status 1).

@@ -114,7 +114,8 @@ def test_ctrl_c_ends_the_client_and_its_workers_within_a_second_and_resume_compl
     gone = time.monotonic() - t0
     assert run.returncode == 130 and "interrupted" in stderr
     assert "the same command resumes" in stderr or "the same command resumes" in _
-    assert gone < 3.0, f"the client took {gone:.2f} s to go"  # ~0.3 s when the box is quiet
+    # 0.25-0.35 s at load 10 (2 cores); 1.0-1.7 s before the process skipped its shutdown
+    assert gone < 1.0, f"the command took {gone:.2f} s to go"
     worker.wait(timeout=2.0)  # its LocalCluster worker is gone too
     for line in (out / "results.jsonl").read_text().splitlines() if (
             out / "results.jsonl").exists() else []:
