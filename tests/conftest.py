@@ -1,4 +1,12 @@
-"""Shared fixtures: small scenes built as dictionaries."""
+"""Shared fixtures: small scenes built as dictionaries; and how ``pytest -n`` shares work.
+
+Under ``pytest -n N`` (pytest-xdist) with its default ``--dist load``, every worker that
+runs a test needing a session- or module-scoped fixture builds that fixture itself: the
+reference's full results, a Mitsuba or POV-Ray run of the render checks, a Dask campaign or
+a report were built once per worker. Here such tests are sent to one worker per fixture
+instance instead (``--dist loadgroup`` with an ``xdist_group`` per fixture), so each is
+built once per run; every other test is still spread test by test.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +15,58 @@ import copy
 import pytest
 from scene_fixtures import base_scene
 
+#: Wide-scope fixtures that cost next to nothing to build twice (an adapter object, a
+#: path); grouping their users would only unbalance the workers.
+CHEAP_SHARED = frozenset({"reference", "povray", "adapter", "campaign_file", "chromium",
+                          "tmp_path_factory", "testrun_uid", "worker_id"})
+
 
 @pytest.fixture
 def scene_dict() -> dict:
     return copy.deepcopy(base_scene())
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    if getattr(config.option, "dist", "no") == "load":  # `-n N` without another --dist
+        config.option.dist = "loadgroup"
+
+
+def _shared_keys(item: pytest.Item) -> list[str]:
+    """One key per costly session- or module-scoped fixture instance ``item`` uses."""
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return []
+    params = getattr(getattr(item, "callspec", None), "params", {})
+    keys = []
+    for name in info.names_closure:
+        defs = info.name2fixturedefs.get(name)
+        if not defs or name in CHEAP_SHARED:
+            continue
+        fdef = defs[-1]
+        if fdef.scope not in ("session", "module") or not str(fdef.baseid).startswith("tests"):
+            continue
+        where = "" if fdef.scope == "session" else item.nodeid.split("::")[0]
+        keys.append(f"{where}::{name}[{params.get(name, '')}]")
+    return keys
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    # the workers collect (the controller's `dist` reaches them as `loadgroup`)
+    if not (getattr(config.option, "loadgroup", False)
+            or getattr(config.option, "dist", "no") == "loadgroup"):
+        return
+    parent: dict[str, str] = {}  # union-find: tests that share any instance share a worker
+
+    def find(k: str) -> str:
+        while parent.setdefault(k, k) != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    keyed = [(item, _shared_keys(item)) for item in items]
+    for _, keys in keyed:
+        for a, b in zip(keys, keys[1:], strict=False):
+            parent[find(a)] = find(b)
+    for item, keys in keyed:
+        if keys and not any(m.name == "xdist_group" for m in item.iter_markers()):
+            item.add_marker(pytest.mark.xdist_group(find(keys[0])))
