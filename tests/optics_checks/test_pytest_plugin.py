@@ -18,17 +18,8 @@ def test_plugin_is_inert_without_the_option(tmp_path):
     assert "1 passed" in proc.stdout and "optics" not in proc.stdout
 
 
-@pytest.mark.slow
-def test_each_check_becomes_a_test_item(tmp_path):
-    proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only", "reflection", "-v")
-    assert proc.returncode == 0, proc.stdout
-    assert "optics-checks: reference_tracer" in proc.stdout
-    assert "optics_checks/checks/reflection.py::reflection_angle PASSED" in proc.stdout
-    assert "collected 6 items" in proc.stdout  # counted as collected, not added afterwards
-    assert "6 passed" in proc.stdout  # 5 checks (reflection_oracle added) + the local test
-
-
 def test_node_ids_have_a_path_and_junit_a_classname(tmp_path):
+    # also: each check becomes a test item (the run below)
     import xml.etree.ElementTree as ET
 
     proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only",
@@ -40,14 +31,21 @@ def test_node_ids_have_a_path_and_junit_a_classname(tmp_path):
                    "optics_checks/checks/reflection.py::reflection_unit",
                    "optics_checks/checks/refraction.py::tir_condition"]
     assert "3 tests collected" in proc.stdout
+    # each check becomes a test item, run in the same pytest process as the local test
     proc = _pytest(tmp_path, "--optics-impl", "reference", "--optics-only",
-                   "reflection_unit,tir_condition", "--junitxml", str(tmp_path / "j.xml"),
-                   "-k", "not tir")
+                   "reflection,tir_condition", "--junitxml", str(tmp_path / "j.xml"),
+                   "-k", "not tir", "-v")
     assert proc.returncode == 0 and "1 deselected" in proc.stdout, proc.stdout
+    assert "optics-checks: reference_tracer" in proc.stdout
+    assert "optics_checks/checks/reflection.py::reflection_angle PASSED" in proc.stdout
+    assert "collected 7 items" in proc.stdout  # counted as collected, not added afterwards
+    assert "6 passed" in proc.stdout  # 5 reflection checks + the local test
     cases = {c.get("name"): c.get("classname")
              for c in ET.parse(tmp_path / "j.xml").getroot().iter("testcase")}
+    reflection = ("reflection_oracle", "reflection_angle", "reflection_coplanar",
+                  "reflection_unit", "reflection_involution")
     assert cases == {"test_nothing": "test_local",
-                     "reflection_unit": "optics_checks.checks.reflection"}
+                     **dict.fromkeys(reflection, "optics_checks.checks.reflection")}
 
 
 @pytest.mark.slow
