@@ -33,7 +33,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate
 
 __all__ = [
     "HalfPlaneOccluder",
@@ -389,6 +388,7 @@ def shell_irradiance(centre, radius, point, normal, coeffs=NO_ATTENUATION, occlu
         rho = math.sqrt(D * D + R * R + 2.0 * D * R * z)
         return float(attenuation(coeffs, rho)) / rho * _arc_integral(forms[0], forms)
 
+    from scipy import integrate
     val, _ = integrate.quad(inner, -1.0, 1.0, points=points or None, limit=400,
                             epsabs=epsabs, epsrel=epsrel)
     return val / (4.0 * math.pi)
@@ -500,6 +500,7 @@ def window_irradiance(centre, axis1, axis2, point, normal, coeffs=NO_ATTENUATION
                     cuts.add(u)
     cuts = sorted(cuts)
     total = 0.0
+    from scipy import integrate  # here, not at the top: scipy costs every process ~1 s to import
     for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
         val, _ = integrate.dblquad(f, lo, hi, lambda u: vrange(u)[0], lambda u: vrange(u)[1],
                                    epsabs=epsabs, epsrel=epsrel)
@@ -550,5 +551,6 @@ def grid_limit(centre, axis1, axis2, point, normal, coeffs=NO_ATTENUATION, occlu
         t = -(f0 + fu * u) / fv
         return float(np.clip(1.0 - t, 0.0, 1.0) if fv > 0 else np.clip(t, 0.0, 1.0))
 
+    from scipy import integrate
     vis, _ = integrate.quad(frac, 0.0, 1.0, limit=200)
     return shade * vis

@@ -35,7 +35,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import curve_fit
 
 from .. import scenes
 from ..protocol import Subject
@@ -171,6 +170,7 @@ def fitted_focus(z: np.ndarray, e: np.ndarray, se: np.ndarray) -> tuple[float, f
     """Zero of the weighted straight line through (z, E^(-1/2)) and its standard error."""
     y = 1.0 / np.sqrt(e)
     sy = 0.5 * se / e ** 1.5
+    from scipy.optimize import curve_fit
     (a, b), cov = curve_fit(lambda x, a, b: a * (x - b), z, y, p0=(1.0, 1.5), sigma=sy,
                             absolute_sigma=True)
     return float(b), float(math.sqrt(cov[1, 1]))

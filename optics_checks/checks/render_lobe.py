@@ -26,7 +26,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from .. import render_scenes
 from ..protocol import Subject
@@ -85,6 +84,7 @@ def fit_lobe(x: np.ndarray, y: np.ndarray, sigma: np.ndarray, n0: float
         return np.stack([e, p[0] * lx * e], axis=1) / sigma[:, None]
 
     start = np.array([float(np.max(y)), n0])
+    from scipy.optimize import least_squares
     sol = least_squares(resid, start, jac=jac, method="lm", xtol=1e-15, ftol=1e-15,
                         gtol=1e-15, max_nfev=2000)
     cov = np.linalg.pinv(sol.jac.T @ sol.jac)

@@ -26,7 +26,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
 from .. import cases
 from ..context import context_of
@@ -71,6 +70,7 @@ def sidak_alpha(alpha: float = ALPHA, tests: int | None = None) -> float:
 
 def two_sided_chi2_p(chi2: float, dof: int) -> float:
     """``2·min(P(X ≥ chi2), P(X ≤ chi2))`` for ``X ~ χ²(dof)``: a too-good fit is suspect."""
+    from scipy import stats  # on first use: importing scipy.stats is ~1 s of CPU per process
     return float(min(1.0, 2.0 * min(stats.chi2.sf(chi2, dof), stats.chi2.cdf(chi2, dof))))
 
 
@@ -229,6 +229,7 @@ def cross_statistic(st: dict) -> tuple[float, int]:
 
 def statistical_pvalues(sts: list[dict]) -> dict[str, list[float]]:
     """Every p-value the statistical checks compute from per-seed statistics ``sts``."""
+    from scipy import stats
     allst = pooled(sts)
     az, az_dof = azimuth_statistic(allst)
     cr, cr_dof = cross_statistic(allst)
@@ -260,6 +261,7 @@ def _statistics_or_failure(s: Subject) -> tuple[list[dict] | None, Outcome | Non
        "seed × 4 seeds, Šidák-corrected family-wise α = 10^-3", statistical_tests=len(SAMPLE_SEEDS),
        seeds=SAMPLE_SEEDS)
 def sampling_chi2(s: Subject) -> Outcome:
+    from scipy import stats
     alpha = sidak_alpha()
     sts, fail = _statistics_or_failure(s)
     if fail is not None:
@@ -288,6 +290,7 @@ def sampling_moments(s: Subject) -> Outcome:
     if fail is not None:
         return fail
     st = pooled(sts)
+    from scipy import stats
     crit = float(stats.norm.isf(alpha / 2))
     parts = []
     for lv, z in legendre_scores(st).items():
@@ -317,6 +320,7 @@ def _pooled_chi2_check(s: Subject, statistic, what: str) -> Outcome:
 def _chi2_outcome(stat: float, dof: int, n: int, alpha: float, what: str,
                   seed_set: tuple[int, ...] = SAMPLE_SEEDS) -> Outcome:
     p = two_sided_chi2_p(stat, dof)
+    from scipy import stats
     hi = float(stats.chi2.isf(alpha / 2, dof))
     ok = p >= alpha
     return Outcome(ok, stat / dof, hi / dof, {"statistic": stat, "dof": dof, "p_two_sided": p,

@@ -52,3 +52,13 @@ def test_the_reference_tracer_runs_in_the_child_only(tmp_path):
     out = probe(tmp_path, "run", "--impl", "reference", "--only", "reflection")
     assert out["code"] == 0
     assert not [m for m in out["modules"] if m.startswith("reference_tracer")]
+
+
+def test_the_checks_import_no_scipy_until_a_check_needs_it(tmp_path):
+    # scipy.stats alone was ~1 s of CPU (80 % of importing the checks) in every
+    # optics-checks process, campaign worker and test subprocess; the checks import it
+    # where they use it
+    out = probe(tmp_path, "list")
+    assert out["code"] == 0
+    assert [m for m in out["modules"] if m.startswith("optics_checks.checks.")]
+    assert not [m for m in out["modules"] if m == "scipy" or m.startswith("scipy.")]
