@@ -31,13 +31,13 @@ def pytest_configure(config: pytest.Config) -> None:
         config.option.dist = "loadgroup"
 
 
-def _shared_keys(item: pytest.Item) -> list[str]:
-    """One key per costly session- or module-scoped fixture instance ``item`` uses."""
+def _shared(item: pytest.Item) -> dict[str, str]:
+    """The costly session- or module-scoped fixtures ``item`` uses: name -> instance key."""
     info = getattr(item, "_fixtureinfo", None)
     if info is None:
-        return []
+        return {}
     params = getattr(getattr(item, "callspec", None), "params", {})
-    keys = []
+    out = {}
     for name in info.names_closure:
         defs = info.name2fixturedefs.get(name)
         if not defs or name in CHEAP_SHARED:
@@ -46,8 +46,8 @@ def _shared_keys(item: pytest.Item) -> list[str]:
         if fdef.scope not in ("session", "module") or not str(fdef.baseid).startswith("tests"):
             continue
         where = "" if fdef.scope == "session" else item.nodeid.split("::")[0]
-        keys.append(f"{where}::{name}[{params.get(name, '')}]")
-    return keys
+        out[name] = f"{where}::{name}[{params.get(name, '')}]"
+    return out
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -63,7 +63,14 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             k = parent[k]
         return k
 
-    keyed = [(item, _shared_keys(item)) for item in items]
+    shared = [_shared(item) for item in items]
+    # a test parametrized by a fixture's name (``request.getfixturevalue(which)``) uses it too
+    known = {name: key for used in shared for name, key in used.items() if key.startswith("::")}
+    keyed = []
+    for item, used in zip(items, shared, strict=True):
+        params = getattr(getattr(item, "callspec", None), "params", {})
+        named = [known[v] for v in params.values() if isinstance(v, str) and v in known]
+        keyed.append((item, [*used.values(), *named]))
     for _, keys in keyed:
         for a, b in zip(keys, keys[1:], strict=False):
             parent[find(a)] = find(b)
