@@ -29,6 +29,14 @@ def scene_dict() -> dict:
 def pytest_configure(config: pytest.Config) -> None:
     if getattr(config.option, "dist", "no") == "load":  # `-n N` without another --dist
         config.option.dist = "loadgroup"
+    # a worker parses the command line again, so it learns the choice from its controller
+    if getattr(config, "workerinput", {}).get("optics_loadgroup"):
+        config.option.loadgroup = True
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node) -> None:
+    node.workerinput["optics_loadgroup"] = node.config.option.dist == "loadgroup"
 
 
 def _shared(item: pytest.Item) -> dict[str, str]:
@@ -46,7 +54,8 @@ def _shared(item: pytest.Item) -> dict[str, str]:
         if fdef.scope not in ("session", "module") or not str(fdef.baseid).startswith("tests"):
             continue
         where = "" if fdef.scope == "session" else item.nodeid.split("::")[0]
-        out[name] = f"{where}::{name}[{params.get(name, '')}]"
+        key = f"{where}::{name}" + (f"={params[name]}" if name in params else "")
+        out[name] = key.replace("[", "(").replace("]", ")").replace("@", "_")  # see _split_scope
     return out
 
 
@@ -76,4 +85,5 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             parent[find(a)] = find(b)
     for item, keys in keyed:
         if keys and not any(m.name == "xdist_group" for m in item.iter_markers()):
+            # xdist reads NODEID@GROUP, and only when no "]" follows the "@"
             item.add_marker(pytest.mark.xdist_group(find(keys[0])))
