@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,6 +50,7 @@ def test_differences_reports_changed_missing_and_new():
     assert len(hashes.differences(a, b, strict=True)) == 3
 
 
+@pytest.mark.slow
 def test_images_unchanged():
     want = json.loads(hashes.RECORD.read_text(encoding="utf-8"))
     got = hashes.compute_all(workers=2)

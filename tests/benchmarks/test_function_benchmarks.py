@@ -41,6 +41,7 @@ def test_every_target_file_is_mutated_whole(mutation):
     assert len({m.key() for m in mutants}) == len(mutants)  # every node once
 
 
+@pytest.mark.slow
 def test_a_mutant_changes_exactly_its_own_node(mutation):
     mutants = mutation.enumerate_mutants()
     kept, _ = mutation.distinct(random.Random(0).sample(mutants, 60))

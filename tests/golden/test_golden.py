@@ -33,6 +33,7 @@ def test_prism_cases_have_total_internal_reflection():
 
 @needs_povray
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+@pytest.mark.slow
 def test_golden_case(case):
     r = golden.check_case(case)
     assert not r.problems, r.problems

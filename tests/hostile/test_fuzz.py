@@ -11,6 +11,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -23,6 +24,7 @@ def fuzz(n: int) -> settings:
                     suppress_health_check=list(HealthCheck))
 
 
+@pytest.mark.slow
 @fuzz(200)
 @given(hs.scene_inputs())
 def test_scene_files(data):

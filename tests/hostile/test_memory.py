@@ -30,6 +30,7 @@ def peak(case: str, w: int, h: int) -> int:
 
 @pytest.mark.parametrize("case,w,h", [("sphere_max", 16, 1), ("grid_max", 16, 1),
                                       ("total_max", 4, 1)])
+@pytest.mark.slow
 def test_light_points_at_the_maxima_stay_within_the_budget(case, w, h):
     used = peak(case, w, h)
     assert used < limits.MEMORY_BUDGET, f"{case}: {used / 2**20:.0f} MiB"
@@ -38,6 +39,7 @@ def test_light_points_at_the_maxima_stay_within_the_budget(case, w, h):
     assert used < 32 << 20, f"{case}: {used / 2**20:.0f} MiB"
 
 
+@pytest.mark.slow
 def test_memory_per_pixel():
     small, large = peak("point", 256, 256), peak("point", 1024, 1024)
     per_pixel = (large - small) / (1024 * 1024 - 256 * 256)

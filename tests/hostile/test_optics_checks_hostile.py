@@ -166,6 +166,7 @@ def test_protocol_breaks_are_named():
     assert "expected shape" in by["reflection_angle"].message
 
 
+@pytest.mark.slow
 def test_nan_results_fail_every_applicable_check():
     results = registry.run_checks(NaNs(), timeout=120)
     assert results and all(r.status in ("failed", "error") for r in results), [

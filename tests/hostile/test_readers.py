@@ -33,6 +33,7 @@ def test_the_valid_example_is_accepted(tmp_path, reader):
 
 
 @pytest.mark.parametrize("reader", R.READERS, ids=lambda r: r.name)
+@pytest.mark.slow
 def test_generated_files(reader):
     @settings(max_examples=25, deadline=None, derandomize=True, database=None,
               suppress_health_check=list(HealthCheck))

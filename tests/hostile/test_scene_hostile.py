@@ -243,6 +243,7 @@ def test_show_and_one_line():
     assert SceneError("two\nlines").args[0] == "two\\nlines"
 
 
+@pytest.mark.slow
 def test_object_and_light_counts_are_capped(tmp_path):
     data = scene()
     data["objects"] = [data["objects"][2]] * (limits.MAX_OBJECTS + 1)

@@ -29,6 +29,7 @@ def big_csv(tmp_path_factory) -> bytes:
 @pytest.mark.parametrize("sig,code,word", [(signal.SIGINT, 130, "interrupted"),
                                           (signal.SIGTERM, 143, "terminated")])
 @pytest.mark.parametrize("delay", [0.5, 2.0, 4.0, 6.0])
+@pytest.mark.slow
 def test_lab_outputs_are_all_or_none(tmp_path, big_csv, sig, code, word, delay):
     (tmp_path / "big.csv").write_bytes(big_csv)
     (tmp_path / "p.png").write_bytes(b"old plot")

@@ -2,6 +2,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from optics_checks.cli import main
 
 
@@ -22,6 +24,7 @@ def test_run_reference_passes_and_writes_json(tmp_path, capsys):
     assert {r["name"] for r in data["results"]} >= {"reflection_angle", "tir_condition"}
 
 
+@pytest.mark.slow
 def test_failing_implementation_exits_1(capsys):
     assert main(["run", "--impl", "optics_checks.controls:SchlickFresnel", "--only",
                  "energy"]) == 1

@@ -58,6 +58,7 @@ def _run(tmp_path, *args: str, timeout: float = 240) -> subprocess.CompletedProc
 
 
 @pytest.mark.parametrize("kind", sorted(HOSTILE))
+@pytest.mark.slow
 def test_a_hostile_implementation_ends_one_check_as_an_error_and_the_run_goes_on(tmp_path,
                                                                                 kind):
     action, reason = HOSTILE[kind]
@@ -77,6 +78,7 @@ def test_a_hostile_implementation_ends_one_check_as_an_error_and_the_run_goes_on
     assert rec["ok"] is False
 
 
+@pytest.mark.slow
 def test_an_implementation_that_closes_its_streams_does_not_end_the_verdict(tmp_path):
     _write(tmp_path, "closes_streams", "sys.stdout.close(); sys.stderr.close()\n"
                                        "os.close(1); os.close(2)")

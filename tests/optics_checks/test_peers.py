@@ -17,6 +17,7 @@ def peer_results(request):
         return request.param, run_checks(request.param(), FUNCTION_LEVEL)
 
 
+@pytest.mark.slow
 def test_peer_passes_every_applicable_check(peer_results):
     peer, results = peer_results
     assert {r.name: r.message for r in results if not r.ok} == {}

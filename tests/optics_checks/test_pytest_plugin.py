@@ -18,6 +18,7 @@ def test_plugin_is_inert_without_the_option(tmp_path):
     assert "1 passed" in proc.stdout and "optics" not in proc.stdout
 
 
+@pytest.mark.slow
 def test_node_ids_have_a_path_and_junit_a_classname(tmp_path):
     # also: each check becomes a test item (the run below)
     import xml.etree.ElementTree as ET

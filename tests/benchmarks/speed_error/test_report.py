@@ -32,6 +32,7 @@ def test_povray_sdl_is_a_facing_disc():
     assert any("circular orient" in n for n in notes)
 
 
+@pytest.mark.slow
 def test_quick_report(tmp_path):
     out = tmp_path / "rep"
     assert main(["--out", str(out), "--quick", "--no-progress"]) == 0

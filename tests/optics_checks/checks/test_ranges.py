@@ -43,6 +43,7 @@ def correct(request):
         return run_checks(request.param(), NEW)
 
 
+@pytest.mark.slow
 def test_correct_implementations_pass_the_new_checks(correct):
     assert {r.name: r.message for r in correct if not r.ok} == {}
     assert any(r.name == "sampling_jacobian" and r.status == "passed" for r in correct)

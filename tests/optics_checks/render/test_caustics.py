@@ -3,10 +3,14 @@ exactly its checks."""
 
 from __future__ import annotations
 
+import contextlib
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from optics_checks import controls, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference_perturbed import GatherAreaNotDivided
 from optics_checks.checks import _ball_lens as lens
 from optics_checks.checks import render_caustics as rc
@@ -47,17 +51,53 @@ def test_caustics_run_only_when_named(reference_results):
     assert not CAUSTIC_CHECKS & set(reference_results)
 
 
-def test_reference_passes_the_caustic_checks(reference):
-    results = run_checks(reference, ["caustics"])
+@pytest.fixture(scope="module")
+def plain_renders():
+    """The reference tracer's caustic renders of this module, by scene file text and size.
+
+    The scene-editing controls render most scenes unedited (the cup control leaves the ball
+    lens alone, the ior control the cup): with the plain tracer, the same scene text gives
+    the same image bit for bit (tests/reference_tracer/test_render.py), so such a scene is
+    rendered once for the reference and the controls (about 100 s each on the loaded
+    machine). Only plain ``ReferenceAdapter.render`` calls are shared; a control that
+    perturbs the tracer itself (:class:`GatherAreaNotDivided`) renders everything anew.
+    """
+    return {}
+
+
+@contextlib.contextmanager
+def _sharing(cache):
+    real = ReferenceAdapter.render
+
+    def render(self, scene_path, width, height):
+        key = (Path(scene_path).read_bytes(), width, height, np.dtype(self.dtype).name)
+        if key not in cache:
+            img = real(self, scene_path, width, height)
+            img.setflags(write=False)
+            cache[key] = img
+        return cache[key]
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(ReferenceAdapter, "render", render)
+        yield
+
+
+@pytest.mark.slow  # photon-mapping renders
+def test_reference_passes_the_caustic_checks(plain_renders):
+    with _sharing(plain_renders):
+        results = run_checks(ReferenceAdapter(), ["caustics"])
     assert {r.name for r in results} == CAUSTIC_CHECKS
     for r in results:
         assert r.status == "passed", r.message
 
 
+@pytest.mark.slow  # photon-mapping renders: 500 k photons per scene
 @pytest.mark.parametrize("control", [*controls.CAUSTIC_NEGATIVE_CONTROLS, GatherAreaNotDivided],
                          ids=lambda c: c.__name__)
-def test_caustic_control_fails_exactly_its_checks(control, tmp_path):
-    results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
+def test_caustic_control_fails_exactly_its_checks(control, tmp_path, plain_renders):
+    edits_scenes = issubclass(control, controls._WrappedRender)  # else it perturbs the tracer
+    with _sharing(plain_renders) if edits_scenes else contextlib.nullcontext():
+        results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
     assert {r.name for r in results} == CAUSTIC_CHECKS
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by, {r.name: r.message for r in results}

@@ -74,6 +74,7 @@ def test_stratified_error_shrinks_with_more_cells():
 # Perturbed renderers -----------------------------------------------------------------
 
 @pytest.mark.parametrize("control", rp.shading_controls(), ids=lambda c: c.name)
+@pytest.mark.slow
 def test_shading_control_fails_exactly_its_check(control, tmp_path):
     results = run_checks(control, ["render"], ctx=RunContext(artifacts=tmp_path))
     failed = {r.name for r in results if not r.ok}
@@ -99,6 +100,7 @@ def test_exponent_threshold_brackets(amount, detected):
 
 # Real renderers ----------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_povray_passes_the_shading_checks(povray):
     for r in run_checks(povray, SHADING):
         assert r.status == "passed", (r.name, r.message)
