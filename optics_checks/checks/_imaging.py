@@ -14,11 +14,10 @@
 * :func:`save_failure` writes the image (16-bit linear PNG) and an annotated 8-bit
   diagnostic with the predicted edges drawn in, to the run context's artefact directory
   (the CLI's ``--artifacts DIR`` or the report's folder, else a fresh temporary directory;
-  never the working directory), and records them as the check's ``artefacts``; the
-  rendered scene it shows (the same image, else named by the end of ``name``) is judged
-  failed, so the
-  check's per-scene results (:meth:`RunContext.take_scenes
-  <optics_checks.context.RunContext.take_scenes>`) need no code in the checks.
+  never the working directory), and records them as the check's ``artefacts``. The
+  rendered scene it shows (the same image, else the one ``name`` ends with) is judged
+  failed, so the checks' per-scene results
+  (:meth:`optics_checks.context.RunContext.take_scenes`) need no code in the checks.
 """
 
 from __future__ import annotations
