@@ -20,6 +20,7 @@ with ``what`` (e.g. ``scene file 'a.toml'``).
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import re
@@ -33,6 +34,9 @@ from .text import one_line, show
 #: Default caps: the largest file read, and the deepest nesting of ``[`` ``{``.
 MAX_BYTES = 1 << 20
 MAX_NESTING = 32
+#: Texts from this size on are parsed by the compiled tomli first (:func:`_toml_loads`);
+#: below it its import and call cost more than they save.
+COMPILED_TOML_MIN_CHARS = 16 << 10
 
 
 class ReadError(ValueError):
@@ -160,7 +164,7 @@ def parse_toml(text: str, what: str, *, max_bytes: int = MAX_BYTES,
     past ``max_nesting``) is one line."""
     _guard(text, what, max_bytes, max_nesting, error)
     try:
-        return tomllib.loads(text)
+        return _toml_loads(text)
     except tomllib.TOMLDecodeError as e:
         raise error(one_line(f"{what}: TOML syntax error: {e}")) from None
     except ValueError as e:  # integer literal past Python's digit limit
@@ -168,6 +172,35 @@ def parse_toml(text: str, what: str, *, max_bytes: int = MAX_BYTES,
     except (RecursionError, MemoryError) as e:
         raise error(one_line(f"{what}: TOML too deeply nested or too large to parse "
                              f"({type(e).__name__})")) from None
+
+
+def _toml_loads(text: str) -> dict:
+    """``tomllib.loads(text)``, about twice as fast for a large text: the compiled tomli
+    parses it first, and anything it refuses (or fails on) is parsed again by tomllib,
+    which gives the result or the error. Same grammar (TOML 1.0, tomli < 2.4), so the
+    same values; tests/safe_io/test_toml_parsers.py holds both to the same outcome on
+    the hostile corpus and on generated documents."""
+    fast = compiled_toml() if len(text) >= COMPILED_TOML_MIN_CHARS else None
+    if fast is not None:
+        try:
+            return fast.loads(text)
+        except Exception:  # noqa: BLE001 - tomllib decides, and words, every failure
+            pass
+    return tomllib.loads(text)
+
+
+@functools.cache
+def compiled_toml():
+    """The compiled (mypyc) tomli module when it is installed and parses TOML 1.0, the
+    grammar of Python 3.11's tomllib (tomli 2.4 and later parse TOML 1.1, which accepts
+    more); else None."""
+    try:
+        import tomli
+    except ImportError:
+        return None
+    version = tuple(int(x) for x in re.findall(r"\d+", tomli.__version__)[:2])
+    compiled = not tomli.__file__.endswith(".py")
+    return tomli if compiled and version < (2, 4) else None
 
 
 def parse_json(text: str, what: str, *, max_bytes: int = MAX_BYTES,
