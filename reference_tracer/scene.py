@@ -21,6 +21,7 @@ import safe_io
 from safe_io.read import decode, nesting_depth  # noqa: F401  (nesting_depth: re-exported)
 
 from . import limits
+from .bulk_objects import plain_spheres
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
@@ -252,7 +253,11 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if len(obj_list) > limits.MAX_OBJECTS:
         raise SceneError(f"objects: {len(obj_list):,} objects, over the limit of "
                          f"{limits.MAX_OBJECTS:,}")
+    plain = plain_spheres(obj_list, materials, limits.MAX_COORDINATE_RATIO * scale)
     for i, raw in enumerate(obj_list):
+        if plain[i] is not None:  # checked column-wise (bulk_objects.py)
+            objects.append(SceneObject(*plain[i][:2], i, plain[i][2]))
+            continue
         t = Table(raw, f"objects[{i}]")
         shape, params = _read_shape(t)
         mat_name = t.string("material")
