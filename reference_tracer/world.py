@@ -22,20 +22,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import precision
-from .bvh import BVH, ranks
 from .hits import Hits
+from .object_tests import first_positive, reach, segment_hits
 from .scene import Scene
 from .segments import ShadowSegments
 from .shapes.base import Shape
-from .stacked import Stacks
+from .tree_queries import TreeQueries
 from .vec import cols, dot, norm, rgb, set_cols
 
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
 #: measured where the two cost the same (docs/speed.md, "Many objects").
 BVH_MIN_OBJECTS = 128
-#: Leaves each ray takes per round of the nearest-hit and shadow queries: a ray whose
-#: nearest hit (or opaque blocker) comes before its next leaf stops there.
-LEAVES_PER_ROUND = 2
 
 
 @dataclass
@@ -53,39 +50,6 @@ class ObjectTable:
     ior: np.ndarray
     closed: np.ndarray  # bool
     magnitude: np.ndarray  # Shape.magnitude(), for the spawn offset
-
-
-def first_positive(r: np.ndarray, t_min: float = 0.0) -> np.ndarray:
-    """The smallest root ``> t_min`` of an ascending ``(K, N)`` root stack (inf if none)."""
-    t = np.where(r[-1] > t_min, r[-1], np.inf)
-    for k in range(r.shape[0] - 2, -1, -1):
-        t = np.where(r[k] > t_min, r[k], t)
-    return t
-
-
-def reach(c: np.ndarray, r, o: np.ndarray, d: np.ndarray,
-          t_max: np.ndarray | None = None) -> np.ndarray:
-    """Which rays ``o + t·d`` meet the sphere (c, r) within ``(0, t_max)``, bool (N,).
-
-    One sphere (``c`` (3, 1), ``r`` a scalar) for many rays, or one per ray (``c``
-    (3, N), ``r`` (N,)): the same operations on the same numbers either way.
-    """
-    # oc = c − o, b = oc·d, q = oc − b·d in place (the plain expressions' bits)
-    oc = [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
-    b = dot(oc, d)
-    if oc[0].shape != b.shape:  # one origin for many directions: q needs its own rows
-        oc = [np.broadcast_to(x, b.shape).copy() for x in oc]
-    t = np.empty_like(b)
-    for q, di in zip(oc, d, strict=True):
-        np.multiply(b, di, out=t)
-        q -= t
-    near = dot(oc, oc) <= r * r
-    np.add(b, r, out=t)
-    near &= t > 0.0
-    if t_max is not None:
-        np.subtract(b, r, out=t)
-        near &= t < t_max
-    return near
 
 
 class World:
@@ -152,34 +116,11 @@ class World:
         self.gray = np.all(f == f[0], axis=0).tolist()
         self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
         bounded = k - len(self.unbounded)
-        self.bvh = self._tree() if bounded and bounded >= self.bvh_min_objects else None
+        #: the bounded objects' queries through a BVH (tree_queries.py), or None: the scan
+        self.tree = (TreeQueries.build(self) if bounded and bounded >= self.bvh_min_objects
+                     else None)
+        self.bvh = None if self.tree is None else self.tree.bvh
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
-
-    def _tree(self) -> BVH | None:
-        """The BVH over the bounded objects' boxes, with the per-object arrays its pairs
-        are tested with (None when a bound radius is not in the render's precision:
-        the pair test would not repeat the scan's arithmetic)."""
-        bounded = np.array([i for i, b in enumerate(self.bounds) if b is not None])
-        radii = [np.asarray(self.bounds[i][1]) for i in bounded]
-        if any(r.dtype != self.dtype for r in radii):
-            return None
-        k = len(self.shapes)
-        self.bound_c = np.zeros((3, k), dtype=self.dtype)
-        self.bound_r = np.zeros(k, dtype=self.dtype)
-        self.bound_c[:, bounded] = np.concatenate([self.bounds[i][0] for i in bounded], axis=1)
-        self.bound_r[bounded] = radii
-        self.is_opaque = np.zeros(k, dtype=bool)
-        self.is_opaque[self.opaque] = True  # the scan's split, from the scene's kt
-        self.is_gray = np.array(self.gray, dtype=bool)
-        self.stacks = Stacks(self.shapes)
-        # Boxes of the bounding spheres, grown far beyond the rounding of the slab test and
-        # of the roots (a near-tangent root moves by ~sqrt(eps) of the size)
-        c = self.bound_c[:, bounded].astype(np.float64)
-        r = self.bound_r[bounded].astype(np.float64)
-        grow = 16.0 * np.sqrt(self.precision.eps) * (np.max(np.abs(c), axis=0) + r) + 1e-300
-        tree = BVH(c - (r + grow), c + (r + grow))
-        tree.slots = np.where(tree.slots >= 0, bounded[np.maximum(tree.slots, 0)], -1)
-        return tree
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
@@ -304,8 +245,8 @@ class World:
     def _by_shape(self, obj: np.ndarray):
         """``(selection, shape)`` for the entries of ``obj``: per object in the linear
         scan, per stack of like shapes (stacked.py) and per other object with a BVH."""
-        if self.bvh is not None:
-            yield from self.stacks.groups(obj)
+        if self.tree is not None:
+            yield from self.tree.groups(obj)
             return
         for i in np.flatnonzero(np.bincount(obj, minlength=len(self.shapes))):
             yield np.flatnonzero(obj == i), self.shapes[i]
@@ -317,7 +258,7 @@ class World:
         n = o.shape[1]
         t_best = np.full(n, np.inf, dtype=self.dtype)
         obj = np.full(n, -1, dtype=np.int64)
-        scan = self.unbounded if self.bvh is not None else range(len(self.shapes))
+        scan = self.unbounded if self.tree is not None else range(len(self.shapes))
         for i in scan:
             shape = self.shapes[i]
             idx = self.candidates(i, o, d)
@@ -332,67 +273,9 @@ class World:
                 won = idx[closer]
                 t_best[won] = t[closer]
                 obj[won] = i
-        if self.bvh is not None:
-            self._nearest_in_tree(o, d, t_min, t_best, obj)
+        if self.tree is not None:
+            self.tree.lower_nearest(o, d, t_min, t_best, obj)
         return t_best, obj
-
-    def _pairs(self, o: np.ndarray, d: np.ndarray, t_lo: float, t_hi: np.ndarray):
-        """The BVH's (ray, leaf) pairs within ``[t_lo, t_hi]``, batch by batch of rays
-        (bvh.MAX_PAIRS): ``(rays, ray, leaf, enter, rank)``, sorted by ray and entry
-        distance, ``rank`` the pair's place along its ray, ``ray`` indexing ``rays``."""
-        with np.errstate(divide="ignore"):
-            inv = 1.0 / d.astype(np.float64)
-        for rays, (ray, leaf, enter) in self.bvh.batches(o.astype(np.float64), inv, t_lo,
-                                                         t_hi.astype(np.float64)):
-            order = np.lexsort((enter, ray))
-            ray = rays[ray[order]]
-            yield ray, leaf[order], enter[order], ranks(ray)
-
-    def _objects(self, ray: np.ndarray, leaf: np.ndarray, o, d, t_max=None):
-        """The (ray, object) pairs of (ray, leaf) pairs whose ray reaches the object's
-        bounding sphere (:func:`reach`, the scan's test), with their rays' o and d."""
-        ob = self.bvh.slots[leaf].ravel()
-        rr = np.repeat(ray, self.bvh.slots.shape[1])
-        keep = ob >= 0
-        ob, rr = ob[keep], rr[keep]
-        o_p, d_p = cols(o, rr), cols(d, rr)
-        near = reach(cols(self.bound_c, ob), self.bound_r[ob], o_p, d_p,
-                     None if t_max is None else t_max[rr])
-        return rr[near], ob[near], cols(o_p, near), cols(d_p, near)
-
-    def _nearest_in_tree(self, o, d, t_min, t_best, obj) -> None:
-        """Lower ``t_best``/``obj`` in place with the bounded objects, leaf by leaf along
-        each ray (the order only saves work: the minimum of (t, index) is the same)."""
-        for pairs in self._pairs(o, d, t_min, t_best):
-            self._nearest_pairs(*pairs, o, d, t_min, t_best, obj)
-
-    def _nearest_pairs(self, ray, leaf, enter, rank, o, d, t_min, t_best, obj) -> None:
-        """:meth:`_nearest_in_tree` for one batch of pairs."""
-        step = 0
-        while ray.size:
-            step += LEAVES_PER_ROUND
-            live = enter <= t_best[ray]  # a box entered beyond the best holds no closer root
-            now = live & (rank < step)
-            later = live & ~now
-            rr, ob, o_p, d_p = self._objects(ray[now], leaf[now], o, d)
-            ray, leaf, enter, rank = ray[later], leaf[later], enter[later], rank[later]
-            if not rr.size:
-                continue
-            t = np.empty(rr.size, dtype=self.dtype)
-            for m, shape in self.stacks.groups(ob):
-                t[m] = first_positive(shape.roots(cols(o_p, m), cols(d_p, m)), t_min)
-            hit = np.flatnonzero(t < np.inf)
-            if not hit.size:
-                continue
-            rr, ob, t = rr[hit], ob[hit], t[hit]
-            first = np.lexsort((ob, t, rr))  # per ray: smallest t, then lowest index
-            rr, ob, t = rr[first], ob[first], t[first]
-            head = np.r_[True, rr[1:] != rr[:-1]]
-            rr, ob, t = rr[head], ob[head], t[head]
-            tb = t_best[rr]
-            won = (t < tb) | ((t == tb) & (ob < obj[rr]))
-            t_best[rr[won]] = t[won]
-            obj[rr[won]] = ob[won]
 
     def transmittance(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
                       filter_mode: str, maybe: list[np.ndarray | None] | None = None,
@@ -407,8 +290,8 @@ class World:
         :meth:`occluder_masks`; a ray is in at most one of them per object). With a BVH
         there is no culling (``shadow_culling`` is off): both are None.
         """
-        if self.bvh is not None:
-            return self._transmittance_in_tree(o, d, t_max, filter_mode)
+        if self.tree is not None:
+            return self.tree.transmittance(o, d, t_max, filter_mode)
         seg = ShadowSegments(o, d, t_max, maybe, crossed)
         trans = np.ones((1, seg.size), dtype=self.dtype)
         for i in self.opaque:
@@ -483,114 +366,12 @@ class World:
         elif rays.size:
             o_i, d_i, tm = cols(seg.o, rays), cols(seg.d, rays), seg.t_max[rays]
         if rays.size:
-            gone.append(cols(rays, self._segment_hits(self.shapes[i], i in self.certified,
-                                                      o_i, d_i, tm)))
+            gone.append(cols(rays, segment_hits(self.shapes[i], i in self.certified,
+                                                o_i, d_i, tm)))
         also = seg.crossing(i)
         if also is not None:
             gone.append(also)
         return np.concatenate(gone) if gone else np.zeros(0, dtype=np.int64)
-
-    @staticmethod
-    def _segment_hits(shape: Shape, certified: bool, o: np.ndarray, d: np.ndarray,
-                      tm: np.ndarray) -> np.ndarray:
-        """Which segments ``o + t·d``, ``0 < t < tm``, cross ``shape`` (bool): its
-        certificates (Shape.occludes, Shape.clears) first when it has them, then its roots."""
-        n, rest = tm.size, None  # rest: the rays the roots decide (None: all)
-        sure = shape.occludes(o, d, tm) if certified else None
-        if sure is not None:
-            rest = np.flatnonzero(~sure)
-            o, d, tm = cols(o, rest), cols(d, rest), tm[rest]
-        clear = shape.clears(o, d, tm) if certified else None
-        if clear is not None:
-            left = np.flatnonzero(~clear)
-            rest = left if rest is None else rest[left]
-            o, d, tm = cols(o, left), cols(d, left), tm[left]
-        r = shape.roots(o, d)
-        hit = (r[0] > 0.0) & (r[0] < tm)
-        for k in range(1, r.shape[0]):
-            hit |= (r[k] > 0.0) & (r[k] < tm)
-        if rest is not None:
-            verdict = np.zeros(n, dtype=bool) if sure is None else sure
-            verdict[rest] = hit
-            hit = verdict
-        return hit
-
-    def _transmittance_in_tree(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray,
-                               filter_mode: str) -> np.ndarray:
-        """:meth:`transmittance` with the BVH: the same per-object verdicts on the pairs it
-        proposes, nearest leaves first; a ray stops at its first opaque blocker, and the
-        filters it crosses are multiplied in object order, as the scan does."""
-        n = o.shape[1]
-        alive = np.ones(n, dtype=bool)
-        rec_ray, rec_obj, rec_cross = [], [], []
-        for i in self.unbounded:  # unbounded: every live ray, as the scan tests them
-            live = np.flatnonzero(alive)
-            if not live.size:
-                break
-            o_l, d_l, tm = cols(o, live), cols(d, live), t_max[live]
-            if self.is_opaque[i]:
-                alive[live[self._segment_hits(self.shapes[i], i in self.certified,
-                                              o_l, d_l, tm)]] = False
-            else:
-                c = _crossings(self.shapes[i], o_l, d_l, tm)
-                hit = c > 0
-                rec_ray.append(live[hit])
-                rec_obj.append(np.full(int(hit.sum()), i))
-                rec_cross.append(c[hit])
-        for ray, leaf, _, rank in self._pairs(o, d, 0.0, t_max):
-            self._shadow_pairs(ray, leaf, rank, o, d, t_max, alive, rec_ray, rec_obj, rec_cross)
-        return self._filters(alive, rec_ray, rec_obj, rec_cross, filter_mode)
-
-    def _shadow_pairs(self, ray, leaf, rank, o, d, t_max, alive, rec_ray, rec_obj,
-                      rec_cross) -> None:
-        """:meth:`_transmittance_in_tree` for one batch of pairs: clears ``alive`` of
-        the rays blocked, appends the transparent crossings (ray, object, count)."""
-        step = 0
-        while ray.size:
-            step += LEAVES_PER_ROUND
-            live = alive[ray]
-            now = live & (rank < step)
-            later = live & ~now
-            rr, ob, o_p, d_p = self._objects(ray[now], leaf[now], o, d, t_max)
-            ray, leaf, rank = ray[later], leaf[later], rank[later]
-            keep = alive[rr]
-            rr, ob, o_p, d_p = rr[keep], ob[keep], cols(o_p, keep), cols(d_p, keep)
-            for m, shape in self.stacks.groups(ob):
-                tm = t_max[rr[m]]
-                if self.stacks.group[ob[m[0]]] < 0 and self.is_opaque[ob[m[0]]]:
-                    alive[rr[m[self._segment_hits(shape, int(ob[m[0]]) in self.certified,
-                                                  cols(o_p, m), cols(d_p, m), tm)]]] = False
-                    continue
-                c = _crossings(shape, cols(o_p, m), cols(d_p, m), tm)
-                opaque = self.is_opaque[ob[m]]
-                alive[rr[m[opaque & (c > 0)]]] = False
-                hit = ~opaque & (c > 0)
-                rec_ray.append(rr[m[hit]])
-                rec_obj.append(ob[m[hit]])
-                rec_cross.append(c[hit])
-
-    def _filters(self, alive, rec_ray, rec_obj, rec_cross, filter_mode) -> np.ndarray:
-        """Transmittance ``(C, N)`` of rays with crossings (ray, object, count): 0 where
-        not ``alive``, else the product of the filters in object order."""
-        n = alive.size
-        trans = np.ones((3, n), dtype=self.dtype)
-        if rec_ray:
-            ray, ob, c = np.concatenate(rec_ray), np.concatenate(rec_obj), np.concatenate(rec_cross)
-            keep = alive[ray]
-            ray, ob, c = ray[keep], ob[keep], c[keep]
-            order = np.lexsort((ob, ray))
-            ray, ob, c = ray[order], ob[order], c[order]
-            rank = ranks(ray)
-            for k in range(int(rank.max()) + 1 if rank.size else 0):
-                at = rank == k
-                g, s = ray[at], cols(self.table.filter, ob[at])
-                set_cols(trans, g, cols(trans, g) * (s if filter_mode == "object"
-                                                     else s ** c[at]))
-            colored = ob.size and not self.is_gray[ob].all()
-        else:
-            colored = False
-        set_cols(trans, np.flatnonzero(~alive), 0.0)
-        return trans if colored else trans[:1].copy()
 
     def _roots_near(self, i: int, seg: ShadowSegments):
         """Indices of the live segments that reach object i's bounding sphere, and their
@@ -623,12 +404,6 @@ def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
         if i not in done:
             out[i] = sh.magnitude()
     return out
-
-
-def _crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.ndarray:
-    """Surface crossings of each segment ``o + t·d``, ``0 < t < tm``, by its roots."""
-    r = shape.roots(o, d)
-    return ((r > 0.0) & (r < tm)).sum(axis=0)
 
 
 def _probe(shape, dtype, name: str) -> None:

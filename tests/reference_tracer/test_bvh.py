@@ -12,6 +12,7 @@ from reference_tracer.povray.tolerances import POV_MIN_ISECT_DEPTH, PovrayTolera
 from reference_tracer.render import render
 from reference_tracer.scene import parse_scene
 from reference_tracer.shapes.sphere import Sphere
+from reference_tracer.tree_queries import TreeQueries
 from reference_tracer.world import World, first_positive
 
 MATERIALS = {
@@ -170,14 +171,14 @@ def test_an_opaque_blocker_stops_the_shadow_ray_early(monkeypatch):
     # fewer (ray, object) pairs than the 64 the row holds
     _, tree = _worlds(_scene(_row(64, ["matte"] * 64)))
     tested = []
-    real = World._objects
+    real = TreeQueries._objects
 
     def counting(self, *a, **k):
         got = real(self, *a, **k)
         tested.append(got[0].size)
         return got
 
-    monkeypatch.setattr(World, "_objects", counting)
+    monkeypatch.setattr(TreeQueries, "_objects", counting)
     o, d = np.array([[-2.0], [0.0], [0.0]]), np.array([[1.0], [0.0], [0.0]])
     assert tree.transmittance(o, d, np.array([200.0]), "object")[0, 0] == 0.0
     assert 0 < sum(tested) <= 2 * bvh.LEAF_SIZE * 2
