@@ -34,7 +34,7 @@ from .fields import SceneError
 def _factors(scene) -> tuple[float, float, bool, bool]:
     """``(a, t, branches, grows)``: the largest reflection and transmission weight
     factors, whether any material spawns two children, whether a weight can grow."""
-    mats = [o.material for o in scene.objects]
+    mats = list({id(o.material): o.material for o in scene.objects}.values())  # distinct
     a = max((m.kr for m in mats), default=0.0)
     t = max((m.kt * float(m.color.max()) for m in mats), default=0.0)
     branches = any(m.kr > 0 and m.kt > 0 for m in mats)

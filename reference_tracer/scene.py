@@ -11,6 +11,7 @@ Bare § numbers in this module refer to docs/chapter-formulas.md.
 
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -367,6 +368,17 @@ def parse_toml(text: str, source: str) -> dict:
 
 
 def load_scene(spec: str | Path) -> Scene:
-    """Read and validate a scene from a TOML path or a built-in scene name."""
+    """Read and validate a scene from a TOML path or a built-in scene name.
+
+    The cyclic garbage collector is paused meanwhile: parsing and validating make no
+    cycles, and 100,000 objects' tables would set it off dozens of times (0.4 s of
+    the 100,000-sphere scene's loading, docs/speed.md "Many objects").
+    """
     text, source = scene_text(spec)
-    return parse_scene(parse_toml(text, one_line(source, 200)), source)
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return parse_scene(parse_toml(text, one_line(source, 200)), source)
+    finally:
+        if paused:
+            gc.enable()
