@@ -11,6 +11,7 @@ Bare § numbers in this module refer to docs/chapter-formulas.md.
 
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -21,6 +22,7 @@ import safe_io
 from safe_io.read import decode, nesting_depth  # noqa: F401  (nesting_depth: re-exported)
 
 from . import limits
+from .bulk_objects import plain_spheres
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
@@ -252,7 +254,11 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
     if len(obj_list) > limits.MAX_OBJECTS:
         raise SceneError(f"objects: {len(obj_list):,} objects, over the limit of "
                          f"{limits.MAX_OBJECTS:,}")
+    plain = plain_spheres(obj_list, materials, limits.MAX_COORDINATE_RATIO * scale)
     for i, raw in enumerate(obj_list):
+        if plain[i] is not None:  # checked column-wise (bulk_objects.py)
+            objects.append(SceneObject(*plain[i][:2], i, plain[i][2]))
+            continue
         t = Table(raw, f"objects[{i}]")
         shape, params = _read_shape(t)
         mat_name = t.string("material")
@@ -362,6 +368,17 @@ def parse_toml(text: str, source: str) -> dict:
 
 
 def load_scene(spec: str | Path) -> Scene:
-    """Read and validate a scene from a TOML path or a built-in scene name."""
+    """Read and validate a scene from a TOML path or a built-in scene name.
+
+    The cyclic garbage collector is paused meanwhile: parsing and validating make no
+    cycles, and 100,000 objects' tables would set it off dozens of times (0.4 s of
+    the 100,000-sphere scene's loading, docs/speed.md "Many objects").
+    """
     text, source = scene_text(spec)
-    return parse_scene(parse_toml(text, one_line(source, 200)), source)
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return parse_scene(parse_toml(text, one_line(source, 200)), source)
+    finally:
+        if paused:
+            gc.enable()
