@@ -10,8 +10,11 @@ change written into a temporary copy of ``reference_tracer`` (with a snapshot of
 * targets: ``integrator.py``, ``shadows.py``, ``lights/*.py``, ``media.py``,
   ``camera.py`` and ``image.py``, whole (module constants and class bodies included),
   except the lights' POV-Ray export (:data:`EXCLUDED`);
-* killer: one fresh ``python -m optics_checks run --impl reference --only render`` process
-  per mutant (killed: non-zero exit or timeout; survived: exit 0);
+* killer: one fresh process per mutant running the render group on the reference adapter
+  (killed: non-zero exit or timeout; survived: exit 0). By default it stops at the first
+  check that does not pass (:data:`FAIL_FAST`, the dearest checks last): the same
+  kill/survive answer as ``python -m optics_checks run --impl reference --only render``
+  (``--full``), cheaper for a killed mutant;
 * sample: stratified by file, ``--max`` distinct mutants in all, each file's share
   proportional to its mutation points (largest remainders, at least one), drawn with
   ``--seed``;
@@ -27,7 +30,7 @@ result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key` b
 Usage::
 
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
-        [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9]
+        [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--full]
 """
 
 from __future__ import annotations
@@ -58,7 +61,35 @@ TARGETS = ("integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
 #: POV-Ray comparisons, never called by a reference render).
 EXCLUDED = frozenset({"povray", "_povray_grid"})
 
-KILLER = (*mutation.KILLER, "--only", "render")
+#: The full killer: the command line a user runs (a child process per check, the table).
+FULL_KILLER = (*mutation.KILLER, "--only", "render")
+
+#: The dearest checks (seconds, quiet machine), run last by :data:`FAIL_FAST`.
+LAST = ("render_tir_edge", "mirrors_image_count", "render_area_light",
+        "render_refraction_index", "render_reflection_direction")
+
+#: The default killer: the same checks on the same adapter, in one process, stopping at the
+#: first check that does not pass. Its exit status is the full killer's (non-zero iff some
+#: render check fails or errors; a crash or a hang kills either way); only the time differs,
+#: and the list of failing checks is the first one only.
+FAIL_FAST = f"""
+import sys
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.context import RunContext
+from optics_checks.protocol import Subject
+from optics_checks.registry import DEFAULT_TIMEOUT, run_check, select
+last = {LAST!r}
+checks = sorted(select(["render"]), key=lambda c: last.index(c.name) + 1 if c.name in last else 0)
+subject = Subject(ReferenceAdapter())
+ctx = RunContext(timeout=DEFAULT_TIMEOUT)
+for c in checks:
+    r = run_check(c, subject, DEFAULT_TIMEOUT, ctx)
+    print(r.name, r.status, flush=True)
+    if not r.ok:
+        sys.exit(1)
+"""
+
+KILLER = ("-c", FAIL_FAST)
 
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
@@ -118,12 +149,13 @@ def score(results: list[dict], equivalent: set[int]) -> dict:
             "non_equivalent": sc["denominator"]}
 
 
-def _judge(work: Path, m: Mutant, timeout: float) -> tuple[str, float, list[str]]:
+def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
+           ) -> tuple[str, float, list[str]]:
     target = work / PACKAGE.name / m.file
     original = target.read_text(encoding="utf-8")
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
-        return mutation.run_killer(work, timeout, KILLER)
+        return mutation.run_killer(work, timeout, killer)
     finally:
         target.write_text(original, encoding="utf-8")
 
@@ -137,7 +169,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--equivalent", default="", help="ids argued equivalent")
     ap.add_argument("--list", action="store_true")
     ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--full", action="store_true",
+                    help="judge with the whole `optics-checks run` (every failing check named) "
+                         "instead of stopping at the first failing check")
     args = ap.parse_args(argv)
+    killer = FULL_KILLER if args.full else KILLER
     try:
         want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
@@ -157,7 +193,7 @@ def main(argv: list[str] | None = None) -> int:
     results = []
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
         work = mutation._workdir(PROFILE, Path(tmp) / "w0")
-        status, secs, failing = mutation.run_killer(work, args.timeout, KILLER)
+        status, secs, failing = mutation.run_killer(work, args.timeout, killer)
         print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
         if status != "survived":
             print(f"mutation_render.py: the unmutated tracer fails ({failing})", file=sys.stderr)
@@ -167,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
             if not row["reached"]:
                 row.update(status="survived", seconds=0.0, killed_by=[], note="unreached")
             else:
-                status, secs, failing = _judge(work, m, args.timeout)
+                status, secs, failing = _judge(work, m, args.timeout, killer)
                 row.update(status=status, seconds=round(secs, 1), killed_by=failing)
             results.append(row)
             print(f"{m.id:4d} {row['status']:8s} {row['seconds']:5.1f}s {m.file}:{m.line} "

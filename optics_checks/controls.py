@@ -595,3 +595,102 @@ class CausticCupWider(_WrappedRender):
 #: The wrong caustic renderers; one more, photons not divided by the gather area, patches
 #: the tracer and so lives in ``adapters.reference_perturbed.GatherAreaNotDivided``.
 CAUSTIC_NEGATIVE_CONTROLS = (CausticWrongIor, CausticMissingFresnel, CausticCupWider)
+
+
+# --- Image-output negative controls (docs/render-checks.md, "Image output") -----------------
+# Each writes the reference's linear render itself, with one rule of the documented encoding
+# broken (docs/povray-semantics.md §2), and must fail exactly the check in ``caught_by``:
+# only ``render_png`` or ``render_preview`` differs, which no other check calls.
+
+class WrongEncoding(ReferenceAdapter):
+    """The reference render written by a configurable encoder (the correct one by default).
+
+    Parameters: ``curve`` (linear values → encoded, default the identity for the 16-bit
+    file and sRGB for the preview), ``offset`` (added before the floor, default ½),
+    ``scale`` (multiplies the top code), ``clip`` (``"channel"``, ``"hue"``: an over-range
+    colour divided by its largest channel, ``"none"``: wrapped modulo the code range),
+    ``order`` (channel order), ``flip_rows``, ``bits`` and ``gamma`` (the gAMA tag; None
+    writes none). Which output it writes wrong is ``output`` (``"png"`` or ``"preview"``).
+    """
+
+    output = "png"
+    curve = None
+    offset, scale, clip, order, flip_rows, bits, gamma = 0.5, 1.0, "channel", (0, 1, 2), \
+        False, None, "default"
+    caught_by: frozenset[str] = frozenset()
+
+    def _encode(self, scene_path, width, height, path, preview: bool) -> None:
+        import png
+
+        from .files import atomic_write, srgb
+
+        img = np.asarray(self.render(scene_path, width, height), dtype=np.float64)
+        wrong = (self.output == "preview") == preview
+        bits = (self.bits or (8 if preview else 16)) if wrong else (8 if preview else 16)
+        curve = (self.curve if wrong and self.curve is not None else
+                 (srgb if preview else (lambda v: v)))
+        if wrong and self.clip == "hue":
+            top = np.max(img, axis=2, keepdims=True)
+            img = np.where(top > 1.0, img / np.maximum(top, 1e-300), img)
+        top_code = (1 << bits) - 1
+        enc = curve(np.clip(img, 0.0, None if wrong and self.clip == "none" else 1.0))
+        q = np.floor(enc * top_code * (self.scale if wrong else 1.0)
+                     + (self.offset if wrong else 0.5))
+        q = np.mod(q, top_code + 1) if wrong and self.clip == "none" else \
+            np.clip(q, 0, top_code)
+        if wrong:
+            q = q[:, :, list(self.order)]
+            q = q[::-1] if self.flip_rows else q
+        gamma = (None if preview else 1.0) if not wrong or self.gamma == "default" \
+            else self.gamma
+        writer = png.Writer(width, height, bitdepth=bits, greyscale=False, gamma=gamma)
+        data = q.astype(np.uint16 if bits > 8 else np.uint8).reshape(height, -1)
+        atomic_write(path, lambda f: writer.write(f, data))
+
+    def render_png(self, scene_path, width, height, path):
+        self._encode(scene_path, width, height, path, preview=False)
+
+    def render_preview(self, scene_path, width, height, path):
+        self._encode(scene_path, width, height, path, preview=True)
+
+
+def _encoding_control(name: str, doc: str, output: str = "png", **rule) -> type:
+    check = "render_png_encoding" if output == "png" else "render_preview_encoding"
+    return type(name, (WrongEncoding,), {"__doc__": doc, "name": f"control: {doc[:-1]}",
+                                         "output": output, "caught_by": frozenset({check}),
+                                         "__module__": __name__, **rule})
+
+
+PngSrgbCurve = _encoding_control(
+    "PngSrgbCurve", "The 16-bit file holds sRGB-encoded values, not linear ones.",
+    curve=staticmethod(lambda v: np.where(v <= 0.0031308, 12.92 * v,
+                                          1.055 * np.power(np.maximum(v, 0), 1 / 2.4) - 0.055)))
+PngTruncated = _encoding_control(
+    "PngTruncated", "The 16-bit file truncates, floor(x·65535), instead of rounding.",
+    offset=0.0)
+PngHueClip = _encoding_control(
+    "PngHueClip", "An over-range colour is divided by its largest channel (hue kept) "
+    "instead of clipped per channel.", clip="hue")
+PngWrapped = _encoding_control(
+    "PngWrapped", "Values above 1 are not clipped: their codes wrap modulo 65536.",
+    clip="none")
+PngBgr = _encoding_control(
+    "PngBgr", "The 16-bit file stores the channels as BGR.", order=(2, 1, 0))
+PngRowsFlipped = _encoding_control(
+    "PngRowsFlipped", "The 16-bit file stores the rows bottom first.", flip_rows=True)
+Png8Bit = _encoding_control(
+    "Png8Bit", "The linear file is written with 8 bits per channel.", bits=8)
+PngUntagged = _encoding_control(
+    "PngUntagged", "The linear file carries no gAMA chunk (a viewer takes it as sRGB).",
+    gamma=None)
+PreviewLinear = _encoding_control(
+    "PreviewLinear", "The preview holds linear values (no sRGB curve).", output="preview",
+    curve=staticmethod(lambda v: v))
+PreviewGamma22 = _encoding_control(
+    "PreviewGamma22", "The preview uses the pure power x^(1/2.2) for the sRGB curve.",
+    output="preview", curve=staticmethod(lambda v: np.power(np.maximum(v, 0), 1 / 2.2)))
+
+#: One wrong encoder per failure class of the image-output checks.
+ENCODING_NEGATIVE_CONTROLS = (PngSrgbCurve, PngTruncated, PngHueClip, PngWrapped, PngBgr,
+                              PngRowsFlipped, Png8Bit, PngUntagged, PreviewLinear,
+                              PreviewGamma22)

@@ -42,8 +42,8 @@ import numpy as np
 
 #: Capability names, one per protocol function.
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
-                "intersect", "intersect_spawned", "solve_quadratic", "solve_quartic",
-                "normalize")
+                "render_png", "render_preview", "intersect", "intersect_spawned",
+                "solve_quadratic", "solve_quartic", "normalize")
 #: Capabilities an implementation *declares* (a true attribute) rather than provides as a
 #: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
 DECLARED_CAPABILITIES = ("robustness",)
@@ -132,6 +132,21 @@ class Implementation(Protocol):
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear float image (H, W, 3) of a scene file in this project's TOML format."""
+        ...
+
+    def render_png(self, scene_path: str, width: int, height: int, path: str) -> None:
+        """Write the implementation's own output file of a scene to ``path``: the image a
+        user gets, encoded as the docs state it (docs/povray-semantics.md §2, README): a
+        16-bit RGB PNG tagged gAMA 1.0 holding ``floor(clip(x, 0, 1)·65535 + ½)`` of each
+        linear channel ``x``, clipped on its own, rows from the top. Judged by
+        ``render_png_encoding`` (the ``render`` capability hands back linear floats, which
+        never pass through the encoder)."""
+        ...
+
+    def render_preview(self, scene_path: str, width: int, height: int, path: str) -> None:
+        """Write the implementation's 8-bit display image of a scene to ``path``: an 8-bit
+        RGB PNG holding ``floor(sRGB(clip(x, 0, 1))·255 + ½)``, sRGB the IEC 61966-2-1
+        transfer curve. Judged by ``render_preview_encoding``."""
         ...
 
     # Optional numerical-stability capabilities (the ``stability`` catalogue).
@@ -366,6 +381,15 @@ class Subject:
             raise ProtocolError(f"render: expected shape ({height}, {width}, 3), got {img.shape}")
         return img
 
+    def render_png(self, scene_path: str | Path, width: int, height: int, path: str | Path
+                   ) -> Path:
+        return _written(self.impl.render_png(str(scene_path), width, height, str(path)), path,
+                        "render_png")
+
+    def render_preview(self, scene_path: str | Path, width: int, height: int,
+                       path: str | Path) -> Path:
+        return _written(self.impl.render_preview(str(scene_path), width, height, str(path)),
+                        path, "render_preview")
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray
                   ) -> np.ndarray:
@@ -385,6 +409,18 @@ class Subject:
 
     def normalize(self, v: np.ndarray) -> np.ndarray:
         return _vectors(self.impl.normalize(v), len(v), "normalize")
+
+
+def _written(returned: Any, path: str | Path, what: str) -> Path:
+    """The file an image-writing capability was asked for: it returns None and the file
+    exists as a regular file."""
+    if returned is not None:
+        raise ProtocolError(f"{what}: expected None (the image goes to the file), got "
+                            f"{type(returned).__name__}")
+    p = Path(path)
+    if not p.is_file():
+        raise ProtocolError(f"{what}: wrote no file at {p.name}")
+    return p
 
 
 def _scalars(a: Any, n: int, what: str) -> np.ndarray:

@@ -63,6 +63,31 @@ class ReferenceAdapter:
                                precision=self._precision)
         return render(scene)[0].astype(np.float64)
 
+    def render_png(self, scene_path, width: int, height: int, path) -> None:
+        """The tracer's own output file: ``reference-tracer render SCENE -o PATH`` (its
+        16-bit linear PNG), at the adapter's precision."""
+        self._cli(scene_path, width, height, ["-o", str(path)])
+
+    def render_preview(self, scene_path, width: int, height: int, path) -> None:
+        """The tracer's 8-bit sRGB preview: ``reference-tracer render … --preview PATH``
+        (its 16-bit output goes to a temporary file)."""
+        import tempfile
+        from pathlib import Path
+
+        with tempfile.TemporaryDirectory(prefix="optics_checks_preview_") as tmp:
+            self._cli(scene_path, width, height,
+                      ["-o", str(Path(tmp) / "out.png"), "--preview", str(path)])
+
+    def _cli(self, scene_path, width: int, height: int, outputs: list[str]) -> None:
+        """Run the tracer's command line in this process (one worker, quiet)."""
+        from reference_tracer.cli import main
+
+        status = main(["render", str(scene_path), "--width", str(width), "--height",
+                       str(height), "--precision", self._precision, "--workers", "1", "-q",
+                       *outputs])
+        if status != 0:
+            raise RuntimeError(f"reference-tracer render exited with status {status}")
+
     def reflect(self, d: np.ndarray, n: np.ndarray) -> np.ndarray:
         """Mirror directions, shape (N, 3)."""
         return self._call(lambda: self._optics.reflect(self._in(d).T, self._in(n).T).T)
