@@ -688,3 +688,56 @@ def _other_profile(light: dict) -> dict:
         half = float(light["angle"]) / 2.0
         return {**out, "profile": "povray", "radius": half, "falloff": half}
     return {**out, "profile": "chapter", "angle": 2.0 * float(light.get("falloff", 45.0))}
+
+
+# Reach: a camera inside glass, a grid light of more than 16 points (docs/render-checks.md,
+# "Rule coverage")
+
+class CameraOutsideMedia(Perturbed):
+    """Starts every camera ray in air, wherever the eye is (the solids containing the
+    camera ignored: ``reference_tracer.media.Media.starting`` returns empty stacks)."""
+
+    name = "perturbed: camera rays start in air"
+    caught_by = frozenset({"render_camera_in_glass"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.Media.starting
+
+        def in_air(self_, point, n):
+            stack, depth = original(self_, point, n)
+            return np.full_like(stack, -1), np.zeros_like(depth)
+
+        media.Media.starting = in_air
+        try:
+            yield
+        finally:
+            media.Media.starting = original
+
+
+class GridCapped(_SceneEdit):
+    """A grid light of more than ``cap`` points rendered with ``n2`` cut to
+    ``cap // n1`` (a fixed buffer of ``cap`` light points)."""
+
+    caught_by = frozenset({"render_grid_light"})
+
+    def __init__(self, cap: int = 16) -> None:
+        super().__init__()
+        self.cap = cap
+        self.name = f"perturbed: grid lights capped at {cap} points"
+
+    def edit(self, sc: dict) -> dict:
+        lights = []
+        for light in sc.get("lights", []):
+            g = light.get("grid")
+            if g is not None and g[0] * g[1] > self.cap:
+                light = {**light, "grid": [g[0], max(1, self.cap // g[0])]}
+            lights.append(light)
+        return {**sc, "lights": lights}
+
+
+def reach_controls() -> list[Any]:
+    """The controls of the reach checks (camera in glass, grid lights over 16 points)."""
+    return [CameraOutsideMedia(), GridCapped(16)]

@@ -1,0 +1,116 @@
+"""A camera inside a transparent medium: primary rays start in the medium of the eye.
+
+The camera sits inside a clear slab of "water" (index n_w, faces x = −2 and x = 3, 1000
+wide in y and z) and looks along +x through a clear glass slab (index n_g, x ∈ [1, 2])
+immersed in it, then out of the water's face x = 3 toward an emitting plane x = 5 of
+radiance E that fills everything beyond. Both are clear (``kt = 1``, ``kr = 0``: no
+Fresnel, a sharp switch), the field of view is under 90° each way, so every camera ray
+crosses the three faces x = 1, 2, 3 in turn (|d_y|, |d_z| < d_x). The faces are parallel,
+so n·sin θ is conserved across them (Snell, docs/chapter-formulas.md §11): entering the
+denser glass and leaving it back into water never reflect totally, and the ray leaves the
+water iff ``n_w sin θ0 < 1``, with cos θ0 = d_x:
+
+    lit iff ``d_x > √(1 − 1/n_w²)``   (exact),
+
+and a lit ray lands on the emitter: the pixel is E. Every other ray is totally reflected
+at x = 3; with ``max_depth = 4`` (camera ray, three refractions) its next crossing is past
+the limit and neither solid has local shading: the pixel is 0. The image is a lit disc of
+angular radius asin(1/n_w) about the view axis on black.
+
+A renderer that starts camera rays in air wherever the eye is enters the glass from "air"
+(sin θ1 = sin θ0/n_g instead of n_w sin θ0/n_g); back in the water the ray has
+n_w sin θ2 = sin θ0 < 1 and it always leaves: the whole image is lit. Only pixels whose
+whole footprint lies on one side of the predicted boundary (every 8-neighbour's centre on
+the same side) are judged, so a centre-sampling and an area-averaging renderer are judged
+alike. Pass: every judged pixel within :func:`._imaging.pixel_tolerance` of E or 0, for
+(n_w, n_g) = (2, 2.5) and (1.6, 1.9) (disc radii 0.64 and 0.89 of the half-width).
+Skips where the adapter declares ``render_limits["fresnel_free_glass"]`` (as
+:mod:`.render_tir_edge`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import scenes
+from ..protocol import Subject
+from ..registry import SkipCheck, check
+from ..results import Outcome, combine
+from ._imaging import View, pixel_tolerance, render_all
+from .render_image_output import scene_result
+from .render_weights import per_channel
+
+W = H = 48
+#: (n_water, n_glass)
+INDICES = ((2.0, 2.5), (1.6, 1.9))
+VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 84.0)
+#: The water slab holding the eye (x ∈ [−2, 3]) and the glass slab in it (x ∈ [1, 2]).
+WATER = ((0.5, 0.0, 0.0), (5.0, 1000.0, 1000.0))
+GLASS = ((1.5, 0.0, 0.0), (1.0, 999.0, 999.0))
+EMITTER_X = 5.0
+E = (0.9, 0.7, 0.5)
+
+
+def scene(n_water: float, n_glass: float) -> dict:
+    """The eye inside the water slab, the glass slab in it, an emitting plane beyond."""
+    return scenes.scene(
+        VIEW.table(), scenes.image(W, H, max_depth=4),
+        {"glass": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_glass),
+         "water": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_water),
+         "emitter": scenes.material(list(E), ka=1.0)},
+        [scenes.box(list(WATER[0]), list(WATER[1]), "water"),
+         scenes.box(list(GLASS[0]), list(GLASS[1]), "glass"),
+         scenes.plane([EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
+        [scenes.ambient_light([1.0, 1.0, 1.0])])
+
+
+def margin(n: float) -> np.ndarray:
+    """``d_x − √(1 − 1/n²)`` (H, W) at the pixel centres for the water index ``n`` (> 0:
+    the ray leaves the water, lit)."""
+    d = VIEW.rays(W, H)
+    if np.any(np.abs(d[..., 1:]) >= d[..., :1]):  # pragma: no cover - a design guard
+        raise AssertionError("a camera ray meets a side face first")
+    return d[..., 0] - math.sqrt(1.0 - 1.0 / (n * n))
+
+
+def judged_mask(m: np.ndarray) -> np.ndarray:
+    """Pixels whose 8 neighbours' centres lie on their side of the boundary (H, W)."""
+    side = m > 0
+    pad = np.pad(side, 1, mode="edge")
+    same = np.ones_like(side)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            same &= pad[1 + di : 1 + di + H, 1 + dj : 1 + dj + W] == side
+    return same
+
+
+@check("render_camera_in_glass", "render", {"render"},
+       "the eye inside a clear water slab, looking through a glass slab in it: a camera ray "
+       "leaves the water iff d_x > √(1 − 1/n_w²) (lit disc of radius asin(1/n_w)), else it "
+       "reflects totally (black): camera rays start in the medium containing the eye")
+def render_camera_in_glass(s: Subject) -> Outcome:
+    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
+    if reason:
+        raise SkipCheck(reason)
+    imgs = render_all(s, {f"camera_in_glass_n{n:g}": scene(n, ng) for n, ng in INDICES})
+    parts, notes, per_scene = [], [], []
+    for n, _ in INDICES:
+        name = f"camera_in_glass_n{n:g}"
+        img, m = imgs[name], margin(n)
+        keep = judged_mask(m)
+        # lit iff the ray leaves the face (no TIR), docs/chapter-formulas.md §11
+        pred = np.where((m > 0)[..., None], np.asarray(E), 0.0)
+        err = np.where(keep[..., None], np.abs(img - pred), 0.0)
+        part = per_channel(s, f"render_camera_in_glass_n{n:g}", img, err,
+                           pixel_tolerance(s, pred), f"|pixel − prediction| (n_w = {n:g})",
+                           {"value": img, "predicted": pred})
+        parts.append(part)
+        per_scene.append(scene_result(name, part))
+        lit = img[..., 1] > 0.5 * E[1]
+        notes.append(f"n_w = {n:g}: {int(keep.sum())} px judged, {int(lit.sum())} lit vs "
+                     f"{int((m > 0).sum())} predicted")
+    out = combine(*parts, notes=notes)
+    out.scenes = per_scene
+    return out
