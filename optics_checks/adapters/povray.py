@@ -24,7 +24,8 @@ from . import reference_povray as bridge
 
 
 class PovrayAdapter:
-    """POV-Ray 3.7 as an :class:`optics_checks.protocol.Implementation` (``render`` only)."""
+    """POV-Ray 3.7 as an :class:`optics_checks.protocol.Implementation` (``render`` and its
+    own 16-bit file, ``render_png``)."""
 
     name = "povray"
     dtype = np.float64
@@ -43,3 +44,9 @@ class PovrayAdapter:
         if not bridge.povray_available():
             raise SkipCheck(bridge.install_hint())
         return bridge.render_sdl(bridge.export_sdl(scene_path, width, height), width, height)
+
+    def render_png(self, scene_path: str, width: int, height: int, path: str) -> None:
+        """POV-Ray's own output file of the scene (``+FN16 File_Gamma=1.0``), unread."""
+        if not bridge.povray_available():
+            raise SkipCheck(bridge.install_hint())
+        bridge.write_sdl_png(bridge.export_sdl(scene_path, width, height), width, height, path)

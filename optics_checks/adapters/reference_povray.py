@@ -55,6 +55,13 @@ def export_sdl(scene_path: str | Path, width: int, height: int) -> str:
                         f"{'; '.join(exc.problems)}") from None
 
 
+def write_sdl_png(sdl: str, width: int, height: int, path: str | Path) -> None:
+    """Render SDL headless (the command line of :func:`render_sdl`) to the PNG ``path``."""
+    from reference_tracer.povray import run
+
+    run.render_sdl(sdl, Path(path), width, height)
+
+
 def render_sdl(sdl: str, width: int, height: int) -> np.ndarray:
     """Render SDL headless (``-D -A +WT1 +FN16 File_Gamma=1.0``); the linear image (H, W, 3)."""
     from reference_tracer.povray import run

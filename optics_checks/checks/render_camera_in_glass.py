@@ -38,7 +38,7 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine
-from ._imaging import View, pixel_tolerance, render_all
+from ._imaging import View, convention, pixel_tolerance, render_all
 from .render_image_output import scene_result
 from .render_weights import per_channel
 
@@ -53,8 +53,9 @@ EMITTER_X = 5.0
 E = (0.9, 0.7, 0.5)
 
 
-def scene(n_water: float, n_glass: float) -> dict:
-    """The eye inside the water slab, the glass slab in it, an emitting plane beyond."""
+def scene(n_water: float, n_glass: float, filter_convention: str = "object") -> dict:
+    """The eye inside the water slab, the glass slab in it, an emitting plane beyond (clear
+    solids filter by 1 in either ``filter_convention``)."""
     return scenes.scene(
         VIEW.table(), scenes.image(W, H, max_depth=4),
         {"glass": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_glass),
@@ -63,7 +64,7 @@ def scene(n_water: float, n_glass: float) -> dict:
         [scenes.box(list(WATER[0]), list(WATER[1]), "water"),
          scenes.box(list(GLASS[0]), list(GLASS[1]), "glass"),
          scenes.plane([EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
-        [scenes.ambient_light([1.0, 1.0, 1.0])])
+        [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
 
 
 def margin(n: float) -> np.ndarray:
@@ -94,7 +95,8 @@ def render_camera_in_glass(s: Subject) -> Outcome:
     reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
     if reason:
         raise SkipCheck(reason)
-    imgs = render_all(s, {f"camera_in_glass_n{n:g}": scene(n, ng) for n, ng in INDICES})
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    imgs = render_all(s, {f"camera_in_glass_n{n:g}": scene(n, ng, conv) for n, ng in INDICES})
     parts, notes, per_scene = [], [], []
     for n, _ in INDICES:
         name = f"camera_in_glass_n{n:g}"

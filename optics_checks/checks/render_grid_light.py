@@ -36,7 +36,7 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine
-from ._imaging import View, pixel_tolerance, render_all
+from ._imaging import View, convention, pixel_tolerance, render_all
 from .render_image_output import scene_result
 from .render_penumbra import grid_weights
 from .render_weights import per_channel
@@ -55,10 +55,11 @@ FILTER_KT, FILTER_P = 0.7, (1.0, 0.5, 0.2)
 VIEW = View((0.0, 0.0, 1.5), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 80.0)
 
 
-def scene() -> dict:
-    """Floor, the opaque and the coloured rectangle at z = 2, the 3 × 16 grid light."""
+def scene(filter_convention: str = "object") -> dict:
+    """Floor, the opaque and the coloured rectangle at z = 2, the 3 × 16 grid light (a
+    rectangle is crossed once: the same filter in either ``filter_convention``)."""
     return scenes.scene(
-        VIEW.table(), scenes.image(W, H, max_depth=2),
+        VIEW.table(), scenes.image(W, H, max_depth=2, depth_convention="povray"),
         {"floor": scenes.material(list(FLOOR), kd=KD),
          "blocker": scenes.material([0.5, 0.5, 0.5], kd=0.5),
          "filter": scenes.material(list(FILTER_P), kt=FILTER_KT)},
@@ -68,7 +69,7 @@ def scene() -> dict:
          scenes.rectangle([FILTER_X, FILTER_Y, Z_MID], [10.0, 0.0, 0.0], [0.0, 10.0, 0.0],
                           "filter")],
         [scenes.window_grid_light(CENTRE.tolist(), AXIS1.tolist(), AXIS2.tolist(), GRID,
-                                  list(LIGHT))])
+                                  list(LIGHT))], filter_convention)
 
 
 def light_points() -> tuple[np.ndarray, np.ndarray]:
@@ -115,7 +116,8 @@ def render_grid_light(s: Subject) -> Outcome:
     reason = (getattr(s.impl, "render_limits", None) or {}).get("chapter_shading")
     if reason:
         raise SkipCheck(reason)
-    img = render_all(s, {"grid_light_3x16": scene()})["grid_light_3x16"]
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    img = render_all(s, {"grid_light_3x16": scene(conv)})["grid_light_3x16"]
     p = VIEW.floor_points(W, H).reshape(-1, 3)
     pts, w = light_points()
     pred = predicted(p, pts, w).reshape(H, W, 3)

@@ -52,6 +52,8 @@ from pathlib import Path
 import numpy as np
 import png
 
+from safe_io.read import read_bytes
+
 from .. import scenes
 from ..files import srgb, to_integers
 from ..protocol import ProtocolError, Subject
@@ -83,6 +85,20 @@ def _srgb_inverse(y: np.ndarray) -> np.ndarray:
     return np.where(y <= 0.04045, y / 12.92, ((y + 0.055) / 1.055) ** 2.4)
 
 
+def _half_distance(t: np.ndarray) -> np.ndarray:
+    """Distance of ``t`` from the nearest half step ``m + ½``."""
+    return np.abs(t - np.floor(t) - 0.5)
+
+
+def _clear(v: np.ndarray, designed: float = 0.001) -> np.ndarray:
+    """Whether ``v`` lies at least 0.03 steps from every half step of both encodings, but
+    for the designed ones (within ``designed`` steps of :data:`NEAR_HALF_16` or
+    :data:`NEAR_HALF_8` from a half in one of them)."""
+    d16, d8 = _half_distance(v * 65535), _half_distance(srgb(v) * 255)
+    far16, far8 = d16 >= NEAR_HALF_16 - designed, d8 >= NEAR_HALF_16 - designed
+    return far16 & far8
+
+
 def patch_values(seed: int = 23) -> np.ndarray:
     """The (ROWS, COLS, 3) linear values of the patches (see the module docstring)."""
     n = ROWS * COLS * 3
@@ -95,12 +111,15 @@ def patch_values(seed: int = 23) -> np.ndarray:
                             _srgb_inverse((steps8 + 0.5 + NEAR_HALF_8) / 255)])
     exact = np.array([0.0, 1.0, 1.0 / 65535, 0.5, 0.25, 4096.0 / 65535])
     over = np.array([1.0 + 2.0**-20, 1.001, 1.25, 1.5, 2.0, 3.0, 7.0])
-    vals = np.unique(np.concatenate([near16, near8, exact]))
+    vals = np.unique(np.concatenate([near16, near8]))
+    # each near one encoding's half steps, none near the other's
+    vals = np.concatenate([vals[_clear(vals)], exact])
     fill = n - vals.size - over.size
     if fill < 0:
         raise ValueError(f"{vals.size + over.size} designed values for {n} channels")
-    # the rest: uniform in [0, 1), distinct from the designed ones
-    vals = rng.permutation(np.concatenate([vals, rng.uniform(0.0, 1.0, fill)]))
+    # the rest: uniform in [0, 1), as far from a half step as the designed ones
+    cand = rng.uniform(0.0, 1.0, 4 * fill)
+    vals = rng.permutation(np.concatenate([vals, cand[_clear(cand, 0.0)][:fill]]))
     # each value above 1 in a pixel of its own, beside two below 1 (clip per channel vs hue)
     slot = np.zeros((ROWS * COLS, 3), dtype=bool)
     pix = rng.choice(ROWS * COLS, over.size, replace=False)
@@ -162,10 +181,17 @@ def allowed(values: np.ndarray, bits: int, curve, u: float
     return pred, other, at_half
 
 
+#: Largest image file read: 16-bit RGB of the patch wall is ~9 kB uncompressed.
+MAX_FILE_BYTES = 1 << 20
+
+
 def decode(path: Path) -> tuple[np.ndarray, dict]:
-    """Raw integers (H, W, planes) and pypng's info dict of a PNG file."""
+    """Raw integers (H, W, planes) and pypng's info dict of a PNG file (at most
+    :data:`MAX_FILE_BYTES`)."""
+    data = read_bytes(path, f"the image file {path.name}", max_bytes=MAX_FILE_BYTES,
+                      error=ProtocolError)
     try:
-        w, h, rows, info = png.Reader(filename=str(path)).read()
+        w, h, rows, info = png.Reader(bytes=data).read()
         a = np.vstack([np.asarray(r, dtype=np.int64) for r in rows])
     except Exception as exc:  # pypng's FormatError family, zlib errors
         raise ProtocolError(f"the image file is not a readable PNG ({type(exc).__name__}: "
