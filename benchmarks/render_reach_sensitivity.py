@@ -1,0 +1,115 @@
+"""Smallest detected perturbation of the image-output and reach checks (docs/render-checks.md).
+
+Each sweep is a wrong implementation parametrised by an amount δ (an encoder of
+:class:`optics_checks.controls.WrongEncoding`, or a perturbed reference renderer of
+:mod:`optics_checks.adapters.reference_perturbed`) and the one check meant to catch it;
+the amount is bisected on a log scale between a passing and a failing one, to a factor
+2^¼ (the check's verdict is assumed monotonic in δ, as each sweep is built to be).
+
+Usage::
+
+    nice -n 10 python benchmarks/render_reach_sensitivity.py [--sweeps NAME,NAME]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from optics_checks import controls, run_checks  # noqa: E402
+from optics_checks.adapters import reference_perturbed as rp  # noqa: E402
+from optics_checks.files import srgb  # noqa: E402
+
+
+def _encoder(**rule) -> object:
+    return type("Swept", (controls.WrongEncoding,), rule)()
+
+
+def _srgb_exponent(delta: float) -> Callable:
+    def curve(v):
+        v = np.maximum(v, 0.0)
+        return np.where(v <= 0.0031308, 12.92 * v,
+                        1.055 * np.power(v, 1.0 / (2.4 * (1.0 + delta))) - 0.055)
+    return staticmethod(curve)
+
+
+#: name -> (check, perturbation text, δ -> implementation)
+SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
+    "png_gamma": ("render_png_encoding", "16-bit file holds x^(1/(1 + δ))",
+                  lambda d: _encoder(curve=staticmethod(
+                      lambda v, d=d: np.power(np.maximum(v, 0.0), 1.0 / (1.0 + d))))),
+    "png_scale": ("render_png_encoding", "codes x·65535·(1 + δ)",
+                  lambda d: _encoder(scale=1.0 + d)),
+    "png_rounding": ("render_png_encoding", "floor(x·65535 + ½ − δ)",
+                     lambda d: _encoder(offset=0.5 - d)),
+    "preview_exponent": ("render_preview_encoding", "sRGB exponent 2.4·(1 + δ)",
+                         lambda d: _encoder(output="preview", curve=_srgb_exponent(d))),
+    "preview_scale": ("render_preview_encoding", "codes sRGB(x)·255·(1 + δ)",
+                      lambda d: _encoder(output="preview", scale=1.0 + d,
+                                         curve=staticmethod(srgb))),
+    "camera_medium_index": ("render_camera_in_glass", "every relative index × (1 + δ)",
+                            lambda d: rp.EtaScaled(1.0 + d)),
+    "grid_filter_kt": ("render_grid_light", "kt × (1 + δ)",
+                       lambda d: rp.FieldPerturbed("materials", "kt", d)),
+    "grid_axis1": ("render_grid_light", "window axis1 × (1 + δ)",
+                   lambda d: rp.FieldPerturbed("lights.window", "axis1", d)),
+    "grid_light_colour": ("render_grid_light", "light colour × (1 + δ)",
+                          lambda d: rp.FieldPerturbed("lights.window", "color", d)),
+}
+
+
+def fails(check: str, impl: object) -> bool:
+    (r,) = run_checks(impl, [check])
+    return not r.ok
+
+
+def smallest(check: str, make: Callable[[float], object], lo: float = 1e-9,
+             hi: float = 1.0) -> tuple[float | None, float | None]:
+    """(largest passed, smallest failed) amounts, a factor 2^¼ apart (None: not bracketed)."""
+    if not fails(check, make(hi)):
+        return hi, None
+    if fails(check, make(lo)):
+        return None, lo
+    while math.log2(hi / lo) > 0.25:
+        mid = math.sqrt(lo * hi)
+        if fails(check, make(mid)):
+            hi = mid
+        else:
+            lo = mid
+    return lo, hi
+
+
+def _fmt(x: float | None) -> str:
+    return "—" if x is None else f"{x:.2g}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sweeps", default=",".join(SWEEPS), help="comma-separated sweep names")
+    args = ap.parse_args(argv)
+    names = [n.strip() for n in args.sweeps.split(",") if n.strip()]
+    bad = [n for n in names if n not in SWEEPS]
+    if bad:
+        print(f"render_reach_sensitivity.py: unknown sweep {bad[0]!r} (known: "
+              f"{', '.join(SWEEPS)})", file=sys.stderr)
+        return 2
+    print("| check | perturbation | smallest detected δ | largest passed δ |")
+    print("|---|---|---|---|")
+    for n in names:
+        check, text, make = SWEEPS[n]
+        passed, failed = smallest(check, make)
+        print(f"| `{check}` | {text} | {_fmt(failed)} | {_fmt(passed)} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
