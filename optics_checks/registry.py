@@ -64,6 +64,9 @@ CHECK_MODULES = (
     "optics_checks.checks.render_weights",
     "optics_checks.checks.render_combined",
     "optics_checks.checks.render_area_light",
+    "optics_checks.checks.render_camera_in_glass",
+    "optics_checks.checks.render_grid_light",
+    "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )
 
