@@ -495,7 +495,9 @@ class OneBounceTooFew(_WrappedRender):
     caught_by = frozenset({"render_tir_prism", "mirrors_image_count", "render_recursion_depth",
                            "render_reflection_direction",
                            # shading checks (docs/render-checks.md): one level is all they use
-                           "render_mirror_weight", "render_transmission_filter"})
+                           "render_mirror_weight", "render_transmission_filter",
+                           # the eye in water: three refractions are all it has
+                           "render_camera_in_glass"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -514,7 +516,8 @@ class MirroredCamera(_WrappedRender):
                            "render_reflection_direction", "render_recursion_depth",
                            "render_highlight_position", "render_tir_edge",
                            # shading checks with an off-centre prediction
-                           "render_highlight_lobe", "render_area_light"})
+                           "render_highlight_lobe", "render_area_light",
+                           "render_grid_light"})  # its filter covers x > 0.6 only
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

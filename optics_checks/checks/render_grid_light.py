@@ -23,8 +23,11 @@ A ray from floor point p to light point q crosses z = 2 at (p + q)/2, so in clos
 The camera looks straight down at the floor between the rectangles and the floor from
 below them (z = 1.5), where it sees only the floor; every floor point's visibility is a
 step function of p, so pixels whose footprint straddles a step (any of the 48 shadow
-boundaries within 0.75 px of the footprint) are not judged. Pass: every judged pixel
-within :func:`._imaging.pixel_tolerance`. Skips where the adapter declares
+boundaries crossing the footprint: its four corners see different points) are not
+judged. Inside a judged footprint the shading varies smoothly, so a centre sample and a
+box average differ by at most |C − B|, estimated in closed form by a 4×4 midpoint mean
+(:func:`box_allowance`). Pass: every judged pixel within
+:func:`._imaging.pixel_tolerance` + that allowance. Skips where the adapter declares
 ``render_limits["chapter_shading"]``.
 """
 
@@ -84,29 +87,56 @@ def light_points() -> tuple[np.ndarray, np.ndarray]:
 
 def predicted(p: np.ndarray, pts: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Values (M, 3) at floor points p (M, 3) (the module docstring's formula)."""
-    s = (Z_MID - p[:, 2:3]) / (pts[None, :, 2] - p[:, 2:3])  # (M, N): where z = Z_MID
-    cx = p[:, :1] + s * (pts[None, :, 0] - p[:, :1])
-    cy = p[:, 1:2] + s * (pts[None, :, 1] - p[:, 1:2])
-    opaque = cx < OPAQUE_X
-    filt = (cx > FILTER_X) & (cy > FILTER_Y)
-    t = np.where(opaque[..., None], 0.0,
-                 np.where(filt[..., None], FILTER_KT * np.asarray(FILTER_P), 1.0))
-    vis = np.einsum("n,mnc->mc", w, t)
+    vis = np.einsum("n,mnc->mc", w, _transmit(p, pts))
     wc = CENTRE - p
     cos = np.maximum(0.0, wc[:, 2] / np.linalg.norm(wc, axis=1))  # N·ŵ_centre, N = +z
     # kd·P·C·max(0, N·L̂)·V, docs/chapter-formulas.md §2
     return KD * np.asarray(FLOOR) * np.asarray(LIGHT) * cos[:, None] * vis
 
 
-def judged_mask(p: np.ndarray, pts: np.ndarray, reach: float) -> np.ndarray:
-    """Floor points (M,) no shadow boundary of any light point comes within ``reach``."""
-    s = (Z_MID - p[:, 2:3]) / (pts[None, :, 2] - p[:, 2:3])
+def _offsets(fractions: np.ndarray) -> np.ndarray:
+    """Floor offsets (K, 3) of the points at pixel fractions (K, 2) (x right, y up, in
+    pixels) from a pixel's centre: the floor is parallel to the image plane, so the map
+    from pixel to floor is affine with the footprint as its scale."""
+    _, right, up = VIEW.basis()
+    fp = VIEW.footprint(W, H)
+    return fp * (fractions[:, :1] * right + fractions[:, 1:] * up)
+
+
+def _transmit(p: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """T (M, N, 3) of the shadow ray from each floor point to each light point."""
+    s = (Z_MID - p[:, 2:3]) / (pts[None, :, 2] - p[:, 2:3])  # where it crosses z = Z_MID
     cx = p[:, :1] + s * (pts[None, :, 0] - p[:, :1])
     cy = p[:, 1:2] + s * (pts[None, :, 1] - p[:, 1:2])
-    # a crossing within reach·s of an edge: the shadow edge within reach of p
-    near = ((np.abs(cx - OPAQUE_X) < reach * s) | (np.abs(cx - FILTER_X) < reach * s)
-            | ((cx > FILTER_X - reach * s) & (np.abs(cy - FILTER_Y) < reach * s)))
-    return ~near.any(axis=1)
+    opaque = cx < OPAQUE_X
+    filt = (cx > FILTER_X) & (cy > FILTER_Y)
+    return np.where(opaque[..., None], 0.0,
+                    np.where(filt[..., None], FILTER_KT * np.asarray(FILTER_P), 1.0))
+
+
+def judged_mask(p: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Pixels (M,) whose whole footprint sees every light point alike: each shadow edge
+    on the floor is a straight line and the filter's region a quadrant, so the four
+    corners of the footprint agreeing is enough."""
+    corners = _offsets(np.array([[-0.5, -0.5], [0.5, -0.5], [-0.5, 0.5], [0.5, 0.5]]))
+    first = _transmit(p + corners[0], pts)
+    same = np.ones(len(p), dtype=bool)
+    for c in corners[1:]:
+        same &= np.all(_transmit(p + c, pts) == first, axis=(1, 2))
+    return same
+
+
+def box_allowance(p: np.ndarray, pts: np.ndarray, w: np.ndarray, centre: np.ndarray
+                  ) -> np.ndarray:
+    """``16/15·|centre − B₄|`` (M, 3): B₄ the 4×4 midpoint mean of the prediction over
+    the footprint. The shading varies smoothly inside a judged footprint, so a centre
+    sample and a box average differ by |C − B|, and the midpoint rule's error is a 16th
+    of it (h² convergence): the allowance covers any estimator between the two."""
+    k = (np.arange(4) + 0.5) / 4 - 0.5
+    fx, fy = np.meshgrid(k, k)
+    offs = _offsets(np.stack([fx.ravel(), fy.ravel()], axis=1))
+    b4 = np.mean([predicted(p + o, pts, w) for o in offs], axis=0)
+    return 16.0 / 15.0 * np.abs(centre - b4)
 
 
 @check("render_grid_light", "render", {"render"},
@@ -120,11 +150,12 @@ def render_grid_light(s: Subject) -> Outcome:
     img = render_all(s, {"grid_light_3x16": scene(conv)})["grid_light_3x16"]
     p = VIEW.floor_points(W, H).reshape(-1, 3)
     pts, w = light_points()
-    pred = predicted(p, pts, w).reshape(H, W, 3)
-    # a footprint is ~1 px: nothing within 0.75 px of a shadow edge (on the floor)
-    keep = judged_mask(p, pts, 0.75 * VIEW.footprint(W, H)).reshape(H, W)
+    flat = predicted(p, pts, w)
+    pred = flat.reshape(H, W, 3)
+    keep = judged_mask(p, pts).reshape(H, W)
     err = np.where(keep[..., None], np.abs(img - pred), 0.0)
-    part = per_channel(s, "render_grid_light", img, err, pixel_tolerance(s, pred),
+    bound = pixel_tolerance(s, pred) + box_allowance(p, pts, w, flat).reshape(H, W, 3)
+    part = per_channel(s, "render_grid_light", img, err, bound,
                        "|pixel − kd·P·C·cos·V|", {"value": img, "predicted": pred})
     filtered = keep & (np.abs(pred[..., 2] / np.maximum(pred[..., 0], 1e-300)
                               - FLOOR[2] * LIGHT[2] / (FLOOR[0] * LIGHT[0])) > 1e-6)
