@@ -159,3 +159,9 @@ def test_mitsuba_skips_the_new_checks_with_reasons():
     assert "lacks render_png" in got["render_png_encoding"].message
     assert "Fresnel" in got["render_camera_in_glass"].message
     assert "chapter shading" in got["render_grid_light"].message
+
+
+@pytest.mark.parametrize("k", [2, 4])
+def test_area_averaging_renderer_passes_the_reach_checks(k):
+    for r in run_checks(rp.Supersampled(k, centred=True), REACH):
+        assert r.status == "passed", (r.name, r.message)
