@@ -45,7 +45,8 @@ EYE = (1.0, -8.0, 2.5)
 PEAK = (0.3479666653066142, -0.7311511827357724, 0.5868024776868925)
 VIEW = View(EYE, PEAK, (0.0, 0.0, 1.0), 6.0)
 KS = 0.9
-EXPONENTS = (10.0, 40.0)
+#: 12.5 is not an integer: an exponent evaluated by repeated squaring must not truncate it.
+EXPONENTS = (10.0, 40.0, 12.5)
 #: Pixels fitted: value above this share of the brightest, and not next to a miss.
 LEVEL = 0.02
 #: Sub-samples per axis of the closed-form box-filtered lobe. A k × k midpoint grid has
