@@ -30,7 +30,7 @@ result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key` b
 Usage::
 
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
-        [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--full]
+        [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
 """
 
 from __future__ import annotations
@@ -138,12 +138,19 @@ def reached(m: Mutant, lines: dict[str, set[int]]) -> bool:
     return m.line in lines.get(m.file, set())
 
 
-def score(results: list[dict], equivalent: set[int]) -> dict:
+def score(results: list[dict], equivalent: set[int], accuracy: frozenset[int] = frozenset()
+          ) -> dict:
     """The engine's score with the survivors whose ids are in ``equivalent`` argued
-    equivalent (every other survivor live); ``non_equivalent`` is its denominator, and
-    the score is None (valid JSON) when that is 0."""
-    rows = [{**r, "verdict": ("equivalent" if r["id"] in equivalent else "live")
-             if r["status"] == "survived" else ""} for r in results]
+    equivalent, those in ``accuracy`` accuracy-only (they stay in the denominator), every
+    other survivor live; ``non_equivalent`` is the denominator, and the score is None
+    (valid JSON) when that is 0."""
+    def verdict(r: dict) -> str:
+        if r["status"] != "survived":
+            return ""
+        return ("equivalent" if r["id"] in equivalent else
+                "accuracy" if r["id"] in accuracy else "live")
+
+    rows = [{**r, "verdict": verdict(r)} for r in results]
     sc = mutation.score(rows)
     return {**sc, "score": sc["score"] if sc["denominator"] else None,
             "non_equivalent": sc["denominator"]}
@@ -167,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--ids", help="comma-separated mutant ids (overrides --max)")
     ap.add_argument("--equivalent", default="", help="ids argued equivalent")
+    ap.add_argument("--accuracy", default="",
+                    help="ids argued accuracy-only (a change of roundings only)")
     ap.add_argument("--list", action="store_true")
     ap.add_argument("--json", metavar="FILE")
     ap.add_argument("--full", action="store_true",
@@ -177,8 +186,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
+        accuracy = frozenset(int(i) for i in args.accuracy.split(",") if i.strip())
     except ValueError:
-        print("mutation_render.py: --ids and --equivalent must be integers", file=sys.stderr)
+        print("mutation_render.py: --ids and --equivalent must be integers, as must "
+              "--accuracy", file=sys.stderr)
         return 2
     mutants = enumerate_mutants()
     chosen = ([m for m in mutants if m.id in want] if want is not None
@@ -211,24 +222,29 @@ def main(argv: list[str] | None = None) -> int:
                   f"{'  (unreached)' if not row['reached'] else ''}  "
                   f"{' '.join(row['killed_by'][:4])}", flush=True)
             if args.json:  # after every mutant: a stopped run keeps its results
-                _write(args.json, len(mutants), results, equivalent)
-    summary = score(results, equivalent)
-    reached_only = score([r for r in results if r["reached"]], equivalent)
+                _write(args.json, len(mutants), results, equivalent, accuracy)
+    summary = score(results, equivalent, accuracy)
+    reached_only = score([r for r in results if r["reached"]], equivalent, accuracy)
     print(f"\n{len(chosen)} sampled of {len(mutants)} mutation points; all sampled: "
           f"{summary}; reached only: {reached_only}")
     for r in results:
         if r["status"] == "survived":
-            print(f"  survived {r['id']}: {r['file']}:{r['line']} {r['function']} {r['kind']} "
-                  f"{r['before']} -> {r['after']}{' (unreached)' if not r['reached'] else ''}")
+            tag = ("equivalent" if r["id"] in equivalent else
+                   "accuracy" if r["id"] in accuracy else "live")
+            print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
+                  f"{r['kind']} {r['before']} -> {r['after']}"
+                  f"{' (unreached)' if not r['reached'] else ''}")
     if args.json:
-        _write(args.json, len(mutants), results, equivalent)
+        _write(args.json, len(mutants), results, equivalent, accuracy)
     return 0
 
 
-def _write(path: str, points: int, results: list[dict], equivalent: set[int]) -> None:
+def _write(path: str, points: int, results: list[dict], equivalent: set[int],
+           accuracy: frozenset[int]) -> None:
     Path(path).write_text(json.dumps({
-        "profile": PROFILE.name, "points": points, "summary": score(results, equivalent),
-        "reached_summary": score([r for r in results if r["reached"]], equivalent),
+        "profile": PROFILE.name, "points": points,
+        "summary": score(results, equivalent, accuracy),
+        "reached_summary": score([r for r in results if r["reached"]], equivalent, accuracy),
         "results": results}, indent=1), encoding="utf-8")
 
 
