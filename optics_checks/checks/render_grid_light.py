@@ -37,9 +37,10 @@ import numpy as np
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
 from ._imaging import View, convention, pixel_tolerance, render_all
+from .render_highlight import require_chapter_shading
 from .render_image_output import scene_result
 from .render_penumbra import grid_weights
 from .render_weights import per_channel
@@ -143,9 +144,7 @@ def box_allowance(p: np.ndarray, pts: np.ndarray, w: np.ndarray, centre: np.ndar
        "a 3 × 16 grid light (48 points) behind an opaque edge and a coloured filter: every "
        "pixel = kd·P·C·cos·Σ w_q T(q), the grid's weighted visibility with the filter colour")
 def render_grid_light(s: Subject) -> Outcome:
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("chapter_shading")
-    if reason:
-        raise SkipCheck(reason)
+    require_chapter_shading(s)
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     img = render_all(s, {"grid_light_3x16": scene(conv)})["grid_light_3x16"]
     p = VIEW.floor_points(W, H).reshape(-1, 3)
