@@ -120,6 +120,12 @@ class NaNs:
     def render(self, path, w, h):
         return np.full((h, w, 3), np.nan)
 
+    def render_png(self, path, w, h, out):  # the image files' NaN: bytes that are no PNG
+        with open(out, "wb") as f:
+            f.write(b"nan")
+
+    render_preview = render_png
+
     def intersect(self, shape, o, d):
         return np.full(len(o), np.nan)
 
