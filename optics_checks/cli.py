@@ -50,6 +50,12 @@ def _parser() -> argparse.ArgumentParser:
                      help="where failing render checks save their image and diagnostic PNG "
                           "(with --report: REPORT/artifacts; default: a new temporary "
                           "directory)")
+    run.add_argument("--fail-fast", action="store_true",
+                     help="stop at the first check that fails or errors (the checks not run "
+                          "are left out of the table and outputs; exit status 1)")
+    run.add_argument("--first", metavar="NAMES", action="append", default=None,
+                     help="run these selected checks (or groups) first, in the registry's "
+                          "order; with --fail-fast, the ones likeliest to fail")
     run.add_argument("--seeds", metavar="N,N,…",
                      help="seed set of the statistical checks, as many seeds as their own "
                           "(default 1,2,3,4); printed in each failure's reproduce command")
@@ -172,6 +178,9 @@ def _run(args: argparse.Namespace, started: float) -> int:
 
     try:
         checks = select(args.only)
+        if args.first:  # a stable reorder: the named checks first, the rest as they were
+            first = {c.name for c in select(args.first)}
+            checks = sorted(checks, key=lambda c: c.name not in first)
     except KeyError as exc:
         return _error(exc.args[0])
     try:
@@ -205,7 +214,14 @@ def _run(args: argparse.Namespace, started: float) -> int:
                 return _error(f"bad --impl {show(args.impl)}: {one_line(exc)}")
             print(f"optics-checks: {len(checks)} checks on {subject.name}, in a child process "
                   "(one line per check as it finishes)", file=sys.stderr, flush=True)
-            results = [runner.run(c) for c in checks]
+            results = []
+            for c in checks:
+                results.append(runner.run(c))
+                if args.fail_fast and not results[-1].ok:
+                    print(f"optics-checks: --fail-fast: stopped after {c.name} "
+                          f"({results[-1].status}); {len(checks) - len(results)} checks not "
+                          "run", file=sys.stderr, flush=True)
+                    break
             check_seconds = time.perf_counter() - started
             title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
                      f"{', '.join(sorted(subject.capabilities))})")
@@ -242,6 +258,8 @@ def _reproduce(args: argparse.Namespace) -> list[str]:
     cmd = ["optics-checks", "run", "--impl", args.impl]
     for item in args.only or ():
         cmd += ["--only", item]
+    if getattr(args, "fail_fast", False):
+        cmd += ["--fail-fast"]
     if args.seeds is not None:
         cmd += ["--seeds", args.seeds]
     return cmd
