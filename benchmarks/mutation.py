@@ -24,7 +24,15 @@ in place and cannot sample by file. This engine:
   of points (largest remainders), seeded;
 * each mutant is one change written into a temporary copy of the package put first on
   ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never modified), and
-  judged by one fresh killer process: killed when it exits non-zero or times out;
+  judged by one fresh killer process: killed when it exits non-zero (a failing or erroring
+  check, or a crash of the checks' child, which the run reports as an error) or when the
+  whole killer exceeds ``--timeout`` (a mutant that hangs the suite is caught by it);
+* **cheap kills, exact answers**: the default killer runs with ``--fail-fast`` (it stops
+  at the first failing check) and ``--first`` (the checks likeliest to kill a mutant of
+  that file run first: :attr:`Profile.first`, plus the checks that killed earlier mutants
+  of the same file in this run). Neither changes which checks a survivor must pass — a
+  survivor still runs all of them — so killed/survived is the answer of the whole run;
+  ``killed_by`` names only the first failing check;
 * **verdicts**: a survivor is *live* unless :data:`VERDICTS` classifies it, by a stable
   key, as ``equivalent`` (argued exact: the same values on every input) or
   ``accuracy`` (an accuracy-only change inside the suite's bound, with its measured size).
@@ -92,13 +100,43 @@ class Profile:
     killer: tuple[str, ...] = KILLER
     snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
     exclude: frozenset[str] = frozenset()
+    first: tuple[tuple[str, str], ...] = ()
 
+    def killer_for(self, m: Mutant, learned: Sequence[str] = ()) -> tuple[str, ...]:
+        """The killer of mutant ``m``: :attr:`killer`, plus ``--first`` naming the checks
+        likeliest to kill it (:attr:`first` entries whose file prefix ``m.file`` starts
+        with, and ``learned``: checks that killed earlier mutants of the same file). Only
+        the order changes: the same checks run, so the answer is the same."""
+        names = [n for prefix, ns in self.first if m.file.startswith(prefix)
+                 for n in ns.split(",")] + list(learned)
+        return (*self.killer, "--first", ",".join(dict.fromkeys(names))) if names \
+            else self.killer
+
+
+#: With ``--fail-fast`` a killed mutant costs the checks up to its first failure; the
+#: checks likeliest to fail for each file run first (:attr:`Profile.first`). A survivor
+#: still runs every check.
+FAST_KILLER = (*KILLER, "--fail-fast")
+
+_SHAPE_FIRST = "intersections,batch_intersect,stability_sphere,stability_cylinder_cone," \
+    "stability_torus"
 
 FUNCTIONS = Profile(
     "functions", PACKAGE,
     ("optics.py", "roots.py", "sampling.py", "vec.py", "lights/attenuation.py",
      *(f"shapes/{p.name}" for p in sorted((PACKAGE / "shapes").glob("*.py"))
-       if p.name not in ("__init__.py", "base.py"))))
+       if p.name not in ("__init__.py", "base.py"))),
+    killer=FAST_KILLER,
+    first=(("optics.py", "reflection,snell,tir,energy,batch_reflect,batch_refract,"
+                         "batch_fresnel,stability_refraction,stability_fresnel"),
+           ("roots.py", "roots,stability_quadratic,stability_quartic,batch_solve_quadratic,"
+                        "batch_solve_quartic"),
+           ("sampling.py", "sampling_jacobian,sampling_deterministic,sampling_sensitive,"
+                           "batch_sample_sphere,sampling"),
+           ("vec.py", "batch_normalize,stability_vectors,reflection"),
+           ("lights/attenuation.py", "render_attenuation_fit,render_attenuation_bounded,"
+                                     "render_inverse_square_cosine"),
+           ("shapes/", _SHAPE_FIRST)))
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
@@ -352,6 +390,11 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     return "killed", seconds, failing
 
 
+def _is_check(failing: list[str]) -> bool:
+    """True when ``failing`` names checks (not the last line of a crash)."""
+    return bool(failing) and all(f.isidentifier() for f in failing)
+
+
 def stratified_sample(mutants: list[Mutant], count: int, seed: int,
                       package: Path = PACKAGE, minimum: int = 0) -> list[Mutant]:
     """``count`` distinct mutants drawn from every file in proportion to its points
@@ -429,13 +472,19 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
                   "first", file=sys.stderr)
             return 2
 
+        learned: dict[str, list[str]] = {}  # file -> checks that killed its mutants
+
         def one(m: Mutant) -> dict:
             work = works.get()
             target = work / profile.package.name / m.file
             original = target.read_text(encoding="utf-8")
             target.write_text(mutated_source(m, profile.package), encoding="utf-8")
             try:
-                status, secs, failing = run_killer(work, timeout, profile.killer)
+                status, secs, failing = run_killer(
+                    work, timeout, profile.killer_for(m, learned.get(m.file, ())))
+                if status == "killed" and _is_check(failing):
+                    learned.setdefault(m.file, []).extend(
+                        f for f in failing if f not in learned[m.file])
             finally:
                 target.write_text(original, encoding="utf-8")
                 works.put(work)
