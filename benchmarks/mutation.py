@@ -390,6 +390,50 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     return "killed", seconds, failing
 
 
+def executed_lines(profile: Profile = FUNCTIONS, only: Sequence[str] | None = None
+                   ) -> dict[str, set[int]]:
+    """Lines of the profile's files executed by one in-process run of the checks
+    (``only``: a selection as ``--only`` takes it; default every default check) on the
+    unmutated reference, traced in those files' frames only."""
+    from optics_checks import run_checks
+    from optics_checks.adapters.reference import ReferenceAdapter
+
+    files = {str((profile.package / rel).resolve()): rel for rel in profile.files}
+    hit: dict[str, set[int]] = {rel: set() for rel in profile.files}
+
+    def tracer(frame, event, arg):
+        rel = files.get(frame.f_code.co_filename)
+        if rel is None:
+            return None
+        if event == "line":
+            hit[rel].add(frame.f_lineno)
+        return tracer
+
+    import threading
+
+    sys.settrace(tracer)
+    threading.settrace(tracer)
+    try:
+        results = run_checks(ReferenceAdapter(), only)
+    finally:
+        sys.settrace(None)
+        threading.settrace(None)  # type: ignore[arg-type]
+    bad = [r.name for r in results if not r.ok]
+    if bad:
+        raise RuntimeError(f"the unmutated reference fails {bad}")
+    return hit
+
+
+def unreached(m: Mutant, lines: dict[str, set[int]]) -> bool:
+    """Whether no line of the mutation point's extent ever executes in a function body:
+    then the mutant computes exactly what the original does on every check's input (it
+    survives without a run). Module and class bodies run at import: always reached."""
+    if m.function == "<module>":
+        return False
+    span = range(m.line, max(m.line, m.end_line) + 1)
+    return not any(i in lines.get(m.file, set()) for i in span)
+
+
 def _is_check(failing: list[str]) -> bool:
     """True when ``failing`` names checks (not the last line of a crash)."""
     return bool(failing) and all(f.isidentifier() for f in failing)

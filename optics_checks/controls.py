@@ -457,6 +457,104 @@ RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, Fi
                            FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic)
 
 
+# Shadow-query controls (``occluded``, the ``shadow_segments`` check): the reference's own
+# query with one wrong shortcut layered on top.
+
+
+class PlaneCullAbsolute(ReferenceAdapter):
+    """A plane's half-space cull that counts every point within ``threshold`` scene units
+    of the plane as on the light's side (a fixed distance where the sign is meant): the
+    segments from just behind the plane to a light in front of it come out clear."""
+
+    name = "control: plane cull within a fixed distance"
+    caught_by = frozenset({"shadow_segments"})
+    threshold = 1.0
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        centre, radius = np.asarray(light[0], dtype=np.float64), float(light[1])
+        for shape in shapes:
+            if shape["shape"] != "plane":
+                continue
+            n = np.asarray(shape["normal"], dtype=np.float64)
+            n = n / np.linalg.norm(n)
+            off = float(n @ np.asarray(shape["point"], dtype=np.float64))
+            s_l, s_p = float(n @ centre) - off, np.asarray(points) @ n - off
+            near = np.abs(s_p) <= self.threshold
+            out = out & ~(near & (((s_l > radius) & (s_p < 0)) | ((s_l < -radius) & (s_p > 0))))
+        return out
+
+
+class TorusEndsOutsideClear(ReferenceAdapter):
+    """A torus certificate "both ends outside the tube, so the segment misses it" (true
+    of a convex solid, false of a torus): segments through the tube come out clear."""
+
+    name = "control: torus clear when both ends are outside"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        for shape in shapes:
+            if shape["shape"] != "torus":
+                continue
+            c = np.asarray(shape["center"], dtype=np.float64)
+            a = np.asarray(shape["axis"], dtype=np.float64)
+            a = a / np.linalg.norm(a)
+
+            def core(x, c=c, a=a, shape=shape):
+                q = np.asarray(x) - c
+                z = q @ a
+                rho = np.linalg.norm(q - z[:, None] * a, axis=1)
+                return np.hypot(rho - shape["major_radius"], z)
+
+            r = shape["minor_radius"]
+            out = out & ~((core(points) > r) & (core(ends) > r))
+        return out
+
+
+#: The shadow-query controls, for parametrised tests.
+SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear)
+
+
+class FibonacciWrongRatio(ReferenceAdapter):
+    """A "Fibonacci" light lattice stepping y by ``frac(1/ratio)`` with ratio (2 + √5)/2
+    instead of the golden ratio (1 + √5)/2: still a well-spread lattice."""
+
+    name = "control: Fibonacci lattice with the wrong ratio"
+    caught_by = frozenset({"light_points_fibonacci"})
+    ratio = (2.0 + 5.0 ** 0.5) / 2.0
+
+    def light_points(self, n, strategy, seed):
+        if strategy != "fibonacci":
+            return super().light_points(n, strategy, seed)
+        i = np.arange(n)
+        pts = np.stack(((i + 0.5) / n, np.mod(i / self.ratio, 1.0)), axis=1)
+        return np.mod(pts + np.random.default_rng(seed).random(2), 1.0)
+
+
+class StratifiedSharedJitter(ReferenceAdapter):
+    """Stratified light points with one jitter for both axes of a cell (x and y offsets
+    equal): one point per cell still, but the points of each cell lie on its diagonal."""
+
+    name = "control: stratified light points with a shared jitter"
+    caught_by = frozenset({"light_points_stratified"})
+
+    def light_points(self, n, strategy, seed):
+        if strategy != "stratified":
+            return super().light_points(n, strategy, seed)
+        a = int(np.floor(np.sqrt(n)))
+        while n % a:
+            a -= 1
+        b = n // a
+        i, j = np.divmod(np.arange(n), b)
+        jitter = np.random.default_rng(seed).random(n)
+        return np.stack(((i + jitter) / a, (j + jitter) / b), axis=1)
+
+
+#: The light-point controls, for parametrised tests.
+LIGHT_POINT_NEGATIVE_CONTROLS = (FibonacciWrongRatio, StratifiedSharedJitter)
+
+
 # Render-level negative controls: the reference renderer, wrapped so that one piece of
 # physics is wrong. Each edits the scene file it receives into a temporary file (or the
 # image it returns) and lists in ``caught_by`` the render checks that must fail.
@@ -525,7 +623,8 @@ class InverseLinearFalloff(_WrappedRender):
 
     name = "control: inverse-linear falloff"
     caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit",
-                           "render_area_light"})  # its sphere light is attenuated [0.5, 0, 0.5]
+                           "render_area_light",  # its sphere light is attenuated [0.5, 0, 0.5]
+                           "render_attenuation_mixed"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_inverse_linear
@@ -533,8 +632,28 @@ class InverseLinearFalloff(_WrappedRender):
         return self.edited(inner, scene_path, width, height, with_inverse_linear)
 
 
+class LinearDroppedWithQuadratic(_WrappedRender):
+    """Drops the linear attenuation constant of a light that also has a quadratic one
+    (each term alone is right: only their sum is wrong)."""
+
+    name = "control: linear attenuation dropped beside quadratic"
+    caught_by = frozenset({"render_attenuation_mixed"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            for light in sc.get("lights", []):
+                att = light.get("attenuation")
+                if att and att[1] and att[2]:
+                    light["attenuation"] = [att[0], 0.0, att[2]]
+            return sc
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
 #: The wrong renderers, for parametrised tests of the ``render`` group.
 RENDER_NEGATIVE_CONTROLS = (OneBounceTooFew, MirroredCamera, InverseLinearFalloff)
+#: Render controls of the function-level issue's checks (tested in their own module).
+ATTENUATION_NEGATIVE_CONTROLS = (LinearDroppedWithQuadratic,)
 
 
 # --- Caustic negative controls (docs/caustics.md §8) ------------------------------------------

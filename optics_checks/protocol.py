@@ -43,7 +43,7 @@ import numpy as np
 #: Capability names, one per protocol function.
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
                 "intersect", "intersect_spawned", "solve_quadratic", "solve_quartic",
-                "normalize")
+                "normalize", "occluded", "light_points")
 #: Capabilities an implementation *declares* (a true attribute) rather than provides as a
 #: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
 DECLARED_CAPABILITIES = ("robustness",)
@@ -164,6 +164,36 @@ class Implementation(Protocol):
         the larger of the point's largest coordinate and the shape's largest parameter:
         4.5e-13·P in float64, 1.2e-4·P in float32); ``stability_self_intersection`` tests
         shells down to twice that.
+        """
+        ...
+
+    def occluded(self, shapes: list[dict], points: np.ndarray, ends: np.ndarray,
+                 light: tuple) -> np.ndarray:
+        """Whether the open segment from each of ``points`` (N, 3) to its end in ``ends``
+        (N, 3) crosses the surface of any of ``shapes`` (all opaque): a shadow ray's
+        question, bool (N,).
+
+        Every end lies in the ball ``light = (centre (3,), radius)`` of a spherical light
+        toward which the segments go; an implementation may use it to cull (as renderers
+        test bounds or half-spaces before roots), and any such shortcut must give the
+        answer of the exact segment. The points lie on no surface, and
+        ``shadow_segments`` judges only segments whose exact crossings are farther than
+        ``4096·u·P`` from both ends and from each other (``P`` the scene's largest
+        coordinate or parameter): elsewhere the answer is free.
+        """
+        ...
+
+    def light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """The ``n`` points (n, 2) in ``[0, 1)²`` where a multi-point light of the chapter
+        places its samples (docs/chapter-formulas.md §10), drawn with ``seed``:
+
+        * ``"fibonacci"``: the Fibonacci lattice ``((i + ½)/n, frac(i/φ))``, φ the golden
+          ratio, under one random toroidal (Cranley–Patterson) shift, any order;
+        * ``"stratified"``: one point per cell of the ``a × b`` grid, ``a`` the largest
+          divisor of ``n`` not above √n, ``b = n/a``, at independent uniform offsets in
+          each axis.
+
+        Checked by ``light_points_fibonacci`` and ``light_points_stratified``.
         """
         ...
 
@@ -376,6 +406,20 @@ class Subject:
                           directions: np.ndarray) -> np.ndarray:
         return _scalars(self.impl.intersect_spawned(shapes, surface, points, directions),
                         len(points), "intersect_spawned")
+
+    def occluded(self, shapes: list[dict], points: np.ndarray, ends: np.ndarray,
+                 light: tuple) -> np.ndarray:
+        out = np.asarray(self.impl.occluded(shapes, points, ends, light))
+        if out.shape != (len(points),) or out.dtype != np.bool_:
+            raise ProtocolError(f"occluded: expected bool of shape ({len(points)},), got "
+                                f"{out.dtype} {out.shape}")
+        return out
+
+    def light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        out = _floats(self.impl.light_points(n, strategy, seed), "light_points")
+        if out.shape != (n, 2):
+            raise ProtocolError(f"light_points: expected shape ({n}, 2), got {out.shape}")
+        return out
 
     def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
         return _roots(self.impl.solve_quadratic(coeffs), len(coeffs), 2, "solve_quadratic")

@@ -119,6 +119,43 @@ class ReferenceAdapter:
             return t + self._vec.dot(o - p0, d)
         return self._call(run)
 
+    def occluded(self, shapes: list[dict], points: np.ndarray, ends: np.ndarray,
+                 light: tuple) -> np.ndarray:
+        """The tracer's own shadow query: a world of the opaque ``shapes``
+        (``World``, linear scan), its per-point culling toward the light's ball
+        (``World.occluder_masks``: bounding cones, ``Shape.may_shadow``) and its
+        transmittance along each segment (``Shape.occludes``/``clears`` certificates,
+        then roots); occluded where no light gets through."""
+        from reference_tracer.scene import parse_scene
+        from reference_tracer.world import World
+
+        objects = [dict(s, material="opaque") for s in shapes]
+        scene = parse_scene({
+            "camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "up": [0, 1, 0]},
+            "image": {"width": 1, "height": 1, "precision": self._precision},
+            "materials": {"opaque": {"color": [1, 1, 1]}}, "objects": objects})
+        world = World(scene)
+        p, q = self._in(points).T, self._in(ends).T
+        centre, radius = self._in(light[0]).reshape(3, 1), float(light[1])
+
+        def run():
+            v = q - p
+            length = self._vec.norm(v)
+            d = v / length
+            n = p.shape[1]
+            masks, crossed = (world.occluder_masks(p, centre, radius,
+                                                   own=np.full(n, -1),
+                                                   side=np.zeros(n, dtype=np.int8))
+                              if world.shadow_culling else (None, None))
+            return world.transmittance(p, d, length, scene.filter_mode, masks, crossed)[0]
+        return self._call(run) == 0.0
+
+    def light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """A multi-point light's unit-square points (``reference_tracer.sampling.
+        square_points``), seeded."""
+        return self._call(self._sampling.square_points, int(n), strategy,
+                          np.random.default_rng(seed))
+
     def solve_quadratic(self, coeffs: np.ndarray) -> np.ndarray:
         """Real roots (N, 2) of ``a t² + b t + c`` (``reference_tracer.roots.quadratic``)."""
         c = self._in(coeffs)

@@ -17,7 +17,10 @@ class TorusOracle(ShapeOracle):
               "minor_radius": "length"}
     spawn_points = 1  # the quartic oracle is the slowest
 
-    def crossings(self, shape, o, d):
+    def quartic(self, shape, o, d) -> tuple[list, object]:
+        """Coefficients (highest degree first, leading 1) of the quartic in ``t`` whose
+        real roots are the crossings of ``o + t d`` (``d`` unit, mp), and the scale
+        ``1 + |o − c|`` of its roots."""
         c, ax = vec(shape["center"]), vunit(vec(shape["axis"]))
         big, small = mpf(float(shape["major_radius"])), mpf(float(shape["minor_radius"]))
         e1, e2 = basis(ax)
@@ -30,7 +33,13 @@ class TorusOracle(ShapeOracle):
         coeffs = [mpf(1), 4 * e, 4 * e * e + 2 * kk - 4 * big * big * (v[0] ** 2 + v[1] ** 2),
                   4 * e * kk - 8 * big * big * (x[0] * v[0] + x[1] * v[1]),
                   kk * kk - 4 * big * big * (x[0] ** 2 + x[1] ** 2)]
-        scale = 1 + vnorm(x)
+        return coeffs, 1 + vnorm(x)
+
+    def crossings(self, shape, o, d):
+        c, ax = vec(shape["center"]), vunit(vec(shape["axis"]))
+        big = mpf(float(shape["major_radius"]))
+        oc = vsub(o, c)
+        coeffs, scale = self.quartic(shape, o, d)
         out = []
         for z in mpmath.polyroots(coeffs[::-1], maxsteps=3000, extraprec=600, asc=True):
             if abs(mpmath.im(z)) <= mpf(10) ** (-30) * scale:

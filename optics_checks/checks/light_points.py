@@ -1,0 +1,117 @@
+"""Where a multi-point light puts its samples: the protocol's ``light_points``.
+
+A multi-point light's image is an average over its points, so a point set that is
+merely "spread out" renders plausibly whatever its construction; these checks assert
+the construction the protocol states (docs/function-checks.md §6):
+
+* ``light_points_fibonacci`` — closed form, every point: the x coordinates are ``n``
+  points ``1/n`` apart (mod 1), and stepping from a point to the next in x steps y by
+  ``frac(1/φ) = φ − 1`` (mod 1) for all but the one wrap of the cycle, whose step is
+  ``frac(−(n − 1)/φ)``; a toroidal shift changes neither. Tolerance ``64·u·(1 + n)``
+  (``i/φ`` has magnitude up to n before its fractional part is taken).
+* ``light_points_stratified`` — exactly one point per cell of the ``a × b`` grid, and
+  the in-cell offsets of the two axes independent: Pearson's r of the x and y offsets
+  over 4096 points (``scipy.stats.pearsonr``, two-sided), failing below p = 1e-6 per
+  seed (a shared jitter gives r = 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import stats
+
+from ..protocol import Subject
+from ..registry import check
+from ..results import Outcome
+
+#: φ − 1 = frac(1/φ), the Fibonacci lattice's step in y (docs/chapter-formulas.md §10).
+STEP = (5.0 ** 0.5 - 1.0) / 2.0
+FIB_SIZES = (1, 2, 3, 13, 89, 100, 610, 1000)
+SEEDS = (1, 2, 3)
+STRAT_SIZES = (1, 7, 12, 64, 4096)
+P_FLOOR = 1e-6
+
+
+def _circular(d: np.ndarray) -> np.ndarray:
+    """Distance of ``d`` to 0 on the unit circle (mod 1)."""
+    d = np.mod(d, 1.0)
+    return np.minimum(d, 1.0 - d)
+
+
+def _inside(pts: np.ndarray) -> bool:
+    return bool(np.all(np.isfinite(pts)) and np.all(pts >= 0.0) and np.all(pts < 1.0))
+
+
+@check("light_points_fibonacci", "lights", {"light_points"},
+       "Fibonacci light points: x steps of 1/n and y steps of frac(1/φ) between x-neighbours "
+       "(one wrap step frac(−(n−1)/φ)), under any toroidal shift, n = 1..1000, 3 seeds")
+def light_points_fibonacci(s: Subject) -> Outcome:
+    worst, bound, bad, cases = 0.0, 0.0, None, 0
+    for n in FIB_SIZES:
+        tol = 64.0 * s.u * (1.0 + n)
+        for seed in SEEDS:
+            pts = s.light_points(n, "fibonacci", seed)
+            cases += n
+            if not _inside(pts):
+                return Outcome(False, float("inf"), tol, {"n": n, "seed": seed},
+                               cases, f"n = {n}, seed {seed}: a point outside [0, 1)²")
+            order = np.argsort(pts[:, 0], kind="stable")
+            x, y = pts[order, 0], pts[order, 1]
+            nxt = np.roll(np.arange(n), -1)
+            ex = _circular(x[nxt] - x - 1.0 / n) if n > 1 else np.zeros(1)
+            ey = _circular(y[nxt] - y - STEP)
+            # one pair of the cycle is the wrap from i = n − 1 back to i = 0
+            wrap = int(np.argmax(ey)) if n > 1 else 0
+            ew = _circular(y[nxt[wrap]] - y[wrap] + (n - 1) * STEP)
+            ey[wrap] = ew
+            err = float(max(ex.max(), ey.max()))
+            if err / tol > (worst / bound if bound else -1.0):
+                worst, bound = err, tol
+                bad = {"n": n, "seed": seed, "x_step_error": float(ex.max()),
+                       "y_step_error": float(ey.max())}
+    passed = worst <= bound
+    msg = (f"worst step error {worst:.3g} (bound {bound:.3g}) at n = {bad['n']}, seed "
+           f"{bad['seed']}" if bad else "")
+    if not passed:
+        msg += ": not the Fibonacci lattice ((i + ½)/n, frac(i/φ)) under a toroidal shift"
+    return Outcome(passed, worst, bound, None if passed else bad, cases, msg)
+
+
+def grid_shape(n: int) -> tuple[int, int]:
+    """``(a, b)``: ``a`` the largest divisor of ``n`` not above √n, ``b = n/a``."""
+    a = int(np.floor(np.sqrt(n)))
+    while n % a:
+        a -= 1
+    return a, n // a
+
+
+@check("light_points_stratified", "lights", {"light_points"},
+       "stratified light points: exactly one point per cell of the a×b grid (n = 1..4096), "
+       "x and y offsets independent (Pearson r, p ≥ 1e-6 per seed over 4096 points)")
+def light_points_stratified(s: Subject) -> Outcome:
+    cases, p_min, bad = 0, 1.0, None
+    for n in STRAT_SIZES:
+        a, b = grid_shape(n)
+        for seed in SEEDS:
+            pts = s.light_points(n, "stratified", seed)
+            cases += n
+            if not _inside(pts):
+                return Outcome(False, float("inf"), 0.5, {"n": n, "seed": seed}, cases,
+                               f"n = {n}, seed {seed}: a point outside [0, 1)²")
+            i, j = np.floor(pts[:, 0] * a), np.floor(pts[:, 1] * b)
+            counts = np.bincount((i * b + j).astype(np.int64), minlength=n)
+            if counts.size != n or np.any(counts != 1):
+                empty = int(np.sum(counts[:n] == 0))
+                return Outcome(False, float(empty), 0.5, {"n": n, "seed": seed, "grid":
+                                                          [a, b], "empty_cells": empty},
+                               cases, f"n = {n}, seed {seed}: {empty} of the {a}×{b} cells "
+                               "empty (not one point per cell)")
+            if n >= 1024:
+                r, p = stats.pearsonr(pts[:, 0] * a - i, pts[:, 1] * b - j)
+                if p < p_min:
+                    p_min, bad = float(p), {"n": n, "seed": seed, "r": float(r), "p": float(p)}
+    passed = p_min >= P_FLOOR
+    msg = f"one point per cell; smallest independence p = {p_min:.3g}"
+    if not passed:
+        msg += f" (r = {bad['r']:.3g}): the x and y offsets are not independent"
+    return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)

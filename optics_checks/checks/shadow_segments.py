@@ -1,0 +1,243 @@
+"""Shadow queries: is the segment from a point to a spherical light's sample blocked?
+
+Renderers answer a shadow ray with shortcuts before any root: a cull of the shapes whose
+bounds or half-space cannot reach the light (the reference's ``Plane.may_shadow`` and
+bounding cones), and certificates that decide a segment without the roots (the torus's
+``occludes``/``clears``). None of them shows in a nearest-hit query, so this check asks
+the protocol's ``occluded`` directly and judges every answer against the exact segment:
+
+* plane: the light's ball wholly on one side, points on both sides at distances 1e-6..10
+  of the scene's scale (a cull that trusts the wrong side, or a fixed distance, fails);
+* torus: points in the hole (in and out of the tube's slab), above it, around it and
+  inside the tube, toward balls in the hole, in the tube, beside and above it, so that
+  every certificate branch (outside the slab, the hole's tangent line, the pieces) runs;
+* sphere and box: the bounding-cone cull, with balls beside, behind and around them;
+
+at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
+(docs/verification-methods.md), for the torus the quartic's mp coefficients solved by
+``numpy.roots`` (LAPACK's companion eigenvalues) and polished by Newton in mp. A segment
+is judged only where every crossing is farther than ``4096·u·P`` from both ends and from
+any other crossing, and no complex pair of the torus quartic lies that near the real axis
+(a near tangency): there the answer is free.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import mpmath
+import numpy as np
+from mpmath import mp, mpf
+
+from .. import shapes as oracles
+from ..exact import vec, vnorm, vsub, vunit
+from ..protocol import Subject, round_to
+from ..registry import SkipCheck, check
+from ..results import Outcome
+
+SCALES = (0.01, 1.0, 100.0)
+#: Free band around the ends and tangencies, in units of ``u·P``.
+FREE_ULPS = 4096.0
+#: Working digits of the oracle (coefficients, polishing).
+DPS = 30
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+def _in_ball(rng: np.random.Generator, n: int, centre, radius: float) -> np.ndarray:
+    """``n`` points uniform in the ball (radius shrunk by 1e-3: strictly inside)."""
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return np.asarray(centre) + d * (0.999 * radius * rng.random((n, 1)) ** (1 / 3))
+
+
+def _plane_cases(s: float, rng) -> list[tuple]:
+    n = _unit([0.2, -0.3, 0.9])
+    c = np.array([0.1, 0.2, -0.1]) * s
+    shape = {"shape": "plane", "point": c.tolist(), "normal": n.tolist()}
+    t1 = _unit(np.cross(n, [1.0, 0.0, 0.0]))
+    t2 = np.cross(n, t1)
+    radius = 0.3 * s
+    out = []
+    for side in (1.0, -1.0):
+        centre = c + side * (radius + 0.5 * s) * n + 0.4 * s * t1
+        pts = []
+        for k in (1e-6, 1e-3, 0.1, 0.5, 0.9, 2.0, 10.0):
+            for sign in (1.0, -1.0):
+                for _ in range(3):
+                    a, b = rng.uniform(-2, 2, 2) * s
+                    pts.append(c + sign * k * s * n + a * t1 + b * t2)
+        pts = np.array(pts)
+        out.append((shape, pts, _in_ball(rng, len(pts), centre, radius), centre, radius))
+    return out
+
+
+def _torus_cases(s: float, rng) -> list[tuple]:
+    ax = _unit([0.3, 0.2, 0.9])
+    c = np.array([0.2, -0.1, 0.3]) * s
+    big, small = 1.0 * s, 0.35 * s
+    shape = {"shape": "torus", "center": c.tolist(), "axis": ax.tolist(),
+             "major_radius": big, "minor_radius": small}
+    e1 = _unit(np.cross(ax, [1.0, 0.0, 0.0]))
+    e2 = np.cross(ax, e1)
+
+    def at(rho, z, phi):
+        return c + rho * (np.cos(phi) * e1 + np.sin(phi) * e2) + z * ax
+
+    def points(n):
+        out = []
+        while len(out) < n:
+            kind = rng.integers(5)
+            phi = rng.uniform(0, 2 * np.pi)
+            if kind == 0:  # in the hole, in the slab
+                rho, z = rng.uniform(0, big - small) , rng.uniform(-small, small)
+            elif kind == 1:  # above or below the tube
+                rho, z = rng.uniform(0, 1.6 * big), rng.choice((-1, 1)) * rng.uniform(
+                    small, 2 * small)
+            elif kind == 2:  # around it
+                rho, z = rng.uniform(big + small, 2 * big), rng.uniform(-2 * small, 2 * small)
+            elif kind == 3:  # inside the tube
+                rho, z = big + rng.uniform(-0.9, 0.9) * small, rng.uniform(-0.4, 0.4) * small
+            else:  # anywhere near
+                rho, z = rng.uniform(0, 2 * big), rng.uniform(-2 * small, 2 * small)
+            core = np.hypot(rho - big, z)
+            if abs(core - small) > 1e-3 * small:  # on no surface
+                out.append(at(rho, z, phi))
+        return np.array(out)
+
+    balls = [(at(0.2 * big, 0.5 * small, 0.3), 0.1 * s),           # in the hole
+             (at(big - small - 0.05 * s, -0.3 * small, 1.0), 0.04 * s),  # by the inner wall
+             (at(big, 0.0, 2.0), 0.1 * s),                          # in the tube
+             (at(2.5 * big, 0.2 * small, 4.0), 0.3 * s),            # beside it
+             (at(0.5 * big, 3 * small, 5.0), 0.2 * s)]              # above it
+    return [(shape, points(16), _in_ball(rng, 16, centre, radius), centre, radius)
+            for centre, radius in balls]
+
+
+def _bounded_cases(s: float, rng) -> list[tuple]:
+    shapes = [{"shape": "sphere", "center": [0.1 * s, -0.2 * s, 0.05 * s], "radius": 0.6 * s},
+              {"shape": "box", "center": [-0.1 * s, 0.1 * s, 0.0], "size": [0.9 * s, 0.5 * s,
+                                                                           0.7 * s]}]
+    out = []
+    for shape in shapes:
+        for centre, radius in (([2.0 * s, 0.3 * s, 0.1 * s], 0.4 * s),
+                               ([0.0, 0.0, 0.0], 0.1 * s),   # inside the solid
+                               ([-0.5 * s, 1.5 * s, 1.2 * s], 0.8 * s)):
+            pts = rng.uniform(-2.5, 2.5, size=(12, 3)) * s
+            out.append((shape, pts, _in_ball(rng, 12, centre, radius), np.array(centre),
+                        radius))
+    return out
+
+
+def _torus_crossings(shape: dict, o, d, band: float, size: float):
+    """Real crossings of the line (mp), and whether a complex pair lies near the real
+    axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
+    within ``4√(band·size)`` may be a miss by less than ``band`` (a near tangency: free)."""
+    coeffs, _ = oracles.oracle("torus").quartic(shape, o, d)
+    guess = np.roots([float(c) for c in coeffs])
+    ascending = coeffs[::-1]
+    near = 4.0 * (band * size) ** 0.5
+    real, tangent = [], False
+    for z in guess:
+        if abs(z.imag) > near:
+            continue  # far from the real axis: no crossing, no tangency
+        t, tiny = mpf(float(z.real)), mpf(10) ** (-DPS + 6)
+        converged = False
+        for _ in range(4):  # Newton polish in mp on the exact quartic (from ~1e-15)
+            f, df = mpmath.polyval(ascending, t, derivative=True, asc=True)
+            if df == 0:
+                break
+            step = f / df
+            t -= step
+            if abs(step) <= tiny * (1 + abs(t)):
+                converged = True
+                break
+        if not converged:
+            tangent = True  # Newton did not settle: a (near) double root
+            continue
+        real.append(t)
+    return real, tangent
+
+
+@functools.lru_cache(maxsize=2)
+def _table(dtype_name: str) -> list[dict]:
+    """Every case set, rounded to the dtype, with the oracle's verdict per segment
+    (True blocked, False clear, None free)."""
+    dt = np.dtype(dtype_name)
+    u = float(np.finfo(dt).eps) / 2
+    rng = np.random.default_rng(20261223)
+    out = []
+    for s in SCALES:
+        for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
+                                            + _bounded_cases(s, rng)):
+            shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
+                         float(round_to(dt, v)) if isinstance(v, float) else v)
+                     for k, v in shape.items()}
+            p, q = round_to(dt, p), round_to(dt, q)
+            centre = round_to(dt, centre)
+            radius = float(round_to(dt, radius))
+            # P: the scene's largest coordinate or parameter
+            size = max(float(np.max(np.abs(p))), float(np.max(np.abs(q))),
+                       *(float(np.max(np.abs(v))) for v in shape.values()
+                         if isinstance(v, list | float)))
+            band = FREE_ULPS * u * size
+            verdicts = [_exact(shape, p[i], q[i], band, size) for i in range(len(p))]
+            out.append({"shape": shape, "p": p, "q": q, "light": (centre, radius),
+                        "scale": s, "verdict": verdicts})
+    return out
+
+
+def _exact(shape: dict, p, q, band: float, size: float) -> bool | None:
+    """Whether the open segment p→q crosses the surface (mp), None where it is free."""
+    with mp.workdps(DPS):
+        o = vec(p)
+        v = vsub(vec(q), o)
+        length = vnorm(v)
+        d = vunit(v)
+        if shape["shape"] == "torus":
+            ts, tangent = _torus_crossings(shape, o, d, band, size)
+            if tangent:
+                return None
+        else:
+            ts = [t for t, _ in oracles.crossings(shape, o, d)]
+        ts = sorted(ts)
+        if any(abs(t) <= band or abs(t - length) <= band for t in ts):
+            return None
+        if any(b - a <= band for a, b in zip(ts, ts[1:], strict=False)):
+            return None
+        return any(0 < t < length for t in ts)
+
+
+@check("shadow_segments", "shadows", {"occluded"},
+       "occluded(shapes, p, q, light): plane, torus, sphere and box segments toward a "
+       "spherical light at scales 0.01, 1, 100, every cull and certificate branch, against "
+       "the exact segment (mpmath; torus: numpy.roots polished in mp)")
+def shadow_segments(s: Subject) -> Outcome:
+    wrong, judged, first = 0, 0, None
+    for b in _table(s.dtype.name):
+        try:
+            got = s.occluded([b["shape"]], b["p"], b["q"], b["light"])
+        except SkipCheck:
+            continue
+        want = np.array([v is True for v in b["verdict"]])
+        free = np.array([v is None for v in b["verdict"]])
+        bad = np.flatnonzero((got != want) & ~free)
+        judged += int((~free).sum())
+        wrong += bad.size
+        if bad.size and first is None:
+            i = int(bad[0])
+            first = {"shape": b["shape"], "scale": b["scale"], "p": b["p"][i].tolist(),
+                     "q": b["q"][i].tolist(), "light": [b["light"][0].tolist(),
+                                                        b["light"][1]],
+                     "occluded": bool(got[i]), "exact": bool(want[i])}
+    if not judged:
+        raise SkipCheck("no segment judged")
+    msg = (f"{wrong} of {judged} segments answered wrongly; first: {first['shape']['shape']} "
+           f"at scale {first['scale']} says {'blocked' if first['occluded'] else 'clear'}, "
+           f"the exact segment is {'blocked' if first['exact'] else 'clear'}"
+           if wrong else f"{judged} segments, every answer exact")
+    return Outcome(passed=wrong == 0, worst_error=float(wrong), bound=0.5,
+                   counterexample=first, cases=judged, message=msg)

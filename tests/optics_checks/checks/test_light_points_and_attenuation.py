@@ -1,0 +1,71 @@
+"""light_points_fibonacci, light_points_stratified and render_attenuation_mixed: the
+reference passes in both precisions, each control fails exactly its check, peers skip."""
+
+import numpy as np
+import pytest
+
+from optics_checks import controls, peers, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.adapters.reference32 import Reference32Adapter
+from optics_checks.checks import light_points as L
+
+CHECKS = ["lights", "render_attenuation_mixed", "render_attenuation_fit",
+          "render_inverse_square_cosine"]
+
+
+@pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter],
+                         ids=lambda c: c.__name__)
+def test_reference_passes_in_both_precisions(impl):
+    results = run_checks(impl(), CHECKS)
+    assert {r.name: r.message for r in results if r.status != "passed"} == {}
+
+
+@pytest.mark.parametrize("control", controls.LIGHT_POINT_NEGATIVE_CONTROLS
+                         + controls.ATTENUATION_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+def test_control_fails_exactly_its_checks(control):
+    results = run_checks(control(), CHECKS)
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by
+    assert all(r.status == "failed" for r in results if r.name in failed)
+
+
+@pytest.mark.parametrize("ratio", [1.6, 1.618, 1.61803398, 2.0])
+def test_fibonacci_ratio_caught_down_to_1e_8(ratio):
+    # the smallest detected perturbation: φ off by 1e-8 moves the y steps of n = 1000 by
+    # ~4e-6, far above the 6e-12 tolerance
+    impl = type("Ratio", (controls.FibonacciWrongRatio,), {"ratio": ratio})()
+    (res,) = run_checks(impl, ["light_points_fibonacci"])
+    assert res.status == "failed"
+
+
+def test_any_toroidal_shift_and_order_passes():
+    class Shuffled(ReferenceAdapter):
+        def light_points(self, n, strategy, seed):
+            pts = super().light_points(n, strategy, seed)
+            return pts[np.random.default_rng(seed + 7).permutation(n)]
+
+    (res,) = run_checks(Shuffled(), ["light_points_fibonacci"])
+    assert res.status == "passed", res.message
+
+
+def test_one_point_per_cell_is_asserted():
+    class TwoInACell(ReferenceAdapter):
+        def light_points(self, n, strategy, seed):
+            pts = super().light_points(n, strategy, seed)
+            if n > 1:
+                pts[1] = pts[0] * 0.999
+            return pts
+
+    (res,) = run_checks(TwoInACell(), ["light_points_stratified"])
+    assert res.status == "failed" and "empty" in res.message
+
+
+def test_grid_shape_is_the_largest_divisor_below_the_root():
+    assert [L.grid_shape(n) for n in (1, 7, 12, 64, 4096)] == [
+        (1, 1), (1, 7), (3, 4), (8, 8), (64, 64)]
+
+
+@pytest.mark.parametrize("peer", [peers.Textbook, peers.PbrtStyle], ids=lambda c: c.__name__)
+def test_peers_without_light_points_skip(peer):
+    results = run_checks(peer(), ["lights"])
+    assert all(r.status == "skipped" and "light_points" in r.message for r in results)

@@ -1,0 +1,85 @@
+"""shadow_segments: the protocol's ``occluded`` against the exact segment, its controls,
+its peers and its oracle."""
+
+import numpy as np
+import pytest
+from mpmath import mp
+
+from optics_checks import controls, peers, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.adapters.reference32 import Reference32Adapter
+from optics_checks.checks import shadow_segments as S
+from optics_checks.exact import vec, vunit
+from optics_checks.protocol import ProtocolError, Subject
+from optics_checks.shapes import crossings
+
+
+@pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter],
+                         ids=lambda c: c.__name__)
+def test_reference_passes_in_both_precisions(impl):
+    (res,) = run_checks(impl(), ["shadow_segments"])
+    assert res.status == "passed", res.message
+    assert res.cases > 500  # most segments are judged (few are near an end or a tangency)
+
+
+@pytest.mark.parametrize("control", controls.SHADOW_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+def test_shadow_control_fails_exactly_its_checks(control):
+    with np.errstate(all="ignore"):
+        results = run_checks(control(), ["shadows", "intersections", "batch_intersect"])
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by
+    assert all(r.status == "failed" for r in results if r.name in failed)
+
+
+@pytest.mark.parametrize("threshold", [1e-5, 1e-2, 1.0, 100.0])
+def test_plane_cull_caught_at_every_fixed_distance(threshold):
+    # the smallest detected perturbation: points 1e-6 scene units behind the plane
+    impl = type("Cull", (controls.PlaneCullAbsolute,), {"threshold": threshold})()
+    (res,) = run_checks(impl, ["shadow_segments"])
+    assert res.status == "failed"
+    assert res.counterexample["shape"]["shape"] == "plane"
+    assert res.counterexample["exact"] and not res.counterexample["occluded"]
+
+
+@pytest.mark.parametrize("peer", [peers.Textbook, peers.PbrtStyle], ids=lambda c: c.__name__)
+def test_peers_without_the_query_skip_with_the_reason(peer):
+    (res,) = run_checks(peer(), ["shadow_segments"])
+    assert res.status == "skipped" and "occluded" in res.message
+
+
+def test_a_non_boolean_answer_is_a_protocol_error():
+    class IntAnswer(ReferenceAdapter):
+        def occluded(self, shapes, points, ends, light):
+            return super().occluded(shapes, points, ends, light).astype(int)
+
+    b = S._table("float64")[0]
+    with pytest.raises(ProtocolError, match="occluded: expected bool"):
+        Subject(IntAnswer()).occluded([b["shape"]], b["p"], b["q"], b["light"])
+
+
+def test_plane_verdicts_follow_the_sign_rule():
+    # an independent closed form: the open segment crosses the plane iff its ends lie
+    # strictly on opposite sides
+    for b in S._table("float64"):
+        if b["shape"]["shape"] != "plane":
+            continue
+        n = np.asarray(b["shape"]["normal"]) / np.linalg.norm(b["shape"]["normal"])
+        off = n @ np.asarray(b["shape"]["point"])
+        sp, sq = b["p"] @ n - off, b["q"] @ n - off
+        for v, a, c in zip(b["verdict"], sp, sq, strict=True):
+            if v is not None:
+                assert v == (a * c < 0)
+
+
+def test_torus_fast_oracle_agrees_with_the_polyroots_crossings():
+    rng = np.random.default_rng(5)
+    shape = {"shape": "torus", "center": [0.1, 0.2, 0.3], "axis": [0.0, 0.6, 0.8],
+             "major_radius": 1.0, "minor_radius": 0.3}
+    with mp.workdps(S.DPS):
+        for _ in range(12):
+            o = vec(rng.uniform(-1.5, 1.5, 3).tolist())
+            d = vunit(vec(rng.normal(size=3).tolist()))
+            fast, tangent = S._torus_crossings(shape, o, d, 1e-12, 2.0)
+            slow = sorted(float(t) for t, _ in crossings(shape, o, d))
+            assert not tangent
+            assert np.allclose(sorted(float(t) for t in fast), slow, rtol=0, atol=1e-12)
