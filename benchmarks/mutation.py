@@ -118,8 +118,8 @@ class Profile:
 #: still runs every check.
 FAST_KILLER = (*KILLER, "--fail-fast")
 
-_SHAPE_FIRST = "intersections,batch_intersect,stability_sphere,stability_cylinder_cone," \
-    "stability_torus"
+_SHAPE_FIRST = "intersections,shadows,batch_intersect,stability_sphere," \
+    "stability_cylinder_cone,stability_torus"
 
 FUNCTIONS = Profile(
     "functions", PACKAGE,
@@ -131,11 +131,11 @@ FUNCTIONS = Profile(
                          "batch_fresnel,stability_refraction,stability_fresnel"),
            ("roots.py", "roots,stability_quadratic,stability_quartic,batch_solve_quadratic,"
                         "batch_solve_quartic"),
-           ("sampling.py", "sampling_jacobian,sampling_deterministic,sampling_sensitive,"
-                           "batch_sample_sphere,sampling"),
+           ("sampling.py", "lights,sampling_jacobian,sampling_deterministic,"
+                           "sampling_sensitive,batch_sample_sphere,sampling"),
            ("vec.py", "batch_normalize,stability_vectors,reflection"),
-           ("lights/attenuation.py", "render_attenuation_fit,render_attenuation_bounded,"
-                                     "render_inverse_square_cosine"),
+           ("lights/attenuation.py", "render_attenuation_mixed,render_attenuation_fit,"
+                                     "render_attenuation_bounded,render_inverse_square_cosine"),
            ("shapes/", _SHAPE_FIRST)))
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
@@ -390,50 +390,6 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     return "killed", seconds, failing
 
 
-def executed_lines(profile: Profile = FUNCTIONS, only: Sequence[str] | None = None
-                   ) -> dict[str, set[int]]:
-    """Lines of the profile's files executed by one in-process run of the checks
-    (``only``: a selection as ``--only`` takes it; default every default check) on the
-    unmutated reference, traced in those files' frames only."""
-    from optics_checks import run_checks
-    from optics_checks.adapters.reference import ReferenceAdapter
-
-    files = {str((profile.package / rel).resolve()): rel for rel in profile.files}
-    hit: dict[str, set[int]] = {rel: set() for rel in profile.files}
-
-    def tracer(frame, event, arg):
-        rel = files.get(frame.f_code.co_filename)
-        if rel is None:
-            return None
-        if event == "line":
-            hit[rel].add(frame.f_lineno)
-        return tracer
-
-    import threading
-
-    sys.settrace(tracer)
-    threading.settrace(tracer)
-    try:
-        results = run_checks(ReferenceAdapter(), only)
-    finally:
-        sys.settrace(None)
-        threading.settrace(None)  # type: ignore[arg-type]
-    bad = [r.name for r in results if not r.ok]
-    if bad:
-        raise RuntimeError(f"the unmutated reference fails {bad}")
-    return hit
-
-
-def unreached(m: Mutant, lines: dict[str, set[int]]) -> bool:
-    """Whether no line of the mutation point's extent ever executes in a function body:
-    then the mutant computes exactly what the original does on every check's input (it
-    survives without a run). Module and class bodies run at import: always reached."""
-    if m.function == "<module>":
-        return False
-    span = range(m.line, max(m.line, m.end_line) + 1)
-    return not any(i in lines.get(m.file, set()) for i in span)
-
-
 def _is_check(failing: list[str]) -> bool:
     """True when ``failing`` names checks (not the last line of a crash)."""
     return bool(failing) and all(f.isidentifier() for f in failing)
@@ -568,6 +524,46 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
     return 0
 
 
+def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
+          json_path: str | None = None) -> int:
+    """Combine the ``.jsonl`` rows of several runs over the same mutants: a mutant is
+    killed when any run killed it (each run's killer is a subset of the checks of the
+    whole suite, so a kill by any is a kill by the whole; a survivor must survive every
+    run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score."""
+    rows: dict[str, dict] = {}
+    for path in paths:
+        for line in Path(path).read_text(encoding="utf-8").splitlines():
+            if not line.strip():
+                continue
+            r = json.loads(line)
+            old = rows.get(r["key"])
+            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+                rows[r["key"]] = r
+            elif old["status"] == "survived" and r["status"] == "survived":
+                old["seconds"] = old["seconds"] + r["seconds"]
+    results = sorted(rows.values(), key=lambda r: r["id"])
+    for r in results:
+        if r["status"] == "survived":
+            r["verdict"], r["reason"] = VERDICTS.get(r["key"], ("live", ""))
+        else:
+            r["verdict"], r["reason"] = "", ""
+    sc = score(results)
+    ci = sc["ci95"]
+    print(f"merged {len(paths)} runs: {sc['killed']}/{sc['denominator']} killed "
+          f"({100 * sc['score']:.1f} %, 95 % CI {100 * ci[0]:.1f}–{100 * ci[1]:.1f} %) of "
+          f"{sc['sampled']}; {sc['equivalent']} equivalent, {sc['accuracy_only']} "
+          f"accuracy-only, {sc['live']} live" if ci else "no rows")
+    for r in results:
+        if r["status"] == "survived":
+            print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
+                  f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    if json_path:
+        Path(json_path).write_text(json.dumps({"profile": profile.name, "merged": list(paths),
+                                               "score": sc, "results": results}, indent=1),
+                                   encoding="utf-8")
+    return 0
+
+
 def print_list(chosen: list[Mutant], total: int) -> None:
     """``--list``: one line per chosen mutant, then the count."""
     for m in chosen:
@@ -586,7 +582,17 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--json", metavar="FILE", help="write every result as JSON")
     ap.add_argument("--jobs", type=int, default=1, help="killers run at a time")
+    ap.add_argument("--checks", metavar="NAMES",
+                    help="a killer of only these checks (comma-separated, as --only takes "
+                         "them): the delta run of checks added since a whole run")
+    ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
+                    help="print the score of runs combined (a mutant killed by any is "
+                         "killed) and exit; with --json, write the combined rows")
     args = ap.parse_args(argv)
+    if args.merge:
+        return merge(args.merge.split(","), profile, args.json)
+    if args.checks:
+        profile = dataclasses.replace(profile, killer=(*profile.killer, "--only", args.checks))
     mutants = enumerate_mutants(profile)
     if args.only:
         stems = {s.strip() for s in args.only.split(",") if s.strip()}
