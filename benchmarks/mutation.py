@@ -180,6 +180,36 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
         "dropped; zero-width set of rays on the rim, where hit or miss is free within the "
         "edge band"),
+    "shapes/disk.py:20:16-20:17:constant:1->2#0": (
+        "equivalent", "Disk.max_roots 1 → 2: the declared row count of roots(), read by no "
+        "code of reference_tracer or optics_checks (grep: only the pytest contract test "
+        "compares it with roots().shape); roots() still returns one row, so every value "
+        "the tracer computes is the same"),
+    "lights/attenuation.py:13:78-13:83:constant:False->True#0": (
+        "equivalent", "read_attenuation's vector read with magnitudes=True: adds the "
+        "generic [1e-30, 1e30] range test before the stricter [1e-12, 1e12] one of the "
+        "same function, so the same scenes are accepted and refused (exit status 2 either "
+        "way) and every image is the same; only the refusal's wording for a coefficient "
+        "beyond 1e30 changes"),
+    "shapes/torus.py:165:33-165:42:binop:Mult->Div#0": (
+        "equivalent", "clears: sure = r / 1e-6 instead of r·1e-6, a margin of 1e6·r: the "
+        "widened slab covers every segment near the torus, so the only segments still "
+        "declared clear are those missing the widened slab, a subset of those the "
+        "original clears; every other segment goes to the roots. The answers equal the "
+        "original's wherever the original certificate is right, which shadow_segments "
+        "checks against the exact segment (a certificate may only be more cautious)"),
+    "shapes/torus.py:194:13-194:42:binop:Add->Sub#0": (
+        "accuracy", "_pieces_clear: margin − 64ε·hi instead of + 64ε·hi: the rounding "
+        "allowance of ρ at the far end is subtracted, so a segment whose (ρ, z) box passes "
+        "within r + margin ± 128ε·t_max of the core point may be declared clear: a "
+        "tangency band of 128ε·t_max (2.8e-14·t_max in float64), inside the 4096u·P band "
+        "where shadow_segments leaves the answer free"),
+    "shapes/half_cylinder.py:107:17-107:31:dropcall:abs(x)->x#0": (
+        "accuracy", "_part: d_base = z + h/2 instead of |z + h/2|: differs only at points "
+        "below the base plane (outside the solid), where the base cap is chosen even if "
+        "another face is nearer; hit points are there only by rounding, so the choice "
+        "changes only within a few ulps of the base rim, where both faces meet and either "
+        "normal is the edge's (an edge band of the refined point's rounding, ~4ε·|p|)"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
