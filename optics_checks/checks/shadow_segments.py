@@ -11,6 +11,9 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
 * torus: points in the hole (in and out of the tube's slab), above it, around it and
   inside the tube, toward balls in the hole, in the tube, beside and above it, so that
   every certificate branch (outside the slab, the hole's tangent line, the pieces) runs;
+* torus, grazing: segments passing the tube within 1e-7 and 3e-7 of r outside or
+  inside its rims, and mid-plane chords just inside the outer equator (below the
+  certificates' 1e-6 margins and the cull's 1e-6 slack);
 * sphere and box: the bounding-cone cull, with balls beside, behind and around them;
 
 at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
@@ -117,6 +120,41 @@ def _torus_cases(s: float, rng) -> list[tuple]:
             for centre, radius in balls]
 
 
+#: Relative gaps of the torus's grazing segments: far above the free band (4096·u·P),
+#: below the certificates' own margins (1e-6 of r) and the cull's slack (1e-6).
+GRAZE = (1e-7, 3e-7)
+
+
+def _torus_grazing_cases(s: float) -> list[tuple]:
+    """Segments that pass the tube within ``GRAZE`` of its surface: along the axis just
+    outside and just inside the inner and outer rims (clear and blocked), and in the
+    mid-plane just inside the outer equator (a short chord: blocked), where a
+    certificate or a cull trusting a slack of 1e-6 goes wrong."""
+    ax = _unit([0.3, 0.2, 0.9])
+    c = np.array([0.2, -0.1, 0.3]) * s
+    big, small = 1.0 * s, 0.35 * s
+    shape = {"shape": "torus", "center": c.tolist(), "axis": ax.tolist(),
+             "major_radius": big, "minor_radius": small}
+    e1 = _unit(np.cross(ax, [1.0, 0.0, 0.0]))
+    e2 = np.cross(ax, e1)
+    p, q = [], []
+    for g in GRAZE:
+        for k, phi in enumerate((0.4, 1.9, 3.3, 5.0)):
+            radial = np.cos(phi) * e1 + np.sin(phi) * e2
+            for rho in (big + small * (1 + g), big - small * (1 + g),   # miss by g·r
+                        big + small * (1 - g), big - small * (1 - g)):  # clip the rim
+                sign = 1.0 if k % 2 else -1.0
+                p.append(c + rho * radial - sign * 2 * small * ax)
+                q.append(c + rho * radial + sign * 2 * small * ax)
+            # mid-plane chord just inside the outer equator: from far to far
+            t = np.cross(ax, radial)
+            d_perp = (big + small) * (1 - g)
+            p.append(c + d_perp * radial - 3 * big * t)
+            q.append(c + d_perp * radial + 3 * big * t)
+    # one ball holding every end (the culls then pass them all to the certificates)
+    return [(shape, np.array(p), np.array(q), c, 4.0 * big)]
+
+
 def _bounded_cases(s: float, rng) -> list[tuple]:
     shapes = [{"shape": "sphere", "center": [0.1 * s, -0.2 * s, 0.05 * s], "radius": 0.6 * s},
               {"shape": "box", "center": [-0.1 * s, 0.1 * s, 0.0], "size": [0.9 * s, 0.5 * s,
@@ -172,6 +210,7 @@ def _table(dtype_name: str) -> list[dict]:
     out = []
     for s in SCALES:
         for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
+                                            + _torus_grazing_cases(s)
                                             + _bounded_cases(s, rng)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
