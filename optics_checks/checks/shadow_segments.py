@@ -78,14 +78,20 @@ def _plane_cases(s: float, rng) -> list[tuple]:
     return out
 
 
-def _torus_cases(s: float, rng) -> list[tuple]:
+def _torus(s: float):
+    """The checked torus at scale ``s``: its dict, centre, axis, an in-plane frame
+    (e1, e2), R and r."""
     ax = _unit([0.3, 0.2, 0.9])
     c = np.array([0.2, -0.1, 0.3]) * s
     big, small = 1.0 * s, 0.35 * s
     shape = {"shape": "torus", "center": c.tolist(), "axis": ax.tolist(),
              "major_radius": big, "minor_radius": small}
     e1 = _unit(np.cross(ax, [1.0, 0.0, 0.0]))
-    e2 = np.cross(ax, e1)
+    return shape, c, ax, e1, np.cross(ax, e1), big, small
+
+
+def _torus_cases(s: float, rng) -> list[tuple]:
+    shape, c, ax, e1, e2, big, small = _torus(s)
 
     def at(rho, z, phi):
         return c + rho * (np.cos(phi) * e1 + np.sin(phi) * e2) + z * ax
@@ -130,13 +136,7 @@ def _torus_grazing_cases(s: float) -> list[tuple]:
     outside and just inside the inner and outer rims (clear and blocked), and in the
     mid-plane just inside the outer equator (a short chord: blocked), where a
     certificate or a cull trusting a slack of 1e-6 goes wrong."""
-    ax = _unit([0.3, 0.2, 0.9])
-    c = np.array([0.2, -0.1, 0.3]) * s
-    big, small = 1.0 * s, 0.35 * s
-    shape = {"shape": "torus", "center": c.tolist(), "axis": ax.tolist(),
-             "major_radius": big, "minor_radius": small}
-    e1 = _unit(np.cross(ax, [1.0, 0.0, 0.0]))
-    e2 = np.cross(ax, e1)
+    shape, c, ax, e1, e2, big, small = _torus(s)
     p, q = [], []
     for g in GRAZE:
         for k, phi in enumerate((0.4, 1.9, 3.3, 5.0)):
