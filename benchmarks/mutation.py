@@ -50,6 +50,11 @@ Usage::
     nice -n 10 python benchmarks/mutation.py [--max 150] [--seed 13] [--timeout 180]
                                              [--only optics,roots] [--json out.json]
                                              [--list] [--ids 3,17] [--jobs 2]
+                                             [--checks NAMES] [--merge A.jsonl,B.jsonl]
+
+``--checks`` runs a killer of only the named checks (the delta run of checks added after
+a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
+exactly when it fails one of the added ones); ``--merge`` combines such runs.
 """
 
 from __future__ import annotations
