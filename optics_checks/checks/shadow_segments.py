@@ -14,6 +14,8 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
 * torus, grazing: segments passing the tube within 1e-7 and 3e-7 of r outside or
   inside its rims, and mid-plane chords just inside the outer equator (below the
   certificates' 1e-6 margins and the cull's 1e-6 slack);
+* a parallelogram (a rectangle with an obtuse corner): segments near the far corners
+  of its long diagonal, past a bound built from the short one;
 * sphere and box: the bounding-cone cull, with balls beside, behind and around them;
 
 at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
@@ -170,6 +172,30 @@ def _bounded_cases(s: float, rng) -> list[tuple]:
     return out
 
 
+def _parallelogram_cases(s: float) -> list[tuple]:
+    """A rectangle shape with an obtuse angle between its edges (a parallelogram, whose
+    long diagonal is ``e1 − e2``): segments through it near the far corners of that
+    diagonal and at random points, each to a small ball at its end. A bound built from
+    the short diagonal alone culls the corner segments. Its own seeded draws (the other
+    case sets are unchanged by it)."""
+    rng = np.random.default_rng(int(20261224 + 1000 * np.log10(s)))
+    corner, e1, e2 = np.array([-0.4, -0.3, 0.1]) * s, np.array([0.9, 0.1, 0.0]) * s, \
+        np.array([-0.6, 0.5, 0.2]) * s
+    shape = {"shape": "rectangle", "corner": corner.tolist(), "edge1": e1.tolist(),
+             "edge2": e2.tolist()}
+    n = _unit(np.cross(e1, e2))
+    ab = [(0.97, 0.03), (0.03, 0.97), (0.99, 0.01), (0.01, 0.99),
+          *rng.uniform(0.0, 1.0, size=(8, 2))]
+    out = []
+    for k, (a, b) in enumerate(ab):
+        x = corner + a * e1 + b * e2
+        side = 1.0 if k % 2 else -1.0
+        lateral = rng.normal(size=3) * 0.2 * s
+        p0, q0 = x + side * 0.7 * s * n + lateral, x - side * 0.7 * s * n - lateral
+        out.append((shape, p0[None], q0[None], q0 + 0.01 * s * n, 0.05 * s))
+    return out
+
+
 def _torus_crossings(shape: dict, o, d, band: float, size: float):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
@@ -211,7 +237,8 @@ def _table(dtype_name: str) -> list[dict]:
     for s in SCALES:
         for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
                                             + _torus_grazing_cases(s)
-                                            + _bounded_cases(s, rng)):
+                                            + _bounded_cases(s, rng)
+                                            + _parallelogram_cases(s)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
                      for k, v in shape.items()}
