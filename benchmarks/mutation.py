@@ -215,6 +215,55 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "another face is nearer; hit points are there only by rounding, so the choice "
         "changes only within a few ulps of the base rim, where both faces meet and either "
         "normal is the edge's (an edge band of the refined point's rounding, ~4ε·|p|)"),
+    "shapes/box.py:20:16-20:17:constant:2->1#0": (
+        "equivalent", "Box.max_roots 2 → 1: declared metadata no code reads (as "
+        "disk.max_roots); roots() still returns two rows"),
+    "shapes/cylinder.py:118:40-118:43:constant:0.0->1.0#0": (
+        "equivalent", "open tube: the placeholder wall root of non-finite rows 0 → 1 only "
+        "changes zt on rows that keep = finite & … drops anyway"),
+    "roots.py:372:70-372:73:constant:1.0->2.0#0": (
+        "equivalent", "quartic Newton step: the divisor placeholder where dp0 == 0 (1 → "
+        "2) is never selected, the outer where gives 0 on those rows"),
+    "shapes/torus.py:164:15-164:19:constant:64.0->65.0#0": (
+        "equivalent", "clears: fuzz 64ε → 65ε: every margin of the certificate grows, so "
+        "it clears a subset of what it cleared and the roots decide the rest (the "
+        "certificate is only more cautious; shadow_segments checks the original's)"),
+    "shapes/torus.py:164:15-164:25:binop:Mult->Div#0": (
+        "equivalent", "clears: fuzz 64/ε instead of 64ε (astronomical): the widened slab "
+        "holds every segment and every margin is huge, so nothing near the torus is "
+        "cleared and the roots decide: a more cautious certificate"),
+    "shapes/torus.py:200:22-200:29:binop:Sub->Add#0": (
+        "equivalent", "_pieces_clear: pieces split lo + (hi + lo)·k/P: they cover "
+        "[lo, hi + 2·lo] ⊇ [lo, hi] (lo ≥ 0), and each piece's (ρ, z) box bounds the "
+        "segment over it (ρ convex, z affine), so a clear answer still implies the true "
+        "stretch is clear: a more cautious certificate"),
+    "optics.py:75:12-75:38:dropcall:abs(x)->x#0": (
+        "accuracy", "fresnel without |cos θi|: identical on the protocol's domain "
+        "cos θi ∈ [0, 1] (±0 give the same R); the tracer's one caller (photon tracing, "
+        "cos = −d·n_face) is negative only by rounding at grazing, where R changes by O(ε)"),
+    "shapes/cylinder.py:132:29-132:62:compare:Lt->LtE#0": (
+        "accuracy", "_on_cap: a point exactly as near the cap as the wall takes the cap: "
+        "a tie on the rim edge, zero width"),
+    "shapes/cylinder.py:38:14-38:22:compare:GtE->Gt#0": (
+        "accuracy", "slab: a ray parallel to the caps lying exactly in the base plane "
+        "counts as outside: zero measure (the edge band)"),
+    "roots.py:200:85-200:88:constant:0.0->1.0#0": (
+        "accuracy", "cubic resolvent: u = 1 instead of 0 where big == 0 (p = q = 0 "
+        "exactly, a triple root); zero-measure coefficients, and the quartic keeps the "
+        "factorisation with the smaller backward error"),
+    "shapes/torus.py:178:24-178:42:binop:Mult->Div#0": (
+        "accuracy", "clears: the rounding margin of √(r² − z²) is 64ε/w0 instead of "
+        "64ε·r²/w0 — a margin of rounding size either way (the band is 64ε·max(1, r²)/w0)"),
+    "shapes/cone.py:67:37-67:52:binop:Sub->Add#0": (
+        "accuracy", "cone: d_p = d + dz·û instead of d − dz·û; it only enters "
+        "b_half = o_p·d_p, and o_p ⊥ û, so the two differ by 2·dz·(o_p·û), the rounding of "
+        "o_p's axial part (~ε·|o|)"),
+    "shapes/half_cylinder.py:69:11-69:43:compare:Gt->GtE#0": (
+        "accuracy", "half-cylinder validation: |cos(flat_normal, axis)| = 1e-9 exactly is "
+        "refused instead of accepted: one parameter value of a tolerance"),
+    "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
+        "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
+        "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
