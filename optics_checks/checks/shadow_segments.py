@@ -16,6 +16,9 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
   certificates' 1e-6 margins and the cull's 1e-6 slack);
 * a parallelogram (a rectangle with an obtuse corner): segments near the far corners
   of its long diagonal, past a bound built from the short one;
+* capped cone, capped cylinder, half-cylinder: points inside and around them toward a
+  light beyond their bounds (a ray leaving a convex solid crosses it once: decided by
+  ``contains`` in the reference);
 * sphere and box: the bounding-cone cull, with balls beside, behind and around them;
 
 at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
@@ -196,6 +199,26 @@ def _parallelogram_cases(s: float) -> list[tuple]:
     return out
 
 
+def _solid_cases(s: float) -> list[tuple]:
+    """Capped cone, capped cylinder and half-cylinder, points inside and around them, to
+    a ball beyond their bounds: a shadow ray leaving a convex solid crosses it once,
+    which a renderer may decide by ``contains`` instead of the roots (the reference
+    does). Its own seeded draws."""
+    rng = np.random.default_rng(int(20261225 + 1000 * np.log10(s)))
+    shapes = [{"shape": "cone", "base": [0.0, 0.0, -0.5 * s], "apex": [0.05 * s, 0.0, 0.6 * s],
+               "radius": 0.45 * s},
+              {"shape": "cylinder", "base": [0.0, 0.0, -0.4 * s],
+               "top": [0.1 * s, 0.05 * s, 0.5 * s], "radius": 0.35 * s},
+              {"shape": "half_cylinder", "base": [0.0, 0.0, -0.4 * s],
+               "top": [0.0, 0.0, 0.5 * s], "radius": 0.4 * s, "flat_normal": [0.0, 1.0, 0.0]}]
+    centre, radius = np.array([2.5 * s, 0.4 * s, 0.3 * s]), 0.3 * s
+    out = []
+    for shape in shapes:
+        pts = rng.uniform(-0.6, 0.6, size=(16, 3)) * s
+        out.append((shape, pts, _in_ball(rng, 16, centre, radius), centre, radius))
+    return out
+
+
 def _torus_crossings(shape: dict, o, d, band: float, size: float):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
@@ -238,7 +261,8 @@ def _table(dtype_name: str) -> list[dict]:
         for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
                                             + _torus_grazing_cases(s)
                                             + _bounded_cases(s, rng)
-                                            + _parallelogram_cases(s)):
+                                            + _parallelogram_cases(s)
+                                            + _solid_cases(s)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
                      for k, v in shape.items()}
