@@ -264,6 +264,10 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
         "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
         "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
+    "roots.py:330:17-330:28:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
+        "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
+        "are exact in real arithmetic, only which one carries the cancellation changes"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
