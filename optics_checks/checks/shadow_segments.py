@@ -19,6 +19,7 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
 * capped cone, capped cylinder, half-cylinder: points inside and around them toward a
   light beyond their bounds (a ray leaving a convex solid crosses it once: decided by
   ``contains`` in the reference);
+* a disk and a plane with normal +z, segments exactly along ±z (``d·n = ±1`` exactly);
 * sphere and box: the bounding-cone cull, with balls beside, behind and around them;
 
 at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
@@ -219,6 +220,24 @@ def _solid_cases(s: float) -> list[tuple]:
     return out
 
 
+def _along_normal_cases(s: float) -> list[tuple]:
+    """A disk and a plane with normal +z, segments exactly along ±z through them (the
+    direction's cosine with the normal is exactly ±1, the ``d·n == 1`` row a guard
+    placeholder can hide), and a few oblique ones."""
+    disk = {"shape": "disk", "center": [0.1 * s, 0.2 * s, 0.0], "normal": [0.0, 0.0, 1.0],
+            "radius": 0.6 * s}
+    plane = {"shape": "plane", "point": [0.0, 0.0, 0.2 * s], "normal": [0.0, 0.0, 1.0]}
+    out = []
+    for shape, z in ((disk, 0.0), (plane, 0.2 * s)):
+        xy = np.array([[0.1, 0.2], [0.3, 0.1], [-0.2, 0.4], [0.05, -0.3]]) * s
+        p = np.column_stack([xy, np.full(4, z - 0.5 * s)])
+        q = np.column_stack([xy, np.full(4, z + 0.5 * s)])
+        p, q = np.vstack([p, q + [0.0, 0.0, 0.25 * s]]), np.vstack([q, p - [0.2 * s, 0, 0]])
+        centre = np.array([0.0, 0.0, z])
+        out.append((shape, p, q, centre, 1.2 * s))
+    return out
+
+
 def _torus_crossings(shape: dict, o, d, band: float, size: float):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
@@ -262,7 +281,8 @@ def _table(dtype_name: str) -> list[dict]:
                                             + _torus_grazing_cases(s)
                                             + _bounded_cases(s, rng)
                                             + _parallelogram_cases(s)
-                                            + _solid_cases(s)):
+                                            + _solid_cases(s)
+                                            + _along_normal_cases(s)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
                      for k, v in shape.items()}
