@@ -268,6 +268,30 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
         "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
         "are exact in real arithmetic, only which one carries the cancellation changes"),
+    "vec.py:129:43-129:46:constant:1.0->2.0#0": (
+        "equivalent", "_divide: the divisor placeholder of zero-length columns 1 → 2: "
+        "those columns are zero, and 0/2 = 0/1 = 0 (signs of zero kept)"),
+    "roots.py:202:72-202:75:constant:1.0->2.0#0": (
+        "equivalent", "cubic resolvent: the divisor placeholder where m == 0 (1 → 2) is "
+        "never selected, the outer where gives 1.0 there"),
+    "roots.py:214:23-214:48:compare:Lt->LtE#0": (
+        "accuracy", "resolvent Newton polish: a step is also kept when |R| does not change "
+        "(a tie), which moves φ by at most the step on those rows"),
+    "roots.py:357:40-357:52:compare:GtE->Gt#0": (
+        "accuracy", "quartic: a negative discriminant exactly at −tol is no longer "
+        "flushed to 0 (a tie at the tangency tolerance, zero width)"),
+    "shapes/torus.py:206:49-206:59:call:minimum->maximum#0": (
+        "accuracy", "_pieces_clear: min(ρc, max(ρa, ρb)) instead of min(ρc, min(ρa, ρb)); "
+        "ρc is ρ at the nearest point of the piece, ≤ both ends in real arithmetic and "
+        "bit-equal to an end's when clipped there, so only ρc's rounding (~ε·ρ) shows"),
+    "shapes/half_cylinder.py:134:25-134:34:compare:Eq->NotEq#0": (
+        "accuracy", "half-cylinder refine: x clipped to [−r, r] instead of scaled onto the "
+        "radius on the wall and caps (and scaled on the flat face outside its rectangle): "
+        "a hit point's x moves by its own rounding (the wall's x is within r already)"),
+    "shapes/torus.py:221:16-221:50:binop:Mult->Div#0": (
+        "accuracy", "supports: slack max(1e-9, 64ε)/R instead of ·R: the margin that keeps "
+        "points near the crest (ρ ≈ R) from counting as supported shrinks for R > 1 and "
+        "grows for R < 1, staying far above the rounding of ρ (64ε·|p|) for R < 1e5"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
