@@ -20,6 +20,8 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
   light beyond their bounds (a ray leaving a convex solid crosses it once: decided by
   ``contains`` in the reference);
 * a disk and a plane with normal +z, segments exactly along ±z (``d·n = ±1`` exactly);
+  planes 3 units from the origin with the light between origin and plane (the
+  half-space test's offset sign);
 * sphere and box: the bounding-cone cull, with balls beside, behind and around them;
 
 at scales 0.01, 1 and 100 (docs/function-checks.md §6). Oracle: the mpmath crossings
@@ -238,6 +240,23 @@ def _along_normal_cases(s: float) -> list[tuple]:
     return out
 
 
+def _offset_plane_cases(s: float) -> list[tuple]:
+    """Planes far from the origin (offset ±3 scale units, normal +z), the light's ball
+    between the origin and the plane, points beyond the plane: a half-space test that
+    mixes up the offset's sign puts the light on the wrong side."""
+    out = []
+    for sign in (1.0, -1.0):
+        plane = {"shape": "plane", "point": [0.1 * s, 0.2 * s, sign * 3.0 * s],
+                 "normal": [0.0, 0.0, 1.0]}
+        centre = np.array([0.3 * s, 0.0, sign * 2.0 * s])
+        h = np.array([1e-3, 0.1, 0.5, 2.0]) * s
+        xy = np.array([[0.2, -0.1], [-0.4, 0.3], [0.1, 0.5], [0.6, 0.0]]) * s
+        p = np.column_stack([xy, sign * (3.0 * s + h)])
+        rng = np.random.default_rng(int(20261226 + 1000 * np.log10(s) + sign))
+        out.append((plane, p, _in_ball(rng, 4, centre, 0.3 * s), centre, 0.3 * s))
+    return out
+
+
 def _torus_crossings(shape: dict, o, d, band: float, size: float):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
@@ -282,7 +301,8 @@ def _table(dtype_name: str) -> list[dict]:
                                             + _bounded_cases(s, rng)
                                             + _parallelogram_cases(s)
                                             + _solid_cases(s)
-                                            + _along_normal_cases(s)):
+                                            + _along_normal_cases(s)
+                                            + _offset_plane_cases(s)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
                      for k, v in shape.items()}
