@@ -292,6 +292,20 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "supports: slack max(1e-9, 64ε)/R instead of ·R: the margin that keeps "
         "points near the crest (ρ ≈ R) from counting as supported shrinks for R > 1 and "
         "grows for R < 1, staying far above the rounding of ρ (64ε·|p|) for R < 1e5"),
+    "roots.py:122:16-122:20:constant:16.0->17.0#0": (
+        "accuracy", "_TANGENT_ULPS 16 → 17: the near-tangent band in which a negative "
+        "reduced discriminant counts as a double root widens by 1/16 (17ε·scale)"),
+    "vec.py:136:67-136:70:constant:1.0->2.0#0": (
+        "equivalent", "_divide: the divisor placeholder of columns that are not huge "
+        "(1 → 2) is never selected, the outer where keeps their quotient"),
+    "shapes/cone.py:82:42-82:45:constant:0.0->1.0#0": (
+        "equivalent", "open cone: the placeholder root of non-finite rows 0 → 1 only "
+        "changes zt on rows that keep = finite & … drops anyway"),
+    "shapes/cone.py:138:16-138:32:compare:Lt->LtE#0": (
+        "accuracy", "capped cone contains(): a point exactly on the wall (ρ = k·z) counts "
+        "as inside: a boundary of zero width"),
+    "shapes/half_cylinder.py:57:16-57:17:constant:2->3#0": (
+        "equivalent", "HalfCylinder.max_roots 2 → 3: declared metadata no code reads"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
