@@ -24,7 +24,15 @@ in place and cannot sample by file. This engine:
   of points (largest remainders), seeded;
 * each mutant is one change written into a temporary copy of the package put first on
   ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never modified), and
-  judged by one fresh killer process: killed when it exits non-zero or times out;
+  judged by one fresh killer process: killed when it exits non-zero (a failing or erroring
+  check, or a crash of the checks' child, which the run reports as an error) or when the
+  whole killer exceeds ``--timeout`` (a mutant that hangs the suite is caught by it);
+* **cheap kills, exact answers**: the default killer runs with ``--fail-fast`` (it stops
+  at the first failing check) and ``--first`` (the checks likeliest to kill a mutant of
+  that file run first: :attr:`Profile.first`, plus the checks that killed earlier mutants
+  of the same file in this run). Neither changes which checks a survivor must pass — a
+  survivor still runs all of them — so killed/survived is the answer of the whole run;
+  ``killed_by`` names only the first failing check;
 * **verdicts**: a survivor is *live* unless :data:`VERDICTS` classifies it, by a stable
   key, as ``equivalent`` (argued exact: the same values on every input) or
   ``accuracy`` (an accuracy-only change inside the suite's bound, with its measured size).
@@ -42,6 +50,11 @@ Usage::
     nice -n 10 python benchmarks/mutation.py [--max 150] [--seed 13] [--timeout 180]
                                              [--only optics,roots] [--json out.json]
                                              [--list] [--ids 3,17] [--jobs 2]
+                                             [--checks NAMES] [--merge A.jsonl,B.jsonl]
+
+``--checks`` runs a killer of only the named checks (the delta run of checks added after
+a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
+exactly when it fails one of the added ones); ``--merge`` combines such runs.
 """
 
 from __future__ import annotations
@@ -92,13 +105,43 @@ class Profile:
     killer: tuple[str, ...] = KILLER
     snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
     exclude: frozenset[str] = frozenset()
+    first: tuple[tuple[str, str], ...] = ()
 
+    def killer_for(self, m: Mutant, learned: Sequence[str] = ()) -> tuple[str, ...]:
+        """The killer of mutant ``m``: :attr:`killer`, plus ``--first`` naming the checks
+        likeliest to kill it (:attr:`first` entries whose file prefix ``m.file`` starts
+        with, and ``learned``: checks that killed earlier mutants of the same file). Only
+        the order changes: the same checks run, so the answer is the same."""
+        names = [n for prefix, ns in self.first if m.file.startswith(prefix)
+                 for n in ns.split(",")] + list(learned)
+        return (*self.killer, "--first", ",".join(dict.fromkeys(names))) if names \
+            else self.killer
+
+
+#: With ``--fail-fast`` a killed mutant costs the checks up to its first failure; the
+#: checks likeliest to fail for each file run first (:attr:`Profile.first`). A survivor
+#: still runs every check.
+FAST_KILLER = (*KILLER, "--fail-fast")
+
+_SHAPE_FIRST = "intersections,shadows,batch_intersect,stability_sphere," \
+    "stability_cylinder_cone,stability_torus"
 
 FUNCTIONS = Profile(
     "functions", PACKAGE,
     ("optics.py", "roots.py", "sampling.py", "vec.py", "lights/attenuation.py",
      *(f"shapes/{p.name}" for p in sorted((PACKAGE / "shapes").glob("*.py"))
-       if p.name not in ("__init__.py", "base.py"))))
+       if p.name not in ("__init__.py", "base.py"))),
+    killer=FAST_KILLER,
+    first=(("optics.py", "reflection,snell,tir,energy,batch_reflect,batch_refract,"
+                         "batch_fresnel,stability_refraction,stability_fresnel"),
+           ("roots.py", "roots,stability_quadratic,stability_quartic,batch_solve_quadratic,"
+                        "batch_solve_quartic"),
+           ("sampling.py", "lights,sampling_jacobian,sampling_deterministic,"
+                           "sampling_sensitive,batch_sample_sphere,sampling"),
+           ("vec.py", "batch_normalize,stability_vectors,reflection"),
+           ("lights/attenuation.py", "render_attenuation_mixed,render_attenuation_fit,"
+                                     "render_attenuation_bounded,render_inverse_square_cosine"),
+           ("shapes/", _SHAPE_FIRST)))
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
@@ -142,6 +185,127 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
         "dropped; zero-width set of rays on the rim, where hit or miss is free within the "
         "edge band"),
+    "shapes/disk.py:20:16-20:17:constant:1->2#0": (
+        "equivalent", "Disk.max_roots 1 → 2: the declared row count of roots(), read by no "
+        "code of reference_tracer or optics_checks (grep: only the pytest contract test "
+        "compares it with roots().shape); roots() still returns one row, so every value "
+        "the tracer computes is the same"),
+    "lights/attenuation.py:13:78-13:83:constant:False->True#0": (
+        "equivalent", "read_attenuation's vector read with magnitudes=True: adds the "
+        "generic [1e-30, 1e30] range test before the stricter [1e-12, 1e12] one of the "
+        "same function, so the same scenes are accepted and refused (exit status 2 either "
+        "way) and every image is the same; only the refusal's wording for a coefficient "
+        "beyond 1e30 changes"),
+    "shapes/torus.py:165:33-165:42:binop:Mult->Div#0": (
+        "equivalent", "clears: sure = r / 1e-6 instead of r·1e-6, a margin of 1e6·r: the "
+        "widened slab covers every segment near the torus, so the only segments still "
+        "declared clear are those missing the widened slab, a subset of those the "
+        "original clears; every other segment goes to the roots. The answers equal the "
+        "original's wherever the original certificate is right, which shadow_segments "
+        "checks against the exact segment (a certificate may only be more cautious)"),
+    "shapes/torus.py:194:13-194:42:binop:Add->Sub#0": (
+        "accuracy", "_pieces_clear: margin − 64ε·hi instead of + 64ε·hi: the rounding "
+        "allowance of ρ at the far end is subtracted, so a segment whose (ρ, z) box passes "
+        "within r + margin ± 128ε·t_max of the core point may be declared clear: a "
+        "tangency band of 128ε·t_max (2.8e-14·t_max in float64), inside the 4096u·P band "
+        "where shadow_segments leaves the answer free"),
+    "shapes/half_cylinder.py:107:17-107:31:dropcall:abs(x)->x#0": (
+        "accuracy", "_part: d_base = z + h/2 instead of |z + h/2|: differs only at points "
+        "below the base plane (outside the solid), where the base cap is chosen even if "
+        "another face is nearer; hit points are there only by rounding, so the choice "
+        "changes only within a few ulps of the base rim, where both faces meet and either "
+        "normal is the edge's (an edge band of the refined point's rounding, ~4ε·|p|)"),
+    "shapes/box.py:20:16-20:17:constant:2->1#0": (
+        "equivalent", "Box.max_roots 2 → 1: declared metadata no code reads (as "
+        "disk.max_roots); roots() still returns two rows"),
+    "shapes/cylinder.py:118:40-118:43:constant:0.0->1.0#0": (
+        "equivalent", "open tube: the placeholder wall root of non-finite rows 0 → 1 only "
+        "changes zt on rows that keep = finite & … drops anyway"),
+    "roots.py:372:70-372:73:constant:1.0->2.0#0": (
+        "equivalent", "quartic Newton step: the divisor placeholder where dp0 == 0 (1 → "
+        "2) is never selected, the outer where gives 0 on those rows"),
+    "shapes/torus.py:164:15-164:19:constant:64.0->65.0#0": (
+        "equivalent", "clears: fuzz 64ε → 65ε: every margin of the certificate grows, so "
+        "it clears a subset of what it cleared and the roots decide the rest (the "
+        "certificate is only more cautious; shadow_segments checks the original's)"),
+    "shapes/torus.py:164:15-164:25:binop:Mult->Div#0": (
+        "equivalent", "clears: fuzz 64/ε instead of 64ε (astronomical): the widened slab "
+        "holds every segment and every margin is huge, so nothing near the torus is "
+        "cleared and the roots decide: a more cautious certificate"),
+    "shapes/torus.py:200:22-200:29:binop:Sub->Add#0": (
+        "equivalent", "_pieces_clear: pieces split lo + (hi + lo)·k/P: they cover "
+        "[lo, hi + 2·lo] ⊇ [lo, hi] (lo ≥ 0), and each piece's (ρ, z) box bounds the "
+        "segment over it (ρ convex, z affine), so a clear answer still implies the true "
+        "stretch is clear: a more cautious certificate"),
+    "optics.py:75:12-75:38:dropcall:abs(x)->x#0": (
+        "accuracy", "fresnel without |cos θi|: identical on the protocol's domain "
+        "cos θi ∈ [0, 1] (±0 give the same R); the tracer's one caller (photon tracing, "
+        "cos = −d·n_face) is negative only by rounding at grazing, where R changes by O(ε)"),
+    "shapes/cylinder.py:132:29-132:62:compare:Lt->LtE#0": (
+        "accuracy", "_on_cap: a point exactly as near the cap as the wall takes the cap: "
+        "a tie on the rim edge, zero width"),
+    "shapes/cylinder.py:38:14-38:22:compare:GtE->Gt#0": (
+        "accuracy", "slab: a ray parallel to the caps lying exactly in the base plane "
+        "counts as outside: zero measure (the edge band)"),
+    "roots.py:200:85-200:88:constant:0.0->1.0#0": (
+        "accuracy", "cubic resolvent: u = 1 instead of 0 where big == 0 (p = q = 0 "
+        "exactly, a triple root); zero-measure coefficients, and the quartic keeps the "
+        "factorisation with the smaller backward error"),
+    "shapes/torus.py:178:24-178:42:binop:Mult->Div#0": (
+        "accuracy", "clears: the rounding margin of √(r² − z²) is 64ε/w0 instead of "
+        "64ε·r²/w0 — a margin of rounding size either way (the band is 64ε·max(1, r²)/w0)"),
+    "shapes/cone.py:67:37-67:52:binop:Sub->Add#0": (
+        "accuracy", "cone: d_p = d + dz·û instead of d − dz·û; it only enters "
+        "b_half = o_p·d_p, and o_p ⊥ û, so the two differ by 2·dz·(o_p·û), the rounding of "
+        "o_p's axial part (~ε·|o|)"),
+    "shapes/half_cylinder.py:69:11-69:43:compare:Gt->GtE#0": (
+        "accuracy", "half-cylinder validation: |cos(flat_normal, axis)| = 1e-9 exactly is "
+        "refused instead of accepted: one parameter value of a tolerance"),
+    "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
+        "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
+        "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
+    "roots.py:330:17-330:28:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
+        "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
+        "are exact in real arithmetic, only which one carries the cancellation changes"),
+    "vec.py:129:43-129:46:constant:1.0->2.0#0": (
+        "equivalent", "_divide: the divisor placeholder of zero-length columns 1 → 2: "
+        "those columns are zero, and 0/2 = 0/1 = 0 (signs of zero kept)"),
+    "roots.py:202:72-202:75:constant:1.0->2.0#0": (
+        "equivalent", "cubic resolvent: the divisor placeholder where m == 0 (1 → 2) is "
+        "never selected, the outer where gives 1.0 there"),
+    "roots.py:214:23-214:48:compare:Lt->LtE#0": (
+        "accuracy", "resolvent Newton polish: a step is also kept when |R| does not change "
+        "(a tie), which moves φ by at most the step on those rows"),
+    "roots.py:357:40-357:52:compare:GtE->Gt#0": (
+        "accuracy", "quartic: a negative discriminant exactly at −tol is no longer "
+        "flushed to 0 (a tie at the tangency tolerance, zero width)"),
+    "shapes/torus.py:206:49-206:59:call:minimum->maximum#0": (
+        "accuracy", "_pieces_clear: min(ρc, max(ρa, ρb)) instead of min(ρc, min(ρa, ρb)); "
+        "ρc is ρ at the nearest point of the piece, ≤ both ends in real arithmetic and "
+        "bit-equal to an end's when clipped there, so only ρc's rounding (~ε·ρ) shows"),
+    "shapes/half_cylinder.py:134:25-134:34:compare:Eq->NotEq#0": (
+        "accuracy", "half-cylinder refine: x clipped to [−r, r] instead of scaled onto the "
+        "radius on the wall and caps (and scaled on the flat face outside its rectangle): "
+        "a hit point's x moves by its own rounding (the wall's x is within r already)"),
+    "shapes/torus.py:221:16-221:50:binop:Mult->Div#0": (
+        "accuracy", "supports: slack max(1e-9, 64ε)/R instead of ·R: the margin that keeps "
+        "points near the crest (ρ ≈ R) from counting as supported shrinks for R > 1 and "
+        "grows for R < 1, staying far above the rounding of ρ (64ε·|p|) for R < 1e5"),
+    "roots.py:122:16-122:20:constant:16.0->17.0#0": (
+        "accuracy", "_TANGENT_ULPS 16 → 17: the near-tangent band in which a negative "
+        "reduced discriminant counts as a double root widens by 1/16 (17ε·scale)"),
+    "vec.py:136:67-136:70:constant:1.0->2.0#0": (
+        "equivalent", "_divide: the divisor placeholder of columns that are not huge "
+        "(1 → 2) is never selected, the outer where keeps their quotient"),
+    "shapes/cone.py:82:42-82:45:constant:0.0->1.0#0": (
+        "equivalent", "open cone: the placeholder root of non-finite rows 0 → 1 only "
+        "changes zt on rows that keep = finite & … drops anyway"),
+    "shapes/cone.py:138:16-138:32:compare:Lt->LtE#0": (
+        "accuracy", "capped cone contains(): a point exactly on the wall (ρ = k·z) counts "
+        "as inside: a boundary of zero width"),
+    "shapes/half_cylinder.py:57:16-57:17:constant:2->3#0": (
+        "equivalent", "HalfCylinder.max_roots 2 → 3: declared metadata no code reads"),
     "shapes/torus.py:100:57-100:60:constant:1.0->2.0#0": (
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
@@ -352,6 +516,11 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     return "killed", seconds, failing
 
 
+def _is_check(failing: list[str]) -> bool:
+    """True when ``failing`` names checks (not the last line of a crash)."""
+    return bool(failing) and all(f.isidentifier() for f in failing)
+
+
 def stratified_sample(mutants: list[Mutant], count: int, seed: int,
                       package: Path = PACKAGE, minimum: int = 0) -> list[Mutant]:
     """``count`` distinct mutants drawn from every file in proportion to its points
@@ -429,13 +598,19 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
                   "first", file=sys.stderr)
             return 2
 
+        learned: dict[str, list[str]] = {}  # file -> checks that killed its mutants
+
         def one(m: Mutant) -> dict:
             work = works.get()
             target = work / profile.package.name / m.file
             original = target.read_text(encoding="utf-8")
             target.write_text(mutated_source(m, profile.package), encoding="utf-8")
             try:
-                status, secs, failing = run_killer(work, timeout, profile.killer)
+                status, secs, failing = run_killer(
+                    work, timeout, profile.killer_for(m, learned.get(m.file, ())))
+                if status == "killed" and _is_check(failing):
+                    learned.setdefault(m.file, []).extend(
+                        f for f in failing if f not in learned[m.file])
             finally:
                 target.write_text(original, encoding="utf-8")
                 works.put(work)
@@ -475,6 +650,46 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
     return 0
 
 
+def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
+          json_path: str | None = None) -> int:
+    """Combine the ``.jsonl`` rows of several runs over the same mutants: a mutant is
+    killed when any run killed it (each run's killer is a subset of the checks of the
+    whole suite, so a kill by any is a kill by the whole; a survivor must survive every
+    run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score."""
+    rows: dict[str, dict] = {}
+    for path in paths:
+        for line in Path(path).read_text(encoding="utf-8").splitlines():
+            if not line.strip():
+                continue
+            r = json.loads(line)
+            old = rows.get(r["key"])
+            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+                rows[r["key"]] = r
+            elif old["status"] == "survived" and r["status"] == "survived":
+                old["seconds"] = old["seconds"] + r["seconds"]
+    results = sorted(rows.values(), key=lambda r: r["id"])
+    for r in results:
+        if r["status"] == "survived":
+            r["verdict"], r["reason"] = VERDICTS.get(r["key"], ("live", ""))
+        else:
+            r["verdict"], r["reason"] = "", ""
+    sc = score(results)
+    ci = sc["ci95"]
+    print(f"merged {len(paths)} runs: {sc['killed']}/{sc['denominator']} killed "
+          f"({100 * sc['score']:.1f} %, 95 % CI {100 * ci[0]:.1f}–{100 * ci[1]:.1f} %) of "
+          f"{sc['sampled']}; {sc['equivalent']} equivalent, {sc['accuracy_only']} "
+          f"accuracy-only, {sc['live']} live" if ci else "no rows")
+    for r in results:
+        if r["status"] == "survived":
+            print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
+                  f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    if json_path:
+        Path(json_path).write_text(json.dumps({"profile": profile.name, "merged": list(paths),
+                                               "score": sc, "results": results}, indent=1),
+                                   encoding="utf-8")
+    return 0
+
+
 def print_list(chosen: list[Mutant], total: int) -> None:
     """``--list``: one line per chosen mutant, then the count."""
     for m in chosen:
@@ -493,7 +708,17 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--json", metavar="FILE", help="write every result as JSON")
     ap.add_argument("--jobs", type=int, default=1, help="killers run at a time")
+    ap.add_argument("--checks", metavar="NAMES",
+                    help="a killer of only these checks (comma-separated, as --only takes "
+                         "them): the delta run of checks added since a whole run")
+    ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
+                    help="print the score of runs combined (a mutant killed by any is "
+                         "killed) and exit; with --json, write the combined rows")
     args = ap.parse_args(argv)
+    if args.merge:
+        return merge(args.merge.split(","), profile, args.json)
+    if args.checks:
+        profile = dataclasses.replace(profile, killer=(*profile.killer, "--only", args.checks))
     mutants = enumerate_mutants(profile)
     if args.only:
         stems = {s.strip() for s in args.only.split(",") if s.strip()}
