@@ -18,7 +18,6 @@ the construction the protocol states (docs/function-checks.md §6):
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
 
 from ..protocol import Subject
 from ..registry import check
@@ -107,6 +106,8 @@ def light_points_stratified(s: Subject) -> Outcome:
                                cases, f"n = {n}, seed {seed}: {empty} of the {a}×{b} cells "
                                "empty (not one point per cell)")
             if n >= 1024:
+                from scipy import stats  # imported where used: its import is ~1 CPU-s per process
+
                 r, p = stats.pearsonr(pts[:, 0] * a - i, pts[:, 1] * b - j)
                 if p < p_min:
                     p_min, bad = float(p), {"n": n, "seed": seed, "r": float(r), "p": float(p)}

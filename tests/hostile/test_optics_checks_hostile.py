@@ -132,6 +132,12 @@ class NaNs:
     def intersect_spawned(self, shapes, i, p, d):
         return np.full(len(p), np.nan)
 
+    def occluded(self, shapes, points, ends, light):  # a flag has no NaN: "never blocked"
+        return np.zeros(len(points), dtype=bool)
+
+    def light_points(self, n, strategy, seed):
+        return np.full((n, 2), np.nan)
+
     def solve_quadratic(self, c):
         return np.full((len(c), 2), np.nan)
 
