@@ -12,7 +12,7 @@ change written into a temporary copy of ``reference_tracer`` (with a snapshot of
   except the lights' POV-Ray export (:data:`EXCLUDED`);
 * killer: one fresh process per mutant running the render group on the reference adapter
   (killed: non-zero exit or timeout; survived: exit 0). By default it stops at the first
-  check that does not pass (:data:`FAIL_FAST`, the dearest checks last): the same
+  check that does not pass (:data:`KILLER`, ``run --fail-fast``, the dearest checks last): the same
   kill/survive answer as ``python -m optics_checks run --impl reference --only render``
   (``--full``), cheaper for a killed mutant;
 * sample: stratified by file, ``--max`` distinct mutants in all, each file's share
@@ -49,6 +49,7 @@ if str(ROOT) not in sys.path:
 
 from benchmarks import mutation  # noqa: E402
 from benchmarks.mutation import Mutant  # noqa: E402
+from optics_checks.registry import select  # noqa: E402
 
 PACKAGE = ROOT / "reference_tracer"
 
@@ -64,32 +65,16 @@ EXCLUDED = frozenset({"povray", "_povray_grid"})
 #: The full killer: the command line a user runs (a child process per check, the table).
 FULL_KILLER = (*mutation.KILLER, "--only", "render")
 
-#: The dearest checks (seconds, quiet machine), run last by :data:`FAIL_FAST`.
+#: The dearest checks (seconds, quiet machine), run last by :data:`KILLER`.
 LAST = ("render_tir_edge", "mirrors_image_count", "render_area_light",
         "render_refraction_index", "render_reflection_direction")
 
-#: The default killer: the same checks on the same adapter, in one process, stopping at the
-#: first check that does not pass. Its exit status is the full killer's (non-zero iff some
-#: render check fails or errors; a crash or a hang kills either way); only the time differs,
-#: and the list of failing checks is the first one only.
-FAIL_FAST = f"""
-import sys
-from optics_checks.adapters.reference import ReferenceAdapter
-from optics_checks.context import RunContext
-from optics_checks.protocol import Subject
-from optics_checks.registry import DEFAULT_TIMEOUT, run_check, select
-last = {LAST!r}
-checks = sorted(select(["render"]), key=lambda c: last.index(c.name) + 1 if c.name in last else 0)
-subject = Subject(ReferenceAdapter())
-ctx = RunContext(timeout=DEFAULT_TIMEOUT)
-for c in checks:
-    r = run_check(c, subject, DEFAULT_TIMEOUT, ctx)
-    print(r.name, r.status, flush=True)
-    if not r.ok:
-        sys.exit(1)
-"""
-
-KILLER = ("-c", FAIL_FAST)
+#: The default killer: the user's command with ``--fail-fast``, the cheap checks named
+#: ``--first`` so the dearest run last. Its exit status is the full killer's (non-zero iff
+#: some render check fails or errors; a crash or a hang kills either way); only the time
+#: differs, and the list of failing checks is the first one only.
+CHEAP_FIRST = tuple(c.name for c in select(["render"]) if c.name not in LAST)
+KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 

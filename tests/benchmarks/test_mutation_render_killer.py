@@ -11,7 +11,9 @@ from optics_checks.registry import select
 def test_the_dearest_checks_named_last_are_render_checks():
     names = {c.name for c in select(["render"])}
     assert set(mr.LAST) <= names
-    compile(mr.FAIL_FAST, "<fail-fast killer>", "exec")
+    # every other render check is named first, so the dearest run last
+    assert set(mr.CHEAP_FIRST) | set(mr.LAST) == names
+    assert "--fail-fast" in mr.KILLER
 
 
 def test_a_broken_renderer_is_killed_at_the_first_failing_check(tmp_path: Path):
