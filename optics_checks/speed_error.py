@@ -1,8 +1,9 @@
 """Speed against error for any renderer: ``optics-checks speed-error --impl X … --out DIR``.
 
-Each soft-shadow scene (:data:`SCENES`; :func:`register` adds one, e.g. a caustic scene) is
-rendered by each implementation at increasing sample counts. The error of every render is
-the RMSE, over the scene's measured rows, against the **closed-form prediction of the model
+Each scene (:data:`SCENES`: the soft shadow, and the ball-lens caustic of
+:mod:`.speed_error_caustics`; :func:`register` adds one) is rendered by each implementation
+at increasing sample counts. The error of every render is the RMSE, over the scene's
+measured rows (the caustic: radii), against the **closed-form prediction of the model
 the renderer implements** (never against another renderer's image):
 
 * ``chapter`` (the reference tracer: the window light's N points, stratified): the limit
@@ -40,6 +41,8 @@ from typing import Any
 import numpy as np
 
 import safe_io
+
+from .speed_error_caustics import CausticScene, Unsupported
 
 #: Model of each implementation name speed-error knows how to drive.
 MODELS = {"reference": "chapter", "povray": "grid", "mitsuba": "physical",
@@ -101,6 +104,21 @@ class SoftShadowScene:
                  "size": [100.0, 100.0, 0.01], "material": "black"}],
             "lights": [light]}
 
+    def model(self, impl: str) -> str:
+        """The closed-form model ``impl`` is held to (:data:`MODELS`)."""
+        return MODELS[impl]
+
+    def counts(self, model: str) -> tuple[int, ...]:
+        return COUNTS[model]
+
+    def samples(self, model: str, count: int) -> int:
+        return samples_of(model, count)
+
+    def error(self, img: np.ndarray, model: str) -> float:
+        """RMSE of the measured rows against :meth:`prediction`."""
+        got = img[list(self.rows)].mean(axis=-1)
+        return float(np.sqrt(np.mean((got - self.prediction(model)) ** 2)))
+
     def floor_points(self) -> np.ndarray:
         """Floor points (R, W, 3) seen through the pixel centres of :attr:`rows`."""
         t = math.tan(math.radians(self.fov) / 2.0)
@@ -140,8 +158,9 @@ class SoftShadowScene:
         return out
 
 
-#: Scenes by name; :func:`register` adds more (a caustic scene needs only ``scene``,
-#: ``prediction``, ``rows``, ``width`` and ``height``).
+#: Scenes by name; :func:`register` adds more. A scene has ``name``, ``model(impl)`` (raising
+#: :class:`.speed_error_caustics.Unsupported` with the reason), ``counts(model)``,
+#: ``samples(model, count)``, ``scene(model, count)`` and ``error(image, model)``.
 SCENES: dict[str, Any] = {}
 
 
@@ -152,6 +171,7 @@ def register(scene: Any) -> Any:
 
 
 register(SoftShadowScene("window-edge"))
+register(CausticScene("ball-lens"))
 
 
 # -- one render in this process (the subprocess side) ---------------------------------------
@@ -159,6 +179,10 @@ def render_once(impl: str, scene_dict: dict, count: int) -> np.ndarray:
     """The image of ``scene_dict`` by ``impl`` at sample count ``count`` (see :data:`MODELS`)."""
     from .scenes import write_scene
 
+    if "photons" in scene_dict:  # the caustic scene (speed_error_caustics)
+        from .speed_error_caustics import render_caustic
+
+        return render_caustic(impl, scene_dict, count)
     model = MODELS[impl]
     w, h = scene_dict["image"]["width"], scene_dict["image"]["height"]
     if model != "physical":
@@ -222,6 +246,8 @@ class Series:
     rmse: list[float] = field(default_factory=list)
     process_s: list[float] = field(default_factory=list)
     render_s: list[float] = field(default_factory=list)
+    #: Why this renderer has no series on this scene (None: it has one).
+    skipped: str | None = None
 
     def slope(self) -> float | None:
         """Log-log slope of RMSE against samples (``scipy.stats.linregress``)."""
@@ -241,12 +267,15 @@ def samples_of(model: str, count: int) -> int:
 
 def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
             progress: Callable[[str], None] | None = None) -> Series:
-    """Render ``scene`` by ``impl`` at each count in fresh processes; RMSE against its model."""
-    model = MODELS[impl]
-    pred = scene.prediction(model)
+    """Render ``scene`` by ``impl`` at each count in fresh processes; the error against its
+    model (a series with ``skipped`` set when ``impl`` cannot render the scene)."""
+    try:
+        model = scene.model(impl)
+    except Unsupported as exc:
+        return Series(impl, "-", skipped=str(exc))
     series = Series(impl, model)
     with tempfile.TemporaryDirectory(prefix="speed-error-") as tmp:
-        for count in counts or COUNTS[model]:
+        for count in counts or scene.counts(model):
             sj = Path(tmp) / "scene.json"
             sj.write_text(json.dumps(scene.scene(model, count)))
             out = Path(tmp) / "img.npy"
@@ -259,10 +288,8 @@ def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
                 raise RuntimeError(f"{impl} at {count}: {proc.stderr.strip()[-400:]}")
             inner = safe_io.parse_json(proc.stdout.strip().splitlines()[-1],
                                        f"{impl}'s timing line")["render_seconds"]
-            img = np.load(out)
-            got = img[list(scene.rows)].mean(axis=-1)
-            series.counts.append(samples_of(model, count))
-            series.rmse.append(float(np.sqrt(np.mean((got - pred) ** 2))))
+            series.counts.append(scene.samples(model, count))
+            series.rmse.append(scene.error(np.load(out), model))
             series.process_s.append(whole)
             series.render_s.append(inner)
             if progress:
@@ -282,11 +309,14 @@ def plot(scene_name: str, series: list[Series], path: Path) -> bool:
         return False
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     for i, s in enumerate(series):
+        if s.skipped:
+            continue
         col = f"C{i}"
         ax1.loglog(s.counts, s.rmse, "o-", color=col, label=f"{s.impl} ({s.model})")
         ax2.loglog(s.process_s, s.rmse, "o-", color=col, label=f"{s.impl}, whole process")
         ax2.loglog(s.render_s, s.rmse, "x--", color=col, label=f"{s.impl}, render only")
-    ax1.set(xlabel="samples per pixel (light points, grid n², spp)", ylabel="RMSE vs closed form",
+    ax1.set(xlabel="samples (light points, grid n², spp; caustics: photons, light paths)",
+            ylabel="RMSE vs closed form",
             title=scene_name)
     ax2.set(xlabel="seconds", ylabel="RMSE vs closed form", title="error against time")
     ax1.legend(fontsize=7)
@@ -310,6 +340,10 @@ def write_html(out: Path, results: dict[str, list[Series]], plots: dict[str, boo
                      "<th>samples</th><th>RMSE</th><th>whole process s</th>"
                      "<th>render s</th></tr>")
         for s in series:
+            if s.skipped:
+                parts.append(f"<tr><td>{html.escape(s.impl)}</td><td colspan=6>skipped: "
+                             f"{html.escape(s.skipped)}</td></tr>")
+                continue
             slope = s.slope()
             rows = "<br>".join(str(c) for c in s.counts)
             parts.append(

@@ -35,15 +35,23 @@ point light (physical), W/sr   ``point``, ``power = efficency = 0`` so ``color �
 area light (physical)          an emitting mesh rectangle of radiance = colour
 shapes                         meshes (:func:`.scene_translation.mesh`, float32 vertices):
                                rectangle and box exact, spheres, disks and cylinders
-                               inscribed polygons of 128 segments
+                               inscribed polygons of 128 segments; an infinite plane (a
+                               10⁴-unit square) is cut into a grid graded from 0.25 units
+                               under the camera (``graded_planes``): on two 10⁴-unit
+                               triangles a float32 hit is off the plane by ~10⁻⁴ to 10⁻³,
+                               more than LuxCore's ray offset (below), so rays restarted
+                               behind a mirror and multiply reflected light was lost
+                               (mirrors_image_count, docs/peers.md)
 noise / bias                   ``sampler.type = RANDOM`` seeded by ``renderengine.seed``,
                                Russian roulette from depth 10⁶ (off), variance clamping 0
                                (off), ``lightstrategy.type = UNIFORM``, one render thread
                                (``native.threads.count = 1``: the passes of several threads
                                interleave differently from run to run)
-ray offsets                    LuxCore offsets rays by ``MachineEpsilon::E(p)`` (a few ulps
-                               of the hit point, float32): within the float32 spawn
-                               allowance the geometric checks give ``dtype = float32``
+ray offsets                    LuxCore offsets rays by ``MachineEpsilon::E(p)``: 128 float32
+                               ulps of the hit point's largest coordinate (≈ 1.5·10⁻⁵ near
+                               1), clamped to ``scene.epsilon.min/max`` (10⁻⁹, 0.1):
+                               within the float32 spawn allowance the geometric checks
+                               give ``dtype = float32``
 =============================  ==============================================================
 """
 
@@ -155,14 +163,21 @@ def _config_properties(tr: Translation, spp: int, seed: int) -> str:
 
 
 def render_translation(tr: Translation, spp: int = SPP, seed: int = SEED,
-                       raster_fix: bool = False) -> np.ndarray:
+                       raster_fix: bool = False, graded_planes: bool = True) -> np.ndarray:
     """Linear (H, W, 3) float64 image of a translated scene rendered by LuxCore
-    (in a child process: :mod:`.child_render` says why)."""
+    (in a child process: :mod:`.child_render` says why).
+
+    ``graded_planes=False`` meshes each infinite plane as two 10⁴-unit triangles instead
+    of :func:`.scene_translation.mesh`'s graded grid: LuxCore then loses multiply
+    reflected light (its fixed ray offset is smaller than the float32 hit error on such
+    triangles, docs/peers.md); only for demonstrating that.
+    """
     return render_in_child("optics_checks.adapters.luxcore", tr, int(spp), int(seed),
-                           bool(raster_fix), package="pyluxcore")
+                           bool(raster_fix), bool(graded_planes), package="pyluxcore")
 
 
-def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.ndarray:
+def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool,
+                 graded_planes: bool = True) -> np.ndarray:
     """The render itself, in this process (the child of :func:`render_translation`)."""
     lux = _import_pyluxcore()
     with quiet_stdout():
@@ -187,7 +202,7 @@ def _render_here(tr: Translation, spp: int, seed: int, raster_fix: bool) -> np.n
                     mats[m] = f"material{len(mats)}"
                     objs += _material(mats[m], m)
                 mname = mats[m]
-            v, f = mesh(prim, SEGMENTS)
+            v, f = mesh(prim, SEGMENTS, graded_planes=graded_planes)
             scene.DefineMeshExt(f"{name}_mesh", v.astype(np.float32), f.astype(np.uint32))
             objs += (f"scene.objects.{name}.shape = {name}_mesh\n"
                      f"scene.objects.{name}.material = {mname}\n")

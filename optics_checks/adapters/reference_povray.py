@@ -34,8 +34,10 @@ def install_hint() -> str:
     return run.INSTALL_HINT
 
 
-def export_sdl(scene_path: str | Path, width: int, height: int) -> str:
-    """SDL of a scene file at ``width × height``, exact export only.
+def export_sdl(scene_path: str | Path, width: int, height: int,
+               approximate: bool = False) -> str:
+    """SDL of a scene file at ``width × height``, exact export only (``approximate``: also
+    the approximate one, e.g. ``[photons]``; only speed-error's caustic scene asks).
 
     Raises
     ------
@@ -49,7 +51,7 @@ def export_sdl(scene_path: str | Path, width: int, height: int) -> str:
     scene = dataclasses.replace(
         scene, image=dataclasses.replace(scene.image, width=width, height=height))
     try:
-        return export.export_scene(scene).sdl
+        return export.export_scene(scene, approximate=approximate).sdl
     except export.ExportError as exc:
         raise SkipCheck(f"POV-Ray: scene {Path(scene_path).name} not exported: "
                         f"{'; '.join(exc.problems)}") from None

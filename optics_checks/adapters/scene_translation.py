@@ -105,7 +105,8 @@ class Primitive:
 
     ``sphere``: ``center``, ``radius``; ``cylinder``: ``p0``, ``p1``, ``radius`` (open);
     the others: ``to_world`` (4, 4) placing the canonical [-1, 1]² square (normal +z),
-    unit disk (normal +z) or [-1, 1]³ cube.
+    unit disk (normal +z) or [-1, 1]³ cube. ``plane``: the rectangle stands in for an
+    infinite plane (:data:`PLANE_HALF`, centred under the camera).
     """
 
     kind: str
@@ -114,6 +115,7 @@ class Primitive:
     p0: np.ndarray | None = None
     p1: np.ndarray | None = None
     to_world: np.ndarray | None = None
+    plane: bool = False
 
 
 @dataclass(frozen=True)
@@ -213,7 +215,7 @@ def primitives(obj: Mapping[str, Any], camera_pos: np.ndarray) -> list[Primitive
         s, t, nz = basis(obj["normal"])
         p0 = np.asarray(obj.get("point", [0.0, 0.0, 0.0]), np.float64)
         centre = camera_pos - ((camera_pos - p0) @ nz) * nz  # under the camera
-        return [Primitive("rectangle",
+        return [Primitive("rectangle", plane=True,
                           to_world=frame_matrix(centre, PLANE_HALF * s, PLANE_HALF * t, nz))]
     if kind == "cylinder":
         base, top = (np.asarray(obj[k], np.float64) for k in ("base", "top"))
@@ -285,7 +287,8 @@ def translate(scene: Mapping[str, Any], width: int, height: int,
     return out
 
 
-def mesh(prim: Primitive, segments: int = 128) -> tuple[np.ndarray, np.ndarray]:
+def mesh(prim: Primitive, segments: int = 128,
+         graded_planes: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """World-space triangles of a primitive: vertices (V, 3) and faces (F, 3) int32.
 
     For renderers without analytic quadrics (Cycles, LuxCore): a rectangle and a cube are
@@ -294,8 +297,19 @@ def mesh(prim: Primitive, segments: int = 128) -> tuple[np.ndarray, np.ndarray]:
     surface), so the outline of a disk of radius r in pixels is short by at most
     r·(1 − cos(π/segments)) (3·10⁻⁴ r at 128). Faces wind counter-clockwise about the
     outward (+z for square and disk) normal.
+
+    ``graded_planes``: a ``plane`` rectangle becomes the same square cut by the lines at
+    ±:data:`GRADE_FIRST` · 2^k from its centre (:func:`graded_knots`), so the triangles
+    near the camera are small. A float32 hit on a triangle is computed from vertices
+    relative to the ray origin, so its error grows with the triangle's size (about
+    10⁻⁴ to 10⁻³ for a 10⁴-unit triangle), and a renderer that offsets the next ray by a
+    few ulps of the hit point (LuxCore: ≈ 1.5·10⁻⁵ near 1) then starts some rays behind the
+    mirror (docs/peers.md). Not for Cycles: it skips only the triangle it left, and a ray
+    leaving near a cut could hit its coplanar neighbour.
     """
     if prim.kind == "rectangle":
+        if graded_planes and prim.plane:
+            return _graded_square(prim.to_world)
         v = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float64)
         return _placed(v, prim.to_world), np.array([[0, 1, 2], [0, 2, 3]], np.int32)
     if prim.kind == "cube":
@@ -333,6 +347,30 @@ def mesh(prim: Primitive, segments: int = 128) -> tuple[np.ndarray, np.ndarray]:
                        np.stack([a, b + segments, b], -1).reshape(-1, 3)])
         return v, f.astype(np.int32)
     raise ValueError(f"unknown primitive {prim.kind!r}")
+
+
+#: World distance from a graded plane's centre of its first cut (:func:`mesh`).
+GRADE_FIRST = 0.25
+
+
+def graded_knots(half: float, first: float = GRADE_FIRST) -> np.ndarray:
+    """Sorted cut positions in [-half, half]: 0, ±first·2^k below ``half``, and ±half."""
+    steps = first * 2.0 ** np.arange(max(0, int(np.ceil(np.log2(half / first)))))
+    pos = np.concatenate([steps[steps < half], [half]])
+    return np.concatenate([-pos[::-1], [0.0], pos])
+
+
+def _graded_square(to_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    # the canonical square in the world units of its (equal-length) half-axes
+    half = float(np.linalg.norm(to_world[:3, 0]))
+    u = graded_knots(half) / half
+    n = u.size
+    gx, gy = np.meshgrid(u, u, indexing="xy")
+    v = np.stack([gx.ravel(), gy.ravel(), np.zeros(n * n)], 1)
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1), indexing="xy")
+    a = (j * n + i).ravel()
+    f = np.concatenate([np.stack([a, a + 1, a + n + 1], 1), np.stack([a, a + n + 1, a + n], 1)])
+    return _placed(v, to_world), f.astype(np.int32)
 
 
 def _placed(v: np.ndarray, to_world: np.ndarray) -> np.ndarray:

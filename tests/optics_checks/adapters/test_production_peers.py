@@ -8,39 +8,20 @@ each renderer is in docs/peers.md (``optics-checks run --impl cycles --only rend
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
-import os
 
 import numpy as np
 import pytest
+from production_peers import PEERS, peer_module
 
 from optics_checks import run_checks
-from optics_checks.adapters.child_render import peer_python
 from optics_checks.adapters.scene_translation import Inexpressible, translate
 from optics_checks.protocol import load_implementation
-
-PEERS = {"cycles": "bpy", "luxcore": "pyluxcore"}
-
-
-def _module(peer: str):
-    package = PEERS[peer]
-    # find_spec, not import: the renderers' native libraries never load into this
-    # process (optics_checks/adapters/child_render.py says why)
-    try:  # this Python, or the one OPTICS_CHECKS_PEER_PYTHON names (numpy < 2 for bpy)
-        peer_python(package)
-    except ImportError:
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail(f"CI installs the [{peer}] extra (scripts/test.sh), but {package} "
-                        "is missing")
-        pytest.skip(f"{package} is the optional extra [{peer}]: pip install -e '.[{peer}]'")
-    return importlib.import_module(f"optics_checks.adapters.{peer}")
 
 
 @pytest.fixture(params=sorted(PEERS))
 def peer(request):
-    return _module(request.param)
+    return peer_module(request.param)
 
 
 def _floor_scene(light: dict, camera_z: float = 2.0) -> dict:
@@ -106,7 +87,7 @@ def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
 @pytest.mark.parametrize("name", ["cycles", "luxcore-raster-fix"])
 def test_pixel_sampling_check_passes(name):
     """One geometric check of the render group on the real renderer (the rest: docs/peers.md)."""
-    _module(name.split("-")[0])
+    peer_module(name.split("-")[0])
     (result,) = run_checks(load_implementation(name), ["render_pixel_sampling"])
     assert result.status == "passed", result.message
 
@@ -115,7 +96,7 @@ def test_luxcore_one_pixel_vertical_shift_is_detected():
     """LuxCore's camera flips raster y as ``filmHeight − filmY − 1`` (PerspectiveCamera::
     InitRay), a one-pixel upward shift of every image: the check reports +1 px in y and, on
     the 7.3°-slanted column edge, tan 7.3° = 0.128 px in x."""
-    _module("luxcore")
+    peer_module("luxcore")
     (result,) = run_checks(load_implementation("luxcore"), ["render_pixel_sampling"])
     assert result.status == "failed"
     assert result.counterexample["axis"] == "y (rows)"
