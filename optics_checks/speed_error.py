@@ -231,8 +231,12 @@ def _child(argv: Sequence[str]) -> int:
     t0 = time.perf_counter()
     img = render_once(impl, scene_dict, int(count))
     np.save(out, img)
-    print(json.dumps({"render_seconds": time.perf_counter() - t0}))
+    print("\n" + json.dumps({"render_seconds": time.perf_counter() - t0}), flush=True)
     return 0
+
+
+#: How the child's timing line begins (:func:`_child`'s JSON object).
+TIMING_PREFIX = '{"render_seconds": '
 
 
 # -- the study (the parent side) -----------------------------------------------------------
@@ -286,7 +290,12 @@ def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
             whole = time.perf_counter() - t0
             if proc.returncode != 0:
                 raise RuntimeError(f"{impl} at {count}: {proc.stderr.strip()[-400:]}")
-            inner = safe_io.parse_json(proc.stdout.strip().splitlines()[-1],
+            # ours is the last such line; a renderer may print around it (Mitsuba's
+            # ptracer leaves its progress bar without a newline)
+            at = proc.stdout.rfind(TIMING_PREFIX)
+            if at < 0:
+                raise RuntimeError(f"{impl} at {count}: no timing line in its output")
+            inner = safe_io.parse_json(proc.stdout[at:].splitlines()[0],
                                        f"{impl}'s timing line")["render_seconds"]
             series.counts.append(scene.samples(model, count))
             series.rmse.append(scene.error(np.load(out), model))
@@ -401,7 +410,7 @@ def main(args: Any) -> int:
     say = None if args.quiet else (lambda line: print(line, file=sys.stderr))
     try:
         path = run(args.impl, args.out, args.scene, progress=say)
-    except RuntimeError as exc:
+    except (RuntimeError, ValueError) as exc:  # a render that failed or said nothing usable
         print(f"optics-checks speed-error: {str(exc).splitlines()[-1]}", file=sys.stderr)
         return 1
     print(path)

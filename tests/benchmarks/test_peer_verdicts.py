@@ -24,3 +24,23 @@ def test_table_has_a_row_per_check_and_marks_failures():
     assert lines[2] == "| `c1` | pass 0.001 / 0.002 (0.5 s) | **fail** 1 / 0.007 (3.0 s) |"
     assert lines[3] == "| `c2` | skip (0.0 s) | - |"
     assert lines[4].startswith("| **total** | 1 pass, 0 fail, 1 skip")
+
+
+def test_each_run_gets_the_per_check_timeout(tmp_path, monkeypatch):
+    """The table's runs must not stop a slow renderer's check at the CLI's 600 s default."""
+    import json
+    import subprocess
+
+    from benchmarks import peer_verdicts
+
+    seen = []
+
+    def fake_run(argv, **kw):
+        seen.append(argv)
+        (tmp_path / "lux.json").write_text(json.dumps(_rec([])))
+
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    peer_verdicts.run("lux", tmp_path, timeout=5400)
+    assert seen and seen[0][seen[0].index("--timeout") + 1] == "5400"
+    peer_verdicts.run("lux", tmp_path)  # cached: not run again
+    assert len(seen) == 1
