@@ -2,8 +2,9 @@
 
 ``render_mirror_weight`` renders a uniform image of value kr·E and allows 64 float32 ulps
 (``_imaging.REL_TOL``). LuxCore returns the mean of N samples summed in float32, whose
-rounding grows with N (docs/peers.md: 0.7 ulps at 16 spp, 23 at 128, 97 at 512), so at
-the adapter's 128 spp the check failed at 1.2 × its bound in the table's run.
+rounding grows with N (docs/peers.md: 0.7–2.5 ulps at 16 spp, 23–51 at 128, 333–479 at
+1024; LuxCore is not bit-reproducible), so at the adapter's 128 spp the check failed at
+1.2 × its bound in the table's run.
 """
 
 from __future__ import annotations
@@ -26,5 +27,5 @@ def test_luxcore_film_rounding_grows_with_the_sample_count():
         return float((np.abs(img - pred) / pred).max() / 2.0**-24)
 
     few, many = ulps(16), ulps(1024)
-    assert few < 2.0, few  # 16 equal samples: the sum is still exact to an ulp
-    assert many > 64.0, many  # beyond the check's float32 allowance
+    assert few < 8.0, few  # 16 equal samples: a few ulps
+    assert many > 64.0 and many > 20.0 * few, (few, many)  # past the check's allowance
