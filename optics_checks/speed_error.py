@@ -308,7 +308,10 @@ def measure(impl: str, scene: Any, counts: Sequence[int] | None = None,
 
 
 def plot(scene_name: str, series: list[Series], path: Path) -> bool:
-    """Log-log RMSE against samples and against render time; False without matplotlib."""
+    """Log-log RMSE against samples and against render time; False without matplotlib or
+    when every renderer was skipped."""
+    if all(s.skipped for s in series):
+        return False
     try:
         import matplotlib
 

@@ -48,8 +48,8 @@ UNSUPPORTED = {
                "path.hybridbackforward, is not configured: not tried)",
 }
 #: Photon counts (reference, POV-Ray) and light paths per pixel (Mitsuba).
-COUNTS = {"photons": (12_500, 50_000, 200_000), "povray-photons": (12_500, 50_000, 200_000),
-          "particles": (4, 16, 64)}
+COUNTS = {"photons": (12_500, 50_000, 200_000, 800_000),
+          "povray-photons": (12_500, 50_000, 200_000, 800_000), "particles": (4, 16, 64, 256)}
 MODELS = {"reference": "photons", "povray": "povray-photons", "mitsuba": "particles"}
 POVRAY_DIM = 1.0 / 4096.0
 

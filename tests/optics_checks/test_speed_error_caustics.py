@@ -70,3 +70,11 @@ def test_the_reference_photon_map_converges_toward_the_closed_form(small):
     assert s.model == "photons" and s.counts == [4000, 64000]
     assert s.rmse[1] < s.rmse[0] / 2
     assert all(w >= r > 0 for w, r in zip(s.process_s, s.render_s, strict=True))
+
+
+def test_a_scene_every_renderer_skips_has_no_plot(tmp_path, small):
+    from optics_checks.speed_error import plot
+
+    assert plot("ball", [measure("cycles", small), measure("luxcore", small)],
+                tmp_path / "p.png") is False
+    assert not (tmp_path / "p.png").exists()
