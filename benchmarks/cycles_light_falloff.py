@@ -77,7 +77,7 @@ def render(spp: int) -> np.ndarray:
         path = Path(tmp) / "floor.exr"
         with cycles.quiet_stdout():
             sc = cycles.build_scene(bpy, tr, spp, 0)
-            sc.cycles.filter_width = 0.01  # Cycles' smallest: the pixel's centre
+            sc.cycles.filter_width = 0.01  # nearly the pixel's centre
             chapter_falloff(bpy, bpy.data.lights["light0"])
             sc.render.filepath = str(path)
             bpy.ops.render.render(write_still=True)
