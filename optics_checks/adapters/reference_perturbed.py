@@ -193,7 +193,7 @@ class SampleOffset(Perturbed):
                                "render_spot_cone", "render_penumbra", "render_attenuation_fit",
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
-                               "render_grid_light"}
+                               "render_grid_light", "render_attenuation_mixed"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
