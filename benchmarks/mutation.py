@@ -268,6 +268,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
         "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
         "are exact in real arithmetic, only which one carries the cancellation changes"),
+    "vec.py:40:39-40:41:unary:USub->drop#0": (
+        "equivalent", "set_cols' row path broadcasts v to a.shape[:1] + idx.shape instead "
+        "of a.shape[:-1] + idx.shape: the same tuple for a 2-D array, and every caller "
+        "passes a 1-D array (handled before, fancy assignment) or a 2-D (k, N) batch "
+        "(points, normals, transmittances, visibilities, the torus's roots, the media "
+        "stack, light sums, caustics)"),
     "vec.py:129:43-129:46:constant:1.0->2.0#0": (
         "equivalent", "_divide: the divisor placeholder of zero-length columns 1 → 2: "
         "those columns are zero, and 0/2 = 0/1 = 0 (signs of zero kept)"),

@@ -442,6 +442,24 @@ class BatchScaledNormalize(ReferenceAdapter):
         return w / np.linalg.norm(w, axis=1, keepdims=True)
 
 
+class SignedMaxNormalize(ReferenceAdapter):
+    """Rescales a row whose length overflows by its largest *signed* component instead of
+    its largest magnitude: right for every row with a positive component, reversed for an
+    all-negative row near the largest finite float."""
+
+    name = "control: overflowing rows rescaled by the largest signed component"
+    caught_by = frozenset({"stability_vectors"})
+
+    def normalize(self, v):
+        v = np.asarray(v, dtype=np.float64)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = np.asarray(super().normalize(v), dtype=np.float64)
+            over = ~np.isfinite(np.linalg.norm(v, axis=1))
+            w = v[over] / np.max(v[over], axis=1, keepdims=True)
+            out[over] = w / np.linalg.norm(w, axis=1, keepdims=True)
+        return out
+
+
 class UnsortedQuadratic(ReferenceAdapter):
     """Right roots, returned descending where the protocol promises ascending."""
 
@@ -455,6 +473,8 @@ class UnsortedQuadratic(ReferenceAdapter):
 #: The controls of this section, for parametrised tests (with :data:`NEGATIVE_CONTROLS`).
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
                            FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic)
+#: The normalize-overflow control (the ``stability_vectors`` case it fails).
+VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize,)
 
 
 # Shadow-query controls (``occluded``, the ``shadow_segments`` check): the reference's own
@@ -512,8 +532,77 @@ class TorusEndsOutsideClear(ReferenceAdapter):
         return out
 
 
+def _torus_local(shape: dict, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ρ, z) of points ``x`` (N, 3) about a torus dict's centre and unit axis."""
+    a = np.asarray(shape["axis"], dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    q = np.asarray(x, dtype=np.float64) - np.asarray(shape["center"], dtype=np.float64)
+    z = q @ a
+    return np.linalg.norm(q - z[:, None] * a, axis=1), z
+
+
+class TorusPiecesHighest(ReferenceAdapter):
+    """A pieces certificate (four equal parts of the segment's stretch in the slab
+    ``|z| ≤ r``, each clear when its (ρ, z) box is farther than r from the core point)
+    that takes a piece's height offset at its *highest* point instead of its lowest:
+    steep segments ending just inside the tube's top come out clear."""
+
+    name = "control: torus pieces offset at the piece's highest point"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        p, e = np.asarray(points, np.float64), np.asarray(ends, np.float64)
+        for shape in shapes:
+            if shape["shape"] != "torus":
+                continue
+            big, r = shape["major_radius"], shape["minor_radius"]
+            _, z0 = _torus_local(shape, p)
+            _, z1 = _torus_local(shape, e)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
+            flat = z1 == z0
+            lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
+            hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
+                          np.clip(np.maximum(ta, tb), 0.0, 1.0))
+            clear = np.ones(len(p), dtype=bool)
+            for k in range(4):
+                ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
+                rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
+                rho, z = rho.reshape(ts.shape), z.reshape(ts.shape)
+                off_z = np.maximum(0.0, z.max(axis=0))  # the defect: highest, not lowest
+                off_rho = np.maximum(0.0, np.maximum(big - rho.max(axis=0),
+                                                     rho.min(axis=0) - big))
+                clear &= np.hypot(off_rho, off_z) > r
+            out = out & ~(clear & (hi > lo) & (z0 > 0) & (z1 > 0))
+        return out
+
+
+class TorusFrameSignFromY(ReferenceAdapter):
+    """A torus whose in-plane frame (Duff et al.'s branchless basis) takes its sign from
+    the axis's y instead of its z: right for every axis but where 1 + sign·n_z = 0,
+    e.g. exactly −z, where the frame is 0/0 and every segment the roots decide (all but
+    those crossing the mid-plane inside the tube) comes out clear."""
+
+    name = "control: torus frame sign from the axis's y"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        for shape in shapes:
+            a = np.asarray(shape.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
+            a = a / np.linalg.norm(a)
+            if shape["shape"] != "torus" or np.copysign(1.0, a[1]) + a[2] != 0.0:
+                continue
+            _, z0 = _torus_local(shape, points)
+            _, z1 = _torus_local(shape, ends)
+            out = out & (np.sign(z0) != np.sign(z1))
+        return out
+
+
 #: The shadow-query controls, for parametrised tests.
-SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear)
+SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
+                            TorusFrameSignFromY)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

@@ -14,6 +14,9 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
 * torus, grazing: segments passing the tube within 1e-7 and 3e-7 of r outside or
   inside its rims, and mid-plane chords just inside the outer equator (below the
   certificates' 1e-6 margins and the cull's 1e-6 slack);
+* torus, pieces: steep segments ending 0.97r from the core high on the outer side, and
+  chords at 0.995r whose ρ crosses R twice, about the checked axis and about −z exactly
+  (what the pieces certificate and the in-plane frame must get right);
 * a parallelogram (a rectangle with an obtuse corner): segments near the far corners
   of its long diagonal, past a bound built from the short one;
 * capped cone, capped cylinder, half-cylinder: points inside and around them toward a
@@ -86,10 +89,10 @@ def _plane_cases(s: float, rng) -> list[tuple]:
     return out
 
 
-def _torus(s: float):
-    """The checked torus at scale ``s``: its dict, centre, axis, an in-plane frame
-    (e1, e2), R and r."""
-    ax = _unit([0.3, 0.2, 0.9])
+def _torus(s: float, axis=(0.3, 0.2, 0.9)):
+    """The checked torus at scale ``s`` (about ``axis``): its dict, centre, axis, an
+    in-plane frame (e1, e2), R and r."""
+    ax = _unit(list(axis))
     c = np.array([0.2, -0.1, 0.3]) * s
     big, small = 1.0 * s, 0.35 * s
     shape = {"shape": "torus", "center": c.tolist(), "axis": ax.tolist(),
@@ -161,6 +164,36 @@ def _torus_grazing_cases(s: float) -> list[tuple]:
             q.append(c + d_perp * radial + 3 * big * t)
     # one ball holding every end (the culls then pass them all to the certificates)
     return [(shape, np.array(p), np.array(q), c, 4.0 * big)]
+
+
+def _torus_pieces_cases(s: float) -> list[tuple]:
+    """Segments the pieces certificate must not clear: vertical ones between 2r above
+    the mid-plane and a point 0.97r from the core at 45° up the outer side (both ways;
+    a piece's height offset is its *lowest* point's), and chords at height 0.995r whose
+    ρ runs R + 0.2r → R − 0.2r → R + 0.2r over four equal pieces (a piece whose ρ range
+    holds R is 0 from it in ρ). Each crosses the tube, never the mid-plane.
+    Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
+    one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
+    return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0))]
+
+
+def _torus_pieces(s: float, axis) -> tuple:
+    shape, c, ax, e1, e2, big, small = _torus(s, axis)
+    p, q = [], []
+    for phi in (0.7, 2.2, 3.9, 5.4):
+        radial = np.cos(phi) * e1 + np.sin(phi) * e2
+        w = 0.97 * small * np.sqrt(0.5)  # 0.97r from the core at 45°
+        inside = c + (big + w) * radial + w * ax
+        above = inside + (2 * small - w) * ax
+        p += [inside, above]
+        q += [above, inside]
+        t = np.cross(ax, radial)
+        rho_min, rho_quarter = big - 0.2 * small, big + 0.2 * small
+        half = 2 * np.sqrt(rho_quarter ** 2 - rho_min ** 2)  # ρ(half/2) = R + 0.2r
+        mid = c + rho_min * radial + 0.995 * small * ax
+        p.append(mid - half * t)
+        q.append(mid + half * t)
+    return (shape, np.array(p), np.array(q), c, 4.0 * big)
 
 
 def _bounded_cases(s: float, rng) -> list[tuple]:
@@ -298,6 +331,7 @@ def _table(dtype_name: str) -> list[dict]:
     for s in SCALES:
         for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
                                             + _torus_grazing_cases(s)
+                                            + _torus_pieces_cases(s)
                                             + _bounded_cases(s, rng)
                                             + _parallelogram_cases(s)
                                             + _solid_cases(s)

@@ -232,6 +232,12 @@ CASES: tuple[Case, ...] = (
          "docs/verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,
          {"v": {"float64": [1.7976931348623157e308] * 3,
                 "float32": [3.4028234663852886e38] * 3}}),
+    Case("normalize-largest-finite-negative", "vectors",
+         "every component negative and near the largest finite float: |v| itself overflows, "
+         "and a rescale by the largest signed component (not magnitude) reverses the vector",
+         "docs/verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,
+         {"v": {"float64": [-1.7976931348623157e308, -1e308, -1.5e308],
+                "float32": [-3.4028234663852886e38, -2e38, -3e38]}}),
     # --- cylinders and cones (intersect) -------------------------------------------------
     Case("cylinder-axis-view", "cylinder_cone",
          "a ray exactly along the axis: A = |d⊥|² = 0, the wall quadratic divides by 0",

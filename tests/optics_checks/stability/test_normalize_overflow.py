@@ -1,0 +1,36 @@
+"""The all-negative overflowing normalize case: the reference (float64 and float32)
+passes it, a rescale by the largest signed component fails exactly ``stability_vectors``
+and only on that case."""
+
+import numpy as np
+
+from optics_checks import controls, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.adapters.reference32 import Reference32Adapter
+
+CHECKS = ["stability_vectors", "batch_normalize"]
+
+
+def test_reference_passes_the_negative_overflow_case():
+    for impl in (ReferenceAdapter(), Reference32Adapter()):
+        assert {r.name: r.status for r in run_checks(impl, CHECKS)} == {
+            "stability_vectors": "passed", "batch_normalize": "passed"}
+
+
+def test_signed_max_rescale_fails_exactly_that_case():
+    res = {r.name: r for r in run_checks(controls.SignedMaxNormalize(), CHECKS)}
+    assert res["batch_normalize"].status == "passed"
+    vec = res["stability_vectors"]
+    assert vec.status == "failed"
+    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
+        "normalize-largest-finite-negative"]
+
+
+def test_signed_max_control_fails_exactly_its_checks():
+    # every function-level group of tests/optics_checks/test_controls.py, and stability
+    groups = ["reflection", "snell", "tir", "energy", "sampling", "roots", "intersections",
+              "batch", "stability"]
+    for control in controls.VECTOR_NEGATIVE_CONTROLS:
+        with np.errstate(all="ignore"):
+            results = run_checks(control(), groups)
+        assert {r.name for r in results if not r.ok} == control.caught_by
