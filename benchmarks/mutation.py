@@ -268,6 +268,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
         "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
         "are exact in real arithmetic, only which one carries the cancellation changes"),
+    "roots.py:203:37-203:40:constant:1.0->2.0#0": (
+        "accuracy", "cubic resolvent: arccos's clip floor −1 → −2: only rows of the "
+        "trigonometric branch whose cos3 rounds below −1 (|cos3| ≤ 1 in real arithmetic "
+        "there) change; their φ is NaN, NaN propagates through the factorisation "
+        "(np.maximum, sqrt) to its backward error, and ~(err ≤ tol) sends them to the "
+        "companion eigenvalues (backward stable) instead of the Ferrari factors; measured on "
+        "20 192 quartics (the corpus and random ones with 1e-6 clusters and double roots): "
+        "14 rows change, by at most 4.2e-9 relative"),
     "vec.py:40:39-40:41:unary:USub->drop#0": (
         "equivalent", "set_cols' row path broadcasts v to a.shape[:1] + idx.shape instead "
         "of a.shape[:-1] + idx.shape: the same tuple for a 2-D array, and every caller "
