@@ -600,9 +600,35 @@ class TorusFrameSignFromY(ReferenceAdapter):
         return out
 
 
+class TorusMidPlaneBlocks(ReferenceAdapter):
+    """A torus certificate "crosses the mid-plane inside the tube, so blocked" that forgets
+    to ask whether the segment's end is outside the tube: a segment wholly inside the
+    solid (no crossing) comes out blocked."""
+
+    name = "control: torus blocked by a mid-plane crossing inside the tube"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        p, e = np.asarray(points, np.float64), np.asarray(ends, np.float64)
+        for shape in shapes:
+            if shape["shape"] != "torus":
+                continue
+            _, z0 = _torus_local(shape, p)
+            _, z1 = _torus_local(shape, e)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = z0 / (z0 - z1)
+            x = p + np.where((t > 0) & (t < 1), t, 0.0)[:, None] * (e - p)
+            rho, z = _torus_local(shape, x)
+            inside = (t > 0) & (t < 1) & (np.hypot(rho - shape["major_radius"], z)
+                                          < shape["minor_radius"])
+            out = out | inside
+        return out
+
+
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
-                            TorusFrameSignFromY)
+                            TorusFrameSignFromY, TorusMidPlaneBlocks)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

@@ -15,8 +15,9 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
   inside its rims, and mid-plane chords just inside the outer equator (below the
   certificates' 1e-6 margins and the cull's 1e-6 slack);
 * torus, pieces: steep segments ending 0.97r from the core high on the outer side, and
-  chords at 0.995r whose ρ crosses R twice, about the checked axis and about −z exactly
-  (what the pieces certificate and the in-plane frame must get right);
+  chords at 0.995r whose ρ crosses R twice, and segments wholly inside the tube across
+  the mid-plane (clear), about the checked axis and about −z exactly (what the pieces
+  certificate, the mid-plane certificate and the in-plane frame must get right);
 * a parallelogram (a rectangle with an obtuse corner): segments near the far corners
   of its long diagonal, past a bound built from the short one;
 * capped cone, capped cylinder, half-cylinder: points inside and around them toward a
@@ -171,7 +172,9 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     the mid-plane and a point 0.97r from the core at 45° up the outer side (both ways;
     a piece's height offset is its *lowest* point's), and chords at height 0.995r whose
     ρ runs R + 0.2r → R − 0.2r → R + 0.2r over four equal pieces (a piece whose ρ range
-    holds R is 0 from it in ρ). Each crosses the tube, never the mid-plane.
+    holds R is 0 from it in ρ); these cross the tube, never the mid-plane. And vertical
+    segments wholly inside the tube across the mid-plane (no crossing: clear; the
+    "crosses the mid-plane inside, ends outside" certificate must see the end inside).
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0))]
@@ -187,6 +190,10 @@ def _torus_pieces(s: float, axis) -> tuple:
         above = inside + (2 * small - w) * ax
         p += [inside, above]
         q += [above, inside]
+        # wholly inside the tube across the mid-plane (ends 0.58r from the core): clear
+        deep = c + (big + 0.3 * small) * radial
+        p.append(deep + 0.5 * small * ax)
+        q.append(deep - 0.5 * small * ax)
         t = np.cross(ax, radial)
         rho_min, rho_quarter = big - 0.2 * small, big + 0.2 * small
         half = 2 * np.sqrt(rho_quarter ** 2 - rho_min ** 2)  # ρ(half/2) = R + 0.2r
