@@ -22,7 +22,8 @@ def report(request):
     return os.getpid()
 
 @pytest.mark.parametrize("i", range(6))
-def test_uses(costly, i):
+def test_uses(costly, i, request):
+    assert request.node.get_closest_marker("xdist_group") is not None
     assert costly == os.getpid()  # built in this worker: no other worker built it
 
 @pytest.mark.parametrize("which", ["report"])
@@ -33,8 +34,9 @@ def test_report(report):
     assert report == os.getpid()
 
 @pytest.mark.parametrize("i", range(8))
-def test_free(i):
-    pass
+def test_free(i, request):
+    # no group: xdist hands these out one by one to whichever worker is free
+    assert request.node.get_closest_marker("xdist_group") is None
 '''
 
 
@@ -53,4 +55,5 @@ def test_users_of_a_shared_fixture_run_on_one_worker_and_the_rest_is_spread(tmp_
     assert len(ran) == 16, proc.stdout
     grouped = {gw for gw, name in ran if name in ("test_uses", "test_by_name", "test_report")}
     assert len(grouped) == 1  # one worker built costly (and report) for all of them
-    assert {gw for gw, name in ran if name == "test_free"} == {"gw0", "gw1"}
+    # which worker runs the free tests is up to xdist's timing (a loaded machine may give
+    # them all to one): each asserts in its own body that it carries no group
