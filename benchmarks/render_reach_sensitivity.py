@@ -58,6 +58,8 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                                          curve=staticmethod(srgb))),
     "camera_medium_index": ("render_camera_in_glass", "every relative index × (1 + δ)",
                             lambda d: rp.EtaScaled(1.0 + d)),
+    "overlap_index": ("render_media_overlap", "every relative index × (1 + δ)",
+                      lambda d: rp.EtaScaled(1.0 + d)),
     "grid_filter_kt": ("render_grid_light", "kt × (1 + δ)",
                        lambda d: rp.FieldPerturbed("materials", "kt", d)),
     "grid_axis1": ("render_grid_light", "window axis1 × (1 + δ)",

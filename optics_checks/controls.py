@@ -595,7 +595,9 @@ class OneBounceTooFew(_WrappedRender):
                            # shading checks (docs/render-checks.md): one level is all they use
                            "render_mirror_weight", "render_transmission_filter",
                            # the eye in water: three refractions are all it has
-                           "render_camera_in_glass"})
+                           "render_camera_in_glass",
+                           # the overlapping slabs: four refractions are all it has
+                           "render_media_overlap"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change

@@ -31,6 +31,11 @@ class PovrayAdapter:
     dtype = np.float64
     conventions = {"shadow_filter": "surface"}
     render_quantum = 1.0 / 65535.0
+    #: Where POV-Ray's rules differ from the chapter's (checks skip with the reason).
+    render_limits = {"overlapping_solids": (
+        "POV-Ray's interior list follows another rule than the chapter's media stack where "
+        "a ray leaves a solid that is not its innermost (measured: every pixel of "
+        "render_media_overlap's scene lit, as if that face changed no index)")}
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear (H, W, 3) image of the scene rendered by POV-Ray.

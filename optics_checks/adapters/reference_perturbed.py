@@ -739,6 +739,30 @@ class GridCapped(_SceneEdit):
         return {**sc, "lights": lights}
 
 
+class InnermostRemoved(Perturbed):
+    """Leaving a solid removes the innermost solid of the ray's media stack, whichever
+    solid was left (``reference_tracer.media.remove`` told every ray left its top)."""
+
+    name = "perturbed: leaving a solid pops the innermost one"
+    caught_by = frozenset({"render_media_overlap"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.remove
+
+        def pop(stack, depth, objs, mask):
+            return original(stack, depth, media.top(stack, depth), mask)
+
+        media.remove = pop
+        try:
+            yield
+        finally:
+            media.remove = original
+
+
 def reach_controls() -> list[Any]:
-    """The controls of the reach checks (camera in glass, grid lights over 16 points)."""
-    return [CameraOutsideMedia(), GridCapped(16)]
+    """The controls of the reach checks (camera in glass, grid lights over 16 points,
+    overlapping solids)."""
+    return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved()]

@@ -1,0 +1,116 @@
+"""Overlapping transparent solids: leaving a solid that is not the innermost one.
+
+Two scenes of closed clear solids (``kt = 1``, ``kr = 0``, no local
+shading, no Fresnel) and an emitting plane of radiance E; the rule is
+docs/chapter-formulas.md §11's overlap rule (the relative index at a
+face is n1/n2, n1 the index of the solid left, n2 the innermost solid still containing
+the ray). Every face is parallel to x = 0, so only sin θ (θ from the x axis) changes, by
+the factor n1/n2 at each face, and a face reflects totally iff the new sin θ exceeds 1.
+
+In the overlap scene the eye in air looks along +x through slab B (index n_B, x ∈ [1, 3]) and
+slab A (n_A, x ∈ [2, 4]), which overlap in x ∈ [2, 3], to an emitter at x = 6. The four
+faces give sin θ0 · (1/n_B) · (n_B/n_A) · (n_B/n_A) · n_A at x = 1, 2, 3, 4 (at x = 3
+the ray leaves B while still inside A: n1 = n_B, n2 = n_A): sin θ0/n_B, sin θ0/n_A,
+sin θ0·n_B/n_A², sin θ0·n_B/n_A, so (n_A > 1) the last face is the first to reflect
+totally: lit iff ``sin θ0 < n_A/n_B`` (exact).
+A stack that removes the innermost solid instead of the one left (or keeps the one left)
+sees n2 = n_B at x = 3 and lights everything.
+
+The nested scene has three slabs, C (n_C, x ∈ [1, 6]) ⊃ B (n_B, [2, 5]) ⊃ A (n_A, [3, 4]),
+and the emitter at x = 8: n·sin θ is conserved, every ray is lit (a uniform image E). A
+stack that empties the wrong row when it is full (three rows, three solids) loses C after
+x = 5 and reflects totally at x = 6 from sin θ0 > 1/n_C.
+
+Rays that reflect totally end past ``max_depth`` on faces without local shading: 0.
+Only pixels whose 8 neighbours' centres lie on their side of the boundary are judged (a
+centre-sampling and an area-averaging renderer alike); pass: every judged pixel within
+:func:`._imaging.pixel_tolerance` of E or 0. Skips where the adapter declares
+``render_limits["fresnel_free_glass"]`` (as :mod:`.render_camera_in_glass`) or
+``render_limits["overlapping_solids"]`` (POV-Ray, whose interior list follows another
+rule where solids overlap: it lights the whole overlap image).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import scenes
+from ..protocol import Subject
+from ..registry import SkipCheck, check
+from ..results import Outcome, combine
+from ._imaging import View, convention, pixel_tolerance, render_all
+from .render_camera_in_glass import judged_mask
+from .render_image_output import scene_result
+from .render_weights import per_channel
+
+W = H = 48
+VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 84.0)
+E = (0.5, 0.8, 0.6)
+#: (n_A, n_B) of the overlap scene: lit iff sin θ0 < 0.6; in air at x = 3: < 0.4545
+OVERLAP = (1.32, 2.2)
+#: (n_A, n_B, n_C) of the nested scene: always lit; in air after x = 5: sin θ0 < 1/n_C
+NESTED = (2.4, 1.5, 1.8)
+#: Per scene: the slabs (material, index, centre x, width x; 1000 wide in y and z), the
+#: emitter plane's x, ``max_depth`` (the camera ray plus one level per face crossed).
+SCENES = {
+    "overlap": ((("a", OVERLAP[0], 3.0, 2.0), ("b", OVERLAP[1], 2.0, 2.0)), 6.0, 5),
+    "nested": ((("a", NESTED[0], 3.5, 1.0), ("b", NESTED[1], 3.5, 3.0),
+                ("c", NESTED[2], 3.5, 5.0)), 8.0, 7),
+}
+
+
+def scene(name: str, filter_convention: str = "object") -> dict:
+    """The slabs and the emitter of scene ``name`` ("overlap" or "nested")."""
+    slabs, emitter_x, depth = SCENES[name]
+    mats = {m: scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n) for m, n, _, _ in slabs}
+    objs = [scenes.box([x, 0.0, 0.0], [w, 1000.0, 1000.0], m) for m, _, x, w in slabs]
+    return scenes.scene(
+        VIEW.table(), scenes.image(W, H, max_depth=depth),
+        {**mats, "emitter": scenes.material(list(E), ka=1.0)},
+        [*objs, scenes.plane([emitter_x, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
+        [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
+
+
+def critical_sin(name: str) -> float:
+    """sin θ0 below which a camera ray reaches the emitter (docs/chapter-formulas.md §11):
+    n_A/n_B through the overlap; 1 through nested slabs (n·sin θ conserved)."""
+    return OVERLAP[0] / OVERLAP[1] if name == "overlap" else 1.0
+
+
+def margin(name: str) -> np.ndarray:
+    """``critical sin − sin θ0`` (H, W) at the pixel centres (> 0: lit)."""
+    d = VIEW.rays(W, H)
+    if np.any(np.abs(d[..., 1:]) >= d[..., :1]):  # pragma: no cover - a design guard
+        raise AssertionError("a camera ray meets a side face first")
+    return critical_sin(name) - np.sqrt(np.maximum(0.0, 1.0 - d[..., 0] ** 2))
+
+
+@check("render_media_overlap", "render", {"render"},
+       "overlapping clear slabs: leaving a solid takes n1 from the solid left "
+       "and n2 from the innermost solid still around the ray (lit iff sin θ0 < n_A/n_B); "
+       "three nested slabs: leaving two keeps the ray in the third (always lit)")
+def render_media_overlap(s: Subject) -> Outcome:
+    limits = getattr(s.impl, "render_limits", None) or {}
+    reason = limits.get("fresnel_free_glass") or limits.get("overlapping_solids")
+    if reason:
+        raise SkipCheck(reason)
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    names = tuple(SCENES)
+    imgs = render_all(s, {f"media_{n}": scene(n, conv) for n in names})
+    parts, notes, per_scene = [], [], []
+    for n in names:
+        img, m = imgs[f"media_{n}"], margin(n)
+        keep = judged_mask(m)
+        # lit iff no face reflects totally, docs/chapter-formulas.md §11
+        pred = np.where((m > 0)[..., None], np.asarray(E), 0.0)
+        err = np.where(keep[..., None], np.abs(img - pred), 0.0)
+        part = per_channel(s, f"render_media_overlap_{n}", img, err, pixel_tolerance(s, pred),
+                           f"|pixel − prediction| ({n})", {"value": img, "predicted": pred})
+        parts.append(part)
+        per_scene.append(scene_result(f"media_{n}", part))
+        lit = img[..., 1] > 0.5 * E[1]
+        notes.append(f"{n}: {int(keep.sum())} px judged, {int(lit.sum())} lit vs "
+                     f"{int((m > 0).sum())} predicted (critical sin {critical_sin(n):.4g})")
+    out = combine(*parts, notes=notes)
+    out.scenes = per_scene
+    return out
