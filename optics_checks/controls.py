@@ -597,7 +597,9 @@ class OneBounceTooFew(_WrappedRender):
                            # the eye in water: three refractions are all it has
                            "render_camera_in_glass",
                            # the overlapping slabs: four refractions are all it has
-                           "render_media_overlap"})
+                           "render_media_overlap",
+                           # the one-pixel mirror and the glass half: one level short
+                           "render_generations"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change

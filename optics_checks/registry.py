@@ -70,6 +70,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_camera_in_glass",
     "optics_checks.checks.render_grid_light",
     "optics_checks.checks.render_media_overlap",
+    "optics_checks.checks.render_generations",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

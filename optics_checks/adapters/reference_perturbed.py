@@ -152,7 +152,8 @@ class DepthOffset(Perturbed):
         self.delta = delta
         self.name = f"perturbed: max_depth {delta:+d}"
 
-    caught_by = frozenset({"render_recursion_depth"})
+    #: render_generations: the ray at the limit beside rays below it gets children
+    caught_by = frozenset({"render_recursion_depth", "render_generations"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -388,7 +389,8 @@ class ExponentScaled(Perturbed):
 class MirrorWeightPower(Perturbed):
     """The mirror weight applied as ``kr^power`` (2: kr², twice) to the reflected ray."""
 
-    caught_by = frozenset({"render_mirror_weight"})
+    #: render_generations: its one-pixel mirror has kr = 0.6
+    caught_by = frozenset({"render_mirror_weight", "render_generations"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -762,7 +764,31 @@ class InnermostRemoved(Perturbed):
             media.remove = original
 
 
+class LoneReflectionDropped(Perturbed):
+    """A generation of exactly one reflected ray is dropped (``Integrator.reflected``
+    returns nothing when it would return one ray)."""
+
+    name = "perturbed: a lone reflected ray dropped"
+    caught_by = frozenset({"render_generations"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.Integrator.reflected
+
+        def reflected(self_, g, hits, weight, stats):
+            out = original(self_, g, hits, weight, stats)
+            return None if out is not None and out.size == 1 else out
+
+        integrator.Integrator.reflected = reflected
+        try:
+            yield
+        finally:
+            integrator.Integrator.reflected = original
+
+
 def reach_controls() -> list[Any]:
     """The controls of the reach checks (camera in glass, grid lights over 16 points,
-    overlapping solids)."""
-    return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved()]
+    overlapping solids, a lone reflected ray)."""
+    return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved(), LoneReflectionDropped()]
