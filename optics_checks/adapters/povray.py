@@ -33,9 +33,10 @@ class PovrayAdapter:
     render_quantum = 1.0 / 65535.0
     #: Where POV-Ray's rules differ from the chapter's (checks skip with the reason).
     render_limits = {"overlapping_solids": (
-        "POV-Ray's interior list follows another rule than the chapter's media stack where "
-        "a ray leaves a solid that is not its innermost (measured: every pixel of "
-        "render_media_overlap's scene lit, as if that face changed no index)")}
+        "POV-Ray's interior list follows other rules than the chapter's media stack where "
+        "solids overlap or touch (measured in render_media_overlap: every pixel of the "
+        "overlap scene lit, as if leaving B inside A changed no index; the touching scene "
+        "lit only where n_A sin θ0 < 1, a ray leaving A passing through air into B)")}
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
         """Linear (H, W, 3) image of the scene rendered by POV-Ray.

@@ -1,13 +1,13 @@
-"""Overlapping transparent solids: leaving a solid that is not the innermost one.
+"""Overlapping, nested and touching transparent solids: the media stack's rules.
 
-Two scenes of closed clear solids (``kt = 1``, ``kr = 0``, no local
+Three scenes of closed clear solids (``kt = 1``, ``kr = 0``, no local
 shading, no Fresnel) and an emitting plane of radiance E; the rule is
 docs/chapter-formulas.md §11's overlap rule (the relative index at a
 face is n1/n2, n1 the index of the solid left, n2 the innermost solid still containing
 the ray). Every face is parallel to x = 0, so only sin θ (θ from the x axis) changes, by
 the factor n1/n2 at each face, and a face reflects totally iff the new sin θ exceeds 1.
 
-In the overlap scene the eye in air looks along +x through slab B (index n_B, x ∈ [1, 3]) and
+In the overlap scene the eye, in air, looks along +x through slab B (index n_B, x ∈ [1, 3]) and
 slab A (n_A, x ∈ [2, 4]), which overlap in x ∈ [2, 3], to an emitter at x = 6. The four
 faces give sin θ0 · (1/n_B) · (n_B/n_A) · (n_B/n_A) · n_A at x = 1, 2, 3, 4 (at x = 3
 the ray leaves B while still inside A: n1 = n_B, n2 = n_A): sin θ0/n_B, sin θ0/n_A,
@@ -21,13 +21,19 @@ and the emitter at x = 8: n·sin θ is conserved, every ray is lit (a uniform im
 stack that empties the wrong row when it is full (three rows, three solids) loses C after
 x = 5 and reflects totally at x = 6 from sin θ0 > 1/n_C.
 
+The touching scene puts the eye inside A (n_A, x ∈ [−2, 2]), looking into B (n_B < n_A,
+x ∈ [2, 9]) that touches it at x = 2, with the emitter x = 4 inside B. Leaving A the ray
+steps straight into B: lit iff ``n_A sin θ0 < n_B``; a zero-width air gap (the touching
+rule skipped) reflects totally from n_A sin θ0 > 1 instead.
+
 Rays that reflect totally end past ``max_depth`` on faces without local shading: 0.
 Only pixels whose 8 neighbours' centres lie on their side of the boundary are judged (a
 centre-sampling and an area-averaging renderer alike); pass: every judged pixel within
 :func:`._imaging.pixel_tolerance` of E or 0. Skips where the adapter declares
 ``render_limits["fresnel_free_glass"]`` (as :mod:`.render_camera_in_glass`) or
-``render_limits["overlapping_solids"]`` (POV-Ray, whose interior list follows another
-rule where solids overlap: it lights the whole overlap image).
+``render_limits["overlapping_solids"]`` (POV-Ray, whose interior list follows other rules
+where solids overlap or touch: it lights the whole overlap image, and the touching one as
+through an air gap; it passes the nested scene).
 """
 
 from __future__ import annotations
@@ -50,17 +56,20 @@ E = (0.5, 0.8, 0.6)
 OVERLAP = (1.32, 2.2)
 #: (n_A, n_B, n_C) of the nested scene: always lit; in air after x = 5: sin θ0 < 1/n_C
 NESTED = (2.4, 1.5, 1.8)
+#: (n_A, n_B) of the touching scene: lit iff sin θ0 < 0.7; with an air gap: < 0.5
+TOUCHING = (2.0, 1.4)
 #: Per scene: the slabs (material, index, centre x, width x; 1000 wide in y and z), the
 #: emitter plane's x, ``max_depth`` (the camera ray plus one level per face crossed).
 SCENES = {
     "overlap": ((("a", OVERLAP[0], 3.0, 2.0), ("b", OVERLAP[1], 2.0, 2.0)), 6.0, 5),
     "nested": ((("a", NESTED[0], 3.5, 1.0), ("b", NESTED[1], 3.5, 3.0),
                 ("c", NESTED[2], 3.5, 5.0)), 8.0, 7),
+    "touching": ((("a", TOUCHING[0], 0.0, 4.0), ("b", TOUCHING[1], 5.5, 7.0)), 4.0, 5),
 }
 
 
 def scene(name: str, filter_convention: str = "object") -> dict:
-    """The slabs and the emitter of scene ``name`` ("overlap" or "nested")."""
+    """The slabs and the emitter of scene ``name`` ("overlap", "nested", "touching")."""
     slabs, emitter_x, depth = SCENES[name]
     mats = {m: scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n) for m, n, _, _ in slabs}
     objs = [scenes.box([x, 0.0, 0.0], [w, 1000.0, 1000.0], m) for m, _, x, w in slabs]
@@ -73,8 +82,10 @@ def scene(name: str, filter_convention: str = "object") -> dict:
 
 def critical_sin(name: str) -> float:
     """sin θ0 below which a camera ray reaches the emitter (docs/chapter-formulas.md §11):
-    n_A/n_B through the overlap; 1 through nested slabs (n·sin θ conserved)."""
-    return OVERLAP[0] / OVERLAP[1] if name == "overlap" else 1.0
+    n_A/n_B through the overlap; 1 through nested slabs (n·sin θ conserved); n_B/n_A from
+    inside A into the touching B."""
+    return {"overlap": OVERLAP[0] / OVERLAP[1], "nested": 1.0,
+            "touching": TOUCHING[1] / TOUCHING[0]}[name]
 
 
 def margin(name: str) -> np.ndarray:
@@ -88,7 +99,8 @@ def margin(name: str) -> np.ndarray:
 @check("render_media_overlap", "render", {"render"},
        "overlapping clear slabs: leaving a solid takes n1 from the solid left "
        "and n2 from the innermost solid still around the ray (lit iff sin θ0 < n_A/n_B); "
-       "three nested slabs: leaving two keeps the ray in the third (always lit)")
+       "three nested slabs: leaving two keeps the ray in the third (always lit); leaving a "
+       "slab straight into a touching one adds no air gap (lit iff n_A sin θ0 < n_B)")
 def render_media_overlap(s: Subject) -> Outcome:
     limits = getattr(s.impl, "render_limits", None) or {}
     reason = limits.get("fresnel_free_glass") or limits.get("overlapping_solids")

@@ -43,3 +43,20 @@ def test_povray_and_mitsuba_skip_with_their_reasons():
     assert p.status == "skipped" and "interior list" in p.message
     (m,) = run_checks(MitsubaAdapter(), ["render_media_overlap"])
     assert m.status == "skipped" and "Fresnel" in m.message
+
+
+def test_touching_and_nested_predictions_follow_the_face_ratios():
+    """From inside A straight into the touching B: one face, n_A/n_B (lit iff
+    n_A sin θ0 < n_B); an air gap would be n_A/1 then 1/n_B (lit iff n_A sin θ0 < 1).
+    Nested slabs conserve n·sin θ: every pixel lit."""
+    n_a, n_b = mo.TOUCHING
+    s0 = np.sqrt(np.maximum(0.0, 1.0 - mo.VIEW.rays(mo.W, mo.H)[..., 0] ** 2))
+    lit = s0 * n_a / n_b < 1.0
+    assert np.array_equal(lit, mo.margin("touching") > 0)
+    assert (s0 * n_a < 1.0).sum() < lit.sum() < lit.size  # the air gap's disc is smaller
+    assert np.all(mo.margin("nested") > 0)
+    slabs = {name: [(x - w / 2, x + w / 2) for _, _, x, w in mo.SCENES[name][0]]
+             for name in mo.SCENES}
+    assert slabs["touching"] == [(-2.0, 2.0), (2.0, 9.0)]  # touching at x = 2, eye in A
+    assert slabs["overlap"] == [(2.0, 4.0), (1.0, 3.0)]
+    assert slabs["nested"] == [(3.0, 4.0), (2.0, 5.0), (1.0, 6.0)]
