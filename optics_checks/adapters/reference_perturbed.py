@@ -764,6 +764,26 @@ class InnermostRemoved(Perturbed):
             media.remove = original
 
 
+class TouchingIgnored(Perturbed):
+    """A ray leaving a solid is never pushed into a touching one
+    (``reference_tracer.media.Media._enter_touching`` returns the stack unchanged): a
+    zero-width air gap between touching solids."""
+
+    name = "perturbed: touching solids ignored"
+    caught_by = frozenset({"render_media_overlap"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.Media._enter_touching
+        media.Media._enter_touching = lambda self_, p, n_face, obj, leave, stack, depth: stack
+        try:
+            yield
+        finally:
+            media.Media._enter_touching = original
+
+
 class LoneReflectionDropped(Perturbed):
     """A generation of exactly one reflected ray is dropped (``Integrator.reflected``
     returns nothing when it would return one ray)."""
@@ -790,5 +810,6 @@ class LoneReflectionDropped(Perturbed):
 
 def reach_controls() -> list[Any]:
     """The controls of the reach checks (camera in glass, grid lights over 16 points,
-    overlapping solids, a lone reflected ray)."""
-    return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved(), LoneReflectionDropped()]
+    overlapping and touching solids, a lone reflected ray)."""
+    return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved(), TouchingIgnored(),
+            LoneReflectionDropped()]
