@@ -79,12 +79,28 @@ def margin(n: float) -> np.ndarray:
 def judged_mask(m: np.ndarray) -> np.ndarray:
     """Pixels whose 8 neighbours' centres lie on their side of the boundary (H, W)."""
     side = m > 0
+    h, w = side.shape
     pad = np.pad(side, 1, mode="edge")
     same = np.ones_like(side)
     for di in (-1, 0, 1):
         for dj in (-1, 0, 1):
-            same &= pad[1 + di : 1 + di + H, 1 + dj : 1 + dj + W] == side
+            same &= pad[1 + di : 1 + di + h, 1 + dj : 1 + dj + w] == side
     return same
+
+
+def judge_lit(s: Subject, key: str, img: np.ndarray, m: np.ndarray,
+              emitted: tuple[float, float, float], label: str) -> tuple[Outcome, str]:
+    """A lit-or-black image judged where :func:`judged_mask` keeps it: ``emitted`` where
+    ``m > 0``, else 0, each pixel within the pixel tolerance; the outcome and a note."""
+    keep = judged_mask(m)
+    # lit iff no face reflects totally (no TIR), docs/chapter-formulas.md §11
+    pred = np.where((m > 0)[..., None], np.asarray(emitted), 0.0)
+    err = np.where(keep[..., None], np.abs(img - pred), 0.0)
+    part = per_channel(s, key, img, err, pixel_tolerance(s, pred),
+                       f"|pixel − prediction| ({label})", {"value": img, "predicted": pred})
+    lit = img[..., 1] > 0.5 * emitted[1]
+    return part, (f"{label}: {int(keep.sum())} px judged, {int(lit.sum())} lit vs "
+                  f"{int((m > 0).sum())} predicted")
 
 
 @check("render_camera_in_glass", "render", {"render"},
@@ -100,19 +116,11 @@ def render_camera_in_glass(s: Subject) -> Outcome:
     parts, notes, per_scene = [], [], []
     for n, _ in INDICES:
         name = f"camera_in_glass_n{n:g}"
-        img, m = imgs[name], margin(n)
-        keep = judged_mask(m)
-        # lit iff the ray leaves the face (no TIR), docs/chapter-formulas.md §11
-        pred = np.where((m > 0)[..., None], np.asarray(E), 0.0)
-        err = np.where(keep[..., None], np.abs(img - pred), 0.0)
-        part = per_channel(s, f"render_camera_in_glass_n{n:g}", img, err,
-                           pixel_tolerance(s, pred), f"|pixel − prediction| (n_w = {n:g})",
-                           {"value": img, "predicted": pred})
+        part, note = judge_lit(s, f"render_camera_in_glass_n{n:g}", imgs[name], margin(n), E,
+                               f"n_w = {n:g}")
         parts.append(part)
         per_scene.append(scene_result(name, part))
-        lit = img[..., 1] > 0.5 * E[1]
-        notes.append(f"n_w = {n:g}: {int(keep.sum())} px judged, {int(lit.sum())} lit vs "
-                     f"{int((m > 0).sum())} predicted")
+        notes.append(note)
     out = combine(*parts, notes=notes)
     out.scenes = per_scene
     return out

@@ -44,10 +44,9 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine
-from ._imaging import View, convention, pixel_tolerance, render_all
-from .render_camera_in_glass import judged_mask
+from ._imaging import View, convention, render_all
+from .render_camera_in_glass import judge_lit
 from .render_image_output import scene_result
-from .render_weights import per_channel
 
 W = H = 48
 VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 84.0)
@@ -111,18 +110,10 @@ def render_media_overlap(s: Subject) -> Outcome:
     imgs = render_all(s, {f"media_{n}": scene(n, conv) for n in names})
     parts, notes, per_scene = [], [], []
     for n in names:
-        img, m = imgs[f"media_{n}"], margin(n)
-        keep = judged_mask(m)
-        # lit iff no face reflects totally, docs/chapter-formulas.md §11
-        pred = np.where((m > 0)[..., None], np.asarray(E), 0.0)
-        err = np.where(keep[..., None], np.abs(img - pred), 0.0)
-        part = per_channel(s, f"render_media_overlap_{n}", img, err, pixel_tolerance(s, pred),
-                           f"|pixel − prediction| ({n})", {"value": img, "predicted": pred})
+        part, note = judge_lit(s, f"render_media_overlap_{n}", imgs[f"media_{n}"], margin(n), E, n)
         parts.append(part)
         per_scene.append(scene_result(f"media_{n}", part))
-        lit = img[..., 1] > 0.5 * E[1]
-        notes.append(f"{n}: {int(keep.sum())} px judged, {int(lit.sum())} lit vs "
-                     f"{int((m > 0).sum())} predicted (critical sin {critical_sin(n):.4g})")
+        notes.append(f"{note} (critical sin {critical_sin(n):.4g})")
     out = combine(*parts, notes=notes)
     out.scenes = per_scene
     return out

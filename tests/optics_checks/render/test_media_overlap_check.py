@@ -12,6 +12,7 @@ import numpy as np
 
 from optics_checks import run_checks
 from optics_checks.checks import render_media_overlap as mo
+from optics_checks.checks.render_camera_in_glass import judged_mask
 
 
 def test_prediction_is_the_product_of_the_face_ratios():
@@ -26,7 +27,7 @@ def test_prediction_is_the_product_of_the_face_ratios():
         lit &= s < 1.0
     assert np.array_equal(lit, mo.margin("overlap") > 0)
     assert (s0 < 1 / n_b).sum() < lit.sum() < lit.size
-    assert mo.judged_mask(mo.margin("overlap")).sum() > 0.8 * lit.size
+    assert judged_mask(mo.margin("overlap")).sum() > 0.8 * lit.size
 
 
 def test_reference_passes_with_a_filled_scene_result(reference):
