@@ -9,6 +9,7 @@ named documents outside the repository, how a bare ``§`` is attributed) are in
 from __future__ import annotations
 
 import importlib.util
+import re
 from pathlib import Path
 
 import pytest
@@ -84,3 +85,16 @@ def test_the_rewrite_keeps_lines_short():
     assert new.split() == RULES.shorten(new).split()  # idempotent
     compile(new, "<rewritten>", "exec")
     assert "    # attenuation, docs/chapter-formulas.md §6," in new
+
+
+def test_no_tracked_text_names_a_machine_path():
+    # a path on the builder's machine means nothing in a clone: docs and code name repo paths
+    import subprocess
+
+    files = subprocess.run(["git", "ls-files", "*.md", "*.py", "*.toml", "*.sh"], cwd=ROOT,
+                           capture_output=True, text=True, check=True).stdout.split()
+    pattern = re.compile(r"(?<![\w.])/(work|root|home)/\w")
+    hits = [f"{name}:{i}" for name in files
+            for i, line in enumerate((ROOT / name).read_text(encoding="utf-8").splitlines(), 1)
+            if pattern.search(line)]
+    assert not hits, hits
