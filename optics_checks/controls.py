@@ -541,6 +541,15 @@ def _torus_local(shape: dict, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.linalg.norm(q - z[:, None] * a, axis=1), z
 
 
+def _tori(shapes: list[dict], points, ends):
+    """Each torus among ``shapes`` with the segments' ends as float64 arrays and the ends'
+    heights ``z0``, ``z1`` above its mid-plane: the shared opening of the torus controls."""
+    p, e = np.asarray(points, np.float64), np.asarray(ends, np.float64)
+    for shape in shapes:
+        if shape["shape"] == "torus":
+            yield shape, p, e, _torus_local(shape, p)[1], _torus_local(shape, e)[1]
+
+
 class TorusPiecesHighest(ReferenceAdapter):
     """A pieces certificate (four equal parts of the segment's stretch in the slab
     ``|z| ≤ r``, each clear when its (ρ, z) box is farther than r from the core point)
@@ -552,13 +561,8 @@ class TorusPiecesHighest(ReferenceAdapter):
 
     def occluded(self, shapes, points, ends, light):
         out = super().occluded(shapes, points, ends, light)
-        p, e = np.asarray(points, np.float64), np.asarray(ends, np.float64)
-        for shape in shapes:
-            if shape["shape"] != "torus":
-                continue
+        for shape, p, e, z0, z1 in _tori(shapes, points, ends):
             big, r = shape["major_radius"], shape["minor_radius"]
-            _, z0 = _torus_local(shape, p)
-            _, z1 = _torus_local(shape, e)
             with np.errstate(divide="ignore", invalid="ignore"):
                 ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
             flat = z1 == z0
@@ -589,13 +593,11 @@ class TorusFrameSignFromY(ReferenceAdapter):
 
     def occluded(self, shapes, points, ends, light):
         out = super().occluded(shapes, points, ends, light)
-        for shape in shapes:
+        for shape, _, _, z0, z1 in _tori(shapes, points, ends):
             a = np.asarray(shape.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
             a = a / np.linalg.norm(a)
-            if shape["shape"] != "torus" or np.copysign(1.0, a[1]) + a[2] != 0.0:
+            if np.copysign(1.0, a[1]) + a[2] != 0.0:
                 continue
-            _, z0 = _torus_local(shape, points)
-            _, z1 = _torus_local(shape, ends)
             out = out & (np.sign(z0) != np.sign(z1))
         return out
 
@@ -610,12 +612,7 @@ class TorusMidPlaneBlocks(ReferenceAdapter):
 
     def occluded(self, shapes, points, ends, light):
         out = super().occluded(shapes, points, ends, light)
-        p, e = np.asarray(points, np.float64), np.asarray(ends, np.float64)
-        for shape in shapes:
-            if shape["shape"] != "torus":
-                continue
-            _, z0 = _torus_local(shape, p)
-            _, z1 = _torus_local(shape, e)
+        for shape, p, e, z0, z1 in _tori(shapes, points, ends):
             with np.errstate(divide="ignore", invalid="ignore"):
                 t = z0 / (z0 - z1)
             x = p + np.where((t > 0) & (t < 1), t, 0.0)[:, None] * (e - p)
