@@ -250,7 +250,9 @@ def test_the_wall_time_covers_the_whole_command_report_included(tmp_path):
     rec = json.loads((tmp_path / "run.json").read_text())
     assert rec["report_seconds"] == pytest.approx(report, abs=0.01)
     assert rec["check_seconds"] == pytest.approx(checks, abs=0.01)
-    assert checks + report <= rec["seconds"] <= wall <= elapsed
+    half = 0.005  # the printed seconds are rounded to 2 decimals; the JSON's are not
+    assert checks + report - 2 * half <= rec["seconds"] <= wall + half
+    assert wall - half <= elapsed
     assert wall > 0.5 * elapsed  # from the process's start, not from the first check
 
 
