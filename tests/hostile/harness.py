@@ -63,22 +63,25 @@ def _one_clean_line(msg: str) -> bool:
 
 
 class RenderTimeout(BaseException):
-    """A render past the fuzzer's time limit (raised by SIGALRM)."""
+    """A render past the fuzzer's time limit (raised by SIGPROF or SIGALRM)."""
 
 
 def _alarm(signum, frame):
     raise RenderTimeout()
 
 
-#: Longest an accepted scene may render at :data:`RENDER_SIZE` before it counts as bad
-#: (the legal maxima — 2^18 light points — render at that size in seconds).
+#: Most CPU seconds an accepted scene may take to render at :data:`RENDER_SIZE` before it
+#: counts as bad (the legal maxima — 2^18 light points — render at that size in seconds).
+#: CPU time, not wall time: on a shared machine a 5 CPU-s render took 44 s of wall time.
 TIME_LIMIT = 30.0
+#: The wall-clock backstop, for a render that waits instead of computing.
+WALL_LIMIT_FACTOR = 10.0
 
 
 def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
                   time_limit: float = TIME_LIMIT) -> Outcome:
     """Load a scene file's bytes like ``load_scene``, and render it small if accepted
-    (within ``time_limit`` seconds)."""
+    (within ``time_limit`` CPU seconds)."""
     from reference_tracer.fields import SceneError
     from reference_tracer.render import render, with_overrides
     from reference_tracer.scene import decode_scene, parse_scene, parse_toml
@@ -95,8 +98,9 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
         return Outcome(BAD, "load: " + _tb(e))
     w, h = render_size
     scene = with_overrides(scene, width=w, height=h)
-    previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, time_limit)
+    previous = signal.signal(signal.SIGPROF, _alarm), signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, time_limit)
+    signal.setitimer(signal.ITIMER_REAL, WALL_LIMIT_FACTOR * time_limit)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
@@ -105,13 +109,16 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
         msg = str(e)
         return Outcome(REJECTED, msg) if _one_clean_line(msg) else Outcome(BAD, f"message {msg!r}")
     except RenderTimeout:
-        return Outcome(TIMEOUT, f"render: still running after {time_limit:g} s at {w}x{h} "
+        return Outcome(TIMEOUT, f"render: still running after {time_limit:g} CPU-s (or "
+                                f"{WALL_LIMIT_FACTOR * time_limit:g} s) at {w}x{h} "
                                 f"({_cost(scene)})")
     except Exception as e:  # noqa: BLE001
         return Outcome(BAD, "render: " + _tb(e))
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.signal(signal.SIGPROF, previous[0])
+        signal.signal(signal.SIGALRM, previous[1])
     if img.shape != (h, w, 3) or not np.all(np.isfinite(img)):
         return Outcome(BAD, f"render: {int(np.sum(~np.isfinite(img)))} non-finite values")
     return Outcome(ACCEPTED)

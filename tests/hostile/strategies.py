@@ -258,9 +258,21 @@ def mutated_scene(draw) -> str:
         return tomli_w.dumps(base_scene("all-shapes"))
 
 
+#: A comment that takes a text past the size from which the compiled parser reads it first
+#: (``safe_io.read``), so the hostile kinds reach both parsers.
+BIG_PREFIX = b"# " + b"x" * (1 << 14) + b"\n"
+
+
 @st.composite
 def hostile_scene_bytes(draw) -> bytes:
-    """Scene files built to break the reader: encodings, nesting, digits, sizes."""
+    """Scene files built to break the reader: encodings, nesting, digits, sizes; each one
+    also behind a 16 KiB comment, which sends it to the compiled parser first."""
+    raw = draw(_hostile_scene_bytes())
+    return BIG_PREFIX + raw if draw(st.booleans()) else raw
+
+
+@st.composite
+def _hostile_scene_bytes(draw) -> bytes:
     valid = tomli_w.dumps(base_scene(draw(st.sampled_from(BASE_SCENES)))).encode()
     kind = draw(st.sampled_from(["bytes", "latin1", "deep_array", "deep_table", "digits",
                                  "float_digits", "truncate", "nul", "huge", "bom", "crlf",
@@ -301,8 +313,10 @@ def hostile_scene_bytes(draw) -> bytes:
 
 
 def scene_inputs() -> st.SearchStrategy[bytes | str]:
-    """The fuzzer's scene files: mostly mutations of valid scenes, some hostile bytes."""
-    return st.one_of(mutated_scene(), mutated_scene(), mutated_scene(), hostile_scene_bytes())
+    """The fuzzer's scene files: mostly mutations of valid scenes, some hostile bytes; a
+    quarter of the mutations behind a 16 KiB comment (the compiled parser's path)."""
+    big_mutated = mutated_scene().map(lambda text: BIG_PREFIX.decode() + text)
+    return st.one_of(mutated_scene(), mutated_scene(), big_mutated, hostile_scene_bytes())
 
 
 # Command lines ---------------------------------------------------------------------------

@@ -141,3 +141,16 @@ def test_harness_flags_an_accepted_clash_as_bad(tmp_path):
     finally:
         del harness.MAINS["clobber"]
     assert out.kind == harness.BAD
+
+
+def test_harness_times_a_render_by_its_cpu_seconds():
+    """Negative control of the time bound: a render past the CPU limit is a timeout."""
+    import copy
+
+    import tomli_w
+
+    data = copy.deepcopy(hs.base_scene("builtin:reference"))
+    data["lights"].append({"type": "sphere", "center": [0, 0, 10], "radius": 1.0,
+                           "samples": 65535})
+    out = harness.scene_outcome(tomli_w.dumps(data), time_limit=0.2)
+    assert out.kind == harness.TIMEOUT and "after 0.2 CPU-s" in out.detail, out
