@@ -1,7 +1,8 @@
 """The render group on several renderers, as one markdown verdict table (docs/peers.md).
 
 ``python benchmarks/peer_verdicts.py --out DIR reference povray mitsuba cycles luxcore``
-runs ``optics-checks run --impl X --only render --timeout T --json DIR/X.json`` for each
+runs ``optics-checks run --impl X --only render --timeout T --json DIR/X.json`` (``--only``
+names other checks) for each
 renderer whose JSON is not in DIR yet (``--rerun`` to run them all again), then prints one
 row per check and one column per renderer: status, worst error / bound, seconds. The
 per-check timeout ``T`` is ``--timeout`` (default 3600 s: LuxCore's two-mirror check alone
@@ -19,12 +20,12 @@ from pathlib import Path
 SHORT = {"passed": "pass", "failed": "**fail**", "skipped": "skip", "error": "**error**"}
 
 
-def run(impl: str, out: Path, timeout: float = 3600.0) -> dict:
-    """The run record of ``impl``'s render group (cached as ``out/impl.json``)."""
+def run(impl: str, out: Path, timeout: float = 3600.0, only: str = "render") -> dict:
+    """The run record of ``impl``'s checks ``only`` (cached as ``out/impl.json``)."""
     path = out / f"{impl}.json"
     if not path.exists():
         subprocess.run([sys.executable, "-m", "optics_checks", "run", "--impl", impl,
-                        "--only", "render", "--timeout", f"{timeout:g}", "--json", str(path)],
+                        "--only", only, "--timeout", f"{timeout:g}", "--json", str(path)],
                        stdout=subprocess.DEVNULL, check=False)
     return json.loads(path.read_text(encoding="utf-8"))
 
@@ -65,13 +66,15 @@ def main() -> None:
     p.add_argument("--rerun", action="store_true", help="run every renderer again")
     p.add_argument("--timeout", type=float, default=3600.0,
                    help="seconds one check may run (0: no limit; default 3600)")
+    p.add_argument("--only", default="render",
+                   help="checks or groups to run, as optics-checks run --only (default render)")
     args = p.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.rerun:
         for impl in args.impls:
             (out / f"{impl}.json").unlink(missing_ok=True)
-    print(table({impl: run(impl, out, args.timeout) for impl in args.impls}))
+    print(table({impl: run(impl, out, args.timeout, args.only) for impl in args.impls}))
 
 
 if __name__ == "__main__":
