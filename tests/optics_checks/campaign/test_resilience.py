@@ -58,16 +58,23 @@ def _cli(*args: str, **kw) -> subprocess.Popen:
 
 
 def _started(folder: Path, proc: subprocess.Popen, seconds: float = 120.0) -> int:
-    """The pid of the worker process running the slow adapter, once it is mid-task."""
+    """The pid of the worker process running the slow adapter, once it is mid-task (on
+    failure the campaign process is ended, so it cannot outlive the test)."""
     end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        found = sorted(folder.glob("started-*"))
-        if found:
-            return int(found[0].read_text())
-        if proc.poll() is not None:
-            raise AssertionError(f"the campaign ended first: {proc.communicate()}")
-        time.sleep(0.05)
-    raise TimeoutError("the slow adapter never started")
+    try:
+        while time.monotonic() < end:
+            found = sorted(folder.glob("started-*"))
+            if found:
+                return int(found[0].read_text())
+            if proc.poll() is not None:
+                raise AssertionError(f"the campaign ended first: {proc.communicate()}")
+            time.sleep(0.05)
+        raise TimeoutError("the slow adapter never started")
+    except BaseException:
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate()
+        raise
 
 
 def _rows(out: Path) -> dict:
@@ -149,7 +156,9 @@ def test_resume_runs_lost_tasks_and_retry_statuses_again(local_run, campaign_fil
                        "1 lost to run again")
     rows = _rows(tmp_path)
     assert rows[("reference", "reflection")]["status"] == "done"
-    assert rows[("schlick (negative control)", "energy")]["record"]["counts"]["failed"] >= 3
+    schlick = rows[("schlick (negative control)", "energy")]
+    assert schlick["status"] == "done", schlick  # (a 20 s timeout on a machine at load 10)
+    assert schlick["record"]["counts"]["failed"] >= 3
     summary = {(r["implementation"], r["group"]): r
                for r in csv.DictReader(io.StringIO((tmp_path / "summary.csv").read_text()))}
     ref = summary[("reference", "reflection")]

@@ -16,6 +16,9 @@ class Adapter(ReferenceAdapter):
     def reflect(self, d, n):
         if not _WAITED:
             _WAITED.append(True)
-            Path(__file__).with_name(f"started-{os.getpid()}").write_text(str(os.getpid()))
+            # written whole, then renamed: a test polling for the name never reads it empty
+            tmp = Path(__file__).with_name(f".writing-{os.getpid()}")
+            tmp.write_text(str(os.getpid()))
+            os.replace(tmp, tmp.with_name(f"started-{os.getpid()}"))
             time.sleep(4.0)
         return super().reflect(d, n)
