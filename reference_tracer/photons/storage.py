@@ -45,7 +45,13 @@ class PhotonMap:
     tree: cKDTree = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.tree = cKDTree(self.position if self.position.size else np.zeros((0, 3)))
+        pos = self.position if self.position.size else np.zeros((0, 3))
+        # A fixed-radius gather sorts its photon pairs (estimate._fixed), so it does not
+        # depend on the tree's shape: the unbalanced, non-compact tree builds in half the
+        # time (0.51 s against 1.0 s for 1.3 M photons) and queries as fast. The k-nearest
+        # gather keeps the balanced tree, which orders its equally distant photons.
+        fixed = not self.settings.gather
+        self.tree = cKDTree(pos, balanced_tree=not fixed, compact_nodes=not fixed)
 
     @property
     def size(self) -> int:

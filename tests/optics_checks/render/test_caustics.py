@@ -15,6 +15,7 @@ from optics_checks.adapters.reference_perturbed import GatherAreaNotDivided
 from optics_checks.checks import _ball_lens as lens
 from optics_checks.checks import render_caustics as rc
 from optics_checks.context import RunContext
+from reference_tracer.photons import caustics
 
 CAUSTIC_CHECKS = {"render_caustic_encircled_flux", "render_caustic_ball_focus",
                   "render_caustic_nephroid"}
@@ -60,31 +61,49 @@ def plain_renders():
     the same image bit for bit (tests/reference_tracer/test_render.py), so such a scene is
     rendered once for the reference and the controls (about 100 s each on the loaded
     machine). Only plain ``ReferenceAdapter.render`` calls are shared; a control that
-    perturbs the tracer itself (:class:`GatherAreaNotDivided`) renders everything anew.
+    perturbs the tracer itself (:class:`GatherAreaNotDivided`) renders everything anew,
+    but from the same photon maps: it perturbs the gather (``estimate.irradiance``), and a
+    scene's map, traced before any gather, is the same for a seed.
     """
     return {}
 
 
 @contextlib.contextmanager
-def _sharing(cache):
-    real = ReferenceAdapter.render
+def _sharing(cache, images=True, maps=False):
+    real, real_map = ReferenceAdapter.render, caustics.photon_map
+    current = []  # the key of the scene being rendered
 
     def render(self, scene_path, width, height):
         key = (Path(scene_path).read_bytes(), width, height, np.dtype(self.dtype).name)
-        if key not in cache:
+        if images and key in cache:
+            return cache[key]
+        current.append(key)
+        try:
             img = real(self, scene_path, width, height)
+        finally:
+            current.pop()
+        if images:
             img.setflags(write=False)
             cache[key] = img
+        return img
+
+    def photon_map(world, scene):
+        if not (maps and current):
+            return real_map(world, scene)
+        key = ("photon map", current[-1])
+        if key not in cache:
+            cache[key] = real_map(world, scene)
         return cache[key]
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(ReferenceAdapter, "render", render)
+        mp.setattr(caustics, "photon_map", photon_map)
         yield
 
 
 @pytest.mark.slow  # photon-mapping renders
 def test_reference_passes_the_caustic_checks(plain_renders):
-    with _sharing(plain_renders):
+    with _sharing(plain_renders, maps=True):
         results = run_checks(ReferenceAdapter(), ["caustics"])
     assert {r.name for r in results} == CAUSTIC_CHECKS
     for r in results:
@@ -96,7 +115,7 @@ def test_reference_passes_the_caustic_checks(plain_renders):
                          ids=lambda c: c.__name__)
 def test_caustic_control_fails_exactly_its_checks(control, tmp_path, plain_renders):
     edits_scenes = issubclass(control, controls._WrappedRender)  # else it perturbs the tracer
-    with _sharing(plain_renders) if edits_scenes else contextlib.nullcontext():
+    with _sharing(plain_renders, images=edits_scenes, maps=not edits_scenes):
         results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
     assert {r.name for r in results} == CAUSTIC_CHECKS
     failed = {r.name for r in results if not r.ok}
