@@ -1,10 +1,14 @@
 """The suite accepts the reference and a correct float32 implementation, and rejects each
 negative control by exactly the checks written for it."""
 
+import contextlib
+
 import numpy as np
 import pytest
 
 from optics_checks import controls, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.checks import sampling
 
 NON_RENDER = ["reflection", "snell", "tir", "energy", "sampling"]
 #: Function-level checks a control may be caught by (the cheap stability families too).
@@ -19,11 +23,43 @@ def test_reference_passes_everything_applicable(reference_results):
                if "render" not in r.name and r.name != "mirrors_image_count")
 
 
+@pytest.fixture(scope="module")
+def reference_sampler_statistics():
+    """The sampling checks' per-seed statistics of the reference's own ``sample_sphere``.
+
+    A control that keeps the reference's sampler (the same methods, in float64) is given
+    the same samples from the same seeds, so their statistics (4 × 10⁶ samples, ~1.3 CPU-s
+    a control) are computed once for all such controls, as one run already shares them
+    among its five sampling checks. A control with a sampler of its own computes its own.
+    """
+    return {}
+
+
+@contextlib.contextmanager
+def _sharing_sampler(control, cache):
+    if (any(getattr(control, f) is not getattr(ReferenceAdapter, f)
+            for f in ("__init__", "sample_sphere", "_in", "_call"))
+            or np.dtype(control.dtype) != np.float64):
+        yield
+        return
+    real = sampling._seed_statistics
+
+    def shared(s):
+        key = sampling.seeds(s)
+        if key not in cache:
+            cache[key] = real(s)
+        return cache[key]
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sampling, "_seed_statistics", shared)
+        yield
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("control", controls.NEGATIVE_CONTROLS + controls.RANGE_NEGATIVE_CONTROLS,
                          ids=lambda c: c.__name__)
-def test_negative_control_fails_exactly_its_checks(control):
-    with np.errstate(all="ignore"):
+def test_negative_control_fails_exactly_its_checks(control, reference_sampler_statistics):
+    with np.errstate(all="ignore"), _sharing_sampler(control, reference_sampler_statistics):
         results = run_checks(control(), FUNCTION_LEVEL)
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
