@@ -21,9 +21,21 @@ CHEAP_SHARED = frozenset({"reference", "povray", "adapter", "campaign_file", "ch
                           "tmp_path_factory", "testrun_uid", "worker_id"})
 
 
+#: Wide-scope fixtures whose cost is the point of the tests that use them: every check run
+#: on the reference (renders included), two real ``run --report`` commands, every
+#: stability case in float32. Their users are marked slow: ``-m "not slow"`` skips them,
+#: the full suite runs them.
+SLOW_FIXTURES = frozenset({"reference_results", "passing_run", "failing_run", "ref32_results"})
+
+
 @pytest.fixture
 def scene_dict() -> dict:
     return copy.deepcopy(base_scene())
+
+
+def pytest_itemcollected(item: pytest.Item) -> None:
+    if SLOW_FIXTURES.intersection(getattr(item, "fixturenames", ())):
+        item.add_marker(pytest.mark.slow)
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -43,6 +43,7 @@ HELPS = [("reference-tracer", ()), ("reference-tracer", ("render",)),
 
 
 @pytest.mark.parametrize("tool, sub", HELPS, ids=lambda v: " ".join(v) if v else "")
+@pytest.mark.slow  # real CLI processes
 def test_help_is_plain_text(tool, sub):
     p = run(tool, *sub, "--help")
     assert p.returncode == 0
@@ -79,6 +80,7 @@ def test_no_suggestion_for_a_far_name():
     assert did_you_mean("zzzz", ["reference", "povray"]) == ""
 
 
+@pytest.mark.slow  # a real optics-checks process
 def test_a_module_in_the_current_directory_is_found(tmp_path):
     (tmp_path / "mine.py").write_text(
         "import numpy as np\n"

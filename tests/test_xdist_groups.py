@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 HERE = Path(__file__).resolve().parent
 
 TESTS = '''
@@ -40,6 +42,7 @@ def test_free(i, request):
 '''
 
 
+@pytest.mark.slow  # a real pytest -n 2
 def test_users_of_a_shared_fixture_run_on_one_worker_and_the_rest_is_spread(tmp_path):
     shutil.copy(HERE / "conftest.py", tmp_path / "conftest.py")
     shutil.copy(HERE / "scene_fixtures.py", tmp_path / "scene_fixtures.py")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from benchmarks.bench_scaling import spheres_scene, write_scene
 from reference_tracer import limits
@@ -23,6 +24,7 @@ def test_n_objects_a_plane_and_resting_spheres_seeded(tmp_path):
     assert "sphere" in pov.read_text()
 
 
+@pytest.mark.slow  # the largest scene of the benchmark
 def test_the_largest_n_fits_the_caps(tmp_path):
     data = spheres_scene(limits.MAX_OBJECTS)
     assert len(data["objects"]) == limits.MAX_OBJECTS

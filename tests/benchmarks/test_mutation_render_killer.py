@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from benchmarks import mutation_render as mr
 from optics_checks.registry import select
 
@@ -16,6 +18,7 @@ def test_the_dearest_checks_named_last_are_render_checks():
     assert "--fail-fast" in mr.KILLER
 
 
+@pytest.mark.slow  # a real fail-fast run
 def test_a_broken_renderer_is_killed_at_the_first_failing_check(tmp_path: Path):
     work = mr.mutation._workdir(mr.PROFILE, tmp_path / "w")
     target = work / "reference_tracer" / "render.py"

@@ -71,6 +71,7 @@ SUBSET = [(("materials", "n", None), "render_highlight_lobe"),
 
 
 @pytest.mark.parametrize(("field", "check"), SUBSET, ids=lambda x: str(x))
+@pytest.mark.slow  # renders of perturbed scenes
 def test_cheap_subset_is_caught(field, check):
     failed, errors = rc.caught_by(*field, 0.5 if field[1] == "radius" else 0.01,
                                   field[1] == "radius", {}, [check])
@@ -88,6 +89,7 @@ def test_published_matrix_covers_every_documented_field():
     assert uncovered == sorted(rc.KNOWN_UNCOVERED), uncovered
 
 
+@pytest.mark.slow  # runs the render mutation profile
 def test_mutation_profile_targets_and_sample():
     ms = mr.enumerate_mutants()
     files = {m.file for m in ms}

@@ -17,6 +17,7 @@ needs_povray = pytest.mark.skipif(shutil.which("povray") is None, reason=NO_POVR
 CASES = golden.read_manifest().cases
 
 
+@pytest.mark.slow  # renders the golden cases
 def test_manifest_lists_generated_files():
     assert len(CASES) >= 20
     for c in CASES:

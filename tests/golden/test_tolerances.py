@@ -47,6 +47,7 @@ def test_mirror_hinge_is_a_hit_contact_and_an_exact_case_has_none():
     assert not contact_pixels(_scene("shadow_one")).any.any()
 
 
+@pytest.mark.slow  # renders
 def test_contacts_do_not_depend_on_shading(monkeypatch):
     """Flags come from roots only: a shadow-filter bug cannot create or hide one."""
     before = contact_pixels(_scene("reference")).flags
@@ -66,6 +67,7 @@ def test_every_excluded_pixel_is_justified_and_the_count_is_recorded():
         assert r.emulated.passed, name  # emulating the tolerances explains them all
 
 
+@pytest.mark.slow  # renders
 def test_an_exclusion_count_that_grows_fails():
     c = CASES["reference"]
     r = golden.check_case(dataclasses.replace(c, excluded=c.excluded - 10), povray=False)

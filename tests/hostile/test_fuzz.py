@@ -34,6 +34,7 @@ def test_scene_files(data):
 
 @fuzz(40)
 @given(st.data())
+@pytest.mark.slow  # fuzzing real command lines
 def test_render_command_lines(data):
     from reference_tracer.cli import main
 
@@ -48,6 +49,7 @@ def test_render_command_lines(data):
 
 @fuzz(80)
 @given(hs.lab_csv(), st.booleans())
+@pytest.mark.slow  # fuzzing
 def test_lab_csvs(case, as_json):
     from optics_checks.cli import main
 
@@ -106,6 +108,7 @@ def test_outputs_onto_inputs(case):
 
 @fuzz(40)
 @given(hs.campaign_text())
+@pytest.mark.slow  # fuzzing
 def test_campaign_files(data):
     d = Path(tempfile.mkdtemp(prefix="fuzz-campaign-"))
     try:
@@ -117,6 +120,7 @@ def test_campaign_files(data):
 
 @fuzz(30)
 @given(st.data())
+@pytest.mark.slow  # fuzzing
 def test_compare_pngs(data):
     from . import readers
 

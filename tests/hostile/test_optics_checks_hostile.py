@@ -161,6 +161,7 @@ class Hanging:
 
 @pytest.mark.parametrize("impl", [Raising(), WrongShape(), WrongType()],
                          ids=lambda i: i.name)
+@pytest.mark.slow  # a real run
 def test_misbehaving_functions_fail_their_checks_and_the_run_goes_on(impl):
     results = registry.run_checks(impl, ONE_PER_CAPABILITY, timeout=60)
     assert [r.name for r in results] == ONE_PER_CAPABILITY  # every check ran
@@ -185,6 +186,7 @@ def test_nan_results_fail_every_applicable_check():
         (r.name, r.status) for r in results if r.ok]
 
 
+@pytest.mark.slow  # a real run
 def test_reference_passes_the_same_selection():
     from optics_checks.adapters.reference import ReferenceAdapter
 
@@ -274,6 +276,7 @@ def test_cli_reports_a_raising_impl_as_failed_checks_exit_1(impl_dir, capsys):
     assert code == 1 and "ERROR" in out and "ZeroDivisionError" in out
 
 
+@pytest.mark.slow  # a real process waited out
 def test_hanging_impl_in_a_real_process_is_reported_not_waited_on(impl_dir):
     (impl_dir / "hostile_hang_impl.py").write_text(
         "import time\ndef reflect(d, n):\n    time.sleep(3600)\n")

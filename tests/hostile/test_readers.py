@@ -27,6 +27,7 @@ def test_special_files_are_refused_at_once(tmp_path, reader, special):
 
 
 @pytest.mark.parametrize("reader", R.READERS, ids=lambda r: r.name)
+@pytest.mark.slow  # a real run of the example
 def test_the_valid_example_is_accepted(tmp_path, reader):
     out = R.run_reader(reader, reader.valid(), tmp_path)
     assert out.kind == harness.ACCEPTED, out.detail

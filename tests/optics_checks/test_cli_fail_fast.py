@@ -3,6 +3,8 @@ named checks first. Both only change how much runs, never a verdict."""
 
 import json
 
+import pytest
+
 from optics_checks.cli import main
 
 SCHLICK = "optics_checks.controls:SchlickFresnel"  # fails fresnel_golden, _energy, …
@@ -24,6 +26,7 @@ def test_fail_fast_stops_at_the_first_failure(tmp_path, capsys):
     assert "--fail-fast" in json.loads(out.read_text())["command"]
 
 
+@pytest.mark.slow  # real runs
 def test_without_fail_fast_every_check_runs(tmp_path, capsys):
     out = tmp_path / "r.json"
     assert main(["run", "--impl", SCHLICK, "--only", "reflection_unit,fresnel_golden,"
@@ -32,6 +35,7 @@ def test_without_fail_fast_every_check_runs(tmp_path, capsys):
                            "fresnel_energy"]
 
 
+@pytest.mark.slow  # real runs
 def test_first_runs_named_checks_first_and_fail_fast_stops_there(tmp_path, capsys):
     out = tmp_path / "r.json"
     assert main(["run", "--impl", SCHLICK, "--only", "reflection_unit,fresnel_golden,"

@@ -66,11 +66,13 @@ def test_negative_control_fails_exactly_its_checks(control, reference_sampler_st
     assert all(r.status == "failed" for r in results if r.name in failed)  # not "error"
 
 
+@pytest.mark.slow  # every function-level check on a peer
 def test_correct_float32_implementation_passes_at_float32_precision():
     results = run_checks(controls.Float32Implementation(), NON_RENDER)
     assert {r.name: r.message for r in results if not r.ok} == {}
 
 
+@pytest.mark.slow  # the mpmath oracle on a peer
 def test_float32_code_declared_float64_is_held_to_float64_accuracy():
     results = run_checks(controls.Float32ClaimingFloat64(),
                          ["reflection", "snell_oracle", "fresnel_energy"])

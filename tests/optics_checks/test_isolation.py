@@ -16,6 +16,8 @@ import time
 
 import pytest
 
+pytestmark = pytest.mark.slow  # each test is a real optics-checks process (7 of them hostile)
+
 CHECKS = "reflection_angle,reflection_unit"
 
 TEMPLATE = textwrap.dedent("""

@@ -12,6 +12,7 @@ def _pytest(tmp_path, *args):
                            *args], cwd=tmp_path, capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.slow  # a real pytest process
 def test_plugin_is_inert_without_the_option(tmp_path):
     proc = _pytest(tmp_path)
     assert proc.returncode == 0
@@ -70,6 +71,7 @@ def test_bad_impl_is_a_usage_error(tmp_path):
     assert "bad --optics-impl" in proc.stderr and "cannot import module" in proc.stderr
 
 
+@pytest.mark.slow  # a real pytest process
 def test_an_implementation_that_crashes_ends_one_item_not_pytest(tmp_path):
     # SIGSEGV on the first call, fine afterwards: pytest must live on, report the item as
     # failed with the reason, and run the next check in a fresh child

@@ -71,6 +71,7 @@ def test_bad_names_are_one_line_and_status_2(tmp_path, capsys, argv, field):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow  # renders at several sample counts
 def test_reference_converges_toward_its_closed_form(scene):
     """The reference's stratified window light: the error falls with N, against the limit."""
     s = measure("reference", scene, counts=[4, 64])

@@ -26,6 +26,7 @@ def test_the_caustic_scene_is_registered_with_the_oracle_as_its_prediction():
     assert np.all(np.diff(pred) > 0) and pred[-1] < lens.direct_transmittance(1.5)
 
 
+@pytest.mark.slow  # photon-mapping renders
 def test_a_perfect_image_has_no_error_and_a_scaled_one_has(small):
     """An image whose every pixel carries the oracle's flux (rings between the radii) gives
     the predicted fractions; the same image 1 % brighter is off by 1 % of them."""
@@ -65,6 +66,7 @@ def test_the_reference_screen_alone_is_its_closed_form_p0():
     assert img == pytest.approx(sc.p0("photons"), abs=1e-12)
 
 
+@pytest.mark.slow  # photon maps at several counts
 def test_the_reference_photon_map_converges_toward_the_closed_form(small):
     s = measure("reference", small, counts=[4000, 64000])
     assert s.model == "photons" and s.counts == [4000, 64000]

@@ -74,6 +74,7 @@ def test_image_is_right_handed(scene_dict):
 
 
 @pytest.mark.parametrize("name", ["prism-depth5", "mirrors-45-depth8", "reference-sphere-light-5"])
+@pytest.mark.slow  # renders each scene twice
 def test_generations_split_at_the_ray_cap_give_the_same_image(name, monkeypatch):
     # Memory is bounded by splitting generations over the cap by pixel ranges: each
     # pixel's sums keep their order, so a cap of 32 rays (above any one pixel's rays in

@@ -50,6 +50,7 @@ def _same(text: str) -> None:
 @settings(max_examples=400, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(scene_inputs())
+@pytest.mark.slow  # 400 fuzzer scene inputs through both parsers
 def test_same_outcome_on_the_fuzzers_scene_inputs(data):
     raw = data.encode("utf-8", "surrogatepass") if isinstance(data, str) else data
     try:

@@ -22,6 +22,7 @@ def result():
 
 @pytest.mark.parametrize("light", ["sphere", "window"])
 @pytest.mark.parametrize("integrand", ["smooth", "horizon", "edge"])
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_random_is_root_n(result, light, integrand):
     if integrand not in conv.RECEIVERS[light]:
         pytest.skip("no such integrand for this light")
@@ -31,28 +32,33 @@ def test_random_is_root_n(result, light, integrand):
 
 @pytest.mark.parametrize("light", ["sphere", "window"])
 @pytest.mark.parametrize("strategy", ["stratified", "fibonacci"])
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_low_discrepancy_on_edge(result, light, strategy):
     assert result.get(light, strategy, "edge").slope <= -0.65
 
 
 @pytest.mark.parametrize("light", ["sphere", "window"])
 @pytest.mark.parametrize("strategy", ["stratified", "fibonacci"])
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_low_discrepancy_on_smooth(result, light, strategy):
     assert result.get(light, strategy, "smooth").slope <= -0.85
 
 
 @pytest.mark.parametrize("strategy", ["stratified", "fibonacci"])
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_low_discrepancy_on_horizon(result, strategy):
     assert result.get("sphere", strategy, "horizon").slope <= -0.85
 
 
 @pytest.mark.parametrize("integrand", ["horizon", "edge"])
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_seed_naive_levels_off(result, integrand):
     s = result.get("sphere", "seed-naive", integrand)
     assert s.rmse_at(1024) > 0.5 * s.rmse_at(64)
     assert abs(s.bias[-1]) > 0.02  # converges to the wrong value
 
 
+@pytest.mark.slow  # the QUICK convergence run (module fixture)
 def test_grid_bias_reported_not_fitted(result):
     s = result.get("window", "grid", "smooth")
     assert np.isnan(s.slope)

@@ -55,6 +55,7 @@ def _failed(impl, names):
 
 
 @pytest.mark.parametrize("tolerance", [1e-3, 1e-7, 1e-10, 1e-13])
+@pytest.mark.slow  # a control per tolerance
 def test_index_matched_shortcut_is_caught_at_every_tolerance(tolerance):
     impl = type("Matched", (controls.EtaNearOneMatched,), {"tolerance": tolerance})()
     assert _failed(impl, ["snell_near_special", "fresnel_near_special"]) == {

@@ -16,6 +16,7 @@ from optics_checks.shapes import crossings
 
 @pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter],
                          ids=lambda c: c.__name__)
+@pytest.mark.slow  # the mpmath crossings of every segment
 def test_reference_passes_in_both_precisions(impl):
     (res,) = run_checks(impl(), ["shadow_segments"])
     assert res.status == "passed", res.message

@@ -105,6 +105,7 @@ def test_comments_blank_lines_and_semicolon_decimal_comma(tmp_path, capsys):
     assert code == 0 and abs(json.loads(out)["n"] - 1.49) < 0.03
 
 
+@pytest.mark.slow  # real CLI processes
 def test_snell_json_keys_and_plot(tmp_path, capsys):
     src = tmp_path / "snell_acrylic.csv"
     shutil.copy(DATA / "snell_acrylic.csv", src)
@@ -220,6 +221,7 @@ def test_hook_into_a_parent_parser(capsys):
     assert "disagreements: row 6" in capsys.readouterr().out
 
 
+@pytest.mark.slow  # a real process
 def test_python_dash_m(tmp_path):
     p = csv(tmp_path, HEAD + "10,abc,in\n")
     r = subprocess.run([sys.executable, "-m", "optics_checks.lab", "snell", str(p)],

@@ -25,6 +25,7 @@ REACH = ["render_camera_in_glass", "render_grid_light"]
 NEW = OUTPUT + REACH
 
 
+@pytest.mark.slow  # renders
 def test_reference_passes_the_new_checks(reference):
     got = {r.name: r for r in run_checks(reference, NEW)}
     assert {n: (r.status, r.message) for n, r in got.items() if r.status != "passed"} == {}
@@ -52,6 +53,7 @@ def test_only_the_image_output_checks_write_files():
 
 @pytest.mark.parametrize("control", controls.ENCODING_NEGATIVE_CONTROLS,
                          ids=lambda c: c.__name__)
+@pytest.mark.slow  # a control's renders
 def test_wrong_encoder_fails_exactly_its_check(control):
     results = run_checks(control(), OUTPUT)
     assert {r.name for r in results if not r.ok} == control.caught_by
@@ -142,6 +144,7 @@ def test_reach_control_fails_exactly_its_check(control):
     assert failed == control.caught_by
 
 
+@pytest.mark.slow  # POV-Ray renders
 def test_povray_passes_the_new_checks_it_can_express(povray):
     got = {r.name: r for r in run_checks(povray, NEW)}
     for name in ("render_png_encoding", *REACH):
@@ -162,6 +165,7 @@ def test_mitsuba_skips_the_new_checks_with_reasons():
 
 
 @pytest.mark.parametrize("k", [2, 4])
+@pytest.mark.slow  # renders
 def test_area_averaging_renderer_passes_the_reach_checks(k):
     for r in run_checks(rp.Supersampled(k, centred=True), REACH):
         assert r.status == "passed", (r.name, r.message)

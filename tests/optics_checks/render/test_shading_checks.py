@@ -85,6 +85,7 @@ def test_shading_control_fails_exactly_its_check(control, tmp_path):
             assert str(tmp_path) in r.message, r.message
 
 
+@pytest.mark.slow  # renders of every shading check
 def test_area_averaging_renderer_passes_the_shading_checks():
     results = run_checks(rp.Supersampled(4, centred=True), SHADING)
     for r in results:
@@ -118,6 +119,7 @@ def test_mitsuba_passes_the_mirror_weight_and_skips_the_rest_with_reasons():
         assert got[name].status == "skipped" and "chapter shading" in got[name].message
 
 
+@pytest.mark.slow  # renders
 def test_controls_do_not_outlive_their_render():
     """The first perturbed render of a process must not leave its change behind (a module
     first imported inside the perturbation would keep the replacement)."""

@@ -3,6 +3,7 @@ passes it, a rescale by the largest signed component fails exactly ``stability_v
 and only on that case."""
 
 import numpy as np
+import pytest
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
@@ -26,6 +27,7 @@ def test_signed_max_rescale_fails_exactly_that_case():
         "normalize-largest-finite-negative"]
 
 
+@pytest.mark.slow  # a control through every stability family
 def test_signed_max_control_fails_exactly_its_checks():
     # every function-level group of tests/optics_checks/test_controls.py, and stability
     groups = ["reflection", "snell", "tir", "energy", "sampling", "roots", "intersections",

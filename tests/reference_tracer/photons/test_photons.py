@@ -89,6 +89,7 @@ def test_stored_flux_is_emitted_times_filter() -> None:
     assert abs(pm.size / n - forward) < 4 * math.sqrt(forward * (1 - forward) / n)
 
 
+@pytest.mark.slow  # a large photon map
 def test_direct_path_flux_is_two_fresnel_transmissions() -> None:
     """With Fresnel: the two-refraction photons carry the disc-averaged T² (oracle 0.8355)."""
     n = 200_000
