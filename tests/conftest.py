@@ -16,9 +16,11 @@ import pytest
 from scene_fixtures import base_scene
 
 #: Wide-scope fixtures that cost next to nothing to build twice (an adapter object, a
-#: path); grouping their users would only unbalance the workers.
+#: path, a cache a worker fills for itself); grouping their users would only unbalance the
+#: workers.
 CHEAP_SHARED = frozenset({"reference", "povray", "adapter", "campaign_file", "chromium",
-                          "tmp_path_factory", "testrun_uid", "worker_id"})
+                          "tmp_path_factory", "testrun_uid", "worker_id",
+                          "reference_sampler_statistics"})
 
 
 #: Wide-scope fixtures whose cost is the point of the tests that use them: every check run
