@@ -16,14 +16,28 @@ import pytest
 from scene_fixtures import base_scene
 
 #: Wide-scope fixtures that cost next to nothing to build twice (an adapter object, a
-#: path); grouping their users would only unbalance the workers.
+#: path, a cache a worker fills for itself); grouping their users would only unbalance the
+#: workers.
 CHEAP_SHARED = frozenset({"reference", "povray", "adapter", "campaign_file", "chromium",
-                          "tmp_path_factory", "testrun_uid", "worker_id"})
+                          "tmp_path_factory", "testrun_uid", "worker_id",
+                          "reference_sampler_statistics"})
+
+
+#: Wide-scope fixtures whose cost is the point of the tests that use them: every check run
+#: on the reference (renders included), two real ``run --report`` commands, every
+#: stability case in float32. Their users are marked slow: ``-m "not slow"`` skips them,
+#: the full suite runs them.
+SLOW_FIXTURES = frozenset({"reference_results", "passing_run", "failing_run", "ref32_results"})
 
 
 @pytest.fixture
 def scene_dict() -> dict:
     return copy.deepcopy(base_scene())
+
+
+def pytest_itemcollected(item: pytest.Item) -> None:
+    if SLOW_FIXTURES.intersection(getattr(item, "fixturenames", ())):
+        item.add_marker(pytest.mark.slow)
 
 
 def pytest_configure(config: pytest.Config) -> None:
