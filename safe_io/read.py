@@ -29,6 +29,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .text import one_line, show
 
 #: Default caps: the largest file read, and the deepest nesting of ``[`` ``{``.
@@ -123,27 +125,37 @@ def read_text(path: str | Path, what: str | None = None, *, max_bytes: int = MAX
     return decode(read_bytes(path, what, max_bytes=max_bytes, error=error), what, error)
 
 
-#: Tokens that matter for nesting: strings and comments (skipped whole), and brackets.
-_TOKENS = re.compile("|".join((
+#: What the nesting scan skips whole: strings and comments (their brackets do not count).
+_SKIPPED = re.compile("|".join((
     r'"""[\s\S]*?"""', r"'''[\s\S]*?'''",  # multi-line strings (TOML)
     r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
     r"#[^\n]*",  # comments (TOML)
-    r"[\[\]{}]",
 )))
+#: Per byte: +1 for an opening bracket, -1 for a closing one, 0 for anything else.
+_STEP = np.zeros(256, dtype=np.int8)
+_STEP[[ord("["), ord("{")]] = 1
+_STEP[[ord("]"), ord("}")]] = -1
 
 
 def nesting_depth(text: str) -> int:
     """Deepest nesting of ``[`` and ``{`` outside strings and comments (a guard run
-    before a parser that recurses once per level)."""
-    depth = deepest = 0
-    for m in _TOKENS.finditer(text):
-        c = m.group()
-        if c in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif c in "]}":
-            depth = max(depth - 1, 0)
-    return deepest
+    before a parser that recurses once per level).
+
+    The strings and comments are cut out by one regular-expression pass (scanned left to
+    right, so a quote inside a comment or a ``#`` inside a string is what it is there);
+    the brackets left are a walk of +1 and -1 steps that never goes below 0 (a stray
+    closing bracket counts as none), and its highest point is, by the reflection
+    formula, ``max_k (S_k - min(0, min_{j<=k} S_j))`` over the partial sums ``S`` --
+    one numpy pass instead of a Python step per bracket.
+    """
+    rest = _SKIPPED.sub("", text).encode("utf-8", "surrogatepass")
+    step = _STEP[np.frombuffer(rest, dtype=np.uint8)]
+    step = step[step != 0].astype(np.int64)
+    if not step.size:
+        return 0
+    walk = np.cumsum(step)
+    walk -= np.minimum(np.minimum.accumulate(walk), 0)
+    return max(int(walk.max()), 0)
 
 
 def _guard(text: str, what: str, max_bytes: int, max_nesting: int, error) -> None:
