@@ -77,8 +77,14 @@ class BVH:
             self.full.append(full)
         self.levels.reverse()
         self.full.reverse()
-        #: per level, (6, 2^l): lo and hi as rows, one gather per level
-        self.rows = [np.concatenate((lo, hi)) for lo, hi in self.levels]
+        #: per level, how many nodes hold an object: they come first (the objects fill the
+        #: leaves from the left), so a node is empty exactly when its index is not below it
+        self.n_full = [int(f.sum()) for f in self.full]
+        #: per level, (6, 2, 2^(l-1)): lo and hi as rows, the two children of each node of
+        #: the level above side by side (one gather per level for both); the root (6, 1, 1)
+        self.rows = [np.concatenate((lo, hi)).reshape(6, -1, 2).transpose(0, 2, 1).copy()
+                     if lo.shape[1] > 1 else np.concatenate((lo, hi)).reshape(6, 1, 1)
+                     for lo, hi in self.levels]
 
     def batches(self, o: np.ndarray, inv_d: np.ndarray, t_lo: float, t_hi: np.ndarray,
                 max_pairs: int | None = None):
@@ -114,18 +120,20 @@ class BVH:
         node = np.zeros(n, dtype=np.int64)
         enter = np.zeros(0)
         for lvl, boxes in enumerate(self.rows):
-            if lvl:  # the two children of every surviving pair
+            # the children of every surviving pair (the root for the first level), tested
+            # against the pair's ray: (2, P) for the pairs' left and right children
+            if lvl:
                 if max_pairs is not None and 2 * ray.size > max_pairs and n > 1:
                     return None
-                ray = np.repeat(ray, 2)
-                node = (2 * node[:, None] + np.arange(2)).ravel()
-            r = np.take(rays, ray, axis=1)
-            b = np.take(boxes, node, axis=1)
+                r, b = np.take(rays, ray, axis=1), np.take(boxes, node, axis=2)
+            else:
+                r, b = rays, np.broadcast_to(boxes[:, :, :1], (6, 1, n)).copy()
+            org, inv = r[:3, None], r[3:6, None]  # (3, 1, P): the same for both children
             with np.errstate(invalid="ignore"):
-                b[:3] -= r[:3]
-                b[3:] -= r[:3]
-                b[:3] *= r[3:6]
-                b[3:] *= r[3:6]
+                b[:3] -= org
+                b[3:] -= org
+                b[:3] *= inv
+                b[3:] *= inv
             near = np.minimum(b[:3], b[3:])
             far = np.maximum(b[:3], b[3:], out=b[3:])
             enter = np.fmax(r[6], near[0])
@@ -135,8 +143,14 @@ class BVH:
             np.fmin(leave, far[1], out=leave)
             np.fmin(leave, far[2], out=leave)
             keep = enter <= leave
-            keep &= self.full[lvl][node]  # an empty box (+inf, -inf) would pass the slabs
-            ray, node, enter = ray[keep], node[keep], enter[keep]
+            child = 2 * node if lvl else node
+            if self.n_full[lvl] < boxes.shape[1] * boxes.shape[2]:
+                # an empty box (+inf, -inf) would pass the slabs
+                keep[0] &= child < self.n_full[lvl]
+                if lvl:
+                    keep[1] &= child + 1 < self.n_full[lvl]
+            pair, side = np.nonzero(keep.T)  # by pair, left child first: grouped by ray
+            ray, node, enter = ray[pair], child[pair] + side, enter[side, pair]
         return ray, node, enter
 
 

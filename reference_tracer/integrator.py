@@ -29,7 +29,7 @@ from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
 from .vec import cols, dot, normalize, set_cols
-from .world import World
+from .world import World, count_bounded
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
 #: uses the same 1e-10; it keeps a highlight off a terminator where N·L̂ is rounding noise).
@@ -102,7 +102,7 @@ def ray_cap(scene: Scene, budget: int = MEMORY_BUDGET) -> int:
     byte per object each).
     """
     n_obj = len(scene.objects)
-    if sum(o.shape.bounding_sphere() is not None for o in scene.objects) >= World.bvh_min_objects:
+    if count_bounded(o.shape for o in scene.objects) >= World.bvh_min_objects:
         n_obj = 0  # a BVH, no culling masks; its pairs are bounded apart (bvh.MAX_PAIRS)
     rows = sum(o.material.kt > 0 and o.shape.closed for o in scene.objects)
     per_light = [1 * 240 + 1 * (120 + n_obj)]

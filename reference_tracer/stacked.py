@@ -20,6 +20,7 @@ from .shapes.sphere import Sphere
 #: Shape classes whose queries are elementwise in these parameters (exact classes: a
 #: subclass may compute differently).
 STACKABLE: dict[type, tuple[str, ...]] = {Sphere: ("centre", "radius")}
+_FLOAT64 = np.dtype(np.float64)  # a Python float's, without an array per value
 
 
 class Stacks:
@@ -37,10 +38,11 @@ class Stacks:
                 continue
             arrays = {}
             for name in params:
-                vals = [np.asarray(getattr(shapes[i], name)) for i in members]
-                if len({v.dtype for v in vals}) != 1:
+                vals = [getattr(shapes[i], name) for i in members]
+                if len({_FLOAT64 if type(v) is float else np.asarray(v).dtype
+                        for v in vals}) != 1:
                     continue  # mixed precisions: a stack would change the arithmetic
-                arrays[name] = (np.concatenate(vals, axis=1) if vals[0].ndim == 2
+                arrays[name] = (np.concatenate(vals, axis=1) if np.ndim(vals[0]) == 2
                                 else np.array(vals))
             if len(arrays) != len(params):
                 continue

@@ -52,15 +52,17 @@ class TreeQueries:
         """The BVH over ``world``'s bounded objects' boxes, with the per-object arrays its
         pairs are tested with (None when a bound radius is not in the render's
         precision: the pair test would not repeat the scan's arithmetic)."""
-        bounds = world.bounds
-        bounded = np.array([i for i, b in enumerate(bounds) if b is not None])
-        radii = [np.asarray(bounds[i][1]) for i in bounded]
-        if any(r.dtype != world.dtype for r in radii):
+        items = [(i, b) for i, b in enumerate(world.bounds) if b is not None]
+        bounded = np.array([i for i, _ in items])
+        radii = [b[1] for _, b in items]
+        # Python floats are float64; anything else is asked its dtype
+        if (world.dtype != np.float64 or set(map(type, radii)) != {float}) and any(
+                np.asarray(r).dtype != world.dtype for r in radii):
             return None
         k = len(world.shapes)
         bound_c = np.zeros((3, k), dtype=world.dtype)
         bound_r = np.zeros(k, dtype=world.dtype)
-        bound_c[:, bounded] = np.concatenate([bounds[i][0] for i in bounded], axis=1)
+        bound_c[:, bounded] = np.concatenate([b[0] for _, b in items], axis=1)
         bound_r[bounded] = radii
         # Boxes of the bounding spheres, grown far beyond the rounding of the slab test and
         # of the roots (a near-tangent root moves by ~sqrt(eps) of the size)

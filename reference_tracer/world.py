@@ -27,6 +27,7 @@ from .object_tests import first_positive, reach, segment_hits
 from .scene import Scene
 from .segments import ShadowSegments
 from .shapes.base import Shape
+from .shapes.sphere import Sphere
 from .tree_queries import TreeQueries
 from .vec import cols, dot, norm, rgb, set_cols
 
@@ -72,7 +73,8 @@ class World:
         self.scene = scene
         self.precision = precision.named(scene.image.precision)
         dtype = self.dtype = self.precision.dtype
-        self.shapes = [precision.cast_attributes(o.shape, dtype) for o in scene.objects]
+        self.shapes = ([o.shape for o in scene.objects] if dtype == np.float64 else
+                       [precision.cast_attributes(o.shape, dtype) for o in scene.objects])
         if dtype != np.float64:
             for o, shape in zip(scene.objects, self.shapes, strict=True):
                 _probe(shape, dtype, f"objects[{o.index}]")
@@ -93,10 +95,10 @@ class World:
         # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
         # Even for a sphere the cheap bound test pays: most rays miss, and the exact
         # roots then run on the few that pass.
-        spheres = [shape.bounding_sphere() for shape in self.shapes]
+        spheres = bounding_spheres(self.shapes)
         grow = 1 + max(1e-9, 64 * self.precision.eps)
         self.bounds: list[tuple[np.ndarray, float] | None] = [
-            None if bs is None else (bs.centre, bs.radius * grow) for bs in spheres]
+            None if bs is None else (bs[0], bs[1] * grow) for bs in spheres]
         self.table = ObjectTable(
             color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
             n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
@@ -107,9 +109,9 @@ class World:
         self.opaque = np.flatnonzero(kt == 0.0).tolist()
         # shapes with occlusion certificates (Shape.occludes, Shape.clears), tried before
         # their roots
-        self.certified = {i for i, sh in enumerate(self.shapes)
-                          if type(sh).occludes is not Shape.occludes
-                          or type(sh).clears is not Shape.clears}
+        kinds = {cls: cls.occludes is not Shape.occludes or cls.clears is not Shape.clears
+                 for cls in set(map(type, self.shapes))}
+        self.certified = {i for i, sh in enumerate(self.shapes) if kinds[type(sh)]}
         self.transparent = np.flatnonzero(kt > 0.0).tolist()
         # filters equal in all channels: they keep a one-row transmittance one row
         f = self.table.filter
@@ -388,21 +390,43 @@ class World:
         return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
 
 
+def bounding_spheres(shapes: list[Shape]) -> list[tuple[np.ndarray, float] | None]:
+    """Per shape, the ``(centre, radius)`` of :meth:`Shape.bounding_sphere`, or None for
+    an unbounded shape; a plain sphere (exactly :class:`Sphere`) is its own bound, read
+    from its attributes without building the record (the same two objects)."""
+    out: list[tuple[np.ndarray, float] | None] = []
+    for sh in shapes:
+        if type(sh) is Sphere:
+            out.append((sh.centre, sh.radius))
+        else:
+            bs = sh.bounding_sphere()
+            out.append(None if bs is None else (bs.centre, bs.radius))
+    return out
+
+
+def count_bounded(shapes) -> int:
+    """How many of ``shapes`` have a bounding sphere (the objects a BVH would hold)."""
+    return sum(type(sh) is Sphere or sh.bounding_sphere() is not None for sh in shapes)
+
+
 def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
     """:meth:`Shape.magnitude` of every shape, from its bounding sphere ``spheres[i]``
-    already computed; in one pass over the float64 centres where the shape keeps the
-    base method (the same max and sum per shape), else by the shape's own method."""
+    (centre, radius) already computed; in one pass over the float64 centres where the
+    shape keeps the base method (the same max and sum per shape), else by the shape's own
+    method."""
     out = np.zeros(len(shapes), dtype=dtype)
+    base_method = {cls: cls.magnitude is Shape.magnitude for cls in set(map(type, shapes))}
     base = [i for i, (sh, bs) in enumerate(zip(shapes, spheres, strict=True))
-            if bs is not None and type(sh).magnitude is Shape.magnitude
-            and bs.centre.dtype == np.float64 and isinstance(bs.radius, float)]
+            if bs is not None and base_method[type(sh)]
+            and bs[0].dtype == np.float64 and isinstance(bs[1], float)]
     if base:
-        c = np.concatenate([spheres[i].centre for i in base], axis=1)
-        out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i].radius for i in base])
-    done = set(base)
-    for i, sh in enumerate(shapes):
-        if i not in done:
-            out[i] = sh.magnitude()
+        c = np.concatenate([spheres[i][0] for i in base], axis=1)
+        out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i][1] for i in base])
+    if len(base) < len(shapes):
+        done = set(base)
+        for i, sh in enumerate(shapes):
+            if i not in done:
+                out[i] = sh.magnitude()
     return out
 
 
