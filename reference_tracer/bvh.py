@@ -1,12 +1,14 @@
 """A bounding volume hierarchy over the objects' boxes, traversed by batches of rays.
 
-The tree is a linear BVH (Karras 2012; pbrt-v4 §7.3.3 "LBVH"): the objects are sorted
-once by the Morton code of their box centres, cut into leaves of :data:`LEAF_SIZE`
-consecutive objects, and the leaves paired level by level into a complete binary tree
-(empty leaves pad it to a power of two and are never hit). Every level is one array of
-boxes, so building is a sort and ``log2`` reductions, and a traversal step is a batch of
-(ray, node) pairs: the pairs whose ray meets the node's box within ``[t_lo, t_hi]``
-go on, as the two children of the node, to the next level (docs/architecture.md, "Many objects").
+The tree is a complete binary tree built by median splits (a balanced kd-style split,
+pbrt-v4 §7.3.2 "SplitMethod::EqualCounts", along the axis where a node's box centres spread
+most): level by level, each node's objects are sorted along that axis and the first half
+of its slots goes to its left child, so the leaves hold :data:`LEAF_SIZE` neighbouring
+objects and empty slots pad the last leaves to a power of two (they are never hit). Every
+level is one array of boxes, so building is ``log2`` sorts and reductions, and a traversal
+step is a batch of (ray, node) pairs: the pairs whose ray meets the node's box within
+``[t_lo, t_hi]`` go on, as the two children of the node, to the next level
+(docs/architecture.md, "Many objects").
 
 The tree only proposes candidates: which (ray, object) pairs are tested, and in which
 order, never what a test gives. The box of an object contains its bounding sphere
@@ -28,16 +30,30 @@ LEAF_SIZE = 4
 MAX_PAIRS = 1 << 19
 
 
-def _morton(centre: np.ndarray) -> np.ndarray:
-    """30-bit Morton codes of points (3, K), quantised in their bounding box."""
-    lo = centre.min(axis=1, keepdims=True)
-    span = centre.max(axis=1, keepdims=True) - lo
-    q = ((centre - lo) / np.where(span > 0, span, 1.0) * 1023.0).astype(np.uint32)
-    code = np.zeros(centre.shape[1], dtype=np.uint32)
-    for bit in range(10):
-        for axis in range(3):
-            code |= ((q[axis] >> bit) & 1) << (3 * bit + (2 - axis))
-    return code
+def _median_order(centre: np.ndarray, leaf_size: int, depth: int) -> np.ndarray:
+    """Objects (box centres (3, K)) in the order of the leaves of a tree of ``depth``
+    median splits: at level l, each run of ``leaf_size·2^(depth-l)`` slots (a node) is
+    sorted along the axis of its centres' largest extent (the first such axis on ties).
+
+    Each object's rank along each axis (equal coordinates by index) is found once; a
+    level's sort is then one sort of distinct integers ``node·K + rank``."""
+    k = centre.shape[1]
+    rank = np.empty((3, k), dtype=np.int64)
+    for axis in range(3):
+        rank[axis, np.argsort(centre[axis], kind="stable")] = np.arange(k)
+    rank = rank.ravel()
+    order = np.arange(k)
+    pos = np.arange(k)
+    for lvl in range(depth):
+        size = leaf_size << (depth - lvl)  # slots of a node of this level
+        c = np.take(centre, order, axis=1)
+        starts = np.arange(0, k, size)
+        extent = np.maximum.reduceat(c, starts, axis=1) - np.minimum.reduceat(c, starts, axis=1)
+        node = pos // size
+        key = np.take(rank, np.argmax(extent, axis=0)[node] * k + order)
+        key += node * k
+        order = np.take(order, np.argsort(key))
+    return order
 
 
 class BVH:
@@ -55,9 +71,9 @@ class BVH:
 
     def __init__(self, lo: np.ndarray, hi: np.ndarray, leaf_size: int = LEAF_SIZE):
         k = lo.shape[1]
-        order = np.argsort(_morton(0.5 * (lo + hi)), kind="stable")
         n_leaves = max(1, -(-k // leaf_size))
         self.depth = int(np.ceil(np.log2(n_leaves))) if n_leaves > 1 else 0
+        order = _median_order(0.5 * (lo + hi), leaf_size, self.depth)
         width = 1 << self.depth
         slots = np.full(width * leaf_size, -1, dtype=np.int64)
         slots[:k] = order
@@ -95,7 +111,11 @@ class BVH:
         todo = [np.arange(o.shape[1])]
         while todo:
             rays = todo.pop()
-            got = self.leaves(o[:, rays], inv_d[:, rays], t_lo, t_hi[rays], max_pairs)
+            if rays.size == o.shape[1]:  # all of them: no copies
+                got = self.leaves(o, inv_d, t_lo, t_hi, max_pairs)
+            else:
+                got = self.leaves(np.take(o, rays, axis=1), np.take(inv_d, rays, axis=1), t_lo,
+                                  t_hi[rays], max_pairs)
             if got is not None:
                 yield rays, got
             else:  # too many pairs: halves (a single ray always fits: few leaves)
