@@ -17,8 +17,11 @@ Usage::
 
 ``--big-runs`` pairs are used for N ≥ 10,000. ``--rss N`` only measures the peak RSS of
 a whole-process tracer render at N objects (largest process of the tree, as
-bench_reference.py measures it). ``--tracer-root`` times another checkout's
-tracer (e.g. the main branch, as a baseline) with its own interpreter.
+bench_reference.py measures it). ``--stages N`` only prints where one process's CPU time
+goes at N objects (imports, the scene's TOML parse, its nesting guard, validation, the
+World with its BVH, a one-worker render), ``--runs`` times, medians. ``--tracer-root``
+times another checkout's tracer (e.g. the main branch, as a baseline) with its own
+interpreter.
 """
 
 from __future__ import annotations
@@ -116,6 +119,49 @@ def peak_rss(n: int, tmp: Path, python: str, cwd: Path) -> dict:
             "wall": time.perf_counter() - t0}
 
 
+#: Run in a fresh tracer process (``--stages``): CPU seconds of each stage of one render.
+_STAGES = """
+import json, sys, time
+clock = time.process_time
+t0 = clock()
+import importlib
+import safe_io.read as read
+from reference_tracer import scene as S
+from reference_tracer.integrator import Integrator
+from reference_tracer.world import World
+render = importlib.import_module("reference_tracer.render").render
+t1 = clock()
+text, source = S.scene_text(sys.argv[1])
+t2 = clock()
+read.nesting_depth(text)
+t3 = clock()
+data = S.parse_toml(text, source)
+t4 = clock()
+scene = S.parse_scene(data, source)
+t5 = clock()
+Integrator(scene, World)
+t6 = clock()
+render(scene, workers=1)
+t7 = clock()
+print(json.dumps({"import": t1 - t0, "read": t2 - t1, "nesting guard": t3 - t2,
+                  "TOML parse (with the guard)": t4 - t3, "validation": t5 - t4,
+                  "integrator + World + BVH": t6 - t5,
+                  "render, 1 worker (with its World)": t7 - t6}))
+"""
+
+
+def stages(n: int, runs: int, tmp: Path, python: str, cwd: Path) -> dict:
+    """Median CPU seconds per stage of ``runs`` fresh processes (:data:`_STAGES`)."""
+    import subprocess
+
+    toml, _ = write_scene(n, tmp)
+    env = {**os.environ, "PYTHONPATH": str(cwd)}
+    got = [json.loads(subprocess.run([python, "-c", _STAGES, str(toml)], capture_output=True,
+                                     text=True, cwd=cwd, env=env, check=True).stdout)
+           for _ in range(runs)]
+    return {k: statistics.median(g[k] for g in got) for k in got[0]}
+
+
 def plot(results: list[dict], path: Path, threads: int) -> None:
     """Log-log wall time against N for both renderers."""
     import matplotlib
@@ -146,7 +192,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tracer-python", default=sys.executable)
     ap.add_argument("--tracer-root", type=Path, default=ROOT)
     ap.add_argument("--rss", type=int, help="only the peak RSS of a render at this N")
+    ap.add_argument("--stages", type=int, help="only the CPU seconds per stage at this N")
     args = ap.parse_args(argv)
+    if args.stages:
+        byte_compile()
+        with tempfile.TemporaryDirectory(prefix="scaling-") as tmp:
+            got = stages(args.stages, args.runs, Path(tmp), args.tracer_python, args.tracer_root)
+        print(f"N={args.stages:,}, CPU s, median of {args.runs}: "
+              + ", ".join(f"{k} {v:.3f}" for k, v in got.items()))
+        return 0
     if args.rss:
         byte_compile()
         with tempfile.TemporaryDirectory(prefix="scaling-") as tmp:

@@ -22,7 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 #: Objects per leaf. Measured on the spheres-over-a-plane scene of
-#: benchmarks/bench_scaling.py (docs/speed.md, "Many objects"): 2, 8, 16 and 32 were slower.
+#: benchmarks/bench_scaling.py (docs/speed.md, "Many objects"): with the median-split tree
+#: 2 and 3 are within ±5 % of 4 at 1,000 and 10,000 objects, 8 is 40 % slower.
 LEAF_SIZE = 4
 #: (ray, node) pairs one traversal level may hold (~200 bytes each at their peak): a
 #: batch of rays that would need more is traversed in halves (:meth:`BVH.batches`), so
