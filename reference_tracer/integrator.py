@@ -102,7 +102,7 @@ def ray_cap(scene: Scene, budget: int = MEMORY_BUDGET) -> int:
     byte per object each).
     """
     n_obj = len(scene.objects)
-    if count_bounded(o.shape for o in scene.objects) >= World.bvh_min_objects:
+    if count_bounded(o.shape for o in scene.objects) >= World.bvh_threshold(scene):
         n_obj = 0  # a BVH, no culling masks; its pairs are bounded apart (bvh.MAX_PAIRS)
     rows = sum(o.material.kt > 0 and o.shape.closed for o in scene.objects)
     per_light = [1 * 240 + 1 * (120 + n_obj)]

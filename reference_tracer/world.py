@@ -34,6 +34,11 @@ from .vec import cols, dot, norm, rgb, set_cols
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
 #: measured where the two cost the same (docs/speed.md, "Many objects").
 BVH_MIN_OBJECTS = 128
+#: With an extended light (more than one shadow ray per shading point) the threshold is this
+#: many times higher: there the scan's per-point culling (:meth:`World.occluder_masks`) saves
+#: more than the tree, which traces every shadow ray (measured, a 64-point sphere light over
+#: the bench scene: tree / scan 3.2 at 128 objects, 1.29 at 512, 0.20 at 2048; docs/speed.md).
+EXTENDED_LIGHT_FACTOR = 5
 
 
 @dataclass
@@ -119,10 +124,17 @@ class World:
         self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
         bounded = k - len(self.unbounded)
         #: the bounded objects' queries through a BVH (tree_queries.py), or None: the scan
-        self.tree = (TreeQueries.build(self) if bounded and bounded >= self.bvh_min_objects
+        self.tree = (TreeQueries.build(self) if bounded and bounded >= self.bvh_threshold(scene)
                      else None)
         self.bvh = None if self.tree is None else self.tree.bvh
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
+
+    @classmethod
+    def bvh_threshold(cls, scene: Scene) -> int:
+        """Bounded objects from which ``scene``'s queries go through the BVH:
+        :attr:`bvh_min_objects`, times :data:`EXTENDED_LIGHT_FACTOR` with an extended light."""
+        extended = any(light.shadow_rays_per_point > 1 for light in scene.lights)
+        return cls.bvh_min_objects * (EXTENDED_LIGHT_FACTOR if extended else 1)
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
