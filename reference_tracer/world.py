@@ -32,13 +32,14 @@ from .tree_queries import TreeQueries
 from .vec import cols, dot, norm, rgb, set_cols
 
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
-#: measured where the two cost the same (docs/speed.md, "Many objects").
-BVH_MIN_OBJECTS = 128
+#: measured where the two cost the same (docs/speed.md, "Many objects": with a point light,
+#: tree / scan 1.19 at 48 objects, 0.83 at 64).
+BVH_MIN_OBJECTS = 64
 #: With an extended light (more than one shadow ray per shading point) the threshold is this
-#: many times higher: there the scan's per-point culling (:meth:`World.occluder_masks`) saves
-#: more than the tree, which traces every shadow ray (measured, a 64-point sphere light over
-#: the bench scene: tree / scan 3.2 at 128 objects, 1.29 at 512, 0.20 at 2048; docs/speed.md).
-EXTENDED_LIGHT_FACTOR = 5
+#: many times higher (640): there the scan's per-point culling (:meth:`World.occluder_masks`)
+#: saves more than the tree, which traces every shadow ray (measured, a 64-point sphere light
+#: over the bench scene: tree / scan 3.2 at 128 objects, 1.29 at 512, 0.20 at 2048).
+EXTENDED_LIGHT_FACTOR = 10
 
 
 @dataclass
