@@ -1,12 +1,14 @@
 """A bounding volume hierarchy over the objects' boxes, traversed by batches of rays.
 
-The tree is a linear BVH (Karras 2012; pbrt-v4 §7.3.3 "LBVH"): the objects are sorted
-once by the Morton code of their box centres, cut into leaves of :data:`LEAF_SIZE`
-consecutive objects, and the leaves paired level by level into a complete binary tree
-(empty leaves pad it to a power of two and are never hit). Every level is one array of
-boxes, so building is a sort and ``log2`` reductions, and a traversal step is a batch of
-(ray, node) pairs: the pairs whose ray meets the node's box within ``[t_lo, t_hi]``
-go on, as the two children of the node, to the next level (docs/architecture.md, "Many objects").
+The tree is a complete binary tree built by median splits (a balanced kd-style split,
+pbrt-v4 §7.3.2 "SplitMethod::EqualCounts", along the axis where a node's box centres spread
+most): level by level, each node's objects are sorted along that axis and the first half
+of its slots goes to its left child, so the leaves hold :data:`LEAF_SIZE` neighbouring
+objects and empty slots pad the last leaves to a power of two (they are never hit). Every
+level is one array of boxes, so building is ``log2`` sorts and reductions, and a traversal
+step is a batch of (ray, node) pairs: the pairs whose ray meets the node's box within
+``[t_lo, t_hi]`` go on, as the two children of the node, to the next level
+(docs/architecture.md, "Many objects").
 
 The tree only proposes candidates: which (ray, object) pairs are tested, and in which
 order, never what a test gives. The box of an object contains its bounding sphere
@@ -20,7 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 #: Objects per leaf. Measured on the spheres-over-a-plane scene of
-#: benchmarks/bench_scaling.py (docs/speed.md, "Many objects"): 2, 8, 16 and 32 were slower.
+#: benchmarks/bench_scaling.py (docs/speed.md, "Many objects"): with the median-split tree
+#: 2 and 3 are within ±5 % of 4 at 1,000 and 10,000 objects, 8 is 40 % slower.
 LEAF_SIZE = 4
 #: (ray, node) pairs one traversal level may hold (~200 bytes each at their peak): a
 #: batch of rays that would need more is traversed in halves (:meth:`BVH.batches`), so
@@ -28,16 +31,30 @@ LEAF_SIZE = 4
 MAX_PAIRS = 1 << 19
 
 
-def _morton(centre: np.ndarray) -> np.ndarray:
-    """30-bit Morton codes of points (3, K), quantised in their bounding box."""
-    lo = centre.min(axis=1, keepdims=True)
-    span = centre.max(axis=1, keepdims=True) - lo
-    q = ((centre - lo) / np.where(span > 0, span, 1.0) * 1023.0).astype(np.uint32)
-    code = np.zeros(centre.shape[1], dtype=np.uint32)
-    for bit in range(10):
-        for axis in range(3):
-            code |= ((q[axis] >> bit) & 1) << (3 * bit + (2 - axis))
-    return code
+def _median_order(centre: np.ndarray, leaf_size: int, depth: int) -> np.ndarray:
+    """Objects (box centres (3, K)) in the order of the leaves of a tree of ``depth``
+    median splits: at level l, each run of ``leaf_size·2^(depth-l)`` slots (a node) is
+    sorted along the axis of its centres' largest extent (the first such axis on ties).
+
+    Each object's rank along each axis (equal coordinates by index) is found once; a
+    level's sort is then one sort of distinct integers ``node·K + rank``."""
+    k = centre.shape[1]
+    rank = np.empty((3, k), dtype=np.int64)
+    for axis in range(3):
+        rank[axis, np.argsort(centre[axis], kind="stable")] = np.arange(k)
+    rank = rank.ravel()
+    order = np.arange(k)
+    pos = np.arange(k)
+    for lvl in range(depth):
+        size = leaf_size << (depth - lvl)  # slots of a node of this level
+        c = np.take(centre, order, axis=1)
+        starts = np.arange(0, k, size)
+        extent = np.maximum.reduceat(c, starts, axis=1) - np.minimum.reduceat(c, starts, axis=1)
+        node = pos // size
+        key = np.take(rank, np.argmax(extent, axis=0)[node] * k + order)
+        key += node * k
+        order = np.take(order, np.argsort(key))
+    return order
 
 
 class BVH:
@@ -55,9 +72,9 @@ class BVH:
 
     def __init__(self, lo: np.ndarray, hi: np.ndarray, leaf_size: int = LEAF_SIZE):
         k = lo.shape[1]
-        order = np.argsort(_morton(0.5 * (lo + hi)), kind="stable")
         n_leaves = max(1, -(-k // leaf_size))
         self.depth = int(np.ceil(np.log2(n_leaves))) if n_leaves > 1 else 0
+        order = _median_order(0.5 * (lo + hi), leaf_size, self.depth)
         width = 1 << self.depth
         slots = np.full(width * leaf_size, -1, dtype=np.int64)
         slots[:k] = order
@@ -77,8 +94,14 @@ class BVH:
             self.full.append(full)
         self.levels.reverse()
         self.full.reverse()
-        #: per level, (6, 2^l): lo and hi as rows, one gather per level
-        self.rows = [np.concatenate((lo, hi)) for lo, hi in self.levels]
+        #: per level, how many nodes hold an object: they come first (the objects fill the
+        #: leaves from the left), so a node is empty exactly when its index is not below it
+        self.n_full = [int(f.sum()) for f in self.full]
+        #: per level, (6, 2, 2^(l-1)): lo and hi as rows, the two children of each node of
+        #: the level above side by side (one gather per level for both); the root (6, 1, 1)
+        self.rows = [np.concatenate((lo, hi)).reshape(6, -1, 2).transpose(0, 2, 1).copy()
+                     if lo.shape[1] > 1 else np.concatenate((lo, hi)).reshape(6, 1, 1)
+                     for lo, hi in self.levels]
 
     def batches(self, o: np.ndarray, inv_d: np.ndarray, t_lo: float, t_hi: np.ndarray,
                 max_pairs: int | None = None):
@@ -89,7 +112,11 @@ class BVH:
         todo = [np.arange(o.shape[1])]
         while todo:
             rays = todo.pop()
-            got = self.leaves(o[:, rays], inv_d[:, rays], t_lo, t_hi[rays], max_pairs)
+            if rays.size == o.shape[1]:  # all of them: no copies
+                got = self.leaves(o, inv_d, t_lo, t_hi, max_pairs)
+            else:
+                got = self.leaves(np.take(o, rays, axis=1), np.take(inv_d, rays, axis=1), t_lo,
+                                  t_hi[rays], max_pairs)
             if got is not None:
                 yield rays, got
             else:  # too many pairs: halves (a single ray always fits: few leaves)
@@ -114,18 +141,20 @@ class BVH:
         node = np.zeros(n, dtype=np.int64)
         enter = np.zeros(0)
         for lvl, boxes in enumerate(self.rows):
-            if lvl:  # the two children of every surviving pair
+            # the children of every surviving pair (the root for the first level), tested
+            # against the pair's ray: (2, P) for the pairs' left and right children
+            if lvl:
                 if max_pairs is not None and 2 * ray.size > max_pairs and n > 1:
                     return None
-                ray = np.repeat(ray, 2)
-                node = (2 * node[:, None] + np.arange(2)).ravel()
-            r = np.take(rays, ray, axis=1)
-            b = np.take(boxes, node, axis=1)
+                r, b = np.take(rays, ray, axis=1), np.take(boxes, node, axis=2)
+            else:
+                r, b = rays, np.broadcast_to(boxes[:, :, :1], (6, 1, n)).copy()
+            org, inv = r[:3, None], r[3:6, None]  # (3, 1, P): the same for both children
             with np.errstate(invalid="ignore"):
-                b[:3] -= r[:3]
-                b[3:] -= r[:3]
-                b[:3] *= r[3:6]
-                b[3:] *= r[3:6]
+                b[:3] -= org
+                b[3:] -= org
+                b[:3] *= inv
+                b[3:] *= inv
             near = np.minimum(b[:3], b[3:])
             far = np.maximum(b[:3], b[3:], out=b[3:])
             enter = np.fmax(r[6], near[0])
@@ -135,8 +164,14 @@ class BVH:
             np.fmin(leave, far[1], out=leave)
             np.fmin(leave, far[2], out=leave)
             keep = enter <= leave
-            keep &= self.full[lvl][node]  # an empty box (+inf, -inf) would pass the slabs
-            ray, node, enter = ray[keep], node[keep], enter[keep]
+            child = 2 * node if lvl else node
+            if self.n_full[lvl] < boxes.shape[1] * boxes.shape[2]:
+                # an empty box (+inf, -inf) would pass the slabs
+                keep[0] &= child < self.n_full[lvl]
+                if lvl:
+                    keep[1] &= child + 1 < self.n_full[lvl]
+            pair, side = np.nonzero(keep.T)  # by pair, left child first: grouped by ray
+            ray, node, enter = ray[pair], child[pair] + side, enter[side, pair]
         return ray, node, enter
 
 

@@ -27,12 +27,19 @@ from .object_tests import first_positive, reach, segment_hits
 from .scene import Scene
 from .segments import ShadowSegments
 from .shapes.base import Shape
+from .shapes.sphere import Sphere
 from .tree_queries import TreeQueries
 from .vec import cols, dot, norm, rgb, set_cols
 
 #: Bounded objects from which the queries go through a BVH instead of the linear scan:
-#: measured where the two cost the same (docs/speed.md, "Many objects").
-BVH_MIN_OBJECTS = 128
+#: measured where the two cost the same (docs/speed.md, "Many objects": with a point light,
+#: tree / scan 1.19 at 48 objects, 0.83 at 64).
+BVH_MIN_OBJECTS = 64
+#: With an extended light (more than one shadow ray per shading point) the threshold is this
+#: many times higher (640): there the scan's per-point culling (:meth:`World.occluder_masks`)
+#: saves more than the tree, which traces every shadow ray (measured, a 64-point sphere light
+#: over the bench scene: tree / scan 3.2 at 128 objects, 1.29 at 512, 0.20 at 2048).
+EXTENDED_LIGHT_FACTOR = 10
 
 
 @dataclass
@@ -72,7 +79,8 @@ class World:
         self.scene = scene
         self.precision = precision.named(scene.image.precision)
         dtype = self.dtype = self.precision.dtype
-        self.shapes = [precision.cast_attributes(o.shape, dtype) for o in scene.objects]
+        self.shapes = ([o.shape for o in scene.objects] if dtype == np.float64 else
+                       [precision.cast_attributes(o.shape, dtype) for o in scene.objects])
         if dtype != np.float64:
             for o, shape in zip(scene.objects, self.shapes, strict=True):
                 _probe(shape, dtype, f"objects[{o.index}]")
@@ -93,10 +101,10 @@ class World:
         # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
         # Even for a sphere the cheap bound test pays: most rays miss, and the exact
         # roots then run on the few that pass.
-        spheres = [shape.bounding_sphere() for shape in self.shapes]
+        spheres = bounding_spheres(self.shapes)
         grow = 1 + max(1e-9, 64 * self.precision.eps)
         self.bounds: list[tuple[np.ndarray, float] | None] = [
-            None if bs is None else (bs.centre, bs.radius * grow) for bs in spheres]
+            None if bs is None else (bs[0], bs[1] * grow) for bs in spheres]
         self.table = ObjectTable(
             color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
             n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
@@ -107,9 +115,9 @@ class World:
         self.opaque = np.flatnonzero(kt == 0.0).tolist()
         # shapes with occlusion certificates (Shape.occludes, Shape.clears), tried before
         # their roots
-        self.certified = {i for i, sh in enumerate(self.shapes)
-                          if type(sh).occludes is not Shape.occludes
-                          or type(sh).clears is not Shape.clears}
+        kinds = {cls: cls.occludes is not Shape.occludes or cls.clears is not Shape.clears
+                 for cls in set(map(type, self.shapes))}
+        self.certified = {i for i, sh in enumerate(self.shapes) if kinds[type(sh)]}
         self.transparent = np.flatnonzero(kt > 0.0).tolist()
         # filters equal in all channels: they keep a one-row transmittance one row
         f = self.table.filter
@@ -117,10 +125,17 @@ class World:
         self.unbounded = [i for i, b in enumerate(self.bounds) if b is None]
         bounded = k - len(self.unbounded)
         #: the bounded objects' queries through a BVH (tree_queries.py), or None: the scan
-        self.tree = (TreeQueries.build(self) if bounded and bounded >= self.bvh_min_objects
+        self.tree = (TreeQueries.build(self) if bounded and bounded >= self.bvh_threshold(scene)
                      else None)
         self.bvh = None if self.tree is None else self.tree.bvh
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
+
+    @classmethod
+    def bvh_threshold(cls, scene: Scene) -> int:
+        """Bounded objects from which ``scene``'s queries go through the BVH:
+        :attr:`bvh_min_objects`, times :data:`EXTENDED_LIGHT_FACTOR` with an extended light."""
+        extended = any(light.shadow_rays_per_point > 1 for light in scene.lights)
+        return cls.bvh_min_objects * (EXTENDED_LIGHT_FACTOR if extended else 1)
 
     def candidates(self, i: int, o: np.ndarray, d: np.ndarray,
                    t_max: np.ndarray | None = None) -> np.ndarray | None:
@@ -388,21 +403,43 @@ class World:
         return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
 
 
+def bounding_spheres(shapes: list[Shape]) -> list[tuple[np.ndarray, float] | None]:
+    """Per shape, the ``(centre, radius)`` of :meth:`Shape.bounding_sphere`, or None for
+    an unbounded shape; a plain sphere (exactly :class:`Sphere`) is its own bound, read
+    from its attributes without building the record (the same two objects)."""
+    out: list[tuple[np.ndarray, float] | None] = []
+    for sh in shapes:
+        if type(sh) is Sphere:
+            out.append((sh.centre, sh.radius))
+        else:
+            bs = sh.bounding_sphere()
+            out.append(None if bs is None else (bs.centre, bs.radius))
+    return out
+
+
+def count_bounded(shapes) -> int:
+    """How many of ``shapes`` have a bounding sphere (the objects a BVH would hold)."""
+    return sum(type(sh) is Sphere or sh.bounding_sphere() is not None for sh in shapes)
+
+
 def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
     """:meth:`Shape.magnitude` of every shape, from its bounding sphere ``spheres[i]``
-    already computed; in one pass over the float64 centres where the shape keeps the
-    base method (the same max and sum per shape), else by the shape's own method."""
+    (centre, radius) already computed; in one pass over the float64 centres where the
+    shape keeps the base method (the same max and sum per shape), else by the shape's own
+    method."""
     out = np.zeros(len(shapes), dtype=dtype)
+    base_method = {cls: cls.magnitude is Shape.magnitude for cls in set(map(type, shapes))}
     base = [i for i, (sh, bs) in enumerate(zip(shapes, spheres, strict=True))
-            if bs is not None and type(sh).magnitude is Shape.magnitude
-            and bs.centre.dtype == np.float64 and isinstance(bs.radius, float)]
+            if bs is not None and base_method[type(sh)]
+            and bs[0].dtype == np.float64 and isinstance(bs[1], float)]
     if base:
-        c = np.concatenate([spheres[i].centre for i in base], axis=1)
-        out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i].radius for i in base])
-    done = set(base)
-    for i, sh in enumerate(shapes):
-        if i not in done:
-            out[i] = sh.magnitude()
+        c = np.concatenate([spheres[i][0] for i in base], axis=1)
+        out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i][1] for i in base])
+    if len(base) < len(shapes):
+        done = set(base)
+        for i, sh in enumerate(shapes):
+            if i not in done:
+                out[i] = sh.magnitude()
     return out
 
 
