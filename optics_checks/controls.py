@@ -711,7 +711,9 @@ class OneBounceTooFew(_WrappedRender):
                            # the overlapping slabs: four refractions are all it has
                            "render_media_overlap",
                            # the one-pixel mirror and the glass half: one level short
-                           "render_generations"})
+                           "render_generations",
+                           # the eye in a plane's half-space: three refractions, as in glass
+                           "render_plane_medium"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -743,7 +745,8 @@ class InverseLinearFalloff(_WrappedRender):
     name = "control: inverse-linear falloff"
     caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit",
                            "render_area_light",  # its sphere light is attenuated [0.5, 0, 0.5]
-                           "render_attenuation_mixed"})
+                           "render_attenuation_mixed",
+                           "render_cylinder_caps"})  # the falloff floor made of caps
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_inverse_linear

@@ -194,7 +194,8 @@ class SampleOffset(Perturbed):
                                "render_spot_cone", "render_penumbra", "render_attenuation_fit",
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
-                               "render_grid_light", "render_attenuation_mixed"}
+                               "render_grid_light", "render_attenuation_mixed",
+                               "render_cylinder_caps"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -701,7 +702,7 @@ class CameraOutsideMedia(Perturbed):
     camera ignored: ``reference_tracer.media.Media.starting`` returns empty stacks)."""
 
     name = "perturbed: camera rays start in air"
-    caught_by = frozenset({"render_camera_in_glass"})
+    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -813,3 +814,79 @@ def reach_controls() -> list[Any]:
     overlapping and touching solids, a lone reflected ray)."""
     return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved(), TouchingIgnored(),
             LoneReflectionDropped()]
+
+
+# Reach of the function-level issue's render checks: a cylinder's caps, a plane as a solid,
+# images of 1, 3 and 7 pixels (docs/function-checks.md §4)
+
+class CapNormalScaled(Perturbed):
+    """A capped cylinder's cap normals scaled by ``factor`` (not unit: the diffuse term of
+    a cap scales with it)."""
+
+    caught_by = frozenset({"render_cylinder_caps"})
+
+    def __init__(self, factor: float = 2.0) -> None:
+        super().__init__()
+        self.factor = factor
+        self.name = f"perturbed: cylinder cap normals × {factor:g}"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import cylinder
+
+        original = cylinder.Cylinder.normal
+
+        def normal(self_, p):
+            n = original(self_, p)
+            z, _, rho = self_._parts(p)
+            cap, _ = self_._on_cap(z, rho)
+            return np.where(cap, self.factor * n, n)
+
+        cylinder.Cylinder.normal = normal
+        try:
+            yield
+        finally:
+            cylinder.Cylinder.normal = original
+
+
+class PlaneNotSolid(Perturbed):
+    """A plane is a surface, not the solid half-space behind it (``Plane.closed`` false):
+    no medium, a filter at every crossing."""
+
+    name = "perturbed: a plane bounds no solid"
+    caught_by = frozenset({"render_plane_medium"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import plane
+
+        plane.Plane.closed = False
+        try:
+            yield
+        finally:
+            plane.Plane.closed = True
+
+
+class ThreeRaysAsColours(Perturbed):
+    """``reference_tracer.vec.rgb`` tells a one-row batch from a colour batch by its number
+    of columns: a batch of exactly three rays is taken for three colour rows."""
+
+    name = "perturbed: a batch of three rays taken for colour rows"
+    caught_by = frozenset({"render_image_sizes"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import vec
+
+        original = vec.rgb
+
+        def rgb(a):
+            return a if a.shape[-1] == 3 else np.repeat(a, 3, axis=0)
+
+        with replaced(original, rgb):
+            yield
+
+
+def solid_part_controls() -> list[Any]:
+    """The controls of render_cylinder_caps, render_plane_medium and render_image_sizes."""
+    return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours()]
