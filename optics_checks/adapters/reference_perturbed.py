@@ -195,7 +195,7 @@ class SampleOffset(Perturbed):
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
                                "render_grid_light", "render_attenuation_mixed",
-                               "render_cylinder_caps"}
+                               "render_cylinder_caps", "render_half_vector"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -817,7 +817,7 @@ def reach_controls() -> list[Any]:
 
 
 # Reach of the function-level issue's render checks: a cylinder's caps, a plane as a solid,
-# images of 1, 3 and 7 pixels (docs/function-checks.md §4)
+# images of 1, 3 and 7 pixels, the light behind on the eye ray (docs/function-checks.md §4)
 
 class CapNormalScaled(Perturbed):
     """A capped cylinder's cap normals scaled by ``factor`` (not unit: the diffuse term of
@@ -887,6 +887,28 @@ class ThreeRaysAsColours(Perturbed):
             yield
 
 
-def solid_part_controls() -> list[Any]:
-    """The controls of render_cylinder_caps, render_plane_medium and render_image_sizes."""
-    return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours()]
+class HalfVectorUnguarded(Perturbed):
+    """The Blinn half vector normalised by a plain division, so ``E + L̂ = 0`` gives
+    ``0/0`` = NaN, which the highlight's zero weight does not remove (``0·NaN``)."""
+
+    name = "perturbed: half vector 0/0 when the light is behind on the eye ray"
+    caught_by = frozenset({"render_half_vector"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def blinn(e, l_hat, n, shininess):
+            v = (e[:, None, :] + l_hat).reshape(3, -1)
+            with np.errstate(invalid="ignore"):
+                h = (v / np.sqrt(np.sum(v * v, axis=0))).reshape(l_hat.shape)
+            return integrator._power(np.maximum(integrator.dot(h, n), 0.0), shininess)
+
+        with replaced(integrator._blinn, blinn):
+            yield
+
+
+def function_reach_controls() -> list[Any]:
+    """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes and
+    render_half_vector."""
+    return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours(), HalfVectorUnguarded()]

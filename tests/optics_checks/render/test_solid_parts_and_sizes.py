@@ -1,0 +1,94 @@
+"""render_cylinder_caps, render_plane_medium and render_image_sizes: the scenes are what the
+checks claim, the reference passes in both precisions, each control fails exactly its check
+among the render group, and the smallest detected perturbations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from optics_checks import run_checks
+from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.adapters.reference32 import Reference32Adapter
+from optics_checks.checks import render_falloff as falloff
+from optics_checks.checks import render_image_sizes as sizes
+from optics_checks.checks import render_solid_parts as parts
+
+NEW = ["render_cylinder_caps", "render_plane_medium", "render_image_sizes", "render_half_vector"]
+
+
+def test_reference_passes_in_both_precisions(reference):
+    for impl in (reference, Reference32Adapter()):
+        got = {r.name: (r.status, r.message) for r in run_checks(impl, NEW)}
+        assert {n: v for n, v in got.items() if v[0] != "passed"} == {}
+
+
+def test_cap_fills_the_view_and_its_scene_is_the_falloff_floor():
+    p = falloff.VIEW.floor_points(falloff.W, falloff.H)
+    assert np.hypot(p[..., 0], p[..., 1]).max() < 0.8 * parts.CAP_RADIUS
+    for cap in parts.CYLINDERS:
+        sc = parts.cap_scene(cap)
+        (obj,) = sc["objects"]
+        assert obj["shape"] == "cylinder" and obj.get("capped", True)
+        z_cap = obj["top"][2] if cap == "top" else obj["base"][2]
+        assert z_cap == 0.0 and sc["lights"] == falloff.scene(parts.ATTENUATION)["lights"]
+
+
+def test_plane_medium_holds_the_eye_where_the_box_did():
+    point, normal = parts.WATER_PLANE
+    eye = np.asarray(parts.in_glass.VIEW.position)
+    assert np.dot(normal, eye) < np.dot(normal, point)  # the eye is on the solid side
+    sc = parts.plane_medium_scene(2.0, 2.5)
+    assert sc["objects"][0]["shape"] == "plane" and sc["objects"][0]["material"] == "water"
+
+
+def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_does():
+    lo_x = sizes.SLAB[0][0] - sizes.SLAB[1][0] / 2
+    lo_z = sizes.SLAB[0][2] - sizes.SLAB[1][2] / 2
+    for w, h in sizes.SIZES:
+        p = sizes.VIEW.floor_points(w, h)
+        assert np.all(p[..., 0] < lo_x)  # camera rays stay at x < 3 (from x = 0 down)
+        z_at_slab = lo_x - p[..., 0]  # a shadow ray along (1, 0, 1)/√2 at x = 3
+        assert np.all(z_at_slab > lo_z)
+    v = sizes.predicted("object")
+    lit = sizes.KD * sizes.COLOR * math.sqrt(0.5) + sizes.KA * sizes.COLOR * sizes.AMBIENT
+    assert np.all(v < lit) and np.all(v > sizes.KA * sizes.COLOR * sizes.AMBIENT)
+    assert np.all(sizes.predicted("surface") < v)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", rp.function_reach_controls(), ids=lambda c: c.name)
+def test_control_fails_exactly_its_check_in_the_render_group(control):
+    with np.errstate(all="ignore"):
+        failed = {r.name for r in run_checks(control, ["render"]) if not r.ok}
+    assert failed == control.caught_by
+
+
+@pytest.mark.parametrize(("factor", "detected"), [(1 + 1e-5, True), (1 - 1e-5, True),
+                                                   (1 + 2e-6, False)])
+def test_cap_normal_scale_detected_down_to_1e_5(factor, detected):
+    # a cap normal 1e-5 off unit length moves the diffuse term (~0.4 of a 0.5 pixel) by
+    # ~4e-6, above the 64-rounding tolerance (3.8e-6 relative); 2e-6 is below it
+    (r,) = run_checks(rp.CapNormalScaled(factor), ["render_cylinder_caps"])
+    assert (r.status == "failed") is detected, r.message
+
+
+class _ScaledAtSize(rp.Perturbed):
+    """Every pixel of an image with exactly ``pixels`` pixels scaled by ``factor``."""
+
+    def __init__(self, pixels: int, factor: float) -> None:
+        super().__init__()
+        self.pixels, self.factor, self.name = pixels, factor, f"× {factor} at {pixels} px"
+
+    def wrap(self, render, scene_path, width, height):
+        img = render(scene_path, width, height)
+        return img * self.factor if width * height == self.pixels else img
+
+
+@pytest.mark.parametrize(("pixels", "factor", "detected"), [
+    (3, 1 + 1e-5, True), (7, 1 - 1e-5, True), (1, 1 + 1e-5, True), (3, 1 + 2e-6, False)])
+def test_an_error_at_one_image_size_is_detected_down_to_1e_5(pixels, factor, detected):
+    (r,) = run_checks(_ScaledAtSize(pixels, factor), ["render_image_sizes"])
+    assert (r.status == "failed") is detected, r.message
