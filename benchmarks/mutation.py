@@ -324,6 +324,44 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "torus cull radius (2 + slack)·bound instead of (1 + slack)·bound: rays "
         "passing between 1 and 2 bounding radii now reach the quartic, which reports them "
         "as misses up to its backward error; exact in real arithmetic, not bit for bit"),
+    # third round (docs/function-checks.md §4): measured or argued survivors
+    "roots.py:198:31-198:45:dropcall:abs(x)->x#0": (
+        "accuracy", "cubic resolvent: cbrt(half_q + sq) without |half_q|, the other "
+        "Cardano cube root (cancellation where q < 0): only the resolvent root's accuracy "
+        "changes, and the quartic keeps the factorisation with the smaller backward error "
+        "(companion eigenvalues past 1e-12). Measured against the original on 1200 "
+        "near-triple quartics (r, r(1+δ1), r(1+δ2), s and r, r, r(1+δ), s, δ = 1e-8..1e-2, "
+        "seeds 5 and 6) judged by stability_quartic's rule: 140 rows change, by at most "
+        "3.0e-5 relative, 10 in how many roots are real, and the mutant fails exactly the "
+        "rows the original fails (the worst passing ratio 0.864 x bound either way); "
+        "earlier on 20 192 quartics 321 rows changed, inside the cluster radii"),
+    "vec.py:60:19-60:30:binop:Mult->Div#0": (
+        "equivalent", "vec.dot's branch for single 3-vectors (a[0]·b[0] a 0-d scalar): "
+        "every caller in reference_tracer passes (3, N) or (3, 1) batches (single vectors "
+        "enter through vec.column; the 15 call sites outside the shapes and the shapes' "
+        "dot(self.axis, ...) all take columns), and a traced run of the whole suite, the "
+        "render checks included, reached the branch 0 times: no tracer computation "
+        "changes"),
+    "sampling.py:107:48-107:49:constant:2->3#0": (
+        "equivalent", "in law, not bit for bit: the seed-naive sphere light draws "
+        "rng.random((n, 3)) and uses its first two columns instead of rng.random((n, 2)): "
+        "every point is still θ = πu1, φ = 2πu2 of independent uniform u, and every later "
+        "draw is still independent uniform, so every image has the same distribution; "
+        "the protocol promises determinism per seed, not a random stream, so no check "
+        "can tell them apart (the one verdict that is not bit-exact)"),
+    "shapes/torus.py:205:22-205:32:call:maximum->minimum#0": (
+        "equivalent", "_pieces_clear: off_rho = min(0, X) instead of max(0, X), X the "
+        "signed distance of a piece's rho range from R: a piece whose range misses R "
+        "gets 0 (it can then clear only by height), one whose range holds R gets |X|. "
+        "Every piece must clear. A piece clearing by height needs its lowest |z| above "
+        "r + margin, but the stretch lies in the slab |z| <= r + sure + fuzz and margin "
+        "= sure + fuzz + 64eps*hi covers the rounding of z(t): no piece of the slab "
+        "clears by height unless the whole piece is above the tube. Pieces holding R "
+        "with |X| > 0 need rho = R inside them; rho(t) is convex, so that is at most "
+        "two pieces, and the other two must clear by height. So the mutant clears a "
+        "stretch only if it is above the tube (truly clear) or by the rounding of rho "
+        "at a piece boundary (|X| ~ eps*P, inside the free band): it never clears a "
+        "blocked segment, and otherwise the roots decide, as for 1770"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
