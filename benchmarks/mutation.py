@@ -171,12 +171,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
         "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
         "with β₂ exactly 1; size not measured, zero-measure inputs"),
-    "roots.py:213:16-213:50:binop:Add->Sub#0": (
-        "accuracy", "_largest_resolvent_root: the Newton polish judges its step on a wrong "
-        "f(new) (+r2 → −r2), so steps are kept or dropped wrongly; the quartic keeps the "
-        "factorisation with the smaller backward error and refines it, so only the "
-        "accuracy of the resolvent root changes (the like-kind mutant 285 of the previous "
-        "tool measured ≤ 8e-8 relative on near-double roots); size not re-measured"),
     "roots.py:211:34-211:37:constant:0.0->1.0#0": (
         "accuracy", "_largest_resolvent_root: the Newton guard df != 1 instead of != 0: a "
         "step f/1 where df == 0 and none where df == 1 exactly; every step is kept only if "
