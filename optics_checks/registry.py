@@ -71,6 +71,9 @@ CHECK_MODULES = (
     "optics_checks.checks.render_grid_light",
     "optics_checks.checks.render_media_overlap",
     "optics_checks.checks.render_generations",
+    "optics_checks.checks.render_solid_parts",
+    "optics_checks.checks.render_image_sizes",
+    "optics_checks.checks.render_half_vector",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

@@ -27,6 +27,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
+from unittest.mock import patch
 
 import numpy as np
 
@@ -842,11 +843,8 @@ class CapNormalScaled(Perturbed):
             cap, _ = self_._on_cap(z, rho)
             return np.where(cap, self.factor * n, n)
 
-        cylinder.Cylinder.normal = normal
-        try:
+        with patch.object(cylinder.Cylinder, "normal", normal):
             yield
-        finally:
-            cylinder.Cylinder.normal = original
 
 
 class PlaneNotSolid(Perturbed):
@@ -860,11 +858,8 @@ class PlaneNotSolid(Perturbed):
     def perturbation(self):
         from reference_tracer.shapes import plane
 
-        plane.Plane.closed = False
-        try:
+        with patch.object(plane.Plane, "closed", False):
             yield
-        finally:
-            plane.Plane.closed = True
 
 
 class ThreeRaysAsColours(Perturbed):

@@ -35,6 +35,7 @@ from .. import scenes
 from ..context import context_of
 from ..files import write_linear_png16, write_preview_png8
 from ..protocol import Subject
+from ..results import Outcome, worst_case
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
 REL_TOL = 64.0 * 2.0**-24
@@ -189,6 +190,24 @@ def save_failure(s: Subject, name: str, img: np.ndarray,
     if about is not None:
         ctx.judge_scene(about, False, message=f"diagnostic {stem}-diagnostic.png")
     return f"image and diagnostic saved as {ctx.shown_dir() / stem}.png, {stem}-diagnostic.png"
+
+
+def judge_pixels(s: Subject, name: str, img: np.ndarray, pred: np.ndarray, label: str
+                 ) -> Outcome:
+    """Every pixel of ``img`` (H, W, 3) against ``pred`` within :func:`pixel_tolerance`
+    (a non-finite pixel is an infinite error), one case per pixel (its worst channel); on
+    a failure the image and a diagnostic marking the failing pixels are saved as ``name``.
+    Returns the :class:`~optics_checks.results.Outcome`."""
+    h, w = img.shape[:2]
+    err = np.where(np.isfinite(img), np.abs(img - pred), np.inf)
+    tol = pixel_tolerance(s, pred)
+    rows, cols = np.divmod(np.arange(h * w), w)
+    out = worst_case(err.reshape(-1, 3).max(axis=1), tol.reshape(-1, 3).max(axis=1),
+                     {"row": rows, "col": cols, "rendered": img.reshape(-1, 3),
+                      "predicted": pred.reshape(-1, 3)}, label)
+    if not out.passed:
+        out.message += "; " + save_failure(s, name, img, [((err > tol).any(axis=2), PREDICTED)])
+    return out
 
 
 def circle_mask(view: View, width: int, height: int, centre: Sequence[float], radius: float,

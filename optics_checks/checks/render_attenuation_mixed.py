@@ -12,13 +12,11 @@ limited to POV-Ray's ``fade`` skips it (its adapter refuses the scene).
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, worst_case
+from ..results import Outcome
 from . import render_falloff as falloff
-from ._imaging import PREDICTED, pixel_tolerance, render_all, save_failure
+from ._imaging import judge_pixels, render_all
 
 #: Every constant non-zero, each term a sizeable share of A over the floor (d ≈ 1..3).
 MIXED = (0.5, 0.7, 0.6)
@@ -34,16 +32,7 @@ def check_scenes(s: Subject) -> dict[str, dict]:
        "[0.5, 0.7, 0.6]: every pixel equals kd·P·C·A(d)·cos θ + ambient")
 def render_attenuation_mixed(s: Subject) -> Outcome:
     img = render_all(s, check_scenes(s))["falloff_mixed"]
-    pred = falloff.predicted(MIXED)
-    err = np.abs(img - pred)
-    tol = pixel_tolerance(s, pred)
-    rows, cols = np.divmod(np.arange(falloff.H * falloff.W), falloff.W)
-    out = worst_case(err.reshape(-1, 3).max(axis=1), tol.reshape(-1, 3).max(axis=1),
-                     {"row": rows, "col": cols, "rendered": img.reshape(-1, 3),
-                      "predicted": pred.reshape(-1, 3)},
-                     "|v − kd·P·C·A(d)·cos θ − ambient| (mixed)")
-    if not out.passed:
-        out.message += "; " + save_failure(s, "render_attenuation_mixed", img,
-                                           [((err > tol).any(axis=2), PREDICTED)])
+    out = judge_pixels(s, "render_attenuation_mixed", img, falloff.predicted(MIXED),
+                       "|v − kd·P·C·A(d)·cos θ − ambient| (mixed)")
     out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
     return out

@@ -22,8 +22,8 @@ import numpy as np
 from .. import scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, worst_case
-from ._imaging import PREDICTED, View, pixel_tolerance, render_all, save_failure
+from ..results import Outcome
+from ._imaging import View, judge_pixels, render_all
 
 W = H = 7  # odd: the centre pixel's ray is the view axis exactly
 VIEW = View((0.0, 0.0, 6.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 50.0)
@@ -65,16 +65,7 @@ def predicted() -> np.ndarray:
        "are ka·C·ambient + kd·C·cos θ; no pixel is NaN")
 def render_half_vector(s: Subject) -> Outcome:
     img = render_all(s, {"half_vector": scene()})["half_vector"]
-    pred = predicted()
-    err = np.where(np.isfinite(img), np.abs(img - pred), np.inf)
-    tol = pixel_tolerance(s, pred)
-    rows, cols = np.divmod(np.arange(H * W), W)
-    out = worst_case(err.reshape(-1, 3).max(axis=1), tol.reshape(-1, 3).max(axis=1),
-                     {"row": rows, "col": cols, "rendered": img.reshape(-1, 3),
-                      "predicted": pred.reshape(-1, 3)},
-                     "|v − prediction| (centre: the light behind, E + L̂ = 0)")
-    if not out.passed:
-        out.message += "; " + save_failure(s, "render_half_vector", img,
-                                           [((err > tol).any(axis=2), PREDICTED)])
+    out = judge_pixels(s, "render_half_vector", img, predicted(),
+                       "|v − prediction| (centre: the light behind, E + L̂ = 0)")
     out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
     return out

@@ -23,15 +23,13 @@ Skips as the checks they borrow from: where the adapter declares
 
 from __future__ import annotations
 
-import numpy as np
-
 from .. import scenes
 from ..protocol import Subject
 from ..registry import SkipCheck, check
-from ..results import Outcome, combine, worst_case
+from ..results import Outcome, combine
 from . import render_camera_in_glass as in_glass
 from . import render_falloff as falloff
-from ._imaging import PREDICTED, convention, pixel_tolerance, render_all, save_failure
+from ._imaging import convention, judge_pixels, render_all
 from .render_image_output import scene_result
 
 #: The floor's attenuation (render_falloff's quadratic scene: POV-Ray's ``fade`` expresses it).
@@ -67,20 +65,9 @@ def plane_medium_scene(n_water: float, n_glass: float, filter_convention: str = 
 def render_cylinder_caps(s: Subject) -> Outcome:
     imgs = render_all(s, {f"cylinder_{c}_cap": cap_scene(c) for c in CYLINDERS})
     pred = falloff.predicted(ATTENUATION)
-    tol = pixel_tolerance(s, pred)
-    rows, cols = np.divmod(np.arange(falloff.H * falloff.W), falloff.W)
-    parts = []
-    for cap in CYLINDERS:
-        img = imgs[f"cylinder_{cap}_cap"]
-        err = np.abs(img - pred)
-        out = worst_case(err.reshape(-1, 3).max(axis=1), tol.reshape(-1, 3).max(axis=1),
-                         {"row": rows, "col": cols, "rendered": img.reshape(-1, 3),
-                          "predicted": pred.reshape(-1, 3)},
-                         f"|v − kd·P·C·A(d)·cos θ − ambient| ({cap} cap)")
-        if not out.passed:
-            out.message += "; " + save_failure(s, f"render_cylinder_{cap}_cap", img,
-                                               [((err > tol).any(axis=2), PREDICTED)])
-        parts.append(out)
+    parts = [judge_pixels(s, f"render_cylinder_{cap}_cap", imgs[f"cylinder_{cap}_cap"], pred,
+                          f"|v − kd·P·C·A(d)·cos θ − ambient| ({cap} cap)")
+             for cap in CYLINDERS]
     out = combine(*parts)
     out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
     return out
