@@ -27,6 +27,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
+from unittest.mock import patch
 
 import numpy as np
 
@@ -194,7 +195,8 @@ class SampleOffset(Perturbed):
                                "render_spot_cone", "render_penumbra", "render_attenuation_fit",
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
-                               "render_grid_light", "render_attenuation_mixed"}
+                               "render_grid_light", "render_attenuation_mixed",
+                               "render_cylinder_caps", "render_half_vector"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -701,7 +703,7 @@ class CameraOutsideMedia(Perturbed):
     camera ignored: ``reference_tracer.media.Media.starting`` returns empty stacks)."""
 
     name = "perturbed: camera rays start in air"
-    caught_by = frozenset({"render_camera_in_glass"})
+    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -813,3 +815,95 @@ def reach_controls() -> list[Any]:
     overlapping and touching solids, a lone reflected ray)."""
     return [CameraOutsideMedia(), GridCapped(16), InnermostRemoved(), TouchingIgnored(),
             LoneReflectionDropped()]
+
+
+# Reach of the function-level issue's render checks: a cylinder's caps, a plane as a solid,
+# images of 1, 3 and 7 pixels, the light behind on the eye ray (docs/function-checks.md §4)
+
+class CapNormalScaled(Perturbed):
+    """A capped cylinder's cap normals scaled by ``factor`` (not unit: the diffuse term of
+    a cap scales with it)."""
+
+    caught_by = frozenset({"render_cylinder_caps"})
+
+    def __init__(self, factor: float = 2.0) -> None:
+        super().__init__()
+        self.factor = factor
+        self.name = f"perturbed: cylinder cap normals × {factor:g}"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import cylinder
+
+        original = cylinder.Cylinder.normal
+
+        def normal(self_, p):
+            n = original(self_, p)
+            z, _, rho = self_._parts(p)
+            cap, _ = self_._on_cap(z, rho)
+            return np.where(cap, self.factor * n, n)
+
+        with patch.object(cylinder.Cylinder, "normal", normal):
+            yield
+
+
+class PlaneNotSolid(Perturbed):
+    """A plane is a surface, not the solid half-space behind it (``Plane.closed`` false):
+    no medium, a filter at every crossing."""
+
+    name = "perturbed: a plane bounds no solid"
+    caught_by = frozenset({"render_plane_medium"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import plane
+
+        with patch.object(plane.Plane, "closed", False):
+            yield
+
+
+class ThreeRaysAsColours(Perturbed):
+    """``reference_tracer.vec.rgb`` tells a one-row batch from a colour batch by its number
+    of columns: a batch of exactly three rays is taken for three colour rows."""
+
+    name = "perturbed: a batch of three rays taken for colour rows"
+    caught_by = frozenset({"render_image_sizes"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import vec
+
+        original = vec.rgb
+
+        def rgb(a):
+            return a if a.shape[-1] == 3 else np.repeat(a, 3, axis=0)
+
+        with replaced(original, rgb):
+            yield
+
+
+class HalfVectorUnguarded(Perturbed):
+    """The Blinn half vector normalised by a plain division, so ``E + L̂ = 0`` gives
+    ``0/0`` = NaN, which the highlight's zero weight does not remove (``0·NaN``)."""
+
+    name = "perturbed: half vector 0/0 when the light is behind on the eye ray"
+    caught_by = frozenset({"render_half_vector"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def blinn(e, l_hat, n, shininess):
+            v = (e[:, None, :] + l_hat).reshape(3, -1)
+            with np.errstate(invalid="ignore"):
+                h = (v / np.sqrt(np.sum(v * v, axis=0))).reshape(l_hat.shape)
+            return integrator._power(np.maximum(integrator.dot(h, n), 0.0), shininess)
+
+        with replaced(integrator._blinn, blinn):
+            yield
+
+
+def function_reach_controls() -> list[Any]:
+    """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes and
+    render_half_vector."""
+    return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours(), HalfVectorUnguarded()]
