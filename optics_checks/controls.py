@@ -731,7 +731,8 @@ class MirroredCamera(_WrappedRender):
                            "render_highlight_position", "render_tir_edge",
                            # shading checks with an off-centre prediction
                            "render_highlight_lobe", "render_area_light",
-                           "render_grid_light"})  # its filter covers x > 0.6 only
+                           "render_grid_light",  # its filter covers x > 0.6 only
+                           "render_grid_tangent"})  # its lights sit at x = 3 and x = −2
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

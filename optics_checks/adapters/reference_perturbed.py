@@ -194,7 +194,8 @@ class SampleOffset(Perturbed):
                                "render_spot_cone", "render_penumbra", "render_attenuation_fit",
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
-                               "render_grid_light", "render_attenuation_mixed"}
+                               "render_grid_light", "render_attenuation_mixed",
+                               "render_grid_tangent"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -806,6 +807,119 @@ class LoneReflectionDropped(Perturbed):
             yield
         finally:
             integrator.Integrator.reflected = original
+
+
+# Rule coverage, third round: a grid light across a tangent plane, a light whose shadow rays
+# all miss, more media than a fixed stack holds, an omitted spot field (docs/render-checks.md)
+
+class StraddlingOnNormalSide(Perturbed):
+    """Every shadow ray of a hit whose grid light straddles its tangent plane starts on
+    the side its outward normal faces (``reference_tracer.shadows._light_side`` says +1
+    where it says 0): rays toward the light points behind the plane are spawned across
+    the surface and told the solid is left outward."""
+
+    name = "perturbed: straddling grid rays spawned on the normal's side"
+    caught_by = frozenset({"render_grid_tangent"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import shadows
+
+        original = shadows._light_side
+
+        def forced(hits, centre, radius):
+            side = original(hits, centre, radius)
+            return np.where(side == 0, 1, side).astype(side.dtype)
+
+        shadows._light_side = forced
+        try:
+            yield
+        finally:
+            shadows._light_side = original
+
+
+class CulledAsBlocked(Perturbed):
+    """A light sample whose shadow ray culling finds nothing to test gets visibility 0
+    instead of 1 (``Visibility._traced``'s no-ray-needed shortcut read as "blocked")."""
+
+    name = "perturbed: shadow rays culled as blocked"
+    caught_by = frozenset({"render_grid_tangent"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import shadows
+
+        original = shadows.Visibility._traced
+
+        def traced(self_, ill, act, ma):
+            needed = None if self_.needed is None else self_.needed[ma]
+            if needed is not None and not needed.any() and ill.one_ray_each:
+                return np.zeros((1, act.size), dtype=self_.hits.point.dtype)
+            return original(self_, ill, act, ma)
+
+        shadows.Visibility._traced = traced
+        try:
+            yield
+        finally:
+            shadows.Visibility._traced = original
+
+
+class StackCapped(Perturbed):
+    """A medium stack of at most ``cap`` solids: a solid entered beyond the ``cap``-th is
+    not recorded (``Media.cross`` truncates each ray's stack to ``cap`` rows)."""
+
+    caught_by = frozenset({"render_media_overlap"})
+
+    def __init__(self, cap: int = 8) -> None:
+        super().__init__()
+        self.cap = cap
+        self.name = f"perturbed: medium stack capped at {cap} solids"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.Media.cross
+        cap = self.cap
+
+        def cross(self_, stack, depth, obj, entering, p, n_face):
+            st, dp, n1, n2 = original(self_, stack, depth, obj, entering, p, n_face)
+            if st.shape[0] > cap:
+                st = st.copy()
+                st[cap:] = -1
+                dp = np.minimum(dp, cap)
+                n2 = np.where(self_.world.table.closed[obj], self_.index(st, dp), n2)
+            return st, dp, n1, n2
+
+        media.Media.cross = cross
+        try:
+            yield
+        finally:
+            media.Media.cross = original
+
+
+class SpotDefaultTightness(_SceneEdit):
+    """A POV-Ray-profile spotlight that leaves ``tightness`` out is rendered with
+    ``tightness`` = ``value`` instead of the documented default 0."""
+
+    caught_by = frozenset({"render_spot_cone"})
+
+    def __init__(self, value: float = 1.0) -> None:
+        super().__init__()
+        self.value = value
+        self.name = f"perturbed: spot tightness defaults to {value:g}"
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "tightness": self.value}
+                  if li.get("type") == "spot" and li.get("profile") == "povray"
+                  and "tightness" not in li else li for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+def coverage_controls() -> list[Any]:
+    """The controls of the third round's rule-coverage scenes (grid light across a tangent
+    plane, culled shadow rays, more than 8 media, the spot's omitted tightness)."""
+    return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness()]
 
 
 def reach_controls() -> list[Any]:

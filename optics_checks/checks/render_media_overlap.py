@@ -26,6 +26,17 @@ x ∈ [2, 9]) that touches it at x = 2, with the emitter x = 4 inside B. Leaving
 steps straight into B: lit iff ``n_A sin θ0 < n_B``; a zero-width air gap (the touching
 rule skipped) reflects totally from n_A sin θ0 > 1 instead.
 
+The deep scene holds eleven clear slabs: eight nested ones, S1 ⊃ … ⊃ S7 (x ∈ [k, 31 − k])
+with S8 (x ∈ [8, 9]) inside S7; T1 (x ∈ [9, 10]) and T2 (x ∈ [9, 11]) in S7, both
+touching S8's far face, of one index n_T; U (x ∈ [10.25, 10.75], n_U) inside T2; the
+emitter is at x = 32. A ray is inside eight solids before x = 9, and leaving S8 it steps
+into T1 and T2 at once: nine; past T1, in U: nine again. n·sin θ is conserved (every
+face's n1 is the index the ray was in), so every ray is lit (a uniform image E). A stack
+of a fixed eight rows drops T2 (and steps back into it leaving T1), then U: it does not
+refract entering U, leaves U from n_U into n_T and reflects totally from
+sin θ0 > n_T²/n_U = 0.6; one that cannot grow past its rows while stepping into two
+touching solids fails to render.
+
 Rays that reflect totally end past ``max_depth`` on faces without local shading: 0.
 Only pixels whose 8 neighbours' centres lie on their side of the boundary are judged (a
 centre-sampling and an area-averaging renderer alike); pass: every judged pixel within
@@ -57,6 +68,10 @@ OVERLAP = (1.32, 2.2)
 NESTED = (2.4, 1.5, 1.8)
 #: (n_A, n_B) of the touching scene: lit iff sin θ0 < 0.7; with an air gap: < 0.5
 TOUCHING = (2.0, 1.4)
+#: Indices of the deep scene's eight nested slabs S1 … S8, the two touching T1, T2 and U in
+#: T2: always lit; a stack of 8 rows drops U and reflects totally from sin θ0 > n_T²/n_U = 0.6
+DEEP_S = (1.3, 1.6, 1.4, 1.9, 1.5, 1.7, 2.0, 2.1)
+DEEP_T, DEEP_U = 1.2, 2.4
 #: Per scene: the slabs (material, index, centre x, width x; 1000 wide in y and z), the
 #: emitter plane's x, ``max_depth`` (the camera ray plus one level per face crossed).
 SCENES = {
@@ -64,6 +79,12 @@ SCENES = {
     "nested": ((("a", NESTED[0], 3.5, 1.0), ("b", NESTED[1], 3.5, 3.0),
                 ("c", NESTED[2], 3.5, 5.0)), 8.0, 7),
     "touching": ((("a", TOUCHING[0], 0.0, 4.0), ("b", TOUCHING[1], 5.5, 7.0)), 4.0, 5),
+    # S1 ⊃ … ⊃ S7 (x ∈ [k, 31 − k]) and S8 ([8, 9]) in S7; T1 ([9, 10]) and T2 ([9, 11])
+    # touch S8 at x = 9; U ([10.25, 10.75]) in T2; 20 faces
+    "deep": (tuple((f"s{k}", n, 15.5 if k < 8 else 8.5, 31.0 - 2 * k if k < 8 else 1.0)
+                   for k, n in enumerate(DEEP_S, start=1))
+             + (("t1", DEEP_T, 9.5, 1.0), ("t2", DEEP_T, 10.0, 2.0),
+                ("u", DEEP_U, 10.5, 0.5)), 32.0, 21),
 }
 
 
@@ -84,7 +105,7 @@ def critical_sin(name: str) -> float:
     n_A/n_B through the overlap; 1 through nested slabs (n·sin θ conserved); n_B/n_A from
     inside A into the touching B."""
     return {"overlap": OVERLAP[0] / OVERLAP[1], "nested": 1.0,
-            "touching": TOUCHING[1] / TOUCHING[0]}[name]
+            "touching": TOUCHING[1] / TOUCHING[0], "deep": 1.0}[name]
 
 
 def margin(name: str) -> np.ndarray:
@@ -99,7 +120,8 @@ def margin(name: str) -> np.ndarray:
        "overlapping clear slabs: leaving a solid takes n1 from the solid left "
        "and n2 from the innermost solid still around the ray (lit iff sin θ0 < n_A/n_B); "
        "three nested slabs: leaving two keeps the ray in the third (always lit); leaving a "
-       "slab straight into a touching one adds no air gap (lit iff n_A sin θ0 < n_B)")
+       "slab straight into a touching one adds no air gap (lit iff n_A sin θ0 < n_B); "
+       "inside eight slabs, leaving one into two touching ones: nine media (always lit)")
 def render_media_overlap(s: Subject) -> Outcome:
     limits = getattr(s.impl, "render_limits", None) or {}
     reason = limits.get("fresnel_free_glass") or limits.get("overlapping_solids")

@@ -17,7 +17,9 @@ area's equivalent radius must be within 1 px of ``r``; and no pixel farther than
 the circle may be misclassified.
 
 ``render_spot_cone`` uses profiles POV-Ray expresses exactly (its own profile, hard and
-soft, and the chapter's hard-edged cone ``c_max = c_min``); ``render_spot_chapter_profile``
+soft, one with every profile field left out, which must render with the documented
+defaults radius 30°, falloff 45°, tightness 0, and the chapter's hard-edged cone
+``c_max = c_min``); ``render_spot_chapter_profile``
 uses the chapter's linear profile, which the POV-Ray exporter refuses (that check is then
 skipped with the exporter's reason).
 """
@@ -52,7 +54,11 @@ SPOTS = {
     "povray_hard": ("povray", {"radius": 22.0, "falloff": 22.0, "tightness": 8.0}, 22.0),
     "povray_soft": ("povray", {"radius": 15.0, "falloff": 35.0, "tightness": 2.0}, None),
     "chapter_hard": ("chapter", {"angle": 56.0, "c_max": 0.8, "c_min": 0.8}, 28.0),
+    # every profile field left out: the documented defaults (POVRAY_DEFAULTS) apply
+    "povray_defaults": ("povray", {}, None),
 }
+#: docs/scene-format.md's defaults of the POV-Ray profile's fields (POV-Ray's own).
+POVRAY_DEFAULTS = {"radius": 30.0, "falloff": 45.0, "tightness": 0.0}
 CHAPTER_LINEAR = {"chapter_linear": ("chapter", {"angle": 50.0, "c_max": 1.0, "c_min": 0.3},
                                      25.0)}
 
@@ -81,6 +87,7 @@ def profile(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.ndarray
         return np.where(cos_a >= ch, (1.0 - t) * shape["c_max"] + t * shape["c_min"], 0.0)
     # docs/povray-semantics.md §4: cos^tightness × smoothstep(cos falloff, cos radius, cos α);
     # hard if equal
+    shape = {**POVRAY_DEFAULTS, **shape}
     a = np.power(np.maximum(cos_a, 0.0), shape["tightness"])
     cr, cf = (math.cos(math.radians(shape[k])) for k in ("radius", "falloff"))
     if cr > cf:

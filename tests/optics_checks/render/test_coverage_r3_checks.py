@@ -1,0 +1,90 @@
+"""The third round's rule-coverage scenes: a grid light across a tangent plane with a light
+whose shadow rays all miss (``render_grid_tangent``), more media than a fixed stack holds
+(``render_media_overlap``'s deep scene), a spot with its profile fields left out
+(``render_spot_cone``'s defaults scene). Each control fails exactly its check."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from optics_checks import run_checks
+from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.checks import render_grid_tangent as gt
+from optics_checks.checks import render_media_overlap as mo
+from optics_checks.checks import render_spot as sp
+
+CHANGED = ["render_grid_tangent", "render_media_overlap", "render_spot_cone"]
+
+
+def test_reference_passes_the_changed_checks():
+    got = {r.name: r for r in run_checks(ReferenceAdapter(), CHANGED)}
+    assert all(r.status == "passed" for r in got.values()), {
+        n: r.message for n, r in got.items()}
+
+
+def test_grid_tangent_closed_form():
+    assert gt.visibility() == 0.75  # the row at z = −½ of four equal rows is behind the plane
+    p = gt.VIEW.floor_points(gt.W, gt.H).reshape(-1, 3)
+    assert np.all(np.abs(p[:, :2]) < 1.0)  # every pixel sees the box top
+    lo, mid, hi = (gt.predicted(p, k) for k in (-1.0, 0.0, 1.0))
+    assert np.all(lo < mid) and np.all(mid < hi)
+    assert np.max((hi - lo) / mid) < 1e-3  # the sphere light's interval is narrow
+    # V = 1 (the straddling rows let through) is far outside the allowance
+    assert np.min(np.abs(gt.KD * np.asarray(gt.TOP) * np.asarray(gt.GRID_COLOR)
+                         * 0.25 * 0.2)) > 100 * np.max(hi - lo)
+
+
+def test_deep_scene_nests_eight_and_touches_two():
+    slabs, emitter, depth = mo.SCENES["deep"]
+    spans = {m: (x - w / 2, x + w / 2) for m, _, x, w in slabs}
+    s = [spans[f"s{k}"] for k in range(1, 9)]
+    assert all(a[0] < b[0] and b[1] < a[1] for a, b in zip(s[:6], s[1:7], strict=True))
+    assert s[7] == (8.0, 9.0) and s[6][0] < 8.0 and s[6][1] > 11.0
+    assert spans["t1"][0] == spans["t2"][0] == 9.0  # both touch S8's far face
+    assert spans["t2"][0] < spans["u"][0] and spans["u"][1] < spans["t2"][1]
+    assert len(slabs) == 11 and emitter > s[0][1] and depth == 21  # 20 faces + 1
+    assert mo.DEEP_T ** 2 / mo.DEEP_U == pytest.approx(0.6)
+
+
+def test_spot_defaults_scene_leaves_the_profile_fields_out():
+    light = sp.scene("povray", {})["lights"][0]
+    assert not {"radius", "falloff", "tightness"} & set(light)
+    cos_a = np.linspace(0.6, 1.0, 9)
+    np.testing.assert_array_equal(sp.profile("povray", {}, cos_a),
+                                  sp.profile("povray", sp.POVRAY_DEFAULTS, cos_a))
+
+
+@pytest.mark.parametrize("control", rp.coverage_controls(), ids=lambda c: c.name)
+def test_coverage_control_fails_its_check_among_the_changed(control):
+    failed = {r.name for r in run_checks(control, CHANGED) if not r.ok}
+    assert failed == control.caught_by
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", rp.coverage_controls(), ids=lambda c: c.name)
+def test_coverage_control_fails_exactly_its_check(control):
+    failed = {r.name for r in run_checks(control, ["render"]) if not r.ok}
+    assert failed == control.caught_by
+
+
+@pytest.mark.parametrize("k", [2, 4])
+def test_area_averaging_renderer_passes_the_new_scenes(k):
+    for r in run_checks(rp.Supersampled(k, centred=True),
+                        ["render_grid_tangent", "render_media_overlap"]):
+        assert r.status == "passed", (r.name, r.message)
+
+
+def test_float32_reference_passes_grid_tangent_and_media():
+    from optics_checks.adapters.reference32 import Reference32Adapter
+
+    for r in run_checks(Reference32Adapter(), ["render_grid_tangent", "render_media_overlap"]):
+        assert r.status == "passed", (r.name, r.message)
+
+
+def test_povray_passes_grid_tangent_and_the_spot_defaults(povray):
+    got = {r.name: r for r in run_checks(povray, CHANGED)}
+    assert got["render_grid_tangent"].status == "passed", got["render_grid_tangent"].message
+    assert got["render_spot_cone"].status == "passed", got["render_spot_cone"].message
+    assert got["render_media_overlap"].status == "skipped"
