@@ -70,6 +70,12 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                    lambda d: rp.FieldPerturbed("lights.window", "axis1", d)),
     "grid_light_colour": ("render_grid_light", "light colour × (1 + δ)",
                           lambda d: rp.FieldPerturbed("lights.window", "color", d)),
+    "tangent_grid_colour": ("render_grid_tangent", "grid light colour × (1 − δ)",
+                            lambda d: rp.FieldPerturbed("lights.window", "color", d)),
+    "tangent_sphere_colour": ("render_grid_tangent", "sphere light colour × (1 − δ)",
+                              lambda d: rp.FieldPerturbed("lights.sphere", "color", d)),
+    "spot_default_tightness": ("render_spot_cone", "tightness default 0 → δ",
+                               lambda d: rp.SpotDefaultTightness(d)),
 }
 
 

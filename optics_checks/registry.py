@@ -72,6 +72,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_media_overlap",
     "optics_checks.checks.render_generations",
     "optics_checks.checks.render_grid_tangent",
+    "optics_checks.checks.render_branching_tree",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

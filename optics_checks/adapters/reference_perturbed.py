@@ -916,10 +916,31 @@ class SpotDefaultTightness(_SceneEdit):
         return {**sc, "lights": lights}
 
 
+class SplitLosesHalf(Perturbed):
+    """A generation too large to trace at once loses its second part when it is split
+    (``reference_tracer.integrator.split`` returns the first part only)."""
+
+    name = "perturbed: a split generation loses its second half"
+    caught_by = frozenset({"render_branching_tree"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.split
+        integrator.split = lambda g: original(g)[:1]
+        try:
+            yield
+        finally:
+            integrator.split = original
+
+
 def coverage_controls() -> list[Any]:
     """The controls of the third round's rule-coverage scenes (grid light across a tangent
-    plane, culled shadow rays, more than 8 media, the spot's omitted tightness)."""
-    return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness()]
+    plane, culled shadow rays, more than 8 media, the spot's omitted tightness, a
+    generation split in two)."""
+    return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness(),
+            SplitLosesHalf()]
 
 
 def reach_controls() -> list[Any]:

@@ -1,21 +1,24 @@
 """The third round's rule-coverage scenes: a grid light across a tangent plane with a light
 whose shadow rays all miss (``render_grid_tangent``), more media than a fixed stack holds
 (``render_media_overlap``'s deep scene), a spot with its profile fields left out
-(``render_spot_cone``'s defaults scene). Each control fails exactly its check."""
+(``render_spot_cone``'s defaults scene), a ray tree branching at every hit for 16 levels
+(``render_branching_tree``). Each control fails exactly its check."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from optics_checks import run_checks
+from optics_checks import run_checks, scenes
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.checks import render_branching_tree as bt
 from optics_checks.checks import render_grid_tangent as gt
 from optics_checks.checks import render_media_overlap as mo
 from optics_checks.checks import render_spot as sp
 
-CHANGED = ["render_grid_tangent", "render_media_overlap", "render_spot_cone"]
+CHANGED = ["render_grid_tangent", "render_media_overlap", "render_spot_cone",
+           "render_branching_tree"]
 
 
 def test_reference_passes_the_changed_checks():
@@ -56,6 +59,31 @@ def test_spot_defaults_scene_leaves_the_profile_fields_out():
                                   sp.profile("povray", sp.POVRAY_DEFAULTS, cos_a))
 
 
+def test_branching_tree_programme():
+    total, counts = bt.tree()
+    assert counts[:4] == [1, 1, 2, 3] and counts[-1] == 3721 and sum(counts) == 8366
+    # one slab, hand-summed: the bottom face (1), then the ray inside bouncing between the
+    # faces: kt·kr^m at level m + 2, m = 0 … 14 (its refracted children leave: no hit)
+    one = bt.SLABS
+    try:
+        bt.SLABS = 1
+        assert bt.tree("surface")[0] == pytest.approx(
+            1 + bt.KT * (1 - bt.KR ** 15) / (1 - bt.KR), rel=1e-12)
+    finally:
+        bt.SLABS = one
+    assert bt.tree("object")[0] > bt.tree("surface")[0]  # leaving filters by 1, not kt
+
+
+def test_branching_tree_scene_exceeds_the_reference_ray_cap(tmp_path):
+    """Nine pixels' level 16 is more rays than the reference traces at once: the check
+    reaches the generation split."""
+    from reference_tracer import load_scene
+    from reference_tracer.integrator import ray_cap
+
+    cap = ray_cap(load_scene(scenes.write_scene(tmp_path / "t.toml", bt.scene())))
+    assert bt.W * bt.H * bt.tree()[1][-1] > cap
+
+
 @pytest.mark.parametrize("control", rp.coverage_controls(), ids=lambda c: c.name)
 def test_coverage_control_fails_its_check_among_the_changed(control):
     failed = {r.name for r in run_checks(control, CHANGED) if not r.ok}
@@ -72,19 +100,22 @@ def test_coverage_control_fails_exactly_its_check(control):
 @pytest.mark.parametrize("k", [2, 4])
 def test_area_averaging_renderer_passes_the_new_scenes(k):
     for r in run_checks(rp.Supersampled(k, centred=True),
-                        ["render_grid_tangent", "render_media_overlap"]):
+                        ["render_grid_tangent", "render_media_overlap",
+                         "render_branching_tree"]):
         assert r.status == "passed", (r.name, r.message)
 
 
-def test_float32_reference_passes_grid_tangent_and_media():
+def test_float32_reference_passes_grid_tangent_media_and_tree():
     from optics_checks.adapters.reference32 import Reference32Adapter
 
-    for r in run_checks(Reference32Adapter(), ["render_grid_tangent", "render_media_overlap"]):
+    for r in run_checks(Reference32Adapter(), ["render_grid_tangent", "render_media_overlap",
+                                               "render_branching_tree"]):
         assert r.status == "passed", (r.name, r.message)
 
 
-def test_povray_passes_grid_tangent_and_the_spot_defaults(povray):
+def test_povray_passes_grid_tangent_the_spot_defaults_and_the_tree(povray):
     got = {r.name: r for r in run_checks(povray, CHANGED)}
     assert got["render_grid_tangent"].status == "passed", got["render_grid_tangent"].message
     assert got["render_spot_cone"].status == "passed", got["render_spot_cone"].message
+    assert got["render_branching_tree"].status == "passed", got["render_branching_tree"].message
     assert got["render_media_overlap"].status == "skipped"

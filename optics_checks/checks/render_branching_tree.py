@@ -1,0 +1,125 @@
+"""A ray tree that branches at every hit for 16 levels: every one of its rays is traced.
+
+Three parallel glass slabs (z ∈ [1, 2], [3, 4], [5, 6], index 1.5, 200 wide, ``kr`` and
+``kt`` both > 0, white, ``ka`` > 0, no ``kd``, ``ks``) above the eye, which looks up (+z)
+through a narrow field (10°); ambient A, no background, ``max_depth`` = 16
+(docs/chapter-formulas.md §11's recursion: level 1 is the camera ray, each reflection or
+refraction one level). Every hit spawns a reflected child (weight × kr) and a refracted
+one (× S = kt entering a slab, the slab being white; leaving it × 1 under the ``object``
+filter convention, × S under ``surface``, docs/scene-format.md). Across parallel faces
+the direction only alternates between two angles (n·sin θ is conserved, no face reflects
+totally), so which face a ray meets next depends only on the region it is in (air below,
+a slab, a gap, air above) and whether it goes up or down, never on the pixel. The pixel
+is therefore the same for every pixel and given by a dynamic programme over (region,
+direction, level) of the summed weights of the rays that meet a face, each hit adding
+its ambient term:
+
+    v = ka·A·Σ_{L ≤ 16} Σ_{rays of level L that hit} w,   w = kr^i·kt^j (j the weighted
+                                                             refractions),
+
+rays leaving the top slab upward or the lowest downward meet nothing (black). With these
+slabs a pixel's level 16 holds 3,721 hitting rays and its tree 8,366: nine pixels make a
+generation of about 33,000 rays, more than a tracer that traces a generation at once may
+hold in memory (the reference splits such a generation by pixel ranges; ``ray_cap`` is
+about 25,600 here). A shadowless grid light of colour 0 shades nothing (kd = ks = 0): it
+only raises the reference's per-ray memory estimate so that nine pixels suffice.
+
+The value is the same over every pixel's footprint, so centre sampling and area averaging
+agree. Pass: every pixel within :func:`._imaging.pixel_tolerance` of v. Skips where the
+adapter declares ``render_limits["chapter_shading"]`` or ``["fresnel_free_glass"]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import scenes
+from ..protocol import Subject
+from ..registry import SkipCheck, check
+from ..results import Outcome, combine
+from ._imaging import View, convention, pixel_tolerance, render_all
+from .render_highlight import require_chapter_shading
+from .render_image_output import scene_result
+from .render_weights import per_channel
+
+W = H = 3
+KR, KT, KA, IOR = 0.4, 0.6, 0.05, 1.5
+AMBIENT = (0.3, 0.5, 0.7)
+SLABS = 3  # z ∈ [2k + 1, 2k + 2]
+DEPTH = 16
+VIEW = View((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), 10.0)
+
+
+def scene(filter_convention: str = "object") -> dict:
+    """The three slabs above the upward-looking eye, the ambient light and the shadowless
+    black grid light."""
+    return scenes.scene(
+        VIEW.table(), scenes.image(W, H, max_depth=DEPTH),
+        {"slab": scenes.material([1.0, 1.0, 1.0], ka=KA, kr=KR, kt=KT, ior=IOR)},
+        [scenes.box([0.0, 0.0, 2.0 * k + 1.5], [200.0, 200.0, 1.0], "slab")
+         for k in range(SLABS)],
+        [scenes.ambient_light(list(AMBIENT)),
+         {**scenes.window_grid_light([0.0, 0.0, -5.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+                                     [4, 4], [0.0, 0.0, 0.0]), "shadows": False}],
+        filter_convention)
+
+
+def tree(filter_convention: str = "object") -> tuple[float, list[int]]:
+    """(Σ of the weights of the rays that meet a face, the number of such rays per level)
+    of one camera ray's tree: a dynamic programme over the 2·SLABS + 1 regions (0: the air
+    of the eye, odd: in a slab, the last: above them), rays going up or down. A refracted
+    ray entering a slab is weighted by S = kt (white), one leaving it by 1 (``object``:
+    filtered once per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
+    regions = 2 * SLABS + 1
+    into = np.arange(regions) % 2 == 0  # refracting out of region r enters a slab
+    leave = 1.0 if filter_convention == "object" else KT
+    t_out = np.where(into, KT, leave)  # the refracted weight leaving region r
+    up, down = np.zeros(regions), np.zeros(regions)  # summed weights per region
+    n_up, n_down = np.zeros(regions, int), np.zeros(regions, int)  # ray counts
+    up[0], n_up[0] = 1.0, 1
+    total, counts = 0.0, []
+    for _level in range(DEPTH):  # a ray at level DEPTH is shaded, its children are not
+        up[-1] = down[0] = 0.0  # leaving the stack: no hit
+        n_up[-1] = n_down[0] = 0
+        total += up.sum() + down.sum()
+        counts.append(int(n_up.sum() + n_down.sum()))
+        # an up ray in region r meets the face between r and r + 1: reflected down in r,
+        # refracted up into r + 1; a down ray in r: reflected up in r, refracted into r − 1
+        # (a ray at the depth limit has no children, docs/chapter-formulas.md §11)
+        nu, nd = np.zeros(regions), np.zeros(regions)
+        nu[1:] += (t_out * up)[:-1]
+        nd[:-1] += KR * up[:-1]
+        nu[1:] += KR * down[1:]
+        nd[:-1] += (t_out * down)[1:]
+        cu, cd = np.zeros(regions, int), np.zeros(regions, int)
+        cu[1:] += n_up[:-1] + n_down[1:]
+        cd[:-1] += n_up[:-1] + n_down[1:]
+        up, down, n_up, n_down = nu, nd, cu, cd
+    return total, counts
+
+
+def predicted(filter_convention: str = "object") -> np.ndarray:
+    """The pixel value (3,): ka·A times the summed weight of the hits."""
+    return KA * np.asarray(AMBIENT) * tree(filter_convention)[0]
+
+
+@check("render_branching_tree", "render", {"render"},
+       "three glass slabs with kr and kt: a tree branching at every hit to max_depth 16 "
+       "(3,721 rays at level 16 per pixel) is traced whole: every pixel = ka·A·Σ w over "
+       "the hits (a dynamic programme over region and direction)")
+def render_branching_tree(s: Subject) -> Outcome:
+    require_chapter_shading(s)
+    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
+    if reason:
+        raise SkipCheck(reason)
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    img = render_all(s, {"branching_tree": scene(conv)})["branching_tree"]
+    pred = np.broadcast_to(predicted(conv), (H, W, 3))
+    part = per_channel(s, "render_branching_tree", img, np.abs(img - pred),
+                       pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
+                       {"value": img, "predicted": pred})
+    total, counts = tree(conv)
+    out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits per pixel, "
+                               f"{counts[-1]:,} at level {DEPTH}"])
+    out.scenes = [scene_result("branching_tree", part)]
+    return out
