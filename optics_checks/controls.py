@@ -711,7 +711,9 @@ class OneBounceTooFew(_WrappedRender):
                            # the overlapping slabs: four refractions are all it has
                            "render_media_overlap",
                            # the one-pixel mirror and the glass half: one level short
-                           "render_generations"})
+                           "render_generations",
+                           # the branching tree: its level 15 lost
+                           "render_branching_tree"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change

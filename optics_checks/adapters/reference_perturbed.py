@@ -153,7 +153,8 @@ class DepthOffset(Perturbed):
         self.name = f"perturbed: max_depth {delta:+d}"
 
     #: render_generations: the ray at the limit beside rays below it gets children
-    caught_by = frozenset({"render_recursion_depth", "render_generations"})
+    caught_by = frozenset({"render_recursion_depth", "render_generations",
+                           "render_branching_tree"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -391,7 +392,8 @@ class MirrorWeightPower(Perturbed):
     """The mirror weight applied as ``kr^power`` (2: kr², twice) to the reflected ray."""
 
     #: render_generations: its one-pixel mirror has kr = 0.6
-    caught_by = frozenset({"render_mirror_weight", "render_generations"})
+    caught_by = frozenset({"render_mirror_weight", "render_generations",
+                           "render_branching_tree"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -425,6 +427,8 @@ class TransmissionFilterWrong(Perturbed):
         self.power, self.colour = power, colour
         self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
                      else "perturbed: refracted ray filtered by kt (no colour)")
+        if colour and power != 1.0:  # the branching tree's white slabs: kt alone is right
+            self.caught_by = self.caught_by | {"render_branching_tree"}
 
     def perturbation(self):
         import dataclasses

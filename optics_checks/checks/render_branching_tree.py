@@ -1,8 +1,8 @@
-"""A ray tree that branches at every hit for 16 levels: every one of its rays is traced.
+"""A ray tree that branches at every hit for 15 levels: every one of its rays is traced.
 
 Three parallel glass slabs (z ∈ [1, 2], [3, 4], [5, 6], index 1.5, 200 wide, ``kr`` and
 ``kt`` both > 0, white, ``ka`` > 0, no ``kd``, ``ks``) above the eye, which looks up (+z)
-through a narrow field (10°); ambient A, no background, ``max_depth`` = 16
+through a narrow field (10°); ambient A, no background, ``max_depth`` = 15
 (docs/chapter-formulas.md §11's recursion: level 1 is the camera ray, each reflection or
 refraction one level). Every hit spawns a reflected child (weight × kr) and a refracted
 one (× S = kt entering a slab, the slab being white; leaving it × 1 under the ``object``
@@ -14,15 +14,16 @@ is therefore the same for every pixel and given by a dynamic programme over (reg
 direction, level) of the summed weights of the rays that meet a face, each hit adding
 its ambient term:
 
-    v = ka·A·Σ_{L ≤ 16} Σ_{rays of level L that hit} w,   w = kr^i·kt^j (j the weighted
+    v = ka·A·Σ_{L ≤ 15} Σ_{rays of level L that hit} w,   w = kr^i·kt^j (j the weighted
                                                              refractions),
 
 rays leaving the top slab upward or the lowest downward meet nothing (black). With these
-slabs a pixel's level 16 holds 3,721 hitting rays and its tree 8,366: nine pixels make a
-generation of about 33,000 rays, more than a tracer that traces a generation at once may
+slabs a pixel's level 15 holds 2,069 hitting rays and its tree 4,645: sixteen pixels make
+a generation of about 33,000 rays, more than a tracer that traces a generation at once may
 hold in memory (the reference splits such a generation by pixel ranges; ``ray_cap`` is
-about 25,600 here). A shadowless grid light of colour 0 shades nothing (kd = ks = 0): it
-only raises the reference's per-ray memory estimate so that nine pixels suffice.
+about 26,700 here). A shadowless grid light of colour 0 shades nothing (kd = ks = 0): it
+only raises the reference's per-ray memory estimate so that sixteen pixels suffice (a
+level more, 16, is the largest tree the reference renders: 2^16 − 1 rays a pixel).
 
 The value is the same over every pixel's footprint, so centre sampling and area averaging
 agree. Pass: every pixel within :func:`._imaging.pixel_tolerance` of v. Skips where the
@@ -42,11 +43,11 @@ from .render_highlight import require_chapter_shading
 from .render_image_output import scene_result
 from .render_weights import per_channel
 
-W = H = 3
+W = H = 4
 KR, KT, KA, IOR = 0.4, 0.6, 0.05, 1.5
 AMBIENT = (0.3, 0.5, 0.7)
 SLABS = 3  # z ∈ [2k + 1, 2k + 2]
-DEPTH = 16
+DEPTH = 15
 VIEW = View((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), 10.0)
 
 
@@ -104,8 +105,8 @@ def predicted(filter_convention: str = "object") -> np.ndarray:
 
 
 @check("render_branching_tree", "render", {"render"},
-       "three glass slabs with kr and kt: a tree branching at every hit to max_depth 16 "
-       "(3,721 rays at level 16 per pixel) is traced whole: every pixel = ka·A·Σ w over "
+       "three glass slabs with kr and kt: a tree branching at every hit to max_depth 15 "
+       "(2,069 rays at level 15 per pixel) is traced whole: every pixel = ka·A·Σ w over "
        "the hits (a dynamic programme over region and direction)")
 def render_branching_tree(s: Subject) -> Outcome:
     require_chapter_shading(s)

@@ -1,7 +1,7 @@
 """The third round's rule-coverage scenes: a grid light across a tangent plane with a light
 whose shadow rays all miss (``render_grid_tangent``), more media than a fixed stack holds
 (``render_media_overlap``'s deep scene), a spot with its profile fields left out
-(``render_spot_cone``'s defaults scene), a ray tree branching at every hit for 16 levels
+(``render_spot_cone``'s defaults scene), a ray tree branching at every hit for 15 levels
 (``render_branching_tree``). Each control fails exactly its check."""
 
 from __future__ import annotations
@@ -61,21 +61,21 @@ def test_spot_defaults_scene_leaves_the_profile_fields_out():
 
 def test_branching_tree_programme():
     total, counts = bt.tree()
-    assert counts[:4] == [1, 1, 2, 3] and counts[-1] == 3721 and sum(counts) == 8366
+    assert counts[:4] == [1, 1, 2, 3] and counts[-1] == 2069 and sum(counts) == 4645
     # one slab, hand-summed: the bottom face (1), then the ray inside bouncing between the
-    # faces: kt·kr^m at level m + 2, m = 0 … 14 (its refracted children leave: no hit)
+    # faces: kt·kr^m at level m + 2, m = 0 … 13 (its refracted children leave: no hit)
     one = bt.SLABS
     try:
         bt.SLABS = 1
         assert bt.tree("surface")[0] == pytest.approx(
-            1 + bt.KT * (1 - bt.KR ** 15) / (1 - bt.KR), rel=1e-12)
+            1 + bt.KT * (1 - bt.KR ** 14) / (1 - bt.KR), rel=1e-12)
     finally:
         bt.SLABS = one
     assert bt.tree("object")[0] > bt.tree("surface")[0]  # leaving filters by 1, not kt
 
 
 def test_branching_tree_scene_exceeds_the_reference_ray_cap(tmp_path):
-    """Nine pixels' level 16 is more rays than the reference traces at once: the check
+    """Sixteen pixels' level 15 is more rays than the reference traces at once: the check
     reaches the generation split."""
     from reference_tracer import load_scene
     from reference_tracer.integrator import ray_cap
