@@ -76,6 +76,10 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                               lambda d: rp.FieldPerturbed("lights.sphere", "color", d)),
     "spot_default_tightness": ("render_spot_cone", "tightness default 0 → δ",
                                lambda d: rp.SpotDefaultTightness(d)),
+    "tree_kr": ("render_branching_tree", "kr × (1 − δ)",
+                lambda d: rp.FieldPerturbed("materials", "kr", d)),
+    "tree_kt": ("render_branching_tree", "kt × (1 − δ)",
+                lambda d: rp.FieldPerturbed("materials", "kt", d)),
 }
 
 
