@@ -816,6 +816,17 @@ class LoneReflectionDropped(Perturbed):
 # Rule coverage, third round: a grid light across a tangent plane, a light whose shadow rays
 # all miss, more media than a fixed stack holds, an omitted spot field (docs/render-checks.md)
 
+@contextlib.contextmanager
+def _swapped(owner: Any, name: str, make: Callable[[Any], Any]) -> Iterator[None]:
+    """Within the block, ``owner.name`` is ``make(original)``; restored on exit."""
+    original = getattr(owner, name)
+    setattr(owner, name, make(original))
+    try:
+        yield
+    finally:
+        setattr(owner, name, original)
+
+
 class StraddlingOnNormalSide(Perturbed):
     """Every shadow ray of a hit whose grid light straddles its tangent plane starts on
     the side its outward normal faces (``reference_tracer.shadows._light_side`` says +1
@@ -825,21 +836,16 @@ class StraddlingOnNormalSide(Perturbed):
     name = "perturbed: straddling grid rays spawned on the normal's side"
     caught_by = frozenset({"render_grid_tangent"})
 
-    @contextlib.contextmanager
     def perturbation(self):
         from reference_tracer import shadows
 
-        original = shadows._light_side
+        def make(original):
+            def forced(hits, centre, radius):
+                side = original(hits, centre, radius)
+                return np.where(side == 0, 1, side).astype(side.dtype)
+            return forced
 
-        def forced(hits, centre, radius):
-            side = original(hits, centre, radius)
-            return np.where(side == 0, 1, side).astype(side.dtype)
-
-        shadows._light_side = forced
-        try:
-            yield
-        finally:
-            shadows._light_side = original
+        return _swapped(shadows, "_light_side", make)
 
 
 class CulledAsBlocked(Perturbed):
@@ -849,23 +855,18 @@ class CulledAsBlocked(Perturbed):
     name = "perturbed: shadow rays culled as blocked"
     caught_by = frozenset({"render_grid_tangent"})
 
-    @contextlib.contextmanager
     def perturbation(self):
         from reference_tracer import shadows
 
-        original = shadows.Visibility._traced
+        def make(original):
+            def traced(self_, ill, act, ma):
+                needed = None if self_.needed is None else self_.needed[ma]
+                if needed is not None and not needed.any() and ill.one_ray_each:
+                    return np.zeros((1, act.size), dtype=self_.hits.point.dtype)
+                return original(self_, ill, act, ma)
+            return traced
 
-        def traced(self_, ill, act, ma):
-            needed = None if self_.needed is None else self_.needed[ma]
-            if needed is not None and not needed.any() and ill.one_ray_each:
-                return np.zeros((1, act.size), dtype=self_.hits.point.dtype)
-            return original(self_, ill, act, ma)
-
-        shadows.Visibility._traced = traced
-        try:
-            yield
-        finally:
-            shadows.Visibility._traced = original
+        return _swapped(shadows.Visibility, "_traced", make)
 
 
 class StackCapped(Perturbed):
@@ -879,27 +880,23 @@ class StackCapped(Perturbed):
         self.cap = cap
         self.name = f"perturbed: medium stack capped at {cap} solids"
 
-    @contextlib.contextmanager
     def perturbation(self):
         from reference_tracer import media
 
-        original = media.Media.cross
         cap = self.cap
 
-        def cross(self_, stack, depth, obj, entering, p, n_face):
-            st, dp, n1, n2 = original(self_, stack, depth, obj, entering, p, n_face)
-            if st.shape[0] > cap:
-                st = st.copy()
-                st[cap:] = -1
-                dp = np.minimum(dp, cap)
-                n2 = np.where(self_.world.table.closed[obj], self_.index(st, dp), n2)
-            return st, dp, n1, n2
+        def make(original):
+            def cross(self_, stack, depth, obj, entering, p, n_face):
+                st, dp, n1, n2 = original(self_, stack, depth, obj, entering, p, n_face)
+                if st.shape[0] > cap:
+                    st = st.copy()
+                    st[cap:] = -1
+                    dp = np.minimum(dp, cap)
+                    n2 = np.where(self_.world.table.closed[obj], self_.index(st, dp), n2)
+                return st, dp, n1, n2
+            return cross
 
-        media.Media.cross = cross
-        try:
-            yield
-        finally:
-            media.Media.cross = original
+        return _swapped(media.Media, "cross", make)
 
 
 class SpotDefaultTightness(_SceneEdit):
@@ -927,16 +924,10 @@ class SplitLosesHalf(Perturbed):
     name = "perturbed: a split generation loses its second half"
     caught_by = frozenset({"render_branching_tree"})
 
-    @contextlib.contextmanager
     def perturbation(self):
         from reference_tracer import integrator
 
-        original = integrator.split
-        integrator.split = lambda g: original(g)[:1]
-        try:
-            yield
-        finally:
-            integrator.split = original
+        return _swapped(integrator, "split", lambda original: lambda g: original(g)[:1])
 
 
 def coverage_controls() -> list[Any]:

@@ -33,6 +33,8 @@ box average differ by at most |C − B|, estimated in closed form by a 4×4 midp
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from .. import scenes
@@ -127,17 +129,25 @@ def judged_mask(p: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return same
 
 
-def box_allowance(p: np.ndarray, pts: np.ndarray, w: np.ndarray, centre: np.ndarray
-                  ) -> np.ndarray:
-    """``16/15·|centre − B₄|`` (M, 3): B₄ the 4×4 midpoint mean of the prediction over
-    the footprint. The shading varies smoothly inside a judged footprint, so a centre
+def footprint_allowance(view: View, width: int, height: int,
+                        predict: Callable[[np.ndarray], np.ndarray], p: np.ndarray,
+                        centre: np.ndarray) -> np.ndarray:
+    """``16/15·|centre − B₄|`` (M, 3): B₄ the 4×4 midpoint mean of ``predict`` over each
+    footprint of floor points ``p`` (M, 3) seen straight down (the floor parallel to the
+    image plane). The shading varies smoothly inside a judged footprint, so a centre
     sample and a box average differ by |C − B|, and the midpoint rule's error is a 16th
     of it (h² convergence): the allowance covers any estimator between the two."""
+    _, right, up = view.basis()
+    fp = view.footprint(width, height)
     k = (np.arange(4) + 0.5) / 4 - 0.5
-    fx, fy = np.meshgrid(k, k)
-    offs = _offsets(np.stack([fx.ravel(), fy.ravel()], axis=1))
-    b4 = np.mean([predicted(p + o, pts, w) for o in offs], axis=0)
+    b4 = np.mean([predict(p + fp * (a * right + b * up)) for b in k for a in k], axis=0)
     return 16.0 / 15.0 * np.abs(centre - b4)
+
+
+def box_allowance(p: np.ndarray, pts: np.ndarray, w: np.ndarray, centre: np.ndarray
+                  ) -> np.ndarray:
+    """:func:`footprint_allowance` of this scene's prediction."""
+    return footprint_allowance(VIEW, W, H, lambda q: predicted(q, pts, w), p, centre)
 
 
 @check("render_grid_light", "render", {"render"},

@@ -28,7 +28,7 @@ A renderer that spawns every shadow ray of such a hit on the side its normal fac
 side the light's centre is on) lets the lower row through (V = 1); one that treats the
 missing shadow rays as blocked loses the point light. The value varies smoothly over each
 pixel, so a centre sample and a box average differ by at most the closed-form allowance
-of :func:`.render_grid_light.box_allowance`'s kind (a 4×4 midpoint mean). Pass: every pixel
+of :func:`.render_grid_light.footprint_allowance` (a 4×4 midpoint mean). Pass: every pixel
 within :func:`._imaging.pixel_tolerance` plus that allowance of the interval the sphere
 light's c_s spans (its width, ~4·10⁻⁴ of the value, is what this check resolves of the
 sphere light's visibility). Skips where the adapter
@@ -44,6 +44,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine
 from ._imaging import View, convention, pixel_tolerance, render_all
+from .render_grid_light import footprint_allowance
 from .render_highlight import require_chapter_shading
 from .render_image_output import scene_result
 from .render_penumbra import grid_weights
@@ -95,17 +96,6 @@ def predicted(p: np.ndarray, spread: float = 0.0) -> np.ndarray:
                                    + np.asarray(SPHERE_COLOR) * c_s)
 
 
-def box_allowance(p: np.ndarray, centre: np.ndarray) -> np.ndarray:
-    """``16/15·|centre − B₄|`` (M, 3), B₄ the 4×4 midpoint mean of the prediction over
-    each pixel's footprint (the top face is parallel to the image plane): covers any
-    estimator between a centre sample and a box average (h² convergence)."""
-    _, right, up = VIEW.basis()
-    fp = VIEW.footprint(W, H)
-    k = (np.arange(4) + 0.5) / 4 - 0.5
-    b4 = np.mean([predicted(p + fp * (a * right + b * up)) for a in k for b in k], axis=0)
-    return 16.0 / 15.0 * np.abs(centre - b4)
-
-
 @check("render_grid_tangent", "render", {"render"},
        "a grid light cut by a convex solid's tangent plane: the solid shadows its own "
        "points from the rows behind the plane (V = ¾); a sphere light whose shadow rays "
@@ -119,7 +109,8 @@ def render_grid_tangent(s: Subject) -> Outcome:
     pred = flat.reshape(H, W, 3)
     lo, hi = (predicted(p, k).reshape(H, W, 3) for k in (-1.0, 1.0))
     err = np.maximum(0.0, np.maximum(img - hi, lo - img))  # outside [lo, hi]
-    bound = pixel_tolerance(s, pred) + box_allowance(p, flat).reshape(H, W, 3)
+    bound = pixel_tolerance(s, pred) + footprint_allowance(VIEW, W, H, predicted, p,
+                                                           flat).reshape(H, W, 3)
     part = per_channel(s, "render_grid_tangent", img, err, bound,
                        "distance of the pixel from kd·P·(C_g·cos_c·V + C_s·[c_s range])",
                        {"value": img, "predicted": pred})
