@@ -26,16 +26,16 @@ x ∈ [2, 9]) that touches it at x = 2, with the emitter x = 4 inside B. Leaving
 steps straight into B: lit iff ``n_A sin θ0 < n_B``; a zero-width air gap (the touching
 rule skipped) reflects totally from n_A sin θ0 > 1 instead.
 
-The deep scene holds eleven clear slabs: eight nested ones, S1 ⊃ … ⊃ S7 (x ∈ [k, 31 − k])
-with S8 (x ∈ [8, 9]) inside S7; T1 (x ∈ [9, 10]) and T2 (x ∈ [9, 11]) in S7, both
+The deep scene holds eleven clear slabs: eight nested ones, S1 ⊃ … ⊃ S7 (x ∈ [k, 31 −
+k]) with S8 (x ∈ [8, 9]) inside S7; T1 (x ∈ [9, 10]) and T2 (x ∈ [9, 11]) in S7, both
 touching S8's far face, of one index n_T; U (x ∈ [10.25, 10.75], n_U) inside T2; the
-emitter is at x = 32. A ray is inside eight solids before x = 9, and leaving S8 it steps
-into T1 and T2 at once: nine; past T1, in U: nine again. n·sin θ is conserved (every
-face's n1 is the index the ray was in), so every ray is lit (a uniform image E). A stack
-of a fixed eight rows drops T2 (and steps back into it leaving T1), then U: it does not
-refract entering U, leaves U from n_U into n_T and reflects totally from
-sin θ0 > n_T²/n_U = 0.6; one that cannot grow past its rows while stepping into two
-touching solids fails to render.
+emitter is at x = 32 (16×16 pixels; the other scenes 48×48). A ray is inside eight
+solids before x = 9, and leaving S8 it steps into T1 and T2 at once: nine; past T1, in
+U: nine again. n·sin θ is conserved (every face's n1 is the index the ray was in), so
+every ray is lit (a uniform image E). A stack of a fixed eight rows drops T2 (and steps
+back into it leaving T1), then U: it does not refract entering U, leaves U from n_U into
+n_T and reflects totally from sin θ0 > n_T²/n_U = 0.6; one that cannot grow past its
+rows while stepping into two touching solids fails to render.
 
 Rays that reflect totally end past ``max_depth`` on faces without local shading: 0.
 Only pixels whose 8 neighbours' centres lie on their side of the boundary are judged (a
@@ -60,6 +60,8 @@ from .render_camera_in_glass import judge_lit
 from .render_image_output import scene_result
 
 W = H = 48
+#: Image side per scene: the deep scene (uniformly lit, 21 levels) needs fewer pixels.
+SIDE = {"deep": 16}
 VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 84.0)
 E = (0.5, 0.8, 0.6)
 #: (n_A, n_B) of the overlap scene: lit iff sin θ0 < 0.6; in air at x = 3: < 0.4545
@@ -94,7 +96,7 @@ def scene(name: str, filter_convention: str = "object") -> dict:
     mats = {m: scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n) for m, n, _, _ in slabs}
     objs = [scenes.box([x, 0.0, 0.0], [w, 1000.0, 1000.0], m) for m, _, x, w in slabs]
     return scenes.scene(
-        VIEW.table(), scenes.image(W, H, max_depth=depth),
+        VIEW.table(), scenes.image(SIDE.get(name, W), SIDE.get(name, H), max_depth=depth),
         {**mats, "emitter": scenes.material(list(E), ka=1.0)},
         [*objs, scenes.plane([emitter_x, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
         [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
@@ -110,7 +112,7 @@ def critical_sin(name: str) -> float:
 
 def margin(name: str) -> np.ndarray:
     """``critical sin − sin θ0`` (H, W) at the pixel centres (> 0: lit)."""
-    d = VIEW.rays(W, H)
+    d = VIEW.rays(SIDE.get(name, W), SIDE.get(name, H))
     if np.any(np.abs(d[..., 1:]) >= d[..., :1]):  # pragma: no cover - a design guard
         raise AssertionError("a camera ray meets a side face first")
     return critical_sin(name) - np.sqrt(np.maximum(0.0, 1.0 - d[..., 0] ** 2))
