@@ -713,7 +713,9 @@ class OneBounceTooFew(_WrappedRender):
                            # the one-pixel mirror and the glass half: one level short
                            "render_generations",
                            # the eye in a plane's half-space: three refractions, as in glass
-                           "render_plane_medium"})
+                           "render_plane_medium",
+                           # the branching tree: its level 15 lost
+                           "render_branching_tree"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -733,7 +735,8 @@ class MirroredCamera(_WrappedRender):
                            "render_highlight_position", "render_tir_edge",
                            # shading checks with an off-centre prediction
                            "render_highlight_lobe", "render_area_light",
-                           "render_grid_light"})  # its filter covers x > 0.6 only
+                           "render_grid_light",  # its filter covers x > 0.6 only
+                           "render_grid_tangent"})  # its lights sit at x = 3 and x = −2
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

@@ -74,6 +74,8 @@ CHECK_MODULES = (
     "optics_checks.checks.render_solid_parts",
     "optics_checks.checks.render_image_sizes",
     "optics_checks.checks.render_half_vector",
+    "optics_checks.checks.render_grid_tangent",
+    "optics_checks.checks.render_branching_tree",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

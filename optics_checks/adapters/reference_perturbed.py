@@ -154,7 +154,8 @@ class DepthOffset(Perturbed):
         self.name = f"perturbed: max_depth {delta:+d}"
 
     #: render_generations: the ray at the limit beside rays below it gets children
-    caught_by = frozenset({"render_recursion_depth", "render_generations"})
+    caught_by = frozenset({"render_recursion_depth", "render_generations",
+                           "render_branching_tree"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -196,7 +197,8 @@ class SampleOffset(Perturbed):
                                "render_inverse_square_cosine", "render_spot_chapter_profile",
                                "render_highlight_lobe", "render_area_light",
                                "render_grid_light", "render_attenuation_mixed",
-                               "render_cylinder_caps", "render_half_vector"}
+                               "render_cylinder_caps", "render_half_vector",
+                               "render_grid_tangent"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -392,7 +394,8 @@ class MirrorWeightPower(Perturbed):
     """The mirror weight applied as ``kr^power`` (2: kr², twice) to the reflected ray."""
 
     #: render_generations: its one-pixel mirror has kr = 0.6
-    caught_by = frozenset({"render_mirror_weight", "render_generations"})
+    caught_by = frozenset({"render_mirror_weight", "render_generations",
+                           "render_branching_tree"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -426,6 +429,8 @@ class TransmissionFilterWrong(Perturbed):
         self.power, self.colour = power, colour
         self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
                      else "perturbed: refracted ray filtered by kt (no colour)")
+        if colour and power != 1.0:  # the branching tree's white slabs: kt alone is right
+            self.caught_by = self.caught_by | {"render_branching_tree"}
 
     def perturbation(self):
         import dataclasses
@@ -808,6 +813,131 @@ class LoneReflectionDropped(Perturbed):
             yield
         finally:
             integrator.Integrator.reflected = original
+
+
+# Rule coverage, third round: a grid light across a tangent plane, a light whose shadow rays
+# all miss, more media than a fixed stack holds, an omitted spot field (docs/render-checks.md)
+
+@contextlib.contextmanager
+def _swapped(owner: Any, name: str, make: Callable[[Any], Any]) -> Iterator[None]:
+    """Within the block, ``owner.name`` is ``make(original)``; restored on exit."""
+    original = getattr(owner, name)
+    setattr(owner, name, make(original))
+    try:
+        yield
+    finally:
+        setattr(owner, name, original)
+
+
+class StraddlingOnNormalSide(Perturbed):
+    """Every shadow ray of a hit whose grid light straddles its tangent plane starts on
+    the side its outward normal faces (``reference_tracer.shadows._light_side`` says +1
+    where it says 0): rays toward the light points behind the plane are spawned across
+    the surface and told the solid is left outward."""
+
+    name = "perturbed: straddling grid rays spawned on the normal's side"
+    caught_by = frozenset({"render_grid_tangent"})
+
+    def perturbation(self):
+        from reference_tracer import shadows
+
+        def make(original):
+            def forced(hits, centre, radius):
+                side = original(hits, centre, radius)
+                return np.where(side == 0, 1, side).astype(side.dtype)
+            return forced
+
+        return _swapped(shadows, "_light_side", make)
+
+
+class CulledAsBlocked(Perturbed):
+    """A light sample whose shadow ray culling finds nothing to test gets visibility 0
+    instead of 1 (``Visibility._traced``'s no-ray-needed shortcut read as "blocked")."""
+
+    name = "perturbed: shadow rays culled as blocked"
+    caught_by = frozenset({"render_grid_tangent"})
+
+    def perturbation(self):
+        from reference_tracer import shadows
+
+        def make(original):
+            def traced(self_, ill, act, ma):
+                needed = None if self_.needed is None else self_.needed[ma]
+                if needed is not None and not needed.any() and ill.one_ray_each:
+                    return np.zeros((1, act.size), dtype=self_.hits.point.dtype)
+                return original(self_, ill, act, ma)
+            return traced
+
+        return _swapped(shadows.Visibility, "_traced", make)
+
+
+class StackCapped(Perturbed):
+    """A medium stack of at most ``cap`` solids: a solid entered beyond the ``cap``-th is
+    not recorded (``Media.cross`` truncates each ray's stack to ``cap`` rows)."""
+
+    caught_by = frozenset({"render_media_overlap"})
+
+    def __init__(self, cap: int = 8) -> None:
+        super().__init__()
+        self.cap = cap
+        self.name = f"perturbed: medium stack capped at {cap} solids"
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        cap = self.cap
+
+        def make(original):
+            def cross(self_, stack, depth, obj, entering, p, n_face):
+                st, dp, n1, n2 = original(self_, stack, depth, obj, entering, p, n_face)
+                if st.shape[0] > cap:
+                    st = st.copy()
+                    st[cap:] = -1
+                    dp = np.minimum(dp, cap)
+                    n2 = np.where(self_.world.table.closed[obj], self_.index(st, dp), n2)
+                return st, dp, n1, n2
+            return cross
+
+        return _swapped(media.Media, "cross", make)
+
+
+class SpotDefaultTightness(_SceneEdit):
+    """A POV-Ray-profile spotlight that leaves ``tightness`` out is rendered with
+    ``tightness`` = ``value`` instead of the documented default 0."""
+
+    caught_by = frozenset({"render_spot_cone"})
+
+    def __init__(self, value: float = 1.0) -> None:
+        super().__init__()
+        self.value = value
+        self.name = f"perturbed: spot tightness defaults to {value:g}"
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "tightness": self.value}
+                  if li.get("type") == "spot" and li.get("profile") == "povray"
+                  and "tightness" not in li else li for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class SplitLosesHalf(Perturbed):
+    """A generation too large to trace at once loses its second part when it is split
+    (``reference_tracer.integrator.split`` returns the first part only)."""
+
+    name = "perturbed: a split generation loses its second half"
+    caught_by = frozenset({"render_branching_tree"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        return _swapped(integrator, "split", lambda original: lambda g: original(g)[:1])
+
+
+def coverage_controls() -> list[Any]:
+    """The controls of the third round's rule-coverage scenes (grid light across a tangent
+    plane, culled shadow rays, more than 8 media, the spot's omitted tightness, a
+    generation split in two)."""
+    return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness(),
+            SplitLosesHalf()]
 
 
 def reach_controls() -> list[Any]:
