@@ -42,6 +42,12 @@ def _srgb_exponent(delta: float) -> Callable:
     return staticmethod(curve)
 
 
+def _field(section: str, key: str) -> Callable[[float], object]:
+    """δ -> the reference reading ``section.key`` wrong by δ (``FieldPerturbed``: a number
+    or colour × (1 − δ), a point or direction moved by δ·max(|v|, 1))."""
+    return lambda d: rp.FieldPerturbed(section, key, d)
+
+
 #: name -> (check, perturbation text, δ -> implementation)
 SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
     "png_gamma": ("render_png_encoding", "16-bit file holds x^(1/(1 + δ))",
@@ -60,26 +66,26 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                             lambda d: rp.EtaScaled(1.0 + d)),
     "overlap_index": ("render_media_overlap", "every relative index × (1 + δ)",
                       lambda d: rp.EtaScaled(1.0 + d)),
-    "generations_kr": ("render_generations", "kr × (1 + δ)",
-                       lambda d: rp.FieldPerturbed("materials", "kr", d)),
-    "generations_ka": ("render_generations", "ka × (1 + δ)",
-                       lambda d: rp.FieldPerturbed("materials", "ka", d)),
-    "grid_filter_kt": ("render_grid_light", "kt × (1 + δ)",
-                       lambda d: rp.FieldPerturbed("materials", "kt", d)),
-    "grid_axis1": ("render_grid_light", "window axis1 × (1 + δ)",
-                   lambda d: rp.FieldPerturbed("lights.window", "axis1", d)),
-    "grid_light_colour": ("render_grid_light", "light colour × (1 + δ)",
-                          lambda d: rp.FieldPerturbed("lights.window", "color", d)),
+    "generations_kr": ("render_generations", "kr × (1 − δ)",
+                       _field("materials", "kr")),
+    "generations_ka": ("render_generations", "ka × (1 − δ)",
+                       _field("materials", "ka")),
+    "grid_filter_kt": ("render_grid_light", "kt × (1 − δ)",
+                       _field("materials", "kt")),
+    "grid_axis1": ("render_grid_light", "window axis1 moved by δ·max(|axis1|, 1)",
+                   _field("lights.window", "axis1")),
+    "grid_light_colour": ("render_grid_light", "light colour × (1 − δ)",
+                          _field("lights.window", "color")),
     "tangent_grid_colour": ("render_grid_tangent", "grid light colour × (1 − δ)",
-                            lambda d: rp.FieldPerturbed("lights.window", "color", d)),
+                            _field("lights.window", "color")),
     "tangent_sphere_colour": ("render_grid_tangent", "sphere light colour × (1 − δ)",
-                              lambda d: rp.FieldPerturbed("lights.sphere", "color", d)),
+                              _field("lights.sphere", "color")),
     "spot_default_tightness": ("render_spot_cone", "tightness default 0 → δ",
                                lambda d: rp.SpotDefaultTightness(d)),
     "tree_kr": ("render_branching_tree", "kr × (1 − δ)",
-                lambda d: rp.FieldPerturbed("materials", "kr", d)),
+                _field("materials", "kr")),
     "tree_kt": ("render_branching_tree", "kt × (1 − δ)",
-                lambda d: rp.FieldPerturbed("materials", "kt", d)),
+                _field("materials", "kt")),
 }
 
 
