@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+from terminal import terminal_sigint
 
 from reference_tracer.cli import main
 from reference_tracer.image import OutputError, atomic_write, write_together
@@ -148,12 +149,6 @@ samples = 16000
 """
 
 
-def _default_sigint() -> None:
-    """Give the child a terminal's default SIGINT: a shell starting a job in the background
-    without job control (CI runners may) leaves SIGINT ignored, and Python keeps it so."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
 def _wait_for_sigterm_handler(pid: int, timeout: float = 120.0) -> None:
     """Until the CLI has installed its SIGTERM handler (Linux: bit 15 of SigCgt)."""
     end = time.monotonic() + timeout
@@ -175,7 +170,7 @@ def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, sig, code, word, wor
     p = subprocess.Popen([str(exe), "render", "slow.toml", "-o", "o.png", "--preview", "p.png",
                           "--stats-json", "s.json", "--workers", workers, "-q"], cwd=tmp_path,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         start_new_session=True, preexec_fn=_default_sigint)
+                         start_new_session=True, preexec_fn=terminal_sigint)
     try:
         _wait_for_sigterm_handler(p.pid)  # under load, imports alone can take seconds
         time.sleep(2.0)  # rendering (and the pool's workers) started

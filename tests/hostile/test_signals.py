@@ -13,8 +13,9 @@ import time
 from pathlib import Path
 
 import pytest
+from terminal import terminal_sigint
 
-from .test_cli_hostile import _default_sigint, _wait_for_sigterm_handler
+from .test_cli_hostile import _wait_for_sigterm_handler
 
 ROWS = 60_000
 
@@ -38,7 +39,7 @@ def test_lab_outputs_are_all_or_none(tmp_path, big_csv, sig, code, word, delay):
     p = subprocess.Popen([str(exe), "lab", "critical", "big.csv", "--plot", "p.png",
                           "--json-file", "j.json"], cwd=tmp_path, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, start_new_session=True,
-                         preexec_fn=_default_sigint)
+                         preexec_fn=terminal_sigint)
     try:
         _wait_for_sigterm_handler(p.pid)
         time.sleep(delay)

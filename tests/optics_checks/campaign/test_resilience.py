@@ -17,6 +17,7 @@ from pathlib import Path
 
 import psutil
 import pytest
+from terminal import terminal_sigint
 
 from optics_checks.campaign.config import load_campaign
 from optics_checks.campaign.runner import read_results, run_campaign
@@ -77,15 +78,6 @@ def _started(folder: Path, proc: subprocess.Popen, seconds: float = 120.0) -> in
         raise
 
 
-def _terminal_sigint() -> None:
-    """Give the child what a terminal gives a command: SIGINT handled by default and not
-    blocked. A process started with SIGINT ignored keeps ignoring it (POSIX, and Python),
-    and the test process may have inherited that (a CI runner's background job) or had it
-    set by another test in this worker; the campaign then ran to its end with status 0."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-
-
 def _rows(out: Path) -> dict:
     return {(r["implementation"], r["group"]): r
             for r in read_results(out / "results.jsonl").values()}
@@ -122,7 +114,7 @@ def test_ctrl_c_ends_the_client_and_its_workers_within_a_second_and_resume_compl
     c = _campaign_dir(tmp_path)
     out = tmp_path / "out"
     run = _cli(str(c), "--out", str(out), "--workers", "1", start_new_session=True,
-               preexec_fn=_terminal_sigint)
+               preexec_fn=terminal_sigint)
     pid = _started(tmp_path / "killable", run)
     worker = psutil.Process(pid)
     t0 = time.monotonic()
