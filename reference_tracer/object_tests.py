@@ -75,5 +75,9 @@ def segment_hits(shape: Shape, certified: bool, o: np.ndarray, d: np.ndarray,
 
 def crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.ndarray:
     """Surface crossings of each segment ``o + t·d``, ``0 < t < tm``, by its roots."""
-    r = shape.roots(o, d)
+    return count_within(shape.roots(o, d), tm)
+
+
+def count_within(r: np.ndarray, tm: np.ndarray) -> np.ndarray:
+    """Per column of roots ``r`` (k, N), how many lie in ``0 < t < tm``."""
     return ((r > 0.0) & (r < tm)).sum(axis=0)

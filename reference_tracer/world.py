@@ -23,7 +23,7 @@ import numpy as np
 
 from . import precision
 from .hits import Hits
-from .object_tests import first_positive, reach, segment_hits
+from .object_tests import count_within, first_positive, reach, segment_hits
 from .scene import Scene
 from .segments import ShadowSegments
 from .shapes.base import Shape
@@ -330,7 +330,7 @@ class World:
         if r is None:
             rays, crossings = rays[:0], np.zeros(0, dtype=np.int64)
         else:
-            crossings = ((r > 0.0) & (r < seg.t_max[rays])).sum(axis=0)
+            crossings = count_within(r, seg.t_max[rays])
         also = seg.crossing(i)
         if also is not None:
             rays = np.concatenate((rays, also))
