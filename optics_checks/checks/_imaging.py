@@ -35,6 +35,7 @@ from .. import scenes
 from ..context import context_of
 from ..files import write_linear_png16, write_preview_png8
 from ..protocol import Subject
+from ..registry import SkipCheck
 from ..results import Outcome, worst_case
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
@@ -108,6 +109,20 @@ class View:
         uniform: the floor is parallel to the image plane)."""
         dist = abs(self.position[2] - z)
         return 2.0 * dist * math.tan(math.radians(self.fov) / 2.0) / width
+
+
+#: What the per-pixel closed-form checks add to their message about their bound.
+PIXEL_TOLERANCE_NOTE = "; tolerance: half an output step + 64 float32 roundings per pixel"
+
+
+def require_render_model(s: Subject, *limits: str) -> None:
+    """Skip when the implementation declares any of ``limits`` in ``render_limits`` (a
+    rule of the chapter's model it cannot express, e.g. ``chapter_shading``,
+    ``fresnel_free_glass``), with the first such declared reason."""
+    declared = getattr(s.impl, "render_limits", None) or {}
+    for limit in limits:
+        if declared.get(limit):
+            raise SkipCheck(declared[limit])
 
 
 def quantum(s: Subject) -> float:

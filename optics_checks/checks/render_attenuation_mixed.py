@@ -16,7 +16,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome
 from . import render_falloff as falloff
-from ._imaging import judge_pixels, render_all
+from ._imaging import PIXEL_TOLERANCE_NOTE, judge_pixels, render_all
 
 #: Every constant non-zero, each term a sizeable share of A over the floor (d ≈ 1..3).
 MIXED = (0.5, 0.7, 0.6)
@@ -34,5 +34,5 @@ def render_attenuation_mixed(s: Subject) -> Outcome:
     img = render_all(s, check_scenes(s))["falloff_mixed"]
     out = judge_pixels(s, "render_attenuation_mixed", img, falloff.predicted(MIXED),
                        "|v − kd·P·C·A(d)·cos θ − ambient| (mixed)")
-    out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
+    out.message += PIXEL_TOLERANCE_NOTE
     return out

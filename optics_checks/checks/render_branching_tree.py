@@ -36,9 +36,9 @@ import numpy as np
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
-from ._imaging import View, convention, pixel_tolerance, render_all
+from ._imaging import View, convention, pixel_tolerance, render_all, require_render_model
 from .render_highlight import require_chapter_shading
 from .render_image_output import scene_result
 from .render_weights import per_channel
@@ -110,9 +110,7 @@ def predicted(filter_convention: str = "object") -> np.ndarray:
        "the hits (a dynamic programme over region and direction)")
 def render_branching_tree(s: Subject) -> Outcome:
     require_chapter_shading(s)
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     img = render_all(s, {"branching_tree": scene(conv)})["branching_tree"]
     pred = np.broadcast_to(predicted(conv), (H, W, 3))

@@ -36,9 +36,9 @@ import numpy as np
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
-from ._imaging import View, convention, pixel_tolerance, render_all
+from ._imaging import View, convention, pixel_tolerance, render_all, require_render_model
 from .render_image_output import scene_result
 from .render_weights import per_channel
 
@@ -108,9 +108,7 @@ def judge_lit(s: Subject, key: str, img: np.ndarray, m: np.ndarray,
        "leaves the water iff d_x > √(1 − 1/n_w²) (lit disc of radius asin(1/n_w)), else it "
        "reflects totally (black): camera rays start in the medium containing the eye")
 def render_camera_in_glass(s: Subject) -> Outcome:
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     imgs = render_all(s, {f"camera_in_glass_n{n:g}": scene(n, ng, conv) for n, ng in INDICES})
     parts, notes, per_scene = [], [], []

@@ -25,7 +25,7 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
-from ._imaging import View, pixel_tolerance, render_all, save_failure
+from ._imaging import PIXEL_TOLERANCE_NOTE, View, pixel_tolerance, render_all, save_failure
 
 W, H = 96, 72
 KD, KA = 0.8, 0.1
@@ -90,7 +90,7 @@ def render_inverse_square_cosine(s: Subject) -> Outcome:
                                                [(bad, PREDICTED)])
         parts.append(out)
     out = combine(*parts)
-    out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
+    out.message += PIXEL_TOLERANCE_NOTE
     return out
 
 

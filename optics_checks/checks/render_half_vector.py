@@ -23,7 +23,7 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome
-from ._imaging import View, judge_pixels, render_all
+from ._imaging import PIXEL_TOLERANCE_NOTE, View, judge_pixels, render_all
 
 W = H = 7  # odd: the centre pixel's ray is the view axis exactly
 VIEW = View((0.0, 0.0, 6.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 50.0)
@@ -67,5 +67,5 @@ def render_half_vector(s: Subject) -> Outcome:
     img = render_all(s, {"half_vector": scene()})["half_vector"]
     out = judge_pixels(s, "render_half_vector", img, predicted(),
                        "|v − prediction| (centre: the light behind, E + L̂ = 0)")
-    out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
+    out.message += PIXEL_TOLERANCE_NOTE
     return out

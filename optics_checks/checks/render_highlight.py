@@ -32,7 +32,16 @@ from ..protocol import Subject
 from ..registry import SkipCheck, check
 from ..results import Outcome, combine, worst_case
 from . import _closed_form as cf
-from ._imaging import MEASURED, PREDICTED, View, pixel_tolerance, quantum, render_all, save_failure
+from ._imaging import (
+    MEASURED,
+    PREDICTED,
+    View,
+    pixel_tolerance,
+    quantum,
+    render_all,
+    require_render_model,
+    save_failure,
+)
 from ._subpixel import K_SIGMA, quadratic_peak
 
 W, H = 96, 96
@@ -51,9 +60,7 @@ PEAK_FLOOR = 5e-3
 
 def require_chapter_shading(s: Subject) -> None:
     """Skip when the implementation declares it has no chapter (Blinn) shading."""
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("chapter_shading")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "chapter_shading")
 
 
 def n_dot_h() -> np.ndarray:

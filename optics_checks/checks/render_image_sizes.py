@@ -26,7 +26,7 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
-from ._imaging import convention, pixel_tolerance, render_all
+from ._imaging import PIXEL_TOLERANCE_NOTE, convention, pixel_tolerance, render_all
 from .render_falloff import VIEW
 
 #: (width, height) of the images: 1, 3 (both ways), 7 and 1728 rays.
@@ -84,5 +84,5 @@ def render_image_sizes(s: Subject) -> Outcome:
                "rendered": img.reshape(-1), "predicted": np.tile(pred, w * h)}
         parts.append(worst_case(err, tol, ctx, f"|v − kd·C·L·S·cos θ − ambient| ({w}×{h})"))
     out = combine(*parts)
-    out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
+    out.message += PIXEL_TOLERANCE_NOTE
     return out

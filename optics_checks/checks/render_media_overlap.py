@@ -53,9 +53,9 @@ import numpy as np
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
-from ._imaging import View, convention, render_all
+from ._imaging import View, convention, render_all, require_render_model
 from .render_camera_in_glass import judge_lit
 from .render_image_output import scene_result
 
@@ -125,10 +125,7 @@ def margin(name: str) -> np.ndarray:
        "slab straight into a touching one adds no air gap (lit iff n_A sin θ0 < n_B); "
        "inside eight slabs, leaving one into two touching ones: nine media (always lit)")
 def render_media_overlap(s: Subject) -> Outcome:
-    limits = getattr(s.impl, "render_limits", None) or {}
-    reason = limits.get("fresnel_free_glass") or limits.get("overlapping_solids")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "fresnel_free_glass", "overlapping_solids")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     names = tuple(SCENES)
     imgs = render_all(s, {f"media_{n}": scene(n, conv) for n in names})

@@ -25,11 +25,17 @@ from __future__ import annotations
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
 from . import render_camera_in_glass as in_glass
 from . import render_falloff as falloff
-from ._imaging import convention, judge_pixels, render_all
+from ._imaging import (
+    PIXEL_TOLERANCE_NOTE,
+    convention,
+    judge_pixels,
+    render_all,
+    require_render_model,
+)
 from .render_image_output import scene_result
 
 #: The floor's attenuation (render_falloff's quadratic scene: POV-Ray's ``fade`` expresses it).
@@ -69,7 +75,7 @@ def render_cylinder_caps(s: Subject) -> Outcome:
                           f"|v − kd·P·C·A(d)·cos θ − ambient| ({cap} cap)")
              for cap in CYLINDERS]
     out = combine(*parts)
-    out.message += "; tolerance: half an output step + 64 float32 roundings per pixel"
+    out.message += PIXEL_TOLERANCE_NOTE
     return out
 
 
@@ -78,9 +84,7 @@ def render_cylinder_caps(s: Subject) -> Outcome:
        "slab in it: lit iff d_x > √(1 − 1/n_w²), else totally reflected (black): a plane "
        "is a solid whose medium holds the camera")
 def render_plane_medium(s: Subject) -> Outcome:
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
     names = {n: f"plane_medium_n{n:g}" for n, _ in in_glass.INDICES}
     imgs = render_all(s, {names[n]: plane_medium_scene(n, ng, conv)

@@ -29,10 +29,10 @@ import numpy as np
 
 from .. import render_scenes
 from ..protocol import Subject
-from ..registry import SkipCheck, check
+from ..registry import check
 from ..results import Outcome, combine
 from . import _closed_form as cf
-from ._imaging import View, convention, render_all
+from ._imaging import View, convention, render_all, require_render_model
 from ._subpixel import judged, offset_estimate, rows_edge
 
 W, H = 64, 200
@@ -80,9 +80,7 @@ def check_scenes(s: Subject) -> dict[str, dict]:
        "looking into a glass box (n = 1.3, 1.25), the side face turns into a mirror exactly "
        "where d_x = √(n² − 1), located to a fraction of a pixel")
 def render_tir_edge(s: Subject) -> Outcome:
-    reason = (getattr(s.impl, "render_limits", None) or {}).get("fresnel_free_glass")
-    if reason:
-        raise SkipCheck(reason)
+    require_render_model(s, "fresnel_free_glass")
     imgs = render_all(s, check_scenes(s))
     parts, notes = [], []
     for n in INDICES:
