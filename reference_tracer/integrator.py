@@ -29,7 +29,7 @@ from .scene import Scene
 from .shadows import Visibility
 from .stats import RenderStats
 from .vec import cols, dot, normalize, set_cols
-from .world import World, count_bounded
+from .world import World
 
 #: Lights count only where ``N·L̂`` exceeds this (POV-Ray's ``ComputeOneDiffuseLight``
 #: uses the same 1e-10; it keeps a highlight off a terminator where N·L̂ is rounding noise).
@@ -93,16 +93,16 @@ def split(g: Generation) -> list[Generation]:
 MEMORY_BUDGET = limits.MEMORY_BUDGET
 
 
-def ray_cap(scene: Scene, budget: int = MEMORY_BUDGET) -> int:
+def ray_cap(scene: Scene, budget: int = MEMORY_BUDGET, tree: bool = False) -> int:
     """Rays per generation whose temporaries fit in a quarter of ``budget``.
 
     Per ray: its state (origin, direction, weight, pixel, level, medium stack of at most
     one row per closed transparent solid), its hit, and for the costliest light k
     samples (~30 floats each) with R shadow rays per sample (~15 floats and one culling
-    byte per object each).
+    byte per object each, unless the World queries a BVH: ``tree``, :attr:`World.tree`).
     """
     n_obj = len(scene.objects)
-    if count_bounded(o.shape for o in scene.objects) >= World.bvh_threshold(scene):
+    if tree:
         n_obj = 0  # a BVH, no culling masks; its pairs are bounded apart (bvh.MAX_PAIRS)
     rows = sum(o.material.kt > 0 and o.shape.closed for o in scene.objects)
     per_light = [1 * 240 + 1 * (120 + n_obj)]
@@ -135,7 +135,7 @@ class Integrator:
         self.trace_reflection = scene.needs_reflection
         self.trace_transmission = scene.needs_transmission
         self.media = Media(self.world)
-        self.max_rays = ray_cap(scene)
+        self.max_rays = ray_cap(scene, tree=self.world.tree is not None)
         # Caustics (docs/caustics.md): only a scene with [photons] builds a map, once,
         # before tiling; its targets then cast opaque shadows (the caustic replaces the
         # filtered shadow, as POV-Ray's photons).

@@ -417,11 +417,6 @@ def bounding_spheres(shapes: list[Shape]) -> list[tuple[np.ndarray, float] | Non
     return out
 
 
-def count_bounded(shapes) -> int:
-    """How many of ``shapes`` have a bounding sphere (the objects a BVH would hold)."""
-    return sum(type(sh) is Sphere or sh.bounding_sphere() is not None for sh in shapes)
-
-
 def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
     """:meth:`Shape.magnitude` of every shape, from its bounding sphere ``spheres[i]``
     (centre, radius) already computed; in one pass over the float64 centres where the

@@ -34,11 +34,12 @@ def test_the_tree_starts_at_the_lights_threshold(light, factor):
 
 def test_the_ray_cap_counts_culling_masks_exactly_when_the_scan_is_used(monkeypatch):
     scene = _scene(World.bvh_min_objects, SPHERE)  # the scan: a mask byte per object per ray
-    assert World(scene).tree is None
-    cap_scan = integrator.ray_cap(scene)
+    scan = integrator.Integrator(scene)
+    assert scan.world.tree is None and scan.max_rays == integrator.ray_cap(scene)
     monkeypatch.setattr(World, "bvh_min_objects", 1)
-    assert World(scene).tree is not None
-    assert integrator.ray_cap(scene) > cap_scan  # the tree: no masks
+    tree = integrator.Integrator(scene)
+    assert tree.world.tree is not None
+    assert tree.max_rays == integrator.ray_cap(scene, tree=True) > scan.max_rays  # no masks
 
 
 def test_forcing_the_tree_still_forces_it(monkeypatch):

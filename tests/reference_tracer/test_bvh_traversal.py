@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from reference_tracer import bvh
 from reference_tracer.scene import parse_scene
 from reference_tracer.shapes.sphere import Sphere
-from reference_tracer.world import World, bounding_spheres, count_bounded
+from reference_tracer.world import World, bounding_spheres
 
 
 def _slab(o, inv, t_lo, t_hi, lo, hi):
@@ -98,7 +98,7 @@ def test_bounds_are_the_shapes_bounding_spheres():
         np.testing.assert_array_equal(b[0], bs.centre)
         assert b[1] == bs.radius and type(b[1]) is type(bs.radius)
     assert isinstance(shapes[1], Sphere) and got[1][0] is shapes[1].centre
-    assert count_bounded(shapes) == 3
+    assert sum(b is not None for b in got) == 3
     world = World(parse_scene(data))
     for shape, mag in zip(shapes, world.table.magnitude, strict=True):
         assert mag == shape.magnitude()

@@ -88,11 +88,11 @@ def test_generations_split_at_the_ray_cap_give_the_same_image(name, monkeypatch)
     splits = []
     real_split = integrator.split
     monkeypatch.setattr(integrator, "split", lambda g: splits.append(g.size) or real_split(g))
-    monkeypatch.setattr(integrator, "ray_cap", lambda scene: 32)
+    monkeypatch.setattr(integrator, "ray_cap", lambda scene, **kw: 32)
     capped, st_capped = render(scene, workers=1)
     assert splits and np.array_equal(whole, capped)
     assert st_whole.total_rays == st_capped.total_rays
-    monkeypatch.setattr(integrator, "ray_cap", lambda scene: 1)
+    monkeypatch.setattr(integrator, "ray_cap", lambda scene, **kw: 1)
     one, st_one = render(scene, workers=1)
     np.testing.assert_allclose(one, whole, rtol=1e-13, atol=1e-16)
     assert st_one.total_rays == st_whole.total_rays
