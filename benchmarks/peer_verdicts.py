@@ -27,7 +27,15 @@ def run(impl: str, out: Path, timeout: float = 3600.0, only: str = "render") -> 
         subprocess.run([sys.executable, "-m", "optics_checks", "run", "--impl", impl,
                         "--only", only, "--timeout", f"{timeout:g}", "--json", str(path)],
                        stdout=subprocess.DEVNULL, check=False)
-    return json.loads(path.read_text(encoding="utf-8"))
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(record, dict) or not isinstance(record.get("results"), list):
+            raise ValueError("no results list")
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # a cached file is an input too
+        print(f"peer_verdicts: {path}: not a run record of optics-checks ({exc}); "
+              "delete it or pass --rerun", file=sys.stderr)
+        raise SystemExit(2) from None
+    return record
 
 
 def cell(r: dict) -> str:

@@ -44,3 +44,18 @@ def test_each_run_gets_the_per_check_timeout(tmp_path, monkeypatch):
     assert seen and seen[0][seen[0].index("--timeout") + 1] == "5400"
     peer_verdicts.run("lux", tmp_path)  # cached: not run again
     assert len(seen) == 1
+
+
+def test_a_cached_record_that_is_not_one_is_one_line_and_status_2(tmp_path, capsys):
+    """The cache in --out is read back: a broken or foreign file there is bad input."""
+    import pytest
+
+    from benchmarks import peer_verdicts
+
+    for text in ("{bad", "[]", '{"results": 3}'):
+        (tmp_path / "ref.json").write_text(text)
+        with pytest.raises(SystemExit) as exc:
+            peer_verdicts.run("ref", tmp_path)
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and err.count("\n") == 1 and "ref.json" in err
+        assert (tmp_path / "ref.json").read_text() == text  # never overwritten
