@@ -108,16 +108,23 @@ def judge_lit(s: Subject, key: str, img: np.ndarray, m: np.ndarray,
        "leaves the water iff d_x > √(1 − 1/n_w²) (lit disc of radius asin(1/n_w)), else it "
        "reflects totally (black): camera rays start in the medium containing the eye")
 def render_camera_in_glass(s: Subject) -> Outcome:
+    return judge_eye_in_medium(s, "camera_in_glass", scene)
+
+
+def judge_eye_in_medium(s: Subject, stem: str, make_scene) -> Outcome:
+    """Render ``make_scene(n_w, n_glass, filter_convention)`` (scenes ``{stem}_n{n_w}``)
+    for each pair of :data:`INDICES` and judge each lit or black (:func:`judge_lit`):
+    the body of this check and of ``render_plane_medium``, whose medium is a plane's."""
     require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    imgs = render_all(s, {f"camera_in_glass_n{n:g}": scene(n, ng, conv) for n, ng in INDICES})
+    names = {n: f"{stem}_n{n:g}" for n, _ in INDICES}
+    imgs = render_all(s, {names[n]: make_scene(n, ng, conv) for n, ng in INDICES})
     parts, notes, per_scene = [], [], []
     for n, _ in INDICES:
-        name = f"camera_in_glass_n{n:g}"
-        part, note = judge_lit(s, f"render_camera_in_glass_n{n:g}", imgs[name], margin(n), E,
+        part, note = judge_lit(s, f"render_{names[n]}", imgs[names[n]], margin(n), E,
                                f"n_w = {n:g}")
         parts.append(part)
-        per_scene.append(scene_result(name, part))
+        per_scene.append(scene_result(names[n], part))
         notes.append(note)
     out = combine(*parts, notes=notes)
     out.scenes = per_scene

@@ -31,12 +31,9 @@ from . import render_camera_in_glass as in_glass
 from . import render_falloff as falloff
 from ._imaging import (
     PIXEL_TOLERANCE_NOTE,
-    convention,
     judge_pixels,
     render_all,
-    require_render_model,
 )
-from .render_image_output import scene_result
 
 #: The floor's attenuation (render_falloff's quadratic scene: POV-Ray's ``fade`` expresses it).
 ATTENUATION = falloff.ATTENUATIONS["quadratic"]
@@ -84,18 +81,4 @@ def render_cylinder_caps(s: Subject) -> Outcome:
        "slab in it: lit iff d_x > √(1 − 1/n_w²), else totally reflected (black): a plane "
        "is a solid whose medium holds the camera")
 def render_plane_medium(s: Subject) -> Outcome:
-    require_render_model(s, "fresnel_free_glass")
-    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    names = {n: f"plane_medium_n{n:g}" for n, _ in in_glass.INDICES}
-    imgs = render_all(s, {names[n]: plane_medium_scene(n, ng, conv)
-                          for n, ng in in_glass.INDICES})
-    parts, notes, per_scene = [], [], []
-    for n, _ in in_glass.INDICES:
-        part, note = in_glass.judge_lit(s, f"render_plane_medium_n{n:g}", imgs[names[n]],
-                                        in_glass.margin(n), in_glass.E, f"n_w = {n:g}")
-        parts.append(part)
-        per_scene.append(scene_result(names[n], part))
-        notes.append(note)
-    out = combine(*parts, notes=notes)
-    out.scenes = per_scene
-    return out
+    return in_glass.judge_eye_in_medium(s, "plane_medium", plane_medium_scene)
