@@ -24,7 +24,6 @@ radiance).
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,25 +44,8 @@ def _level(x: np.ndarray, w: np.ndarray, use: np.ndarray) -> np.ndarray:
     (a constant when fewer than 3 points)."""
     if use.sum() < 3:
         return np.full_like(x, w[use].mean() if use.any() else np.nan)
-    a, b = _line(x[use], w[use])
+    a, b = np.polyfit(x[use], w[use], 1)
     return a * x + b
-
-
-def _line(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``np.polyfit(x, y, 1)`` in float64, the same arithmetic bit for bit (Vandermonde
-    columns scaled to unit norm, LAPACK least squares, unscaled), without the wrapper's
-    argument checks, which cost half of its time over the thousands of short rows of a
-    render run (tests/optics_checks/checks/test_subpixel_line.py holds it to polyfit)."""
-    lhs = np.empty((x.size, 2))
-    lhs[:, 0] = x
-    lhs[:, 1] = 1.0
-    scale = np.sqrt((lhs * lhs).sum(axis=0))
-    lhs /= scale
-    c, _, rank, _ = np.linalg.lstsq(lhs, y, rcond=x.size * np.finfo(np.float64).eps)
-    if rank != 2:  # as polyfit warns
-        warnings.warn("Polyfit may be poorly conditioned", np.exceptions.RankWarning,
-                      stacklevel=3)
-    return c / scale
 
 #: Pass bound on a mean offset, in standard errors (a two-sided 4σ rule: false-alarm
 #: probability 6e-5 per check for Gaussian noise), plus an absolute modelling floor.
