@@ -65,10 +65,10 @@ def test_a_hostile_implementation_ends_one_check_as_an_error_and_the_run_goes_on
                                                                                 kind):
     action, reason = HOSTILE[kind]
     _write(tmp_path, f"hostile_{kind}", action)
-    start = time.monotonic()
+    # a run that never ends raises TimeoutExpired (_run's 240 s); that the hang was cut
+    # off by the check's own timeout is asserted by its reason below, not by wall time
     proc = _run(tmp_path, "--impl", f"hostile_{kind}", "--only", CHECKS, "--timeout",
                 "10" if kind == "hang" else "120", "--json", "out.json")
-    assert time.monotonic() - start < 120
     assert proc.returncode == 1, (proc.stdout, proc.stderr)
     assert "Traceback" not in proc.stderr
     assert "1 passed, 0 failed, 1 errors" in proc.stdout  # the table is the parent's
