@@ -22,7 +22,7 @@ import safe_io
 from safe_io.read import decode, nesting_depth  # noqa: F401  (nesting_depth: re-exported)
 
 from . import limits
-from .bulk_objects import plain_spheres
+from .bulk_objects import PlainSpheres, plain_spheres
 from .fields import SceneError, Table, key_name, one_line, show
 from .lights import LIGHTS, AmbientLight
 from .lights.base import Light
@@ -121,6 +121,8 @@ class Scene:
     source: str = "<memory>"
     #: The ``[photons]`` table (docs/caustics.md); None: no photon map, no caustics.
     photons: PhotonSettings | None = None
+    #: The plain sphere rows as one block of arrays (bulk_objects.py), for the World.
+    plain_spheres: PlainSpheres | None = None
 
     @property
     def needs_reflection(self) -> bool:
@@ -255,9 +257,10 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
         raise SceneError(f"objects: {len(obj_list):,} objects, over the limit of "
                          f"{limits.MAX_OBJECTS:,}")
     plain = plain_spheres(obj_list, materials, limits.MAX_COORDINATE_RATIO * scale)
+    fast = plain.per_row(len(obj_list), SceneObject)
     for i, raw in enumerate(obj_list):
-        if plain[i] is not None:  # checked column-wise (bulk_objects.py)
-            objects.append(SceneObject(*plain[i][:2], i, plain[i][2]))
+        if fast[i] is not None:  # checked column-wise (bulk_objects.py)
+            objects.append(fast[i])
             continue
         t = Table(raw, f"objects[{i}]")
         shape, params = _read_shape(t)
@@ -299,7 +302,8 @@ def parse_scene(data: dict, source: str = "<memory>") -> Scene:
                          f"{limits.MAX_TOTAL_LIGHT_POINTS:,}")
     if photons is not None:
         check_total(photons, len(lights))
-    return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source, photons)
+    return Scene(camera, image, materials, objects, lights, ambient, filter_mode, source, photons,
+                 plain)
 
 
 def _scene_scale(camera: Camera) -> float:

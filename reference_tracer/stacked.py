@@ -26,7 +26,9 @@ _FLOAT64 = np.dtype(np.float64)  # a Python float's, without an array per value
 class Stacks:
     """The objects of a scene grouped for batched queries (see module doc)."""
 
-    def __init__(self, shapes: Sequence[Shape]):
+    def __init__(self, shapes: Sequence[Shape], plain=None):
+        """``plain``: a :class:`~reference_tracer.bulk_objects.PlainSpheres` of these
+        shapes; when its rows are all the spheres, their stack is its arrays."""
         self.shapes = shapes
         k = len(shapes)
         self.group = np.full(k, -1, dtype=np.int64)  # stack of each object, -1: none
@@ -36,6 +38,10 @@ class Stacks:
             members = [i for i, s in enumerate(shapes) if type(s) is cls]
             if not members:
                 continue
+            if cls is Sphere and plain is not None and len(members) == plain.index.size:
+                arrays = {"centre": plain.centres.T.copy(), "radius": plain.radii}
+                self._add(members, shapes[members[0]], arrays)
+                continue
             arrays = {}
             for name in params:
                 vals = [getattr(shapes[i], name) for i in members]
@@ -44,11 +50,13 @@ class Stacks:
                     continue  # mixed precisions: a stack would change the arithmetic
                 arrays[name] = (np.concatenate(vals, axis=1) if np.ndim(vals[0]) == 2
                                 else np.array(vals))
-            if len(arrays) != len(params):
-                continue
-            self.group[members] = len(self.stacks)
-            self.pos[members] = np.arange(len(members))
-            self.stacks.append((shapes[members[0]], arrays))
+            if len(arrays) == len(params):
+                self._add(members, shapes[members[0]], arrays)
+
+    def _add(self, members: list[int], model: Shape, arrays: dict[str, np.ndarray]) -> None:
+        self.group[members] = len(self.stacks)
+        self.pos[members] = np.arange(len(members))
+        self.stacks.append((model, arrays))
 
     def groups(self, obj: np.ndarray) -> Iterator[tuple[np.ndarray, Shape]]:
         """Split pairs by object ``obj`` (P,) into ``(selection, shape)``: one stacked

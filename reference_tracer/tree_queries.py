@@ -45,25 +45,36 @@ class TreeQueries:
         self.is_opaque = np.zeros(len(world.shapes), dtype=bool)
         self.is_opaque[world.opaque] = True  # the scan's split, from the scene's kt
         self.is_gray = np.array(world.gray, dtype=bool)
-        self.stacks = Stacks(world.shapes)
+        self.stacks = Stacks(world.shapes, world.plain)
 
     @classmethod
     def build(cls, world: World) -> TreeQueries | None:
         """The BVH over ``world``'s bounded objects' boxes, with the per-object arrays its
         pairs are tested with (None when a bound radius is not in the render's
         precision: the pair test would not repeat the scan's arithmetic)."""
-        items = [(i, b) for i, b in enumerate(world.bounds) if b is not None]
-        bounded = np.array([i for i, _ in items])
+        k = len(world.shapes)
+        is_bounded = np.zeros(k, dtype=bool)
+        plain = world.plain  # its rows' bounds from its arrays: the same numbers
+        if plain is not None:
+            is_bounded[plain.index] = True
+        items = [(i, b) for i in np.flatnonzero(~is_bounded).tolist()
+                 if (b := world.bounds[i]) is not None]
         radii = [b[1] for _, b in items]
         # Python floats are float64; anything else is asked its dtype
-        if (world.dtype != np.float64 or set(map(type, radii)) != {float}) and any(
+        if (world.dtype != np.float64 or set(map(type, radii)) - {float}) and any(
                 np.asarray(r).dtype != world.dtype for r in radii):
             return None
-        k = len(world.shapes)
         bound_c = np.zeros((3, k), dtype=world.dtype)
         bound_r = np.zeros(k, dtype=world.dtype)
-        bound_c[:, bounded] = np.concatenate([b[0] for _, b in items], axis=1)
-        bound_r[bounded] = radii
+        if plain is not None:
+            bound_c[:, plain.index] = plain.centres.T
+            bound_r[plain.index] = plain.radii * world.bound_growth
+        if items:
+            rows = [i for i, _ in items]
+            bound_c[:, rows] = np.concatenate([b[0] for _, b in items], axis=1)
+            bound_r[rows] = radii
+            is_bounded[rows] = True
+        bounded = np.flatnonzero(is_bounded)
         # Boxes of the bounding spheres, grown far beyond the rounding of the slab test and
         # of the roots (a near-tangent root moves by ~sqrt(eps) of the size)
         c = bound_c[:, bounded].astype(np.float64)

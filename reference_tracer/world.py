@@ -18,6 +18,7 @@ Both queries are built on each shape's ``roots``; they differ in what they keep:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import attrgetter
 
 import numpy as np
 
@@ -79,17 +80,24 @@ class World:
         self.scene = scene
         self.precision = precision.named(scene.image.precision)
         dtype = self.dtype = self.precision.dtype
-        self.shapes = ([o.shape for o in scene.objects] if dtype == np.float64 else
-                       [precision.cast_attributes(o.shape, dtype) for o in scene.objects])
+        self.shapes = (list(map(attrgetter("shape"), scene.objects)) if dtype == np.float64
+                       else [precision.cast_attributes(o.shape, dtype) for o in scene.objects])
         if dtype != np.float64:
             for o, shape in zip(scene.objects, self.shapes, strict=True):
                 _probe(shape, dtype, f"objects[{o.index}]")
-        mats = [o.material for o in scene.objects]
+        #: the scene's plain spheres as arrays (bulk_objects.PlainSpheres) when they are
+        #: still its objects and the render is float64, else None
+        block = scene.plain_spheres
+        self.plain = (block if block is not None and dtype == np.float64
+                      and block.matches(scene.objects) else None)
+        mats = list(map(attrgetter("material"), scene.objects))
         k = len(mats)
-        # the materials' constants once per distinct material, then one row per object
-        slot: dict[int, int] = {}
-        which = np.array([slot.setdefault(id(m), len(slot)) for m in mats], dtype=np.int64)
-        distinct = list({id(m): m for m in mats}.values())
+        # the materials' constants once per distinct material (in order of first use),
+        # then one row per object
+        ids = list(map(id, mats))
+        distinct = list(dict(zip(ids, mats, strict=True)).values())
+        slot = {id(m): j for j, m in enumerate(distinct)}
+        which = np.fromiter(map(slot.__getitem__, ids), dtype=np.int64, count=k)
 
         def col(attr, dt=dtype):
             return np.array([getattr(m, attr) for m in distinct], dtype=dt).reshape(-1)[which]
@@ -101,15 +109,21 @@ class World:
         # Bounding spheres, slightly inflated, of every bounded shape (None: unbounded).
         # Even for a sphere the cheap bound test pays: most rays miss, and the exact
         # roots then run on the few that pass.
-        spheres = bounding_spheres(self.shapes)
-        grow = 1 + max(1e-9, 64 * self.precision.eps)
+        spheres = bounding_spheres(self.shapes, self.plain)
+        #: the factor the bounding spheres' radii are grown by
+        grow = self.bound_growth = 1 + max(1e-9, 64 * self.precision.eps)
         self.bounds: list[tuple[np.ndarray, float] | None] = [
             None if bs is None else (bs[0], bs[1] * grow) for bs in spheres]
+        if self.plain is not None:  # its rows were left None above: from its arrays
+            grown = zip(map(attrgetter("centre"), self.plain.shapes),
+                        (self.plain.radii * grow).tolist(), strict=True)
+            for i, b in zip(self.plain.index.tolist(), grown, strict=True):
+                self.bounds[i] = b
         self.table = ObjectTable(
             color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
             n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
-            closed=np.array([s.closed for s in self.shapes], dtype=bool),
-            magnitude=_magnitudes(self.shapes, spheres, dtype),
+            closed=np.fromiter(map(attrgetter("closed"), self.shapes), dtype=bool, count=k),
+            magnitude=_magnitudes(self.shapes, spheres, dtype, self.plain),
         )
         kt = col("kt", np.float64)  # the scene's values, as the materials hold them
         self.opaque = np.flatnonzero(kt == 0.0).tolist()
@@ -117,7 +131,8 @@ class World:
         # their roots
         kinds = {cls: cls.occludes is not Shape.occludes or cls.clears is not Shape.clears
                  for cls in set(map(type, self.shapes))}
-        self.certified = {i for i, sh in enumerate(self.shapes) if kinds[type(sh)]}
+        self.certified = ({i for i, sh in enumerate(self.shapes) if kinds[type(sh)]}
+                          if any(kinds.values()) else set())
         self.transparent = np.flatnonzero(kt > 0.0).tolist()
         # filters equal in all channels: they keep a one-row transmittance one row
         f = self.table.filter
@@ -403,38 +418,50 @@ class World:
         return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
 
 
-def bounding_spheres(shapes: list[Shape]) -> list[tuple[np.ndarray, float] | None]:
+def bounding_spheres(shapes: list[Shape], plain=None) -> list[tuple[np.ndarray, float] | None]:
     """Per shape, the ``(centre, radius)`` of :meth:`Shape.bounding_sphere`, or None for
     an unbounded shape; a plain sphere (exactly :class:`Sphere`) is its own bound, read
-    from its attributes without building the record (the same two objects)."""
-    out: list[tuple[np.ndarray, float] | None] = []
-    for sh in shapes:
-        if type(sh) is Sphere:
-            out.append((sh.centre, sh.radius))
-        else:
-            bs = sh.bounding_sphere()
-            out.append(None if bs is None else (bs.centre, bs.radius))
+    from its attributes without building the record (the same two objects). The rows of
+    ``plain`` (a :class:`~reference_tracer.bulk_objects.PlainSpheres` of these shapes)
+    are left None: their bounds are its arrays."""
+    if plain is None:
+        return [(sh.centre, sh.radius) if type(sh) is Sphere else _bounding_sphere(sh)
+                for sh in shapes]
+    rest = np.ones(len(shapes), dtype=bool)
+    rest[plain.index] = False
+    out: list[tuple[np.ndarray, float] | None] = [None] * len(shapes)
+    for i in np.flatnonzero(rest).tolist():
+        sh = shapes[i]
+        out[i] = (sh.centre, sh.radius) if type(sh) is Sphere else _bounding_sphere(sh)
     return out
 
 
-def _magnitudes(shapes: list[Shape], spheres: list, dtype) -> np.ndarray:
+def _bounding_sphere(shape: Shape) -> tuple[np.ndarray, float] | None:
+    bs = shape.bounding_sphere()
+    return None if bs is None else (bs.centre, bs.radius)
+
+
+def _magnitudes(shapes: list[Shape], spheres: list, dtype, plain=None) -> np.ndarray:
     """:meth:`Shape.magnitude` of every shape, from its bounding sphere ``spheres[i]``
     (centre, radius) already computed; in one pass over the float64 centres where the
     shape keeps the base method (the same max and sum per shape), else by the shape's own
-    method."""
+    method. The rows of ``plain`` (a :class:`~reference_tracer.bulk_objects.PlainSpheres`
+    of these shapes) are taken from its arrays: the same numbers, the same max and sum."""
     out = np.zeros(len(shapes), dtype=dtype)
     base_method = {cls: cls.magnitude is Shape.magnitude for cls in set(map(type, shapes))}
-    base = [i for i, (sh, bs) in enumerate(zip(shapes, spheres, strict=True))
-            if bs is not None and base_method[type(sh)]
+    known = np.zeros(len(shapes), dtype=bool)
+    if plain is not None and Sphere.magnitude is Shape.magnitude:
+        out[plain.index] = np.max(np.abs(plain.centres), axis=1) + plain.radii
+        known[plain.index] = True
+    base = [i for i in np.flatnonzero(~known).tolist()
+            if (bs := spheres[i]) is not None and base_method[type(shapes[i])]
             and bs[0].dtype == np.float64 and isinstance(bs[1], float)]
     if base:
         c = np.concatenate([spheres[i][0] for i in base], axis=1)
         out[base] = np.max(np.abs(c), axis=0) + np.array([spheres[i][1] for i in base])
-    if len(base) < len(shapes):
-        done = set(base)
-        for i, sh in enumerate(shapes):
-            if i not in done:
-                out[i] = sh.magnitude()
+        known[base] = True
+    for i in np.flatnonzero(~known).tolist():
+        out[i] = shapes[i].magnitude()
     return out
 
 

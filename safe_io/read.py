@@ -131,10 +131,14 @@ _SKIPPED = re.compile("|".join((
     r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
     r"#[^\n]*",  # comments (TOML)
 )))
-#: Per byte: +1 for an opening bracket, -1 for a closing one, 0 for anything else.
-_STEP = np.zeros(256, dtype=np.int8)
-_STEP[[ord("["), ord("{")]] = 1
-_STEP[[ord("]"), ord("}")]] = -1
+#: Per byte, what the nesting scan sees: an opening bracket, a closing one, a character
+#: that starts a string or a comment, a line end; 0 for anything else.
+_OPEN, _CLOSE, _SKIP, _EOL = 1, 2, 3, 4
+_CLASS = np.zeros(256, dtype=np.int8)
+_CLASS[[ord("["), ord("{")]] = _OPEN
+_CLASS[[ord("]"), ord("}")]] = _CLOSE
+_CLASS[[ord('"'), ord("'"), ord("#")]] = _SKIP
+_CLASS[ord("\n")] = _EOL
 
 
 def nesting_depth(text: str) -> int:
@@ -147,15 +151,40 @@ def nesting_depth(text: str) -> int:
     closing bracket counts as none), and its highest point is, by the reflection
     formula, ``max_k (S_k - min(0, min_{j<=k} S_j))`` over the partial sums ``S`` --
     one numpy pass instead of a Python step per bracket.
+
+    The regular-expression pass is skipped when it could cut no bracket: without
+    multi-line strings everything it cuts lies within one line and starts with ``"``,
+    ``'`` or ``#``, so when no line holds both such a character and a bracket, the
+    brackets of the whole text are the ones it would leave (a scene file written by a
+    program has its strings and its brackets on separate lines).
     """
-    rest = _SKIPPED.sub("", text).encode("utf-8", "surrogatepass")
-    step = _STEP[np.frombuffer(rest, dtype=np.uint8)]
-    step = step[step != 0].astype(np.int64)
-    if not step.size:
+    events = _events(text)
+    if '"""' in text or "'''" in text or _brackets_share_a_line_with_a_skip(events):
+        events = _events(_SKIPPED.sub("", text))
+    events = events[events <= _CLOSE]
+    if not events.size:
         return 0
-    walk = np.cumsum(step)
+    walk = np.cumsum(np.where(events == _OPEN, 1, -1))
     walk -= np.minimum(np.minimum.accumulate(walk), 0)
     return max(int(walk.max()), 0)
+
+
+def _events(text: str) -> np.ndarray:
+    """The :data:`_CLASS` of each byte of ``text`` (UTF-8) that has one, in order."""
+    cls = _CLASS[np.frombuffer(text.encode("utf-8", "surrogatepass"), dtype=np.uint8)]
+    return cls[cls != 0]
+
+
+def _brackets_share_a_line_with_a_skip(events: np.ndarray) -> bool:
+    """Whether a line holds both a bracket and a character that starts a string or a
+    comment (``events``: :func:`_events` of the text)."""
+    line = np.cumsum(events == _EOL)
+    skip_lines = line[events == _SKIP]
+    if not skip_lines.size:
+        return False
+    marked = np.zeros(int(line[-1]) + 1, dtype=bool)
+    marked[skip_lines] = True
+    return bool(marked[line[events <= _CLOSE]].any())
 
 
 def _guard(text: str, what: str, max_bytes: int, max_nesting: int, error) -> None:

@@ -56,7 +56,7 @@ def _row(edits) -> dict:
 def _outcome(data: dict, fast: bool, monkeypatch):
     with monkeypatch.context() as m:
         if not fast:
-            m.setattr(scene, "plain_spheres", lambda rows, *a: [None] * len(rows))
+            m.setattr(scene, "plain_spheres", lambda rows, *a: bulk_objects.PlainSpheres())
         try:
             sc = scene.parse_scene(data)
         except SceneError as e:
@@ -88,15 +88,15 @@ def test_fast_and_per_object_paths_agree(monkeypatch, objs, other, at):
 def test_plain_rows_take_the_fast_path_and_others_do_not():
     objs = [GOOD, _row([("radius", -1.0)]), _row([("+colour", 1)]), _row([("center", [0, 0, 2])])]
     got = bulk_objects.plain_spheres(objs, {"m": object()}, cap=1e6)
-    assert [g is not None for g in got] == [True, False, False, True]
-    shape, _, params = got[3]
+    assert got.index.tolist() == [0, 3]
+    shape, params = got.shapes[1], got.params[1]
     assert params == {"shape": "sphere", "center": pytest.approx([0.0, 0.0, 2.0]), "radius": 0.5}
     assert shape.centre.shape == (3, 1) and shape.centre.dtype == np.float64
 
 
 def test_an_integer_past_the_float_range_leaves_every_row_to_the_per_object_path():
     objs = [GOOD, _row([("radius", 10**400)])]
-    assert bulk_objects.plain_spheres(objs, {"m": object()}, cap=1e6) == [None, None]
+    assert bulk_objects.plain_spheres(objs, {"m": object()}, cap=1e6).index.size == 0
     with pytest.raises(SceneError, match=r"objects\[1\]\.radius must be finite"):
         scene.parse_scene({**BASE, "objects": objs})
 
