@@ -25,6 +25,7 @@ import json
 import os
 import re
 import stat
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -36,7 +37,7 @@ from .text import one_line, show
 #: Default caps: the largest file read, and the deepest nesting of ``[`` ``{``.
 MAX_BYTES = 1 << 20
 MAX_NESTING = 32
-#: Texts from this size on are parsed by the compiled tomli first (:func:`_toml_loads`);
+#: Texts from this size on are parsed by a compiled parser first (:func:`_toml_loads`);
 #: below it its import and call cost more than they save.
 COMPILED_TOML_MIN_CHARS = 16 << 10
 
@@ -216,18 +217,63 @@ def parse_toml(text: str, what: str, *, max_bytes: int = MAX_BYTES,
 
 
 def _toml_loads(text: str) -> dict:
-    """``tomllib.loads(text)``, about twice as fast for a large text: the compiled tomli
-    parses it first, and anything it refuses (or fails on) is parsed again by tomllib,
-    which gives the result or the error. Same grammar (TOML 1.0, tomli < 2.4), so the
-    same values; tests/safe_io/test_toml_parsers.py holds both to the same outcome on
-    the hostile corpus and on generated documents."""
-    fast = compiled_toml() if len(text) >= COMPILED_TOML_MIN_CHARS else None
+    """``tomllib.loads(text)``, three to four times as fast for a large text: a compiled
+    parser of the same grammar (:func:`fast_toml`) parses it first, and anything it
+    refuses (or fails on) is parsed again by tomllib, which gives the result or the
+    error. Same grammar (TOML 1.0), so the same values; tests/safe_io/test_toml_parsers.py
+    and test_toml_rs.py hold them to tomllib's outcome on the hostile corpus, on
+    CPython's own tomllib corpus and on generated documents."""
+    # toml_rs skips a leading byte-order mark and reads integers of any length; tomllib
+    # refuses both (past sys.get_int_max_str_digits, its int() raises)
+    fast = (fast_toml() if len(text) >= COMPILED_TOML_MIN_CHARS
+            and not text.startswith("\ufeff")
+            and not _long_digit_run(text, sys.get_int_max_str_digits()) else None)
     if fast is not None:
         try:
-            return fast.loads(text)
-        except Exception:  # noqa: BLE001 - tomllib decides, and words, every failure
-            pass
+            return fast(text)
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException:  # noqa: BLE001 - tomllib decides, and words, every failure
+            pass  # (a Rust panic is a BaseException)
     return tomllib.loads(text)
+
+
+def _long_digit_run(text: str, limit: int) -> bool:
+    """Whether ``text`` holds more than ``limit`` characters of ``[0-9_]`` in a row (a
+    decimal integer of more than ``limit`` digits does; ``limit`` 0: no limit).
+
+    Any run of ``n = limit + 1`` characters covers two consecutive multiples of
+    ``n // 2``, so only the characters at those positions are looked at first, and the
+    text around a pair of them that are both such characters is then searched."""
+    if limit <= 0:
+        return False
+    n = limit + 1
+    step = n // 2
+    sample = text[::step]
+    digits = frozenset("0123456789_")
+    run = re.compile(f"[0-9_]{{{n}}}")
+    return any(a in digits and b in digits
+               and run.search(text, max(0, j * step - n), (j + 1) * step + n)
+               for j, (a, b) in enumerate(zip(sample, sample[1:], strict=False)))
+
+
+@functools.cache
+def fast_toml():
+    """``loads(text)`` of the fastest installed parser of exactly tomllib's grammar, or
+    None: toml_rs < 0.5 in its TOML 1.0 mode (its default is TOML 1.1, which accepts
+    more), else the compiled tomli (:func:`compiled_toml`)."""
+    try:
+        import toml_rs
+    except ImportError:
+        toml_rs = None
+    if toml_rs is not None and _version(toml_rs.__version__) < (0, 5):
+        return functools.partial(toml_rs.loads, toml_version="1.0.0")
+    tomli = compiled_toml()
+    return None if tomli is None else tomli.loads
+
+
+def _version(text: str) -> tuple[int, ...]:
+    return tuple(int(x) for x in re.findall(r"\d+", text)[:2])
 
 
 @functools.cache
@@ -239,9 +285,8 @@ def compiled_toml():
         import tomli
     except ImportError:
         return None
-    version = tuple(int(x) for x in re.findall(r"\d+", tomli.__version__)[:2])
     compiled = not tomli.__file__.endswith(".py")
-    return tomli if compiled and version < (2, 4) else None
+    return tomli if compiled and _version(tomli.__version__) < (2, 4) else None
 
 
 def parse_json(text: str, what: str, *, max_bytes: int = MAX_BYTES,

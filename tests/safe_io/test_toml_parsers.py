@@ -89,8 +89,8 @@ def test_a_large_scene_reads_the_same_and_goes_through_the_compiled_parser(monke
     text = _big_scene(400)
     assert len(text) >= read.COMPILED_TOML_MIN_CHARS
     calls = []
-    real = FAST.loads
-    monkeypatch.setattr(FAST, "loads", lambda t: calls.append(len(t)) or real(t))
+    real = read.fast_toml()
+    monkeypatch.setattr(read, "fast_toml", lambda: lambda t: calls.append(len(t)) or real(t))
     got = safe_io.parse_toml(text, "scene", max_bytes=len(text))
     assert calls == [len(text)]
     assert _canon(got) == _canon(tomllib.loads(text))
