@@ -121,7 +121,7 @@ def peak_rss(n: int, tmp: Path, python: str, cwd: Path) -> dict:
 
 #: Run in a fresh tracer process (``--stages``): CPU seconds of each stage of one render.
 _STAGES = """
-import json, sys, time
+import gc, json, sys, time
 clock = time.process_time
 t0 = clock()
 import importlib
@@ -132,13 +132,16 @@ from reference_tracer.world import World
 render = importlib.import_module("reference_tracer.render").render
 t1 = clock()
 text, source = S.scene_text(sys.argv[1])
+gc.disable()  # as load_scene, while the scene is parsed and validated
 t2 = clock()
 read.nesting_depth(text)
 t3 = clock()
 data = S.parse_toml(text, source)
 t4 = clock()
 scene = S.parse_scene(data, source)
+del data  # freed inside load_scene too
 t5 = clock()
+gc.enable()
 Integrator(scene, World)
 t6 = clock()
 render(scene, workers=1)

@@ -242,19 +242,17 @@ def _long_digit_run(text: str, limit: int) -> bool:
     """Whether ``text`` holds more than ``limit`` characters of ``[0-9_]`` in a row (a
     decimal integer of more than ``limit`` digits does; ``limit`` 0: no limit).
 
-    Any run of ``n = limit + 1`` characters covers two consecutive multiples of
-    ``n // 2``, so only the characters at those positions are looked at first, and the
-    text around a pair of them that are both such characters is then searched."""
+    Any run of ``n = limit + 1`` characters covers ``k = n // s`` consecutive multiples
+    of ``s = n // 16``, so the characters at those positions are looked at first, and
+    the text around ``k`` of them in a row that are all such characters is then searched."""
     if limit <= 0:
         return False
     n = limit + 1
-    step = n // 2
-    sample = text[::step]
-    digits = frozenset("0123456789_")
+    s = max(1, n // 16)
+    k = n // s
     run = re.compile(f"[0-9_]{{{n}}}")
-    return any(a in digits and b in digits
-               and run.search(text, max(0, j * step - n), (j + 1) * step + n)
-               for j, (a, b) in enumerate(zip(sample, sample[1:], strict=False)))
+    return any(run.search(text, max(0, m.start() * s - n), (m.end() - 1) * s + n)
+               for m in re.finditer(f"[0-9_]{{{k}}}", text[::s]))
 
 
 @functools.cache
