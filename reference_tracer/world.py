@@ -90,14 +90,9 @@ class World:
         block = scene.plain_spheres
         self.plain = (block if block is not None and dtype == np.float64
                       and block.matches(scene.objects) else None)
-        mats = list(map(attrgetter("material"), scene.objects))
-        k = len(mats)
-        # the materials' constants once per distinct material (in order of first use),
-        # then one row per object
-        ids = list(map(id, mats))
-        distinct = list(dict(zip(ids, mats, strict=True)).values())
-        slot = {id(m): j for j, m in enumerate(distinct)}
-        which = np.fromiter(map(slot.__getitem__, ids), dtype=np.int64, count=k)
+        k = len(scene.objects)
+        # the materials' constants once per distinct material, then one row per object
+        distinct, which = _distinct_materials(scene.objects)
 
         def col(attr, dt=dtype):
             return np.array([getattr(m, attr) for m in distinct], dtype=dt).reshape(-1)[which]
@@ -111,14 +106,8 @@ class World:
         # roots then run on the few that pass.
         spheres = bounding_spheres(self.shapes, self.plain)
         #: the factor the bounding spheres' radii are grown by
-        grow = self.bound_growth = 1 + max(1e-9, 64 * self.precision.eps)
-        self.bounds: list[tuple[np.ndarray, float] | None] = [
-            None if bs is None else (bs[0], bs[1] * grow) for bs in spheres]
-        if self.plain is not None:  # its rows were left None above: from its arrays
-            grown = zip(map(attrgetter("centre"), self.plain.shapes),
-                        (self.plain.radii * grow).tolist(), strict=True)
-            for i, b in zip(self.plain.index.tolist(), grown, strict=True):
-                self.bounds[i] = b
+        self.bound_growth = 1 + max(1e-9, 64 * self.precision.eps)
+        self.bounds: list[tuple[np.ndarray, float] | None] = self._grown(spheres)
         self.table = ObjectTable(
             color=rgb("color"), ka=col("ka"), kd=col("kd"), ks_color=rgb("specular"),
             n=col("n"), kr=col("kr"), kt=col("kt"), filter=rgb("filter"), ior=col("ior"),
@@ -144,6 +133,18 @@ class World:
                      else None)
         self.bvh = None if self.tree is None else self.tree.bvh
         self.shadow_culling = type(self).shadow_culling and self.bvh is None
+
+    def _grown(self, spheres: list) -> list[tuple[np.ndarray, float] | None]:
+        """The bounding spheres with their radii times :attr:`bound_growth` (the rows of
+        :attr:`plain`, None in ``spheres``, from its arrays)."""
+        grow = self.bound_growth
+        out = [None if bs is None else (bs[0], bs[1] * grow) for bs in spheres]
+        if self.plain is not None:
+            grown = zip(map(attrgetter("centre"), self.plain.shapes),
+                        (self.plain.radii * grow).tolist(), strict=True)
+            for i, b in zip(self.plain.index.tolist(), grown, strict=True):
+                out[i] = b
+        return out
 
     @classmethod
     def bvh_threshold(cls, scene: Scene) -> int:
@@ -416,6 +417,16 @@ class World:
     def _near(self, i: int, seg: ShadowSegments) -> np.ndarray | None:
         """:meth:`ShadowSegments.near` with object i's bounding-sphere test."""
         return seg.near(i, lambda o, d, t_max: self.candidates(i, o, d, t_max))
+
+
+def _distinct_materials(objects) -> tuple[list, np.ndarray]:
+    """The distinct materials of ``objects`` (in order of first use) and each object's
+    row among them."""
+    mats = list(map(attrgetter("material"), objects))
+    ids = list(map(id, mats))
+    distinct = list(dict(zip(ids, mats, strict=True)).values())
+    slot = {id(m): j for j, m in enumerate(distinct)}
+    return distinct, np.fromiter(map(slot.__getitem__, ids), dtype=np.int64, count=len(ids))
 
 
 def bounding_spheres(shapes: list[Shape], plain=None) -> list[tuple[np.ndarray, float] | None]:
