@@ -223,11 +223,7 @@ def _toml_loads(text: str) -> dict:
     error. Same grammar (TOML 1.0), so the same values; tests/safe_io/test_toml_parsers.py
     and test_toml_rs.py hold them to tomllib's outcome on the hostile corpus, on
     CPython's own tomllib corpus and on generated documents."""
-    # toml_rs skips a leading byte-order mark and reads integers of any length; tomllib
-    # refuses both (past sys.get_int_max_str_digits, its int() raises)
-    fast = (fast_toml() if len(text) >= COMPILED_TOML_MIN_CHARS
-            and not text.startswith("\ufeff")
-            and not _long_digit_run(text, sys.get_int_max_str_digits()) else None)
+    fast = _fast_parser(text) if len(text) >= COMPILED_TOML_MIN_CHARS else None
     if fast is not None:
         try:
             return fast(text)
@@ -236,6 +232,42 @@ def _toml_loads(text: str) -> dict:
         except BaseException:  # noqa: BLE001 - tomllib decides, and words, every failure
             pass  # (a Rust panic is a BaseException)
     return tomllib.loads(text)
+
+
+def _fast_parser(text: str):
+    """:func:`fast_toml`, or the compiled tomli for a text that toml_rs would read
+    otherwise than tomllib, or where its memory may run out:
+
+    * a leading byte-order mark (toml_rs skips it; tomllib refuses it);
+    * a decimal integer past ``sys.get_int_max_str_digits()`` digits (toml_rs reads it;
+      tomllib's ``int()`` raises);
+    * an address-space or data limit below what its parse may take (toml_rs's peak is
+      about 18 bytes per character, against 6 for tomli, and Rust ends the process when
+      an allocation fails, where Python raises MemoryError)."""
+    fast = fast_toml()
+    if getattr(fast, "func", None) is not _toml_rs_loads():
+        return fast
+    if (text.startswith("\ufeff") or _long_digit_run(text, sys.get_int_max_str_digits())
+            or not _memory_allows(RUST_TOML_BYTES_PER_CHAR * len(text))):
+        tomli = compiled_toml()
+        return None if tomli is None else tomli.loads
+    return fast
+
+
+#: Peak bytes per character of a toml_rs parse, with a margin (measured: 242 MiB for the
+#: 13 MB text of 100,000 objects, 33 MiB of it the interpreter's; tomli's 100 MiB).
+RUST_TOML_BYTES_PER_CHAR = 32
+
+
+def _memory_allows(need: int) -> bool:
+    """Whether the address-space and data limits leave ``need`` bytes beyond 1 GiB."""
+    import resource
+
+    for which in (resource.RLIMIT_AS, resource.RLIMIT_DATA):
+        soft = resource.getrlimit(which)[0]
+        if soft != resource.RLIM_INFINITY and soft < (1 << 30) + need:
+            return False
+    return True
 
 
 def _long_digit_run(text: str, limit: int) -> bool:
@@ -260,14 +292,21 @@ def fast_toml():
     """``loads(text)`` of the fastest installed parser of exactly tomllib's grammar, or
     None: toml_rs < 0.5 in its TOML 1.0 mode (its default is TOML 1.1, which accepts
     more), else the compiled tomli (:func:`compiled_toml`)."""
+    rs = _toml_rs_loads()
+    if rs is not None:
+        return functools.partial(rs, toml_version="1.0.0")
+    tomli = compiled_toml()
+    return None if tomli is None else tomli.loads
+
+
+@functools.cache
+def _toml_rs_loads():
+    """``toml_rs.loads`` when toml_rs < 0.5 is installed, else None."""
     try:
         import toml_rs
     except ImportError:
-        toml_rs = None
-    if toml_rs is not None and _version(toml_rs.__version__) < (0, 5):
-        return functools.partial(toml_rs.loads, toml_version="1.0.0")
-    tomli = compiled_toml()
-    return None if tomli is None else tomli.loads
+        return None
+    return toml_rs.loads if _version(toml_rs.__version__) < (0, 5) else None
 
 
 def _version(text: str) -> tuple[int, ...]:

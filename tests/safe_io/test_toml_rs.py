@@ -168,3 +168,26 @@ def test_a_failure_of_any_kind_goes_to_tomllib(monkeypatch):
     assert _canon(safe_io.parse_toml(text, "scene", max_bytes=len(text))) == \
         _canon(tomllib.loads(text))
     assert sys.exc_info() == (None, None, None)
+
+
+@pytest.mark.parametrize("case", ["plain", "bom", "digits", "address space", "data"])
+def test_which_parser_a_large_text_goes_to(monkeypatch, case):
+    import resource
+
+    text = _big_scene(400)
+    if case == "bom":
+        text = "\ufeff" + text
+    if case == "digits":
+        text += "\nzz = " + "7" * 4301 + "\n"
+    if case in ("address space", "data"):
+        limited = resource.RLIMIT_AS if case == "address space" else resource.RLIMIT_DATA
+        real = resource.getrlimit
+        small = (1 << 30) + read.RUST_TOML_BYTES_PER_CHAR * len(text) - 1
+        monkeypatch.setattr(resource, "getrlimit",
+                            lambda which: (small, small) if which == limited else real(which))
+    got = read._fast_parser(text)
+    if case == "plain":
+        assert got is read.fast_toml() and got.func is toml_rs.loads
+    else:
+        tomli = read.compiled_toml()
+        assert got == (None if tomli is None else tomli.loads)
