@@ -52,14 +52,22 @@ def _same(text: str) -> None:
 @given(scene_inputs())
 @pytest.mark.slow  # 400 fuzzer scene inputs through both parsers
 def test_same_outcome_on_the_fuzzers_scene_inputs(data):
+    text = fuzzer_text(data)
+    if text is not None:
+        _same(text)
+
+
+def fuzzer_text(data: str | bytes, encoding: str = "utf-8") -> str | None:
+    """The text a fuzzer scene input gives a parser, or None: refused before any parser
+    (not UTF-8, safe_io.read.decode; too large or too deep, the guard)."""
     raw = data.encode("utf-8", "surrogatepass") if isinstance(data, str) else data
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode(encoding)
     except UnicodeDecodeError:
-        return  # refused before any parser (safe_io.read.decode)
+        return None
     if len(text) > 1 << 20 or read.nesting_depth(text) > read.MAX_NESTING:
-        return  # refused by the guard before any parser
-    _same(text)
+        return None
+    return text
 
 
 @pytest.mark.parametrize("text", [

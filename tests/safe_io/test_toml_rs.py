@@ -23,7 +23,7 @@ from hypothesis import strategies as st
 import safe_io
 from safe_io import read
 from tests.hostile.strategies import scene_inputs
-from tests.safe_io.test_toml_parsers import _big_scene, _canon
+from tests.safe_io.test_toml_parsers import _big_scene, _canon, fuzzer_text
 
 toml_rs = pytest.importorskip("toml_rs")
 RS = functools.partial(toml_rs.loads, toml_version="1.0.0")
@@ -50,16 +50,9 @@ def test_it_is_the_parser_large_texts_go_to():
 @given(scene_inputs())
 @pytest.mark.slow  # 400 fuzzer scene inputs through both parsers
 def test_same_outcome_on_the_fuzzers_scene_inputs(data):
-    raw = data.encode("utf-8", "surrogatepass") if isinstance(data, str) else data
-    try:
-        text = raw.decode("utf-8-sig")  # as safe_io.read.decode
-    except UnicodeDecodeError:
-        return  # refused before any parser
-    if len(text) > 1 << 20 or read.nesting_depth(text) > read.MAX_NESTING:
-        return  # refused by the guard before any parser
-    if text.startswith("\ufeff"):
-        return  # a second byte-order mark: _toml_loads gives it to tomllib (below)
-    _same(text)
+    text = fuzzer_text(data, "utf-8-sig")  # as safe_io.read.decode
+    if text is not None and not text.startswith("\ufeff"):  # a second BOM: not toml_rs's
+        _same(text)
 
 
 #: CPython's tomllib test corpus (Lib/test/test_tomllib/data: valid and invalid texts).
