@@ -54,6 +54,12 @@ class PlainSpheres:
     materials, params : list
         Per row its material and its validated parameters (as the per-object path
         records them).
+
+    Notes
+    -----
+    The World reads the arrays instead of the spheres while :meth:`matches` holds; a
+    sphere's attributes are never reassigned after parsing (a change in place shows in
+    both, the arrays being the spheres' own memory).
     """
 
     index: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
