@@ -25,6 +25,7 @@ import json
 import os
 import re
 import stat
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -36,7 +37,7 @@ from .text import one_line, show
 #: Default caps: the largest file read, and the deepest nesting of ``[`` ``{``.
 MAX_BYTES = 1 << 20
 MAX_NESTING = 32
-#: Texts from this size on are parsed by the compiled tomli first (:func:`_toml_loads`);
+#: Texts from this size on are parsed by a compiled parser first (:func:`_toml_loads`);
 #: below it its import and call cost more than they save.
 COMPILED_TOML_MIN_CHARS = 16 << 10
 
@@ -131,10 +132,14 @@ _SKIPPED = re.compile("|".join((
     r'"(?:\\.|[^"\\\n])*"', r"'[^'\n]*'",  # one-line strings
     r"#[^\n]*",  # comments (TOML)
 )))
-#: Per byte: +1 for an opening bracket, -1 for a closing one, 0 for anything else.
-_STEP = np.zeros(256, dtype=np.int8)
-_STEP[[ord("["), ord("{")]] = 1
-_STEP[[ord("]"), ord("}")]] = -1
+#: Per byte, what the nesting scan sees: an opening bracket, a closing one, a character
+#: that starts a string or a comment, a line end; 0 for anything else.
+_OPEN, _CLOSE, _SKIP, _EOL = 1, 2, 3, 4
+_CLASS = np.zeros(256, dtype=np.int8)
+_CLASS[[ord("["), ord("{")]] = _OPEN
+_CLASS[[ord("]"), ord("}")]] = _CLOSE
+_CLASS[[ord('"'), ord("'"), ord("#")]] = _SKIP
+_CLASS[ord("\n")] = _EOL
 
 
 def nesting_depth(text: str) -> int:
@@ -147,15 +152,40 @@ def nesting_depth(text: str) -> int:
     closing bracket counts as none), and its highest point is, by the reflection
     formula, ``max_k (S_k - min(0, min_{j<=k} S_j))`` over the partial sums ``S`` --
     one numpy pass instead of a Python step per bracket.
+
+    The regular-expression pass is skipped when it could cut no bracket: without
+    multi-line strings everything it cuts lies within one line and starts with ``"``,
+    ``'`` or ``#``, so when no line holds both such a character and a bracket, the
+    brackets of the whole text are the ones it would leave (a scene file written by a
+    program has its strings and its brackets on separate lines).
     """
-    rest = _SKIPPED.sub("", text).encode("utf-8", "surrogatepass")
-    step = _STEP[np.frombuffer(rest, dtype=np.uint8)]
-    step = step[step != 0].astype(np.int64)
-    if not step.size:
+    events = _events(text)
+    if '"""' in text or "'''" in text or _brackets_share_a_line_with_a_skip(events):
+        events = _events(_SKIPPED.sub("", text))
+    events = events[events <= _CLOSE]
+    if not events.size:
         return 0
-    walk = np.cumsum(step)
+    walk = np.cumsum(np.where(events == _OPEN, 1, -1))
     walk -= np.minimum(np.minimum.accumulate(walk), 0)
     return max(int(walk.max()), 0)
+
+
+def _events(text: str) -> np.ndarray:
+    """The :data:`_CLASS` of each byte of ``text`` (UTF-8) that has one, in order."""
+    cls = _CLASS[np.frombuffer(text.encode("utf-8", "surrogatepass"), dtype=np.uint8)]
+    return cls[cls != 0]
+
+
+def _brackets_share_a_line_with_a_skip(events: np.ndarray) -> bool:
+    """Whether a line holds both a bracket and a character that starts a string or a
+    comment (``events``: :func:`_events` of the text)."""
+    line = np.cumsum(events == _EOL)
+    skip_lines = line[events == _SKIP]
+    if not skip_lines.size:
+        return False
+    marked = np.zeros(int(line[-1]) + 1, dtype=bool)
+    marked[skip_lines] = True
+    return bool(marked[line[events <= _CLOSE]].any())
 
 
 def _guard(text: str, what: str, max_bytes: int, max_nesting: int, error) -> None:
@@ -187,18 +217,100 @@ def parse_toml(text: str, what: str, *, max_bytes: int = MAX_BYTES,
 
 
 def _toml_loads(text: str) -> dict:
-    """``tomllib.loads(text)``, about twice as fast for a large text: the compiled tomli
-    parses it first, and anything it refuses (or fails on) is parsed again by tomllib,
-    which gives the result or the error. Same grammar (TOML 1.0, tomli < 2.4), so the
-    same values; tests/safe_io/test_toml_parsers.py holds both to the same outcome on
-    the hostile corpus and on generated documents."""
-    fast = compiled_toml() if len(text) >= COMPILED_TOML_MIN_CHARS else None
+    """``tomllib.loads(text)``, three to four times as fast for a large text: a compiled
+    parser of the same grammar (:func:`fast_toml`) parses it first, and anything it
+    refuses (or fails on) is parsed again by tomllib, which gives the result or the
+    error. Same grammar (TOML 1.0), so the same values; tests/safe_io/test_toml_parsers.py
+    and test_toml_rs.py hold them to tomllib's outcome on the hostile corpus, on
+    CPython's own tomllib corpus and on generated documents."""
+    fast = _fast_parser(text) if len(text) >= COMPILED_TOML_MIN_CHARS else None
     if fast is not None:
         try:
-            return fast.loads(text)
-        except Exception:  # noqa: BLE001 - tomllib decides, and words, every failure
-            pass
+            return fast(text)
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException:  # noqa: BLE001 - tomllib decides, and words, every failure
+            pass  # (a Rust panic is a BaseException)
     return tomllib.loads(text)
+
+
+def _fast_parser(text: str):
+    """:func:`fast_toml`, or the compiled tomli for a text that toml_rs would read
+    otherwise than tomllib, or where its memory may run out:
+
+    * a leading byte-order mark (toml_rs skips it; tomllib refuses it);
+    * a decimal integer past ``sys.get_int_max_str_digits()`` digits (toml_rs reads it;
+      tomllib's ``int()`` raises);
+    * an address-space or data limit below what its parse may take (toml_rs's peak is
+      about 18 bytes per character, against 6 for tomli, and Rust ends the process when
+      an allocation fails, where Python raises MemoryError)."""
+    fast = fast_toml()
+    if getattr(fast, "func", None) is not _toml_rs_loads():
+        return fast
+    if (text.startswith("\ufeff") or _long_digit_run(text, sys.get_int_max_str_digits())
+            or not _memory_allows(RUST_TOML_BYTES_PER_CHAR * len(text))):
+        tomli = compiled_toml()
+        return None if tomli is None else tomli.loads
+    return fast
+
+
+#: Peak bytes per character of a toml_rs parse, with a margin (measured: 242 MiB for the
+#: 13 MB text of 100,000 objects, 33 MiB of it the interpreter's; tomli's 100 MiB).
+RUST_TOML_BYTES_PER_CHAR = 32
+
+
+def _memory_allows(need: int) -> bool:
+    """Whether the address-space and data limits leave ``need`` bytes beyond 1 GiB."""
+    import resource
+
+    for which in (resource.RLIMIT_AS, resource.RLIMIT_DATA):
+        soft = resource.getrlimit(which)[0]
+        if soft != resource.RLIM_INFINITY and soft < (1 << 30) + need:
+            return False
+    return True
+
+
+def _long_digit_run(text: str, limit: int) -> bool:
+    """Whether ``text`` holds more than ``limit`` characters of ``[0-9_]`` in a row (a
+    decimal integer of more than ``limit`` digits does; ``limit`` 0: no limit).
+
+    Any run of ``n = limit + 1`` characters covers ``k = n // s`` consecutive multiples
+    of ``s = n // 16``, so the characters at those positions are looked at first, and
+    the text around ``k`` of them in a row that are all such characters is then searched."""
+    if limit <= 0:
+        return False
+    n = limit + 1
+    s = max(1, n // 16)
+    k = n // s
+    run = re.compile(f"[0-9_]{{{n}}}")
+    return any(run.search(text, max(0, m.start() * s - n), (m.end() - 1) * s + n)
+               for m in re.finditer(f"[0-9_]{{{k}}}", text[::s]))
+
+
+@functools.cache
+def fast_toml():
+    """``loads(text)`` of the fastest installed parser of exactly tomllib's grammar, or
+    None: toml_rs < 0.5 in its TOML 1.0 mode (its default is TOML 1.1, which accepts
+    more), else the compiled tomli (:func:`compiled_toml`)."""
+    rs = _toml_rs_loads()
+    if rs is not None:
+        return functools.partial(rs, toml_version="1.0.0")
+    tomli = compiled_toml()
+    return None if tomli is None else tomli.loads
+
+
+@functools.cache
+def _toml_rs_loads():
+    """``toml_rs.loads`` when toml_rs < 0.5 is installed, else None."""
+    try:
+        import toml_rs
+    except ImportError:
+        return None
+    return toml_rs.loads if _version(toml_rs.__version__) < (0, 5) else None
+
+
+def _version(text: str) -> tuple[int, ...]:
+    return tuple(int(x) for x in re.findall(r"\d+", text)[:2])
 
 
 @functools.cache
@@ -210,9 +322,8 @@ def compiled_toml():
         import tomli
     except ImportError:
         return None
-    version = tuple(int(x) for x in re.findall(r"\d+", tomli.__version__)[:2])
     compiled = not tomli.__file__.endswith(".py")
-    return tomli if compiled and version < (2, 4) else None
+    return tomli if compiled and _version(tomli.__version__) < (2, 4) else None
 
 
 def parse_json(text: str, what: str, *, max_bytes: int = MAX_BYTES,

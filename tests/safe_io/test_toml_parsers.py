@@ -52,14 +52,22 @@ def _same(text: str) -> None:
 @given(scene_inputs())
 @pytest.mark.slow  # 400 fuzzer scene inputs through both parsers
 def test_same_outcome_on_the_fuzzers_scene_inputs(data):
+    text = fuzzer_text(data)
+    if text is not None:
+        _same(text)
+
+
+def fuzzer_text(data: str | bytes, encoding: str = "utf-8") -> str | None:
+    """The text a fuzzer scene input gives a parser, or None: refused before any parser
+    (not UTF-8, safe_io.read.decode; too large or too deep, the guard)."""
     raw = data.encode("utf-8", "surrogatepass") if isinstance(data, str) else data
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode(encoding)
     except UnicodeDecodeError:
-        return  # refused before any parser (safe_io.read.decode)
+        return None
     if len(text) > 1 << 20 or read.nesting_depth(text) > read.MAX_NESTING:
-        return  # refused by the guard before any parser
-    _same(text)
+        return None
+    return text
 
 
 @pytest.mark.parametrize("text", [
@@ -89,8 +97,8 @@ def test_a_large_scene_reads_the_same_and_goes_through_the_compiled_parser(monke
     text = _big_scene(400)
     assert len(text) >= read.COMPILED_TOML_MIN_CHARS
     calls = []
-    real = FAST.loads
-    monkeypatch.setattr(FAST, "loads", lambda t: calls.append(len(t)) or real(t))
+    real = read.fast_toml()
+    monkeypatch.setattr(read, "fast_toml", lambda: lambda t: calls.append(len(t)) or real(t))
     got = safe_io.parse_toml(text, "scene", max_bytes=len(text))
     assert calls == [len(text)]
     assert _canon(got) == _canon(tomllib.loads(text))
