@@ -21,7 +21,9 @@ in place and cannot sample by file. This engine:
   twice) and mutants whose mutated source is identical to an earlier one's (or to the
   original) are dropped;
 * **stratified sampling**: ``--max N`` draws from every file in proportion to its number
-  of points (largest remainders), seeded;
+  of points (largest remainders), seeded, each file from its own stream (seed and path),
+  so editing one file re-draws only that file's mutants (``--shared-stream``: the
+  earlier sampler, one stream for all files);
 * each mutant is one change written into a temporary copy of the package put first on
   ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never modified), and
   judged by one fresh killer process: killed when it exits non-zero (a failing or erroring
@@ -568,11 +570,18 @@ def _is_check(failing: list[str]) -> bool:
 
 
 def stratified_sample(mutants: list[Mutant], count: int, seed: int,
-                      package: Path = PACKAGE, minimum: int = 0) -> list[Mutant]:
+                      package: Path = PACKAGE, minimum: int = 0,
+                      per_file: bool = False) -> list[Mutant]:
     """``count`` distinct mutants drawn from every file in proportion to its points
     (largest remainders; ``minimum`` of each file first, as far as it has them and
     ``count`` allows), each file's share drawn at random with ``seed`` (a duplicate or
-    no-op draw is replaced by the file's next draw); sorted by id."""
+    no-op draw is replaced by the file's next draw); sorted by id.
+
+    With ``per_file`` each file is drawn from its own stream, seeded by ``seed`` and the
+    file's path (:func:`_file_order`), so a change of one file's points re-draws only
+    that file (another file keeps its mutants, by key, unless its share moves, and then
+    it gains or loses its last draws only). Without it, one stream is shared by the
+    files in order (the sample of ``mutation_render.py`` and of the earlier runs)."""
     by_file: dict[str, list[Mutant]] = {}
     for m in mutants:
         by_file.setdefault(m.file, []).append(m)
@@ -588,13 +597,21 @@ def stratified_sample(mutants: list[Mutant], count: int, seed: int,
     rng = random.Random(seed)
     out = []
     for f, ms in by_file.items():
-        order = rng.sample(ms, len(ms))
+        order = _file_order(ms, seed, f) if per_file else rng.sample(ms, len(ms))
         kept: list[Mutant] = []
         while len(kept) < share[f] and order:
             take, order = order[:share[f] - len(kept)], order[share[f] - len(kept):]
             kept, _ = distinct(kept + take, package)
         out += kept
     return sorted(out, key=lambda m: m.id)
+
+
+def _file_order(ms: list[Mutant], seed: int, file: str) -> list[Mutant]:
+    """The points of one file in the random order of its own stream, seeded by ``seed``
+    and ``file`` (a string seed is hashed by SHA-512: the same on every run and machine),
+    and independent of the ids, which shift when an earlier file's points change: the
+    points are ordered by their stable key before the shuffle."""
+    return random.Random(f"{seed}:{file}").sample(sorted(ms, key=Mutant.key), len(ms))
 
 
 def score(results: list[dict]) -> dict:
@@ -757,6 +774,10 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--checks", metavar="NAMES",
                     help="a killer of only these checks (comma-separated, as --only takes "
                          "them): the delta run of checks added since a whole run")
+    ap.add_argument("--shared-stream", action="store_true",
+                    help="draw the files from one shared random stream in file order (the "
+                         "sampler of the runs before 2026-12-24: a change of one file's "
+                         "points re-draws every later file); default: a stream per file")
     ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
                     help="print the score of runs combined (a mutant killed by any is "
                          "killed) and exit; with --json, write the combined rows")
@@ -777,7 +798,8 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
             return 2
         chosen = [m for m in mutants if m.id in want]
     else:
-        chosen = stratified_sample(mutants, args.max, args.seed, profile.package)
+        chosen = stratified_sample(mutants, args.max, args.seed, profile.package,
+                                   per_file=not args.shared_stream)
     if args.list:
         print_list(chosen, len(mutants))
         return 0
