@@ -203,7 +203,11 @@ def _largest_resolvent_root(r2, r1, r0):
     theta = np.arccos(np.clip(cos3, -1.0, 1.0))
     u_three = 2.0 * m * np.cos(theta / 3.0)
     phi = np.where(one, u_one, u_three) - shift
-    # Newton polish on the unshifted cubic, each step kept only if it lowers |R|
+    return _resolvent_newton(phi, r2, r1, r0)
+
+
+def _resolvent_newton(phi, r2, r1, r0):
+    """Two Newton steps on ``φ³ + r2 φ² + r1 φ + r0``, each kept only if it lowers |R|."""
     for _ in range(2):
         f = ((phi + r2) * phi + r1) * phi + r0
         df = (3.0 * phi + 2.0 * r2) * phi + r1
@@ -215,30 +219,104 @@ def _largest_resolvent_root(r2, r1, r0):
     return phi
 
 
-#: Backward error above which the Ferrari factorisation is abandoned for the
-#: companion-matrix eigenvalues (converged factorisations reach ~1e-16), in float64;
-#: in another precision it is scaled by that precision's eps.
-_FACTOR_TOL = 1e-12
+def _other_resolvent_roots(r2, r1, r0) -> np.ndarray:
+    """The two smaller roots ``(2, N)`` of ``φ³ + r2 φ² + r1 φ + r0`` where all three are
+    real (Viète: ``2m cos((θ ∓ 2π)/3)``, Press et al., *Numerical Recipes* §5.6), polished
+    as the largest; NaN where only one root is real."""
+    shift = r2 / 3.0
+    p = r1 - r2 * shift
+    q = r0 - shift * (r1 - 2.0 * shift * shift)
+    half_q = 0.5 * q
+    m = np.sqrt(np.maximum(-p / 3.0, 0.0))
+    three = (half_q * half_q + (p / 3.0) ** 3 <= 0.0) & (m > 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cos3 = -half_q / np.where(three, m * m * m, 1.0)
+    theta = np.arccos(np.clip(cos3, -1.0, 1.0))
+    out = [np.where(three, 2.0 * m * np.cos((theta + k * np.pi) / 3.0) - shift, np.nan)
+           for k in (2.0, -2.0)]
+    return np.stack([_resolvent_newton(x, r2, r1, r0) for x in out])
+
+
+#: Backward error, in units of the precision's eps, above which a Ferrari factorisation
+#: is not converged: its roots are then roots of coefficients more than ``16u`` away,
+#: outside the ``32u`` backward radius a root of the given coefficients may move by. The
+#: other pairings of the roots are tried, then the companion-matrix eigenvalues (a loose
+#: 1e-12, ~4500u, let clustered roots through with spurious or dropped members).
+_FACTOR_ULPS = 8.0
 
 
 def _factor_tol(x: np.ndarray) -> float:
-    return _FACTOR_TOL * (precision.of(x).eps / precision.FLOAT64.eps)
+    return _FACTOR_ULPS * precision.of(x).eps
 
 
-def _real_tol(x: np.ndarray) -> float:
-    """A companion eigenvalue counts as real when ``|Im| ≤ 16√ε`` (roots scaled to
-    ≤ 2): a real double root splits into a pair with ``|Im| ~ √ε`` under a backward
-    perturbation of size ε."""
-    return 16.0 * float(np.sqrt(precision.of(x).eps))
+def _companion_roots(a, b, c, d) -> tuple[np.ndarray, np.ndarray]:
+    """Real roots ``(4, M)`` of monic ``y⁴+ay³+by²+cy+d`` from companion eigenvalues, and
+    the real parts of the complex ones (NaN where real).
 
-
-def _companion_roots(a, b, c, d) -> np.ndarray:
-    """Real roots ``(4, M)`` of monic ``y⁴+ay³+by²+cy+d`` from companion eigenvalues."""
+    An eigenvalue is real when LAPACK's real Schur form gives it a 1×1 block (imaginary
+    part exactly 0); whether a complex pair is a real double root is decided by the
+    backward error of its real part (:func:`_near_root`), not by the size of its
+    imaginary part (``16√ε`` counted a float32 pair 0.0064 off the axis as real)."""
     m = np.zeros((a.size, 4, 4), dtype=a.dtype)
     m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
     m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
     lam = np.linalg.eigvals(m).T
-    return np.where(np.abs(lam.imag) <= _real_tol(a), lam.real, np.inf)
+    real = lam.imag == 0.0
+    return np.where(real, lam.real, np.inf), np.where(real, np.nan, lam.real)
+
+
+#: Componentwise backward error, in units of eps, below which a point is a root:
+#: ``|p(x)| ≤ _ROOT_ULPS·eps·Σ|a_k||x|^k``. Horner's rounding adds at most ``4·eps·Σ``
+#: (``γ₈``), so a point passing is a root of coefficients within ``12·eps = 24u`` of the
+#: given ones.
+_ROOT_ULPS = 8.0
+
+
+def _near_root(x, a, b, c, d) -> np.ndarray:
+    """Where ``x`` (NaN: no candidate) is a root of the monic quartic within
+    ``_ROOT_ULPS`` of componentwise backward error."""
+    x0 = np.where(np.isfinite(x), x, 0.0)
+    p, _ = _horner4(x0, a, b, c, d)
+    ax = np.abs(x0)
+    size = (((ax + np.abs(a)) * ax + np.abs(b)) * ax + np.abs(c)) * ax + np.abs(d)
+    return np.isfinite(x) & (np.abs(p) <= _ROOT_ULPS * precision.of(x0).eps * size)
+
+
+def _ferrari(a, b, cc, d, phi):
+    """The factorisation ``(y²+al1 y+be1)(y²+al2 y+be2)`` from the resolvent root ``φ``
+    (the better of the two ways to get ``(g, h)``, two Newton steps) and its backward
+    error."""
+    d2 = np.maximum(0.25 * a * a - b + phi, 0.0)
+    d1 = 0.5 * a * phi - cc
+    d0 = np.maximum(0.25 * phi * phi - d, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g_a = np.sqrt(d2)
+        h_a = np.where(g_a > 0.0, d1 / (2.0 * np.where(g_a > 0.0, g_a, 1.0)), np.sqrt(d0))
+        h_b = np.copysign(np.sqrt(d0), d1)
+        g_b = np.where(h_b != 0.0, d1 / (2.0 * np.where(h_b != 0.0, h_b, 1.0)), np.sqrt(d2))
+    fac = []
+    for g, h in ((g_a, h_a), (g_b, h_b)):
+        al1, al2 = 0.5 * a - g, 0.5 * a + g
+        be1, be2 = 0.5 * phi - h, 0.5 * phi + h
+        # the smaller β from the product be1·be2 = d (no cancellation)
+        small1 = np.abs(be1) < np.abs(be2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            be1 = np.where(small1 & (be2 != 0.0), d / np.where(be2 != 0.0, be2, 1.0), be1)
+            be2 = np.where(~small1 & (be1 != 0.0), d / np.where(be1 != 0.0, be1, 1.0), be2)
+        f = (al1, be1, al2, be2)
+        fac.append((f, _factor_error(a, b, cc, d, *f)))
+    (fa, ea), (fb, eb) = fac
+    use_b = eb < ea
+    f = tuple(np.where(use_b, x, y) for x, y in zip(fb, fa, strict=True))
+    err = np.where(use_b, eb, ea)
+    for _ in range(2):
+        with np.errstate(over="ignore", invalid="ignore"):
+            f_new = _newton_factor(a, b, cc, d, *f)
+            err_new = _factor_error(a, b, cc, d, *f_new)
+        better = err_new < err
+        f = tuple(np.where(better, x, y) for x, y in zip(f_new, f, strict=True))
+        err = np.where(better, err_new, err)
+    return f, err
 
 
 def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
@@ -276,14 +354,24 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
        kept, then refined by two Newton steps on the factorisation equations
        (Strobach 2010, *J. Comput. Appl. Math.* 234), accepted only where they lower
        the backward error;
-    4. each quadratic factor is solved in the stable form; a factor whose discriminant
+    4. where that backward error is above ``_FACTOR_ULPS·eps`` the other real roots
+       of the resolvent (the other pairings of the four roots) are tried the same way
+       and the best factorisation kept: a double root of the quartic beside a root of
+       another magnitude makes the largest resolvent root a double one, whose pairing
+       puts the two copies in different factors;
+    5. each quadratic factor is solved in the stable form; a factor whose discriminant
        is negative by less than its rounding error (``_TANGENT_ULPS``) or than
        ``pair_tol²`` is a double root, so tangent rays are not lost;
-    5. where the factorisation's backward error stays above ``_FACTOR_TOL`` (clustered
-       roots, whose resolvent cubic is itself ill-conditioned) the companion-matrix
-       eigenvalues are used instead, on that subset only;
-    6. one Newton step on the scaled quartic polishes each root (kept where it lowers
-       ``|p|``).
+    6. where the backward error still exceeds ``_FACTOR_ULPS·eps`` (a near-triple
+       cluster, which every pairing splits) the companion-matrix eigenvalues are used
+       instead, on that subset only;
+    7. a complex pair ``x ± iy`` (of a factor or of the eigenvalues) whose real part is
+       a root within ``_ROOT_ULPS·eps`` of componentwise backward error is reported as
+       the double real root ``x``: a real double root next to a third root comes back
+       as such a pair, since the factors (or eigenvalues) move by ``ε^(1/3)``;
+    8. one Newton step on the scaled quartic polishes each other root (kept where it
+       lowers ``|p|``; a double root of step 7 is left where it is, Newton from it
+       may jump to the neighbouring simple root).
 
     A close pair of roots is resolved when its separation exceeds about
     ``√(ε)·|root scale|``; closer pairs may come back as one root reported twice.
@@ -314,41 +402,28 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
 
     # resolvent cubic, its largest root, and the two candidate (g, h)
     phi = _largest_resolvent_root(-b, a * cc - 4.0 * d, -(a * a * d - 4.0 * b * d + cc * cc))
-    d2 = np.maximum(0.25 * a * a - b + phi, 0.0)
-    d1 = 0.5 * a * phi - cc
-    d0 = np.maximum(0.25 * phi * phi - d, 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        g_a = np.sqrt(d2)
-        h_a = np.where(g_a > 0.0, d1 / (2.0 * np.where(g_a > 0.0, g_a, 1.0)), np.sqrt(d0))
-        h_b = np.copysign(np.sqrt(d0), d1)
-        g_b = np.where(h_b != 0.0, d1 / (2.0 * np.where(h_b != 0.0, h_b, 1.0)), np.sqrt(d2))
-    fac = []
-    for g, h in ((g_a, h_a), (g_b, h_b)):
-        al1, al2 = 0.5 * a - g, 0.5 * a + g
-        be1, be2 = 0.5 * phi - h, 0.5 * phi + h
-        # the smaller β from the product be1·be2 = d (no cancellation)
-        small1 = np.abs(be1) < np.abs(be2)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            be1 = np.where(small1 & (be2 != 0.0), d / np.where(be2 != 0.0, be2, 1.0), be1)
-            be2 = np.where(~small1 & (be1 != 0.0), d / np.where(be1 != 0.0, be1, 1.0), be2)
-        f = (al1, be1, al2, be2)
-        fac.append((f, _factor_error(a, b, cc, d, *f)))
-    (fa, ea), (fb, eb) = fac
-    use_b = eb < ea
-    f = tuple(np.where(use_b, x, y) for x, y in zip(fb, fa, strict=True))
-    err = np.where(use_b, eb, ea)
-    for _ in range(2):
-        with np.errstate(over="ignore", invalid="ignore"):
-            f_new = _newton_factor(a, b, cc, d, *f)
-            err_new = _factor_error(a, b, cc, d, *f_new)
-        better = err_new < err
-        f = tuple(np.where(better, x, y) for x, y in zip(f_new, f, strict=True))
-        err = np.where(better, err_new, err)
+    f, err = _ferrari(a, b, cc, d, phi)
+    # a factorisation that did not converge: the other pairings of the roots (the other
+    # real roots of the resolvent; the largest pairs a double root's two copies apart
+    # when it is itself a double root of the resolvent), the best one kept
+    redo = np.flatnonzero(~(err <= _factor_tol(err)) & valid)
+    if redo.size:
+        sub = tuple(x[redo] for x in (a, b, cc, d))
+        ar, br, cr, dr = sub
+        for phi_k in _other_resolvent_roots(-br, ar * cr - 4.0 * dr,
+                                            -(ar * ar * dr - 4.0 * br * dr + cr * cr)):
+            with np.errstate(invalid="ignore"):
+                f_k, err_k = _ferrari(*sub, phi_k)
+            better = err_k < err[redo]
+            for x, xk in zip(f, f_k, strict=True):  # fresh arrays of _ferrari's np.where
+                x[redo] = np.where(better, xk, x[redo])
+            err[redo] = np.where(better, err_k, err[redo])
     al1, be1, al2, be2 = f
 
-    # the two quadratic factors, tangent-tolerant
+    # the two quadratic factors, tangent-tolerant; the real part of a complex pair is
+    # kept aside (a root of a quartic within the backward error may be there)
     pair_scaled = np.ldexp(np.asarray(pair_tol, dtype=a.dtype), -expo)
-    ys = []
+    ys, xs = [], []
     for al, be in ((al1, be1), (al2, be2)):
         bh = 0.5 * al
         disc = difference_of_products(bh, bh, be, np.ones_like(be))
@@ -356,13 +431,20 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
         tol = np.maximum(tol, pair_scaled * pair_scaled)
         disc = np.where((disc < 0.0) & (disc >= -tol), 0.0, disc)
         ys.append(quadratic_half_b(bh, be, disc))
+        xs += [np.where(disc < 0.0, -bh, np.nan)] * 2
     y = np.concatenate(ys, axis=0)
+    x_pair = np.stack(xs)
 
     # rare clustered-root cases where the factorisation did not converge: companion
     # eigenvalues (backward stable; Edelman & Murakami 1995) on that subset only
     hard = np.flatnonzero((~(err <= _factor_tol(err))) & valid)
     if hard.size:
-        y[:, hard] = _companion_roots(a[hard], b[hard], cc[hard], d[hard])
+        y[:, hard], x_pair[:, hard] = _companion_roots(a[hard], b[hard], cc[hard], d[hard])
+
+    # a complex pair x ± iy whose real part is a root of a quartic within the backward
+    # error (|p(x)| ≤ _ROOT_ULPS·eps·Σ|a_k||x|^k) is a real double root
+    paired = _near_root(x_pair, a, b, cc, d)
+    y = np.where(paired, x_pair, y)
 
     # one Newton step on the scaled quartic, kept where it lowers |p|
     real = np.isfinite(y)
@@ -371,6 +453,6 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         y1 = y0 - np.where(dp0 != 0.0, p0 / np.where(dp0 != 0.0, dp0, 1.0), 0.0)
         p1, _ = _horner4(y1, a, b, cc, d)
-        y0 = np.where(np.isfinite(p1) & (np.abs(p1) < np.abs(p0)), y1, y0)
+        y0 = np.where(np.isfinite(p1) & (np.abs(p1) < np.abs(p0)) & ~paired, y1, y0)
     t = np.where(real & valid, np.ldexp(y0, expo), np.inf)
     return np.sort(t, axis=0)

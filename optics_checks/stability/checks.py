@@ -10,7 +10,9 @@ where either answer is legitimate, ``n/a`` where the inputs do not exist in the 
 from __future__ import annotations
 
 import functools
+import itertools
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import mpmath
@@ -95,19 +97,26 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     if clusters is None:
         clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
     reported = sorted(float(x) for x in got if np.isfinite(x))
-    used = [0] * len(clusters)
-    worst, wbound, note = 0.0, 1.0, ""
-    ratio = 0.0
+    # each report goes to the nearest real cluster whose radius holds it
+    near = []
     for x in reported:
-        best, bi = math.inf, -1
-        for i, cl in enumerate(clusters):
-            dist = abs(mpf(x) - mpmath.re(cl["centre"]))
-            if cl["real"] and dist <= cl["radius"] and dist / cl["radius"] < best:
-                best, bi = float(dist / cl["radius"]), i
-        if bi < 0:
+        reach = sorted((float(abs(mpf(x) - mpmath.re(cl["centre"])) / cl["radius"]), i)
+                       for i, cl in enumerate(clusters)
+                       if cl["real"] and abs(mpf(x) - mpmath.re(cl["centre"])) <= cl["radius"])
+        if not reach:
             return _record(case, math.inf, 0.0, s.u, note=f"spurious real root {x!r}",
                            reported=reported)
-        used[bi] += 1
+        near.append([i for _, i in reach])
+    assign = [r[0] for r in near]
+    if _count_fault(clusters, assign) is not None:
+        # a report inside two clusters' radii may belong to either: the judge looks for
+        # any assignment that keeps every count rule before it calls one broken
+        assign = next((list(a) for a in itertools.product(*near)
+                       if _count_fault(clusters, a) is None), assign)
+    used = [assign.count(i) for i in range(len(clusters))]
+    worst, wbound, note = 0.0, 1.0, ""
+    ratio = 0.0
+    for x, bi in zip(reported, assign, strict=True):
         cl = clusters[bi]
         c_abs = abs(mpmath.re(cl["centre"]))
         err = float(abs(mpf(x) - mpmath.re(cl["centre"])) / (c_abs if c_abs else 1))
@@ -132,6 +141,17 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
                 "cluster with no exactly real root)")
     return _record(case, worst, wbound, s.u, note=note, reported=reported,
                    unit="relative")
+
+
+def _count_fault(clusters: list[dict], assign: Sequence[int]) -> str | None:
+    """What count rule ``assign`` (cluster index per reported root) breaks, or None."""
+    for i, cl in enumerate(clusters):
+        k = sum(a == i for a in assign)
+        if cl["real"] and k == 0 and (cl["m"] == 1 or cl["exact_real"]):
+            return "missing"
+        if k > cl["m"]:
+            return "often"
+    return None
 
 
 def _ascending(case: Case, s: Subject, got: np.ndarray, rec: dict) -> dict:

@@ -1,0 +1,97 @@
+"""The quartic on clustered roots, judged by the stability checks' rule against mpmath.
+
+Three families the earlier solver failed (found by ``roots_quartic_corpus``'s rule on
+1,200 near-triple and 1,500 random quartics): a double root beside a third root at a
+relative gap 1e-8..1e-2 (dropped: its factor's discriminant came out negative beyond the
+tangent band), a near-triple cluster (a spurious root outside the cluster's radius: the
+factorisation was kept at a backward error of ~600u), and a small double root beside
+roots 1e3..1e5 times larger (spurious: the largest resolvent root is then itself double
+and pairs the two copies apart). Each reported root must lie within the 32u backward
+radius of a cluster of the exact roots, and every real root must be reported.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from mpmath import mp
+
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.protocol import Subject
+from optics_checks.stability import oracle as O
+from optics_checks.stability.catalogue import Case
+from optics_checks.stability.checks import C_POLY, _poly_record
+from reference_tracer.roots import quartic
+
+SUBJECT = Subject(ReferenceAdapter())
+
+
+def _judge(coeffs) -> dict:
+    coeffs = np.asarray(coeffs, dtype=np.float64)
+    got = quartic(tuple(np.array([c]) for c in coeffs))[:, 0]
+    with mp.workdps(O.DIGITS):
+        clusters = O.root_clusters(tuple(map(float, coeffs)), SUBJECT.u, C_POLY)
+    return _poly_record(Case("t", "quartic", "", "", "", "", {}), SUBJECT, coeffs, got,
+                        clusters)
+
+
+#: Rows of each family that the earlier solver failed (coefficients, highest first).
+FAILED_BEFORE = {
+    # roots -0.02967 (double), -0.02939, 0.0495: the double root was dropped
+    "double-beside-simple": [1.0, 0.03925574087520848, -0.001764908494738618,
+                             -0.00010392625453135996, -1.279459602331987e-06],
+    # roots -27.86, -0.0116602 (double), -0.0116586: the double root was dropped
+    "double-beside-simple-2": [1.0, 27.899406894926695, 0.9750806387874619,
+                               0.011365979637198122, 4.416848519297581e-05],
+    # a triple cluster at 9.4026 (radius 9.6e-4) and 9.93: a root 1.6 radii out
+    "near-triple": [1.0, -38.13569651468774, 545.270850593965, -3464.4175701487766,
+                    8252.80255488092],
+    "near-triple-2": [1.0, -101.89885312629661, 3890.948062206273, -65982.23085253683,
+                      419255.34408144985],
+    # a double root -0.0235 beside -256 and 36.7: a spurious root beside it
+    "small-double-beside-large": [1.0, 219.3151841884616, -9379.286304412271,
+                                  -441.39263882970766, -5.1901713061644905],
+    "small-double-beside-large-2": [1.0, -497.83685450836623, -15815.65086500555,
+                                    -190.4570530661635, -0.5734946890745007],
+}
+
+
+@pytest.mark.parametrize("name", sorted(FAILED_BEFORE))
+def test_rows_the_earlier_solver_failed(name):
+    rec = _judge(FAILED_BEFORE[name])
+    assert rec["status"] == "passed", rec
+
+
+def _signed(mag, sign):
+    return mag if sign else -mag
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.floats(-2, 2), st.booleans(), st.floats(-8, -2), st.floats(-8, -2),
+       st.booleans(), st.booleans(), st.floats(-2, 2), st.booleans(), st.sampled_from(
+           ["spread", "double+simple", "symmetric"]))
+def test_near_triple_clusters_keep_every_real_root(lr, sr, l1, l2, s1, s2, ls, ss, kind):
+    r = _signed(10.0 ** lr, sr)
+    d1, d2 = _signed(10.0 ** l1, s1), _signed(10.0 ** l2, s2)
+    far = _signed(10.0 ** ls, ss)
+    roots = {"spread": [r, r * (1 + d1), r * (1 + d2), far],
+             "double+simple": [r, r, r * (1 + d1), far],
+             "symmetric": [r, r * (1 + d1), r * (1 - d1), far]}[kind]
+    rec = _judge(np.poly(roots))
+    assert rec["status"] == "passed", (roots, rec)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.floats(-3, -1), st.booleans(), st.floats(3, 5), st.floats(3, 5),
+       st.booleans(), st.booleans(), st.sampled_from(["double", "near-double", "pair"]),
+       st.floats(-12, -4))
+def test_a_small_cluster_beside_roots_1e3_to_1e5_larger(lc, sc, l3, l4, s3, s4, kind, lg):
+    c = _signed(10.0 ** lc, sc)
+    big = [_signed(abs(c) * 10.0 ** l3, s3), _signed(abs(c) * 10.0 ** l4, s4)]
+    if kind == "pair":  # the large roots a complex pair
+        big = [complex(big[0], big[1]), complex(big[0], -big[1])]
+    second = c if kind != "near-double" else c * (1 + 10.0 ** lg)
+    rec = _judge(np.real(np.poly([c, second, *big])))
+    assert rec["status"] == "passed", (c, second, big, rec)
