@@ -938,3 +938,48 @@ PreviewGamma22 = _encoding_control(
 ENCODING_NEGATIVE_CONTROLS = (PngSrgbCurve, PngTruncated, PngHueClip, PngWrapped, PngBgr,
                               PngRowsFlipped, Png8Bit, PngUntagged, PreviewLinear,
                               PreviewGamma22)
+
+
+# Quartic controls: the reference's solver with one of the tolerances it had before
+# 2026-12-24, the two defects the clustered rows of ``roots_quartic_corpus`` were added for.
+
+class _QuarticTolerance(ReferenceAdapter):
+    """The reference quartic with module tolerances replaced for the call (``patch``)."""
+
+    patch: dict[str, float] = {}
+
+    def solve_quartic(self, coeffs):
+        roots = self._roots
+        saved = {k: getattr(roots, k) for k in self.patch}
+        try:
+            for k, v in self.patch.items():
+                setattr(roots, k, v)
+            return super().solve_quartic(coeffs)
+        finally:
+            for k, v in saved.items():
+                setattr(roots, k, v)
+
+
+class QuarticTrustsLooseFactors(_QuarticTolerance):
+    """Keeps a Ferrari factorisation up to a backward error of 1e-12 (≈ 4500u, the earlier
+    tolerance) before it tries other pairings or the companion eigenvalues: at a
+    near-triple cluster, or a small double root beside roots 10³–10⁵ times larger, a root
+    comes back outside the cluster's 32u backward radius (spurious)."""
+
+    name = "control: quartic trusts factorisations to 1e-12"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    patch = {"_FACTOR_ULPS": 1e-12 / float(np.finfo(np.float64).eps)}
+
+
+class QuarticDropsNearRealPairs(_QuarticTolerance):
+    """Reports a quadratic factor (or eigenvalue pair) with a negative discriminant beyond
+    the tangent band as complex, however small the backward error of its real part: a
+    double root beside a simple one 10⁻⁸..10⁻² away is dropped."""
+
+    name = "control: quartic drops near-real pairs"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    patch = {"_ROOT_ULPS": 0.0}
+
+
+#: The quartic-tolerance controls, for parametrised tests.
+QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)

@@ -249,19 +249,20 @@ def _factor_tol(x: np.ndarray) -> float:
     return _FACTOR_ULPS * precision.of(x).eps
 
 
-def _companion_roots(a, b, c, d) -> tuple[np.ndarray, np.ndarray]:
+def _companion_roots(a, b, c, d, pair) -> tuple[np.ndarray, np.ndarray]:
     """Real roots ``(4, M)`` of monic ``y⁴+ay³+by²+cy+d`` from companion eigenvalues, and
     the real parts of the complex ones (NaN where real).
 
     An eigenvalue is real when LAPACK's real Schur form gives it a 1×1 block (imaginary
-    part exactly 0); whether a complex pair is a real double root is decided by the
+    part exactly 0) or its imaginary part is within the caller's ``pair`` tolerance
+    (scaled); whether another complex pair is a real double root is decided by the
     backward error of its real part (:func:`_near_root`), not by the size of its
     imaginary part (``16√ε`` counted a float32 pair 0.0064 off the axis as real)."""
     m = np.zeros((a.size, 4, 4), dtype=a.dtype)
     m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
     m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
     lam = np.linalg.eigvals(m).T
-    real = lam.imag == 0.0
+    real = (lam.imag == 0.0) | (np.abs(lam.imag) <= pair)
     return np.where(real, lam.real, np.inf), np.where(real, np.nan, lam.real)
 
 
@@ -439,7 +440,8 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     # eigenvalues (backward stable; Edelman & Murakami 1995) on that subset only
     hard = np.flatnonzero((~(err <= _factor_tol(err))) & valid)
     if hard.size:
-        y[:, hard], x_pair[:, hard] = _companion_roots(a[hard], b[hard], cc[hard], d[hard])
+        y[:, hard], x_pair[:, hard] = _companion_roots(
+            a[hard], b[hard], cc[hard], d[hard], np.broadcast_to(pair_scaled, a.shape)[hard])
 
     # a complex pair x ± iy whose real part is a root of a quartic within the backward
     # error (|p(x)| ≤ _ROOT_ULPS·eps·Σ|a_k||x|^k) is a real double root

@@ -34,14 +34,51 @@ from ..stability import oracle as O
 from ..stability.catalogue import Case
 from ..stability.checks import C_POLY, _outcome, _poly_record
 
-#: Kinds of rows. Triple roots and 4-clusters are left to the named catalogue cases: on
-#: random ones the reference itself exceeds the C = 32 backward radius (a triple root at
-#: 1.1 x bound) or drops a 4-fold cluster whose companion eigenvalues come back complex
-#: (2 of 32 rows) — recorded as findings, not tested here until the tracer handles them.
-KINDS = ("double", "near-double", "double+pair", "simple")
+#: Kinds of rows. The first four hold roots of magnitudes 10⁻³..10³; the last three are
+#: the families on which the reference's earlier solver (before 2026-12-24) dropped or
+#: invented roots: a near-triple cluster (two roots within a relative 10⁻⁸..10⁻⁵ of a
+#: third, or a symmetric pair about it), a double root beside a simple one at a relative
+#: gap of 10⁻⁸..10⁻², and a double or near-double root beside two roots (real, or a complex
+#: pair) 10³..10⁵ times larger. Exact triple roots and 4-clusters are left to the named
+#: catalogue cases: on random ones the reference exceeds the C = 32 backward radius (a
+#: triple root at 1.1 x bound) or drops a 4-fold cluster whose companion eigenvalues come
+#: back complex (2 of 32 rows) — recorded as findings, not tested here.
+KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
+         "cluster+large")
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
+
+
+def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
+    """The exact roots (complex, 4) of one row of ``kind``."""
+    if kind in ("double", "near-double", "double+pair", "simple"):
+        r = (10.0 ** rng.uniform(-3, 3, 4)) * rng.choice([-1.0, 1.0], 4)
+        roots = r.astype(complex)
+        if kind == "double":
+            roots[1] = roots[0]
+        elif kind == "near-double":
+            roots[1] = roots[0] * (1 + 10.0 ** rng.uniform(-12, -4))
+        elif kind == "double+pair":
+            roots[1] = roots[0]
+            roots[2] = r[2] + 1j * abs(r[3])
+            roots[3] = np.conj(roots[2])
+        return roots
+    r, s = (10.0 ** rng.uniform(-2, 2, 2)) * rng.choice([-1.0, 1.0], 2)
+    if kind == "near-triple":
+        d1, d2 = (10.0 ** rng.uniform(-8, -5, 2)) * rng.choice([-1.0, 1.0], 2)
+        if rng.random() < 0.5:
+            return np.array([r, r * (1 + d1), r * (1 + d2), s], dtype=complex)
+        return np.array([r, r * (1 + d1), r * (1 - d1), s], dtype=complex)
+    if kind == "double+close":
+        d = 10.0 ** rng.uniform(-8, -2) * rng.choice([-1.0, 1.0])
+        return np.array([r, r, r * (1 + d), s], dtype=complex)
+    # cluster+large: a small (near-)double root beside two roots 1e3..1e5 times larger
+    c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
+    gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
+    big = abs(c) * 10.0 ** rng.uniform(3, 5, 2) * rng.choice([-1.0, 1.0], 2)
+    far = [big[0] + 1j * big[1], big[0] - 1j * big[1]] if rng.random() < 0.5 else list(big)
+    return np.array([c, c * (1 + gap), *far], dtype=complex)
 
 
 def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list[str]]:
@@ -50,17 +87,7 @@ def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list
     rows, kinds = [], []
     for kind in KINDS:
         for _ in range(per_kind):
-            r = (10.0 ** rng.uniform(-3, 3, 4)) * rng.choice([-1.0, 1.0], 4)
-            roots = r.astype(complex)
-            if kind == "double":
-                roots[1] = roots[0]
-            elif kind == "near-double":
-                roots[1] = roots[0] * (1 + 10.0 ** rng.uniform(-12, -4))
-            elif kind == "double+pair":
-                roots[1] = roots[0]
-                roots[2] = r[2] + 1j * abs(r[3])
-                roots[3] = np.conj(roots[2])
-            rows.append(np.real(np.poly(roots)))
+            rows.append(np.real(np.poly(_roots(kind, rng))))
             kinds.append(kind)
     return np.array(rows), kinds
 
