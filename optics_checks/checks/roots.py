@@ -1,14 +1,15 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 192 seeded random quartics of four kinds — a double root, a near-double root
-(relative gap 1e-12..1e-4), a double root with a complex pair, four simple roots — with
-root magnitudes spread over
-10⁻³..10³, where a solver's internal fallbacks (resolvent root, factor choice, Newton
-refinement) decide whether a tangent ray keeps its hit. Each row is judged exactly as the
-catalogue does (``stability_quartic``): every reported root within the backward-error
-radius of a cluster of exact roots, each real cluster reported at least once (never more
-often than its size).
+check adds 432 seeded random quartics, 48 of each of nine kinds (:data:`KINDS`): a double
+root, a near-double root (relative gap 1e-12..1e-4), a double root with a complex pair,
+four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double root beside a
+close simple one, a small cluster beside roots 10³..10⁵ times larger, a triple root and a
+4-cluster — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
+Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
+judged exactly as the catalogue does (``stability_quartic``): every reported root within
+the backward-error radius of a cluster of exact roots, each real cluster reported at least
+once (never more often than its size).
 
 The exact clusters come from the mpmath oracle (:func:`optics_checks.stability.oracle.
 root_clusters`, 50 digits) on the coefficients rounded to each dtype. They cost ~35 ms a
@@ -34,17 +35,16 @@ from ..stability import oracle as O
 from ..stability.catalogue import Case
 from ..stability.checks import C_POLY, _outcome, _poly_record
 
-#: Kinds of rows. The first four hold roots of magnitudes 10⁻³..10³; the last three are
+#: Kinds of rows. The first four hold roots of magnitudes 10⁻³..10³; the last five are
 #: the families on which the reference's earlier solver (before 2026-12-24) dropped or
 #: invented roots: a near-triple cluster (two roots within a relative 10⁻⁸..10⁻⁵ of a
 #: third, or a symmetric pair about it), a double root beside a simple one at a relative
-#: gap of 10⁻⁸..10⁻², and a double or near-double root beside two roots (real, or a complex
-#: pair) 10³..10⁵ times larger. Exact triple roots and 4-clusters are left to the named
-#: catalogue cases: on random ones the reference exceeds the C = 32 backward radius (a
-#: triple root at 1.1 x bound) or drops a 4-fold cluster whose companion eigenvalues come
-#: back complex (2 of 32 rows) — recorded as findings, not tested here.
+#: gap of 10⁻⁸..10⁻², a double or near-double root beside two roots (real, or a complex
+#: pair) 10³..10⁵ times larger, an exact triple root, and a 4-cluster (four roots within
+#: a relative 10⁻¹²..10⁻⁶). On 1,200 near-triple, 1,500 random and 200 triple/4-cluster
+#: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
-         "cluster+large")
+         "cluster+large", "triple", "4-cluster")
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
@@ -64,6 +64,12 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
             roots[2] = r[2] + 1j * abs(r[3])
             roots[3] = np.conj(roots[2])
         return roots
+    if kind in ("triple", "4-cluster"):
+        r = (10.0 ** rng.uniform(-3, 3, 2)) * rng.choice([-1.0, 1.0], 2)
+        if kind == "triple":
+            return np.array([r[0], r[0], r[0], r[1]], dtype=complex)
+        spread = 10.0 ** rng.uniform(-12, -6, 4) * rng.choice([-1.0, 1.0], 4)
+        return (r[0] * (1 + spread)).astype(complex)
     r, s = (10.0 ** rng.uniform(-2, 2, 2)) * rng.choice([-1.0, 1.0], 2)
     if kind == "near-triple":
         d1, d2 = (10.0 ** rng.uniform(-8, -5, 2)) * rng.choice([-1.0, 1.0], 2)
@@ -146,8 +152,9 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "192 seeded hard quartics (double, near-double, double + complex pair, simple; roots "
-       "1e-3..1e3): no real root dropped, none invented (backward bound)")
+       "432 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
+       "larger, triple, 4-cluster): no real root dropped, none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
     given = s.exact(coeffs)
