@@ -983,3 +983,35 @@ class QuarticDropsNearRealPairs(_QuarticTolerance):
 
 #: The quartic-tolerance controls, for parametrised tests.
 QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)
+
+
+class TorusPiecesRhoAtEnds(ReferenceAdapter):
+    """A pieces certificate (as :class:`TorusPiecesHighest`) that takes a piece's ρ range
+    from its two ends only, missing the nearest approach to the axis inside it: a long
+    chord through the hole whose middle piece spans the torus comes out clear."""
+
+    name = "control: torus pieces' ρ range from their ends"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        for shape, p, e, z0, z1 in _tori(shapes, points, ends):
+            big, r = shape["major_radius"], shape["minor_radius"]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
+            flat = z1 == z0
+            lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
+            hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
+                          np.clip(np.maximum(ta, tb), 0.0, 1.0))
+            clear = np.ones(len(p), dtype=bool)
+            for k in range(4):
+                ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
+                rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
+                rho, z = rho.reshape(ts.shape), z.reshape(ts.shape)
+                off_z = np.maximum(0.0, np.abs(z).min(axis=0))
+                ends_rho = rho[[0, -1]]  # the defect: the ends' ρ only
+                off_rho = np.maximum(0.0, np.maximum(big - ends_rho.max(axis=0),
+                                                     ends_rho.min(axis=0) - big))
+                clear &= np.hypot(off_rho, off_z) > r
+            out = out & ~(clear & (hi > lo))
+        return out

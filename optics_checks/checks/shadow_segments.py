@@ -177,7 +177,24 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     "crosses the mid-plane inside, ends outside" certificate must see the end inside).
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
-    return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0))]
+    return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
+            _torus_long_chords(s)]
+
+
+def _torus_long_chords(s: float) -> tuple:
+    """Chords 16R long in the slab (height 0.5r) through the hole, 6R off-centre, so that
+    one of the four pieces spans the whole torus with both ends 2R from the axis: the
+    piece's ρ is smallest inside it (near the axis, where the chord passes), not at an
+    end, and the chord crosses the tube (blocked). A certificate that misplaces the
+    nearest approach to the axis takes the ends' ρ for the piece's and clears it."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for phi in (0.7, 2.2, 3.9, 5.4):
+        t = np.cos(phi) * e1 + np.sin(phi) * e2
+        mid = c + 0.5 * small * ax + 0.1 * big * np.cross(ax, t)
+        p.append(mid - 10 * big * t)
+        q.append(mid + 6 * big * t)
+    return (shape, np.array(p), np.array(q), c, 12.0 * big)
 
 
 def _torus_pieces(s: float, axis) -> tuple:
