@@ -1015,3 +1015,17 @@ class TorusPiecesRhoAtEnds(ReferenceAdapter):
                 clear &= np.hypot(off_rho, off_z) > r
             out = out & ~(clear & (hi > lo))
         return out
+
+
+class RandomLightPointsSquared(ReferenceAdapter):
+    """Random light points with x = u² (a warp of one axis): still in [0, 1)², not
+    uniform."""
+
+    name = "control: random light points with x squared"
+    caught_by = frozenset({"light_points_random"})
+
+    def light_points(self, n, strategy, seed):
+        pts = np.array(super().light_points(n, strategy, seed), dtype=np.float64)
+        if strategy == "random":
+            pts[:, 0] = pts[:, 0] ** 2
+        return pts

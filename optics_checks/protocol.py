@@ -206,9 +206,11 @@ class Implementation(Protocol):
           ratio, under one random toroidal (Cranley–Patterson) shift, any order;
         * ``"stratified"``: one point per cell of the ``a × b`` grid, ``a`` the largest
           divisor of ``n`` not above √n, ``b = n/a``, at independent uniform offsets in
-          each axis.
+          each axis;
+        * ``"random"``: ``n`` independent uniform points.
 
-        Checked by ``light_points_fibonacci`` and ``light_points_stratified``.
+        Checked by ``light_points_fibonacci``, ``light_points_stratified`` and
+        ``light_points_random``.
         """
         ...
 

@@ -116,3 +116,34 @@ def light_points_stratified(s: Subject) -> Outcome:
     if not passed:
         msg += f" (r = {bad['r']:.3g}): the x and y offsets are not independent"
     return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)
+
+
+RANDOM_SIZES = (1, 7, 4096)
+
+
+@check("light_points_random", "lights", {"light_points"},
+       "random light points: shape (n, 2) in [0, 1)², each axis uniform (Kolmogorov–Smirnov) "
+       "and the axes independent (Pearson r) over 4096 points, p ≥ 1e-6 per seed")
+def light_points_random(s: Subject) -> Outcome:
+    from scipy import stats  # imported where used: its import is ~1 CPU-s per process
+
+    cases, p_min, bad = 0, 1.0, None
+    for n in RANDOM_SIZES:
+        for seed in SEEDS:
+            pts = s.light_points(n, "random", seed)
+            cases += n
+            if not _inside(pts):
+                return Outcome(False, float("inf"), 0.5, {"n": n, "seed": seed}, cases,
+                               f"n = {n}, seed {seed}: a point outside [0, 1)²")
+            if n < 1024:
+                continue
+            tests = {"x uniform": stats.kstest(pts[:, 0], "uniform").pvalue,
+                     "y uniform": stats.kstest(pts[:, 1], "uniform").pvalue,
+                     "x, y independent": stats.pearsonr(pts[:, 0], pts[:, 1])[1]}
+            for what, p in tests.items():
+                if p < p_min:
+                    p_min, bad = float(p), {"n": n, "seed": seed, "test": what, "p": float(p)}
+    passed = p_min >= P_FLOOR
+    msg = f"smallest p = {p_min:.3g}" + ("" if passed else f" ({bad['test']}, seed "
+                                            f"{bad['seed']}): not independent uniform points")
+    return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)
