@@ -1,11 +1,12 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 432 seeded random quartics, 48 of each of nine kinds (:data:`KINDS`): a double
-root, a near-double root (relative gap 1e-12..1e-4), a double root with a complex pair,
-four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double root beside a
-close simple one, a small cluster beside roots 10³..10⁵ times larger, a triple root and a
-4-cluster — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
+check adds 624 seeded random quartics, 48 of each of nine kinds (:data:`KINDS`) and 192 of
+a tenth: a double root, a near-double root (relative gap 1e-12..1e-4), a double root with
+a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double
+root beside a close simple one, a small cluster beside roots 10³..10⁵ times larger, a
+triple root, a 4-cluster, and a small double and simple root beside one 10⁴..10⁶ times
+larger — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
 Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
 the backward-error radius of a cluster of exact roots, each real cluster reported at least
@@ -44,7 +45,13 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: a relative 10⁻¹²..10⁻⁶). On 1,200 near-triple, 1,500 random and 200 triple/4-cluster
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
-         "cluster+large", "triple", "4-cluster")
+         "cluster+large", "triple", "4-cluster", "spread")
+#: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
+#: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
+#: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
+#: on the Ferrari factorisation converging: a factorisation step or resolvent root gone
+#: wrong fails 2-8 % of such rows, hence four times the rows.
+WEIGHT = {"spread": 4}
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
@@ -79,6 +86,12 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
     if kind == "double+close":
         d = 10.0 ** rng.uniform(-8, -2) * rng.choice([-1.0, 1.0])
         return np.array([r, r, r * (1 + d), s], dtype=complex)
+    if kind == "spread":
+        c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
+        gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
+        simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
+        big = abs(c) * 10.0 ** rng.uniform(4, 6) * rng.choice([-1.0, 1.0])
+        return np.array([c, c * (1 + gap), simple, big], dtype=complex)
     # cluster+large: a small (near-)double root beside two roots 1e3..1e5 times larger
     c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
     gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
@@ -92,7 +105,7 @@ def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list
     rng = np.random.default_rng(seed)
     rows, kinds = [], []
     for kind in KINDS:
-        for _ in range(per_kind):
+        for _ in range(per_kind * WEIGHT.get(kind, 1)):
             rows.append(np.real(np.poly(_roots(kind, rng))))
             kinds.append(kind)
     return np.array(rows), kinds
@@ -152,9 +165,10 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "432 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "624 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
-       "larger, triple, 4-cluster): no real root dropped, none invented (backward bound)")
+       "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger): no real root "
+       "dropped, none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
     given = s.exact(coeffs)

@@ -18,7 +18,7 @@ from optics_checks.stability import oracle as O
 from optics_checks.stability.catalogue import Case
 from optics_checks.stability.checks import C_POLY, _poly_record
 
-NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster")
+NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
