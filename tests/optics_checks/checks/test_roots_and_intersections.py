@@ -26,7 +26,8 @@ def test_stored_clusters_are_the_oracles(dtype):
 
 def test_corpus_regenerates_from_its_seed():
     coeffs, kinds = R.corpus()
-    assert coeffs.shape == (len(R.KINDS) * R.PER_KIND, 5) and set(kinds) == set(R.KINDS)
+    rows = sum(R.PER_KIND * R.WEIGHT.get(k, 1) for k in R.KINDS)
+    assert coeffs.shape == (rows, 5) and set(kinds) == set(R.KINDS)
     assert np.all(coeffs[:, 0] == 1.0)
 
 
