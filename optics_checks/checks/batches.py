@@ -247,13 +247,20 @@ def batch_sample_sphere(s: Subject) -> Outcome:
 
 @check("batch_normalize", "batch", {"normalize"},
        "normalize answers each row as alone: magnitudes from the dtype's smallest normal to "
-       "its largest (1e-300..1e300 in float64) in one batch, reversed, in 7s, alone, 65 537")
+       "its largest (1e-300..1e300 in float64) and rows whose length overflows in one batch, "
+       "reversed, in 7s, alone, 65 537")
 def batch_normalize(s: Subject) -> Outcome:
     rng = np.random.default_rng(SEED)
     mags = _magnitudes(s.dtype, 61)
     dirs = rng.standard_normal((len(mags), 3))
     v = s.exact(dirs / np.linalg.norm(dirs, axis=1, keepdims=True) * mags[:, None])
+    # and rows whose length overflows the dtype (components up to 0.9 of its largest
+    # float): an overflow rescale decided for the whole batch shows only beside others
+    big = float(np.finfo(s.dtype).max)
+    over = s.exact(np.array([[0.9, -0.8, 0.7], [-0.7, 0.9, 0.8], [0.8, 0.7, -0.9],
+                             [-0.9, -0.9, 0.9]]) * big)
     v = v[rng.permutation(len(v))]
+    v = np.concatenate([over, v])  # first: the rows also run alone
     return _invariance(s, {"v": v}, lambda r: (s.normalize(r["v"]),), "normalize")
 
 
