@@ -174,7 +174,8 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     ρ runs R + 0.2r → R − 0.2r → R + 0.2r over four equal pieces (a piece whose ρ range
     holds R is 0 from it in ρ); these cross the tube, never the mid-plane. And vertical
     segments wholly inside the tube across the mid-plane (no crossing: clear; the
-    "crosses the mid-plane inside, ends outside" certificate must see the end inside).
+    "crosses the mid-plane inside, ends outside" certificate must see the end inside),
+    and wholly inside it on one side, moving away from the mid-plane (clear).
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
@@ -211,6 +212,10 @@ def _torus_pieces(s: float, axis) -> tuple:
         deep = c + (big + 0.3 * small) * radial
         p.append(deep + 0.5 * small * ax)
         q.append(deep - 0.5 * small * ax)
+        # wholly inside the tube on one side of the mid-plane, moving away from it: clear
+        # (a mid-plane crossing taken at t = +z0/dz lands inside the tube and blocks it)
+        p.append(deep + 0.1 * small * ax)
+        q.append(deep + 0.5 * small * ax)
         t = np.cross(ax, radial)
         rho_min, rho_quarter = big - 0.2 * small, big + 0.2 * small
         half = 2 * np.sqrt(rho_quarter ** 2 - rho_min ** 2)  # ρ(half/2) = R + 0.2r
