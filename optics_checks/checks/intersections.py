@@ -59,8 +59,9 @@ def _perpendicular(a: np.ndarray) -> np.ndarray:
 def _rays(shape: dict, s: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Origins ~3 s away aimed at points near the shape; for cylinder and cone a third of
     the rays run within a few degrees of the axis from the base side (A ≈ 0 or the line
-    crossing both nappes), for the cone another third from beyond the apex and two
-    parallel to a generator (A = 0 up to rounding)."""
+    crossing both nappes), for the cone another third from beyond the apex, two
+    parallel to a generator (A = 0 up to rounding) and two back up a generator from
+    beyond the base."""
     o = rng.standard_normal((RAYS, 3))
     o *= 3.0 * s / np.linalg.norm(o, axis=1, keepdims=True)
     target = rng.uniform(-0.6 * s, 0.6 * s, (RAYS, 3))
@@ -85,6 +86,11 @@ def _rays(shape: dict, s: float, rng: np.random.Generator) -> tuple[np.ndarray, 
                 d[j] = g
                 o[j] = np.asarray(shape["apex"]) - (0.5 + 0.2 * j / RAYS) * g + \
                     0.05 * s * _perpendicular(a)
+            # and back up it from beyond the base (A = 0, ζ falling): in through the base
+            for j in range(2 * k + 2, min(RAYS, 2 * k + 4)):
+                d[j] = -g
+                o[j] = np.asarray(shape["apex"]) + (1.3 + 0.2 * j / RAYS) * g - \
+                    (0.05 + 0.05 * (j % 2)) * s * _perpendicular(a)
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     return o, d
 
