@@ -147,6 +147,13 @@ FUNCTIONS = Profile(
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
+#: The quartic families the roots.py accuracy-only verdicts of 2026-12-24 are measured on
+#: (docs/function-checks.md §4 describes them; judged as roots_quartic_corpus).
+_FAMILIES = ("on 3,344 quartics judged by roots_quartic_corpus's rule against the mpmath "
+             "clusters (1,200 near-triple, 1,500 of the corpus's first kinds, 200 triple "
+             "and 4-cluster, the 144 clustered corpus rows, 300 small roots beside one "
+             "1e4..1e6 larger) it fails no row")
+
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -169,14 +176,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "cull radius bound/(1 + 1e-6) instead of bound·(1 + 1e-6): rays whose "
         "line passes within 2e-6 of the bounding radius of the outer equator are culled, a "
         "tangency band of 2e-6 relative"),
-    "roots.py:333:45-333:48:constant:0.0->1.0#0": (
-        "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
-        "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
-        "with β₂ exactly 1; size not measured, zero-measure inputs"),
-    "roots.py:211:34-211:37:constant:0.0->1.0#0": (
-        "accuracy", "_largest_resolvent_root: the Newton guard df != 1 instead of != 0: a "
-        "step f/1 where df == 0 and none where df == 1 exactly; every step is kept only if "
-        "it lowers |R(φ)|, so only the resolvent root's accuracy on those rows changes"),
     "shapes/cone.py:83:29-83:38:compare:GtE->Gt#0": (
         "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
         "dropped; zero-width set of rays on the rim, where hit or miss is free within the "
@@ -217,9 +216,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/cylinder.py:118:40-118:43:constant:0.0->1.0#0": (
         "equivalent", "open tube: the placeholder wall root of non-finite rows 0 → 1 only "
         "changes zt on rows that keep = finite & … drops anyway"),
-    "roots.py:372:70-372:73:constant:1.0->2.0#0": (
-        "equivalent", "quartic Newton step: the divisor placeholder where dp0 == 0 (1 → "
-        "2) is never selected, the outer where gives 0 on those rows"),
     "shapes/torus.py:164:15-164:19:constant:64.0->65.0#0": (
         "equivalent", "clears: fuzz 64ε → 65ε: every margin of the certificate grows, so "
         "it clears a subset of what it cleared and the roots decide the rest (the "
@@ -260,10 +256,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
         "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
         "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
-    "roots.py:330:17-330:28:dropcall:abs(x)->x#0": (
-        "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
-        "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
-        "are exact in real arithmetic, only which one carries the cancellation changes"),
     "roots.py:203:37-203:40:constant:1.0->2.0#0": (
         "accuracy", "cubic resolvent: arccos's clip floor −1 → −2: only rows of the "
         "trigonometric branch whose cos3 rounds below −1 (|cos3| ≤ 1 in real arithmetic "
@@ -284,12 +276,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "roots.py:202:72-202:75:constant:1.0->2.0#0": (
         "equivalent", "cubic resolvent: the divisor placeholder where m == 0 (1 → 2) is "
         "never selected, the outer where gives 1.0 there"),
-    "roots.py:214:23-214:48:compare:Lt->LtE#0": (
-        "accuracy", "resolvent Newton polish: a step is also kept when |R| does not change "
-        "(a tie), which moves φ by at most the step on those rows"),
-    "roots.py:357:40-357:52:compare:GtE->Gt#0": (
-        "accuracy", "quartic: a negative discriminant exactly at −tol is no longer "
-        "flushed to 0 (a tie at the tangency tolerance, zero width)"),
     "shapes/torus.py:206:49-206:59:call:minimum->maximum#0": (
         "accuracy", "_pieces_clear: min(ρc, max(ρa, ρb)) instead of min(ρc, min(ρa, ρb)); "
         "ρc is ρ at the nearest point of the piece, ≤ both ends in real arithmetic and "
@@ -358,6 +344,90 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "stretch only if it is above the tube (truly clear) or by the rounding of rho "
         "at a piece boundary (|X| ~ eps*P, inside the free band): it never clears a "
         "blocked segment, and otherwise the roots decide, as for 1770"),
+    # --- the sample of 2026-12-24 (per-file streams, the fixed quartic) ---
+    "shapes/plane.py:16:16-16:17:constant:1->2#0": (
+        "equivalent", "Plane.max_roots 1 → 2: declared metadata no code reads (as disk's and "
+        "box's); roots() still returns one row"),
+    "shapes/half_cylinder.py:115:40-115:43:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides x = y = 0 there: "
+        "0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/cone.py:117:48-117:51:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides q_p, the zero vector "
+        "exactly there: 0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/torus.py:178:24-178:34:binop:Mult->Div#0": (
+        "equivalent", "clears: m0 = fuzz + 64/eps·r²/w0 (astronomical): the hole-side "
+        "certificate's start and end tests never pass, so it clears nothing and the pieces "
+        "or the roots decide: a more cautious certificate (as 1666/1673 of the earlier "
+        "sample), the same answers wherever the original certificate is right, which "
+        "shadow_segments checks"),
+    "shapes/torus.py:135:16-135:35:unary:USub->drop#0": (
+        "equivalent", "occludes: t = +z0/dz instead of the mid-plane crossing −z0/dz. The "
+        "certificate still says blocked only when the point at some t in (0, t_max) is well "
+        "inside the tube (core distance < r − margin) and the end well outside (> r + "
+        "margin): the segment then leaves the solid between them, so it is blocked — true "
+        "whatever t is; where the certificate stays silent the roots decide. The same "
+        "answers"),
+    "roots.py:431:64-431:74:dropcall:abs(x)->x#0": (
+        "equivalent", "quartic: the tangent band 16 eps (bh² + be) instead of (bh² + |be|) "
+        "differs only where be < 0, where the factor's discriminant bh² − be is computed as "
+        "(fl(bh²) − be) + e1 with fl(bh²) − be ≥ |be| > |e1|: positive, so no row is flushed "
+        "by either band"),
+    "roots.py:174:34-174:37:constant:1.0->2.0#0": (
+        "equivalent", "_newton_factor: the divisor placeholder where det == 0 (1 → 2): those "
+        "rows' steps are multiplied by z = 0; a finite step halved stays finite (0·x = 0 "
+        "either way) and an inf or NaN one stays inf or NaN (NaN either way)"),
+    "shapes/half_cylinder.py:134:33-134:34:constant:0->1#0": (
+        "accuracy", "refine: the wall (part 1) takes clip(x, −r, r) and the flat face "
+        "(part 0) min(1, r/ρ)·x instead of the reverse: on the flat face y ≈ 0 so both are "
+        "clip(x) up to rounding; on the wall x is within r already and only y is scaled. "
+        "Measured on 60,000 random rays at scales 0.01, 1, 100: refined points move by ≤ "
+        "1.8e-16 of the scene size, normals by ≤ 1e-15"),
+    "shapes/half_cylinder.py:127:33-127:47:compare:LtE->Lt#0": (
+        "accuracy", "refine: a flat-face point with |x| == r exactly takes the midpoint-frame "
+        "rebuild instead of the plane projection: a tie of zero width on the flat face's "
+        "edge; 0 change measured on 60,000 random rays"),
+    "shapes/cylinder.py:131:55-131:64:dropcall:abs(x)->x#0": (
+        "accuracy", "_on_cap: d_cap = z instead of |z| below mid-height: differs only for "
+        "points below the base plane (outside the solid, there by rounding), which then take "
+        "the base cap: within ulps of the rim (as 1335 of the earlier sample); 0 change "
+        "measured on 120,000 random rays"),
+    "shapes/box.py:53:14-53:22:compare:LtE->Lt#0": (
+        "accuracy", "box: t0 < t1 instead of <=: a ray exactly through an edge or corner "
+        "(entry = exit) misses, a tangency of zero width; 0 change on 60,000 random rays"),
+    "shapes/rectangle.py:53:61-53:69:compare:GtE->Gt#0": (
+        "accuracy", "rectangle: v > 0 instead of >= 0: a hit exactly on the edge v = 0 is "
+        "dropped, a tie of zero width on the rim; 0 change on 60,000 random rays"),
+    "shapes/half_cylinder.py:72:37-72:59:binop:Sub->Add#0": (
+        "accuracy", "__init__: flat_normal = normalize(f + cos·axis) instead of f − cos·axis: "
+        "the validation accepts |cos| ≤ 1e-9 only, so the flat normal is tilted by at most "
+        "2e-9 rad off perpendicular instead of 0 (0 for an exactly perpendicular input, as "
+        "every checked shape's; 0 change measured on 60,000 rays)"),
+    "shapes/plane.py:54:71-54:81:compare:LtE->Lt#0": (
+        "accuracy", "may_shadow: s_p < 0 instead of <= 0 on the light-below side: a point "
+        "exactly on the plane (s_p = 0) is no longer culled and the traced test decides "
+        "it: a tie of zero width (points on the plane are spawned off it)"),
+    "shapes/torus.py:164:29-164:65:binop:Add->Sub#0": (
+        "accuracy", "clears: fuzz 64 eps (|oc| + R − r) instead of + r: every rounding "
+        "margin of the certificate shrinks by 128 eps·r, a tangency band of 2.8e-14·r in "
+        "float64, inside the 4096u·P band where shadow_segments leaves the answer free (as "
+        "1738 of the earlier sample)"),
+    "shapes/cone.py:94:31-94:43:compare:Lt->LtE#0": (
+        "accuracy", "cone: lin_lo with b_half <= 0 instead of < 0: one-root rows (a line "
+        "parallel to a generator) with b_half exactly 0 change branch, a tie of zero width; "
+        "0 change on 120,000 random rays"),
+    "roots.py:396:77-396:86:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: the power-of-two scale from sqrt(sqrt(d)) instead of "
+        "sqrt(sqrt(|d|)): NaN for d < 0, so np.maximum.reduce gives NaN, frexp(NaN) an "
+        "exponent 0, and those rows are solved unscaled (the scale only guards over- and "
+        "underflow); measured " + _FAMILIES + ", 4 rows change, by at most 1.8e-5 relative (inside "
+        "their cluster radii)"),
+    "roots.py:245:15-245:18:constant:8.0->9.0#0": (
+        "accuracy", "_FACTOR_ULPS 8 → 9: factorisations with a backward error between 8 and "
+        "9 eps are kept instead of re-paired or sent to the eigenvalues; measured "
+        + _FAMILIES + ", 7 rows change, by at most 3.2e-5 relative"),
+    "roots.py:418:21-418:38:compare:Lt->LtE#0": (
+        "accuracy", "quartic: another pairing is also taken when its backward error ties "
+        "the first's exactly (a tie of zero width); measured " + _FAMILIES + ", no row changes"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
