@@ -428,6 +428,9 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "roots.py:418:21-418:38:compare:Lt->LtE#0": (
         "accuracy", "quartic: another pairing is also taken when its backward error ties "
         "the first's exactly (a tie of zero width); measured " + _FAMILIES + ", no row changes"),
+    "shapes/cone.py:38:16-38:17:constant:2->1#0": (
+        "equivalent", "Cone.max_roots 2 → 1: declared metadata no code reads (as disk's and "
+        "box's); roots() still returns two rows"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
