@@ -431,6 +431,39 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/cone.py:38:16-38:17:constant:2->1#0": (
         "equivalent", "Cone.max_roots 2 → 1: declared metadata no code reads (as disk's and "
         "box's); roots() still returns two rows"),
+    "sampling.py:72:59-72:62:constant:1.0->2.0#0": (
+        "accuracy", "Fibonacci points: frac(i/φ) taken mod 2 before the shift's mod 1: the "
+        "two differ by an integer, exactly, so only the rounding of (y + 1) + shift against "
+        "y + shift differs; measured for n = 1..65,536 and 5 seeds: at most 2.2e-16 "
+        "(circular), inside light_points_fibonacci's 64u(1 + n)"),
+    "shapes/disk.py:43:17-43:59:compare:LtE->Lt#0": (
+        "accuracy", "disk: |off|² < r² instead of <=: a hit exactly on the rim is dropped, "
+        "a tie of zero width; 0 change on 60,000 random rays"),
+    "shapes/torus.py:196:26-196:30:constant:64.0->65.0#0": (
+        "equivalent", "_pieces_clear: the rounding allowance 65 eps·hi instead of 64: every "
+        "piece's margin grows, so the certificate clears a subset of what it cleared and the "
+        "roots decide the rest: a more cautious certificate (as 1667 of the earlier sample)"),
+    "shapes/torus.py:221:26-221:30:constant:64.0->65.0#0": (
+        "equivalent", "supports: max(1e-9, 65 eps)·R instead of max(1e-9, 64 eps)·R: in "
+        "float64 both are 1e-9·R (64 and 65 eps are 1.4e-14), bit for bit; in float32 the "
+        "slack grows by eps·R, so fewer points count as on the outer half and the quartic "
+        "decides them: the shortcut only more cautious"),
+    "roots.py:310:12-310:19:compare:Lt->LtE#0": (
+        "accuracy", "_ferrari: the second way to (g, h) is also taken when its backward "
+        "error ties the first's exactly, a tie of zero width; measured " + _FAMILIES
+        + ", 44 rows change, by at most 1.3e-5 relative"),
+    "roots.py:213:14-213:17:constant:3.0->4.0#0": (
+        "accuracy", "_resolvent_newton: the derivative (4φ + 2r2)φ + r1 instead of "
+        "(3φ + 2r2)φ + r1, so the polish takes wrong-sized steps, each kept only if it "
+        "lowers |R(φ)|: only the resolvent root's accuracy changes, and the backward-error "
+        "test sends a poorer factorisation to the other pairings or the eigenvalues; "
+        "measured " + _FAMILIES + ", 1,075 rows change, by at most 1.4e-4 relative (a "
+        "triple cluster, radius ~(32u)^(1/3))"),
+    "roots.py:282:13-282:46:binop:Add->Sub#0": (
+        "accuracy", "_near_root: the backward-error scale Σ|a_k||x|^k with −|b|x² (smaller, "
+        "possibly negative), so fewer complex pairs count as a double root; measured "
+        + _FAMILIES + ", one row (a 4-cluster) reports its cluster fewer times, within the "
+        "1..m reports the rule accepts, no value changes"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
