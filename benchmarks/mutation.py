@@ -464,6 +464,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "possibly negative), so fewer complex pairs count as a double root; measured "
         + _FAMILIES + ", one row (a 4-cluster) reports its cluster fewer times, within the "
         "1..m reports the rule accepts, no value changes"),
+    "roots.py:145:33-145:77:binop:Add->Sub#0": (
+        "accuracy", "_factor_error: the first residual's denominator |al1| + |al2| + |a| − "
+        "tiny instead of + tiny (tiny = the smallest normal, 2.2e-308 in float64): the "
+        "residual changes by a factor 1 ± tiny/sum, below 2e-8 for any sum above 1e-300, "
+        "and a sum of 0 gives −0 for 0 (the same comparisons); only sums below the "
+        "smallest normal (coefficients scaled to |x| ≤ 1 with a and both α under 2.2e-308) "
+        "change sign. Fails none of the 624 corpus rows nor the 24 named quartics"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
