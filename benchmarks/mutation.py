@@ -471,6 +471,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "and a sum of 0 gives −0 for 0 (the same comparisons); only sums below the "
         "smallest normal (coefficients scaled to |x| ≤ 1 with a and both α under 2.2e-308) "
         "change sign. Fails none of the 624 corpus rows nor the 24 named quartics"),
+    "roots.py:145:8-145:29:dropcall:abs(x)->x#0": (
+        "accuracy", "_factor_error: the first residual al1 + al2 − a signed instead of its "
+        "magnitude, so a factorisation whose α sum falls short of a looks better than it is "
+        "and may be kept over another; the residual is at rounding size on converged rows "
+        "(α1 + α2 = a up to ulps by construction); measured on the near-triple, corpus-kind, "
+        "triple/4-cluster and spread families (3,200 quartics) and the 624 corpus rows: it "
+        "fails none, 202 rows change, by at most 1.7e-6 relative"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
