@@ -478,6 +478,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "(α1 + α2 = a up to ulps by construction); measured on the near-triple, corpus-kind, "
         "triple/4-cluster and spread families (3,200 quartics) and the 624 corpus rows: it "
         "fails none, 202 rows change, by at most 1.7e-6 relative"),
+    "roots.py:200:69-200:72:constant:0.0->1.0#0": (
+        "equivalent", "cubic resolvent: the inner placeholder where(big != 1, big, 1): it "
+        "differs from where(big != 0, big, 1) only where big is 0 (the divisor 0 instead of "
+        "1, but the outer where(big != 0, …, 0) discards that quotient) or 1 (1 either way)"),
+    "shapes/torus.py:181:64-181:68:constant:64.0->65.0#0": (
+        "equivalent", "clears: the hole-side end test's rounding allowance 65 eps·|rise| "
+        "instead of 64: the margin grows, so the certificate clears a subset of what it "
+        "cleared and the pieces or roots decide the rest (a more cautious certificate)"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
