@@ -308,15 +308,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "as misses up to its backward error; exact in real arithmetic, not bit for bit"),
     # third round (docs/function-checks.md §4): measured or argued survivors
     "roots.py:198:31-198:45:dropcall:abs(x)->x#0": (
-        "accuracy", "cubic resolvent: cbrt(half_q + sq) without |half_q|, the other "
-        "Cardano cube root (cancellation where q < 0): only the resolvent root's accuracy "
-        "changes, and the quartic keeps the factorisation with the smaller backward error "
-        "(companion eigenvalues past 1e-12). Measured against the original on 1200 "
-        "near-triple quartics (r, r(1+δ1), r(1+δ2), s and r, r, r(1+δ), s, δ = 1e-8..1e-2, "
-        "seeds 5 and 6) judged by stability_quartic's rule: 140 rows change, by at most "
-        "3.0e-5 relative, 10 in how many roots are real, and the mutant fails exactly the "
-        "rows the original fails (the worst passing ratio 0.864 x bound either way); "
-        "earlier on 20 192 quartics 321 rows changed, inside the cluster radii"),
+        "accuracy", "cubic resolvent: cbrt(half_q + sq) without |half_q|, the other Cardano "
+        "cube root (cancellation where q < 0): only the resolvent root's accuracy changes, "
+        "and the backward-error test sends a poorer factorisation to the other pairings or "
+        "the eigenvalues; measured on the fixed solver over the near-triple, corpus-kind, "
+        "triple/4-cluster and spread families (3,200 quartics): it fails none, 188 rows "
+        "change, by at most 1.8e-4 relative (triple clusters, radius ~(32u)^(1/3))"),
     "vec.py:60:19-60:30:binop:Mult->Div#0": (
         "equivalent", "vec.dot's branch for single 3-vectors (a[0]·b[0] a 0-d scalar): "
         "every caller in reference_tracer passes (3, N) or (3, 1) batches (single vectors "
@@ -486,6 +483,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "clears: the hole-side end test's rounding allowance 65 eps·|rise| "
         "instead of 64: the margin grows, so the certificate clears a subset of what it "
         "cleared and the pieces or roots decide the rest (a more cautious certificate)"),
+    "roots.py:282:12-282:64:binop:Add->Sub#0": (
+        "accuracy", "_near_root: the backward-error scale Σ|a_k||x|^k with −|c||x| "
+        "(smaller, possibly negative), so fewer complex pairs count as a double root; "
+        "measured on the near-triple, corpus-kind, triple/4-cluster and spread families "
+        "(3,200 quartics): one row (a 4-cluster) reports its cluster fewer times, within "
+        "the 1..m reports the rule accepts, no value changes"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
