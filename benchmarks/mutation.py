@@ -489,6 +489,23 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "measured on the near-triple, corpus-kind, triple/4-cluster and spread families "
         "(3,200 quartics): one row (a 4-cluster) reports its cluster fewer times, within "
         "the 1..m reports the rule accepts, no value changes"),
+    "shapes/cylinder.py:138:48-138:51:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides q_p, the zero "
+        "vector exactly there: 0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/cylinder.py:62:16-62:17:constant:2->1#0": (
+        "equivalent", "Cylinder.max_roots 2 → 1: declared metadata no code reads (as disk's "
+        "and box's); roots() still returns two rows"),
+    "shapes/torus.py:133:12-133:44:binop:Add->Sub#0": (
+        "accuracy", "occludes: the rounding margin 64 eps (|oc| − t_max) instead of "
+        "(|oc| + t_max): the 'certainly inside, certainly outside' margins shrink by "
+        "128 eps·t_max, a tangency band of 2.8e-14·t_max in float64, inside the 4096u·P "
+        "band where shadow_segments leaves the answer free (as 1738 of the earlier sample)"),
+    "roots.py:396:48-396:58:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: the power-of-two scale from cbrt(c) instead of cbrt(|c|): "
+        "negative for c < 0, so that term drops out of the max and a row may be scaled by "
+        "a smaller power of two (the scale only guards over- and underflow); measured on "
+        "the near-triple, corpus-kind, triple/4-cluster and spread families (3,200 "
+        "quartics): no row changes"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
