@@ -506,6 +506,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "a smaller power of two (the scale only guards over- and underflow); measured on "
         "the near-triple, corpus-kind, triple/4-cluster and spread families (3,200 "
         "quartics): no row changes"),
+    "shapes/cylinder.py:111:60-111:67:unary:USub->drop#0": (
+        "equivalent", "capped cylinder: a non-finite far wall root of a non-axial ray is "
+        "replaced by +inf instead of −inf. Off the axial rows A is far from 0, so the "
+        "wall's roots are both finite or both +inf (Δ < 0); then w0 = +inf, t0 = +inf, and "
+        "a 'hit' (only where the slab is unbounded, dz = 0 inside it) returns t0 + t_c = "
+        "+inf for both roots: no root either way"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
