@@ -512,6 +512,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "wall's roots are both finite or both +inf (Δ < 0); then w0 = +inf, t0 = +inf, and "
         "a 'hit' (only where the slab is unbounded, dz = 0 inside it) returns t0 + t_c = "
         "+inf for both roots: no root either way"),
+    "roots.py:202:28-202:31:constant:0.0->1.0#0": (
+        "accuracy", "cubic resolvent: cos3 = 1 (θ = 0) where 0 < m ≤ 1 instead of m > 0, "
+        "so the trigonometric branch's root is 2m − shift, wrong on those rows, which the "
+        "Newton polish and then the backward-error test (other pairings, eigenvalues) "
+        "repair; measured on the near-triple, corpus-kind, triple/4-cluster and spread "
+        "families (3,200 quartics) and the 624 corpus rows: it fails none, 897 rows "
+        "change, by at most 1.8e-5 relative"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
