@@ -550,6 +550,24 @@ def _tori(shapes: list[dict], points, ends):
             yield shape, p, e, _torus_local(shape, p)[1], _torus_local(shape, e)[1]
 
 
+def _torus_pieces(shape: dict, p: np.ndarray, e: np.ndarray, z0, z1):
+    """The stretch ``[lo, hi]`` (in units of the segment) of segments ``p → e`` in the
+    slab ``|z| ≤ r`` of a torus, and (ρ, z) at 65 points of each of its four pieces."""
+    r = shape["minor_radius"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
+    flat = z1 == z0
+    lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
+    hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
+                  np.clip(np.maximum(ta, tb), 0.0, 1.0))
+    pieces = []
+    for k in range(4):
+        ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
+        rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
+        pieces.append((rho.reshape(ts.shape), z.reshape(ts.shape)))
+    return lo, hi, pieces
+
+
 class TorusPiecesHighest(ReferenceAdapter):
     """A pieces certificate (four equal parts of the segment's stretch in the slab
     ``|z| ≤ r``, each clear when its (ρ, z) box is farther than r from the core point)
@@ -563,17 +581,9 @@ class TorusPiecesHighest(ReferenceAdapter):
         out = super().occluded(shapes, points, ends, light)
         for shape, p, e, z0, z1 in _tori(shapes, points, ends):
             big, r = shape["major_radius"], shape["minor_radius"]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
-            flat = z1 == z0
-            lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
-            hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
-                          np.clip(np.maximum(ta, tb), 0.0, 1.0))
+            lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
             clear = np.ones(len(p), dtype=bool)
-            for k in range(4):
-                ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
-                rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
-                rho, z = rho.reshape(ts.shape), z.reshape(ts.shape)
+            for rho, z in pieces:
                 off_z = np.maximum(0.0, z.max(axis=0))  # the defect: highest, not lowest
                 off_rho = np.maximum(0.0, np.maximum(big - rho.max(axis=0),
                                                      rho.min(axis=0) - big))
@@ -997,17 +1007,9 @@ class TorusPiecesRhoAtEnds(ReferenceAdapter):
         out = super().occluded(shapes, points, ends, light)
         for shape, p, e, z0, z1 in _tori(shapes, points, ends):
             big, r = shape["major_radius"], shape["minor_radius"]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
-            flat = z1 == z0
-            lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
-            hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
-                          np.clip(np.maximum(ta, tb), 0.0, 1.0))
+            lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
             clear = np.ones(len(p), dtype=bool)
-            for k in range(4):
-                ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
-                rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
-                rho, z = rho.reshape(ts.shape), z.reshape(ts.shape)
+            for rho, z in pieces:
                 off_z = np.maximum(0.0, np.abs(z).min(axis=0))
                 ends_rho = rho[[0, -1]]  # the defect: the ends' ρ only
                 off_rho = np.maximum(0.0, np.maximum(big - ends_rho.max(axis=0),

@@ -41,6 +41,12 @@ def _inside(pts: np.ndarray) -> bool:
     return bool(np.all(np.isfinite(pts)) and np.all(pts >= 0.0) and np.all(pts < 1.0))
 
 
+def _outside(n: int, seed: int, cases: int, bound: float) -> Outcome:
+    """The failure of a point set with a point outside ``[0, 1)²``."""
+    return Outcome(False, float("inf"), bound, {"n": n, "seed": seed}, cases,
+                   f"n = {n}, seed {seed}: a point outside [0, 1)²")
+
+
 @check("light_points_fibonacci", "lights", {"light_points"},
        "Fibonacci light points: x steps of 1/n and y steps of frac(1/φ) between x-neighbours "
        "(one wrap step frac(−(n−1)/φ)), under any toroidal shift, n = 1..1000, 3 seeds")
@@ -52,8 +58,7 @@ def light_points_fibonacci(s: Subject) -> Outcome:
             pts = s.light_points(n, "fibonacci", seed)
             cases += n
             if not _inside(pts):
-                return Outcome(False, float("inf"), tol, {"n": n, "seed": seed},
-                               cases, f"n = {n}, seed {seed}: a point outside [0, 1)²")
+                return _outside(n, seed, cases, tol)
             order = np.argsort(pts[:, 0], kind="stable")
             x, y = pts[order, 0], pts[order, 1]
             nxt = np.roll(np.arange(n), -1)
@@ -95,8 +100,7 @@ def light_points_stratified(s: Subject) -> Outcome:
             pts = s.light_points(n, "stratified", seed)
             cases += n
             if not _inside(pts):
-                return Outcome(False, float("inf"), 0.5, {"n": n, "seed": seed}, cases,
-                               f"n = {n}, seed {seed}: a point outside [0, 1)²")
+                return _outside(n, seed, cases, 0.5)
             i, j = np.floor(pts[:, 0] * a), np.floor(pts[:, 1] * b)
             counts = np.bincount((i * b + j).astype(np.int64), minlength=n)
             if counts.size != n or np.any(counts != 1):
@@ -133,8 +137,7 @@ def light_points_random(s: Subject) -> Outcome:
             pts = s.light_points(n, "random", seed)
             cases += n
             if not _inside(pts):
-                return Outcome(False, float("inf"), 0.5, {"n": n, "seed": seed}, cases,
-                               f"n = {n}, seed {seed}: a point outside [0, 1)²")
+                return _outside(n, seed, cases, 0.5)
             if n < 1024:
                 continue
             tests = {"x uniform": stats.kstest(pts[:, 0], "uniform").pvalue,
