@@ -21,7 +21,9 @@ in place and cannot sample by file. This engine:
   twice) and mutants whose mutated source is identical to an earlier one's (or to the
   original) are dropped;
 * **stratified sampling**: ``--max N`` draws from every file in proportion to its number
-  of points (largest remainders), seeded;
+  of points (largest remainders), seeded, each file from its own stream (seed and path),
+  so editing one file re-draws only that file's mutants (``--shared-stream``: the
+  earlier sampler, one stream for all files);
 * each mutant is one change written into a temporary copy of the package put first on
   ``PYTHONPATH`` with a snapshot of ``optics_checks`` (the worktree is never modified), and
   judged by one fresh killer process: killed when it exits non-zero (a failing or erroring
@@ -145,6 +147,13 @@ FUNCTIONS = Profile(
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
+#: The quartic families the roots.py accuracy-only verdicts of 2026-12-24 are measured on
+#: (docs/function-checks.md §4 describes them; judged as roots_quartic_corpus).
+_FAMILIES = ("on 3,344 quartics judged by roots_quartic_corpus's rule against the mpmath "
+             "clusters (1,200 near-triple, 1,500 of the corpus's first kinds, 200 triple "
+             "and 4-cluster, the 144 clustered corpus rows, 300 small roots beside one "
+             "1e4..1e6 larger) it fails no row")
+
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -167,14 +176,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "cull radius bound/(1 + 1e-6) instead of bound·(1 + 1e-6): rays whose "
         "line passes within 2e-6 of the bounding radius of the outer equator are culled, a "
         "tangency band of 2e-6 relative"),
-    "roots.py:333:45-333:48:constant:0.0->1.0#0": (
-        "accuracy", "quartic: the cancellation-free β₁ = d/β₂ is skipped when β₂ == 1.0 "
-        "exactly (and β₂ == 0 cannot pass small1): the unrefined 0.5φ − h is kept for rows "
-        "with β₂ exactly 1; size not measured, zero-measure inputs"),
-    "roots.py:211:34-211:37:constant:0.0->1.0#0": (
-        "accuracy", "_largest_resolvent_root: the Newton guard df != 1 instead of != 0: a "
-        "step f/1 where df == 0 and none where df == 1 exactly; every step is kept only if "
-        "it lowers |R(φ)|, so only the resolvent root's accuracy on those rows changes"),
     "shapes/cone.py:83:29-83:38:compare:GtE->Gt#0": (
         "accuracy", "open cone: a wall crossing exactly at the base plane (zt == 0) is "
         "dropped; zero-width set of rays on the rim, where hit or miss is free within the "
@@ -215,9 +216,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/cylinder.py:118:40-118:43:constant:0.0->1.0#0": (
         "equivalent", "open tube: the placeholder wall root of non-finite rows 0 → 1 only "
         "changes zt on rows that keep = finite & … drops anyway"),
-    "roots.py:372:70-372:73:constant:1.0->2.0#0": (
-        "equivalent", "quartic Newton step: the divisor placeholder where dp0 == 0 (1 → "
-        "2) is never selected, the outer where gives 0 on those rows"),
     "shapes/torus.py:164:15-164:19:constant:64.0->65.0#0": (
         "equivalent", "clears: fuzz 64ε → 65ε: every margin of the certificate grows, so "
         "it clears a subset of what it cleared and the roots decide the rest (the "
@@ -258,10 +256,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
         "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
         "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
-    "roots.py:330:17-330:28:dropcall:abs(x)->x#0": (
-        "accuracy", "quartic: small1 = be1 < |be2| instead of |be1| < |be2|: which β of "
-        "the pair is recomputed as d/β (be1·be2 = d) changes on rows with be1 < 0; both "
-        "are exact in real arithmetic, only which one carries the cancellation changes"),
     "roots.py:203:37-203:40:constant:1.0->2.0#0": (
         "accuracy", "cubic resolvent: arccos's clip floor −1 → −2: only rows of the "
         "trigonometric branch whose cos3 rounds below −1 (|cos3| ≤ 1 in real arithmetic "
@@ -282,12 +276,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "roots.py:202:72-202:75:constant:1.0->2.0#0": (
         "equivalent", "cubic resolvent: the divisor placeholder where m == 0 (1 → 2) is "
         "never selected, the outer where gives 1.0 there"),
-    "roots.py:214:23-214:48:compare:Lt->LtE#0": (
-        "accuracy", "resolvent Newton polish: a step is also kept when |R| does not change "
-        "(a tie), which moves φ by at most the step on those rows"),
-    "roots.py:357:40-357:52:compare:GtE->Gt#0": (
-        "accuracy", "quartic: a negative discriminant exactly at −tol is no longer "
-        "flushed to 0 (a tie at the tangency tolerance, zero width)"),
     "shapes/torus.py:206:49-206:59:call:minimum->maximum#0": (
         "accuracy", "_pieces_clear: min(ρc, max(ρa, ρb)) instead of min(ρc, min(ρa, ρb)); "
         "ρc is ρ at the nearest point of the piece, ≤ both ends in real arithmetic and "
@@ -320,15 +308,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "as misses up to its backward error; exact in real arithmetic, not bit for bit"),
     # third round (docs/function-checks.md §4): measured or argued survivors
     "roots.py:198:31-198:45:dropcall:abs(x)->x#0": (
-        "accuracy", "cubic resolvent: cbrt(half_q + sq) without |half_q|, the other "
-        "Cardano cube root (cancellation where q < 0): only the resolvent root's accuracy "
-        "changes, and the quartic keeps the factorisation with the smaller backward error "
-        "(companion eigenvalues past 1e-12). Measured against the original on 1200 "
-        "near-triple quartics (r, r(1+δ1), r(1+δ2), s and r, r, r(1+δ), s, δ = 1e-8..1e-2, "
-        "seeds 5 and 6) judged by stability_quartic's rule: 140 rows change, by at most "
-        "3.0e-5 relative, 10 in how many roots are real, and the mutant fails exactly the "
-        "rows the original fails (the worst passing ratio 0.864 x bound either way); "
-        "earlier on 20 192 quartics 321 rows changed, inside the cluster radii"),
+        "accuracy", "cubic resolvent: cbrt(half_q + sq) without |half_q|, the other Cardano "
+        "cube root (cancellation where q < 0): only the resolvent root's accuracy changes, "
+        "and the backward-error test sends a poorer factorisation to the other pairings or "
+        "the eigenvalues; measured on the fixed solver over the near-triple, corpus-kind, "
+        "triple/4-cluster and spread families (3,200 quartics): it fails none, 188 rows "
+        "change, by at most 1.8e-4 relative (triple clusters, radius ~(32u)^(1/3))"),
     "vec.py:60:19-60:30:binop:Mult->Div#0": (
         "equivalent", "vec.dot's branch for single 3-vectors (a[0]·b[0] a 0-d scalar): "
         "every caller in reference_tracer passes (3, N) or (3, 1) batches (single vectors "
@@ -356,6 +341,184 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "stretch only if it is above the tube (truly clear) or by the rounding of rho "
         "at a piece boundary (|X| ~ eps*P, inside the free band): it never clears a "
         "blocked segment, and otherwise the roots decide, as for 1770"),
+    # --- the sample of 2026-12-24 (per-file streams, the fixed quartic) ---
+    "shapes/plane.py:16:16-16:17:constant:1->2#0": (
+        "equivalent", "Plane.max_roots 1 → 2: declared metadata no code reads (as disk's and "
+        "box's); roots() still returns one row"),
+    "shapes/half_cylinder.py:115:40-115:43:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides x = y = 0 there: "
+        "0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/cone.py:117:48-117:51:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides q_p, the zero vector "
+        "exactly there: 0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/torus.py:178:24-178:34:binop:Mult->Div#0": (
+        "equivalent", "clears: m0 = fuzz + 64/eps·r²/w0 (astronomical): the hole-side "
+        "certificate's start and end tests never pass, so it clears nothing and the pieces "
+        "or the roots decide: a more cautious certificate (as 1666/1673 of the earlier "
+        "sample), the same answers wherever the original certificate is right, which "
+        "shadow_segments checks"),
+    "shapes/torus.py:135:16-135:35:unary:USub->drop#0": (
+        "equivalent", "occludes: t = +z0/dz instead of the mid-plane crossing −z0/dz. The "
+        "certificate still says blocked only when the point at some t in (0, t_max) is well "
+        "inside the tube (core distance < r − margin) and the end well outside (> r + "
+        "margin): the segment then leaves the solid between them, so it is blocked — true "
+        "whatever t is; where the certificate stays silent the roots decide. The same "
+        "answers"),
+    "roots.py:431:64-431:74:dropcall:abs(x)->x#0": (
+        "equivalent", "quartic: the tangent band 16 eps (bh² + be) instead of (bh² + |be|) "
+        "differs only where be < 0, where the factor's discriminant bh² − be is computed as "
+        "(fl(bh²) − be) + e1 with fl(bh²) − be ≥ |be| > |e1|: positive, so no row is flushed "
+        "by either band"),
+    "roots.py:174:34-174:37:constant:1.0->2.0#0": (
+        "equivalent", "_newton_factor: the divisor placeholder where det == 0 (1 → 2): those "
+        "rows' steps are multiplied by z = 0; a finite step halved stays finite (0·x = 0 "
+        "either way) and an inf or NaN one stays inf or NaN (NaN either way)"),
+    "shapes/half_cylinder.py:134:33-134:34:constant:0->1#0": (
+        "accuracy", "refine: the wall (part 1) takes clip(x, −r, r) and the flat face "
+        "(part 0) min(1, r/ρ)·x instead of the reverse: on the flat face y ≈ 0 so both are "
+        "clip(x) up to rounding; on the wall x is within r already and only y is scaled. "
+        "Measured on 60,000 random rays at scales 0.01, 1, 100: refined points move by ≤ "
+        "1.8e-16 of the scene size, normals by ≤ 1e-15"),
+    "shapes/half_cylinder.py:127:33-127:47:compare:LtE->Lt#0": (
+        "accuracy", "refine: a flat-face point with |x| == r exactly takes the midpoint-frame "
+        "rebuild instead of the plane projection: a tie of zero width on the flat face's "
+        "edge; 0 change measured on 60,000 random rays"),
+    "shapes/cylinder.py:131:55-131:64:dropcall:abs(x)->x#0": (
+        "accuracy", "_on_cap: d_cap = z instead of |z| below mid-height: differs only for "
+        "points below the base plane (outside the solid, there by rounding), which then take "
+        "the base cap: within ulps of the rim (as 1335 of the earlier sample); 0 change "
+        "measured on 120,000 random rays"),
+    "shapes/box.py:53:14-53:22:compare:LtE->Lt#0": (
+        "accuracy", "box: t0 < t1 instead of <=: a ray exactly through an edge or corner "
+        "(entry = exit) misses, a tangency of zero width; 0 change on 60,000 random rays"),
+    "shapes/rectangle.py:53:61-53:69:compare:GtE->Gt#0": (
+        "accuracy", "rectangle: v > 0 instead of >= 0: a hit exactly on the edge v = 0 is "
+        "dropped, a tie of zero width on the rim; 0 change on 60,000 random rays"),
+    "shapes/half_cylinder.py:72:37-72:59:binop:Sub->Add#0": (
+        "accuracy", "__init__: flat_normal = normalize(f + cos·axis) instead of f − cos·axis: "
+        "the validation accepts |cos| ≤ 1e-9 only, so the flat normal is tilted by at most "
+        "2e-9 rad off perpendicular instead of 0 (0 for an exactly perpendicular input, as "
+        "every checked shape's; 0 change measured on 60,000 rays)"),
+    "shapes/plane.py:54:71-54:81:compare:LtE->Lt#0": (
+        "accuracy", "may_shadow: s_p < 0 instead of <= 0 on the light-below side: a point "
+        "exactly on the plane (s_p = 0) is no longer culled and the traced test decides "
+        "it: a tie of zero width (points on the plane are spawned off it)"),
+    "shapes/torus.py:164:29-164:65:binop:Add->Sub#0": (
+        "accuracy", "clears: fuzz 64 eps (|oc| + R − r) instead of + r: every rounding "
+        "margin of the certificate shrinks by 128 eps·r, a tangency band of 2.8e-14·r in "
+        "float64, inside the 4096u·P band where shadow_segments leaves the answer free (as "
+        "1738 of the earlier sample)"),
+    "shapes/cone.py:94:31-94:43:compare:Lt->LtE#0": (
+        "accuracy", "cone: lin_lo with b_half <= 0 instead of < 0: one-root rows (a line "
+        "parallel to a generator) with b_half exactly 0 change branch, a tie of zero width; "
+        "0 change on 120,000 random rays"),
+    "roots.py:396:77-396:86:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: the power-of-two scale from sqrt(sqrt(d)) instead of "
+        "sqrt(sqrt(|d|)): NaN for d < 0, so np.maximum.reduce gives NaN, frexp(NaN) an "
+        "exponent 0, and those rows are solved unscaled (the scale only guards over- and "
+        "underflow); measured " + _FAMILIES + ", 4 rows change, by at most 1.8e-5 relative (inside "
+        "their cluster radii)"),
+    "roots.py:245:15-245:18:constant:8.0->9.0#0": (
+        "accuracy", "_FACTOR_ULPS 8 → 9: factorisations with a backward error between 8 and "
+        "9 eps are kept instead of re-paired or sent to the eigenvalues; measured "
+        + _FAMILIES + ", 7 rows change, by at most 3.2e-5 relative"),
+    "roots.py:418:21-418:38:compare:Lt->LtE#0": (
+        "accuracy", "quartic: another pairing is also taken when its backward error ties "
+        "the first's exactly (a tie of zero width); measured " + _FAMILIES + ", no row changes"),
+    "shapes/cone.py:38:16-38:17:constant:2->1#0": (
+        "equivalent", "Cone.max_roots 2 → 1: declared metadata no code reads (as disk's and "
+        "box's); roots() still returns two rows"),
+    "sampling.py:72:59-72:62:constant:1.0->2.0#0": (
+        "accuracy", "Fibonacci points: frac(i/φ) taken mod 2 before the shift's mod 1: the "
+        "two differ by an integer, exactly, so only the rounding of (y + 1) + shift against "
+        "y + shift differs; measured for n = 1..65,536 and 5 seeds: at most 2.2e-16 "
+        "(circular), inside light_points_fibonacci's 64u(1 + n)"),
+    "shapes/disk.py:43:17-43:59:compare:LtE->Lt#0": (
+        "accuracy", "disk: |off|² < r² instead of <=: a hit exactly on the rim is dropped, "
+        "a tie of zero width; 0 change on 60,000 random rays"),
+    "shapes/torus.py:196:26-196:30:constant:64.0->65.0#0": (
+        "equivalent", "_pieces_clear: the rounding allowance 65 eps·hi instead of 64: every "
+        "piece's margin grows, so the certificate clears a subset of what it cleared and the "
+        "roots decide the rest: a more cautious certificate (as 1667 of the earlier sample)"),
+    "shapes/torus.py:221:26-221:30:constant:64.0->65.0#0": (
+        "equivalent", "supports: max(1e-9, 65 eps)·R instead of max(1e-9, 64 eps)·R: in "
+        "float64 both are 1e-9·R (64 and 65 eps are 1.4e-14), bit for bit; in float32 the "
+        "slack grows by eps·R, so fewer points count as on the outer half and the quartic "
+        "decides them: the shortcut only more cautious"),
+    "roots.py:310:12-310:19:compare:Lt->LtE#0": (
+        "accuracy", "_ferrari: the second way to (g, h) is also taken when its backward "
+        "error ties the first's exactly, a tie of zero width; measured " + _FAMILIES
+        + ", 44 rows change, by at most 1.3e-5 relative"),
+    "roots.py:213:14-213:17:constant:3.0->4.0#0": (
+        "accuracy", "_resolvent_newton: the derivative (4φ + 2r2)φ + r1 instead of "
+        "(3φ + 2r2)φ + r1, so the polish takes wrong-sized steps, each kept only if it "
+        "lowers |R(φ)|: only the resolvent root's accuracy changes, and the backward-error "
+        "test sends a poorer factorisation to the other pairings or the eigenvalues; "
+        "measured " + _FAMILIES + ", 1,075 rows change, by at most 1.4e-4 relative (a "
+        "triple cluster, radius ~(32u)^(1/3))"),
+    "roots.py:282:13-282:46:binop:Add->Sub#0": (
+        "accuracy", "_near_root: the backward-error scale Σ|a_k||x|^k with −|b|x² (smaller, "
+        "possibly negative), so fewer complex pairs count as a double root; measured "
+        + _FAMILIES + ", one row (a 4-cluster) reports its cluster fewer times, within the "
+        "1..m reports the rule accepts, no value changes"),
+    "roots.py:145:33-145:77:binop:Add->Sub#0": (
+        "accuracy", "_factor_error: the first residual's denominator |al1| + |al2| + |a| − "
+        "tiny instead of + tiny (tiny = the smallest normal, 2.2e-308 in float64): the "
+        "residual changes by a factor 1 ± tiny/sum, below 2e-8 for any sum above 1e-300, "
+        "and a sum of 0 gives −0 for 0 (the same comparisons); only sums below the "
+        "smallest normal (coefficients scaled to |x| ≤ 1 with a and both α under 2.2e-308) "
+        "change sign. Fails none of the 624 corpus rows nor the 24 named quartics"),
+    "roots.py:145:8-145:29:dropcall:abs(x)->x#0": (
+        "accuracy", "_factor_error: the first residual al1 + al2 − a signed instead of its "
+        "magnitude, so a factorisation whose α sum falls short of a looks better than it is "
+        "and may be kept over another; the residual is at rounding size on converged rows "
+        "(α1 + α2 = a up to ulps by construction); measured on the near-triple, corpus-kind, "
+        "triple/4-cluster and spread families (3,200 quartics) and the 624 corpus rows: it "
+        "fails none, 202 rows change, by at most 1.7e-6 relative"),
+    "roots.py:200:69-200:72:constant:0.0->1.0#0": (
+        "equivalent", "cubic resolvent: the inner placeholder where(big != 1, big, 1): it "
+        "differs from where(big != 0, big, 1) only where big is 0 (the divisor 0 instead of "
+        "1, but the outer where(big != 0, …, 0) discards that quotient) or 1 (1 either way)"),
+    "shapes/torus.py:181:64-181:68:constant:64.0->65.0#0": (
+        "equivalent", "clears: the hole-side end test's rounding allowance 65 eps·|rise| "
+        "instead of 64: the margin grows, so the certificate clears a subset of what it "
+        "cleared and the pieces or roots decide the rest (a more cautious certificate)"),
+    "roots.py:282:12-282:64:binop:Add->Sub#0": (
+        "accuracy", "_near_root: the backward-error scale Σ|a_k||x|^k with −|c||x| "
+        "(smaller, possibly negative), so fewer complex pairs count as a double root; "
+        "measured on the near-triple, corpus-kind, triple/4-cluster and spread families "
+        "(3,200 quartics): one row (a 4-cluster) reports its cluster fewer times, within "
+        "the 1..m reports the rule accepts, no value changes"),
+    "shapes/cylinder.py:138:48-138:51:constant:1.0->2.0#0": (
+        "equivalent", "normal: the placeholder of rho = 0 (1 → 2) divides q_p, the zero "
+        "vector exactly there: 0/1 = 0/2 = 0, every other row takes rho"),
+    "shapes/cylinder.py:62:16-62:17:constant:2->1#0": (
+        "equivalent", "Cylinder.max_roots 2 → 1: declared metadata no code reads (as disk's "
+        "and box's); roots() still returns two rows"),
+    "shapes/torus.py:133:12-133:44:binop:Add->Sub#0": (
+        "accuracy", "occludes: the rounding margin 64 eps (|oc| − t_max) instead of "
+        "(|oc| + t_max): the 'certainly inside, certainly outside' margins shrink by "
+        "128 eps·t_max, a tangency band of 2.8e-14·t_max in float64, inside the 4096u·P "
+        "band where shadow_segments leaves the answer free (as 1738 of the earlier sample)"),
+    "roots.py:396:48-396:58:dropcall:abs(x)->x#0": (
+        "accuracy", "quartic: the power-of-two scale from cbrt(c) instead of cbrt(|c|): "
+        "negative for c < 0, so that term drops out of the max and a row may be scaled by "
+        "a smaller power of two (the scale only guards over- and underflow); measured on "
+        "the near-triple, corpus-kind, triple/4-cluster and spread families (3,200 "
+        "quartics): no row changes"),
+    "shapes/cylinder.py:111:60-111:67:unary:USub->drop#0": (
+        "equivalent", "capped cylinder: a non-finite far wall root of a non-axial ray is "
+        "replaced by +inf instead of −inf. Off the axial rows A is far from 0, so the "
+        "wall's roots are both finite or both +inf (Δ < 0); then w0 = +inf, t0 = +inf, and "
+        "a 'hit' (only where the slab is unbounded, dz = 0 inside it) returns t0 + t_c = "
+        "+inf for both roots: no root either way"),
+    "roots.py:202:28-202:31:constant:0.0->1.0#0": (
+        "accuracy", "cubic resolvent: cos3 = 1 (θ = 0) where 0 < m ≤ 1 instead of m > 0, "
+        "so the trigonometric branch's root is 2m − shift, wrong on those rows, which the "
+        "Newton polish and then the backward-error test (other pairings, eigenvalues) "
+        "repair; measured on the near-triple, corpus-kind, triple/4-cluster and spread "
+        "families (3,200 quartics) and the 624 corpus rows: it fails none, 897 rows "
+        "change, by at most 1.8e-5 relative"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
@@ -568,11 +731,18 @@ def _is_check(failing: list[str]) -> bool:
 
 
 def stratified_sample(mutants: list[Mutant], count: int, seed: int,
-                      package: Path = PACKAGE, minimum: int = 0) -> list[Mutant]:
+                      package: Path = PACKAGE, minimum: int = 0,
+                      per_file: bool = False) -> list[Mutant]:
     """``count`` distinct mutants drawn from every file in proportion to its points
     (largest remainders; ``minimum`` of each file first, as far as it has them and
     ``count`` allows), each file's share drawn at random with ``seed`` (a duplicate or
-    no-op draw is replaced by the file's next draw); sorted by id."""
+    no-op draw is replaced by the file's next draw); sorted by id.
+
+    With ``per_file`` each file is drawn from its own stream, seeded by ``seed`` and the
+    file's path (:func:`_file_order`), so a change of one file's points re-draws only
+    that file (another file keeps its mutants, by key, unless its share moves, and then
+    it gains or loses its last draws only). Without it, one stream is shared by the
+    files in order (the sample of ``mutation_render.py`` and of the earlier runs)."""
     by_file: dict[str, list[Mutant]] = {}
     for m in mutants:
         by_file.setdefault(m.file, []).append(m)
@@ -588,13 +758,21 @@ def stratified_sample(mutants: list[Mutant], count: int, seed: int,
     rng = random.Random(seed)
     out = []
     for f, ms in by_file.items():
-        order = rng.sample(ms, len(ms))
+        order = _file_order(ms, seed, f) if per_file else rng.sample(ms, len(ms))
         kept: list[Mutant] = []
         while len(kept) < share[f] and order:
             take, order = order[:share[f] - len(kept)], order[share[f] - len(kept):]
             kept, _ = distinct(kept + take, package)
         out += kept
     return sorted(out, key=lambda m: m.id)
+
+
+def _file_order(ms: list[Mutant], seed: int, file: str) -> list[Mutant]:
+    """The points of one file in the random order of its own stream, seeded by ``seed``
+    and ``file`` (a string seed is hashed by SHA-512: the same on every run and machine),
+    and independent of the ids, which shift when an earlier file's points change: the
+    points are ordered by their stable key before the shuffle."""
+    return random.Random(f"{seed}:{file}").sample(sorted(ms, key=Mutant.key), len(ms))
 
 
 def score(results: list[dict]) -> dict:
@@ -757,6 +935,10 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--checks", metavar="NAMES",
                     help="a killer of only these checks (comma-separated, as --only takes "
                          "them): the delta run of checks added since a whole run")
+    ap.add_argument("--shared-stream", action="store_true",
+                    help="draw the files from one shared random stream in file order (the "
+                         "sampler of the runs before 2026-12-24: a change of one file's "
+                         "points re-draws every later file); default: a stream per file")
     ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
                     help="print the score of runs combined (a mutant killed by any is "
                          "killed) and exit; with --json, write the combined rows")
@@ -777,7 +959,8 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
             return 2
         chosen = [m for m in mutants if m.id in want]
     else:
-        chosen = stratified_sample(mutants, args.max, args.seed, profile.package)
+        chosen = stratified_sample(mutants, args.max, args.seed, profile.package,
+                                   per_file=not args.shared_stream)
     if args.list:
         print_list(chosen, len(mutants))
         return 0

@@ -550,6 +550,24 @@ def _tori(shapes: list[dict], points, ends):
             yield shape, p, e, _torus_local(shape, p)[1], _torus_local(shape, e)[1]
 
 
+def _torus_pieces(shape: dict, p: np.ndarray, e: np.ndarray, z0, z1):
+    """The stretch ``[lo, hi]`` (in units of the segment) of segments ``p → e`` in the
+    slab ``|z| ≤ r`` of a torus, and (ρ, z) at 65 points of each of its four pieces."""
+    r = shape["minor_radius"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
+    flat = z1 == z0
+    lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
+    hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
+                  np.clip(np.maximum(ta, tb), 0.0, 1.0))
+    pieces = []
+    for k in range(4):
+        ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
+        rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
+        pieces.append((rho.reshape(ts.shape), z.reshape(ts.shape)))
+    return lo, hi, pieces
+
+
 class TorusPiecesHighest(ReferenceAdapter):
     """A pieces certificate (four equal parts of the segment's stretch in the slab
     ``|z| ≤ r``, each clear when its (ρ, z) box is farther than r from the core point)
@@ -563,17 +581,9 @@ class TorusPiecesHighest(ReferenceAdapter):
         out = super().occluded(shapes, points, ends, light)
         for shape, p, e, z0, z1 in _tori(shapes, points, ends):
             big, r = shape["major_radius"], shape["minor_radius"]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ta, tb = (-r - z0) / (z1 - z0), (r - z0) / (z1 - z0)
-            flat = z1 == z0
-            lo = np.where(flat, 0.0, np.clip(np.minimum(ta, tb), 0.0, 1.0))
-            hi = np.where(flat, np.where(np.abs(z0) < r, 1.0, 0.0),
-                          np.clip(np.maximum(ta, tb), 0.0, 1.0))
+            lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
             clear = np.ones(len(p), dtype=bool)
-            for k in range(4):
-                ts = lo + (hi - lo) * np.linspace(k / 4, (k + 1) / 4, 65)[:, None]
-                rho, z = _torus_local(shape, (p + ts[..., None] * (e - p)).reshape(-1, 3))
-                rho, z = rho.reshape(ts.shape), z.reshape(ts.shape)
+            for rho, z in pieces:
                 off_z = np.maximum(0.0, z.max(axis=0))  # the defect: highest, not lowest
                 off_rho = np.maximum(0.0, np.maximum(big - rho.max(axis=0),
                                                      rho.min(axis=0) - big))
@@ -938,3 +948,86 @@ PreviewGamma22 = _encoding_control(
 ENCODING_NEGATIVE_CONTROLS = (PngSrgbCurve, PngTruncated, PngHueClip, PngWrapped, PngBgr,
                               PngRowsFlipped, Png8Bit, PngUntagged, PreviewLinear,
                               PreviewGamma22)
+
+
+# Quartic controls: the reference's solver with one of the tolerances it had before
+# 2026-12-24, the two defects the clustered rows of ``roots_quartic_corpus`` were added for.
+
+class _QuarticTolerance(ReferenceAdapter):
+    """The reference quartic with module tolerances replaced for the call (``patch``)."""
+
+    patch: dict[str, float] = {}
+
+    def solve_quartic(self, coeffs):
+        roots = self._roots
+        saved = {k: getattr(roots, k) for k in self.patch}
+        try:
+            for k, v in self.patch.items():
+                setattr(roots, k, v)
+            return super().solve_quartic(coeffs)
+        finally:
+            for k, v in saved.items():
+                setattr(roots, k, v)
+
+
+class QuarticTrustsLooseFactors(_QuarticTolerance):
+    """Keeps a Ferrari factorisation up to a backward error of 1e-12 (≈ 4500u, the earlier
+    tolerance) before it tries other pairings or the companion eigenvalues: at a
+    near-triple cluster, or a small double root beside roots 10³–10⁵ times larger, a root
+    comes back outside the cluster's 32u backward radius (spurious)."""
+
+    name = "control: quartic trusts factorisations to 1e-12"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    patch = {"_FACTOR_ULPS": 1e-12 / float(np.finfo(np.float64).eps)}
+
+
+class QuarticDropsNearRealPairs(_QuarticTolerance):
+    """Reports a quadratic factor (or eigenvalue pair) with a negative discriminant beyond
+    the tangent band as complex, however small the backward error of its real part: a
+    double root beside a simple one 10⁻⁸..10⁻² away is dropped."""
+
+    name = "control: quartic drops near-real pairs"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    patch = {"_ROOT_ULPS": 0.0}
+
+
+#: The quartic-tolerance controls, for parametrised tests.
+QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)
+
+
+class TorusPiecesRhoAtEnds(ReferenceAdapter):
+    """A pieces certificate (as :class:`TorusPiecesHighest`) that takes a piece's ρ range
+    from its two ends only, missing the nearest approach to the axis inside it: a long
+    chord through the hole whose middle piece spans the torus comes out clear."""
+
+    name = "control: torus pieces' ρ range from their ends"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        for shape, p, e, z0, z1 in _tori(shapes, points, ends):
+            big, r = shape["major_radius"], shape["minor_radius"]
+            lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
+            clear = np.ones(len(p), dtype=bool)
+            for rho, z in pieces:
+                off_z = np.maximum(0.0, np.abs(z).min(axis=0))
+                ends_rho = rho[[0, -1]]  # the defect: the ends' ρ only
+                off_rho = np.maximum(0.0, np.maximum(big - ends_rho.max(axis=0),
+                                                     ends_rho.min(axis=0) - big))
+                clear &= np.hypot(off_rho, off_z) > r
+            out = out & ~(clear & (hi > lo))
+        return out
+
+
+class RandomLightPointsSquared(ReferenceAdapter):
+    """Random light points with x = u² (a warp of one axis): still in [0, 1)², not
+    uniform."""
+
+    name = "control: random light points with x squared"
+    caught_by = frozenset({"light_points_random"})
+
+    def light_points(self, n, strategy, seed):
+        pts = np.array(super().light_points(n, strategy, seed), dtype=np.float64)
+        if strategy == "random":
+            pts[:, 0] = pts[:, 0] ** 2
+        return pts

@@ -1,14 +1,16 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 192 seeded random quartics of four kinds — a double root, a near-double root
-(relative gap 1e-12..1e-4), a double root with a complex pair, four simple roots — with
-root magnitudes spread over
-10⁻³..10³, where a solver's internal fallbacks (resolvent root, factor choice, Newton
-refinement) decide whether a tangent ray keeps its hit. Each row is judged exactly as the
-catalogue does (``stability_quartic``): every reported root within the backward-error
-radius of a cluster of exact roots, each real cluster reported at least once (never more
-often than its size).
+check adds 624 seeded random quartics, 48 of each of nine kinds (:data:`KINDS`) and 192 of
+a tenth: a double root, a near-double root (relative gap 1e-12..1e-4), a double root with
+a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double
+root beside a close simple one, a small cluster beside roots 10³..10⁵ times larger, a
+triple root, a 4-cluster, and a small double and simple root beside one 10⁴..10⁶ times
+larger — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
+Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
+judged exactly as the catalogue does (``stability_quartic``): every reported root within
+the backward-error radius of a cluster of exact roots, each real cluster reported at least
+once (never more often than its size).
 
 The exact clusters come from the mpmath oracle (:func:`optics_checks.stability.oracle.
 root_clusters`, 50 digits) on the coefficients rounded to each dtype. They cost ~35 ms a
@@ -34,14 +36,68 @@ from ..stability import oracle as O
 from ..stability.catalogue import Case
 from ..stability.checks import C_POLY, _outcome, _poly_record
 
-#: Kinds of rows. Triple roots and 4-clusters are left to the named catalogue cases: on
-#: random ones the reference itself exceeds the C = 32 backward radius (a triple root at
-#: 1.1 x bound) or drops a 4-fold cluster whose companion eigenvalues come back complex
-#: (2 of 32 rows) — recorded as findings, not tested here until the tracer handles them.
-KINDS = ("double", "near-double", "double+pair", "simple")
+#: Kinds of rows. The first four hold roots of magnitudes 10⁻³..10³; the last five are
+#: the families on which the reference's earlier solver (before 2026-12-24) dropped or
+#: invented roots: a near-triple cluster (two roots within a relative 10⁻⁸..10⁻⁵ of a
+#: third, or a symmetric pair about it), a double root beside a simple one at a relative
+#: gap of 10⁻⁸..10⁻², a double or near-double root beside two roots (real, or a complex
+#: pair) 10³..10⁵ times larger, an exact triple root, and a 4-cluster (four roots within
+#: a relative 10⁻¹²..10⁻⁶). On 1,200 near-triple, 1,500 random and 200 triple/4-cluster
+#: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
+KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
+         "cluster+large", "triple", "4-cluster", "spread")
+#: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
+#: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
+#: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
+#: on the Ferrari factorisation converging: a factorisation step or resolvent root gone
+#: wrong fails 2-8 % of such rows, hence four times the rows.
+WEIGHT = {"spread": 4}
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
+
+
+def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
+    """The exact roots (complex, 4) of one row of ``kind``."""
+    if kind in ("double", "near-double", "double+pair", "simple"):
+        r = (10.0 ** rng.uniform(-3, 3, 4)) * rng.choice([-1.0, 1.0], 4)
+        roots = r.astype(complex)
+        if kind == "double":
+            roots[1] = roots[0]
+        elif kind == "near-double":
+            roots[1] = roots[0] * (1 + 10.0 ** rng.uniform(-12, -4))
+        elif kind == "double+pair":
+            roots[1] = roots[0]
+            roots[2] = r[2] + 1j * abs(r[3])
+            roots[3] = np.conj(roots[2])
+        return roots
+    if kind in ("triple", "4-cluster"):
+        r = (10.0 ** rng.uniform(-3, 3, 2)) * rng.choice([-1.0, 1.0], 2)
+        if kind == "triple":
+            return np.array([r[0], r[0], r[0], r[1]], dtype=complex)
+        spread = 10.0 ** rng.uniform(-12, -6, 4) * rng.choice([-1.0, 1.0], 4)
+        return (r[0] * (1 + spread)).astype(complex)
+    r, s = (10.0 ** rng.uniform(-2, 2, 2)) * rng.choice([-1.0, 1.0], 2)
+    if kind == "near-triple":
+        d1, d2 = (10.0 ** rng.uniform(-8, -5, 2)) * rng.choice([-1.0, 1.0], 2)
+        if rng.random() < 0.5:
+            return np.array([r, r * (1 + d1), r * (1 + d2), s], dtype=complex)
+        return np.array([r, r * (1 + d1), r * (1 - d1), s], dtype=complex)
+    if kind == "double+close":
+        d = 10.0 ** rng.uniform(-8, -2) * rng.choice([-1.0, 1.0])
+        return np.array([r, r, r * (1 + d), s], dtype=complex)
+    if kind == "spread":
+        c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
+        gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
+        simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
+        big = abs(c) * 10.0 ** rng.uniform(4, 6) * rng.choice([-1.0, 1.0])
+        return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    # cluster+large: a small (near-)double root beside two roots 1e3..1e5 times larger
+    c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
+    gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
+    big = abs(c) * 10.0 ** rng.uniform(3, 5, 2) * rng.choice([-1.0, 1.0], 2)
+    far = [big[0] + 1j * big[1], big[0] - 1j * big[1]] if rng.random() < 0.5 else list(big)
+    return np.array([c, c * (1 + gap), *far], dtype=complex)
 
 
 def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list[str]]:
@@ -49,18 +105,8 @@ def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list
     rng = np.random.default_rng(seed)
     rows, kinds = [], []
     for kind in KINDS:
-        for _ in range(per_kind):
-            r = (10.0 ** rng.uniform(-3, 3, 4)) * rng.choice([-1.0, 1.0], 4)
-            roots = r.astype(complex)
-            if kind == "double":
-                roots[1] = roots[0]
-            elif kind == "near-double":
-                roots[1] = roots[0] * (1 + 10.0 ** rng.uniform(-12, -4))
-            elif kind == "double+pair":
-                roots[1] = roots[0]
-                roots[2] = r[2] + 1j * abs(r[3])
-                roots[3] = np.conj(roots[2])
-            rows.append(np.real(np.poly(roots)))
+        for _ in range(per_kind * WEIGHT.get(kind, 1)):
+            rows.append(np.real(np.poly(_roots(kind, rng))))
             kinds.append(kind)
     return np.array(rows), kinds
 
@@ -119,8 +165,10 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "192 seeded hard quartics (double, near-double, double + complex pair, simple; roots "
-       "1e-3..1e3): no real root dropped, none invented (backward bound)")
+       "624 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
+       "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger): no real root "
+       "dropped, none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
     given = s.exact(coeffs)
