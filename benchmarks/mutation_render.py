@@ -31,6 +31,7 @@ Usage::
 
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
         [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
+        [--checks NAME,NAME] [--measure]
 """
 
 from __future__ import annotations
@@ -152,6 +153,73 @@ def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILL
         target.write_text(original, encoding="utf-8")
 
 
+#: The child of :func:`measure`: the render group on a reference adapter that saves every
+#: image it renders (``render``: the linear float image), named by the scene text and size.
+_RECORDER = """
+import hashlib, sys
+from pathlib import Path
+import numpy as np
+from optics_checks import run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+out = Path(sys.argv[1])
+class Recording(ReferenceAdapter):
+    def render(self, scene_path, width, height):
+        img = super().render(scene_path, width, height)
+        key = hashlib.sha256(Path(scene_path).read_bytes() + f"|{width}x{height}".encode())
+        np.save(out / f"{key.hexdigest()[:24]}.npy", img)
+        return img
+bad = [r.name for r in run_checks(Recording(), ["render"], timeout=None) if not r.ok]
+print(" ".join(bad))
+"""
+
+
+def _record(work: Path, out: Path) -> list[str]:
+    """Run the render group on the tracer copy in ``work``, saving its images in ``out``;
+    the checks that did not pass."""
+    import os
+    import subprocess
+
+    out.mkdir(parents=True)
+    env = dict(os.environ, PYTHONPATH=str(work), PYTHONDONTWRITEBYTECODE="1")
+    proc = subprocess.run([sys.executable, "-c", _RECORDER, str(out)], env=env, cwd=work,
+                          capture_output=True, text=True, check=True)
+    return proc.stdout.split()
+
+
+def measure(m: Mutant) -> dict:
+    """The size of an accuracy-only mutant: over every image the render group renders
+    (through ``render``), the largest difference between the mutant and the unmutated
+    tracer, absolute and relative to the image's largest value, and how many images
+    differ at all."""
+    with tempfile.TemporaryDirectory(prefix="mutation_render_measure_") as tmp:
+        work = mutation._workdir(PROFILE, Path(tmp) / "w0")
+        failing_ref = _record(work, Path(tmp) / "ref")
+        target = work / PACKAGE.name / m.file
+        target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+        failing = _record(work, Path(tmp) / "mut")
+        ref = {p.name: p for p in (Path(tmp) / "ref").glob("*.npy")}
+        mut = {p.name: p for p in (Path(tmp) / "mut").glob("*.npy")}
+        worst_abs = worst_rel = 0.0
+        differ = 0
+        import numpy as np
+
+        for name in sorted(ref.keys() & mut.keys()):
+            a, b = np.load(ref[name]), np.load(mut[name])
+            if a.shape != b.shape:
+                differ += 1
+                worst_abs = worst_rel = float("inf")
+                continue
+            d = float(np.max(np.abs(a - b), initial=0.0))
+            differ += d > 0
+            worst_abs = max(worst_abs, d)
+            worst_rel = max(worst_rel, d / max(float(np.max(np.abs(a), initial=0.0)), 1e-300))
+        return {"id": m.id, "key": m.key(), "images": len(ref.keys() & mut.keys()),
+                "only_reference": len(ref.keys() - mut.keys()),
+                "only_mutant": len(mut.keys() - ref.keys()), "differ": int(differ),
+                "max_abs": worst_abs, "max_rel": worst_rel,
+                "failing_reference": failing_ref, "failing_mutant": failing}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max", type=int, default=80)
@@ -162,12 +230,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--accuracy", default="",
                     help="ids argued accuracy-only (a change of roundings only)")
     ap.add_argument("--list", action="store_true")
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--json", metavar="FILE",
+                    help="write the results to FILE (rewritten after every mutant) and append "
+                         "each row to FILE + \"l\" (FILE.jsonl) as it comes")
+    ap.add_argument("--measure", action="store_true",
+                    help="for each --ids mutant (accuracy-only), print the largest difference "
+                         "from the unmutated tracer over every image the render group renders")
+    ap.add_argument("--checks", metavar="NAMES",
+                    help="a killer of only these checks (comma-separated, as --only takes "
+                         "them): the delta run of checks added since a whole run")
     ap.add_argument("--full", action="store_true",
                     help="judge with the whole `optics-checks run` (every failing check named) "
                          "instead of stopping at the first failing check")
     args = ap.parse_args(argv)
     killer = FULL_KILLER if args.full else KILLER
+    if args.checks:
+        killer = (*mutation.KILLER, "--only", args.checks)
     try:
         want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
@@ -181,6 +259,14 @@ def main(argv: list[str] | None = None) -> int:
               else stratified(mutants, args.max, args.seed))
     if args.list:
         mutation.print_list(chosen, len(mutants))
+        return 0
+    if args.measure:
+        rows = []
+        for m in chosen:
+            rows.append(measure(m))
+            print(json.dumps(rows[-1]), flush=True)
+        if args.json:
+            Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
     lines = executed_lines()
     # run in a seeded random order: any prefix of the run is a stratified-looking sample
@@ -207,6 +293,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{'  (unreached)' if not row['reached'] else ''}  "
                   f"{' '.join(row['killed_by'][:4])}", flush=True)
             if args.json:  # after every mutant: a stopped run keeps its results
+                with open(f"{args.json}l", "a", encoding="utf-8") as fh:  # FILE.jsonl
+                    fh.write(json.dumps(row) + "\n")
                 _write(args.json, len(mutants), results, equivalent, accuracy)
     summary = score(results, equivalent, accuracy)
     reached_only = score([r for r in results if r["reached"]], equivalent, accuracy)

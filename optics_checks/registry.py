@@ -76,6 +76,9 @@ CHECK_MODULES = (
     "optics_checks.checks.render_half_vector",
     "optics_checks.checks.render_grid_tangent",
     "optics_checks.checks.render_branching_tree",
+    "optics_checks.checks.render_light_defaults",
+    "optics_checks.checks.render_eye_inner_solid",
+    "optics_checks.checks.render_grid_remainder",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

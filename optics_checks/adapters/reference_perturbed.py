@@ -708,7 +708,8 @@ class CameraOutsideMedia(Perturbed):
     camera ignored: ``reference_tracer.media.Media.starting`` returns empty stacks)."""
 
     name = "perturbed: camera rays start in air"
-    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium"})
+    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium",
+                           "render_eye_inner_solid"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -938,6 +939,97 @@ def coverage_controls() -> list[Any]:
     generation split in two)."""
     return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness(),
             SplitLosesHalf()]
+
+
+class LightDefaultColour(_SceneEdit):
+    """A light of type ``kind`` that leaves ``color`` out is rendered with
+    [``value``, 1, 1] instead of the documented default [1, 1, 1]."""
+
+    caught_by = frozenset({"render_light_defaults"})
+
+    def __init__(self, kind: str = "point", value: float = 2.0) -> None:
+        super().__init__()
+        self.kind, self.value = kind, value
+        self.name = f"perturbed: {kind} light colour defaults to [{value:g}, 1, 1]"
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "color": [self.value, 1.0, 1.0]}
+                  if li.get("type") == self.kind and "color" not in li else li
+                  for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class LightDefaultUnshadowed(_SceneEdit):
+    """A light of type ``kind`` that leaves ``shadows`` out casts none (the documented
+    default is true)."""
+
+    caught_by = frozenset({"render_light_defaults"})
+
+    def __init__(self, kind: str = "point") -> None:
+        super().__init__()
+        self.kind = kind
+        self.name = f"perturbed: {kind} light shadows default to false"
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "shadows": False}
+                  if li.get("type") == self.kind and "shadows" not in li else li
+                  for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class EyeMediumOneRowDeep(Perturbed):
+    """The solids containing the camera are on its rays' medium stacks, but the depth is
+    one too many (``Media.starting`` adds a row of −1 and counts it): the eye's medium
+    reads as air until the ray leaves one of those solids."""
+
+    name = "perturbed: the eye's medium stack one row too deep"
+    caught_by = frozenset({"render_eye_inner_solid"})
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        def make(original):
+            def deeper(self_, point, n):
+                stack, depth = original(self_, point, n)
+                grown = np.concatenate((stack, np.full((1, n), -1, stack.dtype)))
+                return grown, depth + (depth > 0)
+            return deeper
+
+        return _swapped(media.Media, "starting", make)
+
+
+def defaults_controls() -> list[Any]:
+    """The controls of ``render_light_defaults`` (fourth round): each light type's colour
+    default, and each shadowing type's shadows default."""
+    return [*(LightDefaultColour(k) for k in ("ambient", "point", "directional", "spot",
+                                              "sphere")),
+            *(LightDefaultUnshadowed(k) for k in ("point", "directional", "spot", "sphere"))]
+
+
+class GridRemainderDropped(Perturbed):
+    """A grid light of more than 16 points traced in batches of 16, a last batch of fewer
+    never traced nor counted (``_GridShadows`` yields only its first and its full
+    batches)."""
+
+    name = "perturbed: a grid light's last partial batch of points dropped"
+    caught_by = frozenset({"render_grid_remainder"})
+
+    def perturbation(self):
+        from reference_tracer.lights import area
+
+        def make(original):
+            def full_only(self_):
+                return (t for i, t in enumerate(original(self_))
+                        if i == 0 or t.rays_per_sample == 16)
+            return full_only
+
+        return _swapped(area._GridShadows, "__iter__", make)
+
+
+def inner_solid_controls() -> list[Any]:
+    """The controls of ``render_eye_inner_solid`` and ``render_grid_remainder`` (fourth
+    round)."""
+    return [EyeMediumOneRowDeep(), GridRemainderDropped()]
 
 
 def reach_controls() -> list[Any]:

@@ -1,0 +1,80 @@
+"""The eye inside a dense solid, looking at a less dense slab inside it: the eye's medium is
+the one the first crossing refracts from.
+
+A variant of :mod:`.render_camera_in_glass` (the same camera, image and lit-or-black
+judgement) with the indices the other way round: the eye sits inside a clear block A of
+index n_a (faces x = −2 and x = 10, 1000 wide in y and z), looking along +x through a clear
+slab B of the lower index n_b (x ∈ [1, 2]) inside it, at an emitting plane x = 5 of
+radiance E that is also inside A. The faces are parallel, so n·sin θ is conserved (Snell,
+docs/chapter-formulas.md §11): a ray entering B from A reflects totally iff
+n_a sin θ0 > n_b, and otherwise leaves B back into A with its first direction and lands
+on the emitter:
+
+    lit iff ``d_x > √(1 − (n_b/n_a)²)``   (exact),
+
+a disc of angular radius asin(n_b/n_a) (``render_camera_in_glass.margin`` with the ratio
+n_a/n_b). A totally reflected ray goes back to A's face x = −2, where n_a sin θ0 > n_b > 1
+reflects it totally again; with ``max_depth = 4`` it is past the limit before it meets
+anything that shades: black.
+
+:mod:`.render_camera_in_glass` cannot tell a renderer that knows the eye is inside its
+solid but reads the eye's medium as air (for example one row too deep on its medium
+stack) from a correct one: there every solid's far face is crossed from inside it, which
+gives the right index, and the final direction is the same. Here the first crossing is
+into B, from the eye's medium: read as air, no ray reflects totally and the whole image
+is lit. Pass: every judged pixel within the pixel tolerance of E or 0 (pixels whose
+8-neighbours' centres lie on both sides of the boundary are not judged), for
+(n_a, n_b) = (2.5, 1.25) and (2.4, 1.5) (disc radii 0.64 and 0.89 of the half-width, as in
+:mod:`.render_camera_in_glass`). Skips where the adapter declares
+``render_limits["fresnel_free_glass"]``.
+"""
+
+from __future__ import annotations
+
+from .. import scenes
+from ..protocol import Subject
+from ..registry import check
+from ..results import Outcome, combine
+from . import render_camera_in_glass as in_glass
+from ._imaging import convention, render_all, require_render_model
+from .render_image_output import scene_result
+
+#: (n_a, n_b): the eye's block and the slab inside it; n_a/n_b = 2 and 1.6.
+INDICES = ((2.5, 1.25), (2.4, 1.5))
+BLOCK = ((4.0, 0.0, 0.0), (12.0, 1000.0, 1000.0))  # x ∈ [−2, 10]
+SLAB = ((1.5, 0.0, 0.0), (1.0, 999.0, 999.0))  # x ∈ [1, 2]
+
+
+def scene(n_block: float, n_slab: float, filter_convention: str = "object") -> dict:
+    """The eye inside block A, the less dense slab B in it, the emitter in A beyond B."""
+    return scenes.scene(
+        in_glass.VIEW.table(), scenes.image(in_glass.W, in_glass.H, max_depth=4),
+        {"block": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_block),
+         "slab": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_slab),
+         "emitter": scenes.material(list(in_glass.E), ka=1.0)},
+        [scenes.box(list(BLOCK[0]), list(BLOCK[1]), "block"),
+         scenes.box(list(SLAB[0]), list(SLAB[1]), "slab"),
+         scenes.plane([in_glass.EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
+        [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
+
+
+@check("render_eye_inner_solid", "render", {"render"},
+       "the eye inside a dense clear block looking at a less dense slab inside it: a ray "
+       "entering the slab reflects totally iff n_a·sin θ0 > n_b (lit disc of radius "
+       "asin(n_b/n_a)): the first crossing refracts from the eye's own medium")
+def render_eye_inner_solid(s: Subject) -> Outcome:
+    require_render_model(s, "fresnel_free_glass")
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    names = {na: f"eye_inner_n{na:g}" for na, _ in INDICES}
+    imgs = render_all(s, {names[na]: scene(na, nb, conv) for na, nb in INDICES})
+    parts, notes, per_scene = [], [], []
+    for na, nb in INDICES:
+        part, note = in_glass.judge_lit(s, f"render_{names[na]}", imgs[names[na]],
+                                        in_glass.margin(na / nb), in_glass.E,
+                                        f"n_a = {na:g}, n_b = {nb:g}")
+        parts.append(part)
+        per_scene.append(scene_result(names[na], part))
+        notes.append(note)
+    out = combine(*parts, notes=notes)
+    out.scenes = per_scene
+    return out
