@@ -715,7 +715,11 @@ class OneBounceTooFew(_WrappedRender):
                            # the eye in a plane's half-space: three refractions, as in glass
                            "render_plane_medium",
                            # the branching tree: its level 15 lost
-                           "render_branching_tree"})
+                           "render_branching_tree",
+                           # the eye in a block: total reflection and two refractions
+                           "render_tir_medium",
+                           # nine nested slabs: 18 refractions are all it has
+                           "render_nested_nine"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -736,7 +740,9 @@ class MirroredCamera(_WrappedRender):
                            # shading checks with an off-centre prediction
                            "render_highlight_lobe", "render_area_light",
                            "render_grid_light",  # its filter covers x > 0.6 only
-                           "render_grid_tangent"})  # its lights sit at x = 3 and x = −2
+                           "render_grid_tangent",  # its lights sit at x = 3 and x = −2
+                           "render_light_defaults",  # its shadow lines are off-centre
+                           "render_grid_remainder"})  # its filter covers x > 1.14 only
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

@@ -79,6 +79,8 @@ CHECK_MODULES = (
     "optics_checks.checks.render_light_defaults",
     "optics_checks.checks.render_eye_inner_solid",
     "optics_checks.checks.render_grid_remainder",
+    "optics_checks.checks.render_tir_medium",
+    "optics_checks.checks.render_nested_nine",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

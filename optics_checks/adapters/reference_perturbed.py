@@ -198,7 +198,8 @@ class SampleOffset(Perturbed):
                                "render_highlight_lobe", "render_area_light",
                                "render_grid_light", "render_attenuation_mixed",
                                "render_cylinder_caps", "render_half_vector",
-                               "render_grid_tangent"}
+                               "render_grid_tangent", "render_light_defaults",
+                               "render_grid_remainder"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -458,7 +459,7 @@ class AmbientPerLight(Perturbed):
     """The ambient term added ``1 + extra·(L − 1)`` times with L lights (``extra`` = 1:
     once per light, the defect; small ``extra``: a slight excess per extra light)."""
 
-    caught_by = frozenset({"render_ambient_lights"})
+    caught_by = frozenset({"render_ambient_lights", "render_light_defaults"})
 
     def __init__(self, extra: float = 1.0) -> None:
         super().__init__()
@@ -709,7 +710,7 @@ class CameraOutsideMedia(Perturbed):
 
     name = "perturbed: camera rays start in air"
     caught_by = frozenset({"render_camera_in_glass", "render_plane_medium",
-                           "render_eye_inner_solid"})
+                           "render_eye_inner_solid", "render_tir_medium"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -906,7 +907,7 @@ class SpotDefaultTightness(_SceneEdit):
     """A POV-Ray-profile spotlight that leaves ``tightness`` out is rendered with
     ``tightness`` = ``value`` instead of the documented default 0."""
 
-    caught_by = frozenset({"render_spot_cone"})
+    caught_by = frozenset({"render_spot_cone", "render_light_defaults"})
 
     def __init__(self, value: float = 1.0) -> None:
         super().__init__()
@@ -983,7 +984,7 @@ class EyeMediumOneRowDeep(Perturbed):
     reads as air until the ray leaves one of those solids."""
 
     name = "perturbed: the eye's medium stack one row too deep"
-    caught_by = frozenset({"render_eye_inner_solid"})
+    caught_by = frozenset({"render_eye_inner_solid", "render_tir_medium"})
 
     def perturbation(self):
         from reference_tracer import media
@@ -1026,10 +1027,48 @@ class GridRemainderDropped(Perturbed):
         return _swapped(area._GridShadows, "__iter__", make)
 
 
+class TirCrossesMedia(Perturbed):
+    """A totally reflected ray is traced as the transmitted one (along the mirror
+    direction, with the transmitted weight and the medium stack of the crossing it did
+    not make): the integrator's ``refract`` reports no total reflection."""
+
+    name = "perturbed: a totally reflected ray takes the crossed medium"
+    caught_by = frozenset({"render_tir_medium"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def make(original):
+            def no_tir(d, n, eta):
+                t, tir = original(d, n, eta)
+                return t, np.zeros_like(tir)
+            return no_tir
+
+        return _swapped(integrator, "refract", make)
+
+
+class GrowthOneShort(Perturbed):
+    """A medium stack asked for one row more than it has is not grown (``media.grow``
+    grows only when asked for two or more rows beyond its height)."""
+
+    name = "perturbed: a medium stack grows one row too late"
+    caught_by = frozenset({"render_nested_nine", "render_media_overlap"})
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        def make(original):
+            def late(stack, rows):
+                return stack if rows <= stack.shape[0] + 1 else original(stack, rows)
+            return late
+
+        return _swapped(media, "grow", make)
+
+
 def inner_solid_controls() -> list[Any]:
-    """The controls of ``render_eye_inner_solid`` and ``render_grid_remainder`` (fourth
-    round)."""
-    return [EyeMediumOneRowDeep(), GridRemainderDropped()]
+    """The controls of the fourth round's media and grid scenes (``render_eye_inner_solid``,
+    ``render_grid_remainder``, ``render_tir_medium``, ``render_nested_nine``)."""
+    return [EyeMediumOneRowDeep(), GridRemainderDropped(), TirCrossesMedia(), GrowthOneShort()]
 
 
 def reach_controls() -> list[Any]:
