@@ -81,6 +81,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_grid_remainder",
     "optics_checks.checks.render_tir_medium",
     "optics_checks.checks.render_nested_nine",
+    "optics_checks.checks.render_pixel_tree",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

@@ -926,7 +926,7 @@ class SplitLosesHalf(Perturbed):
     (``reference_tracer.integrator.split`` returns the first part only)."""
 
     name = "perturbed: a split generation loses its second half"
-    caught_by = frozenset({"render_branching_tree"})
+    caught_by = frozenset({"render_branching_tree", "render_pixel_tree"})
 
     def perturbation(self):
         from reference_tracer import integrator
@@ -964,12 +964,15 @@ class LightDefaultUnshadowed(_SceneEdit):
     """A light of type ``kind`` that leaves ``shadows`` out casts none (the documented
     default is true)."""
 
-    caught_by = frozenset({"render_light_defaults"})
+    #: The other checks whose scenes leave ``shadows`` out, per light type.
+    ALSO = {"point": {"render_highlight_in_shadow"}, "spot": {"render_highlight_in_shadow"},
+            "directional": {"render_image_sizes", "render_shadow_filter_product"}}
 
     def __init__(self, kind: str = "point") -> None:
         super().__init__()
         self.kind = kind
         self.name = f"perturbed: {kind} light shadows default to false"
+        self.caught_by = frozenset({"render_light_defaults", *self.ALSO.get(kind, ())})
 
     def edit(self, sc: dict) -> dict:
         lights = [{**li, "shadows": False}
@@ -1065,10 +1068,32 @@ class GrowthOneShort(Perturbed):
         return _swapped(media, "grow", make)
 
 
+class SplitOnePixelLoses(Perturbed):
+    """A generation of one pixel's rays too large to trace at once loses its second half
+    when split (``reference_tracer.integrator.split``; generations of several pixels are
+    split whole, by pixel ranges)."""
+
+    name = "perturbed: a split one-pixel generation loses its second half"
+    caught_by = frozenset({"render_pixel_tree"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def make(original):
+            def split(g):
+                parts = original(g)
+                return parts[:1] if int(g.pixel.min()) == int(g.pixel.max()) else parts
+            return split
+
+        return _swapped(integrator, "split", make)
+
+
 def inner_solid_controls() -> list[Any]:
     """The controls of the fourth round's media and grid scenes (``render_eye_inner_solid``,
-    ``render_grid_remainder``, ``render_tir_medium``, ``render_nested_nine``)."""
-    return [EyeMediumOneRowDeep(), GridRemainderDropped(), TirCrossesMedia(), GrowthOneShort()]
+    ``render_grid_remainder``, ``render_tir_medium``, ``render_nested_nine``,
+    ``render_pixel_tree``)."""
+    return [EyeMediumOneRowDeep(), GridRemainderDropped(), TirCrossesMedia(), GrowthOneShort(),
+            SplitOnePixelLoses()]
 
 
 def reach_controls() -> list[Any]:

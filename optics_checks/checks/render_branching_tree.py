@@ -65,21 +65,23 @@ def scene(filter_convention: str = "object") -> dict:
         filter_convention)
 
 
-def tree(filter_convention: str = "object") -> tuple[float, list[int]]:
+def tree(filter_convention: str = "object", slabs: int = SLABS, depth: int = DEPTH,
+         start: int = 0) -> tuple[float, list[int]]:
     """(Σ of the weights of the rays that meet a face, the number of such rays per level)
-    of one camera ray's tree: a dynamic programme over the 2·SLABS + 1 regions (0: the air
-    of the eye, odd: in a slab, the last: above them), rays going up or down. A refracted
-    ray entering a slab is weighted by S = kt (white), one leaving it by 1 (``object``:
-    filtered once per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
-    regions = 2 * SLABS + 1
+    of one camera ray's tree: a dynamic programme over the 2·``slabs`` + 1 regions (0: the
+    air below the slabs, odd: in a slab, even: a gap, the last: above them), rays going up
+    or down, the camera ray going up from region ``start`` (even). A refracted ray entering
+    a slab is weighted by S = kt (white), one leaving it by 1 (``object``: filtered once
+    per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
+    regions = 2 * slabs + 1
     into = np.arange(regions) % 2 == 0  # refracting out of region r enters a slab
     leave = 1.0 if filter_convention == "object" else KT
     t_out = np.where(into, KT, leave)  # the refracted weight leaving region r
     up, down = np.zeros(regions), np.zeros(regions)  # summed weights per region
     n_up, n_down = np.zeros(regions, int), np.zeros(regions, int)  # ray counts
-    up[0], n_up[0] = 1.0, 1
+    up[start], n_up[start] = 1.0, 1
     total, counts = 0.0, []
-    for _level in range(DEPTH):  # a ray at level DEPTH is shaded, its children are not
+    for _level in range(depth):  # a ray at level DEPTH is shaded, its children are not
         up[-1] = down[0] = 0.0  # leaving the stack: no hit
         n_up[-1] = n_down[0] = 0
         total += up.sum() + down.sum()

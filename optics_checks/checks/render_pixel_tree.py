@@ -1,0 +1,80 @@
+"""One pixel whose own ray tree outgrows what a tracer may hold as one generation.
+
+:mod:`.render_branching_tree`'s model (glass slabs with ``kr`` and ``kt`` both > 0, white,
+``ka`` = 0.02, no ``kd``, ``ks``; parallel faces, no total reflection, so the face a ray
+meets next depends only on its region and direction) with the eye *inside* the stack: eight
+slabs z ∈ [2k + 1, 2k + 2], k = −4 … 3, the eye at z = 0 in the gap between the fourth and
+the fifth, looking up (+z). Rays now leave the stack only past its outer slabs, so the
+tree of one camera ray fills up: with ``max_depth`` = 16 its level 16 holds 30,919
+hitting rays (62,435 in all; the limit of a binary tree is 2^15 and 2^16 − 1), and the
+image is a single pixel. The value is the dynamic programme's
+(:func:`.render_branching_tree.tree` started in the eye's gap):
+
+    v = ka·A·Σ_{L ≤ 16} Σ_{rays of level L that hit} w.
+
+A tracer that splits a generation too large for its memory must then split one pixel's
+rays (the reference splits by pixel ranges, and by halves when a generation is one
+pixel's: its ``ray_cap`` is about 25,900 here, raised by the same shadowless black grid
+light as in :mod:`.render_branching_tree`); one that can split only by pixels never
+finishes, one that loses a part renders too little. The value is the same over the
+pixel's footprint, so centre sampling and area averaging agree. Pass: the pixel within
+:func:`._imaging.pixel_tolerance` of v. Skips where the adapter declares
+``render_limits["chapter_shading"]`` or ``["fresnel_free_glass"]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import scenes
+from ..protocol import Subject
+from ..registry import check
+from ..results import Outcome, combine
+from . import render_branching_tree as bt
+from ._imaging import View, convention, pixel_tolerance, render_all, require_render_model
+from .render_highlight import require_chapter_shading
+from .render_image_output import scene_result
+from .render_weights import per_channel
+
+SLABS, BELOW = 8, 4  # slabs k = −4 … 3 at z ∈ [2k + 1, 2k + 2]; the eye above the 4th
+DEPTH = 16
+START = 2 * BELOW  # the gap region holding the eye (regions counted from below)
+KA = 0.02  # Σ w ≈ 55 here: the pixel stays below 1 (an output that clips at 1 can show it)
+VIEW = View((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), 10.0)
+
+
+def scene(filter_convention: str = "object") -> dict:
+    """The eight slabs around the upward-looking eye, the ambient and the black grid light."""
+    return scenes.scene(
+        VIEW.table(), scenes.image(1, 1, max_depth=DEPTH),
+        {"slab": scenes.material([1.0, 1.0, 1.0], ka=KA, kr=bt.KR, kt=bt.KT, ior=bt.IOR)},
+        [scenes.box([0.0, 0.0, 2.0 * k + 1.5], [200.0, 200.0, 1.0], "slab")
+         for k in range(-BELOW, SLABS - BELOW)],
+        [scenes.ambient_light(list(bt.AMBIENT)),
+         {**scenes.window_grid_light([0.0, 0.0, -20.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+                                     [4, 4], [0.0, 0.0, 0.0]), "shadows": False}],
+        filter_convention)
+
+
+def predicted(filter_convention: str = "object") -> np.ndarray:
+    """The pixel value (3,): ka·A times the summed weight of the hits."""
+    return KA * np.asarray(bt.AMBIENT) * bt.tree(filter_convention, SLABS, DEPTH, START)[0]
+
+
+@check("render_pixel_tree", "render", {"render"},
+       "one pixel inside eight glass slabs with kr and kt: its own tree (30,919 rays at "
+       "level 16) is traced whole: the pixel = ka·A·Σ w over the hits")
+def render_pixel_tree(s: Subject) -> Outcome:
+    require_chapter_shading(s)
+    require_render_model(s, "fresnel_free_glass")
+    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
+    img = render_all(s, {"pixel_tree": scene(conv)})["pixel_tree"]
+    pred = np.broadcast_to(predicted(conv), img.shape)
+    part = per_channel(s, "render_pixel_tree", img, np.abs(img - pred),
+                       pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
+                       {"value": img, "predicted": pred})
+    total, counts = bt.tree(conv, SLABS, DEPTH, START)
+    out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits, "
+                               f"{counts[-1]:,} at level {DEPTH}"])
+    out.scenes = [scene_result("pixel_tree", part)]
+    return out
