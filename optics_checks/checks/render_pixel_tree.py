@@ -3,9 +3,9 @@
 :mod:`.render_branching_tree`'s model (glass slabs with ``kr`` and ``kt`` both > 0, white,
 ``ka`` = 0.02, no ``kd``, ``ks``; parallel faces, no total reflection, so the face a ray
 meets next depends only on its region and direction) with the eye *inside* the stack: eight
-slabs z ∈ [2k + 1, 2k + 2], k = −4 … 3, the eye at z = 0 in the gap between the fourth and
-the fifth, looking up (+z). Rays now leave the stack only past its outer slabs, so the
-tree of one camera ray fills up: with ``max_depth`` = 16 its level 16 holds 30,919
+slabs z ∈ [2k + 1, 2k + 2], k = −4 … 3, the eye at z = ½ in the gap (0, 1) between the
+fourth and the fifth, looking up (+z). Rays now leave the stack only past its outer slabs,
+so the tree of one camera ray fills up: with ``max_depth`` = 16 its level 16 holds 30,919
 hitting rays (62,435 in all; the limit of a binary tree is 2^15 and 2^16 − 1), and the
 image is a single pixel. The value is the dynamic programme's
 (:func:`.render_branching_tree.tree` started in the eye's gap):
@@ -40,7 +40,7 @@ SLABS, BELOW = 8, 4  # slabs k = −4 … 3 at z ∈ [2k + 1, 2k + 2]; the eye a
 DEPTH = 16
 START = 2 * BELOW  # the gap region holding the eye (regions counted from below)
 KA = 0.02  # Σ w ≈ 55 here: the pixel stays below 1 (an output that clips at 1 can show it)
-VIEW = View((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), 10.0)
+VIEW = View((0.0, 0.0, 0.5), (0.0, 0.0, 1.5), (0.0, 1.0, 0.0), 10.0)
 
 
 def scene(filter_convention: str = "object") -> dict:
