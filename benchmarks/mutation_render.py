@@ -80,6 +80,119 @@ KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
 
+#: Every argued survivor of the samples of 80, 120 and 160 (seed 23), by stable key:
+#: (class, reason). ``equivalent`` leaves the denominator (the image cannot change; each
+#: new one tested, tests/benchmarks/test_mutation_render_equivalences*.py);
+#: ``accuracy`` (roundings or a set of measure zero, its size measured with ``--measure``)
+#: and ``validation`` (a scene the format forbids accepted; no legal scene renders
+#: differently) stay in it. docs/render-checks.md ("Rule coverage") has the arguments.
+VERDICTS: dict[str, tuple[str, str]] = {
+    # the first 80 (rounds one to three)
+    "integrator.py:108:27-108:28:constant:1->2#0": ("equivalent", "ray batch budget"),
+    "integrator.py:113:44-113:47:constant:120->121#0": ("equivalent", "ray_cap bytes per ray"),
+    "integrator.py:115:15-115:19:constant:1024->1025#0": ("equivalent", "ray_cap floor"),
+    "integrator.py:251:29-251:51:binop:Mult->Div#0": (
+        "equivalent", "dense or gathered highlight path: the same bits"),
+    "lights/directional.py:25:57-25:61:constant:True->False#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/point.py:25:84-25:88:constant:True->False#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:58:23-58:26:constant:1.0->2.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/ambient.py:20:20-20:25:constant:False->True#0": (
+        "equivalent", "ambient lights never reach the light list"),
+    "lights/base.py:126:39-126:43:constant:True->False#0": (
+        "equivalent", "shadow-ray origins from the light's side: spawn's points bit for bit"),
+    "lights/point.py:37:30-37:33:constant:0.0->1.0#0": (
+        "equivalent", "a larger culling sphere; culling never changes a pixel"),
+    "shadows.py:48:46-48:77:compare:Gt->GtE#0": (
+        "equivalent", "one-ray lights take lit_origin, where spawn puts a lit shadow ray"),
+    "shadows.py:38:22-38:52:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated)"),
+    "shadows.py:133:39-133:40:constant:1->2#0": ("equivalent", "reshape −1 → −2: the rest"),
+    "image.py:60:59-60:60:constant:1->2#0": ("equivalent", "reshape −1 → −2: the rest"),
+    "shadows.py:210:67-210:71:constant:64.0->65.0#0": (
+        "equivalent", "wider _light_side margin: more straddling hits, per-ray rule"),
+    "shadows.py:211:37-211:38:constant:1->2#0": (
+        "equivalent", "the side is read as < 0 and == 0 only"),
+    "media.py:83:19-83:20:constant:1->2#0": ("equivalent", "one more stack row, never read"),
+    "media.py:118:66-118:67:constant:1->2#0": ("equivalent", "one more stack row, never read"),
+    "media.py:84:36-84:37:constant:1->2#0": ("equivalent", "stack filled with −2, never read"),
+    "image.py:51:20-51:34:compare:LtE->Lt#0": (
+        "equivalent", "sRGB at x = 0.0031308: both branches give code 10"),
+    "lights/spot.py:36:10-36:21:compare:Gt->GtE#0": (
+        "equivalent", "cos α = ±0 gives ±0 either way for every legal cone (tested)"),
+    "lights/base.py:81:88-81:89:constant:1->2#0": (
+        "equivalent", "one_ray_each never true: the general path gives the same bits (tested)"),
+    "shadows.py:209:12-209:69:binop:Add->Sub#0": (
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane"),
+    "shadows.py:210:67-210:85:binop:Mult->Div#0": (
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane"),
+    "lights/area.py:162:10-162:79:binop:Add->Sub#0": (
+        "accuracy", "grid built with −a2·v: the same points (to rounding), another order"),
+    "lights/area.py:213:11-213:94:compare:LtE->Lt#0": (
+        "validation", "exactly parallel window axes accepted"),
+    "lights/directional.py:32:49-32:53:constant:True->False#0": (
+        "validation", "a zero directional-light direction accepted"),
+    "lights/spot.py:74:72-74:77:constant:180.0->181.0#0": (
+        "validation", "a chapter spot angle up to 181° accepted"),
+    # the 40 added at 120 (fourth round)
+    "integrator.py:107:31-107:32:constant:0->1#0": (
+        "equivalent", "ray_cap's row count (kt > 1): only the cap, images are the same for "
+        "any cap (tested)"),
+    "lights/base.py:81:58-81:59:constant:1->2#0": (
+        "equivalent", "one_ray_each needs a list of two targets, which no light makes: the "
+        "general path, the same bits (tested)"),
+    "media.py:35:20-35:21:constant:2->1#0": (
+        "equivalent", "grow to exactly the rows asked for, not double: rows at or above a "
+        "ray's depth are never read (tested)"),
+    "shadows.py:164:62-164:73:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "shadows.py:172:25-172:42:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "image.py:71:41-71:82:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "lights/area.py:162:10-162:52:binop:Add->Sub#0": (
+        "accuracy", "grid built with −a1·u: the same points (to rounding), another order; "
+        "measured max |Δ| 6.7e-16 (1 of 99 images differs)"),
+    "lights/spot.py:42:16-42:25:compare:Lt->LtE#0": (
+        "accuracy", "hard-edged POV-Ray cone: cos α == cos radius exactly goes dark, a set "
+        "of measure zero; measured: no image of the group differs"),
+    "lights/spot.py:84:71-84:75:constant:True->False#0": (
+        "validation", "a zero spot direction accepted"),
+    # the 40 added at 160 (fourth round)
+    "integrator.py:113:25-113:32:binop:Mult->Div#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:114:14-114:15:constant:8->9#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:114:34-114:35:constant:8->9#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:355:29-355:38:compare:Eq->NotEq#0": (
+        "equivalent", "_power: every exponent by the per-exponent loop, the same bits per "
+        "column (tested)"),
+    "shadows.py:61:20-61:37:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "shadows.py:94:34-94:72:compare:NotEq->Eq#0": (
+        "equivalent", "_hit_of keeps the first record's tile: records only shrink and the "
+        "tile is prefix-consistent (tested)"),
+    "shadows.py:210:26-210:30:constant:1e-09->1.000000001#0": (
+        "equivalent", "_light_side margin ~|v|: every hit straddles, per-ray rule (tested)"),
+    "lights/area.py:47:78-47:82:constant:1e-09->1.000000001#0": (
+        "equivalent", "light bounds ×2: culls less, more straddling hits (tested)"),
+    "image.py:26:12-26:14:constant:64->65#0": (
+        "equivalent", "PNG rows encoded 65 at a time: the same bytes (tested)"),
+    "image.py:45:40-45:41:constant:8->9#0": (
+        "equivalent", "quantize's dtype for 8 and 16 bits, the only widths asked (tested)"),
+    "lights/area.py:47:29-47:83:binop:Mult->Div#0": (
+        "accuracy", "light bounds 1e-9 too small: occluders and sides within 1e-9·r of the "
+        "bounding sphere; measured: no image of the group differs"),
+    "lights/area.py:212:39-212:43:constant:True->False#0": (
+        "validation", "a zero window axis2 accepted"),
+    "lights/spot.py:76:62-76:65:constant:1.0->2.0#0": (
+        "validation", "a chapter spot c_min up to 2 accepted"),
+}
+
+
 def enumerate_mutants() -> list[Mutant]:
     """Every distinct mutation point of :data:`PROFILE`, stable order, numbered."""
     return mutation.enumerate_mutants(PROFILE)
@@ -124,22 +237,57 @@ def reached(m: Mutant, lines: dict[str, set[int]]) -> bool:
     return m.line in lines.get(m.file, set())
 
 
-def score(results: list[dict], equivalent: set[int], accuracy: frozenset[int] = frozenset()
-          ) -> dict:
-    """The engine's score with the survivors whose ids are in ``equivalent`` argued
-    equivalent, those in ``accuracy`` accuracy-only (they stay in the denominator), every
-    other survivor live; ``non_equivalent`` is the denominator, and the score is None
-    (valid JSON) when that is 0."""
-    def verdict(r: dict) -> str:
-        if r["status"] != "survived":
-            return ""
-        return ("equivalent" if r["id"] in equivalent else
-                "accuracy" if r["id"] in accuracy else "live")
+def verdict_of(r: dict, equivalent: frozenset[int] | set[int] = frozenset(),
+               accuracy: frozenset[int] = frozenset(),
+               validation: frozenset[int] = frozenset()) -> tuple[str, str]:
+    """(class, reason) of a result row: "" for a killed mutant; a survivor is classified
+    by the ids given (``--equivalent``, ``--accuracy``, ``--validation``), else by
+    :data:`VERDICTS`, else live."""
+    if r["status"] != "survived":
+        return "", ""
+    for ids, cls in ((equivalent, "equivalent"), (accuracy, "accuracy"),
+                     (validation, "validation")):
+        if r["id"] in ids:
+            return cls, VERDICTS.get(r.get("key", ""), (cls, "given on the command line"))[1]
+    return VERDICTS.get(r.get("key", ""), ("live", ""))
 
-    rows = [{**r, "verdict": verdict(r)} for r in results]
+
+def score(results: list[dict], equivalent: frozenset[int] | set[int] = frozenset(),
+          accuracy: frozenset[int] = frozenset(), validation: frozenset[int] = frozenset()
+          ) -> dict:
+    """The engine's score with each survivor classified by :func:`verdict_of`: equivalent
+    ones leave the denominator; accuracy-only, validation and live ones stay in it.
+    ``non_equivalent`` is the denominator, and the score is None (valid JSON) when that is
+    0; ``without_validation`` is the same score with the validation mutants left out (a
+    labelled second number, not the score)."""
+    rows = [{**r, "verdict": verdict_of(r, equivalent, accuracy, validation)[0]}
+            for r in results]
     sc = mutation.score(rows)
+    rest = mutation.score([r for r in rows if r["verdict"] != "validation"])
     return {**sc, "score": sc["score"] if sc["denominator"] else None,
-            "non_equivalent": sc["denominator"]}
+            "non_equivalent": sc["denominator"],
+            "validation": sum(r["verdict"] == "validation" for r in rows),
+            "without_validation": {
+                "killed": rest["killed"], "non_equivalent": rest["denominator"],
+                "score": rest["score"] if rest["denominator"] else None,
+                "ci95": rest["ci95"]}}
+
+
+def merge(paths: list[str]) -> list[dict]:
+    """The rows of several runs over the same mutants (``.json`` files of this script or
+    their ``.jsonl``), one per mutant key: killed when any run killed it (each killer is
+    part of the render group, so a kill by any is a kill by the group), its seconds and
+    the killing checks from that run; a survivor must survive every run."""
+    rows: dict[str, dict] = {}
+    for path in paths:
+        text = Path(path).read_text(encoding="utf-8")
+        got = ([json.loads(line) for line in text.splitlines() if line.strip()]
+               if path.endswith(".jsonl") else json.loads(text)["results"])
+        for r in got:
+            old = rows.get(r["key"])
+            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+                rows[r["key"]] = r
+    return sorted(rows.values(), key=lambda r: r["id"])
 
 
 def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
@@ -229,6 +377,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--equivalent", default="", help="ids argued equivalent")
     ap.add_argument("--accuracy", default="",
                     help="ids argued accuracy-only (a change of roundings only)")
+    ap.add_argument("--validation", default="",
+                    help="ids argued input validation (a forbidden scene accepted)")
+    ap.add_argument("--merge", metavar="A.json,B.jsonl",
+                    help="combine the rows of runs over the same mutants (killed when any "
+                         "run killed it), print the score and exit; with --json, write them")
     ap.add_argument("--list", action="store_true")
     ap.add_argument("--json", metavar="FILE",
                     help="write the results to FILE (rewritten after every mutant) and append "
@@ -250,10 +403,23 @@ def main(argv: list[str] | None = None) -> int:
         want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
         accuracy = frozenset(int(i) for i in args.accuracy.split(",") if i.strip())
+        validation = frozenset(int(i) for i in args.validation.split(",") if i.strip())
     except ValueError:
         print("mutation_render.py: --ids and --equivalent must be integers, as must "
-              "--accuracy", file=sys.stderr)
+              "--accuracy and --validation", file=sys.stderr)
         return 2
+    if args.merge:
+        try:
+            results = merge([p.strip() for p in args.merge.split(",") if p.strip()])
+        except (OSError, ValueError, KeyError) as e:
+            print(f"mutation_render.py: --merge: {e}", file=sys.stderr)
+            return 2
+        _report(results, len(results), len(enumerate_mutants()), equivalent, accuracy,
+                validation)
+        if args.json:
+            _write(args.json, len(enumerate_mutants()), results, equivalent, accuracy,
+                   validation)
+        return 0
     mutants = enumerate_mutants()
     chosen = ([m for m in mutants if m.id in want] if want is not None
               else stratified(mutants, args.max, args.seed))
@@ -295,30 +461,39 @@ def main(argv: list[str] | None = None) -> int:
             if args.json:  # after every mutant: a stopped run keeps its results
                 with open(f"{args.json}l", "a", encoding="utf-8") as fh:  # FILE.jsonl
                     fh.write(json.dumps(row) + "\n")
-                _write(args.json, len(mutants), results, equivalent, accuracy)
-    summary = score(results, equivalent, accuracy)
-    reached_only = score([r for r in results if r["reached"]], equivalent, accuracy)
-    print(f"\n{len(chosen)} sampled of {len(mutants)} mutation points; all sampled: "
-          f"{summary}; reached only: {reached_only}")
-    for r in results:
-        if r["status"] == "survived":
-            tag = ("equivalent" if r["id"] in equivalent else
-                   "accuracy" if r["id"] in accuracy else "live")
-            print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
-                  f"{r['kind']} {r['before']} -> {r['after']}"
-                  f"{' (unreached)' if not r['reached'] else ''}")
+                _write(args.json, len(mutants), results, equivalent, accuracy, validation)
+    _report(results, len(chosen), len(mutants), equivalent, accuracy, validation)
     if args.json:
-        _write(args.json, len(mutants), results, equivalent, accuracy)
+        _write(args.json, len(mutants), results, equivalent, accuracy, validation)
     return 0
 
 
+def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy,
+            validation) -> None:
+    summary = score(results, equivalent, accuracy, validation)
+    reached_only = score([r for r in results if r.get("reached", True)], equivalent,
+                         accuracy, validation)
+    print(f"\n{sampled} sampled of {points} mutation points; all sampled: "
+          f"{summary}; reached only: {reached_only}")
+    for r in results:
+        if r["status"] == "survived":
+            tag, reason = verdict_of(r, equivalent, accuracy, validation)
+            print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
+                  f"{r['kind']} {r['before']} -> {r['after']}"
+                  f"{' (unreached)' if not r.get('reached', True) else ''}  {reason}")
+
+
 def _write(path: str, points: int, results: list[dict], equivalent: set[int],
-           accuracy: frozenset[int]) -> None:
+           accuracy: frozenset[int], validation: frozenset[int] = frozenset()) -> None:
+    rows = [{**r, **dict(zip(("verdict", "reason"),
+                             verdict_of(r, equivalent, accuracy, validation), strict=True))}
+            for r in results]
     Path(path).write_text(json.dumps({
         "profile": PROFILE.name, "points": points,
-        "summary": score(results, equivalent, accuracy),
-        "reached_summary": score([r for r in results if r["reached"]], equivalent, accuracy),
-        "results": results}, indent=1), encoding="utf-8")
+        "summary": score(results, equivalent, accuracy, validation),
+        "reached_summary": score([r for r in results if r.get("reached", True)], equivalent,
+                                 accuracy, validation),
+        "results": rows}, indent=1), encoding="utf-8")
 
 
 if __name__ == "__main__":
