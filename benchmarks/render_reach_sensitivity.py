@@ -86,6 +86,25 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                 _field("materials", "kr")),
     "tree_kt": ("render_branching_tree", "kt × (1 − δ)",
                 _field("materials", "kt")),
+    # the fourth round's rule-coverage checks
+    "defaults_point_colour": ("render_light_defaults", "point colour default [1 − δ, 1, 1]",
+                              lambda d: rp.LightDefaultColour("point", 1.0 - d)),
+    "defaults_ambient_colour": ("render_light_defaults",
+                                "ambient colour default [1 − δ, 1, 1]",
+                                lambda d: rp.LightDefaultColour("ambient", 1.0 - d)),
+    "defaults_sphere_colour": ("render_light_defaults", "sphere colour default [1 − δ, 1, 1]",
+                               lambda d: rp.LightDefaultColour("sphere", 1.0 - d)),
+    "eye_inner_index": ("render_eye_inner_solid", "every relative index × (1 + δ)",
+                        lambda d: rp.EtaScaled(1.0 + d)),
+    "tir_medium_index": ("render_tir_medium", "every relative index × (1 + δ)",
+                         lambda d: rp.EtaScaled(1.0 + d)),
+    "nested_nine_index": ("render_nested_nine", "every relative index × (1 + δ)",
+                          lambda d: rp.EtaScaled(1.0 + d)),
+    "remainder_filter_kt": ("render_grid_remainder", "kt × (1 − δ)",
+                            _field("materials", "kt")),
+    "remainder_light_colour": ("render_grid_remainder", "light colour × (1 − δ)",
+                               _field("lights.tube", "color")),
+    "pixel_tree_kr": ("render_pixel_tree", "kr × (1 − δ)", _field("materials", "kr")),
 }
 
 

@@ -101,26 +101,29 @@ def tree(filter_convention: str = "object", slabs: int = SLABS, depth: int = DEP
     return total, counts
 
 
-def predicted(filter_convention: str = "object") -> np.ndarray:
-    """The pixel value (3,): ka·A times the summed weight of the hits."""
-    return KA * np.asarray(AMBIENT) * tree(filter_convention)[0]
-
-
 @check("render_branching_tree", "render", {"render"},
        "three glass slabs with kr and kt: a tree branching at every hit to max_depth 15 "
        "(2,069 rays at level 15 per pixel) is traced whole: every pixel = ka·A·Σ w over "
        "the hits (a dynamic programme over region and direction)")
 def render_branching_tree(s: Subject) -> Outcome:
+    return judge_tree(s, "branching_tree", scene, KA)
+
+
+def judge_tree(s: Subject, stem: str, make_scene, ka: float, slabs: int = SLABS,
+               depth: int = DEPTH, start: int = 0) -> Outcome:
+    """Render ``make_scene(filter_convention)`` (scene ``stem``) and judge every pixel
+    against ``ka·A·Σ w`` of :func:`tree` (``slabs``, ``depth``, ``start``): the body of
+    this check and of ``render_pixel_tree``."""
     require_chapter_shading(s)
     require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    img = render_all(s, {"branching_tree": scene(conv)})["branching_tree"]
-    pred = np.broadcast_to(predicted(conv), (H, W, 3))
-    part = per_channel(s, "render_branching_tree", img, np.abs(img - pred),
+    img = render_all(s, {stem: make_scene(conv)})[stem]
+    total, counts = tree(conv, slabs, depth, start)
+    pred = np.broadcast_to(ka * np.asarray(AMBIENT) * total, img.shape)
+    part = per_channel(s, f"render_{stem}", img, np.abs(img - pred),
                        pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
                        {"value": img, "predicted": pred})
-    total, counts = tree(conv)
     out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits per pixel, "
-                               f"{counts[-1]:,} at level {DEPTH}"])
-    out.scenes = [scene_result("branching_tree", part)]
+                               f"{counts[-1]:,} at level {depth}"])
+    out.scenes = [scene_result(stem, part)]
     return out

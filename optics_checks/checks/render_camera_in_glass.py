@@ -111,18 +111,23 @@ def render_camera_in_glass(s: Subject) -> Outcome:
     return judge_eye_in_medium(s, "camera_in_glass", scene)
 
 
-def judge_eye_in_medium(s: Subject, stem: str, make_scene) -> Outcome:
-    """Render ``make_scene(n_w, n_glass, filter_convention)`` (scenes ``{stem}_n{n_w}``)
-    for each pair of :data:`INDICES` and judge each lit or black (:func:`judge_lit`):
-    the body of this check and of ``render_plane_medium``, whose medium is a plane's."""
+def judge_eye_in_medium(s: Subject, stem: str, make_scene,
+                        pairs: tuple[tuple[float, float], ...] = INDICES,
+                        margin_of=lambda n, _: margin(n),
+                        label=lambda n, _: f"n_w = {n:g}") -> Outcome:
+    """Render ``make_scene(n, n2, filter_convention)`` (scenes ``{stem}_n{n}``) for each
+    index pair (n, n2) of ``pairs`` and judge each lit or black (:func:`judge_lit`, lit
+    where ``margin_of(n, n2) > 0``): the body of this check, of ``render_plane_medium``
+    (whose medium is a plane's) and of the fourth round's ``render_eye_inner_solid`` and
+    ``render_tir_medium``."""
     require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    names = {n: f"{stem}_n{n:g}" for n, _ in INDICES}
-    imgs = render_all(s, {names[n]: make_scene(n, ng, conv) for n, ng in INDICES})
+    names = {n: f"{stem}_n{n:g}" for n, _ in pairs}
+    imgs = render_all(s, {names[n]: make_scene(n, n2, conv) for n, n2 in pairs})
     parts, notes, per_scene = [], [], []
-    for n, _ in INDICES:
-        part, note = judge_lit(s, f"render_{names[n]}", imgs[names[n]], margin(n), E,
-                               f"n_w = {n:g}")
+    for n, n2 in pairs:
+        part, note = judge_lit(s, f"render_{names[n]}", imgs[names[n]], margin_of(n, n2), E,
+                               label(n, n2))
         parts.append(part)
         per_scene.append(scene_result(names[n], part))
         notes.append(note)

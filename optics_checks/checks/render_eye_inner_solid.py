@@ -31,13 +31,13 @@ is lit. Pass: every judged pixel within the pixel tolerance of E or 0 (pixels wh
 
 from __future__ import annotations
 
+import numpy as np
+
 from .. import scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine
+from ..results import Outcome
 from . import render_camera_in_glass as in_glass
-from ._imaging import convention, render_all, require_render_model
-from .render_image_output import scene_result
 
 #: (n_a, n_b): the eye's block and the slab inside it; n_a/n_b = 2 and 1.6.
 INDICES = ((2.5, 1.25), (2.4, 1.5))
@@ -58,23 +58,15 @@ def scene(n_block: float, n_slab: float, filter_convention: str = "object") -> d
         [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
 
 
+def disc_margin(n_block: float, n_slab: float) -> np.ndarray:
+    """(H, W), > 0 inside the lit disc sin θ0 < n_b/n_a."""
+    return in_glass.margin(n_block / n_slab)
+
+
 @check("render_eye_inner_solid", "render", {"render"},
        "the eye inside a dense clear block looking at a less dense slab inside it: a ray "
        "entering the slab reflects totally iff n_a·sin θ0 > n_b (lit disc of radius "
        "asin(n_b/n_a)): the first crossing refracts from the eye's own medium")
 def render_eye_inner_solid(s: Subject) -> Outcome:
-    require_render_model(s, "fresnel_free_glass")
-    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    names = {na: f"eye_inner_n{na:g}" for na, _ in INDICES}
-    imgs = render_all(s, {names[na]: scene(na, nb, conv) for na, nb in INDICES})
-    parts, notes, per_scene = [], [], []
-    for na, nb in INDICES:
-        part, note = in_glass.judge_lit(s, f"render_{names[na]}", imgs[names[na]],
-                                        in_glass.margin(na / nb), in_glass.E,
-                                        f"n_a = {na:g}, n_b = {nb:g}")
-        parts.append(part)
-        per_scene.append(scene_result(names[na], part))
-        notes.append(note)
-    out = combine(*parts, notes=notes)
-    out.scenes = per_scene
-    return out
+    return in_glass.judge_eye_in_medium(s, "eye_inner", scene, INDICES, disc_margin,
+                                        lambda na, nb: f"n_a = {na:g}, n_b = {nb:g}")

@@ -24,17 +24,12 @@ pixel's footprint, so centre sampling and area averaging agree. Pass: the pixel 
 
 from __future__ import annotations
 
-import numpy as np
-
 from .. import scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine
+from ..results import Outcome
 from . import render_branching_tree as bt
-from ._imaging import View, convention, pixel_tolerance, render_all, require_render_model
-from .render_highlight import require_chapter_shading
-from .render_image_output import scene_result
-from .render_weights import per_channel
+from ._imaging import View
 
 SLABS, BELOW = 8, 4  # slabs k = −4 … 3 at z ∈ [2k + 1, 2k + 2]; the eye above the 4th
 DEPTH = 16
@@ -56,25 +51,8 @@ def scene(filter_convention: str = "object") -> dict:
         filter_convention)
 
 
-def predicted(filter_convention: str = "object") -> np.ndarray:
-    """The pixel value (3,): ka·A times the summed weight of the hits."""
-    return KA * np.asarray(bt.AMBIENT) * bt.tree(filter_convention, SLABS, DEPTH, START)[0]
-
-
 @check("render_pixel_tree", "render", {"render"},
        "one pixel inside eight glass slabs with kr and kt: its own tree (30,919 rays at "
        "level 16) is traced whole: the pixel = ka·A·Σ w over the hits")
 def render_pixel_tree(s: Subject) -> Outcome:
-    require_chapter_shading(s)
-    require_render_model(s, "fresnel_free_glass")
-    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    img = render_all(s, {"pixel_tree": scene(conv)})["pixel_tree"]
-    pred = np.broadcast_to(predicted(conv), img.shape)
-    part = per_channel(s, "render_pixel_tree", img, np.abs(img - pred),
-                       pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
-                       {"value": img, "predicted": pred})
-    total, counts = bt.tree(conv, SLABS, DEPTH, START)
-    out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits, "
-                               f"{counts[-1]:,} at level {DEPTH}"])
-    out.scenes = [scene_result("pixel_tree", part)]
-    return out
+    return bt.judge_tree(s, "pixel_tree", scene, KA, SLABS, DEPTH, START)

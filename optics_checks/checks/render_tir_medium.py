@@ -34,10 +34,8 @@ import numpy as np
 from .. import scenes
 from ..protocol import Subject
 from ..registry import check
-from ..results import Outcome, combine
+from ..results import Outcome
 from . import render_camera_in_glass as in_glass
-from ._imaging import convention, render_all, require_render_model
-from .render_image_output import scene_result
 
 #: (n_a, n_b): the eye's block and the slab behind the eye inside it.
 INDICES = ((2.5, 1.5), (2.2, 1.3))
@@ -69,18 +67,5 @@ def ring_margin(n_block: float, n_slab: float) -> np.ndarray:
        "in it and enters a less dense slab from the block's index (lit ring "
        "asin(1/n_a) < θ0 < asin(n_b/n_a)): a total reflection changes no medium")
 def render_tir_medium(s: Subject) -> Outcome:
-    require_render_model(s, "fresnel_free_glass")
-    conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    names = {na: f"tir_medium_n{na:g}" for na, _ in INDICES}
-    imgs = render_all(s, {names[na]: scene(na, nb, conv) for na, nb in INDICES})
-    parts, notes, per_scene = [], [], []
-    for na, nb in INDICES:
-        part, note = in_glass.judge_lit(s, f"render_{names[na]}", imgs[names[na]],
-                                        ring_margin(na, nb), in_glass.E,
-                                        f"n_a = {na:g}, n_b = {nb:g}")
-        parts.append(part)
-        per_scene.append(scene_result(names[na], part))
-        notes.append(note)
-    out = combine(*parts, notes=notes)
-    out.scenes = per_scene
-    return out
+    return in_glass.judge_eye_in_medium(s, "tir_medium", scene, INDICES, ring_margin,
+                                        lambda na, nb: f"n_a = {na:g}, n_b = {nb:g}")
