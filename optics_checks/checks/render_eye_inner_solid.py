@@ -45,17 +45,26 @@ BLOCK = ((4.0, 0.0, 0.0), (12.0, 1000.0, 1000.0))  # x ∈ [−2, 10]
 SLAB = ((1.5, 0.0, 0.0), (1.0, 999.0, 999.0))  # x ∈ [1, 2]
 
 
-def scene(n_block: float, n_slab: float, filter_convention: str = "object") -> dict:
-    """The eye inside block A, the less dense slab B in it, the emitter in A beyond B."""
+def block_scene(n_block: float, n_slab: float, block, slab, emitter_x: float,
+                emitter_normal_x: float, filter_convention: str = "object") -> dict:
+    """The eye inside a clear box ``block`` (centre, size) of index ``n_block`` holding a
+    clear box ``slab`` of index ``n_slab`` and an emitting plane x = ``emitter_x`` facing
+    ``emitter_normal_x`` (±1) along x (the scenes of this check and ``render_tir_medium``)."""
     return scenes.scene(
         in_glass.VIEW.table(), scenes.image(in_glass.W, in_glass.H, max_depth=4),
         {"block": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_block),
          "slab": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_slab),
          "emitter": scenes.material(list(in_glass.E), ka=1.0)},
-        [scenes.box(list(BLOCK[0]), list(BLOCK[1]), "block"),
-         scenes.box(list(SLAB[0]), list(SLAB[1]), "slab"),
-         scenes.plane([in_glass.EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
+        [scenes.box(list(block[0]), list(block[1]), "block"),
+         scenes.box(list(slab[0]), list(slab[1]), "slab"),
+         scenes.plane([emitter_x, 0.0, 0.0], [emitter_normal_x, 0.0, 0.0], "emitter")],
         [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
+
+
+def scene(n_block: float, n_slab: float, filter_convention: str = "object") -> dict:
+    """The eye inside block A, the less dense slab B in it, the emitter in A beyond B."""
+    return block_scene(n_block, n_slab, BLOCK, SLAB, in_glass.EMITTER_X, -1.0,
+                       filter_convention)
 
 
 def disc_margin(n_block: float, n_slab: float) -> np.ndarray:

@@ -31,11 +31,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome
 from . import render_camera_in_glass as in_glass
+from .render_eye_inner_solid import block_scene
 
 #: (n_a, n_b): the eye's block and the slab behind the eye inside it.
 INDICES = ((2.5, 1.5), (2.2, 1.3))
@@ -46,15 +46,7 @@ EMITTER_X = -2.5
 
 def scene(n_block: float, n_slab: float, filter_convention: str = "object") -> dict:
     """The eye inside block A, the less dense slab B behind it, the emitter beyond B."""
-    return scenes.scene(
-        in_glass.VIEW.table(), scenes.image(in_glass.W, in_glass.H, max_depth=4),
-        {"block": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_block),
-         "slab": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_slab),
-         "emitter": scenes.material(list(in_glass.E), ka=1.0)},
-        [scenes.box(list(BLOCK[0]), list(BLOCK[1]), "block"),
-         scenes.box(list(SLAB[0]), list(SLAB[1]), "slab"),
-         scenes.plane([EMITTER_X, 0.0, 0.0], [1.0, 0.0, 0.0], "emitter")],
-        [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
+    return block_scene(n_block, n_slab, BLOCK, SLAB, EMITTER_X, 1.0, filter_convention)
 
 
 def ring_margin(n_block: float, n_slab: float) -> np.ndarray:
