@@ -7,11 +7,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 from benchmarks import mutation_render as mr
 
 DATA = Path(__file__).resolve().parents[2] / "docs" / "data"
 
 
+@pytest.mark.slow  # the sampler renders every candidate's source: ~1 min
 def test_the_published_samples_nest_and_the_80_are_the_published_ones():
     ms = mr.enumerate_mutants()
     ids = {n: {m.id for m in mr.stratified(ms, n, 23)} for n in (80, 120, 160)}
@@ -23,6 +26,7 @@ def test_the_published_samples_nest_and_the_80_are_the_published_ones():
     assert all(keys[r["id"]] == r["key"] for r in old["results"])
 
 
+@pytest.mark.slow
 def test_the_160_file_holds_the_160_with_a_verdict_for_every_survivor():
     data = json.loads((DATA / "mutation-render-160.json").read_text(encoding="utf-8"))
     ms = mr.enumerate_mutants()
