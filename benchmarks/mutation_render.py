@@ -125,11 +125,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/base.py:81:88-81:89:constant:1->2#0": (
         "equivalent", "one_ray_each never true: the general path gives the same bits (tested)"),
     "shadows.py:209:12-209:69:binop:Add->Sub#0": (
-        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane"),
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane; "
+        "measured: no image of the group differs"),
     "shadows.py:210:67-210:85:binop:Mult->Div#0": (
-        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane"),
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane; "
+        "measured: no image of the group differs"),
     "lights/area.py:162:10-162:79:binop:Add->Sub#0": (
-        "accuracy", "grid built with −a2·v: the same points (to rounding), another order"),
+        "accuracy", "grid built with −a2·v: the same points (to rounding), another order; "
+        "measured max |Δ| 3.3e-16 (1 of 107 images differs)"),
     "lights/area.py:213:11-213:94:compare:LtE->Lt#0": (
         "validation", "exactly parallel window axes accepted"),
     "lights/directional.py:32:49-32:53:constant:True->False#0": (
@@ -154,7 +157,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
     "lights/area.py:162:10-162:52:binop:Add->Sub#0": (
         "accuracy", "grid built with −a1·u: the same points (to rounding), another order; "
-        "measured max |Δ| 6.7e-16 (1 of 99 images differs)"),
+        "measured max |Δ| 6.7e-16 (1 of 107 images differs)"),
     "lights/spot.py:42:16-42:25:compare:Lt->LtE#0": (
         "accuracy", "hard-edged POV-Ray cone: cos α == cos radius exactly goes dark, a set "
         "of measure zero; measured: no image of the group differs"),
