@@ -719,7 +719,9 @@ class OneBounceTooFew(_WrappedRender):
                            # the eye in a block: total reflection and two refractions
                            "render_tir_medium",
                            # nine nested slabs: 18 refractions are all it has
-                           "render_nested_nine"})
+                           "render_nested_nine",
+                           # one pixel's tree: its level 15 lost
+                           "render_pixel_tree"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change

@@ -155,7 +155,7 @@ class DepthOffset(Perturbed):
 
     #: render_generations: the ray at the limit beside rays below it gets children
     caught_by = frozenset({"render_recursion_depth", "render_generations",
-                           "render_branching_tree"})
+                           "render_branching_tree", "render_pixel_tree"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -396,7 +396,7 @@ class MirrorWeightPower(Perturbed):
 
     #: render_generations: its one-pixel mirror has kr = 0.6
     caught_by = frozenset({"render_mirror_weight", "render_generations",
-                           "render_branching_tree"})
+                           "render_branching_tree", "render_pixel_tree"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -431,7 +431,7 @@ class TransmissionFilterWrong(Perturbed):
         self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
                      else "perturbed: refracted ray filtered by kt (no colour)")
         if colour and power != 1.0:  # the branching tree's white slabs: kt alone is right
-            self.caught_by = self.caught_by | {"render_branching_tree"}
+            self.caught_by = self.caught_by | {"render_branching_tree", "render_pixel_tree"}
 
     def perturbation(self):
         import dataclasses
@@ -798,7 +798,7 @@ class LoneReflectionDropped(Perturbed):
     returns nothing when it would return one ray)."""
 
     name = "perturbed: a lone reflected ray dropped"
-    caught_by = frozenset({"render_generations"})
+    caught_by = frozenset({"render_generations", "render_pixel_tree"})  # its 1st reflection
 
     @contextlib.contextmanager
     def perturbation(self):
