@@ -65,14 +65,16 @@ def scene(filter_convention: str = "object") -> dict:
         filter_convention)
 
 
-def tree(filter_convention: str = "object", slabs: int = SLABS, depth: int = DEPTH,
-         start: int = 0) -> tuple[float, list[int]]:
+def tree(filter_convention: str = "object", slabs: int | None = None,
+         depth: int | None = None, start: int = 0) -> tuple[float, list[int]]:
     """(Σ of the weights of the rays that meet a face, the number of such rays per level)
     of one camera ray's tree: a dynamic programme over the 2·``slabs`` + 1 regions (0: the
     air below the slabs, odd: in a slab, even: a gap, the last: above them), rays going up
     or down, the camera ray going up from region ``start`` (even). A refracted ray entering
     a slab is weighted by S = kt (white), one leaving it by 1 (``object``: filtered once
     per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
+    slabs = SLABS if slabs is None else slabs  # read at call time (tests patch them)
+    depth = DEPTH if depth is None else depth
     regions = 2 * slabs + 1
     into = np.arange(regions) % 2 == 0  # refracting out of region r enters a slab
     leave = 1.0 if filter_convention == "object" else KT
@@ -109,8 +111,8 @@ def render_branching_tree(s: Subject) -> Outcome:
     return judge_tree(s, "branching_tree", scene, KA)
 
 
-def judge_tree(s: Subject, stem: str, make_scene, ka: float, slabs: int = SLABS,
-               depth: int = DEPTH, start: int = 0) -> Outcome:
+def judge_tree(s: Subject, stem: str, make_scene, ka: float, slabs: int | None = None,
+               depth: int | None = None, start: int = 0) -> Outcome:
     """Render ``make_scene(filter_convention)`` (scene ``stem``) and judge every pixel
     against ``ka·A·Σ w`` of :func:`tree` (``slabs``, ``depth``, ``start``): the body of
     this check and of ``render_pixel_tree``."""
@@ -124,6 +126,6 @@ def judge_tree(s: Subject, stem: str, make_scene, ka: float, slabs: int = SLABS,
                        pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
                        {"value": img, "predicted": pred})
     out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits per pixel, "
-                               f"{counts[-1]:,} at level {depth}"])
+                               f"{counts[-1]:,} at level {len(counts)}"])
     out.scenes = [scene_result(stem, part)]
     return out

@@ -87,7 +87,7 @@ def test_branching_tree_scene_exceeds_the_reference_ray_cap(tmp_path):
 @pytest.mark.parametrize("control", rp.coverage_controls(), ids=lambda c: c.name)
 def test_coverage_control_fails_its_check_among_the_changed(control):
     failed = {r.name for r in run_checks(control, CHANGED) if not r.ok}
-    assert failed == control.caught_by
+    assert failed == control.caught_by & set(CHANGED)  # later rounds' checks: the slow test
 
 
 @pytest.mark.slow
