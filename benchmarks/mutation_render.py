@@ -23,9 +23,14 @@ change written into a temporary copy of ``reference_tracer`` (with a snapshot of
   **unreached** (the render checks never run that code: it survives without a verdict).
 
 The score is killed / (sampled − argued equivalent), with a Clopper–Pearson 95 %
-interval (:func:`benchmarks.mutation.score`); ``--equivalent ID,ID`` names mutants argued
-equivalent after reading them (docs/render-checks.md lists each with its argument). Every
-result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key` beside its id.
+interval (:func:`benchmarks.mutation.score`). Survivors are classified by :data:`VERDICTS`
+(stable key → equivalent, accuracy-only or validation, with the reason; docs/render-checks.md
+has each argument); ``--equivalent``, ``--accuracy`` and ``--validation ID,ID`` override
+by id. ``--merge A.json,B.jsonl`` combines runs over the same mutants (killed when any run
+killed it), ``--checks NAMES`` is a delta killer of only those checks, ``--measure`` gives
+an accuracy-only mutant's size (its largest image difference over the render group).
+Every result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key`
+beside its id; with ``--json FILE`` each row is also appended to ``FILE.jsonl`` as it comes.
 
 Usage::
 
