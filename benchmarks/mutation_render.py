@@ -23,14 +23,20 @@ change written into a temporary copy of ``reference_tracer`` (with a snapshot of
   **unreached** (the render checks never run that code: it survives without a verdict).
 
 The score is killed / (sampled − argued equivalent), with a Clopper–Pearson 95 %
-interval (:func:`benchmarks.mutation.score`); ``--equivalent ID,ID`` names mutants argued
-equivalent after reading them (docs/render-checks.md lists each with its argument). Every
-result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key` beside its id.
+interval (:func:`benchmarks.mutation.score`). Survivors are classified by :data:`VERDICTS`
+(stable key → equivalent, accuracy-only or validation, with the reason; docs/render-checks.md
+has each argument); ``--equivalent``, ``--accuracy`` and ``--validation ID,ID`` override
+by id. ``--merge A.json,B.jsonl`` combines runs over the same mutants (killed when any run
+killed it), ``--checks NAMES`` is a delta killer of only those checks, ``--measure`` gives
+an accuracy-only mutant's size (its largest image difference over the render group).
+Every result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key`
+beside its id; with ``--json FILE`` each row is also appended to ``FILE.jsonl`` as it comes.
 
 Usage::
 
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
         [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
+        [--checks NAME,NAME] [--measure]
 """
 
 from __future__ import annotations
@@ -79,6 +85,122 @@ KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
 
+#: Every argued survivor of the samples of 80, 120 and 160 (seed 23), by stable key:
+#: (class, reason). ``equivalent`` leaves the denominator (the image cannot change; each
+#: new one tested, tests/benchmarks/test_mutation_render_equivalences*.py);
+#: ``accuracy`` (roundings or a set of measure zero, its size measured with ``--measure``)
+#: and ``validation`` (a scene the format forbids accepted; no legal scene renders
+#: differently) stay in it. docs/render-checks.md ("Rule coverage") has the arguments.
+VERDICTS: dict[str, tuple[str, str]] = {
+    # the first 80 (rounds one to three)
+    "integrator.py:108:27-108:28:constant:1->2#0": ("equivalent", "ray batch budget"),
+    "integrator.py:113:44-113:47:constant:120->121#0": ("equivalent", "ray_cap bytes per ray"),
+    "integrator.py:115:15-115:19:constant:1024->1025#0": ("equivalent", "ray_cap floor"),
+    "integrator.py:251:29-251:51:binop:Mult->Div#0": (
+        "equivalent", "dense or gathered highlight path: the same bits"),
+    "lights/directional.py:25:57-25:61:constant:True->False#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/point.py:25:84-25:88:constant:True->False#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:58:23-58:26:constant:1.0->2.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/ambient.py:20:20-20:25:constant:False->True#0": (
+        "equivalent", "ambient lights never reach the light list"),
+    "lights/base.py:126:39-126:43:constant:True->False#0": (
+        "equivalent", "shadow-ray origins from the light's side: spawn's points bit for bit"),
+    "lights/point.py:37:30-37:33:constant:0.0->1.0#0": (
+        "equivalent", "a larger culling sphere; culling never changes a pixel"),
+    "shadows.py:48:46-48:77:compare:Gt->GtE#0": (
+        "equivalent", "one-ray lights take lit_origin, where spawn puts a lit shadow ray"),
+    "shadows.py:38:22-38:52:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated)"),
+    "shadows.py:133:39-133:40:constant:1->2#0": ("equivalent", "reshape −1 → −2: the rest"),
+    "image.py:60:59-60:60:constant:1->2#0": ("equivalent", "reshape −1 → −2: the rest"),
+    "shadows.py:210:67-210:71:constant:64.0->65.0#0": (
+        "equivalent", "wider _light_side margin: more straddling hits, per-ray rule"),
+    "shadows.py:211:37-211:38:constant:1->2#0": (
+        "equivalent", "the side is read as < 0 and == 0 only"),
+    "media.py:83:19-83:20:constant:1->2#0": ("equivalent", "one more stack row, never read"),
+    "media.py:118:66-118:67:constant:1->2#0": ("equivalent", "one more stack row, never read"),
+    "media.py:84:36-84:37:constant:1->2#0": ("equivalent", "stack filled with −2, never read"),
+    "image.py:51:20-51:34:compare:LtE->Lt#0": (
+        "equivalent", "sRGB at x = 0.0031308: both branches give code 10"),
+    "lights/spot.py:36:10-36:21:compare:Gt->GtE#0": (
+        "equivalent", "cos α = ±0 gives ±0 either way for every legal cone (tested)"),
+    "lights/base.py:81:88-81:89:constant:1->2#0": (
+        "equivalent", "one_ray_each never true: the general path gives the same bits (tested)"),
+    "shadows.py:209:12-209:69:binop:Add->Sub#0": (
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane; "
+        "measured: no image of the group differs"),
+    "shadows.py:210:67-210:85:binop:Mult->Div#0": (
+        "accuracy", "narrower _light_side margin: hits within ~1e-9 of their tangent plane; "
+        "measured: no image of the group differs"),
+    "lights/area.py:162:10-162:79:binop:Add->Sub#0": (
+        "accuracy", "grid built with −a2·v: the same points (to rounding), another order; "
+        "measured max |Δ| 3.3e-16 (1 of 107 images differs)"),
+    "lights/area.py:213:11-213:94:compare:LtE->Lt#0": (
+        "validation", "exactly parallel window axes accepted"),
+    "lights/directional.py:32:49-32:53:constant:True->False#0": (
+        "validation", "a zero directional-light direction accepted"),
+    "lights/spot.py:74:72-74:77:constant:180.0->181.0#0": (
+        "validation", "a chapter spot angle up to 181° accepted"),
+    # the 40 added at 120 (fourth round)
+    "integrator.py:107:31-107:32:constant:0->1#0": (
+        "equivalent", "ray_cap's row count (kt > 1): only the cap, images are the same for "
+        "any cap (tested)"),
+    "lights/base.py:81:58-81:59:constant:1->2#0": (
+        "equivalent", "one_ray_each needs a list of two targets, which no light makes: the "
+        "general path, the same bits (tested)"),
+    "media.py:35:20-35:21:constant:2->1#0": (
+        "equivalent", "grow to exactly the rows asked for, not double: rows at or above a "
+        "ray's depth are never read (tested)"),
+    "shadows.py:164:62-164:73:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "shadows.py:172:25-172:42:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "image.py:71:41-71:82:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "lights/area.py:162:10-162:52:binop:Add->Sub#0": (
+        "accuracy", "grid built with −a1·u: the same points (to rounding), another order; "
+        "measured max |Δ| 6.7e-16 (1 of 107 images differs)"),
+    "lights/spot.py:42:16-42:25:compare:Lt->LtE#0": (
+        "accuracy", "hard-edged POV-Ray cone: cos α == cos radius exactly goes dark, a set "
+        "of measure zero; measured: no image of the group differs"),
+    "lights/spot.py:84:71-84:75:constant:True->False#0": (
+        "validation", "a zero spot direction accepted"),
+    # the 40 added at 160 (fourth round)
+    "integrator.py:113:25-113:32:binop:Mult->Div#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:114:14-114:15:constant:8->9#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:114:34-114:35:constant:8->9#0": (
+        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:355:29-355:38:compare:Eq->NotEq#0": (
+        "equivalent", "_power: every exponent by the per-exponent loop, the same bits per "
+        "column (tested)"),
+    "shadows.py:61:20-61:37:binop:BitOr->BitAnd#0": (
+        "equivalent", "an annotation (PEP 563: never evaluated; tested)"),
+    "shadows.py:94:34-94:72:compare:NotEq->Eq#0": (
+        "equivalent", "_hit_of keeps the first record's tile: records only shrink and the "
+        "tile is prefix-consistent (tested)"),
+    "shadows.py:210:26-210:30:constant:1e-09->1.000000001#0": (
+        "equivalent", "_light_side margin ~|v|: every hit straddles, per-ray rule (tested)"),
+    "lights/area.py:47:78-47:82:constant:1e-09->1.000000001#0": (
+        "equivalent", "light bounds ×2: culls less, more straddling hits (tested)"),
+    "image.py:26:12-26:14:constant:64->65#0": (
+        "equivalent", "PNG rows encoded 65 at a time: the same bytes (tested)"),
+    "image.py:45:40-45:41:constant:8->9#0": (
+        "equivalent", "quantize's dtype for 8 and 16 bits, the only widths asked (tested)"),
+    "lights/area.py:47:29-47:83:binop:Mult->Div#0": (
+        "accuracy", "light bounds 1e-9 too small: occluders and sides within 1e-9·r of the "
+        "bounding sphere; measured: no image of the group differs"),
+    "lights/area.py:212:39-212:43:constant:True->False#0": (
+        "validation", "a zero window axis2 accepted"),
+    "lights/spot.py:76:62-76:65:constant:1.0->2.0#0": (
+        "validation", "a chapter spot c_min up to 2 accepted"),
+}
+
+
 def enumerate_mutants() -> list[Mutant]:
     """Every distinct mutation point of :data:`PROFILE`, stable order, numbered."""
     return mutation.enumerate_mutants(PROFILE)
@@ -123,22 +245,57 @@ def reached(m: Mutant, lines: dict[str, set[int]]) -> bool:
     return m.line in lines.get(m.file, set())
 
 
-def score(results: list[dict], equivalent: set[int], accuracy: frozenset[int] = frozenset()
-          ) -> dict:
-    """The engine's score with the survivors whose ids are in ``equivalent`` argued
-    equivalent, those in ``accuracy`` accuracy-only (they stay in the denominator), every
-    other survivor live; ``non_equivalent`` is the denominator, and the score is None
-    (valid JSON) when that is 0."""
-    def verdict(r: dict) -> str:
-        if r["status"] != "survived":
-            return ""
-        return ("equivalent" if r["id"] in equivalent else
-                "accuracy" if r["id"] in accuracy else "live")
+def verdict_of(r: dict, equivalent: frozenset[int] | set[int] = frozenset(),
+               accuracy: frozenset[int] = frozenset(),
+               validation: frozenset[int] = frozenset()) -> tuple[str, str]:
+    """(class, reason) of a result row: "" for a killed mutant; a survivor is classified
+    by the ids given (``--equivalent``, ``--accuracy``, ``--validation``), else by
+    :data:`VERDICTS`, else live."""
+    if r["status"] != "survived":
+        return "", ""
+    for ids, cls in ((equivalent, "equivalent"), (accuracy, "accuracy"),
+                     (validation, "validation")):
+        if r["id"] in ids:
+            return cls, VERDICTS.get(r.get("key", ""), (cls, "given on the command line"))[1]
+    return VERDICTS.get(r.get("key", ""), ("live", ""))
 
-    rows = [{**r, "verdict": verdict(r)} for r in results]
+
+def score(results: list[dict], equivalent: frozenset[int] | set[int] = frozenset(),
+          accuracy: frozenset[int] = frozenset(), validation: frozenset[int] = frozenset()
+          ) -> dict:
+    """The engine's score with each survivor classified by :func:`verdict_of`: equivalent
+    ones leave the denominator; accuracy-only, validation and live ones stay in it.
+    ``non_equivalent`` is the denominator, and the score is None (valid JSON) when that is
+    0; ``without_validation`` is the same score with the validation mutants left out (a
+    labelled second number, not the score)."""
+    rows = [{**r, "verdict": verdict_of(r, equivalent, accuracy, validation)[0]}
+            for r in results]
     sc = mutation.score(rows)
+    rest = mutation.score([r for r in rows if r["verdict"] != "validation"])
     return {**sc, "score": sc["score"] if sc["denominator"] else None,
-            "non_equivalent": sc["denominator"]}
+            "non_equivalent": sc["denominator"],
+            "validation": sum(r["verdict"] == "validation" for r in rows),
+            "without_validation": {
+                "killed": rest["killed"], "non_equivalent": rest["denominator"],
+                "score": rest["score"] if rest["denominator"] else None,
+                "ci95": rest["ci95"]}}
+
+
+def merge(paths: list[str]) -> list[dict]:
+    """The rows of several runs over the same mutants (``.json`` files of this script or
+    their ``.jsonl``), one per mutant key: killed when any run killed it (each killer is
+    part of the render group, so a kill by any is a kill by the group), its seconds and
+    the killing checks from that run; a survivor must survive every run."""
+    rows: dict[str, dict] = {}
+    for path in paths:
+        text = Path(path).read_text(encoding="utf-8")
+        got = ([json.loads(line) for line in text.splitlines() if line.strip()]
+               if path.endswith(".jsonl") else json.loads(text)["results"])
+        for r in got:
+            old = rows.get(r["key"])
+            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+                rows[r["key"]] = r
+    return sorted(rows.values(), key=lambda r: r["id"])
 
 
 def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
@@ -152,6 +309,73 @@ def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILL
         target.write_text(original, encoding="utf-8")
 
 
+#: The child of :func:`measure`: the render group on a reference adapter that saves every
+#: image it renders (``render``: the linear float image), named by the scene text and size.
+_RECORDER = """
+import hashlib, sys
+from pathlib import Path
+import numpy as np
+from optics_checks import run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+out = Path(sys.argv[1])
+class Recording(ReferenceAdapter):
+    def render(self, scene_path, width, height):
+        img = super().render(scene_path, width, height)
+        key = hashlib.sha256(Path(scene_path).read_bytes() + f"|{width}x{height}".encode())
+        np.save(out / f"{key.hexdigest()[:24]}.npy", img)
+        return img
+bad = [r.name for r in run_checks(Recording(), ["render"], timeout=None) if not r.ok]
+print(" ".join(bad))
+"""
+
+
+def _record(work: Path, out: Path) -> list[str]:
+    """Run the render group on the tracer copy in ``work``, saving its images in ``out``;
+    the checks that did not pass."""
+    import os
+    import subprocess
+
+    out.mkdir(parents=True)
+    env = dict(os.environ, PYTHONPATH=str(work), PYTHONDONTWRITEBYTECODE="1")
+    proc = subprocess.run([sys.executable, "-c", _RECORDER, str(out)], env=env, cwd=work,
+                          capture_output=True, text=True, check=True)
+    return proc.stdout.split()
+
+
+def measure(m: Mutant) -> dict:
+    """The size of an accuracy-only mutant: over every image the render group renders
+    (through ``render``), the largest difference between the mutant and the unmutated
+    tracer, absolute and relative to the image's largest value, and how many images
+    differ at all."""
+    with tempfile.TemporaryDirectory(prefix="mutation_render_measure_") as tmp:
+        work = mutation._workdir(PROFILE, Path(tmp) / "w0")
+        failing_ref = _record(work, Path(tmp) / "ref")
+        target = work / PACKAGE.name / m.file
+        target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+        failing = _record(work, Path(tmp) / "mut")
+        ref = {p.name: p for p in (Path(tmp) / "ref").glob("*.npy")}
+        mut = {p.name: p for p in (Path(tmp) / "mut").glob("*.npy")}
+        worst_abs = worst_rel = 0.0
+        differ = 0
+        import numpy as np
+
+        for name in sorted(ref.keys() & mut.keys()):
+            a, b = np.load(ref[name]), np.load(mut[name])
+            if a.shape != b.shape:
+                differ += 1
+                worst_abs = worst_rel = float("inf")
+                continue
+            d = float(np.max(np.abs(a - b), initial=0.0))
+            differ += d > 0
+            worst_abs = max(worst_abs, d)
+            worst_rel = max(worst_rel, d / max(float(np.max(np.abs(a), initial=0.0)), 1e-300))
+        return {"id": m.id, "key": m.key(), "images": len(ref.keys() & mut.keys()),
+                "only_reference": len(ref.keys() - mut.keys()),
+                "only_mutant": len(mut.keys() - ref.keys()), "differ": int(differ),
+                "max_abs": worst_abs, "max_rel": worst_rel,
+                "failing_reference": failing_ref, "failing_mutant": failing}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max", type=int, default=80)
@@ -161,26 +385,62 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--equivalent", default="", help="ids argued equivalent")
     ap.add_argument("--accuracy", default="",
                     help="ids argued accuracy-only (a change of roundings only)")
+    ap.add_argument("--validation", default="",
+                    help="ids argued input validation (a forbidden scene accepted)")
+    ap.add_argument("--merge", metavar="A.json,B.jsonl",
+                    help="combine the rows of runs over the same mutants (killed when any "
+                         "run killed it), print the score and exit; with --json, write them")
     ap.add_argument("--list", action="store_true")
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--json", metavar="FILE",
+                    help="write the results to FILE (rewritten after every mutant) and append "
+                         "each row to FILE + \"l\" (FILE.jsonl) as it comes")
+    ap.add_argument("--measure", action="store_true",
+                    help="for each --ids mutant (accuracy-only), print the largest difference "
+                         "from the unmutated tracer over every image the render group renders")
+    ap.add_argument("--checks", metavar="NAMES",
+                    help="a killer of only these checks (comma-separated, as --only takes "
+                         "them): the delta run of checks added since a whole run")
     ap.add_argument("--full", action="store_true",
                     help="judge with the whole `optics-checks run` (every failing check named) "
                          "instead of stopping at the first failing check")
     args = ap.parse_args(argv)
     killer = FULL_KILLER if args.full else KILLER
+    if args.checks:
+        killer = (*mutation.KILLER, "--only", args.checks)
     try:
         want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
         accuracy = frozenset(int(i) for i in args.accuracy.split(",") if i.strip())
+        validation = frozenset(int(i) for i in args.validation.split(",") if i.strip())
     except ValueError:
         print("mutation_render.py: --ids and --equivalent must be integers, as must "
-              "--accuracy", file=sys.stderr)
+              "--accuracy and --validation", file=sys.stderr)
         return 2
+    if args.merge:
+        try:
+            results = merge([p.strip() for p in args.merge.split(",") if p.strip()])
+        except (OSError, ValueError, KeyError) as e:
+            print(f"mutation_render.py: --merge: {e}", file=sys.stderr)
+            return 2
+        _report(results, len(results), len(enumerate_mutants()), equivalent, accuracy,
+                validation)
+        if args.json:
+            _write(args.json, len(enumerate_mutants()), results, equivalent, accuracy,
+                   validation)
+        return 0
     mutants = enumerate_mutants()
     chosen = ([m for m in mutants if m.id in want] if want is not None
               else stratified(mutants, args.max, args.seed))
     if args.list:
         mutation.print_list(chosen, len(mutants))
+        return 0
+    if args.measure:
+        rows = []
+        for m in chosen:
+            rows.append(measure(m))
+            print(json.dumps(rows[-1]), flush=True)
+        if args.json:
+            Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
     lines = executed_lines()
     # run in a seeded random order: any prefix of the run is a stratified-looking sample
@@ -207,30 +467,41 @@ def main(argv: list[str] | None = None) -> int:
                   f"{'  (unreached)' if not row['reached'] else ''}  "
                   f"{' '.join(row['killed_by'][:4])}", flush=True)
             if args.json:  # after every mutant: a stopped run keeps its results
-                _write(args.json, len(mutants), results, equivalent, accuracy)
-    summary = score(results, equivalent, accuracy)
-    reached_only = score([r for r in results if r["reached"]], equivalent, accuracy)
-    print(f"\n{len(chosen)} sampled of {len(mutants)} mutation points; all sampled: "
-          f"{summary}; reached only: {reached_only}")
-    for r in results:
-        if r["status"] == "survived":
-            tag = ("equivalent" if r["id"] in equivalent else
-                   "accuracy" if r["id"] in accuracy else "live")
-            print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
-                  f"{r['kind']} {r['before']} -> {r['after']}"
-                  f"{' (unreached)' if not r['reached'] else ''}")
+                with open(f"{args.json}l", "a", encoding="utf-8") as fh:  # FILE.jsonl
+                    fh.write(json.dumps(row) + "\n")
+                _write(args.json, len(mutants), results, equivalent, accuracy, validation)
+    _report(results, len(chosen), len(mutants), equivalent, accuracy, validation)
     if args.json:
-        _write(args.json, len(mutants), results, equivalent, accuracy)
+        _write(args.json, len(mutants), results, equivalent, accuracy, validation)
     return 0
 
 
+def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy,
+            validation) -> None:
+    summary = score(results, equivalent, accuracy, validation)
+    reached_only = score([r for r in results if r.get("reached", True)], equivalent,
+                         accuracy, validation)
+    print(f"\n{sampled} sampled of {points} mutation points; all sampled: "
+          f"{summary}; reached only: {reached_only}")
+    for r in results:
+        if r["status"] == "survived":
+            tag, reason = verdict_of(r, equivalent, accuracy, validation)
+            print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
+                  f"{r['kind']} {r['before']} -> {r['after']}"
+                  f"{' (unreached)' if not r.get('reached', True) else ''}  {reason}")
+
+
 def _write(path: str, points: int, results: list[dict], equivalent: set[int],
-           accuracy: frozenset[int]) -> None:
+           accuracy: frozenset[int], validation: frozenset[int] = frozenset()) -> None:
+    rows = [{**r, **dict(zip(("verdict", "reason"),
+                             verdict_of(r, equivalent, accuracy, validation), strict=True))}
+            for r in results]
     Path(path).write_text(json.dumps({
         "profile": PROFILE.name, "points": points,
-        "summary": score(results, equivalent, accuracy),
-        "reached_summary": score([r for r in results if r["reached"]], equivalent, accuracy),
-        "results": results}, indent=1), encoding="utf-8")
+        "summary": score(results, equivalent, accuracy, validation),
+        "reached_summary": score([r for r in results if r.get("reached", True)], equivalent,
+                                 accuracy, validation),
+        "results": rows}, indent=1), encoding="utf-8")
 
 
 if __name__ == "__main__":

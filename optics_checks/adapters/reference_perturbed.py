@@ -155,7 +155,7 @@ class DepthOffset(Perturbed):
 
     #: render_generations: the ray at the limit beside rays below it gets children
     caught_by = frozenset({"render_recursion_depth", "render_generations",
-                           "render_branching_tree"})
+                           "render_branching_tree", "render_pixel_tree"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -198,7 +198,8 @@ class SampleOffset(Perturbed):
                                "render_highlight_lobe", "render_area_light",
                                "render_grid_light", "render_attenuation_mixed",
                                "render_cylinder_caps", "render_half_vector",
-                               "render_grid_tangent"}
+                               "render_grid_tangent", "render_light_defaults",
+                               "render_grid_remainder"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -395,7 +396,7 @@ class MirrorWeightPower(Perturbed):
 
     #: render_generations: its one-pixel mirror has kr = 0.6
     caught_by = frozenset({"render_mirror_weight", "render_generations",
-                           "render_branching_tree"})
+                           "render_branching_tree", "render_pixel_tree"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -430,7 +431,7 @@ class TransmissionFilterWrong(Perturbed):
         self.name = (f"perturbed: refracted ray filtered by kt^{power:g}·P" if colour
                      else "perturbed: refracted ray filtered by kt (no colour)")
         if colour and power != 1.0:  # the branching tree's white slabs: kt alone is right
-            self.caught_by = self.caught_by | {"render_branching_tree"}
+            self.caught_by = self.caught_by | {"render_branching_tree", "render_pixel_tree"}
 
     def perturbation(self):
         import dataclasses
@@ -458,7 +459,7 @@ class AmbientPerLight(Perturbed):
     """The ambient term added ``1 + extra·(L − 1)`` times with L lights (``extra`` = 1:
     once per light, the defect; small ``extra``: a slight excess per extra light)."""
 
-    caught_by = frozenset({"render_ambient_lights"})
+    caught_by = frozenset({"render_ambient_lights", "render_light_defaults"})
 
     def __init__(self, extra: float = 1.0) -> None:
         super().__init__()
@@ -708,7 +709,8 @@ class CameraOutsideMedia(Perturbed):
     camera ignored: ``reference_tracer.media.Media.starting`` returns empty stacks)."""
 
     name = "perturbed: camera rays start in air"
-    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium"})
+    caught_by = frozenset({"render_camera_in_glass", "render_plane_medium",
+                           "render_eye_inner_solid", "render_tir_medium"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -796,7 +798,7 @@ class LoneReflectionDropped(Perturbed):
     returns nothing when it would return one ray)."""
 
     name = "perturbed: a lone reflected ray dropped"
-    caught_by = frozenset({"render_generations"})
+    caught_by = frozenset({"render_generations", "render_pixel_tree"})  # its 1st reflection
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -905,7 +907,7 @@ class SpotDefaultTightness(_SceneEdit):
     """A POV-Ray-profile spotlight that leaves ``tightness`` out is rendered with
     ``tightness`` = ``value`` instead of the documented default 0."""
 
-    caught_by = frozenset({"render_spot_cone"})
+    caught_by = frozenset({"render_spot_cone", "render_light_defaults"})
 
     def __init__(self, value: float = 1.0) -> None:
         super().__init__()
@@ -924,7 +926,7 @@ class SplitLosesHalf(Perturbed):
     (``reference_tracer.integrator.split`` returns the first part only)."""
 
     name = "perturbed: a split generation loses its second half"
-    caught_by = frozenset({"render_branching_tree"})
+    caught_by = frozenset({"render_branching_tree", "render_pixel_tree"})
 
     def perturbation(self):
         from reference_tracer import integrator
@@ -938,6 +940,160 @@ def coverage_controls() -> list[Any]:
     generation split in two)."""
     return [StraddlingOnNormalSide(), CulledAsBlocked(), StackCapped(8), SpotDefaultTightness(),
             SplitLosesHalf()]
+
+
+class LightDefaultColour(_SceneEdit):
+    """A light of type ``kind`` that leaves ``color`` out is rendered with
+    [``value``, 1, 1] instead of the documented default [1, 1, 1]."""
+
+    caught_by = frozenset({"render_light_defaults"})
+
+    def __init__(self, kind: str = "point", value: float = 2.0) -> None:
+        super().__init__()
+        self.kind, self.value = kind, value
+        self.name = f"perturbed: {kind} light colour defaults to [{value:g}, 1, 1]"
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "color": [self.value, 1.0, 1.0]}
+                  if li.get("type") == self.kind and "color" not in li else li
+                  for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class LightDefaultUnshadowed(_SceneEdit):
+    """A light of type ``kind`` that leaves ``shadows`` out casts none (the documented
+    default is true)."""
+
+    #: The other checks whose scenes leave ``shadows`` out, per light type.
+    ALSO = {"point": {"render_highlight_in_shadow"}, "spot": {"render_highlight_in_shadow"},
+            "directional": {"render_image_sizes", "render_shadow_filter_product"}}
+
+    def __init__(self, kind: str = "point") -> None:
+        super().__init__()
+        self.kind = kind
+        self.name = f"perturbed: {kind} light shadows default to false"
+        self.caught_by = frozenset({"render_light_defaults", *self.ALSO.get(kind, ())})
+
+    def edit(self, sc: dict) -> dict:
+        lights = [{**li, "shadows": False}
+                  if li.get("type") == self.kind and "shadows" not in li else li
+                  for li in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class EyeMediumOneRowDeep(Perturbed):
+    """The solids containing the camera are on its rays' medium stacks, but the depth is
+    one too many (``Media.starting`` adds a row of −1 and counts it): the eye's medium
+    reads as air until the ray leaves one of those solids."""
+
+    name = "perturbed: the eye's medium stack one row too deep"
+    caught_by = frozenset({"render_eye_inner_solid", "render_tir_medium"})
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        def make(original):
+            def deeper(self_, point, n):
+                stack, depth = original(self_, point, n)
+                grown = np.concatenate((stack, np.full((1, n), -1, stack.dtype)))
+                return grown, depth + (depth > 0)
+            return deeper
+
+        return _swapped(media.Media, "starting", make)
+
+
+def defaults_controls() -> list[Any]:
+    """The controls of ``render_light_defaults`` (fourth round): each light type's colour
+    default, and each shadowing type's shadows default."""
+    return [*(LightDefaultColour(k) for k in ("ambient", "point", "directional", "spot",
+                                              "sphere")),
+            *(LightDefaultUnshadowed(k) for k in ("point", "directional", "spot", "sphere"))]
+
+
+class GridRemainderDropped(Perturbed):
+    """A grid light of more than 16 points traced in batches of 16, a last batch of fewer
+    never traced nor counted (``_GridShadows`` yields only its first and its full
+    batches)."""
+
+    name = "perturbed: a grid light's last partial batch of points dropped"
+    caught_by = frozenset({"render_grid_remainder"})
+
+    def perturbation(self):
+        from reference_tracer.lights import area
+
+        def make(original):
+            def full_only(self_):
+                return (t for i, t in enumerate(original(self_))
+                        if i == 0 or t.rays_per_sample == 16)
+            return full_only
+
+        return _swapped(area._GridShadows, "__iter__", make)
+
+
+class TirCrossesMedia(Perturbed):
+    """A totally reflected ray is traced as the transmitted one (along the mirror
+    direction, with the transmitted weight and the medium stack of the crossing it did
+    not make): the integrator's ``refract`` reports no total reflection."""
+
+    name = "perturbed: a totally reflected ray takes the crossed medium"
+    caught_by = frozenset({"render_tir_medium"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def make(original):
+            def no_tir(d, n, eta):
+                t, tir = original(d, n, eta)
+                return t, np.zeros_like(tir)
+            return no_tir
+
+        return _swapped(integrator, "refract", make)
+
+
+class GrowthOneShort(Perturbed):
+    """A medium stack asked for one row more than it has is not grown (``media.grow``
+    grows only when asked for two or more rows beyond its height)."""
+
+    name = "perturbed: a medium stack grows one row too late"
+    caught_by = frozenset({"render_nested_nine", "render_media_overlap"})
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        def make(original):
+            def late(stack, rows):
+                return stack if rows <= stack.shape[0] + 1 else original(stack, rows)
+            return late
+
+        return _swapped(media, "grow", make)
+
+
+class SplitOnePixelLoses(Perturbed):
+    """A generation of one pixel's rays too large to trace at once loses its second half
+    when split (``reference_tracer.integrator.split``; generations of several pixels are
+    split whole, by pixel ranges)."""
+
+    name = "perturbed: a split one-pixel generation loses its second half"
+    caught_by = frozenset({"render_pixel_tree"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        def make(original):
+            def split(g):
+                parts = original(g)
+                return parts[:1] if int(g.pixel.min()) == int(g.pixel.max()) else parts
+            return split
+
+        return _swapped(integrator, "split", make)
+
+
+def inner_solid_controls() -> list[Any]:
+    """The controls of the fourth round's media and grid scenes (``render_eye_inner_solid``,
+    ``render_grid_remainder``, ``render_tir_medium``, ``render_nested_nine``,
+    ``render_pixel_tree``)."""
+    return [EyeMediumOneRowDeep(), GridRemainderDropped(), TirCrossesMedia(), GrowthOneShort(),
+            SplitOnePixelLoses()]
 
 
 def reach_controls() -> list[Any]:

@@ -65,21 +65,25 @@ def scene(filter_convention: str = "object") -> dict:
         filter_convention)
 
 
-def tree(filter_convention: str = "object") -> tuple[float, list[int]]:
+def tree(filter_convention: str = "object", slabs: int | None = None,
+         depth: int | None = None, start: int = 0) -> tuple[float, list[int]]:
     """(Σ of the weights of the rays that meet a face, the number of such rays per level)
-    of one camera ray's tree: a dynamic programme over the 2·SLABS + 1 regions (0: the air
-    of the eye, odd: in a slab, the last: above them), rays going up or down. A refracted
-    ray entering a slab is weighted by S = kt (white), one leaving it by 1 (``object``:
-    filtered once per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
-    regions = 2 * SLABS + 1
+    of one camera ray's tree: a dynamic programme over the 2·``slabs`` + 1 regions (0: the
+    air below the slabs, odd: in a slab, even: a gap, the last: above them), rays going up
+    or down, the camera ray going up from region ``start`` (even). A refracted ray entering
+    a slab is weighted by S = kt (white), one leaving it by 1 (``object``: filtered once
+    per object) or S (``surface``), docs/scene-format.md ``[shading]``."""
+    slabs = SLABS if slabs is None else slabs  # read at call time (tests patch them)
+    depth = DEPTH if depth is None else depth
+    regions = 2 * slabs + 1
     into = np.arange(regions) % 2 == 0  # refracting out of region r enters a slab
     leave = 1.0 if filter_convention == "object" else KT
     t_out = np.where(into, KT, leave)  # the refracted weight leaving region r
     up, down = np.zeros(regions), np.zeros(regions)  # summed weights per region
     n_up, n_down = np.zeros(regions, int), np.zeros(regions, int)  # ray counts
-    up[0], n_up[0] = 1.0, 1
+    up[start], n_up[start] = 1.0, 1
     total, counts = 0.0, []
-    for _level in range(DEPTH):  # a ray at level DEPTH is shaded, its children are not
+    for _level in range(depth):  # a ray at level DEPTH is shaded, its children are not
         up[-1] = down[0] = 0.0  # leaving the stack: no hit
         n_up[-1] = n_down[0] = 0
         total += up.sum() + down.sum()
@@ -99,26 +103,29 @@ def tree(filter_convention: str = "object") -> tuple[float, list[int]]:
     return total, counts
 
 
-def predicted(filter_convention: str = "object") -> np.ndarray:
-    """The pixel value (3,): ka·A times the summed weight of the hits."""
-    return KA * np.asarray(AMBIENT) * tree(filter_convention)[0]
-
-
 @check("render_branching_tree", "render", {"render"},
        "three glass slabs with kr and kt: a tree branching at every hit to max_depth 15 "
        "(2,069 rays at level 15 per pixel) is traced whole: every pixel = ka·A·Σ w over "
        "the hits (a dynamic programme over region and direction)")
 def render_branching_tree(s: Subject) -> Outcome:
+    return judge_tree(s, "branching_tree", scene, KA)
+
+
+def judge_tree(s: Subject, stem: str, make_scene, ka: float, slabs: int | None = None,
+               depth: int | None = None, start: int = 0) -> Outcome:
+    """Render ``make_scene(filter_convention)`` (scene ``stem``) and judge every pixel
+    against ``ka·A·Σ w`` of :func:`tree` (``slabs``, ``depth``, ``start``): the body of
+    this check and of ``render_pixel_tree``."""
     require_chapter_shading(s)
     require_render_model(s, "fresnel_free_glass")
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    img = render_all(s, {"branching_tree": scene(conv)})["branching_tree"]
-    pred = np.broadcast_to(predicted(conv), (H, W, 3))
-    part = per_channel(s, "render_branching_tree", img, np.abs(img - pred),
+    img = render_all(s, {stem: make_scene(conv)})[stem]
+    total, counts = tree(conv, slabs, depth, start)
+    pred = np.broadcast_to(ka * np.asarray(AMBIENT) * total, img.shape)
+    part = per_channel(s, f"render_{stem}", img, np.abs(img - pred),
                        pixel_tolerance(s, pred), "|pixel − ka·A·Σ w|",
                        {"value": img, "predicted": pred})
-    total, counts = tree(conv)
     out = combine(part, notes=[f"Σ w = {total:.6g} over {sum(counts):,} hits per pixel, "
-                               f"{counts[-1]:,} at level {DEPTH}"])
-    out.scenes = [scene_result("branching_tree", part)]
+                               f"{counts[-1]:,} at level {len(counts)}"])
+    out.scenes = [scene_result(stem, part)]
     return out
