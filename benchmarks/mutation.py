@@ -63,12 +63,14 @@ from __future__ import annotations
 
 import argparse
 import ast
+import contextlib
 import copy
 import dataclasses
 import json
 import os
 import random
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -709,11 +711,19 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     env = dict(os.environ, PYTHONPATH=f"{pythonpath}{os.pathsep}{os.environ.get('PYTHONPATH', '')}",
                PYTHONDONTWRITEBYTECODE="1")
     start = time.perf_counter()
-    try:
-        proc = subprocess.run([sys.executable, *killer], env=env, capture_output=True,
-                              text=True, timeout=timeout, cwd=pythonpath)
-    except subprocess.TimeoutExpired:
-        return "timeout", time.perf_counter() - start, []
+    # its own process group, ended whole on a timeout: the killer's per-check children
+    # would otherwise outlive it and keep a core busy (seen in the fourth round)
+    with subprocess.Popen([sys.executable, *killer], env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, cwd=pythonpath,
+                          start_new_session=True) as child:
+        try:
+            out, err = child.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(child.pid, signal.SIGKILL)
+            child.communicate()
+            return "timeout", time.perf_counter() - start, []
+    proc = subprocess.CompletedProcess(child.args, child.returncode, out, err)
     seconds = time.perf_counter() - start
     failing = [line.split()[0] for line in proc.stdout.splitlines()
                if len(line.split()) > 1 and line.split()[1] in ("FAILED", "ERROR", "failed",
