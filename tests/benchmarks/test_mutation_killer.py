@@ -3,25 +3,16 @@ children must not outlive it (three did in the fourth round, at 100 % of a core)
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import sys
 import time
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
 
-
-@pytest.fixture(scope="module")
-def mutation():
-    path = ROOT / "benchmarks" / "mutation.py"
-    spec = importlib.util.spec_from_file_location("benchmarks_mutation_killer", path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules["benchmarks_mutation_killer"] = mod  # dataclasses look their module up
-    spec.loader.exec_module(mod)
-    return mod
+from benchmarks import mutation  # noqa: E402
 
 
 def _alive(pid: int) -> bool:
@@ -32,7 +23,7 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def test_a_timed_out_killer_leaves_no_child_running(mutation, tmp_path):
+def test_a_timed_out_killer_leaves_no_child_running(tmp_path):
     pid_file = tmp_path / "grandchild.pid"
     # the killer starts a child that would run for a minute, then waits on it
     script = tmp_path / "killer.py"
@@ -50,7 +41,7 @@ def test_a_timed_out_killer_leaves_no_child_running(mutation, tmp_path):
     assert not _alive(grandchild), "the killer's child outlived the timeout"
 
 
-def test_a_killer_that_ends_in_time_is_judged_by_its_output(mutation, tmp_path):
+def test_a_killer_that_ends_in_time_is_judged_by_its_output(tmp_path):
     script = tmp_path / "killer.py"
     script.write_text("print('reflection_angle FAILED worst 2.0 x bound')\n"
                       "raise SystemExit(1)\n", encoding="utf-8")
