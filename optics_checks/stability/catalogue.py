@@ -414,6 +414,13 @@ CASES += (
          "parallel planes at gaps 1e-8·P and at the protocol's neighbour distance",
          "optics_checks.protocol intersect_spawned", "t to the neighbour plane",
          _SPAWN_BOUND, {"kind": "shell-plane-promise"}),
+    Case("edge-half-cylinder", "self_intersection",
+         "rays leaving a half-cylinder's flat face from its rim lines x = ±r (rounded "
+         "points just outside the flat rectangle, still nearest the flat face), outward "
+         "between the two faces, to a plane normal to ê: refining such a point along ê "
+         "moves the ray",
+         "pbrt-v4 shapes_test.cpp TestReintersectConvex (§2.4); mitsuba3 #1236",
+         "t to the plane", _SPAWN_BOUND, {"kind": "edge-half-cylinder"}),
     Case("acne-plane-grazing", "self_intersection",
          "shadow rays leaving a plane at 1e-2, 1e-4 and 1e-6 rad elevation: a re-hit of "
          "the plane itself is shadow acne", "mitsuba2 #171; mitsuba3 #219; "

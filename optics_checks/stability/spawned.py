@@ -21,6 +21,7 @@ from mpmath import mp, mpf
 from .. import shapes as oracles
 from ..protocol import round_to
 from ..shapes.base import unit_np as _unit_np
+from ..shapes.half_cylinder import _frame as _half_cylinder_frame
 from . import oracle as O
 
 #: Scale exponents of the sweep.
@@ -161,6 +162,37 @@ def _acne_plane(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator)
     return [_batch(dt, [shape], 0, pts, dirs)]
 
 
+def _edge_half_cylinder(dt: np.dtype, s: float, c: np.ndarray,
+                        rng: np.random.Generator) -> list:
+    """Rays leaving a half-cylinder's flat face from its two rim lines x = ±r (shared with
+    the curved face), outward between the two faces, to a plane beyond the rim with normal
+    ê.
+
+    Rounded, many such points fall just outside the flat rectangle (|x| > r) while still
+    nearest the flat face: points a refinement must keep on their own rim. A refine that
+    moves them along ê passes every ray that misses everything, so the plane makes the
+    ray's length depend on where along ê it starts. (The base and top edges do not serve:
+    the oracle's axis is a coordinate axis, so their rounded points stay inside.)"""
+    shape = _round_shape(dt, oracles.oracle("half_cylinder").draw(s, c, rng))
+    base, ax, hgt, r, f, e = _half_cylinder_frame(shape)
+    out = []
+    for side in (-1, 1):
+        out_e = O.vmul(side, e)
+        plane = _round_shape(dt, {"shape": "plane",
+                                  "point": O.to_float(O.vadd(base, O.vmul(2 * r, out_e))),
+                                  "normal": O.to_float(out_e)})
+        pts, dirs = [], []
+        for _ in range(8):
+            z = mpf(rng.uniform(0.1, 0.9)) * hgt
+            p = O.vadd(base, O.vadd(O.vmul(z, ax), O.vmul(r, out_e)))
+            d = O.vadd(O.vadd(f, O.vmul(mpf(rng.uniform(0.6, 1.2)), out_e)),
+                       O.vmul(mpf(rng.uniform(-0.3, 0.3)), ax))
+            pts.append((p, f))
+            dirs.append([O.to_float(O.vunit(d))])
+        out.append(_batch(dt, [shape, plane], 0, pts, dirs))
+    return out
+
+
 def _one_shape(kind: str):
     """Rays from points of one registered shape: outward, grazing and inward."""
     spec = oracles.oracle(kind)
@@ -184,7 +216,8 @@ def _promise(shell):
 #: ``s·10^U(−1, 1)``; every registered shape kind is a case of its own too.
 COMPOUND = {"shell-sphere": _shell_sphere, "shell-plane": _shell_plane,
             "shell-sphere-promise": _promise(_shell_sphere),
-            "shell-plane-promise": _promise(_shell_plane), "acne-plane": _acne_plane}
+            "shell-plane-promise": _promise(_shell_plane), "acne-plane": _acne_plane,
+            "edge-half-cylinder": _edge_half_cylinder}
 
 
 @functools.lru_cache(maxsize=64)
