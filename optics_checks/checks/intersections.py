@@ -95,6 +95,32 @@ def _rays(shape: dict, s: float, rng: np.random.Generator) -> tuple[np.ndarray, 
     return o, d
 
 
+#: Rays per scale of :func:`_apex_rays`: a few percent of them round into the branch they
+#: probe, so they come many at a time.
+APEX_RAYS = 96
+
+
+def _apex_rays(shape: dict, s: float, rng: np.random.Generator
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Shallow lines through a capped cone's apex (50°–85° from the axis, steeper than no
+    generator), the ray starting on the nappe's side 0.3–1.5 s from the apex and going
+    away from it toward the base plane: outside the solid all the way, a miss.
+
+    Rounded, such a line passes within rounding of the apex, and its two crossings of the
+    double cone (A > 0) land on either side of it; a branch meant only for one-root lines
+    (A = 0) that also takes these rows reads the mirror nappe's crossing as the entry into
+    the solid and reports the base plane, far outside the base disc, as a hit."""
+    apex, base = np.asarray(shape["apex"]), np.asarray(shape["base"])
+    u = (base - apex) / np.linalg.norm(base - apex)
+    e1 = _perpendicular(u)
+    e2 = np.cross(u, e1)
+    th = np.radians(rng.uniform(50.0, 85.0, APEX_RAYS))
+    ph = rng.uniform(0.0, 2 * math.pi, APEX_RAYS)
+    d = (np.cos(th)[:, None] * u + np.sin(th)[:, None]
+         * (np.cos(ph)[:, None] * e1 + np.sin(ph)[:, None] * e2))
+    return apex + rng.uniform(0.3, 1.5, (APEX_RAYS, 1)) * s * d, d
+
+
 @functools.lru_cache(maxsize=2)
 def _table(dtype_name: str) -> list[dict]:
     dt = np.dtype(dtype_name)
@@ -105,12 +131,17 @@ def _table(dtype_name: str) -> list[dict]:
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
                          float(round_to(dt, v)) if isinstance(v, float) else v)
                      for k, v in shape.items()}
-            o, d = _rays(shape, s, rng)
-            o, d = round_to(dt, o), round_to(dt, d)
-            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
-            out.append({"shape": shape, "scale": s, "o": o, "d": d,
-                        "t": np.array([e[0] for e in exact]),
-                        "cos": np.array([e[1] for e in exact])})
+            batches = [_rays(shape, s, rng)]
+            if shape["shape"] == "cone" and shape.get("capped", True):
+                # their own stream: the other rays stay as they were drawn
+                batches.append(_apex_rays(shape, s, np.random.default_rng(
+                    (20261224, SCALES.index(s)))))
+            for o, d in batches:
+                o, d = round_to(dt, o), round_to(dt, d)
+                exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+                out.append({"shape": shape, "scale": s, "o": o, "d": d,
+                            "t": np.array([e[0] for e in exact]),
+                            "cos": np.array([e[1] for e in exact])})
     return out
 
 
