@@ -45,7 +45,7 @@ import numpy as np
 from mpmath import mp, mpf
 
 from .. import shapes as oracles
-from ..exact import vec, vnorm, vsub, vunit
+from ..exact import vadd, vdot, vec, vmul, vnorm, vsub, vunit
 from ..protocol import Subject, round_to
 from ..registry import SkipCheck, check
 from ..results import Outcome
@@ -179,7 +179,7 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
-            _torus_long_chords(s)]
+            _torus_long_chords(s), _torus_tilted_chords(s)]
 
 
 def _torus_long_chords(s: float) -> tuple:
@@ -195,6 +195,26 @@ def _torus_long_chords(s: float) -> tuple:
         mid = c + 0.5 * small * ax + 0.1 * big * np.cross(ax, t)
         p.append(mid - 10 * big * t)
         q.append(mid + 6 * big * t)
+    return (shape, np.array(p), np.array(q), c, 12.0 * big)
+
+
+def _torus_tilted_chords(s: float) -> tuple:
+    """Chords rising at slope 0.044 (dz² ≈ 0.0019, so ``|d⊥|² = 1 − dz²`` is not 1)
+    through the hole 0.1R off the axis at height 0.25r, from 2000R away below the slab to
+    10R beyond: the slab stretch is ~16R, the hole passage the middle of its third piece,
+    whose ends are ~2R from the axis, and the chord crosses the tube at heights
+    0.25r ± 0.13r on both sides (blocked; it crosses the mid-plane 2R out, outside the
+    tube, so the mid-plane certificate stays silent). The nearest approach to the axis
+    must be −op·d⊥/|d⊥|²: without the division it lands 2000R·dz² ≈ 3.9R early, outside
+    the piece, and the piece's ρ is taken from its ends (clear: a light leak)."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for phi in (0.4, 1.9, 3.5, 5.0):
+        t = np.cos(phi) * e1 + np.sin(phi) * e2
+        d = _unit(t + 0.044 * ax)
+        mid = c + 0.25 * small * ax + 0.1 * big * np.cross(ax, t)
+        p.append(mid - 2000 * big * d)
+        q.append(mid + 10 * big * d)
     return (shape, np.array(p), np.array(q), c, 12.0 * big)
 
 
@@ -322,7 +342,11 @@ def _offset_plane_cases(s: float) -> list[tuple]:
 def _torus_crossings(shape: dict, o, d, band: float, size: float):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
-    within ``4√(band·size)`` may be a miss by less than ``band`` (a near tangency: free)."""
+    within ``4√(band·size)`` may be a miss by less than ``band`` (a near tangency: free).
+    The quartic is taken about the line's point nearest the centre (t shifted back
+    after): from an origin 2000R away its float roots are too poor for the polish."""
+    t0 = vdot(vsub(vec(shape["center"]), o), d)
+    o = vadd(o, vmul(t0, d))
     coeffs, _ = oracles.oracle("torus").quartic(shape, o, d)
     guess = np.roots([float(c) for c in coeffs])
     ascending = coeffs[::-1]
@@ -345,7 +369,7 @@ def _torus_crossings(shape: dict, o, d, band: float, size: float):
         if not converged:
             tangent = True  # Newton did not settle: a (near) double root
             continue
-        real.append(t)
+        real.append(t + t0)
     return real, tangent
 
 
