@@ -179,7 +179,7 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
-            _torus_long_chords(s), _torus_tilted_chords(s)]
+            _torus_long_chords(s), _torus_tilted_chords(s), _torus_bottom_entries(s)]
 
 
 def _torus_long_chords(s: float) -> tuple:
@@ -215,6 +215,34 @@ def _torus_tilted_chords(s: float) -> tuple:
         mid = c + 0.25 * small * ax + 0.1 * big * np.cross(ax, t)
         p.append(mid - 2000 * big * d)
         q.append(mid + 10 * big * d)
+    return (shape, np.array(p), np.array(q), c, 12.0 * big)
+
+
+#: (φ, slope, sideways, entry offset /r, start before the entry /R, end after it /r) of
+#: :func:`_torus_bottom_entries`: found by a search of 20,000 such segments for those whose
+#: first piece's start, read as op + lo/d⊥ instead of op + lo·d⊥, lands in the hole (the
+#: answers are the oracle's).
+BOTTOM_ENTRIES = ((2.404, 0.278, 0.295, -0.022, 0.174, 3.918),
+                  (5.44, 0.207, -0.135, -0.076, 0.188, 3.462),
+                  (2.267, 0.249, -0.094, -0.025, 0.214, 3.211),
+                  (5.485, 0.247, 0.136, 0.003, 0.153, 3.755))
+
+
+def _torus_bottom_entries(s: float) -> tuple:
+    """Segments entering the slab |z| ≤ r just under the core circle (ρ = R + offset·r,
+    z = −r), rising inward at slope 0.2–0.3 through the tube's bottom into the hole
+    (blocked), from 0.15–0.21R before the entry: the first piece starts at the slab
+    entry, inside the tube's ρ range, and ends in the hole, so its box is near the core
+    point only through its start's ρ. A start's ρ from op + lo/d⊥ (componentwise) lands
+    in the hole for these directions, and the piece is cleared (a light leak)."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for phi, slope, side, off, before, after in BOTTOM_ENTRIES:
+        radial = np.cos(phi) * e1 + np.sin(phi) * e2
+        d = _unit(-radial + side * np.cross(ax, radial) + slope * ax)
+        entry = c + (big + off * small) * radial - small * ax
+        p.append(entry - before * big * d)
+        q.append(entry + after * small * d)
     return (shape, np.array(p), np.array(q), c, 12.0 * big)
 
 
