@@ -424,6 +424,17 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "_FACTOR_ULPS 8 → 9: factorisations with a backward error between 8 and "
         "9 eps are kept instead of re-paired or sent to the eigenvalues; measured "
         + _FAMILIES + ", 7 rows change, by at most 3.2e-5 relative"),
+    "roots.py:432:14-432:24:call:maximum->minimum#0": (
+        "accuracy", "quartic: the factors' tangent band min(16 eps·(bh² + |be|), pair_tol²) "
+        "instead of max: the caller's pair_tol (the torus's 2√ε) no longer widens the band, "
+        "so some pairs within a few ulps of a double root come back complex: a tangency "
+        "band. Measured on torus rays through the tangencies (3 scales, float64 and "
+        "float32, 16 lines each, offsets k·u·(R + r), k = ±1..±2^23): lines in the plane of "
+        "the tube's top at 0–0.95R from the axis change answer only for k = −4..64 "
+        "(float64: only near misses k = 2..64 above the tube, which the reference counts "
+        "as hits and the mutant, rightly, not; float32: k = −4..8), mid-plane lines at the outer equator only "
+        "for k = −2..4; every change is inside the 4096u·P band where shadow_segments and "
+        "the spawn checks leave a tangency free"),
     "roots.py:418:21-418:38:compare:Lt->LtE#0": (
         "accuracy", "quartic: another pairing is also taken when its backward error ties "
         "the first's exactly (a tie of zero width); measured " + _FAMILIES + ", no row changes"),
