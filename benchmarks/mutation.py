@@ -433,8 +433,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "the tube's top at 0–0.95R from the axis change answer only for k = −4..64 "
         "(float64: only near misses k = 2..64 above the tube, which the reference counts "
         "as hits and the mutant, rightly, not; float32: k = −4..8), mid-plane lines at "
-        "the outer equator only for k = −2..4; every change is inside the 4096u·P band where shadow_segments and "
-        "the spawn checks leave a tangency free"),
+        "the outer equator only for k = −2..4; every change is inside the 4096u·P band "
+        "where shadow_segments and the spawn checks leave a tangency free"),
     "roots.py:418:21-418:38:compare:Lt->LtE#0": (
         "accuracy", "quartic: another pairing is also taken when its backward error ties "
         "the first's exactly (a tie of zero width); measured " + _FAMILIES + ", no row changes"),
