@@ -2,14 +2,15 @@
 
 The stability catalogue aims single rays at the famous hard spots of each shape; this
 check fires seeded random rays (mostly hits, some misses, steep and axis-near rays for the
-cylinder and the cone) at a generic instance of every shape the oracle knows except the
+cylinder and the cone, and for the capped cone lines through its apex that miss it) at a
+generic instance of every shape the oracle knows except the
 torus (whose quartic has ``roots_quartic_corpus`` and ``stability_torus``), the cylinder
 and the cone both capped and open, with sizes
 that are not 1 and at scales 0.01, 1 and 100, so that constants, radii and squared radii
 of a formula are not interchangeable. Forward bound per ray: ``C·u·(t* + X)·κ``, ``C = 16``,
 ``X`` the scale of the origin, ``κ = 1 + 1/|cos|`` at the hit (the catalogue's bound).
 A random ray passes within ``C·u·X`` of an edge or a tangency with probability ~1e-13, so
-no ambiguity band is needed.
+no ambiguity band is needed (the apex rays pass the apex behind their origin).
 """
 
 from __future__ import annotations
@@ -102,9 +103,11 @@ APEX_RAYS = 96
 
 def _apex_rays(shape: dict, s: float, rng: np.random.Generator
                ) -> tuple[np.ndarray, np.ndarray]:
-    """Shallow lines through a capped cone's apex (50°–85° from the axis, steeper than no
-    generator), the ray starting on the nappe's side 0.3–1.5 s from the apex and going
-    away from it toward the base plane: outside the solid all the way, a miss.
+    """Lines through a capped cone's apex at 50°–85° from the axis (farther from it than
+    any generator: the half-angle is ~22°), the ray starting on the nappe's side
+    0.3–1.5 s from the apex and going away from it toward the base plane: outside the
+    solid all the way, a miss (the apex is behind the origin, so its tangency does not
+    make the answer ambiguous).
 
     Rounded, such a line passes within rounding of the apex, and its two crossings of the
     double cone (A > 0) land on either side of it; a branch meant only for one-root lines
