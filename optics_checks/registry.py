@@ -82,6 +82,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_tir_medium",
     "optics_checks.checks.render_nested_nine",
     "optics_checks.checks.render_pixel_tree",
+    "optics_checks.checks.render_background_row",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )
