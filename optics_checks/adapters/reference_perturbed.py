@@ -1193,3 +1193,61 @@ def function_reach_controls() -> list[Any]:
     """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes and
     render_half_vector."""
     return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours(), HalfVectorUnguarded()]
+
+
+# The held-out 40's live rules (docs/render-checks.md, "Rule coverage"): the background behind
+# hit rays, a light direction within distance 1
+
+class BackgroundOnHits(Perturbed):
+    """``fraction`` of the background colour added to every hit ray's direct term, as to
+    the rays that escape (the background read as light behind every object). Also in
+    generations where no ray escapes (the held-out mutant 72 only adds it where some ray
+    does), so the two scenes whose hit rays all see a background fail too."""
+
+    caught_by = frozenset({"render_background_row", "render_generations", "render_tir_prism"})
+
+    def __init__(self, fraction: float = 1.0) -> None:
+        super().__init__()
+        self.fraction = fraction
+        self.name = f"perturbed: {fraction:g} × the background added to hit rays"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.Integrator.direct
+        fraction = self.fraction
+
+        def direct(self_, hits, e, stats):
+            return original(self_, hits, e, stats) + fraction * self_.background[:, None]
+
+        with patch.object(integrator.Integrator, "direct", direct):
+            yield
+
+
+class NearLightUnnormalised(Perturbed):
+    """Light directions (``lights.point.toward``, the point and area lights' centre)
+    normalised only beyond distance ``threshold``: nearer, ``L̂`` is ``L − p`` itself."""
+
+    caught_by = frozenset({"render_background_row"})
+
+    def __init__(self, threshold: float = 1.0) -> None:
+        super().__init__()
+        self.threshold = threshold
+        self.name = f"perturbed: light directions normalised only beyond distance {threshold:g}"
+
+    def perturbation(self):
+        from reference_tracer.lights import point
+
+        original, threshold = point.toward, self.threshold
+
+        def toward(p, q):
+            v, d = original(p, q)
+            return np.where(d > threshold, v, v * d), d
+
+        return replaced(original, toward)
+
+
+def heldout_controls() -> list[Any]:
+    """The controls of :mod:`optics_checks.checks.render_background_row`."""
+    return [BackgroundOnHits(), NearLightUnnormalised()]
