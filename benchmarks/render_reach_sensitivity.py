@@ -105,6 +105,13 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
     "remainder_light_colour": ("render_grid_remainder", "light colour × (1 − δ)",
                                _field("lights.tube", "color")),
     "pixel_tree_kr": ("render_pixel_tree", "kr × (1 − δ)", _field("materials", "kr")),
+    # the held-out 40's live rules (fifth round)
+    "background_row_bg": ("render_background_row", "δ × background added to hit rays",
+                          lambda d: rp.BackgroundOnHits(d)),
+    "background_row_near_colour": ("render_background_row", "point colour × (1 − δ)",
+                                   _field("lights.point", "color")),
+    "background_row_grid_colour": ("render_background_row", "1 × 4 grid colour × (1 − δ)",
+                                   _field("lights.window", "color")),
 }
 
 

@@ -1,0 +1,56 @@
+"""The fifth round's rule-coverage check (docs/render-checks.md, "Rule coverage"): a
+background beside a lit floor, a light within 1 of it, a one-row grid light. The reference
+and centred supersamplers pass; each control fails exactly its checks over the render
+group."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from optics_checks import run_checks
+from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.checks import render_background_row as br
+from optics_checks.registry import select
+
+NEW = ["render_background_row"]
+
+
+def test_reference_passes():
+    (r,) = run_checks(ReferenceAdapter(), NEW)
+    assert r.status == "passed", r.message
+
+
+@pytest.mark.parametrize("k", [2, 4])
+def test_centred_supersamplers_pass(k):
+    (r,) = run_checks(rp.Supersampled(k, centred=True), NEW)
+    assert r.status == "passed", r.message
+
+
+def test_scene_reaches_the_three_rules():
+    """Judged pixels on the floor and on the background; judged floor pixels nearer than 1
+    to the point light; the grid light has a single row."""
+    p = br.VIEW.floor_points(br.W, br.H).reshape(-1, 3)
+    keep = np.abs(p[:, 0] - br.X_EDGE) > br.VIEW.footprint(br.W, br.H) / 2
+    on = p[:, 0] < br.X_EDGE
+    assert (keep & on).sum() > 100 and (keep & ~on).sum() > 50
+    assert np.any(keep & on & (np.linalg.norm(br.NEAR - p, axis=1) < 0.9))
+    (grid,) = [li for li in br.scene()["lights"] if li["type"] == "window"]
+    assert grid["grid"][0] == 1 and grid["grid"][1] > 1
+    assert br.scene()["image"]["background"] == list(br.BACKGROUND)
+
+
+def test_background_added_to_hits_moves_every_floor_pixel_by_b():
+    """The prediction itself: B added to a floor pixel is far outside any bound."""
+    p = br.VIEW.floor_points(br.W, br.H).reshape(-1, 3)
+    floor = br.predicted_floor(p[p[:, 0] < br.X_EDGE])
+    assert floor.min() > 0.05 and min(br.BACKGROUND) >= 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", rp.heldout_controls(), ids=lambda c: c.name)
+def test_control_fails_exactly_its_checks_over_the_render_group(control):
+    names = [c.name for c in select(["render"])]
+    failed = {r.name for r in run_checks(control, names) if not r.ok}
+    assert failed == control.caught_by
