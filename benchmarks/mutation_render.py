@@ -198,6 +198,36 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "validation", "a zero window axis2 accepted"),
     "lights/spot.py:76:62-76:65:constant:1.0->2.0#0": (
         "validation", "a chapter spot c_min up to 2 accepted"),
+    # the held-out 40 (161st-200th), tested in test_mutation_render_equivalences_r5.py
+    "integrator.py:112:21-112:22:constant:1->2#0": (
+        "equivalent", "ray_cap: k = 1 if r > 2, r is 16 or 1: the same k (tested)"),
+    "integrator.py:113:29-113:32:constant:240->241#0": (
+        "equivalent", "ray_cap bytes per ray 240 -> 241: batch sizes only (tested)"),
+    "integrator.py:355:7-355:39:boolop:Or->And#0": (
+        "equivalent", "_power: uniform exponents by the per-exponent loop (as 182); n is "
+        "never empty (tested)"),
+    "media.py:63:32-63:33:constant:1->2#0": (
+        "equivalent", "remove marks the freed top row -2, not -1: every read is of a row "
+        "below the depth, and a push overwrites it (tested)"),
+    "media.py:35:20-35:21:constant:2->3#0": (
+        "equivalent", "grow × 3, not × 2: rows at or above the depth are never read (tested)"),
+    "shadows.py:134:81-134:82:constant:1->2#0": (
+        "equivalent", "reshape(-2): the same flattening as reshape(-1) (tested)"),
+    "lights/spot.py:44:60-44:63:constant:1.0->2.0#0": (
+        "equivalent", "povray_profile's clip to 2: s > 1 only where the hard branch is taken "
+        "(tested)"),
+    "shadows.py:46:19-46:36:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:164:49-164:60:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "lights/base.py:56:12-56:30:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in a dataclass field's annotation: a string, not ClassVar or "
+        "InitVar (tested)"),
+    "integrator.py:316:36-316:74:compare:GtE->Gt#0": (
+        "accuracy", "transmit's weight >= min_weight -> >: a ray whose weight equals the "
+        "cut-off exactly; measured: no image of the group differs"),
+    "lights/area.py:156:7-156:33:compare:Gt->GtE#0": (
+        "validation", "a grid of exactly MAX_LIGHT_POINTS rejected (a legal maximum; tested)"),
 }
 
 

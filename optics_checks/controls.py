@@ -754,7 +754,8 @@ class MirroredCamera(_WrappedRender):
                            "render_grid_light",  # its filter covers x > 0.6 only
                            "render_grid_tangent",  # its lights sit at x = 3 and x = −2
                            "render_light_defaults",  # its shadow lines are off-centre
-                           "render_grid_remainder"})  # its filter covers x > 1.14 only
+                           "render_grid_remainder",  # its filter covers x > 1.14 only
+                           "render_background_row"})  # its floor edge is x = 0.3
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]

@@ -83,6 +83,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_nested_nine",
     "optics_checks.checks.render_pixel_tree",
     "optics_checks.checks.render_background_row",
+    "optics_checks.checks.render_lone_leaving",
     "optics_checks.checks.render_image_output",
     "optics_checks.stability.checks",
 )

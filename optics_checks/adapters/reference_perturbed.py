@@ -199,7 +199,7 @@ class SampleOffset(Perturbed):
                                "render_grid_light", "render_attenuation_mixed",
                                "render_cylinder_caps", "render_half_vector",
                                "render_grid_tangent", "render_light_defaults",
-                               "render_grid_remainder"}
+                               "render_grid_remainder", "render_background_row"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -779,7 +779,7 @@ class TouchingIgnored(Perturbed):
     zero-width air gap between touching solids."""
 
     name = "perturbed: touching solids ignored"
-    caught_by = frozenset({"render_media_overlap"})
+    caught_by = frozenset({"render_media_overlap", "render_lone_leaving"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -1248,6 +1248,30 @@ class NearLightUnnormalised(Perturbed):
         return replaced(original, toward)
 
 
+class LoneLeavingUntouched(Perturbed):
+    """A generation with exactly one ray leaving a solid skips the touching rule
+    (``Media._enter_touching`` returns the stack unchanged for it): a zero-width air gap
+    behind a lone leaving ray."""
+
+    name = "perturbed: a lone leaving ray ignores a touching solid"
+    caught_by = frozenset({"render_lone_leaving"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.Media._enter_touching
+
+        def enter(self_, p, n_face, obj, leave, stack, depth):
+            if np.count_nonzero(leave) == 1:
+                return stack
+            return original(self_, p, n_face, obj, leave, stack, depth)
+
+        with patch.object(media.Media, "_enter_touching", enter):
+            yield
+
+
 def heldout_controls() -> list[Any]:
-    """The controls of :mod:`optics_checks.checks.render_background_row`."""
-    return [BackgroundOnHits(), NearLightUnnormalised()]
+    """The controls of :mod:`optics_checks.checks.render_background_row` and
+    :mod:`optics_checks.checks.render_lone_leaving`."""
+    return [BackgroundOnHits(), NearLightUnnormalised(), LoneLeavingUntouched()]

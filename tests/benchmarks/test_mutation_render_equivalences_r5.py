@@ -16,7 +16,6 @@ import pytest
 
 from benchmarks import mutation, mutation_render
 from optics_checks import scenes
-from optics_checks.checks import render_grid_tangent as gt
 from optics_checks.checks import render_spot as sp
 
 _spec = importlib.util.spec_from_file_location(
@@ -34,6 +33,9 @@ RENDERED = {
     # _power: `or` -> `and`: uniform exponents by the per-exponent loop; n is never empty
     # (direct runs only on a non-empty generation, _blinn only when spec.size) (178)
     "integrator.py:355:7-355:39:boolop:Or->And#0": ("exponents", "uniform"),
+    # remove: the freed top row marked -2, not -1 (367): after a removal depth <= rows - 1, and
+    # every read (index, on_stack, remove) is of a row below depth; a push overwrites it
+    "media.py:63:32-63:33:constant:1->2#0": ("deep", "nine"),
     # grow: × 3 instead of × 2 (325)
     "media.py:35:20-35:21:constant:2->3#0": ("deep", "nine"),
     # _target: reshape(-1) -> reshape(-2), the same flattening (269)

@@ -1,5 +1,6 @@
-"""The fifth round's rule-coverage check (docs/render-checks.md, "Rule coverage"): a
-background beside a lit floor, a light within 1 of it, a one-row grid light. The reference
+"""The fifth round's rule-coverage checks (docs/render-checks.md, "Rule coverage"): a
+background beside a lit floor, a light within 1 of it, a one-row grid light; a one-pixel
+image whose only ray leaves a solid into a touching one. The reference
 and centred supersamplers pass; each control fails exactly its checks over the render
 group."""
 
@@ -12,20 +13,40 @@ from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.checks import render_background_row as br
+from optics_checks.checks import render_lone_leaving as ll
 from optics_checks.registry import select
 
-NEW = ["render_background_row"]
+NEW = ["render_background_row", "render_lone_leaving"]
 
 
 def test_reference_passes():
-    (r,) = run_checks(ReferenceAdapter(), NEW)
-    assert r.status == "passed", r.message
+    got = run_checks(ReferenceAdapter(), NEW)
+    assert [r.name for r in got] == NEW
+    assert all(r.status == "passed" for r in got), {r.name: r.message for r in got}
 
 
 @pytest.mark.parametrize("k", [2, 4])
 def test_centred_supersamplers_pass(k):
-    (r,) = run_checks(rp.Supersampled(k, centred=True), NEW)
-    assert r.status == "passed", r.message
+    got = run_checks(rp.Supersampled(k, centred=True), NEW)
+    assert all(r.status == "passed" for r in got), {r.name: r.message for r in got}
+
+
+def test_lone_leaving_footprint_stays_on_one_side_of_both_criteria():
+    """The one pixel's footprint (sin θ0 ± half the field) is lit or TIR throughout, for the
+    touching rule (n_A sin θ0 < n_B) and for an air gap (n_A sin θ0 < 1) alike; the lit
+    image separates the two."""
+    import math
+
+    n_a, n_b = ll.TOUCHING
+    for v in ll.SINES.values():
+        th = math.asin(v)
+        lo, hi = (math.sin(th + s * math.radians(ll.FOV / 2 * math.sqrt(2))) for s in (-1, 1))
+        for crit in (n_b, 1.0):
+            assert (n_a * lo < crit) == (n_a * hi < crit), (v, crit)
+    assert ll.lit(ll.SINES["lit"]) and n_a * ll.SINES["lit"] > 1.0
+    assert not ll.lit(ll.SINES["tir"])
+    sc = ll.scene(ll.SINES["lit"])
+    assert sc["image"]["width"] == sc["image"]["height"] == 1
 
 
 def test_scene_reaches_the_three_rules():
