@@ -46,7 +46,7 @@ def scene(sin0: float, filter_convention: str = "object") -> dict:
 
 
 def lit(sin0: float) -> bool:
-    """No total reflection leaving A into B: n_A sin θ₀ < n_B (§11)."""
+    """No total reflection leaving A into B: n_A sin θ₀ < n_B (docs/chapter-formulas.md §11)."""
     return TOUCHING[0] * sin0 < TOUCHING[1]
 
 
