@@ -568,14 +568,19 @@ def _torus_pieces(shape: dict, p: np.ndarray, e: np.ndarray, z0, z1):
     return lo, hi, pieces
 
 
-class TorusPiecesHighest(ReferenceAdapter):
+class _TorusPiecesControl(ReferenceAdapter):
     """A pieces certificate (four equal parts of the segment's stretch in the slab
     ``|z| ≤ r``, each clear when its (ρ, z) box is farther than r from the core point)
-    that takes a piece's height offset at its *highest* point instead of its lowest:
-    steep segments ending just inside the tube's top come out clear."""
+    with one defect in how a piece's box is offset (:meth:`offsets`); a segment every
+    piece of which is clear, where :meth:`applies`, is answered clear."""
 
-    name = "control: torus pieces offset at the piece's highest point"
-    caught_by = frozenset({"shadow_segments"})
+    def offsets(self, big: float, rho: np.ndarray, z: np.ndarray):
+        """(ρ offset, z offset) of each piece's box from the core circle: the defect."""
+        raise NotImplementedError
+
+    def applies(self, z0: np.ndarray, z1: np.ndarray) -> np.ndarray:
+        """Segments the defective certificate is used for (all by default)."""
+        return np.ones(np.shape(z0), dtype=bool)
 
     def occluded(self, shapes, points, ends, light):
         out = super().occluded(shapes, points, ends, light)
@@ -584,12 +589,29 @@ class TorusPiecesHighest(ReferenceAdapter):
             lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
             clear = np.ones(len(p), dtype=bool)
             for rho, z in pieces:
-                off_z = np.maximum(0.0, z.max(axis=0))  # the defect: highest, not lowest
-                off_rho = np.maximum(0.0, np.maximum(big - rho.max(axis=0),
-                                                     rho.min(axis=0) - big))
-                clear &= np.hypot(off_rho, off_z) > r
-            out = out & ~(clear & (hi > lo) & (z0 > 0) & (z1 > 0))
+                clear &= np.hypot(*self.offsets(big, rho, z)) > r
+            out = out & ~(clear & (hi > lo) & self.applies(z0, z1))
         return out
+
+
+def _rho_offset(big: float, rho: np.ndarray) -> np.ndarray:
+    """How far the ρ range of ``rho`` (per column) lies from the core radius ``big``."""
+    return np.maximum(0.0, np.maximum(big - rho.max(axis=0), rho.min(axis=0) - big))
+
+
+class TorusPiecesHighest(_TorusPiecesControl):
+    """A pieces certificate that takes a piece's height offset at its *highest* point
+    instead of its lowest: steep segments ending just inside the tube's top come out
+    clear (used where both ends are above the mid-plane)."""
+
+    name = "control: torus pieces offset at the piece's highest point"
+    caught_by = frozenset({"shadow_segments"})
+
+    def offsets(self, big, rho, z):
+        return _rho_offset(big, rho), np.maximum(0.0, z.max(axis=0))  # the defect
+
+    def applies(self, z0, z1):
+        return (z0 > 0) & (z1 > 0)
 
 
 class TorusFrameSignFromY(ReferenceAdapter):
@@ -1004,28 +1026,17 @@ class QuarticDropsNearRealPairs(_QuarticTolerance):
 QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)
 
 
-class TorusPiecesRhoAtEnds(ReferenceAdapter):
-    """A pieces certificate (as :class:`TorusPiecesHighest`) that takes a piece's ρ range
-    from its two ends only, missing the nearest approach to the axis inside it: a long
-    chord through the hole whose middle piece spans the torus comes out clear."""
+class TorusPiecesRhoAtEnds(_TorusPiecesControl):
+    """A pieces certificate that takes a piece's ρ range from its two ends only, missing
+    the nearest approach to the axis inside it: a long chord through the hole whose
+    middle piece spans the torus comes out clear."""
 
     name = "control: torus pieces' ρ range from their ends"
     caught_by = frozenset({"shadow_segments"})
 
-    def occluded(self, shapes, points, ends, light):
-        out = super().occluded(shapes, points, ends, light)
-        for shape, p, e, z0, z1 in _tori(shapes, points, ends):
-            big, r = shape["major_radius"], shape["minor_radius"]
-            lo, hi, pieces = _torus_pieces(shape, p, e, z0, z1)
-            clear = np.ones(len(p), dtype=bool)
-            for rho, z in pieces:
-                off_z = np.maximum(0.0, np.abs(z).min(axis=0))
-                ends_rho = rho[[0, -1]]  # the defect: the ends' ρ only
-                off_rho = np.maximum(0.0, np.maximum(big - ends_rho.max(axis=0),
-                                                     ends_rho.min(axis=0) - big))
-                clear &= np.hypot(off_rho, off_z) > r
-            out = out & ~(clear & (hi > lo))
-        return out
+    def offsets(self, big, rho, z):
+        # the defect: the ends' ρ only
+        return _rho_offset(big, rho[[0, -1]]), np.maximum(0.0, np.abs(z).min(axis=0))
 
 
 class RandomLightPointsSquared(ReferenceAdapter):
