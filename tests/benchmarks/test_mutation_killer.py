@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
@@ -23,6 +25,7 @@ def _alive(pid: int) -> bool:
     return True
 
 
+@pytest.mark.slow  # waits out a killer's timeout
 def test_a_timed_out_killer_leaves_no_child_running(tmp_path):
     pid_file = tmp_path / "grandchild.pid"
     # the killer starts a child that would run for a minute, then waits on it

@@ -83,6 +83,7 @@ def test_the_per_file_draw_is_seeded_and_stratified(mutation, tmp_path):
     assert len(set(srcs)) == len(srcs)
 
 
+@pytest.mark.slow  # a real mutation CLI run
 def test_the_cli_uses_the_per_file_stream_and_keeps_the_shared_one(tmp_path):
     cmd = [sys.executable, str(ROOT / "benchmarks" / "mutation.py"), "--list", "--max", "20",
            "--seed", "13"]

@@ -162,7 +162,7 @@ def _wait_for_sigterm_handler(pid: int, timeout: float = 120.0) -> None:
 
 @pytest.mark.parametrize("sig,code,word", [(signal.SIGINT, 130, "interrupted"),
                                           (signal.SIGTERM, 143, "terminated")])
-@pytest.mark.parametrize("workers", ["1", "2"])
+@pytest.mark.parametrize("workers", ["1", pytest.param("2", marks=pytest.mark.slow)])  # 2: a pool
 def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, sig, code, word, workers):
     """Ctrl-C reaches the whole process group (workers too), as a terminal sends it."""
     (tmp_path / "slow.toml").write_text(SLOW)

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 from hypothesis import given, settings
 
 from optics_checks import strategies as sto
@@ -31,6 +32,7 @@ def test_near_critical_band_is_near_the_critical_angle(case):
     assert abs(theta - np.arcsin(1 / eta)) <= 0.1 + 1e-12
 
 
+@pytest.mark.slow  # 200 hypothesis refractions
 @settings(max_examples=200)
 @given(sto.refraction_inputs())
 def test_reference_refraction_obeys_snell(case):

@@ -72,6 +72,7 @@ def _outcome(data: dict, fast: bool, monkeypatch):
 rows = st.lists(st.lists(st.sampled_from(BREAKS), max_size=2).map(_row), max_size=8)
 
 
+@pytest.mark.slow  # 300 hypothesis scenes, each loaded both ways
 @settings(max_examples=300, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(rows, st.sampled_from([None, {"shape": "plane", "normal": [0, 0, 1], "material": "m"},

@@ -88,6 +88,7 @@ def _rays(seed: int, n: int = 400) -> tuple[np.ndarray, np.ndarray]:
     return o, d / np.linalg.norm(d, axis=0)
 
 
+@pytest.mark.slow  # 60 random worlds, two traversals each
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(objects(), st.integers(0, 2**32 - 1), st.sampled_from([0.0, 1e-4]))
 def test_bvh_nearest_is_the_linear_scans_to_the_bit(objs, seed, t_min):
@@ -99,6 +100,7 @@ def test_bvh_nearest_is_the_linear_scans_to_the_bit(objs, seed, t_min):
     assert t1.tobytes() == t0.tobytes()
 
 
+@pytest.mark.slow  # 60 random worlds, two traversals each
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(objects(), st.integers(0, 2**32 - 1), st.sampled_from(["object", "surface"]))
 def test_bvh_transmittance_is_the_linear_scans_to_the_bit(objs, seed, mode):

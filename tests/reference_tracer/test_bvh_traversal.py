@@ -4,6 +4,7 @@ against the shapes' own bounding spheres."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -52,6 +53,7 @@ def cases(draw):
     return c - r, c + r, o, d, t_hi, draw(st.sampled_from([0.0, 0.5]))
 
 
+@pytest.mark.slow  # 300 hypothesis trees
 @settings(max_examples=300, deadline=None, derandomize=True)
 @given(cases())
 def test_leaves_are_the_brute_force_walks(case):

@@ -68,6 +68,7 @@ def _signed(mag, sign):
     return mag if sign else -mag
 
 
+@pytest.mark.slow  # mpmath roots of many quartics
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.floats(-2, 2), st.booleans(), st.floats(-8, -2), st.floats(-8, -2),
        st.booleans(), st.booleans(), st.floats(-2, 2), st.booleans(), st.sampled_from(
@@ -83,6 +84,7 @@ def test_near_triple_clusters_keep_every_real_root(lr, sr, l1, l2, s1, s2, ls, s
     assert rec["status"] == "passed", (roots, rec)
 
 
+@pytest.mark.slow  # mpmath roots of many quartics
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.floats(-3, -1), st.booleans(), st.floats(3, 5), st.floats(3, 5),
        st.booleans(), st.booleans(), st.sampled_from(["double", "near-double", "pair"]),

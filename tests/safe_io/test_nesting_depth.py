@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -35,6 +36,7 @@ _TEXT = st.text(alphabet=st.sampled_from(list("[]{}\"'#\\\n ax=,é\r\t") + ["\ud
                 max_size=200)
 
 
+@pytest.mark.slow  # 3,000 hypothesis texts
 @settings(max_examples=3000, deadline=None, derandomize=True)
 @given(_TEXT)
 def test_same_depth_as_the_token_walk(text):

@@ -32,6 +32,7 @@ def _sub_calls(monkeypatch) -> list:
     return calls
 
 
+@pytest.mark.slow  # 1,500 hypothesis texts
 @settings(max_examples=1500, deadline=None, derandomize=True)
 @given(_LINES, st.sampled_from(["\n", "\r\n"]))
 def test_same_depth_as_the_token_walk_on_lines(lines, end):
@@ -39,6 +40,7 @@ def test_same_depth_as_the_token_walk_on_lines(lines, end):
     assert read.nesting_depth(text) == _walk(text)
 
 
+@pytest.mark.slow  # 300 hypothesis texts
 @settings(max_examples=300, deadline=None, derandomize=True)
 @given(_LINES)
 def test_the_shortcut_is_taken_exactly_when_no_line_mixes(lines):

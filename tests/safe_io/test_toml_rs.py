@@ -104,6 +104,7 @@ def test_same_outcome_on_edges_of_the_grammar(text):
     _same(text)
 
 
+@pytest.mark.slow  # 500 generated numbers through two parsers
 @settings(max_examples=500, deadline=None, derandomize=True)
 @given(st.one_of(st.floats(allow_nan=False).map(repr),
                  st.from_regex(r"[+-]?[0-9]{1,25}(\.[0-9]{1,25})?([eE][+-]?[0-9]{1,3})?",

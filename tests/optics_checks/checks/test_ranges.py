@@ -122,6 +122,7 @@ def test_a_batch_wide_branch_in_refract_is_caught():
     assert "batch_refract" in _failed(BatchTir(), ["batch_refract"])
 
 
+@pytest.mark.slow  # every batch check on a control
 def test_batch_invariance_control_fails_only_its_check():
     assert _failed(controls.BatchScaledNormalize(), ["batch", "stability_vectors"]) == {
         "batch_normalize"}

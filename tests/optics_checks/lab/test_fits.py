@@ -57,6 +57,7 @@ def test_pull_without_uncertainty_columns():
     assert abs(np.mean(pulls)) < 0.5 and 0.6 <= np.std(pulls, ddof=1) <= 1.5
 
 
+@pytest.mark.slow  # 40 synthetic fits
 def test_sigma_shrinks_as_one_over_sqrt_rows():
     s1, s4 = [], []
     for seed in range(20):
@@ -110,6 +111,7 @@ def test_given_n_is_not_fitted():
     assert res.n == 1.5 and res.n_sigma is None and not res.fitted and res.dof == 14
 
 
+@pytest.mark.slow  # 200 synthetic fits
 def test_critical_fit_back_and_honest_sigma():
     pulls = []
     for seed in range(200):

@@ -54,6 +54,7 @@ def test_exact_data_give_the_index():
     assert res.chi2 == pytest.approx(0.0, abs=1e-12)
 
 
+@pytest.mark.slow  # 200 synthetic fits
 def test_sigma_is_honest_over_synthetic_sets():
     rng = np.random.default_rng(7)
     pulls = []

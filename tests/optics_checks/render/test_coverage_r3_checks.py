@@ -97,7 +97,7 @@ def test_coverage_control_fails_exactly_its_check(control):
     assert failed == control.caught_by
 
 
-@pytest.mark.parametrize("k", [2, 4])
+@pytest.mark.parametrize("k", [2, pytest.param(4, marks=pytest.mark.slow)])  # 4: 16 renders a pixel
 def test_area_averaging_renderer_passes_the_new_scenes(k):
     for r in run_checks(rp.Supersampled(k, centred=True),
                         ["render_grid_tangent", "render_media_overlap",
@@ -113,6 +113,7 @@ def test_float32_reference_passes_grid_tangent_media_and_tree():
         assert r.status == "passed", (r.name, r.message)
 
 
+@pytest.mark.slow  # real POV-Ray renders
 def test_povray_passes_grid_tangent_the_spot_defaults_and_the_tree(povray):
     got = {r.name: r for r in run_checks(povray, CHANGED)}
     assert got["render_grid_tangent"].status == "passed", got["render_grid_tangent"].message

@@ -84,6 +84,7 @@ def test_pixel_tree_splits_one_pixel_in_the_reference(tmp_path, monkeypatch):
     assert calls[0][2] > integrator.ray_cap(sc)
 
 
+@pytest.mark.slow  # k² renders of every new scene
 @pytest.mark.parametrize("k", [2, 4])
 def test_centred_supersamplers_pass(k):
     got = run_checks(rp.Supersampled(k, centred=True), NEW)

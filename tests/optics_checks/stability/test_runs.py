@@ -83,6 +83,7 @@ class SignZero(ReferenceAdapter):
             return np.sort(np.stack([q / a, c / q], axis=1), axis=1)
 
 
+@pytest.mark.slow  # every stability case, three naive solvers
 def test_naive_formulas_fail_the_cases_written_for_them():
     with np.errstate(all="ignore"):
         det = _details(run_checks(Naive(), ["stability_quadratic", "stability_sphere",
