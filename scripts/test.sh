@@ -31,6 +31,11 @@ python3 -m venv .venv-peers
 .venv-peers/bin/python -m pip install -q --upgrade pip
 .venv-peers/bin/python -m pip install -q -e '.[cycles,luxcore]'
 export OPTICS_CHECKS_PEER_PYTHON="$PWD/.venv-peers/bin/python"
+# Byte-compile the project as an installed package is: an editable install writes no .pyc
+# itself, and where PYTHONDONTWRITEBYTECODE is set (some sandboxes and CI images) every fresh
+# process (each optics-checks run, CLI call, pytest child, Dask worker) would compile every
+# module it imports from source again, ~0.85 CPU-s a run (docs/test-time.md).
+.venv/bin/python -m compileall -q optics_checks reference_tracer safe_io benchmarks >/dev/null
 .venv/bin/python -m pytest -n 2 "$@"
 
 # Prove the declared mpmath floor (pyproject.toml): install exactly it, rerun what uses mpmath.
