@@ -332,11 +332,6 @@ def _blinn(e: np.ndarray, l_hat: np.ndarray, n: np.ndarray, shininess: np.ndarra
     return _power(np.maximum(dot(h, n), 0.0), shininess)
 
 
-#: Up to this many columns :func:`_sum_points` sums the light points with one
-#: ``np.add.accumulate`` instead of a loop of k in-place adds (the same bits either way).
-FEW_COLUMNS = 32
-
-
 def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
     """``Σ_j x_j·vis_j`` over the k light points of ``x`` (k, M), in order j = 0…k−1.
 
@@ -344,10 +339,6 @@ def _sum_points(x: np.ndarray, vis: np.ndarray | None) -> np.ndarray:
     one array operation; the sum is an explicit loop (numpy may sum an axis pairwise).
     """
     terms = x if vis is None else x * vis  # (k, M) or (C, k, M)
-    if x.shape[-1] <= FEW_COLUMNS:
-        # the same sums in C: accumulate adds strictly in order, r_j = r_{j-1} + t_j (about
-        # 5x faster for a few columns; over many columns its strided pass is the slower)
-        return np.add.accumulate(terms, axis=-2)[..., -1, :]
     acc = terms[..., 0, :].copy()
     for j in range(1, x.shape[0]):
         acc += terms[..., j, :]
