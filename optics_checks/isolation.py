@@ -96,9 +96,12 @@ def _describe_exit(code: int | None) -> str:
     return f"it exited with status {code}"
 
 
-def _child_main(conn: Any, spec: str, ctx_kwargs: dict[str, Any], record: bool) -> None:
+def _child_main(conn: Any, spec: str, ctx_kwargs: dict[str, Any], record: bool,
+                parent_end: Any = None) -> None:
     """The child: load the implementation, then answer the parent's requests until told
     to stop (or until the implementation ends the process)."""
+    if parent_end is not None:  # the fork's copy of the parent's end: held, it would keep
+        parent_end.close()      # the channel open after the parent died (no EOF, an orphan)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     with contextlib.suppress(OSError):
@@ -193,7 +196,8 @@ class ChildRunner:
                   "spec": self.ctx.spec, "shown_artifacts": self.ctx.shown_artifacts}
         # not a daemon: an implementation may start processes of its own (a render pool);
         # stop() ends the child, and an orphaned one ends at EOF on its channel
-        proc = mp.Process(target=_child_main, args=(child, self.spec, kwargs, self.record),
+        proc = mp.Process(target=_child_main,
+                          args=(child, self.spec, kwargs, self.record, parent),
                           name="optics-checks-child", daemon=False)
         proc.start()
         child.close()
