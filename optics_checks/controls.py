@@ -816,6 +816,59 @@ class LinearDroppedWithQuadratic(_WrappedRender):
         return self.edited(inner, scene_path, width, height, edit)
 
 
+def _tori_of(sc: dict) -> list[dict]:
+    """The scene's torus objects."""
+    return [o for o in sc.get("objects", []) if o.get("shape") == "torus"]
+
+
+class TorusOpenSurface(_WrappedRender):
+    """Renders every torus as a surface that is no medium: its material's index set to 1
+    (as a renderer that takes a torus for an open shape, which bends no ray and holds
+    nothing)."""
+
+    name = "control: torus an open surface"
+    caught_by = frozenset({"render_torus_inside"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            for obj in _tori_of(sc):
+                mat = f"{obj['material']}__open"
+                sc["materials"][mat] = {**sc["materials"][obj["material"]], "ior": 1.0}
+                obj["material"] = mat
+            return sc
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class TorusHoleHoldsEye(_WrappedRender):
+    """An eye on a torus's axis taken as inside its glass: a clear ball of the torus's
+    material, radius (R − r)/2, put round such an eye (as a renderer whose torus contains
+    the points of its axis)."""
+
+    name = "control: torus hole holds the eye"
+    caught_by = frozenset({"render_torus_inside"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            eye = np.asarray(sc["camera"]["position"], dtype=np.float64)
+            for obj in _tori_of(sc):
+                a = np.asarray(obj.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
+                q = eye - np.asarray(obj["center"], dtype=np.float64)
+                off = q - (q @ a) / (a @ a) * a
+                if np.linalg.norm(off) <= 1e-9 * obj["major_radius"]:
+                    sc["objects"].append({"shape": "sphere", "center": eye.tolist(),
+                                          "radius": (obj["major_radius"]
+                                                     - obj["minor_radius"]) / 2,
+                                          "material": obj["material"]})
+            return sc
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+#: The torus-medium controls (``render_torus_inside``), tested in their own module.
+TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
+
+
 #: The wrong renderers, for parametrised tests of the ``render`` group.
 RENDER_NEGATIVE_CONTROLS = (OneBounceTooFew, MirroredCamera, InverseLinearFalloff)
 #: Render controls of the function-level issue's checks (tested in their own module).

@@ -85,6 +85,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_background_row",
     "optics_checks.checks.render_lone_leaving",
     "optics_checks.checks.render_image_output",
+    "optics_checks.checks.render_torus_inside",
     "optics_checks.stability.checks",
 )
 
