@@ -1104,3 +1104,31 @@ class RandomLightPointsSquared(ReferenceAdapter):
         if strategy == "random":
             pts[:, 0] = pts[:, 0] ** 2
         return pts
+
+
+class SeedNaiveAzimuthSquared(ReferenceAdapter):
+    """Seed-naive directions with φ = 2πu₂² (a warped azimuth): still unit vectors on the
+    sphere with θ = πu₁, but φ bunched toward 0."""
+
+    name = "control: seed-naive azimuth squared"
+    caught_by = frozenset({"light_points_seed_naive"})
+
+    def seed_naive_sphere(self, u):
+        u = np.array(u, dtype=np.float64)
+        u[:, 1] = u[:, 1] ** 2
+        return super().seed_naive_sphere(u)
+
+
+class SeedNaiveAreaUniform(ReferenceAdapter):
+    """Seed-naive directions drawn area-uniform (the correct sampler in place of the
+    chapter's recipe): θ is not uniform in [0, π]."""
+
+    name = "control: seed-naive drawn area-uniform"
+    caught_by = frozenset({"light_points_seed_naive"})
+
+    def seed_naive_sphere(self, u):
+        return self.sample_sphere(u)
+
+
+#: The seed-naive sphere-light controls, for parametrised tests.
+SEED_NAIVE_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform)

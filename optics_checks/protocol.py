@@ -43,7 +43,8 @@ import numpy as np
 #: Capability names, one per protocol function.
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
                 "render_png", "render_preview", "intersect", "intersect_spawned",
-                "solve_quadratic", "solve_quartic", "normalize", "occluded", "light_points")
+                "solve_quadratic", "solve_quartic", "normalize", "occluded", "light_points",
+                "seed_naive_sphere")
 #: Capabilities an implementation *declares* (a true attribute) rather than provides as a
 #: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
 DECLARED_CAPABILITIES = ("robustness",)
@@ -128,6 +129,16 @@ class Implementation(Protocol):
         stratum onto ``k`` others. ``sampling_jacobian`` asserts it (and names a ``k``-to-1
         warp). Each row depends on its own ``u`` alone, whatever the batch.
         """
+        ...
+
+    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
+        """The chapter's θ-uniform sphere recipe (a sphere light's ``seed-naive``
+        strategy, docs/chapter-formulas.md §10.1): unit vectors (N, 3) from ``u`` (N, 2)
+        uniform in [0, 1) with polar angle θ (from +z) and azimuth φ *independent and
+        uniform* in [0, π] and [0, 2π) — not area-uniform (its density per unit area is
+        ``1/(2π² sin θ)``); the map ``θ = πu₁, φ = 2πu₂`` is one such. Checked by
+        ``light_points_seed_naive`` (Kolmogorov–Smirnov on θ and φ, Pearson r between
+        them, unit length)."""
         ...
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
@@ -406,6 +417,9 @@ class Subject:
 
     def sample_sphere(self, u: np.ndarray) -> np.ndarray:
         return _vectors(self.impl.sample_sphere(u), len(u), "sample_sphere")
+
+    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
+        return _vectors(self.impl.seed_naive_sphere(u), len(u), "seed_naive_sphere")
 
     def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
         img = np.asarray(self.impl.render(str(scene_path), width, height), dtype=np.float64)

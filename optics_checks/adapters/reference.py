@@ -113,6 +113,11 @@ class ReferenceAdapter:
         """Area-uniform unit vectors (N, 3) from ``u`` (N, 2)."""
         return self._call(self._sampling.uniform_sphere, self._in(u)).T
 
+    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
+        """The chapter's θ-uniform recipe, unit vectors (N, 3) from ``u`` (N, 2)
+        (``reference_tracer.sampling.seed_naive_sphere``)."""
+        return self._call(self._sampling.seed_naive_sphere, self._in(u)).T
+
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):

@@ -13,6 +13,14 @@ the construction the protocol states (docs/function-checks.md §6):
   the in-cell offsets of the two axes independent: Pearson's r of the x and y offsets
   over 4096 points (``scipy.stats.pearsonr``, two-sided), failing below p = 1e-6 per
   seed (a shared jitter gives r = 1).
+* ``light_points_random`` — each axis uniform (Kolmogorov–Smirnov) and the axes
+  independent (Pearson r), p ≥ 1e-6 per test and seed.
+* ``light_points_seed_naive`` — a sphere light's ``seed-naive`` directions (the
+  protocol's ``seed_naive_sphere``): unit vectors (within ``16u``) whose polar angle θ
+  and azimuth φ are uniform in [0, π] and [0, 2π) (Kolmogorov–Smirnov, from
+  ``atan2``, nothing clipped) and independent (Pearson r), over 16384 seeded ``u`` per
+  seed, p ≥ 1e-6 per test and seed. A wrapped or warped azimuth (φ = 2π/u₂, 4πu₂²) or
+  an area-uniform θ fails.
 """
 
 from __future__ import annotations
@@ -149,4 +157,45 @@ def light_points_random(s: Subject) -> Outcome:
     passed = p_min >= P_FLOOR
     msg = f"smallest p = {p_min:.3g}" + ("" if passed else f" ({bad['test']}, seed "
                                             f"{bad['seed']}): not independent uniform points")
+    return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)
+
+
+#: Directions per seed of ``light_points_seed_naive``, and its unit-length constant.
+SEED_NAIVE_ROWS = 16_384
+C_SEED_NAIVE_UNIT = 16.0
+
+
+@check("light_points_seed_naive", "lights", {"seed_naive_sphere"},
+       "a sphere light's seed-naive directions: unit vectors whose θ and φ are uniform "
+       "in [0, π] and [0, 2π) (Kolmogorov–Smirnov) and independent (Pearson r) over "
+       "16384 seeded u, p ≥ 1e-6 per test and seed")
+def light_points_seed_naive(s: Subject) -> Outcome:
+    from scipy import stats  # imported where used: its import is ~1 CPU-s per process
+
+    cases, p_min, bad, worst_len = 0, 1.0, None, 0.0
+    bound_len = C_SEED_NAIVE_UNIT * s.u
+    for seed in SEEDS:
+        u = s.exact(np.random.default_rng(seed).random((SEED_NAIVE_ROWS, 2)))
+        v = s.seed_naive_sphere(u)
+        cases += len(u)
+        if not np.all(np.isfinite(v)):
+            return Outcome(False, float("inf"), bound_len, {"seed": seed}, cases,
+                           f"seed {seed}: a non-finite direction")
+        err = float(np.max(np.abs(np.linalg.norm(v, axis=1) - 1.0)))
+        worst_len = max(worst_len, err)
+        # θ from +z and φ, docs/chapter-formulas.md §10.1 (atan2: no clipping needed)
+        theta = np.arctan2(np.hypot(v[:, 0], v[:, 1]), v[:, 2])
+        phi = np.mod(np.arctan2(v[:, 1], v[:, 0]), 2.0 * np.pi)
+        tests = {"θ uniform": stats.kstest(theta / np.pi, "uniform").pvalue,
+                 "φ uniform": stats.kstest(phi / (2.0 * np.pi), "uniform").pvalue,
+                 "θ, φ independent": stats.pearsonr(theta, phi)[1]}
+        for what, p in tests.items():
+            if p < p_min:
+                p_min, bad = float(p), {"seed": seed, "test": what, "p": float(p)}
+    if worst_len > bound_len:
+        return Outcome(False, worst_len, bound_len, {"length_error": worst_len}, cases,
+                       f"| |v| − 1 | = {worst_len:.3g} > {bound_len:.3g}: not unit vectors")
+    passed = p_min >= P_FLOOR
+    msg = (f"unit within {worst_len:.3g}; smallest p = {p_min:.3g}" + ("" if passed else
+           f" ({bad['test']}, seed {bad['seed']}): θ and φ not independent uniform"))
     return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)
