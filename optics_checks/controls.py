@@ -1106,29 +1106,56 @@ class RandomLightPointsSquared(ReferenceAdapter):
         return pts
 
 
-class SeedNaiveAzimuthSquared(ReferenceAdapter):
-    """Seed-naive directions with φ = 2πu₂² (a warped azimuth): still unit vectors on the
-    sphere with θ = πu₁, but φ bunched toward 0."""
+class _SphereLightControl(ReferenceAdapter):
+    """Sphere-light directions of the reference, one strategy's answered by :meth:`wrong`."""
+
+    strategy = "seed-naive"
+
+    def sphere_light_points(self, n, strategy, seed):
+        if strategy != self.strategy:
+            return super().sphere_light_points(n, strategy, seed)
+        return self.wrong(n, seed)
+
+    def wrong(self, n, seed):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+
+class SeedNaiveAzimuthSquared(_SphereLightControl):
+    """Seed-naive directions with φ = 2πu₂² (a warped azimuth): still unit vectors with
+    θ = πu₁, but φ bunched toward 0."""
 
     name = "control: seed-naive azimuth squared"
-    caught_by = frozenset({"light_points_seed_naive"})
+    caught_by = frozenset({"light_points_sphere"})
 
-    def seed_naive_sphere(self, u):
-        u = np.array(u, dtype=np.float64)
+    def wrong(self, n, seed):
+        u = np.random.default_rng(seed).random((n, 2))
         u[:, 1] = u[:, 1] ** 2
-        return super().seed_naive_sphere(u)
+        return self._sampling.seed_naive_sphere(u).T
 
 
-class SeedNaiveAreaUniform(ReferenceAdapter):
-    """Seed-naive directions drawn area-uniform (the correct sampler in place of the
+class SeedNaiveAreaUniform(_SphereLightControl):
+    """A seed-naive light drawn area-uniform (the correct sampler in place of the
     chapter's recipe): θ is not uniform in [0, π]."""
 
     name = "control: seed-naive drawn area-uniform"
-    caught_by = frozenset({"light_points_seed_naive"})
+    caught_by = frozenset({"light_points_sphere"})
 
-    def seed_naive_sphere(self, u):
-        return self.sample_sphere(u)
+    def wrong(self, n, seed):
+        return super().sphere_light_points(n, "random", seed)
 
 
-#: The seed-naive sphere-light controls, for parametrised tests.
-SEED_NAIVE_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform)
+class RandomSphereLightSeedNaive(_SphereLightControl):
+    """A ``random`` sphere light drawn with the chapter's θ-uniform recipe (the bias
+    the seed-naive strategy keeps to show): points bunch at the poles."""
+
+    name = "control: random sphere light drawn seed-naive"
+    caught_by = frozenset({"light_points_sphere"})
+    strategy = "random"
+
+    def wrong(self, n, seed):
+        return super().sphere_light_points(n, "seed-naive", seed)
+
+
+#: The sphere-light controls, for parametrised tests.
+SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
+                                  RandomSphereLightSeedNaive)

@@ -44,7 +44,7 @@ import numpy as np
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
                 "render_png", "render_preview", "intersect", "intersect_spawned",
                 "solve_quadratic", "solve_quartic", "normalize", "occluded", "light_points",
-                "seed_naive_sphere")
+                "sphere_light_points")
 #: Capabilities an implementation *declares* (a true attribute) rather than provides as a
 #: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
 DECLARED_CAPABILITIES = ("robustness",)
@@ -131,14 +131,20 @@ class Implementation(Protocol):
         """
         ...
 
-    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
-        """The chapter's θ-uniform sphere recipe (a sphere light's ``seed-naive``
-        strategy, docs/chapter-formulas.md §10.1): unit vectors (N, 3) from ``u`` (N, 2)
-        uniform in [0, 1) with polar angle θ (from +z) and azimuth φ *independent and
-        uniform* in [0, π] and [0, 2π) — not area-uniform (its density per unit area is
-        ``1/(2π² sin θ)``); the map ``θ = πu₁, φ = 2πu₂`` is one such. Checked by
-        ``light_points_seed_naive`` (Kolmogorov–Smirnov on θ and φ, Pearson r between
-        them, unit length)."""
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """The ``n`` unit vectors (n, 3) from a sphere light's centre to where it places
+        its samples (docs/chapter-formulas.md §10, §10.1), drawn with ``seed``:
+
+        * ``"random"``, ``"stratified"``, ``"fibonacci"``: area-uniform (the point set of
+          :meth:`light_points` under an area-preserving warp): ``z`` uniform in
+          [−1, 1] and the azimuth φ uniform in [0, 2π);
+        * ``"seed-naive"``, the chapter's θ-uniform recipe: polar angle θ (from +z) and φ
+          *independent and uniform* in [0, π] and [0, 2π) — not area-uniform (its
+          density per unit area is ``1/(2π² sin θ)``); ``θ = πu₁, φ = 2πu₂`` is one such.
+
+        Checked by ``light_points_sphere`` (Kolmogorov–Smirnov on each law's two
+        coordinates, Pearson r between them, unit length).
+        """
         ...
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
@@ -418,8 +424,9 @@ class Subject:
     def sample_sphere(self, u: np.ndarray) -> np.ndarray:
         return _vectors(self.impl.sample_sphere(u), len(u), "sample_sphere")
 
-    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
-        return _vectors(self.impl.seed_naive_sphere(u), len(u), "seed_naive_sphere")
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        return _vectors(self.impl.sphere_light_points(n, strategy, seed), n,
+                        "sphere_light_points")
 
     def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
         img = np.asarray(self.impl.render(str(scene_path), width, height), dtype=np.float64)

@@ -113,10 +113,11 @@ class ReferenceAdapter:
         """Area-uniform unit vectors (N, 3) from ``u`` (N, 2)."""
         return self._call(self._sampling.uniform_sphere, self._in(u)).T
 
-    def seed_naive_sphere(self, u: np.ndarray) -> np.ndarray:
-        """The chapter's θ-uniform recipe, unit vectors (N, 3) from ``u`` (N, 2)
-        (``reference_tracer.sampling.seed_naive_sphere``)."""
-        return self._call(self._sampling.seed_naive_sphere, self._in(u)).T
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """A sphere light's sample directions (n, 3) (``reference_tracer.sampling.
+        sphere_points``), seeded."""
+        return self._call(self._sampling.sphere_points, int(n), strategy,
+                          np.random.default_rng(seed)).T
 
     # Numerical-stability capabilities (optics_checks.stability)
 

@@ -15,12 +15,14 @@ the construction the protocol states (docs/function-checks.md §6):
   seed (a shared jitter gives r = 1).
 * ``light_points_random`` — each axis uniform (Kolmogorov–Smirnov) and the axes
   independent (Pearson r), p ≥ 1e-6 per test and seed.
-* ``light_points_seed_naive`` — a sphere light's ``seed-naive`` directions (the
-  protocol's ``seed_naive_sphere``): unit vectors (within ``16u``) whose polar angle θ
-  and azimuth φ are uniform in [0, π] and [0, 2π) (Kolmogorov–Smirnov, from
-  ``atan2``, nothing clipped) and independent (Pearson r), over 16384 seeded ``u`` per
-  seed, p ≥ 1e-6 per test and seed. A wrapped or warped azimuth (φ = 2π/u₂, 4πu₂²) or
-  an area-uniform θ fails.
+* ``light_points_sphere`` — a sphere light's sample directions (the protocol's
+  ``sphere_light_points``), 4096 per strategy and seed: unit vectors (within ``16u``);
+  for ``random``, ``stratified`` and ``fibonacci`` area-uniform (``z`` and φ uniform,
+  Kolmogorov–Smirnov), for ``seed-naive`` the chapter's law (θ and φ uniform in [0, π]
+  and [0, 2π)), θ or z independent of φ (Pearson r; not for the lattices, whose
+  coordinates are dependent by construction), p ≥ 1e-6 per test; angles from
+  ``atan2``, nothing clipped. A warped azimuth (φ = 2π/u₂, 2πu₂²), an area-uniform
+  seed-naive light or a seed-naive law elsewhere fails.
 """
 
 from __future__ import annotations
@@ -160,42 +162,54 @@ def light_points_random(s: Subject) -> Outcome:
     return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)
 
 
-#: Directions per seed of ``light_points_seed_naive``, and its unit-length constant.
-SEED_NAIVE_ROWS = 16_384
-C_SEED_NAIVE_UNIT = 16.0
+#: Directions per strategy and seed of ``light_points_sphere``, its unit-length constant.
+SPHERE_ROWS = 4096
+C_SPHERE_UNIT = 16.0
+SPHERE_STRATEGIES = ("random", "stratified", "fibonacci", "seed-naive")
 
 
-@check("light_points_seed_naive", "lights", {"seed_naive_sphere"},
-       "a sphere light's seed-naive directions: unit vectors whose θ and φ are uniform "
-       "in [0, π] and [0, 2π) (Kolmogorov–Smirnov) and independent (Pearson r) over "
-       "16384 seeded u, p ≥ 1e-6 per test and seed")
-def light_points_seed_naive(s: Subject) -> Outcome:
+def _sphere_tests(v: np.ndarray, strategy: str) -> dict[str, float]:
+    """The p-values of ``strategy``'s law for directions ``v`` (n, 3)."""
     from scipy import stats  # imported where used: its import is ~1 CPU-s per process
 
+    # polar angle from +z and azimuth, docs/chapter-formulas.md §10.1 (atan2: no clipping)
+    theta = np.arctan2(np.hypot(v[:, 0], v[:, 1]), v[:, 2])
+    phi = np.mod(np.arctan2(v[:, 1], v[:, 0]), 2.0 * np.pi)
+    polar, what = ((theta / np.pi, "θ") if strategy == "seed-naive"
+                   else ((1.0 - v[:, 2]) / 2.0, "z"))
+    tests = {f"{what} uniform": stats.kstest(polar, "uniform").pvalue,
+             "φ uniform": stats.kstest(phi / (2.0 * np.pi), "uniform").pvalue}
+    if strategy in ("random", "seed-naive"):
+        tests[f"{what}, φ independent"] = stats.pearsonr(polar, phi)[1]
+    return tests
+
+
+@check("light_points_sphere", "lights", {"sphere_light_points"},
+       "a sphere light's sample directions, 4096 per strategy and seed: unit vectors, "
+       "area-uniform for random/stratified/fibonacci (z, φ), θ and φ uniform for "
+       "seed-naive (Kolmogorov–Smirnov; Pearson r for the random ones), p ≥ 1e-6 per test")
+def light_points_sphere(s: Subject) -> Outcome:
     cases, p_min, bad, worst_len = 0, 1.0, None, 0.0
-    bound_len = C_SEED_NAIVE_UNIT * s.u
-    for seed in SEEDS:
-        u = s.exact(np.random.default_rng(seed).random((SEED_NAIVE_ROWS, 2)))
-        v = s.seed_naive_sphere(u)
-        cases += len(u)
-        if not np.all(np.isfinite(v)):
-            return Outcome(False, float("inf"), bound_len, {"seed": seed}, cases,
-                           f"seed {seed}: a non-finite direction")
-        err = float(np.max(np.abs(np.linalg.norm(v, axis=1) - 1.0)))
-        worst_len = max(worst_len, err)
-        # θ from +z and φ, docs/chapter-formulas.md §10.1 (atan2: no clipping needed)
-        theta = np.arctan2(np.hypot(v[:, 0], v[:, 1]), v[:, 2])
-        phi = np.mod(np.arctan2(v[:, 1], v[:, 0]), 2.0 * np.pi)
-        tests = {"θ uniform": stats.kstest(theta / np.pi, "uniform").pvalue,
-                 "φ uniform": stats.kstest(phi / (2.0 * np.pi), "uniform").pvalue,
-                 "θ, φ independent": stats.pearsonr(theta, phi)[1]}
-        for what, p in tests.items():
-            if p < p_min:
-                p_min, bad = float(p), {"seed": seed, "test": what, "p": float(p)}
+    bound_len = C_SPHERE_UNIT * s.u
+    for strategy in SPHERE_STRATEGIES:
+        for seed in SEEDS:
+            v = s.sphere_light_points(SPHERE_ROWS, strategy, seed)
+            cases += len(v)
+            if not np.all(np.isfinite(v)):
+                return Outcome(False, float("inf"), bound_len, {"strategy": strategy,
+                               "seed": seed}, cases, f"{strategy}, seed {seed}: a "
+                               "non-finite direction")
+            worst_len = max(worst_len, float(np.max(np.abs(np.linalg.norm(v, axis=1) - 1.0))))
+            for what, p in _sphere_tests(v, strategy).items():
+                if p < p_min:
+                    p_min, bad = float(p), {"strategy": strategy, "seed": seed,
+                                            "test": what, "p": float(p)}
     if worst_len > bound_len:
         return Outcome(False, worst_len, bound_len, {"length_error": worst_len}, cases,
                        f"| |v| − 1 | = {worst_len:.3g} > {bound_len:.3g}: not unit vectors")
     passed = p_min >= P_FLOOR
-    msg = (f"unit within {worst_len:.3g}; smallest p = {p_min:.3g}" + ("" if passed else
-           f" ({bad['test']}, seed {bad['seed']}): θ and φ not independent uniform"))
+    msg = f"unit within {worst_len:.3g}; smallest p = {p_min:.3g}"
+    if not passed:
+        msg += (f" ({bad['test']}, {bad['strategy']}, seed {bad['seed']}): not the "
+                "strategy's law")
     return Outcome(passed, 1.0 - p_min, 1.0 - P_FLOOR, None if passed else bad, cases, msg)

@@ -1,6 +1,7 @@
-"""``light_points_seed_naive`` (the protocol's ``seed_naive_sphere``): the reference and its
-float32 run pass; live mutant 694 (φ = 2π/u₂), a warped azimuth and an area-uniform θ fail
-it, and only it among the light and sampling checks; peers without the function skip."""
+"""``light_points_sphere`` (the protocol's ``sphere_light_points``): the reference and its
+float32 run pass; mutants 694 (φ = 2π/u₂) and 768 (one column of u for seed-naive), a
+warped azimuth, an area-uniform seed-naive light and a seed-naive random light fail it,
+and only it among the light and sampling checks; peers without the function skip."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.registry import select
 
-NAME = "light_points_seed_naive"
+NAME = "light_points_sphere"
 #: The light checks and the sampler checks that do not draw 10^6 samples.
 NEIGHBOURS = [c.name for c in select(["lights"])] + ["sampling_deterministic",
                                                      "sampling_sensitive"]
@@ -32,8 +33,10 @@ def test_peers_without_the_function_skip():
 class _Mutant694(ReferenceAdapter):
     """The reference's recipe with φ = 2π/u₂ (mutant 694 of the function profile)."""
 
-    def seed_naive_sphere(self, u):
-        u = np.asarray(u, dtype=np.float64)
+    def sphere_light_points(self, n, strategy, seed):
+        if strategy != "seed-naive":
+            return super().sphere_light_points(n, strategy, seed)
+        u = np.random.default_rng(seed).random((n, 2))
         theta, phi = np.pi * u[:, 0], 2.0 * np.pi / u[:, 1]
         return np.stack((np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
                          np.cos(theta)), axis=1)
@@ -44,7 +47,7 @@ def test_mutant_694_fails_on_phi():
     assert res.status == "failed" and "φ uniform" in res.message
 
 
-@pytest.mark.parametrize("control", controls.SEED_NAIVE_NEGATIVE_CONTROLS,
+@pytest.mark.parametrize("control", controls.SPHERE_LIGHT_NEGATIVE_CONTROLS,
                          ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check(control):
     assert NAME in NEIGHBOURS
@@ -53,8 +56,8 @@ def test_control_fails_exactly_its_check(control):
 
 
 class _NotUnit(ReferenceAdapter):
-    def seed_naive_sphere(self, u):
-        return 1.001 * super().seed_naive_sphere(u)
+    def sphere_light_points(self, n, strategy, seed):
+        return 1.001 * super().sphere_light_points(n, strategy, seed)
 
 
 def test_unit_length_is_asserted_as_written():
