@@ -865,8 +865,38 @@ class TorusHoleHoldsEye(_WrappedRender):
         return self.edited(inner, scene_path, width, height, edit)
 
 
+class CapsFacingIn(ReferenceAdapter):
+    """Renders with the cap normals of cylinders and half-cylinders pointing into the
+    solid (the shapes' ``normal`` patched for the call): a ray entering through a cap is
+    taken as leaving it."""
+
+    name = "control: cylinder caps facing in"
+    caught_by = frozenset({"render_parallel_faces"})
+
+    def render(self, scene_path, width, height):
+        classes = [self._shapes.SHAPES[k] for k in ("cylinder", "half_cylinder")]
+        saved = [c.__dict__["normal"] for c in classes]
+
+        def inward(real):
+            def normal(shape, p):
+                n = real(shape, p)
+                cap = np.abs(np.sum(n * shape.axis, axis=0)) == 1.0  # ±axis: a cap
+                return np.where(cap, -n, n)
+            return normal
+
+        try:
+            for c, real in zip(classes, saved, strict=True):
+                c.normal = inward(real)
+            return super().render(scene_path, width, height)
+        finally:
+            for c, real in zip(classes, saved, strict=True):
+                c.normal = real
+
+
 #: The torus-medium controls (``render_torus_inside``), tested in their own module.
 TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
+#: The flat-face orientation control (``render_parallel_faces``).
+FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.
