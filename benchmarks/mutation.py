@@ -532,6 +532,159 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "repair; measured on the near-triple, corpus-kind, triple/4-cluster and spread "
         "families (3,200 quartics) and the 624 corpus rows: it fails none, 897 rows "
         "change, by at most 1.8e-5 relative"),
+    # the fresh sample --max 120 --seed 29 (2026-12-24, sixth stop): argued or measured
+    'roots.py:197:37-197:40:constant:0.0->1.0#0': (
+        'equivalent',
+        'cubic resolvent: the placeholder of sqrt where disc <= 0 (0 → 1) feeds only '
+        'u_one, which np.where(one, u_one, u_three) discards on exactly those rows'),
+    'roots.py:279:37-279:40:constant:0.0->1.0#0': (
+        'equivalent',
+        '_near_root: the placeholder of a non-finite candidate (0 → 1) is evaluated but'
+        ' the result is and-ed with isfinite(x): False on those rows either way'),
+    'roots.py:306:81-306:84:constant:1.0->2.0#0': (
+        'equivalent',
+        'Ferrari: the divisor placeholder where be1 == 0 (1 → 2) is never selected: the'
+        ' outer where keeps be2 on exactly those rows (as 316)'),
+    'roots.py:433:25-433:35:compare:Lt->LtE#0': (
+        'equivalent',
+        'quartic tangent band: disc <= 0 instead of < 0 also maps disc == 0 to 0.0 '
+        '(only −0.0 → +0.0, whose square root gives the same roots −b ± 0)'),
+    'vec.py:36:17-36:18:constant:1->2#0': (
+        'equivalent',
+        'set_cols: ndim == 2 instead of 1 picks the row loop for 2-D arrays and the '
+        'fancy assignment for 1-D ones: both write v into the columns idx, the same '
+        'elements and values'),
+    'shapes/box.py:74:25-74:35:compare:Gt->GtE#0': (
+        'equivalent',
+        'box refine: side > 0 vs >= 0, but _face returns side = ±1.0, never 0'),
+    'shapes/cone.py:126:40-126:43:constant:1.0->2.0#0': (
+        'equivalent',
+        'cone refine: the rho = 0 placeholder (1 → 2) only scales q_p, the zero vector '
+        'there: rho_new/1·0 = rho_new/2·0 = 0 (as cylinder.py:144)'),
+    'shapes/half_cylinder.py:57:16-57:17:constant:2->1#0': (
+        'equivalent',
+        'half_cylinder max_roots 2 → 1: the attribute is documentation, read by no code'
+        " (grep: only base.py's docstring and default)"),
+    'shapes/torus.py:39:10-39:11:constant:4->5#0': (
+        'equivalent',
+        "torus _PIECES 4 → 5: the pieces certificate stays sound (each piece's (ρ, z) "
+        'box bounds it for any count), it only certifies other segments clear; the rest'
+        ' go to the roots: the same answers (as 1772)'),
+    'shapes/torus.py:165:15-165:43:binop:Mult->Div#0': (
+        'equivalent',
+        'clears: sure = r/max(1e-6, 1e4ε) (= 1e6 r) instead of r·…: every margin '
+        'astronomical, nothing is certified clear, the roots decide (as 1772)'),
+    'shapes/torus.py:183:40-183:46:unary:Invert->drop#0': (
+        'equivalent',
+        'clears: the pieces test runs on the rows already clear instead of the others: '
+        'only fewer segments are certified clear, the roots decide the rest (a more '
+        'cautious certificate, as 1772)'),
+    'roots.py:64:17-64:23:binop:Sub->Add#0': (
+        'accuracy',
+        "_two_product's split a_hi = ca − (ca + a): the quadratic's discriminant loses "
+        'its compensated low part. On 20,000 quadratics (half within 1e-16..1e-8 of a '
+        'double root) 123 change their real-root count, all within 5.3u·b² of the '
+        'double root (exact rational discriminant): inside the 8-ulp box, where the '
+        "count is free; roots change ≤ 1.9e-8 relative (the near-double's √ε "
+        "conditioning); quartics: no count change, ≤ 1.0e-5 relative on the corpus's "
+        'clusters, 2.8e-15 on torus rays'),
+    'roots.py:145:47-145:58:dropcall:abs(x)->x#0': (
+        'accuracy',
+        '_factor_error: |al2| → al2 in the denominator: on 60,624 quartics (the 624 '
+        'corpus rows, 20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of'
+        ' clustered real roots; /work/notes/m24r6/roots_size.py) no real-root count '
+        'changes; 17 clustered rows change by ≤ 1.1e-8 relative'),
+    'roots.py:215:43-215:71:where:where(c, a, b)->where(c, b, a)#0': (
+        'accuracy',
+        'resolvent Newton: the divisor placeholder swapped (f/1 where df != 0): the '
+        'polish step is wrong, kept only if it lowers |R|, then verified: on 60,624 '
+        'quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales 1e-3..1e3, '
+        '20,000 products of clustered real roots; /work/notes/m24r6/roots_size.py) no '
+        "real-root count changes; ≤ 1.9e-5 relative on the corpus's clusters, 1.5e-15 "
+        'on torus rays'),
+    'roots.py:215:73-215:76:constant:0.0->1.0#0': (
+        'accuracy',
+        'resolvent Newton: a step of 1 instead of 0 where df == 0 exactly, kept only if'
+        ' it lowers |R|: a zero-width set; on 60,624 quartics (the 624 corpus rows, '
+        '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
+        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no '
+        'row changes'),
+    'roots.py:282:11-282:82:binop:Add->Sub#0': (
+        'accuracy',
+        '_near_root: Σ|a_k||x|^k − |d| instead of + |d| in the acceptance threshold: at'
+        ' a double root x beside roots y, z, |c x| ≥ 2|d| − |x|³|y+z|, so the 8-eps '
+        'tolerance at most halves; on 60,624 quartics (the 624 corpus rows, 20,000 '
+        'torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered real '
+        'roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no row '
+        'changes'),
+    'roots.py:290:20-290:36:binop:Sub->Add#0': (
+        'accuracy',
+        'Ferrari d2 with + b: a wrong factorisation, rejected by the backward error '
+        'test (other pairings, eigenvalues): on 60,624 quartics (the 624 corpus rows, '
+        '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
+        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes; ≤ '
+        "1.4e-4 relative on the corpus's clusters (judged passing), 2.4e-15 on torus "
+        'rays'),
+    'roots.py:292:20-292:36:binop:Mult->Div#0': (
+        'accuracy',
+        'Ferrari d0 = φ/φ/4 − d: a wrong factorisation, rejected and repaired: on '
+        '60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales '
+        '1e-3..1e3, 20,000 products of clustered real roots; '
+        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 8.7e-5 relative'
+        " on the corpus's clusters, 1.5e-15 on torus rays"),
+    'roots.py:297:35-297:78:binop:Div->Mult#0': (
+        'accuracy',
+        'Ferrari g_b = d1·2h instead of d1/2h: a wrong factorisation, rejected and '
+        'repaired: on 60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics '
+        'at scales 1e-3..1e3, 20,000 products of clustered real roots; '
+        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 8.7e-5 relative'
+        ' on clusters, 1.5e-15 on torus rays'),
+    'roots.py:303:31-303:42:dropcall:abs(x)->x#0': (
+        'accuracy',
+        'Ferrari: |be1| < be2 (abs dropped) picks which β is recomputed by Vieta: on '
+        '60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales '
+        '1e-3..1e3, 20,000 products of clustered real roots; '
+        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 1.9e-6 relative'
+        ' on clusters, 1.7e-16 on torus rays'),
+    'roots.py:433:40-433:52:compare:GtE->Gt#0': (
+        'accuracy',
+        'quartic tangent band: disc > −tol instead of >= −tol: only disc == −tol '
+        'exactly (a zero-width tie) changes; on 60,624 quartics (the 624 corpus rows, '
+        '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
+        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no '
+        'row changes'),
+    'vec.py:94:11-94:22:compare:Eq->NotEq#0': (
+        'accuracy',
+        '_length: a batch holding out-of-range rows takes the scaled norm for every '
+        'row: on 200,000 rows of magnitudes 1e-300..1e300 the norm changes ≤ 4.2e-16 '
+        'relative (≈ 2u), the unit vectors ≤ 4.4e-16; all-safe batches unchanged'),
+    'shapes/cone.py:83:43-83:50:compare:LtE->Lt#0': (
+        'accuracy',
+        'cone roots: zt < h instead of <= h drops a hit exactly on the base rim (zt == '
+        'h): a zero-width tie'),
+    'shapes/cone.py:113:30-113:62:compare:Lt->LtE#0': (
+        'accuracy',
+        'cone _on_cap: <= instead of < where |z − h| equals the distance to the wall '
+        "exactly (the rim): a zero-width tie between the cap's and the wall's normal"),
+    'shapes/sphere.py:57:15-57:50:compare:Lt->LtE#0': (
+        'accuracy',
+        'sphere contains: <= instead of <: only a point exactly on the sphere (a zero-'
+        "width tie: an eye or a touching solid's point on the surface) changes"),
+    'shapes/torus.py:111:36-111:65:binop:Mult->Div#0': (
+        'accuracy',
+        "torus roots k with (R−r)/(R+r) for (R−r)(R+r): in the frame's units R + r = 1 "
+        'up to rounding, so k changes by ≤ 1 ulp; on 21,000 random rays at scales '
+        '1e-3..1e3 no root changes (/work/notes/m24r6/torus_size.py)'),
+    'shapes/torus.py:116:13-116:24:binop:Mult->Div#0': (
+        'accuracy',
+        "torus roots a1 = 4e/k instead of 4ek: the frame's origin is the line's point "
+        'nearest the centre, so e = p·d is a rounding residue; on 21,000 rays no hit '
+        'changes, t by ≤ 4.8e-14 (R + r)'),
+    'shapes/torus.py:164:29-164:61:binop:Add->Sub#0': (
+        'accuracy',
+        'clears: fuzz with −R instead of +R: the margin shrinks by 128ε·R against its '
+        "1e-6·r certainty term: only segments within that of the certificate's 1e-6·r "
+        "band change, all far inside the checks' free band of 4096u·P"),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
