@@ -893,8 +893,28 @@ class CapsFacingIn(ReferenceAdapter):
                 c.normal = real
 
 
+class TorusSupportedEverywhere(ReferenceAdapter):
+    """Renders with the torus's tangent-plane shortcut (``supports``: a shadow ray leaving
+    outward never meets the shape again) claimed on the whole tube, the inner half
+    included (patched for the call): the hole's wall sees lights through the tube."""
+
+    name = "control: torus supported everywhere"
+    caught_by = frozenset({"render_torus_shadow"})
+
+    def render(self, scene_path, width, height):
+        cls = self._shapes.SHAPES["torus"]
+        saved = cls.__dict__["supports"]
+        try:
+            cls.supports = lambda shape, p: np.ones(p.shape[1], dtype=bool)
+            return super().render(scene_path, width, height)
+        finally:
+            cls.supports = saved
+
+
 #: The torus-medium controls (``render_torus_inside``), tested in their own module.
 TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
+#: The torus self-shadow control (``render_torus_shadow``).
+TORUS_SHADOW_NEGATIVE_CONTROLS = (TorusSupportedEverywhere,)
 #: The flat-face orientation control (``render_parallel_faces``).
 FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
 

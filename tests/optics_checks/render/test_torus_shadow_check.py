@@ -1,0 +1,65 @@
+"""``render_torus_shadow``: the eye at a matte torus's centre, an area light outside. The
+reference, its float32 run and POV-Ray pass; mutant 1914 (``supports``'s slack reduced over
+the wrong axis) and the control claiming the tangent-plane shortcut on the whole tube fail
+it, the control exactly it over the render group."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from optics_checks import controls, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.adapters.reference32 import Reference32Adapter
+from optics_checks.checks import render_torus_shadow as ts
+from optics_checks.registry import select
+
+NAME = "render_torus_shadow"
+
+
+@pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter])
+def test_reference_and_float32_pass(impl):
+    (r,) = run_checks(impl(), [NAME])
+    assert r.status == "passed", r.message
+
+
+def test_povray_passes(povray):
+    (r,) = run_checks(povray, [NAME])
+    assert r.status == "passed", r.message
+
+
+def test_wall_faces_the_light():
+    """The prediction is not vacuous: the inner wall's outward normals (toward the axis)
+    face the light for most pixels, so a missed shadow adds diffuse light there."""
+    p = ts.wall_points()
+    rho = np.hypot(p[:, 0], p[:, 1])
+    core = np.stack((ts.R * p[:, 0] / rho, ts.R * p[:, 1] / rho, np.zeros(len(p))), axis=1)
+    n = (p - core) / np.linalg.norm(p - core, axis=1)[:, None]
+    to_light = np.array([ts.LIGHT_X, 0.0, 0.0]) - p
+    assert np.mean(np.sum(n * to_light, axis=1) > 0.0) > 0.5
+
+
+def test_supports_over_the_wrong_axis_fails(monkeypatch):
+    """Mutant 1914: the coordinate max of the slack taken over axis 1."""
+    from reference_tracer.shapes import torus
+
+    def supports(self, p):
+        eps = np.finfo(p.dtype).eps
+        rho = self._axial(p - self.centre)[1]
+        slack = max(1e-9, 64.0 * eps) * self.major + 64.0 * eps * np.max(np.abs(p), axis=1)
+        return rho >= self.major + slack
+
+    monkeypatch.setattr(torus.Torus, "supports", supports)
+    (r,) = run_checks(ReferenceAdapter(), [NAME])
+    assert not r.ok
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", controls.TORUS_SHADOW_NEGATIVE_CONTROLS,
+                         ids=lambda c: c.__name__)
+def test_control_fails_exactly_its_check_over_the_render_group(control):
+    names = [c.name for c in select(["render"])]
+    results = run_checks(control(), names)
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by == {NAME}
+    assert all(r.status == "failed" for r in results if r.name in failed)
