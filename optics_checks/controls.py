@@ -655,9 +655,34 @@ class TorusMidPlaneBlocks(ReferenceAdapter):
         return out
 
 
+class RectangleBoundFromOneDiagonal(ReferenceAdapter):
+    """A rectangle's bounding sphere of radius ½|e1 − e2| (one diagonal, right for a true
+    rectangle and an obtuse parallelogram): segments by an acute parallelogram's far
+    corners miss the sphere and come out clear."""
+
+    name = "control: rectangle bound from one diagonal"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        p, e = np.asarray(points, dtype=np.float64), np.asarray(ends, dtype=np.float64)
+        for shape in shapes:
+            if shape["shape"] != "rectangle":
+                continue
+            c0, e1, e2 = (np.asarray(shape[k], dtype=np.float64)
+                          for k in ("corner", "edge1", "edge2"))
+            c, r = c0 + 0.5 * (e1 + e2), 0.5 * np.linalg.norm(e1 - e2)
+            d = e - p
+            t = np.clip(np.sum((c - p) * d, axis=1) / np.sum(d * d, axis=1), 0.0, 1.0)
+            miss = np.linalg.norm(p + t[:, None] * d - c, axis=1) > r
+            out = out & ~miss
+        return out
+
+
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
-                            TorusFrameSignFromY, TorusMidPlaneBlocks)
+                            TorusFrameSignFromY, TorusMidPlaneBlocks,
+                            RectangleBoundFromOneDiagonal)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

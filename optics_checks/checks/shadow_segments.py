@@ -18,8 +18,8 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
   chords at 0.995r whose ρ crosses R twice, and segments wholly inside the tube across
   the mid-plane (clear), about the checked axis and about −z exactly (what the pieces
   certificate, the mid-plane certificate and the in-plane frame must get right);
-* a parallelogram (a rectangle with an obtuse corner): segments near the far corners
-  of its long diagonal, past a bound built from the short one;
+* parallelograms (rectangles with an obtuse and with an acute corner): segments near the
+  far corners of the long diagonal, past a bound built from the short one;
 * capped cone, capped cylinder, half-cylinder: points inside and around them toward a
   light beyond their bounds (a ray leaving a convex solid crosses it once: decided by
   ``contains`` in the reference);
@@ -288,20 +288,23 @@ def _bounded_cases(s: float, rng) -> list[tuple]:
     return out
 
 
-def _parallelogram_cases(s: float) -> list[tuple]:
+def _parallelogram_cases(s: float, acute: bool = False) -> list[tuple]:
     """A rectangle shape with an obtuse angle between its edges (a parallelogram, whose
-    long diagonal is ``e1 − e2``): segments through it near the far corners of that
+    long diagonal is ``e1 − e2``), or with ``acute`` an acute one (``e2`` reversed: the
+    long diagonal is ``e1 + e2``): segments through it near the far corners of that
     diagonal and at random points, each to a small ball at its end. A bound built from
-    the short diagonal alone culls the corner segments. Its own seeded draws (the other
-    case sets are unchanged by it)."""
-    rng = np.random.default_rng(int(20261224 + 1000 * np.log10(s)))
+    the short diagonal alone culls the corner segments (either way round: both sides of
+    the right angle). Each set has its own seeded draws (the other case sets are
+    unchanged by it)."""
+    rng = np.random.default_rng(int(20261224 + 1000 * np.log10(s) + (7 if acute else 0)))
     corner, e1, e2 = np.array([-0.4, -0.3, 0.1]) * s, np.array([0.9, 0.1, 0.0]) * s, \
-        np.array([-0.6, 0.5, 0.2]) * s
+        np.array([-0.6, 0.5, 0.2]) * s * (-1.0 if acute else 1.0)
     shape = {"shape": "rectangle", "corner": corner.tolist(), "edge1": e1.tolist(),
              "edge2": e2.tolist()}
     n = _unit(np.cross(e1, e2))
-    ab = [(0.97, 0.03), (0.03, 0.97), (0.99, 0.01), (0.01, 0.99),
-          *rng.uniform(0.0, 1.0, size=(8, 2))]
+    far = ([(0.97, 0.97), (0.03, 0.03), (0.99, 0.99), (0.01, 0.01)] if acute else
+           [(0.97, 0.03), (0.03, 0.97), (0.99, 0.01), (0.01, 0.99)])
+    ab = [*far, *rng.uniform(0.0, 1.0, size=(8, 2))]
     out = []
     for k, (a, b) in enumerate(ab):
         x = corner + a * e1 + b * e2
@@ -415,6 +418,7 @@ def _table(dtype_name: str) -> list[dict]:
                                             + _torus_pieces_cases(s)
                                             + _bounded_cases(s, rng)
                                             + _parallelogram_cases(s)
+                                            + _parallelogram_cases(s, acute=True)
                                             + _solid_cases(s)
                                             + _along_normal_cases(s)
                                             + _offset_plane_cases(s)):
