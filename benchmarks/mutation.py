@@ -583,7 +583,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'accuracy',
         "_two_product's split a_hi = ca − (ca + a): the quadratic's discriminant loses "
         'its compensated low part. On 20,000 quadratics (half within 1e-16..1e-8 of a '
-        'double root) 123 change their real-root count, all within 5.3u·b² of the '
+        'double root; benchmarks/mutation_sizes.py roots) 111 change their real-root '
+        'count, and on another draw all 123 such rows lie within 5.3u·b² of the '
         'double root (exact rational discriminant): inside the 8-ulp box, where the '
         "count is free; roots change ≤ 1.9e-8 relative (the near-double's √ε "
         "conditioning); quartics: no count change, ≤ 1.0e-5 relative on the corpus's "
@@ -592,14 +593,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'accuracy',
         '_factor_error: |al2| → al2 in the denominator: on 60,624 quartics (the 624 '
         'corpus rows, 20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of'
-        ' clustered real roots; /work/notes/m24r6/roots_size.py) no real-root count '
+        ' clustered real roots; benchmarks/mutation_sizes.py roots) no real-root count '
         'changes; 17 clustered rows change by ≤ 1.1e-8 relative'),
     'roots.py:215:43-215:71:where:where(c, a, b)->where(c, b, a)#0': (
         'accuracy',
         'resolvent Newton: the divisor placeholder swapped (f/1 where df != 0): the '
         'polish step is wrong, kept only if it lowers |R|, then verified: on 60,624 '
         'quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales 1e-3..1e3, '
-        '20,000 products of clustered real roots; /work/notes/m24r6/roots_size.py) no '
+        '20,000 products of clustered real roots; benchmarks/mutation_sizes.py roots) no '
         "real-root count changes; ≤ 1.9e-5 relative on the corpus's clusters, 1.5e-15 "
         'on torus rays'),
     'roots.py:215:73-215:76:constant:0.0->1.0#0': (
@@ -607,7 +608,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'resolvent Newton: a step of 1 instead of 0 where df == 0 exactly, kept only if'
         ' it lowers |R|: a zero-width set; on 60,624 quartics (the 624 corpus rows, '
         '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
-        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no '
+        'real roots; benchmarks/mutation_sizes.py roots) no real-root count changes, no '
         'row changes'),
     'roots.py:282:11-282:82:binop:Add->Sub#0': (
         'accuracy',
@@ -615,14 +616,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
         ' a double root x beside roots y, z, |c x| ≥ 2|d| − |x|³|y+z|, so the 8-eps '
         'tolerance at most halves; on 60,624 quartics (the 624 corpus rows, 20,000 '
         'torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered real '
-        'roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no row '
+        'roots; benchmarks/mutation_sizes.py roots) no real-root count changes, no row '
         'changes'),
     'roots.py:290:20-290:36:binop:Sub->Add#0': (
         'accuracy',
         'Ferrari d2 with + b: a wrong factorisation, rejected by the backward error '
         'test (other pairings, eigenvalues): on 60,624 quartics (the 624 corpus rows, '
         '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
-        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes; ≤ '
+        'real roots; benchmarks/mutation_sizes.py roots) no real-root count changes; ≤ '
         "1.4e-4 relative on the corpus's clusters (judged passing), 2.4e-15 on torus "
         'rays'),
     'roots.py:292:20-292:36:binop:Mult->Div#0': (
@@ -630,28 +631,28 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'Ferrari d0 = φ/φ/4 − d: a wrong factorisation, rejected and repaired: on '
         '60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales '
         '1e-3..1e3, 20,000 products of clustered real roots; '
-        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 8.7e-5 relative'
+        'benchmarks/mutation_sizes.py roots) no real-root count changes; ≤ 8.7e-5 relative'
         " on the corpus's clusters, 1.5e-15 on torus rays"),
     'roots.py:297:35-297:78:binop:Div->Mult#0': (
         'accuracy',
         'Ferrari g_b = d1·2h instead of d1/2h: a wrong factorisation, rejected and '
         'repaired: on 60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics '
         'at scales 1e-3..1e3, 20,000 products of clustered real roots; '
-        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 8.7e-5 relative'
+        'benchmarks/mutation_sizes.py roots) no real-root count changes; ≤ 8.7e-5 relative'
         ' on clusters, 1.5e-15 on torus rays'),
     'roots.py:303:31-303:42:dropcall:abs(x)->x#0': (
         'accuracy',
         'Ferrari: |be1| < be2 (abs dropped) picks which β is recomputed by Vieta: on '
         '60,624 quartics (the 624 corpus rows, 20,000 torus-ray quartics at scales '
         '1e-3..1e3, 20,000 products of clustered real roots; '
-        '/work/notes/m24r6/roots_size.py) no real-root count changes; ≤ 1.9e-6 relative'
+        'benchmarks/mutation_sizes.py roots) no real-root count changes; ≤ 1.9e-6 relative'
         ' on clusters, 1.7e-16 on torus rays'),
     'roots.py:433:40-433:52:compare:GtE->Gt#0': (
         'accuracy',
         'quartic tangent band: disc > −tol instead of >= −tol: only disc == −tol '
         'exactly (a zero-width tie) changes; on 60,624 quartics (the 624 corpus rows, '
         '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
-        'real roots; /work/notes/m24r6/roots_size.py) no real-root count changes, no '
+        'real roots; benchmarks/mutation_sizes.py roots) no real-root count changes, no '
         'row changes'),
     'vec.py:94:11-94:22:compare:Eq->NotEq#0': (
         'accuracy',
@@ -674,7 +675,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'accuracy',
         "torus roots k with (R−r)/(R+r) for (R−r)(R+r): in the frame's units R + r = 1 "
         'up to rounding, so k changes by ≤ 1 ulp; on 21,000 random rays at scales '
-        '1e-3..1e3 no root changes (/work/notes/m24r6/torus_size.py)'),
+        '1e-3..1e3 no root changes (benchmarks/mutation_sizes.py torus)'),
     'shapes/torus.py:116:13-116:24:binop:Mult->Div#0': (
         'accuracy',
         "torus roots a1 = 4e/k instead of 4ek: the frame's origin is the line's point "

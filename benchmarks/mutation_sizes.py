@@ -1,0 +1,195 @@
+"""Sizes of survivors' changes, for the accuracy-only verdicts of ``benchmarks/mutation.py``
+(docs/function-checks.md §4): a mutant's function beside the original's on seeded inputs.
+
+Usage::
+
+    python benchmarks/mutation_sizes.py roots 91 160     # quartics and quadratics
+    python benchmarks/mutation_sizes.py torus 1691 1713  # Torus.roots on random rays
+    python benchmarks/mutation_sizes.py vec 874          # norm / normalize, mixed batches
+
+``roots``: on the 624 rows of ``roots_quartic_corpus``'s data, 20,000 torus-ray quartics
+(random rays at scales 1e-3, 1, 1e3, recorded from ``Torus.roots``) and 20,000 products of
+real roots (magnitudes 1e-4..1e4, half with a pair 1e-12..1e-2 apart), and on 20,000
+quadratics (half within 1e-16..1e-8 of a double root): per corpus, the rows whose number
+of real roots changes, the rows changed at all, and the largest change relative to the
+row's largest root. ``torus``: 21,000 rays (3 scales): rays whose hit count changes, the
+largest |Δt|/(R + r). ``vec``: 200,000 rows of magnitudes 1e-300..1e300 and 200,000 of
+order 1: the largest relative change of ``norm``, absolute of ``normalize``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation as M  # noqa: E402
+
+
+def _module(m, name: str, package: str) -> types.ModuleType:
+    """The mutated source of ``m`` as a fresh module (shape classes registered aside)."""
+    from reference_tracer.shapes import SHAPES
+
+    mod = types.ModuleType(name)
+    mod.__package__ = package
+    saved = dict(SHAPES)
+    SHAPES.clear()
+    try:
+        exec(compile(M.mutated_source(m), m.file, "exec"), mod.__dict__)
+    finally:
+        SHAPES.clear()
+        SHAPES.update(saved)
+    return mod
+
+
+def _root_corpora(rng: np.random.Generator) -> dict:
+    import reference_tracer.shapes.torus as T
+    from reference_tracer.shapes import build
+
+    data = json.loads((ROOT / "optics_checks/checks/data/quartic_corpus.json").read_text())
+    c = np.asarray(data["coeffs"], dtype=np.float64)
+    corp: dict = {"corpus": c[:, 1:] / c[:, :1]}
+    rec = []
+    real = T.quartic
+
+    def grab(coeffs, pair_tol=None):
+        rec.append((np.stack(coeffs, axis=1), pair_tol))
+        return real(coeffs, pair_tol=pair_tol)
+
+    T.quartic = grab
+    try:
+        for s in (1e-3, 1.0, 1e3):
+            tor = build({"shape": "torus", "center": [0.1 * s, -0.2 * s, 0.05 * s],
+                         "axis": [0.3, 0.2, 0.9], "major_radius": s, "minor_radius": 0.35 * s})
+            tgt = tor.centre + 1.4 * s * rng.uniform(-1, 1, (3, 7000))
+            o = tor.centre + 4 * s * rng.normal(size=(3, 7000))
+            d = tgt - o
+            tor.roots(o, d / np.linalg.norm(d, axis=0))
+    finally:
+        T.quartic = real
+    corp["torus"] = (np.concatenate([r[0] for r in rec]),
+                     np.concatenate([np.broadcast_to(r[1], (r[0].shape[0],)) for r in rec]))
+    n = 20000
+    r = rng.choice([-1, 1], (n, 4)) * 10 ** rng.uniform(-4, 4, (n, 4))
+    near = rng.random(n) < 0.5
+    r[near, 1] = r[near, 0] * (1 + 10 ** rng.uniform(-12, -2, near.sum()))
+    corp["clustered"] = np.array([np.poly(x) for x in r])[:, 1:]
+    qa = np.stack([np.ones(n), rng.normal(size=n) * 10 ** rng.uniform(-3, 3, n),
+                   rng.normal(size=n)], 1)
+    h = n // 2
+    qa[:h, 2] = qa[:h, 1] ** 2 / 4 * (1 + rng.choice([-1, 1], h) * 10 ** rng.uniform(-16, -8, h))
+    corp["quadratic"] = qa
+    return corp
+
+
+def _solve(mod, corp: dict, key: str) -> np.ndarray:
+    v = corp[key]
+    with np.errstate(all="ignore"):
+        if key == "quadratic":
+            return mod.quadratic(*v.T).T
+        if key == "torus":
+            return mod.quartic(tuple(v[0].T), pair_tol=v[1]).T
+        return mod.quartic(tuple(v.T)).T
+
+
+def _compare(g0: np.ndarray, g1: np.ndarray) -> tuple[int, int, float]:
+    """(rows whose real-root count changed, rows changed, max change / largest |root|)."""
+    f0, f1 = np.isfinite(g0), np.isfinite(g1)
+    cnt = f0.sum(1) != f1.sum(1)
+    s0 = np.sort(np.where(f0, g0, np.inf), 1)
+    s1 = np.sort(np.where(f1, g1, np.inf), 1)
+    scale = np.max(np.where(f0, np.abs(g0), 0.0), 1)[:, None]
+    with np.errstate(all="ignore"):
+        rel = np.where(np.isfinite(s0) & np.isfinite(s1),
+                       np.abs(s1 - s0) / np.where(scale > 0, scale, 1.0), 0.0)
+    changed = (~((s0 == s1) | (~np.isfinite(s0) & ~np.isfinite(s1)))).any(1)
+    return int(cnt.sum()), int(changed.sum()), float(np.max(np.where(cnt[:, None], 0.0, rel)))
+
+
+def roots(ms: list) -> None:
+    import reference_tracer.roots as R
+
+    corp = _root_corpora(np.random.default_rng(29))
+    base = {k: _solve(R, corp, k) for k in corp}
+    for m in ms:
+        mod = _module(m, "reference_tracer.roots", "reference_tracer")
+        parts = [f"{k}: {_compare(base[k], _solve(mod, corp, k))}" for k in corp]
+        print(m.id, m.function, m.line, m.before, "->", m.after, " | ".join(parts), flush=True)
+
+
+def torus(ms: list) -> None:
+    import reference_tracer.shapes.torus as T
+
+    rng = np.random.default_rng(7)
+    sets = []
+    for s in (1e-3, 1.0, 1e3):
+        c = np.array([[0.1], [-0.2], [0.05]]) * s
+        tgt = c + 1.4 * s * rng.uniform(-1, 1, (3, 7000))
+        o = c + 4 * s * rng.normal(size=(3, 7000))
+        d = tgt - o
+        sets.append((s, c, o, d / np.linalg.norm(d, axis=0)))
+
+    def run(mod):
+        out = []
+        for s, c, o, d in sets:
+            with np.errstate(all="ignore"):
+                r = mod.Torus(c, [0.3, 0.2, 0.9], s, 0.35 * s).roots(o, d)
+            out.append(np.sort(np.where(r > 0, r, np.inf), axis=0))
+        return out
+
+    base = run(T)
+    for m in ms:
+        got = run(_module(m, "reference_tracer.shapes.torus", "reference_tracer.shapes"))
+        parts = []
+        for (s, *_), g0, g1 in zip(sets, base, got, strict=True):
+            f0, f1 = np.isfinite(g0), np.isfinite(g1)
+            both = f0 & f1
+            with np.errstate(invalid="ignore"):
+                rel = float(np.max(np.abs(g1 - g0)[both]) / (1.35 * s)) if both.any() else 0.0
+            parts.append(f"s={s:g}: count changed {int((f0.sum(0) != f1.sum(0)).sum())}, "
+                         f"max |Δt|/(R+r) {rel:.2g}")
+        print(m.id, m.function, m.line, "; ".join(parts), flush=True)
+
+
+def vec(ms: list) -> None:
+    import reference_tracer.vec as V
+
+    rng = np.random.default_rng(3)
+    sets = {"mixed": rng.normal(size=(3, 200000)) * 10.0 ** rng.uniform(-300, 300, 200000),
+            "safe": rng.normal(size=(3, 200000))}
+    for m in ms:
+        mod = _module(m, "reference_tracer.vec", "reference_tracer")
+        parts = []
+        for name, x in sets.items():
+            with np.errstate(all="ignore"):
+                n0, n1 = V.norm(x), mod.norm(x)
+                u0, u1 = V.normalize(x), mod.normalize(x)
+            parts.append(f"{name}: norm max rel {np.nanmax(np.abs(n1 - n0) / n0):.2g}, "
+                         f"normalize max abs {np.nanmax(np.abs(u1 - u0)):.2g}, rows changed "
+                         f"{int((u1 != u0).any(0).sum())}")
+        print(m.id, m.function, m.line, "; ".join(parts), flush=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    kinds = {"roots": roots, "torus": torus, "vec": vec}
+    if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
+        print("usage: mutation_sizes.py roots|torus|vec ID [ID ...]", file=sys.stderr)
+        return 2
+    by_id = {m.id: m for m in M.enumerate_mutants()}
+    unknown = [a for a in argv[1:] if int(a) not in by_id]
+    if unknown:
+        print(f"mutation_sizes.py: no mutant {unknown[0]}", file=sys.stderr)
+        return 2
+    kinds[argv[0]]([by_id[int(a)] for a in argv[1:]])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
