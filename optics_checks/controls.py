@@ -778,7 +778,9 @@ class OneBounceTooFew(_WrappedRender):
                            # nine nested slabs: 18 refractions are all it has
                            "render_nested_nine",
                            # one pixel's tree: its level 15 lost
-                           "render_pixel_tree"})
+                           "render_pixel_tree",
+                           # the eye in water through a torus's or a cylinder's glass
+                           "render_torus_inside", "render_parallel_faces"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change

@@ -710,7 +710,9 @@ class CameraOutsideMedia(Perturbed):
 
     name = "perturbed: camera rays start in air"
     caught_by = frozenset({"render_camera_in_glass", "render_plane_medium",
-                           "render_eye_inner_solid", "render_tir_medium"})
+                           "render_eye_inner_solid", "render_tir_medium",
+                           # the eye in water in both (issue 24's sixth stop)
+                           "render_torus_inside", "render_parallel_faces"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -987,7 +989,8 @@ class EyeMediumOneRowDeep(Perturbed):
     reads as air until the ray leaves one of those solids."""
 
     name = "perturbed: the eye's medium stack one row too deep"
-    caught_by = frozenset({"render_eye_inner_solid", "render_tir_medium"})
+    caught_by = frozenset({"render_eye_inner_solid", "render_tir_medium",
+                           "render_torus_inside"})  # the eye in the torus and the water
 
     def perturbation(self):
         from reference_tracer import media
@@ -1110,7 +1113,8 @@ class CapNormalScaled(Perturbed):
     """A capped cylinder's cap normals scaled by ``factor`` (not unit: the diffuse term of
     a cap scales with it)."""
 
-    caught_by = frozenset({"render_cylinder_caps"})
+    caught_by = frozenset({"render_cylinder_caps",
+                           "render_parallel_faces"})  # a cap's normal read for entering
 
     def __init__(self, factor: float = 2.0) -> None:
         super().__init__()
