@@ -1,19 +1,18 @@
 """``render_parallel_faces``: a clear capped cylinder and half-cylinder as the glass slab of
 ``render_camera_in_glass``. The reference and its float32 run pass; mutant 1462 (the
 half-cylinder's base cap normal +axis) fails it, and the control with caps facing in fails
-exactly it over the render group."""
+exactly it over the render group (tested in ``test_torus_inside_check``)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from optics_checks import controls, run_checks
+from optics_checks import run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_camera_in_glass as in_glass
 from optics_checks.checks import render_parallel_faces as pf
-from optics_checks.registry import select
 
 NAME = "render_parallel_faces"
 
@@ -53,12 +52,3 @@ def test_base_cap_facing_in_fails(monkeypatch):
     assert r.status == "failed" and "half_cylinder" in r.message
     assert "cylinder: n_w" not in r.message.replace("half_cylinder: n_w", "")
 
-
-@pytest.mark.slow
-@pytest.mark.parametrize("control", controls.FACE_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
-def test_control_fails_exactly_its_check_over_the_render_group(control):
-    names = [c.name for c in select(["render"])]
-    results = run_checks(control(), names)
-    failed = {r.name for r in results if not r.ok}
-    assert failed == control.caught_by == {NAME}
-    assert all(r.status == "failed" for r in results if r.name in failed)

@@ -1,7 +1,8 @@
 """``render_torus_inside``: the eye in a clear torus's tube and in its hole. The reference,
 its float32 run and POV-Ray pass; the two defects it was written for (a torus taken as an
 open surface, a torus containing its own axis) fail it, as tracer patches and as negative
-controls failing exactly it over the render group."""
+controls failing exactly it over the render group (with the controls of
+``render_parallel_faces`` and ``render_torus_shadow``)."""
 
 from __future__ import annotations
 
@@ -75,12 +76,18 @@ def test_torus_containing_its_axis_fails(monkeypatch):
     assert r.status == "failed" and "hole" in r.message and "tube" not in r.message
 
 
+#: The sixth stop's render controls (this module's, ``render_parallel_faces``' and
+#: ``render_torus_shadow``'s): each fails exactly its check over the render group.
+SIXTH_STOP_CONTROLS = (*controls.TORUS_INSIDE_NEGATIVE_CONTROLS,
+                       *controls.FACE_NEGATIVE_CONTROLS,
+                       *controls.TORUS_SHADOW_NEGATIVE_CONTROLS)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("control", controls.TORUS_INSIDE_NEGATIVE_CONTROLS,
-                         ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", SIXTH_STOP_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control):
     names = [c.name for c in select(["render"])]
     results = run_checks(control(), names)
     failed = {r.name for r in results if not r.ok}
-    assert failed == control.caught_by == {NAME}
+    assert failed == control.caught_by and len(failed) == 1
     assert all(r.status == "failed" for r in results if r.name in failed)

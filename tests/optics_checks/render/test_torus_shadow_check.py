@@ -1,18 +1,18 @@
 """``render_torus_shadow``: the eye at a matte torus's centre, an area light outside. The
 reference, its float32 run and POV-Ray pass; mutant 1914 (``supports``'s slack reduced over
 the wrong axis) and the control claiming the tangent-plane shortcut on the whole tube fail
-it, the control exactly it over the render group."""
+it, the control exactly it over the render group (tested in
+``test_torus_inside_check``)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from optics_checks import controls, run_checks
+from optics_checks import run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_torus_shadow as ts
-from optics_checks.registry import select
 
 NAME = "render_torus_shadow"
 
@@ -53,13 +53,3 @@ def test_supports_over_the_wrong_axis_fails(monkeypatch):
     (r,) = run_checks(ReferenceAdapter(), [NAME])
     assert not r.ok
 
-
-@pytest.mark.slow
-@pytest.mark.parametrize("control", controls.TORUS_SHADOW_NEGATIVE_CONTROLS,
-                         ids=lambda c: c.__name__)
-def test_control_fails_exactly_its_check_over_the_render_group(control):
-    names = [c.name for c in select(["render"])]
-    results = run_checks(control(), names)
-    failed = {r.name for r in results if not r.ok}
-    assert failed == control.caught_by == {NAME}
-    assert all(r.status == "failed" for r in results if r.name in failed)
