@@ -655,9 +655,34 @@ class TorusMidPlaneBlocks(ReferenceAdapter):
         return out
 
 
+class RectangleBoundFromOneDiagonal(ReferenceAdapter):
+    """A rectangle's bounding sphere of radius ½|e1 − e2| (one diagonal, right for a true
+    rectangle and an obtuse parallelogram): segments by an acute parallelogram's far
+    corners miss the sphere and come out clear."""
+
+    name = "control: rectangle bound from one diagonal"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        p, e = np.asarray(points, dtype=np.float64), np.asarray(ends, dtype=np.float64)
+        for shape in shapes:
+            if shape["shape"] != "rectangle":
+                continue
+            c0, e1, e2 = (np.asarray(shape[k], dtype=np.float64)
+                          for k in ("corner", "edge1", "edge2"))
+            c, r = c0 + 0.5 * (e1 + e2), 0.5 * np.linalg.norm(e1 - e2)
+            d = e - p
+            t = np.clip(np.sum((c - p) * d, axis=1) / np.sum(d * d, axis=1), 0.0, 1.0)
+            miss = np.linalg.norm(p + t[:, None] * d - c, axis=1) > r
+            out = out & ~miss
+        return out
+
+
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
-                            TorusFrameSignFromY, TorusMidPlaneBlocks)
+                            TorusFrameSignFromY, TorusMidPlaneBlocks,
+                            RectangleBoundFromOneDiagonal)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):
@@ -753,7 +778,9 @@ class OneBounceTooFew(_WrappedRender):
                            # nine nested slabs: 18 refractions are all it has
                            "render_nested_nine",
                            # one pixel's tree: its level 15 lost
-                           "render_pixel_tree"})
+                           "render_pixel_tree",
+                           # the eye in water through a torus's or a cylinder's glass
+                           "render_torus_inside", "render_parallel_faces"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -814,6 +841,109 @@ class LinearDroppedWithQuadratic(_WrappedRender):
             return sc
 
         return self.edited(inner, scene_path, width, height, edit)
+
+
+def _tori_of(sc: dict) -> list[dict]:
+    """The scene's torus objects."""
+    return [o for o in sc.get("objects", []) if o.get("shape") == "torus"]
+
+
+class TorusOpenSurface(_WrappedRender):
+    """Renders every torus as a surface that is no medium: its material's index set to 1
+    (as a renderer that takes a torus for an open shape, which bends no ray and holds
+    nothing)."""
+
+    name = "control: torus an open surface"
+    caught_by = frozenset({"render_torus_inside"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            for obj in _tori_of(sc):
+                mat = f"{obj['material']}__open"
+                sc["materials"][mat] = {**sc["materials"][obj["material"]], "ior": 1.0}
+                obj["material"] = mat
+            return sc
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class TorusHoleHoldsEye(_WrappedRender):
+    """An eye on a torus's axis taken as inside its glass: a clear ball of the torus's
+    material, radius (R − r)/2, put round such an eye (as a renderer whose torus contains
+    the points of its axis)."""
+
+    name = "control: torus hole holds the eye"
+    caught_by = frozenset({"render_torus_inside"})
+
+    def wrap(self, inner, scene_path, width, height):
+        def edit(sc):
+            eye = np.asarray(sc["camera"]["position"], dtype=np.float64)
+            for obj in _tori_of(sc):
+                a = np.asarray(obj.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
+                q = eye - np.asarray(obj["center"], dtype=np.float64)
+                off = q - (q @ a) / (a @ a) * a
+                if np.linalg.norm(off) <= 1e-9 * obj["major_radius"]:
+                    sc["objects"].append({"shape": "sphere", "center": eye.tolist(),
+                                          "radius": (obj["major_radius"]
+                                                     - obj["minor_radius"]) / 2,
+                                          "material": obj["material"]})
+            return sc
+
+        return self.edited(inner, scene_path, width, height, edit)
+
+
+class CapsFacingIn(ReferenceAdapter):
+    """Renders with the cap normals of cylinders and half-cylinders pointing into the
+    solid (the shapes' ``normal`` patched for the call): a ray entering through a cap is
+    taken as leaving it."""
+
+    name = "control: cylinder caps facing in"
+    caught_by = frozenset({"render_parallel_faces"})
+
+    def render(self, scene_path, width, height):
+        classes = [self._shapes.SHAPES[k] for k in ("cylinder", "half_cylinder")]
+        saved = [c.__dict__["normal"] for c in classes]
+
+        def inward(real):
+            def normal(shape, p):
+                n = real(shape, p)
+                cap = np.abs(np.sum(n * shape.axis, axis=0)) == 1.0  # ±axis: a cap
+                return np.where(cap, -n, n)
+            return normal
+
+        try:
+            for c, real in zip(classes, saved, strict=True):
+                c.normal = inward(real)
+            return super().render(scene_path, width, height)
+        finally:
+            for c, real in zip(classes, saved, strict=True):
+                c.normal = real
+
+
+class TorusSupportedEverywhere(ReferenceAdapter):
+    """Renders with the torus's tangent-plane shortcut (``supports``: a shadow ray leaving
+    outward never meets the shape again) claimed on the whole tube, the inner half
+    included (patched for the call): the hole's wall sees lights through the tube."""
+
+    name = "control: torus supported everywhere"
+    caught_by = frozenset({"render_torus_shadow"})
+
+    def render(self, scene_path, width, height):
+        cls = self._shapes.SHAPES["torus"]
+        saved = cls.__dict__["supports"]
+        try:
+            cls.supports = lambda shape, p: np.ones(p.shape[1], dtype=bool)
+            return super().render(scene_path, width, height)
+        finally:
+            cls.supports = saved
+
+
+#: The torus-medium controls (``render_torus_inside``), tested in their own module.
+TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
+#: The torus self-shadow control (``render_torus_shadow``).
+TORUS_SHADOW_NEGATIVE_CONTROLS = (TorusSupportedEverywhere,)
+#: The flat-face orientation control (``render_parallel_faces``).
+FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.
@@ -1051,3 +1181,58 @@ class RandomLightPointsSquared(ReferenceAdapter):
         if strategy == "random":
             pts[:, 0] = pts[:, 0] ** 2
         return pts
+
+
+class _SphereLightControl(ReferenceAdapter):
+    """Sphere-light directions of the reference, one strategy's answered by :meth:`wrong`."""
+
+    strategy = "seed-naive"
+
+    def sphere_light_points(self, n, strategy, seed):
+        if strategy != self.strategy:
+            return super().sphere_light_points(n, strategy, seed)
+        return self.wrong(n, seed)
+
+    def wrong(self, n, seed):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+
+class SeedNaiveAzimuthSquared(_SphereLightControl):
+    """Seed-naive directions with φ = 2πu₂² (a warped azimuth): still unit vectors with
+    θ = πu₁, but φ bunched toward 0."""
+
+    name = "control: seed-naive azimuth squared"
+    caught_by = frozenset({"light_points_sphere"})
+
+    def wrong(self, n, seed):
+        u = np.random.default_rng(seed).random((n, 2))
+        u[:, 1] = u[:, 1] ** 2
+        return self._sampling.seed_naive_sphere(u).T
+
+
+class SeedNaiveAreaUniform(_SphereLightControl):
+    """A seed-naive light drawn area-uniform (the correct sampler in place of the
+    chapter's recipe): θ is not uniform in [0, π]."""
+
+    name = "control: seed-naive drawn area-uniform"
+    caught_by = frozenset({"light_points_sphere"})
+
+    def wrong(self, n, seed):
+        return super().sphere_light_points(n, "random", seed)
+
+
+class RandomSphereLightSeedNaive(_SphereLightControl):
+    """A ``random`` sphere light drawn with the chapter's θ-uniform recipe (the bias
+    the seed-naive strategy keeps to show): points bunch at the poles."""
+
+    name = "control: random sphere light drawn seed-naive"
+    caught_by = frozenset({"light_points_sphere"})
+    strategy = "random"
+
+    def wrong(self, n, seed):
+        return super().sphere_light_points(n, "seed-naive", seed)
+
+
+#: The sphere-light controls, for parametrised tests.
+SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
+                                  RandomSphereLightSeedNaive)

@@ -43,7 +43,8 @@ import numpy as np
 #: Capability names, one per protocol function.
 CAPABILITIES = ("reflect", "refract", "fresnel", "sample_sphere", "render",
                 "render_png", "render_preview", "intersect", "intersect_spawned",
-                "solve_quadratic", "solve_quartic", "normalize", "occluded", "light_points")
+                "solve_quadratic", "solve_quartic", "normalize", "occluded", "light_points",
+                "sphere_light_points")
 #: Capabilities an implementation *declares* (a true attribute) rather than provides as a
 #: function: ``robustness`` = "test me outside the protocol's domain too" (opt-in group).
 DECLARED_CAPABILITIES = ("robustness",)
@@ -127,6 +128,22 @@ class Implementation(Protocol):
         ``k``-to-1 warp (an azimuth ``φ = 4πu₂``) is uniform in law yet folds every
         stratum onto ``k`` others. ``sampling_jacobian`` asserts it (and names a ``k``-to-1
         warp). Each row depends on its own ``u`` alone, whatever the batch.
+        """
+        ...
+
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """The ``n`` unit vectors (n, 3) from a sphere light's centre to where it places
+        its samples (docs/chapter-formulas.md §10, §10.1), drawn with ``seed``:
+
+        * ``"random"``, ``"stratified"``, ``"fibonacci"``: area-uniform (the point set of
+          :meth:`light_points` under an area-preserving warp): ``z`` uniform in
+          [−1, 1] and the azimuth φ uniform in [0, 2π);
+        * ``"seed-naive"``, the chapter's θ-uniform recipe: polar angle θ (from +z) and φ
+          *independent and uniform* in [0, π] and [0, 2π) — not area-uniform (its
+          density per unit area is ``1/(2π² sin θ)``); ``θ = πu₁, φ = 2πu₂`` is one such.
+
+        Checked by ``light_points_sphere`` (Kolmogorov–Smirnov on each law's two
+        coordinates, Pearson r between them, unit length).
         """
         ...
 
@@ -406,6 +423,10 @@ class Subject:
 
     def sample_sphere(self, u: np.ndarray) -> np.ndarray:
         return _vectors(self.impl.sample_sphere(u), len(u), "sample_sphere")
+
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        return _vectors(self.impl.sphere_light_points(n, strategy, seed), n,
+                        "sphere_light_points")
 
     def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
         img = np.asarray(self.impl.render(str(scene_path), width, height), dtype=np.float64)

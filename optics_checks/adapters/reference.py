@@ -113,6 +113,12 @@ class ReferenceAdapter:
         """Area-uniform unit vectors (N, 3) from ``u`` (N, 2)."""
         return self._call(self._sampling.uniform_sphere, self._in(u)).T
 
+    def sphere_light_points(self, n: int, strategy: str, seed: int) -> np.ndarray:
+        """A sphere light's sample directions (n, 3) (``reference_tracer.sampling.
+        sphere_points``), seeded."""
+        return self._call(self._sampling.sphere_points, int(n), strategy,
+                          np.random.default_rng(seed)).T
+
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
