@@ -13,12 +13,13 @@ vectorised evaluator of the model written from the docs alone (docs/scene-format
 pixel is computed", docs/chapter-formulas.md §§2–11, docs/povray-semantics.md §4 for the
 POV-Ray spot and grid lights); it shares no code with any tracer.
 
-Estimator rule: the oracle traces each pixel at its centre and at 12 sub-pixel points
-(the 2 × 2 midpoints, the corners and the edge midpoints). A pixel is judged only where
-all 13 take the same ray tree (the same object at every node, the same TIR, lit, visible,
+Estimator rule: the oracle traces each pixel at its centre and at 24 sub-pixel points
+(the 4 × 4 midpoints, the corners and the edge midpoints). A pixel is judged only where
+all 25 take the same ray tree (the same object at every node, the same TIR, lit, visible,
 spot-region and ``min_weight`` decisions for every light point), so the value is smooth
 across its footprint. A centre sample and a box average then differ by |C − B| ≤
-4/3·|C − B₂| (B₂ the 2 × 2 midpoint mean, h² convergence), the allowance. A renderer of
+16/15·|C − B₄| (B₄ the 4 × 4 midpoint mean, h² convergence), the allowance, as in
+:func:`.render_grid_light.footprint_allowance`. A renderer of
 unit roundoff u moves each ray by some roundings of the scene's size, a shift of about
 64·u·max(W, H) of a pixel per generation; :func:`roundoff_allowance` adds that shift times
 the value's largest change from centre to a footprint corner. Pass: every judged pixel
@@ -49,22 +50,28 @@ from .render_image_output import scene_result
 from .render_weights import per_channel
 
 #: Scenes per run, their size and the seed of the first (fixed: the check is deterministic).
-N_SCENES = 4
-W, H = 24, 18
+N_SCENES = 6
+W, H = 40, 30
 SEED = 23
+#: Pixels the oracle traces per scene, and at most this many per object first met.
+N_PIXELS, PER_OBJECT = 200, 24
 
 #: Hits nearer than this to a ray's origin are the origin's own surface (scene sizes ~1).
 T_MIN = 1e-6
 #: Lights count where N·L̂ exceeds this (docs/scene-format.md, "How a pixel is computed").
 MIN_COS_LIGHT = 1e-10
 #: Sub-pixel points (x right, y down, in pixels from the centre): the centre first, then
-#: the 2 × 2 midpoints (B₂), the corners and the edge midpoints.
-OFFSETS = np.array([[0.0, 0.0],
-                    [-0.25, -0.25], [0.25, -0.25], [-0.25, 0.25], [0.25, 0.25],
+#: the 4 × 4 midpoints (B₄), the 2 × 2 midpoints (B₂), the corners and the edge midpoints.
+_K4 = (np.arange(4) + 0.5) / 4 - 0.5
+_K2 = (np.arange(2) + 0.5) / 2 - 0.5
+OFFSETS = np.array([[0.0, 0.0], *[[a, b] for b in _K4 for a in _K4],
+                    *[[a, b] for b in _K2 for a in _K2],
                     [-0.5, -0.5], [0.5, -0.5], [-0.5, 0.5], [0.5, 0.5],
                     [0.0, -0.5], [0.0, 0.5], [-0.5, 0.0], [0.5, 0.0]])
-MIDPOINTS = slice(1, 5)
-CORNERS = slice(5, 9)
+MID4, MID2, CORNERS = slice(1, 17), slice(17, 21), slice(21, 25)
+#: Largest disagreement, relative, of the two extrapolated centre-to-box differences
+#: (from B₂ and from B₄) in a pixel where the shading is resolved (h² convergence).
+RESOLVED = 0.25
 
 MATERIAL_DEFAULTS = scenes.MATERIAL_DEFAULTS
 DEFAULT_MIN_WEIGHT = 0.5 / 65535.0
@@ -91,7 +98,7 @@ class _Object:
     @property
     def solid(self) -> bool:
         """A closed transparent solid: it refracts and enters the ray's media."""
-        return self.kt > 0.0 and self.kind in ("sphere", "plane")
+        return self.kt > 0.0 and self.kind in ("sphere", "plane", "box")
 
     @property
     def filter(self) -> np.ndarray:
@@ -201,6 +208,14 @@ def _roots(obj: _Object, o: np.ndarray, d: np.ndarray) -> np.ndarray:
             s = (_dot(q, e1) * g22 - _dot(q, e2) * g12) / det
             r = (_dot(q, e2) * g11 - _dot(q, e1) * g12) / det
             out[:, 0] = np.where((s >= 0) & (s <= 1) & (r >= 0) & (r <= 1), t, np.nan)
+        elif obj.kind == "box":
+            half = np.broadcast_to(obj.p["size"], (3,)) / 2.0
+            lo = (obj.p["center"] - half - o) / d
+            hi = (obj.p["center"] + half - o) / d
+            near = np.minimum(lo, hi).max(axis=1)
+            far = np.maximum(lo, hi).min(axis=1)
+            ok = near <= far
+            out[:, 0], out[:, 1] = np.where(ok, near, np.nan), np.where(ok, far, np.nan)
         else:
             raise ValueError(f"the oracle has no {obj.kind!r} shape")
     return out
@@ -211,6 +226,13 @@ def _normal(obj: _Object, p: np.ndarray) -> np.ndarray:
     if obj.kind == "sphere":
         v = p - obj.p["center"]
         return v / np.linalg.norm(v, axis=1, keepdims=True)
+    if obj.kind == "box":
+        half = np.broadcast_to(obj.p["size"], (3,)) / 2.0
+        q = (p - obj.p["center"]) / half
+        axis = np.argmax(np.abs(q), axis=1)
+        nrm = np.zeros_like(p)
+        nrm[np.arange(len(p)), axis] = np.sign(q[np.arange(len(p)), axis])
+        return nrm
     if obj.kind == "plane":
         nrm = obj.p["normal"] / np.linalg.norm(obj.p["normal"])
     else:
@@ -354,17 +376,19 @@ class Oracle:
         return out, sig
 
     def _record(self, sig: list[np.ndarray], ids: np.ndarray, local: list[np.ndarray]) -> None:
+        """Append one (M,) code of the decisions ``local`` of rays ``ids`` (−9 elsewhere):
+        a polynomial hash, equal codes for equal decisions (wrapping int64 arithmetic)."""
+        code = np.zeros(len(ids), dtype=np.int64)
         for a in local:
-            full = np.full(self._m, -9)
-            full[ids] = a
-            sig.append(full)
+            code = code * np.int64(1_000_003) + a.astype(np.int64)
+        full = np.full(self._m, -9, dtype=np.int64)
+        full[ids] = code
+        sig.append(full)
 
     def _shade(self, ids, o, d, w, level, inside, sig, out) -> None:
         """Add the shading of rays ``ids`` (their o, d, weight, level, media) to ``out``."""
-        alive = np.zeros(self._m, dtype=int)
-        alive[ids] = 1
-        sig.append(alive)
         if ids.size == 0:
+            sig.append(np.full(self._m, -9, dtype=np.int64))
             return
         t, idx = self.nearest(o, d)
         self._record(sig, ids, [idx])
@@ -464,24 +488,34 @@ def _mat(rng: np.random.Generator, **fixed: Any) -> dict[str, Any]:
     return m
 
 
-def _spheres(rng: np.random.Generator, count: int) -> list[tuple[np.ndarray, float]]:
-    """``count`` spheres over the floor, apart from each other and from the floor."""
+def _spheres(rng: np.random.Generator, count: int, box: tuple[np.ndarray, np.ndarray]
+             ) -> list[tuple[np.ndarray, float]]:
+    """``count`` spheres over the floor, apart from each other, from the floor and from
+    ``box`` (centre, size): no two solids touch or overlap."""
     out: list[tuple[np.ndarray, float]] = []
+    bc, bs = box
     while len(out) < count:
         r = float(rng.uniform(0.45, 1.0))
-        c = np.array([*rng.uniform(-2.2, 2.2, 2), r + rng.uniform(0.1, 0.8)])
-        if all(np.linalg.norm(c - c2) > r + r2 + 0.15 for c2, r2 in out):
+        c = np.array([*rng.uniform(-3.0, 3.0, 2), r + rng.uniform(0.1, 0.8)])
+        gap = np.linalg.norm(np.maximum(np.abs(c - bc) - bs / 2, 0.0))  # to the box
+        if gap > r + 0.15 and all(np.linalg.norm(c - c2) > r + r2 + 0.15 for c2, r2 in out):
             out.append((np.round(c, 4), round(r, 4)))
     return out
 
 
-def random_scene(seed: int, filter_convention: str | None = None) -> dict[str, Any]:
-    """One scene drawn from ``seed``: a floor, four spheres (matte, mirror, glass with a
-    nested solid inside), a filtering pane, seven lights of every kind but the sampled
-    area lights, and the image, camera and shading fields drawn or left out.
+#: The spot profile and grid light of scene k (k mod 4): every pairing over four scenes.
+VARIANTS = (("chapter", "window"), ("povray", "tube"), ("chapter", "tube"),
+            ("povray", "window"))
+
+
+def random_scene(seed: int, filter_convention: str | None = None, variant: int = 0
+                 ) -> dict[str, Any]:
+    """One scene drawn from ``seed``: a floor, three spheres (matte, mirror, glass with a
+    nested sphere inside), a glass box with a nested box inside, a filtering pane, one or two ambient lights, a
+    directional, a point, a spot and a grid light (:data:`VARIANTS`), and the image, camera and shading fields drawn or left out.
     ``filter_convention`` fixes ``[shading] filter`` (else it is drawn)."""
     rng = np.random.default_rng(seed)
-    az, el, dist = rng.uniform(0, 2 * math.pi), rng.uniform(0.45, 0.95), rng.uniform(7.0, 9.0)
+    az, el, dist = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 0.95), rng.uniform(4.5, 6.0)
     cam: dict[str, Any] = {
         "position": [round(float(x), 4) for x in
                      dist * np.array([math.cos(az) * math.cos(el), math.sin(az) * math.cos(el),
@@ -492,29 +526,40 @@ def random_scene(seed: int, filter_convention: str | None = None) -> dict[str, A
     _maybe(rng, cam, "fov", round(float(rng.uniform(40.0, 70.0)), 3))
     img: dict[str, Any] = {"width": W, "height": H}
     _maybe(rng, img, "background", _colour(rng, 0.0, 0.5))
-    _maybe(rng, img, "max_depth", int(rng.integers(1, 6)))
+    _maybe(rng, img, "max_depth", int(rng.integers(1, 5)))
     _maybe(rng, img, "depth_convention", str(rng.choice(["chapter", "povray"])))
     _maybe(rng, img, "min_weight", float(rng.choice([0.0, 0.02, 0.06])), 0.5)
     conv = filter_convention or str(rng.choice(["object", "surface"]))
 
-    (c_m, r_m), (c_r, r_r), (c_g, r_g), (c_o, r_o) = _spheres(rng, 4)
+    slab_size = np.round(rng.uniform([2.0, 2.0, 0.4], [3.0, 3.0, 0.9]), 4)
+    slab_c = np.round(np.array([*rng.uniform(-0.5, 0.5, 2),
+                                slab_size[2] / 2 + rng.uniform(0.1, 0.6)]), 4)
+    core_size = np.round(slab_size * rng.uniform(0.3, 0.6, 3), 4)
+    core_c = np.round(slab_c + (slab_size - core_size) / 2 * rng.uniform(-0.5, 0.5, 3), 4)
+    (c_m, r_m), (c_r, r_r), (c_g, r_g) = _spheres(rng, 3, (slab_c, slab_size))
     inner_r = round(r_g * float(rng.uniform(0.35, 0.55)), 4)
     off = rng.normal(size=3)
     inner_c = np.round(c_g + off / np.linalg.norm(off) * (r_g - inner_r) * 0.4, 4)
     mats = {
-        "floor": _mat(rng, kr=round(float(rng.uniform(0.0, 0.4)), 4)),
+        "floor": _mat(rng, kr=round(float(rng.uniform(0.0, 0.4)), 4) * (rng.random() < 0.5)),
         "matte": _mat(rng),
         "mirror": _mat(rng, kr=round(float(rng.uniform(0.3, 0.95)), 4)),
         "glass": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
-                      ior=round(float(rng.uniform(1.1, 1.9)), 4),
+                      ior=round(float(rng.uniform(1.05, 1.6)), 4),
                       kr=round(float(rng.uniform(0.0, 0.4)), 4)),
+        "slab": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
+                     ior=round(float(rng.uniform(1.05, 1.9)), 4),
+                     kr=round(float(rng.uniform(0.0, 0.3)), 4)),
+        "block": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
+                      ior=round(float(rng.uniform(1.0, 2.2)), 4)),
         "core": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
                      ior=round(float(rng.uniform(1.0, 2.2)), 4)),
         "tint": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4)),
-        "bead": _mat(rng),
     }
     if rng.random() < 0.3:  # an index-matched core: no refraction, no level (povray depth)
         mats["core"]["ior"] = mats["glass"]["ior"]
+    if rng.random() < 0.3:
+        mats["block"]["ior"] = mats["slab"]["ior"]
     pane_z = round(float(rng.uniform(2.3, 3.2)), 4)
     pc = rng.uniform(-1.5, 1.5, 2)
     objs = [
@@ -524,13 +569,18 @@ def random_scene(seed: int, filter_convention: str | None = None) -> dict[str, A
         {"shape": "sphere", "center": c_r.tolist(), "radius": r_r, "material": "mirror"},
         {"shape": "sphere", "center": c_g.tolist(), "radius": r_g, "material": "glass"},
         {"shape": "sphere", "center": inner_c.tolist(), "radius": inner_r, "material": "core"},
-        {"shape": "sphere", "center": c_o.tolist(), "radius": r_o, "material": "bead"},
+        {"shape": "box", "center": slab_c.tolist(), "size": slab_size.tolist(),
+         "material": "slab"},
+        {"shape": "box", "center": core_c.tolist(), "size": core_size.tolist(),
+         "material": "block"},
         {"shape": "rectangle", "corner": [round(float(pc[0]), 4), round(float(pc[1]), 4), pane_z],
          "edge1": [1.6, 0.3, 0.0], "edge2": [-0.2, 1.4, 0.0], "material": "tint"},
     ]
     lights: list[dict[str, Any]] = []
     for _ in range(int(rng.integers(1, 3))):
-        lights.append({"type": "ambient", "color": _colour(rng, 0.05, 0.35)})
+        amb = {"type": "ambient"}
+        _maybe(rng, amb, "color", _colour(rng, 0.05, 0.35))
+        lights.append(amb)
 
     def above(lo: float, hi: float) -> list[float]:
         return [round(float(x), 4) for x in (*rng.uniform(-3.0, 3.0, 2), rng.uniform(lo, hi))]
@@ -551,30 +601,43 @@ def random_scene(seed: int, filter_convention: str | None = None) -> dict[str, A
     lights.append(light("directional", direction=[round(float(x), 4) for x in travel]))
     lights.append(attenuation(light("point", position=above(3.5, 6.0))))
     target = np.array([*rng.uniform(-1.0, 1.0, 2), 0.0])
-    for profile in ("chapter", "povray"):
-        pos = np.array(above(4.0, 6.0))
-        t = light("spot", position=pos.tolist(),
-                  direction=[round(float(x), 4) for x in target - pos])
-        if profile == "chapter":
-            t["angle"] = round(float(rng.uniform(30.0, 110.0)), 3)
-            _maybe(rng, t, "profile", "chapter")
-            _maybe(rng, t, "c_max", round(float(rng.uniform(0.6, 1.0)), 4))
-            _maybe(rng, t, "c_min", round(float(rng.uniform(0.0, 0.5)), 4))
-        else:
-            t["profile"] = "povray"
-            radius = float(rng.uniform(8.0, 30.0))
-            _maybe(rng, t, "radius", round(radius, 3))
-            _maybe(rng, t, "falloff", round(radius + float(rng.uniform(5.0, 25.0)), 3))
-            _maybe(rng, t, "tightness", round(float(rng.uniform(0.0, 12.0)), 3))
-        lights.append(attenuation(t))
-    grid = [int(rng.integers(2, 4)), int(rng.integers(1, 4))]
-    lights.append(attenuation(light("window", center=above(4.0, 6.0), axis1=[0.3, 0.0, 0.0],
-                                    axis2=[0.0, 0.25, 0.05], strategy="grid", grid=grid)))
-    a = np.array(above(4.0, 6.0))
-    lights.append(attenuation(light("tube", start=a.tolist(),
-                                    end=[round(float(x), 4) for x in a + [0.2, -0.25, 0.1]],
-                                    strategy="grid", grid=[int(rng.integers(2, 6)), 1])))
-    return {"camera": cam, "image": img, "shading": {"filter": conv}, "materials": mats,
+    spot, area = VARIANTS[variant % len(VARIANTS)]
+    pos = np.array(above(4.0, 6.0))
+    t = light("spot", position=pos.tolist(), direction=[round(float(x), 4) for x in target - pos])
+    if spot == "chapter":
+        t["angle"] = round(float(rng.uniform(40.0, 120.0)), 3)
+        _maybe(rng, t, "profile", "chapter")
+        _maybe(rng, t, "c_max", round(float(rng.uniform(0.6, 1.0)), 4))
+        _maybe(rng, t, "c_min", round(float(rng.uniform(0.0, 0.5)), 4))
+    else:
+        t["profile"] = "povray"
+        radius = float(rng.uniform(10.0, 35.0))
+        _maybe(rng, t, "radius", round(radius, 3))
+        _maybe(rng, t, "falloff", round(radius + float(rng.uniform(5.0, 25.0)), 3))
+        _maybe(rng, t, "tightness", round(float(rng.uniform(0.0, 12.0)), 3))
+    lights.append(attenuation(t))
+    if area == "window":
+        grid = [int(rng.integers(2, 4)), int(rng.integers(1, 3))]
+        lights.append(attenuation(light("window", center=above(4.0, 6.0), axis1=[0.3, 0.0, 0.0],
+                                        axis2=[0.0, 0.25, 0.05], strategy="grid", grid=grid)))
+    else:
+        a = np.array(above(4.0, 6.0))
+        lights.append(attenuation(light("tube", start=a.tolist(),
+                                        end=[round(float(x), 4) for x in a + [0.2, -0.25, 0.1]],
+                                        strategy="grid", grid=[int(rng.integers(2, 5)), 1])))
+    # A small scene: the floor and some of the object groups (always a transparent one),
+    # the ambient lights and two of the four others, so that most footprints are smooth
+    groups = [("matte",), ("mirror",), ("glass", "core"), ("slab", "block"), ("tint",)]
+    keep = {g for g in groups if rng.random() < 0.5}
+    if not keep & {groups[2], groups[3]}:
+        keep.add(groups[2 + int(rng.integers(0, 2))])
+    kept = {"floor", *(m for g in keep for m in g)}
+    objs = [o for o in objs if o["material"] in kept]
+    n_amb = sum(t["type"] == "ambient" for t in lights)
+    others = rng.permutation(len(lights) - n_amb)[:2] + n_amb
+    lights = lights[:n_amb] + [lights[i] for i in sorted(others)]
+    return {"camera": cam, "image": img, "shading": {"filter": conv},
+            "materials": {k: v for k, v in mats.items() if k in kept},
             "objects": objs, "lights": lights}
 
 
@@ -583,7 +646,7 @@ def scenes_for(s: Subject | None = None) -> dict[str, dict[str, Any]]:
     declared = None
     if s is not None and "shadow_filter" in (getattr(s.impl, "conventions", None) or {}):
         declared = convention(s, "shadow_filter", "object", ("object", "surface"))
-    return {f"oracle_{k}": random_scene(SEED * 1000 + k, declared) for k in range(N_SCENES)}
+    return {f"oracle_{k}": random_scene(SEED * 1000 + k, declared, k) for k in range(N_SCENES)}
 
 
 def camera_rays(sc: dict[str, Any], offsets: np.ndarray = OFFSETS
@@ -607,29 +670,57 @@ def camera_rays(sc: dict[str, Any], offsets: np.ndarray = OFFSETS
 
 @dataclass
 class Prediction:
-    """The oracle's answer for one scene: centre values, the judged mask and allowances."""
+    """The oracle's answer for one scene, at every pixel (unjudged pixels are 0)."""
 
     centre: np.ndarray  # (H, W, 3)
     judged: np.ndarray  # (H, W) bool
-    footprint: np.ndarray  # (H, W, 3) 4/3·|C − B₂|
+    footprint: np.ndarray  # (H, W, 3) max(|E₂|, |E₄|) + |E₄ − E₂|
     gradient: np.ndarray  # (H, W, 3) max |C(corner) − C|
 
 
-def predict(sc: dict[str, Any]) -> Prediction:
-    """Trace every sub-pixel point of ``sc`` through :class:`Oracle`."""
+def chosen_pixels(sc: dict[str, Any], seed: int) -> np.ndarray:
+    """Flat indices of the pixels the oracle traces: up to :data:`PER_OBJECT` drawn among
+    those whose centre ray first meets each object (so the small and the transparent ones
+    are sampled as often as the floor), the rest of :data:`N_PIXELS` drawn among all."""
+    eye, dirs = camera_rays(sc, OFFSETS[:1])
+    flat = dirs.reshape(-1, 3)
+    _, first = Oracle(sc).nearest(np.broadcast_to(eye, flat.shape).copy(), flat)
+    rng = np.random.default_rng(seed)
+    picked = [rng.permutation(np.flatnonzero(first == k))[:PER_OBJECT]
+              for k in range(-1, len(sc["objects"]))]
+    chosen = np.unique(np.concatenate(picked))
+    rest = rng.permutation(np.setdiff1d(np.arange(flat.shape[0]), chosen))
+    return np.sort(np.concatenate([chosen, rest[:max(N_PIXELS - chosen.size, 0)]]))
+
+
+def predict(sc: dict[str, Any], pixels: np.ndarray | None = None) -> Prediction:
+    """Trace the sub-pixel points of ``pixels`` (flat indices; default all) of ``sc``
+    through :class:`Oracle`."""
     eye, dirs = camera_rays(sc)
     s_n, h, w = dirs.shape[:3]
-    flat = dirs.reshape(-1, 3)
+    pixels = np.arange(h * w) if pixels is None else np.asarray(pixels)
+    flat = dirs.reshape(s_n, h * w, 3)[:, pixels].reshape(-1, 3)
     values, sig = Oracle(sc).trace(np.broadcast_to(eye, flat.shape).copy(), flat)
-    values = values.reshape(s_n, h, w, 3)
-    same = np.ones((h, w), dtype=bool)
+    values = values.reshape(s_n, -1, 3)
+    same = np.ones(pixels.size, dtype=bool)
     for a in sig:
-        a = a.reshape(s_n, h, w)
+        a = a.reshape(s_n, -1)
         same &= np.all(a == a[0], axis=0)
     c = values[0]
-    b2 = values[MIDPOINTS].mean(axis=0)
+    # box average − centre, extrapolated from each midpoint rule (h²: B_k − B ≈ (B₁ − B)/k²)
+    e4 = 16.0 / 15.0 * (values[MID4].mean(axis=0) - c)
+    e2 = 4.0 / 3.0 * (values[MID2].mean(axis=0) - c)
+    gap = np.abs(e4 - e2)
+    resolved = np.all(gap <= RESOLVED * np.maximum(np.abs(e4), np.abs(e2)) + 1e-12, axis=1)
     grad = np.abs(values[CORNERS] - c).max(axis=0)
-    return Prediction(c, same, 4.0 / 3.0 * np.abs(c - b2), grad)
+
+    def full(a: np.ndarray, fill: Any = 0.0) -> np.ndarray:
+        out = np.full((h * w, *a.shape[1:]), fill, dtype=a.dtype)
+        out[pixels] = a
+        return out.reshape(h, w, *a.shape[1:])
+
+    return Prediction(full(c), full(same & resolved, False),
+                      full(np.maximum(np.abs(e4), np.abs(e2)) + gap), full(grad))
 
 
 def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.ndarray:
@@ -654,7 +745,7 @@ def render_oracle(s: Subject) -> Outcome:
     parts, notes, results = [], [], []
     for name, sc in named.items():
         img = imgs[name]
-        pr = predict(sc)
+        pr = predict(sc, chosen_pixels(sc, SEED))
         err = np.where(pr.judged[..., None], np.abs(img - pr.centre), 0.0)
         err = np.where(np.isfinite(err), err, np.inf)
         bound = pixel_tolerance(s, pr.centre) + pr.footprint + roundoff_allowance(
@@ -664,7 +755,7 @@ def render_oracle(s: Subject) -> Outcome:
                            {"value": img, "predicted": pr.centre})
         parts.append(part)
         results.append(scene_result(name, part))
-        notes.append(f"{name}: {int(pr.judged.sum())}/{pr.judged.size} px judged")
+        notes.append(f"{name}: {int(pr.judged.sum())} of {pr.judged.size} px judged")
     out = combine(*parts, notes=notes)
     out.scenes = results
     return out
