@@ -510,10 +510,12 @@ VARIANTS = (("chapter", "window"), ("povray", "tube"), ("chapter", "tube"),
 
 def random_scene(seed: int, filter_convention: str | None = None, variant: int = 0
                  ) -> dict[str, Any]:
-    """One scene drawn from ``seed``: a floor, three spheres (matte, mirror, glass with a
-    nested sphere inside), a glass box with a nested box inside, a filtering pane, one or two ambient lights, a
-    directional, a point, a spot and a grid light (:data:`VARIANTS`), and the image, camera and shading fields drawn or left out.
-    ``filter_convention`` fixes ``[shading] filter`` (else it is drawn)."""
+    """One small scene drawn from ``seed``: a floor and some of five object groups (matte
+    sphere; mirror sphere; glass sphere with a nested sphere; glass box with a nested box;
+    a filtering pane), always a transparent one; one or two ambient lights and two of a
+    directional, a point, a spot and a grid light (:data:`VARIANTS` rotates the spot's
+    profile and the grid light's kind); the image, camera and shading fields drawn or left
+    out. ``filter_convention`` fixes ``[shading] filter`` (else it is drawn)."""
     rng = np.random.default_rng(seed)
     az, el, dist = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 0.95), rng.uniform(4.5, 6.0)
     cam: dict[str, Any] = {
