@@ -753,7 +753,7 @@ class OneBounceTooFew(_WrappedRender):
                            # nine nested slabs: 18 refractions are all it has
                            "render_nested_nine",
                            # one pixel's tree: its level 15 lost
-                           "render_pixel_tree"})
+                           "render_pixel_tree", "render_oracle"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_max_depth_change
@@ -777,7 +777,7 @@ class MirroredCamera(_WrappedRender):
                            "render_grid_tangent",  # its lights sit at x = 3 and x = −2
                            "render_light_defaults",  # its shadow lines are off-centre
                            "render_grid_remainder",  # its filter covers x > 1.14 only
-                           "render_background_row"})  # its floor edge is x = 0.3
+                           "render_background_row", "render_oracle"})  # its floor edge is x = 0.3
 
     def wrap(self, inner, scene_path, width, height):
         return np.asarray(inner(scene_path, width, height))[:, ::-1]
@@ -790,7 +790,8 @@ class InverseLinearFalloff(_WrappedRender):
     caught_by = frozenset({"render_inverse_square_cosine", "render_attenuation_fit",
                            "render_area_light",  # its sphere light is attenuated [0.5, 0, 0.5]
                            "render_attenuation_mixed",
-                           "render_cylinder_caps"})  # the falloff floor made of caps
+                           "render_cylinder_caps",  # the falloff floor made of caps
+                           "render_oracle"})
 
     def wrap(self, inner, scene_path, width, height):
         from .scenes import with_inverse_linear
@@ -803,7 +804,7 @@ class LinearDroppedWithQuadratic(_WrappedRender):
     (each term alone is right: only their sum is wrong)."""
 
     name = "control: linear attenuation dropped beside quadratic"
-    caught_by = frozenset({"render_attenuation_mixed"})
+    caught_by = frozenset({"render_attenuation_mixed", "render_oracle"})
 
     def wrap(self, inner, scene_path, width, height):
         def edit(sc):

@@ -102,7 +102,7 @@ class Perturbed(ReferenceAdapter):
 class EtaScaled(Perturbed):
     """Refracts with the relative index multiplied by ``factor`` (an index error)."""
 
-    caught_by = frozenset({"render_refraction_index", "render_tir_edge"})
+    caught_by = frozenset({"render_refraction_index", "render_tir_edge", "render_oracle"})
 
     def __init__(self, factor: float = 1.001) -> None:
         super().__init__()
@@ -121,7 +121,8 @@ class ReflectionTilted(Perturbed):
     (``d − 2(d·n)n`` then rotated; the issue's over-rotated ``d − 2.04(d·n)n`` is of this
     kind, about 1.1° at 45°)."""
 
-    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth"})
+    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth",
+                           "render_oracle"})
 
     def __init__(self, degrees: float = 0.5) -> None:
         super().__init__()
@@ -155,7 +156,7 @@ class DepthOffset(Perturbed):
 
     #: render_generations: the ray at the limit beside rays below it gets children
     caught_by = frozenset({"render_recursion_depth", "render_generations",
-                           "render_branching_tree", "render_pixel_tree"})
+                           "render_branching_tree", "render_pixel_tree", "render_oracle"})
 
     def wrap(self, render, scene_path, width, height):
         from ..scenes import with_max_depth_change
@@ -199,7 +200,7 @@ class SampleOffset(Perturbed):
                                "render_grid_light", "render_attenuation_mixed",
                                "render_cylinder_caps", "render_half_vector",
                                "render_grid_tangent", "render_light_defaults",
-                               "render_grid_remainder", "render_background_row"}
+                               "render_grid_remainder", "render_background_row", "render_oracle"}
 
     def __init__(self, dx: float = 0.5, dy: float = 0.5) -> None:
         super().__init__()
@@ -281,7 +282,7 @@ class PlasticityShifted(_SceneEdit):
     """Highlights computed with plasticity ``p + delta`` (clamped to [0, 1]); delta = 1
     makes every highlight white (the plasticity rule ignored)."""
 
-    caught_by = frozenset({"render_highlight_colour"})
+    caught_by = frozenset({"render_highlight_colour", "render_oracle"})
 
     def __init__(self, delta: float = 1.0) -> None:
         super().__init__()
@@ -352,7 +353,7 @@ def _integrator_subclass(patch: Callable[[type], type]) -> contextlib.AbstractCo
 class PhongHighlight(Perturbed):
     """Phong's ``(R·V)^n`` with ``R = 2(N·L̂)N − L̂`` where Blinn's ``(N·H)^n`` is meant."""
 
-    caught_by = frozenset({"render_highlight_lobe"})
+    caught_by = frozenset({"render_highlight_lobe", "render_oracle"})
     name = "perturbed: Phong (R·V)^n highlight"
 
     def perturbation(self):
@@ -371,7 +372,7 @@ class PhongHighlight(Perturbed):
 class ExponentScaled(Perturbed):
     """The Blinn exponent multiplied by ``factor``; ``ignored=True``: the exponent is 1."""
 
-    caught_by = frozenset({"render_highlight_lobe"})
+    caught_by = frozenset({"render_highlight_lobe", "render_oracle"})
 
     def __init__(self, factor: float = 4.0, ignored: bool = False) -> None:
         super().__init__()
@@ -396,7 +397,7 @@ class MirrorWeightPower(Perturbed):
 
     #: render_generations: its one-pixel mirror has kr = 0.6
     caught_by = frozenset({"render_mirror_weight", "render_generations",
-                           "render_branching_tree", "render_pixel_tree"})
+                           "render_branching_tree", "render_pixel_tree", "render_oracle"})
 
     def __init__(self, power: float = 2.0) -> None:
         super().__init__()
@@ -423,7 +424,7 @@ class TransmissionFilterWrong(Perturbed):
     with ``colour=False``, ``kt`` alone (the filter colour not applied). Shadow rays keep
     the right filter."""
 
-    caught_by = frozenset({"render_transmission_filter"})
+    caught_by = frozenset({"render_transmission_filter", "render_oracle"})
 
     def __init__(self, power: float = 2.0, colour: bool = True) -> None:
         super().__init__()
@@ -459,7 +460,8 @@ class AmbientPerLight(Perturbed):
     """The ambient term added ``1 + extra·(L − 1)`` times with L lights (``extra`` = 1:
     once per light, the defect; small ``extra``: a slight excess per extra light)."""
 
-    caught_by = frozenset({"render_ambient_lights", "render_light_defaults"})
+    caught_by = frozenset({"render_ambient_lights", "render_light_defaults",
+                           "render_oracle"})
 
     def __init__(self, extra: float = 1.0) -> None:
         super().__init__()
@@ -489,7 +491,7 @@ class SpecularIgnoresShadow(Perturbed):
     """The highlight not multiplied by the light's visibility (the diffuse term is);
     ``share`` < 1: the highlight's visibility ``(1 − share)·V + share``."""
 
-    caught_by = frozenset({"render_highlight_in_shadow"})
+    caught_by = frozenset({"render_highlight_in_shadow", "render_oracle"})
 
     def __init__(self, share: float = 1.0) -> None:
         super().__init__()
@@ -907,7 +909,8 @@ class SpotDefaultTightness(_SceneEdit):
     """A POV-Ray-profile spotlight that leaves ``tightness`` out is rendered with
     ``tightness`` = ``value`` instead of the documented default 0."""
 
-    caught_by = frozenset({"render_spot_cone", "render_light_defaults"})
+    caught_by = frozenset({"render_spot_cone", "render_light_defaults",
+                           "render_oracle"})
 
     def __init__(self, value: float = 1.0) -> None:
         super().__init__()
@@ -947,11 +950,15 @@ class LightDefaultColour(_SceneEdit):
     [``value``, 1, 1] instead of the documented default [1, 1, 1]."""
 
     caught_by = frozenset({"render_light_defaults"})
+    #: Light types whose colour render_oracle's random scenes leave out somewhere (measured).
+    ORACLE = frozenset({"ambient", "point", "spot"})
 
     def __init__(self, kind: str = "point", value: float = 2.0) -> None:
         super().__init__()
         self.kind, self.value = kind, value
         self.name = f"perturbed: {kind} light colour defaults to [{value:g}, 1, 1]"
+        if kind in self.ORACLE:
+            self.caught_by = self.caught_by | {"render_oracle"}
 
     def edit(self, sc: dict) -> dict:
         lights = [{**li, "color": [self.value, 1.0, 1.0]}
@@ -965,8 +972,10 @@ class LightDefaultUnshadowed(_SceneEdit):
     default is true)."""
 
     #: The other checks whose scenes leave ``shadows`` out, per light type.
-    ALSO = {"point": {"render_highlight_in_shadow"}, "spot": {"render_highlight_in_shadow"},
-            "directional": {"render_image_sizes", "render_shadow_filter_product"}}
+    ALSO = {"point": {"render_highlight_in_shadow"},
+            "spot": {"render_highlight_in_shadow", "render_oracle"},
+            "directional": {"render_image_sizes", "render_shadow_filter_product",
+                            "render_oracle"}}
 
     def __init__(self, kind: str = "point") -> None:
         super().__init__()
@@ -1036,7 +1045,7 @@ class TirCrossesMedia(Perturbed):
     not make): the integrator's ``refract`` reports no total reflection."""
 
     name = "perturbed: a totally reflected ray takes the crossed medium"
-    caught_by = frozenset({"render_tir_medium"})
+    caught_by = frozenset({"render_tir_medium", "render_oracle"})
 
     def perturbation(self):
         from reference_tracer import integrator
@@ -1204,7 +1213,8 @@ class BackgroundOnHits(Perturbed):
     generations where no ray escapes (the held-out mutant 72 only adds it where some ray
     does), so the two scenes whose hit rays all see a background fail too."""
 
-    caught_by = frozenset({"render_background_row", "render_generations", "render_tir_prism"})
+    caught_by = frozenset({"render_background_row", "render_generations", "render_tir_prism",
+                           "render_oracle"})
 
     def __init__(self, fraction: float = 1.0) -> None:
         super().__init__()
@@ -1275,3 +1285,31 @@ def heldout_controls() -> list[Any]:
     """The controls of :mod:`optics_checks.checks.render_background_row` and
     :mod:`optics_checks.checks.render_lone_leaving`."""
     return [BackgroundOnHits(), NearLightUnnormalised(), LoneLeavingUntouched()]
+
+
+class BelowTakenAbove(Perturbed):
+    """A hit with a POV-Ray grid light wholly below its tangent plane (``shadows._light_side``
+    −1) is classed as having it wholly above (+1), so its shadow rays start on the outer
+    side of the surface. A ray inside a glass box meeting its bottom face, lit from above
+    by a tube grid light, then has shadow rays that cross the box's bottom face again:
+    filtered by S² instead of S under ``filter = "surface"`` (render_oracle's scene 1;
+    docs/render-checks.md, "Rule coverage": held-out mutant 318)."""
+
+    name = "perturbed: a grid light wholly below a hit taken as above it"
+    caught_by = frozenset({"render_oracle"})
+
+    def perturbation(self):
+        from reference_tracer import shadows
+
+        original = shadows._light_side
+
+        def above(hits, centre, radius):
+            side = original(hits, centre, radius)
+            return np.where(side == -1, 1, side).astype(side.dtype)
+
+        return patch.object(shadows, "_light_side", above)
+
+
+def oracle_controls() -> list[Any]:
+    """The control of :mod:`optics_checks.checks.render_oracle`."""
+    return [BelowTakenAbove()]
