@@ -44,13 +44,13 @@ from .. import scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine
-from ._imaging import View, convention, pixel_tolerance, render_all
+from ._imaging import REL_TOL, View, convention, pixel_tolerance, render_all
 from .render_highlight import require_chapter_shading
 from .render_image_output import scene_result
 from .render_weights import per_channel
 
 #: Scenes per run, their size and the seed of the first (fixed: the check is deterministic).
-N_SCENES = 6
+N_SCENES = 8
 W, H = 40, 30
 SEED = 23
 #: Pixels the oracle traces per scene, and at most this many per object first met.
@@ -465,7 +465,7 @@ class Oracle:
 
 
 def _maybe(rng: np.random.Generator, table: dict[str, Any], key: str, value: Any,
-           p_leave: float = 0.25) -> None:
+           p_leave: float = 0.4) -> None:
     """Write ``key`` unless the draw leaves it out (its documented default applies)."""
     if rng.random() >= p_leave:
         table[key] = value
@@ -503,9 +503,10 @@ def _spheres(rng: np.random.Generator, count: int, box: tuple[np.ndarray, np.nda
     return out
 
 
-#: The spot profile and grid light of scene k (k mod 4): every pairing over four scenes.
-VARIANTS = (("chapter", "window"), ("povray", "tube"), ("chapter", "tube"),
-            ("povray", "window"))
+#: The two lights besides the ambient ones in scene k (k mod 8): each kind in 2–3 scenes.
+LIGHT_SETS = (("spot:chapter", "window"), ("directional", "point"), ("spot:povray", "tube"),
+              ("point", "window"), ("directional", "spot:povray"), ("spot:chapter", "tube"),
+              ("spot:povray", "window"), ("point", "tube"))
 
 
 def random_scene(seed: int, filter_convention: str | None = None, variant: int = 0
@@ -513,9 +514,9 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
     """One small scene drawn from ``seed``: a floor and some of five object groups (matte
     sphere; mirror sphere; glass sphere with a nested sphere; glass box with a nested box;
     a filtering pane), always a transparent one; one or two ambient lights and two of a
-    directional, a point, a spot and a grid light (:data:`VARIANTS` rotates the spot's
-    profile and the grid light's kind); the image, camera and shading fields drawn or left
-    out. ``filter_convention`` fixes ``[shading] filter`` (else it is drawn)."""
+    directional, a point, a spot and a grid light (:data:`LIGHT_SETS` by ``variant``);
+    the image, camera and shading fields drawn or left out. ``filter_convention`` fixes
+    ``[shading] filter`` (else it is drawn)."""
     rng = np.random.default_rng(seed)
     az, el, dist = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 0.95), rng.uniform(4.5, 6.0)
     cam: dict[str, Any] = {
@@ -603,7 +604,9 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
     lights.append(light("directional", direction=[round(float(x), 4) for x in travel]))
     lights.append(attenuation(light("point", position=above(3.5, 6.0))))
     target = np.array([*rng.uniform(-1.0, 1.0, 2), 0.0])
-    spot, area = VARIANTS[variant % len(VARIANTS)]
+    chosen = LIGHT_SETS[variant % len(LIGHT_SETS)]
+    spot = "povray" if "spot:povray" in chosen else "chapter"
+    area = "window" if "window" in chosen else "tube"
     pos = np.array(above(4.0, 6.0))
     t = light("spot", position=pos.tolist(), direction=[round(float(x), 4) for x in target - pos])
     if spot == "chapter":
@@ -614,30 +617,32 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
     else:
         t["profile"] = "povray"
         radius = float(rng.uniform(10.0, 35.0))
-        _maybe(rng, t, "radius", round(radius, 3))
-        _maybe(rng, t, "falloff", round(radius + float(rng.uniform(5.0, 25.0)), 3))
+        _maybe(rng, t, "radius", round(radius, 3), 0.25)
+        inner = t.get("radius", 30.0)  # falloff ≥ radius, docs/povray-semantics.md §4
+        _maybe(rng, t, "falloff", round(inner + float(rng.uniform(5.0, 25.0)), 3))
         _maybe(rng, t, "tightness", round(float(rng.uniform(0.0, 12.0)), 3))
     lights.append(attenuation(t))
     if area == "window":
         grid = [int(rng.integers(2, 4)), int(rng.integers(1, 3))]
-        lights.append(attenuation(light("window", center=above(4.0, 6.0), axis1=[0.3, 0.0, 0.0],
-                                        axis2=[0.0, 0.25, 0.05], strategy="grid", grid=grid)))
+        a1 = [round(float(rng.uniform(0.2, 0.5)), 4), 0.0, round(float(rng.uniform(-.05, .05)), 4)]
+        a2 = [0.0, round(float(rng.uniform(0.2, 0.4)), 4), round(float(rng.uniform(0.0, 0.1)), 4)]
+        lights.append(attenuation(light("window", center=above(4.0, 6.0), axis1=a1, axis2=a2,
+                                        strategy="grid", grid=grid)))
     else:
         a = np.array(above(4.0, 6.0))
         lights.append(attenuation(light("tube", start=a.tolist(),
                                         end=[round(float(x), 4) for x in a + [0.2, -0.25, 0.1]],
                                         strategy="grid", grid=[int(rng.integers(2, 5)), 1])))
     # A small scene: the floor and some of the object groups (always a transparent one),
-    # the ambient lights and two of the four others, so that most footprints are smooth
+    # the ambient lights and the two of :data:`LIGHT_SETS`, so most footprints are smooth
     groups = [("matte",), ("mirror",), ("glass", "core"), ("slab", "block"), ("tint",)]
     keep = {g for g in groups if rng.random() < 0.5}
     if not keep & {groups[2], groups[3]}:
         keep.add(groups[2 + int(rng.integers(0, 2))])
     kept = {"floor", *(m for g in keep for m in g)}
     objs = [o for o in objs if o["material"] in kept]
-    n_amb = sum(t["type"] == "ambient" for t in lights)
-    others = rng.permutation(len(lights) - n_amb)[:2] + n_amb
-    lights = lights[:n_amb] + [lights[i] for i in sorted(others)]
+    kinds = {c.split(":")[0] for c in chosen}
+    lights = [t for t in lights if t["type"] == "ambient" or t["type"] in kinds]
     return {"camera": cam, "image": img, "shading": {"filter": conv},
             "materials": {k: v for k, v in mats.items() if k in kept},
             "objects": objs, "lights": lights}
@@ -713,7 +718,11 @@ def predict(sc: dict[str, Any], pixels: np.ndarray | None = None) -> Prediction:
     e4 = 16.0 / 15.0 * (values[MID4].mean(axis=0) - c)
     e2 = 4.0 / 3.0 * (values[MID2].mean(axis=0) - c)
     gap = np.abs(e4 - e2)
-    resolved = np.all(gap <= RESOLVED * np.maximum(np.abs(e4), np.abs(e2)) + 1e-12, axis=1)
+    # (a disagreement below the float32 tolerance of the value cannot matter)
+    # (the scale is the pixel's largest channel: a channel where terms of opposite
+    # curvature cancel has a small |E| of no fixed ratio, and the allowance adds the gap)
+    scale = np.maximum(np.abs(e4), np.abs(e2)).max(axis=1, keepdims=True)
+    resolved = np.all(gap <= RESOLVED * scale + REL_TOL * np.maximum(np.abs(c), 1e-3), axis=1)
     grad = np.abs(values[CORNERS] - c).max(axis=0)
 
     def full(a: np.ndarray, fill: Any = 0.0) -> np.ndarray:
@@ -737,7 +746,7 @@ def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.n
 
 
 @check("render_oracle", "render", {"render"},
-       "four seeded random scenes (every scene field drawn or left to its default; lights of "
+       "eight seeded random scenes (every scene field drawn or left to its default; lights of "
        "every kind, nested glass, a filtering pane, mirrors) match an independent oracle of "
        "the chapter's model at every pixel whose footprint takes one ray tree")
 def render_oracle(s: Subject) -> Outcome:
