@@ -352,11 +352,17 @@ class Oracle:
                     vis = self.transmittance(p, l_hat, dist, sig)
                 else:
                     # grid lights: shaded from the centre × the grid's weighted visibility;
-                    # only judged where every grid point sees alike, so V is that value
+                    # judged only where every grid point sees alike, so V is that value (a
+                    # ray whose points disagree records its own index: its pixel's
+                    # sub-samples then differ, and the pixel is not judged)
+                    views = []
                     for q in light.points:
                         to = q - p
                         dq = np.linalg.norm(to, axis=1)
-                        vis = self.transmittance(p, to / dq[:, None], dq, sig)
+                        views.append(self.transmittance(p, to / dq[:, None], dq, sig))
+                    vis = views[0]
+                    alike = np.all([np.all(v == vis, axis=1) for v in views], axis=0)
+                    sig.append(np.where(alike, 0, np.arange(1, len(p) + 1)))
             weight = np.where(lit, f, 0.0)[:, None] * vis
             out = out + light.color * weight * (s_d * n_l[:, None] + s_s * spec[:, None])
         return out
@@ -552,7 +558,7 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
                       kr=round(float(rng.uniform(0.0, 0.4)), 4)),
         "slab": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
                      ior=round(float(rng.uniform(1.05, 1.9)), 4),
-                     kr=round(float(rng.uniform(0.0, 0.3)), 4)),
+                     kr=round(float(rng.uniform(0.0, 0.3)), 4) * (rng.random() < 0.5)),
         "block": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
                       ior=round(float(rng.uniform(1.0, 2.2)), 4)),
         "core": _mat(rng, kt=round(float(rng.uniform(0.3, 0.95)), 4),
