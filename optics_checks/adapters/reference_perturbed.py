@@ -121,8 +121,7 @@ class ReflectionTilted(Perturbed):
     (``d − 2(d·n)n`` then rotated; the issue's over-rotated ``d − 2.04(d·n)n`` is of this
     kind, about 1.1° at 45°)."""
 
-    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth",
-                           "render_oracle"})
+    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth"})
 
     def __init__(self, degrees: float = 0.5) -> None:
         super().__init__()
@@ -951,7 +950,7 @@ class LightDefaultColour(_SceneEdit):
 
     caught_by = frozenset({"render_light_defaults"})
     #: Light types whose colour render_oracle's random scenes leave out somewhere (measured).
-    ORACLE = frozenset({"ambient", "point", "spot"})
+    ORACLE = frozenset({"ambient", "spot"})
 
     def __init__(self, kind: str = "point", value: float = 2.0) -> None:
         super().__init__()
@@ -972,10 +971,9 @@ class LightDefaultUnshadowed(_SceneEdit):
     default is true)."""
 
     #: The other checks whose scenes leave ``shadows`` out, per light type.
-    ALSO = {"point": {"render_highlight_in_shadow"},
+    ALSO = {"point": {"render_highlight_in_shadow", "render_oracle"},
             "spot": {"render_highlight_in_shadow", "render_oracle"},
-            "directional": {"render_image_sizes", "render_shadow_filter_product",
-                            "render_oracle"}}
+            "directional": {"render_image_sizes", "render_shadow_filter_product"}}
 
     def __init__(self, kind: str = "point") -> None:
         super().__init__()
@@ -1045,7 +1043,7 @@ class TirCrossesMedia(Perturbed):
     not make): the integrator's ``refract`` reports no total reflection."""
 
     name = "perturbed: a totally reflected ray takes the crossed medium"
-    caught_by = frozenset({"render_tir_medium", "render_oracle"})
+    caught_by = frozenset({"render_tir_medium"})
 
     def perturbation(self):
         from reference_tracer import integrator
@@ -1162,7 +1160,7 @@ class ThreeRaysAsColours(Perturbed):
     of columns: a batch of exactly three rays is taken for three colour rows."""
 
     name = "perturbed: a batch of three rays taken for colour rows"
-    caught_by = frozenset({"render_image_sizes"})
+    caught_by = frozenset({"render_image_sizes", "render_oracle"})  # its render raises
 
     @contextlib.contextmanager
     def perturbation(self):

@@ -1,0 +1,212 @@
+"""The readings of the second held-out 40's (201st-240th) survivors, tested as the fourth
+and fifth rounds' are (test_mutation_render_equivalences_r4.py, whose helpers this reuses):
+the mutant written into a copy of ``reference_tracer`` renders the scenes that reach its
+line bit for bit (equivalent), or within a few roundings (accuracy-only), or the scene
+format's validation is the only thing that changes. The scenes include the eight random
+scenes of ``render_oracle`` (nested boxes and spheres, grid lights, spots, point lights
+with their defaults, ``min_weight`` 0 and the default). docs/render-checks.md, "Rule
+coverage", names each case."""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from benchmarks import mutation, mutation_render
+from optics_checks import scenes
+from optics_checks.checks import render_lone_leaving as ll
+from optics_checks.checks import render_media_overlap as mo
+from optics_checks.checks import render_oracle as ro
+
+_spec = importlib.util.spec_from_file_location(
+    "_equivalences_r4", Path(__file__).with_name("test_mutation_render_equivalences_r4.py"))
+r4 = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(r4)
+PACKAGE = mutation_render.PACKAGE
+written = r4.written  # the module fixture: a tracer copy, the r4 scenes, their digests
+
+ORACLE = tuple(ro.scenes_for())
+BATCHES = ("tree", "tangent", *ORACLE)
+
+#: Mutant key -> the scenes that reach its line; each renders bit for bit (equivalent).
+RENDERED = {
+    # ray_cap arithmetic (25, 29, 46): batch sizes only
+    "integrator.py:107:15-107:51:boolop:And->Or#0": BATCHES,
+    "integrator.py:108:17-108:24:binop:Mult->Div#0": BATCHES,
+    "integrator.py:113:35-113:56:binop:Mult->Div#0": BATCHES,
+    # transmit: kt >= 0 (136): rays of kt = 0 get weight w·0·P = 0 and add +0
+    "integrator.py:286:44-286:52:compare:Gt->GtE#0": ("tree", *ORACLE),
+    # _target: reshape(-1) -> reshape(-2), the same flattening (267, as 269)
+    "shadows.py:134:42-134:43:constant:1->2#0": ("grid", "remainder", "penumbra", *ORACLE),
+    # _light_side: margin × → ÷ (310): a far wider margin, every hit straddles, the
+    # per-ray side rule (as 305)
+    "shadows.py:210:67-210:77:binop:Mult->Div#0": ("tangent", "grid", *ORACLE),
+    # top reads row 0 at depth 0 (332), remove looks at row `depth` (349): rows at and
+    # beyond the depth always hold −1 (grow pads with −1, remove shifts up and writes −1,
+    # a push writes the row at the depth), and −1 is air
+    "media.py:41:20-41:29:compare:Gt->GtE#0": ("deep", "nine", *ORACLE),
+    "media.py:56:36-56:55:compare:Lt->LtE#0": ("deep", "nine", *ORACLE),
+    # shadow_rays_per_point 2 for one-point lights (652): one spawned lit origin per hit
+    # instead of one per ray (the same point), other tiles and BVH threshold
+    "lights/base.py:135:15-135:16:constant:1->2#0": ("defaults", *ORACLE),
+    # constructor defaults every from_table call overrides (672 point attenuation,
+    # 733 spot shadows)
+    "lights/point.py:25:70-25:73:constant:0.0->1.0#0": ("defaults", *ORACLE),
+    "lights/spot.py:59:61-59:65:constant:True->False#0": ("defaults", *ORACLE),
+}
+
+#: Mutant key -> scenes it changes only by roundings (accuracy-only), with the bound.
+ROUNDED = {
+    # ray_cap + → − (50): a cap of 1024 rays, other batches, other summation orders
+    "integrator.py:114:14-114:54:binop:Add->Sub#0": ("tree", *ORACLE),
+    # the touching probe 5 offsets past the face instead of 4 (397)
+    "media.py:143:44-143:47:constant:4.0->5.0#0": ("touching", "lone_lit", "lone_tir"),
+    # a tube's default grid [16, 2] (573): axis2 is 0, so both rows are the same 16
+    # points, each row weighted ½ (POV-Ray's weights for n = 2): the same V, summed in
+    # another order
+    "lights/area.py:194:66-194:67:constant:1->2#0": ("tube_default_grid",),
+}
+#: Largest |mutant − original| relative to the image's largest value (a few roundings).
+ROUNDED_REL = 64 * 2.0**-52
+
+
+def _more() -> dict[str, dict]:
+    """The oracle's scenes; the touching scenes; a half-shadowed tube with no ``grid``."""
+    out = dict(ro.scenes_for())
+    out["touching"] = mo.scene("touching")
+    out["lone_lit"], out["lone_tir"] = ll.scene(0.6), ll.scene(0.8)
+    tube = copy.deepcopy(out["oracle_2"])
+    for light in tube["lights"]:
+        light.pop("grid", None)
+    assert any(li["type"] == "tube" for li in tube["lights"])
+    out["tube_default_grid"] = tube
+    return out
+
+
+_RENDER_NPY = """
+import sys
+import numpy as np
+from reference_tracer import load_scene, render
+out = sys.argv[1]
+for i, p in enumerate(sys.argv[2:]):
+    np.save(f"{out}/{i}.npy", render(load_scene(p))[0])
+"""
+
+
+def _images(root: Path, paths: list[Path], out: Path) -> list[np.ndarray]:
+    out.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
+    subprocess.run([sys.executable, "-c", _RENDER_NPY, str(out), *map(str, paths)], env=env,
+                   cwd=root, capture_output=True, text=True, check=True, timeout=600)
+    return [np.load(out / f"{i}.npy") for i in range(len(paths))]
+
+
+@pytest.fixture(scope="module")
+def scenes_r6(written, tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
+    root, paths, digests = written
+    tmp = tmp_path_factory.mktemp("equiv_r6")
+    more = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in _more().items()}
+    names = sorted(more)
+    got = dict(zip(names, r4._digests(root, [more[n] for n in names]), strict=True))
+    return root, {**paths, **more}, {**digests, **got}
+
+
+def _mutated(root: Path, key: str):
+    m = r4._by_key()[key]
+    target = root / PACKAGE.name / m.file
+    return m, target, target.read_text(encoding="utf-8")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", sorted(RENDERED))
+def test_mutant_renders_its_scenes_bit_identically(key, scenes_r6):
+    root, paths, original = scenes_r6
+    m, target, source = _mutated(root, key)
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        names = RENDERED[key]
+        got = r4._digests(root, [paths[n] for n in names])
+    finally:
+        target.write_text(source, encoding="utf-8")
+    assert got == [original[n] for n in names], (m.id, key)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", sorted(ROUNDED))
+def test_mutant_changes_its_scenes_by_roundings_only(key, scenes_r6, tmp_path):
+    root, paths, _ = scenes_r6
+    names = ROUNDED[key]
+    before = _images(root, [paths[n] for n in names], tmp_path / "before")
+    m, target, source = _mutated(root, key)
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        after = _images(root, [paths[n] for n in names], tmp_path / "after")
+    finally:
+        target.write_text(source, encoding="utf-8")
+    for name, a, b in zip(names, before, after, strict=True):
+        assert np.max(np.abs(a - b)) <= ROUNDED_REL * max(float(np.max(np.abs(a))), 1.0), \
+            (m.id, name)
+
+
+_LOAD = """
+import sys
+from reference_tracer import load_scene
+from reference_tracer.fields import SceneError
+try:
+    load_scene(sys.argv[1])
+    print("loaded")
+except SceneError as e:
+    print("rejected", str(e).split()[0])
+"""
+
+
+def _load(root: Path | None, path: Path) -> str:
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    if root is not None:
+        env["PYTHONPATH"] = str(root)
+    r = subprocess.run([sys.executable, "-c", _LOAD, str(path)], env=env,
+                       cwd=root or Path.cwd(), capture_output=True, text=True, check=True,
+                       timeout=120)
+    return r.stdout.strip()
+
+
+#: Validation mutants: key -> (a light table edit, original's answer, mutant's answer).
+VALIDATION = {
+    # 578: window axis1 may be zero: still rejected, by the parallel-axes rule
+    "lights/area.py:211:39-211:43:constant:True->False#0":
+        ({"type": "window", "center": [0, 0, 3], "axis1": [0, 0, 0], "axis2": [0, 1, 0],
+          "strategy": "grid", "grid": [2, 2]},
+         "rejected lights[0].axis1", "rejected lights[0].axis2"),
+    # 746: a POV-Ray spot's falloff below 1° rejected (a legal value)
+    "lights/spot.py:79:58-79:61:constant:0.0->1.0#0":
+        ({"type": "spot", "position": [0, 0, 3], "direction": [0, 0, -1], "profile": "povray",
+          "radius": 0.5, "falloff": 0.8}, "loaded", "rejected lights[0].falloff"),
+    # 608: one out-of-range attenuation coefficient accepted (all three must be)
+    "lights/attenuation.py:18:7-18:13:call:any->all#0":
+        ({"type": "point", "position": [0, 0, 3], "attenuation": [1.0, 0.0, 1e-300]},
+         "rejected lights[0].attenuation", "loaded"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", sorted(VALIDATION))
+def test_validation_mutant_changes_only_which_scenes_load(key, tmp_path):
+    light, want_original, want_mutant = VALIDATION[key]
+    sc = copy.deepcopy(ro.scenes_for()["oracle_1"])
+    sc["lights"] = [light]
+    path = scenes.write_scene(tmp_path / "v.toml", sc)
+    root = tmp_path / "tree"
+    shutil.copytree(PACKAGE, root / PACKAGE.name, ignore=shutil.ignore_patterns("__pycache__"))
+    m = r4._by_key()[key]
+    (root / PACKAGE.name / m.file).write_text(mutation.mutated_source(m, PACKAGE),
+                                              encoding="utf-8")
+    assert _load(None, path).startswith(want_original), key
+    assert _load(root, path).startswith(want_mutant), key
