@@ -112,6 +112,15 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                                    _field("lights.point", "color")),
     "background_row_grid_colour": ("render_background_row", "1 × 4 grid colour × (1 − δ)",
                                    _field("lights.window", "color")),
+    # the random-scene oracle (sixth round): fields of every scene it draws
+    "oracle_kd": ("render_oracle", "kd × (1 − δ)", _field("materials", "kd")),
+    "oracle_kt": ("render_oracle", "kt × (1 − δ)", _field("materials", "kt")),
+    "oracle_ior": ("render_oracle", "ior × (1 + δ)", _field("materials", "ior")),
+    "oracle_n": ("render_oracle", "shininess n × (1 − δ)", _field("materials", "n")),
+    "oracle_spot_angle": ("render_oracle", "chapter spot angle × (1 − δ)",
+                          _field("lights.spot", "angle")),
+    "oracle_window_colour": ("render_oracle", "window grid colour × (1 − δ)",
+                             _field("lights.window", "color")),
 }
 
 
