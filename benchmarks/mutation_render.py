@@ -228,6 +228,90 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "cut-off exactly; measured: no image of the group differs"),
     "lights/area.py:156:7-156:33:compare:Gt->GtE#0": (
         "validation", "a grid of exactly MAX_LIGHT_POINTS rejected (a legal maximum; tested)"),
+    # the second held-out 40 (201st-240th), tested in test_mutation_render_equivalences_r6.py
+    "integrator.py:107:15-107:51:boolop:And->Or#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:108:17-108:24:binop:Mult->Div#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:113:35-113:56:binop:Mult->Div#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:286:44-286:52:compare:Gt->GtE#0": (
+        "equivalent", "transmit kt >= 0: rays of kt = 0 get weight 0 and add +0 (tested)"),
+    "shadows.py:134:42-134:43:constant:1->2#0": (
+        "equivalent", "reshape(-2): the same flattening (tested)"),
+    "shadows.py:210:67-210:77:binop:Mult->Div#0": (
+        "equivalent", "a far wider _light_side margin: every hit straddles, the per-ray side "
+        "rule (tested)"),
+    "media.py:41:20-41:29:compare:Gt->GtE#0": (
+        "equivalent", "top reads row 0 at depth 0: rows at and beyond the depth hold -1, air "
+        "(tested)"),
+    "media.py:56:36-56:55:compare:Lt->LtE#0": (
+        "equivalent", "remove looks at row `depth`, which holds -1 (tested)"),
+    "lights/base.py:135:15-135:16:constant:1->2#0": (
+        "equivalent", "two shadow rays per point for one-point lights: one lit origin per hit, "
+        "the same point; other tiles (tested)"),
+    "lights/point.py:25:70-25:73:constant:0.0->1.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:61-59:65:constant:True->False#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "integrator.py:114:14-114:54:binop:Add->Sub#0": (
+        "accuracy", "ray_cap 1024: other batches and summation orders (tested: roundings)"),
+    "media.py:143:44-143:47:constant:4.0->5.0#0": (
+        "accuracy", "the touching probe 5 offsets past the face, not 4 (tested: roundings)"),
+    "lights/area.py:194:66-194:67:constant:1->2#0": (
+        "accuracy", "a tube's default grid [16, 2]: axis2 is 0, both rows the same points "
+        "weighted ½ (tested: roundings)"),
+    "lights/area.py:211:39-211:43:constant:True->False#0": (
+        "validation", "a zero window axis1 passes its own test and is rejected as parallel to "
+        "axis2: the same scenes load, another message (tested)"),
+    "lights/spot.py:79:58-79:61:constant:0.0->1.0#0": (
+        "validation", "a POV-Ray spot falloff below 1 degree rejected (tested)"),
+    "lights/attenuation.py:18:7-18:13:call:any->all#0": (
+        "validation", "one out-of-range attenuation coefficient accepted (tested)"),
+    # the held-out 80 (241st-320th), run once on the sixth round's suite; read after the
+    # run, tested in test_mutation_render_equivalences_r6.py
+    "integrator.py:108:17-108:18:constant:1->2#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:112:12-112:13:constant:1->2#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:111:33-111:69:unary:Not->drop#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:86:15-86:46:compare:Lt->LtE#0": (
+        "equivalent", "split: the first half one ray longer (tested)"),
+    "integrator.py:187:11-187:29:compare:Lt->LtE#0": (
+        "equivalent", "the background pass also when every ray hits: it adds nothing (tested)"),
+    "shadows.py:139:12-139:45:augassign:Add->Sub#0": (
+        "equivalent", "a RenderStats counter only (tested)"),
+    "integrator.py:319:8-319:39:augassign:Add->Sub#0": (
+        "equivalent", "a RenderStats counter only (tested)"),
+    "shadows.py:54:44-54:45:constant:1->2#0": (
+        "equivalent", "culling side 2 for 1: every use is a sign test (tested)"),
+    "shadows.py:52:71-52:74:constant:0.0->1.0#0": (
+        "equivalent", "culling only for lights wider than 1: culling skips only rays that "
+        "meet nothing (tested)"),
+    "lights/base.py:81:48-81:59:compare:Eq->NotEq#0": (
+        "equivalent", "one_ray_each's length test: the general path, the same bits (tested)"),
+    "media.py:47:31-47:45:compare:Lt->LtE#0": (
+        "equivalent", "on_stack reads row `depth`, which holds -1 (tested)"),
+    "media.py:118:60-118:61:constant:0->1#0": (
+        "equivalent", "grow's floor of one row: stacks have 8 (tested)"),
+    "lights/spot.py:58:76-58:79:constant:0.0->1.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:57:79-57:83:constant:60.0->61.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "integrator.py:65:38-65:55:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:39:21-39:38:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "integrator.py:218:41-218:58:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "image.py:96:26-96:36:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:37:20-37:50:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "lights/spot.py:78:65-78:69:constant:90.0->91.0#0": (
+        "validation", "a POV-Ray spot radius up to 91 degrees passes its own test, but "
+        "falloff >= radius > 90 is rejected: the same scenes load, another message (tested)"),
 }
 
 
