@@ -25,11 +25,12 @@ unit roundoff u moves each ray by some roundings of the scene's size, a shift of
 the value's largest change from centre to a footprint corner. Pass: every judged pixel
 within :func:`._imaging.pixel_tolerance` plus both allowances.
 
-Applies to chapter-model renderers. Skips where the adapter declares
-``render_limits["chapter_shading"]`` (Mitsuba) and, through the exporter, for POV-Ray: the
-scenes use the chapter's spot profile and C_const + C_lin·d + C_quad·d² attenuation,
-which have no exact POV-Ray form (docs/povray-semantics.md §8), and POV-Ray's glass adds
-TIR light unfiltered (§6).
+Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
+controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
+(Mitsuba), and for POV-Ray through its exporter (docs/povray-semantics.md §8, the exact
+subset): every scene draws fields with no exact POV-Ray form (the chapter's spot profile,
+C_lin beside C_quad, plasticity < 1, glass with kr + kt ≠ 1, whose TIR weight POV-Ray
+does not share, or a ``min_weight``).
 """
 
 from __future__ import annotations
@@ -334,7 +335,7 @@ class Oracle:
         color, ka, kd, ks, shin, plast = (mat[:, :3], mat[:, 3:4], mat[:, 4:5], mat[:, 5:6],
                                           mat[:, 6], mat[:, 7:8])
         s_d = kd * color
-        s_s = ks * (plast + (1 - plast) * color)  # ks·[p + (1 − p)·P], §3
+        s_s = ks * (plast + (1 - plast) * color)  # docs/chapter-formulas.md §3
         out = ka * color * self.ambient
         for light in self.lights:
             l_hat, dist, f = self._factor(light, p, sig)
@@ -342,7 +343,7 @@ class Oracle:
             lit = (n_l > MIN_COS_LIGHT) & (f > 0)
             sig.append(lit.astype(int))
             h = e + l_hat
-            h = h / np.linalg.norm(h, axis=1, keepdims=True)  # Blinn's half vector, §3
+            h = h / np.linalg.norm(h, axis=1, keepdims=True)  # docs/chapter-formulas.md §3
             n_h = _dot(nf, h)
             sig.append((n_h > 0).astype(int))
             spec = np.where(n_h > 0, np.maximum(n_h, 0.0) ** shin, 0.0)
@@ -443,7 +444,7 @@ class Oracle:
         matched = eta == 1.0
         transmits = recurse & (kt > 0)
         tir = transmits & ~matched & (k < 0.0)
-        # T = n v + [n (E·N) − √(1 − n²(1 − (E·N)²))] N, §11
+        # T = n v + [n (E·N) − √(1 − n²(1 − (E·N)²))] N, docs/chapter-formulas.md §11
         t_dir = eta[:, None] * d + (eta * cos1 - np.sqrt(np.maximum(k, 0.0)))[:, None] * nf
         t_dir = np.where(matched[:, None], d, t_dir)
         filt = np.array([ob.filter for ob in self.objects])[idx]
@@ -456,7 +457,7 @@ class Oracle:
         keep_r = (wr.max(axis=1) > 0) & (wr.max(axis=1) >= self.min_weight)
         hit_sig += [tir.astype(int), keep_t.astype(int), keep_r.astype(int)]
         self._record(sig, ids, hit_sig)
-        # R = v − 2(v·N)N, §11
+        # R = v − 2(v·N)N, docs/chapter-formulas.md §11
         r_dir = d - 2.0 * _dot(d, nf)[:, None] * nf
         r = np.flatnonzero(keep_r)
         self._shade(ids[r], p[r], r_dir[r], wr[r], level[r] + 1, inside[r], sig, out)
