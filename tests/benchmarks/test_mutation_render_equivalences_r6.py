@@ -63,6 +63,49 @@ RENDERED = {
     "lights/spot.py:59:61-59:65:constant:True->False#0": ("defaults", *ORACLE),
 }
 
+# --- the fresh held-out 80 (241st-320th), run once on the sixth round's final suite -----
+
+ORIGINAL_SCENES = ("tree", "tangent", "deep", "nine", "grid", "remainder", "penumbra",
+                   "sphere20", "defaults", *ORACLE)
+
+#: Survivors of the held-out 80 that render every scene of the check suite's families bit
+#: for bit (read after the run; docs/render-checks.md, "Rule coverage", sixth round).
+HELDOUT_RENDERED = {
+    # ray_cap: batch sizes only (30, 42, 38)
+    "integrator.py:108:17-108:18:constant:1->2#0": ORIGINAL_SCENES,
+    "integrator.py:112:12-112:13:constant:1->2#0": ORIGINAL_SCENES,
+    "integrator.py:111:33-111:69:unary:Not->drop#0": ORIGINAL_SCENES,
+    # split: the first half one ray longer (15)
+    "integrator.py:86:15-86:46:compare:Lt->LtE#0": ORIGINAL_SCENES,
+    # the background pass also runs when every ray hits: it adds nothing (70)
+    "integrator.py:187:11-187:29:compare:Lt->LtE#0": ORIGINAL_SCENES,
+    # counters of RenderStats only (271 shadow rays, 163 refracted rays)
+    "shadows.py:139:12-139:45:augassign:Add->Sub#0": ORIGINAL_SCENES,
+    "integrator.py:319:8-319:39:augassign:Add->Sub#0": ORIGINAL_SCENES,
+    # culling: side 2 for 1 (every use is a sign test) (217); culling only beyond radius 1
+    # (213): culling skips only rays that meet nothing
+    "shadows.py:54:44-54:45:constant:1->2#0": ORIGINAL_SCENES,
+    "shadows.py:52:71-52:74:constant:0.0->1.0#0": ORIGINAL_SCENES,
+    # the one-ray-per-sample fast path's test (639)
+    "lights/base.py:81:48-81:59:compare:Eq->NotEq#0": ORIGINAL_SCENES,
+    # on_stack reads row `depth` (344, as 349); grow's floor of 1 row for 0 (382)
+    "media.py:47:31-47:45:compare:Lt->LtE#0": ORIGINAL_SCENES,
+    "media.py:118:60-118:61:constant:0->1#0": ORIGINAL_SCENES,
+    # constructor defaults every from_table call overrides (729 c_min, 724 angle)
+    "lights/spot.py:58:76-58:79:constant:0.0->1.0#0": ORIGINAL_SCENES,
+    "lights/spot.py:57:79-57:83:constant:60.0->61.0#0": ORIGINAL_SCENES,
+    # AreaLight.grid keeps the weights too (488): only the POV-Ray exporter reads it
+    "lights/area.py:43:52-43:53:constant:4->5#0": ORIGINAL_SCENES,
+}
+
+#: Annotation mutants of the held-out 80 (13, 203, 106, 478, 199).
+HELDOUT_ANNOTATIONS = ("integrator.py:65:38-65:55:binop:BitOr->BitAnd#0",
+                       "shadows.py:39:21-39:38:binop:BitOr->BitAnd#0",
+                       "integrator.py:218:41-218:58:binop:BitOr->BitAnd#0",
+                       "image.py:96:26-96:36:binop:BitOr->BitAnd#0",
+                       "shadows.py:37:20-37:50:binop:BitOr->BitAnd#0")
+
+
 #: Mutant key -> scenes it changes only by roundings (accuracy-only), with the bound.
 ROUNDED = {
     # ray_cap + → − (50): a cap of 1024 rays, other batches, other summation orders
@@ -126,13 +169,13 @@ def _mutated(root: Path, key: str):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("key", sorted(RENDERED))
+@pytest.mark.parametrize("key", sorted({**RENDERED, **HELDOUT_RENDERED}))
 def test_mutant_renders_its_scenes_bit_identically(key, scenes_r6):
     root, paths, original = scenes_r6
     m, target, source = _mutated(root, key)
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
-        names = RENDERED[key]
+        names = {**RENDERED, **HELDOUT_RENDERED}[key]
         got = r4._digests(root, [paths[n] for n in names])
     finally:
         target.write_text(source, encoding="utf-8")
@@ -217,63 +260,6 @@ def test_validation_mutant_changes_only_which_scenes_load(key, tmp_path):
                                               encoding="utf-8")
     assert _load(None, path).startswith(want_original), key
     assert _load(root, path).startswith(want_mutant), key
-
-
-# --- the fresh held-out 80 (241st-320th), run once on the sixth round's final suite -----
-
-ORIGINAL_SCENES = ("tree", "tangent", "deep", "nine", "grid", "remainder", "penumbra",
-                   "sphere20", "defaults", *ORACLE)
-
-#: Survivors of the held-out 80 that render every scene of the check suite's families bit
-#: for bit (read after the run; docs/render-checks.md, "Rule coverage", sixth round).
-HELDOUT_RENDERED = {
-    # ray_cap: batch sizes only (30, 42, 38)
-    "integrator.py:108:17-108:18:constant:1->2#0": ORIGINAL_SCENES,
-    "integrator.py:112:12-112:13:constant:1->2#0": ORIGINAL_SCENES,
-    "integrator.py:111:33-111:69:unary:Not->drop#0": ORIGINAL_SCENES,
-    # split: the first half one ray longer (15)
-    "integrator.py:86:15-86:46:compare:Lt->LtE#0": ORIGINAL_SCENES,
-    # the background pass also runs when every ray hits: it adds nothing (70)
-    "integrator.py:187:11-187:29:compare:Lt->LtE#0": ORIGINAL_SCENES,
-    # counters of RenderStats only (271 shadow rays, 163 refracted rays)
-    "shadows.py:139:12-139:45:augassign:Add->Sub#0": ORIGINAL_SCENES,
-    "integrator.py:319:8-319:39:augassign:Add->Sub#0": ORIGINAL_SCENES,
-    # culling: side 2 for 1 (every use is a sign test) (217); culling only beyond radius 1
-    # (213): culling skips only rays that meet nothing
-    "shadows.py:54:44-54:45:constant:1->2#0": ORIGINAL_SCENES,
-    "shadows.py:52:71-52:74:constant:0.0->1.0#0": ORIGINAL_SCENES,
-    # the one-ray-per-sample fast path's test (639)
-    "lights/base.py:81:48-81:59:compare:Eq->NotEq#0": ORIGINAL_SCENES,
-    # on_stack reads row `depth` (344, as 349); grow's floor of 1 row for 0 (382)
-    "media.py:47:31-47:45:compare:Lt->LtE#0": ORIGINAL_SCENES,
-    "media.py:118:60-118:61:constant:0->1#0": ORIGINAL_SCENES,
-    # constructor defaults every from_table call overrides (729 c_min, 724 angle)
-    "lights/spot.py:58:76-58:79:constant:0.0->1.0#0": ORIGINAL_SCENES,
-    "lights/spot.py:57:79-57:83:constant:60.0->61.0#0": ORIGINAL_SCENES,
-    # AreaLight.grid keeps the weights too (488): only the POV-Ray exporter reads it
-    "lights/area.py:43:52-43:53:constant:4->5#0": ORIGINAL_SCENES,
-}
-
-#: Annotation mutants of the held-out 80 (13, 203, 106, 478, 199).
-HELDOUT_ANNOTATIONS = ("integrator.py:65:38-65:55:binop:BitOr->BitAnd#0",
-                       "shadows.py:39:21-39:38:binop:BitOr->BitAnd#0",
-                       "integrator.py:218:41-218:58:binop:BitOr->BitAnd#0",
-                       "image.py:96:26-96:36:binop:BitOr->BitAnd#0",
-                       "shadows.py:37:20-37:50:binop:BitOr->BitAnd#0")
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("key", sorted(HELDOUT_RENDERED))
-def test_heldout_mutant_renders_every_scene_bit_identically(key, scenes_r6):
-    root, paths, original = scenes_r6
-    m, target, source = _mutated(root, key)
-    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
-    try:
-        names = HELDOUT_RENDERED[key]
-        got = r4._digests(root, [paths[n] for n in names])
-    finally:
-        target.write_text(source, encoding="utf-8")
-    assert got == [original[n] for n in names], (m.id, key)
 
 
 @pytest.mark.parametrize("key", HELDOUT_ANNOTATIONS)
