@@ -949,7 +949,7 @@ class LightDefaultColour(_SceneEdit):
     [``value``, 1, 1] instead of the documented default [1, 1, 1]."""
 
     caught_by = frozenset({"render_light_defaults"})
-    #: Light types whose colour render_oracle's random scenes leave out somewhere (measured).
+    #: Light types whose colour default render_oracle's scenes measurably depend on.
     ORACLE = frozenset({"ambient", "spot"})
 
     def __init__(self, kind: str = "point", value: float = 2.0) -> None:

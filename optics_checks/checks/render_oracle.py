@@ -8,22 +8,25 @@ its range or is left out (so its documented default applies) and the rules meet 
 combination: several ambient lights, highlights inside coloured shadows, partial ``kr``
 and ``kt``, filtered refraction through nested solids, an open filtering pane, chapter and
 POV-Ray spot cones, attenuation, grid area lights, the recursion limit, both depth and
-filter conventions and ``min_weight``. Each pixel is compared with :func:`trace`, a small
-vectorised evaluator of the model written from the docs alone (docs/scene-format.md "How a
-pixel is computed", docs/chapter-formulas.md §§2–11, docs/povray-semantics.md §4 for the
-POV-Ray spot and grid lights); it shares no code with any tracer.
+filter conventions and ``min_weight``. Each judged pixel is compared with :class:`Oracle`,
+a small vectorised evaluator of the model written from the docs alone (docs/scene-format.md
+"How a pixel is computed", docs/chapter-formulas.md §§2–11, docs/povray-semantics.md §4 for
+the POV-Ray spot and grid lights); it shares no code with any tracer.
 
 Estimator rule: the oracle traces each pixel at its centre and at 24 sub-pixel points
-(the 4 × 4 midpoints, the corners and the edge midpoints). A pixel is judged only where
-all 25 take the same ray tree (the same object at every node, the same TIR, lit, visible,
-spot-region and ``min_weight`` decisions for every light point), so the value is smooth
-across its footprint. A centre sample and a box average then differ by |C − B| ≤
-16/15·|C − B₄| (B₄ the 4 × 4 midpoint mean, h² convergence), the allowance, as in
-:func:`.render_grid_light.footprint_allowance`. A renderer of
-unit roundoff u moves each ray by some roundings of the scene's size, a shift of about
-64·u·max(W, H) of a pixel per generation; :func:`roundoff_allowance` adds that shift times
-the value's largest change from centre to a footprint corner. Pass: every judged pixel
-within :func:`._imaging.pixel_tolerance` plus both allowances.
+(the 4 × 4 and 2 × 2 midpoints, the corners and the edge midpoints). A pixel is judged
+only where all 25 take the same ray tree (the same object at every node, the same TIR,
+children, lit, N·H > 0, spot-region and shadow-crossing decisions for every light point; a
+grid light only where all its points see alike), and where the footprint is resolved: the
+box-minus-centre differences extrapolated from the two midpoint rules (h² convergence),
+E₄ = 16/15·(B₄ − C) and E₂ = 4/3·(B₂ − C), agree within :data:`RESOLVED` of the pixel's
+largest. A centre sample and a box average then differ by at most max(|E₂|, |E₄|) +
+|E₄ − E₂|, the allowance (as :func:`.render_grid_light.footprint_allowance` does with B₄).
+A renderer of unit roundoff u moves each ray by some roundings of the scene's size, a
+shift of about 64·u·max(W, H) of a pixel per generation; :func:`roundoff_allowance` adds
+that shift times the value's largest change from centre to a footprint corner. Pass: every
+judged pixel within :func:`._imaging.pixel_tolerance` plus both allowances. The oracle
+traces :data:`N_PIXELS` pixels of each scene (:func:`chosen_pixels`).
 
 Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
 controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
