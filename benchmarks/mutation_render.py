@@ -312,6 +312,79 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/spot.py:78:65-78:69:constant:90.0->91.0#0": (
         "validation", "a POV-Ray spot radius up to 91 degrees passes its own test, but "
         "falloff >= radius > 90 is rejected: the same scenes load, another message (tested)"),
+    # the second fresh held-out 80 (321st-400th): bit for bit on the r6 test file's scenes,
+    # readings by line (tested: test_mutation_render_equivalences_r6.py)
+    "integrator.py:40:13-40:16:constant:0.5->1.5#0": (
+        "equivalent", "SPEC_DENSE 1.5: highlights by gathering, the same bits (tested)"),
+    "integrator.py:88:15-88:40:compare:LtE->Lt#0": (
+        "equivalent", "split: the middle pixel on the other side (tested)"),
+    "integrator.py:88:39-88:40:constant:2->3#0": (
+        "equivalent", "split: another split point (tested)"),
+    "integrator.py:108:17-108:44:binop:Add->Sub#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:114:19-114:36:binop:Add->Sub#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:115:32-115:33:constant:4->5#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:187:11-187:44:boolop:And->Or#0": (
+        "equivalent", "the background pass also with a black background: it adds 0 (tested)"),
+    "integrator.py:366:47-366:63:compare:Lt->LtE#0": (
+        "equivalent", "_power_uniform also for n = 0: x^0 = 1 either way (tested)"),
+    "shadows.py:86:23-86:28:binop:Mult->Div#0": (
+        "equivalent", "the every-sample-lit fast path skipped: the general path (tested)"),
+    "shadows.py:94:54-94:72:binop:Mult->Div#0": (
+        "equivalent", "the tiled cache rebuilt more often (tested)"),
+    "shadows.py:141:40-141:43:constant:1.0->2.0#0": (
+        "equivalent", "the weighted-visibility path for unit weights too: the same sums (tested)"),
+    "shadows.py:159:22-159:23:constant:2->1#0": (
+        "equivalent", "_origins: offsets computed per ray instead of once (tested)"),
+    "shadows.py:190:7-190:31:compare:Lt->LtE#0": (
+        "equivalent", "_scatter widens a one-row transmittance also when the rows match (tested)"),
+    "media.py:27:15-27:16:constant:8->9#0": (
+        "equivalent", "medium stacks start with 9 rows (tested)"),
+    "media.py:136:25-136:26:constant:2->1#0": (
+        "equivalent", "the touching test with one transparent solid: it finds none (tested)"),
+    "image.py:30:18-30:19:constant:1->2#0": (
+        "equivalent", "PNG compression level 2: the same decoded values (tested)"),
+    "lights/area.py:34:89-34:92:constant:0.0->1.0#0": (
+        "equivalent", "an AreaLight constructor default every from_table call overrides (tested)"),
+    "lights/area.py:35:25-35:29:constant:True->False#0": (
+        "equivalent", "an AreaLight constructor default every from_table call overrides (tested)"),
+    "lights/area.py:141:12-141:13:constant:0->1#0": (
+        "equivalent", "n for the grid strategy is never read (tested)"),
+    "lights/base.py:135:44-135:45:constant:0->1#0": (
+        "equivalent", "shadow_rays_per_point 1 for unshadowed lights: batch sizes only (tested)"),
+    "lights/spot.py:58:46-58:50:constant:30.0->31.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:37-59:40:constant:1.0->2.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:42-59:45:constant:0.0->1.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "shadows.py:69:62-69:79:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:146:32-146:49:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "lights/base.py:85:54-85:71:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:209:53-209:67:dropcall:abs(x)->x#0": (
+        "accuracy", "_light_side's scale without abs: a narrower margin for negative "
+        "coordinates; no scene changes (tested)"),
+    "lights/area.py:47:72-47:82:binop:Add->Sub#0": (
+        "accuracy", "the light's bounding radius × (1 − 1e-9): a safety margin; no scene "
+        "changes (tested)"),
+    "lights/point.py:17:34-17:37:constant:1.0->2.0#0": (
+        "accuracy", "toward() divides by 2 where d = 0: a light exactly at the hit; no "
+        "scene changes (tested)"),
+    "lights/area.py:175:59-175:63:constant:True->False#0": (
+        "validation", "a sphere light of radius 0 accepted"),
+    "lights/area.py:213:47-213:94:binop:Mult->Div#0": (
+        "validation", "window axes within 1e-12 of parallel judged by another scale"),
+    "lights/attenuation.py:13:61-13:65:constant:True->False#0": (
+        "validation", "negative attenuation coefficients accepted"),
+    "lights/spot.py:75:62-75:65:constant:1.0->2.0#0": (
+        "validation", "a chapter spot c_max up to 2 accepted"),
+    "lights/spot.py:79:67-79:71:constant:90.0->91.0#0": (
+        "validation", "a POV-Ray spot falloff up to 91 degrees accepted"),
 }
 
 

@@ -106,6 +106,50 @@ HELDOUT_ANNOTATIONS = ("integrator.py:65:38-65:55:binop:BitOr->BitAnd#0",
                        "shadows.py:37:20-37:50:binop:BitOr->BitAnd#0")
 
 
+#: The second fresh held-out 80 (321st-400th): survivors that render every scene bit for
+#: bit; benchmarks/mutation_render.py's VERDICTS classes each by its line (equivalent,
+#: accuracy-only for a measure-zero case or a margin, or validation).
+SCENES_400 = (*ORIGINAL_SCENES, "touching", "lone_lit", "lone_tir", "tube_default_grid")
+HELDOUT_400 = {
+    "integrator.py:40:13-40:16:constant:0.5->1.5#0": SCENES_400,
+    "integrator.py:88:15-88:40:compare:LtE->Lt#0": SCENES_400,
+    "integrator.py:88:39-88:40:constant:2->3#0": SCENES_400,
+    "integrator.py:108:17-108:44:binop:Add->Sub#0": SCENES_400,
+    "integrator.py:114:19-114:36:binop:Add->Sub#0": SCENES_400,
+    "integrator.py:115:32-115:33:constant:4->5#0": SCENES_400,
+    "integrator.py:187:11-187:44:boolop:And->Or#0": SCENES_400,
+    "integrator.py:366:47-366:63:compare:Lt->LtE#0": SCENES_400,
+    "shadows.py:86:23-86:28:binop:Mult->Div#0": SCENES_400,
+    "shadows.py:94:54-94:72:binop:Mult->Div#0": SCENES_400,
+    "shadows.py:141:40-141:43:constant:1.0->2.0#0": SCENES_400,
+    "shadows.py:159:22-159:23:constant:2->1#0": SCENES_400,
+    "shadows.py:190:7-190:31:compare:Lt->LtE#0": SCENES_400,
+    "shadows.py:209:53-209:67:dropcall:abs(x)->x#0": SCENES_400,
+    "media.py:27:15-27:16:constant:8->9#0": SCENES_400,
+    "media.py:136:25-136:26:constant:2->1#0": SCENES_400,
+    "image.py:30:18-30:19:constant:1->2#0": SCENES_400,
+    "lights/area.py:34:89-34:92:constant:0.0->1.0#0": SCENES_400,
+    "lights/area.py:35:25-35:29:constant:True->False#0": SCENES_400,
+    "lights/area.py:47:72-47:82:binop:Add->Sub#0": SCENES_400,
+    "lights/area.py:141:12-141:13:constant:0->1#0": SCENES_400,
+    "lights/area.py:175:59-175:63:constant:True->False#0": SCENES_400,
+    "lights/area.py:213:47-213:94:binop:Mult->Div#0": SCENES_400,
+    "lights/attenuation.py:13:61-13:65:constant:True->False#0": SCENES_400,
+    "lights/base.py:135:44-135:45:constant:0->1#0": SCENES_400,
+    "lights/point.py:17:34-17:37:constant:1.0->2.0#0": SCENES_400,
+    "lights/spot.py:58:46-58:50:constant:30.0->31.0#0": SCENES_400,
+    "lights/spot.py:59:37-59:40:constant:1.0->2.0#0": SCENES_400,
+    "lights/spot.py:59:42-59:45:constant:0.0->1.0#0": SCENES_400,
+    "lights/spot.py:75:62-75:65:constant:1.0->2.0#0": SCENES_400,
+    "lights/spot.py:79:67-79:71:constant:90.0->91.0#0": SCENES_400,
+}
+HELDOUT_ANNOTATIONS += (
+    "shadows.py:146:32-146:49:binop:BitOr->BitAnd#0",
+    "shadows.py:69:62-69:79:binop:BitOr->BitAnd#0",
+    "lights/base.py:85:54-85:71:binop:BitOr->BitAnd#0",
+)
+
+
 #: Mutant key -> scenes it changes only by roundings (accuracy-only), with the bound.
 ROUNDED = {
     # ray_cap + → − (50): a cap of 1024 rays, other batches, other summation orders
@@ -169,13 +213,13 @@ def _mutated(root: Path, key: str):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("key", sorted({**RENDERED, **HELDOUT_RENDERED}))
+@pytest.mark.parametrize("key", sorted({**RENDERED, **HELDOUT_RENDERED, **HELDOUT_400}))
 def test_mutant_renders_its_scenes_bit_identically(key, scenes_r6):
     root, paths, original = scenes_r6
     m, target, source = _mutated(root, key)
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
-        names = {**RENDERED, **HELDOUT_RENDERED}[key]
+        names = {**RENDERED, **HELDOUT_RENDERED, **HELDOUT_400}[key]
         got = r4._digests(root, [paths[n] for n in names])
     finally:
         target.write_text(source, encoding="utf-8")
