@@ -276,18 +276,30 @@ class Oracle:
         """Shadow-ray filter (M, 3) from points p along unit ``to`` up to ``dist``:
         docs/chapter-formulas.md §2 (opaque → 0; each transparent object crossed filters by
         S once, or once per crossing under ``filter = "surface"``)."""
-        v = np.ones((len(p), 3))
+        return self.transmittances(p, to[None], dist[None], sig)[0]
+
+    def transmittances(self, p: np.ndarray, to: np.ndarray, dist: np.ndarray,
+                       sig: list[np.ndarray]) -> np.ndarray:
+        """:meth:`transmittance` toward K targets at once: ``to`` (K, M, 3), ``dist`` (K, M)
+        → (K, M, 3), one batch of K·M shadow rays; the crossings are recorded target by
+        target, object by object."""
+        k_n, m = dist.shape
+        pk = np.broadcast_to(p, (k_n, m, 3)).reshape(-1, 3)
+        tk, dk = to.reshape(-1, 3), dist.reshape(-1)
+        v = np.ones((k_n * m, 3))
+        counts = []
         for obj in self.objects:
-            r = _roots(obj, p, to)
-            crossings = np.sum((r > T_MIN) & (r < dist[:, None]), axis=1)
-            sig.append(crossings)
+            r = _roots(obj, pk, tk)
+            crossings = np.sum((r > T_MIN) & (r < dk[:, None]), axis=1)
+            counts.append(crossings.reshape(k_n, m))
             if obj.kt == 0.0:
                 v = np.where(crossings[:, None] > 0, 0.0, v)
             elif self.surface_filter:
                 v = v * obj.filter ** crossings[:, None]
             else:
                 v = np.where(crossings[:, None] > 0, v * obj.filter, v)
-        return v
+        sig.extend(c[q] for q in range(k_n) for c in counts)
+        return v.reshape(k_n, m, 3)
 
     # -- lights ---------------------------------------------------------------------------
     def _factor(self, light: _Light, p: np.ndarray, sig: list[np.ndarray]
@@ -359,13 +371,11 @@ class Oracle:
                     # judged only where every grid point sees alike, so V is that value (a
                     # ray whose points disagree records its own index: its pixel's
                     # sub-samples then differ, and the pixel is not judged)
-                    views = []
-                    for q in light.points:
-                        to = q - p
-                        dq = np.linalg.norm(to, axis=1)
-                        views.append(self.transmittance(p, to / dq[:, None], dq, sig))
+                    to = light.points[:, None, :] - p[None]
+                    dq = np.linalg.norm(to, axis=2)
+                    views = self.transmittances(p, to / dq[..., None], dq, sig)
                     vis = views[0]
-                    alike = np.all([np.all(v == vis, axis=1) for v in views], axis=0)
+                    alike = np.all(views == vis, axis=(0, 2))
                     sig.append(np.where(alike, 0, np.arange(1, len(p) + 1)))
             weight = np.where(lit, f, 0.0)[:, None] * vis
             out = out + light.color * weight * (s_d * n_l[:, None] + s_s * spec[:, None])
