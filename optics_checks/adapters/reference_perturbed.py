@@ -121,7 +121,8 @@ class ReflectionTilted(Perturbed):
     (``d − 2(d·n)n`` then rotated; the issue's over-rotated ``d − 2.04(d·n)n`` is of this
     kind, about 1.1° at 45°)."""
 
-    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth"})
+    caught_by = frozenset({"render_reflection_direction", "render_recursion_depth",
+                           "render_oracle"})
 
     def __init__(self, degrees: float = 0.5) -> None:
         super().__init__()
@@ -251,8 +252,8 @@ class LightTurned(_SceneEdit):
     """Point lights turned by ``degrees`` about the look-at point (around the camera's
     up vector): a light direction L̂ off by that angle, as from the wrong point."""
 
-    runs_on = ("render_highlight_position", "render_highlight_colour")
-    caught_by = frozenset({"render_highlight_position"})
+    runs_on = ("render_highlight_position", "render_highlight_colour", "render_oracle")
+    caught_by = frozenset({"render_highlight_position", "render_oracle"})
 
     def __init__(self, degrees: float = 0.1) -> None:
         super().__init__()
@@ -839,7 +840,7 @@ class StraddlingOnNormalSide(Perturbed):
     the surface and told the solid is left outward."""
 
     name = "perturbed: straddling grid rays spawned on the normal's side"
-    caught_by = frozenset({"render_grid_tangent"})
+    caught_by = frozenset({"render_grid_tangent", "render_oracle"})
 
     def perturbation(self):
         from reference_tracer import shadows

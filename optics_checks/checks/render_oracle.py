@@ -58,7 +58,7 @@ N_SCENES = 8
 W, H = 40, 30
 SEED = 23
 #: Pixels the oracle traces per scene, and at most this many per object first met.
-N_PIXELS, PER_OBJECT = 200, 24
+N_PIXELS, PER_OBJECT = 320, 32
 
 #: Hits nearer than this to a ray's origin are the origin's own surface (scene sizes ~1).
 T_MIN = 1e-6
@@ -644,6 +644,8 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
     lights.append(attenuation(t))
     if area == "window":
         grid = [int(rng.integers(2, 4)), int(rng.integers(1, 3))]
+        if variant == 3:  # a 1 × n grid: one point across axis1 (offset 0, §4)
+            grid = [1, grid[0]]
         a1 = [round(float(rng.uniform(0.2, 0.5)), 4), 0.0, round(float(rng.uniform(-.05, .05)), 4)]
         a2 = [0.0, round(float(rng.uniform(0.2, 0.4)), 4), round(float(rng.uniform(0.0, 0.1)), 4)]
         lights.append(attenuation(light("window", center=above(4.0, 6.0), axis1=a1, axis2=a2,
