@@ -216,8 +216,10 @@ def _roots(obj: _Object, o: np.ndarray, d: np.ndarray) -> np.ndarray:
             half = np.broadcast_to(obj.p["size"], (3,)) / 2.0
             lo = (obj.p["center"] - half - o) / d
             hi = (obj.p["center"] + half - o) / d
-            near = np.minimum(lo, hi).max(axis=1)
-            far = np.maximum(lo, hi).min(axis=1)
+            # (elementwise over the three slabs: a reduction along a short axis is slow)
+            a, b = np.minimum(lo, hi), np.maximum(lo, hi)
+            near = np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
+            far = np.minimum(np.minimum(b[:, 0], b[:, 1]), b[:, 2])
             ok = near <= far
             out[:, 0], out[:, 1] = np.where(ok, near, np.nan), np.where(ok, far, np.nan)
         else:
@@ -266,7 +268,8 @@ class Oracle:
         best, which = np.full(len(o), np.inf), np.full(len(o), -1)
         for k, obj in enumerate(self.objects):
             r = _roots(obj, o, d)
-            r = np.where(r > T_MIN, r, np.inf).min(axis=1)
+            r = np.where(r > T_MIN, r, np.inf)
+            r = np.minimum(r[:, 0], r[:, 1])
             closer = r < best
             best, which = np.where(closer, r, best), np.where(closer, k, which)
         return best, which
@@ -290,7 +293,8 @@ class Oracle:
         counts = []
         for obj in self.objects:
             r = _roots(obj, pk, tk)
-            crossings = np.sum((r > T_MIN) & (r < dk[:, None]), axis=1)
+            c = (r > T_MIN) & (r < dk[:, None])
+            crossings = c[:, 0].astype(np.int64) + c[:, 1]
             counts.append(crossings.reshape(k_n, m))
             if obj.kt == 0.0:
                 v = np.where(crossings[:, None] > 0, 0.0, v)
