@@ -385,6 +385,56 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "validation", "a chapter spot c_max up to 2 accepted"),
     "lights/spot.py:79:67-79:71:constant:90.0->91.0#0": (
         "validation", "a POV-Ray spot falloff up to 91 degrees accepted"),
+    # the third fresh held-out 80 (401st-480th), read after the run
+    # (tests/benchmarks/test_mutation_render_equivalences_r7.py)
+    "integrator.py:106:16-106:17:constant:0->1#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:110:66-110:67:constant:1->2#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:113:44-113:55:binop:Add->Sub#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:134:30-134:49:compare:Eq->NotEq#0": ("equivalent", "numpy warnings only"),
+    "integrator.py:229:8-229:40:augassign:Add->Sub#0": ("equivalent", "a stats counter"),
+    "integrator.py:366:47-366:48:constant:0->1#0": ("equivalent", "x ** 1 is x"),
+    "lights/point.py:25:60-25:63:constant:1.0->2.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:58:34-58:37:constant:0.0->1.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:59:47-59:50:constant:0.0->1.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "media.py:35:20-35:25:binop:Mult->Div#0": ("equivalent", "media stack capacity"),
+    "shadows.py:159:11-159:40:compare:Gt->GtE#0": ("equivalent", "offsets once or per ray"),
+    "shadows.py:159:22-159:23:constant:2->3#0": ("equivalent", "offsets once or per ray"),
+    "shadows.py:177:19-177:32:compare:Eq->NotEq#0": (
+        "equivalent", "all rays traced instead of the needed subset"),
+    "integrator.py:179:36-179:53:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "integrator.py:279:65-279:83:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:145:29-145:46:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "image.py:59:64-59:69:constant:False->True#0": ("equivalent", "a copy: the same PNG bytes"),
+    "lights/base.py:35:20-35:22:constant:16->17#0": (
+        "accuracy", "light records of 17 points: other summation groups"),
+    "shadows.py:210:13-210:64:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:210:47-210:63:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:211:20-211:35:compare:Gt->GtE#0": ("accuracy", "equality: measure zero"),
+    "lights/attenuation.py:17:23-17:42:compare:Lt->LtE#0": (
+        "validation", "an attenuation coefficient of exactly 1e-12 rejected (legal)"),
+    "integrator.py:288:25-288:28:constant:0.0->1.0#0": (
+        "live", "TIR weight 1 when no ray of a generation transmits: kr + 1 (a tile "
+        "without glass in a scene with glass)"),
+    "lights/area.py:177:14-177:72:binop:Add->Sub#0": (
+        "live", "sphere light points mirrored through the centre: the mirror spherical "
+        "Fibonacci lattice"),
+    "lights/area.py:194:62-194:64:constant:16->17#0": (
+        "live", "a tube's grid default (undocumented) 17 x 1"),
+    "lights/area.py:217:50-217:51:constant:8->9#0": (
+        "live", "a window's grid default (undocumented) 9 x 8"),
+    # seventh round (tests/benchmarks/test_mutation_render_pointsets_r7.py)
+    "lights/area.py:196:47-196:48:constant:0->1#0": (
+        "equivalent", "a sampled tube takes the unit-square set's other coordinate: a set of "
+        "every documented strategy's family (the docs fix no coordinate)"),
+    "lights/area.py:220:14-220:79:binop:Add->Sub#0": (
+        "live", "a sampled window mirrored across axis2: valid for random and stratified, "
+        "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
+    "lights/area.py:220:14-220:54:binop:Add->Sub#0": (
+        "live", "a sampled window mirrored across axis1: valid for random and stratified, "
+        "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
 }
 
 
