@@ -293,8 +293,8 @@ class Oracle:
         counts = []
         for obj in self.objects:
             r = _roots(obj, pk, tk)
-            c = (r > T_MIN) & (r < dk[:, None])
-            crossings = c[:, 0].astype(np.int64) + c[:, 1]
+            ahead = (r > T_MIN) & (r < dk[:, None])
+            crossings = ahead[:, 0].astype(np.int64) + ahead[:, 1]
             counts.append(crossings.reshape(k_n, m))
             if obj.kt == 0.0:
                 v = np.where(crossings[:, None] > 0, 0.0, v)
@@ -648,7 +648,7 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
     lights.append(attenuation(t))
     if area == "window":
         grid = [int(rng.integers(2, 4)), int(rng.integers(1, 3))]
-        if variant == 3:  # a 1 × n grid: one point across axis1 (offset 0, §4)
+        if variant == 3:  # 1 × n: one point across axis1, docs/povray-semantics.md §4
             grid = [1, grid[0]]
         a1 = [round(float(rng.uniform(0.2, 0.5)), 4), 0.0, round(float(rng.uniform(-.05, .05)), 4)]
         a2 = [0.0, round(float(rng.uniform(0.2, 0.4)), 4), round(float(rng.uniform(0.0, 0.1)), 4)]
