@@ -228,6 +228,213 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "cut-off exactly; measured: no image of the group differs"),
     "lights/area.py:156:7-156:33:compare:Gt->GtE#0": (
         "validation", "a grid of exactly MAX_LIGHT_POINTS rejected (a legal maximum; tested)"),
+    # the second held-out 40 (201st-240th), tested in test_mutation_render_equivalences_r6.py
+    "integrator.py:107:15-107:51:boolop:And->Or#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:108:17-108:24:binop:Mult->Div#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:113:35-113:56:binop:Mult->Div#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:286:44-286:52:compare:Gt->GtE#0": (
+        "equivalent", "transmit kt >= 0: rays of kt = 0 get weight 0 and add +0 (tested)"),
+    "shadows.py:134:42-134:43:constant:1->2#0": (
+        "equivalent", "reshape(-2): the same flattening (tested)"),
+    "shadows.py:210:67-210:77:binop:Mult->Div#0": (
+        "equivalent", "a far wider _light_side margin: every hit straddles, the per-ray side "
+        "rule (tested)"),
+    "media.py:41:20-41:29:compare:Gt->GtE#0": (
+        "equivalent", "top reads row 0 at depth 0: rows at and beyond the depth hold -1, air "
+        "(tested)"),
+    "media.py:56:36-56:55:compare:Lt->LtE#0": (
+        "equivalent", "remove looks at row `depth`, which holds -1 (tested)"),
+    "lights/base.py:135:15-135:16:constant:1->2#0": (
+        "equivalent", "two shadow rays per point for one-point lights: one lit origin per hit, "
+        "the same point; other tiles (tested)"),
+    "lights/point.py:25:70-25:73:constant:0.0->1.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:61-59:65:constant:True->False#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "integrator.py:114:14-114:54:binop:Add->Sub#0": (
+        "accuracy", "ray_cap 1024: other batches and summation orders (tested: roundings)"),
+    "media.py:143:44-143:47:constant:4.0->5.0#0": (
+        "accuracy", "the touching probe 5 offsets past the face, not 4 (tested: roundings)"),
+    "lights/area.py:194:66-194:67:constant:1->2#0": (
+        "accuracy", "a tube's default grid [16, 2]: axis2 is 0, both rows the same points "
+        "weighted ½ (tested: roundings)"),
+    "lights/area.py:211:39-211:43:constant:True->False#0": (
+        "validation", "a zero window axis1 passes its own test and is rejected as parallel to "
+        "axis2: the same scenes load, another message (tested)"),
+    "lights/spot.py:79:58-79:61:constant:0.0->1.0#0": (
+        "validation", "a POV-Ray spot falloff below 1 degree rejected (tested)"),
+    "lights/attenuation.py:18:7-18:13:call:any->all#0": (
+        "validation", "one out-of-range attenuation coefficient accepted (tested)"),
+    # the held-out 80 (241st-320th), run once on the sixth round's suite; read after the
+    # run, tested in test_mutation_render_equivalences_r6.py
+    "integrator.py:108:17-108:18:constant:1->2#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:112:12-112:13:constant:1->2#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:111:33-111:69:unary:Not->drop#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:86:15-86:46:compare:Lt->LtE#0": (
+        "equivalent", "split: the first half one ray longer (tested)"),
+    "integrator.py:187:11-187:29:compare:Lt->LtE#0": (
+        "equivalent", "the background pass also when every ray hits: it adds nothing (tested)"),
+    "shadows.py:139:12-139:45:augassign:Add->Sub#0": (
+        "equivalent", "a RenderStats counter only (tested)"),
+    "integrator.py:319:8-319:39:augassign:Add->Sub#0": (
+        "equivalent", "a RenderStats counter only (tested)"),
+    "shadows.py:54:44-54:45:constant:1->2#0": (
+        "equivalent", "culling side 2 for 1: every use is a sign test (tested)"),
+    "shadows.py:52:71-52:74:constant:0.0->1.0#0": (
+        "equivalent", "culling only for lights wider than 1: culling skips only rays that "
+        "meet nothing (tested)"),
+    "lights/base.py:81:48-81:59:compare:Eq->NotEq#0": (
+        "equivalent", "one_ray_each's length test: the general path, the same bits (tested)"),
+    "media.py:47:31-47:45:compare:Lt->LtE#0": (
+        "equivalent", "on_stack reads row `depth`, which holds -1 (tested)"),
+    "media.py:118:60-118:61:constant:0->1#0": (
+        "equivalent", "grow's floor of one row: stacks have 8 (tested)"),
+    "lights/spot.py:58:76-58:79:constant:0.0->1.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:57:79-57:83:constant:60.0->61.0#0": (
+        "equivalent", "a constructor default every from_table call overrides (tested)"),
+    "integrator.py:65:38-65:55:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:39:21-39:38:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "integrator.py:218:41-218:58:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "image.py:96:26-96:36:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:37:20-37:50:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "lights/spot.py:78:65-78:69:constant:90.0->91.0#0": (
+        "validation", "a POV-Ray spot radius up to 91 degrees passes its own test, but "
+        "falloff >= radius > 90 is rejected: the same scenes load, another message (tested)"),
+    # the second fresh held-out 80 (321st-400th): bit for bit on the r6 test file's scenes,
+    # readings by line (tested: test_mutation_render_equivalences_r6.py)
+    "integrator.py:40:13-40:16:constant:0.5->1.5#0": (
+        "equivalent", "SPEC_DENSE 1.5: highlights by gathering, the same bits (tested)"),
+    "integrator.py:88:15-88:40:compare:LtE->Lt#0": (
+        "equivalent", "split: the middle pixel on the other side (tested)"),
+    "integrator.py:88:39-88:40:constant:2->3#0": (
+        "equivalent", "split: another split point (tested)"),
+    "integrator.py:108:17-108:44:binop:Add->Sub#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:114:19-114:36:binop:Add->Sub#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:115:32-115:33:constant:4->5#0": (
+        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:187:11-187:44:boolop:And->Or#0": (
+        "equivalent", "the background pass also with a black background: it adds 0 (tested)"),
+    "integrator.py:366:47-366:63:compare:Lt->LtE#0": (
+        "equivalent", "_power_uniform also for n = 0: x^0 = 1 either way (tested)"),
+    "shadows.py:86:23-86:28:binop:Mult->Div#0": (
+        "equivalent", "the every-sample-lit fast path skipped: the general path (tested)"),
+    "shadows.py:94:54-94:72:binop:Mult->Div#0": (
+        "equivalent", "the tiled cache rebuilt more often (tested)"),
+    "shadows.py:141:40-141:43:constant:1.0->2.0#0": (
+        "equivalent", "the weighted-visibility path for unit weights too: the same sums (tested)"),
+    "shadows.py:159:22-159:23:constant:2->1#0": (
+        "equivalent", "_origins: offsets computed per ray instead of once (tested)"),
+    "shadows.py:190:7-190:31:compare:Lt->LtE#0": (
+        "equivalent", "_scatter widens a one-row transmittance also when the rows match (tested)"),
+    "media.py:27:15-27:16:constant:8->9#0": (
+        "equivalent", "medium stacks start with 9 rows (tested)"),
+    "media.py:136:25-136:26:constant:2->1#0": (
+        "equivalent", "the touching test with one transparent solid: it finds none (tested)"),
+    "image.py:30:18-30:19:constant:1->2#0": (
+        "equivalent", "PNG compression level 2: the same decoded values (tested)"),
+    "lights/area.py:34:89-34:92:constant:0.0->1.0#0": (
+        "equivalent", "an AreaLight constructor default every from_table call overrides (tested)"),
+    "lights/area.py:35:25-35:29:constant:True->False#0": (
+        "equivalent", "an AreaLight constructor default every from_table call overrides (tested)"),
+    "lights/area.py:141:12-141:13:constant:0->1#0": (
+        "equivalent", "n for the grid strategy is never read (tested)"),
+    "lights/base.py:135:44-135:45:constant:0->1#0": (
+        "equivalent", "shadow_rays_per_point 1 for unshadowed lights: batch sizes only (tested)"),
+    "lights/spot.py:58:46-58:50:constant:30.0->31.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:37-59:40:constant:1.0->2.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "lights/spot.py:59:42-59:45:constant:0.0->1.0#0": (
+        "equivalent", "a SpotLight constructor default every from_table call overrides (tested)"),
+    "shadows.py:69:62-69:79:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:146:32-146:49:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "lights/base.py:85:54-85:71:binop:BitOr->BitAnd#0": (
+        "equivalent", "| -> & in an annotation: never evaluated (tested)"),
+    "shadows.py:209:53-209:67:dropcall:abs(x)->x#0": (
+        "accuracy", "_light_side's scale without abs: a narrower margin for negative "
+        "coordinates; no scene changes (tested)"),
+    "lights/area.py:47:72-47:82:binop:Add->Sub#0": (
+        "accuracy", "the light's bounding radius × (1 − 1e-9): a safety margin; no scene "
+        "changes (tested)"),
+    "lights/point.py:17:34-17:37:constant:1.0->2.0#0": (
+        "accuracy", "toward() divides by 2 where d = 0: a light exactly at the hit; no "
+        "scene changes (tested)"),
+    "lights/area.py:175:59-175:63:constant:True->False#0": (
+        "validation", "a sphere light of radius 0 accepted"),
+    "lights/area.py:213:47-213:94:binop:Mult->Div#0": (
+        "validation", "window axes within 1e-12 of parallel judged by another scale"),
+    "lights/attenuation.py:13:61-13:65:constant:True->False#0": (
+        "validation", "negative attenuation coefficients accepted"),
+    "lights/spot.py:75:62-75:65:constant:1.0->2.0#0": (
+        "validation", "a chapter spot c_max up to 2 accepted"),
+    "lights/spot.py:79:67-79:71:constant:90.0->91.0#0": (
+        "validation", "a POV-Ray spot falloff up to 91 degrees accepted"),
+    # the third fresh held-out 80 (401st-480th), read after the run
+    # (tests/benchmarks/test_mutation_render_equivalences_r7.py)
+    "integrator.py:106:16-106:17:constant:0->1#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:110:66-110:67:constant:1->2#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:113:44-113:55:binop:Add->Sub#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:134:30-134:49:compare:Eq->NotEq#0": ("equivalent", "numpy warnings only"),
+    "integrator.py:229:8-229:40:augassign:Add->Sub#0": ("equivalent", "a stats counter"),
+    "integrator.py:366:47-366:48:constant:0->1#0": ("equivalent", "x ** 1 is x"),
+    "lights/point.py:25:60-25:63:constant:1.0->2.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:58:34-58:37:constant:0.0->1.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/spot.py:59:47-59:50:constant:0.0->1.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "media.py:35:20-35:25:binop:Mult->Div#0": ("equivalent", "media stack capacity"),
+    "shadows.py:159:11-159:40:compare:Gt->GtE#0": ("equivalent", "offsets once or per ray"),
+    "shadows.py:159:22-159:23:constant:2->3#0": ("equivalent", "offsets once or per ray"),
+    "shadows.py:177:19-177:32:compare:Eq->NotEq#0": (
+        "equivalent", "all rays traced instead of the needed subset"),
+    "integrator.py:179:36-179:53:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "integrator.py:279:65-279:83:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:145:29-145:46:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "image.py:59:64-59:69:constant:False->True#0": ("equivalent", "a copy: the same PNG bytes"),
+    "lights/base.py:35:20-35:22:constant:16->17#0": (
+        "accuracy", "light records of 17 points: other summation groups"),
+    "shadows.py:210:13-210:64:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:210:47-210:63:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:211:20-211:35:compare:Gt->GtE#0": ("accuracy", "equality: measure zero"),
+    "lights/attenuation.py:17:23-17:42:compare:Lt->LtE#0": (
+        "validation", "an attenuation coefficient of exactly 1e-12 rejected (legal)"),
+    "integrator.py:288:25-288:28:constant:0.0->1.0#0": (
+        "live", "TIR weight 1 when no ray of a generation transmits: kr + 1 (a tile "
+        "without glass in a scene with glass)"),
+    "lights/area.py:177:14-177:72:binop:Add->Sub#0": (
+        "live", "sphere light points mirrored through the centre: the mirror spherical "
+        "Fibonacci lattice"),
+    "lights/area.py:194:62-194:64:constant:16->17#0": (
+        "live", "a tube's grid default (undocumented) 17 x 1"),
+    "lights/area.py:217:50-217:51:constant:8->9#0": (
+        "live", "a window's grid default (undocumented) 9 x 8"),
+    # seventh round (tests/benchmarks/test_mutation_render_pointsets_r7.py)
+    "lights/area.py:196:47-196:48:constant:0->1#0": (
+        "equivalent", "a sampled tube takes the unit-square set's other coordinate: a set of "
+        "every documented strategy's family (the docs fix no coordinate)"),
+    "lights/area.py:220:14-220:79:binop:Add->Sub#0": (
+        "live", "a sampled window mirrored across axis2: valid for random and stratified, "
+        "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
+    "lights/area.py:220:14-220:54:binop:Add->Sub#0": (
+        "live", "a sampled window mirrored across axis1: valid for random and stratified, "
+        "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
 }
 
 
