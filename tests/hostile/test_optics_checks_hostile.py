@@ -18,6 +18,7 @@ import pytest
 
 from optics_checks import registry
 from optics_checks.cli import main
+from optics_checks.protocol import CAPABILITIES
 
 #: One cheap check per capability (the NaN test below runs every check).
 ONE_PER_CAPABILITY = ["reflection_angle", "snell_oracle", "fresnel_golden",
@@ -138,6 +139,9 @@ class NaNs:
     def light_points(self, n, strategy, seed):
         return np.full((n, 2), np.nan)
 
+    def sphere_light_points(self, n, strategy, seed):
+        return np.full((n, 3), np.nan)
+
     def solve_quadratic(self, c):
         return np.full((len(c), 2), np.nan)
 
@@ -146,6 +150,11 @@ class NaNs:
 
     def normalize(self, v):
         return np.full(np.shape(v), np.nan)
+
+
+def test_nans_has_every_capability():
+    """A capability added to the protocol but not here would skip its checks, not fail them."""
+    assert [c for c in CAPABILITIES if not callable(getattr(NaNs, c, None))] == []
 
 
 class Hanging:

@@ -9,8 +9,10 @@ from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import light_points as L
 
+# render_oracle: its random scenes draw C_lin beside C_quad, so the attenuation control
+# fails it too (its caught_by says so)
 CHECKS = ["lights", "render_attenuation_mixed", "render_attenuation_fit",
-          "render_inverse_square_cosine"]
+          "render_inverse_square_cosine", "render_oracle"]
 
 
 @pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter],
