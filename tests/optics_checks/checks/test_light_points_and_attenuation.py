@@ -22,6 +22,7 @@ def test_reference_passes_in_both_precisions(impl):
     assert {r.name: r.message for r in results if r.status != "passed"} == {}
 
 
+@pytest.mark.slow  # four render checks on each control (1-1.6 s each)
 @pytest.mark.parametrize("control", controls.LIGHT_POINT_NEGATIVE_CONTROLS
                          + controls.ATTENUATION_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_checks(control):

@@ -35,6 +35,7 @@ def test_reference_and_float32_pass(impl):
     assert res.worst_error < res.bound
 
 
+@pytest.mark.slow  # k² renders of the eight scenes (1.1-1.5 s each)
 @pytest.mark.parametrize("k", [2, 4])
 def test_centred_supersamplers_pass(k):
     (res,) = run_checks(rp.Supersampled(k, centred=True), ["render_oracle"])
@@ -135,6 +136,7 @@ def test_scenes_and_pixels_are_deterministic():
     assert np.array_equal(ro.chosen_pixels(sc, ro.SEED), ro.chosen_pixels(sc, ro.SEED))
 
 
+@pytest.mark.slow  # the whole render group on a control (4.8 s)
 @pytest.mark.parametrize("control", rp.oracle_controls(), ids=lambda c: c.name)
 def test_control_fails_exactly_its_checks_over_the_render_group(control):
     names = [c.name for c in select(["render"])]

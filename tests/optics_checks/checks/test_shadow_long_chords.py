@@ -5,11 +5,13 @@ them, and only them; the reference blocks them."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from optics_checks import controls, run_checks
 from optics_checks.checks import shadow_segments as S
 
 
+@pytest.mark.slow  # mpmath crossings of every chord (2.2 s)
 def test_the_long_chords_cross_the_tube_and_one_piece_spans_the_torus():
     shape, p, q, centre, radius = S._torus_long_chords(1.0)
     table = [b for b in S._table("float64") if b["scale"] == 1.0 and b["light"][1] == 12.0]
@@ -23,6 +25,7 @@ def test_the_long_chords_cross_the_tube_and_one_piece_spans_the_torus():
     assert np.all(np.linalg.norm(a - c, axis=1) < radius)
 
 
+@pytest.mark.slow  # the whole shadow_segments check on a control (1.6 s)
 def test_ends_only_pieces_control_fails_exactly_shadow_segments():
     control = controls.TorusPiecesRhoAtEnds
     with np.errstate(all="ignore"):

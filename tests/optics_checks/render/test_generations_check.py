@@ -9,6 +9,7 @@ test modules.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from optics_checks import run_checks
 from optics_checks.checks import render_generations as rg
@@ -32,6 +33,7 @@ def test_reference_passes_with_filled_scene_results(reference):
     assert [s["status"] for s in r.scenes] == ["passed", "passed"]
 
 
+@pytest.mark.slow  # real POV-Ray renders (1.9 s)
 def test_povray_passes(povray):
     (r,) = run_checks(povray, ["render_generations"])
     assert r.status == "passed", r.message

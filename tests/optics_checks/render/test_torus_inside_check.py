@@ -30,6 +30,7 @@ def test_reference_and_float32_pass(impl):
     assert r.status == "passed", r.message
 
 
+@pytest.mark.slow  # real POV-Ray renders (3.7 s)
 def test_povray_passes(povray):
     r = _one(povray)
     assert r.status == "passed", r.message

@@ -23,6 +23,7 @@ def test_reference_and_float32_pass(impl):
     assert r.status == "passed", r.message
 
 
+@pytest.mark.slow  # real POV-Ray renders
 def test_povray_passes(povray):
     (r,) = run_checks(povray, [NAME])
     assert r.status == "passed", r.message
