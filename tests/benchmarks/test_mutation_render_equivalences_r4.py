@@ -95,6 +95,17 @@ for p in sys.argv[1:]:
 """
 
 
+
+def with_scenes(written, tmp: Path, more_scenes: dict
+                ) -> tuple[Path, dict[str, Path], dict[str, str]]:
+    """``written`` (the tracer copy, the scene paths, their digests) plus ``more_scenes``,
+    written into ``tmp`` and digested by the same tracer: the later rounds' module fixture."""
+    root, paths, digests = written
+    more = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in more_scenes.items()}
+    names = sorted(more)
+    got = dict(zip(names, _digests(root, [more[n] for n in names]), strict=True))
+    return root, {**paths, **more}, {**digests, **got}
+
 def _digests(root: Path, paths: list[Path]) -> list[str]:
     env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
     out = subprocess.run([sys.executable, "-c", _RENDER, *map(str, paths)], env=env,

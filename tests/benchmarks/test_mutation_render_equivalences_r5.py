@@ -61,12 +61,7 @@ def _more() -> dict[str, dict]:
 
 @pytest.fixture(scope="module")
 def scenes_r5(written, tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
-    root, paths, digests = written
-    tmp = tmp_path_factory.mktemp("equiv_r5")
-    more = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in _more().items()}
-    names = sorted(more)
-    got = dict(zip(names, r4._digests(root, [more[n] for n in names]), strict=True))
-    return root, {**paths, **more}, {**digests, **got}
+    return r4.with_scenes(written, tmp_path_factory.mktemp("equiv_r5"), _more())
 
 
 @pytest.mark.slow

@@ -198,12 +198,7 @@ def _images(root: Path, paths: list[Path], out: Path) -> list[np.ndarray]:
 
 @pytest.fixture(scope="module")
 def scenes_r6(written, tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
-    root, paths, digests = written
-    tmp = tmp_path_factory.mktemp("equiv_r6")
-    more = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in _more().items()}
-    names = sorted(more)
-    got = dict(zip(names, r4._digests(root, [more[n] for n in names]), strict=True))
-    return root, {**paths, **more}, {**digests, **got}
+    return r4.with_scenes(written, tmp_path_factory.mktemp("equiv_r6"), _more())
 
 
 def _mutated(root: Path, key: str):
