@@ -316,6 +316,9 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "the eigenvalues; measured on the fixed solver over the near-triple, corpus-kind, "
         "triple/4-cluster and spread families (3,200 quartics): it fails none, 188 rows "
         "change, by at most 1.8e-4 relative (triple clusters, radius ~(32u)^(1/3))"),
+    # vec.dot's and vec._length's single-3-vector branches were removed as dead code
+    # (2026-12-24, seventh stop: no caller, and the protocol's adapters pass batches); the
+    # two verdicts below stay for the rows of the seed-13 and seed-29 samples measured before
     "vec.py:60:19-60:30:binop:Mult->Div#0": (
         "equivalent", "vec.dot's branch for single 3-vectors (a[0]·b[0] a 0-d scalar): "
         "every caller in reference_tracer passes (3, N) or (3, 1) batches (single vectors "
@@ -654,6 +657,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
         'real roots; benchmarks/mutation_sizes.py roots) no real-root count changes, no '
         'row changes'),
+    # (of vec._length's single-vector branch, removed in the seventh stop: kept for its row)
     'vec.py:94:11-94:22:compare:Eq->NotEq#0': (
         'accuracy',
         '_length: a batch holding out-of-range rows takes the scaled norm for every '

@@ -921,6 +921,30 @@ class CapsFacingIn(ReferenceAdapter):
                 c.normal = real
 
 
+class FlatFaceShadedAsWall(ReferenceAdapter):
+    """Renders with a half-cylinder's flat face shaded with the curved wall's normal at its
+    rim, ``ê`` (in the face's plane; the shape's ``normal`` patched for the call): mutant
+    1455's class, the flat face's normal taken from the wall's formula."""
+
+    name = "control: half-cylinder flat face shaded as the wall"
+    caught_by = frozenset({"render_cylinder_caps"})
+
+    def render(self, scene_path, width, height):
+        cls = self._shapes.SHAPES["half_cylinder"]
+        real = cls.__dict__["normal"]
+
+        def normal(shape, p):
+            n = real(shape, p)
+            flat = np.all(n == shape.flat_normal, axis=0)
+            return np.where(flat, shape.e, n)
+
+        try:
+            cls.normal = normal
+            return super().render(scene_path, width, height)
+        finally:
+            cls.normal = real
+
+
 class TorusSupportedEverywhere(ReferenceAdapter):
     """Renders with the torus's tangent-plane shortcut (``supports``: a shadow ray leaving
     outward never meets the shape again) claimed on the whole tube, the inner half
@@ -945,6 +969,8 @@ TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
 TORUS_SHADOW_NEGATIVE_CONTROLS = (TorusSupportedEverywhere,)
 #: The flat-face orientation control (``render_parallel_faces``).
 FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
+#: A half-cylinder's flat face with the wall's normal (render_cylinder_caps' third floor).
+FLAT_FACE_NEGATIVE_CONTROLS = (FlatFaceShadedAsWall,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.

@@ -429,7 +429,7 @@ class Subject:
                         "sphere_light_points")
 
     def render(self, scene_path: str | Path, width: int, height: int) -> np.ndarray:
-        img = np.asarray(self.impl.render(str(scene_path), width, height), dtype=np.float64)
+        img = _floats(self.impl.render(str(scene_path), width, height), "render")
         if img.shape != (height, width, 3):
             raise ProtocolError(f"render: expected shape ({height}, {width}, 3), got {img.shape}")
         return img

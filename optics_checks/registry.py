@@ -26,7 +26,7 @@ from typing import Any
 
 from .context import RunContext, SeedError, context_of
 from .messages import one_line
-from .protocol import ProtocolError, SkipCheck, Subject  # SkipCheck: defined by the protocol
+from .protocol import CAPABILITIES, ProtocolError, SkipCheck, Subject  # SkipCheck: the protocol's
 from .results import BOUND_KINDS, CheckResult, Outcome, plain
 
 #: Seconds one check may run before it is reported as a failure (``--timeout``): the
@@ -328,12 +328,18 @@ def _call(func: Callable[[], Outcome], timeout: float | None) -> Outcome:
 
 
 def _where(exc: BaseException) -> str:
+    """Where ``exc`` was raised: the protocol function the check called (the innermost
+    :class:`~optics_checks.protocol.Subject` method named after a capability) and the
+    innermost frame outside optics_checks."""
     frames = traceback.extract_tb(exc.__traceback__)
     if not frames:
         return ""
     user = [f for f in frames if "optics_checks" not in f.filename.replace("\\", "/")]
     f = (user or frames)[-1]
-    return f" (at {f.filename}:{f.lineno})"
+    called = [g.name for g in frames if g.name in CAPABILITIES
+              and g.filename.replace("\\", "/").endswith("optics_checks/protocol.py")]
+    return (f" (in the implementation's {called[-1]}," if called else " (") + \
+        f" at {f.filename}:{f.lineno})"
 
 
 def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIMEOUT,

@@ -53,11 +53,11 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     broadcast as numpy does, so ``(3, k, M)`` against ``(3, M)`` gives ``(k, M)``).
 
     Summed as ``(x·x' + y·y') + z·z'`` in place: the plain expression's bits with two
-    temporaries instead of five. Single 3-vectors give a scalar.
+    temporaries instead of five. Batches only, as every caller and the protocol's adapter
+    pass them: a single 3-vector enters as the ``(3, 1)`` column :func:`column` makes
+    (a bare ``(3,)`` vector has no in-place row to sum into and raises).
     """
     r = a[0] * b[0]
-    if r.ndim == 0:
-        return r + a[1] * b[1] + a[2] * b[2]
     t = a[1] * b[1]
     r += t
     np.multiply(a[2], b[2], out=t)
@@ -91,8 +91,8 @@ def _length(a: np.ndarray) -> tuple[np.ndarray, bool]:
         return r, True  # the common case, told by two reductions (NaN fails them too)
     bad = ~((s2 > prec.safe_lo) & (s2 < prec.safe_hi))
     if bad.any():
-        if r.ndim == 0:
-            return _scaled_norm(a), False
+        # batches only (as dot): the out-of-range columns are rescaled in place, the
+        # others keep their direct length
         r[bad] = _scaled_norm(a[:, bad])
     return r, False
 

@@ -185,16 +185,16 @@ def allowed(values: np.ndarray, bits: int, curve, u: float
 MAX_FILE_BYTES = 1 << 20
 
 
-def decode(path: Path) -> tuple[np.ndarray, dict]:
+def decode(path: Path, what: str = "the image file") -> tuple[np.ndarray, dict]:
     """Raw integers (H, W, planes) and pypng's info dict of a PNG file (at most
-    :data:`MAX_FILE_BYTES`)."""
-    data = read_bytes(path, f"the image file {path.name}", max_bytes=MAX_FILE_BYTES,
+    :data:`MAX_FILE_BYTES`); ``what`` names the file in a :class:`ProtocolError`."""
+    data = read_bytes(path, f"{what} {path.name}", max_bytes=MAX_FILE_BYTES,
                       error=ProtocolError)
     try:
         w, h, rows, info = png.Reader(bytes=data).read()
         a = np.vstack([np.asarray(r, dtype=np.int64) for r in rows])
     except Exception as exc:  # pypng's FormatError family, zlib errors
-        raise ProtocolError(f"the image file is not a readable PNG ({type(exc).__name__}: "
+        raise ProtocolError(f"{what} is not a readable PNG ({type(exc).__name__}: "
                             f"{exc})") from None
     planes = int(info["planes"])
     return a.reshape(h, w, planes) if planes > 1 else a.reshape(h, w, 1), info
@@ -221,7 +221,7 @@ def _format(info: dict, bits: int, gamma: float, gamma_required: bool
 def _judge(s: Subject, path: Path, bits: int, curve, gamma: float,
            gamma_required: bool, what: str) -> Outcome:
     values = s.exact(patch_values())
-    img, info = decode(path)
+    img, info = decode(path, what)
     problems = _format(info, bits, gamma, gamma_required)
     if img.shape[:2] != (H, W):
         problems.append(f"size {img.shape[1]}×{img.shape[0]}, not {W}×{H}")
@@ -256,9 +256,10 @@ def _written(s: Subject, method: str, name: str) -> Outcome:
         out = Path(tmp) / f"{name}.png"
         getattr(s, method)(scene_path, W, H, out)
         if method == "render_png":
-            res = _judge(s, out, 16, lambda v: v, 1.0, True, "16-bit linear file")
+            res = _judge(s, out, 16, lambda v: v, 1.0, True, "render_png's 16-bit linear file")
         else:
-            res = _judge(s, out, 8, srgb, PREVIEW_GAMMA, False, "8-bit sRGB preview")
+            res = _judge(s, out, 8, srgb, PREVIEW_GAMMA, False,
+                         "render_preview's 8-bit sRGB preview")
     res.scenes = [scene_result("patches", res)]
     return res
 

@@ -5,10 +5,14 @@ the half-space medium holding the eye.
   an attenuated point light, seen straight from above) made of a capped cylinder's **top
   cap** (axis +z, the cap at z = 0) and, in a second scene, of another cylinder's **base
   cap** (axis −z, base at z = 0). The radius (5) covers the whole view, so every pixel sees
-  the cap, whose normal is the axis (+z, unit). Every pixel must equal the floor's closed
+  the cap, whose normal is the axis (+z, unit); in a third scene the floor is a
+  **half-cylinder's flat face** (axis x along z = 0, radius 5, flat normal +z: the solid
+  half z ≤ 0), whose normal is the flat normal. Every pixel must equal the floor's closed
   form ``kd·P·C·A(d)·cos θ + ka·P·ambient`` (docs/chapter-formulas.md §3, §6), within the
-  same per-pixel tolerance: a cap normal that is not unit, or points the wrong way, scales
-  or blackens the diffuse term.
+  same per-pixel tolerance: a cap or flat-face normal that is not unit, or points the
+  wrong way (the flat face shaded with the curved wall's normal), scales or blackens the
+  diffuse term. An implementation without the half-cylinder (POV-Ray's exporter) is
+  judged on the caps, the flat face noted as skipped.
 * ``render_plane_medium`` — the eye inside a clear "water" that is a **plane's solid side**
   (``n̂·p < offset``, x < 3), looking along +x through a clear glass slab x ∈ [1, 2] in it
   and out of the plane toward an emitter: the scene of :mod:`.render_camera_in_glass`
@@ -24,7 +28,7 @@ Skips as the checks they borrow from: where the adapter declares
 from __future__ import annotations
 
 from .. import scenes
-from ..protocol import Subject
+from ..protocol import SkipCheck, Subject
 from ..registry import check
 from ..results import Outcome, combine
 from . import render_camera_in_glass as in_glass
@@ -42,6 +46,9 @@ CAP_RADIUS = 5.0
 #: (base, top) of each cylinder: the top cap at z = 0 (axis +z), the base cap at z = 0 (axis −z).
 CYLINDERS = {"top": ([0.0, 0.0, -1.0], [0.0, 0.0, 0.0]),
              "base": ([0.0, 0.0, 0.0], [0.0, 0.0, -1.0])}
+#: The half-cylinder whose flat face is the floor z = 0 (its solid half z ≤ 0 under it).
+HALF_CYLINDER = {"base": [-CAP_RADIUS, 0.0, 0.0], "top": [CAP_RADIUS, 0.0, 0.0],
+                 "radius": CAP_RADIUS, "flat_normal": [0.0, 0.0, 1.0]}
 #: The water's bounding plane: solid side x < 3 (the face of render_camera_in_glass's box).
 WATER_PLANE = ([3.0, 0.0, 0.0], [1.0, 0.0, 0.0])
 
@@ -51,6 +58,13 @@ def cap_scene(cap: str) -> dict:
     sc = falloff.scene(ATTENUATION)
     base, top = CYLINDERS[cap]
     return {**sc, "objects": [scenes.shape("cylinder", base, top, CAP_RADIUS, mat="floor")]}
+
+
+def flat_face_scene() -> dict:
+    """render_falloff's quadratic scene with the floor plane replaced by the flat face of
+    :data:`HALF_CYLINDER`."""
+    sc = falloff.scene(ATTENUATION)
+    return {**sc, "objects": [scenes.shape("half_cylinder", mat="floor", **HALF_CYLINDER)]}
 
 
 def plane_medium_scene(n_water: float, n_glass: float, filter_convention: str = "object"
@@ -63,15 +77,25 @@ def plane_medium_scene(n_water: float, n_glass: float, filter_convention: str = 
 
 @check("render_cylinder_caps", "render", {"render"},
        "the matte floor of render_inverse_square_cosine made of a capped cylinder's top cap "
-       "(axis +z) and of another's base cap (axis −z): every pixel equals "
-       "kd·P·C·A(d)·cos θ + ambient, so each cap's normal is the unit axis")
+       "(axis +z), of another's base cap (axis −z) and of a half-cylinder's flat face: "
+       "every pixel equals kd·P·C·A(d)·cos θ + ambient, so each cap's normal is the unit "
+       "axis and the flat face's the unit flat normal")
 def render_cylinder_caps(s: Subject) -> Outcome:
     imgs = render_all(s, {f"cylinder_{c}_cap": cap_scene(c) for c in CYLINDERS})
     pred = falloff.predicted(ATTENUATION)
     parts = [judge_pixels(s, f"render_cylinder_{cap}_cap", imgs[f"cylinder_{cap}_cap"], pred,
                           f"|v − kd·P·C·A(d)·cos θ − ambient| ({cap} cap)")
              for cap in CYLINDERS]
-    out = combine(*parts)
+    notes = []
+    try:
+        flat = render_all(s, {"half_cylinder_flat_face": flat_face_scene()})
+    except SkipCheck as exc:  # e.g. POV-Ray: no half-cylinder export
+        notes.append(f"half-cylinder flat face skipped: {exc}")
+    else:
+        parts.append(judge_pixels(s, "render_half_cylinder_flat_face",
+                                  flat["half_cylinder_flat_face"], pred,
+                                  "|v − kd·P·C·A(d)·cos θ − ambient| (half-cylinder flat face)"))
+    out = combine(*parts, notes=notes)
     out.message += PIXEL_TOLERANCE_NOTE
     return out
 

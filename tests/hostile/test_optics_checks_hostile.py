@@ -20,10 +20,25 @@ from optics_checks import registry
 from optics_checks.cli import main
 from optics_checks.protocol import CAPABILITIES
 
-#: One cheap check per capability (the NaN test below runs every check).
-ONE_PER_CAPABILITY = ["reflection_angle", "snell_oracle", "fresnel_golden",
-                      "sampling_moments", "stability_quadratic", "stability_sphere",
-                      "stability_vectors"]
+#: One cheap check per capability, by capability (the NaN test below runs every check).
+CHECK_OF = {"reflect": "reflection_angle", "refract": "snell_oracle",
+            "fresnel": "fresnel_golden", "sample_sphere": "sampling_moments",
+            "render": "render_half_vector", "render_png": "render_png_encoding",
+            "render_preview": "render_preview_encoding", "intersect": "stability_sphere",
+            "intersect_spawned": "stability_self_intersection",
+            "solve_quadratic": "stability_quadratic", "solve_quartic": "batch_solve_quartic",
+            "normalize": "stability_vectors", "occluded": "shadow_segments",
+            "light_points": "light_points_stratified",
+            "sphere_light_points": "light_points_sphere"}
+ONE_PER_CAPABILITY = list(CHECK_OF.values())
+
+
+def _png(path, w, h, bits=16):
+    """A valid RGB PNG of ``w × h`` black pixels at ``path``."""
+    import png
+
+    with open(path, "wb") as f:
+        png.Writer(w, h, greyscale=False, bitdepth=bits).write_array(f, [0] * (3 * w * h))
 
 
 class Raising:
@@ -50,6 +65,30 @@ class Raising:
     def normalize(self, v):
         raise ArithmeticError("no")
 
+    def render(self, path, w, h):
+        raise NotImplementedError("no renderer")
+
+    def render_png(self, path, w, h, out):
+        raise PermissionError(13, "denied", out)
+
+    def render_preview(self, path, w, h, out):
+        raise OSError("disk full")
+
+    def intersect_spawned(self, shapes, i, p, d):
+        raise IndexError(i)
+
+    def occluded(self, shapes, points, ends, light):
+        raise LookupError("shape")
+
+    def light_points(self, n, strategy, seed):
+        raise KeyError(strategy)
+
+    def sphere_light_points(self, n, strategy, seed):
+        raise OverflowError("n")
+
+    def solve_quartic(self, c):
+        raise FloatingPointError("overflow")
+
 
 class WrongShape:
     name = "wrong-shape"
@@ -75,6 +114,30 @@ class WrongShape:
     def normalize(self, v):
         return np.zeros(len(v))
 
+    def render(self, path, w, h):
+        return np.zeros((h, w))
+
+    def render_png(self, path, w, h, out):
+        _png(out, 1, 1)
+
+    def render_preview(self, path, w, h, out):
+        _png(out, w + 1, h, bits=8)
+
+    def intersect_spawned(self, shapes, i, p, d):
+        return np.zeros((len(p), 2))
+
+    def occluded(self, shapes, points, ends, light):
+        return np.zeros(len(points) + 1, dtype=bool)
+
+    def light_points(self, n, strategy, seed):
+        return np.zeros((n, 3))
+
+    def sphere_light_points(self, n, strategy, seed):
+        return np.zeros((n, 2))
+
+    def solve_quartic(self, c):
+        return np.zeros((len(c), 3))
+
 
 class WrongType:
     name = "wrong-type"
@@ -99,6 +162,30 @@ class WrongType:
 
     def normalize(self, v):
         return object()
+
+    def render(self, path, w, h):
+        return "image"
+
+    def render_png(self, path, w, h, out):  # the image handed back, no file written
+        return np.zeros((h, w, 3))
+
+    def render_preview(self, path, w, h, out):
+        return out
+
+    def intersect_spawned(self, shapes, i, p, d):
+        return [1] * len(p)
+
+    def occluded(self, shapes, points, ends, light):
+        return np.zeros(len(points))
+
+    def light_points(self, n, strategy, seed):
+        return np.zeros((n, 2), dtype=np.int64)
+
+    def sphere_light_points(self, n, strategy, seed):
+        return np.zeros((n, 3), dtype=complex)
+
+    def solve_quartic(self, c):
+        return None
 
 
 class NaNs:
@@ -152,9 +239,18 @@ class NaNs:
         return np.full(np.shape(v), np.nan)
 
 
-def test_nans_has_every_capability():
+@pytest.mark.parametrize("cls", [Raising, WrongShape, WrongType, NaNs], ids=lambda c: c.name)
+def test_every_hostile_implementation_has_every_capability(cls):
     """A capability added to the protocol but not here would skip its checks, not fail them."""
-    assert [c for c in CAPABILITIES if not callable(getattr(NaNs, c, None))] == []
+    assert [c for c in CAPABILITIES if not callable(getattr(cls, c, None))] == []
+
+
+def test_one_cheap_check_per_capability():
+    """Each capability has its check, which needs exactly that capability."""
+    assert set(CHECK_OF) == set(CAPABILITIES)
+    for cap, name in CHECK_OF.items():
+        (chk,) = registry.select([name])
+        assert chk.requires == {cap}, (name, chk.requires)
 
 
 class Hanging:
@@ -173,13 +269,16 @@ class Hanging:
 @pytest.mark.slow  # a real run
 def test_misbehaving_functions_fail_their_checks_and_the_run_goes_on(impl):
     results = registry.run_checks(impl, ONE_PER_CAPABILITY, timeout=60)
-    assert [r.name for r in results] == ONE_PER_CAPABILITY  # every check ran
+    assert sorted(r.name for r in results) == sorted(ONE_PER_CAPABILITY)  # every check ran
+    cap_of = {name: cap for cap, name in CHECK_OF.items()}
     for r in results:
-        if r.status == "skipped":
-            assert r.name not in ("reflection_angle", "snell_oracle", "fresnel_golden")
-            continue
-        assert r.status == "error" and not r.ok, (r.name, r.status, r.message)
-        assert "\n" not in r.message and "\x1b" not in r.message and 0 < len(r.message) < 500
+        cap = cap_of[r.name]
+        # an error, or (a valid PNG of the wrong size or kind) a failure naming the size
+        assert r.status == "error" or (r.status == "failed" and "size" in r.message), \
+            (r.name, r.status, r.message)
+        assert not r.ok and "\n" not in r.message and "\x1b" not in r.message
+        assert 0 < len(r.message) < 500, r.message
+        assert cap in r.message, (cap, r.message)  # the verdict names the function
 
 
 def test_protocol_breaks_are_named():
