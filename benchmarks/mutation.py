@@ -258,14 +258,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/half_cylinder.py:142:83-142:90:compare:Lt->LtE#0": (
         "accuracy", "half-cylinder contains(): a point exactly on the cut plane (y = 0) "
         "counts as inside: a boundary of zero width (contains is strict elsewhere too)"),
-    "roots.py:203:37-203:40:constant:1.0->2.0#0": (
-        "accuracy", "cubic resolvent: arccos's clip floor −1 → −2: only rows of the "
-        "trigonometric branch whose cos3 rounds below −1 (|cos3| ≤ 1 in real arithmetic "
-        "there) change; their φ is NaN, NaN propagates through the factorisation "
-        "(np.maximum, sqrt) to its backward error, and ~(err ≤ tol) sends them to the "
-        "companion eigenvalues (backward stable) instead of the Ferrari factors; measured on "
-        "20 192 quartics (the corpus and random ones with 1e-6 clusters and double roots): "
-        "14 rows change, by at most 4.2e-9 relative"),
+    # roots.py:203:37 constant 1.0 -> 2.0 (arccos's clip floor -1 -> -2) was accuracy-only
+    # until 2026-12-24 (seventh stop) and is live now: its NaN rows go to the companion
+    # eigenvalues, which lose the small roots beside a root 1e6..1e9 times larger; on 2,000
+    # quartics "a double root c, a simple root, one 1e6..1e9 |c| away" it fails the corpus
+    # rule (backward radius, mpmath) on 11 rows the reference passes. No check holds that
+    # family: the reference itself fails ~1 row in 2,000-4,000 of it (docs/function-checks.md §4)
     "vec.py:40:39-40:41:unary:USub->drop#0": (
         "equivalent", "set_cols' row path broadcasts v to a.shape[:1] + idx.shape instead "
         "of a.shape[:-1] + idx.shape: the same tuple for a 2-D array, and every caller "
@@ -472,11 +470,10 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "test sends a poorer factorisation to the other pairings or the eigenvalues; "
         "measured " + _FAMILIES + ", 1,075 rows change, by at most 1.4e-4 relative (a "
         "triple cluster, radius ~(32u)^(1/3))"),
-    "roots.py:282:13-282:46:binop:Add->Sub#0": (
-        "accuracy", "_near_root: the backward-error scale Σ|a_k||x|^k with −|b|x² (smaller, "
-        "possibly negative), so fewer complex pairs count as a double root; measured "
-        + _FAMILIES + ", one row (a 4-cluster) reports its cluster fewer times, within the "
-        "1..m reports the rule accepts, no value changes"),
+    # roots.py:282:13 (_near_root's scale with −|b|x²) was accuracy-only until the seventh
+    # stop of 2026-12-24 and is live now: on the wider families of mutation_sizes.py judge
+    # it drops a real double root (spread-extreme row 1996, −1.9085e-3 twice beside
+    # −1.26e4) that the reference reports: 1 row of 2,000; no check holds that family
     "roots.py:145:33-145:77:binop:Add->Sub#0": (
         "accuracy", "_factor_error: the first residual's denominator |al1| + |al2| + |a| − "
         "tiny instead of + tiny (tiny = the smallest normal, 2.2e-308 in float64): the "
@@ -528,13 +525,10 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "wall's roots are both finite or both +inf (Δ < 0); then w0 = +inf, t0 = +inf, and "
         "a 'hit' (only where the slab is unbounded, dz = 0 inside it) returns t0 + t_c = "
         "+inf for both roots: no root either way"),
-    "roots.py:202:28-202:31:constant:0.0->1.0#0": (
-        "accuracy", "cubic resolvent: cos3 = 1 (θ = 0) where 0 < m ≤ 1 instead of m > 0, "
-        "so the trigonometric branch's root is 2m − shift, wrong on those rows, which the "
-        "Newton polish and then the backward-error test (other pairings, eigenvalues) "
-        "repair; measured on the near-triple, corpus-kind, triple/4-cluster and spread "
-        "families (3,200 quartics) and the 624 corpus rows: it fails none, 897 rows "
-        "change, by at most 1.8e-5 relative"),
+    # roots.py:202:28 (cos3 = 1 where 0 < m ≤ 1) was accuracy-only until the seventh stop
+    # of 2026-12-24 and is live now: on mutation_sizes.py judge's wider families it fails
+    # the corpus rule on 4 of the 50 changed rows judged (spread-extreme 1, double+huge 3;
+    # the reference passes them); no check holds those families (as 319 above)
     # the fresh sample --max 120 --seed 29 (2026-12-24, sixth stop): argued or measured
     'roots.py:197:37-197:40:constant:0.0->1.0#0': (
         'equivalent',
@@ -690,6 +684,141 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'clears: fuzz with −R instead of +R: the margin shrinks by 128ε·R against its '
         "1e-6·r certainty term: only segments within that of the certificate's 1e-6·r "
         "band change, all far inside the checks' free band of 4096u·P"),
+    # the fresh sample --max 120 --seed 31 (2026-12-24, seventh stop): argued or measured
+    # after the run (docs/function-checks.md §4); 302 and 1040 had verdicts already
+    'roots.py:34:37-34:40:constant:0.0->1.0#0': (
+        'equivalent',
+        'quadratic_half_b: the sqrt placeholder where disc < 0 (0 → 1) gives sq = 1 on rows '
+        'whose roots np.where(hit, …, inf) discards'),
+    'roots.py:35:28-35:41:compare:GtE->Gt#0': (
+        'accuracy',
+        'quadratic_half_b: b_half > 0 instead of >= 0 takes q = +√Δ at b_half == 0 exactly: '
+        'the roots {√Δ, c/√Δ} for {−√Δ, −c/√Δ}, the same pair ±√(−c) up to the rounding of '
+        'c/√Δ (≤ 1 ulp); benchmarks/mutation_sizes.py roots: no row changes'),
+    'roots.py:175:29-175:36:binop:Mult->Div#0': (
+        'accuracy',
+        '_newton_factor: a wrong Newton update (× for ÷) of the first factor, kept only where'
+        ' it lowers the backward error and verified after: no real-root count changes, ≤ '
+        "3.4e-7 relative on the corpus's clusters, 3.7e-16 on torus rays "
+        '(benchmarks/mutation_sizes.py roots); benchmarks/mutation_sizes.py judge: no failure'
+        ' of the corpus rule on the changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:217:16-217:50:binop:Add->Sub#0': (
+        'accuracy',
+        '_resolvent_newton: the polish judged on a wrong f(new) (− for +), kept only if it '
+        "lowers |R|, then verified by the backward error: ≤ 1.9e-5 relative on the corpus's "
+        'clusters, 1.5e-15 on torus rays, no count changes (benchmarks/mutation_sizes.py '
+        'roots); benchmarks/mutation_sizes.py judge: no failure of the corpus rule on the '
+        'changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:217:16-217:45:binop:Mult->Div#0': (
+        'accuracy',
+        '_resolvent_newton: the polish judged on a wrong f(new) (÷ for ×), as 354: ≤ 1.9e-5 '
+        "relative on the corpus's clusters, 1.5e-15 on torus rays, no count changes "
+        '(benchmarks/mutation_sizes.py roots); benchmarks/mutation_sizes.py judge: no failure'
+        ' of the corpus rule on the changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:282:55-282:64:dropcall:abs(x)->x#0': (
+        'accuracy',
+        '_near_root: the backward-error scale with c instead of |c| (smaller where c·x < 0), '
+        'so fewer near-axis complex pairs count as a double root: 3 corpus rows and 1 of '
+        '20,000 clustered quartics change their real-root count (benchmarks/mutation_sizes.py'
+        ' roots), each within the 0..m reports the rule allows a cluster with no exactly real'
+        ' member (the check passes); benchmarks/mutation_sizes.py judge: no failure of the '
+        'corpus rule on the changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:292:20-292:40:binop:Sub->Add#0': (
+        'accuracy',
+        'Ferrari: d0 = φ²/4 + d instead of − d: a wrong factorisation, rejected by the '
+        'backward error and repaired (other pairings, eigenvalues): ≤ 8.7e-5 relative on the '
+        "corpus's clusters, 1.5e-15 on torus rays, no count changes "
+        '(benchmarks/mutation_sizes.py roots); benchmarks/mutation_sizes.py judge: no failure'
+        ' of the corpus rule on the changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:305:63-305:73:compare:NotEq->Eq#0': (
+        'accuracy',
+        'Ferrari: the be1 == 0 guard inverted (== for !=): β recomputed by Vieta from the '
+        "other factor on the wrong rows, then verified: ≤ 1.4e-5 relative on the corpus's "
+        'clusters, 1.1e-14 on torus rays, no count changes (benchmarks/mutation_sizes.py '
+        'roots); benchmarks/mutation_sizes.py judge: no failure of the corpus rule on the '
+        'changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:313:19-313:20:constant:2->1#0': (
+        'accuracy',
+        "Ferrari: the second pairing's factor with 1 for 2 (line 313), rejected by the "
+        "backward error where it is wrong and repaired: ≤ 4.5e-7 relative on the corpus's "
+        'clusters, 5.2e-16 on torus rays, no count changes (benchmarks/mutation_sizes.py '
+        'roots); benchmarks/mutation_sizes.py judge: no failure of the corpus rule on the '
+        'changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:317:17-317:30:compare:Lt->LtE#0': (
+        'accuracy',
+        'Ferrari: <= for < in the choice between two factorisations of equal backward error '
+        "(a tie): ≤ 6.8e-9 relative on the corpus's clusters, 5.8e-16 on torus rays "
+        '(benchmarks/mutation_sizes.py roots); benchmarks/mutation_sizes.py judge: no failure'
+        ' of the corpus rule on the changed rows of six wider families (2,000 quartics each)'),
+    'roots.py:426:64-426:69:unary:USub->drop#0': (
+        'accuracy',
+        "quartic: the caller's pair_tol scaled by 2^+expo instead of 2^−expo: only the torus "
+        'passes one, whose frame (units of R + r) has expo ≈ 0..2, so its tangent band '
+        'changes by a small power of two: a tangency band (as 628); no row of 20,000 torus-'
+        'ray quartics changes (benchmarks/mutation_sizes.py roots)'),
+    'shapes/cone.py:89:15-89:23:compare:Gt->GtE#0': (
+        'accuracy',
+        'capped cone: down = dz >= 0 instead of > 0 changes only rows with dz == 0 exactly, '
+        'where A = |d⊥|² = 1 > 0, so the neg branch is empty and lin_lo/lin_hi need a root at'
+        ' infinity (an overflowed quadratic): no finite row reads down; a zero-width tie'),
+    'shapes/cone.py:91:52-91:55:constant:0.0->1.0#0': (
+        'equivalent',
+        'capped cone: the placeholder of mid where not pos (0 → 1) feeds only pos &= mid >= '
+        '0, which is False on those rows either way'),
+    'shapes/cone.py:112:17-112:65:binop:Div->Mult#0': (
+        'accuracy',
+        'cone _on_cap: the wall distance × hypot(1, k) instead of ÷: the cap-or-wall choice '
+        'changes only where |z − h| lies between d_wall/(1+k²) and d_wall, i.e. for points '
+        'within a few ulps of the rim (hit points are on a part to rounding, the other '
+        'distance is finite): a rim band of rounding width'),
+    'shapes/cylinder.py:22:9-22:15:constant:1e-150->1.0#0': (
+        'equivalent',
+        'cylinder _AXIAL 1e-150 → 1: the module constant is documentation, read by no code '
+        '(_axial computes √tiny itself)'),
+    'shapes/cylinder.py:36:35-36:38:constant:1.0->2.0#0': (
+        'equivalent',
+        'slab: the divisor placeholder where dz == 0 (1 → 2) only changes t_a, t_b on flat '
+        'rows, which np.where(flat, …) replaces'),
+    'shapes/cylinder.py:110:42-110:50:compare:LtE->Lt#0': (
+        'accuracy',
+        "capped cylinder: the axial ray's upper wall bound with c < 0 instead of <= 0: only c"
+        ' == 0 exactly (an axial ray exactly on the wall, a tangency) changes: a zero-width '
+        'tie'),
+    'shapes/half_cylinder.py:127:52-127:67:compare:LtE->Lt#0': (
+        'accuracy',
+        'half-cylinder refine: |z| < h2 instead of <= for the flat-face projection: a point '
+        "exactly on the flat face's edge with a cap is rebuilt from the midpoint frame "
+        'instead of projected, moving by its rounding: a zero-width tie'),
+    'shapes/plane.py:57:15-57:43:compare:Lt->LtE#0': (
+        'accuracy',
+        'plane contains: <= instead of <: only a point exactly on the plane changes (as '
+        'sphere 1644): a zero-width tie'),
+    'shapes/torus.py:86:12-86:33:binop:Div->Mult#0': (
+        'accuracy',
+        'torus POV-Ray export: u·|u| instead of u/|u|, where |u| = 1 up to an ulp '
+        '(sdl.perpendicular returns a unit vector for a unit axis): the exported matrix '
+        'changes by ≤ 1 ulp; the killer renders no POV-Ray scene'),
+    'shapes/torus.py:100:29-100:75:compare:LtE->Lt#0': (
+        'accuracy',
+        'torus cull: < instead of <= against the inflated bound (1 + 1e-6)(R + r): only a '
+        'line exactly at that distance is culled, 1e-6 (R + r) outside the torus, where the '
+        'quartic reports a miss too: a zero-width tie'),
+    'shapes/torus.py:132:17-133:45:binop:Add->Sub#0': (
+        'accuracy',
+        'occludes: margin r·max(1e-6, 1e4ε) − 64ε·P instead of + 64ε·P: the certainty margin '
+        'shrinks by 128ε·P = 256u·P, inside the 4096u·P band where shadow_segments leaves the'
+        ' answer free (as 1775)'),
+    'shapes/torus.py:180:35-180:53:compare:Lt->LtE#0': (
+        'accuracy',
+        'clears: norm(op) <= h0 − m0 instead of <: only a start exactly at the margin '
+        "changes, still m0 inside the hole's side: a zero-width tie of a sound certificate"),
+    'shapes/torus.py:199:23-199:24:constant:1->2#0': (
+        'equivalent',
+        '_pieces_clear: range(2, …) instead of range(1, …): the first two quarters are '
+        "bounded as one piece; each piece's (ρ, z) box bounds it for any split (ρ along a "
+        'line is convex: its max at an end, its min at the clipped nearest point), so the '
+        'certificate stays sound and only clears fewer segments, the roots decide the rest '
+        '(as 1651)'),
 }
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,

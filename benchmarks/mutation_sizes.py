@@ -6,6 +6,7 @@ Usage::
     python benchmarks/mutation_sizes.py roots 91 160     # quartics and quadratics
     python benchmarks/mutation_sizes.py torus 1691 1713  # Torus.roots on random rays
     python benchmarks/mutation_sizes.py vec 874          # norm / normalize, mixed batches
+    python benchmarks/mutation_sizes.py judge 319 471    # wider quartics, judged (mpmath)
 
 ``roots``: on the 624 rows of ``roots_quartic_corpus``'s data, 20,000 torus-ray quartics
 (random rays at scales 1e-3, 1, 1e3, recorded from ``Torus.roots``) and 20,000 products of
@@ -13,8 +14,10 @@ real roots (magnitudes 1e-4..1e4, half with a pair 1e-12..1e-2 apart), and on 20
 quadratics (half within 1e-16..1e-8 of a double root): per corpus, the rows whose number
 of real roots changes, the rows changed at all, and the largest change relative to the
 row's largest root. ``torus``: 21,000 rays (3 scales): rays whose hit count changes, the
-largest |Δt|/(R + r). ``vec``: 200,000 rows of magnitudes 1e-300..1e300 and 200,000 of
-order 1: the largest relative change of ``norm``, absolute of ``normalize``.
+largest |Δt|/(R + r). ``judge``: six wider quartic families (:func:`_hunt_families`),
+the changed rows judged by the corpus's rule (:func:`judge`). ``vec``: 200,000 rows of
+magnitudes 1e-300..1e300 and 200,000 of order 1: the largest relative change of
+``norm``, absolute of ``normalize``.
 """
 
 from __future__ import annotations
@@ -123,6 +126,81 @@ def roots(ms: list) -> None:
         print(m.id, m.function, m.line, m.before, "->", m.after, " | ".join(parts), flush=True)
 
 
+def _hunt_families(rng: np.random.Generator, n: int = 2000) -> dict:
+    """Exact roots (n, 4) of the families the ``judge`` kind searches: wider than the
+    corpus's (magnitudes 1e-6..1e6, a root 1e6..1e9 times larger, complex pairs near the
+    axis), where a spoiled Ferrari path's fallbacks may lose accuracy."""
+    def sg(*shape):
+        return rng.choice([-1.0, 1.0], shape)
+
+    fams = {"simple-wide": (10 ** rng.uniform(-6, 6, (n, 4)) * sg(n, 4)).astype(complex)}
+    r = 10 ** rng.uniform(-5, 5, (n, 4)) * sg(n, 4)
+    pair = r.astype(complex)
+    pair[:, 2] = r[:, 2] + 1j * np.abs(r[:, 3])
+    pair[:, 3] = np.conj(pair[:, 2])
+    fams["pair-wide"] = pair
+    c = 10 ** rng.uniform(-3, 0, n) * sg(n)
+    gap = np.where(rng.random(n) < 0.5, 0.0, 10 ** rng.uniform(-12, -3, n))
+    fams["spread-extreme"] = np.stack([c, c * (1 + gap), c * 10 ** rng.uniform(-1, 1, n) * sg(n),
+                                       np.abs(c) * 10 ** rng.uniform(6, 9, n) * sg(n)], 1
+                                      ).astype(complex)
+    fams["double+huge"] = np.stack([c, c, c * 10 ** rng.uniform(-1, 1, n) * sg(n),
+                                    np.abs(c) * 10 ** rng.uniform(6, 9, n) * sg(n)], 1
+                                   ).astype(complex)
+    x = 10 ** rng.uniform(-2, 3, (n, 3)) * sg(n, 3)
+    y = np.abs(x[:, 2]) * 10 ** rng.uniform(-12, -6, n)
+    fams["near-real-pair"] = np.stack([x[:, 0], x[:, 1], x[:, 2] + 1j * y, x[:, 2] - 1j * y], 1)
+    base, ratio = 10 ** rng.uniform(-4, 0, n), 10 ** rng.uniform(1, 3, n)
+    fams["ladder"] = (np.stack([base, base * ratio, base * ratio ** 2, base * ratio ** 3], 1)
+                      * sg(n)[:, None]).astype(complex)
+    return {k: np.real(np.array([np.poly(v) for v in rows])) for k, rows in fams.items()}
+
+
+def judge(ms: list, per_family: int = 25) -> None:
+    """The ``judge`` kind: on :func:`_hunt_families` (2,000 quartics each, seed 31), the
+    rows whose answer a mutant changes (a root count, or any root by more than 1e-12 of
+    its own magnitude), up to ``per_family`` of the largest changes per family, judged by
+    ``roots_quartic_corpus``'s rule against the mpmath clusters (~35 ms a row), for the
+    mutant and for the reference (a row the reference fails judges the reference)."""
+    import reference_tracer.roots as R
+    from optics_checks.adapters.reference import ReferenceAdapter
+    from optics_checks.protocol import Subject
+    from optics_checks.stability.catalogue import Case
+    from optics_checks.stability.checks import _poly_record
+
+    fams = _hunt_families(np.random.default_rng(31))
+    subject = Subject(ReferenceAdapter())
+
+    def solve(mod) -> dict:
+        ad = ReferenceAdapter()
+        ad._roots = mod
+        with np.errstate(all="ignore"):
+            return {k: ad.solve_quartic(v) for k, v in fams.items()}
+
+    base = solve(R)
+    for m in ms:
+        got = solve(_module(m, "reference_tracer.roots", "reference_tracer"))
+        parts = []
+        for k, coeffs in fams.items():
+            f0, f1 = np.isfinite(base[k]), np.isfinite(got[k])
+            s0 = np.sort(np.where(f0, base[k], np.inf), 1)
+            s1 = np.sort(np.where(f1, got[k], np.inf), 1)
+            with np.errstate(all="ignore"):
+                rel = np.nan_to_num(np.where(np.isfinite(s0) & np.isfinite(s1),
+                                             np.abs(s1 - s0) / np.abs(s0), 0.0), nan=1.0).max(1)
+            rows = np.flatnonzero((f0.sum(1) != f1.sum(1)) | (rel > 1e-12))
+            fail = ref_fail = 0
+            for j in rows[np.argsort(-rel[rows])][:per_family]:
+                case = Case(f"{k}-{j}", "quartic", k, "judge", "", "", {})
+                if _poly_record(case, subject, coeffs[j], got[k][j])["status"] == "failed":
+                    fail += 1
+                    ref_fail += _poly_record(case, subject, coeffs[j],
+                                             base[k][j])["status"] == "failed"
+            parts.append(f"{k}: {len(rows)} changed, {min(len(rows), per_family)} judged, "
+                         f"{fail} fail ({ref_fail} the reference fails too)")
+        print(m.id, m.function, m.line, m.before, "->", m.after, " | ".join(parts), flush=True)
+
+
 def torus(ms: list) -> None:
     import reference_tracer.shapes.torus as T
 
@@ -178,9 +256,9 @@ def vec(ms: list) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    kinds = {"roots": roots, "torus": torus, "vec": vec}
+    kinds = {"roots": roots, "judge": judge, "torus": torus, "vec": vec}
     if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
-        print("usage: mutation_sizes.py roots|torus|vec ID [ID ...]", file=sys.stderr)
+        print("usage: mutation_sizes.py roots|judge|torus|vec ID [ID ...]", file=sys.stderr)
         return 2
     by_id = {m.id: m for m in M.enumerate_mutants()}
     unknown = [a for a in argv[1:] if int(a) not in by_id]

@@ -1,16 +1,17 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 624 seeded random quartics, 48 of each of nine kinds (:data:`KINDS`) and 192 of
-a tenth: a double root, a near-double root (relative gap 1e-12..1e-4), a double root with
+check adds 672 seeded random quartics, 48 of each of ten kinds (:data:`KINDS`) and 192 of
+an eleventh: a double root, a near-double root (relative gap 1e-12..1e-4), a double root with
 a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double
 root beside a close simple one, a small cluster beside roots 10³..10⁵ times larger, a
 triple root, a 4-cluster, and a small double and simple root beside one 10⁴..10⁶ times
-larger — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
+larger, and two simple roots beside a complex pair within about its backward radius of
+the axis — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
 Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
 the backward-error radius of a cluster of exact roots, each real cluster reported at least
-once (never more often than its size).
+once (never more often than its size; a cluster with no exactly real member 0..m times).
 
 The exact clusters come from the mpmath oracle (:func:`optics_checks.stability.oracle.
 root_clusters`, 50 digits) on the coefficients rounded to each dtype. They cost ~35 ms a
@@ -45,12 +46,18 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: a relative 10⁻¹²..10⁻⁶). On 1,200 near-triple, 1,500 random and 200 triple/4-cluster
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
-         "cluster+large", "triple", "4-cluster", "spread")
+         "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
 #: on the Ferrari factorisation converging: a factorisation step or resolvent root gone
 #: wrong fails 2-8 % of such rows, hence four times the rows.
+#: ``near-real-pair`` (two simple real roots and a complex pair x ± iy with y/|x| in
+#: 10^-7.1..10^-6.3, within or just beyond the backward radius of the axis): the band
+#: where the rule "a complex root closer to the axis than its radius may be reported 0..m
+#: times, a real one never dropped" decides, each root of the pair alone (m = 1) or the
+#: two together; the judge required a report of such a lone complex root until
+#: 2026-12-24, against that rule (the reference drops one such pair: row 631).
 WEIGHT = {"spread": 4}
 PER_KIND = 48
 SEED = 20261215
@@ -86,6 +93,16 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
     if kind == "double+close":
         d = 10.0 ** rng.uniform(-8, -2) * rng.choice([-1.0, 1.0])
         return np.array([r, r, r * (1 + d), s], dtype=complex)
+    if kind == "near-real-pair":
+        x = (10.0 ** rng.uniform(-2, 3, 3)) * rng.choice([-1.0, 1.0], 3)
+        y = abs(x[2]) * 10.0 ** rng.uniform(-7.1, -6.3)
+        return np.array([x[0], x[1], x[2] + 1j * y, x[2] - 1j * y])
+    if kind == "spread-far":  # spread's small roots beside one 1e6..1e9 times larger
+        c = 10.0 ** rng.uniform(-3, 0) * rng.choice([-1.0, 1.0])
+        gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -3)
+        simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
+        big = abs(c) * 10.0 ** rng.uniform(6, 9) * rng.choice([-1.0, 1.0])
+        return np.array([c, c * (1 + gap), simple, big], dtype=complex)
     if kind == "spread":
         c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
         gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
@@ -165,10 +182,10 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "624 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "672 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
-       "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger): no real root "
-       "dropped, none invented (backward bound)")
+       "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
+       "pair near the axis): no real root dropped, none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
     given = s.exact(coeffs)

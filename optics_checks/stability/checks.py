@@ -126,8 +126,8 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     for cl, k in zip(clusters, used, strict=True):
         # A real root of the given coefficients is never free to drop, repeated or not; a
         # cluster with no exactly real member (a complex pair closer to the axis than the
-        # backward radius) may be reported 0..m times.
-        if cl["real"] and k == 0 and (cl["m"] == 1 or cl["exact_real"]):
+        # backward radius, together or each root alone) may be reported 0..m times.
+        if cl["real"] and k == 0 and cl["exact_real"]:
             what = ("a simple real root" if cl["m"] == 1 else
                     f"a real root of multiplicity {cl['m']}")
             return _record(case, math.inf, 0.0, s.u, note=f"{what} is missing (dropped root)",
@@ -147,7 +147,7 @@ def _count_fault(clusters: list[dict], assign: Sequence[int]) -> str | None:
     """What count rule ``assign`` (cluster index per reported root) breaks, or None."""
     for i, cl in enumerate(clusters):
         k = sum(a == i for a in assign)
-        if cl["real"] and k == 0 and (cl["m"] == 1 or cl["exact_real"]):
+        if cl["real"] and k == 0 and cl["exact_real"]:
             return "missing"
         if k > cl["m"]:
             return "often"
