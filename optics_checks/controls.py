@@ -1179,8 +1179,27 @@ class QuarticDropsNearRealPairs(_QuarticTolerance):
     patch = {"_ROOT_ULPS": 0.0}
 
 
+class QuarticOneRealResolvent(_QuarticTolerance):
+    """Tries no other pairing where the resolvent cubic's discriminant rounds to "one real
+    root" (the reference before the eighth stop of 2026-12-24): when the largest resolvent
+    root is one of a near-double pair, the pairing splits a near-double root of the
+    quartic between the factors and the companion fallback moves it out of its radius."""
+
+    name = "control: quartic tries no pairing beside a one-real-root resolvent"
+    caught_by = frozenset({"roots_quartic_corpus"})
+
+    def solve_quartic(self, coeffs):
+        other = self._roots._other_resolvent_roots
+        # the defect: no deflated candidates (NaN), Viète's where it applies
+        self.patch = {"_other_resolvent_roots":
+                      lambda r2, r1, r0, phi: other(r2, r1, r0, np.full_like(phi, np.nan))}
+        return super().solve_quartic(coeffs)
+
+
 #: The quartic-tolerance controls, for parametrised tests.
 QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)
+#: The pairing control (one failing row; tests/reference_tracer/test_roots_far_split.py).
+PAIRING_NEGATIVE_CONTROLS = (QuarticOneRealResolvent,)
 
 
 class TorusPiecesRhoAtEnds(_TorusPiecesControl):

@@ -176,7 +176,7 @@ def _newton_factor(a, b, c, d, al1, be1, al2, be2):
     v1 = (ad * (s3 * be1 - al1 * r4) - s2 * bd * be1 + bd * r4) * inv
     v2 = (ad * (al2 * r4 - s3 * be2) - bd * r4 + s2 * bd * be2) * inv
     u2 = r1 - u1
-    z = np.where(ok, 1.0, 0.0)
+    z = ok.astype(al1.dtype)  # 1 or 0 in the factors' dtype: a float64 z promoted float32 input
     return al1 + z * u1, be1 + z * v1, al2 + z * u2, be2 + z * v2
 
 
@@ -219,10 +219,10 @@ def _resolvent_newton(phi, r2, r1, r0):
     return phi
 
 
-def _other_resolvent_roots(r2, r1, r0) -> np.ndarray:
-    """The two smaller roots ``(2, N)`` of ``φ³ + r2 φ² + r1 φ + r0`` where all three are
-    real (Viète: ``2m cos((θ ∓ 2π)/3)``, Press et al., *Numerical Recipes* §5.6), polished
-    as the largest; NaN where only one root is real."""
+def _other_resolvent_roots(r2, r1, r0, phi) -> np.ndarray:
+    """The two smaller roots ``(2, N)`` of ``φ³ + r2 φ² + r1 φ + r0`` beside its largest,
+    ``phi``: Viète's where all three are real (Press et al., *Numerical Recipes* §5.6), else
+    the cubic's deflated by ``phi`` (docs/function-checks.md §2); polished as the largest."""
     shift = r2 / 3.0
     p = r1 - r2 * shift
     q = r0 - shift * (r1 - 2.0 * shift * shift)
@@ -232,16 +232,16 @@ def _other_resolvent_roots(r2, r1, r0) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         cos3 = -half_q / np.where(three, m * m * m, 1.0)
     theta = np.arccos(np.clip(cos3, -1.0, 1.0))
-    out = [np.where(three, 2.0 * m * np.cos((theta + k * np.pi) / 3.0) - shift, np.nan)
-           for k in (2.0, -2.0)]
+    rest = quadratic(np.ones_like(phi), r2 + phi, r1 + phi * (r2 + phi))  # deflated by phi
+    out = [np.where(three, 2.0 * m * np.cos((theta + k * np.pi) / 3.0) - shift, x)
+           for k, x in zip((2.0, -2.0), rest, strict=True)]
     return np.stack([_resolvent_newton(x, r2, r1, r0) for x in out])
 
 
-#: Backward error, in units of the precision's eps, above which a Ferrari factorisation
-#: is not converged: its roots are then roots of coefficients more than ``16u`` away,
-#: outside the ``32u`` backward radius a root of the given coefficients may move by. The
-#: other pairings of the roots are tried, then the companion-matrix eigenvalues (a loose
-#: 1e-12, ~4500u, let clustered roots through with spurious or dropped members).
+#: Backward error, in units of the precision's eps, above which a Ferrari factorisation is
+#: not converged: its roots are then roots of coefficients more than ``16u`` away, outside
+#: the ``32u`` backward radius a root may move by. The other pairings are tried, then the
+#: companion eigenvalues (a loose 1e-12, ~4500u, let clustered roots through spuriously).
 _FACTOR_ULPS = 8.0
 
 
@@ -410,9 +410,9 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     redo = np.flatnonzero(~(err <= _factor_tol(err)) & valid)
     if redo.size:
         sub = tuple(x[redo] for x in (a, b, cc, d))
-        ar, br, cr, dr = sub
+        (ar, br, cr, dr), phr = sub, phi[redo]
         for phi_k in _other_resolvent_roots(-br, ar * cr - 4.0 * dr,
-                                            -(ar * ar * dr - 4.0 * br * dr + cr * cr)):
+                                            -(ar * ar * dr - 4.0 * br * dr + cr * cr), phr):
             with np.errstate(invalid="ignore"):
                 f_k, err_k = _ferrari(*sub, phi_k)
             better = err_k < err[redo]

@@ -1,14 +1,15 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 672 seeded random quartics, 48 of each of ten kinds (:data:`KINDS`) and 192 of
-an eleventh: a double root, a near-double root (relative gap 1e-12..1e-4), a double root with
-a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple cluster, a double
-root beside a close simple one, a small cluster beside roots 10³..10⁵ times larger, a
-triple root, a 4-cluster, and a small double and simple root beside one 10⁴..10⁶ times
-larger, and two simple roots beside a complex pair within about its backward radius of
-the axis — where a solver's internal fallbacks (resolvent root, pairing, factor choice,
-Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
+check adds 912 seeded random quartics, 48 of each of eleven kinds (:data:`KINDS`) and
+192 of each of two more: a double root, a near-double root (relative gap 1e-12..1e-4), a
+double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple
+cluster, a double root beside a close simple one, a small cluster beside roots 10³..10⁵
+times larger, a triple root, a 4-cluster, and a small double and simple root beside one
+10⁴..10⁶ times larger, two simple roots beside a complex pair within about its backward
+radius of the axis, and a near-double root split by its pairing beside one 10⁵..10⁸
+times larger — where a solver's internal fallbacks (resolvent root, pairing, factor
+choice, Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
 the backward-error radius of a cluster of exact roots, each real cluster reported at least
 once (never more often than its size; a cluster with no exactly real member 0..m times).
@@ -46,7 +47,8 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: a relative 10⁻¹²..10⁻⁶). On 1,200 near-triple, 1,500 random and 200 triple/4-cluster
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
-         "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far")
+         "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far",
+         "far-split")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
@@ -58,7 +60,14 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: times, a real one never dropped" decides, each root of the pair alone (m = 1) or the
 #: two together; the judge required a report of such a lone complex root until
 #: 2026-12-24, against that rule (the reference drops one such pair: row 631).
-WEIGHT = {"spread": 4}
+#: ``far-split`` (a near-double root, relative gap 10⁻¹²..10⁻⁸, a simple root of the other
+#: sign 10^0.5..10 times larger, one of the same sign 10⁵..10⁸ times larger): the
+#: resolvent's largest root is then a near-double one that float64 rounding may call a
+#: lone real root, and its pairing splits the near-double root between the factors;
+#: until 2026-12-24 the reference then found no other pairing and its companion fallback
+#: lost the pair (on 1 of these 192 rows, 880; on 1 in 2,000–4,000 of ``spread-far``), hence
+#: four times the rows.
+WEIGHT = {"spread": 4, "far-split": 4}
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
@@ -103,6 +112,11 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
         simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
         big = abs(c) * 10.0 ** rng.uniform(6, 9) * rng.choice([-1.0, 1.0])
         return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    if kind == "far-split":
+        c = 10.0 ** rng.uniform(-3, 0) * rng.choice([-1.0, 1.0])
+        big = c * 10.0 ** rng.uniform(5, 8)
+        return np.array([c, c * (1 + 10.0 ** rng.uniform(-12, -8)),
+                         -c * 10.0 ** rng.uniform(0.5, 1), big], dtype=complex)
     if kind == "spread":
         c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
         gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
@@ -182,10 +196,11 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "672 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "912 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
        "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
-       "pair near the axis): no real root dropped, none invented (backward bound)")
+       "pair near the axis, a near-double split by its pairing): no real root dropped, "
+       "none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
     given = s.exact(coeffs)

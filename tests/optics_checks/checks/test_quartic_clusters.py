@@ -19,6 +19,8 @@ from optics_checks.stability.catalogue import Case
 from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
+#: Kinds a tolerance control may fail: far-split is clustered too (test_roots_far_split.py).
+CAUGHT_KINDS = (*NEW_KINDS, "far-split")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
@@ -35,7 +37,7 @@ def test_quartic_control_fails_exactly_the_corpus(control):
     assert corpus.status == "failed"
     bad = [d for d in corpus.details if d["status"] == "failed"]
     assert len(bad) >= 3
-    assert {d["id"].rsplit("-", 1)[0] for d in bad} <= set(NEW_KINDS)
+    assert {d["id"].rsplit("-", 1)[0] for d in bad} <= set(CAUGHT_KINDS)
 
 
 @pytest.mark.parametrize("control", controls.QUARTIC_NEGATIVE_CONTROLS,
