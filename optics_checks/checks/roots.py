@@ -1,13 +1,14 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 912 seeded random quartics, 48 of each of eleven kinds (:data:`KINDS`) and
-192 of each of two more: a double root, a near-double root (relative gap 1e-12..1e-4), a
-double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-triple
-cluster, a double root beside a close simple one, a small cluster beside roots 10³..10⁵
-times larger, a triple root, a 4-cluster, and a small double and simple root beside one
-10⁴..10⁶ times larger, two simple roots beside a complex pair within about its backward
-radius of the axis, and a near-double root split by its pairing beside one 10⁵..10⁸
+check adds 1,104 seeded random quartics, 48 of each of eleven kinds (:data:`KINDS`) and
+192 of each of three more: a double root, a near-double root (relative gap 1e-12..1e-4),
+a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
+triple cluster, a double root beside a close simple one, a small cluster beside roots
+10³..10⁵ times larger, a triple root, a 4-cluster, and a small double and simple root
+beside one 10⁴..10⁶ times larger, two simple roots beside a complex pair within about
+its backward radius of the axis, a near-double root split by its pairing beside one
+10⁵..10⁸ times larger, and an exact double beside a close simple root and one 10⁶..10⁹
 times larger — where a solver's internal fallbacks (resolvent root, pairing, factor
 choice, Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
@@ -48,7 +49,7 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
          "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far",
-         "far-split")
+         "far-split", "double-close-far")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
@@ -67,7 +68,11 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: until 2026-12-24 the reference then found no other pairing and its companion fallback
 #: lost the pair (on 1 of these 192 rows, 880; on 1 in 2,000–4,000 of ``spread-far``), hence
 #: four times the rows.
-WEIGHT = {"spread": 4, "far-split": 4}
+#: ``double-close-far`` (an exact double root, a simple root of its sign within a factor
+#: 10^±0.15, one of the other sign 10⁶..10⁹ times larger): a factorisation that converges
+#: only with the Newton refinement's help (a wrong Newton update fails ~0.5 % of such
+#: rows), hence four times the rows.
+WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4}
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
@@ -112,6 +117,10 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
         simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
         big = abs(c) * 10.0 ** rng.uniform(6, 9) * rng.choice([-1.0, 1.0])
         return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    if kind == "double-close-far":
+        c = 10.0 ** rng.uniform(-3, 0) * rng.choice([-1.0, 1.0])
+        return np.array([c, c, c * 10.0 ** rng.uniform(-0.15, 0.15),
+                         -c * 10.0 ** rng.uniform(6, 9)], dtype=complex)
     if kind == "far-split":
         c = 10.0 ** rng.uniform(-3, 0) * rng.choice([-1.0, 1.0])
         big = c * 10.0 ** rng.uniform(5, 8)
@@ -196,10 +205,11 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "912 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "1,104 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
        "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
-       "pair near the axis, a near-double split by its pairing): no real root dropped, "
+       "pair near the axis, a near-double split by its pairing, a double beside a close "
+       "root and a huge one): no real root dropped, "
        "none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)

@@ -19,8 +19,8 @@ from optics_checks.stability.catalogue import Case
 from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
-#: Kinds a tolerance control may fail: far-split is clustered too (test_roots_far_split.py).
-CAUGHT_KINDS = (*NEW_KINDS, "far-split")
+#: Kinds a tolerance control may fail: far-split and double-close-far are clustered too.
+CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
