@@ -130,6 +130,8 @@ def filter_ball(center: Sequence[float], radius: float, color: Sequence[float]
 #: Material defaults of the format (docs/scene-format.md, [materials.NAME]).
 MATERIAL_DEFAULTS = {"color": WHITE, "ka": 0.2, "kd": 0.8, "ks": 0.5, "n": 20.0,
                      "plasticity": 1.0, "kr": 0.0, "kt": 0.0, "ior": 1.0}
+#: A grid light's ``grid`` when left out (docs/scene-format.md, [[lights]]).
+GRID_DEFAULTS = {"tube": (16, 1), "window": (8, 8)}
 
 
 def camera(position: Sequence[float], look_at: Sequence[float], up: Sequence[float],
@@ -218,12 +220,15 @@ def spot_light(position: Sequence[float], direction: Sequence[float], color: Seq
 
 
 def window_grid_light(center: Sequence[float], axis1: Sequence[float],
-                      axis2: Sequence[float], grid: Sequence[int], color: Sequence[float]
-                      ) -> dict[str, Any]:
-    """A rectangular light with strategy ``grid`` (POV-Ray's ``area_light``)."""
-    return {"type": "window", "center": list(center), "axis1": list(axis1),
-            "axis2": list(axis2), "strategy": "grid", "grid": [int(g) for g in grid],
-            "color": list(color)}
+                      axis2: Sequence[float], grid: Sequence[int] | None,
+                      color: Sequence[float]) -> dict[str, Any]:
+    """A rectangular light with strategy ``grid`` (POV-Ray's ``area_light``); ``grid``
+    None leaves the key out (:data:`GRID_DEFAULTS` applies)."""
+    out = {"type": "window", "center": list(center), "axis1": list(axis1),
+           "axis2": list(axis2), "strategy": "grid", "color": list(color)}
+    if grid is not None:
+        out["grid"] = [int(g) for g in grid]
+    return out
 
 
 def scene(cam: dict[str, Any], img: dict[str, Any], materials: Mapping[str, dict[str, Any]],

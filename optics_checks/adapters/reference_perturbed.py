@@ -953,7 +953,7 @@ class LightDefaultColour(_SceneEdit):
 
     caught_by = frozenset({"render_light_defaults"})
     #: Light types whose colour default render_oracle's scenes measurably depend on.
-    ORACLE = frozenset({"ambient", "spot"})
+    ORACLE = frozenset({"ambient", "spot", "point", "directional"})
 
     def __init__(self, kind: str = "point", value: float = 2.0) -> None:
         super().__init__()

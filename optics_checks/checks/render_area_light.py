@@ -18,25 +18,34 @@ colour, attenuation, size or place read wrong, points not area-uniform (the chap
 
 Each light is shadowless and an opaque ball hangs between it and the floor: it casts no
 shadow (its pixels, seen from above, are left out). A fourth scene has POV-Ray's area light
-(strategy ``grid``, a 4-point tube) casting the ball's shadows: shading and attenuation
-from its centre times the share of grid points each floor point sees, exact, at the pixels
-whose 8×8 sub-samples, and their neighbours', all see the same points, within the
+(strategy ``grid``, a tube of the default 16 × 1 grid) casting the ball's shadows: shading
+and attenuation from its centre times the share of grid points each floor point sees, exact,
+at the pixels whose 8×8 sub-samples, and their neighbours', all see the same points, within the
 distance between the centre value and the box average (computed in closed form). The other
 floors vary slowly over a pixel, so centre sampling and area averaging differ by far less
 than their statistical bound.
+
+Two more scenes hold a window and a sphere light of :data:`FIB_N` ``fibonacci`` points close
+above the floor. The documented set is the lattice ((i + ½)/n, frac(i/φ)) of the unit square
+under one seeded toroidal shift c (docs/scene-format.md, "Multi-point sources"), mapped as
+``random`` maps the square. The image fixes c: the check fits it (a grid over the torus,
+then :func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift within
+the pixel tolerance plus the centre-to-box distance (8 × 8 sub-samples, extrapolated). A
+mirror image of the lattice, which no shift gives, fails it.
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy import optimize
 
 from .. import render_scenes, scenes
 from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome, combine, worst_case
 from . import _closed_form as cf
-from ._imaging import View, pixel_tolerance, render_all, save_failure
+from ._imaging import REL_TOL, View, pixel_tolerance, render_all, save_failure
 from ._subpixel import K_SIGMA
 from .render_highlight import require_chapter_shading
 
@@ -58,28 +67,130 @@ LIGHTS = {
                "axis2": [0.0, 1.0, 0.3], "samples": 256, "shadows": False},  # white: default
 }
 
-#: POV-Ray's area light (strategy ``grid``) as a 4-point tube casting shadows of the ball:
-#: shaded from its centre, times the grid's weighted visibility (uniform weights for a
-#: power of two, docs/scene-format.md ``[[lights]]``), points spanning the full segment.
-GRID_LIGHT = {"type": "tube", "start": [-2.8, 0.7, 1.6], "end": [0.4, 1.3, 1.6],
-              "strategy": "grid", "grid": [4, 1], "color": [1.0, 1.0, 1.0]}
+#: POV-Ray's area light (strategy ``grid``) as a tube casting shadows of the ball, its
+#: ``grid`` left out so the documented default (16 × 1) applies: shaded from its centre,
+#: times the grid's weighted visibility (uniform weights for a power of two,
+#: docs/scene-format.md ``[[lights]]``), points spanning the full segment.
+GRID_LIGHT = {"type": "tube", "start": [-4.5, 0.7, 1.0], "end": [1.5, 1.3, 1.0],
+              "strategy": "grid", "color": [1.0, 1.0, 1.0]}
 #: Sub-samples per pixel axis that must agree on each grid point's visibility.
 EDGE_SUB = 8
 
 
+#: Fibonacci lights of few points close above the floor, shadowless, A = 1/(0.2 + d²).
+FIB_N = 5
+FIB_LIGHTS = {
+    "window": {"type": "window", "center": [0.3, -0.2, 0.6], "axis1": [2.6, 0.0, 0.0],
+               "axis2": [0.0, 1.9, 0.3], "samples": FIB_N, "strategy": "fibonacci",
+               "seed": 7, "attenuation": [0.2, 0.0, 1.0], "shadows": False},
+    "sphere": {"type": "sphere", "center": [-0.2, 0.3, 1.1], "radius": 0.8,
+               "samples": FIB_N, "strategy": "fibonacci", "seed": 7,
+               "attenuation": [0.2, 0.0, 1.0], "color": [0.8, 1.0, 0.9], "shadows": False},
+}
+GOLDEN = (1.0 + 5.0 ** 0.5) / 2.0
+#: Shifts per torus axis of the fit's first, grid stage, and its pixel stride.
+FIB_GRID, FIB_EVERY = 40, 17
+
+
 def light_scenes(s: Subject) -> dict[str, dict]:
-    """One scene per light: the floor, the ball, the light."""
+    """One scene per light: the floor, the ball, the light; and the Fibonacci lights over
+    the bare floor."""
     ball = scenes.shape("sphere", list(BALL_CENTER), BALL_RADIUS, mat="floor")
-    return {f"area_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR, [light],
-                                                       extra_objects=[ball])
-            for k, light in {**LIGHTS, "grid": GRID_LIGHT}.items()}
+    out = {f"area_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR, [light],
+                                                      extra_objects=[ball])
+           for k, light in {**LIGHTS, "grid": GRID_LIGHT}.items()}
+    out.update({f"area_fib_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR,
+                                                               [light])
+                for k, light in FIB_LIGHTS.items()})
+    return out
+
+
+def fibonacci_points(light: dict, shift: np.ndarray) -> np.ndarray:
+    """Light points (S, N, 3) of the Fibonacci lattice under shifts (S, 2): the square's
+    ((i + ½)/n, frac(i/φ)) + c mod 1, mapped as docs/scene-format.md "Multi-point
+    sources" maps it (window: r_c + (u − ½)A₁ + (v − ½)A₂; sphere: z = 1 − 2u, φ = 2πv,
+    docs/chapter-formulas.md §10.1)."""
+    n = int(light["samples"])
+    i = np.arange(n)
+    base = np.stack(((i + 0.5) / n, i / GOLDEN), axis=1)
+    uv = np.mod(base[None] + np.asarray(shift)[:, None, :], 1.0)
+    u, v = uv[..., 0:1], uv[..., 1:2]
+    if light["type"] == "window":
+        return (np.asarray(light["center"]) + (u - 0.5) * np.asarray(light["axis1"])
+                + (v - 0.5) * np.asarray(light["axis2"]))
+    z = 1.0 - 2.0 * u
+    r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
+    phi = 2.0 * np.pi * v
+    dirs = np.concatenate((r * np.cos(phi), r * np.sin(phi), z), axis=-1)
+    return np.asarray(light["center"]) + float(light["radius"]) * dirs
+
+
+def fibonacci_floor(light: dict, pts: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(1/N) Σ_i A(|q_i − p|) max(0, ẑ·(q_i − p)/|q_i − p|) (S, M) for light points
+    ``pts`` (S, N, 3) and floor points ``p`` (M, 3), docs/chapter-formulas.md §10."""
+    v = pts[:, None, :, :] - p[None, :, None, :]
+    d = np.linalg.norm(v, axis=-1)
+    c0, c1, c2 = light["attenuation"]
+    a = 1.0 / (c0 + c1 * d + c2 * d * d)  # docs/chapter-formulas.md §6
+    return (a * np.maximum(0.0, v[..., 2] / d)).mean(axis=-1)
+
+
+def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The shift c that best explains the floor image ``img`` (H, W, 3) and the
+    prediction there (H, W, 3): a :data:`FIB_GRID`² grid over the torus (every
+    :data:`FIB_EVERY`-th pixel), then least squares over every pixel from the best grid
+    point, of each pixel's distance from its centre-to-box interval."""
+    scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
+    p = VIEW.floor_points(W, H).reshape(-1, 3)
+    target = img.reshape(-1, 3) / scale
+
+    def cost(c: np.ndarray, every: int = 1) -> np.ndarray:
+        pred = fibonacci_floor(light, fibonacci_points(light, c), p[::every])
+        return np.sum((target[None, ::every] - pred[..., None]) ** 2, axis=(1, 2))
+
+    g = (np.arange(FIB_GRID) + 0.5) / FIB_GRID
+    grid = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2)
+    start = grid[int(np.argmin(cost(grid, FIB_EVERY)))]
+    # the estimator rule in the fit too: a pixel anywhere between its centre value C and
+    # the extrapolated 4 × 4 box average C + E₄ costs nothing, so a centre sampler and a
+    # box-averaging renderer fit the same shift (half the pixel tolerance: the fit stays
+    # inside the judged bound)
+    sub = VIEW.floor_points(W * 4, H * 4).reshape(H, 4, W, 4, 3).transpose(0, 2, 1, 3, 4)
+    sub = sub.reshape(-1, 3)
+    tol = 0.5 * REL_TOL * np.maximum(np.abs(target), 1e-3)
+
+    def residual(c: np.ndarray) -> np.ndarray:
+        pts = fibonacci_points(light, c[None])
+        centre = fibonacci_floor(light, pts, p)[0][:, None]
+        e4 = 16.0 / 15.0 * (fibonacci_floor(light, pts, sub)[0].reshape(-1, 16).mean(axis=1)
+                            [:, None] - centre)
+        mid, half = centre + 0.5 * e4, 0.5 * np.abs(e4) + tol
+        return np.maximum(np.abs(target - mid) - half, 0.0).ravel()
+
+    c = np.mod(optimize.least_squares(residual, start, xtol=1e-12).x, 1.0)
+    pred = fibonacci_floor(light, fibonacci_points(light, c[None]), p)[0]
+    return c, scale * pred.reshape(H, W)[..., None]
+
+
+def fibonacci_allowance(light: dict, c: np.ndarray, pred: np.ndarray) -> np.ndarray:
+    """The centre value's distance (H, W, 3) from the box average at shift ``c``,
+    extrapolated to a continuous box from the EDGE_SUB × EDGE_SUB and the 4 × 4 midpoints
+    (the larger; the fit's interval uses the 4 × 4), +1 %."""
+    scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
+    pts = fibonacci_points(light, c[None])
+    out = np.zeros_like(pred)
+    for k in (EDGE_SUB, 4):
+        sub = fibonacci_floor(light, pts, VIEW.floor_points(W * k, H * k).reshape(-1, 3))[0]
+        box = sub.reshape(H, k, W, k).mean(axis=(1, 3))[..., None] * scale
+        out = np.maximum(out, np.abs(box - pred) / (1.0 - 1.0 / k**2))
+    return 1.01 * out
 
 
 def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
     """Weighted visibility (…,) of the grid's points from floor points ``p`` (…, 3): the
     share of uniform-weight points whose segment misses the ball."""
     a, b = np.asarray(light["start"]), np.asarray(light["end"])
-    n = int(light["grid"][0])
+    n = int(light.get("grid", scenes.GRID_DEFAULTS["tube"])[0])
     vis = np.zeros(p.shape[:-1])
     for k in range(n):
         q = a + (k / (n - 1)) * (b - a)
@@ -230,9 +341,20 @@ def render_area_light(s: Subject) -> Outcome:
     err = np.abs(img - pred)[keep]
     part = worst_case(err.ravel(), (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
                       {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
-                      "|pixel − centre shading × grid visibility| (4-point grid tube)")
+                      "|pixel − centre shading × grid visibility| (16-point default-grid tube)")
     if not part.passed:
         part.message += "; " + save_failure(s, "render_area_light_grid", img)
     parts.append(part)
     notes.append(f"grid tube: {int(keep.sum())} px, of which {shadowed} partly shadowed")
+    for kind, light in FIB_LIGHTS.items():
+        img = imgs[f"area_fib_{kind}"]
+        c, pred = fibonacci_fit(light, img)
+        bound = pixel_tolerance(s, pred) + fibonacci_allowance(light, c, pred)
+        part = worst_case(np.abs(img - pred).ravel(), bound.ravel(),
+                          {"value": img.ravel(), "predicted": pred.ravel()},
+                          f"|pixel − Fibonacci {kind} light at the fitted shift|")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_area_light_fib_{kind}", img)
+        parts.append(part)
+        notes.append(f"Fibonacci {kind}: fitted shift ({c[0]:.6f}, {c[1]:.6f})")
     return combine(*parts, notes=notes)

@@ -97,7 +97,7 @@ def render_lights_off_black(s: Subject) -> Outcome:
     # one scene per kind of light: point + ambient, spot, window (grid), directional
     base = {**render_falloff.check_scenes(s), **render_spot.check_scenes(s),
             **render_penumbra.check_scenes(s), **render_shadow.check_scenes(s)}
-    picked = ("falloff_quadratic", "spot_povray_hard", "penumbra_8x2", "shadow_2filter")
+    picked = ("falloff_quadratic", "spot_povray_hard", "penumbra_8x8", "shadow_2filter")
     named = {f"{k}_off": scenes.with_lights_off(base[k]) for k in picked}
     imgs, skipped = _render_each(s, named)
     parts = []

@@ -533,14 +533,15 @@ LIGHT_SETS = (("spot:chapter", "window"), ("directional", "point"), ("spot:povra
               ("spot:povray", "window"), ("point", "tube"))
 
 
-def random_scene(seed: int, filter_convention: str | None = None, variant: int = 0
-                 ) -> dict[str, Any]:
+def random_scene(seed: int, filter_convention: str | None = None, variant: int = 0,
+                 groups: tuple[int, ...] | None = None) -> dict[str, Any]:
     """One small scene drawn from ``seed``: a floor and some of five object groups (matte
     sphere; mirror sphere; glass sphere with a nested sphere; glass box with a nested box;
     a filtering pane), always a transparent one; one or two ambient lights and two of a
     directional, a point, a spot and a grid light (:data:`LIGHT_SETS` by ``variant``);
     the image, camera and shading fields drawn or left out. ``filter_convention`` fixes
-    ``[shading] filter`` (else it is drawn)."""
+    ``[shading] filter`` (else it is drawn); ``groups`` (indices into the five) fixes the
+    groups kept, after the same draws."""
     rng = np.random.default_rng(seed)
     az, el, dist = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 0.95), rng.uniform(4.5, 6.0)
     cam: dict[str, Any] = {
@@ -661,10 +662,13 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
                                         strategy="grid", grid=[int(rng.integers(2, 5)), 1])))
     # A small scene: the floor and some of the object groups (always a transparent one),
     # the ambient lights and the two of :data:`LIGHT_SETS`, so most footprints are smooth
+    chosen_groups = groups
     groups = [("matte",), ("mirror",), ("glass", "core"), ("slab", "block"), ("tint",)]
     keep = {g for g in groups if rng.random() < 0.5}
     if not keep & {groups[2], groups[3]}:
         keep.add(groups[2 + int(rng.integers(0, 2))])
+    if chosen_groups is not None:
+        keep = {groups[k] for k in chosen_groups}
     kept = {"floor", *(m for g in keep for m in g)}
     objs = [o for o in objs if o["material"] in kept]
     kinds = {c.split(":")[0] for c in chosen}
@@ -674,12 +678,123 @@ def random_scene(seed: int, filter_convention: str | None = None, variant: int =
             "objects": objs, "lights": lights}
 
 
+#: The four class scenes beside the drawn ones (:func:`class_scenes`): their sizes and the
+#: pixels the oracle traces in the unseen-glass scene (every pixel of the others).
+W_CLASS, H_CLASS, N_CLASS_PIXELS = 24, 18, 200
+W_BOUND, H_BOUND = 16, 12
+
+
+def _eye_basis(sc: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    eye = np.asarray(sc["camera"]["position"], dtype=np.float64)
+    fwd = np.asarray(sc["camera"]["look_at"], dtype=np.float64) - eye
+    return eye, fwd / np.linalg.norm(fwd)
+
+
+def unseen_glass_scene(seed: int, filter_convention: str | None = None) -> dict[str, Any]:
+    """A drawn scene with the matte and mirror spheres and the filtering pane only, the pane
+    moved behind the camera (every corner behind the eye's plane): the scene has a
+    transmitting object that no camera ray meets, so the first generation of rays holds
+    no transmitting hit (``max_depth = 3``: the generations after it exist). Only mirror
+    rays and shadow rays reach the pane; the floor and the matte sphere take no reflected
+    ray when their kr is 0 (docs/scene-format.md, "How a pixel is computed")."""
+    sc = random_scene(seed, filter_convention, 1, groups=(0, 1, 4))
+    sc["image"].update(width=W_CLASS, height=H_CLASS, max_depth=3)
+    eye, fwd = _eye_basis(sc)
+    pane = next(o for o in sc["objects"] if o["material"] == "tint")
+    middle = eye - 1.8 * fwd + np.array([0.0, 0.0, 0.4])
+    half = 0.5 * (np.asarray(pane["edge1"]) + np.asarray(pane["edge2"]))
+    pane["corner"] = [round(float(x), 4) for x in middle - half]
+    return sc
+
+
+def matched_depth_scene(seed: int, filter_convention: str | None = None) -> dict[str, Any]:
+    """The glass box with an index-matched box inside, seen close up from above (a
+    directional and a point light) under
+    ``depth_convention = "povray"`` with ``max_depth = 3``: a ray crossing the matched box
+    costs no level, so one generation holds rays of different levels, and those below the
+    limit still recurse while others stop (docs/scene-format.md, ``[image]``)."""
+    sc = random_scene(seed, filter_convention, 1, groups=(3,))
+    sc["image"].update(width=W_CLASS, height=H_CLASS, max_depth=3,
+                       depth_convention="povray")
+    sc["image"].pop("min_weight", None)
+    sc["materials"]["block"]["ior"] = sc["materials"]["slab"]["ior"]
+    slab = next(o for o in sc["objects"] if o["material"] == "slab")
+    centre, size = np.asarray(slab["center"]), np.asarray(slab["size"])
+    sc["camera"] = {"position": [round(float(x), 4) for x in
+                                 centre + size.max() * np.array([0.15, -0.25, 1.6])],
+                    "look_at": [round(float(x), 4) for x in centre],
+                    "up": [0.0, 1.0, 0.0], "fov": 45.0}
+    return sc
+
+
+#: Each field at the ends of its documented range (docs/hostile-input.md, "Documented
+#: limits"): a legal scene the reader must accept and the renderer must render. The low
+#: scene takes every lower end, the high scene every upper end, where the oracle can
+#: still tell the pixels apart (the fov ends, 0.001° and 179°, flatten the view or
+#: stretch its edges; they are the camera's, not the shading's, and are left out).
+BOUNDARY = {
+    "low": {"material": {"ka": 0.0, "ks": 0.0, "n": 1e-30, "plasticity": 0.0, "kr": 0.0},
+            "glass": {"ior": 1e-3, "kt": 1.0, "color": [1.0, 1.0, 1.0]},
+            "attenuation": [1.0, 1e-12, 1e-12],
+            "chapter": {"angle": 1e-3, "c_max": 0.0, "c_min": 0.0},
+            "povray": {"radius": 0.0, "falloff": 0.0, "tightness": 0.0},
+            "image": {"max_depth": 1, "min_weight": 0.0}},
+    "high": {"material": {"ks": 1e6, "n": 1e6, "plasticity": 1.0, "kr": 1.0},
+             "glass": {"ior": 1e3, "kt": 1.0, "color": [1.0, 1.0, 1.0]},
+             "attenuation": [1e12, 1e12, 1e12],
+             "chapter": {"angle": 180.0, "c_max": 1.0, "c_min": 1.0},
+             "povray": {"radius": 90.0, "falloff": 90.0, "tightness": 1e6},
+             "image": {"min_weight": 1.0}},
+}
+
+
+def boundary_scene(seed: int, end: str, filter_convention: str | None = None
+                   ) -> dict[str, Any]:
+    """A drawn scene (every object group) with each field at one end of its documented
+    range (:data:`BOUNDARY`), and both spot profiles: the render protocol asks for an
+    image of every legal scene, so a reader that rejects a legal extreme fails here."""
+    b = BOUNDARY[end]
+    sc = random_scene(seed, filter_convention, 0, groups=(0, 1, 2, 3, 4))
+    sc["image"].update(width=W_BOUND, height=H_BOUND, **b["image"])
+    for m in sc["materials"].values():
+        if m.get("kt", 0.0) > 0.0:
+            m.update(b["glass"])
+        else:
+            m.update(b["material"])
+    for t in sc["lights"]:
+        if t["type"] in ("point", "spot", "window"):
+            t["attenuation"] = list(b["attenuation"])
+        if t["type"] == "spot":
+            for k in ("angle", "c_max", "c_min", "radius", "falloff", "tightness"):
+                t.pop(k, None)
+            t.update(profile="chapter", **b["chapter"])
+            sc["lights"].append({**t, "profile": "povray", **b["povray"]})
+            for k in b["chapter"]:
+                sc["lights"][-1].pop(k)
+            break
+    return sc
+
+
+CLASS_NAMES = ("oracle_unseen_glass", "oracle_matched_depth", "oracle_bounds_low",
+               "oracle_bounds_high")
+
+
+def class_scenes(declared: str | None = None) -> dict[str, dict[str, Any]]:
+    """The scenes aimed at classes of rule the drawn scenes leave out: a transmitting object
+    no camera ray meets, mixed levels in one generation, and the range ends."""
+    base = SEED * 1000 + N_SCENES
+    made = (unseen_glass_scene(base, declared), matched_depth_scene(base + 1, declared),
+            boundary_scene(base + 2, "low", declared), boundary_scene(base + 3, "high", declared))
+    return dict(zip(CLASS_NAMES, made, strict=True))
+
+
 def scenes_for(s: Subject | None = None) -> dict[str, dict[str, Any]]:
     """The check's scenes, in the subject's declared filter convention if it declares one."""
     declared = None
     if s is not None and "shadow_filter" in (getattr(s.impl, "conventions", None) or {}):
         declared = convention(s, "shadow_filter", "object", ("object", "surface"))
-    return {f"oracle_{k}": random_scene(SEED * 1000 + k, declared, k) for k in range(N_SCENES)}
+    drawn = {f"oracle_{k}": random_scene(SEED * 1000 + k, declared, k) for k in range(N_SCENES)}
+    return {**drawn, **class_scenes(declared)}
 
 
 def camera_rays(sc: dict[str, Any], offsets: np.ndarray = OFFSETS
@@ -711,10 +826,10 @@ class Prediction:
     gradient: np.ndarray  # (H, W, 3) max |C(corner) − C|
 
 
-def chosen_pixels(sc: dict[str, Any], seed: int) -> np.ndarray:
+def chosen_pixels(sc: dict[str, Any], seed: int, n_pixels: int = N_PIXELS) -> np.ndarray:
     """Flat indices of the pixels the oracle traces: up to :data:`PER_OBJECT` drawn among
     those whose centre ray first meets each object (so the small and the transparent ones
-    are sampled as often as the floor), the rest of :data:`N_PIXELS` drawn among all."""
+    are sampled as often as the floor), the rest of ``n_pixels`` drawn among all."""
     eye, dirs = camera_rays(sc, OFFSETS[:1])
     flat = dirs.reshape(-1, 3)
     _, first = Oracle(sc).nearest(np.broadcast_to(eye, flat.shape).copy(), flat)
@@ -723,7 +838,16 @@ def chosen_pixels(sc: dict[str, Any], seed: int) -> np.ndarray:
               for k in range(-1, len(sc["objects"]))]
     chosen = np.unique(np.concatenate(picked))
     rest = rng.permutation(np.setdiff1d(np.arange(flat.shape[0]), chosen))
-    return np.sort(np.concatenate([chosen, rest[:max(N_PIXELS - chosen.size, 0)]]))
+    return np.sort(np.concatenate([chosen, rest[:max(n_pixels - chosen.size, 0)]]))
+
+
+def traced_pixels(name: str, sc: dict[str, Any]) -> np.ndarray:
+    """The pixels the check traces in scene ``name``: :data:`N_PIXELS` of a drawn scene,
+    :data:`N_CLASS_PIXELS` of the unseen-glass scene, every pixel of the others (the
+    matched-depth scene's mixed generations show only through the small block)."""
+    if name.startswith(("oracle_bounds", "oracle_matched")):
+        return np.arange(int(sc["image"]["width"]) * int(sc["image"]["height"]))
+    return chosen_pixels(sc, SEED, N_CLASS_PIXELS if name in CLASS_NAMES else N_PIXELS)
 
 
 def predict(sc: dict[str, Any], pixels: np.ndarray | None = None) -> Prediction:
@@ -782,7 +906,7 @@ def render_oracle(s: Subject) -> Outcome:
     parts, notes, results = [], [], []
     for name, sc in named.items():
         img = imgs[name]
-        pr = predict(sc, chosen_pixels(sc, SEED))
+        pr = predict(sc, traced_pixels(name, sc))
         err = np.where(pr.judged[..., None], np.abs(img - pr.centre), 0.0)
         err = np.where(np.isfinite(err), err, np.inf)
         bound = pixel_tolerance(s, pr.centre) + pr.footprint + roundoff_allowance(

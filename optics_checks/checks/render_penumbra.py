@@ -41,7 +41,9 @@ KD = 0.8
 CENTRE = np.array([0.0, 0.0, 4.0])
 AXIS1, AXIS2 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.5, 0.0])
 Z_OCC, X_EDGE = 2.0, 0.3
-GRIDS = ((8, 2), (5, 2))
+#: The window's documented default grid (8 × 8, left out of the scene: along the edge the
+#: 8 columns see alike, so it shades as 8 × 2 would) and a 5 × 2 grid.
+GRIDS = (scenes.GRID_DEFAULTS["window"], (5, 2))
 VIEW = View((0.6, 0.0, 1.5), (0.6, 0.0, 0.0), (0.0, 1.0, 0.0), 90.0)
 OCCLUDER = analytic.HalfPlaneOccluder(height=Z_OCC, edge=X_EDGE)
 
@@ -55,8 +57,8 @@ def scene(grid: tuple[int, int]) -> dict:
         [scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor"),
          scenes.rectangle([-10.0, -10.0, Z_OCC], [10.0 + X_EDGE, 0.0, 0.0], [0.0, 20.0, 0.0],
                           "blocker")],
-        [scenes.window_grid_light(CENTRE.tolist(), AXIS1.tolist(), AXIS2.tolist(), grid,
-                                  [1.0, 1.0, 1.0])])
+        [scenes.window_grid_light(CENTRE.tolist(), AXIS1.tolist(), AXIS2.tolist(),
+                                  None if tuple(grid) == GRIDS[0] else grid, [1.0, 1.0, 1.0])])
 
 
 def check_scenes(s: Subject) -> dict[str, dict]:
