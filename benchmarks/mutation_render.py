@@ -435,6 +435,70 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/area.py:220:14-220:54:binop:Add->Sub#0": (
         "live", "a sampled window mirrored across axis1: valid for random and stratified, "
         "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
+    # eighth round: the fourth fresh held-out 80 (481st-560th), read after the run
+    # (tests/benchmarks/test_mutation_render_equivalences_r8.py)
+    "integrator.py:107:15-107:32:compare:Gt->GtE#0": ("equivalent", "ray batch budget"),
+    "integrator.py:108:27-108:44:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
+    "integrator.py:111:75-111:76:constant:1->2#0": ("equivalent", "ray batch budget"),
+    "integrator.py:113:25-113:56:binop:Add->Sub#0": ("equivalent", "ray batch budget"),
+    "integrator.py:114:14-114:37:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
+    "integrator.py:248:37-248:46:compare:Gt->GtE#0": (
+        "equivalent", "dense or gathered highlight path: the same bits"),
+    "integrator.py:257:23-257:46:compare:Gt->GtE#0": (
+        "equivalent", "points of factor 0 counted lit: their terms are +0"),
+    "integrator.py:331:54-331:55:constant:1->2#0": (
+        "equivalent", "reshape(3, -2): a negative size is the one inferred"),
+    "lights/area.py:34:84-34:87:constant:0.0->1.0#0": (
+        "equivalent", "constructor default; the loader passes the value it read"),
+    "lights/area.py:47:72-47:75:constant:1.0->2.0#0": ("equivalent", "a larger culling sphere"),
+    "lights/spot.py:124:30-124:33:constant:0.0->1.0#0": ("equivalent", "a larger culling sphere"),
+    "lights/base.py:81:64-81:89:compare:Eq->NotEq#0": ("equivalent", "a fast path's test"),
+    "lights/base.py:82:64-82:67:constant:1.0->2.0#0": ("equivalent", "a fast path's test"),
+    "media.py:84:35-84:37:unary:USub->drop#0": (
+        "equivalent", "stack rows beyond the depth: never read"),
+    "shadows.py:48:76-48:77:constant:1->2#0": ("equivalent", "culling masks: the same rays"),
+    "shadows.py:159:22-159:40:binop:Mult->Div#0": ("equivalent", "offsets once or per ray"),
+    "shadows.py:211:68-211:69:constant:1->2#0": (
+        "equivalent", "side code -2 for -1: every use is a sign test"),
+    "lights/spot.py:43:11-43:24:compare:Gt->GtE#0": (
+        "equivalent", "radius = falloff through the smoothstep: the same factor"),
+    "lights/spot.py:41:7-41:18:compare:Gt->GtE#0": (
+        "equivalent", "cos(radius) is never exactly 0 for a legal radius"),
+    "image.py:101:19-101:29:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "integrator.py:335:36-335:53:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:37:25-37:42:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:123:24-123:41:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:209:19-209:28:dropcall:abs(x)->x#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:210:22-210:64:binop:Mult->Div#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:211:49-211:65:compare:Lt->LtE#0": ("accuracy", "equality: measure zero"),
+    "integrator.py:224:15-224:53:compare:GtE->Gt#0": (
+        "live", "a reflected weight equal to min_weight dropped: changes oracle_bounds_high "
+        "(min_weight 1, kr 1) in 27 pixels, none judged"),
+    "lights/point.py:17:24-17:29:compare:Gt->GtE#0": (
+        "accuracy", "a hit at a point light's position: measure zero"),
+    "lights/area.py:131:36-131:58:compare:NotEq->Eq#0": (
+        "validation", "seed-naive refused on spheres (legal), allowed on tubes and windows"),
+    "lights/area.py:143:41-143:42:constant:1->2#0": (
+        "validation", "samples = 1 refused (legal: the range's lower end)"),
+    "lights/area.py:157:68-157:75:binop:Mult->Div#0": (
+        "validation", "a refusal's message: the same scenes load"),
+    "lights/area.py:213:47-213:73:binop:Mult->Div#0": (
+        "validation", "nearly parallel window axes accepted"),
+    "lights/attenuation.py:13:78-13:83:constant:False->True#0": (
+        "validation", "the magnitude rule, implied by the range: the same scenes load"),
+    "lights/attenuation.py:17:22-17:67:binop:BitOr->BitAnd#0": (
+        "validation", "out-of-range attenuation coefficients accepted"),
+    "integrator.py:202:32-202:82:binop:Mult->Div#0": (
+        "live", "the caustic term divided by the weight: unreached by the render group "
+        "(the caustics group's checks)"),
+    "media.py:116:30-116:47:binop:BitAnd->BitOr#0": (
+        "live", "open shapes (and leaving rays) pushed on the media stack: a pane of "
+        "ior != 1 in front of a solid would refract it"),
+    "image.py:57:32-57:33:constant:0->1#0": (
+        "live", "PNG row blocks counted from the width: a PNG taller than its width + 64 "
+        "loses rows"),
+    "lights/area.py:217:53-217:54:constant:8->9#0": (
+        "live", "a window's grid default 8 x 9: no check's occluder edge runs across axis2"),
 }
 
 

@@ -121,6 +121,11 @@ SWEEPS: dict[str, tuple[str, str, Callable[[float], object]]] = {
                           _field("lights.spot", "angle")),
     "oracle_window_colour": ("render_oracle", "window grid colour × (1 − δ)",
                              _field("lights.window", "color")),
+    # eighth round: the class scenes and the Fibonacci fit
+    "oracle_unseen_tir": ("render_oracle", "TIR weight δ where no hit of a generation transmits",
+                          lambda d: rp.TirWeightWithoutTransmission(d)),
+    "area_fibonacci_ratio": ("render_area_light", "Fibonacci ratio φ × (1 + δ)",
+                             lambda d: rp.FibonacciRatioScaled(d)),
 }
 
 

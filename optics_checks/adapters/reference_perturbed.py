@@ -1316,3 +1316,170 @@ class BelowTakenAbove(Perturbed):
 def oracle_controls() -> list[Any]:
     """The control of :mod:`optics_checks.checks.render_oracle`."""
     return [BelowTakenAbove()]
+
+
+class TirWeightWithoutTransmission(Perturbed):
+    """A generation none of whose hits can transmit returns a TIR weight of ``delta``
+    instead of 0, so each of its hits reflects with kr + ``delta`` (held-out mutant 140's
+    rule): a scene with a transparent object that no camera ray meets
+    (render_oracle's ``oracle_unseen_glass``) shows it."""
+
+    caught_by = frozenset({"render_oracle"})
+
+    def __init__(self, delta: float = 1.0) -> None:
+        super().__init__()
+        self.delta = delta
+        self.name = f"perturbed: TIR weight {delta:g} where no hit of a generation transmits"
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.Integrator.transmit
+        delta = self.delta
+
+        def transmit(self, g, hits, can_recurse, stats):
+            if not np.any(can_recurse & (hits.kt > 0.0)):
+                return None, delta
+            return original(self, g, hits, can_recurse, stats)
+
+        return patch.object(integrator.Integrator, "transmit", transmit)
+
+
+class GenerationStopsAtLimit(Perturbed):
+    """A generation holding one hit at ``max_depth`` gives no hit children at all (``any``
+    read as ``all``, held-out mutant 87's rule): under ``depth_convention = "povray"`` a
+    generation mixes levels, and the rays below the limit lose their children
+    (render_oracle's ``oracle_matched_depth``)."""
+
+    name = "perturbed: a generation stops where one of its hits is at max_depth"
+    caught_by = frozenset({"render_oracle"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.Integrator.step
+
+        def step(self, g, acc, first_pixel, stats):
+            nxt = original(self, g, acc, first_pixel, stats)
+            if nxt is not None:
+                hits = self.world.intersect(g.o, g.d)
+                if hits.size and not np.all(g.level[hits.ray] < self.image.max_depth):
+                    return None
+            return nxt
+
+        return patch.object(integrator.Integrator, "step", step)
+
+
+class RangeEndRejected(Perturbed):
+    """The reader rejects an attenuation coefficient at the lower end of its documented
+    range (exactly 1e-12, docs/hostile-input.md), a legal scene (held-out mutant 606's
+    rule; render_oracle's ``oracle_bounds_low``)."""
+
+    name = "perturbed: an attenuation coefficient of exactly 1e-12 rejected"
+    caught_by = frozenset({"render_oracle"})  # its render raises
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.fields import SceneError
+        from reference_tracer.lights import attenuation
+        from reference_tracer.limits import MIN_ATTENUATION
+
+        original = attenuation.read_attenuation
+
+        def read(t):
+            coeffs = original(t)
+            if MIN_ATTENUATION in coeffs:
+                raise SceneError(f"{t.name('attenuation')} coefficients must exceed "
+                                 f"{MIN_ATTENUATION:g}")
+            return coeffs
+
+        with replaced(original, read):
+            yield
+
+
+def oracle_class_controls() -> list[Any]:
+    """The controls of render_oracle's class scenes (docs/render-checks.md)."""
+    return [TirWeightWithoutTransmission(), GenerationStopsAtLimit(), RangeEndRejected()]
+
+
+class GridDefaultShifted(_SceneEdit):
+    """A grid light of type ``kind`` that leaves ``grid`` out gets one more point along
+    axis1 than the documented default (tube [16, 1] → [17, 1], window [8, 8] → [9, 8]:
+    held-out mutants 572 and 585)."""
+
+    CHECK = {"tube": "render_area_light", "window": "render_penumbra"}
+
+    def __init__(self, kind: str = "tube") -> None:
+        super().__init__()
+        from .. import scenes
+
+        self.kind = kind
+        n1, n2 = scenes.GRID_DEFAULTS[kind]
+        self.grid = [n1 + 1, n2]
+        self.name = f"perturbed: {kind} grid default {self.grid}"
+        self.caught_by = frozenset({self.CHECK[kind]})
+
+    def edit(self, sc: dict) -> dict:
+        lights = [dict(t, grid=self.grid) if t["type"] == self.kind
+                  and t.get("strategy") == "grid" and "grid" not in t else t
+                  for t in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
+class FibonacciMirrored(Perturbed):
+    """The ``fibonacci`` unit-square set mirrored, u → 1 − u: the lattice's mirror image,
+    which no toroidal shift of the documented lattice gives (held-out mutants 564, 589,
+    590; render_area_light's fitted shift)."""
+
+    name = "perturbed: the Fibonacci lattice mirrored"
+    caught_by = frozenset({"render_area_light"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import sampling
+
+        original = sampling.square_points
+
+        def square_points(n, strategy, rng):
+            pts = original(n, strategy, rng)
+            if strategy == "fibonacci":
+                pts = np.stack((1.0 - pts[:, 0], pts[:, 1]), axis=1)
+            return pts
+
+        with replaced(original, square_points):
+            yield
+
+
+def area_class_controls() -> list[Any]:
+    """The controls of the grid defaults and the Fibonacci fit (render_area_light,
+    render_penumbra)."""
+    return [GridDefaultShifted("tube"), GridDefaultShifted("window"), FibonacciMirrored()]
+
+
+class FibonacciRatioScaled(Perturbed):
+    """The ``fibonacci`` lattice built with the golden ratio × (1 + ``delta``), the same
+    seeded shift: render_area_light's smallest detected change of the lattice."""
+
+    caught_by = frozenset({"render_area_light"})
+
+    def __init__(self, delta: float = 1e-3) -> None:
+        super().__init__()
+        self.delta = delta
+        self.name = f"perturbed: Fibonacci ratio × (1 + {delta:g})"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import sampling
+
+        original = sampling.square_points
+        ratio = (1.0 + 5.0 ** 0.5) / 2.0 * (1.0 + self.delta)
+
+        def square_points(n, strategy, rng):
+            if strategy != "fibonacci":
+                return original(n, strategy, rng)
+            i = np.arange(n)
+            pts = np.stack(((i + 0.5) / n, np.mod(i / ratio, 1.0)), axis=1)
+            return np.mod(pts + rng.random(2), 1.0)
+
+        with replaced(original, square_points):
+            yield

@@ -29,9 +29,9 @@ Two more scenes hold a window and a sphere light of :data:`FIB_N` ``fibonacci`` 
 above the floor. The documented set is the lattice ((i + ½)/n, frac(i/φ)) of the unit square
 under one seeded toroidal shift c (docs/scene-format.md, "Multi-point sources"), mapped as
 ``random`` maps the square. The image fixes c: the check fits it (a grid over the torus,
-then :func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift within
-the pixel tolerance plus the centre-to-box distance (8 × 8 sub-samples, extrapolated). A
-mirror image of the lattice, which no shift gives, fails it.
+then :func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift
+within the pixel tolerance plus the centre-to-box distance (8 × 8, 4 × 4 and 2 × 2
+sub-samples, extrapolated). A mirror image of the lattice, which no shift gives, fails it.
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
@@ -152,19 +152,19 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     grid = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2)
     start = grid[int(np.argmin(cost(grid, FIB_EVERY)))]
     # the estimator rule in the fit too: a pixel anywhere between its centre value C and
-    # the extrapolated 4 × 4 box average C + E₄ costs nothing, so a centre sampler and a
+    # the extrapolated 2 × 2 box average C + E₂ costs nothing, so a centre sampler and a
     # box-averaging renderer fit the same shift (half the pixel tolerance: the fit stays
     # inside the judged bound)
-    sub = VIEW.floor_points(W * 4, H * 4).reshape(H, 4, W, 4, 3).transpose(0, 2, 1, 3, 4)
+    sub = VIEW.floor_points(W * 2, H * 2).reshape(H, 2, W, 2, 3).transpose(0, 2, 1, 3, 4)
     sub = sub.reshape(-1, 3)
     tol = 0.5 * REL_TOL * np.maximum(np.abs(target), 1e-3)
 
     def residual(c: np.ndarray) -> np.ndarray:
         pts = fibonacci_points(light, c[None])
         centre = fibonacci_floor(light, pts, p)[0][:, None]
-        e4 = 16.0 / 15.0 * (fibonacci_floor(light, pts, sub)[0].reshape(-1, 16).mean(axis=1)
-                            [:, None] - centre)
-        mid, half = centre + 0.5 * e4, 0.5 * np.abs(e4) + tol
+        e2 = 4.0 / 3.0 * (fibonacci_floor(light, pts, sub)[0].reshape(-1, 4).mean(axis=1)
+                          [:, None] - centre)
+        mid, half = centre + 0.5 * e2, 0.5 * np.abs(e2) + tol
         return np.maximum(np.abs(target - mid) - half, 0.0).ravel()
 
     c = np.mod(optimize.least_squares(residual, start, xtol=1e-12).x, 1.0)
@@ -174,12 +174,12 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 def fibonacci_allowance(light: dict, c: np.ndarray, pred: np.ndarray) -> np.ndarray:
     """The centre value's distance (H, W, 3) from the box average at shift ``c``,
-    extrapolated to a continuous box from the EDGE_SUB × EDGE_SUB and the 4 × 4 midpoints
-    (the larger; the fit's interval uses the 4 × 4), +1 %."""
+    extrapolated to a continuous box from the EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2
+    midpoints (the largest; the fit's interval uses the 2 × 2), +1 %."""
     scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
     pts = fibonacci_points(light, c[None])
     out = np.zeros_like(pred)
-    for k in (EDGE_SUB, 4):
+    for k in (EDGE_SUB, 4, 2):
         sub = fibonacci_floor(light, pts, VIEW.floor_points(W * k, H * k).reshape(-1, 3))[0]
         box = sub.reshape(H, k, W, k).mean(axis=(1, 3))[..., None] * scale
         out = np.maximum(out, np.abs(box - pred) / (1.0 - 1.0 / k**2))

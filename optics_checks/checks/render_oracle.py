@@ -28,6 +28,13 @@ that shift times the value's largest change from centre to a footprint corner. P
 judged pixel within :func:`._imaging.pixel_tolerance` plus both allowances. The oracle
 traces :data:`N_PIXELS` pixels of each scene (:func:`chosen_pixels`).
 
+Four class scenes (:func:`class_scenes`) follow the drawn ones, each built from a drawn
+scene for a class of rule no drawn scene reaches: a transmitting object that no camera
+ray meets (a generation without a transmitting hit), an index-matched block under the
+POV-Ray depth convention (a generation of mixed levels), and every field at the lower and
+at the upper end of its documented range (the protocol asks for an image of every legal
+scene).
+
 Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
 controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
 (Mitsuba), and for POV-Ray through its exporter (docs/povray-semantics.md §8, the exact
@@ -897,8 +904,9 @@ def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.n
 
 @check("render_oracle", "render", {"render"},
        "eight seeded random scenes (every scene field drawn or left to its default; lights of "
-       "every kind, nested glass, a filtering pane, mirrors) match an independent oracle of "
-       "the chapter's model at every pixel whose footprint takes one ray tree")
+       "every kind, nested glass, a filtering pane, mirrors) and four class scenes (unseen "
+       "glass, mixed levels, the range ends) match an independent oracle of the chapter's "
+       "model at every pixel whose footprint takes one ray tree")
 def render_oracle(s: Subject) -> Outcome:
     require_chapter_shading(s)
     named = scenes_for(s)
