@@ -768,17 +768,17 @@ def boundary_scene(seed: int, end: str, filter_convention: str | None = None
             m.update(b["glass"])
         else:
             m.update(b["material"])
+    spots = []
     for t in sc["lights"]:
-        if t["type"] in ("point", "spot", "window"):
+        if t["type"] in ("point", "spot", "tube", "window"):
             t["attenuation"] = list(b["attenuation"])
         if t["type"] == "spot":
             for k in ("angle", "c_max", "c_min", "radius", "falloff", "tightness"):
                 t.pop(k, None)
             t.update(profile="chapter", **b["chapter"])
-            sc["lights"].append({**t, "profile": "povray", **b["povray"]})
-            for k in b["chapter"]:
-                sc["lights"][-1].pop(k)
-            break
+            spots.append({k: v for k, v in t.items() if k not in b["chapter"]}
+                         | {"profile": "povray", **b["povray"]})
+    sc["lights"] += spots
     return sc
 
 

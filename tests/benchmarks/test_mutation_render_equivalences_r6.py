@@ -210,11 +210,16 @@ def _mutated(root: Path, key: str):
 @pytest.mark.slow
 @pytest.mark.parametrize("key", sorted({**RENDERED, **HELDOUT_RENDERED, **HELDOUT_400}))
 def test_mutant_renders_its_scenes_bit_identically(key, scenes_r6):
-    root, paths, original = scenes_r6
+    assert_bit_identical(scenes_r6, key, {**RENDERED, **HELDOUT_RENDERED, **HELDOUT_400}[key])
+
+
+def assert_bit_identical(fixture, key: str, names) -> None:
+    """Mutant ``key`` written into the fixture's tracer copy renders ``names`` bit for bit
+    (the later rounds' files call this too)."""
+    root, paths, original = fixture
     m, target, source = _mutated(root, key)
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
-        names = {**RENDERED, **HELDOUT_RENDERED, **HELDOUT_400}[key]
         got = r4._digests(root, [paths[n] for n in names])
     finally:
         target.write_text(source, encoding="utf-8")
@@ -288,7 +293,13 @@ VALIDATION = {
 @pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(VALIDATION))
 def test_validation_mutant_changes_only_which_scenes_load(key, tmp_path):
-    light, want_original, want_mutant = VALIDATION[key]
+    assert_loads(key, *VALIDATION[key], tmp_path)
+
+
+def assert_loads(key: str, light: dict, want_original: str, want_mutant: str,
+                 tmp_path: Path) -> None:
+    """A scene with the one light ``light`` loads (or is rejected) as ``want_original`` says
+    in the tracer and as ``want_mutant`` says with mutant ``key``."""
     sc = copy.deepcopy(ro.scenes_for()["oracle_1"])
     sc["lights"] = [light]
     path = scenes.write_scene(tmp_path / "v.toml", sc)

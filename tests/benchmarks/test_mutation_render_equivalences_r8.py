@@ -9,19 +9,14 @@ case and the survivors that stay live."""
 
 from __future__ import annotations
 
-import copy
 import importlib.util
 import math
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from benchmarks import mutation
-from optics_checks import scenes
 from optics_checks.checks import render_area_light as ra
-from optics_checks.checks import render_oracle as ro
 from optics_checks.checks import render_penumbra as rpen
 
 _spec = importlib.util.spec_from_file_location(
@@ -106,15 +101,7 @@ ANNOTATIONS_560 = ("image.py:101:19-101:29:binop:BitOr->BitAnd#0",
 @pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(HELDOUT_560))
 def test_mutant_renders_its_scenes_bit_identically(key, scenes_r8):
-    root, paths, original = scenes_r8
-    m, target, source = r6._mutated(root, key)
-    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
-    try:
-        names = HELDOUT_560[key]
-        got = r6.r4._digests(root, [paths[n] for n in names])
-    finally:
-        target.write_text(source, encoding="utf-8")
-    assert got == [original[n] for n in names], (m.id, key)
+    r6.assert_bit_identical(scenes_r8, key, HELDOUT_560[key])
 
 
 @pytest.mark.parametrize("key", ANNOTATIONS_560)
@@ -146,9 +133,10 @@ VALIDATION_560 = {
         ({"type": "window", "center": [0, 0, 3], "axis1": [1, 0, 0], "axis2": [0, 1, 0],
           "strategy": "grid", "grid": [300, 300]},
          "rejected lights[0].grid", "rejected lights[0].grid"),
-    # 582: the parallel-axes test's scale divided: nearly parallel axes accepted
+    # 582: the parallel-axes test's scale 1e-12·|a1|·|a2| read 1e-12/|a1|·|a2|: nearly
+    # parallel axes accepted (|a1 × a2| = 1e-12, against 1e-10 and 1e-14)
     "lights/area.py:213:47-213:73:binop:Mult->Div#0":
-        ({"type": "window", "center": [0, 0, 3], "axis1": [2, 0, 0], "axis2": [2, 1e-13, 0],
+        ({"type": "window", "center": [0, 0, 3], "axis1": [100, 0, 0], "axis2": [1, 1e-14, 0],
           "strategy": "grid", "grid": [2, 2]},
          "rejected lights[0].axis2", "loaded"),
     # 599: the attenuation vector also under the magnitude rule, which its own range
@@ -166,14 +154,4 @@ VALIDATION_560 = {
 @pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(VALIDATION_560))
 def test_validation_mutant_changes_only_which_scenes_load(key, tmp_path):
-    light, want_original, want_mutant = VALIDATION_560[key]
-    sc = copy.deepcopy(ro.scenes_for()["oracle_1"])
-    sc["lights"] = [light]
-    path = scenes.write_scene(tmp_path / "v.toml", sc)
-    root = tmp_path / "tree"
-    shutil.copytree(PACKAGE, root / PACKAGE.name, ignore=shutil.ignore_patterns("__pycache__"))
-    m = r6.r4._by_key()[key]
-    (root / PACKAGE.name / m.file).write_text(mutation.mutated_source(m, PACKAGE),
-                                              encoding="utf-8")
-    assert r6._load(None, path).startswith(want_original), key
-    assert r6._load(root, path).startswith(want_mutant), key
+    r6.assert_loads(key, *VALIDATION_560[key], tmp_path)
