@@ -38,7 +38,6 @@ Skips where the adapter declares ``render_limits["chapter_shading"]``.
 from __future__ import annotations
 
 import numpy as np
-from scipy import optimize
 
 from .. import render_scenes, scenes
 from ..protocol import Subject
@@ -167,7 +166,11 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         mid, half = centre + 0.5 * e2, 0.5 * np.abs(e2) + tol
         return np.maximum(np.abs(target - mid) - half, 0.0).ravel()
 
-    c = np.mod(optimize.least_squares(residual, start, xtol=1e-12).x, 1.0)
+    # imported here: scipy.optimize costs ~1 CPU-s to import, and every process that
+    # discovers the checks imports this module (render_lobe does the same)
+    from scipy.optimize import least_squares
+
+    c = np.mod(least_squares(residual, start, xtol=1e-12).x, 1.0)
     pred = fibonacci_floor(light, fibonacci_points(light, c[None]), p)[0]
     return c, scale * pred.reshape(H, W)[..., None]
 

@@ -15,6 +15,7 @@ from optics_checks import run_checks, scenes
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_area_light as ra
 from optics_checks.checks import render_oracle as ro
+from optics_checks.context import RunContext
 from optics_checks.registry import select
 from reference_tracer import limits
 from reference_tracer.scene import parse_scene
@@ -90,8 +91,21 @@ def test_grid_defaults_are_the_readers():
 @pytest.mark.slow  # the whole render group on each control (~7 CPU-s each)
 @pytest.mark.parametrize("control", rp.oracle_class_controls() + rp.area_class_controls(),
                          ids=lambda c: c.name)
-def test_control_fails_exactly_its_check_over_the_render_group(control):
+def test_control_fails_exactly_its_check_over_the_render_group(control, request):
     names = [c.name for c in select(["render"])]
     with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, names) if not r.ok}
+        failed = {r.name for r in run_checks(control, names, ctx=_memo_context(request))
+                  if not r.ok}
     assert failed == control.caught_by
+
+
+def _memo_context(request: pytest.FixtureRequest) -> RunContext | None:
+    """A run context holding the suite's shared verdict memo (issue 28's ``verdict_memo``
+    fixture, which replays a check's outcome only when its whole exchange is bit-identical
+    to a recorded run, so every check still judges this control); None where the suite
+    has no memo."""
+    try:
+        memo = request.getfixturevalue("verdict_memo")
+    except pytest.FixtureLookupError:
+        return None
+    return RunContext(memo=memo)
