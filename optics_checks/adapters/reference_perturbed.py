@@ -1404,18 +1404,18 @@ def oracle_class_controls() -> list[Any]:
 
 class GridDefaultShifted(_SceneEdit):
     """A grid light of type ``kind`` that leaves ``grid`` out gets one more point along
-    axis1 than the documented default (tube [16, 1] → [17, 1], window [8, 8] → [9, 8]:
-    held-out mutants 572 and 585)."""
+    ``axis`` than the documented default (tube [16, 1] → [17, 1], window [8, 8] → [9, 8]
+    or [8, 9]: held-out mutants 572, 585 and 586)."""
 
     CHECK = {"tube": "render_area_light", "window": "render_penumbra"}
 
-    def __init__(self, kind: str = "tube") -> None:
+    def __init__(self, kind: str = "tube", axis: int = 1) -> None:
         super().__init__()
         from .. import scenes
 
         self.kind = kind
         n1, n2 = scenes.GRID_DEFAULTS[kind]
-        self.grid = [n1 + 1, n2]
+        self.grid = [n1 + 1, n2] if axis == 1 else [n1, n2 + 1]
         self.name = f"perturbed: {kind} grid default {self.grid}"
         self.caught_by = frozenset({self.CHECK[kind]})
 
@@ -1453,7 +1453,8 @@ class FibonacciMirrored(Perturbed):
 def area_class_controls() -> list[Any]:
     """The controls of the grid defaults and the Fibonacci fit (render_area_light,
     render_penumbra)."""
-    return [GridDefaultShifted("tube"), GridDefaultShifted("window"), FibonacciMirrored()]
+    return [GridDefaultShifted("tube"), GridDefaultShifted("window"),
+            GridDefaultShifted("window", axis=2), FibonacciMirrored()]
 
 
 class FibonacciRatioScaled(Perturbed):

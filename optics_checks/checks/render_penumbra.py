@@ -44,12 +44,17 @@ Z_OCC, X_EDGE = 2.0, 0.3
 #: The window's documented default grid (8 × 8, left out of the scene: along the edge the
 #: 8 columns see alike, so it shades as 8 × 2 would) and a 5 × 2 grid.
 GRIDS = (scenes.GRID_DEFAULTS["window"], (5, 2))
+#: The default-grid window turned a quarter in its plane (axis1 along the edge, axis2
+#: across it), so the default's axis2 count is judged too (held-out mutant 586).
+TURNED = (AXIS2, AXIS1)
 VIEW = View((0.6, 0.0, 1.5), (0.6, 0.0, 0.0), (0.0, 1.0, 0.0), 90.0)
 OCCLUDER = analytic.HalfPlaneOccluder(height=Z_OCC, edge=X_EDGE)
 
 
-def scene(grid: tuple[int, int]) -> dict:
-    """Floor, an opaque rectangle {z = z_o, x < x_e} (20 wide), and the grid window light."""
+def scene(grid: tuple[int, int], axes: tuple[np.ndarray, np.ndarray] = (AXIS1, AXIS2)
+          ) -> dict:
+    """Floor, an opaque rectangle {z = z_o, x < x_e} (20 wide), and the grid window light
+    of ``axes``."""
     return scenes.scene(
         VIEW.table(), scenes.image(W, H),
         {"floor": scenes.material([1.0, 1.0, 1.0], kd=KD),
@@ -57,13 +62,18 @@ def scene(grid: tuple[int, int]) -> dict:
         [scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor"),
          scenes.rectangle([-10.0, -10.0, Z_OCC], [10.0 + X_EDGE, 0.0, 0.0], [0.0, 20.0, 0.0],
                           "blocker")],
-        [scenes.window_grid_light(CENTRE.tolist(), AXIS1.tolist(), AXIS2.tolist(),
+        [scenes.window_grid_light(CENTRE.tolist(), axes[0].tolist(), axes[1].tolist(),
                                   None if tuple(grid) == GRIDS[0] else grid, [1.0, 1.0, 1.0])])
 
 
 def check_scenes(s: Subject) -> dict[str, dict]:
     """The scenes this check renders (for :mod:`.render_energy_bound`)."""
-    return {f"penumbra_{n1}x{n2}": scene((n1, n2)) for n1, n2 in GRIDS}
+    return {f"penumbra_{name}": scene(grid, axes) for name, (grid, axes) in CASES.items()}
+
+
+#: Scene name suffix -> (grid, window axes).
+CASES = {**{f"{n1}x{n2}": ((n1, n2), (AXIS1, AXIS2)) for n1, n2 in GRIDS},
+         "8x8_turned": (GRIDS[0], TURNED)}
 
 
 def grid_weights(n: int) -> np.ndarray:
@@ -93,30 +103,33 @@ def grid_weights(n: int) -> np.ndarray:
     return w
 
 
-def _grid_points(grid: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+def _grid_points(grid: tuple[int, int], axes: tuple[np.ndarray, np.ndarray] = (AXIS1, AXIS2)
+                 ) -> tuple[np.ndarray, np.ndarray]:
     n1, n2 = grid
     u = np.arange(n1) / (n1 - 1) - 0.5 if n1 > 1 else np.zeros(1)
     v = np.arange(n2) / (n2 - 1) - 0.5 if n2 > 1 else np.zeros(1)
     uu, vv = np.meshgrid(u, v, indexing="ij")
-    pts = CENTRE + uu.ravel()[:, None] * AXIS1 + vv.ravel()[:, None] * AXIS2
+    pts = CENTRE + uu.ravel()[:, None] * axes[0] + vv.ravel()[:, None] * axes[1]
     return pts, np.outer(grid_weights(n1), grid_weights(n2)).ravel()
 
 
-def predicted(grid: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+def predicted(grid: tuple[int, int], axes: tuple[np.ndarray, np.ndarray] = (AXIS1, AXIS2)
+              ) -> tuple[np.ndarray, np.ndarray]:
     """Centre shading (H, W) and grid visibility V (H, W) at each pixel's floor point."""
     p = VIEW.floor_points(W, H).reshape(-1, 3)
     wc = CENTRE - p
     shade = KD * np.maximum(0.0, wc[:, 2] / np.linalg.norm(wc, axis=1))  # kd·max(0, N·ŵ_c)
-    pts, w = _grid_points(grid)
+    pts, w = _grid_points(grid, axes)
     vis = np.zeros(len(p))
     for q, wq in zip(pts, w, strict=True):
         vis += wq * OCCLUDER.visible(p.T, np.broadcast_to(q[:, None], p.T.shape))
     return shade.reshape(H, W), vis.reshape(H, W)
 
 
-def stated_error(grid: tuple[int, int]) -> float:
-    """sup over x of |staircase − linear ramp| along the penumbra (estimator vs its limit)."""
-    n1 = grid[0]
+def stated_error(grid: tuple[int, int], across: int = 0) -> float:
+    """sup over x of |staircase − linear ramp| along the penumbra (estimator vs its limit),
+    of the grid's count along the axis ``across`` the edge."""
+    n1 = grid[across]
     x = np.arange(n1) / (n1 - 1) if n1 > 1 else np.zeros(1)
     cum = np.cumsum(grid_weights(n1))
     right = np.append(x[1:], 1.0)
@@ -129,7 +142,7 @@ def stated_error(grid: tuple[int, int]) -> float:
        "within the estimator's stated error")
 def render_penumbra(s: Subject) -> Outcome:
     imgs = render_all(s, check_scenes(s))
-    a = float(np.linalg.norm(AXIS1))
+    a = float(np.linalg.norm(AXIS1))  # the window's extent across the edge (both cases)
     width_pred = a * Z_OCC / (CENTRE[2] - Z_OCC)  # similar triangles
     # the edge's shadow seen from light point q falls at x_e + (x_e − q_x)·z_o/(h − z_o)
     lo_pred = X_EDGE + (X_EDGE - (CENTRE[0] + a / 2)) * Z_OCC / (CENTRE[2] - Z_OCC)
@@ -139,10 +152,9 @@ def render_penumbra(s: Subject) -> Outcome:
     j = H // 2
     xs = p[j, :, 0]
     parts, notes = [], []
-    for grid in GRIDS:
-        name = f"{grid[0]}x{grid[1]}"
+    for name, (grid, axes) in CASES.items():
         img = imgs[f"penumbra_{name}"]
-        shade, vis = predicted(grid)
+        shade, vis = predicted(grid, axes)
         pred = (shade * vis)[..., None] * np.ones(3)
         tol = pixel_tolerance(s, pred)
         rows, cols = np.divmod(np.arange(H * W), W)
@@ -166,9 +178,9 @@ def render_penumbra(s: Subject) -> Outcome:
                             "predicted": np.array([lo_pred, hi_pred, width_pred])},
                            f"penumbra position/width error in px ({name})")
         # analytic area visibility at sample points across the penumbra
-        err_est = stated_error(grid)
+        err_est = stated_error(grid, across=int(abs(axes[1][0]) > abs(axes[0][0])))
         sample = np.linspace(0, W - 1, 13).astype(int)
-        lim = np.array([analytic.grid_limit(CENTRE, AXIS1, AXIS2, p[j, i], [0, 0, 1],
+        lim = np.array([analytic.grid_limit(CENTRE, *axes, p[j, i], [0, 0, 1],
                                             occluder=OCCLUDER) for i in sample])
         v_lim = lim / (shade[j, sample] / KD)
         limit = worst_case(np.abs(frac[j, sample] - v_lim), err_est + tol_v[sample],
