@@ -10,7 +10,9 @@ trapezoid rule for n = 2^k + 1). So a floor point ``p`` has
 
     v = kd·P·C·max(0, N·ŵ_c)·V(p),   V(p) = Σ_uv w_u w_v [q_uv visible from p],
 
-a staircase in ``p_x``, exact for the estimator (no sampling noise). Predictions:
+a staircase in ``p_x``, exact for the estimator (no sampling noise). The default-grid
+window is also rendered turned a quarter in its plane (axis2 across the edge), so the
+default's count is judged along both axes. Predictions:
 
 * the edge's shadow seen from light point ``q`` falls at ``x_e + (x_e − q_x)·z_o/(h − z_o)``;
   over the light's extreme points this spans the penumbra, of width ``a·z_o/(h − z_o)``
