@@ -47,6 +47,9 @@ class RunContext:
         Renders and statistics of this run (renders keyed by scene text, width, height):
         checks that render the same scene share one image. Belongs to this context and
         to the one subject it is bound to (:meth:`bind` empties it for another).
+    memo : VerdictMemo or None
+        Outcomes of earlier runs to reuse where a check's whole exchange with the
+        implementation replays bit-identical (:mod:`optics_checks.memo`); None: none.
     """
 
     artifacts: Path | None = None
@@ -56,6 +59,7 @@ class RunContext:
     spec: str | None = None
     shown_artifacts: Path | None = None
     cache: dict[Any, Any] = dataclasses.field(default_factory=dict)
+    memo: Any = None
     saved: list[str] = dataclasses.field(default_factory=list)
     #: Scenes the running check rendered (:meth:`scene_rendered`), in order, with images.
     rendered: dict[str, Any] = dataclasses.field(default_factory=dict)

@@ -366,8 +366,12 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
         return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,
                            message=one_line(message), artefacts=ctx.take_saved(), **base)
 
-    def call() -> Outcome:
-        return chk.func(subject, ctx) if chk.wants_context else chk.func(subject)
+    def check(s: Any) -> Outcome:
+        return chk.func(s, ctx) if chk.wants_context else chk.func(s)
+
+    def call() -> Outcome:  # a memo reuses an outcome whose whole exchange replays equal
+        return check(subject) if ctx.memo is None else ctx.memo.run(chk.name, subject, ctx,
+                                                                    timeout, check)
 
     try:
         out = _call(call, timeout)

@@ -20,7 +20,7 @@ from scene_fixtures import base_scene
 #: workers.
 CHEAP_SHARED = frozenset({"reference", "povray", "adapter", "campaign_file", "chromium",
                           "tmp_path_factory", "testrun_uid", "worker_id",
-                          "reference_sampler_statistics"})
+                          "reference_sampler_statistics", "verdict_memo"})
 
 
 #: Wide-scope fixtures whose cost is the point of the tests that use them: every check run

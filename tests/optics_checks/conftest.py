@@ -13,7 +13,19 @@ def reference():
 
 
 @pytest.fixture(scope="session")
-def reference_results(reference):
-    from optics_checks import run_checks
+def verdict_memo():
+    """This test process's :class:`~optics_checks.memo.VerdictMemo`: the negative controls of
+    the render group pass it, so a check whose whole exchange with a control replays
+    bit-identical to one recorded in an earlier run (of the reference or another control)
+    gives that run's outcome without its analysis (tests/optics_checks/test_memo.py)."""
+    from optics_checks.memo import VerdictMemo
 
-    return {r.name: r for r in run_checks(reference)}
+    return VerdictMemo()
+
+
+@pytest.fixture(scope="session")
+def reference_results(reference, verdict_memo):
+    from optics_checks import run_checks
+    from optics_checks.context import RunContext
+
+    return {r.name: r for r in run_checks(reference, ctx=RunContext(memo=verdict_memo))}

@@ -18,6 +18,7 @@ from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_oracle as ro
+from optics_checks.context import RunContext
 from optics_checks.registry import select
 
 #: Registry fields the random scenes do not model, and why: the sampled area lights'
@@ -138,7 +139,8 @@ def test_scenes_and_pixels_are_deterministic():
 
 @pytest.mark.slow  # the whole render group on a control (4.8 s)
 @pytest.mark.parametrize("control", rp.oracle_controls(), ids=lambda c: c.name)
-def test_control_fails_exactly_its_checks_over_the_render_group(control):
+def test_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
     names = [c.name for c in select(["render"])]
-    failed = {r.name for r in run_checks(control, names) if not r.ok}
+    failed = {r.name for r in run_checks(control, names, ctx=RunContext(memo=verdict_memo))
+              if not r.ok}
     assert failed == control.caught_by

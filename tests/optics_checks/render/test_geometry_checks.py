@@ -153,8 +153,8 @@ def test_mitsuba_translation_refuses_what_it_cannot_express():
 # Perturbed renderers -----------------------------------------------------------------
 
 @pytest.mark.parametrize("control", rp.controls(), ids=lambda c: c.name)
-def test_perturbed_renderer_fails_exactly_its_checks(control, tmp_path, monkeypatch):
-    ctx = RunContext(artifacts=tmp_path)  # where failures save their images
+def test_perturbed_renderer_fails_exactly_its_checks(control, tmp_path, verdict_memo):
+    ctx = RunContext(artifacts=tmp_path, memo=verdict_memo)  # failures save images there
     results = run_checks(control, list(control.runs_on), ctx=ctx)
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by

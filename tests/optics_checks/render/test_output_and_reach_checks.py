@@ -16,6 +16,7 @@ from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_camera_in_glass as cg
 from optics_checks.checks import render_grid_light as gl
 from optics_checks.checks import render_image_output as io
+from optics_checks.context import RunContext
 from optics_checks.files import srgb
 from optics_checks.protocol import ProtocolError, Subject
 from optics_checks.registry import all_checks
@@ -139,8 +140,9 @@ def _capped(pts, w):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.reach_controls(), ids=lambda c: c.name)
-def test_reach_control_fails_exactly_its_check(control):
-    failed = {r.name for r in run_checks(control, ["render"]) if not r.ok}
+def test_reach_control_fails_exactly_its_check(control, verdict_memo):
+    failed = {r.name for r in run_checks(control, ["render"], ctx=RunContext(memo=verdict_memo))
+              if not r.ok}
     assert failed == control.caught_by
 
 

@@ -53,8 +53,8 @@ def test_povray_passes_or_skips_with_the_exporters_reason(povray_results, name):
 
 
 @pytest.mark.parametrize("control", controls.RENDER_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
-def test_render_negative_control_fails_exactly_its_checks(control, tmp_path, monkeypatch):
-    ctx = RunContext(artifacts=tmp_path)  # where failures save their images
+def test_render_negative_control_fails_exactly_its_checks(control, tmp_path, verdict_memo):
+    ctx = RunContext(artifacts=tmp_path, memo=verdict_memo)  # failures save images there
     results = run_checks(control(), ["render"], ctx=ctx)
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by

@@ -75,8 +75,9 @@ def test_stratified_error_shrinks_with_more_cells():
 
 @pytest.mark.parametrize("control", rp.shading_controls(), ids=lambda c: c.name)
 @pytest.mark.slow
-def test_shading_control_fails_exactly_its_check(control, tmp_path):
-    results = run_checks(control, ["render"], ctx=RunContext(artifacts=tmp_path))
+def test_shading_control_fails_exactly_its_check(control, tmp_path, verdict_memo):
+    results = run_checks(control, ["render"], ctx=RunContext(artifacts=tmp_path,
+                                                             memo=verdict_memo))
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)

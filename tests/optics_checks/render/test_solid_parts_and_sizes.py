@@ -15,6 +15,7 @@ from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_falloff as falloff
 from optics_checks.checks import render_image_sizes as sizes
 from optics_checks.checks import render_solid_parts as parts
+from optics_checks.context import RunContext
 
 NEW = ["render_cylinder_caps", "render_plane_medium", "render_image_sizes", "render_half_vector"]
 
@@ -60,9 +61,10 @@ def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_d
 
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.function_reach_controls(), ids=lambda c: c.name)
-def test_control_fails_exactly_its_check_in_the_render_group(control):
+def test_control_fails_exactly_its_check_in_the_render_group(control, verdict_memo):
     with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, ["render"]) if not r.ok}
+        failed = {r.name for r in run_checks(control, ["render"],
+                                             ctx=RunContext(memo=verdict_memo)) if not r.ok}
     assert failed == control.caught_by
 
 
