@@ -4,8 +4,9 @@ A check is a deterministic function of what it is given: its seeds, the implemen
 declared attributes, the outputs of the implementation's calls and the entries of the run's
 render cache that it reads. A :class:`VerdictMemo` records, while a check runs, that whole
 exchange in order (each call's inputs and a digest of its output, each attribute read, each
-cache read and write) together with the outcome. When the same check later runs with the
-same key (name, seeds, timeout, the subject's name, capabilities and precision), the memo
+cache read and write, each attribute of the subject it reads: name, precision,
+capabilities) together with the outcome. When the same check later runs with the same key
+(name, seeds, timeout, the subject's type, numpy's error state, the warning filters), the memo
 *replays* the exchange against the new implementation: it makes the recorded calls again, in
 order, and compares each output's digest (and each cache entry read) with the recorded one.
 Only when every one matches is the recorded outcome reused: the check would have made the
@@ -14,7 +15,7 @@ runs for real, and the calls the replay already made are answered from what they
 so that the implementation sees each call once, as without a memo.
 
 Never recorded: an outcome that raised (error, skip, timeout), one that saved artefacts or
-named the artefact directory (its message names a path of that run), and one whose exchange
+asked for the artefact directory (its message names a path of that run), and one whose exchange
 holds anything this module cannot digest exactly (then it runs for real every time). No
 check reads the clock (the registry's runner times them), so no recorded outcome depends on
 time.
@@ -170,7 +171,9 @@ class _Get:
 @dataclasses.dataclass
 class _Set:
     key: Any
-    value: Any             # the object (a read-only array or plain data)
+    value: Any             # the object (plain data), or None when it is a call's output:
+    call: int | None = None    # that call's index (so the memo keeps no images)
+    bits: Any = None           # and its digest when it was cached (after any change)
 
 
 @dataclasses.dataclass
@@ -224,14 +227,16 @@ class VerdictMemo:
                 return copy.deepcopy(entry.outcome)
         if key in self._entries:
             self.stats.replayed_and_ran += 1
-        rec = _Recorder(subject, "", _Log(answers, self.max_input_bytes))
+        log = _Log(answers, self.max_input_bytes)
         cache = ctx.cache
-        ctx.cache = _RecordingCache(cache, rec._log)
+        ctx.cache = _RecordingCache(cache, log)
+        for method in ("artifact_dir", "shown_dir"):  # a path of this run: not reusable
+            setattr(ctx, method, _breaking(getattr(ctx, method), log))
         try:
-            out = func(rec)
+            out = func(_Recorder(subject, "", log))
         finally:
             ctx.cache = cache
-        log = rec._log
+            del ctx.artifact_dir, ctx.shown_dir
         log.close()
         if log.broken or ctx.saved or not _plain_outcome(out):
             self.stats.not_recordable += 1
@@ -241,6 +246,13 @@ class VerdictMemo:
         self._entries[key] = [entry, *self._entries.get(key, [])][:self.per_key]
         self.stats.recorded += 1
         return out
+
+
+def _breaking(method: Callable, log: _Log) -> Callable:
+    def named(*args: Any) -> Any:
+        log.broken = True
+        return method(*args)
+    return named
 
 
 def _plain_outcome(out: Any) -> bool:
@@ -268,6 +280,7 @@ class _Log:
         self.answers = answers
         self.budget = budget
         self.outs: list[str] = []
+        self.results: list = []   # what the recorded calls returned, while the check runs
 
     def close(self) -> None:
         """End of the check: a file it had written that is still there is an effect the
@@ -366,6 +379,7 @@ class _Recorder:
             log.broken = True
             return
         log.outs.extend(outs)
+        log.results.append(out_value)
         log.events.append(_Call(name, tuple(s for s, _ in stored),
                                 {k: s for k, (s, _) in kstored.items()}, inputs, output))
 
@@ -415,7 +429,11 @@ class _RecordingCache(MutableMapping):
     def __setitem__(self, key: Any, value: Any) -> None:
         if not _immutable(value):
             self._log.broken = True
-        self._note(_Set(self._key(key), value))
+        made = [k for k, r in enumerate(self._log.results) if r is value]
+        if made and isinstance(value, np.ndarray) and not value.dtype.hasobject:
+            self._note(_Set(self._key(key), None, made[-1], digest(value)))
+        else:
+            self._note(_Set(self._key(key), value))
         self._real[key] = value
 
     def __delitem__(self, key: Any) -> None:
@@ -447,6 +465,7 @@ def _replay(entry: _Entry, subject: Any, ctx: Any, answers: list) -> bool:
     writes: dict[Any, Any] = {}
     cache = ctx.cache
     n_call = 0
+    made: list = []
     for ev in entry.events:
         if isinstance(ev, _Call):
             if n_call < len(answers):
@@ -458,6 +477,7 @@ def _replay(entry: _Entry, subject: Any, ctx: Any, answers: list) -> bool:
                 answers.append((ev.inputs, result))
             n_call += 1
             value, files = result
+            made.append(value)
             if isinstance(value, BaseException):
                 return False
             try:
@@ -483,7 +503,14 @@ def _replay(entry: _Entry, subject: Any, ctx: Any, answers: list) -> bool:
             if value is _MISSING or not _immutable(value) or digest(value) != ev.value:
                 return False
         elif isinstance(ev, _Set):
-            writes[ev.key] = ev.value
+            if ev.call is None:
+                writes[ev.key] = ev.value
+            else:  # the cached array was that call's output, made read-only
+                if digest(made[ev.call]) != ev.bits:
+                    return False
+                view = made[ev.call].view()
+                view.setflags(write=False)
+                writes[ev.key] = view
     cache.update(writes)
     return True
 

@@ -131,6 +131,30 @@ def test_a_cache_entry_read_must_be_the_same_bits():
     assert go(-0.0).worst_error == 1.0 and len(runs) == 2  # -0.0: other bits, ran again
 
 
+def test_a_cached_output_is_replayed_as_cached_not_as_returned():
+    memo, runs = VerdictMemo(), []
+
+    def caches(s, ctx, change):
+        runs.append(1)
+        img = s.impl.f(np.ones(2))
+        img += change  # changed after the call, before it is cached
+        img.setflags(write=False)
+        ctx.cache["img"] = img
+        return Outcome(passed=True)
+
+    def go(change):
+        ctx = RunContext()
+        memo.run("caches", _Subject(_Impl()), ctx, None, lambda s: caches(s, ctx, change))
+        return ctx.cache["img"]
+
+    assert list(go(0.0)) == [2.0, 2.0]
+    reused = go(0.0)
+    assert len(runs) == 1 and list(reused) == [2.0, 2.0] and not reused.flags.writeable
+    memo, runs = VerdictMemo(), []
+    go(1.0)
+    assert list(go(1.0)) == [3.0, 3.0] and len(runs) == 2  # a call's output, changed: ran
+
+
 def test_digest_tells_apart_what_a_check_could():
     a = np.zeros(3)
     assert digest(a) == digest(np.zeros(3))
