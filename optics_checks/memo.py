@@ -110,10 +110,26 @@ def _arg(a: Any) -> tuple[Any, str | None]:
     if _is_path(a):
         p = Path(a)
         if p.is_file():
-            return _File(p.name, p.read_bytes(), isinstance(a, Path), str(p)), str(p)
+            return _File(p.name, _bytes_of(p), isinstance(a, Path), str(p)), str(p)
         if p.parent.is_dir() and not p.exists():
             return _Out(p.name, isinstance(a, Path)), str(p)
     return a, None
+
+
+def _bytes_of(path: str | Path, unreadable: Any = Unmemoizable) -> bytes | None:
+    """The bytes of the regular file ``path`` (None if there is none), read through
+    :func:`safe_io.read_bytes`; a file it refuses raises :class:`Unmemoizable` (or gives
+    ``unreadable``, when that is not the exception)."""
+    from safe_io import ReadError, read_bytes
+
+    if not Path(path).is_file():
+        return None
+    try:
+        return read_bytes(path)
+    except ReadError:
+        if unreadable is Unmemoizable:
+            raise Unmemoizable(f"unreadable file {Path(path).name}") from None
+        return unreadable
 
 
 def _kept(stored: Any) -> Any:
@@ -348,7 +364,7 @@ class _Recorder:
         outs = [p for s, p in [*stored, *kstored.values()] if isinstance(s, _Out)]
         if log.answers:
             done_inputs, result = log.answers.pop(0)
-            if done_inputs == inputs:  # a replay made this very call already
+            if done_inputs == inputs and _UNREADABLE not in result[1]:  # a replay made it
                 out_value, files = result
                 for path, data in zip(outs, files, strict=True):
                     if data is not None:
@@ -365,7 +381,11 @@ class _Recorder:
         except BaseException:
             log.broken = True
             raise
-        files = [Path(p).read_bytes() if Path(p).is_file() else None for p in outs]
+        try:
+            files = [_bytes_of(p) for p in outs]
+        except Unmemoizable:
+            log.broken = True
+            return out_value
         self._record(name, stored, kstored, inputs, out_value, files, outs)
         return out_value
 
@@ -478,7 +498,7 @@ def _replay(entry: _Entry, subject: Any, ctx: Any, answers: list) -> bool:
             n_call += 1
             value, files = result
             made.append(value)
-            if isinstance(value, BaseException):
+            if isinstance(value, BaseException) or _UNREADABLE in files:
                 return False
             try:
                 if (digest(value), tuple(_bytes_digest(f) for f in files)) != ev.output:
@@ -516,6 +536,8 @@ def _replay(entry: _Entry, subject: Any, ctx: Any, answers: list) -> bool:
 
 
 _MISSING = object()
+#: An output file that :func:`safe_io.read_bytes` refused: the call cannot be answered.
+_UNREADABLE = object()
 
 
 def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
@@ -526,7 +548,7 @@ def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
 
         def real(s: Any, k: int) -> Any:
             if isinstance(s, _File):
-                if Path(s.original).is_file() and Path(s.original).read_bytes() == s.data:
+                if _bytes_of(s.original, None) == s.data:
                     return Path(s.original) if s.as_path else s.original
                 d = tmp / f"in{k}"
                 d.mkdir()
@@ -546,7 +568,7 @@ def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
             value = _resolve(subject, ev.name)(*args, **kwargs)
         except Exception as exc:  # noqa: BLE001 - answered to the real run, which raises it
             value = exc
-        files = [p.read_bytes() if p.is_file() else None for p in outs]
+        files = [_bytes_of(p, _UNREADABLE) for p in outs]
         return value, files
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
