@@ -91,21 +91,10 @@ def test_grid_defaults_are_the_readers():
 @pytest.mark.slow  # the whole render group on each control (~7 CPU-s each)
 @pytest.mark.parametrize("control", rp.oracle_class_controls() + rp.area_class_controls(),
                          ids=lambda c: c.name)
-def test_control_fails_exactly_its_check_over_the_render_group(control, request):
+def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
     names = [c.name for c in select(["render"])]
     with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, names, ctx=_memo_context(request))
+        failed = {r.name for r in run_checks(control, names,
+                                             ctx=RunContext(memo=verdict_memo))
                   if not r.ok}
     assert failed == control.caught_by
-
-
-def _memo_context(request: pytest.FixtureRequest) -> RunContext | None:
-    """A run context holding the suite's shared verdict memo (issue 28's ``verdict_memo``
-    fixture, which replays a check's outcome only when its whole exchange is bit-identical
-    to a recorded run, so every check still judges this control); None where the suite
-    has no memo."""
-    try:
-        memo = request.getfixturevalue("verdict_memo")
-    except pytest.FixtureLookupError:
-        return None
-    return RunContext(memo=memo)
