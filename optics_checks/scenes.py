@@ -259,11 +259,18 @@ def with_max_depth_change(sc: Mapping[str, Any], delta: int) -> dict[str, Any]:
     return out
 
 
+#: The largest attenuation coefficient a scene may hold (docs/hostile-input.md, "Documented
+#: limits").
+ATTENUATION_MAX = 1e12
+
+
 def with_inverse_linear(sc: Mapping[str, Any]) -> dict[str, Any]:
     """A copy of ``sc`` whose quadratic attenuation terms are made linear.
 
     ``[c, l, q]`` becomes ``[c, l + q·d_ref, 0]`` with ``d_ref`` the light's distance to
     ``camera.look_at``: the same attenuation at that distance, inverse-linear elsewhere.
+    A linear term beyond the format's largest coefficient is set to that largest one, so
+    that the edited scene stays legal (still inverse-linear, no longer equal at ``d_ref``).
     """
     out = dict(sc)
     look = sc["camera"]["look_at"]
@@ -274,7 +281,8 @@ def with_inverse_linear(sc: Mapping[str, Any]) -> dict[str, Any]:
         if att is not None and att[2] != 0.0:
             pos = light.get("position", light.get("center", look))
             d_ref = math.dist(pos, look)
-            light["attenuation"] = [att[0], att[1] + att[2] * d_ref, 0.0]
+            linear = min(att[1] + att[2] * d_ref, ATTENUATION_MAX)
+            light["attenuation"] = [att[0], linear, 0.0]
         lights.append(light)
     out["lights"] = lights
     return out

@@ -59,6 +59,13 @@ def test_scene_edits_for_the_controls():
         scenes.camera([0, 0, 5], [3, 4, 0], [0, 0, 1], 40), scenes.image(8, 6), {}, [],
         [scenes.point_light([0, 0, 0], [1, 1, 1], [1.0, 0.0, 0.5])]))
     assert lin["lights"][0]["attenuation"] == [1.0, 2.5, 0.0]  # equal at d_ref = 5
+    top = scenes.with_inverse_linear(scenes.scene(  # render_oracle's range-end attenuation
+        scenes.camera([0, 0, 5], [3, 4, 0], [0, 0, 1], 40), scenes.image(8, 6), {}, [],
+        [scenes.point_light([0, 0, 0], [1, 1, 1], [1e12, 1e12, 1e12])]))
+    assert top["lights"][0]["attenuation"] == [1e12, scenes.ATTENUATION_MAX, 0.0]  # legal
+    from reference_tracer.limits import MAX_ATTENUATION
+
+    assert scenes.ATTENUATION_MAX == MAX_ATTENUATION  # the documented limit, kept in step
     off = scenes.with_lights_off(render_tir.scene(1.3, "object"))
     assert all(li["color"] == [0.0, 0.0, 0.0] for li in off["lights"])
 
