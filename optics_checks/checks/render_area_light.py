@@ -106,22 +106,19 @@ def light_scenes(s: Subject) -> dict[str, dict]:
 
 def fibonacci_points(light: dict, shift: np.ndarray) -> np.ndarray:
     """Light points (S, N, 3) of the Fibonacci lattice under shifts (S, 2): the square's
-    ((i + ½)/n, frac(i/φ)) + c mod 1, mapped as docs/scene-format.md "Multi-point
-    sources" maps it (window: r_c + (u − ½)A₁ + (v − ½)A₂; sphere: z = 1 − 2u, φ = 2πv,
-    docs/chapter-formulas.md §10.1)."""
+    ((i + ½)/n, frac(i/φ)) + c mod 1, mapped by :func:`surface_point` as
+    docs/scene-format.md "Multi-point sources" maps it."""
     n = int(light["samples"])
     i = np.arange(n)
     base = np.stack(((i + 0.5) / n, i / GOLDEN), axis=1)
     uv = np.mod(base[None] + np.asarray(shift)[:, None, :], 1.0)
-    u, v = uv[..., 0:1], uv[..., 1:2]
-    if light["type"] == "window":
-        return (np.asarray(light["center"]) + (u - 0.5) * np.asarray(light["axis1"])
-                + (v - 0.5) * np.asarray(light["axis2"]))
-    z = 1.0 - 2.0 * u
-    r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
-    phi = 2.0 * np.pi * v
-    dirs = np.concatenate((r * np.cos(phi), r * np.sin(phi), z), axis=-1)
-    return np.asarray(light["center"]) + float(light["radius"]) * dirs
+    return surface_point(light, uv[..., 0], uv[..., 1])
+
+
+def light_scale(light: dict) -> np.ndarray:
+    """kd·P·light colour (3,): the factor from a floor's mean over the light's points to
+    pixel values (L = (1/N) Σ L_i, each point a point light, docs/chapter-formulas.md §10)."""
+    return KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
 
 
 def fibonacci_floor(light: dict, pts: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -139,7 +136,7 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     prediction there (H, W, 3): a :data:`FIB_GRID`² grid over the torus (every
     :data:`FIB_EVERY`-th pixel), then least squares over every pixel from the best grid
     point, of each pixel's distance from its centre-to-box interval."""
-    scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
+    scale = light_scale(light)
     p = VIEW.floor_points(W, H).reshape(-1, 3)
     target = img.reshape(-1, 3) / scale
 
@@ -179,7 +176,7 @@ def fibonacci_allowance(light: dict, c: np.ndarray, pred: np.ndarray) -> np.ndar
     """The centre value's distance (H, W, 3) from the box average at shift ``c``,
     extrapolated to a continuous box from the EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2
     midpoints (the largest; the fit's interval uses the 2 × 2), +1 %."""
-    scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
+    scale = light_scale(light)
     pts = fibonacci_points(light, c[None])
     out = np.zeros_like(pred)
     for k in (EDGE_SUB, 4, 2):
@@ -321,7 +318,7 @@ def render_area_light(s: Subject) -> Outcome:
         runs = [mean_and_error(light, p, r, c) for r, c in shapes]
         mean, spread = runs[0][0], np.max([e for _, e in runs], axis=0)
         # L = (1/N) Σ L_i, each point a point light, docs/chapter-formulas.md §10
-        scale = KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
+        scale = light_scale(light)
         pred = scale * mean[:, None]
         bound = (K_SIGMA * scale * spread[:, None]
                  + pixel_tolerance(s, pred))
