@@ -7,7 +7,9 @@ the annotation mutants change only text that is never evaluated."""
 from __future__ import annotations
 
 import ast
+import compileall
 import os
+import py_compile
 import shutil
 import subprocess
 import sys
@@ -119,10 +121,23 @@ def written(tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
     tmp = tmp_path_factory.mktemp("equiv")
     shutil.copytree(PACKAGE, tmp / "tree" / PACKAGE.name,
                     ignore=shutil.ignore_patterns("__pycache__"))
+    # byte-code checked by source hash: each render process (PYTHONDONTWRITEBYTECODE) compiled
+    # the whole copy again, ~0.13 CPU-s; a mutated file's hash differs, so only it is compiled
+    compileall.compile_dir(tmp / "tree", quiet=1,
+                           invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
     paths = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in _scenes().items()}
     names = sorted(paths)
     return tmp / "tree", paths, dict(zip(names, _digests(tmp / "tree", [paths[n] for n in names]),
                                          strict=True))
+
+
+def test_the_copys_byte_code_is_checked_against_its_source(written):
+    # a mutant written into the copy must be what runs: every .pyc is hash-based and
+    # checked (PEP 552 flags 0b11), never trusted by a modification time a same-size
+    # edit in the same second would leave unchanged
+    pycs = sorted((written[0] / PACKAGE.name).rglob("*.pyc"))
+    assert len(pycs) >= len(list((written[0] / PACKAGE.name).rglob("*.py")))
+    assert {int.from_bytes(p.read_bytes()[4:8], "little") for p in pycs} == {0b11}
 
 
 @pytest.mark.slow

@@ -124,8 +124,10 @@ def dask_cluster(d: Path, workers: int = 2) -> Iterator[tuple[str, list]]:
             f.close()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture
 def external_cluster(tmp_path_factory):
-    """A real ``dask scheduler`` and two ``dask worker`` processes, for the session."""
+    """A real ``dask scheduler`` and two ``dask worker`` processes, for one test: idle, the
+    five processes still burn ~0.12 CPU cores (heartbeats, system monitors; measured 4.75
+    CPU-s in 40 s), so a session-wide one cost ~165 CPU-s of a 26-minute run (docs/test-time.md)."""
     with dask_cluster(tmp_path_factory.mktemp("dask")) as (address, _):
         yield address
