@@ -164,9 +164,9 @@ def _pick(tab: dict[str, np.ndarray], count: int, keys: tuple[str, ...]) -> dict
        "reflect answers each row as alone: grazing and normal rows mixed, reversed, in 7s, "
        "alone, and in one batch of 65 537")
 def batch_reflect(s: Subject) -> Outcome:
-    from .reflection import reflection_table
+    from .reflection import reflection_cases
 
-    rows = _pick(reflection_table(s.dtype.name), 300, ("d", "n"))
+    rows = _pick(reflection_cases(s.dtype.name), 300, ("d", "n"))
     return _invariance(s, rows, lambda r: (s.reflect(r["d"], r["n"]),), "reflect")
 
 

@@ -69,23 +69,31 @@ def grazing_cases(seed: int = 20261215) -> tuple[np.ndarray, np.ndarray]:
 
 
 @functools.lru_cache(maxsize=4)
-def reflection_table(dtype_name: str) -> dict[str, np.ndarray]:
-    """The refraction cases plus :func:`grazing_cases`, rounded, with exact mirror directions."""
+def reflection_cases(dtype_name: str) -> dict[str, np.ndarray]:
+    """The refraction cases plus :func:`grazing_cases`, rounded (``d`` and ``n``)."""
     dt = np.dtype(dtype_name)
     tab = refraction_table(dtype_name)
     gd, gn = grazing_cases()
     gd, gn = round_to(dt, gd), round_to(dt, gn)
     keep = np.sum(gd * gn, axis=1) <= 0  # float32 rounding of a random grazing row
-    d = np.concatenate([tab["d"], gd[keep]])
-    n = np.concatenate([tab["n"], gn[keep]])
-    out = {"d": d, "n": n, "r": oracle.reflect_exact(d, n)}
+    out = {"d": np.concatenate([tab["d"], gd[keep]]), "n": np.concatenate([tab["n"], gn[keep]])}
     for v in out.values():
         v.setflags(write=False)
     return out
 
 
+@functools.lru_cache(maxsize=4)
+def reflection_table(dtype_name: str) -> dict[str, np.ndarray]:
+    """:func:`reflection_cases` with their exact mirror directions ``r``: only
+    :func:`reflection_oracle` needs them, so the other checks skip the mpmath loop."""
+    cases = reflection_cases(dtype_name)
+    r = oracle.reflect_exact(cases["d"], cases["n"])
+    r.setflags(write=False)
+    return {**cases, "r": r}
+
+
 def _reflect(s: Subject) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    tab = reflection_table(s.dtype.name)
+    tab = reflection_cases(s.dtype.name)
     d, n = tab["d"], tab["n"]
     with np.errstate(all="ignore"):
         return d, n, s.reflect(d, n)
