@@ -38,9 +38,8 @@ from .text import one_line, show
 MAX_BYTES = 1 << 20
 MAX_NESTING = 32
 #: Texts from this size on are parsed by a compiled parser first (:func:`_toml_loads`);
-#: below it its import (~2 ms, once a process) costs more than one parse saves. toml_rs
-#: reads a 2.2 kB render-group scene in 0.13 ms against tomllib's 2.1 ms (docs/speed.md).
-COMPILED_TOML_MIN_CHARS = 1 << 10
+#: below it its import and call cost more than they save.
+COMPILED_TOML_MIN_CHARS = 16 << 10
 
 
 class ReadError(ValueError):
