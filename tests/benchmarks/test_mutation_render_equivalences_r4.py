@@ -131,6 +131,7 @@ def written(tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
                                          strict=True))
 
 
+@pytest.mark.slow  # the module fixture renders every scene
 def test_the_copys_byte_code_is_checked_against_its_source(written):
     # a mutant written into the copy must be what runs: every .pyc is hash-based and
     # checked (PEP 552 flags 0b11), never trusted by a modification time a same-size
