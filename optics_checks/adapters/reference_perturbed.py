@@ -1484,3 +1484,128 @@ class FibonacciRatioScaled(Perturbed):
 
         with replaced(original, square_points):
             yield
+
+
+class OpenShapeEntersMedia(Perturbed):
+    """An open shape (a rectangle, disk or tube) that a ray enters from its front is pushed
+    on the ray's media stack, though it bounds no volume; the crossing itself stays unbent
+    (held-out mutant 377's rule). A solid met after a pane of index ≠ 1 then refracts from
+    the pane's index instead of the air's (render_oracle's ``oracle_pane_mirror``)."""
+
+    name = "perturbed: an open shape entered is pushed on the media stack"
+    caught_by = frozenset({"render_oracle"})
+
+    def perturbation(self):
+        from reference_tracer import media
+
+        original = media.Media.cross
+
+        def cross(self, stack, depth, obj, entering, p, n_face):
+            new_stack, new_depth, n1, n2 = original(self, stack, depth, obj, entering, p,
+                                                    n_face)
+            push = np.flatnonzero(~self.world.table.closed[obj] & entering
+                                  & ~media.on_stack(stack, depth, obj))
+            if push.size:
+                new_stack = media.grow(new_stack, int(new_depth[push].max()) + 1).copy()
+                new_depth = new_depth.copy()
+                new_stack[new_depth[push], push] = obj[push]
+                new_depth[push] += 1
+            return new_stack, new_depth, n1, n2
+
+        return patch.object(media.Media, "cross", cross)
+
+
+class ThresholdWeightDropped(Perturbed):
+    """A reflected ray whose weight equals ``min_weight`` is dropped, as if the rule were
+    "traced above the threshold" (held-out mutant 99's rule): under ``min_weight = 1`` a
+    mirror of kr = 1 goes dark but for its own shading (render_oracle's
+    ``oracle_pane_mirror``)."""
+
+    name = "perturbed: a reflected weight equal to min_weight dropped"
+    caught_by = frozenset({"render_oracle"})
+
+    def perturbation(self):
+        from reference_tracer import integrator
+
+        original = integrator.Integrator.reflected
+
+        def reflected(self, g, hits, weight, stats):
+            # each channel of the child's weight w·k, the largest compared as the tracer does
+            big = np.max(g.weight * weight[None], axis=0) if weight.size else weight
+            weight = np.where(big > self.image.min_weight, weight, 0.0)
+            return original(self, g, hits, weight, stats)
+
+        return patch.object(integrator.Integrator, "reflected", reflected)
+
+
+class PngRowBlocksFromWidth(Perturbed):
+    """The PNG writers count their 64-row blocks over the image's width instead of its
+    height (held-out mutant 459's rule): an image taller than 64·⌈width/64⌉ rows is
+    written short (render_png_encoding's and render_preview_encoding's 48 × 70 wall)."""
+
+    name = "perturbed: PNG row blocks counted from the width"
+    caught_by = frozenset({"render_png_encoding", "render_preview_encoding"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer import image
+
+        def packed_rows(img, encode):
+            for a in range(0, img.shape[1], image.ROW_BLOCK):
+                block = encode(img[a : a + image.ROW_BLOCK])
+                data = block.astype(block.dtype.newbyteorder(">"), copy=False)
+                yield from (row.tobytes() for row in data.reshape(-1, img.shape[1] * 3))
+
+        with patch.object(image, "_packed_rows", packed_rows):
+            yield
+
+    def render_png(self, scene_path, width, height, path):
+        with self.perturbation():
+            super().render_png(scene_path, width, height, path)
+
+    def render_preview(self, scene_path, width, height, path):
+        with self.perturbation():
+            super().render_preview(scene_path, width, height, path)
+
+
+
+class SampledLightEndRejected(Perturbed):
+    """The reader rejects a legal sampled area light: ``samples = 1``, the lower end of
+    its range (``rule="samples"``, held-out mutant 521), or ``seed-naive`` on a sphere
+    light, the one shape it is for (``rule="seed-naive"``, held-out mutant 514).
+    render_area_light's one-point scene has both; its render raises."""
+
+    caught_by = frozenset({"render_area_light"})
+
+    def __init__(self, rule: str = "samples") -> None:
+        super().__init__()
+        self.rule = rule
+        self.name = {"samples": "perturbed: a sampled light of samples = 1 rejected",
+                     "seed-naive": "perturbed: seed-naive rejected on a sphere light"}[rule]
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.fields import SceneError
+        from reference_tracer.lights import area
+
+        original = area._common
+        rule = self.rule
+
+        def common(t, shape_kind):
+            got = original(t, shape_kind)
+            strategy, n = got[0], got[1]
+            if rule == "samples" and strategy != "grid" and n == 1:
+                raise SceneError(f"{t.name('samples')} must be >= 2 (got 1)")
+            if rule == "seed-naive" and strategy == "seed-naive" and shape_kind == "sphere":
+                raise SceneError(f"{t.name('strategy')} 'seed-naive' is not for a sphere")
+            return got
+
+        with patch.object(area, "_common", common):
+            yield
+
+
+def ninth_round_controls() -> list[Any]:
+    """The controls of the ninth round's classes: render_oracle's pane-and-mirror scene,
+    the tall PNG wall and render_area_light's one-point lights (docs/render-checks.md)."""
+    return [OpenShapeEntersMedia(), ThresholdWeightDropped(), PngRowBlocksFromWidth(),
+            SampledLightEndRejected("samples"), SampledLightEndRejected("seed-naive")]

@@ -32,6 +32,12 @@ under one seeded toroidal shift c (docs/scene-format.md, "Multi-point sources"),
 then :func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift
 within the pixel tolerance plus the centre-to-box distance (8 × 8, 4 × 4 and 2 × 2
 sub-samples, extrapolated). A mirror image of the lattice, which no shift gives, fails it.
+
+A last scene holds twelve lights of one point each, every sampling strategy on every shape
+it applies to (:data:`ONE_STRATEGIES`: ``samples = 1``, ``grid = [1, 1]``), each
+:data:`ONE_SIZE` across: wherever its point lies, the floor sees a point light at its
+centre within the largest change a point of its surface can make (the render protocol
+asks for an image of every legal scene; a reader refusing one of these ends errs).
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
@@ -87,6 +93,71 @@ FIB_LIGHTS = {
                "attenuation": [0.2, 0.0, 1.0], "color": [0.8, 1.0, 0.9], "shadows": False},
 }
 GOLDEN = (1.0 + 5.0 ** 0.5) / 2.0
+
+#: Every sampling strategy on every shape it applies to, at the lower end of the light's
+#: range: ``samples = 1`` (``grid = [1, 1]`` for POV-Ray's grid), ``seed-naive`` on the
+#: sphere only (docs/scene-format.md ``[[lights]]``, docs/hostile-input.md). Each light is
+#: :data:`ONE_SIZE` across, so wherever its one point lies the floor sees a point light
+#: at its centre within :func:`one_point_allowance`; the render protocol asks for an image
+#: of every legal scene (held-out mutants 514, 521).
+ONE_SIZE = 1e-4
+ONE_STRATEGIES = {"sphere": ("random", "stratified", "fibonacci", "seed-naive"),
+                  "tube": ("random", "stratified", "fibonacci", "grid"),
+                  "window": ("random", "stratified", "fibonacci", "grid")}
+#: Surface points per axis of (u, v) over which a light's one point is bounded, and the
+#: margin on their largest change: the change is linear in the point to ~ONE_SIZE/d, and
+#: the midpoint nodes reach (ONE_NODES − 1)/ONE_NODES of a window's or tube's extreme
+#: (cos 17° of a sphere's), so 1/0.91 would do.
+ONE_NODES, ONE_MARGIN = 12, 1.25
+
+
+def one_point_lights() -> list[dict]:
+    """The :data:`ONE_STRATEGIES` lights, spread over the floor, shadowless, dim (their sum
+    stays below 1), A = 1/(0.3 + 0.7 d²)."""
+    out = []
+    for k, (kind, strategy) in enumerate((kind, st) for kind, sts in ONE_STRATEGIES.items()
+                                         for st in sts):
+        c = [-2.25 + 1.5 * (k % 4), -1.5 + 1.5 * (k // 4), 1.0 + 0.05 * k]
+        t: dict = {"type": kind, "strategy": strategy, "seed": 3 + k,
+                   "color": [0.07, 0.06 + 0.002 * k, 0.05], "attenuation": [0.3, 0.0, 0.7],
+                   "shadows": False}
+        t.update({"grid": [1, 1]} if strategy == "grid" else {"samples": 1})
+        if kind == "sphere":
+            t.update(center=c, radius=ONE_SIZE / 2)
+        elif kind == "tube":
+            t.update(start=[c[0] - ONE_SIZE / 2, c[1], c[2]],
+                     end=[c[0] + ONE_SIZE / 2, c[1], c[2]])
+        else:
+            t.update(center=c, axis1=[ONE_SIZE, 0.0, 0.0], axis2=[0.0, ONE_SIZE, 0.0])
+        out.append(t)
+    return out
+
+
+def _centre(light: dict) -> np.ndarray:
+    if light["type"] == "tube":
+        return 0.5 * (np.asarray(light["start"]) + np.asarray(light["end"]))
+    return np.asarray(light["center"], dtype=np.float64)
+
+
+def one_point_floor(lights: list[dict], p: np.ndarray) -> np.ndarray:
+    """Floor values (M, 3) at points ``p`` (M, 3) with each light a point at its centre
+    (docs/chapter-formulas.md §10 with N = 1)."""
+    return sum(light_scale(t) * fibonacci_floor(t, _centre(t)[None, None], p)[0][:, None]
+               for t in lights)
+
+
+def one_point_spread(lights: list[dict], p: np.ndarray) -> np.ndarray:
+    """The largest change (M, 3) of :func:`one_point_floor` at ``p`` that the lights' one
+    points can make anywhere on their surfaces: over :data:`ONE_NODES`² surface points
+    each, × :data:`ONE_MARGIN`."""
+    g = (np.arange(ONE_NODES) + 0.5) / ONE_NODES
+    uu, vv = np.meshgrid(g, g, indexing="ij")
+    out = np.zeros((len(p), 3))
+    for t in lights:
+        at_c = fibonacci_floor(t, _centre(t)[None, None], p)[0]
+        at_q = fibonacci_floor(t, surface_point(t, uu.ravel(), vv.ravel())[:, None], p)
+        out += ONE_MARGIN * light_scale(t) * np.abs(at_q - at_c[None]).max(axis=0)[:, None]
+    return out
 #: Shifts per torus axis of the fit's first, grid stage, and its pixel stride.
 FIB_GRID, FIB_EVERY = 40, 17
 
@@ -101,6 +172,8 @@ def light_scenes(s: Subject) -> dict[str, dict]:
     out.update({f"area_fib_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR,
                                                                [light])
                 for k, light in FIB_LIGHTS.items()})
+    out["area_one"] = render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR,
+                                                    one_point_lights())
     return out
 
 
@@ -172,18 +245,24 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return c, scale * pred.reshape(H, W)[..., None]
 
 
-def fibonacci_allowance(light: dict, c: np.ndarray, pred: np.ndarray) -> np.ndarray:
-    """The centre value's distance (H, W, 3) from the box average at shift ``c``,
-    extrapolated to a continuous box from the EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2
-    midpoints (the largest; the fit's interval uses the 2 × 2), +1 %."""
-    scale = light_scale(light)
-    pts = fibonacci_points(light, c[None])
+def box_allowance(floor, pred: np.ndarray) -> np.ndarray:
+    """The centre values' ``pred`` (H, W, 3) distance from the box average of ``floor``
+    (floor points (M, 3) → values (M, 3)), extrapolated to a continuous box from the
+    EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2 midpoints (the largest), +1 %."""
     out = np.zeros_like(pred)
     for k in (EDGE_SUB, 4, 2):
-        sub = fibonacci_floor(light, pts, VIEW.floor_points(W * k, H * k).reshape(-1, 3))[0]
-        box = sub.reshape(H, k, W, k).mean(axis=(1, 3))[..., None] * scale
+        sub = floor(VIEW.floor_points(W * k, H * k).reshape(-1, 3))
+        box = sub.reshape(H, k, W, k, -1).mean(axis=(1, 3))
         out = np.maximum(out, np.abs(box - pred) / (1.0 - 1.0 / k**2))
     return 1.01 * out
+
+
+def fibonacci_allowance(light: dict, c: np.ndarray, pred: np.ndarray) -> np.ndarray:
+    """:func:`box_allowance` of the Fibonacci light at shift ``c`` (the fit's interval
+    uses the 2 × 2)."""
+    scale = light_scale(light)
+    pts = fibonacci_points(light, c[None])
+    return box_allowance(lambda q: fibonacci_floor(light, pts, q)[0][:, None] * scale, pred)
 
 
 def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
@@ -357,4 +436,19 @@ def render_area_light(s: Subject) -> Outcome:
             part.message += "; " + save_failure(s, f"render_area_light_fib_{kind}", img)
         parts.append(part)
         notes.append(f"Fibonacci {kind}: fitted shift ({c[0]:.6f}, {c[1]:.6f})")
+    lights = one_point_lights()
+    img = imgs["area_one"]
+    p = VIEW.floor_points(W, H).reshape(-1, 3)
+    pred = one_point_floor(lights, p).reshape(H, W, 3)
+    bound = (pixel_tolerance(s, pred) + one_point_spread(lights, p).reshape(H, W, 3)
+             + box_allowance(lambda q: one_point_floor(lights, q), pred))
+    part = worst_case(np.abs(img - pred).ravel(), bound.ravel(),
+                      {"value": img.ravel(), "predicted": pred.ravel()},
+                      f"|pixel − {len(lights)} one-point lights at their centres| (every "
+                      "strategy on every shape, samples = 1)")
+    if not part.passed:
+        part.message += "; " + save_failure(s, "render_area_light_one", img)
+    parts.append(part)
+    notes.append(f"one-point lights: median bound / value "
+                 f"{float(np.median(bound / np.maximum(pred, 1e-12))):.2g}")
     return combine(*parts, notes=notes)

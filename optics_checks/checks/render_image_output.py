@@ -10,8 +10,10 @@ each judged pixel with the encoding of a value known in closed form.
 
 The scene (:func:`patch_scene`) is a wall of emitting rectangles (ambient-only materials,
 ``ka = 1``, under one ambient light of colour 1: radiance = colour, exactly, in any
-precision) facing a camera on its axis, one rectangle per 3×3 block of pixels, the block
-edges on pixel edges (the wall is parallel to the image plane, so the map is affine). Only
+precision) facing a camera on its axis, one rectangle per block of 3 × 7 pixels (the image,
+48 × 70, is taller than one 64-row block of the encoder past its width: rows counted from
+the width lose some), the block edges on pixel edges (the wall is parallel to the image
+plane, so the map is affine). Only
 the centre pixel of each block is judged: its whole footprint sees one patch, so a
 centre-sampling and an area-averaging renderer give it the same value. The 480 channel
 values (:func:`patch_values`) are distinct and shuffled over the channels and the rows, so
@@ -61,9 +63,12 @@ from ..registry import check
 from ..results import Outcome, worst_case
 from ._imaging import View
 
-#: Patches across and down; pixels per patch side (the centre pixel is judged).
-COLS, ROWS, BLOCK = 16, 10, 3
-W, H = COLS * BLOCK, ROWS * BLOCK
+#: Patches across and down; pixels per patch across and down (the centre pixel is judged).
+#: The blocks are taller than wide so that the image (48 × 70) is taller than one
+#: 64-row block beyond its width: an encoder that counts its row blocks from the width
+#: (held-out mutant 459) loses the rows below 64.
+COLS, ROWS, BLOCK, BLOCK_H = 16, 10, 3, 7
+W, H = COLS * BLOCK, ROWS * BLOCK_H
 #: On the wall's axis; the wall x = DISTANCE is parallel to the image plane.
 VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 50.0)
 DISTANCE = 10.0
@@ -144,8 +149,8 @@ def patch_scene(values: np.ndarray) -> dict:
     mats, objs = {}, []
     for j in range(ROWS):
         for i in range(COLS):
-            lo_c, lo_r = i * BLOCK - 0.5 + INSET, j * BLOCK - 0.5 + INSET
-            hi_c, hi_r = (i + 1) * BLOCK - 0.5 - INSET, (j + 1) * BLOCK - 0.5 - INSET
+            lo_c, lo_r = i * BLOCK - 0.5 + INSET, j * BLOCK_H - 0.5 + INSET
+            hi_c, hi_r = (i + 1) * BLOCK - 0.5 - INSET, (j + 1) * BLOCK_H - 0.5 - INSET
             corner = _corner_point(lo_c, hi_r)  # bottom left
             e1 = _corner_point(hi_c, hi_r) - corner  # along the row, to the right
             e2 = _corner_point(lo_c, lo_r) - corner  # up
@@ -161,7 +166,7 @@ def patch_scene(values: np.ndarray) -> dict:
 
 def judged_pixels() -> tuple[np.ndarray, np.ndarray]:
     """Rows and columns (ROWS, COLS) of the judged centre pixels."""
-    rows = np.arange(ROWS) * BLOCK + BLOCK // 2
+    rows = np.arange(ROWS) * BLOCK_H + BLOCK_H // 2
     cols = np.arange(COLS) * BLOCK + BLOCK // 2
     return np.meshgrid(rows, cols, indexing="ij")
 
@@ -197,7 +202,10 @@ def decode(path: Path, what: str = "the image file") -> tuple[np.ndarray, dict]:
         raise ProtocolError(f"{what} is not a readable PNG ({type(exc).__name__}: "
                             f"{exc})") from None
     planes = int(info["planes"])
-    return a.reshape(h, w, planes) if planes > 1 else a.reshape(h, w, 1), info
+    if a.shape != (h, w * planes):  # a file whose image data ends early (or runs on)
+        raise ProtocolError(f"{what} holds {a.shape[0]} rows of {a.shape[1]} samples; "
+                            f"its header says {h} rows of {w} × {planes}")
+    return a.reshape(h, w, planes), info
 
 
 def _format(info: dict, bits: int, gamma: float, gamma_required: bool

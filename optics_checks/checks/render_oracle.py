@@ -28,12 +28,13 @@ that shift times the value's largest change from centre to a footprint corner. P
 judged pixel within :func:`._imaging.pixel_tolerance` plus both allowances. The oracle
 traces :data:`N_PIXELS` pixels of each scene (:func:`chosen_pixels`).
 
-Four class scenes (:func:`class_scenes`) follow the drawn ones, each built from a drawn
-scene for a class of rule no drawn scene reaches: a transmitting object that no camera
-ray meets (a generation without a transmitting hit), an index-matched block under the
-POV-Ray depth convention (a generation of mixed levels), and every field at the lower and
-at the upper end of its documented range (the protocol asks for an image of every legal
-scene).
+Five class scenes (:func:`class_scenes`) follow the drawn ones, for classes of rule no
+drawn scene reaches; four are built from a drawn scene: a transmitting object that no
+camera ray meets (a generation without a transmitting hit), an index-matched block under
+the POV-Ray depth convention (a generation of mixed levels), and every field at the lower
+and at the upper end of its documented range (the protocol asks for an image of every
+legal scene); the fifth, by hand, a pane of index ≠ 1 before a glass sphere and a flat
+mirror of kr = 1 under ``min_weight = 1`` (:func:`pane_mirror_scene`).
 
 Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
 controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
@@ -782,16 +783,57 @@ def boundary_scene(seed: int, end: str, filter_convention: str | None = None
     return sc
 
 
+def pane_mirror_scene(filter_convention: str | None = None) -> dict[str, Any]:
+    """A clear pane of index 1.4 (an open shape: it changes no medium, so a ray crosses it
+    unbent, and the glass sphere behind it refracts from n = 1, docs/scene-format.md
+    "How a pixel is computed") in front of a clear glass sphere, and a flat mirror of
+    kr = 1 seen whole, beside a matte sphere, under ``min_weight = 1``: every reflected
+    and transmitted weight is exactly 1, the threshold, and is traced (a weight is
+    dropped only below ``min_weight``). Not drawn: the drawn scenes' panes have index 1
+    and their mirrors curve, so no footprint there holds a weight at the threshold
+    whole (held-out mutants 377 and 99)."""
+    clear = {"color": [1.0, 1.0, 1.0], "ka": 0.0, "kd": 0.0, "ks": 0.0, "kt": 1.0}
+    return {
+        "camera": {"position": [0.8, -4.2, 2.0], "look_at": [0.4, 0.5, 0.8],
+                   "up": [0.0, 0.0, 1.0], "fov": 52.0},
+        "image": {"width": W_CLASS, "height": H_CLASS, "background": [0.1, 0.15, 0.3],
+                  "min_weight": 1.0, "max_depth": 4},
+        "shading": {"filter": filter_convention or "object"},
+        "materials": {
+            "floor": {"color": [0.8, 0.7, 0.5], "ka": 0.3, "kd": 0.6, "ks": 0.0},
+            "matte": {"color": [0.3, 0.8, 0.4], "ka": 0.3, "kd": 0.7, "ks": 0.0},
+            "mirror": {"color": [0.9, 0.9, 0.9], "ka": 0.05, "kd": 0.1, "ks": 0.0,
+                       "kr": 1.0},
+            "glass": {**clear, "ior": 1.5},
+            "pane": {**clear, "ior": 1.4}},
+        "objects": [
+            {"shape": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0],
+             "material": "floor"},
+            {"shape": "sphere", "center": [0.9, 0.6, 0.85], "radius": 0.8,
+             "material": "glass"},
+            {"shape": "sphere", "center": [-0.4, 1.8, 0.5], "radius": 0.5,
+             "material": "matte"},
+            {"shape": "rectangle", "corner": [-0.3, -2.0, 0.05], "edge1": [2.6, 0.0, 0.0],
+             "edge2": [0.0, 0.0, 2.3], "material": "pane"},
+            {"shape": "rectangle", "corner": [-1.6, -1.5, 0.02], "edge1": [2.0, 3.4, 0.0],
+             "edge2": [0.0, 0.0, 2.0], "material": "mirror"}],
+        "lights": [{"type": "ambient", "color": [0.25, 0.25, 0.25]},
+                   {"type": "point", "position": [2.5, -3.0, 5.0],
+                    "color": [0.8, 0.8, 0.8]}]}
+
+
 CLASS_NAMES = ("oracle_unseen_glass", "oracle_matched_depth", "oracle_bounds_low",
-               "oracle_bounds_high")
+               "oracle_bounds_high", "oracle_pane_mirror")
 
 
 def class_scenes(declared: str | None = None) -> dict[str, dict[str, Any]]:
     """The scenes aimed at classes of rule the drawn scenes leave out: a transmitting object
-    no camera ray meets, mixed levels in one generation, and the range ends."""
+    no camera ray meets, mixed levels in one generation, the range ends, and a pane and a
+    mirror at the weight threshold."""
     base = SEED * 1000 + N_SCENES
     made = (unseen_glass_scene(base, declared), matched_depth_scene(base + 1, declared),
-            boundary_scene(base + 2, "low", declared), boundary_scene(base + 3, "high", declared))
+            boundary_scene(base + 2, "low", declared), boundary_scene(base + 3, "high", declared),
+            pane_mirror_scene(declared))
     return dict(zip(CLASS_NAMES, made, strict=True))
 
 
@@ -852,7 +894,7 @@ def traced_pixels(name: str, sc: dict[str, Any]) -> np.ndarray:
     """The pixels the check traces in scene ``name``: :data:`N_PIXELS` of a drawn scene,
     :data:`N_CLASS_PIXELS` of the unseen-glass scene, every pixel of the others (the
     matched-depth scene's mixed generations show only through the small block)."""
-    if name.startswith(("oracle_bounds", "oracle_matched")):
+    if name.startswith(("oracle_bounds", "oracle_matched", "oracle_pane")):
         return np.arange(int(sc["image"]["width"]) * int(sc["image"]["height"]))
     return chosen_pixels(sc, SEED, N_CLASS_PIXELS if name in CLASS_NAMES else N_PIXELS)
 
@@ -904,9 +946,10 @@ def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.n
 
 @check("render_oracle", "render", {"render"},
        "eight seeded random scenes (every scene field drawn or left to its default; lights of "
-       "every kind, nested glass, a filtering pane, mirrors) and four class scenes (unseen "
-       "glass, mixed levels, the range ends) match an independent oracle of the chapter's "
-       "model at every pixel whose footprint takes one ray tree")
+       "every kind, nested glass, a filtering pane, mirrors) and five class scenes (unseen "
+       "glass, mixed levels, the range ends, a pane and a mirror at min_weight) match an "
+       "independent oracle of the chapter's model at every pixel whose footprint takes one "
+       "ray tree")
 def render_oracle(s: Subject) -> Outcome:
     require_chapter_shading(s)
     named = scenes_for(s)
