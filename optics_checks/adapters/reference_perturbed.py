@@ -1604,8 +1604,23 @@ class SampledLightEndRejected(Perturbed):
             yield
 
 
+class SpotTightnessOneAsZero(_SceneEdit):
+    """A POV-Ray spot of ``tightness = 1`` shaded as if its tightness were 0 (no cos α
+    factor: held-out mutant 700's fast path taken at 1 instead of 0; render_oracle's
+    ``oracle_pane_mirror``)."""
+
+    name = "perturbed: a POV-Ray spot's tightness 1 read as 0"
+    caught_by = frozenset({"render_oracle"})
+
+    def edit(self, sc: dict) -> dict:
+        lights = [dict(t, tightness=0.0) if t["type"] == "spot" and t.get("tightness") == 1.0
+                  else t for t in sc.get("lights", [])]
+        return {**sc, "lights": lights}
+
+
 def ninth_round_controls() -> list[Any]:
     """The controls of the ninth round's classes: render_oracle's pane-and-mirror scene,
     the tall PNG wall and render_area_light's one-point lights (docs/render-checks.md)."""
     return [OpenShapeEntersMedia(), ThresholdWeightDropped(), PngRowBlocksFromWidth(),
-            SampledLightEndRejected("samples"), SampledLightEndRejected("seed-naive")]
+            SampledLightEndRejected("samples"), SampledLightEndRejected("seed-naive"),
+            SpotTightnessOneAsZero()]

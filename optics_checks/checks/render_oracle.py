@@ -789,9 +789,10 @@ def pane_mirror_scene(filter_convention: str | None = None) -> dict[str, Any]:
     "How a pixel is computed") in front of a clear glass sphere, and a flat mirror of
     kr = 1 seen whole, beside a matte sphere, under ``min_weight = 1``: every reflected
     and transmitted weight is exactly 1, the threshold, and is traced (a weight is
-    dropped only below ``min_weight``). Not drawn: the drawn scenes' panes have index 1
-    and their mirrors curve, so no footprint there holds a weight at the threshold
-    whole (held-out mutants 377 and 99)."""
+    dropped only below ``min_weight``). A POV-Ray spot of tightness exactly 1 (the factor
+    cos α, docs/povray-semantics.md §4) covers the view. Not drawn: the drawn scenes' panes
+    have index 1, their mirrors curve, so no footprint there holds a weight at the
+    threshold whole, and their tightness is never 1 (held-out mutants 377, 99, 700)."""
     clear = {"color": [1.0, 1.0, 1.0], "ka": 0.0, "kd": 0.0, "ks": 0.0, "kt": 1.0}
     return {
         "camera": {"position": [0.8, -4.2, 2.0], "look_at": [0.4, 0.5, 0.8],
@@ -819,7 +820,10 @@ def pane_mirror_scene(filter_convention: str | None = None) -> dict[str, Any]:
              "edge2": [0.0, 0.0, 2.0], "material": "mirror"}],
         "lights": [{"type": "ambient", "color": [0.25, 0.25, 0.25]},
                    {"type": "point", "position": [2.5, -3.0, 5.0],
-                    "color": [0.8, 0.8, 0.8]}]}
+                    "color": [0.8, 0.8, 0.8]},
+                   {"type": "spot", "profile": "povray", "position": [0.5, -0.5, 6.0],
+                    "direction": [-0.2, 0.6, -6.0], "radius": 60.0, "falloff": 80.0,
+                    "tightness": 1.0, "color": [0.5, 0.4, 0.3]}]}
 
 
 CLASS_NAMES = ("oracle_unseen_glass", "oracle_matched_depth", "oracle_bounds_low",

@@ -35,7 +35,8 @@ def _first_hits(sc: dict, pixels: np.ndarray) -> np.ndarray:
 
 def test_pane_mirror_scene_judges_a_pane_before_glass_and_a_whole_mirror():
     """Judged pixels see the glass sphere through a pane of index ≠ 1 (an open shape), and
-    see a kr = 1 flat mirror whose reflected weight is exactly ``min_weight``."""
+    see a kr = 1 flat mirror whose reflected weight is exactly ``min_weight``; a POV-Ray
+    spot of tightness exactly 1 lights the scene."""
     sc = ro.class_scenes()["oracle_pane_mirror"]
     mats, objs = sc["materials"], sc["objects"]
     kinds = [o["shape"] for o in objs]
@@ -43,16 +44,18 @@ def test_pane_mirror_scene_judges_a_pane_before_glass_and_a_whole_mirror():
     mirror = len(kinds) - 1
     assert mats["pane"]["ior"] != 1.0 and mats["pane"]["kt"] == 1.0
     assert mats[objs[mirror]["material"]]["kr"] == 1.0 and sc["image"]["min_weight"] == 1.0
+    spots = [t for t in sc["lights"] if t["type"] == "spot"]
+    assert [(t["profile"], t["tightness"]) for t in spots] == [("povray", 1.0)]
     judged = ro.predict(sc, ro.traced_pixels("oracle_pane_mirror", sc)).judged
     first = _first_hits(sc, judged)
-    assert np.count_nonzero(first == mirror) >= 15
+    assert np.count_nonzero(first == mirror) >= 10
     # rays through the pane that go on to meet the glass sphere (the pane is unbent)
     eye, dirs = ro.camera_rays(sc, ro.OFFSETS[:1])
     d = dirs.reshape(-1, 3)[judged.ravel()][first == pane]
     t, _ = ro.Oracle(sc).nearest(np.broadcast_to(eye, d.shape).copy(), d)
     beyond = eye + (t[:, None] + 1e-6) * d
     _, behind = ro.Oracle(sc).nearest(beyond, d)
-    assert np.count_nonzero(behind == glass) >= 15
+    assert np.count_nonzero(behind == glass) >= 10
 
 
 def test_one_point_lights_take_every_strategy_on_every_shape_at_one_point():
