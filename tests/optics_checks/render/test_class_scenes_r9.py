@@ -3,7 +3,8 @@ wall of the image-output checks, render_area_light's one-point lights) and their
 (docs/render-checks.md, "Rule coverage", ninth round).
 
 The scene properties are asserted from the scenes themselves (no render, but the short
-PNG); each control fails exactly its checks over the render group."""
+PNG); that each control (``ninth_round_controls``) fails exactly its checks over the
+render group is tested with the eighth round's, in test_class_scenes_r8.py."""
 
 from __future__ import annotations
 
@@ -14,14 +15,10 @@ import numpy as np
 import png
 import pytest
 
-from optics_checks import run_checks
-from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_area_light as ra
 from optics_checks.checks import render_image_output as rio
 from optics_checks.checks import render_oracle as ro
-from optics_checks.context import RunContext
 from optics_checks.protocol import ProtocolError
-from optics_checks.registry import select
 from reference_tracer import image, sampling
 from reference_tracer.scene import parse_scene
 
@@ -104,13 +101,3 @@ def test_decode_rejects_a_file_whose_rows_end_early(tmp_path):
     with pytest.raises(ProtocolError, match="holds 4 rows"):
         rio.decode(path)
 
-
-@pytest.mark.slow  # the whole render group on each control (~7 CPU-s each)
-@pytest.mark.parametrize("control", rp.ninth_round_controls(), ids=lambda c: c.name)
-def test_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, names,
-                                             ctx=RunContext(memo=verdict_memo))
-                  if not r.ok}
-    assert failed == control.caught_by
