@@ -43,6 +43,8 @@ Skips where the adapter declares ``render_limits["chapter_shading"]``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from .. import render_scenes, scenes
@@ -98,7 +100,7 @@ GOLDEN = (1.0 + 5.0 ** 0.5) / 2.0
 #: range: ``samples = 1`` (``grid = [1, 1]`` for POV-Ray's grid), ``seed-naive`` on the
 #: sphere only (docs/scene-format.md ``[[lights]]``, docs/hostile-input.md). Each light is
 #: :data:`ONE_SIZE` across, so wherever its one point lies the floor sees a point light
-#: at its centre within :func:`one_point_allowance`; the render protocol asks for an image
+#: at its centre within :func:`one_point_spread`; the render protocol asks for an image
 #: of every legal scene (held-out mutants 514, 521).
 ONE_SIZE = 1e-4
 ONE_STRATEGIES = {"sphere": ("random", "stratified", "fibonacci", "seed-naive"),
@@ -158,6 +160,8 @@ def one_point_spread(lights: list[dict], p: np.ndarray) -> np.ndarray:
         at_q = fibonacci_floor(t, surface_point(t, uu.ravel(), vv.ravel())[:, None], p)
         out += ONE_MARGIN * light_scale(t) * np.abs(at_q - at_c[None]).max(axis=0)[:, None]
     return out
+
+
 #: Shifts per torus axis of the fit's first, grid stage, and its pixel stride.
 FIB_GRID, FIB_EVERY = 40, 17
 
@@ -245,7 +249,7 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return c, scale * pred.reshape(H, W)[..., None]
 
 
-def box_allowance(floor, pred: np.ndarray) -> np.ndarray:
+def box_allowance(floor: Callable[[np.ndarray], np.ndarray], pred: np.ndarray) -> np.ndarray:
     """The centre values' ``pred`` (H, W, 3) distance from the box average of ``floor``
     (floor points (M, 3) → values (M, 3)), extrapolated to a continuous box from the
     EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2 midpoints (the largest), +1 %."""

@@ -34,7 +34,8 @@ camera ray meets (a generation without a transmitting hit), an index-matched blo
 the POV-Ray depth convention (a generation of mixed levels), and every field at the lower
 and at the upper end of its documented range (the protocol asks for an image of every
 legal scene); the fifth, by hand, a pane of index ≠ 1 before a glass sphere and a flat
-mirror of kr = 1 under ``min_weight = 1`` (:func:`pane_mirror_scene`).
+mirror of kr = 1 under ``min_weight = 1``, lit by a POV-Ray spot of tightness 1
+(:func:`pane_mirror_scene`).
 
 Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
 controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
