@@ -53,10 +53,22 @@ Usage::
                                              [--only optics,roots] [--json out.json]
                                              [--list] [--ids 3,17] [--jobs 2]
                                              [--checks NAMES] [--merge A.jsonl,B.jsonl]
+                                             [--select coverage] [--resume F] [--by-file]
 
 ``--checks`` runs a killer of only the named checks (the delta run of checks added after
 a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
 exactly when it fails one of the added ones); ``--merge`` combines such runs.
+
+``--select coverage`` runs on each mutant only the checks that execute its site
+(:mod:`benchmarks.mutation_coverage`: the same killed/survived answer, a survivor costs a
+quarter; a mutant no check executes is recorded ``not covered``, a survivor).
+``--resume FILE`` keeps the rows of a stopped run and runs the rest; ``--by-file`` runs
+file by file (a stopped whole-set run has whole files done), and with ``--merge`` prints
+the census by file. The whole set::
+
+    nice -n 10 python benchmarks/mutation.py --ids $(seq -s, 0 1922) --select coverage \
+        --by-file --jobs 1 --json census.json [--resume census.jsonl]
+    python benchmarks/mutation.py --merge census.jsonl --by-file
 """
 
 from __future__ import annotations
@@ -1006,6 +1018,29 @@ def run_killer(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
     Returns (status, seconds, failing checks): status ``killed``, ``survived`` or
     ``timeout`` (a timeout kills).
     """
+    return run_killer_cpu(pythonpath, timeout, killer)[:3]
+
+
+def _children_cpu() -> float:
+    """User + system CPU-seconds of every waited-for descendant of this process so far."""
+    import resource
+
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def run_killer_cpu(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
+                   ) -> tuple[str, float, list[str], float]:
+    """:func:`run_killer` and the CPU-seconds the killer and its children used (the
+    difference of this process's children's usage: exact with one killer at a time,
+    ``--jobs 1``; with more it counts whatever else ended meanwhile)."""
+    cpu0 = _children_cpu()
+    status, seconds, failing = _run_killer(pythonpath, timeout, killer)
+    return status, seconds, failing, round(_children_cpu() - cpu0, 2)
+
+
+def _run_killer(pythonpath: Path, timeout: float, killer: Sequence[str]
+                ) -> tuple[str, float, list[str]]:
     env = dict(os.environ, PYTHONPATH=f"{pythonpath}{os.pathsep}{os.environ.get('PYTHONPATH', '')}",
                PYTHONDONTWRITEBYTECODE="1")
     start = time.perf_counter()
@@ -1083,19 +1118,32 @@ def _file_order(ms: list[Mutant], seed: int, file: str) -> list[Mutant]:
     return random.Random(f"{seed}:{file}").sample(sorted(ms, key=Mutant.key), len(ms))
 
 
+#: Statuses of a mutant that no check kills: ``not covered`` is a survivor the coverage
+#: selection (``--select coverage``, benchmarks/mutation_coverage.py) did not run, because
+#: no check executes its site: it survives every killer, and is never counted as killed.
+SURVIVED = ("survived", "not covered")
+
+
+def survived(r: dict) -> bool:
+    """True for a result row of a mutant that survived (run or not covered)."""
+    return r["status"] in SURVIVED
+
+
 def score(results: list[dict]) -> dict:
-    """Killed / (sampled − equivalent), the accuracy-only and live survivors, and the
-    Clopper–Pearson 95 % interval (scipy.stats.binomtest)."""
+    """Killed / (sampled − equivalent), the accuracy-only and live survivors (``not
+    covered`` ones among them, also counted alone), and the Clopper–Pearson 95 %
+    interval (scipy.stats.binomtest)."""
     from scipy import stats
 
-    eq = [r for r in results if r["status"] == "survived" and r["verdict"] == "equivalent"]
-    acc = [r for r in results if r["status"] == "survived" and r["verdict"] == "accuracy"]
-    live = [r for r in results if r["status"] == "survived" and r["verdict"] == "live"]
-    killed = sum(r["status"] != "survived" for r in results)
+    eq = [r for r in results if survived(r) and r["verdict"] == "equivalent"]
+    acc = [r for r in results if survived(r) and r["verdict"] == "accuracy"]
+    live = [r for r in results if survived(r) and r["verdict"] == "live"]
+    killed = sum(not survived(r) for r in results)
     n = len(results) - len(eq)
     ci = stats.binomtest(killed, n).proportion_ci(0.95, method="exact") if n else None
     return {"sampled": len(results), "killed": killed, "equivalent": len(eq),
             "accuracy_only": len(acc), "live": len(live), "denominator": n,
+            "not_covered": sum(r["status"] == "not covered" for r in results),
             "score": killed / n if n else float("nan"),
             "ci95": [ci.low, ci.high] if ci else None}
 
@@ -1110,13 +1158,26 @@ def _workdir(profile: Profile, root: Path) -> Path:
 
 
 def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
-                points: int, json_path: str | None = None, jobs: int = 1) -> int:
+                points: int, json_path: str | None = None, jobs: int = 1,
+                selector=None, done: Sequence[dict] = (), by_file: bool = False) -> int:
     """Run every chosen mutant of ``profile`` through its killer (``jobs`` at a time, each
-    in its own copy); print the results and the score; return 0."""
+    in its own copy); print the results and the score; return 0.
+
+    ``selector`` (a :class:`benchmarks.mutation_coverage.Selector`): run only the checks
+    that execute each mutant's site; a mutant no check covers is recorded ``not covered``
+    without a run. ``done``: rows of an earlier run (``--resume``), kept as they are; their
+    mutants are not run again. ``by_file``: run file by file (the files with the fewest
+    chosen mutants first, each file's in id order), so that a run stopped early has whole
+    files done; otherwise in a seeded random order."""
     import concurrent.futures
     import queue
 
     results = []
+    done_keys = {r["key"] for r in done}
+    chosen_all, chosen = chosen, [m for m in chosen if m.key() not in done_keys]
+    if done:
+        print(f"resumed: {len(chosen_all) - len(chosen)} of {len(chosen_all)} mutants "
+              f"already recorded, {len(chosen)} to run", flush=True)
     with tempfile.TemporaryDirectory(prefix="mutation_") as tmp:
         works: queue.Queue[Path] = queue.Queue()
         for j in range(max(1, jobs)):
@@ -1133,24 +1194,32 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
         learned: dict[str, list[str]] = {}  # file -> checks that killed its mutants
 
         def one(m: Mutant) -> dict:
-            work = works.get()
-            target = work / profile.package.name / m.file
-            original = target.read_text(encoding="utf-8")
-            target.write_text(mutated_source(m, profile.package), encoding="utf-8")
-            try:
-                status, secs, failing = run_killer(
-                    work, timeout, profile.killer_for(m, learned.get(m.file, ())))
-                if status == "killed" and _is_check(failing):
-                    learned.setdefault(m.file, []).extend(
-                        f for f in failing if f not in learned[m.file])
-            finally:
-                target.write_text(original, encoding="utf-8")
-                works.put(work)
-            verdict, reason = VERDICTS.get(m.key(), ("live", "")) if status == "survived" \
+            sel = selector(m) if selector is not None else None
+            killer = profile.killer_for(m, learned.get(m.file, ()))
+            if sel is not None and sel.not_covered:
+                status, secs, failing, cpu = "not covered", 0.0, [], 0.0
+            else:
+                if sel is not None:
+                    killer = coverage_module().restrict(killer, sel)
+                work = works.get()
+                target = work / profile.package.name / m.file
+                original = target.read_text(encoding="utf-8")
+                target.write_text(mutated_source(m, profile.package), encoding="utf-8")
+                try:
+                    status, secs, failing, cpu = run_killer_cpu(work, timeout, killer)
+                    if status == "killed" and _is_check(failing):
+                        learned.setdefault(m.file, []).extend(
+                            f for f in failing if f not in learned[m.file])
+                finally:
+                    target.write_text(original, encoding="utf-8")
+                    works.put(work)
+            verdict, reason = VERDICTS.get(m.key(), ("live", "")) if status in SURVIVED \
                 else ("", "")
             row = {**dataclasses.asdict(m), "key": m.key(), "status": status,
-                   "seconds": round(secs, 1), "killed_by": failing, "verdict": verdict,
-                   "reason": reason}
+                   "seconds": round(secs, 1), "cpu_seconds": cpu, "killed_by": failing,
+                   "verdict": verdict, "reason": reason}
+            if sel is not None:
+                row["selected"] = "all" if sel.checks is None else list(sel.checks)
             print(f"{m.id:4d} {status:8s} {secs:5.1f}s {m.file}:{m.line} {m.function} "
                   f"{m.kind} {m.before} -> {m.after}  {' '.join(failing[:4])}", flush=True)
             if json_path:
@@ -1161,18 +1230,22 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
         # run in a seeded random order, so that a run stopped early is still a random
         # subsample of the stratified sample (not the first files only); each result is
         # appended to ``json_path``.jsonl as it comes
-        order = random.Random(len(chosen)).sample(chosen, len(chosen))
+        if by_file:
+            size = {f: sum(m.file == f for m in chosen_all) for f in {m.file for m in chosen}}
+            order = sorted(chosen, key=lambda m: (size[m.file], m.file, m.id))
+        else:
+            order = random.Random(len(chosen)).sample(chosen, len(chosen))
         with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
-            results = sorted(pool.map(one, order), key=lambda r: r["id"])
+            results = sorted([*done, *pool.map(one, order)], key=lambda r: r["id"])
     sc = score(results)
     ci = sc["ci95"]
     print(f"\nmutation score ({profile.name}): {sc['killed']}/{sc['denominator']} killed "
           f"({100 * sc['score']:.1f} %, 95 % CI {100 * ci[0]:.1f}–{100 * ci[1]:.1f} %) of "
           f"{sc['sampled']} sampled from {points} points; {sc['equivalent']} equivalent, "
-          f"{sc['accuracy_only']} accuracy-only, {sc['live']} live" if ci else
-          "\nno mutants run")
+          f"{sc['accuracy_only']} accuracy-only, {sc['live']} live"
+          f"{_not_covered(sc)}" if ci else "\nno mutants run")
     for r in results:
-        if r["status"] == "survived":
+        if survived(r):
             print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
     if json_path:
@@ -1182,26 +1255,73 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
     return 0
 
 
+def _ci(k: int, n: int) -> str:
+    from scipy import stats
+
+    if not n:
+        return "–"
+    ci = stats.binomtest(k, n).proportion_ci(0.95, method="exact")
+    return f"{k}/{n} = {100 * k / n:.1f} % ({100 * ci.low:.1f}–{100 * ci.high:.1f})"
+
+
+def strata(results: list[dict], profile: Profile = FUNCTIONS) -> list[dict]:
+    """The census of a whole-set run by file: each file's points (today's enumeration),
+    rows run, killed, and survivors by class; ``complete`` when every point of the file
+    has a row, so that its scores are exact whole-file scores. The scores: raw (killed /
+    points), with the argued equivalents aside, and with the accuracy-only class aside
+    too, each with its Clopper–Pearson 95 % interval; then the complete files pooled."""
+    points: dict[str, set[str]] = {}
+    for m in enumerate_mutants(profile):
+        points.setdefault(m.file, set()).add(m.key())
+    rows = []
+    for f, keys in points.items():
+        got = [r for r in results if r["key"] in keys]
+        cls = {c: sum(survived(r) and r["verdict"] == c for r in got)
+               for c in ("equivalent", "accuracy", "validation", "live")}
+        rows.append({"file": f, "points": len(keys), "run": len(got),
+                     "complete": len(got) == len(keys),
+                     "killed": sum(not survived(r) for r in got),
+                     "not_covered": sum(r["status"] == "not covered" for r in got), **cls})
+    return rows
+
+
+def print_strata(results: list[dict], profile: Profile = FUNCTIONS) -> None:
+    """Print :func:`strata` as a table, the complete files pooled last."""
+    rows = strata(results, profile)
+    print("| file | points | run | killed | equivalent | accuracy-only | validation | "
+          "live (not covered) | raw | equivalents aside | accuracy-only aside too |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in [*rows, {"file": "**complete files pooled**", **{
+            k: sum(x[k] for x in rows if x["complete"]) for k in (
+                "points", "run", "killed", "equivalent", "accuracy", "validation", "live",
+                "not_covered")}, "complete": True}]:
+        n = r["run"]
+        done = "" if r["complete"] else " (incomplete)"
+        print(f"| {r['file']}{done} | {r['points']} | {r['run']} | {r['killed']} | "
+              f"{r['equivalent']} | {r['accuracy']} | {r['validation']} | "
+              f"{r['live']} ({r['not_covered']}) | "
+              f"{_ci(r['killed'], n)} | {_ci(r['killed'], n - r['equivalent'])} | "
+              f"{_ci(r['killed'], n - r['equivalent'] - r['accuracy'])} |")
+
+
 def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
-          json_path: str | None = None) -> int:
+          json_path: str | None = None, by_file: bool = False) -> int:
     """Combine the ``.jsonl`` rows of several runs over the same mutants: a mutant is
     killed when any run killed it (each run's killer is a subset of the checks of the
     whole suite, so a kill by any is a kill by the whole; a survivor must survive every
-    run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score."""
+    run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score (and,
+    with ``by_file``, the census by file: :func:`print_strata`)."""
     rows: dict[str, dict] = {}
     for path in paths:
-        for line in Path(path).read_text(encoding="utf-8").splitlines():
-            if not line.strip():
-                continue
-            r = json.loads(line)
+        for r in load_rows(path):
             old = rows.get(r["key"])
-            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+            if old is None or (survived(old) and not survived(r)):
                 rows[r["key"]] = r
-            elif old["status"] == "survived" and r["status"] == "survived":
+            elif survived(old) and survived(r):
                 old["seconds"] = old["seconds"] + r["seconds"]
     results = sorted(rows.values(), key=lambda r: r["id"])
     for r in results:
-        if r["status"] == "survived":
+        if survived(r):
             r["verdict"], r["reason"] = VERDICTS.get(r["key"], ("live", ""))
         else:
             r["verdict"], r["reason"] = "", ""
@@ -1210,16 +1330,46 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
     print(f"merged {len(paths)} runs: {sc['killed']}/{sc['denominator']} killed "
           f"({100 * sc['score']:.1f} %, 95 % CI {100 * ci[0]:.1f}–{100 * ci[1]:.1f} %) of "
           f"{sc['sampled']}; {sc['equivalent']} equivalent, {sc['accuracy_only']} "
-          f"accuracy-only, {sc['live']} live" if ci else "no rows")
+          f"accuracy-only, {sc['live']} live{_not_covered(sc)}" if ci else "no rows")
     for r in results:
-        if r["status"] == "survived":
+        if survived(r):
             print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    if by_file:
+        print_strata(results, profile)
     if json_path:
         Path(json_path).write_text(json.dumps({"profile": profile.name, "merged": list(paths),
                                                "score": sc, "results": results}, indent=1),
                                    encoding="utf-8")
     return 0
+
+
+def coverage_module():
+    """:mod:`benchmarks.mutation_coverage` (importable when this file runs as a script)."""
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from benchmarks import mutation_coverage
+
+    return mutation_coverage
+
+
+def _not_covered(sc: dict) -> str:
+    return f" ({sc['not_covered']} of the survivors not covered)" if sc["not_covered"] else ""
+
+
+def load_rows(path: str) -> list[dict]:
+    """The result rows of a run: a ``.jsonl`` file (one row a line; a torn last line of a
+    stopped run is dropped) or a ``--json`` file."""
+    text = Path(path).read_text(encoding="utf-8")
+    if not path.endswith(".jsonl"):
+        return json.loads(text)["results"]
+    rows = []
+    for line in text.splitlines():
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return rows
 
 
 def print_list(chosen: list[Mutant], total: int) -> None:
@@ -1250,9 +1400,20 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
                     help="print the score of runs combined (a mutant killed by any is "
                          "killed) and exit; with --json, write the combined rows")
+    ap.add_argument("--select", choices=("all", "coverage"), default="all",
+                    help="coverage: run on each mutant only the checks that execute its site "
+                         "(benchmarks/mutation_coverage.py; the same answer as all, cheaper); "
+                         "a mutant no check executes is recorded 'not covered'")
+    ap.add_argument("--resume", metavar="FILE",
+                    help="keep the rows of an earlier run (its .jsonl or .json) and run only "
+                         "the mutants whose key it lacks")
+    ap.add_argument("--by-file", action="store_true",
+                    help="run file by file, fewest mutants first (a stopped run has whole "
+                         "files done), instead of in a seeded random order; with --merge, "
+                         "print the census by file")
     args = ap.parse_args(argv)
     if args.merge:
-        return merge(args.merge.split(","), profile, args.json)
+        return merge(args.merge.split(","), profile, args.json, args.by_file)
     if args.checks:
         profile = dataclasses.replace(profile, killer=(*profile.killer, "--only", args.checks))
     mutants = enumerate_mutants(profile)
@@ -1272,7 +1433,18 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     if args.list:
         print_list(chosen, len(mutants))
         return 0
-    return run_profile(profile, chosen, args.timeout, len(mutants), args.json, args.jobs)
+    try:
+        done = load_rows(args.resume) if args.resume else []
+    except (OSError, ValueError, KeyError) as e:
+        print(f"mutation.py: --resume {args.resume}: {e}", file=sys.stderr)
+        return 2
+    keys = {m.key() for m in chosen}
+    done = [r for r in done if r.get("key") in keys]
+    selector = None
+    if args.select == "coverage":
+        selector = coverage_module().Selector(profile.killer, profile.package)
+    return run_profile(profile, chosen, args.timeout, len(mutants), args.json, args.jobs,
+                       selector, done, args.by_file)
 
 
 if __name__ == "__main__":

@@ -31,12 +31,16 @@ killed it), ``--checks NAMES`` is a delta killer of only those checks, ``--measu
 an accuracy-only mutant's size (its largest image difference over the render group).
 Every result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key`
 beside its id; with ``--json FILE`` each row is also appended to ``FILE.jsonl`` as it comes.
+``--select coverage`` runs on each mutant only the render checks that execute its site
+(:mod:`benchmarks.mutation_coverage`; the same answer, cheaper), and records a mutant no
+render check executes as ``not covered`` (instead of the reach run's ``unreached``);
+``--resume FILE`` keeps a stopped run's rows; ``--by-file`` runs file by file.
 
 Usage::
 
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
         [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
-        [--checks NAME,NAME] [--measure]
+        [--checks NAME,NAME] [--measure] [--select coverage] [--resume F] [--by-file]
 """
 
 from __future__ import annotations
@@ -552,7 +556,7 @@ def verdict_of(r: dict, equivalent: frozenset[int] | set[int] = frozenset(),
     """(class, reason) of a result row: "" for a killed mutant; a survivor is classified
     by the ids given (``--equivalent``, ``--accuracy``, ``--validation``), else by
     :data:`VERDICTS`, else live."""
-    if r["status"] != "survived":
+    if not mutation.survived(r):
         return "", ""
     for ids, cls in ((equivalent, "equivalent"), (accuracy, "accuracy"),
                      (validation, "validation")):
@@ -594,18 +598,19 @@ def merge(paths: list[str]) -> list[dict]:
                if path.endswith(".jsonl") else json.loads(text)["results"])
         for r in got:
             old = rows.get(r["key"])
-            if old is None or (old["status"] == "survived" and r["status"] != "survived"):
+            if old is None or (mutation.survived(old) and not mutation.survived(r)):
                 rows[r["key"]] = r
     return sorted(rows.values(), key=lambda r: r["id"])
 
 
 def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
-           ) -> tuple[str, float, list[str]]:
+           ) -> tuple[str, float, list[str], float]:
+    """(status, seconds, failing checks, CPU-seconds) of ``killer`` on mutant ``m``."""
     target = work / PACKAGE.name / m.file
     original = target.read_text(encoding="utf-8")
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
-        return mutation.run_killer(work, timeout, killer)
+        return mutation.run_killer_cpu(work, timeout, killer)
     finally:
         target.write_text(original, encoding="utf-8")
 
@@ -704,6 +709,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--full", action="store_true",
                     help="judge with the whole `optics-checks run` (every failing check named) "
                          "instead of stopping at the first failing check")
+    ap.add_argument("--select", choices=("all", "coverage"), default="all",
+                    help="coverage: run on each mutant only the render checks that execute its "
+                         "site (benchmarks/mutation_coverage.py; the same answer as all, "
+                         "cheaper); a mutant no check executes is recorded 'not covered' "
+                         "(instead of the in-process reach run's 'unreached')")
+    ap.add_argument("--resume", metavar="FILE",
+                    help="keep the rows of an earlier run (its .jsonl or .json) and run only "
+                         "the mutants whose key it lacks")
+    ap.add_argument("--by-file", action="store_true",
+                    help="run file by file, fewest mutants first (a stopped run has whole "
+                         "files done), instead of in a seeded random order")
     args = ap.parse_args(argv)
     killer = FULL_KILLER if args.full else KILLER
     if args.checks:
@@ -725,6 +741,9 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         _report(results, len(results), len(enumerate_mutants()), equivalent, accuracy,
                 validation)
+        if args.by_file:  # the census of a whole-set run, by file
+            mutation.print_strata([{**r, "verdict": verdict_of(
+                r, equivalent, accuracy, validation)[0]} for r in results], PROFILE)
         if args.json:
             _write(args.json, len(enumerate_mutants()), results, equivalent, accuracy,
                    validation)
@@ -743,11 +762,24 @@ def main(argv: list[str] | None = None) -> int:
         if args.json:
             Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
-    lines = executed_lines()
+    try:
+        results = mutation.load_rows(args.resume) if args.resume else []
+    except (OSError, ValueError, KeyError) as e:
+        print(f"mutation_render.py: --resume {args.resume}: {e}", file=sys.stderr)
+        return 2
+    keys = {m.key() for m in chosen}
+    results = [r for r in results if r.get("key") in keys]
+    done = {r["key"] for r in results}
+    selector = mutation.coverage_module().Selector(killer) if args.select == "coverage" \
+        else None
+    lines = executed_lines() if selector is None else {}
     # run in a seeded random order: any prefix of the run is a stratified-looking sample
     order = list(chosen)
     random.Random(args.seed + 1).shuffle(order)
-    results = []
+    if args.by_file:
+        size = {f: sum(m.file == f for m in chosen) for f in {m.file for m in chosen}}
+        order = sorted(chosen, key=lambda m: (size[m.file], m.file, m.id))
+    order = [m for m in order if m.key() not in done]
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
         work = mutation._workdir(PROFILE, Path(tmp) / "w0")
         status, secs, failing = mutation.run_killer(work, args.timeout, killer)
@@ -756,12 +788,20 @@ def main(argv: list[str] | None = None) -> int:
             print(f"mutation_render.py: the unmutated tracer fails ({failing})", file=sys.stderr)
             return 2
         for m in order:
-            row = {**dataclasses.asdict(m), "key": m.key(), "reached": reached(m, lines)}
-            if not row["reached"]:
+            sel = selector(m) if selector is not None else None
+            row = {**dataclasses.asdict(m), "key": m.key(),
+                   "reached": reached(m, lines) if sel is None else not sel.not_covered}
+            if sel is not None:
+                row["selected"] = "all" if sel.checks is None else list(sel.checks)
+            if sel is not None and sel.not_covered:
+                row.update(status="not covered", seconds=0.0, cpu_seconds=0.0, killed_by=[])
+            elif not row["reached"]:
                 row.update(status="survived", seconds=0.0, killed_by=[], note="unreached")
             else:
-                status, secs, failing = _judge(work, m, args.timeout, killer)
-                row.update(status=status, seconds=round(secs, 1), killed_by=failing)
+                mk = killer if sel is None else mutation.coverage_module().restrict(killer, sel)
+                status, secs, failing, cpu = _judge(work, m, args.timeout, mk)
+                row.update(status=status, seconds=round(secs, 1), cpu_seconds=cpu,
+                           killed_by=failing)
             results.append(row)
             print(f"{m.id:4d} {row['status']:8s} {row['seconds']:5.1f}s {m.file}:{m.line} "
                   f"{m.function} {m.kind} {m.before} -> {m.after}"
@@ -785,7 +825,7 @@ def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy
     print(f"\n{sampled} sampled of {points} mutation points; all sampled: "
           f"{summary}; reached only: {reached_only}")
     for r in results:
-        if r["status"] == "survived":
+        if mutation.survived(r):
             tag, reason = verdict_of(r, equivalent, accuracy, validation)
             print(f"  survived {r['id']} [{tag}]: {r['file']}:{r['line']} {r['function']} "
                   f"{r['kind']} {r['before']} -> {r['after']}"

@@ -23,7 +23,7 @@ need chromium chromium "The tests that open reports in a browser"
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test,plots,mitsuba,report,campaign]'
+.venv/bin/python -m pip install -q -e '.[test,plots,mitsuba,report,campaign,mutation]'
 # The production renderers in a Python of their own: bpy 5.0.1 pins numpy < 2, and the
 # tracer needs numpy >= 2 (float32 promotion, bit-identical images). Their adapters run
 # each render in a child process of this interpreter (docs/peers.md).
