@@ -131,7 +131,8 @@ def test_a_real_check_selects_the_mutant_it_kills(tmp_path):
     cmap = C.build(["reflection_angle"], log=lambda *a: None)
     assert 20 in cmap.checks["reflection_angle"]["optics.py"]  # reflect's body, in the child
     assert 20 not in cmap.imported["optics.py"]
-    m = next(m for m in M.enumerate_mutants() if m.key() == "optics.py:20:11-20:36:binop:Sub->Add#0")
+    key = "optics.py:20:11-20:36:binop:Sub->Add#0"  # reflect: d + (2 d·n) n
+    m = next(m for m in M.enumerate_mutants() if m.key() == key)
     sel = C.select_for(m, cmap, ["reflection_angle"])
     assert sel.checks == ("reflection_angle",)
     work = M._workdir(M.FUNCTIONS, tmp_path / "w")
@@ -147,3 +148,29 @@ def test_each_driver_selects_among_its_own_killers_checks():
     assert C.checks_of(MR.KILLER) == [c.name for c in select(["render"])]
     assert C.checks_of(M.FUNCTIONS.killer) == [c.name for c in select(None)]
     assert set(C.checks_of(MR.KILLER)) <= set(C.all_checks())
+
+
+DATA = ROOT / "docs" / "data"
+
+
+def test_the_published_validation_runs_agree_mutant_by_mutant():
+    """The exactness validation (docs/function-checks.md §4): the whole killer and the
+    selected killer on the same mutants, every status the same, every key today's."""
+    keys = {m.key(): m.id for m in M.enumerate_mutants()}
+    for prof in ("functions", "render"):
+        full, sel = ({r["key"]: r for r in M.load_rows(
+            str(DATA / f"mutation-{prof}-coverage-{run}.jsonl"))} for run in ("full", "selected"))
+        assert full.keys() == sel.keys() and len(full) >= 20
+        assert all(M.survived(full[k]) == M.survived(sel[k]) for k in full), prof
+        assert all("selected" in r and "selected" not in full[r["key"]] for r in sel.values())
+        if prof == "functions":
+            assert all(keys[k] == r["id"] for k, r in full.items())
+            assert sum(not M.survived(r) for r in full.values()) >= 40
+
+
+def test_the_published_census_rows_are_todays_mutants_each_once():
+    rows = M.load_rows(str(DATA / "mutation-functions-census.jsonl"))
+    keys = {m.key(): m.id for m in M.enumerate_mutants()}
+    assert len({r["key"] for r in rows}) == len(rows)
+    assert all(keys[r["key"]] == r["id"] for r in rows)
+    assert all(r["status"] in ("killed", "timeout", *M.SURVIVED) for r in rows)
