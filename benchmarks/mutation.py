@@ -199,6 +199,18 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "code of reference_tracer or optics_checks (grep: only the pytest contract test "
         "compares it with roots().shape); roots() still returns one row, so every value "
         "the tracer computes is the same"),
+    # triage of the whole-set census (eighth stop, written after the census ran)
+    "shapes/sphere.py:26:16-26:17:constant:2->3#0": (
+        "equivalent", "Sphere.max_roots 2 → 3: as Disk.max_roots, a declaration read by no "
+        "code of reference_tracer or optics_checks; roots() still returns its two rows"),
+    "shapes/sphere.py:26:16-26:17:constant:2->1#0": (
+        "equivalent", "Sphere.max_roots 2 → 1: as Disk.max_roots, a declaration read by no "
+        "code of reference_tracer or optics_checks; roots() still returns its two rows"),
+    "shapes/disk.py:40:55-40:58:constant:1.0->2.0#0": (
+        "equivalent", "roots: the divisor placeholder where d·n == 0 (1 → 2) changes t only "
+        "on rows not ok, where t feeds only off and inside, and the result is "
+        "np.where(ok & inside, t, inf) = inf either way; t stays finite there (no new "
+        "overflow); every ok row is unchanged"),
     "lights/attenuation.py:13:78-13:83:constant:False->True#0": (
         "equivalent", "read_attenuation's vector read with magnitudes=True: adds the "
         "generic [1e-30, 1e30] range test before the stricter [1e-12, 1e12] one of the "
@@ -1231,8 +1243,7 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
         # subsample of the stratified sample (not the first files only); each result is
         # appended to ``json_path``.jsonl as it comes
         if by_file:
-            size = {f: sum(m.file == f for m in chosen_all) for f in {m.file for m in chosen}}
-            order = sorted(chosen, key=lambda m: (size[m.file], m.file, m.id))
+            order = file_order(chosen, chosen_all)
         else:
             order = random.Random(len(chosen)).sample(chosen, len(chosen))
         with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
@@ -1344,6 +1355,42 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
     return 0
 
 
+def add_whole_set_options(ap: argparse.ArgumentParser) -> None:
+    """``--select``, ``--resume`` and ``--by-file``, the options of a whole-set run (both
+    drivers)."""
+    ap.add_argument("--select", choices=("all", "coverage"), default="all",
+                    help="coverage: run on each mutant only the checks of the killer that "
+                         "execute its site (benchmarks/mutation_coverage.py; the same answer "
+                         "as all, cheaper); a mutant no such check executes is recorded "
+                         "'not covered', a survivor")
+    ap.add_argument("--resume", metavar="FILE",
+                    help="keep the rows of an earlier run (its .jsonl or .json) and run only "
+                         "the mutants whose key it lacks")
+    ap.add_argument("--by-file", action="store_true",
+                    help="run file by file, fewest mutants first (a stopped run has whole "
+                         "files done), instead of in a seeded random order; with --merge, "
+                         "print the census by file")
+
+
+def file_order(todo: Sequence[Mutant], chosen: Sequence[Mutant]) -> list[Mutant]:
+    """``todo`` file by file, the files with the fewest ``chosen`` mutants first, each in
+    id order (``--by-file``)."""
+    size = {f: sum(m.file == f for m in chosen) for f in {m.file for m in todo}}
+    return sorted(todo, key=lambda m: (size[m.file], m.file, m.id))
+
+
+def resumed(path: str | None, chosen: Sequence[Mutant], who: str) -> list[dict] | None:
+    """The rows of ``path`` (``--resume``) for the ``chosen`` mutants (by key); [] without
+    a path; None, after one line on stderr, when the file cannot be read."""
+    try:
+        rows = load_rows(path) if path else []
+    except (OSError, ValueError, KeyError) as e:
+        print(f"{who}: --resume {path}: {e}", file=sys.stderr)
+        return None
+    keys = {m.key() for m in chosen}
+    return [r for r in rows if r.get("key") in keys]
+
+
 def coverage_module():
     """:mod:`benchmarks.mutation_coverage` (importable when this file runs as a script)."""
     if str(ROOT) not in sys.path:
@@ -1400,17 +1447,7 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--merge", metavar="A.jsonl,B.jsonl",
                     help="print the score of runs combined (a mutant killed by any is "
                          "killed) and exit; with --json, write the combined rows")
-    ap.add_argument("--select", choices=("all", "coverage"), default="all",
-                    help="coverage: run on each mutant only the checks that execute its site "
-                         "(benchmarks/mutation_coverage.py; the same answer as all, cheaper); "
-                         "a mutant no check executes is recorded 'not covered'")
-    ap.add_argument("--resume", metavar="FILE",
-                    help="keep the rows of an earlier run (its .jsonl or .json) and run only "
-                         "the mutants whose key it lacks")
-    ap.add_argument("--by-file", action="store_true",
-                    help="run file by file, fewest mutants first (a stopped run has whole "
-                         "files done), instead of in a seeded random order; with --merge, "
-                         "print the census by file")
+    add_whole_set_options(ap)
     args = ap.parse_args(argv)
     if args.merge:
         return merge(args.merge.split(","), profile, args.json, args.by_file)
@@ -1433,13 +1470,9 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     if args.list:
         print_list(chosen, len(mutants))
         return 0
-    try:
-        done = load_rows(args.resume) if args.resume else []
-    except (OSError, ValueError, KeyError) as e:
-        print(f"mutation.py: --resume {args.resume}: {e}", file=sys.stderr)
+    done = resumed(args.resume, chosen, "mutation.py")
+    if done is None:
         return 2
-    keys = {m.key() for m in chosen}
-    done = [r for r in done if r.get("key") in keys]
     selector = None
     if args.select == "coverage":
         selector = coverage_module().Selector(profile.killer, profile.package)

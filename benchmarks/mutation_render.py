@@ -709,17 +709,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--full", action="store_true",
                     help="judge with the whole `optics-checks run` (every failing check named) "
                          "instead of stopping at the first failing check")
-    ap.add_argument("--select", choices=("all", "coverage"), default="all",
-                    help="coverage: run on each mutant only the render checks that execute its "
-                         "site (benchmarks/mutation_coverage.py; the same answer as all, "
-                         "cheaper); a mutant no check executes is recorded 'not covered' "
-                         "(instead of the in-process reach run's 'unreached')")
-    ap.add_argument("--resume", metavar="FILE",
-                    help="keep the rows of an earlier run (its .jsonl or .json) and run only "
-                         "the mutants whose key it lacks")
-    ap.add_argument("--by-file", action="store_true",
-                    help="run file by file, fewest mutants first (a stopped run has whole "
-                         "files done), instead of in a seeded random order")
+    mutation.add_whole_set_options(ap)  # --select coverage replaces the reach run's unreached
     args = ap.parse_args(argv)
     killer = FULL_KILLER if args.full else KILLER
     if args.checks:
@@ -762,13 +752,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.json:
             Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
-    try:
-        results = mutation.load_rows(args.resume) if args.resume else []
-    except (OSError, ValueError, KeyError) as e:
-        print(f"mutation_render.py: --resume {args.resume}: {e}", file=sys.stderr)
+    results = mutation.resumed(args.resume, chosen, "mutation_render.py")
+    if results is None:
         return 2
-    keys = {m.key() for m in chosen}
-    results = [r for r in results if r.get("key") in keys]
     done = {r["key"] for r in results}
     selector = mutation.coverage_module().Selector(killer) if args.select == "coverage" \
         else None
@@ -777,8 +763,7 @@ def main(argv: list[str] | None = None) -> int:
     order = list(chosen)
     random.Random(args.seed + 1).shuffle(order)
     if args.by_file:
-        size = {f: sum(m.file == f for m in chosen) for f in {m.file for m in chosen}}
-        order = sorted(chosen, key=lambda m: (size[m.file], m.file, m.id))
+        order = mutation.file_order(chosen, chosen)
     order = [m for m in order if m.key() not in done]
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
         work = mutation._workdir(PROFILE, Path(tmp) / "w0")

@@ -174,3 +174,10 @@ def test_the_published_census_rows_are_todays_mutants_each_once():
     assert len({r["key"] for r in rows}) == len(rows)
     assert all(keys[r["key"]] == r["id"] for r in rows)
     assert all(r["status"] in ("killed", "timeout", *M.SURVIVED) for r in rows)
+
+
+def test_by_file_runs_the_smallest_files_first_each_in_id_order():
+    ms = [M.Mutant(i, f, "f", 1, 0, "binop", "Add", "Sub") for i, f in
+          enumerate(["b.py", "a.py", "b.py", "c.py", "b.py", "a.py"])]
+    got = [m.id for m in M.file_order(ms[1:], ms)]
+    assert got == [3, 1, 5, 2, 4]  # c (1 point), a (2), b (3; its id 0 already done)
