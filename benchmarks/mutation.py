@@ -1278,9 +1278,10 @@ def _ci(k: int, n: int) -> str:
 def strata(results: list[dict], profile: Profile = FUNCTIONS) -> list[dict]:
     """The census of a whole-set run by file: each file's points (today's enumeration),
     rows run, killed, and survivors by class; ``complete`` when every point of the file
-    has a row, so that its scores are exact whole-file scores. The scores: raw (killed /
-    points), with the argued equivalents aside, and with the accuracy-only class aside
-    too, each with its Clopper–Pearson 95 % interval; then the complete files pooled."""
+    has a row, so that its scores are exact whole-file scores (:func:`print_strata`
+    prints them: raw, with the argued equivalents aside, and with the accuracy-only class
+    aside too, each with its Clopper–Pearson 95 % interval, and the complete files
+    pooled)."""
     points: dict[str, set[str]] = {}
     for m in enumerate_mutants(profile):
         points.setdefault(m.file, set()).add(m.key())

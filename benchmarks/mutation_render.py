@@ -593,10 +593,7 @@ def merge(paths: list[str]) -> list[dict]:
     the killing checks from that run; a survivor must survive every run."""
     rows: dict[str, dict] = {}
     for path in paths:
-        text = Path(path).read_text(encoding="utf-8")
-        got = ([json.loads(line) for line in text.splitlines() if line.strip()]
-               if path.endswith(".jsonl") else json.loads(text)["results"])
-        for r in got:
+        for r in mutation.load_rows(path):  # a stopped run's torn last line dropped
             old = rows.get(r["key"])
             if old is None or (mutation.survived(old) and not mutation.survived(r)):
                 rows[r["key"]] = r
