@@ -206,6 +206,15 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/sphere.py:26:16-26:17:constant:2->1#0": (
         "equivalent", "Sphere.max_roots 2 → 1: as Disk.max_roots, a declaration read by no "
         "code of reference_tracer or optics_checks; roots() still returns its two rows"),
+    "shapes/rectangle.py:19:16-19:17:constant:1->2#0": (
+        "equivalent", "Rectangle.max_roots 1 → 2: as Disk.max_roots, a declaration read by no "
+        "code of reference_tracer or optics_checks; roots() still returns its one row"),
+    **{f"shapes/{f}.py:{line}:16-{line}:17:constant:{a}->{b}#0": (
+        "equivalent", f"{f}: max_roots {a} → {b}: as Disk.max_roots, a declaration read by no "
+        "code of reference_tracer or optics_checks; roots() returns the rows it returns")
+       for f, line, n in (("box", 20, 2), ("cone", 38, 2), ("cylinder", 62, 2),
+                          ("half_cylinder", 57, 2), ("torus", 64, 4))
+       for a, b in ((n, n + 1), (n, 1) if n == 2 else (n, n + 1))},
     "shapes/disk.py:40:55-40:58:constant:1.0->2.0#0": (
         "equivalent", "roots: the divisor placeholder where d·n == 0 (1 → 2) changes t only "
         "on rows not ok, where t feeds only off and inside, and the result is "
