@@ -35,4 +35,8 @@ def test_the_160_file_holds_the_160_with_a_verdict_for_every_survivor():
     assert all(r["verdict"] in ("equivalent", "accuracy", "validation", "live")
                for r in survivors)
     assert all(r["reason"] for r in survivors if r["verdict"] != "live")
-    assert data["summary"] == mr.score(data["results"])
+    recomputed = mr.score(data["results"])
+    # the 160 ran with the whole killer, before the score counted "not covered" survivors
+    # (benchmarks/mutation_coverage.py): none of its rows can be one
+    assert recomputed.pop("not_covered") == 0
+    assert data["summary"] == recomputed
