@@ -366,10 +366,9 @@ class Selector:
 # -- the command line --------------------------------------------------------------------
 
 def _rows(path: str) -> dict[str, dict]:
-    text = Path(path).read_text(encoding="utf-8")
-    rows = [json.loads(x) for x in text.splitlines() if x.strip()] if path.endswith(".jsonl") \
-        else json.loads(text)["results"]
-    return {r["key"]: r for r in rows}
+    from benchmarks import mutation  # the drivers' own reader (a torn last line dropped)
+
+    return {r["key"]: r for r in mutation.load_rows(path)}
 
 
 def compare(full: str, selected: str) -> int:
