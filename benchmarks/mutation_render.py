@@ -503,6 +503,100 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "loses rows"),
     "lights/area.py:217:53-217:54:constant:8->9#0": (
         "live", "a window's grid default 8 x 9: no check's occluder edge runs across axis2"),
+    # the whole-set census (tenth round): its untriaged survivors, read in the eleventh
+    # round; the fifth fresh set's readings (ninth round) among them. Every equivalent and
+    # accuracy-only one rendered the group's 137 images bit for bit (docs/render-checks.md)
+    "shadows.py:38:27-38:44:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:60:21-60:38:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:98:77-98:94:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:172:66-172:83:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:180:56-180:73:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "image.py:86:21-86:31:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "image.py:91:22-91:32:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "lights/base.py:128:24-128:55:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "shadows.py:52:59-52:74:compare:Gt->GtE#0": (
+        "equivalent", "culling for lights of radius 0 too: culling never changes a pixel "
+        "(as a larger culling sphere)"),
+    "shadows.py:54:40-54:41:constant:1->2#0": (
+        "equivalent", "culling side 2 for +1: every use is a sign test"),
+    "shadows.py:64:38-64:78:call:all->any#0": (
+        "equivalent", "every occluder mask is an array (planes give theirs, every other "
+        "shape is bounded): all and any agree on a non-empty list, and a world without "
+        "shapes has no hits"),
+    "shadows.py:76:11-76:51:boolop:Or->And#0": (
+        "equivalent", "a shadowless record traces no target (None either way), and a world "
+        "without shapes has no hits"),
+    "shadows.py:81:11-81:29:compare:Lt->LtE#0": (
+        "equivalent", "gathering every sample's hit: the same indices"),
+    "shadows.py:116:17-116:45:compare:Lt->LtE#0": (
+        "equivalent", "a visibility widened to three equal rows: the same value per channel"),
+    "shadows.py:133:83-133:84:constant:1->2#0": ("equivalent", "reshape -1 -> -2: the rest"),
+    "shadows.py:141:35-141:43:compare:Eq->NotEq#0": (
+        "equivalent", "a scalar shadow weight is always 1: x 1.0 is exact"),
+    "shadows.py:210:32-210:42:binop:Mult->Div#0": (
+        "equivalent", "_light_side margin ~1e17: every hit straddles, the per-ray side rule"),
+    "shadows.py:210:32-210:36:constant:64.0->65.0#0": (
+        "equivalent", "max(1e-9, 65 eps) is 1e-9 in float64, as max(1e-9, 64 eps): the same "
+        "margin (a wider one in float32: more straddling hits, the per-ray rule)"),
+    "shadows.py:210:13-210:85:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
+    "shadows.py:136:69-136:94:binop:Mult->Div#0": (
+        "accuracy", "the shadow ray ends 2e-9 d past the light, not before it: an occluder "
+        "within that of the light"),
+    "media.py:36:43-36:50:binop:Sub->Add#0": (
+        "equivalent", "grow adds more rows than asked: rows at or above a ray's depth are "
+        "never read"),
+    "media.py:36:69-36:71:unary:USub->drop#0": (
+        "equivalent", "new stack rows filled with 1, not -1: never read before written"),
+    "media.py:36:70-36:71:constant:1->2#0": (
+        "equivalent", "new stack rows filled with -2: never read before written"),
+    "media.py:63:31-63:33:unary:USub->drop#0": (
+        "equivalent", "the freed top row marked 1, not -1: at or above the new depth, never "
+        "read before written"),
+    "media.py:151:58-151:59:constant:1->2#0": ("equivalent", "one more stack row, never read"),
+    "image.py:50:26-50:29:constant:1.0->2.0#0": (
+        "equivalent", "sRGB of values up to 2: every caller passes values in [0, 1] or "
+        "quantizes with a clip to [0, 1], and sRGB(x >= 1) rounds to code 255 as sRGB(1)"),
+    "image.py:41:42-41:44:constant:16->17#0": (
+        "live", "quantize's default width: only the POV-Ray golden comparison calls it "
+        "without bits (out of the render killer's scope)"),
+    "lights/area.py:34:79-34:82:constant:1.0->2.0#0": (
+        "equivalent", "an AreaLight constructor default every from_table call overrides"),
+    "lights/area.py:43:52-43:53:constant:4->5#0": (
+        "live", "the grid tuple with its weights: read only by the POV-Ray export, which "
+        "then fails (out of the render killer's scope)"),
+    "lights/area.py:47:47-47:65:binop:Sub->Add#0": (
+        "live", "a culling sphere of radius max |p + mean|: holds every point unless the "
+        "light's mean is within its radius of the origin and its points are lopsided"),
+    "lights/area.py:59:56-59:57:constant:0->1#0": (
+        "equivalent", "shadow_rays_per_point 1 for shadowless area lights: batch sizes only"),
+    "lights/area.py:152:8-153:94:boolop:Or->And#0": (
+        "validation", "a malformed grid accepted unless every test fails"),
+    "lights/area.py:153:19-153:94:call:all->any#0": (
+        "validation", "a grid with one bad entry accepted"),
+    "lights/area.py:153:23-153:80:boolop:And->Or#0": (
+        "validation", "grid entries that are bools or below 1 accepted"),
+    "lights/area.py:156:7-156:14:binop:Mult->Div#0": (
+        "validation", "a grid of over MAX_LIGHT_POINTS points accepted (n1 / n2 is smaller)"),
+    "lights/base.py:82:49-82:67:compare:Eq->NotEq#0": (
+        "equivalent", "one_ray_each false for unit weights, and no scalar weight is other "
+        "than 1: the general path, the same bits"),
+    "lights/base.py:102:26-102:30:constant:True->False#0": (
+        "equivalent", "a class default every light's constructor overrides"),
+    "lights/directional.py:17:20-17:25:constant:1000000.0->1000001.0#0": (
+        "live", "POV-Ray's parallel-light distance: read only by the POV-Ray export (out "
+        "of the render killer's scope)"),
+    "lights/point.py:25:65-25:68:constant:0.0->1.0#0": (
+        "equivalent", "a constructor default every from_table call overrides"),
+    "lights/spot.py:30:20-30:37:compare:GtE->Gt#0": (
+        "accuracy", "a chapter spot's cone edge cos = cos(θ/2) exactly goes dark: a set of "
+        "measure zero"),
+    "lights/spot.py:37:29-37:32:constant:0.0->1.0#0": (
+        "equivalent", "cos α <= 0 set to 1, then zeroed by the last where"),
+    "lights/spot.py:48:41-48:50:compare:Lt->LtE#0": (
+        "equivalent", "c = cos falloff: the smoothstep is 0 there too"),
+    "lights/spot.py:58:60-58:64:constant:45.0->46.0#0": (
+        "equivalent", "a constructor default: from_table passes falloff for a POV-Ray "
+        "spot, and a chapter spot never reads it"),
 }
 
 

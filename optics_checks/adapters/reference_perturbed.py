@@ -1624,3 +1624,188 @@ def ninth_round_controls() -> list[Any]:
     return [OpenShapeEntersMedia(), ThresholdWeightDropped(), PngRowBlocksFromWidth(),
             SampledLightEndRejected("samples"), SampledLightEndRejected("seed-naive"),
             SpotTightnessOneAsZero()]
+
+
+class CullingFastPathMixed(Perturbed):
+    """The shadow culling's no-ray fast path taken for a record where some, not all,
+    samples need no shadow ray: the others lose their shadows (held-out mutant 241;
+    render_area_light's pane scene)."""
+
+    name = "perturbed: the no-shadow-ray fast path taken for a mixed record"
+    caught_by = frozenset({"render_area_light"})
+
+    def perturbation(self):
+        from reference_tracer import shadows
+        from reference_tracer.vec import cols
+
+        original = shadows.Visibility._traced
+
+        def traced(vis, ill, act, ma):
+            needed = None if vis.needed is None else vis.needed[ma]
+            if needed is not None and not needed.all() and ill.one_ray_each:
+                return None if vis.fixed is None else cols(vis.fixed, ma)
+            return original(vis, ill, act, ma)
+
+        return patch.object(shadows.Visibility, "_traced", traced)
+
+
+class OneTracedRayColourDropped(Perturbed):
+    """A record's traced transmittances scattered among its untraced ones without widening
+    them to three rows when exactly one ray was traced: a coloured filter on that one ray
+    cannot be stored (held-out mutant 296; render_area_light's 2 × 1 pane scene)."""
+
+    name = "perturbed: one traced shadow ray's colour rows not widened"
+    caught_by = frozenset({"render_area_light"})
+
+    def perturbation(self):
+        from reference_tracer import shadows
+        from reference_tracer.vec import rgb, set_cols
+
+        def scatter(tr, sub, t):
+            if tr.shape[0] < t.shape[1]:  # the row count compared with the ray count
+                tr = rgb(tr)
+            set_cols(tr, sub, t)
+            return tr
+
+        return patch.object(shadows, "_scatter", scatter)
+
+
+class InnerSideAsOuter(Perturbed):
+    """Shadow culling told that every hit's shadow rays leave along the outward normal,
+    hits on a solid's inner side too: a solid seen from inside no longer shadows its own
+    points (held-out mutant 216; render_area_light's inside-the-ball scene)."""
+
+    name = "perturbed: culling reads a hit's inner side as its outer"
+    caught_by = frozenset({"render_area_light"})
+
+    def perturbation(self):
+        from reference_tracer.world import World
+
+        original = World.occluder_masks
+
+        def masks(world, p, centre, radius, own, side):
+            # only the sides of lights whose shadow rays follow their shading (the caller,
+            # Visibility.__init__, reads them off the hits' front flags)
+            if sys._getframe(1).f_locals.get("follow"):
+                side = np.abs(side)
+            return original(world, p, centre, radius, own=own, side=side)
+
+        return patch.object(World, "occluder_masks", masks)
+
+
+class RemoveShiftsFromBelow(Perturbed):
+    """The media stack's removal moves each row above the solid left from the row below it
+    instead of above (held-out mutant 362): leaving the middle of three solids keeps a
+    second copy of the outer one (render_media_overlap's overlap-in-C scene)."""
+
+    name = "perturbed: media removal shifts rows from below"
+    caught_by = frozenset({"render_media_overlap"})
+
+    def perturbation(self):
+        from reference_tracer import media
+        from reference_tracer.vec import cols, set_cols
+
+        def remove(stack, depth, objs, mask):
+            idx = np.flatnonzero(mask)
+            sub = cols(stack, idx)
+            rows = stack.shape[0]
+            present = (sub == objs[idx]) & (np.arange(rows)[:, None] < depth[idx])
+            found = present.any(axis=0)
+            pos = np.where(found, rows - 1 - np.argmax(present[::-1], axis=0), rows)
+            shifted = sub.copy()
+            for k in range(rows - 1):
+                move = k >= pos
+                shifted[k, move] = sub[k - 1, move]
+            shifted[rows - 1, found] = -1
+            set_cols(stack, idx, shifted)
+            depth[idx] = depth[idx] - found
+            return stack, depth
+
+        return patch.object(media, "remove", remove)
+
+
+class SamplingDefaultMoved(Perturbed):
+    """A sampled light that leaves ``samples`` (``field="samples"``: 17, not 16; held-out
+    mutant 520) or ``seed`` (``field="seed"``: 1, not 0; mutant 522) out read with another
+    default (render_light_defaults' twin scenes)."""
+
+    caught_by = frozenset({"render_light_defaults"})
+
+    def __init__(self, field: str = "samples") -> None:
+        super().__init__()
+        self.field = field
+        self.name = {"samples": "perturbed: a sampled light's samples default 17",
+                     "seed": "perturbed: a sampled light's seed default 1"}[field]
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.lights import area
+
+        original = area._common
+        field = self.field
+
+        def common(t, shape_kind):
+            strategy, n, rng, kw = original(t, shape_kind)
+            if field == "samples" and strategy != "grid" and not t.has("samples"):
+                n = 17
+            if field == "seed" and not t.has("seed"):
+                rng = np.random.default_rng(1)
+            return strategy, n, rng, kw
+
+        with patch.object(area, "_common", common):
+            yield
+
+
+class ConstantAttenuationInverted(Perturbed):
+    """A light attenuated by a constant term only (``[c, 0, 0]``) scaled by c instead of
+    1/c (held-out mutant 618; render_area_light's pane light, c = 2)."""
+
+    name = "perturbed: attenuation [c, 0, 0] read as c, not 1/c"
+    caught_by = frozenset({"render_area_light"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.lights import area, point, spot
+
+        original = area.attenuation
+
+        def attenuation(coeffs, d):
+            c, lin, q = coeffs
+            if lin == 0.0 and q == 0.0:
+                return np.full_like(d, 1.0 * c)
+            return original(coeffs, d)
+
+        with contextlib.ExitStack() as stack:
+            for module in (area, point, spot):
+                stack.enter_context(patch.object(module, "attenuation", attenuation))
+            yield
+
+
+class GridTargetsReadAsOneRay(Perturbed):
+    """``one_ray_each`` true for any list of targets or any one-record target set, POV-Ray's
+    lazily built grid targets included (held-out mutant 637: ``and`` read as ``or``): a
+    grid of more than one record's points, where no sample needs a ray, is indexed as a
+    list (render_area_light's inside-the-ball scene)."""
+
+    name = "perturbed: one_ray_each's tests joined by or"
+    caught_by = frozenset({"render_area_light"})
+
+    def perturbation(self):
+        from reference_tracer.lights import base
+
+        def one_ray_each(ill):
+            s = ill.shadows
+            return (isinstance(s, list | tuple) or len(s) == 1 or s[0].rays_per_sample == 1
+                    or np.isscalar(s[0].weight) or s[0].weight == 1.0)
+
+        return patch.object(base.Illumination, "one_ray_each", property(one_ray_each))
+
+
+def eleventh_round_controls() -> list[Any]:
+    """The controls of the census classes closed in the eleventh round
+    (docs/render-checks.md): render_area_light's pane, two-pixel and inside-the-ball
+    scenes, render_media_overlap's overlap-in-C scene and render_light_defaults' twins."""
+    return [CullingFastPathMixed(), OneTracedRayColourDropped(), InnerSideAsOuter(),
+            RemoveShiftsFromBelow(), SamplingDefaultMoved("samples"),
+            SamplingDefaultMoved("seed"), ConstantAttenuationInverted(),
+            GridTargetsReadAsOneRay()]

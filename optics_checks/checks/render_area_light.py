@@ -38,12 +38,24 @@ it applies to (:data:`ONE_STRATEGIES`: ``samples = 1``, ``grid = [1, 1]``), each
 :data:`ONE_SIZE` across: wherever its point lies, the floor sees a point light at its
 centre within the largest change a point of its surface can make (the render protocol
 asks for an image of every legal scene; a reader refusing one of these ends errs).
+
+Three scenes exercise the shadow culling of sampled lights (docs/render-checks.md, eleventh
+round). A light of :data:`PANE_LIGHT` (17 points, :data:`ONE_SIZE` across, casting shadows)
+shines past a clear coloured pane (filter ``S = kt·colour``, docs/chapter-formulas.md §2)
+outside the camera's view: a floor point whose segment to the light's centre crosses the
+pane is the point-light value times ``S``, every other one the point-light value, judged
+where a pixel's sub-samples and its neighbours' all agree on the side; the same scene at
+2 × 1 pixels has one pixel in the umbra and one far from the pane's cone, so one record
+traces exactly one shadow ray, through the coloured filter. A camera inside an opaque ball
+lit from outside sees black: every lit sample's shadow ray goes back through the ball.
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+
+import math
 
 import numpy as np
 
@@ -113,6 +125,100 @@ ONE_STRATEGIES = {"sphere": ("random", "stratified", "fibonacci", "seed-naive"),
 ONE_NODES, ONE_MARGIN = 12, 1.25
 
 
+#: The culling scenes' light: a sampled sphere light of 17 points (records of 16 and 1,
+#: lights/base.py), ONE_SIZE across, low beside the view, casting shadows; a constant
+#: attenuation only, A = 1/2 (docs/chapter-formulas.md §6; held-out mutant 618 reads 1/c as c).
+PANE_LIGHT = {"type": "sphere", "center": [6.0, 0.0, 1.5], "radius": ONE_SIZE / 2,
+              "samples": 17, "strategy": "stratified", "seed": 5, "color": [0.5, 0.5, 0.5],
+              "attenuation": [2.0, 0.0, 0.0]}
+#: A clear coloured pane {z = z_p, x0 ≤ x ≤ x1, y0 ≤ y ≤ y1}, outside the camera's view,
+#: between the light and the floor: its shadow filter S = kt·colour (docs/chapter-formulas.md
+#: §2; a flat pane is crossed once, so once per object and once per crossing agree).
+PANE_Z, PANE_X, PANE_Y = 1.0, (4.0, 5.0), (-0.5, 0.5)
+PANE_KT, PANE_COLOR = 0.8, (1.0, 0.5, 0.25)
+#: The pane scene at 2 × 1 pixels: pixel centres on the floor at x = 1.5 (the umbra) and
+#: 5.5 (far from the pane's cone: no shadow ray needed), so the light's last record (its
+#: 17th point) traces one shadow ray, through the coloured filter (held-out mutant 296).
+#: The camera is below the pane (z = 0.9) looking down, so no ray of any pixel meets it.
+PANE_TWO = (View((3.5, 0.0, 0.9), (3.5, 0.0, 0.0), (0.0, 1.0, 0.0),
+                 2.0 * math.degrees(math.atan(2.0 / 0.45))), 2, 1)
+#: Sub-samples per pixel axis of :func:`pane_judged` for the 2 × 1 scene (pixels 4 wide on
+#: the floor: 64 per axis are 0.06 apart, and the pane's shadow, a quadrilateral over a
+#: unit wide, cannot pass between them), in place of its neighbours' agreement (each
+#: pixel's one neighbour is the other).
+PANE_TWO_SUB = 64
+#: A camera at the centre of an opaque ball (matte: kd = 0.9, no ambient) lit by a
+#: 4-point sampled light (held-out mutant 216: the inner side of a hit read as the outer)
+#: and POV-Ray's grid window of the default 8 × 8 points, more than one record's worth
+#: (held-out mutant 637: the no-ray fast path's test on a grid's lazily built targets),
+#: both ONE_SIZE across, outside it.
+INSIDE = (View((0.0, 0.0, 2.0), (0.0, 0.3, 0.0), (0.0, 1.0, 0.0), 120.0), 12, 9)
+INSIDE_BALL = ((0.0, 0.0, 2.0), 1.0)
+INSIDE_LIGHTS = ({"type": "sphere", "center": [3.0, 0.5, 4.0], "radius": ONE_SIZE / 2,
+                  "samples": 4, "strategy": "stratified", "seed": 5},
+                 scenes.window_grid_light([-2.0, 1.0, 3.5], [ONE_SIZE, 0.0, 0.0],
+                                          [0.0, ONE_SIZE, 0.0], None, [0.8, 0.8, 0.8]))
+
+
+def inside_judged() -> np.ndarray:
+    """Pixels (H, W) of the inside scene whose hit on the ball (the camera at its centre:
+    centre + R·d) has every light wholly on one side of its tangent plane (farther than
+    ONE_SIZE from it): there every lit sample's shadow ray goes back through the ball
+    (black), and every other sample is unlit."""
+    view, w, h = INSIDE
+    d = view.rays(w, h)
+    p = np.asarray(INSIDE_BALL[0]) + INSIDE_BALL[1] * d
+    far = np.ones((h, w), dtype=bool)
+    for t in INSIDE_LIGHTS:
+        far &= np.abs(np.sum(d * (np.asarray(t["center"]) - p), axis=-1)) > ONE_SIZE
+    return far
+
+
+def pane_crossing(q: np.ndarray) -> np.ndarray:
+    """Signed distance (…,) of the point where the segment from floor points ``q`` (…, 3)
+    to the pane light's centre meets the pane's plane from the pane's border: > 0 inside
+    the pane (the segment crosses it), < 0 outside."""
+    c = np.asarray(PANE_LIGHT["center"], dtype=np.float64)
+    t = (PANE_Z - q[..., 2]) / (c[2] - q[..., 2])
+    x = q[..., 0] + t * (c[0] - q[..., 0])
+    y = q[..., 1] + t * (c[1] - q[..., 1])
+    return np.minimum.reduce([x - PANE_X[0], PANE_X[1] - x, y - PANE_Y[0], PANE_Y[1] - y])
+
+
+def pane_floor(q: np.ndarray) -> np.ndarray:
+    """Floor values (M, 3) at points ``q`` (M, 3) of the pane scene: the light as a point at
+    its centre (docs/chapter-formulas.md §10, N = 1), times S = kt·colour where the
+    segment crosses the pane (§2)."""
+    s = np.where((pane_crossing(q) > 0.0)[:, None], PANE_KT * np.asarray(PANE_COLOR), 1.0)
+    return one_point_floor([PANE_LIGHT], q) * s
+
+
+def pane_scene(view: View, width: int, height: int) -> dict:
+    """The floor, the pane (outside the view) and :data:`PANE_LIGHT`."""
+    x0, x1 = PANE_X
+    y0, y1 = PANE_Y
+    pane = scenes.rectangle([x0, y0, PANE_Z], [x1 - x0, 0.0, 0.0], [0.0, y1 - y0, 0.0], "pane")
+    return render_scenes.lit_plane_scene(
+        view.table(), width, height, FLOOR, [PANE_LIGHT],
+        extra_materials={"pane": scenes.material(list(PANE_COLOR), kt=PANE_KT)},
+        extra_objects=[pane])
+
+
+def pane_judged(view: View, width: int, height: int, k: int = EDGE_SUB,
+                neighbours: bool = True) -> np.ndarray:
+    """Pixels (H, W) whose k × k sub-samples (and, with ``neighbours``, their neighbours')
+    are all on the side of the pane's shadow the centre is, and whose centre's segment
+    passes the pane's border farther than the light's size (its points may lie anywhere
+    on it)."""
+    inside = pane_crossing(view.floor_points(width, height))
+    sub = pane_crossing(view.floor_points(width * k, height * k)) > 0.0
+    same = np.all(sub.reshape(height, k, width, k) == (inside > 0.0)[:, None, :, None],
+                  axis=(1, 3))
+    for axis in (0, 1) if neighbours else ():
+        same &= np.roll(same, 1, axis) & np.roll(same, -1, axis)
+    return same & (np.abs(inside) > ONE_SIZE)
+
+
 def one_point_lights() -> list[dict]:
     """The :data:`ONE_STRATEGIES` lights, spread over the floor, shadowless, dim (their sum
     stays below 1), A = 1/(0.3 + 0.7 d²)."""
@@ -178,6 +284,12 @@ def light_scenes(s: Subject) -> dict[str, dict]:
                 for k, light in FIB_LIGHTS.items()})
     out["area_one"] = render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR,
                                                     one_point_lights())
+    out["area_pane"] = pane_scene(VIEW, W, H)
+    out["area_pane_two"] = pane_scene(*PANE_TWO)
+    view, w, h = INSIDE
+    out["area_inside"] = render_scenes.lit_plane_scene(
+        view.table(), w, h, FLOOR, list(INSIDE_LIGHTS),
+        extra_objects=[scenes.shape("sphere", list(INSIDE_BALL[0]), INSIDE_BALL[1], mat="floor")])
     return out
 
 
@@ -249,14 +361,17 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return c, scale * pred.reshape(H, W)[..., None]
 
 
-def box_allowance(floor: Callable[[np.ndarray], np.ndarray], pred: np.ndarray) -> np.ndarray:
+def box_allowance(floor: Callable[[np.ndarray], np.ndarray], pred: np.ndarray,
+                  view: View = VIEW) -> np.ndarray:
     """The centre values' ``pred`` (H, W, 3) distance from the box average of ``floor``
-    (floor points (M, 3) → values (M, 3)), extrapolated to a continuous box from the
-    EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2 midpoints (the largest), +1 %."""
+    (floor points (M, 3) → values (M, 3)) over ``view``'s pixels, extrapolated to a
+    continuous box from the EDGE_SUB × EDGE_SUB, 4 × 4 and 2 × 2 midpoints (the largest),
+    +1 %."""
     out = np.zeros_like(pred)
+    h, w = pred.shape[:2]
     for k in (EDGE_SUB, 4, 2):
-        sub = floor(VIEW.floor_points(W * k, H * k).reshape(-1, 3))
-        box = sub.reshape(H, k, W, k, -1).mean(axis=(1, 3))
+        sub = floor(view.floor_points(w * k, h * k).reshape(-1, 3))
+        box = sub.reshape(h, k, w, k, -1).mean(axis=(1, 3))
         out = np.maximum(out, np.abs(box - pred) / (1.0 - 1.0 / k**2))
     return 1.01 * out
 
@@ -455,4 +570,27 @@ def render_area_light(s: Subject) -> Outcome:
     parts.append(part)
     notes.append(f"one-point lights: median bound / value "
                  f"{float(np.median(bound / np.maximum(pred, 1e-12))):.2g}")
+    for name, (view, w, h) in {"area_pane": (VIEW, W, H), "area_pane_two": PANE_TWO}.items():
+        img = imgs[name]
+        q = view.floor_points(w, h).reshape(-1, 3)
+        pred = pane_floor(q).reshape(h, w, 3)
+        keep = (pane_judged(view, w, h) if name == "area_pane"
+                else pane_judged(view, w, h, PANE_TWO_SUB, neighbours=False))
+        bound = (pixel_tolerance(s, pred) + one_point_spread([PANE_LIGHT], q).reshape(h, w, 3)
+                 + box_allowance(pane_floor, pred, view))
+        part = worst_case(np.abs(img - pred)[keep].ravel(), bound[keep].ravel(),
+                          {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
+                          f"|pixel − point light × pane filter S = kt·colour| ({name}, "
+                          f"{w} × {h})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_area_light_{name}", img)
+        parts.append(part)
+        umbra = int(np.sum(keep & (pane_crossing(q).reshape(h, w) > 0.0)))
+        notes.append(f"{name}: {int(keep.sum())} px judged, {umbra} of them behind the pane")
+    keep = inside_judged()
+    img = imgs["area_inside"][keep]
+    parts.append(worst_case(np.abs(img).ravel(), pixel_tolerance(s, np.zeros_like(img)).ravel(),
+                            {"value": img.ravel()},
+                            "|pixel| inside an opaque ball lit from outside (black)"))
+    notes.append(f"area_inside: {int(keep.sum())} of {keep.size} px judged")
     return combine(*parts, notes=notes)

@@ -30,7 +30,15 @@ a centre sample and a box average differ by at most
 :func:`.render_grid_light.footprint_allowance`. Pass: every judged pixel within
 :func:`._imaging.pixel_tolerance` plus that allowance of the interval. A colour default of
 2 in one channel, or a light casting no shadow when ``shadows`` is left out, changes the
-judged pixels by far more. Skips where the adapter declares
+judged pixels by far more.
+
+A second pair of scenes holds one shadowless sphere light of radius 0.6 close above the
+same floor: once with ``samples``, ``strategy`` and ``seed`` left out, once with their
+documented defaults (16, stratified, 0) written out. The two files describe the same
+scene, so a deterministic renderer gives the same image: pass when every pixel of the
+first is within :func:`._imaging.pixel_tolerance` of the second (a default of 17 points,
+or of seed 1, moves the light's points and the floor by ~10⁻²; the 10⁻³ light above
+cannot show it: held-out mutants 520, 522). Skips where the adapter declares
 ``render_limits["chapter_shading"]``.
 """
 
@@ -62,6 +70,11 @@ Z_BLOCK, X_BLOCK = 2.0, -0.6
 VIEW = View((0.0, 0.0, 1.5), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 80.0)
 #: The documented defaults this scene relies on (docs/scene-format.md, [[lights]]).
 COLOR_DEFAULT = (1.0, 1.0, 1.0)
+#: The twin scenes' light (optional sampling fields left out) and the documented values of
+#: those fields (docs/scene-format.md, [[lights]]: samples 16, strategy stratified, seed 0).
+TWIN_LIGHT = {"type": "sphere", "center": [0.2, -0.1, 0.9], "radius": 0.6, "shadows": False}
+SAMPLING_DEFAULTS = {"samples": 16, "strategy": "stratified", "seed": 0}
+TWIN_SIDE = 16
 
 
 def scene(filter_convention: str = "object") -> dict:
@@ -79,6 +92,16 @@ def scene(filter_convention: str = "object") -> dict:
          {"type": "spot", "position": SPOT.tolist(), "direction": [0.0, 0.0, -1.0],
           "profile": "povray"},
          {"type": "sphere", "center": SPHERE.tolist(), "radius": RHO}], filter_convention)
+
+
+def twin_scene(explicit: bool) -> dict:
+    """The floor under :data:`TWIN_LIGHT`, its sampling fields left out or, ``explicit``,
+    written with the documented defaults."""
+    light = {**TWIN_LIGHT, **(SAMPLING_DEFAULTS if explicit else {})}
+    return scenes.scene(
+        VIEW.table(), scenes.image(TWIN_SIDE, TWIN_SIDE, max_depth=2, depth_convention="povray"),
+        {"floor": scenes.material(list(FLOOR), ka=KA, kd=KD)},
+        [scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor")], [light])
 
 
 def _toward() -> np.ndarray:
@@ -142,7 +165,10 @@ def judged_mask(p: np.ndarray) -> np.ndarray:
 def render_light_defaults(s: Subject) -> Outcome:
     require_chapter_shading(s)
     conv = convention(s, "shadow_filter", "object", ("object", "surface"))
-    img = render_all(s, {"light_defaults": scene(conv)})["light_defaults"]
+    imgs = render_all(s, {"light_defaults": scene(conv),
+                          "sampling_implicit": twin_scene(False),
+                          "sampling_explicit": twin_scene(True)})
+    img = imgs["light_defaults"]
     p = VIEW.floor_points(W, H).reshape(-1, 3)
     flat = predicted(p)
     pred = flat.reshape(H, W, 3)
@@ -156,7 +182,12 @@ def render_light_defaults(s: Subject) -> Outcome:
                        "colour and attenuation 1", {"value": img, "predicted": pred})
     shadowed = {n: int(((p[:, 0] < x) & keep.reshape(-1)).sum())
                 for n, (x, _) in shadow_lines().items()}
-    out = combine(part, notes=[f"{int(keep.sum())} px judged; in each light's shadow: "
-                               + ", ".join(f"{n} {k}" for n, k in shadowed.items())])
-    out.scenes = [scene_result("light_defaults", part)]
+    a, b = imgs["sampling_implicit"], imgs["sampling_explicit"]
+    twin = per_channel(s, "render_light_defaults_sampling", a, np.abs(a - b),
+                       pixel_tolerance(s, np.maximum(np.abs(a), np.abs(b))),
+                       "|sphere light with samples, strategy, seed left out − the same with "
+                       "16, stratified, 0 written|", {"value": a, "predicted": b})
+    out = combine(part, twin, notes=[f"{int(keep.sum())} px judged; in each light's shadow: "
+                                     + ", ".join(f"{n} {k}" for n, k in shadowed.items())])
+    out.scenes = [scene_result("light_defaults", part), scene_result("sampling_twins", twin)]
     return out

@@ -14,7 +14,14 @@ the ray leaves B while still inside A: n1 = n_B, n2 = n_A): sin θ0/n_B, sin θ0
 sin θ0·n_B/n_A², sin θ0·n_B/n_A, so (n_A > 1) the last face is the first to reflect
 totally: lit iff ``sin θ0 < n_A/n_B`` (exact).
 A stack that removes the innermost solid instead of the one left (or keeps the one left)
-sees n2 = n_B at x = 3 and lights everything.
+sees n2 = n_B at x = 3 and lights everything. The overlap-in-C scene holds the same two
+slabs inside a third, C (n_C, x ∈ [0.5, 5]), the emitter at x = 6: at x = 3 the ray
+leaves B, the middle of three solids, and at x = 5 it leaves C into air, so it is lit iff
+``sin θ0·n_B/n_A < 1`` (n_A, n_C > 1), the same n_A/n_B. A stack that moves the rows
+above the solid left down from the wrong side (held-out mutant 362: row k takes row
+k − 1) keeps a second C in place of A; the touching rule pushes A back, and after A the
+ray leaves C still "in C": no refraction at x = 5, lit iff ``sin θ0·n_B/n_A <
+min(n_A, n_C)`` (every pixel).
 
 The nested scene has three slabs, C (n_C, x ∈ [1, 6]) ⊃ B (n_B, [2, 5]) ⊃ A (n_A, [3, 4]),
 and the emitter at x = 8: n·sin θ is conserved, every ray is lit (a uniform image E). A
@@ -66,6 +73,9 @@ VIEW = View((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), 84.0)
 E = (0.5, 0.8, 0.6)
 #: (n_A, n_B) of the overlap scene: lit iff sin θ0 < 0.6; in air at x = 3: < 0.4545
 OVERLAP = (1.32, 2.2)
+#: n_C of the overlap-in-C scene (the overlap's two slabs inside C): lit iff
+#: sin θ0 < n_A/n_B = 0.6; leaving C without refraction: < n_A·min(n_A, n_C)/n_B = 0.792
+OVERLAP_C = 1.5
 #: (n_A, n_B, n_C) of the nested scene: always lit; in air after x = 5: sin θ0 < 1/n_C
 NESTED = (2.4, 1.5, 1.8)
 #: (n_A, n_B) of the touching scene: lit iff sin θ0 < 0.7; with an air gap: < 0.5
@@ -78,6 +88,8 @@ DEEP_T, DEEP_U = 1.2, 2.4
 #: emitter plane's x, ``max_depth`` (the camera ray plus one level per face crossed).
 SCENES = {
     "overlap": ((("a", OVERLAP[0], 3.0, 2.0), ("b", OVERLAP[1], 2.0, 2.0)), 6.0, 5),
+    "overlap_in_c": ((("a", OVERLAP[0], 3.0, 2.0), ("b", OVERLAP[1], 2.0, 2.0),
+                      ("c", OVERLAP_C, 2.75, 4.5)), 6.0, 7),
     "nested": ((("a", NESTED[0], 3.5, 1.0), ("b", NESTED[1], 3.5, 3.0),
                 ("c", NESTED[2], 3.5, 5.0)), 8.0, 7),
     "touching": ((("a", TOUCHING[0], 0.0, 4.0), ("b", TOUCHING[1], 5.5, 7.0)), 4.0, 5),
@@ -104,9 +116,10 @@ def scene(name: str, filter_convention: str = "object") -> dict:
 
 def critical_sin(name: str) -> float:
     """sin θ0 below which a camera ray reaches the emitter (docs/chapter-formulas.md §11):
-    n_A/n_B through the overlap; 1 through nested slabs (n·sin θ conserved); n_B/n_A from
+    n_A/n_B through the overlap (alone or inside C); 1 through nested slabs (n·sin θ conserved); n_B/n_A from
     inside A into the touching B."""
-    return {"overlap": OVERLAP[0] / OVERLAP[1], "nested": 1.0,
+    return {"overlap": OVERLAP[0] / OVERLAP[1], "overlap_in_c": OVERLAP[0] / OVERLAP[1],
+            "nested": 1.0,
             "touching": TOUCHING[1] / TOUCHING[0], "deep": 1.0}[name]
 
 
