@@ -53,9 +53,8 @@ Skips where the adapter declares ``render_limits["chapter_shading"]``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import math
+from collections.abc import Callable
 
 import numpy as np
 

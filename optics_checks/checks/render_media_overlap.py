@@ -116,10 +116,10 @@ def scene(name: str, filter_convention: str = "object") -> dict:
 
 def critical_sin(name: str) -> float:
     """sin θ0 below which a camera ray reaches the emitter (docs/chapter-formulas.md §11):
-    n_A/n_B through the overlap (alone or inside C); 1 through nested slabs (n·sin θ conserved); n_B/n_A from
-    inside A into the touching B."""
-    return {"overlap": OVERLAP[0] / OVERLAP[1], "overlap_in_c": OVERLAP[0] / OVERLAP[1],
-            "nested": 1.0,
+    n_A/n_B through the overlap (alone or inside C); 1 through nested slabs (n·sin θ
+    conserved); n_B/n_A from inside A into the touching B."""
+    return {"overlap": OVERLAP[0] / OVERLAP[1],
+            "overlap_in_c": OVERLAP[0] / OVERLAP[1], "nested": 1.0,
             "touching": TOUCHING[1] / TOUCHING[0], "deep": 1.0}[name]
 
 
