@@ -1569,7 +1569,27 @@ class PngRowBlocksFromWidth(Perturbed):
 
 
 
-class SampledLightEndRejected(Perturbed):
+class _CommonEdit(Perturbed):
+    """Base: the area lights' common reader (``lights/area.py`` ``_common``) with its
+    result ``(strategy, n, rng, kw)`` passed through :meth:`edit`."""
+
+    def edit(self, t: Any, shape_kind: str, got: tuple) -> tuple:  # pragma: no cover
+        raise NotImplementedError
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.lights import area
+
+        original = area._common
+
+        def common(t, shape_kind):
+            return self.edit(t, shape_kind, original(t, shape_kind))
+
+        with patch.object(area, "_common", common):
+            yield
+
+
+class SampledLightEndRejected(_CommonEdit):
     """The reader rejects a legal sampled area light: ``samples = 1``, the lower end of
     its range (``rule="samples"``, held-out mutant 521), or ``seed-naive`` on a sphere
     light, the one shape it is for (``rule="seed-naive"``, held-out mutant 514).
@@ -1583,25 +1603,15 @@ class SampledLightEndRejected(Perturbed):
         self.name = {"samples": "perturbed: a sampled light of samples = 1 rejected",
                      "seed-naive": "perturbed: seed-naive rejected on a sphere light"}[rule]
 
-    @contextlib.contextmanager
-    def perturbation(self):
+    def edit(self, t: Any, shape_kind: str, got: tuple) -> tuple:
         from reference_tracer.fields import SceneError
-        from reference_tracer.lights import area
 
-        original = area._common
-        rule = self.rule
-
-        def common(t, shape_kind):
-            got = original(t, shape_kind)
-            strategy, n = got[0], got[1]
-            if rule == "samples" and strategy != "grid" and n == 1:
-                raise SceneError(f"{t.name('samples')} must be >= 2 (got 1)")
-            if rule == "seed-naive" and strategy == "seed-naive" and shape_kind == "sphere":
-                raise SceneError(f"{t.name('strategy')} 'seed-naive' is not for a sphere")
-            return got
-
-        with patch.object(area, "_common", common):
-            yield
+        strategy, n = got[0], got[1]
+        if self.rule == "samples" and strategy != "grid" and n == 1:
+            raise SceneError(f"{t.name('samples')} must be >= 2 (got 1)")
+        if self.rule == "seed-naive" and strategy == "seed-naive" and shape_kind == "sphere":
+            raise SceneError(f"{t.name('strategy')} 'seed-naive' is not for a sphere")
+        return got
 
 
 class SpotTightnessOneAsZero(_SceneEdit):
@@ -1724,7 +1734,7 @@ class RemoveShiftsFromBelow(Perturbed):
         return patch.object(media, "remove", remove)
 
 
-class SamplingDefaultMoved(Perturbed):
+class SamplingDefaultMoved(_CommonEdit):
     """A sampled light that leaves ``samples`` (``field="samples"``: 17, not 16; held-out
     mutant 520) or ``seed`` (``field="seed"``: 1, not 0; mutant 522) out read with another
     default (render_light_defaults' twin scenes)."""
@@ -1737,23 +1747,13 @@ class SamplingDefaultMoved(Perturbed):
         self.name = {"samples": "perturbed: a sampled light's samples default 17",
                      "seed": "perturbed: a sampled light's seed default 1"}[field]
 
-    @contextlib.contextmanager
-    def perturbation(self):
-        from reference_tracer.lights import area
-
-        original = area._common
-        field = self.field
-
-        def common(t, shape_kind):
-            strategy, n, rng, kw = original(t, shape_kind)
-            if field == "samples" and strategy != "grid" and not t.has("samples"):
-                n = 17
-            if field == "seed" and not t.has("seed"):
-                rng = np.random.default_rng(1)
-            return strategy, n, rng, kw
-
-        with patch.object(area, "_common", common):
-            yield
+    def edit(self, t: Any, shape_kind: str, got: tuple) -> tuple:
+        strategy, n, rng, kw = got
+        if self.field == "samples" and strategy != "grid" and not t.has("samples"):
+            n = 17
+        if self.field == "seed" and not t.has("seed"):
+            rng = np.random.default_rng(1)
+        return strategy, n, rng, kw
 
 
 class ConstantAttenuationInverted(Perturbed):
