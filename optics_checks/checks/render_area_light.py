@@ -129,7 +129,7 @@ ONE_NODES, ONE_MARGIN = 12, 1.25
 #: attenuation only, A = 1/2 (docs/chapter-formulas.md §6; held-out mutant 618 reads 1/c as c).
 PANE_LIGHT = {"type": "sphere", "center": [6.0, 0.0, 1.5], "radius": ONE_SIZE / 2,
               "samples": 17, "strategy": "stratified", "seed": 5, "color": [0.5, 0.5, 0.5],
-              "attenuation": [2.0, 0.0, 0.0]}
+              "attenuation": [2.0, 0.0, 0.0], "shadows": True}
 #: A clear coloured pane {z = z_p, x0 ≤ x ≤ x1, y0 ≤ y ≤ y1}, outside the camera's view,
 #: between the light and the floor: its shadow filter S = kt·colour (docs/chapter-formulas.md
 #: §2; a flat pane is crossed once, so once per object and once per crossing agree).
@@ -150,13 +150,15 @@ PANE_TWO_SUB = 64
 #: 4-point sampled light (held-out mutant 216: the inner side of a hit read as the outer)
 #: and POV-Ray's grid window of the default 8 × 8 points, more than one record's worth
 #: (held-out mutant 637: the no-ray fast path's test on a grid's lazily built targets),
-#: both ONE_SIZE across, outside it.
+#: both ONE_SIZE across, outside it. (Their fields written out, ``shadows`` too: the
+#: defaults are render_light_defaults' to judge.)
 INSIDE = (View((0.0, 0.0, 2.0), (0.0, 0.3, 0.0), (0.0, 1.0, 0.0), 120.0), 12, 9)
 INSIDE_BALL = ((0.0, 0.0, 2.0), 1.0)
 INSIDE_LIGHTS = ({"type": "sphere", "center": [3.0, 0.5, 4.0], "radius": ONE_SIZE / 2,
-                  "samples": 4, "strategy": "stratified", "seed": 5},
-                 scenes.window_grid_light([-2.0, 1.0, 3.5], [ONE_SIZE, 0.0, 0.0],
-                                          [0.0, ONE_SIZE, 0.0], None, [0.8, 0.8, 0.8]))
+                  "samples": 4, "strategy": "stratified", "seed": 5, "shadows": True},
+                 {**scenes.window_grid_light([-2.0, 1.0, 3.5], [ONE_SIZE, 0.0, 0.0],
+                                             [0.0, ONE_SIZE, 0.0], None, [0.8, 0.8, 0.8]),
+                  "shadows": True})
 
 
 def inside_judged() -> np.ndarray:
