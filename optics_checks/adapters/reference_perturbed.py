@@ -1296,10 +1296,12 @@ class BelowTakenAbove(Perturbed):
     side of the surface. A ray inside a glass box meeting its bottom face, lit from above
     by a tube grid light, then has shadow rays that cross the box's bottom face again:
     filtered by S² instead of S under ``filter = "surface"`` (render_oracle's scene 1;
-    docs/render-checks.md, "Rule coverage": held-out mutant 318)."""
+    docs/render-checks.md, "Rule coverage": held-out mutant 318). The inner side of an
+    opaque ball seen from its centre, lit by a grid window outside it, then loses the
+    ball's own shadow (render_area_light's inside-the-ball scene, eleventh round)."""
 
     name = "perturbed: a grid light wholly below a hit taken as above it"
-    caught_by = frozenset({"render_oracle"})
+    caught_by = frozenset({"render_oracle", "render_area_light"})
 
     def perturbation(self):
         from reference_tracer import shadows
