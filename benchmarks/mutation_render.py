@@ -597,6 +597,56 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/spot.py:58:60-58:64:constant:45.0->46.0#0": (
         "equivalent", "a constructor default: from_table passes falloff for a POV-Ray "
         "spot, and a chapter spot never reads it"),
+    # integrator.py's survivors in the lead's run as of 12:25 UTC (eleventh round; each
+    # measured on the group's 137 images and the six new scenes)
+    "integrator.py:86:45-86:46:constant:2->3#0": (
+        "accuracy", "a one-pixel generation split at a third: other summation groups; "
+        "measured max |Δ| 3.4e-15 (1 of 137 images differs)"),
+    "integrator.py:96:68-96:73:constant:False->True#0": (
+        "equivalent", "ray_cap's default tree = True: batch sizes only"),
+    "integrator.py:108:21-108:24:constant:240->241#0": ("equivalent", "ray batch budget"),
+    "integrator.py:108:32-108:43:binop:Add->Sub#0": ("equivalent", "ray batch budget"),
+    "integrator.py:108:32-108:35:constant:120->121#0": ("equivalent", "ray batch budget"),
+    "integrator.py:110:35-110:67:boolop:Or->And#0": (
+        "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
+        "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
+    "integrator.py:112:17-112:22:compare:Gt->GtE#0": (
+        "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
+        "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
+    "integrator.py:113:35-113:40:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
+    "integrator.py:114:19-114:21:constant:30->31#0": ("equivalent", "ray batch budget"),
+    "integrator.py:152:49-152:50:constant:1->2#0": (
+        "equivalent", "the camera's stacks from its first column: contains(...)[0]"),
+    "integrator.py:154:52-154:57:constant:False->True#0": (
+        "equivalent", "the camera directions copied: the same values"),
+    "integrator.py:163:8-163:37:augassign:Add->Sub#0": ("equivalent", "a stats counter"),
+    "integrator.py:169:15-169:37:compare:Gt->GtE#0": (
+        "equivalent", "a generation split at the cap as well: each pixel's rays stay "
+        "together and in order"),
+    "integrator.py:208:11-208:90:boolop:Or->And#0": (
+        "equivalent", "the early exit's cases reach the same None: no ray can recurse, so "
+        "every child weight is 0; no reflection or transmission in the scene, so every kr "
+        "is 0 and transmit is off"),
+    "integrator.py:202:22-202:82:binop:Add->Sub#0": (
+        "live", "the caustic term subtracted: unreached by the render group (the "
+        "caustics group's checks), as 81"),
+    # the fifth fresh set's integrator readings (ninth round), and two more of the census
+    "integrator.py:251:16-251:51:compare:GtE->Gt#0": (
+        "equivalent", "dense or gathered highlight path: the same bits"),
+    "integrator.py:257:51-257:67:compare:Gt->GtE#0": (
+        "equivalent", "points of factor 0 counted lit: their terms are +0"),
+    "integrator.py:355:17-355:18:constant:0->1#0": (
+        "equivalent", "a one-element exponent array to _power_uniform, as the loop would; "
+        "an empty one never reaches _power"),
+    "integrator.py:279:46-279:63:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
+    "integrator.py:366:47-366:63:compare:LtE->Lt#1": (
+        "accuracy", "exponent 4096 by pow, not squaring: roundings"),
+    "integrator.py:366:59-366:63:constant:4096->4097#0": (
+        "accuracy", "exponent 4097 by squaring, not pow: roundings"),
+    "integrator.py:248:30-248:36:call:any->all#0": (
+        "live", "a highlight computed only where every channel of S_s is > 0: a metallic "
+        "(p = 0) highlight of a colour with a zero channel, on fewer than half the hits, "
+        "is lost; no scene of the group has one"),
 }
 
 
