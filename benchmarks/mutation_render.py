@@ -643,10 +643,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "exponent 4096 by pow, not squaring: roundings"),
     "integrator.py:366:59-366:63:constant:4096->4097#0": (
         "accuracy", "exponent 4097 by squaring, not pow: roundings"),
-    "integrator.py:248:30-248:36:call:any->all#0": (
-        "live", "a highlight computed only where every channel of S_s is > 0: a metallic "
-        "(p = 0) highlight of a colour with a zero channel, on fewer than half the hits, "
-        "is lost; no scene of the group has one"),
 }
 
 

@@ -1803,11 +1803,32 @@ class GridTargetsReadAsOneRay(Perturbed):
         return patch.object(base.Illumination, "one_ray_each", property(one_ray_each))
 
 
+class HighlightNeedsEveryChannel(Perturbed):
+    """A hit's highlight computed only where every channel of its specular colour S_s is
+    > 0 (held-out mutant 111: ``any`` read as ``all`` when the highlighted hits are
+    gathered): a metallic highlight of a colour with a zero channel is lost
+    (render_highlight_colour's p = 0 scene)."""
+
+    name = "perturbed: a highlight only where every channel of S_s is > 0"
+    caught_by = frozenset({"render_highlight_colour"})
+
+    def perturbation(self):
+        from reference_tracer.hits import Hits
+        from reference_tracer.vec import cols
+
+        def specular(hits):
+            s_s = cols(hits.table.ks_color, hits.obj)
+            return s_s * np.all(s_s > 0.0, axis=0)
+
+        return patch.object(Hits, "specular", property(specular))
+
+
 def eleventh_round_controls() -> list[Any]:
     """The controls of the census classes closed in the eleventh round
     (docs/render-checks.md): render_area_light's pane, two-pixel and inside-the-ball
-    scenes, render_media_overlap's overlap-in-C scene and render_light_defaults' twins."""
+    scenes, render_media_overlap's overlap-in-C scene, render_light_defaults' twins and
+    render_highlight_colour's metallic case."""
     return [CullingFastPathMixed(), OneTracedRayColourDropped(), InnerSideAsOuter(),
             RemoveShiftsFromBelow(), SamplingDefaultMoved("samples"),
             SamplingDefaultMoved("seed"), ConstantAttenuationInverted(),
-            GridTargetsReadAsOneRay()]
+            GridTargetsReadAsOneRay(), HighlightNeedsEveryChannel()]

@@ -52,6 +52,11 @@ KS = 0.9
 EXPONENTS = (20.0, 200.0)
 COLOR = (1.0, 0.55, 0.25)
 PLASTICITIES = (1.0, 0.4)
+#: A third, metallic case: plasticity 0 and a colour with a zero channel, so S_s = ks·P has
+#: one (held-out mutant 111: a highlight computed only where every channel of S_s is > 0).
+ZERO_CHANNEL = (1.0, 0.55, 0.0)
+#: (plasticity, colour) of each colour scene.
+COLOUR_CASES = (*((p, COLOR) for p in PLASTICITIES), (0.0, ZERO_CHANNEL))
 #: Fit-position floor (pixels): a box (area) filter averages the lobe before the log is
 #: taken, which moves the fitted peak by up to 2.3e-3 px here (measured with a centred
 #: 4×4 supersampler); the floor admits that and float64 rounding of the fit.
@@ -81,7 +86,7 @@ def position_scenes(s: Subject) -> dict[str, dict]:
 
 
 def colour_scenes(s: Subject) -> dict[str, dict]:
-    return {f"highlight_p{p:g}": _scene(EXPONENTS[0], COLOR, p) for p in PLASTICITIES}
+    return {f"highlight_p{p:g}": _scene(EXPONENTS[0], c, p) for p, c in COLOUR_CASES}
 
 
 def predicted_peak() -> tuple[np.ndarray, tuple[int, int]]:
@@ -137,11 +142,12 @@ def render_highlight_position(s: Subject) -> Outcome:
 
 @check("render_highlight_colour", ("render", "energy"), {"render"},
        "a specular-only highlight has the colour ks·[p + (1 − p)P] of its plasticity p "
-       "(p = 1 white, p = 0.4 tinted) at every highlight pixel")
+       "(p = 1 white, p = 0.4 tinted, p = 0 of a colour with a zero channel) at every "
+       "highlight pixel")
 def render_highlight_colour(s: Subject) -> Outcome:
     require_chapter_shading(s)
     parts, notes = [], []
-    for p in PLASTICITIES:
+    for p, colour in COLOUR_CASES:
         name = f"highlight_p{p:g}"
         try:
             img = render_all(s, {name: colour_scenes(s)[name]})[name]
@@ -149,7 +155,7 @@ def render_highlight_colour(s: Subject) -> Outcome:
             notes.append(f"p = {p:g} skipped: {exc}")
             continue
         # highlight colour ks·[p + (1 − p)P], docs/chapter-formulas.md §3
-        spec = np.array([p + (1.0 - p) * c for c in COLOR])
+        spec = np.array([p + (1.0 - p) * c for c in colour])
         ratio_pred = spec / spec[1]
         g = img[..., 1]
         use = g > 0.05 * g.max() if g.max() > 0 else np.zeros_like(g, dtype=bool)

@@ -1,5 +1,6 @@
 """The eleventh round's class scenes (render_area_light's pane, two-pixel and inside-the-ball
-scenes, render_media_overlap's overlap-in-C scene, render_light_defaults' twins), the
+scenes, render_media_overlap's overlap-in-C scene, render_light_defaults' twins,
+render_highlight_colour's metallic case), the
 census survivors they were made for (docs/render-checks.md, "Rule coverage", eleventh
 round).
 
@@ -99,3 +100,16 @@ def test_sampling_twins_read_as_one_scene():
     assert lights[0].strategy == lights[1].strategy == rld.SAMPLING_DEFAULTS["strategy"]
     np.testing.assert_array_equal(lights[0].points, lights[1].points)
     assert lights[0].points.shape[1] == rld.SAMPLING_DEFAULTS["samples"]
+
+
+def test_metallic_highlight_case_has_a_zero_specular_channel():
+    """render_highlight_colour's third case: plasticity 0, so S_s = ks·P, and P has a zero
+    channel (the others > 0): S_s is zero in exactly one channel, as the reader loads it."""
+    from optics_checks.checks import render_highlight as rh
+
+    p, colour = rh.COLOUR_CASES[-1]
+    assert p == 0.0 and sorted(c > 0 for c in colour) == [False, True, True]
+    sc = rh.colour_scenes(None)["highlight_p0"]
+    world = parse_scene(sc)
+    s_s = world.objects[0].material.specular
+    assert int(np.sum(np.asarray(s_s) > 0)) == 2
