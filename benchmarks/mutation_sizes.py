@@ -254,11 +254,256 @@ def vec(ms: list) -> None:
         print(m.id, m.function, m.line, "; ".join(parts), flush=True)
 
 
+# --- triage at scale: every live survivor of a census, measured, classified --------------
+
+#: Rows of each quartic battery judged by roots_quartic_corpus's rule (the largest
+#: changes first, count changes before them).
+_JUDGED = 8
+
+
+def _quartic_batteries() -> dict:
+    """The quartic inputs of :func:`roots` and :func:`judge` together, each as
+    (coefficients (N, 5) highest first, the solver's arguments, pair_tol or None)."""
+    corp = _root_corpora(np.random.default_rng(29))
+    bat = {}
+    c = corp["corpus"]
+    bat["corpus"] = np.column_stack([np.ones(len(c)), c]), None
+    (t, tol) = corp["torus"]
+    bat["torus"] = np.column_stack([np.ones(len(t)), t]), tol
+    c = corp["clustered"]
+    bat["clustered"] = np.column_stack([np.ones(len(c)), c]), None
+    for k, v in _hunt_families(np.random.default_rng(31)).items():
+        bat[k] = v, None
+    return bat, corp["quadratic"]
+
+
+def _solve_battery(mod, coeffs: np.ndarray, tol) -> np.ndarray:
+    with np.errstate(all="ignore"):
+        if tol is None:
+            return np.asarray(mod.quartic(tuple(coeffs.T))).T
+        return np.asarray(mod.quartic(tuple(coeffs[:, 1:].T), pair_tol=tol)).T
+
+
+def _row_changes(g0: np.ndarray, g1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per row: changed at all (bitwise, after sorting), real-root count changed, the
+    largest root change relative to the row's largest root (0 where the count changed)."""
+    f0, f1 = np.isfinite(g0), np.isfinite(g1)
+    cnt = f0.sum(1) != f1.sum(1)
+    s0 = np.sort(np.where(f0, g0, np.inf), 1)
+    s1 = np.sort(np.where(f1, g1, np.inf), 1)
+    same = (s0 == s1) | (np.isnan(s0) & np.isnan(s1))
+    scale = np.max(np.where(f0, np.abs(g0), 0.0), 1)
+    with np.errstate(all="ignore"):
+        rel = np.where(np.isfinite(s0) & np.isfinite(s1), np.abs(s1 - s0), 0.0).max(1) / \
+            np.where(scale > 0, scale, 1.0)
+    rel = np.where(cnt, 0.0, np.nan_to_num(rel, nan=np.inf))
+    return ~same.all(1), cnt, rel
+
+
+def triage_roots(ms: list, out=None) -> list[dict]:
+    """Each roots.py mutant beside the original on every quartic battery (66,624 rows:
+    the corpus's data, torus-ray quartics, clustered products, the six wide families)
+    and 20,000 quadratics: rows changed, root counts changed, the largest relative root
+    change; the changed rows with the largest changes (count changes first) judged by
+    ``roots_quartic_corpus``'s rule against the mpmath clusters, for the mutant and, where
+    it fails, for the original. Class: ``unchanged`` (no output differs on any row; not
+    an argument of equivalence), ``accuracy`` (rows change, every judged one passes),
+    ``live`` (a judged row fails that the original passes)."""
+    import reference_tracer.roots as R
+    from optics_checks.adapters.reference import ReferenceAdapter
+    from optics_checks.protocol import Subject
+    from optics_checks.stability.catalogue import Case
+    from optics_checks.stability.checks import _poly_record
+
+    bat, quad = _quartic_batteries()
+    subject = Subject(ReferenceAdapter())
+    base = {k: _solve_battery(R, c, t) for k, (c, t) in bat.items()}
+    with np.errstate(all="ignore"):
+        qbase = np.asarray(R.quadratic(*quad.T)).T
+    res = []
+    for m in ms:
+        mod = _module(m, "reference_tracer.roots", "reference_tracer")
+        row = {"id": m.id, "key": m.key(), "function": m.function, "line": m.line,
+               "change": f"{m.before}->{m.after}", "batteries": {}}
+        changed_any, fails = 0, []
+        worst = 0.0
+        for k, (coeffs, tol) in bat.items():
+            try:
+                got = _solve_battery(mod, coeffs, tol)
+            except Exception as e:  # a mutant that raises: the checks would see it
+                row["batteries"][k] = {"raises": type(e).__name__}
+                fails.append(f"{k}: raises {type(e).__name__}")
+                continue
+            ch, cnt, rel = _row_changes(base[k], got)
+            b = {"rows": len(coeffs), "changed": int(ch.sum()), "count_changed": int(cnt.sum()),
+                 "max_rel": float(rel.max()) if ch.any() else 0.0}
+            changed_any += b["changed"]
+            worst = max(worst, b["max_rel"])
+            idx = np.flatnonzero(ch)
+            order = idx[np.lexsort((-rel[idx], ~cnt[idx]))][:_JUDGED]
+            bad = 0
+            for j in order:
+                case = Case(f"{k}-{j}", "quartic", k, "triage", "", "", {})
+                if _poly_record(case, subject, coeffs[j], got[j])["status"] == "failed" and \
+                        _poly_record(case, subject, coeffs[j], base[k][j])["status"] != "failed":
+                    bad += 1
+                    if len(fails) < 3:
+                        fails.append(f"{k} row {j}: coefficients {coeffs[j].tolist()}")
+            b["judged"], b["fail"] = len(order), bad
+            row["batteries"][k] = b
+        try:
+            with np.errstate(all="ignore"):
+                qg = np.asarray(mod.quadratic(*quad.T)).T
+            ch, cnt, rel = _row_changes(qbase, qg)
+            idx = np.flatnonzero(ch)
+            bad = 0
+            for j in idx[np.lexsort((-rel[idx], ~cnt[idx]))][:_JUDGED]:
+                case = Case(f"quadratic-{j}", "quadratic", "quadratic", "triage", "", "", {})
+                if _poly_record(case, subject, quad[j], qg[j])["status"] == "failed" and \
+                        _poly_record(case, subject, quad[j], qbase[j])["status"] != "failed":
+                    bad += 1
+                    if len(fails) < 3:
+                        fails.append(f"quadratic row {j}: coefficients {quad[j].tolist()}")
+            row["batteries"]["quadratic"] = {"rows": len(quad), "changed": int(ch.sum()),
+                                             "count_changed": int(cnt.sum()),
+                                             "max_rel": float(rel.max()) if ch.any() else 0.0,
+                                             "judged": min(idx.size, _JUDGED), "fail": bad}
+            changed_any += int(ch.sum())
+            worst = max(worst, row["batteries"]["quadratic"]["max_rel"])
+        except Exception as e:
+            row["batteries"]["quadratic"] = {"raises": type(e).__name__}
+            fails.append(f"quadratic: raises {type(e).__name__}")
+        row["changed_rows"], row["max_rel"], row["fails"] = changed_any, worst, fails
+        row["class"] = "live" if fails else ("accuracy" if changed_any else "unchanged")
+        res.append(row)
+        print(json.dumps(row), file=out or sys.stdout, flush=True)
+    return res
+
+
+def _segments(rng: np.random.Generator, n: int = 6000):
+    """Shadow segments near one torus at three scales: from points around it (and on
+    it) to points of a box three times its size, a sixth of them unbounded (t_max = inf,
+    a light at infinity)."""
+    import reference_tracer.shapes.torus as T
+    sets = []
+    for s in (1e-2, 1.0, 1e2):
+        c = np.array([[0.1], [-0.2], [0.05]]) * s
+        tor = T.Torus(c[:, 0], [0.3, 0.2, 0.9], s, 0.35 * s)
+        a = c + 3 * s * rng.uniform(-1, 1, (3, n))
+        b = c + 3 * s * rng.uniform(-1, 1, (3, n))
+        k = n // 3  # starts on the surface (the spawned rays of shading points)
+        with np.errstate(all="ignore"):
+            a[:, :k] = tor.refine(a[:, :k])
+        v = b - a
+        tm = np.linalg.norm(v, axis=0)
+        d = v / tm
+        tm[-(n // 6):] = np.inf  # rays to a light at infinity
+        sets.append((s, c[:, 0], a, d, tm))
+    return sets
+
+
+def triage_shadow(ms: list, out=None) -> list[dict]:
+    """Each torus certificate mutant (``occludes``, ``clears``, ``_pieces_clear``, module
+    constants) beside the original: the answer of the whole segment query
+    (``object_tests.segment_hits``, certificates then roots) on 18,000 segments at three
+    scales. Where the answers differ, the segment's distance (relative to R + r) from a
+    zero-width event of the original's roots (a root at an end of the segment, or two
+    roots together: a tangency) is its size. Class: ``unchanged``, ``accuracy`` (every
+    differing answer lies within 1e-6 (R + r) of such an event: the certificates'
+    own margin, inside shadow_segments' free band), ``live``."""
+    import reference_tracer.shapes.torus as T
+    from reference_tracer.object_tests import segment_hits
+
+    sets = _segments(np.random.default_rng(11))
+
+    def answers(mod):
+        got, certs = [], []
+        for s, c, a, d, tm in sets:
+            tor = mod.Torus(c, [0.3, 0.2, 0.9], s, 0.35 * s)
+            with np.errstate(all="ignore"):
+                got.append(segment_hits(tor, True, a, d, tm))
+                certs.append((tor.occludes(a, d, tm), tor.clears(a, d, tm)))
+        return got, certs
+
+    base, bcert = answers(T)
+    res = []
+    for m in ms:
+        row = {"id": m.id, "key": m.key(), "function": m.function, "line": m.line,
+               "change": f"{m.before}->{m.after}"}
+        try:
+            got, gcert = answers(_module(m, "reference_tracer.shapes.torus",
+                                         "reference_tracer.shapes"))
+        except Exception as e:
+            row.update({"class": "live", "fails": [f"raises {type(e).__name__}"]})
+            res.append(row)
+            print(json.dumps(row), file=out or sys.stdout, flush=True)
+            continue
+        differ, worst, more, less = 0, 0.0, 0, 0
+        for (s, c, a, d, tm), g0, g1 in zip(sets, base, got, strict=True):
+            idx = np.flatnonzero(g0 != g1)
+            differ += idx.size
+            more += int((g1 & ~g0).sum())
+            less += int((~g1 & g0).sum())
+            if not idx.size:
+                continue
+            tor = T.Torus(c, [0.3, 0.2, 0.9], s, 0.35 * s)
+            with np.errstate(all="ignore"):
+                r = np.sort(tor.roots(a[:, idx], d[:, idx]), axis=0)  # (4, k)
+            t = tm[idx]
+            fin = np.isfinite(r)
+            ends = np.where(fin, np.minimum(np.abs(r), np.abs(r - t)), np.inf).min(0)
+            gaps = np.where(fin[1:] & fin[:-1], np.diff(r, axis=0), np.inf).min(0)
+            # no real root at all: a tangency closer than the roots resolve, or wrong
+            size = np.minimum(ends, gaps) / (1.35 * s)
+            worst = max(worst, float(size.max()))
+        cert = {f"{name}_{how}": int(sum(((g & ~b) if how == "more" else (b & ~g)).sum()
+                                          for (b, g) in ((x[i], y[i]) for x, y in
+                                                         zip(bcert, gcert, strict=True))))
+                for i, name in enumerate(("occludes", "clears")) for how in ("more", "less")}
+        row.update(cert)
+        row.update({"segments": sum(len(x) for x in base), "differ": differ,
+                    "blocked_more": more, "cleared_more": less, "max_size": worst})
+        row["class"] = ("unchanged" if not differ and not any(cert.values()) else
+                        "cautious" if not differ and not cert["occludes_more"] and
+                        not cert["clears_more"] else "certifies-more" if not differ else
+                        "accuracy" if worst <= 1e-6 else "live")
+        res.append(row)
+        print(json.dumps(row), file=out or sys.stdout, flush=True)
+    return res
+
+
+#: What ``triage-roots|triage-shadow CENSUS.jsonl`` measures: a file and its functions.
+_CENSUS = {"triage-roots": ("roots.py", frozenset(
+               ("quartic", "_ferrari", "_other_resolvent_roots", "_resolvent_newton",
+                "_largest_resolvent_root", "_factor_error", "_near_root", "_newton_factor",
+                "_companion_roots", "_horner4", "_factor_tol", "<module>", "quadratic",
+                "quadratic_half_b", "quadratic_general_half_b", "_two_product",
+                "difference_of_products"))),
+           "triage-shadow": ("shapes/torus.py", frozenset(
+               ("occludes", "clears", "_pieces_clear", "<module>", "_core_distance",
+                "_axial")))}
+
+
+def survivors(census: str, file: str) -> list:
+    """The live survivors of ``census`` (no verdict in mutation.VERDICTS) in ``file``,
+    as today's mutants."""
+    by_key = {m.key(): m for m in M.enumerate_mutants()}
+    rows = M.load_rows(census)
+    return [by_key[r["key"]] for r in rows if M.survived(r) and r["file"] == file
+            and r["key"] not in M.VERDICTS and r["key"] in by_key]
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    kinds = {"roots": roots, "judge": judge, "torus": torus, "vec": vec}
+    kinds = {"roots": roots, "judge": judge, "torus": torus, "vec": vec,
+             "triage-roots": triage_roots, "triage-shadow": triage_shadow}
+    if len(argv) == 2 and argv[0] in _CENSUS and argv[1].endswith(".jsonl"):
+        file, functions = _CENSUS[argv[0]]  # every live survivor of a census there
+        kinds[argv[0]]([m for m in survivors(argv[1], file) if m.function in functions])
+        return 0
     if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
-        print("usage: mutation_sizes.py roots|judge|torus|vec ID [ID ...]", file=sys.stderr)
+        print("usage: mutation_sizes.py roots|judge|torus|vec|triage-roots|triage-shadow "
+              "ID [ID ...] | triage-roots|triage-shadow CENSUS.jsonl", file=sys.stderr)
         return 2
     by_id = {m.id: m for m in M.enumerate_mutants()}
     unknown = [a for a in argv[1:] if int(a) not in by_id]

@@ -471,8 +471,39 @@ class UnsortedQuadratic(ReferenceAdapter):
 
 
 #: The controls of this section, for parametrised tests (with :data:`NEGATIVE_CONTROLS`).
+class PlaneDefaultOnNormal(ReferenceAdapter):
+    """Reads a plane given without ``point`` as ``n̂·p = 1`` (POV-Ray's ``plane { n, d }``
+    with d taken as 1) instead of through the origin, the format's default."""
+
+    name = "control: an omitted plane point read as offset 1"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        if shape["shape"] == "plane" and "point" not in shape:
+            n = np.asarray(shape["normal"], dtype=np.float64)
+            shape = {**shape, "point": (n / np.linalg.norm(n)).tolist()}
+        return super().intersect(shape, origins, directions)
+
+
+class FlatMissesAlongNormal(ReferenceAdapter):
+    """A flat shape (plane, disc, rectangle) whose parallel-ray guard also drops rays
+    exactly along ±n (``|d·n| != 1`` tested where ``d·n != 0`` is meant)."""
+
+    name = "control: flat shapes miss rays along their normal"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] not in ("plane", "disk", "rectangle"):
+            return t
+        n = self._shape(shape).n.astype(np.float64)[:, 0]
+        along = np.abs(self._in(directions).astype(np.float64) @ n) == 1.0
+        return np.where(along, np.inf, t)
+
+
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
-                           FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic)
+                           FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic,
+                           PlaneDefaultOnNormal, FlatMissesAlongNormal)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
 VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize,)
 

@@ -122,8 +122,15 @@ class ReferenceAdapter:
     # Numerical-stability capabilities (optics_checks.stability)
 
     def _shape(self, spec: dict):
-        """The shape of a catalogue spec, built as a scene would, in the adapter's dtype."""
-        return self._cast(self._shapes.build(spec), self.dtype)
+        """The shape of a catalogue spec, built as a scene would, in the adapter's dtype:
+        a field the spec omits takes the scene format's default, read by the tracer's
+        own scene reader (the plane's ``point``, a cylinder's ``capped``)."""
+        from reference_tracer.fields import Table
+
+        cls = self._shapes.SHAPES[spec["shape"]]
+        table = Table(spec, "shape")
+        given = {**spec, **{k: f(table, k) for k, f in cls.fields.items() if k not in spec}}
+        return self._cast(self._shapes.build(given), self.dtype)
 
     def intersect(self, shape: dict, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Nearest ``t > 0`` (N,) of the rays with ``shape``, ``inf`` on a miss."""

@@ -11,6 +11,9 @@ of a formula are not interchangeable. Forward bound per ray: ``C·u·(t* + X)·�
 ``X`` the scale of the origin, ``κ = 1 + 1/|cos|`` at the hit (the catalogue's bound).
 A random ray passes within ``C·u·X`` of an edge or a tangency with probability ~1e-13, so
 no ambiguity band is needed (the apex rays pass the apex behind their origin).
+Two promises get rays of their own (:func:`_promised`): a plane given without ``point``
+(the default, the origin) and rays exactly along ±n of a rectangle, a disc and a plane
+whose normal is a coordinate axis (d·n = ±1 exactly).
 """
 
 from __future__ import annotations
@@ -50,6 +53,41 @@ def _shapes(s: float) -> list[dict]:
         {"shape": "cone", "base": [0.0, 0.05 * s, -0.4 * s], "apex": [0.0, 0.0, 0.5 * s],
          "radius": 0.4 * s, "capped": False},
     ]
+
+
+def _promised(s: float) -> list[tuple[dict, np.ndarray]]:
+    """Shapes and ray directions of two promises the random rays miss: a plane given
+    without its ``point`` lies through the origin (the format's default), and a flat
+    shape whose normal is a coordinate axis is hit by rays exactly along ±n (d·n = ±1,
+    the rows a test of ``d·n`` against any constant but 0 loses)."""
+    z = np.array([0.0, 0.0, 1.0])
+    return [
+        ({"shape": "plane", "normal": [0.3, -0.2, 0.9]}, None),
+        ({"shape": "rectangle", "corner": [-0.4 * s, -0.3 * s, 0.1 * s],
+          "edge1": [0.9 * s, 0.0, 0.0], "edge2": [0.0, 0.7 * s, 0.0]}, z),
+        ({"shape": "disk", "center": [0.1 * s, 0.2 * s, -0.1 * s], "normal": [0.0, 0.0, 1.0],
+          "radius": 0.6 * s}, z),
+        ({"shape": "plane", "point": [0.0, 0.0, 0.2 * s], "normal": [0.0, 0.0, 1.0]}, z),
+    ]
+
+
+def _along(shape: dict, s: float, n: np.ndarray, rng: np.random.Generator
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Rays along +n and −n (half each) from 1–3 s on either side, aimed inside the
+    shape's outline (the disc's or the rectangle's, a patch of the plane's)."""
+    k = RAYS // 2
+    if shape["shape"] == "rectangle":
+        c, e1, e2 = (np.asarray(shape[f]) for f in ("corner", "edge1", "edge2"))
+        uv = rng.uniform(0.05, 0.95, (RAYS, 2))
+        foot = c + uv[:, :1] * e1 + uv[:, 1:] * e2
+    else:
+        c = np.asarray(shape.get("center", shape.get("point")))
+        r = 0.9 * shape.get("radius", 0.6 * s) * np.sqrt(rng.uniform(0, 1, RAYS))
+        ph = rng.uniform(0, 2 * math.pi, RAYS)
+        foot = c + np.stack([r * np.cos(ph), r * np.sin(ph), np.zeros(RAYS)], 1)
+    sign = np.where(np.arange(RAYS) < k, 1.0, -1.0)[:, None]
+    d = sign * n
+    return foot - rng.uniform(1.0, 3.0, (RAYS, 1)) * s * d, d
 
 
 def _perpendicular(a: np.ndarray) -> np.ndarray:
@@ -145,6 +183,17 @@ def _table(dtype_name: str) -> list[dict]:
                 out.append({"shape": shape, "scale": s, "o": o, "d": d,
                             "t": np.array([e[0] for e in exact]),
                             "cos": np.array([e[1] for e in exact])})
+        # their own stream, so the rays above stay as they were drawn
+        prng = np.random.default_rng((20261224, 24, SCALES.index(s)))
+        for shape, n in _promised(s):
+            shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
+                     for k, v in shape.items()}
+            o, d = _rays(shape, s, prng) if n is None else _along(shape, s, n, prng)
+            o, d = round_to(dt, o), round_to(dt, d)
+            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            out.append({"shape": shape, "scale": s, "o": o, "d": d,
+                        "t": np.array([e[0] for e in exact]),
+                        "cos": np.array([e[1] for e in exact])})
     return out
 
 

@@ -151,3 +151,27 @@ def test_the_promised_neighbour_distance_is_tested():
         np.dtype("float32"))
     assert min(g64) == pytest.approx(2 * 2048 * 2.0**-53) and 1e-8 in g64
     assert g32 == [pytest.approx(2 * 2048 * 2.0**-24)]
+
+
+@pytest.mark.parametrize("offset", [1e-15, 1e-2])
+def test_an_omitted_plane_point_off_the_origin_is_caught(offset):
+    # the smallest offset detected is 1e-16 (1.03 x the bound at scale 0.01); 1e-18 passes
+    class Off(ReferenceAdapter):
+        def intersect(self, shape, origins, directions):
+            if shape["shape"] == "plane" and "point" not in shape:
+                n = np.asarray(shape["normal"], dtype=np.float64)
+                shape = {**shape, "point": (offset * n / np.linalg.norm(n)).tolist()}
+            return super().intersect(shape, origins, directions)
+
+    assert _failed(Off(), ["intersect_random_rays"]) == {"intersect_random_rays"}
+
+
+def test_rays_exactly_along_a_flat_normal_are_drawn_and_hit():
+    from optics_checks.checks import intersections as mod
+
+    along = [b for b in mod._table("float64")
+             if b["shape"]["shape"] in ("plane", "disk", "rectangle")
+             and np.all(np.abs(b["d"] @ np.array([0.0, 0.0, 1.0])) == 1.0)]
+    assert {b["shape"]["shape"] for b in along} == {"plane", "disk", "rectangle"}
+    assert all(np.isfinite(b["t"]).all() for b in along)  # every one a hit, both signs
+    assert any("point" not in b["shape"] for b in mod._table("float64"))
