@@ -470,6 +470,23 @@ class UnsortedQuadratic(ReferenceAdapter):
         return np.asarray(super().solve_quadratic(coeffs))[:, ::-1]
 
 
+class MiscompensatedDiscriminant(ReferenceAdapter):
+    """Kahan's compensated discriminant ``(b/2)² − c`` with the error terms of the two
+    Dekker products subtracted where they are added, ``(p₁ − p₂) − (e₁ − e₂)``: near a
+    double root the wrong correction moves both roots outside the backward bound (a
+    plain uncompensated ``(b/2)² − c`` stays inside it on these cases)."""
+
+    name = "control: discriminant compensation with the wrong sign"
+    caught_by = frozenset({"stability_quadratic"})
+
+    def solve_quadratic(self, coeffs):
+        c = np.asarray(coeffs, dtype=np.float64)
+        bh, cn = 0.5 * c[:, 1] / c[:, 0], c[:, 2] / c[:, 0]
+        p1, e1 = self._roots._two_product(bh, bh)
+        p2, e2 = self._roots._two_product(cn, np.ones_like(cn))
+        return self._roots.quadratic_half_b(bh, cn, (p1 - p2) - (e1 - e2)).T
+
+
 #: The controls of this section, for parametrised tests (with :data:`NEGATIVE_CONTROLS`).
 class PlaneDefaultOnNormal(ReferenceAdapter):
     """Reads a plane given without ``point`` as ``n̂·p = 1`` (POV-Ray's ``plane { n, d }``
@@ -503,7 +520,8 @@ class FlatMissesAlongNormal(ReferenceAdapter):
 
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
                            FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic,
-                           PlaneDefaultOnNormal, FlatMissesAlongNormal)
+                           PlaneDefaultOnNormal, FlatMissesAlongNormal,
+                           MiscompensatedDiscriminant)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
 VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize,)
 

@@ -102,6 +102,17 @@ CASES: tuple[Case, ...] = (
          "Δ = 0 exactly: a double root must not be lost to a strict Δ > 0 test",
          "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
          {"coeffs": [1.0, -2.0, 1.0]}),
+    # near-double roots at |b| ~ 1e-3..1e-2: (b/2)² − c cancels to 1e-13 of (b/2)², so the
+    # discriminant needs its compensation (the error terms of both products); found by
+    # the eighth stop's mutation triage (benchmarks/mutation_sizes.py triage-roots)
+    *(Case(f"quadratic-near-double-{k}", "quadratic",
+           "a near-double root, (b/2)² − c ≈ 1e-13·(b/2)²: an uncompensated or "
+           "wrongly compensated discriminant moves both roots far outside the backward "
+           "bound", "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
+           {"coeffs": coeffs})
+      for k, coeffs in enumerate(([1.0, -0.015145602316630051, 5.734731738337739e-05],
+                                  [1.0, -0.006516643388554482, 1.0616660263397709e-05],
+                                  [1.0, -0.0013806186918244997, 4.7652699305379823e-07]))),
     # --- sphere intersection (intersect) ------------------------------------------------
     Case("sphere-far-small-1e7", "sphere",
          "r = 0.1 seen from 1e7: the naive discriminant b² − c is exactly 0 even in float64",
