@@ -854,6 +854,63 @@ VERDICTS: dict[str, tuple[str, str]] = {
         '(as 1651)'),
 }
 
+
+#: Measured survivors of the whole-set census (``benchmarks/mutation_sizes.py
+#: triage-roots|triage-shadow``, ninth stop): each row a mutant beside the original on
+#: the batteries named in its reason. Only two classes become verdicts, both
+#: ``accuracy`` (an argued equivalent is never measured): changed outputs every judged
+#: one of which the checks' own rule accepts, and certificates that certify fewer
+#: segments with every answer the same. Unchanged outputs (not an argument) and the
+#: rest stay live; docs/function-checks.md §4 lists them with these measurements.
+TRIAGE = ROOT / "docs" / "data" / "mutation-functions-triage.jsonl"
+
+
+def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
+    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key)."""
+    out: dict[str, tuple[str, str]] = {}
+    if not path.is_file():
+        return out
+    for line in path.read_text(encoding="utf-8").splitlines():
+        r = json.loads(line)
+        if "batteries" in r and r["class"] == "accuracy":
+            b = r["batteries"]
+            rows = sum(v.get("rows", 0) for v in b.values())
+            cnt = sum(v.get("count_changed", 0) for v in b.values())
+            judged = sum(v.get("judged", 0) for v in b.values())
+            out[r["key"]] = ("accuracy", (
+                f"measured (mutation_sizes.py triage-roots): {r['changed_rows']:,} of "
+                f"{rows:,} rows of the quartic and quadratic batteries change ({cnt:,} with "
+                f"another real-root count), the largest root change {r['max_rel']:.2g} of "
+                f"the row's largest root; the {judged} largest changes (count changes "
+                "first), judged by roots_quartic_corpus's rule against the mpmath "
+                "clusters, all pass"))
+        elif "segments" in r and r["class"] == "cautious":
+            fewer = r["occludes_less"] + r["clears_less"]
+            out[r["key"]] = ("accuracy", (
+                f"measured (mutation_sizes.py triage-shadow): the certificates certify "
+                f"{fewer:,} fewer of {r['segments']:,} segments (3 scales, a sixth "
+                "unbounded) and none more; every answer of the segment query is the same: "
+                "only more segments reach the roots"))
+        elif "segments" in r and r["class"] == "accuracy":
+            out[r["key"]] = ("accuracy", (
+                f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
+                f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
+                "of a zero-width event of the exact segment (a root at an end, or a "
+                "tangency), inside the band where shadow_segments leaves the answer free"))
+        elif "rays" in r and r["class"] == "accuracy":
+            judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
+                      "against the mpmath crossings, every one within the bound of the "
+                      "exact t" if r["beyond_bound"] else "")
+            out[r["key"]] = ("accuracy", (
+                f"measured (mutation_sizes.py triage-shapes): {r['changed']:,} of "
+                f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
+                f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
+                f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
+    return out
+
+
+VERDICTS.update({k: v for k, v in triage_verdicts().items() if k not in VERDICTS})
+
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
            ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}
 _CMPOPS = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,

@@ -449,12 +449,12 @@ def triage_shadow(ms: list, out=None) -> list[dict]:
             tor = T.Torus(c, [0.3, 0.2, 0.9], s, 0.35 * s)
             with np.errstate(all="ignore"):
                 r = np.sort(tor.roots(a[:, idx], d[:, idx]), axis=0)  # (4, k)
-            t = tm[idx]
-            fin = np.isfinite(r)
-            ends = np.where(fin, np.minimum(np.abs(r), np.abs(r - t)), np.inf).min(0)
-            gaps = np.where(fin[1:] & fin[:-1], np.diff(r, axis=0), np.inf).min(0)
-            # no real root at all: a tangency closer than the roots resolve, or wrong
-            size = np.minimum(ends, gaps) / (1.35 * s)
+                t = tm[idx]
+                fin = np.isfinite(r)
+                ends = np.where(fin, np.minimum(np.abs(r), np.abs(r - t)), np.inf).min(0)
+                gaps = np.where(fin[1:] & fin[:-1], np.diff(r, axis=0), np.inf).min(0)
+                # no real root at all: a tangency closer than the roots resolve, or wrong
+                size = np.minimum(ends, gaps) / (1.35 * s)
             worst = max(worst, float(size.max()))
         cert = {f"{name}_{how}": int(sum(((g & ~b) if how == "more" else (b & ~g)).sum()
                                           for (b, g) in ((x[i], y[i]) for x, y in
@@ -481,25 +481,124 @@ _CENSUS = {"triage-roots": ("roots.py", frozenset(
                 "difference_of_products"))),
            "triage-shadow": ("shapes/torus.py", frozenset(
                ("occludes", "clears", "_pieces_clear", "<module>", "_core_distance",
-                "_axial")))}
+                "_axial"))),
+           "triage-shapes": (None, frozenset(("roots", "_local", "_on_cap", "slab", "_face",
+                                              "_pair_tol")))}
 
 
-def survivors(census: str, file: str) -> list:
+def _shape_battery(rng: np.random.Generator, per: int = 200) -> list:
+    """intersect_random_rays's shapes and ray generator (hits, misses, near-axis and
+    generator-parallel rays) at its three scales, ``per`` times its 12 rays each, plus a
+    half cylinder and a torus: (shape dict, scale, origins (N, 3), directions (N, 3))."""
+    from optics_checks.checks import intersections as I
+
+    out = []
+    for s in I.SCALES:
+        extra = [{"shape": "half_cylinder", "base": [0.0, 0.1 * s, -0.4 * s],
+                  "top": [0.05 * s, 0.0, 0.5 * s], "radius": 0.35 * s,
+                  "flat_normal": [0.0, 0.9, 0.1]},
+                 {"shape": "torus", "center": [0.1 * s, -0.2 * s, 0.05 * s],
+                  "axis": [0.3, 0.2, 0.9], "major_radius": 0.6 * s, "minor_radius": 0.2 * s}]
+        for shape in I._shapes(s) + extra:
+            o, d = zip(*(I._rays(shape, s, rng) for _ in range(per)), strict=True)
+            out.append((shape, s, np.concatenate(o), np.concatenate(d)))
+    return out
+
+
+def triage_shapes(ms: list, out=None) -> list[dict]:
+    """Each shape ``roots``-path mutant beside the original on :func:`_shape_battery`
+    (the nearest t > 0 of every ray): rays whose hit or miss changes, and whose t moves
+    by more than intersect_random_rays's bound ``16u·(t + |o|)·(1 + 1/|cos|)``; up to
+    8 of those judged against the mpmath crossings (``optics_checks.shapes.nearest``)
+    with the same bound. Class: ``unchanged``, ``accuracy`` (every change within the
+    bound of the original, or judged within it of the exact crossing), ``live``."""
+    from optics_checks import shapes as oracles
+    from reference_tracer.shapes import SHAPES
+
+    u = float(np.finfo(np.float64).eps) / 2
+    battery = _shape_battery(np.random.default_rng(17))
+
+    def nearest(cls, shape, o, d):
+        sh = cls.from_params(shape)
+        with np.errstate(all="ignore"):
+            r = sh.roots(o.T, d.T)
+            return np.where(r > 0, r, np.inf).min(0), sh
+
+    res = []
+    for m in ms:
+        mod = _module(m, "reference_tracer.shapes." + Path(m.file).stem,
+                      "reference_tracer.shapes")
+        kind = next(v.kind for v in vars(mod).values()
+                    if isinstance(v, type) and getattr(v, "__module__", "") == mod.__name__
+                    and "fields" in vars(v))
+        row = {"id": m.id, "key": m.key(), "function": m.function, "line": m.line,
+               "change": f"{m.before}->{m.after}", "kind": kind}
+        rays = changed = beyond = judged = bad = 0
+        worst, fails = 0.0, []
+        cls_m = next(v for v in vars(mod).values() if isinstance(v, type)
+                     and getattr(v, "kind", None) == kind and "fields" in vars(v))
+        for shape, s, o, d in battery:
+            if shape["shape"] != kind:
+                continue
+            t0, sh = nearest(SHAPES[kind], shape, o, d)
+            try:
+                t1, _ = nearest(cls_m, shape, o, d)
+            except Exception as e:
+                fails.append(f"raises {type(e).__name__}")
+                break
+            rays += len(t0)
+            hit = np.isfinite(t0)
+            with np.errstate(all="ignore"):
+                nrm = sh.normal((o + np.where(hit, t0, 0.0)[:, None] * d).T).T
+                cos = np.abs(np.sum(nrm * d, axis=1))
+                bound = 16 * u * (np.where(hit, t0, 0.0) + np.linalg.norm(o, axis=1)) * (
+                    1 + 1 / np.maximum(cos, 1e-300))
+                diff = np.where(hit & np.isfinite(t1), np.abs(t1 - t0), 0.0)
+            flip = hit != np.isfinite(t1)
+            ch = (t0 != t1) & ~(np.isnan(t0) & np.isnan(t1))
+            changed += int(ch.sum())
+            rel = np.where(flip, np.inf, diff / bound)
+            worst = max(worst, float(np.nanmax(np.where(flip, 0.0, rel))) if len(rel) else 0.0)
+            far = np.flatnonzero(ch & (rel > 1.0))
+            beyond += far.size
+            for j in far[np.argsort(-np.nan_to_num(rel[far], posinf=1e300))][:max(0, 8 - judged)]:
+                judged += 1
+                t_ex, c_ex = oracles.nearest([shape], o[j], d[j])
+                b = 16 * u * ((t_ex if np.isfinite(t_ex) else 0.0) + float(
+                    np.linalg.norm(o[j]))) * (1 + 1 / max(c_ex, 1e-300))
+                ok = (not np.isfinite(t_ex) and not np.isfinite(t1[j])) or (
+                    np.isfinite(t_ex) and np.isfinite(t1[j]) and abs(t1[j] - t_ex) <= b)
+                if not ok:
+                    bad += 1
+                    if len(fails) < 3:
+                        fails.append(f"scale {s}: o {o[j].tolist()}, d {d[j].tolist()}: "
+                                     f"t {t1[j]!r}, exact {t_ex!r}")
+        row.update({"rays": rays, "changed": changed, "beyond_bound": beyond,
+                    "judged": judged, "fail": bad, "max_over_bound": worst, "fails": fails})
+        row["class"] = ("live" if fails else "accuracy" if changed else "unchanged")
+        res.append(row)
+        print(json.dumps(row), file=out or sys.stdout, flush=True)
+    return res
+
+
+def survivors(census: str, file: str | None) -> list:
     """The live survivors of ``census`` (no verdict in mutation.VERDICTS) in ``file``,
     as today's mutants."""
     by_key = {m.key(): m for m in M.enumerate_mutants()}
     rows = M.load_rows(census)
-    return [by_key[r["key"]] for r in rows if M.survived(r) and r["file"] == file
+    return [by_key[r["key"]] for r in rows if M.survived(r) and file in (None, r["file"])
             and r["key"] not in M.VERDICTS and r["key"] in by_key]
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     kinds = {"roots": roots, "judge": judge, "torus": torus, "vec": vec,
-             "triage-roots": triage_roots, "triage-shadow": triage_shadow}
+             "triage-roots": triage_roots, "triage-shadow": triage_shadow,
+             "triage-shapes": triage_shapes}
     if len(argv) == 2 and argv[0] in _CENSUS and argv[1].endswith(".jsonl"):
         file, functions = _CENSUS[argv[0]]  # every live survivor of a census there
-        kinds[argv[0]]([m for m in survivors(argv[1], file) if m.function in functions])
+        kinds[argv[0]]([m for m in survivors(argv[1], file) if m.function in functions
+                        and (file or m.file.startswith("shapes/"))])
         return 0
     if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
         print("usage: mutation_sizes.py roots|judge|torus|vec|triage-roots|triage-shadow "

@@ -1,0 +1,63 @@
+"""The measured triage of the whole-set census (benchmarks/mutation_sizes.py triage-*): its
+rows are today's mutants, it only ever adds accuracy-only verdicts, and its classifier
+tells a measured accuracy-only change from a live one on real mutants."""
+
+from __future__ import annotations
+
+import io
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation as M  # noqa: E402
+from benchmarks import mutation_sizes as S  # noqa: E402
+
+CENSUS = ROOT / "docs" / "data" / "mutation-functions-census.jsonl"
+
+
+@pytest.fixture(scope="module")
+def by_id():
+    return {m.id: m for m in M.enumerate_mutants()}
+
+
+def test_triage_rows_are_todays_survivors_and_give_only_accuracy_verdicts(by_id):
+    keys = {m.key() for m in by_id.values()}
+    census = {r["key"]: r for r in M.load_rows(str(CENSUS))}
+    rows = [json.loads(x) for x in M.TRIAGE.read_text(encoding="utf-8").splitlines()]
+    assert rows and len({r["key"] for r in rows}) == len(rows)
+    for r in rows:
+        assert r["key"] in keys and by_id[r["id"]].key() == r["key"]
+        assert r["key"] in census  # measured only what the census ran
+    verdicts = M.triage_verdicts()
+    assert verdicts and {v for v, _ in verdicts.values()} == {"accuracy"}
+    # an unchanged output is no argument, a failing judged row no accuracy: neither a verdict
+    for r in rows:
+        if r["class"] in ("unchanged", "live", "certifies-more"):
+            assert r["key"] not in verdicts
+    # a hand-argued verdict is never replaced by a measured one
+    assert all(M.VERDICTS[k] == v for k, v in verdicts.items() if M.VERDICTS[k][0] == "accuracy"
+               and M.VERDICTS[k][1].startswith("measured (mutation_sizes.py triage-"))
+
+
+def test_triage_roots_tells_a_miscompensated_discriminant_from_an_accuracy_change(by_id):
+    # 95: the Dekker product's error term with its sign flipped (live: near-double
+    # quadratics leave the backward bound); 325: np.where arms swapped in the resolvent
+    # root (accuracy-only since the pairing fix)
+    live, acc = S.triage_roots([by_id[95], by_id[325]], out=io.StringIO())
+    assert live["class"] == "live" and live["fails"][0].startswith("quadratic row")
+    assert acc["class"] == "accuracy" and acc["fails"] == [] and 0 < acc["max_rel"] < 1e-3
+
+
+def test_triage_shadow_and_shapes_classify_real_mutants(by_id):
+    rows = S.triage_shadow([by_id[1870], by_id[1634]], out=io.StringIO())
+    # _pieces_clear r/… instead of r·…: segments far from any root declared clear
+    assert rows[0]["class"] == "live" and rows[0]["cleared_more"] > 0
+    assert rows[0]["max_size"] > 1e-3
+    assert rows[1]["class"] == "unchanged"
+    (cone,) = S.triage_shapes([by_id[1037]], out=io.StringIO())
+    assert cone["class"] == "accuracy" and 0 < cone["max_over_bound"] <= 1.0
