@@ -906,9 +906,29 @@ def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
                 f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
                 f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
                 f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
+        elif "points" in r and r["class"] == "accuracy":
+            what = []
+            if r["normal_changed"]:
+                what.append(f"{r['normal_changed']} normals turn, by at most "
+                            f"{r['max_angle']:.2g} rad")
+            if r["refine_changed"]:
+                what.append(f"{r['refine_changed']} refined points move, by at most "
+                            f"{r['max_move']:.2g} of the scale (rounding size)")
+            if r["surface_contains_changed"]:
+                what.append(f"the inside test changes at {r['surface_contains_changed']} "
+                            "hit points (on the surface up to rounding: a tie) and at none "
+                            "of ten times as many points around the shape")
+            if r["bound_changed"]:
+                what.append("the bounding sphere changes and still holds every hit point")
+            out[r["key"]] = ("accuracy", (
+                f"measured (mutation_sizes.py triage-surface) at {r['points']:,} hit points "
+                "of intersect_random_rays's rays (3 scales): " + "; ".join(what)
+                + "; nothing else changes"))
     return out
 
 
+#: The keys of the verdicts written by hand (argued, or measured one by one) above.
+ARGUED = frozenset(VERDICTS)
 VERDICTS.update({k: v for k, v in triage_verdicts().items() if k not in VERDICTS})
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,

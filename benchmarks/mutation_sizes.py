@@ -483,7 +483,10 @@ _CENSUS = {"triage-roots": ("roots.py", frozenset(
                ("occludes", "clears", "_pieces_clear", "<module>", "_core_distance",
                 "_axial"))),
            "triage-shapes": (None, frozenset(("roots", "_local", "_on_cap", "slab", "_face",
-                                              "_pair_tol")))}
+                                              "_pair_tol"))),
+           "triage-surface": (None, frozenset(("normal", "refine", "contains", "supports",
+                                               "bounding_sphere", "__init__", "<module>",
+                                               "_tube")))}
 
 
 def _shape_battery(rng: np.random.Generator, per: int = 200) -> list:
@@ -581,24 +584,124 @@ def triage_shapes(ms: list, out=None) -> list[dict]:
     return res
 
 
+def triage_surface(ms: list, out=None) -> list[dict]:
+    """Each shape mutant of ``normal``, ``refine``, ``contains``, ``bounding_sphere``,
+    ``supports``, ``__init__`` or a module constant beside the original, at the hit points
+    of :func:`_shape_battery`'s rays: the largest angle between the normals, the largest
+    move of a refined point (relative to the scale), the points whose inside test or
+    support flag changes (the hit points, on the surface up to rounding, apart from ten
+    times as many in the cube around the bounding sphere), hit points outside the
+    bounding sphere. Class: ``unchanged``, ``accuracy`` (normals within 1e-13 rad, refined
+    points within 1e-12 of the scale, a bounding sphere that still holds every hit point,
+    inside tests changed only at the hit points, nothing else changed), ``live``."""
+    from reference_tracer.shapes import SHAPES
+
+    battery = _shape_battery(np.random.default_rng(17), per=50)
+    rng = np.random.default_rng(19)
+    res = []
+    for m in ms:
+        mod = _module(m, "reference_tracer.shapes." + Path(m.file).stem,
+                      "reference_tracer.shapes")
+        cls_m = next(v for v in vars(mod).values() if isinstance(v, type)
+                     and getattr(v, "__module__", "") == mod.__name__ and "fields" in vars(v))
+        kind = cls_m.kind
+        row = {"id": m.id, "key": m.key(), "function": m.function, "line": m.line,
+               "change": f"{m.before}->{m.after}", "kind": kind}
+        meas = {"points": 0, "normal_changed": 0, "max_angle": 0.0, "refine_changed": 0,
+                "max_move": 0.0, "contains_changed": 0, "surface_contains_changed": 0,
+                "supports_changed": 0,
+                "outside_bound": 0, "bound_changed": 0, "roots_changed": 0}
+        fails = []
+        for shape, s, o, d in battery:
+            if shape["shape"] != kind:
+                continue
+            sh0 = SHAPES[kind].from_params(shape)
+            try:
+                sh1 = cls_m.from_params(shape)
+            except Exception as e:
+                fails.append(f"raises {type(e).__name__}")
+                break
+            with np.errstate(all="ignore"):
+                r0, r1 = sh0.roots(o.T, d.T), sh1.roots(o.T, d.T)
+                meas["roots_changed"] += int((~((r0 == r1) | (np.isnan(r0) & np.isnan(r1))))
+                                             .any(0).sum())
+                t0 = np.where(r0 > 0, r0, np.inf).min(0)
+                hit = np.isfinite(t0)
+                p = (o[hit] + t0[hit, None] * d[hit]).T
+                meas["points"] += p.shape[1]
+                n0, n1 = sh0.normal(p), sh1.normal(p)
+                ch = (n0 != n1).any(0)
+                meas["normal_changed"] += int(ch.sum())
+                if ch.any():
+                    cos = np.clip(np.sum(n0 * n1, axis=0), -1, 1)
+                    ang = np.where(np.isfinite(cos), np.arccos(cos), np.pi)
+                    meas["max_angle"] = max(meas["max_angle"], float(ang.max()))
+                q0, q1 = sh0.refine(p), sh1.refine(p)
+                ch = (q0 != q1).any(0)
+                meas["refine_changed"] += int(ch.sum())
+                if ch.any():
+                    mv = np.nan_to_num(np.linalg.norm(q1 - q0, axis=0), nan=np.inf) / s
+                    meas["max_move"] = max(meas["max_move"], float(mv.max()))
+                b0, b1 = sh0.bounding_sphere(), sh1.bounding_sphere()  # None: unbounded
+                mid = np.zeros((3, 1)) if b0 is None else np.asarray(b0.centre).reshape(3, 1)
+                half = 3 * s if b0 is None else 1.2 * b0.radius
+                x = np.concatenate([p, mid + half * rng.uniform(-1, 1, (3, 10 * p.shape[1]))], 1)
+                if sh0.closed:  # an open cone or tube has no inside
+                    ch = sh0.contains(x) != sh1.contains(x)
+                    # the hit points lie on the surface up to rounding, where inside or
+                    # outside is a tie; the box's points do not
+                    meas["surface_contains_changed"] += int(ch[:p.shape[1]].sum())
+                    meas["contains_changed"] += int(ch[p.shape[1]:].sum())
+                s0, s1 = sh0.supports(p), sh1.supports(p)
+                if s0 is not None or s1 is not None:
+                    meas["supports_changed"] += int(
+                        (np.asarray(s0 if s0 is not None else False)
+                         != np.asarray(s1 if s1 is not None else False)).sum())
+                if (b0 is None) != (b1 is None):
+                    meas["bound_changed"] += 1
+                    meas["outside_bound"] += p.shape[1] if b1 is not None else 0
+                elif b0 is not None and (np.any(np.asarray(b0.centre) != np.asarray(b1.centre))
+                                         or b0.radius != b1.radius):
+                    meas["bound_changed"] += 1
+                    c1 = np.asarray(b1.centre, dtype=np.float64).reshape(3, 1)
+                    meas["outside_bound"] += int((np.linalg.norm(p - c1, axis=0)
+                                                  > b1.radius * (1 + 1e-12)).sum())
+        row.update(meas)
+        row["fails"] = fails
+        other = (meas["contains_changed"] or meas["supports_changed"] or meas["outside_bound"]
+                 or meas["roots_changed"])
+        changed = (meas["normal_changed"] or meas["refine_changed"] or meas["bound_changed"]
+                   or meas["surface_contains_changed"] or other)
+        row["class"] = ("live" if fails or other or meas["max_angle"] > 1e-13
+                        or meas["max_move"] > 1e-12 else
+                        "accuracy" if changed else "unchanged")
+        res.append(row)
+        print(json.dumps(row), file=out or sys.stdout, flush=True)
+    return res
+
+
 def survivors(census: str, file: str | None) -> list:
-    """The live survivors of ``census`` (no verdict in mutation.VERDICTS) in ``file``,
-    as today's mutants."""
+    """The survivors of ``census`` in ``file`` (every file: None) without a verdict
+    written by hand (mutation.ARGUED; the measured ones are what this re-measures), as
+    today's mutants."""
     by_key = {m.key(): m for m in M.enumerate_mutants()}
     rows = M.load_rows(census)
     return [by_key[r["key"]] for r in rows if M.survived(r) and file in (None, r["file"])
-            and r["key"] not in M.VERDICTS and r["key"] in by_key]
+            and r["key"] not in M.ARGUED and r["key"] in by_key]
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     kinds = {"roots": roots, "judge": judge, "torus": torus, "vec": vec,
              "triage-roots": triage_roots, "triage-shadow": triage_shadow,
-             "triage-shapes": triage_shapes}
+             "triage-shapes": triage_shapes, "triage-surface": triage_surface}
     if len(argv) == 2 and argv[0] in _CENSUS and argv[1].endswith(".jsonl"):
         file, functions = _CENSUS[argv[0]]  # every live survivor of a census there
         kinds[argv[0]]([m for m in survivors(argv[1], file) if m.function in functions
-                        and (file or m.file.startswith("shapes/"))])
+                        and (file or m.file.startswith("shapes/"))
+                        # the torus's module constants are the certificates' (triage-shadow)
+                        and not (file is None and argv[0] == "triage-surface"
+                                 and (m.file, m.function) == ("shapes/torus.py", "<module>"))])
         return 0
     if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
         print("usage: mutation_sizes.py roots|judge|torus|vec|triage-roots|triage-shadow "
