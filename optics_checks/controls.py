@@ -460,6 +460,27 @@ class SignedMaxNormalize(ReferenceAdapter):
         return out
 
 
+class SignedMaxTinyNormalize(ReferenceAdapter):
+    """Rescales a row whose squared length underflows by its largest *signed* component
+    (no rescale where that is not positive): right for every row with a positive
+    component, an all-negative tiny row comes back unnormalised."""
+
+    name = "control: underflowing rows rescaled by the largest signed component"
+    caught_by = frozenset({"stability_vectors"})
+
+    def normalize(self, v):
+        v = np.asarray(v, dtype=np.float64)
+        out = np.asarray(super().normalize(v), dtype=np.float64)
+        with np.errstate(under="ignore"):
+            tiny = np.sum(v * v, axis=1) < np.finfo(np.float64).tiny
+        top = np.max(v, axis=1, keepdims=True)
+        w = v / np.where(top > 0, top, 1.0)
+        with np.errstate(under="ignore", invalid="ignore", divide="ignore"):
+            n = np.sqrt(np.sum(w * w, axis=1, keepdims=True))
+            fixed = np.where(n > 0, w / np.where(n > 0, n, 1.0), w)
+        return np.where(tiny[:, None] & np.any(v != 0, axis=1, keepdims=True), fixed, out)
+
+
 class UnsortedQuadratic(ReferenceAdapter):
     """Right roots, returned descending where the protocol promises ascending."""
 
@@ -523,7 +544,7 @@ RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, Fi
                            PlaneDefaultOnNormal, FlatMissesAlongNormal,
                            MiscompensatedDiscriminant)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
-VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize,)
+VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
 
 
 # Shadow-query controls (``occluded``, the ``shadow_segments`` check): the reference's own

@@ -249,6 +249,12 @@ CASES: tuple[Case, ...] = (
          "docs/verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,
          {"v": {"float64": [-1.7976931348623157e308, -1e308, -1.5e308],
                 "float32": [-3.4028234663852886e38, -2e38, -3e38]}}),
+    Case("normalize-tiny-negative", "vectors",
+         "every component negative and tiny (1e-200; float32: 1e-25): |v|² underflows, "
+         "and a rescale by the largest signed component (negative, so no rescale) leaves "
+         "v itself, 1e-200 long",
+         "docs/verification-methods.md §4 row 8", _NORM, _NORM_BOUND,
+         {"v": {"float64": [-1e-200, -2e-200, -2e-200], "float32": [-1e-25, -2e-25, -2e-25]}}),
     # --- cylinders and cones (intersect) -------------------------------------------------
     Case("cylinder-axis-view", "cylinder_cone",
          "a ray exactly along the axis: A = |d⊥|² = 0, the wall quadratic divides by 0",

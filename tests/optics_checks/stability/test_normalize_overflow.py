@@ -36,3 +36,14 @@ def test_signed_max_control_fails_exactly_its_checks():
         with np.errstate(all="ignore"):
             results = run_checks(control(), groups)
         assert {r.name for r in results if not r.ok} == control.caught_by
+
+
+def test_signed_max_tiny_rescale_fails_exactly_the_tiny_negative_case():
+    # an all-negative row whose squared length underflows: the reference's scaled norm
+    # takes max |v_i|; a signed max (mutant 834 of the whole-set census) leaves v as it is
+    res = {r.name: r for r in run_checks(controls.SignedMaxTinyNormalize(), CHECKS)}
+    assert res["batch_normalize"].status == "passed"
+    vec = res["stability_vectors"]
+    assert vec.status == "failed"
+    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
+        "normalize-tiny-negative"]
