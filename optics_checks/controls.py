@@ -684,6 +684,41 @@ class TorusPiecesHighest(_TorusPiecesControl):
         return (z0 > 0) & (z1 > 0)
 
 
+class TorusPiecesNearEndHeight(ReferenceAdapter):
+    """The reference's torus with one defect in its pieces certificate: a piece's
+    near-end height taken as ``z0 + a/dz`` instead of ``z0 + a·dz`` (the tracer's own
+    ``Torus._pieces_clear``, that one product made a quotient): some long chords that
+    cross the tube come out clear, a light leak."""
+
+    name = "control: torus pieces near-end height z0 + a/dz"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        from reference_tracer.shapes import torus
+
+        right = torus.Torus._pieces_clear
+        torus.Torus._pieces_clear = _near_end_height_pieces()  # the query's tori use it
+        try:
+            return super().occluded(shapes, points, ends, light)
+        finally:
+            torus.Torus._pieces_clear = right
+
+
+def _near_end_height_pieces():
+    """``Torus._pieces_clear`` with ``za = z0 + a * dz`` written ``z0 + a / dz``."""
+    import inspect
+    import textwrap
+
+    from reference_tracer.shapes import torus
+
+    src = textwrap.dedent(inspect.getsource(torus.Torus._pieces_clear))
+    wrong = src.replace("za, zb = z0 + a * dz,", "za, zb = z0 + a / dz,")
+    assert wrong != src, "the pieces certificate changed: update this control"
+    space = dict(vars(torus))
+    exec(compile(wrong, "<TorusPiecesNearEndHeight>", "exec"), space)  # noqa: S102
+    return space["_pieces_clear"]
+
+
 class TorusFrameSignFromY(ReferenceAdapter):
     """A torus whose in-plane frame (Duff et al.'s branchless basis) takes its sign from
     the axis's y instead of its z: right for every axis but where 1 + sign·n_z = 0,
@@ -752,7 +787,7 @@ class RectangleBoundFromOneDiagonal(ReferenceAdapter):
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
                             TorusFrameSignFromY, TorusMidPlaneBlocks,
-                            RectangleBoundFromOneDiagonal)
+                            RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

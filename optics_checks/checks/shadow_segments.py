@@ -179,7 +179,8 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     Twice: about the checked axis, and about −z exactly (a frame built for n_z > 0, or
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
-            _torus_long_chords(s), _torus_tilted_chords(s), _torus_bottom_entries(s)]
+            _torus_long_chords(s), _torus_tilted_chords(s), _torus_bottom_entries(s),
+            _torus_leak_chords(s)]
 
 
 def _torus_long_chords(s: float) -> tuple:
@@ -271,6 +272,26 @@ def _torus_pieces(s: float, axis) -> tuple:
         p.append(mid - half * t)
         q.append(mid + half * t)
     return (shape, np.array(p), np.array(q), c, 4.0 * big)
+
+
+#: Long chords across the checked torus's box (in units of s from its centre) that cross
+#: the tube: their stretch in the slab |z| ≤ r spans several pieces, and a piece's far-end
+#: height computed wrongly (z0 + b/dz for z0 + b·dz) clears them. Found by the ninth
+#: stop's mutation triage (benchmarks/mutation_sizes.py triage-shadow, mutant 1870), as 73
+#: of 40,000 random segments of the box; every one blocked by the exact segment.
+LEAK_CHORDS = (((-2.433456, 2.453132, -0.823594), (0.613307, -2.154461, 2.179846)),
+               ((-2.614421, 1.760623, 1.760242), (0.549901, -0.494079, -1.979908)),
+               ((1.213472, 0.683321, -2.427794), (-0.333231, -0.990422, 1.098866)),
+               ((2.913486, -2.511135, 0.542078), (-1.782083, -0.253316, -0.517731)),
+               ((2.510704, 2.228506, 0.015084), (-0.67552, -1.090269, -1.362328)),
+               ((1.439466, -2.900604, 1.656558), (-0.722682, 0.825475, -2.193141)))
+
+
+def _torus_leak_chords(s: float) -> tuple:
+    shape, c, *_, big, _small = _torus(s)
+    p = np.array([c + s * np.array(a) for a, _ in LEAK_CHORDS])
+    q = np.array([c + s * np.array(b) for _, b in LEAK_CHORDS])
+    return (shape, p, q, c, 4.0 * big)
 
 
 def _bounded_cases(s: float, rng) -> list[tuple]:
