@@ -694,27 +694,25 @@ class TorusPiecesNearEndHeight(ReferenceAdapter):
     caught_by = frozenset({"shadow_segments"})
 
     def occluded(self, shapes, points, ends, light):
-        from reference_tracer.shapes import torus
-
-        right = torus.Torus._pieces_clear
-        torus.Torus._pieces_clear = _near_end_height_pieces()  # the query's tori use it
+        cls = self._shapes.SHAPES["torus"]  # the adapter's tracer torus
+        right = cls._pieces_clear
+        cls._pieces_clear = _near_end_height_pieces(cls)  # the query's tori use it
         try:
             return super().occluded(shapes, points, ends, light)
         finally:
-            torus.Torus._pieces_clear = right
+            cls._pieces_clear = right
 
 
-def _near_end_height_pieces():
-    """``Torus._pieces_clear`` with ``za = z0 + a * dz`` written ``z0 + a / dz``."""
+def _near_end_height_pieces(cls):
+    """``cls._pieces_clear`` with ``za = z0 + a * dz`` written ``z0 + a / dz``."""
     import inspect
+    import sys
     import textwrap
 
-    from reference_tracer.shapes import torus
-
-    src = textwrap.dedent(inspect.getsource(torus.Torus._pieces_clear))
+    src = textwrap.dedent(inspect.getsource(cls._pieces_clear))
     wrong = src.replace("za, zb = z0 + a * dz,", "za, zb = z0 + a / dz,")
     assert wrong != src, "the pieces certificate changed: update this control"
-    space = dict(vars(torus))
+    space = dict(vars(sys.modules[cls.__module__]))
     exec(compile(wrong, "<TorusPiecesNearEndHeight>", "exec"), space)  # noqa: S102
     return space["_pieces_clear"]
 
