@@ -856,12 +856,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
 
 
 #: Measured survivors of the whole-set census (``benchmarks/mutation_sizes.py
-#: triage-roots|triage-shadow``, ninth stop): each row a mutant beside the original on
-#: the batteries named in its reason. Only two classes become verdicts, both
-#: ``accuracy`` (an argued equivalent is never measured): changed outputs every judged
-#: one of which the checks' own rule accepts, and certificates that certify fewer
-#: segments with every answer the same. Unchanged outputs (not an argument) and the
-#: rest stay live; docs/function-checks.md §4 lists them with these measurements.
+#: triage-roots|-shadow|-shapes|-surface``, ninth stop): each row a mutant beside the
+#: original on the batteries named in its reason. Only ``accuracy`` verdicts come from
+#: them (an equivalence is argued, never measured): outputs that change only within what
+#: the checks' own rule or bound accepts (judged against mpmath where it matters), and
+#: certificates that certify fewer segments with every answer the same. Unchanged
+#: outputs (no argument) and the rest stay live; docs/function-checks.md §4 lists them
+#: with these measurements.
 TRIAGE = ROOT / "docs" / "data" / "mutation-functions-triage.jsonl"
 
 
