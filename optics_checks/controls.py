@@ -717,6 +717,32 @@ def _near_end_height_pieces(cls):
     return space["_pieces_clear"]
 
 
+class ConeBoundTooLow(ReferenceAdapter):
+    """A capped cone's bounding sphere centred (h² − r²)/(3h) above the base instead of
+    (h² − r²)/(2h), radius √(c² + r²): it holds the base circle but not the apex, so the
+    shadow query's cull drops segments from points near the tip."""
+
+    name = "control: cone bounding sphere that misses the apex"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        cls = self._shapes.SHAPES["cone"]  # the adapter's tracer cone
+        right = cls.bounding_sphere
+
+        def low(shape):
+            h, r = shape.height, shape.radius
+            c = (h * h - r * r) / (3.0 * h)  # the defect: 3h for 2h
+            sphere = right(shape)
+            return type(sphere)(shape.base + (c / h) * (shape.apex - shape.base),
+                                float(np.hypot(c, r)))
+
+        cls.bounding_sphere = low
+        try:
+            return super().occluded(shapes, points, ends, light)
+        finally:
+            cls.bounding_sphere = right
+
+
 class TorusFrameSignFromY(ReferenceAdapter):
     """A torus whose in-plane frame (Duff et al.'s branchless basis) takes its sign from
     the axis's y instead of its z: right for every axis but where 1 + sign·n_z = 0,
@@ -785,7 +811,8 @@ class RectangleBoundFromOneDiagonal(ReferenceAdapter):
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
                             TorusFrameSignFromY, TorusMidPlaneBlocks,
-                            RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight)
+                            RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight,
+                            ConeBoundTooLow)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

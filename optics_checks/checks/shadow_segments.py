@@ -353,6 +353,20 @@ def _solid_cases(s: float) -> list[tuple]:
     for shape in shapes:
         pts = rng.uniform(-0.6, 0.6, size=(16, 3)) * s
         out.append((shape, pts, _in_ball(rng, 16, centre, radius), centre, radius))
+    # points inside the cone near its apex (82–96 % of the height, within 0.6 of the
+    # radius there): the part of the solid farthest from its bounding sphere's centre, so
+    # a sphere that does not hold the whole cone lets the cull drop their shadow rays
+    cone = shapes[0]
+    base, apex = np.array(cone["base"]), np.array(cone["apex"])
+    axis = apex - base
+    e1 = _unit(np.cross(axis, [0.0, 1.0, 0.0]))
+    e2 = _unit(np.cross(axis, e1))
+    f = rng.uniform(0.82, 0.96, 12)
+    w = 0.6 * cone["radius"] * (1 - f) * np.sqrt(rng.uniform(0, 1, 12))
+    ph = rng.uniform(0, 2 * np.pi, 12)
+    tip = (base + f[:, None] * axis + w[:, None] * (np.cos(ph)[:, None] * e1
+                                                   + np.sin(ph)[:, None] * e2))
+    out.append((cone, tip, _in_ball(rng, 12, centre, radius), centre, radius))
     return out
 
 
