@@ -896,8 +896,9 @@ def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
             out[r["key"]] = ("accuracy", (
                 f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
                 f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
-                "of a zero-width event of the exact segment (a root at an end, or a "
-                "tangency), inside the band where shadow_segments leaves the answer free"))
+                "of a zero-width event of the original's roots (a root at an end, or two "
+                "together: a tangency), inside the band where shadow_segments leaves the "
+                "answer free"))
         elif "rays" in r and r["class"] == "accuracy":
             judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
                       "against the mpmath crossings, every one within the bound of the "
