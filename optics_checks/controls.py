@@ -460,6 +460,27 @@ class SignedMaxNormalize(ReferenceAdapter):
         return out
 
 
+class SignedMaxTinyNormalize(ReferenceAdapter):
+    """Rescales a row whose squared length underflows by its largest *signed* component
+    (no rescale where that is not positive): right for every row with a positive
+    component, an all-negative tiny row comes back unnormalised."""
+
+    name = "control: underflowing rows rescaled by the largest signed component"
+    caught_by = frozenset({"stability_vectors"})
+
+    def normalize(self, v):
+        v = np.asarray(v, dtype=np.float64)
+        out = np.asarray(super().normalize(v), dtype=np.float64)
+        with np.errstate(under="ignore"):
+            tiny = np.sum(v * v, axis=1) < np.finfo(np.float64).tiny
+        top = np.max(v, axis=1, keepdims=True)
+        w = v / np.where(top > 0, top, 1.0)
+        with np.errstate(under="ignore", invalid="ignore", divide="ignore"):
+            n = np.sqrt(np.sum(w * w, axis=1, keepdims=True))
+            fixed = np.where(n > 0, w / np.where(n > 0, n, 1.0), w)
+        return np.where(tiny[:, None] & np.any(v != 0, axis=1, keepdims=True), fixed, out)
+
+
 class UnsortedQuadratic(ReferenceAdapter):
     """Right roots, returned descending where the protocol promises ascending."""
 
@@ -470,11 +491,60 @@ class UnsortedQuadratic(ReferenceAdapter):
         return np.asarray(super().solve_quadratic(coeffs))[:, ::-1]
 
 
+class MiscompensatedDiscriminant(ReferenceAdapter):
+    """Kahan's compensated discriminant ``(b/2)² − c`` with the error terms of the two
+    Dekker products subtracted where they are added, ``(p₁ − p₂) − (e₁ − e₂)``: near a
+    double root the wrong correction moves both roots outside the backward bound (a
+    plain uncompensated ``(b/2)² − c`` stays inside it on these cases)."""
+
+    name = "control: discriminant compensation with the wrong sign"
+    caught_by = frozenset({"stability_quadratic"})
+
+    def solve_quadratic(self, coeffs):
+        c = np.asarray(coeffs, dtype=np.float64)
+        bh, cn = 0.5 * c[:, 1] / c[:, 0], c[:, 2] / c[:, 0]
+        p1, e1 = self._roots._two_product(bh, bh)
+        p2, e2 = self._roots._two_product(cn, np.ones_like(cn))
+        return self._roots.quadratic_half_b(bh, cn, (p1 - p2) - (e1 - e2)).T
+
+
 #: The controls of this section, for parametrised tests (with :data:`NEGATIVE_CONTROLS`).
+class PlaneDefaultOnNormal(ReferenceAdapter):
+    """Reads a plane given without ``point`` as ``n̂·p = 1`` (POV-Ray's ``plane { n, d }``
+    with d taken as 1) instead of through the origin, the format's default."""
+
+    name = "control: an omitted plane point read as offset 1"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        if shape["shape"] == "plane" and "point" not in shape:
+            n = np.asarray(shape["normal"], dtype=np.float64)
+            shape = {**shape, "point": (n / np.linalg.norm(n)).tolist()}
+        return super().intersect(shape, origins, directions)
+
+
+class FlatMissesAlongNormal(ReferenceAdapter):
+    """A flat shape (plane, disc, rectangle) whose parallel-ray guard also drops rays
+    exactly along ±n (``|d·n| != 1`` tested where ``d·n != 0`` is meant)."""
+
+    name = "control: flat shapes miss rays along their normal"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] not in ("plane", "disk", "rectangle"):
+            return t
+        n = self._shape(shape).n.astype(np.float64)[:, 0]
+        along = np.abs(self._in(directions).astype(np.float64) @ n) == 1.0
+        return np.where(along, np.inf, t)
+
+
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
-                           FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic)
+                           FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic,
+                           PlaneDefaultOnNormal, FlatMissesAlongNormal,
+                           MiscompensatedDiscriminant)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
-VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize,)
+VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
 
 
 # Shadow-query controls (``occluded``, the ``shadow_segments`` check): the reference's own
@@ -614,6 +684,65 @@ class TorusPiecesHighest(_TorusPiecesControl):
         return (z0 > 0) & (z1 > 0)
 
 
+class TorusPiecesNearEndHeight(ReferenceAdapter):
+    """The reference's torus with one defect in its pieces certificate: a piece's
+    near-end height taken as ``z0 + a/dz`` instead of ``z0 + a·dz`` (the tracer's own
+    ``Torus._pieces_clear``, that one product made a quotient): some long chords that
+    cross the tube come out clear, a light leak."""
+
+    name = "control: torus pieces near-end height z0 + a/dz"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        cls = self._shapes.SHAPES["torus"]  # the adapter's tracer torus
+        right = cls._pieces_clear
+        cls._pieces_clear = _near_end_height_pieces(cls)  # the query's tori use it
+        try:
+            return super().occluded(shapes, points, ends, light)
+        finally:
+            cls._pieces_clear = right
+
+
+def _near_end_height_pieces(cls):
+    """``cls._pieces_clear`` with ``za = z0 + a * dz`` written ``z0 + a / dz``."""
+    import inspect
+    import sys
+    import textwrap
+
+    src = textwrap.dedent(inspect.getsource(cls._pieces_clear))
+    wrong = src.replace("za, zb = z0 + a * dz,", "za, zb = z0 + a / dz,")
+    assert wrong != src, "the pieces certificate changed: update this control"
+    space = dict(vars(sys.modules[cls.__module__]))
+    exec(compile(wrong, "<TorusPiecesNearEndHeight>", "exec"), space)  # noqa: S102
+    return space["_pieces_clear"]
+
+
+class ConeBoundTooLow(ReferenceAdapter):
+    """A capped cone's bounding sphere centred (h² − r²)/(3h) above the base instead of
+    (h² − r²)/(2h), radius √(c² + r²): it holds the base circle but not the apex, so the
+    shadow query's cull drops segments from points near the tip."""
+
+    name = "control: cone bounding sphere that misses the apex"
+    caught_by = frozenset({"shadow_segments"})
+
+    def occluded(self, shapes, points, ends, light):
+        cls = self._shapes.SHAPES["cone"]  # the adapter's tracer cone
+        right = cls.bounding_sphere
+
+        def low(shape):
+            h, r = shape.height, shape.radius
+            c = (h * h - r * r) / (3.0 * h)  # the defect: 3h for 2h
+            sphere = right(shape)
+            return type(sphere)(shape.base + (c / h) * (shape.apex - shape.base),
+                                float(np.hypot(c, r)))
+
+        cls.bounding_sphere = low
+        try:
+            return super().occluded(shapes, points, ends, light)
+        finally:
+            cls.bounding_sphere = right
+
+
 class TorusFrameSignFromY(ReferenceAdapter):
     """A torus whose in-plane frame (Duff et al.'s branchless basis) takes its sign from
     the axis's y instead of its z: right for every axis but where 1 + sign·n_z = 0,
@@ -682,7 +811,8 @@ class RectangleBoundFromOneDiagonal(ReferenceAdapter):
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
                             TorusFrameSignFromY, TorusMidPlaneBlocks,
-                            RectangleBoundFromOneDiagonal)
+                            RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight,
+                            ConeBoundTooLow)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):
