@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import ast
 import compileall
+import functools
 import os
 import py_compile
 import shutil
 import subprocess
 import sys
+from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 import pytest
@@ -61,8 +64,9 @@ ANNOTATIONS = ("shadows.py:38:22-38:52:binop:BitOr->BitAnd#0",
                "image.py:71:41-71:82:binop:BitOr->BitAnd#0")
 
 
-def _by_key() -> dict[str, mutation.Mutant]:
-    return {m.key(): m for m in mutation_render.enumerate_mutants()}
+@functools.cache  # the tracer's sources do not change in a run: ~0.09 CPU-s a call, ~170 calls
+def _by_key() -> Mapping[str, mutation.Mutant]:
+    return MappingProxyType({m.key(): m for m in mutation_render.enumerate_mutants()})
 
 
 def _scenes() -> dict[str, dict]:

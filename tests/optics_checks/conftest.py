@@ -17,10 +17,15 @@ def verdict_memo():
     """This test process's :class:`~optics_checks.memo.VerdictMemo`: the negative controls of
     the render group pass it, so a check whose whole exchange with a control replays
     bit-identical to one recorded in an earlier run (of the reference or another control)
-    gives that run's outcome without its analysis (tests/optics_checks/test_memo.py)."""
-    from optics_checks.memo import VerdictMemo
+    gives that run's outcome without its analysis (tests/optics_checks/test_memo.py).
 
-    return VerdictMemo()
+    While it runs a check, the implementation's renders also go through this process's
+    :class:`render_shortcut.RenderShortcut`: a control's render of a scene whose recorded
+    reference execution never ran a function the control rebinds is that recording's bits
+    (tests/optics_checks/test_render_shortcut.py)."""
+    from render_shortcut import RenderShortcut, ShortcutMemo
+
+    return ShortcutMemo(RenderShortcut())
 
 
 @pytest.fixture(scope="session")
