@@ -20,7 +20,8 @@ with the code objects that ran (``cProfile``, C-level); it answers a control's r
 that record when the control's originals are disjoint from them. It declines (renders for
 real, records nothing) whenever the argument's premises cannot be checked: the control
 overrides ``wrap``, ``_render`` or ``render``; its perturbation changes anything but
-function-valued names (a constant, a class, an added or removed name, an array's bits); a
+names bound to plain functions (a constant, a class, a generator function, an added or
+removed name, an array's bits); a
 profiler is already active; the render forked (a pooled render's workers are not profiled)
 or started a thread; the render raised.
 
@@ -32,6 +33,7 @@ from __future__ import annotations
 
 import cProfile
 import hashlib
+import inspect
 import os
 import sys
 import threading
@@ -92,12 +94,20 @@ def bindings() -> dict[tuple, Any]:
     return out
 
 
+#: A generator's (or coroutine's) code runs only when it is iterated, not when it is called
+#: (and so is profiled), so a call through a rebound name could leave no trace.
+_LAZY = inspect.CO_GENERATOR | inspect.CO_COROUTINE | inspect.CO_ASYNC_GENERATOR \
+    | inspect.CO_ITERABLE_COROUTINE
+
+
 def _code(v: Any) -> types.CodeType | None:
     """The code a call through this value runs, for plain functions (and static or class
-    methods of one); None for anything else."""
+    methods of one) that are not generators; None for anything else."""
     if isinstance(v, staticmethod | classmethod):
         v = v.__func__
-    return v.__code__ if isinstance(v, types.FunctionType) else None
+    if not isinstance(v, types.FunctionType) or v.__code__.co_flags & _LAZY:
+        return None
+    return v.__code__
 
 
 def site(control: Perturbed) -> tuple[frozenset, frozenset] | None:
@@ -151,6 +161,7 @@ class RenderShortcut:
     #: Render every answered scene for real too, and fail unless the bits are the same.
     verify: bool = False
     verified: int = 0
+    sites: dict = field(default_factory=dict)
 
     #: Nesting depth of :meth:`active` (outside it, an installed render is the plain one).
     depth: int = 0
@@ -178,6 +189,15 @@ class RenderShortcut:
         impl.render = render
         impl._render_shortcut = self
 
+    def _site(self, impl: Perturbed) -> tuple[frozenset, frozenset] | None:
+        """:func:`site`, once per control and set of loaded tracer modules (~15 ms each:
+        a perturbation rebinds the same functions every time it is entered)."""
+        loaded = tuple(sorted(n for n, _ in _tracer_modules()))
+        known = self.sites.get(id(impl))
+        if known is None or known[0] is not impl or known[1] != loaded:
+            known = self.sites[id(impl)] = (impl, loaded, site(impl))
+        return known[2]
+
     def _key(self, impl: Any, scene_path: Any, width: int, height: int) -> tuple | None:
         try:
             data = Path(scene_path).read_bytes()
@@ -187,7 +207,7 @@ class RenderShortcut:
 
     def _control(self, impl: Perturbed, scene_path: Any, width: int, height: int) -> np.ndarray:
         key = self._key(impl, scene_path, width, height)
-        where = site(impl)
+        where = self._site(impl)
         if key is None or where is None or sys.getprofile() is not None:
             self.stats.rendered += 1
             return impl._render(scene_path, width, height)
