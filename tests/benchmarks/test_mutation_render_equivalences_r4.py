@@ -11,9 +11,12 @@ import compileall
 import functools
 import os
 import py_compile
+import select
 import shutil
+import signal
 import subprocess
 import sys
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from types import MappingProxyType
@@ -113,10 +116,67 @@ def with_scenes(written, tmp: Path, more_scenes: dict
     return root, {**paths, **more}, {**digests, **got}
 
 def _digests(root: Path, paths: list[Path]) -> list[str]:
-    env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
-    out = subprocess.run([sys.executable, "-c", _RENDER, *map(str, paths)], env=env,
-                         cwd=root, capture_output=True, text=True, check=True, timeout=600)
-    return out.stdout.split()
+    """The digest of each scene's image, rendered by the tracer copy under ``root``.
+
+    A fork of this process imports the copy afresh (its ``reference_tracer`` modules dropped
+    first): the same as a fresh ``python -c _RENDER`` with ``PYTHONPATH=root``, without the
+    ~0.2 CPU-s of interpreter start and numpy import each test paid for that. The unmutated
+    digests are made the same way."""
+    if not hasattr(os, "fork"):
+        env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
+        out = subprocess.run([sys.executable, "-c", _RENDER, *map(str, paths)], env=env,
+                             cwd=root, capture_output=True, text=True, check=True,
+                             timeout=600)
+        return out.stdout.split()
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: never returns into pytest
+        status = 1
+        try:
+            os.close(r)
+            name = PACKAGE.name
+            for mod in [m for m in sys.modules if m == name or m.startswith(name + ".")]:
+                del sys.modules[mod]
+            sys.path.insert(0, str(root))
+            sys.dont_write_bytecode = True
+            os.chdir(root)
+            # a fresh interpreter's warning filters and numpy error state, not pytest's
+            # (whose filterwarnings = error would turn a mutant's RuntimeWarning into a raise)
+            warnings.resetwarnings()
+            for cat in (ResourceWarning, ImportWarning, PendingDeprecationWarning,
+                        DeprecationWarning):
+                warnings.filterwarnings("ignore", category=cat)
+            warnings.filterwarnings("default", category=DeprecationWarning, module="__main__")
+            np.seterr(divide="warn", over="warn", under="ignore", invalid="warn")
+            import hashlib
+
+            from reference_tracer import load_scene, render
+            assert Path(sys.modules[name].__file__).is_relative_to(root)
+            text = "".join(hashlib.sha256(render(load_scene(str(p)))[0].tobytes()).hexdigest()
+                           + "\n" for p in paths)
+            status = 0
+        except BaseException:  # noqa: BLE001 - reported to the parent as the child's stderr
+            import traceback
+
+            text = "ERROR\n" + traceback.format_exc()
+        try:
+            data = text.encode()
+            while data:
+                data = data[os.write(w, data):]
+        finally:
+            os._exit(status)
+    os.close(w)
+    chunks = []
+    with os.fdopen(r, "rb") as f:
+        ready, _, _ = select.select([f], [], [], 600)
+        if not ready:
+            os.kill(pid, signal.SIGKILL)
+        chunks.append(f.read())
+    _, status = os.waitpid(pid, 0)
+    text = b"".join(chunks).decode()
+    if status != 0:
+        raise RuntimeError(f"the render in a fork ended with status {status}:\n{text}")
+    return text.split()
 
 
 @pytest.fixture(scope="module")
@@ -143,6 +203,26 @@ def test_the_copys_byte_code_is_checked_against_its_source(written):
     pycs = sorted((written[0] / PACKAGE.name).rglob("*.pyc"))
     assert len(pycs) >= len(list((written[0] / PACKAGE.name).rglob("*.py")))
     assert {int.from_bytes(p.read_bytes()[4:8], "little") for p in pycs} == {0b11}
+
+
+@pytest.mark.slow  # the module fixture renders every scene
+def test_a_fork_renders_with_the_copy_as_a_fresh_process_does(written):
+    # the harness itself: a mutant that changes an image changes its digest, and the fork
+    # gives the digests a fresh ``python -c _RENDER`` with ``PYTHONPATH=copy`` gives
+    root, paths, original = written
+    m = _by_key()["camera.py:24:21-24:24:constant:2.0->3.0#0"]  # the field of view
+    target = root / PACKAGE.name / m.file
+    source = target.read_text(encoding="utf-8")
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        forked = _digests(root, [paths["exponents"]])
+        env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
+        fresh = subprocess.run([sys.executable, "-c", _RENDER, str(paths["exponents"])],
+                               env=env, cwd=root, capture_output=True, text=True, check=True,
+                               timeout=600).stdout.split()
+    finally:
+        target.write_text(source, encoding="utf-8")
+    assert forked == fresh != [original["exponents"]]
 
 
 @pytest.mark.slow
