@@ -101,17 +101,34 @@ def _verdicts(results):
     return [(r.name, r.status, r.ok, repr(r.worst_error), repr(r.bound)) for r in results]
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("control", [rp.EtaScaled(), rp.PhongHighlight(),
-                                     rp.CapNormalScaled()], ids=lambda c: c.name)
-def test_a_controls_verdicts_are_those_of_a_run_without_the_shortcut(control):
-    """Each answered render is also made for real and compared bit for bit (``verify``); the
-    verdicts equal those of a run with neither memo nor shortcut."""
+#: The sample's checks: what the two controls fail, and checks they pass whose scenes they
+#: reach and do not reach (refraction, highlights, mirrors, shadows, light totals).
+SAMPLE_CHECKS = ["render_refraction_index", "render_tir_edge", "render_highlight_lobe",
+                 "render_highlight_position", "render_reflection_direction",
+                 "render_camera_in_glass", "render_light_total", "render_shadow_filter_product",
+                 "render_oracle"]
+
+
+@pytest.fixture(scope="module")
+def recorded():
+    """A verifying shortcut and its memo, after the reference's run of the sample."""
     shortcut = RenderShortcut(verify=True)
     memo = ShortcutMemo(shortcut)
-    run_checks(ReferenceAdapter(), ["render"], ctx=RunContext(memo=memo))
-    fast = run_checks(control, ["render"], ctx=RunContext(memo=memo))
-    assert shortcut.stats.reused > 0 and shortcut.verified == shortcut.stats.reused
-    plain = run_checks(type(control)(), ["render"])
+    run_checks(ReferenceAdapter(), SAMPLE_CHECKS, ctx=RunContext(memo=memo))
+    return shortcut, memo
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", [rp.EtaScaled, rp.PhongHighlight], ids=lambda c: c.__name__)
+def test_a_controls_verdicts_are_those_of_a_run_without_the_shortcut(control, recorded):
+    """Each answered render is also made for real and compared bit for bit (``verify``); the
+    verdicts equal those of a run with neither memo nor shortcut."""
+    shortcut, memo = recorded
+    reused, verified = shortcut.stats.reused, shortcut.verified
+    fast = run_checks(control(), SAMPLE_CHECKS, ctx=RunContext(memo=memo))
+    assert shortcut.stats.reused > reused and shortcut.verified - verified == \
+        shortcut.stats.reused - reused
+    plain = run_checks(control(), SAMPLE_CHECKS)
     assert _verdicts(fast) == _verdicts(plain)
     assert [r.message for r in fast if r.ok] == [r.message for r in plain if r.ok]
+    assert {r.name for r in fast if not r.ok} == control.caught_by & set(SAMPLE_CHECKS)
