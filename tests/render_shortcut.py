@@ -21,9 +21,9 @@ that record when the control's originals are disjoint from them. It declines (re
 real, records nothing) whenever the argument's premises cannot be checked: the control
 overrides ``wrap``, ``_render`` or ``render``; its perturbation changes anything but
 names bound to plain functions (a constant, a class, a generator function, an added or
-removed name, an array's bits); a
-profiler is already active; the render forked (a pooled render's workers are not profiled)
-or started a thread; the render raised.
+removed name, an array's bits); a profiler is already active; the tracer's names differ
+from those first seen when a run starts (a test patched the tracer around it); the render
+forked (a pooled render's workers are not profiled) or started a thread; the render raised.
 
 ``tests/optics_checks/test_render_shortcut.py`` runs controls with and without it and
 compares images and verdicts.
@@ -163,25 +163,38 @@ class RenderShortcut:
     verified: int = 0
     sites: dict = field(default_factory=dict)
 
-    #: Nesting depth of :meth:`active` (outside it, an installed render is the plain one).
+    #: Nesting depth of the memo's checks (outside them an installed render is the plain
+    #: one; inside them too while ``pristine`` is False).
     depth: int = 0
+    #: Whether the tracer's names are those first seen (:meth:`check_pristine`).
+    pristine: bool = True
+    baseline: dict = field(default_factory=dict)
+
+    def check_pristine(self) -> None:
+        """Compare the tracer's names with those first seen (a new module's are adopted): a
+        test that patched the tracer around a run must neither record nor be answered."""
+        now = bindings()
+        self.pristine = all(_same(now[k], v) for k, v in self.baseline.items() if k in now)
+        if self.pristine:
+            for k, v in now.items():
+                self.baseline.setdefault(k, v)
 
     def install(self, impl: Any) -> None:
-        """Let ``impl``'s renders go through this shortcut while :meth:`active` (the
-        reference: recorded; an eligible control: recorded or answered); anything else is
-        left alone."""
+        """Let ``impl``'s renders go through this shortcut inside the memo's checks (the
+        reference, with its class's ``render``: recorded; an eligible control: recorded or
+        answered); anything else is left alone."""
         if vars(impl).get("_render_shortcut") is self:
             return
-        if type(impl) is ReferenceAdapter:
+        if type(impl) is ReferenceAdapter and "render" not in vars(impl):
             inner = impl.render
 
             def render(p: Any, w: int, h: int) -> np.ndarray:
-                if not self.depth:
+                if not (self.depth and self.pristine):
                     return inner(p, w, h)
                 return self._recorded(impl, inner, frozenset(), p, w, h)
         elif eligible(impl):
             def render(p: Any, w: int, h: int) -> np.ndarray:
-                if not self.depth:
+                if not (self.depth and self.pristine):
                     return impl._render(p, w, h)
                 return self._control(impl, p, w, h)
         else:
@@ -255,11 +268,15 @@ class ShortcutMemo(VerdictMemo):
     def __init__(self, shortcut: RenderShortcut, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.shortcut = shortcut
+        self._ctx: Any = None
 
     def run(self, name: str, subject: Any, ctx: Any, timeout: Any, func: Any) -> Any:
         impl = getattr(subject, "impl", None)
         if impl is not None:
             self.shortcut.install(impl)
+        if ctx is not self._ctx:  # a new run: the tracer as first seen?
+            self._ctx = ctx
+            self.shortcut.check_pristine()
         self.shortcut.depth += 1
         try:
             return super().run(name, subject, ctx, timeout, func)

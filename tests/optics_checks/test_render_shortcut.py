@@ -97,6 +97,23 @@ def test_outside_a_check_and_under_a_profiler_it_renders_for_real(tmp_path):
     assert dataclasses.astuple(shortcut.stats) == (0, 0, 1)
 
 
+def test_a_tracer_patched_around_a_run_is_neither_recorded_nor_answered(tmp_path, monkeypatch):
+    from reference_tracer import optics
+
+    plain = _scene(tmp_path, "plain", False)
+    shortcut, ref = RenderShortcut(), ReferenceAdapter()
+    shortcut.install(ref)
+    shortcut.check_pristine()  # the names first seen
+    monkeypatch.setattr(optics, "reflect", lambda d, n: d)
+    shortcut.check_pristine()
+    assert not shortcut.pristine
+    _active(shortcut, ref.render, str(plain), 10, 8)
+    assert dataclasses.astuple(shortcut.stats) == (0, 0, 0)
+    monkeypatch.undo()
+    shortcut.check_pristine()
+    assert shortcut.pristine
+
+
 def _verdicts(results):
     return [(r.name, r.status, r.ok, repr(r.worst_error), repr(r.bound)) for r in results]
 
