@@ -226,7 +226,10 @@ class RenderShortcut:
             return impl._render(scene_path, width, height)
         originals, replacements = where
         record = self.table.get(key)
-        if record is not None and not originals & record[1]:
+        if record is not None and originals & record[1]:  # reached: the control's own render
+            self.stats.rendered += 1
+            return impl._render(scene_path, width, height)
+        if record is not None:
             self.stats.reused += 1
             if self.verify:
                 real = impl._render(scene_path, width, height)
@@ -240,8 +243,8 @@ class RenderShortcut:
                   width: int, height: int) -> np.ndarray:
         """``render``'s image; recorded when the render ran none of ``replacements``."""
         key = self._key(impl, scene_path, width, height)
-        if key is None or sys.getprofile() is not None:
-            self.stats.rendered += 1
+        if key is None or key in self.table or sys.getprofile() is not None:
+            self.stats.rendered += 1  # nothing to record (or no way to)
             return render(scene_path, width, height)
         forks, threads = _FORKS[0], threading.active_count()
         prof = cProfile.Profile()
