@@ -646,6 +646,56 @@ VERDICTS: dict[str, tuple[str, str]] = {
 }
 
 
+#: ``ray_cap`` and ``split`` readings once argued equivalent ("batch sizes only"): they change
+#: the ray cap, or where a generation is split, and nothing else. A split by pixel ranges
+#: keeps every pixel's sums, but a generation of one pixel's rays over the cap is split by
+#: halves, which regroups its sums. So images depend on the cap by roundings: the lead's
+#: cap sweep over the render group's 144 images (eighth stop, docs/render-checks.md,
+#: "twelfth round") changes a 1×1, depth-15 glass scene by 5.1e-15 with the cap doubled or
+#: unbounded and 2.2e-15 halved, and a 4×4 one too at a cap of 1024 (7.5e-15). Each of these
+#: mutants renders the 144 images bit for bit, but that is not an argument: accuracy-only.
+CAP_READINGS = (
+    "integrator.py:108:27-108:28:constant:1->2#0",
+    "integrator.py:113:44-113:47:constant:120->121#0",
+    "integrator.py:115:15-115:19:constant:1024->1025#0",
+    "integrator.py:107:31-107:32:constant:0->1#0",
+    "integrator.py:113:25-113:32:binop:Mult->Div#0",
+    "integrator.py:114:14-114:15:constant:8->9#0",
+    "integrator.py:114:34-114:35:constant:8->9#0",
+    "integrator.py:113:29-113:32:constant:240->241#0",
+    "integrator.py:107:15-107:51:boolop:And->Or#0",
+    "integrator.py:108:17-108:24:binop:Mult->Div#0",
+    "integrator.py:113:35-113:56:binop:Mult->Div#0",
+    "integrator.py:108:17-108:18:constant:1->2#0",
+    "integrator.py:112:12-112:13:constant:1->2#0",
+    "integrator.py:111:33-111:69:unary:Not->drop#0",
+    "integrator.py:86:15-86:46:compare:Lt->LtE#0",
+    "integrator.py:88:15-88:40:compare:LtE->Lt#0",
+    "integrator.py:88:39-88:40:constant:2->3#0",
+    "integrator.py:108:17-108:44:binop:Add->Sub#0",
+    "integrator.py:114:19-114:36:binop:Add->Sub#0",
+    "integrator.py:115:32-115:33:constant:4->5#0",
+    "integrator.py:106:16-106:17:constant:0->1#0",
+    "integrator.py:110:66-110:67:constant:1->2#0",
+    "integrator.py:113:44-113:55:binop:Add->Sub#0",
+    "integrator.py:107:15-107:32:compare:Gt->GtE#0",
+    "integrator.py:108:27-108:44:binop:Mult->Div#0",
+    "integrator.py:111:75-111:76:constant:1->2#0",
+    "integrator.py:113:25-113:56:binop:Add->Sub#0",
+    "integrator.py:114:14-114:37:binop:Mult->Div#0",
+    "integrator.py:108:21-108:24:constant:240->241#0",
+    "integrator.py:108:32-108:43:binop:Add->Sub#0",
+    "integrator.py:108:32-108:35:constant:120->121#0",
+    "integrator.py:113:35-113:40:binop:Mult->Div#0",
+    "integrator.py:114:19-114:21:constant:30->31#0",
+    "integrator.py:169:15-169:37:compare:Gt->GtE#0",
+)
+for _key in CAP_READINGS:
+    VERDICTS[_key] = ("accuracy", "the ray cap or split point only: roundings where one "
+                      "pixel's rays exceed the cap (cap sweep: ≤ 8.1e-15 on 2 of 144 "
+                      "images); this mutant's 144 images bit for bit")
+
+
 def enumerate_mutants() -> list[Mutant]:
     """Every distinct mutation point of :data:`PROFILE`, stable order, numbered."""
     return mutation.enumerate_mutants(PROFILE)

@@ -39,4 +39,5 @@ def test_the_160_file_holds_the_160_with_a_verdict_for_every_survivor():
     # the 160 ran with the whole killer, before the score counted "not covered" survivors
     # (benchmarks/mutation_coverage.py): none of its rows can be one
     assert recomputed.pop("not_covered") == 0
+    assert data["summary"].pop("not_covered", 0) == 0
     assert data["summary"] == recomputed
