@@ -116,18 +116,30 @@ def with_scenes(written, tmp: Path, more_scenes: dict
     return root, {**paths, **more}, {**digests, **got}
 
 def _digests(root: Path, paths: list[Path]) -> list[str]:
-    """The digest of each scene's image, rendered by the tracer copy under ``root``.
+    """The digest of each scene's image, rendered by the tracer copy under ``root``."""
+    return _fresh(root, _RENDER, [str(p) for p in paths]).split()
 
-    A fork of this process imports the copy afresh (its ``reference_tracer`` modules dropped
-    first): the same as a fresh ``python -c _RENDER`` with ``PYTHONPATH=root``, without the
-    ~0.2 CPU-s of interpreter start and numpy import each test paid for that. The unmutated
-    digests are made the same way."""
+
+def _interpreter(root: Path | None, script: str, args: list[str], timeout: float = 600) -> str:
+    """The standard output of a fresh ``python -c script *args`` in ``root`` with
+    ``PYTHONPATH=root`` (``root`` None: the working directory and the project's tracer)."""
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    if root is not None:
+        env["PYTHONPATH"] = str(root)
+    return subprocess.run([sys.executable, "-c", script, *args], env=env,
+                          cwd=root or Path.cwd(), capture_output=True, text=True, check=True,
+                          timeout=timeout).stdout
+
+
+def _fresh(root: Path | None, script: str, args: list[str], timeout: float = 600) -> str:
+    """What :func:`_interpreter` prints, run in a fork of this process instead.
+
+    The child drops this process's ``reference_tracer`` modules, puts ``root`` first on the
+    path and runs ``script`` as ``__main__`` with ``sys.argv`` set, with a fresh
+    interpreter's warning filters and numpy error state: the same as a fresh interpreter,
+    without the ~0.2 CPU-s of interpreter start and numpy import each test paid for that."""
     if not hasattr(os, "fork"):
-        env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
-        out = subprocess.run([sys.executable, "-c", _RENDER, *map(str, paths)], env=env,
-                             cwd=root, capture_output=True, text=True, check=True,
-                             timeout=600)
-        return out.stdout.split()
+        return _interpreter(root, script, args, timeout)
     r, w = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child: never returns into pytest
@@ -137,9 +149,10 @@ def _digests(root: Path, paths: list[Path]) -> list[str]:
             name = PACKAGE.name
             for mod in [m for m in sys.modules if m == name or m.startswith(name + ".")]:
                 del sys.modules[mod]
-            sys.path.insert(0, str(root))
+            if root is not None:
+                sys.path.insert(0, str(root))
             sys.dont_write_bytecode = True
-            os.chdir(root)
+            os.chdir(root or Path.cwd())
             # a fresh interpreter's warning filters and numpy error state, not pytest's
             # (whose filterwarnings = error would turn a mutant's RuntimeWarning into a raise)
             warnings.resetwarnings()
@@ -148,12 +161,16 @@ def _digests(root: Path, paths: list[Path]) -> list[str]:
                 warnings.filterwarnings("ignore", category=cat)
             warnings.filterwarnings("default", category=DeprecationWarning, module="__main__")
             np.seterr(divide="warn", over="warn", under="ignore", invalid="warn")
-            import hashlib
+            import contextlib
+            import io
 
-            from reference_tracer import load_scene, render
-            assert Path(sys.modules[name].__file__).is_relative_to(root)
-            text = "".join(hashlib.sha256(render(load_scene(str(p)))[0].tobytes()).hexdigest()
-                           + "\n" for p in paths)
+            sys.argv = ["-c", *args]
+            out = io.StringIO()
+            with contextlib.redirect_stdout(out):
+                exec(compile(script, "<string>", "exec"), {"__name__": "__main__"})
+            where = Path(sys.modules[name].__file__)
+            assert where.is_relative_to(root or PACKAGE.parent), where
+            text = out.getvalue()
             status = 0
         except BaseException:  # noqa: BLE001 - reported to the parent as the child's stderr
             import traceback
@@ -166,17 +183,16 @@ def _digests(root: Path, paths: list[Path]) -> list[str]:
         finally:
             os._exit(status)
     os.close(w)
-    chunks = []
     with os.fdopen(r, "rb") as f:
-        ready, _, _ = select.select([f], [], [], 600)
+        ready, _, _ = select.select([f], [], [], timeout)
         if not ready:
             os.kill(pid, signal.SIGKILL)
-        chunks.append(f.read())
+        data = f.read()
     _, status = os.waitpid(pid, 0)
-    text = b"".join(chunks).decode()
+    text = data.decode()
     if status != 0:
-        raise RuntimeError(f"the render in a fork ended with status {status}:\n{text}")
-    return text.split()
+        raise RuntimeError(f"the script in a fork ended with status {status}:\n{text}")
+    return text
 
 
 @pytest.fixture(scope="module")
@@ -216,10 +232,7 @@ def test_a_fork_renders_with_the_copy_as_a_fresh_process_does(written):
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
         forked = _digests(root, [paths["exponents"]])
-        env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
-        fresh = subprocess.run([sys.executable, "-c", _RENDER, str(paths["exponents"])],
-                               env=env, cwd=root, capture_output=True, text=True, check=True,
-                               timeout=600).stdout.split()
+        fresh = _interpreter(root, _RENDER, [str(paths["exponents"])]).split()
     finally:
         target.write_text(source, encoding="utf-8")
     assert forked == fresh != [original["exponents"]]

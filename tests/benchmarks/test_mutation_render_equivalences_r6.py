@@ -11,10 +11,7 @@ from __future__ import annotations
 
 import copy
 import importlib.util
-import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -189,10 +186,9 @@ for i, p in enumerate(sys.argv[2:]):
 
 
 def _images(root: Path, paths: list[Path], out: Path) -> list[np.ndarray]:
+    """Each scene's image, rendered by the tracer copy under ``root`` (r4's fork)."""
     out.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
-    subprocess.run([sys.executable, "-c", _RENDER_NPY, str(out), *map(str, paths)], env=env,
-                   cwd=root, capture_output=True, text=True, check=True, timeout=600)
+    r4._fresh(root, _RENDER_NPY, [str(out), *map(str, paths)])
     return [np.load(out / f"{i}.npy") for i in range(len(paths))]
 
 
@@ -227,6 +223,43 @@ def assert_bit_identical(fixture, key: str, names) -> None:
 
 
 @pytest.mark.slow
+def test_a_fork_renders_and_loads_as_a_fresh_process_does(scenes_r6, tmp_path):
+    # the harness of _images and _load: with a field-of-view mutant in the copy, the fork's
+    # arrays are a fresh ``python -c _RENDER_NPY``'s bit for bit (and differ from the
+    # unmutated copy's); with a validation mutant, both answer as a fresh process does
+    import reference_tracer.integrator  # noqa: F401 - the fork must drop this process's copy
+
+    root, paths, _ = scenes_r6
+    names = [str(paths[n]) for n in ("exponents", "oracle_1")]
+    before = _images(root, names, tmp_path / "before")
+    m, target, source = _mutated(root, "camera.py:24:21-24:24:constant:2.0->3.0#0")
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        forked = _images(root, names, tmp_path / "forked")
+        (tmp_path / "fresh").mkdir()
+        r4._interpreter(root, _RENDER_NPY, [str(tmp_path / "fresh"), *names])
+    finally:
+        target.write_text(source, encoding="utf-8")
+    fresh = [np.load(tmp_path / "fresh" / f"{i}.npy") for i in range(len(names))]
+    for a, b, c in zip(forked, fresh, before, strict=True):
+        assert (a.dtype, a.shape, a.tobytes()) == (b.dtype, b.shape, b.tobytes())
+        assert a.shape == c.shape and not np.array_equal(a, c)
+    key = "lights/spot.py:79:58-79:61:constant:0.0->1.0#0"  # 746: falloff 0.8 rejected
+    sc = copy.deepcopy(ro.scenes_for()["oracle_1"])
+    sc["lights"] = [VALIDATION[key][0]]
+    path = scenes.write_scene(tmp_path / "v.toml", sc)
+    m, target, source = _mutated(root, key)
+    answers = [(_load(root, path), r4._interpreter(root, _LOAD, [str(path)]).strip())]
+    target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
+    try:
+        answers.append((_load(root, path), r4._interpreter(root, _LOAD, [str(path)]).strip()))
+    finally:
+        target.write_text(source, encoding="utf-8")
+    assert answers == [("loaded", "loaded"),
+                       ("rejected lights[0].falloff",) * 2], answers
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(ROUNDED))
 def test_mutant_changes_its_scenes_by_roundings_only(key, scenes_r6, tmp_path):
     root, paths, _ = scenes_r6
@@ -256,13 +289,8 @@ except SceneError as e:
 
 
 def _load(root: Path | None, path: Path) -> str:
-    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-    if root is not None:
-        env["PYTHONPATH"] = str(root)
-    r = subprocess.run([sys.executable, "-c", _LOAD, str(path)], env=env,
-                       cwd=root or Path.cwd(), capture_output=True, text=True, check=True,
-                       timeout=120)
-    return r.stdout.strip()
+    """Whether the tracer copy under ``root`` (None: the project's) loads ``path`` (r4's fork)."""
+    return r4._fresh(root, _LOAD, [str(path)], timeout=120).strip()
 
 
 #: Validation mutants: key -> (a light table edit, original's answer, mutant's answer).
