@@ -7,9 +7,6 @@ the sources with annotations stripped are equal."""
 from __future__ import annotations
 
 import importlib.util
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -114,17 +111,13 @@ def test_grid_at_the_point_limit_is_only_a_validation_change(tmp_path):
     shutil.copytree(PACKAGE, root / PACKAGE.name, ignore=shutil.ignore_patterns("__pycache__"))
     (root / PACKAGE.name / m.file).write_text(mutation.mutated_source(m, PACKAGE),
                                               encoding="utf-8")
-    env = dict(os.environ, PYTHONPATH=str(root), PYTHONDONTWRITEBYTECODE="1")
     out = {}
     for n2 in (MAX_LIGHT_POINTS // 256, MAX_LIGHT_POINTS // 256 - 1):
         sc = r4._scenes()["grid"]
         sc["lights"][0]["grid"] = [256, n2]
         path = scenes.write_scene(tmp_path / f"g{n2}.toml", sc)
-        for name, where in (("mutant", root), ("original", Path.cwd())):
-            e = env if name == "mutant" else dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-            r = subprocess.run([sys.executable, "-c", _LOAD, str(path)], env=e, cwd=where,
-                               capture_output=True, text=True, check=True, timeout=120)
-            out[name, n2] = r.stdout.split()[0]
+        for name, where in (("mutant", root), ("original", None)):  # r4's fork
+            out[name, n2] = r4._fresh(where, _LOAD, [str(path)], timeout=120).split()[0]
     full, less = MAX_LIGHT_POINTS // 256, MAX_LIGHT_POINTS // 256 - 1
     assert out["original", full] == "loaded" and out["mutant", full] == "rejected"
     assert out["original", less] == out["mutant", less] == "loaded"
