@@ -743,6 +743,32 @@ class ConeBoundTooLow(ReferenceAdapter):
             cls.bounding_sphere = right
 
 
+class HalfCylinderCapsBeyond(ReferenceAdapter):
+    """A half-cylinder whose inside test takes the half-height as ``(1 + stretch)·H/2``
+    (1 % too long by default): points just beyond a cap count as inside, so the shadow
+    query marks their segments as crossing the solid once (blocked) without the roots.
+    Aimed at the ninth stop's live ``contains`` mutants (docs/function-checks.md §4)."""
+
+    name = "control: half-cylinder inside test past its caps"
+    caught_by = frozenset({"shadow_segments"})
+    stretch = 1e-2
+
+    def occluded(self, shapes, points, ends, light):
+        cls = self._shapes.SHAPES["half_cylinder"]  # the adapter's tracer half-cylinder
+        right, k = cls.contains, 1.0 + self.stretch
+
+        def long(shape, p):
+            z, x, y = shape._coords(p)
+            return ((np.hypot(x, y) < shape.radius) & (np.abs(z) < 0.5 * k * shape.height)
+                    & (y < 0.0))
+
+        cls.contains = long
+        try:
+            return super().occluded(shapes, points, ends, light)
+        finally:
+            cls.contains = right
+
+
 class TorusFrameSignFromY(ReferenceAdapter):
     """A torus whose in-plane frame (Duff et al.'s branchless basis) takes its sign from
     the axis's y instead of its z: right for every axis but where 1 + sign·n_z = 0,
@@ -812,7 +838,7 @@ class RectangleBoundFromOneDiagonal(ReferenceAdapter):
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
                             TorusFrameSignFromY, TorusMidPlaneBlocks,
                             RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight,
-                            ConeBoundTooLow)
+                            ConeBoundTooLow, HalfCylinderCapsBeyond)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

@@ -22,7 +22,9 @@ the protocol's ``occluded`` directly and judges every answer against the exact s
   far corners of the long diagonal, past a bound built from the short one;
 * capped cone, capped cylinder, half-cylinder: points inside and around them toward a
   light beyond their bounds (a ray leaving a convex solid crosses it once: decided by
-  ``contains`` in the reference);
+  ``contains`` in the reference); and points just outside each face of the
+  half-cylinder, inside its bounding sphere, toward a ball on that face's side (clear:
+  an inside test reaching past a face blocks them);
 * a disk and a plane with normal +z, segments exactly along ±z (``d·n = ±1`` exactly);
   planes 3 units from the origin with the light between origin and plane (the
   half-space test's offset sign);
@@ -370,6 +372,39 @@ def _solid_cases(s: float) -> list[tuple]:
     return out
 
 
+def _half_cylinder_face_cases(s: float) -> list[tuple]:
+    """Points just outside each face of a half-cylinder (gaps 1e-4..5e-2 of the scale,
+    geometric) and inside its bounding sphere, each face toward a ball on its own side:
+    the segments leave the convex solid's neighbourhood and cross nothing. An inside
+    test that reaches past a face marks them crossed (blocked). Written after the ninth
+    stop's triage (docs/function-checks.md §4). Its own seeded draws."""
+    rng = np.random.default_rng(int(20261226 + 1000 * np.log10(s)))
+    shape = {"shape": "half_cylinder", "base": [0.0, 0.0, -0.4 * s], "top": [0.0, 0.0, 0.5 * s],
+             "radius": 0.4 * s, "flat_normal": [0.0, 1.0, 0.0]}
+    mid, half, r, n = 0.05 * s, 0.45 * s, 0.4 * s, 12
+    gap = s * 10.0 ** rng.uniform(-4.0, np.log10(5e-2), size=(4, n))
+    out = []
+    for side in (1.0, -1.0):  # beyond the top cap, beyond the base cap
+        rho = 0.3 * s * np.sqrt(rng.uniform(0, 1, n))
+        ph = rng.uniform(-np.pi, 0.0, n)  # the solid's side of the cut (y < 0)
+        z = mid + side * (half + gap[int(side < 0)])
+        pts = np.stack((rho * np.cos(ph), rho * np.sin(ph), z), axis=1)
+        centre = np.array([0.0, -0.1 * s, mid + side * 3.0 * s])
+        out.append((shape, pts, _in_ball(rng, n, centre, 0.3 * s), centre, 0.3 * s))
+    # beyond the flat face (y > 0), toward +y
+    pts = np.stack((rng.uniform(-0.35, 0.35, n) * s, gap[2],
+                    mid + rng.uniform(-0.4, 0.4, n) * s), axis=1)
+    centre = np.array([0.0, 3.0 * s, mid])
+    out.append((shape, pts, _in_ball(rng, n, centre, 0.3 * s), centre, 0.3 * s))
+    # beyond the curved face, toward −y
+    ph = rng.uniform(-np.pi + 0.5, -0.5, n)
+    pts = np.stack(((r + gap[3]) * np.cos(ph), (r + gap[3]) * np.sin(ph),
+                    mid + rng.uniform(-0.3, 0.3, n) * s), axis=1)
+    centre = np.array([0.0, -3.0 * s, mid])
+    out.append((shape, pts, _in_ball(rng, n, centre, 0.3 * s), centre, 0.3 * s))
+    return out
+
+
 def _along_normal_cases(s: float) -> list[tuple]:
     """A disk and a plane with normal +z, segments exactly along ±z through them (the
     direction's cosine with the normal is exactly ±1, the ``d·n == 1`` row a guard
@@ -455,6 +490,7 @@ def _table(dtype_name: str) -> list[dict]:
                                             + _parallelogram_cases(s)
                                             + _parallelogram_cases(s, acute=True)
                                             + _solid_cases(s)
+                                            + _half_cylinder_face_cases(s)
                                             + _along_normal_cases(s)
                                             + _offset_plane_cases(s)):
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else
