@@ -84,3 +84,36 @@ def test_torus_fast_oracle_agrees_with_the_polyroots_crossings():
             slow = sorted(float(t) for t, _ in crossings(shape, o, d))
             assert not tangent
             assert np.allclose(sorted(float(t) for t in fast), slow, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("stretch", [3e-4, 1e-2, 2.0])
+def test_half_cylinder_inside_test_past_a_cap_is_caught(stretch):
+    # the smallest detected stretch of the half-height is 3e-4 (2e-4 passes: the
+    # nearest points lie 1e-4·s and more beyond a cap, 0.45·s from the midpoint);
+    # 2.0 is the size of the triage's live mutant 1510 (0.5 → 1.5)
+    impl = type("Long", (controls.HalfCylinderCapsBeyond,), {"stretch": stretch})()
+    (res,) = run_checks(impl, ["shadow_segments"])
+    assert res.status == "failed"
+    assert res.counterexample["shape"]["shape"] == "half_cylinder"
+    assert res.counterexample["occluded"] and not res.counterexample["exact"]
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_half_cylinder_face_verdicts_follow_the_half_space_rule(dtype):
+    # an independent closed form: both ends strictly beyond a cap's plane or the flat
+    # face's plane put the open segment in a half-space the solid does not reach (clear)
+    judged = 0
+    for b in S._table(dtype):
+        shp = b["shape"]
+        if shp["shape"] != "half_cylinder":
+            continue
+        base, top, f = (np.asarray(shp[k]) for k in ("base", "top", "flat_normal"))
+        h = np.linalg.norm(top - base)
+        z = [(e - base) @ ((top - base) / h) for e in (b["p"], b["q"])]
+        y = [(e - base) @ f for e in (b["p"], b["q"])]
+        beyond = ((z[0] > h) & (z[1] > h)) | ((z[0] < 0) & (z[1] < 0)) | ((y[0] > 0) & (y[1] > 0))
+        for v, out in zip(b["verdict"], beyond, strict=True):
+            if out and v is not None:
+                assert v is False
+                judged += 1
+    assert judged >= (100 if dtype == "float64" else 40)
