@@ -49,7 +49,7 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
          "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far",
-         "far-split", "double-close-far")
+         "far-split", "double-close-far", "pair-between")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
@@ -72,6 +72,12 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: 10^±0.15, one of the other sign 10⁶..10⁹ times larger): a factorisation that converges
 #: only with the Newton refinement's help (a wrong Newton update fails ~0.5 % of such
 #: rows), hence four times the rows.
+#: ``pair-between`` (a tiny near-double root, magnitude 10⁻⁴..10⁻², relative gap
+#: 10⁻⁷..10⁻⁵, between two simple roots of opposite signs 10⁰..10⁴ and 10⁻¹..10⁴): the
+#: two candidate factorisations then differ in the sign of a β, so a backward error
+#: that lets a signed β into its scale goes negative and picks the wrong one (8 % of
+#: such rows change their real-root count under ``_factor_error`` without an ``abs``).
+#: Added at the tenth stop, aimed at that triage class (docs/function-checks.md §4).
 WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4}
 PER_KIND = 48
 SEED = 20261215
@@ -132,6 +138,12 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
         simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
         big = abs(c) * 10.0 ** rng.uniform(4, 6) * rng.choice([-1.0, 1.0])
         return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    if kind == "pair-between":
+        eps = 10.0 ** rng.uniform(-4, -2) * rng.choice([-1.0, 1.0])
+        sign = rng.choice([-1.0, 1.0])
+        return np.array([-sign * 10.0 ** rng.uniform(0, 4), eps,
+                         eps * (1 + 10.0 ** rng.uniform(-7, -5)),
+                         sign * 10.0 ** rng.uniform(-1, 4)], dtype=complex)
     # cluster+large: a small (near-)double root beside two roots 1e3..1e5 times larger
     c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
     gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
