@@ -156,6 +156,40 @@ class QuarticDropsMultipleRoot(ReferenceAdapter):
         return r
 
 
+class FactorErrorSignedScale(ReferenceAdapter):
+    """A quartic solver whose factorisation backward error scales the ``β`` residual by
+    ``(1 − weight)(|β1| + |β2|) + weight·(β1 + β2)`` (signed β for weight 1, the
+    default): where a β is negative the error shrinks or goes negative, and the wrong one
+    of the two candidate factorisations is kept. The tracer's own solver with only that
+    measure replaced (its module global, restored after the call). Aimed at the ninth
+    stop's live ``_factor_error`` mutants (docs/function-checks.md §4)."""
+
+    name = "control: factorisation error with signed β in its scale"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    weight = 1.0
+
+    def solve_quartic(self, coeffs):
+        roots, w = self._roots, self.weight
+        right = roots._factor_error
+
+        def signed(a, b, c, d, al1, be1, al2, be2):
+            tiny = np.finfo(np.asarray(a).dtype).tiny
+            e = np.abs(al1 + al2 - a) / (np.abs(al1) + np.abs(al2) + np.abs(a) + tiny)
+            t = al1 * al2
+            scale = (1.0 - w) * (np.abs(be1) + np.abs(be2)) + w * (be1 + be2)
+            e += np.abs(be1 + be2 + t - b) / (scale + np.abs(t) + np.abs(b) + tiny)
+            u, v = al1 * be2, al2 * be1
+            e += np.abs(u + v - c) / (np.abs(u) + np.abs(v) + np.abs(c) + tiny)
+            q = be1 * be2
+            return e + np.abs(q - d) / (np.abs(q) + np.abs(d) + tiny)
+
+        roots._factor_error = signed
+        try:
+            return super().solve_quartic(coeffs)
+        finally:
+            roots._factor_error = right
+
+
 def _sphere(z: np.ndarray, phi: np.ndarray) -> np.ndarray:
     r = np.sqrt(np.maximum(0.0, (1.0 - z) * (1.0 + z)))
     return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
@@ -305,7 +339,7 @@ class HashedRejectionSampler(ReferenceAdapter):
 NEGATIVE_CONTROLS = (EtaInverted, TirNeverReported, SchlickFresnel, ThetaUniformSampler,
                      RetroReflector, GrazingRetro, GrazingPassThrough, GrazingNaN,
                      StrictDiscriminant, QuarticDropsMultipleRoot, IgnoresU, FibonacciSpiral,
-                     P2Tilt, ThetaMixture, AzimuthTilt)
+                     P2Tilt, ThetaMixture, AzimuthTilt, FactorErrorSignedScale)
 
 
 class Float32Implementation:

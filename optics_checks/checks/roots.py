@@ -1,16 +1,17 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 1,104 seeded random quartics, 48 of each of eleven kinds (:data:`KINDS`) and
+check adds 1,152 seeded random quartics, 48 of each of twelve kinds (:data:`KINDS`) and
 192 of each of three more: a double root, a near-double root (relative gap 1e-12..1e-4),
 a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
 triple cluster, a double root beside a close simple one, a small cluster beside roots
 10³..10⁵ times larger, a triple root, a 4-cluster, and a small double and simple root
 beside one 10⁴..10⁶ times larger, two simple roots beside a complex pair within about
 its backward radius of the axis, a near-double root split by its pairing beside one
-10⁵..10⁸ times larger, and an exact double beside a close simple root and one 10⁶..10⁹
-times larger — where a solver's internal fallbacks (resolvent root, pairing, factor
-choice, Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
+10⁵..10⁸ times larger, an exact double beside a close simple root and one 10⁶..10⁹
+times larger, and a tiny near-double root between two large ones of opposite signs —
+where a solver's internal fallbacks (resolvent root, pairing, factor choice, Newton
+refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
 the backward-error radius of a cluster of exact roots, each real cluster reported at least
 once (never more often than its size; a cluster with no exactly real member 0..m times).
@@ -217,11 +218,12 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "1,104 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "1,152 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
        "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
        "pair near the axis, a near-double split by its pairing, a double beside a close "
-       "root and a huge one): no real root dropped, "
+       "root and a huge one, a tiny near-double between two large roots of opposite "
+       "signs): no real root dropped, "
        "none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
