@@ -19,8 +19,9 @@ from optics_checks.stability.catalogue import Case
 from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
-#: Kinds a tolerance control may fail: far-split and double-close-far are clustered too.
-CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far")
+#: Kinds a tolerance control may fail: far-split, double-close-far and pair-between (a
+#: tiny near-double root) are clustered too.
+CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
