@@ -94,3 +94,20 @@ def test_a_report_inside_two_radii_may_belong_to_either():
     one = np.array(sorted([*others, mid, np.inf]))
     rec = _poly_record(case, s, coeffs, one, clusters)
     assert rec["status"] == "failed" and "missing" in rec["note"]
+
+
+def test_signed_scale_control_is_the_tracers_measure_but_for_its_defect():
+    # weight 0 must answer bit for bit as the reference on the whole corpus (the control's
+    # measure is the tracer's, only the β scale differs), and the tracer is left as it was
+    import reference_tracer.roots as tracer_roots
+
+    right = tracer_roots._factor_error
+    coeffs, _, _ = R._table("float64")
+    same = type("W0", (controls.FactorErrorSignedScale,), {"weight": 0.0})()
+    with np.errstate(all="ignore"):
+        got = same.solve_quartic(coeffs)
+        want = ReferenceAdapter().solve_quartic(coeffs)
+        wrong = controls.FactorErrorSignedScale().solve_quartic(coeffs)
+    assert np.array_equal(got, want)
+    assert not np.array_equal(wrong, want)
+    assert tracer_roots._factor_error is right
