@@ -1,16 +1,17 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 1,104 seeded random quartics, 48 of each of eleven kinds (:data:`KINDS`) and
+check adds 1,152 seeded random quartics, 48 of each of twelve kinds (:data:`KINDS`) and
 192 of each of three more: a double root, a near-double root (relative gap 1e-12..1e-4),
 a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
 triple cluster, a double root beside a close simple one, a small cluster beside roots
 10³..10⁵ times larger, a triple root, a 4-cluster, and a small double and simple root
 beside one 10⁴..10⁶ times larger, two simple roots beside a complex pair within about
 its backward radius of the axis, a near-double root split by its pairing beside one
-10⁵..10⁸ times larger, and an exact double beside a close simple root and one 10⁶..10⁹
-times larger — where a solver's internal fallbacks (resolvent root, pairing, factor
-choice, Newton refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
+10⁵..10⁸ times larger, an exact double beside a close simple root and one 10⁶..10⁹
+times larger, and a tiny near-double root between two large ones of opposite signs —
+where a solver's internal fallbacks (resolvent root, pairing, factor choice, Newton
+refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
 the backward-error radius of a cluster of exact roots, each real cluster reported at least
 once (never more often than its size; a cluster with no exactly real member 0..m times).
@@ -49,7 +50,7 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
          "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far",
-         "far-split", "double-close-far")
+         "far-split", "double-close-far", "pair-between")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
@@ -72,6 +73,12 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: 10^±0.15, one of the other sign 10⁶..10⁹ times larger): a factorisation that converges
 #: only with the Newton refinement's help (a wrong Newton update fails ~0.5 % of such
 #: rows), hence four times the rows.
+#: ``pair-between`` (a tiny near-double root, magnitude 10⁻⁴..10⁻², relative gap
+#: 10⁻⁷..10⁻⁵, between two simple roots of opposite signs 10⁰..10⁴ and 10⁻¹..10⁴): the
+#: two candidate factorisations then differ in the sign of a β, so a backward error
+#: that lets a signed β into its scale goes negative and picks the wrong one (8 % of
+#: such rows change their real-root count under ``_factor_error`` without an ``abs``).
+#: Added at the tenth stop, aimed at that triage class (docs/function-checks.md §4).
 WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4}
 PER_KIND = 48
 SEED = 20261215
@@ -132,6 +139,12 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
         simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
         big = abs(c) * 10.0 ** rng.uniform(4, 6) * rng.choice([-1.0, 1.0])
         return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    if kind == "pair-between":
+        eps = 10.0 ** rng.uniform(-4, -2) * rng.choice([-1.0, 1.0])
+        sign = rng.choice([-1.0, 1.0])
+        return np.array([-sign * 10.0 ** rng.uniform(0, 4), eps,
+                         eps * (1 + 10.0 ** rng.uniform(-7, -5)),
+                         sign * 10.0 ** rng.uniform(-1, 4)], dtype=complex)
     # cluster+large: a small (near-)double root beside two roots 1e3..1e5 times larger
     c = 10.0 ** rng.uniform(-3, -1) * rng.choice([-1.0, 1.0])
     gap = 0.0 if rng.random() < 0.5 else 10.0 ** rng.uniform(-12, -4)
@@ -205,11 +218,12 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "1,104 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "1,152 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
        "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
        "pair near the axis, a near-double split by its pairing, a double beside a close "
-       "root and a huge one): no real root dropped, "
+       "root and a huge one, a tiny near-double between two large roots of opposite "
+       "signs): no real root dropped, "
        "none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)

@@ -19,8 +19,9 @@ from optics_checks.stability.catalogue import Case
 from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
-#: Kinds a tolerance control may fail: far-split and double-close-far are clustered too.
-CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far")
+#: Kinds a tolerance control may fail: far-split, double-close-far and pair-between (a
+#: tiny near-double root) are clustered too.
+CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
@@ -93,3 +94,20 @@ def test_a_report_inside_two_radii_may_belong_to_either():
     one = np.array(sorted([*others, mid, np.inf]))
     rec = _poly_record(case, s, coeffs, one, clusters)
     assert rec["status"] == "failed" and "missing" in rec["note"]
+
+
+def test_signed_scale_control_is_the_tracers_measure_but_for_its_defect():
+    # weight 0 must answer bit for bit as the reference on the whole corpus (the control's
+    # measure is the tracer's, only the β scale differs), and the tracer is left as it was
+    import reference_tracer.roots as tracer_roots
+
+    right = tracer_roots._factor_error
+    coeffs, _, _ = R._table("float64")
+    same = type("W0", (controls.FactorErrorSignedScale,), {"weight": 0.0})()
+    with np.errstate(all="ignore"):
+        got = same.solve_quartic(coeffs)
+        want = ReferenceAdapter().solve_quartic(coeffs)
+        wrong = controls.FactorErrorSignedScale().solve_quartic(coeffs)
+    assert np.array_equal(got, want)
+    assert not np.array_equal(wrong, want)
+    assert tracer_roots._factor_error is right
