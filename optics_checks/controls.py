@@ -12,9 +12,31 @@ Use them from the command line, e.g.
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Callable, Iterator
+from typing import Any
+
 import numpy as np
 
 from .adapters.reference import ReferenceAdapter
+
+
+@contextlib.contextmanager
+def _shape_attribute(adapter: ReferenceAdapter, kind: str, name: str,
+                     make: Callable[[Any], Any]) -> Iterator[None]:
+    """Within the block, the adapter's tracer shape class ``kind`` has ``name`` set to
+    ``make(original)``; the original (its own or inherited) is restored on exit."""
+    cls = adapter._shapes.SHAPES[kind]
+    own, original = name in vars(cls), getattr(cls, name)
+    saved = vars(cls).get(name)
+    setattr(cls, name, make(original))
+    try:
+        yield
+    finally:
+        if own:
+            setattr(cls, name, saved)
+        else:
+            delattr(cls, name)
 
 
 class EtaInverted(ReferenceAdapter):
@@ -728,13 +750,10 @@ class TorusPiecesNearEndHeight(ReferenceAdapter):
     caught_by = frozenset({"shadow_segments"})
 
     def occluded(self, shapes, points, ends, light):
-        cls = self._shapes.SHAPES["torus"]  # the adapter's tracer torus
-        right = cls._pieces_clear
-        cls._pieces_clear = _near_end_height_pieces(cls)  # the query's tori use it
-        try:
+        cls = self._shapes.SHAPES["torus"]  # the adapter's tracer torus; the query's tori use it
+        with _shape_attribute(self, "torus", "_pieces_clear",
+                              lambda _: _near_end_height_pieces(cls)):
             return super().occluded(shapes, points, ends, light)
-        finally:
-            cls._pieces_clear = right
 
 
 def _near_end_height_pieces(cls):
@@ -760,21 +779,17 @@ class ConeBoundTooLow(ReferenceAdapter):
     caught_by = frozenset({"shadow_segments"})
 
     def occluded(self, shapes, points, ends, light):
-        cls = self._shapes.SHAPES["cone"]  # the adapter's tracer cone
-        right = cls.bounding_sphere
+        def make(right):  # right: the adapter's tracer cone's bounding_sphere
+            def low(shape):
+                h, r = shape.height, shape.radius
+                c = (h * h - r * r) / (3.0 * h)  # the defect: 3h for 2h
+                sphere = right(shape)
+                return type(sphere)(shape.base + (c / h) * (shape.apex - shape.base),
+                                    float(np.hypot(c, r)))
+            return low
 
-        def low(shape):
-            h, r = shape.height, shape.radius
-            c = (h * h - r * r) / (3.0 * h)  # the defect: 3h for 2h
-            sphere = right(shape)
-            return type(sphere)(shape.base + (c / h) * (shape.apex - shape.base),
-                                float(np.hypot(c, r)))
-
-        cls.bounding_sphere = low
-        try:
+        with _shape_attribute(self, "cone", "bounding_sphere", make):
             return super().occluded(shapes, points, ends, light)
-        finally:
-            cls.bounding_sphere = right
 
 
 class HalfCylinderCapsBeyond(ReferenceAdapter):
@@ -788,19 +803,15 @@ class HalfCylinderCapsBeyond(ReferenceAdapter):
     stretch = 1e-2
 
     def occluded(self, shapes, points, ends, light):
-        cls = self._shapes.SHAPES["half_cylinder"]  # the adapter's tracer half-cylinder
-        right, k = cls.contains, 1.0 + self.stretch
+        k = 1.0 + self.stretch
 
         def long(shape, p):
             z, x, y = shape._coords(p)
             return ((np.hypot(x, y) < shape.radius) & (np.abs(z) < 0.5 * k * shape.height)
                     & (y < 0.0))
 
-        cls.contains = long
-        try:
+        with _shape_attribute(self, "half_cylinder", "contains", lambda _: long):
             return super().occluded(shapes, points, ends, light)
-        finally:
-            cls.contains = right
 
 
 class TorusFrameSignFromY(ReferenceAdapter):

@@ -96,3 +96,17 @@ def test_nan_answer_is_a_failure_with_that_case_as_counterexample():
     with np.errstate(all="ignore"):
         (res,) = run_checks(controls.GrazingNaN(), ["reflection_oracle"])
     assert res.worst_error == float("inf") and abs(res.counterexample["cos_i"]) < 5e-10
+
+
+def test_a_shape_attribute_is_set_inside_the_block_and_restored_after_own_or_inherited():
+    from optics_checks.controls import _shape_attribute
+
+    ref = ReferenceAdapter()
+    cls = ref._shapes.SHAPES["cone"]
+    before = dict(vars(cls))
+    inherited = next(n for n in ("closed", "convex", "flat", "povray")
+                     if n not in vars(cls) and hasattr(cls, n))
+    for name in ("bounding_sphere", inherited):
+        with _shape_attribute(ref, "cone", name, lambda original: ("mark", original)):
+            assert getattr(cls, name)[0] == "mark"
+        assert dict(vars(cls)) == before
