@@ -89,6 +89,19 @@ KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
 
+#: The verdict of the ``ray_cap`` and ``split`` readings that earlier rounds argued equivalent
+#: ("batch sizes only"): they change the ray cap, or where a generation is split, and
+#: nothing else. A split by pixel ranges keeps every pixel's sums, but a generation of one
+#: pixel's rays over the cap is split by halves, which regroups its sums, so images depend
+#: on the cap by roundings: benchmarks/ray_cap_sweep.py over the render group's 144 images
+#: changes a 1×1, depth-15 glass scene by 5.1e-15 with the cap doubled or unbounded, 2.2e-15
+#: halved, and a 4×4 one too at caps of 1024 and 64 (≤ 8.1e-15) (docs/render-checks.md,
+#: "twelfth round"). Each such mutant renders the 144 images bit for bit, which is not an
+#: argument: accuracy-only.
+CAP_READING = ("accuracy", "the ray cap or split point only: roundings where one pixel's rays "
+               "exceed the cap (cap sweep: ≤ 8.1e-15 on 2 of 144 images); this mutant's 144 "
+               "images bit for bit")
+
 #: Every argued survivor of the samples of 80, 120 and 160 (seed 23), by stable key:
 #: (class, reason). ``equivalent`` leaves the denominator (the image cannot change; each
 #: new one tested, tests/benchmarks/test_mutation_render_equivalences*.py);
@@ -97,9 +110,9 @@ PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EX
 #: differently) stay in it. docs/render-checks.md ("Rule coverage") has the arguments.
 VERDICTS: dict[str, tuple[str, str]] = {
     # the first 80 (rounds one to three)
-    "integrator.py:108:27-108:28:constant:1->2#0": ("equivalent", "ray batch budget"),
-    "integrator.py:113:44-113:47:constant:120->121#0": ("equivalent", "ray_cap bytes per ray"),
-    "integrator.py:115:15-115:19:constant:1024->1025#0": ("equivalent", "ray_cap floor"),
+    "integrator.py:108:27-108:28:constant:1->2#0": CAP_READING,
+    "integrator.py:113:44-113:47:constant:120->121#0": CAP_READING,
+    "integrator.py:115:15-115:19:constant:1024->1025#0": CAP_READING,
     "integrator.py:251:29-251:51:binop:Mult->Div#0": (
         "equivalent", "dense or gathered highlight path: the same bits"),
     "lights/directional.py:25:57-25:61:constant:True->False#0": (
@@ -149,9 +162,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/spot.py:74:72-74:77:constant:180.0->181.0#0": (
         "validation", "a chapter spot angle up to 181° accepted"),
     # the 40 added at 120 (fourth round)
-    "integrator.py:107:31-107:32:constant:0->1#0": (
-        "equivalent", "ray_cap's row count (kt > 1): only the cap, images are the same for "
-        "any cap (tested)"),
+    "integrator.py:107:31-107:32:constant:0->1#0": CAP_READING,
     "lights/base.py:81:58-81:59:constant:1->2#0": (
         "equivalent", "one_ray_each needs a list of two targets, which no light makes: the "
         "general path, the same bits (tested)"),
@@ -173,12 +184,9 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/spot.py:84:71-84:75:constant:True->False#0": (
         "validation", "a zero spot direction accepted"),
     # the 40 added at 160 (fourth round)
-    "integrator.py:113:25-113:32:binop:Mult->Div#0": (
-        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
-    "integrator.py:114:14-114:15:constant:8->9#0": (
-        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
-    "integrator.py:114:34-114:35:constant:8->9#0": (
-        "equivalent", "ray_cap bytes per ray: only the cap (tested)"),
+    "integrator.py:113:25-113:32:binop:Mult->Div#0": CAP_READING,
+    "integrator.py:114:14-114:15:constant:8->9#0": CAP_READING,
+    "integrator.py:114:34-114:35:constant:8->9#0": CAP_READING,
     "integrator.py:355:29-355:38:compare:Eq->NotEq#0": (
         "equivalent", "_power: every exponent by the per-exponent loop, the same bits per "
         "column (tested)"),
@@ -205,8 +213,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
     # the held-out 40 (161st-200th), tested in test_mutation_render_equivalences_r5.py
     "integrator.py:112:21-112:22:constant:1->2#0": (
         "equivalent", "ray_cap: k = 1 if r > 2, r is 16 or 1: the same k (tested)"),
-    "integrator.py:113:29-113:32:constant:240->241#0": (
-        "equivalent", "ray_cap bytes per ray 240 -> 241: batch sizes only (tested)"),
+    "integrator.py:113:29-113:32:constant:240->241#0": CAP_READING,
     "integrator.py:355:7-355:39:boolop:Or->And#0": (
         "equivalent", "_power: uniform exponents by the per-exponent loop (as 182); n is "
         "never empty (tested)"),
@@ -233,12 +240,9 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/area.py:156:7-156:33:compare:Gt->GtE#0": (
         "validation", "a grid of exactly MAX_LIGHT_POINTS rejected (a legal maximum; tested)"),
     # the second held-out 40 (201st-240th), tested in test_mutation_render_equivalences_r6.py
-    "integrator.py:107:15-107:51:boolop:And->Or#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:108:17-108:24:binop:Mult->Div#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:113:35-113:56:binop:Mult->Div#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:107:15-107:51:boolop:And->Or#0": CAP_READING,
+    "integrator.py:108:17-108:24:binop:Mult->Div#0": CAP_READING,
+    "integrator.py:113:35-113:56:binop:Mult->Div#0": CAP_READING,
     "integrator.py:286:44-286:52:compare:Gt->GtE#0": (
         "equivalent", "transmit kt >= 0: rays of kt = 0 get weight 0 and add +0 (tested)"),
     "shadows.py:134:42-134:43:constant:1->2#0": (
@@ -274,14 +278,10 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "validation", "one out-of-range attenuation coefficient accepted (tested)"),
     # the held-out 80 (241st-320th), run once on the sixth round's suite; read after the
     # run, tested in test_mutation_render_equivalences_r6.py
-    "integrator.py:108:17-108:18:constant:1->2#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:112:12-112:13:constant:1->2#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:111:33-111:69:unary:Not->drop#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:86:15-86:46:compare:Lt->LtE#0": (
-        "equivalent", "split: the first half one ray longer (tested)"),
+    "integrator.py:108:17-108:18:constant:1->2#0": CAP_READING,
+    "integrator.py:112:12-112:13:constant:1->2#0": CAP_READING,
+    "integrator.py:111:33-111:69:unary:Not->drop#0": CAP_READING,
+    "integrator.py:86:15-86:46:compare:Lt->LtE#0": CAP_READING,
     "integrator.py:187:11-187:29:compare:Lt->LtE#0": (
         "equivalent", "the background pass also when every ray hits: it adds nothing (tested)"),
     "shadows.py:139:12-139:45:augassign:Add->Sub#0": (
@@ -320,16 +320,11 @@ VERDICTS: dict[str, tuple[str, str]] = {
     # readings by line (tested: test_mutation_render_equivalences_r6.py)
     "integrator.py:40:13-40:16:constant:0.5->1.5#0": (
         "equivalent", "SPEC_DENSE 1.5: highlights by gathering, the same bits (tested)"),
-    "integrator.py:88:15-88:40:compare:LtE->Lt#0": (
-        "equivalent", "split: the middle pixel on the other side (tested)"),
-    "integrator.py:88:39-88:40:constant:2->3#0": (
-        "equivalent", "split: another split point (tested)"),
-    "integrator.py:108:17-108:44:binop:Add->Sub#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:114:19-114:36:binop:Add->Sub#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
-    "integrator.py:115:32-115:33:constant:4->5#0": (
-        "equivalent", "ray_cap: batch sizes only (tested)"),
+    "integrator.py:88:15-88:40:compare:LtE->Lt#0": CAP_READING,
+    "integrator.py:88:39-88:40:constant:2->3#0": CAP_READING,
+    "integrator.py:108:17-108:44:binop:Add->Sub#0": CAP_READING,
+    "integrator.py:114:19-114:36:binop:Add->Sub#0": CAP_READING,
+    "integrator.py:115:32-115:33:constant:4->5#0": CAP_READING,
     "integrator.py:187:11-187:44:boolop:And->Or#0": (
         "equivalent", "the background pass also with a black background: it adds 0 (tested)"),
     "integrator.py:366:47-366:63:compare:Lt->LtE#0": (
@@ -391,9 +386,9 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "validation", "a POV-Ray spot falloff up to 91 degrees accepted"),
     # the third fresh held-out 80 (401st-480th), read after the run
     # (tests/benchmarks/test_mutation_render_equivalences_r7.py)
-    "integrator.py:106:16-106:17:constant:0->1#0": ("equivalent", "ray_cap budget"),
-    "integrator.py:110:66-110:67:constant:1->2#0": ("equivalent", "ray_cap budget"),
-    "integrator.py:113:44-113:55:binop:Add->Sub#0": ("equivalent", "ray_cap budget"),
+    "integrator.py:106:16-106:17:constant:0->1#0": CAP_READING,
+    "integrator.py:110:66-110:67:constant:1->2#0": CAP_READING,
+    "integrator.py:113:44-113:55:binop:Add->Sub#0": CAP_READING,
     "integrator.py:134:30-134:49:compare:Eq->NotEq#0": ("equivalent", "numpy warnings only"),
     "integrator.py:229:8-229:40:augassign:Add->Sub#0": ("equivalent", "a stats counter"),
     "integrator.py:366:47-366:48:constant:0->1#0": ("equivalent", "x ** 1 is x"),
@@ -441,11 +436,11 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "the mirror Fibonacci lattice (not a rotation of it) for fibonacci"),
     # eighth round: the fourth fresh held-out 80 (481st-560th), read after the run
     # (tests/benchmarks/test_mutation_render_equivalences_r8.py)
-    "integrator.py:107:15-107:32:compare:Gt->GtE#0": ("equivalent", "ray batch budget"),
-    "integrator.py:108:27-108:44:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
-    "integrator.py:111:75-111:76:constant:1->2#0": ("equivalent", "ray batch budget"),
-    "integrator.py:113:25-113:56:binop:Add->Sub#0": ("equivalent", "ray batch budget"),
-    "integrator.py:114:14-114:37:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
+    "integrator.py:107:15-107:32:compare:Gt->GtE#0": CAP_READING,
+    "integrator.py:108:27-108:44:binop:Mult->Div#0": CAP_READING,
+    "integrator.py:111:75-111:76:constant:1->2#0": CAP_READING,
+    "integrator.py:113:25-113:56:binop:Add->Sub#0": CAP_READING,
+    "integrator.py:114:14-114:37:binop:Mult->Div#0": CAP_READING,
     "integrator.py:248:37-248:46:compare:Gt->GtE#0": (
         "equivalent", "dense or gathered highlight path: the same bits"),
     "integrator.py:257:23-257:46:compare:Gt->GtE#0": (
@@ -604,25 +599,23 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "measured max |Δ| 3.4e-15 (1 of 137 images differs)"),
     "integrator.py:96:68-96:73:constant:False->True#0": (
         "equivalent", "ray_cap's default tree = True: batch sizes only"),
-    "integrator.py:108:21-108:24:constant:240->241#0": ("equivalent", "ray batch budget"),
-    "integrator.py:108:32-108:43:binop:Add->Sub#0": ("equivalent", "ray batch budget"),
-    "integrator.py:108:32-108:35:constant:120->121#0": ("equivalent", "ray batch budget"),
+    "integrator.py:108:21-108:24:constant:240->241#0": CAP_READING,
+    "integrator.py:108:32-108:43:binop:Add->Sub#0": CAP_READING,
+    "integrator.py:108:32-108:35:constant:120->121#0": CAP_READING,
     "integrator.py:110:35-110:67:boolop:Or->And#0": (
         "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
         "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
     "integrator.py:112:17-112:22:compare:Gt->GtE#0": (
         "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
         "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
-    "integrator.py:113:35-113:40:binop:Mult->Div#0": ("equivalent", "ray batch budget"),
-    "integrator.py:114:19-114:21:constant:30->31#0": ("equivalent", "ray batch budget"),
+    "integrator.py:113:35-113:40:binop:Mult->Div#0": CAP_READING,
+    "integrator.py:114:19-114:21:constant:30->31#0": CAP_READING,
     "integrator.py:152:49-152:50:constant:1->2#0": (
         "equivalent", "the camera's stacks from its first column: contains(...)[0]"),
     "integrator.py:154:52-154:57:constant:False->True#0": (
         "equivalent", "the camera directions copied: the same values"),
     "integrator.py:163:8-163:37:augassign:Add->Sub#0": ("equivalent", "a stats counter"),
-    "integrator.py:169:15-169:37:compare:Gt->GtE#0": (
-        "equivalent", "a generation split at the cap as well: each pixel's rays stay "
-        "together and in order"),
+    "integrator.py:169:15-169:37:compare:Gt->GtE#0": CAP_READING,
     "integrator.py:208:11-208:90:boolop:Or->And#0": (
         "equivalent", "the early exit's cases reach the same None: no ray can recurse, so "
         "every child weight is 0; no reflection or transmission in the scene, so every kr "
@@ -645,55 +638,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "exponent 4097 by squaring, not pow: roundings"),
 }
 
-
-#: ``ray_cap`` and ``split`` readings once argued equivalent ("batch sizes only"): they change
-#: the ray cap, or where a generation is split, and nothing else. A split by pixel ranges
-#: keeps every pixel's sums, but a generation of one pixel's rays over the cap is split by
-#: halves, which regroups its sums. So images depend on the cap by roundings: the lead's
-#: cap sweep over the render group's 144 images (eighth stop, docs/render-checks.md,
-#: "twelfth round") changes a 1×1, depth-15 glass scene by 5.1e-15 with the cap doubled or
-#: unbounded and 2.2e-15 halved, and a 4×4 one too at a cap of 1024 (7.5e-15). Each of these
-#: mutants renders the 144 images bit for bit, but that is not an argument: accuracy-only.
-CAP_READINGS = (
-    "integrator.py:108:27-108:28:constant:1->2#0",
-    "integrator.py:113:44-113:47:constant:120->121#0",
-    "integrator.py:115:15-115:19:constant:1024->1025#0",
-    "integrator.py:107:31-107:32:constant:0->1#0",
-    "integrator.py:113:25-113:32:binop:Mult->Div#0",
-    "integrator.py:114:14-114:15:constant:8->9#0",
-    "integrator.py:114:34-114:35:constant:8->9#0",
-    "integrator.py:113:29-113:32:constant:240->241#0",
-    "integrator.py:107:15-107:51:boolop:And->Or#0",
-    "integrator.py:108:17-108:24:binop:Mult->Div#0",
-    "integrator.py:113:35-113:56:binop:Mult->Div#0",
-    "integrator.py:108:17-108:18:constant:1->2#0",
-    "integrator.py:112:12-112:13:constant:1->2#0",
-    "integrator.py:111:33-111:69:unary:Not->drop#0",
-    "integrator.py:86:15-86:46:compare:Lt->LtE#0",
-    "integrator.py:88:15-88:40:compare:LtE->Lt#0",
-    "integrator.py:88:39-88:40:constant:2->3#0",
-    "integrator.py:108:17-108:44:binop:Add->Sub#0",
-    "integrator.py:114:19-114:36:binop:Add->Sub#0",
-    "integrator.py:115:32-115:33:constant:4->5#0",
-    "integrator.py:106:16-106:17:constant:0->1#0",
-    "integrator.py:110:66-110:67:constant:1->2#0",
-    "integrator.py:113:44-113:55:binop:Add->Sub#0",
-    "integrator.py:107:15-107:32:compare:Gt->GtE#0",
-    "integrator.py:108:27-108:44:binop:Mult->Div#0",
-    "integrator.py:111:75-111:76:constant:1->2#0",
-    "integrator.py:113:25-113:56:binop:Add->Sub#0",
-    "integrator.py:114:14-114:37:binop:Mult->Div#0",
-    "integrator.py:108:21-108:24:constant:240->241#0",
-    "integrator.py:108:32-108:43:binop:Add->Sub#0",
-    "integrator.py:108:32-108:35:constant:120->121#0",
-    "integrator.py:113:35-113:40:binop:Mult->Div#0",
-    "integrator.py:114:19-114:21:constant:30->31#0",
-    "integrator.py:169:15-169:37:compare:Gt->GtE#0",
-)
-for _key in CAP_READINGS:
-    VERDICTS[_key] = ("accuracy", "the ray cap or split point only: roundings where one "
-                      "pixel's rays exceed the cap (cap sweep: ≤ 8.1e-15 on 2 of 144 "
-                      "images); this mutant's 144 images bit for bit")
 
 
 def enumerate_mutants() -> list[Mutant]:
