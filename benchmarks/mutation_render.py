@@ -779,6 +779,34 @@ def _record(work: Path, out: Path) -> list[str]:
     return proc.stdout.split()
 
 
+def compare_recordings(ref: Path, got: Path) -> dict:
+    """Two :func:`_record` directories side by side: how many images both hold, those only
+    one holds, the names of the images that differ (in shape or in any bit), and the
+    largest difference, absolute and relative to the reference image's largest value
+    (``inf`` for a shape change)."""
+    import numpy as np
+
+    a_files = {p.name: p for p in ref.glob("*.npy")}
+    b_files = {p.name: p for p in got.glob("*.npy")}
+    worst_abs = worst_rel = 0.0
+    differ = []
+    for name in sorted(a_files.keys() & b_files.keys()):
+        a, b = np.load(a_files[name]), np.load(b_files[name])
+        if a.shape != b.shape:
+            differ.append(name)
+            worst_abs = worst_rel = float("inf")
+            continue
+        d = float(np.max(np.abs(a - b), initial=0.0))
+        if d > 0:
+            differ.append(name)
+        worst_abs = max(worst_abs, d)
+        worst_rel = max(worst_rel, d / max(float(np.max(np.abs(a), initial=0.0)), 1e-300))
+    return {"images": len(a_files.keys() & b_files.keys()),
+            "only_reference": len(a_files.keys() - b_files.keys()),
+            "only_mutant": len(b_files.keys() - a_files.keys()), "differ": differ,
+            "max_abs": worst_abs, "max_rel": worst_rel}
+
+
 def measure(m: Mutant) -> dict:
     """The size of an accuracy-only mutant: over every image the render group renders
     (through ``render``), the largest difference between the mutant and the unmutated
@@ -790,26 +818,8 @@ def measure(m: Mutant) -> dict:
         target = work / PACKAGE.name / m.file
         target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
         failing = _record(work, Path(tmp) / "mut")
-        ref = {p.name: p for p in (Path(tmp) / "ref").glob("*.npy")}
-        mut = {p.name: p for p in (Path(tmp) / "mut").glob("*.npy")}
-        worst_abs = worst_rel = 0.0
-        differ = 0
-        import numpy as np
-
-        for name in sorted(ref.keys() & mut.keys()):
-            a, b = np.load(ref[name]), np.load(mut[name])
-            if a.shape != b.shape:
-                differ += 1
-                worst_abs = worst_rel = float("inf")
-                continue
-            d = float(np.max(np.abs(a - b), initial=0.0))
-            differ += d > 0
-            worst_abs = max(worst_abs, d)
-            worst_rel = max(worst_rel, d / max(float(np.max(np.abs(a), initial=0.0)), 1e-300))
-        return {"id": m.id, "key": m.key(), "images": len(ref.keys() & mut.keys()),
-                "only_reference": len(ref.keys() - mut.keys()),
-                "only_mutant": len(mut.keys() - ref.keys()), "differ": int(differ),
-                "max_abs": worst_abs, "max_rel": worst_rel,
+        cmp = compare_recordings(Path(tmp) / "ref", Path(tmp) / "mut")
+        return {"id": m.id, "key": m.key(), **cmp, "differ": len(cmp["differ"]),
                 "failing_reference": failing_ref, "failing_mutant": failing}
 
 

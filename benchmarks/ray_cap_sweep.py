@@ -18,8 +18,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks import mutation, mutation_render  # noqa: E402
@@ -37,7 +35,6 @@ def sweep(caps: list[str]) -> list[dict]:
     with tempfile.TemporaryDirectory(prefix="ray_cap_sweep_") as tmp:
         work = mutation._workdir(mutation_render.PROFILE, Path(tmp) / "w0")
         mutation_render._record(work, Path(tmp) / "ref")
-        ref = {p.name: np.load(p) for p in (Path(tmp) / "ref").glob("*.npy")}
         target = work / mutation_render.PACKAGE.name / "integrator.py"
         original = target.read_text(encoding="utf-8")
         for i, cap in enumerate(caps):
@@ -48,13 +45,9 @@ def sweep(caps: list[str]) -> list[dict]:
             out = Path(tmp) / f"cap{i}"
             failing = mutation_render._record(work, out)
             target.write_text(original, encoding="utf-8")
-            got = {p.name: np.load(p) for p in out.glob("*.npy")}
-            both = sorted(ref.keys() & got.keys())
-            differ = [n for n in both if ref[n].shape != got[n].shape or np.any(ref[n] != got[n])]
-            worst = max((float(np.max(np.abs(ref[n] - got[n]))) for n in differ
-                         if ref[n].shape == got[n].shape), default=0.0)
-            rows.append({"cap": cap, "images": len(both), "differ": differ,
-                         "max_abs": worst, "failing": failing})
+            cmp = mutation_render.compare_recordings(Path(tmp) / "ref", out)
+            rows.append({"cap": cap, "images": cmp["images"], "differ": cmp["differ"],
+                         "max_abs": cmp["max_abs"], "failing": failing})
     return rows
 
 
