@@ -91,6 +91,11 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # run as a script, or loaded from its path by the tests
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation_ids  # noqa: E402
+
 PACKAGE = ROOT / "reference_tracer"
 KILLER = ("-m", "optics_checks", "run", "--impl", "reference")
 
@@ -113,6 +118,11 @@ class Profile:
         during a run changes nothing).
     exclude : frozenset of str
         Names of functions (methods included) left out, with everything nested in them.
+    first : tuple of (str, str)
+        File prefix → checks run first on its mutants (:meth:`killer_for`).
+    registry : Path or None
+        The registry of ids and names (:mod:`benchmarks.mutation_ids`); None: ids in walk
+        order and line-based keys.
     """
 
     name: str
@@ -122,6 +132,7 @@ class Profile:
     snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
     exclude: frozenset[str] = frozenset()
     first: tuple[tuple[str, str], ...] = ()
+    registry: Path | None = None
 
     def killer_for(self, m: Mutant, learned: Sequence[str] = ()) -> tuple[str, ...]:
         """The killer of mutant ``m``: :attr:`killer`, plus ``--first`` naming the checks
@@ -157,7 +168,8 @@ FUNCTIONS = Profile(
            ("vec.py", "batch_normalize,stability_vectors,reflection"),
            ("lights/attenuation.py", "render_attenuation_mixed,render_attenuation_fit,"
                                      "render_attenuation_bounded,render_inverse_square_cosine"),
-           ("shapes/", _SHAPE_FIRST)))
+           ("shapes/", _SHAPE_FIRST)),
+    registry=mutation_ids.registry_path("functions"))
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
@@ -958,8 +970,23 @@ class Mutant:
     end_line: int = 0
     end_col: int = 0
 
+    #: The frozen name of the registry (:mod:`benchmarks.mutation_ids`): the key the point
+    #: was first published under; "" for a point made by hand (its location key serves).
+    name: str = ""
+    #: The qualified name of the enclosing function (class, or ``<module>``).
+    scope: str = ""
+    #: The hash of the unit's source today (the enclosing function, or the module- or
+    #: class-level statement holding the point): a result row carries it, to tell when it
+    #: went stale.
+    source_hash: str = ""
+
     def key(self) -> str:
-        """Stable name across enumerations: file, extent and change."""
+        """Stable name across enumerations and edits: the registry's frozen name (the
+        line-based key the point was first published under)."""
+        return self.name or self.location_key()
+
+    def location_key(self) -> str:
+        """The line-based key of today's position: file, extent and change."""
         return f"{self.file}:{self.line}:{self.col}-{self.end_line}:{self.end_col}:" \
                f"{self.kind}:{self.before}->{self.after}#{self.index}"
 
@@ -1013,40 +1040,46 @@ def _docstrings(tree: ast.Module) -> set[int]:
     return out
 
 
-def _walk(tree: ast.Module, exclude: frozenset[str] = frozenset()
-          ) -> Iterator[tuple[ast.AST, str]]:
-    """Every node once, with the name of its innermost enclosing function; the functions
-    named in ``exclude`` are skipped whole."""
-    stack: list[tuple[ast.AST, str]] = [(tree, "<module>")]
-    while stack:
-        node, func = stack.pop()
-        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) and node.name in exclude:
-            continue
-        yield node, func
-        inner = node.name if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) else func
-        stack.extend((c, inner) for c in reversed(list(ast.iter_child_nodes(node))))
-
-
-def _points(profile: Profile, rel: str) -> list[Mutant]:
+def _points(profile: Profile, rel: str) -> list[tuple[Mutant, mutation_ids.Identity]]:
+    """The points of one file in walk order, each with its identity (ordinal 0)."""
     tree = ast.parse((profile.package / rel).read_text(encoding="utf-8"))
     skip = _docstrings(tree)
+    h = mutation_ids.Hasher()
     out = []
-    for node, func in _walk(tree, profile.exclude):
+    for node, place in mutation_ids.walk(tree, profile.exclude):
         if id(node) in skip or not hasattr(node, "lineno"):
             continue
         for kind, before, after, index in _candidates(node):
-            out.append(Mutant(0, rel, func, node.lineno, node.col_offset, kind, before, after,
-                              index, node.end_lineno or 0, node.end_col_offset or 0))
+            context, path = h.context(place.stmt, place.path)
+            m = Mutant(0, rel, place.func, node.lineno, node.col_offset, kind, before, after,
+                       index, node.end_lineno or 0, node.end_col_offset or 0,
+                       scope=place.scope, source_hash=h.unit_hash(place.unit))
+            out.append((m, mutation_ids.Identity(rel, place.scope, kind, before, after, index,
+                                                 h.text(node), context, path)))
     return out
+
+
+def enumerate_points(profile: Profile = FUNCTIONS) -> tuple[
+        list[Mutant], list[mutation_ids.Identity], mutation_ids.Assignment]:
+    """Every mutation point of the profile's files in walk order, with its registry id and
+    name (:mod:`benchmarks.mutation_ids`; a profile without a registry numbers them in
+    order and names them by their line-based key), its identity, and the assignment
+    (which were registered, the retired)."""
+    pts: list[tuple[Mutant, mutation_ids.Identity]] = []
+    for rel in profile.files:
+        pts += _points(profile, rel)
+    idents = mutation_ids.with_ordinals(i for _, i in pts)
+    a = mutation_ids.assign(idents, [m.location_key() for m, _ in pts],
+                            mutation_ids.load(profile.registry))
+    ms = [dataclasses.replace(m, id=i, name=n) for (m, _), i, n in zip(pts, a.ids, a.names,
+                                                                      strict=True)]
+    return ms, idents, a
 
 
 def enumerate_mutants(profile: Profile = FUNCTIONS) -> list[Mutant]:
     """Every mutation point of the profile's files (each node once, identified by its
-    whole extent), in a stable order, numbered."""
-    out: list[Mutant] = []
-    for rel in profile.files:
-        out += _points(profile, rel)
-    return [dataclasses.replace(m, id=i) for i, m in enumerate(out)]
+    whole extent), in walk order, with its registry id and name (:func:`enumerate_points`)."""
+    return enumerate_points(profile)[0]
 
 
 def distinct(mutants: list[Mutant], package: Path = PACKAGE) -> tuple[list[Mutant], list[Mutant]]:

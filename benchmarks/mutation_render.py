@@ -57,7 +57,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks import mutation  # noqa: E402
+from benchmarks import mutation, mutation_ids  # noqa: E402
 from benchmarks.mutation import Mutant  # noqa: E402
 from optics_checks.registry import select  # noqa: E402
 
@@ -86,7 +86,8 @@ LAST = ("render_tir_edge", "mirrors_image_count", "render_area_light",
 CHEAP_FIRST = tuple(c.name for c in select(["render"]) if c.name not in LAST)
 KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 
-PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
+PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED,
+                          registry=mutation_ids.registry_path("render"))
 
 
 #: The verdict of the ``ray_cap`` and ``split`` readings that earlier rounds argued equivalent
