@@ -1443,15 +1443,19 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
     killed when any run killed it (each run's killer is a subset of the checks of the
     whole suite, so a kill by any is a kill by the whole; a survivor must survive every
     run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score (and,
-    with ``by_file``, the census by file: :func:`print_strata`)."""
+    with ``by_file``, the census by file: :func:`print_strata`). Stale rows (their
+    function changed since they ran) and rows of retired mutants are left out of the score
+    and listed (:func:`benchmarks.mutation_ids.split_rows`), with the command that re-runs
+    the stale ones."""
+    current, stale, retired, unknown = mutation_ids.split_rows(
+        (load_rows(p) for p in paths), profile)
     rows: dict[str, dict] = {}
-    for path in paths:
-        for r in load_rows(path):
-            old = rows.get(r["key"])
-            if old is None or (survived(old) and not survived(r)):
-                rows[r["key"]] = r
-            elif survived(old) and survived(r):
-                old["seconds"] = old["seconds"] + r["seconds"]
+    for r in current:
+        old = rows.get(r["key"])
+        if old is None or (survived(old) and not survived(r)):
+            rows[r["key"]] = r
+        elif survived(old) and survived(r):
+            old["seconds"] = old["seconds"] + r["seconds"]
     results = sorted(rows.values(), key=lambda r: r["id"])
     for r in results:
         if survived(r):
@@ -1468,13 +1472,27 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
         if survived(r):
             print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    mutation_ids.report_split(stale, retired, unknown,
+                              RERUN.get(profile.name, RERUN["functions"]))
     if by_file:
         print_strata(results, profile)
     if json_path:
-        Path(json_path).write_text(json.dumps({"profile": profile.name, "merged": list(paths),
-                                               "score": sc, "results": results}, indent=1),
-                                   encoding="utf-8")
+        Path(json_path).write_text(json.dumps({
+            "profile": profile.name, "merged": list(paths), "score": sc, "results": results,
+            "stale": list(stale.values()), "retired": list(retired.values())}, indent=1),
+            encoding="utf-8")
     return 0
+
+
+#: The command that re-runs a profile's stale rows (``--ids`` is appended).
+RERUN = {"functions": "nice -n 10 python benchmarks/mutation.py --jobs 1 --json rerun.json",
+         "render": "nice -n 10 python benchmarks/mutation_render.py --json rerun.json"}
+
+
+def stale_keys(paths: Sequence[str], profile: Profile) -> set[str]:
+    """``--stale``: the keys of the merged rows of ``paths`` that are stale (no current row
+    of the same key among them)."""
+    return set(mutation_ids.split_rows((load_rows(p) for p in paths), profile)[1])
 
 
 def add_whole_set_options(ap: argparse.ArgumentParser) -> None:
@@ -1492,6 +1510,46 @@ def add_whole_set_options(ap: argparse.ArgumentParser) -> None:
                     help="run file by file, fewest mutants first (a stopped run has whole "
                          "files done), instead of in a seeded random order; with --merge, "
                          "print the census by file")
+    ap.add_argument("--stale", metavar="A.jsonl,B.json",
+                    help="run exactly the mutants whose rows in these runs are stale (their "
+                         "function changed since; what --merge lists), instead of --max")
+    ap.add_argument("--register", action="store_true",
+                    help="append today's unregistered points to the profile's registry "
+                         "(benchmarks/mutation_ids.py; never renumbers) and exit")
+
+
+def chosen_by_ids_or_stale(args: argparse.Namespace, mutants: Sequence[Mutant], profile: Profile,
+                           who: str) -> list[Mutant] | None:
+    """The mutants ``--ids`` or ``--stale`` name (None: neither given); exits with one line
+    and status 2 (``SystemExit``) when they cannot be read."""
+    if args.stale:
+        try:
+            keys = stale_keys([p.strip() for p in args.stale.split(",") if p.strip()],
+                              profile)
+        except (OSError, ValueError, KeyError) as e:
+            print(f"{who}: --stale: {e}", file=sys.stderr)
+            raise SystemExit(2) from None
+        return [m for m in mutants if m.key() in keys]
+    if args.ids:
+        try:
+            want = {int(i) for i in args.ids.split(",") if i.strip()}
+        except ValueError:
+            print(f"{who}: --ids must be integers, got {args.ids!r}", file=sys.stderr)
+            raise SystemExit(2) from None
+        return [m for m in mutants if m.id in want]
+    return None
+
+
+def register(profile: Profile, who: str) -> int:
+    """``--register``: append the unregistered points, print how many."""
+    try:
+        new = mutation_ids.register(profile)
+    except (OSError, ValueError) as e:
+        print(f"{who}: --register: {e}", file=sys.stderr)
+        return 2
+    print(f"{who}: {len(new)} new points registered"
+          + (f" (ids {new[0]['id']}–{new[-1]['id']})" if new else ""))
+    return 0
 
 
 def file_order(todo: Sequence[Mutant], chosen: Sequence[Mutant]) -> list[Mutant]:
@@ -1571,22 +1629,25 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
                          "killed) and exit; with --json, write the combined rows")
     add_whole_set_options(ap)
     args = ap.parse_args(argv)
-    if args.merge:
-        return merge(args.merge.split(","), profile, args.json, args.by_file)
-    if args.checks:
-        profile = dataclasses.replace(profile, killer=(*profile.killer, "--only", args.checks))
-    mutants = enumerate_mutants(profile)
-    if args.only:
-        stems = {s.strip() for s in args.only.split(",") if s.strip()}
-        mutants = [m for m in mutants if Path(m.file).stem in stems]
-    if args.ids:
-        try:
-            want = {int(i) for i in args.ids.split(",") if i.strip()}
-        except ValueError:
-            print(f"mutation.py: --ids must be integers, got {args.ids!r}", file=sys.stderr)
-            return 2
-        chosen = [m for m in mutants if m.id in want]
-    else:
+    try:
+        if args.register:
+            return register(profile, "mutation.py")
+        if args.merge:
+            return merge(args.merge.split(","), profile, args.json, args.by_file)
+        if args.checks:
+            profile = dataclasses.replace(profile,
+                                          killer=(*profile.killer, "--only", args.checks))
+        mutants = enumerate_mutants(profile)
+        if args.only:
+            stems = {s.strip() for s in args.only.split(",") if s.strip()}
+            mutants = [m for m in mutants if Path(m.file).stem in stems]
+        chosen = chosen_by_ids_or_stale(args, mutants, profile, "mutation.py")
+    except (OSError, ValueError, KeyError) as e:  # an unreadable registry or run file
+        print(f"mutation.py: {e}", file=sys.stderr)
+        return 2
+    except SystemExit as e:
+        return int(e.code or 0)
+    if chosen is None:
         chosen = stratified_sample(mutants, args.max, args.seed, profile.package,
                                    per_file=not args.shared_stream)
     if args.list:

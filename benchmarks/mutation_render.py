@@ -725,14 +725,23 @@ def merge(paths: list[str]) -> list[dict]:
     """The rows of several runs over the same mutants (``.json`` files of this script or
     their ``.jsonl``), one per mutant key: killed when any run killed it (each killer is
     part of the render group, so a kill by any is a kill by the group), its seconds and
-    the killing checks from that run; a survivor must survive every run."""
+    the killing checks from that run; a survivor must survive every run. Stale rows and
+    those of retired mutants are left out (:func:`merge_split` returns them)."""
+    return merge_split(paths)[0]
+
+
+def merge_split(paths: list[str]) -> tuple[list[dict], dict[str, dict], dict[str, dict],
+                                           dict[str, dict]]:
+    """:func:`merge`, and the stale, retired and unknown rows apart
+    (:func:`benchmarks.mutation_ids.split_rows`)."""
+    current, stale, retired, unknown = mutation_ids.split_rows(
+        (mutation.load_rows(p) for p in paths), PROFILE)  # a torn last line dropped
     rows: dict[str, dict] = {}
-    for path in paths:
-        for r in mutation.load_rows(path):  # a stopped run's torn last line dropped
-            old = rows.get(r["key"])
-            if old is None or (mutation.survived(old) and not mutation.survived(r)):
-                rows[r["key"]] = r
-    return sorted(rows.values(), key=lambda r: r["id"])
+    for r in current:
+        old = rows.get(r["key"])
+        if old is None or (mutation.survived(old) and not mutation.survived(r)):
+            rows[r["key"]] = r
+    return sorted(rows.values(), key=lambda r: r["id"]), stale, retired, unknown
 
 
 def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
@@ -853,11 +862,13 @@ def main(argv: list[str] | None = None) -> int:
                          "instead of stopping at the first failing check")
     mutation.add_whole_set_options(ap)  # --select coverage replaces the reach run's unreached
     args = ap.parse_args(argv)
+    if args.register:
+        return mutation.register(PROFILE, "mutation_render.py")
     killer = FULL_KILLER if args.full else KILLER
     if args.checks:
         killer = (*mutation.KILLER, "--only", args.checks)
     try:
-        want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
+        {int(i) for i in (args.ids or "").split(",") if i.strip()}  # checked here, used below
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
         accuracy = frozenset(int(i) for i in args.accuracy.split(",") if i.strip())
         validation = frozenset(int(i) for i in args.validation.split(",") if i.strip())
@@ -867,22 +878,29 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.merge:
         try:
-            results = merge([p.strip() for p in args.merge.split(",") if p.strip()])
+            results, stale, retired, unknown = merge_split(
+                [p.strip() for p in args.merge.split(",") if p.strip()])
         except (OSError, ValueError, KeyError) as e:
             print(f"mutation_render.py: --merge: {e}", file=sys.stderr)
             return 2
         _report(results, len(results), len(enumerate_mutants()), equivalent, accuracy,
                 validation)
+        mutation_ids.report_split(stale, retired, unknown, mutation.RERUN["render"])
         if args.by_file:  # the census of a whole-set run, by file
             mutation.print_strata([{**r, "verdict": verdict_of(
                 r, equivalent, accuracy, validation)[0]} for r in results], PROFILE)
         if args.json:
             _write(args.json, len(enumerate_mutants()), results, equivalent, accuracy,
-                   validation)
+                   validation, {"stale": list(stale.values()),
+                                "retired": list(retired.values())})
         return 0
     mutants = enumerate_mutants()
-    chosen = ([m for m in mutants if m.id in want] if want is not None
-              else stratified(mutants, args.max, args.seed))
+    try:
+        chosen = mutation.chosen_by_ids_or_stale(args, mutants, PROFILE, "mutation_render.py")
+    except SystemExit as e:
+        return int(e.code or 0)
+    if chosen is None:
+        chosen = stratified(mutants, args.max, args.seed)
     if args.list:
         mutation.print_list(chosen, len(mutants))
         return 0
@@ -960,7 +978,8 @@ def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy
 
 
 def _write(path: str, points: int, results: list[dict], equivalent: set[int],
-           accuracy: frozenset[int], validation: frozenset[int] = frozenset()) -> None:
+           accuracy: frozenset[int], validation: frozenset[int] = frozenset(),
+           extra: dict | None = None) -> None:
     rows = [{**r, **dict(zip(("verdict", "reason"),
                              verdict_of(r, equivalent, accuracy, validation), strict=True))}
             for r in results]
@@ -969,7 +988,7 @@ def _write(path: str, points: int, results: list[dict], equivalent: set[int],
         "summary": score(results, equivalent, accuracy, validation),
         "reached_summary": score([r for r in results if r.get("reached", True)], equivalent,
                                  accuracy, validation),
-        "results": rows}, indent=1), encoding="utf-8")
+        "results": rows, **(extra or {})}, indent=1), encoding="utf-8")
 
 
 if __name__ == "__main__":
