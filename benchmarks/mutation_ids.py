@@ -46,6 +46,9 @@ Usage::
     python benchmarks/mutation_ids.py check    --profile functions|render [ROWS …]
         # every published key (VERDICTS, the rows given) names a mutant of today, a retired
         # one, or nothing (listed); exit 1 when some names nothing or is ambiguous
+    python benchmarks/mutation_ids.py translate --profile render --rev BRANCH [ROWS …]
+        # keys (or rows, printed as JSON lines) made on BRANCH's tree without the
+        # registry, with today's ids and names
 """
 
 from __future__ import annotations
@@ -364,6 +367,50 @@ def report_split(stale: dict[str, dict], retired: dict[str, dict], unknown: dict
               f"{' …' if len(unknown) > 5 else ''}", file=out)
 
 
+def translate(profile, rev: str) -> dict[str, tuple[int, str] | None]:
+    """Line-based keys of the tree at git revision ``rev`` (a branch that enumerated without
+    the registry: its keys and ids are positions of its tree) → (id, name) today
+    (:func:`translate_tree` of that revision's package)."""
+    import tarfile
+    import tempfile
+
+    rel = profile.package.resolve().relative_to(ROOT)
+    with tempfile.TemporaryDirectory(prefix="mutation_ids_") as tmp:
+        tar = Path(tmp) / "tree.tar"
+        with open(tar, "wb") as fh:
+            subprocess.run(["git", "-C", str(ROOT), "archive", rev, str(rel)], stdout=fh,
+                           stderr=subprocess.PIPE, text=True, check=True)
+        with tarfile.open(tar) as tf:
+            tf.extractall(tmp, filter="data")
+        return translate_tree(profile, Path(tmp) / rel)
+
+
+def translate_tree(profile, package: Path) -> dict[str, tuple[int, str] | None]:
+    """Line-based keys of the profile's points in another copy of the package → (id, name)
+    of the same point (by identity) today; None for a point today's tree does not have."""
+    from benchmarks import mutation
+
+    old = dataclasses.replace(profile, package=package, registry=None)
+    ms_then, ids_then, _ = mutation.enumerate_points(old)
+    ms_now, ids_now, _ = mutation.enumerate_points(profile)
+    now = {i: (m.id, m.key()) for m, i in zip(ms_now, ids_now, strict=True)}
+    return {m.location_key(): now.get(i) for m, i in zip(ms_then, ids_then, strict=True)}
+
+
+def translate_rows(rows: Iterable[dict], names: dict[str, tuple[int, str] | None]
+                   ) -> Iterator[dict]:
+    """Rows of a run on another tree with today's id and key (``ran_as``: the key and id
+    they had); a row whose point is gone today keeps its key and gets ``"gone": true``.
+    The row keeps no ``source_hash`` it did not have: without one it counts as run at
+    :data:`BASE`, so a row of a function changed since is stale."""
+    for r in rows:
+        got = names.get(r.get("key", ""))
+        if got is None:
+            yield {**r, "gone": True}
+        else:
+            yield {**r, "id": got[0], "key": got[1], "ran_as": [r.get("id"), r.get("key")]}
+
+
 # -- the command ------------------------------------------------------------------------
 
 def _profile(name: str):
@@ -402,10 +449,14 @@ def check(profile, keys: dict[str, str]) -> dict[str, list[str]]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("command", choices=("status", "register", "check"))
+    ap.add_argument("command", choices=("status", "register", "check", "translate"))
     ap.add_argument("--profile", choices=("functions", "render"), default="functions")
+    ap.add_argument("--rev", help="translate: the git revision the keys or rows were made "
+                                  "on (e.g. a branch merged since)")
     ap.add_argument("rows", nargs="*", help="check: result files (.jsonl or .json) whose "
-                                            "keys to check besides the VERDICTS")
+                                            "keys to check besides the VERDICTS; translate: "
+                                            "the result files to translate (rows to stdout) "
+                                            "or, without any, print every key that changes")
     args = ap.parse_intermixed_args(argv)
     from benchmarks import mutation
 
@@ -417,6 +468,20 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{profile.registry.relative_to(ROOT)}: {len(new)} points appended "
                   f"(ids {new[0]['id']}–{new[-1]['id']})" if new else
                   f"{profile.registry.relative_to(ROOT)}: nothing new to register")
+            return 0
+        if args.command == "translate":
+            if not args.rev:
+                print("mutation_ids.py: translate needs --rev", file=sys.stderr)
+                return 2
+            names = translate(profile, args.rev)
+            if not args.rows:
+                for k, got in names.items():
+                    if got is None or got[1] != k:
+                        print(f"{k} -> {got[1] if got else '(gone)'}")
+                return 0
+            for p in args.rows:
+                for r in translate_rows(mutation.load_rows(p), names):
+                    print(json.dumps(r))
             return 0
         reg = load(profile.registry)
         if args.command == "status":
@@ -435,8 +500,9 @@ def main(argv: list[str] | None = None) -> int:
         for p in args.rows:
             keys.update(dict.fromkeys((r["key"] for r in mutation.load_rows(p)), p))
         got = check(profile, keys)
-    except (OSError, ValueError, KeyError) as e:
-        print(f"mutation_ids.py: {e}", file=sys.stderr)
+    except (OSError, ValueError, KeyError, subprocess.CalledProcessError) as e:
+        msg = e.stderr.strip() if isinstance(e, subprocess.CalledProcessError) else e
+        print(f"mutation_ids.py: {msg}", file=sys.stderr)
         return 2
     print(f"{args.profile}: {len(keys)} published keys: {len(got['today'])} name a mutant "
           f"of today, {len(got['retired'])} a retired one, {len(got['unknown'])} nothing, "

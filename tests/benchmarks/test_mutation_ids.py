@@ -216,3 +216,23 @@ def test_the_stale_selector_and_a_corrupt_registry(tmp_path, capsys):
     assert M.main(["--list"], prof) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "ids.jsonl: line 1: not a registry entry" in err
+
+
+def test_keys_made_on_a_branch_without_the_registry_translate_to_todays_names(edited):
+    # the branch's tree is the edited one, enumerated by position (no registry); today's
+    # tree is the same after the merge, enumerated with the registry
+    names = I.translate_tree(edited, edited.package)
+    branch = M.enumerate_mutants(dataclasses.replace(edited, registry=None))
+    today = {m.key(): m for m in M.enumerate_mutants(edited)}
+    base = {m.key(): m for m in R.enumerate_mutants()}
+    assert set(names) == {m.location_key() for m in branch} and None not in names.values()
+    shifted = [m for m in branch if m.file == "integrator.py" and m.location_key() not in base]
+    assert shifted  # the branch's integrator.py keys are not the published ones ...
+    for m in shifted:  # ... and translate to the published name of the same point
+        i, name = names[m.location_key()]
+        t = today[name]
+        assert (t.id, t.line, t.col, t.kind, t.before) == (i, m.line, m.col, m.kind, m.before)
+        assert name in base or t.id >= len(base)
+    row = {"id": shifted[0].id, "key": shifted[0].location_key(), "status": "killed"}
+    (got,) = I.translate_rows([row], names)
+    assert got["key"] == names[row["key"]][1] and got["ran_as"] == [row["id"], row["key"]]
