@@ -1040,11 +1040,14 @@ def _docstrings(tree: ast.Module) -> set[int]:
     return out
 
 
-def _points(profile: Profile, rel: str) -> list[tuple[Mutant, mutation_ids.Identity]]:
-    """The points of one file in walk order, each with its identity (ordinal 0)."""
-    tree = ast.parse((profile.package / rel).read_text(encoding="utf-8"))
+def _points(profile: Profile, rel: str, texts: bool = False
+            ) -> list[tuple[Mutant, mutation_ids.Identity]]:
+    """The points of one file in walk order, each with its identity (ordinal 0; with
+    ``texts``, the node's text for the reader too)."""
+    source = (profile.package / rel).read_text(encoding="utf-8")
+    tree = ast.parse(source)
     skip = _docstrings(tree)
-    h = mutation_ids.Hasher()
+    h = mutation_ids.Hasher(source)
     out = []
     for node, place in mutation_ids.walk(tree, profile.exclude):
         if id(node) in skip or not hasattr(node, "lineno"):
@@ -1055,25 +1058,41 @@ def _points(profile: Profile, rel: str) -> list[tuple[Mutant, mutation_ids.Ident
                        index, node.end_lineno or 0, node.end_col_offset or 0,
                        scope=place.scope, source_hash=h.unit_hash(place.unit))
             out.append((m, mutation_ids.Identity(rel, place.scope, kind, before, after, index,
-                                                 h.text(node), context, path)))
+                                                 context, path,
+                                                 text=h.text(node) if texts else "")))
     return out
 
 
-def enumerate_points(profile: Profile = FUNCTIONS) -> tuple[
+def enumerate_points(profile: Profile = FUNCTIONS, texts: bool = False) -> tuple[
         list[Mutant], list[mutation_ids.Identity], mutation_ids.Assignment]:
     """Every mutation point of the profile's files in walk order, with its registry id and
     name (:mod:`benchmarks.mutation_ids`; a profile without a registry numbers them in
     order and names them by their line-based key), its identity, and the assignment
-    (which were registered, the retired)."""
+    (which were registered, the retired). Cached per process by the bytes of the files
+    and of the registry (the drivers enumerate several times a run)."""
+    sources = tuple((profile.package / rel).read_bytes() for rel in profile.files)
+    reg = profile.registry.read_bytes() if profile.registry is not None and \
+        profile.registry.is_file() else b""
+    memo = (profile.package, profile.files, profile.exclude, profile.registry, texts)
+    hit = _ENUMERATED.get(memo)
+    if hit is not None and hit[0] == (sources, reg):
+        ms, idents, a = hit[1]
+        return list(ms), list(idents), a
     pts: list[tuple[Mutant, mutation_ids.Identity]] = []
     for rel in profile.files:
-        pts += _points(profile, rel)
+        pts += _points(profile, rel, texts)
     idents = mutation_ids.with_ordinals(i for _, i in pts)
     a = mutation_ids.assign(idents, [m.location_key() for m, _ in pts],
                             mutation_ids.load(profile.registry))
     ms = [dataclasses.replace(m, id=i, name=n) for (m, _), i, n in zip(pts, a.ids, a.names,
                                                                       strict=True)]
-    return ms, idents, a
+    _ENUMERATED[memo] = ((sources, reg), (ms, idents, a))
+    return list(ms), list(idents), a
+
+
+#: :func:`enumerate_points`'s cache: (profile's files, registry, texts) → (the bytes read,
+#: the result).
+_ENUMERATED: dict[tuple, tuple] = {}
 
 
 def enumerate_mutants(profile: Profile = FUNCTIONS) -> list[Mutant]:

@@ -11,7 +11,8 @@ line numbers (docs/function-checks.md §4, "Mutant ids and names"):
   (``Torus.occludes``, ``outer.inner``), the class (``Sphere``) for a class-body
   statement, or ``<module>``;
 * the change: kind, before, after and index (the position in a comparison chain);
-* the node's normalised source text (``ast.unparse``);
+* the node's normalised source text (``ast.unparse``; stored for the reader, as the
+  context and path below determine it);
 * its **context**: the normalised text of the innermost statement holding it (for a
   compound statement only the header part that holds it, e.g. an ``if``'s test), hashed,
   and the node's path inside it (fields and list positions), so ``x = 1`` and ``y = 1``
@@ -23,7 +24,7 @@ The registry (``docs/data/mutation-ids-<profile>.jsonl``, one point a line, appe
 holds for every point ever registered its id, its frozen **name** (the key it was first
 published under: for the points of 056f94d the line-based key of that tree) and its
 identity, and the **unit hash** of its source at registration: a hash of the enclosing
-function's syntax tree (``ast.dump``: comments and layout do not count), or, outside every
+function's source lines (blank and comment-only lines do not count), or, outside every
 function, of the statement directly in the module or class body that holds it (an import
 line added at the top of a file makes no constant stale). :func:`assign` matches today's
 points to it by identity: a matched point keeps its id and name while its line and column
@@ -63,6 +64,7 @@ import subprocess
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "docs" / "data"
@@ -80,8 +82,7 @@ def registry_path(profile_name: str) -> Path:
     return DATA / f"mutation-ids-{profile_name}.jsonl"
 
 
-@dataclasses.dataclass(frozen=True)
-class Place:
+class Place(NamedTuple):
     """What the walk knows about a node: the bare name of the innermost enclosing function
     (``<module>`` outside one), the qualified scope, the unit (the node whose source the
     unit hash covers), and the innermost statement with the path from it to the node."""
@@ -111,30 +112,28 @@ def walk(tree: ast.Module, exclude: frozenset[str] = frozenset()
         else:
             scope = place.scope
         func = node.name if is_func else place.func
+        inner = in_func or is_func
+        body_unit = not in_func and isinstance(node, ast.Module | ast.ClassDef)
         children = []
-        for field, value in ast.iter_fields(node):
+        for field in node._fields:
+            value = getattr(node, field, None)
             for i, c in (enumerate(value) if isinstance(value, list) else ((-1, value),)):
                 if not isinstance(c, ast.AST):
                     continue
-                if is_func:
-                    unit = node
-                elif not in_func and isinstance(c, ast.stmt) and \
-                        isinstance(node, ast.Module | ast.ClassDef):
-                    unit = c
-                else:
-                    unit = place.unit
                 if isinstance(c, ast.stmt):
-                    stmt, path = c, ()
+                    unit = node if is_func else c if body_unit else place.unit
+                    children.append((c, Place(func, scope, unit, c, ()), inner))
                 else:
-                    stmt, path = place.stmt, (*place.path, (field, i))
-                children.append((c, Place(func, scope, unit, stmt, path), in_func or is_func))
+                    children.append((c, Place(func, scope, node if is_func else place.unit,
+                                              place.stmt, (*place.path, (field, i))), inner))
         stack.extend(reversed(children))
 
 
 class Hasher:
-    """Cached texts and hashes of one tree's units and statements."""
+    """Cached texts and hashes of one file's units and statements."""
 
-    def __init__(self) -> None:
+    def __init__(self, source: str = "") -> None:
+        self._lines = source.splitlines()
         self._text: dict[int, str] = {}
         self._hash: dict[int, str] = {}
 
@@ -146,12 +145,17 @@ class Hasher:
         return t
 
     def unit_hash(self, unit: ast.AST | None) -> str:
-        """A hash of the unit's syntax tree without positions (comments and layout do not
-        count; a docstring does)."""
+        """A hash of the unit's source lines (decorators included; blank and comment-only
+        lines and trailing blanks do not count, nor does where in the file it is)."""
         h = self._hash.get(id(unit))
         if h is None:
-            dump = ast.dump(unit) if unit is not None else ""
-            h = self._hash[id(unit)] = hashlib.sha256(dump.encode()).hexdigest()[:16]
+            text = ""
+            if unit is not None:
+                start = min([unit.lineno] + [d.lineno for d in
+                                             getattr(unit, "decorator_list", ())])
+                text = "\n".join(x.rstrip() for x in self._lines[start - 1:unit.end_lineno]
+                                 if x.strip() and not x.lstrip().startswith("#"))
+            h = self._hash[id(unit)] = hashlib.sha256(text.encode()).hexdigest()[:16]
         return h
 
     def context(self, stmt: ast.AST, path: Sequence[tuple[str, int]]) -> tuple[str, str]:
@@ -183,10 +187,12 @@ class Identity:
     before: str
     after: str
     index: int
-    text: str
     context: str
     path: str
     ordinal: int = 0
+    #: For the reader only (the node's ``ast.unparse``, filled by :func:`register`): the
+    #: context and the path determine it, and matching does not compute it.
+    text: str = dataclasses.field(default="", compare=False)
 
     def fields(self) -> dict:
         return dataclasses.asdict(self)
@@ -204,7 +210,7 @@ def with_ordinals(idents: Iterable[Identity]) -> list[Identity]:
     for i in idents:
         k = seen.get(i, 0)
         seen[i] = k + 1
-        out.append(dataclasses.replace(i, ordinal=k))
+        out.append(dataclasses.replace(i, ordinal=k) if k else i)
     return out
 
 
@@ -281,7 +287,7 @@ def register(profile, path: Path | None = None, since: str | None = None) -> lis
     from benchmarks import mutation
 
     path = path or profile.registry
-    ms, idents, a = mutation.enumerate_points(profile)
+    ms, idents, a = mutation.enumerate_points(profile, texts=True)
     new = [(m, i) for m, i, r in zip(ms, idents, a.registered, strict=True) if not r]
     if not new:
         return []
