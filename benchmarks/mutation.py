@@ -54,10 +54,18 @@ Usage::
                                              [--list] [--ids 3,17] [--jobs 2]
                                              [--checks NAMES] [--merge A.jsonl,B.jsonl]
                                              [--select coverage] [--resume F] [--by-file]
+                                             [--stale A.jsonl,B.jsonl] [--register]
 
 ``--checks`` runs a killer of only the named checks (the delta run of checks added after
 a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
 exactly when it fails one of the added ones); ``--merge`` combines such runs.
+
+Ids and keys (:meth:`Mutant.key`) are frozen by the profile's registry
+(:mod:`benchmarks.mutation_ids`): an edit of a tracer file renumbers and renames no
+mutant. ``--merge`` leaves **stale** rows (their function changed since they ran) and
+those of retired mutants out of the score and lists them with the command that re-runs
+them; ``--stale FILES`` selects exactly those mutants; ``--register`` appends today's new
+points to the registry.
 
 ``--select coverage`` runs on each mutant only the checks that execute its site
 (:mod:`benchmarks.mutation_coverage`: the same killed/survived answer, a survivor costs a

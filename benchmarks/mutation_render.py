@@ -30,7 +30,12 @@ by id. ``--merge A.json,B.jsonl`` combines runs over the same mutants (killed wh
 killed it), ``--checks NAMES`` is a delta killer of only those checks, ``--measure`` gives
 an accuracy-only mutant's size (its largest image difference over the render group).
 Every result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key`
-beside its id; with ``--json FILE`` each row is also appended to ``FILE.jsonl`` as it comes.
+beside its id, both frozen by the registry ``docs/data/mutation-ids-render.jsonl``
+(:mod:`benchmarks.mutation_ids`), and the hash of its function's source: ``--merge``
+leaves stale rows (the function changed since) out of the score and lists them with the
+command that re-runs them (``--stale FILES`` selects them; ``--register`` appends new
+points to the registry); with ``--json FILE`` each row is also appended to
+``FILE.jsonl`` as it comes.
 ``--select coverage`` runs on each mutant only the render checks that execute its site
 (:mod:`benchmarks.mutation_coverage`; the same answer, cheaper), and records a mutant no
 render check executes as ``not covered`` (instead of the reach run's ``unreached``);
@@ -41,6 +46,7 @@ Usage::
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
         [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
         [--checks NAME,NAME] [--measure] [--select coverage] [--resume F] [--by-file]
+        [--stale A.jsonl,B.json] [--register]
 """
 
 from __future__ import annotations
