@@ -891,67 +891,86 @@ def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
     out: dict[str, tuple[str, str]] = {}
     if not path.is_file():
         return out
-    for line in path.read_text(encoding="utf-8").splitlines():
-        r = json.loads(line)
-        if "batteries" in r and r["class"] == "accuracy":
-            b = r["batteries"]
-            rows = sum(v.get("rows", 0) for v in b.values())
-            cnt = sum(v.get("count_changed", 0) for v in b.values())
-            judged = sum(v.get("judged", 0) for v in b.values())
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-roots): {r['changed_rows']:,} of "
-                f"{rows:,} rows of the quartic and quadratic batteries change ({cnt:,} with "
-                f"another real-root count), the largest root change {r['max_rel']:.2g} of "
-                f"the row's largest root; the {judged} largest changes (count changes "
-                "first), judged by roots_quartic_corpus's rule against the mpmath "
-                "clusters, all pass"))
-        elif "segments" in r and r["class"] == "cautious":
-            fewer = r["occludes_less"] + r["clears_less"]
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shadow): the certificates certify "
-                f"{fewer:,} fewer of {r['segments']:,} segments (3 scales, a sixth "
-                "unbounded) and none more; every answer of the segment query is the same: "
-                "only more segments reach the roots"))
-        elif "segments" in r and r["class"] == "accuracy":
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
-                f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
-                "of a zero-width event of the original's roots (a root at an end, or two "
-                "together: a tangency), inside the band where shadow_segments leaves the "
-                "answer free"))
-        elif "rays" in r and r["class"] == "accuracy":
-            judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
-                      "against the mpmath crossings, every one within the bound of the "
-                      "exact t" if r["beyond_bound"] else "")
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shapes): {r['changed']:,} of "
-                f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
-                f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
-                f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
-        elif "points" in r and r["class"] == "accuracy":
-            what = []
-            if r["normal_changed"]:
-                what.append(f"{r['normal_changed']} normals turn, by at most "
-                            f"{r['max_angle']:.2g} rad")
-            if r["refine_changed"]:
-                what.append(f"{r['refine_changed']} refined points move, by at most "
-                            f"{r['max_move']:.2g} of the scale (rounding size)")
-            if r["surface_contains_changed"]:
-                what.append(f"the inside test changes at {r['surface_contains_changed']} "
-                            "hit points (on the surface up to rounding: a tie) and at none "
-                            "of ten times as many points around the shape")
-            if r["bound_changed"]:
-                what.append("the bounding sphere changes and still holds every hit point")
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-surface) at {r['points']:,} hit points "
-                "of intersect_random_rays's rays (3 scales): " + "; ".join(what)
-                + "; nothing else changes"))
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        try:
+            r = json.loads(line)
+            _triage_row(r, out)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: row {n}: not JSON ({e.msg})") from None
+        except KeyError as e:
+            raise ValueError(f"{path}: row {n}: no field {e}") from None
+        except (TypeError, ValueError, AttributeError) as e:
+            raise ValueError(f"{path}: row {n}: a field of the wrong type ({e})") from None
     return out
+
+
+def _triage_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
+    """The verdict of one measured triage row, into ``out`` (KeyError for a missing field)."""
+    if not isinstance(r, dict):
+        raise TypeError("a row is a JSON object")
+    if "batteries" in r and r["class"] == "accuracy":
+        b = r["batteries"]
+        rows = sum(v.get("rows", 0) for v in b.values())
+        cnt = sum(v.get("count_changed", 0) for v in b.values())
+        judged = sum(v.get("judged", 0) for v in b.values())
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-roots): {r['changed_rows']:,} of "
+            f"{rows:,} rows of the quartic and quadratic batteries change ({cnt:,} with "
+            f"another real-root count), the largest root change {r['max_rel']:.2g} of "
+            f"the row's largest root; the {judged} largest changes (count changes "
+            "first), judged by roots_quartic_corpus's rule against the mpmath "
+            "clusters, all pass"))
+    elif "segments" in r and r["class"] == "cautious":
+        fewer = r["occludes_less"] + r["clears_less"]
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shadow): the certificates certify "
+            f"{fewer:,} fewer of {r['segments']:,} segments (3 scales, a sixth "
+            "unbounded) and none more; every answer of the segment query is the same: "
+            "only more segments reach the roots"))
+    elif "segments" in r and r["class"] == "accuracy":
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
+            f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
+            "of a zero-width event of the original's roots (a root at an end, or two "
+            "together: a tangency), inside the band where shadow_segments leaves the "
+            "answer free"))
+    elif "rays" in r and r["class"] == "accuracy":
+        judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
+                  "against the mpmath crossings, every one within the bound of the "
+                  "exact t" if r["beyond_bound"] else "")
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shapes): {r['changed']:,} of "
+            f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
+            f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
+            f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
+    elif "points" in r and r["class"] == "accuracy":
+        what = []
+        if r["normal_changed"]:
+            what.append(f"{r['normal_changed']} normals turn, by at most "
+                        f"{r['max_angle']:.2g} rad")
+        if r["refine_changed"]:
+            what.append(f"{r['refine_changed']} refined points move, by at most "
+                        f"{r['max_move']:.2g} of the scale (rounding size)")
+        if r["surface_contains_changed"]:
+            what.append(f"the inside test changes at {r['surface_contains_changed']} "
+                        "hit points (on the surface up to rounding: a tie) and at none "
+                        "of ten times as many points around the shape")
+        if r["bound_changed"]:
+            what.append("the bounding sphere changes and still holds every hit point")
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-surface) at {r['points']:,} hit points "
+            "of intersect_random_rays's rays (3 scales): " + "; ".join(what)
+            + "; nothing else changes"))
 
 
 #: The keys of the verdicts written by hand (argued, or measured one by one) above.
 ARGUED = frozenset(VERDICTS)
-VERDICTS.update({k: v for k, v in triage_verdicts().items() if k not in VERDICTS})
+try:
+    _TRIAGED = triage_verdicts()
+except ValueError as _e:  # every driver imports this module: one line, status 2
+    print(f"mutation.py: {_e}", file=sys.stderr)
+    raise SystemExit(2) from None
+VERDICTS.update({k: v for k, v in _TRIAGED.items() if k not in VERDICTS})
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
            ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}

@@ -7,6 +7,8 @@ Usage::
     python benchmarks/mutation_sizes.py torus 1691 1713  # Torus.roots on random rays
     python benchmarks/mutation_sizes.py vec 874          # norm / normalize, mixed batches
     python benchmarks/mutation_sizes.py judge 319 471    # wider quartics, judged (mpmath)
+    python benchmarks/mutation_sizes.py triage-roots|triage-shadow|triage-shapes|triage-surface \
+        docs/data/mutation-functions-census.jsonl        # the measured triage, rows to stdout
 
 ``roots``: on the 624 rows of ``roots_quartic_corpus``'s data, 20,000 torus-ray quartics
 (random rays at scales 1e-3, 1, 1e3, recorded from ``Torus.roots``) and 20,000 products of
@@ -704,8 +706,9 @@ def main(argv: list[str] | None = None) -> int:
                                  and (m.file, m.function) == ("shapes/torus.py", "<module>"))])
         return 0
     if len(argv) < 2 or argv[0] not in kinds or not all(a.isdigit() for a in argv[1:]):
-        print("usage: mutation_sizes.py roots|judge|torus|vec|triage-roots|triage-shadow "
-              "ID [ID ...] | triage-roots|triage-shadow CENSUS.jsonl", file=sys.stderr)
+        triage = "|".join(k for k in kinds if k.startswith("triage-"))
+        print(f"usage: mutation_sizes.py {'|'.join(kinds)} ID [ID ...] | {triage} "
+              "CENSUS.jsonl", file=sys.stderr)
         return 2
     by_id = {m.id: m for m in M.enumerate_mutants()}
     unknown = [a for a in argv[1:] if int(a) not in by_id]

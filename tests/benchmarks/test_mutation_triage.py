@@ -61,3 +61,26 @@ def test_triage_shadow_and_shapes_classify_real_mutants(by_id):
     assert rows[1]["class"] == "unchanged"
     (cone,) = S.triage_shapes([by_id[1037]], out=io.StringIO())
     assert cone["class"] == "accuracy" and 0 < cone["max_over_bound"] <= 1.0
+
+
+@pytest.mark.parametrize("bad, says", [
+    ('{"key": "a", "class": "live"}\n{oops\n', "row 2: not JSON"),
+    ('[1, 2]\n', "row 1: a field of the wrong type"),
+    ('{"key": "a", "class": "accuracy", "rays": 5}\n', "row 1: no field 'beyond_bound'"),
+])
+def test_a_corrupt_triage_file_is_one_line_and_status_2(tmp_path, bad, says):
+    # a copy of the driver whose repository root holds the corrupt triage rows
+    import subprocess
+
+    (tmp_path / "benchmarks").mkdir()
+    for f in ("__init__.py", "mutation.py", "mutation_ids.py"):
+        src = ROOT / "benchmarks" / f
+        (tmp_path / "benchmarks" / f).write_text(
+            src.read_text(encoding="utf-8") if src.exists() else "", encoding="utf-8")
+    (tmp_path / "docs" / "data").mkdir(parents=True)
+    (tmp_path / "docs" / "data" / "mutation-functions-triage.jsonl").write_text(bad)
+    proc = subprocess.run([sys.executable, str(tmp_path / "benchmarks" / "mutation.py"),
+                           "--list"], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stdout == ""
+    (line,) = proc.stderr.strip().splitlines()
+    assert "mutation-functions-triage.jsonl" in line and says in line, line
