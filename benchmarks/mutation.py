@@ -1605,11 +1605,19 @@ def file_order(todo: Sequence[Mutant], chosen: Sequence[Mutant]) -> list[Mutant]
     return sorted(todo, key=lambda m: (size[m.file], m.file, m.id))
 
 
-def resumed(path: str | None, chosen: Sequence[Mutant], who: str) -> list[dict] | None:
-    """The rows of ``path`` (``--resume``) for the ``chosen`` mutants (by key); [] without
-    a path; None, after one line on stderr, when the file cannot be read."""
+def resumed(path: str | None, chosen: Sequence[Mutant], who: str,
+            profile: Profile | None = None) -> list[dict] | None:
+    """The rows of ``path`` (``--resume``) for the ``chosen`` mutants (by key), without
+    the stale ones when ``profile`` is given (they run again); [] without a path; None,
+    after one line on stderr, when the file cannot be read."""
     try:
         rows = load_rows(path) if path else []
+        if profile is not None and rows:
+            kept, stale, _, _ = mutation_ids.split_rows([rows], profile)
+            rows = [r for r in kept if r.get("key") not in stale]
+            if stale:
+                print(f"{who}: --resume {path}: {len(stale)} stale rows run again",
+                      file=sys.stderr)
     except (OSError, ValueError, KeyError) as e:
         print(f"{who}: --resume {path}: {e}", file=sys.stderr)
         return None
@@ -1699,7 +1707,7 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     if args.list:
         print_list(chosen, len(mutants))
         return 0
-    done = resumed(args.resume, chosen, "mutation.py")
+    done = resumed(args.resume, chosen, "mutation.py", profile)
     if done is None:
         return 2
     selector = None

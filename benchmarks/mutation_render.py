@@ -918,7 +918,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.json:
             Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
-    results = mutation.resumed(args.resume, chosen, "mutation_render.py")
+    results = mutation.resumed(args.resume, chosen, "mutation_render.py", PROFILE)
     if results is None:
         return 2
     done = {r["key"] for r in results}

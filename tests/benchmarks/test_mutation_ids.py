@@ -212,6 +212,10 @@ def test_the_stale_selector_and_a_corrupt_registry(tmp_path, capsys):
     f_ids = sorted(m.id for m in ms if m.function == "f" and m.id in old)
     assert len(f_ids) == 4 and out.splitlines()[-1] == f"4 of {len(ms)} mutation points"
     assert [int(x.split()[0]) for x in out.splitlines()[:-1]] == f_ids
+    # --resume keeps only the current rows: the stale ones run again
+    done = M.resumed(str(rows), ms, "t", prof)
+    assert {r["id"] for r in done} == {m.id for m in ms if m.function == "<module>"}
+    assert "4 stale rows run again" in capsys.readouterr().err
     prof.registry.write_text('{"id": 0}\n', encoding="utf-8")
     assert M.main(["--list"], prof) == 2
     err = capsys.readouterr().err.strip()

@@ -100,7 +100,7 @@ def test_mutation_profile_targets_and_sample():
     unfiltered = mr.mutation.enumerate_mutants(dataclasses.replace(mr.PROFILE,
                                                                    exclude=frozenset()))
     assert {m.function for m in unfiltered} >= mr.EXCLUDED
-    assert [m.id for m in ms] == list(range(len(ms)))
+    assert len({m.id for m in ms}) == len(ms)  # registry ids (benchmarks/mutation_ids.py)
     assert len({m.key() for m in ms}) == len(ms)
     sample = mr.stratified(ms, 20, 1)
     assert len(sample) == 20 and {m.file for m in sample} == files  # every file drawn from
