@@ -435,21 +435,26 @@ def _verdict_keys(name: str) -> dict[str, str]:
 
 def check(profile, keys: dict[str, str]) -> dict[str, list[str]]:
     """Every published key (key → where it is from) classified: ``today`` (names a point
-    of today), ``retired``, ``unknown`` (names nothing), and ``ambiguous``: a key that is
-    one point's frozen name and another point's line-based key today (a row or verdict
-    written on a tree without the registry may mean the second)."""
+    of today), ``retired``, ``unknown`` (names nothing), and, among them, ``ambiguous``: a
+    key that is one point's frozen name and another point's line-based key today (a row or
+    verdict written on a tree without the registry may mean the second), and ``changed``:
+    a point of today whose unit changed since it was registered (a verdict on it was
+    argued on the older code)."""
     from benchmarks import mutation
 
     ms = mutation.enumerate_mutants(profile)
-    today = {m.key() for m in ms}
+    today = {m.key(): m for m in ms}
     loc = {m.location_key(): m for m in ms}
-    registered = {e["name"] for e in load(profile.registry)}
-    out: dict[str, list[str]] = {"today": [], "retired": [], "unknown": [], "ambiguous": []}
+    registered = {e["name"]: e for e in load(profile.registry)}
+    out: dict[str, list[str]] = {"today": [], "retired": [], "unknown": [], "ambiguous": [],
+                                 "changed": []}
     for k in keys:
         cls = "today" if k in today else "retired" if k in registered else "unknown"
         out[cls].append(k)
         if k in loc and loc[k].key() != k:
             out["ambiguous"].append(k)
+        if k in today and k in registered and registered[k]["hash"] != today[k].source_hash:
+            out["changed"].append(k)
     return out
 
 
@@ -512,8 +517,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print(f"{args.profile}: {len(keys)} published keys: {len(got['today'])} name a mutant "
           f"of today, {len(got['retired'])} a retired one, {len(got['unknown'])} nothing, "
-          f"{len(got['ambiguous'])} ambiguous")
-    for cls in ("retired", "unknown", "ambiguous"):
+          f"{len(got['ambiguous'])} ambiguous; {len(got['changed'])} name a point whose "
+          "function changed since registration (re-argue its verdict, re-run its rows)")
+    for cls in ("retired", "unknown", "ambiguous", "changed"):
         for k in got[cls]:
             print(f"  {cls} {k} ({keys[k]})")
     return 1 if got["unknown"] or got["ambiguous"] else 0

@@ -240,3 +240,17 @@ def test_keys_made_on_a_branch_without_the_registry_translate_to_todays_names(ed
     row = {"id": shifted[0].id, "key": shifted[0].location_key(), "status": "killed"}
     (got,) = I.translate_rows([row], names)
     assert got["key"] == names[row["key"]][1] and got["ran_as"] == [row["id"], row["key"]]
+
+
+def test_check_names_what_a_published_key_names_after_an_edit(edited):
+    base = R.enumerate_mutants()
+    in_pixels = next(m for m in base if m.scope == "Integrator.render_pixels")
+    elsewhere = next(m for m in base if m.file == "camera.py")
+    branch = {m.key(): m for m in M.enumerate_mutants(edited)}
+    shifted = branch[in_pixels.key()].location_key()  # its key on a registry-less branch
+    got = I.check(edited, dict.fromkeys([in_pixels.key(), elsewhere.key(), shifted,
+                                         "integrator.py:1:0-1:1:binop:Add->Sub#0"], "t"))
+    assert set(got["today"]) >= {in_pixels.key(), elsewhere.key()}
+    assert got["changed"] == [in_pixels.key()]  # its verdict was argued on older code
+    assert "integrator.py:1:0-1:1:binop:Add->Sub#0" in got["unknown"]
+    assert shifted in got["unknown"] + got["ambiguous"]
