@@ -887,7 +887,8 @@ TRIAGE = ROOT / "docs" / "data" / "mutation-functions-triage.jsonl"
 
 
 def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
-    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key)."""
+    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key); ValueError
+    naming the file and row for a row that is not JSON, not an object, or lacks a field."""
     out: dict[str, tuple[str, str]] = {}
     if not path.is_file():
         return out

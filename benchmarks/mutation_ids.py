@@ -325,9 +325,10 @@ def row_state(row: dict, today: dict[str, object], registered: dict[str, dict]) 
 def split_rows(rows_by_run: Iterable[Iterable[dict]], profile) -> tuple[
         list[dict], dict[str, dict], dict[str, dict], dict[str, dict]]:
     """The rows of several runs, in order, without the stale and retired ones, which are
-    returned apart (one per key, the last seen), as are the rows of unknown keys (kept in
-    the first list too, as the merges always kept them): a key with any current row is
-    judged by its current rows only."""
+    returned apart (one per key, the last seen; a stale row with today's id as
+    ``today_id``), as are the rows of unknown keys (kept in the first list too, as the
+    merges always kept them): a key with any current row is judged by its current rows
+    only."""
     from benchmarks import mutation
 
     today = {m.key(): m for m in mutation.enumerate_mutants(profile)}
@@ -336,8 +337,8 @@ def split_rows(rows_by_run: Iterable[Iterable[dict]], profile) -> tuple[
     for rows in rows_by_run:
         for r in rows:
             st = row_state(r, today, registered)
-            if st == "stale":
-                stale[r["key"]] = r
+            if st == "stale":  # today's id: an old file may number by an old enumeration
+                stale[r["key"]] = {**r, "today_id": today[r["key"]].id}
             elif st == "retired":
                 retired[r["key"]] = r
             else:
@@ -354,13 +355,14 @@ def report_split(stale: dict[str, dict], retired: dict[str, dict], unknown: dict
     the unknown ones."""
     out = out or sys.stdout
     if stale:
-        ids = ",".join(str(r["id"]) for r in sorted(stale.values(), key=lambda r: r["id"]))
+        rows = sorted(stale.values(), key=lambda r: r["today_id"])
+        ids = ",".join(str(r["today_id"]) for r in rows)
         print(f"{len(stale)} stale rows (the code of their function changed since they "
               f"ran), left out of the score; re-run exactly them:\n  {rerun} --ids {ids}\n"
               "  (or --stale with the same files), then merge again with that run's "
               ".jsonl added", file=out)
-        for r in sorted(stale.values(), key=lambda r: r["id"]):
-            print(f"  stale {r['id']} {r['key']} {r.get('function', '')} "
+        for r in rows:
+            print(f"  stale {r['today_id']} {r['key']} {r.get('function', '')} "
                   f"[{r.get('status', '')}]", file=out)
     if retired:
         print(f"{len(retired)} rows of retired mutants (their code is gone), left out of "
