@@ -74,11 +74,11 @@ def test_the_registry_reproduces_the_enumeration_where_the_tree_is_the_registere
         assert all(a.registered) and not a.retired and len(base) == len(ms)
 
 
-@pytest.fixture()
-def edited(tmp_path):
+@pytest.fixture(scope="module")
+def edited(tmp_path_factory):
     """A copy of reference_tracer with a line inserted at the top of integrator.py and one
     added inside Integrator.render_pixels; the render profile on it (same registry)."""
-    pkg = tmp_path / "reference_tracer"
+    pkg = tmp_path_factory.mktemp("edited") / "reference_tracer"
     shutil.copytree(R.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
     f = pkg / "integrator.py"
     text = f.read_text(encoding="utf-8")
