@@ -398,7 +398,8 @@ def translate_tree(profile, package: Path) -> dict[str, tuple[int, str] | None]:
     of the same point (by identity) today; None for a point today's tree does not have."""
     from benchmarks import mutation
 
-    old = dataclasses.replace(profile, package=package, registry=None)
+    old = dataclasses.replace(profile, package=package, registry=None, files=tuple(
+        f for f in profile.files if (package / f).is_file()))  # a file added since: none
     ms_then, ids_then, _ = mutation.enumerate_points(old)
     ms_now, ids_now, _ = mutation.enumerate_points(profile)
     now = {i: (m.id, m.key()) for m, i in zip(ms_now, ids_now, strict=True)}
