@@ -507,6 +507,9 @@ def main(argv: list[str] | None = None) -> int:
                   f"{len(stale)} in a unit changed since registration")
             for m in new:
                 print(f"  new {m.id} {m.key()} {m.scope}")
+            if new:
+                print(f"  run the new ones: {mutation.RERUN[args.profile]} --ids "
+                      + ",".join(str(m.id) for m in new))
             for e in a.retired:
                 print(f"  retired {e['id']} {e['name']} {e['scope']}")
             return 0
