@@ -54,10 +54,18 @@ Usage::
                                              [--list] [--ids 3,17] [--jobs 2]
                                              [--checks NAMES] [--merge A.jsonl,B.jsonl]
                                              [--select coverage] [--resume F] [--by-file]
+                                             [--stale A.jsonl,B.jsonl] [--register]
 
 ``--checks`` runs a killer of only the named checks (the delta run of checks added after
 a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
 exactly when it fails one of the added ones); ``--merge`` combines such runs.
+
+Ids and keys (:meth:`Mutant.key`) are frozen by the profile's registry
+(:mod:`benchmarks.mutation_ids`): an edit of a tracer file renumbers and renames no
+mutant. ``--merge`` leaves **stale** rows (their function changed since they ran) and
+those of retired mutants out of the score and lists them with the command that re-runs
+them; ``--stale FILES`` selects exactly those mutants; ``--register`` appends today's new
+points to the registry.
 
 ``--select coverage`` runs on each mutant only the checks that execute its site
 (:mod:`benchmarks.mutation_coverage`: the same killed/survived answer, a survivor costs a
@@ -91,6 +99,11 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # run as a script, or loaded from its path by the tests
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation_ids  # noqa: E402
+
 PACKAGE = ROOT / "reference_tracer"
 KILLER = ("-m", "optics_checks", "run", "--impl", "reference")
 
@@ -113,6 +126,11 @@ class Profile:
         during a run changes nothing).
     exclude : frozenset of str
         Names of functions (methods included) left out, with everything nested in them.
+    first : tuple of (str, str)
+        File prefix → checks run first on its mutants (:meth:`killer_for`).
+    registry : Path or None
+        The registry of ids and names (:mod:`benchmarks.mutation_ids`); None: ids in walk
+        order and line-based keys.
     """
 
     name: str
@@ -122,6 +140,7 @@ class Profile:
     snapshot: tuple[Path, ...] = (ROOT / "optics_checks",)
     exclude: frozenset[str] = frozenset()
     first: tuple[tuple[str, str], ...] = ()
+    registry: Path | None = None
 
     def killer_for(self, m: Mutant, learned: Sequence[str] = ()) -> tuple[str, ...]:
         """The killer of mutant ``m``: :attr:`killer`, plus ``--first`` naming the checks
@@ -157,7 +176,8 @@ FUNCTIONS = Profile(
            ("vec.py", "batch_normalize,stability_vectors,reflection"),
            ("lights/attenuation.py", "render_attenuation_mixed,render_attenuation_fit,"
                                      "render_attenuation_bounded,render_inverse_square_cosine"),
-           ("shapes/", _SHAPE_FIRST)))
+           ("shapes/", _SHAPE_FIRST)),
+    registry=mutation_ids.registry_path("functions"))
 
 #: Survivor verdicts, by :meth:`Mutant.key`: ("equivalent" | "accuracy", reason). Only
 #: what was argued is here; everything else that survives is live.
@@ -867,71 +887,91 @@ TRIAGE = ROOT / "docs" / "data" / "mutation-functions-triage.jsonl"
 
 
 def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
-    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key)."""
+    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key); ValueError
+    naming the file and row for a row that is not JSON, not an object, or lacks a field."""
     out: dict[str, tuple[str, str]] = {}
     if not path.is_file():
         return out
-    for line in path.read_text(encoding="utf-8").splitlines():
-        r = json.loads(line)
-        if "batteries" in r and r["class"] == "accuracy":
-            b = r["batteries"]
-            rows = sum(v.get("rows", 0) for v in b.values())
-            cnt = sum(v.get("count_changed", 0) for v in b.values())
-            judged = sum(v.get("judged", 0) for v in b.values())
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-roots): {r['changed_rows']:,} of "
-                f"{rows:,} rows of the quartic and quadratic batteries change ({cnt:,} with "
-                f"another real-root count), the largest root change {r['max_rel']:.2g} of "
-                f"the row's largest root; the {judged} largest changes (count changes "
-                "first), judged by roots_quartic_corpus's rule against the mpmath "
-                "clusters, all pass"))
-        elif "segments" in r and r["class"] == "cautious":
-            fewer = r["occludes_less"] + r["clears_less"]
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shadow): the certificates certify "
-                f"{fewer:,} fewer of {r['segments']:,} segments (3 scales, a sixth "
-                "unbounded) and none more; every answer of the segment query is the same: "
-                "only more segments reach the roots"))
-        elif "segments" in r and r["class"] == "accuracy":
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
-                f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
-                "of a zero-width event of the original's roots (a root at an end, or two "
-                "together: a tangency), inside the band where shadow_segments leaves the "
-                "answer free"))
-        elif "rays" in r and r["class"] == "accuracy":
-            judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
-                      "against the mpmath crossings, every one within the bound of the "
-                      "exact t" if r["beyond_bound"] else "")
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-shapes): {r['changed']:,} of "
-                f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
-                f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
-                f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
-        elif "points" in r and r["class"] == "accuracy":
-            what = []
-            if r["normal_changed"]:
-                what.append(f"{r['normal_changed']} normals turn, by at most "
-                            f"{r['max_angle']:.2g} rad")
-            if r["refine_changed"]:
-                what.append(f"{r['refine_changed']} refined points move, by at most "
-                            f"{r['max_move']:.2g} of the scale (rounding size)")
-            if r["surface_contains_changed"]:
-                what.append(f"the inside test changes at {r['surface_contains_changed']} "
-                            "hit points (on the surface up to rounding: a tie) and at none "
-                            "of ten times as many points around the shape")
-            if r["bound_changed"]:
-                what.append("the bounding sphere changes and still holds every hit point")
-            out[r["key"]] = ("accuracy", (
-                f"measured (mutation_sizes.py triage-surface) at {r['points']:,} hit points "
-                "of intersect_random_rays's rays (3 scales): " + "; ".join(what)
-                + "; nothing else changes"))
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        try:
+            r = json.loads(line)
+            _triage_row(r, out)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: row {n}: not JSON ({e.msg})") from None
+        except KeyError as e:
+            raise ValueError(f"{path}: row {n}: no field {e}") from None
+        except (TypeError, ValueError, AttributeError) as e:
+            raise ValueError(f"{path}: row {n}: a field of the wrong type ({e})") from None
     return out
+
+
+def _triage_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
+    """The verdict of one measured triage row, into ``out`` (KeyError for a missing field)."""
+    if not isinstance(r, dict):
+        raise TypeError("a row is a JSON object")
+    if "batteries" in r and r["class"] == "accuracy":
+        b = r["batteries"]
+        rows = sum(v.get("rows", 0) for v in b.values())
+        cnt = sum(v.get("count_changed", 0) for v in b.values())
+        judged = sum(v.get("judged", 0) for v in b.values())
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-roots): {r['changed_rows']:,} of "
+            f"{rows:,} rows of the quartic and quadratic batteries change ({cnt:,} with "
+            f"another real-root count), the largest root change {r['max_rel']:.2g} of "
+            f"the row's largest root; the {judged} largest changes (count changes "
+            "first), judged by roots_quartic_corpus's rule against the mpmath "
+            "clusters, all pass"))
+    elif "segments" in r and r["class"] == "cautious":
+        fewer = r["occludes_less"] + r["clears_less"]
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shadow): the certificates certify "
+            f"{fewer:,} fewer of {r['segments']:,} segments (3 scales, a sixth "
+            "unbounded) and none more; every answer of the segment query is the same: "
+            "only more segments reach the roots"))
+    elif "segments" in r and r["class"] == "accuracy":
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shadow): {r['differ']} of "
+            f"{r['segments']:,} answers change, each within {r['max_size']:.2g}·(R + r) "
+            "of a zero-width event of the original's roots (a root at an end, or two "
+            "together: a tangency), inside the band where shadow_segments leaves the "
+            "answer free"))
+    elif "rays" in r and r["class"] == "accuracy":
+        judged = (f"; {r['beyond_bound']} beyond it, of which {r['judged']} judged "
+                  "against the mpmath crossings, every one within the bound of the "
+                  "exact t" if r["beyond_bound"] else "")
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-shapes): {r['changed']:,} of "
+            f"{r['rays']:,} rays (intersect_random_rays's generator, 3 scales) change "
+            f"their nearest t, the largest change {r['max_over_bound']:.2g} of that "
+            f"check's bound 16u·(t + |o|)·(1 + 1/|cos|){judged}"))
+    elif "points" in r and r["class"] == "accuracy":
+        what = []
+        if r["normal_changed"]:
+            what.append(f"{r['normal_changed']} normals turn, by at most "
+                        f"{r['max_angle']:.2g} rad")
+        if r["refine_changed"]:
+            what.append(f"{r['refine_changed']} refined points move, by at most "
+                        f"{r['max_move']:.2g} of the scale (rounding size)")
+        if r["surface_contains_changed"]:
+            what.append(f"the inside test changes at {r['surface_contains_changed']} "
+                        "hit points (on the surface up to rounding: a tie) and at none "
+                        "of ten times as many points around the shape")
+        if r["bound_changed"]:
+            what.append("the bounding sphere changes and still holds every hit point")
+        out[r["key"]] = ("accuracy", (
+            f"measured (mutation_sizes.py triage-surface) at {r['points']:,} hit points "
+            "of intersect_random_rays's rays (3 scales): " + "; ".join(what)
+            + "; nothing else changes"))
 
 
 #: The keys of the verdicts written by hand (argued, or measured one by one) above.
 ARGUED = frozenset(VERDICTS)
-VERDICTS.update({k: v for k, v in triage_verdicts().items() if k not in VERDICTS})
+try:
+    _TRIAGED = triage_verdicts()
+except ValueError as _e:  # every driver imports this module: one line, status 2
+    print(f"mutation.py: {_e}", file=sys.stderr)
+    raise SystemExit(2) from None
+VERDICTS.update({k: v for k, v in _TRIAGED.items() if k not in VERDICTS})
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
            ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}
@@ -958,8 +998,23 @@ class Mutant:
     end_line: int = 0
     end_col: int = 0
 
+    #: The frozen name of the registry (:mod:`benchmarks.mutation_ids`): the key the point
+    #: was first published under; "" for a point made by hand (its location key serves).
+    name: str = ""
+    #: The qualified name of the enclosing function (class, or ``<module>``).
+    scope: str = ""
+    #: The hash of the unit's source today (the enclosing function, or the module- or
+    #: class-level statement holding the point): a result row carries it, to tell when it
+    #: went stale.
+    source_hash: str = ""
+
     def key(self) -> str:
-        """Stable name across enumerations: file, extent and change."""
+        """Stable name across enumerations and edits: the registry's frozen name (the
+        line-based key the point was first published under)."""
+        return self.name or self.location_key()
+
+    def location_key(self) -> str:
+        """The line-based key of today's position: file, extent and change."""
         return f"{self.file}:{self.line}:{self.col}-{self.end_line}:{self.end_col}:" \
                f"{self.kind}:{self.before}->{self.after}#{self.index}"
 
@@ -1013,40 +1068,65 @@ def _docstrings(tree: ast.Module) -> set[int]:
     return out
 
 
-def _walk(tree: ast.Module, exclude: frozenset[str] = frozenset()
-          ) -> Iterator[tuple[ast.AST, str]]:
-    """Every node once, with the name of its innermost enclosing function; the functions
-    named in ``exclude`` are skipped whole."""
-    stack: list[tuple[ast.AST, str]] = [(tree, "<module>")]
-    while stack:
-        node, func = stack.pop()
-        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) and node.name in exclude:
-            continue
-        yield node, func
-        inner = node.name if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) else func
-        stack.extend((c, inner) for c in reversed(list(ast.iter_child_nodes(node))))
-
-
-def _points(profile: Profile, rel: str) -> list[Mutant]:
-    tree = ast.parse((profile.package / rel).read_text(encoding="utf-8"))
+def _points(profile: Profile, rel: str, texts: bool = False
+            ) -> list[tuple[Mutant, mutation_ids.Identity]]:
+    """The points of one file in walk order, each with its identity (ordinal 0; with
+    ``texts``, the node's text for the reader too)."""
+    source = (profile.package / rel).read_text(encoding="utf-8")
+    tree = ast.parse(source)
     skip = _docstrings(tree)
+    h = mutation_ids.Hasher(source)
     out = []
-    for node, func in _walk(tree, profile.exclude):
+    for node, place in mutation_ids.walk(tree, profile.exclude):
         if id(node) in skip or not hasattr(node, "lineno"):
             continue
         for kind, before, after, index in _candidates(node):
-            out.append(Mutant(0, rel, func, node.lineno, node.col_offset, kind, before, after,
-                              index, node.end_lineno or 0, node.end_col_offset or 0))
+            context, path = h.context(place.stmt, place.path)
+            m = Mutant(0, rel, place.func, node.lineno, node.col_offset, kind, before, after,
+                       index, node.end_lineno or 0, node.end_col_offset or 0,
+                       scope=place.scope, source_hash=h.unit_hash(place.unit))
+            out.append((m, mutation_ids.Identity(rel, place.scope, kind, before, after, index,
+                                                 context, path,
+                                                 text=h.text(node) if texts else "")))
     return out
+
+
+def enumerate_points(profile: Profile = FUNCTIONS, texts: bool = False) -> tuple[
+        list[Mutant], list[mutation_ids.Identity], mutation_ids.Assignment]:
+    """Every mutation point of the profile's files in walk order, with its registry id and
+    name (:mod:`benchmarks.mutation_ids`; a profile without a registry numbers them in
+    order and names them by their line-based key), its identity, and the assignment
+    (which were registered, the retired). Cached per process by the bytes of the files
+    and of the registry (the drivers enumerate several times a run)."""
+    sources = tuple((profile.package / rel).read_bytes() for rel in profile.files)
+    reg = profile.registry.read_bytes() if profile.registry is not None and \
+        profile.registry.is_file() else b""
+    memo = (profile.package, profile.files, profile.exclude, profile.registry, texts)
+    hit = _ENUMERATED.get(memo)
+    if hit is not None and hit[0] == (sources, reg):
+        ms, idents, a = hit[1]
+        return list(ms), list(idents), a
+    pts: list[tuple[Mutant, mutation_ids.Identity]] = []
+    for rel in profile.files:
+        pts += _points(profile, rel, texts)
+    idents = mutation_ids.with_ordinals(i for _, i in pts)
+    a = mutation_ids.assign(idents, [m.location_key() for m, _ in pts],
+                            mutation_ids.load(profile.registry))
+    ms = [dataclasses.replace(m, id=i, name=n) for (m, _), i, n in zip(pts, a.ids, a.names,
+                                                                      strict=True)]
+    _ENUMERATED[memo] = ((sources, reg), (ms, idents, a))
+    return list(ms), list(idents), a
+
+
+#: :func:`enumerate_points`'s cache: (profile's files, registry, texts) → (the bytes read,
+#: the result).
+_ENUMERATED: dict[tuple, tuple] = {}
 
 
 def enumerate_mutants(profile: Profile = FUNCTIONS) -> list[Mutant]:
     """Every mutation point of the profile's files (each node once, identified by its
-    whole extent), in a stable order, numbered."""
-    out: list[Mutant] = []
-    for rel in profile.files:
-        out += _points(profile, rel)
-    return [dataclasses.replace(m, id=i) for i, m in enumerate(out)]
+    whole extent), in walk order, with its registry id and name (:func:`enumerate_points`)."""
+    return enumerate_points(profile)[0]
 
 
 def distinct(mutants: list[Mutant], package: Path = PACKAGE) -> tuple[list[Mutant], list[Mutant]]:
@@ -1410,15 +1490,19 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
     killed when any run killed it (each run's killer is a subset of the checks of the
     whole suite, so a kill by any is a kill by the whole; a survivor must survive every
     run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score (and,
-    with ``by_file``, the census by file: :func:`print_strata`)."""
+    with ``by_file``, the census by file: :func:`print_strata`). Stale rows (their
+    function changed since they ran) and rows of retired mutants are left out of the score
+    and listed (:func:`benchmarks.mutation_ids.split_rows`), with the command that re-runs
+    the stale ones."""
+    current, stale, retired, unknown = mutation_ids.split_rows(
+        (load_rows(p) for p in paths), profile)
     rows: dict[str, dict] = {}
-    for path in paths:
-        for r in load_rows(path):
-            old = rows.get(r["key"])
-            if old is None or (survived(old) and not survived(r)):
-                rows[r["key"]] = r
-            elif survived(old) and survived(r):
-                old["seconds"] = old["seconds"] + r["seconds"]
+    for r in current:
+        old = rows.get(r["key"])
+        if old is None or (survived(old) and not survived(r)):
+            rows[r["key"]] = r
+        elif survived(old) and survived(r):
+            old["seconds"] = old["seconds"] + r["seconds"]
     results = sorted(rows.values(), key=lambda r: r["id"])
     for r in results:
         if survived(r):
@@ -1435,13 +1519,27 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
         if survived(r):
             print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    mutation_ids.report_split(stale, retired, unknown,
+                              RERUN.get(profile.name, RERUN["functions"]))
     if by_file:
         print_strata(results, profile)
     if json_path:
-        Path(json_path).write_text(json.dumps({"profile": profile.name, "merged": list(paths),
-                                               "score": sc, "results": results}, indent=1),
-                                   encoding="utf-8")
+        Path(json_path).write_text(json.dumps({
+            "profile": profile.name, "merged": list(paths), "score": sc, "results": results,
+            "stale": list(stale.values()), "retired": list(retired.values())}, indent=1),
+            encoding="utf-8")
     return 0
+
+
+#: The command that re-runs a profile's stale rows (``--ids`` is appended).
+RERUN = {"functions": "nice -n 10 python benchmarks/mutation.py --jobs 1 --json rerun.json",
+         "render": "nice -n 10 python benchmarks/mutation_render.py --json rerun.json"}
+
+
+def stale_keys(paths: Sequence[str], profile: Profile) -> set[str]:
+    """``--stale``: the keys of the merged rows of ``paths`` that are stale (no current row
+    of the same key among them)."""
+    return set(mutation_ids.split_rows((load_rows(p) for p in paths), profile)[1])
 
 
 def add_whole_set_options(ap: argparse.ArgumentParser) -> None:
@@ -1459,6 +1557,46 @@ def add_whole_set_options(ap: argparse.ArgumentParser) -> None:
                     help="run file by file, fewest mutants first (a stopped run has whole "
                          "files done), instead of in a seeded random order; with --merge, "
                          "print the census by file")
+    ap.add_argument("--stale", metavar="A.jsonl,B.json",
+                    help="run exactly the mutants whose rows in these runs are stale (their "
+                         "function changed since; what --merge lists), instead of --max")
+    ap.add_argument("--register", action="store_true",
+                    help="append today's unregistered points to the profile's registry "
+                         "(benchmarks/mutation_ids.py; never renumbers) and exit")
+
+
+def chosen_by_ids_or_stale(args: argparse.Namespace, mutants: Sequence[Mutant], profile: Profile,
+                           who: str) -> list[Mutant] | None:
+    """The mutants ``--ids`` or ``--stale`` name (None: neither given); exits with one line
+    and status 2 (``SystemExit``) when they cannot be read."""
+    if args.stale:
+        try:
+            keys = stale_keys([p.strip() for p in args.stale.split(",") if p.strip()],
+                              profile)
+        except (OSError, ValueError, KeyError) as e:
+            print(f"{who}: --stale: {e}", file=sys.stderr)
+            raise SystemExit(2) from None
+        return [m for m in mutants if m.key() in keys]
+    if args.ids:
+        try:
+            want = {int(i) for i in args.ids.split(",") if i.strip()}
+        except ValueError:
+            print(f"{who}: --ids must be integers, got {args.ids!r}", file=sys.stderr)
+            raise SystemExit(2) from None
+        return [m for m in mutants if m.id in want]
+    return None
+
+
+def register(profile: Profile, who: str) -> int:
+    """``--register``: append the unregistered points, print how many."""
+    try:
+        new = mutation_ids.register(profile)
+    except (OSError, ValueError) as e:
+        print(f"{who}: --register: {e}", file=sys.stderr)
+        return 2
+    print(f"{who}: {len(new)} new points registered"
+          + (f" (ids {new[0]['id']}–{new[-1]['id']})" if new else ""))
+    return 0
 
 
 def file_order(todo: Sequence[Mutant], chosen: Sequence[Mutant]) -> list[Mutant]:
@@ -1468,11 +1606,19 @@ def file_order(todo: Sequence[Mutant], chosen: Sequence[Mutant]) -> list[Mutant]
     return sorted(todo, key=lambda m: (size[m.file], m.file, m.id))
 
 
-def resumed(path: str | None, chosen: Sequence[Mutant], who: str) -> list[dict] | None:
-    """The rows of ``path`` (``--resume``) for the ``chosen`` mutants (by key); [] without
-    a path; None, after one line on stderr, when the file cannot be read."""
+def resumed(path: str | None, chosen: Sequence[Mutant], who: str,
+            profile: Profile | None = None) -> list[dict] | None:
+    """The rows of ``path`` (``--resume``) for the ``chosen`` mutants (by key), without
+    the stale ones when ``profile`` is given (they run again); [] without a path; None,
+    after one line on stderr, when the file cannot be read."""
     try:
         rows = load_rows(path) if path else []
+        if profile is not None and rows:
+            kept, stale, _, _ = mutation_ids.split_rows([rows], profile)
+            rows = [r for r in kept if r.get("key") not in stale]
+            if stale:
+                print(f"{who}: --resume {path}: {len(stale)} stale rows run again",
+                      file=sys.stderr)
     except (OSError, ValueError, KeyError) as e:
         print(f"{who}: --resume {path}: {e}", file=sys.stderr)
         return None
@@ -1538,28 +1684,31 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
                          "killed) and exit; with --json, write the combined rows")
     add_whole_set_options(ap)
     args = ap.parse_args(argv)
-    if args.merge:
-        return merge(args.merge.split(","), profile, args.json, args.by_file)
-    if args.checks:
-        profile = dataclasses.replace(profile, killer=(*profile.killer, "--only", args.checks))
-    mutants = enumerate_mutants(profile)
-    if args.only:
-        stems = {s.strip() for s in args.only.split(",") if s.strip()}
-        mutants = [m for m in mutants if Path(m.file).stem in stems]
-    if args.ids:
-        try:
-            want = {int(i) for i in args.ids.split(",") if i.strip()}
-        except ValueError:
-            print(f"mutation.py: --ids must be integers, got {args.ids!r}", file=sys.stderr)
-            return 2
-        chosen = [m for m in mutants if m.id in want]
-    else:
+    try:
+        if args.register:
+            return register(profile, "mutation.py")
+        if args.merge:
+            return merge(args.merge.split(","), profile, args.json, args.by_file)
+        if args.checks:
+            profile = dataclasses.replace(profile,
+                                          killer=(*profile.killer, "--only", args.checks))
+        mutants = enumerate_mutants(profile)
+        if args.only:
+            stems = {s.strip() for s in args.only.split(",") if s.strip()}
+            mutants = [m for m in mutants if Path(m.file).stem in stems]
+        chosen = chosen_by_ids_or_stale(args, mutants, profile, "mutation.py")
+    except (OSError, ValueError, KeyError) as e:  # an unreadable registry or run file
+        print(f"mutation.py: {e}", file=sys.stderr)
+        return 2
+    except SystemExit as e:
+        return int(e.code or 0)
+    if chosen is None:
         chosen = stratified_sample(mutants, args.max, args.seed, profile.package,
                                    per_file=not args.shared_stream)
     if args.list:
         print_list(chosen, len(mutants))
         return 0
-    done = resumed(args.resume, chosen, "mutation.py")
+    done = resumed(args.resume, chosen, "mutation.py", profile)
     if done is None:
         return 2
     selector = None

@@ -30,7 +30,12 @@ by id. ``--merge A.json,B.jsonl`` combines runs over the same mutants (killed wh
 killed it), ``--checks NAMES`` is a delta killer of only those checks, ``--measure`` gives
 an accuracy-only mutant's size (its largest image difference over the render group).
 Every result row carries the mutant's stable :meth:`~benchmarks.mutation.Mutant.key`
-beside its id; with ``--json FILE`` each row is also appended to ``FILE.jsonl`` as it comes.
+beside its id, both frozen by the registry ``docs/data/mutation-ids-render.jsonl``
+(:mod:`benchmarks.mutation_ids`), and the hash of its function's source: ``--merge``
+leaves stale rows (the function changed since) out of the score and lists them with the
+command that re-runs them (``--stale FILES`` selects them; ``--register`` appends new
+points to the registry); with ``--json FILE`` each row is also appended to
+``FILE.jsonl`` as it comes.
 ``--select coverage`` runs on each mutant only the render checks that execute its site
 (:mod:`benchmarks.mutation_coverage`; the same answer, cheaper), and records a mutant no
 render check executes as ``not covered`` (instead of the reach run's ``unreached``);
@@ -41,6 +46,7 @@ Usage::
     nice -n 10 python benchmarks/mutation_render.py [--max 80] [--seed 23] [--timeout 120]
         [--json out.json] [--list] [--ids 3,17] [--equivalent 5,9] [--accuracy 4] [--full]
         [--checks NAME,NAME] [--measure] [--select coverage] [--resume F] [--by-file]
+        [--stale A.jsonl,B.json] [--register]
 """
 
 from __future__ import annotations
@@ -57,7 +63,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks import mutation  # noqa: E402
+from benchmarks import mutation, mutation_ids  # noqa: E402
 from benchmarks.mutation import Mutant  # noqa: E402
 from optics_checks.registry import select  # noqa: E402
 
@@ -86,7 +92,8 @@ LAST = ("render_tir_edge", "mirrors_image_count", "render_area_light",
 CHEAP_FIRST = tuple(c.name for c in select(["render"]) if c.name not in LAST)
 KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 
-PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
+PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED,
+                          registry=mutation_ids.registry_path("render"))
 
 
 #: The verdict of the ``ray_cap`` and ``split`` readings that earlier rounds argued equivalent
@@ -724,14 +731,23 @@ def merge(paths: list[str]) -> list[dict]:
     """The rows of several runs over the same mutants (``.json`` files of this script or
     their ``.jsonl``), one per mutant key: killed when any run killed it (each killer is
     part of the render group, so a kill by any is a kill by the group), its seconds and
-    the killing checks from that run; a survivor must survive every run."""
+    the killing checks from that run; a survivor must survive every run. Stale rows and
+    those of retired mutants are left out (:func:`merge_split` returns them)."""
+    return merge_split(paths)[0]
+
+
+def merge_split(paths: list[str]) -> tuple[list[dict], dict[str, dict], dict[str, dict],
+                                           dict[str, dict]]:
+    """:func:`merge`, and the stale, retired and unknown rows apart
+    (:func:`benchmarks.mutation_ids.split_rows`)."""
+    current, stale, retired, unknown = mutation_ids.split_rows(
+        (mutation.load_rows(p) for p in paths), PROFILE)  # a torn last line dropped
     rows: dict[str, dict] = {}
-    for path in paths:
-        for r in mutation.load_rows(path):  # a stopped run's torn last line dropped
-            old = rows.get(r["key"])
-            if old is None or (mutation.survived(old) and not mutation.survived(r)):
-                rows[r["key"]] = r
-    return sorted(rows.values(), key=lambda r: r["id"])
+    for r in current:
+        old = rows.get(r["key"])
+        if old is None or (mutation.survived(old) and not mutation.survived(r)):
+            rows[r["key"]] = r
+    return sorted(rows.values(), key=lambda r: r["id"]), stale, retired, unknown
 
 
 def _judge(work: Path, m: Mutant, timeout: float, killer: tuple[str, ...] = KILLER
@@ -852,11 +868,13 @@ def main(argv: list[str] | None = None) -> int:
                          "instead of stopping at the first failing check")
     mutation.add_whole_set_options(ap)  # --select coverage replaces the reach run's unreached
     args = ap.parse_args(argv)
+    if args.register:
+        return mutation.register(PROFILE, "mutation_render.py")
     killer = FULL_KILLER if args.full else KILLER
     if args.checks:
         killer = (*mutation.KILLER, "--only", args.checks)
     try:
-        want = {int(i) for i in args.ids.split(",") if i.strip()} if args.ids else None
+        {int(i) for i in (args.ids or "").split(",") if i.strip()}  # checked here, used below
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
         accuracy = frozenset(int(i) for i in args.accuracy.split(",") if i.strip())
         validation = frozenset(int(i) for i in args.validation.split(",") if i.strip())
@@ -866,22 +884,29 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.merge:
         try:
-            results = merge([p.strip() for p in args.merge.split(",") if p.strip()])
+            results, stale, retired, unknown = merge_split(
+                [p.strip() for p in args.merge.split(",") if p.strip()])
         except (OSError, ValueError, KeyError) as e:
             print(f"mutation_render.py: --merge: {e}", file=sys.stderr)
             return 2
         _report(results, len(results), len(enumerate_mutants()), equivalent, accuracy,
                 validation)
+        mutation_ids.report_split(stale, retired, unknown, mutation.RERUN["render"])
         if args.by_file:  # the census of a whole-set run, by file
             mutation.print_strata([{**r, "verdict": verdict_of(
                 r, equivalent, accuracy, validation)[0]} for r in results], PROFILE)
         if args.json:
             _write(args.json, len(enumerate_mutants()), results, equivalent, accuracy,
-                   validation)
+                   validation, {"stale": list(stale.values()),
+                                "retired": list(retired.values())})
         return 0
     mutants = enumerate_mutants()
-    chosen = ([m for m in mutants if m.id in want] if want is not None
-              else stratified(mutants, args.max, args.seed))
+    try:
+        chosen = mutation.chosen_by_ids_or_stale(args, mutants, PROFILE, "mutation_render.py")
+    except SystemExit as e:
+        return int(e.code or 0)
+    if chosen is None:
+        chosen = stratified(mutants, args.max, args.seed)
     if args.list:
         mutation.print_list(chosen, len(mutants))
         return 0
@@ -893,7 +918,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.json:
             Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
         return 0
-    results = mutation.resumed(args.resume, chosen, "mutation_render.py")
+    results = mutation.resumed(args.resume, chosen, "mutation_render.py", PROFILE)
     if results is None:
         return 2
     done = {r["key"] for r in results}
@@ -959,7 +984,8 @@ def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy
 
 
 def _write(path: str, points: int, results: list[dict], equivalent: set[int],
-           accuracy: frozenset[int], validation: frozenset[int] = frozenset()) -> None:
+           accuracy: frozenset[int], validation: frozenset[int] = frozenset(),
+           extra: dict | None = None) -> None:
     rows = [{**r, **dict(zip(("verdict", "reason"),
                              verdict_of(r, equivalent, accuracy, validation), strict=True))}
             for r in results]
@@ -968,7 +994,7 @@ def _write(path: str, points: int, results: list[dict], equivalent: set[int],
         "summary": score(results, equivalent, accuracy, validation),
         "reached_summary": score([r for r in results if r.get("reached", True)], equivalent,
                                  accuracy, validation),
-        "results": rows}, indent=1), encoding="utf-8")
+        "results": rows, **(extra or {})}, indent=1), encoding="utf-8")
 
 
 if __name__ == "__main__":
