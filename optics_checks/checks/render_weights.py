@@ -9,7 +9,16 @@ numbers, so a centre-sampling and an area-averaging renderer render the same ima
 
 * ``render_mirror_weight``: a plane mirror (kr = 0.6, then 0.25; no local shading) turns
   every camera ray toward an emitting plane of radiance E: every pixel is ``kr·E``
-  (docs/chapter-formulas.md §11: the reflected ray's colour times kr).
+  (docs/chapter-formulas.md §11: the reflected ray's colour times kr). Its caustic case
+  weights the photon term too: under a directional light C straight down, an
+  index-matched clear ball (a photon target, docs/caustics.md §6) shadows a matte floor
+  (kd·P) for the direct term, and its photons, passing straight through, give the floor
+  in its shadow the irradiance C (docs/caustics.md §2). Seen directly every pixel is
+  ``kd·P·C``, seen in a mirror of kr = 0.5 beside the ball ``kr·kd·P·C``. Photons are
+  uniform on the ball's cross-section (R = 1), so a gather disc of radius r under it
+  holds Binomial(N, r²) of them and the pixel is ``kd·P·C·k/(N r²)``: its bound is the
+  binomial interval at α = 1e-9 (scipy.stats; an estimate each, so a 4 × 4
+  supersampler's 16 per pixel over both images still keep the family's error < 3e-6).
 * ``render_transmission_filter``: index-matched boxes (relative index 1, no refraction;
   no local shading) between the camera and an emitting plane: a clear one (kt = 0.7,
   white), a coloured one (kt = 0.8, P = (1, 0.6, 0.3)) and that one behind a second
@@ -25,10 +34,11 @@ translation has no partial mirror or tinted transparency).
 from __future__ import annotations
 
 import numpy as np
+from scipy import stats
 
-from .. import render_scenes
+from .. import render_scenes, scenes
 from ..protocol import Subject
-from ..registry import check
+from ..registry import SkipCheck, check
 from ..results import Outcome, combine, worst_case
 from ._imaging import View, convention, pixel_tolerance, render_all, save_failure
 
@@ -51,12 +61,68 @@ TINTED = ((1.0, 0.6, 0.3), 0.8, (3.0, 0.0, 0.0), _SIZE)
 SECOND = ((0.5, 0.9, 1.0), 0.9, (5.0, 0.0, 0.0), _SIZE)
 SLABS = {"clear": (CLEAR,), "tinted": (TINTED,), "stacked": (TINTED, SECOND)}
 
+#: The caustic case: light colour C, floor colour P and kd, the viewing mirror's kr,
+#: photons N and gather radius r. The clear ball (R = 1, index-matched) is centred 3 above
+#: the floor z = 0; every gather disc lies within 0.82 of its axis (inside its shadow).
+CAUSTIC_C, CAUSTIC_P, CAUSTIC_KD, CAUSTIC_KR = (0.9, 0.9, 0.9), (1.0, 0.8, 0.5), 0.5, 0.5
+CAUSTIC_N, CAUSTIC_R, CAUSTIC_ALPHA = 20_000, 0.4, 1e-9
+#: (camera, look_at, up, fov): straight down from under the ball (floor |x|, |y| ≤ 0.3),
+#: and at the floor's mirror image in the wall x = −1.5 (floor |x| ≤ 0.25, |y| ≤ 0.08)
+CAUSTIC_VIEWS = {"direct": ((0.0, 0.0, 0.8), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 41.11),
+                 "mirrored": ((1.3, 0.0, 1.5), (-3.0, 0.0, 0.0), (0.0, 0.0, 1.0), 2.0)}
+CAUSTIC_W, CAUSTIC_H = 8, 8
+
 
 def mirror_scenes(s: Subject) -> dict[str, dict]:
     """The scenes of ``render_mirror_weight``."""
     return {f"mirror_kr{kr:g}": render_scenes.uniform_mirror_scene(
         VIEW.table(), W, H, MIRROR_POINT, MIRROR_NORMAL, kr, *MIRROR_EMITTER, e)
         for kr, e in MIRRORS}
+
+
+def caustic_scene(view: str) -> dict:
+    """The caustic case's scene seen ``view`` (:data:`CAUSTIC_VIEWS`)."""
+    pos, at, up, fov = CAUSTIC_VIEWS[view]
+    mats = {"ball": scenes.material(kt=1.0), "floor": scenes.material(CAUSTIC_P, kd=CAUSTIC_KD),
+            "mirror": scenes.material(kr=CAUSTIC_KR)}
+    objs = [scenes.shape("sphere", [0.0, 0.0, 3.0], 1.0, mat="ball"),
+            scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor")]
+    if view == "mirrored":  # a wall beside the ball's light column, facing it
+        objs.append(scenes.box([-1.55, 0.0, 0.95], [0.1, 4.0, 1.8], "mirror"))
+    sc = scenes.scene(scenes.camera(pos, at, up, fov),
+                      scenes.image(CAUSTIC_W, CAUSTIC_H, max_depth=2), mats, objs,
+                      [scenes.directional_light([0.0, 0.0, -1.0], CAUSTIC_C)])
+    sc["photons"] = {"count": CAUSTIC_N, "targets": [0], "radius": CAUSTIC_R}
+    return sc
+
+
+def caustic_outcome(s: Subject, view: str) -> tuple[Outcome | None, str]:
+    """The caustic case seen ``view``: every pixel within the binomial interval of
+    ``w·kd·P·C`` (w = 1, or kr in the mirror); None and the reason when ``s`` cannot
+    render the scene."""
+    name = f"mirror_caustic_{view}"
+    try:
+        img = render_all(s, {name: caustic_scene(view)})[name]
+    except SkipCheck as exc:  # POV-Ray's photons are an approximate export; no photons
+        return None, f"caustic {view}: skipped: {exc}"
+    w = CAUSTIC_KR if view == "mirrored" else 1.0
+    # kr times the reflected colour (docs/chapter-formulas.md §11), kd·P·E with the photon
+    # irradiance E = C under the ball (docs/caustics.md §2, §5)
+    pred = w * CAUSTIC_KD * np.asarray(CAUSTIC_P) * np.asarray(CAUSTIC_C)
+    p = CAUSTIC_R * CAUSTIC_R  # the gather disc's share of the ball's cross-section
+    lo, hi = stats.binom.interval(1.0 - CAUSTIC_ALPHA, CAUSTIC_N, p)
+    mean = CAUSTIC_N * p
+    full = np.broadcast_to(pred, img.shape)
+    tol = pixel_tolerance(s, full)
+    low, high = full * (lo / mean) - tol, full * (hi / mean) + tol
+    err = np.where(img < full, full - img, img - full)
+    bound = np.where(img < full, full - low, high - full)
+    part = per_channel(s, name, img, err, bound, f"|pixel − w·kd·P·C| (caustic, {view})",
+                       {"value": img, "predicted": full})
+    q = img / full
+    return part, (f"caustic {view}: pixel / (w·kd·P·C) in [{q.min():.4f}, {q.max():.4f}], "
+                  f"allowed [{lo / mean:.4f}, {hi / mean:.4f}] (w = {w:g}, N = {CAUSTIC_N}, "
+                  f"r = {CAUSTIC_R:g})")
 
 
 def slab_scenes(s: Subject) -> dict[str, dict]:
@@ -90,8 +156,9 @@ def _uniform(s: Subject, name: str, img: np.ndarray, pred: np.ndarray, what: str
 
 
 @check("render_mirror_weight", ("render", "shading"), {"render"},
-       "a partial mirror (kr = 0.6, 0.25) reflecting an emitter E renders kr·E: the "
-       "mirror weight applied exactly once")
+       "a partial mirror (kr = 0.6, 0.25) reflecting an emitter E renders kr·E, and a "
+       "photon caustic kd·P·C seen in a kr = 0.5 mirror kr·kd·P·C: the mirror weight "
+       "applied exactly once, to every term")
 def render_mirror_weight(s: Subject) -> Outcome:
     imgs = render_all(s, mirror_scenes(s))
     parts, notes = [], []
@@ -103,6 +170,11 @@ def render_mirror_weight(s: Subject) -> Outcome:
                               f"|pixel − kr·E| (kr = {kr:g})"))
         notes.append(f"kr = {kr:g}: mean {np.round(imgs[name].reshape(-1, 3).mean(0), 6)} "
                      f"vs {np.round(pred, 6)}")
+    for view in CAUSTIC_VIEWS:
+        part, note = caustic_outcome(s, view)
+        if part is not None:
+            parts.append(part)
+        notes.append(note)
     return combine(*parts, notes=notes)
 
 
