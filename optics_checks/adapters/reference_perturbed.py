@@ -1832,3 +1832,65 @@ def eleventh_round_controls() -> list[Any]:
             RemoveShiftsFromBelow(), SamplingDefaultMoved("samples"),
             SamplingDefaultMoved("seed"), ConstantAttenuationInverted(),
             GridTargetsReadAsOneRay(), HighlightNeedsEveryChannel()]
+
+
+# --- the caustic term in the render group (twelfth round, docs/render-checks.md) ----------
+
+class CausticScaled(Perturbed):
+    """The photon caustic ``kd·P·E`` multiplied by ``factor`` where the integrator adds it
+    (−1: subtracted, mutant 80's class; 1 + δ: the sensitivity sweep)."""
+
+    caught_by = frozenset({"render_mirror_weight"})
+
+    def __init__(self, factor: float = -1.0) -> None:
+        super().__init__()
+        self.factor = factor
+        self.name = f"perturbed: caustic term × {factor:g}"
+
+    def perturbation(self):
+        from reference_tracer.photons import caustics
+
+        orig, factor = caustics.caustic, self.factor
+
+        def scaled(pm, hits, dtype):
+            return (orig(pm, hits, dtype) * factor).astype(dtype)
+
+        return replaced(orig, scaled)
+
+
+class CausticWeightedTwice(Perturbed):
+    """The photon caustic multiplied by the ray's weight twice (kr² of a partial mirror's
+    reflected ray): every camera ray, of weight 1, renders it right."""
+
+    caught_by = frozenset({"render_mirror_weight"})
+    name = "perturbed: caustic term × the ray's weight twice"
+
+    def perturbation(self):
+        from reference_tracer.photons import caustics
+
+        orig = caustics.caustic
+        weight: list[np.ndarray] = []  # the weights of the generation being shaded
+
+        def twice(pm, hits, dtype):
+            return orig(pm, hits, dtype) * weight[-1][:, hits.ray]
+
+        def patch(base):
+            class Wrong(base):
+                def step(self, g, acc, first_pixel, stats):
+                    weight.append(g.weight)
+                    try:
+                        return super().step(g, acc, first_pixel, stats)
+                    finally:
+                        weight.pop()
+            return Wrong
+
+        stack = contextlib.ExitStack()
+        stack.enter_context(replaced(orig, twice))
+        stack.enter_context(_integrator_subclass(patch))
+        return stack
+
+
+def twelfth_round_controls() -> list[Any]:
+    """The controls of render_mirror_weight's caustic case (docs/render-checks.md, twelfth
+    round): the caustic term subtracted, and weighted twice."""
+    return [CausticScaled(-1.0), CausticWeightedTwice()]

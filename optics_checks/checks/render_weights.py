@@ -66,10 +66,13 @@ SLABS = {"clear": (CLEAR,), "tinted": (TINTED,), "stacked": (TINTED, SECOND)}
 #: the floor z = 0; every gather disc lies within 0.82 of its axis (inside its shadow).
 CAUSTIC_C, CAUSTIC_P, CAUSTIC_KD, CAUSTIC_KR = (0.9, 0.9, 0.9), (1.0, 0.8, 0.5), 0.5, 0.5
 CAUSTIC_N, CAUSTIC_R, CAUSTIC_ALPHA = 20_000, 0.4, 1e-9
-#: (camera, look_at, up, fov): straight down from under the ball (floor |x|, |y| ≤ 0.3),
-#: and at the floor's mirror image in the wall x = −1.5 (floor |x| ≤ 0.25, |y| ≤ 0.08)
-CAUSTIC_VIEWS = {"direct": ((0.0, 0.0, 0.8), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 41.11),
-                 "mirrored": ((1.3, 0.0, 1.5), (-3.0, 0.0, 0.0), (0.0, 0.0, 1.0), 2.0)}
+CAUSTIC_BALL = ((0.0, 0.0, 3.0), 1.0)
+#: Mirror wall x = −1.5 (a box behind it), beside the ball's light column
+CAUSTIC_MIRROR = ((-1.55, 0.0, 0.95), (0.1, 4.0, 1.8))
+#: Straight down from under the ball (floor |x|, |y| ≤ 0.3), and at the floor's mirror
+#: image in the wall (floor |x| ≤ 0.25, |y| ≤ 0.08)
+CAUSTIC_VIEWS = {"direct": View((0.0, 0.0, 0.8), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), 41.11),
+                 "mirrored": View((1.3, 0.0, 1.5), (-3.0, 0.0, 0.0), (0.0, 0.0, 1.0), 2.0)}
 CAUSTIC_W, CAUSTIC_H = 8, 8
 
 
@@ -82,14 +85,13 @@ def mirror_scenes(s: Subject) -> dict[str, dict]:
 
 def caustic_scene(view: str) -> dict:
     """The caustic case's scene seen ``view`` (:data:`CAUSTIC_VIEWS`)."""
-    pos, at, up, fov = CAUSTIC_VIEWS[view]
     mats = {"ball": scenes.material(kt=1.0), "floor": scenes.material(CAUSTIC_P, kd=CAUSTIC_KD),
             "mirror": scenes.material(kr=CAUSTIC_KR)}
-    objs = [scenes.shape("sphere", [0.0, 0.0, 3.0], 1.0, mat="ball"),
+    objs = [scenes.shape("sphere", list(CAUSTIC_BALL[0]), CAUSTIC_BALL[1], mat="ball"),
             scenes.plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "floor")]
     if view == "mirrored":  # a wall beside the ball's light column, facing it
-        objs.append(scenes.box([-1.55, 0.0, 0.95], [0.1, 4.0, 1.8], "mirror"))
-    sc = scenes.scene(scenes.camera(pos, at, up, fov),
+        objs.append(scenes.box(list(CAUSTIC_MIRROR[0]), list(CAUSTIC_MIRROR[1]), "mirror"))
+    sc = scenes.scene(CAUSTIC_VIEWS[view].table(),
                       scenes.image(CAUSTIC_W, CAUSTIC_H, max_depth=2), mats, objs,
                       [scenes.directional_light([0.0, 0.0, -1.0], CAUSTIC_C)])
     sc["photons"] = {"count": CAUSTIC_N, "targets": [0], "radius": CAUSTIC_R}
