@@ -1324,9 +1324,10 @@ class TirWeightWithoutTransmission(Perturbed):
     """A generation none of whose hits can transmit returns a TIR weight of ``delta``
     instead of 0, so each of its hits reflects with kr + ``delta`` (held-out mutant 140's
     rule): a scene with a transparent object that no camera ray meets
-    (render_oracle's ``oracle_unseen_glass``) shows it."""
+    (render_oracle's ``oracle_unseen_glass``; render_mirror_weight's mirrored caustic,
+    whose kr = 0.5 mirror then reflects with 1.5) shows it."""
 
-    caught_by = frozenset({"render_oracle"})
+    caught_by = frozenset({"render_oracle", "render_mirror_weight"})
 
     def __init__(self, delta: float = 1.0) -> None:
         super().__init__()

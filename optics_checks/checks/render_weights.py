@@ -93,7 +93,9 @@ def caustic_scene(view: str) -> dict:
         objs.append(scenes.box(list(CAUSTIC_MIRROR[0]), list(CAUSTIC_MIRROR[1]), "mirror"))
     sc = scenes.scene(CAUSTIC_VIEWS[view].table(),
                       scenes.image(CAUSTIC_W, CAUSTIC_H, max_depth=2), mats, objs,
-                      [scenes.directional_light([0.0, 0.0, -1.0], CAUSTIC_C)])
+                      # shadows written: their default is render_light_defaults' to judge
+                      [{**scenes.directional_light([0.0, 0.0, -1.0], CAUSTIC_C),
+                        "shadows": True}])
     sc["photons"] = {"count": CAUSTIC_N, "targets": [0], "radius": CAUSTIC_R}
     return sc
 

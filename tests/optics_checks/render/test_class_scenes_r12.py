@@ -67,7 +67,7 @@ def test_caustic_scenes_load_and_ask_what_the_prediction_assumes():
         assert ball["kt"] == 1.0 and ball["color"] == [1.0, 1.0, 1.0]
         assert "kr" not in ball and ball.get("ior", 1.0) == 1.0
         assert sc["lights"] == [{"type": "directional", "direction": [0.0, 0.0, -1.0],
-                                 "color": list(rw.CAUSTIC_C)}]
+                                 "color": list(rw.CAUSTIC_C), "shadows": True}]
     mirror = rw.caustic_scene("mirrored")["materials"]["mirror"]
     assert mirror["kr"] == rw.CAUSTIC_KR and mirror["kd"] == mirror["ks"] == mirror["ka"] == 0
 
