@@ -34,7 +34,6 @@ translation has no partial mirror or tinted transparency).
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
 
 from .. import render_scenes, scenes
 from ..protocol import Subject
@@ -109,6 +108,8 @@ def caustic_outcome(s: Subject, view: str) -> tuple[Outcome | None, str]:
         img = render_all(s, {name: caustic_scene(view)})[name]
     except SkipCheck as exc:  # POV-Ray's photons are an approximate export; no photons
         return None, f"caustic {view}: skipped: {exc}"
+    from scipy import stats  # here, not at import: ~0.75 CPU-s that only this case pays
+
     w = CAUSTIC_KR if view == "mirrored" else 1.0
     # kr times the reflected colour (docs/chapter-formulas.md §11), kd·P·E with the photon
     # irradiance E = C under the ball (docs/caustics.md §2, §5)
