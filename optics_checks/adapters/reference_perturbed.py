@@ -1835,7 +1835,7 @@ def eleventh_round_controls() -> list[Any]:
             GridTargetsReadAsOneRay(), HighlightNeedsEveryChannel()]
 
 
-# --- the caustic term in the render group (twelfth round, docs/render-checks.md) ----------
+# --- the caustic term in the render group (thirteenth round, docs/render-checks.md) ----------
 
 class CausticScaled(Perturbed):
     """The photon caustic ``kd·P·E`` multiplied by ``factor`` where the integrator adds it
@@ -1891,7 +1891,7 @@ class CausticWeightedTwice(Perturbed):
         return stack
 
 
-def twelfth_round_controls() -> list[Any]:
-    """The controls of render_mirror_weight's caustic case (docs/render-checks.md, twelfth
+def thirteenth_round_controls() -> list[Any]:
+    """The controls of render_mirror_weight's caustic case (docs/render-checks.md, thirteenth
     round): the caustic term subtracted, and weighted twice."""
     return [CausticScaled(-1.0), CausticWeightedTwice()]

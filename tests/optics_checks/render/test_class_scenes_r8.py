@@ -92,7 +92,7 @@ def test_grid_defaults_are_the_readers():
 @pytest.mark.parametrize("control", rp.oracle_class_controls() + rp.area_class_controls()
                          + rp.ninth_round_controls()  # test_class_scenes_r9.py's scenes
                          + rp.eleventh_round_controls()  # test_class_scenes_r11.py's
-                         + rp.twelfth_round_controls(),  # test_class_scenes_r12.py's
+                         + rp.thirteenth_round_controls(),  # test_class_scenes_r13.py's
                          ids=lambda c: c.name)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
     names = [c.name for c in select(["render"])]

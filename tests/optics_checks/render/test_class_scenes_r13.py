@@ -1,11 +1,11 @@
-"""The twelfth round's class scene: render_mirror_weight's caustic case (docs/render-checks.md,
-"Rule coverage", twelfth round), made for the census survivors 80 and 81 (the caustic term
+"""The thirteenth round's class scene: render_mirror_weight's caustic case (docs/render-checks.md,
+"Rule coverage", thirteenth round), made for the census survivors 80 and 81 (the caustic term
 of ``Integrator.step``, which no render-group scene reached).
 
 The scene's geometry is asserted from the scene itself (no render): every camera ray, at
 16 × 16 sub-pixels (a supersampler's too), ends on the floor in the ball's shadow with its
 whole gather disc inside it, and in the mirrored view it meets the mirror wall first and
-never the ball. That each control (``twelfth_round_controls``) fails exactly its check over
+never the ball. That each control (``thirteenth_round_controls``) fails exactly its check over
 the render group is tested with the eighth round's, in test_class_scenes_r8.py."""
 
 from __future__ import annotations
