@@ -1,0 +1,253 @@
+"""The argued verdicts of the census's "unchanged" survivors
+(docs/data/mutation-functions-argued.jsonl, docs/function-checks.md §4): every row names a
+mutant of today's enumeration by its id and key, and every "equivalent" row's argument is
+tried on inputs aimed at its premise: the mutated source (mutation.mutated_source) gives
+the same bits as the tracer's own function there.
+
+The batteries are adversarial for the arguments, not random samples: exact zeros, ties and
+special directions (rays along a face, through an apex, parallel to a cut, along an axis),
+since an argument of the form "the changed value is masked where X" is only tested by
+inputs where X happens.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from benchmarks import mutation as M  # noqa: E402
+from benchmarks import mutation_sizes as S  # noqa: E402
+
+ARGUED = ROOT / "docs" / "data" / "mutation-functions-argued.jsonl"
+CLASSES = {"equivalent", "accuracy", "live"}
+
+
+def _rows() -> list[dict]:
+    return [json.loads(x) for x in ARGUED.read_text(encoding="utf-8").splitlines()]
+
+
+@pytest.fixture(scope="module")
+def by_id():
+    return {m.id: m for m in M.enumerate_mutants()}
+
+
+def test_rows_name_todays_unchanged_survivors(by_id):
+    rows = _rows()
+    assert len({r["id"] for r in rows}) == len(rows) == len({r["key"] for r in rows})
+    triage = {json.loads(x)["key"]: json.loads(x)
+              for x in M.TRIAGE.read_text(encoding="utf-8").splitlines()}
+    for r in rows:
+        assert r["id"] in by_id and by_id[r["id"]].key() == r["key"], r["id"]
+        assert r["class"] in CLASSES and len(r["reason"]) > 40, r["id"]
+        assert triage[r["key"]]["class"] == "unchanged"  # argued only what no battery moved
+    # every unchanged survivor of the triage is argued
+    assert {k for k, t in triage.items() if t["class"] == "unchanged"} == {r["key"] for r in rows}
+
+
+# ------------------------------------------------------------------ batteries
+
+
+def _same(a, b) -> bool:
+    """Bit for bit (NaN payloads and zero signs included)."""
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape or a.dtype != b.dtype:
+        return False
+    if a.dtype.kind == "f":
+        return a.tobytes() == b.tobytes()
+    return np.array_equal(a, b)
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=0)
+
+
+def _quartic_coeffs(rng) -> np.ndarray:
+    """(N, 5) quartics aimed at the exact cases: integer and repeated roots, zero roots,
+    biquadratics, complex pairs on and off the axis, small-integer coefficients."""
+    rows = []
+    n = 400
+    for spread in (1.0, 1e-3, 1e3):
+        r = rng.normal(size=(n, 4)) * spread
+        rows.append(np.stack([np.poly(x) for x in r]))
+    ints = rng.integers(-3, 4, size=(n, 4)).astype(float)
+    rows.append(np.stack([np.poly(x) for x in ints]))                       # repeated, zero
+    rows.append(np.stack([np.poly(np.repeat(rng.integers(-2, 3, 2), 2)) for _ in range(60)]))
+    rows.append(np.stack([np.poly([x] * 3 + [y]) for x, y in rng.integers(-2, 3, (60, 2))]))
+    bq = rng.integers(-4, 5, size=(n, 2)).astype(float)                      # biquadratic
+    rows.append(np.column_stack([np.ones(n), np.zeros(n), bq[:, 0], np.zeros(n), bq[:, 1]]))
+    p, q = rng.normal(size=(2, n))
+    pair = np.column_stack([np.ones(n), p, p * p / 4 + np.abs(q)])           # complex pair
+    rows.append(np.stack([np.polymul(a, b) for a, b in zip(pair, pair[::-1], strict=True)]))
+    rows.append(rng.integers(-3, 4, size=(n, 5)).astype(float))               # any integers
+    c = np.vstack(rows)
+    return c[c[:, 0] != 0.0]
+
+
+def _quartic_battery(rng) -> list:
+    c = _quartic_coeffs(rng)
+    bad = np.array([[0.0, 1, 2, 3, 4], [0.0, 0, 0, 0, 0], [1e-300, 1e300, 0, 0, 1],
+                    [np.inf, 1, 1, 1, 1], [np.nan, 1, 1, 1, 1], [1, np.nan, 0, 0, 0]])
+    return [tuple(np.vstack([c, bad]).T), tuple((c[:, 1:] / c[:, :1]).T)]
+
+
+def _roots_run(mod, rng) -> list:
+    out = []
+    with np.errstate(all="ignore"):
+        for coeffs in _quartic_battery(rng):
+            out.append(mod.quartic(coeffs))
+            if len(coeffs) == 4:
+                out.append(mod.quartic(coeffs, pair_tol=1e-8))
+        # quadratics: exact zeros of b and c, a = 0 (linear), negative and NaN discriminants
+        vals = np.array([0.0, -0.0, 1.0, -1.0, 2.0, 0.25, -3.0, 1e-300, 1e300, np.nan])
+        g = np.array(np.meshgrid(vals, vals, vals, vals)).reshape(4, -1)
+        out.append(mod.quadratic_general_half_b(*g))
+        a, b, c = (x[np.isfinite(x)] for x in g[:3])
+        keep = a != 0.0
+        out.append(mod.quadratic(*(np.resize(x, keep.size)[keep] for x in (a, b, c))))
+        r = rng.normal(size=(3, 5000))
+        out.append(mod.quadratic(r[0], r[1], r[2]))
+    return out
+
+
+def _rays(rng, n=600):
+    o = rng.uniform(-3, 3, (3, n))
+    d = _unit(rng.normal(size=(3, n)))
+    return o, d
+
+
+def _axis_rays(rng, n=600):
+    """Rays along ±x, ±y, ±z from grid points (exact zeros in d, origins on face planes)."""
+    axes = np.concatenate([np.eye(3), -np.eye(3)], axis=1)
+    d = axes[:, rng.integers(0, 6, n)]
+    grid = np.array([-3.0, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 3.0])
+    o = rng.choice(grid, size=(3, n))
+    return o, d
+
+
+def _shape_rays(rng, special=()):
+    parts = [_rays(rng), _axis_rays(rng)]
+    for pt in special:  # rays through a special point (apex, centre, rim)
+        o, d = _rays(rng, 200)
+        parts.append((np.asarray(pt, float)[:, None] - 2.5 * d, d))
+    return (np.concatenate([p[0] for p in parts], axis=1),
+            np.concatenate([p[1] for p in parts], axis=1))
+
+
+def _shape_run(build, special=()):
+    def run(mod, rng):
+        shape = build(mod)
+        o, d = _shape_rays(rng, special)
+        with np.errstate(all="ignore"):
+            r = shape.roots(o, d)
+            t = np.where(np.isfinite(r[0]), r[0], np.nan)
+            p = (o + t * d)[:, np.isfinite(t)]
+            p = np.concatenate([p, np.asarray(special, float).T.reshape(3, -1)], axis=1)
+            return [r, shape.normal(p), shape.refine(p)]
+    return run
+
+
+def _torus_run(mod, rng):
+    from reference_tracer.object_tests import segment_hits
+
+    tor = mod.Torus((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 2.0, 0.5)
+    o, d = _rays(rng, 1500)
+    oa, da = _axis_rays(rng, 1500)
+    o, d = np.concatenate([o, oa], axis=1), np.concatenate([d, da], axis=1)
+    tm = rng.choice([0.5, 1.0, 3.0, 6.0, np.inf], o.shape[1])
+    with np.errstate(all="ignore"):
+        return [tor.roots(o, d), tor.occludes(o, d, tm), tor.clears(o, d, tm),
+                segment_hits(tor, True, o, d, np.where(np.isfinite(tm), tm, 1e3))]
+
+
+def _cone(m):
+    return m.Cone((0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 1.0)
+
+
+_RUNS = {
+    "roots.py": _roots_run,
+    "shapes/box.py": _shape_run(lambda m: m.Box((0.0, 0.0, 0.0), 2.0)),
+    "shapes/cylinder.py": _shape_run(lambda m: m.Cylinder((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 1.0),
+                                     special=[(0, 0, 0), (0, 0, 1), (1, 0, 0.5)]),
+    "shapes/cone.py": _shape_run(_cone, special=[(0, 0, 0), (0, 0, 1), (1, 0, 1)]),
+    "shapes/half_cylinder.py": _shape_run(
+        lambda m: m.HalfCylinder((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 1.0, (0.0, 1.0, 0.0)),
+        special=[(0, 0, 0.5), (1, 0, 0), (-1, 0, 1), (0, -1, 0.5)]),
+    "shapes/torus.py": _torus_run,
+}
+
+#: The "equivalent" rows tried here (the rest are arguments about fields, flags or code no
+#: battery above calls: a dead constant's readers, the bounding sphere, an open tube).
+TRIED = [107, 111, 130, 298, 304, 309, 314, 347, 348, 394, 417, 496, 498, 508, 509, 532, 533,
+         542, 546, 552, 569, 619, 653, 661, 662, 980, 995, 1006, 1096, 1111, 1132, 1157,
+         1227, 1254, 1267, 1273, 1274, 1303, 1318, 1321, 1327, 1332, 1396, 1403, 1408, 1410,
+         1417, 1434, 1468, 1470, 1634, 1741, 1787, 1791, 1849, 1851]
+
+
+def _package(m) -> str:
+    return "reference_tracer.shapes" if m.file.startswith("shapes/") else "reference_tracer"
+
+
+def _original(m):
+    import importlib
+
+    return importlib.import_module(_package(m) + "." + Path(m.file).stem)
+
+
+def test_tried_rows_are_the_argued_equivalents():
+    eq = {r["id"] for r in _rows() if r["class"] == "equivalent"}
+    assert set(TRIED) <= eq
+    assert len(TRIED) >= len(eq) * 0.9  # most equivalences are tried, not only read
+
+
+@pytest.mark.parametrize("mid", TRIED)
+def test_equivalent_mutant_gives_the_same_bits_on_aimed_inputs(mid, by_id):
+    m = by_id[mid]
+    run = _RUNS[m.file]
+    want = run(_original(m), np.random.default_rng(mid))
+    got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
+    assert len(want) == len(got)
+    for a, b in zip(want, got, strict=True):
+        assert _same(a, b), f"mutant {mid} ({m.key()}) changes an output"
+
+
+def _certificates(rows, prefix):
+    return [r["id"] for r in rows if r["key"].startswith("shapes/torus.py")
+            and r["class"] == "accuracy" and r["reason"].startswith(prefix)]
+
+
+@pytest.mark.parametrize("mid", _certificates(_rows(), "Cautious by construction"))
+def test_cautious_certificate_certifies_a_subset_with_the_same_answers(mid, by_id):
+    """A torus certificate argued cautious certifies no segment the original does not,
+    and every segment's answer (certificates, then the quartic) is the same."""
+    m = by_id[mid]
+    want = _torus_run(_original(m), np.random.default_rng(mid))
+    got = _torus_run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
+    assert not (got[1] & ~want[1]).any() and not (got[2] & ~want[2]).any()
+    assert _same(want[3], got[3])
+
+
+@pytest.mark.parametrize("mid", _certificates(_rows(), "A tie or a boundary case"))
+def test_sound_certificate_gives_the_same_answers(mid, by_id):
+    m = by_id[mid]
+    want = _torus_run(_original(m), np.random.default_rng(mid))
+    got = _torus_run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
+    assert _same(want[3], got[3])
+
+
+@pytest.mark.parametrize("mid", [79, 976, 1218, 1392, 1576])
+def test_battery_sees_a_killable_mutant(mid, by_id):
+    """The control of the equivalence test: a mutant argued killable changes the
+    battery's outputs (else a passing equivalence test would mean nothing)."""
+    m = by_id[mid]
+    run = _RUNS.get(m.file) or _shape_run(
+        lambda mod: mod.Rectangle((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)))
+    want = run(_original(m), np.random.default_rng(mid))
+    got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
+    assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
