@@ -595,10 +595,72 @@ class FlatMissesAlongNormal(ReferenceAdapter):
         return np.where(along, np.inf, t)
 
 
+class CylinderPerpendicularInSlab(ReferenceAdapter):
+    """A capped cylinder's slab test joined by ``or`` (``z ≥ lo or z ≤ hi``), true for any
+    height: a ray exactly perpendicular to the axis (``d·â = 0``) passing above a cap hits
+    the wall's extension (mutant 1218 of the census)."""
+
+    name = "control: axis-perpendicular rays inside every cylinder's slab"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] != "cylinder" or not shape.get("capped", True):
+            return t
+        b, e = (np.asarray(shape[k], dtype=np.float64) for k in ("base", "top"))
+        flat = self._in(directions).astype(np.float64) @ (e - b) == 0.0
+        if not flat.any():
+            return t
+        tall = {**shape, "base": (b - 1e3 * (e - b)).tolist(), "top": (e + 1e3 * (e - b)).tolist()}
+        return np.where(flat, super().intersect(tall, origins, directions), t)
+
+
+class HalfCylinderCutIgnoredWhenParallel(ReferenceAdapter):
+    """A half-cylinder whose half-space test is skipped for a ray exactly parallel to the
+    flat face (``d·f̂ = 0``, read as "inside for every t"): such a ray in the removed half
+    hits the whole capped cylinder (mutants 1392, 1398 of the census)."""
+
+    name = "control: half-cylinder cut ignored for rays parallel to it"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] != "half_cylinder":
+            return t
+        f = np.asarray(shape["flat_normal"], dtype=np.float64)
+        par = self._in(directions).astype(np.float64) @ f == 0.0
+        if not par.any():
+            return t
+        whole = {"shape": "cylinder", "base": shape["base"], "top": shape["top"],
+                 "radius": shape["radius"]}
+        return np.where(par, super().intersect(whole, origins, directions), t)
+
+
+class ConeGeneratorRaysMissed(ReferenceAdapter):
+    """A capped cone without its one-root branch: a ray exactly parallel to a generator
+    (``A = |d⊥|² − k²(d·û)² = 0``) is reported a miss (mutant 1121 of the census misses
+    the rays of this branch that leave the nappe)."""
+
+    name = "control: cone misses rays parallel to a generator"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] != "cone" or not shape.get("capped", True):
+            return t
+        cone = self._shape(shape)
+        d = self._in(directions).astype(np.float64)
+        u, k = cone.u.astype(np.float64)[:, 0], float(cone.k)
+        dz = np.abs(d @ u)
+        s_d = np.linalg.norm(np.cross(d, u), axis=1)
+        return np.where((s_d - k * dz) * (s_d + k * dz) == 0.0, np.inf, t)
+
+
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
                            FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic,
                            PlaneDefaultOnNormal, FlatMissesAlongNormal,
-                           MiscompensatedDiscriminant)
+                           MiscompensatedDiscriminant, CylinderPerpendicularInSlab,
+                           HalfCylinderCutIgnoredWhenParallel, ConeGeneratorRaysMissed)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
 VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
 

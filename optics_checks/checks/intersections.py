@@ -13,7 +13,11 @@ A random ray passes within ``C·u·X`` of an edge or a tangency with probability
 no ambiguity band is needed (the apex rays pass the apex behind their origin).
 Two promises get rays of their own (:func:`_promised`): a plane given without ``point``
 (the default, the origin) and rays exactly along ±n of a rectangle, a disc and a plane
-whose normal is a coordinate axis (d·n = ±1 exactly).
+whose normal is a coordinate axis (d·n = ±1 exactly). A third set (:func:`_aligned`) holds
+directions with an exact zero that random rays never give: rays exactly perpendicular to a
+cylinder's axis (above a cap and through it), exactly parallel to a half-cylinder's flat face
+(in the solid half and in the removed one), and exactly parallel to a generator of a cone
+(``A = 0`` to the bit: the one-root branch); none at an edge or a tangency.
 """
 
 from __future__ import annotations
@@ -69,6 +73,50 @@ def _promised(s: float) -> list[tuple[dict, np.ndarray]]:
           "radius": 0.6 * s}, z),
         ({"shape": "plane", "point": [0.0, 0.0, 0.2 * s], "normal": [0.0, 0.0, 1.0]}, z),
     ]
+
+
+#: Rays per shape of :func:`_aligned`.
+ALIGNED_RAYS = 24
+
+
+def _aligned(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray, np.ndarray]]:
+    """Shapes whose axis or face is a coordinate direction, with rays having the exact zero
+    of :func:`_promised`'s kind: ``d·â = 0`` for a z-axis cylinder (half of them passing
+    above its top cap, a miss, half through its wall), ``d·f̂ = 0`` for a half-cylinder
+    with flat normal ŷ (half in the solid half ``y < 0``, half in the removed one), and,
+    for a cone with ``k = 1``, directions ``(±c, 0, ±c)``, ``(0, ±c, ±c)`` (``c = 1/√2``):
+    ``|d⊥| = k|d·û|`` exactly. Offsets keep every ray ≥ 0.05 s from edges and tangencies
+    (written after the census's "unchanged" survivors 1218, 1392–1407 and 1116/1121, which
+    only such rays see; docs/function-checks.md §4)."""
+    n = ALIGNED_RAYS
+    half = np.arange(n) < n // 2
+    ph = rng.uniform(0.0, 2 * math.pi, n)
+    out = []
+    # cylinder of axis ẑ through (0.1 s, 0, ·): d_z = 0 exactly
+    cyl = {"shape": "cylinder", "base": [0.1 * s, 0.0, -0.4 * s], "top": [0.1 * s, 0.0, 0.5 * s],
+           "radius": 0.35 * s}
+    d = np.stack([np.cos(ph), np.sin(ph), np.zeros(n)], 1)
+    z = np.where(half, rng.uniform(0.6, 0.9, n), rng.uniform(-0.3, 0.4, n)) * s
+    aim = np.stack([0.1 * s + rng.uniform(-0.2, 0.2, n) * s, rng.uniform(-0.2, 0.2, n) * s, z], 1)
+    out.append((cyl, aim - 3.0 * s * d, d))
+    # half-cylinder of axis ẑ, flat normal ŷ (cut plane y = 0): d_y = 0 exactly
+    hcyl = {"shape": "half_cylinder", "base": [0.0, 0.0, -0.4 * s], "top": [0.0, 0.0, 0.5 * s],
+            "radius": 0.35 * s, "flat_normal": [0.0, 1.0, 0.0]}
+    d = np.stack([np.cos(ph), np.zeros(n), np.sin(ph) * 0.3], 1)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    y = np.where(half, -1.0, 1.0) * rng.uniform(0.05, 0.28, n) * s
+    aim = np.stack([rng.uniform(-0.2, 0.2, n) * s, y, rng.uniform(-0.3, 0.35, n) * s], 1)
+    out.append((hcyl, aim - 3.0 * s * d, d))
+    # cone with k = r/h = 1 about ẑ: generator-parallel directions, A = 0 exactly
+    cone = {"shape": "cone", "base": [0.0, 0.0, -0.5 * s], "apex": [0.0, 0.0, 0.5 * s],
+            "radius": 1.0 * s}
+    c = math.sqrt(0.5)
+    gen = np.array([[c, 0, c], [-c, 0, c], [0, c, c], [0, -c, c],
+                    [c, 0, -c], [-c, 0, -c], [0, c, -c], [0, -c, -c]])
+    d = gen[rng.integers(0, len(gen), n)]
+    aim = rng.uniform(-0.4, 0.4, (n, 3)) * s
+    out.append((cone, aim - 2.0 * s * d, d))
+    return out
 
 
 def _along(shape: dict, s: float, n: np.ndarray, rng: np.random.Generator
@@ -189,6 +237,15 @@ def _table(dtype_name: str) -> list[dict]:
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
                      for k, v in shape.items()}
             o, d = _rays(shape, s, prng) if n is None else _along(shape, s, n, prng)
+            o, d = round_to(dt, o), round_to(dt, d)
+            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            out.append({"shape": shape, "scale": s, "o": o, "d": d,
+                        "t": np.array([e[0] for e in exact]),
+                        "cos": np.array([e[1] for e in exact])})
+        # their own stream too: exact zeros of d along an axis or a face (:func:`_aligned`)
+        for shape, o, d in _aligned(s, np.random.default_rng((20261224, 25, SCALES.index(s)))):
+            shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
+                     for k, v in shape.items()}
             o, d = round_to(dt, o), round_to(dt, d)
             exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
             out.append({"shape": shape, "scale": s, "o": o, "d": d,

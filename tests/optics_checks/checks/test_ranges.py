@@ -175,3 +175,42 @@ def test_rays_exactly_along_a_flat_normal_are_drawn_and_hit():
     assert {b["shape"]["shape"] for b in along} == {"plane", "disk", "rectangle"}
     assert all(np.isfinite(b["t"]).all() for b in along)  # every one a hit, both signs
     assert any("point" not in b["shape"] for b in mod._table("float64"))
+
+
+def test_rays_with_an_exact_zero_along_an_axis_or_a_face_are_drawn():
+    """The aligned set: d·â = 0 for the cylinder, d·f̂ = 0 for the half-cylinder, and
+    A = |d⊥|² − k²(d·û)² = 0 for the cone, each exactly, at every scale and in both
+    dtypes, with hits and misses (the rays on either side of what the zero decides)."""
+    from optics_checks.checks import intersections as mod
+
+    for dt in ("float64", "float32"):
+        rows = [b for b in mod._table(dt) if len(b["t"]) == mod.ALIGNED_RAYS]
+        assert {b["shape"]["shape"] for b in rows} == {"cylinder", "half_cylinder", "cone"}
+        assert len(rows) == 3 * len(mod.SCALES)
+        for b in rows:
+            d = b["d"].astype(np.float64)
+            if b["shape"]["shape"] == "cylinder":
+                assert np.all(d[:, 2] == 0.0)
+            elif b["shape"]["shape"] == "half_cylinder":
+                assert np.all(d @ np.asarray(b["shape"]["flat_normal"]) == 0.0)
+            else:
+                assert np.all(np.abs(d[:, 2]) == np.hypot(d[:, 0], d[:, 1]))  # k = 1
+            hit = np.isfinite(b["t"])
+            assert hit.any() and not hit.all()
+
+
+@pytest.mark.parametrize("control", [controls.CylinderPerpendicularInSlab,
+                                     controls.HalfCylinderCutIgnoredWhenParallel])
+def test_exact_zero_defects_pass_without_the_aligned_rays(control, monkeypatch):
+    """Those two controls are caught only by the aligned rays: with them removed from the
+    table, intersect_random_rays passes them (the rays are needed, not decoration)."""
+    from optics_checks.checks import intersections as mod
+
+    assert _failed(control(), ["intersect_random_rays"]) == {"intersect_random_rays"}
+    monkeypatch.setattr(mod, "_aligned", lambda s, rng: [])
+    mod._table.cache_clear()
+    try:
+        assert _failed(control(), ["intersect_random_rays"]) == set()
+    finally:
+        monkeypatch.undo()
+        mod._table.cache_clear()
