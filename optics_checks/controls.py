@@ -941,11 +941,32 @@ class RectangleBoundFromOneDiagonal(ReferenceAdapter):
         return out
 
 
+class TorusSlabBelowTheTop(ReferenceAdapter):
+    """The torus's "never enters the slab" certificate with the slab ``|z| ≤ r(1 − δ)``,
+    narrower than the tube (``r − margin`` for ``r + margin``; the census's mutant 1769):
+    a segment wholly beyond that height on one side comes out clear, though it may clip
+    the tube's top."""
+
+    name = "control: torus slab certificate narrower than the tube"
+    caught_by = frozenset({"shadow_segments"})
+    delta = 1e-6
+
+    def occluded(self, shapes, points, ends, light):
+        out = super().occluded(shapes, points, ends, light)
+        for shape in shapes:
+            if shape["shape"] != "torus":
+                continue
+            h = shape["minor_radius"] * (1.0 - self.delta)
+            (_, zp), (_, zq) = _torus_local(shape, points), _torus_local(shape, ends)
+            out = out & ~(((zp > h) & (zq > h)) | ((zp < -h) & (zq < -h)))
+        return out
+
+
 #: The shadow-query controls, for parametrised tests.
 SHADOW_NEGATIVE_CONTROLS = (PlaneCullAbsolute, TorusEndsOutsideClear, TorusPiecesHighest,
                             TorusFrameSignFromY, TorusMidPlaneBlocks,
                             RectangleBoundFromOneDiagonal, TorusPiecesNearEndHeight,
-                            ConeBoundTooLow, HalfCylinderCapsBeyond)
+                            ConeBoundTooLow, HalfCylinderCapsBeyond, TorusSlabBelowTheTop)
 
 
 class FibonacciWrongRatio(ReferenceAdapter):

@@ -182,7 +182,27 @@ def _torus_pieces_cases(s: float) -> list[tuple]:
     one choosing its sign from another component, divides by 1 + n_z = 0 there)."""
     return [_torus_pieces(s, (0.3, 0.2, 0.9)), _torus_pieces(s, (0.0, 0.0, -1.0)),
             _torus_long_chords(s), _torus_tilted_chords(s), _torus_bottom_entries(s),
-            _torus_leak_chords(s)]
+            _torus_leak_chords(s), _torus_top_chords(s)]
+
+
+def _torus_top_chords(s: float) -> tuple:
+    """Chords parallel to the mid-plane at height ±r(1 − g) over the core circle (g in
+    :data:`GRAZE`): each crosses the tube twice, √(2g)·r and more apart (blocked), and the
+    twins at ±r(1 + g) pass over it (clear). A slab test narrower than the tube by more
+    than g·r (``r − margin`` where ``r + margin`` is meant) clears the first, wholly outside
+    the narrowed slab (written after the census's survivor 1769; docs/function-checks.md
+    §4)."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for g in GRAZE:
+        for k, phi in enumerate((0.3, 1.8, 3.4, 4.9)):
+            radial = np.cos(phi) * e1 + np.sin(phi) * e2
+            t = np.cross(ax, radial)
+            for z in (small * (1 - g), small * (1 + g)):
+                z = z if k % 2 else -z
+                p.append(c + big * radial + z * ax - 3 * big * t)
+                q.append(c + big * radial + z * ax + 3 * big * t)
+    return shape, np.array(p), np.array(q), c, 4.0 * big
 
 
 def _torus_long_chords(s: float) -> tuple:

@@ -117,3 +117,23 @@ def test_half_cylinder_face_verdicts_follow_the_half_space_rule(dtype):
                 assert v is False
                 judged += 1
     assert judged >= (100 if dtype == "float64" else 40)
+
+
+@pytest.mark.parametrize("delta", [1e-7, 1e-6, 1e-2])
+def test_torus_slab_narrower_than_the_tube_is_caught(delta):
+    # the smallest detected narrowing is 1e-7 of r (5e-8 passes: the top chords pass
+    # 1e-7·r and 3e-7·r under the tube's top); 1e-6 is the census's mutant 1769's size
+    impl = type("Low", (controls.TorusSlabBelowTheTop,), {"delta": delta})()
+    (res,) = run_checks(impl, ["shadow_segments"])
+    assert res.status == "failed"
+    assert res.counterexample["shape"]["shape"] == "torus"
+    assert not res.counterexample["occluded"] and res.counterexample["exact"]
+
+
+def test_torus_top_chords_cross_under_the_top_and_miss_over_it():
+    from optics_checks.checks import shadow_segments as mod
+
+    shape, p, q, _, _ = mod._torus_top_chords(1.0)
+    got = [mod._exact(shape, p[i], q[i], 1e-13, 4.0) for i in range(len(p))]
+    # per gap and angle: the chord at r(1 − g) (blocked), then its twin at r(1 + g) (clear)
+    assert got == [True, False] * (len(p) // 2)
