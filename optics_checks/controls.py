@@ -595,6 +595,15 @@ class FlatMissesAlongNormal(ReferenceAdapter):
         return np.where(along, np.inf, t)
 
 
+def _as_other_where_zero(impl: ReferenceAdapter, t, v, other: dict, origins, directions):
+    """``t``, with the rays whose direction has ``d·v = 0`` exactly given the reference's
+    answer for the shape ``other`` instead (the two exact-zero controls below)."""
+    zero = impl._in(directions).astype(np.float64) @ v == 0.0
+    if not zero.any():
+        return t
+    return np.where(zero, ReferenceAdapter.intersect(impl, other, origins, directions), t)
+
+
 class CylinderPerpendicularInSlab(ReferenceAdapter):
     """A capped cylinder's slab test joined by ``or`` (``z ≥ lo or z ≤ hi``), true for any
     height: a ray exactly perpendicular to the axis (``d·â = 0``) passing above a cap hits
@@ -608,11 +617,8 @@ class CylinderPerpendicularInSlab(ReferenceAdapter):
         if shape["shape"] != "cylinder" or not shape.get("capped", True):
             return t
         b, e = (np.asarray(shape[k], dtype=np.float64) for k in ("base", "top"))
-        flat = self._in(directions).astype(np.float64) @ (e - b) == 0.0
-        if not flat.any():
-            return t
         tall = {**shape, "base": (b - 1e3 * (e - b)).tolist(), "top": (e + 1e3 * (e - b)).tolist()}
-        return np.where(flat, super().intersect(tall, origins, directions), t)
+        return _as_other_where_zero(self, t, e - b, tall, origins, directions)
 
 
 class HalfCylinderCutIgnoredWhenParallel(ReferenceAdapter):
@@ -627,13 +633,10 @@ class HalfCylinderCutIgnoredWhenParallel(ReferenceAdapter):
         t = super().intersect(shape, origins, directions)
         if shape["shape"] != "half_cylinder":
             return t
-        f = np.asarray(shape["flat_normal"], dtype=np.float64)
-        par = self._in(directions).astype(np.float64) @ f == 0.0
-        if not par.any():
-            return t
         whole = {"shape": "cylinder", "base": shape["base"], "top": shape["top"],
                  "radius": shape["radius"]}
-        return np.where(par, super().intersect(whole, origins, directions), t)
+        return _as_other_where_zero(self, t, np.asarray(shape["flat_normal"], dtype=np.float64),
+                                    whole, origins, directions)
 
 
 class ConeGeneratorRaysMissed(ReferenceAdapter):
