@@ -17,7 +17,7 @@ whose normal is a coordinate axis (d·n = ±1 exactly). A third set (:func:`_ali
 directions with an exact zero that random rays never give: rays exactly perpendicular to a
 cylinder's axis (above a cap and through it), exactly parallel to a half-cylinder's flat face
 (in the solid half and in the removed one), and exactly parallel to a generator of a cone
-(``A = 0`` to the bit: the one-root branch); none at an edge or a tangency.
+(``A = 0`` to the bit: the one-root branch); none aimed at an edge or a tangency.
 """
 
 from __future__ import annotations
@@ -85,8 +85,9 @@ def _aligned(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray,
     above its top cap, a miss, half through its wall), ``d·f̂ = 0`` for a half-cylinder
     with flat normal ŷ (half in the solid half ``y < 0``, half in the removed one), and,
     for a cone with ``k = 1``, directions ``(±c, 0, ±c)``, ``(0, ±c, ±c)`` (``c = 1/√2``):
-    ``|d⊥| = k|d·û|`` exactly. Offsets keep every ray ≥ 0.05 s from edges and tangencies
-    (written after the census's "unchanged" survivors 1218, 1392–1407 and 1116/1121, which
+    ``|d⊥| = k|d·û|`` exactly. The cylinder's rays keep ≥ 0.1 s from its caps' planes and
+    ≥ 0.06 s inside its wall's tangency, the half-cylinder's ≥ 0.05 s from the cut plane;
+    an edge is met only by chance, as by the random rays (written after the census's "unchanged" survivors 1218, 1392–1407 and 1116/1121, which
     only such rays see; docs/function-checks.md §4)."""
     n = ALIGNED_RAYS
     half = np.arange(n) < n // 2
