@@ -87,8 +87,9 @@ def _aligned(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray,
     for a cone with ``k = 1``, directions ``(±c, 0, ±c)``, ``(0, ±c, ±c)`` (``c = 1/√2``):
     ``|d⊥| = k|d·û|`` exactly. The cylinder's rays keep ≥ 0.1 s from its caps' planes and
     ≥ 0.06 s inside its wall's tangency, the half-cylinder's ≥ 0.05 s from the cut plane;
-    an edge is met only by chance, as by the random rays (written after the census's "unchanged" survivors 1218, 1392–1407 and 1116/1121, which
-    only such rays see; docs/function-checks.md §4)."""
+    an edge is met only by chance, as by the random rays (written after the census's
+    "unchanged" survivors 1218, 1392–1407 and 1116/1121, which only such rays see;
+    docs/function-checks.md §4)."""
     n = ALIGNED_RAYS
     half = np.arange(n) < n // 2
     ph = rng.uniform(0.0, 2 * math.pi, n)
