@@ -170,6 +170,22 @@ def _cone(m):
     return m.Cone((0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 1.0)
 
 
+def _cone_bounds(mod, rng):
+    """Bounding spheres of cones with h = r exactly (c = (h² − r²)/2h = 0), the premise of
+    1201, and with h ≷ r, at signed-zero and random positions."""
+    out = []
+    for base, apex in [((0.0, 0.0, 0.0), (0.0, 0.0, 1.0)), ((-0.0, 0.0, -0.0), (0.0, 0.0, -1.0)),
+                       ((0.0, -0.0, 0.0), (-1.0, 0.0, 0.0)), *(
+                           (tuple(b), tuple(b + 2.0 ** rng.integers(-3, 4) * np.eye(3)[k]))
+                           for b, k in zip(rng.integers(-4, 5, (20, 3)).astype(float),
+                                           rng.integers(0, 3, 20), strict=True))]:
+        h = float(np.linalg.norm(np.subtract(apex, base)))
+        for r in (h, 0.5 * h, 2.0 * h):
+            b = mod.Cone(base, apex, r).bounding_sphere()
+            out += [np.asarray(b.centre, dtype=np.float64), np.float64(b.radius)]
+    return out
+
+
 _RUNS = {
     "roots.py": _roots_run,
     "shapes/box.py": _shape_run(lambda m: m.Box((0.0, 0.0, 0.0), 2.0)),
@@ -181,13 +197,13 @@ _RUNS = {
         special=[(0, 0, 0.5), (1, 0, 0), (-1, 0, 1), (0, -1, 0.5)]),
     "shapes/torus.py": _torus_run,
 }
+_RUNS_BY_ID = {1201: _cone_bounds}
 
-#: The "equivalent" rows tried here (the rest are arguments about fields, flags or code no
-#: battery above calls: a dead constant's readers, the bounding sphere, an open tube).
+#: The "equivalent" rows tried here: all of them.
 TRIED = [107, 111, 130, 298, 304, 309, 314, 347, 348, 394, 417, 496, 498, 508, 509, 532, 533,
          542, 546, 552, 569, 619, 653, 661, 662, 980, 995, 1006, 1096, 1111, 1132, 1157,
          1227, 1254, 1267, 1273, 1274, 1303, 1318, 1321, 1327, 1332, 1396, 1403, 1408, 1410,
-         1417, 1434, 1468, 1470, 1634, 1741, 1787, 1791, 1849, 1851]
+         1417, 1434, 1468, 1470, 1634, 1635, 1636, 1741, 1787, 1791, 1849, 1851]
 
 
 def _package(m) -> str:
@@ -202,14 +218,13 @@ def _original(m):
 
 def test_tried_rows_are_the_argued_equivalents():
     eq = {r["id"] for r in _rows() if r["class"] == "equivalent"}
-    assert set(TRIED) <= eq
-    assert len(TRIED) >= len(eq) * 0.9  # most equivalences are tried, not only read
+    assert set(TRIED) == eq and len(TRIED) == len(eq)  # every equivalence tried, not only read
 
 
 @pytest.mark.parametrize("mid", TRIED)
 def test_equivalent_mutant_gives_the_same_bits_on_aimed_inputs(mid, by_id):
     m = by_id[mid]
-    run = _RUNS[m.file]
+    run = _RUNS_BY_ID.get(mid) or _RUNS[m.file]
     want = run(_original(m), np.random.default_rng(mid))
     got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
     assert len(want) == len(got)
@@ -239,6 +254,16 @@ def test_sound_certificate_gives_the_same_answers(mid, by_id):
     want = _torus_run(_original(m), np.random.default_rng(mid))
     got = _torus_run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
     assert _same(want[3], got[3])
+
+
+def test_signed_zero_only_mutant_keeps_every_value(by_id):
+    """1201 (accuracy, size 0): the cone's bounding sphere at h = r keeps every value; only
+    a zero coordinate's sign may change (which is why it is not called equivalent)."""
+    m = by_id[1201]
+    want = _cone_bounds(_original(m), np.random.default_rng(1201))
+    got = _cone_bounds(S._module(m, "argued_1201", _package(m)), np.random.default_rng(1201))
+    assert all(np.array_equal(a, b) for a, b in zip(want, got, strict=True))
+    assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
 
 
 @pytest.mark.parametrize("mid", [79, 976, 1218, 1392, 1576])
