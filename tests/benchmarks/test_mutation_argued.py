@@ -276,3 +276,47 @@ def test_battery_sees_a_killable_mutant(mid, by_id):
     want = run(_original(m), np.random.default_rng(mid))
     got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
     assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
+
+
+def test_accuracy_rows_change_only_where_and_by_what_they_say(by_id):
+    """Four accuracy arguments measured: 115 moves roots of a b_half = 0 quadratic (with
+    disc = -a·c, as the contract asks) by rounding only; 1150 turns a cone normal only at
+    points within rounding of the rim; 1460 and 1462 move refined points by ulps."""
+    rng = np.random.default_rng(24)
+    orig = _original(by_id[115])
+    mut = S._module(by_id[115], "argued_115", "reference_tracer")
+    a = np.concatenate([rng.normal(size=4000), [1.0, 2.0, -3.0, 1e-300, 1e300]])
+    c = np.concatenate([rng.normal(size=4000) * np.abs(rng.normal(size=4000)) ** 3,
+                        [-1.0, -8.0, 3.0, -1e-300, -1e300]])
+    b = np.zeros_like(a)
+    with np.errstate(all="ignore"):
+        x, y = (m.quadratic_general_half_b(a, b, c, -a * c) for m in (orig, mut))
+    fin = np.isfinite(x)
+    assert np.array_equal(fin, np.isfinite(y)) and not _same(x, y)
+    scale = np.maximum(np.abs(x[fin]), np.finfo(float).tiny)
+    assert np.max(np.abs(x[fin] - y[fin]) / scale) <= 4 * np.finfo(float).eps
+
+    run = _shape_run(_cone, special=[(0, 0, 0), (0, 0, 1), (1, 0, 1)])
+    m = by_id[1150]
+    cone = _original(m).Cone((0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 1.0)
+    o, d = _shape_rays(np.random.default_rng(1150), [(0, 0, 0), (0, 0, 1), (1, 0, 1)])
+    want = run(_original(m), np.random.default_rng(1150))
+    got = run(S._module(m, "argued_1150", _package(m)), np.random.default_rng(1150))
+    assert _same(want[0], got[0])
+    with np.errstate(all="ignore"):
+        r = cone.roots(o, d)
+        t = np.where(np.isfinite(r[0]), r[0], np.nan)
+        p = np.concatenate([(o + t * d)[:, np.isfinite(t)],
+                            np.array([(0, 0, 0), (0, 0, 1), (1, 0, 1)], float).T], axis=1)
+    turned = (want[1] != got[1]).any(axis=0)
+    assert turned.any()
+    rim = (np.abs(p[2] - 1.0) < 1e-12) & (np.abs(np.hypot(p[0], p[1]) - 1.0) < 1e-12)
+    assert np.all(rim[turned])
+
+    for mid in (1460, 1462):
+        m = by_id[mid]
+        hc = _RUNS[m.file]
+        want = hc(_original(m), np.random.default_rng(mid))
+        got = hc(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
+        assert _same(want[0], got[0]) and _same(want[1], got[1])
+        assert np.max(np.abs(want[2] - got[2])) <= 4 * np.finfo(float).eps
