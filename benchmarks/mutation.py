@@ -886,16 +886,24 @@ VERDICTS: dict[str, tuple[str, str]] = {
 TRIAGE = ROOT / "docs" / "data" / "mutation-functions-triage.jsonl"
 
 
-def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
-    """The ``accuracy`` verdicts of the measured rows of ``path`` (by key); ValueError
-    naming the file and row for a row that is not JSON, not an object, or lacks a field."""
+#: Survivors argued one by one (an exact equivalence proved, or an accuracy-only change
+#: argued, each with its reason; the live ones with the input that would show them):
+#: docs/function-checks.md §4, tested by tests/benchmarks/test_mutation_argued.py.
+ARGUED_FILE = ROOT / "docs" / "data" / "mutation-functions-argued.jsonl"
+
+
+def triage_verdicts(path: Path = TRIAGE, row=None) -> dict[str, tuple[str, str]]:
+    """The verdicts of the rows of ``path`` (by key): by default the ``accuracy`` verdicts
+    of measured triage rows, with ``row=_argued_row`` the argued ones; ValueError naming
+    the file and row for a row that is not JSON, not an object, or lacks a field."""
+    row = row or _triage_row
     out: dict[str, tuple[str, str]] = {}
     if not path.is_file():
         return out
     for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         try:
             r = json.loads(line)
-            _triage_row(r, out)
+            row(r, out)
         except json.JSONDecodeError as e:
             raise ValueError(f"{path}: row {n}: not JSON ({e.msg})") from None
         except KeyError as e:
@@ -903,6 +911,14 @@ def triage_verdicts(path: Path = TRIAGE) -> dict[str, tuple[str, str]]:
         except (TypeError, ValueError, AttributeError) as e:
             raise ValueError(f"{path}: row {n}: a field of the wrong type ({e})") from None
     return out
+
+
+def _argued_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
+    """The verdict of one argued row (equivalent or accuracy; live rows give none)."""
+    if not isinstance(r, dict):
+        raise TypeError("not an object")
+    if r["class"] in ("equivalent", "accuracy"):
+        out[str(r["key"])] = (r["class"], f"argued: {r['reason']}")
 
 
 def _triage_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
@@ -964,13 +980,16 @@ def _triage_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
             + "; nothing else changes"))
 
 
-#: The keys of the verdicts written by hand (argued, or measured one by one) above.
-ARGUED = frozenset(VERDICTS)
 try:
+    _ARGUED_ROWS = triage_verdicts(ARGUED_FILE, _argued_row)
     _TRIAGED = triage_verdicts()
 except ValueError as _e:  # every driver imports this module: one line, status 2
     print(f"mutation.py: {_e}", file=sys.stderr)
     raise SystemExit(2) from None
+VERDICTS.update({k: v for k, v in _ARGUED_ROWS.items() if k not in VERDICTS})
+#: The keys of the verdicts written by hand (argued, or measured one by one): above and
+#: in :data:`ARGUED_FILE`.
+ARGUED = frozenset(VERDICTS)
 VERDICTS.update({k: v for k, v in _TRIAGED.items() if k not in VERDICTS})
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
