@@ -1,0 +1,236 @@
+"""Exact per-pixel sums: a pixel's value does not depend on the order or grouping of its terms.
+
+The integrator adds each generation's contributions to the pixels of a tile; how the rays
+are grouped (the ray cap's splits, tiling) must not change the image. Floating-point sums
+do depend on grouping, so :class:`PixelSums` adds exactly (docs/architecture.md,
+"Exact pixel sums"):
+
+* every finite float64 term ``x`` is split into three integer-valued limbs on a fixed
+  grid of scales ``2^(30 s)``: with ``2^(e-1) <= |x| < 2^e`` and ``b = floor((e - 1)/30)``,
+  ``|x|`` is a whole multiple of ``2^(30 (b - 2))`` below ``2^(30 (b + 1))`` (its last bit
+  is at least ``2^(e - 53)``, or ``2^-1074``), so ``|x| = l₂ 2^(30 b) + l₁ 2^(30 (b-1)) +
+  l₀ 2^(30 (b-2))`` with whole ``0 <= lᵢ < 2^30``; the three are found by exact float
+  operations (``ldexp``, ``floor``, a subtraction whose result is a subset of the bits)
+  and take the sign of ``x``;
+* limbs are summed per (channel, pixel, scale) with ``np.bincount``: sums of integers
+  below ``2^53`` in float64 are exact, and a running bound triggers a carry
+  normalisation before any sum could pass it;
+* :meth:`PixelSums.total` carries to a canonical sign-magnitude form (digits in
+  ``[0, 2^30)``) and rounds the exact value once, correctly to nearest-even in the
+  render's dtype (round-to-odd on ``p + 2`` bits in int64, then one conversion);
+* inf and nan terms are summed apart (an IEEE sum with non-finite members does not depend
+  on the order) and added to the finite total at the end.
+
+Memory: the scales are the range the tile's terms touch (typically 3-6 of them; at most
+76, for terms from ``2^-1074`` to ``2^1024``), so the state is ``3 · n_pixels · K``
+float64 and one add's temporaries the same again plus ``9·M`` for ``M`` terms: at most
+1.8 KiB per pixel (29 MiB for a 16384-pixel tile) in the extreme case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Bits per limb; 2^53 / 2^30 = 2^23 limbs can be summed before a carry is needed.
+LIMB_BITS = 30
+_RADIX = float(1 << LIMB_BITS)
+_INV_RADIX = 1.0 / _RADIX
+#: Most terms one bincount takes (their limbs' sum stays far below 2^53).
+_CHUNK = 1 << 21
+#: Biased exponent of 2^-960: smaller terms are added multiplied by 2^1200 (``_UP²``), at
+#: scales 40 lower, so that every term's scale factor below is a normal float.
+_LOW_EXPO = 63
+_UP = 2.0 ** 600
+_UP_SCALES = 40
+#: Per biased exponent E (|x| in [2^(E-1023), 2^(E-1022))): the scale b = floor((E-1023)/30)
+#: of the highest limb, and the exact factor 2^(30 (2 - b)) that makes x a whole number
+#: in [2^60, 2^90) (0 below _LOW_EXPO and for inf/nan: those never use it).
+_TOP = (np.arange(2048, dtype=np.int64) - 1023) // LIMB_BITS
+_FACTOR = np.where(np.arange(2048) >= _LOW_EXPO,
+                   np.ldexp(1.0, np.clip(LIMB_BITS * (2 - _TOP), -1022, 1023).astype(np.int32)),
+                   0.0)
+#: Significand bits of the output dtypes.
+_MANTISSA = {np.dtype(np.float64): 53, np.dtype(np.float32): 24}
+
+
+class PixelSums:
+    """Exact sums of float terms into ``n_pixels`` pixels × 3 channels.
+
+    Parameters
+    ----------
+    n_pixels : int
+        Pixels of the accumulator (local indices ``0 … n_pixels − 1``).
+    dtype : dtype
+        The render's float dtype (float64 or float32) of :meth:`total`.
+    """
+
+    #: A carry runs before any limb sum could pass this (< 2^53, where float64 integer
+    #: sums stop being exact); a test lowers it to exercise the carries.
+    carry_at = float(1 << 52)
+
+    def __init__(self, n_pixels: int, dtype: type = np.float64):
+        self.n_pixels = int(n_pixels)
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in _MANTISSA:
+            raise ValueError(f"dtype: {self.dtype} is not float64 or float32")
+        #: (K, 3·n) whole numbers: limbs[s, c·n + i] counts units of 2^(30 (low + s))
+        self.limbs = np.zeros((0, 3 * self.n_pixels))
+        self.low = 0
+        self.bound = 0.0  # |every limb entry| <= bound
+        self.nonfinite: np.ndarray | None = None  # (3·n,) IEEE sums of the inf/nan terms
+
+    def add(self, pixels: np.ndarray, values: np.ndarray) -> None:
+        """Add ``values[c, i]`` to pixel ``pixels[i]``, channel ``c`` (``values`` (3, M))."""
+        pixels = np.asarray(pixels, dtype=np.int64)
+        x = np.asarray(values, dtype=np.float64)  # float32 widens exactly
+        for a in range(0, pixels.shape[0], _CHUNK):
+            self._add(pixels[a : a + _CHUNK], x[:, a : a + _CHUNK])
+
+    def _add(self, pixels: np.ndarray, x: np.ndarray) -> None:
+        m = pixels.shape[0]
+        if m == 0:
+            return
+        if self.bound + m * _RADIX > self.carry_at:
+            self._carry()
+        slot = (np.arange(3, dtype=np.int64)[:, None] * self.n_pixels + pixels).ravel()
+        self._add_terms(slot, np.ascontiguousarray(x).ravel(), 0)
+        self.bound += m * _RADIX
+
+    def _add_terms(self, slot: np.ndarray, flat: np.ndarray, offset: int) -> None:
+        """Add the terms ``flat`` to the flat (channel, pixel) ``slot``, at scales shifted
+        by ``offset`` (the tiny terms come here again multiplied by ``2^(-30 offset)``)."""
+        expo = (flat.view(np.int64) >> 52) & 2047  # the biased binary exponent
+        lo_e, hi_e = int(expo.min()), int(expo.max())
+        if lo_e < _LOW_EXPO or hi_e == 2047:  # 0, subnormal or < 2^-960; inf, nan
+            rare = np.flatnonzero(((expo < _LOW_EXPO) | (expo == 2047)) & (flat != 0.0))
+            if rare.size:
+                v = flat[rare]
+                fin = np.isfinite(v)
+                if not fin.all():
+                    self._add_nonfinite(slot[rare[~fin]], v[~fin])
+                if fin.any():  # exact: a power of two, no overflow
+                    self._add_terms(slot[rare[fin]], v[fin] * _UP * _UP, offset - _UP_SCALES)
+                flat = flat.copy()
+                flat[rare] = 0.0
+                expo[rare] = 0
+            zero = flat == 0.0
+            if zero.all():
+                return
+            hi_e = int(expo.max())
+            expo[zero] = hi_e  # a zero's limbs are 0 at any scale
+            lo_e = int(expo.min())
+        top = np.take(_TOP, expo)  # b: the scale of the highest limb
+        y = flat * np.take(_FACTOR, expo)  # 2^60 <= |y| < 2^90, whole, exact
+        hi = np.trunc(y * (_INV_RADIX * _INV_RADIX))
+        y -= hi * (_RADIX * _RADIX)  # exact: the low 60 bits of |y|, with y's sign
+        mid = np.trunc(y * _INV_RADIX)
+        y -= mid * _RADIX
+        b_lo, b_hi = int(_TOP[lo_e]) + offset, int(_TOP[hi_e]) + offset
+        self._cover(b_lo - 2, b_hi)
+        width = 3 * self.n_pixels
+        idx = (top + (offset - 2 - self.low)) * width + slot
+        out = self.limbs.reshape(-1)
+        np.add.at(out, idx, y)  # unbuffered, in order; whole numbers: exact either way
+        idx += width
+        np.add.at(out, idx, mid)
+        idx += width
+        np.add.at(out, idx, hi)
+
+    def _add_nonfinite(self, slot: np.ndarray, v: np.ndarray) -> None:
+        if self.nonfinite is None:
+            self.nonfinite = np.zeros(3 * self.n_pixels)
+        with np.errstate(invalid="ignore"):  # inf + (-inf) is nan, as IEEE says
+            np.add.at(self.nonfinite, slot, v)
+
+    def _cover(self, lo_s: int, hi_s: int) -> None:
+        """Widen the scales held to include ``lo_s … hi_s``."""
+        k = self.limbs.shape[0]
+        if k == 0:
+            self.limbs = np.zeros((hi_s - lo_s + 1, 3 * self.n_pixels))
+            self.low = lo_s
+            return
+        below = max(0, self.low - lo_s)
+        above = max(0, hi_s - (self.low + k - 1))
+        if below or above:
+            grown = np.zeros((k + below + above, 3 * self.n_pixels))
+            grown[below : below + k] = self.limbs
+            self.limbs = grown
+            self.low -= below
+
+    def _carry(self) -> None:
+        """Carry the limbs (:func:`_carried`); the value is unchanged."""
+        if self.limbs.shape[0]:
+            self.limbs = _carried(self.limbs)
+            self.bound = max(_RADIX, float(np.abs(self.limbs[-1]).max()))
+
+    def total(self) -> np.ndarray:
+        """The sums ``(3, n_pixels)`` in the dtype, each the exact sum rounded once to
+        nearest-even (plus the inf/nan terms' IEEE sum, if any)."""
+        out = np.zeros(3 * self.n_pixels)
+        if self.limbs.shape[0]:
+            # Canonical form: two spare scales on top make the top digit 0 or -1 (the sign)
+            a = _carried(self.limbs, spare=3)
+            neg = a[-1] < 0
+            if neg.any():
+                np.negative(a, out=a, where=neg)
+                a = _carried(a)
+            out = _round(a, self.low, _MANTISSA[self.dtype])
+            np.negative(out, out=out, where=neg)
+        if self.nonfinite is not None:
+            with np.errstate(invalid="ignore"):
+                out += self.nonfinite
+        with np.errstate(over="ignore"):
+            return out.reshape(3, self.n_pixels).astype(self.dtype)
+
+
+def _carried(a: np.ndarray, spare: int = 1) -> np.ndarray:
+    """``a`` (K, N) with every scale carried into the next (floor), into ``spare`` more
+    scales on top, zero top scales dropped: digits below the top in ``[0, 2^30)``, the top
+    one signed, the same values."""
+    a = np.concatenate([a, np.zeros((spare, a.shape[1]))])
+    c = np.empty_like(a[0])
+    for s in range(a.shape[0] - 1):
+        np.floor(a[s] * _INV_RADIX, out=c)
+        a[s] -= c * _RADIX
+        a[s + 1] += c
+    k = a.shape[0]
+    while k > 1 and not a[k - 1].any():
+        k -= 1
+    return a[:k]
+
+
+def _round(a: np.ndarray, low: int, p: int) -> np.ndarray:
+    """float64 of the non-negative numbers ``Σ_s a[s] 2^(30 (low + s))`` (whole digits in
+    ``[0, 2^30)``, (K, N)): rounded to nearest-even for ``p = 53``; for ``p < 53`` rounded
+    to odd on ``p + 2`` bits, so that one more rounding to ``p`` bits is correct."""
+    d = a.astype(np.int64)
+    k, n = d.shape
+    # h: the highest non-zero digit; rest: is any digit below h - 2 non-zero
+    h = np.zeros(n, dtype=np.int64)
+    rest = np.zeros(n, dtype=bool)
+    under = np.zeros(n, dtype=bool)  # any non-zero digit below s - 2
+    for s in range(k):
+        if s >= 3:
+            under |= d[s - 3] != 0
+        nz = d[s] != 0
+        np.copyto(h, s, where=nz)
+        np.copyto(rest, under, where=nz)
+    cols = np.arange(n)
+    some = d[h, cols] != 0
+    pad = np.concatenate([np.zeros((2, n), np.int64), d])
+    d0, d1, d2 = pad[h + 2, cols], pad[h + 1, cols], pad[h, cols]
+    # X = d0 2^60 + d1 2^30 + d2 has nb + 60 bits (nb: bits of d0); keep the top p + 2
+    nb = np.frexp(np.maximum(d0, 1).astype(np.float64))[1].astype(np.int64)
+    shift = nb + 60 - (p + 2)
+    y = (d0 << LIMB_BITS) | d1
+    low_shift = np.clip(shift, 0, LIMB_BITS)
+    high_shift = np.clip(shift - LIMB_BITS, 0, 62)
+    narrow = shift <= LIMB_BITS
+    q = np.where(narrow, (y << (LIMB_BITS - low_shift)) | (d2 >> low_shift), y >> high_shift)
+    lost = np.where(narrow, d2 & ((np.int64(1) << low_shift) - 1),
+                    (y & ((np.int64(1) << high_shift) - 1)) | d2)
+    q |= ((lost != 0) | rest).astype(np.int64)  # sticky bit: round to odd
+    exp = shift + LIMB_BITS * (h + low - 2)
+    with np.errstate(over="ignore"):
+        out = np.ldexp(q.astype(np.float64), exp.astype(np.int32))
+    return np.where(some, out, 0.0)
