@@ -3,8 +3,8 @@
 Per generation: nearest hit → background for misses → hit points, normals and
 materials → direct light with shadow rays (docs/chapter-formulas.md §2, §3) → reflected and
 refracted children (§11). Every stage runs on the whole batch; per-pixel sums are
-accumulated in a fixed order, so the image does not depend on how pixels are batched
-or split among workers.
+exact (:mod:`reference_tracer.pixel_sums`), so the image does not depend on how pixels
+are batched, split at the ray cap or among workers.
 
 Recursion depth (docs/chapter-formulas.md §11): camera rays are at level 1; a hit at level L
 spawns children only if L < ``max_depth``, at level L + 1 (or L for an index-matched
@@ -24,6 +24,7 @@ from .hits import Hits
 from .lights.base import POINTS_PER_RECORD
 from .media import Media, grow
 from .optics import reflect, refract
+from .pixel_sums import PixelSums
 from .ray_tree import check_ray_tree
 from .scene import Scene
 from .shadows import Visibility
@@ -158,7 +159,7 @@ class Integrator:
     def render_pixels(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray,
                       n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
         """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
-        acc = np.zeros((3, n_pixels), dtype=self.dtype)
+        acc = PixelSums(n_pixels, self.dtype)
         gen = self.camera_generation(o, d, pixels)
         stats.camera_rays += gen.size
         # Depth first; a generation over the ray cap is split (see :func:`split`), so
@@ -172,15 +173,14 @@ class Integrator:
             nxt = self.step(g, acc, first_pixel, stats)
             if nxt is not None and nxt.size:
                 pending.append(nxt)
-        return acc
+        return acc.total()
 
     # One generation ---------------------------------------------------------------
-    def step(self, g: Generation, acc: np.ndarray, first_pixel: int,
+    def step(self, g: Generation, acc: PixelSums, first_pixel: int,
              stats: RenderStats) -> Generation | None:
         """Shade one generation into ``acc`` and return the next one (None: done)."""
         hits = self.world.intersect(g.o, g.d)
         local_pixel = g.pixel - first_pixel
-        n_acc = acc.shape[1]
 
         # Background for the rays that escape
         bg = self.background
@@ -189,9 +189,7 @@ class Integrator:
             miss[hits.ray] = False
             miss = np.flatnonzero(miss)
             w = cols(g.weight, miss) * bg[:, None]
-            px = local_pixel[miss]
-            for c in range(3):
-                acc[c] += np.bincount(px, w[c], minlength=n_acc)
+            acc.add(local_pixel[miss], w)
         if hits.size == 0:
             return None
         g = g.take(hits.ray)
@@ -200,8 +198,7 @@ class Integrator:
             from .photons.caustics import caustic
 
             contrib = contrib + g.weight * caustic(self.photons, hits, self.dtype)
-        for c in range(3):
-            acc[c] += np.bincount(local_pixel[hits.ray], contrib[c], minlength=n_acc)
+        acc.add(local_pixel[hits.ray], contrib)
 
         # Children: reflection and refraction (docs/chapter-formulas.md §11)
         can_recurse = g.level < self.image.max_depth

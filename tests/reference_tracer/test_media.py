@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from reference_tracer.integrator import Integrator
+from reference_tracer.pixel_sums import PixelSums
 from reference_tracer.scene import parse_scene
 from reference_tracer.stats import RenderStats
 
@@ -24,7 +25,7 @@ def follow(scene, o, d):
     g = integ.camera_generation(np.reshape(o, (3, 1)).astype(float),
                                 np.reshape(d, (3, 1)) / np.linalg.norm(d), np.array([0]))
     path = []
-    acc, stats = np.zeros((3, 1)), RenderStats()
+    acc, stats = PixelSums(1), RenderStats()
     while g is not None and g.size:
         path.append((g.d[:, 0].copy(), int(g.level[0]), g.o[:, 0].copy()))
         g = integ.step(g, acc, 0, stats)

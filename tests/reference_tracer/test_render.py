@@ -77,9 +77,9 @@ def test_image_is_right_handed(scene_dict):
 @pytest.mark.slow  # renders each scene twice
 def test_generations_split_at_the_ray_cap_give_the_same_image(name, monkeypatch):
     # Memory is bounded by splitting generations over the cap by pixel ranges: each
-    # pixel's sums keep their order, so a cap of 32 rays (above any one pixel's rays in
-    # a generation of these scenes, 2^(depth-1) at most) renders the very same bits.
-    # Below that, one pixel's rays are halved: same rays, sums in another order.
+    # pixel's sums are exact (pixel_sums.py), so a cap of 32 rays (above any one pixel's
+    # rays in a generation of these scenes, 2^(depth-1) at most) renders the very same
+    # bits. Below that, one pixel's rays are halved: same rays, the same exact sums.
     from reference_tracer import integrator
     from reference_tracer.scene import load_scene
 
@@ -94,7 +94,7 @@ def test_generations_split_at_the_ray_cap_give_the_same_image(name, monkeypatch)
     assert st_whole.total_rays == st_capped.total_rays
     monkeypatch.setattr(integrator, "ray_cap", lambda scene, **kw: 1)
     one, st_one = render(scene, workers=1)
-    np.testing.assert_allclose(one, whole, rtol=1e-13, atol=1e-16)
+    assert np.array_equal(one, whole)
     assert st_one.total_rays == st_whole.total_rays
 
 
