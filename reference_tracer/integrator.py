@@ -19,12 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import limits, precision
+from . import limits, pixel_sums, precision
 from .hits import Hits
 from .lights.base import POINTS_PER_RECORD
 from .media import Media, grow
 from .optics import reflect, refract
-from .pixel_sums import PixelSums
 from .ray_tree import check_ray_tree
 from .scene import Scene
 from .shadows import Visibility
@@ -159,7 +158,7 @@ class Integrator:
     def render_pixels(self, o: np.ndarray, d: np.ndarray, pixels: np.ndarray,
                       n_pixels: int, first_pixel: int, stats: RenderStats) -> np.ndarray:
         """Radiance ``(3, n_pixels)`` for pixels ``first_pixel … first_pixel + n_pixels − 1``."""
-        acc = PixelSums(n_pixels, self.dtype)
+        acc = pixel_sums.PixelSums(n_pixels, self.dtype)
         gen = self.camera_generation(o, d, pixels)
         stats.camera_rays += gen.size
         # Depth first; a generation over the ray cap is split (see :func:`split`), so
@@ -176,11 +175,12 @@ class Integrator:
         return acc.total()
 
     # One generation ---------------------------------------------------------------
-    def step(self, g: Generation, acc: PixelSums, first_pixel: int,
+    def step(self, g: Generation, acc: pixel_sums.PixelSums, first_pixel: int,
              stats: RenderStats) -> Generation | None:
         """Shade one generation into ``acc`` and return the next one (None: done)."""
         hits = self.world.intersect(g.o, g.d)
         local_pixel = g.pixel - first_pixel
+        # acc: the tile's exact per-pixel sums (pixel_sums.py)
 
         # Background for the rays that escape
         bg = self.background
@@ -189,6 +189,8 @@ class Integrator:
             miss[hits.ray] = False
             miss = np.flatnonzero(miss)
             w = cols(g.weight, miss) * bg[:, None]
+            # each term into its ray's pixel; acc's sums are exact, so no grouping of
+            # a pixel's rays (tiles, splits at the ray cap) changes its bits
             acc.add(local_pixel[miss], w)
         if hits.size == 0:
             return None
@@ -198,6 +200,7 @@ class Integrator:
             from .photons.caustics import caustic
 
             contrib = contrib + g.weight * caustic(self.photons, hits, self.dtype)
+        # direct light and caustic of each hit, into its ray's pixel (exactly)
         acc.add(local_pixel[hits.ray], contrib)
 
         # Children: reflection and refraction (docs/chapter-formulas.md §11)
