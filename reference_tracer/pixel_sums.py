@@ -42,6 +42,9 @@ _CHUNK = 1 << 21
 _LOW_EXPO = 63
 _UP = 2.0 ** 600
 _UP_SCALES = 40
+_ABS_BITS = np.int64(0x7FFF_FFFF_FFFF_FFFF)
+#: |x|'s bits minus 1 below this (unsigned): a subnormal or tiny x, not 0
+_SUB_BITS = np.uint64((_LOW_EXPO << 52) - 1)
 #: Per biased exponent E (|x| in [2^(E-1023), 2^(E-1022))): the scale b = floor((E-1023)/30)
 #: of the highest limb, and the exact factor 2^(30 (2 - b)) that makes x a whole number
 #: in [2^60, 2^90) (0 below _LOW_EXPO and for inf/nan: those never use it).
@@ -99,36 +102,44 @@ class PixelSums:
     def _add_terms(self, slot: np.ndarray, flat: np.ndarray, offset: int) -> None:
         """Add the terms ``flat`` to the flat (channel, pixel) ``slot``, at scales shifted
         by ``offset`` (the tiny terms come here again multiplied by ``2^(-30 offset)``)."""
-        expo = (flat.view(np.int64) >> 52) & 2047  # the biased binary exponent
-        lo_e, hi_e = int(expo.min()), int(expo.max())
-        if lo_e < _LOW_EXPO or hi_e == 2047:  # 0, subnormal or < 2^-960; inf, nan
-            rare = np.flatnonzero(((expo < _LOW_EXPO) | (expo == 2047)) & (flat != 0.0))
-            if rare.size:
-                v = flat[rare]
-                fin = np.isfinite(v)
-                if not fin.all():
-                    self._add_nonfinite(slot[rare[~fin]], v[~fin])
-                if fin.any():  # exact: a power of two, no overflow
-                    self._add_terms(slot[rare[fin]], v[fin] * _UP * _UP, offset - _UP_SCALES)
-                flat = flat.copy()
-                flat[rare] = 0.0
-                expo[rare] = 0
-            zero = flat == 0.0
-            if zero.all():
+        mag = flat.view(np.int64) & _ABS_BITS  # |x|'s bits
+        expo = mag >> 52  # the biased binary exponent
+        hi_e = int(expo.max())
+        lo_e = int(expo.min())
+        if lo_e == 0 and hi_e > 0:  # zeros (limbs 0 at any scale) or subnormals
+            lo_e = int(np.min(expo, initial=2047, where=expo != 0))
+        if lo_e < _LOW_EXPO or hi_e == 2047 or np.any((mag - 1).view(np.uint64) < _SUB_BITS):
+            # inf, nan, subnormal or below 2^-960 (not 0)
+            rare = np.flatnonzero(((expo < _LOW_EXPO) | (expo == 2047)) & (mag != 0))
+            v = flat[rare]
+            fin = np.isfinite(v)
+            if not fin.all():
+                self._add_nonfinite(slot[rare[~fin]], v[~fin])
+            if fin.any():  # exact: a power of two, no overflow
+                self._add_terms(slot[rare[fin]], v[fin] * _UP * _UP, offset - _UP_SCALES)
+            flat = flat.copy()
+            flat[rare] = 0.0
+            expo[rare] = 0
+            ok = expo[expo != 0]
+            if ok.size == 0:
                 return
-            hi_e = int(expo.max())
-            expo[zero] = hi_e  # a zero's limbs are 0 at any scale
-            lo_e = int(expo.min())
-        top = np.take(_TOP, expo)  # b: the scale of the highest limb
-        y = flat * np.take(_FACTOR, expo)  # 2^60 <= |y| < 2^90, whole, exact
-        hi = np.trunc(y * (_INV_RADIX * _INV_RADIX))
-        y -= hi * (_RADIX * _RADIX)  # exact: the low 60 bits of |y|, with y's sign
-        mid = np.trunc(y * _INV_RADIX)
-        y -= mid * _RADIX
+            lo_e, hi_e = int(ok.min()), int(ok.max())
+        # flat index of the lowest limb by exponent (a zero's goes to the highest scale)
+        width = 3 * self.n_pixels
         b_lo, b_hi = int(_TOP[lo_e]) + offset, int(_TOP[hi_e]) + offset
         self._cover(b_lo - 2, b_hi)
-        width = 3 * self.n_pixels
-        idx = (top + (offset - 2 - self.low)) * width + slot
+        first = (_TOP + (offset - 2 - self.low)) * width
+        first[0] = first[hi_e]
+        idx = np.take(first, expo)
+        idx += slot
+        y = flat * np.take(_FACTOR, expo)  # 2^60 <= |y| < 2^90, whole, exact
+        hi = y * (_INV_RADIX * _INV_RADIX)
+        np.trunc(hi, out=hi)
+        tmp = hi * (_RADIX * _RADIX)
+        y -= tmp  # exact: the low 60 bits of |y|, with y's sign
+        mid = np.multiply(y, _INV_RADIX, out=tmp)
+        np.trunc(mid, out=mid)
+        y -= mid * _RADIX
         out = self.limbs.reshape(-1)
         np.add.at(out, idx, y)  # unbuffered, in order; whole numbers: exact either way
         idx += width
@@ -160,7 +171,7 @@ class PixelSums:
     def _carry(self) -> None:
         """Carry the limbs (:func:`_carried`); the value is unchanged."""
         if self.limbs.shape[0]:
-            self.limbs = _carried(self.limbs)
+            self.limbs = _carried(self.limbs).astype(np.float64)
             self.bound = max(_RADIX, float(np.abs(self.limbs[-1]).max()))
 
     def total(self) -> np.ndarray:
@@ -168,13 +179,14 @@ class PixelSums:
         nearest-even (plus the inf/nan terms' IEEE sum, if any)."""
         out = np.zeros(3 * self.n_pixels)
         if self.limbs.shape[0]:
-            # Canonical form: two spare scales on top make the top digit 0 or -1 (the sign)
-            a = _carried(self.limbs, spare=3)
-            neg = a[-1] < 0
+            # Canonical form: one spare scale on top holds the sign (its digit < 0 iff the
+            # sum is), since every entry is below 2^52; negative sums are negated
+            d = _carried(self.limbs)
+            neg = d[-1] < 0
             if neg.any():
-                np.negative(a, out=a, where=neg)
-                a = _carried(a)
-            out = _round(a, self.low, _MANTISSA[self.dtype])
+                np.negative(d, out=d, where=neg)
+                d = _carried(d)
+            out = _round(d, self.low, _MANTISSA[self.dtype])
             np.negative(out, out=out, where=neg)
         if self.nonfinite is not None:
             with np.errstate(invalid="ignore"):
@@ -183,54 +195,58 @@ class PixelSums:
             return out.reshape(3, self.n_pixels).astype(self.dtype)
 
 
-def _carried(a: np.ndarray, spare: int = 1) -> np.ndarray:
-    """``a`` (K, N) with every scale carried into the next (floor), into ``spare`` more
-    scales on top, zero top scales dropped: digits below the top in ``[0, 2^30)``, the top
-    one signed, the same values."""
-    a = np.concatenate([a, np.zeros((spare, a.shape[1]))])
-    c = np.empty_like(a[0])
-    for s in range(a.shape[0] - 1):
-        np.floor(a[s] * _INV_RADIX, out=c)
-        a[s] -= c * _RADIX
-        a[s + 1] += c
-    k = a.shape[0]
-    while k > 1 and not a[k - 1].any():
+_MASK = (1 << LIMB_BITS) - 1
+
+
+def _carried(a: np.ndarray) -> np.ndarray:
+    """``a`` (K, N), whole numbers below 2^53 (float64 or int64), as int64 with every scale
+    carried into the next (floor), into one more scale on top, zero top scales dropped:
+    digits below the top in ``[0, 2^30)``, the top one signed, the same values."""
+    d = np.empty((a.shape[0] + 1, a.shape[1]), np.int64)
+    d[:-1] = a  # exact: whole numbers below 2^53
+    d[-1] = 0
+    for s in range(d.shape[0] - 1):
+        d[s + 1] += d[s] >> LIMB_BITS  # arithmetic shift: floor division by 2^30
+        d[s] &= _MASK
+    k = d.shape[0]
+    while k > 1 and not d[k - 1].any():
         k -= 1
-    return a[:k]
+    return d[:k]
 
 
-def _round(a: np.ndarray, low: int, p: int) -> np.ndarray:
-    """float64 of the non-negative numbers ``Σ_s a[s] 2^(30 (low + s))`` (whole digits in
+def _round(d: np.ndarray, low: int, p: int) -> np.ndarray:
+    """float64 of the non-negative numbers ``Σ_s d[s] 2^(30 (low + s))`` (int64 digits in
     ``[0, 2^30)``, (K, N)): rounded to nearest-even for ``p = 53``; for ``p < 53`` rounded
     to odd on ``p + 2`` bits, so that one more rounding to ``p`` bits is correct."""
-    d = a.astype(np.int64)
     k, n = d.shape
-    # h: the highest non-zero digit; rest: is any digit below h - 2 non-zero
-    h = np.zeros(n, dtype=np.int64)
-    rest = np.zeros(n, dtype=bool)
-    under = np.zeros(n, dtype=bool)  # any non-zero digit below s - 2
-    for s in range(k):
-        if s >= 3:
-            under |= d[s - 3] != 0
-        nz = d[s] != 0
-        np.copyto(h, s, where=nz)
-        np.copyto(rest, under, where=nz)
-    cols = np.arange(n)
-    some = d[h, cols] != 0
-    pad = np.concatenate([np.zeros((2, n), np.int64), d])
-    d0, d1, d2 = pad[h + 2, cols], pad[h + 1, cols], pad[h, cols]
-    # X = d0 2^60 + d1 2^30 + d2 has nb + 60 bits (nb: bits of d0); keep the top p + 2
-    nb = np.frexp(np.maximum(d0, 1).astype(np.float64))[1].astype(np.int64)
-    shift = nb + 60 - (p + 2)
-    y = (d0 << LIMB_BITS) | d1
-    low_shift = np.clip(shift, 0, LIMB_BITS)
-    high_shift = np.clip(shift - LIMB_BITS, 0, 62)
-    narrow = shift <= LIMB_BITS
-    q = np.where(narrow, (y << (LIMB_BITS - low_shift)) | (d2 >> low_shift), y >> high_shift)
-    lost = np.where(narrow, d2 & ((np.int64(1) << low_shift) - 1),
-                    (y & ((np.int64(1) << high_shift) - 1)) | d2)
-    q |= ((lost != 0) | rest).astype(np.int64)  # sticky bit: round to odd
-    exp = shift + LIMB_BITS * (h + low - 2)
+    nz = d != 0
+    # One pass up the scales: where scale j holds a non-zero digit, it is the highest so
+    # far: h = j, (d0, d1, d2) = digits j, j - 1, j - 2, rest = any non-zero below j - 2
+    h, d0, d1, d2 = (np.zeros(n, np.int64) for _ in range(4))
+    rest, under = np.zeros(n, bool), np.zeros(n, bool)
+    for j in range(k):
+        if j >= 3:
+            under |= nz[j - 3]
+        m = nz[j]
+        np.copyto(h, j, where=m)
+        np.copyto(d0, d[j], where=m)
+        if j >= 1:
+            np.copyto(d1, d[j - 1], where=m)
+        if j >= 2:
+            np.copyto(d2, d[j - 2], where=m)
+        np.copyto(rest, under, where=m)
+    # X = d0 2^60 + d1 2^30 + d2 (nb + 60 bits, nb the bits of d0 >= 1): its top 62 bits
+    # W (61 if nb = 1) and a sticky bit for all below, in bit 0 (below the rounding bit)
+    nb = np.frexp(d0.astype(np.float64))[1].astype(np.int64)  # int64: shifts up to 36
+    s = np.maximum(nb - 2, 0)
+    w = (d0 << (60 - s)) | (d1 << (30 - s)) | (d2 >> s)
+    sticky = ((d2 & ((1 << s) - 1)) != 0) | rest
+    if p < 53:  # round to odd on p + 2 bits: drop bits(W) - p - 2 more into the sticky bit
+        drop = 60 + nb - s - (p + 2)
+        sticky |= (w & ((1 << drop) - 1)) != 0
+        w >>= drop
+        s += drop
+    w |= sticky
     with np.errstate(over="ignore"):
-        out = np.ldexp(q.astype(np.float64), exp.astype(np.int32))
-    return np.where(some, out, 0.0)
+        out = np.ldexp(w.astype(np.float64), (s + LIMB_BITS * (h + low - 2)).astype(np.int32))
+    return np.where(d0 != 0, out, 0.0)

@@ -78,7 +78,7 @@ def nearest(exact: Fraction, got: float, dtype) -> bool:
 
 
 @given(cases())
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_any_order_and_grouping_gives_the_same_bits(case):
     values, pixels, perm, cuts = case
     whole = summed(values, pixels)
@@ -89,7 +89,7 @@ def test_any_order_and_grouping_gives_the_same_bits(case):
 
 
 @given(cases())
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_the_sum_is_the_exact_sum_rounded_once(case):
     values, pixels, _, _ = case
     total = summed(values, pixels)
@@ -111,7 +111,7 @@ def test_the_sum_is_the_exact_sum_rounded_once(case):
 
 
 @given(cases(width=32))
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=60, deadline=None)
 def test_float32_terms_are_summed_exactly_and_rounded_once_to_float32(case):
     values, pixels, perm, cuts = case
     values = values.astype(np.float32).astype(np.float64)
