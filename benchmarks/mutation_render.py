@@ -89,18 +89,18 @@ KILLER = (*FULL_KILLER, "--fail-fast", "--first", ",".join(CHEAP_FIRST))
 PROFILE = mutation.Profile("render", PACKAGE, TARGETS, killer=KILLER, exclude=EXCLUDED)
 
 
-#: The verdict of the ``ray_cap`` and ``split`` readings that earlier rounds argued equivalent
-#: ("batch sizes only"): they change the ray cap, or where a generation is split, and
-#: nothing else. A split by pixel ranges keeps every pixel's sums, but a generation of one
-#: pixel's rays over the cap is split by halves, which regroups its sums, so images depend
-#: on the cap by roundings: benchmarks/ray_cap_sweep.py over the render group's 144 images
-#: changes a 1×1, depth-15 glass scene by 5.1e-15 with the cap doubled or unbounded, 2.2e-15
-#: halved, and a 4×4 one too at caps of 1024 and 64 (≤ 8.1e-15) (docs/render-checks.md,
-#: "twelfth round"). Each such mutant renders the 144 images bit for bit, which is not an
-#: argument: accuracy-only.
-CAP_READING = ("accuracy", "the ray cap or split point only: roundings where one pixel's rays "
-               "exceed the cap (cap sweep: ≤ 8.1e-15 on 2 of 144 images); this mutant's 144 "
-               "images bit for bit")
+#: The verdict of the ``ray_cap`` and ``split`` readings ("batch sizes only"): they change
+#: the ray cap, or where a generation is split, and nothing else. Until the twelfth round
+#: they were accuracy-only: a generation of one pixel's rays over the cap is split by
+#: halves, which regrouped its float sums (cap sweep over the render group's 144 images:
+#: ≤ 8.1e-15 on 2 of them). Since the thirteenth round a pixel's sum is exact
+#: (reference_tracer/pixel_sums.py: integer limbs, one rounding), so no split or grouping
+#: of its rays can change its bits: equivalent by that argument, and measured so (the cap
+#: sweep at 7 caps and every one of these mutants: 0 of 144 images differ)
+#: (docs/render-checks.md, "thirteenth round").
+CAP_READING = ("equivalent", "the ray cap or split point only: pixel sums are exact "
+               "(pixel_sums.py), no grouping of a pixel's rays changes its bits; measured: "
+               "144 of 144 images bit for bit (cap sweep too)")
 
 #: Every argued survivor of the samples of 80, 120 and 160 (seed 23), by stable key:
 #: (class, reason). ``equivalent`` leaves the denominator (the image cannot change; each
@@ -262,8 +262,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "a constructor default every from_table call overrides (tested)"),
     "lights/spot.py:59:61-59:65:constant:True->False#0": (
         "equivalent", "a constructor default every from_table call overrides (tested)"),
-    "integrator.py:114:14-114:54:binop:Add->Sub#0": (
-        "accuracy", "ray_cap 1024: other batches and summation orders (tested: roundings)"),
+    "integrator.py:114:14-114:54:binop:Add->Sub#0": CAP_READING,  # ray_cap 1024
     "media.py:143:44-143:47:constant:4.0->5.0#0": (
         "accuracy", "the touching probe 5 offsets past the face, not 4 (tested: roundings)"),
     "lights/area.py:194:66-194:67:constant:1->2#0": (
@@ -408,7 +407,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shadows.py:145:29-145:46:binop:BitOr->BitAnd#0": ("equivalent", "annotation"),
     "image.py:59:64-59:69:constant:False->True#0": ("equivalent", "a copy: the same PNG bytes"),
     "lights/base.py:35:20-35:22:constant:16->17#0": (
-        "accuracy", "light records of 17 points: other summation groups"),
+        "accuracy", "light records of 17 points: other summation groups of a hit's light "
+        "points (direct(), not the pixel sums); measured max |Δ| 3.3e-16 (5 of 144 images)"),
     "shadows.py:210:13-210:64:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
     "shadows.py:210:47-210:63:binop:Add->Sub#0": ("accuracy", "a roundoff-scale margin term"),
     "shadows.py:211:20-211:35:compare:Gt->GtE#0": ("accuracy", "equality: measure zero"),
@@ -594,20 +594,14 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "spot, and a chapter spot never reads it"),
     # integrator.py's survivors in the lead's run as of 12:25 UTC (eleventh round; each
     # measured on the group's 137 images and the six new scenes)
-    "integrator.py:86:45-86:46:constant:2->3#0": (
-        "accuracy", "a one-pixel generation split at a third: other summation groups; "
-        "measured max |Δ| 3.4e-15 (1 of 137 images differs)"),
+    "integrator.py:86:45-86:46:constant:2->3#0": CAP_READING,  # a one-pixel split at a third
     "integrator.py:96:68-96:73:constant:False->True#0": (
         "equivalent", "ray_cap's default tree = True: batch sizes only"),
     "integrator.py:108:21-108:24:constant:240->241#0": CAP_READING,
     "integrator.py:108:32-108:43:binop:Add->Sub#0": CAP_READING,
     "integrator.py:108:32-108:35:constant:120->121#0": CAP_READING,
-    "integrator.py:110:35-110:67:boolop:Or->And#0": (
-        "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
-        "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
-    "integrator.py:112:17-112:22:compare:Gt->GtE#0": (
-        "accuracy", "ray_cap's budget for one-ray lights: a batch split's rounding; "
-        "measured max |Δ| 5.1e-15 (1 of 137 images differs)"),
+    "integrator.py:110:35-110:67:boolop:Or->And#0": CAP_READING,  # budget, one-ray lights
+    "integrator.py:112:17-112:22:compare:Gt->GtE#0": CAP_READING,  # budget, one-ray lights
     "integrator.py:113:35-113:40:binop:Mult->Div#0": CAP_READING,
     "integrator.py:114:19-114:21:constant:30->31#0": CAP_READING,
     "integrator.py:152:49-152:50:constant:1->2#0": (

@@ -46,3 +46,19 @@ def test_a_one_pixel_generation_halved_gives_the_same_bits(monkeypatch):
     halved, splits = capped(scene, 4096, monkeypatch)
     assert splits and all(one_pixel for _, one_pixel in splits)
     assert np.array_equal(halved, whole), float(np.max(np.abs(halved - whole)))
+
+
+def test_a_one_pixel_generation_split_at_a_third_gives_the_same_bits(monkeypatch):
+    # the split point itself (VERDICTS: "a one-pixel generation split at a third"): any
+    # partition of one pixel's rays gives the same exact sums
+    scene = parse_scene(render_pixel_tree.scene())
+    whole, _ = capped(scene, UNBOUNDED, monkeypatch)
+
+    def third(g):
+        part = np.arange(g.size) < g.size // 3
+        return [g.take(np.flatnonzero(part)), g.take(np.flatnonzero(~part))]
+
+    monkeypatch.setattr(integrator, "ray_cap", lambda scene, **kw: 4096)
+    monkeypatch.setattr(integrator, "split", third)
+    img, _ = render(scene, workers=1)
+    assert np.array_equal(img, whole), float(np.max(np.abs(img - whole)))
