@@ -10,21 +10,22 @@ do depend on grouping, so :class:`PixelSums` adds exactly (docs/architecture.md,
   ``|x|`` is a whole multiple of ``2^(30 (b - 2))`` below ``2^(30 (b + 1))`` (its last bit
   is at least ``2^(e - 53)``, or ``2^-1074``), so ``|x| = l₂ 2^(30 b) + l₁ 2^(30 (b-1)) +
   l₀ 2^(30 (b-2))`` with whole ``0 <= lᵢ < 2^30``; the three are found by exact float
-  operations (``ldexp``, ``floor``, a subtraction whose result is a subset of the bits)
-  and take the sign of ``x``;
-* limbs are summed per (channel, pixel, scale) with ``np.bincount``: sums of integers
-  below ``2^53`` in float64 are exact, and a running bound triggers a carry
-  normalisation before any sum could pass it;
+  operations (a power-of-two factor looked up by the exponent bits, ``trunc``, two
+  subtractions whose results are subsets of the bits) and carry the sign of ``x``;
+* limbs are added per (scale, channel, pixel) with ``np.add.at``: sums of integers below
+  ``2^53`` in float64 are exact, and a running bound triggers a carry (each scale's
+  multiple of ``2^30`` moved up, in int64) before any entry could reach ``2^52``;
 * :meth:`PixelSums.total` carries to a canonical sign-magnitude form (digits in
   ``[0, 2^30)``) and rounds the exact value once, correctly to nearest-even in the
   render's dtype (round-to-odd on ``p + 2`` bits in int64, then one conversion);
 * inf and nan terms are summed apart (an IEEE sum with non-finite members does not depend
   on the order) and added to the finite total at the end.
 
-Memory: the scales are the range the tile's terms touch (typically 3-6 of them; at most
-76, for terms from ``2^-1074`` to ``2^1024``), so the state is ``3 · n_pixels · K``
-float64 and one add's temporaries the same again plus ``9·M`` for ``M`` terms: at most
-1.8 KiB per pixel (29 MiB for a 16384-pixel tile) in the extreme case.
+Memory: the scales held are the range the tile's terms touch (3-7 on the built-in scenes
+tried; at most 76, for terms from ``2^-1074`` to ``2^1024``), so the state is
+``3 · n_pixels · K`` float64, at most 1.8 KiB per pixel (29 MiB for a 16384-pixel tile),
+and :meth:`~PixelSums.total` needs the same again in int64; one add's temporaries are a few
+arrays of its ``3·M`` terms.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ import numpy as np
 LIMB_BITS = 30
 _RADIX = float(1 << LIMB_BITS)
 _INV_RADIX = 1.0 / _RADIX
-#: Most terms one bincount takes (their limbs' sum stays far below 2^53).
+#: Most terms one add takes at a time (their limbs' sum stays far below 2^53).
 _CHUNK = 1 << 21
 #: Biased exponent of 2^-960: smaller terms are added multiplied by 2^1200 (``_UP²``), at
 #: scales 40 lower, so that every term's scale factor below is a normal float.
@@ -106,9 +107,11 @@ class PixelSums:
         expo = mag >> 52  # the biased binary exponent
         hi_e = int(expo.max())
         lo_e = int(expo.min())
+        subnormal = False
         if lo_e == 0 and hi_e > 0:  # zeros (limbs 0 at any scale) or subnormals
             lo_e = int(np.min(expo, initial=2047, where=expo != 0))
-        if lo_e < _LOW_EXPO or hi_e == 2047 or np.any((mag - 1).view(np.uint64) < _SUB_BITS):
+            subnormal = bool(np.any((mag - 1).view(np.uint64) < _SUB_BITS))
+        if lo_e < _LOW_EXPO or hi_e == 2047 or subnormal:
             # inf, nan, subnormal or below 2^-960 (not 0)
             rare = np.flatnonzero(((expo < _LOW_EXPO) | (expo == 2047)) & (mag != 0))
             v = flat[rare]
