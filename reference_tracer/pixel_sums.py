@@ -17,7 +17,7 @@ do depend on grouping, so :class:`PixelSums` adds exactly (docs/architecture.md,
   multiple of ``2^30`` moved up, in int64) before any entry could reach ``2^52``;
 * :meth:`PixelSums.total` carries to a canonical sign-magnitude form (digits in
   ``[0, 2^30)``) and rounds the exact value once, correctly to nearest-even in the
-  render's dtype (round-to-odd on ``p + 2`` bits in int64, then one conversion);
+  render's dtype (the top bits and a sticky bit cut out in int64, then one conversion);
 * inf and nan terms are summed apart (an IEEE sum with non-finite members does not depend
   on the order) and added to the finite total at the end.
 
