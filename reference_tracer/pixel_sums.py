@@ -18,8 +18,9 @@ do depend on grouping, so :class:`PixelSums` adds exactly (docs/architecture.md,
 * :meth:`PixelSums.total` carries to a canonical sign-magnitude form (digits in
   ``[0, 2^30)``) and rounds the exact value once, correctly to nearest-even in the
   render's dtype (the top bits and a sticky bit cut out in int64, then one conversion);
-* inf and nan terms are summed apart (an IEEE sum with non-finite members does not depend
-  on the order) and added to the finite total at the end.
+* inf and nan terms are summed apart (their IEEE sum does not depend on the order: nan if
+  there is a nan or both infinities, else that infinity) and replace the finite total
+  where there are any (the exact finite part is a real, even when its rounding overflows).
 
 Memory: the scales held are the range the tile's terms touch (3-7 on the built-in scenes
 tried; at most 76, for terms from ``2^-1074`` to ``2^1024``), so the state is
@@ -179,7 +180,7 @@ class PixelSums:
 
     def total(self) -> np.ndarray:
         """The sums ``(3, n_pixels)`` in the dtype, each the exact sum rounded once to
-        nearest-even (plus the inf/nan terms' IEEE sum, if any)."""
+        nearest-even, or the IEEE sum of its inf/nan terms if it has any."""
         out = np.zeros(3 * self.n_pixels)
         if self.limbs.shape[0]:
             # Canonical form: one spare scale on top holds the sign (its digit < 0 iff the
@@ -191,9 +192,8 @@ class PixelSums:
                 d = _carried(d)
             out = _round(d, self.low, _MANTISSA[self.dtype])
             np.negative(out, out=out, where=neg)
-        if self.nonfinite is not None:
-            with np.errstate(invalid="ignore"):
-                out += self.nonfinite
+        if self.nonfinite is not None:  # the exact finite part is a real: inf + S = inf
+            out = np.where(self.nonfinite != 0.0, self.nonfinite, out)
         with np.errstate(over="ignore"):
             return out.reshape(3, self.n_pixels).astype(self.dtype)
 

@@ -161,3 +161,14 @@ def test_scales_held_are_those_the_terms_touch():
 def test_an_unknown_dtype_is_refused():
     with pytest.raises(ValueError, match="dtype"):
         PixelSums(4, np.float16)
+
+
+def test_an_infinity_beats_a_finite_part_whose_rounding_overflows():
+    # float sums of 2^1023, 2^1023, -inf give nan or -inf by order; the exact finite part
+    # is a real number (2^1024), so the sum is -inf in every order
+    values = np.array([[2.0 ** 1023, 2.0 ** 1023, -math.inf]] * 3)
+    pixels = np.zeros(3, dtype=np.int64)
+    for order in ([0, 1, 2], [2, 0, 1], [0, 2, 1]):
+        assert summed(values, pixels, order=np.array(order))[:, 0].tolist() == [-math.inf] * 3
+    # without the infinity the rounding overflows to inf
+    assert summed(values[:, :2], pixels[:2])[:, 0].tolist() == [math.inf] * 3
