@@ -72,7 +72,8 @@ PACKAGE = ROOT / "reference_tracer"
 #: Target files (relative to the package), mutated whole but for :data:`EXCLUDED`.
 TARGETS = ("integrator.py", "shadows.py", "media.py", "camera.py", "image.py",
            *sorted(f"lights/{p.name}" for p in (PACKAGE / "lights").glob("*.py")
-                   if p.name != "__init__.py"))
+                   if p.name != "__init__.py"),
+           "pixel_sums.py")  # last: added at the thirteenth round, its ids follow the others'
 
 #: Functions left out: the POV-Ray export of each light (SDL text, judged by the golden
 #: POV-Ray comparisons, never called by a reference render).
