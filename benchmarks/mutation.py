@@ -1260,6 +1260,9 @@ def _run_killer(pythonpath: Path, timeout: float, killer: Sequence[str]
     failing = [line.split()[0] for line in proc.stdout.splitlines()
                if len(line.split()) > 1 and line.split()[1] in ("FAILED", "ERROR", "failed",
                                                                 "error")]
+    # a pytest killer (-rf): "FAILED path::test - message" names the failing test
+    failing += [line.split()[1].rsplit("::", 1)[-1] for line in proc.stdout.splitlines()
+                if line.startswith(("FAILED ", "ERROR ")) and "::" in line]
     if proc.returncode == 0:
         return "survived", seconds, []
     if not failing:

@@ -55,6 +55,7 @@ import argparse
 import dataclasses
 import json
 import random
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -861,6 +862,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--full", action="store_true",
                     help="judge with the whole `optics-checks run` (every failing check named) "
                          "instead of stopping at the first failing check")
+    ap.add_argument("--tests", metavar="FILES",
+                    help="judge with these self-contained pytest files (comma-separated; "
+                         "copied beside the mutated tracer, run with --hypothesis-seed=0) "
+                         "instead of the render group: a second killer for the survivors of "
+                         "a kernel no render scene drives through all its paths "
+                         "(pixel_sums.py); its rows are not render rows, keep them apart")
     mutation.add_whole_set_options(ap)  # --select coverage replaces the reach run's unreached
     args = ap.parse_args(argv)
     if args.register:
@@ -868,6 +875,13 @@ def main(argv: list[str] | None = None) -> int:
     killer = FULL_KILLER if args.full else KILLER
     if args.checks:
         killer = (*mutation.KILLER, "--only", args.checks)
+    tests = [Path(t.strip()).resolve() for t in (args.tests or "").split(",") if t.strip()]
+    missing = [str(t) for t in tests if not t.is_file()]
+    if missing:
+        print(f"mutation_render.py: --tests: no such file: {missing[0]}", file=sys.stderr)
+        return 2
+    if tests:
+        killer = UNIT_KILLER + tuple(f"{UNIT_DIR}/{t.name}" for t in tests)
     try:
         {int(i) for i in (args.ids or "").split(",") if i.strip()}  # checked here, used below
         equivalent = {int(i) for i in args.equivalent.split(",") if i.strip()}
@@ -928,6 +942,9 @@ def main(argv: list[str] | None = None) -> int:
     order = [m for m in order if m.key() not in done]
     with tempfile.TemporaryDirectory(prefix="mutation_render_") as tmp:
         work = mutation._workdir(PROFILE, Path(tmp) / "w0")
+        if tests:
+            _unit_tests(work, tests)
+            lines = None  # the render group's reach says nothing of these tests'
         status, secs, failing = mutation.run_killer(work, args.timeout, killer)
         print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
         if status != "survived":
@@ -936,7 +953,10 @@ def main(argv: list[str] | None = None) -> int:
         for m in order:
             sel = selector(m) if selector is not None else None
             row = {**dataclasses.asdict(m), "key": m.key(),
-                   "reached": reached(m, lines) if sel is None else not sel.not_covered}
+                   "reached": True if lines is None else
+                   reached(m, lines) if sel is None else not sel.not_covered}
+            if tests:
+                row["killer"] = "tests: " + ",".join(t.name for t in tests)
             if sel is not None:
                 row["selected"] = "all" if sel.checks is None else list(sel.checks)
             if sel is not None and sel.not_covered:
@@ -961,6 +981,24 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         _write(args.json, len(mutants), results, equivalent, accuracy, validation)
     return 0
+
+
+#: ``--tests``: the files run from this directory of the work copy, under an ini of their
+#: own (the project's ``pythonpath = ["tests", "."]`` would import the unmutated tracer).
+UNIT_DIR = "unit_tests"
+UNIT_KILLER = ("-m", "pytest", "-q", "-x", "-rf", "-p", "no:cacheprovider", "-p", "no:xdist",
+               "--hypothesis-seed=0", "-c", f"{UNIT_DIR}/pytest.ini", "--rootdir", UNIT_DIR)
+
+
+def _unit_tests(work: Path, tests: list[Path]) -> None:
+    """Copy ``tests`` into ``work``/:data:`UNIT_DIR` with an ini that imports them by path
+    (nothing put on sys.path but the work copy, via PYTHONPATH) and keeps warnings errors."""
+    d = work / UNIT_DIR
+    d.mkdir()
+    (d / "pytest.ini").write_text("[pytest]\naddopts = --import-mode=importlib\n"
+                                  "filterwarnings = error\n", encoding="utf-8")
+    for t in tests:
+        shutil.copy2(t, d / t.name)
 
 
 def _report(results: list[dict], sampled: int, points: int, equivalent, accuracy,
