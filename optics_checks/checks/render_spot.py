@@ -37,6 +37,7 @@ from ..results import Outcome, combine, worst_case
 from ._imaging import (
     MEASURED,
     PREDICTED,
+    REL_TOL,
     View,
     circle_mask,
     pixel_tolerance,
@@ -98,6 +99,42 @@ def profile(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.ndarray
     return np.where(cos_a >= cr, a, a * np.where(cos_a < cf, 0.0, smooth))
 
 
+def profile_slope(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.ndarray:
+    """``df/d(cos α)`` of :func:`profile`, in closed form, away from a hard edge (where
+    ``f`` jumps; the edge test judges those pixels): 0 outside the cone.
+
+    POV-Ray's ``f = cᵗ·s(x)`` gives ``t·cᵗ⁻¹·s(x) + cᵗ·6x(1 − x)/(cos radius − cos falloff)``
+    between falloff and radius and ``t·cᵗ⁻¹`` inside radius; the chapter's linear profile
+    ``(c_max − c_min)/(1 − cos(θ/2))`` inside the cone.
+    """
+    c = np.asarray(cos_a, dtype=np.float64)
+    if kind == "chapter":
+        ch = math.cos(math.radians(shape["angle"]) / 2.0)
+        return np.where(c >= ch, (shape["c_max"] - shape["c_min"]) / (1.0 - ch), 0.0)
+    shape = {**POVRAY_DEFAULTS, **shape}
+    t = shape["tightness"]
+    cp = np.maximum(c, 0.0)
+    a = np.power(cp, t)
+    da = t * np.power(cp, t - 1.0) if t != 0.0 else np.zeros_like(c)
+    cr, cf = (math.cos(math.radians(shape[k])) for k in ("radius", "falloff"))
+    if cr > cf:
+        x = np.clip((c - cf) / (cr - cf), 0.0, 1.0)
+        soft = da * (3.0 - 2.0 * x) * x * x + a * 6.0 * x * (1.0 - x) / (cr - cf)
+    else:
+        soft = np.zeros_like(c)
+    return np.where(c >= cr, da, np.where(c < cf, 0.0, soft))
+
+
+def value_tolerance(s: Subject, kind: str, shape: dict[str, float], cos_a: np.ndarray,
+                    pred: np.ndarray) -> np.ndarray:
+    """The bound on a pixel: :func:`pixel_tolerance` of the value plus the profile's
+    amplification of an error of :data:`REL_TOL` in the renderer's cos α
+    (``kd·cos α·|f'(cos α)|·REL_TOL``)."""
+    # the profile amplifies cos α errors: docs/render-checks.md, "Spot profile conditioning"
+    slope = KD * cos_a * np.abs(profile_slope(kind, shape, cos_a)) * REL_TOL
+    return pixel_tolerance(s, pred) + slope[..., None]
+
+
 def _geometry() -> tuple[np.ndarray, np.ndarray]:
     p = VIEW.floor_points(W, H)
     rho = np.hypot(p[..., 0] - SPOT[0], p[..., 1] - SPOT[1])
@@ -134,7 +171,7 @@ def _spot_outcome(s: Subject, name: str, kind: str, shape: dict[str, float],
                   half_deg: float | None, img: np.ndarray, check_name: str) -> tuple[Outcome, str]:
     rho, cos_a = _geometry()
     pred = KD * (profile(kind, shape, cos_a) * cos_a)[..., None] * np.ones(3)
-    tol = pixel_tolerance(s, pred)
+    tol = value_tolerance(s, kind, shape, cos_a, pred)
     err = np.abs(img - pred)
     rows, cols = np.divmod(np.arange(H * W), W)
     parts = [worst_case(err.reshape(-1, 3).max(axis=1), tol.reshape(-1, 3).max(axis=1),
