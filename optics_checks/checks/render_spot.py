@@ -37,7 +37,6 @@ from ..results import Outcome, combine, worst_case
 from ._imaging import (
     MEASURED,
     PREDICTED,
-    REL_TOL,
     View,
     circle_mask,
     pixel_tolerance,
@@ -125,13 +124,18 @@ def profile_slope(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.n
     return np.where(c >= cr, da, np.where(c < cf, 0.0, soft))
 
 
+#: Roundings of the declared precision allowed in the renderer's cos α (as :data:`REL_TOL`
+#: allows 64 float32 roundings of a value; a dot product of unit vectors, so absolute).
+COS_ULPS = 64.0
+
+
 def value_tolerance(s: Subject, kind: str, shape: dict[str, float], cos_a: np.ndarray,
                     pred: np.ndarray) -> np.ndarray:
     """The bound on a pixel: :func:`pixel_tolerance` of the value plus the profile's
-    amplification of an error of :data:`REL_TOL` in the renderer's cos α
-    (``kd·cos α·|f'(cos α)|·REL_TOL``)."""
+    amplification of an error ``δc = COS_ULPS·u`` (``u`` the unit roundoff of the declared
+    ``dtype``) in the renderer's cos α: ``kd·cos α·|f'(cos α)|·δc``."""
     # the profile amplifies cos α errors: docs/render-checks.md, "Spot profile conditioning"
-    slope = KD * cos_a * np.abs(profile_slope(kind, shape, cos_a)) * REL_TOL
+    slope = KD * cos_a * np.abs(profile_slope(kind, shape, cos_a)) * (COS_ULPS * s.u)
     return pixel_tolerance(s, pred) + slope[..., None]
 
 
@@ -217,8 +221,9 @@ def _run(s: Subject, spots: dict, check_name: str) -> Outcome:
         parts.append(out)
         notes += [note] if note else []
     return combine(*parts, notes=[*notes, "tolerances: values half an output step + 64 "
-                                          "float32 roundings, edges 1 px (point sampling at "
-                                          "pixel centres)"])
+                                          "float32 roundings + the profile's slope × 64 "
+                                          "roundings of cos α (declared precision), edges "
+                                          "1 px (point sampling at pixel centres)"])
 
 
 @check("render_spot_cone", "render", {"render"},

@@ -12,8 +12,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from optics_checks import run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.checks import render_spot as sp
-from optics_checks.checks._imaging import REL_TOL
+from optics_checks.checks._imaging import REL_TOL, pixel_tolerance
+from optics_checks.protocol import Subject
 
 #: Every profile the checks render, by scene name.
 ALL = {**sp.SPOTS, **sp.CHAPTER_LINEAR}
@@ -63,16 +65,22 @@ def test_slope_is_zero_outside_the_cone_and_in_a_flat_core():
 
 
 def test_added_bound_is_large_only_on_the_falloff_ring():
-    """In the soft scenes the slope term dominates near the falloff edge (where the
-    float32 reference's errors were 10.8 × the value-only bound) and is absent where the
-    profile is flat."""
+    """For a float32 renderer the slope term dominates near the soft scene's falloff edge
+    (where the float32 reference's errors were 10.8 × the value-only bound) and is absent
+    where the profile is flat; it scales with the declared precision."""
+    from optics_checks.adapters.reference32 import Reference32Adapter
+
     _, cos_a = sp._geometry()
     kind, shape, _ = sp.SPOTS["povray_soft"]
-    v = sp.KD * sp.profile(kind, shape, cos_a) * cos_a
-    added = sp.KD * cos_a * np.abs(sp.profile_slope(kind, shape, cos_a)) * REL_TOL
-    ratio = added / (REL_TOL * np.maximum(v, 1e-3))
+    pred = sp.KD * (sp.profile(kind, shape, cos_a) * cos_a)[..., None] * np.ones(3)
+    s32, s64 = Subject(Reference32Adapter()), Subject(ReferenceAdapter())
+    added32 = sp.value_tolerance(s32, kind, shape, cos_a, pred) - pixel_tolerance(s32, pred)
+    added64 = sp.value_tolerance(s64, kind, shape, cos_a, pred) - pixel_tolerance(s64, pred)
+    ratio = added32 / (REL_TOL * np.maximum(pred, 1e-3))  # REL_TOL: 64 float32 roundings
     assert 100.0 < ratio.max() < 1000.0  # 1/(cos radius − cos falloff) = 6.8, × 6x(1 − x)/x²…
     assert np.median(ratio) == 0.0  # most of the floor is outside the cone
+    # rtol: the difference of two tolerances cancels digits
+    np.testing.assert_allclose(added64, added32 * 2.0**-29, rtol=1e-6, atol=1e-30)
 
 
 def test_float32_reference_passes_the_spot_checks():
