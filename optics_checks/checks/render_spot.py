@@ -16,6 +16,10 @@ within 1 px of the predicted chord ends (point sampling puts it within ½ px); t
 area's equivalent radius must be within 1 px of ``r``; and no pixel farther than 1 px from
 the circle may be misclassified.
 
+A value's tolerance is :func:`~._imaging.pixel_tolerance` plus the profile's amplification
+of an error in the renderer's cos α, ``kd·cos α·|f'(cos α)|·64u`` (``u`` of the declared
+``dtype``): near a soft profile's falloff edge ``f'`` is hundreds of times ``f``.
+
 ``render_spot_cone`` uses profiles POV-Ray expresses exactly (its own profile, hard and
 soft, one with every profile field left out, which must render with the documented
 defaults radius 30°, falloff 45°, tightness 0, and the chapter's hard-edged cone
