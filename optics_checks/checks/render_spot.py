@@ -128,7 +128,7 @@ def profile_slope(kind: str, shape: dict[str, float], cos_a: np.ndarray) -> np.n
     return np.where(c >= cr, da, np.where(c < cf, 0.0, soft))
 
 
-#: Roundings of the declared precision allowed in the renderer's cos α (as :data:`REL_TOL`
+#: Roundings of the declared precision allowed in the renderer's cos α (as ``_imaging.REL_TOL``
 #: allows 64 float32 roundings of a value; a dot product of unit vectors, so absolute).
 COS_ULPS = 64.0
 
