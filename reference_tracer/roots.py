@@ -261,7 +261,9 @@ def _companion_roots(a, b, c, d, pair) -> tuple[np.ndarray, np.ndarray]:
     m = np.zeros((a.size, 4, 4), dtype=a.dtype)
     m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
     m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
-    lam = np.linalg.eigvals(m).T
+    lam = np.linalg.eigvals(m)
+    # real ones first: LAPACK's conjugate pairs stay adjacent, in slots (0, 1) and (2, 3)
+    lam = np.take_along_axis(lam, np.argsort(lam.imag != 0.0, axis=1, kind="stable"), 1).T
     real = (lam.imag == 0.0) | (np.abs(lam.imag) <= pair)
     return np.where(real, lam.real, np.inf), np.where(real, np.nan, lam.real)
 
@@ -281,6 +283,56 @@ def _near_root(x, a, b, c, d) -> np.ndarray:
     ax = np.abs(x0)
     size = (((ax + np.abs(a)) * ax + np.abs(b)) * ax + np.abs(c)) * ax + np.abs(d)
     return np.isfinite(x) & (np.abs(p) <= _ROOT_ULPS * precision.of(x0).eps * size)
+
+
+def _taylor4(x, a, b, c, d) -> list:
+    """Taylor coefficients ``c_j = p⁽ʲ⁾(x)/j!``, j = 0..4, of the monic quartic
+    ``y⁴ + a y³ + b y² + c y + d`` at ``x`` (repeated synthetic division)."""
+    q = [np.ones_like(x), a, b, c, d]
+    out = []
+    while q:
+        acc, rest = q[0], [q[0]]
+        for coef in q[1:]:
+            acc = acc * x + coef
+            rest.append(acc)
+        out.append(acc)
+        q = rest[:-1]
+    return out
+
+
+def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
+    """Where a complex pair (real part ``x_pair``, NaN: none; slots (0, 1) and (2, 3)) is
+    the double real root ``x`` beside the real roots ``y`` (``(4, N)``, ``inf`` padded).
+
+    ``x`` must be a cluster of ``m`` roots within backward error ``η = _ROOT_ULPS·eps``,
+    ``m`` at least the roots already reported within ``2ρ`` of it plus two: every Taylor
+    coefficient ``c_j`` (j < m) is within ``η·S_j``, ``S_j = Σ_k C(k, j)|a_k||x|^(k−j)``
+    (``x`` an m-fold root of coefficients within ``η``), or ``|c_j| ρ^j ≤ η S_0`` with
+    the cluster's radius ``ρ = (η S_0/|c_m|)^(1/m)`` (``x`` within that radius of one).
+    ``j = 0`` is :func:`_near_root`'s test, so this accepts a subset of it.
+    """
+    eta = _ROOT_ULPS * precision.of(a).eps
+    x0 = np.where(np.isfinite(x_pair), x_pair, 0.0)
+    out = np.zeros(x_pair.shape, dtype=bool)
+    for s0, s1 in ((0, 1), (2, 3)):
+        x = x0[s0]
+        cs = _taylor4(x, a, b, c, d)
+        ss = _taylor4(np.abs(x), np.abs(a), np.abs(b), np.abs(c), np.abs(d))
+        kept = np.where(out[:s0], x0[:s0], np.inf)  # the pairs already taken as doubles
+        there = np.concatenate((np.delete(y, (s0, s1), axis=0), kept))
+        room = np.zeros(x.shape, dtype=bool)
+        for m in (2, 3, 4):
+            cm, es = np.abs(cs[m]), eta * ss[0]
+            with np.errstate(over="ignore", invalid="ignore"):
+                near = np.abs(there - x) ** m * cm <= 2.0 ** m * es
+                ok = np.sum(near, axis=0) + 2 <= m
+                for j in range(m):
+                    ok &= np.abs(cs[j]) <= np.maximum(eta * ss[j],
+                                                      es ** ((m - j) / m) * cm ** (j / m))
+            room |= ok
+        out[s0] = room & np.isfinite(x_pair[s0])
+        out[s1] = room & np.isfinite(x_pair[s1])
+    return out
 
 
 def _ferrari(a, b, cc, d, phi):
@@ -443,9 +495,9 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
         y[:, hard], x_pair[:, hard] = _companion_roots(
             a[hard], b[hard], cc[hard], d[hard], np.broadcast_to(pair_scaled, a.shape)[hard])
 
-    # a complex pair x ± iy whose real part is a root of a quartic within the backward
-    # error (|p(x)| ≤ _ROOT_ULPS·eps·Σ|a_k||x|^k) is a real double root
-    paired = _near_root(x_pair, a, b, cc, d)
+    # a complex pair x ± iy is a real double root where x is a cluster of at least the
+    # roots already reported there plus two, docs/function-checks.md §2 (pairs as doubles)
+    paired = _pairs_as_double(x_pair, y, a, b, cc, d)
     y = np.where(paired, x_pair, y)
 
     # one Newton step on the scaled quartic, kept where it lowers |p|

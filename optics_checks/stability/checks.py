@@ -100,7 +100,9 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     # each report goes to the nearest real cluster whose radius holds it
     near = []
     for x in reported:
-        reach = sorted((float(abs(mpf(x) - mpmath.re(cl["centre"])) / cl["radius"]), i)
+        # (a root 0 of a polynomial with no constant term has radius 0: distance 0 there)
+        reach = sorted((float(abs(mpf(x) - mpmath.re(cl["centre"])) / cl["radius"])
+                        if cl["radius"] else 0.0, i)
                        for i, cl in enumerate(clusters)
                        if cl["real"] and abs(mpf(x) - mpmath.re(cl["centre"])) <= cl["radius"])
         if not reach:
