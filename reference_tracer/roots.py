@@ -256,8 +256,9 @@ def _companion_roots(a, b, c, d, pair) -> tuple[np.ndarray, np.ndarray]:
     An eigenvalue is real when LAPACK's real Schur form gives it a 1×1 block (imaginary
     part exactly 0) or its imaginary part is within the caller's ``pair`` tolerance
     (scaled); whether another complex pair is a real double root is decided by the
-    backward error of its real part (:func:`_near_root`), not by the size of its
-    imaginary part (``16√ε`` counted a float32 pair 0.0064 off the axis as real)."""
+    backward error of a cluster at its real part (:func:`_pairs_as_double`), not by the
+    size of its imaginary part (``16√ε`` counted a float32 pair 0.0064 off the axis as
+    real). Real ones come first, so each pair sits in slots (0, 1) or (2, 3)."""
     m = np.zeros((a.size, 4, 4), dtype=a.dtype)
     m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = -a, -b, -c, -d
     m[:, 1, 0] = m[:, 2, 1] = m[:, 3, 2] = 1.0
@@ -418,10 +419,12 @@ def quartic(coeffs, pair_tol: float = 0.0) -> np.ndarray:
     6. where the backward error still exceeds ``_FACTOR_ULPS·eps`` (a near-triple
        cluster, which every pairing splits) the companion-matrix eigenvalues are used
        instead, on that subset only;
-    7. a complex pair ``x ± iy`` (of a factor or of the eigenvalues) whose real part is
-       a root within ``_ROOT_ULPS·eps`` of componentwise backward error is reported as
-       the double real root ``x``: a real double root next to a third root comes back
-       as such a pair, since the factors (or eigenvalues) move by ``ε^(1/3)``;
+    7. a complex pair ``x ± iy`` (of a factor or of the eigenvalues) is reported as the
+       double real root ``x`` where ``x`` is, within ``_ROOT_ULPS·eps`` of componentwise
+       backward error, a cluster of at least two roots more than are already reported
+       there (:func:`_pairs_as_double`): a real double root next to a third root comes
+       back as such a pair, since the factors (or eigenvalues) move by ``ε^(1/3)``; that
+       ``x`` is a root is not enough (``±i`` over the root 0 of ``t(t+1)(t²+1)``);
     8. one Newton step on the scaled quartic polishes each other root (kept where it
        lowers ``|p|``; a double root of step 7 is left where it is, Newton from it
        may jump to the neighbouring simple root).

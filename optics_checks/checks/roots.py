@@ -1,15 +1,16 @@
 """Quartic roots on a corpus of hard random cases: no root dropped, none invented.
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
-check adds 1,152 seeded random quartics, 48 of each of twelve kinds (:data:`KINDS`) and
-192 of each of three more: a double root, a near-double root (relative gap 1e-12..1e-4),
+check adds 1,248 seeded random quartics, 48 of each of twelve kinds (:data:`KINDS`),
+192 of each of three more and 96 of one: a double root, a near-double root (relative gap 1e-12..1e-4),
 a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
 triple cluster, a double root beside a close simple one, a small cluster beside roots
 10³..10⁵ times larger, a triple root, a 4-cluster, and a small double and simple root
 beside one 10⁴..10⁶ times larger, two simple roots beside a complex pair within about
 its backward radius of the axis, a near-double root split by its pairing beside one
 10⁵..10⁸ times larger, an exact double beside a close simple root and one 10⁶..10⁹
-times larger, and a tiny near-double root between two large ones of opposite signs —
+times larger, a tiny near-double root between two large ones of opposite signs, and a
+complex pair whose real part is a root through the other factor —
 where a solver's internal fallbacks (resolvent root, pairing, factor choice, Newton
 refinement, eigenvalues) decide whether a tangent ray keeps its hit. Each row is
 judged exactly as the catalogue does (``stability_quartic``): every reported root within
@@ -50,7 +51,7 @@ from ..stability.checks import C_POLY, _outcome, _poly_record
 #: quartics the earlier solver failed 34, 2 and 31 rows; the present one none.
 KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "double+close",
          "cluster+large", "triple", "4-cluster", "spread", "near-real-pair", "spread-far",
-         "far-split", "double-close-far", "pair-between")
+         "far-split", "double-close-far", "pair-between", "pair-over-root")
 #: Rows of a kind, in units of ``per_kind``. ``spread`` (a small double or near-double
 #: root, a small simple one and one root 10⁴..10⁶ times larger) is where the companion
 #: eigenvalues (normwise backward stable only) lose the small roots, so the answer rests
@@ -79,7 +80,13 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: that lets a signed β into its scale goes negative and picks the wrong one (8 % of
 #: such rows change their real-root count under ``_factor_error`` without an ``abs``).
 #: Added at the tenth stop, aimed at that triage class (docs/function-checks.md §4).
-WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4}
+#: ``pair-over-root`` (a real root ``x0``, 0 in a fifth of the rows, beside a simple root or
+#: a second copy of ``x0``, and a complex pair ``x0 + δ ± iy``, δ = 0 or 10⁻¹²..10⁻²·|x0|,
+#: y/|x0| in 10⁻⁸..1): the pair's real part is a root through the other factor, which
+#: until the eleventh stop of 2026-12-24 made the reference report it as a double root
+#: however far the pair is from the axis (``t(t+1)(t²+1)`` → −1, 0, 0, 0); hence twice
+#: the rows (docs/function-checks.md §2, pairs as doubles).
+WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4, "pair-over-root": 2}
 PER_KIND = 48
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
@@ -139,6 +146,15 @@ def _roots(kind: str, rng: np.random.Generator) -> np.ndarray:
         simple = c * 10.0 ** rng.uniform(-1, 1) * rng.choice([-1.0, 1.0])
         big = abs(c) * 10.0 ** rng.uniform(4, 6) * rng.choice([-1.0, 1.0])
         return np.array([c, c * (1 + gap), simple, big], dtype=complex)
+    if kind == "pair-over-root":
+        x0 = 0.0 if rng.random() < 0.2 else 10.0 ** rng.uniform(-3, 3) * rng.choice([-1.0, 1.0])
+        scale = abs(x0) if x0 else 10.0 ** rng.uniform(-3, 3)
+        delta = (0.0 if rng.random() < 0.5
+                 else scale * 10.0 ** rng.uniform(-12, -2) * rng.choice([-1.0, 1.0]))
+        y = scale * 10.0 ** rng.uniform(-8, 0)
+        other = (10.0 ** rng.uniform(-3, 3) * rng.choice([-1.0, 1.0]) if rng.random() < 0.5
+                 else x0)  # a simple root beside, or a double root under the pair
+        return np.array([x0, other, x0 + delta + 1j * y, x0 + delta - 1j * y])
     if kind == "pair-between":
         eps = 10.0 ** rng.uniform(-4, -2) * rng.choice([-1.0, 1.0])
         sign = rng.choice([-1.0, 1.0])
@@ -218,12 +234,12 @@ def _table(dtype_name: str) -> tuple[np.ndarray, list[str], list[list[dict]]]:
 
 
 @check("roots_quartic_corpus", "roots", {"solve_quartic"},
-       "1,152 seeded hard quartics (double, near-double, double + complex pair, simple, "
+       "1,248 seeded hard quartics (double, near-double, double + complex pair, simple, "
        "near-triple, double beside a close root, a small cluster beside roots 1e3..1e5 "
        "larger, triple, 4-cluster, small roots beside one 1e4..1e6 larger, a complex "
        "pair near the axis, a near-double split by its pairing, a double beside a close "
        "root and a huge one, a tiny near-double between two large roots of opposite "
-       "signs): no real root dropped, "
+       "signs, a complex pair over a real root): no real root dropped, "
        "none invented (backward bound)")
 def roots_quartic_corpus(s: Subject) -> Outcome:
     coeffs, kinds, clusters = _table(s.dtype.name)
