@@ -1483,10 +1483,28 @@ class QuarticOneRealResolvent(_QuarticTolerance):
         return super().solve_quartic(coeffs)
 
 
+class QuarticPairOverAnyRoot(_QuarticTolerance):
+    """Takes a complex pair as the double real root at its real part wherever that real
+    part is a root within the backward error (the reference before the eleventh stop of
+    2026-12-24): a pair far off the axis over a root of the other factor is invented,
+    ``t(t+1)(t²+1)`` gives (−1, 0, 0, 0)."""
+
+    name = "control: quartic takes a pair over any root as a double root"
+    caught_by = frozenset({"roots_quartic_corpus"})
+
+    def solve_quartic(self, coeffs):
+        near = self._roots._near_root
+        # the defect: the real part being a root is enough (the j = 0 test alone)
+        self.patch = {"_pairs_as_double": lambda x_pair, y, a, b, c, d: near(x_pair, a, b, c, d)}
+        return super().solve_quartic(coeffs)
+
+
 #: The quartic-tolerance controls, for parametrised tests.
 QUARTIC_NEGATIVE_CONTROLS = (QuarticTrustsLooseFactors, QuarticDropsNearRealPairs)
 #: The pairing control (one failing row; tests/reference_tracer/test_roots_far_split.py).
 PAIRING_NEGATIVE_CONTROLS = (QuarticOneRealResolvent,)
+#: The pair-over-root control (tests/optics_checks/checks/test_quartic_pair_over_root.py).
+PAIR_OVER_ROOT_NEGATIVE_CONTROLS = (QuarticPairOverAnyRoot,)
 
 
 class TorusPiecesRhoAtEnds(_TorusPiecesControl):

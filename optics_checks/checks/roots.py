@@ -2,8 +2,8 @@
 
 The 24 named quartics of the stability catalogue test famous hard cases one by one; this
 check adds 1,248 seeded random quartics, 48 of each of twelve kinds (:data:`KINDS`),
-192 of each of three more and 96 of one: a double root, a near-double root (relative gap 1e-12..1e-4),
-a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
+192 of each of three more and 96 of one: a double root, a near-double root (relative gap
+1e-12..1e-4), a double root with a complex pair, four simple roots (magnitudes 10⁻³..10³); a near-
 triple cluster, a double root beside a close simple one, a small cluster beside roots
 10³..10⁵ times larger, a triple root, a 4-cluster, and a small double and simple root
 beside one 10⁴..10⁶ times larger, two simple roots beside a complex pair within about
