@@ -20,8 +20,9 @@ from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
 #: Kinds a tolerance control may fail: far-split, double-close-far and pair-between (a
-#: tiny near-double root) are clustered too.
-CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between")
+#: tiny near-double root) are clustered too, and so are many pair-over-root rows (a double
+#: root under the pair, or a pair near the axis: 4-clusters that 8 eps lets through).
+CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between", "pair-over-root")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
