@@ -310,7 +310,8 @@ def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
     coefficient ``c_j`` (j < m) is within ``η·S_j``, ``S_j = Σ_k C(k, j)|a_k||x|^(k−j)``
     (``x`` an m-fold root of coefficients within ``η``), or ``|c_j| ρ^j ≤ η S_0`` with
     the cluster's radius ``ρ = (η S_0/|c_m|)^(1/m)`` (``x`` within that radius of one).
-    ``j = 0`` is :func:`_near_root`'s test, so this accepts a subset of it.
+    ``j = 0`` (both bounds ``η S_0``) is :func:`_near_root`'s test, so this accepts a
+    subset of it.
     """
     eta = _ROOT_ULPS * precision.of(a).eps
     x0 = np.where(np.isfinite(x_pair), x_pair, 0.0)
@@ -327,12 +328,12 @@ def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
             with np.errstate(over="ignore", invalid="ignore"):
                 near = np.abs(there - x) ** m * cm <= 2.0 ** m * es
                 ok = np.sum(near, axis=0) + 2 <= m
-                for j in range(m):
+                for j in range(1, m):
                     ok &= np.abs(cs[j]) <= np.maximum(eta * ss[j],
                                                       es ** ((m - j) / m) * cm ** (j / m))
             room |= ok
-        out[s0] = room & np.isfinite(x_pair[s0])
-        out[s1] = room & np.isfinite(x_pair[s1])
+        room &= _near_root(x_pair[s0], a, b, c, d)  # j = 0, and a pair there at all
+        out[s0], out[s1] = room, room & np.isfinite(x_pair[s1])
     return out
 
 
