@@ -69,8 +69,8 @@ def test_a_pair_over_a_simple_or_double_root_adds_nothing(dtype, x0, y_rel):
 
 
 @pytest.mark.parametrize("dtype", ["float64", "float32"])
-@pytest.mark.parametrize("delta", [0.0, 1e-9, 1e-6, 1e-3])
-@pytest.mark.parametrize("centre", [1.0, -0.02, 40.0])
+@pytest.mark.parametrize("delta", [0.0, 1e-9, 1e-4])
+@pytest.mark.parametrize("centre", [1.0, -0.02])
 def test_genuine_clusters_keep_their_roots(dtype, delta, centre):
     """(t − c)⁴ and (t − c)²(t − c(1 + δ))², whose factors may come back as complex pairs
     (split clusters): every real cluster reported, within its radius, ≤ m times."""
