@@ -29,7 +29,8 @@ PROFILES = {"functions": M.FUNCTIONS, "render": R.PROFILE}
 PUBLISHED = {
     "functions": ["mutation-functions-census.jsonl", "mutation-functions-triage.jsonl",
                   "mutation-functions-coverage-full.jsonl",
-                  "mutation-functions-coverage-selected.jsonl"],
+                  "mutation-functions-coverage-selected.jsonl",
+                  "mutation-functions-delta-quartic.jsonl"],
     "render": sorted(p.name for p in DATA.glob("mutation-render*.json*")
                      if p.name not in ("mutation-render-400-triage.json",
                                        "mutation-render-accuracy.json")),
