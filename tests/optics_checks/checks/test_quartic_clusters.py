@@ -63,7 +63,7 @@ def test_the_reference_passes_every_clustered_row():
 @pytest.mark.parametrize("dtype", ["float64", "float32"])
 def test_stored_clusters_of_the_new_rows_are_the_oracles(dtype):
     coeffs, kinds, stored = R._table(dtype)
-    rows = [i for i, k in enumerate(kinds) if k in NEW_KINDS][::29]  # a sample
+    rows = [i for i, k in enumerate(kinds) if k in (*NEW_KINDS, "pair-over-root")][::29]
     fresh = R.exact_clusters(coeffs[rows], np.dtype(dtype))
     for i, cl in zip(rows, fresh, strict=True):
         got = [R._decode(c) for c in cl]

@@ -1,7 +1,8 @@
 """The ``pair-over-root`` rows of ``roots_quartic_corpus`` (a complex pair whose real part
 is a root through the other factor): the control with the earlier rule (a pair is a double
 root wherever its real part is a root) fails exactly that check, on those rows only; the
-reference passes them in both precisions; their stored clusters are the oracle's."""
+reference passes them in both precisions (their stored clusters are checked in
+test_quartic_clusters.py)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ import pytest
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
-from optics_checks.checks import roots as R
 
 KIND = "pair-over-root"
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
@@ -54,15 +54,3 @@ def test_the_control_leaves_the_tracer_as_it_was():
             np.array([[1.0, 1.0, 1.0, 1.0, 0.0]]))
     assert roots._pairs_as_double is before
     assert sorted(got[0]) == [-1.0, 0.0, 0.0, 0.0]  # the defect, re-introduced
-
-
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
-def test_stored_clusters_of_the_new_rows_are_the_oracles(dtype):
-    coeffs, kinds, stored = R._table(dtype)
-    rows = [i for i, k in enumerate(kinds) if k == KIND][::13]  # a sample
-    fresh = R.exact_clusters(coeffs[rows], np.dtype(dtype))
-    for i, cl in zip(rows, fresh, strict=True):
-        got = [R._decode(c) for c in cl]
-        assert [c["m"] for c in got] == [c["m"] for c in stored[i]]
-        for a, b in zip(got, stored[i], strict=True):
-            assert abs(a["centre"] - b["centre"]) <= 1e-30 * (1 + abs(b["centre"]))
