@@ -54,3 +54,24 @@ def test_the_control_leaves_the_tracer_as_it_was():
             np.array([[1.0, 1.0, 1.0, 1.0, 0.0]]))
     assert roots._pairs_as_double is before
     assert sorted(got[0]) == [-1.0, 0.0, 0.0, 0.0]  # the defect, re-introduced
+
+
+def test_the_judge_takes_a_root_of_radius_0():
+    """t(t+1)(t²+1): the root 0 has radius 0 (no constant term, Σ|a_k||0|^k = 0); the judge
+    divided by it. (−1, 0) passes, the earlier (−1, 0, 0, 0) reports 0 too often."""
+    from mpmath import mp
+
+    from optics_checks.protocol import Subject
+    from optics_checks.stability import oracle as O
+    from optics_checks.stability.catalogue import Case
+    from optics_checks.stability.checks import C_POLY, _poly_record
+
+    s, coeffs = Subject(ReferenceAdapter()), np.array([1.0, 1.0, 1.0, 1.0, 0.0])
+    with mp.workdps(O.DIGITS):
+        clusters = O.root_clusters(tuple(coeffs), s.u, C_POLY)
+    assert any(c["radius"] == 0 for c in clusters)
+    case = Case("t", "quartic", "", "", "", "", {})
+    assert _poly_record(case, s, coeffs, np.array([-1.0, 0.0, np.inf, np.inf]),
+                        clusters)["status"] == "passed"
+    bad = _poly_record(case, s, coeffs, np.array([-1.0, -0.0, -0.0, -0.0]), clusters)
+    assert bad["status"] == "failed" and bad["note"] == "a root is reported too often"
