@@ -290,15 +290,10 @@ def _taylor4(x, a, b, c, d) -> list:
     """Taylor coefficients ``c_j = p⁽ʲ⁾(x)/j!``, j = 0..4, of the monic quartic
     ``y⁴ + a y³ + b y² + c y + d`` at ``x`` (repeated synthetic division)."""
     q = [np.ones_like(x), a, b, c, d]
-    out = []
-    while q:
-        acc, rest = q[0], [q[0]]
-        for coef in q[1:]:
-            acc = acc * x + coef
-            rest.append(acc)
-        out.append(acc)
-        q = rest[:-1]
-    return out
+    for j in range(4):  # divide by (y − x) four times; the remainders are c_0..c_3
+        for k in range(1, 5 - j):
+            q[k] = q[k - 1] * x + q[k]
+    return q[::-1]
 
 
 def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
