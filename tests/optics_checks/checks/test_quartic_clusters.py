@@ -20,8 +20,9 @@ from optics_checks.stability.checks import C_POLY, _poly_record
 
 NEW_KINDS = ("near-triple", "double+close", "cluster+large", "triple", "4-cluster", "spread")
 #: Kinds a tolerance control may fail: far-split, double-close-far and pair-between (a
-#: tiny near-double root) are clustered too.
-CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between")
+#: tiny near-double root) are clustered too, and so are many pair-over-root rows (a double
+#: root under the pair, or a pair near the axis: 4-clusters that 8 eps lets through).
+CAUGHT_KINDS = (*NEW_KINDS, "far-split", "double-close-far", "pair-between", "pair-over-root")
 FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
                   "stability_quadratic", "stability_quartic", "intersections", "batch"]
 
@@ -62,7 +63,7 @@ def test_the_reference_passes_every_clustered_row():
 @pytest.mark.parametrize("dtype", ["float64", "float32"])
 def test_stored_clusters_of_the_new_rows_are_the_oracles(dtype):
     coeffs, kinds, stored = R._table(dtype)
-    rows = [i for i, k in enumerate(kinds) if k in NEW_KINDS][::29]  # a sample
+    rows = [i for i, k in enumerate(kinds) if k in (*NEW_KINDS, "pair-over-root")][::29]
     fresh = R.exact_clusters(coeffs[rows], np.dtype(dtype))
     for i, cl in zip(rows, fresh, strict=True):
         got = [R._decode(c) for c in cl]
