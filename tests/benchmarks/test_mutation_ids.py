@@ -30,7 +30,9 @@ PUBLISHED = {
     "functions": ["mutation-functions-census.jsonl", "mutation-functions-triage.jsonl",
                   "mutation-functions-coverage-full.jsonl",
                   "mutation-functions-coverage-selected.jsonl",
-                  "mutation-functions-delta-quartic.jsonl"],
+                  "mutation-functions-delta-quartic.jsonl",
+                  "mutation-functions-delta-quartic-new.jsonl",
+                  "mutation-functions-argued.jsonl"],
     "render": sorted(p.name for p in DATA.glob("mutation-render*.json*")
                      if p.name not in ("mutation-render-400-triage.json",
                                        "mutation-render-accuracy.json")),
