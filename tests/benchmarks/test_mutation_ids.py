@@ -93,11 +93,17 @@ def edited(tmp_path_factory):
     return dataclasses.replace(R.PROFILE, package=pkg)
 
 
+#: Rows of render_pixels and step run on today's code (exact pixel sums): the census's
+#: rows of those two functions ran at 056f94d and are stale before any edit of the test.
+TODAY_ROWS = DATA / "mutation-render-delta-r15.json"
+
+
 def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_function(edited):
-    before = {m.key(): m for m in R.enumerate_mutants()}
+    today, _, a0 = M.enumerate_points(R.PROFILE)
+    before = {m.key(): m for m in today}
     ms, _, a = M.enumerate_points(edited)
     after = {m.key(): m for m in ms}
-    assert not a.retired
+    assert [e["id"] for e in a.retired] == [e["id"] for e in a0.retired]  # no more retire
     for k, m in before.items():  # every point keeps its id and name, at its new place
         n = after[k]
         assert n.id == m.id and (n.file, n.kind, n.before, n.after) == \
@@ -106,7 +112,8 @@ def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_functi
         assert n.line == m.line + (m.file == "integrator.py") * (1 + (m.line >= 166))
     new = [m for m in ms if m.key() not in before]
     assert sorted((m.kind, m.before) for m in new) == [("binop", "Mult"), ("constant", "3.0")]
-    assert sorted(m.id for m in new) == [len(before), len(before) + 1]  # fresh ids
+    ever = max(e["id"] for e in I.load(R.PROFILE.registry))
+    assert sorted(m.id for m in new) == [ever + 1, ever + 2]  # fresh ids, none reused
     assert all(m.scope == "Integrator.render_pixels" and "@" not in m.key() for m in new)
     # a mutation is applied at today's place: the shifted point changes its own node
     m = next(m for m in ms if m.file == "integrator.py" and m.kind == "compare"
@@ -114,31 +121,36 @@ def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_functi
     src = (edited.package / "integrator.py").read_text(encoding="utf-8").splitlines()
     assert "self.max_rays" in src[m.line - 1]
     assert "g.size >= self.max_rays" in M.mutated_source(m, edited.package)
-    # the census rows (no hash: run at 056f94d) of render_pixels are stale, no other
+    # with the rows run on today's code, only render_pixels' rows go stale
     census = M.load_rows(str(DATA / "mutation-render-census.jsonl"))
-    kept, stale, retired, unknown = I.split_rows([census], edited)
+    todays = M.load_rows(str(TODAY_ROWS))
+    _, stale0, _, _ = I.split_rows([census, todays], R.PROFILE)
+    assert not stale0  # nothing stale in today's tree
+    kept, stale, retired, unknown = I.split_rows([census, todays], edited)
     want = {k for k, m in before.items() if m.scope == "Integrator.render_pixels"}
-    assert want and set(stale) == want and not retired and not unknown
-    assert len(kept) == len(census) - len(want)
-    # a row run on today's code (it carries today's hash) is current again
+    assert want and set(stale) == want and not unknown
+    assert {r["id"] for r in retired.values()} == {e["id"] for e in a0.retired}
+    # a row run on the edited code (it carries its hash) is current again
     fresh = {**stale[min(want)], "source_hash": after[min(want)].source_hash}
-    kept2, stale2, _, _ = I.split_rows([census, [fresh]], edited)
+    kept2, stale2, _, _ = I.split_rows([census, todays, [fresh]], edited)
     assert set(stale2) == want - {min(want)} and fresh in kept2
 
 
 def test_merge_leaves_stale_rows_out_and_prints_the_command_that_reruns_them(
         edited, tmp_path, capsys, monkeypatch):
-    census = DATA / "mutation-render-census.jsonl"
+    files = [DATA / "mutation-render-census.jsonl", TODAY_ROWS]
     out = tmp_path / "m.json"
     monkeypatch.setattr(R, "PROFILE", edited)
-    assert R.main(["--merge", str(census), "--json", str(out)]) == 0
+    assert R.main(["--merge", ",".join(map(str, files)), "--json", str(out)]) == 0
     text = capsys.readouterr().out
     data = json.loads(out.read_text(encoding="utf-8"))
     stale = {r["id"] for r in data["stale"]}
-    assert stale and len(data["results"]) == 760 - len(stale)
+    retired = {r["id"] for r in data["retired"]}
+    points = len(M.enumerate_mutants(edited))
+    assert stale and len(data["results"]) == points - 2 - len(stale)  # 2 new: not run
     assert f"{len(stale)} stale rows" in text
     assert f"--ids {','.join(map(str, sorted(stale)))}" in text
-    assert {r["id"] for r in data["results"]}.isdisjoint(stale)
+    assert {r["id"] for r in data["results"]}.isdisjoint(stale | retired)
 
 
 def _toy(tmp_path: Path, body: str) -> M.Profile:
