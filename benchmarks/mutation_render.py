@@ -641,6 +641,19 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "accuracy", "exponent 4097 by squaring, not pow: roundings"),
 }
 
+#: pixel_sums.py's survivors of the render killer argued one by one (thirteenth round, third
+#: part): an exact equivalence proved, or a change of roundings only, each with its reason;
+#: the live ones with the input that shows them and the unit tests' verdict
+#: (docs/render-checks.md; tested by tests/benchmarks/test_mutation_render_argued.py). Its
+#: equivalent and accuracy rows become verdicts unless one is written by hand above.
+ARGUED_FILE = ROOT / "docs" / "data" / "mutation-render-argued.jsonl"
+try:
+    _ARGUED_ROWS = mutation.triage_verdicts(ARGUED_FILE, mutation._argued_row)
+except ValueError as _e:  # every driver imports this module: one line, status 2
+    print(f"mutation_render.py: {_e}", file=sys.stderr)
+    raise SystemExit(2) from None
+VERDICTS.update({k: v for k, v in _ARGUED_ROWS.items() if k not in VERDICTS})
+
 
 
 def enumerate_mutants() -> list[Mutant]:
