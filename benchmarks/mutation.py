@@ -980,17 +980,24 @@ def _triage_row(r: dict, out: dict[str, tuple[str, str]]) -> None:
             + "; nothing else changes"))
 
 
-try:
-    _ARGUED_ROWS = triage_verdicts(ARGUED_FILE, _argued_row)
-    _TRIAGED = triage_verdicts()
-except ValueError as _e:  # every driver imports this module: one line, status 2
-    print(f"mutation.py: {_e}", file=sys.stderr)
-    raise SystemExit(2) from None
-VERDICTS.update({k: v for k, v in _ARGUED_ROWS.items() if k not in VERDICTS})
+def add_verdicts(verdicts: dict[str, tuple[str, str]], path: Path, who: str,
+                 row=None) -> None:
+    """Add the verdicts of ``path`` (:func:`triage_verdicts` with ``row``) to ``verdicts``
+    where no entry exists; a bad file: one line naming it and its row, status 2 (every
+    driver imports the modules that call this)."""
+    try:
+        got = triage_verdicts(path, row)
+    except ValueError as e:
+        print(f"{who}: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
+    verdicts.update({k: v for k, v in got.items() if k not in verdicts})
+
+
+add_verdicts(VERDICTS, ARGUED_FILE, "mutation.py", _argued_row)
 #: The keys of the verdicts written by hand (argued, or measured one by one): above and
 #: in :data:`ARGUED_FILE`.
 ARGUED = frozenset(VERDICTS)
-VERDICTS.update({k: v for k, v in _TRIAGED.items() if k not in VERDICTS})
+add_verdicts(VERDICTS, TRIAGE, "mutation.py")
 
 _BINOPS = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
            ast.BitAnd: ast.BitOr, ast.BitOr: ast.BitAnd, ast.Pow: ast.Mult}

@@ -498,7 +498,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "validation", "out-of-range attenuation coefficients accepted"),
     "integrator.py:202:32-202:82:binop:Mult->Div#0": (
         "live", "the caustic term divided by the weight: unreached by the render group "
-        "(the caustics group's checks)"),
+        "until the thirteenth round; killed since by render_mirror_weight's caustic case"),
     "media.py:116:30-116:47:binop:BitAnd->BitOr#0": (
         "live", "open shapes (and leaving rays) pushed on the media stack: a pane of "
         "ior != 1 in front of a solid would refract it"),
@@ -647,13 +647,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
 #: (docs/render-checks.md; tested by tests/benchmarks/test_mutation_render_argued.py). Its
 #: equivalent and accuracy rows become verdicts unless one is written by hand above.
 ARGUED_FILE = ROOT / "docs" / "data" / "mutation-render-argued.jsonl"
-try:
-    _ARGUED_ROWS = mutation.triage_verdicts(ARGUED_FILE, mutation._argued_row)
-except ValueError as _e:  # every driver imports this module: one line, status 2
-    print(f"mutation_render.py: {_e}", file=sys.stderr)
-    raise SystemExit(2) from None
-VERDICTS.update({k: v for k, v in _ARGUED_ROWS.items() if k not in VERDICTS})
-
+mutation.add_verdicts(VERDICTS, ARGUED_FILE, "mutation_render.py", mutation._argued_row)
 
 
 def enumerate_mutants() -> list[Mutant]:

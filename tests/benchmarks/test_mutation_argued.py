@@ -30,7 +30,7 @@ CLASSES = {"equivalent", "accuracy", "live"}
 
 
 def _rows() -> list[dict]:
-    return [json.loads(x) for x in ARGUED.read_text(encoding="utf-8").splitlines()]
+    return M.load_rows(str(ARGUED))
 
 
 @pytest.fixture(scope="module")

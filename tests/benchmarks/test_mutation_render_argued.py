@@ -46,7 +46,7 @@ TOLD = (828, 831, 888, 910, 956, 961, 967, 983, 1004)
 
 
 def _rows() -> list[dict]:
-    return [json.loads(x) for x in ARGUED.read_text(encoding="utf-8").splitlines()]
+    return M.load_rows(str(ARGUED))
 
 
 @pytest.fixture(scope="module")
