@@ -84,7 +84,6 @@ from __future__ import annotations
 import argparse
 import ast
 import contextlib
-import copy
 import dataclasses
 import json
 import os
@@ -1174,6 +1173,14 @@ class _Apply(ast.NodeTransformer):
         self.m = m
         self.done = False
 
+    def visit(self, node: ast.AST) -> ast.AST:
+        # a node's extent holds its children's, but for the decorators above a def or class
+        first = min([node.lineno, *(d.lineno for d in getattr(node, "decorator_list", ()))]
+                    ) if hasattr(node, "lineno") else None
+        if self.done or (first is not None and not first <= self.m.line <= node.end_lineno):
+            return node  # the mutant's node is not in this subtree
+        return super().visit(node)
+
     def generic_visit(self, node: ast.AST) -> ast.AST:
         node = super().generic_visit(node)
         m = self.m
@@ -1209,9 +1216,9 @@ class _Apply(ast.NodeTransformer):
 
 def mutated_source(m: Mutant, package: Path = PACKAGE) -> str:
     """The source of ``m.file`` (relative to ``package``) with mutant ``m`` applied."""
-    tree = ast.parse((package / m.file).read_text(encoding="utf-8"))
+    tree = ast.parse((package / m.file).read_text(encoding="utf-8"))  # fresh: edited in place
     t = _Apply(m)
-    tree = t.visit(copy.deepcopy(tree))
+    tree = t.visit(tree)
     if not t.done:
         raise RuntimeError(f"mutant {m.id} did not apply")
     return ast.unparse(ast.fix_missing_locations(tree))

@@ -80,6 +80,23 @@ def test_every_position_of_a_chain_is_its_own_mutant(mutation, toy):
     assert not any(m.line == 1 for m in ms)  # the docstring is not mutated
 
 
+def test_a_mutant_in_a_decorator_or_a_nested_def_is_applied(mutation, tmp_path):
+    """mutated_source skips subtrees whose lines cannot hold the mutant: a decorator lies
+    above its def's first line, so it must still be reached."""
+    pkg = tmp_path / "deco"
+    pkg.mkdir()
+    (pkg / "c.py").write_text("import functools\n\n\n@functools.lru_cache(maxsize=2 + 1)\n"
+                              "def h(x):\n    def inner(y):\n        return y - 1\n"
+                              "    return inner(x) * 2\n", encoding="utf-8")
+    prof = mutation.Profile("deco", pkg, ("c.py",), killer=("-c", "pass"), snapshot=())
+    ms = mutation.enumerate_mutants(prof)
+    srcs = {mutation.mutated_source(m, pkg) for m in ms}
+    assert any("maxsize=2 - 1" in s for s in srcs)  # in the decorator, above `def h`
+    assert any("return y + 1" in s for s in srcs)  # in a nested def
+    assert any("inner(x) / 2" in s for s in srcs)
+    assert len(srcs) == len(ms)  # each applied, each different
+
+
 def test_the_sample_is_stratified_by_file_and_distinct(mutation, toy):
     ms = mutation.enumerate_mutants(toy)
     n_a = sum(m.file == "a.py" for m in ms)
