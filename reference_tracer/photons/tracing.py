@@ -27,6 +27,7 @@ import numpy as np
 from ..lights.attenuation import attenuation
 from ..media import Media, grow
 from ..optics import fresnel, reflect, refract
+from ..rays import spawn
 from ..vec import cols, dot
 from ..world import World
 from .emission import Emitted
@@ -58,6 +59,12 @@ class Flight:
                       cols(self.tp, idx), self.length[idx], self.bounces[idx],
                       cols(self.stack, idx), self.depth[idx])
 
+    def part(self, a: int, b: int) -> Flight:
+        """Photons ``a:b``, as views (no copy: a split generation reads its halves)."""
+        return Flight(self.o[:, a:b], self.d[:, a:b], self.base[:, a:b], self.tp[:, a:b],
+                      self.length[a:b], self.bounces[a:b], self.stack[:, a:b],
+                      self.depth[a:b])
+
 
 def _concat(parts: list[Flight]) -> Flight | None:
     parts = [p for p in parts if p is not None and p.size]
@@ -70,6 +77,12 @@ def _concat(parts: list[Flight]) -> Flight | None:
                     for k in ("o", "d", "base", "tp", "length", "bounces")),
                   np.concatenate([grow(p.stack, rows) for p in parts], axis=1),
                   np.concatenate([p.depth for p in parts]))
+
+
+def _pick(a: np.ndarray, idx: np.ndarray, n: int) -> np.ndarray:
+    """``cols(a, idx)`` for indices ``idx`` into a batch of ``n``, sorted and unique (from
+    :func:`numpy.flatnonzero`): ``a`` itself, not a copy, when they are all of 0…n−1."""
+    return a if idx.size == n else cols(a, idx)
 
 
 @dataclass
@@ -104,10 +117,9 @@ class Tracer:
         pending = [(f, True)]
         while pending:
             g, first = pending.pop()
-            if g.size > MAX_BATCH:
-                half = np.arange(g.size) < g.size // 2
-                pending += [(g.take(np.flatnonzero(~half)), first),
-                            (g.take(np.flatnonzero(half)), first)]
+            if g.size > MAX_BATCH:  # the first half first, as views
+                h = g.size // 2
+                pending += [(g.part(h, g.size), first), (g.part(0, h), first)]
                 continue
             nxt = self._step(g, first, target, light_attenuation, em.spread, out)
             if nxt is not None:
@@ -117,26 +129,40 @@ class Tracer:
     def _step(self, g: Flight, first: bool, target: int, att, spread: bool,
               out: list[Stored]) -> Flight | None:
         hits = self.world.intersect(g.o, g.d)
-        keep = np.flatnonzero(hits.obj == target) if first else np.arange(hits.size)
-        if keep.size == 0:
+        if hits.size == 0:
             return None
-        g = g.take(hits.ray[keep])
-        length = g.length + hits.t[keep]
-        point = cols(hits.point, keep)
-        facing = cols(hits.facing, keep)
-        entering = hits.front[keep]
-        obj = hits.obj[keep]
+        # keep: the hits that go on (None: all of them, read in place)
+        keep = None
+        if first:
+            on_target = hits.obj == target
+            if not on_target.all():
+                keep = np.flatnonzero(on_target)
+                if keep.size == 0:
+                    return None
+        if keep is None:
+            rays, t, point, normal = hits.ray, hits.t, hits.point, hits.normal
+            facing, entering, obj = hits.facing, hits.front, hits.obj
+        else:
+            rays, t, point, normal = hits.ray[keep], hits.t[keep], cols(hits.point, keep), \
+                cols(hits.normal, keep)
+            facing, entering, obj = cols(hits.facing, keep), hits.front[keep], hits.obj[keep]
+        if rays.size < g.size:  # else every photon hit: rays is 0…N−1
+            g = g.take(rays)
+        length = g.length + t
+        m = length.size
         tab = self.world.table
+        magnitude = tab.magnitude[obj]
+        spawn_at = (point, normal, magnitude)
 
         # Storage on diffuse surfaces, after at least one specular event
         store = np.flatnonzero((tab.kd[obj] > 0.0) & (g.bounces > 0))
         if store.size:
-            p = cols(g.base, store) * cols(g.tp, store)
+            p = _pick(g.base, store, m) * _pick(g.tp, store, m)
             if spread:  # F(ℓ)·ℓ²: the point light's irradiance law along the whole path
-                ell = length[store]
+                ell = _pick(length, store, m)
                 p = p * (attenuation(att, ell) * ell * ell)
-            out.append(Stored(cols(point, store).T.astype(np.float64),
-                              cols(g.d, store).T.astype(np.float64), p.T.copy(),
+            out.append(Stored(_pick(point, store, m).T.astype(np.float64),
+                              _pick(g.d, store, m).T.astype(np.float64), p.T.copy(),
                               g.bounces[store].copy()))
 
         # Specular continuation (docs/chapter-formulas.md §11)
@@ -148,12 +174,12 @@ class Tracer:
         t_sel = np.flatnonzero(kt > 0.0)
         if t_sel.size:
             o_idx = obj[t_sel]
-            n_face = cols(facing, t_sel)
+            n_face = _pick(facing, t_sel, m)
             new_stack, new_depth, n1, n2 = self.media.cross(
-                cols(g.stack, t_sel), g.depth[t_sel], o_idx, entering[t_sel],
-                cols(point, t_sel), n_face)
+                _pick(g.stack, t_sel, m), _pick(g.depth, t_sel, m), o_idx,
+                _pick(entering, t_sel, m), _pick(point, t_sel, m), n_face)
             eta = n1 / n2
-            dt = cols(g.d, t_sel)
+            dt = _pick(g.d, t_sel, m)
             t_dir, tir = refract(dt, n_face, eta)
             matched = eta == 1.0
             t_dir = np.where(matched, dt, t_dir)
@@ -168,27 +194,38 @@ class Tracer:
                 filt = filt * (1.0 - kr[t_sel] * r)
             refl_w[:, t_sel[tir]] += kt[t_sel[tir]]  # TIR: kt goes to the mirror ray
             ok = np.flatnonzero(~tir)
-            children.append(self._child(g, hits, keep, t_sel[ok], cols(t_dir, ok),
-                                        cols(filt, ok), length, cols(new_stack, ok),
-                                        new_depth[ok]))
+            k = t_sel.size
+            children.append(self._child(g, spawn_at, t_sel[ok], _pick(t_dir, ok, k),
+                                        _pick(filt, ok, k), length, _pick(new_stack, ok, k),
+                                        _pick(new_depth, ok, k)))
         r_sel = np.flatnonzero(np.any(refl_w > 0.0, axis=0))
         if r_sel.size:
-            d_r = reflect(cols(g.d, r_sel), cols(facing, r_sel))
-            children.append(self._child(g, hits, keep, r_sel, d_r, cols(refl_w, r_sel),
-                                        length, cols(g.stack, r_sel), g.depth[r_sel]))
+            d_r = reflect(_pick(g.d, r_sel, m), _pick(facing, r_sel, m))
+            children.append(self._child(g, spawn_at, r_sel, d_r, _pick(refl_w, r_sel, m),
+                                        length, _pick(g.stack, r_sel, m),
+                                        _pick(g.depth, r_sel, m)))
         return _concat(children)
 
-    def _child(self, g: Flight, hits, keep, sel, d_new, weight, length, stack, depth
+    def _child(self, g: Flight, spawn_at, sel, d_new, weight, length, stack, depth
                ) -> Flight | None:
         """Photons leaving hits ``sel`` along ``d_new`` with the path weight × ``weight``,
-        those whose throughput stays at or above ``min_weight``."""
+        those whose throughput stays at or above ``min_weight``.
+
+        ``sel`` indexes the hits of ``g`` (sorted, as every selection here comes from
+        :func:`numpy.flatnonzero`); ``d_new``, ``weight``, ``stack`` and ``depth`` are
+        per entry of ``sel``.
+        """
         if sel.size == 0:
             return None
-        tp = cols(g.tp, sel) * weight
+        m = g.size
+        tp = _pick(g.tp, sel, m) * weight
         a = np.flatnonzero(tp.max(axis=0) >= max(self.settings.min_weight, 1e-300))
         if a.size == 0:
             return None
         s = sel[a]
-        d_a = cols(d_new, a)
-        return Flight(hits.spawn(d_a, keep[s]), d_a, cols(g.base, s), cols(tp, a), length[s],
-                      g.bounces[s] + 1, cols(stack, a), depth[a])
+        k = sel.size
+        d_a = _pick(d_new, a, k)
+        point, normal, magnitude = spawn_at
+        o = spawn(_pick(point, s, m), _pick(normal, s, m), d_a, _pick(magnitude, s, m))
+        return Flight(o, d_a, _pick(g.base, s, m), _pick(tp, a, k), _pick(length, s, m),
+                      g.bounces[s] + 1, _pick(stack, a, k), _pick(depth, a, k))
