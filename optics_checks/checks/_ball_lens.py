@@ -28,14 +28,21 @@ def fresnel_unpolarised(cos_i: np.ndarray, eta: float) -> np.ndarray:
     return 0.5 * (rs * rs + rp * rp)
 
 
-def landing(h: np.ndarray, n: float, z_screen: float, k: int = 0, radius: float = 1.0
-            ) -> tuple[np.ndarray, np.ndarray]:
-    """Signed landing height on the screen ``z = z_screen`` of the ray entering at height
-    ``h`` (light along +z, sphere at the origin) after ``k`` internal reflections, and
-    its flux factor; NaN where the ray leaves backward (never reaches the screen)."""
+def _entry(h: np.ndarray, n: float, radius: float
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """What a ray's path shares for every number of internal reflections: its height,
+    its angles of incidence and refraction, and the Fresnel transmittance of a surface."""
     h = np.asarray(h, dtype=np.float64)
     i = np.arcsin(h / radius)
     r = np.arcsin(h / (n * radius))
+    t_f = 1.0 - fresnel_unpolarised(np.cos(i), 1.0 / n)
+    return h, i, r, t_f
+
+
+def _exit(entry: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], z_screen: float,
+          k: int, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`landing` of the paths of ``entry`` (:func:`_entry`)."""
+    _, i, r, t_f = entry
     # entry point at polar angle π + i from +z (on the lit side), measured in the x-z plane
     theta = np.pi - i  # angle of the entry point from +z, toward +x
     # each chord advances the point by π − 2r, turning toward the axis (−x side)
@@ -43,7 +50,6 @@ def landing(h: np.ndarray, n: float, z_screen: float, k: int = 0, radius: float 
     x2, z2 = radius * np.sin(theta_out), radius * np.cos(theta_out)
     dev = 2.0 * (i - r) + k * (np.pi - 2.0 * r)  # total deviation from +z toward −x
     ex, ez = -np.sin(dev), np.cos(dev)
-    t_f = 1.0 - fresnel_unpolarised(np.cos(i), 1.0 / n)
     flux = t_f * t_f * (1.0 - t_f) ** k
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (z_screen - z2) / ez
@@ -51,31 +57,82 @@ def landing(h: np.ndarray, n: float, z_screen: float, k: int = 0, radius: float 
     return x, flux
 
 
-@functools.lru_cache(maxsize=64)
+def landing(h: np.ndarray, n: float, z_screen: float, k: int = 0, radius: float = 1.0
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Signed landing height on the screen ``z = z_screen`` of the ray entering at height
+    ``h`` (light along +z, sphere at the origin) after ``k`` internal reflections, and
+    its flux factor; NaN where the ray leaves backward (never reaches the screen)."""
+    return _exit(_entry(h, n, radius), z_screen, k, radius)
+
+
+#: Heights of the midpoint rule in h² (each sample an equal area of the disc), by count.
+@functools.lru_cache(maxsize=4)
+def _disc(n: float, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    u = (np.arange(samples) + 0.5) / samples  # h² uniform: each sample is an equal area
+    entry = _entry(np.sqrt(u), n, 1.0)
+    for a in entry:
+        a.setflags(write=False)  # shared by every caller
+    return entry
+
+
+#: :func:`encircled_fraction`'s values, by (rho, n, z_screen, k, samples): each is a pure
+#: function of its key, so a value is computed once per process (at most this many kept).
+_FRACTIONS: dict[tuple[float, float, float, int, int], float] = {}
+_FRACTIONS_KEPT = 4096
+
+
+def encircled_fractions(rhos, n: float, z_screen: float, k: int = 0,
+                        samples: int = 400_000) -> list[float]:
+    """:func:`encircled_fraction` at each radius of ``rhos``, from one tracing of the
+    disc's paths (the same values, bit for bit, as one call per radius)."""
+    keys = [(rho, n, z_screen, k, samples) for rho in rhos]
+    missing = [key for key in keys if key not in _FRACTIONS]
+    if missing:
+        x, flux = _exit(_disc(n, samples), z_screen, k, 1.0)
+        ax = np.abs(x)
+        for key in missing:
+            if len(_FRACTIONS) >= _FRACTIONS_KEPT:
+                del _FRACTIONS[next(iter(_FRACTIONS))]  # the oldest
+            inside = ax < key[0]
+            _FRACTIONS[key] = float(np.sum(np.where(inside, flux, 0.0)) / samples)
+    return [_FRACTIONS[key] for key in keys]
+
+
 def encircled_fraction(rho: float, n: float, z_screen: float, k: int = 0,
                        samples: int = 400_000) -> float:
     """Fraction of the flux entering the ball's disc that lands within ``rho`` of the axis
     on the screen by paths of ``k`` internal reflections (midpoint rule in h², which
     is area-uniform on the disc)."""
-    u = (np.arange(samples) + 0.5) / samples  # h² uniform: each sample is an equal area
-    x, flux = landing(np.sqrt(u), n, z_screen, k)
-    inside = np.abs(x) < rho
-    return float(np.sum(np.where(inside, flux, 0.0)) / samples)
+    return encircled_fractions((rho,), n, z_screen, k, samples)[0]
+
+
+@functools.lru_cache(maxsize=64)
+def _longer_paths(n: float, z_screen: float, k: int) -> float:
+    """Disc-averaged flux of the paths with ``k`` internal reflections."""
+    _, f = _exit(_disc(n, 100_000), z_screen, k, 1.0)
+    return float(f.mean())
+
+
+def internal_flux_within_many(rhos, n: float, z_screen: float, k_max: int = 8
+                              ) -> list[float]:
+    """:func:`internal_flux_within` at each radius of ``rhos`` (each path count traced
+    once for all of them; the same values, bit for bit)."""
+    per_k = [encircled_fractions(rhos, n, z_screen, k) for k in range(1, k_max + 1)]
+    tail = _longer_paths(n, z_screen, k_max + 1)
+    return [sum(f[j] for f in per_k) + tail for j in range(len(per_k[0]) if per_k else
+                                                            len(rhos))]
 
 
 def internal_flux_within(rho: float, n: float, z_screen: float, k_max: int = 8) -> float:
     """Bound on the flux fraction within ``rho`` from paths with 1…k_max internal
     reflections, plus the whole flux of the longer ones (at most R_F^(k_max+1))."""
-    extra = sum(encircled_fraction(rho, n, z_screen, k) for k in range(1, k_max + 1))
-    u = (np.arange(100_000) + 0.5) / 100_000
-    _, f = landing(np.sqrt(u), n, z_screen, k_max + 1)
-    return extra + float(f.mean())
+    return internal_flux_within_many((rho,), n, z_screen, k_max)[0]
 
 
+@functools.lru_cache(maxsize=16)
 def direct_transmittance(n: float) -> float:
     """Disc-averaged direct transmittance (two Fresnel transmissions)."""
-    u = (np.arange(400_000) + 0.5) / 400_000
-    _, f = landing(np.sqrt(u), n, 0.0)
+    _, f = _exit(_disc(n, 400_000), 0.0, 0, 1.0)
     return float(f.mean())
 
 

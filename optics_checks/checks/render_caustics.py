@@ -108,20 +108,30 @@ def encircled(img: np.ndarray, p0: float, half: float, rho: float) -> float:
     return float(np.sum(e * coverage(half, img.shape[1], rho)) * px * px / (math.pi * RADIUS**2))
 
 
+def _edge_width(setting: tuple[float, int, float, int]) -> float:
+    """δ = r_gather + px/√2 of an :data:`ENCIRCLED` setting (half, pixels, r_gather, N)."""
+    half, pixels, rg, _ = setting
+    return rg + (2.0 * half / pixels) / math.sqrt(2.0)
+
+
 def encircled_outcome(s: Subject, n: float = N_GLASS) -> tuple[Outcome, list[str]]:
     p0 = _p0(s)
     parts, notes = [], []
     t_direct = lens.direct_transmittance(N_GLASS)
-    for rho, (half, pixels, rg, count) in ENCIRCLED.items():
+    # the oracle's paths traced once for every radius below (its values are memoised)
+    lens.encircled_fractions([r + sign * _edge_width(v) for r, v in ENCIRCLED.items()
+                              for sign in (0.0, 1.0, -1.0)], N_GLASS, 1.5)
+    internals = lens.internal_flux_within_many(list(ENCIRCLED), N_GLASS, 1.5)
+    for (rho, (half, pixels, rg, count)), internal in zip(ENCIRCLED.items(), internals,
+                                                          strict=True):
         name = f"caustic_encircled_{rho:g}" + ("" if n == N_GLASS else f"_n{n:g}")
         img = render_all(s, {name: ball_scene(1.5, half, pixels, rg, count, n=n)})[name]
         f_meas = encircled(img, p0, half, rho)
         f_pred = lens.encircled_fraction(rho, N_GLASS, 1.5)
-        delta = rg + (2.0 * half / pixels) / math.sqrt(2.0)
+        delta = _edge_width((half, pixels, rg, count))
         edge = (lens.encircled_fraction(rho + delta, N_GLASS, 1.5)
                 - lens.encircled_fraction(rho - delta, N_GLASS, 1.5))
         stat = Z_SIGMA * math.sqrt(f_pred / count)
-        internal = lens.internal_flux_within(rho, N_GLASS, 1.5)
         lo, hi = f_pred - stat - edge, f_pred + stat + edge + internal
         ok = lo <= f_meas <= hi
         err = f_meas - f_pred
