@@ -4,6 +4,9 @@ exactly its checks."""
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import json
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +19,7 @@ from optics_checks.checks import _ball_lens as lens
 from optics_checks.checks import render_caustics as rc
 from optics_checks.context import RunContext
 from reference_tracer.photons import caustics
+from reference_tracer.photons.storage import PhotonMap
 
 CAUSTIC_CHECKS = {"render_caustic_encircled_flux", "render_caustic_ball_focus",
                   "render_caustic_nephroid"}
@@ -63,9 +67,28 @@ def plain_renders():
     machine). Only plain ``ReferenceAdapter.render`` calls are shared; a control that
     perturbs the tracer itself (:class:`GatherAreaNotDivided`) renders everything anew,
     but from the same photon maps: it perturbs the gather (``estimate.irradiance``), and a
-    scene's map, traced before any gather, is the same for a seed.
+    scene's map, traced before any gather, is the same for a seed. Maps are shared by
+    :func:`_map_key`, so scenes that differ only in camera, image size and gather radius
+    (the three encircled-flux scenes, the reference's or a control's edited ones) trace
+    one map.
     """
     return {}
+
+
+def _map_key(render_key) -> tuple[str, str]:
+    """What a scene's photon map is traced from: the scene file without its camera, its
+    image size and its gather settings (``photons.radius`` and ``photons.gather`` only
+    choose the gather and the tree, docs/caustics.md §4), and the precision. Scenes with
+    the same key have the same map bit for bit
+    (tests/reference_tracer/photons/test_photons.py::test_map_is_the_same_whatever_the_camera_size_and_gather),
+    so the three encircled-flux scenes, which differ only there, trace one map."""
+    text, _, _, dtype = render_key
+    sc = tomllib.loads(text.decode())
+    sc.pop("camera", None)
+    for table, keys in (("image", ("width", "height")), ("photons", ("radius", "gather"))):
+        for k in keys:
+            sc.get(table, {}).pop(k, None)
+    return json.dumps(sc, sort_keys=True), dtype
 
 
 @contextlib.contextmanager
@@ -90,10 +113,17 @@ def _sharing(cache, images=True, maps=False):
     def photon_map(world, scene):
         if not (maps and current):
             return real_map(world, scene)
-        key = ("photon map", current[-1])
+        key = ("photon map", *_map_key(current[-1]))
         if key not in cache:
             cache[key] = real_map(world, scene)
-        return cache[key]
+        pm = cache[key]
+        if pm.settings == scene.photons:
+            return pm
+        # the same photons, under this scene's gather settings (and so its kind of tree)
+        assert dataclasses.replace(pm.settings, radius=scene.photons.radius,
+                                   gather=scene.photons.gather) == scene.photons
+        return PhotonMap(pm.position, pm.direction, pm.power, pm.bounces, emitted=pm.emitted,
+                         settings=scene.photons)
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(ReferenceAdapter, "render", render)
@@ -115,7 +145,7 @@ def test_reference_passes_the_caustic_checks(plain_renders):
                          ids=lambda c: c.__name__)
 def test_caustic_control_fails_exactly_its_checks(control, tmp_path, plain_renders):
     edits_scenes = issubclass(control, controls._WrappedRender)  # else it perturbs the tracer
-    with _sharing(plain_renders, images=edits_scenes, maps=not edits_scenes):
+    with _sharing(plain_renders, images=edits_scenes, maps=True):
         results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
     assert {r.name for r in results} == CAUSTIC_CHECKS
     failed = {r.name for r in results if not r.ok}

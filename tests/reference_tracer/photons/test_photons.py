@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import hashlib
 import math
 
 import numpy as np
@@ -199,3 +200,46 @@ def test_povray_export_of_photons_is_approximate_and_complete() -> None:
     assert "reflection { 0, 1 fresnel on } conserve_energy" in sdl
     del sc["photons"]
     assert "photons" not in export_scene(parse_scene(sc), approximate=True).sdl
+
+
+def _map_digest(pm) -> str:
+    h = hashlib.sha256()
+    for a in (pm.position, pm.direction, pm.power, pm.bounces, pm.emitted):
+        h.update(str((a.dtype, a.shape)).encode())
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
+@pytest.mark.parametrize(("kwargs", "size", "digest"), [
+    # 40,000 photons: generations of 80,000 are split in halves (tracing.MAX_BATCH)
+    ({"count": 40_000}, 117_146,
+     "1db36e3a578dc1b8c8e2cbaf0af3c371ee0023bbdb09aed54dd0a0262d4448e9"),
+    ({"count": 4_000, "light": {"type": "point", "position": [0.3, -0.2, -4.0]}}, 10_337,
+     "6357f96b5f33b6c93a54762b5a94f126f8c3a17e243d8eb74f16c3cb85571357"),
+    ({"count": 4_000, "fresnel": False, "kr": 0.3, "kt": 0.6, "color": (1.0, 0.8, 0.6)},
+     17_291, "5b851d23aeb9eb4fd21e406786d0cb75a1923d78a093e6548f52de98153382e7"),
+], ids=["directional-split", "point", "filtered"])
+def test_photon_map_digest(kwargs, size, digest) -> None:
+    """The map's arrays (positions, directions, powers, bounces, emitted flux), bit for bit,
+    as recorded before the tracer's structure-of-arrays rework (main at aff477b): a change
+    of any photon's bits, or of their order, fails here. Re-record deliberately and say why
+    (float64 bits of numpy on x86-64, as tests/test_image_hashes.py's strict digests)."""
+    sc = parse_scene(ball(**kwargs))
+    pm = photon_map(World(sc), sc)
+    assert pm.size == size
+    assert _map_digest(pm) == digest
+
+
+def test_map_is_the_same_whatever_the_camera_size_and_gather() -> None:
+    """A map is traced from the objects, lights, photon count, seed and weights only: the
+    camera, the image size and the gather (radius, k) leave its arrays bit for bit the same
+    (so tests/optics_checks/render/test_caustics.py may share it between such scenes)."""
+    sc = ball(count=5_000, radius=0.01)
+    other = copy.deepcopy(sc)
+    other["camera"] = {"position": [0.1, 0.2, 0.9], "look_at": [0, 0, 1.5], "up": [1, 0, 0],
+                       "fov": 25}
+    other["image"] = {"width": 37, "height": 11}
+    other["photons"] = {**other["photons"], "radius": 0.003, "gather": 7}
+    a, b = (photon_map(World(parse_scene(s)), parse_scene(s)) for s in (sc, other))
+    assert a.settings != b.settings
+    assert _map_digest(a) == _map_digest(b) and a.size > 0
