@@ -367,16 +367,11 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "the eigenvalues; measured on the fixed solver over the near-triple, corpus-kind, "
         "triple/4-cluster and spread families (3,200 quartics): it fails none, 188 rows "
         "change, by at most 1.8e-4 relative (triple clusters, radius ~(32u)^(1/3))"),
-    # vec.dot's and vec._length's single-3-vector branches were removed as dead code
-    # (2026-12-24, seventh stop: no caller, and the protocol's adapters pass batches); the
-    # two verdicts below stay for the rows of the seed-13 and seed-29 samples measured before
-    "vec.py:60:19-60:30:binop:Mult->Div#0": (
-        "equivalent", "vec.dot's branch for single 3-vectors (a[0]·b[0] a 0-d scalar): "
-        "every caller in reference_tracer passes (3, N) or (3, 1) batches (single vectors "
-        "enter through vec.column; the 15 call sites outside the shapes and the shapes' "
-        "dot(self.axis, ...) all take columns), and a traced run of the whole suite, the "
-        "render checks included, reached the branch 0 times: no tracer computation "
-        "changes"),
+    # (vec.dot's and vec._length's single-3-vector branches, removed as dead code in the
+    # seventh stop, had two verdicts here, "vec.py:60:19-60:30:binop:Mult->Div#0" and
+    # "vec.py:94:11-94:22:compare:Eq->NotEq#0": line-based keys of the seed-13/29 trees that
+    # were never registered, so they name no mutant; --merge leaves their rows out as
+    # unknown whatever VERDICTS says. Removed, so that mutation_ids.py check passes.)
     "sampling.py:107:48-107:49:constant:2->3#0": (
         "equivalent", "in law, not bit for bit: the seed-naive sphere light draws "
         "rng.random((n, 3)) and uses its first two columns instead of rng.random((n, 2)): "
@@ -704,12 +699,6 @@ VERDICTS: dict[str, tuple[str, str]] = {
         '20,000 torus-ray quartics at scales 1e-3..1e3, 20,000 products of clustered '
         'real roots; benchmarks/mutation_sizes.py roots) no real-root count changes, no '
         'row changes'),
-    # (of vec._length's single-vector branch, removed in the seventh stop: kept for its row)
-    'vec.py:94:11-94:22:compare:Eq->NotEq#0': (
-        'accuracy',
-        '_length: a batch holding out-of-range rows takes the scaled norm for every '
-        'row: on 200,000 rows of magnitudes 1e-300..1e300 the norm changes ≤ 4.2e-16 '
-        'relative (≈ 2u), the unit vectors ≤ 4.4e-16; all-safe batches unchanged'),
     'shapes/cone.py:83:43-83:50:compare:LtE->Lt#0': (
         'accuracy',
         'cone roots: zt < h instead of <= h drops a hit exactly on the base rim (zt == '
