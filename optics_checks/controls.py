@@ -659,11 +659,35 @@ class ConeGeneratorRaysMissed(ReferenceAdapter):
         return np.where((s_d - k * dz) * (s_d + k * dz) == 0.0, np.inf, t)
 
 
+
+class NanSpreadingQuadratic(ReferenceAdapter):
+    """pbrt-v4's quadratic (``q = −(b + sign(b)√Δ)/2``, ``t0 = q/a``, ``t1 = c/q``) ordered
+    with ``np.minimum``/``np.maximum`` instead of pbrt's ``if (t0 > t1) swap``: at
+    ``b = c = 0`` (the double root 0) ``t1 = 0/0`` is NaN and both slots become NaN, a
+    real root dropped (the correct pbrt-style peer once did this)."""
+
+    name = "control: quadratic NaN spread by min/max at the double root 0"
+    caught_by = frozenset({"stability_quadratic"})
+
+    def solve_quadratic(self, coeffs):
+        a, b, c = np.asarray(coeffs, dtype=np.float64).T
+        bh, cn = 0.5 * b / a, c / a
+        p1, e1 = self._roots._two_product(bh, bh)
+        p2, e2 = self._roots._two_product(cn, np.ones_like(cn))
+        disc = (p1 - p2) + (e1 - e2)
+        ok = disc >= 0
+        q = -(bh + np.copysign(np.sqrt(np.where(ok, disc, 0.0)), bh))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t0, t1 = q, cn / q
+        out = np.stack([np.minimum(t0, t1), np.maximum(t0, t1)], axis=1)
+        return np.where(ok[:, None], out, np.nan)
+
 RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, FixedEpsilon,
                            FixedEpsilonNano, BatchScaledNormalize, UnsortedQuadratic,
                            PlaneDefaultOnNormal, FlatMissesAlongNormal,
                            MiscompensatedDiscriminant, CylinderPerpendicularInSlab,
-                           HalfCylinderCutIgnoredWhenParallel, ConeGeneratorRaysMissed)
+                           HalfCylinderCutIgnoredWhenParallel, ConeGeneratorRaysMissed,
+                           NanSpreadingQuadratic)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
 VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
 

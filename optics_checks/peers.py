@@ -140,7 +140,11 @@ class PbrtStyle:
         q = -0.5 * (b + np.copysign(root, b))
         with np.errstate(divide="ignore", invalid="ignore"):
             t0, t1 = q / a, c / q
-        lo, hi = np.minimum(t0, t1), np.maximum(t0, t1)
+        # pbrt-v4's ``if (t0 > t1) swap(t0, t1)``, not np.minimum/np.maximum: at b = c = 0
+        # t1 = 0/0 is NaN and pbrt keeps t0 = -0 (the double root 0 reported once), where
+        # np.minimum would spread the NaN to both slots and drop a real root
+        swap = t0 > t1
+        lo, hi = np.where(swap, t1, t0), np.where(swap, t0, t1)
         return np.where(ok[:, None], np.stack([lo, hi], axis=1), np.nan)
 
 

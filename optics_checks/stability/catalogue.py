@@ -102,6 +102,11 @@ CASES: tuple[Case, ...] = (
          "Δ = 0 exactly: a double root must not be lost to a strict Δ > 0 test",
          "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
          {"coeffs": [1.0, -2.0, 1.0]}),
+    Case("quadratic-double-zero", "quadratic",
+         "b = c = 0: the double root 0, where q = 0 and c/q is 0/0; a solver must report 0 "
+         "(once or twice: a double root may be reported 1..2 times) and no other root",
+         "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
+         {"coeffs": [1.0, 0.0, 0.0]}),
     # near-double roots at |b| ~ 1e-3..1e-2: (b/2)² − c cancels to 1e-13 of (b/2)², so the
     # discriminant needs its compensation (the error terms of both products); found by
     # the eighth stop's mutation triage (benchmarks/mutation_sizes.py triage-roots)
