@@ -1514,7 +1514,7 @@ class QuarticPairOverAnyRoot(_QuarticTolerance):
     ``t(t+1)(t²+1)`` gives (−1, 0, 0, 0)."""
 
     name = "control: quartic takes a pair over any root as a double root"
-    caught_by = frozenset({"roots_quartic_corpus"})
+    caught_by = frozenset({"roots_quartic_corpus", "stability_quartic"})
 
     def solve_quartic(self, coeffs):
         near = self._roots._near_root

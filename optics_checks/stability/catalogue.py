@@ -401,6 +401,28 @@ CASES += tuple(
          "(cases 14–18); docs/verification-methods.md §3.1", _QUAD, _QUAD_BOUND, data)
     for i, (label, data) in enumerate(QUARTIC_1010, start=1))
 
+#: Complex pairs over (or beside) a real root with the same real part, where a solver that
+#: reports a complex pair as a double real root must ask whether its real part is a
+#: cluster of enough roots (docs/function-checks.md §2, "Pairs as doubles"): the pair of
+#: the first is far off the axis (no root), those of the others are 1e-4·|x0| off, beyond
+#: the triple cluster's backward radius (~7e-5·|x0|) — each real root is to be reported
+#: once per multiplicity at most. Found by the mutation triage of ``_pairs_as_double``
+#: (r16); the exact roots are given, the mpmath oracle judges the
+#: rounded coefficients.
+PAIR_OVER_DOUBLE: tuple[tuple[str, str, dict[str, Any]], ...] = (
+    ("quartic-pair-over-double", "a double root 1e-3 under the pair 1e-3 ± i (no root)",
+     {"roots": [1e-3, 1e-3, complex(1e-3, 1.0)]}),
+    ("quartic-pair-off-triple", "roots 2 and 3 and the pair 2 ± 2e-4i: no triple cluster",
+     {"roots": [2.0, 3.0, complex(2.0, 2e-4)]}),
+    ("quartic-pair-off-triple-neg", "roots −3.7 and −2.7 and the pair −3.7 ± 3.7e-4i",
+     {"roots": [-3.7, -2.7, complex(-3.7, 3.7e-4)]}),
+)
+
+CASES += tuple(
+    Case(cid, "quartic", label, "docs/function-checks.md §2 (Pairs as doubles)", _QUAD,
+         _QUAD_BOUND, data)
+    for cid, label, data in PAIR_OVER_DOUBLE)
+
 #: Self-intersection families: drawn by :mod:`optics_checks.stability.spawned`.
 _SPAWN_BOUND = ("expected miss: any finite t fails; expected hit: |t − t*| ≤ C_s·u·P/|d·n| + "
                 "C·u·(t* + P)·(1 + 1/|cos_hit|), C_s = 2048 (offsets up to 2048 u·max|p_i|, "

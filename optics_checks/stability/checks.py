@@ -196,8 +196,9 @@ def stability_quadratic(s: Subject) -> Outcome:
 
 
 @check("stability_quartic", "stability", {"solve_quartic"},
-       "the 24 hard quartics of Algorithm 1010 (Orellana & De Michele 2020), real roots "
-       f"against 50-digit roots of the rounded coefficients; cases: {_QUARTIC_IDS}")
+       "the 24 hard quartics of Algorithm 1010 (Orellana & De Michele 2020) and 3 pairs "
+       "over a real root, real roots against 50-digit roots of the rounded coefficients; "
+       f"cases: {_QUARTIC_IDS}")
 def stability_quartic(s: Subject) -> Outcome:
     return _poly_family(s, "quartic", 4)
 
