@@ -18,6 +18,9 @@ from benchmarks import mutation as M  # noqa: E402
 from benchmarks import mutation_sizes as S  # noqa: E402
 
 CENSUS = ROOT / "docs" / "data" / "mutation-functions-census.jsonl"
+#: The whole-killer run of the points registered after the census (the pairs-as-doubles
+#: fix's _taylor4 and _pairs_as_double): the census's extension, triaged like it.
+CENSUS_NEW = ROOT / "docs" / "data" / "mutation-functions-delta-quartic-new.jsonl"
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +30,7 @@ def by_id():
 
 def test_triage_rows_are_todays_survivors_and_give_only_accuracy_verdicts(by_id):
     keys = {m.key() for m in by_id.values()}
-    census = {r["key"]: r for r in M.load_rows(str(CENSUS))}
+    census = {r["key"]: r for p in (CENSUS, CENSUS_NEW) for r in M.load_rows(str(p))}
     rows = [json.loads(x) for x in M.TRIAGE.read_text(encoding="utf-8").splitlines()]
     assert rows and len({r["key"] for r in rows}) == len(rows)
     for r in rows:
