@@ -102,6 +102,11 @@ CASES: tuple[Case, ...] = (
          "Δ = 0 exactly: a double root must not be lost to a strict Δ > 0 test",
          "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
          {"coeffs": [1.0, -2.0, 1.0]}),
+    Case("quadratic-double-zero", "quadratic",
+         "b = c = 0: the double root 0, where q = 0 and c/q is 0/0; a solver must report 0 "
+         "(once or twice: a double root may be reported 1..2 times) and no other root",
+         "docs/verification-methods.md §4 row 5 (disc = 0)", _QUAD, _QUAD_BOUND,
+         {"coeffs": [1.0, 0.0, 0.0]}),
     # near-double roots at |b| ~ 1e-3..1e-2: (b/2)² − c cancels to 1e-13 of (b/2)², so the
     # discriminant needs its compensation (the error terms of both products); found by
     # the eighth stop's mutation triage (benchmarks/mutation_sizes.py triage-roots)
@@ -395,6 +400,28 @@ CASES += tuple(
          "Orellana & De Michele 2020 (ACM TOMS 46(2) Art. 20), Table 1; Strobach 2010 "
          "(cases 14–18); docs/verification-methods.md §3.1", _QUAD, _QUAD_BOUND, data)
     for i, (label, data) in enumerate(QUARTIC_1010, start=1))
+
+#: Complex pairs over (or beside) a real root with the same real part, where a solver that
+#: reports a complex pair as a double real root must ask whether its real part is a
+#: cluster of enough roots (docs/function-checks.md §2, "Pairs as doubles"): the pair of
+#: the first is far off the axis (no root), those of the others are 1e-4·|x0| off, beyond
+#: the triple cluster's backward radius (~7e-5·|x0|) — each real root is to be reported
+#: once per multiplicity at most. Found by the mutation triage of ``_pairs_as_double``
+#: (r16); the exact roots are given, the mpmath oracle judges the
+#: rounded coefficients.
+PAIR_OVER_DOUBLE: tuple[tuple[str, str, dict[str, Any]], ...] = (
+    ("quartic-pair-over-double", "a double root 1e-3 under the pair 1e-3 ± i (no root)",
+     {"roots": [1e-3, 1e-3, complex(1e-3, 1.0)]}),
+    ("quartic-pair-off-triple", "roots 2 and 3 and the pair 2 ± 2e-4i: no triple cluster",
+     {"roots": [2.0, 3.0, complex(2.0, 2e-4)]}),
+    ("quartic-pair-off-triple-neg", "roots −3.7 and −2.7 and the pair −3.7 ± 3.7e-4i",
+     {"roots": [-3.7, -2.7, complex(-3.7, 3.7e-4)]}),
+)
+
+CASES += tuple(
+    Case(cid, "quartic", label, "docs/function-checks.md §2 (Pairs as doubles)", _QUAD,
+         _QUAD_BOUND, data)
+    for cid, label, data in PAIR_OVER_DOUBLE)
 
 #: Self-intersection families: drawn by :mod:`optics_checks.stability.spawned`.
 _SPAWN_BOUND = ("expected miss: any finite t fails; expected hit: |t − t*| ≤ C_s·u·P/|d·n| + "
