@@ -43,7 +43,9 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
+from .. import precision
 from ..registry import Registry, register
+from ..vec import dot, norm
 
 if TYPE_CHECKING:
     from ..fields import Table
@@ -210,6 +212,19 @@ class Shape:
         """
         return None
 
+    def separated(self, o: np.ndarray, p: np.ndarray, centre: np.ndarray,
+                  radius: float) -> np.ndarray | None:
+        """Which hits' shadow segments surely miss this flat shape, decided by its plane:
+        the segments of hit ``p[:, j]`` start at the spawned origin ``o[:, j]`` and go
+        along directions computed from ``p[:, j]`` toward points of the light's sphere
+        (centre, radius). None: the shape offers no such test.
+
+        A ``True`` must be certain for the roots as computed, so that skipping the shape
+        for those segments cannot change a shadow (docs/architecture.md, "Flat shapes
+        behind their plane"). ``False`` only means "ask :meth:`roots`".
+        """
+        return None
+
     def magnitude(self) -> float:
         """Size of the numbers the shape's roots are computed from (its bounding sphere's
         farthest coordinate); the spawn offset covers rounding at that magnitude, not
@@ -220,3 +235,21 @@ class Shape:
             return 0.0
         return float(np.max(np.abs(bs.centre))) + bs.radius
 
+
+def plane_side(n: np.ndarray, p: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """Per point ``p`` (3, M), the sign every computed ``n̂·ω`` has for the unit directions
+    ω from the point to any point of the sphere (centre, radius): +1 or −1 where all are
+    strictly of that sign, 0 where that is not certain.
+
+    The sphere's side of the plane through p with unit normal ``n``, with the margin of
+    ``shadows._light_side``: ``max(1e-9, 64ε)`` of the distance plus 64ε of the
+    coordinates, far above the rounding of a light point, of ``q − p``, of its
+    normalisation and of the dot product (about 10ε of |q − p| in all;
+    docs/architecture.md, "Flat shapes behind their plane").
+    """
+    eps = precision.of(p).eps
+    v = centre - p
+    height = dot(n, v)
+    scale = np.max(np.abs(p), axis=0) + float(np.max(np.abs(centre)))
+    margin = radius + max(1e-9, 64.0 * eps) * (norm(v) + radius) + 64.0 * eps * scale
+    return np.where(height > margin, 1, np.where(height < -margin, -1, 0)).astype(np.int8)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, dot, normalize
-from .base import BoundingSphere, Shape, direction, length, point
+from .base import BoundingSphere, Shape, direction, length, plane_side, point
 
 
 class Disk(Shape):
@@ -42,6 +42,16 @@ class Disk(Shape):
         off = oc + t * d
         inside = dot(off, off) <= self.radius * self.radius
         return np.where(ok & inside, t, np.inf)[None, :]
+
+    def separated(self, o: np.ndarray, p: np.ndarray, centre: np.ndarray,
+                  radius: float) -> np.ndarray:
+        """Shape.separated: every direction from ``p`` to the light crosses the plane the
+        same way (``plane_side``: ``n̂·d`` of one strict sign σ) and the origin's
+        numerator ``n̂·(o − c)``, computed as :meth:`roots` computes it, is 0 or of sign
+        σ: then every root ``t = −n̂·(o − c) / n̂·d`` is ≤ 0 (or −0), never in ``(0, t_max)``."""
+        side = plane_side(self.n, p, centre, radius)
+        h = dot(self.n, o - self.centre)
+        return ((side > 0) & (h >= 0.0)) | ((side < 0) & (h <= 0.0))
 
     def normal(self, p: np.ndarray) -> np.ndarray:
         return np.broadcast_to(self.n, p.shape)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..vec import column, cross, dot, norm
-from .base import BoundingSphere, Shape, ShapeParameterError, point, vector
+from .base import BoundingSphere, Shape, ShapeParameterError, plane_side, point, vector
 
 
 class Rectangle(Shape):
@@ -52,6 +52,15 @@ class Rectangle(Shape):
         u, v = dot(rel, self.g1), dot(rel, self.g2)
         inside = (denom != 0.0) & (u >= 0.0) & (u <= 1.0) & (v >= 0.0) & (v <= 1.0)
         return np.where(inside, t, np.inf)[None, :]
+
+    def separated(self, o: np.ndarray, p: np.ndarray, centre: np.ndarray,
+                  radius: float) -> np.ndarray:
+        """Shape.separated, as Disk.separated: ``n̂·d`` of one strict sign σ toward the
+        whole light (``plane_side``) and the numerator ``offset − n̂·o`` of :meth:`roots`
+        0 or of sign −σ, so every root ``t`` is ≤ 0 (or −0)."""
+        side = plane_side(self.n, p, centre, radius)
+        num = self.offset - dot(self.n, o)
+        return ((side > 0) & (num <= 0.0)) | ((side < 0) & (num >= 0.0))
 
     def normal(self, p: np.ndarray) -> np.ndarray:
         return np.broadcast_to(self.n, p.shape)
