@@ -100,6 +100,21 @@ MAX_TREE_RAYS = MAX_PIXELS * MAX_DEPTH
 #: 3×2 pixels that cap alone would allow 7·10⁸ rays a pixel, hours of rendering).
 MAX_TREE_RAYS_PER_PIXEL = MAX_DEPTH * MAX_DEPTH
 
+#: Light points shaded over one camera ray's tree: its ray bound (ray_tree.tree_bound) × the
+#: light points of all the scene's lights (1 for a point, spot or directional light, n for
+#: an n-point one, n1·n2 for a grid), checked with the ray tree (ray_tree.check_light_work).
+#: Each light point of each shading point costs its direction, attenuation and highlight,
+#: and a shadow segment against every object its culling keeps. Every ray of the largest
+#: legal tree (MAX_TREE_RAYS_PER_PIXEL) lit by MAX_LIGHTS point lights: 2^22. Without it a
+#: 3×2 image could ask for 2^16 rays a pixel × 2^18 light points (weeks of rendering).
+MAX_LIGHT_WORK_PER_PIXEL = MAX_TREE_RAYS_PER_PIXEL * MAX_LIGHTS
+
+#: Light points shaded over a whole render: pixels × the per-pixel count above. Every ray of
+#: the largest legal chain render (MAX_TREE_RAYS) lit by MAX_LIGHTS point lights: 2^38, about
+#: three days at the ~1 µs a light point of large batches (docs/scene-format.md, "Limits
+#: of the work").
+MAX_LIGHT_WORK = MAX_TREE_RAYS * MAX_LIGHTS
+
 #: Worker processes (``--workers``): more than this only adds memory (each worker holds
 #: a copy of the scene) on any machine this code will meet.
 MAX_WORKERS = 256

@@ -78,6 +78,7 @@ def check_ray_tree(scene, where: str = "image") -> int:
     per_ray = tree_bound(scene)
     total = pixels * per_ray
     if total <= limits.MAX_TREE_RAYS and per_ray <= limits.MAX_TREE_RAYS_PER_PIXEL:
+        check_light_work(scene, per_ray, where)
         return total
     both = sorted({o.material.name for o in scene.objects
                    if o.material.kr > 0 and o.material.kt > 0})
@@ -92,3 +93,42 @@ def check_ray_tree(scene, where: str = "image") -> int:
         f"every hit, up to image.max_depth = {scene.image.max_depth}, image.min_weight = "
         f"{scene.image.min_weight:g}); lower image.max_depth, raise image.min_weight or use "
         "fewer pixels")
+
+
+def light_points(scene) -> int:
+    """Light points shaded at each shading point: 1 per point, spot or directional light,
+    ``n`` per ``n``-point light, ``n1·n2`` per grid (ambient terms are not lights here)."""
+    return sum(getattr(light, "n_points", 1) for light in scene.lights)
+
+
+def check_light_work(scene, per_ray: int | None = None, where: str = "image") -> int:
+    """The bound on the light points a render shades (pixels × ray-tree bound × light
+    points); refuse past :data:`~reference_tracer.limits.MAX_LIGHT_WORK_PER_PIXEL` per pixel
+    or :data:`~reference_tracer.limits.MAX_LIGHT_WORK` in all.
+
+    Every light point of every shading point costs its shading and, for a light that casts
+    shadows, one shadow segment: the ray tree alone does not bound that work.
+
+    Raises
+    ------
+    SceneError
+        Naming the light with the most points and the fields that make the work large.
+    """
+    per_ray = tree_bound(scene) if per_ray is None else per_ray
+    pixels = scene.image.width * scene.image.height
+    points = light_points(scene)
+    per_pixel = per_ray * points
+    total = pixels * per_pixel
+    if per_pixel <= limits.MAX_LIGHT_WORK_PER_PIXEL and total <= limits.MAX_LIGHT_WORK:
+        return total
+    big = max(scene.lights, key=lambda light: getattr(light, "n_points", 1))
+    key = "grid" if getattr(big, "strategy", None) == "grid" else "samples"
+    work = f"{per_ray:,} rays per pixel × {points:,} light points = {per_pixel:,} a pixel"
+    over = (f"{work}, over the limit of {limits.MAX_LIGHT_WORK_PER_PIXEL:,}"
+            if per_pixel > limits.MAX_LIGHT_WORK_PER_PIXEL
+            else f"{work} × {pixels:,} pixels = {total:,}, over the limit of "
+                 f"{limits.MAX_LIGHT_WORK:,}")
+    raise SceneError(
+        f"{where}: the render may shade {over} light points (the {big.kind} light's {key}: "
+        f"{getattr(big, 'n_points', 1):,} points; image.max_depth = {scene.image.max_depth}); "
+        "use fewer light points, lower image.max_depth or use fewer pixels")
