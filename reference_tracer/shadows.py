@@ -23,6 +23,7 @@ from . import precision
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
+from .shapes.base import clear_separated
 from .stats import RenderStats
 from .vec import cols, dot, norm, rgb, set_cols
 from .world import World
@@ -54,7 +55,7 @@ class Visibility:
             side = np.where(hits.front, 1, -1).astype(np.int8) if follow else self.side
             self.masks, self.crossed = world.occluder_masks(
                 hits.point, *bounds, own=hits.obj, side=side)
-            self._clear_separated(world, *bounds)
+            clear_separated(world.shapes, self.masks, hits, self.origin, self.side, *bounds)
         # Hits whose cone toward the light meets no object need no shadow ray at all;
         # their visibility is 1, or the filters of the solids they surely leave
         # (``fixed``, multiplied in the order transmittance would use: the same bits)
@@ -66,33 +67,6 @@ class Visibility:
             self.needed = np.zeros(hits.size, dtype=bool)
             for mk in self.masks:
                 self.needed |= mk
-
-    def _clear_separated(self, world: World, centre: np.ndarray, radius: float) -> None:
-        """Clear, in :attr:`masks`, the hits whose every shadow segment a flat shape's
-        plane keeps off it (Shape.separated), where the hit's spawned origin is known
-        (one per hit, or the side POV-Ray's grid leaves on). The bounding-sphere cone of
-        :meth:`World.occluder_masks` cannot: a ground disk's bounding sphere holds the
-        points above it (docs/architecture.md, "Flat shapes behind their plane")."""
-        hits = self.hits
-        if self.origin is not None:
-            origin, known = self.origin, None
-        elif self.side is not None:
-            origin = cols(hits.origins, np.arange(hits.size) + hits.size * (self.side < 0))
-            known = self.side != 0
-        else:
-            return
-        for i, shape in enumerate(world.shapes):
-            mk = self.masks[i]
-            if mk is None or not shape.flat:
-                continue
-            idx = np.flatnonzero(mk if known is None else mk & known)
-            if idx.size == 0:
-                continue
-            sep = shape.separated(cols(origin, idx), cols(hits.point, idx), centre, radius)
-            if sep is not None and sep.any():
-                mk = mk.copy()
-                mk[idx[sep]] = False
-                self.masks[i] = mk
 
     def __call__(self, ill: Illumination, lit: np.ndarray) -> np.ndarray | None:
         """Visibility ``(C, k, M)`` of record ``ill`` at its ``lit`` samples (k, M).

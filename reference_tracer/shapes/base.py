@@ -45,7 +45,7 @@ import numpy as np
 
 from .. import precision
 from ..registry import Registry, register
-from ..vec import dot, norm
+from ..vec import cols, dot, norm
 
 if TYPE_CHECKING:
     from ..fields import Table
@@ -253,3 +253,34 @@ def plane_side(n: np.ndarray, p: np.ndarray, centre: np.ndarray, radius: float) 
     scale = np.max(np.abs(p), axis=0) + float(np.max(np.abs(centre)))
     margin = radius + max(1e-9, 64.0 * eps) * (norm(v) + radius) + 64.0 * eps * scale
     return np.where(height > margin, 1, np.where(height < -margin, -1, 0)).astype(np.int8)
+
+
+def clear_separated(shapes: list[Shape], masks: list[np.ndarray | None], hits,
+                    origin: np.ndarray | None, side: np.ndarray | None, centre: np.ndarray,
+                    radius: float) -> None:
+    """Clear, in the occluder ``masks`` of ``hits`` (one per shape, as
+    ``World.occluder_masks`` gives them), the hits whose every shadow segment a flat shape's
+    plane keeps off it (:meth:`Shape.separated`), where the hit's spawned origin is known:
+    ``origin`` (3, M), one per hit, or ``side`` (+1, −1 where POV-Ray's grid leaves on one
+    side, 0 unknown). The bounding-sphere cone test cannot do it: a ground disk's bounding
+    sphere holds the points above it (docs/architecture.md, "Flat shapes behind their
+    plane"). Called by ``shadows.Visibility``; the masks are replaced, never edited.
+    """
+    known = None
+    if origin is None:
+        if side is None:
+            return
+        origin = cols(hits.origins, np.arange(hits.size) + hits.size * (side < 0))
+        known = side != 0
+    for i, shape in enumerate(shapes):
+        mk = masks[i]
+        if mk is None or not shape.flat:
+            continue
+        idx = np.flatnonzero(mk if known is None else mk & known)
+        if idx.size == 0:
+            continue
+        sep = shape.separated(cols(origin, idx), cols(hits.point, idx), centre, radius)
+        if sep is not None and sep.any():
+            mk = mk.copy()
+            mk[idx[sep]] = False
+            masks[i] = mk

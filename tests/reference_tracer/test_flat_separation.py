@@ -1,4 +1,4 @@
-"""Flat shapes behind their plane (Shape.separated, shadows.Visibility._clear_separated).
+"""Flat shapes behind their plane (Shape.separated, shapes.base.clear_separated).
 
 A hit whose every shadow segment starts on the light's side of a disc's or rectangle's
 plane and heads away from it needs no test against that shape. The certificate must be
@@ -16,11 +16,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from reference_tracer import shadows
 from reference_tracer.object_tests import segment_hits
 from reference_tracer.rays import shadow_end, spawn
 from reference_tracer.render import render, with_overrides
 from reference_tracer.scene import parse_scene
-from reference_tracer.shadows import Visibility
 from reference_tracer.shapes.base import plane_side
 from reference_tracer.shapes.disk import Disk
 from reference_tracer.shapes.rectangle import Rectangle
@@ -193,7 +193,7 @@ def test_a_render_with_the_certificate_is_the_render_without_it(light, filter_mo
     data["shading"] = {"filter": filter_mode}
     scene = with_overrides(parse_scene(data), 24, 16)
     fast, st_fast = render(scene, workers=1)
-    monkeypatch.setattr(Visibility, "_clear_separated", lambda self, *a: None)
+    monkeypatch.setattr(shadows, "clear_separated", lambda *a: None)
     full, st_full = render(scene, workers=1)
     assert fast.tobytes() == full.tobytes()  # bit for bit
     assert st_fast.shadow_rays < st_full.shadow_rays
@@ -206,7 +206,7 @@ def test_float32_render_with_the_certificate_is_the_render_without_it(monkeypatc
     data["image"]["precision"] = "float32"
     scene = with_overrides(parse_scene(data), 16, 12)
     fast, st_fast = render(scene, workers=1)
-    monkeypatch.setattr(Visibility, "_clear_separated", lambda self, *a: None)
+    monkeypatch.setattr(shadows, "clear_separated", lambda *a: None)
     full, st_full = render(scene, workers=1)
     assert fast.dtype == full.dtype and fast.tobytes() == full.tobytes()
     assert st_fast.shadow_rays < st_full.shadow_rays
