@@ -23,6 +23,7 @@ from . import precision
 from .hits import Hits
 from .lights.base import Illumination, Light, ShadowTarget
 from .rays import shadow_end, spawn
+from .shapes.base import clear_separated
 from .stats import RenderStats
 from .vec import cols, dot, norm, rgb, set_cols
 from .world import World
@@ -54,6 +55,7 @@ class Visibility:
             side = np.where(hits.front, 1, -1).astype(np.int8) if follow else self.side
             self.masks, self.crossed = world.occluder_masks(
                 hits.point, *bounds, own=hits.obj, side=side)
+            clear_separated(world.shapes, self.masks, hits, self.origin, self.side, *bounds)
         # Hits whose cone toward the light meets no object need no shadow ray at all;
         # their visibility is 1, or the filters of the solids they surely leave
         # (``fixed``, multiplied in the order transmittance would use: the same bits)

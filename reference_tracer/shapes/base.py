@@ -43,7 +43,9 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
+from .. import precision
 from ..registry import Registry, register
+from ..vec import cols, dot, norm
 
 if TYPE_CHECKING:
     from ..fields import Table
@@ -210,6 +212,19 @@ class Shape:
         """
         return None
 
+    def separated(self, o: np.ndarray, p: np.ndarray, centre: np.ndarray,
+                  radius: float) -> np.ndarray | None:
+        """Which hits' shadow segments surely miss this flat shape, decided by its plane:
+        the segments of hit ``p[:, j]`` start at the spawned origin ``o[:, j]`` and go
+        along directions computed from ``p[:, j]`` toward points of the light's sphere
+        (centre, radius). None: the shape offers no such test.
+
+        A ``True`` must be certain for the roots as computed, so that skipping the shape
+        for those segments cannot change a shadow (docs/architecture.md, "Flat shapes
+        behind their plane"). ``False`` only means "ask :meth:`roots`".
+        """
+        return None
+
     def magnitude(self) -> float:
         """Size of the numbers the shape's roots are computed from (its bounding sphere's
         farthest coordinate); the spawn offset covers rounding at that magnitude, not
@@ -220,3 +235,52 @@ class Shape:
             return 0.0
         return float(np.max(np.abs(bs.centre))) + bs.radius
 
+
+def plane_side(n: np.ndarray, p: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """Per point ``p`` (3, M), the sign every computed ``n̂·ω`` has for the unit directions
+    ω from the point to any point of the sphere (centre, radius): +1 or −1 where all are
+    strictly of that sign, 0 where that is not certain.
+
+    The sphere's side of the plane through p with unit normal ``n``, with the margin of
+    ``shadows._light_side``: ``max(1e-9, 64ε)`` of the distance plus 64ε of the
+    coordinates, far above the rounding of a light point, of ``q − p``, of its
+    normalisation and of the dot product (about 10ε of |q − p| in all;
+    docs/architecture.md, "Flat shapes behind their plane").
+    """
+    eps = precision.of(p).eps
+    v = centre - p
+    height = dot(n, v)
+    scale = np.max(np.abs(p), axis=0) + float(np.max(np.abs(centre)))
+    margin = radius + max(1e-9, 64.0 * eps) * (norm(v) + radius) + 64.0 * eps * scale
+    return np.where(height > margin, 1, np.where(height < -margin, -1, 0)).astype(np.int8)
+
+
+def clear_separated(shapes: list[Shape], masks: list[np.ndarray | None], hits,
+                    origin: np.ndarray | None, side: np.ndarray | None, centre: np.ndarray,
+                    radius: float) -> None:
+    """Clear, in the occluder ``masks`` of ``hits`` (one per shape, as
+    ``World.occluder_masks`` gives them), the hits whose every shadow segment a flat shape's
+    plane keeps off it (:meth:`Shape.separated`), where the hit's spawned origin is known:
+    ``origin`` (3, M), one per hit, or ``side`` (+1, −1 where POV-Ray's grid leaves on one
+    side, 0 unknown). The bounding-sphere cone test cannot do it: a ground disk's bounding
+    sphere holds the points above it (docs/architecture.md, "Flat shapes behind their
+    plane"). Called by ``shadows.Visibility``; the masks are replaced, never edited.
+    """
+    known = None
+    if origin is None:
+        if side is None:
+            return
+        origin = cols(hits.origins, np.arange(hits.size) + hits.size * (side < 0))
+        known = side != 0
+    for i, shape in enumerate(shapes):
+        mk = masks[i]
+        if mk is None or not shape.flat:
+            continue
+        idx = np.flatnonzero(mk if known is None else mk & known)
+        if idx.size == 0:
+            continue
+        sep = shape.separated(cols(origin, idx), cols(hits.point, idx), centre, radius)
+        if sep is not None and sep.any():
+            mk = mk.copy()
+            mk[idx[sep]] = False
+            masks[i] = mk
