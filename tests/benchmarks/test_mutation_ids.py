@@ -93,9 +93,10 @@ def edited(tmp_path_factory):
     return dataclasses.replace(R.PROFILE, package=pkg)
 
 
-#: Rows of render_pixels and step run on today's code (exact pixel sums): the census's
-#: rows of those two functions ran at 056f94d and are stale before any edit of the test.
-TODAY_ROWS = DATA / "mutation-render-delta-r15.json"
+#: Rows run on today's code: render_pixels and step (exact pixel sums, r15) and
+#: Visibility.__init__ (flat shapes behind their plane, r16); the census's rows of those
+#: functions ran before and are stale before any edit of the test.
+TODAY_ROWS = (DATA / "mutation-render-delta-r15.json", DATA / "mutation-render-delta-r16.json")
 
 
 def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_function(edited):
@@ -123,7 +124,7 @@ def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_functi
     assert "g.size >= self.max_rays" in M.mutated_source(m, edited.package)
     # with the rows run on today's code, only render_pixels' rows go stale
     census = M.load_rows(str(DATA / "mutation-render-census.jsonl"))
-    todays = M.load_rows(str(TODAY_ROWS))
+    todays = [r for f in TODAY_ROWS for r in M.load_rows(str(f))]
     _, stale0, _, _ = I.split_rows([census, todays], R.PROFILE)
     assert not stale0  # nothing stale in today's tree
     kept, stale, retired, unknown = I.split_rows([census, todays], edited)
@@ -138,7 +139,7 @@ def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_functi
 
 def test_merge_leaves_stale_rows_out_and_prints_the_command_that_reruns_them(
         edited, tmp_path, capsys, monkeypatch):
-    files = [DATA / "mutation-render-census.jsonl", TODAY_ROWS]
+    files = [DATA / "mutation-render-census.jsonl", *TODAY_ROWS]
     out = tmp_path / "m.json"
     monkeypatch.setattr(R, "PROFILE", edited)
     assert R.main(["--merge", ",".join(map(str, files)), "--json", str(out)]) == 0
