@@ -659,7 +659,6 @@ class ConeGeneratorRaysMissed(ReferenceAdapter):
         return np.where((s_d - k * dz) * (s_d + k * dz) == 0.0, np.inf, t)
 
 
-
 class NanSpreadingQuadratic(ReferenceAdapter):
     """pbrt-v4's quadratic (``q = −(b + sign(b)√Δ)/2``, ``t0 = q/a``, ``t1 = c/q``) ordered
     with ``np.minimum``/``np.maximum`` instead of pbrt's ``if (t0 > t1) swap``: at

@@ -126,8 +126,10 @@ def scene_outcome(data: bytes | str, render_size: tuple[int, int] = RENDER_SIZE,
 
 def _cost(scene) -> str:
     """What makes a render long: depth, branching materials, light points, objects."""
+    from reference_tracer.ray_tree import light_points
+
     branching = any(o.material.kr > 0 and o.material.kt > 0 for o in scene.objects)
-    points = sum(getattr(light, "n_points", 1) for light in scene.lights)
+    points = light_points(scene)
     return (f"max_depth {scene.image.max_depth}, branching {branching}, min_weight "
             f"{scene.image.min_weight:g}, {points} light points, {len(scene.objects)} objects")
 
