@@ -17,6 +17,7 @@ import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from .signals import raise_if_terminated
 from .text import one_line
 
 
@@ -130,6 +131,7 @@ def write_together(outputs: Sequence[tuple[str | Path, Callable, str]]) -> None:
         held = {signal.SIGINT, signal.SIGTERM}
         previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
         try:
+            raise_if_terminated()  # a SIGTERM that a library swallowed still counts
             for i, (tmp, path) in enumerate(staged):
                 _commit(tmp, path)
                 staged[i] = ("", path)

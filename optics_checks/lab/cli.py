@@ -313,6 +313,8 @@ def run_lab(args: argparse.Namespace, prog: str = "optics-checks lab") -> int:
 
 
 def _run_lab(args: argparse.Namespace, prog: str) -> int:
+    from safe_io.signals import raise_if_terminated
+
     from ..protocol import ImplementationError
     from .plots import PlotUnavailable, plot_writer
     from .simulate import SimulationMismatch, SimulationUnavailable
@@ -360,6 +362,7 @@ def _run_lab(args: argparse.Namespace, prog: str) -> int:
             outputs.append((target, plot_writer(kind, res, sim), "wb"))
             plot_path = str(target)
         except PlotUnavailable as e:
+            raise_if_terminated()  # an import that a SIGTERM broke is not a missing library
             print(f"{prog} {kind}: note: {e}", file=err)
     text = _json(_payload(kind, res, sim), plot_path) if args.json or args.json_file else ""
     if args.json_file:
