@@ -373,4 +373,4 @@ def _power_uniform(x: np.ndarray, n: np.ndarray) -> np.ndarray:
             if e:
                 base = base * base
         return result
-    return x ** n
+    return x ** n[:1]  # one broadcast exponent: the same routine whatever the batch's size

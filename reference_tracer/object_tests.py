@@ -81,3 +81,23 @@ def crossings(shape: Shape, o: np.ndarray, d: np.ndarray, tm: np.ndarray) -> np.
 def count_within(r: np.ndarray, tm: np.ndarray) -> np.ndarray:
     """Per column of roots ``r`` (k, N), how many lie in ``0 < t < tm``."""
     return ((r > 0.0) & (r < tm)).sum(axis=0)
+
+
+def filter_power(s: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """``s ** n`` for a filter colour ``s`` ((C, 1) or (C, K)) and crossing counts ``n``
+    (K,), integers >= 1, by exact repeated squaring (docs/architecture.md, "Filter powers").
+
+    Not ``np.power``: with AVX-512, numpy's float64 power is a SIMD routine that is not
+    correctly rounded, and which routine runs depends on the operands' memory layout, so
+    the same (s, n) could differ by an ulp between the scan and the BVH. Products are
+    correctly rounded in every routine: each entry depends only on its own s and n.
+    """
+    out = np.ones((s.shape[0], n.size), dtype=s.dtype)
+    base = np.broadcast_to(s, out.shape)
+    e = np.asarray(n, dtype=np.int64)
+    while e.any():
+        out = np.where((e & 1) == 1, out * base, out)  # 1·x is x: the first factor is exact
+        e = e >> 1
+        if e.any():
+            base = base * base
+    return out

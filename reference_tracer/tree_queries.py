@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .bvh import BVH, ranks
-from .object_tests import crossings, first_positive, reach, segment_hits
+from .object_tests import crossings, filter_power, first_positive, reach, segment_hits
 from .stacked import Stacks
 from .vec import cols, set_cols
 
@@ -217,7 +217,7 @@ class TreeQueries:
                 at = rank == k
                 g, s = ray[at], cols(self.filter, ob[at])
                 set_cols(trans, g, cols(trans, g) * (s if filter_mode == "object"
-                                                     else s ** c[at]))
+                                                     else filter_power(s, c[at])))
             colored = ob.size and not self.is_gray[ob].all()
         else:
             colored = False

@@ -24,7 +24,7 @@ import numpy as np
 
 from . import precision
 from .hits import Hits
-from .object_tests import count_within, first_positive, reach, segment_hits
+from .object_tests import count_within, filter_power, first_positive, reach, segment_hits
 from .scene import Scene
 from .segments import ShadowSegments
 from .shapes.base import Shape
@@ -360,7 +360,8 @@ class World:
             s = s[:1]
         elif trans.shape[0] == 1:
             trans = rgb(trans)
-        left = cols(trans, g) * (s if filter_mode == "object" else s ** cols(crossings, hit))
+        per = s if filter_mode == "object" else filter_power(s, cols(crossings, hit))
+        left = cols(trans, g) * per
         set_cols(trans, g, left)
         if not np.all(s > 0.0):  # a black channel may leave nothing to trace further
             seg.kill(g[~np.any(left > 0.0, axis=0)])

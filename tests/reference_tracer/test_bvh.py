@@ -113,6 +113,51 @@ def test_bvh_transmittance_is_the_linear_scans_to_the_bit(objs, seed, mode):
         np.broadcast_to(a, (3, o.shape[1])).tobytes()
 
 
+@pytest.mark.parametrize("mode", ["object", "surface"])
+def test_a_filter_crossed_twice_is_the_same_on_both_paths(mode):
+    # Found by the property above on an AVX-512 machine: the scan took red_glass**2 for one
+    # ray ((3, 1) against one count: 0.8**2 = 0.6400000000000001), the BVH for a batch
+    # (SIMD pow: 0.64). Filter powers are now products (object_tests.filter_power).
+    tiny = {"shape": "sphere", "center": [0.0, 0.0, 0.0], "radius": 1e-06,
+            "material": "black_glass"}
+    objs = [{"shape": "torus", "center": [0.0, 0.0, 0.0], "axis": [0, 0, 1],
+             "major_radius": 1.0, "minor_radius": 0.25, "material": "black_glass"}]
+    objs += [dict(tiny) for _ in range(14)]
+    objs += [{"shape": "sphere", "center": [0.0, 0.0, 0.0], "radius": 0.5,
+              "material": "red_glass"}]
+    objs += [dict(tiny) for _ in range(9)]
+    linear, tree = _worlds(_scene(objs))
+    o, d = _rays(0)
+    t_max = np.random.default_rng(0).uniform(0.5, 15.0, o.shape[1])
+    a = np.broadcast_to(linear.transmittance(o, d, t_max, mode), (3, o.shape[1]))
+    b = np.broadcast_to(tree.transmittance(o, d, t_max, mode), (3, o.shape[1]))
+    assert b.tobytes() == a.tobytes()
+    twice = (o[0] == -0.2) & (o[1] == -0.4) & (d[2] == 1.0)  # the ray up through the ball
+    assert twice.sum() == 1
+    red = 0.8 if mode == "object" else 0.8 * 0.8  # Python's product, correctly rounded
+    assert a[0, twice][0] == red
+
+
+def test_filter_power_is_the_product_whatever_the_batch():
+    from reference_tracer.object_tests import filter_power
+
+    rng = np.random.default_rng(5)
+    s = rng.uniform(0.0, 1.0, (3, 257))
+    n = rng.integers(1, 40, 257)
+    whole = filter_power(s, n)
+    for j in range(257):  # one column alone, and as a broadcast (3, 1) filter
+        alone = filter_power(s[:, j:j + 1], n[j:j + 1])
+        assert alone.tobytes() == whole[:, j:j + 1].tobytes()
+        for c in range(3):
+            p, base, e = 1.0, float(s[c, j]), int(n[j])
+            while e:  # the same squaring in Python floats
+                if e & 1:
+                    p *= base
+                e >>= 1
+                base *= base
+            assert whole[c, j] == p
+
+
 def test_ties_go_to_the_lowest_index_on_both_paths():
     # three copies of one sphere: every hit is a tie, won by object 1 (the plane is 0)
     s = {"shape": "sphere", "center": [0, 0, 0], "radius": 1.0, "material": "matte"}

@@ -120,6 +120,23 @@ def test_mixed_shininess_scene_is_bit_identical_under_any_tiling():
         assert np.array_equal(render(scene, workers=1, tile_pixels=tiles)[0], whole)
 
 
+@pytest.mark.parametrize("n", [0.5, 2.5])
+def test_a_non_integer_shininess_is_bit_identical_under_any_tiling(n):
+    # numpy's power with an array exponent takes a fast path for 0.5 (sqrt) when the
+    # exponent is broadcast (a batch of one hit) and a SIMD pow otherwise (AVX-512: not
+    # correctly rounded), so with n = 0.5 a one-pixel tiling once changed 24 values by an
+    # ulp. The exponent is now always one broadcast value (docs/architecture.md).
+    scene = parse_scene({
+        "camera": {"position": [0, -6, 2], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 40},
+        "image": {"width": 20, "height": 15},
+        "materials": {"m": {"color": [0.8, 0.8, 0.8], "ks": 0.6, "n": n}},
+        "objects": [{"shape": "sphere", "center": [0, 0, 0], "radius": 1.0, "material": "m"}],
+        "lights": [{"type": "point", "position": [3, -4, 5], "color": [1, 1, 1]}]})
+    whole, _ = render(scene, workers=1)
+    for tiles in (1, 2, 7):
+        assert render(scene, workers=1, tile_pixels=tiles)[0].tobytes() == whole.tobytes()
+
+
 def test_occlusion_certificates_do_not_change_an_image(monkeypatch):
     # Shape.occludes and Shape.clears only skip roots whose verdict they already know:
     # the soft-shadowed reference scene (torus self-shadows, shadow rays through the
