@@ -158,7 +158,26 @@ def main(argv: list[str] | None = None) -> int:
     for line in diff:
         print(line)
     print(f"{len(got) - len(diff)} of {len(got)} entries unchanged")
+    if diff and args.strict and _avx512():
+        print("note: numpy dispatches AVX-512 routines on this CPU, whose float64 results "
+              "can differ by an ulp from the AVX2 ones the record was made with; compare "
+              f"at that level with NPY_DISABLE_CPU_FEATURES='{AVX2_LEVEL}' "
+              "(docs/architecture.md, 'Float bits and the CPU')")
     return 1 if diff else 0
+
+
+#: numpy's CPU features to switch off for the record's level (AVX2, numpy's X86_V3).
+AVX2_LEVEL = "X86_V4 AVX512_ICL AVX512_SPR"
+
+
+def _avx512() -> bool:
+    """Whether numpy uses any AVX-512 (X86_V4 or later) routine in this process."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # another numpy layout: say nothing rather than guess
+        return False
+    return any(features.get(k, False) for k in ("X86_V4", "AVX512_SKX", "AVX512_ICL",
+                                                 "AVX512_SPR"))
 
 
 if __name__ == "__main__":
