@@ -187,6 +187,15 @@ _FAMILIES = ("on 3,344 quartics judged by roots_quartic_corpus's rule against th
              "and 4-cluster, the 144 clustered corpus rows, 300 small roots beside one "
              "1e4..1e6 larger) it fails no row")
 
+#: The common part of the argument of the flat certificates that cull fewer hits.
+_FEWER_CULLS = (
+    "the flat's roots then decide those hits' shadow rays, and the certificate is exact for "
+    "the roots as computed (docs/architecture.md, 'Flat shapes behind their plane'): where "
+    "the original culls, every root is <= 0, no crossing in (0, t_max), so the "
+    "transmittance is the same bit for bit and only more shadow rays are tested "
+    "(tests/benchmarks/test_mutation_flat_separation_r17.py: a subset on random and aimed "
+    "inputs, the flat scenes rendered bit for bit)")
+
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -860,6 +869,57 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'line is convex: its max at an end, its min at the clipped nearest point), so the '
         'certificate stays sound and only clears fewer segments, the roots decide the rest '
         '(as 1651)'),
+    # Disk/Rectangle.separated (twelfth stop): certificates that cull a subset of the hits
+    "shapes/disk.py:54:15-54:68:binop:BitOr->BitAnd#0": (
+        "equivalent",
+        "Disk.separated: the two sides joined by & instead of |: side > 0 and side < 0 at once "
+        "never hold, so no hit is culled; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:24-54:25:constant:0->1#0": (
+        "equivalent",
+        "Disk.separated: side > 1 for side > 0: plane_side is an int8 of -1, 0, +1, so the "
+        "light-above side never culls (the light-below side as before): a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:30-54:38:compare:GtE->Gt#0": (
+        "equivalent",
+        "Disk.separated: h > 0 for h >= 0: an origin exactly in the plane is no longer culled: "
+        "a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:35-54:38:constant:0.0->1.0#0": (
+        "equivalent",
+        "Disk.separated: h >= 1 for h >= 0: only origins a unit or more on the light's side are"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:58-54:66:compare:LtE->Lt#0": (
+        "equivalent",
+        "Disk.separated: h < 0 for h <= 0: an origin exactly in the plane is no longer culled: "
+        "a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:15-63:72:binop:BitOr->BitAnd#0": (
+        "equivalent",
+        "Rectangle.separated: the two sides joined by & instead of |: side > 0 and side < 0 at "
+        "once never hold, so no hit is culled; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:24-63:25:constant:0->1#0": (
+        "equivalent",
+        "Rectangle.separated: side > 1 for side > 0: plane_side is an int8 of -1, 0, +1, so "
+        "that side never culls: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:30-63:40:compare:LtE->Lt#0": (
+        "equivalent",
+        "Rectangle.separated: num < 0 for num <= 0: an origin exactly in the plane is no longer"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:60-63:70:compare:GtE->Gt#0": (
+        "equivalent",
+        "Rectangle.separated: num > 0 for num >= 0: an origin exactly in the plane is no longer"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:67-63:70:constant:0.0->1.0#0": (
+        "equivalent",
+        "Rectangle.separated: num >= 1 for num >= 0: only numerators of a unit or more are "
+        "culled: a subset; "
+        + _FEWER_CULLS),
 }
 
 

@@ -161,6 +161,28 @@ INSIDE_LIGHTS = ({"type": "sphere", "center": [3.0, 0.5, 4.0], "radius": ONE_SIZ
                   "shadows": True})
 
 
+#: Flat occluders behind and beside their plane (Shape.separated, docs/architecture.md
+#: "Flat shapes behind their plane"): POV-Ray's grid tube of 4 points (a power of two:
+#: uniform weights), long along y, beside the view, casting shadows of four opaque flats
+#: outside the camera's view onto the floor (4 points, so the shadows' edges lie far
+#: apart and most pixels are judged). Its bounding sphere lies wholly above the floor (every floor hit
+#: leaves on the light's side) and, seen from a floor point, wholly beyond the planes
+#: parallel to the horizontal disc (normal −z) and to the x-facing rectangle, but across
+#: the planes parallel to the y-facing disc and rectangle (y = ±0.3) wherever |y| < 3:
+#: a certificate that culls a flat there, or culls the disc or the wall for a point under
+#: or behind it, loses that flat's shadow (function-level mutants 1988–2011).
+FLAT = (View((-2.5, 0.0, 6.0), (-2.5, 0.0, 0.0), (0.0, 1.0, 0.0), 60.0), 48, 36)
+FLAT_LIGHT = {"type": "tube", "start": [6.0, -3.0, 3.5], "end": [6.0, 3.0, 3.5],
+              "strategy": "grid", "grid": [4, 1], "color": [1.0, 1.0, 1.0]}
+#: Discs (centre, normal, radius): one facing down above the floor, one facing +y.
+FLAT_DISKS = (((1.4, 1.2, 0.9), (0.0, 0.0, -1.0), 0.5),
+              ((2.0, 0.3, 1.5), (0.0, 1.0, 0.0), 0.6))
+#: Rectangles (corner, edge1, edge2; normal edge1 × edge2): one facing +y, one facing +x
+#: (a wall at x = 1, between the light and floor points at x < −1).
+FLAT_RECTANGLES = (((3.0, -0.3, 1.6), (0.0, 0.0, 0.9), (0.8, 0.0, 0.0)),
+                   ((1.0, -0.4, 0.5), (0.0, 0.8, 0.0), (0.0, 0.0, 0.8)))
+
+
 def inside_judged() -> np.ndarray:
     """Pixels (H, W) of the inside scene whose hit on the ball (the camera at its centre:
     centre + R·d) has every light wholly on one side of its tangent plane (farther than
@@ -287,6 +309,7 @@ def light_scenes(s: Subject) -> dict[str, dict]:
                                                     one_point_lights())
     out["area_pane"] = pane_scene(VIEW, W, H)
     out["area_pane_two"] = pane_scene(*PANE_TWO)
+    out["area_flat"] = flat_scene()
     view, w, h = INSIDE
     out["area_inside"] = render_scenes.lit_plane_scene(
         view.table(), w, h, FLOOR, list(INSIDE_LIGHTS),
@@ -400,25 +423,31 @@ def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
     return vis
 
 
-def _grid_image(light: dict, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _grid_image(light: dict, p: np.ndarray,
+                visibility: Callable[[dict, np.ndarray], np.ndarray] = grid_visibility
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Floor values (…, 3) of the grid light at points ``p`` (…, 3), and the visibility."""
     c = 0.5 * (np.asarray(light["start"]) + np.asarray(light["end"]))
     v = c - p
     d = np.linalg.norm(v, axis=-1)
     # shading and attenuation from the centre, POV-Ray's area_light (docs/scene-format.md)
     shade = KD * np.asarray(P) * np.asarray(light["color"]) * (v[..., 2] / d)[..., None]
-    vis = grid_visibility(light, p)
+    vis = visibility(light, p)
     return shade * vis[..., None], vis
 
 
-def grid_prediction(light: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def grid_prediction(light: dict, view: View = VIEW, width: int = W, height: int = H,
+                    visibility: Callable[[dict, np.ndarray], np.ndarray] = grid_visibility
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The grid light's floor image at pixel centres (H, W, 3), the allowance for area
     sampling (the centre value's distance from the EDGE_SUB × EDGE_SUB box average,
     extrapolated to a continuous box, +1 %), the pixels (H, W) whose sub-samples all see
     the same grid points (point and area sampling agree there but for the shading's
-    curvature), and the visibility (H, W)."""
-    pred, vis = _grid_image(light, VIEW.floor_points(W, H))
-    sub, sub_vis = _grid_image(light, VIEW.floor_points(W * EDGE_SUB, H * EDGE_SUB))
+    curvature), and the visibility (H, W); the occluders are ``visibility``'s."""
+    H, W = height, width  # noqa: N806 - the module's names for the image's size
+    pred, vis = _grid_image(light, view.floor_points(W, H), visibility)
+    sub, sub_vis = _grid_image(light, view.floor_points(W * EDGE_SUB, H * EDGE_SUB),
+                               visibility)
     box = sub.reshape(H, EDGE_SUB, W, EDGE_SUB, 3).mean(axis=(1, 3))
     same = np.all(sub_vis.reshape(H, EDGE_SUB, W, EDGE_SUB) == vis[:, None, :, None],
                   axis=(1, 3))
@@ -426,6 +455,64 @@ def grid_prediction(light: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np
         same &= np.roll(same, 1, axis) & np.roll(same, -1, axis)
     allowance = 1.01 * np.abs(box - pred) / (1.0 - 1.0 / EDGE_SUB**2)
     return pred, allowance, same, vis
+
+
+def flat_blocked(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Whether the segments (…,) from ``a`` to ``b`` (…, 3) cross one of the flat scene's
+    discs or rectangles: the ends strictly on opposite sides of its plane, the crossing
+    point within the disc's radius or the rectangle's (u, v) ∈ [0, 1]²."""
+    out = np.zeros(np.broadcast_shapes(a.shape, b.shape)[:-1], dtype=bool)
+    flats = [("disk", np.asarray(c), np.asarray(n), r) for c, n, r in FLAT_DISKS]
+    flats += [("rectangle", np.asarray(c), np.asarray(e1), np.asarray(e2))
+              for c, e1, e2 in FLAT_RECTANGLES]
+    for kind, c, x, y in flats:
+        n = x if kind == "disk" else np.cross(x, y)
+        n = n / np.linalg.norm(n)
+        sa, sb = (a - c) @ n, (b - c) @ n
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = sa / (sa - sb)
+        q = a + s[..., None] * (b - a) - c
+        if kind == "disk":
+            inside = np.sum(q * q, axis=-1) <= y * y
+        else:
+            area = np.linalg.norm(np.cross(x, y))
+            u, v = q @ (np.cross(y, n) / area), q @ (np.cross(n, x) / area)
+            inside = (u >= 0.0) & (u <= 1.0) & (v >= 0.0) & (v <= 1.0)
+        out |= (sa * sb < 0.0) & inside
+    return out
+
+
+def flat_visibility(light: dict, p: np.ndarray) -> np.ndarray:
+    """Weighted visibility (…,) of the flat scene's grid tube from floor points ``p``
+    (…, 3): the share of its uniform-weight points whose segment crosses no flat."""
+    a, b = np.asarray(light["start"]), np.asarray(light["end"])
+    n = int(light.get("grid", scenes.GRID_DEFAULTS["tube"])[0])
+    vis = np.zeros(p.shape[:-1])
+    for k in range(n):
+        vis += np.where(flat_blocked(p, a + (k / (n - 1)) * (b - a)), 0.0, 1.0 / n)
+    return vis
+
+
+def flat_scene() -> dict:
+    """The floor, the four flats (outside the view) and :data:`FLAT_LIGHT`."""
+    view, w, h = FLAT
+    flats = [scenes.shape("disk", list(c), list(n), r, mat="floor") for c, n, r in FLAT_DISKS]
+    flats += [scenes.rectangle(list(c), list(e1), list(e2), "floor")
+              for c, e1, e2 in FLAT_RECTANGLES]
+    return render_scenes.lit_plane_scene(view.table(), w, h, FLOOR, [FLAT_LIGHT],
+                                         extra_objects=flats)
+
+
+def flat_judged(same: np.ndarray) -> np.ndarray:
+    """Pixels (H, W) of the flat scene judged: ``same`` (their sub-samples' and
+    neighbours' visibility agree), and their camera ray, and every neighbour's, meets the
+    floor before any flat (the flats are outside the view: all of them, in fact)."""
+    view, w, h = FLAT
+    q = view.floor_points(w, h)
+    seen = ~flat_blocked(np.broadcast_to(np.asarray(view.position, dtype=np.float64), q.shape), q)
+    for axis in (0, 1):
+        seen &= np.roll(seen, 1, axis) & np.roll(seen, -1, axis)
+    return same & seen
 
 
 def _cell_nodes(cells: int, g: int) -> tuple[np.ndarray, np.ndarray]:
@@ -588,6 +675,20 @@ def render_area_light(s: Subject) -> Outcome:
         parts.append(part)
         umbra = int(np.sum(keep & (pane_crossing(q).reshape(h, w) > 0.0)))
         notes.append(f"{name}: {int(keep.sum())} px judged, {umbra} of them behind the pane")
+    view, w, h = FLAT
+    pred, allowance, same, vis = grid_prediction(FLAT_LIGHT, view, w, h, flat_visibility)
+    keep = flat_judged(same)
+    img = imgs["area_flat"]
+    part = worst_case(np.abs(img - pred)[keep].ravel(),
+                      (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
+                      {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
+                      "|pixel − centre shading × grid visibility| (four flat occluders, "
+                      "16-point grid tube)")
+    if not part.passed:
+        part.message += "; " + save_failure(s, "render_area_light_flat", img)
+    parts.append(part)
+    notes.append(f"area_flat: {int(keep.sum())} px judged, "
+                 f"{int(np.sum(keep & (vis < 1.0)))} of them partly shadowed")
     keep = inside_judged()
     img = imgs["area_inside"][keep]
     parts.append(worst_case(np.abs(img).ravel(), pixel_tolerance(s, np.zeros_like(img)).ravel(),
