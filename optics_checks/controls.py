@@ -1255,6 +1255,36 @@ class FlatFaceShadedAsWall(ReferenceAdapter):
             cls.normal = real
 
 
+class FlatCulledAcrossItsPlane(ReferenceAdapter):
+    """Renders with the flat shapes' certificate (``Shape.separated`` of discs and
+    rectangles, patched for the call) also culling every hit whose light sphere lies
+    across the plane through it (``plane_side`` 0): the class of function-level mutants
+    1991, 1996, 1997, 2003, 2008 and 2009, which take an undecided side for a decided one,
+    so a flat between the hit and part of the light casts no shadow."""
+
+    name = "control: flat shapes culled when the light lies across their plane"
+    caught_by = frozenset({"render_area_light"})
+
+    def render(self, scene_path, width, height):
+        plane_side = self._shapes.base.plane_side
+        classes = [self._shapes.SHAPES[k] for k in ("disk", "rectangle")]
+        saved = [c.__dict__["separated"] for c in classes]
+
+        def across(real):
+            def separated(shape, o, p, centre, radius):
+                return real(shape, o, p, centre, radius) | (
+                    plane_side(shape.n, p, centre, radius) == 0)
+            return separated
+
+        try:
+            for c, real in zip(classes, saved, strict=True):
+                c.separated = across(real)
+            return super().render(scene_path, width, height)
+        finally:
+            for c, real in zip(classes, saved, strict=True):
+                c.separated = real
+
+
 class TorusSupportedEverywhere(ReferenceAdapter):
     """Renders with the torus's tangent-plane shortcut (``supports``: a shadow ray leaving
     outward never meets the shape again) claimed on the whole tube, the inner half
@@ -1281,6 +1311,8 @@ TORUS_SHADOW_NEGATIVE_CONTROLS = (TorusSupportedEverywhere,)
 FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
 #: A half-cylinder's flat face with the wall's normal (render_cylinder_caps' third floor).
 FLAT_FACE_NEGATIVE_CONTROLS = (FlatFaceShadedAsWall,)
+#: The flat certificate culling across its plane (render_area_light's flat occluders).
+FLAT_SEPARATION_NEGATIVE_CONTROLS = (FlatCulledAcrossItsPlane,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.
