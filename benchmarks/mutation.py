@@ -869,6 +869,19 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'line is convex: its max at an end, its min at the clipped nearest point), so the '
         'certificate stays sound and only clears fewer segments, the roots decide the rest '
         '(as 1651)'),
+    # optics.py (twelfth stop): placeholders under total internal reflection
+    "optics.py:49:34-49:37:constant:0.0->1.0#0": (
+        "equivalent",
+        "refract: the sqrt placeholder where tir (0 → 1) gives cos_t = 1 on TIR rows only, "
+        "whose t np.where(tir, reflect(d, n), t) replaces (np.any(tir) holds whenever such a "
+        "row exists); the other rows take k, sqrt(1) raises nothing, and 1.0 is as weak a "
+        "scalar as 0.0 (float32 stays float32) (tests/benchmarks/test_mutation_optics_r17.py)"),
+    "optics.py:63:33-63:36:constant:0.0->1.0#0": (
+        "equivalent",
+        "cos_transmitted: cos θt = 1 instead of 0 under TIR. Its one caller, fresnel, "
+        "replaces every TIR row by R = 1 (np.where(tir, 1.0, r)) and then the η = 1 rows by "
+        "0; the divisions on those rows raise nothing (errstate ignores them) and no other "
+        "code or adapter calls it (tests/benchmarks/test_mutation_optics_r17.py)"),
     # Disk/Rectangle.separated (twelfth stop): certificates that cull a subset of the hits
     "shapes/disk.py:54:15-54:68:binop:BitOr->BitAnd#0": (
         "equivalent",
