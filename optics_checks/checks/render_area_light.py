@@ -48,6 +48,14 @@ where a pixel's sub-samples and its neighbours' all agree on the side; the same 
 2 × 1 pixels has one pixel in the umbra and one far from the pane's cone, so one record
 traces exactly one shadow ray, through the coloured filter. A camera inside an opaque ball
 lit from outside sees black: every lit sample's shadow ray goes back through the ball.
+
+A last scene holds four opaque flats outside the view (a disc facing down above the floor,
+a disc and a rectangle facing ±y, a wall facing +x) and POV-Ray's grid tube of 4 points
+(:data:`FLAT_LIGHT`) casting their shadows: centre shading times the share of grid points
+whose segment crosses no flat (:func:`flat_blocked`, closed form), judged as the grid
+scene is. A flat culled for a hit whose shadow segments can cross it (a light across its
+plane, an origin under or behind it: docs/architecture.md, "Flat shapes behind their
+plane") loses its shadow there.
 Skips where the adapter declares ``render_limits["chapter_shading"]``.
 """
 
@@ -163,14 +171,15 @@ INSIDE_LIGHTS = ({"type": "sphere", "center": [3.0, 0.5, 4.0], "radius": ONE_SIZ
 
 #: Flat occluders behind and beside their plane (Shape.separated, docs/architecture.md
 #: "Flat shapes behind their plane"): POV-Ray's grid tube of 4 points (a power of two:
-#: uniform weights), long along y, beside the view, casting shadows of four opaque flats
-#: outside the camera's view onto the floor (4 points, so the shadows' edges lie far
-#: apart and most pixels are judged). Its bounding sphere lies wholly above the floor (every floor hit
-#: leaves on the light's side) and, seen from a floor point, wholly beyond the planes
-#: parallel to the horizontal disc (normal −z) and to the x-facing rectangle, but across
-#: the planes parallel to the y-facing disc and rectangle (y = ±0.3) wherever |y| < 3:
-#: a certificate that culls a flat there, or culls the disc or the wall for a point under
-#: or behind it, loses that flat's shadow (function-level mutants 1988–2011).
+#: uniform weights; few points, so the shadows' edges lie far apart and most pixels are
+#: judged), long along y, beside the view, casting shadows of four opaque flats outside
+#: the camera's view onto the floor. Its bounding sphere lies wholly above the floor
+#: (every floor hit leaves on the light's side) and, seen from a floor point, wholly
+#: beyond the planes parallel to the horizontal disc (normal −z) and to the x-facing
+#: rectangle, but across the planes parallel to the y-facing disc and rectangle
+#: (y = ±0.3) wherever |y| < 3: a certificate that culls a flat there, or culls the disc
+#: or the wall for a point under or behind it, loses that flat's shadow (function-level
+#: mutants 1988–2011).
 FLAT = (View((-2.5, 0.0, 6.0), (-2.5, 0.0, 0.0), (0.0, 1.0, 0.0), 60.0), 48, 36)
 FLAT_LIGHT = {"type": "tube", "start": [6.0, -3.0, 3.5], "end": [6.0, 3.0, 3.5],
               "strategy": "grid", "grid": [4, 1], "color": [1.0, 1.0, 1.0]}
