@@ -882,6 +882,42 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "replaces every TIR row by R = 1 (np.where(tir, 1.0, r)) and then the η = 1 rows by "
         "0; the divisions on those rows raise nothing (errstate ignores them) and no other "
         "code or adapter calls it (tests/benchmarks/test_mutation_optics_r17.py)"),
+    # vec.py (twelfth stop): placeholders and flags whose values no caller sees
+    "vec.py:39:22-39:23:constant:1->2#0": (
+        "equivalent",
+        "set_cols' row view a.reshape(-2, N) for reshape(-1, N): numpy (2.4.6, the project's)"
+        " takes any negative size as the one unknown dimension, without a warning: the same "
+        "view (tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:40:80-40:81:constant:1->2#0": (
+        "equivalent",
+        "set_cols' values broadcast_to(…).reshape(rows, -2) for reshape(rows, -1): as 782, "
+        "numpy takes any negative size as the unknown dimension: the same array "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:48:30-48:31:constant:3->4#0": (
+        "equivalent",
+        "rgb: a.shape[0] == 4 for == 3: every caller (world.transmittance, World's crossed "
+        "filters, shadows' ray sums and _scatter) passes a one-row batch, for which both "
+        "tests are false and the rows are repeated alike "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:77:38-77:41:constant:1.0->2.0#0": (
+        "equivalent",
+        "_scaled_norm: the divisor placeholder of zero columns (scale = 0; 1 → 2): a zero "
+        "column's s is ±0 either way (−0/2 = −0), its length 0·√0 = 0; a NaN column has scale"
+        " NaN and takes the placeholder in both, NaN either way "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:91:18-91:22:constant:True->False#0": (
+        "equivalent",
+        "_length's safe flag False for True: unit_and_length then divides by _divide, whose a"
+        " / where(length > 0, length, 1) is a / length on a safe batch (every length finite "
+        "and > 0) and whose huge branch needs an infinite length: the same quotients; norm "
+        "reads only the lengths (tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:135:63-135:66:constant:1.0->2.0#0": (
+        "equivalent",
+        "_divide: the placeholder of non-huge columns in the rescale (1 → 2): those columns "
+        "of scaled, and their norms, are discarded by np.where(huge, …, out); a huge column's"
+        " norm is its direct length either way (each column's length is decided alone). Only "
+        "overflow warnings of discarded columns can differ, never a value "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
     # Disk/Rectangle.separated (twelfth stop): certificates that cull a subset of the hits
     "shapes/disk.py:54:15-54:68:binop:BitOr->BitAnd#0": (
         "equivalent",
