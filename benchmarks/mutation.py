@@ -918,6 +918,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         " norm is its direct length either way (each column's length is decided alone). Only "
         "overflow warnings of discarded columns can differ, never a value "
         "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "sampling.py:88:11-88:23:compare:LtE->Lt#0": (
+        "equivalent",
+        "povray_grid_weights: hi - lo < 1 for <= 1 splits a two-point region into two "
+        "one-point regions, which add share/4 twice to each end instead of share/2 once; "
+        "every share is a power of two and every weight a sum of at most log2(n) of them, "
+        "so both sums are exact, the same bits for every grid size "
+        "(tests/benchmarks/test_mutation_sampling_r17.py: n = 1 … 512 and up to 65,536)"),
     # Disk/Rectangle.separated (twelfth stop): certificates that cull a subset of the hits
     "shapes/disk.py:54:15-54:68:binop:BitOr->BitAnd#0": (
         "equivalent",
