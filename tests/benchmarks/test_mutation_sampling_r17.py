@@ -15,7 +15,6 @@ from benchmarks import mutation as M
 from benchmarks import mutation_sizes as S
 from reference_tracer import sampling
 
-
 SIZES = (*range(1, 513), 1000, 4097, 65535, 65536)
 
 
