@@ -1285,6 +1285,29 @@ class FlatCulledAcrossItsPlane(ReferenceAdapter):
                 c.separated = real
 
 
+class GridTwoPointAxisFirstOnly(ReferenceAdapter):
+    """Renders with POV-Ray's grid weights of a two-point axis (1, 0) instead of (½, ½)
+    (``povray_grid_weights`` patched in the area lights' module for the call): function-
+    level mutant 761, whose one-point shortcut is taken at n = 2; a 2-point grid tube then
+    shades as its start alone."""
+
+    name = "control: a two-point grid axis weighted by its first point only"
+    caught_by = frozenset({"render_area_light"})
+
+    def render(self, scene_path, width, height):
+        import importlib
+
+        area = importlib.import_module(self._sampling.__name__.rsplit(".", 1)[0]
+                                       + ".lights.area")
+        real = area.povray_grid_weights
+        try:
+            area.povray_grid_weights = lambda n: (np.array([1.0, 0.0]) if n == 2
+                                                  else real(n))
+            return super().render(scene_path, width, height)
+        finally:
+            area.povray_grid_weights = real
+
+
 class TorusSupportedEverywhere(ReferenceAdapter):
     """Renders with the torus's tangent-plane shortcut (``supports``: a shadow ray leaving
     outward never meets the shape again) claimed on the whole tube, the inner half
@@ -1313,6 +1336,8 @@ FACE_NEGATIVE_CONTROLS = (CapsFacingIn,)
 FLAT_FACE_NEGATIVE_CONTROLS = (FlatFaceShadedAsWall,)
 #: The flat certificate culling across its plane (render_area_light's flat occluders).
 FLAT_SEPARATION_NEGATIVE_CONTROLS = (FlatCulledAcrossItsPlane,)
+#: A two-point grid axis weighted (1, 0) (render_area_light's 2-point grid tube).
+GRID_TWO_NEGATIVE_CONTROLS = (GridTwoPointAxisFirstOnly,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.

@@ -21,7 +21,8 @@ shadow (its pixels, seen from above, are left out). A fourth scene has POV-Ray's
 (strategy ``grid``, a tube of the default 16 × 1 grid) casting the ball's shadows: shading
 and attenuation from its centre times the share of grid points each floor point sees, exact,
 at the pixels whose 8×8 sub-samples, and their neighbours', all see the same points, within the
-distance between the centre value and the box average (computed in closed form). The other
+distance between the centre value and the box average (computed in closed form); the same
+tube with ``grid = [2, 1]`` (its two ends, weighted ½ each) half-shadows the floor. The other
 floors vary slowly over a pixel, so centre sampling and area averaging differ by far less
 than their statistical bound.
 
@@ -99,6 +100,10 @@ LIGHTS = {
 #: docs/scene-format.md ``[[lights]]``), points spanning the full segment.
 GRID_LIGHT = {"type": "tube", "start": [-4.5, 0.7, 1.0], "end": [1.5, 1.3, 1.0],
               "strategy": "grid", "color": [1.0, 1.0, 1.0]}
+#: The same tube with ``grid = [2, 1]``: its two ends, weighted ½ each (a power of two),
+#: the ball's shadow from the start in view and from the end beyond it, so half the light
+#: is seen there (function-level mutant 761 weights a two-point axis 1, 0).
+GRID_TWO_LIGHT = {**GRID_LIGHT, "grid": [2, 1]}
 #: Sub-samples per pixel axis that must agree on each grid point's visibility.
 EDGE_SUB = 8
 
@@ -310,7 +315,7 @@ def light_scenes(s: Subject) -> dict[str, dict]:
     ball = scenes.shape("sphere", list(BALL_CENTER), BALL_RADIUS, mat="floor")
     out = {f"area_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR, [light],
                                                       extra_objects=[ball])
-           for k, light in {**LIGHTS, "grid": GRID_LIGHT}.items()}
+           for k, light in {**LIGHTS, "grid": GRID_LIGHT, "grid_two": GRID_TWO_LIGHT}.items()}
     out.update({f"area_fib_{k}": render_scenes.lit_plane_scene(VIEW.table(), W, H, FLOOR,
                                                                [light])
                 for k, light in FIB_LIGHTS.items()})
@@ -629,18 +634,20 @@ def render_area_light(s: Subject) -> Outcome:
         rel = float(np.median(np.abs(img - pred).max(axis=1) / pred.max(axis=1)))
         notes.append(f"{kind}: median relative error {rel:.2g}, median bound "
                      f"{float(np.median(bound.max(axis=1) / pred.max(axis=1))):.2g}")
-    pred, allowance, same, vis = grid_prediction(GRID_LIGHT)
-    keep = use & same
-    img = imgs["area_grid"]
-    shadowed = int(np.sum(keep & (vis < 1.0)))
-    err = np.abs(img - pred)[keep]
-    part = worst_case(err.ravel(), (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
-                      {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
-                      "|pixel − centre shading × grid visibility| (16-point default-grid tube)")
-    if not part.passed:
-        part.message += "; " + save_failure(s, "render_area_light_grid", img)
-    parts.append(part)
-    notes.append(f"grid tube: {int(keep.sum())} px, of which {shadowed} partly shadowed")
+    for key, light, what in (("grid", GRID_LIGHT, "16-point default-grid tube"),
+                             ("grid_two", GRID_TWO_LIGHT, "2-point grid tube")):
+        pred, allowance, same, vis = grid_prediction(light)
+        keep = use & same
+        img = imgs[f"area_{key}"]
+        shadowed = int(np.sum(keep & (vis < 1.0)))
+        err = np.abs(img - pred)[keep]
+        part = worst_case(err.ravel(), (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
+                          {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
+                          f"|pixel − centre shading × grid visibility| ({what})")
+        if not part.passed:
+            part.message += "; " + save_failure(s, f"render_area_light_{key}", img)
+        parts.append(part)
+        notes.append(f"{what}: {int(keep.sum())} px, of which {shadowed} partly shadowed")
     for kind, light in FIB_LIGHTS.items():
         img = imgs[f"area_fib_{kind}"]
         c, pred = fibonacci_fit(light, img)

@@ -31,3 +31,17 @@ def test_the_split_of_two_point_regions_gives_the_same_weights():
         assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), n
     ctl = S._module(by_id[761], "sampling_r17_761", "reference_tracer")
     assert not np.array_equal(ctl.povray_grid_weights(2), sampling.povray_grid_weights(2))
+
+
+def test_the_two_point_shortcut_fails_the_two_point_grid_tube(monkeypatch):
+    """761 (``if n == 2`` for ``if n == 1``: a two-point axis weighted 1, 0) fails
+    render_area_light's 2-point grid tube (its half-lit shadow of the ball)."""
+    from optics_checks import run_checks
+    from optics_checks.adapters.reference import ReferenceAdapter
+    from reference_tracer.lights import area
+
+    m = {m.id: m for m in M.enumerate_mutants()}[761]
+    monkeypatch.setattr(area, "povray_grid_weights",
+                        S._module(m, "sampling_r17_761b", "reference_tracer").povray_grid_weights)
+    (r,) = run_checks(ReferenceAdapter(), ["render_area_light"])
+    assert r.status == "failed" and "2-point grid tube" in r.message, r.message

@@ -1,6 +1,7 @@
 """``render_area_light``'s flat-occluder scene (docs/architecture.md, "Flat shapes behind
 their plane"): its geometry is what the check's docstring says, and the control whose flat
-certificate culls across the plane fails exactly this check over the render group."""
+certificate culls across the plane fails exactly this check over the render group, as does
+the control weighting a two-point grid axis (1, 0) (the check's 2-point grid tube)."""
 
 from __future__ import annotations
 
@@ -32,8 +33,8 @@ def test_the_flats_are_outside_the_view_and_the_light_where_the_docstring_says()
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("control", controls.FLAT_SEPARATION_NEGATIVE_CONTROLS,
-                         ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", controls.FLAT_SEPARATION_NEGATIVE_CONTROLS
+                         + controls.GRID_TWO_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
     names = [c.name for c in select(["render"])]
     with np.errstate(all="ignore"):
@@ -41,4 +42,6 @@ def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     (r,) = [r for r in results if r.name == "render_area_light"]
-    assert r.status == "failed" and "four flat occluders" in r.message
+    says = ("four flat occluders" if control in controls.FLAT_SEPARATION_NEGATIVE_CONTROLS
+            else "2-point grid tube")
+    assert r.status == "failed" and says in r.message
