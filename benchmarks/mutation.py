@@ -187,6 +187,15 @@ _FAMILIES = ("on 3,344 quartics judged by roots_quartic_corpus's rule against th
              "and 4-cluster, the 144 clustered corpus rows, 300 small roots beside one "
              "1e4..1e6 larger) it fails no row")
 
+#: The common part of the argument of the flat certificates that cull fewer hits.
+_FEWER_CULLS = (
+    "the flat's roots then decide those hits' shadow rays, and the certificate is exact for "
+    "the roots as computed (docs/architecture.md, 'Flat shapes behind their plane'): where "
+    "the original culls, every root is <= 0, no crossing in (0, t_max), so the "
+    "transmittance is the same bit for bit and only more shadow rays are tested "
+    "(tests/benchmarks/test_mutation_flat_separation_r17.py: a subset on random and aimed "
+    "inputs, the flat scenes rendered bit for bit)")
+
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -860,6 +869,113 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'line is convex: its max at an end, its min at the clipped nearest point), so the '
         'certificate stays sound and only clears fewer segments, the roots decide the rest '
         '(as 1651)'),
+    # optics.py (twelfth stop): placeholders under total internal reflection
+    "optics.py:49:34-49:37:constant:0.0->1.0#0": (
+        "equivalent",
+        "refract: the sqrt placeholder where tir (0 → 1) gives cos_t = 1 on TIR rows only, "
+        "whose t np.where(tir, reflect(d, n), t) replaces (np.any(tir) holds whenever such a "
+        "row exists); the other rows take k, sqrt(1) raises nothing, and 1.0 is as weak a "
+        "scalar as 0.0 (float32 stays float32) (tests/benchmarks/test_mutation_optics_r17.py)"),
+    "optics.py:63:33-63:36:constant:0.0->1.0#0": (
+        "equivalent",
+        "cos_transmitted: cos θt = 1 instead of 0 under TIR. Its one caller, fresnel, "
+        "replaces every TIR row by R = 1 (np.where(tir, 1.0, r)) and then the η = 1 rows by "
+        "0; the divisions on those rows raise nothing (errstate ignores them) and no other "
+        "code or adapter calls it (tests/benchmarks/test_mutation_optics_r17.py)"),
+    # vec.py (twelfth stop): placeholders and flags whose values no caller sees
+    "vec.py:39:22-39:23:constant:1->2#0": (
+        "equivalent",
+        "set_cols' row view a.reshape(-2, N) for reshape(-1, N): numpy (2.4.6, the project's)"
+        " takes any negative size as the one unknown dimension, without a warning: the same "
+        "view (tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:40:80-40:81:constant:1->2#0": (
+        "equivalent",
+        "set_cols' values broadcast_to(…).reshape(rows, -2) for reshape(rows, -1): as 782, "
+        "numpy takes any negative size as the unknown dimension: the same array "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:48:30-48:31:constant:3->4#0": (
+        "equivalent",
+        "rgb: a.shape[0] == 4 for == 3: every caller (world.transmittance, World's crossed "
+        "filters, shadows' ray sums and _scatter) passes a one-row batch, for which both "
+        "tests are false and the rows are repeated alike "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:77:38-77:41:constant:1.0->2.0#0": (
+        "equivalent",
+        "_scaled_norm: the divisor placeholder of zero columns (scale = 0; 1 → 2): a zero "
+        "column's s is ±0 either way (−0/2 = −0), its length 0·√0 = 0; a NaN column has scale"
+        " NaN and takes the placeholder in both, NaN either way "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:91:18-91:22:constant:True->False#0": (
+        "equivalent",
+        "_length's safe flag False for True: unit_and_length then divides by _divide, whose a"
+        " / where(length > 0, length, 1) is a / length on a safe batch (every length finite "
+        "and > 0) and whose huge branch needs an infinite length: the same quotients; norm "
+        "reads only the lengths (tests/benchmarks/test_mutation_vec_r17.py)"),
+    "vec.py:135:63-135:66:constant:1.0->2.0#0": (
+        "equivalent",
+        "_divide: the placeholder of non-huge columns in the rescale (1 → 2): those columns "
+        "of scaled, and their norms, are discarded by np.where(huge, …, out); a huge column's"
+        " norm is its direct length either way (each column's length is decided alone). Only "
+        "overflow warnings of discarded columns can differ, never a value "
+        "(tests/benchmarks/test_mutation_vec_r17.py)"),
+    "sampling.py:88:11-88:23:compare:LtE->Lt#0": (
+        "equivalent",
+        "povray_grid_weights: hi - lo < 1 for <= 1 splits a two-point region into two "
+        "one-point regions, which add share/4 twice to each end instead of share/2 once; "
+        "every share is a power of two and every weight a sum of at most log2(n) of them, "
+        "so both sums are exact, the same bits for every grid size "
+        "(tests/benchmarks/test_mutation_sampling_r17.py: n = 1 … 512 and up to 65,536)"),
+    # Disk/Rectangle.separated (twelfth stop): certificates that cull a subset of the hits
+    "shapes/disk.py:54:15-54:68:binop:BitOr->BitAnd#0": (
+        "equivalent",
+        "Disk.separated: the two sides joined by & instead of |: side > 0 and side < 0 at once "
+        "never hold, so no hit is culled; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:24-54:25:constant:0->1#0": (
+        "equivalent",
+        "Disk.separated: side > 1 for side > 0: plane_side is an int8 of -1, 0, +1, so the "
+        "light-above side never culls (the light-below side as before): a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:30-54:38:compare:GtE->Gt#0": (
+        "equivalent",
+        "Disk.separated: h > 0 for h >= 0: an origin exactly in the plane is no longer culled: "
+        "a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:35-54:38:constant:0.0->1.0#0": (
+        "equivalent",
+        "Disk.separated: h >= 1 for h >= 0: only origins a unit or more on the light's side are"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/disk.py:54:58-54:66:compare:LtE->Lt#0": (
+        "equivalent",
+        "Disk.separated: h < 0 for h <= 0: an origin exactly in the plane is no longer culled: "
+        "a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:15-63:72:binop:BitOr->BitAnd#0": (
+        "equivalent",
+        "Rectangle.separated: the two sides joined by & instead of |: side > 0 and side < 0 at "
+        "once never hold, so no hit is culled; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:24-63:25:constant:0->1#0": (
+        "equivalent",
+        "Rectangle.separated: side > 1 for side > 0: plane_side is an int8 of -1, 0, +1, so "
+        "that side never culls: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:30-63:40:compare:LtE->Lt#0": (
+        "equivalent",
+        "Rectangle.separated: num < 0 for num <= 0: an origin exactly in the plane is no longer"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:60-63:70:compare:GtE->Gt#0": (
+        "equivalent",
+        "Rectangle.separated: num > 0 for num >= 0: an origin exactly in the plane is no longer"
+        " culled: a subset; "
+        + _FEWER_CULLS),
+    "shapes/rectangle.py:63:67-63:70:constant:0.0->1.0#0": (
+        "equivalent",
+        "Rectangle.separated: num >= 1 for num >= 0: only numerators of a unit or more are "
+        "culled: a subset; "
+        + _FEWER_CULLS),
 }
 
 
