@@ -31,6 +31,10 @@ from benchmarks import mutation_render as R  # noqa: E402
 
 ARGUED = ROOT / "docs" / "data" / "mutation-render-argued.jsonl"
 DELTA = ROOT / "docs" / "data" / "mutation-render-delta-r15.json"
+#: The unit-test killer's runs (``--tests tests/reference_tracer/test_pixel_sums.py``): all
+#: 138 survivors (r15), then the 24 the tests aimed at the survivors kill (r17).
+UNIT_RUNS = tuple(ROOT / "docs" / "data" / f"mutation-render-unit-tests-{r}.json"
+                  for r in ("r15", "r17"))
 CLASSES = {"equivalent", "accuracy", "live"}
 
 #: Equivalent rows tried here, one or more per premise: the tiny-path threshold (766,
@@ -65,6 +69,20 @@ def test_rows_name_todays_survivors(by_id):
     delta = json.loads(DELTA.read_text(encoding="utf-8"))["results"]
     survivors = {d["key"] for d in delta if d["file"] == "pixel_sums.py" and M.survived(d)}
     assert survivors == {r["key"] for r in rows}
+
+
+def test_unit_test_verdicts_are_the_unit_test_runs():
+    # killed when any run of the unit-test killer killed it (as --merge reads them), every
+    # row run, and every run row a row of the file judged by the unit tests alone
+    killed: dict[str, bool] = {}
+    for path in UNIT_RUNS:
+        for d in json.loads(path.read_text(encoding="utf-8"))["results"]:
+            assert d["killer"] == "tests: test_pixel_sums.py", d["id"]
+            killed[d["key"]] = killed.get(d["key"], False) or not M.survived(d)
+    rows = _rows()
+    assert {r["key"] for r in rows} == set(killed)
+    for r in rows:
+        assert r["unit_tests"] == ("killed" if killed[r["key"]] else "survived"), r["id"]
 
 
 def test_argued_rows_are_verdicts():

@@ -172,3 +172,122 @@ def test_an_infinity_beats_a_finite_part_whose_rounding_overflows():
         assert summed(values, pixels, order=np.array(order))[:, 0].tolist() == [-math.inf] * 3
     # without the infinity the rounding overflows to inf
     assert summed(values[:, :2], pixels[:2])[:, 0].tolist() == [math.inf] * 3
+
+
+# ---- inputs aimed at paths random terms rarely take (the mutation census's survivors,
+# docs/render-checks.md "pixel_sums.py in the census"); every expectation is exact
+# arithmetic (Fraction or math.fsum), never the accumulator's
+
+
+def one_pixel(adds: list[list[float]], dtype=np.float64, terms=None, carry_at=None):
+    """The total of pixel 0 (channel 0) after one ``add`` per inner list, every channel
+    given the same terms (cast to ``terms``, by default the sum's dtype)."""
+    ps = PixelSums(1, dtype)
+    if carry_at is not None:
+        ps.carry_at = carry_at
+    for a in adds:
+        v = np.array([a] * 3, dtype=terms or dtype)
+        ps.add(np.zeros(len(a), dtype=np.int64), v)
+    out = ps.total()
+    assert out.dtype == dtype and (out == out[0]).all()
+    return out[0, 0]
+
+
+def exact_nearest(terms: list[float], dtype) -> float:
+    """The exact sum of ``terms`` rounded once to ``dtype`` (nearest, ties to even)."""
+    exact = sum(map(Fraction, terms), Fraction(0))
+    if dtype == np.float64:
+        return math.fsum(terms)
+    lo = np.float32(float(exact))  # within 1 ulp of float32; pick the nearest neighbour
+    cands = [lo, np.nextafter(lo, np.float32(np.inf)), np.nextafter(lo, np.float32(-np.inf))]
+    found = [c for c in cands if nearest(exact, c, np.float32)]
+    assert len(found) == 1
+    return float(found[0])
+
+
+def test_a_carry_runs_before_any_limb_entry_passes_carry_at():
+    # The trigger and the running bound (|every entry| <= bound <= carry_at after each add)
+    # are what keeps every float64 limb sum below 2^53, hence exact; past 2^23 limbs of
+    # one entry a starved carry would round. carry_at is lowered (its documented use), so
+    # a few hundred terms reach the carry; 1 - 2^-53 has all three limbs near 2^30.
+    ps = PixelSums(1)
+    ps.carry_at = 2.0 ** 40
+    term = 1 - 2.0 ** -53
+    for k in range(100):
+        ps.add(np.zeros(16, dtype=np.int64), np.full((3, 16), term))
+        top = float(np.abs(ps.limbs).max())
+        assert top <= ps.bound <= ps.carry_at, (k, top, ps.bound)
+    assert ps.total()[:, 0].tolist() == [float(1600 * Fraction(term))] * 3
+
+
+def test_more_than_2_to_the_23_limbs_in_one_entry_stay_exact():
+    # The same at the default carry_at, seen in the value: 9 · 2^20 terms into one pixel
+    # take each entry past 2^53 unless carries run (about 1.5 CPU-s, 0.25 GB)
+    ps = PixelSums(1)
+    term, n = 1 - 2.0 ** -53, 1 << 20
+    for _ in range(9):
+        ps.add(np.zeros(n, dtype=np.int64), np.full((3, n), term))
+    assert ps.total()[:, 0].tolist() == [float(9 * n * Fraction(term))] * 3
+
+
+@pytest.mark.parametrize("adds", [
+    [[1 + 2.0 ** -52], [-1.0], [1.0]],  # the carry leaves one held row, the next add widens it
+    [[1.0], [-1.0], [0.5]],  # the carry leaves one zero row
+    [[2.0 ** -52], [-2.0 ** -52], [1.0], [2.0 ** 40]],
+])
+def test_adds_after_a_carry_that_leaves_one_row(adds):
+    want = math.fsum(t for a in adds for t in a)
+    assert one_pixel(adds, carry_at=2.0 ** 31) == want
+    assert one_pixel(adds) == want  # and without the carries
+
+
+@pytest.mark.parametrize("terms", [
+    [1 + 2.0 ** -30 + 2.0 ** -52, -1.0],  # after the cancellation the top digit is in row 1
+    [2.0 ** 30 * (1 + 2.0 ** -52)],  # top digit in row 2, the lowest row non-zero
+    [2.0 ** 30 * (1 + 2.0 ** -52), 2.0 ** 30, -2.0 ** 30],
+    [1.0, -1.0],  # every pixel's sum exactly zero
+    [0.5, 0.5],  # the top row carries into the spare one, the rows below are zero
+    [-0.5, -0.5],
+    [1.5 * 2.0 ** -30], [1.5 * 2.0 ** 30], [1.5], [2.0 ** 60 + 2.0 ** 8],  # x in [2^30k, 2^30k+1)
+    [2.0 ** -960], [1.5 * 2.0 ** -960, 2.0 ** -960],  # the lowest exponent of the normal path
+    [2.0 ** -960, 1.0], [2.0 ** -960, -2.0 ** -959, 2.0 ** -1000],
+])
+def test_sums_whose_digits_sit_at_the_edges_of_the_rows(terms):
+    want = math.fsum(terms)
+    assert one_pixel([terms]) == want
+    assert one_pixel([[t] for t in terms]) == want
+
+
+def test_many_limbs_in_the_top_row_are_carried_before_rounding():
+    # thousands of terms into one entry: the top row holds far more than 30 bits until it
+    # is carried into the spare row (both signs, and a remainder in the lower rows)
+    for term in (1 - 2.0 ** -53, -(1 - 2.0 ** -53), 0.75 + 2.0 ** -40):
+        terms = [term] * 5000
+        assert one_pixel([terms]) == float(5000 * Fraction(term))
+
+
+@pytest.mark.parametrize("terms", [
+    [1.0, 2.0 ** -53, 2.0 ** -80 * (1 + 2.0 ** -52), -2.0 ** -80],  # tie + a rest in row 0
+    [1.0, 2.0 ** -53, 2.0 ** -130],  # tie + a rest two rows below d2
+    [2.0 ** 29, 2.0 ** -24, 2.0 ** -50],  # tie + bits of d2 below the cut (bit 10 of 28)
+    [2.0 ** 29, 2.0 ** -24, 2.0 ** -60],  # tie + bit 0 of d2 alone
+    [2.0 ** 29, 2.0 ** -24, -2.0 ** -60],  # a tie minus a little: down
+])
+def test_a_tie_broken_by_a_far_smaller_term_rounds_away_from_even(terms):
+    # the sticky bit: the exact sum is just past (or short of) half an ulp
+    want = math.fsum(terms)
+    assert want != math.fsum(terms[:2] + [0.0]) or terms[-1] < 0
+    assert one_pixel([terms]) == want
+
+
+@pytest.mark.parametrize("terms,dtype,source", [
+    ([1.0, 2.0 ** -24, 2.0 ** -60], np.float32, np.float32),  # bit 0 of W breaks the tie
+    ([2.0 ** 29, 2.0 ** 5, 2.0 ** -31], np.float32, np.float32),
+    ([1 + 2.0 ** -1 + 2.0 ** -25, -1.0], np.float32, np.float64),  # two rows held, a tie
+    ([1 + 2.0 ** -1 + 3 * 2.0 ** -26, -1.0], np.float32, np.float64),
+    ([1 + 2.0 ** -1 + 2.0 ** -25 + 2.0 ** -52, -1.0], np.float32, np.float64),
+])
+def test_float32_ties_broken_by_low_bits(terms, dtype, source):
+    # float32 rounds to odd on 26 bits first: the bits it drops must reach the sticky bit
+    assert all(float(source(t)) == t for t in terms)
+    assert one_pixel([terms], dtype, source) == exact_nearest(terms, dtype)
