@@ -33,9 +33,10 @@ drawn scene reaches; four are built from a drawn scene: a transmitting object th
 camera ray meets (a generation without a transmitting hit), an index-matched block under
 the POV-Ray depth convention (a generation of mixed levels), and every field at the lower
 and at the upper end of its documented range (the protocol asks for an image of every
-legal scene); the fifth, by hand, a pane of index ≠ 1 before a glass sphere and a flat
-mirror of kr = 1 under ``min_weight = 1``, lit by a POV-Ray spot of tightness 1
-(:func:`pane_mirror_scene`).
+legal scene: a scene the implementation raises on instead of rendering fails the check,
+named with the exception, and the other scenes are still judged); the fifth, by hand, a
+pane of index ≠ 1 before a glass sphere and a flat mirror of kr = 1 under
+``min_weight = 1``, lit by a POV-Ray spot of tightness 1 (:func:`pane_mirror_scene`).
 
 Applies to chapter-model renderers (the reference, its float32 peer, the perturbed
 controls). Skips where the adapter declares ``render_limits["chapter_shading"]``
@@ -54,8 +55,8 @@ from typing import Any
 import numpy as np
 
 from .. import scenes
-from ..protocol import Subject
-from ..registry import check
+from ..protocol import ProtocolError, SkipCheck, Subject
+from ..registry import _where, check
 from ..results import Outcome, combine
 from ._imaging import REL_TOL, View, convention, pixel_tolerance, render_all
 from .render_highlight import require_chapter_shading
@@ -938,6 +939,18 @@ def predict(sc: dict[str, Any], pixels: np.ndarray | None = None) -> Prediction:
                       full(np.maximum(np.abs(e4), np.abs(e2)) + gap), full(grad))
 
 
+def refused(name: str, exc: Exception) -> Outcome:
+    """The failed part of a scene the implementation raised on instead of rendering: every
+    scene of this check is legal (each field inside its documented range), and the render
+    protocol asks for an image of every legal scene (a reader that refuses one, such as
+    one that reads a spot's ``radius`` above its ``falloff``, fails here, not errs)."""
+    return Outcome(False, None, None, {"scene": name, "raised": type(exc).__name__,
+                                       "reason": str(exc)}, 0,
+                   f"{name}: the implementation raised {type(exc).__name__} on a legal scene "
+                   f"(every field inside its documented range) instead of rendering it: "
+                   f"{exc}{_where(exc)}")
+
+
 def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.ndarray:
     """A renderer of unit roundoff u places each ray within some roundings of the scene's
     size: a shift of 64·u·max(W, H) pixels per generation (one pixel spans about 1/max(W, H)
@@ -958,10 +971,18 @@ def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.n
 def render_oracle(s: Subject) -> Outcome:
     require_chapter_shading(s)
     named = scenes_for(s)
-    imgs = render_all(s, named)
     parts, notes, results = [], [], []
     for name, sc in named.items():
-        img = imgs[name]
+        try:
+            img = render_all(s, {name: sc})[name]
+        except (SkipCheck, ProtocolError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - a legal scene refused is this check's failure
+            part = refused(name, exc)
+            parts.append(part)
+            results.append(scene_result(name, part))
+            notes.append(f"{name}: not rendered")
+            continue
         pr = predict(sc, traced_pixels(name, sc))
         err = np.where(pr.judged[..., None], np.abs(img - pr.centre), 0.0)
         err = np.where(np.isfinite(err), err, np.inf)

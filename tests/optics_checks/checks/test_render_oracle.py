@@ -36,6 +36,22 @@ def test_reference_and_float32_pass(impl):
     assert res.worst_error < res.bound
 
 
+@pytest.mark.parametrize("key,scene,why", [
+    ("radius", "oracle_bounds_low", "falloff must be >= radius"),
+    ("falloff", "oracle_bounds_high", "falloff must be <= 90")])
+def test_a_reader_that_refuses_a_legal_range_end_fails(key, scene, why):
+    # a POV-Ray spot's radius read 0.001 above a falloff of 0, or a falloff of 90 read as
+    # 90.09: the perturbed reference refuses the range-end scene (its own validation);
+    # that is this check's failure, named with the scene, not an error of the run
+    (res,) = run_checks(rp.FieldPerturbed("lights.spot", key, 0.001), ["render_oracle"])
+    assert res.status == "failed", res.message
+    assert res.counterexample["scene"] == scene
+    assert res.counterexample["raised"] == "SceneError" and why in res.counterexample["reason"]
+    assert f"{scene}: the implementation raised SceneError on a legal scene" in res.message
+    statuses = {r["scene"]: r["status"] for r in res.scenes}
+    assert statuses[scene] == "failed" and len(statuses) == len(ro.scenes_for())
+
+
 @pytest.mark.slow  # k² renders of the eight scenes (1.1-1.5 s each)
 @pytest.mark.parametrize("k", [2, 4])
 def test_centred_supersamplers_pass(k):
