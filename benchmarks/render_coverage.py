@@ -20,6 +20,9 @@ Usage::
 
     nice -n 10 python benchmarks/render_coverage.py [--fields materials.kr,camera.fov]
         [--json out.json] [--write-docs]     # regenerates the table in docs/render-checks.md
+
+With ``--fields``, ``--write-docs`` replaces only the selected rows of the published table
+(the others are kept, the order is the full run's).
 """
 
 from __future__ import annotations
@@ -240,18 +243,42 @@ def table(rows: list[dict]) -> str:
 BEGIN, END = "<!-- render-coverage:begin -->", "<!-- render-coverage:end -->"
 
 
-def write_docs(rows: list[dict]) -> None:
-    """Replace the matrix between the markers of docs/render-checks.md."""
-    text = CHECKS_DOC.read_text(encoding="utf-8")
+_ROW = re.compile(r"^\| `([^`]+)` \|")
+
+
+def splice(published: str, rows: list[dict], order: list[str]) -> str:
+    """The published matrix ``published`` with the rows of ``rows`` put in: a field's
+    new row replaces its published one, and the rows are ordered as ``order`` (the full
+    run's field order); published rows of fields not in ``order`` are dropped."""
+    old = {m.group(1): line for line in published.splitlines() if (m := _ROW.match(line))}
+    new = {r["field"]: line for r, line in zip(rows, table(rows).splitlines()[2:],
+                                                strict=True)}
+    unknown = new.keys() - set(order)
+    if unknown:
+        raise ValueError(f"rows of fields not in the order: {sorted(unknown)}")
+    head = table([]).splitlines()
+    return "\n".join(head + [new.get(f) or old[f] for f in order if f in new or f in old])
+
+
+def write_docs(rows: list[dict], order: list[str] | None = None,
+               path: Path | None = None) -> None:
+    """Write the matrix between the markers of docs/render-checks.md: the whole table
+    from ``rows``, or, with ``order`` (every field, in the full run's order), ``rows``
+    spliced into the published table (:func:`splice`), the other rows kept."""
+    path = CHECKS_DOC if path is None else path
+    text = path.read_text(encoding="utf-8")
     a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
-    CHECKS_DOC.write_text(text[:a] + "\n" + table(rows) + "\n" + text[b:], encoding="utf-8")
+    body = table(rows) if order is None else splice(text[a:b], rows, order)
+    path.write_text(text[:a] + "\n" + body + "\n" + text[b:], encoding="utf-8")
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fields", help="comma-separated fields, e.g. materials.kr,camera.fov")
     ap.add_argument("--json", metavar="FILE")
-    ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--write-docs", action="store_true",
+                    help="write the matrix into docs/render-checks.md (with --fields: "
+                         "only the selected rows, spliced into the published table)")
     ap.add_argument("--log", metavar="FILE", help="append each row as a JSON line")
     ap.add_argument("--from-log", metavar="FILE", action="append", default=[],
                     help="rows already done (JSON lines): not rerun, merged in order")
@@ -284,8 +311,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{', '.join(uncovered) or 'none'}")
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
-    if args.write_docs:
-        write_docs(rows)
+    if args.write_docs:  # with --fields, only the selected rows are replaced
+        write_docs(rows, [field_name(*f) for f in image_fields()] if args.fields else None)
     return 0
 
 

@@ -4,6 +4,7 @@ subset of the field × check matrix (the whole matrix is docs/render-checks.md's
 from __future__ import annotations
 
 import dataclasses
+import json
 import re
 from pathlib import Path
 
@@ -119,3 +120,38 @@ def test_mutation_render_lists_and_rejects_bad_ids(capsys):
     assert len(out) == 13 and out[-1].startswith("12 of ")
     assert mr.main(["--ids", "x"]) == 2
     assert "--ids and --equivalent must be integers" in capsys.readouterr().err
+
+
+def _row(field: str, smallest: str | None, by: list[str]) -> dict:
+    return {"field": field, "by_amount": {smallest or "gross": by}, "errors": {},
+            "smallest": smallest, "seconds": 0.0}
+
+
+def test_write_docs_with_fields_splices_the_selected_rows(tmp_path, monkeypatch):
+    """``--write-docs --fields F`` replaces F's row and keeps the others, in the full
+    run's order; a field new to the table goes where the full run puts it."""
+    order = [rc.field_name(*f) for f in rc.image_fields()]
+    a, b, c = order[0], order[1], order[2]
+    old = rc.table([_row(a, "0.1 %", ["render_x"]), _row(c, "1 %", ["render_y"])])
+    doc = tmp_path / "render-checks.md"
+    doc.write_text(f"before\n{rc.BEGIN}\n{old}\n{rc.END}\nafter\n", encoding="utf-8")
+    monkeypatch.setattr(rc, "CHECKS_DOC", doc)
+    log = tmp_path / "rows.jsonl"  # rows already done: nothing is rendered
+    log.write_text("\n".join(json.dumps(r) for r in (
+        _row(c, "0.1 %", ["render_z"]), _row(b, "gross", ["render_w"]))), encoding="utf-8")
+    assert rc.main(["--fields", f"{c},{b}", "--from-log", str(log), "--write-docs"]) == 0
+    text = doc.read_text(encoding="utf-8")
+    assert text.startswith(f"before\n{rc.BEGIN}\n") and text.endswith(f"{rc.END}\nafter\n")
+    block = text[text.index(rc.BEGIN):text.index(rc.END)]
+    got = re.findall(r"^\| `([^`]+)` \| [^|]+ \| ([^|]*) \|", block, re.M)
+    assert got == [(a, "`render_x`"), (b, "`render_w`"), (c, "`render_z`")]
+    assert block.count("| field |") == 1
+    # without --fields the whole table is the rows given
+    rc.write_docs([_row(b, "1 %", ["render_v"])])
+    block = doc.read_text(encoding="utf-8")
+    assert re.findall(r"^\| `([^`]+)` \|", block, re.M) == [b]
+
+
+def test_splice_refuses_a_row_outside_the_order():
+    with pytest.raises(ValueError, match="not in the order"):
+        rc.splice(rc.table([]), [_row("camera.nope", "1 %", ["render_x"])], ["camera.fov"])
