@@ -278,6 +278,37 @@ def statistical_test_count() -> int:
     return max(1, sum(c.statistical_tests for c in all_checks()))
 
 
+class SceneRefused(Exception):
+    """Raised by the render checks' shared renderer (:func:`.checks._imaging.render_all`)
+    when the implementation raised on scenes it was asked to render instead of returning
+    an image: every scene a render check writes is legal (each field inside its documented
+    range), and the render protocol asks for an image of every legal scene, so
+    :func:`run_check` reports the check *failed* (not ``error``), naming the scenes and
+    the exceptions (:meth:`outcome`). ``refused`` maps scene name to the exception."""
+
+    def __init__(self, refused: dict[str, Exception]) -> None:
+        self.refused = dict(refused)
+        super().__init__(", ".join(f"{n}: {type(e).__name__}: {e}"
+                                   for n, e in self.refused.items()))
+
+    def outcome(self) -> Outcome:
+        """The failed outcome: the first refused scene is the counterexample, and the
+        per-scene results are the refused scenes only (the check judged no other)."""
+        name, exc = next(iter(self.refused.items()))
+        more = len(self.refused) - 1
+        scenes = [{"scene": n, "status": "failed", "worst_error": None, "bound": None,
+                   "message": f"refused: {type(e).__name__}: {e}"}
+                  for n, e in self.refused.items()]
+        return Outcome(False, None, None, {"scene": name, "raised": type(exc).__name__,
+                                           "reason": str(exc)}, 0,
+                       one_line(f"{name}: the implementation raised {type(exc).__name__} on "
+                                f"a legal scene (every field inside its documented range) "
+                                f"instead of rendering it: {exc}{_where(exc)}")
+                       + (f"; {more} more scene(s) refused: "
+                          f"{', '.join(list(self.refused)[1:])}" if more else ""),
+                       scenes=scenes)
+
+
 class CheckTimeout(BaseException):
     """Raised in a check that ran past its timeout. A BaseException, so that a check's
     own ``except Exception`` cannot swallow it."""
@@ -350,10 +381,11 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
     status ``error`` (a failure) with a one-line message: an exception it raised
     (``SystemExit`` included), a result of the wrong shape or type
     (:class:`~optics_checks.protocol.ProtocolError`), or running past ``timeout``
-    seconds. Values it returns that are NaN fail the comparison that meets them.
-    Ctrl-C (``KeyboardInterrupt``) still stops the whole run. (Containing an
-    implementation that ends or wedges the process takes a child process:
-    :mod:`optics_checks.isolation`.)
+    seconds. Values it returns that are NaN fail the comparison that meets them. One
+    exception: a render check's legal scene the implementation raised on
+    (:class:`SceneRefused`) is the check's failure, status ``failed``. Ctrl-C
+    (``KeyboardInterrupt``) still stops the whole run. (Containing an implementation
+    that ends or wedges the process takes a child process: :mod:`optics_checks.isolation`.)
 
     ``ctx`` is bound to ``subject`` (its render cache, artefact directory and seeds are
     the check's); without one the subject's own (or a fresh) context is used.
@@ -381,6 +413,8 @@ def run_check(chk: Check, subject: Subject, timeout: float | None = DEFAULT_TIME
 
     try:
         out = _call(call, timeout)
+    except SceneRefused as exc:  # a legal scene the implementation raised on: a failure
+        out = exc.outcome()
     except SkipCheck as exc:
         return _finish(ctx, CheckResult(chk.name, chk.group, "skipped", message=str(exc),
                                         seconds=time.perf_counter() - start, **base))

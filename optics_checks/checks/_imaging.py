@@ -34,8 +34,8 @@ import numpy as np
 from .. import scenes
 from ..context import context_of
 from ..files import write_linear_png16, write_preview_png8
-from ..protocol import Subject
-from ..registry import SkipCheck
+from ..protocol import ProtocolError, Subject
+from ..registry import SceneRefused, SkipCheck
 from ..results import Outcome, worst_case
 
 #: Relative tolerance of a rendered value: 64 roundings of float32 (2⁻²⁴ each).
@@ -155,12 +155,18 @@ def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.
     """Render scene dicts (each at its own ``image`` size) through ``s``; cached in the run
     context bound to ``s``.
 
-    Raises whatever the implementation raises; :class:`~optics_checks.protocol.SkipCheck`
-    from an adapter (a scene it cannot render) skips the calling check.
+    Every scene a render check writes is legal (each field inside its documented range),
+    and the protocol asks for an image of each: a scene the implementation raises on is
+    refused, the others are still rendered, and then
+    :class:`~optics_checks.registry.SceneRefused` names every refused scene with its
+    exception (the run reports the check *failed*). :class:`~optics_checks.protocol.SkipCheck`
+    from an adapter (a scene it cannot render) skips the calling check, and a
+    :class:`~optics_checks.protocol.ProtocolError` (a wrong shape) ends it as an ``error``.
     """
     ctx = context_of(s)
     cache = ctx.cache
     out = {}
+    refused: dict[str, Exception] = {}
     with tempfile.TemporaryDirectory(prefix="optics_checks_") as tmp:
         for name, sc in named.items():
             text = scenes.to_toml(sc)
@@ -168,11 +174,19 @@ def render_all(s: Subject, named: Mapping[str, dict[str, Any]]) -> dict[str, np.
             key = (text, w, h)
             if key not in cache:
                 path = scenes.write_scene(Path(tmp) / f"{name}.toml", sc)
-                img = s.render(path, w, h)
+                try:
+                    img = s.render(path, w, h)
+                except (SkipCheck, ProtocolError):
+                    raise
+                except Exception as exc:  # noqa: BLE001 - a legal scene refused: a failure
+                    refused[name] = exc
+                    continue
                 img.setflags(write=False)
                 cache[key] = img
             out[name] = cache[key]
             ctx.scene_rendered(name, out[name])
+    if refused:
+        raise SceneRefused(refused)
     return out
 
 

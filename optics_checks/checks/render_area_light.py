@@ -37,7 +37,8 @@ A last scene holds twelve lights of one point each, every sampling strategy on e
 it applies to (:data:`ONE_STRATEGIES`: ``samples = 1``, ``grid = [1, 1]``), each
 :data:`ONE_SIZE` across: wherever its point lies, the floor sees a point light at its
 centre within the largest change a point of its surface can make (the render protocol
-asks for an image of every legal scene; a reader refusing one of these ends errs).
+asks for an image of every legal scene; a reader refusing one of these fails the check,
+naming the scene: :func:`._imaging.render_all`).
 
 Three scenes exercise the shadow culling of sampled lights (docs/render-checks.md, eleventh
 round). A light of :data:`PANE_LIGHT` (17 points, :data:`ONE_SIZE` across, casting shadows)

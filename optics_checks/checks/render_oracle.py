@@ -55,8 +55,8 @@ from typing import Any
 import numpy as np
 
 from .. import scenes
-from ..protocol import ProtocolError, SkipCheck, Subject
-from ..registry import _where, check
+from ..protocol import Subject
+from ..registry import SceneRefused, _where, check
 from ..results import Outcome, combine
 from ._imaging import REL_TOL, View, convention, pixel_tolerance, render_all
 from .render_highlight import require_chapter_shading
@@ -975,10 +975,8 @@ def render_oracle(s: Subject) -> Outcome:
     for name, sc in named.items():
         try:
             img = render_all(s, {name: sc})[name]
-        except (SkipCheck, ProtocolError):
-            raise
-        except Exception as exc:  # noqa: BLE001 - a legal scene refused is this check's failure
-            part = refused(name, exc)
+        except SceneRefused as exc:  # a legal scene refused is this check's failed part
+            part = refused(name, exc.refused[name])
             parts.append(part)
             results.append(scene_result(name, part))
             notes.append(f"{name}: not rendered")

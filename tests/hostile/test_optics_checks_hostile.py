@@ -273,8 +273,10 @@ def test_misbehaving_functions_fail_their_checks_and_the_run_goes_on(impl):
     cap_of = {name: cap for cap, name in CHECK_OF.items()}
     for r in results:
         cap = cap_of[r.name]
-        # an error, or (a valid PNG of the wrong size or kind) a failure naming the size
-        assert r.status == "error" or (r.status == "failed" and "size" in r.message), \
+        # an error, or (a valid PNG of the wrong size or kind) a failure naming the size, or
+        # (render raising: a legal scene refused, checks._imaging.render_all) a failure
+        assert r.status == "error" or (r.status == "failed" and "size" in r.message) or \
+            (r.status == "failed" and cap == "render" and "on a legal scene" in r.message), \
             (r.name, r.status, r.message)
         assert not r.ok and "\n" not in r.message and "\x1b" not in r.message
         assert 0 < len(r.message) < 500, r.message
