@@ -93,10 +93,12 @@ def edited(tmp_path_factory):
     return dataclasses.replace(R.PROFILE, package=pkg)
 
 
-#: Rows run on today's code: render_pixels and step (exact pixel sums, r15) and
-#: Visibility.__init__ (flat shapes behind their plane, r16); the census's rows of those
-#: functions ran before and are stale before any edit of the test.
-TODAY_ROWS = (DATA / "mutation-render-delta-r15.json", DATA / "mutation-render-delta-r16.json")
+#: Rows run on today's code: render_pixels and step (exact pixel sums, r15),
+#: Visibility.__init__ (flat shapes behind their plane, r16) and _power_uniform (one
+#: broadcast exponent, r17); the census's rows of those functions ran before and are stale
+#: before any edit of the test.
+TODAY_ROWS = (DATA / "mutation-render-delta-r15.json", DATA / "mutation-render-delta-r16.json",
+              DATA / "mutation-render-delta-r17.json")
 
 
 def test_an_edit_of_integrator_keeps_every_id_and_key_and_stales_only_its_function(edited):
