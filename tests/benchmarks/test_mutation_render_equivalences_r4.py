@@ -7,12 +7,9 @@ the annotation mutants change only text that is never evaluated."""
 from __future__ import annotations
 
 import ast
-import compileall
 import functools
 import os
-import py_compile
 import select
-import shutil
 import signal
 import subprocess
 import sys
@@ -21,6 +18,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from types import MappingProxyType
 
+import equivalence_copies
 import numpy as np
 import pytest
 
@@ -112,8 +110,16 @@ def with_scenes(written, tmp: Path, more_scenes: dict
     root, paths, digests = written
     more = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in more_scenes.items()}
     names = sorted(more)
-    got = dict(zip(names, _digests(root, [more[n] for n in names]), strict=True))
+    got = dict(zip(names, _unmutated_digests(root, [more[n] for n in names]), strict=True))
     return root, {**paths, **more}, {**digests, **got}
+
+
+def _unmutated_digests(root: Path, paths: list[Path]) -> list[str]:
+    """:func:`_digests` of the copy as it is, each scene rendered once per test process by
+    a copy of the same sources (tests/equivalence_copies.py: the later rounds' files render
+    the same scenes in their own module fixtures)."""
+    return equivalence_copies.digests(root, PACKAGE.name, paths, _digests)
+
 
 def _digests(root: Path, paths: list[Path]) -> list[str]:
     """The digest of each scene's image, rendered by the tracer copy under ``root``."""
@@ -199,16 +205,13 @@ def _fresh(root: Path | None, script: str, args: list[str], timeout: float = 600
 def written(tmp_path_factory) -> tuple[Path, dict[str, Path], dict[str, str]]:
     """A copy of the tracer, the scenes written out, and the unmutated copy's digests."""
     tmp = tmp_path_factory.mktemp("equiv")
-    shutil.copytree(PACKAGE, tmp / "tree" / PACKAGE.name,
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    # byte-code checked by source hash: each render process (PYTHONDONTWRITEBYTECODE) compiled
-    # the whole copy again, ~0.13 CPU-s; a mutated file's hash differs, so only it is compiled
-    compileall.compile_dir(tmp / "tree", quiet=1,
-                           invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
+    # one copy per test process, handed out again while its files are the package's
+    # (every test writes its mutant's file back): tests/equivalence_copies.py
+    root = equivalence_copies.pristine_copy(PACKAGE, lambda: tmp)
     paths = {n: scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in _scenes().items()}
     names = sorted(paths)
-    return tmp / "tree", paths, dict(zip(names, _digests(tmp / "tree", [paths[n] for n in names]),
-                                         strict=True))
+    return root, paths, dict(zip(names, _unmutated_digests(root, [paths[n] for n in names]),
+                                 strict=True))
 
 
 @pytest.mark.slow  # the module fixture renders every scene

@@ -8,6 +8,7 @@ names each case and the survivors that stay live."""
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 from pathlib import Path
 
@@ -95,9 +96,10 @@ def test_mutant_changes_its_scenes_by_roundings_only(key, scenes_r6, tmp_path):
     target.write_text(mutation.mutated_source(m, PACKAGE), encoding="utf-8")
     try:
         after = r6._images(root, [paths[n] for n in names], tmp_path / "after")
-        got = r6.r4._digests(root, [paths[n] for n in names])
     finally:
         target.write_text(source, encoding="utf-8")
+    # r4's digests of the same render (np.save keeps dtype, shape and bytes), not a second one
+    got = [hashlib.sha256(b.tobytes()).hexdigest() for b in after]
     assert got != [original[n] for n in names]  # not bit for bit: not an equivalent
     for name, a, b in zip(names, before, after, strict=True):
         assert np.max(np.abs(a - b)) <= r6.ROUNDED_REL * max(float(np.max(np.abs(a))), 1.0), \

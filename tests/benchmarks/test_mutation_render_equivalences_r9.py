@@ -10,12 +10,10 @@ rest of the scene families). A reading that a later edit breaks fails here."""
 
 from __future__ import annotations
 
-import compileall
 import importlib.util
-import py_compile
-import shutil
 from pathlib import Path
 
+import equivalence_copies
 import pytest
 
 from benchmarks import mutation
@@ -44,12 +42,9 @@ def _scenes() -> dict[str, dict]:
 def copy_r9(tmp_path_factory) -> tuple[Path, list[Path], list[str]]:
     """A byte-compiled copy of the tracer, the six scenes written out, their digests."""
     tmp = tmp_path_factory.mktemp("equiv_r9")
-    shutil.copytree(PACKAGE, tmp / "tree" / PACKAGE.name,
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    compileall.compile_dir(tmp / "tree", quiet=1,
-                           invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
+    root = equivalence_copies.pristine_copy(PACKAGE, lambda: tmp)  # r4's, if it is made
     paths = [scenes.write_scene(tmp / f"{n}.toml", sc) for n, sc in sorted(_scenes().items())]
-    return tmp / "tree", paths, r4._digests(tmp / "tree", paths)
+    return root, paths, r4._unmutated_digests(root, paths)
 
 
 #: Survivors that render the six scenes bit for bit (id: the reading, in the docs).
