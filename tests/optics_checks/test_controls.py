@@ -9,6 +9,9 @@ import pytest
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.checks import sampling
+from optics_checks.context import RunContext
+from optics_checks.memo import VerdictMemo
+from optics_checks.registry import select
 
 NON_RENDER = ["reflection", "snell", "tir", "energy", "sampling"]
 #: Function-level checks a control may be caught by (the cheap stability families too).
@@ -55,12 +58,36 @@ def _sharing_sampler(control, cache):
         yield
 
 
+class _MemoApartFromSampling(VerdictMemo):
+    """A :class:`VerdictMemo` for every check but the sampling group's: those take their
+    statistics from :func:`_sharing_sampler`'s cache, which no exchange records (a record
+    made while it answers would hold no call, and match any sampler)."""
+
+    def run(self, name, subject, ctx, timeout, func):
+        if name in SAMPLING:
+            return func(subject)
+        return super().run(name, subject, ctx, timeout, func)
+
+
+SAMPLING = frozenset(c.name for c in select(["sampling"]))
+
+
+@pytest.fixture(scope="module")
+def function_memo():
+    """Outcomes shared by the controls of this module: a check whose whole exchange with a
+    control replays bit-identical to one recorded for an earlier control (every call's
+    inputs and output bits) gives that outcome without its analysis (optics_checks/memo.py,
+    tests/optics_checks/test_memo.py); most controls change one function."""
+    return _MemoApartFromSampling()
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("control", controls.NEGATIVE_CONTROLS + controls.RANGE_NEGATIVE_CONTROLS,
                          ids=lambda c: c.__name__)
-def test_negative_control_fails_exactly_its_checks(control, reference_sampler_statistics):
+def test_negative_control_fails_exactly_its_checks(control, reference_sampler_statistics,
+                                                   function_memo):
     with np.errstate(all="ignore"), _sharing_sampler(control, reference_sampler_statistics):
-        results = run_checks(control(), FUNCTION_LEVEL)
+        results = run_checks(control(), FUNCTION_LEVEL, ctx=RunContext(memo=function_memo))
     failed = {r.name for r in results if not r.ok}
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)  # not "error"
