@@ -541,18 +541,8 @@ _UNREADABLE = object()
 
 
 def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
-    """Make a recorded call on ``subject`` with fresh copies of its file arguments.
-
-    The temporary directory is made only for a call that needs one (a changed input file or
-    an output file): most replayed calls are renders of unchanged scene files, and making
-    and removing an empty directory cost each ~3 ms of file-system time."""
-    made: list[Path] = []
-
-    def tmp() -> Path:
-        if not made:
-            made.append(Path(tempfile.mkdtemp(prefix="optics_checks_memo_")))
-        return made[0]
-
+    """Make a recorded call on ``subject`` with fresh copies of its file arguments."""
+    tmp = Path(tempfile.mkdtemp(prefix="optics_checks_memo_"))
     try:
         outs: list[Path] = []
 
@@ -560,13 +550,13 @@ def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
             if isinstance(s, _File):
                 if _bytes_of(s.original, None) == s.data:
                     return Path(s.original) if s.as_path else s.original
-                d = tmp() / f"in{k}"
+                d = tmp / f"in{k}"
                 d.mkdir()
                 p = d / s.name
                 p.write_bytes(s.data)
                 return p if s.as_path else str(p)
             if isinstance(s, _Out):
-                d = tmp() / f"out{k}"
+                d = tmp / f"out{k}"
                 d.mkdir()
                 outs.append(d / s.name)
                 return outs[-1] if s.as_path else str(outs[-1])
@@ -581,5 +571,4 @@ def _make_call(subject: Any, ev: _Call) -> tuple[Any, list]:
         files = [_bytes_of(p, _UNREADABLE) for p in outs]
         return value, files
     finally:
-        if made:
-            shutil.rmtree(made[0], ignore_errors=True)
+        shutil.rmtree(tmp, ignore_errors=True)
