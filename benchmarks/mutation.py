@@ -196,6 +196,30 @@ _FEWER_CULLS = (
     "(tests/benchmarks/test_mutation_flat_separation_r17.py: a subset on random and aimed "
     "inputs, the flat scenes rendered bit for bit)")
 
+#: The flags' argument (Disk, Rectangle, Plane ``convex``/``flat``): the flags only decide
+#: which shadow rays skip the shape's roots (World._skip_own_points, World._crossed_once,
+#: shapes.base.clear_separated); False skips fewer.
+_OWN_POINT_PROOF = (
+    "the shape's roots then decide those rays, and they find no crossing: an own point p has "
+    "a known side s (+1/-1: the lit side N faces, or the grid light's side by plane_side), "
+    "its shadow rays start at the origin spawned to side s (rays.spawn: 256 eps max|p| along "
+    "s n, far above refine's few-ulp error in n.(p - c), so the computed numerator n.(o - c) "
+    "has sign s) and go toward light points on side s (n.d of sign s: a lit sample has "
+    "N.L > 1e-10 and the grid's side has plane_side's margin, both far above the dot's "
+    "rounding), so every root t = -n.(o - c)/n.d is < 0, never in (0, t_max): "
+    "the same transmittance bit for bit, only more shadow rays tested "
+    "(tests/benchmarks/test_mutation_flat_flags_r17.py: fifteen scenes with front- and "
+    "back-lit flats, sampled and grid lights, rendered bit for bit; the rays kept counted)")
+_NOT_CONVEX = (
+    "World._skip_own_points no longer culls the flat's own points (the non-convex path asks "
+    "supports(), None for a flat), and World._crossed_once still skips it (flat); "
+    + _OWN_POINT_PROOF)
+_NOT_FLAT = (
+    "World._skip_own_points culls the flat's own points only on side +1 (convex, not flat), "
+    "a subset, and clear_separated skips the shape (the separated certificates' cull, a "
+    "subset: see the Disk/Rectangle.separated rows); "
+    + _OWN_POINT_PROOF)
+
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -976,6 +1000,20 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "Rectangle.separated: num >= 1 for num >= 0: only numerators of a unit or more are "
         "culled: a subset; "
         + _FEWER_CULLS),
+    # Disk/Rectangle/Plane class flags (thirteenth stop): own points culled for fewer rays
+    "shapes/disk.py:22:13-22:17:constant:True->False#0": (
+        "equivalent", "Disk.convex False: " + _NOT_CONVEX),
+    "shapes/disk.py:23:11-23:15:constant:True->False#0": (
+        "equivalent", "Disk.flat False: " + _NOT_FLAT),
+    "shapes/rectangle.py:21:13-21:17:constant:True->False#0": (
+        "equivalent", "Rectangle.convex False: " + _NOT_CONVEX),
+    "shapes/rectangle.py:22:11-22:15:constant:True->False#0": (
+        "equivalent", "Rectangle.flat False: " + _NOT_FLAT),
+    "shapes/plane.py:18:13-18:17:constant:True->False#0": (
+        "equivalent", "Plane.convex False: " + _NOT_CONVEX),
+    "shapes/plane.py:19:11-19:15:constant:True->False#0": (
+        "equivalent", "Plane.flat False (Plane is closed, so World._crossed_once now admits "
+        "it, but an unbounded shape has no bound and is skipped there): " + _NOT_FLAT),
 }
 
 
