@@ -659,6 +659,28 @@ class ConeGeneratorRaysMissed(ReferenceAdapter):
         return np.where((s_d - k * dz) * (s_d + k * dz) == 0.0, np.inf, t)
 
 
+class OpenTubeAxialRoot(ReferenceAdapter):
+    """An open cylinder that, for a ray exactly parallel to its axis (``|d × â| = 0``),
+    reports a wall root at the point of the line nearest its midpoint (the quadratic's
+    placeholder root 0 taken where ``A = 0``: mutant 128 of the census): a hit at
+    ``t = (m − o)·d`` when that is positive, inside the tube or outside it."""
+
+    name = "control: open tube hit by rays along its axis"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] != "cylinder" or shape.get("capped", True):
+            return t
+        b, e = (np.asarray(shape[k], dtype=np.float64) for k in ("base", "top"))
+        a = (e - b) / np.linalg.norm(e - b)
+        d = self._in(directions).astype(np.float64)
+        o = self._in(origins).astype(np.float64)
+        t_c = ((0.5 * (b + e) - o) * d).sum(axis=1)
+        axial = np.all(np.cross(d, a) == 0.0, axis=1) & (t_c > 0.0)
+        return np.where(axial, np.minimum(t, t_c).astype(t.dtype), t)
+
+
 class NanSpreadingQuadratic(ReferenceAdapter):
     """pbrt-v4's quadratic (``q = −(b + sign(b)√Δ)/2``, ``t0 = q/a``, ``t1 = c/q``) ordered
     with ``np.minimum``/``np.maximum`` instead of pbrt's ``if (t0 > t1) swap``: at
@@ -686,7 +708,7 @@ RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, Fi
                            PlaneDefaultOnNormal, FlatMissesAlongNormal,
                            MiscompensatedDiscriminant, CylinderPerpendicularInSlab,
                            HalfCylinderCutIgnoredWhenParallel, ConeGeneratorRaysMissed,
-                           NanSpreadingQuadratic)
+                           NanSpreadingQuadratic, OpenTubeAxialRoot)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
 VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
 

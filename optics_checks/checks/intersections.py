@@ -17,7 +17,8 @@ whose normal is a coordinate axis (d·n = ±1 exactly). A third set (:func:`_ali
 directions with an exact zero that random rays never give: rays exactly perpendicular to a
 cylinder's axis (above a cap and through it), exactly parallel to a half-cylinder's flat face
 (in the solid half and in the removed one), and exactly parallel to a generator of a cone
-(``A = 0`` to the bit: the one-root branch); none aimed at an edge or a tangency.
+(``A = 0`` to the bit: the one-root branch); none aimed at an edge or a tangency. A fourth
+(:func:`_axial`) runs rays exactly along an open tube's axis, inside and outside it: misses.
 """
 
 from __future__ import annotations
@@ -119,6 +120,31 @@ def _aligned(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray,
     aim = rng.uniform(-0.4, 0.4, (n, 3)) * s
     out.append((cone, aim - 2.0 * s * d, d))
     return out
+
+
+#: Rays per scale of :func:`_axial`.
+AXIAL_RAYS = 16
+
+
+def _axial(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray, np.ndarray]]:
+    """An open tube of axis ẑ and rays exactly along ±ẑ (``|d × â| = 0`` to the bit):
+    half inside the tube (≥ 0.05 s from the wall), half outside it (≥ 0.05 s beyond),
+    starting 1–3 s below the base going up or as far above the top going down. Every one
+    is a miss (the wall is parallel to them and an open tube has no caps); a quadratic
+    whose placeholder root for ``q = 0`` is taken where ``A = 0`` reports the point
+    nearest the tube's midpoint, which passes the height test (mutant 128 of the census,
+    docs/function-checks.md §4)."""
+    n = AXIAL_RAYS
+    tube = {"shape": "cylinder", "base": [0.1 * s, 0.0, -0.4 * s],
+            "top": [0.1 * s, 0.0, 0.5 * s], "radius": 0.35 * s, "capped": False}
+    rho = np.where(np.arange(n) % 2 == 0, rng.uniform(0.0, 0.3, n), rng.uniform(0.4, 0.8, n)) * s
+    ph = rng.uniform(0.0, 2 * math.pi, n)
+    up = np.arange(n) < n // 2
+    z = np.where(up, -0.4 - rng.uniform(1.0, 3.0, n), 0.5 + rng.uniform(1.0, 3.0, n)) * s
+    o = np.stack([0.1 * s + rho * np.cos(ph), rho * np.sin(ph), z], 1)
+    d = np.zeros((n, 3))
+    d[:, 2] = np.where(up, 1.0, -1.0)
+    return [(tube, o, d)]
 
 
 def _along(shape: dict, s: float, n: np.ndarray, rng: np.random.Generator
@@ -245,7 +271,9 @@ def _table(dtype_name: str) -> list[dict]:
                         "t": np.array([e[0] for e in exact]),
                         "cos": np.array([e[1] for e in exact])})
         # their own stream too: exact zeros of d along an axis or a face (:func:`_aligned`)
-        for shape, o, d in _aligned(s, np.random.default_rng((20261224, 25, SCALES.index(s)))):
+        aligned = _aligned(s, np.random.default_rng((20261224, 25, SCALES.index(s))))
+        aligned += _axial(s, np.random.default_rng((20261225, 26, SCALES.index(s))))
+        for shape, o, d in aligned:
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
                      for k, v in shape.items()}
             o, d = round_to(dt, o), round_to(dt, d)

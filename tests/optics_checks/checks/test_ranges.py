@@ -214,3 +214,28 @@ def test_exact_zero_defects_pass_without_the_aligned_rays(control, monkeypatch):
     finally:
         monkeypatch.undo()
         mod._table.cache_clear()
+
+
+def test_rays_exactly_along_an_open_tube_axis_are_drawn_and_needed(monkeypatch):
+    """The axial set: an open tube of axis ẑ, rays along ±ẑ exactly, inside and outside it,
+    every one a miss, at every scale and in both dtypes; OpenTubeAxialRoot (mutant 128's
+    false root at the midpoint) fails only through them."""
+    from optics_checks.checks import intersections as mod
+
+    for dt in ("float64", "float32"):
+        rows = [b for b in mod._table(dt) if len(b["t"]) == mod.AXIAL_RAYS]
+        assert len(rows) == len(mod.SCALES)
+        for b in rows:
+            assert b["shape"]["shape"] == "cylinder" and b["shape"]["capped"] is False
+            d = b["d"].astype(np.float64)
+            assert np.all(d[:, :2] == 0.0) and np.all(np.abs(d[:, 2]) == 1.0)
+            assert not np.isfinite(b["t"]).any()
+    control = controls.OpenTubeAxialRoot
+    assert _failed(control(), ["intersect_random_rays"]) == {"intersect_random_rays"}
+    monkeypatch.setattr(mod, "_axial", lambda s, rng: [])
+    mod._table.cache_clear()
+    try:
+        assert _failed(control(), ["intersect_random_rays"]) == set()
+    finally:
+        monkeypatch.undo()
+        mod._table.cache_clear()
