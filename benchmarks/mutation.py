@@ -219,6 +219,18 @@ _NOT_FLAT = (
     "a subset, and clear_separated skips the shape (the separated certificates' cull, a "
     "subset: see the Disk/Rectangle.separated rows); "
     + _OWN_POINT_PROOF)
+_SOLID_NOT_CONVEX = (
+    "a closed convex solid taken as not convex loses two shortcuts, each exact for the roots "
+    "as computed, so only more shadow rays are tested: World._skip_own_points no longer culls "
+    "its own points leaving outward (supports() is None for it; from the origin spawned "
+    "outward along a direction with N.L > 1e-10 the tangent plane keeps every root <= 0, the "
+    "reintersect property the tracer's tests check), and World._crossed_once no longer marks "
+    "the rays that leave it once (own points lit from inside, points strictly inside): their "
+    "roots give the one crossing, and World.crossed_filters multiplies the same filters in "
+    "transmittance's order, the same bits "
+    "(tests/benchmarks/test_mutation_flat_flags_r17.py: the flat scenes and glass and opaque "
+    "spheres, boxes and half-cylinders under lights outside and inside a glass ball, both "
+    "filter modes, bit for bit; the own-point rays kept and the crossings traced counted)")
 
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
@@ -1014,6 +1026,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:19:11-19:15:constant:True->False#0": (
         "equivalent", "Plane.flat False (Plane is closed, so World._crossed_once now admits "
         "it, but an unbounded shape has no bound and is skipped there): " + _NOT_FLAT),
+    "shapes/box.py:22:13-22:17:constant:True->False#0": (
+        "equivalent", "Box.convex False: " + _SOLID_NOT_CONVEX),
+    "shapes/sphere.py:28:13-28:17:constant:True->False#0": (
+        "equivalent", "Sphere.convex False: " + _SOLID_NOT_CONVEX),
+    "shapes/half_cylinder.py:59:13-59:17:constant:True->False#0": (
+        "equivalent", "HalfCylinder.convex False: " + _SOLID_NOT_CONVEX),
 }
 
 
