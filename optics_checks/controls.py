@@ -1033,6 +1033,25 @@ class FibonacciWrongRatio(ReferenceAdapter):
         return np.mod(pts + np.random.default_rng(seed).random(2), 1.0)
 
 
+class FibonacciDiagonalShift(ReferenceAdapter):
+    """A Fibonacci lattice shifted by (c, c + w·u) (mod 1) for uniform c, u: ``w = 0`` is
+    one draw for both axes (mutant 737: ``rng.random(1)``), a shift along the diagonal;
+    every seed's set is still the lattice under a toroidal shift, but the shift is not
+    uniform on the square."""
+
+    name = "control: Fibonacci lattice shifted along the diagonal"
+    caught_by = frozenset({"light_points_fibonacci"})
+    w = 0.0
+
+    def light_points(self, n, strategy, seed):
+        if strategy != "fibonacci":
+            return super().light_points(n, strategy, seed)
+        i = np.arange(n)
+        pts = np.stack(((i + 0.5) / n, np.mod(i / ((1.0 + 5.0 ** 0.5) / 2.0), 1.0)), axis=1)
+        c, u = np.random.default_rng(seed).random(2)
+        return np.mod(pts + np.array([c, c + self.w * u]), 1.0)
+
+
 class StratifiedSharedJitter(ReferenceAdapter):
     """Stratified light points with one jitter for both axes of a cell (x and y offsets
     equal): one point per cell still, but the points of each cell lie on its diagonal."""
@@ -1053,7 +1072,8 @@ class StratifiedSharedJitter(ReferenceAdapter):
 
 
 #: The light-point controls, for parametrised tests.
-LIGHT_POINT_NEGATIVE_CONTROLS = (FibonacciWrongRatio, StratifiedSharedJitter)
+LIGHT_POINT_NEGATIVE_CONTROLS = (FibonacciWrongRatio, StratifiedSharedJitter,
+                                 FibonacciDiagonalShift)
 
 
 # Render-level negative controls: the reference renderer, wrapped so that one piece of

@@ -8,7 +8,9 @@ the construction the protocol states (docs/function-checks.md §6):
   points ``1/n`` apart (mod 1), and stepping from a point to the next in x steps y by
   ``frac(1/φ) = φ − 1`` (mod 1) for all but the one wrap of the cycle, whose step is
   ``frac(−(n − 1)/φ)``; a toroidal shift changes neither. Tolerance ``64·u·(1 + n)``
-  (``i/φ`` has magnitude up to n before its fractional part is taken).
+  (``i/φ`` has magnitude up to n before its fractional part is taken). And the shift is
+  uniform on the square: over 256 seeds, ``frac(y − x)`` of the ``n = 1`` point is
+  uniform (Kolmogorov–Smirnov, p ≥ 1e-6; one draw for both axes puts it at ½).
 * ``light_points_stratified`` — exactly one point per cell of the ``a × b`` grid, and
   the in-cell offsets of the two axes independent: Pearson's r of the x and y offsets
   over 4096 points (``scipy.stats.pearsonr``, two-sided), failing below p = 1e-6 per
@@ -37,6 +39,8 @@ from ..results import Outcome
 STEP = (5.0 ** 0.5 - 1.0) / 2.0
 FIB_SIZES = (1, 2, 3, 13, 89, 100, 610, 1000)
 SEEDS = (1, 2, 3)
+#: Seeds of the shift's own test (the n = 1 point of each).
+SHIFT_SEEDS = tuple(range(1, 257))
 STRAT_SIZES = (1, 7, 12, 64, 4096)
 P_FLOOR = 1e-6
 
@@ -88,7 +92,23 @@ def light_points_fibonacci(s: Subject) -> Outcome:
            f"{bad['seed']}" if bad else "")
     if not passed:
         msg += ": not the Fibonacci lattice ((i + ½)/n, frac(i/φ)) under a toroidal shift"
-    return Outcome(passed, worst, bound, None if passed else bad, cases, msg)
+        return Outcome(passed, worst, bound, bad, cases, msg)
+    # the shift itself: c uniform on the unit square (docs/scene-format.md), so over seeds
+    # the one point of n = 1, (½ + c₁, c₂) mod 1, has frac(y − x) uniform; a shift along
+    # the diagonal (c₁ = c₂, one draw for both axes) puts it at ½ for every seed
+    from scipy import stats  # imported where used: its import is ~1 CPU-s per process
+
+    one = np.array([s.light_points(1, "fibonacci", seed)[0] for seed in SHIFT_SEEDS])
+    cases += len(one)
+    if not _inside(one):
+        return _outside(1, -1, cases, bound)
+    p = float(stats.kstest(np.mod(one[:, 1] - one[:, 0], 1.0), "uniform").pvalue)
+    if p < P_FLOOR:
+        return Outcome(False, 1.0 - p, 1.0 - P_FLOOR, {"n": 1, "seeds": len(one), "p": p},
+                       cases, f"{msg}; but over {len(one)} seeds the shift's components are "
+                       f"dependent: frac(y − x) of the n = 1 point not uniform (KS p = {p:.3g}"
+                       f" < {P_FLOOR:g}): not one toroidal shift c uniform on the square")
+    return Outcome(passed, worst, bound, None, cases, msg)
 
 
 def grid_shape(n: int) -> tuple[int, int]:

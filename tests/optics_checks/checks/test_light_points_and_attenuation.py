@@ -72,3 +72,13 @@ def test_grid_shape_is_the_largest_divisor_below_the_root():
 def test_peers_without_light_points_skip(peer):
     results = run_checks(peer(), ["lights"])
     assert all(r.status == "skipped" and "light_points" in r.message for r in results)
+
+
+@pytest.mark.parametrize(("w", "caught"), [(0.0, True), (0.7, True), (0.75, False), (1.0, False)])
+def test_fibonacci_shift_along_the_diagonal_caught_down_to_w_0_7(w, caught):
+    # the smallest detected perturbation of the shift (c, c + w·u): w = 0 is mutant 737 (one
+    # draw for both axes); w = 1 is a uniform shift, w = 0.75 passes at 256 seeds
+    impl = type("Diagonal", (controls.FibonacciDiagonalShift,), {"w": w})()
+    (res,) = run_checks(impl, ["light_points_fibonacci"])
+    assert (res.status == "failed") == caught, res.message
+    assert caught == ("shift's components are dependent" in res.message)
