@@ -574,7 +574,8 @@ def shading_controls() -> list[Any]:
 # One scene field read wrong (the parameter-coverage matrix, benchmarks/render_coverage.py)
 
 #: Defaults of the fields a scene may leave out (docs/scene-format.md), by section; a
-#: field absent from a table is perturbed from its default.
+#: field absent from a table is perturbed from its default (a light's, where it depends on
+#: the light's type, from :func:`light_type_defaults`).
 FIELD_DEFAULTS: dict[str, dict[str, Any]] = {
     "camera": {"up": [0.0, 0.0, 1.0], "fov": 60.0},
     "image": {"background": [0.0, 0.0, 0.0], "max_depth": 5, "depth_convention": "chapter",
@@ -669,9 +670,21 @@ class FieldPerturbed(_SceneEdit):
             return {**sc, "materials": {k: self._change(dict(m), FIELD_DEFAULTS["materials"])
                                         for k, m in sc.get("materials", {}).items()}}
         kind = sec.split(".", 1)[1]
-        lights = [self._change(dict(li), FIELD_DEFAULTS["lights"]) if li["type"] == kind
+        defaults = {**FIELD_DEFAULTS["lights"], **light_type_defaults(kind)}
+        lights = [self._change(dict(li), defaults) if li["type"] == kind
                   else li for li in sc.get("lights", [])]
         return {**sc, "lights": lights}
+
+
+def light_type_defaults(kind: str) -> dict[str, Any]:
+    """Defaults of a light of type ``kind`` that depend on the type, over
+    :data:`FIELD_DEFAULTS` ``["lights"]``: a grid light's ``grid``, ``[16, 1]`` on a tube
+    and ``[8, 8]`` on a window (docs/scene-format.md, ``[[lights]]``; the suite's copy is
+    ``scenes.GRID_DEFAULTS``)."""
+    from .. import scenes
+
+    grid = scenes.GRID_DEFAULTS.get(kind)
+    return {} if grid is None else {"grid": list(grid)}
 
 
 #: Spotlight fields of one profile only.
@@ -681,14 +694,16 @@ _PROFILE_FIELDS = {"chapter": frozenset({"angle", "c_max", "c_min"}),
 
 def _applies(key: str, table: dict) -> bool:
     """Whether a default-valued ``key`` belongs in ``table`` (a spotlight's profile
-    fields, an area light's ``samples`` unless it is POV-Ray's grid)."""
+    fields, an area light's ``samples`` unless it is POV-Ray's grid, its ``grid`` only
+    then)."""
     kind = table.get("type")
     if kind == "spot":
         profile = table.get("profile", "chapter")
         other = _PROFILE_FIELDS["povray" if profile == "chapter" else "chapter"]
         return key not in other
     if kind in ("sphere", "tube", "window"):
-        return not (key == "samples" and table.get("strategy") == "grid")
+        grid = table.get("strategy") == "grid"
+        return not (key == "samples" and grid) and (key != "grid" or grid)
     return kind is None or key not in ("samples", "strategy", "seed", "profile", "c_max",
                                        "c_min", "radius", "falloff", "tightness")
 

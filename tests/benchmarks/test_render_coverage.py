@@ -64,6 +64,19 @@ def test_a_field_left_out_is_perturbed_from_its_default():
     assert "angle" not in rp.FieldPerturbed("lights.spot", "c_max", 0.01).edit(sc)["lights"][0]
 
 
+def test_a_left_out_grid_is_perturbed_from_its_light_types_default():
+    tube = {"type": "tube", "start": [0, 0, 3], "end": [1, 0, 3], "strategy": "grid"}
+    window = {"type": "window", "center": [0, 0, 3], "axis1": [1, 0, 0], "axis2": [0, 1, 0],
+              "strategy": "grid"}
+    sampled = {**window, "strategy": "stratified"}
+    sc = {"lights": [tube, window, sampled]}
+    # docs/scene-format.md: a grid tube's grid is [16, 1], a grid window's [8, 8]
+    assert rp.FieldPerturbed("lights.tube", "grid").edit(sc)["lights"][0]["grid"] == [17, 1]
+    lights = rp.FieldPerturbed("lights.window", "grid", gross=True).edit(sc)["lights"]
+    assert lights[1]["grid"] == [16, 16]
+    assert "grid" not in lights[2]  # not added to a sampled light
+
+
 #: The cheap subset run in the suite: fields only the shading-rule checks catch at 1 %.
 SUBSET = [(("materials", "n", None), "render_highlight_lobe"),
           (("materials", "kt", None), "render_transmission_filter"),
