@@ -25,13 +25,16 @@ distance between the centre value and the box average (computed in closed form).
 floors vary slowly over a pixel, so centre sampling and area averaging differ by far less
 than their statistical bound.
 
-Two more scenes hold a window and a sphere light of :data:`FIB_N` ``fibonacci`` points close
-above the floor. The documented set is the lattice ((i + ½)/n, frac(i/φ)) of the unit square
-under one seeded toroidal shift c (docs/scene-format.md, "Multi-point sources"), mapped as
-``random`` maps the square. The image fixes c: the check fits it (a grid over the torus,
-then :func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift
-within the pixel tolerance plus the centre-to-box distance (8 × 8, 4 × 4 and 2 × 2
-sub-samples, extrapolated). A mirror image of the lattice, which no shift gives, fails it.
+Three more scenes hold a window, a sphere and a tube light of :data:`FIB_N` ``fibonacci``
+points close above the floor (a tube takes the lattice's first coordinate only, so a
+``samples`` read one too many leaves no shift that fits). The documented set is the
+lattice ((i + ½)/n, frac(i/φ)) of the unit square under one seeded toroidal shift c
+(docs/scene-format.md, "Multi-point sources"), mapped as ``random`` maps the square. The
+image fixes c: the check fits it (a grid over the torus, then
+:func:`scipy.optimize.least_squares`), and requires every pixel at the fitted shift within
+the pixel tolerance plus the centre-to-box distance (8 × 8, 4 × 4 and 2 × 2 sub-samples,
+extrapolated). A mirror image of the window's or sphere's lattice, which no shift gives,
+fails it (a tube's mirror image is a shift of it).
 
 A last scene holds twelve lights of one point each, every sampling strategy on every shape
 it applies to (:data:`ONE_STRATEGIES`: ``samples = 1``, ``grid = [1, 1]``), each
@@ -105,6 +108,10 @@ FIB_LIGHTS = {
     "sphere": {"type": "sphere", "center": [-0.2, 0.3, 1.1], "radius": 0.8,
                "samples": FIB_N, "strategy": "fibonacci", "seed": 7,
                "attenuation": [0.2, 0.0, 1.0], "color": [0.8, 1.0, 0.9], "shadows": False},
+    # a tube takes the lattice's first coordinate only: N points 1/N apart, one shift
+    "tube": {"type": "tube", "start": [-2.0, -0.6, 0.5], "end": [2.0, 0.9, 0.7],
+             "samples": FIB_N, "strategy": "fibonacci", "seed": 7,
+             "attenuation": [0.2, 0.0, 1.0], "color": [1.0, 0.85, 0.7], "shadows": False},
 }
 GOLDEN = (1.0 + 5.0 ** 0.5) / 2.0
 

@@ -81,7 +81,9 @@ def test_a_left_out_grid_is_perturbed_from_its_light_types_default():
 SUBSET = [(("materials", "n", None), "render_highlight_lobe"),
           (("materials", "kt", None), "render_transmission_filter"),
           (("lights.ambient", "color", None), "render_ambient_lights"),
-          (("lights.sphere", "radius", None), "render_area_light")]
+          (("lights.sphere", "radius", None), "render_area_light"),
+          # samples + 1 (5 → 6): the Fibonacci tube's points, fitted to the image
+          (("lights.tube", "samples", None), "render_area_light")]
 
 
 @pytest.mark.parametrize(("field", "check"), SUBSET, ids=lambda x: str(x))
