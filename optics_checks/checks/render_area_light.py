@@ -707,7 +707,7 @@ def render_area_light(s: Subject) -> Outcome:
                       (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
                       {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
                       "|pixel − centre shading × grid visibility| (four flat occluders, "
-                      "16-point grid tube)")
+                      "4-point grid tube)")
     if not part.passed:
         part.message += "; " + save_failure(s, "render_area_light_flat", img)
     parts.append(part)

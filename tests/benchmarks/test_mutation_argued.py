@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bitwise import same_bits
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -54,14 +55,6 @@ def test_rows_name_todays_unchanged_survivors(by_id):
 # ------------------------------------------------------------------ batteries
 
 
-def _same(a, b) -> bool:
-    """Bit for bit (NaN payloads and zero signs included)."""
-    a, b = np.asarray(a), np.asarray(b)
-    if a.shape != b.shape or a.dtype != b.dtype:
-        return False
-    if a.dtype.kind == "f":
-        return a.tobytes() == b.tobytes()
-    return np.array_equal(a, b)
 
 
 def _unit(v):
@@ -230,7 +223,7 @@ def test_equivalent_mutant_gives_the_same_bits_on_aimed_inputs(mid, by_id):
     got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
     assert len(want) == len(got)
     for a, b in zip(want, got, strict=True):
-        assert _same(a, b), f"mutant {mid} ({m.key()}) changes an output"
+        assert same_bits(a, b), f"mutant {mid} ({m.key()}) changes an output"
 
 
 def _certificates(rows, prefix):
@@ -246,7 +239,7 @@ def test_cautious_certificate_certifies_a_subset_with_the_same_answers(mid, by_i
     want = _torus_run(_original(m), np.random.default_rng(mid))
     got = _torus_run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
     assert not (got[1] & ~want[1]).any() and not (got[2] & ~want[2]).any()
-    assert _same(want[3], got[3])
+    assert same_bits(want[3], got[3])
 
 
 @pytest.mark.parametrize("mid", _certificates(_rows(), "A tie or a boundary case"))
@@ -254,7 +247,7 @@ def test_sound_certificate_gives_the_same_answers(mid, by_id):
     m = by_id[mid]
     want = _torus_run(_original(m), np.random.default_rng(mid))
     got = _torus_run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
-    assert _same(want[3], got[3])
+    assert same_bits(want[3], got[3])
 
 
 def test_signed_zero_only_mutant_keeps_every_value(by_id):
@@ -264,7 +257,7 @@ def test_signed_zero_only_mutant_keeps_every_value(by_id):
     want = _cone_bounds(_original(m), np.random.default_rng(1201))
     got = _cone_bounds(S._module(m, "argued_1201", _package(m)), np.random.default_rng(1201))
     assert all(np.array_equal(a, b) for a, b in zip(want, got, strict=True))
-    assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
+    assert not all(same_bits(a, b) for a, b in zip(want, got, strict=True))
 
 
 @pytest.mark.parametrize("mid", [79, 976, 1218, 1392, 1576])
@@ -276,7 +269,7 @@ def test_battery_sees_a_killable_mutant(mid, by_id):
         lambda mod: mod.Rectangle((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)))
     want = run(_original(m), np.random.default_rng(mid))
     got = run(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
-    assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
+    assert not all(same_bits(a, b) for a, b in zip(want, got, strict=True))
 
 
 def test_accuracy_rows_change_only_where_and_by_what_they_say(by_id):
@@ -293,7 +286,7 @@ def test_accuracy_rows_change_only_where_and_by_what_they_say(by_id):
     with np.errstate(all="ignore"):
         x, y = (m.quadratic_general_half_b(a, b, c, -a * c) for m in (orig, mut))
     fin = np.isfinite(x)
-    assert np.array_equal(fin, np.isfinite(y)) and not _same(x, y)
+    assert np.array_equal(fin, np.isfinite(y)) and not same_bits(x, y)
     scale = np.maximum(np.abs(x[fin]), np.finfo(float).tiny)
     assert np.max(np.abs(x[fin] - y[fin]) / scale) <= 4 * np.finfo(float).eps
 
@@ -303,7 +296,7 @@ def test_accuracy_rows_change_only_where_and_by_what_they_say(by_id):
     o, d = _shape_rays(np.random.default_rng(1150), [(0, 0, 0), (0, 0, 1), (1, 0, 1)])
     want = run(_original(m), np.random.default_rng(1150))
     got = run(S._module(m, "argued_1150", _package(m)), np.random.default_rng(1150))
-    assert _same(want[0], got[0])
+    assert same_bits(want[0], got[0])
     with np.errstate(all="ignore"):
         r = cone.roots(o, d)
         t = np.where(np.isfinite(r[0]), r[0], np.nan)
@@ -319,5 +312,5 @@ def test_accuracy_rows_change_only_where_and_by_what_they_say(by_id):
         hc = _RUNS[m.file]
         want = hc(_original(m), np.random.default_rng(mid))
         got = hc(S._module(m, f"argued_{mid}", _package(m)), np.random.default_rng(mid))
-        assert _same(want[0], got[0]) and _same(want[1], got[1])
+        assert same_bits(want[0], got[0]) and same_bits(want[1], got[1])
         assert np.max(np.abs(want[2] - got[2])) <= 4 * np.finfo(float).eps

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bitwise import same_bits
 
 from benchmarks import mutation as M
 from benchmarks import mutation_sizes as S
@@ -23,9 +24,6 @@ def by_id():
     return {m.id: m for m in M.enumerate_mutants()}
 
 
-def _same(a, b) -> bool:
-    a, b = np.asarray(a), np.asarray(b)
-    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
 
 
 def _inputs(dtype):
@@ -62,7 +60,7 @@ def test_equivalent_optics_mutant_gives_the_same_bits(mid, dtype, by_id):
     got = _run(S._module(m, f"optics_r17_{mid}", "reference_tracer"), dtype)
     want = _run(optics, dtype)
     for a, b in zip(want, got, strict=True):
-        assert _same(a, b), (mid, m.key())
+        assert same_bits(a, b), (mid, m.key())
     assert want[1].any() and not want[1].all()  # the battery holds TIR rows and others
 
 
@@ -73,4 +71,4 @@ def test_the_battery_reaches_k_equal_to_zero_and_sees_the_strictness_mutant(by_i
     assert np.any((k == 0.0) & (cos > 0.0))  # at the critical angle to the bit, not grazing
     m = by_id[17]  # refract's TIR test k <= 0: the same battery tells it apart
     got = _run(S._module(m, "optics_r17_17", "reference_tracer"), np.float64)
-    assert not _same(got[1], _run(optics, np.float64)[1])
+    assert not same_bits(got[1], _run(optics, np.float64)[1])

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bitwise import same_bits
 
 from benchmarks import mutation as M
 from benchmarks import mutation_sizes as S
@@ -23,9 +24,6 @@ def by_id():
     return {m.id: m for m in M.enumerate_mutants()}
 
 
-def _same(a, b) -> bool:
-    a, b = np.asarray(a), np.asarray(b)
-    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
 
 
 def _columns(rng) -> np.ndarray:
@@ -72,11 +70,11 @@ def test_equivalent_vec_mutant_gives_the_same_bits(mid, by_id):
     got = _vec_run(S._module(m, f"vec_r17_{mid}", "reference_tracer"), np.random.default_rng(mid))
     assert len(want) == len(got)
     for k, (a, b) in enumerate(zip(want, got, strict=True)):
-        assert _same(a, b), (mid, m.key(), k)
+        assert same_bits(a, b), (mid, m.key(), k)
 
 
 def test_the_battery_sees_the_huge_test_mutant(by_id):
     m = by_id[875]
     want = _vec_run(vec, np.random.default_rng(875))
     got = _vec_run(S._module(m, "vec_r17_875", "reference_tracer"), np.random.default_rng(875))
-    assert not all(_same(a, b) for a, b in zip(want, got, strict=True))
+    assert not all(same_bits(a, b) for a, b in zip(want, got, strict=True))
