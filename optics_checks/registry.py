@@ -295,18 +295,26 @@ class SceneRefused(Exception):
         """The failed outcome: the first refused scene is the counterexample, and the
         per-scene results are the refused scenes only (the check judged no other)."""
         name, exc = next(iter(self.refused.items()))
+        first = refused_part(name, exc)
         more = len(self.refused) - 1
         scenes = [{"scene": n, "status": "failed", "worst_error": None, "bound": None,
                    "message": f"refused: {type(e).__name__}: {e}"}
                   for n, e in self.refused.items()]
-        return Outcome(False, None, None, {"scene": name, "raised": type(exc).__name__,
-                                           "reason": str(exc)}, 0,
-                       one_line(f"{name}: the implementation raised {type(exc).__name__} on "
-                                f"a legal scene (every field inside its documented range) "
-                                f"instead of rendering it: {exc}{_where(exc)}")
-                       + (f"; {more} more scene(s) refused: "
-                          f"{', '.join(list(self.refused)[1:])}" if more else ""),
+        return Outcome(False, None, None, first.counterexample, 0,
+                       first.message + (f"; {more} more scene(s) refused: "
+                                        f"{', '.join(list(self.refused)[1:])}" if more else ""),
                        scenes=scenes)
+
+
+def refused_part(name: str, exc: Exception) -> Outcome:
+    """The failed part of one legal scene the implementation raised on instead of
+    rendering it (:class:`SceneRefused`; :func:`.checks.render_oracle.render_oracle` judges
+    its other scenes beside it)."""
+    return Outcome(False, None, None, {"scene": name, "raised": type(exc).__name__,
+                                       "reason": str(exc)}, 0,
+                   one_line(f"{name}: the implementation raised {type(exc).__name__} on a "
+                            f"legal scene (every field inside its documented range) instead "
+                            f"of rendering it: {exc}{_where(exc)}"))
 
 
 class CheckTimeout(BaseException):

@@ -56,7 +56,7 @@ import numpy as np
 
 from .. import scenes
 from ..protocol import Subject
-from ..registry import SceneRefused, _where, check
+from ..registry import SceneRefused, check, refused_part
 from ..results import Outcome, combine
 from ._imaging import REL_TOL, View, convention, pixel_tolerance, render_all
 from .render_highlight import require_chapter_shading
@@ -939,18 +939,6 @@ def predict(sc: dict[str, Any], pixels: np.ndarray | None = None) -> Prediction:
                       full(np.maximum(np.abs(e4), np.abs(e2)) + gap), full(grad))
 
 
-def refused(name: str, exc: Exception) -> Outcome:
-    """The failed part of a scene the implementation raised on instead of rendering: every
-    scene of this check is legal (each field inside its documented range), and the render
-    protocol asks for an image of every legal scene (a reader that refuses one, such as
-    one that reads a spot's ``radius`` above its ``falloff``, fails here, not errs)."""
-    return Outcome(False, None, None, {"scene": name, "raised": type(exc).__name__,
-                                       "reason": str(exc)}, 0,
-                   f"{name}: the implementation raised {type(exc).__name__} on a legal scene "
-                   f"(every field inside its documented range) instead of rendering it: "
-                   f"{exc}{_where(exc)}")
-
-
 def roundoff_allowance(s: Subject, sc: dict[str, Any], grad: np.ndarray) -> np.ndarray:
     """A renderer of unit roundoff u places each ray within some roundings of the scene's
     size: a shift of 64·u·max(W, H) pixels per generation (one pixel spans about 1/max(W, H)
@@ -976,7 +964,7 @@ def render_oracle(s: Subject) -> Outcome:
         try:
             img = render_all(s, {name: sc})[name]
         except SceneRefused as exc:  # a legal scene refused is this check's failed part
-            part = refused(name, exc.refused[name])
+            part = refused_part(name, exc.refused[name])
             parts.append(part)
             results.append(scene_result(name, part))
             notes.append(f"{name}: not rendered")
