@@ -1368,6 +1368,29 @@ class TorusSupportedEverywhere(ReferenceAdapter):
             cls.supports = saved
 
 
+class SphereInsideMirrored(ReferenceAdapter):
+    """Renders with the sphere's inside test centred at ``(1 − k)·c`` instead of ``c``
+    (``contains`` patched for the call); ``k = 2`` is function-level mutant 1632,
+    ``|p + c| < r``: an eye at the mirror image of a ball's centre starts in its glass."""
+
+    name = "control: sphere inside test about −c"
+    caught_by = frozenset({"render_camera_in_glass"})
+    k = 2.0
+
+    def render(self, scene_path, width, height):
+        cls = self._shapes.SHAPES["sphere"]
+        saved, k = cls.__dict__["contains"], self.k
+
+        def contains(shape, p):
+            return np.sqrt(np.sum((p - (1.0 - k) * shape.centre) ** 2, axis=0)) < shape.radius
+
+        try:
+            cls.contains = contains
+            return super().render(scene_path, width, height)
+        finally:
+            cls.contains = saved
+
+
 #: The torus-medium controls (``render_torus_inside``), tested in their own module.
 TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
 #: The torus self-shadow control (``render_torus_shadow``).
@@ -1380,6 +1403,8 @@ FLAT_FACE_NEGATIVE_CONTROLS = (FlatFaceShadedAsWall,)
 FLAT_SEPARATION_NEGATIVE_CONTROLS = (FlatCulledAcrossItsPlane,)
 #: A two-point grid axis weighted (1, 0) (render_area_light's 2-point grid tube).
 GRID_TWO_NEGATIVE_CONTROLS = (GridTwoPointAxisFirstOnly,)
+#: The sphere's inside test about −c (render_camera_in_glass's offset eye).
+SPHERE_INSIDE_NEGATIVE_CONTROLS = (SphereInsideMirrored,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.

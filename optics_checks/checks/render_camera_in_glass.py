@@ -24,6 +24,15 @@ whole footprint lies on one side of the predicted boundary (every 8-neighbour's 
 the same side) are judged, so a centre-sampling and an area-averaging renderer are judged
 alike. Pass: every judged pixel within :func:`._imaging.pixel_tolerance` of E or 0, for
 (n_w, n_g) = (2, 2.5) and (1.6, 1.9) (disc radii 0.64 and 0.89 of the half-width).
+
+A third scene (``camera_in_glass_offset_n2``, (2, 2.5)) moves the eye and its view to
+``EYE_OFF`` = (0, 0, 2), along z, where the slabs are uniform: the same ray directions,
+the same prediction. It adds a clear ball of the glass, radius 0.5, at the eye's mirror
+image −``EYE_OFF``, inside the water and out of every traced ray's way (a camera ray at
+x ≤ 0.5 has z ≥ 2 − 0.5·tan 42° > −1.5, the ball's top; reflected rays end at the depth
+limit). An inside test reading |p + c| for |p − c| (function-level mutant 1632) puts the
+eye in the ball (|e + c| = 0): camera rays start in glass, leave the water into the ball's
+index and never reflect totally, so the whole image is lit.
 Skips where the adapter declares ``render_limits["fresnel_free_glass"]`` (as
 :mod:`.render_tir_edge`).
 """
@@ -51,19 +60,29 @@ WATER = ((0.5, 0.0, 0.0), (5.0, 1000.0, 1000.0))
 GLASS = ((1.5, 0.0, 0.0), (1.0, 999.0, 999.0))
 EMITTER_X = 5.0
 E = (0.9, 0.7, 0.5)
+#: The offset scene's eye (its view looks along +x from it) and its decoy ball's radius.
+EYE_OFF = (0.0, 0.0, 2.0)
+DECOY_RADIUS = 0.5
+OFFSET_PAIRS = (INDICES[0],)
 
 
-def scene(n_water: float, n_glass: float, filter_convention: str = "object") -> dict:
+def scene(n_water: float, n_glass: float, filter_convention: str = "object",
+          offset: bool = False) -> dict:
     """The eye inside the water slab, the glass slab in it, an emitting plane beyond (clear
-    solids filter by 1 in either ``filter_convention``)."""
+    solids filter by 1 in either ``filter_convention``); ``offset``: the eye at
+    ``EYE_OFF`` and a glass ball at −``EYE_OFF``, which no traced ray meets."""
+    view, extra = VIEW, []
+    if offset:
+        view = View(EYE_OFF, (1.0, *EYE_OFF[1:]), VIEW.up, VIEW.fov)
+        extra = [scenes.shape("sphere", [-x for x in EYE_OFF], DECOY_RADIUS, mat="glass")]
     return scenes.scene(
-        VIEW.table(), scenes.image(W, H, max_depth=4),
+        view.table(), scenes.image(W, H, max_depth=4),
         {"glass": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_glass),
          "water": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_water),
          "emitter": scenes.material(list(E), ka=1.0)},
         [scenes.box(list(WATER[0]), list(WATER[1]), "water"),
          scenes.box(list(GLASS[0]), list(GLASS[1]), "glass"),
-         scenes.plane([EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter")],
+         scenes.plane([EMITTER_X, 0.0, 0.0], [-1.0, 0.0, 0.0], "emitter"), *extra],
         [scenes.ambient_light([1.0, 1.0, 1.0])], filter_convention)
 
 
@@ -108,7 +127,13 @@ def judge_lit(s: Subject, key: str, img: np.ndarray, m: np.ndarray,
        "leaves the water iff d_x > √(1 − 1/n_w²) (lit disc of radius asin(1/n_w)), else it "
        "reflects totally (black): camera rays start in the medium containing the eye")
 def render_camera_in_glass(s: Subject) -> Outcome:
-    return judge_eye_in_medium(s, "camera_in_glass", scene)
+    out = judge_eye_in_medium(s, "camera_in_glass", scene)
+    off = judge_eye_in_medium(s, "camera_in_glass_offset",
+                              lambda n, n2, conv: scene(n, n2, conv, offset=True),
+                              OFFSET_PAIRS, label=lambda n, _: f"n_w = {n:g}, eye off the origin")
+    both = combine(out, off)
+    both.scenes = out.scenes + off.scenes
+    return both
 
 
 def judge_eye_in_medium(s: Subject, stem: str, make_scene,

@@ -19,7 +19,7 @@ from optics_checks.checks import render_image_output as io
 from optics_checks.context import RunContext
 from optics_checks.files import srgb
 from optics_checks.protocol import ProtocolError, Subject
-from optics_checks.registry import all_checks
+from optics_checks.registry import all_checks, select
 
 OUTPUT = ["render_png_encoding", "render_preview_encoding"]
 REACH = ["render_camera_in_glass", "render_grid_light"]
@@ -171,3 +171,33 @@ def test_mitsuba_skips_the_new_checks_with_reasons():
 def test_area_averaging_renderer_passes_the_reach_checks(k):
     for r in run_checks(rp.Supersampled(k, centred=True), REACH):
         assert r.status == "passed", (r.name, r.message)
+
+
+def test_offset_scene_keeps_the_decoy_ball_out_of_every_camera_ray():
+    """The decoy ball (centre −EYE_OFF, radius 0.5) lies behind every camera ray's first
+    half unit in x: at x ≤ 0.5 a ray from the offset eye is above z = 2 − 0.5·max|d_z/d_x|."""
+    d = cg.VIEW.rays(cg.W, cg.H)
+    lowest = cg.EYE_OFF[2] - 0.5 * np.max(np.abs(d[..., 2] / d[..., 0]))
+    assert lowest > -cg.EYE_OFF[2] + cg.DECOY_RADIUS
+    obj = cg.scene(2.0, 2.5, offset=True)["objects"][-1]
+    assert obj["shape"] == "sphere" and np.allclose(obj["center"], np.negative(cg.EYE_OFF))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", controls.SPHERE_INSIDE_NEGATIVE_CONTROLS,
+                         ids=lambda c: c.__name__)
+def test_sphere_inside_control_fails_exactly_its_check_over_the_render_group(control,
+                                                                             verdict_memo):
+    names = [c.name for c in select(["render"])]
+    results = run_checks(control(), names, ctx=RunContext(memo=verdict_memo))
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by
+    assert all(r.status == "failed" for r in results if r.name in failed)
+
+
+@pytest.mark.parametrize(("k", "caught"), [(1.8, True), (1.7, False)])
+def test_sphere_inside_smallest_detected_shift(k, caught):
+    """The inside test about (1 − k)·c holds the offset eye iff 2·|2 − k| < 0.5 (k > 1.75)."""
+    control = type("Shifted", (controls.SphereInsideMirrored,), {"k": k})()
+    (r,) = run_checks(control, ["render_camera_in_glass"])
+    assert (r.status == "failed") is caught, r.message
