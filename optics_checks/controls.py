@@ -1391,6 +1391,24 @@ class SphereInsideMirrored(ReferenceAdapter):
             cls.contains = saved
 
 
+class DiskTakenForASolid(ReferenceAdapter):
+    """Renders with the disc flagged a closed solid (``Disk.closed`` True, patched for the
+    call: function-level mutant 1355). The media rules then ask a clear disc whether it
+    holds the eye, and a disc has no inside test: the render fails by an error."""
+
+    name = "control: a disc taken for a closed solid"
+    caught_by = frozenset({"render_camera_in_glass"})
+
+    def render(self, scene_path, width, height):
+        cls = self._shapes.SHAPES["disk"]
+        closed = cls.__dict__["closed"]
+        try:
+            cls.closed = True
+            return super().render(scene_path, width, height)
+        finally:
+            cls.closed = closed
+
+
 #: The torus-medium controls (``render_torus_inside``), tested in their own module.
 TORUS_INSIDE_NEGATIVE_CONTROLS = (TorusOpenSurface, TorusHoleHoldsEye)
 #: The torus self-shadow control (``render_torus_shadow``).
@@ -1405,6 +1423,8 @@ FLAT_SEPARATION_NEGATIVE_CONTROLS = (FlatCulledAcrossItsPlane,)
 GRID_TWO_NEGATIVE_CONTROLS = (GridTwoPointAxisFirstOnly,)
 #: The sphere's inside test about −c (render_camera_in_glass's offset eye).
 SPHERE_INSIDE_NEGATIVE_CONTROLS = (SphereInsideMirrored,)
+#: A disc taken for a closed solid (render_camera_in_glass's clear disc).
+DISK_SOLID_NEGATIVE_CONTROLS = (DiskTakenForASolid,)
 
 
 #: The wrong renderers, for parametrised tests of the ``render`` group.

@@ -33,6 +33,19 @@ x ≤ 0.5 has z ≥ 2 − 0.5·tan 42° > −1.5, the ball's top; reflected rays
 limit). An inside test reading |p + c| for |p − c| (function-level mutant 1632) puts the
 eye in the ball (|e + c| = 0): camera rays start in glass, leave the water into the ball's
 index and never reflect totally, so the whole image is lit.
+
+A fourth (``camera_in_glass_disc_n2``, (2, 2.5), ``max_depth = 5`` for the one more
+crossing) puts a clear disc of the glass (``DISC``: centre (0.5, 0, 0), normal +x,
+radius 1) between the eye and the glass slab, met from behind by every camera ray (at
+x = 0.5 a ray is within 0.5·√2·tan 42° < 1 of the axis). A disc is not a solid (the
+objects table of docs/scene-format.md): it changes no medium, and a clear one is
+invisible, so the prediction is unchanged. A renderer that takes it for a closed solid
+it is leaving refracts n_g → n_w there, and only n_g sin θ0 < 1 leaves at x = 3 (a lit
+disc of asin 0.4 for asin 0.5); the tracer so flagged (``Disk.closed`` True,
+function-level mutant 1355) fails sooner, by an error: it asks the disc for an inside
+test at the eye, which a disc does not have. The scene is left out where the adapter
+declares ``render_limits["overlapping_solids"]`` (POV-Ray, whose disc has an interior,
+the half-space behind it, overlapping the water here: every pixel lit, measured).
 Skips where the adapter declares ``render_limits["fresnel_free_glass"]`` (as
 :mod:`.render_tir_edge`).
 """
@@ -44,7 +57,7 @@ import math
 import numpy as np
 
 from .. import scenes
-from ..protocol import Subject
+from ..protocol import SkipCheck, Subject
 from ..registry import check
 from ..results import Outcome, combine
 from ._imaging import View, convention, pixel_tolerance, render_all, require_render_model
@@ -64,19 +77,24 @@ E = (0.9, 0.7, 0.5)
 EYE_OFF = (0.0, 0.0, 2.0)
 DECOY_RADIUS = 0.5
 OFFSET_PAIRS = (INDICES[0],)
+#: The disc scene's clear disc of the glass (centre, normal, radius), met from behind.
+DISC = ((0.5, 0.0, 0.0), (1.0, 0.0, 0.0), 1.0)
 
 
 def scene(n_water: float, n_glass: float, filter_convention: str = "object",
-          offset: bool = False) -> dict:
+          offset: bool = False, disc: bool = False) -> dict:
     """The eye inside the water slab, the glass slab in it, an emitting plane beyond (clear
     solids filter by 1 in either ``filter_convention``); ``offset``: the eye at
-    ``EYE_OFF`` and a glass ball at −``EYE_OFF``, which no traced ray meets."""
+    ``EYE_OFF`` and a glass ball at −``EYE_OFF``, which no traced ray meets; ``disc``:
+    the clear ``DISC`` of the glass before the glass slab (``max_depth`` 5)."""
     view, extra = VIEW, []
+    if disc:
+        extra = [scenes.shape("disk", *map(list, DISC[:2]), DISC[2], mat="glass")]
     if offset:
         view = View(EYE_OFF, (1.0, *EYE_OFF[1:]), VIEW.up, VIEW.fov)
         extra = [scenes.shape("sphere", [-x for x in EYE_OFF], DECOY_RADIUS, mat="glass")]
     return scenes.scene(
-        view.table(), scenes.image(W, H, max_depth=4),
+        view.table(), scenes.image(W, H, max_depth=5 if disc else 4),
         {"glass": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_glass),
          "water": scenes.material([1.0, 1.0, 1.0], kt=1.0, ior=n_water),
          "emitter": scenes.material(list(E), ka=1.0)},
@@ -131,8 +149,18 @@ def render_camera_in_glass(s: Subject) -> Outcome:
     off = judge_eye_in_medium(s, "camera_in_glass_offset",
                               lambda n, n2, conv: scene(n, n2, conv, offset=True),
                               OFFSET_PAIRS, label=lambda n, _: f"n_w = {n:g}, eye off the origin")
-    both = combine(out, off)
-    both.scenes = out.scenes + off.scenes
+    parts = [out, off]
+    try:  # a disc is a solid with an interior where overlapping solids are declared
+        require_render_model(s, "overlapping_solids")
+    except SkipCheck:
+        notes = ["the disc scene left out (render_limits['overlapping_solids'])"]
+    else:
+        notes = []
+        parts.append(judge_eye_in_medium(
+            s, "camera_in_glass_disc", lambda n, n2, conv: scene(n, n2, conv, disc=True),
+            OFFSET_PAIRS, label=lambda n, _: f"n_w = {n:g}, a clear disc"))
+    both = combine(*parts, notes=notes)
+    both.scenes = [r for p in parts for r in p.scenes]
     return both
 
 

@@ -184,7 +184,8 @@ def test_offset_scene_keeps_the_decoy_ball_out_of_every_camera_ray():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("control", controls.SPHERE_INSIDE_NEGATIVE_CONTROLS,
+@pytest.mark.parametrize("control", (*controls.SPHERE_INSIDE_NEGATIVE_CONTROLS,
+                                     *controls.DISK_SOLID_NEGATIVE_CONTROLS),
                          ids=lambda c: c.__name__)
 def test_sphere_inside_control_fails_exactly_its_check_over_the_render_group(control,
                                                                              verdict_memo):
@@ -201,3 +202,31 @@ def test_sphere_inside_smallest_detected_shift(k, caught):
     control = type("Shifted", (controls.SphereInsideMirrored,), {"k": k})()
     (r,) = run_checks(control, ["render_camera_in_glass"])
     assert (r.status == "failed") is caught, r.message
+
+
+def test_disc_control_fails_the_disc_scene_by_its_error():
+    """Taken for a solid, the clear disc is asked for an inside test it lacks."""
+    (r,) = run_checks(controls.DiskTakenForASolid(), ["render_camera_in_glass"])
+    assert r.status == "failed" and r.message.startswith("camera_in_glass_disc_n2"), r.message
+    assert "NotImplementedError" in r.message, r.message
+
+
+def test_a_disc_solid_with_an_empty_inside_fails_the_disc_scene_by_its_image():
+    """Flagged closed and given an inside test (empty), the disc met from behind is left
+    from n_g into the water: lit iff n_g·sin θ0 < 1, a smaller lit disc than predicted."""
+
+    class EmptyInside(controls.DiskTakenForASolid):
+        def render(self, scene_path, width, height):
+            cls = self._shapes.SHAPES["disk"]
+            cls.contains = lambda shape, p: np.zeros(p.shape[1], dtype=bool)
+            try:
+                return super().render(scene_path, width, height)
+            finally:
+                del cls.contains
+
+    (r,) = run_checks(EmptyInside(), ["render_camera_in_glass"])
+    assert r.status == "failed" and r.message.count("exceed the bound") == 1, r.message
+    d = cg.VIEW.rays(cg.W, cg.H)
+    sin0 = np.hypot(d[..., 1], d[..., 2])
+    lit = int((sin0 < 1.0 / 2.5).sum())
+    assert f"{lit} lit vs {int((cg.margin(2.0) > 0).sum())} predicted" in r.message, r.message
