@@ -1309,8 +1309,6 @@ class FlatCulledAcrossItsPlane(ReferenceAdapter):
 
     def render(self, scene_path, width, height):
         plane_side = self._shapes.base.plane_side
-        classes = [self._shapes.SHAPES[k] for k in ("disk", "rectangle")]
-        saved = [c.__dict__["separated"] for c in classes]
 
         def across(real):
             def separated(shape, o, p, centre, radius):
@@ -1318,13 +1316,9 @@ class FlatCulledAcrossItsPlane(ReferenceAdapter):
                     plane_side(shape.n, p, centre, radius) == 0)
             return separated
 
-        try:
-            for c, real in zip(classes, saved, strict=True):
-                c.separated = across(real)
+        with _shape_attribute(self, "disk", "separated", across), \
+                _shape_attribute(self, "rectangle", "separated", across):
             return super().render(scene_path, width, height)
-        finally:
-            for c, real in zip(classes, saved, strict=True):
-                c.separated = real
 
 
 class GridTwoPointAxisFirstOnly(ReferenceAdapter):
@@ -1378,17 +1372,13 @@ class SphereInsideMirrored(ReferenceAdapter):
     k = 2.0
 
     def render(self, scene_path, width, height):
-        cls = self._shapes.SHAPES["sphere"]
-        saved, k = cls.__dict__["contains"], self.k
+        k = self.k
 
         def contains(shape, p):
             return np.sqrt(np.sum((p - (1.0 - k) * shape.centre) ** 2, axis=0)) < shape.radius
 
-        try:
-            cls.contains = contains
+        with _shape_attribute(self, "sphere", "contains", lambda _: contains):
             return super().render(scene_path, width, height)
-        finally:
-            cls.contains = saved
 
 
 class DiskTakenForASolid(ReferenceAdapter):
@@ -1400,13 +1390,8 @@ class DiskTakenForASolid(ReferenceAdapter):
     caught_by = frozenset({"render_camera_in_glass"})
 
     def render(self, scene_path, width, height):
-        cls = self._shapes.SHAPES["disk"]
-        closed = cls.__dict__["closed"]
-        try:
-            cls.closed = True
+        with _shape_attribute(self, "disk", "closed", lambda _: True):
             return super().render(scene_path, width, height)
-        finally:
-            cls.closed = closed
 
 
 #: The torus-medium controls (``render_torus_inside``), tested in their own module.

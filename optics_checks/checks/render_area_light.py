@@ -479,6 +479,20 @@ def grid_prediction(light: dict, view: View = VIEW, width: int = W, height: int 
     return pred, allowance, same, vis
 
 
+def grid_part(s: Subject, img: np.ndarray, key: str, what: str, pred: np.ndarray,
+              allowance: np.ndarray, keep: np.ndarray) -> Outcome:
+    """A grid-light scene's part: |pixel − centre shading × grid visibility| at the ``keep``
+    pixels, within the pixel tolerance plus the area-sampling ``allowance``
+    (:func:`grid_prediction`); the image saved as ``render_area_light_{key}`` on failure."""
+    part = worst_case(np.abs(img - pred)[keep].ravel(),
+                      (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
+                      {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
+                      f"|pixel − centre shading × grid visibility| ({what})")
+    if not part.passed:
+        part.message += "; " + save_failure(s, f"render_area_light_{key}", img)
+    return part
+
+
 def flat_blocked(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Whether the segments (…,) from ``a`` to ``b`` (…, 3) cross one of the flat scene's
     discs or rectangles: the ends strictly on opposite sides of its plane, the crossing
@@ -646,15 +660,8 @@ def render_area_light(s: Subject) -> Outcome:
                              ("grid_two", GRID_TWO_LIGHT, "2-point grid tube")):
         pred, allowance, same, vis = grid_prediction(light)
         keep = use & same
-        img = imgs[f"area_{key}"]
+        parts.append(grid_part(s, imgs[f"area_{key}"], key, what, pred, allowance, keep))
         shadowed = int(np.sum(keep & (vis < 1.0)))
-        err = np.abs(img - pred)[keep]
-        part = worst_case(err.ravel(), (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
-                          {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
-                          f"|pixel − centre shading × grid visibility| ({what})")
-        if not part.passed:
-            part.message += "; " + save_failure(s, f"render_area_light_{key}", img)
-        parts.append(part)
         notes.append(f"{what}: {int(keep.sum())} px, of which {shadowed} partly shadowed")
     for kind, light in FIB_LIGHTS.items():
         img = imgs[f"area_fib_{kind}"]
@@ -702,15 +709,8 @@ def render_area_light(s: Subject) -> Outcome:
     view, w, h = FLAT
     pred, allowance, same, vis = grid_prediction(FLAT_LIGHT, view, w, h, flat_visibility)
     keep = flat_judged(same)
-    img = imgs["area_flat"]
-    part = worst_case(np.abs(img - pred)[keep].ravel(),
-                      (pixel_tolerance(s, pred) + allowance)[keep].ravel(),
-                      {"value": img[keep].ravel(), "predicted": pred[keep].ravel()},
-                      "|pixel − centre shading × grid visibility| (four flat occluders, "
-                      "4-point grid tube)")
-    if not part.passed:
-        part.message += "; " + save_failure(s, "render_area_light_flat", img)
-    parts.append(part)
+    parts.append(grid_part(s, imgs["area_flat"], "flat",
+                           "four flat occluders, 4-point grid tube", pred, allowance, keep))
     notes.append(f"area_flat: {int(keep.sum())} px judged, "
                  f"{int(np.sum(keep & (vis < 1.0)))} of them partly shadowed")
     keep = inside_judged()

@@ -204,10 +204,16 @@ def test_rays_with_an_exact_zero_along_an_axis_or_a_face_are_drawn():
 def test_exact_zero_defects_pass_without_the_aligned_rays(control, monkeypatch):
     """Those two controls are caught only by the aligned rays: with them removed from the
     table, intersect_random_rays passes them (the rays are needed, not decoration)."""
+    _caught_only_through(control, "_aligned", monkeypatch)
+
+
+def _caught_only_through(control, rays: str, monkeypatch) -> None:
+    """``control`` fails intersect_random_rays, and passes it once the table's ray set
+    ``rays`` (a function of the intersections module) draws nothing."""
     from optics_checks.checks import intersections as mod
 
     assert _failed(control(), ["intersect_random_rays"]) == {"intersect_random_rays"}
-    monkeypatch.setattr(mod, "_aligned", lambda s, rng: [])
+    monkeypatch.setattr(mod, rays, lambda s, rng: [])
     mod._table.cache_clear()
     try:
         assert _failed(control(), ["intersect_random_rays"]) == set()
@@ -230,12 +236,4 @@ def test_rays_exactly_along_an_open_tube_axis_are_drawn_and_needed(monkeypatch):
             d = b["d"].astype(np.float64)
             assert np.all(d[:, :2] == 0.0) and np.all(np.abs(d[:, 2]) == 1.0)
             assert not np.isfinite(b["t"]).any()
-    control = controls.OpenTubeAxialRoot
-    assert _failed(control(), ["intersect_random_rays"]) == {"intersect_random_rays"}
-    monkeypatch.setattr(mod, "_axial", lambda s, rng: [])
-    mod._table.cache_clear()
-    try:
-        assert _failed(control(), ["intersect_random_rays"]) == set()
-    finally:
-        monkeypatch.undo()
-        mod._table.cache_clear()
+    _caught_only_through(controls.OpenTubeAxialRoot, "_axial", monkeypatch)

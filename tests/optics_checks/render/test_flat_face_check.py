@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.checks import render_falloff as falloff
 from optics_checks.checks import render_solid_parts as parts
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 NAME = "render_cylinder_caps"
 
@@ -56,10 +55,7 @@ def test_flat_face_with_the_wall_normal_fails(monkeypatch):
 @pytest.mark.parametrize("control", controls.FLAT_FACE_NEGATIVE_CONTROLS,
                          ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    with np.errstate(all="ignore"):
-        results = run_checks(control(), names, ctx=RunContext(memo=verdict_memo))
-    failed = {r.name for r in results if not r.ok}
+    failed, results = failed_over_render_group(control(), verdict_memo)
     assert failed == control.caught_by
     (r,) = [r for r in results if r.name == NAME]
     assert r.status == "failed" and "half-cylinder flat face" in r.message

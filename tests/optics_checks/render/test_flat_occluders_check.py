@@ -7,11 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
-from optics_checks import controls, run_checks
+from optics_checks import controls
 from optics_checks.checks import render_area_light as ra
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 
 def test_the_flats_are_outside_the_view_and_the_light_where_the_docstring_says():
@@ -36,10 +35,7 @@ def test_the_flats_are_outside_the_view_and_the_light_where_the_docstring_says()
 @pytest.mark.parametrize("control", controls.FLAT_SEPARATION_NEGATIVE_CONTROLS
                          + controls.GRID_TWO_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    with np.errstate(all="ignore"):
-        results = run_checks(control(), names, ctx=RunContext(memo=verdict_memo))
-    failed = {r.name for r in results if not r.ok}
+    failed, results = failed_over_render_group(control(), verdict_memo)
     assert failed == control.caught_by
     (r,) = [r for r in results if r.name == "render_area_light"]
     says = ("four flat occluders" if control in controls.FLAT_SEPARATION_NEGATIVE_CONTROLS
