@@ -272,6 +272,26 @@ def write_docs(rows: list[dict], order: list[str] | None = None,
     path.write_text(text[:a] + "\n" + body + "\n" + text[b:], encoding="utf-8")
 
 
+def read_logs(paths: list[str]) -> dict[str, dict]:
+    """The rows of ``--from-log`` files (JSON lines, e.g. docs/data/render-coverage.jsonl) by
+    field, later files winning. A line that is not a JSON object with a ``field`` raises
+    :class:`ValueError` naming the file and line."""
+    done = {}
+    for name in paths:
+        text = Path(name).read_text(encoding="utf-8")
+        for n, line in enumerate(text.splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{name}: line {n}: not JSON ({e.msg})") from None
+            if not isinstance(row, dict) or not isinstance(row.get("field"), str):
+                raise ValueError(f"{name}: line {n}: not a coverage row (needs a 'field')")
+            done[row["field"]] = row
+    return done
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fields", help="comma-separated fields, e.g. materials.kr,camera.fov")
@@ -294,23 +314,25 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return 2
         fields = [f for f in fields if field_name(*f) in want]
-    done = {}
-    for name in args.from_log:
-        for line in Path(name).read_text(encoding="utf-8").splitlines():
-            if line.strip():
-                row = json.loads(line)
-                done[row["field"]] = row
+    from safe_io import PathClash, atomic_write, refuse_clashes
+
+    try:  # --json never replaces a log read or written (--log only appends: a resume
+        # may append to the log it reads)
+        refuse_clashes([("--from-log", f) for f in args.from_log] + [("--log", args.log)],
+                       [("--json", args.json)])
+        done = read_logs(args.from_log)
+    except (PathClash, ValueError, OSError) as e:
+        print(f"render_coverage.py: {e}", file=sys.stderr)
+        return 2
     todo = [f for f in fields if field_name(*f) not in done]
     new = {r["field"]: r for r in matrix(todo, every=args.every, log=args.log)} if todo else {}
     rows = [done.get(field_name(*f)) or new[field_name(*f)] for f in fields]
-    if args.json:  # rows so far are kept even if a later step fails
-        Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    if args.json:  # written whole or not at all
+        atomic_write(args.json, lambda f: f.write(json.dumps(rows, indent=1)), "w")
     print(table(rows))
     uncovered = [r["field"] for r in rows if r["smallest"] is None]
     print(f"\n{len(rows) - len(uncovered)} of {len(rows)} fields covered; uncovered: "
           f"{', '.join(uncovered) or 'none'}")
-    if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1), encoding="utf-8")
     if args.write_docs:  # with --fields, only the selected rows are replaced
         write_docs(rows, [field_name(*f) for f in image_fields()] if args.fields else None)
     return 0

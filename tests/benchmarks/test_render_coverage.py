@@ -170,3 +170,30 @@ def test_write_docs_with_fields_splices_the_selected_rows(tmp_path, monkeypatch)
 def test_splice_refuses_a_row_outside_the_order():
     with pytest.raises(ValueError, match="not in the order"):
         rc.splice(rc.table([]), [_row("camera.nope", "1 %", ["render_x"])], ["camera.fov"])
+
+
+@pytest.mark.parametrize("line,says", [("{not json", "line 2: not JSON"),
+                                       ('["a list"]', "line 2: not a coverage row"),
+                                       ('{"smallest": null}', "line 2: not a coverage row")])
+def test_a_bad_log_line_is_one_line_and_status_2(tmp_path, capsys, line, says):
+    """``--from-log`` reads docs/data/render-coverage.jsonl-style files: a bad line is named
+    with its file and number, nothing is rendered or written."""
+    log = tmp_path / "rows.jsonl"
+    log.write_text(json.dumps(_row(rc.field_name(*rc.image_fields()[0]), "0.1 %", ["x"]))
+                   + "\n" + line + "\n", encoding="utf-8")
+    out = tmp_path / "out.json"
+    assert rc.main(["--from-log", str(log), "--json", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{log}: {says}" in err
+    assert not out.exists()
+
+
+def test_json_never_replaces_the_log_it_reads(tmp_path, capsys):
+    log = tmp_path / "rows.jsonl"
+    text = json.dumps(_row(rc.field_name(*rc.image_fields()[0]), "0.1 %", ["x"])) + "\n"
+    log.write_text(text, encoding="utf-8")
+    assert rc.main(["--fields", rc.field_name(*rc.image_fields()[0]), "--from-log", str(log),
+                    "--json", str(log)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--json" in err and "refusing" in err
+    assert log.read_text(encoding="utf-8") == text
