@@ -316,6 +316,101 @@ def _torus_leak_chords(s: float) -> tuple:
     return (shape, p, q, c, 4.0 * big)
 
 
+def _torus_margin_cases(s: float) -> list[tuple]:
+    """The certificates' margins, aimed (twelfth stop, docs/function-checks.md §4): segments
+    that end just inside the tube after crossing the mid-plane in it, that end just inside
+    the hole's wall, that leave the hole toward the tube, and chords from 1e9R away that
+    cross the tube just below its top."""
+    return [_torus_tube_ends(s), _torus_wall_ends(s), _torus_hole_exits(s),
+            _torus_far_chords(s)]
+
+
+def _torus_tube_ends(s: float) -> tuple:
+    """Segments along the axis wholly inside the tube, from 0.5r on one side of the
+    mid-plane to r(1 − g) from the core on the other (g in :data:`GRAZE`, below the
+    mid-plane certificate's 1e-6·r margin): no crossing (clear). A certificate that asks
+    the end to be only ``r − margin`` from the core instead of ``r + margin`` takes the
+    end for outside and blocks them."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for g in GRAZE:
+        for k, phi in enumerate((0.5, 2.0, 3.6, 5.1)):
+            radial = np.cos(phi) * e1 + np.sin(phi) * e2
+            x = (0.3 if k % 2 else -0.3) * small
+            top = np.sqrt((small * (1 - g)) ** 2 - x * x)
+            sign = 1.0 if k < 2 else -1.0
+            p.append(c + (big + x) * radial - sign * 0.5 * small * ax)
+            q.append(c + (big + x) * radial + sign * top * ax)
+    return (shape, np.array(p), np.array(q), c, 4.0 * big)
+
+
+def _torus_wall_ends(s: float) -> tuple:
+    """Segments from 0.3R off the axis at height z0 (0.4r, −0.7r) outward across the hole,
+    parallel to the mid-plane, ending g·r beyond the inner wall ρ = R − √(r² − z0²) (in the
+    tube: blocked) or g·r before it (clear), g in :data:`GRAZE`: the hole's-side tangent
+    test must take its margins off the wall, not add them (a light leak)."""
+    shape, c, ax, e1, e2, big, small = _torus(s)
+    p, q = [], []
+    for g in GRAZE:
+        for k, phi in enumerate((0.6, 2.1, 3.7, 5.2)):
+            radial = np.cos(phi) * e1 + np.sin(phi) * e2
+            z0 = (0.4 if k % 2 else -0.7) * small
+            wall = big - np.sqrt(small * small - z0 * z0)
+            for rho in (wall + g * small, wall - g * small):
+                p.append(c + 0.3 * big * radial + z0 * ax)
+                q.append(c + rho * radial + z0 * ax)
+    return (shape, np.array(p), np.array(q), c, 4.0 * big)
+
+
+#: Segments (start, end in units of s from the checked torus's centre) from the hole, in
+#: the slab, into the tube (blocked): found by a search of 100,000 such segments for those
+#: a hole's-side tangent test with a wrong rise (z0/w0·dz/hi, z0·w0·dz·hi) or a wrong end
+#: (op + hi/dp) clears, kept where every crossing is far (0.02–0.44 of R + r) from the ends
+#: and from each other (the answers are the oracle's).
+HOLE_EXITS = (((0.351, 0.288, -0.42), (1.178374, 0.088222, -0.895569)),
+              ((0.611, 0.269, -0.072), (0.603812, 1.289744, 0.04096)),
+              ((-0.337, -0.469, 0.566), (-0.808038, 0.189725, 0.148717)),
+              ((-0.212, -0.483, -0.198), (0.758891, -0.964751, 0.805402)),
+              ((0.614, -0.153, -0.462), (0.598289, -0.224913, -0.317689)),
+              ((0.368, -0.587, 0.275), (0.435356, -0.570839, 0.18572)))
+
+
+def _torus_hole_exits(s: float) -> tuple:
+    shape, c, *_, big, _small = _torus(s)
+    p = np.array([c + s * np.array(a) for a, _ in HOLE_EXITS])
+    q = np.array([c + s * np.array(b) for _, b in HOLE_EXITS])
+    return (shape, p, q, c, 4.0 * big)
+
+
+#: How far the far chords start, in R: where 64ε of the start's coordinates (the
+#: certificates' rounding allowance, 1.4e-5·R) outgrows their 1e-6·r certainty margin.
+FAR = 1e9
+#: Depths below the tube's top of the far chords, in r.
+FAR_DEPTHS = (2e-6, 5e-6, 1e-5)
+
+
+def _torus_far_chords(s: float) -> tuple:
+    """Chords from ``FAR``·R away (every coordinate of the start negative: the torus's axis
+    is (1, 1, −2)/√6, the chords run along (1, 1, 1)/√3, parallel to the mid-plane) through
+    the hole 0.1R off the axis at height ±r(1 − g), g in :data:`FAR_DEPTHS`: each crosses
+    the tube on both sides of the hole, its crossings √(2g)·2r apart (blocked), far above
+    the free band there (4096u·P, P ≈ 1e9R: 4.5e-4·R). A slab test or a pieces margin
+    that loses the rounding allowance of the start's coordinates (64ε·|o|, 14 times the
+    certainty margin 1e-6·r here; its sign, its abs, its term of the stretch length)
+    clears them: a light leak."""
+    ax = _unit([1.0, 1.0, -2.0])
+    shape, c, *_, big, small = _torus(s, ax)
+    along = _unit([1.0, 1.0, 1.0])
+    side = np.cross(ax, along)
+    p, q = [], []
+    for g in FAR_DEPTHS:
+        for sign in (1.0, -1.0):
+            mid = c + sign * small * (1 - g) * ax + 0.1 * big * side
+            p.append(mid - FAR * big * along)
+            q.append(mid + 3 * big * along)
+    return (shape, np.array(p), np.array(q), c, 4.0 * big)
+
+
 def _bounded_cases(s: float, rng) -> list[tuple]:
     shapes = [{"shape": "sphere", "center": [0.1 * s, -0.2 * s, 0.05 * s], "radius": 0.6 * s},
               {"shape": "box", "center": [-0.1 * s, 0.1 * s, 0.0], "size": [0.9 * s, 0.5 * s,
@@ -506,6 +601,7 @@ def _table(dtype_name: str) -> list[dict]:
         for shape, p, q, centre, radius in (_plane_cases(s, rng) + _torus_cases(s, rng)
                                             + _torus_grazing_cases(s)
                                             + _torus_pieces_cases(s)
+                                            + _torus_margin_cases(s)
                                             + _bounded_cases(s, rng)
                                             + _parallelogram_cases(s)
                                             + _parallelogram_cases(s, acute=True)
