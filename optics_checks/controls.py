@@ -1739,3 +1739,88 @@ class RandomSphereLightSeedNaive(_SphereLightControl):
 #: The sphere-light controls, for parametrised tests.
 SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
                                   RandomSphereLightSeedNaive)
+
+
+# torus24 (twelfth stop): the torus certificates' margins, one edit of the tracer's own
+# method each (the source of the adapter's tracer torus, edited and compiled for the call)
+
+class _TorusCertificateEdit(ReferenceAdapter):
+    """The reference with one edit in a torus certificate method: ``old`` → ``new`` in
+    the source of ``Torus.<method>`` (``{k}`` in ``new`` is the control's size ``k``)."""
+
+    caught_by = frozenset({"shadow_segments"})
+    method = ""
+    old = new = ""
+    k = 1.0
+
+    def occluded(self, shapes, points, ends, light):
+        edited = _edited_torus_method(self._shapes.SHAPES["torus"], self.method, self.old,
+                                      self.new.format(k=repr(float(self.k))))
+        with _shape_attribute(self, "torus", self.method, lambda _: edited):
+            return super().occluded(shapes, points, ends, light)
+
+
+def _edited_torus_method(cls, method: str, old: str, new: str):
+    """``cls.<method>`` compiled from its source with ``old`` replaced by ``new``."""
+    import inspect
+    import sys
+    import textwrap
+
+    src = textwrap.dedent(inspect.getsource(getattr(cls, method)))
+    wrong = src.replace(old, new)
+    assert wrong != src, f"Torus.{method} changed: update this control"
+    space = dict(vars(sys.modules[cls.__module__]))
+    exec(compile(wrong, f"<edited Torus.{method}>", "exec"), space)  # noqa: S102
+    return space[method]
+
+
+class TorusEndOutsideBelowTheSurface(_TorusCertificateEdit):
+    """The mid-plane certificate takes a segment's end for outside the tube beyond
+    ``r − k·margin`` from the core instead of ``r + margin`` (k = 1: the function-level
+    mutant 1751): segments wholly inside the tube that cross the mid-plane and end just
+    under the surface come out blocked."""
+
+    name = "control: torus end outside below the tube's surface"
+    method = "occludes"
+    old = "self.minor + margin)"
+    new = "self.minor - {k} * margin)"
+
+
+class TorusWallMarginAdded(_TorusCertificateEdit):
+    """The hole's-side tangent test lets a segment end ``k·sure`` beyond the tangent line
+    instead of ``sure`` before it (the margin's sign; k = 1 is near mutants 1816, 1819):
+    segments leaving the hole that end just inside the inner wall come out clear."""
+
+    name = "control: torus hole's-side test past the inner wall"
+    method = "clears"
+    old = "h0 + rise - (m0 + sure +"
+    new = "h0 + rise + {k} * sure - (m0 +"
+
+
+class TorusHoleRiseScaled(_TorusCertificateEdit):
+    """The hole's-side tangent line rises ``(1 + k)`` times its rise over the stretch
+    (the function-level mutants 1805, 1807 get it wrong by a factor): segments from the
+    hole into the tube come out clear."""
+
+    name = "control: torus hole's-side tangent rising too fast"
+    method = "clears"
+    old = "rise = (z0 / w0) * dz * hi"
+    new = "rise = (1.0 + {k}) * (z0 / w0) * dz * hi"
+    k = 2.0
+
+
+class TorusSlabWithoutRounding(_TorusCertificateEdit):
+    """The slab certificate's half-height ``r + sure + (1 − 2k)·fuzz``: its rounding
+    allowance 64ε(|o| + R + r) taken off instead of added (k = 1: the function-level
+    mutant 1768). From 1e9R away that allowance is 14 times the certainty margin, and
+    chords crossing just under the tube's top come out clear."""
+
+    name = "control: torus slab without its rounding allowance"
+    method = "clears"
+    old = "rz = r + sure + fuzz"
+    new = "rz = r + sure + (1.0 - 2.0 * {k}) * fuzz"
+
+
+#: The torus margin controls (shadow_segments' aimed margin cases).
+TORUS_MARGIN_NEGATIVE_CONTROLS = (TorusEndOutsideBelowTheSurface, TorusWallMarginAdded,
+                                  TorusHoleRiseScaled, TorusSlabWithoutRounding)

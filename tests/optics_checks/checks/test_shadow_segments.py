@@ -137,3 +137,46 @@ def test_torus_top_chords_cross_under_the_top_and_miss_over_it():
     got = [mod._exact(shape, p[i], q[i], 1e-13, 4.0) for i in range(len(p))]
     # per gap and angle: the chord at r(1 − g) (blocked), then its twin at r(1 + g) (clear)
     assert got == [True, False] * (len(p) // 2)
+
+
+@pytest.mark.parametrize("control", controls.TORUS_MARGIN_NEGATIVE_CONTROLS,
+                         ids=lambda c: c.__name__)
+def test_torus_margin_control_fails_exactly_its_checks(control):
+    with np.errstate(all="ignore"):
+        results = run_checks(control(), ["shadows", "intersections", "batch_intersect"])
+    failed = {r.name for r in results if not r.ok}
+    assert failed == control.caught_by
+    assert all(r.status == "failed" for r in results if r.name in failed)
+
+
+@pytest.mark.parametrize(("control", "caught", "passes"), [
+    # the smallest detected sizes (the aimed margin cases, twelfth stop): the end's
+    # threshold r − 0.1·margin (0.05 passes), 0.2·sure past the wall (0.1 passes), the
+    # slab's allowance 0.6·2 fuzz off (half of it off leaves rz = r + sure: sound), the
+    # tangent's rise tripled (doubled passes)
+    (controls.TorusEndOutsideBelowTheSurface, 0.1, 0.05),
+    (controls.TorusWallMarginAdded, 0.2, 0.1),
+    (controls.TorusSlabWithoutRounding, 0.6, 0.5),
+    (controls.TorusHoleRiseScaled, 2.0, 1.0)], ids=lambda c: getattr(c, "__name__", str(c)))
+def test_torus_margin_controls_smallest_detected(control, caught, passes):
+    for k, status in ((caught, "failed"), (passes, "passed")):
+        with np.errstate(all="ignore"):
+            (res,) = run_checks(type("K", (control,), {"k": k})(), ["shadow_segments"])
+        assert res.status == status, (k, res.message)
+    assert res.counterexample is None or res.counterexample["shape"]["shape"] == "torus"
+
+
+def test_torus_margin_cases_verdicts():
+    # the oracle on the aimed cases, at scale 1: tube ends clear; wall ends blocked (beyond
+    # the wall) then clear (before it); hole exits and far chords blocked
+    from optics_checks.checks import shadow_segments as mod
+
+    u = np.finfo(np.float64).eps / 2
+    want = {"_torus_tube_ends": [False] * 8, "_torus_wall_ends": [True, False] * 8,
+            "_torus_hole_exits": [True] * 6, "_torus_far_chords": [True] * 6}
+    for name, expected in want.items():
+        shape, p, q, _, _ = getattr(mod, name)(1.0)
+        size = max(float(np.abs(p).max()), float(np.abs(q).max()), 1.35)
+        got = [mod._exact(shape, p[i], q[i], mod.FREE_ULPS * u * size, size)
+               for i in range(len(p))]
+        assert got == expected, name
