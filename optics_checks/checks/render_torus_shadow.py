@@ -1,9 +1,10 @@
 """A torus's hole in its own shadow: the inner wall, seen from the centre, is lit by an area
 light outside the torus only through the tube, so it shows its ambient term alone.
 
-An opaque matte torus (centre 0, axis z, R = 1, r = 0.9; ``ka``, ``kd`` > 0, no
-specular) with the eye at its centre, in the hole, on the axis, looking along +x with
-:mod:`.render_camera_in_glass`'s camera. A camera ray of horizontal component
+An opaque matte torus (centre ``CENTRE``, 3 off the origin across the axis; axis z, R = 1,
+r = 0.9; ``ka``, ``kd`` > 0, no specular) with the eye at its centre, in the hole, on the
+axis, looking along +x with :mod:`.render_camera_in_glass`'s lens. Below, coordinates are
+the torus's own (its centre 0). A camera ray of horizontal component
 ``c = |d_xy|`` meets the tube iff ``c² ≥ 1 − r²/R²`` = 0.19; every camera ray has
 c > 0.6, so the whole image is the inner wall, at points within 0.5 of the axis and
 0.5 of the mid-plane. The light is a rectangular area light (POV-Ray's ``area_light``,
@@ -14,9 +15,12 @@ every pixel is exactly ``ka·C·A`` (ambient A, colour C; docs/chapter-formulas.
 whatever the wall's normal. A renderer that lets a shadow ray from a surface leave its
 own non-convex solid unchecked (the tangent-plane shortcut applied on the inner half of
 a torus), or whose shadow certificate clears a chord through the tube, lights the wall
-with its diffuse term: up to ``kd·C·I·N·L̂`` more. Pass: every pixel within the pixel
-tolerance of ``ka·C·A``. The shadow rays start on the torus's own points and the light
-is extended, so the renderer's shadow culling (its own-point shortcuts) is exercised.
+with its diffuse term: up to ``kd·C·I·N·L̂`` more. The centre off the origin makes the
+outer-half rule's distance to the axis be taken from the centre (``p − c``: with
+``p + c`` every wall point lies 6 from the axis, "outer half", and is lit). Pass: every
+pixel within the pixel tolerance of ``ka·C·A``. The shadow rays start on the torus's own
+points and the light is extended, so the renderer's shadow culling (its own-point
+shortcuts) is exercised.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ from ..protocol import Subject
 from ..registry import check
 from ..results import Outcome
 from . import render_camera_in_glass as in_glass
-from ._imaging import convention, pixel_tolerance, render_all
+from ._imaging import View, convention, pixel_tolerance, render_all
 from .render_image_output import scene_result
 from .render_weights import per_channel
 
@@ -39,16 +43,24 @@ COLOR = (0.8, 0.6, 0.4)
 KA, KD = 0.25, 0.7
 AMBIENT = (1.0, 1.0, 1.0)
 LIGHT_X, LIGHT_HALF = -5.0, 0.3
+#: The torus's centre (and the eye's): off the origin, across the axis.
+CENTRE = (0.0, 3.0, 0.0)
 
 
 def scene(filter_convention: str = "object") -> dict:
-    """The eye at the matte torus's centre, the area light outside it at x = −5."""
+    """The eye at the matte torus's centre, the area light outside it at x = −5 (both
+    relative to ``CENTRE``)."""
+    c = np.asarray(CENTRE)
+    view = View(CENTRE, tuple(c + np.subtract(in_glass.VIEW.look_at,
+                                                       in_glass.VIEW.position)),
+                         in_glass.VIEW.up, in_glass.VIEW.fov)
     return scenes.scene(
-        in_glass.VIEW.table(), scenes.image(in_glass.W, in_glass.H, max_depth=2),
+        view.table(), scenes.image(in_glass.W, in_glass.H, max_depth=2),
         {"matte": scenes.material(list(COLOR), ka=KA, kd=KD)},
-        [scenes.shape("torus", [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], R, RT, mat="matte")],
+        [scenes.shape("torus", list(CENTRE), [0.0, 0.0, 1.0], R, RT, mat="matte")],
         [scenes.ambient_light(list(AMBIENT)),
-         scenes.window_grid_light([LIGHT_X, 0.0, 0.0], [0.0, 2 * LIGHT_HALF, 0.0],
+         scenes.window_grid_light((c + [LIGHT_X, 0.0, 0.0]).tolist(),
+                                  [0.0, 2 * LIGHT_HALF, 0.0],
                                   [0.0, 0.0, 2 * LIGHT_HALF], [4, 4], [1.0, 1.0, 1.0])],
         filter_convention)
 
