@@ -1032,6 +1032,130 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "Sphere.convex False: " + _SOLID_NOT_CONVEX),
     "shapes/half_cylinder.py:59:13-59:17:constant:True->False#0": (
         "equivalent", "HalfCylinder.convex False: " + _SOLID_NOT_CONVEX),
+    # torus24 (twelfth stop): the torus's shadow shortcuts (tests/benchmarks/
+    # test_mutation_torus_r18.py; docs/function-checks.md §4, "Twelfth stop: the torus
+    # certificates")
+    "shapes/torus.py:131:14-131:42:where:where(c, a, b)->where(c, b, a)#0": (
+        "equivalent", "occludes: end = where(finite, 0, t_max): a finite segment's *start* "
+        "must be well outside the tube (core distance > r + margin) instead of its end, and "
+        "an unbounded one gets margin ∞ (never certified). A segment from a point a margin "
+        "outside the tube to a mid-plane point a margin inside it crosses the surface between "
+        "them, in (0, t_max), at least 1e-6·r from both: blocked, as the quartic says; what it "
+        "no longer certifies goes to the quartic. The same answers (as 1736); tested on aimed "
+        "and random segments"),
+    "shapes/torus.py:135:16-135:55:binop:Div->Mult#0": (
+        "equivalent", "occludes: t = −z0·dz instead of the mid-plane crossing −z0/dz: the "
+        "certificate still says blocked only when the segment's point at some t in (0, t_max) "
+        "is a margin inside the tube and its end a margin outside, so the segment leaves the "
+        "solid between them (as 1736, t = +z0/dz); the rest go to the quartic. The same "
+        "answers; tested on aimed and random segments"),
+    "shapes/torus.py:170:17-170:73:where:where(c, a, b)->where(c, b, a)#0": (
+        "equivalent", "clears: lo = 0 for every sloped segment (the slab entry only for flat "
+        "ones, where it is 0 anyway): the stretch [0, hi] ⊇ [lo, hi], so 'lo > hi' clears a "
+        "subset, the hole's-side rule is unchanged (a start outside the slab has w0 = 0, m0 = "
+        "∞) and the pieces bound a longer stretch (each piece's (ρ, z) box bounds it for any "
+        "split): a more cautious certificate, the quartic decides the rest. The same answers; "
+        "tested on aimed and random segments"),
+    "shapes/torus.py:170:37-170:47:call:maximum->minimum#0": (
+        "equivalent", "clears: lo = min(ta, tb, 0) ≤ 0 instead of max(min(ta, tb), 0): a start "
+        "in the slab gets the backward exit, so the hole's-side rule (lo == 0) stops firing "
+        "and the pieces bound [lo, hi] ⊇ [0, hi]; a segment moving away from the slab is no "
+        "longer cleared at once but only if the pieces clear its backward stretch (it is "
+        "clear anyway). Only clear segments are certified, fewer of them; the quartic decides "
+        "the rest. The same answers; tested on aimed and random segments"),
+    "shapes/torus.py:176:57-176:60:constant:0.0->1.0#0": (
+        "equivalent", "clears: w0 = √max(r² − z0², 1): where r² − z0² < 1 the hole's-side "
+        "test uses the line L(z) = R − 1 + z0(z − z0) for the tangent of h(z) = R − √(r² − "
+        "z²): with a = r² − z0² < 1, (1 − z0δ)² − (r² − (z0 + δ)²) = 1 − a + δ²(z0² + 1) ≥ 0 and "
+        "1 − z0δ > 0 across the slab, so L ≤ h there: the start and end tests still put the "
+        "whole stretch a margin on the hole's side (the start's test is stricter, R − 1 < R − "
+        "w0). Elsewhere w0 is exact. Only clear segments are certified; the quartic decides "
+        "the rest. The same answers; tested on aimed (scale 100 near the slab's edge, R > 1 > "
+        "r) and random segments"),
+    "shapes/torus.py:132:57-133:45:binop:Mult->Div#0": (
+        "accuracy", "occludes: rounding allowance 64ε/(|oc|max + t_max) instead of 64ε·(…): "
+        "the certainty margin r·1e-6 stays, the allowance for the coordinates' rounding "
+        "shrinks by at most 64ε·P = 128u·P, inside the 4096u·P band where shadow_segments "
+        "leaves an answer free (as 1725); a far start (1e9R) whose mid-plane point is that "
+        "near the tube is a near tangency there, free; triage-shadow: no answer changes"),
+    "shapes/torus.py:133:19-133:29:dropcall:abs(x)->x#0": (
+        "accuracy", "occludes: max(oc) for max|oc|: t_max ≥ |oc| − (R + r) for a segment "
+        "reaching the mid-plane near the torus, so the margin stays ≥ 1e-6·r − 64ε(R + r); only "
+        "the rounding allowance shrinks, by ≤ 128ε·|oc|max = 256u·P, inside the 4096u·P free "
+        "band (as 1732); triage-shadow: no answer changes"),
+    "shapes/torus.py:164:15-164:66:binop:Mult->Div#0": (
+        "accuracy", "clears: fuzz = 64ε/(|oc|max + R + r) instead of 64ε·(…): the slab stays "
+        "≥ r + 1e-6·r and every margin keeps its 1e-6·r; only the coordinates' rounding "
+        "allowance shrinks, by ≤ 64ε·P = 128u·P, inside the 4096u·P free band (as 1761, "
+        "1762); the far chords from 1e9R (which kill 1763, 1768) still pass; triage-shadow: "
+        "no answer changes"),
+    "shapes/torus.py:196:26-196:41:binop:Mult->Div#0": (
+        "accuracy", "_pieces_clear: margin + 64ε/hi instead of + 64ε·hi: for hi < 1 it grows "
+        "(cautious), for hi > 1 the stretch-length allowance shrinks by ≤ 64ε·hi = 128u·P, "
+        "and fuzz (64ε of the start's coordinates) still covers the rounding of ρ at t ≤ hi: "
+        "the far chords (1e9R) still pass; triage-shadow: no answer changes"),
+    "shapes/torus.py:181:52-181:89:binop:Add->Sub#0": (
+        "accuracy", "clears: the hole's-side end margin sure − 64ε|rise| instead of + : the "
+        "margin shrinks by 128ε·|rise| ≤ 256u·P, against its 1e-6·r certainty term, inside "
+        "the 4096u·P free band; the wall-end cases (g·r = 1e-7·r past the wall) still pass"),
+    "shapes/torus.py:181:64-181:89:binop:Mult->Div#0": (
+        "accuracy", "clears: 64ε/|rise| instead of 64ε·|rise| in the end margin: larger where "
+        "|rise| < 1 (∞ at rise = 0: cautious), smaller by ≤ 64ε·|rise| = 128u·P where it is "
+        "larger, inside the 4096u·P free band (as 1818)"),
+    "shapes/torus.py:181:77-181:89:dropcall:abs(x)->x#0": (
+        "accuracy", "clears: 64ε·rise for 64ε·|rise|: where rise < 0 the end margin shrinks "
+        "by 128ε·|rise| ≤ 256u·P, inside the 4096u·P free band (as 1818)"),
+    "shapes/torus.py:178:24-178:47:binop:Div->Mult#0": (
+        "accuracy", "clears: m0's √ allowance 64ε·r²·w0 instead of 64ε·r²/w0: the allowance "
+        "for the rounding of w0 = √(r² − z0²) (≈ ε·r·P/w0 from z0's rounding) falls to "
+        "rounding size at a start near the slab's edge, where the start's test then errs only "
+        "for starts within ~ε·P of the tube's top (a ρ error δ near the crest is δ·w0/r of "
+        "depth); a margin of rounding size either way (as 1801, 64ε/w0); triage-shadow: one "
+        "more segment of 18,000 certified, no answer changes; no wrong answer in 600,000 "
+        "aimed hole segments"),
+    "shapes/torus.py:178:24-178:38:binop:Mult->Div#0": (
+        "accuracy", "clears: m0 = fuzz + 64ε/r·r/w0 = fuzz + 64ε/w0 instead of 64ε·r²/w0: "
+        "the √ allowance scaled by 1/r² (smaller for r > 1), a margin of rounding size either "
+        "way (as 1801); triage-shadow: two more of 18,000 certified, no answer changes; no "
+        "wrong answer in 600,000 aimed hole segments"),
+    "shapes/torus.py:221:16-221:91:binop:Add->Sub#0": (
+        "accuracy", "supports: slack 1e-9·R − 64ε·|p|max instead of + : in float64 the flag "
+        "moves only for points within 128ε·|p| of ρ = R(1 + 1e-9), still on the outer half "
+        "(ρ > R) for |p| < 3e4·R, where it is right (tested on crest points of six tori); "
+        "the renders of the torus scenes are unchanged; in float32 (64ε > 1e-9) the slack "
+        "shrinks by 128u·|p|: rounding size"),
+    "shapes/torus.py:221:53-221:91:binop:Mult->Div#0": (
+        "accuracy", "supports: slack 1e-9·R + 64ε/|p|max instead of 64ε·|p|max: the "
+        "coordinates' rounding allowance changes by ≤ 64ε·max(|p|, 1/|p|) against the 1e-9·R "
+        "term: the flag moves only for points with ρ > R (tested on crest points of six "
+        "tori), rounding size"),
+    "shapes/torus.py:221:73-221:82:dropcall:abs(x)->x#0": (
+        "accuracy", "supports: max(p) for max|p|: the slack shrinks by ≤ 128ε·|p|max (as "
+        "1892): in float64 the flag moves only for points with ρ > R (tested on crest points "
+        "of six tori), rounding size"),
+    "shapes/torus.py:221:20-221:24:constant:1e-09->1.000000001#0": (
+        "equivalent", "supports: slack 1.000000001·R: ρ ≥ 2R is never met on a torus (ρ ≤ R + "
+        "r < 2R), so no point is flagged and every own point's shadow ray goes to the "
+        "certificates and the quartic, which find no crossing for a ray leaving the outer "
+        "half (its tangent plane supports the solid): the same visibility (as 1896); the "
+        "torus scenes render bit for bit in both precisions"),
+    "shapes/torus.py:221:26-221:36:binop:Mult->Div#0": (
+        "equivalent", "supports: max(1e-9, 64/ε)·R: a slack of 2.9e17·R, no point flagged: "
+        "the quartic decides every own point (as 1894, 1896); the torus scenes render bit for "
+        "bit in both precisions"),
+    "shapes/torus.py:221:53-221:63:binop:Mult->Div#0": (
+        "equivalent", "supports: 64/ε·|p|max: a slack of 2.9e17·|p|: no point is flagged but "
+        "where p = 0 exactly (the origin on the surface), whose slack is then the original's "
+        "1e-9·R + 0: the quartic decides every other own point (as 1894); the torus scenes "
+        "render bit for bit in both precisions"),
+    "shapes/torus.py:221:53-221:57:constant:64.0->65.0#0": (
+        "equivalent", "supports: 65ε·|p|max instead of 64ε: the slack grows by ε·|p|, fewer "
+        "points are flagged and the quartic decides them (as 1896); the torus scenes render "
+        "bit for bit in both precisions"),
+    "shapes/torus.py:222:15-222:40:compare:GtE->Gt#0": (
+        "equivalent", "supports: ρ > R + slack for ≥: only ρ exactly R + slack loses the "
+        "flag, which the quartic then decides (as 1896); the torus scenes render bit for bit "
+        "in both precisions"),
 }
 
 
