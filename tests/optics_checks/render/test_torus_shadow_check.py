@@ -54,3 +54,21 @@ def test_supports_over_the_wrong_axis_fails(monkeypatch):
     (r,) = run_checks(ReferenceAdapter(), [NAME])
     assert not r.ok
 
+
+
+def test_supports_about_minus_the_centre_fails(monkeypatch):
+    """Mutant 1890: the distance to the axis of p + c instead of p − c; with the torus at
+    (0, 3, 0) every wall point is then 6 from the axis, "outer half", and lit."""
+    from reference_tracer.shapes import torus
+
+    right = torus.Torus.supports
+
+    def supports(self, p):
+        # _axial(p + c) is _axial((p + 2c) − c); the slack's |p| term moves by rounding
+        return right(self, p + 2.0 * self.centre)
+
+    monkeypatch.setattr(torus.Torus, "supports", supports)
+    (r,) = run_checks(ReferenceAdapter(), [NAME])
+    assert not r.ok
+    lit = int(r.message.rsplit("; ", 1)[1].split()[0])
+    assert lit > 1000, r.message  # most of the wall faces the light
