@@ -1739,3 +1739,37 @@ class RandomSphereLightSeedNaive(_SphereLightControl):
 #: The sphere-light controls, for parametrised tests.
 SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
                                   RandomSphereLightSeedNaive)
+
+
+# vecs24 (twelfth stop): normalize's zero rows beside overflowing ones
+class ZeroRowNaNBesideOverflow(ReferenceAdapter):
+    """The reference's normalize, but in a batch holding a row whose length overflows,
+    every zero row answered ``value`` (NaN: the overflow rescale ``v / max|v|`` applied to
+    every row, 0/0 for a zero row; mutant 875, ``huge = inf | finite``): alone, or in a
+    batch without an overflowing row, a zero row stays zero."""
+
+    name = "control: zero rows NaN beside an overflowing row"
+    caught_by = frozenset({"batch_normalize"})
+    value = np.nan
+
+    def normalize(self, v):
+        out = np.array(super().normalize(v), dtype=np.float64)
+        w = np.asarray(v, dtype=np.float64)
+        with np.errstate(over="ignore"):
+            over = ~np.isfinite(np.linalg.norm(w, axis=1))
+        if np.any(over & np.all(np.isfinite(w), axis=1)):
+            out[np.all(w == 0.0, axis=1)] = self.value
+        return out.astype(self.dtype)
+
+
+class ZeroRowSubnormalBesideOverflow(ZeroRowNaNBesideOverflow):
+    """The same with the zero rows answered three quanta of the subnormals (1.5e-323): the
+    smallest finite answer caught, as a zero row's difference is taken relative to the
+    smallest normal (1e-323 = 4u of it is not)."""
+
+    name = "control: zero rows 1.5e-323 beside an overflowing row"
+    value = 1.5e-323
+
+
+#: The controls of this section, for parametrised tests.
+ZERO_ROW_NEGATIVE_CONTROLS = (ZeroRowNaNBesideOverflow, ZeroRowSubnormalBesideOverflow)

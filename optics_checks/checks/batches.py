@@ -247,8 +247,8 @@ def batch_sample_sphere(s: Subject) -> Outcome:
 
 @check("batch_normalize", "batch", {"normalize"},
        "normalize answers each row as alone: magnitudes from the dtype's smallest normal to "
-       "its largest (1e-300..1e300 in float64) and rows whose length overflows in one batch, "
-       "reversed, in 7s, alone, 65 537")
+       "its largest (1e-300..1e300 in float64), rows whose length overflows and zero rows "
+       "in one batch, reversed, in 7s, alone, 65 537")
 def batch_normalize(s: Subject) -> Outcome:
     rng = np.random.default_rng(SEED)
     mags = _magnitudes(s.dtype, 61)
@@ -260,8 +260,24 @@ def batch_normalize(s: Subject) -> Outcome:
     over = s.exact(np.array([[0.9, -0.8, 0.7], [-0.7, 0.9, 0.8], [0.8, 0.7, -0.9],
                              [-0.9, -0.9, 0.9]]) * big)
     v = v[rng.permutation(len(v))]
-    v = np.concatenate([over, v])  # first: the rows also run alone
-    return _invariance(s, {"v": v}, lambda r: (s.normalize(r["v"]),), "normalize")
+    v = np.concatenate([over, _ZERO_ROWS.astype(s.dtype), v])  # first: also run alone
+    return _invariance(s, {"v": v}, lambda r: (s.normalize(r["v"]),), "normalize",
+                       promise=_finite_where_nonzero)
+
+
+#: Zero rows (+0 and signed zeros) of ``batch_normalize``: the protocol promises no value
+#: for them, but one answer whatever the batch (a rescale of the overflowing rows decided
+#: for the whole batch, v / max|v| applied to a zero row too, turns it into 0/0 there).
+_ZERO_ROWS = np.array([[0.0, 0.0, 0.0], [-0.0, 0.0, -0.0]])
+
+
+def _finite_where_nonzero(rows: dict[str, np.ndarray], ref: list[np.ndarray]
+                          ) -> tuple[np.ndarray, str]:
+    """normalize's promise: a finite answer on every non-zero row (the protocol's unit
+    vectors are along the non-zero rows only; a zero row is held to batch invariance)."""
+    bad, _ = all_finite(rows, ref)
+    return (bad & np.any(rows["v"] != 0, axis=1),
+            "finite values on every non-zero row")
 
 
 def _scaled_polys(s: Subject, roots: np.ndarray, count: int, max_exp: float
