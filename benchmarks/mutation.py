@@ -232,6 +232,19 @@ _SOLID_NOT_CONVEX = (
     "spheres, boxes and half-cylinders under lights outside and inside a glass ball, both "
     "filter modes, bit for bit; the own-point rays kept and the crossings traced counted)")
 
+#: vecs24 (twelfth stop): set_cols' premise and _length's safe-range ties.
+_SET_COLS_LAYOUT = (
+    "set_cols: every caller passes a 1-D array or a 2-D batch (every call of the reference "
+    "and reference32 runs is one), where both paths write the same elements whatever the "
+    "layout (reshape(-1, shape[-1]) of a 2-D array is a view of it, of a 1-D one a (1, N) "
+    "view); the mutant differs only on arrays of 3 or more dimensions "
+    "(tests/benchmarks/test_mutation_vec_r18.py)")
+_SAFE_TIE = (
+    "_length's safe-range test at the tie %s: only a column whose squared length is exactly "
+    "the bound changes between the direct sqrt(x²+y²+z²) and the rescaled length; measured "
+    "on 2,000 such columns per end and precision, alone and beside an out-of-range column: "
+    "length and unit vector move by at most 2.25u, inside stability_vectors' 8u and "
+    "batch_normalize's 4u (tests/benchmarks/test_mutation_vec_r18.py)")
 VERDICTS: dict[str, tuple[str, str]] = {
     "shapes/plane.py:54:43-54:46:constant:0.0->1.0#0": (
         "equivalent", "may_shadow's light-side test s_p >= 1 instead of >= 0: a cull made "
@@ -1032,6 +1045,28 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "Sphere.convex False: " + _SOLID_NOT_CONVEX),
     "shapes/half_cylinder.py:59:13-59:17:constant:True->False#0": (
         "equivalent", "HalfCylinder.convex False: " + _SOLID_NOT_CONVEX),
+    # vecs24 (twelfth stop)
+    "vec.py:133:17-133:23:call:all->any#0": (
+        "equivalent", "_divide's rescale test any(isfinite(a)) for all: a length is inf only "
+        "where _scaled_norm overflowed with a finite scale (an inf or NaN component makes "
+        "it NaN), so those columns' components are all finite and any = all there "
+        "(tests/benchmarks/test_mutation_vec_r18.py)"),
+    "vec.py:36:7-36:46:boolop:Or->And#0": (
+        "equivalent", _SET_COLS_LAYOUT + "; 'and' sends a 1-D array down the row loop (a "
+        "(1, N) view, the same writes)"),
+    "vec.py:36:7-36:18:compare:Eq->NotEq#0": (
+        "equivalent", _SET_COLS_LAYOUT + "; 'ndim != 1' sends 2-D arrays to the fancy "
+        "assignment and 1-D ones down the row loop (a (1, N) view): the same writes"),
+    "vec.py:36:22-36:46:unary:Not->drop#0": (
+        "equivalent", _SET_COLS_LAYOUT + "; every caller's array then takes the fancy "
+        "assignment: the same writes"),
+    "vec.py:39:33-39:35:unary:USub->drop#0": (
+        "equivalent", _SET_COLS_LAYOUT + "; reshape(-1, shape[1]) is reshape(-1, shape[-1]) "
+        "for the 2-D arrays that reach the row loop"),
+    "vec.py:90:19-90:42:compare:Gt->GtE#0": ("accuracy", _SAFE_TIE % "min == safe_lo"),
+    "vec.py:90:47-90:70:compare:Lt->LtE#0": ("accuracy", _SAFE_TIE % "max == safe_hi"),
+    "vec.py:92:13-92:30:compare:Gt->GtE#0": ("accuracy", _SAFE_TIE % "s2 == safe_lo"),
+    "vec.py:92:35-92:52:compare:Lt->LtE#0": ("accuracy", _SAFE_TIE % "s2 == safe_hi"),
 }
 
 
