@@ -1067,6 +1067,11 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "vec.py:90:47-90:70:compare:Lt->LtE#0": ("accuracy", _SAFE_TIE % "max == safe_hi"),
     "vec.py:92:13-92:30:compare:Gt->GtE#0": ("accuracy", _SAFE_TIE % "s2 == safe_lo"),
     "vec.py:92:35-92:52:compare:Lt->LtE#0": ("accuracy", _SAFE_TIE % "s2 == safe_hi"),
+    "sampling.py:72:46-72:57:binop:Div->Mult#0": (
+        "accuracy", "Fibonacci lattice y = frac(i·φ) for frac(i/φ), equal in exact arithmetic "
+        "(i·φ = i + i/φ); measured for n = 1..2048 and up to 65,536: every point moves by at "
+        "most 0.038 of light_points_fibonacci's step tolerance 64u(1 + n) "
+        "(tests/benchmarks/test_mutation_sampling_r18.py)"),
 }
 
 
