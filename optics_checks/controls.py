@@ -1773,3 +1773,25 @@ class ZeroRowSubnormalBesideOverflow(ZeroRowNaNBesideOverflow):
 
 #: The controls of this section, for parametrised tests.
 ZERO_ROW_NEGATIVE_CONTROLS = (ZeroRowNaNBesideOverflow, ZeroRowSubnormalBesideOverflow)
+
+
+# vecs24 (twelfth stop): a rectangle with open edges
+class RectangleOpenEdges(ReferenceAdapter):
+    """The reference's intersect, but a rectangle is the open parallelogram u, v ∈ (0, 1):
+    a hit whose in-plane coordinate is exactly 0 or 1 (an edge or a corner) is a miss
+    (the census's mutants 1577, 1579, 1583: ``u > 0``, ``u < 1``, ``v < 1``)."""
+
+    name = "control: rectangle edges open"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = np.array(super().intersect(shape, origins, directions))
+        if shape["shape"] != "rectangle":
+            return t
+        r = self._shape(shape)
+        o, d = self._in(origins).T, self._in(directions).T
+        fin = np.isfinite(t)
+        rel = o + np.where(fin, t, 0.0).astype(o.dtype) * d - r.corner
+        u, v = self._vec.dot(rel, r.g1), self._vec.dot(rel, r.g2)
+        edge = (u == 0.0) | (u == 1.0) | (v == 0.0) | (v == 1.0)
+        return np.where(fin & edge, np.inf, t).astype(t.dtype)

@@ -238,6 +238,35 @@ def _apex_rays(shape: dict, s: float, rng: np.random.Generator
     return apex + rng.uniform(0.3, 1.5, (APEX_RAYS, 1)) * s * d, d
 
 
+#: Offsets (in edge lengths) of :func:`_rectangle_edges`' feet off an edge: outside (a
+#: miss) and inside (a hit), a power of two far above rounding in float32 and float64.
+EDGE_OFFSET = 2.0 ** -12
+
+
+def _rectangle_edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
+    """A rectangle with normal ẑ whose corner and edges are short binary fractions of a
+    power of two near ``s`` (2⁻⁷, 1, 2⁷), and rays exactly along ±ẑ from 2 of it on either
+    side, through each edge's midpoint, each corner, and :data:`EDGE_OFFSET` outside and
+    inside each edge's midpoint. Every coordinate, t and in-plane coordinate of the hits
+    is exact in binary (float32 too), so the format's closed parallelogram (u, v ∈ [0, 1],
+    docs/scene-format.md) decides each ray with no rounding to hide behind: the edges and
+    corners are hits, the outside feet misses. A test ``u > 0`` or ``u < 1`` for ``≥``/``≤``
+    (mutants 1577, 1579, 1583 of the census) misses an edge; one that also takes the
+    outside feet is too loose."""
+    p = 2.0 ** round(math.log2(s))
+    shape = {"shape": "rectangle", "corner": [-0.375 * p, -0.25 * p, 0.125 * p],
+             "edge1": [0.75 * p, 0.0, 0.0], "edge2": [0.0, 0.5 * p, 0.0]}
+    c, e1, e2 = (np.asarray(shape[f]) for f in ("corner", "edge1", "edge2"))
+    h, lo, hi = 0.5, -EDGE_OFFSET, 1.0 + EDGE_OFFSET
+    uv = [(0.0, h), (1.0, h), (h, 0.0), (h, 1.0), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0),
+          (1.0, 1.0), (lo, h), (hi, h), (h, lo), (h, hi), (-lo, h), (1.0 + lo, h),
+          (h, -lo), (h, 1.0 + lo)]
+    foot = np.array([c + a * e1 + b * e2 for a, b in uv])
+    z = np.array([0.0, 0.0, 1.0])
+    d = np.concatenate([np.tile(z, (len(uv), 1)), np.tile(-z, (len(uv), 1))])
+    return [(shape, np.concatenate([foot, foot]) - 2.0 * p * d, d)]
+
+
 @functools.lru_cache(maxsize=2)
 def _table(dtype_name: str) -> list[dict]:
     dt = np.dtype(dtype_name)
@@ -273,6 +302,7 @@ def _table(dtype_name: str) -> list[dict]:
         # their own stream too: exact zeros of d along an axis or a face (:func:`_aligned`)
         aligned = _aligned(s, np.random.default_rng((20261224, 25, SCALES.index(s))))
         aligned += _axial(s, np.random.default_rng((20261225, 26, SCALES.index(s))))
+        aligned += _rectangle_edges(s)
         for shape, o, d in aligned:
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
                      for k, v in shape.items()}
