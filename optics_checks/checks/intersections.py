@@ -244,8 +244,8 @@ EDGE_OFFSET = 2.0 ** -12
 
 
 def _rectangle_edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
-    """A rectangle with normal ẑ whose corner and edges are short binary fractions of a
-    power of two near ``s`` (2⁻⁷, 1, 2⁷), and rays exactly along ±ẑ from 2 of it on either
+    """A rectangle with normal x̂ whose corner and edges are short binary fractions of a
+    power of two near ``s`` (2⁻⁷, 1, 2⁷), and rays exactly along ±x̂ from 2 of it on either
     side, through each edge's midpoint, each corner, and :data:`EDGE_OFFSET` outside and
     inside each edge's midpoint. Every coordinate, t and in-plane coordinate of the hits
     is exact in binary (float32 too), so the format's closed parallelogram (u, v ∈ [0, 1],
@@ -254,16 +254,16 @@ def _rectangle_edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
     (mutants 1577, 1579, 1583 of the census) misses an edge; one that also takes the
     outside feet is too loose."""
     p = 2.0 ** round(math.log2(s))
-    shape = {"shape": "rectangle", "corner": [-0.375 * p, -0.25 * p, 0.125 * p],
-             "edge1": [0.75 * p, 0.0, 0.0], "edge2": [0.0, 0.5 * p, 0.0]}
+    shape = {"shape": "rectangle", "corner": [0.125 * p, -0.375 * p, -0.25 * p],
+             "edge1": [0.0, 0.75 * p, 0.0], "edge2": [0.0, 0.0, 0.5 * p]}
     c, e1, e2 = (np.asarray(shape[f]) for f in ("corner", "edge1", "edge2"))
     h, lo, hi = 0.5, -EDGE_OFFSET, 1.0 + EDGE_OFFSET
     uv = [(0.0, h), (1.0, h), (h, 0.0), (h, 1.0), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0),
           (1.0, 1.0), (lo, h), (hi, h), (h, lo), (h, hi), (-lo, h), (1.0 + lo, h),
           (h, -lo), (h, 1.0 + lo)]
     foot = np.array([c + a * e1 + b * e2 for a, b in uv])
-    z = np.array([0.0, 0.0, 1.0])
-    d = np.concatenate([np.tile(z, (len(uv), 1)), np.tile(-z, (len(uv), 1))])
+    x = np.array([1.0, 0.0, 0.0])  # x̂, not _promised's ẑ: these rays include misses
+    d = np.concatenate([np.tile(x, (len(uv), 1)), np.tile(-x, (len(uv), 1))])
     return [(shape, np.concatenate([foot, foot]) - 2.0 * p * d, d)]
 
 

@@ -1,4 +1,4 @@
-"""intersect_random_rays' exact rectangle edges (vecs24, twelfth stop): rays along ±ẑ
+"""intersect_random_rays' exact rectangle edges (vecs24, twelfth stop): rays along ±x̂
 through the edges and corners of a binary-exact rectangle are hits (the format's closed
 parallelogram), rays 2⁻¹² edge lengths outside are misses."""
 
