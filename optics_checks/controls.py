@@ -1824,3 +1824,59 @@ class TorusSlabWithoutRounding(_TorusCertificateEdit):
 #: The torus margin controls (shadow_segments' aimed margin cases).
 TORUS_MARGIN_NEGATIVE_CONTROLS = (TorusEndOutsideBelowTheSurface, TorusWallMarginAdded,
                                   TorusHoleRiseScaled, TorusSlabWithoutRounding)
+
+
+# vecs24 (twelfth stop): normalize's zero rows beside overflowing ones
+class ZeroRowNaNBesideOverflow(ReferenceAdapter):
+    """The reference's normalize, but in a batch holding a row whose length overflows,
+    every zero row answered ``value`` (NaN: the overflow rescale ``v / max|v|`` applied to
+    every row, 0/0 for a zero row; mutant 875, ``huge = inf | finite``): alone, or in a
+    batch without an overflowing row, a zero row stays zero."""
+
+    name = "control: zero rows NaN beside an overflowing row"
+    caught_by = frozenset({"batch_normalize"})
+    value = np.nan
+
+    def normalize(self, v):
+        out = np.array(super().normalize(v), dtype=np.float64)
+        w = np.asarray(v, dtype=np.float64)
+        with np.errstate(over="ignore"):
+            over = ~np.isfinite(np.linalg.norm(w, axis=1))
+        if np.any(over & np.all(np.isfinite(w), axis=1)):
+            out[np.all(w == 0.0, axis=1)] = self.value
+        return out.astype(self.dtype)
+
+
+class ZeroRowSubnormalBesideOverflow(ZeroRowNaNBesideOverflow):
+    """The same with the zero rows answered three quanta of the subnormals (1.5e-323): the
+    smallest finite answer caught, as a zero row's difference is taken relative to the
+    smallest normal (1e-323 = 4u of it is not)."""
+
+    name = "control: zero rows 1.5e-323 beside an overflowing row"
+    value = 1.5e-323
+
+
+#: The controls of this section, for parametrised tests.
+ZERO_ROW_NEGATIVE_CONTROLS = (ZeroRowNaNBesideOverflow, ZeroRowSubnormalBesideOverflow)
+
+
+# vecs24 (twelfth stop): a rectangle with open edges
+class RectangleOpenEdges(ReferenceAdapter):
+    """The reference's intersect, but a rectangle is the open parallelogram u, v ∈ (0, 1):
+    a hit whose in-plane coordinate is exactly 0 or 1 (an edge or a corner) is a miss
+    (the census's mutants 1577, 1579, 1583: ``u > 0``, ``u < 1``, ``v < 1``)."""
+
+    name = "control: rectangle edges open"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = np.array(super().intersect(shape, origins, directions))
+        if shape["shape"] != "rectangle":
+            return t
+        r = self._shape(shape)
+        o, d = self._in(origins).T, self._in(directions).T
+        fin = np.isfinite(t)
+        rel = o + np.where(fin, t, 0.0).astype(o.dtype) * d - r.corner
+        u, v = self._vec.dot(rel, r.g1), self._vec.dot(rel, r.g2)
+        edge = (u == 0.0) | (u == 1.0) | (v == 0.0) | (v == 1.0)
+        return np.where(fin & edge, np.inf, t).astype(t.dtype)
