@@ -1739,3 +1739,25 @@ class RandomSphereLightSeedNaive(_SphereLightControl):
 #: The sphere-light controls, for parametrised tests.
 SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
                                   RandomSphereLightSeedNaive)
+
+
+# roots24 (twelfth stop): the found rows of ``roots_quartic_corpus`` (kind ``found-…``).
+
+class QuarticLooseRootTest(_QuarticTolerance):
+    """Takes a complex pair ``x ± iy`` as the double real root ``x`` up to a componentwise
+    backward error of ``ulps·eps`` (9 for the reference's 8, the mutation point 451): a
+    pair 10⁻⁸..10⁻⁴ of its real part off the axis, beyond its backward radius, comes back
+    as a double root beside two simple ones (the found rows ``pair-near-axis-b``, ``-i``,
+    ``-j`` and ``pair-over-root-4``). Smallest detected: 8.116 (one row); 8.108 passes."""
+
+    name = "control: quartic root test 9 eps"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    ulps = 9.0
+
+    def solve_quartic(self, coeffs):
+        self.patch = {"_ROOT_ULPS": self.ulps}
+        return super().solve_quartic(coeffs)
+
+
+#: The found-row control (tests/optics_checks/checks/test_quartic_found.py).
+FOUND_NEGATIVE_CONTROLS = (QuarticLooseRootTest,)

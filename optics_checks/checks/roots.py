@@ -88,6 +88,74 @@ KINDS = ("double", "near-double", "double+pair", "simple", "near-triple", "doubl
 #: the rows (docs/function-checks.md §2, pairs as doubles).
 WEIGHT = {"spread": 4, "far-split": 4, "double-close-far": 4, "pair-over-root": 2}
 PER_KIND = 48
+
+#: Found rows (r18): single quartics, given by their float64 coefficients (highest first,
+#: monic), on which one spoiled branch of a solver drops or invents a root where the
+#: reference passes — found by the mutation hunts of docs/function-checks.md §4 (twelfth
+#: stop, roots) in wider random families (magnitudes 1e-6..1e9, subnormal coefficients,
+#: products of short decimals), so these rows are aimed, not drawn. Each is judged as
+#: the random rows, its clusters the mpmath oracle's (stored). Kind ``found-<label>``;
+#: the label names the roots and the branch the row exercises.
+FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
+    # a subnormal coefficient: the factorisation error's floor ``tiny`` must add
+    ("subnormal-b",  # roots −2.43, 0, ±2e-31i (b = 1.03e-308, subnormal): term 2's floor
+     (1.0, 2.4252649408179643, 1.0311601521241334e-308, 0.0, 0.0)),
+    ("subnormal-c",  # roots −4.31 and a triple 0 (b = 2.8e-298, c = d = 0): term 3's floor
+     (1.0, 4.309703161129148, 2.801229060524099e-298, 0.0, 0.0)),
+    # the factorisation's Newton step (its determinant's al2·be1 − al1·be2)
+    ("double-beside-huge",  # a double −1.42e-4, 0.0147, 2064
+     (1.0, -2064.2400426771105, 29.770868230560485, 0.008593601257250233,
+      6.140826317365087e-07)),
+    ("pair-near-axis-a",  # −166, −13.5 and the pair −0.0992 ± 9.4e-9i
+     (1.0, 179.83182836180936, 2282.0868047829194, 447.24163567550465, 22.084634421653956)),
+    ("pair-near-axis-b",  # −1.37, 28.5 and the pair −0.0516 ± 4.7e-9i
+     (1.0, -27.05710833212357, -42.02432919317915, -4.118618484665707,
+      -0.10435284702580655)),
+    # Cardano's one-real-root branch of the resolvent (A = −sign(Q)∛…, u = A − P/(3A))
+    ("pair-near-axis-c",  # 0.0386, 20960 and the pair −0.0160 ± 2.1e-10i
+     (1.0, -20959.51119640133, 139.13598169194105, 20.46822172928415, 0.2060239479715506)),
+    ("double-beside-huge-b",  # a double 0.7246, −1.52, −1.09e7
+     (1.0, 10902790.367546046, 763778.3553086634, -18282257.498820893, 8698363.65177435)),
+    # Viète's branch of the resolvent (arccos of a cosine clipped to [−1, 1])
+    ("pair-near-axis-d",  # −5947, −0.00737 and the pair 0.00518 ± 3.1e-11i
+     (1.0, 5946.619276568535, -17.85447593779058, -0.2943975200502655,
+      0.0011775269308400282)),
+    ("double-beside-huge-c",  # a double 0.1017, −0.349, −7.3e5
+     (1.0, 732654.1474507779, 106758.26563581581, -44463.77119359249, 2647.1182958944964)),
+    # the resolvent's Newton polish
+    ("double-beside-two",  # a double −4.70e-4, 20.2, 444
+     (1.0, -463.7355694296279, 8947.364254230866, 8.41487101138321, 0.001978468921427523)),
+    # the other resolvent roots (Viète's shift r2/3 and q, the deflated quadratic)
+    ("double-beside-huge-d",  # −1.19, a double 0.6146, 7.2e5
+     (1.0, -722347.561242199, 27235.361878049996, 784973.4161959374, -325036.05226987397)),
+    ("pair-near-axis-e",  # −0.0193, 3.4e5 and the pair 0.0100 ± 1.0e-10i
+     (1.0, -336383.09233054053, 255.41760367399112, 96.54281785566543,
+      -0.6546006163181156)),
+    ("pair-near-axis-f",  # −0.00133, 41904 and the pair 0.00581 ± 5.2e-11i
+     (1.0, -41903.92985968276, 431.2507598680386, -0.7669148988262702,
+      -0.00188324777529487)),
+    ("double-beside-huge-e",  # −64950, a double −0.01094, 0.0030
+     (1.0, 64950.31271208048, 1225.6352269778647, 3.5017377499098976,
+      -0.023337496854127924)),
+    ("pair-near-axis-g",  # −0.00536, 3152 and the pair 0.00151 ± 2.2e-11i
+     (1.0, -3152.4882375845395, -7.372199304872768, 0.04377580629741514,
+      -3.843828999319974e-05)),
+    ("pair-near-axis-h",  # −0.0976, 2.49e6 and the pair 0.0803 ± 5.4e-10i
+     (1.0, -2491963.499854975, 157129.94394630342, 23001.05672779147, -1569.8805406573163)),
+    # the root test's 8 eps (a pair taken as a double root only within it)
+    ("pair-near-axis-i",  # 8.6e-4, 1302 and the pair 4009 ± 4.9e-4i
+     (1.0, -9319.68163267945, 26510464.55181795, -20926751312.795563, 18031424.824385647)),
+    ("pair-near-axis-j",  # −0.0134, 41.8 and the pair −0.150 ± 1.4e-8i
+     (1.0, -41.47591973219831, -13.089845974147444, -1.11108107573538,
+      -0.012627775924222692)),
+    ("pair-over-root-4",  # t(t + 4)((t + 4)² + 1e-8): 0, −4 and the pair −4 ± 1e-4i
+     (1.0, 12.0, 48.00000001, 64.00000004, 0.0)),
+    # the final Newton step where p'(y) = 0: no step (a double root 1 away stays put)
+    ("doubles-one-apart",  # (t − 0.3)²(t + 0.7)² (the pair 0.3 ± 3.4e-9i after rounding)
+     (1.0, 0.7999999999999999, -0.26, -0.16799999999999995, 0.0441)),
+    ("double-one-from-root",  # 0.4 (double, ± 4.7e-9i after rounding), −0.6, −0.85
+     (1.0, 0.6499999999999999, -0.49, -0.17599999999999993, 0.0816)),
+)
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
 
@@ -177,6 +245,9 @@ def corpus(seed: int = SEED, per_kind: int = PER_KIND) -> tuple[np.ndarray, list
         for _ in range(per_kind * WEIGHT.get(kind, 1)):
             rows.append(np.real(np.poly(_roots(kind, rng))))
             kinds.append(kind)
+    for label, row in FOUND:
+        rows.append(np.array(row))
+        kinds.append(f"found-{label}")
     return np.array(rows), kinds
 
 
@@ -204,6 +275,23 @@ def exact_clusters(coeffs: np.ndarray, dtype: np.dtype) -> list[list[dict]]:
             out.append([_encode(c) for c in O.root_clusters(tuple(map(float, row)), u,
                                                             C_POLY)])
     return out
+
+
+def append_data(path: Path = DATA) -> None:
+    """Compute the clusters of the rows the stored data lacks (rows appended to the
+    corpus: new kinds at the end of :data:`KINDS`, or :data:`FOUND`) and append them,
+    the stored rows' bits and clusters unchanged."""
+    data = json.loads(path.read_text(encoding="utf-8"))
+    coeffs, kinds = corpus()
+    have = len(data["coeffs"])
+    if kinds[:have] != data["kinds"]:
+        raise RuntimeError("the stored rows are not a prefix of the corpus: use write_data")
+    new = coeffs[have:]
+    data["coeffs"] += new.tolist()
+    data["kinds"] += kinds[have:]
+    for dt in ("float64", "float32"):
+        data["clusters"][dt] += exact_clusters(new, np.dtype(dt))
+    path.write_text(json.dumps(data, indent=0), encoding="utf-8")
 
 
 def write_data(path: Path = DATA) -> None:
@@ -254,5 +342,5 @@ def roots_quartic_corpus(s: Subject) -> Outcome:
 
 
 if __name__ == "__main__":  # pragma: no cover - data generation
-    write_data()
+    (append_data if sys.argv[1:] == ["--append"] else write_data)()
     print(f"wrote {DATA}", file=sys.stderr)

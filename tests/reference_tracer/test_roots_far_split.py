@@ -80,4 +80,6 @@ def test_the_control_fails_exactly_the_corpus():
     failed = {r.name for r in results if not r.ok}
     assert failed == controls.QuarticOneRealResolvent.caught_by
     (corpus,) = (r for r in results if r.name == "roots_quartic_corpus")
-    assert [d["id"] for d in corpus.details if d["status"] == "failed"] == [f"far-split-{ROW}"]
+    # (and found rows of pairs near the axis, where one pairing is all there is)
+    assert [d["id"] for d in corpus.details if d["status"] == "failed"
+            and not d["id"].startswith("found-")] == [f"far-split-{ROW}"]

@@ -39,7 +39,9 @@ def test_quartic_control_fails_exactly_the_corpus(control):
     assert corpus.status == "failed"
     bad = [d for d in corpus.details if d["status"] == "failed"]
     assert len(bad) >= 3
-    assert {d["id"].rsplit("-", 1)[0] for d in bad} <= set(CAUGHT_KINDS)
+    # (and found rows: FOUND holds clustered rows too, pairs near the axis)
+    assert {d["id"].rsplit("-", 1)[0] for d in bad
+            if not d["id"].startswith("found-")} <= set(CAUGHT_KINDS)
 
 
 @pytest.mark.parametrize("control", controls.QUARTIC_NEGATIVE_CONTROLS,

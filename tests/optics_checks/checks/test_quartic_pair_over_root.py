@@ -29,7 +29,8 @@ def test_the_control_fails_exactly_the_corpus_on_pairs_over_roots():
     corpus = next(r for r in results if r.name == "roots_quartic_corpus")
     bad = _failed(corpus)
     assert len(bad) >= 20  # 43 of the 96 rows on this machine
-    assert {b.rsplit("-", 1)[0] for b in bad} == {KIND}
+    # besides the found row pair-over-root-4 (a pair over the root −4 of t(t + 4))
+    assert {b.rsplit("-", 1)[0] for b in bad if not b.startswith("found-")} == {KIND}
     assert all(d["note"] == "a root is reported too often"
                for d in corpus.details if d["status"] == "failed")
 
@@ -42,7 +43,8 @@ def test_the_control_in_both_precisions_and_the_reference_passes(dtype):
                             ["roots_quartic_corpus"])
     assert ref.status == "passed", ref.message
     assert sum(d["id"].startswith(KIND) for d in ref.details) == 96
-    assert bad.status == "failed" and {b.rsplit("-", 1)[0] for b in _failed(bad)} == {KIND}
+    assert bad.status == "failed"
+    assert {b.rsplit("-", 1)[0] for b in _failed(bad) if not b.startswith("found-")} == {KIND}
 
 
 def test_the_control_leaves_the_tracer_as_it_was():

@@ -26,8 +26,9 @@ def test_stored_clusters_are_the_oracles(dtype):
 
 def test_corpus_regenerates_from_its_seed():
     coeffs, kinds = R.corpus()
-    rows = sum(R.PER_KIND * R.WEIGHT.get(k, 1) for k in R.KINDS)
-    assert coeffs.shape == (rows, 5) and set(kinds) == set(R.KINDS)
+    rows = sum(R.PER_KIND * R.WEIGHT.get(k, 1) for k in R.KINDS) + len(R.FOUND)
+    assert coeffs.shape == (rows, 5)
+    assert set(kinds) == set(R.KINDS) | {f"found-{label}" for label, _ in R.FOUND}
     assert np.all(coeffs[:, 0] == 1.0)
 
 

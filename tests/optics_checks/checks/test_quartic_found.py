@@ -1,0 +1,66 @@
+"""The found rows of ``roots_quartic_corpus`` (:data:`optics_checks.checks.roots.FOUND`):
+their stored clusters are the oracle's, the reference passes them in both precisions, and
+the control with a looser root test fails exactly that check, on found rows only."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from optics_checks import controls, run_checks
+from optics_checks.adapters.reference import ReferenceAdapter
+from optics_checks.adapters.reference32 import Reference32Adapter
+from optics_checks.checks import roots as R
+
+FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "sampling", "roots",
+                  "stability_quadratic", "stability_quartic", "intersections", "batch"]
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_found_rows_are_stored_with_the_oracles_clusters(dtype):
+    coeffs, kinds, stored = R._table(dtype)
+    first = len(kinds) - len(R.FOUND)
+    assert [k for k in kinds[first:]] == [f"found-{label}" for label, _ in R.FOUND]
+    assert np.array_equal(coeffs[first:], np.array([row for _, row in R.FOUND]))
+    rows = [first, first + 5, len(kinds) - 1]
+    fresh = R.exact_clusters(coeffs[rows], np.dtype(dtype))
+    for i, cl in zip(rows, fresh, strict=True):
+        again = [R._decode(c) for c in cl]
+        assert [(c["m"], c["real"], c["exact_real"]) for c in again] == \
+            [(c["m"], c["real"], c["exact_real"]) for c in stored[i]]
+
+
+@pytest.mark.parametrize("adapter", [ReferenceAdapter, Reference32Adapter],
+                         ids=lambda a: a.__name__)
+def test_the_reference_passes_the_found_rows(adapter):
+    (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
+    assert res.status == "passed", res.message
+    assert sum(d["id"].startswith("found-") for d in res.details) == len(R.FOUND)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("control", controls.FOUND_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+def test_found_control_fails_exactly_the_corpus(control):
+    with np.errstate(all="ignore"):
+        results = run_checks(control(), FUNCTION_LEVEL)
+    assert {r.name for r in results if not r.ok} == control.caught_by
+    corpus = next(r for r in results if r.name == "roots_quartic_corpus")
+    bad = [d["id"] for d in corpus.details if d["status"] == "failed"]
+    assert len(bad) == 4 and all(b.startswith("found-") for b in bad)
+
+
+@pytest.mark.parametrize(("ulps", "caught"), [(8.108, False), (8.116, True)])
+def test_found_control_smallest_detected(ulps, caught):
+    wrong = type("Q", (controls.QuarticLooseRootTest,), {"ulps": ulps})()
+    with np.errstate(all="ignore"):
+        (res,) = run_checks(wrong, ["roots_quartic_corpus"])
+    assert (res.status == "failed") == caught
+
+
+def test_found_control_leaves_the_tracer_as_it_was():
+    from reference_tracer import roots
+
+    before = roots._ROOT_ULPS
+    with np.errstate(all="ignore"):
+        controls.QuarticLooseRootTest().solve_quartic(np.array([[1.0, 0.0, -5.0, 0.0, 4.0]]))
+    assert roots._ROOT_ULPS == before
