@@ -1761,3 +1761,25 @@ class QuarticLooseRootTest(_QuarticTolerance):
 
 #: The found-row control (tests/optics_checks/checks/test_quartic_found.py).
 FOUND_NEGATIVE_CONTROLS = (QuarticLooseRootTest,)
+
+
+class QuarticUnguardedQuotients(ReferenceAdapter):
+    """Divides by the leading coefficient and solves the monic quartic without asking
+    whether the quotients are finite (the tracer's four-coefficient form, which trusts
+    them): on ``quartic-quotient-overflow`` (a2/a4 = 2e308) the factorisation is NaN and
+    the companion eigensolver is handed an infinite matrix, which numpy refuses
+    (``LinAlgError``): the check errors. A yes/no defect (any infinite quotient); the
+    validity-mask mutants 560–562 of ``quartic`` behave so."""
+
+    name = "control: quartic solves overflowing monic quotients"
+    caught_by = frozenset({"stability_quartic"})
+
+    def solve_quartic(self, coeffs):
+        c = np.asarray(coeffs, dtype=self.dtype)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            monic = c[:, 1:] / c[:, :1]
+        return self._call(self._roots.quartic, tuple(monic.T)).T
+
+
+#: The quotient-overflow control (tests/optics_checks/checks/test_quartic_found.py).
+OVERFLOW_NEGATIVE_CONTROLS = (QuarticUnguardedQuotients,)

@@ -423,6 +423,23 @@ CASES += tuple(
          _QUAD_BOUND, data)
     for cid, label, data in PAIR_OVER_DOUBLE)
 
+#: A quartic whose monic quotients ``a_k/a4`` overflow though every coefficient is finite
+#: (``a4 = 1e-10``, ``a2/a4 = 2e308``): the roots 1e154·(1 ± i) and ±0.5i, none real, so
+#: the answer is "no root" whatever a solver does with the quotients — as long as it does
+#: not compute on an infinite one (a LAPACK eigensolver refuses infs; numpy raises). Aimed
+#: at the live mutants of ``quartic``'s validity mask (r18, docs/function-checks.md §4,
+#: twelfth stop: roots); float32 cannot hold the coefficients (reported n/a).
+QUOTIENT_OVERFLOW: tuple[tuple[str, str, dict[str, Any]], ...] = (
+    ("quartic-quotient-overflow", "1e-10 t⁴ − 2e144 t³ + 2e298 t² − 5e143 t + 5e297: "
+     "a2/a4 = 2e308 overflows, no real root",
+     {"coeffs": [1e-10, -2e144, 2e298, -5e143, 5e297]}),
+)
+
+CASES += tuple(
+    Case(cid, "quartic", label, "docs/function-checks.md §4 (twelfth stop: roots)", _QUAD,
+         _QUAD_BOUND, data)
+    for cid, label, data in QUOTIENT_OVERFLOW)
+
 #: Self-intersection families: drawn by :mod:`optics_checks.stability.spawned`.
 _SPAWN_BOUND = ("expected miss: any finite t fails; expected hit: |t − t*| ≤ C_s·u·P/|d·n| + "
                 "C·u·(t* + P)·(1 + 1/|cos_hit|), C_s = 2048 (offsets up to 2048 u·max|p_i|, "

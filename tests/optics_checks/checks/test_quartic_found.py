@@ -64,3 +64,28 @@ def test_found_control_leaves_the_tracer_as_it_was():
     with np.errstate(all="ignore"):
         controls.QuarticLooseRootTest().solve_quartic(np.array([[1.0, 0.0, -5.0, 0.0, 4.0]]))
     assert roots._ROOT_ULPS == before
+
+
+@pytest.mark.slow
+def test_overflow_control_fails_exactly_stability_quartic():
+    control = controls.QuarticUnguardedQuotients
+    with np.errstate(all="ignore"):
+        results = run_checks(control(), FUNCTION_LEVEL)
+    assert {r.name for r in results if not r.ok} == control.caught_by
+    (quartic,) = (r for r in results if r.name == "stability_quartic")
+    assert "LinAlgError" in quartic.message
+
+
+def test_the_overflowing_quotients_have_no_real_root():
+    from optics_checks.stability.catalogue import QUOTIENT_OVERFLOW
+    from optics_checks.stability.checks import C_POLY
+    from optics_checks.stability.oracle import root_clusters
+
+    ((_, _, data),) = QUOTIENT_OVERFLOW
+    c = np.array(data["coeffs"])
+    with np.errstate(over="ignore"):
+        assert np.isinf(c[2] / c[0]) and np.all(np.isfinite(c))
+    assert not any(cl["real"] for cl in root_clusters(tuple(c), 2.0**-53, C_POLY))
+    with np.errstate(all="ignore"):
+        got = ReferenceAdapter().solve_quartic(c[None, :])
+    assert not np.isfinite(got).any()
