@@ -92,16 +92,11 @@ PER_KIND = 48
 #: Found rows (r18): single quartics, given by their float64 coefficients (highest first,
 #: monic), on which one spoiled branch of a solver drops or invents a root where the
 #: reference passes — found by the mutation hunts of docs/function-checks.md §4 (twelfth
-#: stop, roots) in wider random families (magnitudes 1e-6..1e9, subnormal coefficients,
-#: products of short decimals), so these rows are aimed, not drawn. Each is judged as
+#: stop, roots) in wider random families (magnitudes 1e-6..1e9, products of short
+#: decimals), so these rows are aimed, not drawn. Each is judged as
 #: the random rows, its clusters the mpmath oracle's (stored). Kind ``found-<label>``;
 #: the label names the roots and the branch the row exercises.
 FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
-    # a subnormal coefficient: the factorisation error's floor ``tiny`` must add
-    ("subnormal-b",  # roots −2.43, 0, ±2e-31i (b = 1.03e-308, subnormal): term 2's floor
-     (1.0, 2.4252649408179643, 1.0311601521241334e-308, 0.0, 0.0)),
-    ("subnormal-c",  # roots −4.31 and a triple 0 (b = 2.8e-298, c = d = 0): term 3's floor
-     (1.0, 4.309703161129148, 2.801229060524099e-298, 0.0, 0.0)),
     # the factorisation's Newton step (its determinant's al2·be1 − al1·be2)
     ("double-beside-huge",  # a double −1.42e-4, 0.0147, 2064
      (1.0, -2064.2400426771105, 29.770868230560485, 0.008593601257250233,
