@@ -1032,6 +1032,112 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "Sphere.convex False: " + _SOLID_NOT_CONVEX),
     "shapes/half_cylinder.py:59:13-59:17:constant:True->False#0": (
         "equivalent", "HalfCylinder.convex False: " + _SOLID_NOT_CONVEX),
+    # roots24 (twelfth stop)
+    'roots.py:173:16-173:19:constant:0.0->1.0#0': (
+        'accuracy',
+        '_newton_factor: ok = det != 1 instead of != 0: at det == 0 the mutant divides by 0, '
+        "every update is inf or NaN, and the step's backward error (NaN) is never below the "
+        'kept one, so the factors stay as the original leaves them (z = 0); at det == 1.0 '
+        'exactly one Newton update is skipped, a tie of zero width (the step is kept only '
+        'where it lowers the backward error, which then sends an unconverged row to the other '
+        "pairings or the eigenvalues); measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots), no row changes'),
+    'roots.py:200:32-200:35:constant:0.0->1.0#0': (
+        'accuracy',
+        'cubic resolvent: u = 0 where big == 1 (and big − P/(3·1) where big == 0): under Δ > '
+        '0, √Δ > 0 so big is never 0; at big == +1.0 exactly (Q < 0, ∛(|Q|/2 + √Δ) rounding to '
+        '1) the closed-form root is lost and the two Newton steps, the backward error and the '
+        'other pairings repair it. Measured on 300 quartics constructed at that tie (bisection '
+        "on d, then ulp steps): 74 change, by at most 4.6e-16 of the row's largest root, all "
+        '74 pass the corpus rule (worst 0.047 × the backward bound); measured on the r18 '
+        "hunt's 171,301 quartics (docs/function-checks.md §4, twelfth stop: roots), none else"),
+    'roots.py:215:34-215:37:constant:0.0->1.0#0': (
+        'accuracy',
+        '_resolvent_newton: step f/1 where df == 0 and 0 where df == 1.0: ties of zero width '
+        'at an exact value of the derivative; the step is kept only if it lowers |R(φ)|, and '
+        "the backward error verifies the factorisation after; measured on the r18 hunt's "
+        '171,301 quartics (docs/function-checks.md §4, twelfth stop: roots), no row changes'),
+    'roots.py:231:32-231:39:binop:Div->Mult#0': (
+        'accuracy',
+        '_other_resolvent_roots: the three-real test with (3p)³ for (p/3)³: with p < 0 the '
+        'test holds on a superset (p ≥ 0 gives m = 0, three false either way), so on rows '
+        'whose discriminant is positive but small the Viète values (cos3 clipped to ±1: the '
+        "near-double root's value) replace the deflated quadratic's; a candidate is kept only "
+        "where its backward error is lower. measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots): 497 rows change (496 of two double '
+        "roots within 1e-8..1 of each other), by at most 9.9e-6 of the row's largest root, no "
+        'count change, all 497 pass the corpus rule (worst 0.19 × the bound)'),
+    'roots.py:231:57-231:64:compare:Gt->GtE#0': (
+        'accuracy',
+        '_other_resolvent_roots: m >= 0 (always) for m > 0: differs only where m = 0 and Q²/4 '
+        '+ (P/3)³ <= 0, i.e. P = Q = 0 exactly (a triple resolvent root: a triple or quadruple '
+        "root of the quartic), where the mutant's candidates are NaN (0/0) and the original's "
+        "are the deflated quadratic's roots, the same triple root up to rounding: the other "
+        "pairings are the first one, tried again; measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots) (with every integer-root quartic of '
+        '{0, ±0.5, ±1..4}, triples included), no row changes'),
+    'roots.py:265:32-265:56:compare:LtE->Lt#0': (
+        'accuracy',
+        "_companion_roots: |imag| < pair instead of <=: with pair = 0 (solve_quartic's "
+        'default) |imag| <= 0 is imag == 0, already the first test, so the same bits; with the '
+        "torus's pair_tol only an eigenvalue exactly at the tolerance changes, a tie of zero "
+        "width; measured on the r18 hunt's 171,301 quartics (docs/function-checks.md §4, "
+        'twelfth stop: roots) and 21,000 torus rays (mutation_sizes.py triage), no row changes'),
+    'roots.py:283:29-283:82:compare:LtE->Lt#0': (
+        'accuracy',
+        '_near_root: |p| < η·S instead of <=: a tie of zero width, except x = 0 with d = 0 (S '
+        '= 0): a pair over the exact root 0 is then never taken as a double root; the Taylor '
+        'test of _pairs_as_double asks c_j = 0 there (η·S_0 = 0), i.e. an exact multiple root '
+        '0, which the factor with β = 0 already reports, so the mutant reports it fewer times, '
+        "within the 1..m the rule accepts; measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots), no row changes'),
+    'roots.py:295:23-295:32:compare:Gt->GtE#0': (
+        'accuracy',
+        '_ferrari: h = d1/2 instead of √d0 where g = √d2 = 0 (d2 clamped): the first candidate '
+        "(0, d1/2) is wrong, the second (d1/(2h), ±√d0) is the original's first up to rounding "
+        '(exactly it where d1 = 0), and the smaller backward error is kept. measured on the '
+        "r18 hunt's 171,301 quartics (docs/function-checks.md §4, twelfth stop: roots): 144 "
+        'rows change (equal α in both factors, two close double roots), by at most 1.1e-4 of '
+        "the row's largest root (two doubles: a 4-cluster's radius), no count change, all 144 "
+        'pass the corpus rule (worst 0.27 × the bound)'),
+    'roots.py:297:30-297:33:constant:0.0->1.0#0': (
+        'accuracy',
+        '_ferrari: g = d1/2 where h = 0 (d0 clamped) and g = √d2 where h == 1.0: at h = 0 the '
+        "first candidate (√d2, d1/(2√d2)) is the original's second up to rounding; at h == 1 "
+        'exactly g loses its sign and the first candidate decides; the smaller backward error '
+        "is kept. measured on the r18 hunt's 171,301 quartics (docs/function-checks.md §4, "
+        'twelfth stop: roots): 8 rows change (two close double roots), by at most 1.7e-4 of '
+        "the row's largest root (a 4-cluster's radius), all 8 pass the corpus rule (worst 0.34 "
+        '× the bound)'),
+    'roots.py:303:17-303:42:compare:Lt->LtE#0': (
+        'accuracy',
+        '_ferrari: |β1| <= |β2| for <: at |β1| == |β2| exactly β1 is recomputed as d/β2 '
+        'instead of β2 as d/β1, the same product either way (a tie of the two equal-magnitude '
+        "constants: biquadratics, equal-α factors). measured on the r18 hunt's 171,301 "
+        'quartics (docs/function-checks.md §4, twelfth stop: roots): 205 rows change, by at '
+        "most 1.0e-4 of the row's largest root (biquadratics' double pairs, 4-clusters), no "
+        'count change, all 205 pass the corpus rule (worst 0.35 × the bound)'),
+    'roots.py:305:44-305:47:constant:0.0->1.0#0': (
+        'accuracy',
+        '_ferrari: β1 kept as φ/2 − h instead of d/β2 where β2 == 1.0 exactly (at β2 = 0 the '
+        '|β1| < |β2| test is false either way); the cancellation-prone β1 is then repaired by '
+        'the two Newton steps or the backward error. Measured on 20,000 factor pairs with β2 = '
+        '1 exactly (y² + α1 y + β1)(y² + α2 y + 1), β1 in ±1e-300..1e-1, α dyadic, in both '
+        "orders: 5 rows change, by at most 2.0e-17 of the row's largest root, all pass (worst "
+        "0.025 × the bound); measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots), none else'),
+    'roots.py:306:45-306:48:constant:0.0->1.0#0': (
+        'accuracy',
+        '_ferrari: β2 kept as φ/2 + h instead of d/β1 where β1 == 1.0 exactly, and β2 = d '
+        'where β1 = β2 = 0 (d = 0 up to rounding there); as 528: on the 20,000 β = 1 factor '
+        "pairs 4 rows change, by at most 1.5e-16 of the row's largest root, all pass (worst "
+        "0.015 × the bound); measured on the r18 hunt's 171,301 quartics "
+        '(docs/function-checks.md §4, twelfth stop: roots), none else'),
+    'roots.py:441:29-441:52:compare:LtE->Lt#0': (
+        'accuracy',
+        'quartic: the companion fallback also where the backward error equals 8 eps exactly, a '
+        "tie of zero width (as 603, the redo test); measured on the r18 hunt's 171,301 "
+        'quartics (docs/function-checks.md §4, twelfth stop: roots), no row changes'),
 }
 
 
