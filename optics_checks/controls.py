@@ -1880,3 +1880,47 @@ class RectangleOpenEdges(ReferenceAdapter):
         u, v = self._vec.dot(rel, r.g1), self._vec.dot(rel, r.g2)
         edge = (u == 0.0) | (u == 1.0) | (v == 0.0) | (v == 1.0)
         return np.where(fin & edge, np.inf, t).astype(t.dtype)
+
+
+# roots24 (twelfth stop): the found rows of ``roots_quartic_corpus`` (kind ``found-…``).
+
+class QuarticLooseRootTest(_QuarticTolerance):
+    """Takes a complex pair ``x ± iy`` as the double real root ``x`` up to a componentwise
+    backward error of ``ulps·eps`` (9 for the reference's 8, the mutation point 451): a
+    pair 10⁻⁸..10⁻⁴ of its real part off the axis, beyond its backward radius, comes back
+    as a double root beside two simple ones (the found rows ``pair-near-axis-b``, ``-i``,
+    ``-j`` and ``pair-over-root-4``). Smallest detected: 8.116 (one row); 8.108 passes."""
+
+    name = "control: quartic root test 9 eps"
+    caught_by = frozenset({"roots_quartic_corpus"})
+    ulps = 9.0
+
+    def solve_quartic(self, coeffs):
+        self.patch = {"_ROOT_ULPS": self.ulps}
+        return super().solve_quartic(coeffs)
+
+
+#: The found-row control (tests/optics_checks/checks/test_quartic_found.py).
+FOUND_NEGATIVE_CONTROLS = (QuarticLooseRootTest,)
+
+
+class QuarticUnguardedQuotients(ReferenceAdapter):
+    """Divides by the leading coefficient and solves the monic quartic without asking
+    whether the quotients are finite (the tracer's four-coefficient form, which trusts
+    them): on ``quartic-quotient-overflow`` (a2/a4 = 2e308) the factorisation is NaN and
+    the companion eigensolver is handed an infinite matrix, which numpy refuses
+    (``LinAlgError``): the check errors. A yes/no defect (any infinite quotient); the
+    validity-mask mutants 560–562 of ``quartic`` behave so."""
+
+    name = "control: quartic solves overflowing monic quotients"
+    caught_by = frozenset({"stability_quartic"})
+
+    def solve_quartic(self, coeffs):
+        c = np.asarray(coeffs, dtype=self.dtype)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            monic = c[:, 1:] / c[:, :1]
+        return self._call(self._roots.quartic, tuple(monic.T)).T
+
+
+#: The quotient-overflow control (tests/optics_checks/checks/test_quartic_found.py).
+OVERFLOW_NEGATIVE_CONTROLS = (QuarticUnguardedQuotients,)
