@@ -1739,3 +1739,96 @@ class RandomSphereLightSeedNaive(_SphereLightControl):
 #: The sphere-light controls, for parametrised tests.
 SPHERE_LIGHT_NEGATIVE_CONTROLS = (SeedNaiveAzimuthSquared, SeedNaiveAreaUniform,
                                   RandomSphereLightSeedNaive)
+
+
+# shapes24 (twelfth stop): controls of intersect_random_rays's exact-boundary rays
+# (checks/intersections.py _edges and _over_apex).
+
+
+class BoxFacePlaneOutside(ReferenceAdapter):
+    """A box whose slab test for a ray parallel to a face counts the face's own plane as
+    outside (``lo < o < hi``): a ray lying in a face's plane, over the face or along an
+    edge, misses the closed box (mutants 988/989 of the census)."""
+
+    name = "control: box face planes open for parallel rays"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] != "box":
+            return t
+        box = self._shape(shape)
+        o, d = self._in(origins), self._in(directions)
+        lo, hi = box.lo[:, 0], box.hi[:, 0]
+        on_face = (d == 0.0) & ((o == lo) | (o == hi))
+        return np.where(on_face.any(axis=1), np.inf, t)
+
+
+class SolidTouchMissed(ReferenceAdapter):
+    """Closed solids (box, cylinder, cone, half-cylinder) whose interval test is strict
+    (``t0 < t1``): a ray meeting the solid in one point only (tangent to a wall, through
+    a cone's apex) misses (mutants 1283, 1138 and 1418 of the census)."""
+
+    name = "control: closed solids miss their one-point touches"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        t = super().intersect(shape, origins, directions)
+        if shape["shape"] not in ("box", "cylinder", "cone", "half_cylinder") or \
+                not shape.get("capped", True):
+            return t
+        o, d = self._in(origins).T, self._in(directions).T
+        r = self._shape(shape).roots(o, d)
+        return np.where(np.isfinite(r[0]) & (r[0] == r[1]), np.inf, t)
+
+
+class ConeMirrorChordHit(ReferenceAdapter):
+    """A capped cone whose one-root branch going up (``lin_hi``) is taken by any row going
+    up with ``B > 0`` (``one | ~down`` for ``one & ~down``): a ray perpendicular to the axis
+    up to rounding that crosses the mirror nappe beyond the apex reports that chord (mutant
+    1118 of the census)."""
+
+    name = "control: cone's mirror-nappe chord taken as a hit"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        with _shape_attribute(self, "cone", "roots", lambda f: _source_patched(
+                f, "lin_hi = one & ~down &", "lin_hi = (one | ~down) &", "ConeMirrorChordHit")):
+            return super().intersect(shape, origins, directions)
+
+
+def _source_patched(f, old: str, new: str, tag: str):
+    """The function ``f`` recompiled from its source with ``old`` replaced by ``new``."""
+    import inspect
+    import sys
+    import textwrap
+
+    src = textwrap.dedent(inspect.getsource(f))
+    wrong = src.replace(old, new)
+    assert wrong != src, f"{f.__qualname__} changed: update the control {tag}"
+    space = dict(vars(sys.modules[f.__module__]))
+    exec(compile(wrong, f"<{tag}>", "exec"), space)  # noqa: S102
+    return space[f.__name__]
+
+
+#: The shapes24 controls join the range controls (the same parametrised test).
+SHAPES24_NEGATIVE_CONTROLS = (BoxFacePlaneOutside, SolidTouchMissed, ConeMirrorChordHit)
+RANGE_NEGATIVE_CONTROLS = RANGE_NEGATIVE_CONTROLS + SHAPES24_NEGATIVE_CONTROLS
+
+
+class ZeroHeightAnswered(ReferenceAdapter):
+    """A cylinder or cone of zero height (``top`` or ``apex`` equal to ``base``) taken as an
+    empty solid, every ray a miss, where the scene format refuses it (``ValueError``)."""
+
+    name = "control: zero-height cylinders and cones answered, not refused"
+    caught_by = frozenset({"intersect_random_rays"})
+
+    def intersect(self, shape, origins, directions):
+        tip = shape.get("top", shape.get("apex"))
+        if shape["shape"] in ("cylinder", "cone") and list(tip) == list(shape["base"]):
+            return np.full(len(origins), np.inf)
+        return super().intersect(shape, origins, directions)
+
+
+SHAPES24_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)
+RANGE_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)

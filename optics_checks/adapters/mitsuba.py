@@ -130,6 +130,8 @@ def _mi_rectangle(mi: Any, spec: dict) -> dict:
 def _mi_cylinder(mi: Any, spec: dict) -> dict:
     # Mitsuba's cylinder is open; the protocol's is capped unless told otherwise
     base, top = (np.asarray(spec[k], np.float64) for k in ("base", "top"))
+    if not np.linalg.norm(top - base) > 0.0:  # the scene format refuses it (POV-Ray too)
+        raise ValueError("cylinder: top must differ from base")
     r = float(spec["radius"])
     shapes = {"s": {"type": "cylinder", "p0": base.tolist(), "p1": top.tolist(), "radius": r}}
     if spec.get("capped", True):

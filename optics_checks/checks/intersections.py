@@ -238,6 +238,152 @@ def _apex_rays(shape: dict, s: float, rng: np.random.Generator
     return apex + rng.uniform(0.3, 1.5, (APEX_RAYS, 1)) * s * d, d
 
 
+# --- shapes24 (twelfth stop): rays exactly through edges, rims, tangencies and the apex ---
+
+#: Scales of :func:`_edges`: the powers of two nearest :data:`SCALES` (2⁻⁷, 1, 2⁷), so
+#: that every coordinate below is a short dyadic number, exact in float32 and float64.
+EDGE_SCALES = (2.0 ** -7, 1.0, 2.0 ** 7)
+
+
+def _edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
+    """Axis-aligned shapes and rays along coordinate axes that meet them exactly at a
+    boundary: a ray lying in a box face's plane (over the face, along an edge, and beside
+    the face: a miss), in a capped cylinder's or a cone's cap plane and an open tube's end
+    plane, along a cylinder's wall line (onto the cap's rim), tangent to a cylinder's wall
+    (one touching point, entry = exit) and to a half-cylinder's curved half, lying in a
+    half-cylinder's cut plane, and through a cone's apex perpendicular to its axis (a touch
+    at the apex). Every value is a short dyadic number, so the shape and the ray are the
+    same in every dtype and the exact answer is that of the closed solid (the oracles'
+    boundaries are closed: a touch is a hit). Written after reading the census survivors
+    976/988/989, 1220/1266/1283/1294/1296, 1397/1418 and 1099/1100/1108/1138
+    (docs/function-checks.md §4, twelfth stop), which only such rays tell apart."""
+    x, y, z = (np.array(v, dtype=float) for v in np.eye(3))
+    out = []
+
+    def rays(shape, rows):
+        o = np.array([r[0] for r in rows], dtype=float) * s
+        d = np.array([r[1] for r in rows], dtype=float)
+        out.append((shape, o, d))
+
+    # box [−0.125, 0.625] × [−0.375, 0.125] × [0, 1] (·s)
+    box = {"shape": "box", "center": [0.25 * s, -0.125 * s, 0.5 * s],
+           "size": [0.75 * s, 0.5 * s, 1.0 * s]}
+    rays(box, [((-1.125, -0.375, 0.5), x), ((1.125, 0.125, 0.25), -x),   # in y-face planes
+               ((0.25, -1.125, 0.0), y), ((0.625, 0.0, 3.0), -z),        # z- and x-face planes
+               ((-1.125, -0.375, 0.0), x), ((0.625, 0.125, -2.0), z),    # along edges
+               ((-1.125, -0.375, 1.5), x), ((0.625, 1.0, 1.5), -y)])     # beside a face: misses
+    # capped cylinder of axis ẑ, radius 0.375, z ∈ [−0.5, 0.5], axis through x = 0.25
+    cyl = {"shape": "cylinder", "base": [0.25 * s, 0.0, -0.5 * s],
+           "top": [0.25 * s, 0.0, 0.5 * s], "radius": 0.375 * s}
+    # (in the top cap's plane, up the wall onto the base rim and tangent at the top rim
+    # Mitsuba 3.9 misses: its capped cylinder, a transformed unit tube and two discs, breaks
+    # those ties by its own rounding, so they are not asked)
+    rays(cyl, [((0.375, 1.5, -0.5), -y),                                 # in the base's plane
+               ((0.25, -0.375, 1.25), -z),                               # down the wall line
+               ((-1.75, 0.375, 0.125), x),                               # tangent to the wall
+               ((-1.5, 0.0, 0.75), x)])                                  # above a cap: a miss
+    tube = dict(cyl, capped=False)
+    rays(tube, [((-1.5, 0.125, 0.5), x), ((0.375, 1.5, -0.5), -y),      # in the end planes
+                ((-1.75, 0.375, -0.25), x)])                             # tangent
+    # cone of axis −ẑ: apex (0.125, 0, 0.5), base disc z = −0.5 of radius 0.5 (k = 1/2)
+    cone = {"shape": "cone", "base": [0.125 * s, 0.0, -0.5 * s], "apex": [0.125 * s, 0.0, 0.5 * s],
+            "radius": 0.5 * s}
+    rays(cone, [((-0.875, 0.0, 0.5), x), ((0.125, 1.5, 0.5), -y),       # through the apex, ⊥ axis
+                ((-1.5, 0.125, -0.5), x), ((0.25, -1.5, -0.5), y)])      # in the base plane
+    # half-cylinder of axis ẑ, radius 0.375, flat normal ŷ (the solid is y ≤ 0)
+    half = {"shape": "half_cylinder", "base": [0.0, 0.0, -0.5 * s], "top": [0.0, 0.0, 0.5 * s],
+            "radius": 0.375 * s, "flat_normal": [0.0, 1.0, 0.0]}
+    rays(half, [((-1.5, 0.0, 0.125), x), ((0.125, 0.0, -1.5), z),       # in the cut plane
+                ((-1.5, -0.375, 0.25), x),                               # tangent to the curve
+                ((-1.5, 0.375, 0.25), x)])                               # tangent where cut: a miss
+    return out
+
+
+#: Rays per cone and scale of :func:`_over_apex`.
+OVER_APEX_RAYS = 24
+
+
+def _over_apex(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray, np.ndarray]]:
+    """Rays perpendicular to a cone's axis up to rounding (``d·û`` of rounding size, either
+    sign), 0.1–0.5 s beyond the apex and inside the mirror nappe there (within 0.9 of its
+    radius): the line crosses the other nappe twice and misses the solid. Its reduced
+    ``B = −(1 + k²) ζ₀ (d·û)`` (``ζ₀`` the depth of the point nearest the apex) is then of
+    rounding size, of either sign, so a branch meant for one-root lines that reads the
+    sign of ``B`` on these two-root rows reports the mirror nappe's chord as a hit (mutant
+    1118 of the census, docs/function-checks.md §4, twelfth stop). The check's two cones
+    (capped and open), generic orientations."""
+    out = []
+    for cone in (c for c in _shapes(s) if c["shape"] == "cone"):
+        apex, base = np.asarray(cone["apex"]), np.asarray(cone["base"])
+        u = (base - apex) / np.linalg.norm(base - apex)
+        k = cone["radius"] / np.linalg.norm(base - apex)
+        e1 = _perpendicular(u)
+        e2 = np.cross(u, e1)
+        n = OVER_APEX_RAYS
+        up = rng.uniform(0.1, 0.5, n) * s
+        rr, ph = rng.uniform(0.0, 0.9, n) * k * up, rng.uniform(0.0, 2 * math.pi, n)
+        foot = apex - up[:, None] * u + (rr * np.cos(ph))[:, None] * e1 + \
+            (rr * np.sin(ph))[:, None] * e2
+        ps = rng.uniform(0.0, 2 * math.pi, n)
+        d = np.cos(ps)[:, None] * e1 + np.sin(ps)[:, None] * e2
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        out.append((cone, foot - rng.uniform(1.0, 3.0, (n, 1)) * s * d, d))
+    return out
+
+
+def _refused_shapes() -> list[tuple[dict, bool]]:
+    """Shapes the scene format refuses (``True``: ``intersect`` must raise ``ValueError``)
+    and two it accepts beside them (``False``): a cylinder and a cone of zero height (``top``
+    or ``apex`` equal to ``base``; POV-Ray refuses them too, "degenerate cylinder/cone"),
+    capped and open, and a half-cylinder of zero height, with a zero ``flat_normal``, and
+    with one at ``cos = ±0.5`` and ``−1e-6`` to its axis (the format accepts ``|cos| ≤
+    1e-9``, as at ``cos = 1e-10``, the second accepted row beside a perpendicular one).
+    Written after the census survivors 1032, 1236, 1374, 1381 and 1386 (docs/
+    function-checks.md §4, twelfth stop)."""
+    p, q = [0.3, -0.2, 0.1], [0.3, -0.2, 0.9]
+    out = []
+    for capped in (True, False):
+        out += [({"shape": "cylinder", "base": p, "top": p, "radius": 0.4, "capped": capped},
+                 True),
+                ({"shape": "cone", "base": p, "apex": p, "radius": 0.4, "capped": capped}, True)]
+    half = {"shape": "half_cylinder", "base": p, "top": q, "radius": 0.4}
+    out += [(dict(half, top=p, flat_normal=[0.0, 1.0, 0.0]), True),
+            (dict(half, flat_normal=[0.0, 0.0, 0.0]), True)]
+    out += [(dict(half, flat_normal=[math.sqrt(0.75), 0.0, c]), True) for c in (0.5, -0.5)]
+    out += [(dict(half, flat_normal=[1.0, 0.0, c]), ok)
+            for c, ok in ((-1e-6, True), (1e-10, False), (0.0, False))]
+    return out
+
+
+def _refusals(s: Subject) -> tuple[int, dict | None]:
+    """The rows of :func:`_refused_shapes` the implementation has, and the first it answers
+    wrongly (``None`` if none): a refused shape answered, or refused with another error
+    than ``ValueError``, or an accepted one refused."""
+    o, d = np.array([[0.3, -0.2, -2.0]]), np.array([[0.0, 0.0, 1.0]])
+    n = 0
+    for shape, refuse in _refused_shapes():
+        try:
+            with np.errstate(all="ignore"):
+                t = s.intersect(shape, o, d)
+            got = f"answered t = {np.asarray(t).tolist()}"
+        except SkipCheck:  # a shape kind the implementation lacks
+            continue
+        except ValueError as exc:
+            got = f"ValueError: {exc}"
+            n += 1
+            if refuse:
+                continue
+        except Exception as exc:  # noqa: BLE001 - any other error is a wrong refusal
+            got = f"{type(exc).__name__}: {exc}"
+        else:
+            n += 1
+            if not refuse:
+                continue
+        return n, {"shape": shape, "expected": "ValueError" if refuse else "an answer",
+                   "got": got}
+    return n, None
+
+
 @functools.lru_cache(maxsize=2)
 def _table(dtype_name: str) -> list[dict]:
     dt = np.dtype(dtype_name)
@@ -281,6 +427,21 @@ def _table(dtype_name: str) -> list[dict]:
             out.append({"shape": shape, "scale": s, "o": o, "d": d,
                         "t": np.array([e[0] for e in exact]),
                         "cos": np.array([e[1] for e in exact])})
+    # shapes24: the exact-boundary rays of :func:`_edges` (exact in every dtype) and the
+    # rays over a cone's apex of :func:`_over_apex` (their own stream)
+    rows = [(s, shape, o, d) for s in EDGE_SCALES for shape, o, d in _edges(s)]
+    over = [(s, {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
+                 for k, v in shape.items()}, o, d)
+            for s in SCALES for shape, o, d in _over_apex(
+                s, np.random.default_rng((20261225, 27, SCALES.index(s))))]
+    rows += over
+    for n, (s, shape, o, d) in enumerate(rows):
+        o, d = round_to(dt, o), round_to(dt, d)
+        exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+        out.append({"shape": shape, "scale": s, "o": o, "d": d,
+                    "set": "edges" if n < len(rows) - len(over) else "over_apex",
+                    "t": np.array([e[0] for e in exact]),
+                    "cos": np.array([e[1] for e in exact])})
     return out
 
 
@@ -328,7 +489,16 @@ def intersect_random_rays(s: Subject) -> Outcome:
         rows["d"] += list(b["d"])
         rows["t"] += list(t)
         rows["t_exact"] += list(t_ex)
-    return _verdict(errs, bounds, rows, unsupported, "|t − t*|")
+    out = _verdict(errs, bounds, rows, unsupported, "|t − t*|")
+    n, wrong = _refusals(s)
+    if wrong is not None:
+        said = "refuses" if wrong["expected"] == "ValueError" else "accepts"
+        return Outcome(False, counterexample=wrong, cases=out.cases + n,
+                       message=f"a shape the scene format {said} was answered otherwise "
+                               f"({wrong['got']}); the rays: {out.message}")
+    out.message += f"; {n} shapes the format refuses or accepts beside them answered as it says"
+    out.cases += n
+    return out
 
 
 #: Scene scales of :func:`intersect_scale`: powers of two from 2⁻⁴⁰ ≈ 9e-13 to 2⁴⁰ ≈ 1.1e12,
