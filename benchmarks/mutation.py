@@ -1032,6 +1032,68 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "equivalent", "Sphere.convex False: " + _SOLID_NOT_CONVEX),
     "shapes/half_cylinder.py:59:13-59:17:constant:True->False#0": (
         "equivalent", "HalfCylinder.convex False: " + _SOLID_NOT_CONVEX),
+    # shapes24 (twelfth stop)
+    "shapes/cone.py:75:23-75:33:dropcall:abs(x)->x#0": (
+        "accuracy", "cone c = (rho - k*zo)(rho + k|zo|): differs only where zo < 0 (the line's "
+        "point nearest the apex beyond it), and there, in exact arithmetic, the c/q root it "
+        "moves is never read: on A < 0 rows it is the mirror nappe's crossing (the other, q/a, "
+        "is the solid's), on A = 0 rows B = -(1 + k^2) zo dz has the sign that takes neither "
+        "linear branch, on A > 0 rows the chord midpoint's depth zo/A < 0 and the mutant's "
+        "mid is zo plus two terms of the sign of -dz*b_half, negative too. The sign of b_half "
+        "can be wrong only where |zo*dz| is of rounding size (a line within rounding of the "
+        "apex, or perpendicular to the axis up to rounding). Measured: the same bits on 30,000 "
+        "lines at ten cones (k = 0.3..10, origins inside and outside), 144 over-apex rays and "
+        "6,000 tangent-plane rays; of 960 lines through the apex up to rounding, 46 change a "
+        "root, every changed root at the apex within 1e-13 of the height, the nearest t > 0 "
+        "the same bits (tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cone.py:75:48-75:58:dropcall:abs(x)->x#0": (
+        "accuracy", "cone c = (rho - k|zo|)(rho + k*zo): as 1060, c changes only where zo < 0, "
+        "where the c/q root it moves is never read in exact arithmetic (the mirror nappe's "
+        "crossing, no linear branch, a chord whose midpoint stays at negative depth). The same "
+        "bits on 1060's battery but 18 of its 960 apex lines, whose changed roots lie at the "
+        "apex within 1e-13 of the height, nearest t > 0 unchanged "
+        "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cone.py:78:24-78:31:compare:Lt->LtE#0": (
+        "accuracy", "cone: the discriminant clamped at 0 also where A == 0 exactly; there "
+        "Delta = B^2 >= 0 exactly, so a negative disc is rounding of B ~ 0: a line parallel to "
+        "a generator in the tangent plane along it (a miss, or the generator itself: a "
+        "grazing). The clamp then gives the linear root c/(-b) of a rounding-size b, beyond "
+        "the slab or on the grazed generator: a tie of zero width. 0 changes on 6,000 "
+        "tangent-plane rays of a k = 1 cone and the random battery "
+        "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cone.py:91:19-91:22:constant:0.5->1.5#0": (
+        "accuracy", "capped cone: mid = zo + 1.5(r0 + r1)dz. With o2 the point nearest the "
+        "apex (o2.d = 0), B = -(1 + k^2) zo dz and A = 1 - (1 + k^2)dz^2, so the chord "
+        "midpoint's depth zo + (r0 + r1)dz/2 is zo/A and the mutant's zo(3/A - 2); on A > 0 "
+        "rows 0 < A <= 1, so 3/A - 2 >= 1 and the sign (the nappe test) is zo's either way. "
+        "They can differ by rounding only where zo is of rounding size, a chord within "
+        "rounding of the apex. The same bits on 1060's battery but 40 of its 960 apex lines "
+        "(a touch at the apex appears or goes, within 1e-13 of the height; nearest t > 0 "
+        "unchanged) (tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cone.py:91:25-91:56:where:where(c, a, b)->where(c, b, a)#0": (
+        "accuracy", "capped cone: mid = zo on pos rows instead of the chord midpoint's depth; "
+        "that depth is zo/A (see 1101) with A > 0, the same sign as zo in exact arithmetic; "
+        "only a chord within rounding of the apex (zo of rounding size) can flip. The same "
+        "bits on 1060's battery but 53 of its 960 apex lines (a touch at the apex appears "
+        "or goes, within 1e-13 of the height; nearest t > 0 unchanged) "
+        "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cone.py:95:32-95:44:compare:Gt->GtE#0": (
+        "accuracy", "cone: lin_hi with b_half >= 0 instead of > 0: one-root rows (A = 0) with "
+        "b_half == 0 exactly; then B^2 - AC = 0, so a one-root row there has a discriminant "
+        "> 0 by rounding only: a line in the tangent plane along a generator (a miss, or the "
+        "generator itself), a tie of zero width as 1115's b_half <= 0. The same bits on "
+        "6,000 tangent-plane rays (b_half exactly 0 there) and 1060's battery "
+        "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+    "shapes/cylinder.py:107:20-107:41:compare:Lt->LtE#0": (
+        "accuracy", "capped cylinder: a ray with sin(ray, axis) exactly sqrt(tiny) = 2^-511 "
+        "(float32: 2^-63) taken as axial. Its wall crossings lie ~2^511 radii along the axis "
+        "from its nearest approach, so one falls within the slab only if the line stays within "
+        "H*2^-511 of the wall's radius across the height (a grazing, far inside the rounding of "
+        "any radius: ulp(r) = 2^-52 r) or the cylinder is taller than ~2^459 radii; the mutant "
+        "then decides inside or outside from c <= 0, the same tie. 0 changes (bit for bit) on "
+        "2,400 rays at exactly that sine, inside, outside and at the wall, capped and open "
+        "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+
 }
 
 

@@ -177,7 +177,12 @@ class Implementation(Protocol):
         rectangle, box, disk, cylinder, cone, torus, half_cylinder; docs/scene-format.md).
         ``origins`` and ``directions`` are
         (N, 3); directions have unit length up to rounding. Capped cylinders and cones
-        are closed solids (``capped`` defaults to true).
+        are closed solids (``capped`` defaults to true). Surfaces are closed sets: a ray
+        that meets one in a single point (tangent to a wall, through an edge or a cone's
+        apex) or lies in a face's plane over the face hits it there. A shape the scene
+        format refuses raises ``ValueError``: a cylinder or cone whose ``top`` or ``apex``
+        equals its ``base`` (zero height), a half-cylinder whose ``flat_normal`` is zero or
+        off perpendicular to its axis by more than ``|cos| = 1e-9``.
         """
         ...
 
