@@ -1042,7 +1042,7 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "mid is zo plus two terms of the sign of -dz*b_half, negative too. The sign of b_half "
         "can be wrong only where |zo*dz| is of rounding size (a line within rounding of the "
         "apex, or perpendicular to the axis up to rounding). Measured: the same bits on 30,000 "
-        "lines at ten cones (k = 0.3..10, origins inside and outside), 144 over-apex rays and "
+        "lines at ten cones (k = 0.3..10, origins inside and outside), 120 over-apex rays and "
         "6,000 tangent-plane rays; of 960 lines through the apex up to rounding, 46 change a "
         "root, every changed root at the apex within 1e-13 of the height, the nearest t > 0 "
         "the same bits (tests/benchmarks/test_mutation_shapes_r18.py)"),

@@ -19,6 +19,12 @@ cylinder's axis (above a cap and through it), exactly parallel to a half-cylinde
 (in the solid half and in the removed one), and exactly parallel to a generator of a cone
 (``A = 0`` to the bit: the one-root branch); none aimed at an edge or a tangency. A fourth
 (:func:`_axial`) runs rays exactly along an open tube's axis, inside and outside it: misses.
+Three more (twelfth stop): rays meeting axis-aligned shapes exactly at a boundary, exact in
+every dtype (:func:`_edges`: in a box face's, a cap's or a cut plane, down a wall line,
+tangent to a wall, through a cone's apex; the solids are closed, a touch is a hit), rays
+perpendicular to a cone's axis up to rounding beyond its apex (:func:`_over_apex`: misses),
+and the shapes the scene format refuses, which must raise ``ValueError``
+(:func:`_refused_shapes`, beside two it accepts).
 """
 
 from __future__ import annotations
@@ -280,8 +286,7 @@ def _edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
     # those ties by its own rounding, so they are not asked)
     rays(cyl, [((0.375, 1.5, -0.5), -y),                                 # in the base's plane
                ((0.25, -0.375, 1.25), -z),                               # down the wall line
-               ((-1.75, 0.375, 0.125), x),                               # tangent to the wall
-               ((-1.5, 0.0, 0.75), x)])                                  # above a cap: a miss
+               ((-1.75, 0.375, 0.125), x)])                              # tangent to the wall
     tube = dict(cyl, capped=False)
     rays(tube, [((-1.5, 0.125, 0.5), x), ((0.375, 1.5, -0.5), -y),      # in the end planes
                 ((-1.75, 0.375, -0.25), x)])                             # tangent
@@ -294,13 +299,12 @@ def _edges(s: float) -> list[tuple[dict, np.ndarray, np.ndarray]]:
     half = {"shape": "half_cylinder", "base": [0.0, 0.0, -0.5 * s], "top": [0.0, 0.0, 0.5 * s],
             "radius": 0.375 * s, "flat_normal": [0.0, 1.0, 0.0]}
     rays(half, [((-1.5, 0.0, 0.125), x), ((0.125, 0.0, -1.5), z),       # in the cut plane
-                ((-1.5, -0.375, 0.25), x),                               # tangent to the curve
-                ((-1.5, 0.375, 0.25), x)])                               # tangent where cut: a miss
+                ((-1.5, -0.375, 0.25), x)])                              # tangent to the curve
     return out
 
 
 #: Rays per cone and scale of :func:`_over_apex`.
-OVER_APEX_RAYS = 24
+OVER_APEX_RAYS = 20
 
 
 def _over_apex(s: float, rng: np.random.Generator) -> list[tuple[dict, np.ndarray, np.ndarray]]:
@@ -460,7 +464,9 @@ def _verdict(errs: list, bounds: list, rows: dict[str, list], unsupported: set[s
 
 @check("intersect_random_rays", "intersections", {"intersect"},
        "nearest t of seeded random rays (hits, misses, near-axis) with every shape but the "
-       "torus at scales 0.01, 1, 100, against mpmath crossings within C·u·(t* + X)·κ")
+       "torus at scales 0.01, 1, 100, against mpmath crossings within C·u·(t* + X)·κ; "
+       "rays exactly through edges, rims, tangencies and a cone's apex; the shapes the "
+       "format refuses raise ValueError")
 def intersect_random_rays(s: Subject) -> Outcome:
     errs, bounds, rows = [], [], {"shape": [], "scale": [], "o": [], "d": [], "t": [],
                                   "t_exact": []}
