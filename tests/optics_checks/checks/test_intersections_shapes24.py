@@ -107,3 +107,16 @@ def test_controls_are_caught_only_through_these_rows(control, rays, monkeypatch)
     finally:
         monkeypatch.undo()
         mod._table.cache_clear()
+
+
+def test_mitsuba_adapter_refuses_a_zero_height_cylinder():
+    """The Mitsuba adapter translates the format: a zero-height cylinder is refused as the
+    format says (Mitsuba itself would answer a miss)."""
+    pytest.importorskip("mitsuba")
+    from optics_checks.adapters.mitsuba import MitsubaAdapter
+
+    o, d = np.array([[0.3, -0.2, -2.0]]), np.array([[0.0, 0.0, 1.0]])
+    for shape, _ in mod._refused_shapes():
+        if shape["shape"] == "cylinder":
+            with pytest.raises(ValueError, match="top must differ from base"):
+                MitsubaAdapter().intersect(shape, o, d)
