@@ -25,6 +25,8 @@ tangent to a wall, through a cone's apex; the solids are closed, a touch is a hi
 perpendicular to a cone's axis up to rounding beyond its apex (:func:`_over_apex`: misses),
 and the shapes the scene format refuses, which must raise ``ValueError``
 (:func:`_refused_shapes`, beside two it accepts).
+
+Bare § numbers in this module refer to docs/function-checks.md.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""Torus shadow-shortcut mutants argued in benchmarks/mutation.py's VERDICTS (docs/function-
-checks.md §4, twelfth stop: the torus certificates).
+"""Torus shadow-shortcut mutants argued in benchmarks/mutation.py's VERDICTS
+(docs/function-checks.md §4, twelfth stop: the torus certificates).
 
 * Sound certificates (``occludes``/``clears`` that certify other segments than the
   original, each still a full margin from the surface: 1723, 1735, 1797) and cautious ones
