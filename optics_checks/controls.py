@@ -537,6 +537,26 @@ class SignedMaxTinyNormalize(ReferenceAdapter):
         return np.where(tiny[:, None] & np.any(v != 0, axis=1, keepdims=True), fixed, out)
 
 
+
+class SubnormalLengthNormalize(ReferenceAdapter):
+    """Divides every row by its length as computed, rescaled only where the length
+    overflows (the reference before the twelfth stop): right wherever that length is
+    normal, but a row (1, 1, 1)·5e-324, 1e-323 long as rounded, comes back (0.5, 0.5,
+    0.5), and (1, −1, 0)·5e-324 comes back (1, −1, 0)."""
+
+    name = "control: subnormal rows divided by their rounded length"
+    caught_by = frozenset({"stability_vectors"})
+
+    def normalize(self, v):
+        v = np.asarray(v, dtype=np.float64)
+        out = np.asarray(super().normalize(v), dtype=np.float64)
+        scale = np.max(np.abs(v), axis=1, keepdims=True)
+        with np.errstate(under="ignore", invalid="ignore", divide="ignore"):
+            w = v / np.where(scale > 0, scale, 1.0)
+            length = scale * np.sqrt(np.sum(w * w, axis=1, keepdims=True))
+            small = (length > 0) & (length < np.finfo(np.float64).smallest_normal)
+            return np.where(small, v / np.where(small, length, 1.0), out)
+
 class UnsortedQuadratic(ReferenceAdapter):
     """Right roots, returned descending where the protocol promises ascending."""
 
@@ -710,7 +730,8 @@ RANGE_NEGATIVE_CONTROLS = (EtaNearOneMatched, PoleSnapSampler, DoubleAzimuth, Fi
                            HalfCylinderCutIgnoredWhenParallel, ConeGeneratorRaysMissed,
                            NanSpreadingQuadratic, OpenTubeAxialRoot)
 #: The normalize-overflow control (the ``stability_vectors`` case it fails).
-VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize)
+VECTOR_NEGATIVE_CONTROLS = (SignedMaxNormalize, SignedMaxTinyNormalize,
+                            SubnormalLengthNormalize)
 
 
 # Shadow-query controls (``occluded``, the ``shadow_segments`` check): the reference's own

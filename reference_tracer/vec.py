@@ -127,7 +127,9 @@ def normalize(a: np.ndarray) -> np.ndarray:
 
 def _divide(a: np.ndarray, length: np.ndarray) -> np.ndarray:
     out = a / np.where(length > 0, length, 1.0)
-    inf = np.isinf(length)
+    # an overflowed length, or a subnormal one (fewer bits than the quotient needs:
+    # (1, 1, 1)·5e-324 is 1e-323 long), divides the components scaled by their largest
+    inf = np.isinf(length) | ((length > 0) & (length < np.finfo(length.dtype).smallest_normal))
     if not inf.any():
         return out
     huge = inf & np.all(np.isfinite(a), axis=0)

@@ -243,6 +243,18 @@ CASES: tuple[Case, ...] = (
          "docs/verification-methods.md §4 row 8 (components to 1e−45)", _NORM, _NORM_BOUND,
          {"v": {"float64": [3 * 5e-324, 4 * 5e-324, 0.0],
                 "float32": [3 * 1.401298464324817e-45, 4 * 1.401298464324817e-45, 0.0]}}),
+    Case("normalize-subnormal-diagonal", "vectors",
+         "equal subnormal components (1, 1, 1)·min_subnormal: |v| rounds to 2·min_subnormal, "
+         "so v/|v| is (0.5, 0.5, 0.5); only the components scaled first give 1/√3",
+         "docs/verification-methods.md §4 row 8 (components to 1e−45)", _NORM, _NORM_BOUND,
+         {"v": {"float64": [5e-324, 5e-324, 5e-324],
+                "float32": [1.401298464324817e-45] * 3}}),
+    Case("normalize-subnormal-pair", "vectors",
+         "two equal subnormal components (1, −1, 0)·min_subnormal: |v| rounds to "
+         "min_subnormal itself, so v/|v| is (1, −1, 0), √2 long",
+         "docs/verification-methods.md §4 row 8 (components to 1e−45)", _NORM, _NORM_BOUND,
+         {"v": {"float64": [5e-324, -5e-324, 0.0],
+                "float32": [1.401298464324817e-45, -1.401298464324817e-45, 0.0]}}),
     Case("normalize-largest-finite", "vectors",
          "every component the largest finite float: |v|² and even max|v_i|·√3 overflow",
          "docs/verification-methods.md §4 row 8 (components to 3e38)", _NORM, _NORM_BOUND,

@@ -47,3 +47,15 @@ def test_signed_max_tiny_rescale_fails_exactly_the_tiny_negative_case():
     assert vec.status == "failed"
     assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
         "normalize-tiny-negative"]
+
+
+def test_subnormal_rows_divided_by_their_rounded_length_fail_exactly_the_subnormal_cases():
+    # (1, 1, 1)·5e-324 is 1e-323 long as rounded and (1, −1, 0)·5e-324 5e-324 long: the
+    # quotients (0.5, 0.5, 0.5) and (1, −1, 0) (the reference before the twelfth stop);
+    # (3, 4, 0)·5e-324 is exactly 5·5e-324 long, so that case passes either way
+    res = {r.name: r for r in run_checks(controls.SubnormalLengthNormalize(), CHECKS)}
+    assert res["batch_normalize"].status == "passed"
+    vec = res["stability_vectors"]
+    assert vec.status == "failed"
+    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
+        "normalize-subnormal-diagonal", "normalize-subnormal-pair"]
