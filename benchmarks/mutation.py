@@ -1172,7 +1172,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
     # vecs24 (twelfth stop)
     "vec.py:133:17-133:23:call:all->any#0": (
         "equivalent", "_divide's rescale test any(isfinite(a)) for all: a length is inf only "
-        "where _scaled_norm overflowed with a finite scale (an inf or NaN component makes "
+        "where _scaled_norm overflowed with a finite scale (and subnormal only where every "
+        "component is finite and tiny) (an inf or NaN component makes "
         "it NaN), so those columns' components are all finite and any = all there "
         "(tests/benchmarks/test_mutation_vec_r18.py)"),
     "vec.py:36:7-36:46:boolop:Or->And#0": (
@@ -1196,6 +1197,12 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "(i·φ = i + i/φ); measured for n = 1..2048 and up to 65,536: every point moves by at "
         "most 0.038 of light_points_fibonacci's step tolerance 64u(1 + n) "
         "(tests/benchmarks/test_mutation_sampling_r18.py)"),
+    # lead (twelfth stop): the subnormal-length rescale of _divide
+    "vec.py:132:46-132:93:compare:Lt->LtE#0": (
+        "accuracy", "_divide: length <= smallest_normal for <: only a column whose computed "
+        "length is exactly the smallest normal takes the rescale (v/max|v|)/|v/max|v|| "
+        "instead of v/|v|; both are within a few u of the unit, and the two differ by at most "
+        "2u on such columns (tests/benchmarks/test_mutation_vec_r18.py)"),
     # roots24 (twelfth stop)
     'roots.py:173:16-173:19:constant:0.0->1.0#0': (
         'accuracy',

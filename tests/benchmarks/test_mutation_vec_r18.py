@@ -182,3 +182,26 @@ def test_safe_range_ties_move_lengths_by_at_most_two_and_a_quarter_u(mid, by_id)
                             float(np.max(np.abs(n0[:, 0].astype(float) - n1[:, 0]))))
         assert worst <= 2.26 * u, (dt, worst / u)
     assert changed > 0  # the ties are reached: the mutant is not equivalent
+
+
+def test_subnormal_length_tie_moves_units_by_at_most_two_u(by_id):
+    # 2016 (lead, after the subnormal fix): ``length <= smallest_normal`` for ``<``: only a
+    # column whose computed length is exactly the smallest normal takes the rescale
+    # (v / max|v|) / |v / max|v|| instead of v / |v|; both are within a few u of the unit
+    m = by_id[2016]
+    assert M.VERDICTS[m.key()][0] == "accuracy"
+    mod = _mod(by_id, 2016)
+    rng = np.random.default_rng(2016)
+    changed = 0
+    for dt in (np.float64, np.float32):
+        u = float(np.finfo(dt).eps) / 2
+        tiny = np.finfo(dt).smallest_normal
+        d = rng.normal(size=(3, 4000)).astype(dt)
+        with np.errstate(all="ignore"):
+            cols = (d / vec.norm(d) * tiny).astype(dt)
+            cols = cols[:, vec.norm(cols) == tiny]
+            cols = np.concatenate([cols, np.array([[tiny], [0], [0]], dtype=dt)], axis=1)
+            n0, n1 = vec.normalize(cols), mod.normalize(cols)
+        changed += int(np.count_nonzero(np.any(n0 != n1, axis=0)))
+        assert np.max(np.abs(n0.astype(float) - n1)) <= 2 * u
+    assert changed > 0  # the tie is reached: not equivalent
