@@ -2038,3 +2038,23 @@ class ZeroHeightAnswered(ReferenceAdapter):
 
 SHAPES24_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)
 RANGE_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)
+
+
+# apex24 (twelfth stop: the cone's apex)
+
+class ConeApexRefineNaN(ReferenceAdapter):
+    """A cone whose refinement divides by ``ρ`` where ``ρ = 0`` (``rho >= 0.0`` for
+    ``rho > 0.0`` in the guard, mutant 1170 of the census): a point exactly at the apex
+    refines to ``0/0``, NaN, and every ray spawned from it answers NaN."""
+
+    name = "control: cone refinement NaN at the apex"
+    caught_by = frozenset({"stability_self_intersection"})
+
+    def intersect_spawned(self, shapes, surface, points, directions):
+        with _shape_attribute(self, "cone", "refine", lambda f: _source_patched(
+                f, "np.where(rho > 0.0, rho, 1.0)", "np.where(rho >= 0.0, rho, 1.0)",
+                "ConeApexRefineNaN")):
+            return super().intersect_spawned(shapes, surface, points, directions)
+
+
+APEX_NEGATIVE_CONTROLS = (ConeApexRefineNaN,)

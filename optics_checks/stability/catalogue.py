@@ -453,8 +453,9 @@ CASES += tuple(
     for cid, label, data in QUOTIENT_OVERFLOW)
 
 #: Self-intersection families: drawn by :mod:`optics_checks.stability.spawned`.
-_SPAWN_BOUND = ("expected miss: any finite t fails; expected hit: |t − t*| ≤ C_s·u·P/|d·n| + "
-                "C·u·(t* + P)·(1 + 1/|cos_hit|), C_s = 2048 (offsets up to 2048 u·max|p_i|, "
+_SPAWN_BOUND = ("a NaN fails; expected miss: any finite t fails; expected hit: "
+                "|t − t*| ≤ C_s·u·P/|d·n| + C·u·(t* + P)·(1 + 1/|cos_hit|), C_s = 2048 "
+                "(offsets up to 2048 u·max|p_i|, "
                 "pbrt/Wächter–Binder/reference style), C = 16, P = max(max|p_i|, the shape's "
                 "largest coordinate)")
 #: Every shape of the format with an oracle (:mod:`optics_checks.shapes`) is a case.
@@ -494,6 +495,22 @@ CASES += (
          "moves the ray",
          "pbrt-v4 shapes_test.cpp TestReintersectConvex (§2.4); mitsuba3 #1236",
          "t to the plane", _SPAWN_BOUND, {"kind": "edge-half-cylinder"}),
+    Case("apex-cone-capped", "self_intersection",
+         "rays from a capped cone's exact apex (ρ = 0: the wall's radial direction and "
+         "normal are 0/0) outward within 0.9α of −û (a miss) and into the solid within "
+         "0.9α of û (the base plane, t = H/(d̂·û)), half-angles atan(2^U(−4, 2)), scales "
+         "1e-8..1e8: a refinement or normal dividing by ρ there gives NaN",
+         "pbrt-v4 shapes_test.cpp TestReintersectConvex (§2.4); docs/function-checks.md §4 "
+         "(twelfth stop: the cone's apex)",
+         "t of the next crossing from the apex (inf outward, the base plane inward); NaN "
+         "fails", _SPAWN_BOUND, {"kind": "apex-cone-capped"}),
+    Case("apex-cone-open", "self_intersection",
+         "rays from an open cone's exact apex, outward and into the cone within 0.9α of ∓û: "
+         "every ray leaves through the open base, so every answer is a miss (a NaN is not "
+         "one)",
+         "pbrt-v4 shapes_test.cpp TestReintersectConvex (§2.4); docs/function-checks.md §4 "
+         "(twelfth stop: the cone's apex)",
+         "t of a re-hit (must be inf); NaN fails", _SPAWN_BOUND, {"kind": "apex-cone-open"}),
     Case("acne-plane-grazing", "self_intersection",
          "shadow rays leaving a plane at 1e-2, 1e-4 and 1e-6 rad elevation: a re-hit of "
          "the plane itself is shadow acne", "mitsuba2 #171; mitsuba3 #219; "

@@ -416,14 +416,16 @@ def stability_self_intersection(s: Subject) -> Outcome:
                                  + C_HIT * s.u * (np.where(hit, t_ex, 0) + pmax)
                                  * (1 + 1 / np.maximum(b["cos_hit"], 1e-300)), 0.0)
                 err = np.where(hit, np.abs(t - t_ex), np.where(np.isfinite(t), np.abs(t), 0.0))
-                err = np.where(hit & ~np.isfinite(t), np.inf, err)
+                # a NaN is no answer: neither a miss nor a hit (the protocol returns t or inf)
+                err = np.where((hit & ~np.isfinite(t)) | np.isnan(t), np.inf, err)
                 ratio = np.where(bound > 0, err / np.where(bound > 0, bound, 1),
                                  np.where(err > 0, np.inf, 0.0))
             n_rays += len(t)
             n_bad += int(np.count_nonzero(ratio > 1))
             i = int(np.argmax(ratio))
             if worst is None or ratio[i] > worst["ratio"]:
-                kind = ("re-hit" if not hit[i] and np.isfinite(t[i]) else
+                kind = ("NaN" if np.isnan(t[i]) else
+                        "re-hit" if not hit[i] and np.isfinite(t[i]) else
                         "missed" if hit[i] and not np.isfinite(t[i]) else "t error")
                 worst = {"ratio": float(ratio[i]), "error": float(err[i]),
                          "bound": float(bound[i]), "what": kind, "t": float(t[i]),

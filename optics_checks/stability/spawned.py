@@ -193,6 +193,43 @@ def _edge_half_cylinder(dt: np.dtype, s: float, c: np.ndarray,
     return out
 
 
+#: Half-angle fraction of the apex directions: within ``APEX_CONE·α`` of ``±û`` (clear of
+#: the generators, where a ray lies in the wall).
+APEX_CONE = 0.9
+
+
+def _apex_cone(capped: bool):
+    """Rays from a cone's exact apex (the rounded shape's own apex: a float, so the point is
+    exact): outward within ``APEX_CONE·α`` of ``−û`` (outward for every supporting plane at
+    the apex: a miss) and into the solid within ``APEX_CONE·α`` of ``û`` (capped: the base
+    plane at ``t = H/(d̂·û)``; open: out through the base opening, a miss); ``û`` itself
+    and ``−û`` among them. Half-angles ``α = atan(r/H)`` from ``r/H = 2^U(−4, 2)``.
+
+    At the apex ``ρ = 0``: a refinement dividing by ``ρ`` there gives NaN, a normal taken
+    from the wall formula has no direction (docs/stability.md, ``apex-cone-*``)."""
+    def build(dt: np.dtype, s: float, c: np.ndarray, rng: np.random.Generator) -> list:
+        a = _unit_np(rng.normal(size=3))
+        k = 2.0 ** rng.uniform(-4, 2)
+        shape = _round_shape(dt, {"shape": "cone", "base": (c - s * a).tolist(),
+                                  "apex": (c + s * a).tolist(), "radius": 2 * s * k,
+                                  "capped": capped})
+        apex = O.vec(shape["apex"])
+        u = O.vunit(O.vsub(O.vec(shape["base"]), apex))  # apex to base: into the solid
+        alpha = mp.atan(mpf(shape["radius"]) / O.vnorm(O.vsub(O.vec(shape["base"]), apex)))
+        e1, e2 = O.basis(u)
+        dirs = []
+        for sign in (-1, 1):  # −1: outward, +1: into the solid
+            dirs.append(O.to_float(O.vmul(sign, u)))
+            for _ in range(2):
+                theta = APEX_CONE * alpha * mpf(rng.uniform(0.05, 1))
+                phi = mpf(rng.uniform(0, 2 * math.pi))
+                tg = O.vadd(O.vmul(mp.cos(phi), e1), O.vmul(mp.sin(phi), e2))
+                dirs.append(O.to_float(O.vadd(O.vmul(sign * mp.cos(theta), u),
+                                              O.vmul(mp.sin(theta), tg))))
+        return [_batch(dt, [shape], 0, [(apex, O.vmul(-1, u))], [dirs])]
+    return build
+
+
 def _one_shape(kind: str):
     """Rays from points of one registered shape: outward, grazing and inward."""
     spec = oracles.oracle(kind)
@@ -212,12 +249,14 @@ def _promise(shell):
     return build
 
 
-#: Cases of more than one surface (or of special directions), with translations of
-#: ``s·10^U(−1, 1)``; every registered shape kind is a case of its own too.
+#: Cases of more than one surface (or of special points and directions), with translations
+#: of ``s·10^U(−1, 1)`` (the apex cases: ``s·10^U(−1, 3)``, as a single shape's); every
+#: registered shape kind is a case of its own too.
 COMPOUND = {"shell-sphere": _shell_sphere, "shell-plane": _shell_plane,
             "shell-sphere-promise": _promise(_shell_sphere),
             "shell-plane-promise": _promise(_shell_plane), "acne-plane": _acne_plane,
-            "edge-half-cylinder": _edge_half_cylinder}
+            "edge-half-cylinder": _edge_half_cylinder,
+            "apex-cone-capped": _apex_cone(True), "apex-cone-open": _apex_cone(False)}
 
 
 @functools.lru_cache(maxsize=64)
@@ -229,7 +268,8 @@ def rays(kind: str, dtype_name: str) -> list[dict]:
     """
     dt = np.dtype(dtype_name)
     build = COMPOUND.get(kind) or _one_shape(kind)
-    log_shift = (-1, 1) if kind in COMPOUND else (-1, 3)
+    # single shapes (and the apex cases) translate by s·10^U(−1, 3), shells by s·10^U(−1, 1)
+    log_shift = (-1, 1) if kind in COMPOUND and not kind.startswith("apex-") else (-1, 3)
     seed = sum(map(ord, kind)) * 7919  # fixed per case, independent of PYTHONHASHSEED
     rng = np.random.default_rng(seed)
     batches = []
