@@ -23,7 +23,8 @@ def test_reference_passes_in_both_precisions(impl):
     assert res.cases > 500  # most segments are judged (few are near an end or a tangency)
 
 
-@pytest.mark.parametrize("control", controls.SHADOW_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", controls.SHADOW_NEGATIVE_CONTROLS
+                         + controls.TORUS_MARGIN_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
 def test_shadow_control_fails_exactly_its_checks(control):
     with np.errstate(all="ignore"):
         results = run_checks(control(), ["shadows", "intersections", "batch_intersect"])
@@ -137,16 +138,6 @@ def test_torus_top_chords_cross_under_the_top_and_miss_over_it():
     got = [mod._exact(shape, p[i], q[i], 1e-13, 4.0) for i in range(len(p))]
     # per gap and angle: the chord at r(1 − g) (blocked), then its twin at r(1 + g) (clear)
     assert got == [True, False] * (len(p) // 2)
-
-
-@pytest.mark.parametrize("control", controls.TORUS_MARGIN_NEGATIVE_CONTROLS,
-                         ids=lambda c: c.__name__)
-def test_torus_margin_control_fails_exactly_its_checks(control):
-    with np.errstate(all="ignore"):
-        results = run_checks(control(), ["shadows", "intersections", "batch_intersect"])
-    failed = {r.name for r in results if not r.ok}
-    assert failed == control.caught_by
-    assert all(r.status == "failed" for r in results if r.name in failed)
 
 
 @pytest.mark.parametrize(("control", "caught", "passes"), [
