@@ -128,7 +128,7 @@ def _certified(c: list, roots: list, prec: int) -> bool:
             for j, y in enumerate(roots):
                 if j != i:
                     den *= x - y
-            rad.append(n * abs(mpmath.polyval(c, x) / den))
+            rad.append(n * abs(mpmath.polyval(c[::-1], x, asc=True) / den))
         comp = list(range(n))  # union-find over overlapping disks
 
         def find(i: int) -> int:
@@ -321,7 +321,7 @@ def _group(c: list, roots: list, eps) -> list[dict]:
         rad = radius(centre, members)
         out.append({"centre": centre, "m": len(members), "radius": rad,
                     "real": abs(mpmath.im(centre)) <= rad,
-                    "exact_real": any(abs(mpmath.im(q)) <= real_tol * (1 + abs(q))
+                    "exact_real": any(abs(mpmath.im(q)) <= real_tol * abs(q)
                                       for q in members)})
     return out
 
