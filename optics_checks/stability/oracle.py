@@ -60,9 +60,10 @@ class OracleError(RuntimeError):
 #: Bits polyroots carries beyond the answer's precision on an ordinary row (its original
 #: rule: 50 digits + 600 bits, kept so that the stored clusters stay bit-identical).
 EXTRA_BITS = 600
-#: Digits each returned root is certified to (relative): the answer's DIGITS less the
-#: rounding of the returned 50-digit roots themselves.
-CERT_DIGITS = DIGITS - 5
+#: Digits each returned root is certified to (relative): the answer's digits (mp.dps at
+#: the call; DIGITS in every check) less the rounding of the returned roots themselves.
+CERT_MARGIN = 5
+CERT_DIGITS = DIGITS - CERT_MARGIN
 #: Root magnitudes (log2, as bounded from the coefficients) the ordinary rule serves:
 #: polyroots stops on an absolute change of 10^-DIGITS, so a root much below that is
 #: never resolved, and one above ~2^560 never converges within 50 digits + 600 bits.
@@ -102,7 +103,8 @@ def _exact_multiple(c: list, x, k: int) -> bool:
 
 
 def _certified(c: list, roots: list, prec: int) -> bool:
-    """True when every root is within a relative 10^-CERT_DIGITS of a distinct exact root.
+    """True when every root is within a relative ``10^-(mp.dps − CERT_MARGIN)`` (at DIGITS:
+    ``10^-CERT_DIGITS``) of a distinct exact root.
 
     Inclusion disks from the Weierstrass corrections ``W_i = p(x_i)/(a_0 ∏_{j≠i}(x_i − x_j))``
     (evaluated with ``prec`` bits): the ``n`` disks ``|z − x_i| ≤ n|W_i|`` hold every root,
@@ -115,6 +117,7 @@ def _certified(c: list, roots: list, prec: int) -> bool:
     n = len(roots)
     if n == 0:
         return True
+    tol = mpf(10) ** (CERT_MARGIN - mp.dps)
     with mp.workprec(prec):
         rad = []
         for i, x in enumerate(roots):
@@ -140,7 +143,6 @@ def _certified(c: list, roots: list, prec: int) -> bool:
             for j in range(i + 1, n):
                 if abs(roots[i] - roots[j]) <= rad[i] + rad[j]:
                     comp[find(i)] = find(j)
-        tol = mpf(10) ** -CERT_DIGITS
         for g in {find(i) for i in range(n)}:
             members = [i for i in range(n) if find(i) == g]
             centre = sum(roots[i] for i in members) / len(members)
@@ -169,7 +171,8 @@ def _wide_roots(c: list, lo: float, hi: float, boost: int) -> list:
                      for r in got]
         with mp.workprec(answer):
             roots = [+r for r in roots]
-        if _certified(c, roots, bits + extra):
+            ok = _certified(c, roots, bits + extra)
+        if ok:
             return roots
         bits, extra = 2 * bits, 2 * extra
     raise OracleError(f"polynomial roots not certified at {bits // 2} + {extra // 2} bits")
@@ -204,7 +207,8 @@ def _poly_roots(coeffs: Sequence[float], boost: int = 1) -> tuple[list, bool]:
 
 def poly_roots(coeffs: Sequence[float]) -> list:
     """All complex roots of the polynomial with these exact float coefficients, each to
-    a relative ``10^-CERT_DIGITS`` (certified by inclusion disks, or :class:`OracleError`).
+    a relative ``10^-CERT_DIGITS`` at DIGITS (``10^-(mp.dps − CERT_MARGIN)`` in general;
+    certified by inclusion disks, or :class:`OracleError`).
 
     An ordinary row (root magnitudes within ``2^_ORDINARY_LOG2`` by the coefficients'
     bounds) is solved as it always was (mpmath's Durand–Kerner at the working precision
