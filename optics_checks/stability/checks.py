@@ -96,6 +96,11 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
         return _record(case, 0.0, 1.0, s.u, "n/a", "coefficients overflow the dtype")
     if clusters is None:
         clusters = _clusters(tuple(float(c) for c in coeffs), s.u)
+    # no radius below half the dtype's smallest subnormal: a subnormal root's backward
+    # radius (4.7e-338 for a root 6.6e-324) is finer than the floats there, where even the
+    # correctly rounded root is that far off (normal-range radii are >= 8u|x|, above it)
+    floor = mpf(float(np.finfo(s.dtype).smallest_subnormal)) / 2
+    clusters = [dict(cl, radius=max(cl["radius"], floor)) for cl in clusters]
     reported = sorted(float(x) for x in got if np.isfinite(x))
     # each report goes to the nearest real cluster whose radius holds it
     near = []

@@ -116,17 +116,19 @@ def test_clusters_are_stable_under_twice_the_digits(name, coeffs):
 def _independent_verdict(coeffs, reported: list[float]) -> bool:
     """The judge's rule on the 700-digit roots: each real report within the simple root's
     backward radius ρ₁ = C·u·Σ|a_k||x|^k/|p'(x)| of a real root (exactly 0 for a zero
-    root), every real root reported 1..m times."""
+    root), floored at half the smallest subnormal, every real root reported 1..m times."""
     exact, zeros = _exact(coeffs)
     with mp.workdps(700):
         c = [mpf(Fraction(x).numerator) / Fraction(x).denominator for x in coeffs]
         n = len(c) - 1
         dp = [(n - i) * a for i, a in enumerate(c[:-1])]
-        targets = [(mpf(0), mpf(0), zeros)] if zeros else []
+        floor = mpf(float(np.finfo(np.float64).smallest_subnormal)) / 2
+        targets = [(mpf(0), floor, zeros)] if zeros else []
         for r in exact:
             if mpmath.im(r) == 0:
                 s = sum(abs(a) * abs(r) ** (n - i) for i, a in enumerate(c))
-                targets.append((r, C_POLY * U * s / abs(mpmath.polyval(dp[::-1], r, asc=True)), 1))
+                rho = C_POLY * U * s / abs(mpmath.polyval(dp[::-1], r, asc=True))
+                targets.append((r, max(rho, floor), 1))
         count = [0] * len(targets)
         for x in reported:
             hit = [i for i, (r, rho, _) in enumerate(targets) if abs(mpf(x) - r) <= rho]
@@ -166,17 +168,21 @@ def test_the_judge_agrees_with_the_700_digit_verdict(name, coeffs):
     for label, reported in wrong.items():
         verdict = _judge(coeffs, reported)["status"] == "passed"
         assert verdict == _independent_verdict(coeffs, reported), (name, label, reported)
-    if all(x == 0 or abs(x) >= np.finfo(np.float64).tiny for x in correct):
-        assert _judge(coeffs, correct)["status"] == "passed"  # a correct answer passes
+    assert _judge(coeffs, correct)["status"] == "passed"  # a correct answer passes
 
 
-@pytest.mark.xfail(strict=True, reason="judge gap (reported, checks.py not this task's): a "
-                   "subnormal root's backward radius (4.7e-338 here) is below the float "
-                   "spacing there (4.9e-324), so no float64 answer passes; the judge's "
-                   "radius wants a floor of half the dtype's smallest subnormal")
 def test_a_correctly_rounded_subnormal_root_passes():
+    # a subnormal root's backward radius (4.7e-338 here) is below the float spacing there
+    # (4.9e-324): the judge floors radii at half the dtype's smallest subnormal, so the
+    # correctly rounded answer passes and the next float either side does not
     coeffs = dict(EXTRA)["subnormal-root-6.6e-324"]
-    assert _judge(coeffs, _correct(coeffs))["status"] == "passed"
+    correct = _correct(coeffs)
+    assert _judge(coeffs, correct)["status"] == "passed"
+    tiny = [x for x in correct if x != 0 and abs(x) < 1e-300]
+    assert tiny
+    for step in (np.inf, -np.inf):
+        off = [float(np.nextafter(x, step)) if x in tiny else x for x in correct]
+        assert _judge(coeffs, off)["status"] == "failed"
 
 
 @pytest.mark.slow
