@@ -276,7 +276,9 @@ def append_data(path: Path = DATA) -> None:
     """Compute the clusters of the rows the stored data lacks (rows appended to the
     corpus: new kinds at the end of :data:`KINDS`, or :data:`FOUND`) and append them,
     the stored rows' bits and clusters unchanged."""
-    data = json.loads(path.read_text(encoding="utf-8"))
+    import safe_io
+
+    data = safe_io.read_json(path, max_bytes=64 << 20)
     coeffs, kinds = corpus()
     have = len(data["coeffs"])
     if kinds[:have] != data["kinds"]:
