@@ -94,6 +94,7 @@ def test_refused_shapes_are_refused_and_the_accepted_answered():
             assert np.isfinite(ref.intersect(shape, o, d)).all()
 
 
+@pytest.mark.slow  # four controls, each run with and without its rows
 @pytest.mark.parametrize("control, rays", [
     (controls.BoxFacePlaneOutside, "_edges"), (controls.SolidTouchMissed, "_edges"),
     (controls.ConeMirrorChordHit, "_over_apex"), (controls.ZeroHeightAnswered, "_refused_shapes")])

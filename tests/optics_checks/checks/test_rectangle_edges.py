@@ -18,6 +18,7 @@ FUNCTION_LEVEL = ["reflection", "snell", "tir", "energy", "roots", "intersection
                   "stability_quadratic", "stability_quartic"]
 
 
+@pytest.mark.slow  # a control through every function-level group
 def test_open_edges_control_fails_exactly_intersect_random_rays():
     with np.errstate(all="ignore"):
         res = run_checks(controls.RectangleOpenEdges(), FUNCTION_LEVEL)

@@ -23,8 +23,9 @@ def test_reference_passes_in_both_precisions(impl):
     assert res.cases > 500  # most segments are judged (few are near an end or a tangency)
 
 
-@pytest.mark.parametrize("control", controls.SHADOW_NEGATIVE_CONTROLS
-                         + controls.TORUS_MARGIN_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", list(controls.SHADOW_NEGATIVE_CONTROLS) + [
+    pytest.param(c, marks=pytest.mark.slow)  # the margin controls: ~0.7-1 s each
+    for c in controls.TORUS_MARGIN_NEGATIVE_CONTROLS], ids=lambda c: c.__name__)
 def test_shadow_control_fails_exactly_its_checks(control):
     with np.errstate(all="ignore"):
         results = run_checks(control(), ["shadows", "intersections", "batch_intersect"])
@@ -140,6 +141,7 @@ def test_torus_top_chords_cross_under_the_top_and_miss_over_it():
     assert got == [True, False] * (len(p) // 2)
 
 
+@pytest.mark.slow  # eight control runs of the shadow group
 @pytest.mark.parametrize(("control", "caught", "passes"), [
     # the smallest detected sizes (the aimed margin cases, twelfth stop): the end's
     # threshold r − 0.1·margin (0.05 passes), 0.2·sure past the wall (0.1 passes), the

@@ -65,6 +65,7 @@ def test_the_reference_passes_the_apex_cases_in_both_dtypes(adapter):
         assert rec[cid]["failing_rays"] == 0
 
 
+@pytest.mark.slow  # a control through the function-level groups
 def test_refinement_nan_at_the_apex_fails_exactly_the_apex_cases():
     with np.errstate(all="ignore"):
         (res,) = run_checks(controls.ConeApexRefineNaN(), ["stability_self_intersection"])

@@ -223,6 +223,7 @@ def test_closed_form_rows(name, coeffs):
         assert (rec["status"] == "passed") == (ok and len(ref[np.isfinite(ref)]) == 4), name
 
 
+@pytest.mark.slow  # a sample of the corpus through the oracle in both dtypes
 def test_ordinary_rows_keep_the_original_rule():
     """The corpus rows (a sample of every 25th, both dtypes) take the original call: their
     bounds lie in the ordinary range and its answer passes the certificate."""
