@@ -13,6 +13,9 @@ Use them from the command line, e.g.
 from __future__ import annotations
 
 import contextlib
+import inspect
+import sys
+import textwrap
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -37,6 +40,17 @@ def _shape_attribute(adapter: ReferenceAdapter, kind: str, name: str,
             setattr(cls, name, saved)
         else:
             delattr(cls, name)
+
+
+def _source_patched(f, old: str, new: str, tag: str):
+    """The function ``f`` recompiled from its source with ``old`` replaced by ``new`` (in
+    its module's namespace): one tracer line edited for a control."""
+    src = textwrap.dedent(inspect.getsource(f))
+    wrong = src.replace(old, new)
+    assert wrong != src, f"{f.__qualname__} changed: update the control {tag}"
+    space = dict(vars(sys.modules[f.__module__]))
+    exec(compile(wrong, f"<{tag}>", "exec"), space)  # noqa: S102
+    return space[f.__name__]
 
 
 class EtaInverted(ReferenceAdapter):
@@ -881,24 +895,11 @@ class TorusPiecesNearEndHeight(ReferenceAdapter):
     caught_by = frozenset({"shadow_segments"})
 
     def occluded(self, shapes, points, ends, light):
-        cls = self._shapes.SHAPES["torus"]  # the adapter's tracer torus; the query's tori use it
-        with _shape_attribute(self, "torus", "_pieces_clear",
-                              lambda _: _near_end_height_pieces(cls)):
+        # the adapter's tracer torus (the query's tori use it), z0 + a·dz written z0 + a/dz
+        with _shape_attribute(self, "torus", "_pieces_clear", lambda f: _source_patched(
+                f, "za, zb = z0 + a * dz,", "za, zb = z0 + a / dz,",
+                "TorusPiecesNearEndHeight")):
             return super().occluded(shapes, points, ends, light)
-
-
-def _near_end_height_pieces(cls):
-    """``cls._pieces_clear`` with ``za = z0 + a * dz`` written ``z0 + a / dz``."""
-    import inspect
-    import sys
-    import textwrap
-
-    src = textwrap.dedent(inspect.getsource(cls._pieces_clear))
-    wrong = src.replace("za, zb = z0 + a * dz,", "za, zb = z0 + a / dz,")
-    assert wrong != src, "the pieces certificate changed: update this control"
-    space = dict(vars(sys.modules[cls.__module__]))
-    exec(compile(wrong, "<TorusPiecesNearEndHeight>", "exec"), space)  # noqa: S102
-    return space["_pieces_clear"]
 
 
 class ConeBoundTooLow(ReferenceAdapter):
@@ -1775,24 +1776,10 @@ class _TorusCertificateEdit(ReferenceAdapter):
     k = 1.0
 
     def occluded(self, shapes, points, ends, light):
-        edited = _edited_torus_method(self._shapes.SHAPES["torus"], self.method, self.old,
-                                      self.new.format(k=repr(float(self.k))))
-        with _shape_attribute(self, "torus", self.method, lambda _: edited):
+        new = self.new.format(k=repr(float(self.k)))
+        with _shape_attribute(self, "torus", self.method, lambda f: _source_patched(
+                f, self.old, new, type(self).__name__)):
             return super().occluded(shapes, points, ends, light)
-
-
-def _edited_torus_method(cls, method: str, old: str, new: str):
-    """``cls.<method>`` compiled from its source with ``old`` replaced by ``new``."""
-    import inspect
-    import sys
-    import textwrap
-
-    src = textwrap.dedent(inspect.getsource(getattr(cls, method)))
-    wrong = src.replace(old, new)
-    assert wrong != src, f"Torus.{method} changed: update this control"
-    space = dict(vars(sys.modules[cls.__module__]))
-    exec(compile(wrong, f"<edited Torus.{method}>", "exec"), space)  # noqa: S102
-    return space[method]
 
 
 class TorusEndOutsideBelowTheSurface(_TorusCertificateEdit):
@@ -2003,25 +1990,6 @@ class ConeMirrorChordHit(ReferenceAdapter):
             return super().intersect(shape, origins, directions)
 
 
-def _source_patched(f, old: str, new: str, tag: str):
-    """The function ``f`` recompiled from its source with ``old`` replaced by ``new``."""
-    import inspect
-    import sys
-    import textwrap
-
-    src = textwrap.dedent(inspect.getsource(f))
-    wrong = src.replace(old, new)
-    assert wrong != src, f"{f.__qualname__} changed: update the control {tag}"
-    space = dict(vars(sys.modules[f.__module__]))
-    exec(compile(wrong, f"<{tag}>", "exec"), space)  # noqa: S102
-    return space[f.__name__]
-
-
-#: The shapes24 controls join the range controls (the same parametrised test).
-SHAPES24_NEGATIVE_CONTROLS = (BoxFacePlaneOutside, SolidTouchMissed, ConeMirrorChordHit)
-RANGE_NEGATIVE_CONTROLS = RANGE_NEGATIVE_CONTROLS + SHAPES24_NEGATIVE_CONTROLS
-
-
 class ZeroHeightAnswered(ReferenceAdapter):
     """A cylinder or cone of zero height (``top`` or ``apex`` equal to ``base``) taken as an
     empty solid, every ray a miss, where the scene format refuses it (``ValueError``)."""
@@ -2036,8 +2004,10 @@ class ZeroHeightAnswered(ReferenceAdapter):
         return super().intersect(shape, origins, directions)
 
 
-SHAPES24_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)
-RANGE_NEGATIVE_CONTROLS += (ZeroHeightAnswered,)
+#: The shapes24 controls join the range controls (the same parametrised test).
+SHAPES24_NEGATIVE_CONTROLS = (BoxFacePlaneOutside, SolidTouchMissed, ConeMirrorChordHit,
+                              ZeroHeightAnswered)
+RANGE_NEGATIVE_CONTROLS = RANGE_NEGATIVE_CONTROLS + SHAPES24_NEGATIVE_CONTROLS
 
 
 # apex24 (twelfth stop: the cone's apex)

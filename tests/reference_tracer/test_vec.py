@@ -1,21 +1,14 @@
 """reference_tracer.vec: unit vectors of every magnitude the precision represents."""
 
-import mpmath
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from optics_checks.stability.oracle import unit as _exact_unit
 from reference_tracer import vec
 
 _FLOATS = st.floats(allow_nan=False, allow_infinity=False)
-
-
-def _exact_unit(v) -> list[float]:
-    with mpmath.workdps(60):
-        c = [mpmath.mpf(float(x)) for x in v]
-        n = mpmath.sqrt(sum(x * x for x in c))
-        return [float(x / n) for x in c]
 
 
 @pytest.mark.parametrize("v", [

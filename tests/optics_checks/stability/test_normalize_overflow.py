@@ -18,13 +18,28 @@ def test_reference_passes_the_negative_overflow_case():
             "stability_vectors": "passed", "batch_normalize": "passed"}
 
 
-def test_signed_max_rescale_fails_exactly_that_case():
-    res = {r.name: r for r in run_checks(controls.SignedMaxNormalize(), CHECKS)}
+#: Each vector control and the stability_vectors cases it alone fails.
+EXACT_CASES = [
+    (controls.SignedMaxNormalize, ["normalize-largest-finite-negative"]),
+    # an all-negative row whose squared length underflows: the reference's scaled norm
+    # takes max |v_i|; a signed max (mutant 834 of the whole-set census) leaves v as it is
+    (controls.SignedMaxTinyNormalize, ["normalize-tiny-negative"]),
+    # (1, 1, 1)·5e-324 is 1e-323 long as rounded and (1, −1, 0)·5e-324 5e-324 long: the
+    # quotients (0.5, 0.5, 0.5) and (1, −1, 0) (the reference before the twelfth stop);
+    # (3, 4, 0)·5e-324 is exactly 5·5e-324 long, so that case passes either way
+    (controls.SubnormalLengthNormalize,
+     ["normalize-subnormal-diagonal", "normalize-subnormal-pair"]),
+]
+
+
+@pytest.mark.parametrize(("control", "cases"), EXACT_CASES,
+                         ids=lambda c: getattr(c, "__name__", ""))
+def test_vector_control_fails_exactly_its_cases(control, cases):
+    res = {r.name: r for r in run_checks(control(), CHECKS)}
     assert res["batch_normalize"].status == "passed"
     vec = res["stability_vectors"]
     assert vec.status == "failed"
-    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
-        "normalize-largest-finite-negative"]
+    assert [d["id"] for d in vec.details if d["status"] == "failed"] == cases
 
 
 @pytest.mark.slow  # a control through every stability family
@@ -36,26 +51,3 @@ def test_signed_max_control_fails_exactly_its_checks():
         with np.errstate(all="ignore"):
             results = run_checks(control(), groups)
         assert {r.name for r in results if not r.ok} == control.caught_by
-
-
-def test_signed_max_tiny_rescale_fails_exactly_the_tiny_negative_case():
-    # an all-negative row whose squared length underflows: the reference's scaled norm
-    # takes max |v_i|; a signed max (mutant 834 of the whole-set census) leaves v as it is
-    res = {r.name: r for r in run_checks(controls.SignedMaxTinyNormalize(), CHECKS)}
-    assert res["batch_normalize"].status == "passed"
-    vec = res["stability_vectors"]
-    assert vec.status == "failed"
-    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
-        "normalize-tiny-negative"]
-
-
-def test_subnormal_rows_divided_by_their_rounded_length_fail_exactly_the_subnormal_cases():
-    # (1, 1, 1)·5e-324 is 1e-323 long as rounded and (1, −1, 0)·5e-324 5e-324 long: the
-    # quotients (0.5, 0.5, 0.5) and (1, −1, 0) (the reference before the twelfth stop);
-    # (3, 4, 0)·5e-324 is exactly 5·5e-324 long, so that case passes either way
-    res = {r.name: r for r in run_checks(controls.SubnormalLengthNormalize(), CHECKS)}
-    assert res["batch_normalize"].status == "passed"
-    vec = res["stability_vectors"]
-    assert vec.status == "failed"
-    assert [d["id"] for d in vec.details if d["status"] == "failed"] == [
-        "normalize-subnormal-diagonal", "normalize-subnormal-pair"]
