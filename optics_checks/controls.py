@@ -1301,7 +1301,8 @@ class FlatFaceShadedAsWall(ReferenceAdapter):
     1455's class, the flat face's normal taken from the wall's formula."""
 
     name = "control: half-cylinder flat face shaded as the wall"
-    caught_by = frozenset({"render_cylinder_caps"})
+    # the eye in a half-cylinder of water: the flat face it leaves through refracts with ê
+    caught_by = frozenset({"render_cylinder_caps", "render_plane_medium"})
 
     def render(self, scene_path, width, height):
         cls = self._shapes.SHAPES["half_cylinder"]

@@ -1175,6 +1175,21 @@ class PlaneNotSolid(Perturbed):
             yield
 
 
+class HalfCylinderNotSolid(Perturbed):
+    """A half-cylinder is a surface, not a solid (``HalfCylinder.closed`` false): no medium,
+    a filter at every crossing (function-level mutant 1377)."""
+
+    name = "perturbed: a half-cylinder bounds no solid"
+    caught_by = frozenset({"render_plane_medium"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import half_cylinder
+
+        with patch.object(half_cylinder.HalfCylinder, "closed", False):
+            yield
+
+
 class ThreeRaysAsColours(Perturbed):
     """``reference_tracer.vec.rgb`` tells a one-row batch from a colour batch by its number
     of columns: a batch of exactly three rays is taken for three colour rows."""
@@ -1219,7 +1234,8 @@ class HalfVectorUnguarded(Perturbed):
 def function_reach_controls() -> list[Any]:
     """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes and
     render_half_vector."""
-    return [CapNormalScaled(2.0), PlaneNotSolid(), ThreeRaysAsColours(), HalfVectorUnguarded()]
+    return [CapNormalScaled(2.0), PlaneNotSolid(), HalfCylinderNotSolid(), ThreeRaysAsColours(),
+            HalfVectorUnguarded()]
 
 
 # The held-out 40's live rules (docs/render-checks.md, "Rule coverage"): the background behind

@@ -19,7 +19,14 @@ the half-space medium holding the eye.
   with its water box replaced by the half-space. The faces are parallel, so the same
   closed form holds: lit iff ``d_x > √(1 − 1/n_w²)`` (Snell, docs/chapter-formulas.md §11).
   A renderer that does not treat the plane as a solid starts the camera rays in air and
-  lights the whole image.
+  lights the whole image. Two more scenes make the water a **half-cylinder's solid half**
+  (:data:`WATER_HALF_CYLINDER`: axis along z through (3, 0, ·), radius 1000, flat face
+  x = 3 with flat normal +x, so the solid half x ≤ 3 holds the eye and the glass slab): every
+  camera ray leaves the water through the flat face (it is within 3 + 3 of the axis there,
+  and the curved wall is 1000 away), so the prediction is the same. A half-cylinder not
+  taken for a solid (function-level mutant 1377, ``HalfCylinder.closed`` false) starts the
+  camera rays in air, as above. An implementation without the half-cylinder (POV-Ray's
+  exporter, Mitsuba's translation) is judged on the plane, the half-cylinder noted as skipped.
 
 Skips as the checks they borrow from: where the adapter declares
 ``render_limits["fresnel_free_glass"]`` (the plane medium).
@@ -51,6 +58,10 @@ HALF_CYLINDER = {"base": [-CAP_RADIUS, 0.0, 0.0], "top": [CAP_RADIUS, 0.0, 0.0],
                  "radius": CAP_RADIUS, "flat_normal": [0.0, 0.0, 1.0]}
 #: The water's bounding plane: solid side x < 3 (the face of render_camera_in_glass's box).
 WATER_PLANE = ([3.0, 0.0, 0.0], [1.0, 0.0, 0.0])
+#: The same water as a half-cylinder: its flat face is WATER_PLANE's plane x = 3 (flat normal
+#: +x, the solid half x ≤ 3), its axis along z through (3, 0, ·), its curved wall 1000 away.
+WATER_HALF_CYLINDER = {"base": [3.0, 0.0, -1000.0], "top": [3.0, 0.0, 1000.0],
+                       "radius": 1000.0, "flat_normal": [1.0, 0.0, 0.0]}
 
 
 def cap_scene(cap: str) -> dict:
@@ -72,6 +83,15 @@ def plane_medium_scene(n_water: float, n_glass: float, filter_convention: str = 
     """render_camera_in_glass's scene with the water box replaced by the half-space x < 3."""
     sc = in_glass.scene(n_water, n_glass, filter_convention)
     water = scenes.plane(*WATER_PLANE, "water")
+    return {**sc, "objects": [water, *sc["objects"][1:]]}
+
+
+def half_cylinder_medium_scene(n_water: float, n_glass: float,
+                               filter_convention: str = "object") -> dict:
+    """render_camera_in_glass's scene with the water box replaced by the solid half of
+    :data:`WATER_HALF_CYLINDER`."""
+    sc = in_glass.scene(n_water, n_glass, filter_convention)
+    water = scenes.shape("half_cylinder", mat="water", **WATER_HALF_CYLINDER)
     return {**sc, "objects": [water, *sc["objects"][1:]]}
 
 
@@ -101,8 +121,19 @@ def render_cylinder_caps(s: Subject) -> Outcome:
 
 
 @check("render_plane_medium", "render", {"render"},
-       "the eye inside a clear half-space (a plane's solid side), looking through a glass "
-       "slab in it: lit iff d_x > √(1 − 1/n_w²), else totally reflected (black): a plane "
-       "is a solid whose medium holds the camera")
+       "the eye inside a clear half-space (a plane's solid side), then inside a clear "
+       "half-cylinder's solid half, looking through a glass slab in it: lit iff "
+       "d_x > √(1 − 1/n_w²), else totally reflected (black): a plane and a half-cylinder "
+       "are solids whose medium holds the camera")
 def render_plane_medium(s: Subject) -> Outcome:
-    return in_glass.judge_eye_in_medium(s, "plane_medium", plane_medium_scene)
+    plane = in_glass.judge_eye_in_medium(s, "plane_medium", plane_medium_scene)
+    try:
+        half = in_glass.judge_eye_in_medium(s, "half_cylinder_medium",
+                                            half_cylinder_medium_scene)
+    except SkipCheck as exc:  # e.g. POV-Ray and Mitsuba: no half-cylinder
+        out = combine(plane, notes=[f"half-cylinder medium skipped: {exc}"])
+        out.scenes = plane.scenes
+        return out
+    out = combine(plane, half)
+    out.scenes = [*plane.scenes, *half.scenes]
+    return out

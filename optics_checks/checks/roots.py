@@ -288,7 +288,7 @@ def append_data(path: Path = DATA) -> None:
     data["kinds"] += kinds[have:]
     for dt in ("float64", "float32"):
         data["clusters"][dt] += exact_clusters(new, np.dtype(dt))
-    path.write_text(json.dumps(data, indent=0), encoding="utf-8")
+    _store(path, data)
 
 
 def write_data(path: Path = DATA) -> None:
@@ -298,7 +298,16 @@ def write_data(path: Path = DATA) -> None:
             "coeffs": coeffs.tolist(), "kinds": kinds,
             "clusters": {dt: exact_clusters(coeffs, np.dtype(dt))
                          for dt in ("float64", "float32")}}
-    path.write_text(json.dumps(data, indent=0), encoding="utf-8")
+    _store(path, data)
+
+
+def _store(path: Path, data: dict) -> None:
+    """Write ``data`` as the stored corpus, atomically: an interrupted regeneration (minutes
+    of mpmath) leaves the old file whole, never a truncated one."""
+    import safe_io
+
+    text = json.dumps(data, indent=0)
+    safe_io.atomic_write(path, lambda f: f.write(text), mode="w")
 
 
 @functools.lru_cache(maxsize=2)

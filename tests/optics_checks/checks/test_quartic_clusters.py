@@ -114,3 +114,24 @@ def test_signed_scale_control_is_the_tracers_measure_but_for_its_defect():
     assert np.array_equal(got, want)
     assert not np.array_equal(wrong, want)
     assert tracer_roots._factor_error is right
+
+
+def test_storing_the_corpus_is_atomic(tmp_path, monkeypatch):
+    # write_data and append_data regenerate the stored clusters for minutes: a store that
+    # fails at its last step must leave the old file whole and no temporary file beside it
+    import os
+
+    target = tmp_path / "quartic_corpus.json"
+    target.write_text('{"old": true}', encoding="utf-8")
+
+    def refuse(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", refuse)
+    with pytest.raises(OSError, match="disk full"):
+        R._store(target, {"new": list(range(1000))})
+    assert target.read_text(encoding="utf-8") == '{"old": true}'
+    assert [p.name for p in tmp_path.iterdir()] == ["quartic_corpus.json"]
+    monkeypatch.undo()
+    R._store(target, {"new": [1, 2]})
+    assert target.read_text(encoding="utf-8") == '{\n"new": [\n1,\n2\n]\n}'

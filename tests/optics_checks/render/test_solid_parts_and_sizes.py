@@ -45,6 +45,28 @@ def test_plane_medium_holds_the_eye_where_the_box_did():
     assert sc["objects"][0]["shape"] == "plane" and sc["objects"][0]["material"] == "water"
 
 
+def test_half_cylinder_medium_holds_the_eye_and_the_glass_inside_its_flat_face():
+    hc = parts.WATER_HALF_CYLINDER
+    base, top, f = (np.asarray(hc[k], float) for k in ("base", "top", "flat_normal"))
+    point, normal = parts.WATER_PLANE
+    axis = (top - base) / np.linalg.norm(top - base)
+    assert np.dot(axis, f) == 0.0 and np.array_equal(f, normal)  # flat face = the plane x = 3
+    assert np.dot(f, base) == np.dot(normal, point)
+    centre, size = (np.asarray(v, float) for v in parts.in_glass.GLASS)
+    corners = centre + 0.5 * size * np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1)
+                                              for k in (-1, 1)])
+    for p in (np.asarray(parts.in_glass.VIEW.position, float), *corners):
+        r = p - base
+        along = np.dot(r, axis)
+        assert 0.0 < along < np.linalg.norm(top - base)  # between the end caps
+        assert np.linalg.norm(r - along * axis) < 0.5 * hc["radius"]  # far inside the wall
+        assert np.dot(f, p) < np.dot(f, base)  # on the solid side of the flat face
+    sc = parts.half_cylinder_medium_scene(2.0, 2.5)
+    assert sc["objects"][0]["shape"] == "half_cylinder"
+    assert sc["objects"][0]["material"] == "water"
+    assert sc["objects"][1:] == parts.plane_medium_scene(2.0, 2.5)["objects"][1:]
+
+
 def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_does():
     lo_x = sizes.SLAB[0][0] - sizes.SLAB[1][0] / 2
     lo_z = sizes.SLAB[0][2] - sizes.SLAB[1][2] / 2
