@@ -1160,34 +1160,37 @@ class CapNormalScaled(Perturbed):
             yield
 
 
-class PlaneNotSolid(Perturbed):
-    """A plane is a surface, not the solid half-space behind it (``Plane.closed`` false):
-    no medium, a filter at every crossing."""
+class _NotSolid(Perturbed):
+    """A shape kind taken for a surface, not a solid (its class's ``closed`` false): no
+    medium, a filter at every crossing."""
+
+    #: (module of reference_tracer.shapes, class name) of the kind
+    shape: tuple[str, str]
+    caught_by = frozenset({"render_plane_medium"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        import importlib
+
+        module, cls = self.shape
+        kind = getattr(importlib.import_module(f"reference_tracer.shapes.{module}"), cls)
+        with patch.object(kind, "closed", False):
+            yield
+
+
+class PlaneNotSolid(_NotSolid):
+    """A plane is a surface, not the solid half-space behind it (``Plane.closed`` false)."""
 
     name = "perturbed: a plane bounds no solid"
-    caught_by = frozenset({"render_plane_medium"})
-
-    @contextlib.contextmanager
-    def perturbation(self):
-        from reference_tracer.shapes import plane
-
-        with patch.object(plane.Plane, "closed", False):
-            yield
+    shape = ("plane", "Plane")
 
 
-class HalfCylinderNotSolid(Perturbed):
-    """A half-cylinder is a surface, not a solid (``HalfCylinder.closed`` false): no medium,
-    a filter at every crossing (function-level mutant 1377)."""
+class HalfCylinderNotSolid(_NotSolid):
+    """A half-cylinder is a surface, not a solid (``HalfCylinder.closed`` false:
+    function-level mutant 1377)."""
 
     name = "perturbed: a half-cylinder bounds no solid"
-    caught_by = frozenset({"render_plane_medium"})
-
-    @contextlib.contextmanager
-    def perturbation(self):
-        from reference_tracer.shapes import half_cylinder
-
-        with patch.object(half_cylinder.HalfCylinder, "closed", False):
-            yield
+    shape = ("half_cylinder", "HalfCylinder")
 
 
 class ThreeRaysAsColours(Perturbed):
