@@ -55,10 +55,21 @@ Usage::
                                              [--checks NAMES] [--merge A.jsonl,B.jsonl]
                                              [--select coverage] [--resume F] [--by-file]
                                              [--stale A.jsonl,B.jsonl] [--register]
+                                             [--impl NAME]
 
 ``--checks`` runs a killer of only the named checks (the delta run of checks added after
 a whole run: a mutant the earlier run's checks did not kill is killed by the whole suite
 exactly when it fails one of the added ones); ``--merge`` combines such runs.
+
+``--impl NAME`` runs the killer on another implementation (``optics-checks run --impl
+NAME``, ``reference`` replaced; :func:`with_impl`): ``povray`` judges the shapes' SDL
+exporters (``povray()``), which only the POV-Ray adapter calls. The unmutated copy must
+pass the killer as for the default (a failing check of the baseline would kill every
+mutant: restrict the killer with ``--checks`` to the checks it passes) and pass at least
+one check (a renderer skips every function-level check; a killer that skips everything,
+e.g. without ``povray`` installed, could kill nothing). Every row records ``impl``, and
+``--merge`` names the mutants another implementation's killer killed. Not with
+``--select coverage``: the coverage map is measured on the default implementation.
 
 Ids and keys (:meth:`Mutant.key`) are frozen by the profile's registry
 (:mod:`benchmarks.mutation_ids`): an edit of a tracer file renumbers and renames no
@@ -104,7 +115,34 @@ if str(ROOT) not in sys.path:  # run as a script, or loaded from its path by the
 from benchmarks import mutation_ids  # noqa: E402
 
 PACKAGE = ROOT / "reference_tracer"
-KILLER = ("-m", "optics_checks", "run", "--impl", "reference")
+#: The implementation the default killer checks (the value of its ``--impl``).
+DEFAULT_IMPL = "reference"
+KILLER = ("-m", "optics_checks", "run", "--impl", DEFAULT_IMPL)
+
+
+def impl_of(killer: Sequence[str]) -> str | None:
+    """The implementation an ``optics-checks run`` killer checks: the value of its last
+    ``--impl`` (None for a killer without one, e.g. a pytest killer)."""
+    at = [i for i, a in enumerate(killer[:-1]) if a == "--impl"]
+    return killer[at[-1] + 1] if at else None
+
+
+def with_impl(killer: Sequence[str], impl: str) -> tuple[str, ...]:
+    """``killer`` checking ``impl`` instead (``--impl NAME``): the value of its ``--impl``
+    replaced, everything else (``--fail-fast``, ``--only``, ``--first``) kept.
+
+    Raises
+    ------
+    ValueError
+        When ``killer`` has no ``--impl`` to replace.
+    """
+    at = [i for i, a in enumerate(killer[:-1]) if a == "--impl"]
+    if not at:
+        raise ValueError(f"the killer {' '.join(killer)!r} has no --impl to replace")
+    out = list(killer)
+    for i in at:
+        out[i + 1] = impl
+    return tuple(out)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -1748,12 +1786,20 @@ def run_killer_cpu(pythonpath: Path, timeout: float, killer: Sequence[str] = KIL
     difference of this process's children's usage: exact with one killer at a time,
     ``--jobs 1``; with more it counts whatever else ended meanwhile)."""
     cpu0 = _children_cpu()
-    status, seconds, failing = _run_killer(pythonpath, timeout, killer)
+    status, seconds, failing, _ = _run_killer(pythonpath, timeout, killer)
     return status, seconds, failing, round(_children_cpu() - cpu0, 2)
 
 
+def run_baseline(pythonpath: Path, timeout: float, killer: Sequence[str] = KILLER
+                 ) -> tuple[str, float, list[str], int]:
+    """:func:`run_killer` of the unmutated copy, and how many checks its table reports
+    ``passed`` (an ``optics-checks run`` killer: a check skipped on the implementation,
+    e.g. a function-level check on a renderer, is neither a pass nor a failure)."""
+    return _run_killer(pythonpath, timeout, killer)
+
+
 def _run_killer(pythonpath: Path, timeout: float, killer: Sequence[str]
-                ) -> tuple[str, float, list[str]]:
+                ) -> tuple[str, float, list[str], int]:
     env = dict(os.environ, PYTHONPATH=f"{pythonpath}{os.pathsep}{os.environ.get('PYTHONPATH', '')}",
                PYTHONDONTWRITEBYTECODE="1")
     start = time.perf_counter()
@@ -1768,7 +1814,7 @@ def _run_killer(pythonpath: Path, timeout: float, killer: Sequence[str]
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(child.pid, signal.SIGKILL)
             child.communicate()
-            return "timeout", time.perf_counter() - start, []
+            return "timeout", time.perf_counter() - start, [], 0
     proc = subprocess.CompletedProcess(child.args, child.returncode, out, err)
     seconds = time.perf_counter() - start
     failing = [line.split()[0] for line in proc.stdout.splitlines()
@@ -1777,11 +1823,13 @@ def _run_killer(pythonpath: Path, timeout: float, killer: Sequence[str]
     # a pytest killer (-rf): "FAILED path::test - message" names the failing test
     failing += [line.split()[1].rsplit("::", 1)[-1] for line in proc.stdout.splitlines()
                 if line.startswith(("FAILED ", "ERROR ")) and "::" in line]
+    passed = sum(len(line.split()) > 1 and line.split()[1] == "passed"
+                 for line in proc.stdout.splitlines())
     if proc.returncode == 0:
-        return "survived", seconds, []
+        return "survived", seconds, [], passed
     if not failing:
         failing = [(proc.stderr.strip().splitlines() or ["exit status"])[-1][:120]]
-    return "killed", seconds, failing
+    return "killed", seconds, failing, passed
 
 
 def _is_check(failing: list[str]) -> bool:
@@ -1888,6 +1936,7 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
     import concurrent.futures
     import queue
 
+    impl = impl_of(profile.killer)
     results = []
     done_keys = {r["key"] for r in done}
     chosen_all, chosen = chosen, [m for m in chosen if m.key() not in done_keys]
@@ -1899,12 +1948,17 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
         for j in range(max(1, jobs)):
             works.put(_workdir(profile, Path(tmp) / f"w{j}"))
         work = works.get()
-        status, secs, failing = run_killer(work, timeout, profile.killer)
+        status, secs, failing, passed = run_baseline(work, timeout, profile.killer)
         works.put(work)
-        print(f"baseline (unmutated copy): {status} in {secs:.1f} s", flush=True)
+        print(f"baseline (unmutated copy): {status} in {secs:.1f} s, {passed} checks passed "
+              f"({' '.join(profile.killer)})", flush=True)
         if status != "survived":
             print(f"mutation.py: the unmutated package fails its killer ({failing}); fix that "
                   "first", file=sys.stderr)
+            return 2
+        if impl and not passed:  # e.g. every check skipped: no mutant could be killed
+            print(f"mutation.py: the unmutated package passes no check of --impl {impl} "
+                  "(all skipped?); no mutant could be killed", file=sys.stderr)
             return 2
 
         learned: dict[str, list[str]] = {}  # file -> checks that killed its mutants
@@ -1934,6 +1988,8 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
             row = {**dataclasses.asdict(m), "key": m.key(), "status": status,
                    "seconds": round(secs, 1), "cpu_seconds": cpu, "killed_by": failing,
                    "verdict": verdict, "reason": reason}
+            if impl is not None:
+                row["impl"] = impl
             if sel is not None:
                 row["selected"] = "all" if sel.checks is None else list(sel.checks)
             print(f"{m.id:4d} {status:8s} {secs:5.1f}s {m.file}:{m.line} {m.function} "
@@ -1965,6 +2021,7 @@ def run_profile(profile: Profile, chosen: list[Mutant], timeout: float,
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
     if json_path:
         Path(json_path).write_text(json.dumps({"profile": profile.name, "points": points,
+                                               "killer": list(profile.killer), "impl": impl,
                                                "score": sc, "results": results}, indent=1),
                                    encoding="utf-8")
     return 0
@@ -2025,8 +2082,10 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
     """Combine the ``.jsonl`` rows of several runs over the same mutants: a mutant is
     killed when any run killed it (each run's killer is a subset of the checks of the
     whole suite, so a kill by any is a kill by the whole; a survivor must survive every
-    run, i.e. every check), with the verdicts of :data:`VERDICTS`; print the score (and,
-    with ``by_file``, the census by file: :func:`print_strata`). Stale rows (their
+    run, i.e. every check; a survivor some run ran is not ``not covered``, whatever
+    another run's coverage map said), with the verdicts of :data:`VERDICTS`; print the
+    score (and, with ``--impl`` rows, the mutants another implementation's killer killed,
+    and, with ``by_file``, the census by file: :func:`print_strata`). Stale rows (their
     function changed since they ran) and rows of retired mutants are left out of the score
     and listed (:func:`benchmarks.mutation_ids.split_rows`), with the command that re-runs
     the stale ones."""
@@ -2037,6 +2096,10 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
         old = rows.get(r["key"])
         if old is None or (survived(old) and not survived(r)):
             rows[r["key"]] = r
+        elif old["status"] == "not covered" and r["status"] == "survived":
+            # run by a killer that covers it (e.g. --impl povray for an exporter): a
+            # survivor of that run, no longer one that no check executes
+            rows[r["key"]] = {**r, "seconds": old["seconds"] + r["seconds"]}
         elif survived(old) and survived(r):
             old["seconds"] = old["seconds"] + r["seconds"]
     results = sorted(rows.values(), key=lambda r: r["id"])
@@ -2055,6 +2118,12 @@ def merge(paths: Sequence[str], profile: Profile = FUNCTIONS,
         if survived(r):
             print(f"  survived {r['id']} [{r['verdict']}]: {r['file']}:{r['line']} "
                   f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  {r['reason']}")
+    default = impl_of(profile.killer)
+    for r in results:  # a kill by another implementation's killer (--impl), named
+        if not survived(r) and r.get("impl", default) != default:
+            print(f"  killed {r['id']} by --impl {r['impl']}: {r['file']}:{r['line']} "
+                  f"{r['function']} {r['kind']} {r['before']} -> {r['after']}  "
+                  f"{' '.join(r['killed_by'][:4])}")
     mutation_ids.report_split(stale, retired, unknown,
                               RERUN.get(profile.name, RERUN["functions"]))
     if by_file:
@@ -2208,6 +2277,12 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--json", metavar="FILE", help="write every result as JSON")
     ap.add_argument("--jobs", type=int, default=1, help="killers run at a time")
+    ap.add_argument("--impl", metavar="NAME",
+                    help="the killer checks this implementation instead of "
+                         f"{impl_of(profile.killer)!r} (optics-checks run --impl NAME, e.g. "
+                         "povray: the exporters' only caller); recorded in every row "
+                         "('impl') and named by --merge for the mutants it kills; not with "
+                         "--select coverage (the map is measured on the default)")
     ap.add_argument("--checks", metavar="NAMES",
                     help="a killer of only these checks (comma-separated, as --only takes "
                          "them): the delta run of checks added since a whole run")
@@ -2225,6 +2300,14 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
             return register(profile, "mutation.py")
         if args.merge:
             return merge(args.merge.split(","), profile, args.json, args.by_file)
+        if args.impl:
+            if args.select == "coverage" and args.impl != impl_of(profile.killer):
+                print(f"mutation.py: --select coverage: the coverage map is measured on "
+                      f"--impl {impl_of(profile.killer)}, not on --impl {args.impl}; run "
+                      "without it (--select all)", file=sys.stderr)
+                return 2
+            profile = dataclasses.replace(profile, killer=with_impl(profile.killer,
+                                                                     args.impl))
         if args.checks:
             profile = dataclasses.replace(profile,
                                           killer=(*profile.killer, "--only", args.checks))
