@@ -19,7 +19,8 @@ the half-space medium holding the eye.
   with its water box replaced by the half-space. The faces are parallel, so the same
   closed form holds: lit iff ``d_x > √(1 − 1/n_w²)`` (Snell, docs/chapter-formulas.md §11).
   A renderer that does not treat the plane as a solid starts the camera rays in air and
-  lights the whole image.
+  lights the whole image. The plane's normal is written (2, 0, 0): one that takes the
+  normal's length into the offset moves the face beyond the emitter and lights it too.
 
 Skips as the checks they borrow from: where the adapter declares
 ``render_limits["fresnel_free_glass"]`` (the plane medium).
@@ -50,7 +51,11 @@ CYLINDERS = {"top": ([0.0, 0.0, -1.0], [0.0, 0.0, 0.0]),
 HALF_CYLINDER = {"base": [-CAP_RADIUS, 0.0, 0.0], "top": [CAP_RADIUS, 0.0, 0.0],
                  "radius": CAP_RADIUS, "flat_normal": [0.0, 0.0, 1.0]}
 #: The water's bounding plane: solid side x < 3 (the face of render_camera_in_glass's box).
-WATER_PLANE = ([3.0, 0.0, 0.0], [1.0, 0.0, 0.0])
+#: Its normal is written 2 long: a plane's normal is a direction (docs/scene-format.md), and
+#: a renderer or SDL exporter that takes its length into the offset (n·p = 6, or
+#: |n|²·(n̂·p) = 12, for n̂·p = 3) moves the face beyond the emitter x = 5: no total
+#: reflection there, every pixel lit. Normalised, it is the unit normal exactly.
+WATER_PLANE = ([3.0, 0.0, 0.0], [2.0, 0.0, 0.0])
 
 
 def cap_scene(cap: str) -> dict:

@@ -45,6 +45,18 @@ def test_plane_medium_holds_the_eye_where_the_box_did():
     assert sc["objects"][0]["shape"] == "plane" and sc["objects"][0]["material"] == "water"
 
 
+def test_plane_medium_normal_is_not_unit_and_its_length_would_move_the_face_past_the_emitter():
+    point, normal = (np.asarray(v) for v in parts.WATER_PLANE)
+    length = float(np.linalg.norm(normal))
+    unit = normal / length
+    assert length != 1.0 and np.array_equal(unit, [1.0, 0.0, 0.0])  # exact once normalised
+    assert np.dot(unit, point) < parts.in_glass.EMITTER_X  # the face before the emitter
+    # the offset with the normal's length taken in (n·p, or |n|²·(n̂·p) when the normal
+    # written out is n·|n|): the face beyond the emitter, no total reflection
+    for offset in (np.dot(normal, point), length ** 2 * np.dot(unit, point)):
+        assert offset > parts.in_glass.EMITTER_X
+
+
 def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_does():
     lo_x = sizes.SLAB[0][0] - sizes.SLAB[1][0] / 2
     lo_z = sizes.SLAB[0][2] - sizes.SLAB[1][2] / 2
