@@ -934,7 +934,16 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'accuracy',
         'torus POV-Ray export: u·|u| instead of u/|u|, where |u| = 1 up to an ulp '
         '(sdl.perpendicular returns a unit vector for a unit axis): the exported matrix '
-        'changes by ≤ 1 ulp; the killer renders no POV-Ray scene'),
+        'changes by ≤ 1 ulp; the reference killer renders no POV-Ray scene'),
+    **{f'shapes/{f}.py:{line}:35-{line}:39:constant:True->False#0': (
+        'equivalent',
+        f'{f.capitalize()}.povray: p.get("capped", False) for p.get("capped", True): the '
+        "exporter's parameters are the scene loader's, {'shape': kind, **cls.read(table)}, "
+        'and read evaluates every declared field with its default (flag(True)), so capped '
+        'is always present and the default of get is never read: every scene exports to '
+        'the same SDL (tests/benchmarks/test_mutation_exporters_r19.py; --impl povray '
+        'survived, r19)')
+       for f, line in (("cone", 56), ("cylinder", 80))},
     'shapes/torus.py:100:29-100:75:compare:LtE->Lt#0': (
         'accuracy',
         'torus cull: < instead of <= against the inflated bound (1 + 1e-6)(R + r): only a '
