@@ -934,7 +934,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
         'accuracy',
         'torus POV-Ray export: u·|u| instead of u/|u|, where |u| = 1 up to an ulp '
         '(sdl.perpendicular returns a unit vector for a unit axis): the exported matrix '
-        'changes by ≤ 1 ulp; the reference killer renders no POV-Ray scene'),
+        'changes by ≤ 1 ulp; the reference killer renders no POV-Ray scene, and the POV-Ray '
+        'killer (--impl povray, r19) does not kill it'),
     **{f'shapes/{f}.py:{line}:35-{line}:39:constant:True->False#0': (
         'equivalent',
         f'{f.capitalize()}.povray: p.get("capped", False) for p.get("capped", True): the '
