@@ -68,8 +68,9 @@ pass the killer as for the default (a failing check of the baseline would kill e
 mutant: restrict the killer with ``--checks`` to the checks it passes) and pass at least
 one check (a renderer skips every function-level check; a killer that skips everything,
 e.g. without ``povray`` installed, could kill nothing). Every row records ``impl``, and
-``--merge`` names the mutants another implementation's killer killed. Not with
-``--select coverage``: the coverage map is measured on the default implementation.
+``--merge`` names the mutants another implementation's killer killed; ``--resume`` keeps
+only the rows of the same implementation. Not with ``--select coverage``: the coverage
+map is measured on the default implementation.
 
 Ids and keys (:meth:`Mutant.key`) are frozen by the profile's registry
 (:mod:`benchmarks.mutation_ids`): an edit of a tracer file renumbers and renames no
@@ -2340,6 +2341,12 @@ def main(argv: list[str] | None = None, profile: Profile = FUNCTIONS) -> int:
     done = resumed(args.resume, chosen, "mutation.py", profile)
     if done is None:
         return 2
+    impl = impl_of(profile.killer)
+    other = [r for r in done if r.get("impl", DEFAULT_IMPL) != impl]
+    if other:  # a row of another implementation's killer answers nothing for this one
+        print(f"mutation.py: --resume {args.resume}: {len(other)} rows of another --impl "
+              "run again", file=sys.stderr)
+        done = [r for r in done if r not in other]
     selector = None
     if args.select == "coverage":
         selector = coverage_module().Selector(profile.killer, profile.package)

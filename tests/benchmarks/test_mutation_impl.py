@@ -122,3 +122,22 @@ def test_the_povray_killer_passes_a_render_check_on_the_unmutated_tracer(tmp_pat
     status, _, failing, passed = M.run_baseline(work, 300.0, killer)
     # the render check passes, the function-level one is skipped (POV-Ray only renders)
     assert (status, failing, passed) == ("survived", [], 1)
+
+
+def test_resume_keeps_only_the_rows_of_the_same_implementation(tmp_path, monkeypatch, capsys):
+    from benchmarks import mutation_ids
+
+    (m,) = [m for m in M.enumerate_mutants() if m.id == 1242]
+    row = {**M.dataclasses.asdict(m), "key": m.key(), "status": "survived", "seconds": 1.0,
+           "cpu_seconds": 0.5, "killed_by": [], "verdict": "live", "reason": ""}
+    assert mutation_ids.split_rows([[row]], M.FUNCTIONS)[1] == {}  # a current row
+    old = tmp_path / "old.jsonl"  # a row of the default killer (no "impl": before --impl)
+    old.write_text(json.dumps(row) + "\n", encoding="utf-8")
+    calls: list = []
+    monkeypatch.setattr(M, "_run_killer", _fake_killer(calls))
+    assert M.main(["--impl", "povray", "--ids", "1242", "--resume", str(old)]) == 0
+    assert len(calls) == 2  # the baseline and the mutant: run again under POV-Ray
+    assert "1 rows of another --impl run again" in capsys.readouterr().err
+    calls.clear()
+    assert M.main(["--ids", "1242", "--resume", str(old)]) == 0
+    assert len(calls) == 1  # the baseline only: the default killer's row is kept
