@@ -50,8 +50,9 @@ def test_half_cylinder_medium_holds_the_eye_and_the_glass_inside_its_flat_face()
     base, top, f = (np.asarray(hc[k], float) for k in ("base", "top", "flat_normal"))
     point, normal = parts.WATER_PLANE
     axis = (top - base) / np.linalg.norm(top - base)
-    assert np.dot(axis, f) == 0.0 and np.array_equal(f, normal)  # flat face = the plane x = 3
-    assert np.dot(f, base) == np.dot(normal, point)
+    unit = np.asarray(normal, float) / np.linalg.norm(normal)
+    assert np.dot(axis, f) == 0.0 and np.array_equal(f, unit)  # flat face = the plane x = 3
+    assert np.dot(f, base) == np.dot(unit, point)
     centre, size = (np.asarray(v, float) for v in parts.in_glass.GLASS)
     corners = centre + 0.5 * size * np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1)
                                               for k in (-1, 1)])
@@ -65,6 +66,18 @@ def test_half_cylinder_medium_holds_the_eye_and_the_glass_inside_its_flat_face()
     assert sc["objects"][0]["shape"] == "half_cylinder"
     assert sc["objects"][0]["material"] == "water"
     assert sc["objects"][1:] == parts.plane_medium_scene(2.0, 2.5)["objects"][1:]
+
+
+def test_plane_medium_normal_is_not_unit_and_its_length_would_move_the_face_past_the_emitter():
+    point, normal = (np.asarray(v) for v in parts.WATER_PLANE)
+    length = float(np.linalg.norm(normal))
+    unit = normal / length
+    assert length != 1.0 and np.array_equal(unit, [1.0, 0.0, 0.0])  # exact once normalised
+    assert np.dot(unit, point) < parts.in_glass.EMITTER_X  # the face before the emitter
+    # the offset with the normal's length taken in (n·p, or |n|²·(n̂·p) when the normal
+    # written out is n·|n|): the face beyond the emitter, no total reflection
+    for offset in (np.dot(normal, point), length ** 2 * np.dot(unit, point)):
+        assert offset > parts.in_glass.EMITTER_X
 
 
 def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_does():
