@@ -1245,7 +1245,9 @@ class TorusOpenSurface(_WrappedRender):
 class TorusHoleHoldsEye(_WrappedRender):
     """An eye on a torus's axis taken as inside its glass: a clear ball of the torus's
     material, radius (R − r)/2, put round such an eye (as a renderer whose torus contains
-    the points of its axis)."""
+    the points of its axis). Only a transparent torus (``kt > 0``) gets the ball: the
+    eye's medium matters only there, and a ball of an opaque torus's material would hide
+    the whole scene instead (``render_torus_outline``'s emitter seen from its axis)."""
 
     name = "control: torus hole holds the eye"
     caught_by = frozenset({"render_torus_inside"})
@@ -1254,6 +1256,8 @@ class TorusHoleHoldsEye(_WrappedRender):
         def edit(sc):
             eye = np.asarray(sc["camera"]["position"], dtype=np.float64)
             for obj in _tori_of(sc):
+                if not sc.get("materials", {}).get(obj["material"], {}).get("kt", 0.0) > 0:
+                    continue  # opaque: no medium for the eye to be in
                 a = np.asarray(obj.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
                 q = eye - np.asarray(obj["center"], dtype=np.float64)
                 off = q - (q @ a) / (a @ a) * a

@@ -1193,6 +1193,31 @@ class HalfCylinderNotSolid(_NotSolid):
     shape = ("half_cylinder", "HalfCylinder")
 
 
+class TorusAxisAsWritten(Perturbed):
+    """A torus's axis used as the scene writes it, not normalised (``Torus.__init__``
+    patched: its ``axis`` is the written vector and its frame ``u, v`` the tracer's
+    ``orthonormal_basis`` of it). A unit axis is unchanged; one written 3 long makes the
+    tube 3 times thinner along the axis."""
+
+    name = "perturbed: a torus axis used unnormalised"
+    caught_by = frozenset({"render_torus_outline"})
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import torus
+        from reference_tracer.vec import orthonormal_basis
+
+        original = torus.Torus.__init__
+
+        def init(self_, center, axis, major_radius, minor_radius):
+            original(self_, center, axis, major_radius, minor_radius)
+            self_.axis = self_.axis * float(np.linalg.norm(np.asarray(axis, dtype=float)))
+            self_.u, self_.v = orthonormal_basis(self_.axis)
+
+        with patch.object(torus.Torus, "__init__", init):
+            yield
+
+
 class ThreeRaysAsColours(Perturbed):
     """``reference_tracer.vec.rgb`` tells a one-row batch from a colour batch by its number
     of columns: a batch of exactly three rays is taken for three colour rows."""
@@ -1235,10 +1260,10 @@ class HalfVectorUnguarded(Perturbed):
 
 
 def function_reach_controls() -> list[Any]:
-    """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes and
-    render_half_vector."""
+    """The controls of render_cylinder_caps, render_plane_medium, render_image_sizes,
+    render_half_vector and render_torus_outline."""
     return [CapNormalScaled(2.0), PlaneNotSolid(), HalfCylinderNotSolid(), ThreeRaysAsColours(),
-            HalfVectorUnguarded()]
+            HalfVectorUnguarded(), TorusAxisAsWritten()]
 
 
 # The held-out 40's live rules (docs/render-checks.md, "Rule coverage"): the background behind
