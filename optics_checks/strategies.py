@@ -99,7 +99,17 @@ def incident_directions(draw: st.DrawFn, band: str = "any", eta: float | None = 
     tg /= np.linalg.norm(tg)
     d = -math.cos(theta) * n + math.sin(theta) * tg
     d /= np.linalg.norm(d)
-    return round_to(dtype, d), round_to(dtype, n)
+    d_r, n_r = round_to(dtype, d), round_to(dtype, n)
+    # At θ = 90° (d·n = −cos θ = −6e-17) rounding can leave d·n > 0 (1.3e-15 seen), which
+    # the protocol excludes: tilt d toward −n by doubling steps until d·n ≤ 0 as computed
+    # in float64 and in ``dtype``.
+    step = float(np.finfo(dtype).eps)
+    while not (float(np.sum(d_r * n_r)) <= 0.0
+               and float(np.sum(d_r.astype(dtype) * n_r.astype(dtype))) <= 0.0):
+        d = d - step * n
+        d /= np.linalg.norm(d)
+        d_r, step = round_to(dtype, d), 2.0 * step
+    return d_r, n_r
 
 
 @st.composite

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from optics_checks import strategies as sto
 from optics_checks.adapters.reference import ReferenceAdapter
@@ -21,7 +22,7 @@ def test_float32_unit_vectors_are_representable(v):
 @given(sto.refraction_inputs())
 def test_directions_travel_toward_the_surface(case):
     d, n, eta = case
-    assert float(np.sum(d * n)) <= 1e-15 and eta > 0
+    assert float(np.sum(d * n)) <= 0.0 and eta > 0  # the strategy's promise, as written
 
 
 @given(sto.refraction_inputs(band="near_critical"))
@@ -59,3 +60,13 @@ def test_relative_etas_are_positive_and_finite(eta):
 @given(sto.approaching(1.0))
 def test_approaching_is_near_the_point_but_never_at_it(x):
     assert x != 1.0 and 1e-16 < abs(x - 1.0) <= 0.1 + 1e-16
+
+
+@settings(max_examples=300)
+@given(st.data(), st.sampled_from(["any", "grazing", "near_critical"]),
+       st.sampled_from([np.float64, np.float32]))
+def test_rounded_grazing_directions_keep_d_dot_n_at_most_zero(data, band, dtype):
+    # θ = 90° gives d·n = −6e-17 before rounding; rounded, it was once +1.29e-15
+    d, n, eta = data.draw(sto.refraction_inputs(band=band, dtype=dtype))
+    assert float(np.sum(d * n)) <= 0.0
+    assert float(np.sum(d.astype(dtype) * n.astype(dtype))) <= 0.0
