@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from bitwise import same_bits
+from quick_sample import slow_but
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -215,7 +216,14 @@ def test_tried_rows_are_the_argued_equivalents():
     assert set(TRIED) == eq and len(TRIED) == len(eq)  # every equivalence tried, not only read
 
 
-@pytest.mark.parametrize("mid", TRIED)
+def _first_of_each_file(mids) -> set[int]:
+    """The first of ``mids`` in each tracer file (a row's key starts with its file)."""
+    files = {r["id"]: r["key"].split(":")[0] for r in _rows()}
+    return {next(m for m in mids if files[m] == f) for f in dict.fromkeys(files[m] for m in mids)}
+
+
+# the quick loop tries one mutant per file, so every battery of _RUNS; the full suite all
+@pytest.mark.parametrize("mid", slow_but(TRIED, _first_of_each_file(TRIED)))
 def test_equivalent_mutant_gives_the_same_bits_on_aimed_inputs(mid, by_id):
     m = by_id[mid]
     run = _RUNS_BY_ID.get(mid) or _RUNS[m.file]

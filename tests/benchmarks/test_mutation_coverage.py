@@ -124,6 +124,7 @@ def test_resume_skips_recorded_keys_and_tolerates_a_torn_last_line(tmp_path):
     assert [r["key"] for r in M.load_rows(str(f))] == ["a"]
 
 
+@pytest.mark.slow  # a real killer run; the selection logic is the fixture package's tests'
 def test_a_real_check_selects_the_mutant_it_kills(tmp_path):
     """reflection_angle, measured in its own optics-checks process (the reflection runs in
     the implementation's child), covers optics.reflect; with an empty selection the

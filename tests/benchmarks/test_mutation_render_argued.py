@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from quick_sample import slow_but
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -206,7 +207,7 @@ def reference():
     return cases, _totals(orig, cases)
 
 
-@pytest.mark.parametrize("mid", SAMPLE)
+@pytest.mark.parametrize("mid", slow_but(SAMPLE, SAMPLE[:1]))  # one quick, all in the full suite
 def test_equivalent_argument_holds_bit_for_bit(mid, by_id, reference):
     rows = {r["id"]: r for r in _rows()}
     assert rows[mid]["class"] == "equivalent"

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from quick_sample import slow_but
 
 from benchmarks import mutation as M
 from benchmarks import mutation_sizes as S
@@ -133,7 +134,7 @@ def original():
     return _answers(T)
 
 
-@pytest.mark.parametrize("mid", SAME_ANSWERS)
+@pytest.mark.parametrize("mid", slow_but(SAME_ANSWERS, SAME_ANSWERS[:1]))  # one quick
 def test_sound_or_cautious_certificate_gives_the_same_answers(mid, by_id, original):
     m = by_id[mid]
     assert M.VERDICTS[m.key()][0] == "equivalent"
@@ -200,7 +201,7 @@ def images():
     return _images()
 
 
-@pytest.mark.parametrize("mid", NARROWER_SUPPORT)
+@pytest.mark.parametrize("mid", slow_but(NARROWER_SUPPORT, NARROWER_SUPPORT[:1]))  # one quick
 def test_narrower_support_renders_the_same_bits(mid, by_id, images):
     m = by_id[mid]
     assert M.VERDICTS[m.key()][0] == "equivalent"

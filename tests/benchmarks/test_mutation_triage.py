@@ -47,6 +47,7 @@ def test_triage_rows_are_todays_survivors_and_give_only_accuracy_verdicts(by_id)
                and M.VERDICTS[k][1].startswith("measured (mutation_sizes.py triage-"))
 
 
+@pytest.mark.slow  # the roots battery; the triage itself stays quick (shadow and shapes)
 def test_triage_roots_tells_a_miscompensated_discriminant_from_an_accuracy_change(by_id):
     # 95: the Dekker product's error term with its sign flipped (live: near-double
     # quadratics leave the backward bound); 325: np.where arms swapped in the resolvent

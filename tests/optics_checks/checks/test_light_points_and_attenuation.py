@@ -15,8 +15,8 @@ CHECKS = ["lights", "render_attenuation_mixed", "render_attenuation_fit",
           "render_inverse_square_cosine", "render_oracle"]
 
 
-@pytest.mark.parametrize("impl", [ReferenceAdapter, Reference32Adapter],
-                         ids=lambda c: c.__name__)
+@pytest.mark.parametrize("impl", [ReferenceAdapter, pytest.param(  # float64 stays quick
+    Reference32Adapter, marks=pytest.mark.slow)], ids=lambda c: c.__name__)
 def test_reference_passes_in_both_precisions(impl):
     results = run_checks(impl(), CHECKS)
     assert {r.name: r.message for r in results if r.status != "passed"} == {}

@@ -35,7 +35,7 @@ def test_the_control_fails_exactly_the_corpus_on_pairs_over_roots():
                for d in corpus.details if d["status"] == "failed")
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 def test_the_control_in_both_precisions_and_the_reference_passes(dtype):
     with np.errstate(all="ignore"):
         (ref,) = run_checks(ReferenceAdapter(dtype=dtype), ["roots_quartic_corpus"])

@@ -28,8 +28,8 @@ OUT_OF_SCOPE = ("lights.sphere.", "lights.tube.samples", "lights.tube.strategy",
                 "lights.window.samples", "lights.window.strategy")
 
 
-@pytest.mark.parametrize("impl", [ReferenceAdapter(), Reference32Adapter()],
-                         ids=["float64", "float32"])
+@pytest.mark.parametrize("impl", [ReferenceAdapter(), pytest.param(  # float64 stays quick
+    Reference32Adapter(), marks=pytest.mark.slow)], ids=["float64", "float32"])
 def test_reference_and_float32_pass(impl):
     (res,) = run_checks(impl, ["render_oracle"])
     assert res.status == "passed", res.message
@@ -38,7 +38,8 @@ def test_reference_and_float32_pass(impl):
 
 @pytest.mark.parametrize("key,scene,why", [
     ("radius", "oracle_bounds_low", "falloff must be >= radius"),
-    ("falloff", "oracle_bounds_high", "falloff must be <= 90")])
+    pytest.param("falloff", "oracle_bounds_high", "falloff must be <= 90",
+                 marks=pytest.mark.slow)])  # the same failure path as radius's, which stays quick
 def test_a_reader_that_refuses_a_legal_range_end_fails(key, scene, why):
     # a POV-Ray spot's radius read 0.001 above a falloff of 0, or a falloff of 90 read as
     # 90.09: the perturbed reference refuses the range-end scene (its own validation);

@@ -23,7 +23,16 @@ def test_reference_passes_in_both_precisions(impl):
     assert res.cases > 500  # most segments are judged (few are near an end or a tangency)
 
 
-@pytest.mark.parametrize("control", list(controls.SHADOW_NEGATIVE_CONTROLS) + [
+#: Controls slow here: three that a quick test of their own also runs against
+#: shadow_segments (the plane cull, the half-cylinder stretch, the torus slab, each at
+#: several sizes), and the second torus-pieces control (TorusPiecesHighest stays quick).
+_SLOW_HERE = (controls.PlaneCullAbsolute, controls.HalfCylinderCapsBeyond,
+              controls.TorusSlabBelowTheTop, controls.TorusPiecesNearEndHeight)
+
+
+@pytest.mark.parametrize("control", [
+    pytest.param(c, marks=pytest.mark.slow) if c in _SLOW_HERE else c
+    for c in controls.SHADOW_NEGATIVE_CONTROLS] + [
     pytest.param(c, marks=pytest.mark.slow)  # the margin controls: ~0.7-1 s each
     for c in controls.TORUS_MARGIN_NEGATIVE_CONTROLS], ids=lambda c: c.__name__)
 def test_shadow_control_fails_exactly_its_checks(control):
@@ -100,7 +109,7 @@ def test_half_cylinder_inside_test_past_a_cap_is_caught(stretch):
     assert res.counterexample["occluded"] and not res.counterexample["exact"]
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 def test_half_cylinder_face_verdicts_follow_the_half_space_rule(dtype):
     # an independent closed form: both ends strictly beyond a cap's plane or the flat
     # face's plane put the open segment in a half-space the solid does not reach (clear)

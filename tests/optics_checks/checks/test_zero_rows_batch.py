@@ -20,8 +20,9 @@ def _failed(impl) -> set[str]:
         return {r.name for r in run_checks(impl, CHECKS) if not r.ok}
 
 
-@pytest.mark.parametrize("control", controls.ZERO_ROW_NEGATIVE_CONTROLS,
-                         ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", controls.ZERO_ROW_NEGATIVE_CONTROLS[:1] + tuple(
+    pytest.param(c, marks=pytest.mark.slow)  # the first control stays quick
+    for c in controls.ZERO_ROW_NEGATIVE_CONTROLS[1:]), ids=lambda c: c.__name__)
 def test_zero_row_controls_fail_exactly_batch_normalize(control):
     assert _failed(control()) == control.caught_by == {"batch_normalize"}
 

@@ -54,8 +54,8 @@ def test_apex_rays_start_at_the_exact_apex_with_closed_form_answers(kind, dtype)
     assert max(sizes) / min(sizes) > 1e15  # scales 1e-8..1e8
 
 
-@pytest.mark.parametrize("adapter", [ReferenceAdapter, Reference32Adapter],
-                         ids=lambda a: a.__name__)
+@pytest.mark.parametrize("adapter", [ReferenceAdapter, pytest.param(  # float64 stays quick
+    Reference32Adapter, marks=pytest.mark.slow)], ids=lambda a: a.__name__)
 def test_the_reference_passes_the_apex_cases_in_both_dtypes(adapter):
     with np.errstate(all="ignore"):
         res = checks.stability_self_intersection(Subject(adapter()))
