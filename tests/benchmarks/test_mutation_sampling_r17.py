@@ -10,6 +10,7 @@ the weights."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from benchmarks import mutation as M
 from benchmarks import mutation_sizes as S
@@ -33,6 +34,7 @@ def test_the_split_of_two_point_regions_gives_the_same_weights():
     assert not np.array_equal(ctl.povray_grid_weights(2), sampling.povray_grid_weights(2))
 
 
+@pytest.mark.slow  # a render-group check run on the mutant; the weights test above stays quick
 def test_the_two_point_shortcut_fails_the_two_point_grid_tube(monkeypatch):
     """761 (``if n == 2`` for ``if n == 1``: a two-point axis weighted 1, 0) fails
     render_area_light's 2-point grid tube (its half-lit shadow of the ball)."""

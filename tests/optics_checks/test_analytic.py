@@ -160,8 +160,9 @@ def test_shell_closed_form_refuses_outside_its_domain():
         A.shell_irradiance_closed(2.0, 10.0, 1.0, (1.0, 0.1, 0.0))
 
 
-@pytest.mark.parametrize("p,occ", [([0, 5, 10.8], None), ([4, 0, 9.5], None),
-                                   ([-0.5, 0, 0], OCC), ([1.0, 0.3, 0], OCC)])
+@pytest.mark.parametrize("p,occ", [  # one point without the occluder and one with it quick
+    ([0, 5, 10.8], None), pytest.param([4, 0, 9.5], None, marks=pytest.mark.slow),
+    ([-0.5, 0, 0], OCC), pytest.param([1.0, 0.3, 0], OCC, marks=pytest.mark.slow)])
 def test_shell_semi_analytic_against_monte_carlo(p, occ):
     mean, se = mc_shell(p, UP, QUAD, occ)
     assert A.shell_irradiance(C, 2.0, p, UP, QUAD, occ) == pytest.approx(mean, abs=5 * se)

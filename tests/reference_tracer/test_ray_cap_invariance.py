@@ -6,6 +6,7 @@ docs/render-checks.md "thirteenth round") found cap-dependent before the exact s
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from optics_checks.checks import render_branching_tree, render_pixel_tree
 from reference_tracer import integrator
@@ -48,6 +49,7 @@ def test_a_one_pixel_generation_halved_gives_the_same_bits(monkeypatch):
     assert np.array_equal(halved, whole), float(np.max(np.abs(halved - whole)))
 
 
+@pytest.mark.slow  # the halved generation above is the same property, quick
 def test_a_one_pixel_generation_split_at_a_third_gives_the_same_bits(monkeypatch):
     # the split point itself (VERDICTS: "a one-pixel generation split at a third"): any
     # partition of one pixel's rays gives the same exact sums

@@ -42,7 +42,7 @@ def _real(got) -> list[float]:
     return sorted(float(x) for x in got if np.isfinite(x))
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 def test_the_pair_over_the_other_factors_root_is_not_a_root(dtype):
     # t(t+1)(t²+1): real roots −1, 0; t²(t²+1): 0 twice (the earlier −1, 0, 0, 0 / 0 ×4)
     for coeffs, want in (([1.0, 1.0, 1.0, 1.0, 0.0], [-1.0, 0.0]),
@@ -52,7 +52,7 @@ def test_the_pair_over_the_other_factors_root_is_not_a_root(dtype):
         assert _judge(coeffs, dtype)[0]["status"] == "passed"
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 @pytest.mark.parametrize("x0", [1.0, -3.5, 1e-3, 700.0])
 @pytest.mark.parametrize("y_rel", [1.0, 1e-2, 1e-4])
 def test_a_pair_over_a_simple_or_double_root_adds_nothing(dtype, x0, y_rel):
@@ -68,7 +68,7 @@ def test_a_pair_over_a_simple_or_double_root_adds_nothing(dtype, x0, y_rel):
             assert sum(abs(g - x0) <= 1e-3 * abs(x0) for g in _real(got)) == m
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 @pytest.mark.parametrize("delta", [0.0, 1e-9, 1e-4])
 @pytest.mark.parametrize("centre", [1.0, -0.02])
 def test_genuine_clusters_keep_their_roots(dtype, delta, centre):

@@ -62,7 +62,7 @@ def test_the_reference_passes_every_clustered_row():
     assert set(NEW_KINDS) <= kinds
 
 
-@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("dtype", ["float64", pytest.param("float32", marks=pytest.mark.slow)])
 def test_stored_clusters_of_the_new_rows_are_the_oracles(dtype):
     coeffs, kinds, stored = R._table(dtype)
     rows = [i for i, k in enumerate(kinds) if k in (*NEW_KINDS, "pair-over-root")][::29]

@@ -30,8 +30,8 @@ def test_found_rows_are_stored_with_the_oracles_clusters(dtype):
             [(c["m"], c["real"], c["exact_real"]) for c in stored[i]]
 
 
-@pytest.mark.parametrize("adapter", [ReferenceAdapter, Reference32Adapter],
-                         ids=lambda a: a.__name__)
+@pytest.mark.parametrize("adapter", [ReferenceAdapter, pytest.param(  # float64 stays quick
+    Reference32Adapter, marks=pytest.mark.slow)], ids=lambda a: a.__name__)
 def test_the_reference_passes_the_found_rows(adapter):
     (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
     assert res.status == "passed", res.message

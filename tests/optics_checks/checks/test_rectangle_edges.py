@@ -28,7 +28,7 @@ def test_open_edges_control_fails_exactly_intersect_random_rays():
     assert r.status == "failed" and r.counterexample["shape"] == "rectangle"
 
 
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("dtype", [np.float64, pytest.param(np.float32, marks=pytest.mark.slow)])
 def test_the_edge_rays_are_binary_exact_and_the_reference_passes(dtype):
     for s in intersections.SCALES:
         ((shape, o, d),) = intersections._rectangle_edges(s)

@@ -25,7 +25,8 @@ CAUSTIC_CHECKS = {"render_caustic_encircled_flux", "render_caustic_ball_focus",
                   "render_caustic_nephroid"}
 
 
-@pytest.mark.parametrize(("rho", "figure"), [(0.01, 0.0958), (0.1, 0.3731), (0.3, 0.6074)])
+@pytest.mark.parametrize(("rho", "figure"), [(0.01, 0.0958), *(  # one radius quick
+    pytest.param(*c, marks=pytest.mark.slow) for c in [(0.1, 0.3731), (0.3, 0.6074)])])
 def test_encircled_flux_figures_two_ways(rho, figure):
     """The midpoint rule in h² and mpmath's bisection + quadrature agree, and round to the
     issue's figures."""

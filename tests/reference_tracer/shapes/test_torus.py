@@ -101,7 +101,7 @@ def test_grazing_the_top(dz):
     np.testing.assert_allclose(t, ref, rtol=1e-12, atol=0)  # 1e-12·1e3 = 1e-9 absolute
 
 
-@pytest.mark.parametrize("dist", [1e3, 1e5])
+@pytest.mark.parametrize("dist", [pytest.param(1e3, marks=pytest.mark.slow), 1e5])  # 1e5 quick
 def test_random_rays_against_mpmath(dist):
     # origins at distance D, aimed at random points in the bounding sphere; |Δt| within
     # 1e-9 relative (the bound), and no root missed or invented
