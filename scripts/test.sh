@@ -36,6 +36,11 @@ export OPTICS_CHECKS_PEER_PYTHON="$PWD/.venv-peers/bin/python"
 # process (each optics-checks run, CLI call, pytest child, Dask worker) would compile every
 # module it imports from source again, ~0.85 CPU-s a run (docs/test-time.md).
 .venv/bin/python -m compileall -q optics_checks reference_tracer safe_io benchmarks >/dev/null
+# The same for pytest's assertion rewriting (the test modules, and optics_checks as a pytest11
+# plugin): pytest writes its cache only where bytecode may be written, but reads it under
+# PYTHONDONTWRITEBYTECODE too. Without it each xdist worker of every run, this one and each
+# later quick loop, rewrites ~400 modules again: ~5 CPU-s a worker (docs/test-time.md).
+env -u PYTHONDONTWRITEBYTECODE .venv/bin/python -m pytest --collect-only -q >/dev/null || true
 .venv/bin/python -m pytest -n 2 "$@"
 
 # Prove the declared mpmath floor (pyproject.toml): install exactly it, rerun what uses mpmath.
