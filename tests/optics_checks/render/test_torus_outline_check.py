@@ -108,20 +108,12 @@ def test_the_exporter_writes_the_unit_axis():
 def test_exporter_writing_the_axis_times_its_length_fails_under_povray(povray, monkeypatch):
     """Mutant 1647 (``Torus.povray``: a·|a| for a/|a|): the ring stretched |a|² along
     u × â, the tube |a|² thick along the axis; POV-Ray's image is no annulus."""
+    from optics_checks.controls import _source_patched
     from reference_tracer.shapes.torus import Torus
 
-    def mutant(cls, p, sdl):
-        a = np.asarray(p["axis"], dtype=np.float64)
-        a = a * np.linalg.norm(a)
-        u = sdl.perpendicular(a)
-        u = u / np.linalg.norm(u)
-        w = np.cross(u, a)
-        c = np.asarray(p["center"], dtype=np.float64)
-        m = ", ".join(sdl.num(x) for x in (*u, *a, *w, *c))
-        return (f"torus {{ {sdl.num(p['major_radius'])}, {sdl.num(p['minor_radius'])}",
-                f" matrix <{m}>")
-
-    monkeypatch.setattr(Torus, "povray", classmethod(mutant))
+    mutant = _source_patched(Torus.povray.__func__, "a = a / np.linalg.norm(a)",
+                             "a = a * np.linalg.norm(a)", "mutant 1647")
+    monkeypatch.setattr(Torus, "povray", mutant)  # the source keeps its @classmethod
     (r,) = run_checks(povray, [NAME])
     assert r.status == "failed", r.message
     assert all(s["status"] == "failed" for s in r.scenes), r.scenes
