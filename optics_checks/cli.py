@@ -33,6 +33,17 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
 
 
+def _jobs(text: str) -> int:
+    """``--jobs`` value: a whole number of checks at a time, 1 to 64."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:40]!r}") from None
+    if not 1 <= v <= 64:
+        raise argparse.ArgumentTypeError(f"expected 1 to 64 checks at a time, got {v}")
+    return v
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -57,6 +68,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--first", metavar="NAMES", action="append", default=None,
                      help="run these selected checks (or groups) first, in the registry's "
                           "order; with --fail-fast, the ones likeliest to fail")
+    run.add_argument("--jobs", metavar="N", type=_jobs, default=1,
+                     help="checks run at a time, each in a child process of its own "
+                          "(default 1); the results are the same, in the same order")
     run.add_argument("--seeds", metavar="N,N,…",
                      help="seed set of the statistical checks, as many seeds as their own "
                           "(default 1,2,3,4); printed in each failure's reproduce command")
@@ -224,22 +238,36 @@ def _run(args: argparse.Namespace, started: float) -> int:
         ctx = RunContext(artifacts=artifacts, seeds=seeds, timeout=args.timeout or None,
                          spec=args.impl, shown_artifacts=shown,
                          progress=_Progress(len(checks)))
-        with ChildRunner(args.impl, ctx, record=bool(args.report)) as runner:
+        jobs = max(1, min(args.jobs, len(checks)))
+        with contextlib.ExitStack() as stack:
+            runners = [stack.enter_context(ChildRunner(args.impl, ctx, record=bool(args.report)))
+                       for _ in range(jobs)]
+            runner = runners[0]  # the report's pictures are asked of its child
             try:
                 subject = runner.start()
+                for other in runners[1:]:
+                    other.start()
             except LoadError as exc:
                 outputs.discard()
                 return _error(f"bad --impl {show(args.impl)}: {one_line(exc)}")
-            print(f"optics-checks: {len(checks)} checks on {subject.name}, in a child process "
+            where = "in a child process" if jobs == 1 else f"in {jobs} child processes"
+            print(f"optics-checks: {len(checks)} checks on {subject.name}, {where} "
                   "(one line per check as it finishes)", file=sys.stderr, flush=True)
-            results = []
-            for c in checks:
-                results.append(runner.run(c))
-                if args.fail_fast and not results[-1].ok:
-                    print(f"optics-checks: --fail-fast: stopped after {c.name} "
-                          f"({results[-1].status}); {len(checks) - len(results)} checks not "
-                          "run", file=sys.stderr, flush=True)
-                    break
+            if jobs == 1:
+                results = []
+                for c in checks:
+                    results.append(runner.run(c))
+                    if args.fail_fast and not results[-1].ok:
+                        break
+            else:
+                from .isolation import run_parallel
+
+                results = run_parallel(runners, checks, args.fail_fast)
+            failed = [r for r in results if not r.ok]
+            if args.fail_fast and failed:
+                print(f"optics-checks: --fail-fast: stopped after {failed[0].name} "
+                      f"({failed[0].status}); {len(checks) - len(results)} checks not "
+                      "run", file=sys.stderr, flush=True)
             check_seconds = time.perf_counter() - started
             title = (f"optics-checks on {subject.name} ({subject.dtype.name}; capabilities: "
                      f"{', '.join(sorted(subject.capabilities))})")

@@ -155,6 +155,22 @@ def _child_main(conn: Any, spec: str, ctx_kwargs: dict[str, Any], record: bool,
             return
 
 
+@dataclasses.dataclass
+class Pending:
+    """A check sent to a child: what its result needs if the child cannot give one."""
+
+    name: str
+    group: str
+    base: dict[str, Any]
+    start: float
+    result: CheckResult | None = None
+
+    def error(self, message: str) -> CheckResult:
+        return CheckResult(self.name, self.group, "error",
+                           seconds=time.perf_counter() - self.start,
+                           message=one_line(message), **self.base)
+
+
 class ChildRunner:
     """Runs checks on the implementation ``spec`` in a child process (see the module).
 
@@ -265,42 +281,46 @@ class ChildRunner:
 
     def run(self, chk: Any) -> CheckResult:
         """Run one check in the child; whatever becomes of the child, a result."""
-        start = time.perf_counter()
-        base = chk.result_fields(self.ctx)
+        pending = self.submit(chk)
+        if pending.result is None:
+            pending.result, rendered = self.settle(pending, self._receive(self.ctx.timeout))
+            if self.subject is not None:
+                self.subject.rendered.extend(rendered)
+        if self.ctx.progress is not None:
+            self.ctx.progress(pending.result)
+        return pending.result
 
-        def error(message: str) -> CheckResult:
-            return CheckResult(chk.name, chk.group, "error", seconds=time.perf_counter() - start,
-                               message=one_line(message), **base)
-
+    def submit(self, chk: Any) -> Pending:
+        """Send ``chk`` to the child (started if need be) and return at once: its
+        :class:`Pending`, with ``result`` already set when it could not be sent."""
+        pending = Pending(chk.name, chk.group, chk.result_fields(self.ctx), time.perf_counter())
         try:
             self._ensure()
         except LoadError as exc:
-            result = error(f"a fresh process could not load the implementation: {exc}")
-        else:
-            result = self._run_in_child(chk, error)
-        if self.ctx.progress is not None:
-            self.ctx.progress(result)
-        return result
-
-    def _run_in_child(self, chk: Any, error: Any) -> CheckResult:
-        timeout = self.ctx.timeout
+            pending.result = pending.error(
+                f"a fresh process could not load the implementation: {exc}")
+            return pending
         try:
             self._conn.send(("run", chk.name))
         except OSError:
-            return error(f"the implementation's process is gone ({self._end()})")
-        reply = self._receive(timeout)
+            pending.result = pending.error(
+                f"the implementation's process is gone ({self._end()})")
+        return pending
+
+    def settle(self, pending: Pending, reply: tuple | None) -> tuple[CheckResult, list]:
+        """The result of the check ``pending`` from the child's ``reply`` (None: it did not
+        answer within the timeout, and is killed), and the renders it recorded."""
         if reply is None:
             self.stop()
-            return error(f"timed out after {timeout:g} s: the implementation did not return; "
-                         "its process was killed (raise --timeout if it is only slow)")
+            return pending.error(
+                f"timed out after {self.ctx.timeout:g} s: the implementation did not return; "
+                "its process was killed (raise --timeout if it is only slow)"), []
         if reply[0] == "dead":
             self._conn = None
-            return error(f"the implementation ended the check's process: {self._end()}; "
-                         "the run goes on in a fresh one")
+            return pending.error(f"the implementation ended the check's process: "
+                                 f"{self._end()}; the run goes on in a fresh one"), []
         _, result, rendered = reply
-        if self.subject is not None:
-            self.subject.rendered.extend(rendered)
-        return result
+        return result, rendered
 
     def call(self, method: str, *args: Any) -> Any:
         """``subject.method(*args)`` in the child (for the report's pictures).
@@ -319,3 +339,64 @@ class ChildRunner:
         if reply[0] == "raised":
             raise RuntimeError(reply[1])
         return reply[1]
+
+
+def run_parallel(runners: list[ChildRunner], checks: list[Any], fail_fast: bool = False
+                 ) -> list[CheckResult]:
+    """Run ``checks`` over several children at once (``optics-checks run --jobs``), each
+    child one check at a time, as :meth:`ChildRunner.run` runs them one by one: the same
+    timeout per check, a fresh child after one that died, progress as each finishes.
+
+    The checks are deterministic functions of their seeds and of what the implementation
+    answers, so the results are those of one child; they come back in the order of
+    ``checks`` (the renders recorded for a report too, in the first runner's subject).
+    With ``fail_fast`` no check is sent after the first that fails or errors, and those
+    already running finish.
+    """
+    from multiprocessing.connection import wait
+
+    results: list[CheckResult | None] = [None] * len(checks)
+    rendered: list[list] = [[] for _ in checks]
+    todo = list(range(len(checks)))
+    free, busy = list(runners), {}  # busy: runner -> (index, pending, deadline)
+    stopped = False
+
+    def finish(i: int, result: CheckResult, recorded: list) -> None:
+        nonlocal stopped
+        results[i], rendered[i] = result, recorded
+        stopped = stopped or (fail_fast and not result.ok)
+        progress = runners[0].ctx.progress
+        if progress is not None:
+            progress(result)
+
+    while busy or (todo and not stopped):
+        while free and todo and not stopped:
+            runner, i = free.pop(0), todo.pop(0)
+            pending = runner.submit(checks[i])
+            if pending.result is not None:
+                finish(i, pending.result, [])
+                free.append(runner)
+                continue
+            limit = runner.ctx.timeout
+            busy[runner] = (i, pending, None if limit is None else pending.start + limit)
+        if not busy:
+            break
+        deadlines = [d for _, _, d in busy.values() if d is not None]
+        left = max(0.0, min(deadlines) - time.perf_counter()) if deadlines else None
+        ready = wait([r._conn for r in busy], left)
+        for runner in list(busy):
+            i, pending, deadline = busy[runner]
+            if runner._conn in ready:
+                reply = runner._receive(None)  # ready: an answer, or EOF
+            elif deadline is not None and time.perf_counter() >= deadline:
+                reply = None
+            else:
+                continue
+            del busy[runner]
+            finish(i, *runner.settle(pending, reply))
+            free.append(runner)
+    subject = runners[0].subject
+    if subject is not None:
+        for recorded in rendered:
+            subject.rendered.extend(recorded)
+    return [r for r in results if r is not None]
