@@ -121,10 +121,15 @@ DEFAULT_IMPL = "reference"
 KILLER = ("-m", "optics_checks", "run", "--impl", DEFAULT_IMPL)
 
 
+def _impl_at(killer: Sequence[str]) -> list[int]:
+    """Positions of the killer's ``--impl`` options (each followed by its value)."""
+    return [i for i, a in enumerate(killer[:-1]) if a == "--impl"]
+
+
 def impl_of(killer: Sequence[str]) -> str | None:
     """The implementation an ``optics-checks run`` killer checks: the value of its last
     ``--impl`` (None for a killer without one, e.g. a pytest killer)."""
-    at = [i for i, a in enumerate(killer[:-1]) if a == "--impl"]
+    at = _impl_at(killer)
     return killer[at[-1] + 1] if at else None
 
 
@@ -137,7 +142,7 @@ def with_impl(killer: Sequence[str], impl: str) -> tuple[str, ...]:
     ValueError
         When ``killer`` has no ``--impl`` to replace.
     """
-    at = [i for i, a in enumerate(killer[:-1]) if a == "--impl"]
+    at = _impl_at(killer)
     if not at:
         raise ValueError(f"the killer {' '.join(killer)!r} has no --impl to replace")
     out = list(killer)

@@ -222,7 +222,7 @@ def _run(args: argparse.Namespace, started: float) -> int:
     bad = _bad_outputs(args)
     if bad:
         return _error(bad)
-    from .isolation import ChildRunner, LoadError
+    from .isolation import ChildRunner, LoadError, run_parallel
     from .outputs import Outputs
     from .results import format_table
 
@@ -253,16 +253,7 @@ def _run(args: argparse.Namespace, started: float) -> int:
             where = "in a child process" if jobs == 1 else f"in {jobs} child processes"
             print(f"optics-checks: {len(checks)} checks on {subject.name}, {where} "
                   "(one line per check as it finishes)", file=sys.stderr, flush=True)
-            if jobs == 1:
-                results = []
-                for c in checks:
-                    results.append(runner.run(c))
-                    if args.fail_fast and not results[-1].ok:
-                        break
-            else:
-                from .isolation import run_parallel
-
-                results = run_parallel(runners, checks, args.fail_fast)
+            results = run_parallel(runners, checks, args.fail_fast)
             failed = [r for r in results if not r.ok]
             if args.fail_fast and failed:
                 print(f"optics-checks: --fail-fast: stopped after {failed[0].name} "

@@ -343,8 +343,9 @@ class ChildRunner:
 
 def run_parallel(runners: list[ChildRunner], checks: list[Any], fail_fast: bool = False
                  ) -> list[CheckResult]:
-    """Run ``checks`` over several children at once (``optics-checks run --jobs``), each
-    child one check at a time, as :meth:`ChildRunner.run` runs them one by one: the same
+    """Run ``checks`` over the children of ``runners`` (``optics-checks run``: one, or
+    ``--jobs`` of them at once), each child one check at a time, as :meth:`ChildRunner.run`
+    runs them one by one (the pytest plugin's way): the same
     timeout per check, a fresh child after one that died, progress as each finishes.
 
     The checks are deterministic functions of their seeds and of what the implementation

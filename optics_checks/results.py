@@ -183,7 +183,9 @@ def worst_case(errors: np.ndarray, bounds: np.ndarray | float,
 def combine(*outcomes: Outcome, notes: Iterable[str] = ()) -> Outcome:
     """One outcome from several partial ones: fails if any fails; worst is the worst ratio.
 
-    ``notes`` (what each part measured) are appended to the message, ``"; "``-separated.
+    ``notes`` (what each part measured) are appended to the message, ``"; "``-separated;
+    the parts' per-scene results (:attr:`Outcome.scenes`), where any has them, are
+    concatenated in order.
     """
     def ratio(o: Outcome) -> float:
         if o.worst_error is None or not o.bound:
@@ -197,7 +199,9 @@ def combine(*outcomes: Outcome, notes: Iterable[str] = ()) -> Outcome:
     notes = list(notes)
     if notes:
         msgs += "; " + "; ".join(notes)
-    return dataclasses.replace(pick, passed=not failing, cases=cases, message=msgs)
+    scenes = [r for o in outcomes for r in (o.scenes or ())]
+    return dataclasses.replace(pick, passed=not failing, cases=cases, message=msgs,
+                               scenes=scenes or pick.scenes)
 
 
 def _fmt(x: float | None) -> str:

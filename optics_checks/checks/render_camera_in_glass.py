@@ -159,9 +159,7 @@ def render_camera_in_glass(s: Subject) -> Outcome:
         parts.append(judge_eye_in_medium(
             s, "camera_in_glass_disc", lambda n, n2, conv: scene(n, n2, conv, disc=True),
             OFFSET_PAIRS, label=lambda n, _: f"n_w = {n:g}, a clear disc"))
-    both = combine(*parts, notes=notes)
-    both.scenes = [r for p in parts for r in p.scenes]
-    return both
+    return combine(*parts, notes=notes)
 
 
 def judge_eye_in_medium(s: Subject, stem: str, make_scene,

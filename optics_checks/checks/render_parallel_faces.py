@@ -61,6 +61,4 @@ def render_parallel_faces(s: Subject) -> Outcome:
         parts.append(in_glass.judge_eye_in_medium(
             s, f"faces_{label}", lambda nw, ng, conv, lb=label: scene(lb, nw, ng, conv),
             label=lambda nw, ng, lb=label: f"{lb}: n_w = {nw:g}, n_g = {ng:g}"))
-    out = combine(*parts)
-    out.scenes = [sc for p in parts for sc in p.scenes]
-    return out
+    return combine(*parts)

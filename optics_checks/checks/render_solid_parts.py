@@ -137,9 +137,5 @@ def render_plane_medium(s: Subject) -> Outcome:
         half = in_glass.judge_eye_in_medium(s, "half_cylinder_medium",
                                             half_cylinder_medium_scene)
     except SkipCheck as exc:  # e.g. POV-Ray and Mitsuba: no half-cylinder
-        out = combine(plane, notes=[f"half-cylinder medium skipped: {exc}"])
-        out.scenes = plane.scenes
-        return out
-    out = combine(plane, half)
-    out.scenes = [*plane.scenes, *half.scenes]
-    return out
+        return combine(plane, notes=[f"half-cylinder medium skipped: {exc}"])
+    return combine(plane, half)

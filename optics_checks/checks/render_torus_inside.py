@@ -108,6 +108,4 @@ def render_torus_inside(s: Subject) -> Outcome:
     hole = in_glass.judge_eye_in_medium(
         s, "torus_hole", _hole_scene, HOLE, lambda nw, _: in_glass.margin(nw),
         lambda nw, nt: f"hole: n_w = {nw:g}, n_t = {nt:g}")
-    out = combine(tube, hole)
-    out.scenes = [*tube.scenes, *hole.scenes]
-    return out
+    return combine(tube, hole)

@@ -55,12 +55,6 @@ FOV = 60.0
 E = in_glass.E
 
 
-def _view(centre, axis, distance, up) -> View:
-    a = np.asarray(axis, dtype=np.float64)
-    eye = np.asarray(centre, dtype=np.float64) + distance * a / np.linalg.norm(a)
-    return View(tuple(eye.tolist()), tuple(centre), up, FOV)
-
-
 #: name: (centre, axis as written, R, r, D, camera up)
 SCENES = {
     "torus_outline_z": ((0.0, 0.0, 0.0), (0.0, 0.0, 3.0), 1.0, 0.4, 3.0, (0.0, 1.0, 0.0)),
@@ -71,7 +65,9 @@ SCENES = {
 def view(name: str) -> View:
     """The camera of scene ``name``: on the axis, ``D`` from the centre, looking at it."""
     centre, axis, _, _, distance, up = SCENES[name]
-    return _view(centre, axis, distance, up)
+    a = np.asarray(axis, dtype=np.float64)
+    eye = np.asarray(centre, dtype=np.float64) + distance * a / np.linalg.norm(a)
+    return View(tuple(eye.tolist()), tuple(centre), up, FOV)
 
 
 def scene(name: str) -> dict:
