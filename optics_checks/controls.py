@@ -1451,15 +1451,24 @@ ATTENUATION_NEGATIVE_CONTROLS = (LinearDroppedWithQuadratic,)
 # caustic checks in ``caught_by``.
 
 class CausticWrongIor(_WrappedRender):
-    """Refracts with n = 1.45 where the scene says 1.5 (every transmitting material's
-    index × 1.45/1.5): the focus moves to 1.611."""
+    """Refracts with n = 1.45 where the scene says 1.5 (the index of every refracting
+    material of a scene with a ``photons`` table × 1.45/1.5): the focus moves to 1.611.
+
+    Only the caustic is edited: a scene without photons (the media, prism and oracle
+    scenes of the ``render`` group) renders as written, and so does an index-matched
+    (n = 1) clear material, which refracts nothing and so has no index to get wrong
+    (render_mirror_weight's photon ball, whose straight-through caustic is its point).
+    """
 
     name = "control: wrong ior in the caustic"
     caught_by = frozenset({"render_caustic_ball_focus", "render_caustic_encircled_flux"})
 
     def wrap(self, inner, scene_path, width, height):
         def edit(sc):
-            mats = {k: ({**m, "ior": m.get("ior", 1.0) * 1.45 / 1.5} if m.get("kt", 0) else m)
+            if "photons" not in sc:
+                return sc
+            mats = {k: ({**m, "ior": m["ior"] * 1.45 / 1.5}
+                        if m.get("kt", 0) and m.get("ior", 1.0) != 1.0 else m)
                     for k, m in sc.get("materials", {}).items()}
             return {**sc, "materials": mats}
 

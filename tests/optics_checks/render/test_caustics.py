@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
@@ -18,6 +19,7 @@ from optics_checks.adapters.reference_perturbed import GatherAreaNotDivided
 from optics_checks.checks import _ball_lens as lens
 from optics_checks.checks import render_caustics as rc
 from optics_checks.context import RunContext
+from optics_checks.registry import select
 from reference_tracer.photons import caustics
 from reference_tracer.photons.storage import PhotonMap
 
@@ -153,3 +155,18 @@ def test_caustic_control_fails_exactly_its_checks(control, tmp_path, plain_rende
     assert failed == control.caught_by, {r.name: r.message for r in results}
     assert all(r.status == "failed" for r in results if r.name in failed)
     assert list(tmp_path.glob("*-diagnostic.png"))
+
+
+@pytest.mark.slow  # the whole render group, about 9 CPU-s a control
+@pytest.mark.parametrize("control", controls.CAUSTIC_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+def test_caustic_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
+    """A caustic control edits only the caustic: over the ``render`` group it fails the
+    checks of its ``caught_by`` there (none: they are all caustic checks), so the media,
+    prism and oracle scenes, and render_mirror_weight's index-matched photon ball, render
+    as written."""
+    failed, results = failed_over_render_group(control(), verdict_memo)
+    render_names = {c.name for c in select(["render"])}
+    assert {r.name for r in results} == render_names
+    assert failed == control.caught_by & render_names, {
+        r.name: r.message for r in results if not r.ok}
+    assert {"render_mirror_weight", "render_plane_medium"} <= render_names
