@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from benchmarks import render_coverage as rc
 from optics_checks import run_checks
@@ -18,8 +19,6 @@ from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_oracle as ro
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 #: Registry fields the random scenes do not model, and why: the sampled area lights'
 #: points depend on a seeded placement (render_area_light's bound), so only the
@@ -157,7 +156,5 @@ def test_scenes_and_pixels_are_deterministic():
 @pytest.mark.slow  # the whole render group on a control (4.8 s)
 @pytest.mark.parametrize("control", rp.oracle_controls(), ids=lambda c: c.name)
 def test_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    failed = {r.name for r in run_checks(control, names, ctx=RunContext(memo=verdict_memo))
-              if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by

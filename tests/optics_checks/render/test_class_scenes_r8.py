@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
-from optics_checks import run_checks, scenes
+from optics_checks import scenes
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_area_light as ra
 from optics_checks.checks import render_oracle as ro
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 from reference_tracer import limits
 from reference_tracer.scene import parse_scene
 
@@ -95,9 +94,5 @@ def test_grid_defaults_are_the_readers():
                          + rp.thirteenth_round_controls(),  # test_class_scenes_r13.py's
                          ids=lambda c: c.name)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, names,
-                                             ctx=RunContext(memo=verdict_memo))
-                  if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import run_checks, scenes
 from optics_checks.adapters import reference_perturbed as rp
@@ -16,7 +17,6 @@ from optics_checks.checks import render_branching_tree as bt
 from optics_checks.checks import render_grid_tangent as gt
 from optics_checks.checks import render_media_overlap as mo
 from optics_checks.checks import render_spot as sp
-from optics_checks.context import RunContext
 
 CHANGED = ["render_grid_tangent", "render_media_overlap", "render_spot_cone",
            "render_branching_tree"]
@@ -94,8 +94,7 @@ def test_coverage_control_fails_its_check_among_the_changed(control):
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.coverage_controls(), ids=lambda c: c.name)
 def test_coverage_control_fails_exactly_its_check(control, verdict_memo):
-    failed = {r.name for r in run_checks(control, ["render"], ctx=RunContext(memo=verdict_memo))
-              if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by
 
 

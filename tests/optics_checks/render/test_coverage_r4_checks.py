@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import run_checks, scenes
 from optics_checks.adapters import reference_perturbed as rp
@@ -16,8 +17,6 @@ from optics_checks.checks import render_grid_remainder as gr
 from optics_checks.checks import render_light_defaults as ld
 from optics_checks.checks import render_pixel_tree as pt
 from optics_checks.checks import render_tir_medium as tm
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 NEW = ["render_light_defaults", "render_eye_inner_solid", "render_grid_remainder",
        "render_tir_medium", "render_nested_nine", "render_pixel_tree"]
@@ -96,7 +95,5 @@ def test_centred_supersamplers_pass(k):
 @pytest.mark.parametrize("control", rp.defaults_controls() + rp.inner_solid_controls(),
                          ids=lambda c: c.name)
 def test_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    failed = {r.name for r in run_checks(control, names, ctx=RunContext(memo=verdict_memo))
-              if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by

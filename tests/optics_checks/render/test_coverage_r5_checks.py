@@ -8,14 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.checks import render_background_row as br
 from optics_checks.checks import render_lone_leaving as ll
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 NEW = ["render_background_row", "render_lone_leaving"]
 
@@ -73,7 +72,5 @@ def test_background_added_to_hits_moves_every_floor_pixel_by_b():
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.heldout_controls(), ids=lambda c: c.name)
 def test_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    failed = {r.name for r in run_checks(control, names, ctx=RunContext(memo=verdict_memo))
-              if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by

@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters import reference_perturbed as rp
 from optics_checks.checks import render_camera_in_glass as cg
 from optics_checks.checks import render_grid_light as gl
 from optics_checks.checks import render_image_output as io
-from optics_checks.context import RunContext
 from optics_checks.files import srgb
 from optics_checks.protocol import ProtocolError, Subject
-from optics_checks.registry import all_checks, select
+from optics_checks.registry import all_checks
 
 OUTPUT = ["render_png_encoding", "render_preview_encoding"]
 REACH = ["render_camera_in_glass", "render_grid_light"]
@@ -141,8 +141,7 @@ def _capped(pts, w):
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.reach_controls(), ids=lambda c: c.name)
 def test_reach_control_fails_exactly_its_check(control, verdict_memo):
-    failed = {r.name for r in run_checks(control, ["render"], ctx=RunContext(memo=verdict_memo))
-              if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by
 
 
@@ -189,9 +188,7 @@ def test_offset_scene_keeps_the_decoy_ball_out_of_every_camera_ray():
                          ids=lambda c: c.__name__)
 def test_sphere_inside_control_fails_exactly_its_check_over_the_render_group(control,
                                                                              verdict_memo):
-    names = [c.name for c in select(["render"])]
-    results = run_checks(control(), names, ctx=RunContext(memo=verdict_memo))
-    failed = {r.name for r in results if not r.ok}
+    failed, results = failed_over_render_group(control(), verdict_memo)
     assert failed == control.caught_by
     assert all(r.status == "failed" for r in results if r.name in failed)
 

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
@@ -15,7 +16,6 @@ from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_falloff as falloff
 from optics_checks.checks import render_image_sizes as sizes
 from optics_checks.checks import render_solid_parts as parts
-from optics_checks.context import RunContext
 
 NEW = ["render_cylinder_caps", "render_plane_medium", "render_image_sizes", "render_half_vector"]
 
@@ -97,9 +97,7 @@ def test_image_sizes_scene_every_shadow_ray_crosses_the_slab_and_no_camera_ray_d
 @pytest.mark.slow
 @pytest.mark.parametrize("control", rp.function_reach_controls(), ids=lambda c: c.name)
 def test_control_fails_exactly_its_check_in_the_render_group(control, verdict_memo):
-    with np.errstate(all="ignore"):
-        failed = {r.name for r in run_checks(control, ["render"],
-                                             ctx=RunContext(memo=verdict_memo)) if not r.ok}
+    failed, _ = failed_over_render_group(control, verdict_memo)
     assert failed == control.caught_by
 
 

@@ -8,14 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from render_group import failed_over_render_group
 
 from optics_checks import controls, run_checks
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_camera_in_glass as in_glass
 from optics_checks.checks import render_torus_inside as ti
-from optics_checks.context import RunContext
-from optics_checks.registry import select
 
 NAME = "render_torus_inside"
 
@@ -88,8 +87,6 @@ SIXTH_STOP_CONTROLS = (*controls.TORUS_INSIDE_NEGATIVE_CONTROLS,
 @pytest.mark.slow
 @pytest.mark.parametrize("control", SIXTH_STOP_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
-    names = [c.name for c in select(["render"])]
-    results = run_checks(control(), names, ctx=RunContext(memo=verdict_memo))
-    failed = {r.name for r in results if not r.ok}
+    failed, results = failed_over_render_group(control(), verdict_memo)
     assert failed == control.caught_by and len(failed) == 1
     assert all(r.status == "failed" for r in results if r.name in failed)
