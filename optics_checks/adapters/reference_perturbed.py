@@ -315,8 +315,9 @@ class GatherAreaNotDivided(ReferenceAdapter):
 
     name = "control: photons not divided by the gather area"
     # the focus fit and the nephroid's ridge are blind to a scale of the caustic (the ridge
-    # is the brightest point of each row over a uniform direct term)
-    caught_by = frozenset({"render_caustic_encircled_flux"})
+    # is the brightest point of each row over a uniform direct term); render_mirror_weight's
+    # caustic case (a render-group check) judges the photon irradiance absolutely
+    caught_by = frozenset({"render_caustic_encircled_flux", "render_mirror_weight"})
 
     def __init__(self) -> None:
         super().__init__()

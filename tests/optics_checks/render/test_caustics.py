@@ -152,18 +152,20 @@ def test_caustic_control_fails_exactly_its_checks(control, tmp_path, plain_rende
         results = run_checks(control(), ["caustics"], ctx=RunContext(artifacts=tmp_path))
     assert {r.name for r in results} == CAUSTIC_CHECKS
     failed = {r.name for r in results if not r.ok}
-    assert failed == control.caught_by, {r.name: r.message for r in results}
+    assert failed == control.caught_by & CAUSTIC_CHECKS, {r.name: r.message for r in results}
     assert all(r.status == "failed" for r in results if r.name in failed)
     assert list(tmp_path.glob("*-diagnostic.png"))
 
 
 @pytest.mark.slow  # the whole render group, about 9 CPU-s a control
-@pytest.mark.parametrize("control", controls.CAUSTIC_NEGATIVE_CONTROLS, ids=lambda c: c.__name__)
+@pytest.mark.parametrize("control", [*controls.CAUSTIC_NEGATIVE_CONTROLS, GatherAreaNotDivided],
+                         ids=lambda c: c.__name__)
 def test_caustic_control_fails_exactly_its_checks_over_the_render_group(control, verdict_memo):
     """A caustic control edits only the caustic: over the ``render`` group it fails the
-    checks of its ``caught_by`` there (none: they are all caustic checks), so the media,
-    prism and oracle scenes, and render_mirror_weight's index-matched photon ball, render
-    as written."""
+    checks of its ``caught_by`` there, so the media, prism and oracle scenes render as
+    written. The scene editors fail none (render_mirror_weight's index-matched photon ball
+    has no index to get wrong); the undivided gather fails render_mirror_weight, whose
+    caustic case judges the photon irradiance itself."""
     failed, results = failed_over_render_group(control(), verdict_memo)
     render_names = {c.name for c in select(["render"])}
     assert {r.name for r in results} == render_names
