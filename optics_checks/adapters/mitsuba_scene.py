@@ -128,6 +128,8 @@ def scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP
     if np.any(tr.background > 0.0):
         out["background"] = {"type": "constant", "radiance": _rgb(tr.background)}
     for k, j, prim, mat in tr.objects:
+        if prim.kind == "rectangle":
+            _resolvable_in_float32(k, prim.to_world)
         shp = _shape(prim)
         shp["bsdf"], emitter = _bsdf(mat)
         if emitter is not None:
@@ -142,3 +144,16 @@ def scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP
                                 "bsdf": {"type": "diffuse", "reflectance": _rgb([0, 0, 0])},
                                 "emitter": {"type": "area", "radiance": _rgb(light.rgb)}}
     return out
+
+
+def _resolvable_in_float32(k: int, to_world: np.ndarray) -> None:
+    """:class:`Inexpressible` for a rectangle whose edges are parallel within float32's
+    resolution (``|e1 × e2| ≤ 2⁻²³·|e1|·|e2|``, a legal scene down to the format's 1e-12):
+    Mitsuba's scalar_rgb variant builds it in float32, where it has no area (measured: the
+    plugin raises "DiscreteDistribution: no probability mass found")."""
+    e1, e2 = (to_world[:3, i].astype(np.float32) for i in (0, 1))
+    area = np.linalg.norm(np.cross(e1, e2))
+    if not area > np.finfo(np.float32).eps * np.linalg.norm(e1) * np.linalg.norm(e2):
+        raise Inexpressible(f"objects[{k}]: a rectangle whose edges are parallel within "
+                            "float32's resolution (Mitsuba's float32 shape has no area)")
+

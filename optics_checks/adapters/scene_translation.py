@@ -42,6 +42,7 @@ the emitter); :mod:`optics_checks.speed_error` predicts it with its own closed f
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -249,15 +250,78 @@ def _light(k: int, light: Mapping[str, Any]) -> Light:
     raise Inexpressible(f"lights[{k}]: a {kind!r} light has no physical translation")
 
 
+#: The documented attenuation range (docs/scene-format.md, [[lights]]): each coefficient 0 or
+#: in it, not all 0.
+ATTENUATION_RANGE = (1e-12, 1e12)
+#: Relative threshold below which a rectangle's edges or a window light's axes are parallel.
+PARALLEL = 1e-12
+
+
+def _length(v: Any) -> float:
+    """``sqrt(x² + y² + z²)`` as the reference evaluates it (directly; ``hypot`` where the
+    squares would overflow or underflow)."""
+    x, y, z = (float(c) for c in v)
+    s2 = x * x + y * y + z * z
+    return math.sqrt(s2) if 1e-280 < s2 < 1e280 else math.hypot(x, y, z)
+
+
+def _cross(a: Any, b: Any) -> tuple[float, float, float]:
+    a, b = [float(c) for c in a], [float(c) for c in b]
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def refuse_forbidden(scene: Mapping[str, Any]) -> None:
+    """Raise ``ValueError`` for a scene the format refuses (docs/scene-format.md), as the
+    protocol's ``render`` promises, before anything is translated: the rules the peers'
+    translation would otherwise pass over silently (a light it does not translate, a shape
+    it approximates). Applied exactly as the reference applies them, in float64:
+
+    * a light's ``attenuation``: three numbers, each 0 or in [1e-12, 1e12], not all 0
+      (a negative one is refused);
+    * a torus: ``minor_radius < major_radius``;
+    * a rectangle: ``|edge1 × edge2| > 1e-12·(|edge1|·|edge2|)``;
+    * a window light: ``|axis1 × axis2| > 1e-12·|axis1|·|axis2|``.
+    """
+    lo, hi = ATTENUATION_RANGE
+    for k, light in enumerate(scene.get("lights", [])):
+        if "attenuation" in light:
+            v = [float(c) for c in light["attenuation"]]
+            if len(v) != 3:
+                raise ValueError(f"lights[{k}].attenuation must be 3 numbers (got {v})")
+            if any(c < 0.0 for c in v):
+                raise ValueError(f"lights[{k}].attenuation components must be >= 0 (got {v})")
+            if not any(v):
+                raise ValueError(f"lights[{k}].attenuation must not be all zero")
+            if any(c != 0.0 and (c < lo or c > hi) for c in v):
+                raise ValueError(f"lights[{k}].attenuation coefficients must each be 0 or in "
+                                 f"[{lo:g}, {hi:g}] (got {v})")
+        if light.get("type") == "window":
+            a1, a2 = light.get("axis1", [0, 0, 0]), light.get("axis2", [0, 0, 0])
+            if _length(_cross(a1, a2)) <= PARALLEL * _length(a1) * _length(a2):
+                raise ValueError(f"lights[{k}].axis2 must not be parallel to axis1")
+    for k, obj in enumerate(scene.get("objects", [])):
+        kind = obj.get("shape")
+        if kind == "torus" and not float(obj["minor_radius"]) < float(obj["major_radius"]):
+            raise ValueError(f"objects[{k}].minor_radius must be < major_radius (got "
+                             f"{obj['minor_radius']} >= {obj['major_radius']})")
+        if kind == "rectangle":
+            e1, e2 = obj["edge1"], obj["edge2"]
+            if _length(_cross(e1, e2)) <= PARALLEL * (_length(e1) * _length(e2)):
+                raise ValueError(f"objects[{k}].edge2 must not be parallel to edge1")
+
+
 def translate(scene: Mapping[str, Any], width: int, height: int,
               physical: bool = False) -> Translation:
     """The neutral parts of a parsed project scene (``tomllib`` dict) at ``width`` × ``height``.
 
     Raises
     ------
+    ValueError
+        For a scene the format refuses (:func:`refuse_forbidden`).
     Inexpressible
         For a feature outside the subset in the module docstring.
     """
+    refuse_forbidden(scene)
     cam = scene["camera"]
     im = scene.get("image", {})
     if scene.get("media") or scene.get("fog"):
