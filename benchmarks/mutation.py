@@ -341,6 +341,13 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "on rows not ok, where t feeds only off and inside, and the result is "
         "np.where(ok & inside, t, inf) = inf either way; t stays finite there (no new "
         "overflow); every ok row is unchanged"),
+    "lights/attenuation.py:13:61-13:65:constant:True->False#0": (
+        "equivalent", "read_attenuation's vector read with nonnegative=False: a negative "
+        "coefficient c is nonzero and below 1e-12, so the range rule of the same function "
+        "refuses it (and -0.0 passes both rules), so the same scenes are accepted and "
+        "refused and every image is the same; only the refusal's wording changes "
+        "(tests/optics_checks/checks/test_render_refuses_forbidden.py runs the mutated reader "
+        "on negative, subnormal, zero-signed and legal vectors)"),
     "lights/attenuation.py:13:78-13:83:constant:False->True#0": (
         "equivalent", "read_attenuation's vector read with magnitudes=True: adds the "
         "generic [1e-30, 1e30] range test before the stricter [1e-12, 1e12] one of the "

@@ -387,7 +387,8 @@ VERDICTS: dict[str, tuple[str, str]] = {
     "lights/area.py:213:47-213:94:binop:Mult->Div#0": (
         "validation", "window axes within 1e-12 of parallel judged by another scale"),
     "lights/attenuation.py:13:61-13:65:constant:True->False#0": (
-        "validation", "negative attenuation coefficients accepted"),
+        "validation", "the sign rule, implied by the range rule (a negative coefficient is "
+        "nonzero and below 1e-12): the same scenes load, only the refusal's wording changes"),
     "lights/spot.py:75:62-75:65:constant:1.0->2.0#0": (
         "validation", "a chapter spot c_max up to 2 accepted"),
     "lights/spot.py:79:67-79:71:constant:90.0->91.0#0": (

@@ -1192,6 +1192,9 @@ class InverseLinearFalloff(_WrappedRender):
                            "render_area_light",  # its sphere light is attenuated [0.5, 0, 0.5]
                            "render_attenuation_mixed",
                            "render_cylinder_caps",  # the falloff floor made of caps
+                           # its edit makes the forbidden quadratic 1e12·(1 + 2⁻⁵²) linear
+                           # and capped at 1e12: the forbidden scene rendered
+                           "render_refuses_forbidden_scenes",
                            "render_oracle"})
 
     def wrap(self, inner, scene_path, width, height):

@@ -148,7 +148,19 @@ class Implementation(Protocol):
         ...
 
     def render(self, scene_path: str, width: int, height: int) -> np.ndarray:
-        """Linear float image (H, W, 3) of a scene file in this project's TOML format."""
+        """Linear float image (H, W, 3) of a scene file in this project's TOML format.
+
+        A scene the format refuses (docs/scene-format.md: a value outside its documented
+        range, e.g. an attenuation coefficient neither 0 nor in [1e-12, 1e12], a torus
+        whose ``minor_radius`` is not below its ``major_radius``, a rectangle's edges or a
+        window light's axes parallel within the format's 1e-12 relative threshold) raises
+        ``ValueError``, not an image: the format gives such a scene no meaning, so an image
+        of it is something nobody specified, and users validating their own readers against
+        an implementation need it to say no where the format does. Judged at each rule's
+        boundary, with its nearest legal neighbour, by ``render_refuses_forbidden_scenes``.
+        ``render_png`` and ``render_preview`` read the same scenes, and refuse the same
+        ones with ``ValueError``.
+        """
         ...
 
     def render_png(self, scene_path: str, width: int, height: int, path: str) -> None:

@@ -1439,7 +1439,8 @@ class RangeEndRejected(Perturbed):
     rule; render_oracle's ``oracle_bounds_low``)."""
 
     name = "perturbed: an attenuation coefficient of exactly 1e-12 rejected"
-    caught_by = frozenset({"render_oracle"})  # its render raises
+    # its render raises; and the legal neighbours 1e-12 of render_refuses_forbidden_scenes
+    caught_by = frozenset({"render_oracle", "render_refuses_forbidden_scenes"})
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -1955,3 +1956,77 @@ def thirteenth_round_controls() -> list[Any]:
     """The controls of render_mirror_weight's caustic case (docs/render-checks.md, thirteenth
     round): the caustic term subtracted, and weighted twice."""
     return [CausticScaled(-1.0), CausticWeightedTwice()]
+
+
+class _ReaderPatched(Perturbed):
+    """The reference whose scene reader has one validation rule changed (the controls of
+    ``render_refuses_forbidden_scenes``): every scene the other render checks write is
+    legal either way, so only that check sees the change."""
+
+    caught_by = frozenset({"render_refuses_forbidden_scenes"})
+
+
+class AttenuationRangeSkipped(_ReaderPatched):
+    """``read_attenuation`` without its range rule (function-level mutants 931, 934; render
+    605): a coefficient outside [1e-12, 1e12] is accepted; negative and all-zero ones are
+    still refused."""
+
+    name = "perturbed: attenuation coefficients outside [1e-12, 1e12] accepted"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.fields import SceneError
+        from reference_tracer.lights import attenuation
+
+        def read_attenuation(t):
+            v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True, magnitudes=False)
+            if not np.any(v):
+                raise SceneError(f"{t.name('attenuation')} must not be all zero")
+            return float(v[0]), float(v[1]), float(v[2])
+
+        with replaced(attenuation.read_attenuation, read_attenuation):
+            yield
+
+
+class HornTorusAccepted(_ReaderPatched):
+    """``Torus.__init__`` refusing ``minor_radius > major_radius`` only (function-level
+    mutant 1645, ``<`` → ``<=``): the horn torus, minor = major, is accepted."""
+
+    name = "perturbed: the horn torus (minor = major) accepted"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import torus
+
+        from ..controls import _source_patched
+
+        init = _source_patched(torus.Torus.__init__, "if not self.minor < self.major:",
+                               "if not self.minor <= self.major:", "HornTorusAccepted")
+        with patch.object(torus.Torus, "__init__", init):
+            yield
+
+
+class TorusNeighbourRefused(_ReaderPatched):
+    """``Torus.__init__`` refusing ``minor_radius`` one float below ``major_radius`` too
+    (``minor < nextafter(major, 0)`` required): a legal torus refused. (Refusing attenuation
+    1e12 instead would also fail ``render_oracle``, whose bounds case writes 1e12.)"""
+
+    name = "perturbed: a torus with minor one float below major refused"
+
+    @contextlib.contextmanager
+    def perturbation(self):
+        from reference_tracer.shapes import torus
+
+        from ..controls import _source_patched
+
+        init = _source_patched(torus.Torus.__init__, "if not self.minor < self.major:",
+                               "if not self.minor < np.nextafter(self.major, 0.0):",
+                               "TorusNeighbourRefused")
+        with patch.object(torus.Torus, "__init__", init):
+            yield
+
+
+def forbidden_scene_controls() -> list[Perturbed]:
+    """The controls of ``render_refuses_forbidden_scenes``, one per failure class: an
+    out-of-range attenuation accepted, the horn torus accepted, a legal neighbour refused."""
+    return [AttenuationRangeSkipped(), HornTorusAccepted(), TorusNeighbourRefused()]

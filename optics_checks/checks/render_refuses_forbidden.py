@@ -21,7 +21,7 @@ each pair adds one thing to it:
   ``nextafter(1e12, inf)`` vs 1e12, ``nextafter(1e-12, 0)`` vs 1e-12, the negative float
   nearest 0 (−5e-324) vs 0, one bad coefficient beside two good ones
   (``[1, 0.5, nextafter(1e12, inf)]`` vs ``[1, 0.5, 1e12]``), all zero vs
-  ``[0, 0, 1e-12]``;
+  ``[1e-12, 0, 0]`` (a constant-only attenuation, which POV-Ray can express);
 * a torus: ``minor_radius == major_radius`` (the horn torus) vs
   ``minor_radius = nextafter(major_radius, 0)``;
 * a rectangle: ``|edge1 × edge2| <= 1e-12·(|edge1|·|edge2|)`` refused. Edges (2, 0, 0)
@@ -38,7 +38,8 @@ A pair on which the implementation raises :class:`~optics_checks.protocol.SkipCh
 (either scene) is skipped and named; when every pair is skipped the check is skipped.
 Only ``ValueError`` counts as a refusal: another exception on the forbidden scene
 (``TypeError``, ``RuntimeError``) is a crash, reported by name, and so is any exception
-on the legal one.
+on the legal one. A forbidden scene rendered leaves its image (and the annotated
+diagnostic) in the run's artefacts, named in the message.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ from .. import scenes
 from ..protocol import ProtocolError, SkipCheck, Subject
 from ..registry import check
 from ..results import Outcome
+from ._imaging import save_failure
 
 W = H = 4
 #: The documented attenuation range (docs/scene-format.md, [[lights]]).
@@ -137,7 +139,7 @@ def pairs() -> list[Pair]:
         ("attenuation_below_min", [BELOW_MIN, 0.0, 0.0], [MIN_ATTENUATION, 0.0, 0.0]),
         ("attenuation_negative", [1.0, NEGATIVE, 0.0], [1.0, 0.0, 0.0]),
         ("attenuation_one_bad_of_three", [1.0, 0.5, ABOVE_MAX], [1.0, 0.5, MAX_ATTENUATION]),
-        ("attenuation_all_zero", [0.0, 0.0, 0.0], [0.0, 0.0, MIN_ATTENUATION]),
+        ("attenuation_all_zero", [0.0, 0.0, 0.0], [MIN_ATTENUATION, 0.0, 0.0]),
     ]
     out = [Pair(n, "a point light's attenuation: each coefficient 0 or in [1e-12, 1e12], "
                 "not all 0", attenuated(f), attenuated(g), f, g) for n, f, g in att]
@@ -229,7 +231,10 @@ def render_refuses_forbidden_scenes(s: Subject) -> Outcome:
         for p in pairs():
             f = _side(s, p.forbidden, Path(tmp) / f"{p.name}_forbidden.toml")
             g = _side(s, p.legal, Path(tmp) / f"{p.name}_legal.toml")
-            results.append((p, *_judge(p, f, g)))
+            status, msg = _judge(p, f, g)
+            if f[0] == "image":  # the accepted forbidden scene's image, where asked
+                msg += "; " + save_failure(s, f"render_refuses_forbidden_{p.name}", f[2])
+            results.append((p, status, msg))
     failed = [(p, m) for p, st, m in results if st == "failed"]
     skipped = [m for _, st, m in results if st == "skipped"]
     per_scene = [{"scene": p.name, "status": st, "worst_error": None, "bound": None,
