@@ -89,6 +89,7 @@ CHECK_MODULES = (
     "optics_checks.checks.render_parallel_faces",
     "optics_checks.checks.render_torus_shadow",
     "optics_checks.checks.render_torus_outline",
+    "optics_checks.checks.render_refuses_forbidden",
     "optics_checks.checks.render_oracle",
     "optics_checks.stability.checks",
 )

@@ -183,10 +183,9 @@ def test_function_mutant_924_refuses_what_the_reader_refuses(coeffs):
     """Function-level mutant 924 (``nonnegative=False`` in ``read_attenuation``) is
     equivalent: the range rule refuses every negative coefficient (nonzero, below 1e-12),
     and -0.0 passes both; the same vectors are refused (benchmarks/mutation.py, VERDICTS)."""
+    from optics_checks.controls import _source_patched
     from reference_tracer.fields import Table
     from reference_tracer.lights import attenuation
-
-    from optics_checks.controls import _source_patched
 
     mutant = _source_patched(attenuation.read_attenuation, "nonnegative=True",
                              "nonnegative=False", "mutant 924")
