@@ -6,8 +6,8 @@ something nobody specified, and a user validating their own reader against it le
 nothing. The protocol (:meth:`optics_checks.protocol.Implementation.render`) asks
 ``render`` to raise ``ValueError`` for such a scene. Every other render check writes only
 legal scenes, so an implementation whose validation is off by one comparison passes them
-all (function-level mutants 924, 931, 934, 1550, 1645 and render-profile mutants 582,
-599, 605 of the reference did).
+all (function-level mutants 931, 934, 1550, 1645 and render-profile mutants 581, 582, 605
+of the reference did; 924, 598 and 599 change only a refusal's wording).
 
 Each rule is tested by a *pair* of scenes approached from both sides of its boundary: the
 forbidden one, exactly at or just past the edge, must raise ``ValueError``; its legal
@@ -35,7 +35,8 @@ each pair adds one thing to it:
 Every number is exact in float64 and written by ``tomli_w`` as its shortest repr, which
 reads back as the same float (:func:`design_guard` asserts the boundary arithmetic).
 A pair on which the implementation raises :class:`~optics_checks.protocol.SkipCheck`
-(either scene) is skipped and named; when every pair is skipped the check is skipped.
+(either scene) is skipped and named, unless its other scene fails it (an accepted forbidden
+scene, a refused legal one); when every pair is skipped the check is skipped.
 Only ``ValueError`` counts as a refusal: another exception on the forbidden scene
 (``TypeError``, ``RuntimeError``) is a crash, reported by name, and so is any exception
 on the legal one. A forbidden scene rendered leaves its image (and the annotated
