@@ -79,9 +79,15 @@ class ReferenceAdapter:
                       ["-o", str(Path(tmp) / "out.png"), "--preview", str(path)])
 
     def _cli(self, scene_path, width: int, height: int, outputs: list[str]) -> None:
-        """Run the tracer's command line in this process (one worker, quiet)."""
+        """Run the tracer's command line in this process (one worker, quiet).
+
+        The scene is read by the tracer's loader first, so that a scene the format refuses
+        raises its ``SceneError`` (a ``ValueError``, as the protocol asks), not the exit
+        status 2 the command line answers it with."""
+        from reference_tracer import load_scene
         from reference_tracer.cli import main
 
+        load_scene(scene_path)
         status = main(["render", str(scene_path), "--width", str(width), "--height",
                        str(height), "--precision", self._precision, "--workers", "1", "-q",
                        *outputs])

@@ -197,3 +197,18 @@ def test_function_mutant_924_refuses_what_the_reader_refuses(coeffs):
             return "refused"
 
     assert verdict(mutant) == verdict(attenuation.read_attenuation)
+
+
+@pytest.mark.parametrize("capability", ["render_png", "render_preview"])
+@pytest.mark.parametrize("pair", PAIRS, ids=lambda p: p.name)
+def test_the_reference_files_refuse_the_same_scenes(pair, capability, tmp_path):
+    """The protocol's promise holds for the reference's own files too: ValueError (its
+    SceneError), not the command line's exit status 2 as a RuntimeError."""
+    write = getattr(ReferenceAdapter(), capability)
+    bad = scenes.write_scene(tmp_path / "forbidden.toml", pair.forbidden)
+    with pytest.raises(ValueError):
+        write(str(bad), rf.W, rf.H, str(tmp_path / "bad.png"))
+    assert not (tmp_path / "bad.png").exists()
+    good = scenes.write_scene(tmp_path / "legal.toml", pair.legal)
+    write(str(good), rf.W, rf.H, str(tmp_path / "good.png"))
+    assert (tmp_path / "good.png").is_file()
