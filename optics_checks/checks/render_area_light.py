@@ -66,6 +66,7 @@ Skips where the adapter declares ``render_limits["chapter_shading"]``.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -205,6 +206,16 @@ FLAT_RECTANGLES = (((3.0, -0.3, 1.6), (0.0, 0.0, 0.9), (0.8, 0.0, 0.0)),
                    ((1.0, -0.4, 0.5), (0.0, 0.8, 0.0), (0.0, 0.0, 0.8)))
 
 
+@functools.cache
+def floor_points(view: View, width: int, height: int) -> np.ndarray:
+    """``view.floor_points(width, height)`` (H, W, 3), computed once per view and size and
+    read-only: the check asks for the same sub-sample grids many times (every
+    :func:`box_allowance`, :func:`grid_prediction`, :func:`pane_judged`)."""
+    out = view.floor_points(width, height)
+    out.flags.writeable = False
+    return out
+
+
 def inside_judged() -> np.ndarray:
     """Pixels (H, W) of the inside scene whose hit on the ball (the camera at its centre:
     centre + R·d) has every light wholly on one side of its tangent plane (farther than
@@ -255,8 +266,8 @@ def pane_judged(view: View, width: int, height: int, k: int = EDGE_SUB,
     are all on the side of the pane's shadow the centre is, and whose centre's segment
     passes the pane's border farther than the light's size (its points may lie anywhere
     on it)."""
-    inside = pane_crossing(view.floor_points(width, height))
-    sub = pane_crossing(view.floor_points(width * k, height * k)) > 0.0
+    inside = pane_crossing(floor_points(view, width, height))
+    sub = pane_crossing(floor_points(view, width * k, height * k)) > 0.0
     same = np.all(sub.reshape(height, k, width, k) == (inside > 0.0)[:, None, :, None],
                   axis=(1, 3))
     for axis in (0, 1) if neighbours else ():
@@ -356,14 +367,27 @@ def light_scale(light: dict) -> np.ndarray:
     return KD * np.asarray(P) * np.asarray(light.get("color", [1.0, 1.0, 1.0]))
 
 
+def _distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Euclidean distances (A, B) between points ``a`` (A, 3) and ``b`` (B, 3):
+    :func:`scipy.spatial.distance.cdist`, imported here (scipy.optimize, which the fit
+    imports, loads it too; module import stays free of scipy)."""
+    from scipy.spatial.distance import cdist
+
+    return cdist(a, b)
+
+
 def fibonacci_floor(light: dict, pts: np.ndarray, p: np.ndarray) -> np.ndarray:
     """(1/N) Σ_i A(|q_i − p|) max(0, ẑ·(q_i − p)/|q_i − p|) (S, M) for light points
     ``pts`` (S, N, 3) and floor points ``p`` (M, 3), docs/chapter-formulas.md §10."""
-    v = pts[:, None, :, :] - p[None, :, None, :]
-    d = np.linalg.norm(v, axis=-1)
+    # the distances (S, N, M) as one cdist over the S·N points, not norm over an
+    # (S, M, N, 3) broadcast (numpy's reduce over a length-3 axis is slow): the same
+    # sqrt(Σ_k (q_k − p_k)²), bit for bit, as is the mean over N = 1 or FIB_N points
+    s, n = pts.shape[:2]
+    d = _distances(pts.reshape(s * n, 3), p).reshape(s, n, len(p))
+    vz = pts[:, :, 2, None] - p[None, None, :, 2]
     c0, c1, c2 = light["attenuation"]
     a = 1.0 / (c0 + c1 * d + c2 * d * d)  # docs/chapter-formulas.md §6
-    return (a * np.maximum(0.0, v[..., 2] / d)).mean(axis=-1)
+    return (a * np.maximum(0.0, vz / d)).mean(axis=1)
 
 
 def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -372,7 +396,7 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     :data:`FIB_EVERY`-th pixel), then least squares over every pixel from the best grid
     point, of each pixel's distance from its centre-to-box interval."""
     scale = light_scale(light)
-    p = VIEW.floor_points(W, H).reshape(-1, 3)
+    p = floor_points(VIEW, W, H).reshape(-1, 3)
     target = img.reshape(-1, 3) / scale
 
     def cost(c: np.ndarray, every: int = 1) -> np.ndarray:
@@ -386,7 +410,7 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     # the extrapolated 2 × 2 box average C + E₂ costs nothing, so a centre sampler and a
     # box-averaging renderer fit the same shift (half the pixel tolerance: the fit stays
     # inside the judged bound)
-    sub = VIEW.floor_points(W * 2, H * 2).reshape(H, 2, W, 2, 3).transpose(0, 2, 1, 3, 4)
+    sub = floor_points(VIEW, W * 2, H * 2).reshape(H, 2, W, 2, 3).transpose(0, 2, 1, 3, 4)
     sub = sub.reshape(-1, 3)
     tol = 0.5 * REL_TOL * np.maximum(np.abs(target), 1e-3)
 
@@ -416,7 +440,7 @@ def box_allowance(floor: Callable[[np.ndarray], np.ndarray], pred: np.ndarray,
     out = np.zeros_like(pred)
     h, w = pred.shape[:2]
     for k in (EDGE_SUB, 4, 2):
-        sub = floor(view.floor_points(w * k, h * k).reshape(-1, 3))
+        sub = floor(floor_points(view, w * k, h * k).reshape(-1, 3))
         box = sub.reshape(h, k, w, k, -1).mean(axis=(1, 3))
         out = np.maximum(out, np.abs(box - pred) / (1.0 - 1.0 / k**2))
     return 1.01 * out
@@ -467,8 +491,8 @@ def grid_prediction(light: dict, view: View = VIEW, width: int = W, height: int 
     the same grid points (point and area sampling agree there but for the shading's
     curvature), and the visibility (H, W); the occluders are ``visibility``'s."""
     H, W = height, width  # noqa: N806 - the module's names for the image's size
-    pred, vis = _grid_image(light, view.floor_points(W, H), visibility)
-    sub, sub_vis = _grid_image(light, view.floor_points(W * EDGE_SUB, H * EDGE_SUB),
+    pred, vis = _grid_image(light, floor_points(view, W, H), visibility)
+    sub, sub_vis = _grid_image(light, floor_points(view, W * EDGE_SUB, H * EDGE_SUB),
                                visibility)
     box = sub.reshape(H, EDGE_SUB, W, EDGE_SUB, 3).mean(axis=(1, 3))
     same = np.all(sub_vis.reshape(H, EDGE_SUB, W, EDGE_SUB) == vis[:, None, :, None],
@@ -544,7 +568,7 @@ def flat_judged(same: np.ndarray) -> np.ndarray:
     neighbours' visibility agree), and their camera ray, and every neighbour's, meets the
     floor before any flat (the flats are outside the view: all of them, in fact)."""
     view, w, h = FLAT
-    q = view.floor_points(w, h)
+    q = floor_points(view, w, h)
     seen = ~flat_blocked(np.broadcast_to(np.asarray(view.position, dtype=np.float64), q.shape), q)
     for axis in (0, 1):
         seen &= np.roll(seen, 1, axis) & np.roll(seen, -1, axis)
@@ -601,9 +625,11 @@ def mean_and_error(light: dict, p: np.ndarray, rows: int, cols: int, g: int = G
     n = rows * cols
     mean, err = np.empty(len(p)), np.empty(len(p))
     for a in range(0, len(p), 64):
-        vec = q[None] - p[a:a + 64, None, None, :]
-        d = np.linalg.norm(vec, axis=-1)
-        f = np.maximum(vec[..., 2] / d, 0.0) / (c0 + c1 * d + c2 * d * d)
+        pa = p[a:a + 64]
+        # |q − p| (chunk, cells, nodes) by cdist, bit for bit norm(q − p) (fibonacci_floor)
+        d = _distances(pa, q.reshape(-1, 3)).reshape(len(pa), n, g * g)
+        vz = q[None, :, :, 2] - pa[:, None, None, 2]
+        f = np.maximum(vz / d, 0.0) / (c0 + c1 * d + c2 * d * d)
         m_cell = np.sum(f * w, axis=-1)
         var_cell = np.maximum(np.sum(f * f * w, axis=-1) - m_cell**2, 0.0)
         mean[a:a + 64] = m_cell.mean(axis=-1)
@@ -630,7 +656,7 @@ def render_area_light(s: Subject) -> Outcome:
     require_chapter_shading(s)
     imgs = render_all(s, light_scenes(s))
     use = floor_mask()
-    p = VIEW.floor_points(W, H)[use]
+    p = floor_points(VIEW, W, H)[use]
     parts, notes = [], []
     for kind, light in LIGHTS.items():
         img = imgs[f"area_{kind}"][use]
@@ -676,7 +702,7 @@ def render_area_light(s: Subject) -> Outcome:
         notes.append(f"Fibonacci {kind}: fitted shift ({c[0]:.6f}, {c[1]:.6f})")
     lights = one_point_lights()
     img = imgs["area_one"]
-    p = VIEW.floor_points(W, H).reshape(-1, 3)
+    p = floor_points(VIEW, W, H).reshape(-1, 3)
     pred = one_point_floor(lights, p).reshape(H, W, 3)
     bound = (pixel_tolerance(s, pred) + one_point_spread(lights, p).reshape(H, W, 3)
              + box_allowance(lambda q: one_point_floor(lights, q), pred))
@@ -691,7 +717,7 @@ def render_area_light(s: Subject) -> Outcome:
                  f"{float(np.median(bound / np.maximum(pred, 1e-12))):.2g}")
     for name, (view, w, h) in {"area_pane": (VIEW, W, H), "area_pane_two": PANE_TWO}.items():
         img = imgs[name]
-        q = view.floor_points(w, h).reshape(-1, 3)
+        q = floor_points(view, w, h).reshape(-1, 3)
         pred = pane_floor(q).reshape(h, w, 3)
         keep = (pane_judged(view, w, h) if name == "area_pane"
                 else pane_judged(view, w, h, PANE_TWO_SUB, neighbours=False))
