@@ -370,10 +370,11 @@ def light_scale(light: dict) -> np.ndarray:
 def _distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Euclidean distances (A, B) between points ``a`` (A, 3) and ``b`` (B, 3):
     :func:`scipy.spatial.distance.cdist`, imported here (scipy.optimize, which the fit
-    imports, loads it too; module import stays free of scipy)."""
+    imports, loads it too; module import stays free of scipy), its inner loop over the
+    longer set (the distance is symmetric, bit for bit)."""
     from scipy.spatial.distance import cdist
 
-    return cdist(a, b)
+    return cdist(b, a).T if len(a) > len(b) else cdist(a, b)
 
 
 def fibonacci_floor(light: dict, pts: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -414,11 +415,12 @@ def fibonacci_fit(light: dict, img: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     sub = sub.reshape(-1, 3)
     tol = 0.5 * REL_TOL * np.maximum(np.abs(target), 1e-3)
 
+    both = np.concatenate([p, sub])  # the centres and their 2 × 2 sub-samples, one call
+
     def residual(c: np.ndarray) -> np.ndarray:
-        pts = fibonacci_points(light, c[None])
-        centre = fibonacci_floor(light, pts, p)[0][:, None]
-        e2 = 4.0 / 3.0 * (fibonacci_floor(light, pts, sub)[0].reshape(-1, 4).mean(axis=1)
-                          [:, None] - centre)
+        at = fibonacci_floor(light, fibonacci_points(light, c[None]), both)[0]
+        centre = at[:len(p), None]
+        e2 = 4.0 / 3.0 * (at[len(p):].reshape(-1, 4).mean(axis=1)[:, None] - centre)
         mid, half = centre + 0.5 * e2, 0.5 * np.abs(e2) + tol
         return np.maximum(np.abs(target - mid) - half, 0.0).ravel()
 
@@ -463,7 +465,7 @@ def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
     for k in range(n):
         q = a + (k / (n - 1)) * (b - a)
         v = q - p
-        dist = np.linalg.norm(v, axis=-1)
+        dist = _distances(p.reshape(-1, 3), q[None]).reshape(p.shape[:-1])  # = norm(v, axis=-1)
         t = cf.sphere_distance(p, v / dist[..., None], BALL_CENTER, BALL_RADIUS)
         vis += np.where(np.isfinite(t) & (t < dist), 0.0, 1.0 / n)
     return vis
@@ -475,7 +477,7 @@ def _grid_image(light: dict, p: np.ndarray,
     """Floor values (…, 3) of the grid light at points ``p`` (…, 3), and the visibility."""
     c = 0.5 * (np.asarray(light["start"]) + np.asarray(light["end"]))
     v = c - p
-    d = np.linalg.norm(v, axis=-1)
+    d = _distances(p.reshape(-1, 3), c[None]).reshape(p.shape[:-1])  # = norm(v, axis=-1)
     # shading and attenuation from the centre, POV-Ray's area_light (docs/scene-format.md)
     shade = KD * np.asarray(P) * np.asarray(light["color"]) * (v[..., 2] / d)[..., None]
     vis = visibility(light, p)
