@@ -111,6 +111,9 @@ GRID_LIGHT = {"type": "tube", "start": [-4.5, 0.7, 1.0], "end": [1.5, 1.3, 1.0],
 GRID_TWO_LIGHT = {**GRID_LIGHT, "grid": [2, 1]}
 #: Sub-samples per pixel axis that must agree on each grid point's visibility.
 EDGE_SUB = 8
+#: Grid points whose shadow rays :func:`grid_visibility` traces at once (its memory: 4
+#: of EDGE_SUB² × W × H rays of 3 doubles are 10.6 MB an array).
+GRID_BATCH = 4
 
 
 #: Fibonacci lights of few points close above the floor, shadowless, A = 1/(0.2 + d²).
@@ -461,13 +464,17 @@ def grid_visibility(light: dict, p: np.ndarray) -> np.ndarray:
     share of uniform-weight points whose segment misses the ball."""
     a, b = np.asarray(light["start"]), np.asarray(light["end"])
     n = int(light.get("grid", scenes.GRID_DEFAULTS["tube"])[0])
+    q = np.stack([a + (k / (n - 1)) * (b - a) for k in range(n)])
     vis = np.zeros(p.shape[:-1])
-    for k in range(n):
-        q = a + (k / (n - 1)) * (b - a)
-        v = q - p
-        dist = _distances(p.reshape(-1, 3), q[None]).reshape(p.shape[:-1])  # = norm(v, axis=-1)
+    # GRID_BATCH points at a time: sphere_distance's p − centre and |p − centre|² are the
+    # same for every point, taken once per batch (elementwise: the same values as one by one)
+    for k0 in range(0, n, GRID_BATCH):
+        qk = q[k0:k0 + GRID_BATCH].reshape(-1, *(1,) * (p.ndim - 1), 3)
+        v = qk - p
+        dist = _distances(qk.reshape(-1, 3), p.reshape(-1, 3)).reshape(v.shape[:-1])
         t = cf.sphere_distance(p, v / dist[..., None], BALL_CENTER, BALL_RADIUS)
-        vis += np.where(np.isfinite(t) & (t < dist), 0.0, 1.0 / n)
+        for blocked in np.isfinite(t) & (t < dist):
+            vis += np.where(blocked, 0.0, 1.0 / n)
     return vis
 
 
