@@ -71,6 +71,31 @@ def test_stratified_error_shrinks_with_more_cells():
     assert ra.grid_shape(257) == (1, 257)
 
 
+def test_area_light_distances_equal_the_norm_formulation_bit_for_bit():
+    """The check takes its distances by cdist, not norm over (…, 3) broadcasts: the same
+    sqrt(Σ (q − p)²), so every prediction (and verdict) is the norm formulation's, exactly."""
+    p = ra.VIEW.floor_points(2 * ra.W, 2 * ra.H).reshape(-1, 3)[::7]
+    for light in ra.FIB_LIGHTS.values():
+        pts = ra.fibonacci_points(light, np.array([[0.1, 0.7], [0.55, 0.05]]))
+        v = pts[:, None, :, :] - p[None, :, None, :]
+        d = np.linalg.norm(v, axis=-1)
+        c0, c1, c2 = light["attenuation"]
+        att = 1.0 / (c0 + c1 * d + c2 * d * d)
+        want = (att * np.maximum(0.0, v[..., 2] / d)).mean(axis=-1)
+        got = ra.fibonacci_floor(light, pts, p)
+        assert got.shape == want.shape and np.array_equal(got, want)
+    q = ra.VIEW.floor_points(ra.W, ra.H)
+    a, b = np.asarray(ra.GRID_LIGHT["start"]), np.asarray(ra.GRID_LIGHT["end"])
+    want = np.zeros(q.shape[:-1])
+    for k in range(16):  # one grid point at a time, as the check once did
+        v = a + (k / 15) * (b - a) - q
+        dist = np.linalg.norm(v, axis=-1)
+        t = ra.cf.sphere_distance(q, v / dist[..., None], ra.BALL_CENTER, ra.BALL_RADIUS)
+        want += np.where(np.isfinite(t) & (t < dist), 0.0, 1.0 / 16)
+    got = ra.grid_visibility(ra.GRID_LIGHT, q)
+    assert 0.0 < got.min() < 1.0 and np.array_equal(got, want)
+
+
 # Perturbed renderers -----------------------------------------------------------------
 
 @pytest.mark.parametrize("control", rp.shading_controls(), ids=lambda c: c.name)
