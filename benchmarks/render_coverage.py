@@ -67,7 +67,8 @@ _TICK = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*)[^`]*`")
 
 
 def _cells(line: str) -> list[str]:
-    return [c.strip() for c in line.strip().strip("|").split("|")]
+    # a Markdown table escapes a pipe inside a cell as \| (e.g. |axis1 × axis2|)
+    return [c.strip() for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
 
 
 def documented_fields(text: str | None = None) -> list[tuple[str, str, int | None]]:

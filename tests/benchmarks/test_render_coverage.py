@@ -35,6 +35,13 @@ def test_a_new_documented_field_is_picked_up():
     assert ("materials", "sheen", None) in rc.documented_fields(text)
 
 
+def test_an_escaped_pipe_does_not_end_a_cell():
+    # the window row states its rule as \|axis1 × axis2\| ≤ …: the keys after it still count
+    text = ("## `[[lights]]`\n\n| type | keys |\n|---|---|\n"
+            "| `window` | `center`, `axis1` (refused if \\|axis1 × axis2\\| ≤ 1), `samples` |\n")
+    assert [k for _, k, _ in rc.documented_fields(text)] == ["center", "axis1", "samples"]
+
+
 @pytest.mark.parametrize(("key", "value", "delta", "gross", "expected"), [
     ("kr", 0.0, 0.01, False, 0.01),
     ("kd", 0.8, 0.01, False, 0.8 * 0.99),
