@@ -15,35 +15,18 @@ tests, keeps).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
-from types import ModuleType
-from unittest import mock
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-PATH = "optics_checks/checks/render_area_light.py"
+if str(ROOT) not in sys.path:  # run as a script
+    sys.path.insert(0, str(ROOT))
 
-
-def load_revision(rev: str) -> ModuleType:
-    """The check module as of ``rev``, its ``@check`` registration left out."""
-    from optics_checks import registry
-
-    src = subprocess.run(["git", "show", f"{rev}:{PATH}"], cwd=ROOT, check=True,
-                         capture_output=True, text=True).stdout
-    spec = importlib.util.spec_from_loader("optics_checks.checks._render_area_light_old",
-                                           loader=None)
-    mod = importlib.util.module_from_spec(spec)
-    mod.__package__ = "optics_checks.checks"
-    sys.modules[spec.name] = mod
-    with mock.patch.object(registry, "check", lambda *a, **k: (lambda f: f)):
-        exec(compile(src, f"render_area_light@{rev}", "exec"), mod.__dict__)
-    return mod
+from benchmarks.check_revision import load_revision  # noqa: E402
 
 
 def fields(outcome) -> tuple:
@@ -66,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     from optics_checks.checks import render_area_light as new
     from optics_checks.protocol import Subject
 
-    old = load_revision(args.old)
+    old = load_revision(args.old, "render_area_light")
     s = Subject(ReferenceAdapter())
     imgs = new.render_all(s, new.light_scenes(s))
     sides = {"old": old, "new": new}

@@ -12,32 +12,17 @@ prints the medians and the judged pixel counts (docs/render-checks.md, ``render_
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 from types import ModuleType
-from unittest import mock
 
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # run as a script
+    sys.path.insert(0, str(ROOT))
 
-
-def load_revision(rev: str) -> ModuleType:
-    """The check module as of ``rev``, its ``@check`` registration left out."""
-    from optics_checks import registry
-
-    src = subprocess.run(["git", "show", f"{rev}:optics_checks/checks/render_oracle.py"],
-                         cwd=ROOT, check=True, capture_output=True, text=True).stdout
-    spec = importlib.util.spec_from_loader("optics_checks.checks._render_oracle_old",
-                                           loader=None)
-    mod = importlib.util.module_from_spec(spec)
-    mod.__package__ = "optics_checks.checks"
-    sys.modules[spec.name] = mod
-    with mock.patch.object(registry, "check", lambda *a, **k: (lambda f: f)):
-        exec(compile(src, f"render_oracle@{rev}", "exec"), mod.__dict__)
-    return mod
+from benchmarks.check_revision import load_revision  # noqa: E402
 
 
 def oracle_seconds(mod: ModuleType, n_pixels: int) -> tuple[float, int]:
@@ -59,7 +44,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     from optics_checks.checks import render_oracle as new
 
-    old = load_revision(args.old)
+    old = load_revision(args.old, "render_oracle")
     old_n = old.N_PIXELS
     cases = {f"{args.old} @ {old_n} px": (old, old_n),
              f"current @ {old_n} px": (new, old_n),
