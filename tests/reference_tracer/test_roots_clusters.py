@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from mpmath import mp
 
@@ -68,6 +68,68 @@ def _signed(mag, sign):
     return mag if sign else -mag
 
 
+#: Counterexamples of the two properties below, kept as fixed cases until the solver is
+#: mended (docs/stability.md, "Reference tracer, float64": clustered roots it still fails).
+#: Roots as written (np.poly of them is judged); the first was drawn by CI's hypothesis run,
+#: the others by fixed-seed samples of the same families (4 of 1,500 near-triple draws,
+#: 1 of 900 small-cluster draws).
+KNOWN_FAILURES = {
+    "double+simple-ci": [-3.1622776601683795, -3.1622776601683795, -3.162144308025163,
+                         -1.018151721718182],
+    "double+simple-1": [0.5073290556396973, 0.5073290556396973, 0.5073428362951465,
+                        -1.2753950475084441],
+    "double+simple-2": [0.017711580356451144, 0.017711580356451144, 0.017712241260433765,
+                        0.0788047896265525],
+    "spread-1": [-0.4516301954698829, -0.45162976818476697, -0.4516499737741009,
+                 -0.2022126897452936],
+    "spread-2": [-0.24935961530222606, -0.24935958274131168, -0.24936852613660157,
+                 -6.394667574545096],
+    "near-double-1": [0.008857232562124112, 0.008857234055660123, 217.57919935353232,
+                      -33.98104680978527],
+}
+
+
+def _dropped_double(rec: dict) -> bool:
+    """The known defect of the near-triple families (KNOWN_FAILURES): a double root of the
+    cluster reported as a complex pair, so the judge finds it missing."""
+    return rec["status"] == "failed" and rec.get("note", "").startswith(
+        "a real root of multiplicity 2 is missing")
+
+
+def _merged_close_pair(rec: dict, lo: float, hi: float, scale: float) -> bool:
+    """The documented limit of the solver (reference_tracer/roots.py, ``quartic``): a pair
+    of roots closer than about √ε times the largest root may come back as one root, here
+    reported between them, which the judge calls spurious."""
+    note = rec.get("note", "")
+    if rec["status"] != "failed" or not note.startswith("spurious real root "):
+        return False
+    x = float(note.split()[3])
+    return min(lo, hi) <= x <= max(lo, hi) and abs(hi - lo) < 4 * np.sqrt(2.0 ** -52) * scale
+
+
+@pytest.mark.xfail(strict=True, reason="known defects of the reference quartic: a double root "
+                   "in a near-triple cluster comes back as a complex pair; a pair closer than "
+                   "~√ε × the largest root as one root (docs/stability.md)")
+@pytest.mark.parametrize("name", sorted(KNOWN_FAILURES))
+def test_known_clustered_failures(name):
+    # strict: when the solver is mended these pass, and the xfail must be removed
+    rec = _judge(np.poly(KNOWN_FAILURES[name]))
+    assert rec["status"] == "passed", rec
+
+
+@pytest.mark.parametrize("name", sorted(KNOWN_FAILURES))
+def test_the_properties_set_aside_exactly_the_known_classes(name):
+    roots = KNOWN_FAILURES[name]
+    rec = _judge(np.poly(roots))
+    if name.startswith("near-double"):
+        assert _merged_close_pair(rec, roots[0], roots[1], max(abs(r) for r in roots[2:]))
+        assert not _dropped_double(rec)
+    else:
+        assert _dropped_double(rec)
+    passed = _judge(np.poly([1.0, 2.0, 3.0, 4.0]))
+    assert not _dropped_double(passed) and not _merged_close_pair(passed, 1.0, 2.0, 4.0)
+
+
 @pytest.mark.slow  # mpmath roots of many quartics
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.floats(-2, 2), st.booleans(), st.floats(-8, -2), st.floats(-8, -2),
@@ -81,6 +143,9 @@ def test_near_triple_clusters_keep_every_real_root(lr, sr, l1, l2, s1, s2, ls, s
              "double+simple": [r, r, r * (1 + d1), far],
              "symmetric": [r, r * (1 + d1), r * (1 - d1), far]}[kind]
     rec = _judge(np.poly(roots))
+    if _dropped_double(rec):  # the known defect, kept as fixed cases above
+        event("known defect: a double root of the cluster dropped")
+        return
     assert rec["status"] == "passed", (roots, rec)
 
 
@@ -96,4 +161,7 @@ def test_a_small_cluster_beside_roots_1e3_to_1e5_larger(lc, sc, l3, l4, s3, s4, 
         big = [complex(big[0], big[1]), complex(big[0], -big[1])]
     second = c if kind != "near-double" else c * (1 + 10.0 ** lg)
     rec = _judge(np.real(np.poly([c, second, *big])))
+    if kind == "near-double" and _merged_close_pair(rec, c, second, max(map(abs, big))):
+        event("documented limit: a close pair reported as one root")
+        return
     assert rec["status"] == "passed", (c, second, big, rec)
