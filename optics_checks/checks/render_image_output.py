@@ -272,10 +272,17 @@ def _written(s: Subject, method: str, name: str) -> Outcome:
     return res
 
 
+def scene_entry(scene: str, status: str, message: str, worst_error=None, bound=None) -> dict:
+    """One entry of an outcome's ``scenes`` (:attr:`optics_checks.results.CheckResult.scenes`):
+    ``status`` passed, failed or skipped."""
+    return {"scene": scene, "status": status, "worst_error": worst_error, "bound": bound,
+            "message": message}
+
+
 def scene_result(scene: str, out: Outcome) -> dict:
-    """One entry of an outcome's ``scenes`` (:attr:`optics_checks.results.CheckResult.scenes`)."""
-    return {"scene": scene, "status": "passed" if out.passed else "failed",
-            "worst_error": out.worst_error, "bound": out.bound, "message": out.message}
+    """The :func:`scene_entry` of one scene's judged outcome ``out``."""
+    return scene_entry(scene, "passed" if out.passed else "failed", out.message,
+                       out.worst_error, out.bound)
 
 
 @check("render_png_encoding", ("render", "image_output"), {"render_png"},

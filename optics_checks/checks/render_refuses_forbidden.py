@@ -58,6 +58,7 @@ from ..protocol import ProtocolError, SkipCheck, Subject
 from ..registry import check
 from ..results import Outcome
 from ._imaging import save_failure
+from .render_image_output import scene_entry
 
 W = H = 4
 #: The documented attenuation range (docs/scene-format.md, [[lights]]).
@@ -167,6 +168,8 @@ def design_guard() -> None:
         e2 = np.asarray(_edge2(s))
         area = float(np.linalg.norm(np.cross(e1, e2)))
         lengths = float(np.linalg.norm(e1)) * float(np.linalg.norm(e2))
+        # both evaluation orders: the rectangle's 1e-12·(|e1|·|e2|), the window's
+        # (1e-12·|a1|)·|a2|
         if lengths != 8.0 or (area <= PARALLEL * lengths) is not forbidden or (
                 (area <= PARALLEL * float(np.linalg.norm(e1)) * float(np.linalg.norm(e2)))
                 is not forbidden):  # pragma: no cover - a design guard
@@ -238,8 +241,7 @@ def render_refuses_forbidden_scenes(s: Subject) -> Outcome:
             results.append((p, status, msg))
     failed = [(p, m) for p, st, m in results if st == "failed"]
     skipped = [m for _, st, m in results if st == "skipped"]
-    per_scene = [{"scene": p.name, "status": st, "worst_error": None, "bound": None,
-                  "message": m} for p, st, m in results]
+    per_scene = [scene_entry(p.name, st, m) for p, st, m in results]
     if not failed and len(skipped) == len(results):
         raise SkipCheck("every pair skipped: " + "; ".join(skipped))
     judged = len(results) - len(skipped)
