@@ -1975,24 +1975,20 @@ class AttenuationRangeSkipped(_ReaderPatched):
 
     @contextlib.contextmanager
     def perturbation(self):
-        from reference_tracer.fields import SceneError
         from reference_tracer.lights import attenuation
 
-        def read_attenuation(t):
-            v = t.vector("attenuation", [1.0, 0.0, 0.0], nonnegative=True, magnitudes=False)
-            if not np.any(v):
-                raise SceneError(f"{t.name('attenuation')} must not be all zero")
-            return float(v[0]), float(v[1]), float(v[2])
+        from ..controls import _source_patched
 
-        with replaced(attenuation.read_attenuation, read_attenuation):
+        read = _source_patched(attenuation.read_attenuation, "if np.any(bad):", "if False:",
+                               "AttenuationRangeSkipped")
+        with replaced(attenuation.read_attenuation, read):
             yield
 
 
-class HornTorusAccepted(_ReaderPatched):
-    """``Torus.__init__`` refusing ``minor_radius > major_radius`` only (function-level
-    mutant 1645, ``<`` → ``<=``): the horn torus, minor = major, is accepted."""
+class _TorusRuleEdited(_ReaderPatched):
+    """``Torus.__init__`` with its ``minor < major`` test replaced by :attr:`test`."""
 
-    name = "perturbed: the horn torus (minor = major) accepted"
+    test = ""
 
     @contextlib.contextmanager
     def perturbation(self):
@@ -2001,29 +1997,26 @@ class HornTorusAccepted(_ReaderPatched):
         from ..controls import _source_patched
 
         init = _source_patched(torus.Torus.__init__, "if not self.minor < self.major:",
-                               "if not self.minor <= self.major:", "HornTorusAccepted")
+                               f"if not {self.test}:", type(self).__name__)
         with patch.object(torus.Torus, "__init__", init):
             yield
 
 
-class TorusNeighbourRefused(_ReaderPatched):
+class HornTorusAccepted(_TorusRuleEdited):
+    """``Torus.__init__`` refusing ``minor_radius > major_radius`` only (function-level
+    mutant 1645, ``<`` → ``<=``): the horn torus, minor = major, is accepted."""
+
+    name = "perturbed: the horn torus (minor = major) accepted"
+    test = "self.minor <= self.major"
+
+
+class TorusNeighbourRefused(_TorusRuleEdited):
     """``Torus.__init__`` refusing ``minor_radius`` one float below ``major_radius`` too
     (``minor < nextafter(major, 0)`` required): a legal torus refused. (Refusing attenuation
     1e12 instead would also fail ``render_oracle``, whose bounds case writes 1e12.)"""
 
     name = "perturbed: a torus with minor one float below major refused"
-
-    @contextlib.contextmanager
-    def perturbation(self):
-        from reference_tracer.shapes import torus
-
-        from ..controls import _source_patched
-
-        init = _source_patched(torus.Torus.__init__, "if not self.minor < self.major:",
-                               "if not self.minor < np.nextafter(self.major, 0.0):",
-                               "TorusNeighbourRefused")
-        with patch.object(torus.Torus, "__init__", init):
-            yield
+    test = "self.minor < np.nextafter(self.major, 0.0)"
 
 
 def forbidden_scene_controls() -> list[Perturbed]:
