@@ -100,11 +100,10 @@ def _merged_close_pair(rec: dict, lo: float, hi: float, scale: float) -> bool:
     """The documented limit of the solver (reference_tracer/roots.py, ``quartic``): a pair
     of roots closer than about √ε times the largest root may come back as one root, here
     reported between them, which the judge calls spurious."""
-    note = rec.get("note", "")
-    if rec["status"] != "failed" or not note.startswith("spurious real root "):
+    if rec["status"] != "failed" or not rec.get("note", "").startswith("spurious real root"):
         return False
-    x = float(note.split()[3])
-    return min(lo, hi) <= x <= max(lo, hi) and abs(hi - lo) < 4 * np.sqrt(2.0 ** -52) * scale
+    between = [x for x in rec["reported"] if min(lo, hi) <= x <= max(lo, hi)]
+    return bool(between) and abs(hi - lo) < 4 * np.sqrt(2.0 ** -52) * scale
 
 
 @pytest.mark.xfail(strict=True, reason="known defects of the reference quartic: a double root "
