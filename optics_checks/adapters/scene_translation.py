@@ -387,7 +387,7 @@ def refuse_forbidden(scene: Mapping[str, Any]) -> None:
     > 0 and edges and axes nonzero; an attenuation three finite numbers. Objects before
     lights and each table's fields in the reference's order, so that where the reference's
     first error is one of these, this raises the same message
-    (tests/optics_checks/adapters/test_scene_translation_refuse.py). Every other field is
+    (tests/optics_checks/adapters/test_scene_translation.py). Every other field is
     left to the translation, which reads only the subset it expresses.
 
     Raises
