@@ -10,12 +10,14 @@ rounding grows with N (docs/peers.md: 0.7–2.5 ulps at 16 spp, 23–51 at 128, 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from production_peers import peer_module
 
 from optics_checks.adapters.scene_translation import translate
 from optics_checks.checks import render_weights
 
 
+@pytest.mark.slow  # LuxCore renders (README, Development: the quick loop skips them)
 def test_luxcore_film_rounding_grows_with_the_sample_count():
     lux = peer_module("luxcore")
     tr = translate(render_weights.mirror_scenes(None)["mirror_kr0.6"], render_weights.W,

@@ -80,6 +80,7 @@ def _image_means(img: np.ndarray, theta: float, alpha: float, eye: float) -> lis
     return means
 
 
+@pytest.mark.slow  # LuxCore renders (README, Development: the quick loop skips them)
 def test_luxcore_keeps_multiply_reflected_light_only_on_graded_planes():
     """The worst case of mirrors_image_count (θ = 50°, α = 19°, eye 20°: the ball and six
     copies, up to four reflections): with two triangles per mirror LuxCore loses a large

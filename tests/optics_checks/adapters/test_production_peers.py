@@ -18,6 +18,10 @@ from optics_checks import run_checks
 from optics_checks.adapters.scene_translation import Inexpressible, translate
 from optics_checks.protocol import load_implementation
 
+#: A test that renders with Cycles or LuxCore (a child process of the peers' Python, 0.3–4
+#: CPU-s each) is outside the quick loop, as Mitsuba's renders are (README, Development).
+RENDERS = pytest.mark.slow
+
 
 @pytest.fixture(params=sorted(PEERS))
 def peer(request):
@@ -34,6 +38,7 @@ def _floor_scene(light: dict, camera_z: float = 2.0) -> dict:
             "lights": [light]}
 
 
+@RENDERS
 def test_point_light_unit_is_radiant_intensity(peer):
     """A Lambertian plane (ρ = 0.5) under a 1 W/sr point light at h = 2 reads ρ/π·I/h².
 
@@ -47,6 +52,7 @@ def test_point_light_unit_is_radiant_intensity(peer):
     assert img[7:9, 7:9].mean() == pytest.approx(expected, rel=3e-3)
 
 
+@RENDERS
 def test_area_light_unit_is_radiance(peer):
     """A 1×1 area light of radiance 1 at height 1 over the plane: ρ/π·E, E by Lambert's formula."""
     from optics_checks import analytic
@@ -59,6 +65,7 @@ def test_area_light_unit_is_radiance(peer):
     assert img[7:9, 7:9].mean() == pytest.approx(expected, rel=0.02)
 
 
+@RENDERS
 def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
     """An emitter of 0.37 reads 0.37 (no view transform); the same scene twice is
     bit-identical on Cycles. LuxCore is not: ``batch.haltspp`` stops the engine *after*
@@ -84,6 +91,7 @@ def test_emitter_radiance_is_read_linear_and_scenes_are_deterministic(peer):
     assert a[:, 12:].min() < 0.1  # the black ball, right of centre: the image is not mirrored
 
 
+@RENDERS
 @pytest.mark.parametrize("name", ["cycles", "luxcore-raster-fix"])
 def test_pixel_sampling_check_passes(name):
     """One geometric check of the render group on the real renderer (the rest: docs/peers.md)."""
@@ -92,6 +100,7 @@ def test_pixel_sampling_check_passes(name):
     assert result.status == "passed", result.message
 
 
+@RENDERS
 def test_luxcore_one_pixel_vertical_shift_is_detected():
     """LuxCore's camera flips raster y as ``filmHeight − filmY − 1`` (PerspectiveCamera::
     InitRay), a one-pixel upward shift of every image: the check reports +1 px in y and, on
