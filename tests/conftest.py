@@ -101,3 +101,21 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         if keys and not any(m.name == "xdist_group" for m in item.iter_markers()):
             # xdist reads NODEID@GROUP, and only when no "]" follows the "@"
             item.add_marker(pytest.mark.xdist_group(find(keys[0])))
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """Import every project module before the first test, in every worker.
+
+    Hypothesis also draws constants it finds in the local modules already imported
+    (``HypothesisProvider``'s local constants), so a derandomized test's examples used to
+    depend on which tests had run before it in its process: under CI's two workers one
+    drew a quartic the same test never drew alone (docs/stability.md, "Clustered roots the
+    reference still fails"). With every module imported here, each test draws from the
+    same constants whatever its order or worker.
+    """
+    import importlib
+
+    from hypothesis_pool import project_modules
+
+    for name in project_modules():  # 0.1 CPU-s after collection, 1.6 from nothing
+        importlib.import_module(name)
