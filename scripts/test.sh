@@ -17,19 +17,29 @@ need() {  # need COMMAND PACKAGE WHAT-NEEDS-IT
     fi
   fi
 }
+# The three installs below are independent and mostly wait on the disk and the network, so
+# they run side by side (about a minute less on a fresh machine); each is waited for, and
+# its failure fails this script, before the first test.
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT  # an install that failed stops the others
 # POV-Ray 3.7 is the golden-image oracle; headless Chromium opens the HTML reports.
-need povray povray "The tests that need POV-Ray"
-need chromium chromium "The tests that open reports in a browser"
+(
+  need povray povray "The tests that need POV-Ray"
+  need chromium chromium "The tests that open reports in a browser"
+) &
+apt_job=$!
+# The production renderers in a Python of their own: bpy 5.0.1 pins numpy < 2, and the
+# tracer needs numpy >= 2 (float32 promotion, bit-identical images). Their adapters run
+# each render in a child process of this interpreter (docs/peers.md).
+(
+  python3 -m venv .venv-peers
+  .venv-peers/bin/python -m pip install -q --upgrade pip
+  .venv-peers/bin/python -m pip install -q -e '.[cycles,luxcore]'
+) &
+peers_job=$!
 
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e '.[test,plots,mitsuba,report,campaign,mutation]'
-# The production renderers in a Python of their own: bpy 5.0.1 pins numpy < 2, and the
-# tracer needs numpy >= 2 (float32 promotion, bit-identical images). Their adapters run
-# each render in a child process of this interpreter (docs/peers.md).
-python3 -m venv .venv-peers
-.venv-peers/bin/python -m pip install -q --upgrade pip
-.venv-peers/bin/python -m pip install -q -e '.[cycles,luxcore]'
 export OPTICS_CHECKS_PEER_PYTHON="$PWD/.venv-peers/bin/python"
 # Byte-compile the project as an installed package is: an editable install writes no .pyc
 # itself, and where PYTHONDONTWRITEBYTECODE is set (some sandboxes and CI images) every fresh
@@ -41,6 +51,8 @@ export OPTICS_CHECKS_PEER_PYTHON="$PWD/.venv-peers/bin/python"
 # PYTHONDONTWRITEBYTECODE too. Without it each xdist worker of every run, this one and each
 # later quick loop, rewrites ~400 modules again: ~5 CPU-s a worker (docs/test-time.md).
 env -u PYTHONDONTWRITEBYTECODE .venv/bin/python -m pytest --collect-only -q >/dev/null || true
+wait "$apt_job"
+wait "$peers_job"
 .venv/bin/python -m pytest -n 2 "$@"
 
 # Prove the declared mpmath and gmpy2 floors (pyproject.toml): install exactly them, rerun what
