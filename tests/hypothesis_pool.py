@@ -16,6 +16,8 @@ def project_modules() -> list[str]:
     root = Path(__file__).resolve().parent.parent
     names = []
     for pkg in PROJECT_PACKAGES:
+        if not (root / pkg / "__init__.py").is_file():  # a copy of the conftest elsewhere
+            continue
         names.append(pkg)
         for info in pkgutil.walk_packages([str(root / pkg)], prefix=pkg + "."):
             if info.name.rsplit(".", 1)[-1] != "__main__":

@@ -46,6 +46,7 @@ def test_free(i, request):
 def test_users_of_a_shared_fixture_run_on_one_worker_and_the_rest_is_spread(tmp_path):
     shutil.copy(HERE / "conftest.py", tmp_path / "conftest.py")
     shutil.copy(HERE / "scene_fixtures.py", tmp_path / "scene_fixtures.py")
+    shutil.copy(HERE / "hypothesis_pool.py", tmp_path / "hypothesis_pool.py")
     (tmp_path / "tests").mkdir()  # the hook groups fixtures defined under tests/
     (tmp_path / "tests" / "test_shared.py").write_text(TESTS, encoding="utf-8")
     proc = subprocess.run([sys.executable, "-m", "pytest", "-n", "2", "-v", "-p",
