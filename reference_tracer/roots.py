@@ -275,6 +275,12 @@ def _companion_roots(a, b, c, d, pair) -> tuple[np.ndarray, np.ndarray]:
 #: given ones.
 _ROOT_ULPS = 8.0
 
+#: The judges' cluster radius, in units of eps: roots within
+#: ``(_CLUSTER_ULPS·eps·Σ|a_k||x|^k/|c_m|)^(1/m)`` of an m-fold root ``x`` are one cluster
+#: (``C·u = 32u``, docs/function-checks.md §1), so a root reported that near a pair's real
+#: part is one of its cluster's reports (docs/function-checks.md §2, pairs as doubles).
+_CLUSTER_ULPS = 16.0
+
 
 def _near_root(x, a, b, c, d) -> np.ndarray:
     """Where ``x`` (NaN: no candidate) is a root of the monic quartic within
@@ -301,7 +307,10 @@ def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
     the double real root ``x`` beside the real roots ``y`` (``(4, N)``, ``inf`` padded).
 
     ``x`` must be a cluster of ``m`` roots within backward error ``η = _ROOT_ULPS·eps``,
-    ``m`` at least the roots already reported within ``2ρ`` of it plus two: every Taylor
+    ``m`` at least the roots already reported in that cluster plus two, those within the
+    judges' radius ``(_CLUSTER_ULPS·eps·S_0/|c_m|)^(1/m)`` of ``x`` (a root reported
+    farther is another cluster's, which the judges count apart: ``2ρ`` took a simple root
+    1.6–1.8ρ beside a double for one of its copies and dropped the double): every Taylor
     coefficient ``c_j`` (j < m) is within ``η·S_j``, ``S_j = Σ_k C(k, j)|a_k||x|^(k−j)``
     (``x`` an m-fold root of coefficients within ``η``), or ``|c_j| ρ^j ≤ η S_0`` with
     the cluster's radius ``ρ = (η S_0/|c_m|)^(1/m)`` (``x`` within that radius of one).
@@ -321,7 +330,7 @@ def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
         for m in (2, 3, 4):
             cm, es = np.abs(cs[m]), eta * ss[0]
             with np.errstate(over="ignore", invalid="ignore"):
-                near = np.abs(there - x) ** m * cm <= 2.0 ** m * es
+                near = np.abs(there - x) ** m * cm <= _CLUSTER_ULPS / _ROOT_ULPS * es
                 ok = np.sum(near, axis=0) + 2 <= m
                 for j in range(1, m):
                     ok &= np.abs(cs[j]) <= np.maximum(eta * ss[j],

@@ -68,12 +68,14 @@ def _signed(mag, sign):
     return mag if sign else -mag
 
 
-#: Counterexamples of the two properties below, kept as fixed cases until the solver is
-#: mended (docs/stability.md, "Reference tracer, float64": clustered roots it still fails).
-#: Roots as written (np.poly of them is judged); the first was drawn by CI's hypothesis run,
-#: the others by fixed-seed samples of the same families (4 of 1,500 near-triple draws,
-#: 1 of 900 small-cluster draws).
-KNOWN_FAILURES = {
+#: Counterexamples of the near-triple property below that the solver failed until the
+#: fifteenth stop (docs/stability.md, "Clustered roots the reference still fails"): a double
+#: root of the cluster came back as a complex pair that ``_pairs_as_double`` did not accept,
+#: the simple root 1.6–1.8ρ beside it counted as one of its copies (within 2ρ, not the
+#: judges' radius). Roots as written (np.poly of them is judged); the first was drawn by
+#: CI's hypothesis run, the others by fixed-seed samples of the same family (4 of 1,500
+#: near-triple draws).
+DROPPED_DOUBLE_BEFORE = {
     "double+simple-ci": [-3.1622776601683795, -3.1622776601683795, -3.162144308025163,
                          -1.018151721718182],
     "double+simple-1": [0.5073290556396973, 0.5073290556396973, 0.5073428362951465,
@@ -84,16 +86,22 @@ KNOWN_FAILURES = {
                  -0.2022126897452936],
     "spread-2": [-0.24935961530222606, -0.24935958274131168, -0.24936852613660157,
                  -6.394667574545096],
-    "near-double-1": [0.008857232562124112, 0.008857234055660123, 217.57919935353232,
-                      -33.98104680978527],
 }
 
 
-def _dropped_double(rec: dict) -> bool:
-    """The known defect of the near-triple families (KNOWN_FAILURES): a double root of the
-    cluster reported as a complex pair, so the judge finds it missing."""
-    return rec["status"] == "failed" and rec.get("note", "").startswith(
-        "a real root of multiplicity 2 is missing")
+@pytest.mark.parametrize("name", sorted(DROPPED_DOUBLE_BEFORE))
+def test_a_double_beside_a_close_simple_root_is_kept(name):
+    rec = _judge(np.poly(DROPPED_DOUBLE_BEFORE[name]))
+    assert rec["status"] == "passed", rec
+
+
+#: Counterexample of the small-cluster property, kept as a fixed case until the solver is
+#: mended (docs/stability.md, "Clustered roots the reference still fails"): drawn by a
+#: fixed-seed sample of the family (1 of 900 small-cluster draws).
+KNOWN_FAILURES = {
+    "near-double-1": [0.008857232562124112, 0.008857234055660123, 217.57919935353232,
+                      -33.98104680978527],
+}
 
 
 def _merged_close_pair(rec: dict, lo: float, hi: float, scale: float) -> bool:
@@ -106,9 +114,8 @@ def _merged_close_pair(rec: dict, lo: float, hi: float, scale: float) -> bool:
     return bool(between) and abs(hi - lo) < 4 * np.sqrt(2.0 ** -52) * scale
 
 
-@pytest.mark.xfail(strict=True, reason="known defects of the reference quartic: a double root "
-                   "in a near-triple cluster comes back as a complex pair; a pair closer than "
-                   "~√ε × the largest root as one root (docs/stability.md)")
+@pytest.mark.xfail(strict=True, reason="known limit of the reference quartic: a pair closer "
+                   "than ~√ε × the largest root comes back as one root (docs/stability.md)")
 @pytest.mark.parametrize("name", sorted(KNOWN_FAILURES))
 def test_known_clustered_failures(name):
     # strict: when the solver is mended these pass, and the xfail must be removed
@@ -117,16 +124,12 @@ def test_known_clustered_failures(name):
 
 
 @pytest.mark.parametrize("name", sorted(KNOWN_FAILURES))
-def test_the_properties_set_aside_exactly_the_known_classes(name):
+def test_the_property_sets_aside_exactly_the_known_class(name):
     roots = KNOWN_FAILURES[name]
     rec = _judge(np.poly(roots))
-    if name.startswith("near-double"):
-        assert _merged_close_pair(rec, roots[0], roots[1], max(abs(r) for r in roots[2:]))
-        assert not _dropped_double(rec)
-    else:
-        assert _dropped_double(rec)
+    assert _merged_close_pair(rec, roots[0], roots[1], max(abs(r) for r in roots[2:]))
     passed = _judge(np.poly([1.0, 2.0, 3.0, 4.0]))
-    assert not _dropped_double(passed) and not _merged_close_pair(passed, 1.0, 2.0, 4.0)
+    assert not _merged_close_pair(passed, 1.0, 2.0, 4.0)
 
 
 @pytest.mark.slow  # mpmath roots of many quartics
@@ -142,9 +145,6 @@ def test_near_triple_clusters_keep_every_real_root(lr, sr, l1, l2, s1, s2, ls, s
              "double+simple": [r, r, r * (1 + d1), far],
              "symmetric": [r, r * (1 + d1), r * (1 - d1), far]}[kind]
     rec = _judge(np.poly(roots))
-    if _dropped_double(rec):  # the known defect, kept as fixed cases above
-        event("known defect: a double root of the cluster dropped")
-        return
     assert rec["status"] == "passed", (roots, rec)
 
 
