@@ -330,7 +330,8 @@ def _pairs_as_double(x_pair, y, a, b, c, d) -> np.ndarray:
         for m in (2, 3, 4):
             cm, es = np.abs(cs[m]), eta * ss[0]
             with np.errstate(over="ignore", invalid="ignore"):
-                near = np.abs(there - x) ** m * cm <= _CLUSTER_ULPS / _ROOT_ULPS * es
+                near = (np.abs(there - x) ** m * cm
+                        <= _CLUSTER_ULPS * precision.of(a).eps * ss[0])
                 ok = np.sum(near, axis=0) + 2 <= m
                 for j in range(1, m):
                     ok &= np.abs(cs[j]) <= np.maximum(eta * ss[j],
