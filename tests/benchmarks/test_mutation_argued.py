@@ -45,8 +45,12 @@ def test_rows_name_todays_unchanged_survivors(by_id):
     assert len({r["id"] for r in rows}) == len(rows) == len({r["key"] for r in rows})
     triage = {json.loads(x)["key"]: json.loads(x)
               for x in M.TRIAGE.read_text(encoding="utf-8").splitlines()}
+    # a retired point's row (its code edited away since, its id never reused) stays as the
+    # record of what was argued; the merge leaves it out of the score
+    retired = {e["id"]: e["name"] for e in M.enumerate_points()[2].retired}
     for r in rows:
-        assert r["id"] in by_id and by_id[r["id"]].key() == r["key"], r["id"]
+        assert (r["id"] in by_id and by_id[r["id"]].key() == r["key"]
+                or retired.get(r["id"]) == r["key"]), r["id"]
         assert r["class"] in CLASSES and len(r["reason"]) > 40, r["id"]
         assert triage[r["key"]]["class"] == "unchanged"  # argued only what no battery moved
     # every unchanged survivor of the triage is argued

@@ -33,8 +33,12 @@ def test_triage_rows_are_todays_survivors_and_give_only_accuracy_verdicts(by_id)
     census = {r["key"]: r for p in (CENSUS, CENSUS_NEW) for r in M.load_rows(str(p))}
     rows = [json.loads(x) for x in M.TRIAGE.read_text(encoding="utf-8").splitlines()]
     assert rows and len({r["key"] for r in rows}) == len(rows)
+    # a retired point's row (its code edited away since) stays as the record of what was
+    # measured; the merge leaves it out of the score
+    retired = {e["id"]: e["name"] for e in M.enumerate_points()[2].retired}
     for r in rows:
-        assert r["key"] in keys and by_id[r["id"]].key() == r["key"]
+        assert (r["key"] in keys and by_id[r["id"]].key() == r["key"]
+                or retired.get(r["id"]) == r["key"])
         assert r["key"] in census  # measured only what the census ran
     verdicts = M.triage_verdicts()
     assert verdicts and {v for v, _ in verdicts.values()} == {"accuracy"}
