@@ -118,7 +118,8 @@ def pooled_chi2(observed: np.ndarray, expected: np.ndarray, min_expected: float 
 def draw_u(seed: int, count: int, dtype: np.dtype) -> np.ndarray:
     """``count`` uniform pairs in [0, 1) from ``seed``, rounded to ``dtype`` (kept below 1)."""
     u = np.random.default_rng(seed).random((count, 2))
-    u = u.astype(dtype).astype(np.float64)
+    # (no copies where the dtype is float64 already: the draw is this function's own)
+    u = u.astype(dtype, copy=False).astype(np.float64, copy=False)
     return np.minimum(u, float(np.nextafter(np.asarray(1.0, dtype), np.asarray(0.0, dtype))))
 
 

@@ -555,15 +555,20 @@ def _offset_plane_cases(s: float) -> list[tuple]:
     return out
 
 
-def _torus_crossings(shape: dict, o, d, band: float, size: float):
+def _torus_crossings(shape: dict, o, d, band: float, size: float, frame: tuple | None = None):
     """Real crossings of the line (mp), and whether a complex pair lies near the real
     axis: a line missing the tube by ``g`` has a pair ``±i·√(g·r)`` roughly, so a pair
     within ``4√(band·size)`` may be a miss by less than ``band`` (a near tangency: free).
     The quartic is taken about the line's point nearest the centre (t shifted back
-    after): from an origin 2000R away its float roots are too poor for the polish."""
-    t0 = vdot(vsub(vec(shape["center"]), o), d)
+    after): from an origin 2000R away its float roots are too poor for the polish.
+    ``frame``: the torus oracle's :meth:`~optics_checks.shapes.torus.TorusOracle.frame`
+    of ``shape`` at :data:`DPS`, shared by the segments of one case set."""
+    torus = oracles.oracle("torus")
+    if frame is None:
+        frame = torus.frame(shape)
+    t0 = vdot(vsub(frame[0], o), d)
     o = vadd(o, vmul(t0, d))
-    coeffs, _ = oracles.oracle("torus").quartic(shape, o, d)
+    coeffs, _ = torus.quartic(shape, o, d, frame)
     guess = np.roots([float(c) for c in coeffs])
     ascending = coeffs[::-1]
     near = 4.0 * (band * size) ** 0.5
@@ -620,26 +625,33 @@ def _table(dtype_name: str) -> list[dict]:
                        *(float(np.max(np.abs(v))) for v in shape.values()
                          if isinstance(v, list | float)))
             band = FREE_ULPS * u * size
-            verdicts = [_exact(shape, p[i], q[i], band, size) for i in range(len(p))]
+            frame = None
+            if shape["shape"] == "torus":
+                with mp.workdps(DPS):
+                    frame = oracles.oracle("torus").frame(shape)
+            verdicts = [_exact(shape, p[i], q[i], band, size, frame) for i in range(len(p))]
             out.append({"shape": shape, "p": p, "q": q, "light": (centre, radius),
                         "scale": s, "verdict": verdicts})
     return out
 
 
-def _exact(shape: dict, p, q, band: float, size: float) -> bool | None:
-    """Whether the open segment p→q crosses the surface (mp), None where it is free."""
+def _exact(shape: dict, p, q, band: float, size: float, frame: tuple | None = None
+           ) -> bool | None:
+    """Whether the open segment p→q crosses the surface (mp), None where it is free
+    (``frame``: a torus's, as :func:`_torus_crossings` takes it)."""
     with mp.workdps(DPS):
         o = vec(p)
         v = vsub(vec(q), o)
         length = vnorm(v)
         d = vunit(v)
         if shape["shape"] == "torus":
-            ts, tangent = _torus_crossings(shape, o, d, band, size)
+            ts, tangent = _torus_crossings(shape, o, d, band, size, frame)
             if tangent:
                 return None
         else:
             ts = [t for t, _ in oracles.crossings(shape, o, d)]
         ts = sorted(ts)
+        band = mpf(band)  # (exact: the comparisons below are those with the float)
         if any(abs(t) <= band or abs(t - length) <= band for t in ts):
             return None
         if any(b - a <= band for a, b in zip(ts, ts[1:], strict=False)):

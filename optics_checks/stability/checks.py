@@ -102,14 +102,17 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     floor = mpf(float(np.finfo(s.dtype).smallest_subnormal)) / 2
     clusters = [dict(cl, radius=max(cl["radius"], floor)) for cl in clusters]
     reported = sorted(float(x) for x in got if np.isfinite(x))
+    centres = [mpmath.re(cl["centre"]) for cl in clusters]
     # each report goes to the nearest real cluster whose radius holds it
-    near = []
+    near, dist = [], []
     for x in reported:
+        # |x − Re centre| to each real cluster (computed once: the error below reuses it)
+        dx = {i: abs(mpf(x) - centres[i]) for i, cl in enumerate(clusters) if cl["real"]}
+        dist.append(dx)
         # (a root 0 of a polynomial with no constant term has radius 0: distance 0 there)
-        reach = sorted((float(abs(mpf(x) - mpmath.re(cl["centre"])) / cl["radius"])
-                        if cl["radius"] else 0.0, i)
+        reach = sorted((float(dx[i] / cl["radius"]) if cl["radius"] else 0.0, i)
                        for i, cl in enumerate(clusters)
-                       if cl["real"] and abs(mpf(x) - mpmath.re(cl["centre"])) <= cl["radius"])
+                       if cl["real"] and dx[i] <= cl["radius"])
         if not reach:
             return _record(case, math.inf, 0.0, s.u, note=f"spurious real root {x!r}",
                            reported=reported)
@@ -123,10 +126,10 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     used = [assign.count(i) for i in range(len(clusters))]
     worst, wbound, note = 0.0, 1.0, ""
     ratio = 0.0
-    for x, bi in zip(reported, assign, strict=True):
+    for dx, bi in zip(dist, assign, strict=True):
         cl = clusters[bi]
-        c_abs = abs(mpmath.re(cl["centre"]))
-        err = float(abs(mpf(x) - mpmath.re(cl["centre"])) / (c_abs if c_abs else 1))
+        c_abs = abs(centres[bi])
+        err = float(dx[bi] / (c_abs if c_abs else 1))
         bnd = float(cl["radius"] / (c_abs if c_abs else 1))
         if bnd and err / bnd >= ratio:
             ratio, worst, wbound = err / bnd, err, bnd

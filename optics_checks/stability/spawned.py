@@ -96,20 +96,24 @@ def _rays(dt: np.dtype, group: list[dict], surface: int, pts: list, dirs: list) 
     """Rounded inputs and exact answers for rays from exact points ``pts`` (mp) on
     ``group[surface]``."""
     P, D, T, COS, NDOT, SCALE = [], [], [], [], [], []
+    size = _magnitude(group[surface])
     for (p, n), ds in zip(pts, dirs, strict=True):
         pf = _rnd(dt, O.to_float(p))
+        pmax = max(float(np.max(np.abs(pf))), size)
+        with mp.workdps(O.DIGITS):  # the point's own scale: the same for each direction
+            scale = max(abs(x) for x in p) + 1e-300
+            t_min = mpf(10) ** -30 * mpf(scale)
         for d in ds:
             d = _rnd(dt, d)
             with mp.workdps(O.DIGITS):
-                scale = max(abs(x) for x in p) + 1e-300
-                t, cos = oracles.nearest(group, p, d, t_min=mpf(10) ** -30 * mpf(scale))
+                t, cos = oracles.nearest(group, p, d, t_min=t_min)
                 ndot = abs(float(O.vdot(n, O.vunit(O.vec(d)))))
             P.append(pf)
             D.append(d)
             T.append(t)
             COS.append(cos)
             NDOT.append(ndot)
-            SCALE.append(max(float(np.max(np.abs(pf))), _magnitude(group[surface])))
+            SCALE.append(pmax)
     return {"points": np.array(P), "directions": np.array(D), "t": np.array(T),
             "cos_hit": np.array(COS), "ndot": np.array(NDOT), "pmax": np.array(SCALE)}
 
