@@ -54,23 +54,30 @@ def refract_exact(d: np.ndarray, n: np.ndarray, eta: np.ndarray
     cos_t = np.empty(N)
     k_out = np.empty(N)
     cos_i = np.empty(N)
+    # (each sum written out in sum()'s own order, 0 + a being a exactly; the factors the
+    # three components share computed once: the same roundings as term by term)
     with mp.workdps(DIGITS):
-        for i in range(N):
-            dv = [mpf(float(x)) for x in d[i]]
-            nv = [mpf(float(x)) for x in n[i]]
-            dl = mp.sqrt(sum(x * x for x in dv))
-            nl = mp.sqrt(sum(x * x for x in nv))
-            dv = [x / dl for x in dv]
-            nv = [x / nl for x in nv]
-            e = mpf(float(eta[i]))
-            c = -sum(a * b for a, b in zip(dv, nv, strict=True))
+        for i, (dr, nr, er) in enumerate(zip(np.asarray(d, dtype=np.float64).tolist(),
+                                              np.asarray(n, dtype=np.float64).tolist(),
+                                              np.asarray(eta, dtype=np.float64).tolist(),
+                                              strict=True)):
+            d0, d1, d2 = mpf(dr[0]), mpf(dr[1]), mpf(dr[2])
+            n0, n1, n2 = mpf(nr[0]), mpf(nr[1]), mpf(nr[2])
+            dl = mp.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            nl = mp.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+            d0, d1, d2 = d0 / dl, d1 / dl, d2 / dl
+            n0, n1, n2 = n0 / nl, n1 / nl, n2 / nl
+            e = mpf(er)
+            c = -(d0 * n0 + d1 * n1 + d2 * n2)
             k = 1 - e * e * (1 - c * c)
             if k < 0:
-                tv = [a - 2 * (-c) * b for a, b in zip(dv, nv, strict=True)]
+                m = 2 * (-c)
+                tv = (d0 - m * n0, d1 - m * n1, d2 - m * n2)
                 ct = mpf(0)
             else:
                 ct = mp.sqrt(k)
-                tv = [e * a + (e * c - ct) * b for a, b in zip(dv, nv, strict=True)]
+                m = e * c - ct
+                tv = (e * d0 + m * n0, e * d1 + m * n1, e * d2 + m * n2)
             t[i] = [float(x) for x in tv]
             cos_t[i] = float(ct)
             k_out[i] = float(k)
@@ -85,13 +92,15 @@ def reflect_exact(d: np.ndarray, n: np.ndarray) -> np.ndarray:
     the result is rounded to float64 once.
     """
     out = np.empty((len(d), 3))
-    with mp.workdps(DIGITS):
-        for i in range(len(d)):
-            dv = [mpf(float(x)) for x in d[i]]
-            nv = [mpf(float(x)) for x in n[i]]
-            nl2 = sum(x * x for x in nv)
-            c = sum(a * b for a, b in zip(dv, nv, strict=True)) / nl2
-            out[i] = [float(a - 2 * c * b) for a, b in zip(dv, nv, strict=True)]
+    with mp.workdps(DIGITS):  # (sums in sum()'s order, 2c once: as refract_exact)
+        for i, (dr, nr) in enumerate(zip(np.asarray(d, dtype=np.float64).tolist(),
+                                         np.asarray(n, dtype=np.float64).tolist(),
+                                         strict=True)):
+            d0, d1, d2 = mpf(dr[0]), mpf(dr[1]), mpf(dr[2])
+            n0, n1, n2 = mpf(nr[0]), mpf(nr[1]), mpf(nr[2])
+            nl2 = n0 * n0 + n1 * n1 + n2 * n2
+            c2 = 2 * ((d0 * n0 + d1 * n1 + d2 * n2) / nl2)
+            out[i] = [float(d0 - c2 * n0), float(d1 - c2 * n1), float(d2 - c2 * n2)]
     return out
 
 
