@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from mpmath import mp, mpf
+from mpmath.libmp import mpf_add as _add
+from mpmath.libmp import mpf_mul as _mul
 
 from .oracle import DIGITS  # noqa: F401  (one working precision for every oracle)
 
@@ -22,7 +24,16 @@ def vec(a: Sequence[float]) -> Vec:
 
 
 def vdot(a: Vec, b: Vec):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    try:  # mpf throughout: mpmath's own mpf_mul/mpf_add at the context's precision and
+        # rounding, as ``a[0] * b[0] + a[1] * b[1] + a[2] * b[2]`` calls them, without
+        # the wrapper objects of the intermediate results
+        a0, a1, a2, b0, b1, b2 = (a[0]._mpf_, a[1]._mpf_, a[2]._mpf_, b[0]._mpf_,
+                                  b[1]._mpf_, b[2]._mpf_)
+    except AttributeError:  # an mpc or a plain number among them
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    prec, rnd = mp._prec_rounding
+    return mp.make_mpf(_add(_add(_mul(a0, b0, prec, rnd), _mul(a1, b1, prec, rnd), prec, rnd),
+                            _mul(a2, b2, prec, rnd), prec, rnd))
 
 
 def vsub(a: Vec, b: Vec) -> Vec:
