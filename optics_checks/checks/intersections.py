@@ -436,7 +436,9 @@ def _table(dtype_name: str) -> list[dict]:
                     (20261224, SCALES.index(s)))))
             for o, d in batches:
                 o, d = round_to(dt, o), round_to(dt, d)
-                exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+                fr = oracles.frames([shape])  # (the shape's own arithmetic once per batch)
+                exact = [oracles.nearest([shape], o[i], d[i], frames=fr)
+                         for i in range(len(o))]
                 out.append({"shape": shape, "scale": s, "o": o, "d": d,
                             "t": np.array([e[0] for e in exact]),
                             "cos": np.array([e[1] for e in exact])})
@@ -447,7 +449,8 @@ def _table(dtype_name: str) -> list[dict]:
                      for k, v in shape.items()}
             o, d = _rays(shape, s, prng) if n is None else _along(shape, s, n, prng)
             o, d = round_to(dt, o), round_to(dt, d)
-            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            fr = oracles.frames([shape])  # (the shape's own arithmetic once per batch)
+            exact = [oracles.nearest([shape], o[i], d[i], frames=fr) for i in range(len(o))]
             out.append({"shape": shape, "scale": s, "o": o, "d": d,
                         "t": np.array([e[0] for e in exact]),
                         "cos": np.array([e[1] for e in exact])})
@@ -459,7 +462,8 @@ def _table(dtype_name: str) -> list[dict]:
             shape = {k: (round_to(dt, v).tolist() if isinstance(v, list) else v)
                      for k, v in shape.items()}
             o, d = round_to(dt, o), round_to(dt, d)
-            exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+            fr = oracles.frames([shape])  # (the shape's own arithmetic once per batch)
+            exact = [oracles.nearest([shape], o[i], d[i], frames=fr) for i in range(len(o))]
             out.append({"shape": shape, "scale": s, "o": o, "d": d,
                         "t": np.array([e[0] for e in exact]),
                         "cos": np.array([e[1] for e in exact])})
@@ -473,7 +477,8 @@ def _table(dtype_name: str) -> list[dict]:
     rows += over
     for n, (s, shape, o, d) in enumerate(rows):
         o, d = round_to(dt, o), round_to(dt, d)
-        exact = [oracles.nearest([shape], o[i], d[i]) for i in range(len(o))]
+        fr = oracles.frames([shape])  # (the shape's own arithmetic once per batch)
+        exact = [oracles.nearest([shape], o[i], d[i], frames=fr) for i in range(len(o))]
         out.append({"shape": shape, "scale": s, "o": o, "d": d,
                     "set": "edges" if n < len(rows) - len(over) else "over_apex",
                     "t": np.array([e[0] for e in exact]),
@@ -590,13 +595,14 @@ def _scale_table(dtype_name: str) -> list[dict]:
                 rel.append(t)
         o, d = round_to(dt, np.array(o)), round_to(dt, np.array(d))
         t_ex, cos, alt = [], [], []
+        fr = oracles.frames([shape])  # (the shape's own arithmetic once per batch)
         for i in range(len(o)):
-            t, c = oracles.nearest([shape], o[i], d[i])
+            t, c = oracles.nearest([shape], o[i], d[i], frames=fr)
             x = max(float(np.max(np.abs(o[i]))), size)
             bound = C_HIT * u * (t + x) * (1 + 1 / max(c, 1e-300)) if np.isfinite(t) else 0.0
             t_ex.append(t)
             cos.append(c)
-            alt.append(oracles.nearest([shape], o[i], d[i], t_min=mpf(bound))[0]
+            alt.append(oracles.nearest([shape], o[i], d[i], t_min=mpf(bound), frames=fr)[0]
                        if np.isfinite(t) and t <= bound else t)
         # an origin within the bound of the surface may see it at t ≈ 0 whatever t* is
         near = np.array(rel) * size <= C_HIT * u * np.maximum(np.max(np.abs(o), axis=1), size) * (

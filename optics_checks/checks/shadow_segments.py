@@ -625,10 +625,8 @@ def _table(dtype_name: str) -> list[dict]:
                        *(float(np.max(np.abs(v))) for v in shape.values()
                          if isinstance(v, list | float)))
             band = FREE_ULPS * u * size
-            frame = None
-            if shape["shape"] == "torus":
-                with mp.workdps(DPS):
-                    frame = oracles.oracle("torus").frame(shape)
+            with mp.workdps(DPS):  # the shape's own part of the crossings, once per set
+                frame = oracles.oracle(shape["shape"]).frame(shape)
             verdicts = [_exact(shape, p[i], q[i], band, size, frame) for i in range(len(p))]
             out.append({"shape": shape, "p": p, "q": q, "light": (centre, radius),
                         "scale": s, "verdict": verdicts})
@@ -638,7 +636,7 @@ def _table(dtype_name: str) -> list[dict]:
 def _exact(shape: dict, p, q, band: float, size: float, frame: tuple | None = None
            ) -> bool | None:
     """Whether the open segment p→q crosses the surface (mp), None where it is free
-    (``frame``: a torus's, as :func:`_torus_crossings` takes it)."""
+    (``frame``: the shape oracle's ``frame(shape)`` at :data:`DPS`, or None)."""
     with mp.workdps(DPS):
         o = vec(p)
         v = vsub(vec(q), o)
@@ -649,7 +647,7 @@ def _exact(shape: dict, p, q, band: float, size: float, frame: tuple | None = No
             if tangent:
                 return None
         else:
-            ts = [t for t, _ in oracles.crossings(shape, o, d)]
+            ts = [t for t, _ in oracles.crossings(shape, o, d, frame)]
         ts = sorted(ts)
         band = mpf(band)  # (exact: the comparisons below are those with the float)
         if any(abs(t) <= band or abs(t - length) <= band for t in ts):

@@ -34,26 +34,38 @@ def oracle(kind: str) -> ShapeOracle:
                          ) from None
 
 
-def crossings(shape: Mapping[str, Any], o: Vec, d: Vec) -> list[tuple]:
+def crossings(shape: Mapping[str, Any], o: Vec, d: Vec, frame: Any = None) -> list[tuple]:
     """Every ``(t, n)`` where ``o + t d`` meets ``shape``'s surface (``d`` unit, mp).
 
-    Any order, duplicates possible; ``n`` is the unit outward normal.
+    Any order, duplicates possible; ``n`` is the unit outward normal. ``frame``: the
+    oracle's ``frame(shape)`` at the same precision, or None (computed here).
     """
-    return oracle(shape["shape"]).crossings(shape, o, d)
+    spec = oracle(shape["shape"])
+    # (an oracle written before frames takes three arguments: its frame is None)
+    return spec.crossings(shape, o, d) if frame is None else spec.crossings(shape, o, d, frame)
+
+
+def frames(shapes: Sequence[Mapping[str, Any]]) -> list[Any]:
+    """The oracles' ``frame`` of each shape at :data:`DIGITS`, for :func:`nearest` asked
+    about many rays of the same shapes (each shape's own arithmetic, done once)."""
+    with mp.workdps(DIGITS):
+        return [oracle(s["shape"]).frame(s) for s in shapes]
 
 
 def nearest(shapes: Sequence[Mapping[str, Any]], o: Sequence[float] | Vec,
-            d: Sequence[float] | Vec, t_min=0) -> tuple[float, float]:
+            d: Sequence[float] | Vec, t_min=0, frames: Sequence[Any] | None = None
+            ) -> tuple[float, float]:
     """Nearest crossing ``t > t_min`` over ``shapes`` and ``|cos|`` there (``inf``, 1 if none).
 
     ``o`` may be an exact mp point (a surface point); ``d`` is normalised in high precision.
+    ``frames``: :func:`frames` of ``shapes`` (None: each computed here).
     """
     with mp.workdps(DIGITS):
         o = [x if isinstance(x, mpf) else mpf(float(x)) for x in o]
         dv = vunit(vec(d))
         best, cos = mpf("inf"), mpf(1)
-        for s in shapes:
-            for t, n in crossings(s, o, dv):
+        for k, s in enumerate(shapes):
+            for t, n in crossings(s, o, dv, None if frames is None else frames[k]):
                 if t_min < t < best:
                     best, cos = t, abs(vdot(n, dv))
         return float(best), float(cos)
@@ -73,5 +85,5 @@ def entry(kind: str, *values: Any, **named: Any) -> dict[str, Any]:
                               and not isinstance(v, str) else v for k, v in given.items()}}
 
 
-__all__ = ["FIELD_KINDS", "ORACLES", "SIZED", "ShapeOracle", "crossings", "entry", "nearest",
-           "oracle"]
+__all__ = ["FIELD_KINDS", "ORACLES", "SIZED", "ShapeOracle", "crossings", "entry", "frames",
+           "nearest", "oracle"]

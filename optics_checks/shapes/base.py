@@ -11,10 +11,14 @@ implementation:
     its direction matters), ``length``, ``size`` (one or three lengths) or ``flag``;
     ``defaults`` gives the optional keys. Declaring ``fields`` registers the oracle in
     :data:`ORACLES`.
-``crossings(shape, o, d)``
+``crossings(shape, o, d, frame=None)``
     Every ``(t, n)`` where the line ``o + t d`` meets the surface, with the unit outward
     normal there, in mpmath (exact inputs, :data:`~optics_checks.exact.DIGITS`
-    digits).
+    digits). ``frame``: what ``frame(shape)`` returned at the same precision, when the
+    caller asks about many lines of one shape.
+``frame(shape)``
+    What ``crossings`` computes of the shape alone (its centre, unit axis, ...), at the
+    working precision: computed once, the same numbers as inside ``crossings``.
 ``draw(s, c, rng)``
     A random instance of size ~``s`` near ``c`` (float64 parameters).
 ``surface_point(shape, rng)``
@@ -69,7 +73,13 @@ class ShapeOracle:
         """``shape[key]``, or its default."""
         return shape[key] if key in shape else self.defaults[key]
 
-    def crossings(self, shape: Mapping[str, Any], o: Vec, d: Vec) -> list[tuple]:
+    def frame(self, shape: Mapping[str, Any]) -> Any:
+        """What :meth:`crossings` needs of ``shape`` alone, at the working precision
+        (None: nothing)."""
+        return None
+
+    def crossings(self, shape: Mapping[str, Any], o: Vec, d: Vec, frame: Any = None
+                  ) -> list[tuple]:
         raise NotImplementedError  # pragma: no cover
 
     def draw(self, s: float, c: np.ndarray, rng: np.random.Generator) -> dict:

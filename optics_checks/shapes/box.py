@@ -12,24 +12,31 @@ class BoxOracle(ShapeOracle):
     kind = "box"
     fields = {"center": "point", "size": "size"}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         c = vec(shape["center"])
         size = shape["size"]
         size = [size] * 3 if isinstance(size, int | float) else size
         h = [mpf(float(x)) / 2 for x in size]
-        out = []
+        faces = []
         for i in range(3):  # the six faces, each a rectangle in its plane
             for sgn in (-1, 1):
                 n = [mpf(0)] * 3
                 n[i] = mpf(sgn)
                 pt = list(c)
                 pt[i] = c[i] + sgn * h[i]
-                t = plane_t(o, d, pt, n)
-                if t is None:
-                    continue
-                p = vadd(o, vmul(t, d))
-                if all(abs(p[j] - c[j]) <= h[j] for j in range(3) if j != i):
-                    out.append((t, n))
+                faces.append((i, n, pt))
+        return c, h, faces
+
+    def crossings(self, shape, o, d, frame=None):
+        c, h, faces = self.frame(shape) if frame is None else frame
+        out = []
+        for i, n, pt in faces:
+            t = plane_t(o, d, pt, n)
+            if t is None:
+                continue
+            p = vadd(o, vmul(t, d))
+            if all(abs(p[j] - c[j]) <= h[j] for j in range(3) if j != i):
+                out.append((t, list(n)))
         return out
 
     def draw(self, s, c, rng):

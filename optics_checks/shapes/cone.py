@@ -14,26 +14,30 @@ class ConeOracle(ShapeOracle):
     fields = {"base": "point", "apex": "point", "radius": "length", "capped": "flag"}
     defaults = {"capped": True}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         base, apex, r = vec(shape["base"]), vec(shape["apex"]), mpf(float(shape["radius"]))
         ax, hgt = axis(apex, base)
         k = r / hgt
+        return base, apex, r, ax, hgt, k, k * k, vmul(k, ax), vmul(-1, ax)
+
+    def crossings(self, shape, o, d, frame=None):
+        base, apex, r, ax, hgt, k, kk, kax, up = self.frame(shape) if frame is None else frame
         # depth z below the apex along ax; the wall is |q⊥|² = k² z², 0 ≤ z ≤ H
         oa = vsub(o, apex)
         zo, dz = vdot(oa, ax), vdot(d, ax)
         op, dp = vsub(oa, vmul(zo, ax)), vsub(d, vmul(dz, ax))
-        a = vdot(dp, dp) - k * k * dz * dz
-        b = vdot(op, dp) - k * k * zo * dz
-        cc = vdot(op, op) - k * k * zo * zo
+        a = vdot(dp, dp) - kk * dz * dz
+        b = vdot(op, dp) - kk * zo * dz
+        cc = vdot(op, op) - kk * zo * zo
         out = []
         for t in quad_roots(a, b, cc):
             if 0 <= zo + t * dz <= hgt:
                 q = vadd(op, vmul(t, dp))
                 rho = vnorm(q)
-                n = vunit(vsub(vmul(1 / rho, q), vmul(k, ax))) if rho > 0 else vmul(-1, ax)
+                n = vunit(vsub(vmul(1 / rho, q), kax)) if rho > 0 else list(up)
                 out.append((t, n))
         if self.value(shape, "capped"):
-            out += cap_crossing(o, d, base, ax, r)
+            out += cap_crossing(o, d, base, list(ax), r)
         return out
 
     def draw(self, s, c, rng):

@@ -31,20 +31,24 @@ class CylinderOracle(ShapeOracle):
     fields = {"base": "point", "top": "point", "radius": "length", "capped": "flag"}
     defaults = {"capped": True}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         base, top, r = vec(shape["base"]), vec(shape["top"]), mpf(float(shape["radius"]))
         ax, hgt = axis(base, top)
+        return base, top, r, ax, hgt, r * r, 1 / r, vmul(-1, ax)
+
+    def crossings(self, shape, o, d, frame=None):
+        base, top, r, ax, hgt, rr, inv, down = self.frame(shape) if frame is None else frame
         ob = vsub(o, base)
         op = vsub(ob, vmul(vdot(ob, ax), ax))
         dp = vsub(d, vmul(vdot(d, ax), ax))
         out = []
-        for t in quad_roots(vdot(dp, dp), vdot(op, dp), vdot(op, op) - r * r):
+        for t in quad_roots(vdot(dp, dp), vdot(op, dp), vdot(op, op) - rr):
             z = vdot(vadd(ob, vmul(t, d)), ax)
             if 0 <= z <= hgt:
-                out.append((t, vmul(1 / r, vadd(op, vmul(t, dp)))))
+                out.append((t, vmul(inv, vadd(op, vmul(t, dp)))))
         if self.value(shape, "capped"):
-            out += cap_crossing(o, d, base, vmul(-1, ax), r)
-            out += cap_crossing(o, d, top, ax, r)
+            out += cap_crossing(o, d, base, list(down), r)
+            out += cap_crossing(o, d, top, list(ax), r)
         return out
 
     def draw(self, s, c, rng):

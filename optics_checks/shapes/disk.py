@@ -12,11 +12,14 @@ class DiskOracle(ShapeOracle):
     kind = "disk"
     fields = {"center": "point", "normal": "direction", "radius": "length"}
 
-    def crossings(self, shape, o, d):
-        c, n, r = vec(shape["center"]), vunit(vec(shape["normal"])), mpf(float(shape["radius"]))
+    def frame(self, shape):
+        return vec(shape["center"]), vunit(vec(shape["normal"])), mpf(float(shape["radius"]))
+
+    def crossings(self, shape, o, d, frame=None):
+        c, n, r = self.frame(shape) if frame is None else frame
         t = plane_t(o, d, c, n)
         if t is not None and vnorm(vsub(vadd(o, vmul(t, d)), c)) <= r:
-            return [(t, n)]
+            return [(t, list(n))]
         return []
 
     def draw(self, s, c, rng):

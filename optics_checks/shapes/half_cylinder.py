@@ -28,8 +28,13 @@ class HalfCylinderOracle(ShapeOracle):
     kind = "half_cylinder"
     fields = {"base": "point", "top": "point", "radius": "length", "flat_normal": "direction"}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         base, ax, hgt, r, f, e = _frame(shape)
+        caps = ((base, vmul(-1, ax)), (vadd(base, vmul(hgt, ax)), ax))
+        return base, ax, hgt, r, f, e, r * r, 1 / r, caps
+
+    def crossings(self, shape, o, d, frame=None):
+        base, ax, hgt, r, f, e, rr, inv, caps = self.frame(shape) if frame is None else frame
 
         def local(t):  # (z along the axis, x along ê, y above the cut plane) of o + t d
             q = vsub(vadd(o, vmul(t, d)), base)
@@ -39,20 +44,20 @@ class HalfCylinderOracle(ShapeOracle):
         ob = vsub(o, base)
         op = vsub(ob, vmul(vdot(ob, ax), ax))
         dp = vsub(d, vmul(vdot(d, ax), ax))
-        for t in quad_roots(vdot(dp, dp), vdot(op, dp), vdot(op, op) - r * r):
+        for t in quad_roots(vdot(dp, dp), vdot(op, dp), vdot(op, op) - rr):
             q, z, _, y = local(t)
             if 0 <= z <= hgt and y <= 0:  # the curved half of the wall
-                out.append((t, vmul(1 / r, vsub(q, vmul(z, ax)))))
-        for centre, n in ((base, vmul(-1, ax)), (vadd(base, vmul(hgt, ax)), ax)):
+                out.append((t, vmul(inv, vsub(q, vmul(z, ax)))))
+        for centre, n in caps:
             t = plane_t(o, d, centre, n)
             if t is not None and vnorm(vsub(vadd(o, vmul(t, d)), centre)) <= r \
                     and local(t)[3] <= 0:  # a half-disc cap
-                out.append((t, n))
+                out.append((t, list(n)))
         t = plane_t(o, d, base, f)
         if t is not None:
             _, z, x, _ = local(t)
             if 0 <= z <= hgt and abs(x) <= r:  # the flat face, a rectangle in the cut plane
-                out.append((t, f))
+                out.append((t, list(f)))
         return out
 
     def draw(self, s, c, rng):

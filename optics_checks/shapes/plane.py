@@ -13,10 +13,13 @@ class PlaneOracle(ShapeOracle):
     fields = {"point": "point", "normal": "direction"}
     defaults = {"point": (0.0, 0.0, 0.0)}
 
-    def crossings(self, shape, o, d):
-        n = vunit(vec(shape["normal"]))
-        t = plane_t(o, d, vec(self.value(shape, "point")), n)
-        return [] if t is None else [(t, n)]
+    def frame(self, shape):
+        return vunit(vec(shape["normal"])), vec(self.value(shape, "point"))
+
+    def crossings(self, shape, o, d, frame=None):
+        n, point = self.frame(shape) if frame is None else frame
+        t = plane_t(o, d, point, n)
+        return [] if t is None else [(t, list(n))]
 
     def draw(self, s, c, rng):
         return {"shape": "plane", "point": c.tolist(),

@@ -12,19 +12,22 @@ class RectangleOracle(ShapeOracle):
     kind = "rectangle"
     fields = {"corner": "point", "edge1": "vector", "edge2": "vector"}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         k, e1, e2 = vec(shape["corner"]), vec(shape["edge1"]), vec(shape["edge2"])
-        n = vunit(vcross(e1, e2))
+        # the Gram matrix of the edges, for the in-plane coordinates
+        g11, g12, g22 = vdot(e1, e1), vdot(e1, e2), vdot(e2, e2)
+        return k, e1, e2, vunit(vcross(e1, e2)), g11, g12, g22, g11 * g22 - g12 * g12
+
+    def crossings(self, shape, o, d, frame=None):
+        k, e1, e2, n, g11, g12, g22, det = self.frame(shape) if frame is None else frame
         t = plane_t(o, d, k, n)
         if t is None:
             return []
         # in-plane coordinates from the Gram matrix of the edges
         rel = vsub(vadd(o, vmul(t, d)), k)
-        g11, g12, g22 = vdot(e1, e1), vdot(e1, e2), vdot(e2, e2)
         r1, r2 = vdot(rel, e1), vdot(rel, e2)
-        det = g11 * g22 - g12 * g12
         a, b = (r1 * g22 - r2 * g12) / det, (r2 * g11 - r1 * g12) / det
-        return [(t, n)] if 0 <= a <= 1 and 0 <= b <= 1 else []
+        return [(t, list(n))] if 0 <= a <= 1 and 0 <= b <= 1 else []
 
     def draw(self, s, c, rng):
         e1 = unit_np(rng.normal(size=3))

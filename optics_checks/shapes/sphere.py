@@ -12,11 +12,15 @@ class SphereOracle(ShapeOracle):
     kind = "sphere"
     fields = {"center": "point", "radius": "length"}
 
-    def crossings(self, shape, o, d):
+    def frame(self, shape):
         c, r = vec(shape["center"]), mpf(float(shape["radius"]))
+        return c, r * r, 1 / r
+
+    def crossings(self, shape, o, d, frame=None):
+        c, rr, inv = self.frame(shape) if frame is None else frame
         oc = vsub(o, c)
-        return [(t, vmul(1 / r, vsub(vadd(o, vmul(t, d)), c)))
-                for t in quad_roots(mpf(1), vdot(oc, d), vdot(oc, oc) - r * r)]
+        return [(t, vmul(inv, vsub(vadd(o, vmul(t, d)), c)))
+                for t in quad_roots(mpf(1), vdot(oc, d), vdot(oc, oc) - rr)]
 
     def draw(self, s, c, rng):
         return {"shape": "sphere", "center": c.tolist(), "radius": s}

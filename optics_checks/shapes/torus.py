@@ -43,8 +43,8 @@ class TorusOracle(ShapeOracle):
                   kk * kk - bb4 * (x[0] ** 2 + x[1] ** 2)]
         return coeffs, 1 + vnorm(x)
 
-    def crossings(self, shape, o, d):
-        frame = self.frame(shape)
+    def crossings(self, shape, o, d, frame=None):
+        frame = self.frame(shape) if frame is None else frame
         c, ax, big = frame[0], frame[1], frame[4]
         oc = vsub(o, c)
         coeffs, scale = self.quartic(shape, o, d, frame)

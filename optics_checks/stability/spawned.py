@@ -97,6 +97,7 @@ def _rays(dt: np.dtype, group: list[dict], surface: int, pts: list, dirs: list) 
     ``group[surface]``."""
     P, D, T, COS, NDOT, SCALE = [], [], [], [], [], []
     size = _magnitude(group[surface])
+    frames = oracles.frames(group)  # each shape's own part of the crossings, once
     for (p, n), ds in zip(pts, dirs, strict=True):
         pf = _rnd(dt, O.to_float(p))
         pmax = max(float(np.max(np.abs(pf))), size)
@@ -106,7 +107,7 @@ def _rays(dt: np.dtype, group: list[dict], surface: int, pts: list, dirs: list) 
         for d in ds:
             d = _rnd(dt, d)
             with mp.workdps(O.DIGITS):
-                t, cos = oracles.nearest(group, p, d, t_min=t_min)
+                t, cos = oracles.nearest(group, p, d, t_min=t_min, frames=frames)
                 ndot = abs(float(O.vdot(n, O.vunit(O.vec(d)))))
             P.append(pf)
             D.append(d)
