@@ -10,23 +10,31 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from mpmath import mp, mpf
+from mpmath.libmp import from_float as _from_float
 from mpmath.libmp import mpf_add as _add
 from mpmath.libmp import mpf_mul as _mul
+from mpmath.libmp import mpf_pos as _pos
+from mpmath.libmp import mpf_sub as _sub
 
 from .oracle import DIGITS  # noqa: F401  (one working precision for every oracle)
 
 Vec = list  # a 3-list of mpf
 
 
+# The helpers below call mpmath's own libmp functions on the raw values, at the context's
+# precision and rounding, exactly as the mpf operators and constructor do, only without the
+# operators' dispatch and the intermediate objects: the oracles' most frequent calls, the
+# same roundings. Anything but mpf (an mpc, a plain number) takes the operators.
+
 def vec(a: Sequence[float]) -> Vec:
     """Exact mpf copy of a float 3-vector."""
-    return [mpf(float(x)) for x in a]
+    prec, rnd = mp._prec_rounding
+    make = mp.make_mpf
+    return [make(_pos(_from_float(float(x)), prec, rnd)) for x in a]  # = mpf(float(x))
 
 
 def vdot(a: Vec, b: Vec):
-    try:  # mpf throughout: mpmath's own mpf_mul/mpf_add at the context's precision and
-        # rounding, as ``a[0] * b[0] + a[1] * b[1] + a[2] * b[2]`` calls them, without
-        # the wrapper objects of the intermediate results
+    try:  # as ``a[0] * b[0] + a[1] * b[1] + a[2] * b[2]``
         a0, a1, a2, b0, b1, b2 = (a[0]._mpf_, a[1]._mpf_, a[2]._mpf_, b[0]._mpf_,
                                   b[1]._mpf_, b[2]._mpf_)
     except AttributeError:  # an mpc or a plain number among them
@@ -37,15 +45,33 @@ def vdot(a: Vec, b: Vec):
 
 
 def vsub(a: Vec, b: Vec) -> Vec:
-    return [x - y for x, y in zip(a, b, strict=True)]
+    try:
+        pairs = [(x._mpf_, y._mpf_) for x, y in zip(a, b, strict=True)]
+    except AttributeError:
+        return [x - y for x, y in zip(a, b, strict=True)]
+    prec, rnd = mp._prec_rounding
+    make = mp.make_mpf
+    return [make(_sub(x, y, prec, rnd)) for x, y in pairs]
 
 
 def vadd(a: Vec, b: Vec) -> Vec:
-    return [x + y for x, y in zip(a, b, strict=True)]
+    try:
+        pairs = [(x._mpf_, y._mpf_) for x, y in zip(a, b, strict=True)]
+    except AttributeError:
+        return [x + y for x, y in zip(a, b, strict=True)]
+    prec, rnd = mp._prec_rounding
+    make = mp.make_mpf
+    return [make(_add(x, y, prec, rnd)) for x, y in pairs]
 
 
 def vmul(s, a: Vec) -> Vec:
-    return [s * x for x in a]
+    try:
+        sv, vals = s._mpf_, [x._mpf_ for x in a]
+    except AttributeError:
+        return [s * x for x in a]
+    prec, rnd = mp._prec_rounding
+    make = mp.make_mpf
+    return [make(_mul(sv, x, prec, rnd)) for x in vals]
 
 
 def vcross(a: Vec, b: Vec) -> Vec:
