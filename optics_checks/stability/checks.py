@@ -107,7 +107,8 @@ def _poly_record(case: Case, s: Subject, coeffs: np.ndarray, got: np.ndarray,
     near, dist = [], []
     for x in reported:
         # |x − Re centre| to each real cluster (computed once: the error below reuses it)
-        dx = {i: abs(mpf(x) - centres[i]) for i, cl in enumerate(clusters) if cl["real"]}
+        xm = mpf(x)
+        dx = {i: abs(xm - centres[i]) for i, cl in enumerate(clusters) if cl["real"]}
         dist.append(dx)
         # (a root 0 of a polynomial with no constant term has radius 0: distance 0 there)
         reach = sorted((float(dx[i] / cl["radius"]) if cl["radius"] else 0.0, i)
