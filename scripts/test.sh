@@ -56,11 +56,11 @@ wait "$peers_job"
 .venv/bin/python -m pytest -n 2 "$@"
 
 # Prove the declared mpmath and gmpy2 floors (pyproject.toml): install exactly them, rerun what
-# uses mpmath.
+# uses mpmath (test_exact: the exact helpers call mpmath.libmp on raw values).
 floor=$(sed -n 's/^ *"mpmath>=\([0-9.]*\)".*/\1/p' pyproject.toml)
 gfloor=$(sed -n 's/^ *"gmpy2>=\([0-9.]*\)".*/\1/p' pyproject.toml)
 echo "mpmath floor run: mpmath==${floor}, gmpy2==${gfloor}"
 .venv/bin/python -m pip install -q "mpmath==${floor}" "gmpy2==${gfloor}"
 .venv/bin/python -c "import mpmath, sys; sys.exit(mpmath.__version__.split('.')[:2] != '${floor}'.split('.')[:2])"
 .venv/bin/python -c "import gmpy2, sys; sys.exit(gmpy2.version().split('.')[:2] != '${gfloor}'.split('.')[:2])"
-.venv/bin/python -m pytest -n 2 -q tests/test_dependencies.py tests/optics_checks/stability
+.venv/bin/python -m pytest -n 2 -q tests/test_dependencies.py tests/optics_checks/test_exact.py tests/optics_checks/stability
