@@ -150,6 +150,11 @@ FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
      (1.0, 0.7999999999999999, -0.26, -0.16799999999999995, 0.0441)),
     ("double-one-from-root",  # 0.4 (double, ± 4.7e-9i after rounding), −0.6, −0.85
      (1.0, 0.6499999999999999, -0.49, -0.17599999999999993, 0.0816)),
+    # the pair test's count radius (fifteenth stop: a report within the judge's radius of
+    # the pair counts as one of its copies, one farther is another cluster's)
+    ("double-beside-simple",  # −0.457 and a near-triple −0.0257775, −0.0257764, −0.0257763
+     (1.0, 0.5346508286413696, 0.037357995290779926, 0.0009287123738151627,
+      7.832559065517293e-06)),
 )
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
