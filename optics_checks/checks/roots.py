@@ -152,9 +152,9 @@ FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
      (1.0, 0.6499999999999999, -0.49, -0.17599999999999993, 0.0816)),
     # the pair test's count radius (fifteenth stop: a report within the judge's radius of
     # the pair counts as one of its copies, one farther is another cluster's)
-    ("double-beside-simple",  # −0.457 and a near-triple −0.0257775, −0.0257764, −0.0257763
-     (1.0, 0.5346508286413696, 0.037357995290779926, 0.0009287123738151627,
-      7.832559065517293e-06)),
+    ("double-beside-simple",  # 0.0543, a near-double −1.356409 (split 5.9e-7, radius
+     # 4.0e-5) and a simple −1.356367, 1.016 of that radius away: another cluster
+     (1.0, 4.014919716699254, 5.298607945383934, 2.195995892978925, -0.13541704416885778)),
 )
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"

@@ -57,6 +57,21 @@ def test_found_control_smallest_detected(ulps, caught):
     assert (res.status == "failed") == caught
 
 
+@pytest.mark.parametrize(("ulps", "caught"), [(16.0, False), (16.4, False), (16.6, True),
+                                             (17.0, True)])
+def test_the_count_radius_decides_the_double_beside_a_simple_root(ulps, caught):
+    # found-double-beside-simple (fifteenth stop): its simple root lies 1.016 of the
+    # double's radius from it, so a pair test counting reports within sqrt(ulps/16) of the
+    # judge's radius takes it for one of the double's copies from ulps = 16 * 1.016**2 =
+    # 16.5 on and drops the double (mutant 2017 is 17); no other row of the check fails
+    wrong = type("Q", (controls._QuarticTolerance,), {"patch": {"_CLUSTER_ULPS": ulps}})()
+    with np.errstate(all="ignore"):
+        (res,) = run_checks(wrong, ["roots_quartic_corpus"])
+    bad = [d["id"] for d in res.details if d["status"] == "failed"]
+    assert bad == (["found-double-beside-simple-1267"] if caught else [])
+    assert (res.status == "failed") == caught
+
+
 def test_found_control_leaves_the_tracer_as_it_was():
     from reference_tracer import roots
 
