@@ -150,6 +150,11 @@ FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
      (1.0, 0.7999999999999999, -0.26, -0.16799999999999995, 0.0441)),
     ("double-one-from-root",  # 0.4 (double, ± 4.7e-9i after rounding), −0.6, −0.85
      (1.0, 0.6499999999999999, -0.49, -0.17599999999999993, 0.0816)),
+    # the pair test's count radius (fifteenth stop: a report within the judge's radius of
+    # the pair counts as one of its copies, one farther is another cluster's)
+    ("double-beside-simple",  # 0.0543, a near-double −1.356409 (split 5.9e-7, radius
+     # 4.0e-5) and a simple −1.356367, 1.016 of that radius away: another cluster
+     (1.0, 4.014919716699254, 5.298607945383934, 2.195995892978925, -0.13541704416885778)),
 )
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"
