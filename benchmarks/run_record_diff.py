@@ -10,7 +10,8 @@ message and counterexample as it was. Run the whole suite on both revisions and 
 Only what a run's timing or its moment decides is left out: the run's ``started``,
 ``seconds``, ``check_seconds`` and ``report_seconds``, the ``command`` line, and each
 result's ``seconds``. Every other field is compared exactly (floats bit for bit, as JSON
-writes them). Exit status 1 when anything differs, each difference printed on a line.
+writes them). Exit status 1 when anything differs, each difference printed on a line; 2,
+with one line, when a file is not a run record.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ if str(ROOT) not in sys.path:  # run as a script
     sys.path.insert(0, str(ROOT))
 
 import safe_io  # noqa: E402
+from safe_io.text import one_line  # noqa: E402
 
 #: Top-level fields of a run record that time or the command line decide.
 RUN_TIMES = ("started", "seconds", "check_seconds", "report_seconds", "command")
@@ -76,8 +78,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("before", type=Path)
     ap.add_argument("after", type=Path)
     args = ap.parse_args(argv)
-    recs = [safe_io.read_json(p, max_bytes=256 << 20) for p in (args.before, args.after)]
-    diff = compare(*recs)
+    try:
+        recs = [safe_io.read_json(p, max_bytes=256 << 20) for p in (args.before, args.after)]
+        diff = compare(*recs)
+    except (safe_io.ReadError, KeyError, TypeError, AttributeError) as e:
+        print(f"run_record_diff: not two run records: {one_line(str(e))}",
+              file=sys.stderr)
+        return 2
     for line in diff:
         print(line)
     n = len(recs[0]["results"])
