@@ -33,12 +33,17 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from optics_checks.context import RunContext
-    from optics_checks.protocol import Subject, load_implementation
+    from optics_checks.protocol import ImplementationError, Subject, load_implementation
     from optics_checks.registry import run_check, select
 
-    checks = select(args.only.split(",") if args.only else None)
-    t0 = time.process_time()
-    subject = Subject(load_implementation(args.impl))
+    try:
+        checks = select(args.only.split(",") if args.only else None)
+        t0 = time.process_time()
+        subject = Subject(load_implementation(args.impl))
+    except (KeyError, ImplementationError) as e:  # a name or an implementation not found
+        msg = e.args[0] if isinstance(e, KeyError) and e.args else str(e)
+        print(f"check_cpu: {str(msg).splitlines()[0][:300]}", file=sys.stderr)
+        return 2
     load = time.process_time() - t0
     ctx = RunContext().bind(subject)
     cpu = {}
