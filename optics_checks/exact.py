@@ -7,6 +7,7 @@ compute in :data:`DIGITS` decimal digits (``mp.workdps(DIGITS)``).
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Sequence
 
 from mpmath import mp, mpf
@@ -44,24 +45,24 @@ def vdot(a: Vec, b: Vec):
                             _mul(a2, b2, prec, rnd), prec, rnd))
 
 
-def vsub(a: Vec, b: Vec) -> Vec:
+def _pairwise(raw, op, a: Vec, b: Vec) -> Vec:
+    """``[op(x, y) for x, y in zip(a, b)]``, by ``raw`` (the libmp function ``op`` calls) on
+    the raw values when every component is an mpf."""
     try:
         pairs = [(x._mpf_, y._mpf_) for x, y in zip(a, b, strict=True)]
     except AttributeError:
-        return [x - y for x, y in zip(a, b, strict=True)]
+        return [op(x, y) for x, y in zip(a, b, strict=True)]
     prec, rnd = mp._prec_rounding
     make = mp.make_mpf
-    return [make(_sub(x, y, prec, rnd)) for x, y in pairs]
+    return [make(raw(x, y, prec, rnd)) for x, y in pairs]
+
+
+def vsub(a: Vec, b: Vec) -> Vec:
+    return _pairwise(_sub, operator.sub, a, b)
 
 
 def vadd(a: Vec, b: Vec) -> Vec:
-    try:
-        pairs = [(x._mpf_, y._mpf_) for x, y in zip(a, b, strict=True)]
-    except AttributeError:
-        return [x + y for x, y in zip(a, b, strict=True)]
-    prec, rnd = mp._prec_rounding
-    make = mp.make_mpf
-    return [make(_add(x, y, prec, rnd)) for x, y in pairs]
+    return _pairwise(_add, operator.add, a, b)
 
 
 def vmul(s, a: Vec) -> Vec:
