@@ -63,10 +63,10 @@ def _caustic_material(name: str, m: Mapping[str, Any], fresnel: bool) -> dict[st
 def caustic_scene_dict(scene: Mapping[str, Any], width: int, height: int, spp: int = SPP,
                        seed: int = 0) -> dict[str, Any]:
     """The Mitsuba scene dict of a caustic scene (parsed TOML); ``ValueError`` for a scene
-    the format refuses (:func:`.scene_translation.refuse_forbidden`)."""
+    the format refuses (:func:`.scene_gate.refuse_forbidden`)."""
     from mitsuba import ScalarTransform4f as T
 
-    from .scene_translation import refuse_forbidden
+    from .scene_gate import refuse_forbidden
 
     refuse_forbidden(scene)
     cam = scene["camera"]

@@ -15,6 +15,7 @@ from render_group import failed_over_render_group
 
 from optics_checks import run_checks, scenes
 from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.adapters import scene_gate
 from optics_checks.adapters import scene_translation as st
 from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
@@ -47,8 +48,8 @@ def test_each_forbidden_side_raises_value_error_and_each_legal_side_renders(pair
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda p: p.name)
 def test_the_peers_translation_refuses_the_forbidden_side_only(pair):
     with pytest.raises(ValueError):
-        st.refuse_forbidden(pair.forbidden)
-    st.refuse_forbidden(pair.legal)
+        scene_gate.refuse_forbidden(pair.forbidden)
+    scene_gate.refuse_forbidden(pair.legal)
 
 
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda p: p.name)

@@ -1,4 +1,4 @@
-"""``scene_translation.refuse_forbidden``, the peers' scene-rule gate, against hostile scenes.
+"""``scene_gate.refuse_forbidden``, the peers' scene-rule gate, against hostile scenes.
 
 Mutations of valid scenes in the fields the gate reads (a torus's radii, a rectangle's edges,
 a window light's axes, every light's attenuation, the ``objects`` and ``lights`` arrays and
@@ -26,7 +26,7 @@ from hostile import strategies as hs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from optics_checks.adapters import scene_translation as tr
+from optics_checks.adapters import scene_gate as tr
 from reference_tracer.scene import parse_scene
 from safe_io.read import parse_toml
 
