@@ -119,3 +119,22 @@ def pytest_collection_finish(session: pytest.Session) -> None:
 
     for name in project_modules():  # 0.1 CPU-s after collection, 1.6 from nothing
         importlib.import_module(name)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    """Forget the modules a test imported from a temporary directory when it ends, so that
+    hypothesis never reads constants from them (``hypothesis_pool.drop_temporary_modules``):
+    the examples of a derandomized test do not depend on which tests ran before it."""
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    from hypothesis_pool import drop_temporary_modules, kept_roots
+
+    before = set(sys.modules)
+    try:
+        yield
+    finally:
+        drop_temporary_modules(before, (Path(tempfile.gettempdir()).resolve(),),
+                               kept_roots())
