@@ -155,6 +155,12 @@ FOUND: tuple[tuple[str, tuple[float, ...]], ...] = (
     ("double-beside-simple",  # 0.0543, a near-double −1.356409 (split 5.9e-7, radius
      # 4.0e-5) and a simple −1.356367, 1.016 of that radius away: another cluster
      (1.0, 4.014919716699254, 5.298607945383934, 2.195995892978925, -0.13541704416885778)),
+    # the factorisation's backward error where a factor's terms are below 2^53·tiny
+    # (sixteenth stop: its denominators' floor; a floor of −tiny makes them negative or 0)
+    ("tiny-pair-off-axis",  # −1.547, 0.647 and the pair ±3.16e-150i (no root at 0)
+     (1.0, 0.9, -1.0, 1e-310, -1e-299)),
+    ("tiny-pair-real",  # −1.547, 0.647 and the simple roots ±3.16e-150
+     (1.0, 0.9, -1.0, 1e-310, 1e-299)),
 )
 SEED = 20261215
 DATA = Path(__file__).with_name("data") / "quartic_corpus.json"

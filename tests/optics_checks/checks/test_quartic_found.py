@@ -104,3 +104,39 @@ def test_the_overflowing_quotients_have_no_real_root():
     with np.errstate(all="ignore"):
         got = ReferenceAdapter().solve_quartic(c[None, :])
     assert not np.isfinite(got).any()
+
+
+def _factor_error_floors(floors):
+    """``roots._factor_error`` with the floor ``tiny`` of each residual's denominator
+    scaled by ``floors`` (the reference's is 1, 1, 1, 1)."""
+    from reference_tracer import precision
+
+    def err(a, b, c, d, al1, be1, al2, be2):
+        tiny = precision.of(a).tiny
+        fa, fb, fc, fd = (f * tiny for f in floors)
+        e = np.abs(al1 + al2 - a) / (np.abs(al1) + np.abs(al2) + np.abs(a) + fa)
+        t = al1 * al2
+        e += np.abs(be1 + be2 + t - b) / (np.abs(be1) + np.abs(be2) + np.abs(t) + np.abs(b) + fb)
+        u, v = al1 * be2, al2 * be1
+        e += np.abs(u + v - c) / (np.abs(u) + np.abs(v) + np.abs(c) + fc)
+        w = be1 * be2
+        e += np.abs(w - d) / (np.abs(w) + np.abs(d) + fd)
+        return e
+
+    return err
+
+
+@pytest.mark.parametrize(("floors", "caught"), [((1, 1, 1, 1), False), ((1, 1, -1, 1), True),
+                                                ((1, 1, 1, -1), True)])
+def test_the_backward_errors_floor_decides_the_tiny_pair_rows(floors, caught):
+    # found-tiny-pair-* (sixteenth stop): the factors' c- and d-terms lie below 2^53·tiny,
+    # where a floor of −tiny (mutants 184 and 195) makes the backward error negative or
+    # infinite: a spurious double 0, or two spurious roots beside the axis; no other row
+    # of the check fails. The patched copy with the reference's floors is the reference.
+    wrong = type("Q", (controls._QuarticTolerance,),
+                 {"patch": {"_factor_error": _factor_error_floors(floors)}})()
+    with np.errstate(all="ignore"):
+        (res,) = run_checks(wrong, ["roots_quartic_corpus"])
+    bad = [d["id"] for d in res.details if d["status"] == "failed"]
+    assert bad == (["found-tiny-pair-off-axis-1268", "found-tiny-pair-real-1269"]
+                   if caught else [])
