@@ -1431,6 +1431,45 @@ VERDICTS: dict[str, tuple[str, str]] = {
         "then decides inside or outside from c <= 0, the same tie. 0 changes (bit for bit) on "
         "2,400 rays at exactly that sine, inside, outside and at the wall, capped and open "
         "(tests/benchmarks/test_mutation_shapes_r18.py)"),
+    # sixteenth stop (docs/function-checks.md §4): the TIR tie of the critical angle
+    **{f"optics.py:{line}:10-{line}:17:compare:Lt->LtE#0": (
+        "accuracy", f"{fn}: tir = k <= 0 for k < 0: only rows whose computed "
+        "k = 1 - eta^2 sin^2 is exactly 0 change (the TIR flag flips"
+        + (", cos theta_t is 0 either way" if fn == "cos_transmitted" else
+           ", and t, which the protocol leaves free under TIR") + "); every such row is "
+        "within rounding of the critical angle, where the protocol's K-ulp box holds inputs "
+        "of both answers (oracle.snell_box: k_lo <= 0 < k_hi), so the TIR decision is free. "
+        "Measured on +-400-ulp scans of cos theta_i around the critical cosine of 27 eta, "
+        "float64 and float32: every k == 0 row flips, no other row moves "
+        "(tests/benchmarks/test_mutation_optics_r22.py)")
+       for fn, line in (("refract", 48), ("cos_transmitted", 62))},
+    # sixteenth stop: the plane's shadow cull (tests/benchmarks/test_mutation_plane_r22.py)
+    **{f"shapes/plane.py:54:{span}#0": ("accuracy", "Plane.may_shadow: " + what + (
+        "; the cull reads the hit point p, not the shadow ray's spawned origin, so a ray it "
+        "drops can cross the plane as computed only where that origin was spawned across "
+        "it (p closer to the plane than its offset, at most 2048u*P) or the ray ends on a "
+        "light point within rounding of the plane: bands where the protocol leaves the "
+        "answer free (intersect_spawned's neighbour band, occluded's end band). Measured: "
+        "the masks on aimed inputs (points exactly in axis-aligned planes, lights at "
+        "s_l = +-R exactly, beyond and across) change only so, and the lit-plane scenes "
+        "(spheres resting on the floor, sphere lights above, near and below it, and a "
+        "second plane the light's culling sphere touches exactly) render bit for bit, "
+        "the mask changed on some hit of each (tests/benchmarks/test_mutation_plane_r22.py)"))
+       for span, what in (
+           ("17-54:83:binop:BitOr->BitAnd", "the two sides joined by & instead of |: "
+            "s_l > R and s_l < -R never hold together, so nothing is culled and the roots "
+            "decide every shadow ray (a superset of the rays tested)"),
+           ("36-54:46:compare:GtE->Gt", "s_p > 0 for s_p >= 0 on the light-above side: "
+            "points exactly in the plane are no longer culled there (a superset of the rays "
+            "tested; such points spawn to the light's side)"),
+           ("19-54:31:compare:Gt->GtE", "s_l >= R for s_l > R: also culls at the tie s_l "
+            "== R exactly, the light's culling sphere touching the plane; that sphere's "
+            "radius is the light points' largest distance from their mean times 1 + 1e-9 "
+            "(AreaLight.bounds), so every light point still lies ~1e-9 R beyond the plane, "
+            "the original's own certificate"),
+           ("53-54:66:compare:Lt->LtE", "s_l <= -R for s_l < -R: the mirror of 1536, also "
+            "culling at s_l == -R exactly, the culling sphere touching the plane from its "
+            "solid side (light points still ~1e-9 R beyond it)"))},
 
 }
 
