@@ -1470,6 +1470,19 @@ VERDICTS: dict[str, tuple[str, str]] = {
            ("53-54:66:compare:Lt->LtE", "s_l <= -R for s_l < -R: the mirror of 1536, also "
             "culling at s_l == -R exactly, the culling sphere touching the plane from its "
             "solid side (light points still ~1e-9 R beyond it)"))},
+    # sixteenth stop: the pair test's signed distance (fifteenth stop's measurement)
+    "roots.py:333:24-333:41:dropcall:abs(x)->x#0": (
+        "accuracy", "_pairs_as_double: |there - x| signed in the count: only the m = 3 test "
+        "changes (m = 2, 4 are even powers) and it counts every report below x, so the mutant "
+        "only refuses pairs the reference took through the m = 3 test, each change 4 -> 2 "
+        "reports (the pair's two copies dropped, the other reports the same bits), where "
+        "the pair's cluster keeps a report within the judge's radius and the 1..m rule "
+        "holds. Measured: 64 of roots_quartic_corpus's 1,270 rows, 1,912 of 10,000 "
+        "near-triple draws (default_rng(11)) and 898 + 271 + 1,650 + 1,578 of 4,000 draws "
+        "each of double+close, pair-over-root, near-triple and triple change, none failing "
+        "the corpus rule (mpmath clusters), nor any of 3,000 aimed double-beside-simple rows "
+        "(docs/function-checks.md §4, fifteenth stop; the corpus rows in "
+        "tests/benchmarks/test_mutation_roots_r22.py)"),
 
 }
 
