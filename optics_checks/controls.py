@@ -1280,7 +1280,9 @@ class CapsFacingIn(ReferenceAdapter):
     taken as leaving it."""
 
     name = "control: cylinder caps facing in"
-    caught_by = frozenset({"render_parallel_faces"})
+    # render_plane_medium since the sixteenth stop: its cylinder water is left through the
+    # top cap, which the control takes for an entry
+    caught_by = frozenset({"render_parallel_faces", "render_plane_medium"})
 
     def render(self, scene_path, width, height):
         classes = [self._shapes.SHAPES[k] for k in ("cylinder", "half_cylinder")]

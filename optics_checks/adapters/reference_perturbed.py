@@ -1137,8 +1137,10 @@ class CapNormalScaled(Perturbed):
     """A capped cylinder's cap normals scaled by ``factor`` (not unit: the diffuse term of
     a cap scales with it)."""
 
-    caught_by = frozenset({"render_cylinder_caps",
-                           "render_parallel_faces"})  # a cap's normal read for entering
+    # a cap's normal read for entering (render_parallel_faces) and, since the sixteenth
+    # stop, for leaving render_plane_medium's cylinder water through its top cap
+    caught_by = frozenset({"render_cylinder_caps", "render_parallel_faces",
+                           "render_plane_medium"})
 
     def __init__(self, factor: float = 2.0) -> None:
         super().__init__()

@@ -29,6 +29,11 @@ the half-space medium holding the eye.
   taken for a solid (function-level mutant 1377, ``HalfCylinder.closed`` false) starts the
   camera rays in air, as above. An implementation without the half-cylinder (POV-Ray's
   exporter, Mitsuba's translation) is judged on the plane, the half-cylinder noted as skipped.
+  One more (``cylinder_medium_n2``, since the sixteenth stop) makes the water a **capped
+  cylinder** (:data:`WATER_CYLINDER`: axis +x from x = −0.5 to its top cap x = 3, radius
+  1000) with the eye 0.5 above its base: every camera ray leaves through the top cap, the
+  same prediction. An inside test blind to the solid's lowest unit of height (function-
+  level mutant 1350, ``z > 1`` for ``z > 0``) starts the camera rays in air.
 
 Skips as the checks they borrow from: where the adapter declares
 ``render_limits["fresnel_free_glass"]`` (the plane medium).
@@ -68,6 +73,11 @@ WATER_PLANE = ([3.0, 0.0, 0.0], [2.0, 0.0, 0.0])
 #: +x, the solid half x ≤ 3), its axis along z through (3, 0, ·), its curved wall 1000 away.
 WATER_HALF_CYLINDER = {"base": [3.0, 0.0, -1000.0], "top": [3.0, 0.0, 1000.0],
                        "radius": 1000.0, "flat_normal": [1.0, 0.0, 0.0]}
+#: The same water as a capped cylinder along x: its top cap is the face x = 3, its base cap
+#: x = −0.5 behind the eye (camera rays go +x), its wall 1000 away. The eye is 0.5 above the
+#: base along the axis: an inside test that counts only the solid's upper part (z > 1 for
+#: z > 0, function-level mutant 1350) puts it in air.
+WATER_CYLINDER = ([-0.5, 0.0, 0.0], [3.0, 0.0, 0.0], 1000.0)
 
 
 def cap_scene(cap: str) -> dict:
@@ -101,6 +111,16 @@ def half_cylinder_medium_scene(n_water: float, n_glass: float,
     return {**sc, "objects": [water, *sc["objects"][1:]]}
 
 
+def cylinder_medium_scene(n_water: float, n_glass: float,
+                          filter_convention: str = "object") -> dict:
+    """render_camera_in_glass's scene with the water box replaced by the capped cylinder
+    :data:`WATER_CYLINDER`."""
+    sc = in_glass.scene(n_water, n_glass, filter_convention)
+    water = scenes.shape("cylinder", *map(list, WATER_CYLINDER[:2]), WATER_CYLINDER[2],
+                         mat="water")
+    return {**sc, "objects": [water, *sc["objects"][1:]]}
+
+
 @check("render_cylinder_caps", "render", {"render"},
        "the matte floor of render_inverse_square_cosine made of a capped cylinder's top cap "
        "(axis +z), of another's base cap (axis −z) and of a half-cylinder's flat face: "
@@ -127,12 +147,16 @@ def render_cylinder_caps(s: Subject) -> Outcome:
 
 
 @check("render_plane_medium", "render", {"render"},
-       "the eye inside a clear half-space (a plane's solid side), then inside a clear "
-       "half-cylinder's solid half, looking through a glass slab in it: lit iff "
-       "d_x > √(1 − 1/n_w²), else totally reflected (black): a plane and a half-cylinder "
-       "are solids whose medium holds the camera")
+       "the eye inside a clear half-space (a plane's solid side), a clear capped cylinder "
+       "near its base, and a clear half-cylinder's solid half, looking through a glass slab "
+       "in it: lit iff "
+       "d_x > √(1 − 1/n_w²), else totally reflected (black): a plane, a cylinder and a "
+       "half-cylinder are solids whose medium holds the camera")
 def render_plane_medium(s: Subject) -> Outcome:
     plane = in_glass.judge_eye_in_medium(s, "plane_medium", plane_medium_scene)
+    cyl = in_glass.judge_eye_in_medium(s, "cylinder_medium", cylinder_medium_scene,
+                                       in_glass.OFFSET_PAIRS)
+    plane = combine(plane, cyl)
     try:
         half = in_glass.judge_eye_in_medium(s, "half_cylinder_medium",
                                             half_cylinder_medium_scene)

@@ -12,6 +12,7 @@ from render_group import failed_over_render_group
 
 from optics_checks import run_checks
 from optics_checks.adapters import reference_perturbed as rp
+from optics_checks.adapters.reference import ReferenceAdapter
 from optics_checks.adapters.reference32 import Reference32Adapter
 from optics_checks.checks import render_falloff as falloff
 from optics_checks.checks import render_image_sizes as sizes
@@ -66,6 +67,41 @@ def test_half_cylinder_medium_holds_the_eye_and_the_glass_inside_its_flat_face()
     assert sc["objects"][0]["shape"] == "half_cylinder"
     assert sc["objects"][0]["material"] == "water"
     assert sc["objects"][1:] == parts.plane_medium_scene(2.0, 2.5)["objects"][1:]
+
+
+def test_cylinder_medium_holds_the_eye_low_and_the_glass_inside_its_top_cap():
+    base, top, radius = (np.asarray(v, float) for v in parts.WATER_CYLINDER)
+    point, normal = parts.WATER_PLANE
+    axis = (top - base) / np.linalg.norm(top - base)
+    assert np.array_equal(axis, [1.0, 0.0, 0.0]) and top[0] == point[0]  # top cap = x = 3
+    centre, size = (np.asarray(v, float) for v in parts.in_glass.GLASS)
+    corners = centre + 0.5 * size * np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1)
+                                              for k in (-1, 1)])
+    eye = np.asarray(parts.in_glass.VIEW.position, float)
+    for p in (eye, *corners):
+        along = np.dot(p - base, axis)
+        assert 0.0 < along < np.linalg.norm(top - base)
+        assert np.linalg.norm(p - base - along * axis) < 0.75 * radius
+    # the eye 0.5 above the base: inside only for a test of 0 < z < h, not of 1 < z < h
+    assert 0.0 < np.dot(eye - base, axis) < 1.0
+    sc = parts.cylinder_medium_scene(2.0, 2.5)
+    assert sc["objects"][0]["shape"] == "cylinder" and sc["objects"][0]["material"] == "water"
+    assert sc["objects"][1:] == parts.plane_medium_scene(2.0, 2.5)["objects"][1:]
+
+
+def test_an_inside_test_blind_below_a_unit_height_lights_the_cylinder_medium(monkeypatch):
+    # function-level mutant 1350 (Cylinder.contains z > 1 for z > 0), as a patch: the eye
+    # taken for air, every camera ray leaves the water (the whole image lit)
+    from reference_tracer.shapes import cylinder
+
+    def blind(shape, p):
+        z, _, rho = shape._parts(p)
+        return (rho < shape.radius) & (z > 1.0) & (z < shape.height)
+
+    monkeypatch.setattr(cylinder.Cylinder, "contains", blind)
+    (r,) = run_checks(ReferenceAdapter(), ["render_plane_medium"])
+    assert r.status == "failed" and r.message.startswith("4344 of 6912"), r.message
+    assert "cylinder_medium_n2" in r.message
 
 
 def test_plane_medium_normal_is_not_unit_and_its_length_would_move_the_face_past_the_emitter():

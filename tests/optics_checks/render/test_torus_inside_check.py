@@ -88,5 +88,7 @@ SIXTH_STOP_CONTROLS = (*controls.TORUS_INSIDE_NEGATIVE_CONTROLS,
 @pytest.mark.parametrize("control", SIXTH_STOP_CONTROLS, ids=lambda c: c.__name__)
 def test_control_fails_exactly_its_check_over_the_render_group(control, verdict_memo):
     failed, results = failed_over_render_group(control(), verdict_memo)
-    assert failed == control.caught_by and len(failed) == 1
+    # CapsFacingIn fails render_plane_medium's cylinder water too (sixteenth stop)
+    assert failed == control.caught_by
+    assert len(failed) == 1 or control is controls.CapsFacingIn
     assert all(r.status == "failed" for r in results if r.name in failed)
