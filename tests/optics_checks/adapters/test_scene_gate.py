@@ -1,17 +1,22 @@
-"""``scene_gate.refuse_forbidden``, the peers' scene-rule gate, against hostile scenes.
+"""``scene_gate.refuse_forbidden``, the peers' scene gate, and ``translate`` behind it,
+against hostile scenes.
 
-Mutations of valid scenes in the fields the gate reads (a torus's radii, a rectangle's edges,
-a window light's axes, every light's attenuation, the ``objects`` and ``lights`` arrays and
-their rows), on their own and mixed with the hostile fuzzer's whole-scene edits
-(``tests/hostile/strategies.py``), must give one of two outcomes: ``None``, or a
-``ValueError`` of one line that names the field; never another exception (a peer's render
-would then be reported "crashed" by ``render_refuses_forbidden_scenes``, not refusing).
+Mutations of valid scenes in the fields of the gate's geometric rules (a torus's radii, a
+rectangle's edges, a window light's axes, every light's attenuation, the ``objects`` and
+``lights`` arrays and their rows), on their own and mixed with the hostile fuzzer's
+whole-scene edits (``tests/hostile/strategies.py``), must give one of two outcomes:
+``None``, or a ``ValueError`` of one line that names the field; never another exception (a
+peer's render would then be reported "crashed" by ``render_refuses_forbidden_scenes``, not
+refusing).
 
 And against the reference's loader (``reference_tracer.scene.parse_scene``; the tests may
 import the tracer, ``optics_checks`` may not), on the same scenes read back from TOML as the
-peers read them: where the loader accepts, the gate does not refuse; where the loader's
-first error is in a field the gate reads, the gate raises the same message. Derandomized,
-so the suite is deterministic; the long runs are marked slow.
+peers read them: where the loader accepts, the gate does not refuse; where it refuses, the
+gate raises the same message. On the hostile fuzzer's scenes (:func:`hostile_scene`, also
+``benchmarks/translate_hostile.py``), ``translate`` returns or skips (``Inexpressible``)
+only a scene the loader accepts, and otherwise raises the loader's one-line
+``ValueError``; never another exception. Derandomized, so the suite is deterministic; the
+long runs are marked slow.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ import copy
 import math
 import re
 
+import numpy as np
 import pytest
 import tomli_w
 from hostile import strategies as hs
@@ -27,6 +33,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from optics_checks.adapters import scene_gate as tr
+from optics_checks.adapters.scene_translation import Inexpressible, translate
 from reference_tracer.scene import parse_scene
 from safe_io.read import parse_toml
 
@@ -50,8 +57,10 @@ READ_FIELD = re.compile(
     r"|(objects\[\d+\]\.(major_radius|minor_radius|edge1|edge2)"
     r"|lights\[\d+\]\.(attenuation|axis1|axis2)) (?!is not a known key)(?!= )")
 
-#: What a refusal of the gate starts with: the field, row or array it names.
-NAMES_A_FIELD = re.compile(r"(the scene|(objects|lights)(\[\d+\](\.[a-z_0-9]+)?)?) ")
+#: What a refusal of the gate starts with: the table, field, row or array it names (a
+#: section and its path, or an unknown top-level key), or the scene itself.
+NAMES_A_FIELD = re.compile(r"the scene |(camera|image|shading|materials|objects|lights|photons)"
+                           r"[.\[: ]|.+ is not a known key \(known: ")
 
 LO, HI = tr.ATTENUATION_RANGE
 #: Values at and just past each rule's edges, for coefficients, radii and components.
@@ -304,7 +313,7 @@ def _agrees_with_the_loader(scene: dict) -> None:
     assert_clean_refusal(got)
     if expected is None:
         assert got is None, f"the loader accepts; the gate refused: {got}"
-    elif READ_FIELD.match(expected):
+    else:
         assert got == expected
 
 
@@ -328,13 +337,121 @@ def test_the_gate_agrees_with_the_loader_long_run(scene):
     _agrees_with_the_loader(scene)
 
 
+@st.composite
+def hostile_scene(draw) -> dict:
+    """A scene with the hostile fuzzer's edits (:func:`hostile.strategies.mutation`, one to
+    four, anywhere, on every base scene) or, half the time, this file's (:func:`mutated`,
+    mostly the fields of the gate's rules), read back from TOML as a peer reads it."""
+    if draw(st.booleans()):
+        return draw(mutated())
+    data = copy.deepcopy(hs.base_scene(draw(st.sampled_from((*hs.BASE_SCENES,
+                                                              "all-shapes")))))
+    for _ in range(draw(st.integers(1, 4))):
+        draw(hs.mutation(data))
+    try:
+        return parse_toml(tomli_w.dumps(data), "scene")
+    except (TypeError, ValueError):  # not representable in TOML (e.g. a key "" nested)
+        return copy.deepcopy(hs.base_scene("all-shapes"))
+
+
+def outcome(scene, physical: bool = False) -> tuple[str, str]:
+    """``(kind, message)`` of ``translate(scene, 6, 4, physical)``: ``returned``,
+    ``inexpressible``, ``value_error`` (one line) or the type of what else escaped."""
+    try:
+        translate(scene, 6, 4, physical)
+    except Inexpressible as e:
+        return "inexpressible", str(e)
+    except ValueError as e:
+        if type(e) is ValueError and "\n" not in str(e) and "\r" not in str(e):
+            return "value_error", str(e)
+        return type(e).__name__, str(e)
+    except Exception as e:  # noqa: BLE001  (what escapes is the finding)
+        return type(e).__name__, str(e)
+    return "returned", ""
+
+
+def _translate_refuses_what_the_loader_refuses(scene: dict, physical: bool) -> None:
+    expected = loader(scene)
+    kind, msg = outcome(scene, physical)
+    if expected is None:
+        assert kind in ("returned", "inexpressible"), f"the loader accepts; {kind}: {msg}"
+    else:
+        assert (kind, msg) == ("value_error", expected), (
+            f"the loader refuses ({expected}); translate: {kind}: {msg}")
+
+
+@fuzz(40)
+@given(hostile_scene(), st.booleans())
+def test_translate_skips_only_legal_scenes_and_refuses_the_others_as_the_loader(scene,
+                                                                                physical):
+    _translate_refuses_what_the_loader_refuses(scene, physical)
+
+
+@pytest.mark.slow
+@fuzz(1000)
+@given(hostile_scene(), st.booleans())
+def test_translate_refuses_as_the_loader_long_run(scene, physical):
+    _translate_refuses_what_the_loader_refuses(scene, physical)
+
+
+def test_a_malformed_section_translate_reads_is_the_loaders_refusal_not_a_crash():
+    """The shapes of the crashes and skips of refused scenes found before the gate read
+    every field (benchmarks/translate_hostile.py: a missing camera, a section not a table,
+    a light without a type, a skip decided on a scene with an unknown key)."""
+    cases = []
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    del sc["camera"]
+    cases.append(sc)
+    for section, value in (("camera", float("nan")), ("materials", "x"), ("image", [1]),
+                           ("lights", [{"color": [1, 1, 1]}]), ("fog", True)):
+        sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+        sc[section] = value
+        cases.append(sc)
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    sc["image"]["sphere "] = 1
+    cases.append(sc)
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    sc["camera"]["up"] = [10**400, 0, 0]
+    cases.append(sc)
+    for sc in cases:
+        assert loader(sc) is not None
+        for physical in (False, True):
+            _translate_refuses_what_the_loader_refuses(sc, physical)
+
+
+def test_translate_refuses_a_missing_camera_rather_than_skipping_or_crashing():
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    del sc["camera"]
+    assert outcome(sc) == ("value_error", "camera.position is required")
+
+
+def test_the_translate_property_sees_a_gate_that_misses_a_check(monkeypatch):
+    """Negative control: a gate without its camera check lets ``translate`` crash on a
+    missing camera (KeyError), and one without the unknown-key check lets it skip a scene
+    the format refuses; the property fails on both."""
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    del sc["camera"]
+    monkeypatch.setattr(tr, "_camera", lambda t: (np.zeros(3), np.ones(3)))
+    assert outcome(sc)[0] == "KeyError"
+    with pytest.raises(AssertionError):
+        _translate_refuses_what_the_loader_refuses(sc, False)
+    monkeypatch.undo()
+    sc = copy.deepcopy(hs.base_scene("builtin:reference"))
+    sc["image"]["sphere "] = 1
+    monkeypatch.setattr(tr._Table, "finish", lambda self: None)
+    assert outcome(sc)[0] == "inexpressible"
+    with pytest.raises(AssertionError):
+        _translate_refuses_what_the_loader_refuses(sc, False)
+
+
 def test_the_properties_see_a_gate_that_misses_a_rule(monkeypatch):
     """Negative control: a gate that forgets the torus rule fails the differential on a
     horn torus, and one that lets ``float()`` raise fails the first property."""
     sc = _torus_rect_window()
     sc["objects"][0]["minor_radius"] = 1.0
-    monkeypatch.setattr(tr, "_length_field", lambda t, key, path: {"minor_radius": 0.5}.get(
-        key, 1.0))
+    positive = tr._positive
+    monkeypatch.setattr(tr, "_positive", lambda t, key: min(positive(t, key), 0.5)
+                        if key == "minor_radius" else positive(t, key))
     with pytest.raises(AssertionError):
         _agrees_with_the_loader(sc)
     monkeypatch.setattr(tr, "_finite", lambda v, name: float(v))
