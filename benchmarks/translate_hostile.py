@@ -1,11 +1,13 @@
 """The peers' ``translate`` on hostile scenes the reference loader refuses: how each ends.
 
     python benchmarks/translate_hostile.py [--scenes 800] [--seed 0] [--physical]
+                                           [--sources hostile,gate]
 
 Draws scenes with the hostile fuzzer's edits of valid scenes (``tests/hostile/strategies.py``
 ``mutation``, on every base scene) and with the gate test's edits of the fields the gate
-reads (``tests/optics_checks/adapters/test_scene_gate.py`` ``mutated``), half each, all
-written as TOML and read back as a peer's ``render`` reads them; keeps the first
+reads (``tests/optics_checks/adapters/test_scene_gate.py`` ``mutated``), half each
+(``--sources``: one of them only), all written as TOML and read back as a peer's
+``render`` reads them; keeps the first
 ``--scenes`` that ``reference_tracer.scene.parse_scene`` refuses, and runs
 ``scene_translation.translate`` on each at 6 × 4. Prints the counts of each outcome:
 
@@ -48,7 +50,8 @@ def gate_test():
     return module
 
 
-def refused_scenes(n: int, rng_seed: int) -> list[tuple[dict, str]]:
+def refused_scenes(n: int, rng_seed: int,
+                   sources: tuple[str, ...] = ("hostile", "gate")) -> list[tuple[dict, str]]:
     """The first ``n`` drawn scenes the loader refuses, with its message."""
     out: list[tuple[dict, str]] = []
 
@@ -58,7 +61,7 @@ def refused_scenes(n: int, rng_seed: int) -> list[tuple[dict, str]]:
     @settings(max_examples=20 * n, deadline=None, database=None, derandomize=False,
               suppress_health_check=list(HealthCheck), phases=[Phase.generate])
     @seed(rng_seed)
-    @given(gate_test().hostile_scene())
+    @given(gate_test().hostile_scene(sources))
     def collect(scene):
         if len(out) >= n:
             raise Enough  # stop drawing (no shrinking: the generate phase only)
@@ -78,8 +81,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenes", type=int, default=800)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--physical", action="store_true", help="translate(physical=True)")
+    ap.add_argument("--sources", default="hostile,gate",
+                    help="whose edits: hostile (the fuzzer's), gate (the gate test's), or both")
     a = ap.parse_args(argv)
-    scenes = refused_scenes(a.scenes, a.seed)
+    scenes = refused_scenes(a.scenes, a.seed, tuple(a.sources.split(",")))
     counts: collections.Counter = collections.Counter()
     same, examples = 0, collections.defaultdict(list)
     for scene, expected in scenes:
@@ -89,7 +94,8 @@ def main(argv: list[str] | None = None) -> int:
             same += detail == expected
         elif len(examples[kind]) < 3:
             examples[kind].append(f"{detail[:120]}  (loader: {expected[:100]})")
-    print(f"{len(scenes)} scenes the loader refuses, translate(physical={a.physical}):")
+    print(f"{len(scenes)} scenes the loader refuses ({a.sources} edits, seed {a.seed}), "
+          f"translate(physical={a.physical}):")
     for kind, c in counts.most_common():
         extra = f" ({same} with the loader's message)" if kind == "value_error" else ""
         print(f"  {kind}: {c}{extra}")

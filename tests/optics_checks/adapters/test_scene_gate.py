@@ -338,11 +338,12 @@ def test_the_gate_agrees_with_the_loader_long_run(scene):
 
 
 @st.composite
-def hostile_scene(draw) -> dict:
-    """A scene with the hostile fuzzer's edits (:func:`hostile.strategies.mutation`, one to
-    four, anywhere, on every base scene) or, half the time, this file's (:func:`mutated`,
-    mostly the fields of the gate's rules), read back from TOML as a peer reads it."""
-    if draw(st.booleans()):
+def hostile_scene(draw, sources: tuple[str, ...] = ("hostile", "gate")) -> dict:
+    """A scene with the hostile fuzzer's edits (``"hostile"``:
+    :func:`hostile.strategies.mutation`, one to four, anywhere, on every base scene) or
+    this file's (``"gate"``: :func:`mutated`, mostly the fields of the gate's rules), one
+    of ``sources`` drawn; read back from TOML as a peer reads it."""
+    if draw(st.sampled_from(sources)) == "gate":
         return draw(mutated())
     data = copy.deepcopy(hs.base_scene(draw(st.sampled_from((*hs.BASE_SCENES,
                                                               "all-shapes")))))
