@@ -381,7 +381,7 @@ def _translate_refuses_what_the_loader_refuses(scene: dict, physical: bool) -> N
             f"the loader refuses ({expected}); translate: {kind}: {msg}")
 
 
-@fuzz(40)
+@fuzz(60)
 @given(hostile_scene(), st.booleans())
 def test_translate_skips_only_legal_scenes_and_refuses_the_others_as_the_loader(scene,
                                                                                 physical):
