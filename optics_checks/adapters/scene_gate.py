@@ -16,9 +16,11 @@ acceptance and, on the hostile fuzzer's scenes, the same first message) and chec
 ``translate`` on those scenes only returns, skips a scene the loader accepts, or raises
 that ``ValueError``.
 
-The one part not restated is the loader's fast path for plain spheres
-(``reference_tracer/bulk_objects.py``): it applies the per-object rules column-wise and
-leaves a row it refuses to the per-object path, so the first error is the same.
+Not restated: the loader's fast path for plain spheres (``reference_tracer/bulk_objects.py``),
+which applies the per-object rules column-wise and leaves a row it refuses to the per-object
+path, so the first error is the same; and the cap on closed transparent solids, which the
+loader's limits leave off (``MAX_TRANSPARENT_SOLIDS = None``). The limits and choices below
+are the loader's, by its names; the test compares them with the tracer's.
 """
 
 from __future__ import annotations
@@ -205,8 +207,9 @@ class _Table:
 
     def size3(self, key: str) -> np.ndarray:
         v = self._get(key, None)
-        a = self._three(key, [v, v, v] if _is_number(v) else v,
-                        "a number or a list of 3 numbers")
+        if _is_number(v):
+            v = [v, v, v]  # and so in the messages, as the loader shows it
+        a = self._three(key, v, "a number or a list of 3 numbers")
         if np.any(a <= 0):
             raise _refuse(f"{self.name(key)} must be > 0 (got {show(v)})")
         for c in a:

@@ -34,6 +34,7 @@ from hypothesis import strategies as st
 
 from optics_checks.adapters import scene_gate as tr
 from optics_checks.adapters.scene_translation import Inexpressible, translate
+from optics_checks.checks import render_caustics as rc
 from reference_tracer.scene import parse_scene
 from safe_io.read import parse_toml
 
@@ -56,6 +57,9 @@ READ_FIELD = re.compile(
     r"|(objects|lights)\[\d+\] must be a table"
     r"|(objects\[\d+\]\.(major_radius|minor_radius|edge1|edge2)"
     r"|lights\[\d+\]\.(attenuation|axis1|axis2)) (?!is not a known key)(?!= )")
+
+#: The caustic check's scenes (a glass ball and a mirror cup), the ones with ``[photons]``.
+CAUSTIC_SCENES = (rc.ball_scene(1.5, 0.3, 8, 1e-3, 100), rc.cup_scene())
 
 #: What a refusal of the gate starts with: the table, field, row or array it names (a
 #: section and its path, or an unknown top-level key), or the scene itself.
@@ -340,19 +344,37 @@ def test_the_gate_agrees_with_the_loader_long_run(scene):
 @st.composite
 def hostile_scene(draw, sources: tuple[str, ...] = ("hostile", "gate")) -> dict:
     """A scene with the hostile fuzzer's edits (``"hostile"``:
-    :func:`hostile.strategies.mutation`, one to four, anywhere, on every base scene) or
-    this file's (``"gate"``: :func:`mutated`, mostly the fields of the gate's rules), one
-    of ``sources`` drawn; read back from TOML as a peer reads it."""
-    if draw(st.sampled_from(sources)) == "gate":
+    :func:`hostile.strategies.mutation`, one to four, anywhere, on every base scene; or
+    ``"caustic"``: on the caustic check's scenes, which have a ``[photons]`` table) or this
+    file's (``"gate"``: :func:`mutated`, mostly the fields of the gate's rules), one of
+    ``sources`` drawn; read back from TOML as a peer reads it."""
+    source = draw(st.sampled_from(sources))
+    if source == "gate":
         return draw(mutated())
-    data = copy.deepcopy(hs.base_scene(draw(st.sampled_from((*hs.BASE_SCENES,
-                                                              "all-shapes")))))
+    if source == "caustic":  # the caustic check's scenes, with a [photons] table
+        data = copy.deepcopy(draw(st.sampled_from(CAUSTIC_SCENES)))
+    else:
+        data = copy.deepcopy(hs.base_scene(draw(st.sampled_from((*hs.BASE_SCENES,
+                                                                  "all-shapes")))))
     for _ in range(draw(st.integers(1, 4))):
         draw(hs.mutation(data))
     try:
         return parse_toml(tomli_w.dumps(data), "scene")
     except (TypeError, ValueError):  # not representable in TOML (e.g. a key "" nested)
         return copy.deepcopy(hs.base_scene("all-shapes"))
+
+
+@fuzz(40)
+@given(hostile_scene(("caustic",)))
+def test_the_gate_agrees_with_the_loader_on_scenes_with_photons(scene):
+    _agrees_with_the_loader(scene)
+
+
+@pytest.mark.slow
+@fuzz(800)
+@given(hostile_scene(("caustic",)))
+def test_the_gate_agrees_with_the_loader_on_scenes_with_photons_long_run(scene):
+    _agrees_with_the_loader(scene)
 
 
 def outcome(scene, physical: bool = False) -> tuple[str, str]:
@@ -414,6 +436,9 @@ def test_a_malformed_section_translate_reads_is_the_loaders_refusal_not_a_crash(
     sc = copy.deepcopy(hs.base_scene("builtin:reference"))
     sc["camera"]["up"] = [10**400, 0, 0]
     cases.append(sc)
+    sc = copy.deepcopy(hs.base_scene("all-shapes"))
+    sc["objects"][2]["size"] = 0  # shown as the loader shows it, [0, 0, 0]
+    cases.append(sc)
     for sc in cases:
         assert loader(sc) is not None
         for physical in (False, True):
@@ -460,3 +485,28 @@ def test_the_properties_see_a_gate_that_misses_a_rule(monkeypatch):
     sc["objects"][1]["edge1"] = [10**400, 0, 0]
     with pytest.raises(OverflowError):
         _never_another_exception(sc)
+
+
+def test_the_gates_restated_limits_and_choices_are_the_loaders():
+    """The gate restates the loader's limits and choices by name: a limit changed or a
+    shape, light, strategy or precision added in the tracer must be changed here too."""
+    from reference_tracer import limits, precision, sampling, scene
+    from reference_tracer.lights import LIGHTS
+    from reference_tracer.photons import settings as photons
+    from reference_tracer.shapes import SHAPES
+
+    assert tr.SHAPE_KINDS == tuple(sorted(SHAPES))
+    assert tr.LIGHT_KINDS == tuple(sorted(LIGHTS))
+    assert (tr.STRATEGIES, tr.PRECISIONS) == (sampling.STRATEGIES, precision.NAMES)
+    assert (tr.DEPTH_CONVENTIONS, tr.FILTER_MODES) == (scene.DEPTH_CONVENTIONS,
+                                                       scene.FILTER_MODES)
+    assert tr.MAGNITUDES == (limits.MIN_MAGNITUDE, limits.MAX_MAGNITUDE)
+    assert tr.ATTENUATION_RANGE == (limits.MIN_ATTENUATION, limits.MAX_ATTENUATION)
+    for name in ("MAX_COORDINATE_RATIO", "MIN_FOV_DEG", "MAX_FOV_DEG", "MIN_SPOT_ANGLE_DEG",
+                 "MAX_COLOR", "MIN_IOR", "MAX_IOR", "MAX_EXPONENT", "MAX_LIGHT_POINTS",
+                 "MAX_TOTAL_LIGHT_POINTS", "MAX_IMAGE_SIDE", "MAX_PIXELS", "MAX_OBJECTS",
+                 "MAX_LIGHTS", "MAX_DEPTH", "MAX_SEED"):
+        assert getattr(tr, name) == getattr(limits, name), name
+    assert limits.MAX_TRANSPARENT_SOLIDS is None  # the one limit the gate does not restate
+    assert (tr.MAX_PHOTON_COUNT, tr.MAX_GATHER, tr.MAX_BOUNCES) == (
+        photons.MAX_COUNT, photons.MAX_GATHER, photons.MAX_BOUNCES)
