@@ -76,15 +76,43 @@ def refused_scenes(n: int, rng_seed: int,
     return out[:n]
 
 
-def main(argv: list[str] | None = None) -> int:
+#: Whose edits ``--sources`` may name.
+SOURCES = ("hostile", "gate")
+#: The most scenes a run keeps (each is drawn from at most 20 tries: a bounded run).
+MAX_SCENES = 100_000
+
+
+def _arguments(argv: list[str] | None) -> argparse.Namespace | str:
+    """The parsed arguments, or the one-line complaint about the first bad one."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--scenes", type=int, default=800)
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--scenes", default="800", help=f"1 to {MAX_SCENES:,}")
+    ap.add_argument("--seed", default="0", help="a non-negative integer")
     ap.add_argument("--physical", action="store_true", help="translate(physical=True)")
     ap.add_argument("--sources", default="hostile,gate",
                     help="whose edits: hostile (the fuzzer's), gate (the gate test's), or both")
     a = ap.parse_args(argv)
-    scenes = refused_scenes(a.scenes, a.seed, tuple(a.sources.split(",")))
+    for name, lo, hi in (("scenes", 1, MAX_SCENES), ("seed", 0, 2**63 - 1)):
+        text = getattr(a, name)
+        try:
+            value = int(text)
+        except ValueError:
+            return f"--{name} must be an integer (got {text!r})"
+        if not lo <= value <= hi:
+            return f"--{name} must be from {lo} to {hi:,} (got {value})"
+        setattr(a, name, value)
+    a.sources = tuple(a.sources.split(","))
+    bad = [s for s in a.sources if s not in SOURCES]
+    if bad:
+        return f"--sources must be hostile, gate or both, comma-separated (got {bad[0]!r})"
+    return a
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = _arguments(argv)
+    if isinstance(a, str):
+        print(f"translate_hostile: {a}", file=sys.stderr)
+        return 2
+    scenes = refused_scenes(a.scenes, a.seed, a.sources)
     counts: collections.Counter = collections.Counter()
     same, examples = 0, collections.defaultdict(list)
     for scene, expected in scenes:
@@ -94,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
             same += detail == expected
         elif len(examples[kind]) < 3:
             examples[kind].append(f"{detail[:120]}  (loader: {expected[:100]})")
-    print(f"{len(scenes)} scenes the loader refuses ({a.sources} edits, seed {a.seed}), "
+    print(f"{len(scenes)} scenes the loader refuses ({','.join(a.sources)} edits, "
+          f"seed {a.seed}), "
           f"translate(physical={a.physical}):")
     for kind, c in counts.most_common():
         extra = f" ({same} with the loader's message)" if kind == "value_error" else ""
