@@ -164,3 +164,38 @@ def test_a_small_cluster_beside_roots_1e3_to_1e5_larger(lc, sc, l3, l4, s3, s4, 
         event("documented limit: a close pair reported as one root")
         return
     assert rec["status"] == "passed", (c, second, big, rec)
+
+
+#: Rows of normal coefficients whose roots span the float range, which the reference
+#: fails (docs/stability.md, "Wide-span rows the reference fails"): scaling ``t = s y`` so
+#: that every coefficient is at most 1 underflows the small roots' coefficients, and where
+#: a quotient ``a_k / a4`` overflows no root is reported at all. Kept as fixed cases until
+#: the solver is mended; none of them is in a check.
+WIDE_SPAN_FAILURES = {
+    "root-1e300": (1.0, -1e300, -1.0, 1e300, 0.0),  # reports 0 three times and 1e300
+    "lead-1e-300": (1e-300, -1.0, 1e-300, 0.0, 1e-305),  # 0 three times for 2.2e-102
+    "lead-1e-300-roots-0-1-2": (1e-300, 1.0, -3.0, 2.0, 0.0),  # 0 three times for 0, 1, 2
+    "quotient-overflows": (1e-300, 1e10, 0.0, 0.0, -1e10),  # no root; t = 1 is one
+}
+
+
+@pytest.mark.slow  # the wide rule's mpmath clusters: up to seconds a row
+@pytest.mark.xfail(strict=True, reason="known defect of the reference quartic: roots "
+                   "spanning the float range (docs/stability.md)")
+@pytest.mark.parametrize("name", sorted(WIDE_SPAN_FAILURES))
+def test_known_wide_span_failures(name):
+    # strict: when the solver is mended these pass, and the xfail must be removed
+    rec = _judge(WIDE_SPAN_FAILURES[name])
+    assert rec["status"] == "passed", rec
+
+
+@pytest.mark.slow
+def test_a_wide_span_failure_is_a_real_root_lost():
+    """What the judge says of each: a real root missing, reported too often or spurious
+    (the small roots collapsed onto 0), never an error of the judge itself; and the
+    overflowing quotient's row reports nothing."""
+    notes = {name: _judge(c).get("note", "") for name, c in WIDE_SPAN_FAILURES.items()}
+    assert all(n.startswith(("a simple real root is missing", "a root is reported too often",
+                             "spurious real root 0.0")) for n in notes.values()), notes
+    got = quartic(tuple(np.array([c]) for c in WIDE_SPAN_FAILURES["quotient-overflows"]))
+    assert np.isinf(got).all()
