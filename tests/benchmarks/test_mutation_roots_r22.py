@@ -95,6 +95,7 @@ def test_2021_drops_only_a_pairs_two_copies_on_the_corpus_and_passes(by_id):
         assert _poly_record(case, s, coeffs[j], g1[j], clusters[j])["status"] == "passed"
 
 
+@pytest.mark.slow  # the oracle's wide rule: about a CPU-second a row
 @pytest.mark.parametrize("row", [(1e-300, 1e10, 0.0, 0.0, -1e-290), (1e-300, 1e300, 0.0, 0.0, 0.0),
                                  (5e-324, 1.0, -1e-310, 1e-320, -1e-310)])
 def test_563_changes_only_rows_whose_quotient_a3_over_a4_overflows_where_the_reference_fails(
