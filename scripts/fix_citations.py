@@ -48,6 +48,17 @@ OLD_FORMS: list[tuple[re.Pattern, str]] = [
     (re.compile(r"(?<![\w/-])performance-anchors(?:\.md)?"), "performance"),
 ]
 
+#: For each old form, in order: strings every match of it contains (its "§" is a lookahead
+#: or part of it). A text without one of them cannot match, so :func:`problems_in` skips
+#: the pattern: these patterns start with a look-behind or an optional group, which keeps
+#: ``re`` from searching for a literal first, and running all of them over every scanned
+#: file cost ~2 CPU-s of ``tests/test_docs.py``; the results are the same.
+OLD_FORM_NEEDS: list[tuple[str, ...]] = [
+    ("sheet", "§"), ("seed-formulas",), ("sheet", "§"), ("povray-3.7-semantics",),
+    ("semantics", "§"), ("semantics.md",), ("verification-methods",), ("performance-anchors",),
+]
+assert len(OLD_FORM_NEEDS) == len(OLD_FORMS)
+
 #: A citation of a repository page: ``docs/name.md`` with an optional section.
 CITATION = re.compile(r"(?<![\w/-])(?P<page>docs/[\w.-]+\.md)"
                       r"(?P<tail>[^\n§]{0,3}§\s?(?P<sec>\d+(?:\.\d+)*))?")
@@ -116,7 +127,9 @@ def problems_in(text: str, root: Path = ROOT) -> list[str]:
     declared = DECLARATION.search(text)
     out: list[str] = []
     seen: list[tuple[int, int]] = []
-    for pat, key in OLD_FORMS:
+    for (pat, key), needs in zip(OLD_FORMS, OLD_FORM_NEEDS, strict=True):
+        if not all(s in text for s in needs):
+            continue  # no match is possible
         for m in pat.finditer(text):
             if any(a < m.end() and m.start() < b for a, b in seen):
                 continue  # part of an old form already reported

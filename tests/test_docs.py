@@ -65,6 +65,19 @@ def test_the_rules_accept_and_reject(text, expected):
     assert RULES.problems_in(text) == expected
 
 
+def test_every_match_of_an_old_form_contains_what_its_shortcut_needs():
+    """``problems_in`` skips an old form's pattern on a text without its needed strings."""
+    text = ("# formula sheet §11; The seed formula\n# sheet's §2; the sheet §3; seed-formulas.md\n"
+            "# povray-3.7-semantics.md; POV-Ray semantics document's (§4); semantics test §5;\n"
+            "# semantics.md; verification-methods.md section 7; performance-anchors.md §3\n")
+    for (pat, _), needs in zip(RULES.OLD_FORMS, RULES.OLD_FORM_NEEDS, strict=True):
+        found = list(pat.finditer(text))
+        assert found, pat.pattern
+        for m in found:
+            window = text[m.start():m.end() + 12]  # "§" may be in the look-ahead
+            assert all(s in window for s in needs), (pat.pattern, m.group(0))
+
+
 def test_the_rewrite_names_the_repository_pages():
     old = ("# formula sheet §11; semantics §4, §8; verification-methods.md §7\n"
            "# (formula\n# sheet §12) and performance-anchors.md §3\n")
