@@ -112,6 +112,22 @@ def _pair(tmp_path, delta: float, n_bad: int):
     write_png16(tmp_path / "b.png", b)
 
 
+def _compare(tmp_path, monkeypatch, capsys, argv) -> tuple[int, str, str]:
+    """``reference-tracer compare a.png b.png ARGV`` in this process, from ``tmp_path``:
+    (exit status, stdout, stderr). The console script's own process is tested by
+    ``test_version`` and tests/reference_tracer/test_cli.py; the gate is ``main``'s."""
+    from reference_tracer.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    capsys.readouterr()
+    try:
+        code = main(["compare", "a.png", "b.png", *argv])
+    except SystemExit as e:  # argparse's one-line error (``OneLineParser.error``)
+        code = e.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
 @pytest.mark.parametrize("argv, code, needle", [
     ([], 1, "exact-subset tolerance: FAIL"),  # the default gate: 1e-3 on every pixel
     (["--fail", "0.01"], 0, "thresholds: PASS"),
@@ -120,16 +136,16 @@ def _pair(tmp_path, delta: float, n_bad: int):
     (["--failpercent", "5"], 0, "beyond --fail 0.001  3 pixels (3.000 %"),
     (["--fail", "1", "--warn", "2lsb"], 0, "beyond --warn 3.0518e-05  3 pixels  WARNING"),
 ])
-def test_compare_thresholds(tmp_path, argv, code, needle):
+def test_compare_thresholds(tmp_path, monkeypatch, capsys, argv, code, needle):
     _pair(tmp_path, 0.002, 3)
-    p = run("reference-tracer", "compare", "a.png", "b.png", *argv, cwd=tmp_path)
-    assert p.returncode == code, p.stdout + p.stderr
-    assert needle in p.stdout
+    status, out, err = _compare(tmp_path, monkeypatch, capsys, argv)
+    assert status == code, out + err
+    assert needle in out
 
 
 @pytest.mark.parametrize("argv", [["--fail", "-1"], ["--fail", "nan"], ["--failpercent", "101"],
                                   ["--warn", "x"]])
-def test_compare_threshold_options_are_checked(tmp_path, argv):
+def test_compare_threshold_options_are_checked(tmp_path, monkeypatch, capsys, argv):
     _pair(tmp_path, 0.002, 3)
-    p = run("reference-tracer", "compare", "a.png", "b.png", *argv, cwd=tmp_path)
-    assert p.returncode == 2 and p.stderr.count("\n") == 1 and argv[0] in p.stderr
+    status, _, err = _compare(tmp_path, monkeypatch, capsys, argv)
+    assert status == 2 and err.count("\n") == 1 and argv[0] in err
