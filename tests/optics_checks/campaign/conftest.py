@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import os
 import shutil
 import signal
@@ -14,7 +15,11 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("distributed", reason="campaigns need pip install 'reference-tracer[campaign]'")
+# Looked up, not imported: importing Dask's distributed costs ~0.7 CPU-s in every process that
+# collects this directory (each xdist worker of the quick loop, whose tests here need none of
+# it); the tests that use it import it themselves.
+if importlib.util.find_spec("distributed") is None:
+    pytest.skip("campaigns need pip install 'reference-tracer[campaign]'", allow_module_level=True)
 
 HERE = Path(__file__).resolve().parent
 
