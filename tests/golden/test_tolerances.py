@@ -76,10 +76,10 @@ def test_an_exclusion_count_that_grows_fails():
 
 def test_multi_point_lights_have_shadow_masks():
     """agreement_mask once raised ValueError for a light with several points."""
-    for kind in ("unlit", "no-transparent-crossing"):
-        m = golden.agreement_mask(_scene("area_grid_8"), kind)
-        assert m.shape == (120, 160)
-    unlit = golden.agreement_mask(_scene("area_grid_8"), "unlit")
+    masks = {kind: golden.agreement_mask(_scene("area_grid_8"), kind)
+             for kind in ("unlit", "no-transparent-crossing")}
+    assert all(m.shape == (120, 160) for m in masks.values())
+    unlit = masks["unlit"]  # (computed once: it was computed twice)
     assert 0 < np.count_nonzero(unlit) < unlit.size
 
 

@@ -53,6 +53,8 @@ def _segments(shape, p, hit_normal, centre, radius, rng, k=64):
     return np.repeat(o, k, axis=1), wi, dist * shadow_end(dist)
 
 
+@pytest.mark.slow  # 300 examples, ~1.1 CPU-s; the quick loop keeps the fuzzer's coincident disc
+# and the 8 renders with the certificate against without it, below
 @settings(max_examples=300, deadline=None, derandomize=True)
 @given(kind=st.sampled_from(["disk", "rectangle"]), c=vec3, n=vec3, a=vec3, b=vec3,
        light=vec3, radius=st.floats(0.0, 2.0), lift=st.sampled_from([0.0, 1e-300, 1e-12, 0.3]),

@@ -220,6 +220,7 @@ def test_a_carry_runs_before_any_limb_entry_passes_carry_at():
     assert ps.total()[:, 0].tolist() == [float(1600 * Fraction(term))] * 3
 
 
+@pytest.mark.slow  # 1.2 CPU-s; the carry's trigger stays quick in the test above
 def test_more_than_2_to_the_23_limbs_in_one_entry_stay_exact():
     # The same at the default carry_at, seen in the value: 9 · 2^20 terms into one pixel
     # take each entry past 2^53 unless carries run (about 1.5 CPU-s, 0.25 GB)

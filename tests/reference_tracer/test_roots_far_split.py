@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import mpmath
 import numpy as np
+import pytest
 from mpmath import mp
 
 from optics_checks import controls, registry, run_checks
@@ -73,6 +74,7 @@ def test_the_deflated_candidate_is_the_separated_resolvent_root():
     assert np.min(np.abs(got - third)) <= 1e-12 * abs(third)
 
 
+@pytest.mark.slow  # every solve_quartic check on the control (~1 CPU-s); its row stays quick above
 def test_the_control_fails_exactly_the_corpus():
     names = [c.name for c in registry.all_checks() if "solve_quartic" in c.requires]
     with np.errstate(all="ignore"):

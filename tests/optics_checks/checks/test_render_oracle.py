@@ -27,8 +27,12 @@ OUT_OF_SCOPE = ("lights.sphere.", "lights.tube.samples", "lights.tube.strategy",
                 "lights.window.samples", "lights.window.strategy")
 
 
-@pytest.mark.parametrize("impl", [ReferenceAdapter(), pytest.param(  # float64 stays quick
-    Reference32Adapter(), marks=pytest.mark.slow)], ids=["float64", "float32"])
+#: Both slow: the quick loop's test_light_points_and_attenuation.py::
+#: test_reference_passes_in_both_precisions[ReferenceAdapter] runs render_oracle on the
+#: float64 reference too and requires it passed (~1.1 CPU-s once, not twice).
+@pytest.mark.slow
+@pytest.mark.parametrize("impl", [ReferenceAdapter(), Reference32Adapter()],
+                         ids=["float64", "float32"])
 def test_reference_and_float32_pass(impl):
     (res,) = run_checks(impl, ["render_oracle"])
     assert res.status == "passed", res.message

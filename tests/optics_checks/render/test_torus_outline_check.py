@@ -58,7 +58,8 @@ def test_far_circle_is_never_met_and_the_annulus_is_inside_the_view(name):
     assert not lit[to.H // 2 - 1 : to.H // 2 + 1, to.W // 2 - 1 : to.W // 2 + 1].any()  # hole
 
 
-@pytest.mark.parametrize("name", list(to.SCENES))
+@pytest.mark.parametrize("name", [  # one scene stays quick: the same closed form, ~0.7 CPU-s each
+    n if n == "torus_outline_z" else pytest.param(n, marks=pytest.mark.slow) for n in to.SCENES])
 def test_closed_form_is_the_rays_distance_to_the_core_circle(name):
     """Independently of the meridian-plane argument: each pixel's ray sampled along its
     length, its least distance to the core circle is below r exactly where the closed
