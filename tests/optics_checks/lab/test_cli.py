@@ -17,6 +17,11 @@ import pytest
 from optics_checks.lab import add_lab_parser, run_lab
 from optics_checks.lab.cli import main
 
+#: One worker for the tests here (and in the other lab test file): the quick loop's only
+#: matplotlib plots are in these two files, and a worker's first plot imports matplotlib and
+#: loads its fonts (~0.5-0.9 CPU-s); under `pytest -n 2` each worker used to pay it.
+pytestmark = pytest.mark.xdist_group("lab_plots")
+
 DATA = resources.files("optics_checks.lab") / "data"
 HEAD = "incidence_deg,refraction_deg,direction\n"
 

@@ -19,6 +19,11 @@ from optics_checks.lab.prism import (
 )
 from optics_checks.lab.simulate import SimulationMismatch
 
+#: One worker for the tests here (and in the other lab test file): the quick loop's only
+#: matplotlib plots are in these two files, and a worker's first plot imports matplotlib and
+#: loads its fonts (~0.5-0.9 CPU-s); under `pytest -n 2` each worker used to pay it.
+pytestmark = pytest.mark.xdist_group("lab_plots")
+
 DATA = resources.files("optics_checks.lab") / "data"
 
 
