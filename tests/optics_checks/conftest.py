@@ -29,6 +29,16 @@ def verdict_memo():
 
 
 @pytest.fixture(scope="session")
+def reference_quartic_corpus(reference):
+    """``roots_quartic_corpus`` on the float64 reference, run once per test process: the
+    quick tests of its clustered and found rows both read it (~0.4 CPU-s a run)."""
+    from optics_checks import run_checks
+
+    (res,) = run_checks(reference, ["roots_quartic_corpus"])
+    return res
+
+
+@pytest.fixture(scope="session")
 def reference_results(reference, verdict_memo):
     from optics_checks import run_checks
     from optics_checks.context import RunContext

@@ -55,8 +55,8 @@ def test_the_control_leaves_the_tracer_as_it_was(control):
     assert (roots._FACTOR_ULPS, roots._ROOT_ULPS) == before
 
 
-def test_the_reference_passes_every_clustered_row():
-    (res,) = run_checks(ReferenceAdapter(), ["roots_quartic_corpus"])
+def test_the_reference_passes_every_clustered_row(reference_quartic_corpus):
+    res = reference_quartic_corpus
     assert res.status == "passed", res.message
     kinds = {d["id"].rsplit("-", 1)[0] for d in res.details}
     assert set(NEW_KINDS) <= kinds

@@ -32,8 +32,11 @@ def test_found_rows_are_stored_with_the_oracles_clusters(dtype):
 
 @pytest.mark.parametrize("adapter", [ReferenceAdapter, pytest.param(  # float64 stays quick
     Reference32Adapter, marks=pytest.mark.slow)], ids=lambda a: a.__name__)
-def test_the_reference_passes_the_found_rows(adapter):
-    (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
+def test_the_reference_passes_the_found_rows(adapter, reference_quartic_corpus):
+    if adapter is ReferenceAdapter:  # the same run as test_quartic_clusters.py's, shared
+        res = reference_quartic_corpus
+    else:
+        (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
     assert res.status == "passed", res.message
     assert sum(d["id"].startswith("found-") for d in res.details) == len(R.FOUND)
 
