@@ -60,8 +60,10 @@ def test_found_control_smallest_detected(ulps, caught):
     assert (res.status == "failed") == caught
 
 
-@pytest.mark.parametrize(("ulps", "caught"), [(16.0, False), (16.4, False), (16.6, True),
-                                             (17.0, True)])
+@pytest.mark.parametrize(("ulps", "caught"), [
+    # 16 is the tracer's own _CLUSTER_ULPS: that case is the reference, whose pass of the
+    # whole corpus stays quick (test_the_reference_passes_the_found_rows)
+    pytest.param(16.0, False, marks=pytest.mark.slow), (16.4, False), (16.6, True), (17.0, True)])
 def test_the_count_radius_decides_the_double_beside_a_simple_root(ulps, caught):
     # found-double-beside-simple (fifteenth stop): its simple root lies 1.016 of the
     # double's radius from it, so a pair test counting reports within sqrt(ulps/16) of the
