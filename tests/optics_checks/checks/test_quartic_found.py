@@ -32,8 +32,11 @@ def test_found_rows_are_stored_with_the_oracles_clusters(dtype):
 
 @pytest.mark.parametrize("adapter", [ReferenceAdapter, pytest.param(  # float64 stays quick
     Reference32Adapter, marks=pytest.mark.slow)], ids=lambda a: a.__name__)
-def test_the_reference_passes_the_found_rows(adapter):
-    (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
+def test_the_reference_passes_the_found_rows(adapter, reference_quartic_corpus):
+    if adapter is ReferenceAdapter:  # the same run as test_quartic_clusters.py's, shared
+        res = reference_quartic_corpus
+    else:
+        (res,) = run_checks(adapter(), ["roots_quartic_corpus"])
     assert res.status == "passed", res.message
     assert sum(d["id"].startswith("found-") for d in res.details) == len(R.FOUND)
 
@@ -57,8 +60,10 @@ def test_found_control_smallest_detected(ulps, caught):
     assert (res.status == "failed") == caught
 
 
-@pytest.mark.parametrize(("ulps", "caught"), [(16.0, False), (16.4, False), (16.6, True),
-                                             (17.0, True)])
+@pytest.mark.parametrize(("ulps", "caught"), [
+    # 16 is the tracer's own _CLUSTER_ULPS: that case is the reference, whose pass of the
+    # whole corpus stays quick (test_the_reference_passes_the_found_rows)
+    pytest.param(16.0, False, marks=pytest.mark.slow), (16.4, False), (16.6, True), (17.0, True)])
 def test_the_count_radius_decides_the_double_beside_a_simple_root(ulps, caught):
     # found-double-beside-simple (fifteenth stop): its simple root lies 1.016 of the
     # double's radius from it, so a pair test counting reports within sqrt(ulps/16) of the
