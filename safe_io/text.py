@@ -38,6 +38,8 @@ def show(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
     """A value for a message: ``repr``-like, control characters escaped, elided past
     ``limit`` characters (long lists say how many items they had, huge integers how
     many digits)."""
+    if type(value).__module__ == "numpy" and getattr(value, "shape", None) == ():
+        value = value.item()  # a numpy scalar as the plain number it holds, not np.float64(…)
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
         return f"<integer of about {int(value.bit_length() * 0.30103) + 1} digits>"
     if isinstance(value, list | tuple) and len(value) > 8:

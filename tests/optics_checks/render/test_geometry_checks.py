@@ -128,7 +128,9 @@ def test_mitsuba_translation_refuses_what_it_cannot_express():
     pytest.importorskip("mitsuba", reason="Mitsuba 3 is the optional extra [mitsuba]")
     from optics_checks.adapters import mitsuba_scene as ms
 
-    base = {"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    # a legal scene (the default up, +z, would be parallel to this view), so that each
+    # case is a skip of what Mitsuba cannot express, not the gate's refusal
+    base = {"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0]},
             "image": {"max_depth": 3},
             "lights": [{"type": "ambient", "color": [1, 1, 1]}]}
     glow = {"color": [1, 0.5, 0], "ka": 1.0, "kd": 0.0, "ks": 0.0}
@@ -144,8 +146,10 @@ def test_mitsuba_translation_refuses_what_it_cannot_express():
          "kr and kt"),
     ]
     for mats, shape, words in cases:
-        obj = {"shape": shape, "center": [0, 0, 0], "radius": 1, "base": [0, 0, 0],
-               "apex": [0, 0, 1], "material": "m"}
+        obj = ({"shape": shape, "center": [0, 0, 0], "radius": 1, "material": "m"}
+               if shape == "sphere" else
+               {"shape": shape, "base": [0, 0, 0], "apex": [0, 0, 1], "radius": 1,
+                "material": "m"})
         with pytest.raises(SkipCheck, match=words):
             ms.scene_dict({**base, "materials": mats, "objects": [obj]}, 8, 6)
 
