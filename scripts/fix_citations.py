@@ -32,32 +32,28 @@ PAGES = {
     "performance": "docs/performance-anchors.md",
 }
 
-#: Old forms, in the order they are rewritten: (pattern, page key). Each pattern matches
-#: the source name only; the ``§`` after it is kept.
-OLD_FORMS: list[tuple[re.Pattern, str]] = [
+#: Old forms, in the order they are rewritten: (pattern, page key, needs). Each pattern
+#: matches the source name only; the ``§`` after it is kept. ``needs`` are strings every
+#: match contains (its "§" is a lookahead or part of it): a text without one of them cannot
+#: match, so :func:`problems_in` skips the pattern. These patterns start with a look-behind
+#: or an optional group, which keeps ``re`` from searching for a literal first, and running
+#: all of them over every scanned file cost ~2 CPU-s of ``tests/test_docs.py``; the results
+#: are the same (``tests/test_docs.py`` checks every match holds its needs).
+OLD_FORMS: list[tuple[re.Pattern, str, tuple[str, ...]]] = [
     (re.compile(r"(?:[Tt]he )?(?:seed )?[Ff]ormula(?P<ws>\s*(?:#\s*)?)sheet(?:'s)?"
-                r"(?=\s*(?:#\s*)?§)"), "chapter"),
-    (re.compile(r"(?<![\w/-])seed-formulas(?:\.md)?"), "chapter"),
-    (re.compile(r"(?<![\w/-])(?:the )?sheet(?=\s*(?:#\s*)?§)"), "chapter"),
-    (re.compile(r"(?<![\w/-])povray-3\.7-semantics(?:\.md)?"), "semantics"),
+                r"(?=\s*(?:#\s*)?§)"), "chapter", ("sheet", "§")),
+    (re.compile(r"(?<![\w/-])seed-formulas(?:\.md)?"), "chapter", ("seed-formulas",)),
+    (re.compile(r"(?<![\w/-])(?:the )?sheet(?=\s*(?:#\s*)?§)"), "chapter", ("sheet", "§")),
+    (re.compile(r"(?<![\w/-])povray-3\.7-semantics(?:\.md)?"), "semantics",
+     ("povray-3.7-semantics",)),
     (re.compile(r"(?:the )?(?:POV-Ray )?(?<![\w/-])semantics(?: document(?:'s)?)?(?:\.md)?"
-                r"(?=\s*(?:test )?\(?§)"), "semantics"),
-    (re.compile(r"(?<![\w/-])semantics\.md"), "semantics"),
+                r"(?=\s*(?:test )?\(?§)"), "semantics", ("semantics", "§")),
+    (re.compile(r"(?<![\w/-])semantics\.md"), "semantics", ("semantics.md",)),
     (re.compile(r"(?<![\w/-])verification-methods(?:\.md)?(?P<sec> section (?=\d))?"),
-     "verification"),
-    (re.compile(r"(?<![\w/-])performance-anchors(?:\.md)?"), "performance"),
+     "verification", ("verification-methods",)),
+    (re.compile(r"(?<![\w/-])performance-anchors(?:\.md)?"), "performance",
+     ("performance-anchors",)),
 ]
-
-#: For each old form, in order: strings every match of it contains (its "§" is a lookahead
-#: or part of it). A text without one of them cannot match, so :func:`problems_in` skips
-#: the pattern: these patterns start with a look-behind or an optional group, which keeps
-#: ``re`` from searching for a literal first, and running all of them over every scanned
-#: file cost ~2 CPU-s of ``tests/test_docs.py``; the results are the same.
-OLD_FORM_NEEDS: list[tuple[str, ...]] = [
-    ("sheet", "§"), ("seed-formulas",), ("sheet", "§"), ("povray-3.7-semantics",),
-    ("semantics", "§"), ("semantics.md",), ("verification-methods",), ("performance-anchors",),
-]
-assert len(OLD_FORM_NEEDS) == len(OLD_FORMS)
 
 #: A citation of a repository page: ``docs/name.md`` with an optional section.
 CITATION = re.compile(r"(?<![\w/-])(?P<page>docs/[\w.-]+\.md)"
@@ -127,7 +123,7 @@ def problems_in(text: str, root: Path = ROOT) -> list[str]:
     declared = DECLARATION.search(text)
     out: list[str] = []
     seen: list[tuple[int, int]] = []
-    for (pat, key), needs in zip(OLD_FORMS, OLD_FORM_NEEDS, strict=True):
+    for pat, key, needs in OLD_FORMS:
         if not all(s in text for s in needs):
             continue  # no match is possible
         for m in pat.finditer(text):
@@ -163,7 +159,7 @@ def problems_in(text: str, root: Path = ROOT) -> list[str]:
 def _default_page(text: str) -> str | None:
     """The page a file's old citations name most often (its bare § numbers' page)."""
     counts: Counter[str] = Counter()
-    for pat, key in OLD_FORMS:
+    for pat, key, _ in OLD_FORMS:
         counts[key] += len(pat.findall(text))
     for m in CITATION.finditer(text):
         for key, page in PAGES.items():
@@ -193,7 +189,7 @@ DEFAULTS = {
 
 def rewrite(text: str) -> str:
     """``text`` with every old citation form turned into the repository page's path."""
-    for pat, key in OLD_FORMS:
+    for pat, key, _ in OLD_FORMS:
         def sub(m: re.Match, page=PAGES[key]) -> str:
             ws = m.groupdict().get("ws") or ""
             sec = " §" if m.groupdict().get("sec") else ""

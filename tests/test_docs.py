@@ -70,7 +70,7 @@ def test_every_match_of_an_old_form_contains_what_its_shortcut_needs():
     text = ("# formula sheet §11; The seed formula\n# sheet's §2; the sheet §3; seed-formulas.md\n"
             "# povray-3.7-semantics.md; POV-Ray semantics document's (§4); semantics test §5;\n"
             "# semantics.md; verification-methods.md section 7; performance-anchors.md §3\n")
-    for (pat, _), needs in zip(RULES.OLD_FORMS, RULES.OLD_FORM_NEEDS, strict=True):
+    for pat, _, needs in RULES.OLD_FORMS:
         found = list(pat.finditer(text))
         assert found, pat.pattern
         for m in found:
