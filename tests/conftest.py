@@ -127,14 +127,11 @@ def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
     hypothesis never reads constants from them (``hypothesis_pool.drop_temporary_modules``):
     the examples of a derandomized test do not depend on which tests ran before it."""
     import sys
-    import tempfile
-    from pathlib import Path
 
-    from hypothesis_pool import drop_temporary_modules, kept_roots
+    from hypothesis_pool import drop_temporary_modules, kept_roots, temporary_roots
 
     before = set(sys.modules)
     try:
         yield
     finally:
-        drop_temporary_modules(before, (Path(tempfile.gettempdir()).resolve(),),
-                               kept_roots())
+        drop_temporary_modules(before, temporary_roots(), kept_roots())

@@ -27,6 +27,14 @@ def project_modules() -> list[str]:
 
 
 @functools.cache
+def temporary_roots() -> tuple[Path, ...]:
+    """The temporary directory tests write modules under (resolved once a process)."""
+    import tempfile
+
+    return (Path(tempfile.gettempdir()).resolve(),)
+
+
+@functools.cache
 def kept_roots() -> tuple[Path, ...]:
     """Where the modules of the project and of its environment live (the checkout, the
     interpreter's prefixes, ``site-packages``): never dropped, wherever the checkout or
